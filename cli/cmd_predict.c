@@ -297,13 +297,13 @@ cmd_predict(int argc, char **argv)
 		}
 		if (!csv) {
 			if (predict_takeoff(v, scale, 20.0, 1e-3, &opts, &to) == PREDICT_OK) {
-				printf("%s%s%stake-off at %.3f m/s (Fn_vol %.3f), trim %.2f deg, "
+				printf("%s%s%s%stake-off at %.3f m/s (Fn_vol %.3f), trim %.2f deg, "
 				    "R/W %.4f (air drag only)\n", vary ? vary : "", vary ? "=" : "",
-				    vary ? vary_vals[k] : "", to.speed_mps, to.fn_vol,
+				    vary ? vary_vals[k] : "", vary ? ": " : "", to.speed_mps, to.fn_vol,
 				    to.trim_rad * 180.0 / M_PI, to.r_over_w);
 			} else {
-				printf("%s%s%sno take-off up to Fn_vol 20\n", vary ? vary : "",
-				    vary ? "=" : "", vary ? vary_vals[k] : "");
+				printf("%s%s%s%sno take-off up to Fn_vol 20\n", vary ? vary : "",
+				    vary ? "=" : "", vary ? vary_vals[k] : "", vary ? ": " : "");
 			}
 			if (vary && k + 1 < nvary)
 				printf("\n");

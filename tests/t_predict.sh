@@ -39,6 +39,10 @@ $tank predict --csv --fn 3:4:1 --vary hull.deadrise_deg=10,20,30 >"$tmp/v.csv" |
 head -n 1 "$tmp/v.csv" | grep -q "^hull.deadrise_deg,$cols" || fail "vary header"
 [ "$(wc -l <"$tmp/v.csv")" -eq 7 ] || fail "vary rows"
 [ "$(cut -d, -f1 "$tmp/v.csv" | sort -u | wc -l)" -eq 4 ] || fail "vary values"
+# the readable table ends each family with its take-off line, the value first
+$tank predict --fn 3:4:1 --vary hull.mass_kg=4500,6600 >"$tmp/v.txt" || fail "--vary table"
+grep -Eq '^hull.mass_kg=4500: (take-off at [0-9.]+ m/s|no take-off)' "$tmp/v.txt" || fail "vary take-off line"
+grep -Eq '^hull.mass_kg=6600: (take-off at [0-9.]+ m/s|no take-off)' "$tmp/v.txt" || fail "vary take-off line"
 
 # readable table by default, with the take-off line
 $tank predict --fn 2:3:0.5 >"$tmp/t.txt" || fail "table"
