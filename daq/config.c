@@ -536,6 +536,45 @@ section_line(const char *text, const char *name)
 	return 0;
 }
 
+/*
+ * Line of "key =" inside "[section]" in the text, for checks made after
+ * the parse (the group of the control socket is looked up by tankd -n and
+ * at start-up, not while parsing: the file may be checked elsewhere).
+ */
+static int
+key_line(const char *text, const char *section, const char *key)
+{
+	const char *p = text;
+	size_t sl = strlen(section), kl = strlen(key);
+	int line = 1, in = 0;
+
+	while (*p) {
+		const char *q = p;
+
+		while (*q == ' ' || *q == '\t')
+			q++;
+		if (*q == '[') {
+			q++;
+			while (*q == ' ')
+				q++;
+			in = strncmp(q, section, sl) == 0 && (q[sl] == ']' || q[sl] == ' ');
+		} else if (in && strncmp(q, key, kl) == 0) {
+			q += kl;
+			while (*q == ' ' || *q == '\t')
+				q++;
+			if (*q == '=' || *q == ':')
+				return line;
+		}
+		while (*p && *p != '\n')
+			p++;
+		if (*p == '\n') {
+			p++;
+			line++;
+		}
+	}
+	return 0;
+}
+
 static int
 check_config(struct daq_config *c, const char *text, const char *label, struct util_err *err)
 {
@@ -543,6 +582,7 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 
 	for (i = 0; i < c->nch; i++)
 		c->ch[i].line = section_line(text, c->ch[i].name);
+	c->socket_group_line = c->socket_group[0] ? key_line(text, "control", "group") : 0;
 	if (c->nch == 0)
 		return util_err_set(err, label, 0, NULL, "no [channel NAME] section: nothing to record");
 	for (i = 0; i < c->nch; i++) {

@@ -63,6 +63,7 @@ struct daq_config {
 	char socket[DAQ_PATH_MAX];
 	mode_t socket_mode;
 	char socket_group[64];		/* "": the daemon's group */
+	int socket_group_line;		/* of its key, for messages (0: not given) */
 	/* [tank] */
 	double length_m, max_speed_mps, max_accel_mps2;
 	double pre_s, post_s;		/* at rest before the carriage starts / after it stops */

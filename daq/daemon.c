@@ -175,6 +175,10 @@ tankd_check(const struct daq_config *cfg, struct util_err *err)
 		return -1;
 	for (i = 0; i < cfg->nch; i++)
 		calib_free(cal[i]);
+	/* the daemon would refuse to start without it: say so now */
+	if (cfg->socket_group[0] && getgrnam(cfg->socket_group) == NULL)
+		return util_err_set(err, cfg->path, cfg->socket_group_line, "control.group",
+		    "no group '%s' on this machine", cfg->socket_group);
 	if (cfg->source == DAQ_SRC_SIM) {
 		if (daq_response_load(cfg->sim_response, &r, err) != 0)
 			return -1;
@@ -1060,8 +1064,8 @@ open_socket(struct tankd *t, struct util_err *err)
 	t->sock_gid = getegid();
 	if (cfg->socket_group[0]) {
 		if ((gr = getgrnam(cfg->socket_group)) == NULL)
-			return util_err_set(err, cfg->path, 0, "control.group", "no group '%s'",
-			    cfg->socket_group);
+			return util_err_set(err, cfg->path, cfg->socket_group_line, "control.group",
+			    "no group '%s'", cfg->socket_group);
 		t->sock_gid = gr->gr_gid;
 	}
 	memset(&sa, 0, sizeof sa);

@@ -47,6 +47,12 @@ conf "[control]
 mode = 0777
 $base"
 expect_fail "c.conf:2: control.mode: 0777 gives other users access" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a socket group this machine does not have: -n refuses what start-up would
+conf "[control]
+mode = 0660
+group = towtank-no-such-group
+$base"
+expect_fail "c.conf:3: control.group: no group 'towtank-no-such-group'" "$BIN/tankd" -n -f "$tmp/c.conf"
 conf "$base
 calib = no-such-cal"
 expect_fail "c.conf:3: calib: [channel drag]" "$BIN/tankd" -n -f "$tmp/c.conf"
