@@ -116,9 +116,8 @@ id_ok(const char *s)
 	return 1;
 }
 
-/* "YYYY-MM-DD" -> seconds since the epoch at 00:00 UTC. */
-static int
-parse_date(const char *s, double *t_s)
+int
+calib_date_parse(const char *s, double *t_s)
 {
 	struct tm tm;
 	int y, m, d;
@@ -254,7 +253,7 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 		if (strcmp(key, "fitted_by") == 0)
 			return copy_str(c->fitted_by, sizeof c->fitted_by, val, key, err);
 		if (strcmp(key, "date") == 0) {
-			if (parse_date(val, &c->time_s) != 0)
+			if (calib_date_parse(val, &c->time_s) != 0)
 				return util_err_set(err, NULL, 0, key,
 				    "expected a date YYYY-MM-DD, got '%s'", val);
 			return copy_str(c->date, sizeof c->date, val, key, err);

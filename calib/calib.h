@@ -69,6 +69,12 @@ const char *calib_unit(const struct calib *c);
 const char *calib_text(const struct calib *c);	/* the record as stored */
 /* ISO date of the calibration, for the age warning. */
 const char *calib_date(const struct calib *c);
+/*
+ * "YYYY-MM-DD" (a real calendar day, 1970 or later) -> seconds since the
+ * epoch at 00:00 UTC; 0, or -1 with *t_s untouched.  Every date a record
+ * carries passes through here, also the ones tank calib fit is given.
+ */
+int calib_date_parse(const char *s, double *t_s);
 
 /* Engineering value of an input (volts or counts, as the record says). */
 double calib_apply(const struct calib *c, double input);

@@ -93,6 +93,13 @@ points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
 		if (strlen(val) >= m[i].len)
 			return util_err_set(err, label, lineno, key, "longer than %zu characters",
 			    m[i].len - 1);
+		if (m[i].dst == pts->date) {
+			double t;
+
+			if (calib_date_parse(val, &t) != 0)
+				return util_err_set(err, label, lineno, key,
+				    "expected a date YYYY-MM-DD, got '%s'", val);
+		}
 		strcpy(m[i].dst, val);
 		return 0;
 	}

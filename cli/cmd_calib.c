@@ -203,8 +203,17 @@ fit_main(int argc, char **argv)
 		snprintf(pts.unit, sizeof pts.unit, "%s", unit);
 	if (op)
 		snprintf(pts.op, sizeof pts.op, "%s", op);
-	if (date)
+	if (date) {
+		double t;
+
+		if (calib_date_parse(date, &t) != 0) {
+			fprintf(stderr, "tank calib fit: --date: expected YYYY-MM-DD, got '%s'\n",
+			    date);
+			rc = 2;
+			goto out;
+		}
 		snprintf(pts.date, sizeof pts.date, "%s", date);
+	}
 	if (input) {
 		if (strcmp(input, "volts") == 0)
 			pts.input = CALIB_INPUT_VOLTS;

@@ -59,6 +59,17 @@ $tank calib fit "$tmp/bad.csv" --instrument lc50n --quantity drag --unit N --out
     >/dev/null 2>"$tmp/err"
 [ $? -eq 1 ] || fail "bad points: exit status"
 grep -q "bad.csv:3: input: not a number: '1.0x'" "$tmp/err" || fail "bad points message: $(cat "$tmp/err")"
+# a date that is no calendar day, in the header (file, line, key) or in --date
+sed 's/^# date = 2026-12-12/# date = 2026-02-30/' calib/points/lc50n-2026-12-12.csv >"$tmp/baddate.csv"
+$tank calib fit "$tmp/baddate.csv" --instrument lc50n --out "$tmp/d.cal" >/dev/null 2>"$tmp/err" &&
+    fail "accepted 2026-02-30"
+grep -q "baddate.csv:5: date: expected a date YYYY-MM-DD, got '2026-02-30'" "$tmp/err" ||
+    fail "bad header date: $(cat "$tmp/err")"
+$tank calib fit calib/points/lc50n-2026-12-12.csv --instrument lc50n --out "$tmp/d.cal" \
+    --date 12/12/2026 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] || fail "bad --date: exit status"
+grep -q -- "--date: expected YYYY-MM-DD, got '12/12/2026'" "$tmp/err" || fail "bad --date: $(cat "$tmp/err")"
+[ -e "$tmp/d.cal" ] && fail "a refused date left a record"
 
 # 6. list and show, and a malformed record in the directory
 mkdir "$tmp/dir"
