@@ -335,45 +335,78 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 	return util_err_set(err, NULL, 0, key, "unknown key in [model]");
 }
 
-/* Whole-record checks once every line is read (no line to name: line 0). */
+/*
+ * Whole-record checks once every line is read.  A missing key names the
+ * line of its section's header (0 if the section is missing too); a value
+ * that contradicts another names the line of its own key.
+ */
 static int
-rec_check(struct calib *c, const char *label, struct util_err *err)
+rec_check(struct calib *c, const char *text, const char *label, struct util_err *err)
 {
 	static const char *const need_cal[] = { "format", "id", "instrument", "quantity",
 		"unit", "input", "date" };
 	static const char *const need_model[] = { "kind", "order", "coef", "dof", "residual_sd",
 		"max_error", "hysteresis", "u_b", "u_k2", "range_lo", "range_hi", "input_lo",
 		"input_hi" };
+	const char *key = NULL;
 	size_t i;
 	int r;
 
 	for (i = 0; i < UTIL_ARRAY_LEN(need_cal); i++)
 		if (!was_seen(c, "calibration", need_cal[i]))
-			return util_err_set(err, label, 0, need_cal[i], "missing in [calibration]");
+			return util_err_set(err, label, util_ini_line(text, "calibration", NULL),
+			    need_cal[i], "missing in [calibration]");
 	for (i = 0; i < UTIL_ARRAY_LEN(need_model); i++)
 		if (!was_seen(c, "model", need_model[i]))
-			return util_err_set(err, label, 0, need_model[i], "missing in [model]");
-	if (c->ncoef != c->order + 1)
-		return util_err_set(err, label, 0, "coef", "%d coefficients, order %d needs %d",
-		    c->ncoef, c->order, c->order + 1);
+			return util_err_set(err, label, util_ini_line(text, "model", NULL),
+			    need_model[i], "missing in [model]");
+	if (c->ncoef != c->order + 1) {
+		key = "coef";
+		util_err_set(err, label, 0, key, "%d coefficients, order %d needs %d", c->ncoef,
+		    c->order, c->order + 1);
+		goto bad;
+	}
 	for (r = 0; r <= c->order; r++)
-		if (!(c->cov_rows & (1u << r)))
-			return util_err_set(err, label, 0, "cov", "row cov%d missing", r);
-	if (c->cov_rows >> (c->order + 1))
-		return util_err_set(err, label, 0, "cov", "more rows than order %d has", c->order);
-	if (!(c->range_hi > c->range_lo))
-		return util_err_set(err, label, 0, "range_hi", "must be above range_lo");
-	if (!(c->input_hi > c->input_lo))
-		return util_err_set(err, label, 0, "input_hi", "must be above input_lo");
-	if (!(c->u_b >= 0) || !(c->residual_sd >= 0) || !(c->max_error >= 0))
-		return util_err_set(err, label, 0, "u_b", "uncertainties must not be negative");
-	if (fabs(c->u_k2 - 2.0 * c->u_b) > 1e-6 * fabs(c->u_b) + 1e-300)
-		return util_err_set(err, label, 0, "u_k2", "is not 2 u_b (%.6g vs %.6g)",
-		    c->u_k2, 2.0 * c->u_b);
+		if (!(c->cov_rows & (1u << r))) {
+			key = "order";
+			util_err_set(err, label, 0, "cov", "row cov%d missing", r);
+			goto bad;
+		}
+	if (c->cov_rows >> (c->order + 1)) {
+		key = "order";
+		util_err_set(err, label, 0, "cov", "more rows than order %d has", c->order);
+		goto bad;
+	}
+	if (!(c->range_hi > c->range_lo)) {
+		key = "range_hi";
+		util_err_set(err, label, 0, key, "must be above range_lo");
+		goto bad;
+	}
+	if (!(c->input_hi > c->input_lo)) {
+		key = "input_hi";
+		util_err_set(err, label, 0, key, "must be above input_lo");
+		goto bad;
+	}
+	if (!(c->u_b >= 0) || !(c->residual_sd >= 0) || !(c->max_error >= 0)) {
+		key = "u_b";
+		util_err_set(err, label, 0, key, "uncertainties must not be negative");
+		goto bad;
+	}
+	if (fabs(c->u_k2 - 2.0 * c->u_b) > 1e-6 * fabs(c->u_b) + 1e-300) {
+		key = "u_k2";
+		util_err_set(err, label, 0, key, "is not 2 u_b (%.6g vs %.6g)", c->u_k2,
+		    2.0 * c->u_b);
+		goto bad;
+	}
 	if (c->npoints != 0 && c->npoints < (size_t)c->order + 2)
-		return util_err_set(err, label, 0, "points", "%zu points cannot give an order %d fit",
-		    c->npoints, c->order);
+		return util_err_set(err, label, util_ini_line(text, "points", NULL), "points",
+		    "%zu points cannot give an order %d fit", c->npoints, c->order);
 	return 0;
+bad:
+	/* the line of the [model] key the contradiction is about */
+	if (err != NULL)
+		err->line = util_ini_line(text, "model", key);
+	return -1;
 }
 
 struct calib *
@@ -392,7 +425,7 @@ calib_parse(const char *text, const char *label, struct util_err *err)
 	}
 	if (util_ini_parse_string(text, label, rec_handler, c, err) != 0)
 		goto fail;
-	if (rec_check(c, label, err) != 0)
+	if (rec_check(c, text, label, err) != 0)
 		goto fail;
 	return c;
 fail:
@@ -576,7 +609,7 @@ calib_check(const struct calib *c, double t_run_s, double max_age_days,
 		bits |= CALIB_WARN_OLD;
 		if (msg != NULL && len > off) {
 			n = snprintf(msg + off, len - off,
-			    "calibration %s (%s) is %.1f days old at the run, more than %.1f days. ",
+			    "calibration %s (%s) is %.1f days old at the run, more than %g days. ",
 			    c->id, c->date, age_days, max_age_days);
 			off += n > 0 ? (size_t)n : 0;
 		}

@@ -377,3 +377,40 @@ util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
 	rc = ini_parse_string(text, ini_shim_handler, &s);
 	return ini_finish(&s, rc, err);
 }
+
+int
+util_ini_line(const char *text, const char *section, const char *key)
+{
+	const char *p = text;
+	size_t sl = strlen(section), kl = key ? strlen(key) : 0;
+	int line = 1, in = 0;
+
+	while (*p) {
+		const char *q = p;
+
+		while (*q == ' ' || *q == '\t')
+			q++;
+		if (*q == '[') {
+			q++;
+			while (*q == ' ' || *q == '\t')
+				q++;
+			in = strncmp(q, section, sl) == 0 &&
+			    (q[sl] == ']' || q[sl] == ' ' || q[sl] == '\t');
+			if (in && key == NULL)
+				return line;
+		} else if (in && key != NULL && strncmp(q, key, kl) == 0) {
+			q += kl;
+			while (*q == ' ' || *q == '\t')
+				q++;
+			if (*q == '=' || *q == ':')
+				return line;
+		}
+		while (*p && *p != '\n')
+			p++;
+		if (*p == '\n') {
+			p++;
+			line++;
+		}
+	}
+	return 0;
+}

@@ -75,6 +75,14 @@ int util_ini_parse_file(const char *path, util_ini_fn fn, void *user, struct uti
 int util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
     void *user, struct util_err *err);
 
+/*
+ * Line (1-based) in INI text of "key =" inside [section], or with key NULL
+ * of the [section] header itself (its first word: "channel drag" matches
+ * section "channel drag"); 0 when absent.  For whole-file checks made
+ * after the parse, which inih can no longer place.
+ */
+int util_ini_line(const char *text, const char *section, const char *key);
+
 /* "VERSION (git revision)", e.g. "0.1.0 (91ba144)"; static storage. */
 const char *util_version(void);
 

@@ -19,6 +19,7 @@
 #include <ctype.h>
 #include <unistd.h>
 
+#include "calib/calib.h"
 #include "common/util.h"
 
 void
@@ -35,6 +36,7 @@ daq_config_defaults(struct daq_config *cfg)
 	cfg->on_overrun = DAQ_OVERRUN_RESTART;
 	snprintf(cfg->database, sizeof cfg->database, "/var/lib/towtank/tank.db");
 	snprintf(cfg->calib_dir, sizeof cfg->calib_dir, "%s/calib", TOWTANK_SHAREDIR);
+	cfg->calib_max_age_days = CALIB_MAX_AGE_DAYS_DEFAULT;
 	snprintf(cfg->socket, sizeof cfg->socket, "/run/towtank/tankd.sock");
 	cfg->socket_mode = 0660;
 	/* the seed's facility (acquisition reference, section 7) */
@@ -258,6 +260,9 @@ storage_key(struct parse_state *ps, const char *k, const char *v, struct util_er
 		return set_path(ps, ps->cfg->database, v, "storage.database", err);
 	if (strcmp(k, "calib_dir") == 0)
 		return set_path(ps, ps->cfg->calib_dir, v, "storage.calib_dir", err);
+	if (strcmp(k, "calib_max_age_days") == 0)
+		return get_real(v, "storage.calib_max_age_days", 0.0, 36500.0,
+		    &ps->cfg->calib_max_age_days, err);
 	return util_err_set(err, NULL, 0, k, "unknown key in [storage]");
 }
 
@@ -506,83 +511,19 @@ handler(void *user, const char *section, const char *key, const char *value,
 	return debug_key(ps, key, value, err);
 }
 
-/* Line of "[channel NAME]" in the text, for whole-file checks. */
-static int
-section_line(const char *text, const char *name)
-{
-	const char *p = text;
-	int line = 1;
-	char want[64];
-
-	snprintf(want, sizeof want, "channel %s]", name);
-	while (*p) {
-		const char *q = p;
-		while (*q == ' ' || *q == '\t')
-			q++;
-		if (*q == '[') {
-			q++;
-			while (*q == ' ')
-				q++;
-			if (strncmp(q, want, strlen(want)) == 0)
-				return line;
-		}
-		while (*p && *p != '\n')
-			p++;
-		if (*p == '\n') {
-			p++;
-			line++;
-		}
-	}
-	return 0;
-}
-
-/*
- * Line of "key =" inside "[section]" in the text, for checks made after
- * the parse (the group of the control socket is looked up by tankd -n and
- * at start-up, not while parsing: the file may be checked elsewhere).
- */
-static int
-key_line(const char *text, const char *section, const char *key)
-{
-	const char *p = text;
-	size_t sl = strlen(section), kl = strlen(key);
-	int line = 1, in = 0;
-
-	while (*p) {
-		const char *q = p;
-
-		while (*q == ' ' || *q == '\t')
-			q++;
-		if (*q == '[') {
-			q++;
-			while (*q == ' ')
-				q++;
-			in = strncmp(q, section, sl) == 0 && (q[sl] == ']' || q[sl] == ' ');
-		} else if (in && strncmp(q, key, kl) == 0) {
-			q += kl;
-			while (*q == ' ' || *q == '\t')
-				q++;
-			if (*q == '=' || *q == ':')
-				return line;
-		}
-		while (*p && *p != '\n')
-			p++;
-		if (*p == '\n') {
-			p++;
-			line++;
-		}
-	}
-	return 0;
-}
-
 static int
 check_config(struct daq_config *c, const char *text, const char *label, struct util_err *err)
 {
 	int i, j;
 
 	for (i = 0; i < c->nch; i++)
-		c->ch[i].line = section_line(text, c->ch[i].name);
-	c->socket_group_line = c->socket_group[0] ? key_line(text, "control", "group") : 0;
+		{
+		char sec[80];
+
+		snprintf(sec, sizeof sec, "channel %s", c->ch[i].name);
+		c->ch[i].line = util_ini_line(text, sec, NULL);
+	}
+	c->socket_group_line = c->socket_group[0] ? util_ini_line(text, "control", "group") : 0;
 	if (c->nch == 0)
 		return util_err_set(err, label, 0, NULL, "no [channel NAME] section: nothing to record");
 	for (i = 0; i < c->nch; i++) {

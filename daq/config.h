@@ -59,6 +59,7 @@ struct daq_config {
 	/* [storage] */
 	char database[DAQ_PATH_MAX];
 	char calib_dir[DAQ_PATH_MAX];
+	double calib_max_age_days;	/* older at a run's start: a calibration event */
 	/* [control] */
 	char socket[DAQ_PATH_MAX];
 	mode_t socket_mode;

@@ -553,6 +553,20 @@ cmd_run_start(struct tankd *t, struct client *c, const struct daq_msg *m)
 		return;
 	}
 	free(rq);
+	/*
+	 * A stale calibration does not stop the run (the lab may have no other
+	 * at hand), but the run carries the warning where the report sees it.
+	 */
+	for (i = 0; i < cfg->nch; i++) {
+		char msg[256];
+
+		if (t->cal[i] && cfg->calib_max_age_days > 0 &&
+		    calib_check(t->cal[i], util_now_s(), cfg->calib_max_age_days, NAN, NAN, msg,
+		    sizeof msg) != 0) {
+			log_warnx("run start: channel %s: %s", cfg->ch[i].name, msg);
+			daq_pipe_event(t->pipe, 1, i, "calibration", msg, NULL);
+		}
+	}
 	c->wait_req = req;
 	t->open_req = req;
 	t->run_id = 0;

@@ -83,6 +83,19 @@ sed 's/^order = 1/order = 9/' calib/lc50n-2026-12-12.cal >"$tmp/dir/broken.cal"
 $tank calib list --dir "$tmp/dir" >"$tmp/list" 2>"$tmp/err" && fail "list ignored a broken record"
 grep -q 'broken.cal:[0-9][0-9]*: order: order 9 outside 1..5' "$tmp/err" || fail "broken record: $(cat "$tmp/err")"
 grep -q '^speed6-2026-12-12 ' "$tmp/list" || fail "list stopped at the broken record"
+# whole-record checks name a line too: a missing key its section's header,
+# a contradiction the key it is about
+mkdir "$tmp/d2" "$tmp/d3"
+grep -v '^dof' calib/lc50n-2026-12-12.cal >"$tmp/d2/lc50n-2026-12-12.cal"
+$tank calib show lc50n-2026-12-12 --dir "$tmp/d2" >/dev/null 2>"$tmp/err" &&
+    fail "showed a record without dof"
+grep -q "lc50n-2026-12-12.cal:17: dof: missing in \\[model\\]" "$tmp/err" ||
+    fail "missing dof: $(cat "$tmp/err")"
+sed 's/^u_k2 = .*/u_k2 = 1/' calib/lc50n-2026-12-12.cal >"$tmp/d3/lc50n-2026-12-12.cal"
+ln=$(grep -n '^u_k2' "$tmp/d3/lc50n-2026-12-12.cal" | cut -d: -f1)
+$tank calib show lc50n-2026-12-12 --dir "$tmp/d3" >/dev/null 2>"$tmp/err" &&
+    fail "showed a record with u_k2 != 2 u_b"
+grep -q "lc50n-2026-12-12.cal:$ln: u_k2: is not 2 u_b" "$tmp/err" || fail "u_k2: $(cat "$tmp/err")"
 # a record whose id does not match its file name is refused
 cp calib/lc50n-2026-12-12.cal "$tmp/dir/renamed.cal"
 $tank calib show renamed --dir "$tmp/dir" >/dev/null 2>"$tmp/err" && fail "showed a renamed record"

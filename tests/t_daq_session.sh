@@ -27,6 +27,8 @@ buffer_s = 300
 [storage]
 database = tank.db
 calib_dir = $TOP/calib
+# every record is older than 15 min: each run start warns (an event a channel)
+calib_max_age_days = 0.01
 [control]
 socket = tankd.sock
 [tank]
@@ -109,6 +111,14 @@ awk -v w="$w" 'BEGIN { exit !(w >= 9.5 && w < 60) }' || { echo "wait_s $w"; exit
 
 $T note "water calm again" 
 sqlite3 "$tmp/tank.db" "SELECT detail FROM events WHERE kind = 'note'" | grep -qx "water calm again"
+# a stale calibration: the run is recorded, and carries one event a channel
+[ "$(sqlite3 "$tmp/tank.db" "SELECT count(*) FROM events WHERE kind = 'calibration' AND run_id = 1")" = 3 ] ||
+	{ echo "calibration events"; sqlite3 "$tmp/tank.db" "SELECT * FROM events"; exit 1; }
+sqlite3 "$tmp/tank.db" "SELECT detail FROM events WHERE kind = 'calibration' AND run_id = 1" |
+	grep -q "calibration lc50n-2026-12-12 (2026-12-12) is .* days old at the run, more than 0.01 days" ||
+	{ echo "calibration event text"; exit 1; }
+grep -q "run start: channel drag: calibration lc50n-2026-12-12" "$tmp/tankd.log" ||
+	{ echo "calibration warning not logged"; exit 1; }
 $T monitor --once > "$tmp/mon"
 grep -q "drag" "$tmp/mon" && grep -q "achieved" "$tmp/mon"
 $T runs --csv | head -1 | grep -q "^run,session,seq,kind"

@@ -460,12 +460,18 @@ test_record_malformed(void **state)
 	expect_bad_record(6, "unit = kN", 7, "unit");	/* given twice: at the second */
 	expect_bad_record(29, "p002 = 25, two", 29, "p002");
 	expect_bad_record(4, "id = ../evil", 4, "id");
-	/* whole-record problems have no line */
-	expect_bad_record(14, "coef = -0.125, 10, 0.1", 0, "coef");
-	expect_bad_record(22, "u_k2 = 0.03", 0, "u_k2");
-	expect_bad_record(21, NULL, 0, "u_b");
-	expect_bad_record(16, NULL, 0, "cov");
-	expect_bad_record(24, "range_hi = -1", 0, "range_hi");
+	/*
+	 * Whole-record problems: a contradiction names its key's line, a
+	 * missing key its section's header ([model] is line 11; a deleted
+	 * line before it would move it), a missing cov row the order.
+	 */
+	expect_bad_record(14, "coef = -0.125, 10, 0.1", 14, "coef");
+	expect_bad_record(22, "u_k2 = 0.03", 22, "u_k2");
+	expect_bad_record(21, NULL, 11, "u_b");
+	expect_bad_record(16, NULL, 13, "cov");
+	expect_bad_record(24, "range_hi = -1", 24, "range_hi");
+	expect_bad_record(4, NULL, 2, "id");
+	expect_bad_record(11, NULL, 11, "kind");	/* no [model]: kind is unknown in [calibration] */
 }
 
 static void
