@@ -49,6 +49,7 @@
 #define TAU_HI (20.0 * DEG)
 #define LAMBDA_CAP 200.0
 #define SCAN_STEPS 24		/* trim grid of the scan for the lowest stable root */
+#define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
 
 struct eq_ctx {
 	const struct vehicle_scale *sc;
@@ -70,6 +71,7 @@ struct eq_ctx {
 		double tau, l0, g0, l1;
 	} quick[2];
 	int quick_next;
+	double quick_est;		/* the last quick look's residual estimate */
 	gsl_root_fsolver *inner;
 	int bad;
 	int iterations;
@@ -84,12 +86,13 @@ struct eq_ctx {
 	 */
 	struct eq_memo {
 		int used;
+		int approx;		/* a quick look's estimate: its sign is sure, not its value */
 		double tau, value;
 		struct savitsky_attitude att;
 		struct aero_forces af;
 		double load_n, spray_n;
 		struct savitsky_balance bal;
-	} memo[2];
+	} memo[EQ_MEMO];
 	int memo_next;
 };
 
@@ -251,6 +254,7 @@ quick_look(struct eq_ctx *cx, double tau, double l1, int *sign)
 		m1 = pitch_moment(cx, tau);
 		if (!cx->bad && (m0 > 0) == (m1 > 0) && fabs(m1) > 4.0 * fabs(m1 - m0)) {
 			*sign = m1 > 0 ? 1 : -1;
+			cx->quick_est = m1;
 			remember(cx, tau);
 			return 1;
 		}
@@ -361,20 +365,23 @@ pitch_eval(double tau, void *p)
 	return pitch_moment(cx, tau);
 }
 
-static double memo_store(struct eq_ctx *cx, double tau, double r);
+static double memo_store(struct eq_ctx *cx, double tau, double r, int approx);
 
-/* The pitch residual in u = ln(tau): close to linear there, which saves Brent steps. */
+/*
+ * The pitch residual at tau, from the memo where it holds tau (with
+ * approx, also a quick look's estimate: Brent's set() reads the bracket's
+ * ends, whose signs are all it needs), else evaluated in full.
+ */
 static double
-pitch_residual(double tau, void *p)
+pitch_residual_at(struct eq_ctx *cx, double tau, int approx)
 {
-	struct eq_ctx *cx = p;
 	struct eq_memo *m;
 	double r;
 	int i;
 
-	for (i = 0; i < 2; i++) {
+	for (i = 0; i < EQ_MEMO; i++) {
 		m = &cx->memo[i];
-		if (m->used && m->tau == tau) {
+		if (m->used && m->tau == tau && (approx || !m->approx)) {
 			cx->tau = tau;
 			cx->att = m->att;
 			cx->af = m->af;
@@ -384,21 +391,40 @@ pitch_residual(double tau, void *p)
 			return m->value;
 		}
 	}
-	r = pitch_eval(tau, p);
+	r = pitch_eval(tau, cx);
 	if (cx->bad)
 		return r;
-	return memo_store(cx, tau, r);
+	return memo_store(cx, tau, r, 0);
 }
 
-/* Keep the evaluation just made at tau (cx) in the memo; returns r. */
+/* The residual in full (never an estimate). */
 static double
-memo_store(struct eq_ctx *cx, double tau, double r)
+pitch_residual(double tau, void *p)
+{
+	return pitch_residual_at(p, tau, 0);
+}
+
+/*
+ * Keep the evaluation just made at tau (cx) in the memo, replacing one at
+ * the same tau (a full value after an estimate); returns r.
+ */
+static double
+memo_store(struct eq_ctx *cx, double tau, double r, int approx)
 {
 	struct eq_memo *m;
 
+	int i;
+
 	m = &cx->memo[cx->memo_next];
-	cx->memo_next = (cx->memo_next + 1) % 2;
+	for (i = 0; i < EQ_MEMO; i++)
+		if (cx->memo[i].used && cx->memo[i].tau == tau)
+			break;
+	if (i < EQ_MEMO)
+		m = &cx->memo[i];
+	else
+		cx->memo_next = (cx->memo_next + 1) % EQ_MEMO;
 	m->used = 1;
+	m->approx = approx;
 	m->tau = tau;
 	m->value = r;
 	m->att = cx->att;
@@ -409,15 +435,17 @@ memo_store(struct eq_ctx *cx, double tau, double r)
 	return r;
 }
 
+/* What Brent solves: the residual in u = ln(tau), close to linear there. */
 static double
 pitch_residual_log(double u, void *p)
 {
-	return pitch_residual(exp(u), p);
+	return pitch_residual_at(p, exp(u), 1);
 }
 
 /*
- * A scan point: its sign from a quick look where that is sure (returned
- * as +-1, not a residual value: not memoised), else the full residual.
+ * A scan point: where a quick look is sure of the sign, its estimate
+ * (memoised as such, for Brent's set() should the point end the bracket);
+ * else the full residual.
  */
 static double
 pitch_scan(struct eq_ctx *cx, double tau)
@@ -426,17 +454,17 @@ pitch_scan(struct eq_ctx *cx, double tau)
 	double r;
 	int i, sign, rc;
 
-	for (i = 0; i < 2; i++) {
+	for (i = 0; i < EQ_MEMO; i++) {
 		m = &cx->memo[i];
 		if (m->used && m->tau == tau)
-			return pitch_residual(tau, cx);
+			return pitch_residual_at(cx, tau, 1);
 	}
 	if (cx->nwings == 0)
 		return pitch_residual(tau, cx);
 	cx->iterations++;
 	rc = solve_lambda(cx, tau, &sign);
 	if (rc == 1)
-		return sign;
+		return memo_store(cx, tau, cx->quick_est, 1);
 	if (rc != 0) {
 		cx->bad = 1;
 		return 0;
@@ -444,7 +472,7 @@ pitch_scan(struct eq_ctx *cx, double tau)
 	r = pitch_moment(cx, tau);
 	if (cx->bad)
 		return r;
-	return memo_store(cx, tau, r);
+	return memo_store(cx, tau, r, 0);
 }
 
 /*
@@ -503,64 +531,65 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 	 * (the memo then has them).
 	 */
 	{
-		double t0 = exp(log(lo)), r0 = pitch_residual(t0, &cx), r1;
 		int i, found = 0, pass;
 
-		if (cx.bad)
-			goto out;
 		/*
-		 * Pass 0 takes a scan point's sign from pitch_sign_quick where
-		 * that is sure, the full evaluation elsewhere; the pair that
-		 * brackets the first change is then evaluated in full and must
-		 * show the change again.  If it does not (a quick sign was
-		 * wrong), pass 1 repeats the scan with full evaluations only:
-		 * either way the bracket is the one the plain scan finds.
+		 * Pass 0 takes a scan point's sign from a quick look where that
+		 * is sure, and hands Brent the bracket with those estimates at
+		 * its ends (Brent needs only their signs; its own steps are full
+		 * evaluations).  The bracket Brent ends with must then show the
+		 * change of sign in full values.  If it does not (a quick sign
+		 * was wrong), or pass 0 finds no change at all, pass 1 repeats
+		 * the scan with full evaluations only: either way the bracket is
+		 * the one the plain scan finds.
 		 */
 		for (pass = 0; pass < 2 && !found; pass++) {
-			t0 = exp(log(lo));
-			r0 = pitch_residual(t0, &cx);
+			double t0 = exp(log(TAU_LO)), t1 = t0, r0, r1 = 0, xl, xu;
+
+			r0 = pass == 0 ? pitch_scan(&cx, t0) : pitch_residual(t0, &cx);
 			if (cx.bad)
 				goto out;
-			for (i = 1; i <= SCAN_STEPS && !found; i++) {
-				double t1 = exp(log(lo + (hi - lo) * i / (double)SCAN_STEPS));
-
+			for (i = 1; i <= SCAN_STEPS; i++) {
+				t1 = exp(log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS));
 				r1 = pass == 0 ? pitch_scan(&cx, t1) : pitch_residual(t1, &cx);
 				if (cx.bad)
 					goto out;
-				if (r0 > 0 && r1 <= 0) {
-					/* full values at both ends (Brent's set() reads them) */
-					r0 = pitch_residual(t0, &cx);
-					r1 = pitch_residual(t1, &cx);
-					if (cx.bad)
-						goto out;
-					if (!(r0 > 0 && r1 <= 0))
-						break;		/* to pass 1 */
-					lo = t0;
-					hi = t1;
-					found = 1;
-				}
+				if (r0 > 0 && r1 <= 0)
+					break;
 				t0 = t1;
 				r0 = r1;
 			}
+			if (i > SCAN_STEPS)
+				continue;		/* no change of sign */
+			lo = t0;
+			hi = t1;
+			if (gsl_root_fsolver_set(outer, &fn, log(lo), log(hi)) != GSL_SUCCESS || cx.bad)
+				goto out;
+			gs = GSL_CONTINUE;
+			it = 0;
+			while (gs == GSL_CONTINUE && it < max_iter) {
+				it++;
+				if (gsl_root_fsolver_iterate(outer) != GSL_SUCCESS || cx.bad)
+					goto out;
+				tau = exp(gsl_root_fsolver_root(outer));
+				gs = exp(gsl_root_fsolver_x_upper(outer)) -
+				    exp(gsl_root_fsolver_x_lower(outer)) < tol_trim_rad ?
+				    GSL_SUCCESS : GSL_CONTINUE;
+			}
+			if (gs != GSL_SUCCESS)
+				goto out;
+			/* full values at the final bracket's ends (mostly in the memo) */
+			xl = pitch_residual(exp(gsl_root_fsolver_x_lower(outer)), &cx);
+			xu = pitch_residual(exp(gsl_root_fsolver_x_upper(outer)), &cx);
+			if (cx.bad)
+				goto out;
+			found = xl > 0 && xu <= 0;
 		}
 		if (!found)
 			goto out;
 	}
-	if (gsl_root_fsolver_set(outer, &fn, log(lo), log(hi)) != GSL_SUCCESS)
-		goto out;
-	while (gs == GSL_CONTINUE && it < max_iter) {
-		it++;
-		if (gsl_root_fsolver_iterate(outer) != GSL_SUCCESS || cx.bad)
-			goto out;
-		tau = exp(gsl_root_fsolver_root(outer));
-		gs = exp(gsl_root_fsolver_x_upper(outer)) - exp(gsl_root_fsolver_x_lower(outer)) <
-		    tol_trim_rad ? GSL_SUCCESS : GSL_CONTINUE;
-	}
-	if (gs != GSL_SUCCESS)
-		goto out;
-	/* Brent's last evaluation was at its root estimate; else evaluate there. */
-	if (cx.tau != tau)
-		pitch_residual(tau, &cx);
+	/* the state at Brent's root (from the memo, in full) */
+	pitch_residual(tau, &cx);
 	if (cx.bad)
 		goto out;
 	/* the answer's note (the solve formats none) */

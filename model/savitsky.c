@@ -56,11 +56,18 @@ clbeta_of(double cl0, double k)
 	return 0.3 * cl0 + 0.2 * cl0 * cl0 / ct;
 }
 
-/* Inverse of clbeta_of: increasing and convex, Newton from the right. */
+/*
+ * Inverse of clbeta_of.  Above ct, Newton on u = c^0.2, where the equation
+ * is the polynomial u^5 - k u^3 = clb (c^0.6 = u^3): one pow() for the
+ * start instead of one a step.  The polynomial is increasing and convex
+ * for u^2 > 0.6 k, which holds above ct (u^2 >= ct^0.4 = 2k), so Newton
+ * from the right converges monotonically; the start c = 2 clb lies right
+ * of the root (the ratio clb / c is >= 0.5 above ct).
+ */
 static double
 cl0_of(double clb, double k)
 {
-	double ct, c;
+	double ct, u, uct;
 	int i;
 
 	if (clb <= 0)
@@ -74,20 +81,21 @@ cl0_of(double clb, double k)
 
 		return (-0.3 + sqrt(0.09 + 4.0 * a * clb)) / (2.0 * a);
 	}
-	c = 2.0 * clb;		/* the ratio is >= 0.5 above ct: root <= 2 clb */
+	u = pow(2.0 * clb, 0.2);
+	uct = sqrt(2.0 * k);	/* ct^0.2 = ((2k)^2.5)^0.2 */
 	for (i = 0; i < 60; i++) {
-		double c06 = pow(c, 0.6);
-		double g = c - k * c06 - clb;
-		double dg = 1.0 - 0.6 * k * c06 / c;
-		double dc = g / dg;
+		double u2 = u * u, u3 = u2 * u;
+		double g = u3 * u2 - k * u3 - clb;
+		double dg = 5.0 * u2 * u2 - 3.0 * k * u2;
+		double du = g / dg;
 
-		c -= dc;
-		if (c < ct)
-			c = ct;
-		if (fabs(dc) < 1e-14 * c)
+		u -= du;
+		if (u < uct)
+			u = uct;
+		if (fabs(du) < 1e-15 * u)
 			break;
 	}
-	return c;
+	return u * u * u * u * u;
 }
 
 /* lambda from C_L0 at trim: s = sqrt(lambda), q = 0.012 s + 0.0055 s^5 / cv^2. */
