@@ -26,9 +26,11 @@
  * sum over each wing's panels), one call per inner iteration.  So the
  * inner solve starts from the wings' lift on the line through the last
  * two solved trims, and a scan point far from a root is settled by its
- * sign after one call (quick_look); only the pair that brackets the root
- * and Brent's steps are solved in full.  About 21 calls a point instead
- * of 23.5 (the default vehicle, Fn_vol 2-9, full and model scale).
+ * sign after one call (quick_look).  Brent starts from the bracket with
+ * those estimates at its ends and solves only its own steps in full; the
+ * bracket it ends with is then checked in full values.  About 16.7 calls
+ * a point (the default vehicle, Fn_vol 2.1-9, full and model scale; 23.5
+ * with full solves everywhere).
  *
  * Whisker spray (Savitsky et al. 2007) is scaled by min(1, lambda /
  * lambda_cw), lambda_cw the wetted length at which the chines wet: the
