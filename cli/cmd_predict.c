@@ -21,7 +21,6 @@
 #include "cli/cli.h"
 #include "common/util.h"
 #include "model/predict.h"
-#include "model/vehicle.h"
 
 #define MAX_POINTS 10000
 #define MAX_VARY 32

@@ -14,6 +14,23 @@ struct vehicle;		/* a loaded vehicle file (hull, thrust, wings, water, model sca
 struct vehicle *vehicle_load(const char *path, struct util_err *err);
 void vehicle_free(struct vehicle *v);
 
+/* One "section.key=value" change applied while loading (tank predict --vary). */
+struct vehicle_override {
+	const char *key;	/* "hull.mass_kg", "wing.main.chord_m", ... */
+	const char *value;
+};
+
+/*
+ * Load from text (label names it in errors; basedir resolves relative
+ * files the aerodynamics module reads), applying overrides as if they were
+ * written in the file.  Caller frees with vehicle_free().
+ */
+struct vehicle *vehicle_load_text(const char *text, const char *label, const char *basedir,
+    const struct vehicle_override *ov, int nov, struct util_err *err);
+/* Same from a file. */
+struct vehicle *vehicle_load_with(const char *path, const struct vehicle_override *ov, int nov,
+    struct util_err *err);
+
 enum predict_scale { PREDICT_FULL = 0, PREDICT_MODEL = 1 };
 
 enum predict_status {
@@ -69,9 +86,12 @@ int predict_point_at(const struct vehicle *v, enum predict_scale scale, double s
  */
 struct vehicle_info {
 	double mass_kg, weight_n, volume_m3, length_m, lwl_m, beam_m;
+	double wetted_area_m2;		/* static (given, or estimated by the loader) */
 	double density_kgpm3, viscosity_m2ps, g_mps2;
+	double dcf;			/* [friction] roughness allowance at this scale */
 	double scale;			/* [model] scale */
 	int nwings;
+	const char *aero_method;	/* "amiri2014", "consistent"; NULL without wings */
 };
 int vehicle_info_at(const struct vehicle *v, enum predict_scale scale, struct vehicle_info *out);
 /* Speed (m/s) at a displacement Froude number, and back. */

@@ -52,22 +52,7 @@ struct vehicle {
 	int nwings;
 };
 
-/* One "section.key=value" change applied while loading (tank predict --vary). */
-struct vehicle_override {
-	const char *key;	/* "hull.mass_kg", "wing.main.chord_m", ... */
-	const char *value;
-};
-
-/*
- * Load from text (label names it in errors; basedir resolves relative
- * files the aerodynamics module reads), applying overrides as if they were
- * written in the file.  Caller frees with vehicle_free().
- */
-struct vehicle *vehicle_load_text(const char *text, const char *label, const char *basedir,
-    const struct vehicle_override *ov, int nov, struct util_err *err);
-/* Same from a file. */
-struct vehicle *vehicle_load_with(const char *path, const struct vehicle_override *ov, int nov,
-    struct util_err *err);
+/* vehicle_override, vehicle_load_text and vehicle_load_with: predict.h. */
 
 /* ---- equilibrium.c: the coupled planing equilibrium (paper eqs. 1, 18-20) ---- */
 

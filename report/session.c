@@ -35,7 +35,6 @@
 #include "db/db_calib.h"
 #include "db/db_reduce.h"
 #include "model/predict.h"
-#include "model/vehicle.h"
 #include "model/water.h"
 
 #define DEG_PER_RAD (180.0 / 3.14159265358979323846)
@@ -428,7 +427,7 @@ compare_run(struct ctx *c, struct report_run *r)
 	in.drag_n = r->drag_n;
 	in.mass_kg = c->mi.mass_kg;
 	in.length_m = c->mi.lwl_m > 0 ? c->mi.lwl_m : c->mi.length_m;
-	in.wetted_area_m2 = c->veh->model.hull.wetted_area_m2;
+	in.wetted_area_m2 = c->mi.wetted_area_m2;
 	in.density_kgpm3 = r->density_kgpm3;
 	in.viscosity_m2ps = r->viscosity_m2ps;
 	in.g_mps2 = c->mi.g_mps2;
@@ -457,7 +456,7 @@ compare_run(struct ctx *c, struct report_run *r)
 	si.ship_mass_kg = c->fi.mass_kg;
 	si.ship_density_kgpm3 = c->fi.density_kgpm3;
 	si.ship_viscosity_m2ps = c->fi.viscosity_m2ps;
-	si.delta_cf = c->veh->full.dcf > 0 ? c->veh->full.dcf : NAN;
+	si.delta_cf = c->fi.dcf > 0 ? c->fi.dcf : NAN;
 	si.roughness_m = 150e-6;
 	if (!(r->speed_mps > 0) || reduce_ship_extrapolate(&si, &r->ship) != 0)
 		return;
@@ -672,8 +671,8 @@ report_session_build(struct db *db, int64_t session_id, const struct report_opts
 	if (c.veh != NULL && vehicle_info_at(c.veh, PREDICT_MODEL, &c.mi) == 0 &&
 	    vehicle_info_at(c.veh, PREDICT_FULL, &c.fi) == 0)
 		c.have_info = 1;
-	d.method = strdup(c.veh && c.veh->model.aero ?
-	    aero_method_name(aero_vehicle_method(c.veh->model.aero)) : "hull only (no wings)");
+	d.method = strdup(c.have_info && c.mi.aero_method ? c.mi.aero_method :
+	    "hull only (no wings)");
 	/* Session water: measured temperature, else the vehicle file's tank water. */
 	d.water_temperature_c = s.water_temperature_c;
 	if (isfinite(s.water_temperature_c) && water_props_at(c.kind, s.water_temperature_c, &wp) == 0) {
