@@ -269,7 +269,7 @@ cmd_predict(int argc, char **argv)
 		struct vehicle_override ov;
 		struct util_err err;
 		struct vehicle *v;
-		struct predict_point to;
+		struct predict_point to, below;
 		char ebuf[800];
 
 		util_err_clear(&err);
@@ -295,11 +295,22 @@ cmd_predict(int argc, char **argv)
 			print_point(csv, vary ? vary_vals[k] : NULL, &pts[i]);
 		}
 		if (!csv) {
-			if (predict_takeoff(v, scale, 20.0, 1e-3, &opts, &to) == PREDICT_OK) {
+			if (predict_takeoff(v, scale, 20.0, 1e-3, &opts, &to, &below) == PREDICT_OK) {
 				printf("%s%s%s%stake-off at %.3f m/s (Fn_vol %.3f), trim %.2f deg, "
 				    "R/W %.4f (air drag only)\n", vary ? vary : "", vary ? "=" : "",
 				    vary ? vary_vals[k] : "", vary ? ": " : "", to.speed_mps, to.fn_vol,
 				    to.trim_rad * 180.0 / M_PI, to.r_over_w);
+				/*
+				 * Where the water-borne branch ends: a smooth take-off has
+				 * next to nothing left on the water there; a fold leaves a
+				 * load and a resistance the craft jumps off.
+				 */
+				if (below.status == PREDICT_OK || below.status == PREDICT_OUT_OF_RANGE)
+					printf("%s%s%s%s  just below, on the water: trim %.2f deg, "
+					    "%.1f %% of the weight on the water, R/W %.4f\n",
+					    vary ? vary : "", vary ? "=" : "", vary ? vary_vals[k] : "",
+					    vary ? ": " : "", below.trim_rad * 180.0 / M_PI,
+					    100.0 * below.hydro_load_n / below.weight_n, below.r_over_w);
 			} else {
 				printf("%s%s%s%sno take-off up to Fn_vol 20\n", vary ? vary : "",
 				    vary ? "=" : "", vary ? vary_vals[k] : "", vary ? ": " : "");

@@ -347,11 +347,12 @@ predict_sweep(const struct vehicle *v, enum predict_scale scale, const double *s
 
 int
 predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max,
-    double tol_speed_mps, const struct predict_opts *o, struct predict_point *out)
+    double tol_speed_mps, const struct predict_opts *o, struct predict_point *out,
+    struct predict_point *before)
 {
-	struct predict_point p, air;
+	struct predict_point p, air, water;
 	double lo, hi, step, vmax;
-	int found = 0;
+	int found = 0, have_water = 0;
 
 	if (v == NULL || out == NULL || !(fn_max > 2.0) || !(tol_speed_mps > 0))
 		return PREDICT_EINVAL;
@@ -370,6 +371,8 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 			found = 1;
 			break;
 		}
+		water = p;
+		have_water = 1;
 		lo = hi;
 	}
 	if (!found)
@@ -382,8 +385,14 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 			air = p;
 		} else {
 			lo = mid;
+			water = p;
+			have_water = 1;
 		}
 	}
+	if (before != NULL && !have_water)
+		predict_point_at(v, scale, lo, o, &water);
 	*out = air;
+	if (before != NULL)
+		*before = water;
 	return PREDICT_OK;
 }

@@ -113,11 +113,15 @@ int predict_sweep(const struct vehicle *v, enum predict_scale scale, const doubl
  * Take-off: the lowest speed at which the hydrodynamic load reaches zero
  * (scan in Fn_vol steps of 0.05 from 2 to fn_max, then bisection to
  * tol_speed_mps).  *out is the airborne point at that speed: its R/W is the
- * air drag at take-off (the paper's 0.121).  PREDICT_OK, or
- * PREDICT_NO_EQUILIBRIUM when the craft stays on the water up to fn_max
- * (out untouched).
+ * air drag at take-off (the paper's 0.121).  With before non-NULL, *before
+ * is the water-borne point at the bisection's lower end (within
+ * tol_speed_mps below): where the water-borne branch ends, which shows
+ * whether the hull's load and resistance went to zero smoothly or the
+ * craft jumps off a fold.  PREDICT_OK, or PREDICT_NO_EQUILIBRIUM when the
+ * craft stays on the water up to fn_max (outputs untouched).
  */
 int predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max,
-    double tol_speed_mps, const struct predict_opts *o, struct predict_point *out);
+    double tol_speed_mps, const struct predict_opts *o, struct predict_point *out,
+    struct predict_point *before);
 
 #endif

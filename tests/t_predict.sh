@@ -43,6 +43,9 @@ head -n 1 "$tmp/v.csv" | grep -q "^hull.deadrise_deg,$cols" || fail "vary header
 $tank predict --fn 3:4:1 --vary hull.mass_kg=4500,6600 >"$tmp/v.txt" || fail "--vary table"
 grep -Eq '^hull.mass_kg=4500: (take-off at [0-9.]+ m/s|no take-off)' "$tmp/v.txt" || fail "vary take-off line"
 grep -Eq '^hull.mass_kg=6600: (take-off at [0-9.]+ m/s|no take-off)' "$tmp/v.txt" || fail "vary take-off line"
+# and under it the water-borne point just below take-off
+grep -Eq '^hull.mass_kg=6600:   just below, on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the water, R/W [0-9.]+$' "$tmp/v.txt" ||
+    fail "vary water-borne line: $(cat "$tmp/v.txt")"
 
 # readable table by default, with the take-off line
 $tank predict --fn 2:3:0.5 >"$tmp/t.txt" || fail "table"

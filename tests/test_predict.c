@@ -363,7 +363,7 @@ static void
 test_headline_figures(void **state)
 {
 	struct vehicle *v = load_default(NULL, 0);
-	struct predict_point p, to;
+	struct predict_point p, to, below;
 	double max_trim = 0;
 	int i;
 
@@ -385,7 +385,20 @@ test_headline_figures(void **state)
 			max_trim = p.trim_rad / DEG;
 	}
 	assert_rel(max_trim, 5.4, 0.05, "maximum trim");
-	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, NULL, &to), PREDICT_OK);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, NULL, &to, &below),
+	    PREDICT_OK);
+	/*
+	 * Just below take-off the default vehicle is still on the water with
+	 * a load: its water-borne trim has fallen to the scan's floor of
+	 * 0.2 deg (README, section predict; 16.8 % of the weight on the water,
+	 * R/W 1.17 when last measured), and take-off is a jump to the wings'
+	 * own trim.  The day this fails with a small load, the take-off has
+	 * become smooth: try the fourth figure again.
+	 */
+	assert_true(below.status == PREDICT_OK || below.status == PREDICT_OUT_OF_RANGE);
+	assert_true(below.speed_mps < to.speed_mps && to.speed_mps - below.speed_mps <= 1e-3);
+	assert_true(below.hydro_load_n > 0.1 * below.weight_n);
+	assert_true(below.r_over_w > 0.5);
 	assert_int_equal(to.status, PREDICT_AIRBORNE);
 	assert_rel(to.fn_vol, 8.7, 0.05, "take-off Fn_vol");
 	assert_rel(to.r_over_w, 0.121, 0.05, "R/W at take-off");
@@ -416,7 +429,7 @@ test_trends_default(void **state)
 		ov.key = "wing.main.chord_m";
 		ov.value = chord[i];
 		v = load_default(&ov, 1);
-		assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-2, NULL, &to[i]),
+		assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-2, NULL, &to[i], NULL),
 		    PREDICT_OK);
 		vehicle_free(v);
 	}
