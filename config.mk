@@ -23,7 +23,7 @@ CSTD = -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
 SANITIZE =
 
 # The Debian packages behind these are installed by scripts/deps.
-PKGS = gsl sqlite3 inih comedilib
+PKGS = gsl sqlite3 inih comedilib zlib
 TEST_PKGS = cmocka
 
 # Where the read-only shared references live (tests only; programs never

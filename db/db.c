@@ -28,6 +28,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <zlib.h>
+
 #include "common/util.h"
 #include "db/schema.h"
 
@@ -1137,39 +1139,27 @@ db_channel_set_zero(struct db *db, int64_t run_id, int idx, double zero_volts,
 
 /* ---- blocks ---- */
 
-static uint32_t crc_table[256];
-static int crc_ready;
-
 /*
- * The table is built on first use; two threads racing here write the same
- * values, so the worst case is doing the work twice.
+ * CRC-32 (IEEE 802.3, the zip/PNG one) of a block's raw bytes: zlib's,
+ * which works a word at a time where a table loop goes a byte at a time
+ * (the check ran at 15 % of a replay's time that way), and needs no table
+ * of our own.  Chaining as zlib's: db_crc32(db_crc32(0, a), b) is the CRC
+ * of a then b.
  */
-static void
-crc_init(void)
-{
-	uint32_t c;
-	int i, k;
-
-	for (i = 0; i < 256; i++) {
-		c = (uint32_t)i;
-		for (k = 0; k < 8; k++)
-			c = (c & 1) ? 0xedb88320u ^ (c >> 1) : c >> 1;
-		crc_table[i] = c;
-	}
-	__atomic_store_n(&crc_ready, 1, __ATOMIC_RELEASE);
-}
-
 uint32_t
 db_crc32(uint32_t crc, const void *buf, size_t n)
 {
 	const unsigned char *p = buf;
 
-	if (!__atomic_load_n(&crc_ready, __ATOMIC_ACQUIRE))
-		crc_init();
-	crc = ~crc;
-	while (n--)
-		crc = crc_table[(crc ^ *p++) & 0xff] ^ (crc >> 8);
-	return ~crc;
+	/* zlib takes lengths as uInt: feed larger buffers in pieces */
+	while (n > 0) {
+		uInt k = n > 0x40000000u ? 0x40000000u : (uInt)n;
+
+		crc = (uint32_t)crc32((uLong)crc, p, k);
+		p += k;
+		n -= k;
+	}
+	return crc;
 }
 
 static int
