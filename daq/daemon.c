@@ -298,8 +298,9 @@ cmd_status(struct tankd *t, struct client *c)
 	int i, have;
 
 	daq_pipe_stats(t->pipe, &st);
+	/* closing: the run is stopped but the writer has not yet said it is stored */
 	daq_proto_add(line, sizeof line, "state", st.active ? (t->run_id ? "recording" : "opening") :
-	    "idle");
+	    t->close_req ? "closing" : "idle");
 	daq_proto_addf(line, sizeof line, "session", "%lld", (long long)t->session_id);
 	daq_proto_addf(line, sizeof line, "source", "%s", t->src->info.name);
 	daq_proto_add(line, sizeof line, "database", t->cfg->database);

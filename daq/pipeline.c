@@ -435,6 +435,18 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	return 0;
 }
 
+
+/* [debug] writer_delay_ms: tests stand in a slow disk with a sleep. */
+static void
+w_slow(struct daq_pipe *p)
+{
+	struct timespec ts = { p->o.writer_delay_ms / 1000,
+		(long)(p->o.writer_delay_ms % 1000) * 1000000L };
+
+	if (p->o.writer_delay_ms > 0)
+		nanosleep(&ts, NULL);
+}
+
 static void
 w_op(struct daq_pipe *p, struct op *op)
 {
@@ -490,6 +502,9 @@ w_op(struct daq_pipe *p, struct op *op)
 			set_writer_error(p, &e);
 	}
 	d.ok = rc == 0;
+	/* a slow disk is slow for the close's own commit too */
+	if (op->kind == OP_RUN_CLOSE)
+		w_slow(p);
 	if (op->kind != OP_QUIT && op->kind != OP_EVENT)
 		post_done(p, &d);
 	if (op->run) {
@@ -543,11 +558,7 @@ writer_main(void *arg)
 				log_debug("ack: run %lld scans %lld committed", (long long)p->w_run_id,
 				    (long long)p->w_stored);
 			}
-			if (p->o.writer_delay_ms > 0) {
-				struct timespec ts = { p->o.writer_delay_ms / 1000,
-					(long)(p->o.writer_delay_ms % 1000) * 1000000L };
-				nanosleep(&ts, NULL);
-			}
+			w_slow(p);
 		}
 	}
 	w_rollback(p);

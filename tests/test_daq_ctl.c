@@ -289,12 +289,57 @@ peer_credentials(void **state)
 	expect("status", "ok state=idle");
 }
 
+/* A writer slowed to 600 ms a commit, and before it reports a close. */
+static int
+setup_slow(void **state)
+{
+	return start("mode = 0660\n[debug]\nwriter_delay_ms = 600");
+}
+
+/*
+ * While the writer is still storing a stopped run, status says closing,
+ * not idle (a client that polls status for the end of a run must not
+ * start the next one early); once the stop's own reply has come, idle.
+ */
+static void
+status_while_closing(void **state)
+{
+	char out[2048];
+	struct pollfd pfd;
+	size_t n = 0;
+	ssize_t r;
+	int fd;
+
+	expect("session new tank=t", "ok session=1");
+	expect("run start kind=zero", "ok run=1");
+	usleep(100000);
+	/* the stop from one client, its reply read later */
+	assert_true((fd = connect_sock()) >= 0);
+	assert_true(send(fd, "run stop\n", 9, MSG_NOSIGNAL) == 9);
+	usleep(50000);
+	expect("status", "state=closing");
+	out[0] = '\0';
+	while (n < sizeof out - 1 && memchr(out, '\n', n) == NULL) {
+		pfd.fd = fd;
+		pfd.events = POLLIN;
+		if (poll(&pfd, 1, 10000) <= 0 || (r = read(fd, out + n, sizeof out - 1 - n)) <= 0)
+			break;
+		n += (size_t)r;
+		out[n] = '\0';
+	}
+	close(fd);
+	if (strncmp(out, "ok", 2) != 0)
+		fail_msg("run stop: got '%s'", out);
+	expect("status", "state=idle");
+}
+
 int
 main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(bad_messages, setup, teardown),
 		cmocka_unit_test_setup_teardown(peer_credentials, setup, teardown),
+		cmocka_unit_test_setup_teardown(status_while_closing, setup_slow, teardown),
 	};
 
 	signal(SIGPIPE, SIG_IGN);
