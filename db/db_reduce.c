@@ -71,33 +71,57 @@ step_done(struct db *db, sqlite3_stmt *st, const char *what, struct util_err *er
 	return 0;
 }
 
-/* ---- windows ---- */
-
-int
-db_window_get(struct db *db, int64_t run_id, struct db_window *out, struct util_err *err)
+/*
+ * The one row of a per-run table: sql selects it by run_id (its only
+ * parameter), fill() copies the columns into out.  0, 1 when the run has
+ * no row, -1 (err) on an SQL error.
+ */
+static int
+get_by_run(struct db *db, const char *sql, int64_t run_id, const char *what,
+    void (*fill)(sqlite3_stmt *, void *), void *out, struct util_err *err)
 {
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "SELECT auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc FROM windows "
-	    "WHERE run_id = ?", &st, err) != 0)
+	if (prep(db, sql, &st, err) != 0)
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
 	rc = sqlite3_step(st);
 	if (rc == SQLITE_ROW) {
-		out->run_id = run_id;
-		out->auto_t1_s = col_real(st, 0);
-		out->auto_t2_s = col_real(st, 1);
-		out->t1_s = col_real(st, 2);
-		out->t2_s = col_real(st, 3);
-		col_text(st, 4, out->source, sizeof out->source);
-		col_text(st, 5, out->set_utc, sizeof out->set_utc);
+		fill(st, out);
 		rc = 0;
 	} else if (rc == SQLITE_DONE)
 		rc = 1;
 	else
-		rc = db_sql_err(db, err, "reading a steady window");
+		rc = db_sql_err(db, err, what);
 	sqlite3_finalize(st);
+	return rc;
+}
+
+/* ---- windows ---- */
+
+static void
+fill_window(sqlite3_stmt *st, void *p)
+{
+	struct db_window *out = p;
+
+	out->auto_t1_s = col_real(st, 0);
+	out->auto_t2_s = col_real(st, 1);
+	out->t1_s = col_real(st, 2);
+	out->t2_s = col_real(st, 3);
+	col_text(st, 4, out->source, sizeof out->source);
+	col_text(st, 5, out->set_utc, sizeof out->set_utc);
+}
+
+int
+db_window_get(struct db *db, int64_t run_id, struct db_window *out, struct util_err *err)
+{
+	int rc = get_by_run(db, "SELECT auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc "
+	    "FROM windows WHERE run_id = ?", run_id, "reading a steady window", fill_window, out,
+	    err);
+
+	if (rc == 0)
+		out->run_id = run_id;
 	return rc;
 }
 
@@ -301,45 +325,41 @@ db_run_result_put(struct db *db, const struct db_run_result *r, struct util_err 
 	return step_done(db, st, "storing a run result", err);
 }
 
+static void
+fill_result(sqlite3_stmt *st, void *p)
+{
+	struct db_run_result *out = p;
+
+	out->speed_mps = col_real(st, 0);
+	out->u_speed_mps = col_real(st, 1);
+	out->drag_n = col_real(st, 2);
+	out->u_drag_n = col_real(st, 3);
+	out->trim_deg = col_real(st, 4);
+	out->u_trim_deg = col_real(st, 5);
+	out->water_temperature_c = col_real(st, 6);
+	out->density_kgpm3 = col_real(st, 7);
+	out->viscosity_m2ps = col_real(st, 8);
+	out->fn_vol = col_real(st, 9);
+	out->fn_l = col_real(st, 10);
+	out->re = col_real(st, 11);
+	out->c_t = col_real(st, 12);
+	out->c_f = col_real(st, 13);
+	out->r_over_w = col_real(st, 14);
+	out->u_r_over_w = col_real(st, 15);
+	out->repeat_group = sqlite3_column_int(st, 16);
+	col_text(st, 17, out->reduced_utc, sizeof out->reduced_utc);
+}
+
 int
 db_run_result_get(struct db *db, int64_t run_id, struct db_run_result *out, struct util_err *err)
 {
-	sqlite3_stmt *st;
-	int rc;
+	int rc = get_by_run(db, "SELECT speed_mps, u_speed_mps, drag_n, u_drag_n, trim_deg, "
+	    "u_trim_deg, water_temperature_c, density_kgpm3, viscosity_m2ps, fn_vol, fn_l, re, c_t, "
+	    "c_f, r_over_w, u_r_over_w, repeat_group, reduced_utc FROM run_results WHERE run_id = ?",
+	    run_id, "reading a run result", fill_result, out, err);
 
-	if (prep(db, "SELECT speed_mps, u_speed_mps, drag_n, u_drag_n, trim_deg, u_trim_deg, "
-	    "water_temperature_c, density_kgpm3, viscosity_m2ps, fn_vol, fn_l, re, c_t, c_f, "
-	    "r_over_w, u_r_over_w, repeat_group, reduced_utc FROM run_results WHERE run_id = ?",
-	    &st, err) != 0)
-		return -1;
-	sqlite3_bind_int64(st, 1, run_id);
-	rc = sqlite3_step(st);
-	if (rc == SQLITE_ROW) {
+	if (rc == 0)
 		out->run_id = run_id;
-		out->speed_mps = col_real(st, 0);
-		out->u_speed_mps = col_real(st, 1);
-		out->drag_n = col_real(st, 2);
-		out->u_drag_n = col_real(st, 3);
-		out->trim_deg = col_real(st, 4);
-		out->u_trim_deg = col_real(st, 5);
-		out->water_temperature_c = col_real(st, 6);
-		out->density_kgpm3 = col_real(st, 7);
-		out->viscosity_m2ps = col_real(st, 8);
-		out->fn_vol = col_real(st, 9);
-		out->fn_l = col_real(st, 10);
-		out->re = col_real(st, 11);
-		out->c_t = col_real(st, 12);
-		out->c_f = col_real(st, 13);
-		out->r_over_w = col_real(st, 14);
-		out->u_r_over_w = col_real(st, 15);
-		out->repeat_group = sqlite3_column_int(st, 16);
-		col_text(st, 17, out->reduced_utc, sizeof out->reduced_utc);
-		rc = 0;
-	} else if (rc == SQLITE_DONE)
-		rc = 1;
-	else
-		rc = db_sql_err(db, err, "reading a run result");
-	sqlite3_finalize(st);
 	return rc;
 }
 
@@ -391,31 +411,28 @@ db_comparison_put(struct db *db, const struct db_comparison *c, struct util_err 
 	return step_done(db, st, "storing a comparison", err);
 }
 
+static void
+fill_comparison(sqlite3_stmt *st, void *p)
+{
+	struct db_comparison *out = p;
+
+	out->r_over_w_pred = col_real(st, 0);
+	out->trim_deg_pred = col_real(st, 1);
+	out->d_r_over_w = col_real(st, 2);
+	out->d_trim_deg = col_real(st, 3);
+	col_text(st, 4, out->status, sizeof out->status);
+	col_text(st, 5, out->method, sizeof out->method);
+	col_text(st, 6, out->compared_utc, sizeof out->compared_utc);
+}
+
 int
 db_comparison_get(struct db *db, int64_t run_id, struct db_comparison *out, struct util_err *err)
 {
-	sqlite3_stmt *st;
-	int rc;
+	int rc = get_by_run(db, "SELECT r_over_w_pred, trim_deg_pred, d_r_over_w, d_trim_deg, "
+	    "status, method, compared_utc FROM comparisons WHERE run_id = ?", run_id,
+	    "reading a comparison", fill_comparison, out, err);
 
-	if (prep(db, "SELECT r_over_w_pred, trim_deg_pred, d_r_over_w, d_trim_deg, status, method, "
-	    "compared_utc FROM comparisons WHERE run_id = ?", &st, err) != 0)
-		return -1;
-	sqlite3_bind_int64(st, 1, run_id);
-	rc = sqlite3_step(st);
-	if (rc == SQLITE_ROW) {
+	if (rc == 0)
 		out->run_id = run_id;
-		out->r_over_w_pred = col_real(st, 0);
-		out->trim_deg_pred = col_real(st, 1);
-		out->d_r_over_w = col_real(st, 2);
-		out->d_trim_deg = col_real(st, 3);
-		col_text(st, 4, out->status, sizeof out->status);
-		col_text(st, 5, out->method, sizeof out->method);
-		col_text(st, 6, out->compared_utc, sizeof out->compared_utc);
-		rc = 0;
-	} else if (rc == SQLITE_DONE)
-		rc = 1;
-	else
-		rc = db_sql_err(db, err, "reading a comparison");
-	sqlite3_finalize(st);
 	return rc;
 }
