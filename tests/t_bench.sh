@@ -14,6 +14,7 @@
 #   - bench_model prints every figure make bench reads.
 set -u
 : "${BIN:=bin}" "${BUILD:=build}" "${TOP:=$(pwd)}"
+. "$TOP/tests/lib_rig.sh"
 case $BIN in /*) ;; *) BIN=$TOP/$BIN ;; esac
 case $BUILD in /*) ;; *) BUILD=$TOP/$BUILD ;; esac
 BP=$BUILD/tests/bench
@@ -68,18 +69,7 @@ calib_dir = $TOP/calib
 socket = $T/sock
 [sim]
 response = $T/response.csv
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-[channel drag]
-channel = 1
-quantity = drag
-calib = lc50n-2026-12-12
-[channel trim]
-channel = 2
-quantity = trim
-calib = incl15-2026-12-12
+$(rig_channels)
 [channel heave]
 channel = 3
 quantity = heave

@@ -24,6 +24,7 @@
 # CRASHLOOP_SEED makes the moments reproducible.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
+. "$TOP/tests/lib_rig.sh"
 case $BIN in /*) ;; *) BIN=$TOP/$BIN ;; esac
 vg=${TANK_VALGRIND:-}
 if [ -n "$vg" ]; then N=${CRASHLOOP_N:-4}; else N=${CRASHLOOP_N:-20}; fi
@@ -62,18 +63,7 @@ socket = $T/tankd.sock
 [replay]
 from = $SRC
 rate = max
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-[channel drag]
-channel = 1
-quantity = drag
-calib = lc50n-2026-12-12
-[channel trim]
-channel = 2
-quantity = trim
-calib = incl15-2026-12-12
+$(rig_channels)
 EOF
 
 now_ms() { date +%s%3N; }

@@ -17,6 +17,7 @@
 #   - the next run records normally, and tankd stops cleanly on SIGTERM.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
+. "$TOP/tests/lib_rig.sh"
 case $BIN in /*) ;; *) BIN=$TOP/$BIN ;; esac
 
 if [ "${DISKFULL_INNER:-}" != 1 ]; then
@@ -67,18 +68,7 @@ zero_s = 0.5
 [sim]
 response = $TOP/tests/data/response.csv
 time_scale = 10
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-[channel drag]
-channel = 1
-quantity = drag
-calib = lc50n-2026-12-12
-[channel trim]
-channel = 2
-quantity = trim
-calib = incl15-2026-12-12
+$(rig_channels)
 EOF
 export TANK_SOCKET=$T/tankd.sock
 # shellcheck disable=SC2086
