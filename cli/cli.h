@@ -51,4 +51,13 @@ int cli_default_vehicle(char *buf, size_t len);
 #define TANK_DEFAULT_DB "/var/lib/towtank/tank.db"
 const char *cli_db_path(const char *opt);
 
+/*
+ * Option values every subcommand parses the same way.  0 with *out set,
+ * else 2 (the usage-error exit status) after a message naming the command
+ * and the option: "tank export: --run: expected a whole number >= 1, got 'x'".
+ * cli_opt_id: a run, session or count (>= 1); cli_opt_days: days >= 0.
+ */
+int cli_opt_id(const char *cmd, const char *opt, const char *arg, long *out);
+int cli_opt_days(const char *cmd, const char *opt, const char *arg, double *out);
+
 #endif

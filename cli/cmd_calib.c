@@ -501,22 +501,16 @@ apply_main(int argc, char **argv)
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
 		switch (ch) {
 		case 'r':
-			if (util_parse_long(optarg, &run_id) != 0 || run_id < 1) {
-				fprintf(stderr, "tank calib apply: --run: expected a run id, got '%s'\n",
-				    optarg);
+			if (cli_opt_id("tank calib apply", "run", optarg, &run_id) != 0)
 				return 2;
-			}
 			break;
 		case 'c': id = optarg; break;
 		case 'C': channel = optarg; break;
 		case 'd': dbopt = optarg; break;
 		case 'D': dir = optarg; break;
 		case 'a':
-			if (util_parse_double(optarg, &max_age) != 0 || max_age < 0) {
-				fprintf(stderr, "tank calib apply: --max-age-days: expected days >= 0 "
-				    "(0: no check), got '%s'\n", optarg);
+			if (cli_opt_days("tank calib apply", "max-age-days", optarg, &max_age) != 0)
 				return 2;
-			}
 			break;
 		case 'h': fputs(usage_text, stdout); return 0;
 		default: fputs(usage_text, stderr); return 2;
@@ -615,20 +609,14 @@ check_main(int argc, char **argv)
 		switch (ch) {
 		case 'r':
 		case 's':
-			if (util_parse_long(optarg, ch == 'r' ? &run_id : &session_id) != 0 ||
-			    (ch == 'r' ? run_id : session_id) < 1) {
-				fprintf(stderr, "tank calib check: --%s: expected an id, got '%s'\n",
-				    ch == 'r' ? "run" : "session", optarg);
+			if (cli_opt_id("tank calib check", ch == 'r' ? "run" : "session", optarg,
+			    ch == 'r' ? &run_id : &session_id) != 0)
 				return 2;
-			}
 			break;
 		case 'd': dbopt = optarg; break;
 		case 'a':
-			if (util_parse_double(optarg, &max_age) != 0 || max_age < 0) {
-				fprintf(stderr, "tank calib check: --max-age-days: expected days >= 0 "
-				    "(0: no check), got '%s'\n", optarg);
+			if (cli_opt_days("tank calib check", "max-age-days", optarg, &max_age) != 0)
 				return 2;
-			}
 			break;
 		case 'h': fputs(usage_text, stdout); return 0;
 		default: fputs(usage_text, stderr); return 2;
@@ -735,11 +723,8 @@ history_main(int argc, char **argv)
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
 		switch (ch) {
 		case 'r':
-			if (util_parse_long(optarg, &run_id) != 0 || run_id < 1) {
-				fprintf(stderr, "tank calib history: --run: expected a run id, got '%s'\n",
-				    optarg);
+			if (cli_opt_id("tank calib history", "run", optarg, &run_id) != 0)
 				return 2;
-			}
 			break;
 		case 'd': dbopt = optarg; break;
 		case 'h': fputs(usage_text, stdout); return 0;

@@ -430,10 +430,8 @@ cmd_monitor(int argc, char **argv)
 		switch (ch) {
 		case '1': count = 1; break;
 		case 'c':
-			if (util_parse_long(optarg, &count) || count < 1) {
-				fprintf(stderr, "tank monitor: --count: not a positive integer\n");
+			if (cli_opt_id("tank monitor", "count", optarg, &count) != 0)
 				return 2;
-			}
 			break;
 		case 'i':
 			if (util_parse_double(optarg, &interval) || interval < 0.05 || interval > 60) {
@@ -776,10 +774,8 @@ cmd_runs(int argc, char **argv)
 		switch (ch) {
 		case 'd': dbp = optarg; break;
 		case 's':
-			if (util_parse_long(optarg, &sess) || sess < 1) {
-				fprintf(stderr, "tank runs: --session: not a session number\n");
+			if (cli_opt_id("tank runs", "session", optarg, &sess) != 0)
 				return 2;
-			}
 			break;
 		case 'c': csv = 1; break;
 		case 'h':
@@ -929,10 +925,8 @@ cmd_export(int argc, char **argv)
 		switch (ch) {
 		case 'd': dbp = optarg; break;
 		case 'r':
-			if (util_parse_long(optarg, &rid) || rid < 1) {
-				fprintf(stderr, "tank export: --run: not a run number\n");
+			if (cli_opt_id("tank export", "run", optarg, &rid) != 0)
 				return 2;
-			}
 			break;
 		case 'c': csv = 1; break;
 		case 'h':
@@ -1106,10 +1100,8 @@ cmd_replay(int argc, char **argv)
 		case 'f': from = optarg; break;
 		case 't': to = optarg; break;
 		case 's':
-			if (util_parse_long(optarg, &sess) || sess < 1) {
-				fprintf(stderr, "tank replay: --session: not a session number\n");
+			if (cli_opt_id("tank replay", "session", optarg, &sess) != 0)
 				return 2;
-			}
 			break;
 		case 'r':
 			if (daq_parse_rate(optarg, &rate) != 0) {

@@ -53,6 +53,33 @@ cli_db_path(const char *opt)
 	return TANK_DEFAULT_DB;
 }
 
+int
+cli_opt_id(const char *cmd, const char *opt, const char *arg, long *out)
+{
+	long v;
+
+	if (util_parse_long(arg, &v) != 0 || v < 1) {
+		fprintf(stderr, "%s: --%s: expected a whole number >= 1, got '%s'\n", cmd, opt, arg);
+		return 2;
+	}
+	*out = v;
+	return 0;
+}
+
+int
+cli_opt_days(const char *cmd, const char *opt, const char *arg, double *out)
+{
+	double v;
+
+	if (util_parse_double(arg, &v) != 0 || !(v >= 0)) {
+		fprintf(stderr, "%s: --%s: expected days >= 0 (0: no check), got '%s'\n", cmd, opt,
+		    arg);
+		return 2;
+	}
+	*out = v;
+	return 0;
+}
+
 static void
 usage(FILE *f)
 {
