@@ -472,6 +472,36 @@ parse_utc(const char *s)
 	return (double)timegm(&tm);
 }
 
+/*
+ * A stored channel of a run against its calibration (the record stored
+ * with the run): the calibration, the range of its readings and the
+ * warnings of calib_check.  0 with k->cal owned by the caller, or -1.
+ */
+struct channel_check {
+	struct calib *cal;
+	double lo, hi;
+	int warn;
+	char msg[600];
+};
+
+static int
+channel_check(struct db *db, const struct db_run *run, const struct db_channel *chn,
+    double max_age, struct channel_check *k, struct util_err *err)
+{
+	struct calib_chain chain;
+
+	k->cal = NULL;
+	if (db_calib_chain(db, chn, &chain, &k->cal, err) != 0 ||
+	    db_calib_reading_range(db, run->id, chn->idx, &chain, &k->lo, &k->hi, NULL, err) != 0) {
+		calib_free(k->cal);
+		k->cal = NULL;
+		return -1;
+	}
+	k->warn = calib_check(k->cal, parse_utc(run->started_utc), max_age, k->lo, k->hi, k->msg,
+	    sizeof k->msg);
+	return 0;
+}
+
 static int
 apply_main(int argc, char **argv)
 {
@@ -545,24 +575,16 @@ apply_main(int argc, char **argv)
 		goto fail;
 	for (i = 0; i < nchg; i++) {
 		for (j = 0; j < nch; j++) {
-			struct calib_chain chain;
-			struct calib *stored = NULL;
-			double rlo, rhi;
-			char msg[600];
+			struct channel_check k;
 
 			if (chs[j].idx != chg[i].idx)
 				continue;
-			if (db_calib_chain(db, &chs[j], &chain, &stored, &err) != 0 ||
-			    db_calib_reading_range(db, run_id, chs[j].idx, &chain, &rlo, &rhi, NULL,
-			    &err) != 0) {
-				calib_free(stored);
+			if (channel_check(db, &run, &chs[j], max_age, &k, &err) < 0)
 				goto fail;
-			}
-			if (calib_check(cal, parse_utc(run.started_utc), max_age, rlo, rhi, msg,
-			    sizeof msg) != 0)
+			if (k.warn != 0)
 				fprintf(stderr, "tank calib apply: warning: run %ld channel %s: %s\n",
-				    run_id, chs[j].name, msg);
-			calib_free(stored);
+				    run_id, chs[j].name, k.msg);
+			calib_free(k.cal);
 		}
 	}
 	rc = 0;
@@ -655,36 +677,29 @@ check_main(int argc, char **argv)
 		if (db_channel_list(db, runs[i].id, &chs, &nch, &err) != 0)
 			goto fail;
 		for (j = 0; j < nch; j++) {
-			struct calib_chain chain;
-			struct calib *cal = NULL;
-			double rlo, rhi;
-			char msg[600];
+			struct channel_check k;
 
 			if (chs[j].calib_id[0] == '\0')
 				continue;
-			if (db_calib_chain(db, &chs[j], &chain, &cal, &err) != 0 ||
-			    db_calib_reading_range(db, runs[i].id, chs[j].idx, &chain, &rlo, &rhi, NULL,
-			    &err) != 0) {
-				calib_free(cal);
+			if (channel_check(db, &runs[i], &chs[j], max_age, &k, &err) < 0) {
 				free(chs);
 				goto fail;
 			}
 			nchecked++;
-			w = calib_check(cal, parse_utc(runs[i].started_utc), max_age, rlo, rhi, msg,
-			    sizeof msg);
+			w = k.warn;
 			/* which calibration every run used: one line a channel */
 			printf("run %-4lld seq %-3d %-5s %-10s %-24s %-10s %8.1f  %10.4g %10.4g %-5s %s\n",
 			    (long long)runs[i].id, runs[i].seq, runs[i].kind, chs[j].name,
-			    calib_id(cal), calib_date(cal),
-			    (parse_utc(runs[i].started_utc) - calib_time_s(cal)) / 86400.0, rlo, rhi,
-			    calib_unit(cal), w == 0 ? "ok" : (w & CALIB_WARN_OLD) ?
+			    calib_id(k.cal), calib_date(k.cal),
+			    (parse_utc(runs[i].started_utc) - calib_time_s(k.cal)) / 86400.0, k.lo,
+			    k.hi, calib_unit(k.cal), w == 0 ? "ok" : (w & CALIB_WARN_OLD) ?
 			    ((w & CALIB_WARN_RANGE) ? "OLD,RANGE" : "OLD") : "RANGE");
 			if (w != 0) {
 				fprintf(stderr, "tank calib check: warning: run %lld (seq %d) channel %s: "
-				    "%s\n", (long long)runs[i].id, runs[i].seq, chs[j].name, msg);
+				    "%s\n", (long long)runs[i].id, runs[i].seq, chs[j].name, k.msg);
 				nwarn++;
 			}
-			calib_free(cal);
+			calib_free(k.cal);
 		}
 		free(chs);
 	}
