@@ -1142,6 +1142,7 @@ cmd_replay(int argc, char **argv)
 	po.commit_interval_s = 1.0;
 	po.buffer_s = 30.0;
 	po.block_scans = daq_replay_block_scans(src);
+	po.sample_bytes = src->info.sample_bytes;
 	if (daq_pipe_open(&po, &p, &e) != 0)
 		goto err;
 	if ((buf = malloc(4096 * (size_t)src->info.nchan * sizeof *buf)) == NULL)

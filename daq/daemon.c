@@ -1167,6 +1167,7 @@ tankd_run(const struct daq_config *cfg)
 	po.buffer_s = cfg->buffer_s;
 	po.writer_delay_ms = cfg->writer_delay_ms;
 	po.mark_interrupted = 1;
+	po.sample_bytes = t->src->info.sample_bytes;
 	if (cfg->source == DAQ_SRC_REPLAY)
 		po.block_scans = daq_replay_block_scans(t->src);
 	if (daq_pipe_open(&po, &t->pipe, &e) != 0)

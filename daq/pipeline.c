@@ -26,6 +26,7 @@
 #include "daq/ring.h"
 
 #define CHUNK_SCANS 256
+#define WRITER_CACHE_KIB 256	/* SQLite pages the appending writer keeps (db_cache_limit) */
 #define OP_RESERVE 64
 #define DONE_MAX 256
 #define CLIP_EVENTS_MAX 10	/* per channel and run; then one "suppressed" note */
@@ -58,6 +59,7 @@ struct daq_pipe {
 	pthread_t writer;
 	int writer_started;
 	int nch;
+	int elem;			/* bytes a count in the ring and the block buffer: 2 or 4 */
 	uint32_t next_req;
 
 	/* acq */
@@ -88,7 +90,7 @@ struct daq_pipe {
 	double w_zero_volts[DAQ_MAX_CHANNELS];
 	int w_have_zero;
 	int64_t w_block;		/* B */
-	uint32_t *acc;			/* B scans interleaved */
+	void *acc;			/* B scans interleaved, elem bytes a count */
 	uint32_t *chbuf;		/* one channel's B counts */
 	int64_t acc_start;
 	int64_t acc_n;
@@ -223,8 +225,17 @@ w_flush(struct daq_pipe *p, struct util_err *e)
 	if (w_begin(p, e) != 0)
 		return -1;
 	for (c = 0; c < p->nch; c++) {
-		for (k = 0; k < p->acc_n; k++)
-			p->chbuf[k] = p->acc[k * p->nch + c];
+		if (p->elem == 2) {
+			const uint16_t *a = p->acc;
+
+			for (k = 0; k < p->acc_n; k++)
+				p->chbuf[k] = a[k * p->nch + c];
+		} else {
+			const uint32_t *a = p->acc;
+
+			for (k = 0; k < p->acc_n; k++)
+				p->chbuf[k] = a[k * p->nch + c];
+		}
 		if (db_block_append(p->db, p->w_run_id, c, p->acc_start, p->chbuf,
 		    (size_t)p->acc_n, e) != 0)
 			return -1;
@@ -269,7 +280,16 @@ w_data(struct daq_pipe *p, const struct daq_item *it, int *commit, struct util_e
 		return 0;	/* data of a run that failed to open */
 	for (k = 0; k < it->nscans; k++) {
 		int64_t scan = it->first_scan + k;
-		const uint32_t *s = it->samples + (size_t)k * (size_t)p->nch;
+		size_t off = (size_t)k * (size_t)p->nch;
+		uint32_t wide[DAQ_MAX_CHANNELS];
+		const uint32_t *s = wide;
+		int c;
+
+		if (p->elem == 2)
+			for (c = 0; c < p->nch; c++)
+				wide[c] = ((const uint16_t *)it->samples)[off + (size_t)c];
+		else
+			s = (const uint32_t *)it->samples + off;
 
 		if (p->acc_n > 0 && scan != p->acc_start + p->acc_n) {
 			/* a gap (scans lost): end the block where the data end */
@@ -279,7 +299,11 @@ w_data(struct daq_pipe *p, const struct daq_item *it, int *commit, struct util_e
 		}
 		if (p->acc_n == 0)
 			p->acc_start = scan;
-		memcpy(p->acc + p->acc_n * p->nch, s, (size_t)p->nch * sizeof *s);
+		if (p->elem == 2)
+			memcpy((uint16_t *)p->acc + p->acc_n * p->nch, (const uint16_t *)it->samples + off,
+			    (size_t)p->nch * sizeof(uint16_t));
+		else
+			memcpy((uint32_t *)p->acc + p->acc_n * p->nch, s, (size_t)p->nch * sizeof *s);
 		p->acc_n++;
 		w_account(p, s);
 		if ((p->acc_start + p->acc_n) % p->w_block == 0) {
@@ -342,7 +366,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 		p->w_block = 1;
 	free(p->acc);
 	free(p->chbuf);
-	p->acc = malloc((size_t)p->w_block * (size_t)p->nch * sizeof *p->acc);
+	p->acc = malloc((size_t)p->w_block * (size_t)p->nch * (size_t)p->elem);
 	p->chbuf = malloc((size_t)p->w_block * sizeof *p->chbuf);
 	if (p->acc == NULL || p->chbuf == NULL) {
 		p->w_run_id = 0;
@@ -599,6 +623,7 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		return util_err_set(err, NULL, 0, NULL, "out of memory");
 	p->o = *o;
 	p->nch = o->nchan;
+	p->elem = o->sample_bytes == 2 ? 2 : 4;
 	p->done_pipe[0] = p->done_pipe[1] = -1;
 	pthread_mutex_init(&p->done_mu, NULL);
 	for (i = 0; i < DAQ_MAX_CHANNELS; i++)
@@ -607,7 +632,8 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		util_err_set(err, NULL, 0, NULL, "out of memory");
 		goto fail;
 	}
-	if (db_open(o->db_path, DB_OPEN_CREATE, 0, &p->db, err) != 0)
+	if (db_open(o->db_path, DB_OPEN_CREATE, 0, &p->db, err) != 0 ||
+	    db_cache_limit(p->db, WRITER_CACHE_KIB, err) != 0)
 		goto fail;
 	if (o->mark_interrupted) {
 		if (db_run_mark_interrupted(p->db, &cnt, err) != 0)
@@ -622,7 +648,7 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	if (slots < 4)
 		slots = 4;
 	slots += OP_RESERVE;
-	if (daq_ring_new(slots, OP_RESERVE, CHUNK_SCANS, p->nch, &p->ring) != 0) {
+	if (daq_ring_new(slots, OP_RESERVE, CHUNK_SCANS, p->nch, p->elem, &p->ring) != 0) {
 		util_err_set(err, NULL, 0, NULL, "cannot allocate a %zu-slot buffer", slots);
 		goto fail;
 	}
@@ -863,7 +889,7 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
     uint32_t *closed_req)
 {
 	size_t take = n, done = 0, chunk = CHUNK_SCANS, k, m;
-	uint32_t *slot;
+	void *slot;
 
 	if (n > 0) {
 		memcpy(p->latest, scans + (n - 1) * (size_t)p->nch, (size_t)p->nch * sizeof *scans);
@@ -893,7 +919,22 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 			continue;
 		}
 		end_drop(p);
-		memcpy(slot, scans + done * (size_t)p->nch, m * (size_t)p->nch * sizeof *scans);
+		if (p->elem == 2) {
+			/*
+			 * A source of 2-byte samples gives counts of 16 bits (a
+			 * board's sampl_t, a 2-byte recording, the sim's 16-bit
+			 * converter): narrowing keeps every one.  Were one wider,
+			 * it is kept at 0xffff, above every such channel's maxdata
+			 * or at it, so the writer refuses it or it shows as a clip
+			 * as the wider count would have.
+			 */
+			uint16_t *d = slot;
+			const uint32_t *src = scans + done * (size_t)p->nch;
+
+			for (k = 0; k < m * (size_t)p->nch; k++)
+				d[k] = src[k] > 0xffffu ? 0xffffu : (uint16_t)src[k];
+		} else
+			memcpy(slot, scans + done * (size_t)p->nch, m * (size_t)p->nch * sizeof *scans);
 		for (k = 0; k < m; k++)
 			check_clip(p, scans + (done + k) * (size_t)p->nch, p->next_scan + (int64_t)k);
 		daq_ring_data_push(p->ring, p->token, p->next_scan, (uint32_t)m);

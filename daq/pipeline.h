@@ -42,6 +42,8 @@ struct daq_pipe_opts {
 	int writer_delay_ms;		/* tests: slow the writer down */
 	int mark_interrupted;		/* crash recovery at open (tankd: yes) */
 	int64_t block_scans;		/* block length; 0: commit_interval_s / period */
+	int sample_bytes;		/* the source's (2: every count fits 16 bits, so
+					   the buffers keep 2 bytes a count); 0 or 4: 4 */
 };
 
 /* A run to open; the pipeline takes a copy. */

@@ -25,8 +25,9 @@ struct daq_ring {
 	pthread_mutex_t mu;
 	pthread_cond_t cv;
 	struct slot *slots;
-	uint32_t *store;	/* slots * chunk * nchan */
-	size_t nslots, reserve, chunk, stride;
+	unsigned char *store;	/* slots * stride bytes */
+	size_t nslots, reserve, chunk, stride;	/* stride: bytes a slot */
+	int elem;		/* bytes a count */
 	size_t head;		/* oldest busy slot */
 	size_t count;		/* busy slots, including one popped and not yet released */
 	int popped;
@@ -34,21 +35,24 @@ struct daq_ring {
 };
 
 int
-daq_ring_new(size_t slots, size_t reserve, size_t chunk_scans, int nchan, struct daq_ring **out)
+daq_ring_new(size_t slots, size_t reserve, size_t chunk_scans, int nchan, int elem_bytes,
+    struct daq_ring **out)
 {
 	struct daq_ring *r;
 
 	*out = NULL;
-	if (slots < reserve + 2 || chunk_scans == 0 || nchan <= 0)
+	if (slots < reserve + 2 || chunk_scans == 0 || nchan <= 0 ||
+	    (elem_bytes != 2 && elem_bytes != 4))
 		return -1;
 	if ((r = calloc(1, sizeof *r)) == NULL)
 		return -1;
 	r->nslots = slots;
 	r->reserve = reserve;
 	r->chunk = chunk_scans;
-	r->stride = chunk_scans * (size_t)nchan;
+	r->elem = elem_bytes;
+	r->stride = chunk_scans * (size_t)nchan * (size_t)elem_bytes;
 	r->slots = calloc(slots, sizeof *r->slots);
-	r->store = calloc(slots * r->stride, sizeof *r->store);
+	r->store = calloc(slots, r->stride);
 	if (r->slots == NULL || r->store == NULL) {
 		free(r->slots);
 		free(r->store);
@@ -79,11 +83,17 @@ daq_ring_chunk_scans(const struct daq_ring *r)
 	return r->chunk;
 }
 
-uint32_t *
+int
+daq_ring_elem(const struct daq_ring *r)
+{
+	return r->elem;
+}
+
+void *
 daq_ring_data_slot(struct daq_ring *r)
 {
 	size_t tail;
-	uint32_t *p = NULL;
+	unsigned char *p = NULL;
 
 	pthread_mutex_lock(&r->mu);
 	if (r->count + r->reserve < r->nslots) {

@@ -6,7 +6,9 @@
  * and the caller counts the scans as lost (an overrun event), which is
  * the whole point of the buffer: acquisition must not wait on storage.
  * Slots hold either a chunk of scans (in the slot's own preallocated
- * storage, so the steady state allocates nothing) or an operation
+ * storage, so the steady state allocates nothing; 2 bytes a count for
+ * boards of 16 bits, which halves the largest allocation of tankd, else
+ * 4) or an operation
  * (session, run open/close, event) in stream order.  A few slots are kept
  * for operations only, so a run can always be closed and an overrun
  * always recorded even when data fill the ring.
@@ -28,18 +30,22 @@ struct daq_item {
 	uint32_t token;		/* run the data belong to */
 	int64_t first_scan;	/* run-relative index of the first scan */
 	uint32_t nscans;
-	uint32_t *samples;	/* nscans * nchan counts, in the slot (DATA) */
+	const void *samples;	/* nscans * nchan counts of daq_ring_elem() bytes, in the slot (DATA) */
 	void *op;		/* the operation, owned by the consumer once popped (OP) */
 };
 
-/* slots in all, reserve of them for operations, chunk_scans * nchan counts a slot */
-int daq_ring_new(size_t slots, size_t reserve, size_t chunk_scans, int nchan,
+/*
+ * slots in all, reserve of them for operations, chunk_scans * nchan counts
+ * a slot, each of elem_bytes (2: uint16_t, 4: uint32_t).
+ */
+int daq_ring_new(size_t slots, size_t reserve, size_t chunk_scans, int nchan, int elem_bytes,
     struct daq_ring **out);
 void daq_ring_free(struct daq_ring *r);
 size_t daq_ring_chunk_scans(const struct daq_ring *r);
+int daq_ring_elem(const struct daq_ring *r);
 
 /* Producer: the next free data slot's storage, or NULL when only the reserve is left. */
-uint32_t *daq_ring_data_slot(struct daq_ring *r);
+void *daq_ring_data_slot(struct daq_ring *r);
 /* Publish the slot from daq_ring_data_slot. */
 void daq_ring_data_push(struct daq_ring *r, uint32_t token, int64_t first_scan, uint32_t nscans);
 /* Queue an operation; -1 when even the reserve is full (the op is not taken). */

@@ -508,7 +508,24 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 	}
 	r->nch = (int)nch;
 	src->info.nchan = (int)nch;
-	src->info.sample_bytes = ch[0].sample_bytes;
+	/*
+	 * The widest sample of any channel of any run: the pipeline keeps 2
+	 * bytes a count only when every count of the session fits them.
+	 */
+	src->info.sample_bytes = 2;
+	for (i = 0; i < r->nruns; i++) {
+		struct db_channel *rc = NULL;
+		size_t nrc = 0, j;
+
+		if (db_channel_list(r->db, r->runs[i].id, &rc, &nrc, err) != 0) {
+			free(rc);
+			goto fail;
+		}
+		for (j = 0; j < nrc; j++)
+			if (rc[j].sample_bytes != 2)
+				src->info.sample_bytes = 4;
+		free(rc);
+	}
 	src->info.scan_period_ns = r->runs[0].scan_period_ns;
 	src->info.convert_period_ns = r->runs[0].convert_period_ns;
 	src->info.time_scale = 1.0;

@@ -420,6 +420,17 @@ db_rollback(struct db *db)
 }
 
 int
+db_cache_limit(struct db *db, int kib, struct util_err *err)
+{
+	char sql[64];
+
+	if (kib < 16)
+		kib = 16;
+	snprintf(sql, sizeof sql, "PRAGMA cache_size = -%d", kib);
+	return exec_sql(db, sql, err, "limiting the page cache");
+}
+
+int
 db_integrity_check(struct db *db, struct util_err *err)
 {
 	sqlite3_stmt *st;

@@ -61,6 +61,12 @@ int db_commit(struct db *db, struct util_err *err);
 void db_rollback(struct db *db);
 /* PRAGMA integrity_check: 0 when "ok", else -1 with the first complaint. */
 int db_integrity_check(struct db *db, struct util_err *err);
+/*
+ * Cap SQLite's page cache of this connection at kib KiB (its default is
+ * 2000).  tankd's writer only appends: its blocks are not read again, so a
+ * small cache costs it nothing and keeps the daemon's memory down.
+ */
+int db_cache_limit(struct db *db, int kib, struct util_err *err);
 
 /* ---- meta: small key/value facts about the file ---- */
 int db_meta_set(struct db *db, const char *key, const char *value, struct util_err *err);

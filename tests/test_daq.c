@@ -293,8 +293,9 @@ struct pfx {
 	struct daq_pipe *p;
 };
 
+/* A pipeline on a new database; sample_bytes 0 or 4: 4-byte buffers, 2: 2-byte. */
 static void
-pfx_open(struct pfx *f, double commit_s, double buffer_s, int delay_ms)
+pfx_open_bytes(struct pfx *f, double commit_s, double buffer_s, int delay_ms, int sample_bytes)
 {
 	struct daq_pipe_opts o;
 	struct util_err e;
@@ -310,7 +311,14 @@ pfx_open(struct pfx *f, double commit_s, double buffer_s, int delay_ms)
 	o.buffer_s = buffer_s;
 	o.writer_delay_ms = delay_ms;
 	o.mark_interrupted = 1;
+	o.sample_bytes = sample_bytes;
 	assert_int_equal(daq_pipe_open(&o, &f->p, &e), 0);
+}
+
+static void
+pfx_open(struct pfx *f, double commit_s, double buffer_s, int delay_ms)
+{
+	pfx_open_bytes(f, commit_s, buffer_s, delay_ms, 0);
 }
 
 static void
@@ -592,7 +600,11 @@ clipping(void **state)
 	pfx_cleanup(&f);
 }
 
-/* The same stream cut into other chunks gives byte-identical blocks (what replay relies on). */
+/*
+ * The same stream cut into other chunks gives byte-identical blocks (what
+ * replay relies on), and so does it through the 2-byte buffers a 16-bit
+ * source gets (b) instead of the 4-byte ones (a).
+ */
 static void
 blocks_independent_of_chunking(void **state)
 {
@@ -609,7 +621,7 @@ blocks_independent_of_chunking(void **state)
 	ra = push(&a, 0, 1234, 600, NULL);
 	wait_done(a.p, ra, &da);
 	daq_pipe_close(a.p, NULL);
-	pfx_open(&b, 0.2, 10.0, 3);
+	pfx_open_bytes(&b, 0.2, 10.0, 3, 2);
 	open_run(&b, 1234);
 	rb = push(&b, 0, 1234, 0, &rng);
 	wait_done(b.p, rb, &db_);
