@@ -414,7 +414,6 @@ static double
 memo_store(struct eq_ctx *cx, double tau, double r, int approx)
 {
 	struct eq_memo *m;
-
 	int i;
 
 	m = &cx->memo[cx->memo_next];
