@@ -459,7 +459,6 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	return 0;
 }
 
-
 /* [debug] writer_delay_ms: tests stand in a slow disk with a sleep. */
 static void
 w_slow(struct daq_pipe *p)
