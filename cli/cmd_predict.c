@@ -305,12 +305,21 @@ cmd_predict(int argc, char **argv)
 				 * next to nothing left on the water there; a fold leaves a
 				 * load and a resistance the craft jumps off.
 				 */
-				if (below.status == PREDICT_OK || below.status == PREDICT_OUT_OF_RANGE)
-					printf("%s%s%s%s  just below, on the water: trim %.2f deg, "
-					    "%.1f %% of the weight on the water, R/W %.4f\n",
-					    vary ? vary : "", vary ? "=" : "", vary ? vary_vals[k] : "",
-					    vary ? ": " : "", below.trim_rad * 180.0 / M_PI,
+				if ((below.status == PREDICT_OK || below.status == PREDICT_OUT_OF_RANGE) &&
+				    below.hydro_load_n > 0) {
+					int gap = to.speed_mps - below.speed_mps > 2e-3;
+
+					printf("%s%s%s%s  %s: trim %.2f deg, %.1f %% of the weight on "
+					    "the water, R/W %.4f", vary ? vary : "", vary ? "=" : "",
+					    vary ? vary_vals[k] : "", vary ? ": " : "",
+					    gap ? "last on the water" : "just below, on the water",
+					    below.trim_rad * 180.0 / M_PI,
 					    100.0 * below.hydro_load_n / below.weight_n, below.r_over_w);
+					if (gap)
+						printf(" at Fn_vol %.3f; beyond it no trim balances pitch",
+						    below.fn_vol);
+					printf("\n");
+				}
 			} else {
 				printf("%s%s%s%sno take-off up to Fn_vol 20\n", vary ? vary : "",
 				    vary ? "=" : "", vary ? vary_vals[k] : "", vary ? ": " : "");

@@ -28,7 +28,7 @@
  * two solved trims, and a scan point far from a root is settled by its
  * sign after one call (quick_look).  Brent starts from the bracket with
  * those estimates at its ends and solves only its own steps in full; the
- * bracket it ends with is then checked in full values.  About 16.7 calls
+ * bracket it ends with is then checked in full values.  About 18.6 calls
  * a point (the default vehicle, Fn_vol 2.1-9, full and model scale; 23.5
  * with full solves everywhere).
  *
@@ -547,7 +547,14 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		for (pass = 0; pass < 2 && !found; pass++) {
 			double t0 = exp(log(TAU_LO)), t1 = t0, r0, r1 = 0, xl, xu;
 
-			r0 = pass == 0 ? pitch_scan(&cx, t0) : pitch_residual(t0, &cx);
+			/*
+			 * The first point in full even in pass 0: a quick look needs
+			 * the warm start of a solved trim (from a cold start its
+			 * fixed-point step says nothing sure about the sign; at the
+			 * LCG 4.7 m vehicle near Fn_vol 8.25 it sent the scan past
+			 * the water-borne root to the wings' own trim).
+			 */
+			r0 = pitch_residual(t0, &cx);
 			if (cx.bad)
 				goto out;
 			for (i = 1; i <= SCAN_STEPS; i++) {

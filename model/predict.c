@@ -345,6 +345,14 @@ predict_sweep(const struct vehicle *v, enum predict_scale scale, const double *s
 	return bad;
 }
 
+/* A computed point with some of the weight on the water. */
+static int
+waterborne(const struct predict_point *p)
+{
+	return (p->status == PREDICT_OK || p->status == PREDICT_OUT_OF_RANGE) &&
+	    p->hydro_load_n > 0;
+}
+
 int
 predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max,
     double tol_speed_mps, const struct predict_opts *o, struct predict_point *out,
@@ -352,7 +360,7 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 {
 	struct predict_point p, air, water;
 	double lo, hi, step, vmax;
-	int found = 0, have_water = 0;
+	int found = 0, have_water = 0, broken = 0;
 
 	if (v == NULL || out == NULL || !(fn_max > 2.0) || !(tol_speed_mps > 0))
 		return PREDICT_EINVAL;
@@ -360,7 +368,12 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 	 * Scan upwards in Fn_vol steps of 0.05 for the first airborne point,
 	 * then bisect between it and the waterborne point below.  The scan
 	 * (rather than bisection over the whole range) keeps the answer the
-	 * first take-off when the craft has more than one equilibrium.
+	 * first take-off when the craft has more than one equilibrium.  The
+	 * last point with a load on the water before the first point without
+	 * pitch equilibrium (bisection included) is where the water-borne
+	 * branch the craft accelerates on ends: next to take-off when it lifts
+	 * off smoothly or jumps off, below it when there is a gap (points on
+	 * the water after the gap are on another branch).
 	 */
 	lo = vehicle_speed_at_fn(v, scale, 2.0);
 	step = 0.05 * lo / 2.0;
@@ -371,8 +384,12 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 			found = 1;
 			break;
 		}
-		water = p;
-		have_water = 1;
+		if (p.status == PREDICT_NO_EQUILIBRIUM && have_water)
+			broken = 1;
+		if (waterborne(&p) && !broken) {
+			water = p;
+			have_water = 1;
+		}
 		lo = hi;
 	}
 	if (!found)
@@ -385,12 +402,15 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 			air = p;
 		} else {
 			lo = mid;
-			water = p;
-			have_water = 1;
+			if (waterborne(&p) && !broken &&
+			    (!have_water || p.speed_mps > water.speed_mps)) {
+				water = p;
+				have_water = 1;
+			}
 		}
 	}
 	if (before != NULL && !have_water)
-		predict_point_at(v, scale, lo, o, &water);
+		predict_point_at(v, scale, vehicle_speed_at_fn(v, scale, 2.0), o, &water);
 	*out = air;
 	if (before != NULL)
 		*before = water;

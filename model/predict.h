@@ -114,11 +114,14 @@ int predict_sweep(const struct vehicle *v, enum predict_scale scale, const doubl
  * (scan in Fn_vol steps of 0.05 from 2 to fn_max, then bisection to
  * tol_speed_mps).  *out is the airborne point at that speed: its R/W is the
  * air drag at take-off (the paper's 0.121).  With before non-NULL, *before
- * is the water-borne point at the bisection's lower end (within
- * tol_speed_mps below): where the water-borne branch ends, which shows
- * whether the hull's load and resistance went to zero smoothly or the
- * craft jumps off a fold.  PREDICT_OK, or PREDICT_NO_EQUILIBRIUM when the
- * craft stays on the water up to fn_max (outputs untouched).
+ * is where the water-borne branch the craft accelerates on ends: the last
+ * point with a load on the water (status ok or out_of_range, hydro_load_n
+ * > 0; on the scan grid, refined by the bisection) before take-off or
+ * before the first point where no trim balances pitch.  Within
+ * tol_speed_mps of take-off, the load it still carries says whether the
+ * craft lifts off smoothly (a load near zero) or jumps; further below,
+ * the branch ended in a gap without equilibrium.  PREDICT_OK, or PREDICT_NO_EQUILIBRIUM
+ * when the craft stays on the water up to fn_max (outputs untouched).
  */
 int predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max,
     double tol_speed_mps, const struct predict_opts *o, struct predict_point *out,

@@ -46,6 +46,10 @@ grep -Eq '^hull.mass_kg=6600: (take-off at [0-9.]+ m/s|no take-off)' "$tmp/v.txt
 # and under it the water-borne point just below take-off
 grep -Eq '^hull.mass_kg=6600:   just below, on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the water, R/W [0-9.]+$' "$tmp/v.txt" ||
     fail "vary water-borne line: $(cat "$tmp/v.txt")"
+# at model scale the default vehicle's branch ends in a gap before take-off
+$tank predict --scale model --fn 8:8:1 >"$tmp/m.txt" || fail "model take-off"
+grep -Eq '^  last on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the water, R/W [0-9.]+ at Fn_vol [0-9.]+; beyond it no trim balances pitch$' "$tmp/m.txt" ||
+    fail "model branch end: $(tail -2 "$tmp/m.txt")"
 
 # readable table by default, with the take-off line
 $tank predict --fn 2:3:0.5 >"$tmp/t.txt" || fail "table"

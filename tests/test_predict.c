@@ -513,6 +513,41 @@ test_trim_branch_continuous(void **state)
 }
 
 /*
+ * The same branch with the CG at 4.7 m: from Fn_vol 8.0 to 8.3 the craft
+ * is still on the water at 0.39-0.51 deg, trim falling smoothly (0.004 deg
+ * a step of 0.01), while a root with the hull just clear sits at 11 deg.
+ * A scan whose first sign came from a quick look without a warm start
+ * jumped to that root at Fn_vol 8.24-8.27 and back (found by comparing
+ * the families against the previous solver); a step of 0.5 deg or a point
+ * off the water fails here.
+ */
+static void
+test_trim_branch_lcg47(void **state)
+{
+	struct vehicle_override ov = { "hull.lcg_m", "4.7" };
+	struct vehicle *v = load_default(&ov, 1);
+	struct predict_point p;
+	double prev = NAN;
+	int i;
+
+	for (i = 800; i <= 830; i++) {
+		double fn = 0.01 * i;
+
+		assert_true(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, fn),
+		    NULL, &p) >= 0);
+		if (!(p.status == PREDICT_OK || p.status == PREDICT_OUT_OF_RANGE) ||
+		    !(p.hydro_load_n > 0.2 * p.weight_n) ||
+		    (!isnan(prev) && !(fabs(p.trim_rad - prev) < 0.5 * DEG))) {
+			print_error("Fn_vol %.2f: %s, trim %.3f deg, %.0f N on the water\n", fn,
+			    predict_status_name(p.status), p.trim_rad / DEG, p.hydro_load_n);
+			fail();
+		}
+		prev = p.trim_rad;
+	}
+	vehicle_free(v);
+}
+
+/*
  * Why the fourth headline figure (maximum R/W 0.15) is out of reach, the
  * claim of the README: keeping R/W near 0.15 up to take-off needs the
  * water's load near the transom and a bow-up wing moment that falls to
@@ -587,6 +622,7 @@ main(void)
 		cmocka_unit_test(test_headline_figures),
 		cmocka_unit_test(test_trends_default),
 		cmocka_unit_test(test_trim_branch_continuous),
+		cmocka_unit_test(test_trim_branch_lcg47),
 		cmocka_unit_test(test_takeoff_pitch_stiffness),
 	};
 
