@@ -1019,56 +1019,6 @@ out:
 
 /* ---- replay ---- */
 
-/*
- * Read every block of what is to be replayed (CRC checked) before the
- * target is touched: a damaged recording is refused whole rather than
- * leaving a partial session in the destination.  session 0 means all.
- */
-static int
-replay_verify_source(const char *from, long session, struct util_err *e)
-{
-	struct db *db = NULL;
-	struct db_run *runs = NULL;
-	struct db_channel *chans = NULL;
-	struct db_blockit *it = NULL;
-	size_t nruns = 0, nchans = 0, i, j;
-	int rc = -1;
-
-	if (db_open(from, DB_OPEN_READONLY, 0, &db, e) != 0)
-		goto out;
-	if (db_run_list(db, (int64_t)session, &runs, &nruns, e) != 0)
-		goto out;
-	/* No runs: the replay source names what is missing. */
-	for (i = 0; i < nruns; i++) {
-		free(chans);
-		chans = NULL;
-		if (db_channel_list(db, runs[i].id, &chans, &nchans, e) != 0)
-			goto out;
-		for (j = 0; j < nchans; j++) {
-			const uint32_t *counts;
-			int64_t first;
-			size_t n;
-			int r;
-
-			if (db_blockit_open(db, runs[i].id, chans[j].idx, &it, e) != 0)
-				goto out;
-			while ((r = db_blockit_next(it, &first, &counts, &n, e)) == 1)
-				;
-			db_blockit_close(it);
-			it = NULL;
-			if (r < 0)
-				goto out;
-		}
-	}
-	rc = 0;
-out:
-	free(chans);
-	free(runs);
-	if (db)
-		db_close(db);
-	return rc;
-}
-
 int
 cmd_replay(int argc, char **argv)
 {
@@ -1131,7 +1081,8 @@ cmd_replay(int argc, char **argv)
 	if ((cfg = malloc(sizeof *cfg)) == NULL)
 		return 1;
 	daq_config_defaults(cfg);
-	if (replay_verify_source(from, sess, &e) != 0)
+	/* a damaged recording is refused whole, before the destination is touched */
+	if (daq_replay_verify(from, sess, &e) != 0)
 		goto err;
 	if (daq_replay_open(cfg, from, sess, rate, &src, &e) != 0)
 		goto err;

@@ -16,6 +16,12 @@
  * the recording (its longest block) is offered to the pipeline so the
  * replay cuts the same blocks, which makes a replayed session's blocks
  * identical to the original's.
+ *
+ * Memory: a run is not loaded whole (a long run at a high rate would not
+ * fit).  Opening a run reads all its blocks once to check them (CRCs, and
+ * every channel's blocks at channel 0's scans), keeping only the list of
+ * channel 0's blocks; the scans are then handed out block by block from
+ * one iterator a channel, so the source holds one block a channel.
  */
 #include "daq/source.h"
 
@@ -45,10 +51,14 @@ struct replay {
 	/* the current run */
 	struct db_channel ch[DAQ_MAX_CHANNELS];
 	int nch;
-	int64_t n;			/* stored scans */
-	int64_t *scan;			/* run-relative index of each */
-	uint32_t *data;			/* n * nch */
-	int64_t pos;
+	struct rblock {
+		int64_t first;		/* run-relative index of its first scan */
+		size_t n;
+	} *blk;				/* channel 0's blocks, in scan order */
+	size_t nblk, bi;		/* blocks; the one being handed out */
+	size_t off;			/* scans of block bi handed out */
+	struct db_blockit *it[DAQ_MAX_CHANNELS];	/* at block bi, one a channel */
+	const uint32_t *cnt[DAQ_MAX_CHANNELS];		/* block bi's counts */
 	struct db_event *ev;
 	size_t nev, ev_i;
 	char *cal_text[DAQ_MAX_CHANNELS];
@@ -72,13 +82,16 @@ run_free(struct replay *r)
 {
 	int i;
 
-	free(r->scan);
-	free(r->data);
+	for (i = 0; i < DAQ_MAX_CHANNELS; i++) {
+		db_blockit_close(r->it[i]);
+		r->it[i] = NULL;
+		r->cnt[i] = NULL;
+	}
+	free(r->blk);
 	free(r->ev);
-	r->scan = NULL;
-	r->data = NULL;
+	r->blk = NULL;
 	r->ev = NULL;
-	r->n = r->pos = 0;
+	r->nblk = r->bi = r->off = 0;
 	r->nev = r->ev_i = 0;
 	for (i = 0; i < r->ncal; i++) {
 		free(r->cal_text[i]);
@@ -99,17 +112,116 @@ cmp_event(const void *a, const void *b)
 	return x->id < y->id ? -1 : x->id > y->id;
 }
 
-/* Load the current run's channels, scans, events and calibrations. */
+/*
+ * The check pass over one run: every block of every channel is read (its
+ * CRC verified) and must sit at channel 0's scans.  0 with channel 0's
+ * block list in *blk (the caller's, to free), or -1 naming what is wrong.
+ */
+static int
+run_blocks(struct db *db, const char *from, const struct db_run *run, int nch,
+    struct rblock **blk, size_t *nblk, struct util_err *err)
+{
+	struct db_blockit *it;
+	struct rblock *b = NULL;
+	const uint32_t *cnt;
+	size_t bn, k, nb = 0, cap = 0;
+	int64_t fs;
+	int c, j;
+
+	for (c = 0; c < nch; c++) {
+		if (db_blockit_open(db, run->id, c, &it, err) != 0)
+			goto fail;
+		k = 0;
+		while ((j = db_blockit_next(it, &fs, &cnt, &bn, err)) == 1) {
+			if (c == 0) {
+				if (k == cap) {
+					size_t nc = cap ? cap * 2 : 256;
+					struct rblock *n2 = realloc(b, nc * sizeof *n2);
+
+					if (n2 == NULL) {
+						db_blockit_close(it);
+						util_err_set(err, from, 0, NULL, "out of memory");
+						goto fail;
+					}
+					b = n2;
+					cap = nc;
+				}
+				b[k].first = fs;
+				b[k].n = bn;
+				nb = k + 1;
+			} else if (k >= nb || b[k].first != fs || b[k].n != bn) {
+				db_blockit_close(it);
+				util_err_set(err, from, 0, NULL,
+				    "run %lld: channel %d's blocks do not match channel 0's at scan %lld",
+				    (long long)run->id, c, (long long)fs);
+				goto fail;
+			}
+			k++;
+		}
+		db_blockit_close(it);
+		if (j < 0)
+			goto fail;
+		if (c > 0 && k != nb) {
+			util_err_set(err, from, 0, NULL, "run %lld: channel %d has %zu blocks, channel 0 %zu",
+			    (long long)run->id, c, k, nb);
+			goto fail;
+		}
+	}
+	*blk = b;
+	*nblk = nb;
+	return 0;
+fail:
+	free(b);
+	return -1;
+}
+
+/*
+ * Every channel's next block, which must be block bi of the check pass
+ * (the recording is read-only to us; a change between the passes is an
+ * error, not a silent mix).
+ */
+static int
+block_fetch(struct replay *r, struct util_err *err)
+{
+	int64_t fs;
+	size_t bn;
+	int c, rc;
+
+	for (c = 0; c < r->nch; c++) {
+		rc = db_blockit_next(r->it[c], &fs, &r->cnt[c], &bn, err);
+		if (rc < 0)
+			return -1;
+		if (rc == 0 || fs != r->blk[r->bi].first || bn != r->blk[r->bi].n)
+			return util_err_set(err, r->from, 0, NULL,
+			    "run %lld channel %d: the blocks changed while replaying (scan %lld)",
+			    (long long)r->runs[r->cur].id, c, (long long)r->blk[r->bi].first);
+	}
+	r->off = 0;
+	return 0;
+}
+
+/* All scans of the current run handed out. */
+static int
+data_done(const struct replay *r)
+{
+	return r->bi >= r->nblk;
+}
+
+/* Run-relative index of the next scan to hand out (not at the end). */
+static int64_t
+next_scan(const struct replay *r)
+{
+	return r->blk[r->bi].first + (int64_t)r->off;
+}
+
+/* Load the current run: channels, its blocks checked and listed, events, calibrations. */
 static int
 run_load(struct replay *r, struct util_err *err)
 {
 	const struct db_run *run = &r->runs[r->cur];
 	struct db_channel *ch = NULL;
 	struct db_event *ev = NULL;
-	struct db_blockit *it = NULL;
-	const uint32_t *cnt;
-	size_t nch, nev, i, k, bn, cap = 0;
-	int64_t fs;
+	size_t nch, nev, i, k;
 	int c, j;
 
 	run_free(r);
@@ -123,53 +235,14 @@ run_load(struct replay *r, struct util_err *err)
 	}
 	memcpy(r->ch, ch, nch * sizeof *ch);
 	free(ch);
-	for (c = 0; c < r->nch; c++) {
-		if (db_blockit_open(r->db, run->id, c, &it, err) != 0)
+	if (run_blocks(r->db, r->from, run, r->nch, &r->blk, &r->nblk, err) != 0)
+		return -1;
+	/* the hand-out pass: one iterator a channel, at the first block */
+	for (c = 0; c < r->nch; c++)
+		if (db_blockit_open(r->db, run->id, c, &r->it[c], err) != 0)
 			return -1;
-		k = 0;
-		while ((j = db_blockit_next(it, &fs, &cnt, &bn, err)) == 1) {
-			if (c == 0) {
-				if (k + bn > cap) {
-					size_t nc = cap ? cap * 2 : 8192;
-					int64_t *ns;
-					uint32_t *nd;
-					while (nc < k + bn)
-						nc *= 2;
-					ns = realloc(r->scan, nc * sizeof *ns);
-					if (ns)
-						r->scan = ns;
-					nd = realloc(r->data, nc * (size_t)r->nch * sizeof *nd);
-					if (nd)
-						r->data = nd;
-					if (!ns || !nd) {
-						db_blockit_close(it);
-						return util_err_set(err, r->from, 0, NULL, "out of memory");
-					}
-					cap = nc;
-				}
-				for (i = 0; i < bn; i++)
-					r->scan[k + i] = fs + (int64_t)i;
-			} else if (k + bn > (size_t)r->n ||
-			    r->scan[k] != fs || r->scan[k + bn - 1] != fs + (int64_t)bn - 1) {
-				db_blockit_close(it);
-				return util_err_set(err, r->from, 0, NULL,
-				    "run %lld: channel %d's blocks do not match channel 0's at scan %lld",
-				    (long long)run->id, c, (long long)fs);
-			}
-			for (i = 0; i < bn; i++)
-				r->data[(k + i) * (size_t)r->nch + (size_t)c] = cnt[i];
-			k += bn;
-			if (c == 0)
-				r->n = (int64_t)k;
-		}
-		db_blockit_close(it);
-		if (j < 0)
-			return -1;
-		if (c > 0 && (int64_t)k != r->n)
-			return util_err_set(err, r->from, 0, NULL,
-			    "run %lld: channel %d has %zu scans, channel 0 %lld", (long long)run->id, c,
-			    k, (long long)r->n);
-	}
+	if (r->nblk > 0 && block_fetch(r, err) != 0)
+		return -1;
 	/* events of the run except clipping (found again from the counts) */
 	if (db_event_list(r->db, 0, run->id, &ev, &nev, err) != 0)
 		return -1;
@@ -213,7 +286,6 @@ run_load(struct replay *r, struct util_err *err)
 		}
 		r->ncal++;
 	}
-	r->pos = 0;
 	return 0;
 }
 
@@ -244,7 +316,7 @@ rp_read(struct daq_source *src, uint32_t *buf, size_t max, int64_t *first_scan, 
     struct util_err *err)
 {
 	struct replay *r = src->priv;
-	int64_t lim, end, k;
+	int64_t lim, cur, m, k;
 
 	*flags = 0;
 	*first_scan = -1;
@@ -273,35 +345,47 @@ rp_read(struct daq_source *src, uint32_t *buf, size_t max, int64_t *first_scan, 
 	case PH_DATA:
 		break;
 	}
-	if (r->pos >= r->n) {
+	if (data_done(r)) {
 		r->ph = PH_CLOSE;
 		*flags = DAQ_READ_ACTION;
 		return 0;
 	}
 	/* an event due at or before the next scan goes first */
-	if (r->ev_i < r->nev && r->ev[r->ev_i].scan <= r->scan[r->pos]) {
+	if (r->ev_i < r->nev && r->ev[r->ev_i].scan <= next_scan(r)) {
 		*flags = DAQ_READ_ACTION;
 		return 0;
 	}
 	lim = paced_limit(r, src->info.scan_period_ns);
-	end = r->pos;
-	while (end < r->n && (size_t)(end - r->pos) < max && r->scan[end] < lim &&
-	    (end == r->pos || r->scan[end] == r->scan[end - 1] + 1) &&
-	    !(r->ev_i < r->nev && r->ev[r->ev_i].scan <= r->scan[end]))
-		end++;
-	if (end == r->pos)
+	cur = next_scan(r);
+	if (cur >= lim)
 		return 0;
-	for (k = r->pos; k < end; k++)
-		memcpy(buf + (size_t)(k - r->pos) * (size_t)r->nch, r->data + (size_t)k * (size_t)r->nch,
-		    (size_t)r->nch * sizeof *buf);
-	*first_scan = r->scan[r->pos];
-	k = end - r->pos;
-	r->pos = end;
-	if (r->pos >= r->n || (r->ev_i < r->nev && r->ev[r->ev_i].scan <= r->scan[r->pos]))
+	/* within the block, up to the pace, short of the next event */
+	m = (int64_t)(r->blk[r->bi].n - r->off);
+	if ((int64_t)max < m)
+		m = (int64_t)max;
+	if (lim - cur < m)
+		m = lim - cur;
+	if (r->ev_i < r->nev && r->ev[r->ev_i].scan - cur < m)
+		m = r->ev[r->ev_i].scan - cur;
+	for (k = 0; k < m; k++) {
+		uint32_t *o = buf + (size_t)k * (size_t)r->nch;
+		int c;
+
+		for (c = 0; c < r->nch; c++)
+			o[c] = r->cnt[c][r->off + (size_t)k];
+	}
+	*first_scan = cur;
+	r->off += (size_t)m;
+	if (r->off == r->blk[r->bi].n) {
+		r->bi++;
+		if (!data_done(r) && block_fetch(r, err) != 0)
+			return -1;
+	}
+	if (data_done(r) || (r->ev_i < r->nev && r->ev[r->ev_i].scan <= next_scan(r)))
 		*flags = DAQ_READ_ACTION;
-	if (r->pos >= r->n)
+	if (data_done(r))
 		r->ph = PH_CLOSE;
-	return (long)k;
+	return (long)m;
 }
 
 static void
@@ -378,13 +462,13 @@ rp_action(struct daq_source *src, struct daq_action *a)
 		r->ph = PH_DATA;
 		return 0;
 	case PH_DATA:
-		if (r->ev_i < r->nev && (r->pos >= r->n || r->ev[r->ev_i].scan <= r->scan[r->pos])) {
+		if (r->ev_i < r->nev && (data_done(r) || r->ev[r->ev_i].scan <= next_scan(r))) {
 			a->kind = DAQ_ACT_EVENT;
 			a->event = r->ev[r->ev_i++];
 			a->with_run = 1;
 			return 1;
 		}
-		if (r->pos >= r->n)
+		if (data_done(r))
 			r->ph = PH_CLOSE;
 		else
 			return 0;
@@ -628,4 +712,42 @@ daq_replay_apply(struct daq_pipe *p, const struct daq_action *a, uint32_t *req,
 		return daq_pipe_event_row(p, a->with_run, &e, err);
 	}
 	return util_err_set(err, NULL, 0, NULL, "unknown replay action");
+}
+
+int
+daq_replay_verify(const char *from, int64_t session, struct util_err *err)
+{
+	struct db *db = NULL;
+	struct db_run *runs = NULL;
+	struct db_channel *ch = NULL;
+	struct rblock *blk = NULL;
+	size_t nruns = 0, nch = 0, nblk, i;
+	int rc = -1;
+
+	if (db_open(from, DB_OPEN_READONLY, 0, &db, err) != 0)
+		goto out;
+	if (db_run_list(db, session, &runs, &nruns, err) != 0)
+		goto out;
+	/* no runs: the replay source names what is missing */
+	for (i = 0; i < nruns; i++) {
+		free(ch);
+		ch = NULL;
+		if (db_channel_list(db, runs[i].id, &ch, &nch, err) != 0)
+			goto out;
+		if (nch > DAQ_MAX_CHANNELS) {
+			util_err_set(err, from, 0, NULL, "run %lld has %zu channels", (long long)runs[i].id,
+			    nch);
+			goto out;
+		}
+		if (run_blocks(db, from, &runs[i], (int)nch, &blk, &nblk, err) != 0)
+			goto out;
+		free(blk);
+		blk = NULL;
+	}
+	rc = 0;
+out:
+	free(ch);
+	free(runs);
+	db_close(db);
+	return rc;
 }
