@@ -28,7 +28,7 @@
  * two solved trims, and a scan point far from a root is settled by its
  * sign after one call (quick_look).  Brent starts from the bracket with
  * those estimates at its ends and solves only its own steps in full; the
- * bracket it ends with is then checked in full values.  About 18.6 calls
+ * bracket it ends with is then checked in full values.  About 16.7 calls
  * a point (the default vehicle, Fn_vol 2.1-9, full and model scale; 23.5
  * with full solves everywhere).
  *
@@ -548,13 +548,18 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 			double t0 = exp(log(TAU_LO)), t1 = t0, r0, r1 = 0, xl, xu;
 
 			/*
-			 * The first point in full even in pass 0: a quick look needs
-			 * the warm start of a solved trim (from a cold start its
-			 * fixed-point step says nothing sure about the sign; at the
-			 * LCG 4.7 m vehicle near Fn_vol 8.25 it sent the scan past
-			 * the water-borne root to the wings' own trim).
+			 * A wrong quick sign anywhere else makes a change of sign next
+			 * to it, which the check of Brent's final bracket catches;
+			 * only a wrong bow-down sign at the first point hides a root
+			 * (the first pair then shows no change).  So a bow-down first
+			 * point is solved in full: from its cold start (no solved trim
+			 * yet) the quick look can be wrong, and was at the LCG 4.7 m
+			 * vehicle near Fn_vol 8.25, sending the scan past the
+			 * water-borne root to the wings' own trim.
 			 */
-			r0 = pitch_residual(t0, &cx);
+			r0 = pass == 0 ? pitch_scan(&cx, t0) : pitch_residual(t0, &cx);
+			if (!cx.bad && r0 <= 0)
+				r0 = pitch_residual(t0, &cx);
 			if (cx.bad)
 				goto out;
 			for (i = 1; i <= SCAN_STEPS; i++) {
