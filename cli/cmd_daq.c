@@ -1091,7 +1091,12 @@ cmd_replay(int argc, char **argv)
 	po.nchan = src->info.nchan;
 	po.scan_period_ns = src->info.scan_period_ns;
 	po.commit_interval_s = 1.0;
-	po.buffer_s = 30.0;
+	/*
+	 * The reader takes only what the buffer has room for (never an
+	 * overrun), so a long buffer buys nothing but memory and its first
+	 * page faults: two commit intervals and some slack.
+	 */
+	po.buffer_s = 4.0;
 	po.block_scans = daq_replay_block_scans(src);
 	po.sample_bytes = src->info.sample_bytes;
 	if (daq_pipe_open(&po, &p, &e) != 0)
