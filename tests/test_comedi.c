@@ -29,6 +29,7 @@
 #include "daq/pipeline.h"
 #include "daq/source.h"
 #include "db/db.h"
+#include "tests/fake_comedi.h"
 
 /* ---- the fake ---- */
 
@@ -56,26 +57,6 @@ static struct {
 
 static char fake_dev;
 static comedi_range fake_range = { -10.0, 10.0, UNIT_volt };
-
-ssize_t __real_read(int fd, void *buf, size_t n);
-ssize_t __wrap_read(int fd, void *buf, size_t n);
-comedi_t *__wrap_comedi_open(const char *fn);
-int __wrap_comedi_close(comedi_t *it);
-int __wrap_comedi_get_subdevice_type(comedi_t *it, unsigned int s);
-int __wrap_comedi_get_subdevice_flags(comedi_t *it, unsigned int s);
-lsampl_t __wrap_comedi_get_maxdata(comedi_t *it, unsigned int s, unsigned int ch);
-comedi_range *__wrap_comedi_get_range(comedi_t *it, unsigned int s, unsigned int ch,
-    unsigned int r);
-int __wrap_comedi_get_cmd_generic_timed(comedi_t *it, unsigned int s, comedi_cmd *cmd,
-    unsigned int nch, unsigned int ns);
-int __wrap_comedi_command_test(comedi_t *it, comedi_cmd *cmd);
-int __wrap_comedi_command(comedi_t *it, comedi_cmd *cmd);
-int __wrap_comedi_cancel(comedi_t *it, unsigned int s);
-int __wrap_comedi_fileno(comedi_t *it);
-int __wrap_comedi_set_buffer_size(comedi_t *it, unsigned int s, unsigned int size);
-char *__wrap_comedi_get_default_calibration_path(comedi_t *it);
-int __wrap_comedi_errno(void);
-const char *__wrap_comedi_strerror(int e);
 
 ssize_t
 __wrap_read(int fd, void *buf, size_t n)
