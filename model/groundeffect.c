@@ -93,6 +93,37 @@ fail:
 }
 
 /*
+ * Two doubles at once (GCC/Clang vector extension; plain SSE2 on x86-64,
+ * whatever the target has elsewhere).  The panel terms are independent,
+ * so they are formed two panels a step and added one by one in panel
+ * order, which keeps the sums exactly the sequential ones.
+ */
+typedef double v2d __attribute__((vector_size(16)));
+
+static inline v2d
+v2_load(const double *p)
+{
+	v2d v;
+
+	memcpy(&v, p, sizeof v);
+	return v;
+}
+
+static inline void
+v2_store(double *p, v2d v)
+{
+	memcpy(p, &v, sizeof v);
+}
+
+static inline v2d
+v2_set1(double x)
+{
+	v2d v = { x, x };
+
+	return v;
+}
+
+/*
  * K(r) = int_0^1 t / (1 + r t)^2 dt = [ln(1 + r) - r / (1 + r)] / r^2,
  * with r = h_b / h_a - 1 on a panel.  The closed form cancels badly for
  * small r (a nearly constant gap, the common case).  Writing
@@ -100,29 +131,29 @@ fail:
  * exactly:  K = 1 / ((1 + r)(2 + r)) + 2 r / (2 + r)^3 sum_k z^2k / (2k + 3),
  * and for |r| < 0.5 (|z| < 0.34 when r > 0, < 0.33 when r < 0) nine terms
  * leave z^18 / 21 < 2e-10 relative to a term that is itself r-small.
- * kernel_series gives the sum; groundeffect_channel_eval forms K from it
- * inline (it has 1 / (1 + r) and 1 / (2 + r) from the gap values).
+ * kernel_series2 gives the sum (two panels at once, kernel_series one);
+ * groundeffect_channel_eval forms K from it inline (it has 1 / (1 + r)
+ * and 1 / (2 + r) from the gap values).
+ *
+ * sum_k z^2k / (2k + 3) for two z^2 at once.  Truncation after m terms
+ * leaves about z^2m / (2m + 3), itself multiplied by r in K: with few
+ * (both z^2 below 1e-4: |z| < 0.01, the common nearly constant gap) five
+ * terms leave < 1e-21, under the rounding of the sum; else the nine terms
+ * of the full range |r| < 0.5.
  */
-static double
-kernel_series(double z2)
+static inline v2d
+kernel_series2(v2d z2, int few)
 {
-	double p;
+	v2d p;
 
-	/*
-	 * sum_k z^2k / (2k + 3).  Truncation after m terms leaves about
-	 * z^2m / (2m + 3), itself multiplied by r in K: below z^2 = 1e-4
-	 * (|z| < 0.01, the common nearly constant gap) five terms leave
-	 * < 1e-21, under the rounding of the sum; beyond, the nine terms of
-	 * the full range |r| < 0.5.
-	 */
-	if (z2 < 1e-4) {
-		p = 1.0 / 11;
+	if (few) {
+		p = v2_set1(1.0 / 11);
 		p = p * z2 + 1.0 / 9;
 		p = p * z2 + 1.0 / 7;
 		p = p * z2 + 1.0 / 5;
 		return p * z2 + 1.0 / 3;
 	}
-	p = 1.0 / 21;
+	p = v2_set1(1.0 / 21);
 	p = p * z2 + 1.0 / 19;
 	p = p * z2 + 1.0 / 17;
 	p = p * z2 + 1.0 / 15;
@@ -132,6 +163,13 @@ kernel_series(double z2)
 	p = p * z2 + 1.0 / 7;
 	p = p * z2 + 1.0 / 5;
 	return p * z2 + 1.0 / 3;
+}
+
+/* The same sum for one z^2 (the same operations, so the same bits). */
+static double
+kernel_series(double z2)
+{
+	return kernel_series2(v2_set1(z2), z2 < 1e-4)[0];
 }
 
 static int
@@ -164,37 +202,6 @@ raise_to_floor(const struct groundeffect_gap *g, double hbar, double sn, double 
 	}
 	*hmin_out = hmin;
 	return hbar;
-}
-
-/*
- * Two doubles at once (GCC/Clang vector extension; plain SSE2 on x86-64,
- * whatever the target has elsewhere).  The panel terms are independent,
- * so they are formed two panels a step and added one by one in panel
- * order, which keeps the sums exactly the sequential ones.
- */
-typedef double v2d __attribute__((vector_size(16)));
-
-static inline v2d
-v2_load(const double *p)
-{
-	v2d v;
-
-	memcpy(&v, p, sizeof v);
-	return v;
-}
-
-static inline void
-v2_store(double *p, v2d v)
-{
-	memcpy(p, &v, sizeof v);
-}
-
-static inline v2d
-v2_set1(double x)
-{
-	v2d v = { x, x };
-
-	return v;
 }
 
 /* The moment kernel K of one panel (see kernel_series), scalar. */
@@ -280,27 +287,12 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 		v2d iha_raw = v2_load(ih + i), ihb_raw = v2_load(ih + i + 1);
 		v2d xa = v2_load(g->xf + i), dx = v2_load(g->xf + i + 1) - xa;
 		v2d r = hb * iha_raw - 1.0, q = ha / (ha + hb), z = r * q, z2 = z * z, p, kk, tl, tm;
-		int far = 0;
+		int far = 0, few;
 
-		if (z2[0] < 1e-4 && z2[1] < 1e-4) {
-			p = v2_set1(1.0 / 11);
-			p = p * z2 + 1.0 / 9;
-			p = p * z2 + 1.0 / 7;
-			p = p * z2 + 1.0 / 5;
-			p = p * z2 + 1.0 / 3;
-		} else {
-			p = v2_set1(1.0 / 21);
-			p = p * z2 + 1.0 / 19;
-			p = p * z2 + 1.0 / 17;
-			p = p * z2 + 1.0 / 15;
-			p = p * z2 + 1.0 / 13;
-			p = p * z2 + 1.0 / 11;
-			p = p * z2 + 1.0 / 9;
-			p = p * z2 + 1.0 / 7;
-			p = p * z2 + 1.0 / 5;
-			p = p * z2 + 1.0 / 3;
+		few = z2[0] < 1e-4 && z2[1] < 1e-4;
+		p = kernel_series2(z2, few);
+		if (!few)
 			far = !(fabs(r[0]) < 0.5 && fabs(r[1]) < 0.5);
-		}
 		kk = ha * ihb_raw * q + 2.0 * r * q * q * q * p;
 		tl = dx * iha * ihb;
 		tm = dx * ((xa - 0.75) * iha * ihb + dx * kk * iha * iha);
