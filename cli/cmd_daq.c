@@ -1081,9 +1081,10 @@ cmd_replay(int argc, char **argv)
 	if ((cfg = malloc(sizeof *cfg)) == NULL)
 		return 1;
 	daq_config_defaults(cfg);
-	/* a damaged recording is refused whole, before the destination is touched */
-	if (daq_replay_verify(from, sess, &e) != 0)
-		goto err;
+	/*
+	 * Opening the source checks every block of the session: a damaged
+	 * recording is refused whole, before the destination is touched.
+	 */
 	if (daq_replay_open(cfg, from, sess, rate, &src, &e) != 0)
 		goto err;
 	memset(&po, 0, sizeof po);

@@ -124,13 +124,6 @@ int daq_replay_open(const struct daq_config *cfg, const char *from, int64_t sess
     double rate, struct daq_source **out, struct util_err *err);
 /* Block length (scans) the recording used, so a replay cuts identical blocks. */
 int64_t daq_replay_block_scans(struct daq_source *s);
-/*
- * Read every block of what a replay of from (session, 0: all) would hand
- * out, checking CRCs and that every channel's blocks sit at channel 0's
- * scans, before a destination is touched (tank replay): 0, or -1 naming
- * the run, channel and scan.
- */
-int daq_replay_verify(const char *from, int64_t session, struct util_err *err);
 
 struct daq_pipe;
 /*

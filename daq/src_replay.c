@@ -18,10 +18,12 @@
  * identical to the original's.
  *
  * Memory: a run is not loaded whole (a long run at a high rate would not
- * fit).  Opening a run reads all its blocks once to check them (CRCs, and
- * every channel's blocks at channel 0's scans), keeping only the list of
- * channel 0's blocks; the scans are then handed out block by block from
- * one iterator a channel, so the source holds one block a channel.
+ * fit).  Opening the source reads every block of the session once to
+ * check it (CRCs, and every channel's blocks at channel 0's scans), so a
+ * damaged recording is refused before anything is replayed, and keeps
+ * only each run's list of channel 0's blocks; a run's scans are then
+ * handed out block by block from one iterator a channel, so the source
+ * holds one block a channel.
  */
 #include "daq/source.h"
 
@@ -54,7 +56,11 @@ struct replay {
 	struct rblock {
 		int64_t first;		/* run-relative index of its first scan */
 		size_t n;
-	} *blk;				/* channel 0's blocks, in scan order */
+	} *blk;				/* the current run's, borrowed from runblk */
+	struct run_blocks {
+		struct rblock *blk;	/* channel 0's blocks, in scan order */
+		size_t nblk;
+	} *runblk;			/* one a run, from the check at open */
 	size_t nblk, bi;		/* blocks; the one being handed out */
 	size_t off;			/* scans of block bi handed out */
 	struct db_blockit *it[DAQ_MAX_CHANNELS];	/* at block bi, one a channel */
@@ -87,7 +93,6 @@ run_free(struct replay *r)
 		r->it[i] = NULL;
 		r->cnt[i] = NULL;
 	}
-	free(r->blk);
 	free(r->ev);
 	r->blk = NULL;
 	r->ev = NULL;
@@ -214,7 +219,7 @@ next_scan(const struct replay *r)
 	return r->blk[r->bi].first + (int64_t)r->off;
 }
 
-/* Load the current run: channels, its blocks checked and listed, events, calibrations. */
+/* Load the current run: channels, its iterators at the first block, events, calibrations. */
 static int
 run_load(struct replay *r, struct util_err *err)
 {
@@ -235,8 +240,8 @@ run_load(struct replay *r, struct util_err *err)
 	}
 	memcpy(r->ch, ch, nch * sizeof *ch);
 	free(ch);
-	if (run_blocks(r->db, r->from, run, r->nch, &r->blk, &r->nblk, err) != 0)
-		return -1;
+	r->blk = r->runblk[r->cur].blk;
+	r->nblk = r->runblk[r->cur].nblk;
 	/* the hand-out pass: one iterator a channel, at the first block */
 	for (c = 0; c < r->nch; c++)
 		if (db_blockit_open(r->db, run->id, c, &r->it[c], err) != 0)
@@ -518,8 +523,12 @@ static void
 rp_close(struct daq_source *src)
 {
 	struct replay *r = src->priv;
+	size_t i;
 
 	run_free(r);
+	for (i = 0; r->runblk != NULL && i < r->nruns; i++)
+		free(r->runblk[i].blk);
+	free(r->runblk);
 	while (r->nkeep > 0)
 		calib_free(r->keep[--r->nkeep]);
 	free(r->keep);
@@ -592,24 +601,6 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 	}
 	r->nch = (int)nch;
 	src->info.nchan = (int)nch;
-	/*
-	 * The widest sample of any channel of any run: the pipeline keeps 2
-	 * bytes a count only when every count of the session fits them.
-	 */
-	src->info.sample_bytes = 2;
-	for (i = 0; i < r->nruns; i++) {
-		struct db_channel *rc = NULL;
-		size_t nrc = 0, j;
-
-		if (db_channel_list(r->db, r->runs[i].id, &rc, &nrc, err) != 0) {
-			free(rc);
-			goto fail;
-		}
-		for (j = 0; j < nrc; j++)
-			if (rc[j].sample_bytes != 2)
-				src->info.sample_bytes = 4;
-		free(rc);
-	}
 	src->info.scan_period_ns = r->runs[0].scan_period_ns;
 	src->info.convert_period_ns = r->runs[0].convert_period_ns;
 	src->info.time_scale = 1.0;
@@ -626,12 +617,20 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 	}
 	free(ch);
 	ch = NULL;
+	/*
+	 * Every run, checked block by block once (run_blocks), before anything
+	 * is replayed; the widest sample of any channel of any run (the
+	 * pipeline keeps 2 bytes a count only when every count of the session
+	 * fits them) and the longest block come with it.
+	 */
+	if ((r->runblk = calloc(r->nruns, sizeof *r->runblk)) == NULL) {
+		util_err_set(err, from, 0, NULL, "out of memory");
+		goto fail;
+	}
+	src->info.sample_bytes = 2;
 	for (i = 0; i < r->nruns; i++) {
-		struct db_blockit *it;
-		const uint32_t *cnt;
-		size_t bn;
-		int64_t fs;
-		int rc;
+		struct run_blocks *rb = &r->runblk[i];
+		size_t j;
 
 		if (r->runs[i].scan_period_ns != src->info.scan_period_ns) {
 			util_err_set(err, from, 0, NULL, "run %lld has another scan period than run "
@@ -639,17 +638,23 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 			    (long long)r->runs[0].id);
 			goto fail;
 		}
-		if (db_blockit_open(r->db, r->runs[i].id, 0, &it, err) != 0) {
-			if (r->runs[i].scan_count == 0)
-				continue;	/* a run that never stored a scan */
+		if (db_channel_list(r->db, r->runs[i].id, &ch, &nch, err) != 0)
+			goto fail;
+		for (j = 0; j < nch; j++)
+			if (ch[j].sample_bytes != 2)
+				src->info.sample_bytes = 4;
+		free(ch);
+		ch = NULL;
+		if (nch > DAQ_MAX_CHANNELS) {
+			util_err_set(err, from, 0, NULL, "run %lld has %zu channels",
+			    (long long)r->runs[i].id, nch);
 			goto fail;
 		}
-		while ((rc = db_blockit_next(it, &fs, &cnt, &bn, err)) == 1)
-			if ((int64_t)bn > r->block_scans)
-				r->block_scans = (int64_t)bn;
-		db_blockit_close(it);
-		if (rc < 0)
+		if (run_blocks(r->db, from, &r->runs[i], (int)nch, &rb->blk, &rb->nblk, err) != 0)
 			goto fail;
+		for (j = 0; j < rb->nblk; j++)
+			if ((int64_t)rb->blk[j].n > r->block_scans)
+				r->block_scans = (int64_t)rb->blk[j].n;
 	}
 	if (db_event_list(r->db, session, 0, &ev, &nev, err) != 0)
 		goto fail;
@@ -712,42 +717,4 @@ daq_replay_apply(struct daq_pipe *p, const struct daq_action *a, uint32_t *req,
 		return daq_pipe_event_row(p, a->with_run, &e, err);
 	}
 	return util_err_set(err, NULL, 0, NULL, "unknown replay action");
-}
-
-int
-daq_replay_verify(const char *from, int64_t session, struct util_err *err)
-{
-	struct db *db = NULL;
-	struct db_run *runs = NULL;
-	struct db_channel *ch = NULL;
-	struct rblock *blk = NULL;
-	size_t nruns = 0, nch = 0, nblk, i;
-	int rc = -1;
-
-	if (db_open(from, DB_OPEN_READONLY, 0, &db, err) != 0)
-		goto out;
-	if (db_run_list(db, session, &runs, &nruns, err) != 0)
-		goto out;
-	/* no runs: the replay source names what is missing */
-	for (i = 0; i < nruns; i++) {
-		free(ch);
-		ch = NULL;
-		if (db_channel_list(db, runs[i].id, &ch, &nch, err) != 0)
-			goto out;
-		if (nch > DAQ_MAX_CHANNELS) {
-			util_err_set(err, from, 0, NULL, "run %lld has %zu channels", (long long)runs[i].id,
-			    nch);
-			goto out;
-		}
-		if (run_blocks(db, from, &runs[i], (int)nch, &blk, &nblk, err) != 0)
-			goto out;
-		free(blk);
-		blk = NULL;
-	}
-	rc = 0;
-out:
-	free(ch);
-	free(runs);
-	db_close(db);
-	return rc;
 }
