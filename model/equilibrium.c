@@ -369,6 +369,21 @@ pitch_eval(double tau, void *p)
 
 static double memo_store(struct eq_ctx *cx, double tau, double r, int approx);
 
+/* The memo's entry for tau (with approx, also a quick look's estimate), or NULL. */
+static struct eq_memo *
+memo_find(struct eq_ctx *cx, double tau, int approx)
+{
+	int i;
+
+	for (i = 0; i < EQ_MEMO; i++) {
+		struct eq_memo *m = &cx->memo[i];
+
+		if (m->used && m->tau == tau && (approx || !m->approx))
+			return m;
+	}
+	return NULL;
+}
+
 /*
  * The pitch residual at tau, from the memo where it holds tau (with
  * approx, also a quick look's estimate: Brent's set() reads the bracket's
@@ -377,21 +392,17 @@ static double memo_store(struct eq_ctx *cx, double tau, double r, int approx);
 static double
 pitch_residual_at(struct eq_ctx *cx, double tau, int approx)
 {
-	struct eq_memo *m;
+	struct eq_memo *m = memo_find(cx, tau, approx);
 	double r;
-	int i;
 
-	for (i = 0; i < EQ_MEMO; i++) {
-		m = &cx->memo[i];
-		if (m->used && m->tau == tau && (approx || !m->approx)) {
-			cx->tau = tau;
-			cx->att = m->att;
-			cx->af = m->af;
-			cx->load_n = m->load_n;
-			cx->spray_n = m->spray_n;
-			cx->bal = m->bal;
-			return m->value;
-		}
+	if (m != NULL) {
+		cx->tau = tau;
+		cx->att = m->att;
+		cx->af = m->af;
+		cx->load_n = m->load_n;
+		cx->spray_n = m->spray_n;
+		cx->bal = m->bal;
+		return m->value;
 	}
 	r = pitch_eval(tau, cx);
 	if (cx->bad)
@@ -413,17 +424,12 @@ pitch_residual(double tau, void *p)
 static double
 memo_store(struct eq_ctx *cx, double tau, double r, int approx)
 {
-	struct eq_memo *m;
-	int i;
+	struct eq_memo *m = memo_find(cx, tau, 1);
 
-	m = &cx->memo[cx->memo_next];
-	for (i = 0; i < EQ_MEMO; i++)
-		if (cx->memo[i].used && cx->memo[i].tau == tau)
-			break;
-	if (i < EQ_MEMO)
-		m = &cx->memo[i];
-	else
+	if (m == NULL) {
+		m = &cx->memo[cx->memo_next];
 		cx->memo_next = (cx->memo_next + 1) % EQ_MEMO;
+	}
 	m->used = 1;
 	m->approx = approx;
 	m->tau = tau;
@@ -451,15 +457,11 @@ pitch_residual_log(double u, void *p)
 static double
 pitch_scan(struct eq_ctx *cx, double tau)
 {
-	struct eq_memo *m;
 	double r;
-	int i, sign, rc;
+	int sign, rc;
 
-	for (i = 0; i < EQ_MEMO; i++) {
-		m = &cx->memo[i];
-		if (m->used && m->tau == tau)
-			return pitch_residual_at(cx, tau, 1);
-	}
+	if (memo_find(cx, tau, 1) != NULL)
+		return pitch_residual_at(cx, tau, 1);
 	if (cx->nwings == 0)
 		return pitch_residual(tau, cx);
 	cx->iterations++;
