@@ -494,7 +494,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 	gsl_function fn;
 	gsl_root_fsolver *outer = NULL;
 	struct equilibrium_result r;
-	double lo = TAU_LO, hi = TAU_HI, tau = 0;
+	double tau = 0;
 	int st = HYDRO_EINVAL, gs = GSL_CONTINUE, it = 0;
 
 	memset(&cx, 0, sizeof(cx));
@@ -530,8 +530,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 	 * on where its steps fall.  The lowest stable one is the branch the
 	 * craft follows as it accelerates from the hump, and the only one
 	 * that is the same whatever the bracket.  Grid points are
-	 * exp(log(x)), the very values Brent's set() will ask for again
-	 * (the memo then has them).
+	 * exp(u) with u on a grid in ln(tau), the very values Brent's set()
+	 * will ask for again (the memo then has them).
 	 */
 	{
 		int i, found = 0, pass;
@@ -547,7 +547,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		 * the one the plain scan finds.
 		 */
 		for (pass = 0; pass < 2 && !found; pass++) {
-			double t0 = exp(log(TAU_LO)), t1 = t0, r0, r1 = 0, xl, xu;
+			double u0 = log(TAU_LO), u1 = u0, t0 = exp(u0), t1 = t0, r0, r1 = 0, xl, xu;
 
 			/*
 			 * A wrong quick sign anywhere else makes a change of sign next
@@ -565,20 +565,34 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 			if (cx.bad)
 				goto out;
 			for (i = 1; i <= SCAN_STEPS; i++) {
-				t1 = exp(log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS));
+				u1 = log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS);
+				t1 = exp(u1);
 				r1 = pass == 0 ? pitch_scan(&cx, t1) : pitch_residual(t1, &cx);
 				if (cx.bad)
 					goto out;
 				if (r0 > 0 && r1 <= 0)
 					break;
+				u0 = u1;
 				t0 = t1;
 				r0 = r1;
 			}
 			if (i > SCAN_STEPS)
 				continue;		/* no change of sign */
-			lo = t0;
-			hi = t1;
-			if (gsl_root_fsolver_set(outer, &fn, log(lo), log(hi)) != GSL_SUCCESS || cx.bad)
+			/*
+			 * set() evaluates both ends again and calls GSL's error
+			 * handler (abort by default) if they do not straddle zero.
+			 * Handing it u0, u1 (not log(t0), log(t1): exp and log do
+			 * not round-trip exactly) makes those the memo's values;
+			 * the check makes sure of it, so a bracket GSL would refuse
+			 * sends the scan to pass 1 instead.
+			 */
+			xl = pitch_residual_log(u0, &cx);
+			xu = pitch_residual_log(u1, &cx);
+			if (cx.bad)
+				goto out;
+			if (!(xl > 0 && xu <= 0))
+				continue;
+			if (gsl_root_fsolver_set(outer, &fn, u0, u1) != GSL_SUCCESS || cx.bad)
 				goto out;
 			gs = GSL_CONTINUE;
 			it = 0;

@@ -608,6 +608,47 @@ test_default_vehicle_loads(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * A bracket GSL's Brent would refuse must never reach it: its set()
+ * evaluates both ends again and calls GSL's error handler, which aborts
+ * by default (this test leaves it on).  The scan used to hand it
+ * log(exp(log(tau))) for grid points exp(log(tau)); where that does not
+ * round-trip the memo missed, the end was solved in full, and a wrong
+ * quick-look sign there made set() abort the program.  Found by a search
+ * over vehicle layouts: this odd one (a tail 0.4 m below the water) at
+ * 46.99 m/s did it.  Any status is fine here; not aborting is the test.
+ */
+static void
+test_bracket_never_refused(void **state)
+{
+	static const char text[] =
+	    "[hull]\nlength_m = 11.0\nbeam_m = 2.4\nmass_kg = 6600\nlcg_m = 3.7\n"
+	    "deadrise_deg = 18\nvcg_m = 0.79597240118309853\ndraft_m = 0.772\n"
+	    "static_trim_deg = 0.45\nwaterline_length_m = 9.9\n"
+	    "entrance_half_angle_deg = 20\ntransom_area_ratio = 0.7\n"
+	    "frontal_area_m2 = 6.3330795983783901\n"
+	    "[thrust]\nangle_deg = 3.3607231676578522\noffset_m = -1.1114175251685081\n"
+	    "[water]\ndensity_kgpm3 = 1025\nviscosity_m2ps = 1.19e-6\n"
+	    "[friction]\nline = ittc57\nroughness_allowance = 0\n"
+	    "[model]\nscale = 15.28\nkind = fresh\ntemperature_c = 15\n"
+	    "[environment]\ng_mps2 = 9.81\n[aero]\nmethod = amiri2014\nhull_cd = 0.7\n"
+	    "[wing main]\nrole = main\nspan_m = 12\nchord_m = 3\nairfoil = naca4412\n"
+	    "incidence_deg = 2.4311042744666338\nx_m = 0.64209073362872005\n"
+	    "te_height_m = 0.82891298853792239\n"
+	    "[wing tail]\nrole = tail\nspan_m = 6\nchord_m = 1.5\nairfoil = naca4412\n"
+	    "incidence_deg = -2.2434983076527715\nx_m = 3.0274009751155972\n"
+	    "te_height_m = 0.34587401943281293\n";
+	struct util_err e;
+	struct vehicle *v;
+	struct predict_point p;
+
+	util_err_clear(&e);
+	v = vehicle_load_text(text, "odd.ini", ".", NULL, 0, &e);
+	assert_non_null(v);
+	assert_true(predict_point_at(v, PREDICT_FULL, 46.992714653711658, NULL, &p) >= 0);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -624,6 +665,7 @@ main(void)
 		cmocka_unit_test(test_trim_branch_continuous),
 		cmocka_unit_test(test_trim_branch_lcg47),
 		cmocka_unit_test(test_takeoff_pitch_stiffness),
+		cmocka_unit_test(test_bracket_never_refused),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
