@@ -649,6 +649,97 @@ test_bracket_never_refused(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * Odd layouts, the property every point must have: a search over the
+ * free inputs of the default vehicle (wing incidences, places, heights,
+ * sections, thrust line, VCG, frontal area) ran thousands of layouts, some
+ * with wings in the water, and found the abort above.  Here 150 layouts
+ * drawn over the same ranges (a fixed seed, so a failure repeats), each at
+ * Fn_vol 2.5..9, with GSL's aborting error handler left on: every point
+ * returns a status; a point on the water has finite values, a trim within
+ * the scan's 0.2..20 deg and the load eq. 1 gives (W - L, at least
+ * zero; L < 0 where the wings push down, so it may exceed W); an
+ * airborne one has no hydrodynamic force; a point without equilibrium is
+ * NaN with a note.  Never a silent NaN, never an abort.
+ */
+static void
+test_random_layouts(void **state)
+{
+	static const char *keys[] = { "wing.main.incidence_deg", "wing.main.x_m",
+	    "wing.main.te_height_m", "wing.tail.incidence_deg", "wing.tail.x_m",
+	    "wing.tail.te_height_m", "thrust.offset_m", "thrust.angle_deg", "hull.vcg_m",
+	    "hull.frontal_area_m2" };
+	static const double lo[] = { 2, -4, 0.1, -10, 3, 0.3, -2.4, -3, 0.6, 3 };
+	static const double hi[] = { 16, 2, 1.5, 10, 9, 3, 0.6, 5, 1.2, 8 };
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = 0x9e3779b97f4a7c15u;
+	int n, i, k, points = 0;
+
+	for (n = 0; n < 150; n++) {
+		struct vehicle *v;
+
+		for (i = 0; i < 10; i++) {
+			x ^= x << 13, x ^= x >> 7, x ^= x << 17;	/* xorshift64 */
+			snprintf(val[i], sizeof(val[i]), "%.6g",
+			    lo[i] + (hi[i] - lo[i]) * (double)(x >> 11) / 9007199254740992.0);
+			ov[i].key = keys[i];
+			ov[i].value = val[i];
+		}
+		for (i = 10; i < 12; i++) {
+			x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+			if (x % 7 == 0)
+				snprintf(val[i], sizeof(val[i]), "naca0012");
+			else
+				snprintf(val[i], sizeof(val[i]), "naca%d412", (int)(x % 7));
+			ov[i].key = i == 10 ? "wing.main.airfoil" : "wing.tail.airfoil";
+			ov[i].value = val[i];
+		}
+		v = load_default(ov, 12);
+		for (k = 0; k <= 13; k++) {
+			double fn = 2.5 + 0.5 * k;
+			struct predict_point p;
+			int st = predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, fn),
+			    NULL, &p);
+			int good = st == p.status;
+
+			switch (st) {
+			case PREDICT_OK:
+			case PREDICT_OUT_OF_RANGE:
+				good = good && isfinite(p.trim_rad) && isfinite(p.lambda) &&
+				    isfinite(p.r_total_n) && isfinite(p.r_over_w) &&
+				    isfinite(p.aero_lift_n) && isfinite(p.friction_n) &&
+				    p.trim_rad >= 0.2 * DEG * (1 - 1e-12) &&
+				    p.trim_rad <= 20 * DEG * (1 + 1e-12) && p.lambda > 0 &&
+				    p.hydro_load_n >= 0 && fabs(p.hydro_load_n -
+				    fmax(0, p.weight_n - p.aero_lift_n)) <= 1e-9 * p.weight_n;
+				break;
+			case PREDICT_AIRBORNE:
+				good = good && p.hydro_load_n == 0 && p.r_hydro_n == 0 &&
+				    isfinite(p.trim_rad) && isfinite(p.r_total_n);
+				break;
+			case PREDICT_NO_EQUILIBRIUM:
+				good = good && isnan(p.trim_rad) && isnan(p.r_over_w) &&
+				    p.range_note[0] != '\0';
+				break;
+			default:
+				good = 0;
+			}
+			if (!good) {
+				print_error("layout %d at Fn_vol %.1f: status %d, trim %g, lambda %g, "
+				    "load %g N, R/W %g\n", n, fn, st, p.trim_rad, p.lambda,
+				    p.hydro_load_n, p.r_over_w);
+				for (i = 0; i < 12; i++)
+					print_error("  %s=%s\n", ov[i].key, ov[i].value);
+				fail();
+			}
+			points++;
+		}
+		vehicle_free(v);
+	}
+	assert_int_equal(points, 150 * 14);
+}
+
 int
 main(void)
 {
@@ -666,6 +757,7 @@ main(void)
 		cmocka_unit_test(test_trim_branch_lcg47),
 		cmocka_unit_test(test_takeoff_pitch_stiffness),
 		cmocka_unit_test(test_bracket_never_refused),
+		cmocka_unit_test(test_random_layouts),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
