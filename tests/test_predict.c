@@ -660,7 +660,8 @@ test_bracket_never_refused(void **state)
  * the scan's 0.2..20 deg and the load eq. 1 gives (W - L, at least
  * zero; L < 0 where the wings push down, so it may exceed W); an
  * airborne one has no hydrodynamic force; a point without equilibrium is
- * NaN with a note.  Never a silent NaN, never an abort.
+ * NaN with a note.  Every tenth layout also goes through the take-off
+ * search at both scales.  Never a silent NaN, never an abort.
  */
 static void
 test_random_layouts(void **state)
@@ -674,7 +675,7 @@ test_random_layouts(void **state)
 	struct vehicle_override ov[12];
 	char val[12][32];
 	uint64_t x = 0x9e3779b97f4a7c15u;
-	int n, i, k, points = 0;
+	int n, i, k, points = 0, takeoffs = 0;
 
 	for (n = 0; n < 150; n++) {
 		struct vehicle *v;
@@ -735,9 +736,26 @@ test_random_layouts(void **state)
 			}
 			points++;
 		}
+		if (n % 10 == 0) {
+			/* the take-off scan and bisection, at both scales */
+			struct predict_point to, below;
+			int sc;
+
+			for (sc = 0; sc < 2; sc++) {
+				int st = predict_takeoff(v, sc ? PREDICT_MODEL : PREDICT_FULL, 12.0,
+				    1e-3, NULL, &to, &below);
+
+				assert_true(st == PREDICT_OK || st == PREDICT_NO_EQUILIBRIUM);
+				if (st == PREDICT_OK)
+					assert_true(to.status == PREDICT_AIRBORNE &&
+					    isfinite(to.r_over_w) && to.hydro_load_n == 0);
+				takeoffs++;
+			}
+		}
 		vehicle_free(v);
 	}
 	assert_int_equal(points, 150 * 14);
+	assert_int_equal(takeoffs, 30);
 }
 
 int
