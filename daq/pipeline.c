@@ -84,6 +84,7 @@ struct daq_pipe {
 	int64_t w_run_id;
 	int w_failed;
 	char w_kind[8];
+	int w_zero;			/* w_kind is "zero": the writer sums volts per channel */
 	int64_t w_session;		/* last created / used session */
 	int64_t w_session0;		/* the newest at open */
 	int64_t w_last_zero_run;
@@ -250,11 +251,9 @@ w_account(struct daq_pipe *p, const uint32_t *scan)
 {
 	int c;
 
-	for (c = 0; c < p->nch; c++) {
+	for (c = 0; p->w_zero && c < p->nch; c++) {
 		struct wchan *w = &p->wch[c];
-		if (!w->conv_ok)
-			continue;
-		if (strcmp(p->w_kind, "zero") == 0)
+		if (w->conv_ok)
 			w->zero_sum_v += calib_conv_to_volts(&w->conv, scan[c]);
 	}
 	if (p->w_speed_idx >= 0 && p->w_speed_cal != NULL && p->wch[p->w_speed_idx].conv_ok) {
@@ -357,6 +356,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 	p->w_run_id = id;
 	p->w_failed = 0;
 	snprintf(p->w_kind, sizeof p->w_kind, "%s", r.kind[0] ? r.kind : "run");
+	p->w_zero = strcmp(p->w_kind, "zero") == 0;	/* not a strcmp per sample */
 	p->acc_n = 0;
 	p->w_stored = 0;
 	p->w_durable = 0;

@@ -353,18 +353,26 @@ wait_done(struct daq_pipe *p, uint32_t req, struct daq_done *out)
 	}
 }
 
+/*
+ * Open a run of kind ("" a run, "zero" a zero record), its channels zeroed
+ * from the session's last zero record when zeroed; new_session first
+ * starts a session (a zero record only serves its own session).
+ */
 static void
-open_run(struct pfx *f, int64_t max_scans)
+open_run_as(struct pfx *f, int64_t max_scans, const char *kind, int zeroed, int new_session)
 {
 	struct daq_run_req *rq = calloc(1, sizeof *rq);
 	struct db_session s;
 	uint32_t req;
 	int i;
 
-	memset(&s, 0, sizeof s);
-	s.water_temperature_c = s.scale = NAN;
-	assert_int_equal(daq_pipe_session(f->p, &s, &req, NULL), 0);
-	wait_done(f->p, req, NULL);
+	if (new_session) {
+		memset(&s, 0, sizeof s);
+		s.water_temperature_c = s.scale = NAN;
+		assert_int_equal(daq_pipe_session(f->p, &s, &req, NULL), 0);
+		wait_done(f->p, req, NULL);
+	}
+	snprintf(rq->run.kind, sizeof rq->run.kind, "%s", kind);
 	rq->run.nominal_speed_mps = 2.0;
 	rq->run.measured_speed_mps = rq->run.wait_s = NAN;
 	rq->run.scan_period_ns = PERIOD_NS;
@@ -379,11 +387,18 @@ open_run(struct pfx *f, int64_t max_scans)
 		rq->ch[i].sample_bytes = 2;
 		snprintf(rq->ch[i].converter, sizeof rq->ch[i].converter, "linear");
 		rq->ch[i].zero_volts = NAN;
+		rq->zeroed[i] = zeroed;
 	}
 	rq->max_scans = max_scans;
 	assert_int_equal(daq_pipe_run_open(f->p, rq, &req, NULL), 0);
 	free(rq);
 	wait_done(f->p, req, NULL);
+}
+
+static void
+open_run(struct pfx *f, int64_t max_scans)
+{
+	open_run_as(f, max_scans, "", 0, 1);
 }
 
 /* Push scans first..first+n-1 in chunks of chunk; returns the close request when it closed. */
@@ -644,6 +659,60 @@ blocks_independent_of_chunking(void **state)
 	pfx_cleanup(&b);
 }
 
+/*
+ * A zero record's mean, in volts, is what the session's next runs store
+ * as each zeroed channel's zero (and the calibration chain subtracts).
+ * The reference is computed here from the pattern pushed: the linear
+ * converter's volts, range_min + count (range_max - range_min) / maxdata,
+ * averaged over the 1000 scans of the record; 1e-9 V is far below a count
+ * (3e-4 V) and far above the summation's rounding.
+ */
+static void
+zero_record_mean(void **state)
+{
+	struct pfx f;
+	struct daq_done d, d2;
+	struct db *db;
+	struct db_channel *ch;
+	struct db_run r;
+	size_t n;
+	double want[NCH];
+	uint32_t creq;
+	int64_t k;
+	int c;
+
+	pfx_open(&f, 0.25, 10.0, 0);
+	open_run_as(&f, 1000, "zero", 0, 1);
+	creq = push(&f, 0, 1000, 100, NULL);
+	assert_true(creq != 0);
+	wait_done(f.p, creq, &d);
+	assert_string_equal(d.status, "ok");
+	assert_true(d.has_zero);
+	for (c = 0; c < NCH; c++) {
+		want[c] = 0;
+		for (k = 0; k < 1000; k++)
+			want[c] += -10.0 + 20.0 * pattern(k, c) / 65535.0;
+		want[c] /= 1000;
+		assert_true(fabs(d.zero_volts[c] - want[c]) < 1e-9);
+	}
+	open_run_as(&f, 500, "", 1, 0);
+	creq = push(&f, 0, 500, 100, NULL);
+	assert_true(creq != 0);
+	wait_done(f.p, creq, &d2);
+	assert_string_equal(d2.status, "ok");
+	daq_pipe_close(f.p, NULL);
+	get_run(f.path, d2.run_id, &r, NULL, NULL);
+	assert_int_equal(r.zero_run_id, d.run_id);
+	assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
+	assert_int_equal(db_channel_list(db, d2.run_id, &ch, &n, NULL), 0);
+	assert_int_equal(n, NCH);
+	for (c = 0; c < NCH; c++)
+		assert_true(fabs(ch[c].zero_volts - want[c]) < 1e-9);
+	free(ch);
+	db_close(db);
+	pfx_cleanup(&f);
+}
+
 int
 main(void)
 {
@@ -655,6 +724,7 @@ main(void)
 		cmocka_unit_test(carriage),
 		cmocka_unit_test(response_table),
 		cmocka_unit_test(accounting_exact),
+		cmocka_unit_test(zero_record_mean),
 		cmocka_unit_test(accounting_slow_writer),
 		cmocka_unit_test(accounting_overrun),
 		cmocka_unit_test(clipping),
