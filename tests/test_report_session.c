@@ -347,9 +347,26 @@ test_session_reduction(void **state)
 		assert_true(fabs(r->nd.r_over_w - r->r_over_w_pred) <=
 		    4 * r->u_r_over_w + 0.02 * r->r_over_w_pred);
 		assert_true(fabs(r->trim_deg - r->trim_deg_pred) <= 4 * r->u_trim_deg + 0.05);
+		/*
+		 * Uncertainty of R/W (GUM, JCGM 100:2008, eq. 10, first order):
+		 * R/W = R / (m g) with m and g exact, so its relative uncertainty
+		 * is the drag's.  At full scale C_TS = C_TM - C_FM + C_FS + dC_F,
+		 * and only C_TM = R / (q S) carries the measurement, so
+		 * u(C_TS) = C_TM u(R) / R and the ship's relative uncertainty is
+		 * the drag's times C_TM / C_TS (> 1: the friction's scale effect
+		 * makes the same newtons a larger share of the ship's resistance).
+		 */
+		assert_true(fabs(r->u_r_over_w / r->nd.r_over_w - r->u_drag_n / r->drag_n) <=
+		    1e-12 * r->u_drag_n / r->drag_n);
 		/* Full scale: friction scale effect lowers R/W (hydrodynamics.md sec. 6). */
 		assert_true(r->ship_ok);
 		assert_true(r->ship.r_over_w < r->nd.r_over_w);
+		{
+			double rel = r->ship.c_tm / r->ship.c_ts * r->u_drag_n / r->drag_n;
+
+			assert_true(r->ship.c_tm > r->ship.c_ts);
+			assert_true(fabs(r->ship_u_r_over_w / r->ship.r_over_w - rel) <= 1e-12 * rel);
+		}
 		assert_true(r->hist.n > 100);
 		/* Water: run 5's own thermometer, the session's 15 C elsewhere. */
 		{
