@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "common/util.h"
+#include "model/hydro.h"
 #include "model/predict.h"
 #include "model/vehicle.h"
 
@@ -121,6 +122,53 @@ at_fn(struct vehicle *v, double fn, double *trim_deg)
 	assert_true(p.status != PREDICT_NO_EQUILIBRIUM);
 	*trim_deg = p.trim_rad / DEG;
 	return p.r_over_w;
+}
+
+/*
+ * The blend windows the README states (section predict): Savitsky-Brown
+ * alone from Fn_vol 1.2 to 1.8, reaching the planing equilibrium only over
+ * 1.8-2.0; displacement friction into Savitsky-Brown over 1.0-1.2.  Hull
+ * only (no wings, so the water-borne load is W): at Fn_vol 1.3, 1.5 and
+ * 1.79 R_hydro is savbrown_resistance's R/Delta times W, computed here
+ * from the same hull (1e-12); at 1.1 and 1.9 it is not (inside a blend).
+ */
+static void
+test_blend_windows(void **state)
+{
+	struct vehicle *v = load(proto_ini, NULL, 0);
+	struct vehicle_info vi;
+	static const double pure[] = { 1.3, 1.5, 1.79 }, mixed[] = { 1.1, 1.9 };
+	struct savbrown_in in;
+	struct savbrown_out sb;
+	struct predict_point p;
+	size_t i;
+
+	assert_int_equal(vehicle_info_at(v, PREDICT_FULL, &vi), 0);
+	memset(&in, 0, sizeof in);
+	in.volume_m3 = vi.volume_m3;
+	in.lwl_m = vi.lwl_m;
+	in.beam_m = vi.beam_m;
+	in.entrance_half_angle_deg = 20;	/* proto_ini */
+	in.transom_area_ratio = 0.7;
+	in.wetted_area_m2 = vi.wetted_area_m2;
+	in.g_mps2 = vi.g_mps2;
+	in.viscosity_m2ps = vi.viscosity_m2ps;
+	in.line = FRICTION_ITTC57;
+	in.dcf = vi.dcf;
+	for (i = 0; i < 5; i++) {
+		double fn = i < 3 ? pure[i] : mixed[i - 3];
+
+		in.fn_vol = fn;
+		assert_true(savbrown_resistance(&in, &sb) >= 0);
+		assert_true(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, fn),
+		    NULL, &p) >= 0);
+		assert_string_equal(p.phase, "pre-planing");
+		if (i < 3)
+			assert_rel(p.r_hydro_n, sb.r_over_w * vi.weight_n, 1e-12, "Savitsky-Brown alone");
+		else
+			assert_true(fabs(p.r_hydro_n / (sb.r_over_w * vi.weight_n) - 1) > 1e-3);
+	}
+	vehicle_free(v);
 }
 
 /*
@@ -764,6 +812,7 @@ main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_prototype_14),
 		cmocka_unit_test(test_phase_continuity),
+		cmocka_unit_test(test_blend_windows),
 		cmocka_unit_test(test_trends_hull),
 		cmocka_unit_test(test_model_scale),
 		cmocka_unit_test(test_status),
