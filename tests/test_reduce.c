@@ -227,6 +227,26 @@ test_window_synthetic(void **state)
 	assert_int_equal(reduce_window_detect(speed, NULL, n, dt, &wo, &w, why, sizeof why), 0);
 	assert_true(w.i1 * dt >= 2.2 && w.i1 * dt < 2.5);
 
+	/*
+	 * The speed band is max(2 %, 0.02 m/s) of the plateau (README, section
+	 * reduction): a carriage that drops 3.5 % at t = 6 s (2.4 -> 2.316 m/s,
+	 * outside the 0.048 m/s band, inside a 5 % one) ends the window there,
+	 * less at most the half smoothing length (0.125 s) and the noise's
+	 * reach; the plateau stays the upper level.
+	 */
+	for (i = 0; i < n; i++) {
+		t = i * dt;
+		v = t < 1.0 ? 0 : t < 1.0 + V / 2 ? 2 * (t - 1.0) : t < 6.0 ? V : t < 9.0 ?
+		    0.965 * V : fmax(0, 0.965 * V - 2 * (t - 9.0));
+		speed[i] = v + gsl_ran_gaussian(r, 0.01);
+	}
+	assert_int_equal(reduce_window_detect(speed, NULL, n, dt, &wo, &w, why, sizeof why), 0);
+	print_message("step: plateau %.4f window %.3f..%.3f s\n", w.plateau_mps, w.i1 * dt,
+	    w.i2 * dt);
+	assert_true(fabs(w.plateau_mps - V) < 0.005);
+	assert_true(w.i1 * dt >= 2.2 && w.i1 * dt < 2.5);
+	assert_true(w.i2 * dt > 5.8 && w.i2 * dt <= 6.0);
+
 	/* A run where the carriage never moved. */
 	for (i = 0; i < n; i++)
 		speed[i] = gsl_ran_gaussian(r, 0.005);
