@@ -17,6 +17,8 @@
 #ifndef TOWTANK_AERO_H
 #define TOWTANK_AERO_H
 
+#include <stddef.h>
+
 #define AERO_MAX_WINGS 4
 
 enum aero_method {
@@ -30,6 +32,14 @@ enum aero_status {
 	AERO_EINVAL = -1	/* bad input: outputs untouched */
 };
 
+/* Why a wing is AERO_OUT_OF_RANGE (bits of aero_wing_result.range). */
+enum aero_range {
+	AERO_RANGE_GAP = 1,	/* at or in the water: the gap was raised to its floor */
+	AERO_RANGE_ALPHA = 2,	/* angle of attack beyond -10..15 deg */
+	AERO_RANGE_RE = 4,	/* Reynolds number beyond the friction law's 1e4..1e9 */
+	AERO_RANGE_POLAR = 8	/* angle beyond the user polar's table */
+};
+
 struct aero_wing_result {
 	double lift_n, drag_n, moment_nm;	/* about the CG */
 	double height_te_m;			/* trailing-edge height above water */
@@ -37,6 +47,7 @@ struct aero_wing_result {
 	double cl, cd, cdi, sigma;
 	int in_ground_effect;
 	int status;
+	unsigned range;				/* AERO_RANGE_* bits when status says so */
 };
 
 struct aero_forces {
@@ -128,6 +139,15 @@ const char *aero_method_name(enum aero_method m);
  */
 int aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
     struct aero_forces *out);
+
+/*
+ * Which wings of f (a result of aero_vehicle_forces on v) left a range, and
+ * why, for a status note: "aero: main alpha 16.4 deg; tail in the water
+ * (TE 0.42 m below)".  Empty when f->status is AERO_OK.  Always
+ * terminates buf (len > 0); a note longer than len is cut.
+ */
+void aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char *buf,
+    size_t len);
 
 /* Air density and kinematic viscosity of the vehicle ([aero], defaults
  * 1.225 kg/m^3 and 1.46e-5 m^2/s: ISA sea level, 15 C). */

@@ -535,6 +535,7 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double q, doubl
 	r->sigma = c.sigma;
 	r->in_ground_effect = r->height_te_m < w->span_m;
 	r->status = c.status;
+	r->range = c.range;
 	return rc;
 }
 
@@ -602,4 +603,65 @@ aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
 	f.drag_n += f.hull_drag_n;
 	*out = f;
 	return f.status;
+}
+
+/* Append text to buf at *n, never past len - 1: a long note is cut, not overrun. */
+static void
+note_str(char *buf, size_t len, size_t *n, const char *text)
+{
+	size_t k = strlen(text);
+
+	if (*n + 1 >= len)
+		return;
+	if (k > len - 1 - *n)
+		k = len - 1 - *n;
+	memcpy(buf + *n, text, k);
+	*n += k;
+	buf[*n] = '\0';
+}
+
+void
+aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char *buf,
+    size_t len)
+{
+	char piece[80];
+	size_t n = 0;
+	int i, any = 0;
+
+	if (buf == NULL || len == 0)
+		return;
+	buf[0] = '\0';
+	if (v == NULL || f == NULL || f->status != AERO_OUT_OF_RANGE)
+		return;
+	for (i = 0; i < f->nwings && i < v->nwings; i++) {
+		const struct aero_wing_result *r = &f->wing[i];
+		const char *sep = " ";
+
+		if (r->status != AERO_OUT_OF_RANGE)
+			continue;
+		note_str(buf, len, &n, any ? "; " : "aero: ");
+		note_str(buf, len, &n, v->wing[i].name);
+		if (r->range & AERO_RANGE_GAP) {
+			if (r->height_te_m < 0) {
+				snprintf(piece, sizeof piece, " in the water (TE %.2f m below)",
+				    -r->height_te_m);
+				note_str(buf, len, &n, piece);
+			} else {
+				note_str(buf, len, &n, " touching the water");
+			}
+			sep = ", ";
+		}
+		if (r->range & (AERO_RANGE_ALPHA | AERO_RANGE_POLAR)) {
+			snprintf(piece, sizeof piece, "%salpha %.1f deg%s", sep,
+			    r->alpha_rad * 180.0 / M_PI,
+			    r->range & AERO_RANGE_POLAR ? " beyond its polar" : "");
+			note_str(buf, len, &n, piece);
+			sep = ", ";
+		}
+		if (r->range & AERO_RANGE_RE) {
+			note_str(buf, len, &n, sep);
+			note_str(buf, len, &n, "Re beyond 1e4..1e9");
+		}
+		any = 1;
+	}
 }

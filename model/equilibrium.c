@@ -636,9 +636,11 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 	r.status = cx.att.status;
 	snprintf(r.note, sizeof(r.note), "%s", cx.att.note);
 	if (cx.af.status == AERO_OUT_OF_RANGE) {
+		char an[sizeof(r.note)];
 		size_t n = strlen(r.note);
 
-		snprintf(r.note + n, sizeof(r.note) - n, "%saero", n ? ", " : "");
+		aero_forces_note(sc->aero, &cx.af, an, sizeof(an));
+		snprintf(r.note + n, sizeof(r.note) - n, "%s%s", n ? ", " : "", an);
 		r.status = HYDRO_OUT_OF_RANGE;
 	}
 	*out = r;

@@ -319,8 +319,11 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 	p.r_over_w = p.r_total_n / w;
 	p.residual = 0;
 	if (af.status == AERO_OUT_OF_RANGE && p.status == PREDICT_OK) {
+		char an[sizeof(p.range_note)];
+
+		aero_forces_note(sc->aero, &af, an, sizeof(an));
 		p.status = PREDICT_OUT_OF_RANGE;
-		note_add(&p, "aero");
+		note_add(&p, an);
 	}
 	*out = p;
 	return p.status;

@@ -59,7 +59,7 @@ struct predict_point {
 	int iterations;
 	double residual;
 	int status;
-	char range_note[96];		/* which fitted range was left, when status 1 */
+	char range_note[160];		/* which fitted range was left, when status 1 */
 };
 
 /*

@@ -67,7 +67,7 @@ struct equilibrium_result {
 	int airborne;			/* lambda reached 0: the wings carry it all */
 	int iterations;
 	int status;			/* HYDRO_OK / HYDRO_OUT_OF_RANGE / HYDRO_EINVAL */
-	char note[96];
+	char note[160];
 };
 
 /*

@@ -89,6 +89,7 @@ wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 	struct groundeffect_channel ch;
 	double k, hb, sigma, cl, cd0 = 0.0;
 	int st, rc, status = AERO_OK;
+	unsigned range = 0;
 
 	if (w == NULL || in == NULL || out == NULL || !isfinite(in->alpha_eff_rad) ||
 	    !isfinite(in->alpha_geom_rad) || isnan(in->h_over_c) || !(in->reynolds > 0.0) ||
@@ -103,16 +104,22 @@ wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 		st = groundeffect_channel_eval(&w->gap, in->h_over_c, in->alpha_geom_rad, &ch);
 	if (st == AERO_EINVAL)
 		return AERO_EINVAL;
-	if (st == AERO_OUT_OF_RANGE)
+	if (st == AERO_OUT_OF_RANGE) {
 		status = AERO_OUT_OF_RANGE;
+		range |= AERO_RANGE_GAP;
+	}
 	rc = w->has_polar ? section_polar_cd(&w->polar, in->alpha_eff_rad, &cd0) :
 	    section_profile_drag(w->props.thickness, in->reynolds, &cd0);
 	if (rc == AERO_EINVAL)
 		return AERO_EINVAL;
-	if (rc == AERO_OUT_OF_RANGE)
+	if (rc == AERO_OUT_OF_RANGE) {
 		status = AERO_OUT_OF_RANGE;
-	if (in->alpha_eff_rad < ALPHA_MIN_RAD || in->alpha_eff_rad > ALPHA_MAX_RAD)
+		range |= w->has_polar ? AERO_RANGE_POLAR : AERO_RANGE_RE;
+	}
+	if (in->alpha_eff_rad < ALPHA_MIN_RAD || in->alpha_eff_rad > ALPHA_MAX_RAD) {
 		status = AERO_OUT_OF_RANGE;
+		range |= AERO_RANGE_ALPHA;
+	}
 
 	k = w->method == AERO_METHOD_CONSISTENT ? w->side_factor : 1.0;
 	hb = ch.h_over_c / w->aspect_ratio;	/* h/b, trailing edge */
@@ -132,5 +139,6 @@ wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 	out->h_over_c = ch.h_over_c;
 	out->clamped = ch.clamped;
 	out->status = status;
+	out->range = range;
 	return status;
 }

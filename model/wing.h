@@ -82,6 +82,7 @@ struct wing_coeffs {
 	double h_over_c;	/* clearance used (raised when the gap closed) */
 	int clamped;
 	int status;		/* AERO_OK or AERO_OUT_OF_RANGE */
+	unsigned range;		/* why: AERO_RANGE_* bits (aero.h) */
 };
 
 /*

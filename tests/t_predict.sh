@@ -68,6 +68,12 @@ mkdir "$tmp/veh" && cp "$TOP/model/vehicles/aamv.ini" "$tmp/veh/" &&
 TOWTANK_VEHICLES="$tmp/veh" $tank predict --csv --speed 14 >"$tmp/e.csv" || fail "TOWTANK_VEHICLES"
 cmp -s "$tmp/e.csv" "$tmp/b.csv" && fail "TOWTANK_VEHICLES ignored"
 
+# an out-of-range point says which wing left which range: the default main
+# wing (trailing edge 0.3 m above the keel) is under the water at Fn_vol 2
+$tank predict --fn 2:2:1 --csv >"$tmp/n.csv" || fail "predict at Fn_vol 2"
+tail -1 "$tmp/n.csv" | grep -q '^.*,out_of_range,[0-9]*,"aero: main in the water (TE 0\.[0-9][0-9] m below)' ||
+	fail "range note: $(tail -1 "$tmp/n.csv")"
+
 # bad vehicle file: file, line and key, exit 1
 printf '[hull]\nlength_m = 11\nbeam_m = 2,4\n' >"$tmp/bad.ini"
 $tank predict --vehicle "$tmp/bad.ini" --speed 10 >/dev/null 2>"$tmp/err"

@@ -272,6 +272,70 @@ test_wing_touching_water(void **state)
 	assert_true(f.wing[0].height_te_m < 0.0);
 	assert_true(isfinite(f.lift_n) && isfinite(f.drag_n) && isfinite(f.moment_nm));
 	assert_int_equal(f.wing[0].status, AERO_OUT_OF_RANGE);
+	assert_true(f.wing[0].range & AERO_RANGE_GAP);
+	aero_vehicle_free(v);
+}
+
+/*
+ * The status note names the wing and what it left: the water (with how
+ * deep its trailing edge is), the angle range, and nothing for a wing in
+ * range; a short buffer gets a cut, terminated note.
+ */
+static void
+test_range_note(void **state)
+{
+	struct util_err err;
+	struct aero_vehicle *v = build(aamv, UTIL_ARRAY_LEN(aamv), NULL, &err);
+	struct aero_state s = { .speed_mps = 15.0, .trim_rad = 1.0 * DEG, .keel_depth_m = 1.2 };
+	struct aero_forces f;
+	char note[160], want[160], cut[12];
+
+	assert_non_null(v);
+	/* main trailing edge below the water, tail (2.5 m up) clear of it */
+	assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OUT_OF_RANGE);
+	assert_true(f.wing[0].height_te_m < 0 && f.wing[1].height_te_m > 0);
+	assert_int_equal(f.wing[1].status, AERO_OK);
+	aero_forces_note(v, &f, note, sizeof note);
+	snprintf(want, sizeof want, "aero: main in the water (TE %.2f m below)",
+	    -f.wing[0].height_te_m);
+	assert_string_equal(note, want);
+	aero_forces_note(v, &f, cut, sizeof cut);
+	assert_string_equal(cut, "aero: main ");
+	/* clear of the water at 20 deg: the main wing beyond 15 deg, the tail
+	 * (in its downwash) not */
+	s.keel_depth_m = 0;
+	s.trim_rad = 20 * DEG;
+	assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OUT_OF_RANGE);
+	aero_forces_note(v, &f, note, sizeof note);
+	snprintf(want, sizeof want, "aero: main alpha %.1f deg", f.wing[0].alpha_rad / DEG);
+	assert_string_equal(note, want);
+	assert_true(f.wing[0].alpha_rad > 15 * DEG && f.wing[0].range == AERO_RANGE_ALPHA);
+	assert_int_equal(f.wing[1].status, AERO_OK);
+	/* with the tail set at 12 deg too, both are named, in order */
+	{
+		struct kv k2[UTIL_ARRAY_LEN(aamv)];
+		struct aero_vehicle *v2;
+		size_t i;
+
+		memcpy(k2, aamv, sizeof k2);
+		for (i = 0; i < UTIL_ARRAY_LEN(k2); i++)
+			if (strcmp(k2[i].sec, "tail") == 0 && strcmp(k2[i].key, "incidence_deg") == 0)
+				k2[i].val = "12";
+		v2 = build(k2, UTIL_ARRAY_LEN(k2), NULL, &err);
+		assert_non_null(v2);
+		assert_int_equal(aero_vehicle_forces(v2, &s, &f), AERO_OUT_OF_RANGE);
+		assert_true(f.wing[1].alpha_rad > 15 * DEG);
+		aero_forces_note(v2, &f, note, sizeof note);
+		snprintf(want, sizeof want, "aero: main alpha %.1f deg; tail alpha %.1f deg",
+		    f.wing[0].alpha_rad / DEG, f.wing[1].alpha_rad / DEG);
+		assert_string_equal(note, want);
+		aero_vehicle_free(v2);
+	}
+	/* in range: no note */
+	s.trim_rad = 3 * DEG;
+	assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OK);
+	aero_forces_note(v, &f, note, sizeof note);
+	assert_string_equal(note, "");
 	aero_vehicle_free(v);
 }
 
@@ -413,6 +477,7 @@ main(void)
 		cmocka_unit_test(test_no_wings_and_zero_speed),
 		cmocka_unit_test(test_bad_state_untouched),
 		cmocka_unit_test(test_wing_touching_water),
+		cmocka_unit_test(test_range_note),
 		cmocka_unit_test(test_bad_keys),
 		cmocka_unit_test(test_channel_table),
 		cmocka_unit_test(test_polar_key),
