@@ -432,6 +432,40 @@ test_water_ittc(void **state)
 	assert_true(fabs(w.viscosity_m2ps / 0.801e-6 - 1) < 1e-3);
 }
 
+/*
+ * Repeat groups with the report's default tolerance (README, section
+ * report: runs whose nominal speeds lie within 0.02 m/s form a group):
+ * 2.00 and 2.015 m/s are one group, 2.05 m/s is another, and a run
+ * without a nominal speed groups by its measured one.
+ */
+static void
+test_repeat_groups_default(void **state)
+{
+	static const double nominal[] = { 2.00, 2.015, 2.05, NAN };
+	struct report_opts o;
+	struct report_data d;
+	size_t i;
+
+	memset(&d, 0, sizeof d);
+	d.n_runs = 4;
+	d.runs = calloc(d.n_runs, sizeof *d.runs);
+	assert_non_null(d.runs);
+	for (i = 0; i < d.n_runs; i++) {
+		d.runs[i].usable = 1;
+		d.runs[i].seq = (int)i + 1;
+		d.runs[i].nominal_speed_mps = nominal[i];
+		d.runs[i].speed_mps = isnan(nominal[i]) ? 2.055 : nominal[i];
+		d.runs[i].nd.r_over_w = 0.1;
+	}
+	report_opts_default(&o);
+	assert_int_equal(report_data_summarise(&d, o.group_tol_mps), 0);
+	assert_int_equal(d.n_groups, 2);
+	assert_int_equal(d.runs[0].repeat_group, d.runs[1].repeat_group);
+	assert_int_equal(d.runs[2].repeat_group, d.runs[3].repeat_group);
+	assert_true(d.runs[0].repeat_group != d.runs[2].repeat_group);
+	report_data_free(&d);
+}
+
 static int
 setup(void **state)
 {
@@ -458,6 +492,7 @@ main(int argc, char **argv)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_water_ittc),
+		cmocka_unit_test(test_repeat_groups_default),
 		cmocka_unit_test(test_session_reduction),
 	};
 
