@@ -439,7 +439,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	}
 	if (w_commit(p, e) != 0)
 		return -1;
-	if (strcmp(p->w_kind, "zero") == 0 && strcmp(status, DB_RUN_OK) == 0 && p->w_stored > 0) {
+	if (p->w_zero && strcmp(status, DB_RUN_OK) == 0 && p->w_stored > 0) {
 		for (c = 0; c < p->nch; c++)
 			p->w_zero_volts[c] = p->wch[c].conv_ok ?
 			    p->wch[c].zero_sum_v / (double)p->w_stored : NAN;
