@@ -73,12 +73,12 @@ step_done(struct db *db, sqlite3_stmt *st, const char *what, struct util_err *er
 
 /*
  * The one row of a per-run table: sql selects it by run_id (its only
- * parameter), fill() copies the columns into out.  0, 1 when the run has
- * no row, -1 (err) on an SQL error.
+ * parameter), fill() copies the run id and the columns into out.  0, 1
+ * when the run has no row, -1 (err) on an SQL error.
  */
 static int
 get_by_run(struct db *db, const char *sql, int64_t run_id, const char *what,
-    void (*fill)(sqlite3_stmt *, void *), void *out, struct util_err *err)
+    void (*fill)(sqlite3_stmt *, int64_t, void *), void *out, struct util_err *err)
 {
 	sqlite3_stmt *st;
 	int rc;
@@ -88,7 +88,7 @@ get_by_run(struct db *db, const char *sql, int64_t run_id, const char *what,
 	sqlite3_bind_int64(st, 1, run_id);
 	rc = sqlite3_step(st);
 	if (rc == SQLITE_ROW) {
-		fill(st, out);
+		fill(st, run_id, out);
 		rc = 0;
 	} else if (rc == SQLITE_DONE)
 		rc = 1;
@@ -101,10 +101,11 @@ get_by_run(struct db *db, const char *sql, int64_t run_id, const char *what,
 /* ---- windows ---- */
 
 static void
-fill_window(sqlite3_stmt *st, void *p)
+fill_window(sqlite3_stmt *st, int64_t run_id, void *p)
 {
 	struct db_window *out = p;
 
+	out->run_id = run_id;
 	out->auto_t1_s = col_real(st, 0);
 	out->auto_t2_s = col_real(st, 1);
 	out->t1_s = col_real(st, 2);
@@ -116,13 +117,9 @@ fill_window(sqlite3_stmt *st, void *p)
 int
 db_window_get(struct db *db, int64_t run_id, struct db_window *out, struct util_err *err)
 {
-	int rc = get_by_run(db, "SELECT auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc "
+	return get_by_run(db, "SELECT auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc "
 	    "FROM windows WHERE run_id = ?", run_id, "reading a steady window", fill_window, out,
 	    err);
-
-	if (rc == 0)
-		out->run_id = run_id;
-	return rc;
 }
 
 int
@@ -326,10 +323,11 @@ db_run_result_put(struct db *db, const struct db_run_result *r, struct util_err 
 }
 
 static void
-fill_result(sqlite3_stmt *st, void *p)
+fill_result(sqlite3_stmt *st, int64_t run_id, void *p)
 {
 	struct db_run_result *out = p;
 
+	out->run_id = run_id;
 	out->speed_mps = col_real(st, 0);
 	out->u_speed_mps = col_real(st, 1);
 	out->drag_n = col_real(st, 2);
@@ -353,14 +351,10 @@ fill_result(sqlite3_stmt *st, void *p)
 int
 db_run_result_get(struct db *db, int64_t run_id, struct db_run_result *out, struct util_err *err)
 {
-	int rc = get_by_run(db, "SELECT speed_mps, u_speed_mps, drag_n, u_drag_n, trim_deg, "
+	return get_by_run(db, "SELECT speed_mps, u_speed_mps, drag_n, u_drag_n, trim_deg, "
 	    "u_trim_deg, water_temperature_c, density_kgpm3, viscosity_m2ps, fn_vol, fn_l, re, c_t, "
 	    "c_f, r_over_w, u_r_over_w, repeat_group, reduced_utc FROM run_results WHERE run_id = ?",
 	    run_id, "reading a run result", fill_result, out, err);
-
-	if (rc == 0)
-		out->run_id = run_id;
-	return rc;
 }
 
 int
@@ -412,10 +406,11 @@ db_comparison_put(struct db *db, const struct db_comparison *c, struct util_err 
 }
 
 static void
-fill_comparison(sqlite3_stmt *st, void *p)
+fill_comparison(sqlite3_stmt *st, int64_t run_id, void *p)
 {
 	struct db_comparison *out = p;
 
+	out->run_id = run_id;
 	out->r_over_w_pred = col_real(st, 0);
 	out->trim_deg_pred = col_real(st, 1);
 	out->d_r_over_w = col_real(st, 2);
@@ -428,11 +423,7 @@ fill_comparison(sqlite3_stmt *st, void *p)
 int
 db_comparison_get(struct db *db, int64_t run_id, struct db_comparison *out, struct util_err *err)
 {
-	int rc = get_by_run(db, "SELECT r_over_w_pred, trim_deg_pred, d_r_over_w, d_trim_deg, "
+	return get_by_run(db, "SELECT r_over_w_pred, trim_deg_pred, d_r_over_w, d_trim_deg, "
 	    "status, method, compared_utc FROM comparisons WHERE run_id = ?", run_id,
 	    "reading a comparison", fill_comparison, out, err);
-
-	if (rc == 0)
-		out->run_id = run_id;
-	return rc;
 }
