@@ -60,6 +60,10 @@ struct eq_ctx {
 	double weight_n;
 	int nwings;
 	double tau;			/* current trial trim of the inner solve */
+	struct savitsky_trim trim;	/* its trim-only terms (trim.trim_rad == tau) */
+	/* whisker spray at spray_tau: it depends on the trim alone */
+	double spray_tau, spray_full_n, spray_lcw;
+	int spray_ok;
 	/*
 	 * Warm start of the inner solve: the wings' lift at the last solution,
 	 * and the last two solutions' trims and lifts (the guess for a new
@@ -119,7 +123,7 @@ heave_residual(double lambda, void *p)
 {
 	struct eq_ctx *cx = p;
 
-	if (savitsky_attitude_at_quiet(&cx->h, &cx->f, cx->tau, lambda, &cx->att) < 0 ||
+	if (savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lambda, &cx->att) < 0 ||
 	    equilibrium_aero_at(cx->sc, cx->f.speed_mps, cx->tau, cx->att.keel_depth_m,
 	    &cx->af) < 0) {
 		cx->bad = 1;
@@ -143,7 +147,7 @@ solve_lambda_bracketed(struct eq_ctx *cx)
 	double ghi, lambda, hi;
 	int it, gs = GSL_CONTINUE;
 
-	if (savitsky_lambda_for_load(&cx->h, &cx->f, cx->tau, cx->weight_n, &hi) < 0)
+	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &hi) < 0)
 		return -1;
 	if (heave_residual(0, cx) >= 0 || cx->bad)
 		return cx->bad ? -1 : 0;	/* the wings carry it: airborne at this trim */
@@ -169,18 +173,23 @@ solve_lambda_bracketed(struct eq_ctx *cx)
 static double
 pitch_moment(struct eq_ctx *cx, double tau)
 {
-	struct spray_out so;
-	double lcw, k;
-
 	cx->load_n = cx->att.lambda > 0 ? cx->weight_n - cx->af.lift_n : 0;
 	if (cx->load_n < 0)
 		cx->load_n = 0;
 	cx->spray_n = 0;
-	if (cx->att.lambda > 0 && spray_whisker(cx->f.speed_mps, cx->h.beam_m,
-	    cx->h.deadrise_rad, tau, cx->f.density_kgpm3, cx->f.viscosity_m2ps, &so) == 0) {
-		lcw = tan(cx->h.deadrise_rad) / (2.0 * M_PI * tan(tau));
-		k = cx->att.lambda < lcw ? cx->att.lambda / lcw : 1.0;
-		cx->spray_n = so.drag_n * k;
+	if (cx->att.lambda > 0) {
+		if (cx->spray_tau != tau) {
+			struct spray_out so;
+
+			cx->spray_tau = tau;
+			cx->spray_ok = spray_whisker(cx->f.speed_mps, cx->h.beam_m, cx->h.deadrise_rad,
+			    tau, cx->f.density_kgpm3, cx->f.viscosity_m2ps, &so) == 0;
+			cx->spray_full_n = cx->spray_ok ? so.drag_n : 0;
+			cx->spray_lcw = tan(cx->h.deadrise_rad) / (2.0 * M_PI * tan(tau));
+		}
+		if (cx->spray_ok)
+			cx->spray_n = cx->spray_full_n * (cx->att.lambda < cx->spray_lcw ?
+			    cx->att.lambda / cx->spray_lcw : 1.0);
 	}
 	if (cx->att.lambda <= 0) {
 		/*
@@ -200,8 +209,12 @@ pitch_moment(struct eq_ctx *cx, double tau)
 		}
 		return cx->bal.moment_nm;
 	}
-	savitsky_balance_at(&cx->h, &cx->att, cx->load_n, cx->af.drag_n + cx->spray_n,
-	    cx->af.moment_nm, &cx->bal);
+	if (cx->trim.trim_rad != tau && savitsky_trim_prepare(&cx->h, tau, &cx->trim) < 0) {
+		cx->bad = 1;
+		return 0;
+	}
+	savitsky_balance_at_trim(&cx->h, &cx->trim, &cx->att, cx->load_n,
+	    cx->af.drag_n + cx->spray_n, cx->af.moment_nm, &cx->bal);
 	if (!isfinite(cx->bal.moment_nm)) {
 		cx->bad = 1;
 		return 0;
@@ -252,7 +265,7 @@ quick_look(struct eq_ctx *cx, double tau, double l1, int *sign)
 	if (!(cx->att.lambda > 0))
 		return 0;
 	m0 = pitch_moment(cx, tau);
-	if (!cx->bad && savitsky_attitude_at_quiet(&cx->h, &cx->f, tau, l1, &cx->att) >= 0) {
+	if (!cx->bad && savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, l1, &cx->att) >= 0) {
 		m1 = pitch_moment(cx, tau);
 		if (!cx->bad && (m0 > 0) == (m1 > 0) && fabs(m1) > 4.0 * fabs(m1 - m0)) {
 			*sign = m1 > 0 ? 1 : -1;
@@ -287,9 +300,11 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 	int i;
 
 	cx->tau = tau;
+	if (cx->trim.trim_rad != tau && savitsky_trim_prepare(&cx->h, tau, &cx->trim) < 0)
+		return -1;
 	if (cx->nwings == 0) {
 		/* No wings: the load is the weight, lambda is explicit. */
-		if (savitsky_lambda_for_load(&cx->h, &cx->f, tau, cx->weight_n, &l0) < 0)
+		if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &l0) < 0)
 			return -1;
 		heave_residual(l0, cx);
 		return cx->bad ? -1 : 0;
@@ -309,7 +324,8 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 		    (tau - cx->ws_tau[1]) / (cx->ws_tau[1] - cx->ws_tau[0]);
 	if (!(guess < cx->weight_n) || !isfinite(guess))
 		guess = cx->lift_guess_n;
-	if (savitsky_lambda_for_load(&cx->h, &cx->f, tau, cx->weight_n - guess, &l0) < 0 ||
+	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n - guess,
+	    &l0) < 0 ||
 	    !(l0 > 0))
 		return solve_lambda_bracketed(cx);
 	g0 = heave_residual(l0, cx);
@@ -317,8 +333,8 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 		return -1;
 	if (fabs(g0) <= tol)
 		goto done;
-	if (savitsky_lambda_for_load(&cx->h, &cx->f, tau, cx->weight_n - cx->af.lift_n,
-	    &l1) < 0 || !(l1 > 0))
+	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim,
+	    cx->weight_n - cx->af.lift_n, &l1) < 0 || !(l1 > 0))
 		return solve_lambda_bracketed(cx);
 	if (quick_sign != NULL && quick_look(cx, tau, l1, quick_sign)) {
 		struct eq_quick *q = &cx->quick[cx->quick_next];

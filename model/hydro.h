@@ -124,6 +124,25 @@ struct savitsky_flow {
 	double dcf;			/* Delta C_F added to C_F (Savitsky used 0.0004) */
 };
 
+/*
+ * The terms of the bottom's and the balance's formulas that depend on the
+ * trim (and the hull) alone, for solvers that try many wetted lengths at
+ * one trim (the AAMV equilibrium): computed once by savitsky_trim_prepare,
+ * they give the very values (same bits) the plain functions compute.  A
+ * plain value, valid for the hull it was prepared with.
+ */
+struct savitsky_trim {
+	double trim_rad, tau_deg;
+	double td11;			/* tau_deg^1.1, Savitsky's lift term */
+	double cos_t, sin_t, tan_t;
+	double tb;			/* tan beta / tan tau */
+	double cos_te, sin_te;		/* of tau + epsilon (0 for the simple case) */
+	double cos_eps, sin_eps, cos_beta;
+	double arm_a_m;			/* D_f's arm below the CG (0 for the simple case) */
+};
+/* 0 < trim < 30 deg, else HYDRO_EINVAL (*t untouched). */
+int savitsky_trim_prepare(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim *t);
+
 /* Everything about the planing bottom at one trim and wetted length. */
 struct savitsky_attitude {
 	double trim_rad, lambda;
@@ -149,14 +168,19 @@ struct savitsky_attitude {
  */
 int savitsky_attitude_at(const struct savitsky_hull *h, const struct savitsky_flow *f,
     double trim_rad, double lambda, struct savitsky_attitude *out);
-/* The same with note left empty (status set as ever): for solvers that
- * evaluate many attitudes and report the note of their answer only. */
-int savitsky_attitude_at_quiet(const struct savitsky_hull *h, const struct savitsky_flow *f,
-    double trim_rad, double lambda, struct savitsky_attitude *out);
+/*
+ * The same at a prepared trim, with the note left empty (status set as
+ * ever): for solvers that evaluate many attitudes and report the note of
+ * their answer only.
+ */
+int savitsky_attitude_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda, struct savitsky_attitude *out);
 
 /* lambda carrying load_n at trim (C_L,beta -> C_L0 -> lambda, both monotone). */
 int savitsky_lambda_for_load(const struct savitsky_hull *h, const struct savitsky_flow *f,
     double trim_rad, double load_n, double *lambda);
+int savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double load_n, double *lambda);
 
 /*
  * Forces of the general case at one attitude with extra loads: the
@@ -172,6 +196,10 @@ struct savitsky_balance {
 };
 void savitsky_balance_at(const struct savitsky_hull *h, const struct savitsky_attitude *a,
     double load_n, double dx_n, double m_up_nm, struct savitsky_balance *out);
+/* The same with t prepared at a's trim. */
+void savitsky_balance_at_trim(const struct savitsky_hull *h, const struct savitsky_trim *t,
+    const struct savitsky_attitude *a, double load_n, double dx_n, double m_up_nm,
+    struct savitsky_balance *out);
 
 struct savitsky_solution {
 	struct savitsky_attitude att;

@@ -92,34 +92,44 @@ cl0_of(double clb, double k)
 		u -= du;
 		if (u < uct)
 			u = uct;
-		if (fabs(du) < 1e-15 * u)
-			break;
+		if (fabs(du) < 1e-8 * u)
+			break;		/* as in lambda_of: the error left is near 1e-16 */
 	}
 	return u * u * u * u * u;
 }
 
-/* lambda from C_L0 at trim: s = sqrt(lambda), q = 0.012 s + 0.0055 s^5 / cv^2. */
+/*
+ * lambda from C_L0 at trim (td11 = tau_deg^1.1): s = sqrt(lambda),
+ * q = 0.012 s + 0.0055 s^5 / cv^2.
+ */
 static double
-lambda_of(double cl0, double tau_deg, double cv)
+lambda_of(double cl0, double td11, double cv)
 {
-	double q, s, s2;
+	double q, s, s2, a = 0.0055 / (cv * cv);
 	int i;
 
 	if (cl0 <= 0)
 		return 0;
-	q = cl0 / pow(tau_deg, 1.1);
+	q = cl0 / td11;
+	/*
+	 * Each term alone gives an upper bound of the root; the nearer one is
+	 * the start, from which Newton on this increasing convex function
+	 * comes down monotonically (4-5 steps where the farther took 8-9).
+	 */
 	s = q / 0.012;
-	s2 = pow(q * cv * cv / 0.0055, 0.2);
-	if (s2 > s)
-		s = s2;		/* both bound the root from above */
+	s2 = pow(q / a, 0.2);
+	if (s2 < s)
+		s = s2;
+	/* one division a step: it is the latency this loop waits on */
 	for (i = 0; i < 80; i++) {
 		double s4 = s * s * s * s;
-		double g = 0.012 * s + 0.0055 * s4 * s / (cv * cv) - q;
-		double dg = 0.012 + 0.0275 * s4 / (cv * cv);
+		double g = 0.012 * s + a * s4 * s - q;
+		double dg = 0.012 + 5.0 * a * s4;
 		double ds = g / dg;
 
 		s -= ds;
-		if (fabs(ds) < 1e-14 * s)
+		/* quadratic convergence: a step of 1e-8 leaves an error near 1e-16 */
+		if (fabs(ds) < 1e-8 * s)
 			break;
 	}
 	return s * s;
@@ -135,27 +145,58 @@ flow_ok(const struct savitsky_hull *h, const struct savitsky_flow *f)
 	    f->density_kgpm3 > 0 && f->viscosity_m2ps > 0 && f->g_mps2 > 0 && isfinite(f->dcf);
 }
 
+/* The terms of savitsky_trim_prepare, for any trim. */
+static void
+trim_terms(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim *t)
+{
+	double eps = h->simple ? 0 : h->thrust_angle_rad;
+
+	t->trim_rad = trim_rad;
+	t->tau_deg = trim_rad / DEG;
+	t->td11 = pow(t->tau_deg, 1.1);
+	t->cos_t = cos(trim_rad);
+	t->sin_t = sin(trim_rad);
+	t->tan_t = tan(trim_rad);
+	t->tb = tan(h->deadrise_rad) / t->tan_t;
+	t->cos_beta = cos(h->deadrise_rad);
+	t->cos_eps = cos(eps);
+	t->sin_eps = sin(eps);
+	t->arm_a_m = h->simple ? 0 : h->vcg_m - 0.25 * h->beam_m * tan(h->deadrise_rad);
+	t->cos_te = cos(trim_rad + eps);
+	t->sin_te = sin(trim_rad + eps);
+}
+
+int
+savitsky_trim_prepare(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim *t)
+{
+	if (h == NULL || t == NULL || !(trim_rad > 0 && trim_rad < 30 * DEG))
+		return HYDRO_EINVAL;
+	trim_terms(h, trim_rad, t);
+	return HYDRO_OK;
+}
+
 /* savitsky_attitude_at; with_note 0 leaves the note empty (status as ever). */
 static int
-attitude(const struct savitsky_hull *h, const struct savitsky_flow *f, double trim_rad,
-    double lambda, int with_note, struct savitsky_attitude *out)
+attitude(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda, int with_note, struct savitsky_attitude *out)
 {
 	struct savitsky_attitude a;
-	double b, v, td, td11, k, q, x, tb, geo, re, cf;
+	double b, v, td, td11, k, q, x, tb, geo, re, cf, trim_rad;
 	int range = 0;
 
-	if (!flow_ok(h, f) || !(trim_rad > 0 && trim_rad < 30 * DEG) || !(lambda >= 0) ||
-	    !isfinite(lambda) || out == NULL)
+	if (!flow_ok(h, f) || t == NULL || !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
+	    !(lambda >= 0) || !isfinite(lambda) || out == NULL)
 		return HYDRO_EINVAL;
+	trim_rad = t->trim_rad;
 	memset(&a, 0, sizeof(a));
 	b = h->beam_m;
 	v = f->speed_mps;
-	td = trim_rad / DEG;
+	td = t->tau_deg;
 	k = 0.0065 * h->deadrise_rad / DEG;
 	a.trim_rad = trim_rad;
 	a.lambda = lambda;
 	a.cv = v / sqrt(f->g_mps2 * b);
-	td11 = pow(td, 1.1);
+	td11 = t->td11;
 	a.cl0 = td11 * (0.012 * sqrt(lambda) + 0.0055 * pow25(lambda) / (a.cv * a.cv));
 	a.clbeta = clbeta_of(a.cl0, k);
 	q = 0.5 * f->density_kgpm3 * v * v;
@@ -163,7 +204,7 @@ attitude(const struct savitsky_hull *h, const struct savitsky_flow *f, double tr
 	a.lp_m = lambda * b * (0.75 - 1.0 / (5.21 * a.cv * a.cv / (lambda * lambda + 1e-300) + 2.39));
 
 	/* Mean bottom velocity; the bracket only empties at lambda < 0.01. */
-	x = lambda > 0 ? 1.0 - 0.012 * td11 / (sqrt(lambda) * cos(trim_rad)) : 0;
+	x = lambda > 0 ? 1.0 - 0.012 * td11 / (sqrt(lambda) * t->cos_t) : 0;
 	a.v1_mps = v * sqrt(x > 0 ? x : 0);
 	re = a.v1_mps * lambda * b / f->viscosity_m2ps;
 	a.re = re;
@@ -172,9 +213,9 @@ attitude(const struct savitsky_hull *h, const struct savitsky_flow *f, double tr
 		return HYDRO_EINVAL;
 	a.cf = cf;
 	a.friction_n = f->density_kgpm3 * a.v1_mps * a.v1_mps * lambda * b * b * (cf + f->dcf) /
-	    (2.0 * cos(h->deadrise_rad));
+	    (2.0 * t->cos_beta);
 
-	tb = tan(h->deadrise_rad) / tan(trim_rad);
+	tb = t->tb;
 	geo = b / M_PI * tb;		/* L_K - L_C with wet chines */
 	if (2.0 * lambda * b >= geo) {
 		a.keel_wet_m = lambda * b + 0.5 * geo;
@@ -183,7 +224,7 @@ attitude(const struct savitsky_hull *h, const struct savitsky_flow *f, double tr
 		a.keel_wet_m = 2.0 * lambda * b;
 		a.chine_wet_m = 0;
 	}
-	a.keel_depth_m = a.keel_wet_m * sin(trim_rad);
+	a.keel_depth_m = a.keel_wet_m * t->sin_t;
 
 	if (a.cv < 0.60 || a.cv > 13.0)
 		range = 1;
@@ -223,30 +264,45 @@ int
 savitsky_attitude_at(const struct savitsky_hull *h, const struct savitsky_flow *f,
     double trim_rad, double lambda, struct savitsky_attitude *out)
 {
-	return attitude(h, f, trim_rad, lambda, 1, out);
+	struct savitsky_trim t;
+
+	if (savitsky_trim_prepare(h, trim_rad, &t) < 0)
+		return HYDRO_EINVAL;
+	return attitude(h, f, &t, lambda, 1, out);
 }
 
 int
-savitsky_attitude_at_quiet(const struct savitsky_hull *h, const struct savitsky_flow *f,
-    double trim_rad, double lambda, struct savitsky_attitude *out)
+savitsky_attitude_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda, struct savitsky_attitude *out)
 {
-	return attitude(h, f, trim_rad, lambda, 0, out);
+	return attitude(h, f, t, lambda, 0, out);
 }
 
 int
 savitsky_lambda_for_load(const struct savitsky_hull *h, const struct savitsky_flow *f,
     double trim_rad, double load_n, double *lambda)
 {
+	struct savitsky_trim t;
+
+	if (savitsky_trim_prepare(h, trim_rad, &t) < 0)
+		return HYDRO_EINVAL;
+	return savitsky_lambda_for_load_at_trim(h, f, &t, load_n, lambda);
+}
+
+int
+savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double load_n, double *lambda)
+{
 	double cv, clb, cl0;
 
-	if (!flow_ok(h, f) || !(trim_rad > 0 && trim_rad < 30 * DEG) || !isfinite(load_n) ||
-	    lambda == NULL)
+	if (!flow_ok(h, f) || t == NULL || !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
+	    !isfinite(load_n) || lambda == NULL)
 		return HYDRO_EINVAL;
 	cv = f->speed_mps / sqrt(f->g_mps2 * h->beam_m);
 	clb = load_n / (0.5 * f->density_kgpm3 * f->speed_mps * f->speed_mps * h->beam_m *
 	    h->beam_m);
 	cl0 = cl0_of(clb, 0.0065 * h->deadrise_rad / DEG);
-	*lambda = lambda_of(cl0, trim_rad / DEG, cv);
+	*lambda = lambda_of(cl0, t->td11, cv);
 	return HYDRO_OK;
 }
 
@@ -254,24 +310,25 @@ void
 savitsky_balance_at(const struct savitsky_hull *h, const struct savitsky_attitude *a,
     double load_n, double dx_n, double m_up_nm, struct savitsky_balance *out)
 {
-	double tau = a->trim_rad, eps, fo, arm_a, c, ce, df = a->friction_n;
+	struct savitsky_trim t;
 
-	if (h->simple) {
-		eps = 0;
-		fo = 0;
-		arm_a = 0;
-	} else {
-		eps = h->thrust_angle_rad;
-		fo = h->thrust_offset_m;
-		arm_a = h->vcg_m - 0.25 * h->beam_m * tan(h->deadrise_rad);
-	}
+	trim_terms(h, a->trim_rad, &t);
+	savitsky_balance_at_trim(h, &t, a, load_n, dx_n, m_up_nm, out);
+}
+
+void
+savitsky_balance_at_trim(const struct savitsky_hull *h, const struct savitsky_trim *t,
+    const struct savitsky_attitude *a, double load_n, double dx_n, double m_up_nm,
+    struct savitsky_balance *out)
+{
+	double fo = h->simple ? 0 : h->thrust_offset_m, c, ce = t->cos_eps, df = a->friction_n;
+
 	c = h->lcg_m - a->lp_m;
-	ce = cos(eps);
 	/* Surge and heave solved exactly for T and N (determinant cos eps). */
-	out->thrust_n = (df + dx_n * cos(tau) + load_n * sin(tau)) / ce;
-	out->normal_n = (load_n * cos(tau + eps) - df * sin(eps) - dx_n * sin(tau + eps)) / ce;
-	out->moment_nm = -out->normal_n * c - df * arm_a + out->thrust_n * fo + m_up_nm;
-	out->drag_n = load_n * tan(tau) + df / cos(tau);
+	out->thrust_n = (df + dx_n * t->cos_t + load_n * t->sin_t) / ce;
+	out->normal_n = (load_n * t->cos_te - df * t->sin_eps - dx_n * t->sin_te) / ce;
+	out->moment_nm = -out->normal_n * c - df * t->arm_a_m + out->thrust_n * fo + m_up_nm;
+	out->drag_n = load_n * t->tan_t + df / t->cos_t;
 }
 
 struct solve_ctx {

@@ -374,6 +374,57 @@ test_savitsky_low_load_continuity(void **state)
 	assert_rel(a1.lift_n, 40000, 1e-9, "load inverse");
 }
 
+/*
+ * The prepared-trim entry points (what the AAMV solver calls) give the
+ * very bits of the plain ones, and the load inverse is exact to near
+ * rounding over the whole range the solver visits: trims 0.2-25 deg,
+ * loads from 1e-4 W to 2 W, speeds 3-60 m/s, both sides of the deadrise
+ * extension's joint.  Newton in lambda_of / cl0_of stops once a step is
+ * below 1e-8 (quadratic convergence leaves ~1e-16); the check is 1e-12,
+ * far above that and far below any tolerance of the solver (1e-5 W).
+ */
+static void
+test_savitsky_prepared_trim(void **state)
+{
+	struct savitsky_hull h = { 2.4, 18 * DEG, 3.7, 0.8, 2 * DEG, -0.75, 0 };
+	struct savitsky_flow f = { 20, 1025, 1.19e-6, 9.81, FRICTION_ITTC57, 0 };
+	static const double trims_deg[] = { 0.2, 0.7, 2, 5.4, 11, 25 };
+	static const double speeds[] = { 3, 12, 35, 60 };
+	static const double loads[] = { 1e-4, 1e-2, 0.1, 0.5, 1, 2 };
+	struct savitsky_trim t;
+	struct savitsky_attitude a, b;
+	struct savitsky_balance ba, bb;
+	double w = 6600 * 9.81, l1, l2;
+	int i, j, k;
+
+	(void)state;
+	assert_int_equal(savitsky_trim_prepare(&h, 0, &t), HYDRO_EINVAL);
+	assert_int_equal(savitsky_trim_prepare(&h, 30 * DEG, &t), HYDRO_EINVAL);
+	for (i = 0; i < (int)(sizeof trims_deg / sizeof trims_deg[0]); i++) {
+		assert_int_equal(savitsky_trim_prepare(&h, trims_deg[i] * DEG, &t), HYDRO_OK);
+		for (j = 0; j < (int)(sizeof speeds / sizeof speeds[0]); j++) {
+			f.speed_mps = speeds[j];
+			for (k = 0; k < (int)(sizeof loads / sizeof loads[0]); k++) {
+				assert_int_equal(savitsky_lambda_for_load(&h, &f, t.trim_rad,
+				    loads[k] * w, &l1), HYDRO_OK);
+				assert_int_equal(savitsky_lambda_for_load_at_trim(&h, &f, &t,
+				    loads[k] * w, &l2), HYDRO_OK);
+				assert_true(l1 == l2);
+				assert_true(savitsky_attitude_at(&h, &f, t.trim_rad, l1, &a) >= 0);
+				assert_true(savitsky_attitude_at_trim(&h, &f, &t, l1, &b) >= 0);
+				assert_rel(a.lift_n, loads[k] * w, 1e-12, "load inverse");
+				assert_true(a.lift_n == b.lift_n && a.lp_m == b.lp_m &&
+				    a.friction_n == b.friction_n && a.keel_depth_m == b.keel_depth_m &&
+				    a.keel_wet_m == b.keel_wet_m && a.status == b.status);
+				savitsky_balance_at(&h, &a, loads[k] * w, 1234, 5678, &ba);
+				savitsky_balance_at_trim(&h, &t, &b, loads[k] * w, 1234, 5678, &bb);
+				assert_true(ba.moment_nm == bb.moment_nm && ba.normal_n == bb.normal_n &&
+				    ba.thrust_n == bb.thrust_n && ba.drag_n == bb.drag_n);
+			}
+		}
+	}
+}
+
 static void
 test_spray_guards(void **state)
 {
@@ -446,6 +497,7 @@ main(void)
 		cmocka_unit_test(test_prototype_hull_14),
 		cmocka_unit_test(test_savitsky_ranges),
 		cmocka_unit_test(test_savitsky_low_load_continuity),
+		cmocka_unit_test(test_savitsky_prepared_trim),
 		cmocka_unit_test(test_spray_guards),
 		cmocka_unit_test(test_scaling),
 	};
