@@ -46,6 +46,19 @@ struct aero_wing_result {
 	double alpha_rad;			/* effective angle of attack */
 	double cl, cd, cdi, sigma;
 	int in_ground_effect;
+	/*
+	 * Its lift falls as the wing nears the water: within a chord of the
+	 * water, the channel's suction under a gap that narrows forward
+	 * (wing_coeffs .converging) outweighs its pressure (dcl_dh > 0), or it
+	 * is in the water (clamped) with such a gap.  The vehicle equilibrium
+	 * then cannot take the wetted length that balances heave to be unique
+	 * (equilibrium.c).
+	 */
+	int suction;
+	double dlift_dh_npm;			/* d lift / d height of the trailing edge */
+	int clamped;				/* in the water: gap raised to its floor */
+	int converging;				/* its gap narrows forward (wing_coeffs) */
+	double gap_min_m;			/* least gap under it */
 	int status;
 	unsigned range;				/* AERO_RANGE_* bits when status says so */
 };
@@ -57,6 +70,21 @@ struct aero_forces {
 	double hull_drag_n;	/* the eq. 17 part of drag_n, acts through the CG */
 	int nwings;
 	struct aero_wing_result wing[AERO_MAX_WINGS];
+	int suction;		/* any wing's .suction */
+	/*
+	 * How fast the lift of the wings in suction changes as the keel sinks
+	 * (N per m of keel depth; < 0: it falls), the sum of -dlift_dh_npm over
+	 * them (-infinity when one of them is in the water, clamped): what can
+	 * make heave have several roots (equilibrium.c).
+	 */
+	double suction_dlift_ddepth_npm;
+	/*
+	 * The least gap (m) under a wing whose gap narrows forward and that is
+	 * not yet in the water: its suction grows without bound as that gap
+	 * closes, so a scan in keel depth must step finely there.  INFINITY
+	 * when there is none.
+	 */
+	double converging_gap_m;
 	int status;		/* worst of the wings' */
 };
 
@@ -153,6 +181,8 @@ void aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f,
  * 1.225 kg/m^3 and 1.46e-5 m^2/s: ISA sea level, 15 C). */
 void aero_vehicle_air(const struct aero_vehicle *v, double *rho_kgpm3, double *nu_m2ps);
 int aero_vehicle_nwings(const struct aero_vehicle *v);
+/* The least chord of the wings (m; 0 without wings). */
+double aero_vehicle_least_chord(const struct aero_vehicle *v);
 /* Name of wing i (0-based) as in [wing NAME]; NULL when out of range. */
 const char *aero_vehicle_wing_name(const struct aero_vehicle *v, int i);
 /* Parse "amiri2014" / "consistent"; 0 or -1. */

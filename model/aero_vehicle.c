@@ -138,6 +138,18 @@ aero_vehicle_air(const struct aero_vehicle *v, double *rho, double *nu)
 		*nu = v->nu_air_m2ps;
 }
 
+double
+aero_vehicle_least_chord(const struct aero_vehicle *v)
+{
+	double c = 0;
+	int i;
+
+	for (i = 0; v != NULL && i < v->nwings; i++)
+		if (i == 0 || v->wing[i].chord_m < c)
+			c = v->wing[i].chord_m;
+	return c;
+}
+
 int
 aero_vehicle_nwings(const struct aero_vehicle *v)
 {
@@ -534,6 +546,17 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double q, doubl
 	r->cdi = c.cdi;
 	r->sigma = c.sigma;
 	r->in_ground_effect = r->height_te_m < w->span_m;
+	/*
+	 * Its lift falls as it nears the water (the channel's suction
+	 * outweighs its pressure), or it is in the water with a gap that
+	 * narrows forward (so it fell on the way there).
+	 */
+	r->suction = c.h_over_c < GROUNDEFFECT_SUCTION_HBAR &&
+	    (c.dcl_dh > 0 || (c.clamped && c.converging));
+	r->dlift_dh_npm = q * w->area_m2 * c.dcl_dh / w->chord_m * ce;
+	r->clamped = c.clamped;
+	r->converging = c.converging;
+	r->gap_min_m = c.hmin_over_c * w->chord_m;
 	r->status = c.status;
 	r->range = c.range;
 	return rc;
@@ -559,6 +582,7 @@ aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
 	memset(&f, 0, sizeof f);
 	f.nwings = v->nwings;
 	f.status = AERO_OK;
+	f.converging_gap_m = INFINITY;
 	q = 0.5 * rho * s->speed_mps * s->speed_mps;
 	f.hull_drag_n = q * v->hull.frontal_area_m2 * v->hull_cd;
 	if (s->speed_mps == 0.0) {
@@ -597,6 +621,17 @@ aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
 		f.lift_n += r->lift_n;
 		f.drag_n += r->drag_n;
 		f.moment_nm += r->moment_nm;
+		if (r->converging && !r->clamped && r->gap_min_m < f.converging_gap_m)
+			f.converging_gap_m = r->gap_min_m;
+		if (r->suction) {
+			/*
+			 * Held at the gap floor (in the water) its lift no longer
+			 * changes, but it fell on the way there as steeply as the
+			 * suction made it: no slope bounds that, so -infinity.
+			 */
+			f.suction = 1;
+			f.suction_dlift_ddepth_npm -= r->clamped ? INFINITY : r->dlift_dh_npm;
+		}
 		if (r->status == AERO_OUT_OF_RANGE)
 			f.status = AERO_OUT_OF_RANGE;
 	}

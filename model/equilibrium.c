@@ -22,6 +22,16 @@
  * bracketed by a scan up from TAU_LO (never a secant from tau = 0, which
  * fails for heavy slow cases).
  *
+ * Heave has one root in lambda unless a wing loses lift as it nears the
+ * water (suction under a gap that narrows forward, aero.h); then the
+ * least root is taken, by a scan up from lambda = 0 (solve_lambda_lowest),
+ * and a change of sign of M that is a jump (the heave root switching
+ * between wetted lengths from one trim to the next) is not taken for an
+ * equilibrium: the scan goes on above it.  Before, such layouts got a
+ * root that depended on where the solve started, and a "trim" where the
+ * residual jumped by 90 kN m.  equilibrium_at_trim gives M and the state
+ * at one trim, the reference the tests hold the solver to.
+ *
  * Cost: nearly all of it is the wings (aero_vehicle_forces, a channel-flow
  * sum over each wing's panels), one call per inner iteration.  So the
  * inner solve starts from the wings' lift on the line through the last
@@ -51,7 +61,8 @@
 #define TAU_HI (20.0 * DEG)
 #define LAMBDA_CAP 200.0
 #define SCAN_STEPS 24		/* trim grid of the scan for the lowest stable root */
-#define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
+#define EQ_MEMO 4
+#define JUMP_WIDEN 10.0		/* the jump test's wider bracket, in final widths */		/* evaluations kept: Brent's bracket ends and root are among them */
 
 struct eq_ctx {
 	const struct vehicle_scale *sc;
@@ -79,6 +90,10 @@ struct eq_ctx {
 	int quick_next;
 	double quick_est;		/* the last quick look's residual estimate */
 	gsl_root_fsolver *inner;
+	int heave_unsure;		/* this heave solve saw a wing whose suction could
+					   make its residual non-monotone */
+	double least_chord_m;		/* of the vehicle's wings: the lowest-root scan's step */
+	int branches;			/* some heave solve of this speed was unsure */
 	int bad;
 	int iterations;
 	/* the last evaluation */
@@ -133,7 +148,90 @@ heave_residual(double lambda, void *p)
 		cx->bad = 1;
 		return 0;
 	}
+	/*
+	 * A wing in suction loses lift as the keel sinks; heave can then have
+	 * several roots only if it loses it faster than the bottom gains it.
+	 * Its loss is largest where it is nearest the water (deepest keel),
+	 * the keel sinks at most 2 b sin(tau) per unit lambda (dry chines).
+	 */
+	if (cx->af.suction && -cx->af.suction_dlift_ddepth_npm * 2.0 * cx->h.beam_m *
+	    cx->trim.sin_t >= savitsky_lift_slope_floor(&cx->h, &cx->f, &cx->trim, lambda))
+		cx->heave_unsure = cx->branches = 1;
 	return cx->att.lift_n + cx->af.lift_n - cx->weight_n;
+}
+
+/* Brent on a bracket [lo, hi] of the heave residual (g(lo) < 0 <= g(hi)); cx at the root. */
+static int
+heave_brent(struct eq_ctx *cx, double lo, double hi)
+{
+	gsl_function fn = { heave_residual, cx };
+	double lambda;
+	int it, gs = GSL_CONTINUE;
+
+	if (gsl_root_fsolver_set(cx->inner, &fn, lo, hi) != GSL_SUCCESS || cx->bad)
+		return -1;
+	for (it = 0; it < 100 && gs == GSL_CONTINUE; it++) {
+		if (gsl_root_fsolver_iterate(cx->inner) != GSL_SUCCESS || cx->bad)
+			return -1;
+		gs = gsl_root_test_interval(gsl_root_fsolver_x_lower(cx->inner),
+		    gsl_root_fsolver_x_upper(cx->inner), 1e-10, 1e-10);
+	}
+	lambda = gsl_root_fsolver_root(cx->inner);
+	heave_residual(lambda, cx);
+	return cx->bad ? -1 : 0;
+}
+
+/*
+ * The wetted length that balances heave when a wing in suction may make
+ * the heave residual g(lambda) non-monotone.  The hull's lift grows with
+ * lambda, and so does the wings' unless one is in suction (aero.h: its
+ * lift may fall as the keel sinks and brings it nearer the water); only
+ * then can g have several roots.  It did in random layouts with a tail at
+ * a negative angle near the water (two wetted lengths balancing heave at
+ * one trim, 0.53 and 1.17, the wings' lift +18 and -12 kN), and which
+ * root a solve found depended on where it started, so the pitch residual
+ * jumped between them from one trim to the next and Brent converged on
+ * the jump.  The answer is defined so that it does not depend on the
+ * start: g stepped up from lambda = 0, the root in the first step whose
+ * end has g >= 0 (the least root the steps resolve: the state a craft
+ * rising out of the water meets first, heave-stable there).  The steps
+ * depend only on the states they reach, so any start gives the same
+ * answer: at most LOWEST_DEPTH_STEP of the vehicle's least chord in keel
+ * depth (at most 2 b sin(tau) per unit lambda, dry chines), since suction
+ * grows over a fraction of a chord of height, and at most LOWEST_GAP_STEP
+ * of the least gap still open under a wing whose gap narrows forward:
+ * suction there grows without bound as the gap closes, and the window
+ * where the hull has balanced heave before a wing's lift collapses can
+ * be short (in a random layout, a model-scale tail closing on the water).
+ * A root pair closer together than a step is not resolved.  One wing call
+ * a step: only such layouts pay.
+ */
+#define LOWEST_DEPTH_STEP 0.05
+#define LOWEST_GAP_STEP 0.25
+#define LOWEST_MAX_STEPS 4000
+
+static int
+solve_lambda_lowest(struct eq_ctx *cx)
+{
+	double lo = 0, l, dl_max, step, per;
+	int k;
+
+	per = 2.0 * cx->h.beam_m * cx->trim.sin_t;
+	dl_max = LOWEST_DEPTH_STEP * cx->least_chord_m / per;
+	if (!(dl_max > 0) || !isfinite(dl_max))
+		return -1;
+	if (heave_residual(0, cx) >= 0 || cx->bad)
+		return cx->bad ? -1 : 0;	/* the wings carry it: airborne at this trim */
+	for (k = 1; k <= LOWEST_MAX_STEPS; k++) {
+		step = LOWEST_GAP_STEP * cx->af.converging_gap_m / per;
+		if (!(step < dl_max))
+			step = dl_max;
+		l = lo + step;
+		if (heave_residual(l, cx) >= 0 || cx->bad)
+			return cx->bad ? -1 : heave_brent(cx, lo, l);
+		lo = l;
+	}
+	return -1;
 }
 
 /*
@@ -143,9 +241,7 @@ heave_residual(double lambda, void *p)
 static int
 solve_lambda_bracketed(struct eq_ctx *cx)
 {
-	gsl_function fn = { heave_residual, cx };
-	double ghi, lambda, hi;
-	int it, gs = GSL_CONTINUE;
+	double ghi, hi;
 
 	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &hi) < 0)
 		return -1;
@@ -156,17 +252,9 @@ solve_lambda_bracketed(struct eq_ctx *cx)
 		hi *= 2;
 	if (cx->bad || ghi < 0)
 		return -1;
-	if (gsl_root_fsolver_set(cx->inner, &fn, 0, hi) != GSL_SUCCESS)
+	if (heave_brent(cx, 0, hi) != 0)
 		return -1;
-	for (it = 0; it < 100 && gs == GSL_CONTINUE; it++) {
-		if (gsl_root_fsolver_iterate(cx->inner) != GSL_SUCCESS)
-			return -1;
-		gs = gsl_root_test_interval(gsl_root_fsolver_x_lower(cx->inner),
-		    gsl_root_fsolver_x_upper(cx->inner), 1e-10, 1e-10);
-	}
-	lambda = gsl_root_fsolver_root(cx->inner);
-	heave_residual(lambda, cx);
-	return cx->bad ? -1 : 0;
+	return cx->heave_unsure ? solve_lambda_lowest(cx) : 0;
 }
 
 /* The pitch residual at the attitude and wing forces in cx (any lambda). */
@@ -300,6 +388,7 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 	int i;
 
 	cx->tau = tau;
+	cx->heave_unsure = 0;
 	if (cx->trim.trim_rad != tau && savitsky_trim_prepare(&cx->h, tau, &cx->trim) < 0)
 		return -1;
 	if (cx->nwings == 0) {
@@ -336,7 +425,7 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim,
 	    cx->weight_n - cx->af.lift_n, &l1) < 0 || !(l1 > 0))
 		return solve_lambda_bracketed(cx);
-	if (quick_sign != NULL && quick_look(cx, tau, l1, quick_sign)) {
+	if (quick_sign != NULL && !cx->heave_unsure && quick_look(cx, tau, l1, quick_sign)) {
 		struct eq_quick *q = &cx->quick[cx->quick_next];
 
 		q->tau = tau;
@@ -366,6 +455,8 @@ secant:
 	}
 	return solve_lambda_bracketed(cx);
 done:
+	if (cx->heave_unsure && solve_lambda_lowest(cx) != 0)
+		return -1;
 	remember(cx, tau);
 	return 0;
 }
@@ -501,6 +592,95 @@ pitch_scan(struct eq_ctx *cx, double tau)
  * the context bad and returns 0, and the caller checks.
  */
 
+/* Set up cx for one speed (cx->inner allocated: free it).  0, or -1. */
+static int
+ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale *sc,
+    double speed_mps, double density_kgpm3, double viscosity_m2ps)
+{
+	memset(cx, 0, sizeof(*cx));
+	cx->sc = sc;
+	cx->h.beam_m = sc->hull.beam_m;
+	cx->h.deadrise_rad = sc->hull.deadrise_rad;
+	cx->h.lcg_m = sc->hull.lcg_m;
+	cx->h.vcg_m = sc->hull.vcg_m;
+	cx->h.thrust_angle_rad = sc->hull.thrust_angle_rad;
+	cx->h.thrust_offset_m = sc->hull.thrust_offset_m;
+	cx->f.speed_mps = speed_mps;
+	cx->f.density_kgpm3 = density_kgpm3;
+	cx->f.viscosity_m2ps = viscosity_m2ps;
+	cx->f.g_mps2 = v->g_mps2;
+	cx->f.line = v->line;
+	cx->f.dcf = sc->dcf;
+	cx->weight_n = sc->hull.mass_kg * v->g_mps2;
+	cx->nwings = v->nwings;
+	cx->least_chord_m = aero_vehicle_least_chord(sc->aero);
+	cx->inner = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+	return cx->inner != NULL ? 0 : -1;
+}
+
+/*
+ * The answer from the state in cx (an evaluation in full at the answer's
+ * trim): attitude with its note, the wings' range note.
+ */
+static int
+ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
+{
+	struct equilibrium_result r;
+
+	if (cx->att.status == HYDRO_OUT_OF_RANGE &&
+	    savitsky_attitude_at(&cx->h, &cx->f, cx->att.trim_rad, cx->att.lambda, &cx->att) < 0)
+		return HYDRO_EINVAL;
+	memset(&r, 0, sizeof(r));
+	r.att = cx->att;
+	r.bal = cx->bal;
+	r.aero = cx->af;
+	r.load_n = cx->load_n;
+	r.spray_n = cx->spray_n;
+	r.airborne = cx->att.lambda <= 0;
+	r.iterations = cx->iterations;
+	r.status = cx->att.status;
+	snprintf(r.note, sizeof(r.note), "%s", cx->att.note);
+	if (cx->af.status == AERO_OUT_OF_RANGE) {
+		char an[sizeof(r.note)];
+		size_t n = strlen(r.note);
+
+		aero_forces_note(cx->sc->aero, &cx->af, an, sizeof(an));
+		snprintf(r.note + n, sizeof(r.note) - n, "%s%s", n ? ", " : "", an);
+		r.status = HYDRO_OUT_OF_RANGE;
+	}
+	*out = r;
+	return r.status;
+}
+
+double
+equilibrium_scan_trim(int i)
+{
+	if (i <= 0)
+		return exp(log(TAU_LO));
+	if (i > SCAN_STEPS)
+		i = SCAN_STEPS;
+	return exp(log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS));
+}
+
+int
+equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc, double speed_mps,
+    double density_kgpm3, double viscosity_m2ps, double trim_rad, struct equilibrium_result *out)
+{
+	struct eq_ctx cx;
+	int st = HYDRO_EINVAL;
+
+	if (v == NULL || sc == NULL || out == NULL || !(trim_rad > 0 && trim_rad < 30 * DEG) ||
+	    !(speed_mps > 0) || !isfinite(speed_mps))
+		return HYDRO_EINVAL;
+	if (ctx_init(&cx, v, sc, speed_mps, density_kgpm3, viscosity_m2ps) == 0) {
+		pitch_eval(trim_rad, &cx);
+		if (!cx.bad)
+			st = ctx_result(&cx, out);
+	}
+	gsl_root_fsolver_free(cx.inner);
+	return st;
+}
+
 int
 equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps, double tol_trim_rad,
@@ -509,32 +689,13 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 	struct eq_ctx cx;
 	gsl_function fn;
 	gsl_root_fsolver *outer = NULL;
-	struct equilibrium_result r;
 	double tau = 0;
 	int st = HYDRO_EINVAL, gs = GSL_CONTINUE, it = 0;
 
-	memset(&cx, 0, sizeof(cx));
-	cx.sc = sc;
-	cx.h.beam_m = sc->hull.beam_m;
-	cx.h.deadrise_rad = sc->hull.deadrise_rad;
-	cx.h.lcg_m = sc->hull.lcg_m;
-	cx.h.vcg_m = sc->hull.vcg_m;
-	cx.h.thrust_angle_rad = sc->hull.thrust_angle_rad;
-	cx.h.thrust_offset_m = sc->hull.thrust_offset_m;
-	cx.f.speed_mps = speed_mps;
-	cx.f.density_kgpm3 = density_kgpm3;
-	cx.f.viscosity_m2ps = viscosity_m2ps;
-	cx.f.g_mps2 = v->g_mps2;
-	cx.f.line = v->line;
-	cx.f.dcf = sc->dcf;
-	cx.weight_n = sc->hull.mass_kg * v->g_mps2;
-	cx.nwings = v->nwings;
 	fn.function = pitch_residual_log;
 	fn.params = &cx;
-
-	cx.inner = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
 	outer = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-	if (cx.inner == NULL || outer == NULL)
+	if (ctx_init(&cx, v, sc, speed_mps, density_kgpm3, viscosity_m2ps) != 0 || outer == NULL)
 		goto out;
 	/*
 	 * The trim is the lowest stable root: scanning up from TAU_LO in
@@ -563,7 +724,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		 * the one the plain scan finds.
 		 */
 		for (pass = 0; pass < 2 && !found; pass++) {
-			double u0 = log(TAU_LO), u1 = u0, t0 = exp(u0), t1 = t0, r0, r1 = 0, xl, xu;
+			double u0 = log(TAU_LO), u1 = u0, t0 = equilibrium_scan_trim(0), t1 = t0, r0, r1 = 0;
+			double xl, xu;
 
 			/*
 			 * A wrong quick sign anywhere else makes a change of sign next
@@ -580,55 +742,104 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				r0 = pitch_residual(t0, &cx);
 			if (cx.bad)
 				goto out;
-			for (i = 1; i <= SCAN_STEPS; i++) {
-				u1 = log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS);
-				t1 = exp(u1);
-				r1 = pass == 0 ? pitch_scan(&cx, t1) : pitch_residual(t1, &cx);
+			i = 0;
+			for (;;) {
+				/* the next change from bow-up to bow-down */
+				for (i = i + 1; i <= SCAN_STEPS; i++) {
+					u1 = log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS);
+					t1 = equilibrium_scan_trim(i);
+					r1 = pass == 0 ? pitch_scan(&cx, t1) : pitch_residual(t1, &cx);
+					if (cx.bad)
+						goto out;
+					if (r0 > 0 && r1 <= 0)
+						break;
+					u0 = u1;
+					t0 = t1;
+					r0 = r1;
+				}
+				if (i > SCAN_STEPS)
+					break;		/* no (further) change of sign */
+				/*
+				 * set() evaluates both ends again and calls GSL's error
+				 * handler (abort by default) if they do not straddle
+				 * zero.  Handing it u0, u1 (not log(t0), log(t1): exp and
+				 * log do not round-trip exactly) makes those the memo's
+				 * values; the check makes sure of it, so a bracket GSL
+				 * would refuse sends the scan to pass 1 instead.
+				 */
+				xl = pitch_residual_log(u0, &cx);
+				xu = pitch_residual_log(u1, &cx);
 				if (cx.bad)
 					goto out;
-				if (r0 > 0 && r1 <= 0)
+				if (!(xl > 0 && xu <= 0))
 					break;
+				if (gsl_root_fsolver_set(outer, &fn, u0, u1) != GSL_SUCCESS || cx.bad)
+					goto out;
+				gs = GSL_CONTINUE;
+				it = 0;
+				while (gs == GSL_CONTINUE && it < max_iter) {
+					it++;
+					if (gsl_root_fsolver_iterate(outer) != GSL_SUCCESS || cx.bad)
+						goto out;
+					tau = exp(gsl_root_fsolver_root(outer));
+					gs = exp(gsl_root_fsolver_x_upper(outer)) -
+					    exp(gsl_root_fsolver_x_lower(outer)) < tol_trim_rad ?
+					    GSL_SUCCESS : GSL_CONTINUE;
+				}
+				if (gs != GSL_SUCCESS)
+					goto out;
+				/* full values at the final bracket's ends (mostly in the memo) */
+				xl = pitch_residual(exp(gsl_root_fsolver_x_lower(outer)), &cx);
+				xu = pitch_residual(exp(gsl_root_fsolver_x_upper(outer)), &cx);
+				if (cx.bad)
+					goto out;
+				/*
+				 * An iterate that hits the root exactly collapses GSL's
+				 * bracket onto it, both ends 0: a root too (at model
+				 * scale, residuals of a few N m, Brent's superlinear
+				 * steps do get there; taking that as a wrong sign lost
+				 * the point).
+				 */
+				if (!(xl >= 0 && xu <= 0))
+					break;		/* a quick sign was wrong: pass 1 */
+				/*
+				 * A root, or a jump?  Where the heave balance switches
+				 * between two wetted lengths (solve_lambda_lowest: only
+				 * with a wing in suction) the residual jumps, and Brent
+				 * ends on the jump.  Across a root the residual's change
+				 * shrinks with the bracket; across a jump it does not.
+				 * So with branches about, the change across the final
+				 * bracket (width w) is set against the change across
+				 * JUMP_WIDEN w on either side: about 1 / (2 JUMP_WIDEN + 1)
+				 * of it at a root, nearly all of it at a jump.  A jump
+				 * from bow-up to bow-down balances nothing: the scan goes
+				 * on above it.  (The one other step of the residual, where
+				 * the hull leaves the water and the thrust's balance
+				 * changes form, is kept as ever: the hull just touching
+				 * takes the difference.  cx holds the bracket's bow-down
+				 * end, evaluated last.)
+				 */
+				if (!cx.branches || cx.att.lambda <= 0) {
+					found = 1;
+					break;
+				}
+				{
+					double a = exp(gsl_root_fsolver_x_lower(outer));
+					double b = exp(gsl_root_fsolver_x_upper(outer)), w = b - a, ma, mb;
+
+					ma = pitch_residual(a - JUMP_WIDEN * w, &cx);
+					mb = pitch_residual(b + JUMP_WIDEN * w, &cx);
+					if (cx.bad)
+						goto out;
+					if (xl - xu <= 0.5 * fabs(ma - mb)) {
+						found = 1;
+						break;
+					}
+				}
 				u0 = u1;
 				t0 = t1;
 				r0 = r1;
 			}
-			if (i > SCAN_STEPS)
-				continue;		/* no change of sign */
-			/*
-			 * set() evaluates both ends again and calls GSL's error
-			 * handler (abort by default) if they do not straddle zero.
-			 * Handing it u0, u1 (not log(t0), log(t1): exp and log do
-			 * not round-trip exactly) makes those the memo's values;
-			 * the check makes sure of it, so a bracket GSL would refuse
-			 * sends the scan to pass 1 instead.
-			 */
-			xl = pitch_residual_log(u0, &cx);
-			xu = pitch_residual_log(u1, &cx);
-			if (cx.bad)
-				goto out;
-			if (!(xl > 0 && xu <= 0))
-				continue;
-			if (gsl_root_fsolver_set(outer, &fn, u0, u1) != GSL_SUCCESS || cx.bad)
-				goto out;
-			gs = GSL_CONTINUE;
-			it = 0;
-			while (gs == GSL_CONTINUE && it < max_iter) {
-				it++;
-				if (gsl_root_fsolver_iterate(outer) != GSL_SUCCESS || cx.bad)
-					goto out;
-				tau = exp(gsl_root_fsolver_root(outer));
-				gs = exp(gsl_root_fsolver_x_upper(outer)) -
-				    exp(gsl_root_fsolver_x_lower(outer)) < tol_trim_rad ?
-				    GSL_SUCCESS : GSL_CONTINUE;
-			}
-			if (gs != GSL_SUCCESS)
-				goto out;
-			/* full values at the final bracket's ends (mostly in the memo) */
-			xl = pitch_residual(exp(gsl_root_fsolver_x_lower(outer)), &cx);
-			xu = pitch_residual(exp(gsl_root_fsolver_x_upper(outer)), &cx);
-			if (cx.bad)
-				goto out;
-			found = xl > 0 && xu <= 0;
 		}
 		if (!found)
 			goto out;
@@ -638,29 +849,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 	if (cx.bad)
 		goto out;
 	/* the answer's note (the solve formats none) */
-	if (cx.att.status == HYDRO_OUT_OF_RANGE &&
-	    savitsky_attitude_at(&cx.h, &cx.f, cx.att.trim_rad, cx.att.lambda, &cx.att) < 0)
-		goto out;
-	memset(&r, 0, sizeof(r));
-	r.att = cx.att;
-	r.bal = cx.bal;
-	r.aero = cx.af;
-	r.load_n = cx.load_n;
-	r.spray_n = cx.spray_n;
-	r.airborne = cx.att.lambda <= 0;
-	r.iterations = cx.iterations;
-	r.status = cx.att.status;
-	snprintf(r.note, sizeof(r.note), "%s", cx.att.note);
-	if (cx.af.status == AERO_OUT_OF_RANGE) {
-		char an[sizeof(r.note)];
-		size_t n = strlen(r.note);
-
-		aero_forces_note(sc->aero, &cx.af, an, sizeof(an));
-		snprintf(r.note + n, sizeof(r.note) - n, "%s%s", n ? ", " : "", an);
-		r.status = HYDRO_OUT_OF_RANGE;
-	}
-	*out = r;
-	st = r.status;
+	st = ctx_result(&cx, out);
 out:
 	gsl_root_fsolver_free(outer);
 	gsl_root_fsolver_free(cx.inner);

@@ -225,14 +225,15 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 	/* one spare slot each: the vector loops may read one past n */
 	double h[GROUNDEFFECT_MAX_PTS + 2], ih[GROUNDEFFECT_MAX_PTS + 2];
 	double rat[GROUNDEFFECT_MAX_PTS + 2];
-	double sn, cs, ic, hmin = INFINITY, h0, s_lift = 0.0, s_mom = 0.0;
+	double sn, cs, ic, hmin = INFINITY, h0, s_lift = 0.0, s_mom = 0.0, s_dl = 0.0, ih2;
 	double shift = 0.0;
 	int i, n, m, clamped = 0;
 
 	if (check_args(g, h_over_c, alpha_rad) != 0 || out == NULL)
 		return AERO_EINVAL;
 	if (h_over_c == INFINITY) {
-		out->cl = out->cm_qc = 0.0;
+		out->cl = out->cm_qc = out->dcl_dh = 0.0;
+		out->converging = 0;
 		out->h_over_c = out->hmin_over_c = INFINITY;
 		out->clamped = 0;
 		return AERO_OK;
@@ -250,6 +251,7 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 	for (i = 0; i < n; i++)
 		if (h[i] < hmin)
 			hmin = h[i];
+	out->converging = hmin < h[0];
 	if (hmin < GROUNDEFFECT_GAP_FLOOR) {
 		shift = GROUNDEFFECT_GAP_FLOOR - hmin;
 		for (i = 0; i < n; i++)
@@ -273,6 +275,7 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 		v2_store(rat + i, v2_set1(h0) * r);
 	}
 	rat[0] = 1.0;		/* h(0)/h(0), exactly */
+	ih2 = 2.0 * ih[0];
 	/*
 	 * Panel i: lift term dx h0^2 / (h_a h_b); moment term
 	 * dx ((x_a - 3/4) h0^2 / (h_a h_b) + dx K(r) h0^2 / h_a^2) with
@@ -306,6 +309,7 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 		}
 		s_lift += tl[0];
 		s_lift += tl[1];
+
 		s_mom += tm[0];
 		s_mom += tm[1];
 	}
@@ -316,7 +320,24 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 		s_mom += dx * ((g->xf[i] - 0.75) * rat[i] * rat[i + 1] +
 		    dx * panel_k(h[i], h[i + 1], ih[i], ih[i + 1]) * rat[i] * rat[i]);
 	}
+	/*
+	 * The height derivative, where it is wanted: only a gap that narrows
+	 * forward can make the lift fall as the wing nears the water.
+	 */
+	if (out->converging && !clamped && h_over_c < GROUNDEFFECT_SUCTION_HBAR) {
+		for (i = 0; i + 1 < m; i += 2) {
+			v2d dx = v2_load(g->xf + i + 1) - v2_load(g->xf + i);
+			v2d t = dx * v2_load(rat + i) * v2_load(rat + i + 1) *
+			    (v2_set1(ih2) - v2_load(ih + i) - v2_load(ih + i + 1));
+
+			s_dl += t[0];
+			s_dl += t[1];
+		}
+		for (; i < m; i++)
+			s_dl += (g->xf[i + 1] - g->xf[i]) * rat[i] * rat[i + 1] * (ih2 - ih[i] - ih[i + 1]);
+	}
 	out->cl = cs * (1.0 - s_lift);
+	out->dcl_dh = -cs * s_dl;
 	out->cm_qc = -0.25 - s_mom;
 	out->h_over_c = h_over_c + shift;
 	out->hmin_over_c = hmin;
@@ -406,6 +427,14 @@ groundeffect_channel_quad(const struct groundeffect_gap *g, double h_over_c,
 	if (gsl_integration_qagp(&f, pts, (size_t)g->n, epsabs, epsrel, QUAD_LIMIT, w->w,
 	    &mom, &err) != GSL_SUCCESS)
 		return AERO_EINVAL;
+	{
+		struct groundeffect_channel ex;
+
+		if (groundeffect_channel_eval(g, h_over_c, alpha_rad, &ex) == AERO_EINVAL)
+			return AERO_EINVAL;
+		out->dcl_dh = ex.dcl_dh;
+		out->converging = ex.converging;
+	}
 	out->cl = cos(alpha_rad) * lift;
 	out->cm_qc = mom;
 	out->h_over_c = q.hbar;

@@ -13,6 +13,12 @@
 #include "model/section.h"
 
 #define GROUNDEFFECT_MAX_PTS (2 * SECTION_MAX_PTS + 4)
+/*
+ * Within this clearance (chords) a gap that narrows forward can suck the
+ * section down hard enough to matter (the vehicle equilibrium's heave,
+ * aero.h suction); above it dcl_dh is not formed.
+ */
+#define GROUNDEFFECT_SUCTION_HBAR 1.0
 /* Least gap allowed under the lower surface, in chords (see _channel_eval). */
 #define GROUNDEFFECT_GAP_FLOOR 0.002
 
@@ -42,6 +48,8 @@ int groundeffect_gap_prepare(const struct section *s, int signed_depth,
 /* The channel-flow lift of one section at one height and angle. */
 struct groundeffect_channel {
 	double cl;		/* C'_L, seed eq. 9 */
+	double dcl_dh;		/* d C'_L / d h-bar at this angle, where converging */
+	int converging;		/* the gap narrows somewhere forward of the TE */
 	double cm_qc;		/* its moment about the quarter chord, nose-up + */
 	double h_over_c;	/* the trailing-edge clearance actually used */
 	double hmin_over_c;	/* least gap under the section */
@@ -63,6 +71,20 @@ struct groundeffect_channel {
  * wing touching the water), the section is evaluated raised until h_min
  * equals the floor, clamped = 1 and AERO_OUT_OF_RANGE returned: the values
  * stay finite and continuous for solvers that probe such states.
+ *
+ * converging is 1 when the gap narrows somewhere forward of the trailing
+ * edge (h(x) < h(0)): there the channel flow speeds up and sucks the
+ * section down.  Only then can the lift fall as the section nears the
+ * surface: with a gap that widens all the way forward each term of the
+ * sum below falls with height, so C'_L grows as the height falls.  Then,
+ * below GROUNDEFFECT_SUCTION_HBAR (and only then: elsewhere its sign is
+ * known, or the suction is weak, and nothing needs its size, so it is
+ * left 0) dcl_dh is the derivative of C'_L with the height at a fixed
+ * angle, the same sum in closed form (d/dh of h(0)^2 / (h_a h_b) is
+ * that term times 2/h(0) - 1/h_a - 1/h_b); 0 while clamped (the section
+ * is then held at the floor, its lift does not change with height).
+ * _quad takes both from _eval, _table_eval differentiates its
+ * interpolant.
  *
  * _eval sums the exact integral panel by panel (the gap is linear on each,
  * int dx/h^2 = dx / (h_a h_b)); the moment uses the closed form with a

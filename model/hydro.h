@@ -183,6 +183,18 @@ int savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct
     const struct savitsky_trim *t, double load_n, double *lambda);
 
 /*
+ * A floor of the bottom's lift slope dL/dlambda (N per unit lambda) over
+ * (0, lambda] at a prepared trim: dC_L0/dlambda = tau^1.1 (0.006
+ * lambda^-0.5 + 0.01375 lambda^1.5 / C_V^2) at its least on the interval
+ * (its minimum lies at lambda = 0.381 C_V), times the least slope of the
+ * deadrise correction, 0.3 (0.7 above c_t, 0.3 at the extension's foot).
+ * The lift grows with lambda at least this fast: what the AAMV equilibrium
+ * weighs a wing's suction against.
+ */
+double savitsky_lift_slope_floor(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda);
+
+/*
  * Forces of the general case at one attitude with extra loads: the
  * vertical load Delta the water carries, horizontal drag dx_n acting
  * through the CG (aerodynamic drags, spray) and a bow-up moment m_up_nm

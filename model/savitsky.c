@@ -306,6 +306,20 @@ savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct sav
 	return HYDRO_OK;
 }
 
+double
+savitsky_lift_slope_floor(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda)
+{
+	double cv2 = f->speed_mps * f->speed_mps / (f->g_mps2 * h->beam_m);
+	double lm = sqrt(0.003 * cv2 / 0.020625), l = lambda < lm ? lambda : lm;
+	double k = 0.0065 * h->deadrise_rad / DEG;
+
+	if (!(l > 0))
+		return INFINITY;	/* phi grows without bound as lambda -> 0 */
+	return (k > 0 ? 0.3 : 1.0) * 0.5 * f->density_kgpm3 * f->speed_mps * f->speed_mps *
+	    h->beam_m * h->beam_m * t->td11 * (0.006 / sqrt(l) + 0.01375 * l * sqrt(l) / cv2);
+}
+
 void
 savitsky_balance_at(const struct savitsky_hull *h, const struct savitsky_attitude *a,
     double load_n, double dx_n, double m_up_nm, struct savitsky_balance *out)

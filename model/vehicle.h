@@ -78,13 +78,30 @@ struct equilibrium_result {
  * bow-up to bow-down change, then GSL's Brent solver in that step (near
  * take-off there can be three roots; the lowest stable one is the branch
  * the accelerating craft follows).  For each trim the wetted length solves
- * heave with the wings' lift at the keel depth it implies (a bracketed
- * root, monotone in lambda).
+ * heave with the wings' lift at the keel depth it implies (monotone in
+ * lambda, one root, unless a wing in suction loses lift as the keel sinks:
+ * then the least root, and a bow-up to bow-down change that is a jump of
+ * the residual between two such roots is no equilibrium; equilibrium.c).
  * rho/nu are the water.  HYDRO_EINVAL: no equilibrium in the bracket.
  */
 int equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps, double tol_trim_rad,
     int max_iter, struct equilibrium_result *out);
+
+/*
+ * One trial trim in full: the wetted length that balances heave there,
+ * the forces, and the pitch residual (out->bal.moment_nm, bow-up +) that
+ * equilibrium_planing drives to zero; out->airborne when the wings alone
+ * carry the weight at that trim.  For plots of the residual over trim and
+ * for checking the solver against its definition.  0 < trim < 30 deg.
+ * Returns the status of the state, or HYDRO_EINVAL (out untouched).
+ */
+int equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc,
+    double speed_mps, double density_kgpm3, double viscosity_m2ps, double trim_rad,
+    struct equilibrium_result *out);
+
+/* Trim of point i (0..24) of the scan for the lowest stable root (rad). */
+double equilibrium_scan_trim(int i);
 
 /* The wings' and hull's air forces at an attitude (zero without wings). */
 int equilibrium_aero_at(const struct vehicle_scale *sc, double speed_mps, double trim_rad,

@@ -128,6 +128,7 @@ wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 	out->cl_inf = w->slope_per_rad * (in->alpha_eff_rad - w->props.alpha_l0_rad);
 	out->cl_channel = k * ch.cl;
 	out->cm_channel = k * ch.cm_qc;
+	out->dcl_dh = k * ch.dcl_dh;
 	cl = out->cl_inf + out->cl_channel;
 	out->cl = cl;
 	out->sigma = sigma;
@@ -138,6 +139,8 @@ wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 	out->cm = w->props.cm_ac + out->cm_channel;
 	out->h_over_c = ch.h_over_c;
 	out->clamped = ch.clamped;
+	out->hmin_over_c = ch.hmin_over_c;
+	out->converging = ch.converging;
 	out->status = status;
 	out->range = range;
 	return status;

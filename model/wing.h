@@ -78,9 +78,20 @@ struct wing_coeffs {
 	double cl_inf;		/* free-air part */
 	double cl_channel;	/* channel part as added to cl (F C'_L for consistent) */
 	double cm_channel;	/* its moment part, likewise */
+	double dcl_dh;		/* d cl / d h-bar (the channel part's) where converging, else 0 */
 	double sigma;		/* induced-drag ground factor used */
 	double h_over_c;	/* clearance used (raised when the gap closed) */
 	int clamped;
+	/*
+	 * 1 when the gap under the section narrows somewhere forward of the
+	 * trailing edge (the chord at a negative angle, or a lower surface
+	 * below the chord line): the channel flow speeds up there and sucks
+	 * the wing down, so its lift may fall as it nears the water.  With a
+	 * gap that widens all the way forward the channel lift can only grow
+	 * as the height falls.
+	 */
+	int converging;
+	double hmin_over_c;	/* least gap under the section (chords) */
 	int status;		/* AERO_OK or AERO_OUT_OF_RANGE */
 	unsigned range;		/* why: AERO_RANGE_* bits (aero.h) */
 };

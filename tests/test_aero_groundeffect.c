@@ -82,6 +82,22 @@ test_flat_plate_closed_form(void **state)
 		assert_double_equal(c.cl, exact, 1e-12);
 		assert_double_equal(cq.cl, exact, 1e-10);
 		assert_int_equal(c.clamped, 0);
+		/* the gap widens forward: not converging, derivative not formed */
+		assert_int_equal(c.converging, 0);
+		assert_true(c.dcl_dh == 0 && cq.dcl_dh == 0);
+		/*
+		 * nose down the gap narrows forward (the same closed form holds
+		 * while h + sin a > 0): the lift is negative and falls, in
+		 * magnitude grows, as the plate nears the surface; its height
+		 * derivative, d/dh of cos a sin a / (h + sin a), is positive
+		 */
+		a = -a * 0.5;
+		assert_int_equal(groundeffect_channel_eval(&g, 0.167, a, &c), AERO_OK);
+		assert_int_equal(c.converging, 1);
+		assert_double_equal(c.cl, cos(a) * sin(a) / (0.167 + sin(a)), 1e-12);
+		assert_double_equal(c.dcl_dh, -cos(a) * sin(a) / ((0.167 + sin(a)) * (0.167 + sin(a))),
+		    1e-11);
+		assert_true(c.dcl_dh > 0);
 	}
 	/* small alpha: both theories tend to alpha / h-bar (sec. 1) */
 	assert_int_equal(groundeffect_channel_eval(&g, 0.167, 0.001 * DEG, &c), AERO_OK);
@@ -315,6 +331,64 @@ test_table_matches_exact(void **state)
 	assert_int_equal(groundeffect_table_eval(&t, &g, NAN, 0.05, &a), AERO_EINVAL);
 }
 
+/*
+ * d C'_L / d h-bar of the panel sum against a central difference of the
+ * sum itself (step 1e-6 h-bar: truncation ~1e-12, rounding ~1e-10), for
+ * NACA 4412 and 0012 at angles from -6 to 10 deg and heights 0.03-0.9,
+ * where the gap narrows forward (converging); its sign says whether the
+ * lift grows (-) or falls (+, suction) as the wing nears the water, which
+ * the vehicle equilibrium relies on (aero.h, suction).  Where the gap
+ * widens all the way forward the lift must grow as it nears (the
+ * difference <= 0) and no derivative is formed.  The table's derivative
+ * (a difference of the interpolant within its cell) within 2 % or 1e-3.
+ * Clamped states report 0: the section is held at the floor there.
+ */
+static void
+test_height_derivative(void **state)
+{
+	static struct section s;
+	static struct groundeffect_gap g;
+	static struct groundeffect_table t;
+	static const double al_deg[] = { -6, -2, 0, 3, 10 }, hb[] = { 0.03, 0.1, 0.3, 0.9 };
+	struct groundeffect_channel c, cp, cm, ct;
+	int k, i, j, widening = 0, positive = 0;
+
+	(void)state;
+	for (k = 0; k < 2; k++) {
+		assert_int_equal(section_naca4(k ? "0012" : "4412", SECTION_NACA_PTS, &s, NULL), 0);
+		assert_int_equal(groundeffect_gap_prepare(&s, 1, &g), 0);
+		assert_int_equal(groundeffect_table_build(&g, &t), 0);
+		for (i = 0; i < 5; i++)
+			for (j = 0; j < 4; j++) {
+				double a = al_deg[i] * DEG, d = 1e-6, fd;
+
+				if (groundeffect_channel_eval(&g, hb[j], a, &c) != AERO_OK)
+					continue;	/* touching: clamped, derivative 0 (below) */
+				assert_int_equal(groundeffect_channel_eval(&g, hb[j] + d, a, &cp), AERO_OK);
+				assert_int_equal(groundeffect_channel_eval(&g, hb[j] - d, a, &cm), AERO_OK);
+				fd = (cp.cl - cm.cl) / (2 * d);
+				if (!c.converging) {
+					/* widening gap: lift grows as it nears, no derivative formed */
+					assert_true(fd < 1e-9 && c.dcl_dh == 0);
+					widening++;
+					continue;
+				}
+				assert_double_equal(c.dcl_dh, fd, 1e-7 + 1e-6 * fabs(fd));
+				positive += c.dcl_dh > 0;
+				assert_true(groundeffect_table_eval(&t, &g, hb[j], a, &ct) >= 0);
+				if (ct.converging)
+					assert_double_equal(ct.dcl_dh, c.dcl_dh, 1e-3 + 0.02 * fabs(c.dcl_dh));
+			}
+	}
+	assert_true(widening > 0 && positive > 0);
+	/* clamped: the gap closed at -6 deg and h-bar 0.01, derivative 0 */
+	assert_int_equal(groundeffect_channel_eval(&g, 0.01, -6 * DEG, &c), AERO_OUT_OF_RANGE);
+	assert_true(c.clamped && c.dcl_dh == 0);
+	/* beyond GROUNDEFFECT_SUCTION_HBAR the derivative is not formed */
+	assert_int_equal(groundeffect_channel_eval(&g, 1.5, -2 * DEG, &c), AERO_OK);
+	assert_true(c.converging && c.dcl_dh == 0);
+}
+
 /* The analytic gap under a parabolic camber plate y = 4 m x (1 - x) at
  * alpha 0 (signed depth: the surface is above the chord, the gap wider). */
 struct arc {
@@ -391,6 +465,7 @@ main(void)
 		cmocka_unit_test(test_side_edge_factor),
 		cmocka_unit_test(test_bad_inputs),
 		cmocka_unit_test(test_table_matches_exact),
+		cmocka_unit_test(test_height_derivative),
 		cmocka_unit_test(test_concave_lower_surface),
 	};
 

@@ -339,6 +339,56 @@ test_range_note(void **state)
 	aero_vehicle_free(v);
 }
 
+/*
+ * Suction: a wing whose gap narrows forward (the chord at a negative angle
+ * to the water) within a chord of the water loses lift as the keel sinks:
+ * it is flagged, and its lift falls (dlift/ddepth < 0: the sum the equilibrium weighs
+ * against the hull's lift slope), by a central difference of the forces
+ * themselves (1 mm of keel depth, 1 % of the value: the channel sum is
+ * smooth away from the gap floor).  At a positive angle no flag.  In the
+ * water (clamped) the slope is -infinity: the lift fell on the way there.
+ */
+static void
+test_suction_flag(void **state)
+{
+	struct util_err err;
+	static const struct kv one[] = {
+		{ "main", "span_m", "6" }, { "main", "chord_m", "1.5" },
+		{ "main", "airfoil", "naca0012" }, { "main", "incidence_deg", "-4" },
+		{ "main", "x_m", "0" }, { "main", "te_height_m", "0.4" },
+	};
+	struct aero_vehicle *v = build(one, UTIL_ARRAY_LEN(one), NULL, &err);
+	struct aero_state s = { .speed_mps = 30.0, .trim_rad = 1.0 * DEG, .keel_depth_m = 0.1 };
+	struct aero_forces f, fp, fm;
+	double fd;
+
+	(void)state;
+	assert_non_null(v);
+	assert_int_equal(aero_vehicle_least_chord(v), 1.5);
+	assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OK);
+	assert_true(f.suction && f.wing[0].suction && f.wing[0].alpha_rad < 0);
+	s.keel_depth_m = 0.101;
+	assert_int_equal(aero_vehicle_forces(v, &s, &fp), AERO_OK);
+	s.keel_depth_m = 0.099;
+	assert_int_equal(aero_vehicle_forces(v, &s, &fm), AERO_OK);
+	fd = (fp.lift_n - fm.lift_n) / 0.002;
+	assert_true(fd < 0);
+	assert_double_equal(f.suction_dlift_ddepth_npm, fd, 0.01 * fabs(fd));
+	/* nose up (8 deg to the water: the gap narrows only just ahead of the
+	 * trailing edge, where the lower surface falls at the section's half
+	 * trailing-edge angle), the lift grows as it nears the water */
+	s.keel_depth_m = 0.1;
+	s.trim_rad = 12 * DEG;
+	assert_true(aero_vehicle_forces(v, &s, &f) >= 0);
+	assert_true(!f.suction && f.suction_dlift_ddepth_npm == 0);
+	/* in the water at the negative angle: clamped, slope -infinity */
+	s.trim_rad = 1.0 * DEG;
+	s.keel_depth_m = 0.6;
+	assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OUT_OF_RANGE);
+	assert_true(f.wing[0].clamped && f.suction && f.suction_dlift_ddepth_npm == -INFINITY);
+	aero_vehicle_free(v);
+}
+
 static void
 test_bad_keys(void **state)
 {
@@ -478,6 +528,7 @@ main(void)
 		cmocka_unit_test(test_bad_state_untouched),
 		cmocka_unit_test(test_wing_touching_water),
 		cmocka_unit_test(test_range_note),
+		cmocka_unit_test(test_suction_flag),
 		cmocka_unit_test(test_bad_keys),
 		cmocka_unit_test(test_channel_table),
 		cmocka_unit_test(test_polar_key),

@@ -711,8 +711,9 @@ test_bracket_never_refused(void **state)
  * NaN with a note.  Every tenth layout also goes through the take-off
  * search at both scales.  Never a silent NaN, never an abort.
  */
+/* The overrides of one random layout (xorshift64 state *x): 12 entries. */
 static void
-test_random_layouts(void **state)
+random_layout(uint64_t *x, struct vehicle_override ov[12], char val[12][32])
 {
 	static const char *keys[] = { "wing.main.incidence_deg", "wing.main.x_m",
 	    "wing.main.te_height_m", "wing.tail.incidence_deg", "wing.tail.x_m",
@@ -720,6 +721,29 @@ test_random_layouts(void **state)
 	    "hull.frontal_area_m2" };
 	static const double lo[] = { 2, -4, 0.1, -10, 3, 0.3, -2.4, -3, 0.6, 3 };
 	static const double hi[] = { 16, 2, 1.5, 10, 9, 3, 0.6, 5, 1.2, 8 };
+	int i;
+
+	for (i = 0; i < 10; i++) {
+		*x ^= *x << 13, *x ^= *x >> 7, *x ^= *x << 17;
+		snprintf(val[i], 32, "%.6g",
+		    lo[i] + (hi[i] - lo[i]) * (double)(*x >> 11) / 9007199254740992.0);
+		ov[i].key = keys[i];
+		ov[i].value = val[i];
+	}
+	for (i = 10; i < 12; i++) {
+		*x ^= *x << 13, *x ^= *x >> 7, *x ^= *x << 17;
+		if (*x % 7 == 0)
+			snprintf(val[i], 32, "naca0012");
+		else
+			snprintf(val[i], 32, "naca%d412", (int)(*x % 7));
+		ov[i].key = i == 10 ? "wing.main.airfoil" : "wing.tail.airfoil";
+		ov[i].value = val[i];
+	}
+}
+
+static void
+test_random_layouts(void **state)
+{
 	struct vehicle_override ov[12];
 	char val[12][32];
 	uint64_t x = 0x9e3779b97f4a7c15u;
@@ -728,22 +752,7 @@ test_random_layouts(void **state)
 	for (n = 0; n < 150; n++) {
 		struct vehicle *v;
 
-		for (i = 0; i < 10; i++) {
-			x ^= x << 13, x ^= x >> 7, x ^= x << 17;	/* xorshift64 */
-			snprintf(val[i], sizeof(val[i]), "%.6g",
-			    lo[i] + (hi[i] - lo[i]) * (double)(x >> 11) / 9007199254740992.0);
-			ov[i].key = keys[i];
-			ov[i].value = val[i];
-		}
-		for (i = 10; i < 12; i++) {
-			x ^= x << 13, x ^= x >> 7, x ^= x << 17;
-			if (x % 7 == 0)
-				snprintf(val[i], sizeof(val[i]), "naca0012");
-			else
-				snprintf(val[i], sizeof(val[i]), "naca%d412", (int)(x % 7));
-			ov[i].key = i == 10 ? "wing.main.airfoil" : "wing.tail.airfoil";
-			ov[i].value = val[i];
-		}
+		random_layout(&x, ov, val);
 		v = load_default(ov, 12);
 		for (k = 0; k <= 13; k++) {
 			double fn = 2.5 + 0.5 * k;
@@ -806,6 +815,200 @@ test_random_layouts(void **state)
 	assert_int_equal(takeoffs, 30);
 }
 
+/*
+ * A Brent iterate that hits the root exactly collapses GSL's bracket onto
+ * it, both ends 0; the solver took that for a wrong quick sign and lost
+ * the point ("no equilibrium").  It happened with LCG 4.7 m at model
+ * scale at Fn_vol 8.6 (residuals of a few N m there), where the hull just
+ * touches at 8.39 deg: the point must be an equilibrium, and the residual
+ * in full must change sign across its trim (one tolerance either side).
+ * Tied to where that exact zero fell, so a failure here after a change
+ * of the model may mean only that it fell elsewhere: then look for it
+ * with the reference test's wider sample.
+ */
+static void
+test_exact_root_kept(void **state)
+{
+	struct vehicle_override ov = { "hull.lcg_m", "4.7" };
+	struct vehicle *v = load_default(&ov, 1);
+	struct predict_opts o;
+	struct predict_point p;
+	struct equilibrium_result a, b;
+	double spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 8.6);
+
+	(void)state;
+	predict_opts_default(&o);
+	assert_int_equal(predict_point_at(v, PREDICT_MODEL, spd, &o, &p), PREDICT_AIRBORNE);
+	assert_true(fabs(p.trim_rad / DEG - 8.39) < 0.01);
+	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, p.trim_rad - o.tol_trim_rad, &a) >= 0);
+	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, p.trim_rad + o.tol_trim_rad, &b) >= 0);
+	assert_true(a.bal.moment_nm > 0 && b.bal.moment_nm <= 0);
+	vehicle_free(v);
+}
+
+/*
+ * The solver against its own definition.  equilibrium_planing takes the
+ * trim to be the lowest stable root of the pitch residual: the first
+ * bow-up to bow-down change over the scan grid that is a root, not a jump
+ * of the residual where the heave balance switches between two wetted
+ * lengths (a wing in suction), then Brent inside that step; to save
+ * evaluations it settles most scan points by an estimate of the
+ * residual's sign and checks only Brent's final bracket in full.  The
+ * reference here is the plain reading of the definition: the residual in
+ * full (equilibrium_at_trim, a complete heave solve) at every grid point
+ * up to the first change of sign, and there bisection to the tolerance:
+ * a root when the residual's change across the last interval [a, b] is
+ * at most half its change across 10 widths on either side (or the hull
+ * leaves the water there, a step the solver keeps), else a jump and the
+ * search goes on.  For the default vehicle and 60 random layouts (the
+ * drawing of test_random_layouts, another seed), each at Fn_vol 2.5..9 at
+ * full scale and 2.5..8 at model scale: a solver answer must lie in the
+ * reference's step (within the trim tolerance) and be a root there (the
+ * residual bow-up one tolerance below it, bow-down one above); "no
+ * equilibrium" only where the reference finds none.  The sample must
+ * hold roots, points without equilibrium and jumps.
+ * TOWTANK_REF_LAYOUTS=600 runs a wider sample as a probe (600 layouts:
+ * 4 of 15,600 points disagree, each with a wing in the water, where the
+ * channel model is clamped; README, section predict).
+ */
+static void
+test_lowest_root_reference(void **state)
+{
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = 0x2545f4914f6cdd1du;
+	struct predict_opts o;
+	int n, k, sc, checked = 0, noeq = 0, jumps = 0, nlayouts = 60;
+
+	(void)state;
+	predict_opts_default(&o);
+	if (getenv("TOWTANK_REF_LAYOUTS") != NULL)
+		nlayouts = atoi(getenv("TOWTANK_REF_LAYOUTS"));
+	for (n = 0; n <= nlayouts; n++) {
+		struct vehicle *v;
+
+		if (n > 0)
+			random_layout(&x, ov, val);
+		v = load_default(ov, n > 0 ? 12 : 0);
+		for (sc = 0; sc < 2; sc++) {
+			const struct vehicle_scale *vs = sc ? &v->model : &v->full;
+			enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
+
+			for (k = 0; k <= (sc ? 11 : 13); k++) {
+				double fn = 2.5 + 0.5 * k, spd = vehicle_speed_at_fn(v, ps, fn);
+				double m[25], lo = 0, hi = 0;
+				struct equilibrium_result r, g;
+				int st, i, first = -1, bad = 0;
+
+				st = equilibrium_planing(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+				    o.tol_trim_rad, o.max_iter, &r);
+				for (i = 0; i <= 24 && first < 0; i++) {
+					if (equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
+					    vs->viscosity_m2ps, equilibrium_scan_trim(i), &g) < 0) {
+						bad = 1;
+						break;
+					}
+					m[i] = g.bal.moment_nm;
+					if (i > 0 && m[i - 1] > 0 && m[i] <= 0) {
+						/*
+						 * A root, or a jump of the residual (the heave
+						 * balance switching between wetted lengths)?
+						 * Bisection to the tolerance tells: across a
+						 * root the residual changes by a small part of
+						 * its change over the step, across a jump by
+						 * most of it (the solver's JUMP_SHARE, 0.25).
+						 */
+						double a = equilibrium_scan_trim(i - 1), b = equilibrium_scan_trim(i);
+						double ma = m[i - 1], mb = m[i];
+						int air_b = g.airborne;	/* g: the state at b */
+
+						while (b - a > o.tol_trim_rad && !bad) {
+							double c = 0.5 * (a + b);
+
+							if (equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
+							    vs->viscosity_m2ps, c, &g) < 0)
+								bad = 1;
+							else if (g.bal.moment_nm > 0)
+								a = c, ma = g.bal.moment_nm;
+							else
+								b = c, mb = g.bal.moment_nm, air_b = g.airborne;
+						}
+						/*
+						 * the step where the hull leaves the water counts
+						 * as a root; else a root when the change across
+						 * [a, b] is at most half the change across 10
+						 * widths on either side (at a root about 1/21 of
+						 * it, at a jump nearly all)
+						 */
+						if (!bad && !air_b) {
+							struct equilibrium_result wa, wb;
+							double w = b - a;
+
+							if (equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
+							    vs->viscosity_m2ps, a - 10 * w, &wa) < 0 ||
+							    equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
+							    vs->viscosity_m2ps, b + 10 * w, &wb) < 0)
+								bad = 1;
+							else
+								air_b = ma - mb <= 0.5 * fabs(wa.bal.moment_nm -
+								    wb.bal.moment_nm);
+						}
+						if (!bad && air_b)
+							first = i - 1;
+						else
+							jumps++;
+					}
+				}
+				if (bad)
+					continue;	/* a trim the model cannot evaluate: no reference */
+				if (first < 0) {
+					if (st >= 0)
+						print_error("layout %d scale %d Fn_vol %.1f: trim %.4f deg "
+						    "where the grid has no change of sign\n", n, sc, fn,
+						    r.att.trim_rad / DEG);
+					assert_true(st < 0);
+					noeq++;
+					continue;
+				}
+				lo = equilibrium_scan_trim(first);
+				hi = equilibrium_scan_trim(first + 1);
+				if (!(st >= 0 && r.att.trim_rad >= lo - o.tol_trim_rad &&
+				    r.att.trim_rad <= hi + o.tol_trim_rad)) {
+					print_error("layout %d scale %d Fn_vol %.1f: status %d trim %.5f deg, "
+					    "the first change of sign is in %.4f..%.4f deg\n", n, sc, fn, st,
+					    r.att.trim_rad / DEG, lo / DEG, hi / DEG);
+					for (i = 0; i < 12 && n > 0; i++)
+						print_error("  %s=%s\n", ov[i].key, ov[i].value);
+					fail();
+				}
+				/* a root: the residual changes sign across it within the tolerance */
+				if (!r.airborne) {
+					struct equilibrium_result a, b;
+
+					assert_true(equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
+					    vs->viscosity_m2ps, r.att.trim_rad - o.tol_trim_rad, &a) >= 0);
+					assert_true(equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
+					    vs->viscosity_m2ps, r.att.trim_rad + o.tol_trim_rad, &b) >= 0);
+					if (!(a.bal.moment_nm > 0 && b.bal.moment_nm <= 0))
+						print_error("layout %d scale %d Fn_vol %.1f: trim %.6f deg, "
+						    "residual %g / %g / %g N m at -tol / 0 / +tol\n", n, sc, fn,
+						    r.att.trim_rad / DEG, a.bal.moment_nm, r.bal.moment_nm,
+						    b.bal.moment_nm);
+					assert_true(a.bal.moment_nm > 0 && b.bal.moment_nm <= 0);
+				}
+				checked++;
+			}
+		}
+		vehicle_free(v);
+	}
+	/* the sample must hold every kind of answer, most of them roots */
+	assert_true(checked > (nlayouts + 1) * 26 / 2);
+	assert_true(noeq > 0);
+	assert_true(jumps > 0);
+}
+
 int
 main(void)
 {
@@ -825,6 +1028,8 @@ main(void)
 		cmocka_unit_test(test_takeoff_pitch_stiffness),
 		cmocka_unit_test(test_bracket_never_refused),
 		cmocka_unit_test(test_random_layouts),
+		cmocka_unit_test(test_lowest_root_reference),
+		cmocka_unit_test(test_exact_root_kept),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
