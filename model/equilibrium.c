@@ -61,8 +61,8 @@
 #define TAU_HI (20.0 * DEG)
 #define LAMBDA_CAP 200.0
 #define SCAN_STEPS 24		/* trim grid of the scan for the lowest stable root */
-#define EQ_MEMO 4
-#define JUMP_WIDEN 10.0		/* the jump test's wider bracket, in final widths */		/* evaluations kept: Brent's bracket ends and root are among them */
+#define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
+#define JUMP_WIDEN 10.0		/* the jump test's wider bracket, in final widths */
 
 struct eq_ctx {
 	const struct vehicle_scale *sc;
