@@ -113,6 +113,7 @@ struct eq_ctx {
 		struct aero_forces af;
 		double load_n, spray_n;
 		struct savitsky_balance bal;
+		int heave_unsure;
 	} memo[EQ_MEMO];
 	int memo_next;
 };
@@ -509,6 +510,7 @@ pitch_residual_at(struct eq_ctx *cx, double tau, int approx)
 		cx->load_n = m->load_n;
 		cx->spray_n = m->spray_n;
 		cx->bal = m->bal;
+		cx->heave_unsure = m->heave_unsure;
 		return m->value;
 	}
 	r = pitch_eval(tau, cx);
@@ -546,6 +548,7 @@ memo_store(struct eq_ctx *cx, double tau, double r, int approx)
 	m->load_n = cx->load_n;
 	m->spray_n = cx->spray_n;
 	m->bal = cx->bal;
+	m->heave_unsure = cx->heave_unsure;
 	return r;
 }
 
@@ -646,6 +649,18 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 
 		aero_forces_note(cx->sc->aero, &cx->af, an, sizeof(an));
 		snprintf(r.note + n, sizeof(r.note) - n, "%s%s", n ? ", " : "", an);
+		r.status = HYDRO_OUT_OF_RANGE;
+	}
+	if (cx->heave_unsure) {
+		/*
+		 * A wing in suction may let several wetted lengths balance heave
+		 * here; the least was taken (solve_lambda_lowest), a choice the
+		 * paper's method does not make: say so.
+		 */
+		size_t n = strlen(r.note);
+
+		snprintf(r.note + n, sizeof(r.note) - n, "%sheave: least of its roots (wing suction)",
+		    n ? ", " : "");
 		r.status = HYDRO_OUT_OF_RANGE;
 	}
 	*out = r;

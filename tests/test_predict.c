@@ -849,6 +849,41 @@ test_exact_root_kept(void **state)
 }
 
 /*
+ * Where the heave balance may have several roots (a wing in suction) the
+ * least is taken, a choice beyond the paper's method, and the point says
+ * so: out_of_range with "heave: least of its roots (wing suction)".  The
+ * first layout of the reference test's drawing has its tail 0.4-0.8 m in
+ * the water at a negative angle up to Fn_vol 5; the default vehicle never
+ * says it (its tail gains lift as it nears the water at every point of
+ * Fn_vol 2.5..9).
+ */
+static void
+test_heave_note(void **state)
+{
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = 0x2545f4914f6cdd1du;
+	struct vehicle *v;
+	struct predict_point p;
+	int k;
+
+	(void)state;
+	random_layout(&x, ov, val);
+	v = load_default(ov, 12);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 3.0),
+	    NULL, &p), PREDICT_OUT_OF_RANGE);
+	assert_non_null(strstr(p.range_note, "heave: least of its roots (wing suction)"));
+	vehicle_free(v);
+	v = load_default(NULL, 0);
+	for (k = 0; k <= 26; k++) {
+		assert_true(predict_point_at(v, PREDICT_FULL,
+		    vehicle_speed_at_fn(v, PREDICT_FULL, 2.5 + 0.25 * k), NULL, &p) >= 0);
+		assert_null(strstr(p.range_note, "heave:"));
+	}
+	vehicle_free(v);
+}
+
+/*
  * The solver against its own definition.  equilibrium_planing takes the
  * trim to be the lowest stable root of the pitch residual: the first
  * bow-up to bow-down change over the scan grid that is a root, not a jump
@@ -1030,6 +1065,7 @@ main(void)
 		cmocka_unit_test(test_random_layouts),
 		cmocka_unit_test(test_lowest_root_reference),
 		cmocka_unit_test(test_exact_root_kept),
+		cmocka_unit_test(test_heave_note),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
