@@ -815,6 +815,29 @@ test_random_layouts(void **state)
 	assert_int_equal(takeoffs, 30);
 }
 
+/* The seed of the reference test's layouts (random_layout). */
+#define REF_SEED 0x2545f4914f6cdd1du
+
+/*
+ * 1 when the pitch residual in full changes from bow-up to bow-down across
+ * trim_rad, one tolerance either side: trim_rad is a root to within it.
+ */
+static int
+is_root(const struct vehicle *v, const struct vehicle_scale *vs, double spd, double trim_rad,
+    double tol_rad)
+{
+	struct equilibrium_result a, b;
+
+	assert_true(equilibrium_at_trim(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+	    trim_rad - tol_rad, &a) >= 0);
+	assert_true(equilibrium_at_trim(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+	    trim_rad + tol_rad, &b) >= 0);
+	if (!(a.bal.moment_nm > 0 && b.bal.moment_nm <= 0))
+		print_error("trim %.6f deg: residual %g / %g N m at -tol / +tol\n", trim_rad / DEG,
+		    a.bal.moment_nm, b.bal.moment_nm);
+	return a.bal.moment_nm > 0 && b.bal.moment_nm <= 0;
+}
+
 /*
  * A Brent iterate that hits the root exactly collapses GSL's bracket onto
  * it, both ends 0; the solver took that for a wrong quick sign and lost
@@ -833,18 +856,13 @@ test_exact_root_kept(void **state)
 	struct vehicle *v = load_default(&ov, 1);
 	struct predict_opts o;
 	struct predict_point p;
-	struct equilibrium_result a, b;
 	double spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 8.6);
 
 	(void)state;
 	predict_opts_default(&o);
 	assert_int_equal(predict_point_at(v, PREDICT_MODEL, spd, &o, &p), PREDICT_AIRBORNE);
 	assert_true(fabs(p.trim_rad / DEG - 8.39) < 0.01);
-	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
-	    v->model.viscosity_m2ps, p.trim_rad - o.tol_trim_rad, &a) >= 0);
-	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
-	    v->model.viscosity_m2ps, p.trim_rad + o.tol_trim_rad, &b) >= 0);
-	assert_true(a.bal.moment_nm > 0 && b.bal.moment_nm <= 0);
+	assert_true(is_root(v, &v->model, spd, p.trim_rad, o.tol_trim_rad));
 	vehicle_free(v);
 }
 
@@ -862,7 +880,7 @@ test_heave_note(void **state)
 {
 	struct vehicle_override ov[12];
 	char val[12][32];
-	uint64_t x = 0x2545f4914f6cdd1du;
+	uint64_t x = REF_SEED;
 	struct vehicle *v;
 	struct predict_point p;
 	int k;
@@ -913,7 +931,7 @@ test_lowest_root_reference(void **state)
 {
 	struct vehicle_override ov[12];
 	char val[12][32];
-	uint64_t x = 0x2545f4914f6cdd1du;
+	uint64_t x = REF_SEED;
 	struct predict_opts o;
 	int n, k, sc, checked = 0, noeq = 0, jumps = 0, nlayouts = 60;
 
@@ -1019,19 +1037,9 @@ test_lowest_root_reference(void **state)
 					fail();
 				}
 				/* a root: the residual changes sign across it within the tolerance */
-				if (!r.airborne) {
-					struct equilibrium_result a, b;
-
-					assert_true(equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
-					    vs->viscosity_m2ps, r.att.trim_rad - o.tol_trim_rad, &a) >= 0);
-					assert_true(equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
-					    vs->viscosity_m2ps, r.att.trim_rad + o.tol_trim_rad, &b) >= 0);
-					if (!(a.bal.moment_nm > 0 && b.bal.moment_nm <= 0))
-						print_error("layout %d scale %d Fn_vol %.1f: trim %.6f deg, "
-						    "residual %g / %g / %g N m at -tol / 0 / +tol\n", n, sc, fn,
-						    r.att.trim_rad / DEG, a.bal.moment_nm, r.bal.moment_nm,
-						    b.bal.moment_nm);
-					assert_true(a.bal.moment_nm > 0 && b.bal.moment_nm <= 0);
+				if (!r.airborne && !is_root(v, vs, spd, r.att.trim_rad, o.tol_trim_rad)) {
+					print_error("layout %d scale %d Fn_vol %.1f\n", n, sc, fn);
+					fail();
 				}
 				checked++;
 			}
