@@ -309,7 +309,6 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 		}
 		s_lift += tl[0];
 		s_lift += tl[1];
-
 		s_mom += tm[0];
 		s_mom += tm[1];
 	}

@@ -139,16 +139,17 @@ groundeffect_table_eval(const struct groundeffect_table *t, const struct grounde
 				double fv = v - j, d = 1e-4, c1, c2, m;
 
 				interp(t, i, j, u - i, fv, &cl, &cm);
-				/* dC'_L/dh of the interpolant: a difference within the cell */
-				interp(t, i, j, u - i, fv + d <= 1.0 ? fv + d : fv, &c2, &m);
-				interp(t, i, j, u - i, fv - d >= 0.0 ? fv - d : fv, &c1, &m);
-				out->dcl_dh = (c2 - c1) / ((fv + d <= 1.0 ? d : 0.0) +
-				    (fv - d >= 0.0 ? d : 0.0)) / (h_over_c * t->dlnh);
 				/* least gap below the trailing edge's (h-bar - e(0) / cos alpha) */
 				out->converging = h_over_c + t->gapmin[i] + (u - i) *
 				    (t->gapmin[i + 1] - t->gapmin[i]) < h_over_c - g->e[0] / cos(alpha_rad);
-				if (!out->converging || h_over_c >= GROUNDEFFECT_SUCTION_HBAR)
-					out->dcl_dh = 0;	/* as _eval */
+				out->dcl_dh = 0;	/* as _eval: formed only where it is wanted */
+				if (out->converging && h_over_c < GROUNDEFFECT_SUCTION_HBAR) {
+					/* dC'_L/dh of the interpolant: a difference within the cell */
+					interp(t, i, j, u - i, fv + d <= 1.0 ? fv + d : fv, &c2, &m);
+					interp(t, i, j, u - i, fv - d >= 0.0 ? fv - d : fv, &c1, &m);
+					out->dcl_dh = (c2 - c1) / ((fv + d <= 1.0 ? d : 0.0) +
+					    (fv - d >= 0.0 ? d : 0.0)) / (h_over_c * t->dlnh);
+				}
 				out->cl = cl;
 				out->cm_qc = cm;
 				out->h_over_c = h_over_c;
