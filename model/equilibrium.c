@@ -90,17 +90,19 @@ struct eq_ctx {
 	int quick_next;
 	double quick_est;		/* the last quick look's residual estimate */
 	gsl_root_fsolver *inner;
-	int heave_unsure;		/* this heave solve saw a wing whose suction could
-					   make its residual non-monotone */
 	double least_chord_m;		/* of the vehicle's wings: the lowest-root scan's step */
 	int branches;			/* some heave solve of this speed was unsure */
 	int bad;
 	int iterations;
-	/* the last evaluation */
-	struct savitsky_attitude att;
-	struct aero_forces af;
-	double load_n, spray_n;
-	struct savitsky_balance bal;
+	/* the last evaluation: all of it, so that the memo keeps and restores it whole */
+	struct eq_eval {
+		struct savitsky_attitude att;
+		struct aero_forces af;
+		double load_n, spray_n;
+		struct savitsky_balance bal;
+		int heave_unsure;	/* its heave solve saw a wing whose suction could
+					   make the residual non-monotone */
+	} ev;
 	/*
 	 * The last evaluations, by trim: GSL's Brent set() evaluates the
 	 * bracket's ends again, which we have just done.
@@ -109,11 +111,7 @@ struct eq_ctx {
 		int used;
 		int approx;		/* a quick look's estimate: its sign is sure, not its value */
 		double tau, value;
-		struct savitsky_attitude att;
-		struct aero_forces af;
-		double load_n, spray_n;
-		struct savitsky_balance bal;
-		int heave_unsure;
+		struct eq_eval ev;
 	} memo[EQ_MEMO];
 	int memo_next;
 };
@@ -139,13 +137,13 @@ heave_residual(double lambda, void *p)
 {
 	struct eq_ctx *cx = p;
 
-	if (savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lambda, &cx->att) < 0 ||
-	    equilibrium_aero_at(cx->sc, cx->f.speed_mps, cx->tau, cx->att.keel_depth_m,
-	    &cx->af) < 0) {
+	if (savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lambda, &cx->ev.att) < 0 ||
+	    equilibrium_aero_at(cx->sc, cx->f.speed_mps, cx->tau, cx->ev.att.keel_depth_m,
+	    &cx->ev.af) < 0) {
 		cx->bad = 1;
 		return 0;
 	}
-	if (!isfinite(cx->att.lift_n + cx->af.lift_n)) {
+	if (!isfinite(cx->ev.att.lift_n + cx->ev.af.lift_n)) {
 		cx->bad = 1;
 		return 0;
 	}
@@ -155,10 +153,10 @@ heave_residual(double lambda, void *p)
 	 * Its loss is largest where it is nearest the water (deepest keel),
 	 * the keel sinks at most 2 b sin(tau) per unit lambda (dry chines).
 	 */
-	if (cx->af.suction && -cx->af.suction_dlift_ddepth_npm * 2.0 * cx->h.beam_m *
+	if (cx->ev.af.suction && -cx->ev.af.suction_dlift_ddepth_npm * 2.0 * cx->h.beam_m *
 	    cx->trim.sin_t >= savitsky_lift_slope_floor(&cx->h, &cx->f, &cx->trim, lambda))
-		cx->heave_unsure = cx->branches = 1;
-	return cx->att.lift_n + cx->af.lift_n - cx->weight_n;
+		cx->ev.heave_unsure = cx->branches = 1;
+	return cx->ev.att.lift_n + cx->ev.af.lift_n - cx->weight_n;
 }
 
 /* Brent on a bracket [lo, hi] of the heave residual (g(lo) < 0 <= g(hi)); cx at the root. */
@@ -224,7 +222,7 @@ solve_lambda_lowest(struct eq_ctx *cx)
 	if (heave_residual(0, cx) >= 0 || cx->bad)
 		return cx->bad ? -1 : 0;	/* the wings carry it: airborne at this trim */
 	for (k = 1; k <= LOWEST_MAX_STEPS; k++) {
-		step = LOWEST_GAP_STEP * cx->af.converging_gap_m / per;
+		step = LOWEST_GAP_STEP * cx->ev.af.converging_gap_m / per;
 		if (!(step < dl_max))
 			step = dl_max;
 		l = lo + step;
@@ -255,18 +253,18 @@ solve_lambda_bracketed(struct eq_ctx *cx)
 		return -1;
 	if (heave_brent(cx, 0, hi) != 0)
 		return -1;
-	return cx->heave_unsure ? solve_lambda_lowest(cx) : 0;
+	return cx->ev.heave_unsure ? solve_lambda_lowest(cx) : 0;
 }
 
 /* The pitch residual at the attitude and wing forces in cx (any lambda). */
 static double
 pitch_moment(struct eq_ctx *cx, double tau)
 {
-	cx->load_n = cx->att.lambda > 0 ? cx->weight_n - cx->af.lift_n : 0;
-	if (cx->load_n < 0)
-		cx->load_n = 0;
-	cx->spray_n = 0;
-	if (cx->att.lambda > 0) {
+	cx->ev.load_n = cx->ev.att.lambda > 0 ? cx->weight_n - cx->ev.af.lift_n : 0;
+	if (cx->ev.load_n < 0)
+		cx->ev.load_n = 0;
+	cx->ev.spray_n = 0;
+	if (cx->ev.att.lambda > 0) {
 		if (cx->spray_tau != tau) {
 			struct spray_out so;
 
@@ -277,10 +275,10 @@ pitch_moment(struct eq_ctx *cx, double tau)
 			cx->spray_lcw = tan(cx->h.deadrise_rad) / (2.0 * M_PI * tan(tau));
 		}
 		if (cx->spray_ok)
-			cx->spray_n = cx->spray_full_n * (cx->att.lambda < cx->spray_lcw ?
-			    cx->att.lambda / cx->spray_lcw : 1.0);
+			cx->ev.spray_n = cx->spray_full_n * (cx->ev.att.lambda < cx->spray_lcw ?
+			    cx->ev.att.lambda / cx->spray_lcw : 1.0);
 	}
-	if (cx->att.lambda <= 0) {
+	if (cx->ev.att.lambda <= 0) {
 		/*
 		 * Clear of the water: no N, no D_f; the thrust balances the air
 		 * drag along the free stream and only its moment and the wings'
@@ -288,36 +286,36 @@ pitch_moment(struct eq_ctx *cx, double tau)
 		 */
 		double te = tau + cx->h.thrust_angle_rad;
 
-		cx->bal.normal_n = 0;
-		cx->bal.thrust_n = cx->af.drag_n / cos(te);
-		cx->bal.drag_n = 0;
-		cx->bal.moment_nm = cx->bal.thrust_n * cx->h.thrust_offset_m + cx->af.moment_nm;
-		if (!isfinite(cx->bal.moment_nm)) {
+		cx->ev.bal.normal_n = 0;
+		cx->ev.bal.thrust_n = cx->ev.af.drag_n / cos(te);
+		cx->ev.bal.drag_n = 0;
+		cx->ev.bal.moment_nm = cx->ev.bal.thrust_n * cx->h.thrust_offset_m + cx->ev.af.moment_nm;
+		if (!isfinite(cx->ev.bal.moment_nm)) {
 			cx->bad = 1;
 			return 0;
 		}
-		return cx->bal.moment_nm;
+		return cx->ev.bal.moment_nm;
 	}
 	if (cx->trim.trim_rad != tau && savitsky_trim_prepare(&cx->h, tau, &cx->trim) < 0) {
 		cx->bad = 1;
 		return 0;
 	}
-	savitsky_balance_at_trim(&cx->h, &cx->trim, &cx->att, cx->load_n,
-	    cx->af.drag_n + cx->spray_n, cx->af.moment_nm, &cx->bal);
-	if (!isfinite(cx->bal.moment_nm)) {
+	savitsky_balance_at_trim(&cx->h, &cx->trim, &cx->ev.att, cx->ev.load_n,
+	    cx->ev.af.drag_n + cx->ev.spray_n, cx->ev.af.moment_nm, &cx->ev.bal);
+	if (!isfinite(cx->ev.bal.moment_nm)) {
 		cx->bad = 1;
 		return 0;
 	}
-	return cx->bal.moment_nm;
+	return cx->ev.bal.moment_nm;
 }
 
 /* A solved trim: the warm start of the next inner solve. */
 static void
 remember(struct eq_ctx *cx, double tau)
 {
-	cx->lift_guess_n = cx->af.lift_n;
+	cx->lift_guess_n = cx->ev.af.lift_n;
 	if (cx->ws_n > 0 && cx->ws_tau[cx->ws_n - 1] == tau) {
-		cx->ws_lift_n[cx->ws_n - 1] = cx->af.lift_n;
+		cx->ws_lift_n[cx->ws_n - 1] = cx->ev.af.lift_n;
 		return;
 	}
 	if (cx->ws_n == 2) {
@@ -326,7 +324,7 @@ remember(struct eq_ctx *cx, double tau)
 		cx->ws_n = 1;
 	}
 	cx->ws_tau[cx->ws_n] = tau;
-	cx->ws_lift_n[cx->ws_n] = cx->af.lift_n;
+	cx->ws_lift_n[cx->ws_n] = cx->ev.af.lift_n;
 	cx->ws_n++;
 }
 
@@ -348,13 +346,13 @@ remember(struct eq_ctx *cx, double tau)
 static int
 quick_look(struct eq_ctx *cx, double tau, double l1, int *sign)
 {
-	struct savitsky_attitude a0 = cx->att;
+	struct savitsky_attitude a0 = cx->ev.att;
 	double m0, m1;
 
-	if (!(cx->att.lambda > 0))
+	if (!(cx->ev.att.lambda > 0))
 		return 0;
 	m0 = pitch_moment(cx, tau);
-	if (!cx->bad && savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, l1, &cx->att) >= 0) {
+	if (!cx->bad && savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, l1, &cx->ev.att) >= 0) {
 		m1 = pitch_moment(cx, tau);
 		if (!cx->bad && (m0 > 0) == (m1 > 0) && fabs(m1) > 4.0 * fabs(m1 - m0)) {
 			*sign = m1 > 0 ? 1 : -1;
@@ -364,7 +362,7 @@ quick_look(struct eq_ctx *cx, double tau, double l1, int *sign)
 		}
 	}
 	cx->bad = 0;
-	cx->att = a0;
+	cx->ev.att = a0;
 	return 0;
 }
 
@@ -389,7 +387,7 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 	int i;
 
 	cx->tau = tau;
-	cx->heave_unsure = 0;
+	cx->ev.heave_unsure = 0;
 	if (cx->trim.trim_rad != tau && savitsky_trim_prepare(&cx->h, tau, &cx->trim) < 0)
 		return -1;
 	if (cx->nwings == 0) {
@@ -424,9 +422,9 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 	if (fabs(g0) <= tol)
 		goto done;
 	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim,
-	    cx->weight_n - cx->af.lift_n, &l1) < 0 || !(l1 > 0))
+	    cx->weight_n - cx->ev.af.lift_n, &l1) < 0 || !(l1 > 0))
 		return solve_lambda_bracketed(cx);
-	if (quick_sign != NULL && !cx->heave_unsure && quick_look(cx, tau, l1, quick_sign)) {
+	if (quick_sign != NULL && !cx->ev.heave_unsure && quick_look(cx, tau, l1, quick_sign)) {
 		struct eq_quick *q = &cx->quick[cx->quick_next];
 
 		q->tau = tau;
@@ -456,7 +454,7 @@ secant:
 	}
 	return solve_lambda_bracketed(cx);
 done:
-	if (cx->heave_unsure && solve_lambda_lowest(cx) != 0)
+	if (cx->ev.heave_unsure && solve_lambda_lowest(cx) != 0)
 		return -1;
 	remember(cx, tau);
 	return 0;
@@ -505,12 +503,7 @@ pitch_residual_at(struct eq_ctx *cx, double tau, int approx)
 
 	if (m != NULL) {
 		cx->tau = tau;
-		cx->att = m->att;
-		cx->af = m->af;
-		cx->load_n = m->load_n;
-		cx->spray_n = m->spray_n;
-		cx->bal = m->bal;
-		cx->heave_unsure = m->heave_unsure;
+		cx->ev = m->ev;
 		return m->value;
 	}
 	r = pitch_eval(tau, cx);
@@ -543,12 +536,7 @@ memo_store(struct eq_ctx *cx, double tau, double r, int approx)
 	m->approx = approx;
 	m->tau = tau;
 	m->value = r;
-	m->att = cx->att;
-	m->af = cx->af;
-	m->load_n = cx->load_n;
-	m->spray_n = cx->spray_n;
-	m->bal = cx->bal;
-	m->heave_unsure = cx->heave_unsure;
+	m->ev = cx->ev;
 	return r;
 }
 
@@ -630,28 +618,28 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 {
 	struct equilibrium_result r;
 
-	if (cx->att.status == HYDRO_OUT_OF_RANGE &&
-	    savitsky_attitude_at(&cx->h, &cx->f, cx->att.trim_rad, cx->att.lambda, &cx->att) < 0)
+	if (cx->ev.att.status == HYDRO_OUT_OF_RANGE &&
+	    savitsky_attitude_at(&cx->h, &cx->f, cx->ev.att.trim_rad, cx->ev.att.lambda, &cx->ev.att) < 0)
 		return HYDRO_EINVAL;
 	memset(&r, 0, sizeof(r));
-	r.att = cx->att;
-	r.bal = cx->bal;
-	r.aero = cx->af;
-	r.load_n = cx->load_n;
-	r.spray_n = cx->spray_n;
-	r.airborne = cx->att.lambda <= 0;
+	r.att = cx->ev.att;
+	r.bal = cx->ev.bal;
+	r.aero = cx->ev.af;
+	r.load_n = cx->ev.load_n;
+	r.spray_n = cx->ev.spray_n;
+	r.airborne = cx->ev.att.lambda <= 0;
 	r.iterations = cx->iterations;
-	r.status = cx->att.status;
-	snprintf(r.note, sizeof(r.note), "%s", cx->att.note);
-	if (cx->af.status == AERO_OUT_OF_RANGE) {
+	r.status = cx->ev.att.status;
+	snprintf(r.note, sizeof(r.note), "%s", cx->ev.att.note);
+	if (cx->ev.af.status == AERO_OUT_OF_RANGE) {
 		char an[sizeof(r.note)];
 		size_t n = strlen(r.note);
 
-		aero_forces_note(cx->sc->aero, &cx->af, an, sizeof(an));
+		aero_forces_note(cx->sc->aero, &cx->ev.af, an, sizeof(an));
 		snprintf(r.note + n, sizeof(r.note) - n, "%s%s", n ? ", " : "", an);
 		r.status = HYDRO_OUT_OF_RANGE;
 	}
-	if (cx->heave_unsure) {
+	if (cx->ev.heave_unsure) {
 		/*
 		 * A wing in suction may let several wetted lengths balance heave
 		 * here; the least was taken (solve_lambda_lowest), a choice the
@@ -834,7 +822,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				 * takes the difference.  cx holds the bracket's bow-down
 				 * end, evaluated last.)
 				 */
-				if (!cx.branches || cx.att.lambda <= 0) {
+				if (!cx.branches || cx.ev.att.lambda <= 0) {
 					found = 1;
 					break;
 				}
