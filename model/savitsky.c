@@ -356,16 +356,19 @@ static double
 solve_residual(double tau, void *p)
 {
 	struct solve_ctx *cx = p;
+	struct savitsky_trim t;
 	struct savitsky_attitude a;
 	struct savitsky_balance bal;
 	double lambda;
 
-	if (savitsky_lambda_for_load(cx->h, cx->f, tau, cx->load_n, &lambda) < 0 ||
-	    savitsky_attitude_at(cx->h, cx->f, tau, lambda, &a) < 0) {
+	/* one preparation of the trim for all three (the answer formats its note) */
+	if (savitsky_trim_prepare(cx->h, tau, &t) < 0 ||
+	    savitsky_lambda_for_load_at_trim(cx->h, cx->f, &t, cx->load_n, &lambda) < 0 ||
+	    savitsky_attitude_at_trim(cx->h, cx->f, &t, lambda, &a) < 0) {
 		cx->bad = 1;
 		return 0;
 	}
-	savitsky_balance_at(cx->h, &a, cx->load_n, 0, 0, &bal);
+	savitsky_balance_at_trim(cx->h, &t, &a, cx->load_n, 0, 0, &bal);
 	if (!isfinite(bal.moment_nm)) {
 		cx->bad = 1;	/* GSL is never handed a non-finite value */
 		return 0;
