@@ -158,9 +158,9 @@ const char *aero_method_name(enum aero_method m);
  *
  * Cost: no allocation, no quadrature; the channel integral is the exact
  * panel sum over the prepared lower surface (groundeffect_channel_eval),
- * about 5 ns per panel: 0.7-1.4 us per call for two wings of 80 panels
- * (NACA 4412 main wing, NACA 0012 tail; tests/bench/bench_aero on the
- * shared 2-core machine).  With [aero] channel = table, finish() also
+ * about 2.5 ns per panel with AVX, 4.5 ns without: 0.55 us per call for
+ * two wings of 80 panels (NACA 4412 main wing, NACA 0012 tail;
+ * tests/bench/bench_aero on the shared 2-core machine).  With [aero] channel = table, finish() also
  * tabulates each wing's channel lift (5-10 ms a wing) and a call costs
  * about 0.3 us, within 1.1e-5 of the exact C_L (groundeffect.h): worth it
  * beyond some 10,000 calls on one loaded vehicle.

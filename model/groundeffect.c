@@ -25,6 +25,13 @@
 
 #define QUAD_LIMIT 4000
 
+/* x86 with GCC or Clang: an AVX copy of the panel sums, chosen at run time */
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+#define GROUNDEFFECT_HAVE_AVX 1
+#else
+#define GROUNDEFFECT_HAVE_AVX 0
+#endif
+
 struct groundeffect_workspace {
 	gsl_integration_workspace *w;
 };
@@ -84,6 +91,12 @@ groundeffect_gap_prepare(const struct section *s, int signed_depth, struct groun
 	g->signed_depth = signed_depth != 0;
 	for (i = 0; i < k; i++)
 		g->e[i] = g->signed_depth ? g->d[i] : fabs(g->d[i]);
+	/* padding for the four-wide sums: panels of zero width at the LE */
+	for (i = k; i < k + GROUNDEFFECT_PAD; i++) {
+		g->xf[i] = g->xf[k - 1];
+		g->d[i] = g->d[k - 1];
+		g->e[i] = g->e[k - 1];
+	}
 	*out = *g;
 	free(g);
 	return 0;
@@ -93,35 +106,15 @@ fail:
 }
 
 /*
- * Two doubles at once (GCC/Clang vector extension; plain SSE2 on x86-64,
- * whatever the target has elsewhere).  The panel terms are independent,
- * so they are formed two panels a step and added one by one in panel
- * order, which keeps the sums exactly the sequential ones.
+ * Two and four doubles at once (GCC/Clang vector extension): an SSE2 and
+ * an AVX register on x86-64, whatever the target has elsewhere.  The
+ * panel terms are independent, so the sums form them several panels a
+ * step (groundeffect_sums.h).
  */
 typedef double v2d __attribute__((vector_size(16)));
-
-static inline v2d
-v2_load(const double *p)
-{
-	v2d v;
-
-	memcpy(&v, p, sizeof v);
-	return v;
-}
-
-static inline void
-v2_store(double *p, v2d v)
-{
-	memcpy(p, &v, sizeof v);
-}
-
-static inline v2d
-v2_set1(double x)
-{
-	v2d v = { x, x };
-
-	return v;
-}
+typedef long long v2l __attribute__((vector_size(16)));
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4l __attribute__((vector_size(32)));
 
 /*
  * K(r) = int_0^1 t / (1 + r t)^2 dt = [ln(1 + r) - r / (1 + r)] / r^2,
@@ -131,30 +124,20 @@ v2_set1(double x)
  * exactly:  K = 1 / ((1 + r)(2 + r)) + 2 r / (2 + r)^3 sum_k z^2k / (2k + 3),
  * and for |r| < 0.5 (|z| < 0.34 when r > 0, < 0.33 when r < 0) nine terms
  * leave z^18 / 21 < 2e-10 relative to a term that is itself r-small.
- * kernel_series2 gives the sum (two panels at once, kernel_series one);
- * groundeffect_channel_eval forms K from it inline (it has 1 / (1 + r)
- * and 1 / (2 + r) from the gap values).
- *
- * sum_k z^2k / (2k + 3) for two z^2 at once.  Truncation after m terms
- * leaves about z^2m / (2m + 3), itself multiplied by r in K: with few
- * (both z^2 below 1e-4: |z| < 0.01, the common nearly constant gap) five
- * terms leave < 1e-21, under the rounding of the sum; else the nine terms
- * of the full range |r| < 0.5.
+ * Truncation after m terms leaves about z^2m / (2m + 3), itself multiplied
+ * by r in K: with few (z^2 below 1e-4: |z| < 0.01, the common nearly
+ * constant gap) five terms leave < 1e-21, under the rounding of the sum;
+ * else the nine terms of the full range |r| < 0.5.  groundeffect_sums.h
+ * forms the same sum four panels at once, with the same operations.
  */
-static inline v2d
-kernel_series2(v2d z2, int few)
+static double
+kernel_series(double z2)
 {
-	v2d p;
+	double p;
 
-	if (few) {
-		p = v2_set1(1.0 / 11);
-		p = p * z2 + 1.0 / 9;
-		p = p * z2 + 1.0 / 7;
-		p = p * z2 + 1.0 / 5;
-		return p * z2 + 1.0 / 3;
-	}
-	p = v2_set1(1.0 / 21);
-	p = p * z2 + 1.0 / 19;
+	if (z2 < 1e-4)
+		return ((((1.0 / 11) * z2 + 1.0 / 9) * z2 + 1.0 / 7) * z2 + 1.0 / 5) * z2 + 1.0 / 3;
+	p = (1.0 / 21) * z2 + 1.0 / 19;
 	p = p * z2 + 1.0 / 17;
 	p = p * z2 + 1.0 / 15;
 	p = p * z2 + 1.0 / 13;
@@ -163,13 +146,6 @@ kernel_series2(v2d z2, int few)
 	p = p * z2 + 1.0 / 7;
 	p = p * z2 + 1.0 / 5;
 	return p * z2 + 1.0 / 3;
-}
-
-/* The same sum for one z^2 (the same operations, so the same bits). */
-static double
-kernel_series(double z2)
-{
-	return kernel_series2(v2_set1(z2), z2 < 1e-4)[0];
 }
 
 static int
@@ -218,16 +194,46 @@ panel_k(double ha, double hb, double iha_raw, double ihb_raw)
 	return (log1p(r) - r * (ha * ihb_raw)) / (r * r);
 }
 
-int
-groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
-    double alpha_rad, struct groundeffect_channel *out)
+/* The panel sums, for the build's target and (x86) for AVX. */
+#define GAPS_NAME channel_gaps_base
+#define SUMS_NAME channel_sums_base
+#define SUMS_ATTR
+#define SUMS_W 2
+#define SUMS_VEC v2d
+#define SUMS_VECL v2l
+#include "model/groundeffect_sums.h"
+#undef GAPS_NAME
+#undef SUMS_NAME
+#undef SUMS_ATTR
+#undef SUMS_W
+#undef SUMS_VEC
+#undef SUMS_VECL
+#if GROUNDEFFECT_HAVE_AVX
+#define GAPS_NAME channel_gaps_avx
+#define SUMS_NAME channel_sums_avx
+#define SUMS_ATTR __attribute__((target("avx")))
+#define SUMS_W 4
+#define SUMS_VEC v4d
+#define SUMS_VECL v4l
+#include "model/groundeffect_sums.h"
+#undef GAPS_NAME
+#undef SUMS_NAME
+#undef SUMS_ATTR
+#undef SUMS_W
+#undef SUMS_VEC
+#undef SUMS_VECL
+#endif
+
+static int
+channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad,
+    int kernel, struct groundeffect_channel *out)
 {
-	/* one spare slot each: the vector loops may read one past n */
-	double h[GROUNDEFFECT_MAX_PTS + 2], ih[GROUNDEFFECT_MAX_PTS + 2];
-	double rat[GROUNDEFFECT_MAX_PTS + 2];
-	double sn, cs, ic, hmin = INFINITY, h0, s_lift = 0.0, s_mom = 0.0, s_dl = 0.0, ih2;
+	/* the gaps, their reciprocals and h(0)/h, padded as g is */
+	double h[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], ih[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
+	double rat[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], sums[3];
+	double sn, cs, ic, hmin, s_lift, s_mom, s_dl;
 	double shift = 0.0;
-	int i, n, m, clamped = 0;
+	int i, n, np4, clamped = 0, deriv, avx = 0;
 
 	if (check_args(g, h_over_c, alpha_rad) != 0 || out == NULL)
 		return AERO_EINVAL;
@@ -239,102 +245,50 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 		return AERO_OK;
 	}
 	n = g->n;
-	if (n < 2 || n > GROUNDEFFECT_MAX_PTS)
-		return AERO_EINVAL;
+	if (n < 2 || n > GROUNDEFFECT_MAX_PTS || g->xf[n + GROUNDEFFECT_PAD - 1] != g->xf[n - 1] ||
+	    g->e[n + GROUNDEFFECT_PAD - 1] != g->e[n - 1])
+		return AERO_EINVAL;	/* not from groundeffect_gap_prepare */
+	/* points worked on: a multiple of 4 past the last panel's end */
+	np4 = ((n - 2) / 4) * 4 + 8;
 	sn = sin(alpha_rad);
 	cs = cos(alpha_rad);
 	ic = 1.0 / cs;
-	for (i = 0; i + 1 < n; i += 2)
-		v2_store(h + i, v2_set1(h_over_c) + v2_load(g->xf + i) * sn - v2_load(g->e + i) * ic);
-	for (; i < n; i++)
-		h[i] = h_over_c + g->xf[i] * sn - g->e[i] * ic;
-	for (i = 0; i < n; i++)
-		if (h[i] < hmin)
-			hmin = h[i];
+#if GROUNDEFFECT_HAVE_AVX
+	avx = kernel != 0 && __builtin_cpu_supports("avx");
+	hmin = avx ? channel_gaps_avx(g, h_over_c, sn, ic, np4, h) :
+	    channel_gaps_base(g, h_over_c, sn, ic, np4, h);
+#else
+	hmin = channel_gaps_base(g, h_over_c, sn, ic, np4, h);
+#endif
 	out->converging = hmin < h[0];
 	if (hmin < GROUNDEFFECT_GAP_FLOOR) {
 		shift = GROUNDEFFECT_GAP_FLOOR - hmin;
-		for (i = 0; i < n; i++)
+		for (i = 0; i < np4; i++)
 			h[i] += shift;
 		hmin = GROUNDEFFECT_GAP_FLOOR;
 		clamped = 1;
 	}
-	h[n] = h[n - 1];	/* padding for the pair loops, never summed */
 	/*
 	 * Work with the ratios h(0)/h, which stay near 1 at any height (the
 	 * squares of very large h would overflow).  One reciprocal per point
-	 * (ih) and one division per panel (q) replace the four divisions a
-	 * panel the ratios would otherwise cost: this loop is most of the
-	 * time of a vehicle equilibrium.
+	 * and one division per panel replace the four divisions a panel the
+	 * ratios would otherwise cost: these sums are most of the time of a
+	 * vehicle equilibrium.  Panel i: lift term dx h0^2 / (h_a h_b); moment
+	 * term dx ((x_a - 3/4) h0^2 / (h_a h_b) + dx K(r) h0^2 / h_a^2) with
+	 * r = h_b/h_a - 1.  The height derivative only where it is wanted: a
+	 * gap that narrows forward is the only one whose lift can fall as the
+	 * wing nears the water.
 	 */
-	h0 = h[0];
-	for (i = 0; i + 1 < n + 1; i += 2) {
-		v2d r = v2_set1(1.0) / v2_load(h + i);
-
-		v2_store(ih + i, r);
-		v2_store(rat + i, v2_set1(h0) * r);
-	}
-	rat[0] = 1.0;		/* h(0)/h(0), exactly */
-	ih2 = 2.0 * ih[0];
-	/*
-	 * Panel i: lift term dx h0^2 / (h_a h_b); moment term
-	 * dx ((x_a - 3/4) h0^2 / (h_a h_b) + dx K(r) h0^2 / h_a^2) with
-	 * r = h_b/h_a - 1, 1/(1+r) = h_a/h_b, 1/(2+r) = h_a/(h_a+h_b).
-	 * A panel with |r| >= 0.5 (rare: a steep gap close to the water)
-	 * takes the closed form with log1p below.
-	 */
-	m = n - 1;
-	for (i = 0; i + 1 < m; i += 2) {
-		v2d ha = v2_load(h + i), hb = v2_load(h + i + 1);
-		v2d iha = v2_load(rat + i), ihb = v2_load(rat + i + 1);
-		v2d iha_raw = v2_load(ih + i), ihb_raw = v2_load(ih + i + 1);
-		v2d xa = v2_load(g->xf + i), dx = v2_load(g->xf + i + 1) - xa;
-		v2d r = hb * iha_raw - 1.0, q = ha / (ha + hb), z = r * q, z2 = z * z, p, kk, tl, tm;
-		int far = 0, few;
-
-		few = z2[0] < 1e-4 && z2[1] < 1e-4;
-		p = kernel_series2(z2, few);
-		if (!few)
-			far = !(fabs(r[0]) < 0.5 && fabs(r[1]) < 0.5);
-		kk = ha * ihb_raw * q + 2.0 * r * q * q * q * p;
-		tl = dx * iha * ihb;
-		tm = dx * ((xa - 0.75) * iha * ihb + dx * kk * iha * iha);
-		if (far) {
-			int j;
-
-			for (j = 0; j < 2; j++)
-				if (!(fabs(r[j]) < 0.5))
-					tm[j] = dx[j] * ((xa[j] - 0.75) * iha[j] * ihb[j] + dx[j] *
-					    panel_k(ha[j], hb[j], iha_raw[j], ihb_raw[j]) * iha[j] * iha[j]);
-		}
-		s_lift += tl[0];
-		s_lift += tl[1];
-		s_mom += tm[0];
-		s_mom += tm[1];
-	}
-	for (; i < m; i++) {
-		double dx = g->xf[i + 1] - g->xf[i];
-
-		s_lift += dx * rat[i] * rat[i + 1];
-		s_mom += dx * ((g->xf[i] - 0.75) * rat[i] * rat[i + 1] +
-		    dx * panel_k(h[i], h[i + 1], ih[i], ih[i + 1]) * rat[i] * rat[i]);
-	}
-	/*
-	 * The height derivative, where it is wanted: only a gap that narrows
-	 * forward can make the lift fall as the wing nears the water.
-	 */
-	if (out->converging && !clamped && h_over_c < GROUNDEFFECT_SUCTION_HBAR) {
-		for (i = 0; i + 1 < m; i += 2) {
-			v2d dx = v2_load(g->xf + i + 1) - v2_load(g->xf + i);
-			v2d t = dx * v2_load(rat + i) * v2_load(rat + i + 1) *
-			    (v2_set1(ih2) - v2_load(ih + i) - v2_load(ih + i + 1));
-
-			s_dl += t[0];
-			s_dl += t[1];
-		}
-		for (; i < m; i++)
-			s_dl += (g->xf[i + 1] - g->xf[i]) * rat[i] * rat[i + 1] * (ih2 - ih[i] - ih[i + 1]);
-	}
+	deriv = out->converging && !clamped && h_over_c < GROUNDEFFECT_SUCTION_HBAR;
+#if GROUNDEFFECT_HAVE_AVX
+	if (avx)
+		channel_sums_avx(g, h, ih, rat, np4, deriv, sums);
+	else
+#endif
+		channel_sums_base(g, h, ih, rat, np4, deriv, sums);
+	s_lift = sums[0];
+	s_mom = sums[1];
+	s_dl = sums[2];
 	out->cl = cs * (1.0 - s_lift);
 	out->dcl_dh = -cs * s_dl;
 	out->cm_qc = -0.25 - s_mom;
@@ -342,6 +296,20 @@ groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
 	out->hmin_over_c = hmin;
 	out->clamped = clamped;
 	return clamped ? AERO_OUT_OF_RANGE : AERO_OK;
+}
+
+int
+groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, struct groundeffect_channel *out)
+{
+	return channel_eval(g, h_over_c, alpha_rad, 1, out);
+}
+
+int
+groundeffect_channel_eval_base(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, struct groundeffect_channel *out)
+{
+	return channel_eval(g, h_over_c, alpha_rad, 0, out);
 }
 
 struct quad_par {

@@ -13,6 +13,8 @@
 #include "model/section.h"
 
 #define GROUNDEFFECT_MAX_PTS (2 * SECTION_MAX_PTS + 4)
+/* Points after the last that _gap_prepare fills for the four-wide sums. */
+#define GROUNDEFFECT_PAD 8
 /*
  * Within this clearance (chords) a gap that narrows forward can suck the
  * section down hard enough to matter (the vehicle equilibrium's heave,
@@ -31,14 +33,17 @@
  * geometry when the lower surface rises above the chord line (concave
  * lower surfaces of highly cambered sections): the seed's |f| would narrow
  * the gap there instead of widening it.  Points where d changes sign are
- * inserted, so e is exactly linear on each panel either way.
+ * inserted, so e is exactly linear on each panel either way.  Points n ..
+ * n + GROUNDEFFECT_PAD - 1 repeat the leading edge (panels of zero width,
+ * so the sums can run four panels a step); _channel_eval refuses a gap
+ * without them.
  */
 struct groundeffect_gap {
 	int n;
 	int signed_depth;
-	double xf[GROUNDEFFECT_MAX_PTS];
-	double d[GROUNDEFFECT_MAX_PTS];
-	double e[GROUNDEFFECT_MAX_PTS];
+	double xf[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
+	double d[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
+	double e[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
 };
 
 /* Build the gap polyline of a section (once per wing).  0, or -1. */
@@ -88,10 +93,13 @@ struct groundeffect_channel {
  *
  * _eval sums the exact integral panel by panel (the gap is linear on each,
  * int dx/h^2 = dx / (h_a h_b)); the moment uses the closed form with a
- * series for nearly constant gaps.  It allocates nothing and costs about
- * 5 ns per panel.  _quad does the same integrals by GSL's adaptive
- * Gauss-Kronrod quadrature (gsl_integration_qagp, the panel ends as break
- * points) to the caller's tolerances, on a caller-owned workspace; it is
+ * series for nearly constant gaps.  Four panels a step, with AVX where
+ * the processor has it (the same bits as without, _eval_base below).  It
+ * allocates nothing and costs about 2.5 ns per panel with AVX, 4.5 ns
+ * without (NACA 4412, this machine).  _quad does the same integrals by
+ * GSL's adaptive Gauss-Kronrod quadrature (gsl_integration_qagp, the
+ * panel ends as break points) to the caller's tolerances, on a
+ * caller-owned workspace; it is
  * the direct reading of the seed's "numerical methods" and the check on
  * _eval.  Return AERO_OK, AERO_OUT_OF_RANGE, or AERO_EINVAL (bad input,
  * quadrature failure: *out untouched).  GSL's default error handler aborts
@@ -100,6 +108,13 @@ struct groundeffect_channel {
  * do); the library never touches that process-wide setting itself.
  */
 int groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, struct groundeffect_channel *out);
+/*
+ * The same, always on the build's baseline target: _eval takes the AVX
+ * copy of the sums where the processor has it, with the same bits; this
+ * one lets the tests hold the two to that.
+ */
+int groundeffect_channel_eval_base(const struct groundeffect_gap *g, double h_over_c,
     double alpha_rad, struct groundeffect_channel *out);
 
 struct groundeffect_workspace;	/* GSL quadrature workspace; not shared between threads */

@@ -284,6 +284,84 @@ test_bad_inputs(void **state)
 	/* free air */
 	assert_int_equal(groundeffect_channel_eval(&g, INFINITY, 4 * DEG, &c), AERO_OK);
 	assert_true(c.cl == 0.0 && c.cm_qc == 0.0);
+	/* a gap without the padding _gap_prepare adds: refused, untouched */
+	memset(&c, 0x5a, sizeof c);
+	g.xf[g.n + GROUNDEFFECT_PAD - 1] = 0.5;
+	assert_int_equal(groundeffect_channel_eval(&g, 0.1, 0.05, &c), AERO_EINVAL);
+	assert_int_equal(((unsigned char *)&c)[0], 0x5a);
+}
+
+/* Bit for bit: every field of two channel results. */
+static int
+same_bits(const struct groundeffect_channel *a, const struct groundeffect_channel *b)
+{
+	return memcmp(&a->cl, &b->cl, sizeof a->cl) == 0 &&
+	    memcmp(&a->dcl_dh, &b->dcl_dh, sizeof a->dcl_dh) == 0 &&
+	    memcmp(&a->cm_qc, &b->cm_qc, sizeof a->cm_qc) == 0 &&
+	    memcmp(&a->h_over_c, &b->h_over_c, sizeof a->h_over_c) == 0 &&
+	    memcmp(&a->hmin_over_c, &b->hmin_over_c, sizeof a->hmin_over_c) == 0 &&
+	    a->converging == b->converging && a->clamped == b->clamped;
+}
+
+/*
+ * _eval takes the AVX copy of the panel sums where the processor has it;
+ * it must give the bits of the baseline copy (_eval_base) in every state:
+ * sections with every point count modulo 4 (the padding panels), both
+ * depth conventions, heights from touching (clamped) to far, angles from
+ * a converging gap to steep panels (the log form).  On a processor
+ * without AVX both are the baseline and this only checks the padding.
+ * And against GSL's adaptive quadrature of the same polyline (to 1e-13)
+ * wherever the gap is open and the section within two chords: 1e-11,
+ * relative (the four partial sums change the rounding, nothing else).
+ */
+static void
+test_kernels_same_bits(void **state)
+{
+	static const double hb[] = { -0.05, 0.0005, 0.01, 0.05, 0.167, 0.5, 0.99, 1.5, 10, 1e6 };
+	static const double ad[] = { -10, -4, -1, 0, 0.5, 3, 8, 15, 25 };
+	static const char *code[] = { "4412", "0012", "6409" };
+	static struct section s;
+	static struct groundeffect_gap g;
+	struct groundeffect_workspace *w = groundeffect_workspace_new();
+	int sec, sd, i, j, n = 0, npts;
+
+	assert_non_null(w);
+	for (sec = 0; sec < 14; sec++) {
+		if (sec == 0)
+			section_flat_plate(&s);
+		else if (sec == 1)
+			load_airfoil("clarky.dat", &s);
+		else {
+			npts = sec < 6 ? SECTION_NACA_PTS : 14 + sec;	/* 20 .. 27 */
+			assert_int_equal(section_naca4(code[sec % 3], npts, &s, NULL), 0);
+		}
+		for (sd = 0; sd < 2; sd++) {
+			assert_int_equal(groundeffect_gap_prepare(&s, sd, &g), 0);
+			for (i = 0; i < (int)UTIL_ARRAY_LEN(hb); i++)
+				for (j = 0; j < (int)UTIL_ARRAY_LEN(ad); j++) {
+					struct groundeffect_channel a, b, q;
+					int ra = groundeffect_channel_eval(&g, hb[i], ad[j] * DEG, &a);
+					int rb = groundeffect_channel_eval_base(&g, hb[i], ad[j] * DEG, &b);
+
+					assert_int_equal(ra, rb);
+					assert_true(ra != AERO_EINVAL);
+					if (!same_bits(&a, &b)) {
+						print_error("section %d depth %d h %g alpha %g: cl %.17g / %.17g\n",
+						    sec, sd, hb[i], ad[j], a.cl, b.cl);
+						fail();
+					}
+					if (hb[i] > 0.0 && hb[i] < 2.0 && !a.clamped) {
+						assert_int_equal(groundeffect_channel_quad(&g, hb[i],
+						    ad[j] * DEG, 1e-13, 1e-13, w, &q), ra);
+						assert_double_equal(q.cl, a.cl, 1e-11 * (1 + fabs(a.cl)));
+						assert_double_equal(q.cm_qc, a.cm_qc, 1e-11 * (1 + fabs(a.cm_qc)));
+					}
+					n++;
+				}
+		}
+	}
+	assert_int_equal(n, 14 * 2 * 10 * 9);
+	groundeffect_workspace_free(w);
 }
 
 /*
@@ -464,6 +542,7 @@ main(void)
 		cmocka_unit_test(test_sigma_factors),
 		cmocka_unit_test(test_side_edge_factor),
 		cmocka_unit_test(test_bad_inputs),
+		cmocka_unit_test(test_kernels_same_bits),
 		cmocka_unit_test(test_table_matches_exact),
 		cmocka_unit_test(test_height_derivative),
 		cmocka_unit_test(test_concave_lower_surface),

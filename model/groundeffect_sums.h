@@ -1,0 +1,179 @@
+/*
+ * groundeffect_sums.h - the panel sums of groundeffect_channel_eval, four
+ * panels a step.  Not a header of its own: groundeffect.c includes it once
+ * for the build's own target and, on x86, once more for AVX, and picks
+ * one at run time (the wing's channel sum is half the time of a vehicle
+ * equilibrium, and AVX does four panels an instruction where SSE2 does
+ * two).  Both copies are the same source, lane by lane the same IEEE
+ * operations in the same order (no FMA: neither target has it, and ISO C
+ * mode does not contract), so they give the same bits;
+ * test_aero_groundeffect holds them to it.
+ *
+ * Before including: GAPS_NAME and SUMS_NAME (the functions' names),
+ * SUMS_ATTR (their target attribute, or nothing), SUMS_W (lanes: 2 for
+ * SSE2, 4 for AVX), SUMS_VEC and SUMS_VECL (vectors of SUMS_W doubles and
+ * of as many 64-bit integers, for comparisons).  The baseline copy is two
+ * wide because wider vectors lowered to SSE2 cost three times as much.
+ * Either way four panels make a step, kept in four partial sums, so the
+ * two copies add the same terms in the same order.
+ *
+ * The gap polyline g is padded by groundeffect_gap_prepare: its points
+ * n .. n + GROUNDEFFECT_PAD - 1 repeat the leading edge, so a padding
+ * panel has dx = 0 and adds exactly 0 to every sum.  np4 is the number of
+ * points worked on, a multiple of 4 beyond the last panel's end point
+ * (channel_eval).  GAPS_NAME fills h (np4 points) with the gap at
+ * clearance hbar and returns the least.  SUMS_NAME fills the reciprocals
+ * ih = 1/h and ratios rat = h(0)/h and returns sums[0..2] = the lift sum,
+ * the moment sum and (when deriv) the height derivative's sum.  Each sum
+ * is kept as four partial sums (panels 0, 4, 8 ... in the first, and so
+ * on), added at the end: sequential adding is one long chain of additions
+ * and was the loop's bottleneck.  The series for the moment kernel takes
+ * five terms for a pair of panels (0-1, 2-3, ...) whose z^2 are both
+ * below 1e-4 and nine otherwise.
+ */
+SUMS_ATTR static double
+GAPS_NAME(const struct groundeffect_gap *g, double hbar, double sn, double ic, int np4,
+    double *h)
+{
+	SUMS_VEC mn;
+	double lo;
+	int i, l;
+
+	for (l = 0; l < SUMS_W; l++)
+		mn[l] = INFINITY;
+	for (i = 0; i < np4; i += SUMS_W) {
+		SUMS_VEC xf, e, hv;
+		SUMS_VECL lt;
+
+		memcpy(&xf, g->xf + i, sizeof xf);
+		memcpy(&e, g->e + i, sizeof e);
+		hv = hbar + xf * sn - e * ic;
+		memcpy(h + i, &hv, sizeof hv);
+		lt = hv < mn;
+		mn = (SUMS_VEC)(((SUMS_VECL)hv & lt) | ((SUMS_VECL)mn & ~lt));
+	}
+	lo = mn[0];
+	for (l = 1; l < SUMS_W; l++)
+		lo = fmin(lo, mn[l]);
+	return lo;
+}
+
+SUMS_ATTR static void
+SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double *rat,
+    int np4, int deriv, double *sums)
+{
+	const int n = g->n, m = n - 1;
+	const double h0 = h[0];
+	SUMS_VEC acc_l[4 / SUMS_W], acc_m[4 / SUMS_W], acc_d[4 / SUMS_W];
+	double part[3][4], ih2;
+	int i, k, l;
+
+	for (k = 0; k < 4 / SUMS_W; k++)
+		for (l = 0; l < SUMS_W; l++)
+			acc_l[k][l] = acc_m[k][l] = acc_d[k][l] = 0.0;
+	for (i = 0; i < np4; i += SUMS_W) {
+		SUMS_VEC hv, r;
+
+		memcpy(&hv, h + i, sizeof hv);
+		r = 1.0 / hv;
+		memcpy(ih + i, &r, sizeof r);
+		r = h0 * r;
+		memcpy(rat + i, &r, sizeof r);
+	}
+	rat[0] = 1.0;		/* h(0)/h(0), exactly */
+	ih2 = 2.0 * ih[0];
+	for (i = 0; i < m; i += 4)
+		for (k = 0; k < 4 / SUMS_W; k++) {
+			const int j = i + k * SUMS_W;
+			SUMS_VEC ha, hb, iha, ihb, iha_raw, ihb_raw, xa, xb, dx, r, q, z, z2, p, kk, tl, tm;
+			SUMS_VEC p5;
+			int few[SUMS_W / 2], all = 1, any = 0, pr;
+
+			memcpy(&ha, h + j, sizeof ha);
+			memcpy(&hb, h + j + 1, sizeof hb);
+			memcpy(&iha, rat + j, sizeof iha);
+			memcpy(&ihb, rat + j + 1, sizeof ihb);
+			memcpy(&iha_raw, ih + j, sizeof iha_raw);
+			memcpy(&ihb_raw, ih + j + 1, sizeof ihb_raw);
+			memcpy(&xa, g->xf + j, sizeof xa);
+			memcpy(&xb, g->xf + j + 1, sizeof xb);
+			dx = xb - xa;
+			r = hb * iha_raw - 1.0;
+			q = ha / (ha + hb);
+			z = r * q;
+			z2 = z * z;
+			for (pr = 0; pr < SUMS_W / 2; pr++) {
+				few[pr] = z2[2 * pr] < 1e-4 && z2[2 * pr + 1] < 1e-4;
+				all = all && few[pr];
+				any = any || few[pr];
+			}
+			p5 = ((((1.0 / 11) * z2 + 1.0 / 9) * z2 + 1.0 / 7) * z2 + 1.0 / 5) * z2 + 1.0 / 3;
+			if (all) {
+				p = p5;
+			} else {
+				p = (1.0 / 21) * z2 + 1.0 / 19;
+				p = p * z2 + 1.0 / 17;
+				p = p * z2 + 1.0 / 15;
+				p = p * z2 + 1.0 / 13;
+				p = p * z2 + 1.0 / 11;
+				p = p * z2 + 1.0 / 9;
+				p = p * z2 + 1.0 / 7;
+				p = p * z2 + 1.0 / 5;
+				p = p * z2 + 1.0 / 3;
+				if (any)
+					for (l = 0; l < SUMS_W; l++)
+						if (few[l / 2])
+							p[l] = p5[l];
+			}
+			kk = ha * ihb_raw * q + 2.0 * r * q * q * q * p;
+			tl = dx * iha * ihb;
+			tm = dx * ((xa - 0.75) * iha * ihb + dx * kk * iha * iha);
+			/*
+			 * |r| >= 0.5 (rare: a steep gap close to the water)
+			 * takes the log form; it needs z^2 >= 0.04, so never in
+			 * a pair with few.
+			 */
+			if (!all) {
+				SUMS_VECL near = (SUMS_VEC)((SUMS_VECL)r & 0x7fffffffffffffffLL) < 0.5;
+				int alln = 1;
+
+				for (l = 0; l < SUMS_W; l++)
+					alln = alln && near[l];
+				if (!alln) {
+					double t[SUMS_W];
+
+					memcpy(t, &tm, sizeof t);
+					for (l = 0; l < SUMS_W; l++)
+						if (!(fabs(r[l]) < 0.5))
+							t[l] = dx[l] * ((xa[l] - 0.75) * iha[l] * ihb[l] +
+							    dx[l] * panel_k(ha[l], hb[l], iha_raw[l],
+							    ihb_raw[l]) * iha[l] * iha[l]);
+					memcpy(&tm, t, sizeof tm);
+				}
+			}
+			acc_l[k] += tl;
+			acc_m[k] += tm;
+		}
+	if (deriv)
+		for (i = 0; i < m; i += 4)
+			for (k = 0; k < 4 / SUMS_W; k++) {
+				const int j = i + k * SUMS_W;
+				SUMS_VEC xa, xb, ra, rb, ia, ib;
+
+				memcpy(&xa, g->xf + j, sizeof xa);
+				memcpy(&xb, g->xf + j + 1, sizeof xb);
+				memcpy(&ra, rat + j, sizeof ra);
+				memcpy(&rb, rat + j + 1, sizeof rb);
+				memcpy(&ia, ih + j, sizeof ia);
+				memcpy(&ib, ih + j + 1, sizeof ib);
+				acc_d[k] += (xb - xa) * ra * rb * (ih2 - ia - ib);
+			}
+	for (k = 0; k < 4 / SUMS_W; k++)
+		for (l = 0; l < SUMS_W; l++) {
+			part[0][k * SUMS_W + l] = acc_l[k][l];
+			part[1][k * SUMS_W + l] = acc_m[k][l];
+			part[2][k * SUMS_W + l] = acc_d[k][l];
+		}
+	for (k = 0; k < 3; k++)
+		sums[k] = (part[k][0] + part[k][1]) + (part[k][2] + part[k][3]);
+}
