@@ -128,24 +128,19 @@ typedef long long v4l __attribute__((vector_size(32)));
  * by r in K: with few (z^2 below 1e-4: |z| < 0.01, the common nearly
  * constant gap) five terms leave < 1e-21, under the rounding of the sum;
  * else the nine terms of the full range |r| < 0.5.  groundeffect_sums.h
- * forms the same sum four panels at once, with the same operations.
+ * forms the same sums several panels at once, from the same macros.
  */
+#define KERNEL_SERIES5(z2) \
+	(((((1.0 / 11) * (z2) + 1.0 / 9) * (z2) + 1.0 / 7) * (z2) + 1.0 / 5) * (z2) + 1.0 / 3)
+#define KERNEL_SERIES9(z2) \
+	((((((((((1.0 / 21) * (z2) + 1.0 / 19) * (z2) + 1.0 / 17) * (z2) + 1.0 / 15) * (z2) + \
+	1.0 / 13) * (z2) + 1.0 / 11) * (z2) + 1.0 / 9) * (z2) + 1.0 / 7) * (z2) + 1.0 / 5) * \
+	(z2) + 1.0 / 3)
+
 static double
 kernel_series(double z2)
 {
-	double p;
-
-	if (z2 < 1e-4)
-		return ((((1.0 / 11) * z2 + 1.0 / 9) * z2 + 1.0 / 7) * z2 + 1.0 / 5) * z2 + 1.0 / 3;
-	p = (1.0 / 21) * z2 + 1.0 / 19;
-	p = p * z2 + 1.0 / 17;
-	p = p * z2 + 1.0 / 15;
-	p = p * z2 + 1.0 / 13;
-	p = p * z2 + 1.0 / 11;
-	p = p * z2 + 1.0 / 9;
-	p = p * z2 + 1.0 / 7;
-	p = p * z2 + 1.0 / 5;
-	return p * z2 + 1.0 / 3;
+	return z2 < 1e-4 ? KERNEL_SERIES5(z2) : KERNEL_SERIES9(z2);
 }
 
 static int
@@ -202,12 +197,6 @@ panel_k(double ha, double hb, double iha_raw, double ihb_raw)
 #define SUMS_VEC v2d
 #define SUMS_VECL v2l
 #include "model/groundeffect_sums.h"
-#undef GAPS_NAME
-#undef SUMS_NAME
-#undef SUMS_ATTR
-#undef SUMS_W
-#undef SUMS_VEC
-#undef SUMS_VECL
 #if GROUNDEFFECT_HAVE_AVX
 #define GAPS_NAME channel_gaps_avx
 #define SUMS_NAME channel_sums_avx
@@ -216,12 +205,6 @@ panel_k(double ha, double hb, double iha_raw, double ihb_raw)
 #define SUMS_VEC v4d
 #define SUMS_VECL v4l
 #include "model/groundeffect_sums.h"
-#undef GAPS_NAME
-#undef SUMS_NAME
-#undef SUMS_ATTR
-#undef SUMS_W
-#undef SUMS_VEC
-#undef SUMS_VECL
 #endif
 
 static int

@@ -12,7 +12,8 @@
  * Before including: GAPS_NAME and SUMS_NAME (the functions' names),
  * SUMS_ATTR (their target attribute, or nothing), SUMS_W (lanes: 2 for
  * SSE2, 4 for AVX), SUMS_VEC and SUMS_VECL (vectors of SUMS_W doubles and
- * of as many 64-bit integers, for comparisons).  The baseline copy is two
+ * of as many 64-bit integers, for comparisons); it undefines them at the
+ * end.  The series are groundeffect.c's KERNEL_SERIES5 and 9.  The baseline copy is two
  * wide because wider vectors lowered to SSE2 cost three times as much.
  * Either way four panels make a step, kept in four partial sums, so the
  * two copies add the same terms in the same order.
@@ -107,19 +108,11 @@ SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double 
 				all = all && few[pr];
 				any = any || few[pr];
 			}
-			p5 = ((((1.0 / 11) * z2 + 1.0 / 9) * z2 + 1.0 / 7) * z2 + 1.0 / 5) * z2 + 1.0 / 3;
+			p5 = KERNEL_SERIES5(z2);
 			if (all) {
 				p = p5;
 			} else {
-				p = (1.0 / 21) * z2 + 1.0 / 19;
-				p = p * z2 + 1.0 / 17;
-				p = p * z2 + 1.0 / 15;
-				p = p * z2 + 1.0 / 13;
-				p = p * z2 + 1.0 / 11;
-				p = p * z2 + 1.0 / 9;
-				p = p * z2 + 1.0 / 7;
-				p = p * z2 + 1.0 / 5;
-				p = p * z2 + 1.0 / 3;
+				p = KERNEL_SERIES9(z2);
 				if (any)
 					for (l = 0; l < SUMS_W; l++)
 						if (few[l / 2])
@@ -177,3 +170,10 @@ SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double 
 	for (k = 0; k < 3; k++)
 		sums[k] = (part[k][0] + part[k][1]) + (part[k][2] + part[k][3]);
 }
+
+#undef GAPS_NAME
+#undef SUMS_NAME
+#undef SUMS_ATTR
+#undef SUMS_W
+#undef SUMS_VEC
+#undef SUMS_VECL
