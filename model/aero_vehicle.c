@@ -511,14 +511,17 @@ aero_vehicle_scaled(const struct aero_vehicle *v, double scale)
 	return c;
 }
 
-/* One wing: coefficients, then forces in free-stream axes and the moment. */
+/*
+ * One wing: coefficients, then forces in free-stream axes and the moment.
+ * st, ct: sin and cos of the trim, formed once for all wings.
+ */
 static int
-wing_forces(const struct av_wing *w, const struct aero_state *s, double q, double nu,
-    double eps_rad, struct aero_wing_result *r)
+wing_forces(const struct av_wing *w, const struct aero_state *s, double st, double ct,
+    double q, double nu, double eps_rad, struct aero_wing_result *r)
 {
 	struct wing_input in;
 	struct wing_coeffs c;
-	double tau = s->trim_rad, st = sin(tau), ct = cos(tau), lw, dw, r_aft, r_up, ce, se;
+	double tau = s->trim_rad, lw, dw, r_aft, r_up, ce, se;
 	int rc;
 
 	r->height_te_m = -s->keel_depth_m + w->te_fwd_transom_m * st + w->te_height_m * ct;
@@ -567,7 +570,7 @@ aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
     struct aero_forces *out)
 {
 	struct aero_forces f;
-	double rho, nu, q, eps;
+	double rho, nu, q, eps, st, ct;
 	int i, k, order[AERO_MAX_WINGS], n = 0;
 
 	if (v == NULL || s == NULL || out == NULL || !v->finished)
@@ -599,6 +602,8 @@ aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
 		*out = f;
 		return AERO_OK;
 	}
+	st = sin(s->trim_rad);
+	ct = cos(s->trim_rad);
 	/* the main wing first: the others may sit in its downwash */
 	if (v->main_wing >= 0)
 		order[n++] = v->main_wing;
@@ -616,7 +621,7 @@ aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
 
 			eps = 2.0 * mr->sigma * mr->cl / (M_PI * m->oswald_e * m->aero.aspect_ratio);
 		}
-		if (wing_forces(w, s, q, nu, eps, r) == AERO_EINVAL)
+		if (wing_forces(w, s, st, ct, q, nu, eps, r) == AERO_EINVAL)
 			return AERO_EINVAL;
 		f.lift_n += r->lift_n;
 		f.drag_n += r->drag_n;

@@ -83,6 +83,7 @@ struct eq_ctx {
 	double lift_guess_n;
 	double ws_tau[2], ws_lift_n[2];
 	int ws_n;
+	struct savitsky_load_hint load_hint;	/* the last load inversion's answer */
 	/* the last two quick looks (scan): where their inner solve stopped */
 	struct eq_quick {
 		double tau, l0, g0, l1;
@@ -242,7 +243,8 @@ solve_lambda_bracketed(struct eq_ctx *cx)
 {
 	double ghi, hi;
 
-	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &hi) < 0)
+	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n, &cx->load_hint,
+	    &hi) < 0)
 		return -1;
 	if (heave_residual(0, cx) >= 0 || cx->bad)
 		return cx->bad ? -1 : 0;	/* the wings carry it: airborne at this trim */
@@ -392,7 +394,8 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 		return -1;
 	if (cx->nwings == 0) {
 		/* No wings: the load is the weight, lambda is explicit. */
-		if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &l0) < 0)
+		if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n,
+		    &cx->load_hint, &l0) < 0)
 			return -1;
 		heave_residual(l0, cx);
 		return cx->bad ? -1 : 0;
@@ -412,8 +415,8 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 		    (tau - cx->ws_tau[1]) / (cx->ws_tau[1] - cx->ws_tau[0]);
 	if (!(guess < cx->weight_n) || !isfinite(guess))
 		guess = cx->lift_guess_n;
-	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n - guess,
-	    &l0) < 0 ||
+	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - guess,
+	    &cx->load_hint, &l0) < 0 ||
 	    !(l0 > 0))
 		return solve_lambda_bracketed(cx);
 	g0 = heave_residual(l0, cx);
@@ -421,8 +424,8 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 		return -1;
 	if (fabs(g0) <= tol)
 		goto done;
-	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim,
-	    cx->weight_n - cx->ev.af.lift_n, &l1) < 0 || !(l1 > 0))
+	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim,
+	    cx->weight_n - cx->ev.af.lift_n, &cx->load_hint, &l1) < 0 || !(l1 > 0))
 		return solve_lambda_bracketed(cx);
 	if (quick_sign != NULL && !cx->ev.heave_unsure && quick_look(cx, tau, l1, quick_sign)) {
 		struct eq_quick *q = &cx->quick[cx->quick_next];

@@ -53,9 +53,11 @@ GAPS_NAME(const struct groundeffect_gap *g, double hbar, double sn, double ic, i
 		lt = hv < mn;
 		mn = (SUMS_VEC)(((SUMS_VECL)hv & lt) | ((SUMS_VECL)mn & ~lt));
 	}
+	/* the gaps are finite (check_args): plain compares, not fmin() calls */
 	lo = mn[0];
 	for (l = 1; l < SUMS_W; l++)
-		lo = fmin(lo, mn[l]);
+		if (mn[l] < lo)
+			lo = mn[l];
 	return lo;
 }
 

@@ -181,6 +181,20 @@ int savitsky_lambda_for_load(const struct savitsky_hull *h, const struct savitsk
     double trim_rad, double load_n, double *lambda);
 int savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double load_n, double *lambda);
+/*
+ * The same, each inversion started from the last answer held in *hint
+ * (zeroed before the first call; updated on return) instead of its
+ * bounds: for solvers that ask for nearby loads over and over (the AAMV
+ * equilibrium's heave), it saves two pow() and half the Newton steps.
+ * The answer is the same root to the inversions' stop (a step of 1e-8,
+ * which leaves an error near 1e-16); hint only moves the start.
+ */
+struct savitsky_load_hint {
+	double s, u;			/* sqrt(lambda), C_L0^0.2 of the last answer */
+};
+int savitsky_lambda_for_load_hinted(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double load_n, struct savitsky_load_hint *hint,
+    double *lambda);
 
 /*
  * A floor of the bottom's lift slope dL/dlambda (N per unit lambda) over

@@ -65,9 +65,9 @@ clbeta_of(double cl0, double k)
  * of the root (the ratio clb / c is >= 0.5 above ct).
  */
 static double
-cl0_of(double clb, double k)
+cl0_of(double clb, double k, double *u_hint)
 {
-	double ct, u, uct;
+	double ct, u, uct, ucap;
 	int i;
 
 	if (clb <= 0)
@@ -81,8 +81,19 @@ cl0_of(double clb, double k)
 
 		return (-0.3 + sqrt(0.09 + 4.0 * a * clb)) / (2.0 * a);
 	}
-	u = pow(2.0 * clb, 0.2);
 	uct = sqrt(2.0 * k);	/* ct^0.2 = ((2k)^2.5)^0.2 */
+	/*
+	 * A start from the caller's last answer (u_hint, a nearby load) saves
+	 * the pow() and most steps.  Left of the root the first step lands
+	 * right of it (the polynomial is convex there), possibly far: ucap,
+	 * an upper bound of the root that costs no pow() ((2 clb)^0.2 is at
+	 * most max(1, 2 clb)), stops that.
+	 */
+	ucap = 2.0 * clb > 1.0 ? 2.0 * clb : 1.0;
+	if (u_hint != NULL && *u_hint >= uct && *u_hint < ucap)
+		u = *u_hint;
+	else
+		u = pow(2.0 * clb, 0.2);
 	for (i = 0; i < 60; i++) {
 		double u2 = u * u, u3 = u2 * u;
 		double g = u3 * u2 - k * u3 - clb;
@@ -92,9 +103,13 @@ cl0_of(double clb, double k)
 		u -= du;
 		if (u < uct)
 			u = uct;
+		if (u > ucap)
+			u = ucap;
 		if (fabs(du) < 1e-8 * u)
 			break;		/* as in lambda_of: the error left is near 1e-16 */
 	}
+	if (u_hint != NULL)
+		*u_hint = u;
 	return u * u * u * u * u;
 }
 
@@ -103,9 +118,9 @@ cl0_of(double clb, double k)
  * q = 0.012 s + 0.0055 s^5 / cv^2.
  */
 static double
-lambda_of(double cl0, double td11, double cv)
+lambda_of(double cl0, double td11, double cv, double *s_hint)
 {
-	double q, s, s2, a = 0.0055 / (cv * cv);
+	double q, s, s1, s2, a = 0.0055 / (cv * cv);
 	int i;
 
 	if (cl0 <= 0)
@@ -115,11 +130,19 @@ lambda_of(double cl0, double td11, double cv)
 	 * Each term alone gives an upper bound of the root; the nearer one is
 	 * the start, from which Newton on this increasing convex function
 	 * comes down monotonically (4-5 steps where the farther took 8-9).
+	 * With the caller's last answer (s_hint) the start is that instead,
+	 * capped by the first bound (no pow()): from the left of the root the
+	 * first step lands right of it, then it comes down as before.
 	 */
-	s = q / 0.012;
-	s2 = pow(q / a, 0.2);
-	if (s2 < s)
-		s = s2;
+	s1 = q / 0.012;
+	if (s_hint != NULL && *s_hint > 0 && *s_hint < s1) {
+		s = *s_hint;
+	} else {
+		s = s1;
+		s2 = pow(q / a, 0.2);
+		if (s2 < s)
+			s = s2;
+	}
 	/* one division a step: it is the latency this loop waits on */
 	for (i = 0; i < 80; i++) {
 		double s4 = s * s * s * s;
@@ -128,10 +151,14 @@ lambda_of(double cl0, double td11, double cv)
 		double ds = g / dg;
 
 		s -= ds;
+		if (s > s1)
+			s = s1;
 		/* quadratic convergence: a step of 1e-8 leaves an error near 1e-16 */
 		if (fabs(ds) < 1e-8 * s)
 			break;
 	}
+	if (s_hint != NULL)
+		*s_hint = s;
 	return s * s;
 }
 
@@ -290,8 +317,9 @@ savitsky_lambda_for_load(const struct savitsky_hull *h, const struct savitsky_fl
 }
 
 int
-savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
-    const struct savitsky_trim *t, double load_n, double *lambda)
+savitsky_lambda_for_load_hinted(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double load_n, struct savitsky_load_hint *hint,
+    double *lambda)
 {
 	double cv, clb, cl0;
 
@@ -301,9 +329,16 @@ savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct sav
 	cv = f->speed_mps / sqrt(f->g_mps2 * h->beam_m);
 	clb = load_n / (0.5 * f->density_kgpm3 * f->speed_mps * f->speed_mps * h->beam_m *
 	    h->beam_m);
-	cl0 = cl0_of(clb, 0.0065 * h->deadrise_rad / DEG);
-	*lambda = lambda_of(cl0, t->td11, cv);
+	cl0 = cl0_of(clb, 0.0065 * h->deadrise_rad / DEG, hint != NULL ? &hint->u : NULL);
+	*lambda = lambda_of(cl0, t->td11, cv, hint != NULL ? &hint->s : NULL);
 	return HYDRO_OK;
+}
+
+int
+savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double load_n, double *lambda)
+{
+	return savitsky_lambda_for_load_hinted(h, f, t, load_n, NULL, lambda);
 }
 
 double

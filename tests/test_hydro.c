@@ -410,6 +410,34 @@ test_savitsky_prepared_trim(void **state)
 				assert_int_equal(savitsky_lambda_for_load_at_trim(&h, &f, &t,
 				    loads[k] * w, &l2), HYDRO_OK);
 				assert_true(l1 == l2);
+				/*
+				 * Started from answers elsewhere (the last load, a
+				 * load 100 times smaller or larger, the other end of
+				 * the trims): the same root to 1e-12; a zero hint is
+				 * the cold start, bit for bit.
+				 */
+				{
+					struct savitsky_load_hint hz = { 0, 0 }, hs[4];
+					double lh, far[4] = { 1e-2, 1e2, 0.999, 1.001 };
+					int m;
+
+					assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t,
+					    loads[k] * w, &hz, &lh), HYDRO_OK);
+					assert_true(lh == l1);
+					for (m = 0; m < 4; m++) {
+						hs[m].s = hs[m].u = 0;
+						assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t,
+						    far[m] * loads[k] * w, &hs[m], &lh), HYDRO_OK);
+						assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t,
+						    loads[k] * w, &hs[m], &lh), HYDRO_OK);
+						assert_rel(lh, l1, 1e-12, "hinted load inverse");
+					}
+					hs[0] = hz;	/* a hint from another trim */
+					hs[0].s *= 7;
+					assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t,
+					    loads[k] * w, &hs[0], &lh), HYDRO_OK);
+					assert_rel(lh, l1, 1e-12, "hinted load inverse, far start");
+				}
 				assert_true(savitsky_attitude_at(&h, &f, t.trim_rad, l1, &a) >= 0);
 				assert_true(savitsky_attitude_at_trim(&h, &f, &t, l1, &b) >= 0);
 				assert_rel(a.lift_n, loads[k] * w, 1e-12, "load inverse");
