@@ -189,6 +189,28 @@ panel_k(double ha, double hb, double iha_raw, double ihb_raw)
 	return (log1p(r) - r * (ha * ihb_raw)) / (r * r);
 }
 
+/*
+ * The moment terms of panels j .. j + w - 1 whose |r| >= 0.5 (rare: a
+ * steep gap close to the water), by the log form, into t; the others are
+ * left.  Apart from the sums' loop, and from the arrays, so that the
+ * loop's vectors stay in registers.
+ */
+static void __attribute__((noinline))
+panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih,
+    const double *rat, int j, int w, double *t)
+{
+	int l;
+
+	for (l = 0; l < w; l++) {
+		const int a = j + l, b = a + 1;
+		const double dx = g->xf[b] - g->xf[a];
+
+		if (!(fabs(h[b] * ih[a] - 1.0) < 0.5))
+			t[l] = dx * ((g->xf[a] - 0.75) * rat[a] * rat[b] + dx *
+			    panel_k(h[a], h[b], ih[a], ih[b]) * rat[a] * rat[a]);
+	}
+}
+
 /* The panel sums, for the build's target and (x86) for AVX. */
 #define GAPS_NAME channel_gaps_base
 #define SUMS_NAME channel_sums_base

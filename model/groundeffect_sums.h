@@ -89,8 +89,7 @@ SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double 
 		for (k = 0; k < 4 / SUMS_W; k++) {
 			const int j = i + k * SUMS_W;
 			SUMS_VEC ha, hb, iha, ihb, iha_raw, ihb_raw, xa, xb, dx, r, q, z, z2, p, kk, tl, tm;
-			SUMS_VEC p5;
-			int few[SUMS_W / 2], all = 1, any = 0, pr;
+			int few[SUMS_W / 2], all = 1, any = 0, big = 0, pr;
 
 			memcpy(&ha, h + j, sizeof ha);
 			memcpy(&hb, h + j + 1, sizeof hb);
@@ -105,46 +104,39 @@ SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double 
 			q = ha / (ha + hb);
 			z = r * q;
 			z2 = z * z;
+			/*
+			 * |r| >= 0.5 (rare: a steep gap close to the water) takes
+			 * the log form below; it needs z^2 >= 0.04 (z = r / (2 + r)),
+			 * so big (some z^2 not below 0.039) flags the step.
+			 */
 			for (pr = 0; pr < SUMS_W / 2; pr++) {
 				few[pr] = z2[2 * pr] < 1e-4 && z2[2 * pr + 1] < 1e-4;
 				all = all && few[pr];
 				any = any || few[pr];
+				big = big || !(z2[2 * pr] < 0.039) || !(z2[2 * pr + 1] < 0.039);
 			}
-			p5 = KERNEL_SERIES5(z2);
 			if (all) {
-				p = p5;
+				p = KERNEL_SERIES5(z2);
 			} else {
 				p = KERNEL_SERIES9(z2);
-				if (any)
+				if (any) {
+					SUMS_VEC p5 = KERNEL_SERIES5(z2);
+					SUMS_VECL fm = { 0 };
+
 					for (l = 0; l < SUMS_W; l++)
-						if (few[l / 2])
-							p[l] = p5[l];
+						fm[l] = few[l / 2] ? -1 : 0;
+					p = (SUMS_VEC)(((SUMS_VECL)p5 & fm) | ((SUMS_VECL)p & ~fm));
+				}
 			}
 			kk = ha * ihb_raw * q + 2.0 * r * q * q * q * p;
 			tl = dx * iha * ihb;
 			tm = dx * ((xa - 0.75) * iha * ihb + dx * kk * iha * iha);
-			/*
-			 * |r| >= 0.5 (rare: a steep gap close to the water)
-			 * takes the log form; it needs z^2 >= 0.04, so never in
-			 * a pair with few.
-			 */
-			if (!all) {
-				SUMS_VECL near = (SUMS_VEC)((SUMS_VECL)r & 0x7fffffffffffffffLL) < 0.5;
-				int alln = 1;
+			if (big) {
+				double t[SUMS_W];
 
-				for (l = 0; l < SUMS_W; l++)
-					alln = alln && near[l];
-				if (!alln) {
-					double t[SUMS_W];
-
-					memcpy(t, &tm, sizeof t);
-					for (l = 0; l < SUMS_W; l++)
-						if (!(fabs(r[l]) < 0.5))
-							t[l] = dx[l] * ((xa[l] - 0.75) * iha[l] * ihb[l] +
-							    dx[l] * panel_k(ha[l], hb[l], iha_raw[l],
-							    ihb_raw[l]) * iha[l] * iha[l]);
-					memcpy(&tm, t, sizeof tm);
-				}
+				memcpy(t, &tm, sizeof t);
+				panels_steep(g, h, ih, rat, j, SUMS_W, t);
+				memcpy(&tm, t, sizeof tm);
 			}
 			acc_l[k] += tl;
 			acc_m[k] += tm;
