@@ -36,28 +36,38 @@ SUMS_ATTR static double
 GAPS_NAME(const struct groundeffect_gap *g, double hbar, double sn, double ic, int np4,
     double *h)
 {
-	SUMS_VEC mn;
+	/* two running minima: one alone is a chain of dependent selects */
+	SUMS_VEC mn0, mn1, xf, e, hv;
+	SUMS_VECL lt;
 	double lo;
 	int i, l;
 
 	for (l = 0; l < SUMS_W; l++)
-		mn[l] = INFINITY;
+		mn0[l] = mn1[l] = INFINITY;
 	for (i = 0; i < np4; i += SUMS_W) {
-		SUMS_VEC xf, e, hv;
-		SUMS_VECL lt;
-
 		memcpy(&xf, g->xf + i, sizeof xf);
 		memcpy(&e, g->e + i, sizeof e);
 		hv = hbar + xf * sn - e * ic;
 		memcpy(h + i, &hv, sizeof hv);
-		lt = hv < mn;
-		mn = (SUMS_VEC)(((SUMS_VECL)hv & lt) | ((SUMS_VECL)mn & ~lt));
+		lt = hv < mn0;
+		mn0 = (SUMS_VEC)(((SUMS_VECL)hv & lt) | ((SUMS_VECL)mn0 & ~lt));
+		if ((i += SUMS_W) >= np4)
+			break;
+		memcpy(&xf, g->xf + i, sizeof xf);
+		memcpy(&e, g->e + i, sizeof e);
+		hv = hbar + xf * sn - e * ic;
+		memcpy(h + i, &hv, sizeof hv);
+		lt = hv < mn1;
+		mn1 = (SUMS_VEC)(((SUMS_VECL)hv & lt) | ((SUMS_VECL)mn1 & ~lt));
 	}
 	/* the gaps are finite (check_args): plain compares, not fmin() calls */
-	lo = mn[0];
-	for (l = 1; l < SUMS_W; l++)
-		if (mn[l] < lo)
-			lo = mn[l];
+	lo = mn0[0];
+	for (l = 0; l < SUMS_W; l++) {
+		if (mn0[l] < lo)
+			lo = mn0[l];
+		if (mn1[l] < lo)
+			lo = mn1[l];
+	}
 	return lo;
 }
 
