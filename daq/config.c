@@ -204,7 +204,7 @@ static int
 daq_key(struct parse_state *ps, const char *k, const char *v, struct util_err *err)
 {
 	struct daq_config *c = ps->cfg;
-	long l;
+	long l = 0;	/* get_int() sets it on success: gcc -O3 cannot see that */
 
 	if (strcmp(k, "source") == 0) {
 		if (strcmp(v, "sim") == 0)
@@ -323,7 +323,7 @@ static int
 sim_key(struct parse_state *ps, const char *k, const char *v, struct util_err *err)
 {
 	struct daq_config *c = ps->cfg;
-	long l;
+	long l = 0;
 
 	if (strcmp(k, "response") == 0)
 		return set_path(ps, c->sim_response, v, "sim.response", err);
@@ -366,7 +366,7 @@ replay_key(struct parse_state *ps, const char *k, const char *v, struct util_err
 static int
 debug_key(struct parse_state *ps, const char *k, const char *v, struct util_err *err)
 {
-	long l;
+	long l = 0;
 
 	if (strcmp(k, "writer_delay_ms") == 0) {
 		if (get_int(v, "debug.writer_delay_ms", 0, 60000, &l, err))
@@ -382,7 +382,7 @@ channel_key(struct parse_state *ps, const char *k, const char *v, struct util_er
 {
 	struct daq_channel_cfg *ch = ps->cur;
 	char key[96];
-	long l;
+	long l = 0;
 	int b;
 
 	snprintf(key, sizeof key, "channel %s.%s", ch->name, k);

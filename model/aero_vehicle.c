@@ -117,7 +117,7 @@ aero_vehicle_copy(const struct aero_vehicle *v)
 {
 	struct aero_vehicle *c;
 
-	if (v == NULL || (c = malloc(sizeof *c)) == NULL)
+	if (v == NULL || (c = calloc(1, sizeof *c)) == NULL)
 		return NULL;
 	memcpy(c, v, sizeof *c);
 	return c;
@@ -180,7 +180,7 @@ aero_vehicle_wing_key(struct aero_vehicle *v, const char *wing, const char *key,
     const char *value, struct util_err *err)
 {
 	struct av_wing *w = NULL;
-	double d;
+	double d = 0.0;	/* num() sets it on success: gcc -O3 cannot see that */
 	int i;
 
 	if (v == NULL || wing == NULL || key == NULL || value == NULL)
