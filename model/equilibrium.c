@@ -72,6 +72,7 @@ struct eq_ctx {
 	int nwings;
 	double tau;			/* current trial trim of the inner solve */
 	struct savitsky_trim trim;	/* its trim-only terms (trim.trim_rad == tau) */
+	int trim_ready;			/* trim holds the hull's terms */
 	/* whisker spray at spray_tau: it depends on the trim alone */
 	double spray_tau, spray_full_n, spray_lcw;
 	int spray_ok;
@@ -259,6 +260,22 @@ solve_lambda_bracketed(struct eq_ctx *cx)
 }
 
 /* The pitch residual at the attitude and wing forces in cx (any lambda). */
+/*
+ * cx->trim for tau: in full the first time, then only its trim terms (the
+ * hull's are the same for the whole context).  0, or -1.
+ */
+static int
+trim_at(struct eq_ctx *cx, double tau)
+{
+	if (cx->trim_ready && cx->trim.trim_rad == tau)
+		return 0;
+	if ((cx->trim_ready ? savitsky_trim_retrim(&cx->trim, tau, &cx->trim) :
+	    savitsky_trim_prepare(&cx->h, tau, &cx->trim)) < 0)
+		return -1;
+	cx->trim_ready = 1;
+	return 0;
+}
+
 static double
 pitch_moment(struct eq_ctx *cx, double tau)
 {
@@ -267,14 +284,18 @@ pitch_moment(struct eq_ctx *cx, double tau)
 		cx->ev.load_n = 0;
 	cx->ev.spray_n = 0;
 	if (cx->ev.att.lambda > 0) {
+		if (trim_at(cx, tau) != 0) {
+			cx->bad = 1;
+			return 0;
+		}
 		if (cx->spray_tau != tau) {
 			struct spray_out so;
 
 			cx->spray_tau = tau;
-			cx->spray_ok = spray_whisker(cx->f.speed_mps, cx->h.beam_m, cx->h.deadrise_rad,
-			    tau, cx->f.density_kgpm3, cx->f.viscosity_m2ps, &so) == 0;
+			cx->spray_ok = spray_whisker_at_trim(cx->f.speed_mps, cx->h.beam_m, &cx->trim,
+			    cx->f.density_kgpm3, cx->f.viscosity_m2ps, &so) == 0;
 			cx->spray_full_n = cx->spray_ok ? so.drag_n : 0;
-			cx->spray_lcw = tan(cx->h.deadrise_rad) / (2.0 * M_PI * tan(tau));
+			cx->spray_lcw = cx->trim.tan_beta / (2.0 * M_PI * cx->trim.tan_t);
 		}
 		if (cx->spray_ok)
 			cx->ev.spray_n = cx->spray_full_n * (cx->ev.att.lambda < cx->spray_lcw ?
@@ -298,7 +319,7 @@ pitch_moment(struct eq_ctx *cx, double tau)
 		}
 		return cx->ev.bal.moment_nm;
 	}
-	if (cx->trim.trim_rad != tau && savitsky_trim_prepare(&cx->h, tau, &cx->trim) < 0) {
+	if (trim_at(cx, tau) != 0) {
 		cx->bad = 1;
 		return 0;
 	}
@@ -390,7 +411,7 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 
 	cx->tau = tau;
 	cx->ev.heave_unsure = 0;
-	if (cx->trim.trim_rad != tau && savitsky_trim_prepare(&cx->h, tau, &cx->trim) < 0)
+	if (trim_at(cx, tau) != 0)
 		return -1;
 	if (cx->nwings == 0) {
 		/* No wings: the load is the weight, lambda is explicit. */

@@ -138,10 +138,19 @@ struct savitsky_trim {
 	double tb;			/* tan beta / tan tau */
 	double cos_te, sin_te;		/* of tau + epsilon (0 for the simple case) */
 	double cos_eps, sin_eps, cos_beta;
+	double eps_rad, tan_beta;	/* epsilon (0 for the simple case), tan beta */
 	double arm_a_m;			/* D_f's arm below the CG (0 for the simple case) */
 };
 /* 0 < trim < 30 deg, else HYDRO_EINVAL (*t untouched). */
 int savitsky_trim_prepare(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim *t);
+/*
+ * The same for another trim of the hull *like was prepared for, taking
+ * the hull's own terms (deadrise, thrust angle) from *like instead of
+ * forming them again: the same bits as savitsky_trim_prepare.  t may be
+ * like.
+ */
+int savitsky_trim_retrim(const struct savitsky_trim *like, double trim_rad,
+    struct savitsky_trim *t);
 
 /* Everything about the planing bottom at one trim and wetted length. */
 struct savitsky_attitude {
@@ -258,6 +267,9 @@ struct spray_out {
  * reach of the switch).
  */
 int spray_whisker(double speed_mps, double beam_m, double deadrise_rad, double trim_rad,
+    double density_kgpm3, double viscosity_m2ps, struct spray_out *out);
+/* The same at a prepared trim (its tan tau, tan beta, cos beta): same bits. */
+int spray_whisker_at_trim(double speed_mps, double beam_m, const struct savitsky_trim *t,
     double density_kgpm3, double viscosity_m2ps, struct spray_out *out);
 
 /* ---- scaling.c: Froude scaling and 2-D extrapolation ---- */

@@ -172,25 +172,32 @@ flow_ok(const struct savitsky_hull *h, const struct savitsky_flow *f)
 	    f->density_kgpm3 > 0 && f->viscosity_m2ps > 0 && f->g_mps2 > 0 && isfinite(f->dcf);
 }
 
-/* The terms of savitsky_trim_prepare, for any trim. */
+/* The terms of a trim alone, the hull's own ones already in t. */
 static void
-trim_terms(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim *t)
+trim_only_terms(double trim_rad, struct savitsky_trim *t)
 {
-	double eps = h->simple ? 0 : h->thrust_angle_rad;
-
 	t->trim_rad = trim_rad;
 	t->tau_deg = trim_rad / DEG;
 	t->td11 = pow(t->tau_deg, 1.1);
 	t->cos_t = cos(trim_rad);
 	t->sin_t = sin(trim_rad);
 	t->tan_t = tan(trim_rad);
-	t->tb = tan(h->deadrise_rad) / t->tan_t;
+	t->tb = t->tan_beta / t->tan_t;
+	t->cos_te = cos(trim_rad + t->eps_rad);
+	t->sin_te = sin(trim_rad + t->eps_rad);
+}
+
+/* The terms of savitsky_trim_prepare, for any trim. */
+static void
+trim_terms(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim *t)
+{
+	t->eps_rad = h->simple ? 0 : h->thrust_angle_rad;
+	t->tan_beta = tan(h->deadrise_rad);
 	t->cos_beta = cos(h->deadrise_rad);
-	t->cos_eps = cos(eps);
-	t->sin_eps = sin(eps);
-	t->arm_a_m = h->simple ? 0 : h->vcg_m - 0.25 * h->beam_m * tan(h->deadrise_rad);
-	t->cos_te = cos(trim_rad + eps);
-	t->sin_te = sin(trim_rad + eps);
+	t->cos_eps = cos(t->eps_rad);
+	t->sin_eps = sin(t->eps_rad);
+	t->arm_a_m = h->simple ? 0 : h->vcg_m - 0.25 * h->beam_m * t->tan_beta;
+	trim_only_terms(trim_rad, t);
 }
 
 int
@@ -199,6 +206,18 @@ savitsky_trim_prepare(const struct savitsky_hull *h, double trim_rad, struct sav
 	if (h == NULL || t == NULL || !(trim_rad > 0 && trim_rad < 30 * DEG))
 		return HYDRO_EINVAL;
 	trim_terms(h, trim_rad, t);
+	return HYDRO_OK;
+}
+
+int
+savitsky_trim_retrim(const struct savitsky_trim *like, double trim_rad,
+    struct savitsky_trim *t)
+{
+	if (like == NULL || t == NULL || !(trim_rad > 0 && trim_rad < 30 * DEG))
+		return HYDRO_EINVAL;
+	if (t != like)
+		*t = *like;
+	trim_only_terms(trim_rad, t);
 	return HYDRO_OK;
 }
 

@@ -17,20 +17,15 @@
 
 #include "model/hydro.h"
 
-int
-spray_whisker(double speed_mps, double beam_m, double deadrise_rad, double trim_rad,
+/* cb = cos beta, tt = tan tau, tb = tan beta: the formula itself. */
+static void
+spray_at(double speed_mps, double beam_m, double cb, double tt, double tb,
     double density_kgpm3, double viscosity_m2ps, struct spray_out *out)
 {
 	struct spray_out o;
-	double s2a, cb;
+	double s2a;
 
-	if (out == NULL || !(speed_mps > 0) || !isfinite(speed_mps) || !(beam_m > 0) ||
-	    !(deadrise_rad > 0 && deadrise_rad < M_PI / 4) ||
-	    !(trim_rad > 0 && trim_rad < M_PI / 6) || !(density_kgpm3 > 0) ||
-	    !(viscosity_m2ps > 0))
-		return HYDRO_EINVAL;
-	cb = cos(deadrise_rad);
-	o.alpha_rad = atan(M_PI * tan(trim_rad) / (2.0 * tan(deadrise_rad)));
+	o.alpha_rad = atan(M_PI * tt / (2.0 * tb));
 	o.theta_rad = 2.0 * o.alpha_rad / cb;
 	s2a = sin(2.0 * o.alpha_rad);
 	o.area_m2 = cos(o.theta_rad) / (4.0 * s2a * cb) * beam_m * beam_m;
@@ -47,5 +42,37 @@ spray_whisker(double speed_mps, double beam_m, double deadrise_rad, double trim_
 		o.cf = 0.074 / pow(o.re, 0.2) - 4800.0 / o.re;
 	o.drag_n = 0.5 * density_kgpm3 * speed_mps * speed_mps * o.area_m2 * o.cf;
 	*out = o;
+}
+
+static int
+flow_bad(double speed_mps, double beam_m, double density_kgpm3, double viscosity_m2ps)
+{
+	return !(speed_mps > 0) || !isfinite(speed_mps) || !(beam_m > 0) ||
+	    !(density_kgpm3 > 0) || !(viscosity_m2ps > 0);
+}
+
+int
+spray_whisker(double speed_mps, double beam_m, double deadrise_rad, double trim_rad,
+    double density_kgpm3, double viscosity_m2ps, struct spray_out *out)
+{
+	if (out == NULL || flow_bad(speed_mps, beam_m, density_kgpm3, viscosity_m2ps) ||
+	    !(deadrise_rad > 0 && deadrise_rad < M_PI / 4) ||
+	    !(trim_rad > 0 && trim_rad < M_PI / 6))
+		return HYDRO_EINVAL;
+	spray_at(speed_mps, beam_m, cos(deadrise_rad), tan(trim_rad), tan(deadrise_rad),
+	    density_kgpm3, viscosity_m2ps, out);
+	return HYDRO_OK;
+}
+
+int
+spray_whisker_at_trim(double speed_mps, double beam_m, const struct savitsky_trim *t,
+    double density_kgpm3, double viscosity_m2ps, struct spray_out *out)
+{
+	/* tan beta in (0, 1): beta in (0, 45 deg), as spray_whisker asks */
+	if (out == NULL || t == NULL || flow_bad(speed_mps, beam_m, density_kgpm3, viscosity_m2ps) ||
+	    !(t->tan_beta > 0 && t->tan_beta < 1) || !(t->trim_rad > 0 && t->trim_rad < M_PI / 6))
+		return HYDRO_EINVAL;
+	spray_at(speed_mps, beam_m, t->cos_beta, t->tan_t, t->tan_beta, density_kgpm3,
+	    viscosity_m2ps, out);
 	return HYDRO_OK;
 }

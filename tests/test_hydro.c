@@ -401,7 +401,25 @@ test_savitsky_prepared_trim(void **state)
 	assert_int_equal(savitsky_trim_prepare(&h, 0, &t), HYDRO_EINVAL);
 	assert_int_equal(savitsky_trim_prepare(&h, 30 * DEG, &t), HYDRO_EINVAL);
 	for (i = 0; i < (int)(sizeof trims_deg / sizeof trims_deg[0]); i++) {
+		struct savitsky_trim r, other;
+		struct spray_out s1, s2;
+
 		assert_int_equal(savitsky_trim_prepare(&h, trims_deg[i] * DEG, &t), HYDRO_OK);
+		/* another trim's terms re-trimmed: the same bits, in place or not */
+		assert_int_equal(savitsky_trim_prepare(&h, 3.3 * DEG, &other), HYDRO_OK);
+		assert_int_equal(savitsky_trim_retrim(&other, trims_deg[i] * DEG, &r), HYDRO_OK);
+		assert_memory_equal(&r, &t, sizeof t);
+		assert_int_equal(savitsky_trim_retrim(&other, trims_deg[i] * DEG, &other), HYDRO_OK);
+		assert_memory_equal(&other, &t, sizeof t);
+		assert_int_equal(savitsky_trim_retrim(&other, 30 * DEG, &r), HYDRO_EINVAL);
+		/* the spray at the prepared trim: the same bits as from the angles */
+		if (trims_deg[i] < 30) {
+			int rs = spray_whisker(20, 2.4, 18 * DEG, t.trim_rad, 1025, 1.19e-6, &s1);
+
+			assert_int_equal(spray_whisker_at_trim(20, 2.4, &t, 1025, 1.19e-6, &s2), rs);
+			if (rs == HYDRO_OK)
+				assert_memory_equal(&s1, &s2, sizeof s1);
+		}
 		for (j = 0; j < (int)(sizeof speeds / sizeof speeds[0]); j++) {
 			f.speed_mps = speeds[j];
 			for (k = 0; k < (int)(sizeof loads / sizeof loads[0]); k++) {
