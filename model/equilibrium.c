@@ -259,7 +259,6 @@ solve_lambda_bracketed(struct eq_ctx *cx)
 	return cx->ev.heave_unsure ? solve_lambda_lowest(cx) : 0;
 }
 
-/* The pitch residual at the attitude and wing forces in cx (any lambda). */
 /*
  * cx->trim for tau: in full the first time, then only its trim terms (the
  * hull's are the same for the whole context).  0, or -1.
@@ -276,6 +275,7 @@ trim_at(struct eq_ctx *cx, double tau)
 	return 0;
 }
 
+/* The pitch residual at the attitude and wing forces in cx (any lambda). */
 static double
 pitch_moment(struct eq_ctx *cx, double tau)
 {
