@@ -167,6 +167,25 @@ const char *aero_method_name(enum aero_method m);
  */
 int aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
     struct aero_forces *out);
+/*
+ * What of a call depends on the speed and the air alone (each wing's
+ * Reynolds number and its section's profile drag, a pow() and a log10()
+ * a wing), for callers that evaluate many attitudes at one speed (the
+ * vehicle equilibrium): aero_vehicle_speed_prepare fills it from a state
+ * (its trim and depth unused), aero_vehicle_forces_at_speed takes it
+ * where the state's speed and air are the ones it was prepared for and
+ * gives aero_vehicle_forces's bits (else it forms them again).  A plain
+ * value, valid for the vehicle it was prepared with.
+ */
+struct aero_speed {
+	double speed_mps, nu_air_m2ps;	/* as resolved (0 in the state: the vehicle's air) */
+	double reynolds[AERO_MAX_WINGS], cd0[AERO_MAX_WINGS];
+	int cd0_status[AERO_MAX_WINGS];
+};
+int aero_vehicle_speed_prepare(const struct aero_vehicle *v, const struct aero_state *s,
+    struct aero_speed *out);
+int aero_vehicle_forces_at_speed(const struct aero_vehicle *v, const struct aero_speed *sp,
+    const struct aero_state *s, struct aero_forces *out);
 
 /*
  * Which wings of f (a result of aero_vehicle_forces on v) left a range, and

@@ -513,11 +513,13 @@ aero_vehicle_scaled(const struct aero_vehicle *v, double scale)
 
 /*
  * One wing: coefficients, then forces in free-stream axes and the moment.
- * st, ct: sin and cos of the trim, formed once for all wings.
+ * st, ct: sin and cos of the trim, formed once for all wings; pd the
+ * wing's profile drag at this speed, or NULL.
  */
 static int
 wing_forces(const struct av_wing *w, const struct aero_state *s, double st, double ct,
-    double q, double nu, double eps_rad, struct aero_wing_result *r)
+    double q, double nu, double eps_rad, const struct wing_profile *pd,
+    struct aero_wing_result *r)
 {
 	struct wing_input in;
 	struct wing_coeffs c;
@@ -529,7 +531,7 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
 	in.alpha_eff_rad = in.alpha_geom_rad - eps_rad;
 	in.h_over_c = r->height_te_m / w->chord_m;
 	in.reynolds = s->speed_mps * w->chord_m / nu;
-	rc = wing_coeffs_eval(&w->aero, &in, NULL, &c);
+	rc = wing_coeffs_eval_profile(&w->aero, &in, pd, &c);
 	if (rc == AERO_EINVAL)
 		return rc;
 	/* local lift and drag, tilted back by the downwash */
@@ -565,8 +567,8 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
 	return rc;
 }
 
-int
-aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
+static int
+forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct aero_state *s,
     struct aero_forces *out)
 {
 	struct aero_forces f;
@@ -621,8 +623,17 @@ aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
 
 			eps = 2.0 * mr->sigma * mr->cl / (M_PI * m->oswald_e * m->aero.aspect_ratio);
 		}
-		if (wing_forces(w, s, st, ct, q, nu, eps, r) == AERO_EINVAL)
+		if (sp != NULL && sp->speed_mps == s->speed_mps && sp->nu_air_m2ps == nu) {
+			struct wing_profile pd;
+
+			pd.reynolds = sp->reynolds[order[k]];
+			pd.cd0 = sp->cd0[order[k]];
+			pd.status = sp->cd0_status[order[k]];
+			if (wing_forces(w, s, st, ct, q, nu, eps, &pd, r) == AERO_EINVAL)
+				return AERO_EINVAL;
+		} else if (wing_forces(w, s, st, ct, q, nu, eps, NULL, r) == AERO_EINVAL) {
 			return AERO_EINVAL;
+		}
 		f.lift_n += r->lift_n;
 		f.drag_n += r->drag_n;
 		f.moment_nm += r->moment_nm;
@@ -643,6 +654,48 @@ aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
 	f.drag_n += f.hull_drag_n;
 	*out = f;
 	return f.status;
+}
+
+int
+aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
+    struct aero_forces *out)
+{
+	return forces(v, NULL, s, out);
+}
+
+int
+aero_vehicle_forces_at_speed(const struct aero_vehicle *v, const struct aero_speed *sp,
+    const struct aero_state *s, struct aero_forces *out)
+{
+	return forces(v, sp, s, out);
+}
+
+int
+aero_vehicle_speed_prepare(const struct aero_vehicle *v, const struct aero_state *s,
+    struct aero_speed *out)
+{
+	struct aero_speed a;
+	int i;
+
+	if (v == NULL || s == NULL || out == NULL || !v->finished || !(s->speed_mps > 0.0) ||
+	    !isfinite(s->speed_mps) || !(s->nu_air_m2ps >= 0.0) || !isfinite(s->nu_air_m2ps))
+		return AERO_EINVAL;
+	memset(&a, 0, sizeof a);
+	a.speed_mps = s->speed_mps;
+	a.nu_air_m2ps = s->nu_air_m2ps > 0.0 ? s->nu_air_m2ps : v->nu_air_m2ps;
+	for (i = 0; i < v->nwings; i++) {
+		const struct av_wing *w = &v->wing[i];
+		struct wing_profile pd;
+
+		/* the Reynolds number as wing_forces forms it */
+		if (wing_profile_at(&w->aero, s->speed_mps * w->chord_m / a.nu_air_m2ps, &pd) != AERO_OK)
+			return AERO_EINVAL;
+		a.reynolds[i] = pd.reynolds;
+		a.cd0[i] = pd.cd0;
+		a.cd0_status[i] = pd.status;
+	}
+	*out = a;
+	return AERO_OK;
 }
 
 /* Append text to buf at *n, never past len - 1: a long note is cut, not overrun. */

@@ -85,6 +85,8 @@ struct eq_ctx {
 	double ws_tau[2], ws_lift_n[2];
 	int ws_n;
 	struct savitsky_load_hint load_hint;	/* the last load inversion's answer */
+	struct aero_speed asp;		/* the wings' terms of this speed (asp_ok) */
+	int asp_ok;
 	/* the last two quick looks (scan): where their inner solve stopped */
 	struct eq_quick {
 		double tau, l0, g0, l1;
@@ -133,6 +135,17 @@ equilibrium_aero_at(const struct vehicle_scale *sc, double speed_mps, double tri
 	}
 }
 
+/* equilibrium_aero_at with the speed's own terms prepared once (cx->asp) */
+static int
+ctx_aero(struct eq_ctx *cx, double trim_rad, double keel_depth_m, struct aero_forces *out)
+{
+	struct aero_state s = { cx->f.speed_mps, trim_rad, keel_depth_m, 0, 0 };
+
+	if (!cx->asp_ok)
+		return equilibrium_aero_at(cx->sc, cx->f.speed_mps, trim_rad, keel_depth_m, out);
+	return aero_vehicle_forces_at_speed(cx->sc->aero, &cx->asp, &s, out);
+}
+
 /* Heave residual at the trial trim for a wetted length; fills att and af. */
 static double
 heave_residual(double lambda, void *p)
@@ -140,8 +153,7 @@ heave_residual(double lambda, void *p)
 	struct eq_ctx *cx = p;
 
 	if (savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lambda, &cx->ev.att) < 0 ||
-	    equilibrium_aero_at(cx->sc, cx->f.speed_mps, cx->tau, cx->ev.att.keel_depth_m,
-	    &cx->ev.af) < 0) {
+	    ctx_aero(cx, cx->tau, cx->ev.att.keel_depth_m, &cx->ev.af) < 0) {
 		cx->bad = 1;
 		return 0;
 	}
@@ -629,6 +641,11 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 	cx->weight_n = sc->hull.mass_kg * v->g_mps2;
 	cx->nwings = v->nwings;
 	cx->least_chord_m = aero_vehicle_least_chord(sc->aero);
+	if (sc->aero != NULL) {
+		struct aero_state s = { speed_mps, 0, 0, 0, 0 };
+
+		cx->asp_ok = aero_vehicle_speed_prepare(sc->aero, &s, &cx->asp) == AERO_OK;
+	}
 	cx->inner = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
 	return cx->inner != NULL ? 0 : -1;
 }

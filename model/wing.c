@@ -83,8 +83,45 @@ wing_aero_build_table(struct wing_aero *w)
 }
 
 int
+wing_profile_at(const struct wing_aero *w, double reynolds, struct wing_profile *out)
+{
+	int rc;
+
+	if (w == NULL || out == NULL || !(reynolds > 0.0) || !isfinite(reynolds))
+		return AERO_EINVAL;
+	if (w->has_polar) {
+		out->reynolds = reynolds;
+		out->cd0 = NAN;
+		out->status = AERO_OK;
+		return AERO_OK;
+	}
+	if ((rc = section_profile_drag(w->props.thickness, reynolds, &out->cd0)) == AERO_EINVAL)
+		return AERO_EINVAL;
+	out->reynolds = reynolds;
+	out->status = rc;
+	return AERO_OK;
+}
+
+static int coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
+    struct groundeffect_workspace *ws, const struct wing_profile *pd, struct wing_coeffs *out);
+
+int
 wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
     struct groundeffect_workspace *ws, struct wing_coeffs *out)
+{
+	return coeffs_eval(w, in, ws, NULL, out);
+}
+
+int
+wing_coeffs_eval_profile(const struct wing_aero *w, const struct wing_input *in,
+    const struct wing_profile *pd, struct wing_coeffs *out)
+{
+	return coeffs_eval(w, in, NULL, pd, out);
+}
+
+static int
+coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
+    struct groundeffect_workspace *ws, const struct wing_profile *pd, struct wing_coeffs *out)
 {
 	struct groundeffect_channel ch;
 	double k, hb, sigma, cl, cd0 = 0.0;
@@ -108,8 +145,14 @@ wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 		status = AERO_OUT_OF_RANGE;
 		range |= AERO_RANGE_GAP;
 	}
-	rc = w->has_polar ? section_polar_cd(&w->polar, in->alpha_eff_rad, &cd0) :
-	    section_profile_drag(w->props.thickness, in->reynolds, &cd0);
+	if (w->has_polar) {
+		rc = section_polar_cd(&w->polar, in->alpha_eff_rad, &cd0);
+	} else if (pd != NULL && pd->reynolds == in->reynolds) {
+		cd0 = pd->cd0;
+		rc = pd->status;
+	} else {
+		rc = section_profile_drag(w->props.thickness, in->reynolds, &cd0);
+	}
 	if (rc == AERO_EINVAL)
 		return AERO_EINVAL;
 	if (rc == AERO_OUT_OF_RANGE) {

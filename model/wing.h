@@ -106,5 +106,20 @@ struct wing_coeffs {
  */
 int wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
     struct groundeffect_workspace *ws, struct wing_coeffs *out);
+/*
+ * The section's profile drag at a Reynolds number, which is all it
+ * depends on (section_profile_drag: value and status; a wing with a polar
+ * takes its drag from the polar at each angle instead, and this is unused
+ * there).  For callers that evaluate one wing at one speed many times
+ * (the vehicle equilibrium): wing_coeffs_eval_profile takes it from *pd
+ * when pd->reynolds is in->reynolds, and gives wing_coeffs_eval's bits.
+ */
+struct wing_profile {
+	double reynolds, cd0;
+	int status;		/* section_profile_drag's: AERO_OK or AERO_OUT_OF_RANGE */
+};
+int wing_profile_at(const struct wing_aero *w, double reynolds, struct wing_profile *out);
+int wing_coeffs_eval_profile(const struct wing_aero *w, const struct wing_input *in,
+    const struct wing_profile *pd, struct wing_coeffs *out);
 
 #endif

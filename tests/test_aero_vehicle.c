@@ -509,6 +509,15 @@ test_polar_key(void **state)
 			assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OK);
 			/* profile drag is the polar's at 2 deg: 0.006 + 0.25 * 0.006 */
 			assert_double_equal(f.wing[0].cd - f.wing[0].cdi, 0.0075, 1e-12);
+			{
+				/* the speed's prepared terms leave a polar's drag alone */
+				struct aero_speed sp;
+				struct aero_forces g;
+
+				assert_int_equal(aero_vehicle_speed_prepare(v, &s, &sp), AERO_OK);
+				assert_int_equal(aero_vehicle_forces_at_speed(v, &sp, &s, &g), AERO_OK);
+				assert_memory_equal(&f, &g, sizeof f);
+			}
 		}
 		aero_vehicle_free(v);
 	}
@@ -516,11 +525,70 @@ test_polar_key(void **state)
 	rmdir(dir);
 }
 
+/*
+ * The speed's terms prepared once (aero_vehicle_forces_at_speed, as the
+ * equilibrium calls it): bit for bit aero_vehicle_forces over attitudes
+ * from clear of the water to a wing in it, at speeds whose Reynolds
+ * numbers lie in and below the friction law's range (the range flag comes
+ * from the prepared status), and with terms prepared for another speed or
+ * air (then formed again).  Zero speed cannot be prepared.
+ */
+static void
+test_forces_at_speed(void **state)
+{
+	static const double speeds[] = { 0.05, 3, 20, 37.7 };
+	static const double trims_deg[] = { -3, 0.5, 4, 12 };
+	static const double depths[] = { -0.5, 0, 0.3, 1.2 };
+	struct util_err err;
+	struct aero_vehicle *v = build(aamv, UTIL_ARRAY_LEN(aamv), NULL, &err);
+	struct aero_speed sp, other;
+	size_t i, j, k;
+
+	assert_non_null(v);
+	{
+		struct aero_state s0 = { .speed_mps = 0 };
+
+		assert_int_equal(aero_vehicle_speed_prepare(v, &s0, &sp), AERO_EINVAL);
+		s0.speed_mps = 11;
+		assert_int_equal(aero_vehicle_speed_prepare(v, &s0, &other), AERO_OK);
+	}
+	for (i = 0; i < UTIL_ARRAY_LEN(speeds); i++) {
+		struct aero_state s = { .speed_mps = speeds[i] };
+
+		assert_int_equal(aero_vehicle_speed_prepare(v, &s, &sp), AERO_OK);
+		for (j = 0; j < UTIL_ARRAY_LEN(trims_deg); j++)
+			for (k = 0; k < UTIL_ARRAY_LEN(depths); k++) {
+				struct aero_forces a, b, c;
+				int ra, rb, rc;
+
+				s.trim_rad = trims_deg[j] * DEG;
+				s.keel_depth_m = depths[k];
+				s.nu_air_m2ps = 0;
+				ra = aero_vehicle_forces(v, &s, &a);
+				rb = aero_vehicle_forces_at_speed(v, &sp, &s, &b);
+				rc = aero_vehicle_forces_at_speed(v, &other, &s, &c);
+				assert_int_equal(ra, rb);
+				assert_int_equal(ra, rc);
+				assert_memory_equal(&a, &b, sizeof a);
+				assert_memory_equal(&a, &c, sizeof a);
+				if (speeds[i] < 0.1)	/* Re = 1e4 at 0.05 m/s on 3 m */
+					assert_true(ra == AERO_OUT_OF_RANGE);
+				s.nu_air_m2ps = 2e-5;	/* other air: formed again */
+				ra = aero_vehicle_forces(v, &s, &a);
+				rb = aero_vehicle_forces_at_speed(v, &sp, &s, &b);
+				assert_int_equal(ra, rb);
+				assert_memory_equal(&a, &b, sizeof a);
+			}
+	}
+	aero_vehicle_free(v);
+}
+
 int
 main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_heights_follow_heave_and_trim),
+		cmocka_unit_test(test_forces_at_speed),
 		cmocka_unit_test(test_main_wing_forces_by_hand),
 		cmocka_unit_test(test_tail_in_downwash),
 		cmocka_unit_test(test_copy_and_scale),
