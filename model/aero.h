@@ -172,13 +172,13 @@ int aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s
  * Reynolds number and its section's profile drag, a pow() and a log10()
  * a wing), for callers that evaluate many attitudes at one speed (the
  * vehicle equilibrium): aero_vehicle_speed_prepare fills it from a state
- * (its trim and depth unused), aero_vehicle_forces_at_speed takes it
- * where the state's speed and air are the ones it was prepared for and
- * gives aero_vehicle_forces's bits (else it forms them again).  A plain
- * value, valid for the vehicle it was prepared with.
+ * (its trim and depth unused), aero_vehicle_forces_at_speed takes a
+ * wing's profile drag from it where that wing's Reynolds number is the
+ * one prepared (the profile drag depends on nothing else), else forms it
+ * again, and gives aero_vehicle_forces's bits.  A plain value, valid for
+ * the vehicle it was prepared with.
  */
 struct aero_speed {
-	double speed_mps, nu_air_m2ps;	/* as resolved (0 in the state: the vehicle's air) */
 	double reynolds[AERO_MAX_WINGS], cd0[AERO_MAX_WINGS];
 	int cd0_status[AERO_MAX_WINGS];
 };

@@ -572,6 +572,7 @@ forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct a
     struct aero_forces *out)
 {
 	struct aero_forces f;
+	struct wing_profile pd;
 	double rho, nu, q, eps, st, ct;
 	int i, k, order[AERO_MAX_WINGS], n = 0;
 
@@ -623,17 +624,14 @@ forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct a
 
 			eps = 2.0 * mr->sigma * mr->cl / (M_PI * m->oswald_e * m->aero.aspect_ratio);
 		}
-		if (sp != NULL && sp->speed_mps == s->speed_mps && sp->nu_air_m2ps == nu) {
-			struct wing_profile pd;
-
+		if (sp != NULL) {
+			/* used only at its own Reynolds number (wing_coeffs_eval_profile) */
 			pd.reynolds = sp->reynolds[order[k]];
 			pd.cd0 = sp->cd0[order[k]];
 			pd.status = sp->cd0_status[order[k]];
-			if (wing_forces(w, s, st, ct, q, nu, eps, &pd, r) == AERO_EINVAL)
-				return AERO_EINVAL;
-		} else if (wing_forces(w, s, st, ct, q, nu, eps, NULL, r) == AERO_EINVAL) {
-			return AERO_EINVAL;
 		}
+		if (wing_forces(w, s, st, ct, q, nu, eps, sp != NULL ? &pd : NULL, r) == AERO_EINVAL)
+			return AERO_EINVAL;
 		f.lift_n += r->lift_n;
 		f.drag_n += r->drag_n;
 		f.moment_nm += r->moment_nm;
@@ -675,20 +673,20 @@ aero_vehicle_speed_prepare(const struct aero_vehicle *v, const struct aero_state
     struct aero_speed *out)
 {
 	struct aero_speed a;
+	double nu;
 	int i;
 
 	if (v == NULL || s == NULL || out == NULL || !v->finished || !(s->speed_mps > 0.0) ||
 	    !isfinite(s->speed_mps) || !(s->nu_air_m2ps >= 0.0) || !isfinite(s->nu_air_m2ps))
 		return AERO_EINVAL;
 	memset(&a, 0, sizeof a);
-	a.speed_mps = s->speed_mps;
-	a.nu_air_m2ps = s->nu_air_m2ps > 0.0 ? s->nu_air_m2ps : v->nu_air_m2ps;
+	nu = s->nu_air_m2ps > 0.0 ? s->nu_air_m2ps : v->nu_air_m2ps;
 	for (i = 0; i < v->nwings; i++) {
 		const struct av_wing *w = &v->wing[i];
 		struct wing_profile pd;
 
 		/* the Reynolds number as wing_forces forms it */
-		if (wing_profile_at(&w->aero, s->speed_mps * w->chord_m / a.nu_air_m2ps, &pd) != AERO_OK)
+		if (wing_profile_at(&w->aero, s->speed_mps * w->chord_m / nu, &pd) != AERO_OK)
 			return AERO_EINVAL;
 		a.reynolds[i] = pd.reynolds;
 		a.cd0[i] = pd.cd0;
