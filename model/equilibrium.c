@@ -71,8 +71,7 @@ struct eq_ctx {
 	double weight_n;
 	int nwings;
 	double tau;			/* current trial trim of the inner solve */
-	struct savitsky_trim trim;	/* its trim-only terms (trim.trim_rad == tau) */
-	int trim_ready;			/* trim holds the hull's terms */
+	struct savitsky_trim trim;	/* its terms (trim.trim_rad == tau; 0: not yet prepared) */
 	/* whisker spray at spray_tau: it depends on the trim alone */
 	double spray_tau, spray_full_n, spray_lcw;
 	int spray_ok;
@@ -272,19 +271,17 @@ solve_lambda_bracketed(struct eq_ctx *cx)
 }
 
 /*
- * cx->trim for tau: in full the first time, then only its trim terms (the
- * hull's are the same for the whole context).  0, or -1.
+ * cx->trim for tau: in full the first time (ctx_init leaves its trim 0),
+ * then only its trim terms (the hull's are the same for the whole
+ * context).  0, or -1.
  */
 static int
 trim_at(struct eq_ctx *cx, double tau)
 {
-	if (cx->trim_ready && cx->trim.trim_rad == tau)
+	if (cx->trim.trim_rad == tau)
 		return 0;
-	if ((cx->trim_ready ? savitsky_trim_retrim(&cx->trim, tau, &cx->trim) :
-	    savitsky_trim_prepare(&cx->h, tau, &cx->trim)) < 0)
-		return -1;
-	cx->trim_ready = 1;
-	return 0;
+	return (cx->trim.trim_rad > 0 ? savitsky_trim_retrim(&cx->trim, tau, &cx->trim) :
+	    savitsky_trim_prepare(&cx->h, tau, &cx->trim)) < 0 ? -1 : 0;
 }
 
 /* The pitch residual at the attitude and wing forces in cx (any lambda). */
@@ -696,14 +693,26 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 	return r.status;
 }
 
+/*
+ * ln of the trim of scan point i: the scan works in u = ln(tau) (Brent's
+ * variable), and the trims are exp(u), since exp and log do not
+ * round-trip exactly (pitch_residual_log's memo must see the grid's own
+ * values).
+ */
+static double
+scan_u(int i)
+{
+	if (i <= 0)
+		i = 0;
+	if (i > SCAN_STEPS)
+		i = SCAN_STEPS;
+	return log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS);
+}
+
 double
 equilibrium_scan_trim(int i)
 {
-	if (i <= 0)
-		return exp(log(TAU_LO));
-	if (i > SCAN_STEPS)
-		i = SCAN_STEPS;
-	return exp(log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS));
+	return exp(scan_u(i));
 }
 
 int
@@ -768,7 +777,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		 * the one the plain scan finds.
 		 */
 		for (pass = 0; pass < 2 && !found; pass++) {
-			double u0 = log(TAU_LO), u1 = u0, t0 = equilibrium_scan_trim(0), t1 = t0, r0, r1 = 0;
+			double u0 = scan_u(0), u1 = u0, t0 = exp(u0), t1 = t0, r0, r1 = 0;
 			double xl, xu;
 
 			/*
@@ -790,8 +799,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 			for (;;) {
 				/* the next change from bow-up to bow-down */
 				for (i = i + 1; i <= SCAN_STEPS; i++) {
-					u1 = log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS);
-					t1 = equilibrium_scan_trim(i);
+					u1 = scan_u(i);
+					t1 = exp(u1);
 					r1 = pass == 0 ? pitch_scan(&cx, t1) : pitch_residual(t1, &cx);
 					if (cx.bad)
 						goto out;
