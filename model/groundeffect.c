@@ -238,7 +238,12 @@ channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad
 	double rat[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], sums[3];
 	double sn, cs, ic, hmin, s_lift, s_mom, s_dl;
 	double shift = 0.0;
-	int i, n, np4, clamped = 0, deriv, avx = 0;
+	int i, n, np4, clamped = 0, deriv;
+	/* the baseline copies, or the AVX ones where the processor has AVX */
+	double (*gaps)(const struct groundeffect_gap *, double, double, double, int, double *) =
+	    channel_gaps_base;
+	void (*panel_sums)(const struct groundeffect_gap *, const double *, double *, double *,
+	    int, int, double *) = channel_sums_base;
 
 	if (check_args(g, h_over_c, alpha_rad) != 0 || out == NULL)
 		return AERO_EINVAL;
@@ -259,12 +264,12 @@ channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad
 	cs = cos(alpha_rad);
 	ic = 1.0 / cs;
 #if GROUNDEFFECT_HAVE_AVX
-	avx = kernel != 0 && __builtin_cpu_supports("avx");
-	hmin = avx ? channel_gaps_avx(g, h_over_c, sn, ic, np4, h) :
-	    channel_gaps_base(g, h_over_c, sn, ic, np4, h);
-#else
-	hmin = channel_gaps_base(g, h_over_c, sn, ic, np4, h);
+	if (kernel != 0 && __builtin_cpu_supports("avx")) {
+		gaps = channel_gaps_avx;
+		panel_sums = channel_sums_avx;
+	}
 #endif
+	hmin = gaps(g, h_over_c, sn, ic, np4, h);
 	out->converging = hmin < h[0];
 	if (hmin < GROUNDEFFECT_GAP_FLOOR) {
 		shift = GROUNDEFFECT_GAP_FLOOR - hmin;
@@ -285,12 +290,7 @@ channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad
 	 * wing nears the water.
 	 */
 	deriv = out->converging && !clamped && h_over_c < GROUNDEFFECT_SUCTION_HBAR;
-#if GROUNDEFFECT_HAVE_AVX
-	if (avx)
-		channel_sums_avx(g, h, ih, rat, np4, deriv, sums);
-	else
-#endif
-		channel_sums_base(g, h, ih, rat, np4, deriv, sums);
+	panel_sums(g, h, ih, rat, np4, deriv, sums);
 	s_lift = sums[0];
 	s_mom = sums[1];
 	s_dl = sums[2];
