@@ -413,7 +413,7 @@ test_savitsky_prepared_trim(void **state)
 		assert_memory_equal(&other, &t, sizeof t);
 		assert_int_equal(savitsky_trim_retrim(&other, 30 * DEG, &r), HYDRO_EINVAL);
 		/* the spray at the prepared trim: the same bits as from the angles */
-		if (trims_deg[i] < 30) {
+		{
 			int rs = spray_whisker(20, 2.4, 18 * DEG, t.trim_rad, 1025, 1.19e-6, &s1);
 
 			assert_int_equal(spray_whisker_at_trim(20, 2.4, &t, 1025, 1.19e-6, &s2), rs);
@@ -429,10 +429,10 @@ test_savitsky_prepared_trim(void **state)
 				    loads[k] * w, &l2), HYDRO_OK);
 				assert_true(l1 == l2);
 				/*
-				 * Started from answers elsewhere (the last load, a
-				 * load 100 times smaller or larger, the other end of
-				 * the trims): the same root to 1e-12; a zero hint is
-				 * the cold start, bit for bit.
+				 * Started from answers elsewhere (a load 100 times
+				 * smaller or larger, one 0.1 % off either way, and a
+				 * lambda 7 times too long): the same root to 1e-12; a
+				 * zero hint is the cold start, bit for bit.
 				 */
 				{
 					struct savitsky_load_hint hz = { 0, 0 }, hs[4];
