@@ -31,6 +31,9 @@
 #else
 #define GROUNDEFFECT_HAVE_AVX 0
 #endif
+#if GROUNDEFFECT_HAVE_AVX || defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 struct groundeffect_workspace {
 	gsl_integration_workspace *w;
@@ -115,6 +118,30 @@ typedef double v2d __attribute__((vector_size(16)));
 typedef long long v2l __attribute__((vector_size(16)));
 typedef double v4d __attribute__((vector_size(32)));
 typedef long long v4l __attribute__((vector_size(32)));
+
+/*
+ * A comparison's lanes as bits (lane l true: bit l), one instruction
+ * (movmskpd) where there is SSE2 or AVX.  The sums decide per step which
+ * series and whether the steep form is needed; lane by lane from the
+ * vector those tests had cost a quarter of the loop.
+ */
+static inline int
+lanes2(v2l m)
+{
+#ifdef __SSE2__
+	return _mm_movemask_pd((__m128d)m);
+#else
+	return (m[0] != 0) | (m[1] != 0) << 1;
+#endif
+}
+
+#if GROUNDEFFECT_HAVE_AVX
+__attribute__((target("avx"))) static inline int
+lanes4(v4l m)
+{
+	return _mm256_movemask_pd((__m256d)m);
+}
+#endif
 
 /*
  * K(r) = int_0^1 t / (1 + r t)^2 dt = [ln(1 + r) - r / (1 + r)] / r^2,
@@ -218,6 +245,7 @@ panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih
 #define SUMS_W 2
 #define SUMS_VEC v2d
 #define SUMS_VECL v2l
+#define SUMS_LANES lanes2
 #include "model/groundeffect_sums.h"
 #if GROUNDEFFECT_HAVE_AVX
 #define GAPS_NAME channel_gaps_avx
@@ -226,6 +254,7 @@ panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih
 #define SUMS_W 4
 #define SUMS_VEC v4d
 #define SUMS_VECL v4l
+#define SUMS_LANES lanes4
 #include "model/groundeffect_sums.h"
 #endif
 
@@ -238,11 +267,11 @@ channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad
 	double rat[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], sums[3];
 	double sn, cs, ic, hmin, s_lift, s_mom, s_dl;
 	double shift = 0.0;
-	int i, n, np4, clamped = 0, deriv;
+	int n, np4, clamped = 0, deriv;
 	/* the baseline copies, or the AVX ones where the processor has AVX */
 	double (*gaps)(const struct groundeffect_gap *, double, double, double, int, double *) =
 	    channel_gaps_base;
-	void (*panel_sums)(const struct groundeffect_gap *, const double *, double *, double *,
+	void (*panel_sums)(const struct groundeffect_gap *, double, double *, double *, double *,
 	    int, int, double *) = channel_sums_base;
 
 	if (check_args(g, h_over_c, alpha_rad) != 0 || out == NULL)
@@ -272,9 +301,8 @@ channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad
 	hmin = gaps(g, h_over_c, sn, ic, np4, h);
 	out->converging = hmin < h[0];
 	if (hmin < GROUNDEFFECT_GAP_FLOOR) {
+		/* raised to the floor by the sums' first loop */
 		shift = GROUNDEFFECT_GAP_FLOOR - hmin;
-		for (i = 0; i < np4; i++)
-			h[i] += shift;
 		hmin = GROUNDEFFECT_GAP_FLOOR;
 		clamped = 1;
 	}
@@ -290,7 +318,7 @@ channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad
 	 * wing nears the water.
 	 */
 	deriv = out->converging && !clamped && h_over_c < GROUNDEFFECT_SUCTION_HBAR;
-	panel_sums(g, h, ih, rat, np4, deriv, sums);
+	panel_sums(g, shift, h, ih, rat, np4, deriv, sums);
 	s_lift = sums[0];
 	s_mom = sums[1];
 	s_dl = sums[2];

@@ -12,8 +12,8 @@
  * Before including: GAPS_NAME and SUMS_NAME (the functions' names),
  * SUMS_ATTR (their target attribute, or nothing), SUMS_W (lanes: 2 for
  * SSE2, 4 for AVX), SUMS_VEC and SUMS_VECL (vectors of SUMS_W doubles and
- * of as many 64-bit integers, for comparisons); it undefines them at the
- * end.  The series are groundeffect.c's KERNEL_SERIES5 and 9.  The baseline copy is two
+ * of as many 64-bit integers, for comparisons), SUMS_LANES (a comparison's
+ * lanes as bits); it undefines them at the end.  The series are groundeffect.c's KERNEL_SERIES5 and 9.  The baseline copy is two
  * wide because wider vectors lowered to SSE2 cost three times as much.
  * Either way four panels make a step, kept in four partial sums, so the
  * two copies add the same terms in the same order.
@@ -23,7 +23,9 @@
  * panel has dx = 0 and adds exactly 0 to every sum.  np4 is the number of
  * points worked on, a multiple of 4 beyond the last panel's end point
  * (channel_eval).  GAPS_NAME fills h (np4 points) with the gap at
- * clearance hbar and returns the least.  SUMS_NAME fills the reciprocals
+ * clearance hbar and returns the least.  SUMS_NAME adds shift to h (0, or
+ * what raises the least gap to the floor: adding 0 to a gap above the
+ * floor leaves it exact), fills the reciprocals
  * ih = 1/h and ratios rat = h(0)/h and returns sums[0..2] = the lift sum,
  * the moment sum and (when deriv) the height derivative's sum.  Each sum
  * is kept as four partial sums (panels 0, 4, 8 ... in the first, and so
@@ -72,11 +74,11 @@ GAPS_NAME(const struct groundeffect_gap *g, double hbar, double sn, double ic, i
 }
 
 SUMS_ATTR static void
-SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double *rat,
+SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih, double *rat,
     int np4, int deriv, double *sums)
 {
 	const int n = g->n, m = n - 1;
-	const double h0 = h[0];
+	const double h0 = h[0] + shift;
 	SUMS_VEC acc_l[4 / SUMS_W], acc_m[4 / SUMS_W], acc_d[4 / SUMS_W];
 	double part[3][4], ih2;
 	int i, k, l;
@@ -88,6 +90,8 @@ SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double 
 		SUMS_VEC hv, r;
 
 		memcpy(&hv, h + i, sizeof hv);
+		hv = hv + shift;
+		memcpy(h + i, &hv, sizeof hv);
 		r = 1.0 / hv;
 		memcpy(ih + i, &r, sizeof r);
 		r = h0 * r;
@@ -99,7 +103,7 @@ SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double 
 		for (k = 0; k < 4 / SUMS_W; k++) {
 			const int j = i + k * SUMS_W;
 			SUMS_VEC ha, hb, iha, ihb, iha_raw, ihb_raw, xa, xb, dx, r, q, z, z2, p, kk, tl, tm;
-			int few[SUMS_W / 2], all = 1, any = 0, big = 0, pr;
+			int few, all, big, pr;
 
 			memcpy(&ha, h + j, sizeof ha);
 			memcpy(&hb, h + j + 1, sizeof hb);
@@ -115,26 +119,27 @@ SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double 
 			z = r * q;
 			z2 = z * z;
 			/*
-			 * |r| >= 0.5 (rare: a steep gap close to the water) takes
-			 * the log form below; it needs z^2 >= 0.04 (z = r / (2 + r)),
-			 * so big (some z^2 not below 0.039) flags the step.
+			 * few: bit 2 pr set where both z^2 of pair pr are below
+			 * 1e-4.  |r| >= 0.5 (rare: a steep gap close to the water)
+			 * takes the log form below; it needs z^2 >= 0.04 (z = r /
+			 * (2 + r)), so big (some z^2 not below 0.039) flags the step.
+			 * A NaN fails both compares, as it did lane by lane.
 			 */
-			for (pr = 0; pr < SUMS_W / 2; pr++) {
-				few[pr] = z2[2 * pr] < 1e-4 && z2[2 * pr + 1] < 1e-4;
-				all = all && few[pr];
-				any = any || few[pr];
-				big = big || !(z2[2 * pr] < 0.039) || !(z2[2 * pr + 1] < 0.039);
-			}
+			few = SUMS_LANES(z2 < 1e-4);
+			few &= few >> 1;
+			few &= 0x5 & ((1 << SUMS_W) - 1);
+			all = few == (0x5 & ((1 << SUMS_W) - 1));
+			big = SUMS_LANES(z2 < 0.039) != (1 << SUMS_W) - 1;
 			if (all) {
 				p = KERNEL_SERIES5(z2);
 			} else {
 				p = KERNEL_SERIES9(z2);
-				if (any) {
+				if (few != 0) {
 					SUMS_VEC p5 = KERNEL_SERIES5(z2);
 					SUMS_VECL fm = { 0 };
 
-					for (l = 0; l < SUMS_W; l++)
-						fm[l] = few[l / 2] ? -1 : 0;
+					for (pr = 0; pr < SUMS_W; pr++)
+						fm[pr] = few >> (pr & ~1) & 1 ? -1 : 0;
 					p = (SUMS_VEC)(((SUMS_VECL)p5 & fm) | ((SUMS_VECL)p & ~fm));
 				}
 			}
@@ -181,3 +186,4 @@ SUMS_NAME(const struct groundeffect_gap *g, const double *h, double *ih, double 
 #undef SUMS_W
 #undef SUMS_VEC
 #undef SUMS_VECL
+#undef SUMS_LANES
