@@ -135,11 +135,30 @@ lanes2(v2l m)
 #endif
 }
 
+/* a < b ? a : b lane by lane (minpd: one instruction for the four of a select) */
+static inline v2d
+lesser2(v2d a, v2d b)
+{
+#ifdef __SSE2__
+	return (v2d)_mm_min_pd((__m128d)a, (__m128d)b);
+#else
+	v2l lt = a < b;
+
+	return (v2d)(((v2l)a & lt) | ((v2l)b & ~lt));
+#endif
+}
+
 #if GROUNDEFFECT_HAVE_AVX
 __attribute__((target("avx"))) static inline int
 lanes4(v4l m)
 {
 	return _mm256_movemask_pd((__m256d)m);
+}
+
+__attribute__((target("avx"))) static inline v4d
+lesser4(v4d a, v4d b)
+{
+	return (v4d)_mm256_min_pd((__m256d)a, (__m256d)b);
 }
 #endif
 
@@ -246,6 +265,7 @@ panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih
 #define SUMS_VEC v2d
 #define SUMS_VECL v2l
 #define SUMS_LANES lanes2
+#define SUMS_MIN lesser2
 #include "model/groundeffect_sums.h"
 #if GROUNDEFFECT_HAVE_AVX
 #define GAPS_NAME channel_gaps_avx
@@ -255,6 +275,7 @@ panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih
 #define SUMS_VEC v4d
 #define SUMS_VECL v4l
 #define SUMS_LANES lanes4
+#define SUMS_MIN lesser4
 #include "model/groundeffect_sums.h"
 #endif
 

@@ -13,7 +13,8 @@
  * SUMS_ATTR (their target attribute, or nothing), SUMS_W (lanes: 2 for
  * SSE2, 4 for AVX), SUMS_VEC and SUMS_VECL (vectors of SUMS_W doubles and
  * of as many 64-bit integers, for comparisons), SUMS_LANES (a comparison's
- * lanes as bits); it undefines them at the end.  The series are groundeffect.c's KERNEL_SERIES5 and 9.  The baseline copy is two
+ * lanes as bits) and SUMS_MIN (a < b ? a : b by lanes); it undefines them
+ * at the end.  The series are groundeffect.c's KERNEL_SERIES5 and 9.  The baseline copy is two
  * wide because wider vectors lowered to SSE2 cost three times as much.
  * Either way four panels make a step, kept in four partial sums, so the
  * two copies add the same terms in the same order.
@@ -40,7 +41,6 @@ GAPS_NAME(const struct groundeffect_gap *g, double hbar, double sn, double ic, i
 {
 	/* two running minima: one alone is a chain of dependent selects */
 	SUMS_VEC mn0, mn1, xf, e, hv;
-	SUMS_VECL lt;
 	double lo;
 	int i, l;
 
@@ -51,16 +51,14 @@ GAPS_NAME(const struct groundeffect_gap *g, double hbar, double sn, double ic, i
 		memcpy(&e, g->e + i, sizeof e);
 		hv = hbar + xf * sn - e * ic;
 		memcpy(h + i, &hv, sizeof hv);
-		lt = hv < mn0;
-		mn0 = (SUMS_VEC)(((SUMS_VECL)hv & lt) | ((SUMS_VECL)mn0 & ~lt));
+		mn0 = SUMS_MIN(hv, mn0);
 		if ((i += SUMS_W) >= np4)
 			break;
 		memcpy(&xf, g->xf + i, sizeof xf);
 		memcpy(&e, g->e + i, sizeof e);
 		hv = hbar + xf * sn - e * ic;
 		memcpy(h + i, &hv, sizeof hv);
-		lt = hv < mn1;
-		mn1 = (SUMS_VEC)(((SUMS_VECL)hv & lt) | ((SUMS_VECL)mn1 & ~lt));
+		mn1 = SUMS_MIN(hv, mn1);
 	}
 	/* the gaps are finite (check_args): plain compares, not fmin() calls */
 	lo = mn0[0];
@@ -187,3 +185,4 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 #undef SUMS_VEC
 #undef SUMS_VECL
 #undef SUMS_LANES
+#undef SUMS_MIN
