@@ -32,15 +32,17 @@
  * residual jumped by 90 kN m.  equilibrium_at_trim gives M and the state
  * at one trim, the reference the tests hold the solver to.
  *
- * Cost: nearly all of it is the wings (aero_vehicle_forces, a channel-flow
- * sum over each wing's panels), one call per inner iteration.  So the
- * inner solve starts from the wings' lift on the line through the last
- * two solved trims, and a scan point far from a root is settled by its
- * sign after one call (quick_look).  Brent starts from the bracket with
- * those estimates at its ends and solves only its own steps in full; the
- * bracket it ends with is then checked in full values.  About 16.7 calls
- * a point (the default vehicle, Fn_vol 2.1-9, full and model scale; 23.5
- * with full solves everywhere).
+ * Cost: about half of it is the wings (aero_vehicle_forces, a
+ * channel-flow sum over each wing's panels), one call per inner
+ * iteration.  So the inner solve starts from the wings' lift on the line
+ * through the last two solved trims, and a scan point far from a root is
+ * settled by its sign after one call (quick_look), or with none where
+ * the wings' forces extrapolated along the scan leave the sign beyond
+ * doubt (scan_estimate, bow-up signs only).  Brent starts from the
+ * bracket with those estimates at its ends and solves only its own steps
+ * in full; the bracket it ends with is then checked in full values.  The
+ * default vehicle's Fn_vol 3 point: 11 trims, 9.2 calls of the wings
+ * (11.2 with the quick looks alone).
  *
  * Whisker spray (Savitsky et al. 2007) is scaled by min(1, lambda /
  * lambda_cw), lambda_cw the wetted length at which the chines wet: the
@@ -62,7 +64,8 @@
 #define LAMBDA_CAP 200.0
 #define SCAN_STEPS 24		/* trim grid of the scan for the lowest stable root */
 #define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
-#define JUMP_WIDEN 10.0		/* the jump test's wider bracket, in final widths */
+#define JUMP_WIDEN 10.0
+#define STAY_CLEAR 0.1		/* scan_estimate: a dry wing's least gap, in chords */		/* the jump test's wider bracket, in final widths */
 
 struct eq_ctx {
 	const struct vehicle_scale *sc;
@@ -83,6 +86,13 @@ struct eq_ctx {
 	double lift_guess_n;
 	double ws_tau[2], ws_lift_n[2];
 	int ws_n;
+	/*
+	 * and their wings' drag and moment, which wings were in the water,
+	 * each wing's least gap and trailing-edge height (scan_estimate)
+	 */
+	double ws_drag_n[2], ws_moment_nm[2];
+	unsigned ws_wet[2];
+	double ws_gap_m[2][AERO_MAX_WINGS], ws_te_m[2][AERO_MAX_WINGS];
 	struct savitsky_load_hint load_hint;	/* the last load inversion's answer */
 	struct aero_speed asp;		/* the wings' terms of this speed (asp_ok) */
 	int asp_ok;
@@ -97,6 +107,7 @@ struct eq_ctx {
 	int branches;			/* some heave solve of this speed was unsure */
 	int bad;
 	int iterations;
+	int aero_calls;			/* of the wings (iterations counts trims) */
 	/* the last evaluation: all of it, so that the memo keeps and restores it whole */
 	struct eq_eval {
 		struct savitsky_attitude att;
@@ -140,6 +151,7 @@ ctx_aero(struct eq_ctx *cx, double trim_rad, double keel_depth_m, struct aero_fo
 {
 	struct aero_state s = { cx->f.speed_mps, trim_rad, keel_depth_m, 0, 0 };
 
+	cx->aero_calls++;
 	if (!cx->asp_ok)
 		return equilibrium_aero_at(cx->sc, cx->f.speed_mps, trim_rad, keel_depth_m, out);
 	return aero_vehicle_forces_at_speed(cx->sc->aero, &cx->asp, &s, out);
@@ -341,23 +353,155 @@ pitch_moment(struct eq_ctx *cx, double tau)
 	return cx->ev.bal.moment_nm;
 }
 
+/* The wings in the water, as bits. */
+static unsigned
+wings_wet(const struct aero_forces *af)
+{
+	unsigned m = 0;
+	int i;
+
+	for (i = 0; i < af->nwings && i < 32; i++)
+		if (af->wing[i].clamped)
+			m |= 1u << i;
+	return m;
+}
+
 /* A solved trim: the warm start of the next inner solve. */
 static void
 remember(struct eq_ctx *cx, double tau)
 {
+	int i, k;
+
 	cx->lift_guess_n = cx->ev.af.lift_n;
-	if (cx->ws_n > 0 && cx->ws_tau[cx->ws_n - 1] == tau) {
-		cx->ws_lift_n[cx->ws_n - 1] = cx->ev.af.lift_n;
-		return;
+	if (!(cx->ws_n > 0 && cx->ws_tau[cx->ws_n - 1] == tau)) {
+		if (cx->ws_n == 2) {
+			cx->ws_tau[0] = cx->ws_tau[1];
+			cx->ws_lift_n[0] = cx->ws_lift_n[1];
+			cx->ws_drag_n[0] = cx->ws_drag_n[1];
+			cx->ws_moment_nm[0] = cx->ws_moment_nm[1];
+			cx->ws_wet[0] = cx->ws_wet[1];
+			memcpy(cx->ws_gap_m[0], cx->ws_gap_m[1], sizeof(cx->ws_gap_m[0]));
+			memcpy(cx->ws_te_m[0], cx->ws_te_m[1], sizeof(cx->ws_te_m[0]));
+			cx->ws_n = 1;
+		}
+		cx->ws_n++;
 	}
-	if (cx->ws_n == 2) {
-		cx->ws_tau[0] = cx->ws_tau[1];
-		cx->ws_lift_n[0] = cx->ws_lift_n[1];
-		cx->ws_n = 1;
+	k = cx->ws_n - 1;
+	cx->ws_tau[k] = tau;
+	cx->ws_lift_n[k] = cx->ev.af.lift_n;
+	cx->ws_drag_n[k] = cx->ev.af.drag_n;
+	cx->ws_moment_nm[k] = cx->ev.af.moment_nm;
+	cx->ws_wet[k] = wings_wet(&cx->ev.af);
+	for (i = 0; i < cx->ev.af.nwings && i < AERO_MAX_WINGS; i++) {
+		cx->ws_gap_m[k][i] = cx->ev.af.wing[i].gap_min_m;
+		cx->ws_te_m[k][i] = cx->ev.af.wing[i].height_te_m;
 	}
-	cx->ws_tau[cx->ws_n] = tau;
-	cx->ws_lift_n[cx->ws_n] = cx->ev.af.lift_n;
-	cx->ws_n++;
+}
+
+/*
+ * The sign of the pitch residual at a scan point without calling the
+ * wings.  Along the scan the wings' lift, drag and moment change
+ * smoothly with trim (1-3 % a step at the hump), and well below the
+ * root the residual is many times what they contribute: so their forces
+ * extrapolated along the line through the last two trims that called
+ * them, with the hull solved for the load that leaves, give the sign.
+ * Only a bow-up sign is taken, and only when M exceeds four times what
+ * an error of the extrapolation could move it by.  The error is taken
+ * as the line's change over the k steps ahead times (k + 1) / 2 (as if
+ * the derivative changed by its whole value a step), plus 5 % of the
+ * forces, plus 0.1 % of the weight in lift and drag and of weight times
+ * beam in moment; its effect through the lift (the load, so the wetted
+ * length) and through the drag (the thrust) is found by solving the hull
+ * again with the forces moved by that much.  Not where a wing could
+ * enter or leave the water on the way (wings_stay: a dry wing's least
+ * gap, a wet one's trailing edge, extrapolated the same way with the
+ * same error, must keep a tenth of the least chord clear of the water or
+ * stay under it: the forces of a wing near the water change fastest),
+ * nor where the wings might carry the craft, nor once a heave solve of
+ * this speed was unsure (a wing in suction strong enough for several
+ * wetted lengths: the residual may jump between branches).
+ *
+ * Why bow-up only: a bow-down estimate ends the scan's bracket, and a
+ * wrong one (the residual in truth bow-up there) hands Brent a step
+ * that, with two roots inside it, holds a root in full values all the
+ * same, so no later check sees it, and the answer is then not the grid's
+ * lowest root (a probe of 600 random layouts found one such point, a
+ * tail entering the water inside the step, before wings_stay).  So the
+ * bracket's bow-down end always has its wings called.  A wrong bow-up
+ * estimate passes a root by, and the check of Brent's final bracket in
+ * full values catches it unless the next grid step also changes sign.
+ * Returns 1 with *est, else 0 with cx as it was (the caller then takes
+ * the quick look, which calls the wings).
+ */
+static int
+wings_stay(const struct eq_ctx *cx, double k, double grow)
+{
+	int i;
+
+	for (i = 0; i < cx->nwings && i < AERO_MAX_WINGS; i++) {
+		if (cx->ws_wet[1] & 1u << i) {
+			double te = cx->ws_te_m[1][i] + (cx->ws_te_m[1][i] - cx->ws_te_m[0][i]) * k;
+
+			if (!(te + fabs(cx->ws_te_m[1][i] - cx->ws_te_m[0][i]) * grow < 0))
+				return 0;
+		} else {
+			double g = cx->ws_gap_m[1][i] + (cx->ws_gap_m[1][i] - cx->ws_gap_m[0][i]) * k;
+
+			if (!(g - fabs(cx->ws_gap_m[1][i] - cx->ws_gap_m[0][i]) * grow >
+			    STAY_CLEAR * cx->least_chord_m))
+				return 0;
+		}
+	}
+	return 1;
+}
+
+static int
+scan_estimate(struct eq_ctx *cx, double tau, double *est)
+{
+	struct eq_eval keep = cx->ev;
+	struct savitsky_load_hint hint = cx->load_hint;
+	double k, grow, lift, drag, mom, el, ed, em, lam, m0, ml, md;
+
+	if (cx->ws_n < 2 || !(cx->ws_tau[1] > cx->ws_tau[0]) || !(tau > cx->ws_tau[1]) ||
+	    cx->ws_wet[0] != cx->ws_wet[1] || cx->branches)
+		return 0;
+	k = (tau - cx->ws_tau[1]) / (cx->ws_tau[1] - cx->ws_tau[0]);
+	grow = k * (k + 1.0) / 2.0;
+	lift = cx->ws_lift_n[1] + (cx->ws_lift_n[1] - cx->ws_lift_n[0]) * k;
+	drag = cx->ws_drag_n[1] + (cx->ws_drag_n[1] - cx->ws_drag_n[0]) * k;
+	mom = cx->ws_moment_nm[1] + (cx->ws_moment_nm[1] - cx->ws_moment_nm[0]) * k;
+	el = fabs(cx->ws_lift_n[1] - cx->ws_lift_n[0]) * grow + 0.05 * fabs(lift) + 1e-3 * cx->weight_n;
+	ed = fabs(cx->ws_drag_n[1] - cx->ws_drag_n[0]) * grow + 0.05 * fabs(drag) + 1e-3 * cx->weight_n;
+	em = fabs(cx->ws_moment_nm[1] - cx->ws_moment_nm[0]) * grow + 0.05 * fabs(mom) +
+	    1e-3 * cx->weight_n * cx->h.beam_m;
+	if (!(lift + el < cx->weight_n) || !wings_stay(cx, k, grow) || trim_at(cx, tau) != 0)
+		return 0;
+	/* the residual with the wings moved by the error in lift, then in drag, then as estimated */
+	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - lift - el,
+	    &hint, &lam) < 0 || !(lam > 0) ||
+	    savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lam, &cx->ev.att) < 0)
+		goto no;
+	cx->ev.af.lift_n = lift + el;
+	cx->ev.af.drag_n = drag;
+	cx->ev.af.moment_nm = mom;
+	ml = pitch_moment(cx, tau);
+	if (cx->bad || savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - lift,
+	    &cx->load_hint, &lam) < 0 || !(lam > 0) ||
+	    savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lam, &cx->ev.att) < 0)
+		goto no;
+	cx->ev.af.lift_n = lift;
+	cx->ev.af.drag_n = drag + ed;
+	md = pitch_moment(cx, tau);
+	cx->ev.af.drag_n = drag;
+	m0 = pitch_moment(cx, tau);
+	if (cx->bad || !(m0 > 4.0 * (fabs(ml - m0) + fabs(md - m0) + em)))
+		goto no;
+	*est = m0;
+	return 1;
+no:
+	cx->bad = 0;
+	cx->ev = keep;
+	return 0;
 }
 
 /*
@@ -596,6 +740,8 @@ pitch_scan(struct eq_ctx *cx, double tau)
 	if (cx->nwings == 0)
 		return pitch_residual(tau, cx);
 	cx->iterations++;
+	if (scan_estimate(cx, tau, &r))
+		return memo_store(cx, tau, r, 1);
 	rc = solve_lambda(cx, tau, &sign);
 	if (rc == 1)
 		return memo_store(cx, tau, cx->quick_est, 1);
@@ -647,6 +793,24 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 	return cx->inner != NULL ? 0 : -1;
 }
 
+/* Append text to the note (len bytes), after ", " if it holds some: cut, never overrun. */
+static void
+note_cat(char *note, size_t len, const char *text)
+{
+	size_t n = strlen(note), k = strlen(text);
+
+	if (k == 0)
+		return;
+	if (n > 0 && len - n > 3) {
+		note[n++] = ',';
+		note[n++] = ' ';
+	}
+	if (k > len - 1 - n)
+		k = len - 1 - n;
+	memcpy(note + n, text, k);
+	note[n + k] = '\0';
+}
+
 /*
  * The answer from the state in cx (an evaluation in full at the answer's
  * trim): attitude with its note, the wings' range note.
@@ -667,14 +831,14 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 	r.spray_n = cx->ev.spray_n;
 	r.airborne = cx->ev.att.lambda <= 0;
 	r.iterations = cx->iterations;
+	r.aero_calls = cx->aero_calls;
 	r.status = cx->ev.att.status;
-	snprintf(r.note, sizeof(r.note), "%s", cx->ev.att.note);
+	note_cat(r.note, sizeof(r.note), cx->ev.att.note);
 	if (cx->ev.af.status == AERO_OUT_OF_RANGE) {
 		char an[sizeof(r.note)];
-		size_t n = strlen(r.note);
 
 		aero_forces_note(cx->sc->aero, &cx->ev.af, an, sizeof(an));
-		snprintf(r.note + n, sizeof(r.note) - n, "%s%s", n ? ", " : "", an);
+		note_cat(r.note, sizeof(r.note), an);
 		r.status = HYDRO_OUT_OF_RANGE;
 	}
 	if (cx->ev.heave_unsure) {
@@ -683,10 +847,7 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 		 * here; the least was taken (solve_lambda_lowest), a choice the
 		 * paper's method does not make: say so.
 		 */
-		size_t n = strlen(r.note);
-
-		snprintf(r.note + n, sizeof(r.note) - n, "%sheave: least of its roots (wing suction)",
-		    n ? ", " : "");
+		note_cat(r.note, sizeof(r.note), "heave: least of its roots (wing suction)");
 		r.status = HYDRO_OUT_OF_RANGE;
 	}
 	*out = r;

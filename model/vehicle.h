@@ -65,7 +65,8 @@ struct equilibrium_result {
 	double load_n;			/* Delta_h = W - L_aero (0 airborne) */
 	double spray_n;
 	int airborne;			/* lambda reached 0: the wings carry it all */
-	int iterations;
+	int iterations;			/* trims evaluated (a scan point settled by an estimate too) */
+	int aero_calls;			/* calls of the wings, over all heave solves */
 	int status;			/* HYDRO_OK / HYDRO_OUT_OF_RANGE / HYDRO_EINVAL */
 	char note[160];
 };

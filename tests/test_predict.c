@@ -867,6 +867,38 @@ test_exact_root_kept(void **state)
 }
 
 /*
+ * The scan settles points well below the root without calling the wings
+ * (scan_estimate in equilibrium.c: their forces extrapolated along the
+ * scan, a bow-up sign taken only with a wide margin).  At the hump of the
+ * default vehicle (Fn_vol 2.5-4 at full scale, where the scan walks
+ * furthest: up to 4.7 deg in 0.825 deg steps) some trims must be settled
+ * so: fewer calls of the wings than trims evaluated, which a solve that
+ * calls them at every trim cannot show (each takes one call at least).
+ * That its answers are the grid's lowest roots is test_lowest_root_reference's
+ * part (the default vehicle is its first layout).
+ */
+static void
+test_scan_estimates(void **state)
+{
+	struct vehicle *v = load_default(NULL, 0);
+	struct predict_opts o;
+	int k;
+
+	(void)state;
+	predict_opts_default(&o);
+	for (k = 0; k <= 3; k++) {
+		double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 2.5 + 0.5 * k);
+		struct equilibrium_result r;
+
+		assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+		assert_true(r.aero_calls > 0);
+		assert_true(r.aero_calls < r.iterations);
+	}
+	vehicle_free(v);
+}
+
+/*
  * Where the heave balance may have several roots (a wing in suction) the
  * least is taken, a choice beyond the paper's method, and the point says
  * so: out_of_range with "heave: least of its roots (wing suction)".  The
@@ -1073,6 +1105,7 @@ main(void)
 		cmocka_unit_test(test_random_layouts),
 		cmocka_unit_test(test_lowest_root_reference),
 		cmocka_unit_test(test_exact_root_kept),
+		cmocka_unit_test(test_scan_estimates),
 		cmocka_unit_test(test_heave_note),
 	};
 

@@ -115,9 +115,17 @@ main(int argc, char **argv)
 		sum += pt.r_over_w;
 	}
 	put("model_point_us", t, (int)calls, 1e6, "us");
-	printf("note point: full scale, Fn_vol 3 (%.3f m/s), phase %s, status %s, %d iterations, "
-	    "aero lift %.0f N of weight %.0f N\n", v_pt, pt.phase ? pt.phase : "?",
-	    predict_status_name(pt.status), pt.iterations, pt.aero_lift_n, pt.weight_n);
+	{
+		/* the same solve, for its count of the wings' calls */
+		struct equilibrium_result er;
+
+		bad |= equilibrium_planing(v, &v->full, v_pt, v->full.density_kgpm3,
+		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &er) < 0;
+		printf("note point: full scale, Fn_vol 3 (%.3f m/s), phase %s, status %s, %d iterations "
+		    "(%d calls of the wings), aero lift %.0f N of weight %.0f N\n", v_pt,
+		    pt.phase ? pt.phase : "?", predict_status_name(pt.status), pt.iterations,
+		    er.aero_calls, pt.aero_lift_n, pt.weight_n);
+	}
 
 	if (reps == 0) {		/* the point only (make bench counts its instructions) */
 		rc = bad;
