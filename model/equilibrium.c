@@ -458,8 +458,9 @@ wings_stay(const struct eq_ctx *cx, double k, double grow)
 static int
 scan_estimate(struct eq_ctx *cx, double tau, double *est)
 {
-	struct eq_eval keep = cx->ev;
+	struct eq_eval keep;
 	struct savitsky_load_hint hint = cx->load_hint;
+	struct savitsky_attitude a0;
 	double k, grow, lift, drag, mom, el, ed, em, lam, m0, ml, md;
 
 	if (cx->ws_n < 2 || !(cx->ws_tau[1] > cx->ws_tau[0]) || !(tau > cx->ws_tau[1]) ||
@@ -476,25 +477,39 @@ scan_estimate(struct eq_ctx *cx, double tau, double *est)
 	    1e-3 * cx->weight_n * cx->h.beam_m;
 	if (!(lift + el < cx->weight_n) || !wings_stay(cx, k, grow) || trim_at(cx, tau) != 0)
 		return 0;
-	/* the residual with the wings moved by the error in lift, then in drag, then as estimated */
+	keep = cx->ev;
+	/*
+	 * The residual with the wings as estimated, then with their drag and
+	 * their lift moved by its error, cheapest first: each test can end it.
+	 */
+	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - lift,
+	    &cx->load_hint, &lam) < 0 || !(lam > 0) ||
+	    savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lam, &cx->ev.att) < 0)
+		goto no;
+	cx->ev.af.lift_n = lift;
+	cx->ev.af.drag_n = drag;
+	cx->ev.af.moment_nm = mom;
+	m0 = pitch_moment(cx, tau);
+	if (cx->bad || !(m0 > 4.0 * em))
+		goto no;
+	cx->ev.af.drag_n = drag + ed;
+	md = pitch_moment(cx, tau);
+	if (cx->bad || !(m0 > 4.0 * (fabs(md - m0) + em)))
+		goto no;
+	a0 = cx->ev.att;
 	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - lift - el,
 	    &hint, &lam) < 0 || !(lam > 0) ||
 	    savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lam, &cx->ev.att) < 0)
 		goto no;
 	cx->ev.af.lift_n = lift + el;
 	cx->ev.af.drag_n = drag;
-	cx->ev.af.moment_nm = mom;
 	ml = pitch_moment(cx, tau);
-	if (cx->bad || savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - lift,
-	    &cx->load_hint, &lam) < 0 || !(lam > 0) ||
-	    savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lam, &cx->ev.att) < 0)
-		goto no;
-	cx->ev.af.lift_n = lift;
-	cx->ev.af.drag_n = drag + ed;
-	md = pitch_moment(cx, tau);
-	cx->ev.af.drag_n = drag;
-	m0 = pitch_moment(cx, tau);
 	if (cx->bad || !(m0 > 4.0 * (fabs(ml - m0) + fabs(md - m0) + em)))
+		goto no;
+	/* cx as at the estimate (the memo keeps it with the estimate) */
+	cx->ev.att = a0;
+	cx->ev.af.lift_n = lift;
+	if (pitch_moment(cx, tau) != m0 || cx->bad)
 		goto no;
 	*est = m0;
 	return 1;
