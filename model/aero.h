@@ -186,6 +186,13 @@ int aero_vehicle_speed_prepare(const struct aero_vehicle *v, const struct aero_s
     struct aero_speed *out);
 int aero_vehicle_forces_at_speed(const struct aero_vehicle *v, const struct aero_speed *sp,
     const struct aero_state *s, struct aero_forces *out);
+/*
+ * The same with the trim's sine and cosine given (sin_trim, cos_trim:
+ * sin() and cos() of s->trim_rad, as a caller that has prepared the trim
+ * holds them; the vehicle equilibrium's hull has): then the same bits.
+ */
+int aero_vehicle_forces_at_trim(const struct aero_vehicle *v, const struct aero_speed *sp,
+    const struct aero_state *s, double sin_trim, double cos_trim, struct aero_forces *out);
 
 /*
  * Which wings of f (a result of aero_vehicle_forces on v) left a range, and

@@ -567,9 +567,10 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
 	return rc;
 }
 
+/* sc: the trim's sine and cosine from the caller, or NULL to form them */
 static int
 forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct aero_state *s,
-    struct aero_forces *out)
+    const double *sc, struct aero_forces *out)
 {
 	struct aero_forces f;
 	struct wing_profile pd;
@@ -605,8 +606,13 @@ forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct a
 		*out = f;
 		return AERO_OK;
 	}
-	st = sin(s->trim_rad);
-	ct = cos(s->trim_rad);
+	if (sc != NULL) {
+		st = sc[0];
+		ct = sc[1];
+	} else {
+		st = sin(s->trim_rad);
+		ct = cos(s->trim_rad);
+	}
 	/* the main wing first: the others may sit in its downwash */
 	if (v->main_wing >= 0)
 		order[n++] = v->main_wing;
@@ -658,14 +664,23 @@ int
 aero_vehicle_forces(const struct aero_vehicle *v, const struct aero_state *s,
     struct aero_forces *out)
 {
-	return forces(v, NULL, s, out);
+	return forces(v, NULL, s, NULL, out);
 }
 
 int
 aero_vehicle_forces_at_speed(const struct aero_vehicle *v, const struct aero_speed *sp,
     const struct aero_state *s, struct aero_forces *out)
 {
-	return forces(v, sp, s, out);
+	return forces(v, sp, s, NULL, out);
+}
+
+int
+aero_vehicle_forces_at_trim(const struct aero_vehicle *v, const struct aero_speed *sp,
+    const struct aero_state *s, double sin_trim, double cos_trim, struct aero_forces *out)
+{
+	const double sc[2] = { sin_trim, cos_trim };
+
+	return forces(v, sp, s, sc, out);
 }
 
 int

@@ -531,7 +531,8 @@ test_polar_key(void **state)
  * from clear of the water to a wing in it, at speeds whose Reynolds
  * numbers lie in and below the friction law's range (the range flag comes
  * from the prepared status), and with terms prepared for another speed or
- * air (then formed again).  Zero speed cannot be prepared.
+ * air (then formed again); and given the trim's sine and cosine
+ * (aero_vehicle_forces_at_trim).  Zero speed cannot be prepared.
  */
 static void
 test_forces_at_speed(void **state)
@@ -571,6 +572,11 @@ test_forces_at_speed(void **state)
 				assert_int_equal(ra, rc);
 				assert_memory_equal(&a, &b, sizeof a);
 				assert_memory_equal(&a, &c, sizeof a);
+				/* with the trim's sine and cosine given */
+				rb = aero_vehicle_forces_at_trim(v, &sp, &s, sin(s.trim_rad),
+				    cos(s.trim_rad), &b);
+				assert_int_equal(ra, rb);
+				assert_memory_equal(&a, &b, sizeof a);
 				if (speeds[i] < 0.1)	/* Re = 1e4 at 0.05 m/s on 3 m */
 					assert_true(ra == AERO_OUT_OF_RANGE);
 				s.nu_air_m2ps = 2e-5;	/* other air: formed again */
