@@ -166,8 +166,8 @@ heave_residual(double lambda, void *p)
 {
 	struct eq_ctx *cx = p;
 
-	if (savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lambda, &cx->ev.att) < 0 ||
-	    ctx_aero(cx, cx->tau, cx->ev.att.keel_depth_m, &cx->ev.af) < 0) {
+	if (savitsky_attitude_at_hint(&cx->h, &cx->f, &cx->trim, lambda, &cx->load_hint,
+	    &cx->ev.att) < 0 || ctx_aero(cx, cx->tau, cx->ev.att.keel_depth_m, &cx->ev.af) < 0) {
 		cx->bad = 1;
 		return 0;
 	}
@@ -487,7 +487,8 @@ scan_estimate(struct eq_ctx *cx, double tau, double *est)
 	 */
 	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - lift,
 	    &cx->load_hint, &lam) < 0 || !(lam > 0) ||
-	    savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lam, &cx->ev.att) < 0)
+	    savitsky_attitude_at_hint(&cx->h, &cx->f, &cx->trim, lam, &cx->load_hint,
+	    &cx->ev.att) < 0)
 		goto no;
 	cx->ev.af.lift_n = lift;
 	cx->ev.af.drag_n = drag;
@@ -502,7 +503,7 @@ scan_estimate(struct eq_ctx *cx, double tau, double *est)
 	a0 = cx->ev.att;
 	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - lift - el,
 	    &hint, &lam) < 0 || !(lam > 0) ||
-	    savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, lam, &cx->ev.att) < 0)
+	    savitsky_attitude_at_hint(&cx->h, &cx->f, &cx->trim, lam, &hint, &cx->ev.att) < 0)
 		goto no;
 	cx->ev.af.lift_n = lift + el;
 	cx->ev.af.drag_n = drag;
@@ -546,7 +547,8 @@ quick_look(struct eq_ctx *cx, double tau, double l1, int *sign)
 	if (!(cx->ev.att.lambda > 0))
 		return 0;
 	m0 = pitch_moment(cx, tau);
-	if (!cx->bad && savitsky_attitude_at_trim(&cx->h, &cx->f, &cx->trim, l1, &cx->ev.att) >= 0) {
+	if (!cx->bad && savitsky_attitude_at_hint(&cx->h, &cx->f, &cx->trim, l1, &cx->load_hint,
+	    &cx->ev.att) >= 0) {
 		m1 = pitch_moment(cx, tau);
 		if (!cx->bad && (m0 > 0) == (m1 > 0) && fabs(m1) > 4.0 * fabs(m1 - m0)) {
 			*sign = m1 > 0 ? 1 : -1;

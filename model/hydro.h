@@ -200,10 +200,27 @@ int savitsky_lambda_for_load_at_trim(const struct savitsky_hull *h, const struct
  */
 struct savitsky_load_hint {
 	double s, u;			/* sqrt(lambda), C_L0^0.2 of the last answer */
+	/*
+	 * The last answer and its trim, and its C_L0^0.6 (u^3, 0 where the
+	 * deadrise extension or no deadrise gave C_L0 without it):
+	 * savitsky_attitude_at_hint takes the deadrise term from it.
+	 */
+	double lambda, trim_rad, cl0_06;
 };
 int savitsky_lambda_for_load_hinted(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double load_n, struct savitsky_load_hint *hint,
     double *lambda);
+/*
+ * savitsky_attitude_at_trim at the wetted length the last hinted
+ * inversion gave (hint->lambda at hint->trim_rad, else exactly the plain
+ * call): the deadrise correction's C_L0^0.6 is then the inversion's u^3,
+ * which saves the pow() of the forward formula.  The two C_L0 (of the
+ * inversion and formed again from lambda) agree to rounding, so the lift
+ * agrees with the plain call's to about 1e-15 of it.
+ */
+int savitsky_attitude_at_hint(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda, const struct savitsky_load_hint *hint,
+    struct savitsky_attitude *out);
 
 /*
  * A floor of the bottom's lift slope dL/dlambda (N per unit lambda) over

@@ -39,9 +39,12 @@ pow25(double x)
 	return x * x * sqrt(x);
 }
 
-/* C_L,beta of C_L0 with the low-lift extension; k = 0.0065 beta_deg. */
+/*
+ * C_L,beta of C_L0 with the low-lift extension; k = 0.0065 beta_deg.
+ * cl0_06: C_L0^0.6 where the caller has it (> 0), else formed here.
+ */
 static double
-clbeta_of(double cl0, double k)
+clbeta_of(double cl0, double k, double cl0_06)
 {
 	double ct;
 
@@ -51,7 +54,7 @@ clbeta_of(double cl0, double k)
 		return cl0;
 	ct = pow25(2.0 * k);
 	if (cl0 >= ct)
-		return cl0 - k * pow(cl0, 0.6);
+		return cl0 - k * (cl0_06 > 0 ? cl0_06 : pow(cl0, 0.6));
 	/* value 0.5 ct, slope 0.7 at ct: 0.3 c + 0.2 c^2 / ct */
 	return 0.3 * cl0 + 0.2 * cl0 * cl0 / ct;
 }
@@ -65,11 +68,12 @@ clbeta_of(double cl0, double k)
  * of the root (the ratio clb / c is >= 0.5 above ct).
  */
 static double
-cl0_of(double clb, double k, double *u_hint)
+cl0_of(double clb, double k, double *u_hint, double *cl0_06)
 {
 	double ct, u, uct, ucap;
 	int i;
 
+	*cl0_06 = 0;
 	if (clb <= 0)
 		return 0;
 	if (k <= 0)
@@ -110,6 +114,7 @@ cl0_of(double clb, double k, double *u_hint)
 	}
 	if (u_hint != NULL)
 		*u_hint = u;
+	*cl0_06 = u * u * u;
 	return u * u * u * u * u;
 }
 
@@ -224,7 +229,8 @@ savitsky_trim_retrim(const struct savitsky_trim *like, double trim_rad,
 /* savitsky_attitude_at; with_note 0 leaves the note empty (status as ever). */
 static int
 attitude(const struct savitsky_hull *h, const struct savitsky_flow *f,
-    const struct savitsky_trim *t, double lambda, int with_note, struct savitsky_attitude *out)
+    const struct savitsky_trim *t, double lambda, int with_note, double cl0_06,
+    struct savitsky_attitude *out)
 {
 	struct savitsky_attitude a;
 	double b, v, td, td11, k, q, x, tb, geo, re, cf, trim_rad;
@@ -244,7 +250,7 @@ attitude(const struct savitsky_hull *h, const struct savitsky_flow *f,
 	a.cv = v / sqrt(f->g_mps2 * b);
 	td11 = t->td11;
 	a.cl0 = td11 * (0.012 * sqrt(lambda) + 0.0055 * pow25(lambda) / (a.cv * a.cv));
-	a.clbeta = clbeta_of(a.cl0, k);
+	a.clbeta = clbeta_of(a.cl0, k, cl0_06);
 	q = 0.5 * f->density_kgpm3 * v * v;
 	a.lift_n = a.clbeta * q * b * b;
 	a.lp_m = lambda * b * (0.75 - 1.0 / (5.21 * a.cv * a.cv / (lambda * lambda + 1e-300) + 2.39));
@@ -314,14 +320,24 @@ savitsky_attitude_at(const struct savitsky_hull *h, const struct savitsky_flow *
 
 	if (savitsky_trim_prepare(h, trim_rad, &t) < 0)
 		return HYDRO_EINVAL;
-	return attitude(h, f, &t, lambda, 1, out);
+	return attitude(h, f, &t, lambda, 1, 0, out);
 }
 
 int
 savitsky_attitude_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double lambda, struct savitsky_attitude *out)
 {
-	return attitude(h, f, t, lambda, 0, out);
+	return attitude(h, f, t, lambda, 0, 0, out);
+}
+
+int
+savitsky_attitude_at_hint(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda, const struct savitsky_load_hint *hint,
+    struct savitsky_attitude *out)
+{
+	int own = hint != NULL && t != NULL && hint->lambda == lambda && hint->trim_rad == t->trim_rad;
+
+	return attitude(h, f, t, lambda, 0, own ? hint->cl0_06 : 0, out);
 }
 
 int
@@ -340,7 +356,7 @@ savitsky_lambda_for_load_hinted(const struct savitsky_hull *h, const struct savi
     const struct savitsky_trim *t, double load_n, struct savitsky_load_hint *hint,
     double *lambda)
 {
-	double cv, clb, cl0;
+	double cv, clb, cl0, c06;
 
 	if (!flow_ok(h, f) || t == NULL || !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
 	    !isfinite(load_n) || lambda == NULL)
@@ -348,8 +364,13 @@ savitsky_lambda_for_load_hinted(const struct savitsky_hull *h, const struct savi
 	cv = f->speed_mps / sqrt(f->g_mps2 * h->beam_m);
 	clb = load_n / (0.5 * f->density_kgpm3 * f->speed_mps * f->speed_mps * h->beam_m *
 	    h->beam_m);
-	cl0 = cl0_of(clb, 0.0065 * h->deadrise_rad / DEG, hint != NULL ? &hint->u : NULL);
+	cl0 = cl0_of(clb, 0.0065 * h->deadrise_rad / DEG, hint != NULL ? &hint->u : NULL, &c06);
 	*lambda = lambda_of(cl0, t->td11, cv, hint != NULL ? &hint->s : NULL);
+	if (hint != NULL) {
+		hint->lambda = *lambda;
+		hint->trim_rad = t->trim_rad;
+		hint->cl0_06 = c06;
+	}
 	return HYDRO_OK;
 }
 

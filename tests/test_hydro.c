@@ -395,7 +395,7 @@ test_savitsky_prepared_trim(void **state)
 	struct savitsky_attitude a, b;
 	struct savitsky_balance ba, bb;
 	double w = 6600 * 9.81, l1, l2;
-	int i, j, k;
+	int i, j, k, nhint = 0;
 
 	(void)state;
 	assert_int_equal(savitsky_trim_prepare(&h, 0, &t), HYDRO_EINVAL);
@@ -435,7 +435,7 @@ test_savitsky_prepared_trim(void **state)
 				 * zero hint is the cold start, bit for bit.
 				 */
 				{
-					struct savitsky_load_hint hz = { 0, 0 }, hs[4];
+					struct savitsky_load_hint hz = { 0, 0, 0, 0, 0 }, hs[4];
 					double lh, far[4] = { 1e-2, 1e2, 0.999, 1.001 };
 					int m;
 
@@ -462,6 +462,31 @@ test_savitsky_prepared_trim(void **state)
 				assert_true(a.lift_n == b.lift_n && a.lp_m == b.lp_m &&
 				    a.friction_n == b.friction_n && a.keel_depth_m == b.keel_depth_m &&
 				    a.keel_wet_m == b.keel_wet_m && a.status == b.status);
+				/*
+				 * At the hinted inversion's answer the deadrise term
+				 * comes from its C_L0^0.2: the plain call's lift to
+				 * 1e-14 (the two C_L0 differ by rounding only);
+				 * anywhere else the plain call, bit for bit.
+				 */
+				{
+					struct savitsky_load_hint hh = { 0, 0, 0, 0, 0 };
+					struct savitsky_attitude c, d;
+					double lh;
+
+					assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t,
+					    loads[k] * w, &hh, &lh), HYDRO_OK);
+					assert_true(hh.lambda == lh && hh.trim_rad == t.trim_rad);
+					nhint += hh.cl0_06 > 0;
+					assert_true(savitsky_attitude_at_hint(&h, &f, &t, lh, &hh, &c) >= 0);
+					assert_true(savitsky_attitude_at_trim(&h, &f, &t, lh, &d) >= 0);
+					assert_rel(c.lift_n, d.lift_n, 1e-14, "lift, hinted attitude");
+					assert_true(c.lp_m == d.lp_m && c.status == d.status &&
+					    c.friction_n == d.friction_n);
+					assert_true(savitsky_attitude_at_hint(&h, &f, &t, 1.01 * lh, &hh,
+					    &c) >= 0);
+					assert_true(savitsky_attitude_at_trim(&h, &f, &t, 1.01 * lh, &d) >= 0);
+					assert_memory_equal(&c, &d, sizeof c);
+				}
 				savitsky_balance_at(&h, &a, loads[k] * w, 1234, 5678, &ba);
 				savitsky_balance_at_trim(&h, &t, &b, loads[k] * w, 1234, 5678, &bb);
 				assert_true(ba.moment_nm == bb.moment_nm && ba.normal_n == bb.normal_n &&
@@ -469,6 +494,7 @@ test_savitsky_prepared_trim(void **state)
 			}
 		}
 	}
+	assert_true(nhint > 0);		/* the deadrise term was taken from a hint */
 }
 
 static void
