@@ -186,10 +186,17 @@ trim_only_terms(double trim_rad, struct savitsky_trim *t)
 	t->td11 = pow(t->tau_deg, 1.1);
 	t->cos_t = cos(trim_rad);
 	t->sin_t = sin(trim_rad);
-	t->tan_t = tan(trim_rad);
+	t->tan_t = t->sin_t / t->cos_t;	/* within 2 ulp of tan(): one call fewer a trial trim */
 	t->tb = t->tan_beta / t->tan_t;
-	t->cos_te = cos(trim_rad + t->eps_rad);
-	t->sin_te = sin(trim_rad + t->eps_rad);
+	/*
+	 * tau + epsilon from the two angles' sines and cosines (the thrust
+	 * angle's are the hull's, formed once): no second sincos a trial trim.
+	 * With epsilon = 0 (the simple case, a thrust line along the keel)
+	 * these are cos_t and sin_t exactly; else within 2 ulp of the direct
+	 * forms.
+	 */
+	t->cos_te = t->cos_t * t->cos_eps - t->sin_t * t->sin_eps;
+	t->sin_te = t->sin_t * t->cos_eps + t->cos_t * t->sin_eps;
 }
 
 /* The terms of savitsky_trim_prepare, for any trim. */

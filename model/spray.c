@@ -59,8 +59,9 @@ spray_whisker(double speed_mps, double beam_m, double deadrise_rad, double trim_
 	    !(deadrise_rad > 0 && deadrise_rad < M_PI / 4) ||
 	    !(trim_rad > 0 && trim_rad < M_PI / 6))
 		return HYDRO_EINVAL;
-	spray_at(speed_mps, beam_m, cos(deadrise_rad), tan(trim_rad), tan(deadrise_rad),
-	    density_kgpm3, viscosity_m2ps, out);
+	/* tan tau as the prepared trim has it (savitsky.c), so both give the same bits */
+	spray_at(speed_mps, beam_m, cos(deadrise_rad), sin(trim_rad) / cos(trim_rad),
+	    tan(deadrise_rad), density_kgpm3, viscosity_m2ps, out);
 	return HYDRO_OK;
 }
 
