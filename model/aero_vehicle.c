@@ -50,6 +50,7 @@ struct av_wing {
 	struct wing_aero aero;
 	double area_m2;
 	double te_fwd_transom_m;	/* trailing edge forward of the transom */
+	double sin_inc, cos_inc;	/* of incidence_rad */
 	int downwash_from;		/* index of the main wing, or -1 */
 };
 
@@ -379,6 +380,8 @@ place_wings(struct aero_vehicle *v)
 		/* the aerodynamic centre is the quarter chord; the trailing edge
 		 * lies 3/4 chord aft of it along the chord line */
 		w->te_fwd_transom_m = v->hull.lcg_m - (w->x_m + 0.75 * w->chord_m * cos(w->incidence_rad));
+		w->sin_inc = sin(w->incidence_rad);
+		w->cos_inc = cos(w->incidence_rad);
 	}
 }
 
@@ -531,7 +534,13 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
 	in.alpha_eff_rad = in.alpha_geom_rad - eps_rad;
 	in.h_over_c = r->height_te_m / w->chord_m;
 	in.reynolds = s->speed_mps * w->chord_m / nu;
-	rc = wing_coeffs_eval_profile(&w->aero, &in, pd, &c);
+	/*
+	 * sin and cos of trim + incidence by the addition formulas, from the
+	 * trim's (formed once a call, or the caller's) and the incidence's
+	 * (once a vehicle): no sincos a wing a call, within 2 ulp of it
+	 */
+	rc = wing_coeffs_eval_trig(&w->aero, &in, pd, st * w->cos_inc + ct * w->sin_inc,
+	    ct * w->cos_inc - st * w->sin_inc, &c);
 	if (rc == AERO_EINVAL)
 		return rc;
 	/* local lift and drag, tilted back by the downwash */

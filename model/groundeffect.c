@@ -279,9 +279,10 @@ panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih
 #include "model/groundeffect_sums.h"
 #endif
 
+/* trig: sin and cos of alpha_rad from the caller, or NULL to form them */
 static int
 channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad,
-    int kernel, struct groundeffect_channel *out)
+    int kernel, const double *trig, struct groundeffect_channel *out)
 {
 	/* the gaps, their reciprocals and h(0)/h, padded as g is */
 	double h[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], ih[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
@@ -310,8 +311,13 @@ channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad
 		return AERO_EINVAL;	/* not from groundeffect_gap_prepare */
 	/* points worked on: a multiple of 4 past the last panel's end */
 	np4 = ((n - 2) / 4) * 4 + 8;
-	sn = sin(alpha_rad);
-	cs = cos(alpha_rad);
+	if (trig != NULL) {
+		sn = trig[0];
+		cs = trig[1];
+	} else {
+		sn = sin(alpha_rad);
+		cs = cos(alpha_rad);
+	}
 	ic = 1.0 / cs;
 #if GROUNDEFFECT_HAVE_AVX
 	if (kernel != 0 && __builtin_cpu_supports("avx")) {
@@ -356,14 +362,25 @@ int
 groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
     double alpha_rad, struct groundeffect_channel *out)
 {
-	return channel_eval(g, h_over_c, alpha_rad, 1, out);
+	return channel_eval(g, h_over_c, alpha_rad, 1, NULL, out);
+}
+
+int
+groundeffect_channel_eval_trig(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, double sin_alpha, double cos_alpha, struct groundeffect_channel *out)
+{
+	const double trig[2] = { sin_alpha, cos_alpha };
+
+	if (!(fabs(sin_alpha) <= 1.0) || !(fabs(cos_alpha) <= 1.0))
+		return AERO_EINVAL;
+	return channel_eval(g, h_over_c, alpha_rad, 1, trig, out);
 }
 
 int
 groundeffect_channel_eval_base(const struct groundeffect_gap *g, double h_over_c,
     double alpha_rad, struct groundeffect_channel *out)
 {
-	return channel_eval(g, h_over_c, alpha_rad, 0, out);
+	return channel_eval(g, h_over_c, alpha_rad, 0, NULL, out);
 }
 
 struct quad_par {

@@ -116,6 +116,14 @@ int groundeffect_channel_eval(const struct groundeffect_gap *g, double h_over_c,
  */
 int groundeffect_channel_eval_base(const struct groundeffect_gap *g, double h_over_c,
     double alpha_rad, struct groundeffect_channel *out);
+/*
+ * groundeffect_channel_eval with sin(alpha_rad) and cos(alpha_rad) given
+ * (a caller that forms alpha from angles whose sines and cosines it
+ * holds: the vehicle's wing at trim plus incidence, by the addition
+ * formulas, within 2 ulp of sin() and cos()).  The same sums from them.
+ */
+int groundeffect_channel_eval_trig(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, double sin_alpha, double cos_alpha, struct groundeffect_channel *out);
 
 struct groundeffect_workspace;	/* GSL quadrature workspace; not shared between threads */
 struct groundeffect_workspace *groundeffect_workspace_new(void);

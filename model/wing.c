@@ -103,25 +103,36 @@ wing_profile_at(const struct wing_aero *w, double reynolds, struct wing_profile 
 }
 
 static int coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
-    struct groundeffect_workspace *ws, const struct wing_profile *pd, struct wing_coeffs *out);
+    struct groundeffect_workspace *ws, const struct wing_profile *pd, const double *trig,
+    struct wing_coeffs *out);
 
 int
 wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
     struct groundeffect_workspace *ws, struct wing_coeffs *out)
 {
-	return coeffs_eval(w, in, ws, NULL, out);
+	return coeffs_eval(w, in, ws, NULL, NULL, out);
 }
 
 int
 wing_coeffs_eval_profile(const struct wing_aero *w, const struct wing_input *in,
     const struct wing_profile *pd, struct wing_coeffs *out)
 {
-	return coeffs_eval(w, in, NULL, pd, out);
+	return coeffs_eval(w, in, NULL, pd, NULL, out);
+}
+
+int
+wing_coeffs_eval_trig(const struct wing_aero *w, const struct wing_input *in,
+    const struct wing_profile *pd, double sin_geom, double cos_geom, struct wing_coeffs *out)
+{
+	const double trig[2] = { sin_geom, cos_geom };
+
+	return coeffs_eval(w, in, NULL, pd, trig, out);
 }
 
 static int
 coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
-    struct groundeffect_workspace *ws, const struct wing_profile *pd, struct wing_coeffs *out)
+    struct groundeffect_workspace *ws, const struct wing_profile *pd, const double *trig,
+    struct wing_coeffs *out)
 {
 	struct groundeffect_channel ch;
 	double k, hb, sigma, cl, cd0 = 0.0;
@@ -137,6 +148,9 @@ coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 		    ws, &ch);
 	else if (w->has_table)
 		st = groundeffect_table_eval(&w->table, &w->gap, in->h_over_c, in->alpha_geom_rad, &ch);
+	else if (trig != NULL)
+		st = groundeffect_channel_eval_trig(&w->gap, in->h_over_c, in->alpha_geom_rad,
+		    trig[0], trig[1], &ch);
 	else
 		st = groundeffect_channel_eval(&w->gap, in->h_over_c, in->alpha_geom_rad, &ch);
 	if (st == AERO_EINVAL)

@@ -121,5 +121,12 @@ struct wing_profile {
 int wing_profile_at(const struct wing_aero *w, double reynolds, struct wing_profile *out);
 int wing_coeffs_eval_profile(const struct wing_aero *w, const struct wing_input *in,
     const struct wing_profile *pd, struct wing_coeffs *out);
+/*
+ * The same with sin and cos of in->alpha_geom_rad given (the vehicle's
+ * wing: from the trim's and its incidence's by the addition formulas),
+ * for the exact channel sum (groundeffect_channel_eval_trig).
+ */
+int wing_coeffs_eval_trig(const struct wing_aero *w, const struct wing_input *in,
+    const struct wing_profile *pd, double sin_geom, double cos_geom, struct wing_coeffs *out);
 
 #endif

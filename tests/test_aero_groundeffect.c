@@ -175,6 +175,52 @@ test_real_sections(void **state)
 }
 
 /*
+ * The channel sum with the angle's sine and cosine given
+ * (groundeffect_channel_eval_trig, as the vehicle forms them from trim and
+ * incidence): with sin() and cos() of the angle, groundeffect_channel_eval
+ * bit for bit; from the addition formulas (trim 0.2..12 deg plus an
+ * incidence of -2.5 or 11 deg, the AAMV's), within 1e-14 of it in C_L,
+ * C_m and dC_L/dh (the two pairs differ by rounding); a sine or cosine
+ * beyond 1 is refused, the output untouched.
+ */
+static void
+test_channel_trig(void **state)
+{
+	static const double inc_deg[] = { -2.5, 11 }, trim_deg[] = { 0.2, 2, 5.4, 12 };
+	static const double hbar[] = { 0.02, 0.1, 0.5, 3 };
+	struct section s;
+	struct groundeffect_gap g;
+	struct groundeffect_channel a, b, keep;
+	size_t i, j, k;
+
+	(void)state;
+	load_airfoil("naca4412.dat", &s);
+	assert_int_equal(groundeffect_gap_prepare(&s, 0, &g), 0);
+	for (i = 0; i < UTIL_ARRAY_LEN(inc_deg); i++)
+		for (j = 0; j < UTIL_ARRAY_LEN(trim_deg); j++)
+			for (k = 0; k < UTIL_ARRAY_LEN(hbar); k++) {
+				double t = trim_deg[j] * DEG, in = inc_deg[i] * DEG, al = t + in;
+				double sa = sin(t) * cos(in) + cos(t) * sin(in);
+				double ca = cos(t) * cos(in) - sin(t) * sin(in);
+				int ra = groundeffect_channel_eval(&g, hbar[k], al, &a);
+
+				assert_int_equal(groundeffect_channel_eval_trig(&g, hbar[k], al, sin(al),
+				    cos(al), &b), ra);
+				assert_memory_equal(&a, &b, sizeof a);
+				assert_int_equal(groundeffect_channel_eval_trig(&g, hbar[k], al, sa, ca,
+				    &b), ra);
+				assert_double_equal(b.cl, a.cl, 1e-14 * (1 + fabs(a.cl)));
+				assert_double_equal(b.cm_qc, a.cm_qc, 1e-14 * (1 + fabs(a.cm_qc)));
+				assert_double_equal(b.dcl_dh, a.dcl_dh, 1e-14 * (1 + fabs(a.dcl_dh)));
+				assert_int_equal(b.clamped, a.clamped);
+			}
+	keep = b;
+	assert_int_equal(groundeffect_channel_eval_trig(&g, 0.1, 0.1, 1.5, 0.5, &b), AERO_EINVAL);
+	assert_int_equal(groundeffect_channel_eval_trig(&g, 0.1, 0.1, NAN, 0.5, &b), AERO_EINVAL);
+	assert_memory_equal(&keep, &b, sizeof b);
+}
+
+/*
  * Helmbold (seed eq. 11) with a0 = 2 pi [aerodynamics.md sec. 2, D]:
  * 1.4833 / 2.6026 / 3.8832 / 4.5287 per rad for AR 1 / 2 / 4 / 6, to the
  * printed 5e-5.  AR -> inf gives a0.
@@ -538,6 +584,7 @@ main(void)
 		cmocka_unit_test(test_flat_plate_closed_form),
 		cmocka_unit_test(test_flat_plate_moment),
 		cmocka_unit_test(test_real_sections),
+		cmocka_unit_test(test_channel_trig),
 		cmocka_unit_test(test_helmbold),
 		cmocka_unit_test(test_sigma_factors),
 		cmocka_unit_test(test_side_edge_factor),
