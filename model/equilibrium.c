@@ -959,7 +959,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		 */
 		for (pass = 0; pass < 2 && !found; pass++) {
 			double u0 = scan_u(0), u1 = u0, t0 = exp(u0), t1 = t0, r0, r1 = 0;
-			double xl, xu;
+			double xl, xu, lo = 0, hi = 0, ur, uprev = 0, fprev = 0;
+			int nprev;
 
 			/*
 			 * A wrong quick sign anywhere else makes a change of sign next
@@ -1011,20 +1012,69 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 					goto out;
 				gs = GSL_CONTINUE;
 				it = 0;
+				nprev = 0;
 				while (gs == GSL_CONTINUE && it < max_iter) {
+					const struct eq_memo *m;
+
 					it++;
 					if (gsl_root_fsolver_iterate(outer) != GSL_SUCCESS || cx.bad)
 						goto out;
-					tau = exp(gsl_root_fsolver_root(outer));
-					gs = exp(gsl_root_fsolver_x_upper(outer)) -
-					    exp(gsl_root_fsolver_x_lower(outer)) < tol_trim_rad ?
-					    GSL_SUCCESS : GSL_CONTINUE;
+					ur = gsl_root_fsolver_root(outer);
+					tau = exp(ur);
+					lo = exp(gsl_root_fsolver_x_lower(outer));
+					hi = exp(gsl_root_fsolver_x_upper(outer));
+					gs = hi - lo < tol_trim_rad ? GSL_SUCCESS : GSL_CONTINUE;
+					m = memo_find(&cx, tau, 0);
+					if (gs == GSL_SUCCESS || m == NULL) {
+						nprev = 0;
+						continue;
+					}
+					/*
+					 * Brent closes its bracket only after its iterate
+					 * has converged to rounding, with a step of an ulp
+					 * across the root: one evaluation to reach 1e-16 and
+					 * one to close.  Where the secant through its last
+					 * two iterates says the root lies within a quarter
+					 * of the tolerance, one evaluation half a tolerance
+					 * beyond it closes the bracket instead, and the
+					 * iterate is the answer (within the tolerance, as
+					 * Brent's would be).  If it does not straddle the
+					 * root, Brent goes on as before; nor where the hull
+					 * is clear of the water at either (the residual's
+					 * step where it leaves the water is no smooth root
+					 * for a secant to predict, and which side of it
+					 * the answer lands on is its status: the hull just
+					 * touching or airborne).
+					 */
+					if (nprev && m->value != fprev) {
+						double f2 = m->value, du = -f2 * (ur - uprev) / (f2 - fprev);
+						double step = tau * fabs(du), dir = du > 0 ? 1.0 : -1.0;
+
+						double tp = tau * exp(du) + dir * 0.5 * tol_trim_rad;
+
+						if (step < 0.25 * tol_trim_rad && tp > lo && tp < hi &&
+						    m->ev.att.lambda > 0) {
+							double fp = pitch_residual(tp, &cx);
+
+							if (cx.bad)
+								goto out;
+							if ((fp > 0) != (f2 > 0) && cx.ev.att.lambda > 0) {
+								lo = tp < tau ? tp : tau;
+								hi = tp < tau ? tau : tp;
+								gs = GSL_SUCCESS;
+								break;
+							}
+						}
+					}
+					uprev = ur;
+					fprev = m->value;
+					nprev = 1;
 				}
 				if (gs != GSL_SUCCESS)
 					goto out;
 				/* full values at the final bracket's ends (mostly in the memo) */
-				xl = pitch_residual(exp(gsl_root_fsolver_x_lower(outer)), &cx);
-				xu = pitch_residual(exp(gsl_root_fsolver_x_upper(outer)), &cx);
+				xl = pitch_residual(lo, &cx);
+				xu = pitch_residual(hi, &cx);
 				if (cx.bad)
 					goto out;
 				/*
@@ -1058,8 +1108,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 					break;
 				}
 				{
-					double a = exp(gsl_root_fsolver_x_lower(outer));
-					double b = exp(gsl_root_fsolver_x_upper(outer)), w = b - a, ma, mb;
+					double a = lo, b = hi, w = b - a, ma, mb;
 
 					ma = pitch_residual(a - JUMP_WIDEN * w, &cx);
 					mb = pitch_residual(b + JUMP_WIDEN * w, &cx);

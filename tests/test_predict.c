@@ -954,9 +954,12 @@ test_heave_note(void **state)
  * residual bow-up one tolerance below it, bow-down one above); "no
  * equilibrium" only where the reference finds none.  The sample must
  * hold roots, points without equilibrium and jumps.
- * TOWTANK_REF_LAYOUTS=600 runs a wider sample as a probe (600 layouts:
- * 4 of 15,600 points disagree, each with a wing in the water, where the
- * channel model is clamped; README, section predict).
+ * Every disagreement is listed before the test fails.
+ * TOWTANK_REF_LAYOUTS=600 runs a wider sample as a probe (600 layouts,
+ * 15,600 points): 6 disagreed at the sixth session's start, 5 after its
+ * rounding-level changes to the hull's terms and none at its end, every
+ * one with a wing in the water, where the channel model is clamped and
+ * the heave balance has several roots (README, section predict).
  */
 static void
 test_lowest_root_reference(void **state)
@@ -965,7 +968,7 @@ test_lowest_root_reference(void **state)
 	char val[12][32];
 	uint64_t x = REF_SEED;
 	struct predict_opts o;
-	int n, k, sc, checked = 0, noeq = 0, jumps = 0, nlayouts = 60;
+	int n, k, sc, checked = 0, noeq = 0, jumps = 0, nlayouts = 60, disagree = 0;
 
 	(void)state;
 	predict_opts_default(&o);
@@ -1049,11 +1052,12 @@ test_lowest_root_reference(void **state)
 				if (bad)
 					continue;	/* a trim the model cannot evaluate: no reference */
 				if (first < 0) {
-					if (st >= 0)
+					if (st >= 0) {
 						print_error("layout %d scale %d Fn_vol %.1f: trim %.4f deg "
 						    "where the grid has no change of sign\n", n, sc, fn,
 						    r.att.trim_rad / DEG);
-					assert_true(st < 0);
+						disagree++;
+					}
 					noeq++;
 					continue;
 				}
@@ -1066,18 +1070,24 @@ test_lowest_root_reference(void **state)
 					    r.att.trim_rad / DEG, lo / DEG, hi / DEG);
 					for (i = 0; i < 12 && n > 0; i++)
 						print_error("  %s=%s\n", ov[i].key, ov[i].value);
-					fail();
+					disagree++;
+					continue;
 				}
 				/* a root: the residual changes sign across it within the tolerance */
 				if (!r.airborne && !is_root(v, vs, spd, r.att.trim_rad, o.tol_trim_rad)) {
-					print_error("layout %d scale %d Fn_vol %.1f\n", n, sc, fn);
-					fail();
+					print_error("layout %d scale %d Fn_vol %.1f: not a root\n", n, sc, fn);
+					disagree++;
+					continue;
 				}
 				checked++;
 			}
 		}
 		vehicle_free(v);
 	}
+	/* every point agrees (all that disagree were listed above) */
+	if (disagree > 0)
+		print_error("%d of the points disagree with the reference\n", disagree);
+	assert_int_equal(disagree, 0);
 	/* the sample must hold every kind of answer, most of them roots */
 	assert_true(checked > (nlayouts + 1) * 26 / 2);
 	assert_true(noeq > 0);
