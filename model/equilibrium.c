@@ -959,7 +959,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		 */
 		for (pass = 0; pass < 2 && !found; pass++) {
 			double u0 = scan_u(0), u1 = u0, t0 = exp(u0), t1 = t0, r0, r1 = 0;
-			double xl, xu, lo = 0, hi = 0, ur, uprev = 0, fprev = 0;
+			double xl, xu, lo = 0, hi = 0, ur, uprev = 0, fprev = 0, f2;
 			int nprev;
 
 			/*
@@ -1046,14 +1046,14 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 					 * the answer lands on is its status: the hull just
 					 * touching or airborne).
 					 */
-					if (nprev && m->value != fprev) {
-						double f2 = m->value, du = -f2 * (ur - uprev) / (f2 - fprev);
-						double step = tau * fabs(du), dir = du > 0 ? 1.0 : -1.0;
-
+					f2 = m->value;
+					if (nprev && f2 != fprev && m->ev.att.lambda > 0) {
+						double du = -f2 * (ur - uprev) / (f2 - fprev);
+						double dir = du > 0 ? 1.0 : -1.0;
 						double tp = tau * exp(du) + dir * 0.5 * tol_trim_rad;
 
-						if (step < 0.25 * tol_trim_rad && tp > lo && tp < hi &&
-						    m->ev.att.lambda > 0) {
+						if (tau * fabs(du) < 0.25 * tol_trim_rad && tp > lo && tp < hi) {
+							/* m may be reused by this evaluation: f2 holds its value */
 							double fp = pitch_residual(tp, &cx);
 
 							if (cx.bad)
@@ -1067,7 +1067,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 						}
 					}
 					uprev = ur;
-					fprev = m->value;
+					fprev = f2;
 					nprev = 1;
 				}
 				if (gs != GSL_SUCCESS)
