@@ -40,9 +40,10 @@
  * the wings' forces extrapolated along the scan leave the sign beyond
  * doubt (scan_estimate, bow-up signs only).  Brent starts from the
  * bracket with those estimates at its ends and solves only its own steps
- * in full; the bracket it ends with is then checked in full values.  The
- * default vehicle's Fn_vol 3 point: 11 trims, 9.2 calls of the wings
- * (11.2 with the quick looks alone).
+ * in full, and its bracket is closed by one evaluation beyond the root
+ * its last iterates predict; the bracket it ends with is then checked in
+ * full values.  The default vehicle's Fn_vol 3 point: 10 trims, 8 calls
+ * of the wings (11 and 11.2 with the quick looks alone).
  *
  * Whisker spray (Savitsky et al. 2007) is scaled by min(1, lambda /
  * lambda_cw), lambda_cw the wetted length at which the chines wet: the
