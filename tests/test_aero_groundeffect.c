@@ -202,7 +202,12 @@ test_channel_trig(void **state)
 				double t = trim_deg[j] * DEG, in = inc_deg[i] * DEG, al = t + in;
 				double sa = sin(t) * cos(in) + cos(t) * sin(in);
 				double ca = cos(t) * cos(in) - sin(t) * sin(in);
-				int ra = groundeffect_channel_eval(&g, hbar[k], al, &a);
+				int ra;
+
+				/* the structs' padding, which the calls do not write, compared too */
+				memset(&a, 0, sizeof a);
+				memset(&b, 0, sizeof b);
+				ra = groundeffect_channel_eval(&g, hbar[k], al, &a);
 
 				assert_int_equal(groundeffect_channel_eval_trig(&g, hbar[k], al, sin(al),
 				    cos(al), &b), ra);
