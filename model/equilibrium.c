@@ -188,12 +188,39 @@ heave_residual(double lambda, void *p)
 	return cx->ev.att.lift_n + cx->ev.af.lift_n - cx->weight_n;
 }
 
-/* Brent on a bracket [lo, hi] of the heave residual (g(lo) < 0 <= g(hi)); cx at the root. */
-static int
-heave_brent(struct eq_ctx *cx, double lo, double hi)
+/* The heave residual, but at the bracket's ends the values already known (GSL's set() asks again). */
+struct heave_ends {
+	struct eq_ctx *cx;
+	double l[2], g[2];
+};
+
+static double
+heave_residual_ends(double lambda, void *p)
 {
-	gsl_function fn = { heave_residual, cx };
-	double lambda;
+	const struct heave_ends *e = p;
+
+	if (lambda == e->l[0])
+		return e->g[0];
+	if (lambda == e->l[1])
+		return e->g[1];
+	return heave_residual(lambda, e->cx);
+}
+
+/*
+ * Brent on a bracket [lo, hi] of the heave residual (glo = g(lo) < 0 <=
+ * ghi = g(hi), both evaluated by the caller); cx at the root.  It stops
+ * at the fast path's closure, |g| <= 1e-5 W at an iterate (cx is then at
+ * it), else when the bracket is 1e-10 wide: the tighter test alone took
+ * four or five calls of the wings more a solve, and GSL's set() two more
+ * for the ends, where an airborne speed's low trims come here (13 calls
+ * a trim at Fn_vol 9.5).
+ */
+static int
+heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi)
+{
+	struct heave_ends e = { cx, { lo, hi }, { glo, ghi } };
+	gsl_function fn = { heave_residual_ends, &e };
+	double lambda, tol = 1e-5 * cx->weight_n;
 	int it, gs = GSL_CONTINUE;
 
 	if (gsl_root_fsolver_set(cx->inner, &fn, lo, hi) != GSL_SUCCESS || cx->bad)
@@ -201,6 +228,10 @@ heave_brent(struct eq_ctx *cx, double lo, double hi)
 	for (it = 0; it < 100 && gs == GSL_CONTINUE; it++) {
 		if (gsl_root_fsolver_iterate(cx->inner) != GSL_SUCCESS || cx->bad)
 			return -1;
+		/* the iterate is the point just evaluated: cx holds it */
+		if (fabs(cx->ev.att.lift_n + cx->ev.af.lift_n - cx->weight_n) <= tol &&
+		    cx->ev.att.lambda == gsl_root_fsolver_root(cx->inner))
+			return 0;
 		gs = gsl_root_test_interval(gsl_root_fsolver_x_lower(cx->inner),
 		    gsl_root_fsolver_x_upper(cx->inner), 1e-10, 1e-10);
 	}
@@ -241,47 +272,55 @@ heave_brent(struct eq_ctx *cx, double lo, double hi)
 static int
 solve_lambda_lowest(struct eq_ctx *cx)
 {
-	double lo = 0, l, dl_max, step, per;
+	double lo = 0, glo, gl, l, dl_max, step, per;
 	int k;
 
 	per = 2.0 * cx->h.beam_m * cx->trim.sin_t;
 	dl_max = LOWEST_DEPTH_STEP * cx->least_chord_m / per;
 	if (!(dl_max > 0) || !isfinite(dl_max))
 		return -1;
-	if (heave_residual(0, cx) >= 0 || cx->bad)
+	if ((glo = heave_residual(0, cx)) >= 0 || cx->bad)
 		return cx->bad ? -1 : 0;	/* the wings carry it: airborne at this trim */
 	for (k = 1; k <= LOWEST_MAX_STEPS; k++) {
 		step = LOWEST_GAP_STEP * cx->ev.af.converging_gap_m / per;
 		if (!(step < dl_max))
 			step = dl_max;
 		l = lo + step;
-		if (heave_residual(l, cx) >= 0 || cx->bad)
-			return cx->bad ? -1 : heave_brent(cx, lo, l);
+		if ((gl = heave_residual(l, cx)) >= 0 || cx->bad)
+			return cx->bad ? -1 : heave_brent(cx, lo, glo, l, gl);
 		lo = l;
+		glo = gl;
 	}
 	return -1;
 }
 
 /*
  * Bracketed fallback: Brent on [0, lambda_max] (always converges), from
- * lambda_max a little above the hull's own lambda for the whole weight.
+ * lambda_max a little above the hull's own lambda for the whole weight,
+ * or the caller's l_hi where it has already found the hull and wings
+ * over the weight (g_hi >= 0; l_hi 0: none).
  */
 static int
-solve_lambda_bracketed(struct eq_ctx *cx)
+solve_lambda_bracketed(struct eq_ctx *cx, double l_hi, double g_hi)
 {
-	double ghi, hi;
+	double g0, ghi, hi;
 
-	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n, &cx->load_hint,
-	    &hi) < 0)
-		return -1;
-	if (heave_residual(0, cx) >= 0 || cx->bad)
+	if ((g0 = heave_residual(0, cx)) >= 0 || cx->bad)
 		return cx->bad ? -1 : 0;	/* the wings carry it: airborne at this trim */
-	hi = hi * 1.05 + 1e-3;
-	while ((ghi = heave_residual(hi, cx)) < 0 && !cx->bad && hi < LAMBDA_CAP)
-		hi *= 2;
-	if (cx->bad || ghi < 0)
-		return -1;
-	if (heave_brent(cx, 0, hi) != 0)
+	if (l_hi > 0 && g_hi >= 0) {
+		hi = l_hi;		/* the caller's state already over the weight */
+		ghi = g_hi;
+	} else {
+		if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n,
+		    &cx->load_hint, &hi) < 0)
+			return -1;
+		hi = hi * 1.05 + 1e-3;
+		while ((ghi = heave_residual(hi, cx)) < 0 && !cx->bad && hi < LAMBDA_CAP)
+			hi *= 2;
+		if (cx->bad || ghi < 0)
+			return -1;
+	}
+	if (heave_brent(cx, 0, g0, hi, ghi) != 0)
 		return -1;
 	return cx->ev.heave_unsure ? solve_lambda_lowest(cx) : 0;
 }
@@ -564,6 +603,22 @@ quick_look(struct eq_ctx *cx, double tau, double l1, int *sign)
 }
 
 /*
+ * solve_lambda_bracketed, its answer remembered as the fast path's are
+ * (the next trim's warm start): before, an answer found this way was not,
+ * so every trim at an airborne speed started cold (lift 0, the deepest
+ * keel), 7-8 calls of the wings each at its low trims.
+ */
+static int
+bracketed(struct eq_ctx *cx, double tau, double l_hi, double g_hi)
+{
+	int rc = solve_lambda_bracketed(cx, l_hi, g_hi);
+
+	if (rc == 0)
+		remember(cx, tau);
+	return rc;
+}
+
+/*
  * lambda at the trial trim.  The wings' lift changes little with the
  * wetted length (only through the keel depth), so the root of the heave
  * residual g(lambda) is found fast by one fixed-point step from the hull's
@@ -613,7 +668,7 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - guess,
 	    &cx->load_hint, &l0) < 0 ||
 	    !(l0 > 0))
-		return solve_lambda_bracketed(cx);
+		return bracketed(cx, tau, 0, 0);
 	g0 = heave_residual(l0, cx);
 	if (cx->bad)
 		return -1;
@@ -621,7 +676,7 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 		goto done;
 	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim,
 	    cx->weight_n - cx->ev.af.lift_n, &cx->load_hint, &l1) < 0 || !(l1 > 0))
-		return solve_lambda_bracketed(cx);
+		return bracketed(cx, tau, l0, g0);
 	if (quick_sign != NULL && !cx->ev.heave_unsure && quick_look(cx, tau, l1, quick_sign)) {
 		struct eq_quick *q = &cx->quick[cx->quick_next];
 
@@ -650,7 +705,7 @@ secant:
 		g0 = g1;
 		l1 = l2;
 	}
-	return solve_lambda_bracketed(cx);
+	return bracketed(cx, tau, l0, g0);	/* l0 evaluated, as g0 */
 done:
 	if (cx->ev.heave_unsure && solve_lambda_lowest(cx) != 0)
 		return -1;
