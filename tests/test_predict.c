@@ -899,6 +899,37 @@ test_scan_estimates(void **state)
 }
 
 /*
+ * Heave solves that take the bracketed path (the wings carrying all or
+ * most of the weight) hand their answer to the next trim's warm start
+ * too.  Before, an airborne speed started every trim cold (the wings'
+ * lift 0, the deepest keel) and the default vehicle at Fn_vol 9.5 called
+ * the wings 61 times over 13 trims; at Fn_vol 9-10 it must now take fewer
+ * than two calls a trim, and the point stays airborne at the wings' own
+ * trim (7.0 deg, README).
+ */
+static void
+test_warm_starts(void **state)
+{
+	struct vehicle *v = load_default(NULL, 0);
+	struct predict_opts o;
+	int k;
+
+	(void)state;
+	predict_opts_default(&o);
+	for (k = 0; k <= 2; k++) {
+		double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 9.0 + 0.5 * k);
+		struct equilibrium_result r;
+
+		assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+		assert_true(r.airborne);
+		assert_true(fabs(r.att.trim_rad / DEG - 7.0) < 0.05);
+		assert_true(r.aero_calls < 2 * r.iterations);
+	}
+	vehicle_free(v);
+}
+
+/*
  * Where the heave balance may have several roots (a wing in suction) the
  * least is taken, a choice beyond the paper's method, and the point says
  * so: out_of_range with "heave: least of its roots (wing suction)".  The
@@ -1116,6 +1147,7 @@ main(void)
 		cmocka_unit_test(test_lowest_root_reference),
 		cmocka_unit_test(test_exact_root_kept),
 		cmocka_unit_test(test_scan_estimates),
+		cmocka_unit_test(test_warm_starts),
 		cmocka_unit_test(test_heave_note),
 	};
 
