@@ -877,21 +877,27 @@ test_exact_root_kept(void **state)
  * That its answers are the grid's lowest roots is test_lowest_root_reference's
  * part (the default vehicle is its first layout).
  */
+/* The default vehicle's planing solve at full scale, Fn_vol fn, default tolerances. */
+static void
+planing_full(const struct vehicle *v, double fn, struct equilibrium_result *r)
+{
+	struct predict_opts o;
+
+	predict_opts_default(&o);
+	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, fn),
+	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, r) >= 0);
+}
+
 static void
 test_scan_estimates(void **state)
 {
 	struct vehicle *v = load_default(NULL, 0);
-	struct predict_opts o;
+	struct equilibrium_result r;
 	int k;
 
 	(void)state;
-	predict_opts_default(&o);
 	for (k = 0; k <= 3; k++) {
-		double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 2.5 + 0.5 * k);
-		struct equilibrium_result r;
-
-		assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
-		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+		planing_full(v, 2.5 + 0.5 * k, &r);
 		assert_true(r.aero_calls > 0);
 		assert_true(r.aero_calls < r.iterations);
 	}
@@ -911,17 +917,12 @@ static void
 test_warm_starts(void **state)
 {
 	struct vehicle *v = load_default(NULL, 0);
-	struct predict_opts o;
+	struct equilibrium_result r;
 	int k;
 
 	(void)state;
-	predict_opts_default(&o);
 	for (k = 0; k <= 2; k++) {
-		double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 9.0 + 0.5 * k);
-		struct equilibrium_result r;
-
-		assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
-		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+		planing_full(v, 9.0 + 0.5 * k, &r);
 		assert_true(r.airborne);
 		assert_true(fabs(r.att.trim_rad / DEG - 7.0) < 0.05);
 		assert_true(r.aero_calls < 2 * r.iterations);
