@@ -866,17 +866,6 @@ test_exact_root_kept(void **state)
 	vehicle_free(v);
 }
 
-/*
- * The scan settles points well below the root without calling the wings
- * (scan_estimate in equilibrium.c: their forces extrapolated along the
- * scan, a bow-up sign taken only with a wide margin).  At the hump of the
- * default vehicle (Fn_vol 2.5-4 at full scale, where the scan walks
- * furthest: up to 4.7 deg in 0.825 deg steps) some trims must be settled
- * so: fewer calls of the wings than trims evaluated, which a solve that
- * calls them at every trim cannot show (each takes one call at least).
- * That its answers are the grid's lowest roots is test_lowest_root_reference's
- * part (the default vehicle is its first layout).
- */
 /* The default vehicle's planing solve at full scale, Fn_vol fn, default tolerances. */
 static void
 planing_full(const struct vehicle *v, double fn, struct equilibrium_result *r)
@@ -888,6 +877,17 @@ planing_full(const struct vehicle *v, double fn, struct equilibrium_result *r)
 	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, r) >= 0);
 }
 
+/*
+ * The scan settles points well below the root without calling the wings
+ * (scan_estimate in equilibrium.c: their forces extrapolated along the
+ * scan, a bow-up sign taken only with a wide margin).  At the hump of the
+ * default vehicle (Fn_vol 2.5-4 at full scale, where the scan walks
+ * furthest: up to 4.7 deg in 0.825 deg steps) some trims must be settled
+ * so: fewer calls of the wings than trims evaluated, which a solve that
+ * calls them at every trim cannot show (each takes one call at least).
+ * That its answers are the grid's lowest roots is test_lowest_root_reference's
+ * part (the default vehicle is its first layout).
+ */
 static void
 test_scan_estimates(void **state)
 {
