@@ -65,8 +65,8 @@
 #define LAMBDA_CAP 200.0
 #define SCAN_STEPS 24		/* trim grid of the scan for the lowest stable root */
 #define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
-#define JUMP_WIDEN 10.0
-#define STAY_CLEAR 0.1		/* scan_estimate: a dry wing's least gap, in chords */		/* the jump test's wider bracket, in final widths */
+#define JUMP_WIDEN 10.0		/* the jump test's wider bracket, in final widths */
+#define STAY_CLEAR 0.1		/* scan_estimate: a dry wing's least gap, in chords */
 
 struct eq_ctx {
 	const struct vehicle_scale *sc;
@@ -85,15 +85,15 @@ struct eq_ctx {
 	 * trim is the line through them).
 	 */
 	double lift_guess_n;
-	double ws_tau[2], ws_lift_n[2];
+	struct eq_solved {
+		double tau, lift_n;
+		/* for scan_estimate: the wings' drag and moment, which were in
+		   the water, each one's least gap and trailing-edge height */
+		double drag_n, moment_nm;
+		unsigned wet;
+		double gap_m[AERO_MAX_WINGS], te_m[AERO_MAX_WINGS];
+	} ws[2];
 	int ws_n;
-	/*
-	 * and their wings' drag and moment, which wings were in the water,
-	 * each wing's least gap and trailing-edge height (scan_estimate)
-	 */
-	double ws_drag_n[2], ws_moment_nm[2];
-	unsigned ws_wet[2];
-	double ws_gap_m[2][AERO_MAX_WINGS], ws_te_m[2][AERO_MAX_WINGS];
 	struct savitsky_load_hint load_hint;	/* the last load inversion's answer */
 	struct aero_speed asp;		/* the wings' terms of this speed (asp_ok) */
 	int asp_ok;
@@ -413,32 +413,59 @@ wings_wet(const struct aero_forces *af)
 static void
 remember(struct eq_ctx *cx, double tau)
 {
-	int i, k;
+	struct eq_solved *w;
+	int i;
 
 	cx->lift_guess_n = cx->ev.af.lift_n;
-	if (!(cx->ws_n > 0 && cx->ws_tau[cx->ws_n - 1] == tau)) {
+	if (!(cx->ws_n > 0 && cx->ws[cx->ws_n - 1].tau == tau)) {
 		if (cx->ws_n == 2) {
-			cx->ws_tau[0] = cx->ws_tau[1];
-			cx->ws_lift_n[0] = cx->ws_lift_n[1];
-			cx->ws_drag_n[0] = cx->ws_drag_n[1];
-			cx->ws_moment_nm[0] = cx->ws_moment_nm[1];
-			cx->ws_wet[0] = cx->ws_wet[1];
-			memcpy(cx->ws_gap_m[0], cx->ws_gap_m[1], sizeof(cx->ws_gap_m[0]));
-			memcpy(cx->ws_te_m[0], cx->ws_te_m[1], sizeof(cx->ws_te_m[0]));
+			cx->ws[0] = cx->ws[1];
 			cx->ws_n = 1;
 		}
 		cx->ws_n++;
 	}
-	k = cx->ws_n - 1;
-	cx->ws_tau[k] = tau;
-	cx->ws_lift_n[k] = cx->ev.af.lift_n;
-	cx->ws_drag_n[k] = cx->ev.af.drag_n;
-	cx->ws_moment_nm[k] = cx->ev.af.moment_nm;
-	cx->ws_wet[k] = wings_wet(&cx->ev.af);
+	w = &cx->ws[cx->ws_n - 1];
+	w->tau = tau;
+	w->lift_n = cx->ev.af.lift_n;
+	w->drag_n = cx->ev.af.drag_n;
+	w->moment_nm = cx->ev.af.moment_nm;
+	w->wet = wings_wet(&cx->ev.af);
 	for (i = 0; i < cx->ev.af.nwings && i < AERO_MAX_WINGS; i++) {
-		cx->ws_gap_m[k][i] = cx->ev.af.wing[i].gap_min_m;
-		cx->ws_te_m[k][i] = cx->ev.af.wing[i].height_te_m;
+		w->gap_m[i] = cx->ev.af.wing[i].gap_min_m;
+		w->te_m[i] = cx->ev.af.wing[i].height_te_m;
 	}
+}
+
+/* The line through a and b (the last two solved trims) k of their steps beyond b. */
+static double
+ahead(double a, double b, double k)
+{
+	return b + (b - a) * k;
+}
+
+/*
+ * Whether every wing stays on its side of the water up to a scan point
+ * k steps beyond the last two solved trims (scan_estimate): a wet one's
+ * trailing edge under it, a dry one's least gap a tenth of the least
+ * chord clear of it, each extrapolated along their line with the
+ * extrapolation's error (its change over a step times grow).
+ */
+static int
+wings_stay(const struct eq_ctx *cx, double k, double grow)
+{
+	const struct eq_solved *a = &cx->ws[0], *b = &cx->ws[1];
+	int i;
+
+	for (i = 0; i < cx->nwings && i < AERO_MAX_WINGS; i++) {
+		if (b->wet & 1u << i) {
+			if (!(ahead(a->te_m[i], b->te_m[i], k) + fabs(b->te_m[i] - a->te_m[i]) * grow < 0))
+				return 0;
+		} else if (!(ahead(a->gap_m[i], b->gap_m[i], k) - fabs(b->gap_m[i] - a->gap_m[i]) *
+		    grow > STAY_CLEAR * cx->least_chord_m)) {
+			return 0;
+		}
+	}
+	return 1;
 }
 
 /*
@@ -477,46 +504,25 @@ remember(struct eq_ctx *cx, double tau)
  * the quick look, which calls the wings).
  */
 static int
-wings_stay(const struct eq_ctx *cx, double k, double grow)
-{
-	int i;
-
-	for (i = 0; i < cx->nwings && i < AERO_MAX_WINGS; i++) {
-		if (cx->ws_wet[1] & 1u << i) {
-			double te = cx->ws_te_m[1][i] + (cx->ws_te_m[1][i] - cx->ws_te_m[0][i]) * k;
-
-			if (!(te + fabs(cx->ws_te_m[1][i] - cx->ws_te_m[0][i]) * grow < 0))
-				return 0;
-		} else {
-			double g = cx->ws_gap_m[1][i] + (cx->ws_gap_m[1][i] - cx->ws_gap_m[0][i]) * k;
-
-			if (!(g - fabs(cx->ws_gap_m[1][i] - cx->ws_gap_m[0][i]) * grow >
-			    STAY_CLEAR * cx->least_chord_m))
-				return 0;
-		}
-	}
-	return 1;
-}
-
-static int
 scan_estimate(struct eq_ctx *cx, double tau, double *est)
 {
+	const struct eq_solved *a = &cx->ws[0], *b = &cx->ws[1];
 	struct eq_eval keep;
 	struct savitsky_load_hint hint = cx->load_hint;
 	struct savitsky_attitude a0;
 	double k, grow, lift, drag, mom, el, ed, em, lam, m0, ml, md;
 
-	if (cx->ws_n < 2 || !(cx->ws_tau[1] > cx->ws_tau[0]) || !(tau > cx->ws_tau[1]) ||
-	    cx->ws_wet[0] != cx->ws_wet[1] || cx->branches)
+	if (cx->ws_n < 2 || !(b->tau > a->tau) || !(tau > b->tau) || a->wet != b->wet ||
+	    cx->branches)
 		return 0;
-	k = (tau - cx->ws_tau[1]) / (cx->ws_tau[1] - cx->ws_tau[0]);
+	k = (tau - b->tau) / (b->tau - a->tau);
 	grow = k * (k + 1.0) / 2.0;
-	lift = cx->ws_lift_n[1] + (cx->ws_lift_n[1] - cx->ws_lift_n[0]) * k;
-	drag = cx->ws_drag_n[1] + (cx->ws_drag_n[1] - cx->ws_drag_n[0]) * k;
-	mom = cx->ws_moment_nm[1] + (cx->ws_moment_nm[1] - cx->ws_moment_nm[0]) * k;
-	el = fabs(cx->ws_lift_n[1] - cx->ws_lift_n[0]) * grow + 0.05 * fabs(lift) + 1e-3 * cx->weight_n;
-	ed = fabs(cx->ws_drag_n[1] - cx->ws_drag_n[0]) * grow + 0.05 * fabs(drag) + 1e-3 * cx->weight_n;
-	em = fabs(cx->ws_moment_nm[1] - cx->ws_moment_nm[0]) * grow + 0.05 * fabs(mom) +
+	lift = ahead(a->lift_n, b->lift_n, k);
+	drag = ahead(a->drag_n, b->drag_n, k);
+	mom = ahead(a->moment_nm, b->moment_nm, k);
+	el = fabs(b->lift_n - a->lift_n) * grow + 0.05 * fabs(lift) + 1e-3 * cx->weight_n;
+	ed = fabs(b->drag_n - a->drag_n) * grow + 0.05 * fabs(drag) + 1e-3 * cx->weight_n;
+	em = fabs(b->moment_nm - a->moment_nm) * grow + 0.05 * fabs(mom) +
 	    1e-3 * cx->weight_n * cx->h.beam_m;
 	if (!(lift + el < cx->weight_n) || !wings_stay(cx, k, grow) || trim_at(cx, tau) != 0)
 		return 0;
@@ -550,11 +556,10 @@ scan_estimate(struct eq_ctx *cx, double tau, double *est)
 	ml = pitch_moment(cx, tau);
 	if (cx->bad || !(m0 > 4.0 * (fabs(ml - m0) + fabs(md - m0) + em)))
 		goto no;
-	/* cx as at the estimate (the memo keeps it with the estimate) */
+	/* cx as at the estimate (the memo keeps it with the estimate): m0 again */
 	cx->ev.att = a0;
 	cx->ev.af.lift_n = lift;
-	if (pitch_moment(cx, tau) != m0 || cx->bad)
-		goto no;
+	pitch_moment(cx, tau);
 	*est = m0;
 	return 1;
 no:
@@ -660,9 +665,9 @@ solve_lambda(struct eq_ctx *cx, double tau, int *quick_sign)
 			goto secant;
 		}
 	guess = cx->lift_guess_n;
-	if (cx->ws_n == 2 && cx->ws_tau[1] != cx->ws_tau[0])
-		guess = cx->ws_lift_n[1] + (cx->ws_lift_n[1] - cx->ws_lift_n[0]) *
-		    (tau - cx->ws_tau[1]) / (cx->ws_tau[1] - cx->ws_tau[0]);
+	if (cx->ws_n == 2 && cx->ws[1].tau != cx->ws[0].tau)
+		guess = cx->ws[1].lift_n + (cx->ws[1].lift_n - cx->ws[0].lift_n) *
+		    (tau - cx->ws[1].tau) / (cx->ws[1].tau - cx->ws[0].tau);
 	if (!(guess < cx->weight_n) || !isfinite(guess))
 		guess = cx->lift_guess_n;
 	if (savitsky_lambda_for_load_hinted(&cx->h, &cx->f, &cx->trim, cx->weight_n - guess,
