@@ -205,6 +205,34 @@ util_html_escape(FILE *f, const char *s)
 	}
 }
 
+/* Copy s after buf's n characters, cut at len - 1; *n moves on. */
+static void
+str_put(char *buf, size_t len, size_t *n, const char *s)
+{
+	size_t k = strlen(s);
+
+	if (*n + 1 >= len)
+		return;
+	if (k > len - 1 - *n)
+		k = len - 1 - *n;
+	memcpy(buf + *n, s, k);
+	*n += k;
+	buf[*n] = '\0';
+}
+
+void
+util_str_append(char *buf, size_t len, const char *sep, const char *text)
+{
+	size_t n;
+
+	if (buf == NULL || len == 0 || text == NULL || text[0] == '\0')
+		return;
+	n = strlen(buf);
+	if (n > 0 && sep != NULL)
+		str_put(buf, len, &n, sep);
+	str_put(buf, len, &n, text);
+}
+
 void
 util_gnuplot_text(char *buf, size_t len, const char *s)
 {

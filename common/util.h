@@ -53,6 +53,14 @@ void util_html_escape(FILE *f, const char *s);
  * can label a plot but never run a command.
  */
 void util_gnuplot_text(char *buf, size_t len, const char *s);
+/*
+ * Append text to the NUL-terminated string in buf (len bytes), after sep
+ * (NULL: none) if buf already holds something; cut at len - 1 as
+ * snprintf(buf + n, len - n, "%s%s", sep, text) would be, never overrun.
+ * An empty text appends nothing, not even sep.  For notes built piece by
+ * piece.
+ */
+void util_str_append(char *buf, size_t len, const char *sep, const char *text);
 
 /* Read a whole file into a NUL-terminated malloc'd buffer (caller frees). */
 char *util_read_file(const char *path, size_t *len, struct util_err *e);

@@ -720,27 +720,11 @@ aero_vehicle_speed_prepare(const struct aero_vehicle *v, const struct aero_state
 	return AERO_OK;
 }
 
-/* Append text to buf at *n, never past len - 1: a long note is cut, not overrun. */
-static void
-note_str(char *buf, size_t len, size_t *n, const char *text)
-{
-	size_t k = strlen(text);
-
-	if (*n + 1 >= len)
-		return;
-	if (k > len - 1 - *n)
-		k = len - 1 - *n;
-	memcpy(buf + *n, text, k);
-	*n += k;
-	buf[*n] = '\0';
-}
-
 void
 aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char *buf,
     size_t len)
 {
 	char piece[80];
-	size_t n = 0;
 	int i, any = 0;
 
 	if (buf == NULL || len == 0)
@@ -754,15 +738,15 @@ aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char
 
 		if (r->status != AERO_OUT_OF_RANGE)
 			continue;
-		note_str(buf, len, &n, any ? "; " : "aero: ");
-		note_str(buf, len, &n, v->wing[i].name);
+		util_str_append(buf, len, NULL, any ? "; " : "aero: ");
+		util_str_append(buf, len, NULL, v->wing[i].name);
 		if (r->range & AERO_RANGE_GAP) {
 			if (r->height_te_m < 0) {
 				snprintf(piece, sizeof piece, " in the water (TE %.2f m below)",
 				    -r->height_te_m);
-				note_str(buf, len, &n, piece);
+				util_str_append(buf, len, NULL, piece);
 			} else {
-				note_str(buf, len, &n, " touching the water");
+				util_str_append(buf, len, NULL, " touching the water");
 			}
 			sep = ", ";
 		}
@@ -770,12 +754,12 @@ aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char
 			snprintf(piece, sizeof piece, "%salpha %.1f deg%s", sep,
 			    r->alpha_rad * 180.0 / M_PI,
 			    r->range & AERO_RANGE_POLAR ? " beyond its polar" : "");
-			note_str(buf, len, &n, piece);
+			util_str_append(buf, len, NULL, piece);
 			sep = ", ";
 		}
 		if (r->range & AERO_RANGE_RE) {
-			note_str(buf, len, &n, sep);
-			note_str(buf, len, &n, "Re beyond 1e4..1e9");
+			util_str_append(buf, len, NULL, sep);
+			util_str_append(buf, len, NULL, "Re beyond 1e4..1e9");
 		}
 		any = 1;
 	}

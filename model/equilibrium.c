@@ -51,12 +51,12 @@
  * would drop from its full value to zero at the instant of take-off.
  */
 #include <math.h>
-#include <stdio.h>
 #include <string.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
+#include "common/util.h"
 #include "model/vehicle.h"
 
 #define DEG (M_PI / 180.0)
@@ -874,24 +874,6 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 	return cx->inner != NULL ? 0 : -1;
 }
 
-/* Append text to the note (len bytes), after ", " if it holds some: cut, never overrun. */
-static void
-note_cat(char *note, size_t len, const char *text)
-{
-	size_t n = strlen(note), k = strlen(text);
-
-	if (k == 0)
-		return;
-	if (n > 0 && len - n > 3) {
-		note[n++] = ',';
-		note[n++] = ' ';
-	}
-	if (k > len - 1 - n)
-		k = len - 1 - n;
-	memcpy(note + n, text, k);
-	note[n + k] = '\0';
-}
-
 /*
  * The answer from the state in cx (an evaluation in full at the answer's
  * trim): attitude with its note, the wings' range note.
@@ -914,12 +896,12 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 	r.iterations = cx->iterations;
 	r.aero_calls = cx->aero_calls;
 	r.status = cx->ev.att.status;
-	note_cat(r.note, sizeof(r.note), cx->ev.att.note);
+	util_str_append(r.note, sizeof(r.note), ", ", cx->ev.att.note);
 	if (cx->ev.af.status == AERO_OUT_OF_RANGE) {
 		char an[sizeof(r.note)];
 
 		aero_forces_note(cx->sc->aero, &cx->ev.af, an, sizeof(an));
-		note_cat(r.note, sizeof(r.note), an);
+		util_str_append(r.note, sizeof(r.note), ", ", an);
 		r.status = HYDRO_OUT_OF_RANGE;
 	}
 	if (cx->ev.heave_unsure) {
@@ -928,7 +910,8 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 		 * here; the least was taken (solve_lambda_lowest), a choice the
 		 * paper's method does not make: say so.
 		 */
-		note_cat(r.note, sizeof(r.note), "heave: least of its roots (wing suction)");
+		util_str_append(r.note, sizeof(r.note), ", ",
+		    "heave: least of its roots (wing suction)");
 		r.status = HYDRO_OUT_OF_RANGE;
 	}
 	*out = r;

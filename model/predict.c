@@ -26,6 +26,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "common/util.h"
 #include "model/vehicle.h"
 
 #define DEG (M_PI / 180.0)
@@ -125,11 +126,9 @@ smoothstep(double x)
 static void
 note_add(struct predict_point *p, const char *what)
 {
-	size_t n = strlen(p->range_note);
-
-	if (what == NULL || what[0] == '\0' || strstr(p->range_note, what) != NULL)
+	if (what == NULL || strstr(p->range_note, what) != NULL)
 		return;
-	snprintf(p->range_note + n, sizeof(p->range_note) - n, "%s%s", n ? "; " : "", what);
+	util_str_append(p->range_note, sizeof(p->range_note), "; ", what);
 }
 
 /* Keel depth at the transom when at rest (mean draft and static trim). */

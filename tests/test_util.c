@@ -100,6 +100,39 @@ test_gnuplot_text_is_inert(void **state)
 	assert_string_equal(buf, "a''; system(''rm -rf /'') ?ls? ?n");
 }
 
+/*
+ * util_str_append: the separator only after something, nothing for an
+ * empty text, and cut at every buffer length exactly as snprintf cuts
+ * "%s%s" (the notes it builds replaced such calls).
+ */
+static void
+test_str_append(void **state)
+{
+	char buf[32], ref[32];
+	size_t len;
+
+	(void)state;
+	buf[0] = '\0';
+	util_str_append(buf, sizeof buf, ", ", "");
+	assert_string_equal(buf, "");
+	util_str_append(buf, sizeof buf, ", ", "tau 1.9 deg");
+	assert_string_equal(buf, "tau 1.9 deg");
+	util_str_append(buf, sizeof buf, ", ", "");
+	assert_string_equal(buf, "tau 1.9 deg");
+	util_str_append(buf, sizeof buf, NULL, "; x");
+	assert_string_equal(buf, "tau 1.9 deg; x");
+	for (len = 1; len <= sizeof buf; len++) {
+		strcpy(buf, "abcd");
+		buf[len - 1 < 4 ? len - 1 : 4] = '\0';
+		strcpy(ref, buf);
+		snprintf(ref + strlen(ref), len - strlen(ref), "%s%s", ref[0] ? ", " : "",
+		    "heave: least of its roots");
+		util_str_append(buf, len, ", ", "heave: least of its roots");
+		assert_string_equal(buf, ref);
+	}
+	util_str_append(NULL, 8, ", ", "x");	/* no buffer: nothing */
+}
+
 static void
 test_html_and_csv_escape(void **state)
 {
@@ -130,6 +163,7 @@ main(void)
 		cmocka_unit_test(test_ini_error_names_line_and_key),
 		cmocka_unit_test(test_ini_missing_file),
 		cmocka_unit_test(test_gnuplot_text_is_inert),
+		cmocka_unit_test(test_str_append),
 		cmocka_unit_test(test_html_and_csv_escape),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
