@@ -52,6 +52,7 @@ MODULES = common model db calib daq report
 # other without hand-ordering.
 MODLIBS = $(foreach m,$(MODULES),$(BUILD)/libtow$(m).a)
 LINKLIBS = -Wl,--start-group $(MODLIBS) -Wl,--end-group
+TANKD_LIBS = $(if $(TANKD_GSL),$(TANKD_GSL) $(filter-out -lgsl -lgslcblas,$(LDLIBS_ALL)),$(LDLIBS_ALL))
 
 mod_srcs = $(filter-out %_main.c,$(wildcard $(1)/*.c))
 mod_objs = $(patsubst %.c,$(BUILD)/%.o,$(call mod_srcs,$(1)))
@@ -126,9 +127,15 @@ $(BIN)/tank: $(CLI_OBJS) $(MODLIBS)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_LDFLAGS) -o $@ $(CLI_OBJS) $(LINKLIBS) $(LDLIBS_ALL)
 
-$(BIN)/tankd: $(TANKD_OBJS) $(MODLIBS)
+# relinked when TANKD_GSL changes (make TANKD_GSL=)
+TANKD_STAMP = $(BUILD)/.tankd-libs
+$(TANKD_STAMP): FORCE
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_LDFLAGS) -o $@ $(TANKD_OBJS) $(LINKLIBS) $(LDLIBS_ALL)
+	@echo '$(TANKD_LIBS)' | cmp -s - $@ || echo '$(TANKD_LIBS)' > $@
+
+$(BIN)/tankd: $(TANKD_OBJS) $(MODLIBS) $(TANKD_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_LDFLAGS) -o $@ $(TANKD_OBJS) $(LINKLIBS) $(TANKD_LIBS)
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_HELPERS) $(MODLIBS)
 	$(CC) $(ALL_LDFLAGS) -o $@ $< $(TEST_HELPERS) \

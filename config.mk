@@ -26,6 +26,13 @@ SANITIZE =
 PKGS = gsl sqlite3 inih comedilib zlib
 TEST_PKGS = cmocka
 
+# tankd takes GSL from its static library, so only the objects of the root
+# solver it calls come in: the shared library costs the daemon about 0.9 MB
+# of resident symbol tables, relocations and data for those ten functions
+# (make bench, tankd_rss_mb).  Empty: link GSL shared, like the other
+# programs.
+TANKD_GSL = -Wl,-Bstatic -lgsl -lgslcblas -Wl,-Bdynamic
+
 # Where the read-only shared references live (tests only; programs never
 # need them).
 SHARED = ../shared

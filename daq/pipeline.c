@@ -91,6 +91,8 @@ struct daq_pipe {
 	double w_zero_volts[DAQ_MAX_CHANNELS];
 	int w_have_zero;
 	int64_t w_block;		/* B */
+	int64_t w_commit_scans;		/* C */
+	int64_t w_commit_next;		/* the next multiple of C a block must reach to commit */
 	void *acc;			/* B scans interleaved, elem bytes a count */
 	uint32_t *chbuf;		/* one channel's B counts */
 	int64_t acc_start;
@@ -306,9 +308,12 @@ w_data(struct daq_pipe *p, const struct daq_item *it, int *commit, struct util_e
 		p->acc_n++;
 		w_account(p, s);
 		if ((p->acc_start + p->acc_n) % p->w_block == 0) {
+			int64_t end = p->acc_start + p->acc_n;
+
 			if (w_flush(p, e) != 0)
 				return -1;
-			*commit = 1;
+			if (daq_block_commit_due(end, p->w_commit_scans, &p->w_commit_next))
+				*commit = 1;
 		}
 	}
 	return 0;
@@ -360,10 +365,11 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 	p->acc_n = 0;
 	p->w_stored = 0;
 	p->w_durable = 0;
-	p->w_block = p->o.block_scans > 0 ? p->o.block_scans :
-	    (int64_t)llround(p->o.commit_interval_s * 1e9 / (double)p->o.scan_period_ns);
-	if (p->w_block < 1)
-		p->w_block = 1;
+	daq_block_plan(p->o.commit_interval_s, p->o.scan_period_ns,
+	    (size_t)p->nch * (size_t)p->elem, &p->w_commit_scans, &p->w_block);
+	if (p->o.block_scans > 0)
+		p->w_block = p->o.block_scans;
+	p->w_commit_next = p->w_commit_scans;
 	free(p->acc);
 	free(p->chbuf);
 	p->acc = malloc((size_t)p->w_block * (size_t)p->nch * (size_t)p->elem);
@@ -606,6 +612,35 @@ push_op(struct daq_pipe *p, struct op *op, uint32_t *req, struct util_err *err)
 	if (req)
 		*req = r;
 	return 0;
+}
+
+void
+daq_block_plan(double commit_interval_s, int64_t scan_period_ns, size_t row_bytes,
+    int64_t *commit_scans, int64_t *block_scans)
+{
+	int64_t c, b, parts;
+
+	c = scan_period_ns > 0 ? (int64_t)llround(commit_interval_s * 1e9 / (double)scan_period_ns) : 1;
+	if (c < 1)
+		c = 1;
+	if (row_bytes == 0)
+		row_bytes = 1;
+	b = (int64_t)(DAQ_BLOCK_ROW_MAX / row_bytes);
+	if (b < 1)
+		b = 1;
+	/* equal parts, so the last block of an interval is not a sliver */
+	parts = (c + b - 1) / b;
+	*commit_scans = c;
+	*block_scans = (c + parts - 1) / parts;
+}
+
+int
+daq_block_commit_due(int64_t end, int64_t commit_scans, int64_t *next)
+{
+	if (end < *next)
+		return 0;
+	*next = (end / commit_scans + 1) * commit_scans;
+	return 1;
 }
 
 int

@@ -10,11 +10,16 @@
  * queue whose fd the poll loop watches.
  *
  * Storage layout (see db/schema.c): per run-channel, blocks of raw counts
- * aligned to multiples of the block length B = commit_interval / period
- * in run-relative scan index, so the same stream gives the same blocks
- * however fast it arrives (a replay reproduces the original's blocks
- * exactly).  One commit per completed block interval (about one per
- * commit interval of stream time), one at each operation.
+ * aligned to multiples of the block length B in run-relative scan index,
+ * so the same stream gives the same blocks however fast it arrives (a
+ * replay reproduces the original's blocks exactly).  B is the commit
+ * interval's scans C = commit_interval / period when a block of every
+ * channel that long fits DAQ_BLOCK_ROW_MAX bytes, else C split into equal
+ * parts that do: the writer holds one block of every channel, so at 16 x
+ * 50 kHz a whole second (1.6 MB) would be the largest allocation of
+ * tankd after the ring.  A commit follows the first block that ends at or
+ * past the next multiple of C (so one per commit interval of stream
+ * time, late by under one scan a part), and one at each operation.
  *
  * Never silent: scans dropped because the buffer was full are an
  * "overrun" event with the lost range and flag the run overrun; clipping
@@ -41,7 +46,7 @@ struct daq_pipe_opts {
 	double buffer_s;
 	int writer_delay_ms;		/* tests: slow the writer down */
 	int mark_interrupted;		/* crash recovery at open (tankd: yes) */
-	int64_t block_scans;		/* block length; 0: commit_interval_s / period */
+	int64_t block_scans;		/* block length; 0: daq_block_plan's */
 	int sample_bytes;		/* the source's (2: every count fits 16 bits, so
 					   the buffers keep 2 bytes a count); 0 or 4: 4 */
 };
@@ -91,6 +96,19 @@ struct daq_pipe_stats {
 	char writer_error[DB_TEXT_NOTE];
 	int64_t interrupted_at_open;
 };
+
+/* Bytes of one block of every channel at most, when B is chosen (above). */
+#define DAQ_BLOCK_ROW_MAX (256 * 1024)
+
+/*
+ * The writer's plan for a stream: *commit_scans (C) and *block_scans (B),
+ * as described above, for row_bytes bytes a scan (channels x bytes a
+ * count).  bench_rawwrite groups its writes by the same C.
+ */
+void daq_block_plan(double commit_interval_s, int64_t scan_period_ns, size_t row_bytes,
+    int64_t *commit_scans, int64_t *block_scans);
+/* Whether a block ending at scan end (exclusive) is followed by a commit; *next is updated. */
+int daq_block_commit_due(int64_t end, int64_t commit_scans, int64_t *next);
 
 int daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_err *err);
 /* Drain the buffer (closing an active run with status), stop the writer, close. */

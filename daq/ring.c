@@ -18,6 +18,7 @@ struct slot {
 	uint32_t token;
 	int64_t first_scan;
 	uint32_t nscans;
+	size_t dslot;		/* DATA: its place in store */
 	void *op;
 };
 
@@ -25,8 +26,15 @@ struct daq_ring {
 	pthread_mutex_t mu;
 	pthread_cond_t cv;
 	struct slot *slots;
-	unsigned char *store;	/* slots * stride bytes */
-	size_t nslots, reserve, chunk, stride;	/* stride: bytes a slot */
+	/*
+	 * Sample storage for the data slots only: nslots - reserve strides,
+	 * used in the same FIFO order as the slots but indexed on their own
+	 * (dhead, dcount), so the slots kept for operations cost no storage
+	 * (64 of them were half a megabyte at 16 x 50 kHz).
+	 */
+	unsigned char *store;	/* ndata * stride bytes */
+	size_t nslots, reserve, chunk, stride;	/* stride: bytes a data slot */
+	size_t ndata, dhead, dcount;
 	int elem;		/* bytes a count */
 	size_t head;		/* oldest busy slot */
 	size_t count;		/* busy slots, including one popped and not yet released */
@@ -51,8 +59,9 @@ daq_ring_new(size_t slots, size_t reserve, size_t chunk_scans, int nchan, int el
 	r->chunk = chunk_scans;
 	r->elem = elem_bytes;
 	r->stride = chunk_scans * (size_t)nchan * (size_t)elem_bytes;
+	r->ndata = slots - reserve;
 	r->slots = calloc(slots, sizeof *r->slots);
-	r->store = calloc(slots, r->stride);
+	r->store = calloc(r->ndata, r->stride);
 	if (r->slots == NULL || r->store == NULL) {
 		free(r->slots);
 		free(r->store);
@@ -96,8 +105,9 @@ daq_ring_data_slot(struct daq_ring *r)
 	unsigned char *p = NULL;
 
 	pthread_mutex_lock(&r->mu);
+	/* count + reserve < nslots also bounds dcount below ndata */
 	if (r->count + r->reserve < r->nslots) {
-		tail = (r->head + r->count) % r->nslots;
+		tail = (r->dhead + r->dcount) % r->ndata;
 		p = r->store + tail * r->stride;
 	}
 	pthread_mutex_unlock(&r->mu);
@@ -115,7 +125,9 @@ daq_ring_data_push(struct daq_ring *r, uint32_t token, int64_t first_scan, uint3
 	s->token = token;
 	s->first_scan = first_scan;
 	s->nscans = nscans;
+	s->dslot = (r->dhead + r->dcount) % r->ndata;
 	s->op = NULL;
+	r->dcount++;
 	r->count++;
 	pthread_cond_signal(&r->cv);
 	pthread_mutex_unlock(&r->mu);
@@ -166,7 +178,7 @@ daq_ring_pop(struct daq_ring *r, struct daq_item *it, double timeout_s)
 		it->first_scan = s->first_scan;
 		it->nscans = s->nscans;
 		it->op = s->op;
-		it->samples = s->kind == DAQ_ITEM_DATA ? r->store + r->head * r->stride : NULL;
+		it->samples = s->kind == DAQ_ITEM_DATA ? r->store + s->dslot * r->stride : NULL;
 		r->popped = 1;
 		rc = 1;
 	}
@@ -179,6 +191,11 @@ daq_ring_release(struct daq_ring *r)
 {
 	pthread_mutex_lock(&r->mu);
 	if (r->popped) {
+		if (r->slots[r->head].kind == DAQ_ITEM_DATA) {
+			/* the oldest data slot is the oldest storage */
+			r->dhead = (r->dhead + 1) % r->ndata;
+			r->dcount--;
+		}
 		r->head = (r->head + 1) % r->nslots;
 		r->count--;
 		r->popped = 0;

@@ -5,10 +5,9 @@
  * producer never waits: when the ring is full, a data push fails at once
  * and the caller counts the scans as lost (an overrun event), which is
  * the whole point of the buffer: acquisition must not wait on storage.
- * Slots hold either a chunk of scans (in the slot's own preallocated
- * storage, so the steady state allocates nothing; 2 bytes a count for
- * boards of 16 bits, which halves the largest allocation of tankd, else
- * 4) or an operation
+ * Slots hold either a chunk of scans (in preallocated storage, so the
+ * steady state allocates nothing; 2 bytes a count for boards of 16 bits,
+ * which halves the largest allocation of tankd, else 4) or an operation
  * (session, run open/close, event) in stream order.  A few slots are kept
  * for operations only, so a run can always be closed and an overrun
  * always recorded even when data fill the ring.
@@ -36,7 +35,8 @@ struct daq_item {
 
 /*
  * slots in all, reserve of them for operations, chunk_scans * nchan counts
- * a slot, each of elem_bytes (2: uint16_t, 4: uint32_t).
+ * a data slot, each of elem_bytes (2: uint16_t, 4: uint32_t); storage is
+ * allocated for slots - reserve chunks only, as no more can hold data.
  */
 int daq_ring_new(size_t slots, size_t reserve, size_t chunk_scans, int nchan, int elem_bytes,
     struct daq_ring **out);

@@ -10,7 +10,9 @@
 #     commits it saw;
 #   - bench_rawwrite writes exactly the bytes of the stored blocks (the
 #     file equals the blobs in (run, scan, channel) order) with one
-#     durable write per (run, first scan) group;
+#     durable write per commit of tank replay (1 s of scans; the
+#     recording is at 40 kHz so that a block is shorter than that:
+#     4 channels x 2 bytes x 40,000 scans exceed DAQ_BLOCK_ROW_MAX);
 #   - bench_model prints every figure make bench reads.
 set -u
 : "${BIN:=bin}" "${BUILD:=build}" "${TOP:=$(pwd)}"
@@ -59,7 +61,7 @@ check "bench_exec argv untouched by a shell" "$(cat "$T/echo.out")" 'a;b $x'
 cat >"$T/t.conf" <<EOF
 [daq]
 source = sim
-rate_hz = 1000
+rate_hz = 40000
 commit_interval_s = 1
 buffer_s = 2
 [storage]
@@ -91,7 +93,7 @@ check "tankd exit after SIGTERM" "$?" 0
 PID=
 g() { awk -v k="$1" '$1 == k { print $2 }' "$T/mon"; }
 check "rtmon run status" "$(g run_status)" ok
-check "rtmon run scans (1 kHz x 3 s)" "$(g run_scans)" 3000
+check "rtmon run scans (40 kHz x 3 s)" "$(g run_scans)" 120000
 check "rtmon run lost" "$(g run_lost)" 0
 check "rtmon scans = database" "$(g run_scans)" \
     "$(sqlite3 "$T/t.db" "SELECT scan_count FROM runs WHERE kind = 'run'")"
@@ -109,8 +111,14 @@ out=$($vg "$BP/bench_rawwrite" "$T/t.db" 1 "$T/raw.bin") || { echo "FAIL: bench_
 set -- $out
 check "rawwrite bytes = stored blobs" "$1" "$(sqlite3 "$T/t.db" "SELECT sum(length(raw)) FROM blocks")"
 check "rawwrite samples = stored" "$2" "$(sqlite3 "$T/t.db" "SELECT sum(n) FROM blocks")"
-check "rawwrite durable writes = (run, first scan) groups" "$3" \
-    "$(sqlite3 "$T/t.db" "SELECT count(*) FROM (SELECT DISTINCT run_id, first_scan FROM blocks)")"
+# A block belongs to the commit numbered by how many multiples of the
+# commit interval's scans C lie at or before its first scan (the pipeline
+# commits after the first block that reaches one; blocks are at most C).
+check "blocks shorter than a commit interval" \
+    "$(sqlite3 "$T/t.db" "SELECT max(n) < 40000 FROM blocks")" 1
+check "rawwrite durable writes = commits" "$3" \
+    "$(sqlite3 "$T/t.db" "SELECT count(*) FROM (SELECT DISTINCT b.run_id,
+        b.first_scan / (1000000000 / r.scan_period_ns) FROM blocks b JOIN runs r ON r.id = b.run_id)")"
 check "rawwrite file size" "$(wc -c <"$T/raw.bin" | tr -d ' ')" "$1"
 sqlite3 "$T/t.db" "SELECT hex(raw) FROM blocks ORDER BY run_id, first_scan, channel_idx" |
     tr -d '\n' >"$T/want.hex"

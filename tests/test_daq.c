@@ -29,6 +29,7 @@
 #include "daq/config.h"
 #include "daq/pipeline.h"
 #include "daq/proto.h"
+#include "daq/ring.h"
 #include "daq/response.h"
 #include "db/db.h"
 #include "db/db_internal.h"
@@ -713,6 +714,176 @@ zero_record_mean(void **state)
 	pfx_cleanup(&f);
 }
 
+/*
+ * The ring's operation-only slots have no sample storage: over many
+ * rounds of data and operations interleaved, the data slots use exactly
+ * slots - reserve distinct chunks of storage, and no chunk is handed out
+ * while an earlier one holding data is unread (each keeps its pattern).
+ * With the reserve given storage too (the old layout) six distinct
+ * chunks would show up.
+ */
+static void
+ring_reserve_has_no_storage(void **state)
+{
+	struct daq_ring *r;
+	struct daq_item it;
+	uint16_t *seen[16];
+	size_t nseen = 0, i, used, slots;
+	int round, k, dummy[3], pushed;
+
+	assert_int_equal(daq_ring_new(6, 2, 4, 2, 2, &r), 0);
+	/* data fill exactly slots - reserve, then only operations fit */
+	for (k = 0; k < 4; k++) {
+		uint16_t *d = daq_ring_data_slot(r);
+		assert_non_null(d);
+		d[0] = (uint16_t)k;
+		daq_ring_data_push(r, 1, k * 4, 4);
+	}
+	assert_null(daq_ring_data_slot(r));
+	assert_int_equal(daq_ring_op_push(r, &dummy[0]), 0);
+	assert_int_equal(daq_ring_op_push(r, &dummy[1]), 0);
+	assert_int_equal(daq_ring_op_push(r, &dummy[2]), -1);	/* even the reserve is full */
+	daq_ring_fill(r, &used, &slots);
+	assert_int_equal(used, 6);
+	assert_int_equal(slots, 6);
+	for (k = 0; k < 6; k++) {
+		assert_int_equal(daq_ring_pop(r, &it, 0), 1);
+		if (k < 4) {
+			assert_int_equal(it.kind, DAQ_ITEM_DATA);
+			assert_int_equal(((const uint16_t *)it.samples)[0], k);
+		} else {
+			assert_int_equal(it.kind, DAQ_ITEM_OP);
+			assert_ptr_equal(it.op, &dummy[k - 4]);
+			assert_null(it.samples);
+		}
+		daq_ring_release(r);
+	}
+	/* interleaved: 1-3 data chunks, then an operation, read back in rounds */
+	for (round = 0; round < 50; round++) {
+		int nd = 1 + round % 3, got = 0;
+
+		pushed = 0;
+		for (k = 0; k < nd; k++) {
+			uint16_t *d = daq_ring_data_slot(r);
+			assert_non_null(d);
+			for (i = 0; i < nseen && seen[i] != d; i++)
+				;
+			if (i == nseen) {
+				assert_true(nseen < 16);
+				seen[nseen++] = d;
+			}
+			d[0] = (uint16_t)(1000 + round * 8 + k);
+			d[7] = (uint16_t)(2000 + round * 8 + k);
+			daq_ring_data_push(r, 1, 0, 4);
+			pushed++;
+			if (k == 0)
+				assert_int_equal(daq_ring_op_push(r, &dummy[round % 3]), 0);
+		}
+		while (daq_ring_pop(r, &it, 0) == 1) {
+			if (it.kind == DAQ_ITEM_DATA) {
+				assert_int_equal(((const uint16_t *)it.samples)[0], 1000 + round * 8 + got);
+				assert_int_equal(((const uint16_t *)it.samples)[7], 2000 + round * 8 + got);
+				got++;
+			}
+			daq_ring_release(r);
+		}
+		assert_int_equal(got, pushed);
+	}
+	assert_int_equal(nseen, 4);
+	daq_ring_free(r);
+}
+
+/*
+ * The writer's plan (pipeline.h): a block of every channel fits
+ * DAQ_BLOCK_ROW_MAX; the commit interval is cut into equal parts, not a
+ * long run of full blocks and a sliver.  Hand-computed: 16 channels x 2
+ * bytes at 50 kHz, 1 s: 262144 / 32 = 8192 scans at most, 50000 / 8192
+ * -> 7 parts of ceil(50000 / 7) = 7143; 2 channels x 4 bytes at 1 kHz:
+ * the whole second, 1000 scans.
+ */
+static void
+block_plan(void **state)
+{
+	int64_t c, b, next;
+
+	daq_block_plan(1.0, 20000, 32, &c, &b);
+	assert_int_equal(c, 50000);
+	assert_int_equal(b, 7143);
+	daq_block_plan(1.0, 1000000, 8, &c, &b);
+	assert_int_equal(c, 1000);
+	assert_int_equal(b, 1000);
+	daq_block_plan(0.25, 1000000, 8, &c, &b);
+	assert_int_equal(c, 250);
+	assert_int_equal(b, 250);
+	daq_block_plan(1.0, 20000, 64, &c, &b);	/* 16 x 4 bytes: 4096 at most, 13 parts */
+	assert_int_equal(b, 3847);
+	assert_true((size_t)b * 64 <= DAQ_BLOCK_ROW_MAX);
+	/* commits after the first block reaching each multiple of C */
+	next = 50000;
+	assert_int_equal(daq_block_commit_due(42858, 50000, &next), 0);
+	assert_int_equal(daq_block_commit_due(50001, 50000, &next), 1);
+	assert_int_equal(next, 100000);
+	assert_int_equal(daq_block_commit_due(92859, 50000, &next), 0);
+	assert_int_equal(daq_block_commit_due(100002, 50000, &next), 1);
+	assert_int_equal(next, 150000);
+}
+
+/*
+ * A commit interval longer than a block: 2 channels x 4 bytes at 1 kHz
+ * with 100 s commits is C = 100000 scans, B = 25000 (32768 fit: 4 equal
+ * parts).  Once 160000 scans have been written, 100000 are durable (the
+ * commit after the fourth block) and the next two blocks wait for the
+ * next one; closing makes all 160000 durable, in blocks of 25000 and a
+ * last of 10000.
+ */
+static void
+commit_interval_longer_than_block(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct db *db;
+	struct db_blockit *it;
+	const uint32_t *cnt;
+	size_t bn;
+	int64_t fs;
+	uint32_t req;
+	double t0;
+	int nb = 0;
+
+	pfx_open(&f, 100.0, 200.0, 0);
+	open_run(&f, 0);
+	assert_int_equal(push(&f, 0, 160000, 500, NULL), 0);
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer never caught up");
+		usleep(10000);
+	} while (st.ring_used > 0);
+	usleep(100000);
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.lost, 0);
+	assert_int_equal(st.committed_scans, 100000);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "ok");
+	assert_int_equal(d.scans, 160000);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(check_stored(f.path, d.run_id, 0, 25000), 160000);
+	assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
+	assert_int_equal(db_blockit_open(db, d.run_id, 0, &it, NULL), 0);
+	while (db_blockit_next(it, &fs, &cnt, &bn, NULL) == 1) {
+		assert_int_equal(fs, nb * 25000);
+		assert_int_equal(bn, nb < 6 ? 25000 : 10000);
+		nb++;
+	}
+	assert_int_equal(nb, 7);
+	db_blockit_close(it);
+	db_close(db);
+	pfx_cleanup(&f);
+}
+
 int
 main(void)
 {
@@ -729,6 +900,9 @@ main(void)
 		cmocka_unit_test(accounting_overrun),
 		cmocka_unit_test(clipping),
 		cmocka_unit_test(blocks_independent_of_chunking),
+		cmocka_unit_test(ring_reserve_has_no_storage),
+		cmocka_unit_test(block_plan),
+		cmocka_unit_test(commit_interval_longer_than_block),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -3,13 +3,17 @@
  * the same bytes tankd stores, written to a plain file with fwrite and
  * made durable with fdatasync at the same points, in the same run.
  *
- * The pipeline stores each run-channel as blocks of raw counts aligned to
- * the commit interval, and commits once per block interval (all channels'
- * blocks of that interval in one transaction).  So the fair baseline is:
- * for every (run, first_scan) group of blocks in the recorded session,
- * fwrite exactly the bytes of those blocks (little-endian, the channel's
- * sample size, as stored) and fdatasync.  Reading and packing the blocks
- * happens before the clock starts; only the writes and syncs are timed.
+ * The pipeline stores each run-channel as blocks of raw counts and
+ * commits after the first block that reaches the next multiple of the
+ * commit interval's scans (daq_block_plan, daq_block_commit_due; tank
+ * replay commits every 1 s of stream time): every channel's blocks up to
+ * there in one transaction.  So the fair baseline is: for every such group
+ * of blocks in the recorded session, fwrite exactly the bytes of those
+ * blocks (little-endian, the channel's sample size, as stored) and
+ * fdatasync.  (A gap, scans lost to an overrun, makes the pipeline commit
+ * once more; recordings with gaps are not what this measures.)  Reading
+ * and packing the blocks happens before the clock starts; only the writes
+ * and syncs are timed.
  *
  * usage: bench_rawwrite SRC.db SESSION OUT.file
  *   SESSION 0: every run in the file.
@@ -23,11 +27,15 @@
 #include <unistd.h>
 
 #include "common/util.h"
+#include "daq/pipeline.h"
 #include "db/db.h"
 
-/* One durable write: the blocks of one run that start at one scan. */
+/* tank replay's commit interval */
+#define REPLAY_COMMIT_S 1.0
+
+/* One durable write: the blocks of one run that one commit stores. */
 struct group {
-	int64_t run_id, first_scan;
+	int64_t run_id, first_scan;	/* the group's first block's */
 	size_t off, len;		/* bytes in the arena */
 	size_t samples;
 };
@@ -62,12 +70,10 @@ arena_put(struct plan *p, const uint32_t *counts, size_t n, int sample_bytes)
 	return 0;
 }
 
-/* The group for (run, first_scan): blocks come sorted, so it is the last one or a new one. */
+/* A new group (the next commit) starting with the block at (run, first_scan). */
 static struct group *
-group_at(struct plan *p, size_t run_base, int64_t run_id, int64_t first_scan)
+group_new(struct plan *p, int64_t run_id, int64_t first_scan)
 {
-	if (p->ng > run_base && p->g[p->ng - 1].first_scan == first_scan)
-		return &p->g[p->ng - 1];
 	if (p->ng == p->gcap) {
 		size_t cap = p->gcap ? 2 * p->gcap : 256;
 		struct group *g = realloc(p->g, cap * sizeof *g);
@@ -110,7 +116,9 @@ load_run(struct db *db, const struct db_run *r, struct plan *p, struct util_err 
 {
 	struct db_channel *ch = NULL;
 	struct blk *bl = NULL;
-	size_t nch = 0, nb = 0, cap = 0, i, run_base = p->ng;
+	struct group *g = NULL;
+	size_t nch = 0, nb = 0, cap = 0, i;
+	int64_t commit_scans, block_scans, next;
 	int rc = -1;
 
 	if (db_channel_list(db, r->id, &ch, &nch, err) != 0)
@@ -154,10 +162,10 @@ load_run(struct db *db, const struct db_run *r, struct plan *p, struct util_err 
 	}
 	if (nb > 1)
 		qsort(bl, nb, sizeof *bl, cmp_blk);
+	daq_block_plan(REPLAY_COMMIT_S, r->scan_period_ns, 1, &commit_scans, &block_scans);
+	next = commit_scans;
 	for (i = 0; i < nb; i++) {
-		struct group *g = group_at(p, run_base, r->id, bl[i].first_scan);
-
-		if (g == NULL) {
+		if (g == NULL && (g = group_new(p, r->id, bl[i].first_scan)) == NULL) {
 			util_err_set(err, NULL, 0, NULL, "out of memory");
 			goto out;
 		}
@@ -169,6 +177,10 @@ load_run(struct db *db, const struct db_run *r, struct plan *p, struct util_err 
 		}
 		g->len += bl[i].n * (size_t)bl[i].sample_bytes;
 		g->samples += bl[i].n;
+		/* the scan's last channel: the pipeline's flush is done, commit? */
+		if ((i + 1 == nb || bl[i + 1].first_scan != bl[i].first_scan) &&
+		    daq_block_commit_due(bl[i].first_scan + (int64_t)bl[i].n, commit_scans, &next))
+			g = NULL;
 	}
 	rc = 0;
 out:
