@@ -1142,7 +1142,13 @@ cmd_replay(int argc, char **argv)
 			if (flags & DAQ_READ_STOPPED)
 				done = 1;
 		}
-		if (!busy) {
+		/*
+		 * Wait only when there is something to wait for: once the
+		 * source has stopped and the last completion is in, a poll
+		 * would sleep its whole 100 ms for nothing (a third of the
+		 * replay of a 12 s, 16-channel recording).
+		 */
+		if (!busy && (!done || outstanding > 0)) {
 			struct pollfd pfd = { daq_pipe_done_fd(p), POLLIN, 0 };
 			poll(&pfd, 1, done ? 100 : src->ops->poll_ms(src));
 		}

@@ -73,6 +73,7 @@ struct daq_pipe {
 	int overrun;
 	uint32_t maxdata[DAQ_MAX_CHANNELS];
 	int64_t clip_start[DAQ_MAX_CHANNELS];	/* -1: not clipping */
+	int clipping;			/* channels with clip_start >= 0 */
 	int64_t clip_total[DAQ_MAX_CHANNELS];
 	int clip_events[DAQ_MAX_CHANNELS];
 	uint32_t *latest;
@@ -94,7 +95,6 @@ struct daq_pipe {
 	int64_t w_commit_scans;		/* C */
 	int64_t w_commit_next;		/* the next multiple of C a block must reach to commit */
 	void *acc;			/* B scans interleaved, elem bytes a count */
-	uint32_t *chbuf;		/* one channel's B counts */
 	int64_t acc_start;
 	int64_t acc_n;
 	int64_t w_stored;
@@ -216,7 +216,6 @@ w_rollback(struct daq_pipe *p)
 static int
 w_flush(struct daq_pipe *p, struct util_err *e)
 {
-	int64_t k;
 	int c;
 
 	if (p->acc_n == 0)
@@ -227,89 +226,91 @@ w_flush(struct daq_pipe *p, struct util_err *e)
 	}
 	if (w_begin(p, e) != 0)
 		return -1;
-	for (c = 0; c < p->nch; c++) {
-		if (p->elem == 2) {
-			const uint16_t *a = p->acc;
-
-			for (k = 0; k < p->acc_n; k++)
-				p->chbuf[k] = a[k * p->nch + c];
-		} else {
-			const uint32_t *a = p->acc;
-
-			for (k = 0; k < p->acc_n; k++)
-				p->chbuf[k] = a[k * p->nch + c];
-		}
-		if (db_block_append(p->db, p->w_run_id, c, p->acc_start, p->chbuf,
-		    (size_t)p->acc_n, e) != 0)
+	/* each channel's counts straight from the interleaved buffer */
+	for (c = 0; c < p->nch; c++)
+		if (db_block_append_strided(p->db, p->w_run_id, c, p->acc_start,
+		    (const unsigned char *)p->acc + (size_t)c * (size_t)p->elem, p->elem,
+		    (size_t)p->nch, (size_t)p->acc_n, e) != 0)
 			return -1;
-	}
 	p->w_stored += p->acc_n;
 	p->acc_n = 0;
 	return db_run_set_scan_count(p->db, p->w_run_id, p->w_stored, e);
 }
 
-static void
-w_account(struct daq_pipe *p, const uint32_t *scan)
+/* Count idx of rows of elem bytes a count. */
+static inline uint32_t
+count_at(const void *rows, int elem, size_t idx)
 {
+	return elem == 2 ? ((const uint16_t *)rows)[idx] : ((const uint32_t *)rows)[idx];
+}
+
+/* The writer's sums over m scans: a zero record's volts, the run's speed. */
+static void
+w_account(struct daq_pipe *p, const void *rows, size_t m)
+{
+	size_t k, nch = (size_t)p->nch;
 	int c;
 
 	for (c = 0; p->w_zero && c < p->nch; c++) {
 		struct wchan *w = &p->wch[c];
 		if (w->conv_ok)
-			w->zero_sum_v += calib_conv_to_volts(&w->conv, scan[c]);
+			for (k = 0; k < m; k++)
+				w->zero_sum_v += calib_conv_to_volts(&w->conv,
+				    count_at(rows, p->elem, k * nch + (size_t)c));
 	}
 	if (p->w_speed_idx >= 0 && p->w_speed_cal != NULL && p->wch[p->w_speed_idx].conv_ok) {
 		struct wchan *w = &p->wch[p->w_speed_idx];
-		double v = calib_conv_to_volts(&w->conv, scan[p->w_speed_idx]);
-		double in = calib_input_kind(p->w_speed_cal) == CALIB_INPUT_COUNTS ?
-		    (double)scan[p->w_speed_idx] : v;
-		double spd = calib_apply(p->w_speed_cal, in);
-		/* tankd's quick figure: the mean over the scans near the nominal speed */
-		if (spd >= 0.95 * p->w_nominal && spd <= 1.05 * p->w_nominal) {
-			w->speed_sum += spd;
-			w->speed_n++;
+		int counts_in = calib_input_kind(p->w_speed_cal) == CALIB_INPUT_COUNTS;
+
+		for (k = 0; k < m; k++) {
+			uint32_t raw = count_at(rows, p->elem, k * nch + (size_t)p->w_speed_idx);
+			double v = calib_conv_to_volts(&w->conv, raw);
+			double spd = calib_apply(p->w_speed_cal, counts_in ? (double)raw : v);
+			/* tankd's quick figure: the mean over the scans near the nominal speed */
+			if (spd >= 0.95 * p->w_nominal && spd <= 1.05 * p->w_nominal) {
+				w->speed_sum += spd;
+				w->speed_n++;
+			}
 		}
 	}
 }
 
+/*
+ * A chunk of scans into the block buffer, as spans up to the next block
+ * boundary (a multiple of B), each one copy: the buffer keeps the ring's
+ * interleaved layout.  A full block is written; a commit follows when it
+ * reaches the next multiple of C.
+ */
 static int
 w_data(struct daq_pipe *p, const struct daq_item *it, int *commit, struct util_err *e)
 {
-	uint32_t k;
+	size_t row = (size_t)p->nch * (size_t)p->elem;
+	const unsigned char *src = it->samples;
+	uint32_t k = 0;
 
 	if (it->token != p->w_token || p->w_run_id == 0)
 		return 0;	/* data of a run that failed to open */
-	for (k = 0; k < it->nscans; k++) {
-		int64_t scan = it->first_scan + k;
-		size_t off = (size_t)k * (size_t)p->nch;
-		uint32_t wide[DAQ_MAX_CHANNELS];
-		const uint32_t *s = wide;
-		int c;
+	if (p->acc_n > 0 && it->first_scan != p->acc_start + p->acc_n) {
+		/* a gap (scans lost): end the block where the data end */
+		if (w_flush(p, e) != 0)
+			return -1;
+		*commit = 1;
+	}
+	while (k < it->nscans) {
+		int64_t scan = it->first_scan + k, end;
+		int64_t m = p->w_block - scan % p->w_block;
 
-		if (p->elem == 2)
-			for (c = 0; c < p->nch; c++)
-				wide[c] = ((const uint16_t *)it->samples)[off + (size_t)c];
-		else
-			s = (const uint32_t *)it->samples + off;
-
-		if (p->acc_n > 0 && scan != p->acc_start + p->acc_n) {
-			/* a gap (scans lost): end the block where the data end */
-			if (w_flush(p, e) != 0)
-				return -1;
-			*commit = 1;
-		}
+		if (m > (int64_t)(it->nscans - k))
+			m = (int64_t)(it->nscans - k);
 		if (p->acc_n == 0)
 			p->acc_start = scan;
-		if (p->elem == 2)
-			memcpy((uint16_t *)p->acc + p->acc_n * p->nch, (const uint16_t *)it->samples + off,
-			    (size_t)p->nch * sizeof(uint16_t));
-		else
-			memcpy((uint32_t *)p->acc + p->acc_n * p->nch, s, (size_t)p->nch * sizeof *s);
-		p->acc_n++;
-		w_account(p, s);
-		if ((p->acc_start + p->acc_n) % p->w_block == 0) {
-			int64_t end = p->acc_start + p->acc_n;
-
+		memcpy((unsigned char *)p->acc + (size_t)p->acc_n * row, src + (size_t)k * row,
+		    (size_t)m * row);
+		w_account(p, src + (size_t)k * row, (size_t)m);
+		p->acc_n += m;
+		k += (uint32_t)m;
+		end = p->acc_start + p->acc_n;
+		if (end % p->w_block == 0) {
 			if (w_flush(p, e) != 0)
 				return -1;
 			if (daq_block_commit_due(end, p->w_commit_scans, &p->w_commit_next))
@@ -371,10 +372,8 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 		p->w_block = p->o.block_scans;
 	p->w_commit_next = p->w_commit_scans;
 	free(p->acc);
-	free(p->chbuf);
 	p->acc = malloc((size_t)p->w_block * (size_t)p->nch * (size_t)p->elem);
-	p->chbuf = malloc((size_t)p->w_block * sizeof *p->chbuf);
-	if (p->acc == NULL || p->chbuf == NULL) {
+	if (p->acc == NULL) {
 		p->w_run_id = 0;
 		return util_err_set(e, NULL, 0, NULL, "out of memory");
 	}
@@ -745,6 +744,7 @@ end_clips(struct daq_pipe *p, int summary)
 	char d[200];
 	int c;
 
+	p->clipping = 0;
 	for (c = 0; c < p->nch; c++) {
 		if (p->clip_start[c] >= 0)
 			p->clip_start[c] = -1;
@@ -769,6 +769,7 @@ check_clip(struct daq_pipe *p, const uint32_t *s, int64_t scan)
 			p->clip_total[c]++;
 			if (p->clip_start[c] < 0) {
 				p->clip_start[c] = scan;
+				p->clipping++;
 				if (p->clip_events[c] < CLIP_EVENTS_MAX) {
 					struct db_event e;
 					memset(&e, 0, sizeof e);
@@ -785,9 +786,24 @@ check_clip(struct daq_pipe *p, const uint32_t *s, int64_t scan)
 				}
 				p->clip_events[c]++;
 			}
-		} else if (p->clip_start[c] >= 0)
+		} else if (p->clip_start[c] >= 0) {
 			p->clip_start[c] = -1;
+			p->clipping--;
+		}
 	}
+}
+
+/* Whether any count of m scans is at its channel's limit (0 or maxdata). */
+static int
+chunk_touches_limits(const struct daq_pipe *p, const uint32_t *s, size_t m)
+{
+	size_t k;
+	int c, hit = 0;
+
+	for (k = 0; k < m; k++, s += p->nch)
+		for (c = 0; c < p->nch; c++)
+			hit |= (s[c] == 0) | (s[c] == p->maxdata[c]);
+	return hit;
 }
 
 int
@@ -841,6 +857,7 @@ daq_pipe_run_open(struct daq_pipe *p, const struct daq_run_req *rq, uint32_t *re
 	p->lost = 0;
 	p->in_drop = 0;
 	p->overrun = 0;
+	p->clipping = 0;
 	for (i = 0; i < p->nch; i++) {
 		p->maxdata[i] = rq->ch[i].maxdata;
 		p->clip_start[i] = -1;
@@ -923,6 +940,7 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
     uint32_t *closed_req)
 {
 	size_t take = n, done = 0, chunk = CHUNK_SCANS, k, m;
+	const uint32_t *src;
 	void *slot;
 
 	if (n > 0) {
@@ -953,6 +971,7 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 			continue;
 		}
 		end_drop(p);
+		src = scans + done * (size_t)p->nch;
 		if (p->elem == 2) {
 			/*
 			 * A source of 2-byte samples gives counts of 16 bits (a
@@ -963,14 +982,15 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 			 * as the wider count would have.
 			 */
 			uint16_t *d = slot;
-			const uint32_t *src = scans + done * (size_t)p->nch;
 
 			for (k = 0; k < m * (size_t)p->nch; k++)
 				d[k] = src[k] > 0xffffu ? 0xffffu : (uint16_t)src[k];
 		} else
-			memcpy(slot, scans + done * (size_t)p->nch, m * (size_t)p->nch * sizeof *scans);
-		for (k = 0; k < m; k++)
-			check_clip(p, scans + (done + k) * (size_t)p->nch, p->next_scan + (int64_t)k);
+			memcpy(slot, src, m * (size_t)p->nch * sizeof *scans);
+		/* scan by scan only where a count is at a limit or an episode is open */
+		if (p->clipping || chunk_touches_limits(p, src, m))
+			for (k = 0; k < m; k++)
+				check_clip(p, src + k * (size_t)p->nch, p->next_scan + (int64_t)k);
 		daq_ring_data_push(p->ring, p->token, p->next_scan, (uint32_t)m);
 		p->next_scan += (int64_t)m;
 		done += m;
@@ -1057,7 +1077,6 @@ daq_pipe_close(struct daq_pipe *p, const char *status)
 	close(p->done_pipe[0]);
 	close(p->done_pipe[1]);
 	free(p->acc);
-	free(p->chbuf);
 	free(p->latest);
 	pthread_mutex_destroy(&p->done_mu);
 	free(p);

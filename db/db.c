@@ -35,10 +35,29 @@
 
 #define DB_BUSY_MS_DEFAULT 5000
 
+/* channels whose sample format the appender keeps (idx below this) */
+#define FMT_MAX 64
+
 struct db {
 	sqlite3 *h;
 	int readonly;
 	char path[1024];
+	/*
+	 * The appender's state (db_block_append*): a writer stores a block of
+	 * every channel several times a second, so its statements are
+	 * prepared once and the run's channel formats read once, instead of
+	 * two prepares and a query a block (a fifth of tank replay's writer).
+	 * fmt_run 0: not loaded; reset when a channel of that run is added
+	 * and at a rollback (which may take a channel away).
+	 */
+	sqlite3_stmt *st_block;		/* INSERT INTO blocks */
+	sqlite3_stmt *st_progress;	/* UPDATE runs SET scan_count */
+	int64_t fmt_run;
+	int fmt_n;			/* idx 0..fmt_n-1 loaded; 0 bytes: no such channel */
+	int fmt_bytes[FMT_MAX];
+	uint32_t fmt_max[FMT_MAX];
+	unsigned char *pack;		/* the block's bytes, reused */
+	size_t pack_cap;
 };
 
 struct db_blockit {
@@ -83,6 +102,25 @@ prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err)
 {
 	if (sqlite3_prepare_v2(db->h, sql, -1, st, NULL) != SQLITE_OK) {
 		*st = NULL;
+		return db_sql_err(db, err, "preparing a statement");
+	}
+	return 0;
+}
+
+/*
+ * A statement kept in *slot for the connection's life (finalized by
+ * db_close): prepared on first use, else reset with its bindings cleared.
+ */
+static int
+prep_kept(struct db *db, const char *sql, sqlite3_stmt **slot, struct util_err *err)
+{
+	if (*slot != NULL) {
+		sqlite3_reset(*slot);
+		sqlite3_clear_bindings(*slot);
+		return 0;
+	}
+	if (sqlite3_prepare_v3(db->h, sql, -1, SQLITE_PREPARE_PERSISTENT, slot, NULL) != SQLITE_OK) {
+		*slot = NULL;
 		return db_sql_err(db, err, "preparing a statement");
 	}
 	return 0;
@@ -386,7 +424,10 @@ db_close(struct db *db)
 		return;
 	if (!sqlite3_get_autocommit(db->h))
 		sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);
+	sqlite3_finalize(db->st_block);
+	sqlite3_finalize(db->st_progress);
 	sqlite3_close_v2(db->h);
+	free(db->pack);
 	free(db);
 }
 
@@ -415,6 +456,7 @@ db_commit(struct db *db, struct util_err *err)
 void
 db_rollback(struct db *db)
 {
+	db->fmt_run = 0;
 	if (!sqlite3_get_autocommit(db->h))
 		sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);
 }
@@ -928,12 +970,18 @@ int
 db_run_set_scan_count(struct db *db, int64_t id, int64_t scan_count, struct util_err *err)
 {
 	sqlite3_stmt *st;
+	int rc;
 
-	if (prep(db, "UPDATE runs SET scan_count = ?1 WHERE id = ?2", &st, err))
+	if (prep_kept(db, "UPDATE runs SET scan_count = ?1 WHERE id = ?2", &db->st_progress, err))
 		return -1;
+	st = db->st_progress;
 	sqlite3_bind_int64(st, 1, scan_count);
 	sqlite3_bind_int64(st, 2, id);
-	return step_done(db, st, err, "recording run progress");
+	rc = sqlite3_step(st);
+	if (rc != SQLITE_DONE)
+		db_sql_err(db, err, "recording run progress");
+	sqlite3_reset(st);
+	return rc == SQLITE_DONE ? 0 : -1;
 }
 
 int
@@ -1072,6 +1120,9 @@ db_channel_add(struct db *db, const struct db_channel *c, struct util_err *err)
 {
 	sqlite3_stmt *st;
 
+	if (c->run_id == db->fmt_run)
+		db->fmt_run = 0;
+
 	if (c->name[0] == '\0')
 		return util_err_set(err, db->path, 0, "name", "a channel needs a name");
 	if (c->sample_bytes != 2 && c->sample_bytes != 4)
@@ -1202,14 +1253,85 @@ channel_format(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t *max
 	return 0;
 }
 
+/*
+ * The appender's view of a run's channels: every channel's format read in
+ * one query and kept (struct db), so a block costs no lookup.  A channel
+ * the cache does not hold (past FMT_MAX, not there, a bad size) goes to
+ * channel_format, which words the refusal.
+ */
+static int
+channel_format_kept(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t *maxdata,
+    struct util_err *err)
+{
+	sqlite3_stmt *st;
+	int k;
+
+	if (db->fmt_run != run_id) {
+		db->fmt_run = 0;
+		db->fmt_n = 0;
+		if (prep(db, "SELECT idx, sample_bytes, maxdata FROM channels WHERE run_id = ?1",
+		    &st, err))
+			return -1;
+		sqlite3_bind_int64(st, 1, run_id);
+		memset(db->fmt_bytes, 0, sizeof db->fmt_bytes);
+		while (sqlite3_step(st) == SQLITE_ROW) {
+			k = sqlite3_column_int(st, 0);
+			if (k < 0 || k >= FMT_MAX)
+				continue;
+			db->fmt_bytes[k] = sqlite3_column_int(st, 1);
+			db->fmt_max[k] = (uint32_t)sqlite3_column_int64(st, 2);
+			if (k + 1 > db->fmt_n)
+				db->fmt_n = k + 1;
+		}
+		sqlite3_finalize(st);
+		db->fmt_run = run_id;
+	}
+	if (idx >= 0 && idx < db->fmt_n && (db->fmt_bytes[idx] == 2 || db->fmt_bytes[idx] == 4)) {
+		*bytes = db->fmt_bytes[idx];
+		*maxdata = db->fmt_max[idx];
+		return 0;
+	}
+	return channel_format(db, run_id, idx, bytes, maxdata, err);
+}
+
 int
 db_block_append(struct db *db, int64_t run_id, int channel_idx, int64_t first_scan,
     const uint32_t *counts, size_t n, struct util_err *err)
 {
+	return db_block_append_strided(db, run_id, channel_idx, first_scan, counts, 4, 1, n, err);
+}
+
+/*
+ * n counts of type T, stride apart, into little-endian bytes of OUT each;
+ * stops at the first count above maxdata (i < n, the count in bad).  One
+ * loop a layout, so each is a plain strided copy.
+ */
+#define PACK(T, OUT)								\
+	do {									\
+		const T *in_ = counts;						\
+		for (i = 0; i < n; i++) {					\
+			uint32_t v_ = in_[i * stride];				\
+			if (v_ > maxdata) {					\
+				bad = v_;					\
+				break;						\
+			}							\
+			raw[i * (OUT)] = (unsigned char)(v_ & 0xff);		\
+			raw[i * (OUT) + 1] = (unsigned char)((v_ >> 8) & 0xff);	\
+			if ((OUT) == 4) {					\
+				raw[i * (OUT) + 2] = (unsigned char)((v_ >> 16) & 0xff); \
+				raw[i * (OUT) + 3] = (unsigned char)((v_ >> 24) & 0xff); \
+			}							\
+		}								\
+	} while (0)
+
+int
+db_block_append_strided(struct db *db, int64_t run_id, int channel_idx, int64_t first_scan,
+    const void *counts, int count_bytes, size_t stride, size_t n, struct util_err *err)
+{
 	sqlite3_stmt *st;
 	unsigned char *raw;
-	uint32_t maxdata;
-	size_t i;
+	uint32_t maxdata, bad = 0;
+	size_t i, len;
 	int bytes, rc;
 
 	if (n == 0)
@@ -1218,44 +1340,50 @@ db_block_append(struct db *db, int64_t run_id, int channel_idx, int64_t first_sc
 		return util_err_set(err, db->path, 0, "first_scan", "must not be negative");
 	if (n > (size_t)INT32_MAX / 4)
 		return util_err_set(err, db->path, 0, NULL, "block too large");
-	if (channel_format(db, run_id, channel_idx, &bytes, &maxdata, err))
+	if ((count_bytes != 2 && count_bytes != 4) || stride == 0)
+		return util_err_set(err, db->path, 0, NULL, "bad count layout");
+	if (channel_format_kept(db, run_id, channel_idx, &bytes, &maxdata, err))
 		return -1;
-	if ((raw = malloc(n * (size_t)bytes)) == NULL)
-		return util_err_set(err, db->path, 0, NULL, "out of memory");
-	for (i = 0; i < n; i++) {
-		uint32_t v = counts[i];
-		if (v > maxdata) {
-			util_err_set(err, db->path, 0, NULL,
-			    "run %lld channel %d scan %lld: count %lu above maxdata %lu",
-			    (long long)run_id, channel_idx, (long long)(first_scan + (int64_t)i),
-			    (unsigned long)v, (unsigned long)maxdata);
-			free(raw);
-			return -1;
-		}
-		raw[i * bytes] = (unsigned char)(v & 0xff);
-		raw[i * bytes + 1] = (unsigned char)((v >> 8) & 0xff);
-		if (bytes == 4) {
-			raw[i * bytes + 2] = (unsigned char)((v >> 16) & 0xff);
-			raw[i * bytes + 3] = (unsigned char)((v >> 24) & 0xff);
-		}
+	len = n * (size_t)bytes;
+	if (len > db->pack_cap) {
+		if ((raw = realloc(db->pack, len)) == NULL)
+			return util_err_set(err, db->path, 0, NULL, "out of memory");
+		db->pack = raw;
+		db->pack_cap = len;
 	}
-	if (prep(db, "INSERT INTO blocks(run_id, channel_idx, first_scan, n, raw, crc32) "
-	    "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", &st, err)) {
-		free(raw);
+	raw = db->pack;
+	if (count_bytes == 2 && bytes == 2)
+		PACK(uint16_t, 2);
+	else if (count_bytes == 2)
+		PACK(uint16_t, 4);
+	else if (bytes == 2)
+		PACK(uint32_t, 2);
+	else
+		PACK(uint32_t, 4);
+	if (i < n)
+		return util_err_set(err, db->path, 0, NULL,
+		    "run %lld channel %d scan %lld: count %lu above maxdata %lu",
+		    (long long)run_id, channel_idx, (long long)(first_scan + (int64_t)i),
+		    (unsigned long)bad, (unsigned long)maxdata);
+	if (prep_kept(db, "INSERT INTO blocks(run_id, channel_idx, first_scan, n, raw, crc32) "
+	    "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", &db->st_block, err))
 		return -1;
-	}
+	st = db->st_block;
 	sqlite3_bind_int64(st, 1, run_id);
 	sqlite3_bind_int(st, 2, channel_idx);
 	sqlite3_bind_int64(st, 3, first_scan);
 	sqlite3_bind_int64(st, 4, (int64_t)n);
-	sqlite3_bind_blob(st, 5, raw, (int)(n * (size_t)bytes), free);
-	sqlite3_bind_int64(st, 6, db_crc32(0, raw, n * (size_t)bytes));
+	/* SQLite copies the blob into its pages during the step */
+	sqlite3_bind_blob(st, 5, raw, (int)len, SQLITE_STATIC);
+	sqlite3_bind_int64(st, 6, db_crc32(0, raw, len));
 	rc = sqlite3_step(st);
-	sqlite3_finalize(st);
 	if (rc != SQLITE_DONE)
-		return db_sql_err(db, err, "storing a block");
-	return 0;
+		db_sql_err(db, err, "storing a block");
+	sqlite3_reset(st);
+	sqlite3_clear_bindings(st);
+	return rc == SQLITE_DONE ? 0 : -1;
 }
+#undef PACK
 
 int
 db_blockit_open(struct db *db, int64_t run_id, int channel_idx, struct db_blockit **it,

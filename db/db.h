@@ -222,6 +222,13 @@ uint32_t db_crc32(uint32_t crc, const void *buf, size_t n);
  */
 int db_block_append(struct db *db, int64_t run_id, int channel_idx, int64_t first_scan,
     const uint32_t *counts, size_t n, struct util_err *err);
+/*
+ * The same from n counts of count_bytes each (2: uint16_t, 4: uint32_t)
+ * stride counts apart: stride 1 is an array, stride nch one channel of
+ * interleaved scans (the writer's block buffer, stored without a copy).
+ */
+int db_block_append_strided(struct db *db, int64_t run_id, int channel_idx, int64_t first_scan,
+    const void *counts, int count_bytes, size_t stride, size_t n, struct util_err *err);
 
 /* Block iterator over one run-channel in scan order; each block's CRC is verified. */
 struct db_blockit;

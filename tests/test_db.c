@@ -451,6 +451,97 @@ blocks_roundtrip(void **state)
 	assert_int_equal(db_channel_set_zero(f->db, rid, 9, 0.0, &e), -1);
 }
 
+/*
+ * The strided appender (the writer's interleaved block buffer stored
+ * without a copy) stores exactly what db_block_append stores from the
+ * same counts laid out as an array: for 2- and 4-byte buffers into 2-
+ * and 4-byte channels, compared blob for blob and CRC for CRC.  The
+ * refusal above maxdata names the scan of the offending count.  A
+ * channel added to a run after its first block (the appender keeps the
+ * run's formats) is stored at its own size, and a rollback that takes a
+ * channel away leaves its blocks refused.
+ */
+static void
+blocks_strided(void **state)
+{
+	struct fx *f = *state;
+	int64_t sid = new_session(f->db), rid = new_run(f->db, sid, "run", NULL);
+	int64_t rid2 = new_run(f->db, sid, "run", NULL);
+	uint16_t i16[3 * 50];
+	uint32_t i32[3 * 50], col[50];
+	struct util_err e;
+	sqlite3_stmt *st;
+	size_t k;
+	int c, rows = 0;
+
+	add_channel(f->db, rid, 0, 2, 0xffff);
+	add_channel(f->db, rid, 1, 4, 0xffffff);
+	add_channel(f->db, rid2, 0, 2, 0xffff);
+	add_channel(f->db, rid2, 1, 4, 0xffffff);
+	for (k = 0; k < 3 * 50; k++) {
+		i16[k] = (uint16_t)(k * 4099u);
+		i32[k] = (uint32_t)(k * 4099u) & 0xffff;
+	}
+	assert_int_equal(db_begin(f->db, &e), 0);
+	/* rid: strided from the interleaved buffers (3 counts a scan, channels 0 and 1) */
+	for (c = 0; c < 2; c++) {
+		assert_int_equal(db_block_append_strided(f->db, rid, c, 0, i16 + c, 2, 3, 50, &e), 0);
+		assert_int_equal(db_block_append_strided(f->db, rid, c, 50, i32 + c, 4, 3, 50, &e), 0);
+	}
+	/* rid2: the same counts as arrays through the plain call */
+	for (c = 0; c < 2; c++) {
+		for (k = 0; k < 50; k++)
+			col[k] = i16[k * 3 + (size_t)c];
+		assert_int_equal(db_block_append(f->db, rid2, c, 0, col, 50, &e), 0);
+		for (k = 0; k < 50; k++)
+			col[k] = i32[k * 3 + (size_t)c];
+		assert_int_equal(db_block_append(f->db, rid2, c, 50, col, 50, &e), 0);
+	}
+	assert_int_equal(db_commit(f->db, &e), 0);
+	assert_int_equal(sqlite3_prepare_v2(db_sqlite(f->db), "SELECT count(*) FROM blocks a "
+	    "JOIN blocks b USING (channel_idx, first_scan, n, raw, crc32) "
+	    "WHERE a.run_id = ?1 AND b.run_id = ?2", -1, &st, NULL), SQLITE_OK);
+	sqlite3_bind_int64(st, 1, rid);
+	sqlite3_bind_int64(st, 2, rid2);
+	assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+	rows = sqlite3_column_int(st, 0);
+	sqlite3_finalize(st);
+	assert_int_equal(rows, 4);
+	assert_int_equal(sqlite3_prepare_v2(db_sqlite(f->db), "SELECT length(raw) FROM blocks "
+	    "WHERE run_id = ?1 ORDER BY channel_idx, first_scan", -1, &st, NULL), SQLITE_OK);
+	sqlite3_bind_int64(st, 1, rid);
+	for (k = 0; k < 4; k++) {
+		assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+		assert_int_equal(sqlite3_column_int(st, 0), k < 2 ? 100 : 200);
+	}
+	sqlite3_finalize(st);
+
+	/* above maxdata: the 8th scan of a strided block is named */
+	i32[7 * 3 + 1] = 0x1000000;
+	assert_int_equal(db_block_append_strided(f->db, rid, 1, 100, i32 + 1, 4, 3, 20, &e), -1);
+	assert_non_null(strstr(e.msg, "scan 107: count 16777216 above maxdata 16777215"));
+	assert_int_equal(db_block_append_strided(f->db, rid, 1, 100, i32 + 1, 3, 3, 20, &e), -1);
+	assert_int_equal(db_block_append_strided(f->db, rid, 1, 100, i32 + 1, 4, 0, 20, &e), -1);
+
+	/* a channel added after the formats were kept */
+	add_channel(f->db, rid, 2, 4, 0xffffff);
+	assert_int_equal(db_block_append_strided(f->db, rid, 2, 0, i32 + 2, 4, 3, 50, &e), 0);
+	assert_int_equal(sqlite3_prepare_v2(db_sqlite(f->db), "SELECT length(raw) FROM blocks "
+	    "WHERE run_id = ?1 AND channel_idx = 2", -1, &st, NULL), SQLITE_OK);
+	sqlite3_bind_int64(st, 1, rid);
+	assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+	assert_int_equal(sqlite3_column_int(st, 0), 200);
+	sqlite3_finalize(st);
+
+	/* a channel rolled back is gone for the appender too */
+	assert_int_equal(db_begin(f->db, &e), 0);
+	add_channel(f->db, rid, 3, 2, 0xffff);
+	assert_int_equal(db_block_append_strided(f->db, rid, 3, 0, i16, 2, 3, 10, &e), 0);
+	db_rollback(f->db);
+	assert_int_equal(db_block_append_strided(f->db, rid, 3, 0, i16, 2, 3, 10, &e), -1);
+	assert_non_null(strstr(e.msg, "has no channel 3"));
+}
+
 static void
 blocks_gaps_and_damage(void **state)
 {
@@ -643,6 +734,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(calibrations, setup, teardown),
 		cmocka_unit_test_setup_teardown(runs, setup, teardown),
 		cmocka_unit_test_setup_teardown(blocks_roundtrip, setup, teardown),
+		cmocka_unit_test_setup_teardown(blocks_strided, setup, teardown),
 		cmocka_unit_test_setup_teardown(blocks_gaps_and_damage, setup, teardown),
 		cmocka_unit_test_setup_teardown(interrupted_runs, setup, teardown),
 		cmocka_unit_test_setup_teardown(events, setup, teardown),
