@@ -26,7 +26,6 @@
 #include "daq/ring.h"
 
 #define CHUNK_SCANS 256
-#define WRITER_CACHE_KIB 256	/* SQLite pages the appending writer keeps (db_cache_limit) */
 #define OP_RESERVE 64
 #define DONE_MAX 256
 #define CLIP_EVENTS_MAX 10	/* per channel and run; then one "suppressed" note */
@@ -665,8 +664,7 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		util_err_set(err, NULL, 0, NULL, "out of memory");
 		goto fail;
 	}
-	if (db_open(o->db_path, DB_OPEN_CREATE, 0, &p->db, err) != 0 ||
-	    db_cache_limit(p->db, WRITER_CACHE_KIB, err) != 0)
+	if (db_open(o->db_path, DB_OPEN_CREATE | DB_OPEN_APPENDER, 0, &p->db, err) != 0)
 		goto fail;
 	if (o->mark_interrupted) {
 		if (db_run_mark_interrupted(p->db, &cnt, err) != 0)

@@ -35,6 +35,9 @@
 
 #define DB_BUSY_MS_DEFAULT 5000
 
+#define STR_(x) #x
+#define STR(x) STR_(x)
+
 /* channels whose sample format the appender keeps (idx below this) */
 #define FMT_MAX 64
 
@@ -138,6 +141,28 @@ exec_sql(struct db *db, const char *sql, struct util_err *err, const char *what)
 		return -1;
 	}
 	return 0;
+}
+
+static int
+appender_cache(struct db *db, struct util_err *err)
+{
+	return exec_sql(db, "PRAGMA cache_size = -" STR(DB_APPENDER_CACHE_KIB), err,
+	    "limiting the page cache");
+}
+
+/* Whether the database has no page yet (a file just created). */
+static int
+file_is_empty(struct db *db)
+{
+	sqlite3_stmt *st;
+	int n = -1;
+
+	if (sqlite3_prepare_v2(db->h, "PRAGMA page_count", -1, &st, NULL) != SQLITE_OK)
+		return 0;
+	if (sqlite3_step(st) == SQLITE_ROW)
+		n = sqlite3_column_int(st, 0);
+	sqlite3_finalize(st);
+	return n == 0;
 }
 
 /* Refuse text that would not fit the field it is read back into. */
@@ -392,6 +417,9 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 	}
 	sqlite3_extended_result_codes(db->h, 1);
 	sqlite3_busy_timeout(db->h, busy_ms > 0 ? busy_ms : DB_BUSY_MS_DEFAULT);
+	/* before the first page is read (an existing file's first page, below) */
+	if ((flags & DB_OPEN_APPENDER) && appender_cache(db, err))
+		goto fail;
 	/*
 	 * Reading the schema version first tells a non-database file ("file
 	 * is not a database") before anything is written to it.
@@ -401,6 +429,13 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 		if (read_user_version(db, &v, err))
 			goto fail;
 	}
+	/* a new file only: the page size is fixed once the first page is written */
+	if (!db->readonly && file_is_empty(db) &&
+	    exec_sql(db, "PRAGMA page_size = " STR(DB_PAGE_BYTES), err, "setting the page size"))
+		goto fail;
+	/* again: setting the page size starts SQLite's cache afresh */
+	if ((flags & DB_OPEN_APPENDER) && appender_cache(db, err))
+		goto fail;
 	if (!db->readonly && exec_sql(db, "PRAGMA journal_mode=WAL", err,
 	    "setting WAL journal mode"))
 		goto fail;
@@ -459,17 +494,6 @@ db_rollback(struct db *db)
 	db->fmt_run = 0;
 	if (!sqlite3_get_autocommit(db->h))
 		sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);
-}
-
-int
-db_cache_limit(struct db *db, int kib, struct util_err *err)
-{
-	char sql[64];
-
-	if (kib < 16)
-		kib = 16;
-	snprintf(sql, sizeof sql, "PRAGMA cache_size = -%d", kib);
-	return exec_sql(db, sql, err, "limiting the page cache");
 }
 
 int

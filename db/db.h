@@ -38,8 +38,29 @@ struct db;
 #define DB_TEXT_CONV 512	/* converter text (softcal polynomials) */
 
 /* db_open flags */
+/*
+ * Page size of the databases db_open creates.  The samples are blobs of
+ * 14-100 kB (a block of one channel), so SQLite's default of 4096 bytes
+ * makes every block a chain of 4-25 overflow pages, each one a write to
+ * the log and one more at the checkpoint: with 32 KiB pages the same
+ * bytes go through SQLite about 1.4x as fast (make bench, the ingest
+ * figures' SQLite floor).  The small tables cost one page each (a new
+ * database is about 0.6 MB).  Files made with another page size keep it.
+ */
+#define DB_PAGE_BYTES 32768
+
 #define DB_OPEN_CREATE 0x1	/* create the file when missing */
 #define DB_OPEN_READONLY 0x2	/* no writes; no migration (refused if out of date) */
+/*
+ * An appending writer (tankd's): the connection's page cache is capped at
+ * DB_APPENDER_CACHE_KIB (SQLite's default is 2000 KiB) before its first
+ * page is read, because SQLite sizes its first bulk allocation of cache
+ * pages by the cap then in force (20 pages: 660 kB at DB_PAGE_BYTES, had
+ * the cap come after).  Its blocks are not read again, so a small cache
+ * costs it nothing and keeps the daemon's memory down.
+ */
+#define DB_OPEN_APPENDER 0x4
+#define DB_APPENDER_CACHE_KIB 256
 
 /*
  * Open (and with DB_OPEN_CREATE create) the database at path and bring its
@@ -61,12 +82,6 @@ int db_commit(struct db *db, struct util_err *err);
 void db_rollback(struct db *db);
 /* PRAGMA integrity_check: 0 when "ok", else -1 with the first complaint. */
 int db_integrity_check(struct db *db, struct util_err *err);
-/*
- * Cap SQLite's page cache of this connection at kib KiB (its default is
- * 2000).  tankd's writer only appends: its blocks are not read again, so a
- * small cache costs it nothing and keeps the daemon's memory down.
- */
-int db_cache_limit(struct db *db, int kib, struct util_err *err);
 
 /* ---- meta: small key/value facts about the file ---- */
 int db_meta_set(struct db *db, const char *key, const char *value, struct util_err *err);

@@ -15,11 +15,21 @@
  * and packing the blocks happens before the clock starts; only the writes
  * and syncs are timed.
  *
- * usage: bench_rawwrite SRC.db SESSION OUT.file
+ * With --sqlite, the same groups go to a new SQLite file instead, as
+ * bare inserts of each block's bytes into a two-column table (WAL,
+ * synchronous=FULL, the page size tankd's databases get, one transaction
+ * a group) and the clock stops after the connection has closed, that is
+ * after the last checkpoint: what any pipeline that stores these bytes in
+ * SQLite this way can reach here (WAL writes every page twice, once to
+ * the log and once to the database), so the pipeline's figure can be read
+ * against it as well as against the plain file.
+ *
+ * usage: bench_rawwrite [--sqlite] SRC.db SESSION OUT.file
  *   SESSION 0: every run in the file.
  * Prints one line: bytes samples commits seconds
  */
 #include <errno.h>
+#include <sqlite3.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,10 +44,16 @@
 #define REPLAY_COMMIT_S 1.0
 
 /* One durable write: the blocks of one run that one commit stores. */
+struct piece {
+	size_t off, len;		/* one block's bytes in the arena */
+};
+
 struct group {
 	int64_t run_id, first_scan;	/* the group's first block's */
 	size_t off, len;		/* bytes in the arena */
 	size_t samples;
+	struct piece *blk;		/* its blocks (for --sqlite) */
+	size_t nblk, cap;
 };
 
 struct plan {
@@ -171,6 +187,20 @@ load_run(struct db *db, const struct db_run *r, struct plan *p, struct util_err 
 		}
 		if (g->len == 0)
 			g->off = p->len;
+		if (g->nblk == g->cap) {
+			size_t c2 = g->cap ? 2 * g->cap : 32;
+			struct piece *nb2 = realloc(g->blk, c2 * sizeof *nb2);
+
+			if (nb2 == NULL) {
+				util_err_set(err, NULL, 0, NULL, "out of memory");
+				goto out;
+			}
+			g->blk = nb2;
+			g->cap = c2;
+		}
+		g->blk[g->nblk].off = p->len;
+		g->blk[g->nblk].len = bl[i].n * (size_t)bl[i].sample_bytes;
+		g->nblk++;
 		if (arena_put(p, bl[i].counts, bl[i].n, bl[i].sample_bytes) != 0) {
 			util_err_set(err, NULL, 0, NULL, "out of memory");
 			goto out;
@@ -191,6 +221,49 @@ out:
 	return rc;
 }
 
+/* The groups into a new SQLite file; -1 with a message on failure. */
+static int
+write_sqlite(const struct plan *p, const char *path)
+{
+	sqlite3 *h = NULL;
+	sqlite3_stmt *st = NULL;
+	char wal[1100], page_size[64];
+	size_t i, j;
+	int ok = 0;
+
+	snprintf(page_size, sizeof page_size, "PRAGMA page_size = %d", DB_PAGE_BYTES);
+	snprintf(wal, sizeof wal, "%s-wal", path);
+	unlink(path);
+	unlink(wal);
+	if (sqlite3_open(path, &h) != SQLITE_OK ||
+	    sqlite3_exec(h, page_size, NULL, NULL, NULL) != SQLITE_OK ||
+	    sqlite3_exec(h, "PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; "
+	    "CREATE TABLE blocks(id INTEGER PRIMARY KEY, raw BLOB)", NULL, NULL, NULL) != SQLITE_OK ||
+	    sqlite3_prepare_v2(h, "INSERT INTO blocks(raw) VALUES (?1)", -1, &st, NULL) != SQLITE_OK)
+		goto out;
+	for (i = 0; i < p->ng; i++) {
+		if (sqlite3_exec(h, "BEGIN", NULL, NULL, NULL) != SQLITE_OK)
+			goto out;
+		for (j = 0; j < p->g[i].nblk; j++) {
+			const struct piece *b = &p->g[i].blk[j];
+			sqlite3_bind_blob(st, 1, p->arena + b->off, (int)b->len, SQLITE_STATIC);
+			if (sqlite3_step(st) != SQLITE_DONE)
+				goto out;
+			sqlite3_reset(st);
+		}
+		if (sqlite3_exec(h, "COMMIT", NULL, NULL, NULL) != SQLITE_OK)
+			goto out;
+	}
+	ok = 1;
+out:
+	if (!ok)
+		fprintf(stderr, "bench_rawwrite: %s: %s\n", path, h ? sqlite3_errmsg(h) : "cannot open");
+	sqlite3_finalize(st);
+	if (sqlite3_close(h) != SQLITE_OK)
+		ok = 0;
+	return ok ? 0 : -1;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -203,12 +276,17 @@ main(int argc, char **argv)
 	FILE *f = NULL;
 	double t0, t1;
 	char eb[768];
-	int rc = 1;
+	int rc = 1, to_sqlite = 0;
 
 	memset(&p, 0, sizeof p);
 	util_err_clear(&err);
+	if (argc == 5 && strcmp(argv[1], "--sqlite") == 0) {
+		to_sqlite = 1;
+		argv++;
+		argc--;
+	}
 	if (argc != 4 || util_parse_long(argv[2], &session) != 0 || session < 0) {
-		fprintf(stderr, "usage: bench_rawwrite SRC.db SESSION OUT.file\n");
+		fprintf(stderr, "usage: bench_rawwrite [--sqlite] SRC.db SESSION OUT.file\n");
 		return 2;
 	}
 	if (db_open(argv[1], DB_OPEN_READONLY, 0, &db, &err) != 0 ||
@@ -224,6 +302,15 @@ main(int argc, char **argv)
 	for (i = 0; i < p.ng; i++)
 		samples += p.g[i].samples;
 
+	if (to_sqlite) {
+		t0 = util_mono_s();
+		if (write_sqlite(&p, argv[3]) != 0)
+			goto out;
+		t1 = util_mono_s();
+		printf("%zu %zu %zu %.6f\n", p.len, samples, p.ng, t1 - t0);
+		rc = 0;
+		goto out;
+	}
 	unlink(argv[3]);
 	t0 = util_mono_s();
 	if ((f = fopen(argv[3], "wb")) == NULL)
@@ -252,6 +339,8 @@ out:
 		fclose(f);
 	free(runs);
 	free(p.arena);
+	for (i = 0; i < p.ng; i++)
+		free(p.g[i].blk);
 	free(p.g);
 	db_close(db);
 	return rc;
