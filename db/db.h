@@ -39,15 +39,17 @@ struct db;
 
 /* db_open flags */
 /*
- * Page size of the databases db_open creates.  The samples are blobs of
- * 14-100 kB (a block of one channel), so SQLite's default of 4096 bytes
- * makes every block a chain of 4-25 overflow pages, each one a write to
- * the log and one more at the checkpoint: with 32 KiB pages the same
- * bytes go through SQLite about 1.4x as fast (make bench, the ingest
- * figures' SQLite floor).  The small tables cost one page each (a new
- * database is about 0.6 MB).  Files made with another page size keep it.
+ * Page size of the databases db_open creates: SQLite's usual 4096, set
+ * explicitly so that it is a decision, measured both ways (make bench).
+ * 32 KiB pages store the 16 ch x 50 kHz recording's blocks of 14 kB
+ * without overflow chains and SQLite takes the same bytes about 1.4x as
+ * fast; but the common case is a few channels at 1 kHz, where a commit
+ * appends little and rewrites whole pages (the blocks table's last leaf,
+ * an index leaf per channel, the run's row): replaying the 30-run session
+ * wrote 235 MB to the log with 32 KiB pages against 64 MB with 4 KiB, and
+ * took 1.2x as long.  Files made with another page size keep it.
  */
-#define DB_PAGE_BYTES 32768
+#define DB_PAGE_BYTES 4096
 
 #define DB_OPEN_CREATE 0x1	/* create the file when missing */
 #define DB_OPEN_READONLY 0x2	/* no writes; no migration (refused if out of date) */
@@ -55,8 +57,8 @@ struct db;
  * An appending writer (tankd's): the connection's page cache is capped at
  * DB_APPENDER_CACHE_KIB (SQLite's default is 2000 KiB) before its first
  * page is read, because SQLite sizes its first bulk allocation of cache
- * pages by the cap then in force (20 pages: 660 kB at DB_PAGE_BYTES, had
- * the cap come after).  Its blocks are not read again, so a small cache
+ * pages by the cap then in force (20 pages: 86 kB at 4 KiB pages, 660 kB
+ * at 32 KiB, had the cap come after).  Its blocks are not read again, so a small cache
  * costs it nothing and keeps the daemon's memory down.
  */
 #define DB_OPEN_APPENDER 0x4

@@ -1,11 +1,9 @@
 #!/bin/sh
 # t_diskfull.sh - the database's file system fills up in the middle of a
-# run.  A real small file system (a 4 MiB tmpfs, in a private mount
+# run.  A real small file system (a 1 MiB tmpfs, in a private mount
 # namespace: unshare -m as root, unshare -rm as anyone where user
 # namespaces are allowed; skipped otherwise) holds the database and a
 # ballast file, so SQLite meets ENOSPC exactly as it would on a full disk.
-# (Sized for DB_PAGE_BYTES: a new database is 19 pages of 32 KiB, written
-# to the log first, and every commit of a run adds a few whole pages.)
 #
 # tankd (sim source, 1000 Hz, 3 channels) records until a commit fails.
 # Then, while the disk is still full:
@@ -48,10 +46,9 @@ fail() {
 	exit 1
 }
 mkdir -p "$T/fs"
-mount -t tmpfs -o size=4096k tmpfs "$T/fs" || { echo "cannot mount a tmpfs"; exit 77; }
-# 3000 KiB of ballast: the new database takes about 0.6 MiB, a few
-# seconds of recording fill the rest.
-dd if=/dev/zero of="$T/fs/ballast" bs=1k count=3000 2>/dev/null
+mount -t tmpfs -o size=1024k tmpfs "$T/fs" || { echo "cannot mount a tmpfs"; exit 77; }
+# 600 KiB of ballast: a few seconds of recording fill the rest.
+dd if=/dev/zero of="$T/fs/ballast" bs=1k count=600 2>/dev/null
 DB=$T/fs/tank.db
 q() { sqlite3 -batch -noheader "$DB" "$@"; }
 
