@@ -465,6 +465,23 @@ check_stored(const char *path, int64_t run_id, int gaps_ok, int64_t block)
 	return total[0];
 }
 
+/*
+ * Close the run, which must end ok with scans stored, close the pipeline,
+ * and check every stored scan in blocks of block.
+ */
+static void
+close_and_check(struct pfx *f, int64_t scans, int64_t block, struct daq_done *d)
+{
+	uint32_t req;
+
+	assert_int_equal(daq_pipe_run_close(f->p, NULL, &req, NULL), 0);
+	wait_done(f->p, req, d);
+	assert_string_equal(d->status, "ok");
+	assert_int_equal(d->scans, scans);
+	daq_pipe_close(f->p, NULL);
+	assert_int_equal(check_stored(f->path, d->run_id, 0, block), scans);
+}
+
 static void
 get_run(const char *path, int64_t id, struct db_run *r, struct db_event **ev, size_t *nev)
 {
@@ -516,7 +533,7 @@ accounting_slow_writer(void **state)
 	struct pfx f;
 	struct daq_done d;
 	struct daq_pipe_stats st;
-	uint32_t creq, req;
+	uint32_t creq;
 
 	pfx_open(&f, 0.1, 10.0, 30);
 	open_run(&f, 0);
@@ -526,12 +543,7 @@ accounting_slow_writer(void **state)
 	assert_true(st.ring_used > 0);		/* the writer is behind ... */
 	assert_int_equal(st.lost, 0);		/* ... and nothing is lost */
 	assert_true(st.commit_lag_s > 0.0);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_done(f.p, req, &d);
-	assert_string_equal(d.status, "ok");
-	assert_int_equal(d.scans, 3000);
-	daq_pipe_close(f.p, NULL);
-	assert_int_equal(check_stored(f.path, d.run_id, 0, 100), 3000);
+	close_and_check(&f, 3000, 100, &d);
 	pfx_cleanup(&f);
 }
 
@@ -847,7 +859,6 @@ commit_interval_longer_than_block(void **state)
 	const uint32_t *cnt;
 	size_t bn;
 	int64_t fs;
-	uint32_t req;
 	double t0;
 	int nb = 0;
 
@@ -865,12 +876,7 @@ commit_interval_longer_than_block(void **state)
 	daq_pipe_stats(f.p, &st);
 	assert_int_equal(st.lost, 0);
 	assert_int_equal(st.committed_scans, 100000);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_done(f.p, req, &d);
-	assert_string_equal(d.status, "ok");
-	assert_int_equal(d.scans, 160000);
-	daq_pipe_close(f.p, NULL);
-	assert_int_equal(check_stored(f.path, d.run_id, 0, 25000), 160000);
+	close_and_check(&f, 160000, 25000, &d);
 	assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
 	assert_int_equal(db_blockit_open(db, d.run_id, 0, &it, NULL), 0);
 	while (db_blockit_next(it, &fs, &cnt, &bn, NULL) == 1) {
