@@ -35,6 +35,8 @@
 #include "model/predict.h"
 
 #define TANK_DEFAULT_SOCKET "/run/towtank/tankd.sock"
+/* tank replay's buffer holds at least this many bytes of counts (see cmd_replay) */
+#define REPLAY_BUFFER_BYTES (4.0 * 1024 * 1024)
 
 /* ---- talking to tankd ---- */
 
@@ -1094,10 +1096,20 @@ cmd_replay(int argc, char **argv)
 	po.commit_interval_s = 1.0;
 	/*
 	 * The reader takes only what the buffer has room for (never an
-	 * overrun), so a long buffer buys nothing but memory and its first
-	 * page faults: two commit intervals and some slack.
+	 * overrun), so a long buffer buys little but memory and its first
+	 * page faults: two commit intervals and some slack, but at least
+	 * REPLAY_BUFFER_BYTES of counts.  When the buffer is full the reader
+	 * sleeps a millisecond; at 1 kHz x 4 channels 4 s were 16 chunks, so
+	 * the writer ran dry while the reader slept (549 sleeps, 0.59 s of
+	 * the 30-run session's 0.70 s).
 	 */
 	po.buffer_s = 4.0;
+	{
+		double bps = (double)src->info.nchan * (src->info.sample_bytes == 2 ? 2.0 : 4.0) *
+		    1e9 / (double)src->info.scan_period_ns;
+		if (bps > 0 && REPLAY_BUFFER_BYTES / bps > po.buffer_s)
+			po.buffer_s = REPLAY_BUFFER_BYTES / bps;
+	}
 	po.block_scans = daq_replay_block_scans(src);
 	po.sample_bytes = src->info.sample_bytes;
 	if (daq_pipe_open(&po, &p, &e) != 0)
