@@ -128,7 +128,6 @@ run_blocks(struct db *db, const char *from, const struct db_run *run, int nch,
 {
 	struct db_blockit *it;
 	struct rblock *b = NULL;
-	const uint32_t *cnt;
 	size_t bn, k, nb = 0, cap = 0;
 	int64_t fs;
 	int c, j;
@@ -137,7 +136,7 @@ run_blocks(struct db *db, const char *from, const struct db_run *run, int nch,
 		if (db_blockit_open(db, run->id, c, &it, err) != 0)
 			goto fail;
 		k = 0;
-		while ((j = db_blockit_next(it, &fs, &cnt, &bn, err)) == 1) {
+		while ((j = db_blockit_check_next(it, &fs, &bn, err)) == 1) {
 			if (c == 0) {
 				if (k == cap) {
 					size_t nc = cap ? cap * 2 : 256;

@@ -1435,14 +1435,19 @@ fail:
 	return -1;
 }
 
-int
-db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t **counts,
+/*
+ * The next block's row, checked: its length against n and the sample
+ * size, its CRC.  1 with *first_scan, *n and the raw bytes in *raw, 0 at
+ * the end, -1 naming what is wrong.
+ */
+static int
+blockit_row(struct db_blockit *it, int64_t *first_scan, const unsigned char **raw_out,
     size_t *n, struct util_err *err)
 {
 	const unsigned char *raw;
 	int64_t fs, cnt;
 	uint32_t crc;
-	size_t i, len, bytes = (size_t)it->sample_bytes;
+	size_t len, bytes = (size_t)it->sample_bytes;
 	int rc;
 
 	rc = sqlite3_step(it->st);
@@ -1466,22 +1471,45 @@ db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t **cou
 		    "run %lld channel %d block at scan %lld: CRC mismatch (stored %08lx, data %08lx); "
 		    "the file is damaged", (long long)it->run_id, it->channel_idx, (long long)fs,
 		    (unsigned long)crc, (unsigned long)db_crc32(0, raw, len));
-	if ((size_t)cnt > it->cap) {
-		uint32_t *nb = realloc(it->buf, (size_t)cnt * sizeof *nb);
+	*first_scan = fs;
+	*n = (size_t)cnt;
+	*raw_out = raw;
+	return 1;
+}
+
+int
+db_blockit_check_next(struct db_blockit *it, int64_t *first_scan, size_t *n, struct util_err *err)
+{
+	const unsigned char *raw;
+
+	return blockit_row(it, first_scan, &raw, n, err);
+}
+
+int
+db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t **counts,
+    size_t *n, struct util_err *err)
+{
+	const unsigned char *raw;
+	size_t i, cnt, bytes = (size_t)it->sample_bytes;
+	int rc;
+
+	if ((rc = blockit_row(it, first_scan, &raw, &cnt, err)) != 1)
+		return rc;
+	if (cnt > it->cap) {
+		uint32_t *nb = realloc(it->buf, cnt * sizeof *nb);
 		if (nb == NULL)
 			return util_err_set(err, it->db->path, 0, NULL, "out of memory");
 		it->buf = nb;
-		it->cap = (size_t)cnt;
+		it->cap = cnt;
 	}
-	for (i = 0; i < (size_t)cnt; i++) {
+	for (i = 0; i < cnt; i++) {
 		const unsigned char *p = raw + i * bytes;
 		uint32_t v = (uint32_t)p[0] | (uint32_t)p[1] << 8;
 		if (bytes == 4)
 			v |= (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 		it->buf[i] = v;
 	}
-	*first_scan = fs;
-	*n = (size_t)cnt;
+	*n = cnt;
 	*counts = it->buf;
 	return 1;
 }

@@ -258,6 +258,12 @@ int db_blockit_open(struct db *db, int64_t run_id, int channel_idx, struct db_bl
  */
 int db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t **counts,
     size_t *n, struct util_err *err);
+/*
+ * The same checks (length, CRC) without decoding the counts: for a pass
+ * that only verifies a recording (tank replay's, before it writes).
+ */
+int db_blockit_check_next(struct db_blockit *it, int64_t *first_scan, size_t *n,
+    struct util_err *err);
 void db_blockit_close(struct db_blockit *it);
 
 /*

@@ -94,6 +94,11 @@ expect_fail "schema version 99 is newer" "$BIN/tank" runs --db "$tmp/newer.db"
 cp "$tmp/session.db" "$tmp/damaged.db"
 sqlite3 "$tmp/damaged.db" "UPDATE blocks SET raw = x'0000' || substr(raw, 3) WHERE run_id = 2 AND channel_idx = 1 AND first_scan = 200"
 expect_fail "run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tank" export --db "$tmp/damaged.db" --run 2 --csv
+# and tank replay refuses the recording in its check pass, before the
+# destination exists
+expect_fail "run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tank" replay \
+    --from "$tmp/damaged.db" --to "$tmp/replayed.db" --rate max
+if [ -e "$tmp/replayed.db" ]; then echo "tank replay of a damaged recording created its destination"; fails=$((fails + 1)); fi
 # the tankd socket: no daemon is a clear message
 expect_fail "cannot reach tankd at $tmp/none.sock" "$BIN/tank" status --socket "$tmp/none.sock"
 [ "$(sqlite3 "$tmp/session.db" "SELECT count(*), sum(crc32) FROM blocks")" = "$sum0" ]

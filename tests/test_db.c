@@ -542,6 +542,29 @@ blocks_strided(void **state)
 	assert_non_null(strstr(e.msg, "has no channel 3"));
 }
 
+/*
+ * The check-only pass (db_blockit_check_next) over channel 0 of run rid:
+ * the first block (scan 10, 20 counts) passes with its length, the
+ * damaged one at scan 40 is refused with the same words as a read.
+ */
+static void
+check_pass_refuses(struct db *db, int64_t rid, const char *words)
+{
+	struct db_blockit *it;
+	struct util_err e;
+	int64_t fs;
+	size_t n;
+
+	assert_int_equal(db_blockit_open(db, rid, 0, &it, &e), 0);
+	assert_int_equal(db_blockit_check_next(it, &fs, &n, &e), 1);
+	assert_int_equal(fs, 10);
+	assert_int_equal(n, 20);
+	assert_int_equal(db_blockit_check_next(it, &fs, &n, &e), -1);
+	assert_non_null(strstr(e.msg, words));
+	assert_non_null(strstr(e.msg, "scan 40"));
+	db_blockit_close(it);
+}
+
 static void
 blocks_gaps_and_damage(void **state)
 {
@@ -579,11 +602,13 @@ blocks_gaps_and_damage(void **state)
 	util_err_str(&e, buf, sizeof buf);
 	assert_non_null(strstr(buf, "CRC mismatch"));
 	assert_non_null(strstr(buf, "scan 40"));
+	check_pass_refuses(f->db, rid, "CRC mismatch");
 	/* a truncated blob is refused too */
 	snprintf(sql, sizeof sql, "UPDATE blocks SET raw = substr(raw, 1, 7) WHERE first_scan = 40");
 	exec_raw(f->db, sql);
 	assert_int_equal(db_channel_read(f->db, rid, 0, 1, &all, &n, &fs, &e), -1);
 	assert_non_null(strstr(e.msg, "bytes for"));
+	check_pass_refuses(f->db, rid, "bytes for");
 }
 
 static void
