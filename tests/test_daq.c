@@ -625,6 +625,31 @@ clipping(void **state)
 	assert_int_equal(clips, 2);
 	assert_int_equal(summary, 1);
 	free(ev);
+	/*
+	 * The counts are stored as they came, clipped ones included: the clip
+	 * events are queued while their chunk is being staged in the ring, and
+	 * a ring that gave the event the chunk's storage slot stored another
+	 * slot's counts (zeros on the first lap) in its place.
+	 */
+	{
+		struct db *db;
+		uint32_t *got;
+		size_t n;
+		int64_t fs;
+		int c;
+
+		assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
+		for (c = 0; c < NCH; c++) {
+			assert_int_equal(db_channel_read(db, d.run_id, c, 0, &got, &n, &fs, NULL), 0);
+			assert_int_equal(n, 100);
+			for (i = 0; i < 100; i++)
+				if (got[i] != buf[i * NCH + (size_t)c])
+					fail_msg("channel %d scan %zu: stored %u, acquired %u", c, i, got[i],
+					    buf[i * NCH + (size_t)c]);
+			free(got);
+		}
+		db_close(db);
+	}
 	pfx_cleanup(&f);
 }
 
