@@ -46,7 +46,12 @@ int daq_ring_elem(const struct daq_ring *r);
 
 /* Producer: the next free data slot's storage, or NULL when only the reserve is left. */
 void *daq_ring_data_slot(struct daq_ring *r);
-/* Publish the slot from daq_ring_data_slot. */
+/*
+ * Publish the slot from daq_ring_data_slot.  Operations may be queued in
+ * between (the clip check queues its events while the chunk is staged):
+ * they go ahead of the chunk, and the storage handed out stays the
+ * chunk's.
+ */
 void daq_ring_data_push(struct daq_ring *r, uint32_t token, int64_t first_scan, uint32_t nscans);
 /* Queue an operation; -1 when even the reserve is full (the op is not taken). */
 int daq_ring_op_push(struct daq_ring *r, void *op);
