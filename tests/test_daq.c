@@ -482,6 +482,19 @@ close_and_check(struct pfx *f, int64_t scans, int64_t block, struct daq_done *d)
 	assert_int_equal(check_stored(f->path, d->run_id, 0, block), scans);
 }
 
+/* The same for a run with gaps (an overrun): status left to the caller. */
+static void
+close_and_check_gaps(struct pfx *f, int64_t scans, struct daq_done *d)
+{
+	uint32_t req;
+
+	assert_int_equal(daq_pipe_run_close(f->p, NULL, &req, NULL), 0);
+	wait_done(f->p, req, d);
+	assert_int_equal(d->scans, scans);
+	daq_pipe_close(f->p, NULL);
+	assert_int_equal(check_stored(f->path, d->run_id, 1, 100), scans);
+}
+
 static void
 get_run(const char *path, int64_t id, struct db_run *r, struct db_event **ev, size_t *nev)
 {
@@ -581,6 +594,41 @@ accounting_overrun(void **state)
 		}
 	assert_true(overruns >= 1);
 	free(ev);
+	pfx_cleanup(&f);
+}
+
+/*
+ * An overrun that ends while the run goes on: its event is queued as the
+ * next chunk is staged (the drop ends when a slot is free again), and
+ * that chunk must still be stored as acquired.  check_stored compares
+ * every stored count with the pattern; a ring that gave the event the
+ * chunk's storage slot stored another slot's counts there.
+ */
+static void
+overrun_then_data(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	double t0;
+	int64_t lost;
+
+	pfx_open(&f, 0.1, 0.3, 50);
+	open_run(&f, 0);
+	push(&f, 0, 3000, 100, NULL);		/* far more than 4 slots: a drop */
+	daq_pipe_stats(f.p, &st);
+	lost = st.lost;
+	assert_true(lost > 0);
+	t0 = util_mono_s();
+	do {
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer never caught up");
+		usleep(10000);
+		daq_pipe_stats(f.p, &st);
+	} while (st.ring_used > 0);
+	push(&f, 3000, 300, 100, NULL);	/* the drop ends with the first of these (3 slots of 4) */
+	close_and_check_gaps(&f, 3300 - lost, &d);
+	assert_string_equal(d.status, "overrun");
 	pfx_cleanup(&f);
 }
 
@@ -929,6 +977,7 @@ main(void)
 		cmocka_unit_test(zero_record_mean),
 		cmocka_unit_test(accounting_slow_writer),
 		cmocka_unit_test(accounting_overrun),
+		cmocka_unit_test(overrun_then_data),
 		cmocka_unit_test(clipping),
 		cmocka_unit_test(blocks_independent_of_chunking),
 		cmocka_unit_test(ring_reserve_has_no_storage),
