@@ -1480,7 +1480,7 @@ blockit_row(struct db_blockit *it, int64_t *first_scan, const unsigned char **ra
 int
 db_blockit_check_next(struct db_blockit *it, int64_t *first_scan, size_t *n, struct util_err *err)
 {
-	const unsigned char *raw;
+	const unsigned char *raw = NULL;
 
 	return blockit_row(it, first_scan, &raw, n, err);
 }
@@ -1489,8 +1489,8 @@ int
 db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t **counts,
     size_t *n, struct util_err *err)
 {
-	const unsigned char *raw;
-	size_t i, cnt, bytes = (size_t)it->sample_bytes;
+	const unsigned char *raw = NULL;
+	size_t i, cnt = 0, bytes = (size_t)it->sample_bytes;
 	int rc;
 
 	if ((rc = blockit_row(it, first_scan, &raw, &cnt, err)) != 1)
