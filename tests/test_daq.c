@@ -632,6 +632,98 @@ overrun_then_data(void **state)
 	pfx_cleanup(&f);
 }
 
+/*
+ * The value of scan, channel c in random_interleavings: the pattern, with
+ * counts at the limits (0, 0xffff) scattered in by a hash, so that clip
+ * episodes begin in many chunks, each queueing a clip event (the first
+ * ten a channel) while its chunk is staged.
+ */
+static uint32_t
+rvalue(uint64_t seed, int64_t scan, int c)
+{
+	uint64_t h = (seed ^ ((uint64_t)scan * 0x9E3779B97F4A7C15ULL)) + (uint64_t)c * 0xBF58476D1CE4E5B9ULL;
+
+	h ^= h >> 31;
+	h *= 0x94D049BB133111EBULL;
+	h ^= h >> 29;
+	if (h % 97 == 0)
+		return 0;
+	if (h % 89 == 0)
+		return 0xffff;
+	return pattern(scan, c);
+}
+
+/*
+ * Every stored count is the count acquired, whatever goes through the
+ * buffer with it: four seeds, each a run fed 40 chunks of 1-700 scans
+ * with counts at the limits scattered in (clip events), operator notes
+ * queued between chunks, a 2 ms-a-commit writer behind a 0.3 s buffer
+ * (overruns) and pauses that let it catch up (overruns that end mid-run,
+ * each said as the next chunk is staged).  Every stored count must be
+ * the one pushed at its scan, stored + lost must be all of them, and
+ * blocks must follow each other or leave a gap, never overlap.
+ */
+static void
+random_interleavings(void **state)
+{
+	uint64_t seed;
+
+	for (seed = 1; seed <= 4; seed++) {
+		struct pfx f;
+		struct daq_done d;
+		struct db *db;
+		struct db_blockit *it;
+		const uint32_t *cnt;
+		uint32_t buf[700 * NCH], req;
+		uint64_t rng = seed * 7919;
+		int64_t total = 0, fs, next, stored[NCH] = { 0 };
+		size_t bn, i;
+		int round, c, k, rc;
+
+		pfx_open(&f, 0.05, 0.3, 2);
+		open_run(&f, 0);
+		for (round = 0; round < 40; round++) {
+			int64_t n;
+
+			rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
+			n = 1 + (int64_t)((rng >> 33) % 700);
+			for (k = 0; k < n; k++)
+				for (c = 0; c < NCH; c++)
+					buf[k * NCH + c] = rvalue(seed, total + k, c);
+			daq_pipe_scans(f.p, buf, (size_t)n, -1, NULL);
+			total += n;
+			if (round % 7 == 3)
+				assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "between chunks", NULL), 0);
+			if (round % 5 == 4)
+				usleep(20000);
+		}
+		assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+		wait_done(f.p, req, &d);
+		assert_int_equal(d.scans + d.lost, total);
+		daq_pipe_close(f.p, NULL);
+		assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
+		for (c = 0; c < NCH; c++) {
+			next = 0;
+			assert_int_equal(db_blockit_open(db, d.run_id, c, &it, NULL), 0);
+			while ((rc = db_blockit_next(it, &fs, &cnt, &bn, NULL)) == 1) {
+				assert_true(fs >= next);
+				for (i = 0; i < bn; i++)
+					if (cnt[i] != rvalue(seed, fs + (int64_t)i, c))
+						fail_msg("seed %llu channel %d scan %lld: stored %u, acquired %u",
+						    (unsigned long long)seed, c, (long long)(fs + (int64_t)i),
+						    cnt[i], rvalue(seed, fs + (int64_t)i, c));
+				next = fs + (int64_t)bn;
+				stored[c] += (int64_t)bn;
+			}
+			assert_int_equal(rc, 0);
+			db_blockit_close(it);
+			assert_int_equal(stored[c], d.scans);
+		}
+		db_close(db);
+		pfx_cleanup(&f);
+	}
+}
+
 static void
 clipping(void **state)
 {
@@ -978,6 +1070,7 @@ main(void)
 		cmocka_unit_test(accounting_slow_writer),
 		cmocka_unit_test(accounting_overrun),
 		cmocka_unit_test(overrun_then_data),
+		cmocka_unit_test(random_interleavings),
 		cmocka_unit_test(clipping),
 		cmocka_unit_test(blocks_independent_of_chunking),
 		cmocka_unit_test(ring_reserve_has_no_storage),
