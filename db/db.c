@@ -56,8 +56,7 @@ struct db {
 	sqlite3_stmt *st_block;		/* INSERT INTO blocks */
 	sqlite3_stmt *st_progress;	/* UPDATE runs SET scan_count */
 	int64_t fmt_run;
-	int fmt_n;			/* idx 0..fmt_n-1 loaded; 0 bytes: no such channel */
-	int fmt_bytes[FMT_MAX];
+	int fmt_bytes[FMT_MAX];		/* 0: no such channel */
 	uint32_t fmt_max[FMT_MAX];
 	unsigned char *pack;		/* the block's bytes, reused */
 	size_t pack_cap;
@@ -112,21 +111,32 @@ prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err)
 
 /*
  * A statement kept in *slot for the connection's life (finalized by
- * db_close): prepared on first use, else reset with its bindings cleared.
+ * db_close), prepared on first use; step_kept leaves it reset with its
+ * bindings cleared for the next.
  */
 static int
 prep_kept(struct db *db, const char *sql, sqlite3_stmt **slot, struct util_err *err)
 {
-	if (*slot != NULL) {
-		sqlite3_reset(*slot);
-		sqlite3_clear_bindings(*slot);
+	if (*slot != NULL)
 		return 0;
-	}
 	if (sqlite3_prepare_v3(db->h, sql, -1, SQLITE_PREPARE_PERSISTENT, slot, NULL) != SQLITE_OK) {
 		*slot = NULL;
 		return db_sql_err(db, err, "preparing a statement");
 	}
 	return 0;
+}
+
+/* Run a kept statement to its end (step_done for prep_kept's statements). */
+static int
+step_kept(struct db *db, sqlite3_stmt *st, struct util_err *err, const char *what)
+{
+	int rc = sqlite3_step(st);
+
+	if (rc != SQLITE_DONE)
+		db_sql_err(db, err, what);
+	sqlite3_reset(st);
+	sqlite3_clear_bindings(st);
+	return rc == SQLITE_DONE ? 0 : -1;
 }
 
 static int
@@ -429,12 +439,14 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 		if (read_user_version(db, &v, err))
 			goto fail;
 	}
-	/* a new file only: the page size is fixed once the first page is written */
+	/*
+	 * A new file only: the page size is fixed once the first page is
+	 * written.  Setting it starts SQLite's cache afresh, so the
+	 * appender's cap is set again.
+	 */
 	if (!db->readonly && file_is_empty(db) &&
-	    exec_sql(db, "PRAGMA page_size = " STR(DB_PAGE_BYTES), err, "setting the page size"))
-		goto fail;
-	/* again: setting the page size starts SQLite's cache afresh */
-	if ((flags & DB_OPEN_APPENDER) && appender_cache(db, err))
+	    (exec_sql(db, "PRAGMA page_size = " STR(DB_PAGE_BYTES), err, "setting the page size") ||
+	    ((flags & DB_OPEN_APPENDER) && appender_cache(db, err))))
 		goto fail;
 	if (!db->readonly && exec_sql(db, "PRAGMA journal_mode=WAL", err,
 	    "setting WAL journal mode"))
@@ -994,18 +1006,13 @@ int
 db_run_set_scan_count(struct db *db, int64_t id, int64_t scan_count, struct util_err *err)
 {
 	sqlite3_stmt *st;
-	int rc;
 
 	if (prep_kept(db, "UPDATE runs SET scan_count = ?1 WHERE id = ?2", &db->st_progress, err))
 		return -1;
 	st = db->st_progress;
 	sqlite3_bind_int64(st, 1, scan_count);
 	sqlite3_bind_int64(st, 2, id);
-	rc = sqlite3_step(st);
-	if (rc != SQLITE_DONE)
-		db_sql_err(db, err, "recording run progress");
-	sqlite3_reset(st);
-	return rc == SQLITE_DONE ? 0 : -1;
+	return step_kept(db, st, err, "recording run progress");
 }
 
 int
@@ -1292,7 +1299,6 @@ channel_format_kept(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t
 
 	if (db->fmt_run != run_id) {
 		db->fmt_run = 0;
-		db->fmt_n = 0;
 		if (prep(db, "SELECT idx, sample_bytes, maxdata FROM channels WHERE run_id = ?1",
 		    &st, err))
 			return -1;
@@ -1304,13 +1310,11 @@ channel_format_kept(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t
 				continue;
 			db->fmt_bytes[k] = sqlite3_column_int(st, 1);
 			db->fmt_max[k] = (uint32_t)sqlite3_column_int64(st, 2);
-			if (k + 1 > db->fmt_n)
-				db->fmt_n = k + 1;
 		}
 		sqlite3_finalize(st);
 		db->fmt_run = run_id;
 	}
-	if (idx >= 0 && idx < db->fmt_n && (db->fmt_bytes[idx] == 2 || db->fmt_bytes[idx] == 4)) {
+	if (idx >= 0 && idx < FMT_MAX && (db->fmt_bytes[idx] == 2 || db->fmt_bytes[idx] == 4)) {
 		*bytes = db->fmt_bytes[idx];
 		*maxdata = db->fmt_max[idx];
 		return 0;
@@ -1356,7 +1360,7 @@ db_block_append_strided(struct db *db, int64_t run_id, int channel_idx, int64_t 
 	unsigned char *raw;
 	uint32_t maxdata, bad = 0;
 	size_t i, len;
-	int bytes, rc;
+	int bytes;
 
 	if (n == 0)
 		return util_err_set(err, db->path, 0, NULL, "empty block");
@@ -1400,12 +1404,7 @@ db_block_append_strided(struct db *db, int64_t run_id, int channel_idx, int64_t 
 	/* SQLite copies the blob into its pages during the step */
 	sqlite3_bind_blob(st, 5, raw, (int)len, SQLITE_STATIC);
 	sqlite3_bind_int64(st, 6, db_crc32(0, raw, len));
-	rc = sqlite3_step(st);
-	if (rc != SQLITE_DONE)
-		db_sql_err(db, err, "storing a block");
-	sqlite3_reset(st);
-	sqlite3_clear_bindings(st);
-	return rc == SQLITE_DONE ? 0 : -1;
+	return step_kept(db, st, err, "storing a block");
 }
 #undef PACK
 
