@@ -72,7 +72,6 @@ struct daq_pipe {
 	int overrun;
 	uint32_t maxdata[DAQ_MAX_CHANNELS];
 	int64_t clip_start[DAQ_MAX_CHANNELS];	/* -1: not clipping */
-	int clipping;			/* channels with clip_start >= 0 */
 	int64_t clip_total[DAQ_MAX_CHANNELS];
 	int clip_events[DAQ_MAX_CHANNELS];
 	uint32_t *latest;
@@ -742,7 +741,6 @@ end_clips(struct daq_pipe *p, int summary)
 	char d[200];
 	int c;
 
-	p->clipping = 0;
 	for (c = 0; c < p->nch; c++) {
 		if (p->clip_start[c] >= 0)
 			p->clip_start[c] = -1;
@@ -767,7 +765,6 @@ check_clip(struct daq_pipe *p, const uint32_t *s, int64_t scan)
 			p->clip_total[c]++;
 			if (p->clip_start[c] < 0) {
 				p->clip_start[c] = scan;
-				p->clipping++;
 				if (p->clip_events[c] < CLIP_EVENTS_MAX) {
 					struct db_event e;
 					memset(&e, 0, sizeof e);
@@ -784,20 +781,24 @@ check_clip(struct daq_pipe *p, const uint32_t *s, int64_t scan)
 				}
 				p->clip_events[c]++;
 			}
-		} else if (p->clip_start[c] >= 0) {
+		} else if (p->clip_start[c] >= 0)
 			p->clip_start[c] = -1;
-			p->clipping--;
-		}
 	}
 }
 
-/* Whether any count of m scans is at its channel's limit (0 or maxdata). */
+/*
+ * Whether m scans need the clip check scan by scan: a channel's episode
+ * is open, or a count is at its channel's limit (0 or maxdata).
+ */
 static int
-chunk_touches_limits(const struct daq_pipe *p, const uint32_t *s, size_t m)
+chunk_needs_clip_check(const struct daq_pipe *p, const uint32_t *s, size_t m)
 {
 	size_t k;
 	int c, hit = 0;
 
+	for (c = 0; c < p->nch; c++)
+		if (p->clip_start[c] >= 0)
+			return 1;
 	for (k = 0; k < m; k++, s += p->nch)
 		for (c = 0; c < p->nch; c++)
 			hit |= (s[c] == 0) | (s[c] == p->maxdata[c]);
@@ -855,7 +856,6 @@ daq_pipe_run_open(struct daq_pipe *p, const struct daq_run_req *rq, uint32_t *re
 	p->lost = 0;
 	p->in_drop = 0;
 	p->overrun = 0;
-	p->clipping = 0;
 	for (i = 0; i < p->nch; i++) {
 		p->maxdata[i] = rq->ch[i].maxdata;
 		p->clip_start[i] = -1;
@@ -986,7 +986,7 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 		} else
 			memcpy(slot, src, m * (size_t)p->nch * sizeof *scans);
 		/* scan by scan only where a count is at a limit or an episode is open */
-		if (p->clipping || chunk_touches_limits(p, src, m))
+		if (chunk_needs_clip_check(p, src, m))
 			for (k = 0; k < m; k++)
 				check_clip(p, src + k * (size_t)p->nch, p->next_scan + (int64_t)k);
 		daq_ring_data_push(p->ring, p->token, p->next_scan, (uint32_t)m);
