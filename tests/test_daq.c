@@ -427,9 +427,31 @@ push(struct pfx *f, int64_t first, int64_t n, int64_t chunk, uint64_t *rng)
 	return creq;
 }
 
-/* Check the stored run: every stored scan holds its pattern; returns scans stored. */
+/* The count a case pushed at scan, channel c (ctx: the case's own data). */
+typedef uint32_t (*pushed_fn)(const void *ctx, int64_t scan, int c);
+
+static uint32_t
+pattern_at(const void *ctx, int64_t scan, int c)
+{
+	(void)ctx;
+	return pattern(scan, c);
+}
+
+/* ctx: the scans pushed from scan 0, NCH counts each */
+static uint32_t
+buf_at(const void *ctx, int64_t scan, int c)
+{
+	return ((const uint32_t *)ctx)[scan * NCH + c];
+}
+
+/*
+ * Check the stored run: every stored scan holds the count pushed there
+ * (want), blocks follow each other (or leave gaps, gaps_ok) and never
+ * cross a multiple of block; returns scans stored.
+ */
 static int64_t
-check_stored(const char *path, int64_t run_id, int gaps_ok, int64_t block)
+check_stored_as(const char *path, int64_t run_id, int gaps_ok, int64_t block, pushed_fn want,
+    const void *ctx)
 {
 	struct db *db;
 	struct db_blockit *it;
@@ -450,10 +472,10 @@ check_stored(const char *path, int64_t run_id, int gaps_ok, int64_t block)
 			/* blocks never cross a multiple of the block length */
 			assert_true(fs / block == (fs + (int64_t)bn - 1) / block);
 			for (i = 0; i < bn; i++)
-				if (cnt[i] != pattern(fs + (int64_t)i, c))
+				if (cnt[i] != want(ctx, fs + (int64_t)i, c))
 					fail_msg("run %lld ch %d scan %lld: %u, expected %u", (long long)run_id,
 					    c, (long long)(fs + (int64_t)i), cnt[i],
-					    pattern(fs + (int64_t)i, c));
+					    want(ctx, fs + (int64_t)i, c));
 			next = fs + (int64_t)bn;
 			total[c] += (int64_t)bn;
 		}
@@ -465,26 +487,20 @@ check_stored(const char *path, int64_t run_id, int gaps_ok, int64_t block)
 	return total[0];
 }
 
-/*
- * Close the run, which must end ok with scans stored, close the pipeline,
- * and check every stored scan in blocks of block.
- */
-static void
-close_and_check(struct pfx *f, int64_t scans, int64_t block, struct daq_done *d)
+/* The same for a case that pushed pattern(). */
+static int64_t
+check_stored(const char *path, int64_t run_id, int gaps_ok, int64_t block)
 {
-	uint32_t req;
-
-	assert_int_equal(daq_pipe_run_close(f->p, NULL, &req, NULL), 0);
-	wait_done(f->p, req, d);
-	assert_string_equal(d->status, "ok");
-	assert_int_equal(d->scans, scans);
-	daq_pipe_close(f->p, NULL);
-	assert_int_equal(check_stored(f->path, d->run_id, 0, block), scans);
+	return check_stored_as(path, run_id, gaps_ok, block, pattern_at, NULL);
 }
 
-/* The same for a run with gaps (an overrun): status left to the caller. */
+/*
+ * Close the run, which must end with scans stored, close the pipeline,
+ * and check every stored scan in blocks of block (gaps_ok: a run with
+ * scans lost).  The status is the caller's to check.
+ */
 static void
-close_and_check_gaps(struct pfx *f, int64_t scans, struct daq_done *d)
+close_and_check(struct pfx *f, int64_t scans, int64_t block, int gaps_ok, struct daq_done *d)
 {
 	uint32_t req;
 
@@ -492,7 +508,7 @@ close_and_check_gaps(struct pfx *f, int64_t scans, struct daq_done *d)
 	wait_done(f->p, req, d);
 	assert_int_equal(d->scans, scans);
 	daq_pipe_close(f->p, NULL);
-	assert_int_equal(check_stored(f->path, d->run_id, 1, 100), scans);
+	assert_int_equal(check_stored(f->path, d->run_id, gaps_ok, block), scans);
 }
 
 static void
@@ -556,7 +572,8 @@ accounting_slow_writer(void **state)
 	assert_true(st.ring_used > 0);		/* the writer is behind ... */
 	assert_int_equal(st.lost, 0);		/* ... and nothing is lost */
 	assert_true(st.commit_lag_s > 0.0);
-	close_and_check(&f, 3000, 100, &d);
+	close_and_check(&f, 3000, 100, 0, &d);
+	assert_string_equal(d.status, "ok");
 	pfx_cleanup(&f);
 }
 
@@ -627,7 +644,7 @@ overrun_then_data(void **state)
 		daq_pipe_stats(f.p, &st);
 	} while (st.ring_used > 0);
 	push(&f, 3000, 300, 100, NULL);	/* the drop ends with the first of these (3 slots of 4) */
-	close_and_check_gaps(&f, 3300 - lost, &d);
+	close_and_check(&f, 3300 - lost, 100, 1, &d);
 	assert_string_equal(d.status, "overrun");
 	pfx_cleanup(&f);
 }
@@ -653,6 +670,13 @@ rvalue(uint64_t seed, int64_t scan, int c)
 	return pattern(scan, c);
 }
 
+/* ctx: the seed */
+static uint32_t
+rvalue_at(const void *ctx, int64_t scan, int c)
+{
+	return rvalue(*(const uint64_t *)ctx, scan, c);
+}
+
 /*
  * Every stored count is the count acquired, whatever goes through the
  * buffer with it: four seeds, each a run fed 40 chunks of 1-700 scans
@@ -671,14 +695,10 @@ random_interleavings(void **state)
 	for (seed = 1; seed <= 4; seed++) {
 		struct pfx f;
 		struct daq_done d;
-		struct db *db;
-		struct db_blockit *it;
-		const uint32_t *cnt;
 		uint32_t buf[700 * NCH], req;
 		uint64_t rng = seed * 7919;
-		int64_t total = 0, fs, next, stored[NCH] = { 0 };
-		size_t bn, i;
-		int round, c, k, rc;
+		int64_t total = 0;
+		int round, c, k;
 
 		pfx_open(&f, 0.05, 0.3, 2);
 		open_run(&f, 0);
@@ -701,25 +721,8 @@ random_interleavings(void **state)
 		wait_done(f.p, req, &d);
 		assert_int_equal(d.scans + d.lost, total);
 		daq_pipe_close(f.p, NULL);
-		assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
-		for (c = 0; c < NCH; c++) {
-			next = 0;
-			assert_int_equal(db_blockit_open(db, d.run_id, c, &it, NULL), 0);
-			while ((rc = db_blockit_next(it, &fs, &cnt, &bn, NULL)) == 1) {
-				assert_true(fs >= next);
-				for (i = 0; i < bn; i++)
-					if (cnt[i] != rvalue(seed, fs + (int64_t)i, c))
-						fail_msg("seed %llu channel %d scan %lld: stored %u, acquired %u",
-						    (unsigned long long)seed, c, (long long)(fs + (int64_t)i),
-						    cnt[i], rvalue(seed, fs + (int64_t)i, c));
-				next = fs + (int64_t)bn;
-				stored[c] += (int64_t)bn;
-			}
-			assert_int_equal(rc, 0);
-			db_blockit_close(it);
-			assert_int_equal(stored[c], d.scans);
-		}
-		db_close(db);
+		/* 0.05 s commits at 1 kHz: blocks of 50 */
+		assert_int_equal(check_stored_as(f.path, d.run_id, 1, 50, rvalue_at, &seed), d.scans);
 		pfx_cleanup(&f);
 	}
 }
@@ -769,27 +772,10 @@ clipping(void **state)
 	 * The counts are stored as they came, clipped ones included: the clip
 	 * events are queued while their chunk is being staged in the ring, and
 	 * a ring that gave the event the chunk's storage slot stored another
-	 * slot's counts (zeros on the first lap) in its place.
+	 * slot's counts (zeros on the first lap) in its place.  (0.05 s
+	 * commits at 1 kHz: blocks of 50.)
 	 */
-	{
-		struct db *db;
-		uint32_t *got;
-		size_t n;
-		int64_t fs;
-		int c;
-
-		assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
-		for (c = 0; c < NCH; c++) {
-			assert_int_equal(db_channel_read(db, d.run_id, c, 0, &got, &n, &fs, NULL), 0);
-			assert_int_equal(n, 100);
-			for (i = 0; i < 100; i++)
-				if (got[i] != buf[i * NCH + (size_t)c])
-					fail_msg("channel %d scan %zu: stored %u, acquired %u", c, i, got[i],
-					    buf[i * NCH + (size_t)c]);
-			free(got);
-		}
-		db_close(db);
-	}
+	assert_int_equal(check_stored_as(f.path, d.run_id, 0, 50, buf_at, buf), 100);
 	pfx_cleanup(&f);
 }
 
@@ -1041,7 +1027,8 @@ commit_interval_longer_than_block(void **state)
 	daq_pipe_stats(f.p, &st);
 	assert_int_equal(st.lost, 0);
 	assert_int_equal(st.committed_scans, 100000);
-	close_and_check(&f, 160000, 25000, &d);
+	close_and_check(&f, 160000, 25000, 0, &d);
+	assert_string_equal(d.status, "ok");
 	assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
 	assert_int_equal(db_blockit_open(db, d.run_id, 0, &it, NULL), 0);
 	while (db_blockit_next(it, &fs, &cnt, &bn, NULL) == 1) {
