@@ -40,6 +40,9 @@
 #include "daq/pipeline.h"
 #include "db/db.h"
 
+#define STR_(x) #x
+#define STR(x) STR_(x)
+
 /* tank replay's commit interval */
 #define REPLAY_COMMIT_S 1.0
 
@@ -227,17 +230,15 @@ write_sqlite(const struct plan *p, const char *path)
 {
 	sqlite3 *h = NULL;
 	sqlite3_stmt *st = NULL;
-	char wal[1100], page_size[64];
+	char wal[1100];
 	size_t i, j;
 	int ok = 0;
 
-	snprintf(page_size, sizeof page_size, "PRAGMA page_size = %d", DB_PAGE_BYTES);
 	snprintf(wal, sizeof wal, "%s-wal", path);
 	unlink(path);
 	unlink(wal);
 	if (sqlite3_open(path, &h) != SQLITE_OK ||
-	    sqlite3_exec(h, page_size, NULL, NULL, NULL) != SQLITE_OK ||
-	    sqlite3_exec(h, "PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; "
+	    sqlite3_exec(h, "PRAGMA page_size = " STR(DB_PAGE_BYTES) "; PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; "
 	    "CREATE TABLE blocks(id INTEGER PRIMARY KEY, raw BLOB)", NULL, NULL, NULL) != SQLITE_OK ||
 	    sqlite3_prepare_v2(h, "INSERT INTO blocks(raw) VALUES (?1)", -1, &st, NULL) != SQLITE_OK)
 		goto out;
