@@ -7,9 +7,9 @@
  *        [--input volts|counts] [--date YYYY-MM-DD] [--operator NAME] [--force]
  *   tank calib list [--dir D]
  *   tank calib show ID [--dir D]
- *   tank calib apply --run N --calib ID [--channel NAME] --db FILE [--dir D]
- *   tank calib check [--run N | --session S] --db FILE [--max-age-days D]
- *   tank calib history [--run N] --db FILE
+ *   tank calib apply --run N --calib ID [--channel NAME] [--db FILE] [--dir D]
+ *   tank calib check [--run N | --session S] [--db FILE] [--max-age-days D]
+ *   tank calib history [--run N] [--db FILE]
  *
  * The record directory is --dir, else $TANK_CALIB_DIR, else ./calib when
  * it exists, else the installed share directory.  A record's id is its
@@ -40,10 +40,10 @@ static const char usage_text[] =
     "                      [--input volts|counts] [--date YYYY-MM-DD] [--operator NAME] [--force]\n"
     "       tank calib list [--dir D]\n"
     "       tank calib show ID [--dir D]\n"
-    "       tank calib apply --run N --calib ID [--channel NAME] --db FILE [--dir D]\n"
+    "       tank calib apply --run N --calib ID [--channel NAME] [--db FILE] [--dir D]\n"
     "                        [--max-age-days D]\n"
-    "       tank calib check [--run N | --session S] --db FILE [--max-age-days D]\n"
-    "       tank calib history [--run N] --db FILE\n";
+    "       tank calib check [--run N | --session S] [--db FILE] [--max-age-days D]\n"
+    "       tank calib history [--run N] [--db FILE]\n";
 
 static void
 print_err(const struct util_err *e)

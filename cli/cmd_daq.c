@@ -295,8 +295,9 @@ cmd_run(int argc, char **argv)
 		case OPT_SOCKET: sock = optarg; break;
 		case 'h':
 			printf("usage: tank run start [--speed V] [--note T] [--zero] "
-			    "[--duration S|auto]\n       tank run stop [--abort]\n"
-			    "       tank run wait\n");
+			    "[--duration S|auto] [--socket PATH]\n"
+			    "       tank run stop [--abort] [--socket PATH]\n"
+			    "       tank run wait [--socket PATH]\n");
 			return 0;
 		default:
 			return 2;
@@ -383,8 +384,10 @@ cmd_status(int argc, char **argv)
 	else if (argc == 2 && strncmp(argv[1], "--socket=", 9) == 0)
 		sock = argv[1] + 9;
 	else if (argc != 1) {
-		fprintf(stderr, "usage: tank status [--socket PATH]\n");
-		return 2;
+		int help = argc == 2 && strcmp(argv[1], "--help") == 0;
+
+		fprintf(help ? stdout : stderr, "usage: tank status [--socket PATH]\n");
+		return help ? 0 : 2;
 	}
 	if ((rc = call_once(sock, "status", &m, 30000, "status")) != 0)
 		return rc;

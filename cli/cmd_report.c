@@ -699,8 +699,8 @@ stage_create(const char *dir, char *tmp, size_t len, int *in_dir, struct util_er
 }
 
 static const char report_usage[] =
-    "usage: tank report --session N --out DIR [--db FILE] [--vehicle FILE]\n"
-    "  Reduce the session's runs, compare them with the model at model scale (at\n"
+    "usage: tank report [--session N] --out DIR [--db FILE] [--vehicle FILE] [--quiet]\n"
+    "  Reduce the session's runs (without --session: the newest session), compare them with the model at model scale (at\n"
     "  each run's measured speed and water) and at full scale (2-D extrapolation),\n"
     "  and write DIR/report.html (self-contained), report.md, runs.csv,\n"
     "  comparison.csv, resistance.{png,svg,pdf}, trim.{png,svg,pdf},\n"

@@ -33,7 +33,7 @@ static const struct command commands[] = {
 	{ "runs", cmd_runs, "list the runs stored in a database" },
 	{ "export", cmd_export, "export a run in engineering units as CSV" },
 	{ "replay", cmd_replay, "replay a recorded session into another database" },
-	{ "calib", cmd_calib, "fit, list, show and re-apply calibrations" },
+	{ "calib", cmd_calib, "fit, list, show, re-apply and check calibrations" },
 	{ "reduce", cmd_reduce, "reduce the runs of a session (steady window, means, U)" },
 	{ "window", cmd_window, "set a run's steady window by hand" },
 	{ "report", cmd_report, "write the validation report of a session" },

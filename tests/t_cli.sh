@@ -26,4 +26,59 @@ grep -qF "cannot reach tankd at $tmp/none.sock" "$tmp/err" || fail "note --socke
 "$BIN/tank" status --socket="$tmp/none.sock" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] || fail "status --socket=: exited $rc, want 1"
 grep -qF "cannot reach tankd at $tmp/none.sock" "$tmp/err" || fail "status --socket=: $(cat "$tmp/err")"
+
+# Every command of `tank help` answers --help on stdout with exit 0 (tank
+# status printed its usage on stderr and exited 2, as for a usage error).
+cmds=$("$BIN/tank" help | awk '/^  [a-z]+ / && $1 != "--version" { print $1 }')
+[ -n "$cmds" ] || fail "tank help lists no commands"
+for c in $cmds; do
+	"$BIN/tank" "$c" --help >"$tmp/out" 2>"$tmp/err"; rc=$?
+	[ $rc -eq 0 ] || fail "tank $c --help exited $rc, want 0: $(cat "$tmp/err")"
+	grep -q "^usage: tank $c" "$tmp/out" || fail "tank $c --help: no usage on stdout"
+done
+# the live commands take --socket PATH, and each says so (tank run did not)
+for c in session run note status plan monitor; do
+	"$BIN/tank" "$c" --help | grep -q -- '--socket PATH' || fail "tank $c --help: no --socket"
+done
+
+# The README's synopses and the usage texts name the same options: every
+# option in a README synopsis line ("    tank CMD ..." and its continuation
+# lines, sections daq to report) is in `tank CMD --help`, and every option
+# of `tank CMD --help` is in the README's synopses of CMD, but for
+# --socket, --db and --help, which the README gives once for all commands
+# (`tank report --quiet` was in the README, not in its usage; its
+# `--session N` is optional, the newest session, and read as required).
+readme=${TOP:-.}/README.md
+if [ -r "$readme" ]; then
+	awk '
+	/<!-- section:(daq|calib|predict|aero|report) -->/ { on = 1 }
+	/<!-- \/section:/ { on = 0 }
+	!on { cmd = ""; next }
+	/^    (\$ )?tank [a-z]+/ {
+		line = $0; sub(/^    (\$ )?tank /, "", line); split(line, w, " ")
+		cmd = w[1]; sub(/#.*/, "", line); emit(line); next
+	}
+	cmd != "" && /^     +[[-]/ { line = $0; sub(/#.*/, "", line); emit(line); next }
+	{ cmd = "" }
+	function emit(s) {
+		while (match(s, /--[a-z][a-z0-9-]*/)) {
+			print cmd, substr(s, RSTART, RLENGTH); s = substr(s, RSTART + RLENGTH)
+		}
+	}' "$readme" | sort -u > "$tmp/readme_opts"
+	[ -s "$tmp/readme_opts" ] || fail "no synopsis found in $readme"
+	for c in $(awk '{ print $1 }' "$tmp/readme_opts" | sort -u); do
+		"$BIN/tank" "$c" --help 2>/dev/null | grep -o -- '--[a-z][a-z0-9-]*' |
+			sed "s/^/$c /"
+	done | sort -u > "$tmp/help_opts"
+	missing=$(comm -23 "$tmp/readme_opts" "$tmp/help_opts" | tr '\n' ';')
+	[ -z "$missing" ] || fail "in the README's synopses, not in tank CMD --help: $missing"
+	missing=$(comm -13 "$tmp/readme_opts" "$tmp/help_opts" |
+		grep -v -- ' --socket$\| --db$\| --help$' | tr '\n' ';')
+	[ -z "$missing" ] || fail "in tank CMD --help, not in the README's synopses: $missing"
+	"$BIN/tank" report --help | grep -q '^usage: tank report \[--session N\]' ||
+		fail "tank report --help: --session N shown as required"
+fi
+"$BIN/tank" calib --help | grep -q -- ' --db FILE' &&
+	fail "tank calib --help: --db FILE shown as required (it defaults to \$TANK_DB)"
+
 echo "t_cli: ok"
