@@ -137,7 +137,13 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 	memmove(c->buf, nl + 1, c->n - (size_t)(nl + 1 - c->buf));
 	c->n -= (size_t)(nl + 1 - c->buf);
 	if (strcmp(m->verb, "err") == 0) {
-		fprintf(stderr, "tank: %s: %s\n", what, m->rest);
+		/* tankd's message mostly names the command itself: say it once */
+		size_t wl = strlen(what);
+
+		if (strncmp(m->rest, what, wl) == 0 && m->rest[wl] == ':')
+			fprintf(stderr, "tank: %s\n", m->rest);
+		else
+			fprintf(stderr, "tank: %s: %s\n", what, m->rest);
 		return 1;
 	}
 	if (strcmp(m->verb, "ok") != 0) {

@@ -81,4 +81,30 @@ fi
 "$BIN/tank" calib --help | grep -q -- ' --db FILE' &&
 	fail "tank calib --help: --db FILE shown as required (it defaults to \$TANK_DB)"
 
+# tankd's refusals name the command; tank says it once ("tank: run start:
+# run start: no session; ..." before).  A sim tankd without a session.
+top=$(cd "${TOP:-.}" && pwd)
+if [ -r "$top/tests/lib_rig.sh" ]; then
+	. "$top/tests/lib_rig.sh"
+	printf 'speed_mps,r_total_n,trim_deg\n0,0,0\n5,10,2\n' > "$tmp/response.csv"
+	{ printf '[daq]\nsource = sim\nrate_hz = 100\n[storage]\ndatabase = tank.db\n'
+	  printf 'calib_dir = %s/calib\n[control]\nsocket = tankd.sock\n' "$top"
+	  printf '[sim]\nresponse = response.csv\n'; rig_channels; } > "$tmp/tankd.conf"
+	pid=
+	trap '[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null; rm -rf "$tmp"' EXIT
+	rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
+	for req in "run start --speed 1|run start: no session" "note calm|note: no session" \
+	    "run stop|run stop: no run is being recorded"; do
+		args=${req%%|*}
+		# shellcheck disable=SC2086
+		"$BIN/tank" ${args%% *} --socket "$tmp/tankd.sock" ${args#* } >/dev/null \
+			2>"$tmp/err"; rc=$?
+		[ $rc -eq 1 ] || fail "tank ${req%%|*} without a session exited $rc, want 1"
+		grep -q "^tank: ${req#*|}" "$tmp/err" ||
+			fail "tank ${req%%|*}: want 'tank: ${req#*|}', got: $(cat "$tmp/err")"
+	done
+	kill -TERM "$pid"
+	wait "$pid" 2>/dev/null
+	pid=
+fi
 echo "t_cli: ok"
