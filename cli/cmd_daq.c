@@ -868,11 +868,11 @@ cmd_runs(int argc, char **argv)
 	};
 	const char *dbp = NULL;
 	struct db *db;
-	struct db_run *runs;
+	struct db_run *runs = NULL;
 	struct util_err e;
 	size_t n, i;
 	long sess = 0;
-	int ch, csv = 0;
+	int ch, csv = 0, rc = 1;
 	char buf[700];
 
 	optind = 1;
@@ -899,8 +899,16 @@ cmd_runs(int argc, char **argv)
 		return 1;
 	if (db_run_list(db, sess, &runs, &n, &e) != 0) {
 		fprintf(stderr, "tank runs: %s\n", util_err_str(&e, buf, sizeof buf));
-		db_close(db);
-		return 1;
+		goto out;
+	}
+	if (n == 0 && sess > 0) {
+		/* a mistyped --session is said, not shown as a session without runs */
+		struct db_session ss;
+
+		if (db_session_get(db, sess, &ss, &e) != 0) {
+			fprintf(stderr, "tank runs: %s\n", util_err_str(&e, buf, sizeof buf));
+			goto out;
+		}
 	}
 	if (csv)
 		printf("run,session,seq,kind,nominal_speed_mps,measured_speed_mps,status,scans,"
@@ -946,9 +954,11 @@ cmd_runs(int argc, char **argv)
 			    (long long)r->scan_count, dur, r->note);
 		}
 	}
+	rc = 0;
+out:
 	free(runs);
 	db_close(db);
-	return 0;
+	return rc;
 }
 
 /* ---- export ---- */

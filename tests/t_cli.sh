@@ -103,6 +103,15 @@ if [ -r "$top/tests/lib_rig.sh" ]; then
 		grep -q "^tank: ${req#*|}" "$tmp/err" ||
 			fail "tank ${req%%|*}: want 'tank: ${req#*|}', got: $(cat "$tmp/err")"
 	done
+	# tank runs --session of a session that is not there says so (it printed
+	# an empty table and exited 0, like a session without runs)
+	"$BIN/tank" session new --socket "$tmp/tankd.sock" >/dev/null || fail "session new failed"
+	"$BIN/tank" runs --db "$tmp/tank.db" --session 1 >/dev/null 2>"$tmp/err" ||
+		fail "runs --session 1 (no runs yet) exited $?: $(cat "$tmp/err")"
+	"$BIN/tank" runs --db "$tmp/tank.db" --session 2 >/dev/null 2>"$tmp/err"; rc=$?
+	[ $rc -eq 1 ] || fail "runs --session 2 (no such session) exited $rc, want 1"
+	grep -qF "tank runs: $tmp/tank.db: no session 2" "$tmp/err" ||
+		fail "runs --session 2: $(cat "$tmp/err")"
 	kill -TERM "$pid"
 	wait "$pid" 2>/dev/null
 	pid=
