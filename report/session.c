@@ -209,34 +209,45 @@ unit_resolve(const char *q, const char *unit, double *factor, char *label, size_
  * record's counts are stored: u_A(V_0) = s / sqrt(N_eff) over them, the
  * same N_eff rule as the window's.  *u (in the calibration's unit) is 0 when
  * the run has no zero record or the record has no channel of this name (a
- * zero given by hand carries no samples).
+ * zero given by hand carries no samples).  z holds the zero record's
+ * channel list, read at the first zeroed channel of the run and kept for
+ * the others (the caller frees z->ch).
  */
+struct zero_chans {
+	int64_t run_id;			/* the run's zero record, <= 0: none */
+	int listed;
+	struct db_channel *ch;
+	size_t n;
+};
+
 static int
-zero_u_a(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
+zero_u_a(struct db *db, const struct db_channel *meta, struct zero_chans *z,
     const struct calib_chain *chain, const struct reduce_stats_opts *so, double *u, char *why,
     size_t why_len)
 {
-	struct db_channel *zc = NULL;
 	struct util_err e;
 	struct reduce_stats st;
 	uint32_t *counts = NULL;
 	double *volts = NULL, h, slope;
-	int64_t first = 0;
-	size_t nz = 0, n = 0, i;
+	int64_t first = 0, zero_run_id = z->run_id;
+	size_t n = 0, i;
 	int rc = -1, idx = -1;
 
 	util_err_clear(&e);
 	*u = 0;
 	if (!chain->has_zero || zero_run_id <= 0)
 		return 0;
-	if (db_channel_list(db, zero_run_id, &zc, &nz, &e) != 0) {
-		snprintf(why, why_len, "channel %s: zero record %lld: %s", meta->name,
-		    (long long)zero_run_id, e.msg);
-		goto out;
+	if (!z->listed) {
+		if (db_channel_list(db, zero_run_id, &z->ch, &z->n, &e) != 0) {
+			snprintf(why, why_len, "channel %s: zero record %lld: %s", meta->name,
+			    (long long)zero_run_id, e.msg);
+			goto out;
+		}
+		z->listed = 1;
 	}
-	for (i = 0; i < nz && idx < 0; i++)
-		if (strcmp(zc[i].name, meta->name) == 0)
-			idx = zc[i].idx;
+	for (i = 0; i < z->n && idx < 0; i++)
+		if (strcmp(z->ch[i].name, meta->name) == 0)
+			idx = z->ch[i].idx;
 	if (idx < 0) {
 		rc = 0;
 		goto out;
@@ -272,7 +283,6 @@ zero_u_a(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
 		snprintf(why, why_len, "channel %s: zero record %lld: u not finite", meta->name,
 		    (long long)zero_run_id);
 out:
-	free(zc);
 	free(counts);
 	free(volts);
 	return rc;
@@ -283,7 +293,7 @@ out:
  * unusable, the session goes on); the database error text is kept.
  */
 static int
-chan_load(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
+chan_load(struct db *db, const struct db_channel *meta, struct zero_chans *zero,
     const struct reduce_stats_opts *so, struct chan_data *cd, char *why, size_t why_len)
 {
 	struct util_err e;
@@ -327,7 +337,7 @@ chan_load(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
 	    sizeof cd->unit, cd->unit_why, sizeof cd->unit_why) == 0;
 	for (i = 0; i < cd->n; i++)
 		cd->v[i] = calib_chain_value(&chain, (double)counts[i]) * cd->factor;
-	if (zero_u_a(db, meta, zero_run_id, &chain, so, &cd->u_zero, why, why_len) != 0)
+	if (zero_u_a(db, meta, zero, &chain, so, &cd->u_zero, why, why_len) != 0)
 		goto out;
 	cd->u_zero *= cd->factor;
 	cd->counts = counts;
@@ -501,6 +511,7 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 	struct db_channel *chs = NULL;
 	struct chan_data *cd = NULL;
 	struct chan_data *sp = NULL, *dr = NULL, *tr = NULL, *tp = NULL;
+	struct zero_chans zero = { run->zero_run_id, 0, NULL, 0 };
 	struct db_window w;
 	struct reduce_window rw;
 	struct util_err e;
@@ -533,7 +544,7 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 		goto out;
 	}
 	for (i = 0; i < nch; i++) {
-		if (chan_load(c->db, &chs[i], run->zero_run_id, &c->o->stats, &cd[i], r->why,
+		if (chan_load(c->db, &chs[i], &zero, &c->o->stats, &cd[i], r->why,
 		    sizeof r->why) != 0) {
 			note_calib(c->d, c->db, chs[i].calib_id, NULL);
 			goto out;
@@ -682,6 +693,7 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 	r->why[0] = '\0';
 out:
 	free(chs);
+	free(zero.ch);
 	chans_free(cd, nch);
 }
 

@@ -31,6 +31,7 @@
 #include "calib/calib.h"
 #include "common/util.h"
 #include "db/db.h"
+#include "db/db_internal.h"
 #include "tests/lib_channel.h"
 #include "db/db_reduce.h"
 #include "model/predict.h"
@@ -1233,6 +1234,73 @@ test_single_group_and_water_label(void **state)
 	report_data_free(&d);
 }
 
+/*
+ * review S9: zero_u_a listed the zero record's channels once per zeroed
+ * channel (nch listings of nch rows for every run).  Two drag channels are
+ * zeroed by the record here, in each of two runs: the zero record's channel
+ * list is read once per run (2), not once per zeroed channel (4), counted
+ * on the connection's statement trace; the u_zero of both drags is there.
+ */
+struct list_count {
+	char want[96];
+	int n;
+};
+
+static int
+count_zero_listing(unsigned type, void *ctx, void *stmt, void *unused)
+{
+	struct list_count *lc = ctx;
+	char *sql;
+
+	(void)unused;
+	if (type != SQLITE_TRACE_STMT)
+		return 0;
+	sql = sqlite3_expanded_sql(stmt);
+	if (sql != NULL && strstr(sql, lc->want) != NULL)
+		lc->n++;
+	sqlite3_free(sql);
+	return 0;
+}
+
+static void
+test_zero_listed_once(void **state)
+{
+	static const struct run_spec rs[] = {
+		{ 0.0, 4, { CH_SPEED, CH_DRAG, CH_DRAG, CH_TRIM }, NAN, 1 },
+		{ 1.5, 4, { CH_SPEED, CH_DRAG, CH_DRAG, CH_TRIM }, NAN, 0 },
+		{ 2.7, 4, { CH_SPEED, CH_DRAG, CH_DRAG, CH_TRIM }, NAN, 0 },
+	};
+	struct run_truth truth[3];
+	struct list_count lc;
+	struct report_opts o;
+	struct report_data d;
+	struct util_err e;
+	struct db *db;
+	size_t k;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 3, truth);
+	memset(&lc, 0, sizeof lc);
+	snprintf(lc.want, sizeof lc.want, "FROM channels WHERE run_id = %lld ORDER BY idx",
+	    (long long)truth[0].run_id);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(sqlite3_trace_v2(db_sqlite(db), SQLITE_TRACE_STMT, count_zero_listing,
+	    &lc), SQLITE_OK);
+	report_opts_default(&o);
+	if (report_session_build(db, 1, &o, &d, &e) != 0)
+		fail_msg("build: %s", e.msg);
+	sqlite3_trace_v2(db_sqlite(db), 0, NULL, NULL);
+	db_close(db);
+	print_message("zero record's channels listed %d times for 2 runs\n", lc.n);
+	assert_int_equal(lc.n, 2);
+	for (k = 0; k < 2; k++) {
+		assert_true(d.runs[k].usable);
+		assert_true(d.runs[k].chan[1].u_zero > 0 && d.runs[k].chan[2].u_zero > 0);
+	}
+	report_data_free(&d);
+}
+
 static int
 setup(void **state)
 {
@@ -1275,6 +1343,7 @@ main(void)
 		cmocka_unit_test(test_negative_r_over_w),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
+		cmocka_unit_test(test_zero_listed_once),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
