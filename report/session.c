@@ -106,8 +106,8 @@ struct chan_data {
 	 * back by it, so channel_stats stays in the unit of its channel row).
 	 */
 	char unit[64];
-	double factor;
-	/* 0 when a result quantity (speed, drag, trim) is in a unit it cannot take. */
+	double factor, origin;		/* value = (calibrated - origin) * factor */
+	/* 0 when a result quantity (speed, drag, trim, temperature) is in a unit it cannot take. */
 	int unit_ok;
 	char unit_why[192];
 	/* u_A of the at-rest zero subtracted from every value, in unit (0: no zero record). */
@@ -150,46 +150,62 @@ note_calib(struct report_data *d, struct db *db, const char *id, const char *dat
 }
 
 /*
- * The units a result quantity may be recorded in, with the exact factor to
- * the SI unit used inside (trim: degrees, the unit of every edge).  kgf by
- * standard gravity g_n = 9.80665 m/s^2 (CGPM 1901); lbf = 0.45359237 kg g_n
- * = 4.4482216152605 N; kn = 1852 m / 3600 s (NIST SP 811, B.8).
+ * The units a result quantity may be recorded in, with the exact
+ * conversion to the unit used inside, si = (value - origin) * factor
+ * (trim: degrees, the unit of every edge; water temperature: degrees
+ * Celsius, the ITTC tables' argument).  kgf by standard gravity
+ * g_n = 9.80665 m/s^2 (CGPM 1901); lbf = 0.45359237 kg g_n
+ * = 4.4482216152605 N; kn = 1852 m / 3600 s; t/C = T/K - 273.15 and
+ * t/C = (t/F - 32) 5/9 (NIST SP 811, B.8 and 4.2.1.1).  origin, the
+ * unit's reading at 0 inside, is 0 but for K and F.
  */
 static const struct unit_conv {
 	const char *quantity, *unit, *si;
-	double factor;
+	double factor, origin;
 } unit_convs[] = {
-	{ "drag", "N", "N", 1.0 },
-	{ "drag", "kgf", "N", 9.80665 },
-	{ "drag", "lbf", "N", 4.4482216152605 },
-	{ "speed", "m/s", "m/s", 1.0 },
-	{ "speed", "km/h", "m/s", 1.0 / 3.6 },
-	{ "speed", "kn", "m/s", 1852.0 / 3600.0 },
-	{ "speed", "cm/s", "m/s", 0.01 },
-	{ "speed", "mm/s", "m/s", 0.001 },
-	{ "trim", "deg", "deg", 1.0 },
-	{ "trim", "rad", "deg", DEG_PER_RAD },
+	{ "drag", "N", "N", 1.0, 0.0 },
+	{ "drag", "kgf", "N", 9.80665, 0.0 },
+	{ "drag", "lbf", "N", 4.4482216152605, 0.0 },
+	{ "speed", "m/s", "m/s", 1.0, 0.0 },
+	{ "speed", "km/h", "m/s", 1.0 / 3.6, 0.0 },
+	{ "speed", "kn", "m/s", 1852.0 / 3600.0, 0.0 },
+	{ "speed", "cm/s", "m/s", 0.01, 0.0 },
+	{ "speed", "mm/s", "m/s", 0.001, 0.0 },
+	{ "trim", "deg", "deg", 1.0, 0.0 },
+	{ "trim", "rad", "deg", DEG_PER_RAD, 0.0 },
+	{ "temperature", "C", "C", 1.0, 0.0 },
+	{ "temperature", "degC", "C", 1.0, 0.0 },
+	{ "temperature", "deg C", "C", 1.0, 0.0 },
+	{ "temperature", "\xc2\xb0" "C", "C", 1.0, 0.0 },
+	{ "temperature", "K", "C", 1.0, 273.15 },
+	{ "temperature", "degF", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "deg F", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "F", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "\xc2\xb0" "F", "C", 5.0 / 9.0, 32.0 },
 };
 
 /*
- * Factor and label for a channel of quantity q whose values come in unit.
- * Quantities other than speed, drag and trim keep their unit (factor 1,
- * returns 0); a result quantity in an unknown unit returns -1 with why.
+ * Conversion and label for a channel of quantity q whose values come in
+ * unit.  Quantities other than speed, drag, trim and temperature keep
+ * their unit (factor 1, origin 0, returns 0); one of those in an unknown
+ * unit returns -1 with why.
  */
 static int
-unit_resolve(const char *q, const char *unit, double *factor, char *label, size_t label_len,
-    char *why, size_t why_len)
+unit_resolve(const char *q, const char *unit, double *factor, double *origin, char *label,
+    size_t label_len, char *why, size_t why_len)
 {
 	static const char *const wanted[] = { "N, kgf or lbf", "m/s, km/h, kn, cm/s or mm/s",
-		"deg or rad" };
-	static const char *const qs[] = { "drag", "speed", "trim" };
+		"deg or rad", "C, degC, K, degF or F" };
+	static const char *const qs[] = { "drag", "speed", "trim", "temperature" };
 	size_t i;
 
 	*factor = 1.0;
+	*origin = 0.0;
 	snprintf(label, label_len, "%s", unit);
 	for (i = 0; i < UTIL_ARRAY_LEN(unit_convs); i++)
 		if (strcmp(unit_convs[i].quantity, q) == 0 && strcmp(unit_convs[i].unit, unit) == 0) {
 			*factor = unit_convs[i].factor;
+			*origin = unit_convs[i].origin;
 			snprintf(label, label_len, "%s", unit_convs[i].si);
 			return 0;
 		}
@@ -307,6 +323,7 @@ chan_load(struct db *db, const struct db_channel *meta, struct zero_chans *zero,
 	util_err_clear(&e);
 	memset(cd, 0, sizeof *cd);
 	cd->factor = 1.0;
+	cd->origin = 0.0;
 	cd->meta = *meta;
 	/* The chain exactly as every reader of stored values builds it (db_calib.h). */
 	if (db_calib_chain(db, meta, &chain, &cal, &e) != 0) {
@@ -328,15 +345,22 @@ chan_load(struct db *db, const struct db_channel *meta, struct zero_chans *zero,
 	}
 	/*
 	 * Values leave the chain in the calibration's unit, or in volts without
-	 * one (whatever the channel row says); speed, drag and trim are brought
-	 * to m/s, N and degrees here, or the channel is marked as unusable for
-	 * a result.
+	 * one (whatever the channel row says); speed, drag, trim and water
+	 * temperature are brought to m/s, N, degrees and degrees Celsius here,
+	 * or the channel is marked as unusable for a result.
 	 */
 	cd->unit_ok = unit_resolve(meta->quantity, cal != NULL ? calib_unit(cal) :
-	    (quantity_is(meta, "temperature") ? meta->unit : "V"), &cd->factor, cd->unit,
-	    sizeof cd->unit, cd->unit_why, sizeof cd->unit_why) == 0;
+	    (quantity_is(meta, "temperature") ? meta->unit : "V"), &cd->factor, &cd->origin,
+	    cd->unit, sizeof cd->unit, cd->unit_why, sizeof cd->unit_why) == 0;
+	/* value(raw) - value(zero) is a temperature difference, not the water's. */
+	if (cd->unit_ok && quantity_is(meta, "temperature") && chain.has_zero) {
+		cd->unit_ok = 0;
+		snprintf(cd->unit_why, sizeof cd->unit_why, "an at-rest zero is subtracted "
+		    "(zero_volts %.6g V), so it reads a temperature difference, not the water's",
+		    chain.zero_volts);
+	}
 	for (i = 0; i < cd->n; i++)
-		cd->v[i] = calib_chain_value(&chain, (double)counts[i]) * cd->factor;
+		cd->v[i] = (calib_chain_value(&chain, (double)counts[i]) - cd->origin) * cd->factor;
 	if (zero_u_a(db, meta, zero, &chain, so, &cd->u_zero, why, why_len) != 0)
 		goto out;
 	cd->u_zero *= cd->factor;
@@ -419,13 +443,6 @@ struct ctx {
 	size_t n_alloc;			/* entries of the arrays above */
 };
 
-static int
-temperature_in_c(const struct chan_data *tp)
-{
-	return tp != NULL && (strcmp(tp->unit, "C") == 0 || strcmp(tp->unit, "degC") == 0 ||
-	    strcmp(tp->unit, "\xc2\xb0" "C") == 0);
-}
-
 /*
  * 1 with why filled when a channel the result is made of holds a count at 0
  * or maxdata inside the window [i1, i2): the converter saturated there, so
@@ -436,7 +453,7 @@ static int
 window_clipped(const struct chan_data *sp, const struct chan_data *dr, const struct chan_data *tr,
     const struct chan_data *tp, size_t i1, size_t i2, char *why, size_t why_len)
 {
-	const struct chan_data *used[4] = { sp, dr, tr, temperature_in_c(tp) ? tp : NULL };
+	const struct chan_data *used[4] = { sp, dr, tr, tp };
 	size_t k, i, len = 0;
 	int any = 0;
 
@@ -564,8 +581,9 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 		goto out;
 	}
 	{
-		const struct chan_data *used[3] = { sp, dr, tr };
-		for (i = 0; i < 3; i++)
+		/* A thermometer the run cannot read is not replaced by the session's water. */
+		const struct chan_data *used[4] = { sp, dr, tr, tp };
+		for (i = 0; i < 4; i++)
 			if (used[i] != NULL && !used[i]->unit_ok) {
 				snprintf(r->why, sizeof r->why, "channel %s: %s%s", used[i]->meta.name,
 				    used[i]->meta.calib_id[0] ? "" : "no calibration, ", used[i]->unit_why);
@@ -654,10 +672,11 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 		s->run_id = run->id;
 		s->channel_idx = chs[i].idx;
 		/* Stored in the unit of the channel's row (its calibration's), as a
-		 * join of channel_stats with channels reads them; steadiness and
-		 * N_eff have no unit. */
+		 * join of channel_stats with channels reads them (the mean back
+		 * through the origin of K or F, spreads by the factor alone);
+		 * steadiness and N_eff have no unit. */
 		s->n = (int64_t)rc->st.n;
-		s->mean = rc->st.mean / cd[i].factor;
+		s->mean = rc->st.mean / cd[i].factor + cd[i].origin;
 		s->sd = rc->st.sd / cd[i].factor;
 		s->steadiness = rc->st.steadiness;
 		s->n_eff = rc->st.n_eff;
@@ -672,8 +691,8 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 	r->u_drag_n = r->chan[dr - cd].st.u;
 	r->trim_deg = tr ? r->chan[tr - cd].st.mean : NAN;
 	r->u_trim_deg = tr ? r->chan[tr - cd].st.u : NAN;
-	/* A temperature channel counts only in degrees Celsius (not raw volts). */
-	if (temperature_in_c(tp)) {
+	/* The run's own thermometer, in degrees Celsius by now (unit_resolve). */
+	if (tp != NULL) {
 		struct water_props wp;
 		double t = r->chan[tp - cd].st.mean;
 		/* Outside the ITTC table there is no water to use under this label:

@@ -65,6 +65,10 @@ struct run_spec {
 #define ZERO_SD_N 0.05
 static double zero_sd_n = ZERO_SD_N;
 
+/* The thermometer's calibration id ("": none) and channel unit; its signal
+ * is 5 C per V whatever the record says. */
+static const char *thermometer[2] = { "tp-c", "C" };
+
 /*
  * A case may store its own text for one or two of the records below (a
  * fitted record with a real covariance): {id, text}, NULL id ends.
@@ -86,11 +90,12 @@ die_err(const char *what, const struct util_err *e)
 }
 
 /*
- * A minimal linear calibration record, value = c1 x, input in volts, with
- * no curve uncertainty: u = s = u_b = 1e-4 c1 at every reading.
+ * A minimal linear calibration record, value = c0 + c1 x, input in volts,
+ * with no curve uncertainty: u = s = u_b = 1e-4 c1 at every reading.
  */
 static void
-put_cal(struct db *db, const char *id, const char *quantity, const char *unit, double c1)
+put_cal_line(struct db *db, const char *id, const char *quantity, const char *unit, double c0,
+    double c1)
 {
 	char buf[1200];
 	const char *text = buf;
@@ -104,10 +109,10 @@ put_cal(struct db *db, const char *id, const char *quantity, const char *unit, d
 	snprintf(buf, sizeof buf,
 	    "[calibration]\nformat = 1\nid = %s\ninstrument = %s\nquantity = %s\nunit = %s\n"
 	    "input = volts\ndate = 2026-12-12\n\n[model]\nkind = polynomial\norder = 1\n"
-	    "coef = 0, %.17g\ncov0 = 0, 0\ncov1 = 0, 0\ndof = 10\nresidual_sd = %.17g\n"
+	    "coef = %.17g, %.17g\ncov0 = 0, 0\ncov1 = 0, 0\ndof = 10\nresidual_sd = %.17g\n"
 	    "max_error = 0\nhysteresis = 0\nu_b = %.17g\nu_k2 = %.17g\nrange_lo = %.17g\n"
-	    "range_hi = %.17g\ninput_lo = -10\ninput_hi = 10\n", id, id, quantity, unit, c1, u_b,
-	    u_b, 2 * u_b, -10 * c1, 10 * c1);
+	    "range_hi = %.17g\ninput_lo = -10\ninput_hi = 10\n", id, id, quantity, unit, c0, c1,
+	    u_b, u_b, 2 * u_b, c0 - 10 * c1, c0 + 10 * c1);
 	for (k = 0; k < 3 && cal_override[k][0] != NULL; k++)
 		if (strcmp(cal_override[k][0], id) == 0)
 			text = cal_override[k][1];
@@ -122,6 +127,12 @@ put_cal(struct db *db, const char *id, const char *quantity, const char *unit, d
 	if (db_calibration_put(db, &dc, text, &e) != 0)
 		die_err("calibration", &e);
 	calib_free(cal);
+}
+
+static void
+put_cal(struct db *db, const char *id, const char *quantity, const char *unit, double c1)
+{
+	put_cal_line(db, id, quantity, unit, 0.0, c1);
 }
 
 /* The vehicle file with its roughness_allowance line replaced (NULL: as shipped). */
@@ -195,6 +206,12 @@ make_db(const char *kind, double temp_c, double lambda, const char *dcf,
 	put_cal(db, "tr-deg", "trim", "deg", 1.0);
 	put_cal(db, "tr-rad", "trim", "rad", 1.0 / DEG);
 	put_cal(db, "tp-c", "temperature", "C", 5.0);
+	/* The same thermometer (5 C per V) read in K, degF, F and mV (the same
+	 * volts mean the same water in the first three). */
+	put_cal_line(db, "tp-k", "temperature", "K", 273.15, 5.0);
+	put_cal_line(db, "tp-degf", "temperature", "degF", 32.0, 9.0);
+	put_cal_line(db, "tp-f", "temperature", "F", 32.0, 9.0);
+	put_cal_line(db, "tp-mv", "temperature", "mV", 0.0, 5.0);
 	calib_conv_linear(&conv, -10.0, 10.0, 65535);
 	if (water_props_at(WATER_FRESH, 15.0, &wp) != 0)
 		die_err("water", &e);
@@ -239,7 +256,8 @@ make_db(const char *kind, double temp_c, double lambda, const char *dcf,
 
 			snprintf(name, sizeof name, "%s%zu", cs ? cs->quantity : "water", c);
 			test_board_channel(&ch, truth[k].run_id, (int)c, name,
-			    cs ? cs->quantity : "temperature", cs ? (cs->unit ? cs->unit : "V") : "C");
+			    cs ? cs->quantity : "temperature",
+			    cs ? (cs->unit ? cs->unit : "V") : thermometer[1]);
 			if (cs && cs->unit) {
 				static const char *const ids[][2] = {
 					{ "m/s", "sp-ms" }, { "km/h", "sp-kmh" }, { "kn", "sp-kn" },
@@ -253,7 +271,7 @@ make_db(const char *kind, double temp_c, double lambda, const char *dcf,
 				assert_true(ch.calib_id[0] != '\0');
 			}
 			if (cs == NULL)
-				snprintf(ch.calib_id, sizeof ch.calib_id, "tp-c");
+				snprintf(ch.calib_id, sizeof ch.calib_id, "%s", thermometer[0]);
 			/* As tankd does: the drag of a run after a zero record is zeroed
 			 * by that record's mean volts. */
 			ch.zero_volts = !r->zero && zero_run > 0 && cs && strcmp(cs->quantity, "drag") == 0 ?
@@ -1234,6 +1252,145 @@ test_single_group_and_water_label(void **state)
 	report_data_free(&d);
 }
 
+/* The text of DIR/NAME, the documents written with their figures first. */
+static char *
+docs_file(const struct report_data *d, const char *dir, const char *name)
+{
+	struct util_err e;
+	char path[400];
+	char *t;
+
+	util_err_clear(&e);
+	if (report_figures_write(d, dir, NULL, &e) != 0 || report_docs_write(d, dir, &e) != 0)
+		fail_msg("figures, docs: %s", e.msg);
+	snprintf(path, sizeof path, "%s/%s", dir, name);
+	t = util_read_file(path, NULL, &e);
+	if (t == NULL)
+		fail_msg("%s: %s", path, e.msg);
+	return t;
+}
+
+/*
+ * A run's own thermometer read in K, degF or F gives the same water as in
+ * degC (t/C = T/K - 273.15, t/C = (t/F - 32) 5/9 exactly, NIST SP 811
+ * 4.2.1.1 and B.8): the session says 20 C, the water is at 15 C, the
+ * record in each unit turns the same volts into the same water, so the
+ * counts are the same in every session (same noise seed) and the reduced
+ * temperature agrees with the degC one to 1e-9 C (rounding only).  The
+ * degC one is within 0.003 C of 15 C (noise 0.01 C / sqrt(N) and two
+ * converter steps of 1.5 mK), where the ITTC 7.5-02-01-03 fresh-water table
+ * gives 999.1026 kg/m^3 and 1.1386e-6 m^2/s: matched to 1e-3 kg/m^3 and
+ * 1e-4 relative, the tolerances test_report_session's table check uses
+ * (the table's printed digits, plus 0.003 C times 0.15 kg/m^3/C and
+ * 3 %/C).  channel_stats keeps the record's unit: the stored mean is the
+ * shown degC mean back in K or F.  The old code took the session's 20 C
+ * for the K and F runs, silently.
+ *
+ * A thermometer in mV, or uncalibrated in V, has no temperature to give:
+ * its run is left out with the channel and unit named, in runs.csv too,
+ * not reduced in the session's water; so is one with an at-rest zero
+ * subtracted (it reads value(raw) - value(zero), ~0 C, which the old code
+ * took as the water's temperature).
+ */
+static void
+test_thermometer_units(void **state)
+{
+	static const char *const units[][3] = {
+		{ "tp-c", "C", "C" }, { "tp-k", "K", "K" }, { "tp-degf", "degF", "F" },
+		{ "tp-f", "F", "F" },
+	};
+	static const struct run_spec rs[] = {
+		PLAIN(1.5), { 2.1, 3, { CH_SPEED, CH_DRAG, CH_TRIM }, 15.0, 0 },
+	};
+	struct run_truth truth[2];
+	struct report_data d;
+	struct db_chan_stats *st = NULL;
+	struct util_err e;
+	struct db *db;
+	double t_c = NAN, rho_c = NAN, nu_c = NAN;
+	char dir[300], *csv;
+	size_t j, n = 0;
+
+	(void)state;
+	for (j = 0; j < sizeof units / sizeof units[0]; j++) {
+		const struct report_run *r;
+		double back;
+
+		thermometer[0] = units[j][0];
+		thermometer[1] = units[j][1];
+		make_db("fresh", 20.0, 15.28, NULL, rs, 2, truth);
+		d = build_ok(1);
+		r = &d.runs[1];
+		print_message("thermometer in %s: usable %d '%s', water %.6f C, %.6f kg/m^3, "
+		    "%.6g m^2/s, channel %s %.6f\n", units[j][1], r->usable, r->why,
+		    r->water_temperature_c, r->density_kgpm3, r->viscosity_m2ps, r->chan[3].unit,
+		    r->chan[3].st.mean);
+		assert_true(d.runs[0].usable && fabs(d.runs[0].water_temperature_c - 20.0) < 1e-12);
+		assert_true(r->usable);
+		assert_string_equal(r->chan[3].unit, "C");
+		if (j == 0) {
+			t_c = r->water_temperature_c;
+			rho_c = r->density_kgpm3;
+			nu_c = r->viscosity_m2ps;
+			assert_true(fabs(t_c - 15.0) < 0.003);
+			assert_true(fabs(rho_c - 999.1026) < 1e-3);
+			assert_true(fabs(nu_c / 1.1386e-6 - 1) < 1e-4);
+		}
+		assert_true(fabs(r->water_temperature_c - t_c) < 1e-9);
+		assert_true(fabs(r->density_kgpm3 / rho_c - 1) < 1e-12);
+		assert_true(fabs(r->viscosity_m2ps / nu_c - 1) < 1e-12);
+		util_err_clear(&e);
+		assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+		assert_int_equal(db_chan_stats_list(db, truth[1].run_id, &st, &n, &e), 0);
+		assert_int_equal(n, 4);
+		back = units[j][2][0] == 'K' ? st[3].mean - 273.15 : units[j][2][0] == 'F' ?
+		    (st[3].mean - 32) * 5 / 9 : st[3].mean;
+		assert_true(fabs(back - r->chan[3].st.mean) < 1e-9);
+		free(st);
+		db_close(db);
+		report_data_free(&d);
+	}
+	thermometer[0] = "tp-mv";
+	thermometer[1] = "mV";
+	make_db("fresh", 20.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	print_message("thermometer in mV: usable %d '%s'\n", d.runs[1].usable, d.runs[1].why);
+	assert_true(d.runs[0].usable);
+	assert_false(d.runs[1].usable);
+	assert_non_null(strstr(d.runs[1].why, "channel water3: values in 'mV', not a unit of "
+	    "temperature (accepted: C, degC, K, degF or F)"));
+	snprintf(dir, sizeof dir, "%s.thermo", dbpath);
+	assert_int_equal(mkdir(dir, 0700), 0);
+	csv = docs_file(&d, dir, "runs.csv");
+	assert_non_null(strstr(csv, ",0,\"channel water3: values in 'mV', not a unit of temperature"));
+	free(csv);
+	rm_tree(dir);
+	report_data_free(&d);
+	thermometer[0] = "";
+	thermometer[1] = "V";
+	make_db("fresh", 20.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	print_message("thermometer in V: usable %d '%s'\n", d.runs[1].usable, d.runs[1].why);
+	assert_false(d.runs[1].usable);
+	assert_non_null(strstr(d.runs[1].why, "channel water3: no calibration, values in 'V', not "
+	    "a unit of temperature"));
+	report_data_free(&d);
+	thermometer[0] = "tp-c";
+	thermometer[1] = "C";
+	/* A thermometer with an at-rest zero taken off reads a difference. */
+	make_db("fresh", 20.0, 15.28, NULL, rs, 2, truth);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(db_channel_set_zero(db, truth[1].run_id, 3, 3.0, &e), 0);
+	db_close(db);
+	d = build_ok(0);
+	print_message("zeroed thermometer: usable %d '%s'\n", d.runs[1].usable, d.runs[1].why);
+	assert_false(d.runs[1].usable);
+	assert_non_null(strstr(d.runs[1].why, "channel water3: an at-rest zero is subtracted "
+	    "(zero_volts 3 V), so it reads a temperature difference, not the water's"));
+	report_data_free(&d);
+}
+
 /*
  * review S9: zero_u_a listed the zero record's channels once per zeroed
  * channel (nch listings of nch rows for every run).  Two drag channels are
@@ -1344,6 +1501,7 @@ main(void)
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
+		cmocka_unit_test(test_thermometer_units),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
