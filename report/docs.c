@@ -135,7 +135,7 @@ write_comparison_csv(const struct report_data *d, const char *dir, struct util_e
 	    "density_kgpm3,viscosity_m2ps,"
 	    "ship_speed_mps,ship_fn_vol,ship_r_over_w_test,ship_u_r_over_w,ship_r_over_w_pred,"
 	    "ship_trim_deg_pred,c_tm,c_fm,c_fs,delta_cf,c_ts,"
-	    "wetted_reference,wetted_area_m2,wetted_length_m\n");
+	    "wetted_reference,wetted_area_m2,wetted_length_m,ship_why\n");
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
 		double pr = r->pred_ok ? r->r_over_w_pred : NAN, pt = r->pred_ok ? r->trim_deg_pred : NAN;
@@ -175,6 +175,8 @@ write_comparison_csv(const struct report_data *d, const char *dir, struct util_e
 		csv_sep(f); fputs(r->wetted_ref, f);
 		csv_sep(f); csv_num(f, r->wetted_area_m2);
 		csv_sep(f); csv_num(f, r->wetted_length_m);
+		/* Why the ship_* columns are empty, as runs.csv's why says it of a run. */
+		csv_sep(f); util_csv_field(f, r->ship_ok ? "" : r->ship_why);
 		fputc('\n', f);
 	}
 	return close_out(f, path, err);
@@ -783,6 +785,27 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		row_end(o);
 	}
 	table_end(o);
+	/* A usable run missing above says why, as the runs left out do. */
+	n_out = 0;
+	for (i = 0; i < d->n_runs; i++)
+		n_out += d->runs[i].usable && !d->runs[i].ship_ok && d->runs[i].ship_why[0];
+	if (n_out) {
+		heading(o, 3, "Runs not extrapolated to full scale");
+		table_start(o, h_out, UTIL_ARRAY_LEN(h_out));
+		for (i = 0; i < d->n_runs; i++) {
+			const struct report_run *r = &d->runs[i];
+			if (!r->usable || r->ship_ok || !r->ship_why[0])
+				continue;
+			row_start(o);
+			td_num(o, "0f", r->seq);
+			td_num(o, "0f", (double)r->run_id);
+			td_text(o, r->status);
+			td_text(o, r->ship_why);
+			td_text(o, r->note);
+			row_end(o);
+		}
+		table_end(o);
+	}
 
 	heading(o, 2, "Repeat runs (ITTC repeat sets)");
 	table_start(o, h_grp, UTIL_ARRAY_LEN(h_grp));

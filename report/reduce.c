@@ -412,20 +412,46 @@ reduce_nondim_compute(const struct reduce_nondim_in *in, struct reduce_nondim *o
 }
 
 int
-reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out)
+reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out, char *why,
+    size_t why_len)
 {
 	struct reduce_nondim m;
 	struct reduce_ship s;
 	struct scaling_extrap_in xi;
 	struct scaling_extrap_out xo;
 	double g, ks;
+	char msg[200];
 
-	if (in == NULL || out == NULL || !(in->scale > 0) || !(in->ship_mass_kg > 0) ||
-	    !(in->ship_density_kgpm3 > 0) || !(in->ship_viscosity_m2ps > 0) ||
-	    !(in->model.wetted_area_m2 > 0) || !(in->model.speed_mps > 0))
+	if (in == NULL || out == NULL) {
+		set_why(why, why_len, "no input");
 		return -1;
-	if (reduce_nondim_compute(&in->model, &m) != 0)
+	}
+	/* Each input it cannot extrapolate from, named with its value. */
+	if (!(in->scale > 0) || !(in->ship_mass_kg > 0) || !(in->ship_density_kgpm3 > 0) ||
+	    !(in->ship_viscosity_m2ps > 0)) {
+		snprintf(msg, sizeof msg, "no full-scale condition (scale %g, ship mass %g kg, "
+		    "water %g kg/m^3, %g m^2/s)", in->scale, in->ship_mass_kg,
+		    in->ship_density_kgpm3, in->ship_viscosity_m2ps);
+		set_why(why, why_len, msg);
 		return -1;
+	}
+	if (!(in->model.wetted_area_m2 > 0)) {
+		snprintf(msg, sizeof msg, "no wetted area (%g m^2) to take C_TM on",
+		    in->model.wetted_area_m2);
+		set_why(why, why_len, msg);
+		return -1;
+	}
+	if (!(in->model.speed_mps > 0)) {
+		snprintf(msg, sizeof msg, "measured mean speed %.4g m/s is not positive: no "
+		    "Froude-scaled ship speed", in->model.speed_mps);
+		set_why(why, why_len, msg);
+		return -1;
+	}
+	if (reduce_nondim_compute(&in->model, &m) != 0) {
+		set_why(why, why_len, "no model-scale coefficients (mass, length, water or drag "
+		    "missing)");
+		return -1;
+	}
 	g = in->model.g_mps2 > 0 ? in->model.g_mps2 : STD_G_MPS2;
 	s.length_m = in->model.length_m * in->scale;
 	s.wetted_area_m2 = in->model.wetted_area_m2 * in->scale * in->scale;
@@ -433,8 +459,12 @@ reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out
 	s.re = s.speed_mps * s.length_m / in->ship_viscosity_m2ps;
 	ks = in->roughness_m > 0 ? in->roughness_m : 150e-6;
 	if (isnan(in->delta_cf)) {
-		if (friction_ittc78_dcf(s.length_m, s.re, ks, &s.delta_cf) < 0)
+		if (friction_ittc78_dcf(s.length_m, s.re, ks, &s.delta_cf) < 0) {
+			snprintf(msg, sizeof msg, "no ITTC-78 roughness allowance at ship Re %.4g, "
+			    "L %.4g m", s.re, s.length_m);
+			set_why(why, why_len, msg);
 			return -1;
+		}
 	} else
 		s.delta_cf = in->delta_cf;
 	/* The model's 2-D extrapolation (model/scaling.c): one formula for test and prediction. */
@@ -451,8 +481,17 @@ reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out
 	xi.line = FRICTION_ITTC57;
 	xi.dcf = s.delta_cf;
 	xi.ca = 0;
-	if (scaling_extrapolate_2d(&xi, &xo) < 0)
+	if (scaling_extrapolate_2d(&xi, &xo) < 0) {
+		/* friction_cf refuses Re below 1e3, where neither line means anything. */
+		if (!isfinite(s.delta_cf))
+			snprintf(msg, sizeof msg, "roughness allowance Delta C_F %g not finite",
+			    s.delta_cf);
+		else
+			snprintf(msg, sizeof msg, "no ITTC-57 friction at model Re %.4g (ship Re "
+			    "%.4g): the line is not defined below Re 1e3", m.re, s.re);
+		set_why(why, why_len, msg);
 		return -1;
+	}
 	s.speed_mps = xo.speed_ship_mps;
 	s.re = xo.re_ship;
 	s.c_tm = xo.ctm;
@@ -462,8 +501,10 @@ reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out
 	s.r_n = xo.r_ship_n;
 	s.r_over_w = s.r_n / (in->ship_mass_kg * g);
 	s.fn_vol = s.speed_mps / sqrt(g * cbrt(in->ship_mass_kg / in->ship_density_kgpm3));
-	if (!isfinite(s.r_over_w))
+	if (!isfinite(s.r_over_w)) {
+		set_why(why, why_len, "ship R/W not finite");
 		return -1;
+	}
 	*out = s;
 	return 0;
 }

@@ -132,7 +132,8 @@ double reduce_cf_ittc57(double re);
  * k_S = 150e-6 m) unless delta_cf is given (not NaN); computed by the model's
  * scaling_extrapolate_2d and friction_ittc78_dcf.  Ship speed, length,
  * area and mass from Froude scaling at lambda = scale; returns the ship's
- * R/W and the pieces.
+ * R/W and the pieces, or -1 with why (may be NULL) saying which input it
+ * could not extrapolate from (*out untouched).
  */
 struct reduce_ship_in {
 	struct reduce_nondim_in model;	/* as measured */
@@ -147,7 +148,8 @@ struct reduce_ship {
 	double c_tm, c_fm, c_fs, delta_cf, c_ts;
 	double r_n, r_over_w, fn_vol;
 };
-int reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out);
+int reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out, char *why,
+    size_t why_len);
 
 /* ---- repeat runs ---- */
 

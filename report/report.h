@@ -68,6 +68,7 @@ struct report_run {
 	double r_over_w_pred, trim_deg_pred;
 	/* Full scale: the run extrapolated (2-D) and the full-scale prediction. */
 	int ship_ok;
+	char ship_why[256];		/* ship_ok 0 after a try: why it was not extrapolated */
 	struct reduce_ship ship;
 	double ship_u_r_over_w;
 	int ship_pred_status;

@@ -772,8 +772,11 @@ compare_run(struct ctx *c, struct report_run *r)
 	in.density_kgpm3 = r->density_kgpm3;
 	in.viscosity_m2ps = r->viscosity_m2ps;
 	in.g_mps2 = c->mi.g_mps2;
-	if (reduce_nondim_compute(&in, &r->nd) != 0)
+	if (reduce_nondim_compute(&in, &r->nd) != 0) {
+		snprintf(r->ship_why, sizeof r->ship_why, "no model-scale coefficients to "
+		    "extrapolate (mass, length, water or drag missing)");
 		return;
+	}
 	/*
 	 * Fn_L is the length Froude number on the static waterline length
 	 * whatever surface Re and C_F use (README report): on lambda b it
@@ -810,8 +813,8 @@ compare_run(struct ctx *c, struct report_run *r)
 	 * not two different allowances.
 	 */
 	si.delta_cf = c->fi.dcf;
-	if (!(r->speed_mps > 0) || reduce_ship_extrapolate(&si, &r->ship) != 0)
-		return;
+	if (reduce_ship_extrapolate(&si, &r->ship, r->ship_why, sizeof r->ship_why) != 0)
+		return;	/* ship_why goes into the report and comparison.csv */
 	r->ship_ok = 1;
 	/*
 	 * u(R/W_S): C_TM = R / (q_m S_m) carries u(C_TM) = u(R) / (q_m S_m),

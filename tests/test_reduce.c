@@ -300,6 +300,7 @@ test_ship(void **state)
 {
 	struct reduce_ship_in in;
 	struct reduce_ship s;
+	char why[256];
 	double cf_s, dcf, re_s, ct_m;
 
 	memset(&in, 0, sizeof in);
@@ -317,7 +318,7 @@ test_ship(void **state)
 	in.ship_density_kgpm3 = 999.1026;
 	in.ship_viscosity_m2ps = 1.1386e-6;
 	in.delta_cf = 0;
-	assert_int_equal(reduce_ship_extrapolate(&in, &s), 0);
+	assert_int_equal(reduce_ship_extrapolate(&in, &s, NULL, 0), 0);
 	assert_true(fabs(s.c_ts - s.c_tm) < 1e-15);
 	assert_true(fabs(s.r_over_w - 2.0 / (1.805 * 9.81)) < 1e-12);
 	/* The seed's scale, sea water ship (1025.9, 1.1892e-6 at 15 C), ITTC-78 Delta C_F. */
@@ -326,7 +327,7 @@ test_ship(void **state)
 	in.ship_density_kgpm3 = 1025.9;
 	in.ship_viscosity_m2ps = 1.1892e-6;
 	in.delta_cf = NAN;
-	assert_int_equal(reduce_ship_extrapolate(&in, &s), 0);
+	assert_int_equal(reduce_ship_extrapolate(&in, &s, NULL, 0), 0);
 	/* Independent: V_s = 2.19*sqrt(15.28), L_s = 11.0016, Re_s, C_F, Delta C_F. */
 	re_s = 2.19 * sqrt(15.28) * 0.72 * 15.28 / 1.1892e-6;
 	cf_s = 0.075 / pow(log10(re_s) - 2, 2);
@@ -336,8 +337,19 @@ test_ship(void **state)
 	assert_true(fabs(s.c_ts - (ct_m - reduce_cf_ittc57(2.19 * 0.72 / 1.1386e-6) + cf_s + dcf)) < 1e-12);
 	/* Friction scale effect: the ship's R/W is lower than the model's. */
 	assert_true(s.r_over_w < 2.0 / (1.805 * 9.81));
+	/* Each refusal says why: 1 mm/s on 0.72 m is Re 632, below the ITTC-57
+	 * line's 1e3 (friction_cf); a run backwards has no ship speed. */
+	in.model.speed_mps = 0.001;
+	assert_int_equal(reduce_ship_extrapolate(&in, &s, why, sizeof why), -1);
+	print_message("%s\n", why);
+	assert_non_null(strstr(why, "no ITTC-57 friction at model Re 632.4"));
+	in.model.speed_mps = -2.19;
+	assert_int_equal(reduce_ship_extrapolate(&in, &s, why, sizeof why), -1);
+	assert_non_null(strstr(why, "measured mean speed -2.19 m/s is not positive"));
+	in.model.speed_mps = 2.19;
 	in.scale = 0;
-	assert_int_equal(reduce_ship_extrapolate(&in, &s), -1);
+	assert_int_equal(reduce_ship_extrapolate(&in, &s, why, sizeof why), -1);
+	assert_non_null(strstr(why, "no full-scale condition (scale 0,"));
 }
 
 static void

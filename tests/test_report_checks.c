@@ -1221,7 +1221,8 @@ test_single_group_and_water_label(void **state)
 	/*
 	 * The columns added since the first release are last in both CSV files
 	 * and the values sit under their names: the row's last three fields
-	 * are the surface of that run (no note here has a comma).
+	 * are the surface of that run (no note here has a comma), followed in
+	 * comparison.csv by an empty ship_why (every run extrapolated).
 	 */
 	{
 		static const char *const csvs[] = { "runs.csv", "comparison.csv" };
@@ -1235,12 +1236,13 @@ test_single_group_and_water_label(void **state)
 			assert_non_null(strstr(line, k == 0 ? ",repeat_group,note,wetted_reference,"
 			    "wetted_area_m2,wetted_length_m" : ",delta_cf,c_ts,wetted_reference,"
 			    "wetted_area_m2,wetted_length_m"));
-			assert_string_equal(line + strlen(line) - strlen(",wetted_length_m"),
-			    ",wetted_length_m");
+			assert_string_equal(line + strlen(line) - strlen(k == 0 ? ",wetted_length_m" :
+			    ",wetted_length_m,ship_why"), k == 0 ? ",wetted_length_m" :
+			    ",wetted_length_m,ship_why");
 			for (i = 0; (line = strtok_r(NULL, "\n", &save)) != NULL; i++) {
 				const struct report_run *r = &d.runs[i];
-				snprintf(want, sizeof want, ",%s,%.9g,%.9g", r->wetted_ref,
-				    r->wetted_area_m2, r->wetted_length_m);
+				snprintf(want, sizeof want, ",%s,%.9g,%.9g%s", r->wetted_ref,
+				    r->wetted_area_m2, r->wetted_length_m, k == 0 ? "" : ",");
 				assert_true(strlen(line) >= strlen(want));
 				assert_string_equal(line + strlen(line) - strlen(want), want);
 			}
@@ -1392,6 +1394,63 @@ test_thermometer_units(void **state)
 }
 
 /*
+ * A run reduced at model scale whose 2-D extrapolation is refused says
+ * why, in report.md beside the runs left out and in comparison.csv's
+ * ship_why: the speed channel is wired backwards (the carriage runs at
+ * -2.1 m/s) and the operator set the window (detection finds no forward
+ * motion), so the run has R/W but no Froude-scaled ship speed.  The run
+ * beside it is extrapolated and its ship_why is empty.  The old code left
+ * the run out of the full-scale table with no word.
+ */
+static void
+test_ship_why(void **state)
+{
+	static const struct run_spec rs[] = {
+		PLAIN(2.1), { 2.1, 3, { { "speed", "m/s", -1.0, 1.0, 0 }, CH_DRAG, CH_TRIM }, NAN, 0 },
+	};
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	struct db *db;
+	char dir[300], *md, *csv, *p;
+	const char *want = "measured mean speed -2.1 m/s is not positive: no Froude-scaled "
+	    "ship speed";
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(db_window_set_operator(db, truth[1].run_id, 3.0, 5.0, &e), 0);
+	db_close(db);
+	d = build_ok(0);
+	print_message("run 2: usable %d V %.4f ship_ok %d\n", d.runs[1].usable, d.runs[1].speed_mps,
+	    d.runs[1].ship_ok);
+	assert_true(d.runs[0].usable && d.runs[0].ship_ok);
+	assert_true(d.runs[1].usable && !d.runs[1].ship_ok);
+	assert_true(fabs(d.runs[1].speed_mps + 2.1) < 0.01);
+	snprintf(dir, sizeof dir, "%s.ship", dbpath);
+	assert_int_equal(mkdir(dir, 0700), 0);
+	md = docs_file(&d, dir, "report.md");
+	p = strstr(md, "### Runs not extrapolated to full scale");
+	assert_non_null(p);
+	assert_non_null(strstr(p, want));
+	assert_true(strstr(p, "## Repeat runs") > strstr(p, want));
+	free(md);
+	csv = docs_file(&d, dir, "comparison.csv");
+	assert_non_null(p = strchr(csv, '\n'));
+	*p = '\0';
+	assert_string_equal(p - strlen(",wetted_length_m,ship_why"), ",wetted_length_m,ship_why");
+	p = strchr(p + 1, '\n');
+	assert_non_null(p);
+	assert_true(p[-1] == ',');	/* run 1: extrapolated, nothing to say */
+	assert_non_null(p = strstr(p + 1, want));
+	assert_true(p[strlen(want)] == '\n' || p[strlen(want)] == '"');
+	free(csv);
+	rm_tree(dir);
+	report_data_free(&d);
+}
+
+/*
  * review S9: zero_u_a listed the zero record's channels once per zeroed
  * channel (nch listings of nch rows for every run).  Two drag channels are
  * zeroed by the record here, in each of two runs: the zero record's channel
@@ -1502,6 +1561,7 @@ main(void)
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
 		cmocka_unit_test(test_thermometer_units),
+		cmocka_unit_test(test_ship_why),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
