@@ -106,8 +106,8 @@ struct chan_data {
 	 * back by it, so channel_stats stays in the unit of its channel row).
 	 */
 	char unit[64];
-	double factor;
-	/* 0 when a result quantity (speed, drag, trim) is in a unit it cannot take. */
+	double factor, origin;		/* value = (calibrated - origin) * factor */
+	/* 0 when a result quantity (speed, drag, trim, temperature) is in a unit it cannot take. */
 	int unit_ok;
 	char unit_why[192];
 	/* u_A of the at-rest zero subtracted from every value, in unit (0: no zero record). */
@@ -150,46 +150,62 @@ note_calib(struct report_data *d, struct db *db, const char *id, const char *dat
 }
 
 /*
- * The units a result quantity may be recorded in, with the exact factor to
- * the SI unit used inside (trim: degrees, the unit of every edge).  kgf by
- * standard gravity g_n = 9.80665 m/s^2 (CGPM 1901); lbf = 0.45359237 kg g_n
- * = 4.4482216152605 N; kn = 1852 m / 3600 s (NIST SP 811, B.8).
+ * The units a result quantity may be recorded in, with the exact
+ * conversion to the unit used inside, si = (value - origin) * factor
+ * (trim: degrees, the unit of every edge; water temperature: degrees
+ * Celsius, the ITTC tables' argument).  kgf by standard gravity
+ * g_n = 9.80665 m/s^2 (CGPM 1901); lbf = 0.45359237 kg g_n
+ * = 4.4482216152605 N; kn = 1852 m / 3600 s; t/C = T/K - 273.15 and
+ * t/C = (t/F - 32) 5/9 (NIST SP 811, B.8 and 4.2.1.1).  origin, the
+ * unit's reading at 0 inside, is 0 but for K and F.
  */
 static const struct unit_conv {
 	const char *quantity, *unit, *si;
-	double factor;
+	double factor, origin;
 } unit_convs[] = {
-	{ "drag", "N", "N", 1.0 },
-	{ "drag", "kgf", "N", 9.80665 },
-	{ "drag", "lbf", "N", 4.4482216152605 },
-	{ "speed", "m/s", "m/s", 1.0 },
-	{ "speed", "km/h", "m/s", 1.0 / 3.6 },
-	{ "speed", "kn", "m/s", 1852.0 / 3600.0 },
-	{ "speed", "cm/s", "m/s", 0.01 },
-	{ "speed", "mm/s", "m/s", 0.001 },
-	{ "trim", "deg", "deg", 1.0 },
-	{ "trim", "rad", "deg", DEG_PER_RAD },
+	{ "drag", "N", "N", 1.0, 0.0 },
+	{ "drag", "kgf", "N", 9.80665, 0.0 },
+	{ "drag", "lbf", "N", 4.4482216152605, 0.0 },
+	{ "speed", "m/s", "m/s", 1.0, 0.0 },
+	{ "speed", "km/h", "m/s", 1.0 / 3.6, 0.0 },
+	{ "speed", "kn", "m/s", 1852.0 / 3600.0, 0.0 },
+	{ "speed", "cm/s", "m/s", 0.01, 0.0 },
+	{ "speed", "mm/s", "m/s", 0.001, 0.0 },
+	{ "trim", "deg", "deg", 1.0, 0.0 },
+	{ "trim", "rad", "deg", DEG_PER_RAD, 0.0 },
+	{ "temperature", "C", "C", 1.0, 0.0 },
+	{ "temperature", "degC", "C", 1.0, 0.0 },
+	{ "temperature", "deg C", "C", 1.0, 0.0 },
+	{ "temperature", "\xc2\xb0" "C", "C", 1.0, 0.0 },
+	{ "temperature", "K", "C", 1.0, 273.15 },
+	{ "temperature", "degF", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "deg F", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "F", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "\xc2\xb0" "F", "C", 5.0 / 9.0, 32.0 },
 };
 
 /*
- * Factor and label for a channel of quantity q whose values come in unit.
- * Quantities other than speed, drag and trim keep their unit (factor 1,
- * returns 0); a result quantity in an unknown unit returns -1 with why.
+ * Conversion and label for a channel of quantity q whose values come in
+ * unit.  Quantities other than speed, drag, trim and temperature keep
+ * their unit (factor 1, origin 0, returns 0); one of those in an unknown
+ * unit returns -1 with why.
  */
 static int
-unit_resolve(const char *q, const char *unit, double *factor, char *label, size_t label_len,
-    char *why, size_t why_len)
+unit_resolve(const char *q, const char *unit, double *factor, double *origin, char *label,
+    size_t label_len, char *why, size_t why_len)
 {
 	static const char *const wanted[] = { "N, kgf or lbf", "m/s, km/h, kn, cm/s or mm/s",
-		"deg or rad" };
-	static const char *const qs[] = { "drag", "speed", "trim" };
+		"deg or rad", "C, degC, K, degF or F" };
+	static const char *const qs[] = { "drag", "speed", "trim", "temperature" };
 	size_t i;
 
 	*factor = 1.0;
+	*origin = 0.0;
 	snprintf(label, label_len, "%s", unit);
 	for (i = 0; i < UTIL_ARRAY_LEN(unit_convs); i++)
 		if (strcmp(unit_convs[i].quantity, q) == 0 && strcmp(unit_convs[i].unit, unit) == 0) {
 			*factor = unit_convs[i].factor;
+			*origin = unit_convs[i].origin;
 			snprintf(label, label_len, "%s", unit_convs[i].si);
 			return 0;
 		}
@@ -209,34 +225,45 @@ unit_resolve(const char *q, const char *unit, double *factor, char *label, size_
  * record's counts are stored: u_A(V_0) = s / sqrt(N_eff) over them, the
  * same N_eff rule as the window's.  *u (in the calibration's unit) is 0 when
  * the run has no zero record or the record has no channel of this name (a
- * zero given by hand carries no samples).
+ * zero given by hand carries no samples).  z holds the zero record's
+ * channel list, read at the first zeroed channel of the run and kept for
+ * the others (the caller frees z->ch).
  */
+struct zero_chans {
+	int64_t run_id;			/* the run's zero record, <= 0: none */
+	int listed;
+	struct db_channel *ch;
+	size_t n;
+};
+
 static int
-zero_u_a(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
+zero_u_a(struct db *db, const struct db_channel *meta, struct zero_chans *z,
     const struct calib_chain *chain, const struct reduce_stats_opts *so, double *u, char *why,
     size_t why_len)
 {
-	struct db_channel *zc = NULL;
 	struct util_err e;
 	struct reduce_stats st;
 	uint32_t *counts = NULL;
 	double *volts = NULL, h, slope;
-	int64_t first = 0;
-	size_t nz = 0, n = 0, i;
+	int64_t first = 0, zero_run_id = z->run_id;
+	size_t n = 0, i;
 	int rc = -1, idx = -1;
 
 	util_err_clear(&e);
 	*u = 0;
 	if (!chain->has_zero || zero_run_id <= 0)
 		return 0;
-	if (db_channel_list(db, zero_run_id, &zc, &nz, &e) != 0) {
-		snprintf(why, why_len, "channel %s: zero record %lld: %s", meta->name,
-		    (long long)zero_run_id, e.msg);
-		goto out;
+	if (!z->listed) {
+		if (db_channel_list(db, zero_run_id, &z->ch, &z->n, &e) != 0) {
+			snprintf(why, why_len, "channel %s: zero record %lld: %s", meta->name,
+			    (long long)zero_run_id, e.msg);
+			goto out;
+		}
+		z->listed = 1;
 	}
-	for (i = 0; i < nz && idx < 0; i++)
-		if (strcmp(zc[i].name, meta->name) == 0)
-			idx = zc[i].idx;
+	for (i = 0; i < z->n && idx < 0; i++)
+		if (strcmp(z->ch[i].name, meta->name) == 0)
+			idx = z->ch[i].idx;
 	if (idx < 0) {
 		rc = 0;
 		goto out;
@@ -272,7 +299,6 @@ zero_u_a(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
 		snprintf(why, why_len, "channel %s: zero record %lld: u not finite", meta->name,
 		    (long long)zero_run_id);
 out:
-	free(zc);
 	free(counts);
 	free(volts);
 	return rc;
@@ -283,7 +309,7 @@ out:
  * unusable, the session goes on); the database error text is kept.
  */
 static int
-chan_load(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
+chan_load(struct db *db, const struct db_channel *meta, struct zero_chans *zero,
     const struct reduce_stats_opts *so, struct chan_data *cd, char *why, size_t why_len)
 {
 	struct util_err e;
@@ -297,6 +323,7 @@ chan_load(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
 	util_err_clear(&e);
 	memset(cd, 0, sizeof *cd);
 	cd->factor = 1.0;
+	cd->origin = 0.0;
 	cd->meta = *meta;
 	/* The chain exactly as every reader of stored values builds it (db_calib.h). */
 	if (db_calib_chain(db, meta, &chain, &cal, &e) != 0) {
@@ -318,16 +345,23 @@ chan_load(struct db *db, const struct db_channel *meta, int64_t zero_run_id,
 	}
 	/*
 	 * Values leave the chain in the calibration's unit, or in volts without
-	 * one (whatever the channel row says); speed, drag and trim are brought
-	 * to m/s, N and degrees here, or the channel is marked as unusable for
-	 * a result.
+	 * one (whatever the channel row says); speed, drag, trim and water
+	 * temperature are brought to m/s, N, degrees and degrees Celsius here,
+	 * or the channel is marked as unusable for a result.
 	 */
 	cd->unit_ok = unit_resolve(meta->quantity, cal != NULL ? calib_unit(cal) :
-	    (quantity_is(meta, "temperature") ? meta->unit : "V"), &cd->factor, cd->unit,
-	    sizeof cd->unit, cd->unit_why, sizeof cd->unit_why) == 0;
+	    (quantity_is(meta, "temperature") ? meta->unit : "V"), &cd->factor, &cd->origin,
+	    cd->unit, sizeof cd->unit, cd->unit_why, sizeof cd->unit_why) == 0;
+	/* value(raw) - value(zero) is a temperature difference, not the water's. */
+	if (cd->unit_ok && quantity_is(meta, "temperature") && chain.has_zero) {
+		cd->unit_ok = 0;
+		snprintf(cd->unit_why, sizeof cd->unit_why, "an at-rest zero is subtracted "
+		    "(zero_volts %.6g V), so it reads a temperature difference, not the water's",
+		    chain.zero_volts);
+	}
 	for (i = 0; i < cd->n; i++)
-		cd->v[i] = calib_chain_value(&chain, (double)counts[i]) * cd->factor;
-	if (zero_u_a(db, meta, zero_run_id, &chain, so, &cd->u_zero, why, why_len) != 0)
+		cd->v[i] = (calib_chain_value(&chain, (double)counts[i]) - cd->origin) * cd->factor;
+	if (zero_u_a(db, meta, zero, &chain, so, &cd->u_zero, why, why_len) != 0)
 		goto out;
 	cd->u_zero *= cd->factor;
 	cd->counts = counts;
@@ -409,13 +443,6 @@ struct ctx {
 	size_t n_alloc;			/* entries of the arrays above */
 };
 
-static int
-temperature_in_c(const struct chan_data *tp)
-{
-	return tp != NULL && (strcmp(tp->unit, "C") == 0 || strcmp(tp->unit, "degC") == 0 ||
-	    strcmp(tp->unit, "\xc2\xb0" "C") == 0);
-}
-
 /*
  * 1 with why filled when a channel the result is made of holds a count at 0
  * or maxdata inside the window [i1, i2): the converter saturated there, so
@@ -426,7 +453,7 @@ static int
 window_clipped(const struct chan_data *sp, const struct chan_data *dr, const struct chan_data *tr,
     const struct chan_data *tp, size_t i1, size_t i2, char *why, size_t why_len)
 {
-	const struct chan_data *used[4] = { sp, dr, tr, temperature_in_c(tp) ? tp : NULL };
+	const struct chan_data *used[4] = { sp, dr, tr, tp };
 	size_t k, i, len = 0;
 	int any = 0;
 
@@ -501,6 +528,7 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 	struct db_channel *chs = NULL;
 	struct chan_data *cd = NULL;
 	struct chan_data *sp = NULL, *dr = NULL, *tr = NULL, *tp = NULL;
+	struct zero_chans zero = { run->zero_run_id, 0, NULL, 0 };
 	struct db_window w;
 	struct reduce_window rw;
 	struct util_err e;
@@ -533,7 +561,7 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 		goto out;
 	}
 	for (i = 0; i < nch; i++) {
-		if (chan_load(c->db, &chs[i], run->zero_run_id, &c->o->stats, &cd[i], r->why,
+		if (chan_load(c->db, &chs[i], &zero, &c->o->stats, &cd[i], r->why,
 		    sizeof r->why) != 0) {
 			note_calib(c->d, c->db, chs[i].calib_id, NULL);
 			goto out;
@@ -553,8 +581,9 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 		goto out;
 	}
 	{
-		const struct chan_data *used[3] = { sp, dr, tr };
-		for (i = 0; i < 3; i++)
+		/* A thermometer the run cannot read is not replaced by the session's water. */
+		const struct chan_data *used[4] = { sp, dr, tr, tp };
+		for (i = 0; i < 4; i++)
 			if (used[i] != NULL && !used[i]->unit_ok) {
 				snprintf(r->why, sizeof r->why, "channel %s: %s%s", used[i]->meta.name,
 				    used[i]->meta.calib_id[0] ? "" : "no calibration, ", used[i]->unit_why);
@@ -643,10 +672,11 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 		s->run_id = run->id;
 		s->channel_idx = chs[i].idx;
 		/* Stored in the unit of the channel's row (its calibration's), as a
-		 * join of channel_stats with channels reads them; steadiness and
-		 * N_eff have no unit. */
+		 * join of channel_stats with channels reads them (the mean back
+		 * through the origin of K or F, spreads by the factor alone);
+		 * steadiness and N_eff have no unit. */
 		s->n = (int64_t)rc->st.n;
-		s->mean = rc->st.mean / cd[i].factor;
+		s->mean = rc->st.mean / cd[i].factor + cd[i].origin;
 		s->sd = rc->st.sd / cd[i].factor;
 		s->steadiness = rc->st.steadiness;
 		s->n_eff = rc->st.n_eff;
@@ -661,8 +691,8 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 	r->u_drag_n = r->chan[dr - cd].st.u;
 	r->trim_deg = tr ? r->chan[tr - cd].st.mean : NAN;
 	r->u_trim_deg = tr ? r->chan[tr - cd].st.u : NAN;
-	/* A temperature channel counts only in degrees Celsius (not raw volts). */
-	if (temperature_in_c(tp)) {
+	/* The run's own thermometer, in degrees Celsius by now (unit_resolve). */
+	if (tp != NULL) {
 		struct water_props wp;
 		double t = r->chan[tp - cd].st.mean;
 		/* Outside the ITTC table there is no water to use under this label:
@@ -682,6 +712,7 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 	r->why[0] = '\0';
 out:
 	free(chs);
+	free(zero.ch);
 	chans_free(cd, nch);
 }
 
@@ -741,8 +772,11 @@ compare_run(struct ctx *c, struct report_run *r)
 	in.density_kgpm3 = r->density_kgpm3;
 	in.viscosity_m2ps = r->viscosity_m2ps;
 	in.g_mps2 = c->mi.g_mps2;
-	if (reduce_nondim_compute(&in, &r->nd) != 0)
+	if (reduce_nondim_compute(&in, &r->nd) != 0) {
+		snprintf(r->ship_why, sizeof r->ship_why, "no model-scale coefficients to "
+		    "extrapolate (mass, length, water or drag missing)");
 		return;
+	}
 	/*
 	 * Fn_L is the length Froude number on the static waterline length
 	 * whatever surface Re and C_F use (README report): on lambda b it
@@ -779,8 +813,8 @@ compare_run(struct ctx *c, struct report_run *r)
 	 * not two different allowances.
 	 */
 	si.delta_cf = c->fi.dcf;
-	if (!(r->speed_mps > 0) || reduce_ship_extrapolate(&si, &r->ship) != 0)
-		return;
+	if (reduce_ship_extrapolate(&si, &r->ship, r->ship_why, sizeof r->ship_why) != 0)
+		return;	/* ship_why goes into the report and comparison.csv */
 	r->ship_ok = 1;
 	/*
 	 * u(R/W_S): C_TM = R / (q_m S_m) carries u(C_TM) = u(R) / (q_m S_m),
