@@ -337,8 +337,8 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 
 /*
  * Whole-record checks once every line is read.  A missing key names the
- * line of its section's header (0 if the section is missing too); a value
- * that contradicts another names the line of its own key.
+ * line of its section's header (0 if the section is missing or empty
+ * too); a value that contradicts another names the line of its own key.
  */
 static int
 rec_check(struct calib *c, const char *text, const char *label, struct util_err *err)

@@ -2,9 +2,11 @@
  * util.c - shared helpers (see util.h).
  *
  * The INI front end exists because inih reports only the line of the first
- * error and calls the handler without a line number: the wrapper records
- * the handler's first message and pairs it with the line inih returns, so
- * every config, vehicle and calibration error reads "file:line: key: why".
+ * error and calls the handler without a line number: the wrapper hands
+ * inih the text a line at a time, so it knows the line of each call,
+ * records the handler's first refusal with it and tells that from inih's
+ * own syntax errors, so every config, vehicle and calibration error reads
+ * "file:line: key: why".
  */
 #include "common/util.h"
 
@@ -333,12 +335,71 @@ util_utc_iso(double t_s, char *buf, size_t len)
 	return buf;
 }
 
+/*
+ * inih reads the text through ini_read_line, one whole line at a time, so
+ * the line it is parsing is always rd.line: the handler is placed by it,
+ * and a positive return from inih is a syntax error exactly when no
+ * refusal of the handler was recorded at that line.  (inih's own string
+ * reader hands over a line longer than its buffer in pieces, each counted
+ * as a line: every later line number was one too high and the rest of the
+ * line was parsed as a line of its own.)  A line too long for inih's
+ * buffer is its last: inih parses what fits, so a refusal of that part by
+ * the handler comes first (a note's own length limit names the key), and
+ * the line's length is the error otherwise.
+ */
+struct ini_line_reader {
+	const char *next;	/* the text not yet handed to inih */
+	int line;		/* the line inih is parsing, 1-based */
+	int header_line;	/* the last line read that opens with '[' */
+	int long_line;		/* a line too long for inih's buffer, 0 none */
+	int max_chars;		/* the characters a line may have, inih's buffer less its NUL */
+};
+
+static char *
+ini_read_line(char *str, int num, void *stream)
+{
+	struct ini_line_reader *rd = stream;
+	const char *p = rd->next, *q;
+	size_t n;
+
+	if (*p == '\0' || rd->long_line)
+		return NULL;
+	n = strcspn(p, "\n");
+	rd->next = p[n] == '\n' ? p + n + 1 : p + n;
+	rd->line++;
+	if (n > 0 && p[n - 1] == '\r')
+		n--;
+	rd->max_chars = num > 1 ? num - 1 : 0;
+	if (n > (size_t)rd->max_chars) {
+		rd->long_line = rd->line;
+		n = (size_t)rd->max_chars;
+	}
+	if (num < 1)
+		return NULL;
+	memcpy(str, p, n);
+	str[n] = '\0';
+	/*
+	 * Every section header inih accepts opens with '[' (after blanks and
+	 * line 1's UTF-8 BOM), and the section it names changes at no other
+	 * line, so the last such line is the header of a section newly named.
+	 */
+	q = str;
+	if (rd->line == 1 && strncmp(q, "\xef\xbb\xbf", 3) == 0)
+		q += 3;
+	while (isspace((unsigned char)*q))
+		q++;
+	if (*q == '[')
+		rd->header_line = rd->line;
+	return str;
+}
+
 struct ini_shim {
+	struct ini_line_reader rd;
 	util_ini_fn fn;
 	void *user;
-	struct util_err first;
-	int failed;
 	const char *label;
+	struct util_err first;	/* the handler's first refusal */
+	int first_line;		/* its line, 0 none */
 };
 
 static int
@@ -350,76 +411,43 @@ ini_shim_handler(void *u, const char *section, const char *name, const char *val
 	util_err_clear(&e);
 	if (s->fn(s->user, section, name, value, &e) == 0)
 		return 1;
-	if (!s->failed) {
+	if (s->first_line == 0) {
 		s->first = e;
-		s->failed = 1;
+		s->first_line = s->rd.line;
 	}
 	return 0;
 }
 
-/*
- * Whether line (1-based) of INI text is one inih refuses by itself: not
- * blank or a comment, and a [section without its ']' or a line with no
- * '=' or ':'.  An indented line may continue the value above (inih's
- * multi-line values), so it is never called one.
- */
-static int
-ini_line_is_bad(const char *text, int line)
+int
+util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
+    void *user, struct util_err *err)
 {
-	const char *p = text, *e;
-	int n;
+	struct ini_shim s = { { text, 0, 0, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0 };
+	int rc;
 
-	for (n = 1; n < line && p != NULL; n++)
-		if ((p = strchr(p, '\n')) != NULL)
-			p++;
-	if (p == NULL)
+	rc = ini_parse_stream(ini_read_line, &s.rd, ini_shim_handler, &s);
+	if (rc == 0 && s.first_line == 0 && s.rd.long_line == 0)
 		return 0;
-	if (line == 1 && strncmp(p, "\xef\xbb\xbf", 3) == 0)
-		p += 3;
-	if (*p == ' ' || *p == '\t')
-		return 0;
-	e = strchr(p, '\n');
-	if (e == NULL)
-		e = p + strlen(p);
-	while (e > p && isspace((unsigned char)e[-1]))
-		e--;
-	if (p == e || *p == ';' || *p == '#')
-		return 0;
-	if (*p == '[')
-		return memchr(p, ']', (size_t)(e - p)) == NULL;
-	return memchr(p, '=', (size_t)(e - p)) == NULL && memchr(p, ':', (size_t)(e - p)) == NULL;
-}
-
-/*
- * inih returns the line of the first error, the handler's or a syntax
- * error; the handler's message goes with it only when that line is not a
- * syntax error (else a refused key further down was reported at the line
- * of the syntax error above it, naming a key that line does not hold).
- */
-static int
-ini_finish(struct ini_shim *s, const char *text, int rc, struct util_err *err)
-{
-	if (rc == 0 && !s->failed)
-		return 0;
-	if (rc == -1)
-		return util_err_set(err, s->label, 0, NULL, "cannot open: %s", strerror(errno));
 	if (rc == -2)
-		return util_err_set(err, s->label, 0, NULL, "out of memory");
-	if (s->failed && !(rc > 0 && ini_line_is_bad(text, rc))) {
-		/* inih stops at nothing: rc is the line of the first error. */
-		util_err_set(err, s->label, rc > 0 ? rc : s->first.line,
-		    s->first.field, "%s", s->first.msg);
-		return -1;
-	}
-	return util_err_set(err, s->label, rc, NULL,
-	    "syntax error (expected [section] or key = value, at most %d characters a line)",
-	    INI_MAX_LINE - 1);
+		return util_err_set(err, label, 0, NULL, "out of memory");
+	/* inih goes on after an error and returns the line of the first. */
+	if (rc > 0 && rc == s.first_line)
+		return util_err_set(err, label, rc, s.first.field, "%s", s.first.msg);
+	if (rc > 0)
+		return util_err_set(err, label, rc, NULL,
+		    "syntax error (expected [section] or key = value, at most %d characters a line)",
+		    s.rd.max_chars);
+	if (s.rd.long_line > 0)
+		return util_err_set(err, label, s.rd.long_line, NULL,
+		    "syntax error (line longer than %d characters)", s.rd.max_chars);
+	if (s.first_line > 0)
+		return util_err_set(err, label, s.first_line, s.first.field, "%s", s.first.msg);
+	return util_err_set(err, label, 0, NULL, "inih failed (%d)", rc);
 }
 
 int
 util_ini_parse_file(const char *path, util_ini_fn fn, void *user, struct util_err *err)
 {
-	struct ini_shim s = { fn, user, { "", 0, "", "" }, 0, path };
 	char *text;
 	int rc;
 
@@ -429,56 +457,43 @@ util_ini_parse_file(const char *path, util_ini_fn fn, void *user, struct util_er
 	 */
 	if ((text = util_read_file(path, NULL, err)) == NULL)
 		return -1;
-	rc = ini_parse_string(text, ini_shim_handler, &s);
-	rc = ini_finish(&s, text, rc, err);
+	rc = util_ini_parse_string(text, path, fn, user, err);
 	free(text);
 	return rc;
 }
 
-int
-util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
-    void *user, struct util_err *err)
-{
-	struct ini_shim s = { fn, user, { "", 0, "", "" }, 0, label };
-	int rc;
+struct ini_find {
+	struct ini_line_reader rd;
+	const char *section, *key;
+	char prev[256];		/* the section of the handler's last call */
+	int called;
+	int line;		/* what was found, 0 nothing yet */
+};
 
-	rc = ini_parse_string(text, ini_shim_handler, &s);
-	return ini_finish(&s, text, rc, err);
+static int
+ini_find_handler(void *u, const char *section, const char *name, const char *value)
+{
+	struct ini_find *f = u;
+	int fresh = !f->called || strcmp(section, f->prev) != 0;
+
+	if (fresh)
+		snprintf(f->prev, sizeof f->prev, "%s", section);
+	f->called = 1;
+	if (f->line == 0 && strcmp(section, f->section) == 0) {
+		if (f->key == NULL && fresh)
+			f->line = f->rd.header_line;
+		else if (f->key != NULL && strcmp(name, f->key) == 0)
+			f->line = f->rd.line;
+	}
+	return 1;
 }
 
 int
 util_ini_line(const char *text, const char *section, const char *key)
 {
-	const char *p = text;
-	size_t sl = strlen(section), kl = key ? strlen(key) : 0;
-	int line = 1, in = 0;
+	struct ini_find f = { { text, 0, 0, 0, 0 }, section, key, "", 0, 0 };
 
-	while (*p) {
-		const char *q = p;
-
-		while (*q == ' ' || *q == '\t')
-			q++;
-		if (*q == '[') {
-			q++;
-			while (*q == ' ' || *q == '\t')
-				q++;
-			in = strncmp(q, section, sl) == 0 &&
-			    (q[sl] == ']' || q[sl] == ' ' || q[sl] == '\t');
-			if (in && key == NULL)
-				return line;
-		} else if (in && key != NULL && strncmp(q, key, kl) == 0) {
-			q += kl;
-			while (*q == ' ' || *q == '\t')
-				q++;
-			if (*q == '=' || *q == ':')
-				return line;
-		}
-		while (*p && *p != '\n')
-			p++;
-		if (*p == '\n') {
-			p++;
-			line++;
-		}
-	}
-	return 0;
+	/* inih's own reading of the text, through the same reader as the parse */
+	ini_parse_stream(ini_read_line, &f.rd, ini_find_handler, &f);
+	return f.line;
 }

@@ -73,8 +73,9 @@ double util_mono_s(void);
 
 /*
  * INI front end over inih.  The handler returns 0 to accept a key or -1
- * after filling err (msg and field; the line is filled in here from inih).
- * Returns 0, or -1 with err describing the first problem.
+ * after filling err (msg and field; the line is filled in here).  Returns
+ * 0, or -1 with err describing the first problem: a refusal, a syntax
+ * error, or a line longer than inih's buffer (the parse stops there).
  */
 typedef int (*util_ini_fn)(void *user, const char *section, const char *key,
     const char *value, struct util_err *err);
@@ -84,10 +85,10 @@ int util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
     void *user, struct util_err *err);
 
 /*
- * Line (1-based) in INI text of "key =" inside [section], or with key NULL
- * of the [section] header itself (its first word: "channel drag" matches
- * section "channel drag"); 0 when absent.  For whole-file checks made
- * after the parse, which inih can no longer place.
+ * Line (1-based) in INI text of key inside [section] as inih reads them
+ * (the first, if given twice), or with key NULL of the header of the
+ * section's first key; 0 when absent (a section without keys is absent:
+ * inih never names it).  For whole-file checks made after the parse.
  */
 int util_ini_line(const char *text, const char *section, const char *key);
 

@@ -2,7 +2,7 @@
  * config.h - tankd's configuration (daq/tankd.conf.example documents every
  * key line by line).
  *
- * The file is INI, parsed through util_ini_parse_file so every refusal
+ * The file is INI, parsed through util_ini_parse_string so every refusal
  * names the file, the line and the key.  Unknown sections and keys are
  * errors (a misspelt key silently ignored is a run recorded wrongly).
  * Relative paths are taken relative to the directory of the config file,

@@ -5,10 +5,10 @@
  * everything after vehicle_load() is pure computation on the struct.
  *
  * Every key is checked where it is read (number, unit range) so an error
- * names the file, line and key; cross-key checks after the parse look the
- * key's line up in the text again.  [wing NAME] and [aero] keys go, as
- * text, to the aerodynamics module (model/aero.h), which owns their
- * meaning.  Estimates for optional keys, and the Froude-scaled model, are
+ * names the file, line and key; cross-key checks after the parse ask
+ * util_ini_line for the key's line, as inih read it.  [wing NAME] and
+ * [aero] keys go, as text, to the aerodynamics module (model/aero.h),
+ * which owns their meaning.  Estimates for optional keys, and the Froude-scaled model, are
  * made here once so predictions never guess.
  */
 #include <math.h>
@@ -209,35 +209,6 @@ ini_handler(void *user, const char *section, const char *key, const char *value,
 	return apply_key(c, section, key, value, err);
 }
 
-/* Line of section.key in the text (0 if not there): for cross-key errors. */
-static int
-key_line(const char *text, const char *section, const char *key)
-{
-	const char *p = text;
-	int line = 0, in = 0;
-	size_t kl = strlen(key);
-
-	while (p && *p) {
-		const char *e = strchr(p, '\n');
-		const char *q = p;
-
-		line++;
-		while (*q == ' ' || *q == '\t')
-			q++;
-		if (*q == '[') {
-			const char *r = strchr(q, ']');
-			size_t sl = strlen(section);
-
-			in = r && (size_t)(r - q - 1) == sl && strncmp(q + 1, section, sl) == 0;
-		} else if (in && strncmp(q, key, kl) == 0 &&
-		    (q[kl] == ' ' || q[kl] == '\t' || q[kl] == '=' || q[kl] == ':')) {
-			return line;
-		}
-		p = e ? e + 1 : NULL;
-	}
-	return 0;
-}
-
 static int key_err(const struct load_ctx *c, struct util_err *err, enum key_id id,
     const char *fmt, ...) __attribute__((format(printf, 4, 5)));
 
@@ -251,7 +222,7 @@ key_err(const struct load_ctx *c, struct util_err *err, enum key_id id, const ch
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof(msg), fmt, ap);
 	va_end(ap);
-	return util_err_set(err, c->label, c->text ? key_line(c->text, keys[id].section,
+	return util_err_set(err, c->label, c->text ? util_ini_line(c->text, keys[id].section,
 	    keys[id].key) : 0, field, "%s", msg);
 }
 
@@ -330,7 +301,7 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 	v->g_mps2 = c->seen[K_G] ? c->num[K_G] : 9.81;
 	v->line = FRICTION_ITTC57;
 	if (c->seen[K_F_LINE] && friction_line_parse(c->txt[K_F_LINE], &v->line) != 0)
-		return util_err_set(err, c->label, key_line(c->text, "friction", "line"),
+		return util_err_set(err, c->label, util_ini_line(c->text, "friction", "line"),
 		    "friction.line", "'%s' is neither ittc57 nor schoenherr", c->txt[K_F_LINE]);
 	v->full.dcf = c->seen[K_F_DCF] ? c->num[K_F_DCF] : 0.0;
 	v->model.dcf = 0.0;	/* a tank model is hydraulically smooth */
@@ -405,7 +376,7 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 		/* "[wing NAME] key": find the key's line (0 when it is missing) */
 		if (field[0] == '[' && (close = strstr(field, "] ")) != NULL) {
 			snprintf(sec, sizeof(sec), "%.*s", (int)(close - field - 1), field + 1);
-			line = key_line(c->text, sec, close + 2);
+			line = util_ini_line(c->text, sec, close + 2);
 		}
 		util_err_set(err, c->label, line, field[0] ? field : NULL, "%s", keep);
 		return -1;

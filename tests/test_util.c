@@ -108,6 +108,42 @@ test_ini_syntax_error_before_bad_key(void **state)
 	assert_non_null(strstr(util_err_str(&e, buf, sizeof buf), "p.ini:1: syntax error"));
 }
 
+/*
+ * Lines as inih reads them.  inih's own string reader handed a line
+ * longer than its buffer (200 bytes with the NUL, Debian 12's libinih)
+ * over in two pieces and counted both: a 199-character line put every
+ * later error one line low.  The text was scanned again for a key's line
+ * by rules of its own: a value's indented continuation line was taken for
+ * a key or a header, and line 1's byte-order mark hid the header behind it.
+ */
+static void
+test_ini_lines_as_inih_reads(void **state)
+{
+	struct util_err e;
+	struct kv kv = { 0 };
+	char text[512], buf[512];
+
+	/* 199 characters (CRLF or LF) are a line; 200 are too many */
+	snprintf(text, sizeof text, "; %0197d\r\n[run]\nspeed_mps = fast\n", 0);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", handler, &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:3: speed_mps: not a number: 'fast'");
+	snprintf(text, sizeof text, "[run]\n; %0198d\nspeed_mps = fast\n", 0);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", handler, &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:2: syntax error (line longer than 199 characters)");
+
+	assert_int_equal(util_ini_line("[m]\ncoef = 1\n  order = 2\n", "m", "coef"), 2);
+	assert_int_equal(util_ini_line("[m]\ncoef = 1\n  order = 2\n", "m", "order"), 0);
+	assert_int_equal(util_ini_line("\xef\xbb\xbf[m]\nk = 1\n", "m", NULL), 1);
+	assert_int_equal(util_ini_line("\xef\xbb\xbf[m]\nk = 1\n", "m", "k"), 2);
+	/* an indented [n] after a key continues its value; a comment is none */
+	assert_int_equal(util_ini_line("[m]\nk = 1\n\n [n]\nj = 2\n", "n", NULL), 0);
+	assert_int_equal(util_ini_line("[m]\nk = 1\n\n [n]\nj = 2\n", "m", "j"), 5);
+	assert_int_equal(util_ini_line("[m]\nk = 1\n; [n]\n[n] ; x\nj = 2\n", "n", NULL), 4);
+	assert_int_equal(util_ini_line("[m]\nk = 1\n", "n", NULL), 0);
+}
+
 static void
 test_ini_missing_file(void **state)
 {
@@ -193,6 +229,7 @@ main(void)
 		cmocka_unit_test(test_parse_range),
 		cmocka_unit_test(test_ini_error_names_line_and_key),
 		cmocka_unit_test(test_ini_syntax_error_before_bad_key),
+		cmocka_unit_test(test_ini_lines_as_inih_reads),
 		cmocka_unit_test(test_ini_missing_file),
 		cmocka_unit_test(test_gnuplot_text_is_inert),
 		cmocka_unit_test(test_str_append),
