@@ -229,12 +229,11 @@ cmd_session(int argc, char **argv)
 	}
 	util_err_clear(&e);
 	if (vpath != NULL) {
-		/* refuse a bad vehicle file before anything is started */
-		struct vehicle *v = vehicle_load(vpath, &e);
-		if (v == NULL || (vtext = util_read_file(vpath, NULL, &e)) == NULL) {
+		/* refuse a bad vehicle file before anything is started; store what was checked */
+		struct vehicle *v = vehicle_load_file(vpath, NULL, 0, &vtext, &e);
+		if (v == NULL) {
 			fprintf(stderr, "tank session new: --vehicle: %s\n",
 			    util_err_str(&e, ebuf, sizeof ebuf));
-			vehicle_free(v);
 			return 1;
 		}
 		vehicle_free(v);

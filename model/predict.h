@@ -30,6 +30,14 @@ struct vehicle *vehicle_load_text(const char *text, const char *label, const cha
 /* Same from a file. */
 struct vehicle *vehicle_load_with(const char *path, const struct vehicle_override *ov, int nov,
     struct util_err *err);
+/*
+ * Same, handing back in *text (caller frees; NULL on failure) the very
+ * text it parsed: what names the vehicle (its CRC-32, the copy stored with
+ * a session) must be that text, not a second read of a file that may
+ * have changed since.
+ */
+struct vehicle *vehicle_load_file(const char *path, const struct vehicle_override *ov, int nov,
+    char **text, struct util_err *err);
 
 enum predict_scale { PREDICT_FULL = 0, PREDICT_MODEL = 1 };
 

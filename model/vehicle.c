@@ -450,13 +450,15 @@ fail:
 }
 
 struct vehicle *
-vehicle_load_with(const char *path, const struct vehicle_override *ov, int nov,
+vehicle_load_file(const char *path, const struct vehicle_override *ov, int nov, char **text_out,
     struct util_err *err)
 {
 	struct vehicle *v;
 	char *text, dir[256];
 	const char *slash;
 
+	if (text_out != NULL)
+		*text_out = NULL;
 	if (path == NULL) {
 		util_err_set(err, NULL, 0, NULL, "no vehicle file given");
 		return NULL;
@@ -469,8 +471,19 @@ vehicle_load_with(const char *path, const struct vehicle_override *ov, int nov,
 	else
 		snprintf(dir, sizeof(dir), "%.*s", (int)(slash - path), path);
 	v = vehicle_load_text(text, path, dir[0] ? dir : "/", ov, nov, err);
+	if (v != NULL && text_out != NULL) {
+		*text_out = text;
+		text = NULL;
+	}
 	free(text);
 	return v;
+}
+
+struct vehicle *
+vehicle_load_with(const char *path, const struct vehicle_override *ov, int nov,
+    struct util_err *err)
+{
+	return vehicle_load_file(path, ov, nov, NULL, err);
 }
 
 struct vehicle *

@@ -866,9 +866,8 @@ vehicle_identify(struct report_data *d, const char *text)
 
 /*
  * The vehicle (o->vehicle_path, else the session's text) and, in d, its
- * label and identity.  A file is read for its CRC after vehicle_load has
- * parsed it; a file changed between the two reads would be named with the
- * newer text (the window is one call).
+ * label and identity: the CRC-32 of the very text parsed (a file is read
+ * once).
  */
 static struct vehicle *
 load_vehicle(struct db *db, int64_t sid, const struct report_opts *o, struct report_data *d,
@@ -876,19 +875,11 @@ load_vehicle(struct db *db, int64_t sid, const struct report_opts *o, struct rep
 {
 	struct vehicle *v;
 	char *text = NULL, lab[64];
-	struct util_err e2;
 
 	if (o->vehicle_path != NULL) {
-		if ((v = vehicle_load(o->vehicle_path, err)) == NULL)
+		if ((v = vehicle_load_file(o->vehicle_path, NULL, 0, &text, err)) == NULL)
 			return NULL;
 		d->vehicle_label = strdup(o->vehicle_path);
-		util_err_clear(&e2);
-		if ((text = util_read_file(o->vehicle_path, NULL, &e2)) == NULL) {
-			util_err_set(err, o->vehicle_path, 0, NULL, "cannot read it again for its "
-			    "CRC-32: %s", e2.msg);
-			vehicle_free(v);
-			return NULL;
-		}
 		vehicle_identify(d, text);
 		free(text);
 		return v;

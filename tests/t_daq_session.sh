@@ -133,6 +133,23 @@ $T monitor --once > "$tmp/mon"
 grep -q "drag" "$tmp/mon" && grep -q "achieved" "$tmp/mon"
 $T runs --csv | head -1 | grep -q "^run,session,seq,kind"
 
+# the vehicle text stored is the one checked: a FIFO hands its first reader
+# the file and every later one another mass (read twice, the session
+# stored a text that was never checked)
+mkfifo "$tmp/veh.fifo"
+sed 's/^mass_kg = 6600.*/mass_kg = 7100.5/' "$TOP/model/vehicles/aamv.ini" > "$tmp/veh.b"
+perl -e 'use Fcntl; $SIG{PIPE} = "IGNORE"; my ($f, $a, $b) = @ARGV;
+	for (my $k = 0;; $k++) {
+		open(my $h, ">", $f) or exit 1; print $h ($k ? $b : $a); close $h;
+		# the next text for the next open only: wait until this reader closes
+		while (sysopen(my $p, $f, O_WRONLY | O_NONBLOCK)) { close $p; select(undef, undef, undef, 0.001) }
+	}' "$tmp/veh.fifo" "$(cat "$TOP/model/vehicles/aamv.ini")" "$(cat "$tmp/veh.b")" &
+fifo_pid=$!
+$T session new --vehicle "$tmp/veh.fifo" | grep -q "^session 2$"
+kill "$fifo_pid"; wait "$fifo_pid" 2>/dev/null || :
+sqlite3 "$tmp/tank.db" "SELECT vehicle_ini FROM sessions WHERE id = 2" | grep -q "^mass_kg = 6600" ||
+	{ echo "session 2 stored a vehicle text other than the one checked"; exit 1; }
+
 # SIGHUP: logs reopened, acquisition goes on
 kill -HUP "$pid"
 sleep 0.3

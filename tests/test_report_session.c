@@ -30,10 +30,14 @@
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
+#include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "calib/calib.h"
@@ -392,6 +396,84 @@ test_session_reduction(void **state)
 	assert_int_equal(access("/tmp/towtank_pwned_session", F_OK), -1);
 }
 
+/* Hand out text a to the first reader of fifo, b to every later one. */
+static void
+serve_fifo(const char *fifo, const char *a, const char *b)
+{
+	int k, fd;
+
+	signal(SIGPIPE, SIG_IGN);
+	for (k = 0;; k++) {
+		const char *t = k == 0 ? a : b;
+		size_t n = strlen(t), off = 0;
+		ssize_t w;
+
+		if ((fd = open(fifo, O_WRONLY)) < 0)
+			_exit(1);
+		while (off < n && (w = write(fd, t + off, n - off)) > 0)
+			off += (size_t)w;
+		close(fd);
+		/* the next text for the next open only: wait until this reader closes */
+		while ((fd = open(fifo, O_WRONLY | O_NONBLOCK)) >= 0) {
+			close(fd);
+			usleep(1000);
+		}
+	}
+}
+
+/*
+ * The report names its vehicle by the CRC-32 of the text it parsed.  The
+ * vehicle file is a FIFO whose every open after the first gets another
+ * text (the mass changed): read twice, once to parse and once for the
+ * CRC, the report named a text it did not use.
+ */
+static void
+test_vehicle_crc_is_the_parsed_text(void **state)
+{
+	struct util_err e;
+	struct db *db;
+	struct report_opts o;
+	struct report_data d;
+	char fifo[256], *a, *b, *m;
+	pid_t pid;
+	int rc;
+
+	util_err_clear(&e);
+	if ((a = util_read_file(VEHICLE, NULL, &e)) == NULL)
+		fail_msg("%s: %s", VEHICLE, e.msg);
+	b = malloc(strlen(a) + 8);
+	assert_non_null(b);
+	assert_non_null(m = strstr(a, "\nmass_kg = 6600"));
+	snprintf(b, strlen(a) + 8, "%.*s\nmass_kg = 7100.5%s", (int)(m - a), a,
+	    m + strlen("\nmass_kg = 6600"));
+	snprintf(fifo, sizeof fifo, "/tmp/test_report_session.%ld.ini", (long)getpid());
+	unlink(fifo);
+	assert_int_equal(mkfifo(fifo, 0600), 0);
+	if ((pid = fork()) == 0)
+		serve_fifo(fifo, a, b);
+	assert_true(pid > 0);
+
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	report_opts_default(&o);
+	o.vehicle_path = fifo;
+	rc = report_session_build(db, 1, &o, &d, &e);
+	kill(pid, SIGKILL);
+	waitpid(pid, NULL, 0);
+	unlink(fifo);
+	db_close(db);
+	if (rc != 0)
+		fail_msg("build: %s", e.msg);
+	/* the text served first (mass 6600 kg) is the one parsed ... */
+	assert_true(d.ship_mass_kg == 6600.0);
+	/* ... and the one named */
+	assert_int_equal(d.vehicle_text_bytes, strlen(a));
+	assert_int_equal(d.vehicle_crc32, db_crc32(0, a, strlen(a)));
+	assert_true(db_crc32(0, a, strlen(a)) != db_crc32(0, b, strlen(b)));
+	report_data_free(&d);
+	free(a);
+	free(b);
+}
+
 static void
 test_water_ittc(void **state)
 {
@@ -473,6 +555,7 @@ main(int argc, char **argv)
 		cmocka_unit_test(test_water_ittc),
 		cmocka_unit_test(test_repeat_groups_default),
 		cmocka_unit_test(test_session_reduction),
+		cmocka_unit_test(test_vehicle_crc_is_the_parsed_text),
 	};
 
 	if ((argc == 3 || argc == 4) && strcmp(argv[1], "--make-db") == 0) {
