@@ -488,6 +488,32 @@ ini_find_handler(void *u, const char *section, const char *name, const char *val
 	return 1;
 }
 
+/*
+ * The header of a section with no keys, which inih never names to a
+ * handler (a record's empty [calibration] must still point at its line).
+ * Only a header at the start of a line counts: an indented "[n]" may be a
+ * continuation of the key above, and a '[' at column 0 is a header to
+ * inih whatever came before.
+ */
+static int
+ini_bare_header_line(const char *text, const char *section)
+{
+	size_t n = strlen(section);
+	const char *p = text;
+	int line = 1;
+
+	if (strncmp(p, "\xef\xbb\xbf", 3) == 0)
+		p += 3;
+	for (;;) {
+		if (p[0] == '[' && strncmp(p + 1, section, n) == 0 && p[1 + n] == ']')
+			return line;
+		if ((p = strchr(p, '\n')) == NULL)
+			return 0;
+		p++;
+		line++;
+	}
+}
+
 int
 util_ini_line(const char *text, const char *section, const char *key)
 {
@@ -495,5 +521,7 @@ util_ini_line(const char *text, const char *section, const char *key)
 
 	/* inih's own reading of the text, through the same reader as the parse */
 	ini_parse_stream(ini_read_line, &f.rd, ini_find_handler, &f);
+	if (f.line == 0 && key == NULL)
+		f.line = ini_bare_header_line(text, section);
 	return f.line;
 }

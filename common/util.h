@@ -87,8 +87,9 @@ int util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
 /*
  * Line (1-based) in INI text of key inside [section] as inih reads them
  * (the first, if given twice), or with key NULL of the header of the
- * section's first key; 0 when absent (a section without keys is absent:
- * inih never names it).  For whole-file checks made after the parse.
+ * section's first key, or of its header when it has none (inih never names
+ * such a section: its header is the first line opening with "[section]");
+ * 0 when absent.  For whole-file checks made after the parse.
  */
 int util_ini_line(const char *text, const char *section, const char *key);
 

@@ -142,6 +142,9 @@ test_ini_lines_as_inih_reads(void **state)
 	assert_int_equal(util_ini_line("[m]\nk = 1\n\n [n]\nj = 2\n", "m", "j"), 5);
 	assert_int_equal(util_ini_line("[m]\nk = 1\n; [n]\n[n] ; x\nj = 2\n", "n", NULL), 4);
 	assert_int_equal(util_ini_line("[m]\nk = 1\n", "n", NULL), 0);
+	/* a section with no keys: inih never names it, its header line still counts */
+	assert_int_equal(util_ini_line("[m]\nk = 1\n\n[n]\n", "n", NULL), 4);
+	assert_int_equal(util_ini_line("\xef\xbb\xbf[n]\n[m]\nk = 1\n", "n", NULL), 1);
 }
 
 static void
