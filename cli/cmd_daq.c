@@ -31,6 +31,7 @@
 #include "daq/pipeline.h"
 #include "daq/proto.h"
 #include "daq/source.h"
+#include "daq/status.h"
 #include "db/db.h"
 #include "model/predict.h"
 
@@ -42,8 +43,7 @@
 
 struct conn {
 	int fd;
-	char buf[DAQ_PROTO_MAX_LINE * 2];
-	size_t n;
+	struct daq_rx rx;
 };
 
 static const char *
@@ -99,43 +99,43 @@ conn_close(struct conn *c)
 static int
 conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, const char *what)
 {
-	char line[DAQ_PROTO_MAX_LINE + 2], why[300], *nl;
+	char line[DAQ_PROTO_MAX_LINE + 2], why[300];
 	size_t len = strlen(req);
 	struct pollfd pfd;
 	ssize_t r;
+	int got;
 
 	snprintf(line, sizeof line, "%s\n", req);
 	if (send(c->fd, line, len + 1, MSG_NOSIGNAL) != (ssize_t)(len + 1)) {
 		fprintf(stderr, "tank: %s: lost the connection to tankd: %s\n", what, strerror(errno));
 		return -1;
 	}
-	for (;;) {
-		if ((nl = memchr(c->buf, '\n', c->n)) != NULL)
-			break;
-		if (c->n >= sizeof c->buf - 1) {
-			fprintf(stderr, "tank: %s: reply too long\n", what);
-			return -1;
-		}
+	while ((got = daq_rx_take(&c->rx, m, why, sizeof why)) == 0) {
 		pfd.fd = c->fd;
 		pfd.events = POLLIN;
 		if (poll(&pfd, 1, timeout_ms) <= 0) {
 			fprintf(stderr, "tank: %s: no reply from tankd\n", what);
 			return -1;
 		}
-		r = read(c->fd, c->buf + c->n, sizeof c->buf - 1 - c->n);
-		if (r <= 0) {
-			fprintf(stderr, "tank: %s: tankd closed the connection\n", what);
+		r = read(c->fd, c->rx.buf + c->rx.n, sizeof c->rx.buf - 1 - c->rx.n);
+		if (r < 0 && errno == EINTR)
+			continue;
+		if (r < 0) {
+			fprintf(stderr, "tank: %s: lost the connection to tankd: %s\n", what,
+			    strerror(errno));
 			return -1;
 		}
-		c->n += (size_t)r;
+		if (r == 0) {
+			fprintf(stderr, "tank: %s: tankd closed the connection%s\n", what,
+			    c->rx.n ? " in the middle of its reply" : " without a reply");
+			return -1;
+		}
+		c->rx.n += (size_t)r;
 	}
-	*nl = '\0';
-	if (daq_proto_parse(c->buf, m, why, sizeof why) != 0) {
+	if (got < 0) {
 		fprintf(stderr, "tank: %s: unreadable reply from tankd: %s\n", what, why);
 		return -1;
 	}
-	memmove(c->buf, nl + 1, c->n - (size_t)(nl + 1 - c->buf));
-	c->n -= (size_t)(nl + 1 - c->buf);
 	if (strcmp(m->verb, "err") == 0) {
 		/* tankd's message mostly names the command itself: say it once */
 		size_t wl = strlen(what);
@@ -249,7 +249,7 @@ cmd_session(int argc, char **argv)
 		free(vtext);
 		return rc;
 	}
-	printf("session %s\n", daq_proto_get(&m, "session") ? daq_proto_get(&m, "session") : "?");
+	printf("session %s\n", daq_proto_show(&m, "session"));
 	if (vtext != NULL) {
 		/* the text is larger than a control line: it goes into the database directly */
 		struct db *db = NULL;
@@ -323,8 +323,8 @@ cmd_run(int argc, char **argv)
 			return 2;
 		if ((rc = call_once(sock, req, &m, 30000, "run start")) != 0)
 			return rc;
-		printf("run %s (seq %s, %s) started\n", daq_proto_get(&m, "run"),
-		    daq_proto_get(&m, "seq"), daq_proto_get(&m, "kind"));
+		printf("run %s (seq %s, %s) started\n", daq_proto_show(&m, "run"),
+		    daq_proto_show(&m, "seq"), daq_proto_show(&m, "kind"));
 		return 0;
 	}
 	if (strcmp(sub, "stop") == 0 || strcmp(sub, "wait") == 0) {
@@ -334,9 +334,9 @@ cmd_run(int argc, char **argv)
 		if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? -1 : 30000,
 		    strcmp(sub, "wait") == 0 ? "run wait" : "run stop")) != 0)
 			return rc;
-		printf("run %s %s: %s scans, %s lost\n", daq_proto_get(&m, "run"),
-		    daq_proto_get(&m, "status"), daq_proto_get(&m, "scans"),
-		    daq_proto_get(&m, "lost"));
+		printf("run %s %s: %s scans, %s lost\n", daq_proto_show(&m, "run"),
+		    daq_proto_show(&m, "status"), daq_proto_show(&m, "scans"),
+		    daq_proto_show(&m, "lost"));
 		return 0;
 	}
 	fprintf(stderr, "tank run: '%s' is not start, stop or wait\n", sub);
@@ -404,25 +404,6 @@ cmd_status(int argc, char **argv)
 
 /* ---- monitor ---- */
 
-static int
-split_list(const char *s, char out[][64], int max)
-{
-	int n = 0;
-	const char *p = s;
-
-	if (s == NULL || *s == '\0')
-		return 0;
-	while (n < max) {
-		const char *q = strchr(p, ',');
-		size_t l = q ? (size_t)(q - p) : strlen(p);
-		snprintf(out[n++], 64, "%.*s", (int)(l > 63 ? 63 : l), p);
-		if (!q)
-			break;
-		p = q + 1;
-	}
-	return n;
-}
-
 int
 cmd_monitor(int argc, char **argv)
 {
@@ -439,8 +420,8 @@ cmd_monitor(int argc, char **argv)
 	long count = -1, k;
 	struct conn c;
 	struct daq_msg m;
-	char names[DAQ_MAX_CHANNELS][64], units[DAQ_MAX_CHANNELS][64], vals[DAQ_MAX_CHANNELS][64];
-	int ch, i, nn, nu, nv, tty = isatty(1);
+	char why[300];
+	int ch, tty = isatty(1);
 
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
@@ -481,28 +462,13 @@ cmd_monitor(int argc, char **argv)
 			conn_close(&c);
 			return 1;
 		}
-		nn = split_list(daq_proto_get(&m, "names"), names, DAQ_MAX_CHANNELS);
-		nu = split_list(daq_proto_get(&m, "units"), units, DAQ_MAX_CHANNELS);
-		nv = split_list(daq_proto_get(&m, "values"), vals, DAQ_MAX_CHANNELS);
 		if (tty)
 			printf("\033[H\033[2J");
-		printf("tankd %s  state %s  session %s", daq_proto_get(&m, "source"),
-		    daq_proto_get(&m, "state"), daq_proto_get(&m, "session"));
-		if (daq_proto_get(&m, "run"))
-			printf("  run %s (seq %s, %s) %s/%s scans, %s lost", daq_proto_get(&m, "run"),
-			    daq_proto_get(&m, "seq"), daq_proto_get(&m, "kind"),
-			    daq_proto_get(&m, "scans"), daq_proto_get(&m, "max_scans"),
-			    daq_proto_get(&m, "lost"));
-		printf("\nrate %s Hz (achieved %s), time scale %s, buffer %.1f %%, commit lag %s s\n",
-		    daq_proto_get(&m, "rate_hz"), daq_proto_get(&m, "achieved_hz"),
-		    daq_proto_get(&m, "time_scale"),
-		    100.0 * atof(daq_proto_get(&m, "buffer_fill") ? daq_proto_get(&m, "buffer_fill") : "0"),
-		    daq_proto_get(&m, "commit_lag_s"));
-		for (i = 0; i < nn; i++)
-			printf("  %-14s %14s %s\n", names[i], i < nv ? vals[i] : "-",
-			    i < nu ? units[i] : "");
-		if (daq_proto_get(&m, "writer_error"))
-			printf("WRITER ERROR: %s\n", daq_proto_get(&m, "writer_error"));
+		if (daq_status_print(stdout, &m, why, sizeof why) != 0) {
+			fprintf(stderr, "tank: monitor: unreadable status reply from tankd: %s\n", why);
+			conn_close(&c);
+			return 1;
+		}
 		fflush(stdout);
 	}
 	conn_close(&c);
@@ -801,7 +767,7 @@ cmd_plan(int argc, char **argv)
 		if (zero && strcmp(daq_proto_get(&m, "status") ? daq_proto_get(&m, "status") : "",
 		    "ok") != 0) {
 			fprintf(stderr, "tank: %s: zero record ended %s\n", what,
-			    daq_proto_get(&m, "status"));
+			    daq_proto_show(&m, "status"));
 			bad = 1;
 		}
 		if (plan_run_req(req, sizeof req, r) != 0) {
@@ -812,8 +778,8 @@ cmd_plan(int argc, char **argv)
 		if (plan_record(&c, req, what, &m) != 0)
 			goto fail;
 		printf("run %ld: %.3g m/s: run %s %s, %s scans, %s lost\n", r->run, r->speed_mps,
-		    daq_proto_get(&m, "run"), daq_proto_get(&m, "status"),
-		    daq_proto_get(&m, "scans"), daq_proto_get(&m, "lost"));
+		    daq_proto_show(&m, "run"), daq_proto_show(&m, "status"),
+		    daq_proto_show(&m, "scans"), daq_proto_show(&m, "lost"));
 		fflush(stdout);
 		if (strcmp(daq_proto_get(&m, "status") ? daq_proto_get(&m, "status") : "", "ok") != 0)
 			bad = 1;

@@ -202,16 +202,32 @@ client_close(struct client *c)
 static void
 reply(struct client *c, const char *line)
 {
-	char buf[DAQ_PROTO_MAX_LINE + 2];
+	char buf[DAQ_PROTO_MAX_REPLY + 1];
+	int w;
 	size_t n;
 
 	if (c->fd < 0)
 		return;
-	n = (size_t)snprintf(buf, sizeof buf, "%s\n", line);
-	if (n >= sizeof buf)
-		n = sizeof buf - 1;
+	w = snprintf(buf, sizeof buf, "%s\n", line);
+	/* every line is built below DAQ_PROTO_MAX_REPLY: a longer one is never sent cut */
+	if (w < 0 || (size_t)w >= sizeof buf) {
+		log_warnx("control: a reply of %d bytes is longer than the protocol's %d", w,
+		    DAQ_PROTO_MAX_REPLY - 1);
+		w = snprintf(buf, sizeof buf, "err reply longer than %d bytes\n",
+		    DAQ_PROTO_MAX_REPLY - 1);
+	}
+	n = (size_t)w;
 	if (send(c->fd, buf, n, MSG_NOSIGNAL) != (ssize_t)n)
 		client_close(c);
+}
+
+/* Send a built reply, or the error that says which field did not fit (logged too). */
+static void
+reply_send(struct client *c, struct daq_reply *r, const char *what)
+{
+	if (daq_reply_end(r, what) != 0)
+		log_warnx("control: %s", r->line + 4);
+	reply(c, r->line);
 }
 
 static void
@@ -289,61 +305,97 @@ period_s(const struct tankd *t)
 	return (double)t->src->info.scan_period_ns * 1e-9;
 }
 
+/*
+ * The longest status reply: every field at its longest, a text quoted at
+ * twice its length plus the quotes (each character escaped), a number at
+ * most STATUS_NUM_MAX characters (%lld; %.6g; %.3f of a time below
+ * 1e27 s).  DAQ_PROTO_MAX_REPLY is kept above it, so no configuration
+ * (16 channels of 31-character names, the longest database path) and no
+ * state (the writer's longest error) makes a status reply that does not
+ * fit: there is nothing for tankd -n to refuse.  Were a field added
+ * without its term here, daq_reply_end still sends an error, never a cut
+ * line.
+ */
+#define STATUS_NUM_MAX 32
+#define STATUS_FIELD(key, vmax) (sizeof " " key "=" - 1 + (size_t)(vmax))
+#define STATUS_QUOTED(n) (2 * (size_t)(n) + 2)
+#define STATUS_LIST(item_max) STATUS_QUOTED(DAQ_MAX_CHANNELS * ((size_t)(item_max) + 1))
+#define STATUS_REPLY_MAX (sizeof "ok" - 1 + STATUS_FIELD("state", 9) + \
+	STATUS_FIELD("session", STATUS_NUM_MAX) + \
+	STATUS_FIELD("source", STATUS_QUOTED(DB_TEXT_SHORT - 1)) + \
+	STATUS_FIELD("database", STATUS_QUOTED(DAQ_PATH_MAX - 1)) + \
+	STATUS_FIELD("rate_hz", STATUS_NUM_MAX) + STATUS_FIELD("achieved_hz", STATUS_NUM_MAX) + \
+	STATUS_FIELD("time_scale", STATUS_NUM_MAX) + STATUS_FIELD("stream_s", STATUS_NUM_MAX) + \
+	STATUS_FIELD("acquisition", 8) + STATUS_FIELD("buffer_fill", STATUS_NUM_MAX) + \
+	STATUS_FIELD("commit_lag_s", STATUS_NUM_MAX) + STATUS_FIELD("run", STATUS_NUM_MAX) + \
+	STATUS_FIELD("seq", STATUS_NUM_MAX) + \
+	STATUS_FIELD("kind", STATUS_QUOTED(sizeof ((struct tankd *)0)->run_kind - 1)) + \
+	STATUS_FIELD("scans", STATUS_NUM_MAX) + STATUS_FIELD("max_scans", STATUS_NUM_MAX) + \
+	STATUS_FIELD("lost", STATUS_NUM_MAX) + STATUS_FIELD("committed", STATUS_NUM_MAX) + \
+	STATUS_FIELD("last_run", STATUS_NUM_MAX) + \
+	STATUS_FIELD("last_status", STATUS_QUOTED(sizeof ((struct tankd *)0)->last_status - 1)) + \
+	STATUS_FIELD("writer_error", STATUS_QUOTED(DB_TEXT_NOTE - 1)) + \
+	STATUS_FIELD("names", STATUS_LIST(sizeof ((struct daq_channel_cfg *)0)->name - 1)) + \
+	STATUS_FIELD("units", STATUS_LIST(DB_TEXT_SHORT - 1)) + \
+	STATUS_FIELD("values", STATUS_LIST(STATUS_NUM_MAX)))
+_Static_assert(STATUS_REPLY_MAX < DAQ_PROTO_MAX_REPLY - 1,
+    "the longest status reply must fit a protocol reply line");
+
 static void
 cmd_status(struct tankd *t, struct client *c)
 {
-	char line[DAQ_PROTO_MAX_LINE] = "ok";
-	char names[400] = "", units[200] = "", vals[400] = "";
+	struct daq_reply rr, *r = &rr;
+	const char *names[DAQ_MAX_CHANNELS], *units[DAQ_MAX_CHANNELS], *vals[DAQ_MAX_CHANNELS];
+	char vbuf[DAQ_MAX_CHANNELS][STATUS_NUM_MAX + 1];
 	struct daq_pipe_stats st;
 	uint32_t scan[DAQ_MAX_CHANNELS];
 	int i, have;
 
+	daq_reply_init(r);
 	daq_pipe_stats(t->pipe, &st);
 	/* closing: the run is stopped but the writer has not yet said it is stored */
-	daq_proto_add(line, sizeof line, "state", st.active ? (t->run_id ? "recording" : "opening") :
+	daq_reply_add(r, "state", st.active ? (t->run_id ? "recording" : "opening") :
 	    t->close_req ? "closing" : "idle");
-	daq_proto_addf(line, sizeof line, "session", "%lld", (long long)t->session_id);
-	daq_proto_addf(line, sizeof line, "source", "%s", t->src->info.name);
-	daq_proto_add(line, sizeof line, "database", t->cfg->database);
-	daq_proto_addf(line, sizeof line, "rate_hz", "%.6g", 1.0 / period_s(t));
-	daq_proto_addf(line, sizeof line, "achieved_hz", "%.6g", t->achieved_hz);
-	daq_proto_addf(line, sizeof line, "time_scale", "%.6g", t->src->info.time_scale);
-	daq_proto_addf(line, sizeof line, "stream_s", "%.3f", (double)t->stream_scans * period_s(t));
-	daq_proto_add(line, sizeof line, "acquisition", t->src_started ? "running" :
+	daq_reply_addf(r, "session", "%lld", (long long)t->session_id);
+	daq_reply_add(r, "source", t->src->info.name);
+	daq_reply_add(r, "database", t->cfg->database);
+	daq_reply_addf(r, "rate_hz", "%.6g", 1.0 / period_s(t));
+	daq_reply_addf(r, "achieved_hz", "%.6g", t->achieved_hz);
+	daq_reply_addf(r, "time_scale", "%.6g", t->src->info.time_scale);
+	daq_reply_addf(r, "stream_s", "%.3f", (double)t->stream_scans * period_s(t));
+	daq_reply_add(r, "acquisition", t->src_started ? "running" :
 	    t->replay_done ? "finished" : "stopped");
-	daq_proto_addf(line, sizeof line, "buffer_fill", "%.4f",
+	daq_reply_addf(r, "buffer_fill", "%.4f",
 	    st.ring_slots ? (double)st.ring_used / (double)st.ring_slots : 0.0);
-	daq_proto_addf(line, sizeof line, "commit_lag_s", "%.3f", st.commit_lag_s);
+	daq_reply_addf(r, "commit_lag_s", "%.3f", st.commit_lag_s);
 	if (st.active) {
-		daq_proto_addf(line, sizeof line, "run", "%lld", (long long)t->run_id);
-		daq_proto_addf(line, sizeof line, "seq", "%d", t->run_seq);
-		daq_proto_add(line, sizeof line, "kind", t->run_kind);
-		daq_proto_addf(line, sizeof line, "scans", "%lld", (long long)st.run_scans);
-		daq_proto_addf(line, sizeof line, "max_scans", "%lld", (long long)st.max_scans);
-		daq_proto_addf(line, sizeof line, "lost", "%lld", (long long)st.lost);
-		daq_proto_addf(line, sizeof line, "committed", "%lld", (long long)st.committed_scans);
+		daq_reply_addf(r, "run", "%lld", (long long)t->run_id);
+		daq_reply_addf(r, "seq", "%d", t->run_seq);
+		daq_reply_add(r, "kind", t->run_kind);
+		daq_reply_addf(r, "scans", "%lld", (long long)st.run_scans);
+		daq_reply_addf(r, "max_scans", "%lld", (long long)st.max_scans);
+		daq_reply_addf(r, "lost", "%lld", (long long)st.lost);
+		daq_reply_addf(r, "committed", "%lld", (long long)st.committed_scans);
 	}
 	if (t->last_run_id) {
-		daq_proto_addf(line, sizeof line, "last_run", "%lld", (long long)t->last_run_id);
-		daq_proto_add(line, sizeof line, "last_status", t->last_status);
+		daq_reply_addf(r, "last_run", "%lld", (long long)t->last_run_id);
+		daq_reply_add(r, "last_status", t->last_status);
 	}
 	if (st.writer_error[0])
-		daq_proto_add(line, sizeof line, "writer_error", st.writer_error);
+		daq_reply_add(r, "writer_error", st.writer_error);
 	have = daq_pipe_latest(t->pipe, scan);
 	for (i = 0; i < t->cfg->nch; i++) {
-		size_t n = strlen(names), u = strlen(units), v = strlen(vals);
-		snprintf(names + n, sizeof names - n, "%s%s", i ? "," : "", t->cfg->ch[i].name);
-		snprintf(units + u, sizeof units - u, "%s%s", i ? "," : "",
-		    t->cal[i] ? calib_unit(t->cal[i]) : "V");
-		if (have)
-			snprintf(vals + v, sizeof vals - v, "%s%.6g", i ? "," : "",
-			    calib_chain_value(&t->chain[i], scan[i]));
+		names[i] = t->cfg->ch[i].name;
+		units[i] = t->cal[i] ? calib_unit(t->cal[i]) : "V";
+		snprintf(vbuf[i], sizeof vbuf[i], "%.6g", have ?
+		    calib_chain_value(&t->chain[i], scan[i]) : 0.0);
+		vals[i] = vbuf[i];
 	}
-	daq_proto_add(line, sizeof line, "names", names);
-	daq_proto_add(line, sizeof line, "units", units);
+	daq_reply_list(r, "names", names, t->cfg->nch);
+	daq_reply_list(r, "units", units, t->cfg->nch);
 	if (have)
-		daq_proto_add(line, sizeof line, "values", vals);
-	reply(c, line);
+		daq_reply_list(r, "values", vals, t->cfg->nch);
+	reply_send(c, r, "status");
 }
 
 static int
@@ -612,20 +664,22 @@ cmd_run_stop(struct tankd *t, struct client *c, const struct daq_msg *m)
 }
 
 static void
-run_reply(struct tankd *t, char *line, size_t len)
+run_reply(struct tankd *t, struct daq_reply *r)
 {
-	snprintf(line, len, "ok");
-	daq_proto_addf(line, len, "run", "%lld", (long long)t->last_run_id);
-	daq_proto_add(line, len, "kind", t->last_kind);
-	daq_proto_add(line, len, "status", t->last_status);
-	daq_proto_addf(line, len, "scans", "%lld", (long long)t->last_scans);
-	daq_proto_addf(line, len, "lost", "%lld", (long long)t->last_lost);
+	daq_reply_init(r);
+	daq_reply_addf(r, "run", "%lld", (long long)t->last_run_id);
+	daq_reply_add(r, "kind", t->last_kind);
+	daq_reply_add(r, "status", t->last_status);
+	daq_reply_addf(r, "scans", "%lld", (long long)t->last_scans);
+	daq_reply_addf(r, "lost", "%lld", (long long)t->last_lost);
+	if (daq_reply_end(r, "run") != 0)
+		log_warnx("control: %s", r->line + 4);
 }
 
 static void
 cmd_run_wait(struct tankd *t, struct client *c, const struct daq_msg *m)
 {
-	char line[DAQ_PROTO_MAX_LINE];
+	struct daq_reply r;
 
 	if (m->nargs > 0) {
 		reply_err(c, "run wait: takes no arguments");
@@ -639,8 +693,8 @@ cmd_run_wait(struct tankd *t, struct client *c, const struct daq_msg *m)
 		reply_err(c, "run wait: no run recorded since tankd started");
 		return;
 	}
-	run_reply(t, line, sizeof line);
-	reply(c, line);
+	run_reply(t, &r);
+	reply(c, r.line);
 }
 
 static void
@@ -678,7 +732,8 @@ static void
 handle_line(struct tankd *t, struct client *c, const char *line)
 {
 	struct daq_msg *m;
-	char why[300], out[DAQ_PROTO_MAX_LINE];
+	struct daq_reply out;
+	char why[300];
 
 	if ((m = malloc(sizeof *m)) == NULL) {
 		reply_err(c, "out of memory");
@@ -690,10 +745,10 @@ handle_line(struct tankd *t, struct client *c, const char *line)
 		goto out;
 	}
 	if (strcmp(m->verb, "hello") == 0) {
-		snprintf(out, sizeof out, "ok");
-		daq_proto_addf(out, sizeof out, "proto", "%d", DAQ_PROTO_VERSION);
-		daq_proto_add(out, sizeof out, "tankd", TOWTANK_VERSION);
-		reply(c, out);
+		daq_reply_init(&out);
+		daq_reply_addf(&out, "proto", "%d", DAQ_PROTO_VERSION);
+		daq_reply_add(&out, "tankd", TOWTANK_VERSION);
+		reply_send(c, &out, "hello");
 	} else if (strcmp(m->verb, "status") == 0 && m->sub[0] == '\0')
 		cmd_status(t, c);
 	else if (strcmp(m->verb, "session") == 0 && strcmp(m->sub, "new") == 0)
@@ -783,7 +838,7 @@ static void
 handle_done(struct tankd *t, const struct daq_done *d)
 {
 	struct client *c = waiting_client(t, d->req);
-	char line[DAQ_PROTO_MAX_LINE];
+	struct daq_reply r;
 	int i;
 
 	switch (d->kind) {
@@ -795,11 +850,12 @@ handle_done(struct tankd *t, const struct daq_done *d)
 			log_info("session %lld started", (long long)d->session_id);
 		}
 		if (c) {
-			if (d->ok)
-				snprintf(line, sizeof line, "ok session=%lld", (long long)d->session_id);
-			else
-				snprintf(line, sizeof line, "err session new: %.900s", d->msg);
-			reply(c, line);
+			if (d->ok) {
+				daq_reply_init(&r);
+				daq_reply_addf(&r, "session", "%lld", (long long)d->session_id);
+			} else
+				daq_reply_err(&r, "session new: %.900s", d->msg);
+			reply_send(c, &r, "session new");
 		}
 		break;
 	case DAQ_DONE_RUN_OPEN:
@@ -818,14 +874,14 @@ handle_done(struct tankd *t, const struct daq_done *d)
 		t->open_req = 0;
 		if (c) {
 			if (d->ok) {
-				snprintf(line, sizeof line, "ok");
-				daq_proto_addf(line, sizeof line, "run", "%lld", (long long)d->run_id);
-				daq_proto_addf(line, sizeof line, "seq", "%d", d->seq);
-				daq_proto_add(line, sizeof line, "kind", d->run_kind);
-				daq_proto_addf(line, sizeof line, "duration_s", "%.6g", t->run_duration_s);
+				daq_reply_init(&r);
+				daq_reply_addf(&r, "run", "%lld", (long long)d->run_id);
+				daq_reply_addf(&r, "seq", "%d", d->seq);
+				daq_reply_add(&r, "kind", d->run_kind);
+				daq_reply_addf(&r, "duration_s", "%.6g", t->run_duration_s);
 			} else
-				snprintf(line, sizeof line, "err run start: %.900s", d->msg);
-			reply(c, line);
+				daq_reply_err(&r, "run start: %.900s", d->msg);
+			reply_send(c, &r, "run start");
 		}
 		if (!d->ok)
 			for (i = 0; i < MAX_CLIENTS; i++)
@@ -847,17 +903,17 @@ handle_done(struct tankd *t, const struct daq_done *d)
 				set_zero_chain(t, 1, d->zero_volts);
 			log_info("run %lld closed: %s, %lld scans, %lld lost", (long long)d->run_id,
 			    d->status, (long long)d->scans, (long long)d->lost);
-			run_reply(t, line, sizeof line);
+			run_reply(t, &r);
 		} else {
 			log_warnx("run could not be closed: %s", d->msg);
-			snprintf(line, sizeof line, "err run: %.900s", d->msg);
+			daq_reply_err(&r, "run: %.900s", d->msg);
 		}
 		if (c)
-			reply(c, line);
+			reply(c, r.line);
 		for (i = 0; i < MAX_CLIENTS; i++)
 			if (t->cl[i].fd >= 0 && t->cl[i].wait_run_end) {
 				t->cl[i].wait_run_end = 0;
-				reply(&t->cl[i], line);
+				reply(&t->cl[i], r.line);
 			}
 		break;
 	case DAQ_DONE_EVENT:

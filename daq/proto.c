@@ -23,16 +23,17 @@ key_ok(const char *k)
 	return 1;
 }
 
-int
-daq_proto_parse(const char *line, struct daq_msg *m, char *msg, size_t len)
+/* A request (max DAQ_PROTO_MAX_LINE) or a reply (DAQ_PROTO_MAX_REPLY): the one grammar. */
+static int
+parse_line(const char *line, size_t max, struct daq_msg *m, char *msg, size_t len)
 {
 	const char *p;
 	char *w;
 	int i;
 
 	memset(m, 0, sizeof *m);
-	if (strlen(line) >= DAQ_PROTO_MAX_LINE) {
-		snprintf(msg, len, "message longer than %d bytes", DAQ_PROTO_MAX_LINE - 1);
+	if (strlen(line) >= max) {
+		snprintf(msg, len, "message longer than %zu bytes", max - 1);
 		return -1;
 	}
 	for (p = line; *p; p++)
@@ -153,6 +154,18 @@ daq_proto_parse(const char *line, struct daq_msg *m, char *msg, size_t len)
 	return 0;
 }
 
+int
+daq_proto_parse(const char *line, struct daq_msg *m, char *msg, size_t len)
+{
+	return parse_line(line, DAQ_PROTO_MAX_LINE, m, msg, len);
+}
+
+int
+daq_proto_parse_reply(const char *line, struct daq_msg *m, char *msg, size_t len)
+{
+	return parse_line(line, DAQ_PROTO_MAX_REPLY, m, msg, len);
+}
+
 const char *
 daq_proto_get(const struct daq_msg *m, const char *key)
 {
@@ -162,6 +175,14 @@ daq_proto_get(const struct daq_msg *m, const char *key)
 		if (strcmp(m->key[i], key) == 0)
 			return m->val[i];
 	return NULL;
+}
+
+const char *
+daq_proto_show(const struct daq_msg *m, const char *key)
+{
+	const char *v = daq_proto_get(m, key);
+
+	return v ? v : "-";
 }
 
 int
@@ -181,8 +202,9 @@ daq_proto_check_keys(const struct daq_msg *m, const char *const *allowed, char *
 	return 0;
 }
 
-int
-daq_proto_add(char *buf, size_t len, const char *key, const char *value)
+/* Append " key=value" to buf when the line stays below max and fits len: 0, else -1. */
+static int
+append(char *buf, size_t len, size_t max, const char *key, const char *value)
 {
 	size_t n = strlen(buf), need, vlen = 0, esc = 0;
 	const char *p;
@@ -191,7 +213,7 @@ daq_proto_add(char *buf, size_t len, const char *key, const char *value)
 
 	/* the exact length written, so a long note that fits is not refused */
 	for (p = value; *p; p++) {
-		if ((unsigned char)*p < 0x20)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
 			continue;
 		vlen++;
 		if (*p == ' ' || *p == '"' || *p == '\\' || *p == '=')
@@ -200,15 +222,15 @@ daq_proto_add(char *buf, size_t len, const char *key, const char *value)
 			esc++;
 	}
 	need = n + 1 + strlen(key) + 1 + vlen + (quote ? esc + 2 : 0) + 1;
-	if (need > len || need > DAQ_PROTO_MAX_LINE - 1)
+	if (need > len || need > max - 1)
 		return -1;
 	w = buf + n;
 	w += sprintf(w, " %s=", key);
 	if (quote)
 		*w++ = '"';
 	for (p = value; *p; p++) {
-		if ((unsigned char)*p < 0x20)
-			continue;	/* never emit a line break */
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			continue;	/* never a line break, nothing the parser refuses */
 		if (quote && (*p == '"' || *p == '\\'))
 			*w++ = '\\';
 		*w++ = *p;
@@ -220,13 +242,139 @@ daq_proto_add(char *buf, size_t len, const char *key, const char *value)
 }
 
 int
+daq_proto_add(char *buf, size_t len, const char *key, const char *value)
+{
+	return append(buf, len, DAQ_PROTO_MAX_LINE, key, value);
+}
+
+int
 daq_proto_addf(char *buf, size_t len, const char *key, const char *fmt, ...)
 {
 	char v[DAQ_PROTO_MAX_LINE];
 	va_list ap;
+	int n;
 
 	va_start(ap, fmt);
-	vsnprintf(v, sizeof v, fmt, ap);
+	n = vsnprintf(v, sizeof v, fmt, ap);
 	va_end(ap);
+	/* a value cut by vsnprintf would be sent as if whole */
+	if (n < 0 || (size_t)n >= sizeof v)
+		return -1;
 	return daq_proto_add(buf, len, key, v);
+}
+
+/* ---- replies ---- */
+
+static void
+reply_mark(struct daq_reply *r, const char *key)
+{
+	if (!r->overflow)
+		snprintf(r->lost, sizeof r->lost, "%s", key);
+	r->overflow = 1;
+}
+
+void
+daq_reply_init(struct daq_reply *r)
+{
+	snprintf(r->line, sizeof r->line, "ok");
+	r->overflow = 0;
+	r->lost[0] = '\0';
+}
+
+void
+daq_reply_add(struct daq_reply *r, const char *key, const char *value)
+{
+	/* after a field is lost the reply is an error anyway: keep the first key */
+	if (r->overflow || append(r->line, sizeof r->line, DAQ_PROTO_MAX_REPLY, key, value) != 0)
+		reply_mark(r, key);
+}
+
+void
+daq_reply_addf(struct daq_reply *r, const char *key, const char *fmt, ...)
+{
+	char v[DAQ_PROTO_MAX_REPLY];
+	va_list ap;
+	int n;
+
+	va_start(ap, fmt);
+	n = vsnprintf(v, sizeof v, fmt, ap);
+	va_end(ap);
+	if (n < 0 || (size_t)n >= sizeof v)
+		reply_mark(r, key);
+	else
+		daq_reply_add(r, key, v);
+}
+
+void
+daq_reply_list(struct daq_reply *r, const char *key, const char *const *items, int n)
+{
+	char list[DAQ_PROTO_MAX_REPLY];
+	size_t used = 0;
+	int i, w;
+
+	list[0] = '\0';
+	for (i = 0; i < n; i++) {
+		w = snprintf(list + used, sizeof list - used, "%s%s", i ? "," : "", items[i]);
+		if (w < 0 || (size_t)w >= sizeof list - used) {
+			/* longer than a whole reply: it cannot fit r either */
+			reply_mark(r, key);
+			return;
+		}
+		used += (size_t)w;
+	}
+	daq_reply_add(r, key, list);
+}
+
+void
+daq_reply_err(struct daq_reply *r, const char *fmt, ...)
+{
+	va_list ap;
+	int n;
+
+	n = snprintf(r->line, sizeof r->line, "err ");
+	va_start(ap, fmt);
+	vsnprintf(r->line + n, sizeof r->line - (size_t)n, fmt, ap);
+	va_end(ap);
+	r->overflow = 0;
+	r->lost[0] = '\0';
+}
+
+int
+daq_reply_end(struct daq_reply *r, const char *what)
+{
+	if (!r->overflow)
+		return 0;
+	snprintf(r->line, sizeof r->line, "err %s: reply longer than %d bytes at %s=",
+	    what, DAQ_PROTO_MAX_REPLY - 1, r->lost);
+	return -1;
+}
+
+/* ---- the client's receive side ---- */
+
+int
+daq_rx_take(struct daq_rx *rx, struct daq_msg *m, char *msg, size_t len)
+{
+	char *nl;
+	size_t used;
+	int rc;
+
+	if ((nl = memchr(rx->buf, '\n', rx->n)) == NULL) {
+		if (rx->n >= sizeof rx->buf - 1) {
+			snprintf(msg, len, "reply longer than %d bytes", DAQ_PROTO_MAX_REPLY - 1);
+			return -1;
+		}
+		return 0;
+	}
+	used = (size_t)(nl - rx->buf) + 1;
+	*nl = '\0';
+	/* the parser reads up to a NUL: what followed it would be dropped unseen */
+	if (memchr(rx->buf, '\0', used - 1) != NULL) {
+		snprintf(msg, len, "NUL byte in the reply");
+		rc = -1;
+	} else
+		rc = daq_proto_parse_reply(rx->buf, m, msg, len) == 0 ? 1 : -1;
+	memmove(rx->buf, rx->buf + used, rx->n - used);
+	rx->n -= used;
+	rx->buf[rx->n] = '\0';
+	return rc;
 }

@@ -34,3 +34,27 @@ rig_tankd_start() {
 		sleep 0.1
 	done
 }
+
+# rig_channels_max: the most a config may hold, DAQ_MAX_CHANNELS (16)
+# channels named at the longest a name may be (31 characters), inputs 0..15;
+# the first three are the rig's speed, drag and trim with their records, the
+# rest strain in volts.  rig_channel_name I prints channel I's name.
+rig_channel_name() {
+	printf 'ch%02d_strain_gauge_full_bridge_x' "$1"
+}
+rig_channels_max() {
+	set -- speed:speed6-2026-12-12 drag:lc50n-2026-12-12 trim:incl15-2026-12-12
+	_rig_i=0
+	while [ $_rig_i -lt 16 ]; do
+		echo "[channel $(rig_channel_name $_rig_i)]"
+		echo "channel = $_rig_i"
+		if [ $# -gt 0 ]; then
+			echo "quantity = ${1%%:*}"
+			echo "calib = ${1#*:}"
+			shift
+		else
+			echo "quantity = strain"
+		fi
+		_rig_i=$((_rig_i + 1))
+	done
+}

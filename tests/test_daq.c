@@ -212,6 +212,109 @@ proto_parse_bad(void **state)
 	}
 }
 
+/*
+ * A reply is whole or an error: a field that does not fit is never left
+ * out of an "ok" (tankd's status reply once lost names, units and the
+ * database path that way).  Replies may be longer than requests.
+ */
+static void
+proto_reply_whole(void **state)
+{
+	static struct daq_reply r;
+	static struct daq_msg m;
+	static char big[DAQ_PROTO_MAX_REPLY + 10];
+	char why[200];
+
+	/* 3 KiB: more than a request may hold, read back whole as a reply */
+	memset(big, 'n', 3000);
+	big[3000] = '\0';
+	daq_reply_init(&r);
+	daq_reply_add(&r, "state", "idle");
+	daq_reply_add(&r, "names", big);
+	daq_reply_addf(&r, "rate_hz", "%d", 200);
+	assert_int_equal(daq_reply_end(&r, "status"), 0);
+	assert_int_equal(daq_proto_parse(r.line, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "longer than 1023"));
+	assert_int_equal(daq_proto_parse_reply(r.line, &m, why, sizeof why), 0);
+	assert_int_equal(strlen(daq_proto_get(&m, "names")), 3000);
+	assert_string_equal(daq_proto_get(&m, "rate_hz"), "200");
+	assert_string_equal(daq_proto_show(&m, "lost"), "-");
+	/* a field that cannot fit: the reply becomes an error naming it, later fields too */
+	memset(big, 'x', sizeof big - 1);
+	big[sizeof big - 1] = '\0';
+	daq_reply_init(&r);
+	daq_reply_add(&r, "state", "idle");
+	daq_reply_add(&r, "writer_error", big);
+	daq_reply_add(&r, "names", "a,b");
+	assert_int_equal(daq_reply_end(&r, "status"), -1);
+	assert_string_equal(r.line, "err status: reply longer than 16383 bytes at writer_error=");
+	/* the same for a list, and for a formatted value vsnprintf would cut */
+	{
+		const char *items[3] = { big, "b", "c" };
+		daq_reply_init(&r);
+		daq_reply_list(&r, "units", items, 3);
+		assert_int_equal(daq_reply_end(&r, "status"), -1);
+		assert_non_null(strstr(r.line, "at units="));
+		daq_reply_init(&r);
+		daq_reply_addf(&r, "note", "%s", big);
+		assert_int_equal(daq_reply_end(&r, "x"), -1);
+		items[0] = "a";
+		daq_reply_init(&r);
+		daq_reply_list(&r, "units", items, 3);
+		assert_int_equal(daq_reply_end(&r, "status"), 0);
+		assert_string_equal(r.line, "ok units=a,b,c");
+	}
+	/* a request is still held to 1023 bytes, and its formatted values too */
+	{
+		char req[DAQ_PROTO_MAX_LINE * 2] = "note";
+		assert_int_equal(daq_proto_add(req, sizeof req, "text", big + sizeof big - 1020), -1);
+		assert_string_equal(req, "note");
+		assert_int_equal(daq_proto_addf(req, sizeof req, "text", "%s", big), -1);
+	}
+	/* DEL would make a line the parser refuses: it is dropped like a control character */
+	daq_reply_init(&r);
+	daq_reply_add(&r, "database", "/a\177b");
+	assert_int_equal(daq_reply_end(&r, "status"), 0);
+	assert_int_equal(daq_proto_parse_reply(r.line, &m, why, sizeof why), 0);
+	assert_string_equal(daq_proto_get(&m, "database"), "/ab");
+}
+
+/* The client's receive side: lines split anyhow across reads, refused whole. */
+static void
+proto_rx_take(void **state)
+{
+	static struct daq_rx rx;
+	static struct daq_msg m;
+	char why[200];
+
+	memset(&rx, 0, sizeof rx);
+	memcpy(rx.buf, "ok a=1\nok b", 11);
+	rx.n = 11;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), 1);
+	assert_string_equal(daq_proto_get(&m, "a"), "1");
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), 0);
+	memcpy(rx.buf + rx.n, "=2\n", 3);
+	rx.n += 3;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), 1);
+	assert_string_equal(daq_proto_get(&m, "b"), "2");
+	assert_int_equal(rx.n, 0);
+	/* a NUL would hide the rest of the line from the parser */
+	memcpy(rx.buf, "ok a=1\0 b=2\n", 12);
+	rx.n = 12;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "NUL"));
+	/* full without a line */
+	memset(rx.buf, 'o', sizeof rx.buf - 1);
+	rx.n = sizeof rx.buf - 1;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "longer than 16383"));
+	/* a bad line is refused with the parser's reason */
+	memcpy(rx.buf, "ok a=\"open\n", 11);
+	rx.n = 11;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "unterminated"));
+}
+
 /* ---- carriage and response table ---- */
 
 /*
@@ -1574,6 +1677,8 @@ main(void)
 		cmocka_unit_test(config_bad),
 		cmocka_unit_test(proto_parse_ok),
 		cmocka_unit_test(proto_parse_bad),
+		cmocka_unit_test(proto_reply_whole),
+		cmocka_unit_test(proto_rx_take),
 		cmocka_unit_test(carriage),
 		cmocka_unit_test(response_table),
 		cmocka_unit_test(accounting_exact),

@@ -7,6 +7,10 @@
  * but is neither root, tankd's user nor of the socket's group by its
  * credentials is refused.
  *
+ * The status reply of a tankd at the config's limits (16 channels of
+ * 31-character names, calibrated channels among them) is whole: every
+ * name, unit and value, on one line longer than a request may be.
+ *
  * Runs $BIN/tankd (runtests sets BIN and TOP) with the sim source.
  */
 #define _GNU_SOURCE
@@ -33,6 +37,9 @@
 
 static char dir[128], sock[200], dbpath[200], conf[200];
 static pid_t tankd;
+/* the [channel] sections start() writes */
+static const char *channels = "[channel speed]\nchannel = 0\nquantity = speed\n"
+    "[channel drag]\nchannel = 1\nquantity = drag\n";
 
 static int
 connect_sock(void)
@@ -149,9 +156,8 @@ start(const char *group_line)
 	if ((f = fopen(conf, "w")) == NULL)
 		return -1;
 	fprintf(f, "[daq]\nsource = sim\nrate_hz = 200\n[storage]\ndatabase = %s\n"
-	    "[control]\nsocket = %s\n%s\n[sim]\nresponse = %s\ntime_scale = 20\n"
-	    "[channel speed]\nchannel = 0\nquantity = speed\n"
-	    "[channel drag]\nchannel = 1\nquantity = drag\n", dbpath, sock, group_line, resp);
+	    "calib_dir = %s/calib\n[control]\nsocket = %s\n%s\n[sim]\nresponse = %s\n"
+	    "time_scale = 20\n%s", dbpath, top, sock, group_line, resp, channels);
 	fclose(f);
 	snprintf(path, sizeof path, "%s/tankd", bin);
 	if ((tankd = fork()) == 0) {
@@ -333,6 +339,72 @@ status_while_closing(void **state)
 	expect("status", "state=idle");
 }
 
+/* 16 channels (DAQ_MAX_CHANNELS) of 31 characters (the longest name): the first three calibrated. */
+static char max_channels[4096];
+
+static void
+channel_name(int i, char *buf, size_t len)
+{
+	snprintf(buf, len, "ch%02d_strain_gauge_full_bridge_x", i);
+}
+
+static int
+setup_max(void **state)
+{
+	static const char *const rig[3][2] = { { "speed", "speed6-2026-12-12" },
+		{ "drag", "lc50n-2026-12-12" }, { "trim", "incl15-2026-12-12" } };
+	char name[40];
+	size_t n = 0;
+	int i;
+
+	for (i = 0; i < 16; i++) {
+		channel_name(i, name, sizeof name);
+		if (i < 3)
+			n += (size_t)snprintf(max_channels + n, sizeof max_channels - n,
+			    "[channel %s]\nchannel = %d\nquantity = %s\ncalib = %s\n", name, i,
+			    rig[i][0], rig[i][1]);
+		else
+			n += (size_t)snprintf(max_channels + n, sizeof max_channels - n,
+			    "[channel %s]\nchannel = %d\nquantity = strain\n", name, i);
+	}
+	channels = max_channels;
+	return start("mode = 0660");
+}
+
+/*
+ * The raw status reply at the limits: one line, every name whole and in
+ * order, a unit and a value for each, the protocol version that allows a
+ * reply longer than a request.
+ */
+static void
+status_max_channels(void **state)
+{
+	char out[20000], want[2048], name[40], *p, *end;
+	size_t n = 0;
+	int i, k;
+
+	usleep(300000);	/* a scan read: values= is sent */
+	exchange("status\n", 7, out, sizeof out);
+	if ((end = strchr(out, '\n')) == NULL)
+		fail_msg("status: no whole line in '%.200s'", out);
+	assert_true(strncmp(out, "ok state=idle ", 14) == 0);
+	for (i = 0; i < 16; i++) {
+		channel_name(i, name, sizeof name);
+		n += (size_t)snprintf(want + n, sizeof want - n, "%s%s", i ? "," : " names=", name);
+	}
+	snprintf(want + n, sizeof want - n, " ");
+	if (strstr(out, want) == NULL)
+		fail_msg("status: names not whole: '%s'", out);
+	assert_non_null(strstr(out, " units=m/s,N,deg,V,V,V,V,V,V,V,V,V,V,V,V,V "));
+	/* sixteen values, the last field of the line */
+	assert_non_null(p = strstr(out, " values="));
+	for (k = 0; p < end; p++)
+		k += *p == ',';
+	assert_int_equal(k, 15);
+	print_message("# status reply of %d bytes\n", (int)(end - out) + 1);
+	expect("hello", "ok proto=2 ");
+}
+
 int
 main(void)
 {
@@ -340,6 +412,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(bad_messages, setup, teardown),
 		cmocka_unit_test_setup_teardown(peer_credentials, setup, teardown),
 		cmocka_unit_test_setup_teardown(status_while_closing, setup_slow, teardown),
+		cmocka_unit_test_setup_teardown(status_max_channels, setup_max, teardown),
 	};
 
 	signal(SIGPIPE, SIG_IGN);
