@@ -236,7 +236,7 @@ reply_err(struct client *c, const char *fmt, ...) __attribute__((format(printf, 
 static void
 reply_err(struct client *c, const char *fmt, ...)
 {
-	char buf[DAQ_PROTO_MAX_LINE];
+	char buf[DAQ_PROTO_MAX_REPLY];
 	va_list ap;
 	int n;
 

@@ -1,0 +1,268 @@
+/*
+ * test_tank_client.c - tank status, monitor and run against a tankd that
+ * misbehaves: a reply lacking fields (another version of tankd) prints
+ * "-" where the field would be, never "(null)"; a tankd that dies in the
+ * middle of its reply, a malformed reply (bad quoting, a NUL byte, not ok
+ * or err, longer than any reply, channel lists that disagree) is a clear
+ * error on stderr and exit status 1, never a crash or a half-read screen.
+ *
+ * The peer is a child process on a UNIX socket that answers one request
+ * with scripted bytes and hangs up, standing in for the broken tankd; the
+ * client is the real $BIN/tank (runtests sets BIN).
+ */
+#define _GNU_SOURCE
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static char dir[128], sock[200];
+
+struct run {
+	int status;		/* exit status, or -1 when killed by a signal */
+	char out[32768], err[4096];
+};
+
+/* Start the peer: it takes one connection, reads the request, sends reply (len bytes), closes. */
+static pid_t
+peer_start(const char *reply, size_t len)
+{
+	struct sockaddr_un sa;
+	pid_t pid;
+	int fd, c;
+
+	unlink(sock);
+	memset(&sa, 0, sizeof sa);
+	sa.sun_family = AF_UNIX;
+	snprintf(sa.sun_path, sizeof sa.sun_path, "%.107s", sock);
+	if ((fd = socket(AF_UNIX, SOCK_STREAM, 0)) < 0 ||
+	    bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0 || listen(fd, 1) != 0)
+		fail_msg("peer socket: %s", strerror(errno));
+	if ((pid = fork()) == 0) {
+		char req[2048];
+		size_t off = 0;
+		ssize_t w;
+
+		if ((c = accept(fd, NULL, NULL)) < 0)
+			_exit(2);
+		/* the request line first, as tankd reads it */
+		while (off < sizeof req && read(c, req + off, 1) == 1 && req[off] != '\n')
+			off++;
+		for (off = 0; off < len; off += (size_t)w)
+			if ((w = write(c, reply + off, len - off)) <= 0)
+				_exit(3);
+		close(c);
+		_exit(0);
+	}
+	close(fd);
+	return pid;
+}
+
+static void
+slurp(const char *path, char *buf, size_t len)
+{
+	FILE *f = fopen(path, "r");
+	size_t n = 0;
+
+	if (f != NULL) {
+		n = fread(buf, 1, len - 1, f);
+		fclose(f);
+	}
+	buf[n] = '\0';
+}
+
+/* Run $BIN/tank with argv (NULL-terminated) against the peer, which is then reaped. */
+static void
+tank_run(pid_t peer, struct run *r, const char *const *argv)
+{
+	const char *bin = getenv("BIN") ? getenv("BIN") : "bin";
+	char path[300], outp[200], errp[200];
+	int status = 0;
+	pid_t pid;
+
+	snprintf(path, sizeof path, "%s/tank", bin);
+	snprintf(outp, sizeof outp, "%s/out", dir);
+	snprintf(errp, sizeof errp, "%s/err", dir);
+	if ((pid = fork()) == 0) {
+		int o = open(outp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+		int e = open(errp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+		dup2(o, 1);
+		dup2(e, 2);
+		setenv("TANK_SOCKET", sock, 1);
+		execv(path, (char *const *)argv);
+		_exit(127);
+	}
+	waitpid(pid, &status, 0);
+	r->status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+	slurp(outp, r->out, sizeof r->out);
+	slurp(errp, r->err, sizeof r->err);
+	kill(peer, SIGKILL);
+	waitpid(peer, NULL, 0);
+}
+
+static void
+tank_with(const char *reply, size_t len, struct run *r, const char *const *argv)
+{
+	tank_run(peer_start(reply, len), r, argv);
+	if (strstr(r->out, "(null)") || strstr(r->err, "(null)"))
+		fail_msg("tank %s printed (null):\n%s%s", argv[1], r->out, r->err);
+}
+
+static const char *const st_argv[] = { "tank", "status", NULL };
+static const char *const mon_argv[] = { "tank", "monitor", "--once", NULL };
+
+static int
+setup(void **state)
+{
+	snprintf(dir, sizeof dir, "/tmp/test_tank_client.XXXXXX");
+	if (mkdtemp(dir) == NULL)
+		return -1;
+	snprintf(sock, sizeof sock, "%s/tankd.sock", dir);
+	return 0;
+}
+
+static int
+teardown(void **state)
+{
+	char cmd[200];
+
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	return system(cmd) == 0 ? 0 : -1;
+}
+
+/* A status reply lacking the rate, lag, session and source fields: "-" in their place. */
+static void
+missing_fields(void **state)
+{
+	static struct run r;
+	static const char reply[] = "ok state=idle names=speed,drag units=m/s,N\n";
+	static const char *const start_argv[] = { "tank", "run", "start", "--speed", "1", NULL };
+	static const char *const stop_argv[] = { "tank", "run", "stop", NULL };
+
+	tank_with(reply, sizeof reply - 1, &r, mon_argv);
+	assert_int_equal(r.status, 0);
+	if (strstr(r.out, "tankd -  state idle  session -\n") == NULL ||
+	    strstr(r.out, "rate - Hz (achieved -), time scale -, buffer - %, commit lag - s\n") ==
+	    NULL || strstr(r.out, "  speed") == NULL || strstr(r.out, "  drag") == NULL)
+		fail_msg("monitor:\n%s", r.out);
+	/* a run open but its fields missing */
+	tank_with("ok state=recording run=4 names=speed\n", 37, &r, mon_argv);
+	assert_int_equal(r.status, 0);
+	if (strstr(r.out, "run 4 (seq -, -) -/- scans, - lost") == NULL)
+		fail_msg("monitor:\n%s", r.out);
+	tank_with("ok\n", 3, &r, start_argv);
+	assert_int_equal(r.status, 0);
+	assert_string_equal(r.out, "run - (seq -, -) started\n");
+	tank_with("ok run=3\n", 9, &r, stop_argv);
+	assert_int_equal(r.status, 0);
+	assert_string_equal(r.out, "run 3 -: - scans, - lost\n");
+}
+
+/* tankd dies in the middle of its reply, or before it: an error, exit 1. */
+static void
+dies_mid_reply(void **state)
+{
+	static struct run r;
+	static const char half[] = "ok state=idle session=1 source=sim names=spe";
+
+	tank_with(half, sizeof half - 1, &r, st_argv);
+	assert_int_equal(r.status, 1);
+	assert_string_equal(r.out, "");
+	if (strstr(r.err, "tankd closed the connection in the middle of its reply") == NULL)
+		fail_msg("status: %s", r.err);
+	tank_with(half, sizeof half - 1, &r, mon_argv);
+	assert_int_equal(r.status, 1);
+	assert_string_equal(r.out, "");
+	tank_with("", 0, &r, st_argv);
+	assert_int_equal(r.status, 1);
+	if (strstr(r.err, "closed the connection without a reply") == NULL)
+		fail_msg("status: %s", r.err);
+}
+
+/* Malformed replies: each refused with why, exit 1, nothing on stdout. */
+static void
+malformed(void **state)
+{
+	static const struct { const char *reply; size_t len; const char *why; } cases[] = {
+		{ "ok state=\"open\n", 15, "unreadable reply from tankd: unterminated quote" },
+		{ "ok state=idle\0 names=a\n", 23, "NUL byte in the reply" },
+		{ "hello there\n", 12, "unexpected reply 'hello'" },
+		{ "ok state=idle\r\n", 15, "control character" },
+		{ "ok names=a,b units=V\n", 21, "units= has 1 items for 2 channels" },
+		{ "ok names=a,b values=1,2,3\n", 26, "values= has 3 items for 2 channels" },
+		{ "ok names=a,,b\n", 14, "item 2 of names= is empty" },
+		{ "ok state=idle\n", 14, "lists no channels" },
+		{ "ok names=a,b,c,d,e,f,g,h,i,j,k,l,m,n,o,p,q\n", 43, "more than 16 channels" },
+	};
+	static struct run r;
+	static char big[20000];
+	size_t i;
+
+	for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		/* the channel lists are monitor's to check; the rest both commands' */
+		int mon = strstr(cases[i].why, "names") || strstr(cases[i].why, "items") ||
+		    strstr(cases[i].why, "channels");
+		tank_with(cases[i].reply, cases[i].len, &r, mon ? mon_argv : st_argv);
+		if (r.status != 1 || strstr(r.err, cases[i].why) == NULL)
+			fail_msg("reply '%s': exit %d, stderr '%s'", cases[i].reply, r.status, r.err);
+		if (r.out[0] != '\0' && strcmp(r.out, "\033[H\033[2J") != 0)
+			fail_msg("reply '%s': printed '%s'", cases[i].reply, r.out);
+		if (!mon) {
+			tank_with(cases[i].reply, cases[i].len, &r, mon_argv);
+			if (r.status != 1 || strstr(r.err, cases[i].why) == NULL)
+				fail_msg("monitor, reply '%s': exit %d, '%s'", cases[i].reply, r.status,
+				    r.err);
+		}
+	}
+	/* longer than any reply, no line break: refused, not read for ever */
+	memcpy(big, "ok names=", 9);
+	memset(big + 9, 'x', sizeof big - 9);
+	tank_with(big, sizeof big, &r, st_argv);
+	assert_int_equal(r.status, 1);
+	if (strstr(r.err, "longer than 16383 bytes") == NULL)
+		fail_msg("status: %s", r.err);
+}
+
+/* A long reply (a 4 KiB database path) is read whole: the old 1023-byte limit is gone. */
+static void
+long_reply(void **state)
+{
+	static struct run r;
+	static char reply[6000], path[4100];
+
+	memset(path, 'd', 4096);
+	path[0] = '/';
+	path[4096] = '\0';
+	snprintf(reply, sizeof reply, "ok state=idle database=%s names=a units=V\n", path);
+	tank_with(reply, strlen(reply), &r, st_argv);
+	assert_int_equal(r.status, 0);
+	assert_non_null(strstr(r.out, "database: /ddd"));
+	assert_int_equal(strstr(r.out, "\nnames: a\n") - strstr(r.out, "database: ") - 10, 4096);
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test_setup_teardown(missing_fields, setup, teardown),
+		cmocka_unit_test_setup_teardown(dies_mid_reply, setup, teardown),
+		cmocka_unit_test_setup_teardown(malformed, setup, teardown),
+		cmocka_unit_test_setup_teardown(long_reply, setup, teardown),
+	};
+
+	signal(SIGPIPE, SIG_IGN);
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
