@@ -13,13 +13,21 @@
 
 #include "common/util.h"
 
+enum item { ITEM_NAME, ITEM_UNIT, ITEM_VALUE };
+
+static char *
+item_of(struct daq_status_chan *c, enum item which)
+{
+	return which == ITEM_NAME ? c->name : which == ITEM_UNIT ? c->unit : c->value;
+}
+
 /*
- * Split list (NULL: absent) into out, DAQ_MAX_CHANNELS items at most:
- * the item count (0 for an absent or empty list), or -1 with why.  An
- * empty item is "-" when empty_ok, else refused.
+ * Split list (NULL: absent) into field which of ch, DAQ_MAX_CHANNELS
+ * items at most: the item count (0 for an absent or empty list), or -1
+ * with why.  An empty unit or value is "-", an empty name refused.
  */
 static int
-split(const char *list, const char *key, char (*out)[DAQ_STATUS_ITEM], int empty_ok, char *msg,
+split(const char *list, const char *key, struct daq_status_chan *ch, enum item which, char *msg,
     size_t len)
 {
 	const char *p = list, *q;
@@ -40,11 +48,11 @@ split(const char *list, const char *key, char (*out)[DAQ_STATUS_ITEM], int empty
 			    DAQ_STATUS_ITEM - 1);
 			return -1;
 		}
-		if (l == 0 && !empty_ok) {
+		if (l == 0 && which == ITEM_NAME) {
 			snprintf(msg, len, "item %d of %s= is empty", n + 1, key);
 			return -1;
 		}
-		snprintf(out[n++], DAQ_STATUS_ITEM, "%.*s", (int)l, l ? p : "-");
+		snprintf(item_of(&ch[n++], which), DAQ_STATUS_ITEM, "%.*s", (int)l, l ? p : "-");
 		if (q == NULL)
 			return n;
 		p = q + 1;
@@ -56,17 +64,20 @@ daq_status_channels(const struct daq_msg *m, struct daq_status_chan *ch, char *m
 {
 	const char *names = daq_proto_get(m, "names"), *units = daq_proto_get(m, "units");
 	const char *vals = daq_proto_get(m, "values");
-	char nm[DAQ_MAX_CHANNELS][DAQ_STATUS_ITEM], un[DAQ_MAX_CHANNELS][DAQ_STATUS_ITEM];
-	char va[DAQ_MAX_CHANNELS][DAQ_STATUS_ITEM];
 	int n, nu, nv, i;
 
 	if (names == NULL || names[0] == '\0') {
 		snprintf(msg, len, "the status reply lists no channels (no names=)");
 		return -1;
 	}
-	if ((n = split(names, "names", nm, 0, msg, len)) < 0 ||
-	    (nu = split(units, "units", un, 1, msg, len)) < 0 ||
-	    (nv = split(vals, "values", va, 1, msg, len)) < 0)
+	if ((n = split(names, "names", ch, ITEM_NAME, msg, len)) < 0)
+		return -1;
+	for (i = 0; i < n; i++) {
+		snprintf(ch[i].unit, sizeof ch[i].unit, "-");
+		snprintf(ch[i].value, sizeof ch[i].value, "-");
+	}
+	if ((nu = split(units, "units", ch, ITEM_UNIT, msg, len)) < 0 ||
+	    (nv = split(vals, "values", ch, ITEM_VALUE, msg, len)) < 0)
 		return -1;
 	/* absent is allowed (values: no scan read yet), a list of another length is not */
 	if (units != NULL && nu != n) {
@@ -76,11 +87,6 @@ daq_status_channels(const struct daq_msg *m, struct daq_status_chan *ch, char *m
 	if (vals != NULL && nv != n) {
 		snprintf(msg, len, "values= has %d items for %d channels", nv, n);
 		return -1;
-	}
-	for (i = 0; i < n; i++) {
-		snprintf(ch[i].name, sizeof ch[i].name, "%s", nm[i]);
-		snprintf(ch[i].unit, sizeof ch[i].unit, "%s", units ? un[i] : "-");
-		snprintf(ch[i].value, sizeof ch[i].value, "%s", vals ? va[i] : "-");
 	}
 	return n;
 }

@@ -1,9 +1,9 @@
 #!/bin/sh
 # t_daq_monitor.sh - tank status and tank monitor against a tankd at the
 # config's limits: 16 channels (the most allowed) of 31-character names
-# (the longest), three of them calibrated, and a database path of 460
-# characters that are all quotes (each sent escaped: 920 bytes).  The
-# status reply is then about 2.5 KiB; every field of it arrives whole: all
+# (the longest), three of them calibrated, and a database path of over
+# 460 characters, 430 of them quotes (each sent escaped).  The status
+# reply is then about 2 KiB; every field of it arrives whole: all
 # 16 names, units and values, the database path, the rate, lag and run
 # fields, and monitor prints each name whole and no "(null)".  One
 # channel more, or a name one character longer, is refused by tankd -n
@@ -93,11 +93,14 @@ check_status
 check_monitor
 # with a run open the run's seven fields join the reply, still whole
 $T session new --tank t > /dev/null
-$T run start --zero --duration 2 > /dev/null
+# (open-ended: it is still open when status and monitor ask, however slow the machine)
+$T run start --zero > /dev/null
 check_status
+grep -q "^kind: zero$" "$tmp/status" && grep -q "^max_scans: 0$" "$tmp/status" ||
+	{ echo "run fields:"; cat "$tmp/status"; exit 1; }
 check_monitor
-grep -q "  run 1 (seq 1, zero) [0-9]*/400 scans, 0 lost" "$tmp/mon" || { cat "$tmp/mon"; exit 1; }
-$T run wait | grep -q "ok: 400 scans, 0 lost"
+grep -q "  run 1 (seq 1, zero) [0-9]*/0 scans, 0 lost" "$tmp/mon" || { cat "$tmp/mon"; exit 1; }
+$T run stop | grep -q "^run 1 ok: [0-9]* scans, 0 lost"
 check_status
 grep -q "^last_status: ok$" "$tmp/status"
 echo "ok: 16 channels of 31 characters, every status field whole ($(wc -c < "$tmp/status") bytes shown)"
