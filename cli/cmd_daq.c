@@ -26,6 +26,7 @@
 
 #include "calib/calib.h"
 #include "cli/cli.h"
+#include "common/csv.h"
 #include "common/util.h"
 #include "daq/config.h"
 #include "daq/pipeline.h"
@@ -531,93 +532,21 @@ plan_run_req(char *req, size_t len, const struct plan_row *r)
 	return 0;
 }
 
-static char *
-plan_trim(char *s)
-{
-	char *e;
-
-	while (*s == ' ' || *s == '\t')
-		s++;
-	e = s + strlen(s);
-	while (e > s && (e[-1] == ' ' || e[-1] == '\t'))
-		*--e = '\0';
-	return s;
-}
-
-/*
- * Split one line (no line break) into CSV fields in place (RFC 4180: a
- * field may be quoted, "" inside quotes is one quote; blanks around a field
- * are dropped).  Returns the field count, or -1 after a message naming
- * path:lineno and the 1-based field.
- */
-static int
-plan_split(char *line, char **f, const char *path, int lineno)
-{
-	char *p = line;
-	int nf = 0;
-
-	for (;;) {
-		char *w;
-
-		if (nf == PLAN_MAX_FIELDS) {
-			fprintf(stderr, "tank plan: %s:%d: more than %d fields\n", path, lineno,
-			    PLAN_MAX_FIELDS);
-			return -1;
-		}
-		while (*p == ' ' || *p == '\t')
-			p++;
-		if (*p != '"') {
-			f[nf++] = p;
-			p = strchr(p, ',');
-			if (p != NULL)
-				*p++ = '\0';
-			f[nf - 1] = plan_trim(f[nf - 1]);
-			if (p == NULL)
-				return nf;
-			continue;
-		}
-		w = f[nf++] = ++p;
-		for (;;) {
-			if (*p == '\0') {
-				fprintf(stderr, "tank plan: %s:%d: field %d: unterminated quote\n", path,
-				    lineno, nf);
-				return -1;
-			}
-			if (*p == '"') {
-				if (p[1] != '"')
-					break;
-				p++;
-			}
-			*w++ = *p++;
-		}
-		p++;	/* the closing quote */
-		*w = '\0';
-		while (*p == ' ' || *p == '\t')
-			p++;
-		if (*p == '\0')
-			return nf;
-		if (*p != ',') {
-			fprintf(stderr, "tank plan: %s:%d: field %d: text after the closing quote\n",
-			    path, lineno, nf);
-			return -1;
-		}
-		p++;
-	}
-}
-
 /*
  * Read a plan: a header naming run, speed_mps, wait_s and optionally note
- * (any order), then one row a run.  A UTF-8 byte-order mark, CRLF line
- * ends, blank lines, rows of empty fields (a spreadsheet's trailing
- * ",,,") and lines starting with '#' are allowed.  Every row is checked,
+ * (any order), then one row a run.  The CSV reader (common/csv.h, with
+ * CSV_TRIM: blanks around fields dropped) takes a UTF-8 byte-order mark,
+ * CRLF and lines starting with '#'; blank lines and rows of empty fields
+ * (a spreadsheet's trailing ",,,") are skipped here.  Every row is checked,
  * including that its run request fits a control line, before anything is
  * sent, so a bad row never stops a plan half recorded.
  */
 static int
 plan_load(const char *path, struct plan_row **out, size_t *n)
 {
+	struct csv_reader rd;
 	struct util_err e;
-	char *text, *line, *next, ebuf[600], req[DAQ_PROTO_MAX_LINE];
+	char *text, ebuf[600], req[DAQ_PROTO_MAX_LINE];
 	int col[4] = { -1, -1, -1, -1 }, lineno = 0, header = 0, i;
 	static const char *const want[4] = { "run", "speed_mps", "wait_s", "note" };
 	struct plan_row *rows = NULL, *nr;
@@ -627,22 +556,18 @@ plan_load(const char *path, struct plan_row **out, size_t *n)
 		fprintf(stderr, "tank plan: %s\n", util_err_str(&e, ebuf, sizeof ebuf));
 		return -1;
 	}
-	line = text;
-	if (strncmp(line, "\xef\xbb\xbf", 3) == 0)
-		line += 3;
-	for (; line; line = next) {
+	csv_reader_init(&rd, text, path, CSV_TRIM | CSV_BOM | CSV_COMMENTS);
+	for (;;) {
 		char *f[PLAN_MAX_FIELDS];
-		int nf, blank = 1;
+		int nf, blank = 1, got;
 
-		lineno++;
-		if ((next = strchr(line, '\n')) != NULL)
-			*next++ = '\0';
-		if (strlen(line) && line[strlen(line) - 1] == '\r')
-			line[strlen(line) - 1] = '\0';
-		if (line[0] == '#')
-			continue;
-		if ((nf = plan_split(line, f, path, lineno)) < 0)
+		if ((got = csv_reader_next(&rd, f, PLAN_MAX_FIELDS, &nf, &e)) < 0) {
+			fprintf(stderr, "tank plan: %s\n", util_err_str(&e, ebuf, sizeof ebuf));
 			goto fail;
+		}
+		if (got == 0)
+			break;
+		lineno = rd.record_line;
 		for (i = 0; i < nf; i++)
 			if (f[i][0] != '\0')
 				blank = 0;

@@ -1,8 +1,10 @@
 /*
  * response.c - read the sim source's response table (see response.h).
  *
- * The CSV reader takes RFC 4180 quoting so a prediction with text columns
- * (a status, a method name with commas) reads cleanly.  A row whose
+ * The CSV reader (common/csv.h) takes RFC 4180 as written, so a prediction
+ * with text columns (a status, a method name with commas) reads cleanly:
+ * spaces belong to the field and nothing may follow a closing quote, and
+ * lines starting with '#' are comments.  A row whose
  * speed, drag or trim is empty or "nan" is a point the model did not
  * solve: it is skipped and counted.  Anything else that is not a number
  * is an error naming the file, line and column.
@@ -13,53 +15,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/csv.h"
 #include "common/util.h"
 
 #define MAX_FIELDS 64
-
-/* Split one line in place into fields; returns the count or -1 on bad quoting. */
-static int
-split_csv(char *line, char **f, int max)
-{
-	int n = 0;
-	char *p = line, *w;
-
-	for (;;) {
-		if (n == max)
-			return -1;
-		if (*p == '"') {
-			f[n++] = w = ++p;
-			for (;;) {
-				if (*p == '\0')
-					return -1;
-				if (*p == '"') {
-					if (p[1] == '"') {
-						*w++ = '"';
-						p += 2;
-						continue;
-					}
-					p++;
-					break;
-				}
-				*w++ = *p++;
-			}
-			*w = '\0';
-			if (*p == ',') {
-				p++;
-				continue;
-			}
-			if (*p != '\0')
-				return -1;
-			return n;
-		}
-		f[n++] = p;
-		while (*p && *p != ',')
-			p++;
-		if (*p == '\0')
-			return n;
-		*p++ = '\0';
-	}
-}
 
 static int
 is_missing(const char *s)
@@ -84,7 +43,8 @@ daq_response_parse(const char *text, const char *label, struct daq_response *r,
     struct util_err *err)
 {
 	struct daq_response t;
-	char *buf = NULL, *line, *next, *f[MAX_FIELDS];
+	struct csv_reader rd;
+	char *buf = NULL, *f[MAX_FIELDS];
 	static const char *const want[4] = { "speed_mps", "r_total_n", "trim_deg", "heave_m" };
 	int col[4] = { -1, -1, -1, -1 }, lineno = 0, nf, i, header = 0;
 	size_t cap = 0;
@@ -92,22 +52,18 @@ daq_response_parse(const char *text, const char *label, struct daq_response *r,
 	memset(&t, 0, sizeof t);
 	if ((buf = strdup(text)) == NULL)
 		return util_err_set(err, label, 0, NULL, "out of memory");
-	for (line = buf; line != NULL; line = next) {
+	csv_reader_init(&rd, buf, label, CSV_COMMENTS);
+	for (;;) {
 		double v[4] = { 0, 0, 0, 0 };
-		int missing = 0;
+		int missing = 0, got;
 
-		lineno++;
-		if ((next = strchr(line, '\n')) != NULL)
-			*next++ = '\0';
-		if (strlen(line) && line[strlen(line) - 1] == '\r')
-			line[strlen(line) - 1] = '\0';
-		if (line[0] == '\0' || line[0] == '#')
-			continue;
-		if ((nf = split_csv(line, f, MAX_FIELDS)) < 0) {
-			util_err_set(err, label, lineno, NULL, "malformed CSV (quoting or > %d columns)",
-			    MAX_FIELDS);
+		if ((got = csv_reader_next(&rd, f, MAX_FIELDS, &nf, err)) < 0)
 			goto fail;
-		}
+		if (got == 0)
+			break;
+		if (nf == 0)
+			continue;	/* an empty line */
+		lineno = rd.record_line;
 		if (!header) {
 			for (i = 0; i < nf; i++) {
 				int k;
