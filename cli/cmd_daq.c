@@ -26,10 +26,10 @@
 
 #include "calib/calib.h"
 #include "cli/cli.h"
-#include "common/csv.h"
 #include "common/util.h"
 #include "daq/config.h"
 #include "daq/pipeline.h"
+#include "daq/plan.h"
 #include "daq/proto.h"
 #include "daq/source.h"
 #include "db/db.h"
@@ -511,149 +511,26 @@ cmd_monitor(int argc, char **argv)
 
 /* ---- plan ---- */
 
-struct plan_row {
-	long run;
-	double speed_mps, wait_s;
-	char note[DB_TEXT_NOTE / 2];
-	int line;
-};
+/* The plan's rows are stored with the database's notes, so they must fit one. */
+_Static_assert(DAQ_PLAN_NOTE <= DB_TEXT_NOTE, "a plan note must fit the database's note");
 
-#define PLAN_MAX_FIELDS 32
-
-/* The request that starts a plan row's run; -1 when it does not fit a control line. */
+/* Read and check the whole plan before anything is sent (daq/plan.h). */
 static int
-plan_run_req(char *req, size_t len, const struct plan_row *r)
+plan_load(const char *path, struct daq_plan_row **out, size_t *n)
 {
-	snprintf(req, len, "run start duration=auto");
-	if (daq_proto_addf(req, len, "speed", "%.17g", r->speed_mps) != 0)
-		return -1;
-	if (r->note[0] && daq_proto_add(req, len, "note", r->note) != 0)
-		return -1;
-	return 0;
-}
-
-/*
- * Read a plan: a header naming run, speed_mps, wait_s and optionally note
- * (any order), then one row a run.  The CSV reader (common/csv.h, with
- * CSV_TRIM: blanks around fields dropped) takes a UTF-8 byte-order mark,
- * CRLF and lines starting with '#'; blank lines and rows of empty fields
- * (a spreadsheet's trailing ",,,") are skipped here.  Every row is checked,
- * including that its run request fits a control line, before anything is
- * sent, so a bad row never stops a plan half recorded.
- */
-static int
-plan_load(const char *path, struct plan_row **out, size_t *n)
-{
-	struct csv_reader rd;
 	struct util_err e;
-	char *text, ebuf[600], req[DAQ_PROTO_MAX_LINE];
-	int col[4] = { -1, -1, -1, -1 }, lineno = 0, header = 0, i;
-	static const char *const want[4] = { "run", "speed_mps", "wait_s", "note" };
-	struct plan_row *rows = NULL, *nr;
-	size_t cnt = 0, cap = 0;
+	char *text = NULL, ebuf[700];
+	int rc = -1;
 
-	if ((text = util_read_file(path, NULL, &e)) == NULL) {
+	util_err_clear(&e);
+	if ((text = util_read_file(path, NULL, &e)) == NULL)
+		goto out;
+	rc = daq_plan_parse(text, path, out, n, &e);
+out:
+	if (rc != 0)
 		fprintf(stderr, "tank plan: %s\n", util_err_str(&e, ebuf, sizeof ebuf));
-		return -1;
-	}
-	csv_reader_init(&rd, text, path, CSV_TRIM | CSV_BOM | CSV_COMMENTS);
-	for (;;) {
-		char *f[PLAN_MAX_FIELDS];
-		int nf, blank = 1, got;
-
-		if ((got = csv_reader_next(&rd, f, PLAN_MAX_FIELDS, &nf, &e)) < 0) {
-			fprintf(stderr, "tank plan: %s\n", util_err_str(&e, ebuf, sizeof ebuf));
-			goto fail;
-		}
-		if (got == 0)
-			break;
-		lineno = rd.record_line;
-		for (i = 0; i < nf; i++)
-			if (f[i][0] != '\0')
-				blank = 0;
-		if (blank)
-			continue;
-		if (!header) {
-			for (i = 0; i < nf; i++) {
-				int k;
-				for (k = 0; k < 4; k++)
-					if (strcmp(f[i], want[k]) == 0) {
-						if (col[k] >= 0) {
-							fprintf(stderr, "tank plan: %s:%d: %s: column given "
-							    "twice\n", path, lineno, want[k]);
-							goto fail;
-						}
-						col[k] = i;
-					}
-			}
-			for (i = 0; i < 3; i++)
-				if (col[i] < 0) {
-					fprintf(stderr, "tank plan: %s:%d: %s: the header needs the columns "
-					    "run,speed_mps,wait_s[,note]\n", path, lineno, want[i]);
-					goto fail;
-				}
-			header = 1;
-			continue;
-		}
-		if (cnt == cap) {
-			cap = cap ? cap * 2 : 32;
-			if ((nr = realloc(rows, cap * sizeof *rows)) == NULL)
-				goto fail;
-			rows = nr;
-		}
-		nr = &rows[cnt];
-		memset(nr, 0, sizeof *nr);
-		nr->line = lineno;
-		for (i = 0; i < 3; i++)
-			if (col[i] >= nf) {
-				fprintf(stderr, "tank plan: %s:%d: %s: missing\n", path, lineno, want[i]);
-				goto fail;
-			}
-		if (util_parse_long(f[col[0]], &nr->run) != 0 || nr->run < 0) {
-			fprintf(stderr, "tank plan: %s:%d: run: not a run number: '%s'\n", path, lineno,
-			    f[col[0]]);
-			goto fail;
-		}
-		if (util_parse_double(f[col[1]], &nr->speed_mps) != 0 || !(nr->speed_mps > 0) ||
-		    nr->speed_mps > 100) {
-			fprintf(stderr, "tank plan: %s:%d: speed_mps: not a speed in m/s: '%s'\n", path,
-			    lineno, f[col[1]]);
-			goto fail;
-		}
-		if (util_parse_double(f[col[2]], &nr->wait_s) != 0 || nr->wait_s < 0 ||
-		    nr->wait_s > 86400) {
-			fprintf(stderr, "tank plan: %s:%d: wait_s: not a wait in seconds: '%s'\n", path,
-			    lineno, f[col[2]]);
-			goto fail;
-		}
-		if (col[3] >= 0 && col[3] < nf) {
-			if (strlen(f[col[3]]) >= sizeof nr->note) {
-				fprintf(stderr, "tank plan: %s:%d: note: longer than %zu characters\n",
-				    path, lineno, sizeof nr->note - 1);
-				goto fail;
-			}
-			snprintf(nr->note, sizeof nr->note, "%s", f[col[3]]);
-		}
-		if (plan_run_req(req, sizeof req, nr) != 0) {
-			fprintf(stderr, "tank plan: %s:%d: note: too long for a control message "
-			    "(at most %d bytes with its quotes and escapes)\n", path, lineno,
-			    DAQ_PROTO_MAX_LINE - 1);
-			goto fail;
-		}
-		cnt++;
-	}
-	if (cnt == 0) {
-		fprintf(stderr, "tank plan: %s: no runs in the plan\n", path);
-		goto fail;
-	}
 	free(text);
-	*out = rows;
-	*n = cnt;
-	return 0;
-fail:
-	free(text);
-	free(rows);
-	return -1;
+	return rc;
 }
 
 static int
@@ -676,7 +553,7 @@ cmd_plan(int argc, char **argv)
 		{ NULL, 0, NULL, 0 },
 	};
 	const char *sock = NULL;
-	struct plan_row *rows;
+	struct daq_plan_row *rows;
 	struct daq_msg m;
 	struct conn c;
 	size_t n, i;
@@ -715,7 +592,7 @@ cmd_plan(int argc, char **argv)
 	if (!(scale > 0))
 		scale = 1.0;
 	for (i = 0; i < n; i++) {
-		struct plan_row *r = &rows[i];
+		struct daq_plan_row *r = &rows[i];
 		struct timespec ts;
 		double w;
 
@@ -728,7 +605,7 @@ cmd_plan(int argc, char **argv)
 			    daq_proto_get(&m, "status"));
 			bad = 1;
 		}
-		if (plan_run_req(req, sizeof req, r) != 0) {
+		if (daq_plan_run_req(req, sizeof req, r) != 0) {
 			/* plan_load checked every row: this would be a bug */
 			fprintf(stderr, "tank: %s: note too long\n", what);
 			goto fail;
