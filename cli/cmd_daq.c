@@ -171,6 +171,13 @@ call_once(const char *sock, const char *req, struct daq_msg *m, int timeout_ms, 
 static int
 add_arg(char *req, size_t len, const char *key, const char *val, const char *what)
 {
+	int bad = daq_proto_value_check(val);
+
+	if (bad != 0) {
+		fprintf(stderr, "tank: %s: --%s: control character 0x%02x: tankd takes none "
+		    "but the tab (a control message is one line)\n", what, key, bad);
+		return -1;
+	}
 	if (daq_proto_add(req, len, key, val) != 0) {
 		fprintf(stderr, "tank: %s: --%s is too long for a control message\n", what, key);
 		return -1;
@@ -350,7 +357,7 @@ cmd_note(int argc, char **argv)
 	const char *sock = NULL;
 	struct daq_msg m;
 	size_t n = 0;
-	int i = 1;
+	int i = 1, bad;
 
 	/* by hand, not getopt: a note may begin with '-' ("-5 deg of heel") */
 	if (argc > 2 && strcmp(argv[1], "--socket") == 0) {
@@ -372,6 +379,11 @@ cmd_note(int argc, char **argv)
 			return 2;
 		}
 		n += (size_t)w;
+	}
+	if ((bad = daq_proto_value_check(text)) != 0) {
+		fprintf(stderr, "tank note: control character 0x%02x in the text: tankd takes none "
+		    "but the tab (a control message is one line)\n", bad);
+		return 2;
 	}
 	if (add_arg(req, sizeof req, "text", text, "note"))
 		return 2;

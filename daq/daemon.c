@@ -220,7 +220,7 @@ reply_err(struct client *c, const char *fmt, ...) __attribute__((format(printf, 
 static void
 reply_err(struct client *c, const char *fmt, ...)
 {
-	char buf[DAQ_PROTO_MAX_LINE];
+	char buf[DAQ_PROTO_MAX_LINE], *p;
 	va_list ap;
 	int n;
 
@@ -228,6 +228,10 @@ reply_err(struct client *c, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(buf + n, sizeof buf - (size_t)n, fmt, ap);
 	va_end(ap);
+	/* a value quoted back may hold the tab a \t carried: a reply line holds none */
+	for (p = buf; *p; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			*p = ' ';
 	reply(c, buf);
 }
 

@@ -35,7 +35,7 @@ daq_plan_parse(const char *text, const char *label, struct daq_plan_row **out, s
 	struct csv_reader rd;
 	struct daq_plan_row *rows = NULL, *nr;
 	char *buf, req[DAQ_PROTO_MAX_LINE];
-	int col[4] = { -1, -1, -1, -1 }, lineno = 0, header = 0, i, rc = -1;
+	int col[4] = { -1, -1, -1, -1 }, lineno = 0, header = 0, i, bad, rc = -1;
 	size_t cnt = 0, cap = 0;
 
 	if ((buf = strdup(text)) == NULL)
@@ -118,6 +118,11 @@ daq_plan_parse(const char *text, const char *label, struct daq_plan_row **out, s
 				goto out;
 			}
 			snprintf(nr->note, sizeof nr->note, "%s", f[col[3]]);
+		}
+		if ((bad = daq_proto_value_check(nr->note)) != 0) {
+			util_err_set(err, label, lineno, "note", "control character 0x%02x: tankd "
+			    "takes none but the tab (a control message is one line)", bad);
+			goto out;
 		}
 		if (daq_plan_run_req(req, sizeof req, nr) != 0) {
 			util_err_set(err, label, lineno, "note", "too long for a control message "

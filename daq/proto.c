@@ -124,9 +124,15 @@ daq_proto_parse(const char *line, struct daq_msg *m, char *msg, size_t len)
 				}
 				if (*p == '\\') {
 					p++;
+					if (*p == 't') {
+						/* the one control character a value carries */
+						*w++ = '\t';
+						p++;
+						continue;
+					}
 					if (*p != '"' && *p != '\\') {
 						snprintf(msg, len, "bad escape in the value of '%s' "
-						    "(only \\\" and \\\\)", m->key[m->nargs]);
+						    "(only \\\", \\\\ and \\t)", m->key[m->nargs]);
 						return -1;
 					}
 				}
@@ -182,6 +188,17 @@ daq_proto_check_keys(const struct daq_msg *m, const char *const *allowed, char *
 }
 
 int
+daq_proto_value_check(const char *value)
+{
+	const char *p;
+
+	for (p = value; *p; p++)
+		if (((unsigned char)*p < 0x20 && *p != '\t') || *p == 0x7f)
+			return (unsigned char)*p;
+	return 0;
+}
+
+int
 daq_proto_add(char *buf, size_t len, const char *key, const char *value)
 {
 	size_t n = strlen(buf), need, vlen = 0, esc = 0;
@@ -189,14 +206,14 @@ daq_proto_add(char *buf, size_t len, const char *key, const char *value)
 	int quote = value[0] == '\0';
 	char *w;
 
+	if (daq_proto_value_check(value) != 0)
+		return -1;	/* never dropped unseen: the caller says why */
 	/* the exact length written, so a long note that fits is not refused */
 	for (p = value; *p; p++) {
-		if ((unsigned char)*p < 0x20)
-			continue;
 		vlen++;
-		if (*p == ' ' || *p == '"' || *p == '\\' || *p == '=')
+		if (*p == ' ' || *p == '"' || *p == '\\' || *p == '=' || *p == '\t')
 			quote = 1;
-		if (*p == '"' || *p == '\\')
+		if (*p == '"' || *p == '\\' || *p == '\t')
 			esc++;
 	}
 	need = n + 1 + strlen(key) + 1 + vlen + (quote ? esc + 2 : 0) + 1;
@@ -207,8 +224,11 @@ daq_proto_add(char *buf, size_t len, const char *key, const char *value)
 	if (quote)
 		*w++ = '"';
 	for (p = value; *p; p++) {
-		if ((unsigned char)*p < 0x20)
-			continue;	/* never emit a line break */
+		if (*p == '\t') {
+			*w++ = '\\';
+			*w++ = 't';
+			continue;
+		}
 		if (quote && (*p == '"' || *p == '\\'))
 			*w++ = '\\';
 		*w++ = *p;

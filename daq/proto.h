@@ -5,8 +5,10 @@
  *   reply:    ok [key=value ...]\n   or   err MESSAGE\n
  *
  * Values are bare words (no blank, quote, backslash or '=') or double
- * quoted with \" and \\ escapes.  A line is at most DAQ_PROTO_MAX_LINE
- * bytes including the newline; control characters are refused; keys are
+ * quoted with \", \\ and \t (a tab) escapes.  A line is at most
+ * DAQ_PROTO_MAX_LINE bytes including the newline; control characters on
+ * the line are refused, so a value carries no control character but the
+ * tab of a \t (a line break would end the line); keys are
  * lower-case names; at most DAQ_PROTO_MAX_ARGS pairs, no key twice.  The
  * same parser reads replies on the client side.  The verbs are in the
  * README (section "Control protocol").
@@ -41,8 +43,14 @@ const char *daq_proto_get(const struct daq_msg *m, const char *key);
 int daq_proto_check_keys(const struct daq_msg *m, const char *const *allowed, char *msg,
     size_t len);
 /*
- * Append " key=value" to buf (size len), quoting the value when needed;
- * -1 when it would not fit (buf unchanged).
+ * The first byte of value a control line cannot carry (a control
+ * character other than the tab), or 0 when it can be sent whole.
+ */
+int daq_proto_value_check(const char *value);
+/*
+ * Append " key=value" to buf (size len), quoting the value when needed
+ * and a tab as \t; -1 when it would not fit or daq_proto_value_check
+ * refuses the value (buf unchanged either way).
  */
 int daq_proto_add(char *buf, size_t len, const char *key, const char *value);
 int daq_proto_addf(char *buf, size_t len, const char *key, const char *fmt, ...)

@@ -4,7 +4,7 @@
 # quoted fields with "" and commas) is read, what is malformed is refused
 # before anything is sent, naming file, line and field; and a real tankd
 # (sim source) records a plan whose long note fits a control line, with
-# the notes stored exactly as written.
+# the notes stored exactly as written, a tab included (tank note too).
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -60,6 +60,13 @@ printf 'run,speed_mps,wait_s,note\n1,2.5,0,ok\n2,2.5,0,"%s"\n' "$q" > "$tmp/quot
 expect_refused quotes.csv "quotes.csv:3: note: too long for a control message"
 printf 'run,speed_mps,wait_s\n1,2.5\n' > "$tmp/short.csv"
 expect_refused short.csv "short.csv:2: wait_s: missing"
+# a quoted field may hold a line break (RFC 4180 2.6; read as an
+# unterminated quote before): the lines after it are still counted right
+printf 'run,speed_mps,wait_s,comment\n1,2.5,0,"two\nlines"\n2,x,0,c\n' > "$tmp/multi.csv"
+expect_refused multi.csv "multi.csv:4: speed_mps: not a speed in m/s: 'x'"
+# a note tankd cannot take whole is refused, never sent with bytes dropped
+printf 'run,speed_mps,wait_s,note\n1,2.5,0,"two\nlines"\n' > "$tmp/lf.csv"
+expect_refused lf.csv "lf.csv:2: note: control character 0x0a"
 
 # A real daemon: the plan above as a spreadsheet writes it, with a 500-byte
 # note (fits one control line of 1023 bytes; refused mid-plan before).
@@ -98,6 +105,29 @@ fi
 	{ echo "note 1: $(sqlite3 tank.db "SELECT seq, note FROM runs")"; fails=$((fails + 1)); }
 [ "$(sqlite3 tank.db "SELECT note FROM runs WHERE kind = 'run' AND seq = 4")" = "$long" ] ||
 	{ echo "note 2 not stored whole"; fails=$((fails + 1)); }
+# A tab in a note is stored as typed (it was dropped: "heel<TAB>5" stored
+# "heel5"), by tank note and by a plan; a line break is refused.
+tab=$(printf 'heel\t5 deg')
+"$T" note --socket "$tmp/tankd.sock" "$tab" ||
+	{ echo "note with a tab refused"; fails=$((fails + 1)); }
+printf 'run,speed_mps,wait_s,note\n3,2.0,0,"%s"\n' "$tab" > "$tmp/tab.csv"
+"$T" plan --no-zero --socket "$tmp/tankd.sock" "$tmp/tab.csv" > /dev/null 2> "$tmp/plan.err" ||
+	{ echo "plan with a tab: $(cat "$tmp/plan.err")"; fails=$((fails + 1)); }
+if "$T" note --socket "$tmp/tankd.sock" "$(printf 'two\nlines')" 2> "$tmp/note.err"; then
+	echo "note with a line break accepted"; fails=$((fails + 1))
+fi
+grep -q "control character 0x0a" "$tmp/note.err" ||
+	{ echo "note with a line break: $(cat "$tmp/note.err")"; fails=$((fails + 1)); }
+i=0
+until [ "$(sqlite3 tank.db "SELECT count(*) FROM events WHERE kind = 'note'")" -gt 0 ]; do
+	i=$((i + 1)); [ $i -lt 100 ] || break; sleep 0.1
+done
+[ "$(sqlite3 tank.db "SELECT count(*) FROM events WHERE kind = 'note' AND detail = '$tab'")" = 1 ] ||
+	{ echo "tab note: $(sqlite3 tank.db "SELECT detail FROM events WHERE kind = 'note'" | od -c)"
+	  fails=$((fails + 1)); }
+[ "$(sqlite3 tank.db "SELECT count(*) FROM runs WHERE kind = 'run' AND note = '$tab'")" = 1 ] ||
+	{ echo "tab plan note: $(sqlite3 tank.db "SELECT seq, note FROM runs" | od -c | head)"
+	  fails=$((fails + 1)); }
 kill -TERM "$pid"
 wait "$pid" || { echo "tankd exit $?"; fails=$((fails + 1)); }
 pid=

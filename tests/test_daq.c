@@ -168,6 +168,32 @@ proto_parse_ok(void **state)
 	assert_string_equal(daq_proto_get(&m, "n"), "42");
 }
 
+/*
+ * A tab in a value (a note typed or pasted with one) travels as \t and is
+ * what tankd stores; any other control character is refused by the writer,
+ * never dropped from the note unseen (it was: "a\tb" arrived as "ab").
+ */
+static void
+proto_tab_carried(void **state)
+{
+	struct daq_msg m;
+	char why[200], line[DAQ_PROTO_MAX_LINE];
+
+	assert_int_equal(daq_proto_parse("note text=\"heel\\t5 deg\"", &m, why, sizeof why), 0);
+	assert_string_equal(daq_proto_get(&m, "text"), "heel\t5 deg");
+	snprintf(line, sizeof line, "note");
+	assert_int_equal(daq_proto_add(line, sizeof line, "text", "a\tb"), 0);
+	assert_string_equal(line, "note text=\"a\\tb\"");
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), 0);
+	assert_string_equal(daq_proto_get(&m, "text"), "a\tb");
+	assert_int_equal(daq_proto_value_check("a\tb"), 0);
+	assert_int_equal(daq_proto_value_check("two\r\nlines"), '\r');
+	assert_int_equal(daq_proto_value_check("del\x7f"), 0x7f);
+	snprintf(line, sizeof line, "note");
+	assert_int_equal(daq_proto_add(line, sizeof line, "text", "a\nb"), -1);
+	assert_string_equal(line, "note");
+}
+
 static void
 proto_parse_bad(void **state)
 {
@@ -1573,6 +1599,7 @@ main(void)
 		cmocka_unit_test(config_good),
 		cmocka_unit_test(config_bad),
 		cmocka_unit_test(proto_parse_ok),
+		cmocka_unit_test(proto_tab_carried),
 		cmocka_unit_test(proto_parse_bad),
 		cmocka_unit_test(carriage),
 		cmocka_unit_test(response_table),

@@ -8,7 +8,7 @@
  *  - a refusal says why;
  *  - an accepted line has a lower-case verb, at most DAQ_PROTO_MAX_ARGS
  *    pairs, lower-case keys, no key twice, every value terminated inside
- *    the message buffer and free of control characters;
+ *    the message buffer and free of control characters but the tab (\t);
  *  - rebuilding the line with daq_proto_add from the parsed pairs and
  *    parsing it again gives the same verb, subcommand, keys and values
  *    (what tank writes, tankd reads back unchanged).
@@ -51,7 +51,7 @@ check_accepted(const struct daq_msg *m)
 			if (!(islower((unsigned char)*p) || isdigit((unsigned char)*p) || *p == '_'))
 				abort();
 		for (p = m->val[i]; *p; p++)
-			if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			if (((unsigned char)*p < 0x20 && *p != '\t') || *p == 0x7f)
 				abort();
 		for (j = 0; j < i; j++)
 			if (strcmp(m->key[i], m->key[j]) == 0)
@@ -75,7 +75,10 @@ check_accepted(const struct daq_msg *m)
 	free(m2);
 }
 
-/* Any printable value tank may be asked to send (a note) must arrive intact. */
+/*
+ * Any value tank may be asked to send (a note) arrives intact, tabs
+ * included, or daq_proto_add refuses it: never sent with bytes dropped.
+ */
 static void
 check_value(const char *v)
 {
@@ -84,8 +87,15 @@ check_value(const char *v)
 	const char *p;
 
 	for (p = v; *p; p++)
-		if ((unsigned char)*p < 0x20 || *p == 0x7f)
-			return;	/* tank refuses control characters before sending */
+		if (((unsigned char)*p < 0x20 && *p != '\t') || *p == 0x7f) {
+			if (daq_proto_value_check(v) != (unsigned char)*p ||
+			    daq_proto_add(line, sizeof line, "text", v) != -1 ||
+			    strcmp(line, "note") != 0)
+				abort();
+			return;
+		}
+	if (daq_proto_value_check(v) != 0)
+		abort();
 	if (daq_proto_add(line, sizeof line, "text", v) != 0)
 		return;
 	if ((m = malloc(sizeof *m)) == NULL)
