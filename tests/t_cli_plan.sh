@@ -118,6 +118,12 @@ if "$T" note --socket "$tmp/tankd.sock" "$(printf 'two\nlines')" 2> "$tmp/note.e
 fi
 grep -q "control character 0x0a" "$tmp/note.err" ||
 	{ echo "note with a line break: $(cat "$tmp/note.err")"; fails=$((fails + 1)); }
+# tankd quotes a refused value back: the tab comes back as a blank, so the
+# reply is still one readable line
+"$T" session new --socket "$tmp/tankd.sock" --water "$(printf 'se\ta')" 2> "$tmp/water.err" &&
+	{ echo "water with a tab accepted"; fails=$((fails + 1)); }
+grep -qF "water: 'se a' is neither fresh nor sea" "$tmp/water.err" ||
+	{ echo "water with a tab: $(cat "$tmp/water.err")"; fails=$((fails + 1)); }
 i=0
 until [ "$(sqlite3 tank.db "SELECT count(*) FROM events WHERE kind = 'note'")" -gt 0 ]; do
 	i=$((i + 1)); [ $i -lt 100 ] || break; sleep 0.1
