@@ -307,6 +307,17 @@ response_table(void **state)
 	    &r, &e), -1);
 	assert_int_equal(e.line, 3);
 	assert_string_equal(e.field, "r_total_n");
+	/* bad quoting names its field (common/csv.c); "malformed CSV" named none */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg\n1,\"2\" ,3\n", "p.csv",
+	    &r, &e), -1);
+	assert_int_equal(e.line, 2);
+	assert_string_equal(e.field, "field 2");
+	assert_non_null(strstr(e.msg, "after the closing quote"));
+	/* a text column may hold a quoted line break (RFC 4180 2.6); lines still count */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg,method\n"
+	    "1,2,3,\"two\r\nlines\"\n2,3,4,b\n2,5,6,c\n", "p.csv", &r, &e), -1);
+	assert_int_equal(e.line, 5);
+	assert_non_null(strstr(e.msg, "increase"));
 }
 
 /* ---- the pipeline ---- */
