@@ -236,7 +236,7 @@ reply_err(struct client *c, const char *fmt, ...) __attribute__((format(printf, 
 static void
 reply_err(struct client *c, const char *fmt, ...)
 {
-	char buf[DAQ_PROTO_MAX_REPLY];
+	char buf[DAQ_PROTO_MAX_REPLY], *p;
 	va_list ap;
 	int n;
 
@@ -244,6 +244,10 @@ reply_err(struct client *c, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(buf + n, sizeof buf - (size_t)n, fmt, ap);
 	va_end(ap);
+	/* a value quoted back may hold the tab a \t carried: a reply line holds none */
+	for (p = buf; *p; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			*p = ' ';
 	reply(c, buf);
 }
 

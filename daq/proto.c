@@ -125,9 +125,15 @@ parse_line(const char *line, size_t max, struct daq_msg *m, char *msg, size_t le
 				}
 				if (*p == '\\') {
 					p++;
+					if (*p == 't') {
+						/* the one control character a value carries */
+						*w++ = '\t';
+						p++;
+						continue;
+					}
 					if (*p != '"' && *p != '\\') {
 						snprintf(msg, len, "bad escape in the value of '%s' "
-						    "(only \\\" and \\\\)", m->key[m->nargs]);
+						    "(only \\\", \\\\ and \\t)", m->key[m->nargs]);
 						return -1;
 					}
 				}
@@ -202,7 +208,21 @@ daq_proto_check_keys(const struct daq_msg *m, const char *const *allowed, char *
 	return 0;
 }
 
-/* Append " key=value" to buf when the line stays below max and fits len: 0, else -1. */
+int
+daq_proto_value_check(const char *value)
+{
+	const char *p;
+
+	for (p = value; *p; p++)
+		if (((unsigned char)*p < 0x20 && *p != '\t') || *p == 0x7f)
+			return (unsigned char)*p;
+	return 0;
+}
+
+/*
+ * Append " key=value" to buf when the line stays below max and fits len
+ * and daq_proto_value_check takes the value: 0, else -1.
+ */
 static int
 append(char *buf, size_t len, size_t max, const char *key, const char *value)
 {
@@ -211,14 +231,14 @@ append(char *buf, size_t len, size_t max, const char *key, const char *value)
 	int quote = value[0] == '\0';
 	char *w;
 
+	if (daq_proto_value_check(value) != 0)
+		return -1;	/* never dropped unseen: the caller says why */
 	/* the exact length written, so a long note that fits is not refused */
 	for (p = value; *p; p++) {
-		if ((unsigned char)*p < 0x20 || *p == 0x7f)
-			continue;
 		vlen++;
-		if (*p == ' ' || *p == '"' || *p == '\\' || *p == '=')
+		if (*p == ' ' || *p == '"' || *p == '\\' || *p == '=' || *p == '\t')
 			quote = 1;
-		if (*p == '"' || *p == '\\')
+		if (*p == '"' || *p == '\\' || *p == '\t')
 			esc++;
 	}
 	need = n + 1 + strlen(key) + 1 + vlen + (quote ? esc + 2 : 0) + 1;
@@ -229,8 +249,11 @@ append(char *buf, size_t len, size_t max, const char *key, const char *value)
 	if (quote)
 		*w++ = '"';
 	for (p = value; *p; p++) {
-		if ((unsigned char)*p < 0x20 || *p == 0x7f)
-			continue;	/* never a line break, nothing the parser refuses */
+		if (*p == '\t') {
+			*w++ = '\\';
+			*w++ = 't';
+			continue;
+		}
 		if (quote && (*p == '"' || *p == '\\'))
 			*w++ = '\\';
 		*w++ = *p;
@@ -284,6 +307,26 @@ daq_reply_init(struct daq_reply *r)
 void
 daq_reply_add(struct daq_reply *r, const char *key, const char *value)
 {
+	char clean[DAQ_PROTO_MAX_REPLY];
+	size_t i;
+
+	/*
+	 * A reply shows tankd's own state (a path, a writer's error text): a
+	 * control character in it is shown as a blank, as reply_err does, not
+	 * taken for a field that did not fit.  A request's value is refused
+	 * instead (daq_proto_add), since there it is the user's data.
+	 */
+	if (daq_proto_value_check(value) != 0) {
+		for (i = 0; value[i] && i + 1 < sizeof clean; i++)
+			clean[i] = ((unsigned char)value[i] < 0x20 && value[i] != '\t') ||
+			    value[i] == 0x7f ? ' ' : value[i];
+		clean[i] = '\0';
+		if (value[i] != '\0') {
+			reply_mark(r, key);
+			return;
+		}
+		value = clean;
+	}
 	/* after a field is lost the reply is an error anyway: keep the first key */
 	if (r->overflow || append(r->line, sizeof r->line, DAQ_PROTO_MAX_REPLY, key, value) != 0)
 		reply_mark(r, key);

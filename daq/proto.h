@@ -5,16 +5,17 @@
  *   reply:    ok [key=value ...]\n   or   err MESSAGE\n
  *
  * Values are bare words (no blank, quote, backslash or '=') or double
- * quoted with \" and \\ escapes.  A request is at most DAQ_PROTO_MAX_LINE
- * bytes including the newline, a reply at most DAQ_PROTO_MAX_REPLY (the
- * status reply carries every channel's name, unit and value, the database
- * path and the writer's error: DAQ_PROTO_MAX_REPLY holds all of them at
- * their longest, see cmd_status in daemon.c); control characters are
- * refused; keys are lower-case names; at most DAQ_PROTO_MAX_ARGS pairs, no
- * key twice.  The same parser reads replies on the client side.  A reply
- * is built with daq_reply_*, which never sends a line with a field left
- * out: it is whole or an "err".  The verbs are in the README (section
- * "Control protocol").
+ * quoted with \", \\ and \t (a tab) escapes.  A request is at most
+ * DAQ_PROTO_MAX_LINE bytes including the newline, a reply at most
+ * DAQ_PROTO_MAX_REPLY (the status reply carries every channel's name, unit
+ * and value, the database path and the writer's error: DAQ_PROTO_MAX_REPLY
+ * holds all of them at their longest, see cmd_status in daemon.c); control
+ * characters on the line are refused, so a value carries no control
+ * character but the tab of a \t (a line break would end the line); keys
+ * are lower-case names; at most DAQ_PROTO_MAX_ARGS pairs, no key twice.
+ * The same parser reads replies on the client side.  A reply is built with
+ * daq_reply_*, which never sends a line with a field left out: it is whole
+ * or an "err".  The verbs are in the README (section "Control protocol").
  */
 #ifndef TOWTANK_DAQ_PROTO_H
 #define TOWTANK_DAQ_PROTO_H
@@ -53,9 +54,15 @@ const char *daq_proto_show(const struct daq_msg *m, const char *key);
 int daq_proto_check_keys(const struct daq_msg *m, const char *const *allowed, char *msg,
     size_t len);
 /*
+ * The first byte of value a control line cannot carry (a control
+ * character other than the tab), or 0 when it can be sent whole.
+ */
+int daq_proto_value_check(const char *value);
+/*
  * Append " key=value" to a request in buf (size len), quoting the value
- * when needed; -1 when it would not fit len or a request line (buf
- * unchanged).
+ * when needed and a tab as \t; -1 when it would not fit len or a request
+ * line or daq_proto_value_check refuses the value (buf unchanged either
+ * way).
  */
 int daq_proto_add(char *buf, size_t len, const char *key, const char *value);
 int daq_proto_addf(char *buf, size_t len, const char *key, const char *fmt, ...)

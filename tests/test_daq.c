@@ -168,6 +168,32 @@ proto_parse_ok(void **state)
 	assert_string_equal(daq_proto_get(&m, "n"), "42");
 }
 
+/*
+ * A tab in a value (a note typed or pasted with one) travels as \t and is
+ * what tankd stores; any other control character is refused by the writer,
+ * never dropped from the note unseen (it was: "a\tb" arrived as "ab").
+ */
+static void
+proto_tab_carried(void **state)
+{
+	struct daq_msg m;
+	char why[200], line[DAQ_PROTO_MAX_LINE];
+
+	assert_int_equal(daq_proto_parse("note text=\"heel\\t5 deg\"", &m, why, sizeof why), 0);
+	assert_string_equal(daq_proto_get(&m, "text"), "heel\t5 deg");
+	snprintf(line, sizeof line, "note");
+	assert_int_equal(daq_proto_add(line, sizeof line, "text", "a\tb"), 0);
+	assert_string_equal(line, "note text=\"a\\tb\"");
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), 0);
+	assert_string_equal(daq_proto_get(&m, "text"), "a\tb");
+	assert_int_equal(daq_proto_value_check("a\tb"), 0);
+	assert_int_equal(daq_proto_value_check("two\r\nlines"), '\r');
+	assert_int_equal(daq_proto_value_check("del\x7f"), 0x7f);
+	snprintf(line, sizeof line, "note");
+	assert_int_equal(daq_proto_add(line, sizeof line, "text", "a\nb"), -1);
+	assert_string_equal(line, "note");
+}
+
 static void
 proto_parse_bad(void **state)
 {
@@ -271,12 +297,18 @@ proto_reply_whole(void **state)
 		assert_string_equal(req, "note");
 		assert_int_equal(daq_proto_addf(req, sizeof req, "text", "%s", big), -1);
 	}
-	/* DEL would make a line the parser refuses: it is dropped like a control character */
+	/*
+	 * DEL or a line break in tankd's own state would make a line the
+	 * parser refuses: shown as a blank (not a field "too long", not
+	 * dropped unseen); a tab travels as \t.
+	 */
 	daq_reply_init(&r);
 	daq_reply_add(&r, "database", "/a\177b");
+	daq_reply_add(&r, "writer_error", "disk\nfull\tnow");
 	assert_int_equal(daq_reply_end(&r, "status"), 0);
 	assert_int_equal(daq_proto_parse_reply(r.line, &m, why, sizeof why), 0);
-	assert_string_equal(daq_proto_get(&m, "database"), "/ab");
+	assert_string_equal(daq_proto_get(&m, "database"), "/a b");
+	assert_string_equal(daq_proto_get(&m, "writer_error"), "disk full\tnow");
 }
 
 /* The client's receive side: lines split anyhow across reads, refused whole. */
@@ -384,6 +416,17 @@ response_table(void **state)
 	    &r, &e), -1);
 	assert_int_equal(e.line, 3);
 	assert_string_equal(e.field, "r_total_n");
+	/* bad quoting names its field (common/csv.c); "malformed CSV" named none */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg\n1,\"2\" ,3\n", "p.csv",
+	    &r, &e), -1);
+	assert_int_equal(e.line, 2);
+	assert_string_equal(e.field, "field 2");
+	assert_non_null(strstr(e.msg, "after the closing quote"));
+	/* a text column may hold a quoted line break (RFC 4180 2.6); lines still count */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg,method\n"
+	    "1,2,3,\"two\r\nlines\"\n2,3,4,b\n2,5,6,c\n", "p.csv", &r, &e), -1);
+	assert_int_equal(e.line, 5);
+	assert_non_null(strstr(e.msg, "increase"));
 }
 
 /* ---- the pipeline ---- */
@@ -1676,6 +1719,7 @@ main(void)
 		cmocka_unit_test(config_good),
 		cmocka_unit_test(config_bad),
 		cmocka_unit_test(proto_parse_ok),
+		cmocka_unit_test(proto_tab_carried),
 		cmocka_unit_test(proto_parse_bad),
 		cmocka_unit_test(proto_reply_whole),
 		cmocka_unit_test(proto_rx_take),
