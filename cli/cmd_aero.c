@@ -16,6 +16,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "cli/cli.h"
+#include "common/opt.h"
 #include "common/util.h"
 #include "model/aero.h"
 #include "model/groundeffect.h"
@@ -42,22 +43,6 @@ usage(FILE *f)
 	    "  --csv           alpha_deg,cl,cd,cdi,cm,cl_inf,cl_channel,sigma,method,status\n"
 	    "cm is about the quarter chord, nose-up positive; sigma is '-' for the 2-D\n"
 	    "section (--aspect-ratio inf: no induced drag, so no ground factor of it).\n");
-}
-
-/* A positive number or "inf". */
-static int
-parse_pos_or_inf(const char *s, double *out)
-{
-	double d;
-
-	if (strcmp(s, "inf") == 0 || strcmp(s, "infinity") == 0) {
-		*out = INFINITY;
-		return 0;
-	}
-	if (util_parse_double(s, &d) != 0 || !(d > 0.0))
-		return -1;
-	*out = d;
-	return 0;
 }
 
 /*
@@ -114,7 +99,7 @@ cmd_aero(int argc, char **argv)
 			airfoil = optarg;
 			break;
 		case 'r':
-			if (parse_pos_or_inf(optarg, &ar) != 0) {
+			if (opt_pos_or_inf_parse(optarg, &ar) != 0) {
 				fprintf(stderr, "tank aero: --aspect-ratio: '%s' is not a positive number or inf\n", optarg);
 				return 2;
 			}

@@ -453,25 +453,6 @@ show_main(int argc, char **argv)
 	return 0;
 }
 
-/* "YYYY-MM-DDTHH:MM:SS[.mmm]Z" -> seconds since the epoch; NAN when not that. */
-static double
-parse_utc(const char *s)
-{
-	struct tm tm;
-	int y, mo, d, h, mi, sec;
-
-	if (sscanf(s, "%4d-%2d-%2dT%2d:%2d:%2d", &y, &mo, &d, &h, &mi, &sec) != 6)
-		return NAN;
-	memset(&tm, 0, sizeof tm);
-	tm.tm_year = y - 1900;
-	tm.tm_mon = mo - 1;
-	tm.tm_mday = d;
-	tm.tm_hour = h;
-	tm.tm_min = mi;
-	tm.tm_sec = sec;
-	return (double)timegm(&tm);
-}
-
 /*
  * A stored channel of a run against its calibration (the record stored
  * with the run): the calibration, the range of its readings and the
@@ -497,8 +478,8 @@ channel_check(struct db *db, const struct db_run *run, const struct db_channel *
 		k->cal = NULL;
 		return -1;
 	}
-	k->warn = calib_check(k->cal, parse_utc(run->started_utc), max_age, k->lo, k->hi, k->msg,
-	    sizeof k->msg);
+	k->warn = calib_check(k->cal, util_utc_parse(run->started_utc), max_age, k->lo, k->hi,
+	    k->msg, sizeof k->msg);
 	return 0;
 }
 
@@ -691,7 +672,7 @@ check_main(int argc, char **argv)
 			printf("run %-4lld seq %-3d %-5s %-10s %-24s %-10s %8.1f  %10.4g %10.4g %-5s %s\n",
 			    (long long)runs[i].id, runs[i].seq, runs[i].kind, chs[j].name,
 			    calib_id(k.cal), calib_date(k.cal),
-			    (parse_utc(runs[i].started_utc) - calib_time_s(k.cal)) / 86400.0, k.lo,
+			    (util_utc_parse(runs[i].started_utc) - calib_time_s(k.cal)) / 86400.0, k.lo,
 			    k.hi, calib_unit(k.cal), w == 0 ? "ok" : (w & CALIB_WARN_OLD) ?
 			    ((w & CALIB_WARN_RANGE) ? "OLD,RANGE" : "OLD") : "RANGE");
 			if (w != 0) {

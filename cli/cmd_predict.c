@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "common/opt.h"
 #include "common/util.h"
 #include "model/predict.h"
 
@@ -78,25 +79,15 @@ cli_default_vehicle(char *buf, size_t len)
 	return file_ok(buf) ? 0 : -1;
 }
 
+/* The points of A:B:STEP (opt_range_expand), each marked as speeds or Froude numbers. */
 static int
 add_range(double *sp, int *n, const char *arg, int is_fn, int *fn_flags)
 {
-	double a, b, step;
-	long i;
+	int first = *n, rc = opt_range_expand(arg, sp, MAX_POINTS, n), i;
 
-	if (util_parse_range(arg, &a, &b, &step) != 0 || a < 0)
-		return -1;
-	for (i = 0;; i++) {
-		double x = a + (double)i * step;
-
-		if (x > b + 1e-9 * step)
-			break;
-		if (*n >= MAX_POINTS)
-			return -1;
-		fn_flags[*n] = is_fn;
-		sp[(*n)++] = x;
-	}
-	return 0;
+	for (i = first; i < *n; i++)
+		fn_flags[i] = is_fn;
+	return rc;
 }
 
 static void
@@ -245,22 +236,10 @@ cmd_predict(int argc, char **argv)
 		vehicle = vpath;
 	}
 	if (vary) {
-		char *eq = strchr(vary, '='), *tok, *save = NULL;
+		char why[4096];
 
-		if (eq == NULL || eq == vary || eq[1] == '\0') {
-			fprintf(stderr, "tank predict: --vary: '%s' is not KEY=V1,V2,...\n", vary);
-			return 2;
-		}
-		*eq = '\0';
-		for (tok = strtok_r(eq + 1, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-			if (nvary >= MAX_VARY) {
-				fprintf(stderr, "tank predict: --vary: at most %d values\n", MAX_VARY);
-				return 2;
-			}
-			vary_vals[nvary++] = tok;
-		}
-		if (nvary == 0) {
-			fprintf(stderr, "tank predict: --vary: no values\n");
+		if (opt_vary_split(vary, &vary, vary_vals, MAX_VARY, &nvary, why, sizeof why) != 0) {
+			fprintf(stderr, "tank predict: --vary: %s\n", why);
 			return 2;
 		}
 	}

@@ -333,6 +333,24 @@ util_utc_iso(double t_s, char *buf, size_t len)
 	return buf;
 }
 
+double
+util_utc_parse(const char *s)
+{
+	struct tm tm;
+	int y, mo, d, h, mi, sec;
+
+	if (sscanf(s, "%4d-%2d-%2dT%2d:%2d:%2d", &y, &mo, &d, &h, &mi, &sec) != 6)
+		return NAN;
+	memset(&tm, 0, sizeof tm);
+	tm.tm_year = y - 1900;
+	tm.tm_mon = mo - 1;
+	tm.tm_mday = d;
+	tm.tm_hour = h;
+	tm.tm_min = mi;
+	tm.tm_sec = sec;
+	return (double)timegm(&tm);
+}
+
 struct ini_shim {
 	util_ini_fn fn;
 	void *user;

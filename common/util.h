@@ -68,6 +68,12 @@ char *util_read_file(const char *path, size_t *len, struct util_err *e);
 /* Seconds since the epoch, and an ISO-8601 UTC string of it (buf >= 32). */
 double util_now_s(void);
 const char *util_utc_iso(double t_s, char *buf, size_t len);
+/*
+ * The seconds since the epoch of "YYYY-MM-DDTHH:MM:SS[.mmm]Z" (what
+ * util_utc_iso writes and the database stores; the fraction is ignored),
+ * NAN when s does not start like that.
+ */
+double util_utc_parse(const char *s);
 /* CLOCK_MONOTONIC seconds. */
 double util_mono_s(void);
 
