@@ -120,12 +120,20 @@ int
 calib_date_parse(const char *s, double *t_s)
 {
 	struct tm tm;
-	int y, m, d;
+	int y, m, d, i;
 	char tail;
 	time_t t;
 
 	if (strlen(s) != 10 || sscanf(s, "%4d-%2d-%2d%c", &y, &m, &d, &tail) != 3)
 		return -1;
+	/*
+	 * Digits where the digits go: %2d also takes "+1" and " 1", which
+	 * would store a record dated "2026-+1-05" that no later reader shows
+	 * as the day it means.
+	 */
+	for (i = 0; i < 10; i++)
+		if (i != 4 && i != 7 && !isdigit((unsigned char)s[i]))
+			return -1;
 	if (s[4] != '-' || s[7] != '-' || m < 1 || m > 12 || d < 1 || d > 31 || y < 1970)
 		return -1;
 	memset(&tm, 0, sizeof tm);
