@@ -456,7 +456,8 @@ show_main(int argc, char **argv)
 /*
  * A stored channel of a run against its calibration (the record stored
  * with the run): the calibration, the range of its readings and the
- * warnings of calib_check.  0 with k->cal owned by the caller, or -1.
+ * warnings of calib_check (OLD too when the run's start time cannot be
+ * read and ages are checked).  0 with k->cal owned by the caller, or -1.
  */
 struct channel_check {
 	struct calib *cal;
@@ -470,6 +471,7 @@ channel_check(struct db *db, const struct db_run *run, const struct db_channel *
     double max_age, struct channel_check *k, struct util_err *err)
 {
 	struct calib_chain chain;
+	double t_run;
 
 	k->cal = NULL;
 	if (db_calib_chain(db, chn, &chain, &k->cal, err) != 0 ||
@@ -478,8 +480,16 @@ channel_check(struct db *db, const struct db_run *run, const struct db_channel *
 		k->cal = NULL;
 		return -1;
 	}
-	k->warn = calib_check(k->cal, util_utc_parse(run->started_utc), max_age, k->lo, k->hi,
-	    k->msg, sizeof k->msg);
+	t_run = util_utc_parse(run->started_utc);
+	k->warn = calib_check(k->cal, t_run, max_age, k->lo, k->hi, k->msg, sizeof k->msg);
+	if (isnan(t_run) && max_age > 0) {
+		/* A damaged start time is an age nobody can vouch for, not a young one. */
+		size_t off = strlen(k->msg);
+
+		snprintf(k->msg + off, sizeof k->msg - off, "the run's start time '%.40s' is not "
+		    "a time: the calibration's age at the run is unknown. ", run->started_utc);
+		k->warn |= CALIB_WARN_OLD;
+	}
 	return 0;
 }
 

@@ -336,10 +336,22 @@ util_utc_iso(double t_s, char *buf, size_t len)
 double
 util_utc_parse(const char *s)
 {
+	static const char form[] = "dddd-dd-ddTdd:dd:dd";
 	struct tm tm;
 	int y, mo, d, h, mi, sec;
+	time_t t;
+	size_t i;
 
-	if (sscanf(s, "%4d-%2d-%2dT%2d:%2d:%2d", &y, &mo, &d, &h, &mi, &sec) != 6)
+	/*
+	 * Digits and separators in place and every field in its range, the
+	 * day one the month has: sscanf alone takes "+1", "-9" or 13 and
+	 * timegm turns them into some other, made-up moment.
+	 */
+	for (i = 0; i < sizeof form - 1; i++)
+		if (form[i] == 'd' ? !isdigit((unsigned char)s[i]) : s[i] != form[i])
+			return NAN;
+	if (sscanf(s, "%4d-%2d-%2dT%2d:%2d:%2d", &y, &mo, &d, &h, &mi, &sec) != 6 ||
+	    mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || sec > 59)
 		return NAN;
 	memset(&tm, 0, sizeof tm);
 	tm.tm_year = y - 1900;
@@ -348,7 +360,10 @@ util_utc_parse(const char *s)
 	tm.tm_hour = h;
 	tm.tm_min = mi;
 	tm.tm_sec = sec;
-	return (double)timegm(&tm);
+	t = timegm(&tm);
+	if (tm.tm_mday != d || tm.tm_mon != mo - 1)
+		return NAN;	/* 2026-02-30 */
+	return (double)t;
 }
 
 struct ini_shim {

@@ -100,4 +100,14 @@ grep -q "lc50n-2026-12-12.cal:$ln: u_k2: is not 2 u_b" "$tmp/err" || fail "u_k2:
 cp calib/lc50n-2026-12-12.cal "$tmp/dir/renamed.cal"
 $tank calib show renamed --dir "$tmp/dir" >/dev/null 2>"$tmp/err" && fail "showed a renamed record"
 grep -q "record says id 'lc50n-2026-12-12'" "$tmp/err" || fail "renamed: $(cat "$tmp/err")"
+# a run start time the database holds damaged is an age nobody knows, said
+# as such, not one timegm makes up from month 13 (68 days before the fix)
+cp tests/data/session.db "$tmp/s.db"
+sqlite3 "$tmp/s.db" "UPDATE runs SET started_utc = '2026-13-45T99:99:99Z' WHERE id = 1" ||
+    fail "sqlite3 could not damage the copy"
+$tank calib check --db "$tmp/s.db" >"$tmp/out" 2>"$tmp/err" || fail "calib check: $(cat "$tmp/err")"
+grep -q "run 1 (seq 1) channel drag: the run's start time '2026-13-45T99:99:99Z' is not a time" \
+    "$tmp/err" || fail "damaged start time: $(cat "$tmp/err")"
+grep -Eq '^run 1 .* drag .* nan .* OLD$' "$tmp/out" || fail "damaged start time row: $(cat "$tmp/out")"
+grep -q 'days old' "$tmp/err" && fail "an age made up from a damaged start time: $(cat "$tmp/err")"
 echo "t_calib: ok"

@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,6 +58,37 @@ handler(void *u, const char *sec, const char *key, const char *val, struct util_
 	if (strcmp(key, "speed_mps") == 0 && util_parse_double(val, &d) != 0)
 		return util_err_set(e, NULL, 0, key, "not a number: '%s'", val);
 	return 0;
+}
+
+/*
+ * Run start times as the database stores them (util_utc_iso's form) read
+ * back to their seconds; anything else is NAN, not a moment made up by
+ * timegm's normalisation.  1767225600 is 2026-01-01T00:00:00Z: 56 years of
+ * 365 days plus the 14 leap days 1972..2024, times 86400 s.
+ */
+static void
+test_utc_parse(void **state)
+{
+	static const char *const bad[] = {
+		"-999--9-01T00:00:00Z",	/* a year before 0 via a month of -9 */
+		"2026-13-01T00:00:00Z", "2026-02-30T00:00:00Z", "2026-+1-05T00:00:00Z",
+		"2026- 1-05T00:00:00Z", "2026-01-01T24:00:00Z", "2026-01-01T00:60:00Z",
+		"2026-01-01T00:00:60Z",
+		"2026-01-01 00:00:00Z", "2026-01-01T00:00", "",
+	};
+	char iso[64];
+	size_t i;
+
+	(void)state;
+	assert_true(util_utc_parse("2026-01-01T00:00:00.000Z") == 1767225600.0);
+	assert_true(util_utc_parse("2026-01-01T00:00:00Z") == 1767225600.0);
+	util_utc_iso(1767225600.0 + 86400.0 * 59 + 3723.25, iso, sizeof iso);
+	assert_string_equal(iso, "2026-03-01T01:02:03.250Z");
+	assert_true(util_utc_parse(iso) == 1767225600.0 + 86400.0 * 59 + 3723.0);
+	for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+		if (!isnan(util_utc_parse(bad[i])))
+			fail_msg("'%s' read as a time", bad[i]);
+	}
 }
 
 static void
@@ -191,6 +223,7 @@ main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_parse_double),
 		cmocka_unit_test(test_parse_range),
+		cmocka_unit_test(test_utc_parse),
 		cmocka_unit_test(test_ini_error_names_line_and_key),
 		cmocka_unit_test(test_ini_syntax_error_before_bad_key),
 		cmocka_unit_test(test_ini_missing_file),

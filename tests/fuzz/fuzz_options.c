@@ -16,8 +16,8 @@
  *    expansion starts at A, never decreases, stays within B (+1e-9 STEP)
  *    and holds at most the points asked for;
  *  - an accepted date is the day util_utc_iso prints for its seconds, and
- *    a time read back prints to the same seconds (the database's round
- *    trip);
+ *    an accepted time is the moment util_utc_iso prints for its seconds,
+ *    which reads back to them (the database's round trip);
  *  - rates are 0 (max) or in (0, 1e6]; aspect ratios > 0; a built-in
  *    section has its surfaces inside its arrays and a terminated name.
  * The input is one C string (cut at the first NUL, as argv is).
@@ -107,8 +107,8 @@ check_times(const char *s)
 		if (!isfinite(t))
 			abort();
 		util_utc_iso(t, iso, sizeof iso);
-		if ((t2 = util_utc_parse(iso)) != t)
-			abort();
+		if (strncmp(iso, s, 19) != 0 || (t2 = util_utc_parse(iso)) != t)
+			abort();	/* the moment read is the one written */
 	}
 }
 
