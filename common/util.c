@@ -345,13 +345,15 @@ util_utc_parse(const char *s)
 	/*
 	 * Digits and separators in place and every field in its range, the
 	 * day one the month has: sscanf alone takes "+1", "-9" or 13 and
-	 * timegm turns them into some other, made-up moment.
+	 * timegm turns them into some other, made-up moment.  No run starts
+	 * before 1970 (calib_date_parse's bound too), and strftime's %Y would
+	 * not write such a year back in four digits.
 	 */
 	for (i = 0; i < sizeof form - 1; i++)
 		if (form[i] == 'd' ? !isdigit((unsigned char)s[i]) : s[i] != form[i])
 			return NAN;
 	if (sscanf(s, "%4d-%2d-%2dT%2d:%2d:%2d", &y, &mo, &d, &h, &mi, &sec) != 6 ||
-	    mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || sec > 59)
+	    y < 1970 || mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || sec > 59)
 		return NAN;
 	memset(&tm, 0, sizeof tm);
 	tm.tm_year = y - 1900;

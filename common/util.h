@@ -72,8 +72,9 @@ const char *util_utc_iso(double t_s, char *buf, size_t len);
  * The seconds since the epoch of "YYYY-MM-DDTHH:MM:SS[.mmm]Z" (what
  * util_utc_iso writes and the database stores; what follows the seconds
  * is ignored), NAN when s does not start like that with a real day and
- * time (digits in place, month 1-12, a day of that month, 00-23:00-59:
- * 00-59; timegm knows no leap second and util_utc_iso never writes one).
+ * time: digits in place, year 1970 on, month 1-12, a day of that month,
+ * 00-23:00-59:00-59 (timegm knows no leap second, util_utc_iso never
+ * writes one).
  */
 double util_utc_parse(const char *s);
 /* CLOCK_MONOTONIC seconds. */
