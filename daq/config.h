@@ -102,7 +102,7 @@ const char *daq_overrun_policy_name(enum daq_overrun_policy p);
 int daq_channel_zeroed(const struct daq_channel_cfg *c);
 /* "mps" for m/s, "n" for N, "deg" for deg: the column suffix of exports (NAME_SUFFIX). */
 void daq_unit_suffix(const char *unit, char *buf, size_t len);
-/* "auto", "realtime", "max" or a positive multiple; 0 ok with *rate (0 = max). */
+/* "realtime" (1), "max" (0) or a positive multiple up to 1e6; 0 with *rate, else -1. */
 int daq_parse_rate(const char *s, double *rate);
 
 #endif
