@@ -656,6 +656,13 @@ cmd_run_stop(struct tankd *t, struct client *c, const struct daq_msg *m)
 		reply_err(c, "run stop: no run is being recorded");
 		return;
 	}
+	/*
+	 * Said as an event, like a stop by a signal ("stop"): an aborted
+	 * status alone did not say who ended the run, or that anyone did.
+	 */
+	if (status && strcmp(status, "aborted") == 0)
+		daq_pipe_event(t->pipe, 1, -1, "abort",
+		    "run aborted by the operator (tank run stop --abort)", NULL);
 	if (daq_pipe_run_close(t->pipe, status && strcmp(status, "aborted") == 0 ?
 	    DB_RUN_ABORTED : NULL, &req, &e) != 0) {
 		reply_err(c, "run stop: %s", e.msg);
