@@ -934,6 +934,22 @@ load_vehicle(struct db *db, int64_t sid, const struct report_opts *o, struct rep
 	return v;
 }
 
+/*
+ * Events in the order of their times, ties by id: the table is headed by
+ * the time, and a replayed copy stores a run's events (its calibration
+ * history's among them) with the run, out of the original's id order.
+ */
+static int
+event_cmp_time(const void *a, const void *b)
+{
+	const struct db_event *x = a, *y = b;
+	int c = strcmp(x->t_utc, y->t_utc);
+
+	if (c != 0)
+		return c;
+	return (x->id > y->id) - (x->id < y->id);
+}
+
 static int
 load_events(struct db *db, int64_t sid, struct report_data *d, struct util_err *err)
 {
@@ -942,6 +958,8 @@ load_events(struct db *db, int64_t sid, struct report_data *d, struct util_err *
 
 	if (db_event_list(db, sid, 0, &ev, &n, err) != 0)
 		return -1;
+	if (n > 1)
+		qsort(ev, n, sizeof *ev, event_cmp_time);
 	m = n < REPORT_EVENTS_MAX ? n : REPORT_EVENTS_MAX;
 	d->n_events_total = n;
 	if (m > 0 && (d->events = calloc(m, sizeof *d->events)) == NULL) {
