@@ -25,6 +25,7 @@
 #include "common/log.h"
 #include "common/util.h"
 #include "daq/ring.h"
+#include "db/db_reduce.h"
 
 #define CHUNK_SCANS 256
 #define OP_RESERVE 64
@@ -44,7 +45,9 @@
 #define KEEP_OP 1
 #define KEEP_CLIP (KEEP_OP + DAQ_MAX_CHANNELS + 1)
 
-enum op_kind { OP_SESSION = 1, OP_RUN_OPEN, OP_RUN_CLOSE, OP_EVENT, OP_CALIB_HIST, OP_QUIT };
+enum op_kind {
+	OP_SESSION = 1, OP_RUN_OPEN, OP_RUN_CLOSE, OP_EVENT, OP_CALIB_HIST, OP_WINDOW, OP_QUIT
+};
 
 struct op {
 	enum op_kind kind;
@@ -60,6 +63,8 @@ struct op {
 	int with_run;			/* EVENT */
 	struct db_event event;
 	struct db_calib_hist_copy hist;	/* CALIB_HIST; rec_text copies owned */
+	double win_t1_s, win_t2_s;	/* WINDOW: the operator's window */
+	char win_set_utc[DB_TEXT_UTC];	/* WINDOW: when it was set */
 };
 
 static void
@@ -736,6 +741,18 @@ w_op(struct daq_pipe *p, struct op *op)
 		if (rc == 0 && own)
 			rc = w_commit(p, &e);
 		break;
+	case OP_WINDOW:
+		d.kind = DAQ_DONE_EVENT;
+		if (op->token != p->w_token || p->w_run_id == 0)
+			break;	/* the run never opened; its failure was reported */
+		own = !p->w_in_tx;
+		rc = w_begin(p, &e);
+		if (rc == 0)
+			rc = db_window_set_operator_at(p->db, p->w_run_id, op->win_t1_s,
+			    op->win_t2_s, op->win_set_utc, &e);
+		if (rc == 0 && own)
+			rc = w_commit(p, &e);
+		break;
 	case OP_QUIT:
 		w_close_retry(p, 1);
 		if (p->wp_pending)
@@ -753,7 +770,8 @@ w_op(struct daq_pipe *p, struct op *op)
 	/* a slow disk is slow for the close's own commit too */
 	if (op->kind == OP_RUN_CLOSE)
 		w_slow(p);
-	if (op->kind != OP_QUIT && op->kind != OP_EVENT && op->kind != OP_CALIB_HIST)
+	if (op->kind != OP_QUIT && op->kind != OP_EVENT && op->kind != OP_CALIB_HIST &&
+	    op->kind != OP_WINDOW)
 		post_done(p, &d);
 	op_free(op);
 }
@@ -1235,6 +1253,24 @@ daq_pipe_calib_history(struct daq_pipe *p, const struct db_calib_hist_copy *h, s
 		}
 		op->hist.nrec = i + 1;
 	}
+	return push_op(p, op, KEEP_OP, NULL, err);
+}
+
+int
+daq_pipe_window(struct daq_pipe *p, double t1_s, double t2_s, const char *set_utc,
+    struct util_err *err)
+{
+	struct op *op;
+
+	if (!p->active)
+		return util_err_set(err, NULL, 0, NULL, "an operator's window needs a run");
+	if ((op = calloc(1, sizeof *op)) == NULL)
+		return util_err_set(err, NULL, 0, NULL, "out of memory");
+	op->kind = OP_WINDOW;
+	op->token = p->token;
+	op->win_t1_s = t1_s;
+	op->win_t2_s = t2_s;
+	snprintf(op->win_set_utc, sizeof op->win_set_utc, "%s", set_utc ? set_utc : "");
 	return push_op(p, op, KEEP_OP, NULL, err);
 }
 

@@ -143,6 +143,13 @@ int daq_pipe_run_close_at(struct daq_pipe *p, const char *status, const char *en
  */
 int daq_pipe_calib_history(struct daq_pipe *p, const struct db_calib_hist_copy *h,
     struct util_err *err);
+/*
+ * Queue the operator's window (tank window) of the active run, set at
+ * set_utc (NULL or "": now), as a replay copies it; no completion, as
+ * for events.  Refused without an active run.
+ */
+int daq_pipe_window(struct daq_pipe *p, double t1_s, double t2_s, const char *set_utc,
+    struct util_err *err);
 /* An event; with run 1 it belongs to the active run (at its current scan). */
 int daq_pipe_event(struct daq_pipe *p, int run, int channel_idx, const char *kind,
     const char *detail, struct util_err *err);

@@ -60,6 +60,7 @@ enum daq_action_kind {
 	DAQ_ACT_RUN_CLOSE,	/* run.status */
 	DAQ_ACT_EVENT,		/* event (operator note and the like) */
 	DAQ_ACT_CALIB_HISTORY,	/* hist: a calibration history row of the run being replayed */
+	DAQ_ACT_WINDOW,		/* win_*: the operator's window of the run being replayed */
 };
 
 struct daq_action {
@@ -77,6 +78,8 @@ struct daq_action {
 	const struct calib *calobj[DAQ_MAX_CHANNELS];	/* parsed records by channel, or NULL */
 	int with_run;				/* event: of the run being replayed */
 	struct db_calib_hist_copy hist;		/* rec_text owned by the source */
+	double win_t1_s, win_t2_s;		/* window: the operator's (tank window) */
+	char win_set_utc[DB_TEXT_UTC];		/* window: when it was set */
 };
 
 struct daq_source_ops {

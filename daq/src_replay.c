@@ -37,6 +37,7 @@
 #include "common/util.h"
 #include "daq/pipeline.h"
 #include "db/db_calib.h"
+#include "db/db_reduce.h"
 
 enum phase { PH_SESSION, PH_SESSION_EVENTS, PH_OPEN, PH_RUN_EVENTS0, PH_DATA, PH_CLOSE, PH_END };
 
@@ -71,6 +72,8 @@ struct replay {
 	size_t nev, ev_i;
 	struct db_calib_hist_copy *hist;	/* the run's calibration history, rec_text owned */
 	size_t nhist, hist_i;
+	struct db_window win;		/* the run's window row, if any */
+	int win_pending;		/* its operator's window is still to be handed out */
 	char *cal_text[DAQ_MAX_CHANNELS];
 	struct calib *cal[DAQ_MAX_CHANNELS];	/* borrowed from keep[] */
 	struct db_calibration calrow[DAQ_MAX_CHANNELS];
@@ -105,6 +108,7 @@ run_free(struct replay *r)
 	free(r->hist);
 	r->hist = NULL;
 	r->nhist = r->hist_i = 0;
+	r->win_pending = 0;
 	r->blk = NULL;
 	r->ev = NULL;
 	r->nblk = r->bi = r->off = 0;
@@ -301,7 +305,7 @@ run_load(struct replay *r, struct util_err *err)
 	struct db_channel *ch = NULL;
 	struct db_event *ev = NULL;
 	size_t nch, nev, i, k;
-	int c, j;
+	int c, j, rc;
 
 	run_free(r);
 	if (db_channel_list(r->db, run->id, &ch, &nch, err) != 0)
@@ -334,6 +338,14 @@ run_load(struct replay *r, struct util_err *err)
 	r->nev = k;
 	if (hist_load(r, run, err) != 0)
 		return -1;
+	/*
+	 * The operator's steady window is the operator's decision, not a
+	 * result: without it the copy's report used the detected window.
+	 * A detected one is found again by tank reduce.
+	 */
+	if ((rc = db_window_get(r->db, run->id, &r->win, err)) < 0)
+		return -1;
+	r->win_pending = rc == 0 && strcmp(r->win.source, "operator") == 0;
 	/* calibrations, each once */
 	for (c = 0; c < r->nch; c++) {
 		const char *id = r->ch[c].calib_id;
@@ -538,6 +550,14 @@ rp_action(struct daq_source *src, struct daq_action *a)
 		if (r->hist_i < r->nhist) {
 			a->kind = DAQ_ACT_CALIB_HISTORY;
 			a->hist = r->hist[r->hist_i++];
+			return 1;
+		}
+		if (r->win_pending) {
+			r->win_pending = 0;
+			a->kind = DAQ_ACT_WINDOW;
+			a->win_t1_s = r->win.t1_s;
+			a->win_t2_s = r->win.t2_s;
+			snprintf(a->win_set_utc, sizeof a->win_set_utc, "%s", r->win.set_utc);
 			return 1;
 		}
 		if (r->ev_i < r->nev && r->ev[r->ev_i].scan < 0) {
@@ -809,6 +829,8 @@ daq_replay_apply(struct daq_pipe *p, const struct daq_action *a, uint32_t *req,
 		return daq_pipe_run_close_at(p, a->run.status, a->run.ended_utc, req, err);
 	case DAQ_ACT_CALIB_HISTORY:
 		return daq_pipe_calib_history(p, &a->hist, err);
+	case DAQ_ACT_WINDOW:
+		return daq_pipe_window(p, a->win_t1_s, a->win_t2_s, a->win_set_utc, err);
 	case DAQ_ACT_EVENT:
 		e = a->event;
 		e.id = 0;

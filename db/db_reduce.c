@@ -151,12 +151,22 @@ int
 db_window_set_operator(struct db *db, int64_t run_id, double t1_s, double t2_s,
     struct util_err *err)
 {
+	return db_window_set_operator_at(db, run_id, t1_s, t2_s, NULL, err);
+}
+
+int
+db_window_set_operator_at(struct db *db, int64_t run_id, double t1_s, double t2_s,
+    const char *set_utc, struct util_err *err)
+{
 	sqlite3_stmt *st;
 	char now[DB_TEXT_UTC];
 
 	if (!(t2_s > t1_s) || !(t1_s >= 0))
 		return util_err_set(err, db_path(db), 0, "window", "t2 must exceed t1 >= 0");
-	now_utc(now, sizeof now);
+	if (set_utc != NULL && set_utc[0] != '\0')
+		snprintf(now, sizeof now, "%s", set_utc);
+	else
+		now_utc(now, sizeof now);
 	if (prep(db, "INSERT INTO windows (run_id, auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc) "
 	    "VALUES (?1, NULL, NULL, ?2, ?3, 'operator', ?4) ON CONFLICT (run_id) DO UPDATE SET "
 	    "t1_s = excluded.t1_s, t2_s = excluded.t2_s, source = 'operator', "

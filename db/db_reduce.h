@@ -36,6 +36,9 @@ int db_window_set_auto(struct db *db, int64_t run_id, double t1_s, double t2_s,
 /* The operator's window (t2 > t1 >= 0), kept over later detections. */
 int db_window_set_operator(struct db *db, int64_t run_id, double t1_s, double t2_s,
     struct util_err *err);
+/* The same set at set_utc (a replay keeps the recorded time; NULL or "": now). */
+int db_window_set_operator_at(struct db *db, int64_t run_id, double t1_s, double t2_s,
+    const char *set_utc, struct util_err *err);
 /* Drop the operator's window: the detected one is in force again (none: row removed). */
 int db_window_clear_operator(struct db *db, int64_t run_id, struct util_err *err);
 
