@@ -125,7 +125,6 @@ grep -q '^run 2: .* aborted' plan_a.out || fail "tank plan did not say row 2 was
 plan b.csv 5 6 7
 rc=0; "$BIN/tank" plan b.csv > plan_b.out 2> plan_b.err & planpid=$!
 wait_status 'run: 11'
-sleep 0.2
 kill -TERM "$pid"; wait "$pid" || fail "tankd exited $? on SIGTERM"
 pid=
 wait "$planpid" || rc=$?
@@ -204,22 +203,21 @@ q "SELECT run_id, t1_s, t2_s, source FROM windows WHERE source = 'operator' ORDE
     "7|4.0|18.0|operator;15|4.0|11.0|operator"
 "$BIN/tank" report --out rep1 --quiet > /dev/null || fail "tank report failed"
 # the left-out runs and their reasons.  Run 19, cut by the SIGKILL, is
-# reduced on what was stored: left out when the kill came before 1 s of
-# plateau (how far it got depends on the machine's load), else usable
+# reduced on what was stored: left out (not moving yet, or less than 1 s
+# of plateau: how far it got depends on the machine's load), or usable
 # with its window inside the stored scans.
-awk -F, '$4 == 0 { print $1 "|" $3 "|" $5 }' rep1/runs.csv > left.out
-printf '%s\n' "5|aborted|run is aborted" "11|aborted|run is aborted" > left.want
-usable=10
-if grep -q '^19|' left.out; then
-	echo "19|interrupted|speed plateau shorter than the minimum window" >> left.want
-	usable=9
-else
+awk -F, '$4 == 0 && $1 != 19 { print $1 "|" $3 "|" $5 }' rep1/runs.csv > left.out
+printf '%s\n' "5|aborted|run is aborted" "11|aborted|run is aborted" | cmp -s - left.out ||
+    fail "the report's left-out runs: $(cat left.out)"
+awk -F, '$1 == 19 { print $3 }' rep1/runs.csv | grep -qx interrupted || fail "run 19 is not interrupted"
+usable=$(awk -F, '$1 == 19 { print $4 }' rep1/runs.csv)
+if [ "$usable" = 1 ]; then
 	awk -F, -v n="$(sqlite3 "$db" "SELECT scan_count / 200.0 FROM runs WHERE id = 19")" \
-	    '$1 == 19 && !($3 == "interrupted" && $8 <= n + 0) { exit 1 }' rep1/runs.csv ||
+	    '$1 == 19 && !($8 <= n + 0) { exit 1 }' rep1/runs.csv ||
 	    fail "run 19's window is not inside its stored scans"
 fi
-cmp -s left.want left.out || fail "the report's left-out runs: $(cat left.out)"
-[ "$(awk -F, 'NR > 1 && $4 == 1' rep1/runs.csv | wc -l)" = $usable ] || fail "not $usable usable runs"
+[ "$(awk -F, 'NR > 1 && $4 == 1' rep1/runs.csv | wc -l)" = $((9 + usable)) ] ||
+    fail "not $((9 + usable)) usable runs"
 awk -F, '$1 == 7 || $1 == 15 { print $1, $7, $8, $9 }' rep1/runs.csv | paste -sd';' - |
     grep -qx '7 4 18 operator;15 4 11 operator' || fail "runs.csv does not show the operator windows"
 # provenance: the calibrations the runs use, the recorded events
