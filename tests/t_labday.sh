@@ -51,7 +51,7 @@ for i in speed6:1 lc50n:1 incl15:3; do
 done
 "$BIN/tank" calib list | grep -q lc50n-day || fail "calib list does not show lc50n-day"
 
-"$BIN/tank" predict --scale model --speeds 0.05:4.5:0.05 --csv > response.csv
+"$BIN/tank" predict --vehicle "$TOP/model/vehicles/aamv.ini" --scale model --speeds 0.05:4.5:0.05 --csv > response.csv
 cat > tankd.conf <<CONF
 [daq]
 source = sim
@@ -95,12 +95,14 @@ start() {
 	rig_tankd_start tankd.conf tankd.log tankd.sock
 	wait_status 'state: idle'
 }
-# plan FILE ROW...: a plan file of those rows (speed 0.4 + 0.3 row m/s)
+# plan FILE ROW...: a plan file of those rows.  The rows the test cuts
+# (2, 5, 8) are slow, so their runs last over 1 s of the test's time
+# even on a loaded machine.
 plan() {
 	f=$1; shift
 	echo 'run,speed_mps,wait_s,note' > "$f"
 	for r in "$@"; do
-		echo "$r,$(awk -v r="$r" 'BEGIN { print 0.4 + 0.3 * r }'),30,row $r" >> "$f"
+		echo "$r,$(echo 0.7 0.4 1.3 1.6 0.55 2.2 2.5 1.0 3.1 3.4 | cut -d' ' -f"$r"),30,row $r" >> "$f"
 	done
 }
 # row R's zero record is run 2R-1 and its run 2R (the ids of one session)
