@@ -527,6 +527,7 @@ cmd_plan(int argc, char **argv)
 	static const struct option lo[] = {
 		{ "socket", required_argument, NULL, OPT_SOCKET },
 		{ "no-zero", no_argument, NULL, 'Z' },
+		{ "from", required_argument, NULL, 'F' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
@@ -534,7 +535,8 @@ cmd_plan(int argc, char **argv)
 	struct daq_plan_row *rows;
 	struct daq_msg m;
 	struct conn c;
-	size_t n, i;
+	size_t n, i, i0 = 0;
+	long from = 0;
 	double scale = 1.0;
 	int ch, zero = 1, bad = 0;
 	char req[DAQ_PROTO_MAX_LINE], what[64];
@@ -544,21 +546,36 @@ cmd_plan(int argc, char **argv)
 		switch (ch) {
 		case OPT_SOCKET: sock = optarg; break;
 		case 'Z': zero = 0; break;
+		case 'F':
+			if (cli_opt_id("tank plan", "from", optarg, &from) != 0)
+				return 2;
+			break;
 		case 'h':
-			printf("usage: tank plan FILE.csv [--no-zero] [--socket PATH]\n"
+			printf("usage: tank plan FILE.csv [--from RUN] [--no-zero] [--socket PATH]\n"
 			    "  FILE.csv: run,speed_mps,wait_s[,note]; each row: zero record at rest, "
-			    "the run, then wait_s for calm water\n");
+			    "the run, then wait_s for calm water\n"
+			    "  --from RUN: start at the row of that run (to go on with a plan cut short)\n");
 			return 0;
 		default:
 			return 2;
 		}
 	}
 	if (optind != argc - 1) {
-		fprintf(stderr, "usage: tank plan FILE.csv [--no-zero] [--socket PATH]\n");
+		fprintf(stderr, "usage: tank plan FILE.csv [--from RUN] [--no-zero] [--socket PATH]\n");
 		return 2;
 	}
 	if (plan_load(argv[optind], &rows, &n) != 0)
 		return 1;
+	if (from > 0) {
+		for (i0 = 0; i0 < n && rows[i0].run != from; i0++)
+			;
+		if (i0 == n) {
+			fprintf(stderr, "tank plan: %s: --from %ld: no row has run %ld\n",
+			    argv[optind], from, from);
+			free(rows);
+			return 1;
+		}
+	}
 	if (conn_open(&c, socket_path(sock)) != 0) {
 		free(rows);
 		return 1;
@@ -569,14 +586,14 @@ cmd_plan(int argc, char **argv)
 		util_parse_double(daq_proto_get(&m, "time_scale"), &scale);
 	if (!(scale > 0))
 		scale = 1.0;
-	for (i = 0; i < n; i++) {
+	for (i = i0; i < n; i++) {
 		struct daq_plan_row *r = &rows[i];
 		struct timespec ts;
 		double w;
 
 		snprintf(what, sizeof what, "plan run %ld", r->run);
 		if (zero && plan_record(&c, "run start kind=zero duration=auto", what, &m) != 0)
-			goto fail;
+			goto cut;
 		if (zero && strcmp(daq_proto_get(&m, "status") ? daq_proto_get(&m, "status") : "",
 		    "ok") != 0) {
 			fprintf(stderr, "tank: %s: zero record ended %s\n", what,
@@ -589,7 +606,7 @@ cmd_plan(int argc, char **argv)
 			goto fail;
 		}
 		if (plan_record(&c, req, what, &m) != 0)
-			goto fail;
+			goto cut;
 		printf("run %ld: %.3g m/s: run %s %s, %s scans, %s lost\n", r->run, r->speed_mps,
 		    daq_proto_show(&m, "run"), daq_proto_show(&m, "status"),
 		    daq_proto_show(&m, "scans"), daq_proto_show(&m, "lost"));
@@ -607,6 +624,14 @@ cmd_plan(int argc, char **argv)
 	conn_close(&c);
 	free(rows);
 	return bad;
+cut:
+	/*
+	 * A plan cut short (tankd stopped or killed, a run refused) said
+	 * only what failed: the operator was left to make a plan file of
+	 * the rows not yet recorded.
+	 */
+	fprintf(stderr, "tank plan: stopped at run %ld; to go on from it: tank plan %s --from %ld\n",
+	    rows[i].run, argv[optind], rows[i].run);
 fail:
 	conn_close(&c);
 	free(rows);
