@@ -1,9 +1,10 @@
 #!/bin/sh
 # t_labday.sh - a lab's day end to end with the sim source: fresh
 # calibrations of the three instruments from points files, tankd -f conf,
-# a session, a plan of 10 runs recorded in four goes (an operator's abort,
-# a SIGTERM and a SIGKILL of tankd in the middle of runs, a note, the
-# session resumed after each restart), a re-calibration of the load cell
+# a session, a plan of 10 runs recorded in three goes (an operator's
+# abort, a SIGTERM and a SIGKILL of tankd in the middle of runs, a note,
+# the session resumed after each restart and the plan gone on with
+# tank plan --from as the cut plan says), a re-calibration of the load cell
 # applied to every run of the session, operator windows on two runs,
 # reduce, report, export, a replay of the day into a second database and
 # the report of that.  At each step what is stored is checked against what
@@ -95,68 +96,63 @@ start() {
 	rig_tankd_start tankd.conf tankd.log tankd.sock
 	wait_status 'state: idle'
 }
-# plan FILE ROW...: a plan file of those rows.  The rows the test cuts
-# (2, 5, 8) are slow, so their runs last over 1 s of the test's time
-# even on a loaded machine.
-plan() {
-	f=$1; shift
-	echo 'run,speed_mps,wait_s,note' > "$f"
-	for r in "$@"; do
-		echo "$r,$(echo 0.7 0.4 1.3 1.6 0.55 2.2 2.5 1.0 3.1 3.4 | cut -d' ' -f"$r"),30,row $r" >> "$f"
-	done
-}
-# row R's zero record is run 2R-1 and its run 2R (the ids of one session)
+# The day's plan: ten rows.  The rows the test cuts (2, 5, 8) are slow,
+# so their runs last over 1 s of the test's time even on a loaded machine.
+echo 'run,speed_mps,wait_s,note' > day.csv
+for r in 1 2 3 4 5 6 7 8 9 10; do
+	echo "$r,$(echo 0.7 0.4 1.3 1.6 0.55 2.2 2.5 1.0 3.1 3.4 | cut -d' ' -f"$r"),30,row $r" >> day.csv
+done
 start
 "$BIN/tank" session new --tank "sim tank 25 m" --model "AAMV 1:15.28 (sim)" --operator day \
     --water fresh --water-temp 15 --scale 15.28 --vehicle "$TOP/model/vehicles/aamv.ini" > /dev/null
 "$BIN/tank" run start --zero --duration auto > /dev/null
 "$BIN/tank" run wait > /dev/null
+# after that zero record (id 1), row R's zero record is id 2R and its run 2R + 1
 
-# --- the plan, first go: rows 1-4, the operator aborts row 2's run ---
-plan a.csv 1 2 3 4
-( wait_status 'run: 5'; wait_status 'kind: run'; "$BIN/tank" run stop --abort > /dev/null ) &
+# --- the plan, first go: the operator aborts row 2's run (id 5), tankd is
+# stopped (SIGTERM) during row 5's (id 11) ---
+( wait_status 'run: 5'; "$BIN/tank" run stop --abort > /dev/null ) &
 watcher=$!
-rc=0; "$BIN/tank" plan a.csv > plan_a.out || rc=$?
+rc=0; "$BIN/tank" plan day.csv > plan_1.out 2> plan_1.err & planpid=$!
 wait "$watcher" || fail "the abort of row 2 did not happen"
 watcher=
-[ $rc = 1 ] || fail "tank plan with an aborted run exited $rc, not 1"
-grep -q '^run 2: .* aborted' plan_a.out || fail "tank plan did not say row 2 was aborted"
-"$BIN/tank" note "wave maker left on during row 2"
-
-# --- second go: rows 5-7; tankd is stopped (SIGTERM) during row 5's run ---
-plan b.csv 5 6 7
-rc=0; "$BIN/tank" plan b.csv > plan_b.out 2> plan_b.err & planpid=$!
 wait_status 'run: 11'
 kill -TERM "$pid"; wait "$pid" || fail "tankd exited $? on SIGTERM"
 pid=
 wait "$planpid" || rc=$?
 [ $rc = 1 ] || fail "tank plan whose tankd stopped exited $rc, not 1"
-grep -q 'plan run 5: tankd closed the connection' plan_b.err || fail "plan b: $(cat plan_b.err)"
+grep -q '^run 2: .* aborted' plan_1.out || fail "tank plan did not say row 2 was aborted"
+grep -qx 'tank plan: stopped at run 5; to go on from it: tank plan day.csv --from 5' plan_1.err ||
+    fail "the cut plan did not say how to go on: $(cat plan_1.err)"
 q "SELECT status FROM runs WHERE id = 11" aborted
 q "SELECT count(*) FROM runs WHERE id > 11" 0
 start
 q "SELECT count(*) FROM events WHERE kind = 'restart'" 1
 "$BIN/tank" status | grep -qx 'session: 1' || fail "the restarted tankd did not resume session 1"
+"$BIN/tank" note "wave maker left on during row 2"
+rc=0; "$BIN/tank" plan day.csv --from 11 2> from.err || rc=$?
+[ $rc = 1 ] && grep -q 'day.csv: --from 11: no row has run 11' from.err ||
+    fail "tank plan --from a run not in the plan: exit $rc, $(cat from.err)"
 
-# --- third go: rows 5-8 again; tankd is killed (SIGKILL) during row 8's run ---
-plan c.csv 5 6 7 8
-rc=0; "$BIN/tank" plan c.csv > plan_c.out 2> plan_c.err & planpid=$!
+# --- second go, from row 5: tankd is killed (SIGKILL) during row 8's run (id 19) ---
+rc=0; "$BIN/tank" plan day.csv --from 5 > plan_2.out 2> plan_2.err & planpid=$!
 wait_status 'run: 19'
 wait_status 'committed: [1-9][0-9]*'
 kill -KILL "$pid"; wait "$pid" 2>/dev/null || true
 pid=
 wait "$planpid" || rc=$?
 [ $rc = 1 ] || fail "tank plan whose tankd was killed exited $rc, not 1"
-grep -q 'plan run 8: tankd closed the connection' plan_c.err || fail "plan c: $(cat plan_c.err)"
+grep -q '^run 5: ' plan_2.out || fail "tank plan --from 5 did not begin at row 5"
+grep -qx 'tank plan: stopped at run 8; to go on from it: tank plan day.csv --from 8' plan_2.err ||
+    fail "the killed plan did not say how to go on: $(cat plan_2.err)"
 q "SELECT status FROM runs WHERE id = 19" open
 start
 q "SELECT status FROM runs WHERE id = 19" interrupted
 q "SELECT count(*) FROM events WHERE kind = 'restart'" 2
 q "SELECT count(*) FROM events WHERE run_id = 19 AND kind = 'interrupted'" 1
 
-# --- last go: rows 8-10 ---
-plan d.csv 8 9 10
-"$BIN/tank" plan d.csv > plan_d.out || fail "the last plan failed"
+# --- last go, from row 8 ---
+"$BIN/tank" plan day.csv --from 8 > plan_3.out || fail "the last plan failed"
 kill -TERM "$pid"; wait "$pid" || fail "tankd exited $? on SIGTERM"
 pid=
 
@@ -171,7 +167,7 @@ q "SELECT group_concat(note, ',') FROM runs WHERE kind = 'run' ORDER BY id" \
     "row 1,row 2,row 3,row 4,row 5,row 5,row 6,row 7,row 8,row 8,row 9,row 10"
 # every abort (by the operator, by the SIGTERM), restart and crash is an event
 q "SELECT coalesce(run_id, 0), kind FROM events ORDER BY id" \
-    "5|abort;0|note;11|stop;0|restart;19|interrupted;0|restart"
+    "5|abort;11|stop;0|restart;0|note;19|interrupted;0|restart"
 q "SELECT count(*) FROM events WHERE session_id IS NOT 1 AND run_id IS NULL" 0
 # each channel of every record used the morning's calibration
 q "SELECT DISTINCT name || '=' || calib_id FROM channels ORDER BY idx" \
