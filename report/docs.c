@@ -519,6 +519,37 @@ error_row(struct doc *o, const struct report_data *d, const char *what, const st
 	row_end(o);
 }
 
+/* Left out of the model-scale tables (ship 0), or usable but not extrapolated (ship 1). */
+static int
+run_out_of(const struct report_run *r, int ship)
+{
+	return ship ? r->usable && !r->ship_ok && r->ship_why[0] : !r->usable;
+}
+
+/* The runs run_out_of picks, each with its reason. */
+static void
+runs_out_table(struct doc *o, const struct report_data *d, const char *title, int ship)
+{
+	static const char *const h_out[] = { "run", "id", "status", "why it was left out", "note" };
+	size_t i;
+
+	heading(o, 3, title);
+	table_start(o, h_out, UTIL_ARRAY_LEN(h_out));
+	for (i = 0; i < d->n_runs; i++) {
+		const struct report_run *r = &d->runs[i];
+		if (!run_out_of(r, ship))
+			continue;
+		row_start(o);
+		td_num(o, "0f", r->seq);
+		td_num(o, "0f", (double)r->run_id);
+		td_text(o, r->status);
+		td_text(o, ship ? r->ship_why : r->why);
+		td_text(o, r->note);
+		row_end(o);
+	}
+	table_end(o);
+}
+
 static void
 body(struct doc *o, const struct report_data *d, const char *dir)
 {
@@ -553,7 +584,6 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 	static const char *const h_kv[] = { "item", "value" };
 	static const char *const h_ev[] = { "time (UTC)", "run id", "kind", "detail" };
 	static const char *const h_cal[] = { "calibration", "instrument", "quantity", "unit", "date" };
-	static const char *const h_out[] = { "run", "id", "status", "why it was left out", "note" };
 	char buf[640], ver[96];
 	double lam;
 	size_t i, j, n_out = 0;
@@ -679,23 +709,8 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		row_end(o);
 	}
 	table_end(o);
-	if (n_out) {
-		heading(o, 3, "Runs left out");
-		table_start(o, h_out, UTIL_ARRAY_LEN(h_out));
-		for (i = 0; i < d->n_runs; i++) {
-			const struct report_run *r = &d->runs[i];
-			if (r->usable)
-				continue;
-			row_start(o);
-			td_num(o, "0f", r->seq);
-			td_num(o, "0f", (double)r->run_id);
-			td_text(o, r->status);
-			td_text(o, r->why);
-			td_text(o, r->note);
-			row_end(o);
-		}
-		table_end(o);
-	}
+	if (n_out)
+		runs_out_table(o, d, "Runs left out", 0);
 
 	heading(o, 2, "Comparison with the prediction (model scale)");
 	table_start(o, o->html ? h_cmp : h_cmp_md, UTIL_ARRAY_LEN(h_cmp));
@@ -788,24 +803,9 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 	/* A usable run missing above says why, as the runs left out do. */
 	n_out = 0;
 	for (i = 0; i < d->n_runs; i++)
-		n_out += d->runs[i].usable && !d->runs[i].ship_ok && d->runs[i].ship_why[0];
-	if (n_out) {
-		heading(o, 3, "Runs not extrapolated to full scale");
-		table_start(o, h_out, UTIL_ARRAY_LEN(h_out));
-		for (i = 0; i < d->n_runs; i++) {
-			const struct report_run *r = &d->runs[i];
-			if (!r->usable || r->ship_ok || !r->ship_why[0])
-				continue;
-			row_start(o);
-			td_num(o, "0f", r->seq);
-			td_num(o, "0f", (double)r->run_id);
-			td_text(o, r->status);
-			td_text(o, r->ship_why);
-			td_text(o, r->note);
-			row_end(o);
-		}
-		table_end(o);
-	}
+		n_out += run_out_of(&d->runs[i], 1);
+	if (n_out)
+		runs_out_table(o, d, "Runs not extrapolated to full scale", 1);
 
 	heading(o, 2, "Repeat runs (ITTC repeat sets)");
 	table_start(o, h_grp, UTIL_ARRAY_LEN(h_grp));
