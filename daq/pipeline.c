@@ -1381,16 +1381,44 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 		    (double)p->o.scan_period_ns * 1e-9;
 }
 
+/*
+ * A read's scans take ceil(n / CHUNK_SCANS) data slots, each staged only
+ * while more than OP_RESERVE slots are free, and every clip episode they
+ * start takes an op slot on the way (check_clip, while more than KEEP_CLIP
+ * beyond the staged chunk are free).  The room must leave space for the
+ * episode events still possible in the run, or a replay of a clip storm
+ * (16 channels x 10 episodes can start in one chunk) had its events fill
+ * the slots its own later chunks were promised: those were dropped (an
+ * overrun) and the events not queued, in a copy of a file that forced
+ * neither.
+ */
 size_t
 daq_pipe_room(struct daq_pipe *p)
 {
-	size_t used, slots;
+	size_t used, slots, free_slots, avail, ev = 0;
+	int c;
 
 	daq_ring_fill(p->ring, &used, &slots);
 	if (used + OP_RESERVE + 1 >= slots)
 		return 0;
+	free_slots = slots - used;
 	/* one slot is kept back: a partly filled chunk takes a whole slot */
-	return (slots - used - OP_RESERVE - 1) * CHUNK_SCANS;
+	avail = free_slots - OP_RESERVE - 1;
+	for (c = 0; p->active && c < p->nch; c++)
+		if (p->clip_events[c] < CLIP_EVENTS_MAX)
+			ev += (size_t)(CLIP_EVENTS_MAX - p->clip_events[c]);
+	if (avail > ev)
+		return (avail - ev) * CHUNK_SCANS;
+	/*
+	 * Too few for several chunks and every possible event: one chunk,
+	 * staged first, whose events take free slots down to KEEP_CLIP + 1
+	 * (the staged one), at most nch of them a scan.  Never 0 while the
+	 * writer drains (an empty ring has more than OP_RESERVE + KEEP_CLIP +
+	 * DAQ_MAX_CHANNELS slots), so a replay waits but always moves.
+	 */
+	if (ev <= free_slots - KEEP_CLIP - 2)
+		return CHUNK_SCANS;
+	return (free_slots - KEEP_CLIP - 2) / (size_t)p->nch;
 }
 
 int64_t

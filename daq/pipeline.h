@@ -176,7 +176,12 @@ int daq_pipe_done_fd(struct daq_pipe *p);
 /* Next completion: 1 and *d, 0 when none. */
 int daq_pipe_done_next(struct daq_pipe *p, struct daq_done *d);
 void daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st);
-/* Scans the buffer can take now without dropping any (for paced producers: replay). */
+/*
+ * Scans the buffer can take now without dropping any, nor any clip event
+ * they raise (for paced producers: replay, which waits while it is 0; an
+ * op queued between reads fits while it is not).  Never 0 for long: it
+ * grows as the writer drains.
+ */
 size_t daq_pipe_room(struct daq_pipe *p);
 /* The newest session in the database when the pipeline opened (0: none). */
 int64_t daq_pipe_last_session(const struct daq_pipe *p);

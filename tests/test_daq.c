@@ -1407,6 +1407,83 @@ clip_storm(void **state)
 }
 
 /*
+ * daq_pipe_room's contract for paced producers (a replay): pushing no
+ * more than it says loses nothing, even when the scans bring a clip storm
+ * (16 channels x 10 episode events from one chunk).  Before, the room
+ * counted data slots only: the storm's events took the slots its later
+ * chunks were promised, so those chunks were dropped as an overrun and
+ * most events not queued (a replay of such a recording came out changed,
+ * exit 0).  The buffer here is the smallest (4 data slots), the writer
+ * slowed, so the storm meets a nearly full ring.
+ */
+static void
+room_holds_clip_storm(void **state)
+{
+	static uint32_t buf[4096 * STORM_NCH];
+	const int64_t total = 2048;
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i, m, k;
+	uint32_t req;
+	int64_t next = 0;
+	int episodes[STORM_NCH] = { 0 }, summaries = 0, c;
+	double t0 = util_mono_s();
+
+	(void)state;
+	pfx_open_nch(&f, STORM_NCH, 0.025, 0.05, 2, 0);
+	open_run(&f, 0);
+	while (next < total) {
+		m = daq_pipe_room(f.p);
+		if (m > (size_t)(total - next))
+			m = (size_t)(total - next);
+		if (m > 4096)
+			m = 4096;
+		if (m == 0) {
+			if (util_mono_s() - t0 > 20.0)
+				fail_msg("the room never opened at scan %lld", (long long)next);
+			usleep(500);
+			continue;
+		}
+		for (k = 0; k < m; k++)
+			for (c = 0; c < STORM_NCH; c++)
+				buf[k * STORM_NCH + (size_t)c] = storm_value(next + (int64_t)k, c);
+		assert_int_equal(daq_pipe_scans(f.p, buf, m, next, NULL), m);
+		next += (int64_t)m;
+		daq_pipe_stats(f.p, &st);
+		if (st.lost != 0)
+			fail_msg("%lld scans lost by scan %lld", (long long)st.lost, (long long)next);
+	}
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "ok");
+	assert_int_equal(d.scans, total);
+	assert_int_equal(d.lost, 0);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(check_stored_nch(f.path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), total);
+	get_run(f.path, d.run_id, &r, &ev, &nev);
+	assert_string_equal(r.status, "ok");
+	for (i = 0; i < nev; i++) {
+		if (strcmp(ev[i].kind, "clip") != 0)
+			fail_msg("unexpected %s event: %s", ev[i].kind, ev[i].detail);
+		c = ev[i].channel_idx;
+		assert_true(c >= 0 && c < STORM_NCH);
+		if (strstr(ev[i].detail, "clipped (raw 0 or maxdata) in 12 scans of the run")) {
+			assert_null(strstr(ev[i].detail, "could not be queued"));
+			summaries++;
+		} else
+			episodes[c]++;
+	}
+	assert_int_equal(summaries, STORM_NCH);
+	for (c = 0; c < STORM_NCH; c++)
+		assert_int_equal(episodes[c], 10);	/* CLIP_EVENTS_MAX of the 12 */
+	free(ev);
+	pfx_cleanup(&f);
+}
+
+/*
  * The same stream cut into other chunks gives byte-identical blocks (what
  * replay relies on), and so does it through the 2-byte buffers a 16-bit
  * source gets (b) instead of the 4-byte ones (a).
@@ -1738,6 +1815,7 @@ main(void)
 		cmocka_unit_test(random_interleavings),
 		cmocka_unit_test(clipping),
 		cmocka_unit_test(clip_storm),
+		cmocka_unit_test(room_holds_clip_storm),
 		cmocka_unit_test(blocks_independent_of_chunking),
 		cmocka_unit_test(ring_reserve_has_no_storage),
 		cmocka_unit_test(ring_staged_slot_is_taken),
