@@ -1019,8 +1019,21 @@ cmd_replay(int argc, char **argv)
 				failed = 1;
 				if (d.kind == DAQ_DONE_RUN_OPEN)
 					daq_pipe_run_abandon(p, d.req);
-			} else if (d.kind == DAQ_DONE_RUN_CLOSE)
+			} else if (d.kind == DAQ_DONE_RUN_CLOSE) {
 				runs++;
+				/*
+				 * Never expected (the reader takes only what the buffer
+				 * has room for), but a copy that dropped scans is no
+				 * copy, whatever the run's status says.
+				 */
+				if (d.lost > 0) {
+					fprintf(stderr, "tank replay: %s: run %lld lost %lld scans to a full "
+					    "buffer; the copy differs from the recording\n", to,
+					    (long long)d.run_id,
+					    (long long)d.lost);
+					failed = 1;
+				}
+			}
 		}
 		if (!done) {
 			size_t want = daq_pipe_room(p);
@@ -1035,8 +1048,13 @@ cmd_replay(int argc, char **argv)
 				daq_pipe_scans(p, buf, (size_t)n, first, NULL);
 				busy = 1;
 			}
+			/*
+			 * An action's op needs a free slot too: with none, it waits
+			 * (the source keeps it) instead of being lost, and read says
+			 * DAQ_READ_ACTION again once there is room.
+			 */
 			if (flags & DAQ_READ_ACTION)
-				while (src->ops->action(src, &a) == 1) {
+				while (daq_pipe_room(p) > 0 && src->ops->action(src, &a) == 1) {
 					uint32_t req = 0;
 					if (daq_replay_apply(p, &a, &req, &e) != 0)
 						goto err;

@@ -1074,7 +1074,9 @@ source_work(struct tankd *t)
 			t->stream_scans += n;
 		}
 		if (flags & DAQ_READ_ACTION) {
-			while (t->src->ops->action && t->src->ops->action(t->src, &a) == 1) {
+			/* a replay's action waits for a free slot too (the source keeps it) */
+			while (t->src->ops->action && (t->cfg->source != DAQ_SRC_REPLAY ||
+			    daq_pipe_room(t->pipe) > 0) && t->src->ops->action(t->src, &a) == 1) {
 				uint32_t req = 0;
 				int was = daq_pipe_active(t->pipe);
 				if (a.kind == DAQ_ACT_SESSION && daq_pipe_active(t->pipe))
