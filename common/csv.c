@@ -47,6 +47,7 @@ csv_reader_init(struct csv_reader *r, char *text, const char *label, unsigned fl
 	r->flags = flags;
 	r->line = 1;
 	r->record_line = 0;
+	r->comment = 0;
 	if ((flags & CSV_BOM) && strncmp(text, "\xef\xbb\xbf", 3) == 0)
 		r->p += 3;
 }
@@ -58,13 +59,31 @@ csv_reader_next(struct csv_reader *r, char **f, int max, int *nf, struct util_er
 	int n = 0, e = 0, lf;
 
 	*nf = 0;
+	r->comment = 0;
 	while ((r->flags & CSV_COMMENTS) && *p == '#') {
+		char *text = p + 1, *end;
+
 		while (*p && *p != '\n')
 			p++;
+		end = p;
+		r->record_line = r->line;
 		if (*p == '\n') {
 			p++;
 			r->line++;
 		}
+		if (!(r->flags & CSV_COMMENT_TEXT))
+			continue;
+		if (max < 1)
+			return util_err_set(err, r->label, r->record_line, NULL,
+			    "more than %d fields", max);
+		if (end > text && end[-1] == '\r')
+			end--;
+		*end = '\0';	/* p is already past it */
+		f[0] = text;
+		*nf = 1;
+		r->comment = 1;
+		r->p = p;
+		return 1;
 	}
 	if (*p == '\0') {
 		r->p = p;

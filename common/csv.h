@@ -26,6 +26,13 @@ struct util_err;
 #define CSV_BOM 0x2u
 /* A record whose first byte is '#' is a comment, skipped to the end of its line. */
 #define CSV_COMMENTS 0x4u
+/*
+ * With CSV_COMMENTS: a comment is not skipped but returned, as a record of
+ * one field, the text after the '#' to the line's end (the CR of a CRLF
+ * dropped), with r->comment set; for readers whose comments carry data
+ * (the calibration points file's "# key = value" header).
+ */
+#define CSV_COMMENT_TEXT 0x8u
 
 struct csv_reader {
 	char *p;		/* next byte to read */
@@ -33,12 +40,14 @@ struct csv_reader {
 	unsigned flags;
 	int line;		/* 1-based line of p */
 	int record_line;	/* line where the record csv_reader_next returned starts */
+	int comment;		/* that record is a comment (CSV_COMMENT_TEXT) */
 };
 
 /*
  * Read records out of text (NUL-terminated; the fields are cut out of it
  * in place, so it must stay alive and unchanged while they are used).
- * flags: CSV_TRIM | CSV_BOM | CSV_COMMENTS or 0 for RFC 4180 as written.
+ * flags: CSV_TRIM | CSV_BOM | CSV_COMMENTS [| CSV_COMMENT_TEXT] or 0 for
+ * RFC 4180 as written.
  */
 void csv_reader_init(struct csv_reader *r, char *text, const char *label, unsigned flags);
 /*

@@ -22,7 +22,8 @@
 
 /*
  * Read every record of text (flags as given) into one string: fields
- * joined by '|', a record as "LINE:f|f|f", records separated by ';'.  An
+ * joined by '|', a record as "LINE:f|f|f" ("LINE#:text" for a comment
+ * CSV_COMMENT_TEXT returns), records separated by ';'.  An
  * error ends the string with "!" and the reader's message.
  */
 static void
@@ -40,7 +41,8 @@ read_all(const char *text, unsigned flags, char *out, size_t len)
 	while ((got = csv_reader_next(&r, f, MAXF, &nf, &e)) == 1) {
 		char rec[32];
 
-		snprintf(rec, sizeof rec, "%s%d:", out[0] ? ";" : "", r.record_line);
+		snprintf(rec, sizeof rec, "%s%d%s:", out[0] ? ";" : "", r.record_line,
+		    r.comment ? "#" : "");
 		util_str_append(out, len, NULL, rec);
 		for (i = 0; i < nf; i++) {
 			if (i > 0)
@@ -128,6 +130,23 @@ bom_and_comments(void **state)
 	check("\"a\n#b\",c\n", CSV_COMMENTS, "1:a\n#b|c");
 }
 
+/*
+ * CSV_COMMENT_TEXT (the calibration points file's "# key = value"
+ * header): a comment comes back as one field, the text after '#' without
+ * its line end, quotes and commas in it as they are; other records as
+ * without the flag.
+ */
+static void
+comment_text(void **state)
+{
+	check("\xef\xbb\xbf# unit = N,,\r\na,b\r\n#\r\n# say \"x, y\r\nc", CSV_BOM | CSV_COMMENTS |
+	    CSV_COMMENT_TEXT, "1#: unit = N,,;2:a|b;3#:;4#: say \"x, y;5:c");
+	check("#a\n#b\r", CSV_COMMENTS | CSV_COMMENT_TEXT, "1#:a;2#:b");
+	/* a '#' not at the record's start is data, and without CSV_COMMENTS the flag does nothing */
+	check(" #a,b\n", CSV_TRIM | CSV_COMMENTS | CSV_COMMENT_TEXT, "1:#a|b");
+	check("#a\n", CSV_COMMENT_TEXT, "1:#a");
+}
+
 /* Errors name the file, the line and the 1-based field. */
 static void
 errors_name_line_and_field(void **state)
@@ -154,6 +173,7 @@ main(void)
 		cmocka_unit_test(rfc4180_header_spaces_empty_fields),
 		cmocka_unit_test(rfc4180_quoted_fields),
 		cmocka_unit_test(bom_and_comments),
+		cmocka_unit_test(comment_text),
 		cmocka_unit_test(errors_name_line_and_field),
 	};
 
