@@ -208,10 +208,15 @@ struct calib_points {
 	char path[256];
 };
 /*
- * Parse a points CSV: optional "# key = value" header comments
- * (instrument, quantity, unit, input, date, operator, note), a header row
+ * Parse a points CSV (RFC 4180 by common/csv.c, as a spreadsheet exports
+ * it: a BOM, CRLF, quoted fields; blanks around fields dropped): optional
+ * "# key = value" header comments ('#' the line's first character;
+ * instrument, quantity, unit, input, date, operator, note; trailing ','
+ * padding dropped from the value), a header row
  * "applied,input[,direction]", then one row per point; direction is up,
- * down or empty.  Errors name file, line and field.
+ * down or empty.  Rows of empty cells are skipped.  Numbers take '.' (the
+ * C locale); a decimal comma or ';' between fields is refused as such.
+ * Errors name file, line and field.
  */
 int calib_points_parse(struct calib_points *pts, const char *text, const char *label,
     struct util_err *err);

@@ -40,6 +40,7 @@
 #include <gsl/gsl_multifit.h>
 
 #include "calib/calib.h"
+#include "common/csv.h"
 #include "common/util.h"
 
 /* ---- points file ---- */
@@ -78,6 +79,17 @@ points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
 	*eq = '\0';
 	key = trim(line);
 	val = trim(eq + 1);
+	/*
+	 * A spreadsheet that has opened and saved the file pads every row to
+	 * its widest with ',': "# unit = N,,".  Taken as they are they would
+	 * end up in the record as unit "N,,".
+	 */
+	{
+		char *e = val + strlen(val);
+
+		while (e > val && (e[-1] == ',' || isspace((unsigned char)e[-1])))
+			*--e = '\0';
+	}
 	if (strcmp(key, "input") == 0) {
 		if (strcmp(val, "volts") == 0)
 			pts->input = CALIB_INPUT_VOLTS;
@@ -107,76 +119,95 @@ points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
 	return 0;	/* other "k = v" comments are the operator's own notes */
 }
 
+/* Room for any row a points file has and then some, so a row's surplus can be counted and named. */
+#define POINTS_MAX_FIELDS 64
+
+/* The number in field f (column name col) of the row at lineno. */
+static int
+points_number(const char *f, const char *col, double *v, const char *label, int lineno,
+    struct util_err *err)
+{
+	if (util_parse_double(f, v) == 0)
+		return 0;
+	/*
+	 * A ',' can only be in a quoted field, as a spreadsheet in a
+	 * decimal-comma locale writes "0,5": say so rather than guess which
+	 * of ',' and '.' the rest of the file meant.
+	 */
+	if (strchr(f, ',') != NULL)
+		return util_err_set(err, label, lineno, col,
+		    "not a number: '%s' (a decimal comma? write '.')", f);
+	return util_err_set(err, label, lineno, col, "not a number: '%s'", f);
+}
+
 int
 calib_points_parse(struct calib_points *out, const char *text, const char *label,
     struct util_err *err)
 {
 	static const char *const cols[] = { "applied", "input", "direction" };
 	struct calib_points pts;
-	const char *p = text, *nl;
-	char line[512], *f[4], *s;
+	struct csv_reader rd;
+	char *buf = NULL, *f[POINTS_MAX_FIELDS];
 	size_t cap = 0;
-	int lineno = 0, header = 0, ncols = 0, n, i;
+	int lineno = 0, header = 0, ncols = 0, nf, got, i, blank, rc = -1;
 
 	memset(&pts, 0, sizeof pts);
 	snprintf(pts.path, sizeof pts.path, "%s", label);
-	for (; *p != '\0'; p = *nl ? nl + 1 : nl) {
-		size_t len;
-
-		lineno++;
-		nl = strchr(p, '\n');
-		if (nl == NULL)
-			nl = p + strlen(p);
-		len = (size_t)(nl - p);
-		if (len >= sizeof line) {
-			util_err_set(err, label, lineno, NULL, "line longer than %zu characters",
-			    sizeof line - 1);
-			goto fail;
-		}
-		memcpy(line, p, len);
-		line[len] = '\0';
-		s = trim(line);
-		if (*s == '\0')
-			continue;
-		if (*s == '#') {
-			if (!header && points_meta(&pts, s + 1, label, lineno, err) != 0)
-				goto fail;
+	if ((buf = strdup(text)) == NULL) {
+		util_err_set(err, label, 0, NULL, "out of memory");
+		goto out;
+	}
+	/* What a spreadsheet's CSV export gives: a BOM, quotes, CRLF; blanks are trimmed. */
+	csv_reader_init(&rd, buf, label, CSV_TRIM | CSV_BOM | CSV_COMMENTS | CSV_COMMENT_TEXT);
+	for (;;) {
+		if ((got = csv_reader_next(&rd, f, POINTS_MAX_FIELDS, &nf, err)) < 0)
+			goto out;
+		if (got == 0)
+			break;
+		lineno = rd.record_line;
+		if (rd.comment) {
+			if (!header && points_meta(&pts, f[0], label, lineno, err) != 0)
+				goto out;
 			continue;
 		}
-		/* strtok would merge empty fields; split by hand, counting them all. */
-		n = 0;
-		{
-			char *q = s;
-
-			f[n++] = q;
-			while ((q = strchr(q, ',')) != NULL) {
-				*q++ = '\0';
-				if (n < 4)
-					f[n] = q;
-				n++;
-			}
+		/* an empty line, or a spreadsheet's row of empty cells (",,") */
+		for (blank = 1, i = 0; i < nf; i++)
+			if (f[i][0] != '\0')
+				blank = 0;
+		if (blank)
+			continue;
+		if (f[0][0] == '#') {
+			util_err_set(err, label, lineno, NULL,
+			    "'#' starts a comment only as the line's first character");
+			goto out;
 		}
 		if (!header) {
-			if (n < 2 || n > 3) {
+			if (nf == 1 && strchr(f[0], ';') != NULL) {
+				util_err_set(err, label, lineno, NULL,
+				    "header must be 'applied,input[,direction]': fields are separated "
+				    "by ',', not ';' (a decimal-comma locale's export?)");
+				goto out;
+			}
+			if (nf < 2 || nf > 3) {
 				util_err_set(err, label, lineno, NULL,
 				    "header must be 'applied,input[,direction]'");
-				goto fail;
+				goto out;
 			}
-			for (i = 0; i < n; i++)
-				if (strcmp(trim(f[i]), cols[i]) != 0) {
+			for (i = 0; i < nf; i++)
+				if (strcmp(f[i], cols[i]) != 0) {
 					util_err_set(err, label, lineno, cols[i],
 					    "header column %d must be '%s', got '%s'", i + 1,
-					    cols[i], trim(f[i]));
-					goto fail;
+					    cols[i], f[i]);
+					goto out;
 				}
 			header = 1;
-			ncols = n;
+			ncols = nf;
 			continue;
 		}
-		if (n != ncols) {
+		if (nf != ncols) {
 			util_err_set(err, label, lineno, NULL, "%d fields, the header has %d",
-			    n, ncols);
-			goto fail;
+			    nf, ncols);
+			goto out;
 		}
 		if (pts.n == cap) {
 			size_t nc = cap ? 2 * cap : 32;
@@ -184,7 +215,7 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 
 			if (np == NULL) {
 				util_err_set(err, label, lineno, NULL, "out of memory");
-				goto fail;
+				goto out;
 			}
 			pts.p = np;
 			cap = nc;
@@ -194,16 +225,9 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 
 			memset(pt, 0, sizeof *pt);
 			pt->line = lineno;
-			if (util_parse_double(f[0], &pt->applied) != 0) {
-				util_err_set(err, label, lineno, "applied", "not a number: '%s'",
-				    trim(f[0]));
-				goto fail;
-			}
-			if (util_parse_double(f[1], &pt->input) != 0) {
-				util_err_set(err, label, lineno, "input", "not a number: '%s'",
-				    trim(f[1]));
-				goto fail;
-			}
+			if (points_number(f[0], "applied", &pt->applied, label, lineno, err) != 0 ||
+			    points_number(f[1], "input", &pt->input, label, lineno, err) != 0)
+				goto out;
 			if (ncols == 3) {
 				char *d = trim(f[2]);
 
@@ -214,7 +238,7 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 				else if (*d != '\0') {
 					util_err_set(err, label, lineno, "direction",
 					    "expected 'up', 'down' or empty, got '%s'", d);
-					goto fail;
+					goto out;
 				}
 			}
 			pts.n++;
@@ -223,17 +247,19 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 	if (!header) {
 		util_err_set(err, label, lineno, NULL,
 		    "no header row 'applied,input[,direction]' and no points");
-		goto fail;
+		goto out;
 	}
 	if (pts.n == 0) {
 		util_err_set(err, label, lineno, NULL, "no points after the header");
-		goto fail;
+		goto out;
 	}
 	*out = pts;
-	return 0;
-fail:
+	pts.p = NULL;
+	rc = 0;
+out:
 	free(pts.p);
-	return -1;
+	free(buf);
+	return rc;
 }
 
 int

@@ -30,6 +30,23 @@ for rec in calib/*.cal; do
 done
 n=$(ls calib/*.cal | wc -l)
 [ "$n" -ge 3 ] || fail "expected the three example records, found $n"
+# ... and so is a spreadsheet's export of the same points: a BOM, CRLF,
+# every field quoted, the header comments padded with ',' to the widest
+# row and rows of empty cells (what opening and saving the file gives)
+mkdir "$tmp/x"
+for rec in calib/*.cal; do
+	id=$(basename "$rec" .cal)
+	pts=$(sed -n 's/^points_file = //p' "$rec")
+	inst=$(sed -n 's/^instrument = //p' "$rec")
+	order=$(sed -n 's/^order = //p' "$rec")
+	{ printf '\357\273\277'; sed '/^#/s/$/,,/; /^#/!s/[^,]*/"&"/g; $a\
+,,' "$pts" | sed 's/$/\r/'; } >"$tmp/$id.csv"
+	$tank calib fit "$tmp/$id.csv" --instrument "$inst" --order "$order" --out "$tmp/x/$id.cal" \
+	    >"$tmp/out" 2>&1 || { cat "$tmp/out"; fail "fit of the spreadsheet export of $pts"; }
+	grep -v '^fitted_by\|^points_file' "$rec" >"$tmp/a"
+	grep -v '^fitted_by\|^points_file' "$tmp/x/$id.cal" >"$tmp/b"
+	cmp -s "$tmp/a" "$tmp/b" || { diff "$tmp/a" "$tmp/b"; fail "the spreadsheet export of $pts fits to another record"; }
+done
 
 # 2. --csv: a header and one row of nine fields
 $tank calib fit calib/points/lc50n-2026-12-12.csv --instrument lc50n --out "$tmp/x.cal" --csv \

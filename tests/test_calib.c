@@ -605,6 +605,101 @@ test_points_parse(void **state)
 }
 
 /*
+ * A points file as a spreadsheet's "CSV UTF-8" export writes it: a BOM,
+ * CRLF, every field quoted (RFC 4180 2.5), a line break inside a quoted
+ * field (2.6), trailing blanks.  The same points as written plainly.
+ */
+static void
+test_points_spreadsheet_export(void **state)
+{
+	struct calib_points pts;
+	struct util_err e;
+	static const char text[] =
+	    "\xef\xbb\xbf# quantity = drag\r\n# unit = N\r\n"
+	    "\"applied\",\"input\",\"direction\"\r\n"
+	    "\"0\",\"0.0125\",\"up\"\r\n\"10\", \"1.0125\" ,\"down\"\r\n"
+	    "\"20\",\"2.0125\r\n\",\"\"\r\n30,3.0125,up\r\n";
+
+	util_err_clear(&e);
+	if (calib_points_parse(&pts, text, "p.csv", &e) != 0)
+		fail_msg("%s:%d: %s: %s", e.file, e.line, e.field, e.msg);
+	assert_int_equal((int)pts.n, 4);
+	assert_string_equal(pts.quantity, "drag");
+	assert_string_equal(pts.unit, "N");
+	assert_true(pts.p[1].applied == 10.0 && pts.p[1].input == 1.0125);
+	assert_true(pts.p[1].dir == CALIB_DIR_DOWN && pts.p[2].dir == CALIB_DIR_NONE);
+	/* a point's line is where its record starts; the next one is two lines on */
+	assert_int_equal(pts.p[2].line, 6);
+	assert_int_equal(pts.p[3].line, 8);
+	calib_points_free(&pts);
+}
+
+/*
+ * A spreadsheet that opened and saved the file pads every row to its
+ * widest with ',' and may leave rows of empty cells: the padding is no
+ * part of a unit ("N,," would go into the record) and an empty row is no
+ * point.
+ */
+static void
+test_points_spreadsheet_padding(void **state)
+{
+	struct calib_points pts;
+	struct util_err e;
+	static const char text[] =
+	    "# quantity = drag,,\n# unit = N , ,\n# note = a, b,,\n#\napplied,input,direction\n"
+	    "0,0.0125,up\n,,\n10,1.0125,down\n , ,\n20,2.0125,\n,,\n";
+
+	util_err_clear(&e);
+	if (calib_points_parse(&pts, text, "p.csv", &e) != 0)
+		fail_msg("%s:%d: %s: %s", e.file, e.line, e.field, e.msg);
+	assert_int_equal((int)pts.n, 3);
+	assert_string_equal(pts.quantity, "drag");
+	assert_string_equal(pts.unit, "N");
+	assert_string_equal(pts.note, "a, b");
+	assert_int_equal(pts.p[2].line, 10);
+	calib_points_free(&pts);
+}
+
+/* A line has no length limit (the reader had one of 511 characters): a long comment is a comment. */
+static void
+test_points_long_comment(void **state)
+{
+	struct calib_points pts;
+	struct util_err e;
+	char text[1024];
+
+	snprintf(text, sizeof text, "#%0600d\napplied,input\n0,0.1\n1,0.2\n", 0);
+	util_err_clear(&e);
+	if (calib_points_parse(&pts, text, "p.csv", &e) != 0)
+		fail_msg("%s:%d: %s: %s", e.file, e.line, e.field, e.msg);
+	assert_int_equal((int)pts.n, 2);
+	assert_int_equal(pts.p[1].line, 4);
+	calib_points_free(&pts);
+}
+
+/*
+ * A decimal-comma locale's export: "0,5" quoted in a comma-separated
+ * file, or ';' between fields.  towtank reads numbers in the C locale
+ * ('.'); both are refused and said to be what they are, never read as
+ * 0 or as two fields.
+ */
+static void
+test_points_decimal_comma(void **state)
+{
+	expect_bad_points("applied,input\n0,\"0,0125\"\n", 2, "input", "decimal comma");
+	expect_bad_points("applied,input\n\"1,5\",0.2\n", 2, "applied", "decimal comma");
+	expect_bad_points("applied;input;direction\n0;0,0125;up\n", 1, "", "not ';'");
+}
+
+/* A '#' that is not the line's first character is no comment (it was taken as one): said so. */
+static void
+test_points_indented_comment(void **state)
+{
+	expect_bad_points("  # unit = N\napplied,input\n0,0.1\n", 1, "", "'#' starts a comment");
+	expect_bad_points("applied,input\n0,0.1\n\t# x\n", 3, "", "'#' starts a comment");
+}
+
+/*
  * comedi's own calibration file format, read by libcomedi.  Reference:
  * volts = 0.0025 + 3.125e-4 (raw - 32768) + 1e-10 (raw - 32768)^2; for
  * raw 40000, raw - 32768 = 7232, 7232^2 = 52301824, so volts = 0.0025 +
@@ -919,6 +1014,11 @@ main(void)
 		cmocka_unit_test(test_record_roundtrip),
 		cmocka_unit_test(test_invert_curved),
 		cmocka_unit_test(test_points_parse),
+		cmocka_unit_test(test_points_spreadsheet_export),
+		cmocka_unit_test(test_points_spreadsheet_padding),
+		cmocka_unit_test(test_points_long_comment),
+		cmocka_unit_test(test_points_decimal_comma),
+		cmocka_unit_test(test_points_indented_comment),
 		cmocka_unit_test(test_comedi_softcal),
 		cmocka_unit_test(test_conv_linear),
 		cmocka_unit_test(test_conv_empty_field),
