@@ -1,13 +1,15 @@
 /*
  * cmd_calib.c - `tank calib`: fit a calibration from its points, list and
- * show the records, and re-apply a calibration to a stored run.
+ * show the records, and re-apply a calibration to a stored run or to every
+ * run of a session.
  *
  *   tank calib fit POINTS.csv --instrument ID --out DIR/ID.cal [--order N]
  *        [--csv] [--max-residual X] [--min-rcond R] [--quantity Q] [--unit U]
  *        [--input volts|counts] [--date YYYY-MM-DD] [--operator NAME] [--force]
  *   tank calib list [--dir D]
  *   tank calib show ID [--dir D]
- *   tank calib apply --run N --calib ID [--channel NAME] [--db FILE] [--dir D]
+ *   tank calib apply (--run N | --session S) --calib ID [--channel NAME] [--db FILE]
+ *        [--dir D] [--max-age-days D]
  *   tank calib check [--run N | --session S] [--db FILE] [--max-age-days D]
  *   tank calib history [--run N] [--db FILE]
  *
@@ -40,8 +42,8 @@ static const char usage_text[] =
     "                      [--input volts|counts] [--date YYYY-MM-DD] [--operator NAME] [--force]\n"
     "       tank calib list [--dir D]\n"
     "       tank calib show ID [--dir D]\n"
-    "       tank calib apply --run N --calib ID [--channel NAME] [--db FILE] [--dir D]\n"
-    "                        [--max-age-days D]\n"
+    "       tank calib apply (--run N | --session S) --calib ID [--channel NAME] [--db FILE]\n"
+    "                        [--dir D] [--max-age-days D]\n"
     "       tank calib check [--run N | --session S] [--db FILE] [--max-age-days D]\n"
     "       tank calib history [--run N] [--db FILE]\n";
 
@@ -493,11 +495,48 @@ channel_check(struct db *db, const struct db_run *run, const struct db_channel *
 	return 0;
 }
 
+/*
+ * The warnings the changed channels of one run now deserve (age at the
+ * run, readings outside the range): chg[0..n) all of run run_id.
+ */
+static int
+apply_warn(struct db *db, int64_t run_id, const struct db_calib_change *chg, size_t n,
+    double max_age, struct util_err *err)
+{
+	struct db_channel *chs = NULL;
+	struct db_run run;
+	size_t nch = 0, i, j;
+	int ret = -1;
+
+	if (db_run_get(db, run_id, &run, err) != 0 ||
+	    db_channel_list(db, run_id, &chs, &nch, err) != 0)
+		goto out;
+	for (i = 0; i < n; i++) {
+		for (j = 0; j < nch; j++) {
+			struct channel_check k;
+
+			if (chs[j].idx != chg[i].idx)
+				continue;
+			if (channel_check(db, &run, &chs[j], max_age, &k, err) < 0)
+				goto out;
+			if (k.warn != 0)
+				fprintf(stderr, "tank calib apply: warning: run %lld channel %s: %s\n",
+				    (long long)run_id, chs[j].name, k.msg);
+			calib_free(k.cal);
+		}
+	}
+	ret = 0;
+out:
+	free(chs);
+	return ret;
+}
+
 static int
 apply_main(int argc, char **argv)
 {
 	static const struct option lo[] = {
 		{ "run", required_argument, NULL, 'r' },
+		{ "session", required_argument, NULL, 's' },
 		{ "calib", required_argument, NULL, 'c' },
 		{ "channel", required_argument, NULL, 'C' },
 		{ "db", required_argument, NULL, 'd' },
@@ -509,20 +548,21 @@ apply_main(int argc, char **argv)
 	const char *id = NULL, *channel = NULL, *dbopt = NULL, *dir = NULL;
 	double max_age = CALIB_MAX_AGE_DAYS_DEFAULT;
 	struct db_calib_change *chg = NULL;
-	struct db_channel *chs = NULL;
-	struct db_run run;
+	int64_t *skipped = NULL;
 	struct calib *cal = NULL;
 	struct db *db = NULL;
 	struct util_err err;
-	size_t nchg = 0, nch = 0, i, j;
-	long run_id = 0;
+	size_t nchg = 0, nskipped = 0, nruns = 0, i, j;
+	long run_id = 0, session_id = 0;
 	int ch, rc = 1;
 
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
 		switch (ch) {
 		case 'r':
-			if (cli_opt_id("tank calib apply", "run", optarg, &run_id) != 0)
+		case 's':
+			if (cli_opt_id("tank calib apply", ch == 'r' ? "run" : "session", optarg,
+			    ch == 'r' ? &run_id : &session_id) != 0)
 				return 2;
 			break;
 		case 'c': id = optarg; break;
@@ -537,8 +577,14 @@ apply_main(int argc, char **argv)
 		default: fputs(usage_text, stderr); return 2;
 		}
 	}
-	if (optind != argc || run_id == 0 || id == NULL) {
-		fprintf(stderr, "tank calib apply: needs --run and --calib\n");
+	if (run_id != 0 && session_id != 0) {
+		fprintf(stderr, "tank calib apply: --run and --session together: give one "
+		    "(a run, or every run of a session)\n");
+		fputs(usage_text, stderr);
+		return 2;
+	}
+	if (optind != argc || (run_id == 0 && session_id == 0) || id == NULL) {
+		fprintf(stderr, "tank calib apply: needs --run or --session, and --calib\n");
 		fputs(usage_text, stderr);
 		return 2;
 	}
@@ -547,36 +593,47 @@ apply_main(int argc, char **argv)
 		goto fail;
 	if (db_open(cli_db_path(dbopt), 0, 0, &db, &err) != 0)
 		goto fail;
-	if (db_calib_apply(db, run_id, channel, cal, &chg, &nchg, &err) != 0)
+	if (run_id != 0) {
+		if (db_calib_apply(db, run_id, channel, cal, &chg, &nchg, &err) != 0)
+			goto fail;
+	} else if (db_calib_apply_session(db, session_id, channel, cal, &chg, &nchg, &skipped,
+	    &nskipped, &err) != 0) {
 		goto fail;
+	}
+	for (i = 0; i < nskipped; i++) {
+		if (channel != NULL)
+			printf("run %lld: no channel '%s', left alone\n", (long long)skipped[i],
+			    channel);
+		else
+			printf("run %lld: no %s channel, left alone\n", (long long)skipped[i],
+			    calib_quantity(cal));
+	}
 	if (nchg == 0) {
-		printf("run %ld: already on calibration %s, nothing changed\n", run_id, id);
+		if (run_id != 0)
+			printf("run %ld: already on calibration %s, nothing changed\n", run_id, id);
+		else
+			printf("session %ld: already on calibration %s, nothing changed\n",
+			    session_id, id);
 		rc = 0;
 		goto out;
 	}
-	for (i = 0; i < nchg; i++)
-		printf("run %ld channel %s: calibration %s -> %s\n", run_id, chg[i].name,
-		    chg[i].old_id[0] ? chg[i].old_id : "(none)", chg[i].new_id);
+	for (i = 0; i < nchg; i++) {
+		printf("run %lld channel %s: calibration %s -> %s\n", (long long)chg[i].run_id,
+		    chg[i].name, chg[i].old_id[0] ? chg[i].old_id : "(none)", chg[i].new_id);
+		nruns += i == 0 || chg[i].run_id != chg[i - 1].run_id;
+	}
+	if (session_id != 0)
+		printf("session %ld: %zu channel%s of %zu run%s on calibration %s\n", session_id,
+		    nchg, nchg == 1 ? "" : "s", nruns, nruns == 1 ? "" : "s", id);
 	printf("raw counts unchanged; results derived with the old calibration were removed "
 	    "(run tank reduce again)\n");
 
-	/* The warnings the run now deserves: age at the run, readings outside the range. */
-	if (db_run_get(db, run_id, &run, &err) != 0 ||
-	    db_channel_list(db, run_id, &chs, &nch, &err) != 0)
-		goto fail;
-	for (i = 0; i < nchg; i++) {
-		for (j = 0; j < nch; j++) {
-			struct channel_check k;
-
-			if (chs[j].idx != chg[i].idx)
-				continue;
-			if (channel_check(db, &run, &chs[j], max_age, &k, &err) < 0)
-				goto fail;
-			if (k.warn != 0)
-				fprintf(stderr, "tank calib apply: warning: run %ld channel %s: %s\n",
-				    run_id, chs[j].name, k.msg);
-			calib_free(k.cal);
-		}
+	/* the changes come run by run: warn for each run's stretch */
+	for (i = 0; i < nchg; i = j) {
+		for (j = i + 1; j < nchg && chg[j].run_id == chg[i].run_id; j++)
+			;
+		if (apply_warn(db, chg[i].run_id, chg + i, j - i, max_age, &err) != 0)
+			goto fail;
 	}
 	rc = 0;
 	goto out;
@@ -584,7 +641,7 @@ fail:
 	print_err(&err);
 	rc = 1;
 out:
-	free(chs);
+	free(skipped);
 	free(chg);
 	db_close(db);
 	calib_free(cal);

@@ -118,37 +118,62 @@ out:
 	return ret;
 }
 
-int
-db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct calib *cal,
-    struct db_calib_change **changes, size_t *nchanges, struct util_err *err)
+/* The changes of one call, grown run by run. */
+struct change_list {
+	struct db_calib_change *v;
+	size_t n, cap;
+};
+
+static struct db_calib_change *
+change_list_add(struct db *db, struct change_list *l, struct util_err *err)
+{
+	struct db_calib_change *nv;
+
+	if (l->n == l->cap) {
+		size_t cap = l->cap ? 2 * l->cap : 16;
+
+		if ((nv = realloc(l->v, cap * sizeof *nv)) == NULL) {
+			util_err_set(err, db_path(db), 0, NULL, "out of memory");
+			return NULL;
+		}
+		l->v = nv;
+		l->cap = cap;
+	}
+	memset(&l->v[l->n], 0, sizeof l->v[l->n]);
+	return &l->v[l->n++];
+}
+
+/*
+ * The rules of db_calib_apply for one run, inside the caller's transaction
+ * (which the caller rolls back on -1: a refusal may come after other
+ * statements of the unit).  The run's changes are appended to *l, all
+ * stamped now.  0 done (perhaps nothing to change); 1 the run has no
+ * channel to apply cal to (no channel named channel, or none of cal's
+ * quantity), err saying so and nothing written; -1 refused or failed, err
+ * naming the run and why.
+ */
+static int
+apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib *cal,
+    const char *now, struct change_list *l, struct util_err *err)
 {
 	struct db_channel *chs = NULL;
-	struct db_calib_change *out = NULL;
+	struct db_calib_change *c;
 	struct db_calibration rec;
 	struct db_run run;
 	sqlite3_stmt *st = NULL;
-	char now[DB_TEXT_UTC], foreign[200] = "", one[2 * DB_TEXT_SHORT + 4];
-	size_t n = 0, i, nout = 0, matched = 0, nforeign = 0, nquantity = 0;
-	int began = 0, ok = 0, speed_changed = 0;
+	char foreign[200] = "", one[2 * DB_TEXT_SHORT + 4];
+	size_t n = 0, i, first = l->n, matched = 0, nforeign = 0, nquantity = 0;
+	int ret = -1, speed_changed = 0;
 	static const char *const derived[] = {
 		"DELETE FROM channel_stats WHERE run_id = ?1",
 		"DELETE FROM run_results WHERE run_id = ?1",
 		"DELETE FROM comparisons WHERE run_id = ?1",
 	};
 
-	*changes = NULL;
-	*nchanges = 0;
-	if (db_begin(db, err) != 0)
-		return -1;
-	began = 1;
 	if (db_run_get(db, run_id, &run, err) != 0)
 		goto out;
 	if (db_channel_list(db, run_id, &chs, &n, err) != 0)
 		goto out;
-	if ((out = calloc(n ? n : 1, sizeof *out)) == NULL) {
-		util_err_set(err, db_path(db), 0, NULL, "out of memory");
-		goto out;
-	}
 	for (i = 0; i < n; i++)
 		nquantity += strcmp(chs[i].quantity, calib_quantity(cal)) == 0;
 	for (i = 0; i < n; i++) {
@@ -189,14 +214,16 @@ db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct 
 		}
 		if (strcmp(chs[i].calib_id, calib_id(cal)) == 0)
 			continue;	/* already on it */
-		out[nout].idx = chs[i].idx;
-		snprintf(out[nout].name, sizeof out[nout].name, "%s", chs[i].name);
-		snprintf(out[nout].old_id, sizeof out[nout].old_id, "%s", chs[i].calib_id);
-		snprintf(out[nout].new_id, sizeof out[nout].new_id, "%s", calib_id(cal));
+		if ((c = change_list_add(db, l, err)) == NULL)
+			goto out;
+		c->run_id = run_id;
+		c->idx = chs[i].idx;
+		snprintf(c->name, sizeof c->name, "%s", chs[i].name);
+		snprintf(c->old_id, sizeof c->old_id, "%s", chs[i].calib_id);
+		snprintf(c->new_id, sizeof c->new_id, "%s", calib_id(cal));
 		if (strcmp(chs[i].quantity, "speed") == 0)
 			speed_changed = 1;
 		snprintf(chs[i].calib_id, sizeof chs[i].calib_id, "%s", calib_id(cal));
-		nout++;
 	}
 	if (matched == 0) {
 		if (channel != NULL)
@@ -206,6 +233,7 @@ db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct 
 			util_err_set(err, db_path(db), 0, "calib",
 			    "run %lld has no %s channel for calibration %s", (long long)run_id,
 			    calib_quantity(cal), calib_id(cal));
+		ret = 1;
 		goto out;
 	}
 	if (nforeign > 0) {
@@ -216,8 +244,8 @@ db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct 
 		    nforeign > 1 ? "s" : "", foreign, nforeign > 1 ? "are" : "is");
 		goto out;
 	}
-	if (nout == 0) {
-		ok = 1;
+	if (l->n == first) {
+		ret = 0;
 		goto out;
 	}
 
@@ -230,17 +258,17 @@ db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct 
 	if (db_calibration_put(db, &rec, calib_text(cal), err) != 0)
 		goto out;
 
-	util_utc_iso(util_now_s(), now, sizeof now);
-	for (i = 0; i < nout; i++) {
+	for (i = first; i < l->n; i++) {
 		struct db_event ev;
 
+		c = &l->v[i];
 		if (prep(db, "UPDATE channels SET calib_id = ?1, unit = ?2 "
 		    "WHERE run_id = ?3 AND idx = ?4", &st, err))
 			goto out;
-		sqlite3_bind_text(st, 1, out[i].new_id, -1, SQLITE_TRANSIENT);
+		sqlite3_bind_text(st, 1, c->new_id, -1, SQLITE_TRANSIENT);
 		sqlite3_bind_text(st, 2, calib_unit(cal), -1, SQLITE_TRANSIENT);
 		sqlite3_bind_int64(st, 3, run_id);
-		sqlite3_bind_int(st, 4, out[i].idx);
+		sqlite3_bind_int(st, 4, c->idx);
 		if (sqlite3_step(st) != SQLITE_DONE) {
 			db_sql_err(db, err, "re-pointing a channel");
 			goto out;
@@ -248,19 +276,18 @@ db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct 
 		sqlite3_finalize(st);
 		st = NULL;
 
-		if (db_calib_history_add(db, run_id, out[i].idx, out[i].old_id, out[i].new_id, now,
-		    err) != 0)
+		if (db_calib_history_add(db, run_id, c->idx, c->old_id, c->new_id, now, err) != 0)
 			goto out;
 
 		memset(&ev, 0, sizeof ev);
 		ev.session_id = run.session_id;
 		ev.run_id = run_id;
 		ev.scan = -1;
-		ev.channel_idx = out[i].idx;
+		ev.channel_idx = c->idx;
 		snprintf(ev.t_utc, sizeof ev.t_utc, "%s", now);
 		snprintf(ev.kind, sizeof ev.kind, "calib_apply");
 		snprintf(ev.detail, sizeof ev.detail, "channel %s: calibration %s -> %s",
-		    out[i].name, out[i].old_id[0] ? out[i].old_id : "(none)", out[i].new_id);
+		    c->name, c->old_id[0] ? c->old_id : "(none)", c->new_id);
 		if (db_event_add(db, &ev, NULL, err) != 0)
 			goto out;
 	}
@@ -295,24 +322,116 @@ db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct 
 		sqlite3_finalize(st);
 		st = NULL;
 	}
-	ok = 1;
+	ret = 0;
 out:
 	sqlite3_finalize(st);
 	free(chs);
-	if (ok) {
-		if (db_commit(db, err) != 0) {
-			db_rollback(db);
-			ok = 0;
-		}
-	} else if (began) {
+	return ret;
+}
+
+/*
+ * Commit when ok, else roll back; then hand the list over (NULL when
+ * empty) or free it.  Returns 0 when committed.
+ */
+static int
+apply_end(struct db *db, int ok, struct change_list *l, struct db_calib_change **changes,
+    size_t *nchanges, struct util_err *err)
+{
+	if (ok && db_commit(db, err) != 0)
+		ok = 0;
+	if (!ok)
 		db_rollback(db);
-	}
-	if (!ok || nout == 0) {
-		free(out);
+	if (!ok || l->n == 0) {
+		free(l->v);
 		return ok ? 0 : -1;
 	}
-	*changes = out;
-	*nchanges = nout;
+	*changes = l->v;
+	*nchanges = l->n;
+	return 0;
+}
+
+int
+db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct calib *cal,
+    struct db_calib_change **changes, size_t *nchanges, struct util_err *err)
+{
+	struct change_list l = { NULL, 0, 0 };
+	char now[DB_TEXT_UTC];
+
+	*changes = NULL;
+	*nchanges = 0;
+	if (db_begin(db, err) != 0)
+		return -1;
+	util_utc_iso(util_now_s(), now, sizeof now);
+	return apply_end(db, apply_run(db, run_id, channel, cal, now, &l, err) == 0, &l, changes,
+	    nchanges, err);
+}
+
+int
+db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
+    const struct calib *cal, struct db_calib_change **changes, size_t *nchanges,
+    int64_t **skipped, size_t *nskipped, struct util_err *err)
+{
+	struct change_list l = { NULL, 0, 0 };
+	struct db_session sess;
+	struct db_run *runs = NULL;
+	int64_t *skip = NULL;
+	char now[DB_TEXT_UTC];
+	size_t nruns = 0, nskip = 0, i;
+	int ok = 0, rc;
+
+	*changes = NULL;
+	*nchanges = 0;
+	*skipped = NULL;
+	*nskipped = 0;
+	if (db_begin(db, err) != 0)
+		return -1;
+	util_utc_iso(util_now_s(), now, sizeof now);
+	memset(&sess, 0, sizeof sess);
+	if (db_session_get(db, session_id, &sess, err) != 0 ||
+	    db_run_list(db, session_id, &runs, &nruns, err) != 0)
+		goto out;
+	if ((skip = calloc(nruns ? nruns : 1, sizeof *skip)) == NULL) {
+		util_err_set(err, db_path(db), 0, NULL, "out of memory");
+		goto out;
+	}
+	for (i = 0; i < nruns; i++) {
+		if ((rc = apply_run(db, runs[i].id, channel, cal, now, &l, err)) < 0) {
+			/* the message names the run and why; say what became of the others */
+			char note[64];
+
+			snprintf(note, sizeof note, "no run of session %lld was changed",
+			    (long long)session_id);
+			if (err != NULL)
+				util_str_append(err->msg, sizeof err->msg, "; ", note);
+			goto out;
+		}
+		if (rc == 1)
+			skip[nskip++] = runs[i].id;
+	}
+	if (nskip == nruns) {
+		if (channel != NULL)
+			util_err_set(err, db_path(db), 0, "channel",
+			    "session %lld has no run with a channel '%s'", (long long)session_id,
+			    channel);
+		else
+			util_err_set(err, db_path(db), 0, "calib",
+			    "session %lld has no run with a %s channel for calibration %s",
+			    (long long)session_id, calib_quantity(cal), calib_id(cal));
+		goto out;
+	}
+	ok = 1;
+out:
+	free(runs);
+	if (apply_end(db, ok, &l, changes, nchanges, err) != 0) {
+		free(skip);
+		return -1;
+	}
+	if (nskip == 0)
+		free(skip);
+	else {
+		*skipped = skip;
+		*nskipped = nskip;
+	}
 	return 0;
 }
 

@@ -21,6 +21,7 @@
 struct util_err;
 
 struct db_calib_change {
+	int64_t run_id;			/* the run the channel belongs to */
 	int idx;			/* channel position in the scan */
 	char name[DB_TEXT_SHORT];
 	char old_id[DB_TEXT_SHORT];	/* "": the channel had none */
@@ -49,6 +50,22 @@ struct db_calib_change {
  */
 int db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct calib *cal,
     struct db_calib_change **changes, size_t *n, struct util_err *err);
+
+/*
+ * db_calib_apply on every run of session session_id, zero records too, in
+ * seq order and in ONE transaction: every run is changed or none.  A run
+ * with no channel to apply cal to (no channel named channel; with channel
+ * NULL, none of cal's quantity) is left alone and listed in *skipped
+ * (malloc'd run ids, caller frees; NULL when *nskipped is 0); any other
+ * refusal, on any run, refuses the whole call with err naming that run
+ * and why, and nothing is written.  Refused too when the session does not
+ * exist or no run of it has such a channel.  The history rows and events
+ * are those the runs would get from db_calib_apply one by one, with one
+ * time for all.  *changes as for db_calib_apply, each naming its run.
+ */
+int db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
+    const struct calib *cal, struct db_calib_change **changes, size_t *nchanges,
+    int64_t **skipped, size_t *nskipped, struct util_err *err);
 
 struct db_calib_history {
 	int64_t id;
