@@ -176,16 +176,17 @@ q "SELECT count(*) FROM calibrations" 3
 q "SELECT count(*) FROM channels" 75
 
 # --- after the runs the load cell is calibrated again (2 % more volts per N)
-# and the new record applied to every record of the session ---
+# and the new record applied to every record of the session, in one command
+# and one transaction ---
 awk -F, 'BEGIN { OFS = "," } /^#/ || $1 == "applied" { print; next }
     { $2 = sprintf("%.5f", $2 * 1.02); print }' \
     "$TOP/calib/points/lc50n-2026-12-12.csv" > lc50n-pm.csv
 "$BIN/tank" calib fit lc50n-pm.csv --instrument lc50n --date "$today" \
     --out cal/lc50n-day-pm.cal > /dev/null
-for r in $(sqlite3 "$db" "SELECT id FROM runs WHERE session_id = 1 ORDER BY id"); do
-	"$BIN/tank" calib apply --run "$r" --calib lc50n-day-pm > /dev/null ||
-	    fail "tank calib apply --run $r failed"
-done
+"$BIN/tank" calib apply --session 1 --calib lc50n-day-pm > apply.out ||
+    fail "tank calib apply --session 1 failed"
+grep -qx "session 1: 25 channels of 25 runs on calibration lc50n-day-pm" apply.out ||
+    fail "tank calib apply --session 1 said: $(tail -n 2 apply.out)"
 q "SELECT DISTINCT calib_id FROM channels WHERE name = 'drag'" lc50n-day-pm
 q "SELECT count(*) FROM calib_history WHERE old_calib_id = 'lc50n-day' AND
     new_calib_id = 'lc50n-day-pm' AND channel_idx = 1" 25
