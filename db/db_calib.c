@@ -9,7 +9,9 @@
  * calib_history and an event, inside the same transaction as the change,
  * so a database never shows a changed calibration without its record.
  * Results derived with the old calibration are deleted in that same
- * transaction rather than left looking current.
+ * transaction rather than left looking current.  A session is re-applied
+ * run by run through the same per-run code inside one transaction, so a
+ * refusal on any run leaves every run as it was.
  */
 #include <math.h>
 #include <stdio.h>
