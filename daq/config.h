@@ -61,10 +61,12 @@ struct daq_config {
 	enum daq_overrun_policy on_overrun;
 	/* [storage] */
 	char database[DAQ_PATH_MAX];
+	int database_line;		/* of its key, for messages (0: the default) */
 	char calib_dir[DAQ_PATH_MAX];
 	double calib_max_age_days;	/* older at a run's start: a calibration event */
 	/* [control] */
 	char socket[DAQ_PATH_MAX];
+	int socket_line;		/* of its key, for messages (0: the default) */
 	mode_t socket_mode;
 	char socket_group[64];		/* "": the daemon's group */
 	int socket_group_line;		/* of its key, for messages (0: not given) */

@@ -165,6 +165,35 @@ fail:
 	return -1;
 }
 
+/*
+ * The directory a file of the config is made in must be there: tankd
+ * creates the database and the socket, not their directories, and -n
+ * would otherwise say OK to a start that fails.  (Whether the daemon's
+ * user may write there is not checked: -n often runs as another user.)
+ */
+static int
+dir_check(const struct daq_config *cfg, const char *path, int line, const char *key,
+    struct util_err *err)
+{
+	char dir[DAQ_PATH_MAX];
+	const char *slash = strrchr(path, '/');
+	struct stat st;
+
+	if (slash == NULL)
+		snprintf(dir, sizeof dir, ".");
+	else if (slash == path)
+		snprintf(dir, sizeof dir, "/");
+	else
+		snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+	if (stat(dir, &st) != 0)
+		return util_err_set(err, cfg->path, line, key, "directory '%s' of '%s': %s", dir,
+		    path, strerror(errno));
+	if (!S_ISDIR(st.st_mode))
+		return util_err_set(err, cfg->path, line, key, "'%s' of '%s' is not a directory",
+		    dir, path);
+	return 0;
+}
+
 int
 tankd_check(const struct daq_config *cfg, struct util_err *err)
 {
@@ -185,6 +214,9 @@ tankd_check(const struct daq_config *cfg, struct util_err *err)
 			return -1;
 		daq_response_free(&r);
 	}
+	if (dir_check(cfg, cfg->database, cfg->database_line, "storage.database", err) != 0 ||
+	    dir_check(cfg, cfg->socket, cfg->socket_line, "control.socket", err) != 0)
+		return -1;
 	return 0;
 }
 

@@ -61,6 +61,17 @@ calib_dir = $TOP/calib
 $base
 calib = incl15-2026-12-12"
 expect_fail "measures drag but calibration incl15-2026-12-12 is for trim" "$BIN/tankd" -n -f "$tmp/c.conf"
+# the directories tankd makes its files in: -n refuses what start-up would
+conf "[storage]
+database = $tmp/no-such-dir/tank.db
+$base"
+expect_fail "c.conf:2: storage.database: directory '$tmp/no-such-dir' of '$tmp/no-such-dir/tank.db': No such file or directory" "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[storage]
+database = $tmp/tank.db
+[control]
+socket = $tmp/response.csv/s.sock
+$base"
+expect_fail "c.conf:4: control.socket: '$tmp/response.csv' of '$tmp/response.csv/s.sock' is not a directory" "$BIN/tankd" -n -f "$tmp/c.conf"
 conf "[sim]
 response = missing.csv
 [channel drag]
