@@ -22,13 +22,14 @@ RIG
 }
 
 # rig_tankd_start CONF LOG SOCKET: tankd -d -f CONF in the background (its
-# pid in $pid, stderr in LOG), back once SOCKET exists; if tankd exits or
-# 10 s pass first, LOG goes to stderr and the test fails.
+# pid in $pid, stderr in LOG), back once it answers `tank status` on SOCKET
+# (not once SOCKET exists: a killed tankd leaves its socket behind); if
+# tankd exits or 10 s pass first, LOG goes to stderr and the test fails.
 rig_tankd_start() {
 	"$BIN/tankd" -d -f "$1" > /dev/null 2> "$2" &
 	pid=$!
 	i=0
-	while [ ! -S "$3" ]; do
+	while ! "$BIN/tank" status --socket "$3" > /dev/null 2>&1; do
 		i=$((i + 1))
 		[ $i -lt 100 ] && kill -0 "$pid" 2>/dev/null || { cat "$2" >&2; exit 1; }
 		sleep 0.1

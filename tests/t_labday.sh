@@ -92,7 +92,7 @@ sim_noise = 0.02
 CONF
 "$BIN/tankd" -n -f tankd.conf 2> /dev/null || fail "tankd -n refuses the day's config"
 start() {
-	rm -f tankd.sock	# a SIGKILLed tankd leaves its socket behind
+	# a SIGKILLed tankd leaves its socket behind: rig_tankd_start waits for an answer
 	rig_tankd_start tankd.conf tankd.log tankd.sock
 	wait_status 'state: idle'
 }
