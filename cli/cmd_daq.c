@@ -536,7 +536,7 @@ cmd_plan(int argc, char **argv)
 	struct daq_msg m;
 	struct conn c;
 	size_t n, i, i0 = 0;
-	long from = 0;
+	long from = -1;	/* -1: from the first row */
 	double scale = 1.0;
 	int ch, zero = 1, bad = 0;
 	char req[DAQ_PROTO_MAX_LINE], what[64];
@@ -547,8 +547,12 @@ cmd_plan(int argc, char **argv)
 		case OPT_SOCKET: sock = optarg; break;
 		case 'Z': zero = 0; break;
 		case 'F':
-			if (cli_opt_id("tank plan", "from", optarg, &from) != 0)
+			/* a plan's run numbers start at 0: --from takes every one a row may hold */
+			if (util_parse_long(optarg, &from) != 0 || from < 0) {
+				fprintf(stderr, "tank plan: --from: expected a run number >= 0 of the "
+				    "plan, got '%s'\n", optarg);
 				return 2;
+			}
 			break;
 		case 'h':
 			printf("usage: tank plan FILE.csv [--from RUN] [--no-zero] [--socket PATH]\n"
@@ -566,7 +570,7 @@ cmd_plan(int argc, char **argv)
 	}
 	if (plan_load(argv[optind], &rows, &n) != 0)
 		return 1;
-	if (from > 0) {
+	if (from >= 0) {
 		for (i0 = 0; i0 < n && rows[i0].run != from; i0++)
 			;
 		if (i0 == n) {

@@ -36,7 +36,7 @@ daq_plan_parse(const char *text, const char *label, struct daq_plan_row **out, s
 	struct daq_plan_row *rows = NULL, *nr;
 	char *buf, req[DAQ_PROTO_MAX_LINE];
 	int col[4] = { -1, -1, -1, -1 }, lineno = 0, header = 0, i, bad, rc = -1;
-	size_t cnt = 0, cap = 0;
+	size_t cnt = 0, cap = 0, r;
 
 	if ((buf = strdup(text)) == NULL)
 		return util_err_set(err, label, 0, NULL, "out of memory");
@@ -99,6 +99,19 @@ daq_plan_parse(const char *text, const char *label, struct daq_plan_row **out, s
 			util_err_set(err, label, lineno, "run", "not a run number: '%s'", f[col[0]]);
 			goto out;
 		}
+		/*
+		 * The run number names its row (tank plan --from RUN, and the
+		 * "stopped at run N" of a cut plan): given twice, going on from
+		 * the second row started at the first and recorded the rows
+		 * between again.
+		 */
+		for (r = 0; r < cnt; r++)
+			if (rows[r].run == nr->run) {
+				util_err_set(err, label, lineno, "run", "run %ld is on line %d too (a "
+				    "run number names its row: tank plan --from RUN)", nr->run,
+				    rows[r].line);
+				goto out;
+			}
 		if (util_parse_double(f[col[1]], &nr->speed_mps) != 0 || !(nr->speed_mps > 0) ||
 		    nr->speed_mps > 100) {
 			util_err_set(err, label, lineno, "speed_mps", "not a speed in m/s: '%s'",

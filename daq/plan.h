@@ -29,7 +29,8 @@ struct daq_plan_row {
  * spreadsheets write; blank lines and rows of empty fields (a trailing
  * ",,,") are skipped.  Every row is checked, including that its run
  * request fits a control line, so a plan that parses never stops half
- * recorded.  0, or -1 with err naming label, line and field.
+ * recorded; a run number on two rows is refused (it names the row that
+ * tank plan --from starts at).  0, or -1 with err naming label, line and field.
  */
 int daq_plan_parse(const char *text, const char *label, struct daq_plan_row **rows, size_t *n,
     struct util_err *err);

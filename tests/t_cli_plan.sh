@@ -68,6 +68,12 @@ expect_refused multi.csv "multi.csv:4: speed_mps: not a speed in m/s: 'x'"
 printf 'run,speed_mps,wait_s,note\n1,2.5,0,"two\nlines"\n' > "$tmp/lf.csv"
 expect_refused lf.csv "lf.csv:2: note: control character 0x0a"
 
+# a run number names its row (--from RUN, "stopped at run N"): on two rows,
+# going on from the second started at the first and recorded the rows
+# between twice, so it is refused at load
+printf 'run,speed_mps,wait_s\n1,2.0,0\n2,2.0,0\n1,0.3,0\n3,2.0,0\n' > "$tmp/dup.csv"
+expect_refused dup.csv "dup.csv:4: run: run 1 is on line 2 too"
+
 # A real daemon: the plan above as a spreadsheet writes it, with a 500-byte
 # note (fits one control line of 1023 bytes; refused mid-plan before).
 cp "$TOP/tests/data/response.csv" "$tmp/"
@@ -113,6 +119,13 @@ tab=$(printf 'heel\t5 deg')
 printf 'run,speed_mps,wait_s,note\n3,2.0,0,"%s"\n' "$tab" > "$tmp/tab.csv"
 "$T" plan --no-zero --socket "$tmp/tankd.sock" "$tmp/tab.csv" > /dev/null 2> "$tmp/plan.err" ||
 	{ echo "plan with a tab: $(cat "$tmp/plan.err")"; fails=$((fails + 1)); }
+# run 0 is a run number a row may hold, so --from takes it (it was refused,
+# and a plan cut at run 0 said to go on with a --from 0 that did not work)
+printf 'run,speed_mps,wait_s\n5,2.0,0\n0,2.0,0\n' > "$tmp/zero.csv"
+"$T" plan --no-zero --from 0 --socket "$tmp/tankd.sock" "$tmp/zero.csv" > "$tmp/zero.out" \
+    2> "$tmp/plan.err" || { echo "plan --from 0: $(cat "$tmp/plan.err")"; fails=$((fails + 1)); }
+[ "$(cut -d: -f1 "$tmp/zero.out" | paste -sd' ' -)" = "run 0" ] ||
+	{ echo "plan --from 0 ran: $(cat "$tmp/zero.out")"; fails=$((fails + 1)); }
 if "$T" note --socket "$tmp/tankd.sock" "$(printf 'two\nlines')" 2> "$tmp/note.err"; then
 	echo "note with a line break accepted"; fails=$((fails + 1))
 fi
