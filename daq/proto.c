@@ -372,12 +372,20 @@ void
 daq_reply_err(struct daq_reply *r, const char *fmt, ...)
 {
 	va_list ap;
+	char *p;
 	int n;
 
 	n = snprintf(r->line, sizeof r->line, "err ");
 	va_start(ap, fmt);
 	vsnprintf(r->line + n, sizeof r->line - (size_t)n, fmt, ap);
 	va_end(ap);
+	/*
+	 * The message quotes what failed (a database path may hold a tab):
+	 * sent raw, the client refused the whole line and never showed it.
+	 */
+	for (p = r->line; *p; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			*p = ' ';
 	r->overflow = 0;
 	r->lost[0] = '\0';
 }

@@ -90,7 +90,10 @@ void daq_reply_addf(struct daq_reply *r, const char *key, const char *fmt, ...)
  * fit marks r as daq_reply_add does.
  */
 void daq_reply_list(struct daq_reply *r, const char *key, const char *const *items, int n);
-/* Make r the line "err MESSAGE" (the message cut to fit: an error's text, not a field). */
+/*
+ * Make r the line "err MESSAGE" (the message cut to fit: an error's text,
+ * not a field; a control character in it shown as a blank).
+ */
 void daq_reply_err(struct daq_reply *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /*
  * Close the reply: 0 when r->line is the reply as built, -1 when a field

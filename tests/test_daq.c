@@ -309,6 +309,17 @@ proto_reply_whole(void **state)
 	assert_int_equal(daq_proto_parse_reply(r.line, &m, why, sizeof why), 0);
 	assert_string_equal(daq_proto_get(&m, "database"), "/a b");
 	assert_string_equal(daq_proto_get(&m, "writer_error"), "disk full\tnow");
+	/*
+	 * An error reply quotes the writer's message (a database path may
+	 * hold a tab, a message a line break): "err run: %s" once sent the
+	 * tab raw, and the client refused the line as a control character
+	 * instead of showing the error.  Blanked as reply_err does.
+	 */
+	daq_reply_err(&r, "run: %s", "/data/a\tb.db: disk\nfull\177");
+	assert_int_equal(daq_reply_end(&r, "run"), 0);
+	assert_int_equal(daq_proto_parse_reply(r.line, &m, why, sizeof why), 0);
+	assert_string_equal(m.verb, "err");
+	assert_string_equal(m.rest, "run: /data/a b.db: disk full ");
 }
 
 /* The client's receive side: lines split anyhow across reads, refused whole. */
