@@ -157,6 +157,19 @@ load_calibs(const struct daq_config *cfg, struct calib **cal, struct util_err *e
 			i++;
 			goto fail;
 		}
+		/*
+		 * The status reply lists the units comma-separated: a unit with a
+		 * ',' made one item too many and tank monitor refused every reply
+		 * (before, it showed the later channels' units one off).
+		 */
+		if (strchr(calib_unit(cal[i]), ',') != NULL) {
+			util_err_set(err, cfg->path, c->line, "calib",
+			    "[channel %s]: calibration %s gives the unit '%s', and a unit holds no ',' "
+			    "(the status reply lists the units separated by commas)", c->name,
+			    c->calib_id, calib_unit(cal[i]));
+			i++;
+			goto fail;
+		}
 	}
 	return 0;
 fail:

@@ -61,6 +61,16 @@ calib_dir = $TOP/calib
 $base
 calib = incl15-2026-12-12"
 expect_fail "measures drag but calibration incl15-2026-12-12 is for trim" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a unit with a ',' split the status reply's unit list one item too many:
+# tank monitor refused every reply (shown one off before that)
+mkdir "$tmp/cal"
+sed 's/^unit = N$/unit = N,m/' "$TOP/calib/lc50n-2026-12-12.cal" > "$tmp/cal/lc50n-2026-12-12.cal"
+conf "[storage]
+calib_dir = $tmp/cal
+$base
+calib = lc50n-2026-12-12"
+expect_fail "calib: [channel drag]: calibration lc50n-2026-12-12 gives the unit 'N,m', and a unit holds no ','" \
+    "$BIN/tankd" -n -f "$tmp/c.conf"
 conf "[sim]
 response = missing.csv
 [channel drag]
