@@ -353,6 +353,7 @@ struct ini_line_reader {
 	int header_line;	/* the last line read that opens with '[' */
 	int long_line;		/* a line too long for inih's buffer, 0 none */
 	int max_chars;		/* the characters a line may have, inih's buffer less its NUL */
+	int cr_line;		/* a line holding a CR not followed by LF, 0 none */
 };
 
 static char *
@@ -362,13 +363,23 @@ ini_read_line(char *str, int num, void *stream)
 	const char *p = rd->next, *q;
 	size_t n;
 
-	if (*p == '\0' || rd->long_line)
+	if (*p == '\0' || rd->long_line || rd->cr_line)
 		return NULL;
 	n = strcspn(p, "\n");
 	rd->next = p[n] == '\n' ? p + n + 1 : p + n;
 	rd->line++;
 	if (n > 0 && p[n - 1] == '\r')
 		n--;
+	/*
+	 * A CR that ends no line: inih (and fgets) break lines at LF only, so
+	 * a file saved with CR line ends was one line to them, its first
+	 * "[section]" or comment swallowing every key after it unread.  That
+	 * line is not handed over: it is the error, at the line it starts.
+	 */
+	if (memchr(p, '\r', n) != NULL) {
+		rd->cr_line = rd->line;
+		return NULL;
+	}
 	rd->max_chars = num > 1 ? num - 1 : 0;
 	if (n > (size_t)rd->max_chars) {
 		rd->long_line = rd->line;
@@ -457,11 +468,11 @@ int
 util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
     void *user, struct util_err *err)
 {
-	struct ini_shim s = { { text, 0, 0, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0 };
+	struct ini_shim s = { { text, 0, 0, 0, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0 };
 	int rc;
 
 	rc = ini_parse_stream(ini_read_line, &s.rd, ini_shim_handler, &s);
-	if (rc == 0 && s.first_line == 0 && s.rd.long_line == 0)
+	if (rc == 0 && s.first_line == 0 && s.rd.long_line == 0 && s.rd.cr_line == 0)
 		return 0;
 	if (rc == -2)
 		return util_err_set(err, label, 0, NULL, "out of memory");
@@ -475,6 +486,10 @@ util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
 	if (s.rd.long_line > 0)
 		return util_err_set(err, label, s.rd.long_line, NULL,
 		    "syntax error (line longer than %d characters)", s.rd.max_chars);
+	if (s.rd.cr_line > 0)
+		return util_err_set(err, label, s.rd.cr_line, NULL,
+		    "syntax error (a carriage return that ends no line: lines must end in LF "
+		    "or CRLF, not CR alone)");
 	if (s.first_line > 0)
 		return util_err_set(err, label, s.first_line, s.first.field, "%s", s.first.msg);
 	return util_err_set(err, label, 0, NULL, "inih failed (%d)", rc);
@@ -552,7 +567,7 @@ ini_bare_header_line(const char *text, const char *section)
 int
 util_ini_line(const char *text, const char *section, const char *key)
 {
-	struct ini_find f = { { text, 0, 0, 0, 0 }, section, key, "", 0, 0 };
+	struct ini_find f = { { text, 0, 0, 0, 0, 0 }, section, key, "", 0, 0 };
 
 	/* inih's own reading of the text, through the same reader as the parse */
 	ini_parse_stream(ini_read_line, &f.rd, ini_find_handler, &f);

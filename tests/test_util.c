@@ -180,6 +180,36 @@ test_ini_lines_as_inih_reads(void **state)
 	assert_int_equal(util_ini_line("\xef\xbb\xbf[n]\n[m]\nk = 1\n", "n", NULL), 1);
 }
 
+/*
+ * A CR that ends no line.  inih breaks lines at LF only, so a file saved
+ * with CR line ends was one line: its "[run]" header was read and every
+ * key after it silently dropped (a refused value went unreported, parse
+ * 0).  Such a line is an error at the line it starts; CRLF stays a line end.
+ */
+static void
+test_ini_lone_cr(void **state)
+{
+	struct util_err e;
+	struct kv kv = { 0 };
+	char buf[512];
+
+	(void)state;
+	assert_int_equal(util_ini_parse_string("[run]\rspeed_mps = fast\r", "p.ini", handler,
+	    &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_non_null(strstr(buf, "p.ini:1: syntax error (a carriage return"));
+	assert_int_equal(util_ini_parse_string("[run]\r\n; a\rb\r\nnote = x\r\n", "p.ini",
+	    handler, &kv, &e), -1);
+	assert_int_equal(e.line, 2);
+	/* the first error wins: a refused key above the CR keeps its line */
+	assert_int_equal(util_ini_parse_string("[run]\nspeed_mps = fast\n; a\rb\n", "p.ini",
+	    handler, &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:2: speed_mps: not a number: 'fast'");
+	assert_int_equal(util_ini_parse_string("[run]\r\nnote = x\r\n", "p.ini", handler, &kv,
+	    &e), 0);
+}
+
 static void
 test_ini_missing_file(void **state)
 {
@@ -267,6 +297,7 @@ main(void)
 		cmocka_unit_test(test_ini_error_names_line_and_key),
 		cmocka_unit_test(test_ini_syntax_error_before_bad_key),
 		cmocka_unit_test(test_ini_lines_as_inih_reads),
+		cmocka_unit_test(test_ini_lone_cr),
 		cmocka_unit_test(test_ini_missing_file),
 		cmocka_unit_test(test_gnuplot_text_is_inert),
 		cmocka_unit_test(test_str_append),
