@@ -29,6 +29,16 @@ record_end(const char *p)
 	return 0;
 }
 
+/*
+ * A CR that ends no record, outside quotes: RFC 4180's TEXTDATA excludes
+ * it.  Taken as data it glued the next line onto this one, so the row
+ * after a "#...\r" comment, or after a CR in a column nobody reads, was
+ * lost without a word.
+ */
+static const char lone_cr[] =
+    "a carriage return that ends no line (lines end in LF or CRLF, not CR alone; "
+    "quote a field that holds one)";
+
 /* The error of field number n (1-based) at line. */
 static int
 field_err(const struct csv_reader *r, struct util_err *err, int line, int n, const char *msg)
@@ -63,10 +73,13 @@ csv_reader_next(struct csv_reader *r, char **f, int max, int *nf, struct util_er
 	while ((r->flags & CSV_COMMENTS) && *p == '#') {
 		char *text = p + 1, *end;
 
-		while (*p && *p != '\n')
-			p++;
-		end = p;
 		r->record_line = r->line;
+		while (*p && *p != '\n') {
+			if (*p == '\r' && record_end(p) == 0)
+				return util_err_set(err, r->label, r->line, NULL, "%s", lone_cr);
+			p++;
+		}
+		end = p;
 		if (*p == '\n') {
 			p++;
 			r->line++;
@@ -132,8 +145,11 @@ csv_reader_next(struct csv_reader *r, char **f, int max, int *nf, struct util_er
 			return field_err(r, err, r->line, n, "text after the closing quote");
 		}
 		f[n++] = p;
-		while (*p != '\0' && *p != ',' && record_end(p) == 0)
+		while (*p != '\0' && *p != ',' && record_end(p) == 0) {
+			if (*p == '\r')
+				return field_err(r, err, r->line, n, lone_cr);
 			p++;
+		}
 		w = p;
 		if (r->flags & CSV_TRIM)
 			while (w > f[n - 1] && is_blank(w[-1]))

@@ -7,7 +7,9 @@
  * the text (RFC 4180 section 2.1; a lone LF is taken as well, as every
  * Unix tool writes it).  A field may be enclosed in double quotes (2.5);
  * inside them ',' and line breaks are data (2.6) and "" is one quote
- * (2.7).  An unquoted field is taken as it is, a '"' inside it included.
+ * (2.7).  An unquoted field is taken as it is, a '"' inside it included;
+ * a CR that ends no record outside quotes is an error (the ABNF's TEXTDATA
+ * has none), in a comment too.
  * Errors name the label, the line and the 1-based field ("field 4").
  */
 #ifndef TOWTANK_CSV_H

@@ -76,8 +76,21 @@ rfc4180_records_and_line_breaks(void **state)
 	check("aaa,bbb,ccc\r\nzzz,yyy,xxx", 0, "1:aaa|bbb|ccc;2:zzz|yyy|xxx");
 	/* a bare LF as Unix tools write it, and a CR that ends the text */
 	check("aaa,bbb\nzzz,yyy\r", 0, "1:aaa|bbb;2:zzz|yyy");
-	/* a CR inside a line is data: only CRLF, LF or a final CR end a record */
-	check("a\rb,c\r\n", 0, "1:a\rb|c");
+	/*
+	 * Only CRLF, LF or a final CR end a record, and the ABNF's TEXTDATA
+	 * has no CR: one alone outside quotes is an error, never data (taken
+	 * as data it joined the next line to this one, and a row after a CR
+	 * in a column nobody reads, or after a "#...\r" comment, was lost).
+	 */
+	check("a\rb,c\r\n", 0, "!t.csv:1: field 1: a carriage return that ends no line "
+	    "(lines end in LF or CRLF, not CR alone; quote a field that holds one)");
+	check("x\n1,ok\r2,ok\n", 0, "1:x!t.csv:2: field 2: a carriage return that ends no line "
+	    "(lines end in LF or CRLF, not CR alone; quote a field that holds one)");
+	check("x\n#c\r2,ok\n", CSV_COMMENTS, "1:x!t.csv:2: a carriage return that ends no line "
+	    "(lines end in LF or CRLF, not CR alone; quote a field that holds one)");
+	check("x\n#c\r2,ok\n", CSV_COMMENTS | CSV_COMMENT_TEXT, "1:x!t.csv:2: a carriage return "
+	    "that ends no line (lines end in LF or CRLF, not CR alone; quote a field that holds one)");
+	check("\"a\rb\",c\r\n#c\r\n#d\r", CSV_COMMENTS, "1:a\rb|c");
 	/* an empty line is a record of no fields (the callers skip it) */
 	check("a\r\n\r\nb\n\nc", 0, "1:a;2:;3:b;4:;5:c");
 	check("", 0, "");
