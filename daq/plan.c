@@ -35,7 +35,7 @@ daq_plan_parse(const char *text, const char *label, struct daq_plan_row **out, s
 	struct csv_reader rd;
 	struct daq_plan_row *rows = NULL, *nr;
 	char *buf, req[DAQ_PROTO_MAX_LINE];
-	int col[4] = { -1, -1, -1, -1 }, lineno = 0, header = 0, i, bad, rc = -1;
+	int col[4] = { -1, -1, -1, -1 }, lineno = 0, header = 0, header_nf = 0, i, bad, rc = -1;
 	size_t cnt = 0, cap = 0;
 
 	if ((buf = strdup(text)) == NULL)
@@ -75,8 +75,23 @@ daq_plan_parse(const char *text, const char *label, struct daq_plan_row **out, s
 					goto out;
 				}
 			header = 1;
+			header_nf = nf;
 			continue;
 		}
+		/*
+		 * A field past the header's last is a ',' that was meant as text,
+		 * "1,1.0,5,tow at 1, then stop": read as it came, the note was cut
+		 * at the comma without a word.  Empty ones are a spreadsheet's padding.
+		 */
+		for (i = header_nf; i < nf; i++)
+			if (f[i][0] != '\0') {
+				char fld[32];
+
+				snprintf(fld, sizeof fld, "field %d", i + 1);
+				util_err_set(err, label, lineno, fld, "'%s' past the header's %d columns "
+				    "(a note with a ',' must be quoted)", f[i], header_nf);
+				goto out;
+			}
 		if (cnt == cap) {
 			size_t nc = cap ? cap * 2 : 32;
 

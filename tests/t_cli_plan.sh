@@ -60,6 +60,15 @@ printf 'run,speed_mps,wait_s,note\n1,2.5,0,ok\n2,2.5,0,"%s"\n' "$q" > "$tmp/quot
 expect_refused quotes.csv "quotes.csv:3: note: too long for a control message"
 printf 'run,speed_mps,wait_s\n1,2.5\n' > "$tmp/short.csv"
 expect_refused short.csv "short.csv:2: wait_s: missing"
+# an unquoted ',' in the note: its rest was dropped without a word; the
+# empty fields of a spreadsheet's padding are still read
+printf 'run,speed_mps,wait_s,note\n1,2.5,0,tow at 1, then stop\n' > "$tmp/comma.csv"
+expect_refused comma.csv "comma.csv:2: field 5: 'then stop' past the header's 4 columns"
+printf 'run,speed_mps,wait_s,note\n1,2.5,0,a,,\n' > "$tmp/padded.csv"
+expect_read padded.csv
+# a CR alone joined the run below a comment to the comment: run 1 was lost
+printf 'run,speed_mps,wait_s\n# warm-up\r1,2.5,0\n2,2.5,0\n' > "$tmp/lonecr.csv"
+expect_refused lonecr.csv "lonecr.csv:2: a carriage return that ends no line"
 # a quoted field may hold a line break (RFC 4180 2.6; read as an
 # unterminated quote before): the lines after it are still counted right
 printf 'run,speed_mps,wait_s,comment\n1,2.5,0,"two\nlines"\n2,x,0,c\n' > "$tmp/multi.csv"
