@@ -58,10 +58,16 @@ trim(char *s)
 	return s;
 }
 
+/*
+ * The header comments a points file may give (points_meta's m[], then
+ * input); seen[] holds the line each was given at (0 not yet).
+ */
+#define POINTS_META_KEYS 7
+
 /* "# key = value" before the header row. */
 static int
 points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
-    struct util_err *err)
+    int seen[POINTS_META_KEYS], struct util_err *err)
 {
 	char *eq, *key, *val;
 	struct { const char *k; char *dst; size_t len; } m[] = {
@@ -74,6 +80,7 @@ points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
 	};
 	size_t i;
 
+	_Static_assert(sizeof m / sizeof m[0] + 1 == POINTS_META_KEYS, "seen[] is m[] and input");
 	if ((eq = strchr(line, '=')) == NULL)
 		return 0;	/* a plain comment */
 	*eq = '\0';
@@ -89,6 +96,19 @@ points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
 
 		while (e > val && (e[-1] == ',' || isspace((unsigned char)e[-1])))
 			*--e = '\0';
+	}
+	/*
+	 * A key given twice: the second silently won ("# unit = N" then
+	 * "# unit = kN" wrote a record in kN of loads applied in N), though
+	 * either may be the slip.  The file cannot say which: refuse.
+	 */
+	for (i = 0; i < UTIL_ARRAY_LEN(m) + 1; i++) {
+		if (strcmp(key, i < UTIL_ARRAY_LEN(m) ? m[i].k : "input") != 0)
+			continue;
+		if (seen[i] != 0)
+			return util_err_set(err, label, lineno, key, "given twice (line %d too)",
+			    seen[i]);
+		seen[i] = lineno;
 	}
 	if (strcmp(key, "input") == 0) {
 		if (strcmp(val, "volts") == 0)
@@ -150,6 +170,7 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 	char *buf = NULL, *f[POINTS_MAX_FIELDS];
 	size_t cap = 0;
 	int lineno = 0, header = 0, ncols = 0, nf, got, i, blank, rc = -1;
+	int meta_seen[POINTS_META_KEYS] = { 0, 0, 0, 0, 0, 0, 0 };
 
 	memset(&pts, 0, sizeof pts);
 	snprintf(pts.path, sizeof pts.path, "%s", label);
@@ -166,7 +187,7 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 			break;
 		lineno = rd.record_line;
 		if (rd.comment) {
-			if (!header && points_meta(&pts, f[0], label, lineno, err) != 0)
+			if (!header && points_meta(&pts, f[0], label, lineno, meta_seen, err) != 0)
 				goto out;
 			continue;
 		}
