@@ -408,6 +408,12 @@ response_table(void **state)
 	assert_int_equal(daq_response_parse("speed_mps,trim_deg\n1,2\n", "p.csv", &r, &e), -1);
 	assert_string_equal(e.field, "r_total_n");
 	assert_int_equal(e.line, 1);
+	/* a column named twice: the last was read, silently (tank plan refuses it too) */
+	assert_int_equal(daq_response_parse("# x\nspeed_mps,r_total_n,trim_deg,r_total_n\n1,10,1,99\n"
+	    "2,20,2,98\n", "p.csv", &r, &e), -1);
+	assert_int_equal(e.line, 2);
+	assert_string_equal(e.field, "r_total_n");
+	assert_non_null(strstr(e.msg, "given twice"));
 	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg\n1,2,3\n1,3,4\n", "p.csv",
 	    &r, &e), -1);
 	assert_int_equal(e.line, 3);
