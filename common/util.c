@@ -354,7 +354,14 @@ struct ini_line_reader {
 	int long_line;		/* a line too long for inih's buffer, 0 none */
 	int max_chars;		/* the characters a line may have, inih's buffer less its NUL */
 	int cr_line;		/* a line holding a CR not followed by LF, 0 none */
+	int section_line;	/* a header naming more than INI_SECTION_CHARS, 0 none */
 };
+
+/*
+ * The characters of a section name inih keeps: its MAX_SECTION (50, with
+ * the NUL) is not in ini.h, and a longer name is cut to it without a word.
+ */
+#define INI_SECTION_CHARS 49
 
 static char *
 ini_read_line(char *str, int num, void *stream)
@@ -363,7 +370,7 @@ ini_read_line(char *str, int num, void *stream)
 	const char *p = rd->next, *q;
 	size_t n;
 
-	if (*p == '\0' || rd->long_line || rd->cr_line)
+	if (*p == '\0' || rd->long_line || rd->cr_line || rd->section_line)
 		return NULL;
 	n = strcspn(p, "\n");
 	rd->next = p[n] == '\n' ? p + n + 1 : p + n;
@@ -399,8 +406,20 @@ ini_read_line(char *str, int num, void *stream)
 		q += 3;
 	while (isspace((unsigned char)*q))
 		q++;
-	if (*q == '[')
+	if (*q == '[') {
+		const char *close = strchr(q + 1, ']');
+
 		rd->header_line = rd->line;
+		/*
+		 * Cut short, "[wing <50 characters>_main]" and "..._tail]" were
+		 * one section to the handler, the second wing's keys read as the
+		 * first's: a vehicle with one wing, and no error.
+		 */
+		if (close != NULL && close - (q + 1) > INI_SECTION_CHARS) {
+			rd->section_line = rd->line;
+			return NULL;
+		}
+	}
 	return str;
 }
 
@@ -468,11 +487,12 @@ int
 util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
     void *user, struct util_err *err)
 {
-	struct ini_shim s = { { text, 0, 0, 0, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0 };
+	struct ini_shim s = { { text, 0, 0, 0, 0, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0 };
 	int rc;
 
 	rc = ini_parse_stream(ini_read_line, &s.rd, ini_shim_handler, &s);
-	if (rc == 0 && s.first_line == 0 && s.rd.long_line == 0 && s.rd.cr_line == 0)
+	if (rc == 0 && s.first_line == 0 && s.rd.long_line == 0 && s.rd.cr_line == 0 &&
+	    s.rd.section_line == 0)
 		return 0;
 	if (rc == -2)
 		return util_err_set(err, label, 0, NULL, "out of memory");
@@ -490,6 +510,9 @@ util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
 		return util_err_set(err, label, s.rd.cr_line, NULL,
 		    "syntax error (a carriage return that ends no line: lines must end in LF "
 		    "or CRLF, not CR alone)");
+	if (s.rd.section_line > 0)
+		return util_err_set(err, label, s.rd.section_line, NULL,
+		    "syntax error (section name longer than %d characters)", INI_SECTION_CHARS);
 	if (s.first_line > 0)
 		return util_err_set(err, label, s.first_line, s.first.field, "%s", s.first.msg);
 	return util_err_set(err, label, 0, NULL, "inih failed (%d)", rc);
@@ -567,7 +590,7 @@ ini_bare_header_line(const char *text, const char *section)
 int
 util_ini_line(const char *text, const char *section, const char *key)
 {
-	struct ini_find f = { { text, 0, 0, 0, 0, 0 }, section, key, "", 0, 0 };
+	struct ini_find f = { { text, 0, 0, 0, 0, 0, 0 }, section, key, "", 0, 0 };
 
 	/* inih's own reading of the text, through the same reader as the parse */
 	ini_parse_stream(ini_read_line, &f.rd, ini_find_handler, &f);

@@ -210,6 +210,48 @@ test_ini_lone_cr(void **state)
 	    &e), 0);
 }
 
+struct sect {
+	char last[128];
+	int n;
+};
+
+static int
+sect_handler(void *u, const char *sec, const char *key, const char *val, struct util_err *e)
+{
+	struct sect *s = u;
+
+	(void)key;
+	(void)val;
+	(void)e;
+	snprintf(s->last, sizeof s->last, "%s", sec);
+	s->n++;
+	return 0;
+}
+
+/*
+ * inih keeps 49 characters of a section name (MAX_SECTION 50 in ini.c)
+ * and cut a longer one short without a word: two wings whose names share
+ * their first 49 characters were one section, the second's keys read as
+ * the first's.  49 are read whole; 50 are an error at the header's line.
+ */
+static void
+test_ini_long_section_name(void **state)
+{
+	struct util_err e;
+	struct sect s = { "", 0 };
+	char text[256], buf[512];
+
+	(void)state;
+	snprintf(text, sizeof text, "[a]\nk = 1\n[%049d]\nk = 2\n", 0);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", sect_handler, &s, &e), 0);
+	assert_int_equal(s.n, 2);
+	assert_int_equal((int)strlen(s.last), 49);
+	snprintf(text, sizeof text, "[a]\nk = 1\n[%050d]\nk = 2\n", 0);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", sect_handler, &s, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:3: syntax error (section name longer than 49 characters)");
+}
+
 static void
 test_ini_missing_file(void **state)
 {
@@ -298,6 +340,7 @@ main(void)
 		cmocka_unit_test(test_ini_syntax_error_before_bad_key),
 		cmocka_unit_test(test_ini_lines_as_inih_reads),
 		cmocka_unit_test(test_ini_lone_cr),
+		cmocka_unit_test(test_ini_long_section_name),
 		cmocka_unit_test(test_ini_missing_file),
 		cmocka_unit_test(test_gnuplot_text_is_inert),
 		cmocka_unit_test(test_str_append),
