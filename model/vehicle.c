@@ -86,7 +86,31 @@ struct load_ctx {
 	struct aero_vehicle *aero;
 	int nwings;
 	char wings[AERO_MAX_WINGS][64];
+	/* "[section] key" of every [wing NAME] and [aero] key taken, for "given twice" */
+	char aero_seen[AERO_MAX_WINGS * 10 + 6][160];
+	int naero_seen;
 };
+
+/*
+ * The aerodynamics module takes a [wing NAME] or [aero] key again and
+ * keeps the last ("span_m = 2" above "span_m = 12": a 12 m wing, no
+ * word), where every other section's key given twice is refused.  Same
+ * rule here: 1 when section.key was taken before, else it is noted.
+ */
+static int
+aero_key_twice(struct load_ctx *c, const char *section, const char *key)
+{
+	char sk[160];
+	int i;
+
+	snprintf(sk, sizeof sk, "[%s] %s", section, key);
+	for (i = 0; i < c->naero_seen; i++)
+		if (strcmp(c->aero_seen[i], sk) == 0)
+			return 1;
+	if (c->naero_seen < (int)UTIL_ARRAY_LEN(c->aero_seen))
+		snprintf(c->aero_seen[c->naero_seen++], sizeof c->aero_seen[0], "%s", sk);
+	return 0;
+}
 
 /* Split "hull.mass_kg" / "wing.main.chord_m" into section and key. */
 static int
@@ -146,6 +170,11 @@ apply_key(struct load_ctx *c, const char *section, const char *key, const char *
 			return util_err_set(err, NULL, 0, field, "[wing] needs a name: [wing NAME]");
 		if (count_wing(c, name, err) != 0)
 			return -1;
+		if (aero_key_twice(c, section, key)) {
+			util_err_set(err, NULL, 0, NULL, "given twice");
+			snprintf(err->field, sizeof(err->field), "[%s] %s", section, key);
+			return -1;
+		}
 		if (aero_vehicle_wing_key(c->aero, name, key, value, err) != 0) {
 			/* name the section too, as the aerodynamics module's own errors do */
 			snprintf(err->field, sizeof(err->field), "[%s] %s", section, key);
@@ -154,6 +183,11 @@ apply_key(struct load_ctx *c, const char *section, const char *key, const char *
 		return 0;
 	}
 	if (strcmp(section, "aero") == 0) {
+		if (aero_key_twice(c, section, key)) {
+			util_err_set(err, NULL, 0, NULL, "given twice");
+			snprintf(err->field, sizeof(err->field), "[aero] %s", key);
+			return -1;
+		}
 		if (aero_vehicle_aero_key(c->aero, key, value, err) != 0) {
 			snprintf(err->field, sizeof(err->field), "[aero] %s", key);
 			return -1;
