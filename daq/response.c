@@ -52,7 +52,7 @@ daq_response_parse(const char *text, const char *label, struct daq_response *r,
 	memset(&t, 0, sizeof t);
 	if ((buf = strdup(text)) == NULL)
 		return util_err_set(err, label, 0, NULL, "out of memory");
-	csv_reader_init(&rd, buf, label, CSV_COMMENTS);
+	csv_reader_init(&rd, buf, label, CSV_COMMENTS | CSV_BOM);
 	for (;;) {
 		double v[4] = { 0, 0, 0, 0 };
 		int missing = 0, got;

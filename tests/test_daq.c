@@ -416,6 +416,11 @@ response_table(void **state)
 	assert_true(fabs(d - 10.0) < 1e-12);
 	daq_response_free(&r);
 
+	/* a spreadsheet's "CSV UTF-8" starts with a BOM: it was read into the first column's name */
+	assert_int_equal(daq_response_parse("\xef\xbb\xbfspeed_mps,r_total_n,trim_deg\n1,2,3\n2,4,5\n",
+	    "p.csv", &r, &e), 0);
+	assert_int_equal(r.n, 2);
+	daq_response_free(&r);
 	assert_int_equal(daq_response_parse("speed_mps,trim_deg\n1,2\n", "p.csv", &r, &e), -1);
 	assert_string_equal(e.field, "r_total_n");
 	assert_int_equal(e.line, 1);
