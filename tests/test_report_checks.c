@@ -1309,7 +1309,7 @@ test_thermometer_units(void **state)
 	struct db_chan_stats *st = NULL;
 	struct util_err e;
 	struct db *db;
-	double t_c = NAN, rho_c = NAN, nu_c = NAN;
+	double t_c = NAN, rho_c = NAN, nu_c = NAN, u_c = NAN, ua_c = NAN;
 	char dir[300], *csv;
 	size_t j, n = 0;
 
@@ -1334,6 +1334,10 @@ test_thermometer_units(void **state)
 			t_c = r->water_temperature_c;
 			rho_c = r->density_kgpm3;
 			nu_c = r->viscosity_m2ps;
+			u_c = r->chan[3].st.u;
+			ua_c = r->chan[3].st.u_a;
+			/* the record's u_b 1e-4 x 5 C/V = 5e-4 C is in it */
+			assert_true(r->chan[3].st.u_b > 4.9e-4 && u_c >= r->chan[3].st.u_b);
 			assert_true(fabs(t_c - 15.0) < 0.003);
 			assert_true(fabs(rho_c - 999.1026) < 1e-3);
 			assert_true(fabs(nu_c / 1.1386e-6 - 1) < 1e-4);
@@ -1341,6 +1345,15 @@ test_thermometer_units(void **state)
 		assert_true(fabs(r->water_temperature_c - t_c) < 1e-9);
 		assert_true(fabs(r->density_kgpm3 / rho_c - 1) < 1e-12);
 		assert_true(fabs(r->viscosity_m2ps / nu_c - 1) < 1e-12);
+		/*
+		 * A difference carries no origin: u in K is u in C, u in F is
+		 * 9/5 of it (the record's u_b 1e-4 x 9 F/V is 5e-4 C too), so
+		 * the combined and Type A u agree with the degC run's (1e-9
+		 * relative, rounding) and channel_stats holds them in the
+		 * record's unit.
+		 */
+		assert_true(fabs(r->chan[3].st.u / u_c - 1) < 1e-9);
+		assert_true(fabs(r->chan[3].st.u_a / ua_c - 1) < 1e-9);
 		util_err_clear(&e);
 		assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
 		assert_int_equal(db_chan_stats_list(db, truth[1].run_id, &st, &n, &e), 0);
@@ -1348,6 +1361,8 @@ test_thermometer_units(void **state)
 		back = units[j][2][0] == 'K' ? st[3].mean - 273.15 : units[j][2][0] == 'F' ?
 		    (st[3].mean - 32) * 5 / 9 : st[3].mean;
 		assert_true(fabs(back - r->chan[3].st.mean) < 1e-9);
+		back = units[j][2][0] == 'F' ? st[3].u * 5 / 9 : st[3].u;
+		assert_true(fabs(back / r->chan[3].st.u - 1) < 1e-9);
 		free(st);
 		db_close(db);
 		report_data_free(&d);
