@@ -170,6 +170,13 @@ double calib_chain_reading_volts(const struct calib_chain *ch, double volts);
  * speed rather than accelerating.
  */
 int calib_speed_near_nominal(double speed_mps, double nominal_mps);
+/*
+ * The exact factor from a speed calibration's unit to m/s (m/s, km/h, kn,
+ * cm/s, mm/s, the units the report takes; kn = 1852 m / 3600 s, NIST SP
+ * 811 B.8), NAN for any other unit: a reading is compared with the
+ * nominal speed in m/s only after it.
+ */
+double calib_speed_unit_mps(const char *unit);
 
 /*
  * Exact (fractional) inverse of the converter, volts -> counts, for

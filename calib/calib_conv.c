@@ -287,6 +287,24 @@ calib_speed_near_nominal(double speed_mps, double nominal_mps)
 }
 
 double
+calib_speed_unit_mps(const char *unit)
+{
+	static const struct {
+		const char *unit;
+		double mps;
+	} u[] = {
+		{ "m/s", 1.0 }, { "km/h", 1.0 / 3.6 }, { "kn", 1852.0 / 3600.0 },
+		{ "cm/s", 0.01 }, { "mm/s", 0.001 },
+	};
+	size_t i;
+
+	for (i = 0; unit != NULL && i < sizeof u / sizeof u[0]; i++)
+		if (strcmp(u[i].unit, unit) == 0)
+			return u[i].mps;
+	return NAN;
+}
+
+double
 calib_chain_reading_volts(const struct calib_chain *ch, double volts)
 {
 	double counts;

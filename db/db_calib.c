@@ -71,8 +71,9 @@ channel_same_instrument(struct db *db, const struct db_channel *ch, const struct
  * (daq/pipeline.c, w_account and w_run_close), from the stored counts and
  * the channels as they are now: the first speed channel with a
  * calibration, a "run" with a nominal speed > 0, the mean reading (no zero
- * subtracted) over the scans within 5 % of the nominal speed.  NAN when
- * tankd would have stored none.
+ * subtracted, brought to m/s from the record's unit) over the scans
+ * within 5 % of the nominal speed.  NAN when tankd would have stored none
+ * or the record's unit is not a speed's.
  */
 static int
 run_measured_speed(struct db *db, const struct db_run *run, const struct db_channel *chs,
@@ -84,7 +85,7 @@ run_measured_speed(struct db *db, const struct db_run *run, const struct db_chan
 	const uint32_t *c;
 	int64_t first, cnt = 0;
 	size_t i, k, m;
-	double sum = 0.0, v;
+	double sum = 0.0, v, to_mps;
 	int rc, ret = -1;
 
 	*speed = NAN;
@@ -98,11 +99,16 @@ run_measured_speed(struct db *db, const struct db_run *run, const struct db_chan
 		return 0;
 	if (db_calib_chain(db, &chs[i], &chain, &cal, err) != 0)
 		return -1;
+	/* a km/h record's 1.5 is not 1.5 m/s: the old code averaged the ramp's 1.5 km/h */
+	if (cal == NULL || isnan(to_mps = calib_speed_unit_mps(calib_unit(cal)))) {
+		ret = 0;
+		goto out;
+	}
 	if (db_blockit_open(db, run->id, chs[i].idx, &it, err) != 0)
 		goto out;
 	while ((rc = db_blockit_next(it, &first, &c, &m, err)) == 1) {
 		for (k = 0; k < m; k++) {
-			v = calib_chain_reading(&chain, (double)c[k]);
+			v = calib_chain_reading(&chain, (double)c[k]) * to_mps;
 			if (calib_speed_near_nominal(v, run->nominal_speed_mps)) {
 				sum += v;
 				cnt++;

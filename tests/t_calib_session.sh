@@ -174,4 +174,24 @@ q "$tmp/ren.db" "SELECT run_id || ':' || calib_id FROM channels WHERE idx = 1 OR
 $tank calib apply --session 1 --channel heave --calib lc50n-new --db "$tmp/ren.db" >/dev/null 2>"$tmp/err"
 [ $? -eq 1 ] || fail "--channel heave: exit status"
 grep -q "session 1 has no run with a channel 'heave'" "$tmp/err" || fail "--channel heave said: $(cat "$tmp/err")"
+
+# 9. a speed record in km/h: runs.measured_speed_mps is re-derived in m/s.
+# The tachometer's points with the applied speed x 3.6 fit the same line
+# x 3.6 (least squares is linear in the values; the points have 4
+# decimals, x 3.6 is exact in 6), so each run's figure is the recorded
+# one (m/s record, tankd) to 1e-6 relative. The old code compared the
+# km/h readings with the nominal m/s and averaged the ramp's 1.5 km/h
+# (1.4944 stored for 1.4998 m/s).
+awk -F, 'BEGIN { OFS = "," } /^# unit/ { next } /^#/ || $1 == "applied" { print; next }
+    { $1 = sprintf("%.6f", $1 * 3.6); print }' calib/points/speed6-2026-12-12.csv >"$tmp/kmh.csv"
+$tank calib fit "$tmp/kmh.csv" --instrument speed6 --unit km/h --date 2026-12-12 \
+    --out "$cal/speed6-kmh.cal" >/dev/null || fail "fit of speed6-kmh"
+cp tests/data/session.db "$tmp/kmh.db"
+$tank calib apply --session 1 --calib speed6-kmh --db "$tmp/kmh.db" >/dev/null 2>"$tmp/err" ||
+    fail "apply of the km/h record: $(cat "$tmp/err")"
+got=$(sqlite3 "$tmp/kmh.db" "ATTACH '$TOP/tests/data/session.db' AS o;
+    SELECT r.id || ':' || (abs(r.measured_speed_mps / s.measured_speed_mps - 1) < 1e-6)
+    FROM runs r JOIN o.runs s ON s.id = r.id WHERE r.kind = 'run' ORDER BY r.id" | paste -sd';' -)
+[ "$got" = "2:1;4:1" ] || fail "measured speed with the km/h record: $got ($(sqlite3 "$tmp/kmh.db" \
+    "SELECT id || '=' || ifnull(measured_speed_mps, 'NULL') FROM runs WHERE kind = 'run'" | paste -sd' ' -))"
 echo "t_calib_session: ok"
