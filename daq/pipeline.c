@@ -145,6 +145,7 @@ struct daq_pipe {
 	int w_speed_idx;
 	double w_nominal;
 	const struct calib *w_speed_cal;
+	double w_speed_to_mps;		/* its unit to m/s (calib_speed_unit_mps) */
 	struct wchan wch[DAQ_MAX_CHANNELS];
 	int w_in_tx;
 	/*
@@ -323,14 +324,17 @@ w_account(struct daq_pipe *p, const void *rows, size_t m)
 				w->zero_sum_v += calib_conv_to_volts(&w->conv,
 				    count_at(rows, p->elem, k * nch + (size_t)c));
 	}
-	if (p->w_speed_idx >= 0 && p->w_speed_cal != NULL && p->wch[p->w_speed_idx].conv_ok) {
+	/* a record in km/h (kn, ...) is brought to m/s first; another unit gives no figure */
+	if (p->w_speed_idx >= 0 && p->w_speed_cal != NULL && p->wch[p->w_speed_idx].conv_ok &&
+	    !isnan(p->w_speed_to_mps)) {
 		struct wchan *w = &p->wch[p->w_speed_idx];
 		int counts_in = calib_input_kind(p->w_speed_cal) == CALIB_INPUT_COUNTS;
 
 		for (k = 0; k < m; k++) {
 			uint32_t raw = count_at(rows, p->elem, k * nch + (size_t)p->w_speed_idx);
 			double v = calib_conv_to_volts(&w->conv, raw);
-			double spd = calib_apply(p->w_speed_cal, counts_in ? (double)raw : v);
+			double spd = calib_apply(p->w_speed_cal, counts_in ? (double)raw : v) *
+			    p->w_speed_to_mps;
 			/* tankd's quick figure: the mean over the scans near the nominal speed */
 			if (calib_speed_near_nominal(spd, p->w_nominal)) {
 				w->speed_sum += spd;
@@ -467,6 +471,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 		    !isnan(r.nominal_speed_mps) && r.nominal_speed_mps > 0) {
 			p->w_speed_idx = i;
 			p->w_speed_cal = rq->calobj[i];
+			p->w_speed_to_mps = calib_speed_unit_mps(calib_unit(rq->calobj[i]));
 		}
 	}
 	pthread_mutex_lock(&p->done_mu);

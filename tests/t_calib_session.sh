@@ -194,4 +194,15 @@ got=$(sqlite3 "$tmp/kmh.db" "ATTACH '$TOP/tests/data/session.db' AS o;
     FROM runs r JOIN o.runs s ON s.id = r.id WHERE r.kind = 'run' ORDER BY r.id" | paste -sd';' -)
 [ "$got" = "2:1;4:1" ] || fail "measured speed with the km/h record: $got ($(sqlite3 "$tmp/kmh.db" \
     "SELECT id || '=' || ifnull(measured_speed_mps, 'NULL') FROM runs WHERE kind = 'run'" | paste -sd' ' -))"
+# ... and tankd's own figure, as a replay of that copy recomputes it
+# through the writer (daq/pipeline.c compared the km/h readings with the
+# nominal m/s the same way: 2:0;4:0 before).
+rm -f "$tmp/kmh2.db"
+$tank replay --from "$tmp/kmh.db" --to "$tmp/kmh2.db" >/dev/null 2>"$tmp/err" ||
+    fail "replay of the km/h copy: $(cat "$tmp/err")"
+got=$(sqlite3 "$tmp/kmh2.db" "ATTACH '$TOP/tests/data/session.db' AS o;
+    SELECT r.seq || ':' || (abs(r.measured_speed_mps / s.measured_speed_mps - 1) < 1e-6)
+    FROM runs r JOIN o.runs s ON s.seq = r.seq WHERE r.kind = 'run' ORDER BY r.seq" | paste -sd';' -)
+[ "$got" = "2:1;4:1" ] || fail "tankd's measured speed with the km/h record: $got ($(sqlite3 "$tmp/kmh2.db" \
+    "SELECT seq || '=' || ifnull(measured_speed_mps, 'NULL') FROM runs WHERE kind = 'run'" | paste -sd' ' -))"
 echo "t_calib_session: ok"
