@@ -175,3 +175,22 @@ csv_reader_next(struct csv_reader *r, char **f, int max, int *nf, struct util_er
 	*nf = n;
 	return 1;
 }
+
+int
+csv_header_columns(char *const *f, int nf, const char *const *want, int nwant, int *col,
+    const char *label, int line, struct util_err *err)
+{
+	int i, k;
+
+	for (k = 0; k < nwant; k++)
+		col[k] = -1;
+	for (i = 0; i < nf; i++)
+		for (k = 0; k < nwant; k++)
+			if (strcmp(f[i], want[k]) == 0) {
+				if (col[k] >= 0)
+					return util_err_set(err, label, line, want[k],
+					    "column given twice");
+				col[k] = i;
+			}
+	return 0;
+}

@@ -61,5 +61,14 @@ void csv_reader_init(struct csv_reader *r, char *text, const char *label, unsign
  * which callers usually skip.  After -1 the reader must not be used again.
  */
 int csv_reader_next(struct csv_reader *r, char **f, int max, int *nf, struct util_err *err);
+/*
+ * A header record's columns by name: col[k] is the field of want[k]
+ * (want has nwant names), -1 when it is not there; fields named nothing
+ * wanted are ignored.  -1 with err naming label, line and the column when
+ * a wanted name is given twice (the last one would silently win), col
+ * then undefined; which columns are required is the caller's rule.
+ */
+int csv_header_columns(char *const *f, int nf, const char *const *want, int nwant, int *col,
+    const char *label, int line, struct util_err *err);
 
 #endif

@@ -56,18 +56,8 @@ daq_plan_parse(const char *text, const char *label, struct daq_plan_row **out, s
 		if (blank)
 			continue;
 		if (!header) {
-			for (i = 0; i < nf; i++) {
-				int k;
-				for (k = 0; k < 4; k++)
-					if (strcmp(f[i], want[k]) == 0) {
-						if (col[k] >= 0) {
-							util_err_set(err, label, lineno, want[k],
-							    "column given twice");
-							goto out;
-						}
-						col[k] = i;
-					}
-			}
+			if (csv_header_columns(f, nf, want, 4, col, label, lineno, err) != 0)
+				goto out;
 			for (i = 0; i < 3; i++)
 				if (col[i] < 0) {
 					util_err_set(err, label, lineno, want[i],

@@ -65,19 +65,9 @@ daq_response_parse(const char *text, const char *label, struct daq_response *r,
 			continue;	/* an empty line */
 		lineno = rd.record_line;
 		if (!header) {
-			for (i = 0; i < nf; i++) {
-				int k;
-				for (k = 0; k < 4; k++)
-					if (strcmp(f[i], want[k]) == 0) {
-						/* the last one silently won; tank plan refuses it too */
-						if (col[k] >= 0) {
-							util_err_set(err, label, lineno, want[k],
-							    "column given twice");
-							goto fail;
-						}
-						col[k] = i;
-					}
-			}
+			/* a column named twice: the last one silently won before */
+			if (csv_header_columns(f, nf, want, 4, col, label, lineno, err) != 0)
+				goto fail;
 			for (i = 0; i < 3; i++)
 				if (col[i] < 0) {
 					util_err_set(err, label, lineno, want[i],

@@ -178,6 +178,27 @@ errors_name_line_and_field(void **state)
 	    "1:1|2|3|4|5|6|7|8!t.csv:2: more than 8 fields");
 }
 
+/* A header's columns by name: order free, others ignored, a wanted one twice refused. */
+static void
+header_columns(void **state)
+{
+	static const char *const want[3] = { "speed_mps", "r_total_n", "note" };
+	char *f[4] = { "x", "r_total_n", "speed_mps", "y" };
+	int col[3];
+	struct util_err e;
+
+	util_err_clear(&e);
+	assert_int_equal(csv_header_columns(f, 4, want, 3, col, "t.csv", 2, &e), 0);
+	assert_int_equal(col[0], 2);
+	assert_int_equal(col[1], 1);
+	assert_int_equal(col[2], -1);
+	f[3] = "speed_mps";
+	assert_int_equal(csv_header_columns(f, 4, want, 3, col, "t.csv", 2, &e), -1);
+	assert_int_equal(e.line, 2);
+	assert_string_equal(e.field, "speed_mps");
+	assert_non_null(strstr(e.msg, "given twice"));
+}
+
 int
 main(void)
 {
@@ -188,6 +209,7 @@ main(void)
 		cmocka_unit_test(bom_and_comments),
 		cmocka_unit_test(comment_text),
 		cmocka_unit_test(errors_name_line_and_field),
+		cmocka_unit_test(header_columns),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
