@@ -1,4 +1,4 @@
-# tests/lib_rig.sh - sourced by the tankd shell tests: starting tankd and
+# tests/lib_rig.sh - sourced by the tankd shell tests: their scratch directory, starting tankd and
 # waiting for its socket, and the demo rig's three standard inputs, so
 # every test does both, and names the calibration records, the same way.
 #
@@ -19,6 +19,19 @@ channel = 2
 quantity = trim
 calib = incl15-2026-12-12
 RIG
+}
+
+# rig_tmp NAME: a scratch directory /tmp/NAME.XXXXXX in $tmp, and $pid
+# (the tankd rig_tankd_start starts) cleared; at exit that tankd gets
+# SIGTERM and $tmp is removed.  The prologue of the tankd tests.
+rig_tmp() {
+	tmp=$(mktemp -d "/tmp/$1.XXXXXX")
+	pid=
+	trap rig_cleanup EXIT
+}
+rig_cleanup() {
+	[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null
+	rm -rf "$tmp"
 }
 
 # rig_tankd_start CONF LOG SOCKET: tankd -d -f CONF in the background (its

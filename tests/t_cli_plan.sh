@@ -8,14 +8,8 @@
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
-tmp=$(mktemp -d /tmp/t_cli_plan.XXXXXX)
-pid=
-cleanup() {
-	[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null
-	rm -rf "$tmp"
-}
-trap cleanup EXIT
 . "$TOP/tests/lib_rig.sh"
+rig_tmp t_cli_plan
 fails=0
 T="$BIN/tank"
 

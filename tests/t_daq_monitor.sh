@@ -11,14 +11,8 @@
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
-tmp=$(mktemp -d /tmp/t_daq_monitor.XXXXXX)
-pid=
-cleanup() {
-	[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null
-	rm -rf "$tmp"
-}
-trap cleanup EXIT
 . "$TOP/tests/lib_rig.sh"
+rig_tmp t_daq_monitor
 q() { i=0; while [ $i -lt "$1" ]; do printf '"'; i=$((i + 1)); done; }
 # the config sits two directories of 150 quotes down; the database, relative
 # to it, one more of 130 (a config line holds at most 199 characters)

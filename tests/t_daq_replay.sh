@@ -13,13 +13,8 @@
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
-tmp=$(mktemp -d /tmp/t_daq_replay.XXXXXX)
-pid=
-cleanup() {
-	[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null
-	rm -rf "$tmp"
-}
-trap cleanup EXIT
+. "$TOP/tests/lib_rig.sh"
+rig_tmp t_daq_replay
 cp "$TOP/tests/data/session.db" "$tmp/orig.db"
 sqlite3 "$tmp/orig.db" "
 UPDATE sessions SET vehicle_ini = '[hull]' || char(10) || 'length_m = 2.5' || char(10);

@@ -21,14 +21,8 @@
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
-tmp=$(mktemp -d /tmp/t_daq_replay_clip.XXXXXX)
-pid=
-cleanup() {
-	[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null
-	rm -rf "$tmp"
-}
-trap cleanup EXIT
 . "$TOP/tests/lib_rig.sh"
+rig_tmp t_daq_replay_clip
 cp "$TOP/tests/data/response.csv" "$tmp/"
 cd "$tmp"
 NRUNS=4

@@ -15,14 +15,8 @@
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
-tmp=$(mktemp -d /tmp/t_daq_wait.XXXXXX)
-pid=
-cleanup() {
-	[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null
-	rm -rf "$tmp"
-}
-trap cleanup EXIT
 . "$TOP/tests/lib_rig.sh"
+rig_tmp t_daq_wait
 cp "$TOP/tests/data/response.csv" "$tmp/"
 cat > "$tmp/tankd.conf" <<CONF
 [daq]

@@ -11,14 +11,8 @@ set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
 TOP=$(cd "$TOP" && pwd)
-tmp=$(mktemp -d /tmp/t_demo_conf.XXXXXX)
-pid=
-cleanup() {
-	[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null
-	rm -rf "$tmp"
-}
-trap cleanup EXIT
 . "$TOP/tests/lib_rig.sh"
+rig_tmp t_demo_conf
 mkdir "$tmp/calib"
 for f in "$TOP"/calib/*.cal; do
 	sed 's/^date = .*/date = 2000-01-01/' "$f" > "$tmp/calib/${f##*/}"
