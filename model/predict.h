@@ -145,4 +145,38 @@ int predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn
     double tol_speed_mps, const struct predict_opts *o, struct predict_point *out,
     struct predict_point *before);
 
+/*
+ * Every root of the planing pitch balance at one speed (eq. 20, with heave
+ * and surge balanced at each trim; equilibrium_roots in vehicle.h), for
+ * `tank predict --roots`: where an unstable root appears beside the stable
+ * one, and where they meet at a fold.  Root 1 is the lowest trim.
+ */
+struct predict_root {
+	int root;			/* 1, 2, ... in increasing trim */
+	double speed_mps, fn_vol;
+	double trim_rad, lambda;
+	double hydro_load_n, aero_lift_n, aero_drag_n;	/* hydro_load_n 0 when airborne */
+	double r_total_n, r_over_w, weight_n;	/* eq. 21 plus the air drag, as predict_point_at */
+	double stiffness_nm_per_rad;	/* dM/dtau, bow-up moment per bow-up trim: < 0 restores */
+	double residual_nm;		/* the pitch residual left at trim_rad */
+	int stable;			/* bow-up below, bow-down above: < 0 stiffness */
+	int airborne;			/* hull clear: the wings alone trim the craft */
+	int status;			/* PREDICT_OK, _OUT_OF_RANGE (range_note says which), _AIRBORNE */
+	char range_note[160];
+};
+
+/*
+ * The roots at speed_mps (> 0; o NULL: predict_opts_default(), whose
+ * tolerance and max_iter refine each root), at most max_roots written to
+ * out[].  At or below Fn_vol 2 the roots are still those of eq. 20, but
+ * predict_point_at uses eqs. 15-16 there: such a root is out_of_range with
+ * the note "below planing (Fn_vol <= 2)".  Returns the number of roots (0:
+ * no trim in 0.2 .. 20 deg balances pitch; more than max_roots: only the
+ * first max_roots written), PREDICT_EINVAL for bad arguments or a trim the
+ * model cannot evaluate, PREDICT_NOT_CONVERGED when max_iter ran out;
+ * out[] untouched on error.
+ */
+int predict_roots_at(const struct vehicle *v, enum predict_scale scale, double speed_mps,
+    const struct predict_opts *o, struct predict_root *out, int max_roots);
+
 #endif

@@ -113,4 +113,38 @@ double equilibrium_scan_trim(int i);
 int equilibrium_aero_at(const struct vehicle_scale *sc, double speed_mps, double trim_rad,
     double keel_depth_m, struct aero_forces *out);
 
+/* ---- equilibrium_roots.c: every root of the pitch residual at one speed ---- */
+
+struct equilibrium_root {
+	double trim_rad;
+	double stiffness_nm_per_rad;	/* dM/dtau at the root; < 0 restores (stable) */
+	int stable;			/* bow-up below the root, bow-down above */
+	int airborne;			/* hull clear of the water: the wings alone trim it */
+	struct equilibrium_result state;	/* equilibrium_at_trim at trim_rad */
+};
+
+/*
+ * CONTRACT.  Every root of the pitch residual M(tau) of equilibrium_at_trim
+ * (eq. 20, heave and surge balanced at each trim) over [0.2, 20] deg at one
+ * speed, in increasing trim, at most max_roots of them written to out[].
+ * The lowest one with .stable is the trim equilibrium_planing keeps, but
+ * where its coarser scan (0.825 deg steps) passes over a pair.  A scan of
+ * 200 trims even in ln(tau) (two roots closer than 2.3 % of their trim are
+ * not seen), plus both sides of any point where the hull leaves the water;
+ * each change of sign refined by Brent until its bracket is narrower than
+ * tol_trim_rad (0 < tol <= 0.01 deg, so that the jump test's wider bracket
+ * stays inside 0..30 deg) in at most max_iter steps; a change of
+ * sign that is a jump of the residual (the heave root switching between
+ * wetted lengths, equilibrium_planing's test) is no root.  Stiffness by a
+ * central difference of +-1e-4 of the trim (equilibrium_roots.c says why).
+ * Returns the number of roots found (0: none; more than max_roots: only the
+ * first max_roots written), HYDRO_EINVAL for bad arguments (speed, water or
+ * tolerance not finite and > 0, max_roots < 1) or a trim the model cannot
+ * evaluate, EQUILIBRIUM_NOT_CONVERGED when max_iter ran out; out[] is
+ * untouched on any error.  Pure: no globals, no I/O.
+ */
+int equilibrium_roots(const struct vehicle *v, const struct vehicle_scale *sc, double speed_mps,
+    double density_kgpm3, double viscosity_m2ps, double tol_trim_rad, int max_iter,
+    struct equilibrium_root *out, int max_roots);
+
 #endif

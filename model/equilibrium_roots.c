@@ -1,0 +1,382 @@
+/*
+ * equilibrium_roots.c - every root of the pitch residual of eq. 20 at one
+ * speed, not only the lowest stable one that equilibrium_planing keeps:
+ * where a second (unstable) root appears, and where the stable root meets
+ * it at a fold and the craft must jump.  A diagnostic for designers
+ * (`tank predict --roots`), off the hot path: it evaluates every trim in
+ * full through the public equilibrium_at_trim, the definition the solver
+ * is tested against, and shares no state with equilibrium.c.
+ *
+ * Grid.  ROOT_GRID trims spaced evenly in ln(tau) over [0.2, 20] deg (a
+ * ratio of 1.0234 between neighbours).  The residual is close to linear
+ * in ln(tau) (Brent's variable in equilibrium.c too), and an even ratio
+ * resolves the water-borne trims of a fast craft (0.5-1 deg at Fn_vol
+ * 7-8) in steps of 0.012-0.023 deg, as finely relative to the trim as the
+ * wings' own trims near 10-20 deg; an even 200-point grid in tau would
+ * step 0.1 deg everywhere, 10-20 % of those low trims.  Two roots closer
+ * than one step (just before a fold) show no change of sign and are both
+ * missed: the fold is resolved to about 2.3 % of its trim.
+ *
+ * Where the hull leaves the water between two grid points the residual
+ * has a kink (equilibrium.c: N <= 0 is clear) and near take-off the
+ * stretch between the kink and the wings' own trim can be far narrower
+ * than a step (0.035 deg at model Fn_vol 8.545); as equilibrium_planing
+ * does, the clear/water boundary is bisected to half the tolerance and
+ * its two sides join the scan.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#include "common/util.h"
+#include "model/predict.h"
+#include "model/vehicle.h"
+
+#define DEG (M_PI / 180.0)
+#define ROOT_TAU_LO (0.2 * DEG)
+#define ROOT_TAU_HI (20.0 * DEG)
+#define ROOT_GRID 200		/* trims of the scan */
+#define ROOT_JUMP_WIDEN 10.0	/* equilibrium.c's JUMP_WIDEN: the jump test's wider bracket */
+/*
+ * The central difference for dM/dtau steps ROOT_STIFF_STEP * tau either
+ * side (1e-4 of the trim).  Its error is truncation, h^2 M'''/6, plus the
+ * noise of the inner heave solve's closure over 2h, and near a kink (a
+ * wing's regime changing, the hull leaving the water) a step that reaches
+ * over it averages two slopes.  Measured at the 203 roots of the default
+ * vehicle and of its main wing at x_m -1.3 and -2 m (Fn_vol 2-9.5 in 0.25,
+ * both scales): steps of 1e-5 and 1e-4 of the trim agree to 6e-8 (the
+ * noise is negligible), 1e-3 to 0.6 % (one root, its step over a kink),
+ * 1e-2 to 2 % (truncation).  So the small step, which is also far below
+ * the grid's 2.3 % and cannot reach a neighbouring root.
+ */
+#define ROOT_STIFF_STEP 1e-4
+
+struct roots_ctx {
+	const struct vehicle *v;
+	const struct vehicle_scale *sc;
+	double speed_mps, rho, nu;
+	int bad;		/* an evaluation failed */
+	struct equilibrium_result last;
+};
+
+/* The residual at a trim (N m, bow up +); cx->last holds the state. */
+static double
+roots_residual(struct roots_ctx *cx, double tau)
+{
+	if (equilibrium_at_trim(cx->v, cx->sc, cx->speed_mps, cx->rho, cx->nu, tau, &cx->last) < 0) {
+		cx->bad = 1;
+		return 0;
+	}
+	return cx->last.bal.moment_nm;
+}
+
+/* The same in u = ln(tau), for GSL's Brent. */
+static double
+roots_residual_log(double u, void *p)
+{
+	return roots_residual(p, exp(u));
+}
+
+/*
+ * Brent on [ua, ub] (ln tau, the residual changes sign between) to a
+ * bracket narrower than tol in tau.  *root: the last iterate; *lo, *hi
+ * the bracket, *mlo, *mhi the residual at its ends.  0, -1 (evaluation
+ * failed), or EQUILIBRIUM_NOT_CONVERGED.
+ */
+static int
+roots_refine(struct roots_ctx *cx, gsl_root_fsolver *s, double ua, double ub, double tol,
+    int max_iter, double *root, double *lo, double *hi, double *mlo, double *mhi)
+{
+	gsl_function fn = { roots_residual_log, cx };
+	double u = ua, xl = ua, xu = ub;
+	int it = 0, rc = 0;
+
+	if (gsl_root_fsolver_set(s, &fn, ua, ub) != GSL_SUCCESS || cx->bad) {
+		rc = -1;
+		goto out;
+	}
+	do {
+		if (it++ >= max_iter) {
+			rc = EQUILIBRIUM_NOT_CONVERGED;
+			goto out;
+		}
+		if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS || cx->bad) {
+			rc = -1;
+			goto out;
+		}
+		u = gsl_root_fsolver_root(s);
+		xl = gsl_root_fsolver_x_lower(s);
+		xu = gsl_root_fsolver_x_upper(s);
+	} while (!(exp(xu) - exp(xl) < tol));
+	*root = exp(u);
+	*lo = exp(xl);
+	*hi = exp(xu);
+	*mlo = roots_residual(cx, *lo);
+	*mhi = roots_residual(cx, *hi);
+	if (cx->bad)
+		rc = -1;
+out:
+	return rc;
+}
+
+/*
+ * Is the change of sign in the final bracket [lo, hi] a root, or a jump
+ * of the residual (the heave root switching between wetted lengths, a
+ * wing in suction)?  equilibrium_planing's rule, unchanged: if the hull
+ * is clear at the bracket's bow-down end, the step where it leaves the
+ * water is a kink, a root; else across a root the residual's change
+ * shrinks with the bracket (about 1/21 of the change across
+ * ROOT_JUMP_WIDEN widths either side), across a jump it does not, and a
+ * change of at most half of the wide one is a root.  equilibrium.c runs
+ * the test only when a heave solve of the speed was unsure (no jump is
+ * possible otherwise); here it runs at every water-borne bracket, as the
+ * reference of test_lowest_root_reference does.  1 root, 0 jump, -1.
+ */
+static int
+roots_is_root(struct roots_ctx *cx, double lo, double hi, double mlo, double mhi)
+{
+	double w = hi - lo, ma, mb;
+	int clear_down;
+
+	/* the bow-down end: hi for a stable root, lo for an unstable one */
+	roots_residual(cx, mlo > 0 ? hi : lo);
+	if (cx->bad)
+		return -1;
+	clear_down = cx->last.airborne;
+	if (clear_down)
+		return 1;
+	ma = roots_residual(cx, lo - ROOT_JUMP_WIDEN * w);
+	mb = roots_residual(cx, hi + ROOT_JUMP_WIDEN * w);
+	if (cx->bad)
+		return -1;
+	return fabs(mlo - mhi) <= 0.5 * fabs(ma - mb);
+}
+
+/* One grid (or kink) point of the scan. */
+struct roots_pt {
+	double u, m;		/* ln tau, residual */
+	int clear;		/* hull clear of the water */
+};
+
+static int
+roots_pt_at(struct roots_ctx *cx, double u, struct roots_pt *p)
+{
+	p->u = u;
+	p->m = roots_residual(cx, exp(u));
+	p->clear = cx->last.airborne;
+	return cx->bad ? -1 : 0;
+}
+
+/* ln tau of grid point i */
+static double
+roots_grid_u(int i)
+{
+	return log(ROOT_TAU_LO) + (log(ROOT_TAU_HI) - log(ROOT_TAU_LO)) * i / (ROOT_GRID - 1);
+}
+
+/*
+ * The root in [a, b] (a change of sign): refine, test for a jump, and
+ * fill r.  1 a root (r filled), 0 a jump, < 0 an error.
+ */
+static int
+roots_one(struct roots_ctx *cx, gsl_root_fsolver *s, const struct roots_pt *a,
+    const struct roots_pt *b, double tol, int max_iter, struct equilibrium_root *r)
+{
+	double tau = 0, lo = 0, hi = 0, mlo = 0, mhi = 0, h, mp, mm;
+	int rc;
+
+	rc = roots_refine(cx, s, a->u, b->u, tol, max_iter, &tau, &lo, &hi, &mlo, &mhi);
+	if (rc != 0)
+		return rc;
+	rc = roots_is_root(cx, lo, hi, mlo, mhi);
+	if (rc <= 0)
+		return rc;
+	h = ROOT_STIFF_STEP * tau;
+	mp = roots_residual(cx, tau + h);
+	mm = roots_residual(cx, tau - h);
+	roots_residual(cx, tau);
+	if (cx->bad)
+		return -1;
+	memset(r, 0, sizeof(*r));
+	r->trim_rad = tau;
+	r->stiffness_nm_per_rad = (mp - mm) / (2 * h);
+	/* stable: bow-up below, bow-down above (the sign change, not the difference) */
+	r->stable = a->m > 0;
+	r->airborne = cx->last.airborne;
+	r->state = cx->last;
+	return 1;
+}
+
+int
+equilibrium_roots(const struct vehicle *v, const struct vehicle_scale *sc, double speed_mps,
+    double density_kgpm3, double viscosity_m2ps, double tol_trim_rad, int max_iter,
+    struct equilibrium_root *out, int max_roots)
+{
+	struct roots_ctx cx;
+	struct equilibrium_root *found = NULL;
+	gsl_root_fsolver *s = NULL;
+	struct roots_pt p0, p1;
+	int i, n = 0, rc = HYDRO_EINVAL;
+
+	if (v == NULL || sc == NULL || out == NULL || max_roots < 1 || !(speed_mps > 0) ||
+	    !isfinite(speed_mps) || !(density_kgpm3 > 0) || !isfinite(density_kgpm3) ||
+	    !(viscosity_m2ps > 0) || !isfinite(viscosity_m2ps) || !(tol_trim_rad > 0) ||
+	    !(tol_trim_rad <= 0.01 * DEG) || max_iter < 1)
+		return HYDRO_EINVAL;
+	memset(&cx, 0, sizeof(cx));
+	cx.v = v;
+	cx.sc = sc;
+	cx.speed_mps = speed_mps;
+	cx.rho = density_kgpm3;
+	cx.nu = viscosity_m2ps;
+	found = calloc((size_t)max_roots, sizeof(*found));
+	s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+	if (found == NULL || s == NULL)
+		goto out;
+	if (roots_pt_at(&cx, roots_grid_u(0), &p0) < 0)
+		goto out;
+	for (i = 1; i < ROOT_GRID; i++) {
+		struct roots_pt seg[4];
+		int k, nseg = 0;
+
+		if (roots_pt_at(&cx, roots_grid_u(i), &p1) < 0)
+			goto out;
+		seg[nseg++] = p0;
+		if (p0.clear != p1.clear) {
+			/* the kink where the hull leaves (or meets) the water: both sides join */
+			struct roots_pt pa = p0, pb = p1;
+
+			while (exp(pb.u) - exp(pa.u) > 0.5 * tol_trim_rad) {
+				struct roots_pt pm;
+
+				if (roots_pt_at(&cx, 0.5 * (pa.u + pb.u), &pm) < 0)
+					goto out;
+				if (pm.clear == p0.clear)
+					pa = pm;
+				else
+					pb = pm;
+			}
+			if (pa.u != p0.u)
+				seg[nseg++] = pa;
+			if (pb.u != p1.u)
+				seg[nseg++] = pb;
+		}
+		seg[nseg++] = p1;
+		for (k = 0; k + 1 < nseg; k++) {
+			struct equilibrium_root r;
+			int got;
+
+			if ((seg[k].m > 0) == (seg[k + 1].m > 0))
+				continue;
+			got = roots_one(&cx, s, &seg[k], &seg[k + 1], tol_trim_rad, max_iter, &r);
+			if (got < 0) {
+				if (got == EQUILIBRIUM_NOT_CONVERGED)
+					rc = got;
+				goto out;
+			}
+			if (got == 0)
+				continue;	/* a jump balances nothing */
+			if (n < max_roots)
+				found[n] = r;
+			n++;
+		}
+		p0 = p1;
+	}
+	memcpy(out, found, sizeof(*out) * (size_t)(n < max_roots ? n : max_roots));
+	rc = n;
+out:
+	gsl_root_fsolver_free(s);
+	free(found);
+	return rc;
+}
+
+/*
+ * The predict-level view of one root: the fields of a predict_point at
+ * that trim (predict_point_at's planing branch: eq. 21 plus the air drag,
+ * airborne when the hull is clear, notes of the fitted ranges left).
+ */
+static void
+roots_point(const struct vehicle_scale *sc, const struct equilibrium_root *r, int k,
+    double speed_mps, double fn, double weight_n, struct predict_root *p)
+{
+	const struct equilibrium_result *st = &r->state;
+
+	memset(p, 0, sizeof(*p));
+	p->root = k + 1;
+	p->speed_mps = speed_mps;
+	p->fn_vol = fn;
+	p->trim_rad = r->trim_rad;
+	p->lambda = st->att.lambda;
+	p->aero_lift_n = st->aero.lift_n;
+	p->aero_drag_n = st->aero.drag_n;
+	p->weight_n = weight_n;
+	p->stiffness_nm_per_rad = r->stiffness_nm_per_rad;
+	p->residual_nm = st->bal.moment_nm;
+	p->stable = r->stable;
+	p->airborne = r->airborne;
+	p->status = PREDICT_OK;
+	if (r->airborne) {
+		p->status = PREDICT_AIRBORNE;
+		p->hydro_load_n = 0;
+		p->r_total_n = st->aero.drag_n;
+		/* as predict_point_at: the wings' note kept, the dry hull's left out */
+		if (st->aero.status == AERO_OUT_OF_RANGE)
+			aero_forces_note(sc->aero, &st->aero, p->range_note, sizeof(p->range_note));
+	} else {
+		p->hydro_load_n = st->load_n;
+		p->r_total_n = st->bal.drag_n + st->spray_n + st->aero.drag_n;
+		if (st->status == HYDRO_OUT_OF_RANGE) {
+			p->status = PREDICT_OUT_OF_RANGE;
+			util_str_append(p->range_note, sizeof(p->range_note), "; ", st->note);
+		}
+	}
+	p->r_over_w = p->r_total_n / weight_n;
+	if (fn <= 2.0) {
+		if (p->status == PREDICT_OK)
+			p->status = PREDICT_OUT_OF_RANGE;
+		util_str_append(p->range_note, sizeof(p->range_note), "; ",
+		    "below planing (Fn_vol <= 2)");
+	}
+}
+
+int
+predict_roots_at(const struct vehicle *v, enum predict_scale scale, double speed_mps,
+    const struct predict_opts *o, struct predict_root *out, int max_roots)
+{
+	const struct vehicle_scale *sc;
+	struct equilibrium_root *r = NULL;
+	struct predict_opts dflt;
+	double rho, nu, w, fn;
+	int n, k, rc = PREDICT_EINVAL;
+
+	if (v == NULL || out == NULL || max_roots < 1 || !(speed_mps > 0) || !isfinite(speed_mps) ||
+	    (scale != PREDICT_FULL && scale != PREDICT_MODEL))
+		return PREDICT_EINVAL;
+	sc = scale == PREDICT_MODEL ? &v->model : &v->full;
+	if (o == NULL) {
+		predict_opts_default(&dflt);
+		o = &dflt;
+	}
+	rho = isnan(o->density_kgpm3) ? sc->density_kgpm3 : o->density_kgpm3;
+	nu = isnan(o->viscosity_m2ps) ? sc->viscosity_m2ps : o->viscosity_m2ps;
+	r = calloc((size_t)max_roots, sizeof(*r));
+	if (r == NULL)
+		goto out;
+	n = equilibrium_roots(v, sc, speed_mps, rho, nu, o->tol_trim_rad, o->max_iter, r, max_roots);
+	if (n < 0) {
+		rc = n == EQUILIBRIUM_NOT_CONVERGED ? PREDICT_NOT_CONVERGED : PREDICT_EINVAL;
+		goto out;
+	}
+	/* Fn_vol and the weight as predict_point_at has them (vol in this water) */
+	w = sc->hull.mass_kg * v->g_mps2;
+	fn = speed_mps / sqrt(v->g_mps2 * cbrt(sc->hull.mass_kg / rho));
+	for (k = 0; k < n && k < max_roots; k++)
+		roots_point(sc, &r[k], k, speed_mps, fn, w, &out[k]);
+	rc = n;
+out:
+	free(r);
+	return rc;
+}

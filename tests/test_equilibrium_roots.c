@@ -1,0 +1,468 @@
+/*
+ * test_equilibrium_roots.c - equilibrium_roots and predict_roots_at: every
+ * root of the pitch residual at one speed, held to the solver it extends
+ * (its lowest stable root is equilibrium_planing's trim), to its own
+ * definition (each root's residual from equilibrium_at_trim is as small as
+ * the tolerance implies, the stiffness's sign is the residual's on either
+ * side), to a layout with an unstable root and a fold, and to bad input.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "common/util.h"
+#include "model/hydro.h"
+#include "model/predict.h"
+#include "model/vehicle.h"
+
+#define DEG (M_PI / 180.0)
+#define MAXR 32
+
+static struct vehicle *
+load_default(const char *x_m)
+{
+	const char *top = getenv("TOP");
+	struct vehicle_override ov = { "wing.main.x_m", x_m };
+	char path[512], buf[800];
+	struct util_err e;
+	struct vehicle *v;
+
+	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
+	util_err_clear(&e);
+	v = vehicle_load_with(path, &ov, x_m != NULL, &e);
+	if (v == NULL)
+		print_error("%s\n", util_err_str(&e, buf, sizeof(buf)));
+	assert_non_null(v);
+	return v;
+}
+
+static int
+roots_at(const struct vehicle *v, const struct vehicle_scale *vs, double fn, enum predict_scale ps,
+    double tol, struct equilibrium_root *r)
+{
+	return equilibrium_roots(v, vs, vehicle_speed_at_fn(v, ps, fn), vs->density_kgpm3,
+	    vs->viscosity_m2ps, tol, 100, r, MAXR);
+}
+
+static double
+residual(const struct vehicle *v, const struct vehicle_scale *vs, double speed, double tau)
+{
+	struct equilibrium_result g;
+
+	assert_true(equilibrium_at_trim(v, vs, speed, vs->density_kgpm3, vs->viscosity_m2ps, tau,
+	    &g) >= 0);
+	return g.bal.moment_nm;
+}
+
+/*
+ * The checks every root must pass, independent of how it was found:
+ * - in increasing trim, inside 0.2 .. 20 deg;
+ * - its residual from equilibrium_at_trim at most |dM/dtau| tol: the
+ *   refined trim lies within tol of the true root (Brent's final bracket
+ *   is narrower than tol and holds both), and M is linear over tol to
+ *   well under 1 % (the stiffness at steps of 1e-5 .. 1e-3 of the trim
+ *   agrees to 0.6 %, equilibrium_roots.c), so |M| <= |k| tol; the bound
+ *   holds that with no margin;
+ * - the residual 5 tol below and above has the signs the stiffness says
+ *   (k < 0: bow-up below, bow-down above), and stable is k < 0: 5 tol is
+ *   past the root's own error of tol and below the least grid step
+ *   (2.3 % of 0.2 deg, 8e-5 rad), so no other root lies between;
+ * - the state is the one equilibrium_at_trim gives at that trim.
+ */
+static void
+check_roots(const struct vehicle *v, const struct vehicle_scale *vs, double speed, double tol,
+    const struct equilibrium_root *r, int n, const char *what)
+{
+	int k;
+
+	for (k = 0; k < n; k++) {
+		double m, below, above, kk = r[k].stiffness_nm_per_rad;
+		struct equilibrium_result g;
+
+		if (k > 0 && !(r[k].trim_rad > r[k - 1].trim_rad))
+			fail_msg("%s: root %d at %.5f deg not above root %d", what, k,
+			    r[k].trim_rad / DEG, k - 1);
+		assert_true(r[k].trim_rad >= 0.2 * DEG && r[k].trim_rad <= 20 * DEG);
+		assert_true(equilibrium_at_trim(v, vs, speed, vs->density_kgpm3, vs->viscosity_m2ps,
+		    r[k].trim_rad, &g) >= 0);
+		m = g.bal.moment_nm;
+		assert_true(m == r[k].state.bal.moment_nm);
+		assert_true(g.att.lambda == r[k].state.att.lambda);
+		assert_int_equal(g.airborne, r[k].airborne);
+		if (!(fabs(m) <= fabs(kk) * tol))
+			fail_msg("%s: root %d at %.5f deg: residual %g N m, bound |k| tol %g", what, k,
+			    r[k].trim_rad / DEG, m, fabs(kk) * tol);
+		below = residual(v, vs, speed, r[k].trim_rad - 5 * tol);
+		above = residual(v, vs, speed, r[k].trim_rad + 5 * tol);
+		if (kk < 0 ? !(below > 0 && above < 0) : !(below < 0 && above > 0))
+			fail_msg("%s: root %d at %.5f deg: stiffness %g but M %g below, %g above",
+			    what, k, r[k].trim_rad / DEG, kk, below, above);
+		assert_int_equal(r[k].stable, kk < 0);
+	}
+}
+
+/*
+ * The lowest stable root is equilibrium_planing's trim, at Fn_vol 2 ..
+ * 8.5 in 0.5 on the default vehicle at full and model scale, and every
+ * root passes check_roots.  Both solvers close a bracket narrower than
+ * tol around the same root and answer an iterate inside it, so the two
+ * trims differ by less than 2 tol; where planing finds none (status < 0)
+ * there is no stable root.  The two are independent codes: this one
+ * evaluates every trim in full, equilibrium.c estimates scan signs.
+ */
+static void
+test_lowest_stable_is_planing(void **state)
+{
+	struct vehicle *v = load_default(NULL);
+	const double tol = 1e-5;
+	int sc, i, k, compared = 0;
+
+	(void)state;
+	for (sc = 0; sc < 2; sc++) {
+		const struct vehicle_scale *vs = sc ? &v->model : &v->full;
+		enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
+
+		for (i = 0; i <= 13; i++) {
+			double fn = 2.0 + 0.5 * i, spd = vehicle_speed_at_fn(v, ps, fn);
+			struct equilibrium_root r[MAXR];
+			struct equilibrium_result p;
+			char what[64];
+			int n, st, low = -1;
+
+			st = equilibrium_planing(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, tol,
+			    100, &p);
+			n = roots_at(v, vs, fn, ps, tol, r);
+			assert_true(n >= 0 && n <= MAXR);
+			snprintf(what, sizeof(what), "scale %d Fn_vol %.1f", sc, fn);
+			check_roots(v, vs, spd, tol, r, n, what);
+			for (k = 0; k < n && low < 0; k++)
+				if (r[k].stable)
+					low = k;
+			if (st < 0) {
+				if (low >= 0)
+					fail_msg("%s: planing none, roots a stable one at %.5f deg", what,
+					    r[low].trim_rad / DEG);
+				continue;
+			}
+			if (low < 0)
+				fail_msg("%s: planing %.5f deg, no stable root", what,
+				    p.att.trim_rad / DEG);
+			if (!(fabs(r[low].trim_rad - p.att.trim_rad) < 2 * tol))
+				fail_msg("%s: lowest stable root %.6f deg, planing %.6f deg", what,
+				    r[low].trim_rad / DEG, p.att.trim_rad / DEG);
+			assert_int_equal(r[low].airborne, p.airborne);
+			compared++;
+		}
+	}
+	/* at model scale the branch ends in a gap before Fn_vol 8.5: most points, not all */
+	assert_true(compared >= 24);
+	vehicle_free(v);
+}
+
+/*
+ * A layout with two roots: the main wing moved forward to x_m -1.3 m (as
+ * --vary applies it).  A lead's probe found at Fn_vol 8 a stable root near
+ * 1.0 deg and an unstable one near 6.4 deg, both on the water; held here to
+ * their structure, not those digits.  From Fn_vol 8 to 8.5 the two close
+ * in (the fold approaching), and at Fn_vol 9 the water-borne roots are gone:
+ * the fold has passed and no trim keeps the hull on the water.
+ */
+static void
+test_two_roots_and_fold(void **state)
+{
+	struct vehicle *v = load_default("-1.3");
+	struct equilibrium_root r8[MAXR], r85[MAXR], r9[MAXR];
+	const double tol = 1e-5;
+	int n8, n85, n9, k;
+
+	(void)state;
+	n8 = roots_at(v, &v->full, 8.0, PREDICT_FULL, tol, r8);
+	assert_int_equal(n8, 2);
+	check_roots(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 8.0), tol, r8, n8, "x_m -1.3 Fn 8");
+	assert_true(r8[0].stable && !r8[0].airborne && r8[0].stiffness_nm_per_rad < 0);
+	assert_true(!r8[1].stable && !r8[1].airborne && r8[1].stiffness_nm_per_rad > 0);
+	assert_true(r8[0].state.load_n > 0 && r8[1].state.load_n > 0);
+	/* the upper root runs on far less hull: the wings carry more at the higher trim */
+	assert_true(r8[1].state.att.lambda < r8[0].state.att.lambda);
+
+	n85 = roots_at(v, &v->full, 8.5, PREDICT_FULL, tol, r85);
+	assert_int_equal(n85, 2);
+	check_roots(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 8.5), tol, r85, n85,
+	    "x_m -1.3 Fn 8.5");
+	assert_true(r85[0].stable && !r85[1].stable && !r85[0].airborne && !r85[1].airborne);
+	assert_true(r85[1].trim_rad - r85[0].trim_rad < r8[1].trim_rad - r8[0].trim_rad);
+
+	n9 = roots_at(v, &v->full, 9.0, PREDICT_FULL, tol, r9);
+	assert_true(n9 >= 0 && n9 <= MAXR);
+	for (k = 0; k < n9; k++)
+		assert_true(r9[k].airborne);
+	/* and the solver agrees: nothing on the water there */
+	{
+		struct equilibrium_result p;
+		int st = equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 9.0),
+		    v->full.density_kgpm3, v->full.viscosity_m2ps, tol, 100, &p);
+
+		assert_true(st < 0 || p.airborne);
+	}
+	vehicle_free(v);
+}
+
+/*
+ * A jump is no root.  With a wing in suction the heave balance can switch
+ * between two wetted lengths from one trim to the next, and the residual
+ * then steps from bow-up to bow-down without passing zero.  The seventh
+ * layout of test_predict's reference drawing (REF_SEED, its overrides
+ * written out here) has such a step near 4.2 deg at Fn_vol 5: shown here
+ * by bisection in full (equilibrium_at_trim) to 1e-9 rad, where the
+ * residual still changes by more than half its change over 4.0 .. 4.4 deg.
+ * equilibrium_roots must report no root there (equilibrium_planing finds
+ * no equilibrium at all at that speed); without the jump test it reported
+ * a stable root at 4.2028 deg.
+ */
+static void
+test_jump_is_no_root(void **state)
+{
+	static const struct vehicle_override ov[] = {
+		{ "wing.main.incidence_deg", "12.0521" }, { "wing.main.x_m", "-1.91241" },
+		{ "wing.main.te_height_m", "0.544172" }, { "wing.tail.incidence_deg", "-3.89072" },
+		{ "wing.tail.x_m", "3.79356" }, { "wing.tail.te_height_m", "0.466045" },
+		{ "thrust.offset_m", "-1.89262" }, { "thrust.angle_deg", "3.13211" },
+		{ "hull.vcg_m", "0.745051" }, { "hull.frontal_area_m2", "4.04274" },
+		{ "wing.main.airfoil", "naca3412" }, { "wing.tail.airfoil", "naca3412" },
+	};
+	const char *top = getenv("TOP");
+	char path[512], buf[800];
+	struct util_err e;
+	struct vehicle *v;
+	struct equilibrium_root r[MAXR];
+	struct equilibrium_result p;
+	double spd, a = 4.0 * DEG, b = 4.4 * DEG, ma, mb, wide;
+	int n, k;
+
+	(void)state;
+	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
+	util_err_clear(&e);
+	v = vehicle_load_with(path, ov, 12, &e);
+	if (v == NULL)
+		print_error("%s\n", util_err_str(&e, buf, sizeof(buf)));
+	assert_non_null(v);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 5.0);
+	ma = residual(v, &v->full, spd, a);
+	mb = residual(v, &v->full, spd, b);
+	assert_true(ma > 0 && mb <= 0);
+	wide = ma - mb;
+	while (b - a > 1e-9) {
+		double c = 0.5 * (a + b), mc = residual(v, &v->full, spd, c);
+
+		if (mc > 0)
+			a = c, ma = mc;
+		else
+			b = c, mb = mc;
+	}
+	assert_true(ma - mb > 0.5 * wide);	/* a step, not a root */
+	n = roots_at(v, &v->full, 5.0, PREDICT_FULL, 1e-5, r);
+	assert_true(n >= 0 && n <= MAXR);
+	for (k = 0; k < n; k++)
+		if (fabs(r[k].trim_rad - a) < 0.2 * DEG)
+			fail_msg("a root at %.5f deg: the jump at %.5f deg", r[k].trim_rad / DEG, a / DEG);
+	check_roots(v, &v->full, spd, 1e-5, r, n, "layout 7 Fn 5");
+	assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 1e-5, 100, &p) < 0);
+	vehicle_free(v);
+}
+
+/*
+ * Two roots closer than a step of the coarse scan, and one beside the
+ * point where the hull leaves the water:
+ * - the default vehicle at model scale, Fn_vol 8.545: the bow-up stretch
+ *   between the kink where the hull leaves the water and the wings' own
+ *   trim is a few hundredths of a degree wide (equilibrium.c's comment:
+ *   0.035 deg), under a grid step; both sides of the kink join the scan,
+ *   so an unstable water-borne root and the stable airborne one just above
+ *   it are both seen, and the stable one is equilibrium_planing's answer;
+ * - the fourth layout of test_predict's reference drawing at model scale,
+ *   Fn_vol 7.5: an unstable root and a stable one both below 1.025 deg,
+ *   inside the first step of equilibrium_planing's 25-point scan (which
+ *   therefore sees neither); the fine grid sees both.
+ */
+static void
+test_close_pairs(void **state)
+{
+	static const struct vehicle_override ov[] = {
+		{ "wing.main.incidence_deg", "6.63795" }, { "wing.main.x_m", "1.97363" },
+		{ "wing.main.te_height_m", "0.721783" }, { "wing.tail.incidence_deg", "-1.83716" },
+		{ "wing.tail.x_m", "5.00946" }, { "wing.tail.te_height_m", "2.91518" },
+		{ "thrust.offset_m", "-0.534759" }, { "thrust.angle_deg", "4.90041" },
+		{ "hull.vcg_m", "0.844776" }, { "hull.frontal_area_m2", "5.59317" },
+		{ "wing.main.airfoil", "naca6412" }, { "wing.tail.airfoil", "naca3412" },
+	};
+	const char *top = getenv("TOP");
+	char path[512], buf[800];
+	struct util_err e;
+	struct vehicle *v = load_default(NULL);
+	struct equilibrium_root r[MAXR];
+	struct equilibrium_result p;
+	double spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 8.545);
+	int n;
+
+	(void)state;
+	n = roots_at(v, &v->model, 8.545, PREDICT_MODEL, 1e-5, r);
+	assert_int_equal(n, 2);
+	check_roots(v, &v->model, spd, 1e-5, r, n, "model Fn 8.545");
+	assert_true(!r[0].stable && !r[0].airborne && r[1].stable && r[1].airborne);
+	assert_true(r[1].trim_rad - r[0].trim_rad < 0.1 * DEG);
+	assert_true(equilibrium_planing(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, 1e-5, 100, &p) >= 0);
+	assert_true(p.airborne && fabs(p.att.trim_rad - r[1].trim_rad) < 2e-5);
+	vehicle_free(v);
+
+	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
+	util_err_clear(&e);
+	v = vehicle_load_with(path, ov, 12, &e);
+	if (v == NULL)
+		print_error("%s\n", util_err_str(&e, buf, sizeof(buf)));
+	assert_non_null(v);
+	spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 7.5);
+	n = roots_at(v, &v->model, 7.5, PREDICT_MODEL, 1e-5, r);
+	assert_true(n >= 2);
+	check_roots(v, &v->model, spd, 1e-5, r, n, "layout 4 model Fn 7.5");
+	assert_true(!r[0].stable && r[1].stable && !r[0].airborne && !r[1].airborne);
+	assert_true(r[1].trim_rad < equilibrium_scan_trim(1));
+	vehicle_free(v);
+}
+
+/*
+ * predict_roots_at: the predict-level fields of each root (R/W as
+ * predict_point_at reckons it, eq. 21 plus the air drag; the water's share
+ * of the weight; airborne status), checked at the stable root against
+ * predict_point_at at the same speed, which solves it independently.
+ */
+static void
+test_predict_roots(void **state)
+{
+	struct vehicle *v = load_default("-1.3");
+	struct predict_root r[MAXR];
+	struct predict_point p;
+	double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 8.0);
+	int n;
+
+	(void)state;
+	n = predict_roots_at(v, PREDICT_FULL, spd, NULL, r, MAXR);
+	assert_int_equal(n, 2);
+	assert_true(predict_point_at(v, PREDICT_FULL, spd, NULL, &p) >= 0);
+	assert_int_equal(r[0].root, 1);
+	assert_int_equal(r[1].root, 2);
+	assert_true(r[0].stable && !r[1].stable);
+	/* the same root to 2 tol; R/W and load follow it to 1e-4 */
+	assert_true(fabs(r[0].trim_rad - p.trim_rad) < 2e-5);
+	assert_true(fabs(r[0].r_over_w - p.r_over_w) < 1e-4 * p.r_over_w);
+	assert_true(fabs(r[0].hydro_load_n - p.hydro_load_n) < 1e-4 * p.hydro_load_n);
+	assert_int_equal(r[0].status, p.status);
+	assert_true(fabs(r[0].fn_vol - p.fn_vol) < 1e-12);
+	assert_true(r[1].r_total_n > 0 && r[1].hydro_load_n > 0 && r[1].hydro_load_n < r[1].weight_n);
+	/* the default vehicle at Fn_vol 9.5: an airborne root with air drag only */
+	vehicle_free(v);
+	v = load_default(NULL);
+	n = predict_roots_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 9.5), NULL, r, MAXR);
+	assert_true(n >= 1);
+	assert_true(r[n - 1].airborne && r[n - 1].stable);
+	assert_int_equal(r[n - 1].status, PREDICT_AIRBORNE);
+	assert_true(r[n - 1].hydro_load_n == 0);
+	assert_true(fabs(r[n - 1].r_total_n - r[n - 1].aero_drag_n) < 1e-9 * r[n - 1].aero_drag_n);
+	/* max_roots 1 of 2: the count says 2, one written, the rest untouched */
+	memset(r, 0x5a, sizeof(r));
+	n = predict_roots_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 9.5), NULL, r, 1);
+	assert_true(n >= 2);
+	assert_int_equal(r[0].root, 1);
+	{
+		unsigned char pat[sizeof(r[1])];
+
+		memset(pat, 0x5a, sizeof(pat));
+		assert_memory_equal(&r[1], pat, sizeof(pat));
+	}
+	vehicle_free(v);
+}
+
+/* Bad input: the status, and out[] not touched (a pattern survives). */
+static void
+test_bad_input(void **state)
+{
+	struct vehicle *v = load_default(NULL);
+	struct equilibrium_root r[4];
+	struct predict_root pr[4];
+	unsigned char pat[sizeof(r)], ppat[sizeof(pr)];
+	const struct vehicle_scale *vs = &v->full;
+	double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 5.0);
+	const double bad_speed[] = { 0.0, -3.0, NAN, INFINITY };
+	size_t i;
+
+	(void)state;
+	memset(pat, 0xa5, sizeof(pat));
+	memset(ppat, 0xa5, sizeof(ppat));
+	memcpy(r, pat, sizeof(r));
+	memcpy(pr, ppat, sizeof(pr));
+	for (i = 0; i < sizeof(bad_speed) / sizeof(bad_speed[0]); i++) {
+		assert_int_equal(equilibrium_roots(v, vs, bad_speed[i], vs->density_kgpm3,
+		    vs->viscosity_m2ps, 1e-5, 100, r, 4), HYDRO_EINVAL);
+		assert_int_equal(predict_roots_at(v, PREDICT_FULL, bad_speed[i], NULL, pr, 4),
+		    PREDICT_EINVAL);
+	}
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, 1e-5,
+	    100, r, 0), HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(v, vs, spd, NAN, vs->viscosity_m2ps, 1e-5, 100, r, 4),
+	    HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, 0.0, 1e-5, 100, r, 4),
+	    HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, NAN,
+	    100, r, 4), HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, 0.0,
+	    100, r, 4), HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+	    0.02 * DEG, 100, r, 4), HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, 1e-5,
+	    0, r, 4), HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(NULL, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+	    1e-5, 100, r, 4), HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, 1e-5,
+	    100, NULL, 4), HYDRO_EINVAL);
+	assert_int_equal(predict_roots_at(v, PREDICT_FULL, spd, NULL, pr, 0), PREDICT_EINVAL);
+	/* max_iter 1 cannot close a bracket to 1e-5 rad: not converged, still untouched */
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, 1e-5,
+	    1, r, 4), EQUILIBRIUM_NOT_CONVERGED);
+	{
+		struct predict_opts o;
+
+		predict_opts_default(&o);
+		o.max_iter = 1;
+		assert_int_equal(predict_roots_at(v, PREDICT_FULL, spd, &o, pr, 4),
+		    PREDICT_NOT_CONVERGED);
+	}
+	assert_memory_equal(r, pat, sizeof(r));
+	assert_memory_equal(pr, ppat, sizeof(pr));
+	/* and the same arguments but sane give a root */
+	assert_int_equal(equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, 1e-5,
+	    100, r, 4), 1);
+	vehicle_free(v);
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_lowest_stable_is_planing),
+		cmocka_unit_test(test_two_roots_and_fold),
+		cmocka_unit_test(test_jump_is_no_root),
+		cmocka_unit_test(test_close_pairs),
+		cmocka_unit_test(test_predict_roots),
+		cmocka_unit_test(test_bad_input),
+	};
+
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
