@@ -2,7 +2,8 @@
  * cmd_predict.c - `tank predict`: trim, resistance and lift sharing of a
  * vehicle over a range of speeds, at full or model scale, as a table or
  * CSV, optionally for a family of vehicles varying one key (the paper's
- * parametric study, Figs 15-22).
+ * parametric study, Figs 15-22); with --roots, every root of the planing
+ * pitch balance at each speed instead of the one the solver keeps.
  *
  * The vehicle file defaults to the paper's AAMV (aamv.ini), looked for in
  * this order: $TOWTANK_VEHICLES/aamv.ini; model/vehicles/aamv.ini under the
@@ -25,6 +26,7 @@
 
 #define MAX_POINTS 10000
 #define MAX_VARY 32
+#define MAX_ROOTS 256		/* a speed's roots kept (the scan's 200 trims give fewer) */
 
 static void
 usage(FILE *f)
@@ -32,9 +34,11 @@ usage(FILE *f)
 	fprintf(f,
 	    "usage: tank predict [--vehicle FILE] [--scale full|model]\n"
 	    "                    [--speed V ... | --speeds A:B:STEP | --fn A:B:STEP]\n"
-	    "                    [--vary SECTION.KEY=V1,V2,...] [--csv]\n"
+	    "                    [--vary SECTION.KEY=V1,V2,...] [--roots] [--csv]\n"
 	    "  speeds in m/s; --fn takes displacement Froude numbers (default 0.5:10:0.5)\n"
-	    "  --vary e.g. hull.mass_kg=4500,6600,7500 or wing.main.chord_m=1.5,3,4.5\n");
+	    "  --vary e.g. hull.mass_kg=4500,6600,7500 or wing.main.chord_m=1.5,3,4.5\n"
+	    "  --roots: every trim in 0.2..20 deg that balances pitch at each speed (> 0),\n"
+	    "           stable or unstable, with its pitch stiffness dM/dtau\n");
 }
 
 static int
@@ -110,20 +114,25 @@ print_header(int csv, const char *vary_key)
 	}
 }
 
+/* The vary value as the first CSV field: a number as given, other text quoted. */
+static void
+print_vary_csv(const char *vary_val)
+{
+	double x;
+
+	if (util_parse_double(vary_val, &x) == 0)
+		fputs(vary_val, stdout);
+	else
+		util_csv_field(stdout, vary_val);
+	fputc(',', stdout);
+}
+
 static void
 print_point(int csv, const char *vary_val, const struct predict_point *p)
 {
 	if (csv) {
-		if (vary_val) {
-			double x;
-
-			/* a number goes out as given; other text is quoted as CSV */
-			if (util_parse_double(vary_val, &x) == 0)
-				fputs(vary_val, stdout);
-			else
-				util_csv_field(stdout, vary_val);
-			fputc(',', stdout);
-		}
+		if (vary_val)
+			print_vary_csv(vary_val);
 		printf("%.4f,%.4f,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,",
 		    p->fn_vol, p->speed_mps, p->phase, p->trim_rad * 180.0 / M_PI, p->lambda,
 		    p->hydro_load_n, p->aero_lift_n, p->aero_drag_n, p->friction_n, p->spray_n,
@@ -143,6 +152,143 @@ print_point(int csv, const char *vary_val, const struct predict_point *p)
 	}
 }
 
+/* --roots: the header of the table or CSV. */
+static void
+print_roots_header(int csv, const char *vary_key)
+{
+	if (csv) {
+		if (vary_key) {
+			util_csv_field(stdout, vary_key);
+			fputc(',', stdout);
+		}
+		printf("fn_vol,speed_mps,root,trim_deg,stable,lambda,hydro_load_n,aero_lift_n,"
+		    "aero_drag_n,r_total_n,r_over_w,stiffness_nm_per_rad,status,range_note\n");
+	} else {
+		if (vary_key)
+			printf("%-12s ", vary_key);
+		printf("%6s %7s %4s %6s %-8s %6s %7s %6s %13s  %s\n", "Fn_vol", "V m/s", "root",
+		    "trim", "", "lambda", "water %", "R/W", "dM/dtau Nm/rad", "status");
+	}
+}
+
+/*
+ * --roots: one row per root, or one saying there is none (CSV: root 0,
+ * fields nan, status no_equilibrium, as a point without equilibrium).
+ */
+static void
+print_roots(int csv, const char *vary_val, double fn, double speed, const struct predict_root *r,
+    int n)
+{
+	int k;
+
+	if (n == 0) {
+		if (csv) {
+			if (vary_val)
+				print_vary_csv(vary_val);
+			printf("%.4f,%.4f,0,nan,,nan,nan,nan,nan,nan,nan,nan,%s,", fn, speed,
+			    predict_status_name(PREDICT_NO_EQUILIBRIUM));
+			util_csv_field(stdout, "no trim in 0.2 .. 20 deg balances pitch");
+			fputc('\n', stdout);
+		} else {
+			if (vary_val)
+				printf("%-12s ", vary_val);
+			printf("%6.3f %7.3f    -  no root: no trim in 0.2 .. 20 deg balances pitch\n",
+			    fn, speed);
+		}
+		return;
+	}
+	for (k = 0; k < n; k++) {
+		const struct predict_root *p = &r[k];
+
+		if (csv) {
+			if (vary_val)
+				print_vary_csv(vary_val);
+			printf("%.4f,%.4f,%d,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,",
+			    p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI, p->stable,
+			    p->lambda, p->hydro_load_n, p->aero_lift_n, p->aero_drag_n, p->r_total_n,
+			    p->r_over_w, p->stiffness_nm_per_rad, predict_status_name(p->status));
+			util_csv_field(stdout, p->range_note);
+			fputc('\n', stdout);
+		} else {
+			if (vary_val)
+				printf("%-12s ", vary_val);
+			printf("%6.3f %7.3f %4d %6.2f %-8s %6.3f %7.1f %6.4f %13.4g  %s%s%s\n",
+			    p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI,
+			    p->stable ? "stable" : "unstable", p->lambda,
+			    100.0 * p->hydro_load_n / p->weight_n, p->r_over_w,
+			    p->stiffness_nm_per_rad, predict_status_name(p->status),
+			    p->range_note[0] ? ": " : "", p->range_note);
+		}
+	}
+}
+
+/*
+ * --roots for one vehicle of the family: its rows at every speed, and in
+ * the table a line where the water-borne stable root is gone from one
+ * speed to the next (a fold when the unstable root above it went too: the
+ * two met, and the craft must jump).  0, or 1 after a message.
+ */
+static int
+roots_family(const struct vehicle *v, enum predict_scale scale, const struct predict_opts *opts,
+    int csv, const char *vary_key, const char *vary_val, const double *sp, const int *is_fn,
+    int n, struct predict_root *r, int header)
+{
+	struct predict_root last;	/* the previous speed's water-borne stable root */
+	double last_unstable = NAN;	/* and the lowest water-borne unstable root above it */
+	int i, k, have_last = 0;
+
+	memset(&last, 0, sizeof(last));
+	if (header)
+		print_roots_header(csv, vary_key);
+	for (i = 0; i < n; i++) {
+		double speed = is_fn[i] ? vehicle_speed_at_fn(v, scale, sp[i]) : sp[i];
+		double fn = vehicle_fn_at_speed(v, scale, speed), up = NAN;
+		int nr = predict_roots_at(v, scale, speed, opts, r, MAX_ROOTS), ws = -1;
+
+		if (nr < 0) {
+			fprintf(stderr, "tank predict: --roots: cannot solve at %g m/s (%s)\n", speed,
+			    predict_status_name(nr));
+			return 1;
+		}
+		if (nr > MAX_ROOTS) {
+			fprintf(stderr, "tank predict: --roots: %d roots at %g m/s, the first %d "
+			    "shown\n", nr, speed, MAX_ROOTS);
+			nr = MAX_ROOTS;
+		}
+		print_roots(csv, vary_val, nr > 0 ? r[0].fn_vol : fn, speed, r, nr);
+		for (k = 0; k < nr; k++) {
+			if (r[k].airborne)
+				continue;
+			if (ws < 0 && r[k].stable)
+				ws = k;
+			else if (ws >= 0 && !r[k].stable && isnan(up))
+				up = r[k].trim_rad;
+		}
+		if (!csv && ws < 0 && have_last) {
+			int fold = !isnan(last_unstable);
+
+			for (k = 0; k < nr && fold; k++)
+				fold = r[k].airborne || r[k].stable;
+			printf("%s%s%s%s  Fn_vol %.3f -> %.3f: no water-borne stable root any more "
+			    "(last: trim %.2f deg, %.1f %% of the weight on the water, R/W %.4f)",
+			    vary_key ? vary_key : "", vary_key ? "=" : "", vary_val ? vary_val : "",
+			    vary_key ? ": " : "", last.fn_vol, nr > 0 ? r[0].fn_vol : fn,
+			    last.trim_rad * 180.0 / M_PI, 100.0 * last.hydro_load_n / last.weight_n,
+			    last.r_over_w);
+			if (fold)
+				printf("; it met the unstable root (%.2f deg): a fold, the craft jumps",
+				    last_unstable * 180.0 / M_PI);
+			printf("\n");
+		}
+		have_last = ws >= 0;
+		if (have_last) {
+			last = r[ws];
+			last_unstable = up;
+		}
+	}
+	return 0;
+}
+
 int
 cmd_predict(int argc, char **argv)
 {
@@ -154,17 +300,19 @@ cmd_predict(int argc, char **argv)
 		{ "fn", required_argument, NULL, 'F' },
 		{ "vary", required_argument, NULL, 'y' },
 		{ "csv", no_argument, NULL, 'c' },
+		{ "roots", no_argument, NULL, 'r' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
 	static double sp[MAX_POINTS];
 	static int is_fn[MAX_POINTS];
 	static struct predict_point pts[MAX_POINTS];
+	static struct predict_root roots[MAX_ROOTS];
 	char vpath[PATH_MAX], *vary = NULL, *vary_vals[MAX_VARY];
 	const char *vehicle = NULL;
 	enum predict_scale scale = PREDICT_FULL;
 	struct predict_opts opts;
-	int csv = 0, n = 0, nvary = 0, c, i, k, rc = 1;
+	int csv = 0, want_roots = 0, n = 0, nvary = 0, c, i, k, rc = 1;
 
 	optind = 1;
 	opterr = 0;
@@ -210,6 +358,9 @@ cmd_predict(int argc, char **argv)
 		case 'c':
 			csv = 1;
 			break;
+		case 'r':
+			want_roots = 1;
+			break;
 		case 'h':
 			usage(stdout);
 			return 0;
@@ -227,6 +378,14 @@ cmd_predict(int argc, char **argv)
 	}
 	if (n == 0)
 		add_range(sp, &n, "0.5:10:0.5", 1, is_fn);
+	/* at rest nothing planes: a pitch balance of eq. 20 needs a speed */
+	for (i = 0; want_roots && i < n; i++) {
+		if (!(sp[i] > 0)) {
+			fprintf(stderr, "tank predict: --roots: %s 0 is at rest; the roots of the "
+			    "planing pitch balance need speeds > 0\n", is_fn[i] ? "Fn_vol" : "speed");
+			return 2;
+		}
+	}
 	if (vehicle == NULL) {
 		if (cli_default_vehicle(vpath, sizeof(vpath)) != 0) {
 			fprintf(stderr, "tank predict: no default vehicle file found (set "
@@ -260,6 +419,17 @@ cmd_predict(int argc, char **argv)
 		if (v == NULL) {
 			fprintf(stderr, "tank predict: %s\n", util_err_str(&err, ebuf, sizeof(ebuf)));
 			goto out;
+		}
+		if (want_roots) {
+			int ok = roots_family(v, scale, &opts, csv, vary, vary ? vary_vals[k] : NULL,
+			    sp, is_fn, n, roots, k == 0);
+
+			vehicle_free(v);
+			if (ok != 0)
+				goto out;
+			if (!csv && vary && k + 1 < nvary)
+				printf("\n");
+			continue;
 		}
 		if (k == 0)
 			print_header(csv, vary);

@@ -1,0 +1,79 @@
+#!/bin/sh
+# t_predict_roots.sh - `tank predict --roots` end to end: one row per root
+# of the planing pitch balance (table and CSV), the layout with an unstable
+# root and a fold (main wing at x_m -1.3 m), a speed without a root, the
+# option with --scale, --speed/--speeds/--fn, --vehicle and --vary, and
+# usage errors refused with a message and exit 2.
+set -u
+: "${BIN:=bin}"
+tank="${TANK_VALGRIND:-} $BIN/tank"
+tmp=$(mktemp -d) || exit 1
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+hdr='fn_vol,speed_mps,root,trim_deg,stable,lambda,hydro_load_n,aero_lift_n,aero_drag_n,r_total_n,r_over_w,stiffness_nm_per_rad,status,range_note'
+
+$tank predict --help | grep -q -- '--roots' || fail "--help does not name --roots"
+
+# x_m -1.3 at Fn_vol 8, 8.5, 9: two roots (stable below, unstable above),
+# two again, then none: a header and 2 + 2 + 1 rows, the vary key first
+$tank predict --roots --csv --fn 8:9:0.5 --vary wing.main.x_m=-1.3 >"$tmp/a.csv" ||
+	fail "--roots --csv exited $?"
+[ "$(head -n 1 "$tmp/a.csv")" = "wing.main.x_m,$hdr" ] || fail "header: $(head -n 1 "$tmp/a.csv")"
+[ "$(wc -l <"$tmp/a.csv")" -eq 6 ] || fail "rows: $(cat "$tmp/a.csv")"
+# the columns by name: root, stable, the stiffness's sign, status
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+	{ fn = $c["fn_vol"]; r = $c["root"]; s = $c["stable"]; k = $c["stiffness_nm_per_rad"] }
+	fn == 8 && r == 1 { ok += (s == 1 && k < 0 && $c["trim_deg"] < 2) }
+	fn == 8 && r == 2 { ok += (s == 0 && k > 0 && $c["trim_deg"] > 4 && $c["hydro_load_n"] > 0) }
+	fn == 8.5 && r == 1 { ok += (s == 1 && k < 0) }
+	fn == 8.5 && r == 2 { ok += (s == 0 && k > 0) }
+	fn == 9 { ok += (r == 0 && $c["status"] == "no_equilibrium" && $c["trim_deg"] == "nan") }
+	END { exit ok != 5 }' "$tmp/a.csv" || fail "rows: $(cat "$tmp/a.csv")"
+grep -q 'no trim in 0.2 .. 20 deg balances pitch' "$tmp/a.csv" || fail "no-root note"
+
+# the table: a line per root, one for the speed without, and the fold
+$tank predict --roots --fn 8:9:0.5 --vary wing.main.x_m=-1.3 >"$tmp/a.txt" || fail "--roots table"
+[ "$(grep -Ec ' [0-9.]+ stable +[0-9.]+ ' "$tmp/a.txt")" -eq 2 ] || fail "stable lines: $(cat "$tmp/a.txt")"
+[ "$(grep -Ec ' [0-9.]+ unstable +[0-9.]+ ' "$tmp/a.txt")" -eq 2 ] || fail "unstable lines: $(cat "$tmp/a.txt")"
+grep -Eq '^-1\.3 +9\.000 +[0-9.]+ +- +no root: no trim in 0\.2 \.\. 20 deg balances pitch$' "$tmp/a.txt" ||
+	fail "no-root line: $(cat "$tmp/a.txt")"
+grep -Eq '^wing\.main\.x_m=-1\.3:   Fn_vol 8\.500 -> 9\.000: no water-borne stable root any more .*a fold, the craft jumps$' "$tmp/a.txt" ||
+	fail "fold line: $(cat "$tmp/a.txt")"
+
+# --speed in m/s and --vehicle: the default vehicle's one root at 30 m/s
+vehicle=${TOP:-.}/model/vehicles/aamv.ini
+$tank predict --roots --csv --vehicle "$vehicle" --speed 30 >"$tmp/b.csv" || fail "--speed"
+[ "$(wc -l <"$tmp/b.csv")" -eq 2 ] || fail "--speed rows: $(cat "$tmp/b.csv")"
+sed -n 2p "$tmp/b.csv" | grep -q '^[0-9.]*,30.0000,1,[0-9.]*,1,' || fail "--speed row: $(cat "$tmp/b.csv")"
+# --speeds: a row or more per speed
+$tank predict --roots --csv --speeds 20:30:5 >"$tmp/c.csv" || fail "--speeds"
+[ "$(cut -d, -f2 "$tmp/c.csv" | sed 1d | sort -u | wc -l)" -eq 3 ] || fail "--speeds: $(cat "$tmp/c.csv")"
+
+# model scale, Fn_vol 8.545: the unstable root on the water just below the
+# airborne one (the hull leaves the water between them)
+$tank predict --roots --csv --scale model --fn 8.545:8.545:1 >"$tmp/m.csv" || fail "--scale model"
+[ "$(wc -l <"$tmp/m.csv")" -eq 3 ] || fail "model rows: $(cat "$tmp/m.csv")"
+sed -n 2p "$tmp/m.csv" | grep -q ',1,[0-9.]*,0,.*,out_of_range,' || fail "model root 1: $(cat "$tmp/m.csv")"
+sed -n 3p "$tmp/m.csv" | grep -q ',2,[0-9.]*,1,0,0,.*,airborne,' || fail "model root 2: $(cat "$tmp/m.csv")"
+
+# at or below Fn_vol 2 the roots come with the note that predict does not use them
+$tank predict --roots --csv --fn 1.5:1.5:1 | sed -n 2p | grep -q 'below planing (Fn_vol <= 2)' ||
+	fail "below-planing note"
+
+# errors: a speed at rest (usage, 2), a bad vehicle file (1), a stray argument (2)
+$tank predict --roots --speed 0 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] || fail "--roots --speed 0 exit"
+grep -q -- '--roots: speed 0 is at rest' "$tmp/err" || fail "speed 0 message: $(cat "$tmp/err")"
+$tank predict --roots --fn 0:2:1 >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 2 ] || fail "--roots --fn 0 exit"
+grep -q -- '--roots: Fn_vol 0 is at rest' "$tmp/err" || fail "Fn 0 message: $(cat "$tmp/err")"
+[ -s "$tmp/out" ] && fail "output before the usage error: $(cat "$tmp/out")"
+printf '[hull]\nlength_m = 11\nbeam_m = 2,4\n' >"$tmp/bad.ini"
+$tank predict --roots --vehicle "$tmp/bad.ini" --speed 10 >/dev/null 2>"$tmp/err"
+[ $? -eq 1 ] || fail "bad vehicle exit"
+grep -q "bad.ini:3: hull.beam_m" "$tmp/err" || fail "bad vehicle message: $(cat "$tmp/err")"
+$tank predict --roots 8 >/dev/null 2>&1; [ $? -eq 2 ] || fail "stray argument"
+$tank predict --roots --vary wing.main.x_m= --speed 30 >/dev/null 2>&1
+[ $? -ne 0 ] || fail "--roots --vary with an empty value"
+echo "t_predict_roots: ok"
