@@ -11,7 +11,7 @@
  *   tank calib apply (--run N | --session S) --calib ID [--channel NAME] [--db FILE]
  *        [--dir D] [--max-age-days D]
  *   tank calib check [--run N | --session S] [--db FILE] [--max-age-days D]
- *   tank calib history [--run N] [--db FILE]
+ *   tank calib history [--run N | --session S] [--db FILE]
  *
  * The record directory is --dir, else $TANK_CALIB_DIR, else ./calib when
  * it exists, else the installed share directory.  A record's id is its
@@ -45,7 +45,7 @@ static const char usage_text[] =
     "       tank calib apply (--run N | --session S) --calib ID [--channel NAME] [--db FILE]\n"
     "                        [--dir D] [--max-age-days D]\n"
     "       tank calib check [--run N | --session S] [--db FILE] [--max-age-days D]\n"
-    "       tank calib history [--run N] [--db FILE]\n";
+    "       tank calib history [--run N | --session S] [--db FILE]\n";
 
 static void
 print_err(const struct util_err *e)
@@ -764,29 +764,38 @@ out:
 	return rc;
 }
 
-/* Every re-calibration recorded in a database (of one run, or all). */
+/*
+ * Every re-calibration recorded in a database: of one run, of every run of
+ * a session (run by run in seq order, with the seq: which calibration each
+ * run of the session moved through), or of all.
+ */
 static int
 history_main(int argc, char **argv)
 {
 	static const struct option lo[] = {
 		{ "run", required_argument, NULL, 'r' },
+		{ "session", required_argument, NULL, 's' },
 		{ "db", required_argument, NULL, 'd' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
 	const char *dbopt = NULL;
 	struct db_calib_history *h = NULL;
+	struct db_session ses;
+	struct db_run *runs = NULL;
 	struct db *db = NULL;
 	struct util_err err;
-	size_t n = 0, i;
-	long run_id = 0;
+	size_t n = 0, i, j, nruns = 0;
+	long run_id = 0, session_id = 0;
 	int ch, rc = 1;
 
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
 		switch (ch) {
 		case 'r':
-			if (cli_opt_id("tank calib history", "run", optarg, &run_id) != 0)
+		case 's':
+			if (cli_opt_id("tank calib history", ch == 'r' ? "run" : "session", optarg,
+			    ch == 'r' ? &run_id : &session_id) != 0)
 				return 2;
 			break;
 		case 'd': dbopt = optarg; break;
@@ -794,23 +803,54 @@ history_main(int argc, char **argv)
 		default: fputs(usage_text, stderr); return 2;
 		}
 	}
+	if (run_id != 0 && session_id != 0) {
+		fprintf(stderr, "tank calib history: --run and --session together: give one "
+		    "(a run, or every run of a session)\n");
+		fputs(usage_text, stderr);
+		return 2;
+	}
 	if (optind != argc) {
 		fputs(usage_text, stderr);
 		return 2;
 	}
 	util_err_clear(&err);
-	if (db_open(cli_db_path(dbopt), DB_OPEN_READONLY, 0, &db, &err) != 0 ||
-	    db_calib_history_list(db, run_id, &h, &n, &err) != 0) {
-		print_err(&err);
+	if (db_open(cli_db_path(dbopt), DB_OPEN_READONLY, 0, &db, &err) != 0)
+		goto fail;
+	if (session_id == 0) {
+		if (db_calib_history_list(db, run_id, &h, &n, &err) != 0)
+			goto fail;
+		printf("%-24s %-6s %-7s %-24s %s\n", "applied_utc", "run", "channel", "old", "new");
+		for (i = 0; i < n; i++)
+			printf("%-24s %-6lld %-7d %-24s %s\n", h[i].applied_utc,
+			    (long long)h[i].run_id, h[i].channel_idx,
+			    h[i].old_id[0] ? h[i].old_id : "(none)", h[i].new_id);
+		rc = 0;
 		goto out;
 	}
-	printf("%-24s %-6s %-7s %-24s %s\n", "applied_utc", "run", "channel", "old", "new");
-	for (i = 0; i < n; i++)
-		printf("%-24s %-6lld %-7d %-24s %s\n", h[i].applied_utc, (long long)h[i].run_id,
-		    h[i].channel_idx, h[i].old_id[0] ? h[i].old_id : "(none)", h[i].new_id);
+	/* a session that is not there is an error, not an empty history */
+	if (db_session_get(db, session_id, &ses, &err) != 0 ||
+	    db_run_list(db, session_id, &runs, &nruns, &err) != 0)
+		goto fail;
+	printf("%-24s %-6s %-4s %-7s %-24s %s\n", "applied_utc", "run", "seq", "channel", "old",
+	    "new");
+	for (j = 0; j < nruns; j++) {
+		if (db_calib_history_list(db, runs[j].id, &h, &n, &err) != 0)
+			goto fail;
+		for (i = 0; i < n; i++)
+			printf("%-24s %-6lld %-4d %-7d %-24s %s\n", h[i].applied_utc,
+			    (long long)h[i].run_id, runs[j].seq, h[i].channel_idx,
+			    h[i].old_id[0] ? h[i].old_id : "(none)", h[i].new_id);
+		free(h);
+		h = NULL;
+	}
 	rc = 0;
+	goto out;
+fail:
+	print_err(&err);
+	rc = 1;
 out:
 	free(h);
+	free(runs);
 	db_close(db);
 	return rc;
 }

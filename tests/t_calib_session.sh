@@ -205,4 +205,28 @@ got=$(sqlite3 "$tmp/kmh2.db" "ATTACH '$TOP/tests/data/session.db' AS o;
     FROM runs r JOIN o.runs s ON s.seq = r.seq WHERE r.kind = 'run' ORDER BY r.seq" | paste -sd';' -)
 [ "$got" = "2:1;4:1" ] || fail "tankd's measured speed with the km/h record: $got ($(sqlite3 "$tmp/kmh2.db" \
     "SELECT seq || '=' || ifnull(measured_speed_mps, 'NULL') FROM runs WHERE kind = 'run'" | paste -sd' ' -))"
+# 10. tank calib history --session S: the re-calibrations of every run of
+# S, in run (seq) order whatever order they were made in, with the seq;
+# only S's runs; a session that is not there refused. On two.db (7.):
+# session 2 holds runs 3 and 4; runs 2 then 1 of session 1 re-pointed now.
+for r in 2 1; do
+	$tank calib apply --run $r --calib lc50n-new --db "$tmp/two.db" >/dev/null 2>"$tmp/err" ||
+	    fail "apply --run $r on two.db: $(cat "$tmp/err")"
+done
+$tank calib history --session 1 --db "$tmp/two.db" >"$tmp/out" 2>"$tmp/err" ||
+    fail "history --session 1: $(cat "$tmp/err")"
+got=$(awk 'NR == 1 { print $2 "," $3; next } { print $2 "," $3 "," $4 "," $5 "," $6 }' "$tmp/out" |
+    paste -sd';' -)
+[ "$got" = "run,seq;1,1,1,lc50n-2026-12-12,lc50n-new;2,2,1,lc50n-2026-12-12,lc50n-new" ] ||
+    fail "history --session 1: $got"
+got=$($tank calib history --session 2 --db "$tmp/two.db" | awk 'NR > 1 { print $2 ":" $3 }' |
+    paste -sd';' -)
+[ "$got" = "3:3;4:4" ] || fail "history --session 2: $got"
+$tank calib history --session 9 --db "$tmp/two.db" >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 1 ] || fail "history --session 9: exit status"
+grep -q "two.db: no session 9" "$tmp/err" || fail "history --session 9 said: $(cat "$tmp/err")"
+[ -s "$tmp/out" ] && fail "history --session 9 printed: $(cat "$tmp/out")"
+$tank calib history --run 1 --session 1 --db "$tmp/two.db" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] || fail "history --run with --session: exit status"
+grep -q -- "--run and --session together" "$tmp/err" || fail "history --run --session said: $(cat "$tmp/err")"
 echo "t_calib_session: ok"
