@@ -90,6 +90,13 @@ util_parse_double(const char *s, double *out)
 	v = strtod(s, &end);
 	if (end == s || !only_blank(end) || errno == ERANGE || !isfinite(v))
 		return -1;
+	/*
+	 * strtod also reads C's hexadecimal ("0x10" is 16, "0x1p3" is 8): a
+	 * typo'd or pasted register value would pass as a measured number.
+	 * Only decimal notation is a number here.
+	 */
+	if (strspn(s, "0123456789+-.eE") != (size_t)(end - s))
+		return -1;
 	*out = v;
 	return 0;
 }

@@ -32,8 +32,9 @@ const char *util_err_str(const struct util_err *e, char *buf, size_t len);
 
 /*
  * Strict parsers: the whole string (after optional surrounding blanks) must
- * be a number; NaN and infinities are refused; 0 on success, -1 otherwise
- * with *out untouched.
+ * be a number; NaN, infinities, overflow and (util_parse_double) anything
+ * but decimal notation, such as C's hexadecimal "0x10", are refused; 0 on
+ * success, -1 otherwise with *out untouched.
  */
 int util_parse_double(const char *s, double *out);
 int util_parse_long(const char *s, long *out);

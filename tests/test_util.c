@@ -29,7 +29,17 @@ test_parse_double(void **state)
 	assert_int_equal(util_parse_double("nan", &v), -1);
 	assert_int_equal(util_parse_double("inf", &v), -1);
 	assert_int_equal(util_parse_double("1e999", &v), -1);
+	/* strtod's hexadecimal forms (16, 8, 255) are not numbers here */
+	assert_int_equal(util_parse_double("0x10", &v), -1);
+	assert_int_equal(util_parse_double(" -0X1p3", &v), -1);
+	assert_int_equal(util_parse_double("0xff ", &v), -1);
 	assert_true(v == 42.0); /* untouched on error */
+	/* what was accepted stays accepted: signs, exponents, blanks */
+	assert_int_equal(util_parse_double("\t-2.5E-2 ", &v), 0);
+	assert_true(v == -0.025);
+	assert_int_equal(util_parse_double("+.5e+1", &v), 0);
+	assert_true(v == 5.0);
+	assert_int_equal(util_parse_long("0x10", &(long){ 0 }), -1);
 }
 
 static void
