@@ -49,7 +49,8 @@ opt_pos_or_inf_parse(const char *s, double *out)
 int
 opt_vary_split(char *spec, char **key, char **vals, int max, int *n, char *msg, size_t len)
 {
-	char *eq = strchr(spec, '='), *tok, *save = NULL;
+	char *eq = strchr(spec, '='), *tok, *next;
+	int k, nall = 0, empty = 0;
 
 	*n = 0;
 	if (eq == NULL || eq == spec || eq[1] == '\0') {
@@ -58,7 +59,19 @@ opt_vary_split(char *spec, char **key, char **vals, int max, int *n, char *msg, 
 	}
 	*eq = '\0';
 	*key = spec;
-	for (tok = strtok_r(eq + 1, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+	/*
+	 * Not strtok: it skips an empty value between commas, so "4500,,7500"
+	 * ran two variants where the user wrote (or lost) three.
+	 */
+	for (tok = eq + 1, k = 1; tok != NULL; tok = next, k++) {
+		if ((next = strchr(tok, ',')) != NULL)
+			*next++ = '\0';
+		nall = k;
+		if (tok[strspn(tok, " \t")] == '\0') {
+			if (empty == 0)
+				empty = k;
+			continue;
+		}
 		if (*n >= max) {
 			snprintf(msg, len, "at most %d values", max);
 			return -1;
@@ -67,6 +80,10 @@ opt_vary_split(char *spec, char **key, char **vals, int max, int *n, char *msg, 
 	}
 	if (*n == 0) {
 		snprintf(msg, len, "no values");
+		return -1;
+	}
+	if (empty != 0) {
+		snprintf(msg, len, "value %d of %d is empty", empty, nall);
 		return -1;
 	}
 	return 0;

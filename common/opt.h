@@ -24,9 +24,10 @@ int opt_pos_or_inf_parse(const char *s, double *out);
 
 /*
  * Split spec "KEY=V1,V2,..." in place: *key points at KEY, vals[0..*n)
- * at the values (empty ones between commas are skipped, as strtok does).
- * 0, or -1 with msg saying why ("not KEY=V1,V2,...", "at most MAX values",
- * "no values"); spec may then be cut at the '='.
+ * at the values.  0, or -1 with msg saying why ("not KEY=V1,V2,...", "at
+ * most MAX values", "no values", "value K of N is empty": an empty or
+ * blank value, between two commas or at an end, is refused, never
+ * skipped); spec may then be cut at the '=' and the commas.
  */
 int opt_vary_split(char *spec, char **key, char **vals, int max, int *n, char *msg,
     size_t len);

@@ -6,7 +6,8 @@
  * takes from the command line into the model.
  *
  * Properties: a refused split says why; an accepted one gives a non-empty
- * KEY without '=' and 1..MAX values, each non-empty and free of ','; a
+ * KEY without '=' and 1..MAX values, each non-empty and free of ',', one
+ * for every comma-separated field (none skipped: "4500,,7500" is refused); a
  * refused override names the vehicle and a message; an accepted vehicle
  * has the finite, positive principal dimensions fuzz_vehicle asks of a
  * file.  The input is the option's text (up to the first NUL).
@@ -33,7 +34,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	char *spec, *key = NULL, *vals[MAX_VARY], msg[4096];
 	struct util_err e;
-	int n = -1, i;
+	int n = -1, i, nfield = 1;
+	const char *p;
 
 	if (aamv == NULL && (aamv = util_read_file(VEHICLE, NULL, &e)) == NULL)
 		abort();	/* run from the top of the tree, as make test does */
@@ -42,12 +44,15 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	memcpy(spec, data, size);
 	spec[size] = '\0';
 	msg[0] = '\0';
+	for (p = strchr(spec, '='); p != NULL && (p = strchr(p + 1, ',')) != NULL; )
+		nfield++;
 	if (opt_vary_split(spec, &key, vals, MAX_VARY, &n, msg, sizeof msg) != 0) {
 		if (msg[0] == '\0')
 			abort();
 		goto out;
 	}
-	if (key == NULL || key[0] == '\0' || strchr(key, '=') != NULL || n < 1 || n > MAX_VARY)
+	if (key == NULL || key[0] == '\0' || strchr(key, '=') != NULL || n < 1 || n > MAX_VARY ||
+	    n != nfield)
 		abort();
 	for (i = 0; i < n; i++) {
 		struct vehicle_override ov = { key, vals[i] };
