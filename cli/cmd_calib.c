@@ -726,6 +726,8 @@ check_main(int argc, char **argv)
 			goto fail;
 		for (j = 0; j < nch; j++) {
 			struct channel_check k;
+			double age_d;
+			char age[32];
 
 			if (chs[j].calib_id[0] == '\0')
 				continue;
@@ -735,11 +737,16 @@ check_main(int argc, char **argv)
 			}
 			nchecked++;
 			w = k.warn;
+			age_d = (util_utc_parse(runs[i].started_utc) - calib_time_s(k.cal)) / 86400.0;
+			/* an unreadable start time: "-" as tank runs prints what is not known */
+			if (isfinite(age_d))
+				snprintf(age, sizeof age, "%.1f", age_d);
+			else
+				snprintf(age, sizeof age, "-");
 			/* which calibration every run used: one line a channel */
-			printf("run %-4lld seq %-3d %-5s %-10s %-24s %-10s %8.1f  %10.4g %10.4g %-5s %s\n",
+			printf("run %-4lld seq %-3d %-5s %-10s %-24s %-10s %8s  %10.4g %10.4g %-5s %s\n",
 			    (long long)runs[i].id, runs[i].seq, runs[i].kind, chs[j].name,
-			    calib_id(k.cal), calib_date(k.cal),
-			    (util_utc_parse(runs[i].started_utc) - calib_time_s(k.cal)) / 86400.0, k.lo,
+			    calib_id(k.cal), calib_date(k.cal), age, k.lo,
 			    k.hi, calib_unit(k.cal), w == 0 ? "ok" : (w & CALIB_WARN_OLD) ?
 			    ((w & CALIB_WARN_RANGE) ? "OLD,RANGE" : "OLD") : "RANGE");
 			if (w != 0) {

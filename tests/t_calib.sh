@@ -125,6 +125,9 @@ sqlite3 "$tmp/s.db" "UPDATE runs SET started_utc = '2026-13-45T99:99:99Z' WHERE 
 $tank calib check --db "$tmp/s.db" >"$tmp/out" 2>"$tmp/err" || fail "calib check: $(cat "$tmp/err")"
 grep -q "run 1 (seq 1) channel drag: the run's start time '2026-13-45T99:99:99Z' is not a time" \
     "$tmp/err" || fail "damaged start time: $(cat "$tmp/err")"
-grep -Eq '^run 1 .* drag .* nan .* OLD$' "$tmp/out" || fail "damaged start time row: $(cat "$tmp/out")"
+# ... and its age column is "-" (as tank runs prints what is not known), not "nan"
+[ "$(awk '$2 == 1 && $6 == "drag" { print $9 ":" $NF }' "$tmp/out")" = "-:OLD" ] ||
+    fail "damaged start time row: $(cat "$tmp/out")"
+grep -qi 'nan' "$tmp/out" && fail "a nan in calib check's table: $(cat "$tmp/out")"
 grep -q 'days old' "$tmp/err" && fail "an age made up from a damaged start time: $(cat "$tmp/err")"
 echo "t_calib: ok"
