@@ -773,8 +773,20 @@ compare_run(struct ctx *c, struct report_run *r)
 	in.viscosity_m2ps = r->viscosity_m2ps;
 	in.g_mps2 = c->mi.g_mps2;
 	if (reduce_nondim_compute(&in, &r->nd) != 0) {
-		snprintf(r->ship_why, sizeof r->ship_why, "no model-scale coefficients to "
-		    "extrapolate (mass, length, water or drag missing)");
+		/*
+		 * The measured input it failed on, when it was one: the vehicle
+		 * file is not to blame for a speed or drag that has no value.
+		 */
+		if (!isfinite(in.speed_mps))
+			snprintf(r->ship_why, sizeof r->ship_why, "the mean speed could not be "
+			    "measured (%g m/s): no model-scale coefficients to extrapolate",
+			    in.speed_mps);
+		else if (!isfinite(in.drag_n))
+			snprintf(r->ship_why, sizeof r->ship_why, "the mean drag could not be "
+			    "measured (%g N): no model-scale coefficients to extrapolate", in.drag_n);
+		else
+			snprintf(r->ship_why, sizeof r->ship_why, "no model-scale coefficients to "
+			    "extrapolate (mass, length or water missing)");
 		return;
 	}
 	/*

@@ -1466,6 +1466,66 @@ test_ship_why(void **state)
 }
 
 /*
+ * A run whose mean speed is not a number (readings of 1e306 m/s a volt
+ * through a damaged record: each reading is finite, their sum overflows)
+ * is not extrapolated because its speed could not be measured, and says
+ * so.  The old code said "mass, length, water or drag missing" of a
+ * vehicle that has all four, in report.md and in comparison.csv.
+ */
+static void
+test_ship_why_speed_unmeasured(void **state)
+{
+	static const struct run_spec rs[] = {
+		PLAIN(2.1), { 2.1, 3, { { "speed", "km/h", 3.6e306, 1e306, 0 }, CH_DRAG, CH_TRIM },
+		    NAN, 0 },
+	};
+	/* 1e306 km/h a volt: 7.56 V read as 7.6e306 km/h, 400 of them overflow a sum */
+	static const char kmh[] = "[calibration]\nformat = 1\nid = sp-kmh\n"
+	    "instrument = sp-kmh\nquantity = speed\nunit = km/h\ninput = volts\n"
+	    "date = 2026-12-12\n\n[model]\nkind = polynomial\norder = 1\ncoef = 0, 1e306\n"
+	    "cov0 = 0, 0\ncov1 = 0, 0\ndof = 10\nresidual_sd = 0\nmax_error = 0\n"
+	    "hysteresis = 0\nu_b = 0\nu_k2 = 0\nrange_lo = -1e307\n"
+	    "range_hi = 1e307\ninput_lo = -10\ninput_hi = 10\n";
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	struct db *db;
+	char dir[300], *md, *csv, *p;
+	const char *want = "the mean speed could not be measured";
+
+	(void)state;
+	cal_override[0][0] = "sp-kmh";
+	cal_override[0][1] = kmh;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	cal_override[0][0] = NULL;
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(db_window_set_operator(db, truth[1].run_id, 3.0, 5.0, &e), 0);
+	db_close(db);
+	d = build_ok(0);
+	print_message("run 2: usable %d (%s) V %g ship_ok %d why '%s'\n", d.runs[1].usable,
+	    d.runs[1].why, d.runs[1].speed_mps, d.runs[1].ship_ok, d.runs[1].ship_why);
+	assert_true(d.runs[0].usable && d.runs[0].ship_ok);
+	assert_true(d.runs[1].usable && !d.runs[1].ship_ok);
+	assert_false(isfinite(d.runs[1].speed_mps));
+	assert_non_null(strstr(d.runs[1].ship_why, want));
+	assert_null(strstr(d.runs[1].ship_why, "missing"));
+	snprintf(dir, sizeof dir, "%s.ship", dbpath);
+	assert_int_equal(mkdir(dir, 0700), 0);
+	md = docs_file(&d, dir, "report.md");
+	p = strstr(md, "### Runs not extrapolated to full scale");
+	assert_non_null(p);
+	assert_non_null(strstr(p, want));
+	free(md);
+	csv = docs_file(&d, dir, "comparison.csv");
+	assert_non_null(strstr(csv, want));
+	assert_null(strstr(csv, "drag missing"));
+	free(csv);
+	rm_tree(dir);
+	report_data_free(&d);
+}
+
+/*
  * review S9: zero_u_a listed the zero record's channels once per zeroed
  * channel (nch listings of nch rows for every run).  Two drag channels are
  * zeroed by the record here, in each of two runs: the zero record's channel
@@ -1577,6 +1637,7 @@ main(void)
 		cmocka_unit_test(test_zero_listed_once),
 		cmocka_unit_test(test_thermometer_units),
 		cmocka_unit_test(test_ship_why),
+		cmocka_unit_test(test_ship_why_speed_unmeasured),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
