@@ -349,9 +349,18 @@ chan_load(struct db *db, const struct db_channel *meta, struct zero_chans *zero,
 	 * temperature are brought to m/s, N, degrees and degrees Celsius here,
 	 * or the channel is marked as unusable for a result.
 	 */
-	cd->unit_ok = unit_resolve(meta->quantity, cal != NULL ? calib_unit(cal) :
-	    (quantity_is(meta, "temperature") ? meta->unit : "V"), &cd->factor, &cd->origin,
-	    cd->unit, sizeof cd->unit, cd->unit_why, sizeof cd->unit_why) == 0;
+	cd->unit_ok = unit_resolve(meta->quantity, cal != NULL ? calib_unit(cal) : "V",
+	    &cd->factor, &cd->origin, cd->unit, sizeof cd->unit, cd->unit_why,
+	    sizeof cd->unit_why) == 0;
+	/*
+	 * tankd stores "V" for every uncalibrated channel; a row saying C
+	 * without a record is hand-made or damaged, and its volts read 1:1 as
+	 * degrees would become the run's water.  Said as such, not as "values
+	 * in 'V'", since the row claims otherwise.
+	 */
+	if (cal == NULL && quantity_is(meta, "temperature") && strcmp(meta->unit, "V") != 0)
+		snprintf(cd->unit_why, sizeof cd->unit_why, "a thermometer's volts are not a "
+		    "temperature, whatever its row's unit '%.40s' says", meta->unit);
 	/* value(raw) - value(zero) is a temperature difference, not the water's. */
 	if (cd->unit_ok && quantity_is(meta, "temperature") && chain.has_zero) {
 		cd->unit_ok = 0;

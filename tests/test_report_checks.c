@@ -1392,6 +1392,22 @@ test_thermometer_units(void **state)
 	assert_non_null(strstr(d.runs[1].why, "channel water3: no calibration, values in 'V', not "
 	    "a unit of temperature"));
 	report_data_free(&d);
+	/*
+	 * No record but a row saying C (tankd writes V; this row is made by
+	 * hand): the old code read the thermometer's 3 V (15 C at 5 C per V)
+	 * as 3 C of water and reduced the run in it.  The run is left out, the
+	 * volts never a temperature.
+	 */
+	thermometer[1] = "C";
+	make_db("fresh", 20.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	print_message("uncalibrated thermometer saying C: usable %d '%s' (water %g C)\n",
+	    d.runs[1].usable, d.runs[1].why, d.runs[1].water_temperature_c);
+	assert_true(d.runs[0].usable);
+	assert_false(d.runs[1].usable);
+	assert_non_null(strstr(d.runs[1].why, "channel water3: no calibration, a thermometer's "
+	    "volts are not a temperature, whatever its row's unit 'C' says"));
+	report_data_free(&d);
 	thermometer[0] = "tp-c";
 	thermometer[1] = "C";
 	/* A thermometer with an at-rest zero taken off reads a difference. */

@@ -106,6 +106,54 @@ die_err(const char *what, const struct util_err *e)
 	exit(1);
 }
 
+/*
+ * Run 5's water thermometer: a 0.5 V/C transmitter (0-40 C on 0-20 V)
+ * checked in a stirred bath against a reference thermometer, its record
+ * fitted here by the code tank calib fit runs, stored with the session
+ * as tankd stores a channel's record.  (It was read with no record, its
+ * volts taken 1:1 as degrees because the row said C; the report now
+ * leaves such a run out.)  The inputs stray 1-2 mV (2-4 mC) from the
+ * nominal line.
+ */
+#define THERMO_ID "tw40-2026-12-12"
+static const char thermo_points[] =
+    "# instrument = tw40\n# quantity = temperature\n# unit = C\n# input = volts\n"
+    "# date = 2026-12-12\n# operator = test_report_session\n"
+    "# note = stirred bath against a reference thermometer\n"
+    "applied,input,direction\n"
+    "0,0.0012,up\n10,5.0008,up\n20,9.9991,up\n30,15.0013,up\n40,19.9989,up\n";
+
+static struct calib *
+thermo_cal_store(struct db *db)
+{
+	struct calib_fit_opts o = { 1, 0, 0 };
+	struct calib_points pts;
+	struct calib_fit fit;
+	struct db_calibration dc;
+	struct util_err e;
+	struct calib *cal = NULL;
+	char *text = NULL;
+
+	util_err_clear(&e);
+	if (calib_points_parse(&pts, thermo_points, "thermo_points", &e) != 0 ||
+	    calib_fit_points(&pts, &o, &fit, &e) != 0)
+		die_err("thermometer fit", &e);
+	if ((text = calib_record_format(THERMO_ID, &pts, &fit, NULL)) == NULL ||
+	    (cal = calib_parse(text, THERMO_ID, &e)) == NULL)
+		die_err("thermometer record", &e);
+	memset(&dc, 0, sizeof dc);
+	snprintf(dc.id, sizeof dc.id, "%s", THERMO_ID);
+	snprintf(dc.instrument, sizeof dc.instrument, "%s", calib_instrument(cal));
+	snprintf(dc.quantity, sizeof dc.quantity, "%s", calib_quantity(cal));
+	snprintf(dc.unit, sizeof dc.unit, "%s", calib_unit(cal));
+	snprintf(dc.created_utc, sizeof dc.created_utc, "%s", calib_date(cal));
+	if (db_calibration_put(db, &dc, text, &e) != 0)
+		die_err("thermometer calibration", &e);
+	free(text);
+	calib_points_free(&pts);
+	return cal;
+}
+
 /* Write the session; fills truth[] and run_ids[]. */
 static void
 make_session(const char *path, int store_vehicle)
@@ -118,7 +166,7 @@ make_session(const char *path, int store_vehicle)
 	struct util_err e;
 	struct db *db;
 	struct db_session s;
-	struct calib *cal[3];
+	struct calib *cal[3], *tcal;
 	struct calib_conv conv;
 	struct vehicle *veh;
 	struct predict_opts po;
@@ -163,6 +211,7 @@ make_session(const char *path, int store_vehicle)
 		if (db_calibration_put(db, &dc, calib_text(cal[c]), &e) != 0)
 			die_err("calibration", &e);
 	}
+	tcal = thermo_cal_store(db);
 	calib_conv_linear(&conv, -10.0, 10.0, 65535);
 	predict_opts_default(&po);
 	po.density_kgpm3 = wp.density_kgpm3;
@@ -238,12 +287,13 @@ make_session(const char *path, int store_vehicle)
 			cnt[1][i] = to_counts(cal[1], &conv, 0.5 + drag + noise);
 			cnt[2][i] = to_counts(cal[2], &conv, trim + gsl_ran_gaussian(rng, 0.01));
 		}
-		/* Run 5 carries its own water thermometer (14 C, in volts 1:1 on a
-		 * 0-20 V range, unit C): its water must come from it. */
+		/* Run 5 carries its own water thermometer (14 C through its record
+		 * on a 0-20 V range): its water must come from it. */
 		if (k == 4) {
 			struct db_channel ch;
 			struct calib_conv tconv;
 			test_board_channel(&ch, run_ids[k], 3, "water", "temperature", "C");
+			snprintf(ch.calib_id, sizeof ch.calib_id, "%s", THERMO_ID);
 			ch.range_min = 0;	/* the thermometer's 0-20 V range */
 			ch.range_max = 20;
 			if (db_channel_add(db, &ch, &e) != 0)
@@ -252,7 +302,7 @@ make_session(const char *path, int store_vehicle)
 			cnt[3] = malloc(n * sizeof **cnt);
 			assert_non_null(cnt[3]);
 			for (i = 0; i < n; i++)
-				cnt[3][i] = calib_conv_from_volts(&tconv, 14.0 + gsl_ran_gaussian(rng, 0.01));
+				cnt[3][i] = to_counts(tcal, &tconv, 14.0 + gsl_ran_gaussian(rng, 0.01));
 		}
 		/* Blocks of one second, as tankd commits them. */
 		for (c = 0; c < (k == 4 ? 4u : 3u); c++) {
@@ -271,6 +321,7 @@ make_session(const char *path, int store_vehicle)
 	}
 	for (c = 0; c < 3; c++)
 		calib_free(cal[c]);
+	calib_free(tcal);
 	vehicle_free(veh);
 	gsl_rng_free(rng);
 	db_close(db);
@@ -299,7 +350,7 @@ test_session_reduction(void **state)
 	assert_int_equal(d.n_runs, NRUNS);
 	assert_int_equal(report_usable_runs(&d), NRUNS - 1);
 	assert_true(fabs(d.density_kgpm3 - 999.1026) < 0.01);	/* ITTC 7.5-02-01-03 at 15 C */
-	assert_int_equal(d.n_calibs, 3);
+	assert_int_equal(d.n_calibs, 4);	/* speed, drag, trim; run 5's thermometer */
 	assert_true(d.n_events >= 1);
 	for (k = 0; k < NRUNS; k++) {
 		const struct report_run *r = &d.runs[k];
