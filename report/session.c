@@ -349,9 +349,18 @@ chan_load(struct db *db, const struct db_channel *meta, struct zero_chans *zero,
 	 * temperature are brought to m/s, N, degrees and degrees Celsius here,
 	 * or the channel is marked as unusable for a result.
 	 */
-	cd->unit_ok = unit_resolve(meta->quantity, cal != NULL ? calib_unit(cal) :
-	    (quantity_is(meta, "temperature") ? meta->unit : "V"), &cd->factor, &cd->origin,
-	    cd->unit, sizeof cd->unit, cd->unit_why, sizeof cd->unit_why) == 0;
+	cd->unit_ok = unit_resolve(meta->quantity, cal != NULL ? calib_unit(cal) : "V",
+	    &cd->factor, &cd->origin, cd->unit, sizeof cd->unit, cd->unit_why,
+	    sizeof cd->unit_why) == 0;
+	/*
+	 * tankd stores "V" for every uncalibrated channel; a row saying C
+	 * without a record is hand-made or damaged, and its volts read 1:1 as
+	 * degrees would become the run's water.  Said as such, not as "values
+	 * in 'V'", since the row claims otherwise.
+	 */
+	if (cal == NULL && quantity_is(meta, "temperature") && strcmp(meta->unit, "V") != 0)
+		snprintf(cd->unit_why, sizeof cd->unit_why, "a thermometer's volts are not a "
+		    "temperature, whatever its row's unit '%.40s' says", meta->unit);
 	/* value(raw) - value(zero) is a temperature difference, not the water's. */
 	if (cd->unit_ok && quantity_is(meta, "temperature") && chain.has_zero) {
 		cd->unit_ok = 0;
@@ -773,8 +782,20 @@ compare_run(struct ctx *c, struct report_run *r)
 	in.viscosity_m2ps = r->viscosity_m2ps;
 	in.g_mps2 = c->mi.g_mps2;
 	if (reduce_nondim_compute(&in, &r->nd) != 0) {
-		snprintf(r->ship_why, sizeof r->ship_why, "no model-scale coefficients to "
-		    "extrapolate (mass, length, water or drag missing)");
+		/*
+		 * The measured input it failed on, when it was one: the vehicle
+		 * file is not to blame for a speed or drag that has no value.
+		 */
+		if (!isfinite(in.speed_mps))
+			snprintf(r->ship_why, sizeof r->ship_why, "the mean speed could not be "
+			    "measured (%g m/s): no model-scale coefficients to extrapolate",
+			    in.speed_mps);
+		else if (!isfinite(in.drag_n))
+			snprintf(r->ship_why, sizeof r->ship_why, "the mean drag could not be "
+			    "measured (%g N): no model-scale coefficients to extrapolate", in.drag_n);
+		else
+			snprintf(r->ship_why, sizeof r->ship_why, "no model-scale coefficients to "
+			    "extrapolate (mass, length or water missing)");
 		return;
 	}
 	/*
