@@ -26,21 +26,29 @@
 #define MAXR 32
 
 static struct vehicle *
-load_default(const char *x_m)
+load_with(const struct vehicle_override *ov, int nov)
 {
 	const char *top = getenv("TOP");
-	struct vehicle_override ov = { "wing.main.x_m", x_m };
 	char path[512], buf[800];
 	struct util_err e;
 	struct vehicle *v;
 
 	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
 	util_err_clear(&e);
-	v = vehicle_load_with(path, &ov, x_m != NULL, &e);
+	v = vehicle_load_with(path, ov, nov, &e);
 	if (v == NULL)
 		print_error("%s\n", util_err_str(&e, buf, sizeof(buf)));
 	assert_non_null(v);
 	return v;
+}
+
+/* The default vehicle, its main wing moved to x_m when not NULL. */
+static struct vehicle *
+load_default(const char *x_m)
+{
+	struct vehicle_override ov = { "wing.main.x_m", x_m };
+
+	return load_with(&ov, x_m != NULL);
 }
 
 static int
@@ -237,9 +245,6 @@ test_jump_is_no_root(void **state)
 		{ "hull.vcg_m", "0.745051" }, { "hull.frontal_area_m2", "4.04274" },
 		{ "wing.main.airfoil", "naca3412" }, { "wing.tail.airfoil", "naca3412" },
 	};
-	const char *top = getenv("TOP");
-	char path[512], buf[800];
-	struct util_err e;
 	struct vehicle *v;
 	struct equilibrium_root r[MAXR];
 	struct equilibrium_result p;
@@ -247,12 +252,7 @@ test_jump_is_no_root(void **state)
 	int n, k;
 
 	(void)state;
-	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
-	util_err_clear(&e);
-	v = vehicle_load_with(path, ov, 12, &e);
-	if (v == NULL)
-		print_error("%s\n", util_err_str(&e, buf, sizeof(buf)));
-	assert_non_null(v);
+	v = load_with(ov, 12);
 	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 5.0);
 	ma = residual(v, &v->full, spd, a);
 	mb = residual(v, &v->full, spd, b);
@@ -303,9 +303,6 @@ test_close_pairs(void **state)
 		{ "hull.vcg_m", "0.844776" }, { "hull.frontal_area_m2", "5.59317" },
 		{ "wing.main.airfoil", "naca6412" }, { "wing.tail.airfoil", "naca3412" },
 	};
-	const char *top = getenv("TOP");
-	char path[512], buf[800];
-	struct util_err e;
 	struct vehicle *v = load_default(NULL);
 	struct equilibrium_root r[MAXR];
 	struct equilibrium_result p;
@@ -323,12 +320,7 @@ test_close_pairs(void **state)
 	assert_true(p.airborne && fabs(p.att.trim_rad - r[1].trim_rad) < 2e-5);
 	vehicle_free(v);
 
-	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
-	util_err_clear(&e);
-	v = vehicle_load_with(path, ov, 12, &e);
-	if (v == NULL)
-		print_error("%s\n", util_err_str(&e, buf, sizeof(buf)));
-	assert_non_null(v);
+	v = load_with(ov, 12);
 	spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 7.5);
 	n = roots_at(v, &v->model, 7.5, PREDICT_MODEL, 1e-5, r);
 	assert_true(n >= 2);
