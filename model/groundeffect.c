@@ -100,6 +100,10 @@ groundeffect_gap_prepare(const struct section *s, int signed_depth, struct groun
 		g->d[i] = g->d[k - 1];
 		g->e[i] = g->e[k - 1];
 	}
+	for (i = 0; i < k + GROUNDEFFECT_PAD; i++) {
+		g->dx[i] = i + 1 < k + GROUNDEFFECT_PAD ? g->xf[i + 1] - g->xf[i] : 0.0;
+		g->xm[i] = g->xf[i] - 0.75;
+	}
 	*out = *g;
 	free(g);
 	return 0;

@@ -21,8 +21,10 @@
  *
  * The gap polyline g is padded by groundeffect_gap_prepare: its points
  * n .. n + GROUNDEFFECT_PAD - 1 repeat the leading edge, so a padding
- * panel has dx = 0 and adds exactly 0 to every sum.  np4 is the number of
- * points worked on, a multiple of 4 beyond the last panel's end point
+ * panel has dx = 0 and adds exactly 0 to every sum (g->dx and g->xm: the
+ * widths and the moment arms x - 3/4, the sums' subtractions done once).
+ * np4 is the number of points worked on, a multiple of 4 beyond the last
+ * panel's end point
  * (channel_eval).  GAPS_NAME fills h (np4 points) with the gap at
  * clearance hbar and returns the least.  SUMS_NAME adds shift to h (0, or
  * what raises the least gap to the floor: adding 0 to a gap above the
@@ -100,7 +102,7 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 	for (i = 0; i < m; i += 4)
 		for (k = 0; k < 4 / SUMS_W; k++) {
 			const int j = i + k * SUMS_W;
-			SUMS_VEC ha, hb, iha, ihb, iha_raw, ihb_raw, xa, xb, dx, r, q, z, z2, p, kk, tl, tm;
+			SUMS_VEC ha, hb, iha, ihb, iha_raw, ihb_raw, xm, dx, r, q, z, z2, p, kk, tl, tm;
 			int few, all, big, pr;
 
 			memcpy(&ha, h + j, sizeof ha);
@@ -109,9 +111,8 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 			memcpy(&ihb, rat + j + 1, sizeof ihb);
 			memcpy(&iha_raw, ih + j, sizeof iha_raw);
 			memcpy(&ihb_raw, ih + j + 1, sizeof ihb_raw);
-			memcpy(&xa, g->xf + j, sizeof xa);
-			memcpy(&xb, g->xf + j + 1, sizeof xb);
-			dx = xb - xa;
+			memcpy(&xm, g->xm + j, sizeof xm);
+			memcpy(&dx, g->dx + j, sizeof dx);
 			r = hb * iha_raw - 1.0;
 			q = ha / (ha + hb);
 			z = r * q;
@@ -141,9 +142,13 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 					p = (SUMS_VEC)(((SUMS_VECL)p5 & fm) | ((SUMS_VECL)p & ~fm));
 				}
 			}
-			kk = ha * ihb_raw * q + 2.0 * r * q * q * q * p;
+			/*
+			 * (z + z) q q p is 2 r q q q p to the bit: (2 r) q rounds
+			 * to twice the rounded r q, doubling being exact.
+			 */
+			kk = ha * ihb_raw * q + (z + z) * q * q * p;
 			tl = dx * iha * ihb;
-			tm = dx * ((xa - 0.75) * iha * ihb + dx * kk * iha * iha);
+			tm = dx * (xm * iha * ihb + dx * kk * iha * iha);
 			if (big) {
 				double t[SUMS_W];
 
@@ -158,15 +163,14 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 		for (i = 0; i < m; i += 4)
 			for (k = 0; k < 4 / SUMS_W; k++) {
 				const int j = i + k * SUMS_W;
-				SUMS_VEC xa, xb, ra, rb, ia, ib;
+				SUMS_VEC dx, ra, rb, ia, ib;
 
-				memcpy(&xa, g->xf + j, sizeof xa);
-				memcpy(&xb, g->xf + j + 1, sizeof xb);
+				memcpy(&dx, g->dx + j, sizeof dx);
 				memcpy(&ra, rat + j, sizeof ra);
 				memcpy(&rb, rat + j + 1, sizeof rb);
 				memcpy(&ia, ih + j, sizeof ia);
 				memcpy(&ib, ih + j + 1, sizeof ib);
-				acc_d[k] += (xb - xa) * ra * rb * (ih2 - ia - ib);
+				acc_d[k] += dx * ra * rb * (ih2 - ia - ib);
 			}
 	for (k = 0; k < 4 / SUMS_W; k++)
 		for (l = 0; l < SUMS_W; l++) {
