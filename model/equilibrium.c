@@ -905,6 +905,8 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 
 		cx->asp_ok = aero_vehicle_speed_prepare(sc->aero, &s, &cx->asp) == AERO_OK;
 	}
+	/* h and f checked once for the speed's hinted calls (a failure: each checks) */
+	savitsky_load_hint_prepare(&cx->h, &cx->f, &cx->load_hint);
 	cx->inner = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
 	return cx->inner != NULL ? 0 : -1;
 }

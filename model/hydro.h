@@ -206,7 +206,21 @@ struct savitsky_load_hint {
 	 * savitsky_attitude_at_hint takes the deadrise term from it.
 	 */
 	double lambda, trim_rad, cl0_06;
+	/*
+	 * Set by savitsky_load_hint_prepare: the hull and flow it was prepared
+	 * with passed the checks every call makes, so the hinted calls skip
+	 * them (about 50 instructions a call, 44 calls a coupled point).  Valid
+	 * only with that hull and flow, unchanged; 0 (a zeroed hint) checks.
+	 */
+	int checked;
 };
+/*
+ * A zeroed hint for solving with h and f, checked once (hint->checked);
+ * HYDRO_EINVAL (and a zeroed hint that checks at every call) if they
+ * fail the checks.
+ */
+int savitsky_load_hint_prepare(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    struct savitsky_load_hint *hint);
 int savitsky_lambda_for_load_hinted(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double load_n, struct savitsky_load_hint *hint,
     double *lambda);

@@ -233,17 +233,20 @@ savitsky_trim_retrim(const struct savitsky_trim *like, double trim_rad,
 	return HYDRO_OK;
 }
 
-/* savitsky_attitude_at; with_note 0 leaves the note empty (status as ever). */
+/*
+ * savitsky_attitude_at; with_note 0 leaves the note empty (status as
+ * ever); checked: h and f passed flow_ok already (a prepared hint's).
+ */
 static int
 attitude(const struct savitsky_hull *h, const struct savitsky_flow *f,
-    const struct savitsky_trim *t, double lambda, int with_note, double cl0_06,
+    const struct savitsky_trim *t, double lambda, int with_note, double cl0_06, int checked,
     struct savitsky_attitude *out)
 {
 	struct savitsky_attitude a;
 	double b, v, td, td11, k, q, x, tb, geo, re, cf, trim_rad;
 	int range = 0, fst;
 
-	if (!flow_ok(h, f) || t == NULL || !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
+	if (!(checked || flow_ok(h, f)) || t == NULL || !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
 	    !(lambda >= 0) || !isfinite(lambda) || out == NULL)
 		return HYDRO_EINVAL;
 	trim_rad = t->trim_rad;
@@ -333,14 +336,14 @@ savitsky_attitude_at(const struct savitsky_hull *h, const struct savitsky_flow *
 
 	if (savitsky_trim_prepare(h, trim_rad, &t) < 0)
 		return HYDRO_EINVAL;
-	return attitude(h, f, &t, lambda, 1, 0, out);
+	return attitude(h, f, &t, lambda, 1, 0, 0, out);
 }
 
 int
 savitsky_attitude_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double lambda, struct savitsky_attitude *out)
 {
-	return attitude(h, f, t, lambda, 0, 0, out);
+	return attitude(h, f, t, lambda, 0, 0, 0, out);
 }
 
 int
@@ -350,7 +353,8 @@ savitsky_attitude_at_hint(const struct savitsky_hull *h, const struct savitsky_f
 {
 	int own = hint != NULL && t != NULL && hint->lambda == lambda && hint->trim_rad == t->trim_rad;
 
-	return attitude(h, f, t, lambda, 0, own ? hint->cl0_06 : 0, out);
+	return attitude(h, f, t, lambda, 0, own ? hint->cl0_06 : 0, hint != NULL && hint->checked,
+	    out);
 }
 
 int
@@ -365,13 +369,25 @@ savitsky_lambda_for_load(const struct savitsky_hull *h, const struct savitsky_fl
 }
 
 int
+savitsky_load_hint_prepare(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    struct savitsky_load_hint *hint)
+{
+	if (hint == NULL)
+		return HYDRO_EINVAL;
+	memset(hint, 0, sizeof(*hint));
+	hint->checked = flow_ok(h, f);
+	return hint->checked ? HYDRO_OK : HYDRO_EINVAL;
+}
+
+int
 savitsky_lambda_for_load_hinted(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double load_n, struct savitsky_load_hint *hint,
     double *lambda)
 {
 	double cv, clb, cl0, c06;
 
-	if (!flow_ok(h, f) || t == NULL || !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
+	if (!((hint != NULL && hint->checked) || flow_ok(h, f)) || t == NULL ||
+	    !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
 	    !isfinite(load_n) || lambda == NULL)
 		return HYDRO_EINVAL;
 	cv = f->speed_mps / sqrt(f->g_mps2 * h->beam_m);

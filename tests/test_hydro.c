@@ -464,7 +464,7 @@ test_savitsky_prepared_trim(void **state)
 				 * zero hint is the cold start, bit for bit.
 				 */
 				{
-					struct savitsky_load_hint hz = { 0, 0, 0, 0, 0 }, hs[4];
+					struct savitsky_load_hint hz = { 0, 0, 0, 0, 0, 0 }, hs[4];
 					double lh, far[4] = { 1e-2, 1e2, 0.999, 1.001 };
 					int m;
 
@@ -498,7 +498,7 @@ test_savitsky_prepared_trim(void **state)
 				 * anywhere else the plain call, bit for bit.
 				 */
 				{
-					struct savitsky_load_hint hh = { 0, 0, 0, 0, 0 };
+					struct savitsky_load_hint hh = { 0, 0, 0, 0, 0, 0 };
 					struct savitsky_attitude c, d;
 					double lh;
 
@@ -524,6 +524,53 @@ test_savitsky_prepared_trim(void **state)
 		}
 	}
 	assert_true(nhint > 0);		/* the deadrise term was taken from a hint */
+}
+
+/*
+ * A prepared hint (checked once) gives the bits of a zeroed one, which
+ * checks h and f at every call; a hull or flow that fails the checks is
+ * refused by the preparation and, with the hint it leaves, by each call.
+ */
+static void
+test_savitsky_hint_prepare(void **state)
+{
+	struct savitsky_hull h = { 2.4, 18 * DEG, 3.7, 0.8, 2 * DEG, -0.75, 0 };
+	struct savitsky_flow f = { 20, 1025, 1.19e-6, 9.81, FRICTION_ITTC57, 0 };
+	struct savitsky_load_hint hz = { 0, 0, 0, 0, 0, 0 }, hp;
+	struct savitsky_attitude az, ap;
+	struct savitsky_trim t;
+	double lz, lp;
+	int k;
+
+	(void)state;
+	assert_int_equal(savitsky_trim_prepare(&h, 4 * DEG, &t), HYDRO_OK);
+	assert_int_equal(savitsky_load_hint_prepare(&h, &f, &hp), HYDRO_OK);
+	assert_int_equal(hp.checked, 1);
+	for (k = 1; k <= 5; k++) {
+		double load = 0.2 * k * 6600 * 9.81;
+
+		assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t, load, &hz, &lz),
+		    HYDRO_OK);
+		assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t, load, &hp, &lp),
+		    HYDRO_OK);
+		assert_true(lz == lp);
+		assert_true(savitsky_attitude_at_hint(&h, &f, &t, lz, &hz, &az) >= 0);
+		assert_true(savitsky_attitude_at_hint(&h, &f, &t, lp, &hp, &ap) >= 0);
+		assert_memory_equal(&az, &ap, sizeof az);
+	}
+	assert_int_equal(hp.checked, 1);
+	f.speed_mps = 0;
+	assert_int_equal(savitsky_load_hint_prepare(&h, &f, &hp), HYDRO_EINVAL);
+	assert_int_equal(hp.checked, 0);
+	assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t, 6600 * 9.81, &hp, &lp),
+	    HYDRO_EINVAL);
+	assert_int_equal(savitsky_attitude_at_hint(&h, &f, &t, 1.0, &hp, &ap), HYDRO_EINVAL);
+	f.speed_mps = 20;
+	h.beam_m = -1;
+	assert_int_equal(savitsky_load_hint_prepare(&h, &f, &hp), HYDRO_EINVAL);
+	assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t, 6600 * 9.81, &hp, &lp),
+	    HYDRO_EINVAL);
+	assert_int_equal(savitsky_load_hint_prepare(&h, &f, NULL), HYDRO_EINVAL);
 }
 
 static void
@@ -599,6 +646,7 @@ main(void)
 		cmocka_unit_test(test_savitsky_ranges),
 		cmocka_unit_test(test_savitsky_low_load_continuity),
 		cmocka_unit_test(test_savitsky_prepared_trim),
+		cmocka_unit_test(test_savitsky_hint_prepare),
 		cmocka_unit_test(test_spray_guards),
 		cmocka_unit_test(test_scaling),
 	};
