@@ -546,8 +546,14 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
 	/* local lift and drag, tilted back by the downwash */
 	lw = q * w->area_m2 * c.cl;
 	dw = q * w->area_m2 * c.cd;
-	ce = cos(eps_rad);
-	se = sin(eps_rad);
+	/* no downwash (the main wing): cos 0 = 1 and sin(+-0) = +-0, the calls' exact values */
+	if (eps_rad == 0.0) {
+		ce = 1.0;
+		se = eps_rad;
+	} else {
+		ce = cos(eps_rad);
+		se = sin(eps_rad);
+	}
 	r->lift_n = lw * ce - dw * se;
 	r->drag_n = dw * ce + lw * se;
 	/* aerodynamic centre in earth axes (aft, up) relative to the CG */
