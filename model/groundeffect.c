@@ -264,6 +264,7 @@ panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih
 /* The panel sums, for the build's target and (x86) for AVX. */
 #define GAPS_NAME channel_gaps_base
 #define SUMS_NAME channel_sums_base
+#define STEEP_NAME channel_steep_base
 #define SUMS_ATTR
 #define SUMS_W 2
 #define SUMS_VEC v2d
@@ -274,6 +275,7 @@ panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih
 #if GROUNDEFFECT_HAVE_AVX
 #define GAPS_NAME channel_gaps_avx
 #define SUMS_NAME channel_sums_avx
+#define STEEP_NAME channel_steep_avx
 #define SUMS_ATTR __attribute__((target("avx")))
 #define SUMS_W 4
 #define SUMS_VEC v4d

@@ -9,7 +9,7 @@
  * mode does not contract), so they give the same bits;
  * test_aero_groundeffect holds them to it.
  *
- * Before including: GAPS_NAME and SUMS_NAME (the functions' names),
+ * Before including: GAPS_NAME, SUMS_NAME and STEEP_NAME (the functions' names),
  * SUMS_ATTR (their target attribute, or nothing), SUMS_W (lanes: 2 for
  * SSE2, 4 for AVX), SUMS_VEC and SUMS_VECL (vectors of SUMS_W doubles and
  * of as many 64-bit integers, for comparisons), SUMS_LANES (a comparison's
@@ -73,19 +73,42 @@ GAPS_NAME(const struct groundeffect_gap *g, double hbar, double sn, double ic, i
 	return lo;
 }
 
+/*
+ * panels_steep on a step's moment terms, taken and given back by value:
+ * with tm's address taken in the loop, the compiler kept it in memory at
+ * every step, the steep ones or not.
+ */
+SUMS_ATTR static SUMS_VEC __attribute__((noinline))
+STEEP_NAME(const struct groundeffect_gap *g, const double *h, const double *ih,
+    const double *rat, int j, SUMS_VEC tm)
+{
+	double t[SUMS_W];
+
+	memcpy(t, &tm, sizeof t);
+	panels_steep(g, h, ih, rat, j, SUMS_W, t);
+	memcpy(&tm, t, sizeof tm);
+	return tm;
+}
+
 SUMS_ATTR static void
 SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih, double *rat,
     int np4, int deriv, double *sums)
 {
 	const int n = g->n, m = n - 1;
 	const double h0 = h[0] + shift;
-	SUMS_VEC acc_l[4 / SUMS_W], acc_m[4 / SUMS_W], acc_d[4 / SUMS_W];
+	SUMS_VEC acc_l[4 / SUMS_W], acc_m[4 / SUMS_W], acc_d[4 / SUMS_W], zero;
 	double part[3][4], ih2;
 	int i, k, l;
 
+	/*
+	 * The accumulators are set and read whole (memcpy), never by lane: a
+	 * lane access made the compiler keep them in memory, a store each at
+	 * every step.
+	 */
+	for (l = 0; l < SUMS_W; l++)
+		zero[l] = 0.0;
 	for (k = 0; k < 4 / SUMS_W; k++)
-		for (l = 0; l < SUMS_W; l++)
-			acc_l[k][l] = acc_m[k][l] = acc_d[k][l] = 0.0;
+		acc_l[k] = acc_m[k] = acc_d[k] = zero;
 	for (i = 0; i < np4; i += SUMS_W) {
 		SUMS_VEC hv, r;
 
@@ -103,7 +126,7 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 		for (k = 0; k < 4 / SUMS_W; k++) {
 			const int j = i + k * SUMS_W;
 			SUMS_VEC ha, hb, iha, ihb, iha_raw, ihb_raw, xm, dx, r, q, z, z2, p, kk, tl, tm;
-			int few, all, big, pr;
+			int lt, few, all, big, pr;
 
 			memcpy(&ha, h + j, sizeof ha);
 			memcpy(&hb, h + j + 1, sizeof hb);
@@ -118,20 +141,22 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 			z = r * q;
 			z2 = z * z;
 			/*
-			 * few: bit 2 pr set where both z^2 of pair pr are below
-			 * 1e-4.  |r| >= 0.5 (rare: a steep gap close to the water)
+			 * lt: the lanes whose z^2 is below 1e-4; few: bit 2 pr set
+			 * where both z^2 of pair pr are.  Every pair is so (all)
+			 * exactly when every lane is, so the common step tests lt
+			 * alone and forms few only when some lane is not.
+			 * |r| >= 0.5 (rare: a steep gap close to the water)
 			 * takes the log form below; it needs z^2 >= 0.04 (z = r /
 			 * (2 + r)), so big (some z^2 not below 0.039) flags the step.
 			 * A NaN fails both compares, as it did lane by lane.
 			 */
-			few = SUMS_LANES(z2 < 1e-4);
-			few &= few >> 1;
-			few &= 0x5 & ((1 << SUMS_W) - 1);
-			all = few == (0x5 & ((1 << SUMS_W) - 1));
+			lt = SUMS_LANES(z2 < 1e-4);
+			all = lt == (1 << SUMS_W) - 1;
 			big = SUMS_LANES(z2 < 0.039) != (1 << SUMS_W) - 1;
 			if (all) {
 				p = KERNEL_SERIES5(z2);
 			} else {
+				few = lt & lt >> 1 & 0x5 & ((1 << SUMS_W) - 1);
 				p = KERNEL_SERIES9(z2);
 				if (few != 0) {
 					SUMS_VEC p5 = KERNEL_SERIES5(z2);
@@ -149,13 +174,8 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 			kk = ha * ihb_raw * q + (z + z) * q * q * p;
 			tl = dx * iha * ihb;
 			tm = dx * (xm * iha * ihb + dx * kk * iha * iha);
-			if (big) {
-				double t[SUMS_W];
-
-				memcpy(t, &tm, sizeof t);
-				panels_steep(g, h, ih, rat, j, SUMS_W, t);
-				memcpy(&tm, t, sizeof tm);
-			}
+			if (big)
+				tm = STEEP_NAME(g, h, ih, rat, j, tm);
 			acc_l[k] += tl;
 			acc_m[k] += tm;
 		}
@@ -172,18 +192,18 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 				memcpy(&ib, ih + j + 1, sizeof ib);
 				acc_d[k] += dx * ra * rb * (ih2 - ia - ib);
 			}
-	for (k = 0; k < 4 / SUMS_W; k++)
-		for (l = 0; l < SUMS_W; l++) {
-			part[0][k * SUMS_W + l] = acc_l[k][l];
-			part[1][k * SUMS_W + l] = acc_m[k][l];
-			part[2][k * SUMS_W + l] = acc_d[k][l];
-		}
+	for (k = 0; k < 4 / SUMS_W; k++) {
+		memcpy(part[0] + k * SUMS_W, &acc_l[k], sizeof acc_l[k]);
+		memcpy(part[1] + k * SUMS_W, &acc_m[k], sizeof acc_m[k]);
+		memcpy(part[2] + k * SUMS_W, &acc_d[k], sizeof acc_d[k]);
+	}
 	for (k = 0; k < 3; k++)
 		sums[k] = (part[k][0] + part[k][1]) + (part[k][2] + part[k][3]);
 }
 
 #undef GAPS_NAME
 #undef SUMS_NAME
+#undef STEEP_NAME
 #undef SUMS_ATTR
 #undef SUMS_W
 #undef SUMS_VEC
