@@ -235,6 +235,60 @@ util_str_append(char *buf, size_t len, const char *sep, const char *text)
 	str_put(buf, len, &n, text);
 }
 
+/*
+ * printf rounds the exact binary value of x to decimals digits, ties to
+ * even.  With c = 10^decimals (exact), y = fl(|x| c) and the error
+ * e = |x| c - y, exact by fma (an error-free product): the integer part
+ * fl = floor(y) and frac = y - fl are exact below 2^52, and since rounding
+ * is monotone and k + 1/2 is representable there, frac < 1/2 (> 1/2)
+ * means the exact product is below (above) fl + 1/2; at frac = 1/2 the
+ * sign of e decides, and e = 0 is a true tie (to even).  The digits of
+ * the rounded integer then print as printf's would, the sign included
+ * for a negative x that rounds to zero ("-0.00").
+ */
+int
+util_fmt_fixed(char *buf, size_t len, double x, int decimals)
+{
+	static const double p10[] = { 1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6 };
+	char tmp[40], *p = tmp + sizeof tmp;
+	double ax, y, e, fl, frac;
+	unsigned long long n;
+	int k, out;
+
+	if (decimals < 0 || decimals > 6 || !isfinite(x) ||
+	    !(fabs(x) * p10[decimals] < 4503599627370496.0))
+		return snprintf(buf, len, "%.*f", decimals, x);
+	ax = fabs(x);
+	y = ax * p10[decimals];
+	e = fma(ax, p10[decimals], -y);
+	fl = floor(y);
+	frac = y - fl;
+	n = (unsigned long long)fl;
+	if (frac > 0.5 || (frac == 0.5 && (e > 0 || (e == 0 && (n & 1)))))
+		n++;
+	*--p = '\0';
+	for (k = 0; k < decimals; k++) {
+		*--p = (char)('0' + n % 10);
+		n /= 10;
+	}
+	if (decimals > 0)
+		*--p = '.';
+	do {
+		*--p = (char)('0' + n % 10);
+		n /= 10;
+	} while (n > 0);
+	if (signbit(x))
+		*--p = '-';
+	out = (int)(tmp + sizeof tmp - 1 - p);
+	if (buf != NULL && len > 0) {
+		size_t c = (size_t)out < len - 1 ? (size_t)out : len - 1;
+
+		memcpy(buf, p, c);
+		buf[c] = '\0';
+	}
+	return out;
+}
+
 void
 util_gnuplot_text(char *buf, size_t len, const char *s)
 {

@@ -61,6 +61,14 @@ void util_gnuplot_text(char *buf, size_t len, const char *s);
  * piece.
  */
 void util_str_append(char *buf, size_t len, const char *sep, const char *text);
+/*
+ * snprintf(buf, len, "%.*f", decimals, x), the same characters and return
+ * value, for the notes a model solve formats at every answer (two
+ * snprintf calls were 5 % of a coupled equilibrium point).  Exact for
+ * finite x with |x| 10^decimals < 2^52 and decimals 0..6 (the rest goes
+ * to snprintf), in the default rounding mode: see util.c.
+ */
+int util_fmt_fixed(char *buf, size_t len, double x, int decimals);
 
 /* Read a whole file into a NUL-terminated malloc'd buffer (caller frees). */
 char *util_read_file(const char *path, size_t *len, struct util_err *e);

@@ -748,19 +748,25 @@ aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char
 		util_str_append(buf, len, NULL, v->wing[i].name);
 		if (r->range & AERO_RANGE_GAP) {
 			if (r->height_te_m < 0) {
-				snprintf(piece, sizeof piece, " in the water (TE %.2f m below)",
-				    -r->height_te_m);
+				/* " in the water (TE %.2f m below)", without snprintf's cost */
+				util_fmt_fixed(piece, sizeof piece, -r->height_te_m, 2);
+				util_str_append(buf, len, NULL, " in the water (TE ");
 				util_str_append(buf, len, NULL, piece);
+				util_str_append(buf, len, NULL, " m below)");
 			} else {
 				util_str_append(buf, len, NULL, " touching the water");
 			}
 			sep = ", ";
 		}
 		if (r->range & (AERO_RANGE_ALPHA | AERO_RANGE_POLAR)) {
-			snprintf(piece, sizeof piece, "%salpha %.1f deg%s", sep,
-			    r->alpha_rad * 180.0 / M_PI,
-			    r->range & AERO_RANGE_POLAR ? " beyond its polar" : "");
+			/* "%salpha %.1f deg%s" */
+			util_fmt_fixed(piece, sizeof piece, r->alpha_rad * 180.0 / M_PI, 1);
+			util_str_append(buf, len, NULL, sep);
+			util_str_append(buf, len, NULL, "alpha ");
 			util_str_append(buf, len, NULL, piece);
+			util_str_append(buf, len, NULL, " deg");
+			if (r->range & AERO_RANGE_POLAR)
+				util_str_append(buf, len, NULL, " beyond its polar");
 			sep = ", ";
 		}
 		if (r->range & AERO_RANGE_RE) {

@@ -308,6 +308,79 @@ test_str_append(void **state)
 	util_str_append(NULL, 8, ", ", "x");	/* no buffer: nothing */
 }
 
+/* util_fmt_fixed against snprintf "%.*f": characters and return value. */
+static void
+fmt_check(double x, int d, size_t len)
+{
+	char a[400], b[400];
+	int ra, rb;
+
+	memset(a, 'x', sizeof a);
+	memset(b, 'x', sizeof b);
+	ra = util_fmt_fixed(a, len, x, d);
+	rb = snprintf(b, len, "%.*f", d, x);
+	if (ra != rb || memcmp(a, b, sizeof a) != 0)
+		fail_msg("util_fmt_fixed(%.17g, %d, len %zu): '%.60s' (%d), snprintf '%.60s' (%d)",
+		    x, d, len, a, ra, b, rb);
+}
+
+/*
+ * The same characters as snprintf over random values of every size the
+ * fast path takes and beyond it (the fallback), the exact ties (k + 1/2)
+ * / 10^d (to even), values a last bit either side of them, the decimal
+ * fractions that are not what they print (0.285, 1.005), signed zeros
+ * and values that round to zero ("-0.00"), non-finite ones, and cut
+ * buffers.  A wrong rounding decision shows as one digit off.
+ */
+static void
+test_fmt_fixed(void **state)
+{
+	static const double fixed[] = { 0, -0.0, 0.5, -0.5, 1.5, 2.5, 0.125, 0.375, -0.125,
+		0.05, -0.05, 0.285, 1.005, 2.675, 1e-7, -1e-7, -0.001, 0.0049999999999999, 0.17,
+		15.7, -15.75, 1e15, 4503599627370495.0, 4503599627370496.0, 1e300, -1e300,
+		5e-324 };
+	unsigned long long st = 88172645463325252ULL;
+	size_t i;
+	int d, k;
+
+	(void)state;
+	for (d = 0; d <= 8; d++) {
+		for (i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+			fmt_check(fixed[i], d, 400);
+			fmt_check(nextafter(fixed[i], 1e308), d, 400);
+			fmt_check(nextafter(fixed[i], -1e308), d, 400);
+		}
+		fmt_check(NAN, d, 400);
+		fmt_check(INFINITY, d, 400);
+		fmt_check(-INFINITY, d, 400);
+		/* the ties k + 1/2 at this many decimals, and their neighbours */
+		for (k = 0; k < 2000; k++) {
+			double t = (k + 0.5) / 1024.0;
+
+			fmt_check(t, d, 400);
+			fmt_check(-t, d, 400);
+			fmt_check(nextafter(t, 0), d, 400);
+			fmt_check(nextafter(t, 1), d, 400);
+		}
+		for (k = 0; k < 20000; k++) {
+			double m, x;
+
+			st ^= st << 13;
+			st ^= st >> 7;
+			st ^= st << 17;
+			m = (double)(st >> 11) / 9007199254740992.0;
+			x = ldexp(m, (int)(st % 120) - 60) * ((st >> 7) & 1 ? -1 : 1);
+			fmt_check(x, d, 400);
+			fmt_check(round(x * 1000) / 1000, d, 400);
+		}
+	}
+	for (i = 0; i < 8; i++) {
+		fmt_check(-12.345, 2, i);
+		fmt_check(0.125, 3, i);
+	}
+	assert_int_equal(util_fmt_fixed(NULL, 0, -12.345, 2), 6);
+}
+
 static void
 test_html_and_csv_escape(void **state)
 {
@@ -344,6 +417,7 @@ main(void)
 		cmocka_unit_test(test_ini_missing_file),
 		cmocka_unit_test(test_gnuplot_text_is_inert),
 		cmocka_unit_test(test_str_append),
+		cmocka_unit_test(test_fmt_fixed),
 		cmocka_unit_test(test_html_and_csv_escape),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
