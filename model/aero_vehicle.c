@@ -730,7 +730,7 @@ void
 aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char *buf,
     size_t len)
 {
-	char piece[80];
+	char piece[80], num[53];
 	int i, any = 0;
 
 	if (buf == NULL || len == 0)
@@ -748,25 +748,40 @@ aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char
 		util_str_append(buf, len, NULL, v->wing[i].name);
 		if (r->range & AERO_RANGE_GAP) {
 			if (r->height_te_m < 0) {
-				/* " in the water (TE %.2f m below)", without snprintf's cost */
-				util_fmt_fixed(piece, sizeof piece, -r->height_te_m, 2);
-				util_str_append(buf, len, NULL, " in the water (TE ");
-				util_str_append(buf, len, NULL, piece);
-				util_str_append(buf, len, NULL, " m below)");
+				/*
+				 * " in the water (TE %.2f m below)" without snprintf's
+				 * cost; a number too long to fit the piece whole (over
+				 * 79 - 27 = 52 characters) as before, cut with it
+				 */
+				if (util_fmt_fixed(num, sizeof num, -r->height_te_m, 2) <= 52) {
+					util_str_append(buf, len, NULL, " in the water (TE ");
+					util_str_append(buf, len, NULL, num);
+					util_str_append(buf, len, NULL, " m below)");
+				} else {
+					snprintf(piece, sizeof piece, " in the water (TE %.2f m below)",
+					    -r->height_te_m);
+					util_str_append(buf, len, NULL, piece);
+				}
 			} else {
 				util_str_append(buf, len, NULL, " touching the water");
 			}
 			sep = ", ";
 		}
 		if (r->range & (AERO_RANGE_ALPHA | AERO_RANGE_POLAR)) {
-			/* "%salpha %.1f deg%s" */
-			util_fmt_fixed(piece, sizeof piece, r->alpha_rad * 180.0 / M_PI, 1);
-			util_str_append(buf, len, NULL, sep);
-			util_str_append(buf, len, NULL, "alpha ");
-			util_str_append(buf, len, NULL, piece);
-			util_str_append(buf, len, NULL, " deg");
-			if (r->range & AERO_RANGE_POLAR)
-				util_str_append(buf, len, NULL, " beyond its polar");
+			/* "%salpha %.1f deg%s", the same way (the words take 29) */
+			if (util_fmt_fixed(num, sizeof num, r->alpha_rad * 180.0 / M_PI, 1) <= 50) {
+				util_str_append(buf, len, NULL, sep);
+				util_str_append(buf, len, NULL, "alpha ");
+				util_str_append(buf, len, NULL, num);
+				util_str_append(buf, len, NULL, " deg");
+				if (r->range & AERO_RANGE_POLAR)
+					util_str_append(buf, len, NULL, " beyond its polar");
+			} else {
+				snprintf(piece, sizeof piece, "%salpha %.1f deg%s", sep,
+				    r->alpha_rad * 180.0 / M_PI,
+				    r->range & AERO_RANGE_POLAR ? " beyond its polar" : "");
+				util_str_append(buf, len, NULL, piece);
+			}
 			sep = ", ";
 		}
 		if (r->range & AERO_RANGE_RE) {

@@ -28,6 +28,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
+#include "common/util.h"
 #include "model/hydro.h"
 
 #define DEG (M_PI / 180.0)
@@ -234,6 +235,37 @@ savitsky_trim_retrim(const struct savitsky_trim *like, double trim_rad,
 }
 
 /*
+ * The note of attitude()'s fitted range left (range 1..6): "C_V %.2f",
+ * "tau %.2f deg", "lambda %.2f", "lambda %.2f (chines dry)", "C_L0 %.4f
+ * (deadrise extension)" piece by piece, without snprintf's cost (the
+ * answer's note, at every point); num holds as much of a number as the
+ * note can, so the cut is snprintf's.  Apart from attitude() so that its
+ * code leaves the solver's calls alone.
+ */
+static void __attribute__((noinline))
+attitude_note(int range, double cv, double td, double lambda, double cl0, double re,
+    char *note, size_t len)
+{
+	static const char *const head[] = { "C_V ", "tau ", "lambda ", "lambda ", "C_L0 " };
+	static const char *const tail[] = { "", " deg", "", " (chines dry)",
+		" (deadrise extension)" };
+	const double val[] = { cv, td, lambda, lambda, cl0 };
+	char num[sizeof(((struct savitsky_attitude *)0)->note)];
+
+	if (range == 6) {
+		snprintf(note, len, "friction Re %.3g", re);
+		return;
+	}
+	if (range < 1 || range > 5)
+		return;
+	note[0] = '\0';
+	util_fmt_fixed(num, sizeof num, val[range - 1], range == 5 ? 4 : 2);
+	util_str_append(note, len, NULL, head[range - 1]);
+	util_str_append(note, len, NULL, num);
+	util_str_append(note, len, NULL, tail[range - 1]);
+}
+
+/*
  * savitsky_attitude_at; with_note 0 leaves the note empty (status as
  * ever); checked: h and f passed flow_ok already (a prepared hint's).
  */
@@ -301,28 +333,8 @@ attitude(const struct savitsky_hull *h, const struct savitsky_flow *f,
 		range = 5;
 	else if (fst == HYDRO_OUT_OF_RANGE)
 		range = 6;	/* bottom Re outside the friction line's 1e5..1e10 */
-	if (with_note) {
-		switch (range) {
-		case 1:
-			snprintf(a.note, sizeof(a.note), "C_V %.2f", a.cv);
-			break;
-		case 2:
-			snprintf(a.note, sizeof(a.note), "tau %.2f deg", td);
-			break;
-		case 3:
-			snprintf(a.note, sizeof(a.note), "lambda %.2f", lambda);
-			break;
-		case 4:
-			snprintf(a.note, sizeof(a.note), "lambda %.2f (chines dry)", lambda);
-			break;
-		case 5:
-			snprintf(a.note, sizeof(a.note), "C_L0 %.4f (deadrise extension)", a.cl0);
-			break;
-		case 6:
-			snprintf(a.note, sizeof(a.note), "friction Re %.3g", re);
-			break;
-		}
-	}
+	if (with_note && range > 0)
+		attitude_note(range, a.cv, td, lambda, a.cl0, re, a.note, sizeof(a.note));
 	a.status = range ? HYDRO_OUT_OF_RANGE : HYDRO_OK;
 	*out = a;
 	return a.status;

@@ -351,6 +351,42 @@ test_range_note(void **state)
 	assert_int_equal(f.wing[0].range, AERO_RANGE_DIFFUSER);
 	aero_forces_note(v, &f, note, sizeof note);
 	assert_string_equal(note, "aero: main gap narrowing forward below half its TE value");
+	/*
+	 * The numbers as snprintf's "%.2f" and "%.1f" print them (the note no
+	 * longer calls it for them): ties, decimal fractions that are not what
+	 * they print, and numbers too long for the old 80-character pieces,
+	 * cut as those were.
+	 */
+	{
+		/* 1e47 .. 5e49: numbers of 50 to 53 characters, about the cut */
+		static const double hs[] = { 0.125, 0.005, 1.005, 2.675, 0.25, 1e6 + 0.125, 1e47,
+			1e48, 1e49, 5e49, 1e50, 1e60, 1e300 };
+		char piece[80];
+		size_t i;
+		int polar;
+
+		s.trim_rad = 1.0 * DEG;
+		s.keel_depth_m = 1.2;
+		assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OUT_OF_RANGE);
+		/* each number long in turn (the other short: the note's own cut at 160 apart) */
+		for (polar = 0; polar < 4; polar++)
+			for (i = 0; i < UTIL_ARRAY_LEN(hs); i++) {
+				f.wing[0].range = AERO_RANGE_GAP | AERO_RANGE_ALPHA |
+				    (polar & 1 ? AERO_RANGE_POLAR : 0);
+				f.wing[0].height_te_m = polar & 2 ? -0.5 : -hs[i];
+				f.wing[0].alpha_rad = polar & 2 ? hs[i] / 1.000001 * DEG : 0.3;
+				aero_forces_note(v, &f, note, sizeof note);
+				snprintf(want, sizeof want, "aero: main");
+				snprintf(piece, sizeof piece, " in the water (TE %.2f m below)",
+				    -f.wing[0].height_te_m);
+				util_str_append(want, sizeof want, NULL, piece);
+				snprintf(piece, sizeof piece, ", alpha %.1f deg%s",
+				    f.wing[0].alpha_rad * 180.0 / M_PI,
+				    polar & 1 ? " beyond its polar" : "");
+				util_str_append(want, sizeof want, NULL, piece);
+				assert_string_equal(note, want);
+			}
+	}
 	/* in range: no note */
 	s.trim_rad = 3 * DEG;
 	s.keel_depth_m = 0;
