@@ -109,17 +109,32 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 		zero[l] = 0.0;
 	for (k = 0; k < 4 / SUMS_W; k++)
 		acc_l[k] = acc_m[k] = acc_d[k] = zero;
-	for (i = 0; i < np4; i += SUMS_W) {
-		SUMS_VEC hv, r;
+	/*
+	 * shift 0 (the least gap at or above the floor: every gap positive)
+	 * leaves h as it is, h + 0 being h to the bit: not stored again.
+	 */
+	if (shift == 0.0)
+		for (i = 0; i < np4; i += SUMS_W) {
+			SUMS_VEC hv, r;
 
-		memcpy(&hv, h + i, sizeof hv);
-		hv = hv + shift;
-		memcpy(h + i, &hv, sizeof hv);
-		r = 1.0 / hv;
-		memcpy(ih + i, &r, sizeof r);
-		r = h0 * r;
-		memcpy(rat + i, &r, sizeof r);
-	}
+			memcpy(&hv, h + i, sizeof hv);
+			r = 1.0 / hv;
+			memcpy(ih + i, &r, sizeof r);
+			r = h0 * r;
+			memcpy(rat + i, &r, sizeof r);
+		}
+	else
+		for (i = 0; i < np4; i += SUMS_W) {
+			SUMS_VEC hv, r;
+
+			memcpy(&hv, h + i, sizeof hv);
+			hv = hv + shift;
+			memcpy(h + i, &hv, sizeof hv);
+			r = 1.0 / hv;
+			memcpy(ih + i, &r, sizeof r);
+			r = h0 * r;
+			memcpy(rat + i, &r, sizeof r);
+		}
 	rat[0] = 1.0;		/* h(0)/h(0), exactly */
 	ih2 = 2.0 * ih[0];
 	for (i = 0; i < m; i += 4)
