@@ -43,13 +43,15 @@ int
 groundeffect_gap_prepare(const struct section *s, int signed_depth, struct groundeffect_gap *out)
 {
 	struct groundeffect_gap *g;
-	double xf, d, xa, da, t;
+	double xf, d, xa, da, t, *dp;	/* dp: the depths d, until e is formed */
 	int i, k = 0;
 
 	if (s == NULL || out == NULL || s->n_lo < 2)
 		return -1;
-	if ((g = calloc(1, sizeof *g)) == NULL)
-		return -1;
+	g = calloc(1, sizeof *g);
+	dp = calloc(GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD, sizeof *dp);
+	if (g == NULL || dp == NULL)
+		goto fail;
 	/* trailing edge first: x = 1 - xf */
 	for (i = -1; i <= s->n_lo; i++) {
 		if (i == -1) {
@@ -68,7 +70,7 @@ groundeffect_gap_prepare(const struct section *s, int signed_depth, struct groun
 		}
 		if (k > 0) {
 			xa = g->xf[k - 1];
-			da = g->d[k - 1];
+			da = dp[k - 1];
 			if (xf <= xa + 1e-12)
 				continue;
 			if ((da < 0.0 && d > 0.0) || (da > 0.0 && d < 0.0)) {
@@ -77,7 +79,7 @@ groundeffect_gap_prepare(const struct section *s, int signed_depth, struct groun
 				if (k >= GROUNDEFFECT_MAX_PTS - 2)
 					goto fail;
 				g->xf[k] = xa + t * (xf - xa);
-				g->d[k] = 0.0;
+				dp[k] = 0.0;
 				if (g->xf[k] > xa + 1e-12 && g->xf[k] < xf - 1e-12)
 					k++;
 			}
@@ -85,7 +87,7 @@ groundeffect_gap_prepare(const struct section *s, int signed_depth, struct groun
 		if (k >= GROUNDEFFECT_MAX_PTS)
 			goto fail;
 		g->xf[k] = xf;
-		g->d[k] = d;
+		dp[k] = d;
 		k++;
 	}
 	if (k < 2 || g->xf[0] != 0.0 || g->xf[k - 1] != 1.0)
@@ -93,21 +95,20 @@ groundeffect_gap_prepare(const struct section *s, int signed_depth, struct groun
 	g->n = k;
 	g->signed_depth = signed_depth != 0;
 	for (i = 0; i < k; i++)
-		g->e[i] = g->signed_depth ? g->d[i] : fabs(g->d[i]);
+		g->e[i] = g->signed_depth ? dp[i] : fabs(dp[i]);
 	/* padding for the four-wide sums: panels of zero width at the LE */
 	for (i = k; i < k + GROUNDEFFECT_PAD; i++) {
 		g->xf[i] = g->xf[k - 1];
-		g->d[i] = g->d[k - 1];
 		g->e[i] = g->e[k - 1];
 	}
-	for (i = 0; i < k + GROUNDEFFECT_PAD; i++) {
+	for (i = 0; i < k + GROUNDEFFECT_PAD; i++)
 		g->dx[i] = i + 1 < k + GROUNDEFFECT_PAD ? g->xf[i + 1] - g->xf[i] : 0.0;
-		g->xm[i] = g->xf[i] - 0.75;
-	}
 	*out = *g;
+	free(dp);
 	free(g);
 	return 0;
 fail:
+	free(dp);
 	free(g);
 	return -1;
 }

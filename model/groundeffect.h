@@ -43,18 +43,18 @@
  * inserted, so e is exactly linear on each panel either way.  Points n ..
  * n + GROUNDEFFECT_PAD - 1 repeat the leading edge (panels of zero width,
  * so the sums can run four panels a step); _channel_eval refuses a gap
- * without them.  dx[i] = xf[i + 1] - xf[i] (0 for the last point) and
- * xm[i] = xf[i] - 0.75 are the panel width and moment arm, formed once per
- * wing by the same subtractions the sums made at every call.
+ * without them.  dx[i] = xf[i + 1] - xf[i] (0 for the last point) is the
+ * panel width, formed once per wing by the subtraction the sums made at
+ * every call.  d itself is not kept (nothing reads it once e is formed):
+ * the gap stays the size it was, 6.5 kB an array, which every copy of a
+ * vehicle moves (an array more made tank predict --vary 10 % slower).
  */
 struct groundeffect_gap {
 	int n;
 	int signed_depth;
 	double xf[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
-	double d[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
 	double e[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
 	double dx[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
-	double xm[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD];
 };
 
 /* Build the gap polyline of a section (once per wing).  0, or -1. */

@@ -21,8 +21,8 @@
  *
  * The gap polyline g is padded by groundeffect_gap_prepare: its points
  * n .. n + GROUNDEFFECT_PAD - 1 repeat the leading edge, so a padding
- * panel has dx = 0 and adds exactly 0 to every sum (g->dx and g->xm: the
- * widths and the moment arms x - 3/4, the sums' subtractions done once).
+ * panel has dx = 0 and adds exactly 0 to every sum (g->dx: the widths,
+ * the sums' subtraction done once).
  * np4 is the number of points worked on, a multiple of 4 beyond the last
  * panel's end point
  * (channel_eval).  GAPS_NAME fills h (np4 points) with the gap at
@@ -140,7 +140,7 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 	for (i = 0; i < m; i += 4)
 		for (k = 0; k < 4 / SUMS_W; k++) {
 			const int j = i + k * SUMS_W;
-			SUMS_VEC ha, hb, iha, ihb, iha_raw, ihb_raw, xm, dx, r, q, z, z2, p, kk, tl, tm;
+			SUMS_VEC ha, hb, iha, ihb, iha_raw, ihb_raw, xa, dx, r, q, z, z2, p, kk, tl, tm;
 			int lt, few, all, big, pr;
 
 			memcpy(&ha, h + j, sizeof ha);
@@ -149,7 +149,7 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 			memcpy(&ihb, rat + j + 1, sizeof ihb);
 			memcpy(&iha_raw, ih + j, sizeof iha_raw);
 			memcpy(&ihb_raw, ih + j + 1, sizeof ihb_raw);
-			memcpy(&xm, g->xm + j, sizeof xm);
+			memcpy(&xa, g->xf + j, sizeof xa);
 			memcpy(&dx, g->dx + j, sizeof dx);
 			r = hb * iha_raw - 1.0;
 			q = ha / (ha + hb);
@@ -188,7 +188,7 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 			 */
 			kk = ha * ihb_raw * q + (z + z) * q * q * p;
 			tl = dx * iha * ihb;
-			tm = dx * (xm * iha * ihb + dx * kk * iha * iha);
+			tm = dx * ((xa - 0.75) * iha * ihb + dx * kk * iha * iha);
 			if (big)
 				tm = STEEP_NAME(g, h, ih, rat, j, tm);
 			acc_l[k] += tl;
