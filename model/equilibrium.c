@@ -105,7 +105,7 @@ struct eq_ctx {
 	} quick[2];
 	int quick_next;
 	double quick_est;		/* the last quick look's residual estimate */
-	gsl_root_fsolver *inner;
+	gsl_root_fsolver *inner;	/* heave_brent's, allocated at its first use */
 	double least_chord_m;		/* of the vehicle's wings: the lowest-root scan's step */
 	int branches;			/* some heave solve of this speed was unsure */
 	int bad;
@@ -225,6 +225,14 @@ heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi)
 	double lambda, tol = 1e-5 * cx->weight_n;
 	int it, gs = GSL_CONTINUE;
 
+	/*
+	 * Allocated here, not in ctx_init: most planing points never need it,
+	 * and its two mallocs and frees were a few hundred instructions a point.
+	 */
+	if (cx->inner == NULL)
+		cx->inner = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+	if (cx->inner == NULL)
+		return -1;
 	if (gsl_root_fsolver_set(cx->inner, &fn, lo, hi) != GSL_SUCCESS || cx->bad)
 		return -1;
 	for (it = 0; it < 100 && gs == GSL_CONTINUE; it++) {
@@ -878,7 +886,7 @@ pitch_scan(struct eq_ctx *cx, double tau)
  * the context bad and returns 0, and the caller checks.
  */
 
-/* Set up cx for one speed (cx->inner allocated: free it).  0, or -1. */
+/* Set up cx for one speed (free cx->inner after, which heave_brent may allocate).  0. */
 static int
 ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps)
@@ -907,8 +915,7 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 	}
 	/* h and f checked once for the speed's hinted calls (a failure: each checks) */
 	savitsky_load_hint_prepare(&cx->h, &cx->f, &cx->load_hint);
-	cx->inner = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-	return cx->inner != NULL ? 0 : -1;
+	return 0;
 }
 
 /*
