@@ -785,7 +785,8 @@ memo_find(struct eq_ctx *cx, double tau, int approx)
 	for (i = 0; i < EQ_MEMO; i++) {
 		struct eq_memo *m = &cx->memo[i];
 
-		if (m->used && m->tau == tau && (approx || !m->approx))
+		/* tau first: it tells the entries apart (an unused one's is 0, no trim) */
+		if (m->tau == tau && m->used && (approx || !m->approx))
 			return m;
 	}
 	return NULL;
