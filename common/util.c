@@ -207,9 +207,8 @@ util_html_escape(FILE *f, const char *s)
 	}
 }
 
-/* Copy s after buf's n characters, cut at len - 1; *n moves on. */
-static void
-str_put(char *buf, size_t len, size_t *n, const char *s)
+void
+util_str_put(char *buf, size_t len, size_t *n, const char *s)
 {
 	size_t k = strlen(s);
 
@@ -231,8 +230,8 @@ util_str_append(char *buf, size_t len, const char *sep, const char *text)
 		return;
 	n = strlen(buf);
 	if (n > 0 && sep != NULL)
-		str_put(buf, len, &n, sep);
-	str_put(buf, len, &n, text);
+		util_str_put(buf, len, &n, sep);
+	util_str_put(buf, len, &n, text);
 }
 
 /*

@@ -62,6 +62,13 @@ void util_gnuplot_text(char *buf, size_t len, const char *s);
  */
 void util_str_append(char *buf, size_t len, const char *sep, const char *text);
 /*
+ * Copy s after the first *n characters of buf (len bytes, *n < len, or
+ * nothing is copied), cut at len - 1, NUL-terminated; *n moves on.  What
+ * util_str_append does after its strlen(buf), for a note built of many
+ * pieces that keeps its own length.
+ */
+void util_str_put(char *buf, size_t len, size_t *n, const char *s);
+/*
  * snprintf(buf, len, "%.*f", decimals, x), the same characters and return
  * value, for the notes a model solve formats at every answer (two
  * snprintf calls were 5 % of a coupled equilibrium point).  Exact for

@@ -731,6 +731,7 @@ aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char
     size_t len)
 {
 	char piece[80], num[53];
+	size_t n = 0;		/* buf's length: the pieces go on at it */
 	int i, any = 0;
 
 	if (buf == NULL || len == 0)
@@ -744,8 +745,8 @@ aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char
 
 		if (r->status != AERO_OUT_OF_RANGE)
 			continue;
-		util_str_append(buf, len, NULL, any ? "; " : "aero: ");
-		util_str_append(buf, len, NULL, v->wing[i].name);
+		util_str_put(buf, len, &n, any ? "; " : "aero: ");
+		util_str_put(buf, len, &n, v->wing[i].name);
 		if (r->range & AERO_RANGE_GAP) {
 			if (r->height_te_m < 0) {
 				/*
@@ -754,44 +755,44 @@ aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char
 				 * 79 - 27 = 52 characters) as before, cut with it
 				 */
 				if (util_fmt_fixed(num, sizeof num, -r->height_te_m, 2) <= 52) {
-					util_str_append(buf, len, NULL, " in the water (TE ");
-					util_str_append(buf, len, NULL, num);
-					util_str_append(buf, len, NULL, " m below)");
+					util_str_put(buf, len, &n, " in the water (TE ");
+					util_str_put(buf, len, &n, num);
+					util_str_put(buf, len, &n, " m below)");
 				} else {
 					snprintf(piece, sizeof piece, " in the water (TE %.2f m below)",
 					    -r->height_te_m);
-					util_str_append(buf, len, NULL, piece);
+					util_str_put(buf, len, &n, piece);
 				}
 			} else {
-				util_str_append(buf, len, NULL, " touching the water");
+				util_str_put(buf, len, &n, " touching the water");
 			}
 			sep = ", ";
 		}
 		if (r->range & (AERO_RANGE_ALPHA | AERO_RANGE_POLAR)) {
 			/* "%salpha %.1f deg%s", the same way (the words take 29) */
 			if (util_fmt_fixed(num, sizeof num, r->alpha_rad * 180.0 / M_PI, 1) <= 50) {
-				util_str_append(buf, len, NULL, sep);
-				util_str_append(buf, len, NULL, "alpha ");
-				util_str_append(buf, len, NULL, num);
-				util_str_append(buf, len, NULL, " deg");
+				util_str_put(buf, len, &n, sep);
+				util_str_put(buf, len, &n, "alpha ");
+				util_str_put(buf, len, &n, num);
+				util_str_put(buf, len, &n, " deg");
 				if (r->range & AERO_RANGE_POLAR)
-					util_str_append(buf, len, NULL, " beyond its polar");
+					util_str_put(buf, len, &n, " beyond its polar");
 			} else {
 				snprintf(piece, sizeof piece, "%salpha %.1f deg%s", sep,
 				    r->alpha_rad * 180.0 / M_PI,
 				    r->range & AERO_RANGE_POLAR ? " beyond its polar" : "");
-				util_str_append(buf, len, NULL, piece);
+				util_str_put(buf, len, &n, piece);
 			}
 			sep = ", ";
 		}
 		if (r->range & AERO_RANGE_RE) {
-			util_str_append(buf, len, NULL, sep);
-			util_str_append(buf, len, NULL, "Re beyond 1e4..1e9");
+			util_str_put(buf, len, &n, sep);
+			util_str_put(buf, len, &n, "Re beyond 1e4..1e9");
 			sep = ", ";
 		}
 		if (r->range & AERO_RANGE_DIFFUSER) {
-			util_str_append(buf, len, NULL, sep);
-			util_str_append(buf, len, NULL, "gap narrowing forward below half its TE value");
+			util_str_put(buf, len, &n, sep);
+			util_str_put(buf, len, &n, "gap narrowing forward below half its TE value");
 		}
 		any = 1;
 	}

@@ -306,6 +306,21 @@ test_str_append(void **state)
 		assert_string_equal(buf, ref);
 	}
 	util_str_append(NULL, 8, ", ", "x");	/* no buffer: nothing */
+	/* util_str_put: the pieces one after another, as util_str_append puts them */
+	for (len = 1; len <= sizeof buf; len++) {
+		size_t n = 0;
+
+		buf[0] = ref[0] = '\0';
+		util_str_put(buf, len, &n, "aero: ");
+		util_str_put(buf, len, &n, "main");
+		util_str_put(buf, len, &n, "");
+		util_str_put(buf, len, &n, " in the water (TE 0.17 m below)");
+		util_str_append(ref, len, NULL, "aero: ");
+		util_str_append(ref, len, NULL, "main");
+		util_str_append(ref, len, NULL, " in the water (TE 0.17 m below)");
+		assert_string_equal(buf, ref);
+		assert_int_equal(n, strlen(ref));
+	}
 }
 
 /* util_fmt_fixed against snprintf "%.*f": characters and return value. */
