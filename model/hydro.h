@@ -213,6 +213,12 @@ struct savitsky_load_hint {
 	 * only with that hull and flow, unchanged; 0 (a zeroed hint) checks.
 	 */
 	int checked;
+	/*
+	 * With checked, the flow's terms every call formed again, formed once
+	 * by the same expressions: C_V = V / sqrt(g b), C_V^2, 5.21 C_V^2,
+	 * 0.0055 / C_V^2, q = rho V^2 / 2, q b^2 and k = 0.0065 beta_deg.
+	 */
+	double cv, cv2, lp_c, lam_a, q_pa, qbb, k;
 };
 /*
  * A zeroed hint for solving with h and f, checked once (hint->checked);

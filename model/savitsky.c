@@ -121,12 +121,12 @@ cl0_of(double clb, double k, double *u_hint, double *cl0_06)
 
 /*
  * lambda from C_L0 at trim (td11 = tau_deg^1.1): s = sqrt(lambda),
- * q = 0.012 s + 0.0055 s^5 / cv^2.
+ * q = 0.012 s + a s^5, a = 0.0055 / cv^2 (the caller's: once a solve).
  */
 static double
-lambda_of(double cl0, double td11, double cv, double *s_hint)
+lambda_of(double cl0, double td11, double a, double *s_hint)
 {
-	double q, s, s1, s2, a = 0.0055 / (cv * cv);
+	double q, s, s1, s2;
 	int i;
 
 	if (cl0 <= 0)
@@ -267,18 +267,19 @@ attitude_note(int range, double cv, double td, double lambda, double cl0, double
 
 /*
  * savitsky_attitude_at; with_note 0 leaves the note empty (status as
- * ever); checked: h and f passed flow_ok already (a prepared hint's).
+ * ever); pre: a prepared hint (h and f passed flow_ok, their terms
+ * formed), or NULL.
  */
 static int
 attitude(const struct savitsky_hull *h, const struct savitsky_flow *f,
-    const struct savitsky_trim *t, double lambda, int with_note, double cl0_06, int checked,
-    struct savitsky_attitude *out)
+    const struct savitsky_trim *t, double lambda, int with_note, double cl0_06,
+    const struct savitsky_load_hint *pre, struct savitsky_attitude *out)
 {
 	struct savitsky_attitude a;
-	double b, v, td, td11, k, q, x, tb, geo, re, cf, trim_rad;
+	double b, v, td, td11, k, q, x, tb, geo, re, cf, trim_rad, cv2, lp_c;
 	int range = 0, fst;
 
-	if (!(checked || flow_ok(h, f)) || t == NULL || !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
+	if (!(pre != NULL || flow_ok(h, f)) || t == NULL || !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
 	    !(lambda >= 0) || !isfinite(lambda) || out == NULL)
 		return HYDRO_EINVAL;
 	trim_rad = t->trim_rad;
@@ -286,16 +287,26 @@ attitude(const struct savitsky_hull *h, const struct savitsky_flow *f,
 	b = h->beam_m;
 	v = f->speed_mps;
 	td = t->tau_deg;
-	k = 0.0065 * h->deadrise_rad / DEG;
 	a.trim_rad = trim_rad;
 	a.lambda = lambda;
-	a.cv = v / sqrt(f->g_mps2 * b);
+	if (pre != NULL) {
+		k = pre->k;
+		a.cv = pre->cv;
+		cv2 = pre->cv2;
+		lp_c = pre->lp_c;
+		q = pre->q_pa;
+	} else {
+		k = 0.0065 * h->deadrise_rad / DEG;
+		a.cv = v / sqrt(f->g_mps2 * b);
+		cv2 = a.cv * a.cv;
+		lp_c = 5.21 * a.cv * a.cv;
+		q = 0.5 * f->density_kgpm3 * v * v;
+	}
 	td11 = t->td11;
-	a.cl0 = td11 * (0.012 * sqrt(lambda) + 0.0055 * pow25(lambda) / (a.cv * a.cv));
+	a.cl0 = td11 * (0.012 * sqrt(lambda) + 0.0055 * pow25(lambda) / cv2);
 	a.clbeta = clbeta_of(a.cl0, k, cl0_06);
-	q = 0.5 * f->density_kgpm3 * v * v;
 	a.lift_n = a.clbeta * q * b * b;
-	a.lp_m = lambda * b * (0.75 - 1.0 / (5.21 * a.cv * a.cv / (lambda * lambda + 1e-300) + 2.39));
+	a.lp_m = lambda * b * (0.75 - 1.0 / (lp_c / (lambda * lambda + 1e-300) + 2.39));
 
 	/* Mean bottom velocity; the bracket only empties at lambda < 0.01. */
 	x = lambda > 0 ? 1.0 - 0.012 * td11 / (sqrt(lambda) * t->cos_t) : 0;
@@ -348,14 +359,14 @@ savitsky_attitude_at(const struct savitsky_hull *h, const struct savitsky_flow *
 
 	if (savitsky_trim_prepare(h, trim_rad, &t) < 0)
 		return HYDRO_EINVAL;
-	return attitude(h, f, &t, lambda, 1, 0, 0, out);
+	return attitude(h, f, &t, lambda, 1, 0, NULL, out);
 }
 
 int
 savitsky_attitude_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double lambda, struct savitsky_attitude *out)
 {
-	return attitude(h, f, t, lambda, 0, 0, 0, out);
+	return attitude(h, f, t, lambda, 0, 0, NULL, out);
 }
 
 int
@@ -365,8 +376,8 @@ savitsky_attitude_at_hint(const struct savitsky_hull *h, const struct savitsky_f
 {
 	int own = hint != NULL && t != NULL && hint->lambda == lambda && hint->trim_rad == t->trim_rad;
 
-	return attitude(h, f, t, lambda, 0, own ? hint->cl0_06 : 0, hint != NULL && hint->checked,
-	    out);
+	return attitude(h, f, t, lambda, 0, own ? hint->cl0_06 : 0,
+	    hint != NULL && hint->checked ? hint : NULL, out);
 }
 
 int
@@ -387,8 +398,18 @@ savitsky_load_hint_prepare(const struct savitsky_hull *h, const struct savitsky_
 	if (hint == NULL)
 		return HYDRO_EINVAL;
 	memset(hint, 0, sizeof(*hint));
-	hint->checked = flow_ok(h, f);
-	return hint->checked ? HYDRO_OK : HYDRO_EINVAL;
+	if (!flow_ok(h, f))
+		return HYDRO_EINVAL;
+	/* the expressions of attitude() and the inversion, term for term */
+	hint->checked = 1;
+	hint->cv = f->speed_mps / sqrt(f->g_mps2 * h->beam_m);
+	hint->cv2 = hint->cv * hint->cv;
+	hint->lp_c = 5.21 * hint->cv * hint->cv;
+	hint->lam_a = 0.0055 / (hint->cv * hint->cv);
+	hint->q_pa = 0.5 * f->density_kgpm3 * f->speed_mps * f->speed_mps;
+	hint->qbb = 0.5 * f->density_kgpm3 * f->speed_mps * f->speed_mps * h->beam_m * h->beam_m;
+	hint->k = 0.0065 * h->deadrise_rad / DEG;
+	return HYDRO_OK;
 }
 
 int
@@ -396,17 +417,26 @@ savitsky_lambda_for_load_hinted(const struct savitsky_hull *h, const struct savi
     const struct savitsky_trim *t, double load_n, struct savitsky_load_hint *hint,
     double *lambda)
 {
-	double cv, clb, cl0, c06;
+	double cv, clb, cl0, c06, la, k;
+	const int pre = hint != NULL && hint->checked;
 
-	if (!((hint != NULL && hint->checked) || flow_ok(h, f)) || t == NULL ||
+	if (!(pre || flow_ok(h, f)) || t == NULL ||
 	    !(t->trim_rad > 0 && t->trim_rad < 30 * DEG) ||
 	    !isfinite(load_n) || lambda == NULL)
 		return HYDRO_EINVAL;
-	cv = f->speed_mps / sqrt(f->g_mps2 * h->beam_m);
-	clb = load_n / (0.5 * f->density_kgpm3 * f->speed_mps * f->speed_mps * h->beam_m *
-	    h->beam_m);
-	cl0 = cl0_of(clb, 0.0065 * h->deadrise_rad / DEG, hint != NULL ? &hint->u : NULL, &c06);
-	*lambda = lambda_of(cl0, t->td11, cv, hint != NULL ? &hint->s : NULL);
+	if (pre) {
+		clb = load_n / hint->qbb;
+		k = hint->k;
+		la = hint->lam_a;
+	} else {
+		cv = f->speed_mps / sqrt(f->g_mps2 * h->beam_m);
+		clb = load_n / (0.5 * f->density_kgpm3 * f->speed_mps * f->speed_mps * h->beam_m *
+		    h->beam_m);
+		k = 0.0065 * h->deadrise_rad / DEG;
+		la = 0.0055 / (cv * cv);
+	}
+	cl0 = cl0_of(clb, k, hint != NULL ? &hint->u : NULL, &c06);
+	*lambda = lambda_of(cl0, t->td11, la, hint != NULL ? &hint->s : NULL);
 	if (hint != NULL) {
 		hint->lambda = *lambda;
 		hint->trim_rad = t->trim_rad;

@@ -464,7 +464,7 @@ test_savitsky_prepared_trim(void **state)
 				 * zero hint is the cold start, bit for bit.
 				 */
 				{
-					struct savitsky_load_hint hz = { 0, 0, 0, 0, 0, 0 }, hs[4];
+					struct savitsky_load_hint hz = { .s = 0 }, hs[4];
 					double lh, far[4] = { 1e-2, 1e2, 0.999, 1.001 };
 					int m;
 
@@ -472,7 +472,7 @@ test_savitsky_prepared_trim(void **state)
 					    loads[k] * w, &hz, &lh), HYDRO_OK);
 					assert_true(lh == l1);
 					for (m = 0; m < 4; m++) {
-						hs[m].s = hs[m].u = 0;
+						memset(&hs[m], 0, sizeof hs[m]);	/* zeroed, as the contract asks */
 						assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t,
 						    far[m] * loads[k] * w, &hs[m], &lh), HYDRO_OK);
 						assert_int_equal(savitsky_lambda_for_load_hinted(&h, &f, &t,
@@ -498,7 +498,7 @@ test_savitsky_prepared_trim(void **state)
 				 * anywhere else the plain call, bit for bit.
 				 */
 				{
-					struct savitsky_load_hint hh = { 0, 0, 0, 0, 0, 0 };
+					struct savitsky_load_hint hh = { .s = 0 };
 					struct savitsky_attitude c, d;
 					double lh;
 
@@ -536,7 +536,7 @@ test_savitsky_hint_prepare(void **state)
 {
 	struct savitsky_hull h = { 2.4, 18 * DEG, 3.7, 0.8, 2 * DEG, -0.75, 0 };
 	struct savitsky_flow f = { 20, 1025, 1.19e-6, 9.81, FRICTION_ITTC57, 0 };
-	struct savitsky_load_hint hz = { 0, 0, 0, 0, 0, 0 }, hp;
+	struct savitsky_load_hint hz = { .s = 0 }, hp;
 	struct savitsky_attitude az, ap;
 	struct savitsky_trim t;
 	double lz, lp;
