@@ -191,6 +191,32 @@ roots_one(struct roots_ctx *cx, gsl_root_fsolver *s, const struct roots_pt *a,
 	rc = roots_refine(cx, s, a->u, b->u, tol, max_iter, &tau, &lo, &hi, &mlo, &mhi);
 	if (rc != 0)
 		return rc;
+	/*
+	 * Brent can close its bracket to a few ulps of the trim (iterates
+	 * either side of the root, 1e-16 rad apart), where M is rounding
+	 * noise (1e-7 N m of a residual of 1e6): the jump test's changes over
+	 * 1 and 21 such widths are then noise, and it dropped smooth roots as
+	 * jumps (REF_SEED layout 539 at Fn_vol 6.5, a stable root at 1.38 deg
+	 * with dM/dtau 1.3e9 N m/rad, the solver's own answer).  The test
+	 * needs a bracket over which M changes by more than its noise: the
+	 * width the reference bisection of test_predict ends with, at least
+	 * half the tolerance (inside the segment, which straddles the root).
+	 */
+	if (hi - lo < 0.5 * tol) {
+		double mid = 0.5 * (lo + hi), wl = fmax(mid - 0.25 * tol, exp(a->u));
+		double wh = fmin(mid + 0.25 * tol, exp(b->u)), ml, mh;
+
+		ml = roots_residual(cx, wl);
+		mh = roots_residual(cx, wh);
+		if (cx->bad)
+			return -1;
+		if ((ml > 0) == (mlo > 0) && (mh > 0) == (mhi > 0)) {
+			lo = wl;
+			hi = wh;
+			mlo = ml;
+			mhi = mh;
+		}
+	}
 	rc = roots_is_root(cx, lo, hi, mlo, mhi);
 	if (rc <= 0)
 		return rc;

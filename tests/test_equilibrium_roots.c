@@ -279,6 +279,71 @@ test_jump_is_no_root(void **state)
 }
 
 /*
+ * A smooth root is no jump, wherever Brent's bracket closes.  The 539th
+ * layout of test_predict's reference drawing (REF_SEED, written out here;
+ * its wings pull the hull down to 33 beams wetted, 50 times its weight on
+ * the water) has a plain root at full scale, Fn_vol 6.5: the residual
+ * falls through zero at 1.3804 deg, linearly (+7.7e3 N m at 1.3800 deg,
+ * -2.2e5 at 1.3900: a slope of -1.3e9 N m/rad, 1.3e4 N m over a
+ * tolerance; equilibrium_at_trim, by bisection), and equilibrium_planing
+ * keeps it; at model scale, Fn_vol 4.5 and 8.5, two
+ * more.  Brent's iterates there fell either side of the root 1e-16 rad
+ * apart, where M is rounding noise (4e-6 and -2e-7 N m), and the jump
+ * test, comparing changes over 1 and 21 such widths, took the noise for a
+ * step: no root at all at model Fn_vol 8.5, where the table has one.  Tied
+ * to where those iterates fell (as test_predict's test_exact_root_kept),
+ * so a failure after a change of the model may mean only that it fell
+ * elsewhere; the reference is planing's trim, to 2 tol, and check_roots.
+ */
+static void
+test_smooth_root_kept(void **state)
+{
+	static const struct vehicle_override ov[] = {
+		{ "wing.main.incidence_deg", "6.9654" }, { "wing.main.x_m", "-3.27035" },
+		{ "wing.main.te_height_m", "0.621965" }, { "wing.tail.incidence_deg", "-9.77937" },
+		{ "wing.tail.x_m", "3.55388" }, { "wing.tail.te_height_m", "0.392838" },
+		{ "thrust.offset_m", "0.120058" }, { "thrust.angle_deg", "0.61857" },
+		{ "hull.vcg_m", "0.992254" }, { "hull.frontal_area_m2", "6.37353" },
+		{ "wing.main.airfoil", "naca0012" }, { "wing.tail.airfoil", "naca0012" },
+	};
+	static const struct {
+		int model;
+		double fn, trim_deg;	/* equilibrium_planing's, to 1e-4 deg */
+	} pt[] = { { 0, 6.5, 1.3804 }, { 1, 4.5, 1.0529 }, { 1, 8.5, 1.6901 } };
+	const double tol = 1e-5;
+	struct vehicle *v;
+	size_t i;
+
+	(void)state;
+	v = load_with(ov, 12);
+	for (i = 0; i < sizeof(pt) / sizeof(pt[0]); i++) {
+		const struct vehicle_scale *vs = pt[i].model ? &v->model : &v->full;
+		enum predict_scale ps = pt[i].model ? PREDICT_MODEL : PREDICT_FULL;
+		double spd = vehicle_speed_at_fn(v, ps, pt[i].fn);
+		struct equilibrium_root r[MAXR];
+		struct equilibrium_result p;
+		char what[64];
+		int n, k, low = -1;
+
+		snprintf(what, sizeof(what), "layout 539 scale %d Fn_vol %.1f", pt[i].model, pt[i].fn);
+		assert_true(equilibrium_planing(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps, tol,
+		    100, &p) >= 0);
+		assert_false(p.airborne);
+		assert_true(fabs(p.att.trim_rad / DEG - pt[i].trim_deg) < 1e-4);
+		n = roots_at(v, vs, pt[i].fn, ps, tol, r);
+		assert_true(n >= 0 && n <= MAXR);
+		check_roots(v, vs, spd, tol, r, n, what);
+		for (k = 0; k < n && low < 0; k++)
+			if (r[k].stable)
+				low = k;
+		if (low < 0 || !(fabs(r[low].trim_rad - p.att.trim_rad) < 2 * tol))
+			fail_msg("%s: planing %.6f deg, lowest stable root %.6f deg (%d roots)", what,
+			    p.att.trim_rad / DEG, low < 0 ? NAN : r[low].trim_rad / DEG, n);
+	}
+	vehicle_free(v);
+}
+
+/*
  * Two roots closer than a step of the coarse scan, and one beside the
  * point where the hull leaves the water:
  * - the default vehicle at model scale, Fn_vol 8.545: the bow-up stretch
@@ -451,6 +516,7 @@ main(void)
 		cmocka_unit_test(test_lowest_stable_is_planing),
 		cmocka_unit_test(test_two_roots_and_fold),
 		cmocka_unit_test(test_jump_is_no_root),
+		cmocka_unit_test(test_smooth_root_kept),
 		cmocka_unit_test(test_close_pairs),
 		cmocka_unit_test(test_predict_roots),
 		cmocka_unit_test(test_bad_input),
