@@ -672,6 +672,18 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 			    chs[i].name);
 			goto out;
 		}
+		/*
+		 * Finite readings can still overflow their sum (7.6e306 km/h each
+		 * through a damaged record): a mean of inf measures nothing, and
+		 * a run kept usable on it had no Fn_vol or R/W and no why in
+		 * runs.csv, and fell out of the figures without a word.
+		 */
+		if (!isfinite(rc->st.mean)) {
+			snprintf(r->why, sizeof r->why, "channel %s: no statistics (the mean of its "
+			    "readings in the window is %g: their sum overflows)", chs[i].name,
+			    rc->st.mean);
+			goto out;
+		}
 		/* The zero's own u_A, a third independent term of u (GUM 5.1.2). */
 		rc->u_zero = cd[i].u_zero;
 		if (rc->u_zero > 0) {

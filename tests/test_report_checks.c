@@ -1482,14 +1482,18 @@ test_ship_why(void **state)
 }
 
 /*
- * A run whose mean speed is not a number (readings of 1e306 m/s a volt
+ * A run whose mean speed is not a number (readings of 1e306 km/h a volt
  * through a damaged record: each reading is finite, their sum overflows)
- * is not extrapolated because its speed could not be measured, and says
- * so.  The old code said "mass, length, water or drag missing" of a
- * vehicle that has all four, in report.md and in comparison.csv.
+ * measures nothing and is left out, saying which channel and why, in
+ * report.md's Runs left out and runs.csv's why, as a channel with
+ * non-finite readings is.  Before, the run stayed usable with a mean of
+ * inf: runs.csv had usable 1, an empty why and empty speed, Fn_vol and
+ * R/W; the figures dropped it without a word; only the full-scale
+ * section said why (earlier still, blaming "mass, length, water or drag"
+ * of a vehicle that has all four).
  */
 static void
-test_ship_why_speed_unmeasured(void **state)
+test_speed_overflow_left_out(void **state)
 {
 	static const struct run_spec rs[] = {
 		PLAIN(2.1), { 2.1, 3, { { "speed", "km/h", 3.6e306, 1e306, 0 }, CH_DRAG, CH_TRIM },
@@ -1506,8 +1510,8 @@ test_ship_why_speed_unmeasured(void **state)
 	struct report_data d;
 	struct util_err e;
 	struct db *db;
-	char dir[300], *md, *csv, *p;
-	const char *want = "the mean speed could not be measured";
+	char dir[300], row[40], *md, *csv, *p;
+	const char *want = "their sum overflows";
 
 	(void)state;
 	cal_override[0][0] = "sp-kmh";
@@ -1522,20 +1526,25 @@ test_ship_why_speed_unmeasured(void **state)
 	print_message("run 2: usable %d (%s) V %g ship_ok %d why '%s'\n", d.runs[1].usable,
 	    d.runs[1].why, d.runs[1].speed_mps, d.runs[1].ship_ok, d.runs[1].ship_why);
 	assert_true(d.runs[0].usable && d.runs[0].ship_ok);
-	assert_true(d.runs[1].usable && !d.runs[1].ship_ok);
-	assert_false(isfinite(d.runs[1].speed_mps));
-	assert_non_null(strstr(d.runs[1].ship_why, want));
-	assert_null(strstr(d.runs[1].ship_why, "missing"));
+	assert_false(d.runs[1].usable);
+	assert_non_null(strstr(d.runs[1].why, "no statistics"));
+	assert_non_null(strstr(d.runs[1].why, want));
 	snprintf(dir, sizeof dir, "%s.ship", dbpath);
 	assert_int_equal(mkdir(dir, 0700), 0);
 	md = docs_file(&d, dir, "report.md");
-	p = strstr(md, "### Runs not extrapolated to full scale");
+	p = strstr(md, "### Runs left out");
 	assert_non_null(p);
 	assert_non_null(strstr(p, want));
 	free(md);
-	csv = docs_file(&d, dir, "comparison.csv");
-	assert_non_null(strstr(csv, want));
-	assert_null(strstr(csv, "drag missing"));
+	csv = docs_file(&d, dir, "runs.csv");
+	p = strstr(csv, want);
+	assert_non_null(p);
+	/* on run 2's row, its usable 0 just before the why */
+	while (p > csv && p[-1] != '\n')
+		p--;
+	snprintf(row, sizeof row, "%lld,2,", (long long)truth[1].run_id);
+	assert_true(strncmp(p, row, strlen(row)) == 0);
+	assert_non_null(strstr(p, ",0,channel speed0: no statistics"));
 	free(csv);
 	rm_tree(dir);
 	report_data_free(&d);
@@ -1653,7 +1662,7 @@ main(void)
 		cmocka_unit_test(test_zero_listed_once),
 		cmocka_unit_test(test_thermometer_units),
 		cmocka_unit_test(test_ship_why),
-		cmocka_unit_test(test_ship_why_speed_unmeasured),
+		cmocka_unit_test(test_speed_overflow_left_out),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
