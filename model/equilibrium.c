@@ -1050,6 +1050,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 			double u0 = scan_u(0), u1 = u0, t0 = exp(u0), t1 = t0, r0, r1 = 0;
 			double xl, xu, lo = 0, hi = 0, ur, uprev = 0, fprev = 0, f2;
 			int nprev, c0, c1;	/* clear of the water at t0, t1 */
+			int clear_lo;		/* ... and at the final bracket's bow-up end */
 
 			/*
 			 * A wrong quick sign anywhere else makes a change of sign next
@@ -1228,6 +1229,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				}
 				/* full values at the final bracket's ends (mostly in the memo) */
 				xl = pitch_residual(lo, &cx);
+				clear_lo = cx.ev.att.lambda <= 0;
 				xu = pitch_residual(hi, &cx);
 				if (cx.bad)
 					goto out;
@@ -1254,9 +1256,18 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				 * on above it.  (Where the hull leaves the water the
 				 * residual has a kink, not a step: N <= 0 is clear,
 				 * pitch_moment_clear.  cx holds the bracket's bow-down
-				 * end, evaluated last.)
+				 * end, evaluated last.)  Where the hull meets the water
+				 * inside the bracket (clear at its bow-up end, on it at
+				 * the bow-down one), N starts from 0 but the wetted
+				 * length need not: REF_SEED layout 215 at model Fn_vol 9
+				 * is clear up to 0.2128 deg and touches there with
+				 * lambda 5.45 at once, and M steps from +0.56 to -0.96
+				 * N m with no zero between (D_f a of that length).  So
+				 * that bracket gets the jump test too, with or without
+				 * branches; a continuous kink passes it (its change
+				 * across the bracket is at most a tenth of the wide one).
 				 */
-				if (!cx.branches || cx.ev.att.lambda <= 0) {
+				if ((!cx.branches && !clear_lo) || cx.ev.att.lambda <= 0) {
 					found = 1;
 					break;
 				}

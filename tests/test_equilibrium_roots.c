@@ -279,6 +279,73 @@ test_jump_is_no_root(void **state)
 }
 
 /*
+ * Where the hull meets the water the residual can step, with no heave
+ * solve unsure.  The 215th layout of test_predict's reference drawing
+ * (REF_SEED, written out here) at model scale, Fn_vol 9: clear of the
+ * water up to 0.2128 deg (M +0.561 N m), there it touches with a wetted
+ * length of 5.45 at once (N from 0, but D_f a of that length: M -0.955
+ * N m); bisected in full (equilibrium_at_trim) to 1e-9 rad the residual
+ * still changes by 1.5 N m, more than half its change over 0.2 .. 0.23
+ * deg, a step.  equilibrium_planing ran its jump test only when a heave
+ * solve had been unsure and kept 0.2125 deg as the trim; the lowest
+ * stable root above the step is none (equilibrium_roots: one unstable
+ * root, 1.68 deg), so no equilibrium.  A continuous kink where the hull
+ * leaves the water stays a root: test_close_pairs (model Fn_vol 8.545).
+ */
+static void
+test_touchdown_step_no_root(void **state)
+{
+	static const struct vehicle_override ov[] = {
+		{ "wing.main.incidence_deg", "7.79903" }, { "wing.main.x_m", "-1.29753" },
+		{ "wing.main.te_height_m", "0.266659" }, { "wing.tail.incidence_deg", "5.79947" },
+		{ "wing.tail.x_m", "3.70845" }, { "wing.tail.te_height_m", "2.00939" },
+		{ "thrust.offset_m", "-0.412634" }, { "thrust.angle_deg", "4.60829" },
+		{ "hull.vcg_m", "0.698854" }, { "hull.frontal_area_m2", "4.76159" },
+		{ "wing.main.airfoil", "naca5412" }, { "wing.tail.airfoil", "naca1412" },
+	};
+	struct vehicle *v;
+	struct equilibrium_root r[MAXR];
+	struct equilibrium_result p, ea, eb;
+	double spd, a = 0.2 * DEG, b = 0.23 * DEG, ma, mb, wide;
+	int n, k;
+
+	(void)state;
+	v = load_with(ov, 12);
+	spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 9.0);
+	ma = residual(v, &v->model, spd, a);
+	mb = residual(v, &v->model, spd, b);
+	assert_true(ma > 0 && mb <= 0);
+	wide = ma - mb;
+	while (b - a > 1e-9) {
+		double c = 0.5 * (a + b), mc = residual(v, &v->model, spd, c);
+
+		if (mc > 0)
+			a = c, ma = mc;
+		else
+			b = c, mb = mc;
+	}
+	assert_true(ma - mb > 0.5 * wide);	/* a step, not a root */
+	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, a, &ea) >= 0);
+	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, b, &eb) >= 0);
+	assert_true(ea.airborne && !eb.airborne && eb.att.lambda > 1.0);
+	assert_true(fabs(a / DEG - 0.2128) < 1e-4);
+	n = roots_at(v, &v->model, 9.0, PREDICT_MODEL, 1e-5, r);
+	assert_true(n >= 0 && n <= MAXR);
+	check_roots(v, &v->model, spd, 1e-5, r, n, "layout 215 model Fn 9");
+	for (k = 0; k < n; k++)
+		assert_false(r[k].stable);
+	k = equilibrium_planing(v, &v->model, spd, v->model.density_kgpm3, v->model.viscosity_m2ps,
+	    1e-5, 100, &p);
+	if (k >= 0)
+		fail_msg("planing kept trim %.5f deg (the step at %.5f deg)", p.att.trim_rad / DEG,
+		    a / DEG);
+	assert_int_equal(k, HYDRO_EINVAL);
+	vehicle_free(v);
+}
+
+/*
  * A smooth root is no jump, wherever Brent's bracket closes.  The 539th
  * layout of test_predict's reference drawing (REF_SEED, written out here;
  * its wings pull the hull down to 33 beams wetted, 50 times its weight on
@@ -517,6 +584,7 @@ main(void)
 		cmocka_unit_test(test_two_roots_and_fold),
 		cmocka_unit_test(test_jump_is_no_root),
 		cmocka_unit_test(test_smooth_root_kept),
+		cmocka_unit_test(test_touchdown_step_no_root),
 		cmocka_unit_test(test_close_pairs),
 		cmocka_unit_test(test_predict_roots),
 		cmocka_unit_test(test_bad_input),
