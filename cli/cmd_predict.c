@@ -35,10 +35,12 @@ usage(FILE *f)
 	    "usage: tank predict [--vehicle FILE] [--scale full|model]\n"
 	    "                    [--speed V ... | --speeds A:B:STEP | --fn A:B:STEP]\n"
 	    "                    [--vary SECTION.KEY=V1,V2,...] [--roots] [--csv]\n"
+	    "                    [--max-iter N]\n"
 	    "  speeds in m/s; --fn takes displacement Froude numbers (default 0.5:10:0.5)\n"
 	    "  --vary e.g. hull.mass_kg=4500,6600,7500 or wing.main.chord_m=1.5,3,4.5\n"
 	    "  --roots: every trim in 0.2..20 deg that balances pitch at each speed (> 0),\n"
-	    "           stable or unstable, with its pitch stiffness dM/dtau\n");
+	    "           stable or unstable, with its pitch stiffness dM/dtau\n"
+	    "  --max-iter: Brent steps to close a trim's bracket (default 100)\n");
 }
 
 static int
@@ -172,9 +174,32 @@ print_roots_header(int csv, const char *vary_key)
 }
 
 /*
- * --roots: one row per root, or one saying there is none (CSV: root 0,
- * fields nan, status no_equilibrium, as a point without equilibrium).
+ * --roots: the one row of a speed without roots to list (CSV: root 0,
+ * fields nan), with the status and note a point of the table would have:
+ * no_equilibrium where no trim balances pitch (table line "no root") or
+ * the model cannot be evaluated at a trim, not_converged where max_iter
+ * ran out.
  */
+static void
+print_roots_none(int csv, const char *vary_val, double fn, double speed, int status,
+    const char *note)
+{
+	if (csv) {
+		if (vary_val)
+			print_vary_csv(vary_val);
+		printf("%.4f,%.4f,0,nan,,nan,nan,nan,nan,nan,nan,nan,%s,", fn, speed,
+		    predict_status_name(status));
+		util_csv_field(stdout, note);
+		fputc('\n', stdout);
+	} else {
+		if (vary_val)
+			printf("%-12s ", vary_val);
+		printf("%6.3f %7.3f    -  %s: %s\n", fn, speed,
+		    status == PREDICT_NO_EQUILIBRIUM ? "no root" : predict_status_name(status), note);
+	}
+}
+
+/* --roots: one row per root, or print_roots_none's (n 0). */
 static void
 print_roots(int csv, const char *vary_val, double fn, double speed, const struct predict_root *r,
     int n)
@@ -182,19 +207,8 @@ print_roots(int csv, const char *vary_val, double fn, double speed, const struct
 	int k;
 
 	if (n == 0) {
-		if (csv) {
-			if (vary_val)
-				print_vary_csv(vary_val);
-			printf("%.4f,%.4f,0,nan,,nan,nan,nan,nan,nan,nan,nan,%s,", fn, speed,
-			    predict_status_name(PREDICT_NO_EQUILIBRIUM));
-			util_csv_field(stdout, "no trim in 0.2 .. 20 deg balances pitch");
-			fputc('\n', stdout);
-		} else {
-			if (vary_val)
-				printf("%-12s ", vary_val);
-			printf("%6.3f %7.3f    -  no root: no trim in 0.2 .. 20 deg balances pitch\n",
-			    fn, speed);
-		}
+		print_roots_none(csv, vary_val, fn, speed, PREDICT_NO_EQUILIBRIUM,
+		    "no trim in 0.2 .. 20 deg balances pitch");
 		return;
 	}
 	for (k = 0; k < n; k++) {
@@ -226,7 +240,10 @@ print_roots(int csv, const char *vary_val, double fn, double speed, const struct
  * --roots for one vehicle of the family: its rows at every speed, and in
  * the table a line where the water-borne stable root is gone from one
  * speed to the next (a fold when the unstable root above it went too: the
- * two met, and the craft must jump).  0, or 1 after a message.
+ * two met, and the craft must jump).  A speed whose roots cannot all be
+ * found gets a row saying why (print_roots_none) and the sweep goes on,
+ * as the table's not_converged and no_equilibrium rows do; that speed
+ * then says nothing of a fold (its roots are unknown).  0.
  */
 static int
 roots_family(const struct vehicle *v, enum predict_scale scale, const struct predict_opts *opts,
@@ -246,9 +263,18 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 		int nr = predict_roots_at(v, scale, speed, opts, r, MAX_ROOTS), ws = -1;
 
 		if (nr < 0) {
-			fprintf(stderr, "tank predict: --roots: cannot solve at %g m/s (%s)\n", speed,
-			    predict_status_name(nr));
-			return 1;
+			char note[160];
+
+			if (nr == PREDICT_ROOTS_NOT_CONVERGED)
+				snprintf(note, sizeof(note), "trim not converged: max_iter %d used "
+				    "(a root's bracket still open)", opts->max_iter);
+			else
+				snprintf(note, sizeof(note), "the model cannot be evaluated at a trim "
+				    "in 0.2 .. 20 deg");
+			print_roots_none(csv, vary_val, fn, speed, nr == PREDICT_ROOTS_NOT_CONVERGED ?
+			    PREDICT_NOT_CONVERGED : PREDICT_NO_EQUILIBRIUM, note);
+			have_last = 0;
+			continue;
 		}
 		if (nr > MAX_ROOTS) {
 			fprintf(stderr, "tank predict: --roots: %d roots at %g m/s, the first %d "
@@ -301,6 +327,7 @@ cmd_predict(int argc, char **argv)
 		{ "vary", required_argument, NULL, 'y' },
 		{ "csv", no_argument, NULL, 'c' },
 		{ "roots", no_argument, NULL, 'r' },
+		{ "max-iter", required_argument, NULL, 'm' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
@@ -313,6 +340,7 @@ cmd_predict(int argc, char **argv)
 	enum predict_scale scale = PREDICT_FULL;
 	struct predict_opts opts;
 	int csv = 0, want_roots = 0, n = 0, nvary = 0, c, i, k, rc = 1;
+	long max_iter = 0;	/* 0: predict_opts_default's */
 
 	optind = 1;
 	opterr = 0;
@@ -361,6 +389,14 @@ cmd_predict(int argc, char **argv)
 		case 'r':
 			want_roots = 1;
 			break;
+		case 'm':
+			if (util_parse_long(optarg, &max_iter) != 0 || max_iter < 1 ||
+			    max_iter > 1000000) {
+				fprintf(stderr, "tank predict: --max-iter: '%s' is not a whole number "
+				    "in 1..1000000\n", optarg);
+				return 2;
+			}
+			break;
 		case 'h':
 			usage(stdout);
 			return 0;
@@ -403,6 +439,8 @@ cmd_predict(int argc, char **argv)
 		}
 	}
 	predict_opts_default(&opts);
+	if (max_iter > 0)
+		opts.max_iter = (int)max_iter;
 	for (k = 0; k < (vary ? nvary : 1); k++) {
 		struct vehicle_override ov;
 		struct util_err err;

@@ -393,7 +393,7 @@ predict_roots_at(const struct vehicle *v, enum predict_scale scale, double speed
 		goto out;
 	n = equilibrium_roots(v, sc, speed_mps, rho, nu, o->tol_trim_rad, o->max_iter, r, max_roots);
 	if (n < 0) {
-		rc = n == EQUILIBRIUM_NOT_CONVERGED ? PREDICT_NOT_CONVERGED : PREDICT_EINVAL;
+		rc = n == EQUILIBRIUM_NOT_CONVERGED ? PREDICT_ROOTS_NOT_CONVERGED : PREDICT_EINVAL;
 		goto out;
 	}
 	/* Fn_vol and the weight as predict_point_at has them (vol in this water) */

@@ -173,9 +173,11 @@ struct predict_root {
  * the note "below planing (Fn_vol <= 2)".  Returns the number of roots (0:
  * no trim in 0.2 .. 20 deg balances pitch; more than max_roots: only the
  * first max_roots written), PREDICT_EINVAL for bad arguments or a trim the
- * model cannot evaluate, PREDICT_NOT_CONVERGED when max_iter ran out;
- * out[] untouched on error.
+ * model cannot evaluate, PREDICT_ROOTS_NOT_CONVERGED when max_iter ran out
+ * (negative: PREDICT_NOT_CONVERGED, a point's status, is 4, which a caller
+ * would read as four roots); out[] untouched on error.
  */
+enum { PREDICT_ROOTS_NOT_CONVERGED = -PREDICT_NOT_CONVERGED };
 int predict_roots_at(const struct vehicle *v, enum predict_scale scale, double speed_mps,
     const struct predict_opts *o, struct predict_root *out, int max_roots);
 

@@ -61,6 +61,33 @@ sed -n 3p "$tmp/m.csv" | grep -q ',2,[0-9.]*,1,0,0,.*,airborne,' || fail "model 
 $tank predict --roots --csv --fn 1.5:1.5:1 | sed -n 2p | grep -q 'below planing (Fn_vol <= 2)' ||
 	fail "below-planing note"
 
+# a speed whose roots cannot be found gets a row saying why and the sweep
+# goes on, as the table's not_converged rows do (exit 0 both): with
+# --max-iter 3 Brent leaves a root's bracket open at Fn_vol 5 only; before,
+# --roots stopped at such a speed (exit 1) or, not converged, took the
+# status 4 for four roots and printed stale rows
+$tank predict --roots --csv --fn 3:6:1 --max-iter 3 >"$tmp/n.csv" 2>"$tmp/err" ||
+	fail "--roots --max-iter 3 exited $?: $(cat "$tmp/err")"
+$tank predict --csv --fn 3:6:1 --max-iter 3 >/dev/null || fail "table --max-iter 3 exited $?"
+[ "$(wc -l <"$tmp/n.csv")" -eq 5 ] || fail "--max-iter 3 rows: $(cat "$tmp/n.csv")"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+	$c["fn_vol"] == 5 { ok += ($c["root"] == 0 && $c["trim_deg"] == "nan" &&
+	    $c["status"] == "not_converged" && $c["range_note"] ~ /max_iter 3 used/) }
+	$c["fn_vol"] != 5 { ok += ($c["root"] == 1 && $c["stable"] == 1) }
+	END { exit ok != 4 }' "$tmp/n.csv" || fail "--max-iter 3 rows: $(cat "$tmp/n.csv")"
+$tank predict --roots --fn 3:6:1 --max-iter 3 >"$tmp/n.txt" || fail "--roots table --max-iter 3"
+grep -Eq '^ 5\.000 +21\.360 +- +not_converged: trim not converged: max_iter 3 used' "$tmp/n.txt" ||
+	fail "not-converged line: $(cat "$tmp/n.txt")"
+grep -Eq '^ 6\.000 .* stable ' "$tmp/n.txt" || fail "no row after the failed speed: $(cat "$tmp/n.txt")"
+# the table at max_iter 1: every point not_converged, exit 0; --roots the same
+$tank predict --csv --fn 3:5:1 --max-iter 1 | grep -c ',not_converged,' | grep -qx 3 ||
+	fail "table --max-iter 1"
+$tank predict --roots --csv --fn 3:5:1 --max-iter 1 | grep -c ',0,nan,,.*,not_converged,' |
+	grep -qx 3 || fail "--roots --max-iter 1"
+$tank predict --max-iter 0 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] || fail "--max-iter 0 exit"
+grep -q -- "--max-iter: '0'" "$tmp/err" || fail "--max-iter 0 message: $(cat "$tmp/err")"
+
 # errors: a speed at rest (usage, 2), a bad vehicle file (1), a stray argument (2)
 $tank predict --roots --speed 0 >/dev/null 2>"$tmp/err"
 [ $? -eq 2 ] || fail "--roots --speed 0 exit"

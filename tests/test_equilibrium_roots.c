@@ -565,8 +565,10 @@ test_bad_input(void **state)
 
 		predict_opts_default(&o);
 		o.max_iter = 1;
+		/* negative, never a count (PREDICT_NOT_CONVERGED itself is 4) */
 		assert_int_equal(predict_roots_at(v, PREDICT_FULL, spd, &o, pr, 4),
-		    PREDICT_NOT_CONVERGED);
+		    PREDICT_ROOTS_NOT_CONVERGED);
+		assert_true(PREDICT_ROOTS_NOT_CONVERGED < 0);
 	}
 	assert_memory_equal(r, pat, sizeof(r));
 	assert_memory_equal(pr, ppat, sizeof(pr));
