@@ -1004,6 +1004,83 @@ equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc, dou
 	return st;
 }
 
+/*
+ * A pair of roots inside one scan step.  The scan sees only the ends of a
+ * step (0.825 deg), and where the residual makes an excursion to the
+ * other sign and back inside it (an unstable root and the stable one a
+ * few tenths of a degree apart, as wings come near the water at speed)
+ * both ends have the same sign and the lowest stable root is passed by:
+ * 13 of the 1,680 points of test_predict's REF_SEED layouts, all below
+ * 1.9 deg.  Such an excursion leaves a mark on the scan's values: |M|
+ * falls towards zero and rises again, a local minimum of |M| at a grid
+ * point (or at the first one, TAU_LO, where |M| grows from there).  Only
+ * there is the stretch searched: golden section in u = ln(tau) for the
+ * extremum of M towards the other sign, to PAIR_RES in u (2 % of the
+ * trim, finer than equilibrium_roots' 2.3 % grid), stopping at the first
+ * evaluation of the other sign.  The search assumes one extremum in the
+ * stretch; an excursion with |M| monotone over the grid points around it
+ * is still passed by.  Returns 1 with *us (and *ms, M in full there) of
+ * the other sign, 0 if none, and cx->bad on a failed evaluation.
+ */
+#define PAIR_RES 0.02
+#define GOLDEN 0.6180339887498949
+
+static double
+pair_toward(struct eq_ctx *cx, double u, int bow_up, double *m)
+{
+	*m = pitch_residual(exp(u), cx);
+	return bow_up ? -*m : *m;	/* > 0 (bow-up ends: >= 0) is the other sign */
+}
+
+static int
+pair_other(double g, int bow_up)
+{
+	return bow_up ? g >= 0 : g > 0;
+}
+
+static int
+scan_pair_search(struct eq_ctx *cx, double ua, double ub, int bow_up, double *us, double *ms)
+{
+	double a = ua, b = ub, c = b - GOLDEN * (b - a), d = a + GOLDEN * (b - a), fc, fd, mc, md;
+
+	fc = pair_toward(cx, c, bow_up, &mc);
+	if (cx->bad || pair_other(fc, bow_up))
+		goto found_c;
+	fd = pair_toward(cx, d, bow_up, &md);
+	if (cx->bad || pair_other(fd, bow_up))
+		goto found_d;
+	while (b - a > PAIR_RES) {
+		if (fc > fd) {
+			b = d;
+			d = c;
+			fd = fc;
+			md = mc;
+			c = b - GOLDEN * (b - a);
+			fc = pair_toward(cx, c, bow_up, &mc);
+			if (cx->bad || pair_other(fc, bow_up))
+				goto found_c;
+		} else {
+			a = c;
+			c = d;
+			fc = fd;
+			mc = md;
+			d = a + GOLDEN * (b - a);
+			fd = pair_toward(cx, d, bow_up, &md);
+			if (cx->bad || pair_other(fd, bow_up))
+				goto found_d;
+		}
+	}
+	return 0;
+found_c:
+	*us = c;
+	*ms = mc;
+	return !cx->bad;
+found_d:
+	*us = d;
+	*ms = md;
+	return !cx->bad;
+}
+
 int
 equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps, double tol_trim_rad,
@@ -1051,6 +1128,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 			double xl, xu, lo = 0, hi = 0, ur, uprev = 0, fprev = 0, f2;
 			int nprev, c0, c1;	/* clear of the water at t0, t1 */
 			int clear_lo;		/* ... and at the final bracket's bow-up end */
+			double up = 0, rp = 0;	/* the grid point before t0 and its residual */
+			int have_prev = 0;
 
 			/*
 			 * A wrong quick sign anywhere else makes a change of sign next
@@ -1130,6 +1209,46 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 							break;
 						}
 					}
+					/*
+					 * Same signs at both ends, |M| at a local minimum at
+					 * t0 (or growing from TAU_LO): a pair inside?
+					 * (scan_pair_search; bow-up ends hide a stable root
+					 * then an unstable one, bow-down ends the reverse.)
+					 */
+					if (!c0 && !c1 && (r0 > 0) == (r1 > 0)) {
+						int bu = r1 > 0, lowmin = bu ? r0 < r1 : r0 > r1;
+						double us = 0, ms = 0, sa = u0;
+
+						if (have_prev && (rp > 0) == bu && (bu ? r0 < rp : r0 > rp))
+							sa = up;
+						else if (!(i == 1 && lowmin))
+							lowmin = 0;
+						if (lowmin && scan_pair_search(&cx, sa, u1, bu, &us, &ms)) {
+							if (bu) {	/* the stable root: bow-up end below us */
+								if (us < u0) {
+									u0 = up;
+									r0 = rp;
+								}
+								u1 = us;
+								r1 = ms;
+							} else {	/* bow-down end above us */
+								if (us < u0) {
+									u1 = u0;
+									r1 = r0;
+								}
+								u0 = us;
+								r0 = ms;
+							}
+							t0 = exp(u0);
+							t1 = exp(u1);
+							break;
+						}
+						if (cx.bad)
+							goto out;
+					}
+					up = u0;
+					rp = r0;
+					have_prev = !c0 && !c1;
 					u0 = u1;
 					t0 = t1;
 					r0 = r1;

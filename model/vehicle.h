@@ -79,7 +79,10 @@ struct equilibrium_result {
  * [0.2, 20] deg: a scan up from 0.2 deg in 0.825 deg steps for the first
  * bow-up to bow-down change, then GSL's Brent solver in that step (near
  * take-off there can be three roots; the lowest stable one is the branch
- * the accelerating craft follows).  For each trim the wetted length solves
+ * the accelerating craft follows; where the scan's |M| has a local minimum
+ * between points of one sign, or grows from 0.2 deg, with the hull on the
+ * water, the stretch is searched for a pair of roots inside a step:
+ * equilibrium.c, scan_pair_search).  For each trim the wetted length solves
  * heave with the wings' lift at the keel depth it implies (monotone in
  * lambda, one root, unless a wing in suction loses lift as the keel sinks:
  * then the least root, and a bow-up to bow-down change that is a jump of
@@ -127,8 +130,9 @@ struct equilibrium_root {
  * CONTRACT.  Every root of the pitch residual M(tau) of equilibrium_at_trim
  * (eq. 20, heave and surge balanced at each trim) over [0.2, 20] deg at one
  * speed, in increasing trim, at most max_roots of them written to out[].
- * The lowest one with .stable is the trim equilibrium_planing keeps, but
- * where its coarser scan (0.825 deg steps) passes over a pair.  A scan of
+ * The lowest one with .stable is the trim equilibrium_planing keeps (its
+ * pair search finds a pair inside its 0.825 deg steps where |M| dips on
+ * its grid; test_planing_is_lowest_stable_root).  A scan of
  * 200 trims even in ln(tau) (two roots closer than 2.3 % of their trim are
  * not seen), plus both sides of any point where the hull leaves the water;
  * each change of sign refined by Brent until its bracket is narrower than

@@ -1000,7 +1000,7 @@ test_lowest_root_reference(void **state)
 	char val[12][32];
 	uint64_t x = REF_SEED;
 	struct predict_opts o;
-	int n, k, sc, checked = 0, noeq = 0, jumps = 0, nlayouts = 60, disagree = 0;
+	int n, k, sc, checked = 0, noeq = 0, jumps = 0, nlayouts = 60, disagree = 0, pairs = 0;
 
 	(void)state;
 	predict_opts_default(&o);
@@ -1083,6 +1083,21 @@ test_lowest_root_reference(void **state)
 				}
 				if (bad)
 					continue;	/* a trim the model cannot evaluate: no reference */
+				/*
+				 * A stable root below the grid's first change of sign:
+				 * a pair inside one step (both ends of one sign), which
+				 * the solver searches where the scan's |M| has a local
+				 * minimum (scan_pair_search).  The lowest stable root is
+				 * its contract: such an answer must be a root;
+				 * test_planing_is_lowest_stable_root holds it to
+				 * equilibrium_roots.
+				 */
+				if (st >= 0 && (first < 0 || r.att.trim_rad < equilibrium_scan_trim(first) -
+				    o.tol_trim_rad) && !r.airborne &&
+				    is_root(v, vs, spd, r.att.trim_rad, o.tol_trim_rad)) {
+					pairs++;
+					continue;
+				}
 				if (first < 0) {
 					if (st >= 0) {
 						print_error("layout %d scale %d Fn_vol %.1f: trim %.4f deg "
@@ -1124,6 +1139,73 @@ test_lowest_root_reference(void **state)
 	assert_true(checked > (nlayouts + 1) * 26 / 2);
 	assert_true(noeq > 0);
 	assert_true(jumps > 0);
+	assert_true(pairs > 0);
+}
+
+/*
+ * The solver's trim is the lowest stable root of the pitch residual (its
+ * contract, vehicle.h), the one equilibrium_roots lists first among its
+ * stable roots (a 200-trim scan, 2.3 % apart, each root refined to the
+ * tolerance): over the reference test's 60 layouts (REF_SEED) and the
+ * default vehicle, both scales, Fn_vol 2.5..9, 1,708 points, the two
+ * agree to 2 tolerances, and "no equilibrium" only where equilibrium_roots
+ * has no stable root.  Before scan_pair_search, 13 points disagreed: a
+ * pair of roots inside one 0.825 deg step of the scan, all below 1.9 deg
+ * (layout 4 at model Fn_vol 7.5: roots 0.21 deg unstable, 0.58 deg
+ * stable, planing none; layout 25 at model 9: 0.74 deg stable, planing
+ * the wings' 16.8 deg).  Every disagreement is listed.
+ */
+static void
+test_planing_is_lowest_stable_root(void **state)
+{
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = REF_SEED;
+	struct predict_opts o;
+	int n, k, sc, disagree = 0, points = 0, found = 0;
+
+	(void)state;
+	predict_opts_default(&o);
+	for (n = 0; n <= 60; n++) {
+		struct vehicle *v;
+
+		if (n > 0)
+			random_layout(&x, ov, val);
+		v = load_default(ov, n > 0 ? 12 : 0);
+		for (sc = 0; sc < 2; sc++) {
+			const struct vehicle_scale *vs = sc ? &v->model : &v->full;
+			enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
+
+			for (k = 0; k <= 13; k++) {
+				double fn = 2.5 + 0.5 * k, spd = vehicle_speed_at_fn(v, ps, fn), low = NAN;
+				struct equilibrium_root rr[32];
+				struct equilibrium_result r;
+				int st, nr, i;
+
+				st = equilibrium_planing(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+				    o.tol_trim_rad, o.max_iter, &r);
+				nr = equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+				    o.tol_trim_rad, o.max_iter, rr, 32);
+				assert_true(nr >= 0 && nr <= 32);
+				for (i = 0; i < nr && isnan(low); i++)
+					if (rr[i].stable)
+						low = rr[i].trim_rad;
+				points++;
+				found += st >= 0;
+				if (st >= 0 ? !(fabs(r.att.trim_rad - low) < 2 * o.tol_trim_rad) :
+				    !isnan(low)) {
+					print_error("layout %d scale %d Fn_vol %.1f: planing status %d trim "
+					    "%.5f deg, lowest stable root %.5f deg (%d roots)\n", n, sc, fn,
+					    st, st >= 0 ? r.att.trim_rad / DEG : NAN, low / DEG, nr);
+					disagree++;
+				}
+			}
+		}
+		vehicle_free(v);
+	}
+	assert_int_equal(points, 61 * 28);
+	assert_true(found > points / 2);
+	assert_int_equal(disagree, 0);
 }
 
 /*
@@ -1494,6 +1576,7 @@ main(void)
 		cmocka_unit_test(test_bracket_never_refused),
 		cmocka_unit_test(test_random_layouts),
 		cmocka_unit_test(test_lowest_root_reference),
+		cmocka_unit_test(test_planing_is_lowest_stable_root),
 		cmocka_unit_test(test_exact_root_kept),
 		cmocka_unit_test(test_scan_estimates),
 		cmocka_unit_test(test_warm_starts),
