@@ -482,7 +482,9 @@ cmd_predict(int argc, char **argv)
 			print_point(csv, vary ? vary_vals[k] : NULL, &pts[i]);
 		}
 		if (!csv) {
-			if (predict_takeoff(v, scale, 20.0, 1e-3, &opts, &to, &below) == PREDICT_OK) {
+			int ts = predict_takeoff(v, scale, 20.0, 1e-3, &opts, &to, &below);
+
+			if (ts == PREDICT_OK) {
 				/* an airborne point's note: its wings past their fitted range */
 				printf("%s%s%s%stake-off at %.3f m/s (Fn_vol %.3f), trim %.2f deg, "
 				    "R/W %.4f (air drag only)%s%s\n", vary ? vary : "", vary ? "=" : "",
@@ -509,6 +511,12 @@ cmd_predict(int argc, char **argv)
 						    below.fn_vol);
 					printf("\n");
 				}
+			} else if (ts == PREDICT_NOT_CONVERGED) {
+				/* not "no take-off": that point may be airborne */
+				printf("%s%s%s%stake-off not found: trim not converged at %.3f m/s "
+				    "(Fn_vol %.3f), max_iter %d used\n", vary ? vary : "",
+				    vary ? "=" : "", vary ? vary_vals[k] : "", vary ? ": " : "",
+				    to.speed_mps, to.fn_vol, opts.max_iter);
 			} else {
 				printf("%s%s%s%sno take-off up to Fn_vol 20\n", vary ? vary : "",
 				    vary ? "=" : "", vary ? vary_vals[k] : "", vary ? ": " : "");

@@ -466,11 +466,24 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 	lo = vehicle_speed_at_fn(v, scale, 2.0);
 	step = 0.05 * lo / 2.0;
 	vmax = vehicle_speed_at_fn(v, scale, fn_max);
+	/*
+	 * A point whose solve ran out of max_iter may be airborne or not: the
+	 * first take-off cannot be told below it (read as on the water, one
+	 * moved take-off up by nearly a scan step, Fn_vol 12.155 to 12.204
+	 * with a 1.5 m main chord and max_iter 3, and with max_iter 2 the scan
+	 * found no take-off at all), so the search stops there and says so.
+	 */
 	for (hi = lo + step; hi <= vmax + 1e-9; hi += step) {
-		if (predict_point_at(v, scale, hi, o, &p) == PREDICT_AIRBORNE) {
+		int ps = predict_point_at(v, scale, hi, o, &p);
+
+		if (ps == PREDICT_AIRBORNE) {
 			air = p;
 			found = 1;
 			break;
+		}
+		if (ps == PREDICT_NOT_CONVERGED) {
+			*out = p;
+			return PREDICT_NOT_CONVERGED;
 		}
 		if (p.status == PREDICT_NO_EQUILIBRIUM && have_water)
 			broken = 1;
@@ -484,8 +497,13 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 		return PREDICT_NO_EQUILIBRIUM;
 	while (hi - lo > tol_speed_mps) {
 		double mid = 0.5 * (lo + hi);
+		int ps = predict_point_at(v, scale, mid, o, &p);
 
-		if (predict_point_at(v, scale, mid, o, &p) == PREDICT_AIRBORNE) {
+		if (ps == PREDICT_NOT_CONVERGED) {
+			*out = p;
+			return PREDICT_NOT_CONVERGED;
+		}
+		if (ps == PREDICT_AIRBORNE) {
 			hi = mid;
 			air = p;
 		} else {

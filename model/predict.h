@@ -139,7 +139,10 @@ int predict_sweep(const struct vehicle *v, enum predict_scale scale, const doubl
  * tol_speed_mps of take-off, the load it still carries says whether the
  * craft lifts off smoothly (a load near zero) or jumps; further below,
  * the branch ended in a gap without equilibrium.  PREDICT_OK, or PREDICT_NO_EQUILIBRIUM
- * when the craft stays on the water up to fn_max (outputs untouched).
+ * when the craft stays on the water up to fn_max (outputs untouched), or
+ * PREDICT_NOT_CONVERGED when a point of the search ran out of o->max_iter
+ * before take-off was found (take-off unknown: *out is that point,
+ * *before untouched).
  */
 int predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max,
     double tol_speed_mps, const struct predict_opts *o, struct predict_point *out,

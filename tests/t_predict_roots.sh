@@ -84,6 +84,16 @@ $tank predict --csv --fn 3:5:1 --max-iter 1 | grep -c ',not_converged,' | grep -
 	fail "table --max-iter 1"
 $tank predict --roots --csv --fn 3:5:1 --max-iter 1 | grep -c ',0,nan,,.*,not_converged,' |
 	grep -qx 3 || fail "--roots --max-iter 1"
+# the take-off line when a point of its search did not converge: that
+# point may be airborne, so take-off is not found there (exit 0, as the
+# table); before, "no take-off up to Fn_vol 20" (the default vehicle takes
+# off at Fn_vol 8.836 with the default max_iter)
+$tank predict --fn 9:9:1 --max-iter 2 >"$tmp/t.txt" || fail "take-off --max-iter 2 exited $?"
+grep -q 'no take-off' "$tmp/t.txt" && fail "take-off --max-iter 2: $(cat "$tmp/t.txt")"
+grep -Eq '^take-off not found: trim not converged at [0-9.]+ m/s \(Fn_vol [0-9.]+\), max_iter 2 used$' \
+	"$tmp/t.txt" || fail "take-off --max-iter 2: $(cat "$tmp/t.txt")"
+$tank predict --fn 9:9:1 | grep -q '^take-off at 37\.748 m/s (Fn_vol 8\.836)' ||
+	fail "take-off at the default max_iter"
 $tank predict --max-iter 0 >/dev/null 2>"$tmp/err"
 [ $? -eq 2 ] || fail "--max-iter 0 exit"
 grep -q -- "--max-iter: '0'" "$tmp/err" || fail "--max-iter 0 message: $(cat "$tmp/err")"

@@ -1556,6 +1556,56 @@ test_max_iter_reason(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * A take-off search that meets a point whose solve ran out of max_iter
+ * cannot say where the craft lifts off: that point may be airborne.  It
+ * read such a point as on the water, so with max_iter 2 the default
+ * vehicle had "no take-off up to Fn_vol 20" (its take-off is at Fn_vol
+ * 8.836 with the default 100), and with a 1.5 m main chord and max_iter 3
+ * take-off moved from Fn_vol 12.155 to 12.204 (the scan point at 12.20
+ * not converged, airborne in full).  Now PREDICT_NOT_CONVERGED with that
+ * point in *out, *before untouched; the default max_iter is as before.
+ */
+static void
+test_takeoff_not_converged(void **state)
+{
+	struct vehicle_override ov = { "wing.main.chord_m", "1.5" };
+	struct vehicle *v = load_default(NULL, 0);
+	struct predict_opts o, full;
+	struct predict_point to, below, ref, ref_below;
+	int st;
+
+	(void)state;
+	predict_opts_default(&full);
+	predict_opts_default(&o);
+	o.max_iter = 2;
+	memset(&below, 0, sizeof(below));
+	below.speed_mps = -1;	/* untouched */
+	st = predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, &o, &to, &below);
+	assert_int_equal(st, PREDICT_NOT_CONVERGED);
+	assert_int_equal(to.status, PREDICT_NOT_CONVERGED);
+	assert_true(to.fn_vol > 2.0 && to.fn_vol < 8.836);
+	assert_non_null(strstr(to.range_note, "max_iter 2 used"));
+	assert_true(below.speed_mps == -1);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, &full, &ref, &ref_below),
+	    PREDICT_OK);
+	assert_true(fabs(ref.fn_vol - 8.836) < 5e-4);
+	vehicle_free(v);
+
+	v = load_default(&ov, 1);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, &full, &ref, &ref_below),
+	    PREDICT_OK);
+	assert_true(fabs(ref.fn_vol - 12.155) < 5e-4);
+	o.max_iter = 3;
+	st = predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, &o, &to, &below);
+	/* never a take-off other than the converged one (speed tolerance 1e-3 m/s) */
+	if (st == PREDICT_OK)
+		assert_true(fabs(to.speed_mps - ref.speed_mps) <= 2e-3);
+	assert_int_equal(st, PREDICT_NOT_CONVERGED);
+	assert_int_equal(to.status, PREDICT_NOT_CONVERGED);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -1586,6 +1636,7 @@ main(void)
 		cmocka_unit_test(test_airborne_note),
 		cmocka_unit_test(test_blend_status),
 		cmocka_unit_test(test_max_iter_reason),
+		cmocka_unit_test(test_takeoff_not_converged),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
