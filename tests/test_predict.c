@@ -991,7 +991,10 @@ test_heave_note(void **state)
  * 15,600 points): 6 disagreed at the sixth session's start, 5 after its
  * rounding-level changes to the hull's terms and none at its end, every
  * one with a wing in the water, where the channel model is clamped and
- * the heave balance has several roots (README, section predict).
+ * the heave balance has several roots (README, section predict).  After
+ * the pair search 2 did, both the reference's own misreadings (layouts
+ * 223 and 314, below; equilibrium_roots agrees with the solver at both):
+ * none now.
  */
 static void
 test_lowest_root_reference(void **state)
@@ -1001,6 +1004,7 @@ test_lowest_root_reference(void **state)
 	uint64_t x = REF_SEED;
 	struct predict_opts o;
 	int n, k, sc, checked = 0, noeq = 0, jumps = 0, nlayouts = 60, disagree = 0, pairs = 0;
+	int slivers = 0;
 
 	(void)state;
 	predict_opts_default(&o);
@@ -1020,7 +1024,7 @@ test_lowest_root_reference(void **state)
 				double fn = 2.5 + 0.5 * k, spd = vehicle_speed_at_fn(v, ps, fn);
 				double m[25], lo = 0, hi = 0;
 				struct equilibrium_result r, g;
-				int st, i, first = -1, bad = 0;
+				int st, i, first = -1, bad = 0, air[25];
 
 				st = equilibrium_planing(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
 				    o.tol_trim_rad, o.max_iter, &r);
@@ -1031,6 +1035,7 @@ test_lowest_root_reference(void **state)
 						break;
 					}
 					m[i] = g.bal.moment_nm;
+					air[i] = g.airborne;
 					if (i > 0 && m[i - 1] > 0 && m[i] <= 0) {
 						/*
 						 * A root, or a jump of the residual (the heave
@@ -1043,6 +1048,7 @@ test_lowest_root_reference(void **state)
 						double a = equilibrium_scan_trim(i - 1), b = equilibrium_scan_trim(i);
 						double ma = m[i - 1], mb = m[i];
 						int air_b = g.airborne;	/* g: the state at b */
+						int air_a = air[i - 1];
 
 						while (b - a > o.tol_trim_rad && !bad) {
 							double c = 0.5 * (a + b);
@@ -1051,7 +1057,7 @@ test_lowest_root_reference(void **state)
 							    vs->viscosity_m2ps, c, &g) < 0)
 								bad = 1;
 							else if (g.bal.moment_nm > 0)
-								a = c, ma = g.bal.moment_nm;
+								a = c, ma = g.bal.moment_nm, air_a = g.airborne;
 							else
 								b = c, mb = g.bal.moment_nm, air_b = g.airborne;
 						}
@@ -1060,20 +1066,38 @@ test_lowest_root_reference(void **state)
 						 * as a root; else a root when the change across
 						 * [a, b] is at most half the change across 10
 						 * widths on either side (at a root about 1/21 of
-						 * it, at a jump nearly all)
+						 * it, at a jump nearly all).  A wide end below
+						 * that is clear of the water where a is not (or
+						 * the reverse) has crossed the step where the
+						 * hull meets the water, another change than this
+						 * one: that side is not widened and the other by
+						 * 20 widths (the same 21 in all).  Without that,
+						 * layout 223 at full Fn_vol 7 (clear up to 3.7225
+						 * deg, +71.4 kN m; touching with lambda 0.60,
+						 * +1.1 kN m; a jump to lambda 0.53, -24.9 kN m,
+						 * 3e-4 deg above) read its jump as a root, the
+						 * wide end below reaching the clear trims.
 						 */
 						if (!bad && !air_b) {
 							struct equilibrium_result wa, wb;
-							double w = b - a;
+							double w = b - a, wide_a = ma, wide_b = mb;
 
 							if (equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
 							    vs->viscosity_m2ps, a - 10 * w, &wa) < 0 ||
 							    equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
 							    vs->viscosity_m2ps, b + 10 * w, &wb) < 0)
 								bad = 1;
+							else if (wa.airborne == air_a) {
+								wide_a = wa.bal.moment_nm;
+								wide_b = wb.bal.moment_nm;
+							} else if (equilibrium_at_trim(v, vs, spd,
+							    vs->density_kgpm3, vs->viscosity_m2ps, b + 20 * w,
+							    &wb) < 0)
+								bad = 1;
 							else
-								air_b = ma - mb <= 0.5 * fabs(wa.bal.moment_nm -
-								    wb.bal.moment_nm);
+								wide_b = wb.bal.moment_nm;
+							if (!bad)
+								air_b = ma - mb <= 0.5 * fabs(wide_a - wide_b);
 						}
 						if (!bad && air_b)
 							first = i - 1;
@@ -1087,15 +1111,23 @@ test_lowest_root_reference(void **state)
 				 * A stable root below the grid's first change of sign:
 				 * a pair inside one step (both ends of one sign), which
 				 * the solver searches where the scan's |M| has a local
-				 * minimum (scan_pair_search).  The lowest stable root is
-				 * its contract: such an answer must be a root;
-				 * test_planing_is_lowest_stable_root holds it to
-				 * equilibrium_roots.
+				 * minimum (scan_pair_search), or, airborne, the bow-up
+				 * stretch between the hull leaving the water and the
+				 * wings' own trim, narrower than a step, which the
+				 * solver finds from the kink (layout 314 at full Fn_vol
+				 * 9: wet at 9.00 deg with M +269 N m, clear at 9.01,
+				 * root 9.0813, the grid's points either side bow-down).
+				 * The lowest stable root is its contract: such an answer
+				 * must be a root; test_planing_is_lowest_stable_root
+				 * holds it to equilibrium_roots.
 				 */
 				if (st >= 0 && (first < 0 || r.att.trim_rad < equilibrium_scan_trim(first) -
-				    o.tol_trim_rad) && !r.airborne &&
+				    o.tol_trim_rad) &&
 				    is_root(v, vs, spd, r.att.trim_rad, o.tol_trim_rad)) {
-					pairs++;
+					if (r.airborne)
+						slivers++;
+					else
+						pairs++;
 					continue;
 				}
 				if (first < 0) {
@@ -1134,6 +1166,10 @@ test_lowest_root_reference(void **state)
 	/* every point agrees (all that disagree were listed above) */
 	if (disagree > 0)
 		print_error("%d of the points disagree with the reference\n", disagree);
+	if (getenv("TOWTANK_REF_LAYOUTS") != NULL)
+		print_message("%d layouts: %d roots in the first step, %d pairs, %d airborne "
+		    "below it, %d jumps, %d without equilibrium\n", nlayouts, checked, pairs,
+		    slivers, jumps, noeq);
 	assert_int_equal(disagree, 0);
 	/* the sample must hold every kind of answer, most of them roots */
 	assert_true(checked > (nlayouts + 1) * 26 / 2);
