@@ -21,26 +21,10 @@
 #include "model/hydro.h"
 #include "model/predict.h"
 #include "model/vehicle.h"
+#include "tests/lib_vehicle.h"
 
 #define DEG (M_PI / 180.0)
 #define MAXR 32
-
-static struct vehicle *
-load_with(const struct vehicle_override *ov, int nov)
-{
-	const char *top = getenv("TOP");
-	char path[512], buf[800];
-	struct util_err e;
-	struct vehicle *v;
-
-	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
-	util_err_clear(&e);
-	v = vehicle_load_with(path, ov, nov, &e);
-	if (v == NULL)
-		print_error("%s\n", util_err_str(&e, buf, sizeof(buf)));
-	assert_non_null(v);
-	return v;
-}
 
 /* The default vehicle, its main wing moved to x_m when not NULL. */
 static struct vehicle *
@@ -48,7 +32,7 @@ load_default(const char *x_m)
 {
 	struct vehicle_override ov = { "wing.main.x_m", x_m };
 
-	return load_with(&ov, x_m != NULL);
+	return test_vehicle_load(&ov, x_m != NULL);
 }
 
 static int
@@ -252,7 +236,7 @@ test_jump_is_no_root(void **state)
 	int n, k;
 
 	(void)state;
-	v = load_with(ov, 12);
+	v = test_vehicle_load(ov, 12);
 	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 5.0);
 	ma = residual(v, &v->full, spd, a);
 	mb = residual(v, &v->full, spd, b);
@@ -310,7 +294,7 @@ test_touchdown_step_no_root(void **state)
 	int n, k;
 
 	(void)state;
-	v = load_with(ov, 12);
+	v = test_vehicle_load(ov, 12);
 	spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 9.0);
 	ma = residual(v, &v->model, spd, a);
 	mb = residual(v, &v->model, spd, b);
@@ -382,7 +366,7 @@ test_smooth_root_kept(void **state)
 	size_t i;
 
 	(void)state;
-	v = load_with(ov, 12);
+	v = test_vehicle_load(ov, 12);
 	for (i = 0; i < sizeof(pt) / sizeof(pt[0]); i++) {
 		const struct vehicle_scale *vs = pt[i].model ? &v->model : &v->full;
 		enum predict_scale ps = pt[i].model ? PREDICT_MODEL : PREDICT_FULL;
@@ -452,7 +436,7 @@ test_close_pairs(void **state)
 	assert_true(p.airborne && fabs(p.att.trim_rad - r[1].trim_rad) < 2e-5);
 	vehicle_free(v);
 
-	v = load_with(ov, 12);
+	v = test_vehicle_load(ov, 12);
 	spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 7.5);
 	n = roots_at(v, &v->model, 7.5, PREDICT_MODEL, 1e-5, r);
 	assert_true(n >= 2);

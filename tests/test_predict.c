@@ -22,6 +22,7 @@
 #include "model/hydro.h"
 #include "model/predict.h"
 #include "model/vehicle.h"
+#include "tests/lib_vehicle.h"
 
 #define DEG (M_PI / 180.0)
 
@@ -377,23 +378,6 @@ test_bad_files(void **state)
 	}
 }
 
-static struct vehicle *
-load_default(const struct vehicle_override *ov, int nov)
-{
-	const char *top = getenv("TOP");
-	char path[512], buf[800];
-	struct util_err e;
-	struct vehicle *v;
-
-	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
-	util_err_clear(&e);
-	v = vehicle_load_with(path, ov, nov, &e);
-	if (v == NULL)
-		print_error("%s\n", util_err_str(&e, buf, sizeof(buf)));
-	assert_non_null(v);
-	return v;
-}
-
 /*
  * The paper's headline figures (Figs 7-8 and the text of section 3, "the
  * maximum of the total resistance to weight ratio and trim angle of the
@@ -410,7 +394,7 @@ load_default(const struct vehicle_override *ov, int nov)
 static void
 test_headline_figures(void **state)
 {
-	struct vehicle *v = load_default(NULL, 0);
+	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct predict_point p, to, below;
 	double max_trim = 0;
 	int i;
@@ -476,7 +460,7 @@ test_trends_default(void **state)
 	for (i = 0; i < 2; i++) {
 		ov.key = "wing.main.chord_m";
 		ov.value = chord[i];
-		v = load_default(&ov, 1);
+		v = test_vehicle_load(&ov, 1);
 		assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-2, NULL, &to[i], NULL),
 		    PREDICT_OK);
 		vehicle_free(v);
@@ -485,7 +469,7 @@ test_trends_default(void **state)
 	for (i = 0; i < 3; i++) {
 		ov.key = "hull.deadrise_deg";
 		ov.value = dr[i];
-		v = load_default(&ov, 1);
+		v = test_vehicle_load(&ov, 1);
 		r[i] = at_fn(v, 3.5, &t[i]);
 		vehicle_free(v);
 	}
@@ -494,7 +478,7 @@ test_trends_default(void **state)
 	for (i = 0; i < 3; i++) {
 		ov.key = "hull.mass_kg";
 		ov.value = ms[i];
-		v = load_default(&ov, 1);
+		v = test_vehicle_load(&ov, 1);
 		r[i] = at_fn(v, 2.5, &t[i]);
 		assert_true(t[i] > 0);
 		r[i] = at_fn(v, 6.5, &t[i]);
@@ -504,7 +488,7 @@ test_trends_default(void **state)
 	for (i = 0; i < 3; i++) {
 		ov.key = "hull.mass_kg";
 		ov.value = ms[i];
-		v = load_default(&ov, 1);
+		v = test_vehicle_load(&ov, 1);
 		r[i] = at_fn(v, 3.5, &t[i]);
 		vehicle_free(v);
 	}
@@ -512,7 +496,7 @@ test_trends_default(void **state)
 	for (i = 0; i < 2; i++) {
 		ov.key = "hull.lcg_m";
 		ov.value = lcg[i];
-		v = load_default(&ov, 1);
+		v = test_vehicle_load(&ov, 1);
 		r[i] = at_fn(v, 2.5, &t[i]);
 		vehicle_free(v);
 	}
@@ -535,7 +519,7 @@ static void
 test_trim_branch_continuous(void **state)
 {
 	struct vehicle_override ov = { "thrust.offset_m", "0" };
-	struct vehicle *v = load_default(&ov, 1);
+	struct vehicle *v = test_vehicle_load(&ov, 1);
 	struct predict_point p;
 	double prev = NAN;
 	int i, waterborne = 0;
@@ -573,7 +557,7 @@ static void
 test_trim_branch_lcg47(void **state)
 {
 	struct vehicle_override ov = { "hull.lcg_m", "4.7" };
-	struct vehicle *v = load_default(&ov, 1);
+	struct vehicle *v = test_vehicle_load(&ov, 1);
 	struct predict_point p;
 	double prev = NAN;
 	int i;
@@ -612,7 +596,7 @@ test_trim_branch_lcg47(void **state)
 static void
 test_takeoff_pitch_stiffness(void **state)
 {
-	struct vehicle *v = load_default(NULL, 0);
+	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct aero_forces a, b;
 	double speed = 30.0, h = 0.25 * DEG, q = 0.5 * 1.225 * speed * speed;
 	double dl, dm, lcg = v->full.hull.lcg_m;
@@ -753,7 +737,7 @@ test_random_layouts(void **state)
 		struct vehicle *v;
 
 		random_layout(&x, ov, val);
-		v = load_default(ov, 12);
+		v = test_vehicle_load(ov, 12);
 		for (k = 0; k <= 13; k++) {
 			double fn = 2.5 + 0.5 * k;
 			struct predict_point p;
@@ -853,7 +837,7 @@ static void
 test_exact_root_kept(void **state)
 {
 	struct vehicle_override ov = { "hull.lcg_m", "4.7" };
-	struct vehicle *v = load_default(&ov, 1);
+	struct vehicle *v = test_vehicle_load(&ov, 1);
 	struct predict_opts o;
 	struct predict_point p;
 	double spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 8.6);
@@ -891,7 +875,7 @@ planing_full(const struct vehicle *v, double fn, struct equilibrium_result *r)
 static void
 test_scan_estimates(void **state)
 {
-	struct vehicle *v = load_default(NULL, 0);
+	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct equilibrium_result r;
 	int k;
 
@@ -916,7 +900,7 @@ test_scan_estimates(void **state)
 static void
 test_warm_starts(void **state)
 {
-	struct vehicle *v = load_default(NULL, 0);
+	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct equilibrium_result r;
 	int k;
 
@@ -951,12 +935,12 @@ test_heave_note(void **state)
 
 	(void)state;
 	random_layout(&x, ov, val);
-	v = load_default(ov, 12);
+	v = test_vehicle_load(ov, 12);
 	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 3.0),
 	    NULL, &p), PREDICT_OUT_OF_RANGE);
 	assert_non_null(strstr(p.range_note, "heave: least of its roots (wing suction)"));
 	vehicle_free(v);
-	v = load_default(NULL, 0);
+	v = test_vehicle_load(NULL, 0);
 	for (k = 0; k <= 26; k++) {
 		assert_true(predict_point_at(v, PREDICT_FULL,
 		    vehicle_speed_at_fn(v, PREDICT_FULL, 2.5 + 0.25 * k), NULL, &p) >= 0);
@@ -1015,7 +999,7 @@ test_lowest_root_reference(void **state)
 
 		if (n > 0)
 			random_layout(&x, ov, val);
-		v = load_default(ov, n > 0 ? 12 : 0);
+		v = test_vehicle_load(ov, n > 0 ? 12 : 0);
 		for (sc = 0; sc < 2; sc++) {
 			const struct vehicle_scale *vs = sc ? &v->model : &v->full;
 			enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
@@ -1207,7 +1191,7 @@ test_planing_is_lowest_stable_root(void **state)
 
 		if (n > 0)
 			random_layout(&x, ov, val);
-		v = load_default(ov, n > 0 ? 12 : 0);
+		v = test_vehicle_load(ov, n > 0 ? 12 : 0);
 		for (sc = 0; sc < 2; sc++) {
 			const struct vehicle_scale *vs = sc ? &v->model : &v->full;
 			enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
@@ -1394,7 +1378,7 @@ airborne_trim(const struct vehicle_scale *sc, double speed_mps, double lo, doubl
 static void
 test_clear_of_water_consistent(void **state)
 {
-	struct vehicle *v = load_default(NULL, 0);
+	struct vehicle *v = test_vehicle_load(NULL, 0);
 	const struct vehicle_scale *sc = &v->model;
 	double w = sc->hull.mass_kg * v->g_mps2, wb = w * sc->hull.beam_m, lo, hi;
 	static const double fns[] = { 8.45, 8.55, 8.6 };
@@ -1475,7 +1459,7 @@ test_clear_of_water_consistent(void **state)
 static void
 test_airborne_note(void **state)
 {
-	struct vehicle *v = load_default(NULL, 0);
+	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct predict_point p, to;
 	int sc;
 
@@ -1546,7 +1530,7 @@ test_blend_status(void **state)
 static void
 test_max_iter_reason(void **state)
 {
-	struct vehicle *v = load_default(NULL, 0);
+	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct predict_opts o, full;
 	struct predict_point p, q;
 	struct equilibrium_result r;
@@ -1606,7 +1590,7 @@ static void
 test_takeoff_not_converged(void **state)
 {
 	struct vehicle_override ov = { "wing.main.chord_m", "1.5" };
-	struct vehicle *v = load_default(NULL, 0);
+	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct predict_opts o, full;
 	struct predict_point to, below, ref, ref_below;
 	int st;
@@ -1628,7 +1612,7 @@ test_takeoff_not_converged(void **state)
 	assert_true(fabs(ref.fn_vol - 8.836) < 5e-4);
 	vehicle_free(v);
 
-	v = load_default(&ov, 1);
+	v = test_vehicle_load(&ov, 1);
 	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, &full, &ref, &ref_below),
 	    PREDICT_OK);
 	assert_true(fabs(ref.fn_vol - 12.155) < 5e-4);
