@@ -96,45 +96,69 @@ add_range(double *sp, int *n, const char *arg, int is_fn, int *fn_flags)
 	return rc;
 }
 
+/* A family's first column: the varied key's heading (nothing without --vary). */
+static void
+print_vary_head(int csv, const char *vary_key)
+{
+	if (vary_key == NULL)
+		return;
+	if (csv) {
+		util_csv_field(stdout, vary_key);
+		fputc(',', stdout);
+	} else
+		printf("%-12s ", vary_key);
+}
+
+/*
+ * ... and its value in each row: in CSV a number as given, other text
+ * quoted; in the table padded to the heading's width.
+ */
+static void
+print_vary_cell(int csv, const char *vary_val)
+{
+	double x;
+
+	if (vary_val == NULL)
+		return;
+	if (!csv)
+		printf("%-12s ", vary_val);
+	else {
+		if (util_parse_double(vary_val, &x) == 0)
+			fputs(vary_val, stdout);
+		else
+			util_csv_field(stdout, vary_val);
+		fputc(',', stdout);
+	}
+}
+
+/* A table line of a family member's own ("KEY=VALUE: "; nothing without --vary). */
+static void
+print_vary_prefix(const char *vary_key, const char *vary_val)
+{
+	if (vary_key)
+		printf("%s=%s: ", vary_key, vary_val);
+}
+
 static void
 print_header(int csv, const char *vary_key)
 {
+	print_vary_head(csv, vary_key);
 	if (csv) {
-		if (vary_key) {
-			util_csv_field(stdout, vary_key);
-			fputc(',', stdout);
-		}
 		printf("fn_vol,speed_mps,phase,trim_deg,lambda,hydro_load_n,aero_lift_n,"
 		    "aero_drag_n,friction_n,spray_n,r_hydro_n,r_total_n,r_over_w,status,"
 		    "iterations,range_note\n");
 	} else {
-		if (vary_key)
-			printf("%-12s ", vary_key);
 		printf("%6s %7s %-12s %6s %6s %9s %9s %8s %8s %7s %8s %8s %6s  %s\n", "Fn_vol",
 		    "V m/s", "phase", "trim", "lambda", "Delta_h N", "L_aero N", "D_aero N",
 		    "R_f N", "D_ws N", "R_hyd N", "R_tot N", "R/W", "status");
 	}
 }
 
-/* The vary value as the first CSV field: a number as given, other text quoted. */
-static void
-print_vary_csv(const char *vary_val)
-{
-	double x;
-
-	if (util_parse_double(vary_val, &x) == 0)
-		fputs(vary_val, stdout);
-	else
-		util_csv_field(stdout, vary_val);
-	fputc(',', stdout);
-}
-
 static void
 print_point(int csv, const char *vary_val, const struct predict_point *p)
 {
+	print_vary_cell(csv, vary_val);
 	if (csv) {
-		if (vary_val)
-			print_vary_csv(vary_val);
 		printf("%.4f,%.4f,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,",
 		    p->fn_vol, p->speed_mps, p->phase, p->trim_rad * 180.0 / M_PI, p->lambda,
 		    p->hydro_load_n, p->aero_lift_n, p->aero_drag_n, p->friction_n, p->spray_n,
@@ -143,8 +167,6 @@ print_point(int csv, const char *vary_val, const struct predict_point *p)
 		util_csv_field(stdout, p->range_note);
 		fputc('\n', stdout);
 	} else {
-		if (vary_val)
-			printf("%-12s ", vary_val);
 		printf("%6.3f %7.3f %-12s %6.2f %6.3f %9.1f %9.1f %8.1f %8.1f %7.1f %8.1f %8.1f "
 		    "%6.4f  %s%s%s\n", p->fn_vol, p->speed_mps, p->phase,
 		    p->trim_rad * 180.0 / M_PI, p->lambda, p->hydro_load_n, p->aero_lift_n,
@@ -158,16 +180,11 @@ print_point(int csv, const char *vary_val, const struct predict_point *p)
 static void
 print_roots_header(int csv, const char *vary_key)
 {
+	print_vary_head(csv, vary_key);
 	if (csv) {
-		if (vary_key) {
-			util_csv_field(stdout, vary_key);
-			fputc(',', stdout);
-		}
 		printf("fn_vol,speed_mps,root,trim_deg,stable,lambda,hydro_load_n,aero_lift_n,"
 		    "aero_drag_n,r_total_n,r_over_w,stiffness_nm_per_rad,status,range_note\n");
 	} else {
-		if (vary_key)
-			printf("%-12s ", vary_key);
 		printf("%6s %7s %4s %6s %-8s %6s %7s %6s %13s  %s\n", "Fn_vol", "V m/s", "root",
 		    "trim", "", "lambda", "water %", "R/W", "dM/dtau Nm/rad", "status");
 	}
@@ -184,16 +201,13 @@ static void
 print_roots_none(int csv, const char *vary_val, double fn, double speed, int status,
     const char *note)
 {
+	print_vary_cell(csv, vary_val);
 	if (csv) {
-		if (vary_val)
-			print_vary_csv(vary_val);
 		printf("%.4f,%.4f,0,nan,,nan,nan,nan,nan,nan,nan,nan,%s,", fn, speed,
 		    predict_status_name(status));
 		util_csv_field(stdout, note);
 		fputc('\n', stdout);
 	} else {
-		if (vary_val)
-			printf("%-12s ", vary_val);
 		printf("%6.3f %7.3f    -  %s: %s\n", fn, speed,
 		    status == PREDICT_NO_EQUILIBRIUM ? "no root" : predict_status_name(status), note);
 	}
@@ -214,9 +228,8 @@ print_roots(int csv, const char *vary_val, double fn, double speed, const struct
 	for (k = 0; k < n; k++) {
 		const struct predict_root *p = &r[k];
 
+		print_vary_cell(csv, vary_val);
 		if (csv) {
-			if (vary_val)
-				print_vary_csv(vary_val);
 			printf("%.4f,%.4f,%d,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,",
 			    p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI, p->stable,
 			    p->lambda, p->hydro_load_n, p->aero_lift_n, p->aero_drag_n, p->r_total_n,
@@ -224,8 +237,6 @@ print_roots(int csv, const char *vary_val, double fn, double speed, const struct
 			util_csv_field(stdout, p->range_note);
 			fputc('\n', stdout);
 		} else {
-			if (vary_val)
-				printf("%-12s ", vary_val);
 			printf("%6.3f %7.3f %4d %6.2f %-8s %6.3f %7.1f %6.4f %13.4g  %s%s%s\n",
 			    p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI,
 			    p->stable ? "stable" : "unstable", p->lambda,
@@ -243,9 +254,9 @@ print_roots(int csv, const char *vary_val, double fn, double speed, const struct
  * two met, and the craft must jump).  A speed whose roots cannot all be
  * found gets a row saying why (print_roots_none) and the sweep goes on,
  * as the table's not_converged and no_equilibrium rows do; that speed
- * then says nothing of a fold (its roots are unknown).  0.
+ * then says nothing of a fold (its roots are unknown).
  */
-static int
+static void
 roots_family(const struct vehicle *v, enum predict_scale scale, const struct predict_opts *opts,
     int csv, const char *vary_key, const char *vary_val, const double *sp, const int *is_fn,
     int n, struct predict_root *r, int header)
@@ -295,10 +306,10 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 
 			for (k = 0; k < nr && fold; k++)
 				fold = r[k].airborne || r[k].stable;
-			printf("%s%s%s%s  Fn_vol %.3f -> %.3f: no water-borne stable root any more "
+			print_vary_prefix(vary_key, vary_val);
+			printf("  Fn_vol %.3f -> %.3f: no water-borne stable root any more "
 			    "(last: trim %.2f deg, %.1f %% of the weight on the water, R/W %.4f)",
-			    vary_key ? vary_key : "", vary_key ? "=" : "", vary_val ? vary_val : "",
-			    vary_key ? ": " : "", last.fn_vol, nr > 0 ? r[0].fn_vol : fn,
+			    last.fn_vol, nr > 0 ? r[0].fn_vol : fn,
 			    last.trim_rad * 180.0 / M_PI, 100.0 * last.hydro_load_n / last.weight_n,
 			    last.r_over_w);
 			if (fold)
@@ -312,7 +323,6 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 			last_unstable = up;
 		}
 	}
-	return 0;
 }
 
 int
@@ -446,12 +456,13 @@ cmd_predict(int argc, char **argv)
 		struct util_err err;
 		struct vehicle *v;
 		struct predict_point to, below;
+		const char *vary_val = vary ? vary_vals[k] : NULL;
 		char ebuf[800];
 
 		util_err_clear(&err);
 		if (vary) {
 			ov.key = vary;
-			ov.value = vary_vals[k];
+			ov.value = vary_val;
 		}
 		v = vehicle_load_with(vehicle, vary ? &ov : NULL, vary ? 1 : 0, &err);
 		if (v == NULL) {
@@ -459,12 +470,8 @@ cmd_predict(int argc, char **argv)
 			goto out;
 		}
 		if (want_roots) {
-			int ok = roots_family(v, scale, &opts, csv, vary, vary ? vary_vals[k] : NULL,
-			    sp, is_fn, n, roots, k == 0);
-
+			roots_family(v, scale, &opts, csv, vary, vary_val, sp, is_fn, n, roots, k == 0);
 			vehicle_free(v);
-			if (ok != 0)
-				goto out;
 			if (!csv && vary && k + 1 < nvary)
 				printf("\n");
 			continue;
@@ -479,16 +486,16 @@ cmd_predict(int argc, char **argv)
 				vehicle_free(v);
 				goto out;
 			}
-			print_point(csv, vary ? vary_vals[k] : NULL, &pts[i]);
+			print_point(csv, vary_val, &pts[i]);
 		}
 		if (!csv) {
 			int ts = predict_takeoff(v, scale, 20.0, 1e-3, &opts, &to, &below);
 
 			if (ts == PREDICT_OK) {
 				/* an airborne point's note: its wings past their fitted range */
-				printf("%s%s%s%stake-off at %.3f m/s (Fn_vol %.3f), trim %.2f deg, "
-				    "R/W %.4f (air drag only)%s%s\n", vary ? vary : "", vary ? "=" : "",
-				    vary ? vary_vals[k] : "", vary ? ": " : "", to.speed_mps, to.fn_vol,
+				print_vary_prefix(vary, vary_val);
+				printf("take-off at %.3f m/s (Fn_vol %.3f), trim %.2f deg, "
+				    "R/W %.4f (air drag only)%s%s\n", to.speed_mps, to.fn_vol,
 				    to.trim_rad * 180.0 / M_PI, to.r_over_w, to.range_note[0] ? ": " : "",
 				    to.range_note);
 				/*
@@ -500,10 +507,9 @@ cmd_predict(int argc, char **argv)
 				    below.hydro_load_n > 0) {
 					int gap = to.speed_mps - below.speed_mps > 2e-3;
 
-					printf("%s%s%s%s  %s: trim %.2f deg, %.1f %% of the weight on "
-					    "the water, R/W %.4f", vary ? vary : "", vary ? "=" : "",
-					    vary ? vary_vals[k] : "", vary ? ": " : "",
-					    gap ? "last on the water" : "just below, on the water",
+					print_vary_prefix(vary, vary_val);
+					printf("  %s: trim %.2f deg, %.1f %% of the weight on "
+					    "the water, R/W %.4f", gap ? "last on the water" : "just below, on the water",
 					    below.trim_rad * 180.0 / M_PI,
 					    100.0 * below.hydro_load_n / below.weight_n, below.r_over_w);
 					if (gap)
@@ -513,13 +519,12 @@ cmd_predict(int argc, char **argv)
 				}
 			} else if (ts == PREDICT_NOT_CONVERGED) {
 				/* not "no take-off": that point may be airborne */
-				printf("%s%s%s%stake-off not found: trim not converged at %.3f m/s "
-				    "(Fn_vol %.3f), max_iter %d used\n", vary ? vary : "",
-				    vary ? "=" : "", vary ? vary_vals[k] : "", vary ? ": " : "",
-				    to.speed_mps, to.fn_vol, opts.max_iter);
+				print_vary_prefix(vary, vary_val);
+				printf("take-off not found: trim not converged at %.3f m/s "
+				    "(Fn_vol %.3f), max_iter %d used\n", to.speed_mps, to.fn_vol, opts.max_iter);
 			} else {
-				printf("%s%s%s%sno take-off up to Fn_vol 20\n", vary ? vary : "",
-				    vary ? "=" : "", vary ? vary_vals[k] : "", vary ? ": " : "");
+				print_vary_prefix(vary, vary_val);
+				printf("no take-off up to Fn_vol 20\n");
 			}
 			if (vary && k + 1 < nvary)
 				printf("\n");
