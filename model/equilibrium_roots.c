@@ -25,6 +25,7 @@
  * its two sides join the scan.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -320,46 +321,40 @@ out:
 }
 
 /*
- * The predict-level view of one root: the fields of a predict_point at
- * that trim (predict_point_at's planing branch: eq. 21 plus the air drag,
- * airborne when the hull is clear, notes of the fitted ranges left).
+ * The predict-level view of one root: a planing point at that trim, made
+ * as predict_point_at makes its own (predict_point_planing), with the
+ * root's number, stiffness and stability.
  */
 static void
 roots_point(const struct vehicle_scale *sc, const struct equilibrium_root *r, int k,
     double speed_mps, double fn, double weight_n, struct predict_root *p)
 {
-	const struct equilibrium_result *st = &r->state;
+	struct predict_point pp;
 
+	memset(&pp, 0, sizeof(pp));
+	pp.speed_mps = speed_mps;
+	pp.fn_vol = fn;
+	pp.weight_n = weight_n;
+	pp.status = PREDICT_OK;
+	predict_point_planing(sc, &r->state, r->state.status, &pp);
 	memset(p, 0, sizeof(*p));
 	p->root = k + 1;
 	p->speed_mps = speed_mps;
 	p->fn_vol = fn;
 	p->trim_rad = r->trim_rad;
-	p->lambda = st->att.lambda;
-	p->aero_lift_n = st->aero.lift_n;
-	p->aero_drag_n = st->aero.drag_n;
+	p->lambda = pp.lambda;
+	p->hydro_load_n = pp.hydro_load_n;
+	p->aero_lift_n = pp.aero_lift_n;
+	p->aero_drag_n = pp.aero_drag_n;
+	p->r_total_n = pp.r_total_n;
+	p->r_over_w = pp.r_over_w;
 	p->weight_n = weight_n;
 	p->stiffness_nm_per_rad = r->stiffness_nm_per_rad;
-	p->residual_nm = st->bal.moment_nm;
+	p->residual_nm = pp.residual;
 	p->stable = r->stable;
 	p->airborne = r->airborne;
-	p->status = PREDICT_OK;
-	if (r->airborne) {
-		p->status = PREDICT_AIRBORNE;
-		p->hydro_load_n = 0;
-		p->r_total_n = st->aero.drag_n;
-		/* as predict_point_at: the wings' note kept, the dry hull's left out */
-		if (st->aero.status == AERO_OUT_OF_RANGE)
-			aero_forces_note(sc->aero, &st->aero, p->range_note, sizeof(p->range_note));
-	} else {
-		p->hydro_load_n = st->load_n;
-		p->r_total_n = st->bal.drag_n + st->spray_n + st->aero.drag_n;
-		if (st->status == HYDRO_OUT_OF_RANGE) {
-			p->status = PREDICT_OUT_OF_RANGE;
-			util_str_append(p->range_note, sizeof(p->range_note), "; ", st->note);
-		}
-	}
-	p->r_over_w = p->r_total_n / weight_n;
+	p->status = pp.status;
+	snprintf(p->range_note, sizeof(p->range_note), "%s", pp.range_note);
 	if (fn <= 2.0) {
 		if (p->status == PREDICT_OK)
 			p->status = PREDICT_OUT_OF_RANGE;

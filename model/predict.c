@@ -157,6 +157,49 @@ static_keel_depth(const struct vehicle_hull *h)
 	return h->draft_m + 0.5 * h->lwl_m * tan(h->static_trim_rad);
 }
 
+/* vehicle.h: one planing point from its equilibrium. */
+void
+predict_point_planing(const struct vehicle_scale *sc, const struct equilibrium_result *r, int st,
+    struct predict_point *p)
+{
+	p->trim_rad = r->att.trim_rad;
+	p->lambda = r->att.lambda;
+	p->aero_lift_n = r->aero.lift_n;
+	p->aero_drag_n = r->aero.drag_n;
+	p->iterations = r->iterations;
+	p->residual = r->bal.moment_nm;
+	if (r->airborne) {
+		p->phase = "airborne";
+		p->status = PREDICT_AIRBORNE;
+		p->hydro_load_n = 0;
+		/*
+		 * Airborne outranks out_of_range (the phase is what a caller
+		 * branches on), but the wings that trim it may still be past
+		 * their fitted ranges (the default main wing at 18 deg): their
+		 * note is kept.  The hull's note (lambda 0, chines dry) says
+		 * nothing about a hull out of the water and is left out.
+		 */
+		if (r->aero.status == AERO_OUT_OF_RANGE) {
+			char an[sizeof(p->range_note)];
+
+			aero_forces_note(sc->aero, &r->aero, an, sizeof(an));
+			note_add(p, an);
+		}
+	} else {
+		p->hydro_load_n = r->load_n;
+		p->friction_n = r->att.friction_n / cos(r->att.trim_rad);
+		p->spray_n = r->spray_n;
+		/* eq. 21: Delta_h tan tau + D_f / cos tau + D_ws */
+		p->r_hydro_n = r->bal.drag_n + r->spray_n;
+		if (st == HYDRO_OUT_OF_RANGE) {
+			p->status = PREDICT_OUT_OF_RANGE;
+			note_add(p, r->note);
+		}
+	}
+	p->r_total_n = p->r_hydro_n + p->aero_drag_n;
+	p->r_over_w = p->r_total_n / p->weight_n;
+}
+
 int
 predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed_mps,
     const struct predict_opts *o, struct predict_point *out)
@@ -217,42 +260,7 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 			*out = p;
 			return p.status;
 		}
-		p.trim_rad = r.att.trim_rad;
-		p.lambda = r.att.lambda;
-		p.aero_lift_n = r.aero.lift_n;
-		p.aero_drag_n = r.aero.drag_n;
-		p.iterations = r.iterations;
-		p.residual = r.bal.moment_nm;
-		if (r.airborne) {
-			p.phase = "airborne";
-			p.status = PREDICT_AIRBORNE;
-			p.hydro_load_n = 0;
-			/*
-			 * Airborne outranks out_of_range (the phase is what a caller
-			 * branches on), but the wings that trim it may still be past
-			 * their fitted ranges (the default main wing at 18 deg): their
-			 * note is kept.  The hull's note (lambda 0, chines dry) says
-			 * nothing about a hull out of the water and is left out.
-			 */
-			if (r.aero.status == AERO_OUT_OF_RANGE) {
-				char an[sizeof(p.range_note)];
-
-				aero_forces_note(sc->aero, &r.aero, an, sizeof(an));
-				note_add(&p, an);
-			}
-		} else {
-			p.hydro_load_n = r.load_n;
-			p.friction_n = r.att.friction_n / cos(r.att.trim_rad);
-			p.spray_n = r.spray_n;
-			/* eq. 21: Delta_h tan tau + D_f / cos tau + D_ws */
-			p.r_hydro_n = r.bal.drag_n + r.spray_n;
-			if (st == HYDRO_OUT_OF_RANGE) {
-				p.status = PREDICT_OUT_OF_RANGE;
-				note_add(&p, r.note);
-			}
-		}
-		p.r_total_n = p.r_hydro_n + p.aero_drag_n;
-		p.r_over_w = p.r_total_n / w;
+		predict_point_planing(sc, &r, st, &p);
 		*out = p;
 		return p.status;
 	}

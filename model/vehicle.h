@@ -151,4 +151,18 @@ int equilibrium_roots(const struct vehicle *v, const struct vehicle_scale *sc, d
     double density_kgpm3, double viscosity_m2ps, double tol_trim_rad, int max_iter,
     struct equilibrium_root *out, int max_roots);
 
+/* ---- predict.c: a planing point from its equilibrium ---- */
+
+/*
+ * Fill p's trim, wetted length, forces, resistance (eq. 21 plus the air
+ * drag), status and notes from r, the state at a planing trim (st: what
+ * equilibrium_planing or equilibrium_at_trim returned, >= 0).  Airborne
+ * when the hull is clear (the wings' range note kept, the dry hull's left
+ * out); out_of_range with r's note when st is HYDRO_OUT_OF_RANGE.  p holds
+ * speed, Fn_vol, weight and status PREDICT_OK on entry.  The one place a
+ * planing point is made: predict_point_at and predict_roots_at both call it.
+ */
+void predict_point_planing(const struct vehicle_scale *sc, const struct equilibrium_result *r,
+    int st, struct predict_point *p);
+
 #endif
