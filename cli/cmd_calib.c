@@ -55,6 +55,18 @@ print_err(const struct util_err *e)
 	fprintf(stderr, "tank calib: %s\n", util_err_str(e, buf, sizeof buf));
 }
 
+/* --run and --session both given: said (with the usage), and 1. */
+static int
+run_or_session_refused(const char *cmd, long run_id, long session_id)
+{
+	if (run_id == 0 || session_id == 0)
+		return 0;
+	fprintf(stderr, "%s: --run and --session together: give one (a run, or every run of "
+	    "a session)\n", cmd);
+	fputs(usage_text, stderr);
+	return 1;
+}
+
 static const char *
 calib_dir(const char *opt)
 {
@@ -577,12 +589,8 @@ apply_main(int argc, char **argv)
 		default: fputs(usage_text, stderr); return 2;
 		}
 	}
-	if (run_id != 0 && session_id != 0) {
-		fprintf(stderr, "tank calib apply: --run and --session together: give one "
-		    "(a run, or every run of a session)\n");
-		fputs(usage_text, stderr);
+	if (run_or_session_refused("tank calib apply", run_id, session_id))
 		return 2;
-	}
 	if (optind != argc || (run_id == 0 && session_id == 0) || id == NULL) {
 		fprintf(stderr, "tank calib apply: needs --run or --session, and --calib\n");
 		fputs(usage_text, stderr);
@@ -772,6 +780,26 @@ out:
 }
 
 /*
+ * A line of tank calib history: h NULL the heading; with_seq adds the
+ * column of the run's number in its session (seq), as --session lists.
+ */
+static void
+history_row(const struct db_calib_history *h, int with_seq, int seq)
+{
+	char seqcol[16] = "";
+
+	if (h == NULL) {
+		printf("%-24s %-6s %s%-7s %-24s %s\n", "applied_utc", "run",
+		    with_seq ? "seq  " : "", "channel", "old", "new");
+		return;
+	}
+	if (with_seq)
+		snprintf(seqcol, sizeof seqcol, "%-4d ", seq);
+	printf("%-24s %-6lld %s%-7d %-24s %s\n", h->applied_utc, (long long)h->run_id, seqcol,
+	    h->channel_idx, h->old_id[0] ? h->old_id : "(none)", h->new_id);
+}
+
+/*
  * Every re-calibration recorded in a database: of one run, of every run of
  * a session (run by run in seq order, with the seq: which calibration each
  * run of the session moved through), or of all.
@@ -810,12 +838,8 @@ history_main(int argc, char **argv)
 		default: fputs(usage_text, stderr); return 2;
 		}
 	}
-	if (run_id != 0 && session_id != 0) {
-		fprintf(stderr, "tank calib history: --run and --session together: give one "
-		    "(a run, or every run of a session)\n");
-		fputs(usage_text, stderr);
+	if (run_or_session_refused("tank calib history", run_id, session_id))
 		return 2;
-	}
 	if (optind != argc) {
 		fputs(usage_text, stderr);
 		return 2;
@@ -826,11 +850,9 @@ history_main(int argc, char **argv)
 	if (session_id == 0) {
 		if (db_calib_history_list(db, run_id, &h, &n, &err) != 0)
 			goto fail;
-		printf("%-24s %-6s %-7s %-24s %s\n", "applied_utc", "run", "channel", "old", "new");
+		history_row(NULL, 0, 0);
 		for (i = 0; i < n; i++)
-			printf("%-24s %-6lld %-7d %-24s %s\n", h[i].applied_utc,
-			    (long long)h[i].run_id, h[i].channel_idx,
-			    h[i].old_id[0] ? h[i].old_id : "(none)", h[i].new_id);
+			history_row(&h[i], 0, 0);
 		rc = 0;
 		goto out;
 	}
@@ -838,15 +860,12 @@ history_main(int argc, char **argv)
 	if (db_session_get(db, session_id, &ses, &err) != 0 ||
 	    db_run_list(db, session_id, &runs, &nruns, &err) != 0)
 		goto fail;
-	printf("%-24s %-6s %-4s %-7s %-24s %s\n", "applied_utc", "run", "seq", "channel", "old",
-	    "new");
+	history_row(NULL, 1, 0);
 	for (j = 0; j < nruns; j++) {
 		if (db_calib_history_list(db, runs[j].id, &h, &n, &err) != 0)
 			goto fail;
 		for (i = 0; i < n; i++)
-			printf("%-24s %-6lld %-4d %-7d %-24s %s\n", h[i].applied_utc,
-			    (long long)h[i].run_id, runs[j].seq, h[i].channel_idx,
-			    h[i].old_id[0] ? h[i].old_id : "(none)", h[i].new_id);
+			history_row(&h[i], 1, runs[j].seq);
 		free(h);
 		h = NULL;
 	}
