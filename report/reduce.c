@@ -373,6 +373,8 @@ reduce_stats_compute(const double *x, size_t n, double u_b, const struct reduce_
 	r.u_b = u_b;
 	r.u = sqrt(r.u_a * r.u_a + u_b * u_b);
 	r.u_exp = o->k * r.u;
+	if (!isfinite(r.mean) || !isfinite(r.sd) || !isfinite(r.u_exp))
+		return REDUCE_EOVERFLOW;
 	*out = r;
 	return 0;
 }

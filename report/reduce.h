@@ -90,7 +90,14 @@ struct reduce_stats {
 	double u_a, u_b, u, u_exp;	/* s/sqrt(n_eff), calibration, combined, k u */
 };
 
-/* Statistics of x[0..n) (n >= 2) with the calibration's type-B u_b (>= 0). */
+/*
+ * Statistics of x[0..n) (n >= 2) with the calibration's type-B u_b (>= 0).
+ * 0; -1 for bad arguments or a non-finite reading; REDUCE_EOVERFLOW when
+ * every reading is finite but their mean, spread or u is not (a sum past
+ * the largest double, as readings of 1e306 through a damaged record give):
+ * such statistics measure nothing.  out untouched unless 0.
+ */
+enum { REDUCE_EOVERFLOW = -2 };
 int reduce_stats_compute(const double *x, size_t n, double u_b, const struct reduce_stats_opts *o,
     struct reduce_stats *out);
 

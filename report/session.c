@@ -661,27 +661,25 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 		struct report_chan *rc = &r->chan[i];
 		struct db_chan_stats *s = &c->stats[ri][i];
 		double u_cal;
+		int st;
+
 		snprintf(rc->name, sizeof rc->name, "%s", chs[i].name);
 		snprintf(rc->quantity, sizeof rc->quantity, "%s", chs[i].quantity);
 		snprintf(rc->unit, sizeof rc->unit, "%s", cd[i].unit);
 		snprintf(rc->calib_id, sizeof rc->calib_id, "%s", chs[i].calib_id);
 		if (chan_u_cal(&cd[i], i1, i2, &u_cal, r->why, sizeof r->why) != 0)
 			goto out;
-		if (reduce_stats_compute(cd[i].v + i1, i2 - i1, u_cal, &c->o->stats, &rc->st) != 0) {
-			snprintf(r->why, sizeof r->why, "channel %s: no statistics (non-finite values)",
-			    chs[i].name);
-			goto out;
-		}
 		/*
 		 * Finite readings can still overflow their sum (7.6e306 km/h each
-		 * through a damaged record): a mean of inf measures nothing, and
-		 * a run kept usable on it had no Fn_vol or R/W and no why in
-		 * runs.csv, and fell out of the figures without a word.
+		 * through a damaged record): a run kept usable on a mean of inf
+		 * had no Fn_vol or R/W and no why in runs.csv, and fell out of the
+		 * figures without a word.
 		 */
-		if (!isfinite(rc->st.mean)) {
-			snprintf(r->why, sizeof r->why, "channel %s: no statistics (the mean of its "
-			    "readings in the window is %g: their sum overflows)", chs[i].name,
-			    rc->st.mean);
+		st = reduce_stats_compute(cd[i].v + i1, i2 - i1, u_cal, &c->o->stats, &rc->st);
+		if (st != 0) {
+			snprintf(r->why, sizeof r->why, "channel %s: no statistics (%s)", chs[i].name,
+			    st == REDUCE_EOVERFLOW ? "its readings in the window are finite but "
+			    "their sum overflows" : "non-finite values");
 			goto out;
 		}
 		/* The zero's own u_A, a third independent term of u (GUM 5.1.2). */

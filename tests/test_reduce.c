@@ -160,6 +160,18 @@ test_stats_constant_and_bad(void **state)
 	assert_int_equal(reduce_stats_compute(x, 1, 0.0, &o, &s), -1);
 	assert_int_equal(reduce_stats_compute(x, 50, -1.0, &o, &s), -1);
 	assert_memory_equal(&s, &keep, sizeof s);
+	/*
+	 * Finite readings whose sum overflows (50 x 1e307 > DBL_MAX 1.8e308),
+	 * and a spread that does (mean 0, squares of 1e200 past DBL_MAX):
+	 * statistics of inf, refused, out untouched.
+	 */
+	for (i = 0; i < 50; i++)
+		x[i] = 1e307;
+	assert_int_equal(reduce_stats_compute(x, 50, 0.0, &o, &s), REDUCE_EOVERFLOW);
+	for (i = 0; i < 50; i++)
+		x[i] = i % 2 ? 1e200 : -1e200;
+	assert_int_equal(reduce_stats_compute(x, 50, 0.0, &o, &s), REDUCE_EOVERFLOW);
+	assert_memory_equal(&s, &keep, sizeof s);
 }
 
 /*
