@@ -67,7 +67,6 @@
 #define LAMBDA_CAP 200.0
 #define SCAN_STEPS 24		/* trim grid of the scan for the lowest stable root */
 #define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
-#define JUMP_WIDEN 10.0		/* the jump test's wider bracket, in final widths */
 #define STAY_CLEAR 0.1		/* scan_estimate: a dry wing's least gap, in chords */
 
 struct eq_ctx {
@@ -979,6 +978,12 @@ scan_u(int i)
 	return log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS);
 }
 
+int
+equilibrium_change_is_root(double m_lo, double m_hi, double m_wide_lo, double m_wide_hi)
+{
+	return fabs(m_lo - m_hi) <= 0.5 * fabs(m_wide_lo - m_wide_hi);
+}
+
 double
 equilibrium_scan_trim(int i)
 {
@@ -1369,7 +1374,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				 * shrinks with the bracket; across a jump it does not.
 				 * So with branches about, the change across the final
 				 * bracket (width w) is set against the change across
-				 * JUMP_WIDEN w on either side: about 1 / (2 JUMP_WIDEN + 1)
+				 * EQUILIBRIUM_JUMP_WIDEN w on either side: about 1 / (2 WIDEN + 1)
 				 * of it at a root, nearly all of it at a jump.  A jump
 				 * from bow-up to bow-down balances nothing: the scan goes
 				 * on above it.  (Where the hull leaves the water the
@@ -1393,11 +1398,11 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				{
 					double a = lo, b = hi, w = b - a, ma, mb;
 
-					ma = pitch_residual(a - JUMP_WIDEN * w, &cx);
-					mb = pitch_residual(b + JUMP_WIDEN * w, &cx);
+					ma = pitch_residual(a - EQUILIBRIUM_JUMP_WIDEN * w, &cx);
+					mb = pitch_residual(b + EQUILIBRIUM_JUMP_WIDEN * w, &cx);
 					if (cx.bad)
 						goto out;
-					if (xl - xu <= 0.5 * fabs(ma - mb)) {
+					if (equilibrium_change_is_root(xl, xu, ma, mb)) {
 						found = 1;
 						break;
 					}

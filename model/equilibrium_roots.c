@@ -40,7 +40,6 @@
 #define ROOT_TAU_LO (0.2 * DEG)
 #define ROOT_TAU_HI (20.0 * DEG)
 #define ROOT_GRID 200		/* trims of the scan */
-#define ROOT_JUMP_WIDEN 10.0	/* equilibrium.c's JUMP_WIDEN: the jump test's wider bracket */
 /*
  * The central difference for dM/dtau steps ROOT_STIFF_STEP * tau either
  * side (1e-4 of the trim).  Its error is truncation, h^2 M'''/6, plus the
@@ -126,12 +125,11 @@ out:
 /*
  * Is the change of sign in the final bracket [lo, hi] a root, or a jump
  * of the residual (the heave root switching between wetted lengths, a
- * wing in suction)?  equilibrium_planing's rule, unchanged: if the hull
- * is clear at the bracket's bow-down end, the step where it leaves the
- * water is a kink, a root; else across a root the residual's change
- * shrinks with the bracket (about 1/21 of the change across
- * ROOT_JUMP_WIDEN widths either side), across a jump it does not, and a
- * change of at most half of the wide one is a root.  equilibrium.c runs
+ * wing in suction)?  equilibrium_planing's rule: if the hull is clear at
+ * the bracket's bow-down end, the step where it leaves the water is a
+ * kink, a root; else equilibrium_change_is_root (vehicle.h) decides on
+ * the change across the bracket against the change across
+ * EQUILIBRIUM_JUMP_WIDEN widths either side.  equilibrium.c runs
  * the test only when a heave solve of the speed was unsure (no jump is
  * possible otherwise); here it runs at every water-borne bracket, as the
  * reference of test_lowest_root_reference does.  1 root, 0 jump, -1.
@@ -149,11 +147,11 @@ roots_is_root(struct roots_ctx *cx, double lo, double hi, double mlo, double mhi
 	clear_down = cx->last.airborne;
 	if (clear_down)
 		return 1;
-	ma = roots_residual(cx, lo - ROOT_JUMP_WIDEN * w);
-	mb = roots_residual(cx, hi + ROOT_JUMP_WIDEN * w);
+	ma = roots_residual(cx, lo - EQUILIBRIUM_JUMP_WIDEN * w);
+	mb = roots_residual(cx, hi + EQUILIBRIUM_JUMP_WIDEN * w);
 	if (cx->bad)
 		return -1;
-	return fabs(mlo - mhi) <= 0.5 * fabs(ma - mb);
+	return equilibrium_change_is_root(mlo, mhi, ma, mb);
 }
 
 /* One grid (or kink) point of the scan. */

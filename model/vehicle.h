@@ -109,6 +109,19 @@ int equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps, double trim_rad,
     struct equilibrium_result *out);
 
+/*
+ * The jump test of a change of sign of the pitch residual, the one rule
+ * equilibrium_planing and equilibrium_roots share.  m_lo, m_hi: M at the
+ * ends of the final bracket [lo, hi], width w; m_wide_lo, m_wide_hi: M at
+ * lo - EQUILIBRIUM_JUMP_WIDEN w and hi + EQUILIBRIUM_JUMP_WIDEN w.  Across
+ * a root the change shrinks with the bracket (about 1 / (2 WIDEN + 1) of
+ * the wide one), across a jump (the heave root switching between wetted
+ * lengths, or the hull meeting the water with a wetted length at once) it
+ * does not: a root when it is at most half the wide change.
+ */
+#define EQUILIBRIUM_JUMP_WIDEN 10.0
+int equilibrium_change_is_root(double m_lo, double m_hi, double m_wide_lo, double m_wide_hi);
+
 /* Trim of point i (0..24) of the scan for the lowest stable root (rad). */
 double equilibrium_scan_trim(int i);
 
