@@ -278,9 +278,9 @@ unit_end(struct db *db, int outer, int ok, struct util_err *err)
 	return -1;
 }
 
-/* Grow a malloc'd row array by one; returns the new row (zeroed) or NULL. */
-static void *
-grow(void **arr, size_t *n, size_t *cap, size_t size)
+/* db_internal.h */
+void *
+db_row_grow(void **arr, size_t *n, size_t *cap, size_t size)
 {
 	void *na;
 
@@ -310,7 +310,7 @@ collect_rows(struct db *db, sqlite3_stmt *st, size_t size,
 	int rc;
 
 	while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-		if ((row = grow(&arr, &cnt, &cap, size)) == NULL) {
+		if ((row = db_row_grow(&arr, &cnt, &cap, size)) == NULL) {
 			util_err_set(err, db->path, 0, NULL, "out of memory");
 			goto fail;
 		}

@@ -135,20 +135,13 @@ struct change_list {
 static struct db_calib_change *
 change_list_add(struct db *db, struct change_list *l, struct util_err *err)
 {
-	struct db_calib_change *nv;
+	void *v = l->v;
+	struct db_calib_change *c = db_row_grow(&v, &l->n, &l->cap, sizeof *l->v);
 
-	if (l->n == l->cap) {
-		size_t cap = l->cap ? 2 * l->cap : 16;
-
-		if ((nv = realloc(l->v, cap * sizeof *nv)) == NULL) {
-			util_err_set(err, db_path(db), 0, NULL, "out of memory");
-			return NULL;
-		}
-		l->v = nv;
-		l->cap = cap;
-	}
-	memset(&l->v[l->n], 0, sizeof l->v[l->n]);
-	return &l->v[l->n++];
+	l->v = v;
+	if (c == NULL)
+		util_err_set(err, db_path(db), 0, NULL, "out of memory");
+	return c;
 }
 
 /*
@@ -448,7 +441,8 @@ db_calib_history_list(struct db *db, int64_t run_id, struct db_calib_history **o
     size_t *nout, struct util_err *err)
 {
 	sqlite3_stmt *st = NULL;
-	struct db_calib_history *v = NULL, *nv;
+	struct db_calib_history *h;
+	void *v = NULL;
 	size_t n = 0, cap = 0;
 	int rc, ret = -1;
 
@@ -463,21 +457,16 @@ db_calib_history_list(struct db *db, int64_t run_id, struct db_calib_history **o
 	if (run_id > 0)
 		sqlite3_bind_int64(st, 1, run_id);
 	while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
-		if (n == cap) {
-			cap = cap ? 2 * cap : 16;
-			if ((nv = realloc(v, cap * sizeof *v)) == NULL) {
-				util_err_set(err, db_path(db), 0, NULL, "out of memory");
-				goto out;
-			}
-			v = nv;
+		if ((h = db_row_grow(&v, &n, &cap, sizeof *h)) == NULL) {
+			util_err_set(err, db_path(db), 0, NULL, "out of memory");
+			goto out;
 		}
-		v[n].id = sqlite3_column_int64(st, 0);
-		v[n].run_id = sqlite3_column_int64(st, 1);
-		v[n].channel_idx = sqlite3_column_int(st, 2);
-		col_text(st, 3, v[n].old_id, sizeof v[n].old_id);
-		col_text(st, 4, v[n].new_id, sizeof v[n].new_id);
-		col_text(st, 5, v[n].applied_utc, sizeof v[n].applied_utc);
-		n++;
+		h->id = sqlite3_column_int64(st, 0);
+		h->run_id = sqlite3_column_int64(st, 1);
+		h->channel_idx = sqlite3_column_int(st, 2);
+		col_text(st, 3, h->old_id, sizeof h->old_id);
+		col_text(st, 4, h->new_id, sizeof h->new_id);
+		col_text(st, 5, h->applied_utc, sizeof h->applied_utc);
 	}
 	if (rc != SQLITE_DONE) {
 		db_sql_err(db, err, "reading calib_history");

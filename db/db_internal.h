@@ -22,4 +22,11 @@ sqlite3 *db_sqlite(struct db *db);
  */
 int db_sql_err(struct db *db, struct util_err *err, const char *what);
 
+/*
+ * Grow the malloc'd array *arr of *n rows of size bytes (room for *cap) by
+ * one: returns the new row, zeroed, with *n counted up, or NULL (out of
+ * memory; the array and counts as they were).  The caller frees *arr.
+ */
+void *db_row_grow(void **arr, size_t *n, size_t *cap, size_t size);
+
 #endif
