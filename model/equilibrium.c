@@ -919,6 +919,27 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 }
 
 /*
+ * Whether the answer's own state has a wing whose suction could give
+ * heave several roots (heave_residual's test, at the answer's wetted
+ * length).  The note is the state's, not the solve's: ev.heave_unsure
+ * says what the solve met on its way, and a cold start (equilibrium_at_trim,
+ * --roots: the deepest keel first) meets suction that a warm start next to
+ * the root never sees, so the same state got the note from one and not the
+ * other (18 of 2,876 stable roots of the REF_SEED layouts).  Raises no flag
+ * for the solve (cx->branches is the solve's own).
+ */
+static int
+heave_unsure_at_answer(struct eq_ctx *cx)
+{
+	double lambda = cx->ev.att.lambda;
+
+	if (!cx->ev.af.suction || !(lambda > 0) || trim_at(cx, cx->ev.att.trim_rad) != 0)
+		return 0;
+	return -cx->ev.af.suction_dlift_ddepth_npm * 2.0 * cx->h.beam_m * cx->trim.sin_t >=
+	    savitsky_lift_slope_floor(&cx->h, &cx->f, &cx->trim, lambda);
+}
+
+/*
  * The answer from the state in cx (an evaluation in full at the answer's
  * trim): attitude with its note, the wings' range note.
  */
@@ -948,11 +969,11 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 		util_str_append(r.note, sizeof(r.note), ", ", an);
 		r.status = HYDRO_OUT_OF_RANGE;
 	}
-	if (cx->ev.heave_unsure) {
+	if (heave_unsure_at_answer(cx)) {
 		/*
 		 * A wing in suction may let several wetted lengths balance heave
-		 * here; the least was taken (solve_lambda_lowest), a choice the
-		 * paper's method does not make: say so.
+		 * here; the least is the answer (solve_lambda_lowest), a choice
+		 * the paper's method does not make: say so.
 		 */
 		util_str_append(r.note, sizeof(r.note), ", ",
 		    "heave: least of its roots (wing suction)");

@@ -1626,6 +1626,89 @@ test_takeoff_not_converged(void **state)
 	vehicle_free(v);
 }
 
+/* s without its figures (each run of digits and '.' dropped), into out. */
+static void
+note_words(const char *s, char *out, size_t n)
+{
+	size_t k = 0;
+
+	for (; *s != '\0' && k + 1 < n; s++)
+		if (!((*s >= '0' && *s <= '9') || *s == '.'))
+			out[k++] = *s;
+	out[k] = '\0';
+}
+
+/*
+ * `tank predict --roots` gives the stable root the table's trim has the
+ * table's status and note.  The roots' states come from a cold start at
+ * each trim (equilibrium_at_trim), the table's from the solve's warm one,
+ * and the heave note used to be what the heave solve met on its way: the
+ * cold start's deepest keel meets a wing's suction that a start next to
+ * the root does not, so 18 of these 2,876 roots (REF_SEED layouts 7, 22,
+ * 29, 30, 40) said "heave: least of its roots" where the table did not,
+ * and layout 30 at Fn_vol 2.5 was out_of_range against ok.  Now the note
+ * is the answer's state's (equilibrium.c, heave_unsure_at_answer).  The
+ * two states still differ within the trim tolerance, and so may a note's
+ * last printed digit (3 roots here: "lambda 0.53" / "0.54" at lambda
+ * 0.534962 / 0.535014, "tau 1.23" / "1.24" at 1.23499 / 1.23500 deg):
+ * the words and the status must agree, the figures within 2 tolerances
+ * of trim.
+ */
+static void
+test_roots_note_is_table_note(void **state)
+{
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = REF_SEED;
+	int n, k, sc, points = 0, differ = 0, heave = 0;
+
+	(void)state;
+	for (n = 0; n <= 60; n++) {
+		struct vehicle *v;
+
+		if (n > 0)
+			random_layout(&x, ov, val);
+		v = test_vehicle_load(ov, n > 0 ? 12 : 0);
+		for (sc = 0; sc < 2; sc++) {
+			enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
+
+			for (k = 0; k <= 26; k++) {
+				double fn = 2.5 + 0.25 * k, spd = vehicle_speed_at_fn(v, ps, fn);
+				static struct predict_root rr[64];
+				char tw[sizeof(rr[0].range_note)], rw[sizeof(rr[0].range_note)];
+				struct predict_point p;
+				int st, nr, i;
+
+				st = predict_point_at(v, ps, spd, NULL, &p);
+				nr = predict_roots_at(v, ps, spd, NULL, rr, 64);
+				assert_true(st >= 0 && nr >= 0 && nr <= 64);
+				if (st == PREDICT_NO_EQUILIBRIUM || st == PREDICT_NOT_CONVERGED)
+					continue;
+				for (i = 0; i < nr && !rr[i].stable; i++)
+					;
+				/* the table's trim is the lowest stable root: test_planing_is_lowest_stable_root */
+				if (i == nr || !(fabs(rr[i].trim_rad - p.trim_rad) < 2e-5))
+					continue;
+				points++;
+				heave += strstr(p.range_note, "heave:") != NULL;
+				note_words(p.range_note, tw, sizeof(tw));
+				note_words(rr[i].range_note, rw, sizeof(rw));
+				if (rr[i].status != p.status || strcmp(tw, rw) != 0) {
+					print_error("layout %d scale %d Fn_vol %.2f: table %s '%s', root %d "
+					    "%s '%s'\n", n, sc, fn, predict_status_name(p.status),
+					    p.range_note, rr[i].root, predict_status_name(rr[i].status),
+					    rr[i].range_note);
+					differ++;
+				}
+			}
+		}
+		vehicle_free(v);
+	}
+	assert_int_equal(points, 2876);
+	assert_true(heave > 100);	/* the sample holds the note */
+	assert_int_equal(differ, 0);
+}
+
 int
 main(void)
 {
@@ -1657,6 +1740,7 @@ main(void)
 		cmocka_unit_test(test_blend_status),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_takeoff_not_converged),
+		cmocka_unit_test(test_roots_note_is_table_note),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
