@@ -489,7 +489,12 @@ cmd_predict(int argc, char **argv)
 			print_point(csv, vary_val, &pts[i]);
 		}
 		if (!csv) {
-			int ts = predict_takeoff(v, scale, 20.0, 1e-3, &opts, &to, &below);
+			int ts;
+
+			/* what a refusal of the arguments themselves would leave (untouched) */
+			memset(&to, 0, sizeof(to));
+			to.speed_mps = to.fn_vol = NAN;
+			ts = predict_takeoff(v, scale, 20.0, 1e-3, &opts, &to, &below);
 
 			if (ts == PREDICT_OK) {
 				/* an airborne point's note: its wings past their fitted range */
@@ -522,6 +527,12 @@ cmd_predict(int argc, char **argv)
 				print_vary_prefix(vary, vary_val);
 				printf("take-off not found: trim not converged at %.3f m/s "
 				    "(Fn_vol %.3f), max_iter %d used\n", to.speed_mps, to.fn_vol, opts.max_iter);
+			} else if (ts < 0) {
+				/* a point of the search refused: not "no take-off" either */
+				fprintf(stderr, "tank predict: take-off not found: cannot predict at "
+				    "%g m/s (Fn_vol %.3f)\n", to.speed_mps, to.fn_vol);
+				vehicle_free(v);
+				goto out;
 			} else {
 				print_vary_prefix(vary, vary_val);
 				printf("no take-off up to Fn_vol 20\n");

@@ -449,6 +449,22 @@ waterborne(const struct predict_point *p)
 	    p->hydro_load_n > 0;
 }
 
+/*
+ * A point of the take-off search that could not be computed (status < 0:
+ * predict_point_at leaves its out untouched then): the speed and Fn_vol
+ * where the search stopped, for the caller to say so.
+ */
+static void
+takeoff_refused(const struct vehicle *v, enum predict_scale scale, double speed_mps,
+    int status, struct predict_point *out)
+{
+	memset(out, 0, sizeof(*out));
+	out->speed_mps = speed_mps;
+	out->fn_vol = vehicle_fn_at_speed(v, scale, speed_mps);
+	out->phase = "invalid";
+	out->status = status;
+}
+
 int
 predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max,
     double tol_speed_mps, const struct predict_opts *o, struct predict_point *out,
@@ -456,9 +472,10 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 {
 	struct predict_point p, air, water;
 	double lo, hi, step, vmax;
-	int found = 0, have_water = 0, broken = 0;
+	int found = 0, have_water = 0, broken = 0, ps;
 
-	if (v == NULL || out == NULL || !(fn_max > 2.0) || !(tol_speed_mps > 0))
+	if (v == NULL || out == NULL || scale_of(v, scale) == NULL || !(fn_max > 2.0) ||
+	    !(tol_speed_mps > 0))
 		return PREDICT_EINVAL;
 	/*
 	 * Scan upwards in Fn_vol steps of 0.05 for the first airborne point,
@@ -480,10 +497,16 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 	 * moved take-off up by nearly a scan step, Fn_vol 12.155 to 12.204
 	 * with a 1.5 m main chord and max_iter 3, and with max_iter 2 the scan
 	 * found no take-off at all), so the search stops there and says so.
+	 * It stops too at a point that cannot be computed (status < 0, bad
+	 * options or water: read as on the water, the scan went on over
+	 * points never written and said "no take-off").
 	 */
 	for (hi = lo + step; hi <= vmax + 1e-9; hi += step) {
-		int ps = predict_point_at(v, scale, hi, o, &p);
-
+		ps = predict_point_at(v, scale, hi, o, &p);
+		if (ps < 0) {
+			takeoff_refused(v, scale, hi, ps, out);
+			return ps;
+		}
 		if (ps == PREDICT_AIRBORNE) {
 			air = p;
 			found = 1;
@@ -505,8 +528,12 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 		return PREDICT_NO_EQUILIBRIUM;
 	while (hi - lo > tol_speed_mps) {
 		double mid = 0.5 * (lo + hi);
-		int ps = predict_point_at(v, scale, mid, o, &p);
 
+		ps = predict_point_at(v, scale, mid, o, &p);
+		if (ps < 0) {
+			takeoff_refused(v, scale, mid, ps, out);
+			return ps;
+		}
 		if (ps == PREDICT_NOT_CONVERGED) {
 			*out = p;
 			return PREDICT_NOT_CONVERGED;
@@ -523,8 +550,15 @@ predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max
 			}
 		}
 	}
-	if (before != NULL && !have_water)
-		predict_point_at(v, scale, vehicle_speed_at_fn(v, scale, 2.0), o, &water);
+	if (before != NULL && !have_water) {
+		double v2 = vehicle_speed_at_fn(v, scale, 2.0);
+
+		ps = predict_point_at(v, scale, v2, o, &water);
+		if (ps < 0) {
+			takeoff_refused(v, scale, v2, ps, out);
+			return ps;
+		}
+	}
 	*out = air;
 	if (before != NULL)
 		*before = water;

@@ -142,7 +142,10 @@ int predict_sweep(const struct vehicle *v, enum predict_scale scale, const doubl
  * when the craft stays on the water up to fn_max (outputs untouched), or
  * PREDICT_NOT_CONVERGED when a point of the search ran out of o->max_iter
  * before take-off was found (take-off unknown: *out is that point,
- * *before untouched).
+ * *before untouched), or PREDICT_EINVAL for bad arguments (outputs
+ * untouched) or a point of the search that cannot be computed (o's
+ * tolerance, max_iter or water: *out has that point's speed and Fn_vol,
+ * status PREDICT_EINVAL, phase "invalid"; *before untouched).
  */
 int predict_takeoff(const struct vehicle *v, enum predict_scale scale, double fn_max,
     double tol_speed_mps, const struct predict_opts *o, struct predict_point *out,

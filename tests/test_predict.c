@@ -1709,6 +1709,51 @@ test_roots_note_is_table_note(void **state)
 	assert_int_equal(differ, 0);
 }
 
+/*
+ * A point of the take-off search that cannot be computed (predict_point_at
+ * < 0: here o's max_iter 0, a negative density, a tolerance of 0) stops
+ * the search with that status, *out naming where (the first scan point,
+ * Fn_vol 2.05), *before untouched.  Before, predict_takeoff read such a
+ * point as on the water, and the point it read was never written (an
+ * uninitialised local): the scan ran on to fn_max and answered
+ * PREDICT_NO_EQUILIBRIUM, "no take-off".  A scale that is neither full nor
+ * model is PREDICT_EINVAL too (it was no_equilibrium: Fn_vol 2's speed NaN,
+ * a scan of no points).  The CLI validates every input that could reach
+ * this (t_predict.sh), so the API is where it shows.
+ */
+static void
+test_takeoff_refused_point(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct predict_opts o[3];
+	struct predict_point to, below;
+	int k;
+
+	(void)state;
+	for (k = 0; k < 3; k++)
+		predict_opts_default(&o[k]);
+	o[0].max_iter = 0;
+	o[1].density_kgpm3 = -1;
+	o[2].tol_trim_rad = 0;
+	for (k = 0; k < 3; k++) {
+		memset(&below, 0, sizeof(below));
+		below.speed_mps = -1;	/* untouched */
+		assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, &o[k], &to, &below),
+		    PREDICT_EINVAL);
+		assert_int_equal(to.status, PREDICT_EINVAL);
+		assert_string_equal(to.phase, "invalid");
+		/* Fn_vol from the speed in the scale's water, as vehicle_speed_at_fn */
+		assert_true(fabs(to.fn_vol - 2.05) < 1e-9);
+		assert_true(fabs(to.speed_mps - vehicle_speed_at_fn(v, PREDICT_FULL, 2.05)) < 1e-9);
+		assert_true(below.speed_mps == -1);
+	}
+	to.speed_mps = -1;
+	assert_int_equal(predict_takeoff(v, (enum predict_scale)7, 20.0, 1e-3, NULL, &to, NULL),
+	    PREDICT_EINVAL);
+	assert_true(to.speed_mps == -1);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -1741,6 +1786,7 @@ main(void)
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
+		cmocka_unit_test(test_takeoff_refused_point),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
