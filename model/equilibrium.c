@@ -1064,11 +1064,38 @@ pair_other(double g, int bow_up)
 	return bow_up ? g >= 0 : g > 0;
 }
 
+/*
+ * Where |M| grows from TAU_LO (the stretch is the first step, with no grid
+ * point below it to show a minimum), the extremum the search looks for may
+ * be TAU_LO itself: M then moves away from the other sign from the first
+ * trim on.  Under the search's own assumption (one extremum in the
+ * stretch) the extremum is then within PAIR_PROBE of ua and M moves away
+ * over the rest, where every point the search evaluates lies (the nearest
+ * (1 - GOLDEN) GOLDEN PAIR_RES = 0.0047 above ua in u): it would find
+ * nothing.  One evaluation at ua + PAIR_PROBE tells, where the search
+ * takes 12.  The search found nothing at 17 of the default vehicle's 802
+ * points of `tank predict --fn 0.5:10:0.05` at both scales (bow-down from
+ * 0.2 deg, the hull on the water at both ends, the wings' own trim of an
+ * airborne point above); the probe skips it at 9 (at the others M rises a
+ * little above 0.2 deg first).  A probe of the other sign is a pair's end.
+ */
+#define PAIR_PROBE 1e-3
+
 static int
-scan_pair_search(struct eq_ctx *cx, double ua, double ub, int bow_up, double *us, double *ms)
+scan_pair_search(struct eq_ctx *cx, double ua, double ub, int bow_up, int from_lo, double m_a,
+    double *us, double *ms)
 {
 	double a = ua, b = ub, c = b - GOLDEN * (b - a), d = a + GOLDEN * (b - a), fc, fd, mc, md;
 
+	if (from_lo) {
+		c = ua + PAIR_PROBE;
+		fc = pair_toward(cx, c, bow_up, &mc);
+		if (cx->bad || pair_other(fc, bow_up))
+			goto found_c;
+		if (fc < (bow_up ? -m_a : m_a))
+			return 0;
+		c = b - GOLDEN * (b - a);
+	}
 	fc = pair_toward(cx, c, bow_up, &mc);
 	if (cx->bad || pair_other(fc, bow_up))
 		goto found_c;
@@ -1249,7 +1276,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 							sa = up;
 						else if (!(i == 1 && lowmin))
 							lowmin = 0;
-						if (lowmin && scan_pair_search(&cx, sa, u1, bu, &us, &ms)) {
+						if (lowmin && scan_pair_search(&cx, sa, u1, bu, i == 1 && sa == u0, r0,
+						    &us, &ms)) {
 							if (bu) {	/* the stable root: bow-up end below us */
 								if (us < u0) {
 									u0 = up;

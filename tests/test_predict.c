@@ -1754,6 +1754,46 @@ test_takeoff_refused_point(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * Where |M| grows from 0.2 deg the pair search first evaluates one trim
+ * 0.1 % above it (equilibrium.c, PAIR_PROBE), and skips the golden-section
+ * search where M already moves away from the other sign there.  The
+ * default vehicle at full scale, Fn_vol 8.9 and 9.0 (bench sweep points,
+ * airborne at the wings' own 6.99 deg): 37 trims each with the search
+ * (which found nothing), 26 now.  The answer must stay the lowest stable
+ * root equilibrium_roots finds (an independent 200-trim scan), to 2
+ * tolerances.
+ */
+static void
+test_pair_search_skipped(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct predict_opts o;
+	int k;
+
+	(void)state;
+	predict_opts_default(&o);
+	for (k = 0; k < 2; k++) {
+		double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 8.9 + 0.1 * k), low = NAN;
+		struct equilibrium_root rr[32];
+		struct equilibrium_result r;
+		int nr, i;
+
+		assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+		assert_true(r.airborne);
+		assert_true(r.iterations <= 26);
+		nr = equilibrium_roots(v, &v->full, spd, v->full.density_kgpm3,
+		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, rr, 32);
+		assert_true(nr > 0 && nr <= 32);
+		for (i = 0; i < nr && isnan(low); i++)
+			if (rr[i].stable)
+				low = rr[i].trim_rad;
+		assert_true(fabs(r.att.trim_rad - low) < 2 * o.tol_trim_rad);
+	}
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -1787,6 +1827,7 @@ main(void)
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
 		cmocka_unit_test(test_takeoff_refused_point),
+		cmocka_unit_test(test_pair_search_skipped),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
