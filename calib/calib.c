@@ -47,9 +47,6 @@ struct calib {
 	double range_lo, range_hi, input_lo, input_hi;
 	double time_s;
 	size_t npoints;
-	/* which keys were seen: duplicates and missing keys are errors */
-	char seen[64][40];
-	int nseen;
 };
 
 /* ---- parsing ---- */
@@ -178,34 +175,6 @@ parse_point_value(const char *val, double *applied, double *input, enum calib_di
 }
 
 static int
-mark_seen(struct calib *c, const char *section, const char *key, struct util_err *err)
-{
-	char k[40];
-	int i;
-
-	snprintf(k, sizeof k, "%.10s.%.28s", section, key);
-	for (i = 0; i < c->nseen; i++)
-		if (strcmp(c->seen[i], k) == 0)
-			return util_err_set(err, NULL, 0, key, "given twice");
-	if (c->nseen < (int)UTIL_ARRAY_LEN(c->seen))
-		strcpy(c->seen[c->nseen++], k);
-	return 0;
-}
-
-static int
-was_seen(const struct calib *c, const char *section, const char *key)
-{
-	char k[40];
-	int i;
-
-	snprintf(k, sizeof k, "%.10s.%.28s", section, key);
-	for (i = 0; i < c->nseen; i++)
-		if (strcmp(c->seen[i], k) == 0)
-			return 1;
-	return 0;
-}
-
-static int
 rec_handler(void *user, const char *section, const char *key, const char *val,
     struct util_err *err)
 {
@@ -225,9 +194,6 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 	}
 	if (strcmp(section, "calibration") != 0 && strcmp(section, "model") != 0)
 		return util_err_set(err, NULL, 0, key, "unknown section [%s]", section);
-	/* cov rows are counted separately (cov0..cov5) */
-	if (mark_seen(c, section, key, err) != 0)
-		return -1;
 
 	if (strcmp(section, "calibration") == 0) {
 		if (strcmp(key, "format") == 0) {
@@ -361,11 +327,11 @@ rec_check(struct calib *c, const char *text, const char *label, struct util_err 
 	int r;
 
 	for (i = 0; i < UTIL_ARRAY_LEN(need_cal); i++)
-		if (!was_seen(c, "calibration", need_cal[i]))
+		if (util_ini_line(text, "calibration", need_cal[i]) == 0)
 			return util_err_set(err, label, util_ini_line(text, "calibration", NULL),
 			    need_cal[i], "missing in [calibration]");
 	for (i = 0; i < UTIL_ARRAY_LEN(need_model); i++)
-		if (!was_seen(c, "model", need_model[i]))
+		if (util_ini_line(text, "model", need_model[i]) == 0)
 			return util_err_set(err, label, util_ini_line(text, "model", NULL),
 			    need_model[i], "missing in [model]");
 	if (c->ncoef != c->order + 1) {

@@ -415,6 +415,8 @@ struct ini_line_reader {
 	int max_chars;		/* the characters a line may have, inih's buffer less its NUL */
 	int cr_line;		/* a line holding a CR not followed by LF, 0 none */
 	int section_line;	/* a header naming more than INI_SECTION_CHARS, 0 none */
+	int after_key;		/* a key was read since the last header: inih's prev_name */
+	int continued;		/* the line continues the value above, as inih reads it */
 };
 
 /*
@@ -466,6 +468,15 @@ ini_read_line(char *str, int num, void *stream)
 		q += 3;
 	while (isspace((unsigned char)*q))
 		q++;
+	/*
+	 * inih's own rule: after a key, a line that opens with a blank (or
+	 * line 1's BOM) and is no comment is more of that key's value, handed
+	 * to the handler as the key again.  The parse tells it from the key
+	 * given twice by this.
+	 */
+	rd->continued = rd->after_key && *q != '\0' && *q != ';' && *q != '#' && q > str;
+	if (*q == '[' && !rd->continued && strchr(q + 1, ']') != NULL)
+		rd->after_key = 0;
 	if (*q == '[') {
 		const char *close = strchr(q + 1, ']');
 
@@ -518,6 +529,96 @@ util_utc_parse(const char *s)
 	return (double)t;
 }
 
+/*
+ * The keys a parse has read, by section: a hash set (open addressing, a
+ * power-of-two table at most half full) of "section\0key" with the line
+ * of each, so a file of any length is checked in linear time and no key
+ * goes unchecked past a fixed count (the readers' own lists of 64 or 128
+ * stopped noting keys there, and a repeat after them was taken).
+ */
+struct ini_key {
+	char *name;		/* section, NUL, key; NULL an empty slot */
+	int line;		/* where the key was first given */
+};
+
+struct ini_keys {
+	struct ini_key *slot;
+	size_t cap, n;
+};
+
+static size_t
+ini_key_hash(const char *section, const char *key)
+{
+	const unsigned char *p;
+	size_t h = 2166136261u;	/* FNV-1a */
+
+	for (p = (const unsigned char *)section; *p; p++)
+		h = (h ^ *p) * 16777619u;
+	h = (h ^ 0xffu) * 16777619u;	/* no byte of a name: [a] bc is not [ab] c */
+	for (p = (const unsigned char *)key; *p; p++)
+		h = (h ^ *p) * 16777619u;
+	return h;
+}
+
+static struct ini_key *
+ini_keys_find(struct ini_key *slot, size_t cap, const char *section, const char *key)
+{
+	size_t i = ini_key_hash(section, key) & (cap - 1);
+
+	while (slot[i].name != NULL && (strcmp(slot[i].name, section) != 0 ||
+	    strcmp(slot[i].name + strlen(section) + 1, key) != 0))
+		i = (i + 1) & (cap - 1);
+	return &slot[i];
+}
+
+/*
+ * The line section.key was first given at, or 0 when it was not (it is
+ * noted at line then); -1 out of memory.
+ */
+static int
+ini_keys_note(struct ini_keys *t, const char *section, const char *key, int line)
+{
+	struct ini_key *k;
+	size_t ls = strlen(section), lk = strlen(key), i;
+
+	if (2 * (t->n + 1) > t->cap) {
+		size_t cap = t->cap ? 2 * t->cap : 64;
+		struct ini_key *slot = calloc(cap, sizeof *slot);
+
+		if (slot == NULL)
+			return -1;
+		for (i = 0; i < t->cap; i++) {
+			const char *name = t->slot[i].name;
+
+			if (name != NULL)
+				*ini_keys_find(slot, cap, name, name + strlen(name) + 1) = t->slot[i];
+		}
+		free(t->slot);
+		t->slot = slot;
+		t->cap = cap;
+	}
+	k = ini_keys_find(t->slot, t->cap, section, key);
+	if (k->name != NULL)
+		return k->line;
+	if ((k->name = malloc(ls + lk + 2)) == NULL)
+		return -1;
+	memcpy(k->name, section, ls + 1);
+	memcpy(k->name + ls + 1, key, lk + 1);
+	k->line = line;
+	t->n++;
+	return 0;
+}
+
+static void
+ini_keys_free(struct ini_keys *t)
+{
+	size_t i;
+
+	for (i = 0; i < t->cap; i++)
+		free(t->slot[i].name);
+	free(t->slot);
+}
+
 struct ini_shim {
 	struct ini_line_reader rd;
 	util_ini_fn fn;
@@ -525,7 +626,32 @@ struct ini_shim {
 	const char *label;
 	struct util_err first;	/* the handler's first refusal */
 	int first_line;		/* its line, 0 none */
+	struct ini_keys keys;	/* every section.key read */
 };
+
+/*
+ * A key given twice in a section, or continued on an indented line, is
+ * refused here for every reader, before its handler sees it: inih calls
+ * the handler with the same key again and each reader kept the last.  No
+ * reader takes a value over several lines or a key more than once.
+ */
+static int
+ini_shim_twice(struct ini_shim *s, const char *section, const char *name, struct util_err *e)
+{
+	int line = ini_keys_note(&s->keys, section, name, s->rd.line);
+
+	if (line < 0)
+		return util_err_set(e, NULL, 0, NULL, "out of memory");
+	/* inih names a continued key by its first 49 characters: maybe unseen */
+	if (s->rd.continued)
+		return util_err_set(e, NULL, 0, name,
+		    "an indented line continues the value above in [%s] (a value is one line)",
+		    section);
+	if (line > 0)
+		return util_err_set(e, NULL, 0, name, "given twice in [%s] (line %d too)", section,
+		    line);
+	return 0;
+}
 
 static int
 ini_shim_handler(void *u, const char *section, const char *name, const char *value)
@@ -534,7 +660,9 @@ ini_shim_handler(void *u, const char *section, const char *name, const char *val
 	struct util_err e;
 
 	util_err_clear(&e);
-	if (s->fn(s->user, section, name, value, &e) == 0)
+	s->rd.after_key = 1;
+	if (ini_shim_twice(s, section, name, &e) == 0 &&
+	    s->fn(s->user, section, name, value, &e) == 0)
 		return 1;
 	if (s->first_line == 0) {
 		s->first = e;
@@ -547,35 +675,39 @@ int
 util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
     void *user, struct util_err *err)
 {
-	struct ini_shim s = { { text, 0, 0, 0, 0, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0 };
-	int rc;
+	struct ini_shim s = { { text, 0, 0, 0, 0, 0, 0, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0,
+		{ NULL, 0, 0 } };
+	int rc, ret;
 
 	rc = ini_parse_stream(ini_read_line, &s.rd, ini_shim_handler, &s);
 	if (rc == 0 && s.first_line == 0 && s.rd.long_line == 0 && s.rd.cr_line == 0 &&
 	    s.rd.section_line == 0)
-		return 0;
-	if (rc == -2)
-		return util_err_set(err, label, 0, NULL, "out of memory");
+		ret = 0;
+	else if (rc == -2)
+		ret = util_err_set(err, label, 0, NULL, "out of memory");
 	/* inih goes on after an error and returns the line of the first. */
-	if (rc > 0 && rc == s.first_line)
-		return util_err_set(err, label, rc, s.first.field, "%s", s.first.msg);
-	if (rc > 0)
-		return util_err_set(err, label, rc, NULL,
+	else if (rc > 0 && rc == s.first_line)
+		ret = util_err_set(err, label, rc, s.first.field, "%s", s.first.msg);
+	else if (rc > 0)
+		ret = util_err_set(err, label, rc, NULL,
 		    "syntax error (expected [section] or key = value, at most %d characters a line)",
 		    s.rd.max_chars);
-	if (s.rd.long_line > 0)
-		return util_err_set(err, label, s.rd.long_line, NULL,
+	else if (s.rd.long_line > 0)
+		ret = util_err_set(err, label, s.rd.long_line, NULL,
 		    "syntax error (line longer than %d characters)", s.rd.max_chars);
-	if (s.rd.cr_line > 0)
-		return util_err_set(err, label, s.rd.cr_line, NULL,
+	else if (s.rd.cr_line > 0)
+		ret = util_err_set(err, label, s.rd.cr_line, NULL,
 		    "syntax error (a carriage return that ends no line: lines must end in LF "
 		    "or CRLF, not CR alone)");
-	if (s.rd.section_line > 0)
-		return util_err_set(err, label, s.rd.section_line, NULL,
+	else if (s.rd.section_line > 0)
+		ret = util_err_set(err, label, s.rd.section_line, NULL,
 		    "syntax error (section name longer than %d characters)", INI_SECTION_CHARS);
-	if (s.first_line > 0)
-		return util_err_set(err, label, s.first_line, s.first.field, "%s", s.first.msg);
-	return util_err_set(err, label, 0, NULL, "inih failed (%d)", rc);
+	else if (s.first_line > 0)
+		ret = util_err_set(err, label, s.first_line, s.first.field, "%s", s.first.msg);
+	else
+		ret = util_err_set(err, label, 0, NULL, "inih failed (%d)", rc);
+	ini_keys_free(&s.keys);
+	return ret;
 }
 
 int
@@ -650,7 +782,7 @@ ini_bare_header_line(const char *text, const char *section)
 int
 util_ini_line(const char *text, const char *section, const char *key)
 {
-	struct ini_find f = { { text, 0, 0, 0, 0, 0, 0 }, section, key, "", 0, 0 };
+	struct ini_find f = { { text, 0, 0, 0, 0, 0, 0, 0, 0 }, section, key, "", 0, 0 };
 
 	/* inih's own reading of the text, through the same reader as the parse */
 	ini_parse_stream(ini_read_line, &f.rd, ini_find_handler, &f);

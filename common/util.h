@@ -98,9 +98,13 @@ double util_mono_s(void);
 
 /*
  * INI front end over inih.  The handler returns 0 to accept a key or -1
- * after filling err (msg and field; the line is filled in here).  Returns
- * 0, or -1 with err describing the first problem: a refusal, a syntax
- * error, or a line longer than inih's buffer (the parse stops there).
+ * after filling err (msg and field; the line is filled in here).  A key
+ * given twice in a section (in one [section] or two of that name) is
+ * refused here, "KEY: given twice in [SECTION] (line N too)" at the second
+ * with N the first, and so is an indented line that inih reads as more of
+ * the value above: the handler sees each section.key once.  Returns 0, or
+ * -1 with err describing the first problem: a refusal, a syntax error, or
+ * a line longer than inih's buffer (the parse stops there).
  */
 typedef int (*util_ini_fn)(void *user, const char *section, const char *key,
     const char *value, struct util_err *err);

@@ -127,8 +127,6 @@ struct parse_state {
 	struct daq_channel_cfg *cur;	/* channel section being read */
 	char cur_section[96];
 	int bad_section;		/* the current section's header was refused */
-	char seen[128][64];
-	int nseen;
 };
 
 static int
@@ -441,7 +439,6 @@ handler(void *user, const char *section, const char *key, const char *value,
     struct util_err *err)
 {
 	struct parse_state *ps = user;
-	char seen[64];
 	int i;
 
 	if (strcmp(section, ps->cur_section) != 0) {
@@ -487,13 +484,6 @@ handler(void *user, const char *section, const char *key, const char *value,
 	} else if (strncmp(section, "channel", 7) == 0)
 		ps->cur = &ps->cfg->ch[ps->cfg->nch - 1];
 
-	snprintf(seen, sizeof seen, "%.40s.%.20s", section, key);
-	for (i = 0; i < ps->nseen; i++)
-		if (strcmp(ps->seen[i], seen) == 0)
-			return util_err_set(err, NULL, 0, key, "given twice in [%s]%s", section,
-			    ps->cur ? " (or the section is defined twice)" : "");
-	if (ps->nseen < (int)UTIL_ARRAY_LEN(ps->seen))
-		snprintf(ps->seen[ps->nseen++], sizeof ps->seen[0], "%s", seen);
 	if (ps->cur != NULL)
 		return channel_key(ps, key, value, err);
 	if (strcmp(section, "daq") == 0)

@@ -86,31 +86,7 @@ struct load_ctx {
 	struct aero_vehicle *aero;
 	int nwings;
 	char wings[AERO_MAX_WINGS][64];
-	/* "[section] key" of every [wing NAME] and [aero] key taken, for "given twice" */
-	char aero_seen[AERO_MAX_WINGS * 10 + 6][160];
-	int naero_seen;
 };
-
-/*
- * The aerodynamics module takes a [wing NAME] or [aero] key again and
- * keeps the last ("span_m = 2" above "span_m = 12": a 12 m wing, no
- * word), where every other section's key given twice is refused.  Same
- * rule here: 1 when section.key was taken before, else it is noted.
- */
-static int
-aero_key_twice(struct load_ctx *c, const char *section, const char *key)
-{
-	char sk[160];
-	int i;
-
-	snprintf(sk, sizeof sk, "[%s] %s", section, key);
-	for (i = 0; i < c->naero_seen; i++)
-		if (strcmp(c->aero_seen[i], sk) == 0)
-			return 1;
-	if (c->naero_seen < (int)UTIL_ARRAY_LEN(c->aero_seen))
-		snprintf(c->aero_seen[c->naero_seen++], sizeof c->aero_seen[0], "%s", sk);
-	return 0;
-}
 
 /* Split "hull.mass_kg" / "wing.main.chord_m" into section and key. */
 static int
@@ -168,13 +144,19 @@ apply_key(struct load_ctx *c, const char *section, const char *key, const char *
 			name++;
 		if (*name == '\0')
 			return util_err_set(err, NULL, 0, field, "[wing] needs a name: [wing NAME]");
-		if (count_wing(c, name, err) != 0)
-			return -1;
-		if (aero_key_twice(c, section, key)) {
-			util_err_set(err, NULL, 0, NULL, "given twice");
+		/*
+		 * "[wing  main]" is another section to the INI front end, which
+		 * refuses a key given twice in one: read as wing main, its keys
+		 * overrode the first [wing main]'s without a word.
+		 */
+		if (name != section + 5) {
+			util_err_set(err, NULL, 0, NULL,
+			    "one blank between wing and its name: [wing %s]", name);
 			snprintf(err->field, sizeof(err->field), "[%s] %s", section, key);
 			return -1;
 		}
+		if (count_wing(c, name, err) != 0)
+			return -1;
 		if (aero_vehicle_wing_key(c->aero, name, key, value, err) != 0) {
 			/* name the section too, as the aerodynamics module's own errors do */
 			snprintf(err->field, sizeof(err->field), "[%s] %s", section, key);
@@ -183,11 +165,6 @@ apply_key(struct load_ctx *c, const char *section, const char *key, const char *
 		return 0;
 	}
 	if (strcmp(section, "aero") == 0) {
-		if (aero_key_twice(c, section, key)) {
-			util_err_set(err, NULL, 0, NULL, "given twice");
-			snprintf(err->field, sizeof(err->field), "[aero] %s", key);
-			return -1;
-		}
 		if (aero_vehicle_aero_key(c->aero, key, value, err) != 0) {
 			snprintf(err->field, sizeof(err->field), "[aero] %s", key);
 			return -1;
@@ -200,8 +177,6 @@ apply_key(struct load_ctx *c, const char *section, const char *key, const char *
 
 		if (strcmp(d->section, section) != 0 || strcmp(d->key, key) != 0)
 			continue;
-		if (c->seen[i])
-			return util_err_set(err, NULL, 0, field, "given twice");
 		if (d->kind == KK_TEXT) {
 			if (strlen(value) >= sizeof(c->txt[i]))
 				return util_err_set(err, NULL, 0, field, "unknown value '%s'", value);
@@ -432,7 +407,7 @@ vehicle_load_text(const char *text, const char *label, const char *basedir,
 {
 	struct load_ctx c;
 	struct vehicle *v = NULL;
-	int i;
+	int i, j;
 
 	memset(&c, 0, sizeof(c));
 	c.label = label ? label : "(vehicle)";
@@ -451,6 +426,13 @@ vehicle_load_text(const char *text, const char *label, const char *basedir,
 		goto fail;
 	}
 	snprintf(v->path, sizeof(v->path), "%s", c.label);
+	/* an override replaces the file's value, so a second one would go unused */
+	for (i = 0; i < c.nov; i++)
+		for (j = 0; j < i; j++)
+			if (strcmp(ov[i].key, ov[j].key) == 0) {
+				util_err_set(err, c.label, 0, ov[i].key, "given twice (override)");
+				goto fail;
+			}
 	if (util_ini_parse_string(text, c.label, ini_handler, &c, err) != 0)
 		goto fail;
 	for (i = 0; i < c.nov; i++) {

@@ -96,7 +96,7 @@ config_bad(void **state)
 		{ "[control]\nmode = 0666\n", 2, "control.mode", "other users" },
 		{ "[control]\nmode = 9\n", 2, "control.mode", "octal" },
 		{ "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\n"
-		  "[channel a]\nchannel = 1\n", 7, "channel", "defined twice" },
+		  "[channel a]\nchannel = 1\n", 7, "channel", "given twice in [channel a] (line 4 too)" },
 		{ "[sim]\nresponse = r.csv\n[channel a]\nquantity = drag\n", 3, "channel",
 		  "needs channel" },
 		{ "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\n"

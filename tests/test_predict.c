@@ -289,7 +289,8 @@ test_bad_files(void **state)
 		{ "[hull]\nlength_m = 11\nbeam_m = wide\n", 3, "hull.beam_m" },
 		{ "[hull]\nlength_m = 11\ncolour = red\n", 3, "hull.colour" },
 		{ "[hull]\nlength_m = 11\n[hul]\nbeam_m = 2\n", 4, "hul.beam_m" },
-		{ "[hull]\nlength_m = 11\nlength_m = 12\n", 3, "hull.length_m" },
+		/* the INI front end's "given twice in [hull] (line 2 too)" */
+		{ "[hull]\nlength_m = 11\nlength_m = 12\n", 3, "length_m" },
 		{ "[hull]\nlength_m = 11\ndeadrise_deg = 60\n", 3, "hull.deadrise_deg" },
 		/* after the 11 lines of a complete [hull] (the cross-key checks) */
 		{ "[friction]\nline = blasius\n", 13, "friction.line" },

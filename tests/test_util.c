@@ -262,6 +262,64 @@ test_ini_long_section_name(void **state)
 	assert_string_equal(buf, "p.ini:3: syntax error (section name longer than 49 characters)");
 }
 
+/*
+ * A key given twice in a section is refused by the front end itself, at
+ * the second line and naming the first, for any handler: each reader kept
+ * its own list (tankd's stopped noting keys after 128, and the repeat of
+ * a 16-channel config's last channel was read, the last value winning).
+ * The same key in another section, or in a section that is given again
+ * with other keys, is no repeat; an indented line that inih reads as more
+ * of the value above is refused as that, not as a second key.
+ */
+static void
+test_ini_key_twice(void **state)
+{
+	struct util_err e;
+	struct kv kv = { 0 };
+	char buf[512], *text;
+	size_t len = 0, cap = 32 * 2000 + 64;
+	int i;
+
+	(void)state;
+	assert_int_equal(util_ini_parse_string("[a]\nk = 1\n[b]\nk = 2\n[a]\nj = 3\n", "p.ini",
+	    handler, &kv, &e), 0);
+	assert_int_equal(kv.n, 3);
+	kv.n = 0;
+	assert_int_equal(util_ini_parse_string("[run]\nnote = x\n; c\n\nnote = y\n", "p.ini",
+	    handler, &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:5: note: given twice in [run] (line 2 too)");
+	assert_int_equal(kv.n, 1);	/* the handler never saw the second */
+	assert_int_equal(util_ini_parse_string("[run]\nnote = x\n[other]\nk = 1\n[run]\n"
+	    "note = y\n", "p.ini", handler, &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:6: note: given twice in [run] (line 2 too)");
+	/* the first problem still wins: a refused key above the repeat */
+	assert_int_equal(util_ini_parse_string("[run]\nspeed_mps = fast\nspeed_mps = 1\n", "p.ini",
+	    handler, &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:2: speed_mps: not a number: 'fast'");
+	/* an indented line after a key continues it; after a header it is a key */
+	assert_int_equal(util_ini_parse_string("[run]\nnote = x\n\n   more\n", "p.ini", handler,
+	    &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf,
+	    "p.ini:4: note: an indented line continues the value above in [run] (a value is one line)");
+	assert_int_equal(util_ini_parse_string("[run]\n  note = x\n[b]\n  note = y\n", "p.ini",
+	    handler, &kv, &e), 0);
+	/* no limit on the keys noted: 2000 of them, then the first again */
+	text = malloc(cap);
+	assert_non_null(text);
+	len += (size_t)snprintf(text + len, cap - len, "[s]\n");
+	for (i = 0; i < 2000; i++)
+		len += (size_t)snprintf(text + len, cap - len, "k%d = %d\n", i, i);
+	snprintf(text + len, cap - len, "k0 = again\n");
+	assert_int_equal(util_ini_parse_string(text, "p.ini", handler, &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:2002: k0: given twice in [s] (line 2 too)");
+	free(text);
+}
+
 static void
 test_ini_missing_file(void **state)
 {
@@ -439,6 +497,7 @@ main(void)
 		cmocka_unit_test(test_ini_lines_as_inih_reads),
 		cmocka_unit_test(test_ini_lone_cr),
 		cmocka_unit_test(test_ini_long_section_name),
+		cmocka_unit_test(test_ini_key_twice),
 		cmocka_unit_test(test_ini_missing_file),
 		cmocka_unit_test(test_gnuplot_text_is_inert),
 		cmocka_unit_test(test_str_append),
