@@ -327,6 +327,26 @@ test_bad_files(void **state)
 	assert_null(vehicle_load_text(lcg_bad, "lcg.ini", ".", NULL, 0, &e));
 	assert_int_equal(e.line, 5);
 	assert_string_equal(e.field, "hull.lcg_m");
+	/*
+	 * Two overrides of one key: the vehicle's own list of keys given
+	 * refused them for a key the file lacks; the INI front end sees only
+	 * the file, so the loader refuses them itself, whether the file has
+	 * the key (mass_kg) or not (g_mps2).
+	 */
+	{
+		const struct vehicle_override two[][2] = {
+			{ { "hull.mass_kg", "7000" }, { "hull.mass_kg", "8000" } },
+			{ { "environment.g_mps2", "9.8" }, { "environment.g_mps2", "9.7" } },
+		};
+		size_t k;
+
+		for (k = 0; k < sizeof(two) / sizeof(two[0]); k++) {
+			util_err_clear(&e);
+			assert_null(vehicle_load_text(proto_ini, "o.ini", ".", two[k], 2, &e));
+			assert_string_equal(e.field, two[k][0].key);
+			assert_non_null(strstr(e.msg, "given twice (override)"));
+		}
+	}
 	/* wing keys: the aerodynamics module's refusals keep file, line and key */
 	{
 		char text[900];
