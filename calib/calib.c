@@ -33,7 +33,7 @@
 struct calib {
 	char *text;
 	char id[64], instrument[64], quantity[32], unit[16], date[16];
-	char op[64], note[160], points_file[256], fitted_by[96], kind[16];
+	char op[64], note[160], points_file[PATH_MAX], fitted_by[96], kind[16];
 	int format;
 	enum calib_input input;
 	int order;
@@ -423,7 +423,7 @@ calib_load(const char *path, struct util_err *err)
 struct calib *
 calib_find(const char *dir, const char *id, struct util_err *err)
 {
-	char path[512];
+	char path[PATH_MAX];
 	struct calib *c;
 
 	if (!id_ok(id)) {

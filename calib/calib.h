@@ -20,6 +20,7 @@
 #ifndef TOWTANK_CALIB_H
 #define TOWTANK_CALIB_H
 
+#include <limits.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -212,7 +213,7 @@ struct calib_points {
 	size_t n;
 	char instrument[64], quantity[32], unit[16], date[16], op[64], note[160];
 	enum calib_input input;
-	char path[256];
+	char path[PATH_MAX];
 };
 /*
  * Parse a points CSV (RFC 4180 by common/csv.c, as a spreadsheet exports

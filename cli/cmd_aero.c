@@ -89,7 +89,7 @@ cmd_aero(int argc, char **argv)
 	struct groundeffect_workspace *ws = NULL;
 	struct section_polar *pol = NULL;
 	struct util_err err;
-	char *text = NULL, buf[700];
+	char *text = NULL, buf[UTIL_ERR_STR_LEN];
 
 	util_err_clear(&err);
 	optind = 1;

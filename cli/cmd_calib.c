@@ -50,7 +50,7 @@ static const char usage_text[] =
 static void
 print_err(const struct util_err *e)
 {
-	char buf[900];
+	char buf[UTIL_ERR_STR_LEN];
 
 	fprintf(stderr, "tank calib: %s\n", util_err_str(e, buf, sizeof buf));
 }

@@ -207,7 +207,7 @@ cmd_session(int argc, char **argv)
 	};
 	char req[DAQ_PROTO_MAX_LINE] = "session new";
 	const char *sock = NULL, *key, *vpath = NULL;
-	char *vtext = NULL, ebuf[700];
+	char *vtext = NULL, ebuf[UTIL_ERR_STR_LEN];
 	struct daq_msg m;
 	struct util_err e;
 	int ch, rc;
@@ -497,7 +497,7 @@ static int
 plan_load(const char *path, struct daq_plan_row **out, size_t *n)
 {
 	struct util_err e;
-	char *text = NULL, ebuf[700];
+	char *text = NULL, ebuf[UTIL_ERR_STR_LEN];
 	int rc = -1;
 
 	util_err_clear(&e);
@@ -648,7 +648,7 @@ static int
 open_db(const char *opt, struct db **db, const char *what)
 {
 	struct util_err e;
-	char buf[700];
+	char buf[UTIL_ERR_STR_LEN];
 
 	if (db_open(cli_db_path(opt), DB_OPEN_READONLY, 0, db, &e) != 0) {
 		fprintf(stderr, "tank %s: %s\n", what, util_err_str(&e, buf, sizeof buf));
@@ -681,7 +681,7 @@ cmd_runs(int argc, char **argv)
 	size_t n, i;
 	long sess = 0;
 	int ch, csv = 0, rc = 1;
-	char buf[700];
+	char buf[UTIL_ERR_STR_LEN];
 
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
@@ -842,7 +842,7 @@ cmd_export(int argc, char **argv)
 	size_t nch = 0, i, k;
 	long rid = 0;
 	int ch, csv = 0, rc = 1;
-	char buf[700];
+	char buf[UTIL_ERR_STR_LEN];
 
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
@@ -966,7 +966,7 @@ cmd_replay(int argc, char **argv)
 	double rate = 0.0;
 	long sess = 0;
 	int ch, rc = 1, flags, done = 0, outstanding = 0, failed = 0, runs = 0;
-	char ebuf[700];
+	char ebuf[UTIL_ERR_STR_LEN];
 
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {

@@ -457,7 +457,7 @@ cmd_predict(int argc, char **argv)
 		struct vehicle *v;
 		struct predict_point to, below;
 		const char *vary_val = vary ? vary_vals[k] : NULL;
-		char ebuf[800];
+		char ebuf[UTIL_ERR_STR_LEN];
 
 		util_err_clear(&err);
 		if (vary) {

@@ -42,7 +42,7 @@ show_progress(const char *what)
 static int
 print_err(const char *cmd, const struct util_err *e)
 {
-	char buf[800];
+	char buf[UTIL_ERR_STR_LEN];
 
 	fprintf(stderr, "tank %s: %s\n", cmd, util_err_str(e, buf, sizeof buf));
 	return 1;
@@ -224,7 +224,7 @@ cmd_reduce(int argc, char **argv)
 		report_data_free(&d);
 		util_err_clear(&e);
 		if (report_session_build(db, sids[k], &o, &d, &e) != 0) {
-			char buf[800];
+			char buf[UTIL_ERR_STR_LEN];
 			fprintf(stderr, "tank reduce: session %lld not reduced: %s\n", (long long)sids[k],
 			    util_err_str(&e, buf, sizeof buf));
 			failed[n_failed++] = sids[k];

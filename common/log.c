@@ -7,6 +7,7 @@
 #include "common/log.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,10 +42,16 @@ log_verbose(void)
 	return log_verb;
 }
 
+/*
+ * A line may carry an error naming a file (util_err_str's text, a path of
+ * up to PATH_MAX): 1024 bytes cut a deep path short in the log.
+ */
+#define LOG_LINE_MAX (PATH_MAX + 1024)
+
 void
 vlog(int pri, const char *fmt, va_list ap)
 {
-	char msg[1024];
+	char msg[LOG_LINE_MAX];
 
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	if (log_dest == LOG_TO_SYSLOG)
@@ -56,7 +63,7 @@ vlog(int pri, const char *fmt, va_list ap)
 static void __attribute__((format(printf, 3, 0)))
 log_errno(int pri, int err, const char *fmt, va_list ap)
 {
-	char msg[1024];
+	char msg[LOG_LINE_MAX];
 
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	if (log_dest == LOG_TO_SYSLOG)

@@ -417,6 +417,9 @@ struct ini_line_reader {
 	int section_line;	/* a header naming more than INI_SECTION_CHARS, 0 none */
 	int after_key;		/* a key was read since the last header: inih's prev_name */
 	int continued;		/* the line continues the value above, as inih reads it */
+	char *value;		/* the value of a key line too long for inih (malloc'd) */
+	size_t value_cap;
+	int value_line;		/* its line, 0 none */
 };
 
 /*
@@ -424,6 +427,55 @@ struct ini_line_reader {
  * the NUL) is not in ini.h, and a longer name is cut to it without a word.
  */
 #define INI_SECTION_CHARS 49
+
+/*
+ * A "key = value" line longer than inih's buffer (n characters at p): a
+ * path deep in a network share is more than 199 characters, and inih
+ * cannot take it.  inih is handed the line up to its '=' or ':' (the key,
+ * as it would read it), and the handler the value read by inih's rules
+ * (an inline comment is ';' after a blank; blanks around it stripped).
+ * The length of that much of the line, or 0 when the line is no such key
+ * (a comment, a header, a continuation, or a key too long itself).
+ */
+static size_t
+ini_long_key(struct ini_line_reader *rd, const char *p, size_t n)
+{
+	size_t i = 0, sep, end, v;
+	int was_space = 0;
+
+	if (rd->line == 1 && n >= 3 && strncmp(p, "\xef\xbb\xbf", 3) == 0)
+		i = 3;
+	while (i < n && isspace((unsigned char)p[i]))
+		i++;
+	if (i == n || p[i] == ';' || p[i] == '#' || p[i] == '[' || (i > 0 && rd->after_key))
+		return 0;
+	for (sep = i; sep < n && p[sep] != '=' && p[sep] != ':'; sep++) {
+		if (was_space && p[sep] == ';')
+			return 0;	/* an inline comment before any '=': no key */
+		was_space = isspace((unsigned char)p[sep]) != 0;
+	}
+	if (sep == n || sep + 1 > (size_t)rd->max_chars)
+		return 0;
+	was_space = 0;
+	for (end = sep + 1; end < n && !(was_space && p[end] == ';'); end++)
+		was_space = isspace((unsigned char)p[end]) != 0;
+	for (v = sep + 1; v < end && isspace((unsigned char)p[v]); v++)
+		;
+	while (end > v && isspace((unsigned char)p[end - 1]))
+		end--;
+	if (end - v + 1 > rd->value_cap) {
+		char *b = realloc(rd->value, end - v + 1);
+
+		if (b == NULL)
+			return 0;
+		rd->value = b;
+		rd->value_cap = end - v + 1;
+	}
+	memcpy(rd->value, p + v, end - v);
+	rd->value[end - v] = '\0';
+	rd->value_line = rd->line;
+	return sep + 1;
+}
 
 static char *
 ini_read_line(char *str, int num, void *stream)
@@ -451,8 +503,14 @@ ini_read_line(char *str, int num, void *stream)
 	}
 	rd->max_chars = num > 1 ? num - 1 : 0;
 	if (n > (size_t)rd->max_chars) {
-		rd->long_line = rd->line;
-		n = (size_t)rd->max_chars;
+		size_t key = ini_long_key(rd, p, n);
+
+		if (key > 0) {
+			n = key;
+		} else {
+			rd->long_line = rd->line;
+			n = (size_t)rd->max_chars;
+		}
 	}
 	if (num < 1)
 		return NULL;
@@ -661,6 +719,8 @@ ini_shim_handler(void *u, const char *section, const char *name, const char *val
 
 	util_err_clear(&e);
 	s->rd.after_key = 1;
+	if (s->rd.value_line == s->rd.line)
+		value = s->rd.value;
 	if (ini_shim_twice(s, section, name, &e) == 0 &&
 	    s->fn(s->user, section, name, value, &e) == 0)
 		return 1;
@@ -675,7 +735,7 @@ int
 util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
     void *user, struct util_err *err)
 {
-	struct ini_shim s = { { text, 0, 0, 0, 0, 0, 0, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0,
+	struct ini_shim s = { { text, 0, 0, 0, 0, 0, 0, 0, 0, NULL, 0, 0 }, fn, user, label, { "", 0, "", "" }, 0,
 		{ NULL, 0, 0 } };
 	int rc, ret;
 
@@ -707,6 +767,7 @@ util_ini_parse_string(const char *text, const char *label, util_ini_fn fn,
 	else
 		ret = util_err_set(err, label, 0, NULL, "inih failed (%d)", rc);
 	ini_keys_free(&s.keys);
+	free(s.rd.value);
 	return ret;
 }
 
@@ -782,10 +843,11 @@ ini_bare_header_line(const char *text, const char *section)
 int
 util_ini_line(const char *text, const char *section, const char *key)
 {
-	struct ini_find f = { { text, 0, 0, 0, 0, 0, 0, 0, 0 }, section, key, "", 0, 0 };
+	struct ini_find f = { { text, 0, 0, 0, 0, 0, 0, 0, 0, NULL, 0, 0 }, section, key, "", 0, 0 };
 
 	/* inih's own reading of the text, through the same reader as the parse */
 	ini_parse_stream(ini_read_line, &f.rd, ini_find_handler, &f);
+	free(f.rd.value);
 	if (f.line == 0 && key == NULL)
 		f.line = ini_bare_header_line(text, section);
 	return f.line;

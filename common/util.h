@@ -9,25 +9,31 @@
 #ifndef TOWTANK_UTIL_H
 #define TOWTANK_UTIL_H
 
+#include <limits.h>
 #include <stddef.h>
 #include <stdio.h>
 
 /*
  * Where and why input was refused.  line 0 means "no line" (a whole-file
- * or command-line problem); field "" means no particular field.
+ * or command-line problem); field "" means no particular field.  file
+ * holds any path the system opens (PATH_MAX with its NUL): with 256 a
+ * file deep in a network share was named cut short.
  */
 struct util_err {
-	char file[256];
+	char file[PATH_MAX];
 	int line;
 	char field[96];
 	char msg[320];
 };
 
+/* Room for all of util_err_str's text: "file:line: field: msg". */
+#define UTIL_ERR_STR_LEN (PATH_MAX + 96 + 320 + 32)
+
 void util_err_clear(struct util_err *e);
 /* Fill e (file, line and field may be NULL/0).  Returns -1 for tail calls. */
 int util_err_set(struct util_err *e, const char *file, int line, const char *field,
     const char *fmt, ...) __attribute__((format(printf, 5, 6)));
-/* "file:line: field: msg" with the absent parts left out. */
+/* "file:line: field: msg" with the absent parts left out (whole in UTIL_ERR_STR_LEN). */
 const char *util_err_str(const struct util_err *e, char *buf, size_t len);
 
 /*

@@ -1274,7 +1274,7 @@ tankd_run(const struct daq_config *cfg)
 	struct util_err e;
 	struct daq_done d;
 	int sp[2] = { -1, -1 }, rc = 1, i, np, timeout;
-	char buf[64], ebuf[700];
+	char buf[64], ebuf[UTIL_ERR_STR_LEN];
 
 	if ((t = calloc(1, sizeof *t)) == NULL)
 		fatalx("out of memory");

@@ -36,7 +36,7 @@ main(int argc, char **argv)
 	const char *conf = TANKD_CONF;
 	struct daq_config *cfg;
 	struct util_err e;
-	char buf[700];
+	char buf[UTIL_ERR_STR_LEN];
 	int ch, fg = 0, check = 0, verbose = 0;
 
 	while ((ch = getopt(argc, argv, "df:nv")) != -1) {

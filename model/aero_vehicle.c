@@ -303,11 +303,27 @@ wing_file_err(struct util_err *err, const char *field)
 	return util_err_set(err, NULL, 0, field, "%s", inner);
 }
 
+/*
+ * name, or basedir/name when name is relative: 0, or -1 when it does not
+ * fit (it was cut short, and the file opened another's name).
+ */
+static int
+av_path(char *path, size_t len, const char *basedir, const char *name)
+{
+	int n;
+
+	if (name[0] == '/' || basedir == NULL || basedir[0] == '\0')
+		n = snprintf(path, len, "%s", name);
+	else
+		n = snprintf(path, len, "%s/%s", basedir, name);
+	return n < 0 || (size_t)n >= len ? -1 : 0;
+}
+
 /* Build a wing's section: a built-in name, else a file under basedir. */
 static int
 load_section(struct av_wing *w, const char *basedir, struct util_err *err)
 {
-	char path[1024], field[96];
+	char path[PATH_MAX], field[96];
 	char *text = NULL;
 	int rc;
 
@@ -321,10 +337,8 @@ load_section(struct av_wing *w, const char *basedir, struct util_err *err)
 		snprintf(msg, sizeof msg, "%s", err->msg);
 		return util_err_set(err, NULL, 0, field, "%s", msg);
 	}
-	if (w->airfoil[0] == '/' || basedir == NULL || basedir[0] == '\0')
-		snprintf(path, sizeof path, "%s", w->airfoil);
-	else
-		snprintf(path, sizeof path, "%s/%s", basedir, w->airfoil);
+	if (av_path(path, sizeof path, basedir, w->airfoil) != 0)
+		return util_err_set(err, NULL, 0, field, "path too long");
 	if ((text = util_read_file(path, NULL, err)) == NULL)
 		return wing_file_err(err, field);
 	rc = section_parse_text(text, path, &w->sec, err);
@@ -336,16 +350,14 @@ load_section(struct av_wing *w, const char *basedir, struct util_err *err)
 static int
 load_polar(struct av_wing *w, const char *basedir, struct util_err *err)
 {
-	char path[1024], field[96];
+	char path[PATH_MAX], field[96];
 	char *text = NULL;
 	struct section_polar *p;
 	int rc = -1;
 
 	snprintf(field, sizeof field, "[wing %s] polar", w->name);
-	if (w->polar[0] == '/' || basedir == NULL || basedir[0] == '\0')
-		snprintf(path, sizeof path, "%s", w->polar);
-	else
-		snprintf(path, sizeof path, "%s/%s", basedir, w->polar);
+	if (av_path(path, sizeof path, basedir, w->polar) != 0)
+		return util_err_set(err, NULL, 0, field, "path too long");
 	if ((p = malloc(sizeof *p)) == NULL)
 		return util_err_set(err, NULL, 0, field, "out of memory");
 	if ((text = util_read_file(path, NULL, err)) == NULL) {

@@ -470,7 +470,7 @@ vehicle_load_file(const char *path, const struct vehicle_override *ov, int nov, 
     struct util_err *err)
 {
 	struct vehicle *v;
-	char *text, dir[256];
+	char *text, dir[PATH_MAX];
 	const char *slash;
 
 	if (text_out != NULL)

@@ -9,6 +9,8 @@
 #ifndef TOWTANK_VEHICLE_H
 #define TOWTANK_VEHICLE_H
 
+#include <limits.h>
+
 #include "model/hydro.h"
 #include "model/predict.h"
 
@@ -45,7 +47,7 @@ struct vehicle_scale {
 };
 
 struct vehicle {
-	char path[256];
+	char path[PATH_MAX];
 	struct vehicle_scale full, model;
 	double scale;			/* [model] scale, lambda_s */
 	double g_mps2;

@@ -320,6 +320,95 @@ test_ini_key_twice(void **state)
 	free(text);
 }
 
+struct one {
+	char key[64];
+	char value[1024];
+};
+
+static int
+one_handler(void *u, const char *sec, const char *key, const char *val, struct util_err *e)
+{
+	struct one *o = u;
+
+	(void)sec;
+	(void)e;
+	snprintf(o->key, sizeof o->key, "%s", key);
+	snprintf(o->value, sizeof o->value, "%s", val);
+	return 0;
+}
+
+/*
+ * A key = value line longer than inih's 199 characters: a path deep in a
+ * network share.  It was a syntax error (a tankd config could not name
+ * such a database; tank calib fit wrote points_file = PATH and refused
+ * its own record); now the value is read whole, by inih's rules (blanks
+ * around it and an inline "; comment" dropped).  A long comment, header or
+ * key name is still the error it was.
+ */
+static void
+test_ini_long_value(void **state)
+{
+	struct util_err e;
+	struct one o = { "", "" };
+	char text[1400], path[601], buf[512];
+
+	(void)state;
+	memset(path, 'd', sizeof path - 1);
+	path[0] = '/';
+	path[sizeof path - 1] = '\0';
+	snprintf(text, sizeof text, "[s]\ndatabase =  %s  ; the share\nnext = 1\n", path);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), 0);
+	assert_string_equal(o.key, "next");
+	snprintf(text, sizeof text, "[s]\ndatabase =  %s  ; the share\n", path);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), 0);
+	assert_string_equal(o.key, "database");
+	assert_string_equal(o.value, path);
+	snprintf(text, sizeof text, "\xef\xbb\xbf" "db: %s\n", path);	/* ':' too, after a BOM */
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), 0);
+	assert_string_equal(o.key, "db");
+	assert_string_equal(o.value, path);
+	assert_int_equal(util_ini_line(text, "", "db"), 1);
+	/* the key twice, the second on a long line: both lines named */
+	snprintf(text, sizeof text, "[s]\ndb = x\ndb = %s\n", path);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:3: db: given twice in [s] (line 2 too)");
+	/* a long comment, a long continuation and a name past inih's buffer */
+	snprintf(text, sizeof text, "[s]\n; %s\n", path);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(buf, "p.ini:2: syntax error (line longer than 199 characters)");
+	snprintf(text, sizeof text, "[s]\nk = 1\n  %s\n", path);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), -1);
+	assert_int_equal(e.line, 3);
+	snprintf(text, sizeof text, "[s]\n%s = 1\n", path + 1);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_non_null(strstr(buf, "p.ini:2: syntax error"));
+	/* an inline comment before any '=': no key, as inih reads it */
+	snprintf(text, sizeof text, "[s]\nk ; = %s\n", path);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), -1);
+	assert_int_equal(e.line, 2);
+}
+
+/*
+ * A file deep in a tree is named whole: util_err held 255 characters of
+ * its name, and every message cut it there.
+ */
+static void
+test_err_long_file(void **state)
+{
+	struct util_err e;
+	char path[1201], buf[UTIL_ERR_STR_LEN], want[1300];
+
+	(void)state;
+	memset(path, 'p', sizeof path - 1);
+	path[sizeof path - 1] = '\0';
+	util_err_set(&e, path, 7, "key", "why");
+	snprintf(want, sizeof want, "%s:7: key: why", path);
+	assert_string_equal(util_err_str(&e, buf, sizeof buf), want);
+}
+
 static void
 test_ini_missing_file(void **state)
 {
@@ -498,6 +587,8 @@ main(void)
 		cmocka_unit_test(test_ini_lone_cr),
 		cmocka_unit_test(test_ini_long_section_name),
 		cmocka_unit_test(test_ini_key_twice),
+		cmocka_unit_test(test_ini_long_value),
+		cmocka_unit_test(test_err_long_file),
 		cmocka_unit_test(test_ini_missing_file),
 		cmocka_unit_test(test_gnuplot_text_is_inert),
 		cmocka_unit_test(test_str_append),
