@@ -47,6 +47,7 @@ struct calib {
 	double range_lo, range_hi, input_lo, input_hi;
 	double time_s;
 	size_t npoints;
+	unsigned given;		/* the need_cal and need_model keys given: bits, see need_note */
 };
 
 /* ---- parsing ---- */
@@ -174,6 +175,30 @@ parse_point_value(const char *val, double *applied, double *input, enum calib_di
 	return 0;
 }
 
+/*
+ * The keys a record must hold, by section; bit i of calib.given for
+ * need_cal[i], UTIL_ARRAY_LEN(need_cal) + i for need_model[i].  (The INI
+ * front end refuses a key given twice: only presence is noted here.)
+ */
+static const char *const need_cal[] = { "format", "id", "instrument", "quantity", "unit",
+	"input", "date" };
+static const char *const need_model[] = { "kind", "order", "coef", "dof", "residual_sd",
+	"max_error", "hysteresis", "u_b", "u_k2", "range_lo", "range_hi", "input_lo", "input_hi" };
+_Static_assert(sizeof need_cal / sizeof need_cal[0] + sizeof need_model / sizeof need_model[0] <=
+    32, "calib.given has a bit for each");
+
+static void
+need_note(struct calib *c, const char *section, const char *key)
+{
+	int model = strcmp(section, "model") == 0;
+	const char *const *need = model ? need_model : need_cal;
+	size_t n = model ? UTIL_ARRAY_LEN(need_model) : UTIL_ARRAY_LEN(need_cal), i;
+
+	for (i = 0; i < n; i++)
+		if (strcmp(key, need[i]) == 0)
+			c->given |= 1u << (model ? UTIL_ARRAY_LEN(need_cal) + i : i);
+}
+
 static int
 rec_handler(void *user, const char *section, const char *key, const char *val,
     struct util_err *err)
@@ -194,6 +219,7 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 	}
 	if (strcmp(section, "calibration") != 0 && strcmp(section, "model") != 0)
 		return util_err_set(err, NULL, 0, key, "unknown section [%s]", section);
+	need_note(c, section, key);
 
 	if (strcmp(section, "calibration") == 0) {
 		if (strcmp(key, "format") == 0) {
@@ -317,21 +343,16 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 static int
 rec_check(struct calib *c, const char *text, const char *label, struct util_err *err)
 {
-	static const char *const need_cal[] = { "format", "id", "instrument", "quantity",
-		"unit", "input", "date" };
-	static const char *const need_model[] = { "kind", "order", "coef", "dof", "residual_sd",
-		"max_error", "hysteresis", "u_b", "u_k2", "range_lo", "range_hi", "input_lo",
-		"input_hi" };
 	const char *key = NULL;
 	size_t i;
 	int r;
 
 	for (i = 0; i < UTIL_ARRAY_LEN(need_cal); i++)
-		if (util_ini_line(text, "calibration", need_cal[i]) == 0)
+		if (!(c->given & (1u << i)))
 			return util_err_set(err, label, util_ini_line(text, "calibration", NULL),
 			    need_cal[i], "missing in [calibration]");
 	for (i = 0; i < UTIL_ARRAY_LEN(need_model); i++)
-		if (util_ini_line(text, "model", need_model[i]) == 0)
+		if (!(c->given & (1u << (UTIL_ARRAY_LEN(need_cal) + i))))
 			return util_err_set(err, label, util_ini_line(text, "model", NULL),
 			    need_model[i], "missing in [model]");
 	if (c->ncoef != c->order + 1) {
