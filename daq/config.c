@@ -123,7 +123,7 @@ daq_parse_rate(const char *s, double *rate)
 struct parse_state {
 	struct daq_config *cfg;
 	const char *label;
-	char dir[DAQ_PATH_MAX];		/* for relative paths */
+	char dir[PATH_MAX];		/* for relative paths: absolute, or "" for none */
 	struct daq_channel_cfg *cur;	/* channel section being read */
 	char cur_section[96];
 	int bad_section;		/* the current section's header was refused */
@@ -137,12 +137,17 @@ set_path(struct parse_state *ps, char *dst, const char *val, const char *key,
 
 	if (val[0] == '\0')
 		return util_err_set(err, NULL, 0, key, "empty path");
-	if (val[0] == '/' || ps->dir[0] == '\0')
+	if (val[0] != '/' && ps->dir[0] == '\0')
+		return util_err_set(err, NULL, 0, key,
+		    "a relative path, and the config's directory has no absolute name of at most "
+		    "%d bytes: give this path whole", PATH_MAX - 1);
+	if (val[0] == '/')
 		n = snprintf(dst, DAQ_PATH_MAX, "%s", val);
 	else
 		n = snprintf(dst, DAQ_PATH_MAX, "%s/%s", ps->dir, val);
 	if (n < 0 || n >= DAQ_PATH_MAX)
-		return util_err_set(err, NULL, 0, key, "path too long");
+		return util_err_set(err, NULL, 0, key, "path too long (%d bytes, at most %d)", n,
+		    DAQ_PATH_MAX - 1);
 	return 0;
 }
 
@@ -585,14 +590,19 @@ daq_config_parse(const char *text, const char *label, struct daq_config *cfg,
 	if (slash == label)
 		snprintf(ps->dir, sizeof ps->dir, "/");
 	if (ps->dir[0] != '/') {
-		/* absolute, so the daemon can chdir("/") and keep its files */
-		char cwd[DAQ_PATH_MAX], tmp[DAQ_PATH_MAX];
-		if (getcwd(cwd, sizeof cwd) != NULL) {
-			snprintf(tmp, sizeof tmp, "%s", ps->dir);
-			if (snprintf(ps->dir, sizeof ps->dir, "%s%s%s", cwd, tmp[0] ? "/" : "", tmp) >=
-			    (int)sizeof ps->dir)
-				snprintf(ps->dir, sizeof ps->dir, "%s", tmp);
-		}
+		/*
+		 * Absolute, so the daemon can chdir("/") and keep its files.
+		 * A working directory past 511 bytes (getcwd's buffer) left it
+		 * relative, and the daemon then opened /tank.db: none at all
+		 * makes a relative path in the file an error ("path too long").
+		 */
+		char cwd[PATH_MAX], tmp[PATH_MAX];
+
+		snprintf(tmp, sizeof tmp, "%s", ps->dir);
+		if (getcwd(cwd, sizeof cwd) == NULL ||
+		    snprintf(ps->dir, sizeof ps->dir, "%s%s%s", cwd, tmp[0] ? "/" : "", tmp) >=
+		    (int)sizeof ps->dir)
+			ps->dir[0] = '\0';
 	}
 	if (util_ini_parse_string(text, label, handler, ps, err) != 0)
 		goto out;

@@ -11,6 +11,7 @@
 #ifndef TOWTANK_DAQ_CONFIG_H
 #define TOWTANK_DAQ_CONFIG_H
 
+#include <limits.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <sys/types.h>
@@ -48,7 +49,7 @@ struct daq_channel_cfg {
 #define DAQ_SILENCE_MIN_SCANS 5
 
 struct daq_config {
-	char path[DAQ_PATH_MAX];	/* the file itself */
+	char path[PATH_MAX];		/* the file itself, as errors name it */
 	/* [daq] */
 	enum daq_source_kind source;
 	char device[DAQ_PATH_MAX];

@@ -6,7 +6,7 @@
 # so a tankd config could not name such a database, and tank calib fit
 # wrote a record naming its points file that it then refused to read back.
 # The control socket stays bounded by sun_path (108 bytes): a longer one is
-# refused, naming the key, not cut.
+# refused, naming the key, not cut; so are a config's paths past 511 bytes.
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -96,4 +96,15 @@ grep -qF "$D/sock.conf:10: control.socket: longer than a UNIX socket path may be
 	fail "socket message"
 if $T status --socket "$D/tankd.sock" 2> "$tmp/err"; then fail "client took a long socket"; fi
 grep -qF "socket path too long: $D/tankd.sock" "$tmp/err" || fail "client socket message"
+# relative paths in a config read from a working directory past 511 bytes:
+# the config's directory stayed relative ("tank.db"), and tankd, once
+# daemon(3) had gone to /, opened /tank.db; now the whole name is made or
+# the path refused, naming the key
+E=$D
+for i in 1 2 3 4 5; do E=$E/and_deeper_still_$i; done
+[ ${#E} -gt 512 ] || fail "working directory only ${#E} bytes"
+mkdir -p "$E"
+sed "s|^database = .*|database = tank.db|" "$D/tankd.conf" > "$E/rel.conf"
+(cd "$E" && "$BIN/tankd" -n -f rel.conf) 2> "$tmp/err" && fail "relative database taken"
+grep -qF "rel.conf:7: storage.database: path too long" "$tmp/err" || fail "relative path message"
 echo "ok: files ${#D}+ characters deep opened and named whole"
