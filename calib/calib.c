@@ -33,7 +33,7 @@
 struct calib {
 	char *text;
 	char id[64], instrument[64], quantity[32], unit[16], date[16];
-	char op[64], note[160], points_file[256], fitted_by[96], kind[16];
+	char op[64], note[160], points_file[PATH_MAX], fitted_by[96], kind[16];
 	int format;
 	enum calib_input input;
 	int order;
@@ -47,9 +47,7 @@ struct calib {
 	double range_lo, range_hi, input_lo, input_hi;
 	double time_s;
 	size_t npoints;
-	/* which keys were seen: duplicates and missing keys are errors */
-	char seen[64][40];
-	int nseen;
+	unsigned given;		/* the need_cal and need_model keys given: bits, see need_note */
 };
 
 /* ---- parsing ---- */
@@ -177,32 +175,28 @@ parse_point_value(const char *val, double *applied, double *input, enum calib_di
 	return 0;
 }
 
-static int
-mark_seen(struct calib *c, const char *section, const char *key, struct util_err *err)
+/*
+ * The keys a record must hold, by section; bit i of calib.given for
+ * need_cal[i], UTIL_ARRAY_LEN(need_cal) + i for need_model[i].  (The INI
+ * front end refuses a key given twice: only presence is noted here.)
+ */
+static const char *const need_cal[] = { "format", "id", "instrument", "quantity", "unit",
+	"input", "date" };
+static const char *const need_model[] = { "kind", "order", "coef", "dof", "residual_sd",
+	"max_error", "hysteresis", "u_b", "u_k2", "range_lo", "range_hi", "input_lo", "input_hi" };
+_Static_assert(sizeof need_cal / sizeof need_cal[0] + sizeof need_model / sizeof need_model[0] <=
+    32, "calib.given has a bit for each");
+
+static void
+need_note(struct calib *c, const char *section, const char *key)
 {
-	char k[40];
-	int i;
+	int model = strcmp(section, "model") == 0;
+	const char *const *need = model ? need_model : need_cal;
+	size_t n = model ? UTIL_ARRAY_LEN(need_model) : UTIL_ARRAY_LEN(need_cal), i;
 
-	snprintf(k, sizeof k, "%.10s.%.28s", section, key);
-	for (i = 0; i < c->nseen; i++)
-		if (strcmp(c->seen[i], k) == 0)
-			return util_err_set(err, NULL, 0, key, "given twice");
-	if (c->nseen < (int)UTIL_ARRAY_LEN(c->seen))
-		strcpy(c->seen[c->nseen++], k);
-	return 0;
-}
-
-static int
-was_seen(const struct calib *c, const char *section, const char *key)
-{
-	char k[40];
-	int i;
-
-	snprintf(k, sizeof k, "%.10s.%.28s", section, key);
-	for (i = 0; i < c->nseen; i++)
-		if (strcmp(c->seen[i], k) == 0)
-			return 1;
-	return 0;
+	for (i = 0; i < n; i++)
+		if (strcmp(key, need[i]) == 0)
+			c->given |= 1u << (model ? UTIL_ARRAY_LEN(need_cal) + i : i);
 }
 
 static int
@@ -225,9 +219,7 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 	}
 	if (strcmp(section, "calibration") != 0 && strcmp(section, "model") != 0)
 		return util_err_set(err, NULL, 0, key, "unknown section [%s]", section);
-	/* cov rows are counted separately (cov0..cov5) */
-	if (mark_seen(c, section, key, err) != 0)
-		return -1;
+	need_note(c, section, key);
 
 	if (strcmp(section, "calibration") == 0) {
 		if (strcmp(key, "format") == 0) {
@@ -351,21 +343,16 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 static int
 rec_check(struct calib *c, const char *text, const char *label, struct util_err *err)
 {
-	static const char *const need_cal[] = { "format", "id", "instrument", "quantity",
-		"unit", "input", "date" };
-	static const char *const need_model[] = { "kind", "order", "coef", "dof", "residual_sd",
-		"max_error", "hysteresis", "u_b", "u_k2", "range_lo", "range_hi", "input_lo",
-		"input_hi" };
 	const char *key = NULL;
 	size_t i;
 	int r;
 
 	for (i = 0; i < UTIL_ARRAY_LEN(need_cal); i++)
-		if (!was_seen(c, "calibration", need_cal[i]))
+		if (!(c->given & (1u << i)))
 			return util_err_set(err, label, util_ini_line(text, "calibration", NULL),
 			    need_cal[i], "missing in [calibration]");
 	for (i = 0; i < UTIL_ARRAY_LEN(need_model); i++)
-		if (!was_seen(c, "model", need_model[i]))
+		if (!(c->given & (1u << (UTIL_ARRAY_LEN(need_cal) + i))))
 			return util_err_set(err, label, util_ini_line(text, "model", NULL),
 			    need_model[i], "missing in [model]");
 	if (c->ncoef != c->order + 1) {
@@ -457,7 +444,7 @@ calib_load(const char *path, struct util_err *err)
 struct calib *
 calib_find(const char *dir, const char *id, struct util_err *err)
 {
-	char path[512];
+	char path[PATH_MAX];
 	struct calib *c;
 
 	if (!id_ok(id)) {

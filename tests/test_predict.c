@@ -289,7 +289,8 @@ test_bad_files(void **state)
 		{ "[hull]\nlength_m = 11\nbeam_m = wide\n", 3, "hull.beam_m" },
 		{ "[hull]\nlength_m = 11\ncolour = red\n", 3, "hull.colour" },
 		{ "[hull]\nlength_m = 11\n[hul]\nbeam_m = 2\n", 4, "hul.beam_m" },
-		{ "[hull]\nlength_m = 11\nlength_m = 12\n", 3, "hull.length_m" },
+		/* the INI front end's "given twice in [hull] (line 2 too)" */
+		{ "[hull]\nlength_m = 11\nlength_m = 12\n", 3, "length_m" },
 		{ "[hull]\nlength_m = 11\ndeadrise_deg = 60\n", 3, "hull.deadrise_deg" },
 		/* after the 11 lines of a complete [hull] (the cross-key checks) */
 		{ "[friction]\nline = blasius\n", 13, "friction.line" },
@@ -326,6 +327,26 @@ test_bad_files(void **state)
 	assert_null(vehicle_load_text(lcg_bad, "lcg.ini", ".", NULL, 0, &e));
 	assert_int_equal(e.line, 5);
 	assert_string_equal(e.field, "hull.lcg_m");
+	/*
+	 * Two overrides of one key: the vehicle's own list of keys given
+	 * refused them for a key the file lacks; the INI front end sees only
+	 * the file, so the loader refuses them itself, whether the file has
+	 * the key (mass_kg) or not (g_mps2).
+	 */
+	{
+		const struct vehicle_override two[][2] = {
+			{ { "hull.mass_kg", "7000" }, { "hull.mass_kg", "8000" } },
+			{ { "environment.g_mps2", "9.8" }, { "environment.g_mps2", "9.7" } },
+		};
+		size_t k;
+
+		for (k = 0; k < sizeof(two) / sizeof(two[0]); k++) {
+			util_err_clear(&e);
+			assert_null(vehicle_load_text(proto_ini, "o.ini", ".", two[k], 2, &e));
+			assert_string_equal(e.field, two[k][0].key);
+			assert_non_null(strstr(e.msg, "given twice (override)"));
+		}
+	}
 	/* wing keys: the aerodynamics module's refusals keep file, line and key */
 	{
 		char text[900];
