@@ -126,6 +126,10 @@ points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
 		if (strlen(val) >= m[i].len)
 			return util_err_set(err, label, lineno, key, "longer than %zu characters",
 			    m[i].len - 1);
+		/* tankd lists units comma-separated and refuses a record whose unit holds one */
+		if (m[i].dst == pts->unit && strchr(val, ',') != NULL)
+			return util_err_set(err, label, lineno, key,
+			    "'%s' holds a ',' (tankd refuses a record whose unit does)", val);
 		if (m[i].dst == pts->date) {
 			double t;
 

@@ -92,16 +92,17 @@ write_atomic(const char *path, const char *text, struct util_err *err)
 
 	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid()) >= sizeof tmp)
 		return util_err_set(err, path, 0, NULL, "path too long");
+	/* errors name the record asked for: the temporary name is ours, not the operator's */
 	if ((f = fopen(tmp, "w")) == NULL)
-		return util_err_set(err, tmp, 0, NULL, "cannot create: %s", strerror(errno));
+		return util_err_set(err, path, 0, NULL, "cannot create: %s", strerror(errno));
 	if (fwrite(text, 1, len, f) != len || fflush(f) != 0 || fsync(fileno(f)) != 0) {
-		util_err_set(err, tmp, 0, NULL, "cannot write: %s", strerror(errno));
+		util_err_set(err, path, 0, NULL, "cannot write: %s", strerror(errno));
 		fclose(f);
 		unlink(tmp);
 		return -1;
 	}
 	if (fclose(f) != 0) {
-		util_err_set(err, tmp, 0, NULL, "cannot write: %s", strerror(errno));
+		util_err_set(err, path, 0, NULL, "cannot write: %s", strerror(errno));
 		unlink(tmp);
 		return -1;
 	}
@@ -213,8 +214,16 @@ fit_main(int argc, char **argv)
 	snprintf(pts.instrument, sizeof pts.instrument, "%s", instrument);
 	if (quantity)
 		snprintf(pts.quantity, sizeof pts.quantity, "%s", quantity);
-	if (unit)
+	if (unit) {
+		/* tankd lists units comma-separated and refuses such a record: none is written */
+		if (strchr(unit, ',') != NULL) {
+			fprintf(stderr, "tank calib fit: --unit: '%s' holds a ',' (tankd refuses a "
+			    "record whose unit does)\n", unit);
+			rc = 2;
+			goto out;
+		}
 		snprintf(pts.unit, sizeof pts.unit, "%s", unit);
+	}
 	if (op)
 		snprintf(pts.op, sizeof pts.op, "%s", op);
 	if (date) {
@@ -714,6 +723,8 @@ check_main(int argc, char **argv)
 	} else {
 		int64_t sid = session_id;
 
+		struct db_session ses;
+
 		if (sid == 0 && db_session_last(db, &sid, &err) != 0)
 			goto fail;
 		if (sid == 0) {
@@ -721,7 +732,12 @@ check_main(int argc, char **argv)
 			rc = 0;
 			goto out;
 		}
-		if (db_run_list(db, sid, &runs, &nruns, &err) != 0)
+		/*
+		 * A session that is not there is refused: its empty table and
+		 * "0 warnings" read as a session checked and found sound.
+		 */
+		if (db_session_get(db, sid, &ses, &err) != 0 ||
+		    db_run_list(db, sid, &runs, &nruns, &err) != 0)
 			goto fail;
 	}
 	printf("%-8s %-7s %-5s %-10s %-24s %-10s %8s  %10s %10s\n", "run", "seq", "kind",
@@ -782,21 +798,36 @@ out:
 /*
  * A line of tank calib history: h NULL the heading; with_seq adds the
  * column of the run's number in its session (seq), as --session lists.
+ * The channel is named as apply and check name it (the index in the scan
+ * it was shown by means nothing to the operator who typed --channel
+ * NAME).  0, or -1 with err set when the run's channels cannot be read.
  */
-static void
-history_row(const struct db_calib_history *h, int with_seq, int seq)
+static int
+history_row(struct db *db, const struct db_calib_history *h, int with_seq, int seq,
+    struct util_err *err)
 {
-	char seqcol[16] = "";
+	struct db_channel *chs = NULL;
+	char seqcol[16] = "", name[DB_TEXT_SHORT + 8];
+	size_t nch = 0, i;
 
 	if (h == NULL) {
-		printf("%-24s %-6s %s%-7s %-24s %s\n", "applied_utc", "run",
+		printf("%-24s %-6s %s%-10s %-24s %s\n", "applied_utc", "run",
 		    with_seq ? "seq  " : "", "channel", "old", "new");
-		return;
+		return 0;
 	}
+	if (db_channel_list(db, h->run_id, &chs, &nch, err) != 0)
+		return -1;
+	/* a history row whose channel row is gone keeps its index */
+	snprintf(name, sizeof name, "#%d", h->channel_idx);
+	for (i = 0; i < nch; i++)
+		if (chs[i].idx == h->channel_idx)
+			snprintf(name, sizeof name, "%s", chs[i].name);
+	free(chs);
 	if (with_seq)
 		snprintf(seqcol, sizeof seqcol, "%-4d ", seq);
-	printf("%-24s %-6lld %s%-7d %-24s %s\n", h->applied_utc, (long long)h->run_id, seqcol,
-	    h->channel_idx, h->old_id[0] ? h->old_id : "(none)", h->new_id);
+	printf("%-24s %-6lld %s%-10s %-24s %s\n", h->applied_utc, (long long)h->run_id, seqcol,
+	    name, h->old_id[0] ? h->old_id : "(none)", h->new_id);
+	return 0;
 }
 
 /*
@@ -848,11 +879,16 @@ history_main(int argc, char **argv)
 	if (db_open(cli_db_path(dbopt), DB_OPEN_READONLY, 0, &db, &err) != 0)
 		goto fail;
 	if (session_id == 0) {
-		if (db_calib_history_list(db, run_id, &h, &n, &err) != 0)
+		struct db_run run;
+
+		/* as for a session: a run that is not there is not an empty history */
+		if ((run_id != 0 && db_run_get(db, run_id, &run, &err) != 0) ||
+		    db_calib_history_list(db, run_id, &h, &n, &err) != 0)
 			goto fail;
-		history_row(NULL, 0, 0);
+		history_row(db, NULL, 0, 0, &err);
 		for (i = 0; i < n; i++)
-			history_row(&h[i], 0, 0);
+			if (history_row(db, &h[i], 0, 0, &err) != 0)
+				goto fail;
 		rc = 0;
 		goto out;
 	}
@@ -860,12 +896,13 @@ history_main(int argc, char **argv)
 	if (db_session_get(db, session_id, &ses, &err) != 0 ||
 	    db_run_list(db, session_id, &runs, &nruns, &err) != 0)
 		goto fail;
-	history_row(NULL, 1, 0);
+	history_row(db, NULL, 1, 0, &err);
 	for (j = 0; j < nruns; j++) {
 		if (db_calib_history_list(db, runs[j].id, &h, &n, &err) != 0)
 			goto fail;
 		for (i = 0; i < n; i++)
-			history_row(&h[i], 1, runs[j].seq);
+			if (history_row(db, &h[i], 1, runs[j].seq, &err) != 0)
+				goto fail;
 		free(h);
 		h = NULL;
 	}

@@ -217,7 +217,7 @@ $tank calib history --session 1 --db "$tmp/two.db" >"$tmp/out" 2>"$tmp/err" ||
     fail "history --session 1: $(cat "$tmp/err")"
 got=$(awk 'NR == 1 { print $2 "," $3; next } { print $2 "," $3 "," $4 "," $5 "," $6 }' "$tmp/out" |
     paste -sd';' -)
-[ "$got" = "run,seq;1,1,1,lc50n-2026-12-12,lc50n-new;2,2,1,lc50n-2026-12-12,lc50n-new" ] ||
+[ "$got" = "run,seq;1,1,drag,lc50n-2026-12-12,lc50n-new;2,2,drag,lc50n-2026-12-12,lc50n-new" ] ||
     fail "history --session 1: $got"
 got=$($tank calib history --session 2 --db "$tmp/two.db" | awk 'NR > 1 { print $2 ":" $3 }' |
     paste -sd';' -)

@@ -1,0 +1,87 @@
+#!/bin/sh
+# t_calib_audit.sh - what the README promises of tank calib check, history
+# and fit, tried as a lab engineer would (the 2026-12-14 README audit):
+# a run or session that is not in the database is refused (exit 1, naming
+# the database and the id; check --session and history --run printed an
+# empty table and exited 0, as if it had been looked at and found sound);
+# history's channel column names the channel, as apply and check do (it
+# showed the channel's index in the scan); a record tankd would refuse
+# (a unit holding ',') is not written by fit; and a record that cannot be
+# created is named by the path the operator gave (fit named its own
+# temporary file).  On a copy of tests/data/session.db (zero, run, zero,
+# run; drag on channel index 1).
+set -u
+: "${BIN:=bin}" "${TOP:=$(pwd)}"
+tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
+case "$BIN" in /*) tank="${TANK_VALGRIND:-} $BIN/tank" ;; esac
+tmp=$(mktemp -d /tmp/t_calib_audit.XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cd "$TOP" || exit 1
+db=$tmp/s.db
+cp tests/data/session.db "$db" || fail "no tests/data/session.db"
+
+# expect_refused WHAT PATTERN CMD...: exit 1, PATTERN on stderr, nothing on stdout
+expect_refused() {
+	what=$1 pat=$2
+	shift 2
+	"$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	[ $rc -eq 1 ] || fail "$what: exit status $rc, want 1 (stdout: $(cat "$tmp/out"))"
+	grep -qF -- "$pat" "$tmp/err" || fail "$what: stderr '$(cat "$tmp/err")', want '$pat'"
+	[ -s "$tmp/out" ] && fail "$what printed: $(cat "$tmp/out")"
+	return 0
+}
+
+# 1. ids that are not there
+expect_refused "calib check --session 9" "$db: no session 9" \
+	$tank calib check --session 9 --db "$db"
+expect_refused "calib history --run 99" "$db: no run 99" \
+	$tank calib history --run 99 --db "$db"
+# the ones that are there still answer, empty history included
+$tank calib check --session 1 --db "$db" >"$tmp/out" 2>"$tmp/err" ||
+	fail "calib check --session 1: $(cat "$tmp/err")"
+grep -q '^4 runs, 12 calibrated channels checked' "$tmp/out" ||
+	fail "calib check --session 1: $(tail -1 "$tmp/out")"
+$tank calib history --run 2 --db "$db" >"$tmp/out" 2>"$tmp/err" ||
+	fail "calib history --run 2 (none yet): $(cat "$tmp/err")"
+[ "$(wc -l < "$tmp/out")" -eq 1 ] || fail "calib history --run 2 (none yet): $(cat "$tmp/out")"
+
+# 2. history names the channel apply re-pointed (drag, index 1)
+mkdir "$tmp/cal"
+cp calib/*.cal "$tmp/cal/"
+$tank calib fit calib/points/lc50n-2026-12-12.csv --instrument lc50n --date 2026-12-13 \
+	--out "$tmp/cal/lc50n-new.cal" >/dev/null 2>"$tmp/err" || fail "fit: $(cat "$tmp/err")"
+$tank calib apply --run 2 --calib lc50n-new --db "$db" --dir "$tmp/cal" >"$tmp/out" 2>"$tmp/err" ||
+	fail "apply --run 2: $(cat "$tmp/err")"
+grep -q 'channel drag:' "$tmp/out" || fail "apply --run 2 said: $(cat "$tmp/out")"
+for how in "" "--run 2" "--session 1"; do
+	# shellcheck disable=SC2086
+	$tank calib history $how --db "$db" >"$tmp/out" 2>"$tmp/err" ||
+		fail "calib history $how: $(cat "$tmp/err")"
+	col=$(awk 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "channel") c = i; next }
+		{ print $c }' "$tmp/out")
+	[ "$col" = "drag" ] || fail "calib history $how: channel column '$col', want drag: $(cat "$tmp/out")"
+done
+
+# 3. fit: a unit tankd refuses is refused here, before a record exists
+printf 'applied,input\n0,0.01\n1,1.02\n2,2.01\n3,3\n' > "$tmp/p.csv"
+$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit 'N,kg' \
+	--out "$tmp/u.cal" >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "fit --unit 'N,kg': exit status $rc, want 2"
+grep -qF -- "--unit: 'N,kg'" "$tmp/err" || fail "fit --unit 'N,kg' said: $(cat "$tmp/err")"
+[ -e "$tmp/u.cal" ] && fail "fit --unit 'N,kg' wrote a record"
+{ printf '# unit = N,kg\n'; cat "$tmp/p.csv"; } > "$tmp/pu.csv"
+expect_refused "fit with '# unit = N,kg'" "$tmp/pu.csv:1: unit: 'N,kg'" \
+	$tank calib fit "$tmp/pu.csv" --instrument x --quantity drag --out "$tmp/u.cal"
+[ -e "$tmp/u.cal" ] && fail "fit with '# unit = N,kg' wrote a record"
+# the ',' padding a spreadsheet adds to a comment line is still dropped
+{ printf '# unit = N,,\n'; cat "$tmp/p.csv"; } > "$tmp/pp.csv"
+$tank calib fit "$tmp/pp.csv" --instrument x --quantity drag --out "$tmp/pp.cal" \
+	>/dev/null 2>"$tmp/err" || fail "fit with '# unit = N,,': $(cat "$tmp/err")"
+grep -q '^unit = N$' "$tmp/pp.cal" || fail "fit with '# unit = N,,': $(grep unit "$tmp/pp.cal")"
+
+# 4. fit into a directory that is not there names the record asked for
+expect_refused "fit --out nodir/x.cal" "$tmp/nodir/x.cal: cannot create" \
+	$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit N --out "$tmp/nodir/x.cal"
+grep -q '\.tmp[0-9]' "$tmp/err" && fail "fit --out nodir/x.cal names its temporary file: $(cat "$tmp/err")"
+echo "t_calib_audit: ok"
