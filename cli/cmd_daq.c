@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <time.h>
 #include <unistd.h>
@@ -868,7 +869,13 @@ cmd_export(int argc, char **argv)
 	util_err_clear(&e);
 	if (open_db(dbp, &db, "export") != 0)
 		return 1;
-	if (db_run_get(db, rid, &run, &e) != 0 || db_channel_list(db, rid, &chs, &nch, &e) != 0)
+	/*
+	 * One snapshot for every channel: a run being recorded gained blocks
+	 * between the reads of two channels, and was refused as "channel drag
+	 * has other scans than channel speed", as if damaged.
+	 */
+	if (db_begin_read(db, &e) != 0 || db_run_get(db, rid, &run, &e) != 0 ||
+	    db_channel_list(db, rid, &chs, &nch, &e) != 0)
 		goto err;
 	if (nch == 0) {
 		util_err_set(&e, db_path(db), 0, NULL, "run %ld has no channels", rid);
@@ -937,6 +944,8 @@ out:
 	}
 	free(x);
 	free(chs);
+	if (db != NULL)
+		db_rollback(db);	/* ends the read transaction: nothing was written */
 	db_close(db);
 	return rc;
 }
@@ -1000,6 +1009,21 @@ cmd_replay(int argc, char **argv)
 	if (strcmp(from, to) == 0) {
 		fprintf(stderr, "tank replay: --from and --to name the same file\n");
 		return 2;
+	}
+	/*
+	 * One file by two names (./x.db, a link, an absolute path): the copy
+	 * was appended to the recording as a new session, which tank report
+	 * then took for the newest.
+	 */
+	{
+		struct stat sf, st;
+
+		if (stat(from, &sf) == 0 && stat(to, &st) == 0 && sf.st_dev == st.st_dev &&
+		    sf.st_ino == st.st_ino) {
+			fprintf(stderr, "tank replay: --from %s and --to %s are the same file\n",
+			    from, to);
+			return 2;
+		}
 	}
 	util_err_clear(&e);
 	if ((cfg = malloc(sizeof *cfg)) == NULL)

@@ -506,6 +506,12 @@ db_begin(struct db *db, struct util_err *err)
 }
 
 int
+db_begin_read(struct db *db, struct util_err *err)
+{
+	return exec_sql(db, "BEGIN DEFERRED", err, "beginning a read transaction");
+}
+
+int
 db_commit(struct db *db, struct util_err *err)
 {
 	return exec_sql(db, "COMMIT", err, "committing");

@@ -80,6 +80,12 @@ int db_file_version(struct db *db);
 
 /* Explicit transactions (BEGIN IMMEDIATE: the writer takes the lock up front). */
 int db_begin(struct db *db, struct util_err *err);
+/*
+ * A read transaction (BEGIN DEFERRED, no lock taken up front): every read
+ * until db_commit or db_rollback sees the one snapshot the first read
+ * finds (WAL), however a writer commits meanwhile.
+ */
+int db_begin_read(struct db *db, struct util_err *err);
 int db_commit(struct db *db, struct util_err *err);
 void db_rollback(struct db *db);
 /* PRAGMA integrity_check: 0 when "ok", else -1 with the first complaint. */
