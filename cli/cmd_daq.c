@@ -28,6 +28,7 @@
 #include "calib/calib.h"
 #include "cli/cli.h"
 #include "common/util.h"
+#include "daq/carriage.h"
 #include "daq/config.h"
 #include "daq/pipeline.h"
 #include "daq/plan.h"
@@ -522,6 +523,43 @@ plan_record(struct conn *c, const char *req, const char *what, struct daq_msg *m
 	return 0;
 }
 
+/*
+ * Every row's speed against the carriage tankd's status gives (a tankd
+ * without those fields is left to refuse the run itself), by the check
+ * run start makes: a plan with a speed past the carriage's recorded every
+ * row before it, then stopped.  1, with the row's file, line and field
+ * said, when a speed is refused.
+ */
+static int
+plan_carriage_refused(const struct daq_msg *m, const char *path, const struct daq_plan_row *rows,
+    size_t n)
+{
+	const char *key[3] = { "length_m", "max_speed_mps", "max_accel_mps2" };
+	double v[3];
+	struct daq_carriage prof;
+	struct util_err e;
+	size_t i;
+	char ebuf[700];
+
+	for (i = 0; i < 3; i++)
+		if (daq_proto_get(m, key[i]) == NULL ||
+		    util_parse_double(daq_proto_get(m, key[i]), &v[i]) != 0)
+			return 0;
+	for (i = 0; i < n; i++) {
+		util_err_clear(&e);
+		if (daq_carriage_profile(rows[i].speed_mps, v[0], v[1], v[2], &prof, &e) != 0) {
+			char why[sizeof e.msg];
+
+			snprintf(why, sizeof why, "%s", e.msg);
+			util_err_set(&e, path, rows[i].line, "speed_mps", "%s (tankd's [tank]); "
+			    "nothing recorded", why);
+			fprintf(stderr, "tank plan: %s\n", util_err_str(&e, ebuf, sizeof ebuf));
+			return 1;
+		}
+	}
+	return 0;
+}
+
 int
 cmd_plan(int argc, char **argv)
 {
@@ -591,6 +629,8 @@ cmd_plan(int argc, char **argv)
 		util_parse_double(daq_proto_get(&m, "time_scale"), &scale);
 	if (!(scale > 0))
 		scale = 1.0;
+	if (plan_carriage_refused(&m, argv[optind], rows + i0, n - i0))
+		goto fail;
 	for (i = i0; i < n; i++) {
 		struct daq_plan_row *r = &rows[i];
 		struct timespec ts;

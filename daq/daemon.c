@@ -375,6 +375,8 @@ period_s(const struct tankd *t)
 	STATUS_FIELD("database", STATUS_QUOTED(DAQ_PATH_MAX - 1)) + \
 	STATUS_FIELD("rate_hz", STATUS_NUM_MAX) + STATUS_FIELD("achieved_hz", STATUS_NUM_MAX) + \
 	STATUS_FIELD("time_scale", STATUS_NUM_MAX) + STATUS_FIELD("stream_s", STATUS_NUM_MAX) + \
+	STATUS_FIELD("length_m", STATUS_NUM_MAX) + STATUS_FIELD("max_speed_mps", STATUS_NUM_MAX) + \
+	STATUS_FIELD("max_accel_mps2", STATUS_NUM_MAX) + \
 	STATUS_FIELD("acquisition", 8) + STATUS_FIELD("buffer_fill", STATUS_NUM_MAX) + \
 	STATUS_FIELD("commit_lag_s", STATUS_NUM_MAX) + STATUS_FIELD("run", STATUS_NUM_MAX) + \
 	STATUS_FIELD("seq", STATUS_NUM_MAX) + \
@@ -412,6 +414,14 @@ cmd_status(struct tankd *t, struct client *c)
 	daq_reply_addf(r, "achieved_hz", "%.6g", t->achieved_hz);
 	daq_reply_addf(r, "time_scale", "%.6g", t->src->info.time_scale);
 	daq_reply_addf(r, "stream_s", "%.3f", (double)t->stream_scans * period_s(t));
+	/*
+	 * The carriage run start checks a speed against, exact (%.17g), so
+	 * tank plan checks every row's speed before it records anything: a
+	 * speed past the carriage's stopped the plan at that row.
+	 */
+	daq_reply_addf(r, "length_m", "%.17g", t->cfg->length_m);
+	daq_reply_addf(r, "max_speed_mps", "%.17g", t->cfg->max_speed_mps);
+	daq_reply_addf(r, "max_accel_mps2", "%.17g", t->cfg->max_accel_mps2);
 	daq_reply_add(r, "acquisition", t->src_started ? "running" :
 	    t->replay_done ? "finished" : "stopped");
 	daq_reply_addf(r, "buffer_fill", "%.4f",

@@ -14,6 +14,10 @@
 #    (./X, a symbolic link): refused with exit 2 and the file unchanged.
 #    Only the same spelling was refused; the copy was appended to the
 #    recording as a new session, which `tank report` takes as the newest.
+# 3. `tank plan` with a speed the carriage cannot reach on a later row:
+#    refused with file, line and field before anything is recorded, as the
+#    README says of a bad row.  The speed was only checked by tankd's run
+#    start, so the rows before it were recorded and the plan then stopped.
 set -u
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -45,6 +49,13 @@ printf 'speed_mps,r_total_n,trim_deg\n0,0,0\n5,10,2\n' > "$tmp/response.csv"
 rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
 t="$BIN/tank"
 $t session new --socket "$tmp/tankd.sock" >/dev/null || fail "session new"
+printf 'run,speed_mps,wait_s\n1,0.5,0\n2,9,0\n' > "$tmp/plan.csv"
+$t plan "$tmp/plan.csv" --socket "$tmp/tankd.sock" >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] || fail "plan with 9 m/s on line 3: exit $rc, want 1"
+grep -qF "$tmp/plan.csv:3: speed_mps: 9 m/s is above the carriage's 6 m/s" "$tmp/err" ||
+	fail "plan with 9 m/s on line 3 said: $(cat "$tmp/err")"
+[ "$($t runs --db "$tmp/tank.db" --csv | wc -l)" -eq 1 ] ||
+	fail "plan with 9 m/s on line 3 recorded: $($t runs --db "$tmp/tank.db")"
 $t run start --speed 1 --socket "$tmp/tankd.sock" >/dev/null || fail "run start"
 sleep 0.3
 i=0 prev=0
