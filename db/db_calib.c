@@ -173,6 +173,18 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 
 	if (db_run_get(db, run_id, &run, err) != 0)
 		goto out;
+	/*
+	 * tankd converts a run it records with the records it started it
+	 * with, and its close then stored runs.measured_speed_mps on the old
+	 * speed record under a channel re-pointed to the new one.  A run
+	 * left open by a crash is closed (interrupted) when tankd starts.
+	 */
+	if (strcmp(run.status, DB_RUN_OPEN) == 0) {
+		util_err_set(err, db_path(db), 0, "run", "run %lld is open (being recorded, or "
+		    "left by a crash until tankd starts again); re-calibrate it once it is closed",
+		    (long long)run_id);
+		goto out;
+	}
 	if (db_channel_list(db, run_id, &chs, &n, err) != 0)
 		goto out;
 	for (i = 0; i < n; i++)

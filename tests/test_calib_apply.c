@@ -172,6 +172,9 @@ setup(void **state)
 		    &e) != 0)
 			return -1;
 	}
+	/* closed, as tankd leaves a run: an open run is not re-calibrated */
+	if (db_run_close(f->db, f->run, DB_RUN_OK, NCOUNT, NAN, &e) != 0)
+		return -1;
 	/* results "made with A", which a re-application must not leave behind */
 	if (sqlite3_exec(db_sqlite(f->db),
 	    "INSERT INTO channel_stats VALUES (1, 0, 10, 20.0, 1.0, 0.03, 10, 0.3, 0.01, 0.3, 0.6);"
@@ -515,7 +518,7 @@ test_cli(void **state)
 	len = fread(buf, 1, sizeof buf - 1, fp);
 	buf[len] = '\0';
 	fclose(fp);
-	if (rc != 0 || strstr(buf, " 0       lc50n-A                  lc50n-B") == NULL) {
+	if (rc != 0 || strstr(buf, " drag       lc50n-A                  lc50n-B") == NULL) {
 		print_error("rc %d, output:\n%s\n", rc, buf);
 		fail();
 	}
@@ -731,6 +734,53 @@ test_measured_speed_follows(void **state)
 	free(t3);
 }
 
+/*
+ * A run tankd is still recording (status open) is refused, by --run and
+ * by --session, and nothing is written: tankd converts it with the
+ * records it started it with, and its close stored the measured speed of
+ * the old speed record under a channel re-pointed to the new one.
+ */
+static void
+test_open_run_refused(void **state)
+{
+	struct fx *f = *state;
+	struct db_calib_change *chg = NULL;
+	struct db_channel ch, *chs = NULL;
+	struct db_run r;
+	struct util_err e;
+	int64_t open_id, *skipped = NULL;
+	size_t n = 0, nskip = 0;
+
+	util_err_clear(&e);
+	assert_int_equal(db_run_get(f->db, f->run, &r, &e), 0);
+	r.measured_speed_mps = NAN;
+	r.seq = 0;	/* the next of the session */
+	r.wait_s = NAN;
+	assert_int_equal(db_run_open(f->db, &r, &open_id, NULL, &e), 0);
+	test_board_channel(&ch, open_id, 0, "drag", "drag", "N");
+	snprintf(ch.calib_id, sizeof ch.calib_id, "lc50n-A");
+	ch.zero_volts = NAN;
+	assert_int_equal(db_channel_add(f->db, &ch, &e), 0);
+
+	assert_int_equal(db_calib_apply(f->db, open_id, NULL, f->b, &chg, &n, &e), -1);
+	assert_string_equal(e.field, "run");
+	assert_non_null(strstr(e.msg, "is open"));
+	assert_null(chg);
+	util_err_clear(&e);
+	assert_int_equal(db_calib_apply_session(f->db, r.session_id, NULL, f->b, &chg, &n,
+	    &skipped, &nskip, &e), -1);
+	assert_non_null(strstr(e.msg, "is open"));
+	assert_non_null(strstr(e.msg, "no run of session"));
+	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 0);
+	assert_int_equal(db_channel_list(f->db, open_id, &chs, &n, &e), 0);
+	assert_string_equal(chs[0].calib_id, "lc50n-A");
+	free(chs);
+	assert_int_equal(db_channel_list(f->db, f->run, &chs, &n, &e), 0);
+	assert_string_equal(chs[0].calib_id, "lc50n-A");
+	free(chs);
+	free(skipped);
+}
+
 int
 main(void)
 {
@@ -742,6 +792,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(test_other_instrument_refused, setup, teardown),
 		cmocka_unit_test_setup_teardown(test_uncalibrated_pair_refused, setup, teardown),
 		cmocka_unit_test_setup_teardown(test_measured_speed_follows, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_open_run_refused, setup, teardown),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
