@@ -14,6 +14,7 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "common/log.h"
@@ -39,6 +40,15 @@ main(int argc, char **argv)
 	char buf[700];
 	int ch, fg = 0, check = 0, verbose = 0;
 
+	/* as every tank command: --help is an answer, not a usage error (it said "invalid option -- '-'") */
+	if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+		printf("usage: tankd [-dnv] [-f file]     (default file %s)\n"
+		    "  -d  foreground, logs on stderr (else daemon, syslog)\n"
+		    "  -n  check the config and what it names (calibrations, sim table, socket "
+		    "group, the database's and socket's directories), exit\n"
+		    "  -v  verbose\n", TANKD_CONF);
+		return 0;
+	}
 	while ((ch = getopt(argc, argv, "df:nv")) != -1) {
 		switch (ch) {
 		case 'd': fg = 1; break;

@@ -18,6 +18,9 @@
 #    refused with file, line and field before anything is recorded, as the
 #    README says of a bad row.  The speed was only checked by tankd's run
 #    start, so the rows before it were recorded and the plan then stopped.
+# 4. `tankd --help` and `-h` print the usage on stdout and exit 0, as every
+#    tank command does (it said "invalid option -- '-'" and exited 2); an
+#    unknown option is still a usage error.
 set -u
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -26,7 +29,15 @@ TOP=$(cd "$TOP" && pwd)
 rig_tmp t_daq_audit
 fail() { echo "FAIL: $*"; exit 1; }
 
-# 2 first: no daemon needed
+# 4 and 2 first: no daemon needed
+for h in --help -h; do
+	"$BIN/tankd" $h >"$tmp/out" 2>"$tmp/err"; rc=$?
+	[ $rc -eq 0 ] || fail "tankd $h: exit $rc, want 0: $(cat "$tmp/err")"
+	grep -q '^usage: tankd \[-dnv\] \[-f file\]' "$tmp/out" || fail "tankd $h: no usage on stdout"
+done
+"$BIN/tankd" -x >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] || fail "tankd -x: exit $rc, want 2"
+
 cp "$TOP/tests/data/session.db" "$tmp/rec.db"
 sum=$(sha256sum < "$tmp/rec.db")
 ln -s rec.db "$tmp/link.db"
