@@ -447,7 +447,8 @@ cmd_monitor(int argc, char **argv)
 			break;
 		case 'i':
 			if (util_parse_double(optarg, &interval) || interval < 0.05 || interval > 60) {
-				fprintf(stderr, "tank monitor: --interval: 0.05..60 seconds\n");
+				fprintf(stderr, "tank monitor: --interval: expected 0.05..60 seconds, "
+				    "got '%s'\n", optarg);
 				return 2;
 			}
 			break;
@@ -460,7 +461,8 @@ cmd_monitor(int argc, char **argv)
 		}
 	}
 	if (optind != argc) {
-		fprintf(stderr, "usage: tank monitor [--once] [--count N] [--interval S]\n");
+		fprintf(stderr, "usage: tank monitor [--once] [--count N] [--interval S] "
+		    "[--socket PATH]\n");
 		return 2;
 	}
 	if (conn_open(&c, socket_path(sock)) != 0)

@@ -21,6 +21,8 @@
 # 4. `tankd --help` and `-h` print the usage on stdout and exit 0, as every
 #    tank command does (it said "invalid option -- '-'" and exited 2); an
 #    unknown option is still a usage error.
+# 5. `tank monitor --interval abc` names the value it refused, as --count
+#    does (it said only "--interval: 0.05..60 seconds").
 set -u
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -37,6 +39,10 @@ for h in --help -h; do
 done
 "$BIN/tankd" -x >/dev/null 2>&1; rc=$?
 [ $rc -eq 2 ] || fail "tankd -x: exit $rc, want 2"
+"$BIN/tank" monitor --interval abc --socket "$tmp/none.sock" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "monitor --interval abc: exit $rc, want 2"
+grep -qF "tank monitor: --interval: expected 0.05..60 seconds, got 'abc'" "$tmp/err" ||
+	fail "monitor --interval abc said: $(cat "$tmp/err")"
 
 cp "$TOP/tests/data/session.db" "$tmp/rec.db"
 sum=$(sha256sum < "$tmp/rec.db")
