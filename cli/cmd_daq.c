@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <time.h>
 #include <unistd.h>
@@ -27,6 +28,7 @@
 #include "calib/calib.h"
 #include "cli/cli.h"
 #include "common/util.h"
+#include "daq/carriage.h"
 #include "daq/config.h"
 #include "daq/pipeline.h"
 #include "daq/plan.h"
@@ -445,7 +447,8 @@ cmd_monitor(int argc, char **argv)
 			break;
 		case 'i':
 			if (util_parse_double(optarg, &interval) || interval < 0.05 || interval > 60) {
-				fprintf(stderr, "tank monitor: --interval: 0.05..60 seconds\n");
+				fprintf(stderr, "tank monitor: --interval: expected 0.05..60 seconds, "
+				    "got '%s'\n", optarg);
 				return 2;
 			}
 			break;
@@ -458,7 +461,8 @@ cmd_monitor(int argc, char **argv)
 		}
 	}
 	if (optind != argc) {
-		fprintf(stderr, "usage: tank monitor [--once] [--count N] [--interval S]\n");
+		fprintf(stderr, "usage: tank monitor [--once] [--count N] [--interval S] "
+		    "[--socket PATH]\n");
 		return 2;
 	}
 	if (conn_open(&c, socket_path(sock)) != 0)
@@ -518,6 +522,43 @@ plan_record(struct conn *c, const char *req, const char *what, struct daq_msg *m
 		return -1;
 	if (conn_call(c, "run wait", m, -1, what) != 0)
 		return -1;
+	return 0;
+}
+
+/*
+ * Every row's speed against the carriage tankd's status gives (a tankd
+ * without those fields is left to refuse the run itself), by the check
+ * run start makes: a plan with a speed past the carriage's recorded every
+ * row before it, then stopped.  1, with the row's file, line and field
+ * said, when a speed is refused.
+ */
+static int
+plan_carriage_refused(const struct daq_msg *m, const char *path, const struct daq_plan_row *rows,
+    size_t n)
+{
+	const char *key[3] = { "length_m", "max_speed_mps", "max_accel_mps2" };
+	double v[3];
+	struct daq_carriage prof;
+	struct util_err e;
+	size_t i;
+	char ebuf[700];
+
+	for (i = 0; i < 3; i++)
+		if (daq_proto_get(m, key[i]) == NULL ||
+		    util_parse_double(daq_proto_get(m, key[i]), &v[i]) != 0)
+			return 0;
+	for (i = 0; i < n; i++) {
+		util_err_clear(&e);
+		if (daq_carriage_profile(rows[i].speed_mps, v[0], v[1], v[2], &prof, &e) != 0) {
+			char why[sizeof e.msg];
+
+			snprintf(why, sizeof why, "%s", e.msg);
+			util_err_set(&e, path, rows[i].line, "speed_mps", "%s (tankd's [tank]); "
+			    "nothing recorded", why);
+			fprintf(stderr, "tank plan: %s\n", util_err_str(&e, ebuf, sizeof ebuf));
+			return 1;
+		}
+	}
 	return 0;
 }
 
@@ -590,6 +631,8 @@ cmd_plan(int argc, char **argv)
 		util_parse_double(daq_proto_get(&m, "time_scale"), &scale);
 	if (!(scale > 0))
 		scale = 1.0;
+	if (plan_carriage_refused(&m, argv[optind], rows + i0, n - i0))
+		goto fail;
 	for (i = i0; i < n; i++) {
 		struct daq_plan_row *r = &rows[i];
 		struct timespec ts;
@@ -868,7 +911,13 @@ cmd_export(int argc, char **argv)
 	util_err_clear(&e);
 	if (open_db(dbp, &db, "export") != 0)
 		return 1;
-	if (db_run_get(db, rid, &run, &e) != 0 || db_channel_list(db, rid, &chs, &nch, &e) != 0)
+	/*
+	 * One snapshot for every channel: a run being recorded gained blocks
+	 * between the reads of two channels, and was refused as "channel drag
+	 * has other scans than channel speed", as if damaged.
+	 */
+	if (db_begin_read(db, &e) != 0 || db_run_get(db, rid, &run, &e) != 0 ||
+	    db_channel_list(db, rid, &chs, &nch, &e) != 0)
 		goto err;
 	if (nch == 0) {
 		util_err_set(&e, db_path(db), 0, NULL, "run %ld has no channels", rid);
@@ -937,6 +986,8 @@ out:
 	}
 	free(x);
 	free(chs);
+	if (db != NULL)
+		db_rollback(db);	/* ends the read transaction: nothing was written */
 	db_close(db);
 	return rc;
 }
@@ -1000,6 +1051,21 @@ cmd_replay(int argc, char **argv)
 	if (strcmp(from, to) == 0) {
 		fprintf(stderr, "tank replay: --from and --to name the same file\n");
 		return 2;
+	}
+	/*
+	 * One file by two names (./x.db, a link, an absolute path): the copy
+	 * was appended to the recording as a new session, which tank report
+	 * then took for the newest.
+	 */
+	{
+		struct stat sf, st;
+
+		if (stat(from, &sf) == 0 && stat(to, &st) == 0 && sf.st_dev == st.st_dev &&
+		    sf.st_ino == st.st_ino) {
+			fprintf(stderr, "tank replay: --from %s and --to %s are the same file\n",
+			    from, to);
+			return 2;
+		}
 	}
 	util_err_clear(&e);
 	if ((cfg = malloc(sizeof *cfg)) == NULL)
