@@ -72,6 +72,12 @@ struct tankd {
 	/* the run being recorded */
 	int64_t run_id;
 	int run_seq;
+	/*
+	 * The number the next run of session_id gets (the database's rule:
+	 * the highest so far + 1), and the one the run being opened was given:
+	 * the sim keys a run's noise to it before the writer has stored it.
+	 */
+	int seq_next, open_seq;
 	char run_kind[8];
 	double run_speed_mps;
 	double run_duration_s;
@@ -676,8 +682,9 @@ cmd_run_start(struct tankd *t, struct client *c, const struct daq_msg *m)
 	snprintf(t->run_kind, sizeof t->run_kind, "%s", kind);
 	t->run_speed_mps = speed;
 	t->run_duration_s = duration;
+	t->open_seq = t->seq_next++;
 	if (t->src->ops->run_begin)
-		t->src->ops->run_begin(t->src, kind, speed);
+		t->src->ops->run_begin(t->src, kind, speed, t->session_id, t->open_seq);
 }
 
 static void
@@ -901,6 +908,7 @@ handle_done(struct tankd *t, const struct daq_done *d)
 	case DAQ_DONE_SESSION:
 		if (d->ok) {
 			t->session_id = d->session_id;
+			t->seq_next = 1;
 			t->have_close = 0;
 			set_zero_chain(t, 0, NULL);
 			log_info("session %lld started", (long long)d->session_id);
@@ -920,10 +928,16 @@ handle_done(struct tankd *t, const struct daq_done *d)
 			t->run_seq = d->seq;
 			if (d->session_id > 0)
 				t->session_id = d->session_id;
+			if (t->cfg->source == DAQ_SRC_SIM && d->seq != t->open_seq)
+				log_warnx("run %lld is number %d of its session; the sim gave it the "
+				    "noise of number %d", (long long)d->run_id, d->seq, t->open_seq);
+			t->seq_next = d->seq + 1;
 			log_info("run %lld (seq %d, %s) started", (long long)d->run_id, d->seq,
 			    d->run_kind);
 		} else {
 			log_warnx("run could not be opened: %s", d->msg);
+			/* its number is free again (nothing of it was stored) */
+			t->seq_next = t->open_seq;
 			daq_pipe_run_abandon(t->pipe, d->req);
 			t->run_id = 0;
 		}
@@ -1312,6 +1326,7 @@ tankd_run(const struct daq_config *cfg)
 	if (daq_pipe_open(&po, &t->pipe, &e) != 0)
 		goto fail;
 	t->session_id = daq_pipe_last_session(t->pipe);
+	t->seq_next = daq_pipe_last_seq(t->pipe) + 1;
 	if (open_socket(t, &e) != 0)
 		goto fail;
 

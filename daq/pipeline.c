@@ -131,6 +131,7 @@ struct daq_pipe {
 	int w_zero;			/* w_kind is "zero": the writer sums volts per channel */
 	int64_t w_session;		/* last created / used session */
 	int64_t w_session0;		/* the newest at open */
+	int w_seq0;			/* its highest run number at open (0: none) */
 	int64_t w_last_zero_run;
 	double w_zero_volts[DAQ_MAX_CHANNELS];
 	int w_have_zero;
@@ -919,6 +920,17 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	}
 	db_session_last(p->db, &p->w_session, NULL);
 	p->w_session0 = p->w_session;
+	if (p->w_session > 0) {
+		struct db_run *runs = NULL;
+		size_t nr = 0, k;
+
+		if (db_run_list(p->db, p->w_session, &runs, &nr, err) != 0)
+			goto fail;
+		for (k = 0; k < nr; k++)
+			if (runs[k].seq > p->w_seq0)
+				p->w_seq0 = runs[k].seq;
+		free(runs);
+	}
 	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / CHUNK_SCANS);
 	if (slots < 4)
 		slots = 4;
@@ -1466,6 +1478,12 @@ int64_t
 daq_pipe_last_session(const struct daq_pipe *p)
 {
 	return p->w_session0;
+}
+
+int
+daq_pipe_last_seq(const struct daq_pipe *p)
+{
+	return p->w_seq0;
 }
 
 void

@@ -192,5 +192,7 @@ void daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st);
 size_t daq_pipe_room(struct daq_pipe *p);
 /* The newest session in the database when the pipeline opened (0: none). */
 int64_t daq_pipe_last_session(const struct daq_pipe *p);
+/* That session's highest run number when the pipeline opened (0: none). */
+int daq_pipe_last_seq(const struct daq_pipe *p);
 
 #endif

@@ -14,7 +14,7 @@
  * closing, operator notes) in stream order between its scans, so a
  * recorded session goes through the identical pipeline.  A source that
  * simulates the tank is told when a run starts (run_begin) so its
- * carriage moves.
+ * carriage moves and the run gets its own noise.
  */
 #ifndef TOWTANK_DAQ_SOURCE_H
 #define TOWTANK_DAQ_SOURCE_H
@@ -97,8 +97,12 @@ struct daq_source_ops {
 	void (*close)(struct daq_source *s);
 	int (*poll_fd)(struct daq_source *s);		/* -1: none, use poll_ms */
 	int (*poll_ms)(struct daq_source *s);		/* longest sleep before calling read */
-	/* optional */
-	void (*run_begin)(struct daq_source *s, const char *kind, double speed_mps);
+	/*
+	 * optional.  run_begin: a run of session_id, numbered run_seq, starts
+	 * with the next scan read (the sim keys the run's noise to them).
+	 */
+	void (*run_begin)(struct daq_source *s, const char *kind, double speed_mps,
+	    int64_t session_id, int run_seq);
 	int (*action)(struct daq_source *s, struct daq_action *a);	/* 1 got one, 0 none */
 };
 

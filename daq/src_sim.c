@@ -16,9 +16,13 @@
  *
  * Time is stream time: scan k happens at k * period.  The source releases
  * scans as the monotonic clock passes them, times the time-scale factor,
- * so a demo runs faster than real time with every wait included; the
- * random generator is seeded from the config, so a session is
- * reproducible.
+ * so a demo runs faster than real time with every wait included.  Each
+ * run's noise comes from its own stream, keyed by the configured seed, the
+ * session and the run's number (run_begin): a run recorded again with the
+ * same seed, session and number meets the same noise, and a run after a
+ * tankd restart meets new noise (one stream from the seed at every start
+ * gave the runs after a restart the first runs' noise, shifted by the
+ * scans before the run).
  */
 #include "daq/source.h"
 
@@ -57,15 +61,39 @@ struct sim {
 	int have_spare;
 };
 
+#define SIM_GOLDEN 0x9e3779b97f4a7c15ULL
+
+/* splitmix64's finaliser (Steele, Lea and Flood 2014): a bijection of 64 bits */
+static uint64_t
+sim_mix64(uint64_t z)
+{
+	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+	z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+	return z ^ (z >> 31);
+}
+
 /* splitmix64: small, fast and reproducible across platforms */
 static uint64_t
 rng_next(struct sim *s)
 {
-	uint64_t z = (s->rng += 0x9e3779b97f4a7c15ULL);
+	return sim_mix64(s->rng += SIM_GOLDEN);
+}
 
-	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-	z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-	return z ^ (z >> 31);
+/*
+ * The first state of the stream of (seed, session, run).  Each part goes
+ * through the finaliser before it is folded in, and the fold is a
+ * bijection for fixed earlier parts, so two keys that differ in one part
+ * give different states; seed + run (the obvious key) would give seed 1
+ * run 2 the stream of seed 2 run 1, and neighbouring keys overlapping
+ * streams (splitmix64 steps its state by the constant).
+ */
+static uint64_t
+sim_rng_key(uint64_t seed, int64_t session_id, int64_t run_seq)
+{
+	uint64_t h = sim_mix64(seed + SIM_GOLDEN);
+
+	h = sim_mix64(h ^ sim_mix64((uint64_t)session_id + 2 * SIM_GOLDEN));
+	return sim_mix64(h ^ sim_mix64((uint64_t)run_seq + 3 * SIM_GOLDEN));
 }
 
 static double
@@ -231,11 +259,15 @@ sim_poll_ms(struct daq_source *src)
 }
 
 static void
-sim_run_begin(struct daq_source *src, const char *kind, double speed_mps)
+sim_run_begin(struct daq_source *src, const char *kind, double speed_mps, int64_t session_id,
+    int run_seq)
 {
 	struct sim *s = src->priv;
 	struct util_err e;
 
+	/* a zero record's noise too; the spare belongs to the old stream */
+	s->rng = sim_rng_key(s->cfg.sim_seed, session_id, run_seq);
+	s->have_spare = 0;
 	if (strcmp(kind, "run") != 0 || !(speed_mps > 0.0))
 		return;
 	if (daq_carriage_profile(speed_mps, s->cfg.length_m, s->cfg.max_speed_mps,
@@ -295,7 +327,8 @@ daq_sim_open(const struct daq_config *cfg, struct daq_source **out, struct util_
 	src->ops = &sim_ops;
 	src->priv = s;
 	s->cfg = *cfg;
-	s->rng = cfg->sim_seed;
+	/* the stream between runs is stored by no run: any key but a run's */
+	s->rng = sim_rng_key(cfg->sim_seed, 0, 0);
 	if (daq_response_load(cfg->sim_response, &s->resp, err) != 0)
 		goto fail;
 	if (s->resp.skipped)

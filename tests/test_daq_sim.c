@@ -170,7 +170,7 @@ sim_chain_gives_table_back(void **state)
 	tol[0] = 2.0 * COUNT_V * 0.9996;	/* speed6: 1.0 m/s per V */
 	tol[1] = 3.0 * COUNT_V * 10.0;		/* lc50n: 10 N per V, and the zero's count */
 	tol[2] = 2.0 * COUNT_V * 3.1;		/* incl15: about 3 deg per V */
-	f.src->ops->run_begin(f.src, "run", 4.0);
+	f.src->ops->run_begin(f.src, "run", 4.0, 1, 1);
 	sim_scans(&f, buf, 2200);
 	for (k = 0; k < 2200; k++) {
 		double t = (double)k / RATE_HZ;
@@ -230,7 +230,7 @@ sim_clip_follows_slope(void **state)
 	sim_scans(&f, buf, 200);
 	/* at rest: 0 N is 5 V */
 	assert_true(fabs(volts_of(&f, 0, buf[100]) - 5.0) < COUNT_V);
-	f.src->ops->run_begin(f.src, "run", 2.0);
+	f.src->ops->run_begin(f.src, "run", 2.0, 1, 1);
 	sim_scans(&f, buf, 1400);
 	/* steady at 2 m/s: 2.0 .. 12.5 s after the run starts; look at 4 s */
 	if (buf[800] != 0)
@@ -299,8 +299,8 @@ sim_run_above_table_warns(void **state)
 	assert_non_null(fp = fopen(path, "w"));
 	assert_true((fd = fileno(fp)) >= 0);
 	assert_int_equal(dup2(fd, 2), 2);
-	f.src->ops->run_begin(f.src, "run", 2.5);
-	f.src->ops->run_begin(f.src, "run", 4.0);
+	f.src->ops->run_begin(f.src, "run", 2.5, 1, 1);
+	f.src->ops->run_begin(f.src, "run", 4.0, 1, 1);
 	fflush(stderr);
 	assert_int_equal(dup2(saved, 2), 2);
 	close(saved);
