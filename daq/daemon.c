@@ -1321,8 +1321,10 @@ tankd_run(const struct daq_config *cfg)
 	po.writer_delay_ms = cfg->writer_delay_ms;
 	po.mark_interrupted = 1;
 	po.sample_bytes = t->src->info.sample_bytes;
-	if (cfg->source == DAQ_SRC_REPLAY)
+	if (cfg->source == DAQ_SRC_REPLAY) {
 		po.block_scans = daq_replay_block_scans(t->src);
+		po.paced = 1;
+	}
 	if (daq_pipe_open(&po, &t->pipe, &e) != 0)
 		goto fail;
 	t->session_id = daq_pipe_last_session(t->pipe);

@@ -885,6 +885,13 @@ daq_block_commit_due(int64_t end, int64_t commit_scans, int64_t *next)
 	return 1;
 }
 
+/* The slots a paced producer's buffer needs for one read and every clip event of a run. */
+static size_t
+room_floor_slots(int nch)
+{
+	return OP_RESERVE + 1 + (size_t)nch * CLIP_EVENTS_MAX + DAQ_PIPE_PACED_READ / CHUNK_SCANS;
+}
+
 int
 daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_err *err)
 {
@@ -934,6 +941,14 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / CHUNK_SCANS);
 	if (slots < 4)
 		slots = 4;
+	/*
+	 * A replay behind a buffer_s that gave fewer slots than its channels'
+	 * clip events read a few scans at a time (8 at 16 x 50 kHz and 0.5 s:
+	 * 3.7 times the wall time of a 1 s buffer); a replay waits instead of
+	 * dropping, so the buffer's length buys it nothing but this.
+	 */
+	if (o->paced && slots < room_floor_slots(o->nchan))
+		slots = room_floor_slots(o->nchan);
 	slots += OP_RESERVE;
 	if (daq_ring_new(slots, OP_RESERVE, CHUNK_SCANS, p->nch, p->elem, &p->ring) != 0) {
 		util_err_set(err, NULL, 0, NULL, "cannot allocate a %zu-slot buffer", slots);
@@ -1449,6 +1464,7 @@ size_t
 daq_pipe_room(struct daq_pipe *p)
 {
 	size_t used, slots, free_slots, avail, ev = 0;
+	const size_t read_chunks = DAQ_PIPE_PACED_READ / CHUNK_SCANS;
 	int c;
 
 	daq_ring_fill(p->ring, &used, &slots);
@@ -1460,6 +1476,13 @@ daq_pipe_room(struct daq_pipe *p)
 	for (c = 0; p->active && c < p->nch; c++)
 		if (p->clip_events[c] < CLIP_EVENTS_MAX)
 			ev += (size_t)(CLIP_EVENTS_MAX - p->clip_events[c]);
+	/*
+	 * A buffer that holds a whole read beside the events offers one or
+	 * nothing: pieces offered as single slots freed filled the ring with
+	 * chunks of a few scans, each a slot, and kept it full.
+	 */
+	if (slots - OP_RESERVE - 1 >= ev + read_chunks)
+		return avail >= ev + read_chunks ? (avail - ev) * CHUNK_SCANS : 0;
 	if (avail > ev)
 		return (avail - ev) * CHUNK_SCANS;
 	/*

@@ -54,7 +54,14 @@ struct daq_pipe_opts {
 	int64_t block_scans;		/* block length; 0: daq_block_plan's */
 	int sample_bytes;		/* the source's (2: every count fits 16 bits, so
 					   the buffers keep 2 bytes a count); 0 or 4: 4 */
+	int paced;			/* the producer reads only daq_pipe_room (a
+					   replay): the buffer holds at least a read of
+					   DAQ_PIPE_PACED_READ scans and every clip event
+					   a run can raise, whatever buffer_s says */
 };
+
+/* The least a paced producer's read is offered (while the buffer can hold it). */
+#define DAQ_PIPE_PACED_READ 4096
 
 /* A run to open; the pipeline takes a copy. */
 struct daq_run_req {
@@ -187,7 +194,10 @@ void daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st);
  * Scans the buffer can take now without dropping any, nor any clip event
  * they raise (for paced producers: replay, which waits while it is 0; an
  * op queued between reads fits while it is not).  Never 0 for long: it
- * grows as the writer drains.
+ * grows as the writer drains.  0 or at least DAQ_PIPE_PACED_READ scans
+ * in a buffer that holds that many beside the events (a paced one always
+ * does), so a producer waits for a whole read instead of trickling pieces
+ * into slots of their own; pieces of a chunk or less in a smaller one.
  */
 size_t daq_pipe_room(struct daq_pipe *p);
 /* The newest session in the database when the pipeline opened (0: none). */

@@ -1506,6 +1506,103 @@ room_holds_clip_storm(void **state)
 }
 
 /*
+ * A paced producer (tankd's replay source) behind a buffer_s too short
+ * for its channels' clip events: the room is 0 or a whole read
+ * (DAQ_PIPE_PACED_READ scans), never a few scans, and the storm's
+ * guarantee holds (nothing lost, every episode event stored).  Before,
+ * such a ring (here 4 data slots for 16 channels, as 0.5 s gives 16
+ * channels at 50 kHz a third of the 160 events) was offered 3 scans a
+ * read: 16 x 50 kHz replayed in 6-scan reads at 3.7 times the wall time
+ * of a 1 s buffer.
+ */
+static void
+paced_room_offers_whole_reads(void **state)
+{
+	static uint32_t buf[DAQ_PIPE_PACED_READ * STORM_NCH];
+	const int64_t total = 3 * DAQ_PIPE_PACED_READ + 100;
+	struct daq_pipe_opts o;
+	struct util_err e;
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i, m, k, reads = 0;
+	uint32_t req;
+	int64_t next = 0;
+	int episodes[STORM_NCH] = { 0 }, summaries = 0, c;
+	double t0 = util_mono_s();
+
+	(void)state;
+	snprintf(f.dir, sizeof f.dir, "/tmp/test_daq.XXXXXX");
+	assert_non_null(mkdtemp(f.dir));
+	snprintf(f.path, sizeof f.path, "%s/t.db", f.dir);
+	memset(&o, 0, sizeof o);
+	o.db_path = f.path;
+	f.nch = STORM_NCH;
+	o.nchan = STORM_NCH;
+	o.scan_period_ns = PERIOD_NS;
+	o.commit_interval_s = 0.025;
+	o.buffer_s = 0.05;
+	o.writer_delay_ms = 2;
+	o.mark_interrupted = 1;
+	o.sample_bytes = 2;
+	o.paced = 1;
+	assert_int_equal(daq_pipe_open(&o, &f.p, &e), 0);
+	open_run(&f, 0);
+	while (next < total) {
+		m = daq_pipe_room(f.p);
+		if (m != 0 && m < DAQ_PIPE_PACED_READ)
+			fail_msg("room %zu scans at scan %lld (read %zu)", m, (long long)next, reads);
+		if (m > (size_t)(total - next))
+			m = (size_t)(total - next);
+		if (m > DAQ_PIPE_PACED_READ)
+			m = DAQ_PIPE_PACED_READ;
+		if (m == 0) {
+			if (util_mono_s() - t0 > 20.0)
+				fail_msg("the room never opened at scan %lld", (long long)next);
+			usleep(500);
+			continue;
+		}
+		for (k = 0; k < m; k++)
+			for (c = 0; c < STORM_NCH; c++)
+				buf[k * STORM_NCH + (size_t)c] = storm_value(next + (int64_t)k, c);
+		assert_int_equal(daq_pipe_scans(f.p, buf, m, next, NULL), m);
+		next += (int64_t)m;
+		reads++;
+		daq_pipe_stats(f.p, &st);
+		if (st.lost != 0)
+			fail_msg("%lld scans lost by scan %lld", (long long)st.lost, (long long)next);
+	}
+	assert_int_equal(reads, 4);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "ok");
+	assert_int_equal(d.scans, total);
+	assert_int_equal(d.lost, 0);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(check_stored_nch(f.path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), total);
+	get_run(f.path, d.run_id, &r, &ev, &nev);
+	assert_string_equal(r.status, "ok");
+	for (i = 0; i < nev; i++) {
+		if (strcmp(ev[i].kind, "clip") != 0)
+			fail_msg("unexpected %s event: %s", ev[i].kind, ev[i].detail);
+		c = ev[i].channel_idx;
+		assert_true(c >= 0 && c < STORM_NCH);
+		if (strstr(ev[i].detail, "clipped (raw 0 or maxdata) in 12 scans of the run")) {
+			assert_null(strstr(ev[i].detail, "could not be queued"));
+			summaries++;
+		} else
+			episodes[c]++;
+	}
+	assert_int_equal(summaries, STORM_NCH);
+	for (c = 0; c < STORM_NCH; c++)
+		assert_int_equal(episodes[c], 10);	/* CLIP_EVENTS_MAX of the 12 */
+	free(ev);
+	pfx_cleanup(&f);
+}
+
+/*
  * The same stream cut into other chunks gives byte-identical blocks (what
  * replay relies on), and so does it through the 2-byte buffers a 16-bit
  * source gets (b) instead of the 4-byte ones (a).
@@ -1838,6 +1935,7 @@ main(void)
 		cmocka_unit_test(clipping),
 		cmocka_unit_test(clip_storm),
 		cmocka_unit_test(room_holds_clip_storm),
+		cmocka_unit_test(paced_room_offers_whole_reads),
 		cmocka_unit_test(blocks_independent_of_chunking),
 		cmocka_unit_test(ring_reserve_has_no_storage),
 		cmocka_unit_test(ring_staged_slot_is_taken),
