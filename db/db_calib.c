@@ -10,8 +10,13 @@
  * so a database never shows a changed calibration without its record.
  * Results derived with the old calibration are deleted in that same
  * transaction rather than left looking current.  A session is re-applied
- * run by run through the same per-run code inside one transaction, so a
- * refusal on any run leaves every run as it was.
+ * run by run through the same per-run code: first every run is checked
+ * (and a changed speed worked out again) without writing, so a refusal on
+ * any run leaves every run as it was; then all runs are changed in one
+ * transaction, which holds the write lock for the updates alone, so
+ * tankd's writer, recording meanwhile, waits for those only (working the
+ * speeds of 240 runs of 300,000 scans out inside it held the lock 1.5 s:
+ * a live run behind a 1 s buffer lost 15,038 scans).
  */
 #include <math.h>
 #include <stdio.h>
@@ -73,14 +78,19 @@ channel_same_instrument(struct db *db, const struct db_channel *ch, const struct
  * calibration, a "run" with a nominal speed > 0, the mean reading (no zero
  * subtracted, brought to m/s from the record's unit) over the scans
  * within 5 % of the nominal speed.  NAN when tankd would have stored none
- * or the record's unit is not a speed's.
+ * or the record's unit is not a speed's.  A channel on with's id uses
+ * with (may be NULL), the record about to be stored, not yet in the
+ * database when a session's runs are checked before any is written.
  */
 static int
 run_measured_speed(struct db *db, const struct db_run *run, const struct db_channel *chs,
-    size_t n, double *speed, struct util_err *err)
+    size_t n, const struct calib *with, double *speed, struct util_err *err)
 {
 	struct calib_chain chain;
+	struct calib_conv conv;
+	struct db_channel bare;
 	struct calib *cal = NULL;
+	const struct calib *use;
 	struct db_blockit *it = NULL;
 	const uint32_t *c;
 	int64_t first, cnt = 0;
@@ -97,10 +107,22 @@ run_measured_speed(struct db *db, const struct db_run *run, const struct db_chan
 			break;
 	if (i == n)
 		return 0;
-	if (db_calib_chain(db, &chs[i], &chain, &cal, err) != 0)
-		return -1;
+	if (with != NULL && strcmp(chs[i].calib_id, calib_id(with)) == 0) {
+		/* the channel's converter from the database, the record given */
+		bare = chs[i];
+		bare.calib_id[0] = '\0';
+		if (db_calib_chain(db, &bare, &chain, &cal, err) != 0)
+			return -1;
+		conv = chain.conv;
+		calib_chain_init(&chain, &conv, with, !isnan(bare.zero_volts), bare.zero_volts);
+		use = with;
+	} else {
+		if (db_calib_chain(db, &chs[i], &chain, &cal, err) != 0)
+			return -1;
+		use = cal;
+	}
 	/* a km/h record's 1.5 is not 1.5 m/s: the old code averaged the ramp's 1.5 km/h */
-	if (cal == NULL || isnan(to_mps = calib_speed_unit_mps(calib_unit(cal)))) {
+	if (use == NULL || isnan(to_mps = calib_speed_unit_mps(calib_unit(use)))) {
 		ret = 0;
 		goto out;
 	}
@@ -144,6 +166,12 @@ change_list_add(struct db *db, struct change_list *l, struct util_err *err)
 	return c;
 }
 
+/* A run's measured speed under the new record, once worked out (apply_run). */
+struct apply_speed {
+	int known;
+	double mps;		/* NAN: tankd would store none */
+};
+
 /*
  * The rules of db_calib_apply for one run, inside the caller's transaction
  * (which the caller rolls back on -1: a refusal may come after other
@@ -151,11 +179,15 @@ change_list_add(struct db *db, struct change_list *l, struct util_err *err)
  * stamped now.  0 done (perhaps nothing to change); 1 the run has no
  * channel to apply cal to (no channel named channel, or none of cal's
  * quantity), err saying so and nothing written; -1 refused or failed, err
- * naming the run and why.
+ * naming the run and why.  With check set nothing is written and nothing
+ * appended: the rules only, and a changed speed channel's new measured
+ * speed into *spd; without it a known *spd is used instead of reading the
+ * counts again (spd may be NULL: worked out here).
  */
 static int
 apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib *cal,
-    const char *now, struct change_list *l, struct util_err *err)
+    const char *now, int check, struct apply_speed *spd, struct change_list *l,
+    struct util_err *err)
 {
 	struct db_channel *chs = NULL;
 	struct db_calib_change *c;
@@ -249,6 +281,16 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 		ret = 0;
 		goto out;
 	}
+	if (check) {
+		if (speed_changed && spd != NULL) {
+			if (run_measured_speed(db, &run, chs, n, cal, &spd->mps, err) != 0)
+				goto out;
+			spd->known = 1;
+		}
+		l->n = first;
+		ret = 0;
+		goto out;
+	}
 
 	memset(&rec, 0, sizeof rec);
 	snprintf(rec.id, sizeof rec.id, "%s", calib_id(cal));
@@ -294,16 +336,18 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 	}
 	if (speed_changed) {
 		/* the listing's quick speed was the old chain's: work it out again */
-		double spd;
+		double mps;
 
-		if (run_measured_speed(db, &run, chs, n, &spd, err) != 0)
+		if (spd != NULL && spd->known)
+			mps = spd->mps;
+		else if (run_measured_speed(db, &run, chs, n, NULL, &mps, err) != 0)
 			goto out;
 		if (prep(db, "UPDATE runs SET measured_speed_mps = ?1 WHERE id = ?2", &st, err))
 			goto out;
-		if (isnan(spd))
+		if (isnan(mps))
 			sqlite3_bind_null(st, 1);
 		else
-			sqlite3_bind_double(st, 1, spd);
+			sqlite3_bind_double(st, 1, mps);
 		sqlite3_bind_int64(st, 2, run_id);
 		if (sqlite3_step(st) != SQLITE_DONE) {
 			db_sql_err(db, err, "updating the measured speed");
@@ -363,8 +407,8 @@ db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct 
 	if (db_begin(db, err) != 0)
 		return -1;
 	util_utc_iso(util_now_s(), now, sizeof now);
-	return apply_end(db, apply_run(db, run_id, channel, cal, now, &l, err) == 0, &l, changes,
-	    nchanges, err);
+	return apply_end(db, apply_run(db, run_id, channel, cal, now, 0, NULL, &l, err) == 0, &l,
+	    changes, nchanges, err);
 }
 
 int
@@ -375,31 +419,29 @@ db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
 	struct change_list l = { NULL, 0, 0 };
 	struct db_session sess;
 	struct db_run *runs = NULL;
+	struct apply_speed *spd = NULL;
 	int64_t *skip = NULL;
-	char now[DB_TEXT_UTC];
-	size_t nruns = 0, nskip = 0, i;
-	int ok = 0, rc;
+	char now[DB_TEXT_UTC], note[160];
+	size_t nruns = 0, nskip = 0, i, k;
+	int ret = -1, ok, rc;
 
 	*changes = NULL;
 	*nchanges = 0;
 	*skipped = NULL;
 	*nskipped = 0;
-	if (db_begin(db, err) != 0)
-		return -1;
 	util_utc_iso(util_now_s(), now, sizeof now);
 	memset(&sess, 0, sizeof sess);
 	if (db_session_get(db, session_id, &sess, err) != 0 ||
 	    db_run_list(db, session_id, &runs, &nruns, err) != 0)
 		goto out;
-	if ((skip = calloc(nruns ? nruns : 1, sizeof *skip)) == NULL) {
+	if ((skip = calloc(nruns ? nruns : 1, sizeof *skip)) == NULL ||
+	    (spd = calloc(nruns ? nruns : 1, sizeof *spd)) == NULL) {
 		util_err_set(err, db_path(db), 0, NULL, "out of memory");
 		goto out;
 	}
+	/* every run checked before any is written: a refusal changes none */
 	for (i = 0; i < nruns; i++) {
-		if ((rc = apply_run(db, runs[i].id, channel, cal, now, &l, err)) < 0) {
-			/* the message names the run and why; say what became of the others */
-			char note[64];
-
+		if ((rc = apply_run(db, runs[i].id, channel, cal, now, 1, &spd[i], &l, err)) < 0) {
 			snprintf(note, sizeof note, "no run of session %lld was changed",
 			    (long long)session_id);
 			if (err != NULL)
@@ -420,10 +462,37 @@ db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
 			    (long long)session_id, calib_quantity(cal), calib_id(cal));
 		goto out;
 	}
-	ok = 1;
+	/*
+	 * Then all in one transaction, every run or none, with each speed
+	 * worked out above: the write lock is held for the updates alone, a
+	 * few statements a run, never for the session's counts.  (A
+	 * transaction a run instead let tankd's writer, polling the lock,
+	 * find it free only between two of them: it still lost scans.)
+	 */
+	if (db_begin(db, err) != 0)
+		goto out;
+	for (i = 0, k = 0; i < nruns; i++) {
+		if (k < nskip && skip[k] == runs[i].id) {
+			k++;
+			continue;
+		}
+		if (apply_run(db, runs[i].id, channel, cal, now, 0, &spd[i], &l, err) < 0) {
+			snprintf(note, sizeof note, "no run of session %lld was changed",
+			    (long long)session_id);
+			if (err != NULL)
+				util_str_append(err->msg, sizeof err->msg, "; ", note);
+			break;
+		}
+	}
+	ok = i == nruns;
+	if (apply_end(db, ok, &l, changes, nchanges, err) == 0)
+		ret = 0;
+	l.v = NULL;
 out:
 	free(runs);
-	if (apply_end(db, ok, &l, changes, nchanges, err) != 0) {
+	free(spd);
+	free(l.v);
+	if (ret != 0) {
 		free(skip);
 		return -1;
 	}

@@ -59,9 +59,12 @@ int db_calib_apply(struct db *db, int64_t run_id, const char *channel, const str
  * (malloc'd run ids, caller frees; NULL when *nskipped is 0); any other
  * refusal, on any run, refuses the whole call with err naming that run
  * and why, and nothing is written.  Refused too when the session does not
- * exist or no run of it has such a channel.  The history rows and events
- * are those the runs would get from db_calib_apply one by one, with one
- * time for all.  *changes as for db_calib_apply, each naming its run.
+ * exist or no run of it has such a channel.  Every run is checked, and a
+ * changed speed channel's measured speed worked out from its counts,
+ * before the transaction begins: the write lock is held for the updates
+ * only (under a millisecond a run), not for reading the session's counts.  The history rows and events are those the runs would get from
+ * db_calib_apply one by one, with one time for all.  *changes as for
+ * db_calib_apply, each naming its run.
  */
 int db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
     const struct calib *cal, struct db_calib_change **changes, size_t *nchanges,
