@@ -97,10 +97,12 @@ start() {
 	wait_status 'state: idle'
 }
 # The day's plan: ten rows.  The rows the test cuts (2, 5, 8) are slow,
-# so their runs last over 1 s of the test's time even on a loaded machine.
+# so their runs last over 1 s of the test's time even on a loaded machine
+# (0.4, 0.55 and 0.45 m/s: 25 m at 50x; row 8 was 1.0 m/s, a 0.5 s run that
+# under ASan ended between 'committed' and the SIGKILL in 2 of 4 tries).
 echo 'run,speed_mps,wait_s,note' > day.csv
 for r in 1 2 3 4 5 6 7 8 9 10; do
-	echo "$r,$(echo 0.7 0.4 1.3 1.6 0.55 2.2 2.5 1.0 3.1 3.4 | cut -d' ' -f"$r"),30,row $r" >> day.csv
+	echo "$r,$(echo 0.7 0.4 1.3 1.6 0.55 2.2 2.5 0.45 3.1 3.4 | cut -d' ' -f"$r"),30,row $r" >> day.csv
 done
 start
 "$BIN/tank" session new --tank "sim tank 25 m" --model "AAMV 1:15.28 (sim)" --operator day \
