@@ -23,7 +23,8 @@ struct vehicle_override {
 /*
  * Load from text (label names it in errors; basedir resolves relative
  * files the aerodynamics module reads), applying overrides as if they were
- * written in the file.  Caller frees with vehicle_free().
+ * written in the file; an override of a [wing NAME] the text lacks is
+ * refused (one key cannot make a wing).  Caller frees with vehicle_free().
  */
 struct vehicle *vehicle_load_text(const char *text, const char *label, const char *basedir,
     const struct vehicle_override *ov, int nov, struct util_err *err);

@@ -113,14 +113,23 @@ override_split(const char *k, char *sec, size_t slen, const char **key)
 	return 0;
 }
 
+/* 1 when [wing NAME] has been read. */
 static int
-count_wing(struct load_ctx *c, const char *name, struct util_err *err)
+wing_known(const struct load_ctx *c, const char *name)
 {
 	int i;
 
 	for (i = 0; i < c->nwings; i++)
 		if (strcmp(c->wings[i], name) == 0)
-			return 0;
+			return 1;
+	return 0;
+}
+
+static int
+count_wing(struct load_ctx *c, const char *name, struct util_err *err)
+{
+	if (wing_known(c, name))
+		return 0;
 	if (c->nwings >= AERO_MAX_WINGS)
 		return util_err_set(err, NULL, 0, "wing", "more than %d [wing] sections",
 		    AERO_MAX_WINGS);
@@ -137,13 +146,23 @@ apply_key(struct load_ctx *c, const char *section, const char *key, const char *
 	char field[96];
 
 	snprintf(field, sizeof(field), "%s.%s", section, key);
+	/* inih strips "[wing ]" to "wing": an unknown section [wing] said nothing of the name */
+	if (strcmp(section, "wing") == 0) {
+		snprintf(field, sizeof(field), "[wing] %s", key);
+		return util_err_set(err, NULL, 0, field, "[wing] needs a name: [wing NAME]");
+	}
+	if (section[0] == '\0')
+		return util_err_set(err, NULL, 0, key, "outside any section (a [SECTION] "
+		    "line must come first)");
 	if (strncmp(section, "wing ", 5) == 0) {
 		const char *name = section + 5;
 
 		while (*name == ' ')
 			name++;
-		if (*name == '\0')
+		if (*name == '\0') {
+			snprintf(field, sizeof(field), "[wing] %s", key);
 			return util_err_set(err, NULL, 0, field, "[wing] needs a name: [wing NAME]");
+		}
 		/*
 		 * "[wing  main]" is another section to the INI front end, which
 		 * refuses a key given twice in one: read as wing main, its keys
@@ -444,6 +463,14 @@ vehicle_load_text(const char *text, const char *label, const char *basedir,
 		if (override_split(ov[i].key, sec, sizeof(sec), &k) != 0) {
 			util_err_set(err, c.label, 0, ov[i].key,
 			    "not SECTION.KEY (or wing.NAME.KEY)");
+			goto fail;
+		}
+		/*
+		 * One key cannot make a whole wing: it had started a new one
+		 * and been refused as "[wing NAME] span_m: missing (required)".
+		 */
+		if (strncmp(sec, "wing ", 5) == 0 && !wing_known(&c, sec + 5)) {
+			util_err_set(err, c.label, 0, ov[i].key, "no [%s] in the file", sec);
 			goto fail;
 		}
 		if (apply_key(&c, sec, k, ov[i].value, err) != 0) {
