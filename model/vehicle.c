@@ -222,7 +222,7 @@ ini_handler(void *user, const char *section, const char *key, const char *value,
     struct util_err *err)
 {
 	struct load_ctx *c = user;
-	int i;
+	int i, over = 0;
 
 	for (i = 0; i < c->nov; i++) {
 		char sec[96];
@@ -232,9 +232,20 @@ ini_handler(void *user, const char *section, const char *key, const char *value,
 		    strcmp(sec, section) == 0 && strcmp(k, key) == 0) {
 			c->ov_used[i] = 1;
 			value = c->ov[i].value;
+			over = 1;
 		}
 	}
-	return apply_key(c, section, key, value, err);
+	if (apply_key(c, section, key, value, err) != 0) {
+		/* the line is the file's, the value is not: say where it came from */
+		if (over) {
+			char keep[sizeof(err->msg)];
+
+			snprintf(keep, sizeof(keep), "%s", err->msg);
+			snprintf(err->msg, sizeof(err->msg), "%.300s (override)", keep);
+		}
+		return -1;
+	}
+	return 0;
 }
 
 static int key_err(const struct load_ctx *c, struct util_err *err, enum key_id id,
