@@ -7,13 +7,18 @@
 #    sim at 50 kHz, its blocks laid end to end four times a run and the run
 #    copied with SQL: 80 M counts, 160 MB, the apply reads to work out each
 #    run's measured speed again) gets a new tachometer record while tankd
-#    records a run into session 2 behind a 0.5 s buffer.  Before, the
+#    records a run into session 2 behind a 2 s buffer.  Before, the
 #    apply held the lock while it read them (about 1 s here, growing with
 #    the counts; a probe waited 0.94 s for 240 runs of 300,000), tankd's
-#    writer waited on it and the live run was flagged overrun with scans
-#    lost; now the speeds are worked out before the transaction and the
-#    lock is held for the updates alone: the live run is ok, 0 lost, no
-#    overrun event, and every run of session 1 is on the record.
+#    writer waited on it and behind a 0.5 s buffer the live run was
+#    flagged overrun with scans lost; now the speeds are worked out before
+#    the transaction and the lock is held for the updates alone.  The
+#    check that fails on the old code is the apply's statement trace
+#    (TANK_DB_TRACE): no read of the blocks between BEGIN and COMMIT.
+#    The live run must then be ok, 0 lost, no overrun event, and every run
+#    of session 1 on the record; its buffer is 2 s, not 0.5, because the
+#    updates alone took 0.6 s under ASan on a loaded machine (1,233 scans
+#    lost behind 0.5 s): a loss check is a timing check, so it gets room.
 # 2. On tests/data/session.db a trigger refuses run 3's update (standing in
 #    for a full disk), after runs 1 and 2 were written: exit 1, saying no
 #    run was changed, and the database is as it was; without the trigger
@@ -87,7 +92,7 @@ cat > live.conf <<CONF
 source = sim
 rate_hz = 10000
 commit_interval_s = 0.2
-buffer_s = 0.5
+buffer_s = 2
 [storage]
 database = tank.db
 calib_dir = $TOP/calib
@@ -102,13 +107,23 @@ export TANK_SOCKET="$tmp/live.sock"
 $T session new --tank t --model m | grep -q "^session 2$"
 $T run start --speed 2 --duration 3 > /dev/null
 sleep 0.5
-$T calib apply --session 1 --calib speed6-new --db tank.db > apply.out
+TANK_DB_TRACE=1 $T calib apply --session 1 --calib speed6-new --db tank.db > apply.out \
+    2> apply.trace
 $T run wait > wait.out || :
 kill -TERM "$pid"
 wait "$pid"
 pid=
 grep -qx "session 1: $N channels of $N runs on calibration speed6-new" apply.out ||
 	{ tail -3 apply.out; exit 1; }
+# What holds the lock, without timing it: between BEGIN IMMEDIATE and its
+# COMMIT no statement reads the sample blocks (the old apply read every
+# run's speed counts there: a read of blocks for each of the 200 runs).
+under=$(awk '/^db trace: BEGIN IMMEDIATE/ { on = 1; next }
+    /^db trace: (COMMIT|ROLLBACK)/ { on = 0; next }
+    on && /FROM blocks/ { n++ } END { print n + 0 }' apply.trace)
+[ "$(grep -c '^db trace: BEGIN IMMEDIATE' apply.trace)" -ge 1 ] ||
+	{ echo "no transaction in the apply's trace"; head -3 apply.trace; exit 1; }
+[ "$under" = 0 ] || { echo "the apply read $under blocks under the write lock"; exit 1; }
 live=$(sqlite3 tank.db "SELECT status, scan_count FROM runs WHERE session_id = 2;
     SELECT count(*) FROM events WHERE session_id = 2 AND kind IN ('overrun', 'events_lost')")
 [ "$live" = "$(printf 'ok|30000\n0')" ] ||
