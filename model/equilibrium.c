@@ -1045,7 +1045,12 @@ equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc, dou
  * trim, finer than equilibrium_roots' 2.3 % grid), stopping at the first
  * evaluation of the other sign.  The search assumes one extremum in the
  * stretch; an excursion with |M| monotone over the grid points around it
- * is still passed by.  Returns 1 with *us (and *ms, M in full there) of
+ * is still passed by.  Nor is the search cut short where M first moves
+ * away from the other sign just above TAU_LO: it may turn within the
+ * stretch (a probe 0.1 % above 0.2 deg that skipped it lost a stable root
+ * at 0.45 deg, answering no equilibrium, a higher root or take-off, at
+ * 28 of 229,200 points: 600 random layouts, both scales, Fn_vol
+ * 0.5:10:0.05; test_predict test_pair_not_skipped).  Returns 1 with *us (and *ms, M in full there) of
  * the other sign, 0 if none, and cx->bad on a failed evaluation.
  */
 #define PAIR_RES 0.02
@@ -1064,38 +1069,11 @@ pair_other(double g, int bow_up)
 	return bow_up ? g >= 0 : g > 0;
 }
 
-/*
- * Where |M| grows from TAU_LO (the stretch is the first step, with no grid
- * point below it to show a minimum), the extremum the search looks for may
- * be TAU_LO itself: M then moves away from the other sign from the first
- * trim on.  Under the search's own assumption (one extremum in the
- * stretch) the extremum is then within PAIR_PROBE of ua and M moves away
- * over the rest, where every point the search evaluates lies (the nearest
- * (1 - GOLDEN) GOLDEN PAIR_RES = 0.0047 above ua in u): it would find
- * nothing.  One evaluation at ua + PAIR_PROBE tells, where the search
- * takes 12.  The search found nothing at 17 of the default vehicle's 802
- * points of `tank predict --fn 0.5:10:0.05` at both scales (bow-down from
- * 0.2 deg, the hull on the water at both ends, the wings' own trim of an
- * airborne point above); the probe skips it at 9 (at the others M rises a
- * little above 0.2 deg first).  A probe of the other sign is a pair's end.
- */
-#define PAIR_PROBE 1e-3
-
 static int
-scan_pair_search(struct eq_ctx *cx, double ua, double ub, int bow_up, int from_lo, double m_a,
-    double *us, double *ms)
+scan_pair_search(struct eq_ctx *cx, double ua, double ub, int bow_up, double *us, double *ms)
 {
 	double a = ua, b = ub, c = b - GOLDEN * (b - a), d = a + GOLDEN * (b - a), fc, fd, mc, md;
 
-	if (from_lo) {
-		c = ua + PAIR_PROBE;
-		fc = pair_toward(cx, c, bow_up, &mc);
-		if (cx->bad || pair_other(fc, bow_up))
-			goto found_c;
-		if (fc < (bow_up ? -m_a : m_a))
-			return 0;
-		c = b - GOLDEN * (b - a);
-	}
 	fc = pair_toward(cx, c, bow_up, &mc);
 	if (cx->bad || pair_other(fc, bow_up))
 		goto found_c;
@@ -1276,8 +1254,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 							sa = up;
 						else if (!(i == 1 && lowmin))
 							lowmin = 0;
-						if (lowmin && scan_pair_search(&cx, sa, u1, bu, i == 1 && sa == u0, r0,
-						    &us, &ms)) {
+						if (lowmin && scan_pair_search(&cx, sa, u1, bu, &us, &ms)) {
 							if (bu) {	/* the stable root: bow-up end below us */
 								if (us < u0) {
 									u0 = up;

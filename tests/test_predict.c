@@ -1776,43 +1776,78 @@ test_takeoff_refused_point(void **state)
 }
 
 /*
- * Where |M| grows from 0.2 deg the pair search first evaluates one trim
- * 0.1 % above it (equilibrium.c, PAIR_PROBE), and skips the golden-section
- * search where M already moves away from the other sign there.  The
- * default vehicle at full scale, Fn_vol 8.9 and 9.0 (bench sweep points,
- * airborne at the wings' own 6.99 deg): 37 trims each with the search
- * (which found nothing), 26 now.  The answer must stay the lowest stable
- * root equilibrium_roots finds (an independent 200-trim scan), to 2
- * tolerances.
+ * Where M first moves away from the other sign just above 0.2 deg it may
+ * still turn inside the first step: a pair of roots there is searched for
+ * all the same.  A probe 0.1 % above 0.2 deg that skipped the search then
+ * (PAIR_PROBE, 7fe08c2) lost the stable root at two random layouts at
+ * model scale (the 21st of REF_SEED's random_layout, Fn_vol 5.15, and the
+ * 509th of test_random_layouts' seed, Fn_vol 7.45): "no equilibrium", and
+ * take-off at 14.6 deg.  The reference is independent of the solve: a scan
+ * of equilibrium_at_trim in 0.02 deg steps shows M bow-down at 0.2 deg,
+ * bow-up from 0.30 (0.32) deg and bow-down again from 0.46 (0.50) deg, and
+ * equilibrium_roots' lowest stable root is 0.4476 (0.4484) deg; the answer
+ * must be that root to 2 tolerances, and a root (is_root).  The default
+ * vehicle at full scale, Fn_vol 8.9 and 9.0 (airborne at the wings' own
+ * trim, where the search finds nothing) keeps its lowest stable root too.
  */
 static void
-test_pair_search_skipped(void **state)
+test_pair_not_skipped(void **state)
 {
-	struct vehicle *v = test_vehicle_load(NULL, 0);
+	static const char *keys[] = { "wing.main.incidence_deg", "wing.main.x_m",
+	    "wing.main.te_height_m", "wing.tail.incidence_deg", "wing.tail.x_m",
+	    "wing.tail.te_height_m", "thrust.offset_m", "thrust.angle_deg", "hull.vcg_m",
+	    "hull.frontal_area_m2", "wing.main.airfoil", "wing.tail.airfoil" };
+	static const char *vals[2][12] = {
+		{ "12.8588", "1.47376", "0.21177", "3.58185", "6.68041", "0.574073", "-2.32527",
+		  "4.7237", "0.897056", "6.18056", "naca6412", "naca4412" },
+		{ "13.3245", "-1.88721", "1.48667", "8.0057", "6.7011", "1.24415", "-2.12979",
+		  "-1.18465", "0.712719", "3.4763", "naca2412", "naca5412" },
+	};
+	static const double fn[4] = { 5.15, 7.45, 8.9, 9.0 };
+	static const double root_deg[2] = { 0.4476, 0.4484 };
 	struct predict_opts o;
-	int k;
+	int k, i;
 
 	(void)state;
 	predict_opts_default(&o);
-	for (k = 0; k < 2; k++) {
-		double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 8.9 + 0.1 * k), low = NAN;
+	for (k = 0; k < 4; k++) {
+		struct vehicle_override ov[12];
+		struct vehicle *v;
+		const struct vehicle_scale *vs;
 		struct equilibrium_root rr[32];
 		struct equilibrium_result r;
-		int nr, i;
+		double spd, low = NAN;
+		int nr;
 
-		assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
-		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
-		assert_true(r.airborne);
-		assert_true(r.iterations <= 26);
-		nr = equilibrium_roots(v, &v->full, spd, v->full.density_kgpm3,
-		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, rr, 32);
+		for (i = 0; i < 12; i++) {
+			ov[i].key = keys[i];
+			ov[i].value = k < 2 ? vals[k][i] : NULL;
+		}
+		v = test_vehicle_load(ov, k < 2 ? 12 : 0);
+		vs = k < 2 ? &v->model : &v->full;
+		spd = vehicle_speed_at_fn(v, k < 2 ? PREDICT_MODEL : PREDICT_FULL, fn[k]);
+		assert_true(equilibrium_planing(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+		    o.tol_trim_rad, o.max_iter, &r) >= 0);
+		nr = equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+		    o.tol_trim_rad, o.max_iter, rr, 32);
 		assert_true(nr > 0 && nr <= 32);
 		for (i = 0; i < nr && isnan(low); i++)
 			if (rr[i].stable)
 				low = rr[i].trim_rad;
+		if (fabs(r.att.trim_rad - low) >= 2 * o.tol_trim_rad)
+			print_error("Fn_vol %.2f: trim %.4f deg, lowest stable root %.4f deg\n", fn[k],
+			    r.att.trim_rad / DEG, low / DEG);
 		assert_true(fabs(r.att.trim_rad - low) < 2 * o.tol_trim_rad);
+		if (k < 2) {
+			/* equilibrium_roots and the grid scan agree to 1e-4 deg */
+			assert_false(r.airborne);
+			assert_true(fabs(r.att.trim_rad / DEG - root_deg[k]) < 1e-4);
+			assert_true(is_root(v, vs, spd, r.att.trim_rad, o.tol_trim_rad));
+		} else {
+			assert_true(r.airborne);
+		}
+		vehicle_free(v);
 	}
-	vehicle_free(v);
 }
 
 int
@@ -1848,7 +1883,7 @@ main(void)
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
 		cmocka_unit_test(test_takeoff_refused_point),
-		cmocka_unit_test(test_pair_search_skipped),
+		cmocka_unit_test(test_pair_not_skipped),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
