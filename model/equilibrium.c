@@ -919,24 +919,67 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 }
 
 /*
- * Whether the answer's own state has a wing whose suction could give
- * heave several roots (heave_residual's test, at the answer's wetted
- * length).  The note is the state's, not the solve's: ev.heave_unsure
- * says what the solve met on its way, and a cold start (equilibrium_at_trim,
- * --roots: the deepest keel first) meets suction that a warm start next to
- * the root never sees, so the same state got the note from one and not the
- * other (18 of 2,876 stable roots of the REF_SEED layouts).  Raises no flag
- * for the solve (cx->branches is the solve's own).
+ * Whether heave has several roots at the answer's trim, a wing in suction
+ * making its residual non-monotone: heave_residual's test at the answer's
+ * wetted length, or, where that test holds with the hull alone carrying
+ * the weight, a residual below zero again above the answer (another root)
+ * in solve_lambda_lowest's steps, up to the hull alone carrying twice the
+ * weight (a wing's download past the weight is not looked for).  The
+ * note is the state's, not the solve's: ev.heave_unsure says what the
+ * solve met on its way, and a cold start (equilibrium_at_trim, --roots:
+ * the deepest keel first) meets suction that a warm start next to the
+ * root never sees, so the same state got the note from one and not the
+ * other (18 of 2,876 stable roots of the REF_SEED layouts).  The answer's
+ * wetted length alone is not enough: suction grows as the keel sinks, and
+ * at the least root it may be too weak for the test while deeper roots
+ * exist (REF_SEED random layout 549, model Fn_vol 5.30: roots at lambda
+ * 2.43, 3.15 and 7.15, the test true from 2.57 on, and the table said
+ * ok).  An airborne answer has no wetted length to test.  Raises no flag
+ * and changes nothing of the solve (cx->ev, its hint, branches and counts
+ * are put back).
  */
 static int
 heave_unsure_at_answer(struct eq_ctx *cx)
 {
-	double lambda = cx->ev.att.lambda;
+	struct eq_eval keep;
+	struct savitsky_load_hint hint;
+	double lambda = cx->ev.att.lambda, tau = cx->tau, deep, deeper, per, dl_max, step, l;
+	int bad = cx->bad, branches = cx->branches, calls = cx->aero_calls, unsure = 0, k;
 
-	if (!cx->ev.af.suction || !(lambda > 0) || trim_at(cx, cx->ev.att.trim_rad) != 0)
+	if (!(lambda > 0) || trim_at(cx, cx->ev.att.trim_rad) != 0)
 		return 0;
-	return -cx->ev.af.suction_dlift_ddepth_npm * 2.0 * cx->h.beam_m * cx->trim.sin_t >=
-	    savitsky_lift_slope_floor(&cx->h, &cx->f, &cx->trim, lambda);
+	if (cx->ev.af.suction && -cx->ev.af.suction_dlift_ddepth_npm * 2.0 * cx->h.beam_m *
+	    cx->trim.sin_t >= savitsky_lift_slope_floor(&cx->h, &cx->f, &cx->trim, lambda))
+		return 1;
+	per = 2.0 * cx->h.beam_m * cx->trim.sin_t;
+	dl_max = LOWEST_DEPTH_STEP * cx->least_chord_m / per;
+	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &deep) < 0 ||
+	    savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, 2.0 * cx->weight_n,
+	    &deeper) < 0 || !(deep > lambda) || !(dl_max > 0) || !isfinite(dl_max))
+		return 0;
+	keep = cx->ev;
+	hint = cx->load_hint;
+	cx->tau = cx->ev.att.trim_rad;
+	cx->ev.heave_unsure = 0;
+	heave_residual(deep, cx);
+	if (!cx->bad && cx->ev.heave_unsure) {
+		/* suction there: is heave's residual below zero again above the answer? */
+		for (k = 1, l = lambda; k <= LOWEST_MAX_STEPS && l < deeper && !unsure && !cx->bad;
+		    k++) {
+			step = LOWEST_GAP_STEP * cx->ev.af.converging_gap_m / per;
+			if (!(step < dl_max))
+				step = dl_max;
+			l += step;
+			unsure = heave_residual(l < deeper ? l : deeper, cx) < 0 && !cx->bad;
+		}
+	}
+	cx->ev = keep;
+	cx->load_hint = hint;
+	cx->tau = tau;
+	cx->bad = bad;
+	cx->branches = branches;
+	cx->aero_calls = calls;
+	return unsure;
 }
 
 /*
@@ -1050,8 +1093,9 @@ equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc, dou
  * stretch (a probe 0.1 % above 0.2 deg that skipped it lost a stable root
  * at 0.45 deg, answering no equilibrium, a higher root or take-off, at
  * 28 of 229,200 points: 600 random layouts, both scales, Fn_vol
- * 0.5:10:0.05; test_predict test_pair_not_skipped).  Returns 1 with *us (and *ms, M in full there) of
- * the other sign, 0 if none, and cx->bad on a failed evaluation.
+ * 0.5:10:0.05; test_predict test_pair_not_skipped).  Returns 1 with *us
+ * (and *ms, M in full there) of the other sign, 0 if none, and cx->bad on
+ * a failed evaluation.
  */
 #define PAIR_RES 0.02
 #define GOLDEN 0.6180339887498949

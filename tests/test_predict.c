@@ -1850,6 +1850,50 @@ test_pair_not_skipped(void **state)
 	}
 }
 
+/*
+ * A wing in suction may give heave several roots where the heave test at
+ * the answer's own wetted length does not hold: suction grows as the keel
+ * sinks.  REF_SEED's 549th random_layout at model scale, Fn_vol 5.30: the
+ * table's answer is the least root, lambda 2.433 at 2.661 deg, and heave's
+ * residual there has roots at lambda 2.434, 3.150 and 7.150 (a scan of
+ * equilibrium.c's heave_residual in 0.002 steps at that trim, an
+ * independent calculation outside the tree), the test holding from 2.566
+ * on.  The table said ok with no note (heave_unsure_at_answer tested the
+ * answer's wetted length alone); it must say "heave: least of its roots"
+ * and be out of range, and equilibrium_at_trim at the answer's trim (what
+ * --roots reports) must give the same note.  The answer's lambda matches
+ * the scan's least root to 0.005.
+ */
+static void
+test_heave_note_deeper_roots(void **state)
+{
+	static const struct vehicle_override ov[12] = {
+		{ "wing.main.incidence_deg", "4.32993" }, { "wing.main.x_m", "-3.78132" },
+		{ "wing.main.te_height_m", "1.00295" }, { "wing.tail.incidence_deg", "-1.34167" },
+		{ "wing.tail.x_m", "3.15532" }, { "wing.tail.te_height_m", "0.569563" },
+		{ "thrust.offset_m", "-2.07367" }, { "thrust.angle_deg", "-0.313949" },
+		{ "hull.vcg_m", "1.14479" }, { "hull.frontal_area_m2", "3.52859" },
+		{ "wing.main.airfoil", "naca0012" }, { "wing.tail.airfoil", "naca1412" },
+	};
+	struct vehicle *v = test_vehicle_load(ov, 12);
+	struct equilibrium_result r, at;
+	struct predict_opts o;
+	double spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 5.30);
+
+	(void)state;
+	predict_opts_default(&o);
+	assert_int_equal(equilibrium_planing(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r), HYDRO_OUT_OF_RANGE);
+	assert_false(r.airborne);
+	assert_true(fabs(r.att.trim_rad / DEG - 2.661) < 0.001);
+	assert_true(fabs(r.att.lambda - 2.434) < 0.005);
+	assert_non_null(strstr(r.note, "heave: least of its roots (wing suction)"));
+	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, r.att.trim_rad, &at) >= 0);
+	assert_string_equal(at.note, r.note);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -1884,6 +1928,7 @@ main(void)
 		cmocka_unit_test(test_roots_note_is_table_note),
 		cmocka_unit_test(test_takeoff_refused_point),
 		cmocka_unit_test(test_pair_not_skipped),
+		cmocka_unit_test(test_heave_note_deeper_roots),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
