@@ -1776,42 +1776,121 @@ test_takeoff_refused_point(void **state)
 }
 
 /*
- * Where |M| grows from 0.2 deg the pair search first evaluates one trim
- * 0.1 % above it (equilibrium.c, PAIR_PROBE), and skips the golden-section
- * search where M already moves away from the other sign there.  The
- * default vehicle at full scale, Fn_vol 8.9 and 9.0 (bench sweep points,
- * airborne at the wings' own 6.99 deg): 37 trims each with the search
- * (which found nothing), 26 now.  The answer must stay the lowest stable
- * root equilibrium_roots finds (an independent 200-trim scan), to 2
- * tolerances.
+ * Where M first moves away from the other sign just above 0.2 deg it may
+ * still turn inside the first step: a pair of roots there is searched for
+ * all the same.  A probe 0.1 % above 0.2 deg that skipped the search then
+ * (PAIR_PROBE, 7fe08c2) lost the stable root at two random layouts at
+ * model scale (the 21st of REF_SEED's random_layout, Fn_vol 5.15, and the
+ * 509th of test_random_layouts' seed, Fn_vol 7.45): "no equilibrium", and
+ * take-off at 14.6 deg.  The reference is independent of the solve: a scan
+ * of equilibrium_at_trim in 0.02 deg steps shows M bow-down at 0.2 deg,
+ * bow-up from 0.30 (0.32) deg and bow-down again from 0.46 (0.50) deg, and
+ * equilibrium_roots' lowest stable root is 0.4476 (0.4484) deg; the answer
+ * must be that root to 2 tolerances, and a root (is_root).  The default
+ * vehicle at full scale, Fn_vol 8.9 and 9.0 (airborne at the wings' own
+ * trim, where the search finds nothing) keeps its lowest stable root too.
  */
 static void
-test_pair_search_skipped(void **state)
+test_pair_not_skipped(void **state)
 {
-	struct vehicle *v = test_vehicle_load(NULL, 0);
+	static const char *keys[] = { "wing.main.incidence_deg", "wing.main.x_m",
+	    "wing.main.te_height_m", "wing.tail.incidence_deg", "wing.tail.x_m",
+	    "wing.tail.te_height_m", "thrust.offset_m", "thrust.angle_deg", "hull.vcg_m",
+	    "hull.frontal_area_m2", "wing.main.airfoil", "wing.tail.airfoil" };
+	static const char *vals[2][12] = {
+		{ "12.8588", "1.47376", "0.21177", "3.58185", "6.68041", "0.574073", "-2.32527",
+		  "4.7237", "0.897056", "6.18056", "naca6412", "naca4412" },
+		{ "13.3245", "-1.88721", "1.48667", "8.0057", "6.7011", "1.24415", "-2.12979",
+		  "-1.18465", "0.712719", "3.4763", "naca2412", "naca5412" },
+	};
+	static const double fn[4] = { 5.15, 7.45, 8.9, 9.0 };
+	static const double root_deg[2] = { 0.4476, 0.4484 };
 	struct predict_opts o;
-	int k;
+	int k, i;
 
 	(void)state;
 	predict_opts_default(&o);
-	for (k = 0; k < 2; k++) {
-		double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 8.9 + 0.1 * k), low = NAN;
+	for (k = 0; k < 4; k++) {
+		struct vehicle_override ov[12];
+		struct vehicle *v;
+		const struct vehicle_scale *vs;
 		struct equilibrium_root rr[32];
 		struct equilibrium_result r;
-		int nr, i;
+		double spd, low = NAN;
+		int nr;
 
-		assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
-		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
-		assert_true(r.airborne);
-		assert_true(r.iterations <= 26);
-		nr = equilibrium_roots(v, &v->full, spd, v->full.density_kgpm3,
-		    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, rr, 32);
+		for (i = 0; i < 12; i++) {
+			ov[i].key = keys[i];
+			ov[i].value = k < 2 ? vals[k][i] : NULL;
+		}
+		v = test_vehicle_load(ov, k < 2 ? 12 : 0);
+		vs = k < 2 ? &v->model : &v->full;
+		spd = vehicle_speed_at_fn(v, k < 2 ? PREDICT_MODEL : PREDICT_FULL, fn[k]);
+		assert_true(equilibrium_planing(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+		    o.tol_trim_rad, o.max_iter, &r) >= 0);
+		nr = equilibrium_roots(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+		    o.tol_trim_rad, o.max_iter, rr, 32);
 		assert_true(nr > 0 && nr <= 32);
 		for (i = 0; i < nr && isnan(low); i++)
 			if (rr[i].stable)
 				low = rr[i].trim_rad;
+		if (fabs(r.att.trim_rad - low) >= 2 * o.tol_trim_rad)
+			print_error("Fn_vol %.2f: trim %.4f deg, lowest stable root %.4f deg\n", fn[k],
+			    r.att.trim_rad / DEG, low / DEG);
 		assert_true(fabs(r.att.trim_rad - low) < 2 * o.tol_trim_rad);
+		if (k < 2) {
+			/* equilibrium_roots and the grid scan agree to 1e-4 deg */
+			assert_false(r.airborne);
+			assert_true(fabs(r.att.trim_rad / DEG - root_deg[k]) < 1e-4);
+			assert_true(is_root(v, vs, spd, r.att.trim_rad, o.tol_trim_rad));
+		} else {
+			assert_true(r.airborne);
+		}
+		vehicle_free(v);
 	}
+}
+
+/*
+ * A wing in suction may give heave several roots where the heave test at
+ * the answer's own wetted length does not hold: suction grows as the keel
+ * sinks.  REF_SEED's 549th random_layout at model scale, Fn_vol 5.30: the
+ * table's answer is the least root, lambda 2.433 at 2.661 deg, and heave's
+ * residual there has roots at lambda 2.434, 3.150 and 7.150 (a scan of
+ * equilibrium.c's heave_residual in 0.002 steps at that trim, an
+ * independent calculation outside the tree), the test holding from 2.566
+ * on.  The table said ok with no note (heave_unsure_at_answer tested the
+ * answer's wetted length alone); it must say "heave: least of its roots"
+ * and be out of range, and equilibrium_at_trim at the answer's trim (what
+ * --roots reports) must give the same note.  The answer's lambda matches
+ * the scan's least root to 0.005.
+ */
+static void
+test_heave_note_deeper_roots(void **state)
+{
+	static const struct vehicle_override ov[12] = {
+		{ "wing.main.incidence_deg", "4.32993" }, { "wing.main.x_m", "-3.78132" },
+		{ "wing.main.te_height_m", "1.00295" }, { "wing.tail.incidence_deg", "-1.34167" },
+		{ "wing.tail.x_m", "3.15532" }, { "wing.tail.te_height_m", "0.569563" },
+		{ "thrust.offset_m", "-2.07367" }, { "thrust.angle_deg", "-0.313949" },
+		{ "hull.vcg_m", "1.14479" }, { "hull.frontal_area_m2", "3.52859" },
+		{ "wing.main.airfoil", "naca0012" }, { "wing.tail.airfoil", "naca1412" },
+	};
+	struct vehicle *v = test_vehicle_load(ov, 12);
+	struct equilibrium_result r, at;
+	struct predict_opts o;
+	double spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 5.30);
+
+	(void)state;
+	predict_opts_default(&o);
+	assert_int_equal(equilibrium_planing(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r), HYDRO_OUT_OF_RANGE);
+	assert_false(r.airborne);
+	assert_true(fabs(r.att.trim_rad / DEG - 2.661) < 0.001);
+	assert_true(fabs(r.att.lambda - 2.434) < 0.005);
+	assert_non_null(strstr(r.note, "heave: least of its roots (wing suction)"));
+	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, r.att.trim_rad, &at) >= 0);
+	assert_string_equal(at.note, r.note);
 	vehicle_free(v);
 }
 
@@ -1848,7 +1927,8 @@ main(void)
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
 		cmocka_unit_test(test_takeoff_refused_point),
-		cmocka_unit_test(test_pair_search_skipped),
+		cmocka_unit_test(test_pair_not_skipped),
+		cmocka_unit_test(test_heave_note_deeper_roots),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
