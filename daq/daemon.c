@@ -568,6 +568,17 @@ cmd_run_start(struct tankd *t, struct client *c, const struct daq_msg *m)
 		reply_err(c, "run start: run %lld is being recorded; stop it first", (long long)t->run_id);
 		return;
 	}
+	/*
+	 * The run before has ended (stopped, or its duration) but the writer
+	 * has not yet stored its opening: its number is not known, so this
+	 * run's could only be guessed, and a guess overwritten by the late
+	 * number gave the run after it this one's number, and its noise.
+	 */
+	if (t->open_req != 0) {
+		reply_err(c, "run start: the run before is still being opened by the writer; "
+		    "try again");
+		return;
+	}
 	if (t->session_id <= 0) {
 		reply_err(c, "run start: no session; start one with tank session new");
 		return;

@@ -1,0 +1,83 @@
+#!/bin/sh
+# t_daq_sim_seq.sh - a run start that comes while the run before is ended
+# but its opening not yet stored (a second client; a slow writer) does not
+# give two runs one number's noise.
+#
+# The writer sleeps 1.5 s after every close ([debug] writer_delay_ms), so
+# run B's opening waits behind run A's close; B's 1 s duration (0.1 s at
+# time scale 10) ends it meanwhile (state closing).  A run C started then,
+# from another client, got the next number from tankd's count, and B's
+# late opening set the count back to C's number: D, the run after, drew
+# C's noise, 200 of 200 drag counts equal, and the log said "the sim gave
+# it the noise of number 3" for runs 2 and 4.  Now C is refused ("try
+# again") until B's opening is stored, and every run's noise is its own.
+# Zero records at rest with 0.05 N of noise on a 16-bit count of 0.0031 N:
+# two independent runs match at about 1 in 58 of their counts (see
+# t_daq_sim_noise.sh), so equal streams cannot come by chance.
+set -eu
+: "${BIN:=bin}" "${TOP:=.}"
+BIN=$(cd "$BIN" && pwd)
+. "$TOP/tests/lib_rig.sh"
+rig_tmp t_daq_sim_seq
+cp "$TOP/tests/data/response.csv" "$tmp/"
+cd "$tmp"
+cat > A.conf <<CONF
+[daq]
+source = sim
+rate_hz = 200
+buffer_s = 60
+[storage]
+database = A.db
+calib_dir = $TOP/calib
+[control]
+socket = A.sock
+[sim]
+response = response.csv
+time_scale = 10
+[channel speed]
+channel = 0
+quantity = speed
+calib = speed6-2026-12-12
+[channel drag]
+channel = 1
+quantity = drag
+calib = lc50n-2026-12-12
+sim_noise = 0.05
+[debug]
+writer_delay_ms = 1500
+CONF
+T="$BIN/tank"
+start() { $T run start --zero --duration 1 --socket A.sock; }
+state() { $T status --socket A.sock | sed -n "s/^state: //p"; }
+rig_tankd_start A.conf A.log A.sock
+$T session new --tank t --model m --socket A.sock > /dev/null
+# until_closing WHAT: the run has ended, the writer not yet done with it
+until_closing() {
+	i=0
+	until [ "$(state)" = closing ]; do
+		i=$((i + 1)); [ $i -lt 100 ] || { echo "$1 never ended before the writer stored it"; exit 1; }
+		sleep 0.02
+	done
+}
+start > /dev/null			# A: its close holds the writer 1.5 s
+until_closing A
+start > b.out & b=$!			# B: opened behind it
+sleep 0.2
+until_closing "B"			# B ended too, its opening not stored
+if start > c.out 2>&1; then c=accepted; else c=refused; fi
+wait $b
+start > /dev/null			# D
+$T run wait --socket A.sock > /dev/null
+kill -TERM "$pid"; wait "$pid"; pid=
+if [ $c = refused ]; then
+	grep -q "still being opened by the writer; try again" c.out || { cat c.out; exit 1; }
+fi
+n=$(sqlite3 A.db "SELECT count(*) FROM runs WHERE status = 'ok' AND scan_count = 200")
+[ "$n" = "$(sqlite3 A.db 'SELECT count(*) FROM runs')" ] || { sqlite3 A.db "SELECT * FROM runs"; exit 1; }
+for r in $(sqlite3 A.db "SELECT id FROM runs"); do
+	sqlite3 A.db "SELECT hex(raw) FROM blocks WHERE run_id = $r AND channel_idx = 1
+	    ORDER BY first_scan" | md5sum
+done > sums
+[ "$(sort -u sums | wc -l)" = "$n" ] || { echo "two of $n runs drew the same noise"; exit 1; }
+if grep "noise of number" A.log; then echo "a run got another number's noise"; exit 1; fi
+echo "$n runs, C $c, each with its own noise"
