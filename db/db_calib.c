@@ -82,6 +82,18 @@ channel_same_instrument(struct db *db, const struct db_channel *ch, const struct
  * with (may be NULL), the record about to be stored, not yet in the
  * database when a session's runs are checked before any is written.
  */
+/* The channel tankd's speed comes from: the first speed channel with a record (n: none). */
+static size_t
+speed_channel(const struct db_channel *chs, size_t n)
+{
+	size_t i;
+
+	for (i = 0; i < n; i++)
+		if (strcmp(chs[i].quantity, "speed") == 0 && chs[i].calib_id[0] != '\0')
+			break;
+	return i;
+}
+
 static int
 run_measured_speed(struct db *db, const struct db_run *run, const struct db_channel *chs,
     size_t n, const struct calib *with, double *speed, struct util_err *err)
@@ -102,10 +114,7 @@ run_measured_speed(struct db *db, const struct db_run *run, const struct db_chan
 	if (strcmp(run->kind[0] ? run->kind : "run", "run") != 0 ||
 	    !(run->nominal_speed_mps > 0))
 		return 0;
-	for (i = 0; i < n; i++)
-		if (strcmp(chs[i].quantity, "speed") == 0 && chs[i].calib_id[0] != '\0')
-			break;
-	if (i == n)
+	if ((i = speed_channel(chs, n)) == n)
 		return 0;
 	if (with != NULL && strcmp(chs[i].calib_id, calib_id(with)) == 0) {
 		/* the channel's converter from the database, the record given */
@@ -170,7 +179,28 @@ change_list_add(struct db *db, struct change_list *l, struct util_err *err)
 struct apply_speed {
 	int known;
 	double mps;		/* NAN: tankd would store none */
+	/*
+	 * What it was worked out from: the speed channel (-1: none) and its
+	 * record.  Another apply committed between the check and the write
+	 * may have given an earlier speed channel a record, and the speed is
+	 * then that channel's (a stale one stored the other channel's).
+	 */
+	int idx;
+	char calib_id[DB_TEXT_SHORT];
 };
+
+/* Whether sp was worked out from the speed channel chs now gives. */
+static int
+apply_speed_current(const struct apply_speed *sp, const struct db_channel *chs, size_t n)
+{
+	size_t i = speed_channel(chs, n);
+
+	if (sp == NULL || !sp->known)
+		return 0;
+	if (i == n)
+		return sp->idx < 0;
+	return sp->idx == chs[i].idx && strcmp(sp->calib_id, chs[i].calib_id) == 0;
+}
 
 /*
  * The rules of db_calib_apply for one run, inside the caller's transaction
@@ -298,6 +328,9 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 			if (run_measured_speed(db, &run, chs, n, cal, &spd->mps, err) != 0)
 				goto out;
 			spd->known = 1;
+			i = speed_channel(chs, n);
+			spd->idx = i < n ? chs[i].idx : -1;
+			snprintf(spd->calib_id, sizeof spd->calib_id, "%s", i < n ? chs[i].calib_id : "");
 		}
 		l->n = first;
 		ret = 0;
@@ -350,7 +383,7 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 		/* the listing's quick speed was the old chain's: work it out again */
 		double mps;
 
-		if (spd != NULL && spd->known)
+		if (apply_speed_current(spd, chs, n))
 			mps = spd->mps;
 		else if (run_measured_speed(db, &run, chs, n, NULL, &mps, err) != 0)
 			goto out;
