@@ -64,9 +64,10 @@ until_closing A
 start > b.out & b=$!			# B: opened behind it
 sleep 0.2
 until_closing "B"			# B ended too, its opening not stored
-if start > c.out 2>&1; then c=accepted; else c=refused; fi
+start > c.out 2>&1 & cp=$!		# C, from another client
 wait $b
-start > /dev/null			# D
+start > /dev/null			# D, C's opening (old code) not stored yet
+if wait $cp; then c=accepted; else c=refused; fi
 $T run wait --socket A.sock > /dev/null
 kill -TERM "$pid"; wait "$pid"; pid=
 if [ $c = refused ]; then
