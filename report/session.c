@@ -930,6 +930,30 @@ vehicle_identify(struct report_data *d, const char *text)
 }
 
 /*
+ * A stored copy an older towtank accepted can be refused by today's
+ * reader (a key given twice, say) although the runs are intact: the lab
+ * engineer is told what was read and the way round it, which is kept
+ * whole at the cost of the reader's own words when the message is long.
+ */
+static void
+stored_vehicle_hint(struct util_err *err, int64_t sid)
+{
+	char hint[200];
+	size_t nh, room;
+
+	if (err == NULL)
+		return;
+	nh = (size_t)snprintf(hint, sizeof hint, " (the vehicle file's text stored with session "
+	    "%lld when it was recorded; the recorded runs are intact: give --vehicle FILE to "
+	    "use another file)", (long long)sid);
+	if (nh >= sizeof hint)
+		nh = sizeof hint - 1;
+	room = sizeof err->msg - 1 - nh;
+	err->msg[room] = '\0';
+	memcpy(err->msg + strlen(err->msg), hint, nh + 1);
+}
+
+/*
  * The vehicle (o->vehicle_path, else the session's text) and, in d, its
  * label and identity: the CRC-32 of the very text parsed (a file is read
  * once).
@@ -955,12 +979,13 @@ load_vehicle(struct db *db, int64_t sid, const struct report_opts *o, struct rep
 		d->vehicle_label = strdup("none (give --vehicle FILE)");
 		return NULL;
 	}
-	snprintf(lab, sizeof lab, "session %lld vehicle", (long long)sid);
+	snprintf(lab, sizeof lab, "session %lld's stored vehicle copy", (long long)sid);
 	v = vehicle_load_text(text, lab, ".", NULL, 0, err);
 	if (v != NULL) {
 		d->vehicle_label = strdup("stored with the session");
 		vehicle_identify(d, text);
-	}
+	} else
+		stored_vehicle_hint(err, sid);
 	free(text);
 	return v;
 }
