@@ -707,6 +707,13 @@ csv_real(FILE *f, double v)
 		fprintf(f, "%.9g", v);
 }
 
+/* A run's recorded length: its scans at its scan period (what was stored, not the clock). */
+static double
+run_duration_s(const struct db_run *r)
+{
+	return (double)r->scan_count * (double)r->scan_period_ns * 1e-9;
+}
+
 int
 cmd_runs(int argc, char **argv)
 {
@@ -723,7 +730,7 @@ cmd_runs(int argc, char **argv)
 	struct util_err e;
 	size_t n, i;
 	long sess = 0;
-	int ch, csv = 0, rc = 1;
+	int ch, csv = 0, rc = 1, w_scans = 8, w_dur = 8;
 	char buf[UTIL_ERR_STR_LEN];
 
 	optind = 1;
@@ -764,12 +771,25 @@ cmd_runs(int argc, char **argv)
 	if (csv)
 		printf("run,session,seq,kind,nominal_speed_mps,measured_speed_mps,status,scans,"
 		    "duration_s,scan_period_ns,zero_run,wait_s,started_utc,ended_utc,source,note\n");
-	else
-		printf("%5s %4s %4s %-4s %8s %8s %-11s %8s %8s  %s\n", "run", "sess", "seq", "kind",
-		    "v_mps", "meas", "status", "scans", "dur_s", "note");
+	else {
+		/* a run of hours has more digits than 8 columns: the widest sets them */
+		for (i = 0; i < n; i++) {
+			char num[64];
+			int k;
+
+			k = snprintf(num, sizeof num, "%lld", (long long)runs[i].scan_count);
+			if (k > w_scans)
+				w_scans = k;
+			k = snprintf(num, sizeof num, "%.3f", run_duration_s(&runs[i]));
+			if (k > w_dur)
+				w_dur = k;
+		}
+		printf("%5s %4s %4s %-4s %8s %8s %-11s %*s %*s  %s\n", "run", "sess", "seq", "kind",
+		    "v_mps", "meas", "status", w_scans, "scans", w_dur, "dur_s", "note");
+	}
 	for (i = 0; i < n; i++) {
 		struct db_run *r = &runs[i];
-		double dur = (double)r->scan_count * (double)r->scan_period_ns * 1e-9;
+		double dur = run_duration_s(r);
 		if (csv) {
 			printf("%lld,%lld,%d,", (long long)r->id, (long long)r->session_id, r->seq);
 			util_csv_field(stdout, r->kind);
@@ -800,9 +820,9 @@ cmd_runs(int argc, char **argv)
 				snprintf(v, sizeof v, "%.3f", r->nominal_speed_mps);
 			if (!isnan(r->measured_speed_mps))
 				snprintf(mv, sizeof mv, "%.3f", r->measured_speed_mps);
-			printf("%5lld %4lld %4d %-4s %8s %8s %-11s %8lld %8.3f  %s\n", (long long)r->id,
+			printf("%5lld %4lld %4d %-4s %8s %8s %-11s %*lld %*.3f  %s\n", (long long)r->id,
 			    (long long)r->session_id, r->seq, r->kind, v, mv, r->status,
-			    (long long)r->scan_count, dur, r->note);
+			    w_scans, (long long)r->scan_count, w_dur, dur, r->note);
 		}
 	}
 	rc = 0;
