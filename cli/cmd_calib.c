@@ -114,6 +114,19 @@ write_atomic(const char *path, const char *text, struct util_err *err)
 	return 0;
 }
 
+/*
+ * A printed figure of a fit: a zero computed from opposite signs (the
+ * offset-slope covariance of inputs centred on 0, an offset of an exact
+ * fit through the origin) is -0.0, which %g prints as "-0" as if it were
+ * a small negative number; it is printed as 0. Other values, NaN among
+ * them, are returned as they are.
+ */
+static double
+fig(double v)
+{
+	return v == 0.0 ? 0.0 : v;
+}
+
 static int
 fit_main(int argc, char **argv)
 {
@@ -277,19 +290,19 @@ fit_main(int argc, char **argv)
 	if (csv) {
 		printf("slope,offset,slope_sd,offset_sd,cov,residual_sd,max_error,hysteresis,u_k2\n");
 		if (fit.order == 1) {
-			printf("%.10g,%.10g,%.6g,%.6g,%.6g,", fit.coef[1], fit.coef[0],
-			    sqrt(fit.cov[1][1]), sqrt(fit.cov[0][0]), fit.cov[0][1]);
+			printf("%.10g,%.10g,%.6g,%.6g,%.6g,", fig(fit.coef[1]), fig(fit.coef[0]),
+			    fig(sqrt(fit.cov[1][1])), fig(sqrt(fit.cov[0][0])), fig(fit.cov[0][1]));
 		} else {
 			/* slope: the mean slope over the fitted inputs; offset: c0 */
 			double s = (calib_apply(check, fit.input_hi) - calib_apply(check, fit.input_lo)) /
 			    (fit.input_hi - fit.input_lo);
 
-			printf("%.10g,%.10g,,%.6g,,", s, fit.coef[0], sqrt(fit.cov[0][0]));
+			printf("%.10g,%.10g,,%.6g,,", fig(s), fig(fit.coef[0]), fig(sqrt(fit.cov[0][0])));
 		}
-		printf("%.6g,%.6g,", fit.residual_sd, fit.max_error);
+		printf("%.6g,%.6g,", fig(fit.residual_sd), fig(fit.max_error));
 		if (!isnan(fit.hysteresis))
-			printf("%.6g", fit.hysteresis);
-		printf(",%.6g\n", fit.u_k2);
+			printf("%.6g", fig(fit.hysteresis));
+		printf(",%.6g\n", fig(fit.u_k2));
 	} else {
 		int j;
 
@@ -298,25 +311,25 @@ fit_main(int argc, char **argv)
 		printf("  model: order %d polynomial in %s:", fit.order,
 		    pts.input == CALIB_INPUT_COUNTS ? "counts" : "volts");
 		for (j = 0; j <= fit.order; j++)
-			printf(" c%d=%.10g", j, fit.coef[j]);
+			printf(" c%d=%.10g", j, fig(fit.coef[j]));
 		printf("\n");
 		if (fit.order == 1)
 			printf("  slope %.10g %s/%s (sd %.3g), offset %.10g %s (sd %.3g), "
-			    "cov(offset,slope) %.3g\n", fit.coef[1], pts.unit,
-			    pts.input == CALIB_INPUT_COUNTS ? "count" : "V", sqrt(fit.cov[1][1]),
-			    fit.coef[0], pts.unit, sqrt(fit.cov[0][0]), fit.cov[0][1]);
+			    "cov(offset,slope) %.3g\n", fig(fit.coef[1]), pts.unit,
+			    pts.input == CALIB_INPUT_COUNTS ? "count" : "V", fig(sqrt(fit.cov[1][1])),
+			    fig(fit.coef[0]), pts.unit, fig(sqrt(fit.cov[0][0])), fig(fit.cov[0][1]));
 		printf("  residual sd %.4g %s (dof %d), max error %.4g %s (limit %.4g)\n",
-		    fit.residual_sd, pts.unit, fit.dof, fit.max_error, pts.unit,
-		    fit.max_residual_limit);
+		    fig(fit.residual_sd), pts.unit, fit.dof, fig(fit.max_error), pts.unit,
+		    fig(fit.max_residual_limit));
 		if (isnan(fit.hysteresis))
 			printf("  hysteresis: n/a (no level with both up and down points)\n");
 		else
-			printf("  hysteresis %.4g %s (%.3g %% of span, %d levels)\n", fit.hysteresis,
-			    pts.unit, 100.0 * fit.hysteresis / (fit.range_hi - fit.range_lo),
+			printf("  hysteresis %.4g %s (%.3g %% of span, %d levels)\n", fig(fit.hysteresis),
+			    pts.unit, fig(100.0 * fit.hysteresis / (fit.range_hi - fit.range_lo)),
 			    fit.hysteresis_pairs);
 		printf("  u of a reading %.4g %s, U (k=2) %.4g %s; valid %.6g..%.6g %s; "
-		    "rcond %.3g\n", fit.u_b, pts.unit, fit.u_k2, pts.unit, fit.range_lo,
-		    fit.range_hi, pts.unit, fit.rcond);
+		    "rcond %.3g\n", fig(fit.u_b), pts.unit, fig(fit.u_k2), pts.unit, fig(fit.range_lo),
+		    fig(fit.range_hi), pts.unit, fig(fit.rcond));
 		printf("  written to %s\n", out);
 	}
 	rc = 0;
