@@ -753,8 +753,8 @@ check_main(int argc, char **argv)
 		    db_run_list(db, sid, &runs, &nruns, &err) != 0)
 			goto fail;
 	}
-	printf("%-8s %-7s %-5s %-10s %-24s %-10s %8s  %10s %10s\n", "run", "seq", "kind",
-	    "channel", "calibration", "date", "age_days", "min", "max");
+	printf("%-8s %-7s %-5s %-10s %-24s %-10s %8s  %10s %10s %-5s %s\n", "run", "seq", "kind",
+	    "channel", "calibration", "date", "age_days", "min", "max", "unit", "status");
 	for (i = 0; i < nruns; i++) {
 		struct db_channel *chs = NULL;
 		size_t nch = 0;
