@@ -736,7 +736,7 @@ check_main(int argc, char **argv)
 	} else {
 		int64_t sid = session_id;
 
-		struct db_session ses;
+		struct db_session ses = { 0 };
 
 		if (sid == 0 && db_session_last(db, &sid, &err) != 0)
 			goto fail;
@@ -860,7 +860,7 @@ history_main(int argc, char **argv)
 	};
 	const char *dbopt = NULL;
 	struct db_calib_history *h = NULL;
-	struct db_session ses;
+	struct db_session ses = { 0 };
 	struct db_run *runs = NULL;
 	struct db *db = NULL;
 	struct util_err err;

@@ -761,7 +761,7 @@ cmd_runs(int argc, char **argv)
 	}
 	if (n == 0 && sess > 0) {
 		/* a mistyped --session is said, not shown as a session without runs */
-		struct db_session ss;
+		struct db_session ss = { 0 };
 
 		if (db_session_get(db, sess, &ss, &e) != 0) {
 			fprintf(stderr, "tank runs: %s\n", util_err_str(&e, buf, sizeof buf));
