@@ -3,9 +3,12 @@
 # but its opening not yet stored (a second client; a slow writer) does not
 # give two runs one number's noise.
 #
-# The writer sleeps 1.5 s after every close ([debug] writer_delay_ms), so
-# run B's opening waits behind run A's close; B's 1 s duration (0.1 s at
-# time scale 10) ends it meanwhile (state closing).  A run C started then,
+# The writer sleeps 2.5 s after every close ([debug] writer_delay_ms), so
+# run B's opening waits behind run A's close; B's 3 s duration (0.3 s at
+# time scale 10) ends it meanwhile (state closing).  B is seen opening
+# before the test waits for closing: A's close says closing too, so a B
+# start slower than a fixed sleep (a loaded machine, ASan) let C in first
+# and B was refused.  A run C started then,
 # from another client, got the next number from tankd's count, and B's
 # late opening set the count back to C's number: D, the run after, drew
 # C's noise, 200 of 200 drag counts equal, and the log said "the sim gave
@@ -25,7 +28,7 @@ cat > A.conf <<CONF
 [daq]
 source = sim
 rate_hz = 200
-buffer_s = 60
+buffer_s = 600
 [storage]
 database = A.db
 calib_dir = $TOP/calib
@@ -44,26 +47,27 @@ quantity = drag
 calib = lc50n-2026-12-12
 sim_noise = 0.05
 [debug]
-writer_delay_ms = 1500
+writer_delay_ms = 2500
 CONF
 T="$BIN/tank"
 start() { $T run start --zero --duration 1 --socket A.sock; }
 state() { $T status --socket A.sock | sed -n "s/^state: //p"; }
 rig_tankd_start A.conf A.log A.sock
 $T session new --tank t --model m --socket A.sock > /dev/null
-# until_closing WHAT: the run has ended, the writer not yet done with it
-until_closing() {
+# until_state STATE WHAT: opening (started, not yet stored) or closing
+# (ended, the writer not yet done with it)
+until_state() {
 	i=0
-	until [ "$(state)" = closing ]; do
-		i=$((i + 1)); [ $i -lt 100 ] || { echo "$1 never ended before the writer stored it"; exit 1; }
+	until [ "$(state)" = "$1" ]; do
+		i=$((i + 1)); [ $i -lt 500 ] || { echo "$2 never $1 before the writer stored it"; exit 1; }
 		sleep 0.02
 	done
 }
-start > /dev/null			# A: its close holds the writer 1.5 s
-until_closing A
-start > b.out & b=$!			# B: opened behind it
-sleep 0.2
-until_closing "B"			# B ended too, its opening not stored
+start > /dev/null			# A: its close holds the writer 2.5 s
+until_state closing A
+$T run start --zero --duration 3 --socket A.sock > b.out & b=$!	# B: opened behind it
+until_state opening B			# B has reached tankd
+until_state closing B			# B ended too, its opening not stored
 start > c.out 2>&1 & cp=$!		# C, from another client
 wait $b
 start > /dev/null			# D, C's opening (old code) not stored yet
@@ -73,7 +77,9 @@ kill -TERM "$pid"; wait "$pid"; pid=
 if [ $c = refused ]; then
 	grep -q "still being opened by the writer; try again" c.out || { cat c.out; exit 1; }
 fi
-n=$(sqlite3 A.db "SELECT count(*) FROM runs WHERE status = 'ok' AND scan_count = 200")
+# B (run 2) is 3 s of 200 Hz, every other 1 s
+n=$(sqlite3 A.db "SELECT count(*) FROM runs WHERE status = 'ok'
+    AND scan_count = CASE id WHEN 2 THEN 600 ELSE 200 END")
 [ "$n" = "$(sqlite3 A.db 'SELECT count(*) FROM runs')" ] || { sqlite3 A.db "SELECT * FROM runs"; exit 1; }
 for r in $(sqlite3 A.db "SELECT id FROM runs"); do
 	sqlite3 A.db "SELECT hex(raw) FROM blocks WHERE run_id = $r AND channel_idx = 1
