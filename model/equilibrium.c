@@ -954,15 +954,16 @@ heave_unsure_at_answer(struct eq_ctx *cx)
 	per = 2.0 * cx->h.beam_m * cx->trim.sin_t;
 	dl_max = LOWEST_DEPTH_STEP * cx->least_chord_m / per;
 	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &deep) < 0 ||
-	    savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, 2.0 * cx->weight_n,
-	    &deeper) < 0 || !(deep > lambda) || !(dl_max > 0) || !isfinite(dl_max))
+	    !(deep > lambda) || !(dl_max > 0) || !isfinite(dl_max))
 		return 0;
 	keep = cx->ev;
 	hint = cx->load_hint;
 	cx->tau = cx->ev.att.trim_rad;
 	cx->ev.heave_unsure = 0;
 	heave_residual(deep, cx);
-	if (!cx->bad && cx->ev.heave_unsure) {
+	/* the search's end only where it is searched: most states have no suction there */
+	if (!cx->bad && cx->ev.heave_unsure && savitsky_lambda_for_load_at_trim(&cx->h, &cx->f,
+	    &cx->trim, 2.0 * cx->weight_n, &deeper) >= 0) {
 		/* suction there: is heave's residual below zero again above the answer? */
 		for (k = 1, l = lambda; k <= LOWEST_MAX_STEPS && l < deeper && !unsure && !cx->bad;
 		    k++) {
