@@ -456,6 +456,17 @@ db_calib_apply(struct db *db, int64_t run_id, const char *channel, const struct 
 	    changes, nchanges, err);
 }
 
+/* A refused session apply's message (naming the run and why) says what became of the others. */
+static void
+none_changed(int64_t session_id, struct util_err *err)
+{
+	char note[160];
+
+	snprintf(note, sizeof note, "no run of session %lld was changed", (long long)session_id);
+	if (err != NULL)
+		util_str_append(err->msg, sizeof err->msg, "; ", note);
+}
+
 int
 db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
     const struct calib *cal, struct db_calib_change **changes, size_t *nchanges,
@@ -466,7 +477,7 @@ db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
 	struct db_run *runs = NULL;
 	struct apply_speed *spd = NULL;
 	int64_t *skip = NULL;
-	char now[DB_TEXT_UTC], note[160];
+	char now[DB_TEXT_UTC];
 	size_t nruns = 0, nskip = 0, i, k;
 	int ret = -1, ok, rc;
 
@@ -487,10 +498,7 @@ db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
 	/* every run checked before any is written: a refusal changes none */
 	for (i = 0; i < nruns; i++) {
 		if ((rc = apply_run(db, runs[i].id, channel, cal, now, 1, &spd[i], &l, err)) < 0) {
-			snprintf(note, sizeof note, "no run of session %lld was changed",
-			    (long long)session_id);
-			if (err != NULL)
-				util_str_append(err->msg, sizeof err->msg, "; ", note);
+			none_changed(session_id, err);
 			goto out;
 		}
 		if (rc == 1)
@@ -522,10 +530,7 @@ db_calib_apply_session(struct db *db, int64_t session_id, const char *channel,
 			continue;
 		}
 		if (apply_run(db, runs[i].id, channel, cal, now, 0, &spd[i], &l, err) < 0) {
-			snprintf(note, sizeof note, "no run of session %lld was changed",
-			    (long long)session_id);
-			if (err != NULL)
-				util_str_append(err->msg, sizeof err->msg, "; ", note);
+			none_changed(session_id, err);
 			break;
 		}
 	}
