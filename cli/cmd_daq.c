@@ -541,7 +541,7 @@ plan_carriage_refused(const struct daq_msg *m, const char *path, const struct da
 	struct daq_carriage prof;
 	struct util_err e;
 	size_t i;
-	char ebuf[700];
+	char ebuf[UTIL_ERR_STR_LEN];
 
 	for (i = 0; i < 3; i++)
 		if (daq_proto_get(m, key[i]) == NULL ||
