@@ -927,17 +927,8 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	}
 	db_session_last(p->db, &p->w_session, NULL);
 	p->w_session0 = p->w_session;
-	if (p->w_session > 0) {
-		struct db_run *runs = NULL;
-		size_t nr = 0, k;
-
-		if (db_run_list(p->db, p->w_session, &runs, &nr, err) != 0)
-			goto fail;
-		for (k = 0; k < nr; k++)
-			if (runs[k].seq > p->w_seq0)
-				p->w_seq0 = runs[k].seq;
-		free(runs);
-	}
+	if (p->w_session > 0 && db_run_last_seq(p->db, p->w_session, &p->w_seq0, err) != 0)
+		goto fail;
 	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / CHUNK_SCANS);
 	if (slots < 4)
 		slots = 4;

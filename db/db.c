@@ -738,6 +738,24 @@ db_session_last(struct db *db, int64_t *id, struct util_err *err)
 }
 
 int
+db_run_last_seq(struct db *db, int64_t session_id, int *seq, struct util_err *err)
+{
+	sqlite3_stmt *st;
+	int rc;
+
+	if (prep(db, "SELECT COALESCE(MAX(seq), 0) FROM runs WHERE session_id = ?1", &st, err))
+		return -1;
+	sqlite3_bind_int64(st, 1, session_id);
+	rc = sqlite3_step(st);
+	if (rc == SQLITE_ROW)
+		*seq = sqlite3_column_int(st, 0);
+	sqlite3_finalize(st);
+	if (rc != SQLITE_ROW)
+		return db_sql_err(db, err, "reading runs");
+	return 0;
+}
+
+int
 db_session_set_vehicle(struct db *db, int64_t id, const char *ini_text, struct util_err *err)
 {
 	sqlite3_stmt *st;
