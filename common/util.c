@@ -477,6 +477,25 @@ ini_long_key(struct ini_line_reader *rd, const char *p, size_t n)
 	return sep + 1;
 }
 
+/*
+ * A comment line as inih tells one: ';' or '#' first after blanks (and
+ * line 1's byte-order mark), whatever came before; inih checks that ahead
+ * of a value's continuation.  A comment too long for inih's buffer is
+ * handed over cut: it stays a comment, and a lab's long note above a key
+ * is no reason to refuse the file.
+ */
+static int
+ini_is_comment(const struct ini_line_reader *rd, const char *p, size_t n)
+{
+	size_t i = 0;
+
+	if (rd->line == 1 && n >= 3 && strncmp(p, "\xef\xbb\xbf", 3) == 0)
+		i = 3;
+	while (i < n && isspace((unsigned char)p[i]))
+		i++;
+	return i < n && (p[i] == ';' || p[i] == '#');
+}
+
 static char *
 ini_read_line(char *str, int num, void *stream)
 {
@@ -505,12 +524,12 @@ ini_read_line(char *str, int num, void *stream)
 	if (n > (size_t)rd->max_chars) {
 		size_t key = ini_long_key(rd, p, n);
 
-		if (key > 0) {
+		if (key > 0)
 			n = key;
-		} else {
+		else if (!ini_is_comment(rd, p, n))
 			rd->long_line = rd->line;
+		if (key == 0)
 			n = (size_t)rd->max_chars;
-		}
 	}
 	if (num < 1)
 		return NULL;

@@ -171,10 +171,16 @@ test_ini_lines_as_inih_reads(void **state)
 	assert_int_equal(util_ini_parse_string(text, "p.ini", handler, &kv, &e), -1);
 	util_err_str(&e, buf, sizeof buf);
 	assert_string_equal(buf, "p.ini:3: speed_mps: not a number: 'fast'");
+	/* a comment of 200 is cut, not refused, and the lines after it keep their numbers */
 	snprintf(text, sizeof text, "[run]\n; %0198d\nspeed_mps = fast\n", 0);
 	assert_int_equal(util_ini_parse_string(text, "p.ini", handler, &kv, &e), -1);
 	util_err_str(&e, buf, sizeof buf);
-	assert_string_equal(buf, "p.ini:2: syntax error (line longer than 199 characters)");
+	assert_string_equal(buf, "p.ini:3: speed_mps: not a number: 'fast'");
+	/* a key of 200 is not a comment */
+	snprintf(text, sizeof text, "[run]\nk%0199d\nspeed_mps = fast\n", 0);
+	assert_int_equal(util_ini_parse_string(text, "p.ini", handler, &kv, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	assert_non_null(strstr(buf, "p.ini:2: syntax error"));
 
 	assert_int_equal(util_ini_line("[m]\ncoef = 1\n  order = 2\n", "m", "coef"), 2);
 	assert_int_equal(util_ini_line("[m]\ncoef = 1\n  order = 2\n", "m", "order"), 0);
@@ -373,11 +379,21 @@ test_ini_long_value(void **state)
 	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), -1);
 	util_err_str(&e, buf, sizeof buf);
 	assert_string_equal(buf, "p.ini:3: db: given twice in [s] (line 2 too)");
-	/* a long comment, a long continuation and a name past inih's buffer */
-	snprintf(text, sizeof text, "[s]\n; %s\n", path);
+	/*
+	 * Long comments, ';' or '#', indented after a key or after line 1's
+	 * byte-order mark, are comments: the key after them is read, at its
+	 * line.  A 600-character comment was a syntax error.
+	 */
+	snprintf(text, sizeof text, "\xef\xbb\xbf# %s\n[s]\nk = 1\n   ; %s\nnext = 2 \n", path, path);
+	o.key[0] = o.value[0] = '\0';
+	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), 0);
+	assert_string_equal(o.key, "next");
+	assert_string_equal(o.value, "2");
+	assert_int_equal(util_ini_line(text, "s", "next"), 5);
+	/* a long header, a long continuation and a name past inih's buffer */
+	snprintf(text, sizeof text, "[s%s]\nk = 1\n", path);
 	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), -1);
-	util_err_str(&e, buf, sizeof buf);
-	assert_string_equal(buf, "p.ini:2: syntax error (line longer than 199 characters)");
+	assert_int_equal(e.line, 1);
 	snprintf(text, sizeof text, "[s]\nk = 1\n  %s\n", path);
 	assert_int_equal(util_ini_parse_string(text, "p.ini", one_handler, &o, &e), -1);
 	assert_int_equal(e.line, 3);
