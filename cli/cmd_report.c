@@ -102,6 +102,28 @@ pick_session(const char *cmd, struct db *db, int64_t *sid)
 	return 0;
 }
 
+/*
+ * A session without a usable run: the error names each run and why it was
+ * left out, since --quiet drops the progress lines that said it, and "none
+ * with a steady window" alone hid a missing calibration or an aborted run.
+ */
+static void
+print_no_usable(const char *cmd, const struct report_data *d, const char *tail)
+{
+	size_t i;
+
+	if (d->n_runs == 0) {
+		fprintf(stderr, "tank %s: session %ld has no usable runs (it holds no run but zero "
+		    "records)%s\n", cmd, d->session_id, tail);
+		return;
+	}
+	fprintf(stderr, "tank %s: session %ld has no usable runs (%zu run%s, each left out for the "
+	    "reason below)%s\n", cmd, d->session_id, d->n_runs, d->n_runs == 1 ? "" : "s", tail);
+	for (i = 0; i < d->n_runs; i++)
+		fprintf(stderr, "tank %s:   run %d (id %ld): %s\n", cmd, d->runs[i].seq,
+		    d->runs[i].run_id, d->runs[i].why[0] ? d->runs[i].why : "no reason recorded");
+}
+
 static void
 print_runs(FILE *f, const struct report_data *d)
 {
@@ -238,9 +260,7 @@ cmd_reduce(int argc, char **argv)
 			    d.vehicle_label ? d.vehicle_label : "none");
 		/* A session without a usable run is an error, after every session is done. */
 		if (report_usable_runs(&d) == 0) {
-			fprintf(stderr, "tank reduce: session %lld has no usable runs (%zu runs, none "
-			    "with a steady window and speed and drag channels)\n", (long long)sids[k],
-			    d.n_runs);
+			print_no_usable("reduce", &d, "");
 			rc = 1;
 		}
 	}
@@ -773,9 +793,7 @@ cmd_report(int argc, char **argv)
 		goto out;
 	}
 	if (report_usable_runs(&d) == 0) {
-		fprintf(stderr, "tank report: session %lld has no usable runs (%zu runs, none with a "
-		    "steady window and speed and drag channels); no report written\n",
-		    (long long)sid, d.n_runs);
+		print_no_usable("report", &d, "; no report written");
 		goto out;
 	}
 	if (!d.have_pred && !quiet)

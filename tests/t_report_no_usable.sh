@@ -1,0 +1,45 @@
+#!/bin/sh
+# t_report_no_usable.sh - a session none of whose runs can be reduced is an
+# error, and the error must say why each run was left out, --quiet or not:
+# the progress lines that said it are what --quiet drops, and the summary
+# alone ("none with a steady window") hid a missing calibration.
+#
+# On a copy of tests/data/session.db (one session: zero, run 2, zero,
+# run 4), sqlite3 takes the calibration off run 2's drag channel and off
+# run 4's trim channel (each then reads volts, which the reduction refuses,
+# README section report: "an uncalibrated channel's V ... leaves the run
+# out with the channel and unit named").  tank report and tank reduce, both
+# with --quiet, must exit 1 naming both runs, their channels and "no
+# calibration", and tank report must write no DIR.
+set -u
+: "${BIN:=bin}" "${TOP:=$(pwd)}"
+tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
+case "$BIN" in /*) tank="${TANK_VALGRIND:-} $BIN/tank" ;; esac
+tmp=$(mktemp -d /tmp/t_report_no_usable.XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cd "$TOP" || exit 1
+command -v sqlite3 >/dev/null 2>&1 || fail "sqlite3 (the command) is needed to edit the session"
+
+db=$tmp/s.db
+cp tests/data/session.db "$db" || fail "copy of tests/data/session.db"
+chmod u+w "$db"
+sqlite3 "$db" "UPDATE channels SET calib_id = NULL WHERE (run_id = 2 AND name = 'drag')
+    OR (run_id = 4 AND name = 'trim'); SELECT changes();" >"$tmp/n" || fail "sqlite3"
+[ "$(cat "$tmp/n")" = 2 ] || fail "expected 2 channel rows changed, got $(cat "$tmp/n")"
+
+for cmd in report reduce; do
+	case $cmd in
+	report) set -- report --db "$db" --session 1 --out "$tmp/rep" --quiet ;;
+	reduce) set -- reduce --db "$db" --session 1 --quiet ;;
+	esac
+	$tank "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	[ $rc -eq 1 ] || fail "tank $cmd exited $rc, want 1: $(cat "$tmp/err")"
+	grep -q "session 1 has no usable runs" "$tmp/err" || fail "tank $cmd: $(cat "$tmp/err")"
+	grep -q "run 2 (id 2): channel drag: no calibration" "$tmp/err" ||
+		fail "tank $cmd --quiet does not say why run 2 is out: $(cat "$tmp/err")"
+	grep -q "run 4 (id 4): channel trim: no calibration" "$tmp/err" ||
+		fail "tank $cmd --quiet does not say why run 4 is out: $(cat "$tmp/err")"
+done
+[ -e "$tmp/rep" ] && fail "tank report wrote $tmp/rep without a usable run"
+exit 0
