@@ -128,7 +128,12 @@ write_compare(const struct report_data *d, int ship, enum quantity q, const char
 	    (ship ? "'Resistance to weight, full scale (2-D extrapolation)'" :
 		"'Resistance to weight, model scale'") :
 	    (ship ? "'Running trim against full-scale prediction'" : "'Running trim, model scale'"));
-	fprintf(f, "set grid\nset key top left box opaque\nset xrange [0:*]\n");
+	/*
+	 * The key goes below the graph: inside it, opaque, it covered the
+	 * trim curve's hump and any point near the top left (a hump at lower
+	 * Fn_vol, a heavier craft's R/W).
+	 */
+	fprintf(f, "set grid\nset key below center horizontal box\nset xrange [0:*]\n");
 	/*
 	 * R/W starts at 0 so the curves read from the axis, unless a point or
 	 * its error bar lies below (noise at the lowest speed, or an extrapolated
@@ -156,8 +161,9 @@ write_compare(const struct report_data *d, int ship, enum quantity q, const char
 			    ntest ? ", " : "");
 		if (ntest)
 			fprintf(f, "$TEST using 1:2:3 with yerrorbars pt 7 ps 1.1 lc rgb '#1a4f9c' "
-			    "title %s", ship ? "'towing tank, extrapolated (U = 2u)'" :
-			    "'towing tank (U = 2u)'");
+			    "title %s", !ship ? "'towing tank (U = 2u)'" : q == Q_RW ?
+			    "'towing tank, extrapolated (U = 2u)'" :
+			    "'towing tank, trim as measured (U = 2u)'");
 		if (!have_curve && !ntest)
 			fprintf(f, "-1 notitle");
 		fprintf(f, "\nunset output\n");

@@ -1077,6 +1077,82 @@ test_negative_r_over_w(void **state)
 }
 
 /*
+ * The comparison figures' key lies outside the graph, and the full-scale
+ * trim's test points are not called extrapolated.  The gnuplot scripts are
+ * captured as in test_negative_r_over_w.  A key inside the graph ("set key
+ * top left box opaque", gnuplot's inside placement) hid what lay under it:
+ * in the demo report the trim curve between Fn_vol 1.8 and 2.0 and the
+ * edge of the Fn_vol 2.01 point.  gnuplot puts a key in a margin only with
+ * below, above, outside or {l,r,t,b}margin (gnuplot 5 "help key
+ * placement"); off would hide the legend, so it does not pass either.
+ * Trim is an angle: Froude scaling keeps it, nothing extrapolates it.
+ */
+static void
+test_figure_key_outside(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(2.5) };
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	char dir[300], cap[340], wrap[340], *txt, *p, *old;
+	size_t fig;
+	int rc;
+	FILE *f;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	snprintf(dir, sizeof dir, "%s.key", dbpath);
+	assert_int_equal(mkdir(dir, 0700), 0);
+	snprintf(cap, sizeof cap, "%s/captured.gp", dir);
+	snprintf(wrap, sizeof wrap, "%s/gpwrap.sh", dir);
+	assert_non_null(f = fopen(wrap, "w"));
+	fprintf(f, "#!/bin/sh\nset -e\ntee -a '%s' | gnuplot\n", cap);
+	fclose(f);
+	assert_int_equal(chmod(wrap, 0700), 0);
+	old = getenv("TANK_GNUPLOT");
+	old = old ? strdup(old) : NULL;
+	setenv("TANK_GNUPLOT", wrap, 1);
+	util_err_clear(&e);
+	rc = report_figures_write(&d, dir, NULL, &e);
+	if (old) {
+		setenv("TANK_GNUPLOT", old, 1);
+		free(old);
+	} else
+		unsetenv("TANK_GNUPLOT");
+	if (rc != 0)
+		fail_msg("figures: %s", e.msg);
+	txt = util_read_file(cap, NULL, &e);
+	assert_non_null(txt);
+	/* Scripts in order: resistance, trim, resistance_ship, trim_ship, then histories. */
+	for (p = txt, fig = 0; fig < 4 && (p = strstr(p, "$TEST << EOD\n")) != NULL; fig++) {
+		char key[200], *k = strstr(p, "\nset key "), *next;
+		size_t n;
+		assert_non_null(k);
+		next = strstr(p + 1, "$TEST << EOD\n");
+		assert_true(next == NULL || k < next);	/* this figure's own key */
+		k++;
+		n = strcspn(k, "\n");
+		snprintf(key, sizeof key, "%.*s", (int)n, k);
+		print_message("figure %zu: %s\n", fig, key);
+		assert_true(strstr(key, " below") || strstr(key, " above") ||
+		    strstr(key, " outside") || strstr(key, "margin"));
+		if (fig == 3) {	/* trim_ship: the test's legend entry */
+			char title[200], *t = strstr(p, "title 'towing tank");
+			assert_non_null(t);
+			snprintf(title, sizeof title, "%.*s", (int)strcspn(t, "\n"), t);
+			print_message("trim_ship test points: %s\n", title);
+			assert_null(strstr(title, "extrapolated"));
+		}
+		p += strlen("$TEST << EOD\n");
+	}
+	assert_int_equal(fig, 4);
+	free(txt);
+	rm_tree(dir);
+	report_data_free(&d);
+}
+
+/*
  * outputs.md #6: the report names the database by its absolute path and
  * the vehicle text by its CRC-32 and length, in the Test conditions table
  * and in every stored comparisons.method; for the session's stored text
@@ -1657,6 +1733,7 @@ main(void)
 		cmocka_unit_test(test_u_at_reading),
 		cmocka_unit_test(test_planing_running_surface),
 		cmocka_unit_test(test_negative_r_over_w),
+		cmocka_unit_test(test_figure_key_outside),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
