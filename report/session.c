@@ -403,38 +403,100 @@ chans_free(struct chan_data *c, size_t n)
 	free(c);
 }
 
-/* Decimated copy of the time history for the plot. */
+/*
+ * One channel's bucket [i0, i1) as its two extremes, the earlier one first
+ * (NaN samples skipped; NaN both when the bucket has no number).
+ */
 static void
-keep_history(struct report_run *r, const struct chan_data *sp, const struct chan_data *dr,
-    const struct chan_data *tr, size_t n, double dt_s)
+bucket_extremes(const double *v, size_t i0, size_t i1, double *first, double *second)
 {
-	struct report_series *h = &r->hist;
-	size_t stride = (n + REPORT_HIST_MAX - 1) / REPORT_HIST_MAX, m, i, k;
+	size_t i, imin = i1, imax = i1;
 
-	if (stride < 1)
-		stride = 1;
-	m = (n + stride - 1) / stride;
+	for (i = i0; i < i1; i++) {
+		if (isnan(v[i]))
+			continue;
+		if (imin == i1 || v[i] < v[imin])
+			imin = i;
+		if (imax == i1 || v[i] > v[imax])
+			imax = i;
+	}
+	if (imin == i1) {
+		*first = *second = NAN;
+		return;
+	}
+	*first = v[imin <= imax ? imin : imax];
+	*second = v[imin <= imax ? imax : imin];
+}
+
+/*
+ * The plotted time history of n scans from first_scan (drag, trim may be
+ * NULL).  -1: out of memory (*h empty).
+ */
+static int
+series_decimate(struct report_series *h, const double *speed, const double *drag,
+    const double *trim, size_t n, int64_t first_scan, double dt_s)
+{
+	/*
+	 * Every sample when they fit; else each of REPORT_HIST_MAX / 2 buckets
+	 * as its lowest and highest sample (at the bucket's first and last
+	 * scan, the earlier extreme first), so a spike, a clipped stretch or
+	 * the noise band shows at its full height.  Every stride-th sample
+	 * alone, as before, dropped whatever fell between: a one-sample spike
+	 * in a 50,000-scan run (stride 17) was gone from the plot 16 times in 17.
+	 */
+	size_t nb = n <= REPORT_HIST_MAX ? n : REPORT_HIST_MAX / 2;
+	size_t m = n <= REPORT_HIST_MAX ? n : 2 * nb, b, k;
+
+	memset(h, 0, sizeof *h);
+	if (n == 0)
+		return 0;
 	h->t_s = malloc(m * sizeof *h->t_s);
 	h->speed_mps = malloc(m * sizeof *h->speed_mps);
-	h->drag_n = dr ? malloc(m * sizeof *h->drag_n) : NULL;
-	h->trim_deg = tr ? malloc(m * sizeof *h->trim_deg) : NULL;
-	if (!h->t_s || !h->speed_mps || (dr && !h->drag_n) || (tr && !h->trim_deg)) {
+	h->drag_n = drag ? malloc(m * sizeof *h->drag_n) : NULL;
+	h->trim_deg = trim ? malloc(m * sizeof *h->trim_deg) : NULL;
+	if (!h->t_s || !h->speed_mps || (drag && !h->drag_n) || (trim && !h->trim_deg)) {
 		free(h->t_s);
 		free(h->speed_mps);
 		free(h->drag_n);
 		free(h->trim_deg);
 		memset(h, 0, sizeof *h);
-		return;
+		return -1;
 	}
-	for (i = 0, k = 0; i < n && k < m; i += stride, k++) {
-		h->t_s[k] = (double)(sp->first_scan + (int64_t)i) * dt_s;
-		h->speed_mps[k] = sp->v[i];
-		if (dr)
-			h->drag_n[k] = dr->v[i];
-		if (tr)
-			h->trim_deg[k] = tr->v[i];
+	if (m == n) {
+		for (k = 0; k < n; k++) {
+			h->t_s[k] = (double)(first_scan + (int64_t)k) * dt_s;
+			h->speed_mps[k] = speed[k];
+			if (drag)
+				h->drag_n[k] = drag[k];
+			if (trim)
+				h->trim_deg[k] = trim[k];
+		}
+		h->n = n;
+		return 0;
 	}
-	h->n = k;
+	for (b = 0, k = 0; b < nb; b++, k += 2) {
+		/* Bucket b: scans [n b / nb, n (b + 1) / nb), at least 2 of them (n > 2 nb). */
+		size_t i0 = (size_t)((unsigned long long)n * b / nb);
+		size_t i1 = (size_t)((unsigned long long)n * (b + 1) / nb);
+		h->t_s[k] = (double)(first_scan + (int64_t)i0) * dt_s;
+		h->t_s[k + 1] = (double)(first_scan + (int64_t)(i1 - 1)) * dt_s;
+		bucket_extremes(speed, i0, i1, &h->speed_mps[k], &h->speed_mps[k + 1]);
+		if (drag)
+			bucket_extremes(drag, i0, i1, &h->drag_n[k], &h->drag_n[k + 1]);
+		if (trim)
+			bucket_extremes(trim, i0, i1, &h->trim_deg[k], &h->trim_deg[k + 1]);
+	}
+	h->n = m;
+	return 0;
+}
+
+/* The time history for the plot (none when out of memory: the plot is left out). */
+static void
+keep_history(struct report_run *r, const struct chan_data *sp, const struct chan_data *dr,
+    const struct chan_data *tr, size_t n, double dt_s)
+{
+	(void)series_decimate(&r->hist, sp->v, dr ? dr->v : NULL, tr ? tr->v : NULL, n,
+	    sp->first_scan, dt_s);
 }
 
 struct ctx {

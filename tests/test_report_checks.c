@@ -61,6 +61,14 @@ struct run_spec {
 	int zero;			/* 1: an at-rest zero record (drag noise zero_sd_n) */
 };
 
+/*
+ * The steady part of every run (s), and one drag sample of each run
+ * raised by spike_n at scan spike_i (0 N: none), for the time history's
+ * decimation (test_history_keeps_spike).
+ */
+static double hold_s = 5.0, spike_n;
+static size_t spike_i;
+
 /* White noise on the zero record's drag (N); the runs after it are zeroed by it. */
 #define ZERO_SD_N 0.05
 static double zero_sd_n = ZERO_SD_N;
@@ -222,7 +230,7 @@ make_db(const char *kind, double temp_c, double lambda, const char *dcf,
 	for (k = 0; k < n_runs; k++) {
 		const struct run_spec *r = &rs[k];
 		struct db_run run;
-		double V = r->v_mps, t_acc = V / 2.0, t_end = 1.0 + 2 * t_acc + 5.0;
+		double V = r->v_mps, t_acc = V / 2.0, t_end = 1.0 + 2 * t_acc + hold_s;
 		size_t n = (size_t)(t_end * RATE_HZ), nch = r->n_chan + (isfinite(r->water_c) ? 1 : 0);
 		uint32_t *cnt[6];
 		int seq;
@@ -308,7 +316,8 @@ make_db(const char *kind, double temp_c, double lambda, const char *dcf,
 				else if (strcmp(cs->quantity, "speed") == 0)
 					si = fmax(v + gsl_ran_gaussian(rng, 0.004), 0.01);
 				else if (strcmp(cs->quantity, "drag") == 0)
-					si = truth[k].drag_n * f * f + gsl_ran_gaussian(rng, 0.01);
+					si = truth[k].drag_n * f * f + gsl_ran_gaussian(rng, 0.01) +
+					    (i == spike_i ? spike_n : 0);
 				else
 					si = 0.5 + (truth[k].trim_deg - 0.5) * f + gsl_ran_gaussian(rng, 0.01);
 				volts = si * cs->per_si / cs->c1 + cs->offset_v;
@@ -1153,6 +1162,64 @@ test_figure_key_outside(void **state)
 }
 
 /*
+ * A run longer than REPORT_HIST_MAX scans is decimated for its time
+ * history; the plot must still show a one-sample drag spike (a wave hit, a
+ * knock on the balance).  One run at 2.5 m/s held 30 s: 33.5 s at 200 Hz,
+ * 6,700 scans; +4 N on the drag at scan 101 (0.505 s, at rest, before the
+ * window, so the reduction is untouched; 4 V on the +-10 V converter, no
+ * clip).  Everything else on the drag is below the predicted 2.7 N plus
+ * 0.01 N noise, so the plotted drag's maximum must exceed 3.5 N.  The old
+ * decimation kept every 3rd scan (0, 3, ..., 99, 102): the spike was gone.
+ * The plotted times must cover the run (0 to the last scan) in order, in at
+ * most REPORT_HIST_MAX points.
+ */
+static void
+test_history_keeps_spike(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(2.5) };
+	struct run_truth truth[1];
+	struct report_opts o;
+	struct report_data d;
+	struct util_err e;
+	struct db *db;
+	const struct report_series *h;
+	double top = -INFINITY;
+	size_t i, n_scans = (size_t)((1.0 + 2.5 + 30.0) * RATE_HZ);
+
+	(void)state;
+	hold_s = 30.0;
+	spike_i = 101;
+	spike_n = 4.0;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 1, truth);
+	hold_s = 5.0;
+	spike_n = 0;
+	memset(&d, 0, sizeof d);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	report_opts_default(&o);
+	o.want_history = 1;
+	if (report_session_build(db, 1, &o, &d, &e) != 0)
+		fail_msg("build: %s", e.msg);
+	db_close(db);
+	assert_int_equal(d.n_runs, 1);
+	assert_true(d.runs[0].usable);
+	h = &d.runs[0].hist;
+	assert_non_null(h->drag_n);
+	assert_true(h->n >= 2 && h->n <= REPORT_HIST_MAX);
+	for (i = 0; i < h->n; i++) {
+		top = fmax(top, h->drag_n[i]);
+		if (i > 0)
+			assert_true(h->t_s[i] >= h->t_s[i - 1]);
+	}
+	print_message("%zu scans plotted as %zu points, t %.3f-%.3f s, drag max %.4f N "
+	    "(mean %.4f N)\n", n_scans, h->n, h->t_s[0], h->t_s[h->n - 1], top, d.runs[0].drag_n);
+	assert_true(top > 3.5);
+	assert_true(h->t_s[0] == 0.0);
+	assert_true(fabs(h->t_s[h->n - 1] - (double)(n_scans - 1) / RATE_HZ) < 1e-9);
+	report_data_free(&d);
+}
+
+/*
  * outputs.md #6: the report names the database by its absolute path and
  * the vehicle text by its CRC-32 and length, in the Test conditions table
  * and in every stored comparisons.method; for the session's stored text
@@ -1734,6 +1801,7 @@ main(void)
 		cmocka_unit_test(test_planing_running_surface),
 		cmocka_unit_test(test_negative_r_over_w),
 		cmocka_unit_test(test_figure_key_outside),
+		cmocka_unit_test(test_history_keeps_spike),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
