@@ -54,6 +54,7 @@ report_data_free(struct report_data *d)
 	free(d->software_version);
 	free(d->vehicle_label);
 	free(d->db_path);
+	free(d->acquisition);
 	free(d->method);
 	curve_free(&d->pred_model);
 	curve_free(&d->pred_ship);

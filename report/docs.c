@@ -621,6 +621,7 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 	}
 	kv_num(o, "model mass (kg)", "4g", d->model_mass_kg);
 	kv_num(o, "sampling rate (Hz)", "6g", d->sample_rate_hz);
+	kv_text(o, "acquisition (source and timing as each run recorded them)", d->acquisition);
 	kv_text(o, "database file", d->db_path);
 	kv_text(o, "vehicle description", d->vehicle_label);
 	if (d->vehicle_text_bytes > 0) {

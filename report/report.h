@@ -110,6 +110,13 @@ struct report_data {
 	 * vehicle_text_bytes 0: no vehicle text.
 	 */
 	char *db_path;
+	/*
+	 * How the runs were acquired: each distinct source and timing text
+	 * the runs (zero records too) recorded, "SOURCE (TIMING)", joined by
+	 * "; " with the number of runs each when they differ.  "sim" marks a
+	 * simulated tank, "replay" a copy of another session.
+	 */
+	char *acquisition;
 	unsigned long vehicle_crc32;
 	size_t vehicle_text_bytes;
 	char water_kind[8];

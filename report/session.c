@@ -1162,6 +1162,54 @@ fail:
 	return -1;
 }
 
+/*
+ * d->acquisition from the session's runs: each distinct source and timing
+ * text once, in the order first met, with its number of runs when there
+ * is more than one kind (a session recorded partly on the sim, a replay
+ * beside the original).  NULL: out of memory.
+ */
+static char *
+acquisition_text(const struct db_run *runs, size_t n)
+{
+	char *buf = NULL;
+	size_t len = 0, i, j, kinds = 0;
+	FILE *f = open_memstream(&buf, &len);
+
+	if (f == NULL)
+		return NULL;
+	for (i = 0; i < n; i++) {
+		for (j = 0; j < i; j++)
+			if (strcmp(runs[j].source, runs[i].source) == 0 &&
+			    strcmp(runs[j].timing, runs[i].timing) == 0)
+				break;
+		kinds += j == i;
+	}
+	for (i = 0; i < n; i++) {
+		size_t same = 0;
+		for (j = 0; j < i; j++)
+			if (strcmp(runs[j].source, runs[i].source) == 0 &&
+			    strcmp(runs[j].timing, runs[i].timing) == 0)
+				break;
+		if (j < i)
+			continue;	/* told at its first run */
+		for (j = i; j < n; j++)
+			same += strcmp(runs[j].source, runs[i].source) == 0 &&
+			    strcmp(runs[j].timing, runs[i].timing) == 0;
+		fprintf(f, "%s%s", i ? "; " : "", runs[i].source[0] ? runs[i].source : "(none recorded)");
+		if (runs[i].timing[0])
+			fprintf(f, " (%s)", runs[i].timing);
+		if (kinds > 1)
+			fprintf(f, ": %zu of the %zu runs and zero records", same, n);
+	}
+	if (n == 0)
+		fputs("no runs", f);
+	if (fclose(f) != 0) {
+		free(buf);
+		return NULL;
+	}
+	return buf;
+}
+
 int
 report_session_build(struct db *db, int64_t session_id, const struct report_opts *o,
     struct report_data *out, struct util_err *err)
@@ -1242,6 +1290,10 @@ report_session_build(struct db *db, int64_t session_id, const struct report_opts
 
 	if (db_run_list(db, session_id, &runs, &nruns, err) != 0)
 		goto out;
+	if ((d.acquisition = acquisition_text(runs, nruns)) == NULL) {
+		util_err_set(err, db_path(db), 0, NULL, "out of memory");
+		goto out;
+	}
 	for (i = 0; i < nruns; i++)
 		d.n_runs += strcmp(runs[i].kind, "zero") != 0;
 	if (d.n_runs) {
