@@ -620,7 +620,24 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		    "temperature recorded)", "5g", d->viscosity_m2ps);
 	}
 	kv_num(o, "model mass (kg)", "4g", d->model_mass_kg);
-	kv_num(o, "sampling rate (Hz)", "6g", d->sample_rate_hz);
+	{
+		/*
+		 * The usable runs' rates: one value when they agree, else their
+		 * range.  Their mean (d->sample_rate_hz) is no run's rate: 50 and
+		 * 100 Hz runs read as one 75 Hz session.
+		 */
+		double lo = INFINITY, hi = -INFINITY;
+		for (i = 0; i < d->n_runs; i++)
+			if (d->runs[i].usable && isfinite(d->runs[i].sample_rate_hz)) {
+				lo = fmin(lo, d->runs[i].sample_rate_hz);
+				hi = fmax(hi, d->runs[i].sample_rate_hz);
+			}
+		if (lo < hi && hi - lo > 1e-9 * hi) {
+			snprintf(buf, sizeof buf, "%.6g - %.6g (differs between runs)", lo, hi);
+			kv_text(o, "sampling rate (Hz)", buf);
+		} else
+			kv_num(o, "sampling rate (Hz)", "6g", lo <= hi ? lo : d->sample_rate_hz);
+	}
 	kv_text(o, "acquisition (source and timing as each run recorded them)", d->acquisition);
 	kv_text(o, "database file", d->db_path);
 	kv_text(o, "vehicle description", d->vehicle_label);
