@@ -89,6 +89,7 @@ vehicle_info_at(const struct vehicle *v, enum predict_scale scale, struct vehicl
 	out->deadrise_rad = sc->hull.deadrise_rad;
 	out->wetted_area_m2 = sc->hull.wetted_area_m2;
 	out->dcf = sc->dcf;
+	out->line = v->line;
 	out->aero_method = sc->aero ? aero_method_name(aero_vehicle_method(sc->aero)) : NULL;
 	out->density_kgpm3 = sc->density_kgpm3;
 	out->viscosity_m2ps = sc->viscosity_m2ps;

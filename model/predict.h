@@ -5,6 +5,7 @@
 #ifndef TOWTANK_PREDICT_H
 #define TOWTANK_PREDICT_H
 
+#include "model/hydro.h"
 #include "model/water.h"
 
 struct util_err;
@@ -108,6 +109,7 @@ struct vehicle_info {
 	double wetted_area_m2;		/* static (given, or estimated by the loader) */
 	double density_kgpm3, viscosity_m2ps, g_mps2;
 	double dcf;			/* [friction] roughness allowance at this scale */
+	enum friction_line line;	/* [friction] line, for the 2-D extrapolation too */
 	double scale;			/* [model] scale */
 	int nwings;
 	const char *aero_method;	/* "amiri2014", "consistent"; NULL without wings */

@@ -749,10 +749,11 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 	 * file's; the session's is named beside it when the two differ. */
 	lam = d->scale_used > 0 ? d->scale_used : d->scale;
 	snprintf(buf, sizeof buf, "Each run is Froude-scaled by lambda = %.4g (the vehicle file's) "
-	    "and its resistance extrapolated with C_TS = C_TM - C_FM + C_FS + Delta C_F (ITTC-57 "
+	    "and its resistance extrapolated with C_TS = C_TM - C_FM + C_FS + Delta C_F (%s "
 	    "friction, form factor 0, Delta C_F the vehicle file's roughness_allowance, the one the "
 	    "full-scale prediction carries), ship water density %.2f kg/m^3, viscosity %.4g m^2/s, "
-	    "displacement %.5g kg.", lam, d->ship_density_kgpm3, d->ship_viscosity_m2ps,
+	    "displacement %.5g kg.", lam, d->ship_friction_line == FRICTION_SCHOENHERR ?
+	    "Schoenherr" : "ITTC-57", d->ship_density_kgpm3, d->ship_viscosity_m2ps,
 	    d->ship_mass_kg);
 	para(o, buf);
 	{

@@ -480,7 +480,8 @@ reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out
 	xi.viscosity_model_m2ps = in->model.viscosity_m2ps;
 	xi.density_ship_kgpm3 = in->ship_density_kgpm3;
 	xi.viscosity_ship_m2ps = in->ship_viscosity_m2ps;
-	xi.line = FRICTION_ITTC57;
+	/* the line the prediction it is compared with uses (vehicle [friction] line) */
+	xi.line = in->line;
 	xi.dcf = s.delta_cf;
 	xi.ca = 0;
 	if (scaling_extrapolate_2d(&xi, &xo) < 0) {
@@ -489,8 +490,9 @@ reduce_ship_extrapolate(const struct reduce_ship_in *in, struct reduce_ship *out
 			snprintf(msg, sizeof msg, "roughness allowance Delta C_F %g not finite",
 			    s.delta_cf);
 		else
-			snprintf(msg, sizeof msg, "no ITTC-57 friction at model Re %.4g (ship Re "
-			    "%.4g): the line is not defined below Re 1e3", m.re, s.re);
+			snprintf(msg, sizeof msg, "no %s friction at model Re %.4g (ship Re "
+			    "%.4g): the line is not defined below Re 1e3", in->line ==
+			    FRICTION_SCHOENHERR ? "Schoenherr" : "ITTC-57", m.re, s.re);
 		set_why(why, why_len, msg);
 		return -1;
 	}

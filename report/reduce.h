@@ -28,6 +28,8 @@
 
 #include <stddef.h>
 
+#include "model/hydro.h"
+
 /* ---- steady window ---- */
 
 struct reduce_window_opts {
@@ -134,7 +136,7 @@ double reduce_cf_ittc57(double re);
 /*
  * 2-D (Froude) extrapolation of a model result to full scale, ITTC 7.5-02-03-01.4
  * with form factor k = 0, as usual for planing craft (hydrodynamics.md sec. 6):
- *   C_TS = C_TM - C_FM + C_FS + Delta C_F,
+ *   C_TS = C_TM - C_FM + C_FS + Delta C_F (C_F on in->line),
  * Delta C_F = 0.044 [(k_S/L_S)^(1/3) - 10 Re_S^(-1/3)] + 0.000125 (ITTC-78,
  * k_S = 150e-6 m) unless delta_cf is given (not NaN); computed by the model's
  * scaling_extrapolate_2d and friction_ittc78_dcf.  Ship speed, length,
@@ -149,6 +151,7 @@ struct reduce_ship_in {
 	double ship_density_kgpm3, ship_viscosity_m2ps;
 	double delta_cf;		/* NaN: the ITTC-78 roughness formula */
 	double roughness_m;		/* k_S for that formula, default 150e-6 when <= 0 */
+	enum friction_line line;	/* of C_FM and C_FS: the vehicle's (0, ITTC-57, when zeroed) */
 };
 struct reduce_ship {
 	double speed_mps, length_m, wetted_area_m2, re;

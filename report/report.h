@@ -118,6 +118,7 @@ struct report_data {
 	double scale_used;		/* the vehicle file's: what full scale is computed with */
 	double sample_rate_hz;
 	double ship_density_kgpm3, ship_viscosity_m2ps, ship_mass_kg, model_mass_kg;
+	int ship_friction_line;		/* enum friction_line of C_FM, C_FS (the vehicle's) */
 	size_t n_runs;
 	struct report_run *runs;	/* owned */
 	size_t n_groups;

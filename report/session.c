@@ -844,6 +844,7 @@ compare_run(struct ctx *c, struct report_run *r)
 	 * not two different allowances.
 	 */
 	si.delta_cf = c->fi.dcf;
+	si.line = c->fi.line;	/* the same line as the full-scale prediction too */
 	if (reduce_ship_extrapolate(&si, &r->ship, r->ship_why, sizeof r->ship_why) != 0)
 		return;	/* ship_why goes into the report and comparison.csv */
 	r->ship_ok = 1;
@@ -1177,6 +1178,7 @@ report_session_build(struct db *db, int64_t session_id, const struct report_opts
 	d.ship_mass_kg = c.have_info ? c.fi.mass_kg : NAN;
 	d.ship_density_kgpm3 = c.have_info ? c.fi.density_kgpm3 : NAN;
 	d.ship_viscosity_m2ps = c.have_info ? c.fi.viscosity_m2ps : NAN;
+	d.ship_friction_line = c.have_info ? (int)c.fi.line : (int)FRICTION_ITTC57;
 
 	if (db_run_list(db, session_id, &runs, &nruns, err) != 0)
 		goto out;

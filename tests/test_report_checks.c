@@ -34,6 +34,7 @@
 #include "db/db_internal.h"
 #include "tests/lib_channel.h"
 #include "db/db_reduce.h"
+#include "model/hydro.h"
 #include "model/predict.h"
 #include "model/water.h"
 #include "report/report.h"
@@ -135,35 +136,58 @@ put_cal(struct db *db, const char *id, const char *quantity, const char *unit, d
 	put_cal_line(db, id, quantity, unit, 0.0, c1);
 }
 
-/* The vehicle file with its roughness_allowance line replaced (NULL: as shipped). */
+/*
+ * The vehicle file with the line of KEY (the first line that starts with
+ * it) set to "KEY = value" (value NULL: as shipped).
+ */
 static char *
-vehicle_text(const char *dcf)
+vehicle_text_key(const char *key, const char *value)
 {
 	struct util_err e;
 	char *t, *p, *eol, *out;
+	size_t klen = strlen(key);
 
 	util_err_clear(&e);
 	if ((t = util_read_file(VEHICLE, NULL, &e)) == NULL)
 		die_err(VEHICLE, &e);
-	if (dcf == NULL)
+	if (value == NULL)
 		return t;
-	p = strstr(t, "roughness_allowance");
+	for (p = t; p != NULL && strncmp(p, key, klen) != 0; p = strchr(p, '\n'), p = p ? p + 1 : p)
+		;
 	assert_non_null(p);
 	eol = strchr(p, '\n');
 	assert_non_null(eol);
-	out = malloc(strlen(t) + 64);
+	out = malloc(strlen(t) + klen + strlen(value) + 8);
 	assert_non_null(out);
-	sprintf(out, "%.*sroughness_allowance = %s%s", (int)(p - t), t, dcf, eol);
+	sprintf(out, "%.*s%s = %s%s", (int)(p - t), t, key, value, eol);
 	free(t);
 	return out;
+}
+
+/* The vehicle file with its roughness_allowance line replaced (NULL: as shipped). */
+static char *
+vehicle_text(const char *dcf)
+{
+	return vehicle_text_key("roughness_allowance", dcf);
 }
 
 /*
  * Write a session of n runs (scale lambda, fresh water at 15 C unless
  * sea/temp say otherwise, the vehicle with roughness dcf stored with it).
  */
+static void make_db_text(const char *kind, double temp_c, double lambda, char *vtext,
+    const struct run_spec *rs, size_t n_runs, struct run_truth *truth);
+
 static void
 make_db(const char *kind, double temp_c, double lambda, const char *dcf,
+    const struct run_spec *rs, size_t n_runs, struct run_truth *truth)
+{
+	make_db_text(kind, temp_c, lambda, vehicle_text(dcf), rs, n_runs, truth);
+}
+
+/* make_db with the vehicle text given (taken: freed here). */
+static void
+make_db_text(const char *kind, double temp_c, double lambda, char *vtext,
     const struct run_spec *rs, size_t n_runs, struct run_truth *truth)
 {
 	struct util_err e;
@@ -176,7 +200,6 @@ make_db(const char *kind, double temp_c, double lambda, const char *dcf,
 	struct water_props wp;
 	gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
 	int64_t sid;
-	char *vtext = vehicle_text(dcf);
 	size_t k, i, c;
 	int64_t zero_run = 0;
 	double zero_v[6] = { 0 };
@@ -423,6 +446,53 @@ test_roughness_same_both_sides(void **state)
 			    r->ship.delta_cf, added, r->ship.r_over_w, r->ship_r_over_w_pred);
 			assert_true(r->ship.delta_cf == fi.dcf);
 			assert_true(fabs(added - fi.dcf) <= 1e-12);
+		}
+		report_data_free(&d);
+	}
+}
+
+/*
+ * The 2-D extrapolation takes C_FM and C_FS from the vehicle file's
+ * [friction] line, as the full-scale prediction it is set against does
+ * (model/friction.c: the choice reaches every method).  It used ITTC-57
+ * whatever the file said, so a Schoenherr vehicle's extrapolated tests
+ * carried ITTC-57's friction correction (C_FM - C_FS) and its prediction
+ * Schoenherr's: at model Re 8.5e5 and 1.2e6 (ship 4.9e7 and 6.9e7) the
+ * two corrections differ by 0.00029 and 0.00023, 2 % and 4 % of the
+ * ship's C_T.  Each C_F is checked against friction_cf at the Re it
+ * belongs to (the ship's as reported, the model's as the run's own
+ * non-dimensional Re, the same V L / nu) to 1e-12 (rounding), and so is
+ * C_TS - C_TM = C_FS - C_FM + Delta C_F.
+ */
+static void
+test_extrapolation_friction_line(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(3.3) };
+	static const char *const lines[] = { "ittc57", "schoenherr" };
+	static const enum friction_line ids[] = { FRICTION_ITTC57, FRICTION_SCHOENHERR };
+	struct run_truth truth[2];
+	size_t j, k;
+
+	(void)state;
+	for (j = 0; j < 2; j++) {
+		struct report_data d;
+
+		make_db_text("fresh", 15.0, 15.28, vehicle_text_key("line", lines[j]), rs, 2, truth);
+		d = build_ok(0);
+		for (k = 0; k < 2; k++) {
+			const struct report_run *r = &d.runs[k];
+			double cfm, cfs;
+
+			assert_true(r->usable && r->ship_ok);
+			assert_true(friction_cf(ids[j], r->nd.re, &cfm) >= 0);
+			assert_true(friction_cf(ids[j], r->ship.re, &cfs) >= 0);
+			print_message("%s: Re %.4g -> %.4g, C_FM %.6f (line's %.6f), C_FS %.6f "
+			    "(line's %.6f), C_TS %.6f\n", lines[j], r->nd.re, r->ship.re, r->ship.c_fm,
+			    cfm, r->ship.c_fs, cfs, r->ship.c_ts);
+			assert_true(fabs(r->ship.c_fm - cfm) <= 1e-12);
+			assert_true(fabs(r->ship.c_fs - cfs) <= 1e-12);
+			assert_true(fabs(r->ship.c_ts - r->ship.c_tm - (cfs - cfm + r->ship.delta_cf)) <=
+			    1e-12);
 		}
 		report_data_free(&d);
 	}
@@ -1646,6 +1716,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_roughness_same_both_sides),
+		cmocka_unit_test(test_extrapolation_friction_line),
 		cmocka_unit_test(test_clipped_drag_left_out),
 		cmocka_unit_test(test_units_checked),
 		cmocka_unit_test(test_trim_rad_labels),
