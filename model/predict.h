@@ -70,8 +70,14 @@ struct predict_point {
 	int iterations;
 	double residual;
 	int status;
-	char range_note[160];		/* which fitted range was left: status 1, or an
-					   airborne point's wings (status 3 kept) */
+	/*
+	 * Which fitted range was left: status 1, or an airborne point's wings
+	 * (status 3 kept).  A pre-planing point's holds three notes (its own,
+	 * the planing blend's, the Fn_vol 2 anchor's) of up to 159 characters
+	 * each (equilibrium.c's and the wings'), hence 512: at 160 the anchor's
+	 * was cut off.
+	 */
+	char range_note[512];
 };
 
 /*
@@ -171,7 +177,7 @@ struct predict_root {
 	int stable;			/* bow-up below, bow-down above: < 0 stiffness */
 	int airborne;			/* hull clear: the wings alone trim the craft */
 	int status;			/* PREDICT_OK, _OUT_OF_RANGE (range_note says which), _AIRBORNE */
-	char range_note[160];
+	char range_note[512];		/* as predict_point's, whose note it copies */
 };
 
 /*

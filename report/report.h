@@ -64,7 +64,7 @@ struct report_run {
 	/* Model-scale prediction at the measured mean speed and water. */
 	int pred_ok;			/* a prediction exists (any status but EINVAL) */
 	int pred_status;
-	char pred_phase[24], pred_note[160];
+	char pred_phase[24], pred_note[512];
 	double r_over_w_pred, trim_deg_pred;
 	/* Full scale: the run extrapolated (2-D) and the full-scale prediction. */
 	int ship_ok;

@@ -1539,6 +1539,45 @@ test_blend_status(void **state)
 }
 
 /*
+ * A pre-planing point's note is its own, then the planing blend's, then
+ * the Fn_vol 2 anchor's (above), and each can be a whole wing note: the
+ * default vehicle's main wing is under the water and past 15 deg there,
+ * so at Fn_vol 1.81-2.0 the three came to 200-207 characters and the
+ * 160 of range_note cut the anchor's to "Fn_vol 2 anchor: aero: mai" at
+ * both scales (20 of the 1,001 points of --fn 0:10:0.01 each).  The
+ * note must end with the anchor's own note, whole (vehicle.h
+ * sc->anchor.note, which the loader keeps).
+ */
+static void
+test_blend_note_whole(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	int s, i;
+
+	for (s = 0; s < 2; s++) {
+		const struct vehicle_scale *sc = s == 0 ? &v->full : &v->model;
+		char want[sizeof(sc->anchor.note) + 32];
+
+		assert_int_equal(sc->anchor.status, HYDRO_OUT_OF_RANGE);
+		snprintf(want, sizeof(want), "Fn_vol 2 anchor: %s", sc->anchor.note);
+		for (i = 181; i <= 200; i++) {
+			struct predict_point p;
+			size_t n, k = strlen(want);
+
+			assert_int_equal(predict_point_at(v, (enum predict_scale)s,
+			    vehicle_speed_at_fn(v, (enum predict_scale)s, 0.01 * i), NULL, &p),
+			    PREDICT_OUT_OF_RANGE);
+			n = strlen(p.range_note);
+			if (n < k || strcmp(p.range_note + n - k, want) != 0)
+				fail_msg("%s Fn_vol %.2f: note (%zu chars) '%s' does not end with '%s'",
+				    s ? "model" : "full", 0.01 * i, n, p.range_note, want);
+			assert_non_null(strstr(p.range_note, "planing blend: aero: main"));
+		}
+	}
+	vehicle_free(v);
+}
+
+/*
  * Brent running out of max_iter inside a bracket that holds a trim was
  * reported as "no trim in 0.2 .. 20 deg balances pitch" (the review's
  * d6.c: max_iter 1, 65 of 65 points of the default vehicle over Fn_vol
@@ -1923,6 +1962,7 @@ main(void)
 		cmocka_unit_test(test_clear_of_water_consistent),
 		cmocka_unit_test(test_airborne_note),
 		cmocka_unit_test(test_blend_status),
+		cmocka_unit_test(test_blend_note_whole),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
