@@ -218,6 +218,9 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 
 	if (sc == NULL || out == NULL || !isfinite(speed_mps) || speed_mps < 0)
 		return PREDICT_EINVAL;
+	/* -0 passes the test above (tank predict --speed -0): at rest is +0, not "-0.0000" */
+	if (speed_mps == 0)
+		speed_mps = 0;
 	if (o == NULL) {
 		predict_opts_default(&dflt);
 		o = &dflt;

@@ -75,6 +75,14 @@ mkdir "$tmp/veh" && cp "$TOP/model/vehicles/aamv.ini" "$tmp/veh/" &&
 TOWTANK_VEHICLES="$tmp/veh" $tank predict --csv --speed 14 >"$tmp/e.csv" || fail "TOWTANK_VEHICLES"
 cmp -s "$tmp/e.csv" "$tmp/b.csv" && fail "TOWTANK_VEHICLES ignored"
 
+# at rest: --speed -0 is the speed 0 (x < 0 does not refuse it), printed
+# as 0, not as -0.0000 in the speed and Fn_vol columns of CSV and table
+$tank predict --csv --speed -0 >"$tmp/z.csv" || fail "--speed -0"
+sed -n 2p "$tmp/z.csv" | grep -q '^0\.0000,0\.0000,displacement,' || fail "--speed -0: $(sed -n 2p "$tmp/z.csv")"
+$tank predict --speed=-0 --fn 0:0:1 >"$tmp/z.txt" || fail "--speed=-0 table"
+grep -q -- '-0\.000' "$tmp/z.txt" && fail "--speed=-0 table: $(sed -n 2p "$tmp/z.txt")"
+[ "$(grep -c '^ 0\.000   0\.000 displacement' "$tmp/z.txt")" -eq 2 ] || fail "at-rest rows: $(cat "$tmp/z.txt")"
+
 # an out-of-range point says which wing left which range: the default main
 # wing (trailing edge 0.3 m above the keel) is under the water at Fn_vol 2
 $tank predict --fn 2:2:1 --csv >"$tmp/n.csv" || fail "predict at Fn_vol 2"
