@@ -248,11 +248,34 @@ ini_handler(void *user, const char *section, const char *key, const char *value,
 	return 0;
 }
 
-static int key_err(const struct load_ctx *c, struct util_err *err, enum key_id id,
-    const char *fmt, ...) __attribute__((format(printf, 4, 5)));
-
+/* 1 when an override (tank predict --vary) set SECTION's KEY. */
 static int
-key_err(const struct load_ctx *c, struct util_err *err, enum key_id id, const char *fmt, ...)
+overridden(const struct load_ctx *c, const char *section, const char *key)
+{
+	int i;
+
+	for (i = 0; i < c->nov; i++) {
+		char sec[96];
+		const char *k;
+
+		if (override_split(c->ov[i].key, sec, sizeof(sec), &k) == 0 &&
+		    strcmp(sec, section) == 0 && strcmp(k, key) == 0)
+			return 1;
+	}
+	return 0;
+}
+
+static int key_err_ov(const struct load_ctx *c, struct util_err *err, enum key_id id,
+    int from_override, const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+
+/*
+ * A check after the parse refused key id: the file's line of the key, and
+ * "(override)" when the value came from --vary (the line then holds the
+ * file's value, not the one refused), as the parse's own refusals say.
+ */
+static int
+key_err_ov(const struct load_ctx *c, struct util_err *err, enum key_id id, int from_override,
+    const char *fmt, ...)
 {
 	char field[96], msg[200];
 	va_list ap;
@@ -262,8 +285,11 @@ key_err(const struct load_ctx *c, struct util_err *err, enum key_id id, const ch
 	vsnprintf(msg, sizeof(msg), fmt, ap);
 	va_end(ap);
 	return util_err_set(err, c->label, c->text ? util_ini_line(c->text, keys[id].section,
-	    keys[id].key) : 0, field, "%s", msg);
+	    keys[id].key) : 0, field, "%s%s", msg, from_override ? " (override)" : "");
 }
+
+#define key_ov(c, id) overridden((c), keys[id].section, keys[id].key)
+#define key_err(c, err, id, ...) key_err_ov((c), (err), (id), key_ov((c), (id)), __VA_ARGS__)
 
 /* The water of one scale from density/viscosity or temperature/kind. */
 static int
@@ -286,12 +312,14 @@ water_of(const struct load_ctx *c, enum key_id rho, enum key_id nu, enum key_id 
 	if (c->seen[temp])
 		t = c->num[temp];
 	if (water_props_at(wk, t, &wp) != 0)
-		return key_err(c, err, temp, "%g C is outside the ITTC table (0 .. %g C)", t,
+		return key_err_ov(c, err, temp, key_ov(c, temp) || key_ov(c, kind),
+		    "%g C is outside the ITTC table (0 .. %g C)", t,
 		    wk == WATER_FRESH ? 40.0 : 30.0);
 	*rho_out = c->seen[rho] ? c->num[rho] : wp.density_kgpm3;
 	*nu_out = c->seen[nu] ? c->num[nu] : wp.viscosity_m2ps;
+	/* an override of any of the three may be what made the pair */
 	if ((c->seen[rho] || c->seen[nu]) && c->seen[temp])
-		return key_err(c, err, temp,
+		return key_err_ov(c, err, temp, key_ov(c, temp) || key_ov(c, rho) || key_ov(c, nu),
 		    "give either temperature_c (with kind) or density/viscosity");
 	return 0;
 }
@@ -340,8 +368,8 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 	v->g_mps2 = c->seen[K_G] ? c->num[K_G] : 9.81;
 	v->line = FRICTION_ITTC57;
 	if (c->seen[K_F_LINE] && friction_line_parse(c->txt[K_F_LINE], &v->line) != 0)
-		return util_err_set(err, c->label, util_ini_line(c->text, "friction", "line"),
-		    "friction.line", "'%s' is neither ittc57 nor schoenherr", c->txt[K_F_LINE]);
+		return key_err(c, err, K_F_LINE, "'%s' is neither ittc57 nor schoenherr",
+		    c->txt[K_F_LINE]);
 	v->full.dcf = c->seen[K_F_DCF] ? c->num[K_F_DCF] : 0.0;
 	v->model.dcf = 0.0;	/* a tank model is hydraulically smooth */
 	if (water_of(c, K_W_RHO, K_W_NU, K_W_TEMP, K_W_KIND, WATER_SEA, &v->full.density_kgpm3,
@@ -371,19 +399,21 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 		h->wetted_area_m2 = c->num[K_WETTED];
 	else if (savbrown_wetted_area_estimate(vol, h->lwl_m, h->beam_m, h->draft_m,
 	    &h->wetted_area_m2) != 0)
-		return key_err(c, err, K_DRAFT, "cannot estimate the wetted area");
+		return key_err_ov(c, err, K_DRAFT, key_ov(c, K_DRAFT) || key_ov(c, K_MASS) ||
+		    key_ov(c, K_LWL) || key_ov(c, K_BEAM), "cannot estimate the wetted area");
 	/* Above-water section: beam by a freeboard of 0.4 beam when not given. */
 	h->frontal_area_m2 = c->seen[K_FRONTAL] ? c->num[K_FRONTAL] : 0.4 * h->beam_m * h->beam_m;
 
+	/* (override) also when it was the length that --vary changed */
 	if (h->lcg_m >= h->length_m)
-		return key_err(c, err, K_LCG, "LCG %g m is not inside the hull length %g m",
-		    h->lcg_m, h->length_m);
+		return key_err_ov(c, err, K_LCG, key_ov(c, K_LCG) || key_ov(c, K_LENGTH),
+		    "LCG %g m is not inside the hull length %g m", h->lcg_m, h->length_m);
 	if (h->lwl_m > h->length_m * 1.0001)
-		return key_err(c, err, K_LWL, "waterline length %g m exceeds the hull length %g m",
-		    h->lwl_m, h->length_m);
+		return key_err_ov(c, err, K_LWL, key_ov(c, K_LWL) || key_ov(c, K_LENGTH),
+		    "waterline length %g m exceeds the hull length %g m", h->lwl_m, h->length_m);
 	if (h->beam_m >= h->length_m)
-		return key_err(c, err, K_BEAM, "beam %g m is not less than the length %g m",
-		    h->beam_m, h->length_m);
+		return key_err_ov(c, err, K_BEAM, key_ov(c, K_BEAM) || key_ov(c, K_LENGTH),
+		    "beam %g m is not less than the length %g m", h->beam_m, h->length_m);
 
 	/* The Froude-scaled model in its own water. */
 	s = v->scale;
@@ -408,7 +438,7 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 	if (aero_vehicle_finish(c->aero, &geom, basedir, err) != 0) {
 		char keep[sizeof(err->msg)], field[sizeof(err->field)], sec[96];
 		const char *close;
-		int line = 0;
+		int line = 0, from_override = 0;
 
 		snprintf(keep, sizeof(keep), "%s", err->msg);
 		snprintf(field, sizeof(field), "%s", err->field);
@@ -416,8 +446,10 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 		if (field[0] == '[' && (close = strstr(field, "] ")) != NULL) {
 			snprintf(sec, sizeof(sec), "%.*s", (int)(close - field - 1), field + 1);
 			line = util_ini_line(c->text, sec, close + 2);
+			from_override = overridden(c, sec, close + 2);
 		}
-		util_err_set(err, c->label, line, field[0] ? field : NULL, "%s", keep);
+		util_err_set(err, c->label, line, field[0] ? field : NULL, "%.300s%s", keep,
+		    from_override ? " (override)" : "");
 		return -1;
 	}
 	v->full.aero = c->aero;

@@ -400,6 +400,73 @@ test_bad_files(void **state)
 }
 
 /*
+ * A value that only the checks after the parse refuse (LCG beyond the
+ * length, a waterline longer than the hull, a friction line or water kind
+ * not known, temperature with density, a wing section with no thickness)
+ * was named with the file's line of the key and no word of --vary, as if
+ * the file were wrong: `--vary hull.lcg_m=12` said "aamv.ini:22:
+ * hull.lcg_m: LCG 12 m is not inside the hull length 11 m", and line 22
+ * reads lcg_m = 3.7.  Such an error ends "(override)" now, as the
+ * parse's own refusals of an override do; the same value written in the
+ * file says nothing of an override.
+ */
+static void
+test_override_cross_key_errors(void **state)
+{
+	static const struct {
+		struct vehicle_override ov;
+		const char *field;
+	} bad[] = {
+		{ { "hull.lcg_m", "12" }, "hull.lcg_m" },
+		{ { "hull.waterline_length_m", "12" }, "hull.waterline_length_m" },
+		{ { "hull.beam_m", "11" }, "hull.beam_m" },
+		/* the length changed: the LCG's check refuses it */
+		{ { "hull.length_m", "3" }, "hull.lcg_m" },
+		{ { "friction.line", "blasius" }, "friction.line" },
+		{ { "water.kind", "brackish" }, "water.kind" },
+		{ { "model.temperature_c", "45" }, "model.temperature_c" },
+		/* the file gives density and viscosity; the override adds a temperature */
+		{ { "water.temperature_c", "10" }, "water.temperature_c" },
+	};
+	const char *top = getenv("TOP");
+	struct vehicle_override wov = { "wing.main.airfoil", "naca0000" };
+	struct util_err e;
+	char path[512];
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+		size_t n;
+
+		util_err_clear(&e);
+		assert_null(vehicle_load_text(proto_ini, "o.ini", ".", &bad[i].ov, 1, &e));
+		n = strlen(e.msg);
+		print_message("%s=%s: %s: %s\n", bad[i].ov.key, bad[i].ov.value, e.field, e.msg);
+		assert_string_equal(e.file, "o.ini");
+		assert_string_equal(e.field, bad[i].field);
+		assert_true(n >= 11 && strcmp(e.msg + n - 11, " (override)") == 0);
+	}
+	/* the same LCG in the file: its line, no override */
+	{
+		char text[sizeof(proto_ini) + 8];
+
+		snprintf(text, sizeof(text), "%s", proto_ini);
+		memcpy(strstr(text, "lcg_m = 3.7"), "lcg_m = 12.", 11);
+		util_err_clear(&e);
+		assert_null(vehicle_load_text(text, "f.ini", ".", NULL, 0, &e));
+		assert_int_equal(e.line, 5);
+		assert_null(strstr(e.msg, "override"));
+	}
+	/* a wing's refusal at finish (the aerodynamics module's) */
+	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
+	util_err_clear(&e);
+	assert_null(vehicle_load_with(path, &wov, 1, &e));
+	print_message("%s=%s: %s: %s\n", wov.key, wov.value, e.field, e.msg);
+	assert_string_equal(e.field, "[wing main] airfoil");
+	assert_non_null(strstr(e.msg, "(override)"));
+}
+
+/*
  * The paper's headline figures (Figs 7-8 and the text of section 3, "the
  * maximum of the total resistance to weight ratio and trim angle of the
  * AAMV are 0.15 and 5.4 deg", "approximately at Froude number equal to
@@ -1945,6 +2012,7 @@ main(void)
 		cmocka_unit_test(test_status),
 		cmocka_unit_test(test_bad_files),
 		cmocka_unit_test(test_default_vehicle_loads),
+		cmocka_unit_test(test_override_cross_key_errors),
 		cmocka_unit_test(test_headline_figures),
 		cmocka_unit_test(test_trends_default),
 		cmocka_unit_test(test_trim_branch_continuous),
