@@ -371,6 +371,19 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 		return key_err(c, err, K_F_LINE, "'%s' is neither ittc57 nor schoenherr",
 		    c->txt[K_F_LINE]);
 	v->full.dcf = c->seen[K_F_DCF] ? c->num[K_F_DCF] : 0.0;
+	/*
+	 * C_F + Delta C_F < 0 is a friction force pushing the hull forward:
+	 * refuse an allowance below the least C_F of the line's fitted range
+	 * (Re 1e10), where the key's -0.002 had let it through.
+	 */
+	{
+		double cf_min = 0;
+
+		if (friction_cf(v->line, 1e10, &cf_min) < 0 || v->full.dcf < -cf_min)
+			return key_err(c, err, K_F_DCF, "%g makes C_F + Delta C_F negative inside "
+			    "the %s line's Re 1e5 .. 1e10 (its least C_F, at 1e10, is %.7f)",
+			    v->full.dcf, friction_line_name(v->line), cf_min);
+	}
 	v->model.dcf = 0.0;	/* a tank model is hydraulically smooth */
 	if (water_of(c, K_W_RHO, K_W_NU, K_W_TEMP, K_W_KIND, WATER_SEA, &v->full.density_kgpm3,
 	    &v->full.viscosity_m2ps, err) != 0)

@@ -400,6 +400,66 @@ test_bad_files(void **state)
 }
 
 /*
+ * A roughness allowance so negative that C_F + Delta C_F < 0 gave the
+ * hull a friction force pushing it forward, status ok or a range note
+ * that said nothing of it: roughness_allowance = -0.002 (the key's old
+ * lower bound) on the prototype hull gave friction_n -29 N at Fn_vol 7.5
+ * and -1,781 N at 11.5.  The loader refuses an allowance below -C_F(1e10)
+ * of the file's line (the least C_F inside its fitted Re 1e5..1e10:
+ * 0.075 / 64 = 0.001171875 for ITTC-57, 0.0011720 for Schoenherr,
+ * solved by bisection outside this code), naming the file, line and key;
+ * just above that bound no point of a sweep to Fn_vol 12 has negative
+ * friction.
+ */
+static void
+test_roughness_allowance_bound(void **state)
+{
+	static const struct {
+		const char *text;
+		int ok;
+	} cases[] = {
+		{ "[friction]\nline = ittc57\nroughness_allowance = -0.002\n", 0 },
+		{ "[friction]\nline = ittc57\nroughness_allowance = -0.001172\n", 0 },
+		{ "[friction]\nline = schoenherr\nroughness_allowance = -0.001173\n", 0 },
+		{ "[friction]\nline = ittc57\nroughness_allowance = -0.00117\n", 1 },
+		{ "[friction]\nline = schoenherr\nroughness_allowance = -0.00117\n", 1 },
+	};
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		char text[700];
+		struct util_err e;
+		struct vehicle *v;
+		int k;
+
+		snprintf(text, sizeof(text), "%.*s%s", (int)(strstr(proto_ini, "[friction]") -
+		    proto_ini), proto_ini, cases[i].text);
+		util_err_clear(&e);
+		v = vehicle_load_text(text, "r.ini", ".", NULL, 0, &e);
+		if (!cases[i].ok) {
+			print_message("%s: %d: %s: %s\n", e.file, e.line, e.field, e.msg);
+			assert_null(v);
+			assert_string_equal(e.file, "r.ini");
+			assert_int_equal(e.line, 17);
+			assert_string_equal(e.field, "friction.roughness_allowance");
+			continue;
+		}
+		assert_non_null(v);
+		for (k = 1; k <= 48; k++) {
+			struct predict_point p;
+
+			assert_true(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v,
+			    PREDICT_FULL, 0.25 * k), NULL, &p) >= 0);
+			if (!(p.friction_n >= 0))
+				fail_msg("%s Fn_vol %.2f: friction %g N", cases[i].text, 0.25 * k,
+				    p.friction_n);
+		}
+		vehicle_free(v);
+	}
+}
+
+/*
  * A value that only the checks after the parse refuse (LCG beyond the
  * length, a waterline longer than the hull, a friction line or water kind
  * not known, temperature with density, a wing section with no thickness)
@@ -2013,6 +2073,7 @@ main(void)
 		cmocka_unit_test(test_bad_files),
 		cmocka_unit_test(test_default_vehicle_loads),
 		cmocka_unit_test(test_override_cross_key_errors),
+		cmocka_unit_test(test_roughness_allowance_bound),
 		cmocka_unit_test(test_headline_figures),
 		cmocka_unit_test(test_trends_default),
 		cmocka_unit_test(test_trim_branch_continuous),
