@@ -89,6 +89,7 @@ vehicle_info_at(const struct vehicle *v, enum predict_scale scale, struct vehicl
 	out->deadrise_rad = sc->hull.deadrise_rad;
 	out->wetted_area_m2 = sc->hull.wetted_area_m2;
 	out->dcf = sc->dcf;
+	out->line = v->line;
 	out->aero_method = sc->aero ? aero_method_name(aero_vehicle_method(sc->aero)) : NULL;
 	out->density_kgpm3 = sc->density_kgpm3;
 	out->viscosity_m2ps = sc->viscosity_m2ps;
@@ -217,6 +218,9 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 
 	if (sc == NULL || out == NULL || !isfinite(speed_mps) || speed_mps < 0)
 		return PREDICT_EINVAL;
+	/* -0 passes the test above (tank predict --speed -0): at rest is +0, not "-0.0000" */
+	if (speed_mps == 0)
+		speed_mps = 0;
 	if (o == NULL) {
 		predict_opts_default(&dflt);
 		o = &dflt;

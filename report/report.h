@@ -64,7 +64,7 @@ struct report_run {
 	/* Model-scale prediction at the measured mean speed and water. */
 	int pred_ok;			/* a prediction exists (any status but EINVAL) */
 	int pred_status;
-	char pred_phase[24], pred_note[160];
+	char pred_phase[24], pred_note[512];
 	double r_over_w_pred, trim_deg_pred;
 	/* Full scale: the run extrapolated (2-D) and the full-scale prediction. */
 	int ship_ok;
@@ -125,6 +125,7 @@ struct report_data {
 	double scale_used;		/* the vehicle file's: what full scale is computed with */
 	double sample_rate_hz;
 	double ship_density_kgpm3, ship_viscosity_m2ps, ship_mass_kg, model_mass_kg;
+	int ship_friction_line;		/* enum friction_line of C_FM, C_FS (the vehicle's) */
 	size_t n_runs;
 	struct report_run *runs;	/* owned */
 	size_t n_groups;

@@ -400,6 +400,133 @@ test_bad_files(void **state)
 }
 
 /*
+ * A roughness allowance so negative that C_F + Delta C_F < 0 gave the
+ * hull a friction force pushing it forward, status ok or a range note
+ * that said nothing of it: roughness_allowance = -0.002 (the key's old
+ * lower bound) on the prototype hull gave friction_n -29 N at Fn_vol 7.5
+ * and -1,781 N at 11.5.  The loader refuses an allowance below -C_F(1e10)
+ * of the file's line (the least C_F inside its fitted Re 1e5..1e10:
+ * 0.075 / 64 = 0.001171875 for ITTC-57, 0.0011720 for Schoenherr,
+ * solved by bisection outside this code), naming the file, line and key;
+ * just above that bound no point of a sweep to Fn_vol 12 has negative
+ * friction.
+ */
+static void
+test_roughness_allowance_bound(void **state)
+{
+	static const struct {
+		const char *text;
+		int ok;
+	} cases[] = {
+		{ "[friction]\nline = ittc57\nroughness_allowance = -0.002\n", 0 },
+		{ "[friction]\nline = ittc57\nroughness_allowance = -0.001172\n", 0 },
+		{ "[friction]\nline = schoenherr\nroughness_allowance = -0.001173\n", 0 },
+		{ "[friction]\nline = ittc57\nroughness_allowance = -0.00117\n", 1 },
+		{ "[friction]\nline = schoenherr\nroughness_allowance = -0.00117\n", 1 },
+	};
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		char text[700];
+		struct util_err e;
+		struct vehicle *v;
+		int k;
+
+		snprintf(text, sizeof(text), "%.*s%s", (int)(strstr(proto_ini, "[friction]") -
+		    proto_ini), proto_ini, cases[i].text);
+		util_err_clear(&e);
+		v = vehicle_load_text(text, "r.ini", ".", NULL, 0, &e);
+		if (!cases[i].ok) {
+			print_message("%s: %d: %s: %s\n", e.file, e.line, e.field, e.msg);
+			assert_null(v);
+			assert_string_equal(e.file, "r.ini");
+			assert_int_equal(e.line, 17);
+			assert_string_equal(e.field, "friction.roughness_allowance");
+			continue;
+		}
+		assert_non_null(v);
+		for (k = 1; k <= 48; k++) {
+			struct predict_point p;
+
+			assert_true(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v,
+			    PREDICT_FULL, 0.25 * k), NULL, &p) >= 0);
+			if (!(p.friction_n >= 0))
+				fail_msg("%s Fn_vol %.2f: friction %g N", cases[i].text, 0.25 * k,
+				    p.friction_n);
+		}
+		vehicle_free(v);
+	}
+}
+
+/*
+ * A value that only the checks after the parse refuse (LCG beyond the
+ * length, a waterline longer than the hull, a friction line or water kind
+ * not known, temperature with density, a wing section with no thickness)
+ * was named with the file's line of the key and no word of --vary, as if
+ * the file were wrong: `--vary hull.lcg_m=12` said "aamv.ini:22:
+ * hull.lcg_m: LCG 12 m is not inside the hull length 11 m", and line 22
+ * reads lcg_m = 3.7.  Such an error ends "(override)" now, as the
+ * parse's own refusals of an override do; the same value written in the
+ * file says nothing of an override.
+ */
+static void
+test_override_cross_key_errors(void **state)
+{
+	static const struct {
+		struct vehicle_override ov;
+		const char *field;
+	} bad[] = {
+		{ { "hull.lcg_m", "12" }, "hull.lcg_m" },
+		{ { "hull.waterline_length_m", "12" }, "hull.waterline_length_m" },
+		{ { "hull.beam_m", "11" }, "hull.beam_m" },
+		/* the length changed: the LCG's check refuses it */
+		{ { "hull.length_m", "3" }, "hull.lcg_m" },
+		{ { "friction.line", "blasius" }, "friction.line" },
+		{ { "water.kind", "brackish" }, "water.kind" },
+		{ { "model.temperature_c", "45" }, "model.temperature_c" },
+		/* the file gives density and viscosity; the override adds a temperature */
+		{ { "water.temperature_c", "10" }, "water.temperature_c" },
+	};
+	const char *top = getenv("TOP");
+	struct vehicle_override wov = { "wing.main.airfoil", "naca0000" };
+	struct util_err e;
+	char path[512];
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+		size_t n;
+
+		util_err_clear(&e);
+		assert_null(vehicle_load_text(proto_ini, "o.ini", ".", &bad[i].ov, 1, &e));
+		n = strlen(e.msg);
+		print_message("%s=%s: %s: %s\n", bad[i].ov.key, bad[i].ov.value, e.field, e.msg);
+		assert_string_equal(e.file, "o.ini");
+		assert_string_equal(e.field, bad[i].field);
+		assert_true(n >= 11 && strcmp(e.msg + n - 11, " (override)") == 0);
+	}
+	/* the same LCG in the file: its line, no override */
+	{
+		char text[sizeof(proto_ini) + 8];
+
+		snprintf(text, sizeof(text), "%s", proto_ini);
+		memcpy(strstr(text, "lcg_m = 3.7"), "lcg_m = 12.", 11);
+		util_err_clear(&e);
+		assert_null(vehicle_load_text(text, "f.ini", ".", NULL, 0, &e));
+		assert_int_equal(e.line, 5);
+		assert_null(strstr(e.msg, "override"));
+	}
+	/* a wing's refusal at finish (the aerodynamics module's) */
+	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
+	util_err_clear(&e);
+	assert_null(vehicle_load_with(path, &wov, 1, &e));
+	print_message("%s=%s: %s: %s\n", wov.key, wov.value, e.field, e.msg);
+	assert_string_equal(e.field, "[wing main] airfoil");
+	assert_non_null(strstr(e.msg, "(override)"));
+}
+
+/*
  * The paper's headline figures (Figs 7-8 and the text of section 3, "the
  * maximum of the total resistance to weight ratio and trim angle of the
  * AAMV are 0.15 and 5.4 deg", "approximately at Froude number equal to
@@ -1539,6 +1666,45 @@ test_blend_status(void **state)
 }
 
 /*
+ * A pre-planing point's note is its own, then the planing blend's, then
+ * the Fn_vol 2 anchor's (above), and each can be a whole wing note: the
+ * default vehicle's main wing is under the water and past 15 deg there,
+ * so at Fn_vol 1.81-2.0 the three came to 200-207 characters and the
+ * 160 of range_note cut the anchor's to "Fn_vol 2 anchor: aero: mai" at
+ * both scales (20 of the 1,001 points of --fn 0:10:0.01 each).  The
+ * note must end with the anchor's own note, whole (vehicle.h
+ * sc->anchor.note, which the loader keeps).
+ */
+static void
+test_blend_note_whole(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	int s, i;
+
+	for (s = 0; s < 2; s++) {
+		const struct vehicle_scale *sc = s == 0 ? &v->full : &v->model;
+		char want[sizeof(sc->anchor.note) + 32];
+
+		assert_int_equal(sc->anchor.status, HYDRO_OUT_OF_RANGE);
+		snprintf(want, sizeof(want), "Fn_vol 2 anchor: %s", sc->anchor.note);
+		for (i = 181; i <= 200; i++) {
+			struct predict_point p;
+			size_t n, k = strlen(want);
+
+			assert_int_equal(predict_point_at(v, (enum predict_scale)s,
+			    vehicle_speed_at_fn(v, (enum predict_scale)s, 0.01 * i), NULL, &p),
+			    PREDICT_OUT_OF_RANGE);
+			n = strlen(p.range_note);
+			if (n < k || strcmp(p.range_note + n - k, want) != 0)
+				fail_msg("%s Fn_vol %.2f: note (%zu chars) '%s' does not end with '%s'",
+				    s ? "model" : "full", 0.01 * i, n, p.range_note, want);
+			assert_non_null(strstr(p.range_note, "planing blend: aero: main"));
+		}
+	}
+	vehicle_free(v);
+}
+
+/*
  * Brent running out of max_iter inside a bracket that holds a trim was
  * reported as "no trim in 0.2 .. 20 deg balances pitch" (the review's
  * d6.c: max_iter 1, 65 of 65 points of the default vehicle over Fn_vol
@@ -1906,6 +2072,8 @@ main(void)
 		cmocka_unit_test(test_status),
 		cmocka_unit_test(test_bad_files),
 		cmocka_unit_test(test_default_vehicle_loads),
+		cmocka_unit_test(test_override_cross_key_errors),
+		cmocka_unit_test(test_roughness_allowance_bound),
 		cmocka_unit_test(test_headline_figures),
 		cmocka_unit_test(test_trends_default),
 		cmocka_unit_test(test_trim_branch_continuous),
@@ -1923,6 +2091,7 @@ main(void)
 		cmocka_unit_test(test_clear_of_water_consistent),
 		cmocka_unit_test(test_airborne_note),
 		cmocka_unit_test(test_blend_status),
+		cmocka_unit_test(test_blend_note_whole),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
