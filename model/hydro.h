@@ -243,6 +243,15 @@ int savitsky_attitude_at_hint(const struct savitsky_hull *h, const struct savits
     struct savitsky_attitude *out);
 
 /*
+ * The keel's depth at the transom that savitsky_attitude_at_trim (and
+ * _at_hint) give at lambda, the same bits, without the rest of the
+ * attitude; no checks (where that call refuses its input, a value with no
+ * meaning).
+ */
+double savitsky_keel_depth_at_trim(const struct savitsky_hull *h, const struct savitsky_trim *t,
+    double lambda);
+
+/*
  * A floor of the bottom's lift slope dL/dlambda (N per unit lambda) over
  * (0, lambda] at a prepared trim: dC_L0/dlambda = tau^1.1 (0.006
  * lambda^-0.5 + 0.01375 lambda^1.5 / C_V^2) at its least on the interval

@@ -266,6 +266,35 @@ attitude_note(int range, double cv, double td, double lambda, double cl0, double
 }
 
 /*
+ * The wetted keel length at lambda (its chine length in *chine_m): L_K - L_C
+ * = b tan(beta) / (pi tan(tau)) with wet chines, 2 lambda b with dry ones.
+ * One place, for attitude() and savitsky_keel_depth_at_trim: the same bits.
+ */
+static double
+keel_wet_of(double b, const struct savitsky_trim *t, double lambda, double *chine_m)
+{
+	double geo = b / M_PI * t->tb, keel_m;
+
+	if (2.0 * lambda * b >= geo) {
+		keel_m = lambda * b + 0.5 * geo;
+		*chine_m = keel_m - geo;
+	} else {
+		keel_m = 2.0 * lambda * b;
+		*chine_m = 0;
+	}
+	return keel_m;
+}
+
+double
+savitsky_keel_depth_at_trim(const struct savitsky_hull *h, const struct savitsky_trim *t,
+    double lambda)
+{
+	double chine_m;
+
+	return keel_wet_of(h->beam_m, t, lambda, &chine_m) * t->sin_t;
+}
+
+/*
  * savitsky_attitude_at; with_note 0 leaves the note empty (status as
  * ever); pre: a prepared hint (h and f passed flow_ok, their terms
  * formed), or NULL.
@@ -323,13 +352,7 @@ attitude(const struct savitsky_hull *h, const struct savitsky_flow *f,
 
 	tb = t->tb;
 	geo = b / M_PI * tb;		/* L_K - L_C with wet chines */
-	if (2.0 * lambda * b >= geo) {
-		a.keel_wet_m = lambda * b + 0.5 * geo;
-		a.chine_wet_m = a.keel_wet_m - geo;
-	} else {
-		a.keel_wet_m = 2.0 * lambda * b;
-		a.chine_wet_m = 0;
-	}
+	a.keel_wet_m = keel_wet_of(b, t, lambda, &a.chine_wet_m);
 	a.keel_depth_m = a.keel_wet_m * t->sin_t;
 
 	if (a.cv < 0.60 || a.cv > 13.0)

@@ -573,6 +573,48 @@ test_savitsky_hint_prepare(void **state)
 	assert_int_equal(savitsky_load_hint_prepare(&h, &f, NULL), HYDRO_EINVAL);
 }
 
+/*
+ * savitsky_keel_depth_at_trim stands in for the attitude's keel depth
+ * where the vehicle equilibrium only needs to know where the wings sit:
+ * the same bits as savitsky_attitude_at_trim's keel_depth_m, at trims
+ * 0.2-25 deg and wetted lengths 0-30 (dry chines below the wet-chine
+ * threshold 2 lambda b = b tan(beta) / (pi tan(tau)), wet above), for two
+ * deadrises and beams (the prepared trim's retrim too), to the bit.
+ */
+static void
+test_keel_depth(void **state)
+{
+	static const double beams_m[] = { 2.4, 0.157 }, deadrise_deg[] = { 18, 0 };
+	struct savitsky_flow f = { 20, 1025, 1.19e-6, 9.81, FRICTION_ITTC57, 0 };
+	struct savitsky_attitude a;
+	struct savitsky_trim t;
+	int i, j, k, dry = 0, wet = 0;
+
+	(void)state;
+	for (i = 0; i < 2; i++) {
+		struct savitsky_hull h = { beams_m[i], deadrise_deg[i] * DEG, 3.7, 0.8, 0, 0, 0 };
+
+		for (j = 0; j <= 124; j++) {
+			double tau = (0.2 + 0.2 * j) * DEG;
+
+			assert_int_equal(j == 0 ? savitsky_trim_prepare(&h, tau, &t) :
+			    savitsky_trim_retrim(&t, tau, &t), HYDRO_OK);
+			for (k = 0; k <= 600; k++) {
+				double lambda = 0.05 * k;
+
+				assert_true(savitsky_attitude_at_trim(&h, &f, &t, lambda, &a) >= 0);
+				if (savitsky_keel_depth_at_trim(&h, &t, lambda) != a.keel_depth_m)
+					fail_msg("beam %g m, trim %.1f deg, lambda %g: %.17g, the attitude's "
+					    "%.17g", beams_m[i], tau / DEG, lambda,
+					    savitsky_keel_depth_at_trim(&h, &t, lambda), a.keel_depth_m);
+				dry += a.chine_wet_m == 0;
+				wet += a.chine_wet_m > 0;
+			}
+		}
+	}
+	assert_true(dry > 1000 && wet > 1000);
+}
+
 static void
 test_spray_guards(void **state)
 {
@@ -647,6 +689,7 @@ main(void)
 		cmocka_unit_test(test_savitsky_low_load_continuity),
 		cmocka_unit_test(test_savitsky_prepared_trim),
 		cmocka_unit_test(test_savitsky_hint_prepare),
+		cmocka_unit_test(test_keel_depth),
 		cmocka_unit_test(test_spray_guards),
 		cmocka_unit_test(test_scaling),
 	};
