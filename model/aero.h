@@ -204,6 +204,17 @@ int aero_vehicle_forces_at_speed(const struct aero_vehicle *v, const struct aero
  */
 int aero_vehicle_forces_at_trim(const struct aero_vehicle *v, const struct aero_speed *sp,
     const struct aero_state *s, double sin_trim, double cos_trim, struct aero_forces *out);
+/*
+ * Whether aero_vehicle_forces_at_trim at the same state and trim sine and
+ * cosine could find a wing in suction (.suction): 0 where no wing's gap
+ * converges with a reported clearance below GROUNDEFFECT_SUCTION_HBAR,
+ * which that needs (wing_suction_possible_trig, the same expressions: the
+ * same bits); 1 where one's does; -1 where it cannot say (a channel
+ * table, or input that call refuses).  A pass over each gap, none of the
+ * wings' sums.
+ */
+int aero_vehicle_suction_possible_at_trim(const struct aero_vehicle *v, const struct aero_state *s,
+    double sin_trim, double cos_trim);
 
 /*
  * Which wings of f (a result of aero_vehicle_forces on v) left a range, and

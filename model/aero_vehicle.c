@@ -527,6 +527,24 @@ aero_vehicle_scaled(const struct aero_vehicle *v, double scale)
 }
 
 /*
+ * A wing's trailing-edge height and its channel's inputs at a state: the
+ * sine and cosine of trim + incidence by the addition formulas, from the
+ * trim's (formed once a call, or the caller's) and the incidence's (once
+ * a vehicle): no sincos a wing a call, within 2 ulp of it.  One place, so
+ * that wing_forces and aero_vehicle_suction_possible_at_trim form the same bits.
+ */
+static void
+wing_geometry(const struct av_wing *w, const struct aero_state *s, double st, double ct,
+    double *height_te_m, struct wing_input *in, double *sin_geom, double *cos_geom)
+{
+	*height_te_m = -s->keel_depth_m + w->te_fwd_transom_m * st + w->te_height_m * ct;
+	in->alpha_geom_rad = s->trim_rad + w->incidence_rad;
+	in->h_over_c = *height_te_m / w->chord_m;
+	*sin_geom = st * w->cos_inc + ct * w->sin_inc;
+	*cos_geom = ct * w->cos_inc - st * w->sin_inc;
+}
+
+/*
  * One wing: coefficients, then forces in free-stream axes and the moment.
  * st, ct: sin and cos of the trim, formed once for all wings; pd the
  * wing's profile drag at this speed, or NULL.
@@ -538,21 +556,13 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
 {
 	struct wing_input in;
 	struct wing_coeffs c;
-	double tau = s->trim_rad, lw, dw, r_aft, r_up, ce, se;
+	double lw, dw, r_aft, r_up, ce, se, sg, cg;
 	int rc;
 
-	r->height_te_m = -s->keel_depth_m + w->te_fwd_transom_m * st + w->te_height_m * ct;
-	in.alpha_geom_rad = tau + w->incidence_rad;
+	wing_geometry(w, s, st, ct, &r->height_te_m, &in, &sg, &cg);
 	in.alpha_eff_rad = in.alpha_geom_rad - eps_rad;
-	in.h_over_c = r->height_te_m / w->chord_m;
 	in.reynolds = s->speed_mps * w->chord_m / nu;
-	/*
-	 * sin and cos of trim + incidence by the addition formulas, from the
-	 * trim's (formed once a call, or the caller's) and the incidence's
-	 * (once a vehicle): no sincos a wing a call, within 2 ulp of it
-	 */
-	rc = wing_coeffs_eval_trig(&w->aero, &in, pd, st * w->cos_inc + ct * w->sin_inc,
-	    ct * w->cos_inc - st * w->sin_inc, &c);
+	rc = wing_coeffs_eval_trig(&w->aero, &in, pd, sg, cg, &c);
 	if (rc == AERO_EINVAL)
 		return rc;
 	/* local lift and drag, tilted back by the downwash */
@@ -708,6 +718,27 @@ aero_vehicle_forces_at_trim(const struct aero_vehicle *v, const struct aero_spee
 	const double sc[2] = { sin_trim, cos_trim };
 
 	return forces(v, sp, s, sc, out);
+}
+
+int
+aero_vehicle_suction_possible_at_trim(const struct aero_vehicle *v, const struct aero_state *s,
+    double sin_trim, double cos_trim)
+{
+	struct wing_input in;
+	double height_m, sg, cg;
+	int i, any = 0, c;
+
+	if (v == NULL || s == NULL || !v->finished)
+		return -1;
+	if (s->speed_mps == 0.0)
+		return 0;	/* forces' no-flow case: no wing evaluated */
+	for (i = 0; i < v->nwings && any == 0; i++) {
+		/* the gap is set by alpha_geom: the downwash moves only alpha_eff */
+		wing_geometry(&v->wing[i], s, sin_trim, cos_trim, &height_m, &in, &sg, &cg);
+		c = wing_suction_possible_trig(&v->wing[i].aero, &in, sg, cg);
+		any = c != 0 ? (c > 0 ? 1 : -1) : 0;
+	}
+	return any;
 }
 
 int

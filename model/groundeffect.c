@@ -386,6 +386,39 @@ groundeffect_channel_eval_trig(const struct groundeffect_gap *g, double h_over_c
 }
 
 int
+groundeffect_gap_suction_possible_trig(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, double sin_alpha, double cos_alpha)
+{
+	double h[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], hmin;
+	double (*gaps)(const struct groundeffect_gap *, double, double, double, int, double *) =
+	    channel_gaps_base;
+	int n;
+
+	/* channel_eval's refusals and its free-air case, in its order */
+	if (!(fabs(sin_alpha) <= 1.0) || !(fabs(cos_alpha) <= 1.0) ||
+	    check_args(g, h_over_c, alpha_rad) != 0)
+		return -1;
+	if (h_over_c == INFINITY)
+		return 0;
+	n = g->n;
+	if (n < 2 || n > GROUNDEFFECT_MAX_PTS || g->xf[n + GROUNDEFFECT_PAD - 1] != g->xf[n - 1] ||
+	    g->e[n + GROUNDEFFECT_PAD - 1] != g->e[n - 1])
+		return -1;
+#if GROUNDEFFECT_HAVE_AVX
+	if (__builtin_cpu_supports("avx"))
+		gaps = channel_gaps_avx;
+#endif
+	/* the same gaps, from the same expressions, as channel_eval's */
+	hmin = gaps(g, h_over_c, sin_alpha, 1.0 / cos_alpha, ((n - 2) / 4) * 4 + 8, h);
+	if (!(hmin < h[0]))
+		return 0;	/* not converging: dcl_dh is not formed */
+	/* the clearance channel_eval reports (raised by what lifts the gap to the floor) */
+	if (hmin < GROUNDEFFECT_GAP_FLOOR)
+		h_over_c += GROUNDEFFECT_GAP_FLOOR - hmin;
+	return h_over_c < GROUNDEFFECT_SUCTION_HBAR;
+}
+
+int
 groundeffect_channel_eval_base(const struct groundeffect_gap *g, double h_over_c,
     double alpha_rad, struct groundeffect_channel *out)
 {

@@ -139,6 +139,17 @@ int groundeffect_channel_eval_base(const struct groundeffect_gap *g, double h_ov
  */
 int groundeffect_channel_eval_trig(const struct groundeffect_gap *g, double h_over_c,
     double alpha_rad, double sin_alpha, double cos_alpha, struct groundeffect_channel *out);
+/*
+ * Whether groundeffect_channel_eval_trig, for the same arguments, could
+ * give a section that loses lift as it nears the water (aero.h's
+ * .suction): 1 where its gap converges and the clearance it reports is
+ * below GROUNDEFFECT_SUCTION_HBAR, which that needs; 0 where not; -1
+ * where that call would refuse the arguments.  Its gaps by the same
+ * expressions (the same bits), one pass over them, none of the sums: for
+ * a caller that needs only to know that no section can be in suction.
+ */
+int groundeffect_gap_suction_possible_trig(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, double sin_alpha, double cos_alpha);
 
 struct groundeffect_workspace;	/* GSL quadrature workspace; not shared between threads */
 struct groundeffect_workspace *groundeffect_workspace_new(void);

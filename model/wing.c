@@ -129,6 +129,17 @@ wing_coeffs_eval_trig(const struct wing_aero *w, const struct wing_input *in,
 	return coeffs_eval(w, in, NULL, pd, trig, out);
 }
 
+int
+wing_suction_possible_trig(const struct wing_aero *w, const struct wing_input *in,
+    double sin_geom, double cos_geom)
+{
+	/* the table's own test is not this one: unknown, for the caller to call in full */
+	if (w == NULL || in == NULL || w->has_table)
+		return -1;
+	return groundeffect_gap_suction_possible_trig(&w->gap, in->h_over_c, in->alpha_geom_rad,
+	    sin_geom, cos_geom);
+}
+
 static int
 coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
     struct groundeffect_workspace *ws, const struct wing_profile *pd, const double *trig,

@@ -142,5 +142,15 @@ int wing_coeffs_eval_profile(const struct wing_aero *w, const struct wing_input 
  */
 int wing_coeffs_eval_trig(const struct wing_aero *w, const struct wing_input *in,
     const struct wing_profile *pd, double sin_geom, double cos_geom, struct wing_coeffs *out);
+/*
+ * Whether wing_coeffs_eval_trig for the same input could give a wing in
+ * suction (its channel's gap converging with the clearance it reports
+ * below GROUNDEFFECT_SUCTION_HBAR, which aero.h's .suction needs:
+ * groundeffect_gap_suction_possible_trig), 1 or 0; -1 where it cannot say
+ * without the whole call (a channel table) or that call would refuse the
+ * input.
+ */
+int wing_suction_possible_trig(const struct wing_aero *w, const struct wing_input *in,
+    double sin_geom, double cos_geom);
 
 #endif

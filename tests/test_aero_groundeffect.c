@@ -226,6 +226,75 @@ test_channel_trig(void **state)
 }
 
 /*
+ * groundeffect_gap_suction_possible_trig is what the vehicle equilibrium's
+ * heave note uses to skip a wing call: it must say 1 exactly where
+ * groundeffect_channel_eval_trig, given the same arguments, reports a
+ * converging gap with a clearance below GROUNDEFFECT_SUCTION_HBAR (what
+ * aero.h's .suction needs), and -1 where that call refuses them.  Three
+ * sections (NACA 4412, Clark Y's flat lower surface, the symmetric
+ * built-in NACA 0012; the signed depth of the consistent method too), angles from -20 to 20 deg at the AAMV's incidences' trig,
+ * clearances from deep in the water (clamped) through the floor and
+ * around 1 chord to free air.  Either way round the answers must agree,
+ * and both must occur.
+ */
+static void
+test_suction_possible(void **state)
+{
+	static const char *files[] = { "naca4412.dat", "clarky.dat", "naca0012" };
+	static const double inc_deg[] = { -2.5, 11 };
+	struct section s;
+	struct groundeffect_gap g;
+	struct groundeffect_channel c;
+	int f, sd, i, j, k, p, yes = 0, no = 0, clamped_yes = 0, refused = 0;
+
+	(void)state;
+	for (f = 0; f < 3; f++)
+		for (sd = 0; sd < 2; sd++) {
+			if (f < 2) {
+				load_airfoil(files[f], &s);
+			} else {
+				struct util_err err;
+
+				assert_int_equal(section_builtin(files[f], &s, &err), 0);
+			}
+			assert_int_equal(groundeffect_gap_prepare(&s, sd, &g), 0);
+			for (i = 0; i < 2; i++)
+				for (j = -90; j <= 90; j++)
+					for (k = -60; k <= 70; k++) {
+						double t = (j * 0.25 - inc_deg[i]) * DEG, in = inc_deg[i] * DEG;
+						double al = t + in, sa = sin(t) * cos(in) + cos(t) * sin(in);
+						double ca = cos(t) * cos(in) - sin(t) * sin(in);
+						/* -3 .. 4 chords, finest around the floor and 1 */
+						double h = k < 0 ? k / 20.0 : k <= 60 ? k / 40.0 : (k - 59) * 1.0;
+						int rc = groundeffect_channel_eval_trig(&g, h, al, sa, ca, &c);
+
+						p = groundeffect_gap_suction_possible_trig(&g, h, al, sa, ca);
+						if (rc == AERO_EINVAL) {
+							/* a cosine rounded above 1 */
+							assert_int_equal(p, -1);
+							refused++;
+							continue;
+						}
+						if (p != (c.converging && c.h_over_c < GROUNDEFFECT_SUCTION_HBAR))
+							fail_msg("%s %d: alpha %.2f deg, h/c %g: %d, the channel %d %g",
+							    files[f], sd, al / DEG, h, p, c.converging,
+							    c.h_over_c);
+						yes += p == 1;
+						no += p == 0;
+						clamped_yes += p == 1 && c.clamped;
+					}
+		}
+	print_message("suction possible %d, not %d (clamped and possible %d), refused %d\n", yes, no,
+	    clamped_yes, refused);
+	assert_true(yes > 1000 && no > 1000 && clamped_yes > 100);
+	assert_int_equal(groundeffect_gap_suction_possible_trig(&g, INFINITY, -0.1, sin(-0.1),
+	    cos(-0.1)), 0);
+	assert_int_equal(groundeffect_gap_suction_possible_trig(&g, 0.1, 0.1, 1.5, 0.5), -1);
+	assert_int_equal(groundeffect_gap_suction_possible_trig(&g, NAN, 0.1, sin(0.1), cos(0.1)), -1);
+	assert_int_equal(groundeffect_gap_suction_possible_trig(&g, 0.1, 1.1, sin(1.1), cos(1.1)), -1);
+}
+
+/*
  * Helmbold (seed eq. 11) with a0 = 2 pi [aerodynamics.md sec. 2, D]:
  * 1.4833 / 2.6026 / 3.8832 / 4.5287 per rad for AR 1 / 2 / 4 / 6, to the
  * printed 5e-5.  AR -> inf gives a0.
@@ -653,6 +722,7 @@ main(void)
 		cmocka_unit_test(test_flat_plate_moment),
 		cmocka_unit_test(test_real_sections),
 		cmocka_unit_test(test_channel_trig),
+		cmocka_unit_test(test_suction_possible),
 		cmocka_unit_test(test_helmbold),
 		cmocka_unit_test(test_sigma_factors),
 		cmocka_unit_test(test_side_edge_factor),

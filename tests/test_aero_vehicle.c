@@ -446,6 +446,106 @@ test_suction_flag(void **state)
 	aero_vehicle_free(v);
 }
 
+/*
+ * aero_vehicle_suction_possible_at_trim lets the vehicle equilibrium skip
+ * a wing call where no wing can be in suction: it must never say 0 where
+ * aero_vehicle_forces_at_trim at the same state finds a wing in suction.
+ * The default vehicle's wings (model/vehicles/aamv.ini: the tail at -2.5
+ * deg, whose gap converges at low trims) and the suction test's wing at
+ * -4 deg, both methods, over trims -3..12 deg and keel depths -1..1.5 m
+ * (wings in the water to clear of a chord above it), two speeds; both
+ * answers must occur, and suction too.  A channel table cannot say (-1);
+ * no flow, no suction (0).
+ */
+static void
+test_suction_possible(void **state)
+{
+	static const struct kv file[] = {
+		{ "main", "span_m", "12" }, { "main", "chord_m", "3" },
+		{ "main", "airfoil", "naca4412" }, { "main", "incidence_deg", "11" },
+		{ "main", "x_m", "-0.5" }, { "main", "te_height_m", "0.3" },
+		{ "tail", "span_m", "6" }, { "tail", "chord_m", "1.5" },
+		{ "tail", "airfoil", "naca4412" }, { "tail", "incidence_deg", "-2.5" },
+		{ "tail", "x_m", "6" }, { "tail", "te_height_m", "1.6" },
+	};
+	static const struct kv one[] = {
+		{ "main", "span_m", "6" }, { "main", "chord_m", "1.5" },
+		{ "main", "airfoil", "naca0012" }, { "main", "incidence_deg", "-4" },
+		{ "main", "x_m", "0" }, { "main", "te_height_m", "0.4" },
+	};
+	static const double speeds[] = { 12, 30 };
+	struct util_err err;
+	struct aero_speed sp;
+	struct aero_forces f;
+	int n, m, i, j, k, p, rc, yes = 0, no = 0, suction = 0, refused = 0;
+
+	(void)state;
+	for (n = 0; n < 2; n++)
+		for (m = 0; m < 2; m++) {
+			struct aero_vehicle *v = n == 0 ? build(file, UTIL_ARRAY_LEN(file),
+			    m ? "consistent" : NULL, &err) : build(one, UTIL_ARRAY_LEN(one),
+			    m ? "consistent" : NULL, &err);
+
+			assert_non_null(v);
+			for (i = 0; i < 2; i++) {
+				struct aero_state s = { .speed_mps = speeds[i] };
+
+				assert_int_equal(aero_vehicle_speed_prepare(v, &s, &sp), AERO_OK);
+				for (j = -12; j <= 48; j++)
+					for (k = -50; k <= 75; k++) {
+						double st, ct;
+
+						s.trim_rad = j * 0.25 * DEG;
+						s.keel_depth_m = k * 0.02;
+						st = sin(s.trim_rad);
+						ct = cos(s.trim_rad);
+						rc = aero_vehicle_forces_at_trim(v, &sp, &s, st, ct, &f);
+						p = aero_vehicle_suction_possible_at_trim(v, &s, st, ct);
+						if (rc == AERO_EINVAL && p == -1) {
+							/* trim = -incidence: a cosine rounded above 1 */
+							refused++;
+							continue;
+						}
+						if (rc == AERO_EINVAL || !(p == 0 || p == 1))
+							fail_msg("vehicle %d %d, %g m/s, trim %.2f deg, keel %.2f m: "
+							    "forces %d, possible %d", n, m, s.speed_mps, j * 0.25,
+							    s.keel_depth_m, rc, p);
+						if (f.suction && p != 1)
+							fail_msg("vehicle %d %d, %g m/s, trim %.2f deg, keel %.2f m: "
+							    "a wing in suction, said impossible", n, m,
+							    s.speed_mps, j * 0.25, s.keel_depth_m);
+						yes += p;
+						no += !p;
+						suction += f.suction;
+					}
+			}
+			if (n == 0 && m == 0) {
+				struct aero_state s0 = { .speed_mps = 0, .trim_rad = -2 * DEG,
+					.keel_depth_m = 0.5 };
+
+				assert_int_equal(aero_vehicle_suction_possible_at_trim(v, &s0,
+				    sin(s0.trim_rad), cos(s0.trim_rad)), 0);
+			}
+			aero_vehicle_free(v);
+		}
+	print_message("possible %d (in suction %d), impossible %d, refused %d\n", yes, suction, no,
+	    refused);
+	assert_true(no > 1000 && suction > 1000 && yes > suction);
+	{
+		struct aero_vehicle *t = aero_vehicle_new();
+		struct aero_state s = { .speed_mps = 20, .trim_rad = 1 * DEG, .keel_depth_m = 0.1 };
+
+		assert_int_equal(aero_vehicle_aero_key(t, "channel", "table", &err), 0);
+		for (i = 0; i < (int)UTIL_ARRAY_LEN(file); i++)
+			assert_int_equal(aero_vehicle_wing_key(t, file[i].sec, file[i].key, file[i].val,
+			    &err), 0);
+		assert_int_equal(aero_vehicle_finish(t, &hull, ".", &err), 0);
+		assert_int_equal(aero_vehicle_suction_possible_at_trim(t, &s, sin(s.trim_rad),
+		    cos(s.trim_rad)), -1);
+		aero_vehicle_free(t);
+	}
+}
+
 static void
 test_bad_keys(void **state)
 {
@@ -652,6 +752,7 @@ main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_heights_follow_heave_and_trim),
 		cmocka_unit_test(test_forces_at_speed),
+		cmocka_unit_test(test_suction_possible),
 		cmocka_unit_test(test_main_wing_forces_by_hand),
 		cmocka_unit_test(test_tail_in_downwash),
 		cmocka_unit_test(test_copy_and_scale),
