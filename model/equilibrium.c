@@ -1014,33 +1014,33 @@ heave_unsure_at_answer(struct eq_ctx *cx)
 
 /*
  * The answer from the state in cx (an evaluation in full at the answer's
- * trim): attitude with its note, the wings' range note.
+ * trim): attitude with its note, the wings' range note.  Formed in *out
+ * itself (untouched on failure: that is decided first), not copied there
+ * from a local: the struct's copy was 120 instructions a point.
  */
 static int
 ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 {
-	struct equilibrium_result r;
-
 	if (cx->ev.att.status == HYDRO_OUT_OF_RANGE &&
 	    savitsky_attitude_at(&cx->h, &cx->f, cx->ev.att.trim_rad, cx->ev.att.lambda, &cx->ev.att) < 0)
 		return HYDRO_EINVAL;
-	memset(&r, 0, sizeof(r));
-	r.att = cx->ev.att;
-	r.bal = cx->ev.bal;
-	r.aero = cx->ev.af;
-	r.load_n = cx->ev.load_n;
-	r.spray_n = cx->ev.spray_n;
-	r.airborne = cx->ev.att.lambda <= 0;
-	r.iterations = cx->iterations;
-	r.aero_calls = cx->aero_calls;
-	r.status = cx->ev.att.status;
-	util_str_append(r.note, sizeof(r.note), ", ", cx->ev.att.note);
+	memset(out, 0, sizeof(*out));
+	out->att = cx->ev.att;
+	out->bal = cx->ev.bal;
+	out->aero = cx->ev.af;
+	out->load_n = cx->ev.load_n;
+	out->spray_n = cx->ev.spray_n;
+	out->airborne = cx->ev.att.lambda <= 0;
+	out->iterations = cx->iterations;
+	out->aero_calls = cx->aero_calls;
+	out->status = cx->ev.att.status;
+	util_str_append(out->note, sizeof(out->note), ", ", cx->ev.att.note);
 	if (cx->ev.af.status == AERO_OUT_OF_RANGE) {
-		char an[sizeof(r.note)];
+		char an[sizeof(out->note)];
 
 		aero_forces_note(cx->sc->aero, &cx->ev.af, an, sizeof(an));
-		util_str_append(r.note, sizeof(r.note), ", ", an);
-		r.status = HYDRO_OUT_OF_RANGE;
+		util_str_append(out->note, sizeof(out->note), ", ", an);
+		out->status = HYDRO_OUT_OF_RANGE;
 	}
 	if (heave_unsure_at_answer(cx)) {
 		/*
@@ -1048,12 +1048,11 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 		 * here; the least is the answer (solve_lambda_lowest), a choice
 		 * the paper's method does not make: say so.
 		 */
-		util_str_append(r.note, sizeof(r.note), ", ",
+		util_str_append(out->note, sizeof(out->note), ", ",
 		    "heave: least of its roots (wing suction)");
-		r.status = HYDRO_OUT_OF_RANGE;
+		out->status = HYDRO_OUT_OF_RANGE;
 	}
-	*out = r;
-	return r.status;
+	return out->status;
 }
 
 /*
