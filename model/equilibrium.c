@@ -919,6 +919,33 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 }
 
 /*
+ * Whether a wing can be in suction at wetted length lambda at the trim in
+ * cx (cx->tau, prepared): 0 only where heave_residual's wing call there
+ * would find no wing whose gap converges with a clearance below
+ * GROUNDEFFECT_SUCTION_HBAR, which a wing in suction needs (aero.h), so
+ * that call could not set heave_unsure.  The gaps are formed as that call
+ * forms them (ctx_aero's path at the prepared trim, the keel depth
+ * savitsky_attitude_at_hint gives: the same bits); where another path
+ * would be taken, or it cannot be told, 1.  Where the call would fail it
+ * would raise cx->bad and find nothing either.  At the Fn_vol 3 point of
+ * the AAMV no gap converges there, and the pass over the gaps is about
+ * 760 instructions where the wing call was 6,000.
+ */
+static int
+suction_possible_at(const struct eq_ctx *cx, double lambda)
+{
+	struct aero_state s = { cx->f.speed_mps, cx->tau, 0, 0, 0 };
+
+	if (cx->sc->aero == NULL)
+		return 0;	/* no wings: equilibrium_aero_at's zero forces */
+	if (!cx->asp_ok || cx->trim.trim_rad != cx->tau)
+		return 1;	/* ctx_aero would take another path: not mirrored */
+	s.keel_depth_m = savitsky_keel_depth_at_trim(&cx->h, &cx->trim, lambda);
+	return aero_vehicle_suction_possible_at_trim(cx->sc->aero, &s, cx->trim.sin_t,
+	    cx->trim.cos_t) != 0;
+}
+
+/*
  * Whether heave has several roots at the answer's trim, a wing in suction
  * making its residual non-monotone: heave_residual's test at the answer's
  * wetted length, or, where that test holds with the hull alone carrying
@@ -934,9 +961,11 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
  * at the least root it may be too weak for the test while deeper roots
  * exist (REF_SEED random layout 549, model Fn_vol 5.30: roots at lambda
  * 2.43, 3.15 and 7.15, the test true from 2.57 on, and the table said
- * ok).  An airborne answer has no wetted length to test.  Raises no flag
- * and changes nothing of the solve (cx->ev, its hint, branches and counts
- * are put back).
+ * ok).  Where no wing can be in suction at the hull alone carrying the
+ * weight (suction_possible_at) that test cannot hold, and the wing call
+ * there is not made.  An airborne answer has no wetted length to test.
+ * Raises no flag and changes nothing of the solve (cx->ev, its hint,
+ * branches and counts are put back).
  */
 static int
 heave_unsure_at_answer(struct eq_ctx *cx)
@@ -954,7 +983,7 @@ heave_unsure_at_answer(struct eq_ctx *cx)
 	per = 2.0 * cx->h.beam_m * cx->trim.sin_t;
 	dl_max = LOWEST_DEPTH_STEP * cx->least_chord_m / per;
 	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &deep) < 0 ||
-	    !(deep > lambda) || !(dl_max > 0) || !isfinite(dl_max))
+	    !(deep > lambda) || !(dl_max > 0) || !isfinite(dl_max) || !suction_possible_at(cx, deep))
 		return 0;
 	keep = cx->ev;
 	hint = cx->load_hint;
@@ -985,33 +1014,33 @@ heave_unsure_at_answer(struct eq_ctx *cx)
 
 /*
  * The answer from the state in cx (an evaluation in full at the answer's
- * trim): attitude with its note, the wings' range note.
+ * trim): attitude with its note, the wings' range note.  Formed in *out
+ * itself (untouched on failure: that is decided first), not copied there
+ * from a local: the struct's copy was 120 instructions a point.
  */
 static int
 ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 {
-	struct equilibrium_result r;
-
 	if (cx->ev.att.status == HYDRO_OUT_OF_RANGE &&
 	    savitsky_attitude_at(&cx->h, &cx->f, cx->ev.att.trim_rad, cx->ev.att.lambda, &cx->ev.att) < 0)
 		return HYDRO_EINVAL;
-	memset(&r, 0, sizeof(r));
-	r.att = cx->ev.att;
-	r.bal = cx->ev.bal;
-	r.aero = cx->ev.af;
-	r.load_n = cx->ev.load_n;
-	r.spray_n = cx->ev.spray_n;
-	r.airborne = cx->ev.att.lambda <= 0;
-	r.iterations = cx->iterations;
-	r.aero_calls = cx->aero_calls;
-	r.status = cx->ev.att.status;
-	util_str_append(r.note, sizeof(r.note), ", ", cx->ev.att.note);
+	memset(out, 0, sizeof(*out));
+	out->att = cx->ev.att;
+	out->bal = cx->ev.bal;
+	out->aero = cx->ev.af;
+	out->load_n = cx->ev.load_n;
+	out->spray_n = cx->ev.spray_n;
+	out->airborne = cx->ev.att.lambda <= 0;
+	out->iterations = cx->iterations;
+	out->aero_calls = cx->aero_calls;
+	out->status = cx->ev.att.status;
+	util_str_append(out->note, sizeof(out->note), ", ", cx->ev.att.note);
 	if (cx->ev.af.status == AERO_OUT_OF_RANGE) {
-		char an[sizeof(r.note)];
+		char an[sizeof(out->note)];
 
 		aero_forces_note(cx->sc->aero, &cx->ev.af, an, sizeof(an));
-		util_str_append(r.note, sizeof(r.note), ", ", an);
-		r.status = HYDRO_OUT_OF_RANGE;
+		util_str_append(out->note, sizeof(out->note), ", ", an);
+		out->status = HYDRO_OUT_OF_RANGE;
 	}
 	if (heave_unsure_at_answer(cx)) {
 		/*
@@ -1019,12 +1048,11 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 		 * here; the least is the answer (solve_lambda_lowest), a choice
 		 * the paper's method does not make: say so.
 		 */
-		util_str_append(r.note, sizeof(r.note), ", ",
+		util_str_append(out->note, sizeof(out->note), ", ",
 		    "heave: least of its roots (wing suction)");
-		r.status = HYDRO_OUT_OF_RANGE;
+		out->status = HYDRO_OUT_OF_RANGE;
 	}
-	*out = r;
-	return r.status;
+	return out->status;
 }
 
 /*
