@@ -82,6 +82,8 @@ struct tankd {
 	double run_speed_mps;
 	double run_duration_s;
 	uint32_t open_req, close_req;
+	/* session news the writer has not yet stored (run start waits for them) */
+	int sessions_pending;
 	/* the last run closed */
 	int64_t last_run_id;
 	char last_status[16];
@@ -540,6 +542,7 @@ cmd_session_new(struct tankd *t, struct client *c, const struct daq_msg *m)
 		return;
 	}
 	c->wait_req = req;
+	t->sessions_pending++;
 }
 
 static void
@@ -576,6 +579,17 @@ cmd_run_start(struct tankd *t, struct client *c, const struct daq_msg *m)
 	 */
 	if (t->open_req != 0) {
 		reply_err(c, "run start: the run before is still being opened by the writer; "
+		    "try again");
+		return;
+	}
+	/*
+	 * A run start queued behind a session new the writer has not yet
+	 * stored took the old session's id: the run was stored in the old
+	 * session and put the writer back in it, so every later run went
+	 * there too, under the new session's reply.
+	 */
+	if (t->sessions_pending > 0) {
+		reply_err(c, "run start: a new session is still being stored by the writer; "
 		    "try again");
 		return;
 	}
@@ -927,6 +941,8 @@ handle_done(struct tankd *t, const struct daq_done *d)
 
 	switch (d->kind) {
 	case DAQ_DONE_SESSION:
+		if (t->sessions_pending > 0)
+			t->sessions_pending--;
 		if (d->ok) {
 			t->session_id = d->session_id;
 			t->seq_next = 1;
@@ -968,6 +984,7 @@ handle_done(struct tankd *t, const struct daq_done *d)
 				daq_reply_init(&r);
 				daq_reply_addf(&r, "run", "%lld", (long long)d->run_id);
 				daq_reply_addf(&r, "seq", "%d", d->seq);
+				daq_reply_addf(&r, "session", "%lld", (long long)d->session_id);
 				daq_reply_add(&r, "kind", d->run_kind);
 				daq_reply_addf(&r, "duration_s", "%.6g", t->run_duration_s);
 			} else

@@ -7,6 +7,9 @@
  * but is neither root, tankd's user nor of the socket's group by its
  * credentials is refused.
  *
+ * A run start while a session new is still being stored is refused, not
+ * put in the old session.
+ *
  * The status reply of a tankd at the config's limits (16 channels of
  * 31-character names, calibrated channels among them) is whole: every
  * name, unit and value, on one line longer than a request may be.
@@ -339,6 +342,61 @@ status_while_closing(void **state)
 	expect("status", "state=idle");
 }
 
+/* Read one reply line on fd (10 s at most) into out. */
+static void
+read_line(int fd, char *out, size_t len)
+{
+	struct pollfd pfd;
+	size_t n = 0;
+	ssize_t r;
+
+	out[0] = '\0';
+	while (n < len - 1 && memchr(out, '\n', n) == NULL) {
+		pfd.fd = fd;
+		pfd.events = POLLIN;
+		if (poll(&pfd, 1, 10000) <= 0 || (r = read(fd, out + n, len - 1 - n)) <= 0)
+			break;
+		n += (size_t)r;
+		out[n] = '\0';
+	}
+}
+
+/*
+ * A run start that comes while a session new is queued behind a slow
+ * close (the writer sleeps 600 ms after it) is refused ("try again"): it
+ * took the old session's id, so the run was stored in the old session and
+ * put the writer back there, under the new session's reply.  Once the
+ * session is stored a run starts, and its reply names the new session.
+ * tankd reads its clients in the order they connected, so the status
+ * reply on a third connection comes after the session new was taken.
+ */
+static void
+run_start_during_session_new(void **state)
+{
+	char out[2048];
+	int stop, ses;
+
+	expect("session new tank=t", "ok session=1");
+	expect("run start kind=zero", "ok run=1");
+	assert_true((stop = connect_sock()) >= 0);
+	assert_true(send(stop, "run stop\n", 9, MSG_NOSIGNAL) == 9);
+	assert_true((ses = connect_sock()) >= 0);
+	assert_true(send(ses, "session new tank=u\n", 19, MSG_NOSIGNAL) == 19);
+	expect("status", "state=closing");
+	expect_err("run start kind=zero", "a new session is still being stored by the writer; "
+	    "try again");
+	read_line(stop, out, sizeof out);
+	close(stop);
+	if (strncmp(out, "ok run=1 ", 9) != 0)
+		fail_msg("run stop: got '%s'", out);
+	read_line(ses, out, sizeof out);
+	close(ses);
+	if (strcmp(out, "ok session=2\n") != 0)
+		fail_msg("session new: got '%s'", out);
+	expect("run start kind=zero", "ok run=2 seq=1 session=2 ");
+	expect("status", "session=2 ");
+}
+
 /* 16 channels (DAQ_MAX_CHANNELS) of 31 characters (the longest name): the first three calibrated. */
 static char max_channels[4096];
 
@@ -412,6 +470,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(bad_messages, setup, teardown),
 		cmocka_unit_test_setup_teardown(peer_credentials, setup, teardown),
 		cmocka_unit_test_setup_teardown(status_while_closing, setup_slow, teardown),
+		cmocka_unit_test_setup_teardown(run_start_during_session_new, setup_slow, teardown),
 		cmocka_unit_test_setup_teardown(status_max_channels, setup_max, teardown),
 	};
 
