@@ -290,12 +290,13 @@ cmd_run(int argc, char **argv)
 		{ "duration", required_argument, NULL, 'd' },
 		{ "zero", no_argument, NULL, 'z' },
 		{ "abort", no_argument, NULL, 'a' },
+		{ "run", required_argument, NULL, 'r' },
 		{ "socket", required_argument, NULL, OPT_SOCKET },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
 	char req[DAQ_PROTO_MAX_LINE];
-	const char *sock = NULL, *speed = NULL, *note = NULL, *dur = NULL, *sub;
+	const char *sock = NULL, *speed = NULL, *note = NULL, *dur = NULL, *run = NULL, *sub;
 	struct daq_msg m;
 	int ch, zero = 0, abort_run = 0, rc;
 
@@ -307,12 +308,15 @@ cmd_run(int argc, char **argv)
 		case 'd': dur = optarg; break;
 		case 'z': zero = 1; break;
 		case 'a': abort_run = 1; break;
+		case 'r': run = optarg; break;
 		case OPT_SOCKET: sock = optarg; break;
 		case 'h':
 			printf("usage: tank run start [--speed V] [--note T] [--zero] "
 			    "[--duration S|auto] [--socket PATH]\n"
 			    "       tank run stop [--abort] [--socket PATH]\n"
-			    "       tank run wait [--socket PATH]\n");
+			    "       tank run wait [--run ID] [--socket PATH]\n"
+			    "  --run ID: the end of run ID (the id run start printed), not of the "
+			    "next run to close\n");
 			return 0;
 		default:
 			return 2;
@@ -339,6 +343,12 @@ cmd_run(int argc, char **argv)
 	if (strcmp(sub, "stop") == 0 || strcmp(sub, "wait") == 0) {
 		snprintf(req, sizeof req, "run %s", sub);
 		if (abort_run && add_arg(req, sizeof req, "status", "aborted", "run stop"))
+			return 2;
+		if (run && strcmp(sub, "wait") != 0) {
+			fprintf(stderr, "tank run %s: --run is run wait's\n", sub);
+			return 2;
+		}
+		if (run && add_arg(req, sizeof req, "run", run, "run wait"))
 			return 2;
 		if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? -1 : 30000,
 		    strcmp(sub, "wait") == 0 ? "run wait" : "run stop")) != 0)
@@ -515,12 +525,26 @@ out:
 	return rc;
 }
 
+/*
+ * Start a run and wait for its end: the end of that run, by the id run
+ * start's reply gave (a bare "run wait" answers the next close, and a run
+ * another client started between this one's close and the wait was taken
+ * for it: a zero record's end for another's run).  A reply without an id
+ * (an older tankd) waits as before.
+ */
 static int
 plan_record(struct conn *c, const char *req, const char *what, struct daq_msg *m)
 {
+	char wreq[DAQ_PROTO_MAX_LINE] = "run wait";
+	const char *id;
+
 	if (conn_call(c, req, m, 30000, what) != 0)
 		return -1;
-	if (conn_call(c, "run wait", m, -1, what) != 0)
+	if ((id = daq_proto_get(m, "run")) != NULL && daq_proto_add(wreq, sizeof wreq, "run", id) != 0) {
+		fprintf(stderr, "tank: %s: run start's reply names run '%.40s'\n", what, id);
+		return -1;
+	}
+	if (conn_call(c, wreq, m, -1, what) != 0)
 		return -1;
 	return 0;
 }

@@ -48,6 +48,8 @@
 #define MAX_CLIENTS 16
 #define READ_SCANS 4096
 #define READS_PER_LOOP 64
+/* runs whose end "run wait run=ID" still answers after they closed */
+#define CLOSED_KEPT 16
 
 struct client {
 	int fd;
@@ -56,6 +58,13 @@ struct client {
 	size_t n;
 	uint32_t wait_req;		/* reply when this completion arrives */
 	int wait_run_end;		/* "run wait" */
+	int64_t wait_run_id;		/* "run wait run=ID": that run's end only; 0 any */
+};
+
+/* A run's end as "run wait" said it: the reply line (ok, or err for a close that failed). */
+struct closed_run {
+	int64_t run_id;
+	char line[DAQ_PROTO_MAX_LINE];
 };
 
 struct tankd {
@@ -84,6 +93,10 @@ struct tankd {
 	uint32_t open_req, close_req;
 	/* session news the writer has not yet stored (run start waits for them) */
 	int sessions_pending;
+	/* the highest run id handed out, and the last CLOSED_KEPT ends, oldest overwritten */
+	int64_t top_run_id;
+	struct closed_run closed[CLOSED_KEPT];
+	int nclosed, closed_next;
 	/* the last run closed */
 	int64_t last_run_id;
 	char last_status[16];
@@ -774,13 +787,54 @@ run_reply(struct tankd *t, struct daq_reply *r)
 		log_warnx("control: %s", r->line + 4);
 }
 
+/*
+ * "run wait run=ID": the end of that run, whatever ran since.  A bare
+ * "run wait" answers the next close, so a client that waited for its own
+ * run after another client had started one (between its run's close and
+ * its wait) took that one's end for its own.
+ */
+static void
+cmd_run_wait_id(struct tankd *t, struct client *c, const char *arg)
+{
+	long id;
+	int i;
+
+	if (util_parse_long(arg, &id) != 0 || id <= 0) {
+		reply_err(c, "run wait: run: '%.40s' is not a run id (the run= of run start's reply)",
+		    arg);
+		return;
+	}
+	if (t->run_id != 0 && id == t->run_id) {
+		c->wait_run_end = 1;
+		c->wait_run_id = id;
+		return;
+	}
+	for (i = 0; i < t->nclosed; i++)
+		if (t->closed[i].run_id == id) {
+			reply(c, t->closed[i].line);
+			return;
+		}
+	if (id > t->top_run_id)
+		reply_err(c, "run wait: run %ld: tankd has not started it (the last run it started "
+		    "is %lld)", id, (long long)t->top_run_id);
+	else
+		reply_err(c, "run wait: run %ld is not being recorded nor one of the last %d runs "
+		    "this tankd closed (tank runs shows how it ended)", id, CLOSED_KEPT);
+}
+
 static void
 cmd_run_wait(struct tankd *t, struct client *c, const struct daq_msg *m)
 {
+	static const char *const keys[] = { "run", NULL };
 	struct daq_reply r;
+	char why[200];
 
-	if (m->nargs > 0) {
-		reply_err(c, "run wait: takes no arguments");
+	if (daq_proto_check_keys(m, keys, why, sizeof why) != 0) {
+		reply_err(c, "run wait: %s", why);
+		return;
+	}
+	if (daq_proto_get(m, "run") != NULL) {
+		cmd_run_wait_id(t, c, daq_proto_get(m, "run"));
 		return;
 	}
 	if (daq_pipe_active(t->pipe) || t->close_req) {
@@ -937,6 +991,8 @@ handle_done(struct tankd *t, const struct daq_done *d)
 {
 	struct client *c = waiting_client(t, d->req);
 	struct daq_reply r;
+	int64_t closed_id;
+	size_t n;
 	int i;
 
 	switch (d->kind) {
@@ -969,6 +1025,8 @@ handle_done(struct tankd *t, const struct daq_done *d)
 				log_warnx("run %lld is number %d of its session; the sim gave it the "
 				    "noise of number %d", (long long)d->run_id, d->seq, t->open_seq);
 			t->seq_next = d->seq + 1;
+			if (d->run_id > t->top_run_id)
+				t->top_run_id = d->run_id;
 			log_info("run %lld (seq %d, %s) started", (long long)d->run_id, d->seq,
 			    d->run_kind);
 		} else {
@@ -993,12 +1051,15 @@ handle_done(struct tankd *t, const struct daq_done *d)
 		}
 		if (!d->ok)
 			for (i = 0; i < MAX_CLIENTS; i++)
-				if (t->cl[i].fd >= 0 && t->cl[i].wait_run_end) {
+				if (t->cl[i].fd >= 0 && t->cl[i].wait_run_end &&
+				    t->cl[i].wait_run_id == 0) {
 					reply(&t->cl[i], "err run wait: the run could not be opened");
 					t->cl[i].wait_run_end = 0;
 				}
 		break;
 	case DAQ_DONE_RUN_CLOSE:
+		/* a close that failed names no run: it is the one being recorded */
+		closed_id = d->ok ? d->run_id : t->run_id;
 		t->close_req = 0;
 		t->run_id = 0;
 		if (d->ok) {
@@ -1018,9 +1079,23 @@ handle_done(struct tankd *t, const struct daq_done *d)
 		}
 		if (c)
 			reply(c, r.line);
+		if (closed_id > 0) {
+			struct closed_run *k = &t->closed[t->closed_next];
+
+			t->closed_next = (t->closed_next + 1) % CLOSED_KEPT;
+			if (t->nclosed < CLOSED_KEPT)
+				t->nclosed++;
+			k->run_id = closed_id;
+			/* a run's end is a short line (an error's text is cut at 900) */
+			n = strnlen(r.line, sizeof k->line - 1);
+			memcpy(k->line, r.line, n);
+			k->line[n] = '\0';
+		}
 		for (i = 0; i < MAX_CLIENTS; i++)
-			if (t->cl[i].fd >= 0 && t->cl[i].wait_run_end) {
+			if (t->cl[i].fd >= 0 && t->cl[i].wait_run_end &&
+			    (t->cl[i].wait_run_id == 0 || t->cl[i].wait_run_id == closed_id)) {
 				t->cl[i].wait_run_end = 0;
+				t->cl[i].wait_run_id = 0;
 				reply(&t->cl[i], r.line);
 			}
 		break;

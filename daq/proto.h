@@ -25,8 +25,8 @@
 #define DAQ_PROTO_MAX_LINE 1024
 #define DAQ_PROTO_MAX_REPLY 16384
 #define DAQ_PROTO_MAX_ARGS 32
-/* 2: replies may be longer than a request (DAQ_PROTO_MAX_REPLY) */
-#define DAQ_PROTO_VERSION 2
+/* 2: replies may be longer than a request (DAQ_PROTO_MAX_REPLY); 3: run wait run=ID */
+#define DAQ_PROTO_VERSION 3
 
 struct daq_msg {
 	char verb[32];

@@ -460,7 +460,7 @@ status_max_channels(void **state)
 		k += *p == ',';
 	assert_int_equal(k, 15);
 	print_message("# status reply of %d bytes\n", (int)(end - out) + 1);
-	expect("hello", "ok proto=2 ");
+	expect("hello", "ok proto=3 ");
 }
 
 int

@@ -8,7 +8,8 @@
  *
  * The peer is a child process on a UNIX socket that answers one request
  * with scripted bytes and hangs up, standing in for the broken tankd; the
- * client is the real $BIN/tank (runtests sets BIN).
+ * client is the real $BIN/tank (runtests sets BIN).  tank plan's requests
+ * are checked against a peer that answers a whole conversation.
  */
 #define _GNU_SOURCE
 #include <setjmp.h>
@@ -64,6 +65,51 @@ peer_start(const char *reply, size_t len)
 		for (off = 0; off < len; off += (size_t)w)
 			if ((w = write(c, reply + off, len - off)) <= 0)
 				_exit(3);
+		close(c);
+		_exit(0);
+	}
+	close(fd);
+	return pid;
+}
+
+/*
+ * A peer for a conversation on one connection: it answers the i-th request
+ * line with replies[i] (NULL-terminated) and writes every request, one a
+ * line, into dir/reqs.
+ */
+static pid_t
+peer_script(const char *const *replies)
+{
+	struct sockaddr_un sa;
+	char path[200];
+	pid_t pid;
+	int fd, c;
+
+	unlink(sock);
+	snprintf(path, sizeof path, "%s/reqs", dir);
+	memset(&sa, 0, sizeof sa);
+	sa.sun_family = AF_UNIX;
+	snprintf(sa.sun_path, sizeof sa.sun_path, "%.107s", sock);
+	if ((fd = socket(AF_UNIX, SOCK_STREAM, 0)) < 0 ||
+	    bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0 || listen(fd, 1) != 0)
+		fail_msg("peer socket: %s", strerror(errno));
+	if ((pid = fork()) == 0) {
+		FILE *log = fopen(path, "w");
+		char req[2048];
+		size_t off, i;
+
+		if (log == NULL || (c = accept(fd, NULL, NULL)) < 0)
+			_exit(2);
+		for (i = 0; replies[i] != NULL; i++) {
+			for (off = 0; off < sizeof req - 1 && read(c, req + off, 1) == 1 &&
+			    req[off] != '\n'; off++)
+				;
+			req[off] = '\0';
+			fprintf(log, "%s\n", req);
+			fflush(log);
+			if (write(c, replies[i], strlen(replies[i])) != (ssize_t)strlen(replies[i]))
+				_exit(3);
+		}
 		close(c);
 		_exit(0);
 	}
@@ -253,6 +299,46 @@ long_reply(void **state)
 	assert_int_equal(strstr(r.out, "\nnames: a\n") - strstr(r.out, "database: ") - 10, 4096);
 }
 
+/*
+ * tank plan waits for the end of the run it started, by the id run
+ * start's reply gave ("run wait run=7"): the bare "run wait" it sent
+ * answered the next close, another client's run when that one started
+ * between the zero record's close and the wait.
+ */
+static void
+plan_waits_by_id(void **state)
+{
+	static const char *const replies[] = {
+		"ok state=idle time_scale=1000 names=speed units=m/s\n",
+		"ok run=7 seq=1 session=1 kind=zero duration_s=1\n",
+		"ok run=7 kind=zero status=ok scans=200 lost=0\n",
+		"ok run=8 seq=2 session=1 kind=run duration_s=9\n",
+		"ok run=8 kind=run status=ok scans=1800 lost=0\n",
+		NULL,
+	};
+	static const char want[] = "status\n"
+	    "run start kind=zero duration=auto\n"
+	    "run wait run=7\n"
+	    "run start duration=auto speed=1.5\n"
+	    "run wait run=8\n";
+	static struct run r;
+	char plan[200], argv2[200], reqs[2048];
+	const char *argv[] = { "tank", "plan", argv2, NULL };
+	FILE *f;
+
+	snprintf(plan, sizeof plan, "%s/plan.csv", dir);
+	snprintf(argv2, sizeof argv2, "%s", plan);
+	assert_non_null(f = fopen(plan, "w"));
+	fputs("run,speed_mps,wait_s\n1,1.5,0\n", f);
+	fclose(f);
+	tank_run(peer_script(replies), &r, argv);
+	snprintf(plan, sizeof plan, "%s/reqs", dir);
+	slurp(plan, reqs, sizeof reqs);
+	if (r.status != 0 || strcmp(reqs, want) != 0)
+		fail_msg("plan: exit %d, stderr '%s', requests:\n%s", r.status, r.err, reqs);
+	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n");
+}
+
 int
 main(void)
 {
@@ -261,6 +347,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(dies_mid_reply, setup, teardown),
 		cmocka_unit_test_setup_teardown(malformed, setup, teardown),
 		cmocka_unit_test_setup_teardown(long_reply, setup, teardown),
+		cmocka_unit_test_setup_teardown(plan_waits_by_id, setup, teardown),
 	};
 
 	signal(SIGPIPE, SIG_IGN);
