@@ -46,8 +46,29 @@
 
 struct conn {
 	int fd;
+	const char *path;	/* the socket, to ask tankd's status on another connection */
 	struct daq_rx rx;
 };
+
+/* conn_call's timeout_ms: wait for ever ("run wait") */
+#define WAIT_FOREVER (-1)
+/* conn_call's timeout_ms: "run start", answered once tankd's writer has stored the opening */
+#define WAIT_OPENING (-2)
+
+/*
+ * How long tank waits for a reply: 30 s, or $TANK_REPLY_TIMEOUT_S (tests
+ * stand in a disk slower than 30 s with a shorter time; 0.1 to 3600).
+ */
+static int
+reply_timeout_ms(void)
+{
+	const char *env = getenv("TANK_REPLY_TIMEOUT_S");
+	double s;
+
+	if (env != NULL && util_parse_double(env, &s) == 0 && s >= 0.1 && s <= 3600.0)
+		return (int)(s * 1000.0);
+	return 30000;
+}
 
 static const char *
 socket_path(const char *opt)
@@ -67,6 +88,7 @@ conn_open(struct conn *c, const char *path)
 	struct sockaddr_un sa;
 
 	memset(c, 0, sizeof *c);
+	c->path = path;
 	memset(&sa, 0, sizeof sa);
 	sa.sun_family = AF_UNIX;
 	if (strlen(path) >= sizeof sa.sun_path) {
@@ -94,10 +116,60 @@ conn_close(struct conn *c)
 	c->fd = -1;
 }
 
+static int conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms,
+    const char *what);
+
+/*
+ * No reply to run start in reply_timeout_ms: tankd replies once its
+ * writer has stored the run's opening, which a slow disk (the close of the
+ * run before still being written) can hold past any fixed time, and tank
+ * said "no reply from tankd" while tankd went on opening the run.  Ask
+ * tankd on another connection: 1 when it is still at it (state opening,
+ * or closing: a run that ended before its opening was stored), said once
+ * (*told), so the caller waits on; -1 when it is not, or does not answer
+ * status either, with what is known said.
+ */
+static int
+open_still_pending(const struct conn *c, const char *what, double waited_s, int *told)
+{
+	struct conn s;
+	struct daq_msg *m;
+	const char *state;
+	int rc = -1;
+
+	if ((m = malloc(sizeof *m)) == NULL) {
+		fprintf(stderr, "tank: %s: no reply from tankd in %.3g s (out of memory)\n", what,
+		    waited_s);
+		return -1;
+	}
+	if (conn_open(&s, c->path) != 0 || conn_call(&s, "status", m, reply_timeout_ms(),
+	    "status") != 0) {
+		fprintf(stderr, "tank: %s: no reply from tankd in %.3g s, nor to status: the run "
+		    "may be open or not (tank status, tank runs)\n", what, waited_s);
+		goto out;
+	}
+	state = daq_proto_show(m, "state");
+	if (strcmp(state, "opening") == 0 || strcmp(state, "closing") == 0) {
+		if (!*told)
+			fprintf(stderr, "tank: %s: no reply in %.3g s, but tankd took the request and "
+			    "its writer is still storing (state %s: a slow disk?); waiting for it\n",
+			    what, waited_s, state);
+		*told = 1;
+		rc = 1;
+	} else
+		fprintf(stderr, "tank: %s: no reply from tankd in %.3g s; tankd says state %s "
+		    "(run %s): see tank status\n", what, waited_s, state, daq_proto_show(m, "run"));
+out:
+	conn_close(&s);
+	free(m);
+	return rc;
+}
+
 /*
  * Send one request and read the reply line into m.  Returns 0 for "ok",
  * 1 for "err" (message printed with the prefix), -1 when the connection
- * failed.  timeout_ms < 0 waits for ever ("run wait").
+ * failed.  timeout_ms WAIT_FOREVER waits for ever ("run wait"),
+ * WAIT_OPENING as long as tankd says it is opening the run (run start).
  */
 static int
 conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, const char *what)
@@ -106,7 +178,8 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 	size_t len = strlen(req);
 	struct pollfd pfd;
 	ssize_t r;
-	int got;
+	double waited_s = 0.0;
+	int got, told = 0, ms = timeout_ms == WAIT_OPENING ? reply_timeout_ms() : timeout_ms;
 
 	snprintf(line, sizeof line, "%s\n", req);
 	if (send(c->fd, line, len + 1, MSG_NOSIGNAL) != (ssize_t)(len + 1)) {
@@ -116,8 +189,16 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 	while ((got = daq_rx_take(&c->rx, m, why, sizeof why)) == 0) {
 		pfd.fd = c->fd;
 		pfd.events = POLLIN;
-		if (poll(&pfd, 1, timeout_ms) <= 0) {
-			fprintf(stderr, "tank: %s: no reply from tankd\n", what);
+		if ((got = poll(&pfd, 1, ms)) < 0 && errno == EINTR)
+			continue;
+		if (got <= 0) {
+			waited_s += ms / 1000.0;
+			if (timeout_ms == WAIT_OPENING) {
+				if (open_still_pending(c, what, waited_s, &told) == 1)
+					continue;
+				return -1;
+			}
+			fprintf(stderr, "tank: %s: no reply from tankd in %.3g s\n", what, waited_s);
 			return -1;
 		}
 		r = read(c->fd, c->rx.buf + c->rx.n, sizeof c->rx.buf - 1 - c->rx.n);
@@ -254,7 +335,7 @@ cmd_session(int argc, char **argv)
 		}
 		vehicle_free(v);
 	}
-	if ((rc = call_once(sock, req, &m, 30000, "session new")) != 0) {
+	if ((rc = call_once(sock, req, &m, reply_timeout_ms(), "session new")) != 0) {
 		free(vtext);
 		return rc;
 	}
@@ -265,7 +346,7 @@ cmd_session(int argc, char **argv)
 		long sid = 0;
 		rc = 1;
 		util_parse_long(daq_proto_get(&m, "session"), &sid);
-		if (call_once(sock, "status", &m, 30000, "session new") == 0 &&
+		if (call_once(sock, "status", &m, reply_timeout_ms(), "session new") == 0 &&
 		    daq_proto_get(&m, "database") != NULL &&
 		    db_open(daq_proto_get(&m, "database"), 0, 0, &db, &e) == 0 &&
 		    db_session_set_vehicle(db, sid, vtext, &e) == 0)
@@ -334,7 +415,7 @@ cmd_run(int argc, char **argv)
 		    (dur && add_arg(req, sizeof req, "duration", dur, "run start")) ||
 		    (note && add_arg(req, sizeof req, "note", note, "run start")))
 			return 2;
-		if ((rc = call_once(sock, req, &m, 30000, "run start")) != 0)
+		if ((rc = call_once(sock, req, &m, WAIT_OPENING, "run start")) != 0)
 			return rc;
 		printf("run %s (seq %s, %s) started\n", daq_proto_show(&m, "run"),
 		    daq_proto_show(&m, "seq"), daq_proto_show(&m, "kind"));
@@ -350,7 +431,7 @@ cmd_run(int argc, char **argv)
 		}
 		if (run && add_arg(req, sizeof req, "run", run, "run wait"))
 			return 2;
-		if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? -1 : 30000,
+		if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? WAIT_FOREVER : reply_timeout_ms(),
 		    strcmp(sub, "wait") == 0 ? "run wait" : "run stop")) != 0)
 			return rc;
 		printf("run %s %s: %s scans, %s lost\n", daq_proto_show(&m, "run"),
@@ -399,7 +480,7 @@ cmd_note(int argc, char **argv)
 	}
 	if (add_arg(req, sizeof req, "text", text, "note"))
 		return 2;
-	return call_once(sock, req, &m, 30000, "note");
+	return call_once(sock, req, &m, reply_timeout_ms(), "note");
 }
 
 int
@@ -419,7 +500,7 @@ cmd_status(int argc, char **argv)
 		fprintf(help ? stdout : stderr, "usage: tank status [--socket PATH]\n");
 		return help ? 0 : 2;
 	}
-	if ((rc = call_once(sock, "status", &m, 30000, "status")) != 0)
+	if ((rc = call_once(sock, "status", &m, reply_timeout_ms(), "status")) != 0)
 		return rc;
 	for (i = 0; i < m.nargs; i++)
 		printf("%s: %s\n", m.key[i], m.val[i]);
@@ -538,13 +619,13 @@ plan_record(struct conn *c, const char *req, const char *what, struct daq_msg *m
 	char wreq[DAQ_PROTO_MAX_LINE] = "run wait";
 	const char *id;
 
-	if (conn_call(c, req, m, 30000, what) != 0)
+	if (conn_call(c, req, m, WAIT_OPENING, what) != 0)
 		return -1;
 	if ((id = daq_proto_get(m, "run")) != NULL && daq_proto_add(wreq, sizeof wreq, "run", id) != 0) {
 		fprintf(stderr, "tank: %s: run start's reply names run '%.40s'\n", what, id);
 		return -1;
 	}
-	if (conn_call(c, wreq, m, -1, what) != 0)
+	if (conn_call(c, wreq, m, WAIT_FOREVER, what) != 0)
 		return -1;
 	return 0;
 }
@@ -649,7 +730,7 @@ cmd_plan(int argc, char **argv)
 		free(rows);
 		return 1;
 	}
-	if (conn_call(&c, "status", &m, 30000, "plan") != 0)
+	if (conn_call(&c, "status", &m, reply_timeout_ms(), "plan") != 0)
 		goto fail;
 	if (daq_proto_get(&m, "time_scale"))
 		util_parse_double(daq_proto_get(&m, "time_scale"), &scale);

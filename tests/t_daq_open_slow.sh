@@ -1,0 +1,56 @@
+#!/bin/sh
+# t_daq_open_slow.sh - tank run start, when tankd's writer takes longer
+# than tank's reply timeout to store the run's opening (the close of the
+# run before still being written: a slow disk), asks tankd's status and,
+# tankd still opening the run, says so and waits for the reply: it said
+# "no reply from tankd" after 30 s and exited 1 while tankd went on to
+# record the run.
+#
+# The writer sleeps 3 s after every close ([debug] writer_delay_ms), tank
+# waits 1 s for a reply ($TANK_REPLY_TIMEOUT_S, standing in for the 30 s a
+# disk slower than that exceeds): run 2, started while run 1's close is
+# being written, is answered after about 3 s, with the note on stderr.
+set -eu
+: "${BIN:=bin}" "${TOP:=.}"
+BIN=$(cd "$BIN" && pwd)
+. "$TOP/tests/lib_rig.sh"
+rig_tmp t_daq_open_slow
+cp "$TOP/tests/data/response.csv" "$tmp/"
+cd "$tmp"
+cat > tankd.conf <<CONF
+[daq]
+source = sim
+rate_hz = 200
+buffer_s = 600
+[storage]
+database = tank.db
+calib_dir = $TOP/calib
+[control]
+socket = tankd.sock
+[sim]
+response = response.csv
+time_scale = 10
+$(rig_channels)
+[debug]
+writer_delay_ms = 3000
+CONF
+export TANK_SOCKET="$tmp/tankd.sock"
+T="$BIN/tank"
+state() { $T status | sed -n "s/^state: //p"; }
+rig_tankd_start tankd.conf tankd.log tankd.sock
+$T session new --tank t --model m > /dev/null
+$T run start --zero --duration 1 > /dev/null	# run 1: its close holds the writer 3 s
+i=0
+until [ "$(state)" = closing ]; do
+	i=$((i + 1)); [ $i -lt 500 ] || { echo "run 1 never closing"; exit 1; }
+	sleep 0.02
+done
+if ! TANK_REPLY_TIMEOUT_S=1 $T run start --zero --duration 1 > out 2> err; then
+	echo "run start failed:"; cat err; exit 1
+fi
+grep -q '^run 2 (seq 2, zero) started$' out || { cat out err; exit 1; }
+grep -q "run start: no reply in 1 s, but tankd took the request and its writer is still storing" err ||
+	{ echo "no note of the wait:"; cat err; exit 1; }
+[ "$(wc -l < err)" = 1 ] || { echo "the note more than once:"; cat err; exit 1; }
+$T run wait --run 2 | grep -q '^run 2 ok: 200 scans, 0 lost$'
+echo "ok: $(cat err)"
