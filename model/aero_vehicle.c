@@ -542,6 +542,13 @@ wing_geometry(const struct av_wing *w, const struct aero_state *s, double st, do
 	in->h_over_c = *height_te_m / w->chord_m;
 	*sin_geom = st * w->cos_inc + ct * w->sin_inc;
 	*cos_geom = ct * w->cos_inc - st * w->sin_inc;
+	/*
+	 * At trim = -incidence (the wing's chord level with the water) the
+	 * cosine rounds to 1 + 1 ulp, which the channel refuses as no cosine:
+	 * a failed evaluation at a trim any solve can try.  Held to [-1, 1].
+	 */
+	*sin_geom = fmin(1.0, fmax(-1.0, *sin_geom));
+	*cos_geom = fmin(1.0, fmax(-1.0, *cos_geom));
 }
 
 /*

@@ -477,7 +477,7 @@ test_suction_possible(void **state)
 	struct util_err err;
 	struct aero_speed sp;
 	struct aero_forces f;
-	int n, m, i, j, k, p, rc, yes = 0, no = 0, suction = 0, refused = 0;
+	int n, m, i, j, k, p, rc, yes = 0, no = 0, suction = 0;
 
 	(void)state;
 	for (n = 0; n < 2; n++)
@@ -501,11 +501,13 @@ test_suction_possible(void **state)
 						ct = cos(s.trim_rad);
 						rc = aero_vehicle_forces_at_trim(v, &sp, &s, st, ct, &f);
 						p = aero_vehicle_suction_possible_at_trim(v, &s, st, ct);
-						if (rc == AERO_EINVAL && p == -1) {
-							/* trim = -incidence: a cosine rounded above 1 */
-							refused++;
-							continue;
-						}
+						/*
+						 * trim = -incidence (the tail at j 10, the second
+						 * vehicle's wing at j 16) is refused by neither:
+						 * the addition formulas' cosine rounded to 1 +
+						 * 1 ulp there and both calls refused it, 504
+						 * states of this grid.
+						 */
 						if (rc == AERO_EINVAL || !(p == 0 || p == 1))
 							fail_msg("vehicle %d %d, %g m/s, trim %.2f deg, keel %.2f m: "
 							    "forces %d, possible %d", n, m, s.speed_mps, j * 0.25,
@@ -528,8 +530,7 @@ test_suction_possible(void **state)
 			}
 			aero_vehicle_free(v);
 		}
-	print_message("possible %d (in suction %d), impossible %d, refused %d\n", yes, suction, no,
-	    refused);
+	print_message("possible %d (in suction %d), impossible %d\n", yes, suction, no);
 	assert_true(no > 1000 && suction > 1000 && yes > suction);
 	{
 		struct aero_vehicle *t = aero_vehicle_new();
