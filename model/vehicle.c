@@ -56,7 +56,8 @@ static const struct key_def keys[K_COUNT] = {
 	[K_IE] = { "hull", "entrance_half_angle_deg", KK_NUM, 1, 60 },
 	[K_TRANSOM] = { "hull", "transom_area_ratio", KK_NUM, 0, 1 },
 	[K_WETTED] = { "hull", "wetted_area_m2", KK_NUM, 1e-6, 1e5 },
-	[K_FRONTAL] = { "hull", "frontal_area_m2", KK_NUM, 0, 1e4 },
+	/* > 0: the hull has air drag whatever its area; [aero] hull_cd = 0 has none */
+	[K_FRONTAL] = { "hull", "frontal_area_m2", KK_NUM, 1e-6, 1e4 },
 	[K_TRIM0] = { "hull", "static_trim_deg", KK_NUM, -10, 10 },
 	[K_T_ANGLE] = { "thrust", "angle_deg", KK_NUM, -30, 30 },
 	[K_T_OFFSET] = { "thrust", "offset_m", KK_NUM, -1e2, 1e2 },
@@ -315,6 +316,15 @@ water_of(const struct load_ctx *c, enum key_id rho, enum key_id nu, enum key_id 
 		return key_err_ov(c, err, temp, key_ov(c, temp) || key_ov(c, kind),
 		    "%g C is outside the ITTC table (0 .. %g C)", t,
 		    wk == WATER_FRESH ? 40.0 : 30.0);
+	/*
+	 * Both given, the kind names neither: it had been read and dropped
+	 * (kind = sea beside fresh water's density said nothing).  One of
+	 * the two alone takes the other from the kind at 15 C.
+	 */
+	if (c->seen[rho] && c->seen[nu] && c->seen[kind])
+		return key_err_ov(c, err, kind, key_ov(c, kind) || key_ov(c, rho) || key_ov(c, nu),
+		    "'%s' would be ignored: density_kgpm3 and viscosity_m2ps are both given "
+		    "(give kind with temperature_c, or the pair)", c->txt[kind]);
 	*rho_out = c->seen[rho] ? c->num[rho] : wp.density_kgpm3;
 	*nu_out = c->seen[nu] ? c->num[nu] : wp.viscosity_m2ps;
 	/* an override of any of the three may be what made the pair */

@@ -298,6 +298,11 @@ test_bad_files(void **state)
 		{ "[water]\ntemperature_c = 45\nkind = sea\n", 13, "water.temperature_c" },
 		{ "[water]\ntemperature_c = 10\ndensity_kgpm3 = 1000\n", 13,
 		    "water.temperature_c" },
+		/* kind beside both density and viscosity had been read and ignored */
+		{ "[water]\ndensity_kgpm3 = 1025\nviscosity_m2ps = 1.19e-6\nkind = fresh\n", 15,
+		    "water.kind" },
+		{ "[model]\nkind = sea\ndensity_kgpm3 = 999\nviscosity_m2ps = 1.14e-6\n", 13,
+		    "model.kind" },
 		{ "[hull]\nlength_m = 11\n", 0, "hull.beam_m" },
 	};
 	char lcg_bad[sizeof(proto_ini) + 32];
@@ -327,6 +332,19 @@ test_bad_files(void **state)
 	assert_null(vehicle_load_text(lcg_bad, "lcg.ini", ".", NULL, 0, &e));
 	assert_int_equal(e.line, 5);
 	assert_string_equal(e.field, "hull.lcg_m");
+	/*
+	 * A frontal area of 0 passed the key's old range 0 .. 1e4 and was then
+	 * refused by the aerodynamics module with no line ("give
+	 * frontal_area_m2"): it is refused at its line with the range now (no
+	 * air drag is [aero] hull_cd = 0, README section predict).
+	 */
+	snprintf(lcg_bad, sizeof(lcg_bad), "[hull]\nfrontal_area_m2 = 0\n%s", proto_ini + 7);
+	util_err_clear(&e);
+	assert_null(vehicle_load_text(lcg_bad, "fa.ini", ".", NULL, 0, &e));
+	print_message("%s:%d: %s: %s\n", e.file, e.line, e.field, e.msg);
+	assert_int_equal(e.line, 2);
+	assert_string_equal(e.field, "hull.frontal_area_m2");
+	assert_non_null(strstr(e.msg, "outside the accepted"));
 	/*
 	 * Two overrides of one key: the vehicle's own list of keys given
 	 * refused them for a key the file lacks; the INI front end sees only
@@ -487,6 +505,8 @@ test_override_cross_key_errors(void **state)
 		{ { "model.temperature_c", "45" }, "model.temperature_c" },
 		/* the file gives density and viscosity; the override adds a temperature */
 		{ { "water.temperature_c", "10" }, "water.temperature_c" },
+		/* ... or a kind, which the pair leaves nothing to say */
+		{ { "water.kind", "sea" }, "water.kind" },
 	};
 	const char *top = getenv("TOP");
 	struct vehicle_override wov = { "wing.main.airfoil", "naca0000" };
