@@ -22,6 +22,7 @@
 #include "cli/cli.h"
 #include "common/opt.h"
 #include "common/util.h"
+#include "model/aero.h"
 #include "model/predict.h"
 
 #define MAX_POINTS 10000
@@ -85,15 +86,50 @@ cli_default_vehicle(char *buf, size_t len)
 	return file_ok(buf) ? 0 : -1;
 }
 
-/* The points of A:B:STEP (opt_range_expand), each marked as speeds or Froude numbers. */
+/*
+ * The points of A:B:STEP (opt_range_expand), each marked as speeds or
+ * Froude numbers, and with the option that gave it (for its refusal).
+ */
 static int
-add_range(double *sp, int *n, const char *arg, int is_fn, int *fn_flags)
+add_range(double *sp, int *n, const char *arg, int is_fn, int *fn_flags, const char *opt,
+    const char **opt_of, const char **arg_of)
 {
 	int first = *n, rc = opt_range_expand(arg, sp, MAX_POINTS, n), i;
 
-	for (i = first; i < *n; i++)
+	for (i = first; i < *n; i++) {
 		fn_flags[i] = is_fn;
+		opt_of[i] = opt;
+		arg_of[i] = arg;
+	}
 	return rc;
+}
+
+/*
+ * A speed the model has no business at: the aerodynamics is
+ * incompressible (out_of_range above Mach 0.3, aero.h), and beyond the
+ * speed of sound the rows read as numbers where there is no flow model at
+ * all (2000 m/s said "airborne", 1e300 m/s "no trim balances pitch").
+ * The speed is the scale's, so --fn is checked once the vehicle is known.
+ * 0 when every point is below it, else 2 with the option named.
+ */
+static int
+speeds_check(const struct vehicle *v, enum predict_scale scale, const double *sp,
+    const int *is_fn, const char *const *opt_of, const char *const *arg_of, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++) {
+		double speed = is_fn[i] ? vehicle_speed_at_fn(v, scale, sp[i]) : sp[i];
+
+		if (isfinite(speed) && speed <= AERO_SOUND_MPS)
+			continue;
+		fprintf(stderr, "tank predict: %s %s: %g m/s is above %g m/s, the speed of sound "
+		    "(the aerodynamic model is incompressible: points above Mach %.1f, %g m/s, "
+		    "are out_of_range, and none is given above Mach 1)\n", opt_of[i], arg_of[i],
+		    speed, AERO_SOUND_MPS, AERO_MACH_MAX, AERO_MACH_MAX * AERO_SOUND_MPS);
+		return 2;
+	}
+	return 0;
 }
 
 /* A family's first column: the varied key's heading (nothing without --vary). */
@@ -343,6 +379,7 @@ cmd_predict(int argc, char **argv)
 	};
 	static double sp[MAX_POINTS];
 	static int is_fn[MAX_POINTS];
+	static const char *opt_of[MAX_POINTS], *arg_of[MAX_POINTS];
 	static struct predict_point pts[MAX_POINTS];
 	static struct predict_root roots[MAX_ROOTS];
 	char vpath[PATH_MAX], *vary = NULL, *vary_vals[MAX_VARY];
@@ -378,12 +415,15 @@ cmd_predict(int argc, char **argv)
 				return 2;
 			}
 			is_fn[n] = 0;
+			opt_of[n] = "--speed";
+			arg_of[n] = optarg;
 			sp[n++] = x;
 			break;
 		}
 		case 'S':
 		case 'F':
-			if (add_range(sp, &n, optarg, c == 'F', is_fn) != 0) {
+			if (add_range(sp, &n, optarg, c == 'F', is_fn, c == 'F' ? "--fn" : "--speeds",
+			    opt_of, arg_of) != 0) {
 				fprintf(stderr, "tank predict: --%s: '%s' is not A:B:STEP (A >= 0, "
 				    "B >= A, STEP > 0, at most %d points)\n", c == 'F' ? "fn" :
 				    "speeds", optarg, MAX_POINTS);
@@ -423,7 +463,7 @@ cmd_predict(int argc, char **argv)
 		return 2;
 	}
 	if (n == 0)
-		add_range(sp, &n, "0.5:10:0.5", 1, is_fn);
+		add_range(sp, &n, "0.5:10:0.5", 1, is_fn, "--fn", opt_of, arg_of);
 	/* at rest nothing planes: a pitch balance of eq. 20 needs a speed */
 	for (i = 0; want_roots && i < n; i++) {
 		if (!(sp[i] > 0)) {
@@ -469,6 +509,11 @@ cmd_predict(int argc, char **argv)
 			fprintf(stderr, "tank predict: %s\n", util_err_str(&err, ebuf, sizeof(ebuf)));
 			goto out;
 		}
+		if ((rc = speeds_check(v, scale, sp, is_fn, opt_of, arg_of, n)) != 0) {
+			vehicle_free(v);
+			goto out;
+		}
+		rc = 1;
 		if (want_roots) {
 			roots_family(v, scale, &opts, csv, vary, vary_val, sp, is_fn, n, roots, k == 0);
 			vehicle_free(v);

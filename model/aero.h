@@ -32,6 +32,16 @@ enum aero_status {
 	AERO_EINVAL = -1	/* bad input: outputs untouched */
 };
 
+/*
+ * The speed of sound the Mach number is taken against: [aero] models no
+ * air temperature, only rho_air_kgpm3 and nu_air_m2ps, so the standard
+ * atmosphere's at sea level, 340 m/s.  Above Mach AERO_MACH_MAX (0.3,
+ * 102 m/s: the usual bound of incompressible flow, density changing by
+ * under about 5 %) the lift and drag laws are outside their range.
+ */
+#define AERO_SOUND_MPS 340.0
+#define AERO_MACH_MAX 0.3
+
 /* Why a wing is AERO_OUT_OF_RANGE (bits of aero_wing_result.range). */
 enum aero_range {
 	AERO_RANGE_GAP = 1,	/* at or in the water: the gap was raised to its floor */
@@ -94,7 +104,12 @@ struct aero_forces {
 	 * when there is none.
 	 */
 	double converging_gap_m;
-	int status;		/* worst of the wings' */
+	/*
+	 * speed / AERO_SOUND_MPS: the model is incompressible, so above
+	 * AERO_MACH_MAX status is AERO_OUT_OF_RANGE whatever the wings say
+	 */
+	double mach;
+	int status;		/* worst of the wings', and the Mach number's */
 };
 
 struct aero_state {
@@ -165,7 +180,8 @@ const char *aero_method_name(enum aero_method m);
  * out->status is AERO_OUT_OF_RANGE when any wing is (angle beyond
  * -10..15 deg, Re beyond 1e4..1e9, a wing touching the water, which is
  * evaluated as raised to the gap floor, or a gap narrowing forward below
- * half its trailing-edge value: AERO_RANGE_DIFFUSER).
+ * half its trailing-edge value: AERO_RANGE_DIFFUSER), and when the
+ * speed is above Mach AERO_MACH_MAX (out->mach), wings or none.
  *
  * Cost: no allocation, no quadrature; the channel integral is the exact
  * panel sum over the prepared lower surface (groundeffect_channel_eval),

@@ -617,6 +617,9 @@ forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct a
 	f.nwings = v->nwings;
 	f.status = AERO_OK;
 	f.converging_gap_m = INFINITY;
+	f.mach = s->speed_mps * (1.0 / AERO_SOUND_MPS);
+	if (f.mach > AERO_MACH_MAX)
+		f.status = AERO_OUT_OF_RANGE;
 	q = 0.5 * rho * s->speed_mps * s->speed_mps;
 	f.hull_drag_n = q * v->hull.frontal_area_m2 * v->hull_cd;
 	if (s->speed_mps == 0.0) {
@@ -751,6 +754,13 @@ aero_forces_note(const struct aero_vehicle *v, const struct aero_forces *f, char
 	buf[0] = '\0';
 	if (v == NULL || f == NULL || f->status != AERO_OUT_OF_RANGE)
 		return;
+	if (f->mach > AERO_MACH_MAX) {
+		/* the whole model, hull drag too: before the wings' own reasons */
+		snprintf(piece, sizeof piece, "aero: Mach %.3f > %.1f (incompressible model)",
+		    f->mach, AERO_MACH_MAX);
+		util_str_put(buf, len, &n, piece);
+		any = 1;
+	}
 	for (i = 0; i < f->nwings && i < v->nwings; i++) {
 		const struct aero_wing_result *r = &f->wing[i];
 		const char *sep = " ";

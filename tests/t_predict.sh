@@ -101,4 +101,23 @@ $tank predict --fn 4:1:1 >/dev/null 2>&1; [ $? -eq 2 ] || fail "--fn backwards"
 $tank predict --vary nonsense >/dev/null 2>&1; [ $? -eq 2 ] || fail "--vary without ="
 $tank predict --vary hull.colour=red --speed 10 >/dev/null 2>"$tmp/err2"; [ $? -eq 1 ] || fail "--vary unknown key"
 grep -q 'hull.colour' "$tmp/err2" || fail "vary message"
+
+# the aerodynamics is incompressible: above Mach 0.3 (102 m/s at the 340 m/s
+# of aero.h) a row is out of its range and says so; above the speed of sound
+# the speed is refused, its option named, exit 2, nothing printed (2000 m/s
+# had read "airborne" with no note, 1e300 m/s "no trim balances pitch")
+$tank predict --csv --scale model --speed 101 --speed 103 --speed 150 >"$tmp/mach.csv" || fail "Mach rows"
+sed -n 2p "$tmp/mach.csv" | grep -q 'Mach' && fail "Mach 0.297 noted: $(sed -n 2p "$tmp/mach.csv")"
+sed -n 3p "$tmp/mach.csv" | grep -q ',airborne,[0-9]*,aero: Mach 0\.303 > 0\.3 (incompressible model); main alpha' ||
+	fail "Mach 0.303: $(sed -n 3p "$tmp/mach.csv")"
+sed -n 4p "$tmp/mach.csv" | grep -q ',airborne,[0-9]*,aero: Mach 0\.441 > 0\.3 (incompressible model); main alpha' ||
+	fail "Mach 0.441: $(sed -n 4p "$tmp/mach.csv")"
+for a in "--speed 2000" "--speed 1e300" "--speeds 100:400:100" "--fn 80:80:1" "--speed 341"; do
+	$tank predict $a >"$tmp/fast.out" 2>"$tmp/fast.err"; rc=$?
+	[ $rc -eq 2 ] || fail "$a: exit $rc"
+	[ -s "$tmp/fast.out" ] && fail "$a printed: $(cat "$tmp/fast.out")"
+	grep -q "^tank predict: $a: .* m/s is above 340 m/s, the speed of sound" "$tmp/fast.err" ||
+		fail "$a: $(cat "$tmp/fast.err")"
+done
+$tank predict --csv --speed 340 >/dev/null || fail "--speed 340 (Mach 1) refused"
 echo "t_predict: ok"
