@@ -190,6 +190,25 @@ print_header(int csv, const char *vary_key)
 	}
 }
 
+/*
+ * The readable table's force columns: as many decimals as give the weight
+ * six significant figures, so a column of weight-sized forces keeps about
+ * five at any scale.  0.1 N at full scale (64.7 kN: the table as it was),
+ * 0.0001 N at model scale (17.6 N), where 0.1 N had shown the air drag as
+ * 0.0 and the friction with one or two figures; whole newtons from a
+ * weight of 1e5 N.  The CSV keeps %.6g.
+ */
+static int
+table_force_decimals(double weight_n)
+{
+	int d;
+
+	if (!(weight_n > 0) || !isfinite(weight_n))
+		return 1;
+	d = 5 - (int)floor(log10(weight_n));
+	return d < 0 ? 0 : d > 9 ? 9 : d;
+}
+
 static void
 print_point(int csv, const char *vary_val, const struct predict_point *p)
 {
@@ -203,12 +222,14 @@ print_point(int csv, const char *vary_val, const struct predict_point *p)
 		util_csv_field(stdout, p->range_note);
 		fputc('\n', stdout);
 	} else {
-		printf("%6.3f %7.3f %-12s %6.2f %6.3f %9.1f %9.1f %8.1f %8.1f %7.1f %8.1f %8.1f "
+		int d = table_force_decimals(p->weight_n);
+
+		printf("%6.3f %7.3f %-12s %6.2f %6.3f %9.*f %9.*f %8.*f %8.*f %7.*f %8.*f %8.*f "
 		    "%6.4f  %s%s%s\n", p->fn_vol, p->speed_mps, p->phase,
-		    p->trim_rad * 180.0 / M_PI, p->lambda, p->hydro_load_n, p->aero_lift_n,
-		    p->aero_drag_n, p->friction_n, p->spray_n, p->r_hydro_n, p->r_total_n,
-		    p->r_over_w, predict_status_name(p->status), p->range_note[0] ? ": " : "",
-		    p->range_note);
+		    p->trim_rad * 180.0 / M_PI, p->lambda, d, p->hydro_load_n, d, p->aero_lift_n,
+		    d, p->aero_drag_n, d, p->friction_n, d, p->spray_n, d, p->r_hydro_n, d,
+		    p->r_total_n, p->r_over_w, predict_status_name(p->status),
+		    p->range_note[0] ? ": " : "", p->range_note);
 	}
 }
 

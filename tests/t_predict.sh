@@ -102,6 +102,17 @@ $tank predict --vary nonsense >/dev/null 2>&1; [ $? -eq 2 ] || fail "--vary with
 $tank predict --vary hull.colour=red --speed 10 >/dev/null 2>"$tmp/err2"; [ $? -eq 1 ] || fail "--vary unknown key"
 grep -q 'hull.colour' "$tmp/err2" || fail "vary message"
 
+# the table's forces keep about five significant figures at either scale: as
+# many decimals as give the weight six (0.1 N at full scale, 64.7 kN; 0.0001
+# N at model scale, 17.6 N, where 0.1 N showed the air drag as 0.0)
+$tank predict --fn 5:5:1 >"$tmp/dfull.txt" || fail "full table"
+$tank predict --scale model --fn 5:5:1 >"$tmp/dmodel.txt" || fail "model table"
+for f in dfull:1 dmodel:4; do
+	awk -v d="${f#*:}" 'NR == 2 { for (i = 6; i <= 12; i++) { n = split($i, p, "."); if (n != 2 || length(p[2]) != d) exit 1 } ok = 1 }
+	    END { exit !ok }' "$tmp/${f%:*}.txt" || fail "${f%:*} decimals: $(sed -n 2p "$tmp/${f%:*}.txt")"
+done
+awk 'NR == 2 && $8 + 0 > 0 { ok = 1 } END { exit !ok }' "$tmp/dmodel.txt" || fail "model D_aero: $(sed -n 2p "$tmp/dmodel.txt")"
+
 # the aerodynamics is incompressible: above Mach 0.3 (102 m/s at the 340 m/s
 # of aero.h) a row is out of its range and says so; above the speed of sound
 # the speed is refused, its option named, exit 2, nothing printed (2000 m/s
