@@ -179,7 +179,20 @@ predict_point_planing(const struct vehicle_scale *sc, const struct equilibrium_r
 		 * their fitted ranges (the default main wing at 18 deg): their
 		 * note is kept.  The hull's note (lambda 0, chines dry) says
 		 * nothing about a hull out of the water and is left out.
+		 *
+		 * The row's trim balances pitch with the hull clear; heave is
+		 * not balanced: the wings lift more than the weight (1.31 W at
+		 * the default vehicle's Fn_vol 10) and the craft would climb out
+		 * of ground effect, which the model does not follow.  Say so
+		 * first, in units of the weight.
 		 */
+		if (p->weight_n > 0 && isfinite(r->aero.lift_n)) {
+			char ln[64];
+
+			snprintf(ln, sizeof(ln), "lift %.2f W (heave not balanced)",
+			    r->aero.lift_n / p->weight_n);
+			note_add(p, ln);
+		}
 		if (r->aero.status == AERO_OUT_OF_RANGE) {
 			char an[sizeof(p->range_note)];
 

@@ -1629,15 +1629,29 @@ test_airborne_note(void **state)
 {
 	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct predict_point p, to;
+	char want[128];
 	int sc;
 
 	for (sc = 0; sc < 2; sc++) {
 		enum predict_scale s = sc ? PREDICT_MODEL : PREDICT_FULL;
 
+		/*
+		 * An airborne row balances pitch, not heave: at full-scale Fn_vol
+		 * 10 the wings lift 85.3 kN of the 64.7 kN weight, and the note
+		 * says so in weights (1.32 W), ahead of the wing's range.
+		 */
+		assert_int_equal(predict_point_at(v, s, vehicle_speed_at_fn(v, s, 10.0), NULL, &p),
+		    PREDICT_AIRBORNE);
+		assert_true(p.aero_lift_n > 1.25 * p.weight_n);
+		assert_non_null(strstr(p.range_note, "W (heave not balanced); aero: main"));
+		snprintf(want, sizeof(want), "lift %.2f W", p.aero_lift_n / p.weight_n);
+		assert_memory_equal(p.range_note, want, strlen(want));
 		assert_int_equal(predict_point_at(v, s, vehicle_speed_at_fn(v, s, sc ? 8.65 : 9.0),
 		    NULL, &p), PREDICT_AIRBORNE);
 		assert_string_equal(p.phase, "airborne");
-		assert_string_equal(p.range_note, "aero: main alpha 18.0 deg");
+		snprintf(want, sizeof(want), "lift %.2f W (heave not balanced); aero: main alpha "
+		    "18.0 deg", p.aero_lift_n / p.weight_n);
+		assert_string_equal(p.range_note, want);
 		assert_int_equal(predict_takeoff(v, s, 12.0, 1e-2, NULL, &to, NULL), PREDICT_OK);
 		assert_int_equal(to.status, PREDICT_AIRBORNE);
 		assert_non_null(strstr(to.range_note, "main alpha 18.0 deg"));
