@@ -478,6 +478,135 @@ test_roughness_allowance_bound(void **state)
 }
 
 /*
+ * The prototype hull with a given wetted area (25 m^2, so that the
+ * displacement friction is 0.5 rho S V^2 C_F with nothing estimated from
+ * the water), no wings and no air drag, then TAIL ([water] .. [model]).
+ */
+static struct vehicle *
+env_vehicle(const char *water, const char *line, const char *model, const char *env)
+{
+	char text[900];
+
+	snprintf(text, sizeof(text), "%.*swetted_area_m2 = 25\n%s[friction]\nline = %s\n%s%s"
+	    "[aero]\nhull_cd = 0\nfrontal_area_m2 = 3.6\n", (int)(strstr(proto_ini, "[water]") -
+	    proto_ini), proto_ini, water, line, model, env);
+	return load(text, NULL, 0);
+}
+
+/* ITTC-57, C_F = 0.075 / (log10 Re - 2)^2 (paper eq. 15) */
+static double
+ittc57_cf(double re)
+{
+	return 0.075 / ((log10(re) - 2.0) * (log10(re) - 2.0));
+}
+
+/*
+ * Schoenherr, 0.242 / sqrt(C_F) = log10(Re C_F), solved here by bisection
+ * in C_F (the left side falls and the right rises with C_F, one root in
+ * 1e-4 .. 1e-2 for Re 1e5 .. 1e10), not by friction.c's Newton in
+ * 1 / sqrt(C_F).
+ */
+static double
+schoenherr_cf(double re)
+{
+	double lo = 1e-4, hi = 1e-2;
+	int i;
+
+	for (i = 0; i < 200; i++) {
+		double m = 0.5 * (lo + hi);
+
+		if (0.242 / sqrt(m) - log10(re * m) > 0)
+			lo = m;
+		else
+			hi = m;
+	}
+	return 0.5 * (lo + hi);
+}
+
+/*
+ * The water's temperature_c and kind, [model]'s, the friction line and
+ * [environment] g_mps2 reach the predictions, each against a calculation
+ * of its own at a displacement point (Fn_vol < 1: friction on the static
+ * wetted area, R_F = 0.5 rho S V^2 C_F, eq. 15; Fn_vol = V / sqrt(g
+ * vol^(1/3)), eq. 14), with the water's properties from the ITTC tables,
+ * not from water.c:
+ *  - fresh water at 15 C, ITTC 7.5-02-01-03 (2011): 999.1026 kg/m^3,
+ *    1.1386e-6 m^2/s, and at 20 C 998.2067 kg/m^3, 1.0034e-6 m^2/s (the
+ *    table's 5 figures: 0.005 % on nu, so 1e-4 on friction);
+ *  - sea water at 15 C, the same procedure's table: 1026.02 kg/m^3,
+ *    1.18831e-6 m^2/s; water.c uses the ITTC quadratic fits, within 0.1 %
+ *    of the table (test_hydro), so 2e-3 on friction;
+ *  - g 9.80665 against 9.81: friction does not depend on g, so R/W goes as
+ *    1/g exactly (ratio 9.81 / 9.80665) and Fn_vol as 1/sqrt(g), to 1e-12;
+ *  - Schoenherr: the friction against the bisection above at that Re, to
+ *    1e-9 (friction.c's Newton converges far below that).
+ * Full scale at 2 m/s (Fn_vol 0.47), model scale at 0.5 m/s (Fn_vol 0.46,
+ * Re 2.8e5, inside the lines' 1e5 .. 1e10).
+ */
+static void
+test_environment_reaches_prediction(void **state)
+{
+	static const struct {
+		const char *water, *model, *line;
+		double rho, nu, rho_m, nu_m, rel;
+		int schoenherr;
+	} cases[] = {
+		{ "[water]\ntemperature_c = 15\nkind = fresh\n",
+		    "[model]\ntemperature_c = 20\nkind = fresh\n", "ittc57",
+		    999.1026, 1.1386e-6, 998.2067, 1.0034e-6, 1e-4, 0 },
+		{ "[water]\ntemperature_c = 15\nkind = sea\n", "[model]\nkind = sea\n", "ittc57",
+		    1026.02, 1.18831e-6, 1026.02, 1.18831e-6, 2e-3, 0 },
+		{ "[water]\nkind = sea\n", "[model]\ntemperature_c = 15\n", "schoenherr",
+		    1026.02, 1.18831e-6, 999.1026, 1.1386e-6, 2e-3, 1 },
+		/* the pair itself, for Schoenherr alone to 1e-9 */
+		{ "[water]\ndensity_kgpm3 = 1025\nviscosity_m2ps = 1.19e-6\n",
+		    "[model]\ndensity_kgpm3 = 999.1\nviscosity_m2ps = 1.14e-6\n", "schoenherr",
+		    1025, 1.19e-6, 999.1, 1.14e-6, 1e-9, 1 },
+	};
+	const double s = 15.28, lwl = 9.9, area = 25, mass = 6600, g = 9.81;
+	struct predict_point p, pg;
+	struct vehicle *v, *vg;
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		double cf, re, want;
+
+		v = env_vehicle(cases[i].water, cases[i].line, cases[i].model, "");
+		/* full scale */
+		assert_int_equal(predict_point_at(v, PREDICT_FULL, 2.0, NULL, &p), PREDICT_OK);
+		assert_string_equal(p.phase, "displacement");
+		re = 2.0 * lwl / cases[i].nu;
+		cf = cases[i].schoenherr ? schoenherr_cf(re) : ittc57_cf(re);
+		want = 0.5 * cases[i].rho * area * 2.0 * 2.0 * cf;
+		print_message("%s %s: full R_F %.6g N (want %.6g)\n", cases[i].water,
+		    cases[i].line, p.friction_n, want);
+		assert_rel(p.friction_n, want, cases[i].rel, "full-scale friction");
+		assert_rel(p.fn_vol, 2.0 / sqrt(g * cbrt(mass / cases[i].rho)), cases[i].rel,
+		    "full-scale Fn_vol");
+		/* model scale: lengths / s, areas / s^2, in the tank's water */
+		assert_int_equal(predict_point_at(v, PREDICT_MODEL, 0.5, NULL, &p), PREDICT_OK);
+		re = 0.5 * lwl / s / cases[i].nu_m;
+		cf = cases[i].schoenherr ? schoenherr_cf(re) : ittc57_cf(re);
+		want = 0.5 * cases[i].rho_m * area / (s * s) * 0.5 * 0.5 * cf;
+		print_message("  model R_F %.6g N (want %.6g)\n", p.friction_n, want);
+		assert_rel(p.friction_n, want, cases[i].rel, "model friction");
+		vehicle_free(v);
+	}
+	/* g: the same hull, standard gravity against the paper's 9.81 */
+	v = env_vehicle("", "ittc57", "", "");
+	vg = env_vehicle("", "ittc57", "", "[environment]\ng_mps2 = 9.80665\n");
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, 2.0, NULL, &p), PREDICT_OK);
+	assert_int_equal(predict_point_at(vg, PREDICT_FULL, 2.0, NULL, &pg), PREDICT_OK);
+	assert_rel(pg.weight_n, mass * 9.80665, 1e-12, "weight at g 9.80665");
+	assert_rel(pg.friction_n, p.friction_n, 1e-12, "friction independent of g");
+	assert_rel(pg.r_over_w / p.r_over_w, 9.81 / 9.80665, 1e-12, "R/W ratio");
+	assert_rel(pg.fn_vol / p.fn_vol, sqrt(9.81 / 9.80665), 1e-12, "Fn_vol ratio");
+	vehicle_free(v);
+	vehicle_free(vg);
+}
+
+/*
  * A value that only the checks after the parse refuse (LCG beyond the
  * length, a waterline longer than the hull, a friction line or water kind
  * not known, temperature with density, a wing section with no thickness)
@@ -2108,6 +2237,7 @@ main(void)
 		cmocka_unit_test(test_default_vehicle_loads),
 		cmocka_unit_test(test_override_cross_key_errors),
 		cmocka_unit_test(test_roughness_allowance_bound),
+		cmocka_unit_test(test_environment_reaches_prediction),
 		cmocka_unit_test(test_headline_figures),
 		cmocka_unit_test(test_trends_default),
 		cmocka_unit_test(test_trim_branch_continuous),
