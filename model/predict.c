@@ -187,10 +187,15 @@ predict_point_planing(const struct vehicle_scale *sc, const struct equilibrium_r
 		 * first, in units of the weight.
 		 */
 		if (p->weight_n > 0 && isfinite(r->aero.lift_n)) {
-			char ln[64];
+			/* "lift %.2f W (heave not balanced)" without snprintf's cost (as aero's notes) */
+			char ln[96], num[53];
+			size_t n = 0;
 
-			snprintf(ln, sizeof(ln), "lift %.2f W (heave not balanced)",
-			    r->aero.lift_n / p->weight_n);
+			ln[0] = '\0';
+			util_fmt_fixed(num, sizeof(num), r->aero.lift_n / p->weight_n, 2);
+			util_str_put(ln, sizeof(ln), &n, "lift ");
+			util_str_put(ln, sizeof(ln), &n, num);
+			util_str_put(ln, sizeof(ln), &n, " W (heave not balanced)");
 			note_add(p, ln);
 		}
 		if (r->aero.status == AERO_OUT_OF_RANGE) {
