@@ -22,6 +22,7 @@
 #include "cli/cli.h"
 #include "common/opt.h"
 #include "common/util.h"
+#include "model/aero.h"
 #include "model/predict.h"
 
 #define MAX_POINTS 10000
@@ -85,15 +86,50 @@ cli_default_vehicle(char *buf, size_t len)
 	return file_ok(buf) ? 0 : -1;
 }
 
-/* The points of A:B:STEP (opt_range_expand), each marked as speeds or Froude numbers. */
+/*
+ * The points of A:B:STEP (opt_range_expand), each marked as speeds or
+ * Froude numbers, and with the option that gave it (for its refusal).
+ */
 static int
-add_range(double *sp, int *n, const char *arg, int is_fn, int *fn_flags)
+add_range(double *sp, int *n, const char *arg, int is_fn, int *fn_flags, const char *opt,
+    const char **opt_of, const char **arg_of)
 {
 	int first = *n, rc = opt_range_expand(arg, sp, MAX_POINTS, n), i;
 
-	for (i = first; i < *n; i++)
+	for (i = first; i < *n; i++) {
 		fn_flags[i] = is_fn;
+		opt_of[i] = opt;
+		arg_of[i] = arg;
+	}
 	return rc;
+}
+
+/*
+ * A speed the model has no business at: the aerodynamics is
+ * incompressible (out_of_range above Mach 0.3, aero.h), and beyond the
+ * speed of sound the rows read as numbers where there is no flow model at
+ * all (2000 m/s said "airborne", 1e300 m/s "no trim balances pitch").
+ * The speed is the scale's, so --fn is checked once the vehicle is known.
+ * 0 when every point is below it, else 2 with the option named.
+ */
+static int
+speeds_check(const struct vehicle *v, enum predict_scale scale, const double *sp,
+    const int *is_fn, const char *const *opt_of, const char *const *arg_of, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++) {
+		double speed = is_fn[i] ? vehicle_speed_at_fn(v, scale, sp[i]) : sp[i];
+
+		if (isfinite(speed) && speed <= AERO_SOUND_MPS)
+			continue;
+		fprintf(stderr, "tank predict: %s %s: %g m/s is above %g m/s, the speed of sound "
+		    "(the aerodynamic model is incompressible: points above Mach %.1f, %g m/s, "
+		    "are out_of_range, and none is given above Mach 1)\n", opt_of[i], arg_of[i],
+		    speed, AERO_SOUND_MPS, AERO_MACH_MAX, AERO_MACH_MAX * AERO_SOUND_MPS);
+		return 2;
+	}
+	return 0;
 }
 
 /* A family's first column: the varied key's heading (nothing without --vary). */
@@ -154,6 +190,25 @@ print_header(int csv, const char *vary_key)
 	}
 }
 
+/*
+ * The readable table's force columns: as many decimals as give the weight
+ * six significant figures, so a column of weight-sized forces keeps about
+ * five at any scale.  0.1 N at full scale (64.7 kN: the table as it was),
+ * 0.0001 N at model scale (17.6 N), where 0.1 N had shown the air drag as
+ * 0.0 and the friction with one or two figures; whole newtons from a
+ * weight of 1e5 N.  The CSV keeps %.6g.
+ */
+static int
+table_force_decimals(double weight_n)
+{
+	int d;
+
+	if (!(weight_n > 0) || !isfinite(weight_n))
+		return 1;
+	d = 5 - (int)floor(log10(weight_n));
+	return d < 0 ? 0 : d > 9 ? 9 : d;
+}
+
 static void
 print_point(int csv, const char *vary_val, const struct predict_point *p)
 {
@@ -167,12 +222,14 @@ print_point(int csv, const char *vary_val, const struct predict_point *p)
 		util_csv_field(stdout, p->range_note);
 		fputc('\n', stdout);
 	} else {
-		printf("%6.3f %7.3f %-12s %6.2f %6.3f %9.1f %9.1f %8.1f %8.1f %7.1f %8.1f %8.1f "
+		int d = table_force_decimals(p->weight_n);
+
+		printf("%6.3f %7.3f %-12s %6.2f %6.3f %9.*f %9.*f %8.*f %8.*f %7.*f %8.*f %8.*f "
 		    "%6.4f  %s%s%s\n", p->fn_vol, p->speed_mps, p->phase,
-		    p->trim_rad * 180.0 / M_PI, p->lambda, p->hydro_load_n, p->aero_lift_n,
-		    p->aero_drag_n, p->friction_n, p->spray_n, p->r_hydro_n, p->r_total_n,
-		    p->r_over_w, predict_status_name(p->status), p->range_note[0] ? ": " : "",
-		    p->range_note);
+		    p->trim_rad * 180.0 / M_PI, p->lambda, d, p->hydro_load_n, d, p->aero_lift_n,
+		    d, p->aero_drag_n, d, p->friction_n, d, p->spray_n, d, p->r_hydro_n, d,
+		    p->r_total_n, p->r_over_w, predict_status_name(p->status),
+		    p->range_note[0] ? ": " : "", p->range_note);
 	}
 }
 
@@ -343,6 +400,7 @@ cmd_predict(int argc, char **argv)
 	};
 	static double sp[MAX_POINTS];
 	static int is_fn[MAX_POINTS];
+	static const char *opt_of[MAX_POINTS], *arg_of[MAX_POINTS];
 	static struct predict_point pts[MAX_POINTS];
 	static struct predict_root roots[MAX_ROOTS];
 	char vpath[PATH_MAX], *vary = NULL, *vary_vals[MAX_VARY];
@@ -378,12 +436,15 @@ cmd_predict(int argc, char **argv)
 				return 2;
 			}
 			is_fn[n] = 0;
+			opt_of[n] = "--speed";
+			arg_of[n] = optarg;
 			sp[n++] = x;
 			break;
 		}
 		case 'S':
 		case 'F':
-			if (add_range(sp, &n, optarg, c == 'F', is_fn) != 0) {
+			if (add_range(sp, &n, optarg, c == 'F', is_fn, c == 'F' ? "--fn" : "--speeds",
+			    opt_of, arg_of) != 0) {
 				fprintf(stderr, "tank predict: --%s: '%s' is not A:B:STEP (A >= 0, "
 				    "B >= A, STEP > 0, at most %d points)\n", c == 'F' ? "fn" :
 				    "speeds", optarg, MAX_POINTS);
@@ -423,7 +484,7 @@ cmd_predict(int argc, char **argv)
 		return 2;
 	}
 	if (n == 0)
-		add_range(sp, &n, "0.5:10:0.5", 1, is_fn);
+		add_range(sp, &n, "0.5:10:0.5", 1, is_fn, "--fn", opt_of, arg_of);
 	/* at rest nothing planes: a pitch balance of eq. 20 needs a speed */
 	for (i = 0; want_roots && i < n; i++) {
 		if (!(sp[i] > 0)) {
@@ -469,6 +530,11 @@ cmd_predict(int argc, char **argv)
 			fprintf(stderr, "tank predict: %s\n", util_err_str(&err, ebuf, sizeof(ebuf)));
 			goto out;
 		}
+		if ((rc = speeds_check(v, scale, sp, is_fn, opt_of, arg_of, n)) != 0) {
+			vehicle_free(v);
+			goto out;
+		}
+		rc = 1;
 		if (want_roots) {
 			roots_family(v, scale, &opts, csv, vary, vary_val, sp, is_fn, n, roots, k == 0);
 			vehicle_free(v);

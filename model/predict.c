@@ -179,7 +179,25 @@ predict_point_planing(const struct vehicle_scale *sc, const struct equilibrium_r
 		 * their fitted ranges (the default main wing at 18 deg): their
 		 * note is kept.  The hull's note (lambda 0, chines dry) says
 		 * nothing about a hull out of the water and is left out.
+		 *
+		 * The row's trim balances pitch with the hull clear; heave is
+		 * not balanced: the wings lift more than the weight (1.31 W at
+		 * the default vehicle's Fn_vol 10) and the craft would climb out
+		 * of ground effect, which the model does not follow.  Say so
+		 * first, in units of the weight.
 		 */
+		if (p->weight_n > 0 && isfinite(r->aero.lift_n)) {
+			/* "lift %.2f W (heave not balanced)" without snprintf's cost (as aero's notes) */
+			char ln[96], num[53];
+			size_t n = 0;
+
+			ln[0] = '\0';
+			util_fmt_fixed(num, sizeof(num), r->aero.lift_n / p->weight_n, 2);
+			util_str_put(ln, sizeof(ln), &n, "lift ");
+			util_str_put(ln, sizeof(ln), &n, num);
+			util_str_put(ln, sizeof(ln), &n, " W (heave not balanced)");
+			note_add(p, ln);
+		}
 		if (r->aero.status == AERO_OUT_OF_RANGE) {
 			char an[sizeof(p->range_note)];
 

@@ -51,11 +51,12 @@ $tank predict --scale model --fn 8:8:1 >"$tmp/m.txt" || fail "model take-off"
 grep -Eq '^  last on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the water, R/W [0-9.]+ at Fn_vol [0-9.]+; beyond it no trim balances pitch$' "$tmp/m.txt" ||
     fail "model branch end: $(tail -2 "$tmp/m.txt")"
 # airborne rows and the take-off line keep the wings' range note (the main
-# wing trims the default vehicle at 18.0 deg, past its -10..15 deg)
-grep -Eq '^take-off at [0-9.]+ m/s .*\(air drag only\): aero: main alpha 18\.0 deg$' "$tmp/m.txt" ||
+# wing trims the default vehicle at 18.0 deg, past its -10..15 deg), after
+# the lift in weights (their trim balances pitch, not heave)
+grep -Eq '^take-off at [0-9.]+ m/s .*\(air drag only\): lift [01]\.[0-9][0-9] W \(heave not balanced\); aero: main alpha 18\.0 deg$' "$tmp/m.txt" ||
     fail "take-off range note: $(grep take-off "$tmp/m.txt")"
 $tank predict --fn 8.9:9:0.05 --csv >"$tmp/air.csv" || fail "airborne csv"
-[ "$(grep -c ',[0-9.]*,airborne,[0-9]*,aero: main alpha 18\.0 deg$' "$tmp/air.csv")" -eq 3 ] ||
+[ "$(grep -c ',[0-9.]*,airborne,[0-9]*,lift 1\.0[0-9] W (heave not balanced); aero: main alpha 18\.0 deg$' "$tmp/air.csv")" -eq 3 ] ||
     fail "airborne range_note: $(cat "$tmp/air.csv")"
 
 # readable table by default, with the take-off line
@@ -101,4 +102,34 @@ $tank predict --fn 4:1:1 >/dev/null 2>&1; [ $? -eq 2 ] || fail "--fn backwards"
 $tank predict --vary nonsense >/dev/null 2>&1; [ $? -eq 2 ] || fail "--vary without ="
 $tank predict --vary hull.colour=red --speed 10 >/dev/null 2>"$tmp/err2"; [ $? -eq 1 ] || fail "--vary unknown key"
 grep -q 'hull.colour' "$tmp/err2" || fail "vary message"
+
+# the table's forces keep about five significant figures at either scale: as
+# many decimals as give the weight six (0.1 N at full scale, 64.7 kN; 0.0001
+# N at model scale, 17.6 N, where 0.1 N showed the air drag as 0.0)
+$tank predict --fn 5:5:1 >"$tmp/dfull.txt" || fail "full table"
+$tank predict --scale model --fn 5:5:1 >"$tmp/dmodel.txt" || fail "model table"
+for f in dfull:1 dmodel:4; do
+	awk -v d="${f#*:}" 'NR == 2 { for (i = 6; i <= 12; i++) { n = split($i, p, "."); if (n != 2 || length(p[2]) != d) exit 1 } ok = 1 }
+	    END { exit !ok }' "$tmp/${f%:*}.txt" || fail "${f%:*} decimals: $(sed -n 2p "$tmp/${f%:*}.txt")"
+done
+awk 'NR == 2 && $8 + 0 > 0 { ok = 1 } END { exit !ok }' "$tmp/dmodel.txt" || fail "model D_aero: $(sed -n 2p "$tmp/dmodel.txt")"
+
+# the aerodynamics is incompressible: above Mach 0.3 (102 m/s at the 340 m/s
+# of aero.h) a row is out of its range and says so; above the speed of sound
+# the speed is refused, its option named, exit 2, nothing printed (2000 m/s
+# had read "airborne" with no note, 1e300 m/s "no trim balances pitch")
+$tank predict --csv --scale model --speed 101 --speed 103 --speed 150 >"$tmp/mach.csv" || fail "Mach rows"
+sed -n 2p "$tmp/mach.csv" | grep -q 'Mach' && fail "Mach 0.297 noted: $(sed -n 2p "$tmp/mach.csv")"
+sed -n 3p "$tmp/mach.csv" | grep -q ',airborne,[0-9]*,lift [0-9.]* W (heave not balanced); aero: Mach 0\.303 > 0\.3 (incompressible model); main alpha' ||
+	fail "Mach 0.303: $(sed -n 3p "$tmp/mach.csv")"
+sed -n 4p "$tmp/mach.csv" | grep -q ',airborne,[0-9]*,lift [0-9.]* W (heave not balanced); aero: Mach 0\.441 > 0\.3 (incompressible model); main alpha' ||
+	fail "Mach 0.441: $(sed -n 4p "$tmp/mach.csv")"
+for a in "--speed 2000" "--speed 1e300" "--speeds 100:400:100" "--fn 80:80:1" "--speed 341"; do
+	$tank predict $a >"$tmp/fast.out" 2>"$tmp/fast.err"; rc=$?
+	[ $rc -eq 2 ] || fail "$a: exit $rc"
+	[ -s "$tmp/fast.out" ] && fail "$a printed: $(cat "$tmp/fast.out")"
+	grep -q "^tank predict: $a: .* m/s is above 340 m/s, the speed of sound" "$tmp/fast.err" ||
+		fail "$a: $(cat "$tmp/fast.err")"
+done
+$tank predict --csv --speed 340 >/dev/null || fail "--speed 340 (Mach 1) refused"
 echo "t_predict: ok"
