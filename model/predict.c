@@ -181,21 +181,33 @@ predict_point_planing(const struct vehicle_scale *sc, const struct equilibrium_r
 		 * nothing about a hull out of the water and is left out.
 		 *
 		 * The row's trim balances pitch with the hull clear; heave is
-		 * not balanced: the wings lift more than the weight (1.31 W at
+		 * not balanced: the wings lift more than the weight (1.32 W at
 		 * the default vehicle's Fn_vol 10) and the craft would climb out
 		 * of ground effect, which the model does not follow.  Say so
-		 * first, in units of the weight.
+		 * first, in units of the weight, with what is left over upward
+		 * (lift and the thrust's lift against the weight): at take-off
+		 * that is small but not nothing, so the words follow the number
+		 * (the default model-scale take-off: lift 0.99 W, +0.005 W).
 		 */
 		if (p->weight_n > 0 && isfinite(r->aero.lift_n)) {
-			/* "lift %.2f W (heave not balanced)" without snprintf's cost (as aero's notes) */
+			/* "lift %.2f W (heave not balanced: %+.3f W)" without snprintf's cost */
 			char ln[96], num[53];
 			size_t n = 0;
+			double te = r->att.trim_rad + sc->hull.thrust_angle_rad;
+			double up = (r->aero.lift_n + r->bal.thrust_n * sin(te) - p->weight_n) / p->weight_n;
 
 			ln[0] = '\0';
 			util_fmt_fixed(num, sizeof(num), r->aero.lift_n / p->weight_n, 2);
 			util_str_put(ln, sizeof(ln), &n, "lift ");
 			util_str_put(ln, sizeof(ln), &n, num);
-			util_str_put(ln, sizeof(ln), &n, " W (heave not balanced)");
+			util_str_put(ln, sizeof(ln), &n, " W");
+			if (isfinite(up) && fabs(up) >= 0.0005) {
+				util_fmt_fixed(num, sizeof(num), fabs(up), 3);
+				util_str_put(ln, sizeof(ln), &n, " (heave not balanced: ");
+				util_str_put(ln, sizeof(ln), &n, up > 0 ? "+" : "-");
+				util_str_put(ln, sizeof(ln), &n, num);
+				util_str_put(ln, sizeof(ln), &n, " W)");
+			}
 			note_add(p, ln);
 		}
 		if (r->aero.status == AERO_OUT_OF_RANGE) {

@@ -53,10 +53,10 @@ grep -Eq '^  last on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the
 # airborne rows and the take-off line keep the wings' range note (the main
 # wing trims the default vehicle at 18.0 deg, past its -10..15 deg), after
 # the lift in weights (their trim balances pitch, not heave)
-grep -Eq '^take-off at [0-9.]+ m/s .*\(air drag only\): lift [01]\.[0-9][0-9] W \(heave not balanced\); aero: main alpha 18\.0 deg$' "$tmp/m.txt" ||
+grep -Eq '^take-off at [0-9.]+ m/s .*\(air drag only\): lift [01]\.[0-9][0-9] W( \(heave not balanced: \+0\.[0-9]{3} W\))?; aero: main alpha 18\.0 deg$' "$tmp/m.txt" ||
     fail "take-off range note: $(grep take-off "$tmp/m.txt")"
 $tank predict --fn 8.9:9:0.05 --csv >"$tmp/air.csv" || fail "airborne csv"
-[ "$(grep -c ',[0-9.]*,airborne,[0-9]*,lift 1\.0[0-9] W (heave not balanced); aero: main alpha 18\.0 deg$' "$tmp/air.csv")" -eq 3 ] ||
+[ "$(grep -c ',[0-9.]*,airborne,[0-9]*,lift 1\.0[0-9] W (heave not balanced: +0\.[0-9]\{3\} W); aero: main alpha 18\.0 deg$' "$tmp/air.csv")" -eq 3 ] ||
     fail "airborne range_note: $(cat "$tmp/air.csv")"
 
 # readable table by default, with the take-off line
@@ -120,9 +120,9 @@ awk 'NR == 2 && $8 + 0 > 0 { ok = 1 } END { exit !ok }' "$tmp/dmodel.txt" || fai
 # had read "airborne" with no note, 1e300 m/s "no trim balances pitch")
 $tank predict --csv --scale model --speed 101 --speed 103 --speed 150 >"$tmp/mach.csv" || fail "Mach rows"
 sed -n 2p "$tmp/mach.csv" | grep -q 'Mach' && fail "Mach 0.297 noted: $(sed -n 2p "$tmp/mach.csv")"
-sed -n 3p "$tmp/mach.csv" | grep -q ',airborne,[0-9]*,lift [0-9.]* W (heave not balanced); aero: Mach 0\.303 > 0\.3 (incompressible model); main alpha' ||
+sed -n 3p "$tmp/mach.csv" | grep -q ',airborne,[0-9]*,lift [0-9.]* W (heave not balanced: +[0-9.]* W); aero: Mach 0\.303 > 0\.3 (incompressible model); main alpha' ||
 	fail "Mach 0.303: $(sed -n 3p "$tmp/mach.csv")"
-sed -n 4p "$tmp/mach.csv" | grep -q ',airborne,[0-9]*,lift [0-9.]* W (heave not balanced); aero: Mach 0\.441 > 0\.3 (incompressible model); main alpha' ||
+sed -n 4p "$tmp/mach.csv" | grep -q ',airborne,[0-9]*,lift [0-9.]* W (heave not balanced: +[0-9.]* W); aero: Mach 0\.441 > 0\.3 (incompressible model); main alpha' ||
 	fail "Mach 0.441: $(sed -n 4p "$tmp/mach.csv")"
 for a in "--speed 2000" "--speed 1e300" "--speeds 100:400:100" "--fn 80:80:1" "--speed 341"; do
 	$tank predict $a >"$tmp/fast.out" 2>"$tmp/fast.err"; rc=$?

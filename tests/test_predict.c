@@ -1753,12 +1753,32 @@ test_clear_of_water_consistent(void **state)
  * hull's own note (lambda 0, chines dry) is not for a hull out of the
  * water.  Both scales, and the take-off point.
  */
+/*
+ * An airborne row's note opens with its lift in weights and, where they
+ * do not carry the weight to 0.0005 W, what the wings' lift and the
+ * thrust's (T sin(tau + eps), T = D_aero / cos(tau + eps); eps 0 here)
+ * leave over upward, with its sign.
+ */
+static void
+assert_lift_note(const struct predict_point *p)
+{
+	char want[128];
+	double up = (p->aero_lift_n + p->aero_drag_n * tan(p->trim_rad) - p->weight_n) / p->weight_n;
+	size_t n;
+
+	n = (size_t)snprintf(want, sizeof(want), "lift %.2f W", p->aero_lift_n / p->weight_n);
+	if (fabs(up) >= 0.0005)
+		snprintf(want + n, sizeof(want) - n, " (heave not balanced: %+.3f W)", up);
+	n = strlen(want);
+	if (strncmp(p->range_note, want, n) != 0 || p->range_note[n] != ';')
+		fail_msg("note '%s', want it to open with '%s;' (up %.6f W)", p->range_note, want, up);
+}
+
 static void
 test_airborne_note(void **state)
 {
 	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct predict_point p, to;
-	char want[128];
 	int sc;
 
 	for (sc = 0; sc < 2; sc++) {
@@ -1767,22 +1787,24 @@ test_airborne_note(void **state)
 		/*
 		 * An airborne row balances pitch, not heave: at full-scale Fn_vol
 		 * 10 the wings lift 85.3 kN of the 64.7 kN weight, and the note
-		 * says so in weights (1.32 W), ahead of the wing's range.
+		 * says so in weights (1.32 W, +0.338 W with the thrust's lift),
+		 * ahead of the wing's range.
 		 */
 		assert_int_equal(predict_point_at(v, s, vehicle_speed_at_fn(v, s, 10.0), NULL, &p),
 		    PREDICT_AIRBORNE);
 		assert_true(p.aero_lift_n > 1.25 * p.weight_n);
-		assert_non_null(strstr(p.range_note, "W (heave not balanced); aero: main"));
-		snprintf(want, sizeof(want), "lift %.2f W", p.aero_lift_n / p.weight_n);
-		assert_memory_equal(p.range_note, want, strlen(want));
+		assert_lift_note(&p);
+		assert_non_null(strstr(p.range_note, " W (heave not balanced: +0."));
+		assert_non_null(strstr(p.range_note, " W); aero: main"));
 		assert_int_equal(predict_point_at(v, s, vehicle_speed_at_fn(v, s, sc ? 8.65 : 9.0),
 		    NULL, &p), PREDICT_AIRBORNE);
 		assert_string_equal(p.phase, "airborne");
-		snprintf(want, sizeof(want), "lift %.2f W (heave not balanced); aero: main alpha "
-		    "18.0 deg", p.aero_lift_n / p.weight_n);
-		assert_string_equal(p.range_note, want);
+		assert_lift_note(&p);
+		assert_non_null(strstr(p.range_note, "; aero: main alpha 18.0 deg"));
+		/* the take-off point too (model scale: lift 0.99 W, nearly balanced) */
 		assert_int_equal(predict_takeoff(v, s, 12.0, 1e-2, NULL, &to, NULL), PREDICT_OK);
 		assert_int_equal(to.status, PREDICT_AIRBORNE);
+		assert_lift_note(&to);
 		assert_non_null(strstr(to.range_note, "main alpha 18.0 deg"));
 	}
 	vehicle_free(v);
