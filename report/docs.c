@@ -526,6 +526,32 @@ run_out_of(const struct report_run *r, int ship)
 	return ship ? r->usable && !r->ship_ok && r->ship_why[0] : !r->usable;
 }
 
+/*
+ * The session's lambda against the vehicle file's, where they differ.  The
+ * model-scale numbers use the vehicle file too (its model mass in R/W =
+ * R / (m g), its volume in Fn_vol, its model in the prediction), so the
+ * warning stands in the test conditions and at both comparisons, not only
+ * at full scale.
+ */
+static void
+scale_warning(struct doc *o, const struct report_data *d, const char *where)
+{
+	char buf[512];
+	double lam = d->scale_used > 0 ? d->scale_used : d->scale;
+
+	if (!(d->scale > 0 && lam > 0 && fabs(d->scale - lam) > 1e-3 * lam))
+		return;
+	if (strcmp(where, "full scale") == 0)
+		snprintf(buf, sizeof buf, "Warning: the session records lambda = %.6g, which differs "
+		    "from the vehicle file's %.6g used here.", d->scale, lam);
+	else
+		snprintf(buf, sizeof buf, "Warning: the session records lambda = %.6g, which differs "
+		    "from the vehicle file's %.6g; the %s uses the vehicle file's model (its mass "
+		    "%.4g kg in R/W = R / (m g), its volume in Fn_vol, its prediction), which may "
+		    "not be the model that was towed.", d->scale, lam, where, d->model_mass_kg);
+	para(o, buf);
+}
+
 /* The runs run_out_of picks, each with its reason. */
 static void
 runs_out_table(struct doc *o, const struct report_data *d, const char *title, int ship)
@@ -647,11 +673,23 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		kv_text(o, "vehicle text CRC-32 (zlib; identifies the text, not a secure hash)", buf);
 	}
 	kv_text(o, "prediction method", d->method);
-	kv_text(o, "software that recorded the session", d->software_version);
+	/*
+	 * The session row stores util_version() alone ("0.1.0 (a9960c7)") and
+	 * this report's row named the program: one form for both, so the two
+	 * cells compare by eye.  A stored text that already names a program is
+	 * shown as it is.
+	 */
+	if (d->software_version && d->software_version[0] &&
+	    strncmp(d->software_version, "towtank ", 8) != 0) {
+		snprintf(ver, sizeof ver, "towtank %s", d->software_version);
+		kv_text(o, "software that recorded the session", ver);
+	} else
+		kv_text(o, "software that recorded the session", d->software_version);
 	snprintf(ver, sizeof ver, "towtank %s", util_version());
 	kv_text(o, "software that wrote this report", ver);
 	kv_text(o, "session note", d->session_note);
 	table_end(o);
+	scale_warning(o, d, "model-scale comparison");
 	heading(o, 3, "Calibrations used");
 	table_start(o, h_cal, UTIL_ARRAY_LEN(h_cal));
 	for (i = 0; i < d->n_calibs; i++) {
@@ -731,6 +769,7 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		runs_out_table(o, d, "Runs left out", 0);
 
 	heading(o, 2, "Comparison with the prediction (model scale)");
+	scale_warning(o, d, "model-scale comparison");
 	table_start(o, o->html ? h_cmp : h_cmp_md, UTIL_ARRAY_LEN(h_cmp));
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
@@ -793,11 +832,7 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		    "computes them.", n_run, n_run == 1 ? "" : "s", n_static, n_static == 1 ? "" : "s");
 		para(o, buf);
 	}
-	if (d->scale > 0 && lam > 0 && fabs(d->scale - lam) > 1e-3 * lam) {
-		snprintf(buf, sizeof buf, "Warning: the session records lambda = %.6g, which differs "
-		    "from the vehicle file's %.6g used here.", d->scale, lam);
-		para(o, buf);
-	}
+	scale_warning(o, d, "full scale");
 	table_start(o, o->html ? h_ship : h_ship_md, UTIL_ARRAY_LEN(h_ship));
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
