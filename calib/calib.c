@@ -15,6 +15,7 @@
  * is what the acquisition stores in calibrations.record.
  */
 #include <ctype.h>
+#include <limits.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -491,6 +492,7 @@ const double *calib_coef(const struct calib *c) { return c->coef; }
 double calib_residual_sd(const struct calib *c) { return c->residual_sd; }
 double calib_max_error(const struct calib *c) { return c->max_error; }
 double calib_hysteresis(const struct calib *c) { return c->hysteresis; }
+int calib_dof(const struct calib *c) { return c->dof > INT_MAX ? INT_MAX : (int)c->dof; }
 double calib_u_b(const struct calib *c) { return c->u_b; }
 
 double

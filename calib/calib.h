@@ -120,6 +120,8 @@ double calib_residual_sd(const struct calib *c);
 double calib_max_error(const struct calib *c);
 /* Largest loading/unloading difference, engineering units; NaN when the points had no up/down pairs. */
 double calib_hysteresis(const struct calib *c);
+/* Residual degrees of freedom of the fit (points less coefficients), as the record says. */
+int calib_dof(const struct calib *c);
 /* Fitted input range (volts or counts). */
 void calib_input_range(const struct calib *c, double *lo, double *hi);
 /* Seconds since the epoch of the record's date (00:00 UTC), for the age check. */

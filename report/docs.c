@@ -24,6 +24,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <gsl/gsl_cdf.h>
+
 #include "common/util.h"
 #include "model/predict.h"
 
@@ -576,6 +578,68 @@ runs_out_table(struct doc *o, const struct report_data *d, const char *title, in
 	table_end(o);
 }
 
+/*
+ * What k = 2 covers.  It is 95 % only for many degrees of freedom; u_B's
+ * s_fit and C come from a calibration fit of a dozen points.  The
+ * effective degrees of freedom of u (Welch-Satterthwaite, ISO GUM G.4.1)
+ * take u_A with N_eff - 1, u_B with the fit's dof, u_zero and u_hyst as
+ * exact (u_zero averages thousands of samples; a rectangular bound is taken
+ * as known, GUM G.4.2).  k stays 2, as ITTC 7.5-02-01-01 asks and as the
+ * stored u_exp is; the sentence gives, per quantity, the smallest nu_eff
+ * over the runs and the coverage of k = 2 there (Student t).
+ */
+static double
+chan_nu_eff(const struct report_chan *c)
+{
+	double den = 0, u4 = pow(c->st.u, 4);
+
+	if (c->st.n_eff > 1)
+		den += pow(c->st.u_a, 4) / (c->st.n_eff - 1);
+	if (c->calib_dof > 0)
+		den += pow(c->st.u_b, 4) / c->calib_dof;
+	return den > 0 ? u4 / den : INFINITY;
+}
+
+static void
+coverage_para(struct doc *o, const struct report_data *d)
+{
+	static const char *const qs[] = { "speed", "drag", "trim" };
+	char buf[640];
+	size_t q, i, j, len;
+
+	len = (size_t)snprintf(buf, sizeof buf, "Coverage: k = 2 is about 95 %% for large degrees "
+	    "of freedom only. Effective degrees of freedom of u (Welch-Satterthwaite, ISO GUM "
+	    "G.4.1; u_A with N_eff - 1, u_B with the calibration fit's, u_zero and u_hyst "
+	    "exact), smallest over the runs:");
+	for (q = 0; q < UTIL_ARRAY_LEN(qs) && len < sizeof buf; q++) {
+		double nu = INFINITY;
+		long seq = -1;
+		for (i = 0; i < d->n_runs; i++) {
+			const struct report_run *r = &d->runs[i];
+			if (!r->usable)
+				continue;
+			for (j = 0; j < r->n_chan; j++)
+				if (strcmp(r->chan[j].quantity, qs[q]) == 0 &&
+				    chan_nu_eff(&r->chan[j]) < nu) {
+					nu = chan_nu_eff(&r->chan[j]);
+					seq = r->seq;
+				}
+		}
+		if (seq < 0)
+			continue;
+		if (isfinite(nu))
+			len += (size_t)snprintf(buf + len, sizeof buf - len, " %s %.0f (run %ld), k = 2 "
+			    "covering %.1f %% (95 %% needs k = %.2f);", qs[q], nu, seq,
+			    100 * (1 - 2 * gsl_cdf_tdist_Q(2.0, nu)), gsl_cdf_tdist_Pinv(0.975, nu));
+		else
+			len += (size_t)snprintf(buf + len, sizeof buf - len, " %s unbounded (run %ld);",
+			    qs[q], seq);
+	}
+	if (len < sizeof buf)
+		snprintf(buf + len, sizeof buf - len, " R/W has the drag's.");
+	para(o, buf);
+}
+
 static void
 body(struct doc *o, const struct report_data *d, const char *dir)
 {
@@ -604,9 +668,9 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		"trim precision limit (deg)" };
 	static const char *const h_chan[] = { "run", "channel", "quantity", "unit", "calibration", "n",
 		"mean", "sd", "steadiness", "N<sub>eff</sub>", "u<sub>A</sub>", "u<sub>B</sub>",
-		"u<sub>zero</sub>", "U = 2u" };
+		"u<sub>zero</sub>", "u<sub>hyst</sub>", "U = 2u" };
 	static const char *const h_chan_md[] = { "run", "channel", "quantity", "unit", "calibration",
-		"n", "mean", "sd", "steadiness", "N_eff", "u_A", "u_B", "u_zero", "U = 2u" };
+		"n", "mean", "sd", "steadiness", "N_eff", "u_A", "u_B", "u_zero", "u_hyst", "U = 2u" };
 	static const char *const h_kv[] = { "item", "value" };
 	static const char *const h_ev[] = { "time (UTC)", "run id", "kind", "detail" };
 	static const char *const h_cal[] = { "calibration", "instrument", "quantity", "unit", "date" };
@@ -710,14 +774,23 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 	error_row(o, d, "R/W, full scale (2-D extrapolated)", &d->err_ship_r_over_w, "4f");
 	table_end(o);
 	para(o, "The model-scale prediction is evaluated at each run's measured mean speed and "
-	    "water; U = 2u is the expanded uncertainty (k = 2) of the test value, "
-	    "u = sqrt((s/sqrt(N_eff))^2 + u_B^2 + u_zero^2) after ITTC 7.5-02-01-01. u_B is the "
+	    "water; U = 2u is the expanded uncertainty (k = 2; see the coverage below) of the test "
+	    "value, u = sqrt((s/sqrt(N_eff))^2 + u_B^2 + u_zero^2 + u_hyst^2) after ITTC "
+	    "7.5-02-01-01. u_B is the "
 	    "calibration's part at the window's mean instrument input x, sqrt(s_fit^2 + d'Cd) "
 	    "with C the fit's coefficient covariance and d = g(x) - g(x0), g = (1, x, x^2, ...), "
 	    "x0 the at-rest zero's input on a zero-subtracted channel (reading and zero share "
 	    "the coefficients, ISO GUM 5.2), d = g(x) without a zero; not the record's u_b, "
 	    "which is the worst single reading. u_zero is the at-rest zero record's own "
-	    "s/sqrt(N_eff) through the calibration's slope (ISO GUM 5.1.2).");
+	    "s/sqrt(N_eff) through the calibration's slope (ISO GUM 5.1.2). u_hyst is the "
+	    "calibration record's hysteresis h (largest loading/unloading difference) as a "
+	    "rectangular distribution of half-width h/2 about the fitted curve, which lies between "
+	    "the two branches: u_hyst = h / (2 sqrt(3)) (ISO GUM 4.3.7); the fit's s_fit already "
+	    "holds part of that split, so the sum errs high. The carriage speed's uncertainty is "
+	    "not propagated into the comparison: the prediction is taken at the measured speed "
+	    "without a term dR/dV u(V), which matters where the curve is steep (hump, "
+	    "pre-planing); u(V) is in the runs table.");
+	coverage_para(o, d);
 
 	heading(o, 2, "Figures");
 	figure(o, dir, "resistance", "R/W against Fn_vol, model scale (seed Fig. 13)", 1);
@@ -904,6 +977,7 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 			td_num(o, "3g", c->st.u_a);
 			td_num(o, "3g", c->st.u_b);
 			td_num(o, "3g", c->u_zero > 0 ? c->u_zero : NAN);
+			td_num(o, "3g", c->u_hyst > 0 ? c->u_hyst : NAN);
 			td_num(o, "3g", c->st.u_exp);
 			row_end(o);
 		}

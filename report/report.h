@@ -30,8 +30,10 @@ struct report_series {
 /* One channel's statistics in the window, for the per-channel table. */
 struct report_chan {
 	char name[64], quantity[64], unit[64], calib_id[64];
-	struct reduce_stats st;		/* st.u and st.u_exp include u_zero */
+	struct reduce_stats st;		/* st.u and st.u_exp include u_zero and u_hyst */
 	double u_zero;			/* u_A of the at-rest zero subtracted (0: none) */
+	double u_hyst;			/* the calibration's hysteresis h as h / (2 sqrt 3) (0: none recorded) */
+	int calib_dof;			/* the calibration fit's degrees of freedom (0: none) */
 };
 
 struct report_run {

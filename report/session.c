@@ -744,10 +744,24 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 			    "their sum overflows" : "non-finite values");
 			goto out;
 		}
-		/* The zero's own u_A, a third independent term of u (GUM 5.1.2). */
+		/*
+		 * The zero's own u_A, a third independent term of u (GUM 5.1.2),
+		 * and the calibration's hysteresis, a fourth: s_fit sees the
+		 * loading and unloading branches only as scatter about the one
+		 * curve fitted between them, while a reading lies on one branch,
+		 * which one unknown, within h/2 of that curve (h the record's
+		 * largest up/down difference).  A rectangular distribution of
+		 * half-width h/2 gives u = h / (2 sqrt 3) (GUM 4.3.7).  Part of
+		 * the branches' split is in s_fit already, so this errs high.
+		 */
 		rc->u_zero = cd[i].u_zero;
-		if (rc->u_zero > 0) {
-			rc->st.u = sqrt(rc->st.u * rc->st.u + rc->u_zero * rc->u_zero);
+		rc->u_hyst = 0;
+		rc->calib_dof = cd[i].cal ? calib_dof(cd[i].cal) : 0;
+		if (cd[i].cal && isfinite(calib_hysteresis(cd[i].cal)))
+			rc->u_hyst = calib_hysteresis(cd[i].cal) / (2 * sqrt(3.0)) * fabs(cd[i].factor);
+		if (rc->u_zero > 0 || rc->u_hyst > 0) {
+			rc->st.u = sqrt(rc->st.u * rc->st.u + rc->u_zero * rc->u_zero +
+			    rc->u_hyst * rc->u_hyst);
 			rc->st.u_exp = c->o->stats.k * rc->st.u;
 		}
 		s->run_id = run->id;

@@ -762,8 +762,11 @@ test_zero_record_u_a(void **state)
  * (u_b 11 % short); the speed's at 3.3 m/s is 0.002085 against
  * 0.002267 (below the break-even point u_b is larger).  Checked to 1e-9
  * relative (only rounding of the window mean), and the stored u (the
- * database's run_results) is sqrt(u_A^2 + u_B^2) to 1e-9: the zero
- * record has no noise here, so u_zero is 0.
+ * database's run_results) is sqrt(u_A^2 + u_B^2 + u_hyst^2) to 1e-9: the
+ * zero record has no noise here, so u_zero is 0.  u_hyst is the record's
+ * hysteresis h (lc50n: 0.02729967101 N, scaled by a) as a rectangular
+ * distribution of half-width h/2, h / (2 sqrt 3) (ISO GUM 4.3.7); the
+ * speed record has no up/down pairs (hysteresis = n/a), so none.
  */
 static void
 test_u_at_reading(void **state)
@@ -771,7 +774,7 @@ test_u_at_reading(void **state)
 	/* calib/lc50n-2026-12-12.cal and calib/speed6-2026-12-12.cal */
 	const double d_c0 = -0.12430869975341, d_c1 = 9.99987949090456;
 	const double d_s = 0.008710330392, d_c11 = 1.83512047274214e-06;
-	const double d_ub = 0.009789956069, d_hi = 50.01391;
+	const double d_ub = 0.009789956069, d_hi = 50.01391, d_h = 0.02729967101;
 	const double v_c0 = -0.00688248094599597, v_c1 = 0.999641382426756;
 	const double v_s = 0.002007610324, v_c00 = 1.11284158605565e-06;
 	const double v_c01 = -2.66996622457316e-07, v_c11 = 8.87978494824182e-08;
@@ -786,7 +789,7 @@ test_u_at_reading(void **state)
 	struct db *db;
 	struct db_run_result rr;
 	char dtext[1600], *vt = vehicle_text(NULL);
-	double a, x, u_hand, v_hand;
+	double a, x, u_hand, v_hand, h_hand;
 	const struct reduce_stats *sd, *ss;
 	struct util_err e2;
 
@@ -852,9 +855,14 @@ test_u_at_reading(void **state)
 	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
 	assert_int_equal(db_run_result_get(db, truth[1].run_id, &rr, &e), 0);
 	db_close(db);
-	print_message("stored u_drag_n %.7f, sqrt(u_A^2 + hand^2) %.7f\n", rr.u_drag_n,
-	    sqrt(sd->u_a * sd->u_a + u_hand * u_hand));
-	assert_true(fabs(rr.u_drag_n / sqrt(sd->u_a * sd->u_a + u_hand * u_hand) - 1) < 1e-9);
+	h_hand = a * d_h / (2 * sqrt(3.0));
+	print_message("u_hyst %.7f, hand %.7f; stored u_drag_n %.7f, sqrt(u_A^2 + hand^2 + "
+	    "u_hyst^2) %.7f\n", d.runs[0].chan[1].u_hyst, h_hand, rr.u_drag_n,
+	    sqrt(sd->u_a * sd->u_a + u_hand * u_hand + h_hand * h_hand));
+	assert_true(fabs(d.runs[0].chan[1].u_hyst / h_hand - 1) < 1e-12);
+	assert_true(d.runs[0].chan[0].u_hyst == 0);
+	assert_true(fabs(rr.u_drag_n / sqrt(sd->u_a * sd->u_a + u_hand * u_hand + h_hand * h_hand) -
+	    1) < 1e-9);
 	assert_true(fabs(rr.u_speed_mps / sqrt(ss->u_a * ss->u_a + v_hand * v_hand) - 1) < 1e-9);
 	report_data_free(&d);
 }

@@ -1,0 +1,89 @@
+#!/bin/sh
+# t_report_budget.sh - the uncertainty budget of the report's channel table
+# and what its k = 2 covers, by hand from what the report and the database
+# show.
+#
+# On a copy of tests/data/session.db (its calibration records read with
+# sqlite3):
+#  - u_hyst of every channel row is the record's hysteresis h as a
+#    rectangular distribution of half-width h/2, h / (2 sqrt 3) (ISO GUM
+#    4.3.7), "-" where the record has none (speed6: hysteresis = n/a);
+#    tolerance 0.1 %, the table's 3 significant digits rounding by at most
+#    0.07 % here;
+#  - U = 2 sqrt(u_A^2 + u_B^2 + u_zero^2 + u_hyst^2) from the row's own
+#    columns, within 1 % (four values rounded to 3 digits);
+#  - the coverage sentence: the drag's effective degrees of freedom at the
+#    run it names is u^4 / (u_B^4 / dof_fit + u_A^4 / (N_eff - 1))
+#    (Welch-Satterthwaite, GUM G.4.1) from that run's row, within 5 %
+#    (fourth powers of 3-digit values, then rounded to an integer); the k
+#    for 95 % it gives speed and trim is the Student t quantile t(0.975, nu)
+#    of a printed table (NIST/SEMATECH e-Handbook 1.3.6.7.2: nu 12 2.179,
+#    30 2.042), to the report's 2 decimals.
+set -u
+: "${BIN:=bin}" "${TOP:=$(pwd)}"
+tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
+case "$BIN" in /*) tank="${TANK_VALGRIND:-} $BIN/tank" ;; esac
+tmp=$(mktemp -d /tmp/t_report_budget.XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cd "$TOP" || exit 1
+command -v sqlite3 >/dev/null 2>&1 || fail "sqlite3 (the command) is needed to read the session"
+# tank report stores its comparison: on a copy.
+db=$tmp/s.db
+cp tests/data/session.db "$db" || fail "copy of tests/data/session.db"
+chmod u+w "$db"
+
+$tank report --db "$db" --session 1 --out "$tmp/r" --quiet >/dev/null 2>"$tmp/err" ||
+	fail "tank report: $(cat "$tmp/err")"
+md=$tmp/r/report.md
+# key = value of calibration ID's record
+rec() { sqlite3 "$db" "SELECT record FROM calibrations WHERE id = '$1'" |
+    awk -F' = ' -v k="$2" '$1 == k { print $2; exit }'; }
+
+hdr='| run | channel | quantity | unit | calibration | n | mean | sd | steadiness | N_eff | u_A | u_B | u_zero | u_hyst | U = 2u |'
+grep -qxF "$hdr" "$md" || fail "channel table header: $(grep -F '| run | channel' "$md")"
+awk -v h="$hdr" '$0 == h { on = 1; getline; next } on && !/^\|/ { exit } on' "$md" > "$tmp/rows"
+[ "$(wc -l < "$tmp/rows")" -ge 6 ] || fail "channel table has $(wc -l < "$tmp/rows") rows"
+for id in $(awk -F' \\| ' '{ print $5 }' "$tmp/rows" | sort -u); do
+	h=$(rec "$id" hysteresis)
+	[ -n "$h" ] || fail "$id: no hysteresis key"
+	awk -F' \\| ' -v id="$id" -v h="$h" '
+	function sq(v) { return v == "-" ? 0 : v * v }
+	$5 == id {
+		n++
+		if (h == "n/a") { if ($14 != "-") { print "u_hyst " $14 " where " id " has none"; bad = 1 } }
+		else {
+			want = h / (2 * sqrt(3))
+			if ($14 == "-" || ($14 - want) / want > 1e-3 || (want - $14) / want > 1e-3) {
+				print id ": u_hyst " $14 ", h/(2 sqrt 3) " want; bad = 1
+			}
+		}
+		u = sqrt(sq($11) + sq($12) + sq($13) + sq($14))
+		U = $15 + 0
+		if (U <= 0 || (2 * u - U) / U > 0.01 || (U - 2 * u) / U > 0.01) {
+			print id " run " $1 ": U " U ", 2 sqrt(sum) " 2 * u; bad = 1
+		}
+	}
+	END { if (!n) { print "no row of " id; bad = 1 } exit bad }' "$tmp/rows" || fail "budget of $id"
+done
+
+cov=$(grep '^Coverage: k = 2 is about 95 % for large degrees of freedom only' "$md") ||
+	fail "no coverage sentence: $(grep -i 'k = 2' "$md")"
+dnu=$(echo "$cov" | sed -n 's/.* drag \([0-9]*\) (run \([0-9]*\)).*/\1 \2/p')
+[ -n "$dnu" ] || fail "coverage sentence names no drag dof: $cov"
+set -- $dnu
+dof=$(rec lc50n-2026-12-12 dof)
+awk -F' \\| ' -v nu="$1" -v run="$2" -v dof="$dof" '
+$1 == "| " run && $3 == "drag" {
+	u = $15 / 2
+	hand = u ^ 4 / ($12 ^ 4 / dof + $11 ^ 4 / ($10 - 1))
+	ok = (nu - hand) / hand < 0.05 && (hand - nu) / hand < 0.05
+	if (!ok) print "drag nu " nu ", by hand " hand
+	found = 1
+}
+END { exit !(found && ok) }' "$tmp/rows" || fail "drag's effective dof: $cov"
+echo "$cov" | grep -qF "speed 12 (run 4), k = 2 covering" || fail "speed's dof: $cov"
+echo "$cov" | grep -qF "(95 % needs k = 2.18); drag" || fail "speed's k for 95 %: $cov"
+echo "$cov" | grep -qE "trim 30 \(run [0-9]+\), k = 2 covering [0-9.]+ % \(95 % needs k = 2.04\)" ||
+	fail "trim's k for 95 %: $cov"
+exit 0
