@@ -27,6 +27,7 @@ curve_free(struct report_curve *c)
 	free(c->fn_vol);
 	free(c->r_over_w);
 	free(c->trim_deg);
+	free(c->airborne);
 	memset(c, 0, sizeof *c);
 }
 

@@ -640,6 +640,74 @@ coverage_para(struct doc *o, const struct report_data *d)
 	para(o, buf);
 }
 
+/*
+ * What a comparison figure's error bars show.  With U of R/W near 0.001
+ * against a span of 0.2 the bars are shorter than the symbols' radius and
+ * cannot be seen, which reads as "no uncertainty drawn".  The sentence
+ * gives the largest U, its share of the span the data take (the R/W axis
+ * from 0, as the figure draws it; trim autoscales to at least that span),
+ * and says when every bar hides behind its symbol: pt 7 at ps 1.1 is 7 px
+ * across in the 960x640 PNG, whose plot is about 485 px high, so a bar
+ * whose half-length U is under 0.7 % of the span stays inside the disc.
+ */
+#define FIGURE_SYMBOL_RADIUS_FRAC 0.007
+
+/* Whether any point of a prediction curve is airborne (figures.c draws those dashed). */
+static int
+curve_airborne(const struct report_curve *c)
+{
+	size_t i;
+
+	for (i = 0; c->airborne != NULL && i < c->n; i++)
+		if (c->airborne[i])
+			return 1;
+	return 0;
+}
+
+static void
+bars_note(struct doc *o, const struct report_data *d, int ship, int trim)
+{
+	const struct report_curve *c = ship ? &d->pred_ship : &d->pred_model;
+	double lo = trim ? INFINITY : 0, hi = trim ? -INFINITY : 0, u_max = -1, span;
+	long seq = -1;
+	char buf[400];
+	size_t i;
+
+	for (i = 0; i < d->n_runs; i++) {
+		const struct report_run *r = &d->runs[i];
+		double y, U;
+		if (!r->usable || (ship && !r->ship_ok))
+			continue;
+		y = trim ? r->trim_deg : ship ? r->ship.r_over_w : r->nd.r_over_w;
+		U = 2 * (trim ? r->u_trim_deg : ship ? r->ship_u_r_over_w : r->u_r_over_w);
+		if (!isfinite(y) || !isfinite(U))
+			continue;
+		lo = fmin(lo, y - U);
+		hi = fmax(hi, y + U);
+		if (U > u_max) {
+			u_max = U;
+			seq = r->seq;
+		}
+	}
+	if (seq < 0)
+		return;
+	for (i = 0; i < c->n; i++) {
+		double y = trim ? c->trim_deg[i] : c->r_over_w[i];
+		if (isfinite(c->fn_vol[i]) && isfinite(y)) {
+			lo = fmin(lo, y);
+			hi = fmax(hi, y);
+		}
+	}
+	span = hi - lo;
+	snprintf(buf, sizeof buf, "Error bars: U = 2u of each test point, at most %.2g%s (run %ld), "
+	    "%.2g %% of the %s span of the data%s", u_max, trim ? " deg" : "", seq,
+	    span > 0 ? 100 * u_max / span : 0, trim ? "trim" : "R/W",
+	    span > 0 && u_max < FIGURE_SYMBOL_RADIUS_FRAC * span ?
+	    ": every bar is shorter than its symbol's radius (0.7 % of the span) and hidden "
+	    "behind it." : ".");
+	para(o, buf);
+}
+
 static void
 body(struct doc *o, const struct report_data *d, const char *dir)
 {
@@ -794,10 +862,18 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 
 	heading(o, 2, "Figures");
 	figure(o, dir, "resistance", "R/W against Fn_vol, model scale (seed Fig. 13)", 1);
+	bars_note(o, d, 0, 0);
 	figure(o, dir, "trim", "Running trim against Fn_vol, model scale (seed Fig. 14)", 1);
+	bars_note(o, d, 0, 1);
 	figure(o, dir, "resistance_ship", "R/W against Fn_vol at full scale: test extrapolated by the "
 	    "2-D method (C_TS = C_TM - C_FM + C_FS + Delta C_F) against the full-scale prediction", 1);
+	bars_note(o, d, 1, 0);
 	figure(o, dir, "trim_ship", "Running trim against the full-scale prediction", 1);
+	bars_note(o, d, 1, 1);
+	if (curve_airborne(&d->pred_model) || curve_airborne(&d->pred_ship))
+		para(o, "Past take-off the prediction is the airborne answer (hull clear of the water, "
+		    "R the air drag, trim set by the wings): it is drawn dashed, with its own legend "
+		    "entry, after the gap of speeds with no equilibrium.");
 
 	heading(o, 2, "Runs");
 	table_start(o, o->html ? h_run : h_run_md, UTIL_ARRAY_LEN(h_run));

@@ -77,7 +77,7 @@ write_compare(const struct report_data *d, int ship, enum quantity q, const char
 	char *buf = NULL;
 	size_t len = 0, i, t, ntest = 0;
 	FILE *f;
-	int rc, have_curve;
+	int rc, have_curve, have_air, pass;
 	double lo = 0, hi = 0;	/* the R/W range every test point and error bar needs */
 
 	if ((f = open_memstream(&buf, &len)) == NULL)
@@ -108,18 +108,29 @@ write_compare(const struct report_data *d, int ship, enum quantity q, const char
 		hi = fmax(hi, y);
 		ntest++;
 	}
-	fprintf(f, "EOD\n$PRED << EOD\n");
-	have_curve = 0;
-	for (i = 0; i < c->n; i++) {
-		double y = q == Q_RW ? c->r_over_w[i] : c->trim_deg[i];
-		if (!isfinite(c->fn_vol[i]) || !isfinite(y)) {
-			fputc('\n', f);	/* a gap, not a line through the failure */
-			continue;
+	/*
+	 * The prediction in two blocks: on the water ($PRED) and airborne
+	 * ($AIR, the hull clear and R/W the air drag alone).  Drawn as one
+	 * line the airborne stretch, after the gap of speeds with no
+	 * equilibrium, read as the same curve dropping; it gets its own dash
+	 * type and legend entry.  A blank line is a gap, not a line through
+	 * a failed or other-phase point.
+	 */
+	have_curve = have_air = 0;
+	for (pass = 0; pass < 2; pass++) {
+		fprintf(f, "EOD\n%s << EOD\n", pass ? "$AIR" : "$PRED");
+		for (i = 0; i < c->n; i++) {
+			double y = q == Q_RW ? c->r_over_w[i] : c->trim_deg[i];
+			int air = c->airborne != NULL && c->airborne[i];
+			if (!isfinite(c->fn_vol[i]) || !isfinite(y) || air != pass) {
+				fputc('\n', f);
+				continue;
+			}
+			num(f, c->fn_vol[i]); fputc(' ', f); num(f, y); fputc('\n', f);
+			lo = fmin(lo, y);
+			hi = fmax(hi, y);
+			*(pass ? &have_air : &have_curve) = 1;
 		}
-		num(f, c->fn_vol[i]); fputc(' ', f); num(f, y); fputc('\n', f);
-		lo = fmin(lo, y);
-		hi = fmax(hi, y);
-		have_curve = 1;
 	}
 	fprintf(f, "EOD\n");
 	fprintf(f, "set xlabel 'Fn_{vol}'\nset ylabel %s\n",
@@ -146,7 +157,7 @@ write_compare(const struct report_data *d, int ship, enum quantity q, const char
 		num(f, lo < 0 ? lo - 0.03 * (hi - lo) : 0);
 		fprintf(f, ":*]\n");
 	}
-	if (!have_curve && !ntest)	/* gnuplot refuses a plot with no point: draw the frame */
+	if (!have_curve && !have_air && !ntest)	/* gnuplot refuses a plot with no point: draw the frame */
 		fprintf(f, "set xrange [0:1]\nset yrange [0:1]\nset key off\n"
 		    "set label 1 'no data: no vehicle to compare with, or no usable run' "
 		    "at graph 0.5, 0.5 center\n");
@@ -158,13 +169,17 @@ write_compare(const struct report_data *d, int ship, enum quantity q, const char
 			fprintf(f, "$PRED using 1:2 with lines lw 2 lc rgb '#c03020' title %s%s",
 			    ship ? "'semi-empirical method, full scale'" :
 				"'semi-empirical method, model scale'",
-			    ntest ? ", " : "");
+			    ntest || have_air ? ", " : "");
+		if (have_air)
+			fprintf(f, "$AIR using 1:2 with lines lw 2 dt 2 lc rgb '#c03020' title "
+			    "'semi-empirical method, airborne (hull clear: %s)'%s", q == Q_RW ?
+			    "R is the air drag" : "trim set by the wings", ntest ? ", " : "");
 		if (ntest)
 			fprintf(f, "$TEST using 1:2:3 with yerrorbars pt 7 ps 1.1 lc rgb '#1a4f9c' "
 			    "title %s", !ship ? "'towing tank (U = 2u)'" : q == Q_RW ?
 			    "'towing tank, extrapolated (U = 2u)'" :
 			    "'towing tank, trim as measured (U = 2u)'");
-		if (!have_curve && !ntest)
+		if (!have_curve && !have_air && !ntest)
 			fprintf(f, "-1 notitle");
 		fprintf(f, "\nunset output\n");
 	}

@@ -81,6 +81,7 @@ struct report_run {
 struct report_curve {
 	size_t n;
 	double *fn_vol, *r_over_w, *trim_deg;	/* owned */
+	unsigned char *airborne;	/* owned; 1: the hull clear, the wings carry the weight */
 };
 
 struct report_group {

@@ -973,7 +973,8 @@ build_curve(struct ctx *c, enum predict_scale scale, struct report_curve *cv)
 	cv->fn_vol = malloc(m * sizeof *cv->fn_vol);
 	cv->r_over_w = malloc(m * sizeof *cv->r_over_w);
 	cv->trim_deg = malloc(m * sizeof *cv->trim_deg);
-	if (!cv->fn_vol || !cv->r_over_w || !cv->trim_deg)
+	cv->airborne = calloc(m, sizeof *cv->airborne);
+	if (!cv->fn_vol || !cv->r_over_w || !cv->trim_deg || !cv->airborne)
 		return -1;
 	predict_opts_default(&po);
 	if (scale == PREDICT_MODEL) {
@@ -989,6 +990,8 @@ build_curve(struct ctx *c, enum predict_scale scale, struct report_curve *cv)
 			cv->fn_vol[i] = pp.fn_vol;
 			cv->r_over_w[i] = pp.r_over_w;
 			cv->trim_deg[i] = pp.trim_rad * DEG_PER_RAD;
+			cv->airborne[i] = pp.status == PREDICT_AIRBORNE ||
+			    (pp.phase != NULL && strcmp(pp.phase, "airborne") == 0);
 		}
 	}
 	cv->n = m;

@@ -1170,6 +1170,136 @@ test_figure_key_outside(void **state)
 }
 
 /*
+ * The model curve past take-off is the airborne answer (hull clear, R the
+ * air drag alone: R/W 0.13 at Fn_vol 9.5 after 0.55 planing at 7.75, the
+ * default vehicle's tank predict --scale model) and was drawn as the same
+ * line after the gap of speeds with no equilibrium (Fn_vol 8-8.5), reading
+ * as the planing curve dropping.  Runs at 1.5 and 9.7 m/s (airborne at
+ * model scale) take the curve to 1.1 x Fn_vol 8.9: the captured resistance
+ * and trim scripts must hold the airborne points in their own block,
+ * $AIR, none of them in $PRED, plotted with another dash type under a
+ * legend entry that says airborne.
+ */
+static void
+test_figure_airborne_marked(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(9.7) };
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	char dir[300], cap[340], wrap[340], *txt, *p, *old;
+	size_t fig, i, n_air = 0;
+	double fn_air = INFINITY;
+	int rc;
+	FILE *f;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	assert_non_null(d.pred_model.airborne);
+	for (i = 0; i < d.pred_model.n; i++)
+		if (d.pred_model.airborne[i]) {
+			n_air++;
+			fn_air = fmin(fn_air, d.pred_model.fn_vol[i]);
+		}
+	print_message("model curve: %zu of %zu points airborne, from Fn_vol %.3f\n", n_air,
+	    d.pred_model.n, fn_air);
+	assert_true(n_air > 0 && n_air < d.pred_model.n);
+	snprintf(dir, sizeof dir, "%s.air", dbpath);
+	assert_int_equal(mkdir(dir, 0700), 0);
+	snprintf(cap, sizeof cap, "%s/captured.gp", dir);
+	snprintf(wrap, sizeof wrap, "%s/gpwrap.sh", dir);
+	assert_non_null(f = fopen(wrap, "w"));
+	fprintf(f, "#!/bin/sh\nset -e\ntee -a '%s' | gnuplot\n", cap);
+	fclose(f);
+	assert_int_equal(chmod(wrap, 0700), 0);
+	old = getenv("TANK_GNUPLOT");
+	old = old ? strdup(old) : NULL;
+	setenv("TANK_GNUPLOT", wrap, 1);
+	util_err_clear(&e);
+	rc = report_figures_write(&d, dir, NULL, &e);
+	if (old) {
+		setenv("TANK_GNUPLOT", old, 1);
+		free(old);
+	} else
+		unsetenv("TANK_GNUPLOT");
+	if (rc != 0)
+		fail_msg("figures: %s", e.msg);
+	txt = util_read_file(cap, NULL, &e);
+	assert_non_null(txt);
+	/* resistance, then trim: the two model-scale figures. */
+	for (p = txt, fig = 0; fig < 2 && (p = strstr(p, "$TEST << EOD\n")) != NULL; fig++) {
+		char *pred = strstr(p, "$PRED << EOD\n"), *air = strstr(p, "$AIR << EOD\n"), *q;
+		char *plot = strstr(p, "\nplot "), line[400];
+		size_t n_pred = 0, n_in_air = 0;
+		assert_non_null(pred);
+		assert_non_null(air);
+		assert_non_null(plot);
+		assert_true(pred < air && air < plot);
+		for (q = strchr(pred, '\n') + 1; q < air && strncmp(q, "EOD\n", 4) != 0;
+		    q = strchr(q, '\n') + 1) {
+			double x;
+			if (*q != '\n' && sscanf(q, "%lf", &x) == 1) {	/* a blank line is a gap */
+				n_pred++;
+				assert_true(x < fn_air);	/* no airborne point on the water's line */
+			}
+		}
+		for (q = strchr(air, '\n') + 1; strncmp(q, "EOD\n", 4) != 0; q = strchr(q, '\n') + 1) {
+			double x;
+			if (*q != '\n' && sscanf(q, "%lf", &x) == 1) {
+				n_in_air++;
+				assert_true(x >= fn_air);
+			}
+		}
+		snprintf(line, sizeof line, "%.*s", (int)strcspn(plot + 1, "\n"), plot + 1);
+		print_message("figure %zu: %zu points on the water, %zu airborne; %s\n", fig, n_pred,
+		    n_in_air, line);
+		assert_true(n_pred > 0);
+		assert_int_equal(n_in_air, n_air);
+		assert_non_null(strstr(line, "$AIR using 1:2 with lines lw 2 dt 2 "));
+		assert_non_null(strstr(line, "title 'semi-empirical method, airborne"));
+		/* the water's line keeps the solid default: no dash type before $AIR */
+		assert_true(strstr(line, " dt ") > strstr(line, "$AIR"));
+		p += strlen("$TEST << EOD\n");
+	}
+	assert_int_equal(fig, 2);
+	free(txt);
+	/*
+	 * The text says so, and what the error bars show: U of R/W 5e-5 here
+	 * (this file's calibrations are near exact) against an R/W span from 0
+	 * past 1 (the curve's climb before the gap) is far under the symbol's
+	 * 0.7 % radius.
+	 */
+	{
+		char md[340], want[200];
+		double u_max = 0;
+		long seq = -1;
+		assert_int_equal(report_docs_write(&d, dir, &e), 0);
+		snprintf(md, sizeof md, "%s/report.md", dir);
+		txt = util_read_file(md, NULL, &e);
+		assert_non_null(txt);
+		assert_non_null(strstr(txt, "Past take-off the prediction is the airborne answer"));
+		for (i = 0; i < d.n_runs; i++)
+			if (d.runs[i].usable && 2 * d.runs[i].u_r_over_w > u_max) {
+				u_max = 2 * d.runs[i].u_r_over_w;
+				seq = d.runs[i].seq;
+			}
+		snprintf(want, sizeof want, "Error bars: U = 2u of each test point, at most %.2g "
+		    "(run %ld), ", u_max, seq);
+		p = strstr(txt, want);
+		if (p == NULL)
+			fail_msg("no '%s' in report.md", want);
+		p[strcspn(p, "\n")] = 0;
+		print_message("%s\n", p);
+		assert_non_null(strstr(p, "hidden behind it."));
+		free(txt);
+	}
+	if (getenv("KEEP_FIGURES") == NULL)
+		rm_tree(dir);
+	report_data_free(&d);
+}
+
+/*
  * A run longer than REPORT_HIST_MAX scans is decimated for its time
  * history; the plot must still show a one-sample drag spike (a wave hit, a
  * knock on the balance).  One run at 2.5 m/s held 30 s: 33.5 s at 200 Hz,
@@ -1809,6 +1939,7 @@ main(void)
 		cmocka_unit_test(test_planing_running_surface),
 		cmocka_unit_test(test_negative_r_over_w),
 		cmocka_unit_test(test_figure_key_outside),
+		cmocka_unit_test(test_figure_airborne_marked),
 		cmocka_unit_test(test_history_keeps_spike),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
