@@ -75,6 +75,7 @@ int
 report_data_summarise(struct report_data *d, double group_tol_mps)
 {
 	double *key = NULL, *a = NULL, *b = NULL, *c = NULL, *e = NULL, *g2 = NULL;
+	double *ua = NULL, *uc = NULL, *ug = NULL;	/* U = 2u of a, c and key */
 	size_t *idx = NULL, n = 0, i, j, k, m;
 	int *grp = NULL, ng, rc = -1;
 
@@ -97,7 +98,10 @@ report_data_summarise(struct report_data *d, double group_tol_mps)
 	c = malloc(m * sizeof *c);
 	e = malloc(m * sizeof *e);
 	g2 = malloc(m * sizeof *g2);
-	if (!key || !idx || !grp || !a || !b || !c || !e || !g2)
+	ua = malloc(m * sizeof *ua);
+	uc = malloc(m * sizeof *uc);
+	ug = malloc(m * sizeof *ug);
+	if (!key || !idx || !grp || !a || !b || !c || !e || !g2 || !ua || !uc || !ug)
 		goto out;
 	for (i = 0; i < m; i++) {
 		const struct report_run *r = &d->runs[i];
@@ -149,13 +153,19 @@ report_data_summarise(struct report_data *d, double group_tol_mps)
 		b[i] = ok ? r->r_over_w_pred : NAN;
 		c[i] = ok ? r->trim_deg : NAN;
 		e[i] = ok ? r->trim_deg_pred : NAN;
+		ua[i] = 2 * r->u_r_over_w;
+		uc[i] = 2 * r->u_trim_deg;
 		ok = r->usable && r->ship_ok && isfinite(r->ship_r_over_w_pred);
 		key[i] = ok ? r->ship.r_over_w : NAN;
 		g2[i] = ok ? r->ship_r_over_w_pred : NAN;
+		ug[i] = 2 * r->ship_u_r_over_w;
 	}
-	(void)reduce_errors_compute(a, b, m, &d->err_r_over_w);
-	(void)reduce_errors_compute(c, e, m, &d->err_trim_deg);
-	(void)reduce_errors_compute(key, g2, m, &d->err_ship_r_over_w);
+	if (reduce_errors_compute(a, b, m, &d->err_r_over_w) == 0)
+		reduce_errors_in_u(a, b, ua, m, &d->err_r_over_w);
+	if (reduce_errors_compute(c, e, m, &d->err_trim_deg) == 0)
+		reduce_errors_in_u(c, e, uc, m, &d->err_trim_deg);
+	if (reduce_errors_compute(key, g2, m, &d->err_ship_r_over_w) == 0)
+		reduce_errors_in_u(key, g2, ug, m, &d->err_ship_r_over_w);
 	rc = 0;
 out:
 	free(key);
@@ -166,5 +176,8 @@ out:
 	free(c);
 	free(e);
 	free(g2);
+	free(ua);
+	free(uc);
+	free(ug);
 	return rc;
 }

@@ -510,6 +510,7 @@ error_row(struct doc *o, const struct report_data *d, const char *what, const st
 	if (e->n == 0) {
 		td_text(o, EMPTY_MARK); td_text(o, EMPTY_MARK); td_text(o, EMPTY_MARK);
 		td_text(o, EMPTY_MARK); td_text(o, EMPTY_MARK); td_text(o, EMPTY_MARK);
+		td_text(o, EMPTY_MARK);
 	} else {
 		td_num(o, fmt, e->mean_signed);
 		td_num(o, fmt, e->mean_abs);
@@ -517,6 +518,10 @@ error_row(struct doc *o, const struct report_data *d, const char *what, const st
 		td_num(o, fmt, e->max_abs);
 		td_text(o, run_label(d, e->i_max, lab, sizeof lab));
 		td_num(o, "1f%", 100 * e->mean_abs_rel);
+		if (e->n_in_u > 0)
+			td_num(o, "2f", e->rms_in_u);
+		else
+			td_text(o, EMPTY_MARK);
 	}
 	row_end(o);
 }
@@ -713,7 +718,7 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 {
 	static const char *const h_err[] = { "quantity", "n", "mean error (test - pred)",
 		"mean abs. error", "RMS error", "max abs. error", "where",
-		"mean abs. relative error" };
+		"mean abs. relative error", "RMS of (test - pred) / U" };
 	static const char *const h_run[] = { "run", "id", "status", "window (s)", "V (m/s) &plusmn; U",
 		"drag (N) &plusmn; U", "trim (deg) &plusmn; U", "Fn<sub>vol</sub>", "Fn<sub>L</sub>",
 		"Re", "C<sub>T</sub>", "C<sub>F</sub> (ITTC-57)", "R/W &plusmn; U", "group", "note" };
@@ -841,6 +846,11 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 	error_row(o, d, "trim (deg), model scale", &d->err_trim_deg, "3f");
 	error_row(o, d, "R/W, full scale (2-D extrapolated)", &d->err_ship_r_over_w, "4f");
 	table_end(o);
+	para(o, "The mean absolute relative error weighs most the run whose prediction is nearest "
+	    "0 (R/W at the lowest speed: a difference far inside U can be tens of per cent of it). "
+	    "The last column does not: the RMS of each run's difference in units of its test "
+	    "value's U (the prediction's own uncertainty not included); under 1, the prediction "
+	    "lies within the test's U on the whole.");
 	para(o, "The model-scale prediction is evaluated at each run's measured mean speed and "
 	    "water; U = 2u is the expanded uncertainty (k = 2; see the coverage below) of the test "
 	    "value, u = sqrt((s/sqrt(N_eff))^2 + u_B^2 + u_zero^2 + u_hyst^2) after ITTC "

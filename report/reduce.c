@@ -614,6 +614,26 @@ reduce_errors_compute(const double *test, const double *pred, size_t n, struct r
 	e.rms = sqrt(s2 / (double)e.n);
 	e.mean_signed = ssig / (double)e.n;
 	e.mean_abs_rel = nrel ? srel / (double)nrel : NAN;
+	e.rms_in_u = NAN;
 	*out = e;
 	return 0;
+}
+
+void
+reduce_errors_in_u(const double *test, const double *pred, const double *U, size_t n,
+    struct reduce_errors *e)
+{
+	double s2 = 0;
+	size_t i;
+
+	e->n_in_u = 0;
+	for (i = 0; i < n; i++) {
+		double z;
+		if (!isfinite(test[i]) || !isfinite(pred[i]) || !isfinite(U[i]) || !(U[i] > 0))
+			continue;
+		z = (test[i] - pred[i]) / U[i];
+		s2 += z * z;
+		e->n_in_u++;
+	}
+	e->rms_in_u = e->n_in_u ? sqrt(s2 / (double)e->n_in_u) : NAN;
 }

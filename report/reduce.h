@@ -184,8 +184,20 @@ struct reduce_errors {
 	double max_abs;			/* largest |test - pred| */
 	size_t i_max;			/* its index in the arrays */
 	double mean_abs_rel;		/* mean |test - pred| / |pred| over pred != 0 */
+	/* sqrt(mean ((test - pred) / U)^2) over the pairs with U > 0 finite (NaN: none). */
+	double rms_in_u;
+	size_t n_in_u;
 };
 /* Pairs where either value is NaN are skipped; -1 when none is left. */
 int reduce_errors_compute(const double *test, const double *pred, size_t n, struct reduce_errors *out);
+/*
+ * e->rms_in_u and e->n_in_u from the test values' expanded uncertainties
+ * U[0..n) (the pairs reduce_errors_compute took, less those without a
+ * positive U).  Scale-free where the mean relative error is not: a run with
+ * a prediction near 0 (R/W 0.0003 at the lowest speed) gives a relative
+ * error of tens of per cent on a difference far inside its U.
+ */
+void reduce_errors_in_u(const double *test, const double *pred, const double *U, size_t n,
+    struct reduce_errors *e);
 
 #endif

@@ -18,7 +18,11 @@
 #    (fourth powers of 3-digit values, then rounded to an integer); the k
 #    for 95 % it gives speed and trim is the Student t quantile t(0.975, nu)
 #    of a printed table (NIST/SEMATECH e-Handbook 1.3.6.7.2: nu 12 2.179,
-#    30 2.042), to the report's 2 decimals.
+#    30 2.042), to the report's 2 decimals;
+#  - the error summary's "RMS of (test - pred) / U" of R/W and trim, model
+#    scale, is sqrt(mean(((test - pred) / (2 u))^2)) over comparison.csv's
+#    rows (its columns r_over_w_test, r_over_w_pred, u_r_over_w and the
+#    trim's), to the table's 2 decimals (within 0.006).
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
 tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
@@ -86,4 +90,25 @@ echo "$cov" | grep -qF "speed 12 (run 4), k = 2 covering" || fail "speed's dof: 
 echo "$cov" | grep -qF "(95 % needs k = 2.18); drag" || fail "speed's k for 95 %: $cov"
 echo "$cov" | grep -qE "trim 30 \(run [0-9]+\), k = 2 covering [0-9.]+ % \(95 % needs k = 2.04\)" ||
 	fail "trim's k for 95 %: $cov"
+
+# rms_u T P U: from comparison.csv, by column name.
+rms_u() {
+	awk -F, -v t="$1" -v p="$2" -v u="$3" '
+	NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+	$c[u] > 0 { z = ($c[t] - $c[p]) / (2 * $c[u]); s += z * z; n++ }
+	END { if (n) printf "%.6f", sqrt(s / n) }' "$tmp/r/comparison.csv"
+}
+# summary ROW: the last cell of the error summary's row named ROW.
+summary() { grep -F "| $1 |" "$md" | head -1 | awk -F' \\| ' '{ sub(/ \|$/, "", $NF); print $NF }'; }
+for q in "R/W, model scale:r_over_w_test:r_over_w_pred:u_r_over_w" \
+    "trim (deg), model scale:trim_deg_test:trim_deg_pred:u_trim_deg"; do
+	name=${q%%:*} cols=${q#*:}
+	want=$(rms_u $(echo "$cols" | tr : ' '))
+	got=$(summary "$name")
+	[ -n "$want" ] && [ -n "$got" ] || fail "$name: report '$got', by hand '$want'"
+	awk -v a="$got" -v b="$want" 'BEGIN { exit !(a - b < 0.006 && b - a < 0.006) }' ||
+		fail "$name: RMS of (test - pred) / U '$got', by hand $want"
+done
+grep -qF "| mean abs. relative error | RMS of (test - pred) / U |" "$md" ||
+	fail "error summary header: $(grep -F '| quantity | n |' "$md")"
 exit 0

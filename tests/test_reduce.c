@@ -395,6 +395,26 @@ test_groups_spread_errors(void **state)
 	assert_true(e.max_abs == 1.0 && e.i_max == 3);
 	assert_true(fabs(e.mean_signed - 0.5 / 3) < 1e-15);
 	assert_true(fabs(e.mean_abs_rel - (0.5 / 1.5 + 0 + 1.0 / 3) / 3) < 1e-15);
+	/*
+	 * In units of U = (0.25, 1, 1, 0.5): z = -2, 0, (NaN pair), 2, RMS
+	 * sqrt(8/3); the pair with U 0 (no uncertainty known) is left out:
+	 * z = -2, 2, RMS 2 over 2 pairs.  The first pair's relative error is
+	 * 33 % and its z -2, the last's 33 % and +2: relative error and z
+	 * weigh them alike only because their U are 1/6 and 1/6 of pred.
+	 */
+	{
+		double U[] = { 0.25, 1.0, 1.0, 0.5 };
+		reduce_errors_in_u(test, pred, U, 4, &e);
+		assert_int_equal(e.n_in_u, 3);
+		assert_true(fabs(e.rms_in_u - sqrt(8.0 / 3)) < 1e-15);
+		U[1] = 0;
+		reduce_errors_in_u(test, pred, U, 4, &e);
+		assert_int_equal(e.n_in_u, 2);
+		assert_true(fabs(e.rms_in_u - 2) < 1e-15);
+		U[0] = U[3] = NAN;
+		reduce_errors_in_u(test, pred, U, 4, &e);
+		assert_true(e.n_in_u == 0 && isnan(e.rms_in_u));
+	}
 	test[0] = test[1] = test[3] = NAN;
 	assert_int_equal(reduce_errors_compute(test, pred, 4, &e), -1);
 }
