@@ -137,7 +137,7 @@ write_comparison_csv(const struct report_data *d, const char *dir, struct util_e
 	    "density_kgpm3,viscosity_m2ps,"
 	    "ship_speed_mps,ship_fn_vol,ship_r_over_w_test,ship_u_r_over_w,ship_r_over_w_pred,"
 	    "ship_trim_deg_pred,c_tm,c_fm,c_fs,delta_cf,c_ts,"
-	    "wetted_reference,wetted_area_m2,wetted_length_m,ship_why\n");
+	    "wetted_reference,wetted_area_m2,wetted_length_m,ship_why,u_r_over_w_pred_speed\n");
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
 		double pr = r->pred_ok ? r->r_over_w_pred : NAN, pt = r->pred_ok ? r->trim_deg_pred : NAN;
@@ -179,6 +179,7 @@ write_comparison_csv(const struct report_data *d, const char *dir, struct util_e
 		csv_sep(f); csv_num(f, r->wetted_length_m);
 		/* Why the ship_* columns are empty, as runs.csv's why says it of a run. */
 		csv_sep(f); util_csv_field(f, r->ship_ok ? "" : r->ship_why);
+		csv_sep(f); csv_num(f, r->pred_ok ? r->u_r_over_w_pred_speed : NAN);
 		fputc('\n', f);
 	}
 	return close_out(f, path, err);
@@ -713,6 +714,44 @@ bars_note(struct doc *o, const struct report_data *d, int ship, int trim)
 	para(o, buf);
 }
 
+/*
+ * The measured speed's part of the comparison: R/W_pred is taken at the
+ * measured V, so u(V) reaches the difference through the prediction's
+ * slope (session.c, speed_sensitivity).  The sentence names the run where
+ * it is largest against that run's own u(R/W).
+ */
+static void
+speed_para(struct doc *o, const struct report_data *d)
+{
+	char buf[600];
+	double m = -1;
+	long seq = -1;
+	size_t i, at = 0;
+
+	for (i = 0; i < d->n_runs; i++) {
+		const struct report_run *r = &d->runs[i];
+		if (r->usable && r->pred_ok && isfinite(r->u_r_over_w_pred_speed) &&
+		    r->u_r_over_w_pred_speed > m) {
+			m = r->u_r_over_w_pred_speed;
+			seq = r->seq;
+			at = i;
+		}
+	}
+	if (seq < 0) {
+		para(o, "The carriage speed's uncertainty is not propagated into the comparison here "
+		    "(no run has both a prediction and a speed u to take the slope over).");
+		return;
+	}
+	snprintf(buf, sizeof buf, "The prediction is taken at the measured speed, whose u(V) "
+	    "reaches the comparison through the curve's slope: u(R/W_pred) = |R/W_pred(V + u(V)) "
+	    "- R/W_pred(V - u(V))| / 2 (ISO GUM 5.1.2; comparison.csv: u_r_over_w_pred_speed), "
+	    "largest at run %ld, %.2g against that run's test u(R/W) %.2g, so the difference's "
+	    "u there is %.2g (root sum of squares). It is not in the U of the tables, which is "
+	    "the test value's.", seq, m, d->runs[at].u_r_over_w,
+	    hypot(d->runs[at].u_r_over_w, m));
+	para(o, buf);
+}
+
 static void
 body(struct doc *o, const struct report_data *d, const char *dir)
 {
@@ -864,10 +903,8 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 	    "calibration record's hysteresis h (largest loading/unloading difference) as a "
 	    "rectangular distribution of half-width h/2 about the fitted curve, which lies between "
 	    "the two branches: u_hyst = h / (2 sqrt(3)) (ISO GUM 4.3.7); the fit's s_fit already "
-	    "holds part of that split, so the sum errs high. The carriage speed's uncertainty is "
-	    "not propagated into the comparison: the prediction is taken at the measured speed "
-	    "without a term dR/dV u(V), which matters where the curve is steep (hump, "
-	    "pre-planing); u(V) is in the runs table.");
+	    "holds part of that split, so the sum errs high.");
+	speed_para(o, d);
 	coverage_para(o, d);
 
 	heading(o, 2, "Figures");

@@ -68,6 +68,12 @@ struct report_run {
 	int pred_status;
 	char pred_phase[24], pred_note[160];
 	double r_over_w_pred, trim_deg_pred;
+	/*
+	 * The prediction's standard uncertainty from the measured speed's:
+	 * |R/W_pred(V + u_V) - R/W_pred(V - u_V)| / 2, the slope over the
+	 * speed's own u times u_V (NaN: not computed).
+	 */
+	double u_r_over_w_pred_speed;
 	/* Full scale: the run extrapolated (2-D) and the full-scale prediction. */
 	int ship_ok;
 	char ship_why[256];		/* ship_ok 0 after a try: why it was not extrapolated */

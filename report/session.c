@@ -812,6 +812,31 @@ out:
 }
 
 /*
+ * The comparison sets R/W_test beside R/W_pred(V) at the measured speed V,
+ * which is itself uncertain: the difference carries u(V) through the
+ * prediction's slope, GUM 5.1.2 with the sensitivity taken as the secant
+ * over V +- u(V) (on the hump the slope changes within a few mm/s, and a
+ * secant over the speed's own spread is what a speed inside it gives).
+ * In the demo (u_V 2 mm/s) it is 5e-5 to 1e-4 of R/W on the planing
+ * stretch, 8-15 % of the test's own u(R/W) 6.7e-4, and 4.5e-4 at the hump
+ * (run 10, Fn_vol 1.19), two thirds of it.  Either side failing (no
+ * equilibrium) leaves it NaN.
+ */
+static void
+speed_sensitivity(struct ctx *c, struct report_run *r, const struct predict_opts *po)
+{
+	struct predict_point lo, hi;
+	double u = r->u_speed_mps;
+
+	if (!(u > 0) || !isfinite(u) || !(r->speed_mps - u > 0))
+		return;
+	if (predict_point_at(c->veh, PREDICT_MODEL, r->speed_mps - u, po, &lo) < 0 || lo.status < 0 ||
+	    predict_point_at(c->veh, PREDICT_MODEL, r->speed_mps + u, po, &hi) < 0 || hi.status < 0)
+		return;
+	r->u_r_over_w_pred_speed = fabs(hi.r_over_w - lo.r_over_w) / 2;
+}
+
+/*
  * Non-dimensional results and both comparisons of a usable run.
  *
  * Reference surface: a planing model runs on its running wetted area
@@ -839,6 +864,7 @@ compare_run(struct ctx *c, struct report_run *r)
 
 	r->nd.fn_vol = r->nd.fn_l = r->nd.re = r->nd.r_over_w = r->nd.c_t = r->nd.c_f = NAN;
 	r->u_r_over_w = NAN;
+	r->u_r_over_w_pred_speed = NAN;
 	r->wetted_area_m2 = r->wetted_length_m = NAN;
 	if (!c->have_info)
 		return;
@@ -905,6 +931,7 @@ compare_run(struct ctx *c, struct report_run *r)
 		snprintf(r->pred_note, sizeof r->pred_note, "%s", pp.range_note);
 		r->r_over_w_pred = pp.r_over_w;
 		r->trim_deg_pred = pp.trim_rad * DEG_PER_RAD;
+		speed_sensitivity(c, r, &po);
 	}
 	/* Full scale: 2-D extrapolation of this run, and the full-scale prediction there. */
 	memset(&si, 0, sizeof si);

@@ -77,7 +77,7 @@ check_files() {	# dir
 	# (outputs.md #7: appended, so readers by position keep working).
 	[ "$(head -1 "$d/runs.csv")" = "run,seq,status,usable,why,nominal_speed_mps,t1_s,t2_s,window_source,auto_t1_s,auto_t2_s,speed_mps,u_speed_mps,drag_n,u_drag_n,trim_deg,u_trim_deg,water_temperature_c,density_kgpm3,viscosity_m2ps,fn_vol,fn_l,re,c_t,c_f,r_over_w,u_r_over_w,repeat_group,note,wetted_reference,wetted_area_m2,wetted_length_m" ] ||
 		fail "runs.csv header: $(head -1 "$d/runs.csv")"
-	[ "$(head -1 "$d/comparison.csv")" = "run,seq,speed_mps,fn_vol,r_over_w_test,r_over_w_pred,trim_deg_test,trim_deg_pred,u_r_over_w,u_trim_deg,d_r_over_w,rel_r_over_w,d_trim_deg,pred_status,phase,density_kgpm3,viscosity_m2ps,ship_speed_mps,ship_fn_vol,ship_r_over_w_test,ship_u_r_over_w,ship_r_over_w_pred,ship_trim_deg_pred,c_tm,c_fm,c_fs,delta_cf,c_ts,wetted_reference,wetted_area_m2,wetted_length_m,ship_why" ] ||
+	[ "$(head -1 "$d/comparison.csv")" = "run,seq,speed_mps,fn_vol,r_over_w_test,r_over_w_pred,trim_deg_test,trim_deg_pred,u_r_over_w,u_trim_deg,d_r_over_w,rel_r_over_w,d_trim_deg,pred_status,phase,density_kgpm3,viscosity_m2ps,ship_speed_mps,ship_fn_vol,ship_r_over_w_test,ship_u_r_over_w,ship_r_over_w_pred,ship_trim_deg_pred,c_tm,c_fm,c_fs,delta_cf,c_ts,wetted_reference,wetted_area_m2,wetted_length_m,ship_why,u_r_over_w_pred_speed" ] ||
 		fail "comparison.csv header: $(head -1 "$d/comparison.csv")"
 	for p in "$d"/run_*.png; do
 		[ "$(head -c 4 "$p" | od -An -tx1 | tr -d ' \n')" = 89504e47 ] || fail "$p not a PNG"

@@ -22,7 +22,9 @@
 #  - the error summary's "RMS of (test - pred) / U" of R/W and trim, model
 #    scale, is sqrt(mean(((test - pred) / (2 u))^2)) over comparison.csv's
 #    rows (its columns r_over_w_test, r_over_w_pred, u_r_over_w and the
-#    trim's), to the table's 2 decimals (within 0.006).
+#    trim's), to the table's 2 decimals (within 0.006);
+#  - comparison.csv's header as it was, u_r_over_w_pred_speed added last,
+#    and the report's sentence on it.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
 tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
@@ -109,6 +111,11 @@ for q in "R/W, model scale:r_over_w_test:r_over_w_pred:u_r_over_w" \
 	awk -v a="$got" -v b="$want" 'BEGIN { exit !(a - b < 0.006 && b - a < 0.006) }' ||
 		fail "$name: RMS of (test - pred) / U '$got', by hand $want"
 done
+# comparison.csv: the speed's part added at the end, the columns before it as they were.
+head -1 "$tmp/r/comparison.csv" | grep -q '^run,seq,speed_mps,fn_vol,r_over_w_test,r_over_w_pred,trim_deg_test,trim_deg_pred,u_r_over_w,u_trim_deg,.*,wetted_reference,wetted_area_m2,wetted_length_m,ship_why,u_r_over_w_pred_speed$' ||
+	fail "comparison.csv header: $(head -1 "$tmp/r/comparison.csv")"
+grep -q '^The prediction is taken at the measured speed, whose u(V) reaches the comparison' "$md" ||
+	fail "no sentence on the speed's part"
 grep -qF "| mean abs. relative error | RMS of (test - pred) / U |" "$md" ||
 	fail "error summary header: $(grep -F '| quantity | n |' "$md")"
 exit 0

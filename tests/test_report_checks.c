@@ -1170,6 +1170,62 @@ test_figure_key_outside(void **state)
 }
 
 /*
+ * The speed's uncertainty reaches the comparison: R/W_pred is taken at the
+ * measured V, and u(R/W_pred) = |R/W_pred(V + u_V) - R/W_pred(V - u_V)| / 2
+ * (README report; GUM 5.1.2 with the secant as the sensitivity).  Checked
+ * against the test's own two predictions at each run's V +- u_V in the
+ * run's water, to 1e-12 relative, at 1.3 m/s (the hump, steep) and 2.5 m/s
+ * (planing, flat): the first must be the larger, and both positive.  The
+ * tangent (central difference over +-1e-4 m/s, times u_V) lies within
+ * 25 % of the secant at both, as a curve smooth over +-u_V (0.2 mm/s
+ * with this file's calibrations) gives.
+ */
+static void
+test_speed_sensitivity(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.3), PLAIN(2.5) };
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	struct vehicle *veh;
+	char *vt = vehicle_text(NULL);
+	size_t k;
+
+	(void)state;
+	util_err_clear(&e);
+	veh = vehicle_load_text(vt, "v", ".", NULL, 0, &e);
+	free(vt);
+	assert_non_null(veh);
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	assert_int_equal(d.n_runs, 2);
+	for (k = 0; k < 2; k++) {
+		const struct report_run *r = &d.runs[k];
+		struct predict_opts po;
+		struct predict_point a, b;
+		double V = r->speed_mps, u = r->u_speed_mps, sec, tan_;
+		assert_true(r->usable && r->pred_ok && u > 0);
+		predict_opts_default(&po);
+		po.density_kgpm3 = r->density_kgpm3;
+		po.viscosity_m2ps = r->viscosity_m2ps;
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V - u, &po, &a) >= 0 && a.status >= 0);
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V + u, &po, &b) >= 0 && b.status >= 0);
+		sec = fabs(b.r_over_w - a.r_over_w) / 2;
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V - 1e-4, &po, &a) >= 0 && a.status >= 0);
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V + 1e-4, &po, &b) >= 0 && b.status >= 0);
+		tan_ = fabs(b.r_over_w - a.r_over_w) / 2e-4 * u;
+		print_message("run %d at %.4f m/s, u_V %.5f: u(R/W_pred) %.3g, secant %.3g, tangent "
+		    "%.3g; test u(R/W) %.3g\n", r->seq, V, u, r->u_r_over_w_pred_speed, sec, tan_,
+		    r->u_r_over_w);
+		assert_true(sec > 0 && fabs(r->u_r_over_w_pred_speed / sec - 1) < 1e-12);
+		assert_true(fabs(tan_ / sec - 1) < 0.25);
+	}
+	assert_true(d.runs[0].u_r_over_w_pred_speed > d.runs[1].u_r_over_w_pred_speed);
+	vehicle_free(veh);
+	report_data_free(&d);
+}
+
+/*
  * The model curve past take-off is the airborne answer (hull clear, R the
  * air drag alone: R/W 0.13 at Fn_vol 9.5 after 0.55 planing at 7.75, the
  * default vehicle's tank predict --scale model) and was drawn as the same
@@ -1518,12 +1574,14 @@ test_single_group_and_water_label(void **state)
 			    "wetted_area_m2,wetted_length_m" : ",delta_cf,c_ts,wetted_reference,"
 			    "wetted_area_m2,wetted_length_m"));
 			assert_string_equal(line + strlen(line) - strlen(k == 0 ? ",wetted_length_m" :
-			    ",wetted_length_m,ship_why"), k == 0 ? ",wetted_length_m" :
-			    ",wetted_length_m,ship_why");
+			    ",wetted_length_m,ship_why,u_r_over_w_pred_speed"), k == 0 ?
+			    ",wetted_length_m" : ",wetted_length_m,ship_why,u_r_over_w_pred_speed");
 			for (i = 0; (line = strtok_r(NULL, "\n", &save)) != NULL; i++) {
 				const struct report_run *r = &d.runs[i];
 				snprintf(want, sizeof want, ",%s,%.9g,%.9g%s", r->wetted_ref,
 				    r->wetted_area_m2, r->wetted_length_m, k == 0 ? "" : ",");
+				if (k == 1)	/* u_r_over_w_pred_speed last: drop it */
+					*strrchr(line, ',') = '\0';
 				assert_true(strlen(line) >= strlen(want));
 				assert_string_equal(line + strlen(line) - strlen(want), want);
 			}
@@ -1751,12 +1809,19 @@ test_ship_why(void **state)
 	csv = docs_file(&d, dir, "comparison.csv");
 	assert_non_null(p = strchr(csv, '\n'));
 	*p = '\0';
-	assert_string_equal(p - strlen(",wetted_length_m,ship_why"), ",wetted_length_m,ship_why");
-	p = strchr(p + 1, '\n');
-	assert_non_null(p);
-	assert_true(p[-1] == ',');	/* run 1: extrapolated, nothing to say */
+	assert_string_equal(p - strlen(",wetted_length_m,ship_why,u_r_over_w_pred_speed"),
+	    ",wetted_length_m,ship_why,u_r_over_w_pred_speed");
+	{
+		/* run 1: extrapolated, nothing to say (ship_why the next-to-last field) */
+		char *row = p + 1, *eol = strchr(row, '\n'), *last;
+		assert_non_null(eol);
+		*eol = '\0';
+		assert_non_null(last = strrchr(row, ','));
+		assert_true(last > row && last[-1] == ',');
+		p = eol;
+	}
 	assert_non_null(p = strstr(p + 1, want));
-	assert_true(p[strlen(want)] == '\n' || p[strlen(want)] == '"');
+	assert_true(p[strlen(want)] == ',' || p[strlen(want)] == '"');
 	free(csv);
 	rm_tree(dir);
 	report_data_free(&d);
@@ -1940,6 +2005,7 @@ main(void)
 		cmocka_unit_test(test_negative_r_over_w),
 		cmocka_unit_test(test_figure_key_outside),
 		cmocka_unit_test(test_figure_airborne_marked),
+		cmocka_unit_test(test_speed_sensitivity),
 		cmocka_unit_test(test_history_keeps_spike),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
