@@ -24,6 +24,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <gsl/gsl_cdf.h>
+
 #include "common/util.h"
 #include "model/predict.h"
 
@@ -135,7 +137,7 @@ write_comparison_csv(const struct report_data *d, const char *dir, struct util_e
 	    "density_kgpm3,viscosity_m2ps,"
 	    "ship_speed_mps,ship_fn_vol,ship_r_over_w_test,ship_u_r_over_w,ship_r_over_w_pred,"
 	    "ship_trim_deg_pred,c_tm,c_fm,c_fs,delta_cf,c_ts,"
-	    "wetted_reference,wetted_area_m2,wetted_length_m,ship_why\n");
+	    "wetted_reference,wetted_area_m2,wetted_length_m,ship_why,u_r_over_w_pred_speed\n");
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
 		double pr = r->pred_ok ? r->r_over_w_pred : NAN, pt = r->pred_ok ? r->trim_deg_pred : NAN;
@@ -177,6 +179,7 @@ write_comparison_csv(const struct report_data *d, const char *dir, struct util_e
 		csv_sep(f); csv_num(f, r->wetted_length_m);
 		/* Why the ship_* columns are empty, as runs.csv's why says it of a run. */
 		csv_sep(f); util_csv_field(f, r->ship_ok ? "" : r->ship_why);
+		csv_sep(f); csv_num(f, r->pred_ok ? r->u_r_over_w_pred_speed : NAN);
 		fputc('\n', f);
 	}
 	return close_out(f, path, err);
@@ -508,6 +511,7 @@ error_row(struct doc *o, const struct report_data *d, const char *what, const st
 	if (e->n == 0) {
 		td_text(o, EMPTY_MARK); td_text(o, EMPTY_MARK); td_text(o, EMPTY_MARK);
 		td_text(o, EMPTY_MARK); td_text(o, EMPTY_MARK); td_text(o, EMPTY_MARK);
+		td_text(o, EMPTY_MARK);
 	} else {
 		td_num(o, fmt, e->mean_signed);
 		td_num(o, fmt, e->mean_abs);
@@ -515,6 +519,10 @@ error_row(struct doc *o, const struct report_data *d, const char *what, const st
 		td_num(o, fmt, e->max_abs);
 		td_text(o, run_label(d, e->i_max, lab, sizeof lab));
 		td_num(o, "1f%", 100 * e->mean_abs_rel);
+		if (e->n_in_u > 0)
+			td_num(o, "2f", e->rms_in_u);
+		else
+			td_text(o, EMPTY_MARK);
 	}
 	row_end(o);
 }
@@ -524,6 +532,32 @@ static int
 run_out_of(const struct report_run *r, int ship)
 {
 	return ship ? r->usable && !r->ship_ok && r->ship_why[0] : !r->usable;
+}
+
+/*
+ * The session's lambda against the vehicle file's, where they differ.  The
+ * model-scale numbers use the vehicle file too (its model mass in R/W =
+ * R / (m g), its volume in Fn_vol, its model in the prediction), so the
+ * warning stands in the test conditions and at both comparisons, not only
+ * at full scale.
+ */
+static void
+scale_warning(struct doc *o, const struct report_data *d, const char *where)
+{
+	char buf[512];
+	double lam = d->scale_used > 0 ? d->scale_used : d->scale;
+
+	if (!(d->scale > 0 && lam > 0 && fabs(d->scale - lam) > 1e-3 * lam))
+		return;
+	if (strcmp(where, "full scale") == 0)
+		snprintf(buf, sizeof buf, "Warning: the session records lambda = %.6g, which differs "
+		    "from the vehicle file's %.6g used here.", d->scale, lam);
+	else
+		snprintf(buf, sizeof buf, "Warning: the session records lambda = %.6g, which differs "
+		    "from the vehicle file's %.6g; the %s uses the vehicle file's model (its mass "
+		    "%.4g kg in R/W = R / (m g), its volume in Fn_vol, its prediction), which may "
+		    "not be the model that was towed.", d->scale, lam, where, d->model_mass_kg);
+	para(o, buf);
 }
 
 /* The runs run_out_of picks, each with its reason. */
@@ -550,12 +584,180 @@ runs_out_table(struct doc *o, const struct report_data *d, const char *title, in
 	table_end(o);
 }
 
+/*
+ * What k = 2 covers.  It is 95 % only for many degrees of freedom; u_B's
+ * s_fit and C come from a calibration fit of a dozen points.  The
+ * effective degrees of freedom of u (Welch-Satterthwaite, ISO GUM G.4.1)
+ * take u_A with N_eff - 1, u_B with the fit's dof, u_zero and u_hyst as
+ * exact (u_zero averages thousands of samples; a rectangular bound is taken
+ * as known, GUM G.4.2).  k stays 2, as ITTC 7.5-02-01-01 asks and as the
+ * stored u_exp is; the sentence gives, per quantity, the smallest nu_eff
+ * over the runs and the coverage of k = 2 there (Student t).
+ */
+static double
+chan_nu_eff(const struct report_chan *c)
+{
+	double den = 0, u4 = pow(c->st.u, 4);
+
+	if (c->st.n_eff > 1)
+		den += pow(c->st.u_a, 4) / (c->st.n_eff - 1);
+	if (c->calib_dof > 0)
+		den += pow(c->st.u_b, 4) / c->calib_dof;
+	return den > 0 ? u4 / den : INFINITY;
+}
+
+static void
+coverage_para(struct doc *o, const struct report_data *d)
+{
+	static const char *const qs[] = { "speed", "drag", "trim" };
+	char buf[640];
+	size_t q, i, j, len;
+
+	len = (size_t)snprintf(buf, sizeof buf, "Coverage: k = 2 is about 95 %% for large degrees "
+	    "of freedom only. Effective degrees of freedom of u (Welch-Satterthwaite, ISO GUM "
+	    "G.4.1; u_A with N_eff - 1, u_B with the calibration fit's, u_zero and u_hyst "
+	    "exact), smallest over the runs:");
+	for (q = 0; q < UTIL_ARRAY_LEN(qs) && len < sizeof buf; q++) {
+		double nu = INFINITY;
+		long seq = -1;
+		for (i = 0; i < d->n_runs; i++) {
+			const struct report_run *r = &d->runs[i];
+			if (!r->usable)
+				continue;
+			for (j = 0; j < r->n_chan; j++)
+				if (strcmp(r->chan[j].quantity, qs[q]) == 0 &&
+				    chan_nu_eff(&r->chan[j]) < nu) {
+					nu = chan_nu_eff(&r->chan[j]);
+					seq = r->seq;
+				}
+		}
+		if (seq < 0)
+			continue;
+		if (isfinite(nu))
+			len += (size_t)snprintf(buf + len, sizeof buf - len, " %s %.0f (run %ld), k = 2 "
+			    "covering %.1f %% (95 %% needs k = %.2f);", qs[q], nu, seq,
+			    100 * (1 - 2 * gsl_cdf_tdist_Q(2.0, nu)), gsl_cdf_tdist_Pinv(0.975, nu));
+		else
+			len += (size_t)snprintf(buf + len, sizeof buf - len, " %s unbounded (run %ld);",
+			    qs[q], seq);
+	}
+	if (len < sizeof buf)
+		snprintf(buf + len, sizeof buf - len, " R/W has the drag's.");
+	para(o, buf);
+}
+
+/*
+ * What a comparison figure's error bars show.  With U of R/W near 0.001
+ * against a span of 0.2 the bars are shorter than the symbols' radius and
+ * cannot be seen, which reads as "no uncertainty drawn".  The sentence
+ * gives the largest U, its share of the span the data take (the R/W axis
+ * from 0, as the figure draws it; trim autoscales to at least that span),
+ * and says when every bar hides behind its symbol: pt 7 at ps 1.1 is 7 px
+ * across in the 960x640 PNG, whose plot is about 485 px high, so a bar
+ * whose half-length U is under 0.7 % of the span stays inside the disc.
+ */
+#define FIGURE_SYMBOL_RADIUS_FRAC 0.007
+
+/* Whether any point of a prediction curve is airborne (figures.c draws those dashed). */
+static int
+curve_airborne(const struct report_curve *c)
+{
+	size_t i;
+
+	for (i = 0; c->airborne != NULL && i < c->n; i++)
+		if (c->airborne[i])
+			return 1;
+	return 0;
+}
+
+static void
+bars_note(struct doc *o, const struct report_data *d, int ship, int trim)
+{
+	const struct report_curve *c = ship ? &d->pred_ship : &d->pred_model;
+	double lo = trim ? INFINITY : 0, hi = trim ? -INFINITY : 0, u_max = -1, span;
+	long seq = -1;
+	char buf[400];
+	size_t i;
+
+	for (i = 0; i < d->n_runs; i++) {
+		const struct report_run *r = &d->runs[i];
+		double y, U;
+		if (!r->usable || (ship && !r->ship_ok))
+			continue;
+		y = trim ? r->trim_deg : ship ? r->ship.r_over_w : r->nd.r_over_w;
+		U = 2 * (trim ? r->u_trim_deg : ship ? r->ship_u_r_over_w : r->u_r_over_w);
+		if (!isfinite(y) || !isfinite(U))
+			continue;
+		lo = fmin(lo, y - U);
+		hi = fmax(hi, y + U);
+		if (U > u_max) {
+			u_max = U;
+			seq = r->seq;
+		}
+	}
+	if (seq < 0)
+		return;
+	for (i = 0; i < c->n; i++) {
+		double y = trim ? c->trim_deg[i] : c->r_over_w[i];
+		if (isfinite(c->fn_vol[i]) && isfinite(y)) {
+			lo = fmin(lo, y);
+			hi = fmax(hi, y);
+		}
+	}
+	span = hi - lo;
+	snprintf(buf, sizeof buf, "Error bars: U = 2u of each test point, at most %.2g%s (run %ld), "
+	    "%.2g %% of the %s span of the data%s", u_max, trim ? " deg" : "", seq,
+	    span > 0 ? 100 * u_max / span : 0, trim ? "trim" : "R/W",
+	    span > 0 && u_max < FIGURE_SYMBOL_RADIUS_FRAC * span ?
+	    ": every bar is shorter than its symbol's radius (0.7 % of the span) and hidden "
+	    "behind it." : ".");
+	para(o, buf);
+}
+
+/*
+ * The measured speed's part of the comparison: R/W_pred is taken at the
+ * measured V, so u(V) reaches the difference through the prediction's
+ * slope (session.c, speed_sensitivity).  The sentence names the run where
+ * it is largest against that run's own u(R/W).
+ */
+static void
+speed_para(struct doc *o, const struct report_data *d)
+{
+	char buf[600];
+	double m = -1;
+	long seq = -1;
+	size_t i, at = 0;
+
+	for (i = 0; i < d->n_runs; i++) {
+		const struct report_run *r = &d->runs[i];
+		if (r->usable && r->pred_ok && isfinite(r->u_r_over_w_pred_speed) &&
+		    r->u_r_over_w_pred_speed > m) {
+			m = r->u_r_over_w_pred_speed;
+			seq = r->seq;
+			at = i;
+		}
+	}
+	if (seq < 0) {
+		para(o, "The carriage speed's uncertainty is not propagated into the comparison here "
+		    "(no run has both a prediction and a speed u to take the slope over).");
+		return;
+	}
+	snprintf(buf, sizeof buf, "The prediction is taken at the measured speed, whose u(V) "
+	    "reaches the comparison through the curve's slope: u(R/W_pred) = |R/W_pred(V + u(V)) "
+	    "- R/W_pred(V - u(V))| / 2 (ISO GUM 5.1.2; comparison.csv: u_r_over_w_pred_speed), "
+	    "largest at run %ld, %.2g against that run's test u(R/W) %.2g, so the difference's "
+	    "u there is %.2g (root sum of squares). It is not in the U of the tables, which is "
+	    "the test value's.", seq, m, d->runs[at].u_r_over_w,
+	    hypot(d->runs[at].u_r_over_w, m));
+	para(o, buf);
+}
+
 static void
 body(struct doc *o, const struct report_data *d, const char *dir)
 {
 	static const char *const h_err[] = { "quantity", "n", "mean error (test - pred)",
 		"mean abs. error", "RMS error", "max abs. error", "where",
-		"mean abs. relative error" };
+		"mean abs. relative error", "RMS of (test - pred) / U" };
 	static const char *const h_run[] = { "run", "id", "status", "window (s)", "V (m/s) &plusmn; U",
 		"drag (N) &plusmn; U", "trim (deg) &plusmn; U", "Fn<sub>vol</sub>", "Fn<sub>L</sub>",
 		"Re", "C<sub>T</sub>", "C<sub>F</sub> (ITTC-57)", "R/W &plusmn; U", "group", "note" };
@@ -578,9 +780,9 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		"trim precision limit (deg)" };
 	static const char *const h_chan[] = { "run", "channel", "quantity", "unit", "calibration", "n",
 		"mean", "sd", "steadiness", "N<sub>eff</sub>", "u<sub>A</sub>", "u<sub>B</sub>",
-		"u<sub>zero</sub>", "U = 2u" };
+		"u<sub>zero</sub>", "u<sub>hyst</sub>", "U = 2u" };
 	static const char *const h_chan_md[] = { "run", "channel", "quantity", "unit", "calibration",
-		"n", "mean", "sd", "steadiness", "N_eff", "u_A", "u_B", "u_zero", "U = 2u" };
+		"n", "mean", "sd", "steadiness", "N_eff", "u_A", "u_B", "u_zero", "u_hyst", "U = 2u" };
 	static const char *const h_kv[] = { "item", "value" };
 	static const char *const h_ev[] = { "time (UTC)", "run id", "kind", "detail" };
 	static const char *const h_cal[] = { "calibration", "instrument", "quantity", "unit", "date" };
@@ -647,11 +849,23 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		kv_text(o, "vehicle text CRC-32 (zlib; identifies the text, not a secure hash)", buf);
 	}
 	kv_text(o, "prediction method", d->method);
-	kv_text(o, "software that recorded the session", d->software_version);
+	/*
+	 * The session row stores util_version() alone ("0.1.0 (a9960c7)") and
+	 * this report's row named the program: one form for both, so the two
+	 * cells compare by eye.  A stored text that already names a program is
+	 * shown as it is.
+	 */
+	if (d->software_version && d->software_version[0] &&
+	    strncmp(d->software_version, "towtank ", 8) != 0) {
+		snprintf(ver, sizeof ver, "towtank %s", d->software_version);
+		kv_text(o, "software that recorded the session", ver);
+	} else
+		kv_text(o, "software that recorded the session", d->software_version);
 	snprintf(ver, sizeof ver, "towtank %s", util_version());
 	kv_text(o, "software that wrote this report", ver);
 	kv_text(o, "session note", d->session_note);
 	table_end(o);
+	scale_warning(o, d, "model-scale comparison");
 	heading(o, 3, "Calibrations used");
 	table_start(o, h_cal, UTIL_ARRAY_LEN(h_cal));
 	for (i = 0; i < d->n_calibs; i++) {
@@ -671,22 +885,42 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 	error_row(o, d, "trim (deg), model scale", &d->err_trim_deg, "3f");
 	error_row(o, d, "R/W, full scale (2-D extrapolated)", &d->err_ship_r_over_w, "4f");
 	table_end(o);
+	para(o, "The mean absolute relative error weighs most the run whose prediction is nearest "
+	    "0 (R/W at the lowest speed: a difference far inside U can be tens of per cent of it). "
+	    "The last column does not: the RMS of each run's difference in units of its test "
+	    "value's U (the prediction's own uncertainty not included); under 1, the prediction "
+	    "lies within the test's U on the whole.");
 	para(o, "The model-scale prediction is evaluated at each run's measured mean speed and "
-	    "water; U = 2u is the expanded uncertainty (k = 2) of the test value, "
-	    "u = sqrt((s/sqrt(N_eff))^2 + u_B^2 + u_zero^2) after ITTC 7.5-02-01-01. u_B is the "
+	    "water; U = 2u is the expanded uncertainty (k = 2; see the coverage below) of the test "
+	    "value, u = sqrt((s/sqrt(N_eff))^2 + u_B^2 + u_zero^2 + u_hyst^2) after ITTC "
+	    "7.5-02-01-01. u_B is the "
 	    "calibration's part at the window's mean instrument input x, sqrt(s_fit^2 + d'Cd) "
 	    "with C the fit's coefficient covariance and d = g(x) - g(x0), g = (1, x, x^2, ...), "
 	    "x0 the at-rest zero's input on a zero-subtracted channel (reading and zero share "
 	    "the coefficients, ISO GUM 5.2), d = g(x) without a zero; not the record's u_b, "
 	    "which is the worst single reading. u_zero is the at-rest zero record's own "
-	    "s/sqrt(N_eff) through the calibration's slope (ISO GUM 5.1.2).");
+	    "s/sqrt(N_eff) through the calibration's slope (ISO GUM 5.1.2). u_hyst is the "
+	    "calibration record's hysteresis h (largest loading/unloading difference) as a "
+	    "rectangular distribution of half-width h/2 about the fitted curve, which lies between "
+	    "the two branches: u_hyst = h / (2 sqrt(3)) (ISO GUM 4.3.7); the fit's s_fit already "
+	    "holds part of that split, so the sum errs high.");
+	speed_para(o, d);
+	coverage_para(o, d);
 
 	heading(o, 2, "Figures");
 	figure(o, dir, "resistance", "R/W against Fn_vol, model scale (seed Fig. 13)", 1);
+	bars_note(o, d, 0, 0);
 	figure(o, dir, "trim", "Running trim against Fn_vol, model scale (seed Fig. 14)", 1);
+	bars_note(o, d, 0, 1);
 	figure(o, dir, "resistance_ship", "R/W against Fn_vol at full scale: test extrapolated by the "
 	    "2-D method (C_TS = C_TM - C_FM + C_FS + Delta C_F) against the full-scale prediction", 1);
+	bars_note(o, d, 1, 0);
 	figure(o, dir, "trim_ship", "Running trim against the full-scale prediction", 1);
+	bars_note(o, d, 1, 1);
+	if (curve_airborne(&d->pred_model) || curve_airborne(&d->pred_ship))
+		para(o, "Past take-off the prediction is the airborne answer (hull clear of the water, "
+		    "R the air drag, trim set by the wings): it is drawn dashed, with its own legend "
+		    "entry, after the gap of speeds with no equilibrium.");
 
 	heading(o, 2, "Runs");
 	table_start(o, o->html ? h_run : h_run_md, UTIL_ARRAY_LEN(h_run));
@@ -731,6 +965,7 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		runs_out_table(o, d, "Runs left out", 0);
 
 	heading(o, 2, "Comparison with the prediction (model scale)");
+	scale_warning(o, d, "model-scale comparison");
 	table_start(o, o->html ? h_cmp : h_cmp_md, UTIL_ARRAY_LEN(h_cmp));
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
@@ -794,11 +1029,7 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		    "computes them.", n_run, n_run == 1 ? "" : "s", n_static, n_static == 1 ? "" : "s");
 		para(o, buf);
 	}
-	if (d->scale > 0 && lam > 0 && fabs(d->scale - lam) > 1e-3 * lam) {
-		snprintf(buf, sizeof buf, "Warning: the session records lambda = %.6g, which differs "
-		    "from the vehicle file's %.6g used here.", d->scale, lam);
-		para(o, buf);
-	}
+	scale_warning(o, d, "full scale");
 	table_start(o, o->html ? h_ship : h_ship_md, UTIL_ARRAY_LEN(h_ship));
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
@@ -870,6 +1101,7 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 			td_num(o, "3g", c->st.u_a);
 			td_num(o, "3g", c->st.u_b);
 			td_num(o, "3g", c->u_zero > 0 ? c->u_zero : NAN);
+			td_num(o, "3g", c->u_hyst > 0 ? c->u_hyst : NAN);
 			td_num(o, "3g", c->st.u_exp);
 			row_end(o);
 		}

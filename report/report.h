@@ -30,8 +30,10 @@ struct report_series {
 /* One channel's statistics in the window, for the per-channel table. */
 struct report_chan {
 	char name[64], quantity[64], unit[64], calib_id[64];
-	struct reduce_stats st;		/* st.u and st.u_exp include u_zero */
+	struct reduce_stats st;		/* st.u and st.u_exp include u_zero and u_hyst */
 	double u_zero;			/* u_A of the at-rest zero subtracted (0: none) */
+	double u_hyst;			/* the calibration's hysteresis h as h / (2 sqrt 3) (0: none recorded) */
+	int calib_dof;			/* the calibration fit's degrees of freedom (0: none) */
 };
 
 struct report_run {
@@ -66,6 +68,12 @@ struct report_run {
 	int pred_status;
 	char pred_phase[24], pred_note[512];
 	double r_over_w_pred, trim_deg_pred;
+	/*
+	 * The prediction's standard uncertainty from the measured speed's:
+	 * |R/W_pred(V + u_V) - R/W_pred(V - u_V)| / 2, the slope over the
+	 * speed's own u times u_V (NaN: not computed).
+	 */
+	double u_r_over_w_pred_speed;
 	/* Full scale: the run extrapolated (2-D) and the full-scale prediction. */
 	int ship_ok;
 	char ship_why[256];		/* ship_ok 0 after a try: why it was not extrapolated */
@@ -79,6 +87,7 @@ struct report_run {
 struct report_curve {
 	size_t n;
 	double *fn_vol, *r_over_w, *trim_deg;	/* owned */
+	unsigned char *airborne;	/* owned; 1: the hull clear, the wings carry the weight */
 };
 
 struct report_group {

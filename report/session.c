@@ -744,10 +744,24 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 			    "their sum overflows" : "non-finite values");
 			goto out;
 		}
-		/* The zero's own u_A, a third independent term of u (GUM 5.1.2). */
+		/*
+		 * The zero's own u_A, a third independent term of u (GUM 5.1.2),
+		 * and the calibration's hysteresis, a fourth: s_fit sees the
+		 * loading and unloading branches only as scatter about the one
+		 * curve fitted between them, while a reading lies on one branch,
+		 * which one unknown, within h/2 of that curve (h the record's
+		 * largest up/down difference).  A rectangular distribution of
+		 * half-width h/2 gives u = h / (2 sqrt 3) (GUM 4.3.7).  Part of
+		 * the branches' split is in s_fit already, so this errs high.
+		 */
 		rc->u_zero = cd[i].u_zero;
-		if (rc->u_zero > 0) {
-			rc->st.u = sqrt(rc->st.u * rc->st.u + rc->u_zero * rc->u_zero);
+		rc->u_hyst = 0;
+		rc->calib_dof = cd[i].cal ? calib_dof(cd[i].cal) : 0;
+		if (cd[i].cal && isfinite(calib_hysteresis(cd[i].cal)))
+			rc->u_hyst = calib_hysteresis(cd[i].cal) / (2 * sqrt(3.0)) * fabs(cd[i].factor);
+		if (rc->u_zero > 0 || rc->u_hyst > 0) {
+			rc->st.u = sqrt(rc->st.u * rc->st.u + rc->u_zero * rc->u_zero +
+			    rc->u_hyst * rc->u_hyst);
 			rc->st.u_exp = c->o->stats.k * rc->st.u;
 		}
 		s->run_id = run->id;
@@ -798,6 +812,31 @@ out:
 }
 
 /*
+ * The comparison sets R/W_test beside R/W_pred(V) at the measured speed V,
+ * which is itself uncertain: the difference carries u(V) through the
+ * prediction's slope, GUM 5.1.2 with the sensitivity taken as the secant
+ * over V +- u(V) (on the hump the slope changes within a few mm/s, and a
+ * secant over the speed's own spread is what a speed inside it gives).
+ * In the demo (u_V 2 mm/s) it is 5e-5 to 1e-4 of R/W on the planing
+ * stretch, 8-15 % of the test's own u(R/W) 6.7e-4, and 4.5e-4 at the hump
+ * (run 10, Fn_vol 1.19), two thirds of it.  Either side failing (no
+ * equilibrium) leaves it NaN.
+ */
+static void
+speed_sensitivity(struct ctx *c, struct report_run *r, const struct predict_opts *po)
+{
+	struct predict_point lo, hi;
+	double u = r->u_speed_mps;
+
+	if (!(u > 0) || !isfinite(u) || !(r->speed_mps - u > 0))
+		return;
+	if (predict_point_at(c->veh, PREDICT_MODEL, r->speed_mps - u, po, &lo) < 0 || lo.status < 0 ||
+	    predict_point_at(c->veh, PREDICT_MODEL, r->speed_mps + u, po, &hi) < 0 || hi.status < 0)
+		return;
+	r->u_r_over_w_pred_speed = fabs(hi.r_over_w - lo.r_over_w) / 2;
+}
+
+/*
  * Non-dimensional results and both comparisons of a usable run.
  *
  * Reference surface: a planing model runs on its running wetted area
@@ -825,6 +864,7 @@ compare_run(struct ctx *c, struct report_run *r)
 
 	r->nd.fn_vol = r->nd.fn_l = r->nd.re = r->nd.r_over_w = r->nd.c_t = r->nd.c_f = NAN;
 	r->u_r_over_w = NAN;
+	r->u_r_over_w_pred_speed = NAN;
 	r->wetted_area_m2 = r->wetted_length_m = NAN;
 	if (!c->have_info)
 		return;
@@ -891,6 +931,7 @@ compare_run(struct ctx *c, struct report_run *r)
 		snprintf(r->pred_note, sizeof r->pred_note, "%s", pp.range_note);
 		r->r_over_w_pred = pp.r_over_w;
 		r->trim_deg_pred = pp.trim_rad * DEG_PER_RAD;
+		speed_sensitivity(c, r, &po);
 	}
 	/* Full scale: 2-D extrapolation of this run, and the full-scale prediction there. */
 	memset(&si, 0, sizeof si);
@@ -960,7 +1001,8 @@ build_curve(struct ctx *c, enum predict_scale scale, struct report_curve *cv)
 	cv->fn_vol = malloc(m * sizeof *cv->fn_vol);
 	cv->r_over_w = malloc(m * sizeof *cv->r_over_w);
 	cv->trim_deg = malloc(m * sizeof *cv->trim_deg);
-	if (!cv->fn_vol || !cv->r_over_w || !cv->trim_deg)
+	cv->airborne = calloc(m, sizeof *cv->airborne);
+	if (!cv->fn_vol || !cv->r_over_w || !cv->trim_deg || !cv->airborne)
 		return -1;
 	predict_opts_default(&po);
 	if (scale == PREDICT_MODEL) {
@@ -976,6 +1018,8 @@ build_curve(struct ctx *c, enum predict_scale scale, struct report_curve *cv)
 			cv->fn_vol[i] = pp.fn_vol;
 			cv->r_over_w[i] = pp.r_over_w;
 			cv->trim_deg[i] = pp.trim_rad * DEG_PER_RAD;
+			cv->airborne[i] = pp.status == PREDICT_AIRBORNE ||
+			    (pp.phase != NULL && strcmp(pp.phase, "airborne") == 0);
 		}
 	}
 	cv->n = m;

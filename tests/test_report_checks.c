@@ -832,8 +832,11 @@ test_zero_record_u_a(void **state)
  * (u_b 11 % short); the speed's at 3.3 m/s is 0.002085 against
  * 0.002267 (below the break-even point u_b is larger).  Checked to 1e-9
  * relative (only rounding of the window mean), and the stored u (the
- * database's run_results) is sqrt(u_A^2 + u_B^2) to 1e-9: the zero
- * record has no noise here, so u_zero is 0.
+ * database's run_results) is sqrt(u_A^2 + u_B^2 + u_hyst^2) to 1e-9: the
+ * zero record has no noise here, so u_zero is 0.  u_hyst is the record's
+ * hysteresis h (lc50n: 0.02729967101 N, scaled by a) as a rectangular
+ * distribution of half-width h/2, h / (2 sqrt 3) (ISO GUM 4.3.7); the
+ * speed record has no up/down pairs (hysteresis = n/a), so none.
  */
 static void
 test_u_at_reading(void **state)
@@ -841,7 +844,7 @@ test_u_at_reading(void **state)
 	/* calib/lc50n-2026-12-12.cal and calib/speed6-2026-12-12.cal */
 	const double d_c0 = -0.12430869975341, d_c1 = 9.99987949090456;
 	const double d_s = 0.008710330392, d_c11 = 1.83512047274214e-06;
-	const double d_ub = 0.009789956069, d_hi = 50.01391;
+	const double d_ub = 0.009789956069, d_hi = 50.01391, d_h = 0.02729967101;
 	const double v_c0 = -0.00688248094599597, v_c1 = 0.999641382426756;
 	const double v_s = 0.002007610324, v_c00 = 1.11284158605565e-06;
 	const double v_c01 = -2.66996622457316e-07, v_c11 = 8.87978494824182e-08;
@@ -856,7 +859,7 @@ test_u_at_reading(void **state)
 	struct db *db;
 	struct db_run_result rr;
 	char dtext[1600], *vt = vehicle_text(NULL);
-	double a, x, u_hand, v_hand;
+	double a, x, u_hand, v_hand, h_hand;
 	const struct reduce_stats *sd, *ss;
 	struct util_err e2;
 
@@ -922,9 +925,14 @@ test_u_at_reading(void **state)
 	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
 	assert_int_equal(db_run_result_get(db, truth[1].run_id, &rr, &e), 0);
 	db_close(db);
-	print_message("stored u_drag_n %.7f, sqrt(u_A^2 + hand^2) %.7f\n", rr.u_drag_n,
-	    sqrt(sd->u_a * sd->u_a + u_hand * u_hand));
-	assert_true(fabs(rr.u_drag_n / sqrt(sd->u_a * sd->u_a + u_hand * u_hand) - 1) < 1e-9);
+	h_hand = a * d_h / (2 * sqrt(3.0));
+	print_message("u_hyst %.7f, hand %.7f; stored u_drag_n %.7f, sqrt(u_A^2 + hand^2 + "
+	    "u_hyst^2) %.7f\n", d.runs[0].chan[1].u_hyst, h_hand, rr.u_drag_n,
+	    sqrt(sd->u_a * sd->u_a + u_hand * u_hand + h_hand * h_hand));
+	assert_true(fabs(d.runs[0].chan[1].u_hyst / h_hand - 1) < 1e-12);
+	assert_true(d.runs[0].chan[0].u_hyst == 0);
+	assert_true(fabs(rr.u_drag_n / sqrt(sd->u_a * sd->u_a + u_hand * u_hand + h_hand * h_hand) -
+	    1) < 1e-9);
 	assert_true(fabs(rr.u_speed_mps / sqrt(ss->u_a * ss->u_a + v_hand * v_hand) - 1) < 1e-9);
 	report_data_free(&d);
 }
@@ -1232,6 +1240,192 @@ test_figure_key_outside(void **state)
 }
 
 /*
+ * The speed's uncertainty reaches the comparison: R/W_pred is taken at the
+ * measured V, and u(R/W_pred) = |R/W_pred(V + u_V) - R/W_pred(V - u_V)| / 2
+ * (README report; GUM 5.1.2 with the secant as the sensitivity).  Checked
+ * against the test's own two predictions at each run's V +- u_V in the
+ * run's water, to 1e-12 relative, at 1.3 m/s (the hump, steep) and 2.5 m/s
+ * (planing, flat): the first must be the larger, and both positive.  The
+ * tangent (central difference over +-1e-4 m/s, times u_V) lies within
+ * 25 % of the secant at both, as a curve smooth over +-u_V (0.2 mm/s
+ * with this file's calibrations) gives.
+ */
+static void
+test_speed_sensitivity(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.3), PLAIN(2.5) };
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	struct vehicle *veh;
+	char *vt = vehicle_text(NULL);
+	size_t k;
+
+	(void)state;
+	util_err_clear(&e);
+	veh = vehicle_load_text(vt, "v", ".", NULL, 0, &e);
+	free(vt);
+	assert_non_null(veh);
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	assert_int_equal(d.n_runs, 2);
+	for (k = 0; k < 2; k++) {
+		const struct report_run *r = &d.runs[k];
+		struct predict_opts po;
+		struct predict_point a, b;
+		double V = r->speed_mps, u = r->u_speed_mps, sec, tan_;
+		assert_true(r->usable && r->pred_ok && u > 0);
+		predict_opts_default(&po);
+		po.density_kgpm3 = r->density_kgpm3;
+		po.viscosity_m2ps = r->viscosity_m2ps;
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V - u, &po, &a) >= 0 && a.status >= 0);
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V + u, &po, &b) >= 0 && b.status >= 0);
+		sec = fabs(b.r_over_w - a.r_over_w) / 2;
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V - 1e-4, &po, &a) >= 0 && a.status >= 0);
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V + 1e-4, &po, &b) >= 0 && b.status >= 0);
+		tan_ = fabs(b.r_over_w - a.r_over_w) / 2e-4 * u;
+		print_message("run %d at %.4f m/s, u_V %.5f: u(R/W_pred) %.3g, secant %.3g, tangent "
+		    "%.3g; test u(R/W) %.3g\n", r->seq, V, u, r->u_r_over_w_pred_speed, sec, tan_,
+		    r->u_r_over_w);
+		assert_true(sec > 0 && fabs(r->u_r_over_w_pred_speed / sec - 1) < 1e-12);
+		assert_true(fabs(tan_ / sec - 1) < 0.25);
+	}
+	assert_true(d.runs[0].u_r_over_w_pred_speed > d.runs[1].u_r_over_w_pred_speed);
+	vehicle_free(veh);
+	report_data_free(&d);
+}
+
+/*
+ * The model curve past take-off is the airborne answer (hull clear, R the
+ * air drag alone: R/W 0.13 at Fn_vol 9.5 after 0.55 planing at 7.75, the
+ * default vehicle's tank predict --scale model) and was drawn as the same
+ * line after the gap of speeds with no equilibrium (Fn_vol 8-8.5), reading
+ * as the planing curve dropping.  Runs at 1.5 and 9.7 m/s (airborne at
+ * model scale) take the curve to 1.1 x Fn_vol 8.9: the captured resistance
+ * and trim scripts must hold the airborne points in their own block,
+ * $AIR, none of them in $PRED, plotted with another dash type under a
+ * legend entry that says airborne.
+ */
+static void
+test_figure_airborne_marked(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(9.7) };
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	char dir[300], cap[340], wrap[340], *txt, *p, *old;
+	size_t fig, i, n_air = 0;
+	double fn_air = INFINITY;
+	int rc;
+	FILE *f;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	assert_non_null(d.pred_model.airborne);
+	for (i = 0; i < d.pred_model.n; i++)
+		if (d.pred_model.airborne[i]) {
+			n_air++;
+			fn_air = fmin(fn_air, d.pred_model.fn_vol[i]);
+		}
+	print_message("model curve: %zu of %zu points airborne, from Fn_vol %.3f\n", n_air,
+	    d.pred_model.n, fn_air);
+	assert_true(n_air > 0 && n_air < d.pred_model.n);
+	snprintf(dir, sizeof dir, "%s.air", dbpath);
+	assert_int_equal(mkdir(dir, 0700), 0);
+	snprintf(cap, sizeof cap, "%s/captured.gp", dir);
+	snprintf(wrap, sizeof wrap, "%s/gpwrap.sh", dir);
+	assert_non_null(f = fopen(wrap, "w"));
+	fprintf(f, "#!/bin/sh\nset -e\ntee -a '%s' | gnuplot\n", cap);
+	fclose(f);
+	assert_int_equal(chmod(wrap, 0700), 0);
+	old = getenv("TANK_GNUPLOT");
+	old = old ? strdup(old) : NULL;
+	setenv("TANK_GNUPLOT", wrap, 1);
+	util_err_clear(&e);
+	rc = report_figures_write(&d, dir, NULL, &e);
+	if (old) {
+		setenv("TANK_GNUPLOT", old, 1);
+		free(old);
+	} else
+		unsetenv("TANK_GNUPLOT");
+	if (rc != 0)
+		fail_msg("figures: %s", e.msg);
+	txt = util_read_file(cap, NULL, &e);
+	assert_non_null(txt);
+	/* resistance, then trim: the two model-scale figures. */
+	for (p = txt, fig = 0; fig < 2 && (p = strstr(p, "$TEST << EOD\n")) != NULL; fig++) {
+		char *pred = strstr(p, "$PRED << EOD\n"), *air = strstr(p, "$AIR << EOD\n"), *q;
+		char *plot = strstr(p, "\nplot "), line[400];
+		size_t n_pred = 0, n_in_air = 0;
+		assert_non_null(pred);
+		assert_non_null(air);
+		assert_non_null(plot);
+		assert_true(pred < air && air < plot);
+		for (q = strchr(pred, '\n') + 1; q < air && strncmp(q, "EOD\n", 4) != 0;
+		    q = strchr(q, '\n') + 1) {
+			double x;
+			if (*q != '\n' && sscanf(q, "%lf", &x) == 1) {	/* a blank line is a gap */
+				n_pred++;
+				assert_true(x < fn_air);	/* no airborne point on the water's line */
+			}
+		}
+		for (q = strchr(air, '\n') + 1; strncmp(q, "EOD\n", 4) != 0; q = strchr(q, '\n') + 1) {
+			double x;
+			if (*q != '\n' && sscanf(q, "%lf", &x) == 1) {
+				n_in_air++;
+				assert_true(x >= fn_air);
+			}
+		}
+		snprintf(line, sizeof line, "%.*s", (int)strcspn(plot + 1, "\n"), plot + 1);
+		print_message("figure %zu: %zu points on the water, %zu airborne; %s\n", fig, n_pred,
+		    n_in_air, line);
+		assert_true(n_pred > 0);
+		assert_int_equal(n_in_air, n_air);
+		assert_non_null(strstr(line, "$AIR using 1:2 with lines lw 2 dt 2 "));
+		assert_non_null(strstr(line, "title 'semi-empirical method, airborne"));
+		/* the water's line keeps the solid default: no dash type before $AIR */
+		assert_true(strstr(line, " dt ") > strstr(line, "$AIR"));
+		p += strlen("$TEST << EOD\n");
+	}
+	assert_int_equal(fig, 2);
+	free(txt);
+	/*
+	 * The text says so, and what the error bars show: U of R/W 5e-5 here
+	 * (this file's calibrations are near exact) against an R/W span from 0
+	 * past 1 (the curve's climb before the gap) is far under the symbol's
+	 * 0.7 % radius.
+	 */
+	{
+		char md[340], want[200];
+		double u_max = 0;
+		long seq = -1;
+		assert_int_equal(report_docs_write(&d, dir, &e), 0);
+		snprintf(md, sizeof md, "%s/report.md", dir);
+		txt = util_read_file(md, NULL, &e);
+		assert_non_null(txt);
+		assert_non_null(strstr(txt, "Past take-off the prediction is the airborne answer"));
+		for (i = 0; i < d.n_runs; i++)
+			if (d.runs[i].usable && 2 * d.runs[i].u_r_over_w > u_max) {
+				u_max = 2 * d.runs[i].u_r_over_w;
+				seq = d.runs[i].seq;
+			}
+		snprintf(want, sizeof want, "Error bars: U = 2u of each test point, at most %.2g "
+		    "(run %ld), ", u_max, seq);
+		p = strstr(txt, want);
+		if (p == NULL)
+			fail_msg("no '%s' in report.md", want);
+		p[strcspn(p, "\n")] = 0;
+		print_message("%s\n", p);
+		assert_non_null(strstr(p, "hidden behind it."));
+		free(txt);
+	}
+	if (getenv("KEEP_FIGURES") == NULL)
+		rm_tree(dir);
+	report_data_free(&d);
+}
+
+/*
  * A run longer than REPORT_HIST_MAX scans is decimated for its time
  * history; the plot must still show a one-sample drag spike (a wave hit, a
  * knock on the balance).  One run at 2.5 m/s held 30 s: 33.5 s at 200 Hz,
@@ -1450,12 +1644,14 @@ test_single_group_and_water_label(void **state)
 			    "wetted_area_m2,wetted_length_m" : ",delta_cf,c_ts,wetted_reference,"
 			    "wetted_area_m2,wetted_length_m"));
 			assert_string_equal(line + strlen(line) - strlen(k == 0 ? ",wetted_length_m" :
-			    ",wetted_length_m,ship_why"), k == 0 ? ",wetted_length_m" :
-			    ",wetted_length_m,ship_why");
+			    ",wetted_length_m,ship_why,u_r_over_w_pred_speed"), k == 0 ?
+			    ",wetted_length_m" : ",wetted_length_m,ship_why,u_r_over_w_pred_speed");
 			for (i = 0; (line = strtok_r(NULL, "\n", &save)) != NULL; i++) {
 				const struct report_run *r = &d.runs[i];
 				snprintf(want, sizeof want, ",%s,%.9g,%.9g%s", r->wetted_ref,
 				    r->wetted_area_m2, r->wetted_length_m, k == 0 ? "" : ",");
+				if (k == 1)	/* u_r_over_w_pred_speed last: drop it */
+					*strrchr(line, ',') = '\0';
 				assert_true(strlen(line) >= strlen(want));
 				assert_string_equal(line + strlen(line) - strlen(want), want);
 			}
@@ -1683,12 +1879,19 @@ test_ship_why(void **state)
 	csv = docs_file(&d, dir, "comparison.csv");
 	assert_non_null(p = strchr(csv, '\n'));
 	*p = '\0';
-	assert_string_equal(p - strlen(",wetted_length_m,ship_why"), ",wetted_length_m,ship_why");
-	p = strchr(p + 1, '\n');
-	assert_non_null(p);
-	assert_true(p[-1] == ',');	/* run 1: extrapolated, nothing to say */
+	assert_string_equal(p - strlen(",wetted_length_m,ship_why,u_r_over_w_pred_speed"),
+	    ",wetted_length_m,ship_why,u_r_over_w_pred_speed");
+	{
+		/* run 1: extrapolated, nothing to say (ship_why the next-to-last field) */
+		char *row = p + 1, *eol = strchr(row, '\n'), *last;
+		assert_non_null(eol);
+		*eol = '\0';
+		assert_non_null(last = strrchr(row, ','));
+		assert_true(last > row && last[-1] == ',');
+		p = eol;
+	}
 	assert_non_null(p = strstr(p + 1, want));
-	assert_true(p[strlen(want)] == '\n' || p[strlen(want)] == '"');
+	assert_true(p[strlen(want)] == ',' || p[strlen(want)] == '"');
 	free(csv);
 	rm_tree(dir);
 	report_data_free(&d);
@@ -1872,6 +2075,8 @@ main(void)
 		cmocka_unit_test(test_planing_running_surface),
 		cmocka_unit_test(test_negative_r_over_w),
 		cmocka_unit_test(test_figure_key_outside),
+		cmocka_unit_test(test_figure_airborne_marked),
+		cmocka_unit_test(test_speed_sensitivity),
 		cmocka_unit_test(test_history_keeps_spike),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
