@@ -93,7 +93,10 @@ struct tankd {
 	uint32_t open_req, close_req;
 	/* session news the writer has not yet stored (run start waits for them) */
 	int sessions_pending;
-	/* the highest run id handed out, and the last CLOSED_KEPT ends, oldest overwritten */
+	/*
+	 * the highest run id handed out (the database's at start, then each
+	 * opening's), and the last CLOSED_KEPT ends, oldest overwritten
+	 */
 	int64_t top_run_id;
 	struct closed_run closed[CLOSED_KEPT];
 	int nclosed, closed_next;
@@ -1442,6 +1445,12 @@ tankd_run(const struct daq_config *cfg)
 		goto fail;
 	t->session_id = daq_pipe_last_session(t->pipe);
 	t->seq_next = daq_pipe_last_seq(t->pipe) + 1;
+	/*
+	 * The ids a tankd before this one handed out: "run wait run=ID" for
+	 * one of them said "tankd has not started it (the last run it started
+	 * is 0)" where the run is in the database (tank runs shows its end).
+	 */
+	t->top_run_id = daq_pipe_last_run(t->pipe);
 	if (open_socket(t, &e) != 0)
 		goto fail;
 

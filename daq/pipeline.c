@@ -132,6 +132,7 @@ struct daq_pipe {
 	int64_t w_session;		/* last created / used session */
 	int64_t w_session0;		/* the newest at open */
 	int w_seq0;			/* its highest run number at open (0: none) */
+	int64_t w_run0;			/* the highest run id at open (0: none) */
 	int64_t w_last_zero_run;
 	double w_zero_volts[DAQ_MAX_CHANNELS];
 	int w_have_zero;
@@ -929,6 +930,8 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	p->w_session0 = p->w_session;
 	if (p->w_session > 0 && db_run_last_seq(p->db, p->w_session, &p->w_seq0, err) != 0)
 		goto fail;
+	if (db_run_last_id(p->db, &p->w_run0, err) != 0)
+		goto fail;
 	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / CHUNK_SCANS);
 	if (slots < 4)
 		slots = 4;
@@ -1498,6 +1501,12 @@ int
 daq_pipe_last_seq(const struct daq_pipe *p)
 {
 	return p->w_seq0;
+}
+
+int64_t
+daq_pipe_last_run(const struct daq_pipe *p)
+{
+	return p->w_run0;
 }
 
 void

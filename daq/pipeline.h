@@ -204,5 +204,7 @@ size_t daq_pipe_room(struct daq_pipe *p);
 int64_t daq_pipe_last_session(const struct daq_pipe *p);
 /* That session's highest run number when the pipeline opened (0: none). */
 int daq_pipe_last_seq(const struct daq_pipe *p);
+/* The highest run id in the database when the pipeline opened (0: none). */
+int64_t daq_pipe_last_run(const struct daq_pipe *p);
 
 #endif

@@ -756,6 +756,23 @@ db_run_last_seq(struct db *db, int64_t session_id, int *seq, struct util_err *er
 }
 
 int
+db_run_last_id(struct db *db, int64_t *id, struct util_err *err)
+{
+	sqlite3_stmt *st;
+	int rc;
+
+	if (prep(db, "SELECT COALESCE(MAX(id), 0) FROM runs", &st, err))
+		return -1;
+	rc = sqlite3_step(st);
+	if (rc == SQLITE_ROW)
+		*id = sqlite3_column_int64(st, 0);
+	sqlite3_finalize(st);
+	if (rc != SQLITE_ROW)
+		return db_sql_err(db, err, "reading runs");
+	return 0;
+}
+
+int
 db_session_set_vehicle(struct db *db, int64_t id, const char *ini_text, struct util_err *err)
 {
 	sqlite3_stmt *st;

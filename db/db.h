@@ -122,6 +122,8 @@ int db_session_list(struct db *db, struct db_session **out, size_t *n, struct ut
 int db_session_last(struct db *db, int64_t *id, struct util_err *err);
 /* Session session_id's highest run number, 0 when it has none (db_run_open numbers the next past it). */
 int db_run_last_seq(struct db *db, int64_t session_id, int *seq, struct util_err *err);
+/* The highest run id in the database, 0 when it has no run (db_run_open's next id is one past it). */
+int db_run_last_id(struct db *db, int64_t *id, struct util_err *err);
 /* The vehicle description (INI text) a session tests; NULL text clears it. */
 int db_session_set_vehicle(struct db *db, int64_t id, const char *ini_text, struct util_err *err);
 /* malloc'd copy of it (caller frees); *text NULL when none is stored. */

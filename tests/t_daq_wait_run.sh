@@ -12,7 +12,10 @@
 #     stopped, and the bare wait keeps its meaning (none recording: the
 #     last run's end, at once);
 #  3. a run never started, a bad id and a run closed before the last 16
-#     are errors naming the run, exit 1.
+#     are errors naming the run, exit 1;
+#  4. after a restart, a run the tankd before stored is one tank runs
+#     shows (the new tankd said it had not been started: the last run it
+#     started was 0), and the next id is still one not started.
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -76,4 +79,19 @@ for a in 19 0 x1 2; do
 	esac
 	grep -qF "$want" "$tmp/err" || fail "run wait --run $a: '$(cat "$tmp/err")'"
 done
-echo "ok: run 1's end while run 2 recorded, run 2's at its stop, errors for 19, 0, x1, 2"
+
+# 4: restarted, tankd knows the ids the one before handed out (the database's)
+kill -TERM "$pid"
+wait "$pid" || fail "tankd exit"
+rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
+for a in 18 19; do
+	if $T run wait --run $a > /dev/null 2> "$tmp/err"; then fail "restarted: run wait --run $a: exit 0"; fi
+	case $a in
+	18) want="run wait: run 18 is not being recorded nor one of the last 16 runs" ;;
+	19) want="run wait: run 19: tankd has not started it (the last run it started is 18)" ;;
+	esac
+	grep -qF "$want" "$tmp/err" || fail "restarted: run wait --run $a: '$(cat "$tmp/err")'"
+done
+$T run start --zero --duration 0.05 | grep -q '^run 19 ' || fail "restarted: run 19"
+$T run wait --run 19 | grep -q "^run 19 ok: 10 scans" || fail "restarted: run wait --run 19"
+echo "ok: run 1's end while run 2 recorded, run 2's at its stop, errors for 19, 0, x1, 2; after a restart"
