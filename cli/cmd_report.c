@@ -112,9 +112,15 @@ print_no_usable(const char *cmd, const struct report_data *d, const char *tail)
 {
 	size_t i;
 
-	if (d->n_runs == 0) {
-		fprintf(stderr, "tank %s: session %ld has no usable runs (it holds no run but zero "
+	/* an empty session (one just started) was said to hold zero records */
+	if (d->n_runs == 0 && d->n_zero == 0) {
+		fprintf(stderr, "tank %s: session %ld has no usable runs (it holds no runs nor zero "
 		    "records)%s\n", cmd, d->session_id, tail);
+		return;
+	}
+	if (d->n_runs == 0) {
+		fprintf(stderr, "tank %s: session %ld has no usable runs (it holds only %zu zero "
+		    "record%s)%s\n", cmd, d->session_id, d->n_zero, d->n_zero == 1 ? "" : "s", tail);
 		return;
 	}
 	fprintf(stderr, "tank %s: session %ld has no usable runs (%zu run%s, each left out for the "

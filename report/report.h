@@ -127,6 +127,7 @@ struct report_data {
 	double ship_density_kgpm3, ship_viscosity_m2ps, ship_mass_kg, model_mass_kg;
 	int ship_friction_line;		/* enum friction_line of C_FM, C_FS (the vehicle's) */
 	size_t n_runs;
+	size_t n_zero;			/* the session's zero records (not in runs) */
 	struct report_run *runs;	/* owned */
 	size_t n_groups;
 	struct report_group *groups;	/* owned */

@@ -1298,6 +1298,7 @@ report_session_build(struct db *db, int64_t session_id, const struct report_opts
 	}
 	for (i = 0; i < nruns; i++)
 		d.n_runs += strcmp(runs[i].kind, "zero") != 0;
+	d.n_zero = nruns - d.n_runs;
 	if (d.n_runs) {
 		d.runs = calloc(d.n_runs, sizeof *d.runs);
 		c.auto_t1 = calloc(d.n_runs, sizeof *c.auto_t1);

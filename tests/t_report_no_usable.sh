@@ -11,6 +11,11 @@
 # out with the channel and unit named").  tank report and tank reduce, both
 # with --quiet, must exit 1 naming both runs, their channels and "no
 # calibration", and tank report must write no DIR.
+#
+# A session without a run says what it holds: an empty one (session 2, a
+# copy of session 1's row with no runs) holds nothing, where it was said
+# to hold "no run but zero records"; with runs 2 and 4 made zero records,
+# session 1 holds only its 4 zero records.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
 tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
@@ -42,4 +47,28 @@ for cmd in report reduce; do
 		fail "tank $cmd --quiet does not say why run 4 is out: $(cat "$tmp/err")"
 done
 [ -e "$tmp/rep" ] && fail "tank report wrote $tmp/rep without a usable run"
+
+cols="created_utc, tank, model, operator, water_kind, water_temperature_c, scale, vehicle_ini, software_version"
+sqlite3 "$db" "INSERT INTO sessions ($cols) SELECT $cols FROM sessions WHERE id = 1;
+    SELECT MAX(id) FROM sessions;" >"$tmp/n" || fail "sqlite3 (session 2)"
+[ "$(cat "$tmp/n")" = 2 ] || fail "expected session 2, got $(cat "$tmp/n")"
+sqlite3 "$db" "UPDATE runs SET kind = 'zero' WHERE id IN (2, 4); SELECT changes();" >"$tmp/n" ||
+	fail "sqlite3 (zero records)"
+[ "$(cat "$tmp/n")" = 2 ] || fail "expected 2 run rows changed, got $(cat "$tmp/n")"
+for s in 2 1; do
+	case $s in
+	2) want="session 2 has no usable runs (it holds no runs nor zero records)" ;;
+	1) want="session 1 has no usable runs (it holds only 4 zero records)" ;;
+	esac
+	for cmd in report reduce; do
+		case $cmd in
+		report) set -- report --db "$db" --session $s --out "$tmp/rep" --quiet ;;
+		reduce) set -- reduce --db "$db" --session $s --quiet ;;
+		esac
+		$tank "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+		[ $rc -eq 1 ] || fail "tank $cmd --session $s exited $rc, want 1: $(cat "$tmp/err")"
+		grep -qF "$want" "$tmp/err" || fail "tank $cmd --session $s: $(cat "$tmp/err")"
+	done
+done
+[ -e "$tmp/rep" ] && fail "tank report wrote $tmp/rep without a run"
 exit 0
