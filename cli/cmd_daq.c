@@ -119,6 +119,15 @@ conn_close(struct conn *c)
 static int conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms,
     const char *what);
 
+/* Bytes (a reply, or the hang-up) are waiting on c, to be read without blocking. */
+static int
+reply_waiting(const struct conn *c)
+{
+	struct pollfd pfd = { .fd = c->fd, .events = POLLIN };
+
+	return poll(&pfd, 1, 0) > 0;
+}
+
 /*
  * No reply to run start in reply_timeout_ms: tankd replies once its
  * writer has stored the run's opening, which a slow disk (the close of the
@@ -127,7 +136,11 @@ static int conn_call(struct conn *c, const char *req, struct daq_msg *m, int tim
  * tankd on another connection: 1 when it is still at it (state opening,
  * or closing: a run that ended before its opening was stored), said once
  * (*told), so the caller waits on; -1 when it is not, or does not answer
- * status either, with what is known said.
+ * status either, with what is known said.  2, said nothing, when the
+ * reply is there after all: tankd answers on one thread, so a reply it
+ * sent before it read the status request is in c's socket once status is
+ * answered, and the run it opened was left recording behind a "no reply"
+ * (the timeout passing as tankd sent it).
  */
 static int
 open_still_pending(const struct conn *c, const char *what, double waited_s, int *told)
@@ -144,12 +157,18 @@ open_still_pending(const struct conn *c, const char *what, double waited_s, int 
 	}
 	if (conn_open(&s, c->path) != 0 || conn_call(&s, "status", m, reply_timeout_ms(),
 	    "status") != 0) {
+		if (reply_waiting(c)) {
+			rc = 2;
+			goto out;
+		}
 		fprintf(stderr, "tank: %s: no reply from tankd in %.3g s, nor to status: the run "
 		    "may be open or not (tank status, tank runs)\n", what, waited_s);
 		goto out;
 	}
 	state = daq_proto_show(m, "state");
-	if (strcmp(state, "opening") == 0 || strcmp(state, "closing") == 0) {
+	if (reply_waiting(c))
+		rc = 2;
+	else if (strcmp(state, "opening") == 0 || strcmp(state, "closing") == 0) {
 		if (!*told)
 			fprintf(stderr, "tank: %s: no reply in %.3g s, but tankd took the request and "
 			    "its writer is still storing (state %s: a slow disk?); waiting for it\n",
@@ -194,7 +213,7 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 		if (got <= 0) {
 			waited_s += ms / 1000.0;
 			if (timeout_ms == WAIT_OPENING) {
-				if (open_still_pending(c, what, waited_s, &told) == 1)
+				if (open_still_pending(c, what, waited_s, &told) >= 1)
 					continue;
 				return -1;
 			}

@@ -339,6 +339,75 @@ plan_waits_by_id(void **state)
 	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n");
 }
 
+/*
+ * A peer that answers run start late: it reads the run start on the first
+ * connection and holds its reply until tank asks status on a second one
+ * (tank's reply timeout, TANK_REPLY_TIMEOUT_S, passed); then it sends the
+ * run start's reply first and status's after it, state=recording, as
+ * tankd does (one thread: the reply it sent before it read the status
+ * request is in tank's socket by the time status is answered).
+ */
+static pid_t
+peer_late_reply(void)
+{
+	static const char start_ok[] = "ok run=5 seq=1 session=1 kind=run duration_s=0\n";
+	static const char status_ok[] = "ok state=recording run=5 seq=1 kind=run names=speed "
+	    "units=m/s\n";
+	struct sockaddr_un sa;
+	pid_t pid;
+	int fd, c1, c2;
+
+	unlink(sock);
+	memset(&sa, 0, sizeof sa);
+	sa.sun_family = AF_UNIX;
+	snprintf(sa.sun_path, sizeof sa.sun_path, "%.107s", sock);
+	if ((fd = socket(AF_UNIX, SOCK_STREAM, 0)) < 0 ||
+	    bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0 || listen(fd, 2) != 0)
+		fail_msg("peer socket: %s", strerror(errno));
+	if ((pid = fork()) == 0) {
+		char ch;
+
+		if ((c1 = accept(fd, NULL, NULL)) < 0)
+			_exit(2);
+		while (read(c1, &ch, 1) == 1 && ch != '\n')
+			;
+		if ((c2 = accept(fd, NULL, NULL)) < 0)
+			_exit(2);
+		while (read(c2, &ch, 1) == 1 && ch != '\n')
+			;
+		if (write(c1, start_ok, sizeof start_ok - 1) != (ssize_t)(sizeof start_ok - 1) ||
+		    write(c2, status_ok, sizeof status_ok - 1) != (ssize_t)(sizeof status_ok - 1))
+			_exit(3);
+		/* hold both open: tank must not need a hang-up to read what came */
+		pause();
+		_exit(0);
+	}
+	close(fd);
+	return pid;
+}
+
+/*
+ * Run start's reply came after tank's timeout but before status's answer:
+ * tank said "no reply from tankd in 0.2 s; tankd says state recording (run
+ * 5)" and exited 1 with the reply unread in its socket, and the run it
+ * had started recorded on (tank plan stopped there).  It now reads it.
+ */
+static void
+run_start_reply_behind_status(void **state)
+{
+	static const char *const argv[] = { "tank", "run", "start", "--speed", "1", NULL };
+	static struct run r;
+
+	(void)state;
+	setenv("TANK_REPLY_TIMEOUT_S", "0.2", 1);
+	tank_run(peer_late_reply(), &r, argv);
+	unsetenv("TANK_REPLY_TIMEOUT_S");
+	if (r.status != 0)
+		fail_msg("run start: exit %d, stderr '%s'", r.status, r.err);
+	assert_string_equal(r.out, "run 5 (seq 1, run) started\n");
+	assert_string_equal(r.err, "");
+}
+
 int
 main(void)
 {
@@ -348,6 +417,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(malformed, setup, teardown),
 		cmocka_unit_test_setup_teardown(long_reply, setup, teardown),
 		cmocka_unit_test_setup_teardown(plan_waits_by_id, setup, teardown),
+		cmocka_unit_test_setup_teardown(run_start_reply_behind_status, setup, teardown),
 	};
 
 	signal(SIGPIPE, SIG_IGN);
