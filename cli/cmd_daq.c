@@ -52,8 +52,16 @@ struct conn {
 
 /* conn_call's timeout_ms: wait for ever ("run wait") */
 #define WAIT_FOREVER (-1)
-/* conn_call's timeout_ms: "run start", answered once tankd's writer has stored the opening */
-#define WAIT_OPENING (-2)
+/*
+ * conn_call's timeout_ms: a request tankd answers once its writer has
+ * stored it (run start's opening, run stop's close, session new's
+ * session), which waits behind whatever the writer is storing: past the
+ * reply timeout, as long as tankd says opening or closing.  Run stop and
+ * session new gave up after it (a 3 s close with a 1 s timeout: "no reply
+ * from tankd", exit 1) while tankd closed the run or made the session, and
+ * session new's --vehicle text was not stored.
+ */
+#define WAIT_WRITER (-2)
 
 /*
  * How long tank waits for a reply: 30 s, or $TANK_REPLY_TIMEOUT_S (tests
@@ -129,10 +137,11 @@ reply_waiting(const struct conn *c)
 }
 
 /*
- * No reply to run start in reply_timeout_ms: tankd replies once its
- * writer has stored the run's opening, which a slow disk (the close of the
- * run before still being written) can hold past any fixed time, and tank
- * said "no reply from tankd" while tankd went on opening the run.  Ask
+ * No reply to run start (run stop, session new) in reply_timeout_ms:
+ * tankd replies once its writer has stored the run's opening (the close,
+ * the session), which a slow disk (the close of the run before still
+ * being written) can hold past any fixed time, and tank said "no reply
+ * from tankd" while tankd went on opening the run.  Ask
  * tankd on another connection: 1 when it is still at it (state opening,
  * or closing: a run that ended before its opening was stored), said once
  * (*told), so the caller waits on; -1 when it is not, or does not answer
@@ -188,7 +197,7 @@ out:
  * Send one request and read the reply line into m.  Returns 0 for "ok",
  * 1 for "err" (message printed with the prefix), -1 when the connection
  * failed.  timeout_ms WAIT_FOREVER waits for ever ("run wait"),
- * WAIT_OPENING as long as tankd says it is opening the run (run start).
+ * WAIT_WRITER as long as tankd says its writer is storing (opening, closing).
  */
 static int
 conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, const char *what)
@@ -198,7 +207,7 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 	struct pollfd pfd;
 	ssize_t r;
 	double waited_s = 0.0;
-	int got, told = 0, ms = timeout_ms == WAIT_OPENING ? reply_timeout_ms() : timeout_ms;
+	int got, told = 0, ms = timeout_ms == WAIT_WRITER ? reply_timeout_ms() : timeout_ms;
 
 	snprintf(line, sizeof line, "%s\n", req);
 	if (send(c->fd, line, len + 1, MSG_NOSIGNAL) != (ssize_t)(len + 1)) {
@@ -212,7 +221,7 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 			continue;
 		if (got <= 0) {
 			waited_s += ms / 1000.0;
-			if (timeout_ms == WAIT_OPENING) {
+			if (timeout_ms == WAIT_WRITER) {
 				if (open_still_pending(c, what, waited_s, &told) >= 1)
 					continue;
 				return -1;
@@ -354,7 +363,7 @@ cmd_session(int argc, char **argv)
 		}
 		vehicle_free(v);
 	}
-	if ((rc = call_once(sock, req, &m, reply_timeout_ms(), "session new")) != 0) {
+	if ((rc = call_once(sock, req, &m, WAIT_WRITER, "session new")) != 0) {
 		free(vtext);
 		return rc;
 	}
@@ -434,7 +443,7 @@ cmd_run(int argc, char **argv)
 		    (dur && add_arg(req, sizeof req, "duration", dur, "run start")) ||
 		    (note && add_arg(req, sizeof req, "note", note, "run start")))
 			return 2;
-		if ((rc = call_once(sock, req, &m, WAIT_OPENING, "run start")) != 0)
+		if ((rc = call_once(sock, req, &m, WAIT_WRITER, "run start")) != 0)
 			return rc;
 		printf("run %s (seq %s, %s) started\n", daq_proto_show(&m, "run"),
 		    daq_proto_show(&m, "seq"), daq_proto_show(&m, "kind"));
@@ -450,7 +459,7 @@ cmd_run(int argc, char **argv)
 		}
 		if (run && add_arg(req, sizeof req, "run", run, "run wait"))
 			return 2;
-		if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? WAIT_FOREVER : reply_timeout_ms(),
+		if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? WAIT_FOREVER : WAIT_WRITER,
 		    strcmp(sub, "wait") == 0 ? "run wait" : "run stop")) != 0)
 			return rc;
 		printf("run %s %s: %s scans, %s lost\n", daq_proto_show(&m, "run"),
@@ -638,7 +647,7 @@ plan_record(struct conn *c, const char *req, const char *what, struct daq_msg *m
 	char wreq[DAQ_PROTO_MAX_LINE] = "run wait";
 	const char *id;
 
-	if (conn_call(c, req, m, WAIT_OPENING, what) != 0)
+	if (conn_call(c, req, m, WAIT_WRITER, what) != 0)
 		return -1;
 	if ((id = daq_proto_get(m, "run")) != NULL && daq_proto_add(wreq, sizeof wreq, "run", id) != 0) {
 		fprintf(stderr, "tank: %s: run start's reply names run '%.40s'\n", what, id);

@@ -10,6 +10,11 @@
 # waits 1 s for a reply ($TANK_REPLY_TIMEOUT_S, standing in for the 30 s a
 # disk slower than that exceeds): run 2, started while run 1's close is
 # being written, is answered after about 3 s, with the note on stderr.
+#
+# So do tank run stop (answered once the close is stored) and tank session
+# new (queued behind a close being written), which said "no reply from
+# tankd" and exited 1 while tankd closed run 3 and made session 2: run 3's
+# stop and a session new behind run 4's close are answered, the note once.
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -53,4 +58,24 @@ grep -q "run start: no reply in 1 s, but tankd took the request and its writer i
 	{ echo "no note of the wait:"; cat err; exit 1; }
 [ "$(wc -l < err)" = 1 ] || { echo "the note more than once:"; cat err; exit 1; }
 $T run wait --run 2 | grep -q '^run 2 ok: 200 scans, 0 lost$'
-echo "ok: $(cat err)"
+note="no reply in 1 s, but tankd took the request and its writer is still storing (state closing"
+
+$T run start --speed 1 | grep -q '^run 3 ' || { echo "run 3 not started"; exit 1; }
+if ! TANK_REPLY_TIMEOUT_S=1 $T run stop > out 2> err; then
+	echo "run stop failed:"; cat err; exit 1
+fi
+grep -q '^run 3 ok: ' out || { cat out err; exit 1; }
+grep -qF "run stop: $note" err && [ "$(wc -l < err)" = 1 ] || { echo "run stop:"; cat err; exit 1; }
+
+$T run start --zero --duration 0.2 > /dev/null	# run 4: closes itself, its close holds the writer 3 s
+i=0
+until [ "$(state)" = closing ]; do
+	i=$((i + 1)); [ $i -lt 500 ] || { echo "run 4 never closing"; exit 1; }
+	sleep 0.02
+done
+if ! TANK_REPLY_TIMEOUT_S=1 $T session new --tank t2 > out 2> err; then
+	echo "session new failed:"; cat err; exit 1
+fi
+grep -q '^session 2$' out || { cat out err; exit 1; }
+grep -qF "session new: $note" err && [ "$(wc -l < err)" = 1 ] || { echo "session new:"; cat err; exit 1; }
+echo "ok: run start, run stop and session new waited behind 3 s closes"
