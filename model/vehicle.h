@@ -42,7 +42,8 @@ struct vehicle_scale {
 		int status;
 		double trim_rad, lambda, keel_depth_m;
 		int iterations;
-		char note[160];		/* its range note (status HYDRO_OUT_OF_RANGE) */
+		char note[512];		/* its range note (status HYDRO_OUT_OF_RANGE):
+					   equilibrium_result's, whole */
 	} anchor;
 };
 
@@ -71,7 +72,14 @@ struct equilibrium_result {
 	int iterations;			/* trims evaluated (a scan point settled by an estimate too) */
 	int aero_calls;			/* calls of the wings, over all heave solves */
 	int status;			/* HYDRO_OK / HYDRO_OUT_OF_RANGE / HYDRO_EINVAL */
-	char note[160];
+	/*
+	 * The attitude's note (up to 47 characters), the wings' (up to 144 in
+	 * 1,200 random layouts, both wings in the water) and the heave note
+	 * (40), which comes last: at 160 it was cut off (", heave: least of
+	 * its roots (win"), in notes of up to 200 characters.  512, the size
+	 * of the wings' own buffer (ctx_result's an).
+	 */
+	char note[512];
 };
 
 /*

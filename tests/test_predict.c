@@ -2060,6 +2060,59 @@ test_heave_note_deeper_roots(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * The heave note comes last in an equilibrium's note, after the
+ * attitude's and the wings': in notes of 160 it was cut off where both
+ * wings are in the water (", heave: least of its roots (win"), and so
+ * was every pre-planing point's copy of its Fn_vol 2 anchor's.  Two
+ * cases found by a probe over random layouts (the first a drawing with
+ * the wings low and nose-down, the second REF_SEED's 7th random_layout):
+ * a full-scale point at Fn_vol 1.25, and equilibrium_at_trim at model
+ * Fn_vol 1.0, trim 3 deg: notes of 278 and 169 characters, whole.
+ */
+static void
+test_heave_note_whole(void **state)
+{
+	static const char heave[] = "heave: least of its roots (wing suction)";
+	static const struct vehicle_override ov[12] = {
+		{ "wing.main.incidence_deg", "-1.50144" }, { "wing.main.x_m", "-3.17692" },
+		{ "wing.main.te_height_m", "0.439573" }, { "wing.tail.incidence_deg", "-1.89749" },
+		{ "wing.tail.x_m", "7.63192" }, { "wing.tail.te_height_m", "0.792044" },
+		{ "thrust.offset_m", "-1.83183" }, { "thrust.angle_deg", "-1.06142" },
+		{ "hull.vcg_m", "1.11351" }, { "hull.frontal_area_m2", "5.89537" },
+		{ "wing.main.airfoil", "naca5412" }, { "wing.tail.airfoil", "naca0012" },
+	};
+	struct vehicle_override ov7[12];
+	char val[12][32];
+	uint64_t x = REF_SEED;
+	struct vehicle *v = test_vehicle_load(ov, 12);
+	struct predict_point p;
+	struct equilibrium_result r;
+	const char *h;
+	double spd;
+	int k;
+
+	(void)state;
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 1.25),
+	    NULL, &p), PREDICT_OUT_OF_RANGE);
+	assert_non_null(strstr(p.range_note, "Fn_vol 2 anchor: "));
+	h = strstr(p.range_note, "heave: least of");
+	assert_non_null(h);
+	assert_string_equal(h, heave);		/* the anchor's note is the last */
+	vehicle_free(v);
+	for (k = 0; k < 7; k++)
+		random_layout(&x, ov7, val);
+	v = test_vehicle_load(ov7, 12);
+	spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 1.0);
+	assert_true(equilibrium_at_trim(v, &v->model, spd, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, 3.0 * DEG, &r) >= 0);
+	assert_true(strlen(r.note) > 159);
+	h = strstr(r.note, "heave: least of");
+	assert_non_null(h);
+	assert_string_equal(h, heave);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -2098,6 +2151,7 @@ main(void)
 		cmocka_unit_test(test_takeoff_refused_point),
 		cmocka_unit_test(test_pair_not_skipped),
 		cmocka_unit_test(test_heave_note_deeper_roots),
+		cmocka_unit_test(test_heave_note_whole),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
