@@ -379,8 +379,10 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 	{
 		double cf_min = 0;
 
+		/* (override) also when it was the line that --vary changed */
 		if (friction_cf(v->line, 1e10, &cf_min) < 0 || v->full.dcf < -cf_min)
-			return key_err(c, err, K_F_DCF, "%g makes C_F + Delta C_F negative inside "
+			return key_err_ov(c, err, K_F_DCF, key_ov(c, K_F_DCF) || key_ov(c, K_F_LINE),
+			    "%g makes C_F + Delta C_F negative inside "
 			    "the %s line's Re 1e5 .. 1e10 (its least C_F, at 1e10, is %.7f)",
 			    v->full.dcf, friction_line_name(v->line), cf_min);
 	}

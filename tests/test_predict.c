@@ -517,6 +517,30 @@ test_override_cross_key_errors(void **state)
 		assert_int_equal(e.line, 5);
 		assert_null(strstr(e.msg, "override"));
 	}
+	/*
+	 * The roughness allowance against the line's least C_F (at Re 1e10:
+	 * Schoenherr's 0.00117199, ITTC-57's 0.075 / 64 = 0.00117188): a file's
+	 * -0.00117195 loads with Schoenherr, and --vary friction.line=ittc57
+	 * is what refuses it.
+	 */
+	{
+		struct vehicle_override lov = { "friction.line", "ittc57" };
+		char text[sizeof(proto_ini) + 64];
+		struct vehicle *v;
+
+		snprintf(text, sizeof(text), "%.*s[friction]\nline = schoenherr\n"
+		    "roughness_allowance = -0.00117195\n", (int)(strstr(proto_ini, "[friction]") -
+		    proto_ini), proto_ini);
+		util_err_clear(&e);
+		v = vehicle_load_text(text, "f.ini", ".", NULL, 0, &e);
+		assert_non_null(v);
+		vehicle_free(v);
+		assert_null(vehicle_load_text(text, "f.ini", ".", &lov, 1, &e));
+		print_message("%s=%s: %s: %s\n", lov.key, lov.value, e.field, e.msg);
+		assert_string_equal(e.field, "friction.roughness_allowance");
+		assert_int_equal(e.line, 17);
+		assert_non_null(strstr(e.msg, "(override)"));
+	}
 	/* a wing's refusal at finish (the aerodynamics module's) */
 	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
 	util_err_clear(&e);
