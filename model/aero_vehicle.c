@@ -545,10 +545,18 @@ wing_geometry(const struct av_wing *w, const struct aero_state *s, double st, do
 	/*
 	 * At trim = -incidence (the wing's chord level with the water) the
 	 * cosine rounds to 1 + 1 ulp, which the channel refuses as no cosine:
-	 * a failed evaluation at a trim any solve can try.  Held to [-1, 1].
+	 * a failed evaluation at a trim any solve can try.  Held to [-1, 1]
+	 * (by compares: fmin and fmax are library calls at -O2, 1,100
+	 * instructions a point).  A NaN passes on, for the channel to refuse.
 	 */
-	*sin_geom = fmin(1.0, fmax(-1.0, *sin_geom));
-	*cos_geom = fmin(1.0, fmax(-1.0, *cos_geom));
+	if (*sin_geom > 1.0)
+		*sin_geom = 1.0;
+	else if (*sin_geom < -1.0)
+		*sin_geom = -1.0;
+	if (*cos_geom > 1.0)
+		*cos_geom = 1.0;
+	else if (*cos_geom < -1.0)
+		*cos_geom = -1.0;
 }
 
 /*
