@@ -120,13 +120,22 @@ speeds_check(const struct vehicle *v, enum predict_scale scale, const double *sp
 
 	for (i = 0; i < n; i++) {
 		double speed = is_fn[i] ? vehicle_speed_at_fn(v, scale, sp[i]) : sp[i];
+		char num[40];
+		int prec = 6;
 
 		if (isfinite(speed) && speed <= AERO_SOUND_MPS)
 			continue;
-		fprintf(stderr, "tank predict: %s %s: %g m/s is above %g m/s, the speed of sound "
+		/*
+		 * As many figures as show the speed above the limit: %g alone
+		 * read '--speed 340.0000001: 340 m/s is above 340 m/s'.
+		 */
+		do
+			snprintf(num, sizeof num, "%.*g", prec, speed);
+		while (isfinite(speed) && !(strtod(num, NULL) > AERO_SOUND_MPS) && ++prec <= 17);
+		fprintf(stderr, "tank predict: %s %s: %s m/s is above %g m/s, the speed of sound "
 		    "(the aerodynamic model is incompressible: points above Mach %.1f, %g m/s, "
 		    "are out_of_range, and none is given above Mach 1)\n", opt_of[i], arg_of[i],
-		    speed, AERO_SOUND_MPS, AERO_MACH_MAX, AERO_MACH_MAX * AERO_SOUND_MPS);
+		    num, AERO_SOUND_MPS, AERO_MACH_MAX, AERO_MACH_MAX * AERO_SOUND_MPS);
 		return 2;
 	}
 	return 0;

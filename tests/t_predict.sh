@@ -132,4 +132,9 @@ for a in "--speed 2000" "--speed 1e300" "--speeds 100:400:100" "--fn 80:80:1" "-
 		fail "$a: $(cat "$tmp/fast.err")"
 done
 $tank predict --csv --speed 340 >/dev/null || fail "--speed 340 (Mach 1) refused"
+# the refused speed is printed with the figures that put it above 340 m/s
+# ('340 m/s is above 340 m/s' with %g's six)
+$tank predict --speed 340.0000001 2>"$tmp/fast.err" >/dev/null
+grep -q "^tank predict: --speed 340.0000001: 340.0000001 m/s is above 340 m/s" "$tmp/fast.err" ||
+	fail "just above 340: $(cat "$tmp/fast.err")"
 echo "t_predict: ok"
