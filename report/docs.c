@@ -725,11 +725,15 @@ speed_para(struct doc *o, const struct report_data *d)
 {
 	char buf[600];
 	double m = -1;
-	long seq = -1;
-	size_t i, at = 0;
+	long seq = -1, seq_gap = -1;
+	size_t i, at = 0, n_gap = 0;
 
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
+		if (r->usable && r->pred_ok && r->u_pred_speed_straddles) {
+			if (n_gap++ == 0)
+				seq_gap = r->seq;
+		}
 		if (r->usable && r->pred_ok && isfinite(r->u_r_over_w_pred_speed) &&
 		    r->u_r_over_w_pred_speed > m) {
 			m = r->u_r_over_w_pred_speed;
@@ -737,19 +741,31 @@ speed_para(struct doc *o, const struct report_data *d)
 			at = i;
 		}
 	}
-	if (seq < 0) {
+	if (seq < 0)
 		para(o, "The carriage speed's uncertainty is not propagated into the comparison here "
 		    "(no run has both a prediction and a speed u to take the slope over).");
-		return;
+	else {
+		snprintf(buf, sizeof buf, "The prediction is taken at the measured speed, whose u(V) "
+		    "reaches the comparison through the curve's slope: u(R/W_pred) = |R/W_pred(V + u(V)) "
+		    "- R/W_pred(V - u(V))| / 2 (ISO GUM 5.1.2; comparison.csv: u_r_over_w_pred_speed), "
+		    "largest at run %ld, %.2g against that run's test u(R/W) %.2g, so the difference's "
+		    "u there is %.2g (root sum of squares). It is not in the U of the tables, which is "
+		    "the test value's.", seq, m, d->runs[at].u_r_over_w,
+		    hypot(d->runs[at].u_r_over_w, m));
+		para(o, buf);
 	}
-	snprintf(buf, sizeof buf, "The prediction is taken at the measured speed, whose u(V) "
-	    "reaches the comparison through the curve's slope: u(R/W_pred) = |R/W_pred(V + u(V)) "
-	    "- R/W_pred(V - u(V))| / 2 (ISO GUM 5.1.2; comparison.csv: u_r_over_w_pred_speed), "
-	    "largest at run %ld, %.2g against that run's test u(R/W) %.2g, so the difference's "
-	    "u there is %.2g (root sum of squares). It is not in the U of the tables, which is "
-	    "the test value's.", seq, m, d->runs[at].u_r_over_w,
-	    hypot(d->runs[at].u_r_over_w, m));
-	para(o, buf);
+	/*
+	 * Where V - u(V) and V + u(V) are not both computed equilibria on one
+	 * side of take-off, the secant is a jump (planing R/W to the air
+	 * drag's) and no slope: those runs have no value, and are said.
+	 */
+	if (n_gap > 0) {
+		snprintf(buf, sizeof buf, "Not computed for %zu run%s (run %ld%s): V - u(V) and "
+		    "V + u(V) lie on different sides of take-off, or one has no equilibrium, so "
+		    "the prediction jumps there and has no slope to take.", n_gap,
+		    n_gap == 1 ? "" : "s", seq_gap, n_gap > 1 ? " first" : "");
+		para(o, buf);
+	}
 }
 
 static void

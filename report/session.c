@@ -812,6 +812,23 @@ out:
 }
 
 /*
+ * Whether a point is a computed equilibrium (ok, out of range or airborne)
+ * and which side of take-off it is on: 0 waterborne, 1 airborne, -1 no
+ * answer (no equilibrium, not converged, refused; a pre-planing point with
+ * no planing trim to blend towards has an R/W but no equilibrium).
+ */
+static int
+speed_side(int rc, const struct predict_point *p)
+{
+	if (rc < 0 || !isfinite(p->r_over_w))
+		return -1;
+	if (p->status == PREDICT_AIRBORNE ||
+	    (p->status == PREDICT_OUT_OF_RANGE && p->phase != NULL && strcmp(p->phase, "airborne") == 0))
+		return 1;
+	return p->status == PREDICT_OK || p->status == PREDICT_OUT_OF_RANGE ? 0 : -1;
+}
+
+/*
  * The comparison sets R/W_test beside R/W_pred(V) at the measured speed V,
  * which is itself uncertain: the difference carries u(V) through the
  * prediction's slope, GUM 5.1.2 with the sensitivity taken as the secant
@@ -820,19 +837,30 @@ out:
  * In the demo (u_V 2 mm/s) it is 5e-5 to 1e-4 of R/W on the planing
  * stretch, 8-15 % of the test's own u(R/W) 6.7e-4, and 4.5e-4 at the hump
  * (run 10, Fn_vol 1.19), two thirds of it.  Either side failing (no
- * equilibrium) leaves it NaN.
+ * equilibrium), or the two sides of take-off, leaves it NaN.
  */
 static void
 speed_sensitivity(struct ctx *c, struct report_run *r, const struct predict_opts *po)
 {
 	struct predict_point lo, hi;
 	double u = r->u_speed_mps;
+	int slo, shi;
 
 	if (!(u > 0) || !isfinite(u) || !(r->speed_mps - u > 0))
 		return;
-	if (predict_point_at(c->veh, PREDICT_MODEL, r->speed_mps - u, po, &lo) < 0 || lo.status < 0 ||
-	    predict_point_at(c->veh, PREDICT_MODEL, r->speed_mps + u, po, &hi) < 0 || hi.status < 0)
+	slo = speed_side(predict_point_at(c->veh, PREDICT_MODEL, r->speed_mps - u, po, &lo), &lo);
+	shi = speed_side(predict_point_at(c->veh, PREDICT_MODEL, r->speed_mps + u, po, &hi), &hi);
+	/*
+	 * Across take-off the secant is the jump from the planing R/W to the
+	 * air drag's (a thrust line 0.3 m above the CG takes the default
+	 * vehicle from R/W 2.14 planing to 0.138 airborne within 2 mm/s at
+	 * 9.419 m/s): no slope, and no standard uncertainty either.  Left out
+	 * and counted, as a side with no equilibrium is.
+	 */
+	if (slo < 0 || shi < 0 || slo != shi) {
+		r->u_pred_speed_straddles = 1;
 		return;
+	}
 	r->u_r_over_w_pred_speed = fabs(hi.r_over_w - lo.r_over_w) / 2;
 }
 
@@ -865,6 +893,7 @@ compare_run(struct ctx *c, struct report_run *r)
 	r->nd.fn_vol = r->nd.fn_l = r->nd.re = r->nd.r_over_w = r->nd.c_t = r->nd.c_f = NAN;
 	r->u_r_over_w = NAN;
 	r->u_r_over_w_pred_speed = NAN;
+	r->u_pred_speed_straddles = 0;
 	r->wetted_area_m2 = r->wetted_length_m = NAN;
 	if (!c->have_info)
 		return;

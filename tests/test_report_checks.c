@@ -1296,6 +1296,107 @@ test_speed_sensitivity(void **state)
 }
 
 /*
+ * Across take-off V - u_V and V + u_V give the planing R/W and the air
+ * drag's, and their half difference is a jump, not the slope GUM 5.1.2
+ * asks for.  With the thrust line 0.3 m above the CG (offset_m = -0.3,
+ * full scale) the default vehicle goes from planing at 9.418 m/s (R/W
+ * 2.14) to airborne at 9.420 m/s (R/W 0.138) with no gap of no equilibrium
+ * between (tank predict --vary thrust.offset_m=-0.3 --scale model --speeds
+ * 7:10:0.002; 9.4196 planing, 9.4197 airborne at 0.00005 steps): runs
+ * at 9.4190-9.4202 m/s, u_V 0.17 mm/s here, put some run's V +- u_V
+ * across it (the old code gave u(R/W_pred) near 1 there), and those at
+ * 9.410 and 9.430 are on one side each.  Each
+ * run is checked against its own predictions at V +- u_V: on one side of
+ * take-off the secant, to 1e-12; across it not computed and flagged.
+ */
+static void
+test_speed_sensitivity_takeoff(void **state)
+{
+	/* a 5 N/V drag record (+-50 N): the planing R/W 2.1 is 37 N, past CH_DRAG's 10 N */
+#define TAKEOFF(v) { v, 3, { CH_SPEED, { "drag", "N", 1.0, 5.0, 0 }, CH_TRIM }, NAN, 0 }
+	static const struct run_spec rs[] = { TAKEOFF(9.410), TAKEOFF(9.4190), TAKEOFF(9.4192),
+		TAKEOFF(9.4194), TAKEOFF(9.4196), TAKEOFF(9.4198), TAKEOFF(9.4200), TAKEOFF(9.4202),
+		TAKEOFF(9.430) };
+#undef TAKEOFF
+	const size_t n = UTIL_ARRAY_LEN(rs);
+	struct run_truth truth[UTIL_ARRAY_LEN(rs)];
+	struct report_data d;
+	struct util_err e;
+	struct vehicle *veh;
+	char *vt;
+	size_t k, n_across = 0, n_same = 0;
+	int first_across = -1;
+
+	(void)state;
+	util_err_clear(&e);
+	vt = vehicle_text_key("offset_m", "-0.3");
+	veh = vehicle_load_text(vt, "v", ".", NULL, 0, &e);
+	free(vt);
+	assert_non_null(veh);
+	make_db_text("fresh", 15.0, 15.28, vehicle_text_key("offset_m", "-0.3"), rs, n, truth);
+	d = build_ok(0);
+	assert_int_equal(d.n_runs, n);
+	for (k = 0; k < n; k++) {
+		const struct report_run *r = &d.runs[k];
+		struct predict_opts po;
+		struct predict_point a, b;
+		double V = r->speed_mps, u = r->u_speed_mps;
+		int air_a, air_b;
+
+		if (!(r->usable && r->pred_ok && u > 0))
+			fail_msg("run %d at %.4f m/s: usable %d (%s), prediction %d, u_V %g", r->seq, V,
+			    r->usable, r->why, r->pred_ok, u);
+		predict_opts_default(&po);
+		po.density_kgpm3 = r->density_kgpm3;
+		po.viscosity_m2ps = r->viscosity_m2ps;
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V - u, &po, &a) >= 0);
+		assert_true(predict_point_at(veh, PREDICT_MODEL, V + u, &po, &b) >= 0);
+		/* this vehicle has no gap: every side here is planing or airborne */
+		assert_true(a.status == PREDICT_AIRBORNE || (a.status <= PREDICT_OUT_OF_RANGE &&
+		    strcmp(a.phase, "planing") == 0));
+		assert_true(b.status == PREDICT_AIRBORNE || (b.status <= PREDICT_OUT_OF_RANGE &&
+		    strcmp(b.phase, "planing") == 0));
+		air_a = a.status == PREDICT_AIRBORNE;
+		air_b = b.status == PREDICT_AIRBORNE;
+		print_message("run %d at %.5f m/s, u_V %.5f: R/W_pred %.4g .. %.4g (%s .. %s), "
+		    "u(R/W_pred) %.3g\n", r->seq, V, u, a.r_over_w, b.r_over_w,
+		    air_a ? "airborne" : "planing", air_b ? "airborne" : "planing",
+		    r->u_r_over_w_pred_speed);
+		if (air_a != air_b) {
+			if (n_across++ == 0)
+				first_across = r->seq;
+			assert_true(isnan(r->u_r_over_w_pred_speed));
+			assert_int_equal(r->u_pred_speed_straddles, 1);
+		} else {
+			n_same++;
+			assert_int_equal(r->u_pred_speed_straddles, 0);
+			assert_true(fabs(r->u_r_over_w_pred_speed /
+			    (fabs(b.r_over_w - a.r_over_w) / 2) - 1) < 1e-12);
+		}
+	}
+	/* both kinds present, or the case proves nothing */
+	assert_true(n_across > 0 && n_same > 0);
+	/* and the report says which runs have no value, and why */
+	{
+		char dir[300], md[340], want[120], *txt;
+		snprintf(dir, sizeof dir, "%s.spd", dbpath);
+		assert_int_equal(mkdir(dir, 0700), 0);
+		if (report_figures_write(&d, dir, NULL, &e) != 0 || report_docs_write(&d, dir, &e) != 0)
+			fail_msg("report: %s", e.msg);
+		snprintf(md, sizeof md, "%s/report.md", dir);
+		assert_non_null(txt = util_read_file(md, NULL, &e));
+		snprintf(want, sizeof want, "Not computed for %zu runs (run %d first): V - u(V) and "
+		    "V + u(V) lie on different sides of take-off", n_across, first_across);
+		if (strstr(txt, want) == NULL)
+			fail_msg("no '%s' in report.md", want);
+		free(txt);
+		rm_tree(dir);
+	}
+	vehicle_free(veh);
+	report_data_free(&d);
+}
+
+/*
  * The model curve past take-off is the airborne answer (hull clear, R the
  * air drag alone: R/W 0.13 at Fn_vol 9.5 after 0.55 planing at 7.75, the
  * default vehicle's tank predict --scale model) and was drawn as the same
@@ -2077,6 +2178,7 @@ main(void)
 		cmocka_unit_test(test_figure_key_outside),
 		cmocka_unit_test(test_figure_airborne_marked),
 		cmocka_unit_test(test_speed_sensitivity),
+		cmocka_unit_test(test_speed_sensitivity_takeoff),
 		cmocka_unit_test(test_history_keeps_spike),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
