@@ -588,9 +588,10 @@ runs_out_table(struct doc *o, const struct report_data *d, const char *title, in
  * What k = 2 covers.  It is 95 % only for many degrees of freedom; u_B's
  * s_fit and C come from a calibration fit of a dozen points.  The
  * effective degrees of freedom of u (Welch-Satterthwaite, ISO GUM G.4.1)
- * take u_A with N_eff - 1, u_B with the fit's dof, u_zero and u_hyst as
- * exact (u_zero averages thousands of samples; a rectangular bound is taken
- * as known, GUM G.4.2).  k stays 2, as ITTC 7.5-02-01-01 asks and as the
+ * take u_A with N_eff - 1, u_B with the fit's dof, u_zero as exact (it
+ * averages thousands of samples) and u_hyst with h^2 / (4 s_fit^2): h is a
+ * measured difference, not a bound known for sure (GUM G.4.2, session.c).
+ * k stays 2, as ITTC 7.5-02-01-01 asks and as the
  * stored u_exp is; the sentence gives, per quantity, the smallest nu_eff
  * over the runs and the coverage of k = 2 there (Student t).
  */
@@ -603,6 +604,8 @@ chan_nu_eff(const struct report_chan *c)
 		den += pow(c->st.u_a, 4) / (c->st.n_eff - 1);
 	if (c->calib_dof > 0)
 		den += pow(c->st.u_b, 4) / c->calib_dof;
+	if (c->u_hyst > 0 && isfinite(c->hyst_dof))
+		den += pow(c->u_hyst, 4) / c->hyst_dof;
 	return den > 0 ? u4 / den : INFINITY;
 }
 
@@ -615,8 +618,9 @@ coverage_para(struct doc *o, const struct report_data *d)
 
 	len = (size_t)snprintf(buf, sizeof buf, "Coverage: k = 2 is about 95 %% for large degrees "
 	    "of freedom only. Effective degrees of freedom of u (Welch-Satterthwaite, ISO GUM "
-	    "G.4.1; u_A with N_eff - 1, u_B with the calibration fit's, u_zero and u_hyst "
-	    "exact), smallest over the runs:");
+	    "G.4.1; u_A with N_eff - 1, u_B with the calibration fit's, u_zero exact, u_hyst "
+	    "with h^2 / (4 s_fit^2), GUM G.4.2: h is a measured difference), smallest over the "
+	    "runs:");
 	for (q = 0; q < UTIL_ARRAY_LEN(qs) && len < sizeof buf; q++) {
 		double nu = INFINITY;
 		long seq = -1;

@@ -33,6 +33,7 @@ struct report_chan {
 	struct reduce_stats st;		/* st.u and st.u_exp include u_zero and u_hyst */
 	double u_zero;			/* u_A of the at-rest zero subtracted (0: none) */
 	double u_hyst;			/* the calibration's hysteresis h as h / (2 sqrt 3) (0: none recorded) */
+	double hyst_dof;		/* u_hyst's degrees of freedom, h^2 / (4 s_fit^2) (GUM G.4.2); INFINITY: s_fit 0 */
 	int calib_dof;			/* the calibration fit's degrees of freedom (0: none) */
 };
 

@@ -757,8 +757,22 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 		rc->u_zero = cd[i].u_zero;
 		rc->u_hyst = 0;
 		rc->calib_dof = cd[i].cal ? calib_dof(cd[i].cal) : 0;
-		if (cd[i].cal && isfinite(calib_hysteresis(cd[i].cal)))
-			rc->u_hyst = calib_hysteresis(cd[i].cal) / (2 * sqrt(3.0)) * fabs(cd[i].factor);
+		rc->hyst_dof = INFINITY;
+		if (cd[i].cal && isfinite(calib_hysteresis(cd[i].cal))) {
+			double h = calib_hysteresis(cd[i].cal), s_fit = calib_residual_sd(cd[i].cal);
+
+			rc->u_hyst = h / (2 * sqrt(3.0)) * fabs(cd[i].factor);
+			/*
+			 * h is itself measured: a difference of a loading and an
+			 * unloading reading, each with the fit's scatter s_fit, so
+			 * its relative uncertainty is about sqrt(2) s_fit / h, and
+			 * GUM G.4.2's nu = 1/2 (du/u)^-2 gives h^2 / (4 s_fit^2)
+			 * (one pair a level, which errs low).  Taken as exact it
+			 * claimed 41 effective dof for the demo's drag, 9 with it.
+			 */
+			if (s_fit > 0 && h > 0)
+				rc->hyst_dof = h * h / (4 * s_fit * s_fit);
+		}
 		if (rc->u_zero > 0 || rc->u_hyst > 0) {
 			rc->st.u = sqrt(rc->st.u * rc->st.u + rc->u_zero * rc->u_zero +
 			    rc->u_hyst * rc->u_hyst);

@@ -13,12 +13,14 @@
 #  - U = 2 sqrt(u_A^2 + u_B^2 + u_zero^2 + u_hyst^2) from the row's own
 #    columns, within 1 % (four values rounded to 3 digits);
 #  - the coverage sentence: the drag's effective degrees of freedom at the
-#    run it names is u^4 / (u_B^4 / dof_fit + u_A^4 / (N_eff - 1))
-#    (Welch-Satterthwaite, GUM G.4.1) from that run's row, within 5 %
+#    run it names is u^4 / (u_B^4 / dof_fit + u_A^4 / (N_eff - 1) +
+#    u_hyst^4 / nu_h) (Welch-Satterthwaite, GUM G.4.1) from that run's row,
+#    nu_h = h^2 / (4 s_fit^2) from the record's hysteresis and residual_sd
+#    (GUM G.4.2 with du/u = sqrt(2) s_fit / h), within 5 %
 #    (fourth powers of 3-digit values, then rounded to an integer); the k
 #    for 95 % it gives speed and trim is the Student t quantile t(0.975, nu)
 #    of a printed table (NIST/SEMATECH e-Handbook 1.3.6.7.2: nu 12 2.179,
-#    30 2.042), to the report's 2 decimals;
+#    14 2.145), to the report's 2 decimals;
 #  - the error summary's "RMS of (test - pred) / U" of R/W and trim, model
 #    scale, is sqrt(mean(((test - pred) / (2 u))^2)) over comparison.csv's
 #    rows (its columns r_over_w_test, r_over_w_pred, u_r_over_w and the
@@ -79,10 +81,13 @@ dnu=$(echo "$cov" | sed -n 's/.* drag \([0-9]*\) (run \([0-9]*\)).*/\1 \2/p')
 [ -n "$dnu" ] || fail "coverage sentence names no drag dof: $cov"
 set -- $dnu
 dof=$(rec lc50n-2026-12-12 dof)
-awk -F' \\| ' -v nu="$1" -v run="$2" -v dof="$dof" '
+hy=$(rec lc50n-2026-12-12 hysteresis)
+sf=$(rec lc50n-2026-12-12 residual_sd)
+awk -F' \\| ' -v nu="$1" -v run="$2" -v dof="$dof" -v h="$hy" -v sf="$sf" '
 $1 == "| " run && $3 == "drag" {
 	u = $15 / 2
-	hand = u ^ 4 / ($12 ^ 4 / dof + $11 ^ 4 / ($10 - 1))
+	nu_h = h * h / (4 * sf * sf)
+	hand = u ^ 4 / ($12 ^ 4 / dof + $11 ^ 4 / ($10 - 1) + $14 ^ 4 / nu_h)
 	ok = (nu - hand) / hand < 0.05 && (hand - nu) / hand < 0.05
 	if (!ok) print "drag nu " nu ", by hand " hand
 	found = 1
@@ -90,7 +95,7 @@ $1 == "| " run && $3 == "drag" {
 END { exit !(found && ok) }' "$tmp/rows" || fail "drag's effective dof: $cov"
 echo "$cov" | grep -qF "speed 12 (run 4), k = 2 covering" || fail "speed's dof: $cov"
 echo "$cov" | grep -qF "(95 % needs k = 2.18); drag" || fail "speed's k for 95 %: $cov"
-echo "$cov" | grep -qE "trim 30 \(run [0-9]+\), k = 2 covering [0-9.]+ % \(95 % needs k = 2.04\)" ||
+echo "$cov" | grep -qE "trim 14 \(run [0-9]+\), k = 2 covering [0-9.]+ % \(95 % needs k = 2.15\)" ||
 	fail "trim's k for 95 %: $cov"
 
 # rms_u T P U: from comparison.csv, by column name.
