@@ -720,56 +720,54 @@ db_session_list(struct db *db, struct db_session **out, size_t *n, struct util_e
 	return 0;
 }
 
-int
-db_session_last(struct db *db, int64_t *id, struct util_err *err)
+/*
+ * One number: the first column of sql's single row, ?1 bound to bind when
+ * sql has it (MAX over no rows is COALESCEd to 0 by the callers' SQL).
+ */
+static int
+select_one_int64(struct db *db, const char *sql, int64_t bind, const char *what, int64_t *out,
+    struct util_err *err)
 {
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "SELECT COALESCE(MAX(id), 0) FROM sessions", &st, err))
+	if (prep(db, sql, &st, err))
 		return -1;
+	if (sqlite3_bind_parameter_count(st) > 0)
+		sqlite3_bind_int64(st, 1, bind);
 	rc = sqlite3_step(st);
 	if (rc == SQLITE_ROW)
-		*id = sqlite3_column_int64(st, 0);
+		*out = sqlite3_column_int64(st, 0);
 	sqlite3_finalize(st);
 	if (rc != SQLITE_ROW)
-		return db_sql_err(db, err, "reading sessions");
+		return db_sql_err(db, err, what);
 	return 0;
+}
+
+int
+db_session_last(struct db *db, int64_t *id, struct util_err *err)
+{
+	return select_one_int64(db, "SELECT COALESCE(MAX(id), 0) FROM sessions", 0,
+	    "reading sessions", id, err);
 }
 
 int
 db_run_last_seq(struct db *db, int64_t session_id, int *seq, struct util_err *err)
 {
-	sqlite3_stmt *st;
-	int rc;
+	int64_t v;
 
-	if (prep(db, "SELECT COALESCE(MAX(seq), 0) FROM runs WHERE session_id = ?1", &st, err))
+	if (select_one_int64(db, "SELECT COALESCE(MAX(seq), 0) FROM runs WHERE session_id = ?1",
+	    session_id, "reading runs", &v, err))
 		return -1;
-	sqlite3_bind_int64(st, 1, session_id);
-	rc = sqlite3_step(st);
-	if (rc == SQLITE_ROW)
-		*seq = sqlite3_column_int(st, 0);
-	sqlite3_finalize(st);
-	if (rc != SQLITE_ROW)
-		return db_sql_err(db, err, "reading runs");
+	*seq = (int)v;
 	return 0;
 }
 
 int
 db_run_last_id(struct db *db, int64_t *id, struct util_err *err)
 {
-	sqlite3_stmt *st;
-	int rc;
-
-	if (prep(db, "SELECT COALESCE(MAX(id), 0) FROM runs", &st, err))
-		return -1;
-	rc = sqlite3_step(st);
-	if (rc == SQLITE_ROW)
-		*id = sqlite3_column_int64(st, 0);
-	sqlite3_finalize(st);
-	if (rc != SQLITE_ROW)
-		return db_sql_err(db, err, "reading runs");
-	return 0;
+	return select_one_int64(db, "SELECT COALESCE(MAX(id), 0) FROM runs", 0, "reading runs", id,
+	    err);
 }
 
 int
