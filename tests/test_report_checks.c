@@ -1056,6 +1056,45 @@ rm_tree(const char *dir)
 }
 
 /*
+ * The gnuplot scripts report_figures_write hands over for d, captured
+ * through $TANK_GNUPLOT (a tee in front of gnuplot) into dir, made as
+ * DBPATH.SUFFIX: every script in order, as one text (malloc'd, the caller
+ * frees it).
+ */
+static char *
+figures_capture(const struct report_data *d, const char *suffix, char *dir, size_t dir_len)
+{
+	struct util_err e;
+	char cap[340], wrap[340], *txt, *old;
+	int rc;
+	FILE *f;
+
+	snprintf(dir, dir_len, "%s.%s", dbpath, suffix);
+	assert_int_equal(mkdir(dir, 0700), 0);
+	snprintf(cap, sizeof cap, "%s/captured.gp", dir);
+	snprintf(wrap, sizeof wrap, "%s/gpwrap.sh", dir);
+	assert_non_null(f = fopen(wrap, "w"));
+	fprintf(f, "#!/bin/sh\nset -e\ntee -a '%s' | gnuplot\n", cap);
+	fclose(f);
+	assert_int_equal(chmod(wrap, 0700), 0);
+	old = getenv("TANK_GNUPLOT");
+	old = old ? strdup(old) : NULL;
+	setenv("TANK_GNUPLOT", wrap, 1);
+	util_err_clear(&e);
+	rc = report_figures_write(d, dir, NULL, &e);
+	if (old) {
+		setenv("TANK_GNUPLOT", old, 1);
+		free(old);
+	} else
+		unsetenv("TANK_GNUPLOT");
+	if (rc != 0)
+		fail_msg("figures: %s", e.msg);
+	txt = util_read_file(cap, NULL, &e);
+	assert_non_null(txt);
+	return txt;
+}
+
+/*
  * outputs.md #2 and #3: a run whose mean drag comes out below zero (a
  * zero offset at the lowest speed: the drag channel reads 0.3 N low) has
  * R/W < 0 at model scale and C_TS < 0 at full scale.
@@ -1083,11 +1122,10 @@ test_negative_r_over_w(void **state)
 	struct util_err e;
 	struct vehicle *veh;
 	struct vehicle_info fi;
-	char dir[300], cap[340], wrap[340], *txt, *p, *old;
+	char dir[300], *txt, *p;
 	const struct report_run *r;
 	double qs_m, qs_s, want;
-	size_t k, fig;
-	FILE *f;
+	size_t fig;
 
 	(void)state;
 	make_db("fresh", 15.0, 15.28, NULL, rs, 3, truth);
@@ -1113,28 +1151,7 @@ test_negative_r_over_w(void **state)
 	assert_true(r->ship_u_r_over_w > 0);
 	assert_true(fabs(r->ship_u_r_over_w / want - 1) < 1e-9);
 
-	snprintf(dir, sizeof dir, "%s.fig", dbpath);
-	assert_int_equal(mkdir(dir, 0700), 0);
-	snprintf(cap, sizeof cap, "%s/captured.gp", dir);
-	snprintf(wrap, sizeof wrap, "%s/gpwrap.sh", dir);
-	assert_non_null(f = fopen(wrap, "w"));
-	fprintf(f, "#!/bin/sh\nset -e\ntee -a '%s' | gnuplot\n", cap);
-	fclose(f);
-	assert_int_equal(chmod(wrap, 0700), 0);
-	old = getenv("TANK_GNUPLOT");
-	old = old ? strdup(old) : NULL;
-	setenv("TANK_GNUPLOT", wrap, 1);
-	util_err_clear(&e);
-	k = (size_t)report_figures_write(&d, dir, NULL, &e);
-	if (old) {
-		setenv("TANK_GNUPLOT", old, 1);
-		free(old);
-	} else
-		unsetenv("TANK_GNUPLOT");
-	if (k != 0)
-		fail_msg("figures: %s", e.msg);
-	txt = util_read_file(cap, NULL, &e);
-	assert_non_null(txt);
+	txt = figures_capture(&d, "fig", dir, sizeof dir);
 	/* Scripts in order: resistance, trim, resistance_ship, trim_ship. */
 	for (p = txt, fig = 0; (p = strstr(p, "$TEST << EOD\n")) != NULL; fig++) {
 		double x, y, dy, lo_pt = INFINITY, lo_range;
@@ -1180,37 +1197,13 @@ test_figure_key_outside(void **state)
 	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(2.5) };
 	struct run_truth truth[2];
 	struct report_data d;
-	struct util_err e;
-	char dir[300], cap[340], wrap[340], *txt, *p, *old;
+	char dir[300], *txt, *p;
 	size_t fig;
-	int rc;
-	FILE *f;
 
 	(void)state;
 	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
 	d = build_ok(0);
-	snprintf(dir, sizeof dir, "%s.key", dbpath);
-	assert_int_equal(mkdir(dir, 0700), 0);
-	snprintf(cap, sizeof cap, "%s/captured.gp", dir);
-	snprintf(wrap, sizeof wrap, "%s/gpwrap.sh", dir);
-	assert_non_null(f = fopen(wrap, "w"));
-	fprintf(f, "#!/bin/sh\nset -e\ntee -a '%s' | gnuplot\n", cap);
-	fclose(f);
-	assert_int_equal(chmod(wrap, 0700), 0);
-	old = getenv("TANK_GNUPLOT");
-	old = old ? strdup(old) : NULL;
-	setenv("TANK_GNUPLOT", wrap, 1);
-	util_err_clear(&e);
-	rc = report_figures_write(&d, dir, NULL, &e);
-	if (old) {
-		setenv("TANK_GNUPLOT", old, 1);
-		free(old);
-	} else
-		unsetenv("TANK_GNUPLOT");
-	if (rc != 0)
-		fail_msg("figures: %s", e.msg);
-	txt = util_read_file(cap, NULL, &e);
-	assert_non_null(txt);
+	txt = figures_capture(&d, "key", dir, sizeof dir);
 	/* Scripts in order: resistance, trim, resistance_ship, trim_ship, then histories. */
 	for (p = txt, fig = 0; fig < 4 && (p = strstr(p, "$TEST << EOD\n")) != NULL; fig++) {
 		char key[200], *k = strstr(p, "\nset key "), *next;
@@ -1414,11 +1407,9 @@ test_figure_airborne_marked(void **state)
 	struct run_truth truth[2];
 	struct report_data d;
 	struct util_err e;
-	char dir[300], cap[340], wrap[340], *txt, *p, *old;
+	char dir[300], *txt, *p;
 	size_t fig, i, n_air = 0;
 	double fn_air = INFINITY;
-	int rc;
-	FILE *f;
 
 	(void)state;
 	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
@@ -1432,28 +1423,7 @@ test_figure_airborne_marked(void **state)
 	print_message("model curve: %zu of %zu points airborne, from Fn_vol %.3f\n", n_air,
 	    d.pred_model.n, fn_air);
 	assert_true(n_air > 0 && n_air < d.pred_model.n);
-	snprintf(dir, sizeof dir, "%s.air", dbpath);
-	assert_int_equal(mkdir(dir, 0700), 0);
-	snprintf(cap, sizeof cap, "%s/captured.gp", dir);
-	snprintf(wrap, sizeof wrap, "%s/gpwrap.sh", dir);
-	assert_non_null(f = fopen(wrap, "w"));
-	fprintf(f, "#!/bin/sh\nset -e\ntee -a '%s' | gnuplot\n", cap);
-	fclose(f);
-	assert_int_equal(chmod(wrap, 0700), 0);
-	old = getenv("TANK_GNUPLOT");
-	old = old ? strdup(old) : NULL;
-	setenv("TANK_GNUPLOT", wrap, 1);
-	util_err_clear(&e);
-	rc = report_figures_write(&d, dir, NULL, &e);
-	if (old) {
-		setenv("TANK_GNUPLOT", old, 1);
-		free(old);
-	} else
-		unsetenv("TANK_GNUPLOT");
-	if (rc != 0)
-		fail_msg("figures: %s", e.msg);
-	txt = util_read_file(cap, NULL, &e);
-	assert_non_null(txt);
+	txt = figures_capture(&d, "air", dir, sizeof dir);
 	/* resistance, then trim: the two model-scale figures. */
 	for (p = txt, fig = 0; fig < 2 && (p = strstr(p, "$TEST << EOD\n")) != NULL; fig++) {
 		char *pred = strstr(p, "$PRED << EOD\n"), *air = strstr(p, "$AIR << EOD\n"), *q;
