@@ -56,7 +56,8 @@ struct conn {
  * conn_call's timeout_ms: a request tankd answers once its writer has
  * stored it (run start's opening, run stop's close, session new's
  * session), which waits behind whatever the writer is storing: past the
- * reply timeout, as long as tankd says opening or closing.  Run stop and
+ * reply timeout, as long as tankd says opening or closing (or, idle, that
+ * sessions are pending: a session new behind no run).  Run stop and
  * session new gave up after it (a 3 s close with a 1 s timeout: "no reply
  * from tankd", exit 1) while tankd closed the run or made the session, and
  * session new's --vehicle text was not stored.
@@ -156,7 +157,7 @@ open_still_pending(const struct conn *c, const char *what, double waited_s, int 
 {
 	struct conn s;
 	struct daq_msg *m;
-	const char *state;
+	const char *state, *pending;
 	int rc = -1;
 
 	if ((m = malloc(sizeof *m)) == NULL) {
@@ -175,13 +176,21 @@ open_still_pending(const struct conn *c, const char *what, double waited_s, int 
 		goto out;
 	}
 	state = daq_proto_show(m, "state");
+	/*
+	 * A session new behind no run leaves tankd idle while its writer
+	 * stores the session: only sessions_pending says so (older tankd:
+	 * absent, and tank gives up as before).
+	 */
+	pending = daq_proto_get(m, "sessions_pending");
 	if (reply_waiting(c))
 		rc = 2;
-	else if (strcmp(state, "opening") == 0 || strcmp(state, "closing") == 0) {
+	else if (strcmp(state, "opening") == 0 || strcmp(state, "closing") == 0 ||
+	    (pending != NULL && strcmp(pending, "0") != 0)) {
 		if (!*told)
 			fprintf(stderr, "tank: %s: no reply in %.3g s, but tankd took the request and "
-			    "its writer is still storing (state %s: a slow disk?); waiting for it\n",
-			    what, waited_s, state);
+			    "its writer is still storing (state %s%s%s: a slow disk?); waiting for it\n",
+			    what, waited_s, state, pending ? ", sessions pending " : "",
+			    pending ? pending : "");
 		*told = 1;
 		rc = 1;
 	} else

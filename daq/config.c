@@ -377,6 +377,12 @@ debug_key(struct parse_state *ps, const char *k, const char *v, struct util_err 
 		ps->cfg->writer_delay_ms = (int)l;
 		return 0;
 	}
+	if (strcmp(k, "session_delay_ms") == 0) {
+		if (get_int(v, "debug.session_delay_ms", 0, 60000, &l, err))
+			return -1;
+		ps->cfg->session_delay_ms = (int)l;
+		return 0;
+	}
 	return util_err_set(err, NULL, 0, k, "unknown key in [debug]");
 }
 

@@ -88,6 +88,7 @@ struct daq_config {
 	double replay_rate;		/* multiple of recorded pace; 0: as fast as possible */
 	/* [debug] */
 	int writer_delay_ms;		/* tests: the writer sleeps this long per block commit */
+	int session_delay_ms;		/* tests: and this long storing a session */
 	/* [channel NAME] in file order */
 	struct daq_channel_cfg ch[DAQ_MAX_CHANNELS];
 	int nch;

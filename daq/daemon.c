@@ -394,7 +394,7 @@ period_s(const struct tankd *t)
 #define STATUS_QUOTED(n) (2 * (size_t)(n) + 2)
 #define STATUS_LIST(item_max) STATUS_QUOTED(DAQ_MAX_CHANNELS * ((size_t)(item_max) + 1))
 #define STATUS_REPLY_MAX (sizeof "ok" - 1 + STATUS_FIELD("state", 9) + \
-	STATUS_FIELD("session", STATUS_NUM_MAX) + \
+	STATUS_FIELD("session", STATUS_NUM_MAX) + STATUS_FIELD("sessions_pending", STATUS_NUM_MAX) + \
 	STATUS_FIELD("source", STATUS_QUOTED(DB_TEXT_SHORT - 1)) + \
 	STATUS_FIELD("database", STATUS_QUOTED(DAQ_PATH_MAX - 1)) + \
 	STATUS_FIELD("rate_hz", STATUS_NUM_MAX) + STATUS_FIELD("achieved_hz", STATUS_NUM_MAX) + \
@@ -432,6 +432,12 @@ cmd_status(struct tankd *t, struct client *c)
 	daq_reply_add(r, "state", st.active ? (t->run_id ? "recording" : "opening") :
 	    t->close_req ? "closing" : "idle");
 	daq_reply_addf(r, "session", "%lld", (long long)t->session_id);
+	/*
+	 * session news taken but not yet stored: with no run, state says
+	 * idle, and tank session new gave up behind a slow writer
+	 */
+	if (t->sessions_pending > 0)
+		daq_reply_addf(r, "sessions_pending", "%d", t->sessions_pending);
 	daq_reply_add(r, "source", t->src->info.name);
 	daq_reply_add(r, "database", t->cfg->database);
 	daq_reply_addf(r, "rate_hz", "%.6g", 1.0 / period_s(t));
@@ -1435,6 +1441,7 @@ tankd_run(const struct daq_config *cfg)
 	po.commit_interval_s = cfg->commit_interval_s;
 	po.buffer_s = cfg->buffer_s;
 	po.writer_delay_ms = cfg->writer_delay_ms;
+	po.session_delay_ms = cfg->session_delay_ms;
 	po.mark_interrupted = 1;
 	po.sample_bytes = t->src->info.sample_bytes;
 	if (cfg->source == DAQ_SRC_REPLAY) {

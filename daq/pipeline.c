@@ -777,6 +777,13 @@ w_op(struct daq_pipe *p, struct op *op)
 	/* a slow disk is slow for the close's own commit too */
 	if (op->kind == OP_RUN_CLOSE)
 		w_slow(p);
+	/* [debug] session_delay_ms: a session stored slowly with no run before it */
+	if (op->kind == OP_SESSION && p->o.session_delay_ms > 0) {
+		struct timespec ts = { p->o.session_delay_ms / 1000,
+			(long)(p->o.session_delay_ms % 1000) * 1000000L };
+
+		nanosleep(&ts, NULL);
+	}
 	if (op->kind != OP_QUIT && op->kind != OP_EVENT && op->kind != OP_CALIB_HIST &&
 	    op->kind != OP_WINDOW)
 		post_done(p, &d);

@@ -50,6 +50,7 @@ struct daq_pipe_opts {
 	double commit_interval_s;
 	double buffer_s;
 	int writer_delay_ms;		/* tests: slow the writer down */
+	int session_delay_ms;		/* tests: slow a session's storing down */
 	int mark_interrupted;		/* crash recovery at open (tankd: yes) */
 	int64_t block_scans;		/* block length; 0: daq_block_plan's */
 	int sample_bytes;		/* the source's (2: every count fits 16 bits, so
