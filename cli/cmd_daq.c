@@ -647,18 +647,20 @@ out:
  * Start a run and wait for its end: the end of that run, by the id run
  * start's reply gave (a bare "run wait" answers the next close, and a run
  * another client started between this one's close and the wait was taken
- * for it: a zero record's end for another's run).  A reply without an id
- * (an older tankd) waits as before.
+ * for it: a zero record's end for another's run).  A reply without an id,
+ * or a tankd before proto 3 (by_id 0: it refuses "run wait run=ID", "takes
+ * no arguments", and the plan stopped at its first wait), waits as before.
  */
 static int
-plan_record(struct conn *c, const char *req, const char *what, struct daq_msg *m)
+plan_record(struct conn *c, const char *req, const char *what, int by_id, struct daq_msg *m)
 {
 	char wreq[DAQ_PROTO_MAX_LINE] = "run wait";
 	const char *id;
 
 	if (conn_call(c, req, m, WAIT_WRITER, what) != 0)
 		return -1;
-	if ((id = daq_proto_get(m, "run")) != NULL && daq_proto_add(wreq, sizeof wreq, "run", id) != 0) {
+	if (by_id && (id = daq_proto_get(m, "run")) != NULL &&
+	    daq_proto_add(wreq, sizeof wreq, "run", id) != 0) {
 		fprintf(stderr, "tank: %s: run start's reply names run '%.40s'\n", what, id);
 		return -1;
 	}
@@ -721,7 +723,8 @@ cmd_plan(int argc, char **argv)
 	size_t n, i, i0 = 0;
 	long from = -1;	/* -1: from the first row */
 	double scale = 1.0;
-	int ch, zero = 1, bad = 0;
+	long proto = 0;
+	int ch, zero = 1, bad = 0, by_id;
 	char req[DAQ_PROTO_MAX_LINE], what[64];
 
 	optind = 1;
@@ -767,6 +770,16 @@ cmd_plan(int argc, char **argv)
 		free(rows);
 		return 1;
 	}
+	/* "run wait run=ID" came with proto 3; a tankd without a proto is older */
+	if (conn_call(&c, "hello", &m, reply_timeout_ms(), "plan") != 0)
+		goto fail;
+	if (daq_proto_get(&m, "proto") == NULL || util_parse_long(daq_proto_get(&m, "proto"),
+	    &proto) != 0)
+		proto = 0;
+	if (!(by_id = proto >= 3))
+		fprintf(stderr, "tank plan: tankd speaks protocol %s, older than 3: each run is "
+		    "waited for with a bare run wait, so a run another client starts meanwhile "
+		    "is taken for the plan's\n", daq_proto_show(&m, "proto"));
 	if (conn_call(&c, "status", &m, reply_timeout_ms(), "plan") != 0)
 		goto fail;
 	if (daq_proto_get(&m, "time_scale"))
@@ -781,7 +794,7 @@ cmd_plan(int argc, char **argv)
 		double w;
 
 		snprintf(what, sizeof what, "plan run %ld", r->run);
-		if (zero && plan_record(&c, "run start kind=zero duration=auto", what, &m) != 0)
+		if (zero && plan_record(&c, "run start kind=zero duration=auto", what, by_id, &m) != 0)
 			goto cut;
 		if (zero && strcmp(daq_proto_get(&m, "status") ? daq_proto_get(&m, "status") : "",
 		    "ok") != 0) {
@@ -794,7 +807,7 @@ cmd_plan(int argc, char **argv)
 			fprintf(stderr, "tank: %s: note too long\n", what);
 			goto fail;
 		}
-		if (plan_record(&c, req, what, &m) != 0)
+		if (plan_record(&c, req, what, by_id, &m) != 0)
 			goto cut;
 		printf("run %ld: %.3g m/s: run %s %s, %s scans, %s lost\n", r->run, r->speed_mps,
 		    daq_proto_show(&m, "run"), daq_proto_show(&m, "status"),

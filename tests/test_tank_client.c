@@ -75,8 +75,11 @@ peer_start(const char *reply, size_t len)
 /*
  * A peer for a conversation on one connection: it answers the i-th request
  * line with replies[i] (NULL-terminated) and writes every request, one a
- * line, into dir/reqs.
+ * line, into dir/reqs.  With peer_old_wait set it answers "run wait" with
+ * arguments as a tankd before proto 3 did, whatever replies[i] says.
  */
+static int peer_old_wait;
+
 static pid_t
 peer_script(const char *const *replies)
 {
@@ -96,6 +99,7 @@ peer_script(const char *const *replies)
 	if ((pid = fork()) == 0) {
 		FILE *log = fopen(path, "w");
 		char req[2048];
+		const char *reply;
 		size_t off, i;
 
 		if (log == NULL || (c = accept(fd, NULL, NULL)) < 0)
@@ -107,7 +111,11 @@ peer_script(const char *const *replies)
 			req[off] = '\0';
 			fprintf(log, "%s\n", req);
 			fflush(log);
-			if (write(c, replies[i], strlen(replies[i])) != (ssize_t)strlen(replies[i]))
+			if (peer_old_wait && strncmp(req, "run wait ", 9) == 0)
+				reply = "err run wait: takes no arguments\n";
+			else
+				reply = replies[i];
+			if (write(c, reply, strlen(reply)) != (ssize_t)strlen(reply))
 				_exit(3);
 		}
 		close(c);
@@ -309,6 +317,7 @@ static void
 plan_waits_by_id(void **state)
 {
 	static const char *const replies[] = {
+		"ok proto=3 tankd=test\n",
 		"ok state=idle time_scale=1000 names=speed units=m/s\n",
 		"ok run=7 seq=1 session=1 kind=zero duration_s=1\n",
 		"ok run=7 kind=zero status=ok scans=200 lost=0\n",
@@ -316,7 +325,8 @@ plan_waits_by_id(void **state)
 		"ok run=8 kind=run status=ok scans=1800 lost=0\n",
 		NULL,
 	};
-	static const char want[] = "status\n"
+	static const char want[] = "hello\n"
+	    "status\n"
 	    "run start kind=zero duration=auto\n"
 	    "run wait run=7\n"
 	    "run start duration=auto speed=1.5\n"
@@ -337,6 +347,64 @@ plan_waits_by_id(void **state)
 	if (r.status != 0 || strcmp(reqs, want) != 0)
 		fail_msg("plan: exit %d, stderr '%s', requests:\n%s", r.status, r.err, reqs);
 	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n");
+	assert_string_equal(r.err, "");
+}
+
+/*
+ * A tankd before proto 3 (hello says proto=2) refuses "run wait run=ID"
+ * as tankd 2 did ("run wait: takes no arguments", peer_old_wait): tank
+ * plan stopped at its first wait.  It waits with a bare run wait as
+ * before and says once that the plan is not kept from another's runs.
+ */
+static void
+plan_older_tankd(void **state)
+{
+	static const char *const replies[] = {
+		"ok proto=2 tankd=0.2\n",
+		"ok state=idle time_scale=1000 names=speed units=m/s\n",
+		"ok run=7 seq=1 session=1 kind=zero duration_s=1\n",
+		"ok run=7 kind=zero status=ok scans=200 lost=0\n",
+		"ok run=8 seq=2 session=1 kind=run duration_s=9\n",
+		"ok run=8 kind=run status=ok scans=1800 lost=0\n",
+		"ok run=9 seq=3 session=1 kind=zero duration_s=1\n",
+		"ok run=9 kind=zero status=ok scans=200 lost=0\n",
+		"ok run=10 seq=4 session=1 kind=run duration_s=9\n",
+		"ok run=10 kind=run status=ok scans=1800 lost=0\n",
+		NULL,
+	};
+	static const char want[] = "hello\n"
+	    "status\n"
+	    "run start kind=zero duration=auto\n"
+	    "run wait\n"
+	    "run start duration=auto speed=1.5\n"
+	    "run wait\n"
+	    "run start kind=zero duration=auto\n"
+	    "run wait\n"
+	    "run start duration=auto speed=2\n"
+	    "run wait\n";
+	static struct run r;
+	char plan[200], argv2[200], reqs[2048];
+	const char *argv[] = { "tank", "plan", argv2, NULL };
+	FILE *f;
+
+	snprintf(plan, sizeof plan, "%s/plan.csv", dir);
+	snprintf(argv2, sizeof argv2, "%s", plan);
+	assert_non_null(f = fopen(plan, "w"));
+	fputs("run,speed_mps,wait_s\n1,1.5,0\n2,2,0\n", f);
+	fclose(f);
+	peer_old_wait = 1;
+	tank_run(peer_script(replies), &r, argv);
+	peer_old_wait = 0;
+	snprintf(plan, sizeof plan, "%s/reqs", dir);
+	slurp(plan, reqs, sizeof reqs);
+	if (r.status != 0 || strcmp(reqs, want) != 0)
+		fail_msg("plan: exit %d, stderr '%s', requests:\n%s", r.status, r.err, reqs);
+	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n"
+	    "run 2: 2 m/s: run 10 ok, 1800 scans, 0 lost\n");
+	/* once, not at every wait */
+	assert_string_equal(r.err, "tank plan: tankd speaks protocol 2, older than 3: each run "
+	    "is waited for with a bare run wait, so a run another client starts meanwhile is "
+	    "taken for the plan's\n");
 }
 
 /*
@@ -417,6 +485,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(malformed, setup, teardown),
 		cmocka_unit_test_setup_teardown(long_reply, setup, teardown),
 		cmocka_unit_test_setup_teardown(plan_waits_by_id, setup, teardown),
+		cmocka_unit_test_setup_teardown(plan_older_tankd, setup, teardown),
 		cmocka_unit_test_setup_teardown(run_start_reply_behind_status, setup, teardown),
 	};
 
