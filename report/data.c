@@ -16,7 +16,9 @@ series_free(struct report_series *s)
 {
 	free(s->t_s);
 	free(s->speed_mps);
+	free(s->drag_t_s);
 	free(s->drag_n);
+	free(s->trim_t_s);
 	free(s->trim_deg);
 	memset(s, 0, sizeof *s);
 }

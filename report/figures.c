@@ -204,10 +204,13 @@ write_history(const struct report_run *r, const char *dir, const char *base, str
 	if ((f = open_memstream(&buf, &len)) == NULL)
 		return util_err_set(err, dir, 0, NULL, "out of memory");
 	fprintf(f, "set encoding utf8\n$H << EOD\n");
+	/* Each channel its own time column: a decimated channel's extremes are at their own scans. */
 	for (i = 0; i < h->n; i++) {
 		num(f, h->t_s[i]); fputc(' ', f);
 		num(f, h->speed_mps[i]); fputc(' ', f);
+		num(f, h->drag_n ? h->drag_t_s[i] : NAN); fputc(' ', f);
 		num(f, h->drag_n ? h->drag_n[i] : NAN); fputc(' ', f);
+		num(f, h->trim_deg ? h->trim_t_s[i] : NAN); fputc(' ', f);
 		num(f, h->trim_deg ? h->trim_deg[i] : NAN); fputc('\n', f);
 	}
 	fprintf(f, "EOD\n");
@@ -233,7 +236,7 @@ write_history(const struct report_run *r, const char *dir, const char *base, str
 		fprintf(f, "set ylabel '%s'\n", p == 0 ? "speed (m/s)" : p == 1 ? "drag (N)" : "trim (deg)");
 		if (p == 2 || (p == 1 && !h->trim_deg) || (p == 0 && panels == 1))
 			fprintf(f, "set xlabel 't (s)'\n");
-		fprintf(f, "plot $H using 1:%d with lines lc rgb '#1a4f9c'\n", p + 2);
+		fprintf(f, "plot $H using %d:%d with lines lc rgb '#1a4f9c'\n", 2 * p + 1, 2 * p + 2);
 	}
 	fprintf(f, "unset multiplot\nunset output\n");
 	if (fclose(f) != 0) {

@@ -20,11 +20,17 @@
 
 struct util_err;
 
-/* A time history for the plot, decimated to at most REPORT_HIST_MAX points. */
+/*
+ * A time history for the plot, decimated to at most REPORT_HIST_MAX points
+ * (report_series_decimate).  Each channel has its own times: a decimated
+ * channel's points are its own extremes, each at its own scan.
+ */
 #define REPORT_HIST_MAX 3000
 struct report_series {
 	size_t n;
-	double *t_s, *speed_mps, *drag_n, *trim_deg;	/* owned; trim/drag may be NULL */
+	double *t_s, *speed_mps;	/* owned; the speed's times and values */
+	double *drag_t_s, *drag_n;	/* owned; NULL when no drag */
+	double *trim_t_s, *trim_deg;	/* owned; NULL when no trim */
 };
 
 /* One channel's statistics in the window, for the per-channel table. */

@@ -404,11 +404,12 @@ chans_free(struct chan_data *c, size_t n)
 }
 
 /*
- * One channel's bucket [i0, i1) as its two extremes, the earlier one first
- * (NaN samples skipped; NaN both when the bucket has no number).
+ * The scans of one channel's bucket [i0, i1) holding its two extremes, the
+ * earlier one first (NaN samples skipped; i0 and i1 - 1, both NaN, when the
+ * bucket has no number).
  */
 static void
-bucket_extremes(const double *v, size_t i0, size_t i1, double *first, double *second)
+bucket_extremes(const double *v, size_t i0, size_t i1, size_t *first, size_t *second)
 {
 	size_t i, imin = i1, imax = i1;
 
@@ -421,72 +422,102 @@ bucket_extremes(const double *v, size_t i0, size_t i1, double *first, double *se
 			imax = i;
 	}
 	if (imin == i1) {
-		*first = *second = NAN;
+		*first = i0;
+		*second = i1 - 1;
 		return;
 	}
-	*first = v[imin <= imax ? imin : imax];
-	*second = v[imin <= imax ? imax : imin];
+	*first = imin <= imax ? imin : imax;
+	*second = imin <= imax ? imax : imin;
 }
 
 /*
- * The plotted time history of n scans from first_scan (drag, trim may be
- * NULL).  -1: out of memory (*h empty).
+ * One channel's m plotted points of its n samples (n > m = 2 nb + 2), each
+ * a sample at its own scan's time: sample 0, each of nb buckets of the
+ * samples between as its two extremes, sample n - 1.
  */
-static int
-series_decimate(struct report_series *h, const double *speed, const double *drag,
+static void
+series_channel_decimate(const double *v, size_t n, size_t nb, int64_t first_scan, double dt_s,
+    double *t_s, double *out)
+{
+	size_t b, k = 0, at[2], j;
+
+	t_s[k] = (double)first_scan * dt_s;
+	out[k++] = v[0];
+	for (b = 0; b < nb; b++) {
+		/* Bucket b: scans 1 + [(n - 2) b / nb, (n - 2) (b + 1) / nb), at least 2 (n - 2 > 2 nb). */
+		size_t i0 = 1 + (size_t)((unsigned long long)(n - 2) * b / nb);
+		size_t i1 = 1 + (size_t)((unsigned long long)(n - 2) * (b + 1) / nb);
+		bucket_extremes(v, i0, i1, &at[0], &at[1]);
+		for (j = 0; j < 2; j++) {
+			t_s[k] = (double)(first_scan + (int64_t)at[j]) * dt_s;
+			out[k++] = v[at[j]];
+		}
+	}
+	t_s[k] = (double)(first_scan + (int64_t)(n - 1)) * dt_s;
+	out[k] = v[n - 1];
+}
+
+int
+report_series_decimate(struct report_series *h, const double *speed, const double *drag,
     const double *trim, size_t n, int64_t first_scan, double dt_s)
 {
 	/*
-	 * Every sample when they fit; else each of REPORT_HIST_MAX / 2 buckets
-	 * as its lowest and highest sample (at the bucket's first and last
-	 * scan, the earlier extreme first), so a spike, a clipped stretch or
-	 * the noise band shows at its full height.  Every stride-th sample
-	 * alone, as before, dropped whatever fell between: a one-sample spike
-	 * in a 50,000-scan run (stride 17) was gone from the plot 16 times in 17.
+	 * Every sample when they fit; else the first and last samples as they
+	 * are, and each of (REPORT_HIST_MAX - 2) / 2 buckets of the samples
+	 * between as its lowest and highest sample, each at its own scan's
+	 * time (so each channel has its own times), the earlier first: a
+	 * spike, a clipped stretch or the noise band shows at its full height
+	 * and where it happened, and the line starts and ends at the run's
+	 * true values.  Every stride-th sample alone, as before, dropped
+	 * whatever fell between: a one-sample spike in a 50,000-scan run
+	 * (stride 17) was gone from the plot 16 times in 17.  The extremes at
+	 * their bucket's first and last scans were up to a bucket (34 scans,
+	 * 0.17 s in the demo's run 2) from where they happened.
 	 */
-	size_t nb = n <= REPORT_HIST_MAX ? n : REPORT_HIST_MAX / 2;
-	size_t m = n <= REPORT_HIST_MAX ? n : 2 * nb, b, k;
+	size_t nb = n <= REPORT_HIST_MAX ? 0 : (REPORT_HIST_MAX - 2) / 2;
+	size_t m = n <= REPORT_HIST_MAX ? n : 2 * nb + 2, k;
 
 	memset(h, 0, sizeof *h);
 	if (n == 0)
 		return 0;
 	h->t_s = malloc(m * sizeof *h->t_s);
 	h->speed_mps = malloc(m * sizeof *h->speed_mps);
+	h->drag_t_s = drag ? malloc(m * sizeof *h->drag_t_s) : NULL;
 	h->drag_n = drag ? malloc(m * sizeof *h->drag_n) : NULL;
+	h->trim_t_s = trim ? malloc(m * sizeof *h->trim_t_s) : NULL;
 	h->trim_deg = trim ? malloc(m * sizeof *h->trim_deg) : NULL;
-	if (!h->t_s || !h->speed_mps || (drag && !h->drag_n) || (trim && !h->trim_deg)) {
+	if (!h->t_s || !h->speed_mps || (drag && (!h->drag_t_s || !h->drag_n)) ||
+	    (trim && (!h->trim_t_s || !h->trim_deg))) {
 		free(h->t_s);
 		free(h->speed_mps);
+		free(h->drag_t_s);
 		free(h->drag_n);
+		free(h->trim_t_s);
 		free(h->trim_deg);
 		memset(h, 0, sizeof *h);
 		return -1;
 	}
-	if (m == n) {
-		for (k = 0; k < n; k++) {
-			h->t_s[k] = (double)(first_scan + (int64_t)k) * dt_s;
-			h->speed_mps[k] = speed[k];
-			if (drag)
-				h->drag_n[k] = drag[k];
-			if (trim)
-				h->trim_deg[k] = trim[k];
-		}
-		h->n = n;
+	h->n = m;
+	if (m < n) {
+		series_channel_decimate(speed, n, nb, first_scan, dt_s, h->t_s, h->speed_mps);
+		if (drag)
+			series_channel_decimate(drag, n, nb, first_scan, dt_s, h->drag_t_s, h->drag_n);
+		if (trim)
+			series_channel_decimate(trim, n, nb, first_scan, dt_s, h->trim_t_s, h->trim_deg);
 		return 0;
 	}
-	for (b = 0, k = 0; b < nb; b++, k += 2) {
-		/* Bucket b: scans [n b / nb, n (b + 1) / nb), at least 2 of them (n > 2 nb). */
-		size_t i0 = (size_t)((unsigned long long)n * b / nb);
-		size_t i1 = (size_t)((unsigned long long)n * (b + 1) / nb);
-		h->t_s[k] = (double)(first_scan + (int64_t)i0) * dt_s;
-		h->t_s[k + 1] = (double)(first_scan + (int64_t)(i1 - 1)) * dt_s;
-		bucket_extremes(speed, i0, i1, &h->speed_mps[k], &h->speed_mps[k + 1]);
-		if (drag)
-			bucket_extremes(drag, i0, i1, &h->drag_n[k], &h->drag_n[k + 1]);
-		if (trim)
-			bucket_extremes(trim, i0, i1, &h->trim_deg[k], &h->trim_deg[k + 1]);
+	for (k = 0; k < n; k++) {
+		h->t_s[k] = (double)(first_scan + (int64_t)k) * dt_s;
+		h->speed_mps[k] = speed[k];
+		if (drag) {
+			h->drag_t_s[k] = h->t_s[k];
+			h->drag_n[k] = drag[k];
+		}
+		if (trim) {
+			h->trim_t_s[k] = h->t_s[k];
+			h->trim_deg[k] = trim[k];
+		}
 	}
-	h->n = m;
 	return 0;
 }
 
@@ -495,7 +526,7 @@ static void
 keep_history(struct report_run *r, const struct chan_data *sp, const struct chan_data *dr,
     const struct chan_data *tr, size_t n, double dt_s)
 {
-	(void)series_decimate(&r->hist, sp->v, dr ? dr->v : NULL, tr ? tr->v : NULL, n,
+	(void)report_series_decimate(&r->hist, sp->v, dr ? dr->v : NULL, tr ? tr->v : NULL, n,
 	    sp->first_scan, dt_s);
 }
 

@@ -31,6 +31,16 @@ struct report_opts {
 void report_opts_default(struct report_opts *o);
 
 /*
+ * Fill *h with the plotted time history of n scans from first_scan (drag,
+ * trim may be NULL): every sample when n <= REPORT_HIST_MAX, else samples
+ * 0 and n - 1 and, between them, each of (REPORT_HIST_MAX - 2) / 2 buckets
+ * as its lowest and highest sample at their own scans' times, the earlier
+ * first.  -1: out of memory (*h empty).
+ */
+int report_series_decimate(struct report_series *h, const double *speed, const double *drag,
+    const double *trim, size_t n, int64_t first_scan, double dt_s);
+
+/*
  * Reduce every run of the session (zero records skipped) and, with a
  * vehicle, compare each with the model at model scale (at the run's mean
  * speed and water) and at full scale (2-D extrapolation).  Fills *out

@@ -1530,13 +1530,16 @@ test_figure_airborne_marked(void **state)
  * A run longer than REPORT_HIST_MAX scans is decimated for its time
  * history; the plot must still show a one-sample drag spike (a wave hit, a
  * knock on the balance).  One run at 2.5 m/s held 30 s: 33.5 s at 200 Hz,
- * 6,700 scans; +4 N on the drag at scan 101 (0.505 s, at rest, before the
+ * 6,700 scans; +4 N on the drag at scan 100 (0.500 s, at rest, before the
  * window, so the reduction is untouched; 4 V on the +-10 V converter, no
  * clip).  Everything else on the drag is below the predicted 2.7 N plus
- * 0.01 N noise, so the plotted drag's maximum must exceed 3.5 N.  The old
- * decimation kept every 3rd scan (0, 3, ..., 99, 102): the spike was gone.
- * The plotted times must cover the run (0 to the last scan) in order, in at
- * most REPORT_HIST_MAX points.
+ * 0.01 N noise, so the plotted drag's maximum must exceed 3.5 N.  The
+ * stride decimation kept every 3rd scan (0, 3, ..., 99, 102): the spike was
+ * gone.  It must be plotted at its own time, 0.500 s (1e-9 s: rounding of
+ * scan x dt, against the 5 ms of one scan); the extremes drawn at their
+ * stretch's ends put it at 0.505 s (stretch 22 was scans 98-101).  Each
+ * channel's plotted times must cover the run (0 to the last scan) in
+ * order, in at most REPORT_HIST_MAX points.
  */
 static void
 test_history_keeps_spike(void **state)
@@ -1549,11 +1552,11 @@ test_history_keeps_spike(void **state)
 	struct db *db;
 	const struct report_series *h;
 	double top = -INFINITY;
-	size_t i, n_scans = (size_t)((1.0 + 2.5 + 30.0) * RATE_HZ);
+	size_t i, i_top = 0, n_scans = (size_t)((1.0 + 2.5 + 30.0) * RATE_HZ);
 
 	(void)state;
 	hold_s = 30.0;
-	spike_i = 101;
+	spike_i = 100;
 	spike_n = 4.0;
 	make_db("fresh", 15.0, 15.28, NULL, rs, 1, truth);
 	hold_s = 5.0;
@@ -1571,17 +1574,122 @@ test_history_keeps_spike(void **state)
 	h = &d.runs[0].hist;
 	assert_non_null(h->drag_n);
 	assert_true(h->n >= 2 && h->n <= REPORT_HIST_MAX);
+	assert_non_null(h->drag_t_s);
 	for (i = 0; i < h->n; i++) {
-		top = fmax(top, h->drag_n[i]);
-		if (i > 0)
+		if (h->drag_n[i] > top) {
+			top = h->drag_n[i];
+			i_top = i;
+		}
+		if (i > 0) {
 			assert_true(h->t_s[i] >= h->t_s[i - 1]);
+			assert_true(h->drag_t_s[i] >= h->drag_t_s[i - 1]);
+		}
 	}
-	print_message("%zu scans plotted as %zu points, t %.3f-%.3f s, drag max %.4f N "
-	    "(mean %.4f N)\n", n_scans, h->n, h->t_s[0], h->t_s[h->n - 1], top, d.runs[0].drag_n);
+	print_message("%zu scans plotted as %zu points, t %.3f-%.3f s, drag max %.4f N at %.3f s "
+	    "(mean %.4f N)\n", n_scans, h->n, h->t_s[0], h->t_s[h->n - 1], top, h->drag_t_s[i_top],
+	    d.runs[0].drag_n);
 	assert_true(top > 3.5);
-	assert_true(h->t_s[0] == 0.0);
+	assert_true(fabs(h->drag_t_s[i_top] - 100 / RATE_HZ) < 1e-9);
+	assert_true(h->t_s[0] == 0.0 && h->drag_t_s[0] == 0.0);
 	assert_true(fabs(h->t_s[h->n - 1] - (double)(n_scans - 1) / RATE_HZ) < 1e-9);
+	assert_true(fabs(h->drag_t_s[h->n - 1] - (double)(n_scans - 1) / RATE_HZ) < 1e-9);
 	report_data_free(&d);
+}
+
+/* One plotted channel (t, v) of n samples x from first_scan: each point is a sample at its own time. */
+static void
+check_history_points(const double *t, const double *v, size_t m, const double *x, size_t n,
+    int64_t first_scan, double dt_s)
+{
+	size_t k, prev = 0;
+
+	for (k = 0; k < m; k++) {
+		double at = t[k] / dt_s - (double)first_scan;
+		size_t i = (size_t)lround(at);
+		assert_true(at > -0.5 && i < n);
+		if (t[k] != (double)(first_scan + (int64_t)i) * dt_s || v[k] != x[i])
+			fail_msg("point %zu: t %.6f s, v %.6f; scan %zu is at %.6f s, value %.6f", k, t[k],
+			    v[k], i, (double)(first_scan + (int64_t)i) * dt_s, x[i]);
+		assert_true(k == 0 || i >= prev);
+		prev = i;
+	}
+	assert_true((size_t)lround(t[0] / dt_s) == (size_t)first_scan && v[0] == x[0]);
+	assert_true((size_t)lround(t[m - 1] / dt_s) == (size_t)first_scan + n - 1 && v[m - 1] == x[n - 1]);
+}
+
+/*
+ * The decimation itself, on made-up samples: 6,700 scans from scan 40 at
+ * 200 Hz, speed and drag pseudo-random in [-1, 1) (a fixed LCG, so the
+ * extremes fall anywhere in a stretch), drag +10 at scan 100 and -10 at
+ * scan 3,000, and the drag's first and last samples 0 with +2 and -2 next
+ * to them (so they are neither extreme of their stretch).  Every plotted
+ * point must be a sample at its own scan's time, exactly (t = scan x dt as
+ * the report computes it, the value the sample's), in time order; the
+ * first and last points samples 0 and n - 1; the spike and the dip at
+ * their own times; the plotted range the samples'; REPORT_HIST_MAX points.
+ * Drawing each stretch's extremes at its first and last scans, as before,
+ * fails at once (the speed's second point, a stretch's later extreme, is
+ * drawn at that stretch's last scan), and its first drag point would be
+ * +2, not sample 0's 0.  A run that fits is every sample.
+ */
+static void
+test_history_decimate_own_times(void **state)
+{
+	enum { N = 6700 };
+	static double speed[N], drag[N];
+	const int64_t first_scan = 40;
+	const double dt_s = 1.0 / RATE_HZ;
+	struct report_series h;
+	unsigned long long lcg = 12345;
+	double lo = INFINITY, hi = -INFINITY;
+	size_t i, n_spike = 0, n_dip = 0;
+
+	(void)state;
+	for (i = 0; i < N; i++) {
+		/* Knuth's MMIX LCG; the top 53 bits as [0, 1). */
+		lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+		speed[i] = 2.0 * (double)(lcg >> 11) / 9007199254740992.0 - 1.0;
+		lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+		drag[i] = 2.0 * (double)(lcg >> 11) / 9007199254740992.0 - 1.0;
+	}
+	drag[0] = 0;
+	drag[1] = 2;
+	drag[2] = -2;
+	drag[N - 1] = 0;
+	drag[N - 2] = 2;
+	drag[N - 3] = -2;
+	drag[100] = 10;
+	drag[3000] = -10;
+	assert_int_equal(report_series_decimate(&h, speed, drag, NULL, N, first_scan, dt_s), 0);
+	assert_int_equal(h.n, REPORT_HIST_MAX);
+	assert_null(h.trim_t_s);
+	assert_null(h.trim_deg);
+	check_history_points(h.t_s, h.speed_mps, h.n, speed, N, first_scan, dt_s);
+	check_history_points(h.drag_t_s, h.drag_n, h.n, drag, N, first_scan, dt_s);
+	for (i = 0; i < h.n; i++) {
+		lo = fmin(lo, h.speed_mps[i]);
+		hi = fmax(hi, h.speed_mps[i]);
+		n_spike += h.drag_n[i] == 10 && h.drag_t_s[i] == (double)(first_scan + 100) * dt_s;
+		n_dip += h.drag_n[i] == -10 && h.drag_t_s[i] == (double)(first_scan + 3000) * dt_s;
+	}
+	assert_int_equal(n_spike, 1);
+	assert_int_equal(n_dip, 1);
+	for (i = 0; i < N; i++)
+		assert_true(speed[i] >= lo && speed[i] <= hi);
+	free(h.t_s);
+	free(h.speed_mps);
+	free(h.drag_t_s);
+	free(h.drag_n);
+	assert_int_equal(report_series_decimate(&h, speed, drag, NULL, REPORT_HIST_MAX, first_scan,
+	    dt_s), 0);
+	assert_int_equal(h.n, REPORT_HIST_MAX);
+	for (i = 0; i < h.n; i++)
+		assert_true(h.t_s[i] == (double)(first_scan + (int64_t)i) * dt_s &&
+		    h.drag_t_s[i] == h.t_s[i] && h.speed_mps[i] == speed[i] && h.drag_n[i] == drag[i]);
+	free(h.t_s);
+	free(h.speed_mps);
+	free(h.drag_t_s);
+	free(h.drag_n);
 }
 
 /*
@@ -2180,6 +2288,7 @@ main(void)
 		cmocka_unit_test(test_speed_sensitivity),
 		cmocka_unit_test(test_speed_sensitivity_takeoff),
 		cmocka_unit_test(test_history_keeps_spike),
+		cmocka_unit_test(test_history_decimate_own_times),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),

@@ -147,10 +147,12 @@ fill(struct report_data *d)
 		r->hist.n = 50;
 		r->hist.t_s = calloc(50, sizeof(double));
 		r->hist.speed_mps = calloc(50, sizeof(double));
+		r->hist.drag_t_s = calloc(50, sizeof(double));
 		r->hist.drag_n = calloc(50, sizeof(double));
+		r->hist.trim_t_s = calloc(50, sizeof(double));
 		r->hist.trim_deg = calloc(50, sizeof(double));
 		for (k = 0; k < 50; k++) {
-			r->hist.t_s[k] = 0.2 * (double)k;
+			r->hist.t_s[k] = r->hist.drag_t_s[k] = r->hist.trim_t_s[k] = 0.2 * (double)k;
 			r->hist.speed_mps[k] = v * fmin(1, 0.2 * (double)k);
 			r->hist.drag_n[k] = 1.5 * r->hist.speed_mps[k];
 			r->hist.trim_deg[k] = 2 + r->hist.speed_mps[k];
