@@ -965,16 +965,18 @@ suction_possible_at(const struct eq_ctx *cx, double lambda)
  * weight (suction_possible_at) that test cannot hold, and the wing call
  * there is not made.  An airborne answer has no wetted length to test.
  * Raises no flag and changes nothing of the solve (cx->ev, its hint,
- * branches and counts are put back).
+ * branches and counts are put back); the wing calls it made go to
+ * *note_calls (equilibrium_result's note_aero_calls, for tests).
  */
 static int
-heave_unsure_at_answer(struct eq_ctx *cx)
+heave_unsure_at_answer(struct eq_ctx *cx, int *note_calls)
 {
 	struct eq_eval keep;
 	struct savitsky_load_hint hint;
 	double lambda = cx->ev.att.lambda, tau = cx->tau, deep, deeper, per, dl_max, step, l;
 	int bad = cx->bad, branches = cx->branches, calls = cx->aero_calls, unsure = 0, k;
 
+	*note_calls = 0;
 	if (!(lambda > 0) || trim_at(cx, cx->ev.att.trim_rad) != 0)
 		return 0;
 	if (cx->ev.af.suction && -cx->ev.af.suction_dlift_ddepth_npm * 2.0 * cx->h.beam_m *
@@ -1003,6 +1005,7 @@ heave_unsure_at_answer(struct eq_ctx *cx)
 			unsure = heave_residual(l < deeper ? l : deeper, cx) < 0 && !cx->bad;
 		}
 	}
+	*note_calls = cx->aero_calls - calls;
 	cx->ev = keep;
 	cx->load_hint = hint;
 	cx->tau = tau;
@@ -1042,7 +1045,7 @@ ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 		util_str_append(out->note, sizeof(out->note), ", ", an);
 		out->status = HYDRO_OUT_OF_RANGE;
 	}
-	if (heave_unsure_at_answer(cx)) {
+	if (heave_unsure_at_answer(cx, &out->note_aero_calls)) {
 		/*
 		 * A wing in suction may let several wetted lengths balance heave
 		 * here; the least is the answer (solve_lambda_lowest), a choice

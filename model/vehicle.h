@@ -71,6 +71,14 @@ struct equilibrium_result {
 	int airborne;			/* lambda reached 0: the wings carry it all */
 	int iterations;			/* trims evaluated (a scan point settled by an estimate too) */
 	int aero_calls;			/* calls of the wings, over all heave solves */
+	/*
+	 * Calls of the wings made by the heave note's test of deeper roots
+	 * after the solve, not in aero_calls (equilibrium.c's
+	 * heave_unsure_at_answer: 0 where its gate skips them).  Changes
+	 * nothing: it is there for tests, the one place the gate's decision
+	 * shows where the note does not.
+	 */
+	int note_aero_calls;
 	int status;			/* HYDRO_OK / HYDRO_OUT_OF_RANGE / HYDRO_EINVAL */
 	/*
 	 * The attitude's note (up to 47 characters), the wings' (up to 144 in

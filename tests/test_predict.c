@@ -2322,6 +2322,54 @@ test_heave_note_whole(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * The heave note's test of deeper roots calls the wings at the hull alone
+ * carrying the weight, the deep keel, unless no wing can be in suction
+ * there (equilibrium.c's suction_possible_at, 26bb312).  The gate must be
+ * asked at that deep keel, not at the answer's shallower one: suction is
+ * only possible below a chord's clearance, and the keel sinking brings a
+ * wing down to it.  Wired to the answer's keel no note changed over the
+ * 600 REF_SEED layouts (both scales, Fn_vol 0.5:10:0.1, equilibrium_planing
+ * and equilibrium_at_trim at 1-8.5 deg) nor 1,500 layouts drawn with the
+ * wings low and nose-down: where the gate at the answer said no suction
+ * (9,850 points of the former, 8,429 of them with a wing in suction at the
+ * deep keel) the call there never set heave_unsure.  So the decision is
+ * read from note_aero_calls.  REF_SEED's third random_layout at full
+ * scale, Fn_vol 3.5: no wing can be in suction at the answer's keel, one
+ * can at the deep keel (found by a probe printing both gates), so the
+ * call is made (fails with the gate at the answer's keel: 0 calls).  The
+ * default vehicle at full-scale Fn_vol 3: no gap converges at the deep
+ * keel (26bb312's measurement), so none is made (fails with no gate).
+ */
+static void
+test_heave_note_gate_depth(void **state)
+{
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = REF_SEED;
+	struct vehicle *v;
+	struct predict_opts o;
+	struct equilibrium_result r;
+	int k;
+
+	(void)state;
+	predict_opts_default(&o);
+	for (k = 0; k < 3; k++)
+		random_layout(&x, ov, val);
+	v = test_vehicle_load(ov, 12);
+	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 3.5),
+	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+	assert_false(r.airborne);
+	assert_false(r.aero.suction);
+	assert_true(r.note_aero_calls > 0);
+	vehicle_free(v);
+	v = test_vehicle_load(NULL, 0);
+	planing_full(v, 3.0, &r);
+	assert_false(r.airborne);
+	assert_int_equal(r.note_aero_calls, 0);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -2362,6 +2410,7 @@ main(void)
 		cmocka_unit_test(test_pair_not_skipped),
 		cmocka_unit_test(test_heave_note_deeper_roots),
 		cmocka_unit_test(test_heave_note_whole),
+		cmocka_unit_test(test_heave_note_gate_depth),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
