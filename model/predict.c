@@ -187,7 +187,8 @@ predict_point_planing(const struct vehicle_scale *sc, const struct equilibrium_r
 		 * first, in units of the weight, with what is left over upward
 		 * (lift and the thrust's lift against the weight): at take-off
 		 * that is small but not nothing, so the words follow the number
-		 * (the default model-scale take-off: lift 0.99 W, +0.005 W).
+		 * (the default model-scale take-off: lift 0.99 W, the rest under
+		 * 0.0005 W, so no number; full scale 1.03 W, +0.044 W).
 		 */
 		if (p->weight_n > 0 && isfinite(r->aero.lift_n)) {
 			/* "lift %.2f W (heave not balanced: %+.3f W)" without snprintf's cost */

@@ -1769,25 +1769,18 @@ test_clear_of_water_consistent(void **state)
 }
 
 /*
- * The default vehicle's airborne points are trimmed by a main wing at
- * 18.0 deg, 3 deg past its fitted -10..15 deg (aero.h), and said nothing:
- * the status is still airborne, and the range note names the wing as an
- * out_of_range point's would (the water-borne row at model Fn_vol 8.6,
- * at nearly the same trim, used to say "aero: main alpha 18.0 deg").  The
- * hull's own note (lambda 0, chines dry) is not for a hull out of the
- * water.  Both scales, and the take-off point.
- */
-/*
  * An airborne row's note opens with its lift in weights and, where they
  * do not carry the weight to 0.0005 W, what the wings' lift and the
- * thrust's (T sin(tau + eps), T = D_aero / cos(tau + eps); eps 0 here)
- * leave over upward, with its sign.
+ * thrust's (T sin(tau + eps), T = D_aero / cos(tau + eps))
+ * leave over upward, with its sign.  eps_rad is the thrust line's angle
+ * to the keel (thrust.angle_deg).
  */
 static void
-assert_lift_note(const struct predict_point *p)
+assert_lift_note(const struct predict_point *p, double eps_rad)
 {
 	char want[128];
-	double up = (p->aero_lift_n + p->aero_drag_n * tan(p->trim_rad) - p->weight_n) / p->weight_n;
+	double up = (p->aero_lift_n + p->aero_drag_n * tan(p->trim_rad + eps_rad) - p->weight_n) /
+	    p->weight_n;
 	size_t n;
 
 	n = (size_t)snprintf(want, sizeof(want), "lift %.2f W", p->aero_lift_n / p->weight_n);
@@ -1798,9 +1791,19 @@ assert_lift_note(const struct predict_point *p)
 		fail_msg("note '%s', want it to open with '%s;' (up %.6f W)", p->range_note, want, up);
 }
 
+/*
+ * The default vehicle's airborne points are trimmed by a main wing at
+ * 18.0 deg, 3 deg past its fitted -10..15 deg (aero.h), and said nothing:
+ * the status is still airborne, and the range note names the wing as an
+ * out_of_range point's would (the water-borne row at model Fn_vol 8.6,
+ * at nearly the same trim, used to say "aero: main alpha 18.0 deg").  The
+ * hull's own note (lambda 0, chines dry) is not for a hull out of the
+ * water.  Both scales, and the take-off point.
+ */
 static void
 test_airborne_note(void **state)
 {
+	static const struct vehicle_override eps = { "thrust.angle_deg", "4" };
 	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct predict_point p, to;
 	int sc;
@@ -1817,20 +1820,31 @@ test_airborne_note(void **state)
 		assert_int_equal(predict_point_at(v, s, vehicle_speed_at_fn(v, s, 10.0), NULL, &p),
 		    PREDICT_AIRBORNE);
 		assert_true(p.aero_lift_n > 1.25 * p.weight_n);
-		assert_lift_note(&p);
+		assert_lift_note(&p, 0);
 		assert_non_null(strstr(p.range_note, " W (heave not balanced: +0."));
 		assert_non_null(strstr(p.range_note, " W); aero: main"));
 		assert_int_equal(predict_point_at(v, s, vehicle_speed_at_fn(v, s, sc ? 8.65 : 9.0),
 		    NULL, &p), PREDICT_AIRBORNE);
 		assert_string_equal(p.phase, "airborne");
-		assert_lift_note(&p);
+		assert_lift_note(&p, 0);
 		assert_non_null(strstr(p.range_note, "; aero: main alpha 18.0 deg"));
 		/* the take-off point too (model scale: lift 0.99 W, nearly balanced) */
 		assert_int_equal(predict_takeoff(v, s, 12.0, 1e-2, NULL, &to, NULL), PREDICT_OK);
 		assert_int_equal(to.status, PREDICT_AIRBORNE);
-		assert_lift_note(&to);
+		assert_lift_note(&to, 0);
 		assert_non_null(strstr(to.range_note, "main alpha 18.0 deg"));
 	}
+	vehicle_free(v);
+	/*
+	 * A thrust line 4 deg up from the keel: its lift is T sin(tau + eps),
+	 * the angle added to the trim (equilibrium.c's airborne balance).  At
+	 * full-scale Fn_vol 10 that is +0.347 W, where the angle left out
+	 * gives +0.336 W and subtracted +0.325 W (the note's step 0.001 W).
+	 */
+	v = test_vehicle_load(&eps, 1);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 10.0),
+	    NULL, &p), PREDICT_AIRBORNE);
+	assert_lift_note(&p, 4.0 * DEG);
 	vehicle_free(v);
 }
 
