@@ -1769,25 +1769,18 @@ test_clear_of_water_consistent(void **state)
 }
 
 /*
- * The default vehicle's airborne points are trimmed by a main wing at
- * 18.0 deg, 3 deg past its fitted -10..15 deg (aero.h), and said nothing:
- * the status is still airborne, and the range note names the wing as an
- * out_of_range point's would (the water-borne row at model Fn_vol 8.6,
- * at nearly the same trim, used to say "aero: main alpha 18.0 deg").  The
- * hull's own note (lambda 0, chines dry) is not for a hull out of the
- * water.  Both scales, and the take-off point.
- */
-/*
  * An airborne row's note opens with its lift in weights and, where they
  * do not carry the weight to 0.0005 W, what the wings' lift and the
- * thrust's (T sin(tau + eps), T = D_aero / cos(tau + eps); eps 0 here)
- * leave over upward, with its sign.
+ * thrust's (T sin(tau + eps), T = D_aero / cos(tau + eps))
+ * leave over upward, with its sign.  eps_rad is the thrust line's angle
+ * to the keel (thrust.angle_deg).
  */
 static void
-assert_lift_note(const struct predict_point *p)
+assert_lift_note(const struct predict_point *p, double eps_rad)
 {
 	char want[128];
-	double up = (p->aero_lift_n + p->aero_drag_n * tan(p->trim_rad) - p->weight_n) / p->weight_n;
+	double up = (p->aero_lift_n + p->aero_drag_n * tan(p->trim_rad + eps_rad) - p->weight_n) /
+	    p->weight_n;
 	size_t n;
 
 	n = (size_t)snprintf(want, sizeof(want), "lift %.2f W", p->aero_lift_n / p->weight_n);
@@ -1798,9 +1791,19 @@ assert_lift_note(const struct predict_point *p)
 		fail_msg("note '%s', want it to open with '%s;' (up %.6f W)", p->range_note, want, up);
 }
 
+/*
+ * The default vehicle's airborne points are trimmed by a main wing at
+ * 18.0 deg, 3 deg past its fitted -10..15 deg (aero.h), and said nothing:
+ * the status is still airborne, and the range note names the wing as an
+ * out_of_range point's would (the water-borne row at model Fn_vol 8.6,
+ * at nearly the same trim, used to say "aero: main alpha 18.0 deg").  The
+ * hull's own note (lambda 0, chines dry) is not for a hull out of the
+ * water.  Both scales, and the take-off point.
+ */
 static void
 test_airborne_note(void **state)
 {
+	static const struct vehicle_override eps = { "thrust.angle_deg", "4" };
 	struct vehicle *v = test_vehicle_load(NULL, 0);
 	struct predict_point p, to;
 	int sc;
@@ -1817,20 +1820,31 @@ test_airborne_note(void **state)
 		assert_int_equal(predict_point_at(v, s, vehicle_speed_at_fn(v, s, 10.0), NULL, &p),
 		    PREDICT_AIRBORNE);
 		assert_true(p.aero_lift_n > 1.25 * p.weight_n);
-		assert_lift_note(&p);
+		assert_lift_note(&p, 0);
 		assert_non_null(strstr(p.range_note, " W (heave not balanced: +0."));
 		assert_non_null(strstr(p.range_note, " W); aero: main"));
 		assert_int_equal(predict_point_at(v, s, vehicle_speed_at_fn(v, s, sc ? 8.65 : 9.0),
 		    NULL, &p), PREDICT_AIRBORNE);
 		assert_string_equal(p.phase, "airborne");
-		assert_lift_note(&p);
+		assert_lift_note(&p, 0);
 		assert_non_null(strstr(p.range_note, "; aero: main alpha 18.0 deg"));
 		/* the take-off point too (model scale: lift 0.99 W, nearly balanced) */
 		assert_int_equal(predict_takeoff(v, s, 12.0, 1e-2, NULL, &to, NULL), PREDICT_OK);
 		assert_int_equal(to.status, PREDICT_AIRBORNE);
-		assert_lift_note(&to);
+		assert_lift_note(&to, 0);
 		assert_non_null(strstr(to.range_note, "main alpha 18.0 deg"));
 	}
+	vehicle_free(v);
+	/*
+	 * A thrust line 4 deg up from the keel: its lift is T sin(tau + eps),
+	 * the angle added to the trim (equilibrium.c's airborne balance).  At
+	 * full-scale Fn_vol 10 that is +0.347 W, where the angle left out
+	 * gives +0.336 W and subtracted +0.325 W (the note's step 0.001 W).
+	 */
+	v = test_vehicle_load(&eps, 1);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 10.0),
+	    NULL, &p), PREDICT_AIRBORNE);
+	assert_lift_note(&p, 4.0 * DEG);
 	vehicle_free(v);
 }
 
@@ -2322,6 +2336,54 @@ test_heave_note_whole(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * The heave note's test of deeper roots calls the wings at the hull alone
+ * carrying the weight, the deep keel, unless no wing can be in suction
+ * there (equilibrium.c's suction_possible_at, 26bb312).  The gate must be
+ * asked at that deep keel, not at the answer's shallower one: suction is
+ * only possible below a chord's clearance, and the keel sinking brings a
+ * wing down to it.  Wired to the answer's keel no note changed over the
+ * 600 REF_SEED layouts (both scales, Fn_vol 0.5:10:0.1, equilibrium_planing
+ * and equilibrium_at_trim at 1-8.5 deg) nor 1,500 layouts drawn with the
+ * wings low and nose-down: where the gate at the answer said no suction
+ * (9,850 points of the former, 8,429 of them with a wing in suction at the
+ * deep keel) the call there never set heave_unsure.  So the decision is
+ * read from note_aero_calls.  REF_SEED's third random_layout at full
+ * scale, Fn_vol 3.5: no wing can be in suction at the answer's keel, one
+ * can at the deep keel (found by a probe printing both gates), so the
+ * call is made (fails with the gate at the answer's keel: 0 calls).  The
+ * default vehicle at full-scale Fn_vol 3: no gap converges at the deep
+ * keel (26bb312's measurement), so none is made (fails with no gate).
+ */
+static void
+test_heave_note_gate_depth(void **state)
+{
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = REF_SEED;
+	struct vehicle *v;
+	struct predict_opts o;
+	struct equilibrium_result r;
+	int k;
+
+	(void)state;
+	predict_opts_default(&o);
+	for (k = 0; k < 3; k++)
+		random_layout(&x, ov, val);
+	v = test_vehicle_load(ov, 12);
+	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 3.5),
+	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+	assert_false(r.airborne);
+	assert_false(r.aero.suction);
+	assert_true(r.note_aero_calls > 0);
+	vehicle_free(v);
+	v = test_vehicle_load(NULL, 0);
+	planing_full(v, 3.0, &r);
+	assert_false(r.airborne);
+	assert_int_equal(r.note_aero_calls, 0);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -2362,6 +2424,7 @@ main(void)
 		cmocka_unit_test(test_pair_not_skipped),
 		cmocka_unit_test(test_heave_note_deeper_roots),
 		cmocka_unit_test(test_heave_note_whole),
+		cmocka_unit_test(test_heave_note_gate_depth),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
