@@ -754,7 +754,7 @@ db_session_last(struct db *db, int64_t *id, struct util_err *err)
 int
 db_run_last_seq(struct db *db, int64_t session_id, int *seq, struct util_err *err)
 {
-	int64_t v;
+	int64_t v = 0;
 
 	if (select_one_int64(db, "SELECT COALESCE(MAX(seq), 0) FROM runs WHERE session_id = ?1",
 	    session_id, "reading runs", &v, err))
