@@ -308,6 +308,33 @@ long_reply(void **state)
 }
 
 /*
+ * tank plan of a plan file holding rows (after its header) against the
+ * scripted peer answering replies in turn, old_wait as peer_old_wait:
+ * what tank printed in *r, the requests the peer read must be want.
+ */
+static void
+plan_against_script(const char *rows, const char *const *replies, int old_wait, const char *want,
+    struct run *r)
+{
+	char plan[200], argv2[200], reqs[2048];
+	const char *argv[] = { "tank", "plan", argv2, NULL };
+	FILE *f;
+
+	snprintf(plan, sizeof plan, "%s/plan.csv", dir);
+	snprintf(argv2, sizeof argv2, "%s", plan);
+	assert_non_null(f = fopen(plan, "w"));
+	fprintf(f, "run,speed_mps,wait_s\n%s", rows);
+	fclose(f);
+	peer_old_wait = old_wait;
+	tank_run(peer_script(replies), r, argv);
+	peer_old_wait = 0;
+	snprintf(plan, sizeof plan, "%s/reqs", dir);
+	slurp(plan, reqs, sizeof reqs);
+	if (r->status != 0 || strcmp(reqs, want) != 0)
+		fail_msg("plan: exit %d, stderr '%s', requests:\n%s", r->status, r->err, reqs);
+}
+
+/*
  * tank plan waits for the end of the run it started, by the id run
  * start's reply gave ("run wait run=7"): the bare "run wait" it sent
  * answered the next close, another client's run when that one started
@@ -332,20 +359,8 @@ plan_waits_by_id(void **state)
 	    "run start duration=auto speed=1.5\n"
 	    "run wait run=8\n";
 	static struct run r;
-	char plan[200], argv2[200], reqs[2048];
-	const char *argv[] = { "tank", "plan", argv2, NULL };
-	FILE *f;
 
-	snprintf(plan, sizeof plan, "%s/plan.csv", dir);
-	snprintf(argv2, sizeof argv2, "%s", plan);
-	assert_non_null(f = fopen(plan, "w"));
-	fputs("run,speed_mps,wait_s\n1,1.5,0\n", f);
-	fclose(f);
-	tank_run(peer_script(replies), &r, argv);
-	snprintf(plan, sizeof plan, "%s/reqs", dir);
-	slurp(plan, reqs, sizeof reqs);
-	if (r.status != 0 || strcmp(reqs, want) != 0)
-		fail_msg("plan: exit %d, stderr '%s', requests:\n%s", r.status, r.err, reqs);
+	plan_against_script("1,1.5,0\n", replies, 0, want, &r);
 	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n");
 	assert_string_equal(r.err, "");
 }
@@ -383,22 +398,8 @@ plan_older_tankd(void **state)
 	    "run start duration=auto speed=2\n"
 	    "run wait\n";
 	static struct run r;
-	char plan[200], argv2[200], reqs[2048];
-	const char *argv[] = { "tank", "plan", argv2, NULL };
-	FILE *f;
 
-	snprintf(plan, sizeof plan, "%s/plan.csv", dir);
-	snprintf(argv2, sizeof argv2, "%s", plan);
-	assert_non_null(f = fopen(plan, "w"));
-	fputs("run,speed_mps,wait_s\n1,1.5,0\n2,2,0\n", f);
-	fclose(f);
-	peer_old_wait = 1;
-	tank_run(peer_script(replies), &r, argv);
-	peer_old_wait = 0;
-	snprintf(plan, sizeof plan, "%s/reqs", dir);
-	slurp(plan, reqs, sizeof reqs);
-	if (r.status != 0 || strcmp(reqs, want) != 0)
-		fail_msg("plan: exit %d, stderr '%s', requests:\n%s", r.status, r.err, reqs);
+	plan_against_script("1,1.5,0\n2,2,0\n", replies, 1, want, &r);
 	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n"
 	    "run 2: 2 m/s: run 10 ok, 1800 scans, 0 lost\n");
 	/* once, not at every wait */
