@@ -249,10 +249,13 @@ print_roots_header(int csv, const char *vary_key)
 	print_vary_head(csv, vary_key);
 	if (csv) {
 		printf("fn_vol,speed_mps,root,trim_deg,stable,lambda,hydro_load_n,aero_lift_n,"
-		    "aero_drag_n,r_total_n,r_over_w,stiffness_nm_per_rad,status,range_note\n");
+		    "aero_drag_n,friction_n,spray_n,r_hydro_n,r_total_n,r_over_w,"
+		    "stiffness_nm_per_rad,status,range_note\n");
 	} else {
-		printf("%6s %7s %4s %6s %-8s %6s %7s %6s %13s  %s\n", "Fn_vol", "V m/s", "root",
-		    "trim", "", "lambda", "water %", "R/W", "dM/dtau Nm/rad", "status");
+		printf("%6s %7s %4s %6s %-8s %6s %7s %9s %9s %8s %8s %7s %8s %8s %6s %13s  %s\n",
+		    "Fn_vol", "V m/s", "root", "trim", "", "lambda", "water %", "Delta_h N",
+		    "L_aero N", "D_aero N", "R_f N", "D_ws N", "R_hyd N", "R_tot N", "R/W",
+		    "dM/dtau Nm/rad", "status");
 	}
 }
 
@@ -269,7 +272,7 @@ print_roots_none(int csv, const char *vary_val, double fn, double speed, int sta
 {
 	print_vary_cell(csv, vary_val);
 	if (csv) {
-		printf("%.4f,%.4f,0,nan,,nan,nan,nan,nan,nan,nan,nan,%s,", fn, speed,
+		printf("%.4f,%.4f,0,nan,,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,%s,", fn, speed,
 		    predict_status_name(status));
 		util_csv_field(stdout, note);
 		fputc('\n', stdout);
@@ -296,19 +299,25 @@ print_roots(int csv, const char *vary_val, double fn, double speed, const struct
 
 		print_vary_cell(csv, vary_val);
 		if (csv) {
-			printf("%.4f,%.4f,%d,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,",
-			    p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI, p->stable,
-			    p->lambda, p->hydro_load_n, p->aero_lift_n, p->aero_drag_n, p->r_total_n,
-			    p->r_over_w, p->stiffness_nm_per_rad, predict_status_name(p->status));
+			printf("%.4f,%.4f,%d,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
+			    "%.6g,%s,", p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI,
+			    p->stable, p->lambda, p->hydro_load_n, p->aero_lift_n, p->aero_drag_n,
+			    p->friction_n, p->spray_n, p->r_hydro_n, p->r_total_n, p->r_over_w,
+			    p->stiffness_nm_per_rad, predict_status_name(p->status));
 			util_csv_field(stdout, p->range_note);
 			fputc('\n', stdout);
 		} else {
-			printf("%6.3f %7.3f %4d %6.2f %-8s %6.3f %7.1f %6.4f %13.4g  %s%s%s\n",
-			    p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI,
-			    p->stable ? "stable" : "unstable", p->lambda,
-			    100.0 * p->hydro_load_n / p->weight_n, p->r_over_w,
-			    p->stiffness_nm_per_rad, predict_status_name(p->status),
-			    p->range_note[0] ? ": " : "", p->range_note);
+			/* the forces as print_point's, by the same decimal rule */
+			int d = table_force_decimals(p->weight_n);
+
+			printf("%6.3f %7.3f %4d %6.2f %-8s %6.3f %7.1f %9.*f %9.*f %8.*f %8.*f %7.*f "
+			    "%8.*f %8.*f %6.4f %13.4g  %s%s%s\n", p->fn_vol, p->speed_mps, p->root,
+			    p->trim_rad * 180.0 / M_PI, p->stable ? "stable" : "unstable", p->lambda,
+			    100.0 * p->hydro_load_n / p->weight_n, d, p->hydro_load_n, d,
+			    p->aero_lift_n, d, p->aero_drag_n, d, p->friction_n, d, p->spray_n, d,
+			    p->r_hydro_n, d, p->r_total_n, p->r_over_w, p->stiffness_nm_per_rad,
+			    predict_status_name(p->status), p->range_note[0] ? ": " : "",
+			    p->range_note);
 		}
 	}
 }

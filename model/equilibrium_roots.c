@@ -344,6 +344,9 @@ roots_point(const struct vehicle_scale *sc, const struct equilibrium_root *r, in
 	p->hydro_load_n = pp.hydro_load_n;
 	p->aero_lift_n = pp.aero_lift_n;
 	p->aero_drag_n = pp.aero_drag_n;
+	p->friction_n = pp.friction_n;
+	p->spray_n = pp.spray_n;
+	p->r_hydro_n = pp.r_hydro_n;
 	p->r_total_n = pp.r_total_n;
 	p->r_over_w = pp.r_over_w;
 	p->weight_n = weight_n;

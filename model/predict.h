@@ -171,6 +171,7 @@ struct predict_root {
 	double speed_mps, fn_vol;
 	double trim_rad, lambda;
 	double hydro_load_n, aero_lift_n, aero_drag_n;	/* hydro_load_n 0 when airborne */
+	double friction_n, spray_n, r_hydro_n;	/* as predict_point's (0 when airborne) */
 	double r_total_n, r_over_w, weight_n;	/* eq. 21 plus the air drag, as predict_point_at */
 	double stiffness_nm_per_rad;	/* dM/dtau, bow-up moment per bow-up trim: < 0 restores */
 	double residual_nm;		/* the pitch residual left at trim_rad */

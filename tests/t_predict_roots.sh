@@ -11,7 +11,7 @@ tmp=$(mktemp -d) || exit 1
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-hdr='fn_vol,speed_mps,root,trim_deg,stable,lambda,hydro_load_n,aero_lift_n,aero_drag_n,r_total_n,r_over_w,stiffness_nm_per_rad,status,range_note'
+hdr='fn_vol,speed_mps,root,trim_deg,stable,lambda,hydro_load_n,aero_lift_n,aero_drag_n,friction_n,spray_n,r_hydro_n,r_total_n,r_over_w,stiffness_nm_per_rad,status,range_note'
 
 $tank predict --help | grep -q -- '--roots' || fail "--help does not name --roots"
 
@@ -56,6 +56,36 @@ $tank predict --roots --csv --scale model --fn 8.545:8.545:1 >"$tmp/m.csv" || fa
 [ "$(wc -l <"$tmp/m.csv")" -eq 3 ] || fail "model rows: $(cat "$tmp/m.csv")"
 sed -n 2p "$tmp/m.csv" | grep -q ',1,[0-9.]*,0,.*,out_of_range,' || fail "model root 1: $(cat "$tmp/m.csv")"
 sed -n 3p "$tmp/m.csv" | grep -q ',2,[0-9.]*,1,0,0,.*,airborne,' || fail "model root 2: $(cat "$tmp/m.csv")"
+
+# the forces of a root, as a point has them: at model scale Fn_vol 3 and 6
+# the one root is the table's trim (to 2 trim tolerances, 2e-5 rad of a
+# trim >= 1.4 deg, test_planing_is_lowest_stable_root), so friction, spray,
+# R_hyd and R_tot agree with the point's CSV to 1e-3 of each; the roots'
+# table gives them as the point's table does, 4 decimals at model scale
+# (17.6 N) and 1 at full scale (64.7 kN), and to the CSV's value within
+# the two roundings (0.5e-4 each: %.6g keeps 4 decimals below 100 N).
+# Before, --roots had no friction, spray or R_hyd, and the table no force.
+$tank predict --roots --csv --scale model --fn 3:6:3 >"$tmp/f.csv" || fail "--roots forces csv"
+$tank predict --csv --scale model --fn 3:6:3 >"$tmp/p.csv" || fail "point forces csv"
+$tank predict --roots --scale model --fn 3:6:3 >"$tmp/f.txt" || fail "--roots forces table"
+awk -F, 'FNR == 1 { for (i = 1; i <= NF; i++) c[FILENAME, $i] = i; next }
+	function v(k) { return $c[FILENAME, k] + 0 }
+	function near(a, b) { return a - b <= 1e-3 * b && b - a <= 1e-3 * b }
+	FILENAME == ARGV[1] { f[v("fn_vol")] = v("friction_n"); s[v("fn_vol")] = v("spray_n")
+	    h[v("fn_vol")] = v("r_hydro_n"); t[v("fn_vol")] = v("r_total_n"); next }
+	{ fn = v("fn_vol"); ok += (f[fn] > 0 && s[fn] > 0 && near(f[fn], v("friction_n")) &&
+	    near(s[fn], v("spray_n")) && near(h[fn], v("r_hydro_n")) && near(t[fn], v("r_total_n"))) }
+	END { exit ok != 2 }' "$tmp/p.csv" "$tmp/f.csv" || fail "root forces: $(cat "$tmp/f.csv" "$tmp/p.csv")"
+head -n 1 "$tmp/f.txt" | grep -q 'water % Delta_h N  L_aero N D_aero N    R_f N  D_ws N  R_hyd N  R_tot N    R/W dM/dtau' ||
+	fail "roots table header: $(head -n 1 "$tmp/f.txt")"
+awk -F, 'NR == FNR { if (FNR > 1) for (i = 7; i <= 13; i++) x[FNR - 1, i] = $i; next }
+	FNR > 1 { for (i = 8; i <= 14; i++) {
+		d = $i - x[FNR - 1, i - 1]
+		ok += ($i ~ /^[0-9]+\.[0-9][0-9][0-9][0-9]$/ && d <= 1.0001e-4 && -d <= 1.0001e-4) } }
+	END { exit ok != 14 }' "$tmp/f.csv" FS=' ' "$tmp/f.txt" || fail "roots table forces: $(cat "$tmp/f.txt" "$tmp/f.csv")"
+$tank predict --roots --fn 3:3:1 | sed -n 2p |
+	grep -Eq '^ 3\.000 +[0-9.]+ +1 +[0-9.]+ stable +[0-9.]+ +[0-9.]+( +[0-9]+\.[0-9]){7} +0\.[0-9]{4} ' ||
+	fail "full-scale roots table: $($tank predict --roots --fn 3:3:1)"
 
 # at or below Fn_vol 2 the roots come with the note that predict does not use them
 $tank predict --roots --csv --fn 1.5:1.5:1 | sed -n 2p | grep -q 'below planing (Fn_vol <= 2)' ||
