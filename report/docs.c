@@ -780,10 +780,13 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		"mean abs. relative error", "RMS of (test - pred) / U" };
 	static const char *const h_run[] = { "run", "id", "status", "window (s)", "V (m/s) &plusmn; U",
 		"drag (N) &plusmn; U", "trim (deg) &plusmn; U", "Fn<sub>vol</sub>", "Fn<sub>L</sub>",
-		"Re", "C<sub>T</sub>", "C<sub>F</sub> (ITTC-57)", "R/W &plusmn; U", "group", "note" };
+		"Re", "C<sub>T</sub>", NULL, "R/W &plusmn; U", "group", "note" };
 	static const char *const h_run_md[] = { "run", "id", "status", "window (s)", "V (m/s) ± U",
-		"drag (N) ± U", "trim (deg) ± U", "Fn_vol", "Fn_L", "Re", "C_T", "C_F (ITTC-57)",
+		"drag (N) ± U", "trim (deg) ± U", "Fn_vol", "Fn_L", "Re", "C_T", NULL,
 		"R/W ± U", "group", "note" };
+	/* h_run's NULL: C_F's heading names the vehicle's line, the one C_F is on */
+	enum { H_RUN_CF = 11 };
+	const char *h_run_l[UTIL_ARRAY_LEN(h_run)];
 	static const char *const h_cmp[] = { "run", "V (m/s)", "Fn<sub>vol</sub>", "R/W test",
 		"R/W pred", "&Delta; R/W", "rel.", "trim test (deg)", "trim pred (deg)",
 		"&Delta; trim (deg)", "phase", "status" };
@@ -943,7 +946,12 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		    "entry, after the gap of speeds with no equilibrium.");
 
 	heading(o, 2, "Runs");
-	table_start(o, o->html ? h_run : h_run_md, UTIL_ARRAY_LEN(h_run));
+	memcpy(h_run_l, o->html ? h_run : h_run_md, sizeof h_run_l);
+	if (d->ship_friction_line == FRICTION_SCHOENHERR)
+		h_run_l[H_RUN_CF] = o->html ? "C<sub>F</sub> (Schoenherr)" : "C_F (Schoenherr)";
+	else
+		h_run_l[H_RUN_CF] = o->html ? "C<sub>F</sub> (ITTC-57)" : "C_F (ITTC-57)";
+	table_start(o, h_run_l, UTIL_ARRAY_LEN(h_run));
 	for (i = 0; i < d->n_runs; i++) {
 		const struct report_run *r = &d->runs[i];
 		if (!r->usable) {

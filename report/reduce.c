@@ -380,14 +380,20 @@ reduce_stats_compute(const double *x, size_t n, double u_b, const struct reduce_
 }
 
 double
-reduce_cf_ittc57(double re)
+reduce_cf(enum friction_line line, double re)
 {
 	double cf;
 
 	/* The model's friction line (model/friction.c), so test and prediction use one C_F. */
-	if (!(re > 100.0) || friction_cf(FRICTION_ITTC57, re, &cf) < 0)
+	if (!(re > 100.0) || friction_cf(line, re, &cf) < 0)
 		return NAN;
 	return cf;
+}
+
+double
+reduce_cf_ittc57(double re)
+{
+	return reduce_cf(FRICTION_ITTC57, re);
 }
 
 int
@@ -408,7 +414,7 @@ reduce_nondim_compute(const struct reduce_nondim_in *in, struct reduce_nondim *o
 	r.r_over_w = in->drag_n / (in->mass_kg * g);
 	q = 0.5 * in->density_kgpm3 * in->speed_mps * in->speed_mps;
 	r.c_t = q > 0 && in->wetted_area_m2 > 0 ? in->drag_n / (q * in->wetted_area_m2) : NAN;
-	r.c_f = reduce_cf_ittc57(r.re);
+	r.c_f = reduce_cf(in->line, r.re);
 	*out = r;
 	return 0;
 }

@@ -115,6 +115,7 @@ struct reduce_nondim_in {
 	double wetted_area_m2;		/* for C_T */
 	double density_kgpm3, viscosity_m2ps;
 	double g_mps2;
+	enum friction_line line;	/* of C_F: the vehicle's (0, ITTC-57, when zeroed) */
 };
 
 struct reduce_nondim {
@@ -124,14 +125,18 @@ struct reduce_nondim {
 	double re;			/* V L / nu */
 	double r_over_w;		/* R / (m g) */
 	double c_t;			/* R / (0.5 rho S V^2); NaN at V = 0 */
-	double c_f;			/* ITTC-57 at Re; NaN at Re <= 100 */
+	double c_f;			/* on in->line at Re; NaN at Re <= 100 */
 };
 
 int reduce_nondim_compute(const struct reduce_nondim_in *in, struct reduce_nondim *out);
 
-/* ITTC-57 model-ship correlation line, C_F = 0.075 / (log10 Re - 2)^2, through
- * model/friction.c; NaN where the model refuses Re (below 1e3). */
-double reduce_cf_ittc57(double re);
+/*
+ * C_F of a friction line at Re through model/friction.c (ITTC-57's
+ * model-ship correlation line 0.075 / (log10 Re - 2)^2, or Schoenherr's);
+ * NaN where the model refuses Re (below 1e3) or at Re <= 100.
+ */
+double reduce_cf(enum friction_line line, double re);
+double reduce_cf_ittc57(double re);	/* reduce_cf(FRICTION_ITTC57, re) */
 
 /*
  * 2-D (Froude) extrapolation of a model result to full scale, ITTC 7.5-02-03-01.4

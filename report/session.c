@@ -967,6 +967,8 @@ compare_run(struct ctx *c, struct report_run *r)
 	in.density_kgpm3 = r->density_kgpm3;
 	in.viscosity_m2ps = r->viscosity_m2ps;
 	in.g_mps2 = c->mi.g_mps2;
+	/* the vehicle's line, as the extrapolation's C_FM (si.line below): one C_F per run */
+	in.line = c->fi.line;
 	if (reduce_nondim_compute(&in, &r->nd) != 0) {
 		/*
 		 * The measured input it failed on, when it was one: the vehicle

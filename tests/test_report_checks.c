@@ -471,8 +471,12 @@ test_roughness_same_both_sides(void **state)
  * ship's C_T.  Each C_F is checked against friction_cf at the Re it
  * belongs to (the ship's as reported, the model's as the run's own
  * non-dimensional Re, the same V L / nu) to 1e-12 (rounding), and so is
- * C_TS - C_TM = C_FS - C_FM + Delta C_F.
+ * C_TS - C_TM = C_FS - C_FM + Delta C_F.  The runs' C_F column is on the
+ * same line and its heading names it: it had been ITTC-57 whatever the
+ * file said, labelled so (run 1, Re 8.5e5: 0.004853 against Schoenherr's 0.004547).
  */
+static void rm_tree(const char *dir);
+
 static void
 test_extrapolation_friction_line(void **state)
 {
@@ -502,6 +506,34 @@ test_extrapolation_friction_line(void **state)
 			assert_true(fabs(r->ship.c_fs - cfs) <= 1e-12);
 			assert_true(fabs(r->ship.c_ts - r->ship.c_tm - (cfs - cfm + r->ship.delta_cf)) <=
 			    1e-12);
+			/* the run's own C_F column, on the same line */
+			assert_true(fabs(r->nd.c_f - cfm) <= 1e-12);
+		}
+		/* and its heading names that line, in both forms */
+		{
+			static const char *const md_h[] = { "| C_F (ITTC-57) |", "| C_F (Schoenherr) |" };
+			static const char *const html_h[] = { "<th>C<sub>F</sub> (ITTC-57)</th>",
+				"<th>C<sub>F</sub> (Schoenherr)</th>" };
+			char dir[300], path[340], *txt;
+			struct util_err e;
+
+			util_err_clear(&e);
+			snprintf(dir, sizeof dir, "%s.cf", dbpath);
+			assert_int_equal(mkdir(dir, 0700), 0);
+			if (report_figures_write(&d, dir, NULL, &e) != 0 ||
+			    report_docs_write(&d, dir, &e) != 0)
+				fail_msg("report: %s", e.msg);
+			snprintf(path, sizeof path, "%s/report.md", dir);
+			assert_non_null(txt = util_read_file(path, NULL, &e));
+			if (strstr(txt, md_h[j]) == NULL || strstr(txt, md_h[1 - j]) != NULL)
+				fail_msg("%s: no '%s' alone in report.md", lines[j], md_h[j]);
+			free(txt);
+			snprintf(path, sizeof path, "%s/report.html", dir);
+			assert_non_null(txt = util_read_file(path, NULL, &e));
+			if (strstr(txt, html_h[j]) == NULL || strstr(txt, html_h[1 - j]) != NULL)
+				fail_msg("%s: no '%s' alone in report.html", lines[j], html_h[j]);
+			free(txt);
+			rm_tree(dir);
 		}
 		report_data_free(&d);
 	}
