@@ -204,12 +204,14 @@ out:
 
 /*
  * Send one request and read the reply line into m.  Returns 0 for "ok",
- * 1 for "err" (message printed with the prefix), -1 when the connection
- * failed.  timeout_ms WAIT_FOREVER waits for ever ("run wait"),
- * WAIT_WRITER as long as tankd says its writer is storing (opening, closing).
+ * 1 for "err" (message printed with the prefix when say_err, else left to
+ * the caller in m->rest), -1 when the connection failed.  timeout_ms
+ * WAIT_FOREVER waits for ever ("run wait"), WAIT_WRITER as long as tankd
+ * says its writer is storing (opening, closing).
  */
 static int
-conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, const char *what)
+conn_call_say(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms,
+    const char *what, int say_err)
 {
 	char line[DAQ_PROTO_MAX_LINE + 2], why[300];
 	size_t len = strlen(req);
@@ -261,6 +263,8 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 		/* tankd's message mostly names the command itself: say it once */
 		size_t wl = strlen(what);
 
+		if (!say_err)
+			return 1;
 		if (strncmp(m->rest, what, wl) == 0 && m->rest[wl] == ':')
 			fprintf(stderr, "tank: %s\n", m->rest);
 		else
@@ -272,6 +276,13 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 		return -1;
 	}
 	return 0;
+}
+
+/* conn_call_say printing an "err" reply's message */
+static int
+conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, const char *what)
+{
+	return conn_call_say(c, req, m, timeout_ms, what, 1);
 }
 
 /* One request on a fresh connection; prints nothing on success. Exit status style. */
@@ -724,7 +735,7 @@ cmd_plan(int argc, char **argv)
 	long from = -1;	/* -1: from the first row */
 	double scale = 1.0;
 	long proto = 0;
-	int ch, zero = 1, bad = 0, by_id;
+	int ch, zero = 1, bad = 0, by_id, hello;
 	char req[DAQ_PROTO_MAX_LINE], what[64];
 
 	optind = 1;
@@ -770,13 +781,23 @@ cmd_plan(int argc, char **argv)
 		free(rows);
 		return 1;
 	}
-	/* "run wait run=ID" came with proto 3; a tankd without a proto is older */
-	if (conn_call(&c, "hello", &m, reply_timeout_ms(), "plan") != 0)
+	/*
+	 * "run wait run=ID" came with proto 3; a tankd without a proto is
+	 * older, and so is one that refuses hello: the plan goes on as
+	 * against proto 2 (it had stopped there, with nothing recorded).
+	 * A call that fails (connection lost, no reply, unreadable) still stops it.
+	 */
+	if ((hello = conn_call_say(&c, "hello", &m, reply_timeout_ms(), "plan", 0)) < 0)
 		goto fail;
-	if (daq_proto_get(&m, "proto") == NULL || util_parse_long(daq_proto_get(&m, "proto"),
-	    &proto) != 0)
+	if (hello != 0 || daq_proto_get(&m, "proto") == NULL ||
+	    util_parse_long(daq_proto_get(&m, "proto"), &proto) != 0)
 		proto = 0;
-	if (!(by_id = proto >= 3))
+	by_id = proto >= 3;
+	if (hello != 0)
+		fprintf(stderr, "tank plan: tankd refused hello (%s), so it is taken as older "
+		    "than protocol 3: each run is waited for with a bare run wait, so a run another "
+		    "client starts meanwhile is taken for the plan's\n", m.rest);
+	else if (!by_id)
 		fprintf(stderr, "tank plan: tankd speaks protocol %s, older than 3: each run is "
 		    "waited for with a bare run wait, so a run another client starts meanwhile "
 		    "is taken for the plan's\n", daq_proto_show(&m, "proto"));

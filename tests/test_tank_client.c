@@ -409,6 +409,52 @@ plan_older_tankd(void **state)
 }
 
 /*
+ * A tankd that refuses hello (a tankd without it answers "unknown command";
+ * every towtank tankd has it) is taken as one before proto 3: the plan
+ * goes on with bare run waits and says so once, naming the refusal.  It
+ * stopped at the hello: "tank: plan: unknown command 'hello'", exit 1,
+ * nothing recorded.
+ */
+static void
+plan_hello_refused(void **state)
+{
+	static const char *const replies[] = {
+		"err unknown command 'hello' (status, session new, run start, run stop, run wait)\n",
+		"ok state=idle time_scale=1000 names=speed units=m/s\n",
+		"ok run=7 seq=1 session=1 kind=zero duration_s=1\n",
+		"ok run=7 kind=zero status=ok scans=200 lost=0\n",
+		"ok run=8 seq=2 session=1 kind=run duration_s=9\n",
+		"ok run=8 kind=run status=ok scans=1800 lost=0\n",
+		"ok run=9 seq=3 session=1 kind=zero duration_s=1\n",
+		"ok run=9 kind=zero status=ok scans=200 lost=0\n",
+		"ok run=10 seq=4 session=1 kind=run duration_s=9\n",
+		"ok run=10 kind=run status=ok scans=1800 lost=0\n",
+		NULL,
+	};
+	static const char want[] = "hello\n"
+	    "status\n"
+	    "run start kind=zero duration=auto\n"
+	    "run wait\n"
+	    "run start duration=auto speed=1.5\n"
+	    "run wait\n"
+	    "run start kind=zero duration=auto\n"
+	    "run wait\n"
+	    "run start duration=auto speed=2\n"
+	    "run wait\n";
+	static struct run r;
+
+	(void)state;
+	plan_against_script("1,1.5,0\n2,2,0\n", replies, 1, want, &r);
+	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n"
+	    "run 2: 2 m/s: run 10 ok, 1800 scans, 0 lost\n");
+	/* once, with tankd's words, and nothing else */
+	assert_string_equal(r.err, "tank plan: tankd refused hello (unknown command 'hello' "
+	    "(status, session new, run start, run stop, run wait)), so it is taken as older than "
+	    "protocol 3: each run is waited for with a bare run wait, so a run another client "
+	    "starts meanwhile is taken for the plan's\n");
+}
+
+/*
  * A peer that answers run start late: it reads the run start on the first
  * connection and holds its reply until tank asks status on a second one
  * (tank's reply timeout, TANK_REPLY_TIMEOUT_S, passed); then it sends the
@@ -487,6 +533,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(long_reply, setup, teardown),
 		cmocka_unit_test_setup_teardown(plan_waits_by_id, setup, teardown),
 		cmocka_unit_test_setup_teardown(plan_older_tankd, setup, teardown),
+		cmocka_unit_test_setup_teardown(plan_hello_refused, setup, teardown),
 		cmocka_unit_test_setup_teardown(run_start_reply_behind_status, setup, teardown),
 	};
 
