@@ -141,6 +141,19 @@ speeds_check(const struct vehicle *v, enum predict_scale scale, const double *sp
 	return 0;
 }
 
+/*
+ * The table's first column is as wide as the varied key, at least 12: a
+ * key such as hull.deadrise_deg (17) had pushed the heading out of line
+ * with its values.
+ */
+static int
+vary_width(const char *vary_key)
+{
+	size_t n = strlen(vary_key);
+
+	return n < 12 ? 12 : (int)n;
+}
+
 /* A family's first column: the varied key's heading (nothing without --vary). */
 static void
 print_vary_head(int csv, const char *vary_key)
@@ -151,7 +164,7 @@ print_vary_head(int csv, const char *vary_key)
 		util_csv_field(stdout, vary_key);
 		fputc(',', stdout);
 	} else
-		printf("%-12s ", vary_key);
+		printf("%-*s ", vary_width(vary_key), vary_key);
 }
 
 /*
@@ -159,14 +172,14 @@ print_vary_head(int csv, const char *vary_key)
  * quoted; in the table padded to the heading's width.
  */
 static void
-print_vary_cell(int csv, const char *vary_val)
+print_vary_cell(int csv, const char *vary_key, const char *vary_val)
 {
 	double x;
 
 	if (vary_val == NULL)
 		return;
 	if (!csv)
-		printf("%-12s ", vary_val);
+		printf("%-*s ", vary_width(vary_key), vary_val);
 	else {
 		if (util_parse_double(vary_val, &x) == 0)
 			fputs(vary_val, stdout);
@@ -219,9 +232,9 @@ table_force_decimals(double weight_n)
 }
 
 static void
-print_point(int csv, const char *vary_val, const struct predict_point *p)
+print_point(int csv, const char *vary_key, const char *vary_val, const struct predict_point *p)
 {
-	print_vary_cell(csv, vary_val);
+	print_vary_cell(csv, vary_key, vary_val);
 	if (csv) {
 		printf("%.4f,%.4f,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,",
 		    p->fn_vol, p->speed_mps, p->phase, p->trim_rad * 180.0 / M_PI, p->lambda,
@@ -267,10 +280,10 @@ print_roots_header(int csv, const char *vary_key)
  * ran out.
  */
 static void
-print_roots_none(int csv, const char *vary_val, double fn, double speed, int status,
+print_roots_none(int csv, const char *vary_key, const char *vary_val, double fn, double speed, int status,
     const char *note)
 {
-	print_vary_cell(csv, vary_val);
+	print_vary_cell(csv, vary_key, vary_val);
 	if (csv) {
 		printf("%.4f,%.4f,0,nan,,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,%s,", fn, speed,
 		    predict_status_name(status));
@@ -284,20 +297,20 @@ print_roots_none(int csv, const char *vary_val, double fn, double speed, int sta
 
 /* --roots: one row per root, or print_roots_none's (n 0). */
 static void
-print_roots(int csv, const char *vary_val, double fn, double speed, const struct predict_root *r,
+print_roots(int csv, const char *vary_key, const char *vary_val, double fn, double speed, const struct predict_root *r,
     int n)
 {
 	int k;
 
 	if (n == 0) {
-		print_roots_none(csv, vary_val, fn, speed, PREDICT_NO_EQUILIBRIUM,
+		print_roots_none(csv, vary_key, vary_val, fn, speed, PREDICT_NO_EQUILIBRIUM,
 		    "no trim in 0.2 .. 20 deg balances pitch");
 		return;
 	}
 	for (k = 0; k < n; k++) {
 		const struct predict_root *p = &r[k];
 
-		print_vary_cell(csv, vary_val);
+		print_vary_cell(csv, vary_key, vary_val);
 		if (csv) {
 			printf("%.4f,%.4f,%d,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
 			    "%.6g,%s,", p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI,
@@ -357,7 +370,7 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 			else
 				snprintf(note, sizeof(note), "the model cannot be evaluated at a trim "
 				    "in 0.2 .. 20 deg");
-			print_roots_none(csv, vary_val, fn, speed, nr == PREDICT_ROOTS_NOT_CONVERGED ?
+			print_roots_none(csv, vary_key, vary_val, fn, speed, nr == PREDICT_ROOTS_NOT_CONVERGED ?
 			    PREDICT_NOT_CONVERGED : PREDICT_NO_EQUILIBRIUM, note);
 			have_last = 0;
 			continue;
@@ -367,7 +380,7 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 			    "shown\n", nr, speed, MAX_ROOTS);
 			nr = MAX_ROOTS;
 		}
-		print_roots(csv, vary_val, nr > 0 ? r[0].fn_vol : fn, speed, r, nr);
+		print_roots(csv, vary_key, vary_val, nr > 0 ? r[0].fn_vol : fn, speed, r, nr);
 		for (k = 0; k < nr; k++) {
 			if (r[k].airborne)
 				continue;
@@ -570,7 +583,7 @@ cmd_predict(int argc, char **argv)
 				vehicle_free(v);
 				goto out;
 			}
-			print_point(csv, vary_val, &pts[i]);
+			print_point(csv, vary, vary_val, &pts[i]);
 		}
 		if (!csv) {
 			int ts;

@@ -46,6 +46,18 @@ grep -Eq '^hull.mass_kg=6600: (take-off at [0-9.]+ m/s|no take-off)' "$tmp/v.txt
 # and under it the water-borne point just below take-off
 grep -Eq '^hull.mass_kg=6600:   just below, on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the water, R/W [0-9.]+$' "$tmp/v.txt" ||
     fail "vary water-borne line: $(cat "$tmp/v.txt")"
+# a key longer than the first column's 12 characters widens it: heading and
+# values line up (hull.deadrise_deg, 17, had pushed the heading 5 out), in
+# the points table and in --roots; the Fn_vol column starts at the same place
+for extra in "" --roots; do
+    $tank predict $extra --fn 3:3:1 --vary hull.deadrise_deg=10,20 >"$tmp/w.txt" || fail "wide vary $extra"
+    hpos=$(head -n 1 "$tmp/w.txt" | awk '{print index($0, "Fn_vol")}')
+    for v in 10 20; do
+        vpos=$(grep "^$v " "$tmp/w.txt" | head -n 1 | awk '{print index($0, "3.000") + 5 - 6}')
+        [ "$hpos" = 19 ] && [ "$vpos" = "$hpos" ] ||
+            fail "wide vary column $extra: heading Fn_vol at $hpos, value $v's at $vpos: $(cat "$tmp/w.txt")"
+    done
+done
 # at model scale the default vehicle's branch ends in a gap before take-off
 $tank predict --scale model --fn 8:8:1 >"$tmp/m.txt" || fail "model take-off"
 grep -Eq '^  last on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the water, R/W [0-9.]+ at Fn_vol [0-9.]+; beyond it no trim balances pitch$' "$tmp/m.txt" ||
