@@ -286,22 +286,67 @@ calib_speed_near_nominal(double speed_mps, double nominal_mps)
 	return speed_mps >= 0.95 * nominal_mps && speed_mps <= 1.05 * nominal_mps;
 }
 
+/*
+ * kgf by standard gravity g_n = 9.80665 m/s^2 (CGPM 1901); lbf =
+ * 0.45359237 kg g_n = 4.4482216152605 N; kn = 1852 m / 3600 s; t/C =
+ * T/K - 273.15 and t/C = (t/F - 32) 5/9 (NIST SP 811, B.8 and 4.2.1.1).
+ * origin, the unit's reading at 0 inside, is 0 but for K and F.
+ */
+static const struct unit_conv {
+	const char *quantity, *unit, *inside;
+	double factor, origin;
+} unit_convs[] = {
+	{ "drag", "N", "N", 1.0, 0.0 },
+	{ "drag", "kgf", "N", 9.80665, 0.0 },
+	{ "drag", "lbf", "N", 4.4482216152605, 0.0 },
+	{ "speed", "m/s", "m/s", 1.0, 0.0 },
+	{ "speed", "km/h", "m/s", 1.0 / 3.6, 0.0 },
+	{ "speed", "kn", "m/s", 1852.0 / 3600.0, 0.0 },
+	{ "speed", "cm/s", "m/s", 0.01, 0.0 },
+	{ "speed", "mm/s", "m/s", 0.001, 0.0 },
+	{ "trim", "deg", "deg", 1.0, 0.0 },
+	{ "trim", "rad", "deg", 180.0 / 3.14159265358979323846, 0.0 },
+	{ "temperature", "C", "C", 1.0, 0.0 },
+	{ "temperature", "degC", "C", 1.0, 0.0 },
+	{ "temperature", "deg C", "C", 1.0, 0.0 },
+	{ "temperature", "\xc2\xb0" "C", "C", 1.0, 0.0 },
+	{ "temperature", "K", "C", 1.0, 273.15 },
+	{ "temperature", "degF", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "deg F", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "F", "C", 5.0 / 9.0, 32.0 },
+	{ "temperature", "\xc2\xb0" "F", "C", 5.0 / 9.0, 32.0 },
+};
+
+int
+calib_unit_to_inside(const char *q, const char *unit, double *factor, double *origin,
+    const char **inside)
+{
+	static const char *const qs[] = { "drag", "speed", "trim", "temperature" };
+	size_t i;
+
+	*factor = 1.0;
+	*origin = 0.0;
+	*inside = unit;
+	for (i = 0; unit != NULL && i < sizeof unit_convs / sizeof unit_convs[0]; i++)
+		if (strcmp(unit_convs[i].quantity, q) == 0 && strcmp(unit_convs[i].unit, unit) == 0) {
+			*factor = unit_convs[i].factor;
+			*origin = unit_convs[i].origin;
+			*inside = unit_convs[i].inside;
+			return 0;
+		}
+	for (i = 0; i < sizeof qs / sizeof qs[0]; i++)
+		if (strcmp(qs[i], q) == 0)
+			return -1;
+	return 1;
+}
+
 double
 calib_speed_unit_mps(const char *unit)
 {
-	static const struct {
-		const char *unit;
-		double mps;
-	} u[] = {
-		{ "m/s", 1.0 }, { "km/h", 1.0 / 3.6 }, { "kn", 1852.0 / 3600.0 },
-		{ "cm/s", 0.01 }, { "mm/s", 0.001 },
-	};
-	size_t i;
+	double factor, origin;
+	const char *inside;
 
-	for (i = 0; unit != NULL && i < sizeof u / sizeof u[0]; i++)
-		if (strcmp(u[i].unit, unit) == 0)
-			return u[i].mps;
-	return NAN;
+	return calib_unit_to_inside("speed", unit, &factor, &origin, &inside) == 0 ? factor : NAN;
 }
 
 double

@@ -7,9 +7,11 @@
  * and heave follow the response table at the carriage's speed through a
  * first-order sensor lag; speed is the carriage's own; temperature is the
  * configured water temperature; any other quantity reads 0.  Each value
- * gets Gaussian noise (sim_noise, engineering units), goes back through
- * the channel's calibration (calib_invert) to the instrument's volts, gets
- * the sensor's zero offset (sim_offset_v) and is quantised by a 16-bit
+ * is brought from N, m/s, deg or C into the unit of the channel's record
+ * (kgf, kn, rad, K, ...: calib_unit_to_inside), gets Gaussian noise
+ * (sim_noise, in that unit), goes back through the channel's calibration
+ * (calib_invert) to the instrument's volts, gets the sensor's zero offset
+ * (sim_offset_v) and is quantised by a 16-bit
  * converter on the board's range, exactly like the kernel's comedi_test
  * board (ranges 0: +-10 V, 1: +-5 V).  So everything downstream sees raw
  * counts, including clipping when a value leaves the range.
@@ -41,7 +43,8 @@ struct sim_chan {
 	const struct daq_channel_cfg *cfg;
 	struct calib *cal;		/* NULL: the value is the voltage */
 	struct calib_conv conv;
-	double lagged;			/* sensor state, engineering units */
+	double lagged;			/* sensor state, in the unit used inside (N, m/s, deg, C) */
+	double unit_factor, unit_origin;	/* that unit -> the record's (calib_unit_to_inside) */
 };
 
 struct sim {
@@ -228,7 +231,12 @@ sim_read(struct daq_source *src, uint32_t *buf, size_t max, int64_t *first_scan,
 				c->lagged += alpha * (truth - c->lagged);
 			else
 				c->lagged = truth;
-			val = c->lagged;
+			/*
+			 * The table and the carriage are in N, m/s and deg; a
+			 * tachometer recorded in kn reads the carriage's speed in kn
+			 * (it read the m/s figure as knots: 2 m/s came out 1.03 m/s).
+			 */
+			val = c->lagged / c->unit_factor + c->unit_origin;
 			if (c->cfg->sim_noise > 0.0)
 				val += c->cfg->sim_noise * rng_gauss(s);
 			buf[k * (size_t)n + (size_t)i] = to_counts(s, c, val);
@@ -375,6 +383,17 @@ daq_sim_open(const struct daq_config *cfg, struct daq_source **out, struct util_
 		if (cc->calib_id[0] &&
 		    (s->ch[i].cal = calib_find(cfg->calib_dir, cc->calib_id, err)) == NULL)
 			goto fail;
+		s->ch[i].unit_factor = 1.0;
+		s->ch[i].unit_origin = 0.0;
+		if (s->ch[i].cal != NULL) {
+			const char *inside;
+
+			if (calib_unit_to_inside(cc->quantity, calib_unit(s->ch[i].cal),
+			    &s->ch[i].unit_factor, &s->ch[i].unit_origin, &inside) < 0)
+				log_warnx("sim: [channel %s]: %s gives %s in '%s', a unit towtank does not "
+				    "convert: the sim gives it the value in N, m/s, deg or C as it is",
+				    cc->name, cc->calib_id, cc->quantity, calib_unit(s->ch[i].cal));
+		}
 	}
 	*out = src;
 	return 0;

@@ -150,41 +150,6 @@ note_calib(struct report_data *d, struct db *db, const char *id, const char *dat
 }
 
 /*
- * The units a result quantity may be recorded in, with the exact
- * conversion to the unit used inside, si = (value - origin) * factor
- * (trim: degrees, the unit of every edge; water temperature: degrees
- * Celsius, the ITTC tables' argument).  kgf by standard gravity
- * g_n = 9.80665 m/s^2 (CGPM 1901); lbf = 0.45359237 kg g_n
- * = 4.4482216152605 N; kn = 1852 m / 3600 s; t/C = T/K - 273.15 and
- * t/C = (t/F - 32) 5/9 (NIST SP 811, B.8 and 4.2.1.1).  origin, the
- * unit's reading at 0 inside, is 0 but for K and F.
- */
-static const struct unit_conv {
-	const char *quantity, *unit, *si;
-	double factor, origin;
-} unit_convs[] = {
-	{ "drag", "N", "N", 1.0, 0.0 },
-	{ "drag", "kgf", "N", 9.80665, 0.0 },
-	{ "drag", "lbf", "N", 4.4482216152605, 0.0 },
-	{ "speed", "m/s", "m/s", 1.0, 0.0 },
-	{ "speed", "km/h", "m/s", 1.0 / 3.6, 0.0 },
-	{ "speed", "kn", "m/s", 1852.0 / 3600.0, 0.0 },
-	{ "speed", "cm/s", "m/s", 0.01, 0.0 },
-	{ "speed", "mm/s", "m/s", 0.001, 0.0 },
-	{ "trim", "deg", "deg", 1.0, 0.0 },
-	{ "trim", "rad", "deg", DEG_PER_RAD, 0.0 },
-	{ "temperature", "C", "C", 1.0, 0.0 },
-	{ "temperature", "degC", "C", 1.0, 0.0 },
-	{ "temperature", "deg C", "C", 1.0, 0.0 },
-	{ "temperature", "\xc2\xb0" "C", "C", 1.0, 0.0 },
-	{ "temperature", "K", "C", 1.0, 273.15 },
-	{ "temperature", "degF", "C", 5.0 / 9.0, 32.0 },
-	{ "temperature", "deg F", "C", 5.0 / 9.0, 32.0 },
-	{ "temperature", "F", "C", 5.0 / 9.0, 32.0 },
-	{ "temperature", "\xc2\xb0" "F", "C", 5.0 / 9.0, 32.0 },
-};
-
-/*
  * Conversion and label for a channel of quantity q whose values come in
  * unit.  Quantities other than speed, drag, trim and temperature keep
  * their unit (factor 1, origin 0, returns 0); one of those in an unknown
@@ -197,25 +162,19 @@ unit_resolve(const char *q, const char *unit, double *factor, double *origin, ch
 	static const char *const wanted[] = { "N, kgf or lbf", "m/s, km/h, kn, cm/s or mm/s",
 		"deg or rad", "C, degC, K, degF or F" };
 	static const char *const qs[] = { "drag", "speed", "trim", "temperature" };
+	const char *inside;
 	size_t i;
 
-	*factor = 1.0;
-	*origin = 0.0;
+	if (calib_unit_to_inside(q, unit, factor, origin, &inside) >= 0) {
+		snprintf(label, label_len, "%s", inside);
+		return 0;
+	}
 	snprintf(label, label_len, "%s", unit);
-	for (i = 0; i < UTIL_ARRAY_LEN(unit_convs); i++)
-		if (strcmp(unit_convs[i].quantity, q) == 0 && strcmp(unit_convs[i].unit, unit) == 0) {
-			*factor = unit_convs[i].factor;
-			*origin = unit_convs[i].origin;
-			snprintf(label, label_len, "%s", unit_convs[i].si);
-			return 0;
-		}
 	for (i = 0; i < UTIL_ARRAY_LEN(qs); i++)
-		if (strcmp(qs[i], q) == 0) {
+		if (strcmp(qs[i], q) == 0)
 			snprintf(why, why_len, "values in '%.40s', not a unit of %s (accepted: %s)", unit, qs[i],
 			    wanted[i]);
-			return -1;
-		}
-	return 0;
+	return -1;
 }
 
 /*

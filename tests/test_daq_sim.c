@@ -2,8 +2,9 @@
  * test_daq_sim.c - the simulated tank's counts, read straight from the
  * source (no daemon): what a real run's chain (counts -> volts ->
  * calibration -> zero) makes of them against the response table the sim
- * was given, where a value leaves an instrument's scale, and the sensors'
- * state when the stream starts.
+ * was given, where a value leaves an instrument's scale, the sensors'
+ * state when the stream starts, and instruments recorded in other units
+ * than the table's.
  *
  * Every case runs without noise, so the only differences from the table
  * are the 16-bit converter's: one count is 20 V / 65535 = 0.305 mV.
@@ -315,6 +316,112 @@ sim_run_above_table_warns(void **state)
 	sim_close(&f);
 }
 
+/* A record value = c0 + c1 x over 0..5 V, its points on the line. */
+static void
+write_line_record(const char *dir, const char *id, const char *quantity, const char *unit,
+    double c0, double c1)
+{
+	char text[2048], name[96];
+
+	snprintf(text, sizeof text,
+	    "[calibration]\nformat = 1\nid = %s\ninstrument = %s\nquantity = %s\nunit = %s\n"
+	    "input = volts\ndate = 2026-12-12\n"
+	    "[model]\nkind = polynomial\norder = 1\ncoef = %.17g, %.17g\n"
+	    "cov0 = 1e-6, 0\ncov1 = 0, 1e-6\ndof = 3\nresidual_sd = 0.01\nmax_error = 0.01\n"
+	    "hysteresis = 0\nu_b = 0.01\nu_k2 = 0.02\n"
+	    "range_lo = %.17g\nrange_hi = %.17g\ninput_lo = 0\ninput_hi = 5\n"
+	    "[points]\np001 = %.17g, 0, up\np002 = %.17g, 2.5, up\np003 = %.17g, 5, up\n"
+	    "p004 = %.17g, 2.5, down\np005 = %.17g, 0, down\n",
+	    id, id, quantity, unit, c0, c1, c0, c0 + 5 * c1, c0, c0 + 2.5 * c1, c0 + 5 * c1,
+	    c0 + 2.5 * c1, c0);
+	snprintf(name, sizeof name, "%s.cal", id);
+	write_text(dir, name, text);
+}
+
+/*
+ * Instruments recorded in other units than the table's read the table in
+ * their own units: a tachometer in kn, a load cell in kgf, an inclinometer
+ * in rad and a thermometer in K (the units the report converts,
+ * calib_unit_to_inside) give back, through their records, 4 m/s as
+ * 4 x 3600 / 1852 kn (1 kn = 1852 m / 3600 s), 3.5123 N as
+ * 3.5123 / 9.80665 kgf (standard gravity), 3.62 deg as 3.62 pi / 180 rad
+ * and 18 C as 291.15 K (NIST SP 811 B.8, 4.2.1.1).  Before, the sim gave
+ * each record the figure in N, m/s, deg or C as it was: the kn tachometer
+ * read 4 kn at 4 m/s (2.06 m/s after the report's conversion).
+ * Tolerance: two counts through each record's slope, as above.
+ */
+static void
+sim_gives_record_units(void **state)
+{
+	static const char resp[] = "speed_mps,r_total_n,trim_deg\n1,0.25,0.5\n4,3.5123,3.62\n"
+	    "5,4.2,3.0\n";
+	static const char conf[] =
+	    "[sim]\nresponse = resp.csv\ntime_scale = 10000\nlag_s = 0\nstatic_trim_deg = 0.45\n"
+	    "water_temperature_c = 18\nseed = 7\n"
+	    "[channel speed]\nchannel = 0\nquantity = speed\ncalib = sp-kn\nzero = no\n"
+	    "[channel drag]\nchannel = 1\nquantity = drag\ncalib = dr-kgf\nzero = no\n"
+	    "[channel trim]\nchannel = 2\nquantity = trim\ncalib = tr-rad\n"
+	    "[channel water]\nchannel = 3\nquantity = temperature\ncalib = tp-k\n";
+	static const char *const ids[] = { "sp-kn", "dr-kgf", "tr-rad", "tp-k" };
+	const double slope[] = { 2.0, 1.0, 0.1, 10.0 };
+	const double want[] = { 4.0 * 3600.0 / 1852.0, 3.5123 / 9.80665,
+		3.62 * 3.14159265358979323846 / 180.0, 18.0 + 273.15 };
+	struct simfx f;
+	struct calib_chain chain[4];
+	struct calib_conv conv;
+	struct util_err e;
+	struct calib *cal[4];
+	uint32_t *buf;
+	double sum[4] = { 0, 0, 0, 0 };
+	char dir[64], cmd[128];
+	long k, n = 0;
+	int i, bad = 0;
+
+	(void)state;
+	snprintf(dir, sizeof dir, "/tmp/test_daq_sim_cal.XXXXXX");
+	assert_non_null(mkdtemp(dir));
+	write_line_record(dir, "sp-kn", "speed", "kn", 0.0, slope[0]);
+	write_line_record(dir, "dr-kgf", "drag", "kgf", 0.0, slope[1]);
+	write_line_record(dir, "tr-rad", "trim", "rad", -0.25, slope[2]);
+	write_line_record(dir, "tp-k", "temperature", "K", 273.15, slope[3]);
+	sim_open(&f, resp, conf, dir);
+	assert_int_equal(f.nch, 4);
+	assert_non_null(buf = calloc(2200 * (size_t)f.nch, sizeof *buf));
+	for (i = 0; i < f.nch; i++) {
+		assert_non_null(cal[i] = calib_find(dir, ids[i], &e));
+		calib_conv_linear(&conv, -10.0, 10.0, 0xffff);
+		calib_chain_init(&chain[i], &conv, cal[i], 0, 0.0);
+	}
+	sim_scans(&f, buf, 400);
+	/* at 4 m/s in the 25 m tank (2 m/s^2) steady 3.0 s .. 7.25 s after the start */
+	f.src->ops->run_begin(f.src, "run", 4.0, 1, 1);
+	sim_scans(&f, buf, 2200);
+	for (k = 0; k < 2200; k++) {
+		double t = (double)k / RATE_HZ;
+
+		if (t < 3.1 || t > 7.2)
+			continue;
+		for (i = 0; i < f.nch; i++)
+			sum[i] += calib_chain_value(&chain[i], (double)buf[k * f.nch + i]);
+		n++;
+	}
+	assert_true(n > 700);
+	for (i = 0; i < f.nch; i++)
+		if (fabs(sum[i] / n - want[i]) > 2.0 * COUNT_V * slope[i]) {
+			print_error("%s: steady mean %.6f %s, want %.6f\n", ids[i], sum[i] / n,
+			    calib_unit(cal[i]), want[i]);
+			bad = 1;
+		}
+	for (i = 0; i < f.nch; i++)
+		calib_free(cal[i]);
+	free(buf);
+	sim_close(&f);
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	assert_int_equal(system(cmd), 0);
+	if (bad)
+		fail_msg("the sim does not give the table in the records' units");
+}
+
 int
 main(void)
 {
@@ -323,6 +430,7 @@ main(void)
 		cmocka_unit_test(sim_clip_follows_slope),
 		cmocka_unit_test(sim_sensors_start_at_rest),
 		cmocka_unit_test(sim_run_above_table_warns),
+		cmocka_unit_test(sim_gives_record_units),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
