@@ -192,16 +192,36 @@ fuzz:
 	@scripts/deps fuzz
 	@scripts/fuzz
 
+# What make install puts under SHAREDIR, by name, so that make uninstall
+# removes these and nothing else: SHAREDIR/calib is also where tankd
+# (calib_dir's default) and tank calib look for a lab's own records, and
+# an `rm -rf SHAREDIR` took those with it.
+SHARE_FILES = tankd.conf.example \
+	$(addprefix vehicles/,$(notdir $(wildcard model/vehicles/*.ini))) \
+	$(addprefix calib/,$(notdir $(wildcard calib/*.cal))) \
+	$(addprefix calib/points/,$(notdir $(wildcard calib/points/*.csv)))
+
+# The example's calib_dir names the records as installed under this
+# PREFIX (the file says /usr/local's, the default PREFIX).
 install: all
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR)/vehicles $(DESTDIR)$(SHAREDIR)/calib
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR)/vehicles $(DESTDIR)$(SHAREDIR)/calib/points
 	install -m 755 $(BIN)/tank $(BIN)/tankd $(DESTDIR)$(BINDIR)/
-	install -m 644 daq/tankd.conf.example $(DESTDIR)$(SHAREDIR)/
+	sed 's|^calib_dir = .*|calib_dir = $(SHAREDIR)/calib|' daq/tankd.conf.example \
+		> $(DESTDIR)$(SHAREDIR)/tankd.conf.example
+	chmod 644 $(DESTDIR)$(SHAREDIR)/tankd.conf.example
 	install -m 644 model/vehicles/*.ini $(DESTDIR)$(SHAREDIR)/vehicles/
 	install -m 644 calib/*.cal $(DESTDIR)$(SHAREDIR)/calib/
+	install -m 644 calib/points/*.csv $(DESTDIR)$(SHAREDIR)/calib/points/
 
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/tank $(DESTDIR)$(BINDIR)/tankd
-	rm -rf $(DESTDIR)$(SHAREDIR)
+	rm -f $(DESTDIR)$(BINDIR)/tank $(DESTDIR)$(BINDIR)/tankd $(addprefix $(DESTDIR)$(SHAREDIR)/,$(SHARE_FILES))
+	@for d in calib/points calib vehicles; do \
+		dir="$(DESTDIR)$(SHAREDIR)/$$d"; \
+		[ -d "$$dir" ] || continue; \
+		rmdir "$$dir" 2>/dev/null || \
+			echo "make uninstall: kept $$dir: it holds files make install did not put there"; \
+	done
+	@rmdir "$(DESTDIR)$(SHAREDIR)" 2>/dev/null || true
 
 clean:
 	rm -rf build bin out

@@ -1,0 +1,105 @@
+#!/bin/sh
+# t_install.sh - a lab's towtank as `make install` leaves it, run away from
+# the source tree.  make install PREFIX=$tmp/p (with the binaries already
+# built: -o all) puts exactly the programs, the example config, the
+# default vehicle and the calibration records with their points; the
+# example's calib_dir names the records as installed under that PREFIX (it
+# said /usr/local's whatever the PREFIX, so tankd -n refused the example
+# of a PREFIX=/usr install), and it documents every key tankd.conf takes;
+# the installed tank finds its default vehicle and gives the tree's
+# prediction; the installed tankd, on the example turned to the sim,
+# records a run that the installed tank reports on; with strace on the
+# machine, nothing of the source tree or of SHARED is opened.  make
+# uninstall then removes what it installed and keeps a lab's own
+# calibration record in the installed calib/ (tankd's default calib_dir):
+# it removed the whole share/towtank directory.
+set -eu
+: "${TOP:=.}" "${BIN:=bin}" "${SHARED:=../shared}"
+TOP=$(cd "$TOP" && pwd -P)
+case $BIN in /*) ;; *) BIN=$TOP/$BIN ;; esac
+src_bin=$BIN
+. "$TOP/tests/lib_rig.sh"
+rig_tmp t_install
+fail() { echo "FAIL: $*"; exit 1; }
+# make as a lab runs it: not with the options of the make that runs this
+# test (make SANITIZE=... test passes them down in MAKEFLAGS).
+unset MAKEFLAGS MFLAGS MAKEOVERRIDES MAKELEVEL BUILD SANITIZE OPT TOWTANK_VEHICLES TANK_CALIB_DIR \
+	TANK_DB TANK_SOCKET
+P=$tmp/p
+S=$P/share/towtank
+make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+	fail "make install: $(cat "$tmp/make.out")"
+
+# exactly these files
+{
+	echo bin/tank
+	echo bin/tankd
+	echo share/towtank/tankd.conf.example
+	for f in "$TOP"/model/vehicles/*.ini; do echo "share/towtank/vehicles/${f##*/}"; done
+	for f in "$TOP"/calib/*.cal; do echo "share/towtank/calib/${f##*/}"; done
+	for f in "$TOP"/calib/points/*.csv; do echo "share/towtank/calib/points/${f##*/}"; done
+} | LC_ALL=C sort > "$tmp/want"
+(cd "$P" && find . -type f | sed 's|^\./||' | LC_ALL=C sort) > "$tmp/got"
+cmp -s "$tmp/want" "$tmp/got" || fail "installed files differ from the list: $(diff "$tmp/want" "$tmp/got")"
+
+# the example's calib_dir is this install's, and the example names every key
+ex=$S/tankd.conf.example
+grep -qx "calib_dir = $S/calib" "$ex" || fail "installed example: $(grep -n '^calib_dir' "$ex")"
+for k in $(sed -n 's/.*strcmp(k, "\([a-z0-9_]*\)").*/\1/p' "$TOP/daq/config.c" | sort -u); do
+	grep -q "^$k = " "$ex" || fail "the example config does not document key $k (daq/config.c takes it)"
+done
+
+# run from elsewhere, with the installed programs only
+mkdir -p "$tmp/run" "$tmp/db" "$tmp/sock" "$tmp/etc"
+cd "$tmp/run"
+BIN=$P/bin
+sed -e "s|^database = .*|database = $tmp/db/tank.db|" -e "s|^socket = .*|socket = $tmp/sock/tankd.sock|" \
+	-e 's|^group = .*|group =|' "$ex" > "$tmp/etc/comedi.conf"
+"$BIN/tankd" -n -f "$tmp/etc/comedi.conf" 2> "$tmp/n.err" ||
+	fail "tankd -n on the installed example (database, socket and group moved): $(cat "$tmp/n.err")"
+
+trace() { "$@"; }
+if command -v strace > /dev/null 2>&1; then
+	trace() { strace -f -qq -e trace=open,openat,execve -o "$tmp/strace.$$.$(date +%s%N)" "$@"; }
+fi
+trace "$BIN/tank" predict --scale model --csv > "$tmp/etc/response.csv" 2> "$tmp/p.err" ||
+	fail "installed tank predict: $(cat "$tmp/p.err")"
+"$src_bin/tank" predict --vehicle "$TOP/model/vehicles/aamv.ini" --scale model --csv > "$tmp/tree.csv"
+cmp -s "$tmp/etc/response.csv" "$tmp/tree.csv" ||
+	fail "installed tank predict's default vehicle gives another prediction than the tree's aamv.ini"
+
+# the example turned to the sim: a zero record and a run, then the report
+sed -e 's|^source = .*|source = sim|' -e 's|^time_scale = .*|time_scale = 200|' \
+	-e 's|^calib_max_age_days = .*|calib_max_age_days = 0|' "$tmp/etc/comedi.conf" > "$tmp/etc/tankd.conf"
+sock=$tmp/sock/tankd.sock
+rig_tankd_start "$tmp/etc/tankd.conf" "$tmp/tankd.log" "$sock"
+"$BIN/tank" session new --socket "$sock" --vehicle "$S/vehicles/aamv.ini" > /dev/null
+"$BIN/tank" run start --socket "$sock" --zero --duration auto > /dev/null
+"$BIN/tank" run wait --socket "$sock" > /dev/null
+"$BIN/tank" run start --socket "$sock" --speed 3 --duration auto > /dev/null
+"$BIN/tank" run wait --socket "$sock" > "$tmp/wait.out"
+grep -q '^run 2 ok' "$tmp/wait.out" || fail "the installed tankd's run: $(cat "$tmp/wait.out")"
+kill -TERM "$pid"
+wait "$pid" || true
+pid=
+trace "$BIN/tank" report --db "$tmp/db/tank.db" --out "$tmp/rep" --quiet > /dev/null 2> "$tmp/r.err" ||
+	fail "installed tank report: $(cat "$tmp/r.err")"
+[ -s "$tmp/rep/report.html" ] && [ "$(wc -l < "$tmp/rep/comparison.csv")" -eq 2 ] ||
+	fail "installed tank report: $(ls "$tmp/rep")"
+for f in "$tmp"/strace.*; do
+	[ -e "$f" ] || continue
+	sh_top=$(cd "$TOP" && pwd -P)
+	sh_shared=$(cd "$TOP" && cd "$SHARED" 2>/dev/null && pwd -P || echo "$SHARED")
+	if grep -v ENOENT "$f" | grep -F -e "\"$sh_top/" -e "\"$sh_shared/"; then
+		fail "an installed program opened the source tree or SHARED (above)"
+	fi
+done
+
+# uninstall keeps a lab's own record
+cp "$TOP/calib/lc50n-2026-12-12.cal" "$S/calib/lab-2026-12-14.cal"
+make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
+[ -f "$S/calib/lab-2026-12-14.cal" ] || fail "make uninstall removed a lab's record in $S/calib"
+grep -q "kept $S/calib" "$tmp/un.out" || fail "make uninstall did not say it kept $S/calib: $(cat "$tmp/un.out")"
+left=$(cd "$P" && find . -type f | sed 's|^\./||')
+[ "$left" = share/towtank/calib/lab-2026-12-14.cal ] || fail "after make uninstall: $left"
+echo "t_install: ok"
