@@ -528,6 +528,7 @@ cmd_session_new(struct tankd *t, struct client *c, const struct daq_msg *m)
 		"scale", "note", NULL };
 	struct db_session s;
 	struct util_err e;
+	const char *wk;
 	char why[200];
 	uint32_t req;
 
@@ -543,6 +544,15 @@ cmd_session_new(struct tankd *t, struct client *c, const struct daq_msg *m)
 		reply_err(c, "session new: a run is being recorded; stop it first");
 		return;
 	}
+	/*
+	 * water is fresh or sea, checked before the length of its field: a
+	 * longer word ('brackish') was refused as "longer than 7 characters".
+	 */
+	wk = daq_proto_get(m, "water");
+	if (wk != NULL && wk[0] && strcmp(wk, "fresh") && strcmp(wk, "sea")) {
+		reply_err(c, "session new: water: '%.60s' is neither fresh nor sea", wk);
+		return;
+	}
 	memset(&s, 0, sizeof s);
 	s.water_temperature_c = NAN;
 	s.scale = NAN;
@@ -553,10 +563,6 @@ cmd_session_new(struct tankd *t, struct client *c, const struct daq_msg *m)
 	    num_arg(m, "water_temp_c", -2.0, 40.0, &s.water_temperature_c, c) ||
 	    num_arg(m, "scale", 1e-3, 1e4, &s.scale, c))
 		return;
-	if (s.water_kind[0] && strcmp(s.water_kind, "fresh") && strcmp(s.water_kind, "sea")) {
-		reply_err(c, "session new: water: '%s' is neither fresh nor sea", s.water_kind);
-		return;
-	}
 	if (t->cfg->source == DAQ_SRC_SIM && isnan(s.water_temperature_c))
 		s.water_temperature_c = t->cfg->sim_water_temperature_c;
 	if (daq_pipe_session(t->pipe, &s, &req, &e) != 0) {
