@@ -433,6 +433,13 @@ cmd_run(int argc, char **argv)
 			    "[--duration S|auto] [--socket PATH]\n"
 			    "       tank run stop [--abort] [--socket PATH]\n"
 			    "       tank run wait [--run ID] [--socket PATH]\n"
+			    "  --speed V: the carriage's speed in m/s (within the [tank] limits tank "
+			    "status gives)\n"
+			    "  --duration S: seconds; auto: the zero record's length, or the carriage's "
+			    "time at rest,\n"
+			    "                under way and at rest again; without it the run goes on "
+			    "until tank run stop\n"
+			    "  --abort: close the run aborted (the reduction leaves it out)\n"
 			    "  --run ID: the end of run ID (the id run start printed), not of the "
 			    "next run to close\n");
 			return 0;
@@ -582,7 +589,10 @@ cmd_monitor(int argc, char **argv)
 			break;
 		case OPT_SOCKET: sock = optarg; break;
 		case 'h':
-			printf("usage: tank monitor [--once] [--count N] [--interval S] [--socket PATH]\n");
+			printf("usage: tank monitor [--once] [--count N] [--interval S] [--socket PATH]\n"
+			    "  every channel's value in its unit, every S seconds (default 0.5, "
+			    "0.05..60), N times\n"
+			    "  (default: until interrupted); --once: one view\n");
 			return 0;
 		default:
 			return 2;
@@ -1212,7 +1222,10 @@ cmd_replay(int argc, char **argv)
 			break;
 		case 'h':
 			printf("usage: tank replay --from DB [--session N] --to DB "
-			    "[--rate realtime|max|X]\n");
+			    "[--rate realtime|max|X]\n"
+			    "  copies session N of DB (default: the newest) into --to, at the recorded "
+			    "pace, X times it,\n"
+			    "  or as fast as possible (max, the default)\n");
 			return 0;
 		default:
 			return 2;

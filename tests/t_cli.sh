@@ -36,6 +36,14 @@ for c in $cmds; do
 	[ $rc -eq 0 ] || fail "tank $c --help exited $rc, want 0: $(cat "$tmp/err")"
 	grep -q "^usage: tank $c" "$tmp/out" || fail "tank $c --help: no usage on stdout"
 done
+# the units and defaults a lab types are in the help: tank run's --speed
+# in m/s and what --duration takes (the help named neither), monitor's
+# interval and replay's session and rate defaults (README, section daq)
+"$BIN/tank" run --help | grep -q -- '--speed V: .* in m/s' || fail "tank run --help: no unit of --speed"
+"$BIN/tank" run --help | grep -q -- 'until tank run stop' || fail "tank run --help: no run without --duration"
+"$BIN/tank" monitor --help | grep -q 'default 0.5' || fail "tank monitor --help: no default interval"
+"$BIN/tank" replay --help | grep -q 'default: the newest' || fail "tank replay --help: no default session"
+"$BIN/tank" replay --help | grep -q 'max, the default' || fail "tank replay --help: no default rate"
 # the live commands take --socket PATH, and each says so (tank run did not)
 for c in session run note status plan monitor; do
 	"$BIN/tank" "$c" --help | grep -q -- '--socket PATH' || fail "tank $c --help: no --socket"
