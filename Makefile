@@ -206,9 +206,10 @@ SHARE_FILES = tankd.conf.example \
 install: all
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR)/vehicles $(DESTDIR)$(SHAREDIR)/calib/points
 	install -m 755 $(BIN)/tank $(BIN)/tankd $(DESTDIR)$(BINDIR)/
+	@mkdir -p $(BUILD)
 	sed 's|^calib_dir = .*|calib_dir = $(SHAREDIR)/calib|' daq/tankd.conf.example \
-		> $(DESTDIR)$(SHAREDIR)/tankd.conf.example
-	chmod 644 $(DESTDIR)$(SHAREDIR)/tankd.conf.example
+		> $(BUILD)/tankd.conf.example
+	install -m 644 $(BUILD)/tankd.conf.example $(DESTDIR)$(SHAREDIR)/
 	install -m 644 model/vehicles/*.ini $(DESTDIR)$(SHAREDIR)/vehicles/
 	install -m 644 calib/*.cal $(DESTDIR)$(SHAREDIR)/calib/
 	install -m 644 calib/points/*.csv $(DESTDIR)$(SHAREDIR)/calib/points/
