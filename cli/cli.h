@@ -47,6 +47,8 @@ int cmd_report(int argc, char **argv);
  */
 #include <stddef.h>
 int cli_default_vehicle(char *buf, size_t len);
+/* The directory of the running tank binary (/proc/self/exe): 0, or -1. */
+int cli_exe_dir(char *buf, size_t len);
 
 #define TANK_DEFAULT_DB "/var/lib/towtank/tank.db"
 const char *cli_db_path(const char *opt);

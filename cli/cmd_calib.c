@@ -22,6 +22,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,6 +71,7 @@ run_or_session_refused(const char *cmd, long run_id, long session_id)
 static const char *
 calib_dir(const char *opt)
 {
+	static char exe[PATH_MAX - 64], next[PATH_MAX];
 	const char *env = getenv("TANK_CALIB_DIR");
 	struct stat st;
 
@@ -79,6 +81,15 @@ calib_dir(const char *opt)
 		return env;
 	if (stat("calib", &st) == 0 && S_ISDIR(st.st_mode))
 		return "calib";
+	/*
+	 * The installed records next to the binary first, as the default
+	 * vehicle is found: an installed tree moved or staged (DESTDIR) found
+	 * its vehicle but looked for its records under the PREFIX compiled in.
+	 */
+	if (cli_exe_dir(exe, sizeof exe) == 0 &&
+	    snprintf(next, sizeof next, "%s/../share/towtank/calib", exe) < (int)sizeof next &&
+	    stat(next, &st) == 0 && S_ISDIR(st.st_mode))
+		return next;
 	return TOWTANK_SHAREDIR "/calib";
 }
 

@@ -50,13 +50,28 @@ file_ok(const char *p)
 	return access(p, R_OK) == 0;
 }
 
+/* A path readlink may have cut short is no directory of the binary. */
+int
+cli_exe_dir(char *buf, size_t len)
+{
+	ssize_t n;
+	char *slash;
+
+	if (len < 2 || (n = readlink("/proc/self/exe", buf, len - 1)) <= 0 || (size_t)n >= len - 1)
+		return -1;
+	buf[n] = '\0';
+	if ((slash = strrchr(buf, '/')) == NULL)
+		return -1;
+	*slash = '\0';
+	return 0;
+}
+
 /* The default vehicle file (see the top of the file and cli.h for the order). */
 int
 cli_default_vehicle(char *buf, size_t len)
 {
 	const char *env = getenv("TOWTANK_VEHICLES");
 	char exe[PATH_MAX - 64];
-	ssize_t n;
 
 	if (env && env[0]) {
 		snprintf(buf, len, "%s/aamv.ini", env);
@@ -66,21 +81,13 @@ cli_default_vehicle(char *buf, size_t len)
 	snprintf(buf, len, "model/vehicles/aamv.ini");
 	if (file_ok(buf))
 		return 0;
-	n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-	if (n > 0) {
-		char *slash;
-
-		exe[n] = '\0';
-		slash = strrchr(exe, '/');
-		if (slash) {
-			*slash = '\0';
-			snprintf(buf, len, "%s/../model/vehicles/aamv.ini", exe);
-			if (file_ok(buf))
-				return 0;
-			snprintf(buf, len, "%s/../share/towtank/vehicles/aamv.ini", exe);
-			if (file_ok(buf))
-				return 0;
-		}
+	if (cli_exe_dir(exe, sizeof exe) == 0) {
+		snprintf(buf, len, "%s/../model/vehicles/aamv.ini", exe);
+		if (file_ok(buf))
+			return 0;
+		snprintf(buf, len, "%s/../share/towtank/vehicles/aamv.ini", exe);
+		if (file_ok(buf))
+			return 0;
 	}
 	snprintf(buf, len, "%s/vehicles/aamv.ini", TOWTANK_SHAREDIR);
 	return file_ok(buf) ? 0 : -1;

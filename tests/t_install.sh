@@ -8,7 +8,9 @@
 # of a PREFIX=/usr install), and it documents every key tankd.conf takes;
 # the installed tank finds its default vehicle and gives the tree's
 # prediction; the installed tankd, on the example turned to the sim,
-# records a run that the installed tank reports on; with strace on the
+# records a run that the installed tank reports on, and the installed tank
+# calib finds the installed records as it finds the vehicle, next to the
+# binary (it looked only under the PREFIX compiled in); with strace on the
 # machine, nothing of the source tree or of SHARED is opened.  make
 # uninstall then removes what it installed and keeps a lab's own
 # calibration record in the installed calib/ (tankd's default calib_dir):
@@ -95,8 +97,17 @@ for f in "$tmp"/strace.*; do
 	fi
 done
 
-# uninstall keeps a lab's own record
+# the installed tank calib finds the installed records next to it, as it
+# finds the default vehicle (these binaries were built for another PREFIX,
+# as a staged or moved tree is): a record only there must be listed
 cp "$TOP/calib/lc50n-2026-12-12.cal" "$S/calib/lab-2026-12-14.cal"
+sed -i 's/^id = .*/id = lab-2026-12-14/' "$S/calib/lab-2026-12-14.cal"
+"$BIN/tank" calib list > "$tmp/list" 2> "$tmp/list.err" || fail "installed tank calib list: $(cat "$tmp/list.err")"
+grep -q '^lab-2026-12-14 ' "$tmp/list" || fail "installed tank calib list, not the installed records: $(cat "$tmp/list")"
+"$BIN/tank" calib show lab-2026-12-14 > /dev/null 2> "$tmp/list.err" ||
+	fail "installed tank calib show: $(cat "$tmp/list.err")"
+
+# uninstall keeps a lab's own record
 make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
 [ -f "$S/calib/lab-2026-12-14.cal" ] || fail "make uninstall removed a lab's record in $S/calib"
 grep -q "kept $S/calib" "$tmp/un.out" || fail "make uninstall did not say it kept $S/calib: $(cat "$tmp/un.out")"
