@@ -231,6 +231,18 @@ int aero_vehicle_forces_at_trim(const struct aero_vehicle *v, const struct aero_
  */
 int aero_vehicle_suction_possible_at_trim(const struct aero_vehicle *v, const struct aero_state *s,
     double sin_trim, double cos_trim);
+/*
+ * aero_vehicle_suction_possible_at_trim with a bound: 1 where a wing can
+ * be in suction there, with *dlift_dh_max_npm at least the sum of the
+ * dlift_dh_npm of the wings aero_vehicle_forces_at_trim finds in suction
+ * at that state (INFINITY where one is in the water: its
+ * suction_dlift_ddepth_npm is then -infinity), so -suction_dlift_ddepth_npm
+ * <= *dlift_dh_max_npm; 0 (bound 0) where none can; -1 where it cannot
+ * say.  A pass over each gap (wing_suction_slope_bound_trig), none of the
+ * sums.
+ */
+int aero_vehicle_suction_slope_bound_at_trim(const struct aero_vehicle *v, const struct aero_state *s,
+    double sin_trim, double cos_trim, double *dlift_dh_max_npm);
 
 /*
  * Which wings of f (a result of aero_vehicle_forces on v) left a range, and

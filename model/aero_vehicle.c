@@ -760,6 +760,41 @@ aero_vehicle_suction_possible_at_trim(const struct aero_vehicle *v, const struct
 }
 
 int
+aero_vehicle_suction_slope_bound_at_trim(const struct aero_vehicle *v, const struct aero_state *s,
+    double sin_trim, double cos_trim, double *dlift_dh_max_npm)
+{
+	struct wing_input in;
+	double height_m, sg, cg, q, rho, b;
+	int i, any = 0, c;
+
+	*dlift_dh_max_npm = 0.0;
+	if (v == NULL || s == NULL || !v->finished)
+		return -1;
+	if (s->speed_mps == 0.0)
+		return 0;	/* forces' no-flow case: no wing evaluated */
+	/* forces' dynamic pressure */
+	rho = s->rho_air_kgpm3 > 0.0 ? s->rho_air_kgpm3 : v->rho_air_kgpm3;
+	q = 0.5 * rho * s->speed_mps * s->speed_mps;
+	for (i = 0; i < v->nwings; i++) {
+		const struct av_wing *w = &v->wing[i];
+
+		/* the gap is set by alpha_geom: the downwash moves only alpha_eff */
+		wing_geometry(w, s, sin_trim, cos_trim, &height_m, &in, &sg, &cg);
+		c = wing_suction_slope_bound_trig(&w->aero, &in, sg, cg, &b);
+		if (c < 0)
+			return -1;
+		if (c > 0) {
+			any = 1;
+			/* wing_forces' dlift_dh_npm, |cos eps| <= 1 */
+			*dlift_dh_max_npm += b == INFINITY ? INFINITY : q * w->area_m2 * b / w->chord_m;
+		}
+	}
+	if (any && !(*dlift_dh_max_npm >= 0.0))
+		*dlift_dh_max_npm = INFINITY;
+	return any;
+}
+
+int
 aero_vehicle_speed_prepare(const struct aero_vehicle *v, const struct aero_state *s,
     struct aero_speed *out)
 {

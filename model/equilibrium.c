@@ -919,30 +919,44 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 }
 
 /*
- * Whether a wing can be in suction at wetted length lambda at the trim in
- * cx (cx->tau, prepared): 0 only where heave_residual's wing call there
- * would find no wing whose gap converges with a clearance below
- * GROUNDEFFECT_SUCTION_HBAR, which a wing in suction needs (aero.h), so
- * that call could not set heave_unsure.  The gaps are formed as that call
- * forms them (ctx_aero's path at the prepared trim, the keel depth
- * savitsky_attitude_at_hint gives: the same bits); where another path
- * would be taken, or it cannot be told, 1.  Where the call would fail it
- * would raise cx->bad and find nothing either.  At the Fn_vol 3 point of
- * the AAMV no gap converges there, and the pass over the gaps is about
- * 760 instructions where the wing call was 6,000.
+ * Whether heave_residual's test of several heave roots could hold at
+ * wetted length lambda at the trim in cx (cx->tau, prepared): 0 only where
+ * its wing call there could not set heave_unsure.  That needs a wing in
+ * suction (a gap converging with a clearance below
+ * GROUNDEFFECT_SUCTION_HBAR, aero.h), and the wings in suction losing
+ * lift, -suction_dlift_ddepth_npm, at 2 b sin(tau) per unit lambda, at
+ * least savitsky_lift_slope_floor.  aero_vehicle_suction_slope_bound_at_trim
+ * bounds that loss from the gaps alone (the sums' derivative, term by
+ * term, at the least gap: groundeffect_gap_suction_slope_bound_trig), so
+ * where the bound, with 1e-9 for the few roundings between it and the
+ * test, stays under the floor the test cannot hold.  The gaps are formed
+ * as that call forms them (ctx_aero's path at the prepared trim, the keel
+ * depth savitsky_attitude_at_hint gives: the same bits); where another
+ * path would be taken, or it cannot be told, 1.  Where the call would
+ * fail it would raise cx->bad and find nothing either.  The pass over the
+ * gaps is about 760 instructions where the call was 6,000; the default
+ * vehicle's tail at -2.5 deg converges at low trims, where the gaps alone
+ * (26bb312's gate) could not skip the call, but its loss of lift there is
+ * bounded far under the floor.
  */
 static int
-suction_possible_at(const struct eq_ctx *cx, double lambda)
+heave_test_possible_at(struct eq_ctx *cx, double lambda)
 {
 	struct aero_state s = { cx->f.speed_mps, cx->tau, 0, 0, 0 };
+	double bound;
+	int rc;
 
 	if (cx->sc->aero == NULL)
 		return 0;	/* no wings: equilibrium_aero_at's zero forces */
 	if (!cx->asp_ok || cx->trim.trim_rad != cx->tau)
 		return 1;	/* ctx_aero would take another path: not mirrored */
 	s.keel_depth_m = savitsky_keel_depth_at_trim(&cx->h, &cx->trim, lambda);
-	return aero_vehicle_suction_possible_at_trim(cx->sc->aero, &s, cx->trim.sin_t,
-	    cx->trim.cos_t) != 0;
+	rc = aero_vehicle_suction_slope_bound_at_trim(cx->sc->aero, &s, cx->trim.sin_t,
+	    cx->trim.cos_t, &bound);
+	if (rc <= 0)
+		return rc != 0;
+	return !(bound * 2.0 * cx->h.beam_m * cx->trim.sin_t * (1.0 + 1e-9) <
+	    savitsky_lift_slope_floor(&cx->h, &cx->f, &cx->trim, lambda));
 }
 
 /*
@@ -962,7 +976,8 @@ suction_possible_at(const struct eq_ctx *cx, double lambda)
  * exist (REF_SEED random layout 549, model Fn_vol 5.30: roots at lambda
  * 2.43, 3.15 and 7.15, the test true from 2.57 on, and the table said
  * ok).  Where no wing can be in suction at the hull alone carrying the
- * weight (suction_possible_at) that test cannot hold, and the wing call
+ * weight, or none can lose lift there as fast as the test needs
+ * (heave_test_possible_at), that test cannot hold, and the wing call
  * there is not made.  An airborne answer has no wetted length to test.
  * Raises no flag and changes nothing of the solve (cx->ev, its hint,
  * branches and counts are put back); the wing calls it made go to
@@ -985,7 +1000,7 @@ heave_unsure_at_answer(struct eq_ctx *cx, int *note_calls)
 	per = 2.0 * cx->h.beam_m * cx->trim.sin_t;
 	dl_max = LOWEST_DEPTH_STEP * cx->least_chord_m / per;
 	if (savitsky_lambda_for_load_at_trim(&cx->h, &cx->f, &cx->trim, cx->weight_n, &deep) < 0 ||
-	    !(deep > lambda) || !(dl_max > 0) || !isfinite(dl_max) || !suction_possible_at(cx, deep))
+	    !(deep > lambda) || !(dl_max > 0) || !isfinite(dl_max) || !heave_test_possible_at(cx, deep))
 		return 0;
 	keep = cx->ev;
 	hint = cx->load_hint;

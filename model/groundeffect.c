@@ -418,6 +418,65 @@ groundeffect_gap_suction_possible_trig(const struct groundeffect_gap *g, double 
 	return h_over_c < GROUNDEFFECT_SUCTION_HBAR;
 }
 
+/*
+ * The sums' height derivative is, panel by panel (channel_eval's deriv),
+ *   -s_dl = sum dx (h0/h_a) (h0/h_b) (1/h_a + 1/h_b - 2/h0),
+ * and dcl_dh = cos(alpha) (-s_dl).  Every gap the panels read is at least
+ * hmin (the gaps' least, over the padded points too), so each term is at
+ * most dx (h0/hmin)^2 2 (1/hmin - 1/h0), and the widths add up to the
+ * chord's span X = xf[n-1] - xf[0]: dcl_dh <= 2 X h0 (h0 - hmin) / hmin^3
+ * (0 < cos(alpha) <= 1).  The sum's rounding (a few hundred additions and
+ * products, relative errors below 1e-13 of the terms' magnitudes, whose
+ * sum is at most X (h0/hmin)^2 (2/hmin + 2/h0)) is covered by adding 1e-12
+ * of that magnitude.
+ */
+int
+groundeffect_gap_suction_slope_bound_trig(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, double sin_alpha, double cos_alpha, double *dcl_dh_max)
+{
+	double h[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], hmin, h0, x, mag;
+	double (*gaps)(const struct groundeffect_gap *, double, double, double, int, double *) =
+	    channel_gaps_base;
+	int n;
+
+	*dcl_dh_max = 0.0;
+	/* channel_eval's refusals and its free-air case, in its order */
+	if (!(fabs(sin_alpha) <= 1.0) || !(fabs(cos_alpha) <= 1.0) ||
+	    check_args(g, h_over_c, alpha_rad) != 0)
+		return -1;
+	if (h_over_c == INFINITY)
+		return 0;
+	n = g->n;
+	if (n < 2 || n > GROUNDEFFECT_MAX_PTS || g->xf[n + GROUNDEFFECT_PAD - 1] != g->xf[n - 1] ||
+	    g->e[n + GROUNDEFFECT_PAD - 1] != g->e[n - 1] || !(cos_alpha > 0.0))
+		return -1;
+#if GROUNDEFFECT_HAVE_AVX
+	if (__builtin_cpu_supports("avx"))
+		gaps = channel_gaps_avx;
+#endif
+	/* the same gaps, from the same expressions, as channel_eval's */
+	hmin = gaps(g, h_over_c, sin_alpha, 1.0 / cos_alpha, ((n - 2) / 4) * 4 + 8, h);
+	h0 = h[0];
+	if (!(hmin < h0))
+		return 0;	/* not converging: dcl_dh is not formed */
+	if (hmin < GROUNDEFFECT_GAP_FLOOR) {
+		/* clamped: dcl_dh 0, but in suction where the clearance it reports is low */
+		if (h_over_c + (GROUNDEFFECT_GAP_FLOOR - hmin) < GROUNDEFFECT_SUCTION_HBAR) {
+			*dcl_dh_max = INFINITY;
+			return 1;
+		}
+		return 0;
+	}
+	if (!(h_over_c < GROUNDEFFECT_SUCTION_HBAR))
+		return 0;	/* dcl_dh is not formed */
+	x = g->xf[n - 1] - g->xf[0];
+	mag = x * (h0 / hmin) * (h0 / hmin) * (2.0 / hmin + 2.0 / h0);
+	*dcl_dh_max = 2.0 * x * h0 * (h0 - hmin) / (hmin * hmin * hmin) + 1e-12 * mag;
+	if (!isfinite(*dcl_dh_max))
+		*dcl_dh_max = INFINITY;
+	return 1;
+}
+
 int
 groundeffect_channel_eval_base(const struct groundeffect_gap *g, double h_over_c,
     double alpha_rad, struct groundeffect_channel *out)

@@ -151,6 +151,18 @@ int groundeffect_channel_eval_trig(const struct groundeffect_gap *g, double h_ov
 int groundeffect_gap_suction_possible_trig(const struct groundeffect_gap *g, double h_over_c,
     double alpha_rad, double sin_alpha, double cos_alpha);
 
+/*
+ * groundeffect_gap_suction_possible_trig with a bound: where it would say
+ * 1, *dcl_dh_max >= the dcl_dh that groundeffect_channel_eval_trig gives
+ * for the same arguments (INFINITY where the gap is clamped: the section
+ * is in the water, which aero.h takes as unbounded suction); 0 with
+ * *dcl_dh_max 0 where it would say 0; -1 where it cannot say (refused
+ * arguments, cos_alpha not positive).  One pass over the gaps, none of
+ * the sums.
+ */
+int groundeffect_gap_suction_slope_bound_trig(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, double sin_alpha, double cos_alpha, double *dcl_dh_max);
+
 struct groundeffect_workspace;	/* GSL quadrature workspace; not shared between threads */
 struct groundeffect_workspace *groundeffect_workspace_new(void);
 void groundeffect_workspace_free(struct groundeffect_workspace *w);

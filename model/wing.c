@@ -140,6 +140,26 @@ wing_suction_possible_trig(const struct wing_aero *w, const struct wing_input *i
 	    sin_geom, cos_geom);
 }
 
+int
+wing_suction_slope_bound_trig(const struct wing_aero *w, const struct wing_input *in,
+    double sin_geom, double cos_geom, double *dcl_dh_max)
+{
+	int rc;
+
+	*dcl_dh_max = 0.0;
+	if (w == NULL || in == NULL || w->has_table)
+		return -1;
+	rc = groundeffect_gap_suction_slope_bound_trig(&w->gap, in->h_over_c, in->alpha_geom_rad,
+	    sin_geom, cos_geom, dcl_dh_max);
+	/* coeffs_eval's dcl_dh is k times the channel's: a bound only for k >= 0 */
+	if (rc == 1 && w->method == AERO_METHOD_CONSISTENT && *dcl_dh_max != INFINITY) {
+		if (!(w->side_factor >= 0.0))
+			return -1;
+		*dcl_dh_max *= w->side_factor;
+	}
+	return rc;
+}
+
 static int
 coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
     struct groundeffect_workspace *ws, const struct wing_profile *pd, const double *trig,

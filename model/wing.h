@@ -152,5 +152,13 @@ int wing_coeffs_eval_trig(const struct wing_aero *w, const struct wing_input *in
  */
 int wing_suction_possible_trig(const struct wing_aero *w, const struct wing_input *in,
     double sin_geom, double cos_geom);
+/*
+ * wing_suction_possible_trig with a bound: *dcl_dh_max >= the dcl_dh of
+ * wing_coeffs_eval_trig for the same input where it says 1
+ * (groundeffect_gap_suction_slope_bound_trig, times the side-edge factor
+ * as the call applies it); 0 where it says 0; -1 where it cannot say.
+ */
+int wing_suction_slope_bound_trig(const struct wing_aero *w, const struct wing_input *in,
+    double sin_geom, double cos_geom, double *dcl_dh_max);
 
 #endif

@@ -747,6 +747,106 @@ test_forces_at_speed(void **state)
 	aero_vehicle_free(v);
 }
 
+/*
+ * aero_vehicle_suction_slope_bound_at_trim lets the heave note skip its
+ * wing call where the wings in suction cannot lose lift fast enough for
+ * several heave roots: its bound must hold wherever
+ * aero_vehicle_forces_at_trim at the same state finds a wing in suction
+ * (-suction_dlift_ddepth_npm <= bound, infinite where a wing is in the
+ * water), and it must say 0 and 1 where aero_vehicle_suction_possible_at_trim
+ * does.  test_suction_possible's wings and grid (both methods, two speeds,
+ * trims -3..12 deg, keel depths -1..1.5 m).  The bound is the sums'
+ * derivative taken term by term at the least gap, so it is loose (the
+ * largest ratio seen is printed) but must bind somewhere: a bound without
+ * its factor 2 or its dynamic pressure fails the first check, one left
+ * infinite the count of finite bounds over states in suction.
+ */
+static void
+test_suction_slope_bound(void **state)
+{
+	static const struct kv file[] = {
+		{ "main", "span_m", "12" }, { "main", "chord_m", "3" },
+		{ "main", "airfoil", "naca4412" }, { "main", "incidence_deg", "11" },
+		{ "main", "x_m", "-0.5" }, { "main", "te_height_m", "0.3" },
+		{ "tail", "span_m", "6" }, { "tail", "chord_m", "1.5" },
+		{ "tail", "airfoil", "naca4412" }, { "tail", "incidence_deg", "-2.5" },
+		{ "tail", "x_m", "6" }, { "tail", "te_height_m", "1.6" },
+	};
+	static const struct kv one[] = {
+		{ "main", "span_m", "6" }, { "main", "chord_m", "1.5" },
+		{ "main", "airfoil", "naca0012" }, { "main", "incidence_deg", "-4" },
+		{ "main", "x_m", "0" }, { "main", "te_height_m", "0.4" },
+	};
+	static const double speeds[] = { 12, 30 };
+	struct util_err err;
+	struct aero_speed sp;
+	struct aero_forces f;
+	double b, worst = 0.0;
+	int n, m, i, j, k, rc, p, finite = 0;
+
+	(void)state;
+	for (n = 0; n < 2; n++)
+		for (m = 0; m < 2; m++) {
+			struct aero_vehicle *v = n == 0 ? build(file, UTIL_ARRAY_LEN(file),
+			    m ? "consistent" : NULL, &err) : build(one, UTIL_ARRAY_LEN(one),
+			    m ? "consistent" : NULL, &err);
+
+			assert_non_null(v);
+			for (i = 0; i < 2; i++) {
+				struct aero_state s = { .speed_mps = speeds[i] };
+
+				assert_int_equal(aero_vehicle_speed_prepare(v, &s, &sp), AERO_OK);
+				for (j = -12; j <= 48; j++)
+					for (k = -50; k <= 75; k++) {
+						double st, ct;
+
+						s.trim_rad = j * 0.25 * DEG;
+						s.keel_depth_m = k * 0.02;
+						st = sin(s.trim_rad);
+						ct = cos(s.trim_rad);
+						assert_int_not_equal(aero_vehicle_forces_at_trim(v, &sp, &s, st, ct,
+						    &f), AERO_EINVAL);
+						rc = aero_vehicle_suction_slope_bound_at_trim(v, &s, st, ct, &b);
+						p = aero_vehicle_suction_possible_at_trim(v, &s, st, ct);
+						if (rc != p || !(b >= 0) || (rc == 0 && b != 0))
+							fail_msg("vehicle %d %d, %g m/s, trim %.2f deg, keel %.2f m: "
+							    "bound %d (%g), possible %d", n, m, s.speed_mps,
+							    j * 0.25, s.keel_depth_m, rc, b, p);
+						if (!f.suction)
+							continue;
+						if (rc != 1 || !(-f.suction_dlift_ddepth_npm <= b))
+							fail_msg("vehicle %d %d, %g m/s, trim %.2f deg, keel %.2f m: "
+							    "losing %g N/m, bound %d (%g)", n, m, s.speed_mps,
+							    j * 0.25, s.keel_depth_m, -f.suction_dlift_ddepth_npm,
+							    rc, b);
+						if (isfinite(b)) {
+							finite++;
+							if (-f.suction_dlift_ddepth_npm / b > worst)
+								worst = -f.suction_dlift_ddepth_npm / b;
+						} else {
+							assert_true(f.suction_dlift_ddepth_npm == -INFINITY);
+						}
+					}
+			}
+			aero_vehicle_free(v);
+		}
+	print_message("finite bounds in suction %d, largest loss / bound %.3f\n", finite, worst);
+	assert_true(finite > 1000);
+	{
+		struct aero_vehicle *t = aero_vehicle_new();
+		struct aero_state s = { .speed_mps = 20, .trim_rad = 1 * DEG, .keel_depth_m = 0.1 };
+
+		assert_int_equal(aero_vehicle_aero_key(t, "channel", "table", &err), 0);
+		for (i = 0; i < (int)UTIL_ARRAY_LEN(file); i++)
+			assert_int_equal(aero_vehicle_wing_key(t, file[i].sec, file[i].key, file[i].val,
+			    &err), 0);
+		assert_int_equal(aero_vehicle_finish(t, &hull, ".", &err), 0);
+		assert_int_equal(aero_vehicle_suction_slope_bound_at_trim(t, &s, sin(s.trim_rad),
+		    cos(s.trim_rad), &b), -1);
+		aero_vehicle_free(t);
+	}
+}
+
 int
 main(void)
 {
@@ -754,6 +854,7 @@ main(void)
 		cmocka_unit_test(test_heights_follow_heave_and_trim),
 		cmocka_unit_test(test_forces_at_speed),
 		cmocka_unit_test(test_suction_possible),
+		cmocka_unit_test(test_suction_slope_bound),
 		cmocka_unit_test(test_main_wing_forces_by_hand),
 		cmocka_unit_test(test_tail_in_downwash),
 		cmocka_unit_test(test_copy_and_scale),

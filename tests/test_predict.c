@@ -2338,22 +2338,26 @@ test_heave_note_whole(void **state)
 
 /*
  * The heave note's test of deeper roots calls the wings at the hull alone
- * carrying the weight, the deep keel, unless no wing can be in suction
- * there (equilibrium.c's suction_possible_at, 26bb312).  The gate must be
- * asked at that deep keel, not at the answer's shallower one: suction is
- * only possible below a chord's clearance, and the keel sinking brings a
- * wing down to it.  Wired to the answer's keel no note changed over the
- * 600 REF_SEED layouts (both scales, Fn_vol 0.5:10:0.1, equilibrium_planing
- * and equilibrium_at_trim at 1-8.5 deg) nor 1,500 layouts drawn with the
- * wings low and nose-down: where the gate at the answer said no suction
- * (9,850 points of the former, 8,429 of them with a wing in suction at the
- * deep keel) the call there never set heave_unsure.  So the decision is
- * read from note_aero_calls.  REF_SEED's third random_layout at full
- * scale, Fn_vol 3.5: no wing can be in suction at the answer's keel, one
- * can at the deep keel (found by a probe printing both gates), so the
- * call is made (fails with the gate at the answer's keel: 0 calls).  The
- * default vehicle at full-scale Fn_vol 3: no gap converges at the deep
- * keel (26bb312's measurement), so none is made (fails with no gate).
+ * carrying the weight, the deep keel, unless its test cannot hold there
+ * (equilibrium.c's heave_test_possible_at): no wing can be in suction
+ * there (26bb312), or the wings in suction cannot lose lift as fast as the
+ * test needs (the bound of aero_vehicle_suction_slope_bound_at_trim, held
+ * by test_aero_vehicle's test_suction_slope_bound).  The gate is asked at
+ * that deep keel: suction is only possible below a chord's clearance, and
+ * the keel sinking brings a wing down to it.  The decision is read from
+ * note_aero_calls.  REF_SEED's third random_layout at full scale, Fn_vol
+ * 3.5: no wing can be in suction at the answer's keel, one can at the deep
+ * keel (26bb312's gate made the call there, 1), but its loss of lift is
+ * bounded under the floor, so none is made now (fails on 26bb312's gate).
+ * REF_SEED's seventh at full scale, Fn_vol 7.0: the note is found by the
+ * deeper-root search, so the call must be made (the note would be lost
+ * by a gate that always skipped it; one that skipped too often, the bound
+ * taken a hundredth of itself, loses layout 549's in
+ * test_heave_note_deeper_roots).  The default vehicle at full-scale Fn_vol 3:
+ * no gap converges at the deep keel (26bb312's measurement), so none is
+ * made (fails with no gate).  Over the 600 REF_SEED layouts (both scales,
+ * Fn_vol 0.5:10:0.1, 115,514 points and take-offs at 17 digits with their
+ * notes, 9,326 of them with the heave note) the bound changed nothing.
  */
 static void
 test_heave_note_gate_depth(void **state)
@@ -2375,6 +2379,15 @@ test_heave_note_gate_depth(void **state)
 	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
 	assert_false(r.airborne);
 	assert_false(r.aero.suction);
+	assert_int_equal(r.note_aero_calls, 0);
+	vehicle_free(v);
+	for (; k < 7; k++)
+		random_layout(&x, ov, val);
+	v = test_vehicle_load(ov, 12);
+	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 7.0),
+	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+	assert_false(r.airborne);
+	assert_non_null(strstr(r.note, "heave: least of its roots (wing suction)"));
 	assert_true(r.note_aero_calls > 0);
 	vehicle_free(v);
 	v = test_vehicle_load(NULL, 0);
