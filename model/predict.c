@@ -345,13 +345,14 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 		double s = smoothstep(fn - 1.0), w1 = smoothstep((fn - 1.0) / 0.2);
 		double w2 = smoothstep((fn - 1.8) / 0.2), depth, r_pre;
 		const char *an2 = NULL;
+		int own_water = rho == sc->density_kgpm3 && nu == sc->viscosity_m2ps;
 
 		p.phase = "pre-planing";
 		/*
 		 * Attitude: static at Fn 1 to the planing equilibrium at Fn 2,
 		 * solved at load time for the scale's own water (else here).
 		 */
-		if (rho == sc->density_kgpm3 && nu == sc->viscosity_m2ps) {
+		if (own_water) {
 			st = sc->anchor.status;
 			r2.att.trim_rad = sc->anchor.trim_rad;
 			r2.att.lambda = sc->anchor.lambda;
@@ -414,8 +415,25 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 		p.friction_n = hf.rf_n;
 		p.r_hydro_n = r_pre;
 		if (w2 > 0) {
-			st = equilibrium_planing(v, sc, speed_mps, rho, nu, o->tol_trim_rad,
-			    o->max_iter, &r);
+			/*
+			 * At the anchor's own speed, water and options (a sweep's
+			 * Fn_vol 2 point) the solve is the anchor's: equilibrium_planing
+			 * is a function of those alone, so its values are taken.
+			 */
+			if (own_water && speed_mps == sc->anchor.speed_mps &&
+			    o->tol_trim_rad == sc->anchor.tol_trim_rad &&
+			    o->max_iter == sc->anchor.max_iter) {
+				st = sc->anchor.status;
+				r.airborne = sc->anchor.airborne;
+				r.att.trim_rad = sc->anchor.trim_rad;
+				r.att.friction_n = sc->anchor.friction_n;
+				r.bal.drag_n = sc->anchor.drag_n;
+				r.spray_n = sc->anchor.spray_n;
+				snprintf(r.note, sizeof(r.note), "%s", sc->anchor.note);
+			} else {
+				st = equilibrium_planing(v, sc, speed_mps, rho, nu, o->tol_trim_rad,
+				    o->max_iter, &r);
+			}
 			if (st >= 0 && !r.airborne) {
 				p.r_hydro_n = (1 - w2) * r_pre + w2 * (r.bal.drag_n + r.spray_n);
 				p.friction_n = (1 - w2) * hf.rf_n +

@@ -346,11 +346,18 @@ anchor_at(const struct vehicle *v, struct vehicle_scale *sc)
 	v2 = 2.0 * sqrt(v->g_mps2 * cbrt(sc->hull.mass_kg / sc->density_kgpm3));
 	sc->anchor.status = equilibrium_planing(v, sc, v2, sc->density_kgpm3, sc->viscosity_m2ps,
 	    o.tol_trim_rad, o.max_iter, &r);
+	sc->anchor.speed_mps = v2;
+	sc->anchor.tol_trim_rad = o.tol_trim_rad;
+	sc->anchor.max_iter = o.max_iter;
 	if (sc->anchor.status >= 0) {
 		sc->anchor.trim_rad = r.att.trim_rad;
 		sc->anchor.lambda = r.att.lambda;
 		sc->anchor.keel_depth_m = r.att.keel_depth_m;
 		sc->anchor.iterations = r.iterations;
+		sc->anchor.airborne = r.airborne;
+		sc->anchor.drag_n = r.bal.drag_n;
+		sc->anchor.spray_n = r.spray_n;
+		sc->anchor.friction_n = r.att.friction_n;
 	}
 	/* the blend inherits its status and note (predict.c); not converged says how far */
 	snprintf(sc->anchor.note, sizeof(sc->anchor.note), "%s", sc->anchor.status >= 0 ||

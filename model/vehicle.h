@@ -44,6 +44,15 @@ struct vehicle_scale {
 		int iterations;
 		char note[512];		/* its range note (status HYDRO_OUT_OF_RANGE):
 					   equilibrium_result's, whole */
+		/*
+		 * What a pre-planing point's resistance blend takes from the
+		 * equilibrium at its own speed, and the inputs it was solved
+		 * with: a point at exactly this speed, water and options (the
+		 * Fn_vol 2 point of a sweep) is the same solve, not made again.
+		 */
+		double speed_mps, tol_trim_rad;
+		int max_iter, airborne;
+		double drag_n, spray_n, friction_n;
 	} anchor;
 };
 

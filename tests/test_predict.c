@@ -1889,6 +1889,48 @@ test_blend_status(void **state)
 }
 
 /*
+ * A pre-planing point at exactly the Fn_vol 2 anchor's speed, in the
+ * scale's own water and with the default options (a sweep's Fn_vol 2.0
+ * point), takes the anchor's equilibrium for its resistance blend
+ * instead of solving it again (predict.c; about 100,000 instructions, 1 %
+ * of bench_model's 100-speed sweep).  It must be the point a fresh solve
+ * gives, every field to the bit: max_iter 101 instead of 100 makes the
+ * same solve (Brent closes in a few iterations) but not the reused one.
+ * The default vehicle at both scales (its anchor out of range, the main
+ * wing in the water) and the wingless hull with LCG 5.5 m (lambda 5.70,
+ * test_blend_status).  Fails with the anchor's spray and drag swapped.
+ */
+static void
+test_anchor_speed_reused(void **state)
+{
+	static const struct vehicle_override ov[] = { { "hull.lcg_m", "5.5" } };
+	struct vehicle *vs[2];
+	struct predict_opts o;
+	struct predict_point p, q;
+	int i, sc;
+
+	(void)state;
+	vs[0] = test_vehicle_load(NULL, 0);
+	vs[1] = load(proto_ini, ov, 1);
+	predict_opts_default(&o);
+	o.max_iter = 101;
+	for (i = 0; i < 2; i++)
+		for (sc = 0; sc < 2; sc++) {
+			enum predict_scale s = sc ? PREDICT_MODEL : PREDICT_FULL;
+			double v2 = vehicle_speed_at_fn(vs[i], s, 2.0);
+
+			assert_true(predict_point_at(vs[i], s, v2, NULL, &p) >= 0);
+			assert_true(predict_point_at(vs[i], s, v2, &o, &q) >= 0);
+			assert_string_equal(p.phase, "pre-planing");
+			assert_true(p.spray_n > 0);
+			assert_string_equal(p.range_note, q.range_note);
+			assert_memory_equal(&p, &q, sizeof(p));
+		}
+	vehicle_free(vs[0]);
+	vehicle_free(vs[1]);
+}
+
+/*
  * A pre-planing point's note is its own, then the planing blend's, then
  * the Fn_vol 2 anchor's (above), and each can be a whole wing note: the
  * default vehicle's main wing is under the water and past 15 deg there,
@@ -2430,6 +2472,7 @@ main(void)
 		cmocka_unit_test(test_airborne_note),
 		cmocka_unit_test(test_blend_status),
 		cmocka_unit_test(test_blend_note_whole),
+		cmocka_unit_test(test_anchor_speed_reused),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
