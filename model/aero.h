@@ -221,6 +221,16 @@ int aero_vehicle_forces_at_speed(const struct aero_vehicle *v, const struct aero
 int aero_vehicle_forces_at_trim(const struct aero_vehicle *v, const struct aero_speed *sp,
     const struct aero_state *s, double sin_trim, double cos_trim, struct aero_forces *out);
 /*
+ * aero_vehicle_forces_at_trim formed in *out itself, for a caller that
+ * keeps its forces in a struct of its own and calls it at every step (the
+ * vehicle equilibrium's heave solve): the same bits in every field it
+ * sets, which is every field but the wings past out->nwings (left as they
+ * were); on AERO_EINVAL *out may be part written.  It saves the clear
+ * and the copy of a whole struct aero_forces, 140 instructions a call.
+ */
+int aero_vehicle_forces_at_trim_in(const struct aero_vehicle *v, const struct aero_speed *sp,
+    const struct aero_state *s, double sin_trim, double cos_trim, struct aero_forces *out);
+/*
  * Whether aero_vehicle_forces_at_trim at the same state and trim sine and
  * cosine could find a wing in suction (.suction): 0 where no wing's gap
  * converges with a reported clearance below GROUNDEFFECT_SUCTION_HBAR,

@@ -619,17 +619,22 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
 	return rc;
 }
 
-/* sc: the trim's sine and cosine from the caller, or NULL to form them */
+/*
+ * The forces, formed in *f itself (no local copied out: the copy and the
+ * clear of a whole struct were 140 instructions a call): every field but
+ * the wings past nwings is set, and on AERO_EINVAL *f may be part
+ * written.  sc: the trim's sine and cosine from the caller, or NULL to
+ * form them.
+ */
 static int
-forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct aero_state *s,
-    const double *sc, struct aero_forces *out)
+forces_in(const struct aero_vehicle *v, const struct aero_speed *sp, const struct aero_state *s,
+    const double *sc, struct aero_forces *f)
 {
-	struct aero_forces f;
 	struct wing_profile pd;
 	double rho, nu, q, eps, st, ct;
 	int i, k, order[AERO_MAX_WINGS], n = 0;
 
-	if (v == NULL || s == NULL || out == NULL || !v->finished)
+	if (v == NULL || s == NULL || f == NULL || !v->finished)
 		return AERO_EINVAL;
 	if (!(s->speed_mps >= 0.0) || !isfinite(s->speed_mps) || !isfinite(s->trim_rad) ||
 	    fabs(s->trim_rad) >= M_PI / 4.0 || !isfinite(s->keel_depth_m) ||
@@ -638,27 +643,29 @@ forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct a
 		return AERO_EINVAL;
 	rho = s->rho_air_kgpm3 > 0.0 ? s->rho_air_kgpm3 : v->rho_air_kgpm3;
 	nu = s->nu_air_m2ps > 0.0 ? s->nu_air_m2ps : v->nu_air_m2ps;
-	memset(&f, 0, sizeof f);
-	f.nwings = v->nwings;
-	f.status = AERO_OK;
-	f.converging_gap_m = INFINITY;
-	f.mach = s->speed_mps * (1.0 / AERO_SOUND_MPS);
-	if (f.mach > AERO_MACH_MAX)
-		f.status = AERO_OUT_OF_RANGE;
+	f->lift_n = f->drag_n = f->moment_nm = 0.0;
+	f->suction = 0;
+	f->suction_dlift_ddepth_npm = 0.0;
+	f->nwings = v->nwings;
+	f->status = AERO_OK;
+	f->converging_gap_m = INFINITY;
+	f->mach = s->speed_mps * (1.0 / AERO_SOUND_MPS);
+	if (f->mach > AERO_MACH_MAX)
+		f->status = AERO_OUT_OF_RANGE;
 	q = 0.5 * rho * s->speed_mps * s->speed_mps;
-	f.hull_drag_n = q * v->hull.frontal_area_m2 * v->hull_cd;
+	f->hull_drag_n = q * v->hull.frontal_area_m2 * v->hull_cd;
 	if (s->speed_mps == 0.0) {
 		/* no flow: no forces; heights still reported */
 		for (i = 0; i < v->nwings; i++) {
 			const struct av_wing *w = &v->wing[i];
 			double tau = s->trim_rad;
 
-			f.wing[i].height_te_m = -s->keel_depth_m + w->te_fwd_transom_m * sin(tau) +
+			memset(&f->wing[i], 0, sizeof(f->wing[i]));
+			f->wing[i].height_te_m = -s->keel_depth_m + w->te_fwd_transom_m * sin(tau) +
 			    w->te_height_m * cos(tau);
-			f.wing[i].alpha_rad = tau + w->incidence_rad;
-			f.wing[i].in_ground_effect = f.wing[i].height_te_m < w->span_m;
+			f->wing[i].alpha_rad = tau + w->incidence_rad;
+			f->wing[i].in_ground_effect = f->wing[i].height_te_m < w->span_m;
 		}
-		*out = f;
 		return AERO_OK;
 	}
 	if (sc != NULL) {
@@ -676,12 +683,12 @@ forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct a
 			order[n++] = i;
 	for (k = 0; k < n; k++) {
 		const struct av_wing *w = &v->wing[order[k]];
-		struct aero_wing_result *r = &f.wing[order[k]];
+		struct aero_wing_result *r = &f->wing[order[k]];
 
 		eps = 0.0;
 		if (w->downwash_from >= 0) {
 			const struct av_wing *m = &v->wing[w->downwash_from];
-			const struct aero_wing_result *mr = &f.wing[w->downwash_from];
+			const struct aero_wing_result *mr = &f->wing[w->downwash_from];
 
 			eps = 2.0 * mr->sigma * mr->cl / (M_PI * m->oswald_e * m->aero.aspect_ratio);
 		}
@@ -693,26 +700,42 @@ forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct a
 		}
 		if (wing_forces(w, s, st, ct, q, nu, eps, sp != NULL ? &pd : NULL, r) == AERO_EINVAL)
 			return AERO_EINVAL;
-		f.lift_n += r->lift_n;
-		f.drag_n += r->drag_n;
-		f.moment_nm += r->moment_nm;
-		if (r->converging && !r->clamped && r->gap_min_m < f.converging_gap_m)
-			f.converging_gap_m = r->gap_min_m;
+		f->lift_n += r->lift_n;
+		f->drag_n += r->drag_n;
+		f->moment_nm += r->moment_nm;
+		if (r->converging && !r->clamped && r->gap_min_m < f->converging_gap_m)
+			f->converging_gap_m = r->gap_min_m;
 		if (r->suction) {
 			/*
 			 * Held at the gap floor (in the water) its lift no longer
 			 * changes, but it fell on the way there as steeply as the
 			 * suction made it: no slope bounds that, so -infinity.
 			 */
-			f.suction = 1;
-			f.suction_dlift_ddepth_npm -= r->clamped ? INFINITY : r->dlift_dh_npm;
+			f->suction = 1;
+			f->suction_dlift_ddepth_npm -= r->clamped ? INFINITY : r->dlift_dh_npm;
 		}
 		if (r->status == AERO_OUT_OF_RANGE)
-			f.status = AERO_OUT_OF_RANGE;
+			f->status = AERO_OUT_OF_RANGE;
 	}
-	f.drag_n += f.hull_drag_n;
-	*out = f;
-	return f.status;
+	f->drag_n += f->hull_drag_n;
+	return f->status;
+}
+
+/* forces_in with aero.h's contract: *out untouched on AERO_EINVAL, the wings past nwings zero */
+static int
+forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct aero_state *s,
+    const double *sc, struct aero_forces *out)
+{
+	struct aero_forces f;
+	int rc;
+
+	if (out == NULL)
+		return AERO_EINVAL;
+	memset(&f, 0, sizeof f);
+	rc = forces_in(v, sp, s, sc, &f);
+	if (rc != AERO_EINVAL)
+		*out = f;
+	return rc;
 }
 
 int
@@ -736,6 +759,15 @@ aero_vehicle_forces_at_trim(const struct aero_vehicle *v, const struct aero_spee
 	const double sc[2] = { sin_trim, cos_trim };
 
 	return forces(v, sp, s, sc, out);
+}
+
+int
+aero_vehicle_forces_at_trim_in(const struct aero_vehicle *v, const struct aero_speed *sp,
+    const struct aero_state *s, double sin_trim, double cos_trim, struct aero_forces *out)
+{
+	const double sc[2] = { sin_trim, cos_trim };
+
+	return forces_in(v, sp, s, sc, out);
 }
 
 int

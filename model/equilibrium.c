@@ -156,8 +156,13 @@ ctx_aero(struct eq_ctx *cx, double trim_rad, double keel_depth_m, struct aero_fo
 	cx->aero_calls++;
 	if (!cx->asp_ok)
 		return equilibrium_aero_at(cx->sc, cx->f.speed_mps, trim_rad, keel_depth_m, out);
-	if (cx->trim.trim_rad == trim_rad)	/* the hull's prepared trim: its sine and cosine */
-		return aero_vehicle_forces_at_trim(cx->sc->aero, &cx->asp, &s, cx->trim.sin_t,
+	/*
+	 * The hull's prepared trim: its sine and cosine, and the forces in
+	 * place (a failed call fails the solve, or its state is put back:
+	 * heave_unsure_at_answer)
+	 */
+	if (cx->trim.trim_rad == trim_rad)
+		return aero_vehicle_forces_at_trim_in(cx->sc->aero, &cx->asp, &s, cx->trim.sin_t,
 		    cx->trim.cos_t, out);
 	return aero_vehicle_forces_at_speed(cx->sc->aero, &cx->asp, &s, out);
 }

@@ -847,6 +847,93 @@ test_suction_slope_bound(void **state)
 	}
 }
 
+/*
+ * aero_vehicle_forces_at_trim_in forms the forces in the caller's struct:
+ * every field aero_vehicle_forces_at_trim gives, to the bit, whatever the
+ * struct held before (filled with 0xa5 bytes here, so a field it forgot
+ * to set shows), the wings past nwings left as they were.  The default
+ * vehicle's two wings (test_suction_possible's), both methods, trims -3..12
+ * deg, keel depths -1..1.5 m, two speeds and no flow.  Fails with the
+ * clear of suction or of the lift's sum left out.
+ */
+#define SAME_BITS(a, b) (memcmp(&(a), &(b), sizeof(a)) == 0)
+
+static int
+wing_same(const struct aero_wing_result *a, const struct aero_wing_result *b)
+{
+	return SAME_BITS(a->lift_n, b->lift_n) && SAME_BITS(a->drag_n, b->drag_n) &&
+	    SAME_BITS(a->moment_nm, b->moment_nm) && SAME_BITS(a->height_te_m, b->height_te_m) &&
+	    SAME_BITS(a->alpha_rad, b->alpha_rad) && SAME_BITS(a->cl, b->cl) &&
+	    SAME_BITS(a->cd, b->cd) && SAME_BITS(a->cdi, b->cdi) && SAME_BITS(a->sigma, b->sigma) &&
+	    a->in_ground_effect == b->in_ground_effect && a->suction == b->suction &&
+	    SAME_BITS(a->dlift_dh_npm, b->dlift_dh_npm) && a->clamped == b->clamped &&
+	    a->converging == b->converging && SAME_BITS(a->gap_min_m, b->gap_min_m) &&
+	    a->status == b->status && a->range == b->range;
+}
+
+static void
+test_forces_at_trim_in(void **state)
+{
+	static const struct kv file[] = {
+		{ "main", "span_m", "12" }, { "main", "chord_m", "3" },
+		{ "main", "airfoil", "naca4412" }, { "main", "incidence_deg", "11" },
+		{ "main", "x_m", "-0.5" }, { "main", "te_height_m", "0.3" },
+		{ "tail", "span_m", "6" }, { "tail", "chord_m", "1.5" },
+		{ "tail", "airfoil", "naca4412" }, { "tail", "incidence_deg", "-2.5" },
+		{ "tail", "x_m", "6" }, { "tail", "te_height_m", "1.6" },
+	};
+	static const double speeds[] = { 12, 30, 0 };
+	struct util_err err;
+	struct aero_speed sp;
+	struct aero_forces a, b;
+	unsigned char junk[sizeof(struct aero_wing_result)];
+	int m, i, j, k, w, ra, rb, n = 0;
+
+	(void)state;
+	memset(junk, 0xa5, sizeof(junk));
+	for (m = 0; m < 2; m++) {
+		struct aero_vehicle *v = build(file, UTIL_ARRAY_LEN(file), m ? "consistent" : NULL,
+		    &err);
+
+		assert_non_null(v);
+		for (i = 0; i < 3; i++) {
+			struct aero_state s = { .speed_mps = speeds[i] };
+
+			if (speeds[i] > 0)
+				assert_int_equal(aero_vehicle_speed_prepare(v, &s, &sp), AERO_OK);
+			for (j = -12; j <= 48; j += 3)
+				for (k = -50; k <= 75; k += 5) {
+					double st, ct;
+
+					s.trim_rad = j * 0.25 * DEG;
+					s.keel_depth_m = k * 0.02;
+					st = sin(s.trim_rad);
+					ct = cos(s.trim_rad);
+					ra = aero_vehicle_forces_at_trim(v, &sp, &s, st, ct, &a);
+					memset(&b, 0xa5, sizeof(b));
+					rb = aero_vehicle_forces_at_trim_in(v, &sp, &s, st, ct, &b);
+					assert_int_equal(ra, rb);
+					assert_int_not_equal(ra, AERO_EINVAL);
+					assert_true(SAME_BITS(a.lift_n, b.lift_n) && SAME_BITS(a.drag_n, b.drag_n) &&
+					    SAME_BITS(a.moment_nm, b.moment_nm) &&
+					    SAME_BITS(a.hull_drag_n, b.hull_drag_n) && a.nwings == b.nwings &&
+					    a.suction == b.suction &&
+					    SAME_BITS(a.suction_dlift_ddepth_npm, b.suction_dlift_ddepth_npm) &&
+					    SAME_BITS(a.converging_gap_m, b.converging_gap_m) &&
+					    SAME_BITS(a.mach, b.mach) && a.status == b.status);
+					assert_int_equal(b.nwings, 2);
+					for (w = 0; w < 2; w++)
+						assert_true(wing_same(&a.wing[w], &b.wing[w]));
+					for (w = 2; w < AERO_MAX_WINGS; w++)
+						assert_memory_equal(&b.wing[w], junk, sizeof(junk));
+					n++;
+				}
+		}
+		aero_vehicle_free(v);
+	}
+	assert_int_equal(n, 2 * 3 * 21 * 26);
+}
+
 int
 main(void)
 {
@@ -855,6 +942,7 @@ main(void)
 		cmocka_unit_test(test_forces_at_speed),
 		cmocka_unit_test(test_suction_possible),
 		cmocka_unit_test(test_suction_slope_bound),
+		cmocka_unit_test(test_forces_at_trim_in),
 		cmocka_unit_test(test_main_wing_forces_by_hand),
 		cmocka_unit_test(test_tail_in_downwash),
 		cmocka_unit_test(test_copy_and_scale),
