@@ -53,6 +53,7 @@
  * would drop from its full value to zero at the instant of take-off.
  */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include <gsl/gsl_errno.h>
@@ -896,7 +897,19 @@ static int
 ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps)
 {
-	memset(cx, 0, sizeof(*cx));
+	int i;
+
+	/*
+	 * All but the memo's evaluations, which are read only once stored
+	 * whole (memo_store): they were 3 kB of the clear, 370 instructions a
+	 * solve.
+	 */
+	memset(cx, 0, offsetof(struct eq_ctx, memo));
+	for (i = 0; i < EQ_MEMO; i++) {
+		cx->memo[i].used = cx->memo[i].approx = 0;
+		cx->memo[i].tau = cx->memo[i].value = 0;
+	}
+	cx->memo_next = 0;
 	cx->sc = sc;
 	cx->h.beam_m = sc->hull.beam_m;
 	cx->h.deadrise_rad = sc->hull.deadrise_rad;
