@@ -1889,6 +1889,48 @@ test_blend_status(void **state)
 }
 
 /*
+ * A pre-planing point at exactly the Fn_vol 2 anchor's speed, in the
+ * scale's own water and with the default options (a sweep's Fn_vol 2.0
+ * point), takes the anchor's equilibrium for its resistance blend
+ * instead of solving it again (predict.c; about 100,000 instructions, 1 %
+ * of bench_model's 100-speed sweep).  It must be the point a fresh solve
+ * gives, every field to the bit: max_iter 101 instead of 100 makes the
+ * same solve (Brent closes in a few iterations) but not the reused one.
+ * The default vehicle at both scales (its anchor out of range, the main
+ * wing in the water) and the wingless hull with LCG 5.5 m (lambda 5.70,
+ * test_blend_status).  Fails with the anchor's spray and drag swapped.
+ */
+static void
+test_anchor_speed_reused(void **state)
+{
+	static const struct vehicle_override ov[] = { { "hull.lcg_m", "5.5" } };
+	struct vehicle *vs[2];
+	struct predict_opts o;
+	struct predict_point p, q;
+	int i, sc;
+
+	(void)state;
+	vs[0] = test_vehicle_load(NULL, 0);
+	vs[1] = load(proto_ini, ov, 1);
+	predict_opts_default(&o);
+	o.max_iter = 101;
+	for (i = 0; i < 2; i++)
+		for (sc = 0; sc < 2; sc++) {
+			enum predict_scale s = sc ? PREDICT_MODEL : PREDICT_FULL;
+			double v2 = vehicle_speed_at_fn(vs[i], s, 2.0);
+
+			assert_true(predict_point_at(vs[i], s, v2, NULL, &p) >= 0);
+			assert_true(predict_point_at(vs[i], s, v2, &o, &q) >= 0);
+			assert_string_equal(p.phase, "pre-planing");
+			assert_true(p.spray_n > 0);
+			assert_string_equal(p.range_note, q.range_note);
+			assert_memory_equal(&p, &q, sizeof(p));
+		}
+	vehicle_free(vs[0]);
+	vehicle_free(vs[1]);
+}
+
+/*
  * A pre-planing point's note is its own, then the planing blend's, then
  * the Fn_vol 2 anchor's (above), and each can be a whole wing note: the
  * default vehicle's main wing is under the water and past 15 deg there,
@@ -2338,22 +2380,26 @@ test_heave_note_whole(void **state)
 
 /*
  * The heave note's test of deeper roots calls the wings at the hull alone
- * carrying the weight, the deep keel, unless no wing can be in suction
- * there (equilibrium.c's suction_possible_at, 26bb312).  The gate must be
- * asked at that deep keel, not at the answer's shallower one: suction is
- * only possible below a chord's clearance, and the keel sinking brings a
- * wing down to it.  Wired to the answer's keel no note changed over the
- * 600 REF_SEED layouts (both scales, Fn_vol 0.5:10:0.1, equilibrium_planing
- * and equilibrium_at_trim at 1-8.5 deg) nor 1,500 layouts drawn with the
- * wings low and nose-down: where the gate at the answer said no suction
- * (9,850 points of the former, 8,429 of them with a wing in suction at the
- * deep keel) the call there never set heave_unsure.  So the decision is
- * read from note_aero_calls.  REF_SEED's third random_layout at full
- * scale, Fn_vol 3.5: no wing can be in suction at the answer's keel, one
- * can at the deep keel (found by a probe printing both gates), so the
- * call is made (fails with the gate at the answer's keel: 0 calls).  The
- * default vehicle at full-scale Fn_vol 3: no gap converges at the deep
- * keel (26bb312's measurement), so none is made (fails with no gate).
+ * carrying the weight, the deep keel, unless its test cannot hold there
+ * (equilibrium.c's heave_test_possible_at): no wing can be in suction
+ * there (26bb312), or the wings in suction cannot lose lift as fast as the
+ * test needs (the bound of aero_vehicle_suction_slope_bound_at_trim, held
+ * by test_aero_vehicle's test_suction_slope_bound).  The gate is asked at
+ * that deep keel: suction is only possible below a chord's clearance, and
+ * the keel sinking brings a wing down to it.  The decision is read from
+ * note_aero_calls.  REF_SEED's third random_layout at full scale, Fn_vol
+ * 3.5: no wing can be in suction at the answer's keel, one can at the deep
+ * keel (26bb312's gate made the call there, 1), but its loss of lift is
+ * bounded under the floor, so none is made now (fails on 26bb312's gate).
+ * REF_SEED's seventh at full scale, Fn_vol 7.0: the note is found by the
+ * deeper-root search, so the call must be made (the note would be lost
+ * by a gate that always skipped it; one that skipped too often, the bound
+ * taken a hundredth of itself, loses layout 549's in
+ * test_heave_note_deeper_roots).  The default vehicle at full-scale Fn_vol 3:
+ * no gap converges at the deep keel (26bb312's measurement), so none is
+ * made (fails with no gate).  Over the 600 REF_SEED layouts (both scales,
+ * Fn_vol 0.5:10:0.1, 115,514 points and take-offs at 17 digits with their
+ * notes, 9,326 of them with the heave note) the bound changed nothing.
  */
 static void
 test_heave_note_gate_depth(void **state)
@@ -2375,6 +2421,15 @@ test_heave_note_gate_depth(void **state)
 	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
 	assert_false(r.airborne);
 	assert_false(r.aero.suction);
+	assert_int_equal(r.note_aero_calls, 0);
+	vehicle_free(v);
+	for (; k < 7; k++)
+		random_layout(&x, ov, val);
+	v = test_vehicle_load(ov, 12);
+	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 7.0),
+	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+	assert_false(r.airborne);
+	assert_non_null(strstr(r.note, "heave: least of its roots (wing suction)"));
 	assert_true(r.note_aero_calls > 0);
 	vehicle_free(v);
 	v = test_vehicle_load(NULL, 0);
@@ -2417,6 +2472,7 @@ main(void)
 		cmocka_unit_test(test_airborne_note),
 		cmocka_unit_test(test_blend_status),
 		cmocka_unit_test(test_blend_note_whole),
+		cmocka_unit_test(test_anchor_speed_reused),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
