@@ -793,12 +793,18 @@ cmd_plan(int argc, char **argv)
 	}
 	/*
 	 * "run wait run=ID" came with proto 3; a tankd without a proto is
-	 * older, and so is one that refuses hello: the plan goes on as
-	 * against proto 2 (it had stopped there, with nothing recorded).
-	 * A call that fails (connection lost, no reply, unreadable) still stops it.
+	 * older, and so is a peer that does not know hello ("unknown
+	 * command"): the plan goes on as against proto 2.  Any other refusal
+	 * (too many connections, permission denied, out of memory: what a
+	 * towtank tankd, all of which know hello, can answer) or a call that
+	 * fails (connection lost, no reply, unreadable) stops it, as before.
 	 */
 	if ((hello = conn_call_say(&c, "hello", &m, reply_timeout_ms(), "plan", 0)) < 0)
 		goto fail;
+	if (hello != 0 && strncmp(m.rest, "unknown command", 15) != 0) {
+		fprintf(stderr, "tank: plan: %s\n", m.rest);
+		goto fail;
+	}
 	if (hello != 0 || daq_proto_get(&m, "proto") == NULL ||
 	    util_parse_long(daq_proto_get(&m, "proto"), &proto) != 0)
 		proto = 0;

@@ -455,6 +455,44 @@ plan_hello_refused(void **state)
 }
 
 /*
+ * A refusal of hello that is not "unknown command" is no sign of an older
+ * tankd (every towtank tankd knows hello): "err too many connections",
+ * which tankd sends to a connection past MAX_CLIENTS before closing it
+ * (daemon.c), as "permission denied" and "out of memory", stops the plan
+ * at the hello as before, with tankd's words, and nothing is sent after
+ * it.  Merged in 7fc1091, such a refusal was taken for a tankd before
+ * proto 3 ("tankd refused hello (too many connections), so it is taken
+ * as older ...") and the plan went on to status.
+ */
+static void
+plan_hello_busy(void **state)
+{
+	static const char *const replies[] = {
+		"err too many connections\n",
+		"ok state=idle time_scale=1000 names=speed units=m/s\n",
+		NULL,
+	};
+	char plan[200], argv2[200], reqs[2048];
+	const char *argv[] = { "tank", "plan", argv2, NULL };
+	static struct run r;
+	FILE *f;
+
+	(void)state;
+	snprintf(plan, sizeof plan, "%s/plan.csv", dir);
+	snprintf(argv2, sizeof argv2, "%s", plan);
+	assert_non_null(f = fopen(plan, "w"));
+	fprintf(f, "run,speed_mps,wait_s\n1,1.5,0\n");
+	fclose(f);
+	tank_run(peer_script(replies), &r, argv);
+	snprintf(plan, sizeof plan, "%s/reqs", dir);
+	slurp(plan, reqs, sizeof reqs);
+	assert_int_equal(r.status, 1);
+	assert_string_equal(r.err, "tank: plan: too many connections\n");
+	/* the peer logs tank's close, a read of nothing, as an empty line */
+	assert_string_equal(reqs, "hello\n\n");
+}
+
+/*
  * A peer that answers run start late: it reads the run start on the first
  * connection and holds its reply until tank asks status on a second one
  * (tank's reply timeout, TANK_REPLY_TIMEOUT_S, passed); then it sends the
@@ -534,6 +572,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(plan_waits_by_id, setup, teardown),
 		cmocka_unit_test_setup_teardown(plan_older_tankd, setup, teardown),
 		cmocka_unit_test_setup_teardown(plan_hello_refused, setup, teardown),
+		cmocka_unit_test_setup_teardown(plan_hello_busy, setup, teardown),
 		cmocka_unit_test_setup_teardown(run_start_reply_behind_status, setup, teardown),
 	};
 
