@@ -149,21 +149,26 @@ speeds_check(const struct vehicle *v, enum predict_scale scale, const double *sp
 }
 
 /*
- * The table's first column is as wide as the varied key, at least 12: a
- * key such as hull.deadrise_deg (17) had pushed the heading out of line
- * with its values.
+ * The table's first column is as wide as the varied key and its longest
+ * value, at least 12: a key such as hull.deadrise_deg (17) had pushed the
+ * heading out of line with its values, a value such as 6600.0000000001
+ * (15) its own line.
  */
 static int
-vary_width(const char *vary_key)
+vary_width(const char *vary_key, char *const *vary_vals, int nvary)
 {
-	size_t n = strlen(vary_key);
+	size_t w = strlen(vary_key);
+	int k;
 
-	return n < 12 ? 12 : (int)n;
+	for (k = 0; k < nvary; k++)
+		if (strlen(vary_vals[k]) > w)
+			w = strlen(vary_vals[k]);
+	return w < 12 ? 12 : (int)w;
 }
 
 /* A family's first column: the varied key's heading (nothing without --vary). */
 static void
-print_vary_head(int csv, const char *vary_key)
+print_vary_head(int csv, const char *vary_key, int vary_w)
 {
 	if (vary_key == NULL)
 		return;
@@ -171,7 +176,7 @@ print_vary_head(int csv, const char *vary_key)
 		util_csv_field(stdout, vary_key);
 		fputc(',', stdout);
 	} else
-		printf("%-*s ", vary_width(vary_key), vary_key);
+		printf("%-*s ", vary_w, vary_key);
 }
 
 /*
@@ -179,14 +184,14 @@ print_vary_head(int csv, const char *vary_key)
  * quoted; in the table padded to the heading's width.
  */
 static void
-print_vary_cell(int csv, const char *vary_key, const char *vary_val)
+print_vary_cell(int csv, int vary_w, const char *vary_val)
 {
 	double x;
 
 	if (vary_val == NULL)
 		return;
 	if (!csv)
-		printf("%-*s ", vary_width(vary_key), vary_val);
+		printf("%-*s ", vary_w, vary_val);
 	else {
 		if (util_parse_double(vary_val, &x) == 0)
 			fputs(vary_val, stdout);
@@ -205,9 +210,9 @@ print_vary_prefix(const char *vary_key, const char *vary_val)
 }
 
 static void
-print_header(int csv, const char *vary_key)
+print_header(int csv, const char *vary_key, int vary_w)
 {
-	print_vary_head(csv, vary_key);
+	print_vary_head(csv, vary_key, vary_w);
 	if (csv) {
 		printf("fn_vol,speed_mps,phase,trim_deg,lambda,hydro_load_n,aero_lift_n,"
 		    "aero_drag_n,friction_n,spray_n,r_hydro_n,r_total_n,r_over_w,status,"
@@ -239,9 +244,9 @@ table_force_decimals(double weight_n)
 }
 
 static void
-print_point(int csv, const char *vary_key, const char *vary_val, const struct predict_point *p)
+print_point(int csv, int vary_w, const char *vary_val, const struct predict_point *p)
 {
-	print_vary_cell(csv, vary_key, vary_val);
+	print_vary_cell(csv, vary_w, vary_val);
 	if (csv) {
 		printf("%.4f,%.4f,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,",
 		    p->fn_vol, p->speed_mps, p->phase, p->trim_rad * 180.0 / M_PI, p->lambda,
@@ -264,9 +269,9 @@ print_point(int csv, const char *vary_key, const char *vary_val, const struct pr
 
 /* --roots: the header of the table or CSV. */
 static void
-print_roots_header(int csv, const char *vary_key)
+print_roots_header(int csv, const char *vary_key, int vary_w)
 {
-	print_vary_head(csv, vary_key);
+	print_vary_head(csv, vary_key, vary_w);
 	if (csv) {
 		printf("fn_vol,speed_mps,root,trim_deg,stable,lambda,hydro_load_n,aero_lift_n,"
 		    "aero_drag_n,friction_n,spray_n,r_hydro_n,r_total_n,r_over_w,"
@@ -287,10 +292,10 @@ print_roots_header(int csv, const char *vary_key)
  * ran out.
  */
 static void
-print_roots_none(int csv, const char *vary_key, const char *vary_val, double fn, double speed, int status,
+print_roots_none(int csv, int vary_w, const char *vary_val, double fn, double speed, int status,
     const char *note)
 {
-	print_vary_cell(csv, vary_key, vary_val);
+	print_vary_cell(csv, vary_w, vary_val);
 	if (csv) {
 		printf("%.4f,%.4f,0,nan,,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,%s,", fn, speed,
 		    predict_status_name(status));
@@ -304,20 +309,20 @@ print_roots_none(int csv, const char *vary_key, const char *vary_val, double fn,
 
 /* --roots: one row per root, or print_roots_none's (n 0). */
 static void
-print_roots(int csv, const char *vary_key, const char *vary_val, double fn, double speed, const struct predict_root *r,
+print_roots(int csv, int vary_w, const char *vary_val, double fn, double speed, const struct predict_root *r,
     int n)
 {
 	int k;
 
 	if (n == 0) {
-		print_roots_none(csv, vary_key, vary_val, fn, speed, PREDICT_NO_EQUILIBRIUM,
+		print_roots_none(csv, vary_w, vary_val, fn, speed, PREDICT_NO_EQUILIBRIUM,
 		    "no trim in 0.2 .. 20 deg balances pitch");
 		return;
 	}
 	for (k = 0; k < n; k++) {
 		const struct predict_root *p = &r[k];
 
-		print_vary_cell(csv, vary_key, vary_val);
+		print_vary_cell(csv, vary_w, vary_val);
 		if (csv) {
 			printf("%.4f,%.4f,%d,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
 			    "%.6g,%s,", p->fn_vol, p->speed_mps, p->root, p->trim_rad * 180.0 / M_PI,
@@ -353,7 +358,7 @@ print_roots(int csv, const char *vary_key, const char *vary_val, double fn, doub
  */
 static void
 roots_family(const struct vehicle *v, enum predict_scale scale, const struct predict_opts *opts,
-    int csv, const char *vary_key, const char *vary_val, const double *sp, const int *is_fn,
+    int csv, const char *vary_key, int vary_w, const char *vary_val, const double *sp, const int *is_fn,
     int n, struct predict_root *r, int header)
 {
 	struct predict_root last;	/* the previous speed's water-borne stable root */
@@ -362,7 +367,7 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 
 	memset(&last, 0, sizeof(last));
 	if (header)
-		print_roots_header(csv, vary_key);
+		print_roots_header(csv, vary_key, vary_w);
 	for (i = 0; i < n; i++) {
 		double speed = is_fn[i] ? vehicle_speed_at_fn(v, scale, sp[i]) : sp[i];
 		double fn = vehicle_fn_at_speed(v, scale, speed), up = NAN;
@@ -377,7 +382,7 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 			else
 				snprintf(note, sizeof(note), "the model cannot be evaluated at a trim "
 				    "in 0.2 .. 20 deg");
-			print_roots_none(csv, vary_key, vary_val, fn, speed, nr == PREDICT_ROOTS_NOT_CONVERGED ?
+			print_roots_none(csv, vary_w, vary_val, fn, speed, nr == PREDICT_ROOTS_NOT_CONVERGED ?
 			    PREDICT_NOT_CONVERGED : PREDICT_NO_EQUILIBRIUM, note);
 			have_last = 0;
 			continue;
@@ -387,7 +392,7 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 			    "shown\n", nr, speed, MAX_ROOTS);
 			nr = MAX_ROOTS;
 		}
-		print_roots(csv, vary_key, vary_val, nr > 0 ? r[0].fn_vol : fn, speed, r, nr);
+		print_roots(csv, vary_w, vary_val, nr > 0 ? r[0].fn_vol : fn, speed, r, nr);
 		for (k = 0; k < nr; k++) {
 			if (r[k].airborne)
 				continue;
@@ -445,7 +450,7 @@ cmd_predict(int argc, char **argv)
 	const char *vehicle = NULL;
 	enum predict_scale scale = PREDICT_FULL;
 	struct predict_opts opts;
-	int csv = 0, want_roots = 0, n = 0, nvary = 0, c, i, k, rc = 1;
+	int csv = 0, want_roots = 0, n = 0, nvary = 0, vary_w = 0, c, i, k, rc = 1;
 	long max_iter = 0;	/* 0: predict_opts_default's */
 
 	optind = 1;
@@ -546,6 +551,7 @@ cmd_predict(int argc, char **argv)
 			fprintf(stderr, "tank predict: --vary: %s\n", why);
 			return 2;
 		}
+		vary_w = vary_width(vary, vary_vals, nvary);
 	}
 	predict_opts_default(&opts);
 	if (max_iter > 0)
@@ -574,14 +580,15 @@ cmd_predict(int argc, char **argv)
 		}
 		rc = 1;
 		if (want_roots) {
-			roots_family(v, scale, &opts, csv, vary, vary_val, sp, is_fn, n, roots, k == 0);
+			roots_family(v, scale, &opts, csv, vary, vary_w, vary_val, sp, is_fn, n, roots,
+			    k == 0);
 			vehicle_free(v);
 			if (!csv && vary && k + 1 < nvary)
 				printf("\n");
 			continue;
 		}
 		if (k == 0)
-			print_header(csv, vary);
+			print_header(csv, vary, vary_w);
 		for (i = 0; i < n; i++) {
 			double speed = is_fn[i] ? vehicle_speed_at_fn(v, scale, sp[i]) : sp[i];
 
@@ -590,7 +597,7 @@ cmd_predict(int argc, char **argv)
 				vehicle_free(v);
 				goto out;
 			}
-			print_point(csv, vary, vary_val, &pts[i]);
+			print_point(csv, vary_w, vary_val, &pts[i]);
 		}
 		if (!csv) {
 			int ts;

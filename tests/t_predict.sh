@@ -58,6 +58,20 @@ for extra in "" --roots; do
             fail "wide vary column $extra: heading Fn_vol at $hpos, value $v's at $vpos: $(cat "$tmp/w.txt")"
     done
 done
+# a value longer than the key (and 12) widens the column too: with
+# hull.mass_kg=6600.0000000001 (15 characters; 0e7c4ba sized the column by
+# the key's 12 alone) both values' Fn_vol lines up with the heading's, in
+# the points table and in --roots
+for extra in "" --roots; do
+    $tank predict $extra --fn 3:3:1 --vary hull.mass_kg=6600.0000000001,6600 >"$tmp/w.txt" ||
+        fail "long vary value $extra"
+    hpos=$(head -n 1 "$tmp/w.txt" | awk '{print index($0, "Fn_vol")}')
+    for v in 6600.0000000001 6600; do
+        vpos=$(grep "^$v " "$tmp/w.txt" | head -n 1 | awk '{print index($0, "3.000") + 5 - 6}')
+        [ "$hpos" = 17 ] && [ "$vpos" = "$hpos" ] ||
+            fail "long vary value $extra: heading Fn_vol at $hpos, value $v's at $vpos: $(cat "$tmp/w.txt")"
+    done
+done
 # at model scale the default vehicle's branch ends in a gap before take-off
 $tank predict --scale model --fn 8:8:1 >"$tmp/m.txt" || fail "model take-off"
 grep -Eq '^  last on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the water, R/W [0-9.]+ at Fn_vol [0-9.]+; beyond it no trim balances pitch$' "$tmp/m.txt" ||
