@@ -202,20 +202,29 @@ SHARE_FILES = tankd.conf.example \
 	$(addprefix calib/points/,$(notdir $(wildcard calib/points/*.csv)))
 
 # The example's calib_dir names the records as installed under this
-# PREFIX (the file says /usr/local's, the default PREFIX).
+# PREFIX (the file says /usr/local's, the default PREFIX).  Every path is
+# quoted and the value set by awk from the environment, not by sed: a
+# PREFIX with a space had install -d make a directory of its second word
+# in the source tree, and a '&' or '|' in it was sed's.  The
+# example is written to a name of this make's own (its pid) so two
+# installs at once do not install each other's.
 install: all
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR)/vehicles $(DESTDIR)$(SHAREDIR)/calib/points
-	install -m 755 $(BIN)/tank $(BIN)/tankd $(DESTDIR)$(BINDIR)/
+	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points"
+	install -m 755 $(BIN)/tank $(BIN)/tankd "$(DESTDIR)$(BINDIR)/"
 	@mkdir -p $(BUILD)
-	sed 's|^calib_dir = .*|calib_dir = $(SHAREDIR)/calib|' daq/tankd.conf.example \
-		> $(BUILD)/tankd.conf.example
-	install -m 644 $(BUILD)/tankd.conf.example $(DESTDIR)$(SHAREDIR)/
-	install -m 644 model/vehicles/*.ini $(DESTDIR)$(SHAREDIR)/vehicles/
-	install -m 644 calib/*.cal $(DESTDIR)$(SHAREDIR)/calib/
-	install -m 644 calib/points/*.csv $(DESTDIR)$(SHAREDIR)/calib/points/
+	ex="$(BUILD)/tankd.conf.example.$$$$"; \
+	calib_dir="$(SHAREDIR)/calib" awk \
+		'/^calib_dir = / { print "calib_dir = " ENVIRON["calib_dir"]; next } { print }' \
+		daq/tankd.conf.example > "$$ex" && \
+	install -m 644 "$$ex" "$(DESTDIR)$(SHAREDIR)/tankd.conf.example"; \
+	rc=$$?; rm -f "$$ex"; exit $$rc
+	install -m 644 model/vehicles/*.ini "$(DESTDIR)$(SHAREDIR)/vehicles/"
+	install -m 644 calib/*.cal "$(DESTDIR)$(SHAREDIR)/calib/"
+	install -m 644 calib/points/*.csv "$(DESTDIR)$(SHAREDIR)/calib/points/"
 
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/tank $(DESTDIR)$(BINDIR)/tankd $(addprefix $(DESTDIR)$(SHAREDIR)/,$(SHARE_FILES))
+	rm -f "$(DESTDIR)$(BINDIR)/tank" "$(DESTDIR)$(BINDIR)/tankd"
+	@for f in $(SHARE_FILES); do rm -f "$(DESTDIR)$(SHAREDIR)/$$f" || exit 1; done
 	@for d in calib/points calib vehicles; do \
 		dir="$(DESTDIR)$(SHAREDIR)/$$d"; \
 		[ -d "$$dir" ] || continue; \

@@ -14,7 +14,8 @@
 # machine, nothing of the source tree or of SHARED is opened.  make
 # uninstall then removes what it installed and keeps a lab's own
 # calibration record in the installed calib/ (tankd's default calib_dir):
-# it removed the whole share/towtank directory.
+# it removed the whole share/towtank directory.  The PREFIX has a space
+# and a '&' (both broke make install).
 set -eu
 : "${TOP:=.}" "${BIN:=bin}" "${SHARED:=../shared}"
 TOP=$(cd "$TOP" && pwd -P)
@@ -27,7 +28,10 @@ fail() { echo "FAIL: $*"; exit 1; }
 # test (make SANITIZE=... test passes them down in MAKEFLAGS).
 unset MAKEFLAGS MFLAGS MAKEOVERRIDES MAKELEVEL BUILD SANITIZE OPT TOWTANK_VEHICLES TANK_CALIB_DIR \
 	TANK_DB TANK_SOCKET
-P=$tmp/p
+# a PREFIX with a space and sed's '&': install -d made a directory of the
+# second word in the source tree and the example's calib_dir took the
+# match for the '&'; every path below is quoted
+P="$tmp/lab p&q"
 S=$P/share/towtank
 make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
 	fail "make install: $(cat "$tmp/make.out")"
