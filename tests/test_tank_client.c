@@ -488,8 +488,13 @@ plan_hello_busy(void **state)
 	slurp(plan, reqs, sizeof reqs);
 	assert_int_equal(r.status, 1);
 	assert_string_equal(r.err, "tank: plan: too many connections\n");
-	/* the peer logs tank's close, a read of nothing, as an empty line */
-	assert_string_equal(reqs, "hello\n\n");
+	/*
+	 * Nothing after hello.  The peer logs tank's close, a read of
+	 * nothing, as an empty line, but may not have logged it yet when tank
+	 * has exited (1 run in 5 here), so that line is optional.
+	 */
+	if (strcmp(reqs, "hello\n\n") != 0)
+		assert_string_equal(reqs, "hello\n");
 }
 
 /*
