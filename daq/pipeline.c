@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -98,6 +99,7 @@ struct daq_pipe {
 	struct daq_ring *ring;
 	pthread_t writer;
 	int writer_started;
+	int lock_fd;			/* the database file, flock'd: one pipeline a file */
 	int nch;
 	int elem;			/* bytes a count in the ring and the block buffer: 2 or 4 */
 	uint32_t next_req;
@@ -900,6 +902,30 @@ room_floor_slots(int nch)
 	return OP_RESERVE + 1 + (size_t)nch * CLIP_EVENTS_MAX + DAQ_PIPE_PACED_READ / CHUNK_SCANS;
 }
 
+/*
+ * Take the database for this pipeline alone: an exclusive flock on the
+ * file.  A second tankd on the same file (another config, another socket)
+ * marked the first one's run being recorded `interrupted` ("crash or power
+ * loss") at its start, and the first one's close was then refused.  flock
+ * is not the POSIX lock SQLite takes on the file, so the two do not meet;
+ * but closing any descriptor of the file drops SQLite's POSIX locks of the
+ * process, so this one is closed only after the connection is.  The
+ * kernel drops the lock when the process dies (kill -9, a crash).
+ */
+static int
+pipe_lock(struct daq_pipe *p, const char *path, struct util_err *err)
+{
+	if ((p->lock_fd = open(path, O_RDONLY | O_CLOEXEC)) < 0)
+		return util_err_set(err, path, 0, NULL, "cannot open the database to lock it: %s",
+		    strerror(errno));
+	if (flock(p->lock_fd, LOCK_EX | LOCK_NB) == 0)
+		return 0;
+	if (errno == EWOULDBLOCK)
+		return util_err_set(err, path, 0, NULL, "another tankd or tank replay is "
+		    "recording into this database (it holds the file's lock); one at a time");
+	return util_err_set(err, path, 0, NULL, "cannot lock the database: %s", strerror(errno));
+}
+
 int
 daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_err *err)
 {
@@ -917,6 +943,7 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	p->nch = o->nchan;
 	p->elem = o->sample_bytes == 2 ? 2 : 4;
 	p->done_pipe[0] = p->done_pipe[1] = -1;
+	p->lock_fd = -1;
 	pthread_mutex_init(&p->done_mu, NULL);
 	for (i = 0; i < DAQ_MAX_CHANNELS; i++)
 		p->clip_start[i] = -1;
@@ -925,6 +952,9 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		goto fail;
 	}
 	if (db_open(o->db_path, DB_OPEN_CREATE | DB_OPEN_APPENDER, 0, &p->db, err) != 0)
+		goto fail;
+	/* before anything is written: the runs open may be another tankd's */
+	if (pipe_lock(p, o->db_path, err) != 0)
 		goto fail;
 	if (o->mark_interrupted) {
 		if (db_run_mark_interrupted(p->db, &cnt, err) != 0)
@@ -987,6 +1017,8 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 fail:
 	daq_ring_free(p->ring);
 	db_close(p->db);
+	if (p->lock_fd >= 0)
+		close(p->lock_fd);	/* after the connection: see pipe_lock */
 	if (p->done_pipe[0] >= 0)
 		close(p->done_pipe[0]);
 	if (p->done_pipe[1] >= 0)
@@ -1539,6 +1571,8 @@ daq_pipe_close(struct daq_pipe *p, const char *status)
 		pthread_join(p->writer, NULL);
 	daq_ring_free(p->ring);
 	db_close(p->db);
+	if (p->lock_fd >= 0)
+		close(p->lock_fd);	/* after the connection: see pipe_lock */
 	close(p->done_pipe[0]);
 	close(p->done_pipe[1]);
 	free(p->acc);

@@ -1,0 +1,82 @@
+#!/bin/sh
+# t_daq_dbfile.sh - what others do to the database file under a running
+# tankd (sim source).
+#
+# A second tankd on the same file (its own config and socket): before
+# the fix it marked the first one's run being recorded `interrupted`
+# ("crash or power loss", with the scans stored so far) and the first
+# one's `run stop` was then refused ("run 1 is not open").  Now it exits 1
+# naming the file, and so does a `tank replay --to` the file; the run
+# stays open and closes `ok`.
+set -eu
+: "${BIN:=bin}" "${TOP:=.}"
+BIN=$(cd "$BIN" && pwd)
+. "$TOP/tests/lib_rig.sh"
+rig_tmp t_daq_dbfile
+pid2=
+trap 'rig_cleanup; [ -n "$pid2" ] && kill -TERM "$pid2" 2>/dev/null; true' EXIT
+cp "$TOP/tests/data/response.csv" "$tmp/"
+cd "$tmp"
+conf() {
+	cat <<CONF
+[daq]
+source = sim
+rate_hz = 1000
+commit_interval_s = 0.2
+buffer_s = 600
+[storage]
+database = $tmp/tank.db
+calib_dir = $TOP/calib
+[control]
+socket = $1
+[sim]
+response = response.csv
+time_scale = 10
+$(rig_channels)
+CONF
+}
+conf tankd.sock > tankd.conf
+conf tankd2.sock > tankd2.conf
+export TANK_SOCKET="$tmp/tankd.sock"
+T="$BIN/tank"
+q() { sqlite3 -batch -noheader tank.db "$@"; }
+fail() { echo "FAIL: $*"; sed 's/^/    tankd: /' tankd.log | tail -n 8; exit 1; }
+rig_tankd_start tankd.conf tankd.log tankd.sock
+
+# ---- a second tankd, and a replay, on the file of a run being recorded
+$T session new --tank t > /dev/null
+$T run start --speed 2 > /dev/null
+i=0
+until $T status | grep -q '^committed: [1-9]'; do
+	i=$((i + 1)); [ $i -lt 200 ] || fail "run 1: nothing committed"
+	sleep 0.05
+done
+"$BIN/tankd" -d -f tankd2.conf > /dev/null 2> tankd2.log &
+pid2=$!
+# it must give up before it listens; one that answers on its socket is up
+i=0
+while kill -0 "$pid2" 2>/dev/null; do
+	if $T status --socket "$tmp/tankd2.sock" > /dev/null 2>&1; then
+		fail "a second tankd runs on the database; run 1: $(q 'SELECT status FROM runs WHERE id = 1')"
+	fi
+	i=$((i + 1)); [ $i -lt 200 ] || fail "the second tankd neither exits nor listens"
+	sleep 0.05
+done
+rc=0
+wait "$pid2" || rc=$?
+pid2=
+[ $rc -eq 1 ] || fail "the second tankd exited $rc, not 1: $(cat tankd2.log)"
+grep -q "tank.db: another tankd or tank replay is recording into this database" tankd2.log ||
+    fail "the second tankd's message: $(cat tankd2.log)"
+if $T replay --from "$TOP/tests/data/session.db" --to tank.db > out 2> err; then
+	fail "tank replay into the database of a run being recorded: $(cat out)"
+fi
+grep -q "tank.db: another tankd or tank replay is recording" err || fail "tank replay's message: $(cat err)"
+[ "$(q 'SELECT status FROM runs WHERE id = 1')" = open ] ||
+    fail "run 1 is $(q 'SELECT status FROM runs WHERE id = 1') while being recorded"
+[ "$(q "SELECT count(*) FROM events WHERE kind = 'interrupted'")" = 0 ] || fail "an interrupted event"
+$T run stop > out 2>&1 || fail "run stop: $(cat out)"
+grep -q '^run 1 ok: ' out || fail "run 1: $(cat out)"
+[ "$(q 'SELECT status FROM runs WHERE id = 1')" = ok ] || fail "run 1 is not stored ok"
+
+echo "second tankd and replay refused with run 1 open (closed ok)"
