@@ -129,6 +129,7 @@ struct daq_pipe {
 	uint32_t w_token;
 	int64_t w_run_id;
 	int w_failed;
+	int w_gone;			/* the database file is no longer at its path */
 	char w_kind[8];
 	int w_zero;			/* w_kind is "zero": the writer sums volts per channel */
 	int64_t w_session;		/* last created / used session */
@@ -234,11 +235,36 @@ set_writer_error(struct daq_pipe *p, const struct util_err *e)
 
 /* ---- writer thread ---- */
 
+/*
+ * Refuse to store into a database file that was deleted or replaced under
+ * tankd (rm, or a backup copied over it): SQLite writes on into the open
+ * file, so every run after it was acknowledged `ok` and was gone when
+ * tankd stopped.  Checked as each transaction begins (a stat of the path,
+ * a few times a second), so nothing is acknowledged into such a file
+ * after the first commit that finds it; a file put back in place is
+ * written again.
+ */
+static int
+w_in_place(struct daq_pipe *p, struct util_err *e)
+{
+	int moved = db_file_moved(p->db, e);
+
+	p->w_gone = moved > 0;
+	if (moved <= 0)
+		return moved;
+	return util_err_set(e, db_path(p->db), 0, NULL, "the database file was deleted or "
+	    "replaced while tankd had it open; nothing more is stored until tankd is restarted "
+	    "(what was stored is in the file tankd holds, shown '(deleted)' by "
+	    "ls -l /proc/%ld/fd until tankd stops)", (long)getpid());
+}
+
 static int
 w_begin(struct daq_pipe *p, struct util_err *e)
 {
 	if (p->w_in_tx)
 		return 0;
+	if (w_in_place(p, e) != 0)
+		return -1;
 	if (db_begin(p->db, e) != 0)
 		return -1;
 	p->w_in_tx = 1;
@@ -626,6 +652,12 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 
 		util_err_str(e, msg, sizeof msg);
 		w_rollback(p);
+		if (p->w_gone) {
+			/* no retry can store it: the file is not where anyone will look */
+			p->w_run_id = 0;
+			p->w_token = 0;
+			return -1;
+		}
 		p->wp_pending = 1;
 		p->wp_run_id = p->w_run_id;
 		p->wp_stored = p->w_stored;
@@ -702,18 +734,21 @@ w_op(struct daq_pipe *p, struct op *op)
 		break;
 	case OP_RUN_OPEN:
 		d.kind = DAQ_DONE_RUN_OPEN;
-		w_close_retry(p, 1);	/* the last run's close, before this one opens */
+		/* a file gone says so, not "the disk is still full?" of a kept close */
+		rc = w_in_place(p, &e);
+		if (rc == 0)
+			w_close_retry(p, 1);	/* the last run's close, before this one opens */
 		/*
 		 * Only one close is kept: a run opened now, whose close failed
 		 * too, would replace it and leave the last run open for good
 		 * (later marked interrupted).  A disk that cannot take a close
 		 * takes no new run either.
 		 */
-		if (p->wp_pending)
+		if (rc == 0 && p->wp_pending)
 			rc = util_err_set(&e, NULL, 0, NULL, "run %lld could not be closed yet (the "
 			    "disk is still full?); no run opens until its close is stored",
 			    (long long)p->wp_run_id);
-		else
+		else if (rc == 0)
 			rc = w_run_open(p, op, &d, &e);
 		if (rc != 0) {
 			w_rollback(p);
@@ -772,7 +807,7 @@ w_op(struct daq_pipe *p, struct op *op)
 	if (rc != 0) {
 		w_rollback(p);
 		util_err_str(&e, d.msg, sizeof d.msg);
-		if (op->kind != OP_RUN_OPEN)
+		if (op->kind != OP_RUN_OPEN || p->w_gone)
 			set_writer_error(p, &e);
 	}
 	d.ok = rc == 0;

@@ -550,6 +550,17 @@ db_rollback(struct db *db)
 }
 
 int
+db_file_moved(struct db *db, struct util_err *err)
+{
+	int moved = 0;
+
+	/* the unix VFS: the path stat'ed again, its inode compared with the open file's */
+	if (sqlite3_file_control(db->h, "main", SQLITE_FCNTL_HAS_MOVED, &moved) != SQLITE_OK)
+		return db_sql_err(db, err, "checking the database file is still in place");
+	return moved != 0;
+}
+
+int
 db_integrity_check(struct db *db, struct util_err *err)
 {
 	sqlite3_stmt *st;

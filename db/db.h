@@ -90,6 +90,12 @@ int db_commit(struct db *db, struct util_err *err);
 void db_rollback(struct db *db);
 /* PRAGMA integrity_check: 0 when "ok", else -1 with the first complaint. */
 int db_integrity_check(struct db *db, struct util_err *err);
+/*
+ * Whether the file this connection has open is no longer at its path
+ * (deleted, or another file put in its place): 1 if so, 0 if not, -1 on
+ * error.  SQLite goes on writing into such a file, which nobody will read.
+ */
+int db_file_moved(struct db *db, struct util_err *err);
 
 /* ---- meta: small key/value facts about the file ---- */
 int db_meta_set(struct db *db, const char *key, const char *value, struct util_err *err);

@@ -8,6 +8,13 @@
 # one's `run stop` was then refused ("run 1 is not open").  Now it exits 1
 # naming the file, and so does a `tank replay --to` the file; the run
 # stays open and closes `ok`.
+#
+# The file replaced (a copy moved over it) or deleted while tankd has it
+# open: SQLite writes on into the open file, so before the fix every run
+# after it was acknowledged `ok` and was nowhere once tankd stopped.  Now
+# `run start` and `session new` are refused saying the file was deleted or
+# replaced, `tank status` says so (writer_error), and a run being
+# recorded when the file goes does not close `ok`.
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -79,4 +86,44 @@ $T run stop > out 2>&1 || fail "run stop: $(cat out)"
 grep -q '^run 1 ok: ' out || fail "run 1: $(cat out)"
 [ "$(q 'SELECT status FROM runs WHERE id = 1')" = ok ] || fail "run 1 is not stored ok"
 
-echo "second tankd and replay refused with run 1 open (closed ok)"
+# ---- the file replaced by a copy of itself (a backup put back)
+cp tank.db copy.db
+mv copy.db tank.db
+if $T run start --speed 1 --duration 0.5 > out 2> err; then
+	fail "a run opened into a file replaced under tankd: $(cat out)"
+fi
+grep -q 'tank.db: the database file was deleted or replaced while tankd had it open' err ||
+    fail "run start's refusal: $(cat err)"
+$T status > st || fail "status: $(cat st)"
+grep -q '^writer_error: .*tank.db: the database file was deleted or replaced' st ||
+    fail "status does not say the file went: $(grep writer_error st || echo none)"
+if $T session new --tank t2 > out 2> err; then
+	fail "a session made in a file replaced under tankd: $(cat out)"
+fi
+grep -q 'deleted or replaced' err || fail "session new's refusal: $(cat err)"
+[ "$(q 'SELECT count(*) FROM runs')" = 1 ] || fail "runs in the copy: $(q 'SELECT count(*) FROM runs')"
+
+# ---- a tankd of its own for the copy; the file deleted during a run
+kill -TERM "$pid"
+wait "$pid" || fail "tankd exited $? on SIGTERM"
+pid=
+rig_tankd_start tankd.conf tankd.log tankd.sock
+$T run start --speed 2 > /dev/null || fail "run 2 start"
+i=0
+until $T status | grep -q '^committed: [1-9]'; do
+	i=$((i + 1)); [ $i -lt 200 ] || fail "run 2: nothing committed"
+	sleep 0.05
+done
+rm tank.db
+# the writer's next commit finds it (one every 0.02 s of wall time here)
+i=0
+until $T status | grep -q '^writer_error: .*deleted or replaced'; do
+	i=$((i + 1)); [ $i -lt 200 ] || fail "10 s after the file was deleted, status says nothing"
+	sleep 0.05
+done
+if $T run stop > out 2>&1; then
+	fail "run 2 closed into a deleted file: $(cat out)"
+fi
+grep -q 'deleted or replaced' out || fail "run stop's error: $(cat out)"
+grep -q ' ok: ' out && fail "run 2 said ok: $(cat out)"
+echo "second tankd and replay refused with run 1 open (closed ok); a replaced and a deleted file refused"
