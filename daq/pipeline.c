@@ -32,6 +32,7 @@
 #define OP_RESERVE 64
 #define DONE_MAX 256
 #define CLIP_EVENTS_MAX 10	/* per channel and run; then one "suppressed" note */
+#define LOCK_WAIT_S 60.0	/* the longest the writer waits for another program's lock */
 
 /*
  * Free slots an operation leaves behind (daq_ring_op_push's keep), so
@@ -258,15 +259,51 @@ w_in_place(struct daq_pipe *p, struct util_err *e)
 	    "ls -l /proc/%ld/fd until tankd stops)", (long)getpid());
 }
 
+/*
+ * Begin the writer's transaction.  Another program holding the database's
+ * write lock past the busy timeout (a sqlite3 session left inside a
+ * transaction, say) made BEGIN IMMEDIATE fail, and that was taken for a
+ * storage failure: the rest of the run was dropped and it closed
+ * disk_full, with the disk half empty.  The writer now waits for the lock
+ * as behind a slow disk: the buffer goes on taking scans, those it cannot
+ * hold are overrun events, and storing goes on once the lock is free.  It
+ * gives up after LOCK_WAIT_S, so a lock never released does not hold up
+ * the run's close and tankd's stop for ever.
+ */
 static int
 w_begin(struct daq_pipe *p, struct util_err *e)
 {
+	struct util_err le;
+	double t0;
+	int waited = 0;
+
 	if (p->w_in_tx)
 		return 0;
-	if (w_in_place(p, e) != 0)
-		return -1;
-	if (db_begin(p->db, e) != 0)
-		return -1;
+	t0 = util_mono_s();	/* the first BEGIN's busy timeout is part of the wait */
+	for (;;) {
+		if (w_in_place(p, e) != 0)
+			return -1;
+		if (db_begin(p->db, e) == 0)
+			break;
+		if (!db_locked(p->db))
+			return -1;
+		if (!waited) {
+			waited = 1;
+			util_err_set(&le, db_path(p->db), 0, NULL, "another program holds the "
+			    "database's lock; the writer waits for it (at most %.0f s) while the "
+			    "buffer fills", LOCK_WAIT_S);
+			set_writer_error(p, &le);
+		} else if (util_mono_s() - t0 > LOCK_WAIT_S) {
+			return util_err_set(e, db_path(p->db), 0, NULL, "another program has held "
+			    "the database's lock for over %.0f s: storing failed", LOCK_WAIT_S);
+		}
+	}
+	if (waited) {
+		util_err_set(&le, db_path(p->db), 0, NULL, "another program held the database's "
+		    "lock for %.1f s; storing went on after it (scans the buffer could not hold "
+		    "are overrun events)", util_mono_s() - t0);
+		set_writer_error(p, &le);
+	}
 	p->w_in_tx = 1;
 	return 0;
 }
@@ -769,7 +806,13 @@ w_op(struct daq_pipe *p, struct op *op)
 		}
 		if (op->event.session_id <= 0 && op->event.run_id <= 0)
 			op->event.session_id = p->w_session;
-		rc = db_event_add(p->db, &op->event, NULL, &e);
+		/* in the writer's transaction, so it waits for a lock as the data do */
+		own = !p->w_in_tx;
+		rc = w_begin(p, &e);
+		if (rc == 0)
+			rc = db_event_add(p->db, &op->event, NULL, &e);
+		if (rc == 0 && own)
+			rc = w_commit(p, &e);
 		break;
 	case OP_CALIB_HIST:
 		d.kind = DAQ_DONE_EVENT;
@@ -986,7 +1029,7 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		util_err_set(err, NULL, 0, NULL, "out of memory");
 		goto fail;
 	}
-	if (db_open(o->db_path, DB_OPEN_CREATE | DB_OPEN_APPENDER, 0, &p->db, err) != 0)
+	if (db_open(o->db_path, DB_OPEN_CREATE | DB_OPEN_APPENDER, o->busy_ms, &p->db, err) != 0)
 		goto fail;
 	/* before anything is written: the runs open may be another tankd's */
 	if (pipe_lock(p, o->db_path, err) != 0)

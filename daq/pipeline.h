@@ -51,6 +51,7 @@ struct daq_pipe_opts {
 	double buffer_s;
 	int writer_delay_ms;		/* tests: slow the writer down */
 	int session_delay_ms;		/* tests: slow a session's storing down */
+	int busy_ms;			/* tests: the busy timeout (0: db_open's 5 s) */
 	int mark_interrupted;		/* crash recovery at open (tankd: yes) */
 	int64_t block_scans;		/* block length; 0: daq_block_plan's */
 	int sample_bytes;		/* the source's (2: every count fits 16 bits, so

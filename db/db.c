@@ -561,6 +561,12 @@ db_file_moved(struct db *db, struct util_err *err)
 }
 
 int
+db_locked(struct db *db)
+{
+	return (sqlite3_errcode(db->h) & 0xff) == SQLITE_BUSY;
+}
+
+int
 db_integrity_check(struct db *db, struct util_err *err)
 {
 	sqlite3_stmt *st;

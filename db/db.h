@@ -96,6 +96,12 @@ int db_integrity_check(struct db *db, struct util_err *err);
  * error.  SQLite goes on writing into such a file, which nobody will read.
  */
 int db_file_moved(struct db *db, struct util_err *err);
+/*
+ * Whether the call that last failed on this connection failed because
+ * another connection held the lock past the busy timeout (SQLITE_BUSY):
+ * a wait that may be tried again, not a failure of the storage.
+ */
+int db_locked(struct db *db);
 
 /* ---- meta: small key/value facts about the file ---- */
 int db_meta_set(struct db *db, const char *key, const char *value, struct util_err *err);

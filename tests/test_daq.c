@@ -463,6 +463,9 @@ pattern(int64_t scan, int c)
 	return 1u + (uint32_t)((scan * 7 + c * 1000) % 65533);
 }
 
+/* The writer's busy timeout in the pipelines pfx_open opens (0: tankd's 5 s). */
+static int g_busy_ms = 0;
+
 struct pfx {
 	char dir[128], path[200];
 	struct daq_pipe *p;
@@ -493,6 +496,7 @@ pfx_open_nch(struct pfx *f, int nch, double commit_s, double buffer_s, int delay
 	o.writer_delay_ms = delay_ms;
 	o.mark_interrupted = 1;
 	o.sample_bytes = sample_bytes;
+	o.busy_ms = g_busy_ms;
 	assert_int_equal(daq_pipe_open(&o, &f->p, &e), 0);
 }
 
@@ -895,6 +899,58 @@ wait_any(struct daq_pipe *p, uint32_t req, struct daq_done *out)
 			fail_msg("request %u never completed", req);
 		poll(&pfd, 1, 100);
 	}
+}
+
+/*
+ * Another program holds the database's write lock past the writer's busy
+ * timeout (20 ms here, tankd's is 5 s) while a run is recorded.  Before,
+ * the writer's BEGIN IMMEDIATE failing was taken for a storage failure:
+ * the rest of the run was dropped and it closed disk_full, 0 of its 3000
+ * scans stored.  Now the writer waits, saying so in writer_error, and
+ * once the lock is free stores every scan: the buffer (10 s) held them.
+ */
+static void
+writer_waits_for_lock(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	sqlite3 *h;
+	uint32_t req;
+	double t0;
+
+	g_busy_ms = 20;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = 0;
+	open_run(&f, 0);
+	/* the writer is idle once the run's opening is stored: the lock is free */
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	push(&f, 0, 1500, 100, NULL);
+	t0 = util_mono_s();
+	for (;;) {
+		daq_pipe_stats(f.p, &st);
+		if (strstr(st.writer_error, "holds the database's lock; the writer waits"))
+			break;
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer does not wait for the lock: writer_error '%s'",
+			    st.writer_error);
+		usleep(10000);
+	}
+	push(&f, 1500, 1500, 100, NULL);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "ok");
+	assert_int_equal(d.scans, 3000);
+	assert_int_equal(d.lost, 0);
+	daq_pipe_stats(f.p, &st);
+	assert_non_null(strstr(st.writer_error, "storing went on after it"));
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(check_stored(f.path, d.run_id, 0, 250), 3000);
+	pfx_cleanup(&f);
 }
 
 /* A plain run request of nch channels (no calibration, no zero). */
@@ -1927,6 +1983,7 @@ main(void)
 		cmocka_unit_test(accounting_overrun),
 		cmocka_unit_test(overrun_then_data),
 		cmocka_unit_test(block_store_fails),
+		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(close_pending_twice),
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
