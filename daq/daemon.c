@@ -454,8 +454,7 @@ cmd_status(struct tankd *t, struct client *c)
 	daq_reply_addf(r, "max_accel_mps2", "%.17g", t->cfg->max_accel_mps2);
 	daq_reply_add(r, "acquisition", t->src_started ? "running" :
 	    t->replay_done ? "finished" : "stopped");
-	daq_reply_addf(r, "buffer_fill", "%.4f",
-	    st.ring_slots ? (double)st.ring_used / (double)st.ring_slots : 0.0);
+	daq_reply_addf(r, "buffer_fill", "%.4f", st.fill);
 	daq_reply_addf(r, "commit_lag_s", "%.3f", st.commit_lag_s);
 	if (st.active) {
 		daq_reply_addf(r, "run", "%lld", (long long)t->run_id);

@@ -1550,6 +1550,15 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	st->lost = p->lost;
 	st->overrun = p->overrun;
 	daq_ring_fill(p->ring, &st->ring_used, &st->ring_slots);
+	/*
+	 * Over the slots data may take: over all of them, a full buffer read
+	 * 0.28 (25 data slots of 89 at 1 kHz and 5 s) while scans were lost.
+	 * Operations may take the reserve too, so the figure is held at 1.
+	 */
+	if (st->ring_slots > OP_RESERVE)
+		st->fill = (double)st->ring_used / (double)(st->ring_slots - OP_RESERVE);
+	if (st->fill > 1.0)
+		st->fill = 1.0;
 	pthread_mutex_lock(&p->done_mu);
 	st->committed_scans = p->s_token == p->token ? p->s_committed : 0;
 	snprintf(st->writer_error, sizeof st->writer_error, "%s", p->s_error);

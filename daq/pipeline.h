@@ -105,6 +105,8 @@ struct daq_pipe_stats {
 	int64_t lost;			/* of the active run */
 	int overrun;
 	size_t ring_used, ring_slots;
+	double fill;			/* of the slots data may take (not the operations'
+					   reserve): 1 when the next scans are lost */
 	int64_t committed_scans;	/* of the active run, durable */
 	double commit_lag_s;		/* stream time not yet durable */
 	char writer_error[DB_TEXT_NOTE];
