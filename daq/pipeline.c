@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -31,6 +32,7 @@
 #define OP_RESERVE 64
 #define DONE_MAX 256
 #define CLIP_EVENTS_MAX 10	/* per channel and run; then one "suppressed" note */
+#define LOCK_WAIT_S 60.0	/* the longest the writer waits for another program's lock */
 
 /*
  * Free slots an operation leaves behind (daq_ring_op_push's keep), so
@@ -98,6 +100,7 @@ struct daq_pipe {
 	struct daq_ring *ring;
 	pthread_t writer;
 	int writer_started;
+	int lock_fd;			/* the database file, flock'd: one pipeline a file */
 	int nch;
 	int elem;			/* bytes a count in the ring and the block buffer: 2 or 4 */
 	uint32_t next_req;
@@ -127,6 +130,7 @@ struct daq_pipe {
 	uint32_t w_token;
 	int64_t w_run_id;
 	int w_failed;
+	int w_gone;			/* the database file is no longer at its path */
 	char w_kind[8];
 	int w_zero;			/* w_kind is "zero": the writer sums volts per channel */
 	int64_t w_session;		/* last created / used session */
@@ -232,13 +236,74 @@ set_writer_error(struct daq_pipe *p, const struct util_err *e)
 
 /* ---- writer thread ---- */
 
+/*
+ * Refuse to store into a database file that was deleted or replaced under
+ * tankd (rm, or a backup copied over it): SQLite writes on into the open
+ * file, so every run after it was acknowledged `ok` and was gone when
+ * tankd stopped.  Checked as each transaction begins (a stat of the path,
+ * a few times a second), so nothing is acknowledged into such a file
+ * after the first commit that finds it; a file put back in place is
+ * written again.
+ */
+static int
+w_in_place(struct daq_pipe *p, struct util_err *e)
+{
+	int moved = db_file_moved(p->db, e);
+
+	p->w_gone = moved > 0;
+	if (moved <= 0)
+		return moved;
+	return util_err_set(e, db_path(p->db), 0, NULL, "the database file was deleted or "
+	    "replaced while tankd had it open; nothing more is stored until tankd is restarted "
+	    "(what was stored is in the file tankd holds, shown '(deleted)' by "
+	    "ls -l /proc/%ld/fd until tankd stops)", (long)getpid());
+}
+
+/*
+ * Begin the writer's transaction.  Another program holding the database's
+ * write lock past the busy timeout (a sqlite3 session left inside a
+ * transaction, say) made BEGIN IMMEDIATE fail, and that was taken for a
+ * storage failure: the rest of the run was dropped and it closed
+ * disk_full, with the disk half empty.  The writer now waits for the lock
+ * as behind a slow disk: the buffer goes on taking scans, those it cannot
+ * hold are overrun events, and storing goes on once the lock is free.  It
+ * gives up after LOCK_WAIT_S, so a lock never released does not hold up
+ * the run's close and tankd's stop for ever.
+ */
 static int
 w_begin(struct daq_pipe *p, struct util_err *e)
 {
+	struct util_err le;
+	double t0;
+	int waited = 0;
+
 	if (p->w_in_tx)
 		return 0;
-	if (db_begin(p->db, e) != 0)
-		return -1;
+	t0 = util_mono_s();	/* the first BEGIN's busy timeout is part of the wait */
+	for (;;) {
+		if (w_in_place(p, e) != 0)
+			return -1;
+		if (db_begin(p->db, e) == 0)
+			break;
+		if (!db_locked(p->db))
+			return -1;
+		if (!waited) {
+			waited = 1;
+			util_err_set(&le, db_path(p->db), 0, NULL, "another program holds the "
+			    "database's lock; the writer waits for it (at most %.0f s) while the "
+			    "buffer fills", LOCK_WAIT_S);
+			set_writer_error(p, &le);
+		} else if (util_mono_s() - t0 > LOCK_WAIT_S) {
+			return util_err_set(e, db_path(p->db), 0, NULL, "another program has held "
+			    "the database's lock for over %.0f s: storing failed", LOCK_WAIT_S);
+		}
+	}
+	if (waited) {
+		util_err_set(&le, db_path(p->db), 0, NULL, "another program held the database's "
+		    "lock for %.1f s; storing went on after it (scans the buffer could not hold "
+		    "are overrun events)", util_mono_s() - t0);
+		set_writer_error(p, &le);
+	}
 	p->w_in_tx = 1;
 	return 0;
 }
@@ -624,6 +689,12 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 
 		util_err_str(e, msg, sizeof msg);
 		w_rollback(p);
+		if (p->w_gone) {
+			/* no retry can store it: the file is not where anyone will look */
+			p->w_run_id = 0;
+			p->w_token = 0;
+			return -1;
+		}
 		p->wp_pending = 1;
 		p->wp_run_id = p->w_run_id;
 		p->wp_stored = p->w_stored;
@@ -700,18 +771,21 @@ w_op(struct daq_pipe *p, struct op *op)
 		break;
 	case OP_RUN_OPEN:
 		d.kind = DAQ_DONE_RUN_OPEN;
-		w_close_retry(p, 1);	/* the last run's close, before this one opens */
+		/* a file gone says so, not "the disk is still full?" of a kept close */
+		rc = w_in_place(p, &e);
+		if (rc == 0)
+			w_close_retry(p, 1);	/* the last run's close, before this one opens */
 		/*
 		 * Only one close is kept: a run opened now, whose close failed
 		 * too, would replace it and leave the last run open for good
 		 * (later marked interrupted).  A disk that cannot take a close
 		 * takes no new run either.
 		 */
-		if (p->wp_pending)
+		if (rc == 0 && p->wp_pending)
 			rc = util_err_set(&e, NULL, 0, NULL, "run %lld could not be closed yet (the "
 			    "disk is still full?); no run opens until its close is stored",
 			    (long long)p->wp_run_id);
-		else
+		else if (rc == 0)
 			rc = w_run_open(p, op, &d, &e);
 		if (rc != 0) {
 			w_rollback(p);
@@ -732,7 +806,13 @@ w_op(struct daq_pipe *p, struct op *op)
 		}
 		if (op->event.session_id <= 0 && op->event.run_id <= 0)
 			op->event.session_id = p->w_session;
-		rc = db_event_add(p->db, &op->event, NULL, &e);
+		/* in the writer's transaction, so it waits for a lock as the data do */
+		own = !p->w_in_tx;
+		rc = w_begin(p, &e);
+		if (rc == 0)
+			rc = db_event_add(p->db, &op->event, NULL, &e);
+		if (rc == 0 && own)
+			rc = w_commit(p, &e);
 		break;
 	case OP_CALIB_HIST:
 		d.kind = DAQ_DONE_EVENT;
@@ -770,7 +850,7 @@ w_op(struct daq_pipe *p, struct op *op)
 	if (rc != 0) {
 		w_rollback(p);
 		util_err_str(&e, d.msg, sizeof d.msg);
-		if (op->kind != OP_RUN_OPEN)
+		if (op->kind != OP_RUN_OPEN || p->w_gone)
 			set_writer_error(p, &e);
 	}
 	d.ok = rc == 0;
@@ -900,6 +980,30 @@ room_floor_slots(int nch)
 	return OP_RESERVE + 1 + (size_t)nch * CLIP_EVENTS_MAX + DAQ_PIPE_PACED_READ / CHUNK_SCANS;
 }
 
+/*
+ * Take the database for this pipeline alone: an exclusive flock on the
+ * file.  A second tankd on the same file (another config, another socket)
+ * marked the first one's run being recorded `interrupted` ("crash or power
+ * loss") at its start, and the first one's close was then refused.  flock
+ * is not the POSIX lock SQLite takes on the file, so the two do not meet;
+ * but closing any descriptor of the file drops SQLite's POSIX locks of the
+ * process, so this one is closed only after the connection is.  The
+ * kernel drops the lock when the process dies (kill -9, a crash).
+ */
+static int
+pipe_lock(struct daq_pipe *p, const char *path, struct util_err *err)
+{
+	if ((p->lock_fd = open(path, O_RDONLY | O_CLOEXEC)) < 0)
+		return util_err_set(err, path, 0, NULL, "cannot open the database to lock it: %s",
+		    strerror(errno));
+	if (flock(p->lock_fd, LOCK_EX | LOCK_NB) == 0)
+		return 0;
+	if (errno == EWOULDBLOCK)
+		return util_err_set(err, path, 0, NULL, "another tankd or tank replay is "
+		    "recording into this database (it holds the file's lock); one at a time");
+	return util_err_set(err, path, 0, NULL, "cannot lock the database: %s", strerror(errno));
+}
+
 int
 daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_err *err)
 {
@@ -917,6 +1021,7 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	p->nch = o->nchan;
 	p->elem = o->sample_bytes == 2 ? 2 : 4;
 	p->done_pipe[0] = p->done_pipe[1] = -1;
+	p->lock_fd = -1;
 	pthread_mutex_init(&p->done_mu, NULL);
 	for (i = 0; i < DAQ_MAX_CHANNELS; i++)
 		p->clip_start[i] = -1;
@@ -924,7 +1029,10 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		util_err_set(err, NULL, 0, NULL, "out of memory");
 		goto fail;
 	}
-	if (db_open(o->db_path, DB_OPEN_CREATE | DB_OPEN_APPENDER, 0, &p->db, err) != 0)
+	if (db_open(o->db_path, DB_OPEN_CREATE | DB_OPEN_APPENDER, o->busy_ms, &p->db, err) != 0)
+		goto fail;
+	/* before anything is written: the runs open may be another tankd's */
+	if (pipe_lock(p, o->db_path, err) != 0)
 		goto fail;
 	if (o->mark_interrupted) {
 		if (db_run_mark_interrupted(p->db, &cnt, err) != 0)
@@ -987,6 +1095,8 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 fail:
 	daq_ring_free(p->ring);
 	db_close(p->db);
+	if (p->lock_fd >= 0)
+		close(p->lock_fd);	/* after the connection: see pipe_lock */
 	if (p->done_pipe[0] >= 0)
 		close(p->done_pipe[0]);
 	if (p->done_pipe[1] >= 0)
@@ -1440,6 +1550,15 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	st->lost = p->lost;
 	st->overrun = p->overrun;
 	daq_ring_fill(p->ring, &st->ring_used, &st->ring_slots);
+	/*
+	 * Over the slots data may take: over all of them, a full buffer read
+	 * 0.28 (25 data slots of 89 at 1 kHz and 5 s) while scans were lost.
+	 * Operations may take the reserve too, so the figure is held at 1.
+	 */
+	if (st->ring_slots > OP_RESERVE)
+		st->fill = (double)st->ring_used / (double)(st->ring_slots - OP_RESERVE);
+	if (st->fill > 1.0)
+		st->fill = 1.0;
 	pthread_mutex_lock(&p->done_mu);
 	st->committed_scans = p->s_token == p->token ? p->s_committed : 0;
 	snprintf(st->writer_error, sizeof st->writer_error, "%s", p->s_error);
@@ -1539,6 +1658,8 @@ daq_pipe_close(struct daq_pipe *p, const char *status)
 		pthread_join(p->writer, NULL);
 	daq_ring_free(p->ring);
 	db_close(p->db);
+	if (p->lock_fd >= 0)
+		close(p->lock_fd);	/* after the connection: see pipe_lock */
 	close(p->done_pipe[0]);
 	close(p->done_pipe[1]);
 	free(p->acc);
