@@ -131,6 +131,13 @@ struct eq_ctx {
 		struct eq_eval ev;
 	} memo[EQ_MEMO];
 	int memo_next;
+	/*
+	 * The bracket's ends as the scan checked them, for Brent's set() to
+	 * read (npin 2 only during set()): the memo may have let one go, and
+	 * a fresh solve there can find another heave root, of the other sign.
+	 */
+	int npin;
+	double pin_u[2], pin_r[2];
 };
 
 int
@@ -851,6 +858,12 @@ memo_store(struct eq_ctx *cx, double tau, double r, int approx)
 static double
 pitch_residual_log(double u, void *p)
 {
+	struct eq_ctx *cx = p;
+	int i;
+
+	for (i = 0; i < cx->npin; i++)
+		if (u == cx->pin_u[i])
+			return cx->pin_r[i];
 	return pitch_residual_at(p, exp(u), 1);
 }
 
@@ -910,6 +923,7 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 		cx->memo[i].tau = cx->memo[i].value = 0;
 	}
 	cx->memo_next = 0;
+	cx->npin = 0;
 	cx->sc = sc;
 	cx->h.beam_m = sc->hull.beam_m;
 	cx->h.deadrise_rad = sc->hull.deadrise_rad;
@@ -1399,10 +1413,13 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				/*
 				 * set() evaluates both ends again and calls GSL's error
 				 * handler (abort by default) if they do not straddle
-				 * zero.  Handing it u0, u1 (not log(t0), log(t1): exp and
-				 * log do not round-trip exactly) makes those the memo's
-				 * values; the check makes sure of it, so a bracket GSL
-				 * would refuse sends the scan to pass 1 instead.
+				 * zero.  It is handed u0, u1 (not log(t0), log(t1): exp
+				 * and log do not round-trip exactly) and reads the values
+				 * this check saw (cx.pin_*), so a bracket GSL would refuse
+				 * sends the scan to pass 1 instead.  The memo alone did
+				 * not make sure of it: with u0 let go, set()'s fresh
+				 * solve there found another heave root, of the other sign
+				 * (test_bracket_ends_as_checked).
 				 */
 				xl = pitch_residual_log(u0, &cx);
 				xu = pitch_residual_log(u1, &cx);
@@ -1410,7 +1427,14 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 					goto out;
 				if (!(xl > 0 && xu <= 0))
 					break;
-				if (gsl_root_fsolver_set(outer, &fn, u0, u1) != GSL_SUCCESS || cx.bad)
+				cx.pin_u[0] = u0;
+				cx.pin_r[0] = xl;
+				cx.pin_u[1] = u1;
+				cx.pin_r[1] = xu;
+				cx.npin = 2;
+				gs = gsl_root_fsolver_set(outer, &fn, u0, u1);
+				cx.npin = 0;
+				if (gs != GSL_SUCCESS || cx.bad)
 					goto out;
 				gs = GSL_CONTINUE;
 				it = 0;

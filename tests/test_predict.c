@@ -1003,6 +1003,53 @@ test_bracket_never_refused(void **state)
 }
 
 /*
+ * The same abort by another road (found by the thirteenth session's
+ * review of fix-sweep, a search over layouts wider than REF_SEED's): the
+ * scan checked the bracket's ends, u0 and u1, and set() asked for them
+ * again, but the memo (four entries) no longer held u0, and its fresh
+ * solve found another heave root, so the pitch residual there was
+ * +1.638 N m in the check and -1.846 N m in set(), which then called
+ * GSL's error handler: abort.  set() now gets the two values the check
+ * saw.  The layout (the default file with these 16 overrides) at model
+ * scale, Fn_vol 9.25; not aborting is the test, and the check's values
+ * are what the bracket holds, so the solve gives its usual status.
+ */
+static void
+test_bracket_ends_as_checked(void **state)
+{
+	static const struct vehicle_override ov[] = {
+		{ "wing.main.incidence_deg", "11.0108" }, { "wing.main.x_m", "3.33889" },
+		{ "wing.main.te_height_m", "0.178692" }, { "wing.tail.incidence_deg", "-10.6526" },
+		{ "wing.tail.x_m", "9.1857" }, { "wing.tail.te_height_m", "1.1662" },
+		{ "thrust.offset_m", "-2.32209" }, { "thrust.angle_deg", "-1.80783" },
+		{ "hull.vcg_m", "1.04484" }, { "hull.frontal_area_m2", "7.80316" },
+		{ "hull.mass_kg", "5619.38" }, { "wing.tail.chord_m", "0.826961" },
+		{ "environment.g_mps2", "10.6576" }, { "aero.method", "consistent" },
+		{ "wing.main.airfoil", "naca3412" }, { "wing.tail.airfoil", "naca5412" },
+	};
+	const char *top = getenv("TOP");
+	char path[512];
+	struct util_err e;
+	struct vehicle *v;
+	struct predict_opts o;
+	struct equilibrium_result r;
+	struct predict_point p;
+	double speed;
+
+	(void)state;
+	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
+	util_err_clear(&e);
+	v = vehicle_load_with(path, ov, (int)(sizeof ov / sizeof ov[0]), &e);
+	assert_non_null(v);
+	predict_opts_default(&o);
+	speed = vehicle_speed_at_fn(v, PREDICT_MODEL, 9.25);
+	assert_true(equilibrium_planing(v, &v->model, speed, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= -1);
+	assert_true(predict_point_at(v, PREDICT_MODEL, speed, NULL, &p) >= 0);
+	vehicle_free(v);
+}
+
+/*
  * Odd layouts, the property every point must have: a search over the
  * free inputs of the default vehicle (wing incidences, places, heights,
  * sections, thrust line, VCG, frontal area) ran thousands of layouts, some
@@ -2481,6 +2528,7 @@ main(void)
 		cmocka_unit_test(test_heave_note_deeper_roots),
 		cmocka_unit_test(test_heave_note_whole),
 		cmocka_unit_test(test_heave_note_gate_depth),
+		cmocka_unit_test(test_bracket_ends_as_checked),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
