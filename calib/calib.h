@@ -183,9 +183,9 @@ double calib_speed_unit_mps(const char *unit);
 /*
  * The units a reading of quantity q may come in, with the exact
  * conversion to the unit used inside towtank (drag N, speed m/s, trim
- * deg, temperature C): inside = (reading - origin) * factor.  0 with
- * factor, origin and *inside for a unit of the table; -1 for drag,
- * speed, trim or temperature in any other unit; 1 for another quantity,
+ * deg, temperature C, heave m): inside = (reading - origin) * factor.  0
+ * with factor, origin and *inside for a unit of the table; -1 for drag,
+ * speed, trim, temperature or heave in any other unit; 1 for another quantity,
  * whose readings are kept in their own unit (factor 1, origin 0, *inside
  * the unit itself).  The report reduces through it; the sim gives its
  * SI truths in the record's unit through it.

@@ -290,7 +290,10 @@ calib_speed_near_nominal(double speed_mps, double nominal_mps)
  * kgf by standard gravity g_n = 9.80665 m/s^2 (CGPM 1901); lbf =
  * 0.45359237 kg g_n = 4.4482216152605 N; kn = 1852 m / 3600 s; t/C =
  * T/K - 273.15 and t/C = (t/F - 32) 5/9 (NIST SP 811, B.8 and 4.2.1.1).
- * origin, the unit's reading at 0 inside, is 0 but for K and F.
+ * origin, the unit's reading at 0 inside, is 0 but for K and F.  Heave
+ * is a length, inside in m (the response table's heave_m): a record in mm
+ * or cm, the usual units of a heave potentiometer, had the sim's m figure
+ * given to it as it was, 1000 or 100 times too small.
  */
 static const struct unit_conv {
 	const char *quantity, *unit, *inside;
@@ -315,13 +318,16 @@ static const struct unit_conv {
 	{ "temperature", "deg F", "C", 5.0 / 9.0, 32.0 },
 	{ "temperature", "F", "C", 5.0 / 9.0, 32.0 },
 	{ "temperature", "\xc2\xb0" "F", "C", 5.0 / 9.0, 32.0 },
+	{ "heave", "m", "m", 1.0, 0.0 },
+	{ "heave", "cm", "m", 0.01, 0.0 },
+	{ "heave", "mm", "m", 0.001, 0.0 },
 };
 
 int
 calib_unit_to_inside(const char *q, const char *unit, double *factor, double *origin,
     const char **inside)
 {
-	static const char *const qs[] = { "drag", "speed", "trim", "temperature" };
+	static const char *const qs[] = { "drag", "speed", "trim", "temperature", "heave" };
 	size_t i;
 
 	*factor = 1.0;

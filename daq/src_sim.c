@@ -7,8 +7,8 @@
  * and heave follow the response table at the carriage's speed through a
  * first-order sensor lag; speed is the carriage's own; temperature is the
  * configured water temperature; any other quantity reads 0.  Each value
- * is brought from N, m/s, deg or C into the unit of the channel's record
- * (kgf, kn, rad, K, ...: calib_unit_to_inside), gets Gaussian noise
+ * is brought from N, m/s, deg, C or m into the unit of the channel's record
+ * (kgf, kn, rad, K, mm, ...: calib_unit_to_inside), gets Gaussian noise
  * (sim_noise, in that unit), goes back through the channel's calibration
  * (calib_invert) to the instrument's volts, gets the sensor's zero offset
  * (sim_offset_v) and is quantised by a 16-bit
@@ -43,7 +43,7 @@ struct sim_chan {
 	const struct daq_channel_cfg *cfg;
 	struct calib *cal;		/* NULL: the value is the voltage */
 	struct calib_conv conv;
-	double lagged;			/* sensor state, in the unit used inside (N, m/s, deg, C) */
+	double lagged;			/* sensor state, in the unit used inside (N, m/s, deg, C, m) */
 	double unit_factor, unit_origin;	/* that unit -> the record's (calib_unit_to_inside) */
 };
 
@@ -391,7 +391,7 @@ daq_sim_open(const struct daq_config *cfg, struct daq_source **out, struct util_
 			if (calib_unit_to_inside(cc->quantity, calib_unit(s->ch[i].cal),
 			    &s->ch[i].unit_factor, &s->ch[i].unit_origin, &inside) < 0)
 				log_warnx("sim: [channel %s]: %s gives %s in '%s', a unit towtank does not "
-				    "convert: the sim gives it the value in N, m/s, deg or C as it is",
+				    "convert: the sim gives it the value in N, m/s, deg, C or m as it is",
 				    cc->name, cc->calib_id, cc->quantity, calib_unit(s->ch[i].cal));
 		}
 	}

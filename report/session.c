@@ -151,17 +151,18 @@ note_calib(struct report_data *d, struct db *db, const char *id, const char *dat
 
 /*
  * Conversion and label for a channel of quantity q whose values come in
- * unit.  Quantities other than speed, drag, trim and temperature keep
- * their unit (factor 1, origin 0, returns 0); one of those in an unknown
- * unit returns -1 with why.
+ * unit.  Quantities other than speed, drag, trim, temperature and heave
+ * keep their unit (factor 1, origin 0, returns 0); one of those in an
+ * unknown unit returns -1 with why (a heave channel's -1 keeps its own
+ * unit, factor 1, and does not leave the run out: no result needs it).
  */
 static int
 unit_resolve(const char *q, const char *unit, double *factor, double *origin, char *label,
     size_t label_len, char *why, size_t why_len)
 {
 	static const char *const wanted[] = { "N, kgf or lbf", "m/s, km/h, kn, cm/s or mm/s",
-		"deg or rad", "C, degC, K, degF or F" };
-	static const char *const qs[] = { "drag", "speed", "trim", "temperature" };
+		"deg or rad", "C, degC, K, degF or F", "m, cm or mm" };
+	static const char *const qs[] = { "drag", "speed", "trim", "temperature", "heave" };
 	const char *inside;
 	size_t i;
 

@@ -422,6 +422,82 @@ sim_gives_record_units(void **state)
 		fail_msg("the sim does not give the table in the records' units");
 }
 
+/*
+ * A heave potentiometer recorded in mm reads the table's heave_m in mm:
+ * 0.012 m at 4 m/s (the table's row) is 12 mm (1 mm = 0.001 m, SI), and
+ * one in cm reads 1.2 cm.  Before, calib_unit_to_inside knew no length
+ * unit and the sim gave the mm record the figure in m as it was, 0.012
+ * mm (1000 times too small).  Tolerance: two counts through each
+ * record's slope, as above.
+ */
+static void
+sim_gives_heave_in_record_length_unit(void **state)
+{
+	static const char resp[] = "speed_mps,r_total_n,trim_deg,heave_m\n1,0.25,0.5,0.001\n"
+	    "4,3.5123,3.62,0.012\n5,4.2,3.0,0.015\n";
+	static const char conf[] =
+	    "[sim]\nresponse = resp.csv\ntime_scale = 10000\nlag_s = 0\nstatic_trim_deg = 0.45\n"
+	    "seed = 7\n"
+	    "[channel speed]\nchannel = 0\nquantity = speed\nzero = no\n"
+	    "[channel hv_mm]\nchannel = 1\nquantity = heave\ncalib = hv-mm\nzero = no\n"
+	    "[channel hv_cm]\nchannel = 2\nquantity = heave\ncalib = hv-cm\nzero = no\n";
+	static const char *const ids[] = { "hv-mm", "hv-cm" };
+	const double slope[] = { 5.0, 0.5 };
+	const double want[] = { 12.0, 1.2 };
+	struct simfx f;
+	struct calib_chain chain[2];
+	struct calib_conv conv;
+	struct util_err e;
+	struct calib *cal[2];
+	uint32_t *buf;
+	double sum[2] = { 0, 0 };
+	char dir[64], cmd[128];
+	long k, n = 0;
+	int i, bad = 0;
+
+	(void)state;
+	snprintf(dir, sizeof dir, "/tmp/test_daq_sim_cal.XXXXXX");
+	assert_non_null(mkdtemp(dir));
+	write_line_record(dir, "hv-mm", "heave", "mm", 0.0, slope[0]);
+	write_line_record(dir, "hv-cm", "heave", "cm", 0.0, slope[1]);
+	sim_open(&f, resp, conf, dir);
+	assert_int_equal(f.nch, 3);
+	assert_non_null(buf = calloc(2200 * (size_t)f.nch, sizeof *buf));
+	for (i = 0; i < 2; i++) {
+		assert_non_null(cal[i] = calib_find(dir, ids[i], &e));
+		calib_conv_linear(&conv, -10.0, 10.0, 0xffff);
+		calib_chain_init(&chain[i], &conv, cal[i], 0, 0.0);
+	}
+	sim_scans(&f, buf, 400);
+	/* at 4 m/s in the 25 m tank (2 m/s^2) steady 3.0 s .. 7.25 s after the start */
+	f.src->ops->run_begin(f.src, "run", 4.0, 1, 1);
+	sim_scans(&f, buf, 2200);
+	for (k = 0; k < 2200; k++) {
+		double t = (double)k / RATE_HZ;
+
+		if (t < 3.1 || t > 7.2)
+			continue;
+		for (i = 0; i < 2; i++)
+			sum[i] += calib_chain_value(&chain[i], (double)buf[k * f.nch + 1 + i]);
+		n++;
+	}
+	assert_true(n > 700);
+	for (i = 0; i < 2; i++)
+		if (fabs(sum[i] / n - want[i]) > 2.0 * COUNT_V * slope[i]) {
+			print_error("%s: steady mean %.6f %s, want %.6f\n", ids[i], sum[i] / n,
+			    calib_unit(cal[i]), want[i]);
+			bad = 1;
+		}
+	for (i = 0; i < 2; i++)
+		calib_free(cal[i]);
+	free(buf);
+	sim_close(&f);
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	assert_int_equal(system(cmd), 0);
+	if (bad)
+		fail_msg("the sim does not give heave in the records' length unit");
+}
+
 int
 main(void)
 {
@@ -431,6 +507,7 @@ main(void)
 		cmocka_unit_test(sim_sensors_start_at_rest),
 		cmocka_unit_test(sim_run_above_table_warns),
 		cmocka_unit_test(sim_gives_record_units),
+		cmocka_unit_test(sim_gives_heave_in_record_length_unit),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -236,6 +236,8 @@ make_db_text(const char *kind, double temp_c, double lambda, char *vtext,
 	put_cal(db, "dr-kg", "drag", "kg", 1.0 / G_N);
 	put_cal(db, "tr-deg", "trim", "deg", 1.0);
 	put_cal(db, "tr-rad", "trim", "rad", 1.0 / DEG);
+	put_cal(db, "hv-m", "heave", "m", 1.0);
+	put_cal(db, "hv-mm", "heave", "mm", 1000.0);
 	put_cal(db, "tp-c", "temperature", "C", 5.0);
 	/* The same thermometer (5 C per V) read in K, degF, F and mV (the same
 	 * volts mean the same water in the first three). */
@@ -294,6 +296,7 @@ make_db_text(const char *kind, double temp_c, double lambda, char *vtext,
 					{ "m/s", "sp-ms" }, { "km/h", "sp-kmh" }, { "kn", "sp-kn" },
 					{ "N", "dr-n" }, { "kgf", "dr-kgf" }, { "lbf", "dr-lbf" },
 					{ "kg", "dr-kg" }, { "deg", "tr-deg" }, { "rad", "tr-rad" },
+					{ "m", "hv-m" }, { "mm", "hv-mm" },
 				};
 				size_t j;
 				for (j = 0; j < sizeof ids / sizeof ids[0]; j++)
@@ -658,6 +661,55 @@ test_trim_rad_labels(void **state)
 	assert_int_equal(n, 4);
 	for (c = 2; c < 4; c++)
 		assert_true(fabs(st[c].mean * DEG - d.runs[0].chan[c].st.mean) <= 1e-9);
+	free(st);
+	report_data_free(&d);
+	db_close(db);
+}
+
+/*
+ * A heave channel is brought to m and labelled so, as trim is to deg: the
+ * same signal recorded through a record in m and one in mm (1 mm = 0.001
+ * m) shows the same mean in m (the test's heave signal follows the trim's
+ * figure, read as m: within 4 U plus 0.01, as trim above); one without a
+ * calibration keeps its volts (V, factor 1) and leaves the run usable.
+ * channel_stats keeps the mm channel's own unit (the stored mean is the
+ * shown one times 1000).  Before, calib_unit_to_inside knew no length
+ * unit: the mm channel was shown as "mm" with a mean 1000 times the m one.
+ */
+static void
+test_heave_mm_shown_in_m(void **state)
+{
+	static const struct run_spec rs[] = {
+		{ 2.1, 5, { CH_SPEED, CH_DRAG, CH_TRIM, { "heave", "m", 1.0, 1.0, 0 },
+		    { "heave", "mm", 1000.0, 1000.0, 0 } }, NAN, 0 },
+		{ 2.1, 4, { CH_SPEED, CH_DRAG, CH_TRIM, { "heave", NULL, 1.0, 1.0, 0 } }, NAN, 0 },
+	};
+	struct run_truth truth[2];
+	struct report_data d;
+	struct db_chan_stats *st = NULL;
+	struct util_err e;
+	struct db *db;
+	size_t n = 0, c;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(1);
+	assert_true(d.runs[0].usable);
+	for (c = 3; c < 5; c++) {
+		print_message("channel %zu: %s %.5f\n", c, d.runs[0].chan[c].unit,
+		    d.runs[0].chan[c].st.mean);
+		assert_string_equal(d.runs[0].chan[c].unit, "m");
+		assert_true(fabs(d.runs[0].chan[c].st.mean - truth[0].trim_deg) <=
+		    4 * d.runs[0].chan[c].st.u + 0.01);
+	}
+	assert_true(d.runs[1].usable);
+	assert_string_equal(d.runs[1].chan[3].unit, "V");
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(db_chan_stats_list(db, truth[0].run_id, &st, &n, &e), 0);
+	assert_int_equal(n, 5);
+	assert_true(fabs(st[4].mean / 1000.0 - d.runs[0].chan[4].st.mean) <= 1e-9);
+	assert_true(fabs(st[3].mean - d.runs[0].chan[3].st.mean) <= 1e-12);
 	free(st);
 	report_data_free(&d);
 	db_close(db);
@@ -2277,6 +2329,7 @@ main(void)
 		cmocka_unit_test(test_clipped_drag_left_out),
 		cmocka_unit_test(test_units_checked),
 		cmocka_unit_test(test_trim_rad_labels),
+		cmocka_unit_test(test_heave_mm_shown_in_m),
 		cmocka_unit_test(test_stale_comparison_removed),
 		cmocka_unit_test(test_group_spread_unknown),
 		cmocka_unit_test(test_scale_printed_as_used),
