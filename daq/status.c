@@ -108,11 +108,15 @@ daq_status_print(FILE *f, const struct daq_msg *m, char *msg, size_t len)
 		snprintf(fillbuf, sizeof fillbuf, "-");
 	fprintf(f, "tankd %s  state %s  session %s", daq_proto_show(m, "source"),
 	    daq_proto_show(m, "state"), daq_proto_show(m, "session"));
-	if (daq_proto_get(m, "run"))
-		fprintf(f, "  run %s (seq %s, %s) %s/%s scans, %s lost", daq_proto_show(m, "run"),
+	/* max_scans 0 is a run with no planned length (no --duration): "2730/0" read as a bound passed */
+	if (daq_proto_get(m, "run")) {
+		const char *max = daq_proto_show(m, "max_scans");
+
+		fprintf(f, "  run %s (seq %s, %s) %s%s%s scans, %s lost", daq_proto_show(m, "run"),
 		    daq_proto_show(m, "seq"), daq_proto_show(m, "kind"),
-		    daq_proto_show(m, "scans"), daq_proto_show(m, "max_scans"),
-		    daq_proto_show(m, "lost"));
+		    daq_proto_show(m, "scans"), strcmp(max, "0") == 0 ? "" : "/",
+		    strcmp(max, "0") == 0 ? "" : max, daq_proto_show(m, "lost"));
+	}
 	fprintf(f, "\nrate %s Hz (achieved %s), time scale %s, buffer %s %%, commit lag %s s\n",
 	    daq_proto_show(m, "rate_hz"), daq_proto_show(m, "achieved_hz"),
 	    daq_proto_show(m, "time_scale"), fillbuf, daq_proto_show(m, "commit_lag_s"));

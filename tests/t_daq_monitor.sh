@@ -93,7 +93,7 @@ check_status
 grep -q "^kind: zero$" "$tmp/status" && grep -q "^max_scans: 0$" "$tmp/status" ||
 	{ echo "run fields:"; cat "$tmp/status"; exit 1; }
 check_monitor
-grep -q "  run 1 (seq 1, zero) [0-9]*/0 scans, 0 lost" "$tmp/mon" || { cat "$tmp/mon"; exit 1; }
+grep -q "  run 1 (seq 1, zero) [0-9]* scans, 0 lost" "$tmp/mon" || { cat "$tmp/mon"; exit 1; }
 $T run stop | grep -q "^run 1 ok: [0-9]* scans, 0 lost"
 check_status
 grep -q "^last_status: ok$" "$tmp/status"

@@ -225,6 +225,31 @@ missing_fields(void **state)
 	assert_string_equal(r.out, "run 3 -: - scans, - lost\n");
 }
 
+/*
+ * A run with no planned length (max_scans=0: no --duration) shows its
+ * scans alone, one with a length scans/max_scans; "2730/0 scans" read as
+ * a run past a bound of 0.
+ */
+static void
+run_scans_without_length(void **state)
+{
+	static struct run r;
+	static const char open_ended[] = "ok state=recording run=1 seq=1 kind=zero scans=2730 "
+	    "max_scans=0 lost=0 names=speed\n";
+	static const char bounded[] = "ok state=recording run=2 seq=2 kind=run scans=2730 "
+	    "max_scans=5000 lost=0 names=speed\n";
+
+	(void)state;
+	tank_with(open_ended, sizeof open_ended - 1, &r, mon_argv);
+	assert_int_equal(r.status, 0);
+	if (strstr(r.out, "  run 1 (seq 1, zero) 2730 scans, 0 lost\n") == NULL)
+		fail_msg("monitor:\n%s", r.out);
+	tank_with(bounded, sizeof bounded - 1, &r, mon_argv);
+	assert_int_equal(r.status, 0);
+	if (strstr(r.out, "  run 2 (seq 2, run) 2730/5000 scans, 0 lost\n") == NULL)
+		fail_msg("monitor:\n%s", r.out);
+}
+
 /* tankd dies in the middle of its reply, or before it: an error, exit 1. */
 static void
 dies_mid_reply(void **state)
@@ -571,6 +596,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(missing_fields, setup, teardown),
+		cmocka_unit_test_setup_teardown(run_scans_without_length, setup, teardown),
 		cmocka_unit_test_setup_teardown(dies_mid_reply, setup, teardown),
 		cmocka_unit_test_setup_teardown(malformed, setup, teardown),
 		cmocka_unit_test_setup_teardown(long_reply, setup, teardown),
