@@ -1548,9 +1548,15 @@ tankd_run(const struct daq_config *cfg)
 		check_silence(t);
 		{
 			double now = util_mono_s();
+			/*
+			 * Scans per second of stream time, the rate_hz it is set
+			 * beside: the sim at time_scale 100 releases 100 stream
+			 * seconds a wall second, and scans per wall second said
+			 * 20000 Hz for its 200 Hz.
+			 */
 			if (now - t->rate_t0 >= 1.0) {
 				t->achieved_hz = (double)(t->stream_scans - t->rate_n0) /
-				    (now - t->rate_t0);
+				    ((now - t->rate_t0) * t->src->info.time_scale);
 				t->rate_t0 = now;
 				t->rate_n0 = t->stream_scans;
 			}

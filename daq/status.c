@@ -117,7 +117,8 @@ daq_status_print(FILE *f, const struct daq_msg *m, char *msg, size_t len)
 		    daq_proto_show(m, "scans"), strcmp(max, "0") == 0 ? "" : "/",
 		    strcmp(max, "0") == 0 ? "" : max, daq_proto_show(m, "lost"));
 	}
-	fprintf(f, "\nrate %s Hz (achieved %s), time scale %s, buffer %s %%, commit lag %s s\n",
+	fprintf(f, "\nrate %s Hz (achieved %s in stream time), time scale %s, buffer %s %%, "
+	    "commit lag %s s\n",
 	    daq_proto_show(m, "rate_hz"), daq_proto_show(m, "achieved_hz"),
 	    daq_proto_show(m, "time_scale"), fillbuf, daq_proto_show(m, "commit_lag_s"));
 	/* the name column as wide as the longest name, so every name shows whole */

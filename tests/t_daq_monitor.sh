@@ -97,4 +97,18 @@ grep -q "  run 1 (seq 1, zero) [0-9]* scans, 0 lost" "$tmp/mon" || { cat "$tmp/m
 $T run stop | grep -q "^run 1 ok: [0-9]* scans, 0 lost"
 check_status
 grep -q "^last_status: ok$" "$tmp/status"
+# achieved_hz is in stream time, beside rate_hz: 200 Hz at time_scale 20, where
+# scans per wall second said 4000 (within a factor 2 either way: the window is
+# a wall second of a loaded machine's loop; the old figure is 20 times over)
+i=0
+while a=$(sed -n 's/^achieved_hz: //p' "$tmp/status"); [ -z "$a" ] || [ "$a" = 0 ]; do
+	i=$((i + 1))
+	[ $i -lt 100 ] || { echo "achieved_hz still '$a'"; exit 1; }
+	sleep 0.1
+	$T status > "$tmp/status"
+done
+awk -v a="$a" 'BEGIN { exit !(a >= 100 && a <= 400) }' ||
+	{ echo "achieved_hz $a for a 200 Hz stream at time_scale 20"; exit 1; }
+$T monitor --once | grep -q "^rate 200 Hz (achieved [0-9.e+]* in stream time), time scale 20," ||
+	{ echo "monitor's rate line:"; $T monitor --once; exit 1; }
 echo "ok: 16 channels of 31 characters, every status field whole ($(wc -c < "$tmp/status") bytes shown)"

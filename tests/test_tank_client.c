@@ -209,8 +209,8 @@ missing_fields(void **state)
 	tank_with(reply, sizeof reply - 1, &r, mon_argv);
 	assert_int_equal(r.status, 0);
 	if (strstr(r.out, "tankd -  state idle  session -\n") == NULL ||
-	    strstr(r.out, "rate - Hz (achieved -), time scale -, buffer - %, commit lag - s\n") ==
-	    NULL || strstr(r.out, "  speed") == NULL || strstr(r.out, "  drag") == NULL)
+	    strstr(r.out, "rate - Hz (achieved - in stream time), time scale -, buffer - %, "
+	    "commit lag - s\n") == NULL || strstr(r.out, "  speed") == NULL || strstr(r.out, "  drag") == NULL)
 		fail_msg("monitor:\n%s", r.out);
 	/* a run open but its fields missing */
 	tank_with("ok state=recording run=4 names=speed\n", 37, &r, mon_argv);
