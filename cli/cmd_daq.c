@@ -285,7 +285,36 @@ conn_call(struct conn *c, const char *req, struct daq_msg *m, int timeout_ms, co
 	return conn_call_say(c, req, m, timeout_ms, what, 1);
 }
 
-/* One request on a fresh connection; prints nothing on success. Exit status style. */
+/*
+ * tankd refuses a value as "COMMAND: KEY: why" (README, Control protocol).
+ * When KEY is one this request sent, the value came from the command line
+ * and its refusal is a usage error, as tank's own checks of an option
+ * are (exit 2): 'tank session new --water-temp abc' exited 1 where a
+ * value tank refuses itself exits 2.  A refusal of anything else (a run
+ * being recorded, no session, the writer) is the work failing (1).
+ */
+static int
+refused_value(const char *req, const char *what, const char *rest)
+{
+	static struct daq_msg rq;
+	char key[32], why[200];
+	size_t wl = strlen(what), kl;
+
+	if (strncmp(rest, what, wl) != 0 || strncmp(rest + wl, ": ", 2) != 0)
+		return 0;
+	rest += wl + 2;
+	kl = strcspn(rest, ":");
+	if (rest[kl] != ':' || kl == 0 || kl >= sizeof key || strcspn(rest, " ") < kl)
+		return 0;
+	memcpy(key, rest, kl);
+	key[kl] = '\0';
+	return daq_proto_parse(req, &rq, why, sizeof why) == 0 && daq_proto_get(&rq, key) != NULL;
+}
+
+/*
+ * One request on a fresh connection; prints nothing on success.  Exit
+ * status style: 2 for a value of the request tankd refuses.
+ */
 static int
 call_once(const char *sock, const char *req, struct daq_msg *m, int timeout_ms, const char *what)
 {
@@ -296,6 +325,8 @@ call_once(const char *sock, const char *req, struct daq_msg *m, int timeout_ms, 
 		return 1;
 	rc = conn_call(&c, req, m, timeout_ms, what);
 	conn_close(&c);
+	if (rc == 1 && strcmp(m->verb, "err") == 0 && refused_value(req, what, m->rest))
+		return 2;
 	return rc == 0 ? 0 : 1;
 }
 

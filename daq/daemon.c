@@ -487,15 +487,21 @@ cmd_status(struct tankd *t, struct client *c)
 	reply_send(c, r, "status");
 }
 
+/*
+ * The value of key, refused as "COMMAND: KEY: why" (what is the command),
+ * the form of every other refusal: "err speed: not a number" named no
+ * command, and tank tells a refused value (exit 2) by its key after it.
+ */
 static int
-text_arg(const struct daq_msg *m, const char *key, char *dst, size_t len, struct client *c)
+text_arg(const struct daq_msg *m, const char *what, const char *key, char *dst, size_t len,
+    struct client *c)
 {
 	const char *v = daq_proto_get(m, key);
 
 	if (v == NULL)
 		return 0;
 	if (strlen(v) >= len) {
-		reply_err(c, "%s: longer than %zu characters", key, len - 1);
+		reply_err(c, "%s: %s: longer than %zu characters", what, key, len - 1);
 		return -1;
 	}
 	snprintf(dst, len, "%s", v);
@@ -503,19 +509,19 @@ text_arg(const struct daq_msg *m, const char *key, char *dst, size_t len, struct
 }
 
 static int
-num_arg(const struct daq_msg *m, const char *key, double lo, double hi, double *out,
-    struct client *c)
+num_arg(const struct daq_msg *m, const char *what, const char *key, double lo, double hi,
+    double *out, struct client *c)
 {
 	const char *v = daq_proto_get(m, key);
 
 	if (v == NULL)
 		return 0;
 	if (util_parse_double(v, out) != 0) {
-		reply_err(c, "%s: not a number: '%.60s'", key, v);
+		reply_err(c, "%s: %s: not a number: '%.60s'", what, key, v);
 		return -1;
 	}
 	if (*out < lo || *out > hi) {
-		reply_err(c, "%s: %g is outside %g..%g", key, *out, lo, hi);
+		reply_err(c, "%s: %s: %g is outside %g..%g", what, key, *out, lo, hi);
 		return -1;
 	}
 	return 0;
@@ -556,12 +562,13 @@ cmd_session_new(struct tankd *t, struct client *c, const struct daq_msg *m)
 	memset(&s, 0, sizeof s);
 	s.water_temperature_c = NAN;
 	s.scale = NAN;
-	if (text_arg(m, "tank", s.tank, sizeof s.tank, c) || text_arg(m, "model", s.model,
-	    sizeof s.model, c) || text_arg(m, "operator", s.operator_name, sizeof s.operator_name, c) ||
-	    text_arg(m, "water", s.water_kind, sizeof s.water_kind, c) ||
-	    text_arg(m, "note", s.note, sizeof s.note, c) ||
-	    num_arg(m, "water_temp_c", -2.0, 40.0, &s.water_temperature_c, c) ||
-	    num_arg(m, "scale", 1e-3, 1e4, &s.scale, c))
+	if (text_arg(m, "session new", "tank", s.tank, sizeof s.tank, c) ||
+	    text_arg(m, "session new", "model", s.model, sizeof s.model, c) ||
+	    text_arg(m, "session new", "operator", s.operator_name, sizeof s.operator_name, c) ||
+	    text_arg(m, "session new", "water", s.water_kind, sizeof s.water_kind, c) ||
+	    text_arg(m, "session new", "note", s.note, sizeof s.note, c) ||
+	    num_arg(m, "session new", "water_temp_c", -2.0, 40.0, &s.water_temperature_c, c) ||
+	    num_arg(m, "session new", "scale", 1e-3, 1e4, &s.scale, c))
 		return;
 	if (t->cfg->source == DAQ_SRC_SIM && isnan(s.water_temperature_c))
 		s.water_temperature_c = t->cfg->sim_water_temperature_c;
@@ -631,7 +638,7 @@ cmd_run_start(struct tankd *t, struct client *c, const struct daq_msg *m)
 		reply_err(c, "run start: kind: '%.40s' is neither run nor zero", kind);
 		return;
 	}
-	if (num_arg(m, "speed", 0.0, 100.0, &speed, c))
+	if (num_arg(m, "run start", "speed", 0.0, 100.0, &speed, c))
 		return;
 	if (strcmp(kind, "run") == 0) {
 		if (isnan(speed)) {
@@ -652,7 +659,7 @@ cmd_run_start(struct tankd *t, struct client *c, const struct daq_msg *m)
 	else if (strcmp(dur, "auto") == 0)
 		duration = strcmp(kind, "zero") == 0 ? cfg->zero_s :
 		    cfg->pre_s + prof.t_total_s + cfg->post_s;
-	else if (num_arg(m, "duration", 1e-3, 86400.0, &duration, c))
+	else if (num_arg(m, "run start", "duration", 1e-3, 86400.0, &duration, c))
 		return;
 
 	/*
@@ -679,7 +686,7 @@ cmd_run_start(struct tankd *t, struct client *c, const struct daq_msg *m)
 	snprintf(rq->run.timing, sizeof rq->run.timing, "%s", t->src->info.timing);
 	rq->run.wait_s = t->have_close ? (double)(t->stream_scans - t->last_close_stream) *
 	    period_s(t) + (t->held_s - t->held_at_close_s) : NAN;
-	if (text_arg(m, "note", rq->run.note, sizeof rq->run.note, c)) {
+	if (text_arg(m, "run start", "note", rq->run.note, sizeof rq->run.note, c)) {
 		free(rq);
 		return;
 	}

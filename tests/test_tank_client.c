@@ -250,6 +250,38 @@ run_scans_without_length(void **state)
 		fail_msg("monitor:\n%s", r.out);
 }
 
+/*
+ * A value tankd refuses ("COMMAND: KEY: why" with KEY one tank sent) is a
+ * usage error, exit 2, as one tank refuses itself (README: 2 a usage
+ * error); tankd's message is shown once, naming the command.  A refusal
+ * that names no key sent (the state, a key not given) stays exit 1.
+ */
+static void
+refused_value_exits_2(void **state)
+{
+	static struct run r;
+	static const char *const sn_argv[] = { "tank", "session", "new", "--water-temp", "abc",
+		NULL };
+	static const char *const rs_argv[] = { "tank", "run", "start", "--speed", "100", NULL };
+	static const char *const rs0_argv[] = { "tank", "run", "start", NULL };
+	static const char temp[] = "err session new: water_temp_c: not a number: 'abc'\n";
+	static const char busy[] = "err session new: a run is being recorded; stop it first\n";
+	static const char fast[] = "err run start: speed: 100 m/s is above the carriage's 6 m/s\n";
+	static const char nospeed[] = "err run start: speed: a run needs speed=V (m/s)\n";
+
+	(void)state;
+	tank_with(temp, sizeof temp - 1, &r, sn_argv);
+	assert_int_equal(r.status, 2);
+	assert_string_equal(r.err, "tank: session new: water_temp_c: not a number: 'abc'\n");
+	tank_with(busy, sizeof busy - 1, &r, sn_argv);
+	assert_int_equal(r.status, 1);
+	tank_with(fast, sizeof fast - 1, &r, rs_argv);
+	assert_int_equal(r.status, 2);
+	/* the key named was not sent (no --speed): not a value refused, exit 1 as before */
+	tank_with(nospeed, sizeof nospeed - 1, &r, rs0_argv);
+	assert_int_equal(r.status, 1);
+}
+
 /* tankd dies in the middle of its reply, or before it: an error, exit 1. */
 static void
 dies_mid_reply(void **state)
@@ -597,6 +629,7 @@ main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(missing_fields, setup, teardown),
 		cmocka_unit_test_setup_teardown(run_scans_without_length, setup, teardown),
+		cmocka_unit_test_setup_teardown(refused_value_exits_2, setup, teardown),
 		cmocka_unit_test_setup_teardown(dies_mid_reply, setup, teardown),
 		cmocka_unit_test_setup_teardown(malformed, setup, teardown),
 		cmocka_unit_test_setup_teardown(long_reply, setup, teardown),
