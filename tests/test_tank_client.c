@@ -209,8 +209,8 @@ missing_fields(void **state)
 	tank_with(reply, sizeof reply - 1, &r, mon_argv);
 	assert_int_equal(r.status, 0);
 	if (strstr(r.out, "tankd -  state idle  session -\n") == NULL ||
-	    strstr(r.out, "rate - Hz (achieved -), time scale -, buffer - %, commit lag - s\n") ==
-	    NULL || strstr(r.out, "  speed") == NULL || strstr(r.out, "  drag") == NULL)
+	    strstr(r.out, "rate - Hz (achieved - in stream time), time scale -, buffer - %, "
+	    "commit lag - s\n") == NULL || strstr(r.out, "  speed") == NULL || strstr(r.out, "  drag") == NULL)
 		fail_msg("monitor:\n%s", r.out);
 	/* a run open but its fields missing */
 	tank_with("ok state=recording run=4 names=speed\n", 37, &r, mon_argv);
@@ -223,6 +223,63 @@ missing_fields(void **state)
 	tank_with("ok run=3\n", 9, &r, stop_argv);
 	assert_int_equal(r.status, 0);
 	assert_string_equal(r.out, "run 3 -: - scans, - lost\n");
+}
+
+/*
+ * A run with no planned length (max_scans=0: no --duration) shows its
+ * scans alone, one with a length scans/max_scans; "2730/0 scans" read as
+ * a run past a bound of 0.
+ */
+static void
+run_scans_without_length(void **state)
+{
+	static struct run r;
+	static const char open_ended[] = "ok state=recording run=1 seq=1 kind=zero scans=2730 "
+	    "max_scans=0 lost=0 names=speed\n";
+	static const char bounded[] = "ok state=recording run=2 seq=2 kind=run scans=2730 "
+	    "max_scans=5000 lost=0 names=speed\n";
+
+	(void)state;
+	tank_with(open_ended, sizeof open_ended - 1, &r, mon_argv);
+	assert_int_equal(r.status, 0);
+	if (strstr(r.out, "  run 1 (seq 1, zero) 2730 scans, 0 lost\n") == NULL)
+		fail_msg("monitor:\n%s", r.out);
+	tank_with(bounded, sizeof bounded - 1, &r, mon_argv);
+	assert_int_equal(r.status, 0);
+	if (strstr(r.out, "  run 2 (seq 2, run) 2730/5000 scans, 0 lost\n") == NULL)
+		fail_msg("monitor:\n%s", r.out);
+}
+
+/*
+ * A value tankd refuses ("COMMAND: KEY: why" with KEY one tank sent) is a
+ * usage error, exit 2, as one tank refuses itself (README: 2 a usage
+ * error); tankd's message is shown once, naming the command.  A refusal
+ * that names no key sent (the state, a key not given) stays exit 1.
+ */
+static void
+refused_value_exits_2(void **state)
+{
+	static struct run r;
+	static const char *const sn_argv[] = { "tank", "session", "new", "--water-temp", "abc",
+		NULL };
+	static const char *const rs_argv[] = { "tank", "run", "start", "--speed", "100", NULL };
+	static const char *const rs0_argv[] = { "tank", "run", "start", NULL };
+	static const char temp[] = "err session new: water_temp_c: not a number: 'abc'\n";
+	static const char busy[] = "err session new: a run is being recorded; stop it first\n";
+	static const char fast[] = "err run start: speed: 100 m/s is above the carriage's 6 m/s\n";
+	static const char nospeed[] = "err run start: speed: a run needs speed=V (m/s)\n";
+
+	(void)state;
+	tank_with(temp, sizeof temp - 1, &r, sn_argv);
+	assert_int_equal(r.status, 2);
+	assert_string_equal(r.err, "tank: session new: water_temp_c: not a number: 'abc'\n");
+	tank_with(busy, sizeof busy - 1, &r, sn_argv);
+	assert_int_equal(r.status, 1);
+	tank_with(fast, sizeof fast - 1, &r, rs_argv);
+	assert_int_equal(r.status, 2);
+	/* the key named was not sent (no --speed): not a value refused, exit 1 as before */
+	tank_with(nospeed, sizeof nospeed - 1, &r, rs0_argv);
+	assert_int_equal(r.status, 1);
 }
 
 /* tankd dies in the middle of its reply, or before it: an error, exit 1. */
@@ -571,6 +628,8 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(missing_fields, setup, teardown),
+		cmocka_unit_test_setup_teardown(run_scans_without_length, setup, teardown),
+		cmocka_unit_test_setup_teardown(refused_value_exits_2, setup, teardown),
 		cmocka_unit_test_setup_teardown(dies_mid_reply, setup, teardown),
 		cmocka_unit_test_setup_teardown(malformed, setup, teardown),
 		cmocka_unit_test_setup_teardown(long_reply, setup, teardown),
