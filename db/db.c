@@ -363,6 +363,71 @@ version_refuse_newer(struct db *db, int v, struct util_err *err)
 	return 0;
 }
 
+/* The one integer a statement's first row gives, or -1 with err. */
+static int
+query_int(struct db *db, const char *sql, int *v, struct util_err *err, const char *what)
+{
+	sqlite3_stmt *st;
+	int rc = -1;
+
+	if (prep(db, sql, &st, err))
+		return -1;
+	if (sqlite3_step(st) == SQLITE_ROW) {
+		*v = sqlite3_column_int(st, 0);
+		rc = 0;
+	} else {
+		db_sql_err(db, err, what);
+	}
+	sqlite3_finalize(st);
+	return rc;
+}
+
+/*
+ * Whether a file of application_id 0 was made by towtank before the id was
+ * set: its meta table says created_by "towtank ...".  A foreign table of
+ * that name without those columns fails to prepare, which is a no too.
+ */
+static int
+made_by_towtank(struct db *db)
+{
+	sqlite3_stmt *st;
+	int yes = 0;
+
+	if (sqlite3_prepare_v2(db->h, "SELECT 1 FROM meta WHERE key = 'created_by' AND "
+	    "value LIKE 'towtank %'", -1, &st, NULL) != SQLITE_OK)
+		return 0;
+	yes = sqlite3_step(st) == SQLITE_ROW;
+	sqlite3_finalize(st);
+	return yes;
+}
+
+/*
+ * Refuse a file that is not a towtank database before anything is written
+ * to it (see DB_APPLICATION_ID).  A file with nothing in it (just made, or
+ * an SQLite file with no table and no ids) becomes one read-write; read-only
+ * it holds nothing to read.  v is its user_version.
+ */
+static int
+recognise(struct db *db, int v, struct util_err *err)
+{
+	int app, objects;
+
+	if (query_int(db, "PRAGMA application_id", &app, err, "reading the application id") ||
+	    query_int(db, "SELECT count(*) FROM sqlite_master", &objects, err,
+	    "reading the schema"))
+		return -1;
+	if (app == DB_APPLICATION_ID || (app == 0 && v > 0 && made_by_towtank(db)))
+		return 0;
+	if (app == 0 && v == 0 && objects == 0)
+		return db->readonly ? util_err_set(err, db->path, 0, NULL, "the database is empty "
+		    "(no towtank tables yet: tankd or tank replay --to creates them as it records "
+		    "into the file)") : 0;
+	return util_err_set(err, db->path, 0, NULL, "an SQLite file that is not a towtank database "
+	    "(application_id %d, user_version %d, %d schema object%s of its own, no towtank "
+	    "meta); nothing was written to it: name a new file or a towtank database", app, v,
+	    objects, objects == 1 ? "" : "s");
+}
+
 static int
 migrate(struct db *db, struct util_err *err)
 {
@@ -378,7 +443,8 @@ migrate(struct db *db, struct util_err *err)
 	if (db->readonly)
 		return util_err_set(err, db->path, 0, NULL,
 		    "schema version %d is older than %d and the file is opened read-only; "
-		    "open it once read-write to migrate it", v, db_migration_count);
+		    "open it once read-write to migrate it (tankd does, and tank report "
+		    "does while the file is writable)", v, db_migration_count);
 	if (exec_sql(db, "BEGIN IMMEDIATE", err, "beginning the migration"))
 		return -1;
 	/* Another process may have migrated while we waited for the lock. */
@@ -391,6 +457,10 @@ migrate(struct db *db, struct util_err *err)
 		if (exec_sql(db, sql, err, "setting the schema version"))
 			goto fail;
 	}
+	/* made now, or made before the id was set: known by it from here on */
+	if (exec_sql(db, "PRAGMA application_id = " STR(DB_APPLICATION_ID), err,
+	    "setting the application id"))
+		goto fail;
 	if (v == 0) {
 		char created_by[96];
 
@@ -465,13 +535,14 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 		goto fail;
 	/*
 	 * Reading the schema version first tells a non-database file ("file
-	 * is not a database") and a newer towtank's file before anything is
-	 * written to it (the WAL switch below is a write: the refused file
-	 * was left in WAL mode).
+	 * is not a database"), a newer towtank's file and another program's
+	 * SQLite file before anything is written to it (the WAL switch below
+	 * is a write: the refused file was left in WAL mode).
 	 */
 	{
 		int v;
-		if (read_user_version(db, &v, err) || version_refuse_newer(db, v, err))
+		if (read_user_version(db, &v, err) || version_refuse_newer(db, v, err) ||
+		    recognise(db, v, err))
 			goto fail;
 	}
 	/*

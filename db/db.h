@@ -51,6 +51,16 @@ struct db;
  */
 #define DB_PAGE_BYTES 4096
 
+/*
+ * PRAGMA application_id of a towtank database ("TwTk"), set when db_open
+ * creates the tables or migrates them.  A file made before it (0) is
+ * known by its meta table, whose created_by is "towtank ...".  Any other
+ * SQLite file is refused before anything is written to it: migration 1
+ * failed on a foreign file's own "meta" table, and a foreign file with no
+ * such clash had towtank's tables added to it.
+ */
+#define DB_APPLICATION_ID 1417106539	/* 0x5477546b */
+
 #define DB_OPEN_CREATE 0x1	/* create the file when missing */
 #define DB_OPEN_READONLY 0x2	/* no writes; no migration (refused if out of date) */
 /*
@@ -67,7 +77,8 @@ struct db;
 /*
  * Open (and with DB_OPEN_CREATE create) the database at path and bring its
  * schema up to date.  A database whose user_version is newer than this
- * program's schema is refused with a message saying so.  busy_ms is the
+ * program's schema is refused with a message saying so, and so is an
+ * SQLite file that is not a towtank database (DB_APPLICATION_ID).  busy_ms is the
  * busy timeout (0 picks the default of 5000 ms).  *out is the caller's,
  * closed with db_close().
  */

@@ -212,6 +212,138 @@ open_newer_untouched(void **state)
 	unlink(p);
 }
 
+static int64_t new_session(struct db *db);
+
+/* A file of SQL made by sqlite3 directly (another program's database), at dir/name. */
+static void
+foreign_make(const char *dir, const char *name, const char *sql, char *p, size_t cap)
+{
+	sqlite3 *h;
+
+	snprintf(p, cap, "%s/%s", dir, name);
+	assert_int_equal(sqlite3_open(p, &h), SQLITE_OK);
+	assert_int_equal(sqlite3_exec(h, sql, NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+}
+
+/* db_open of p with flags fails naming p, says why, and leaves the file's bytes and no -wal. */
+static void
+foreign_refused(const char *p, int flags, const char *why)
+{
+	static unsigned char b0[65536], b1[65536];
+	struct db *db2 = NULL;
+	struct util_err e;
+	char wal[420], buf[600];
+	size_t n0;
+
+	snprintf(wal, sizeof wal, "%s-wal", p);
+	n0 = file_bytes(p, b0, sizeof b0);
+	assert_true(n0 < sizeof b0);
+	assert_int_equal(db_open(p, flags, 0, &db2, &e), -1);
+	assert_null(db2);
+	util_err_str(&e, buf, sizeof buf);
+	assert_string_equal(e.file, p);
+	assert_non_null(strstr(buf, why));
+	assert_null(strstr(buf, "migrate"));
+	assert_int_equal(file_bytes(p, b1, sizeof b1), n0);
+	assert_memory_equal(b0, b1, n0);
+	assert_int_not_equal(access(wal, F_OK), 0);
+}
+
+static void
+remove_db(const char *p)
+{
+	char q[420];
+
+	unlink(p);
+	snprintf(q, sizeof q, "%s-wal", p);
+	unlink(q);
+	snprintf(q, sizeof q, "%s-shm", p);
+	unlink(q);
+}
+
+/*
+ * Another program's SQLite file is refused, read-write and read-only,
+ * before anything is written to it.  Before: one with a table "meta"
+ * failed with "applying a schema migration: table meta already exists",
+ * one without had towtank's tables added to it, and read-only both got
+ * the advice "open it once read-write to migrate it".
+ */
+static void
+open_foreign(void **state)
+{
+	struct fx *f = *state;
+	const char *not = "not a towtank database";
+	char p[400];
+
+	foreign_make(f->dir, "clash.db", "PRAGMA journal_mode = DELETE; "
+	    "CREATE TABLE meta (k, v); INSERT INTO meta VALUES (1, 2)", p, sizeof p);
+	foreign_refused(p, DB_OPEN_CREATE | DB_OPEN_APPENDER, not);
+	foreign_refused(p, DB_OPEN_READONLY, not);
+	remove_db(p);
+
+	foreign_make(f->dir, "other.db", "PRAGMA journal_mode = DELETE; "
+	    "CREATE TABLE samples (t REAL, x REAL); INSERT INTO samples VALUES (0, 1)", p, sizeof p);
+	foreign_refused(p, DB_OPEN_CREATE, not);
+	foreign_refused(p, 0, not);
+	foreign_refused(p, DB_OPEN_READONLY, not);
+	remove_db(p);
+
+	/* towtank's table names and version, another program's id */
+	foreign_make(f->dir, "id.db", "PRAGMA journal_mode = DELETE; PRAGMA application_id = 7; "
+	    "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL); "
+	    "INSERT INTO meta VALUES ('created_by', 'towtank 0.1.0'); PRAGMA user_version = 1",
+	    p, sizeof p);
+	foreign_refused(p, 0, not);
+	remove_db(p);
+
+	/* no id, towtank's version and a meta table, but not made by towtank */
+	foreign_make(f->dir, "meta.db", "PRAGMA journal_mode = DELETE; "
+	    "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL); "
+	    "INSERT INTO meta VALUES ('created_by', 'labview'); PRAGMA user_version = 1",
+	    p, sizeof p);
+	foreign_refused(p, 0, not);
+	remove_db(p);
+
+	/* an empty file read-only holds nothing: not "migrate it" */
+	foreign_make(f->dir, "empty.db", "", p, sizeof p);
+	foreign_refused(p, DB_OPEN_READONLY, "the database is empty");
+	remove_db(p);
+}
+
+/*
+ * A towtank database is known by its application_id from its creation,
+ * and one made before the id (0) by its meta table's created_by, both
+ * ways of opening; such a file is not given the id by an open that does
+ * not migrate it.
+ */
+static void
+open_towtank_ids(void **state)
+{
+	struct fx *f = *state;
+	struct db *db2;
+	struct util_err e;
+	char p[400];
+
+	assert_int_equal(pragma_int(f->db, "PRAGMA application_id"), DB_APPLICATION_ID);
+	exec_raw(f->db, "PRAGMA application_id = 0");	/* as tests/data/session.db */
+	new_session(f->db);
+	assert_int_equal(db_open(f->path, 0, 0, &db2, &e), 0);
+	assert_int_equal(pragma_int(db2, "PRAGMA application_id"), 0);
+	db_close(db2);
+	assert_int_equal(db_open(f->path, DB_OPEN_READONLY, 0, &db2, &e), 0);
+	db_close(db2);
+
+	/* an SQLite file with nothing in it becomes a towtank database */
+	foreign_make(f->dir, "blank.db", "PRAGMA journal_mode = DELETE; PRAGMA page_size = 4096; "
+	    "VACUUM", p, sizeof p);
+	assert_int_equal(db_open(p, 0, 0, &db2, &e), 0);
+	assert_int_equal(pragma_int(db2, "PRAGMA application_id"), DB_APPLICATION_ID);
+	assert_int_equal(db_file_version(db2), db_schema_version());
+	db_close(db2);
+	remove_db(p);
+}
+
 static void
 reopen_keeps_data(void **state)
 {
@@ -815,6 +947,8 @@ main(void)
 		cmocka_unit_test_setup_teardown(open_settings, setup, teardown),
 		cmocka_unit_test_setup_teardown(open_refusals, setup, teardown),
 		cmocka_unit_test_setup_teardown(open_newer_untouched, setup, teardown),
+		cmocka_unit_test_setup_teardown(open_foreign, setup, teardown),
+		cmocka_unit_test_setup_teardown(open_towtank_ids, setup, teardown),
 		cmocka_unit_test_setup_teardown(reopen_keeps_data, setup, teardown),
 		cmocka_unit_test_setup_teardown(sessions, setup, teardown),
 		cmocka_unit_test_setup_teardown(calibrations, setup, teardown),
