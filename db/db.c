@@ -554,8 +554,8 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 	    (exec_sql(db, "PRAGMA page_size = " STR(DB_PAGE_BYTES), err, "setting the page size") ||
 	    ((flags & DB_OPEN_APPENDER) && appender_cache(db, err))))
 		goto fail;
-	if (!db->readonly && exec_sql(db, "PRAGMA journal_mode=WAL", err,
-	    "setting WAL journal mode"))
+	if (!db->readonly && exec_sql(db, "PRAGMA journal_mode=WAL; PRAGMA journal_size_limit = "
+	    STR(DB_WAL_LIMIT_BYTES), err, "setting WAL journal mode"))
 		goto fail;
 	if (exec_sql(db, "PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON", err,
 	    "setting connection options"))

@@ -61,6 +61,17 @@ struct db;
  */
 #define DB_APPLICATION_ID 1417106539	/* 0x5477546b */
 
+/*
+ * The WAL is cut back to this size when a checkpoint lets it start over
+ * (PRAGMA journal_size_limit): behind a long reader (tank report, a
+ * sqlite3 session) it grows without bound and, unlimited, kept its
+ * largest size until the last connection closed.  4 MiB is one cycle of
+ * SQLite's automatic checkpoint (1000 frames of 4096 + 24 bytes, plus the
+ * 32-byte header: 4,120,032 bytes), so a log that never had a long reader
+ * behind it is not shortened and grown again each cycle.
+ */
+#define DB_WAL_LIMIT_BYTES 4194304	/* 4 MiB */
+
 #define DB_OPEN_CREATE 0x1	/* create the file when missing */
 #define DB_OPEN_READONLY 0x2	/* no writes; no migration (refused if out of date) */
 /*

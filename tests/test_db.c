@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "common/util.h"
@@ -342,6 +343,55 @@ open_towtank_ids(void **state)
 	assert_int_equal(db_file_version(db2), db_schema_version());
 	db_close(db2);
 	remove_db(p);
+}
+
+/* Size of path in bytes (-1 when missing). */
+static long long
+file_size(const char *path)
+{
+	struct stat sb;
+
+	return stat(path, &sb) == 0 ? (long long)sb.st_size : -1;
+}
+
+/*
+ * The WAL is cut back to DB_WAL_LIMIT_BYTES once a reader that held it
+ * lets go: behind a reader's snapshot no checkpoint can start the log
+ * over, so it grows (here past 5 MiB), and before journal_size_limit it
+ * kept that size until the writer closed.  Here the reader's read
+ * transaction ends, a checkpoint copies every frame back (as SQLite's
+ * automatic one does at a commit past 1000 frames) and the writer's next
+ * commit starts the log over and truncates it.
+ */
+static void
+wal_shrinks(void **state)
+{
+	struct fx *f = *state;
+	struct db *rd;
+	struct db_session *list;
+	size_t n;
+	struct util_err e;
+	char wal[420];
+	int i;
+
+	snprintf(wal, sizeof wal, "%s-wal", f->path);
+	new_session(f->db);
+	assert_int_equal(db_open(f->path, DB_OPEN_READONLY, 200, &rd, &e), 0);
+	assert_int_equal(db_begin_read(rd, &e), 0);
+	assert_int_equal(db_session_list(rd, &list, &n, &e), 0);	/* takes the snapshot */
+	free(list);
+	exec_raw(f->db, "CREATE TABLE filler (b BLOB)");
+	for (i = 0; i < 40; i++)	/* 40 commits of 40 x 3500 bytes: 5.6 MB */
+		exec_raw(f->db, "INSERT INTO filler SELECT randomblob(3500) FROM "
+		    "(WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c "
+		    "WHERE x < 40) SELECT x FROM c)");
+	assert_true(file_size(wal) > 5 * 1024 * 1024);
+	db_rollback(rd);	/* the reader lets go; its connection stays open */
+	exec_raw(f->db, "PRAGMA wal_checkpoint(PASSIVE)");
+	new_session(f->db);
+	assert_true(file_size(wal) > 0);
+	assert_true(file_size(wal) <= DB_WAL_LIMIT_BYTES);
+	db_close(rd);
 }
 
 static void
@@ -949,6 +999,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(open_newer_untouched, setup, teardown),
 		cmocka_unit_test_setup_teardown(open_foreign, setup, teardown),
 		cmocka_unit_test_setup_teardown(open_towtank_ids, setup, teardown),
+		cmocka_unit_test_setup_teardown(wal_shrinks, setup, teardown),
 		cmocka_unit_test_setup_teardown(reopen_keeps_data, setup, teardown),
 		cmocka_unit_test_setup_teardown(sessions, setup, teardown),
 		cmocka_unit_test_setup_teardown(calibrations, setup, teardown),
