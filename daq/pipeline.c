@@ -113,6 +113,18 @@ struct daq_pipe {
 	int64_t lost;
 	int in_drop;
 	int64_t drop_start;
+	/*
+	 * The data slot being filled (a live source): scans of several reads
+	 * go into one slot until it holds chunk scans, where each read took a
+	 * slot of its own, so buffer_s held slots x the read's length (a sim
+	 * reading 12 scans a time at 1 kHz: 0.24 s of a 5 s buffer).
+	 */
+	void *stg;
+	size_t stg_n, chunk;		/* chunk: a slot's scans (CHUNK_SCANS) */
+	size_t stg_min;			/* a slot left staged after a read goes once it holds this many */
+	int64_t stg_first;
+	uint32_t stg_token;
+	int stg_hold;			/* inside daq_pipe_scans: operations do not publish it */
 	int overrun;
 	uint32_t maxdata[DAQ_MAX_CHANNELS];
 	int64_t clip_start[DAQ_MAX_CHANNELS];	/* -1: not clipping */
@@ -926,6 +938,18 @@ writer_main(void *arg)
 
 /* ---- acquisition side ---- */
 
+/* Publish the data slot being filled, if it holds scans. */
+static void
+stg_publish(struct daq_pipe *p)
+{
+	if (p->stg == NULL || p->stg_n == 0)
+		return;
+	/* never fails: the slot is staged */
+	daq_ring_data_push(p->ring, p->stg_token, p->stg_first, (uint32_t)p->stg_n);
+	p->stg = NULL;
+	p->stg_n = 0;
+}
+
 /* Queue op leaving keep slots free (KEEP_*); on failure op is freed. */
 static int
 push_op(struct daq_pipe *p, struct op *op, size_t keep, uint32_t *req, struct util_err *err)
@@ -933,6 +957,13 @@ push_op(struct daq_pipe *p, struct op *op, size_t keep, uint32_t *req, struct ut
 	/* Once pushed, op belongs to the writer, which may free it at once. */
 	uint32_t r = ++p->next_req;
 
+	/*
+	 * The scans before it go first: an operation queued while a slot is
+	 * staged goes ahead of it (ring.h).  Not from inside daq_pipe_scans,
+	 * whose clip and overrun events go with the scans being taken.
+	 */
+	if (!p->stg_hold)
+		stg_publish(p);
 	op->req = r;
 	if (daq_ring_op_push(p->ring, op, keep) != 0) {
 		op_free(op);
@@ -1047,7 +1078,21 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		goto fail;
 	if (db_run_last_id(p->db, &p->w_run0, err) != 0)
 		goto fail;
-	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / CHUNK_SCANS);
+	/*
+	 * A live source's slot, left staged after a read, goes to the writer
+	 * once it holds a commit interval's scans (or CHUNK_SCANS), so the
+	 * writer waits for no more than that; the slots are counted for such
+	 * slots, so buffer_s holds buffer_s of scans whatever the reads.  A
+	 * replay's reads fill whole slots (its room is counted in them).
+	 */
+	p->chunk = CHUNK_SCANS;
+	p->stg_min = CHUNK_SCANS;
+	if (!o->paced) {
+		double c = ceil(o->commit_interval_s * 1e9 / (double)o->scan_period_ns);
+		if (c < (double)CHUNK_SCANS)
+			p->stg_min = c >= 1.0 ? (size_t)c : 1;
+	}
+	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / (double)p->stg_min);
 	if (slots < 4)
 		slots = 4;
 	/*
@@ -1470,7 +1515,7 @@ size_t
 daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t first_scan,
     uint32_t *closed_req)
 {
-	size_t take = n, done = 0, chunk = CHUNK_SCANS, k, m;
+	size_t take = n, done = 0, chunk = p->chunk, k, m;
 	const uint32_t *src;
 	void *slot;
 
@@ -1487,15 +1532,23 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 	}
 	if (p->max_scans > 0 && (int64_t)take > p->max_scans - p->next_scan)
 		take = (size_t)(p->max_scans - p->next_scan);
+	p->stg_hold = 1;
 	while (done < take) {
-		m = take - done < chunk ? take - done : chunk;
-		if ((slot = daq_ring_data_slot(p->ring)) == NULL) {
-			/* full: these scans are lost, and said so */
-			drop_scans(p, m);
-			done += m;
-			continue;
+		if (p->stg == NULL) {
+			if ((slot = daq_ring_data_slot(p->ring)) == NULL) {
+				/* full: these scans are lost, and said so */
+				m = take - done < chunk ? take - done : chunk;
+				drop_scans(p, m);
+				done += m;
+				continue;
+			}
+			end_drop(p);
+			p->stg = slot;
+			p->stg_n = 0;
+			p->stg_first = p->next_scan;
+			p->stg_token = p->token;
 		}
-		end_drop(p);
+		m = take - done < chunk - p->stg_n ? take - done : chunk - p->stg_n;
 		src = scans + done * (size_t)p->nch;
 		if (p->elem == 2) {
 			/*
@@ -1506,22 +1559,27 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 			 * or at it, so the writer refuses it or it shows as a clip
 			 * as the wider count would have.
 			 */
-			uint16_t *d = slot;
+			uint16_t *d = (uint16_t *)p->stg + p->stg_n * (size_t)p->nch;
 
 			for (k = 0; k < m * (size_t)p->nch; k++)
 				d[k] = src[k] > 0xffffu ? 0xffffu : (uint16_t)src[k];
 		} else
-			memcpy(slot, src, m * (size_t)p->nch * sizeof *scans);
+			memcpy((uint32_t *)p->stg + p->stg_n * (size_t)p->nch, src,
+			    m * (size_t)p->nch * sizeof *scans);
 		/* scan by scan only where a count is at a limit or an episode is open */
 		if (chunk_needs_clip_check(p, src, m))
 			for (k = 0; k < m; k++)
 				check_clip(p, src + k * (size_t)p->nch, p->next_scan + (int64_t)k);
-		if (daq_ring_data_push(p->ring, p->token, p->next_scan, (uint32_t)m) != 0)
-			drop_scans(p, m);	/* never: the slot was staged above */
-		else
-			p->next_scan += (int64_t)m;
+		p->stg_n += m;
+		p->next_scan += (int64_t)m;
 		done += m;
+		/* a replay's room is counted in slots: each read's scans go at once */
+		if (p->stg_n == chunk || p->o.paced)
+			stg_publish(p);
 	}
+	p->stg_hold = 0;
+	if (p->stg != NULL && p->stg_n >= p->stg_min)
+		stg_publish(p);
 	if (p->max_scans > 0 && p->next_scan >= p->max_scans) {
 		uint32_t req = 0;
 		daq_pipe_run_close(p, NULL, &req, NULL);
@@ -1587,6 +1645,8 @@ daq_pipe_room(struct daq_pipe *p)
 	const size_t read_chunks = DAQ_PIPE_PACED_READ / CHUNK_SCANS;
 	int c;
 
+	/* a producer that reads by the room reads whole slots: none is left part filled */
+	stg_publish(p);
 	daq_ring_fill(p->ring, &used, &slots);
 	if (used + OP_RESERVE + 1 >= slots)
 		return 0;
@@ -1644,6 +1704,7 @@ daq_pipe_close(struct daq_pipe *p, const char *status)
 		return;
 	if (p->active && daq_pipe_run_close(p, status, NULL, NULL) != 0)
 		log_warnx("could not queue the close of the active run");
+	stg_publish(p);	/* nothing should be left staged once no run is active */
 	/* The quit op must get in: wait for room (shutdown only). */
 	for (;;) {
 		if ((op = calloc(1, sizeof *op)) == NULL)

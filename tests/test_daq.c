@@ -953,6 +953,73 @@ writer_waits_for_lock(void **state)
 	pfx_cleanup(&f);
 }
 
+/*
+ * A live source reading a few scans at a time (the sim at 1 kHz reads
+ * about 12 a call, a board what has come): each read took a buffer slot
+ * of its own, so a buffer_s of 1 s (4 slots of 256 scans) held 40 scans
+ * of 10-scan reads, and tankd's 5 s buffer 0.24 s.  Now reads share a
+ * slot until it holds a commit interval's scans (250 here), and the
+ * buffer holds its second: with the writer waiting on a lock to store the
+ * first 250 (their slot is the writer's until then), the next 750 in reads
+ * of 10 are all taken (none lost), then all stored, in order.
+ * sample_bytes 0: 4-byte buffers; 2: 2-byte.
+ */
+static void
+coalesce_case(int sample_bytes)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	sqlite3 *h;
+	uint32_t req;
+	int64_t k;
+	double t0;
+
+	g_busy_ms = 20;
+	pfx_open_bytes(&f, 0.25, 1.0, 0, sample_bytes);
+	g_busy_ms = 0;
+	open_run(&f, 0);
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	/* a block's worth: the writer takes it and waits for the lock to store it */
+	push(&f, 0, 250, 10, NULL);
+	t0 = util_mono_s();
+	for (;;) {
+		daq_pipe_stats(f.p, &st);
+		if (st.lost != 0)
+			fail_msg("%lld of the first 250 scans lost (reads of 10)", (long long)st.lost);
+		if (strstr(st.writer_error, "the writer waits"))
+			break;
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer never waited for the lock: '%s'", st.writer_error);
+		usleep(10000);
+	}
+	/* now the buffer alone holds what comes: the rest of its 1 s, in reads of 10 */
+	for (k = 250; k < 1000; k += 10)
+		push(&f, k, 10, 10, NULL);
+	daq_pipe_stats(f.p, &st);
+	if (st.lost != 0)
+		fail_msg("%lld of 750 scans lost in a buffer of 1000 holding 250", (long long)st.lost);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "ok");
+	assert_int_equal(d.scans, 1000);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(check_stored(f.path, d.run_id, 0, 250), 1000);
+	pfx_cleanup(&f);
+}
+
+static void
+short_reads_fill_buffer(void **state)
+{
+	(void)state;
+	coalesce_case(0);
+	coalesce_case(2);
+}
+
 /* A plain run request of nch channels (no calibration, no zero). */
 static void
 run_req_fill(struct daq_run_req *rq, int nch)
@@ -1984,6 +2051,7 @@ main(void)
 		cmocka_unit_test(overrun_then_data),
 		cmocka_unit_test(block_store_fails),
 		cmocka_unit_test(writer_waits_for_lock),
+		cmocka_unit_test(short_reads_fill_buffer),
 		cmocka_unit_test(close_pending_twice),
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
