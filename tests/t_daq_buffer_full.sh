@@ -1,10 +1,15 @@
 #!/bin/sh
-# t_daq_buffer_full.sh - what `tank status` says of tankd's bounded
-# buffer when the writer stops (the sim at 1 kHz, a 5 s buffer, a writer
-# that sleeps a minute after its first commit, [debug] writer_delay_ms).
+# t_daq_buffer_full.sh - what tankd's bounded buffer holds, and what
+# `tank status` says of it, when the writer stops (the sim at 1 kHz, a
+# 5 s buffer, a writer that sleeps a minute after its first commit,
+# [debug] writer_delay_ms).
 #
-# Once scans are being lost, buffer_fill is 1.0000.  Before, it counted
-# the slots kept for operations too, and a full buffer read 0.24.
+# Once scans are being lost:
+#   - the buffer held its 5 s: at least 5,000 scans taken beyond those
+#     committed.  Before, each of the sim's reads (about 12 scans) took a
+#     slot of 256 of its own, and 242 scans were held (0.24 s);
+#   - buffer_fill is 1.0000.  Before, it counted the slots kept for
+#     operations too, and a full buffer read 0.28.
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -46,4 +51,5 @@ done
 $T status > st
 held=$(($(field scans) - $(field lost) - $(field committed)))
 echo "buffer full: $held scans held beyond the $(field committed) committed; buffer_fill $(field buffer_fill)"
+[ "$held" -ge 5000 ] || { echo "FAIL: a 5 s buffer at 1 kHz held $held scans"; cat st; exit 1; }
 [ "$(field buffer_fill)" = 1.0000 ] || { echo "FAIL: buffer_fill $(field buffer_fill) while scans are lost"; exit 1; }
