@@ -16,6 +16,11 @@
 #     the scans stored; a disk_full event says after how many scans and why;
 #   - the next run records normally.
 # Then a run that closes itself (--duration) while the disk is full again:
+#   - once its scans have met the full disk, notes go in until one is
+#     refused: the commit that failed left part of its frames' room
+#     allocated at the WAL's end, where a smaller transaction (a note, or
+#     the close) is stored without a new block; the notes take it, so the
+#     close, a note's pages and the run's, needs a block the disk has not;
 #   - its close cannot be stored: run wait says so, the run is still open;
 #   - once space is freed, tankd stores the close it kept (retried while
 #     idle): status disk_full, scan count = scans stored, a disk_full event
@@ -130,7 +135,41 @@ grep -q 'ok: 500 scans' "$T/wait" || fail "the next run: $(cat "$T/wait")"
 # The disk full again (150 KiB left: a few seconds), and a run that ends by itself.
 avail=$(df -k "$T/fs" | tail -n 1 | awk '{ print $4 }')
 dd if=/dev/zero of="$T/fs/ballast" bs=1k count=$((avail - 150)) 2>/dev/null
+full0=$(grep -c 'disk is full' "$T/log")
 "$BIN/tank" run start --speed 2 --duration 100 >/dev/null || fail "run 3 start"
+# 100 s at time_scale 10 is 10 s: its scans meet the full disk in the first.
+i=0
+until [ "$(grep -c 'disk is full' "$T/log")" -gt "$full0" ]; do
+	i=$((i + 1))
+	[ $i -lt 100 ] || fail "run 3's scans did not meet the full disk in 5 s"
+	sleep 0.05
+done
+# The data commit that met the full disk had its first frames written
+# before ENOSPC: that room stays allocated at the WAL's end, and a smaller
+# transaction is stored in it with no new block.  The close is 3 frames
+# (the runs page, the events leaf and index) and a data commit 3 or 6 (6
+# when it takes a new page), so a close fitted when a 6-frame commit met
+# the full disk 3 frames or more from the end (4 runs in 10, then 1 in 8,
+# here with the buffer of 317a942).  Notes, 2
+# frames each, take that room until one is refused (each stored or refused
+# before the next is sent); then the close needs a block the disk has not.
+n=0
+while :; do
+	[ $n -lt 20 ] || fail "20 notes stored on a full disk"
+	full=$(grep -c 'disk is full' "$T/log")
+	notes=$(q "SELECT count(*) FROM events WHERE kind = 'note'")
+	"$BIN/tank" note "taking the WAL's room left on the full disk" >/dev/null || fail "tank note"
+	i=0
+	while [ "$(q "SELECT count(*) FROM events WHERE kind = 'note'")" = "$notes" ] &&
+	    [ "$(grep -c 'disk is full' "$T/log")" = "$full" ]; do
+		i=$((i + 1))
+		[ $i -lt 100 ] || fail "note $((n + 1)) neither stored nor refused in 5 s"
+		sleep 0.05
+	done
+	[ "$(q "SELECT count(*) FROM events WHERE kind = 'note'")" = "$notes" ] && break
+	n=$((n + 1))
+done
+[ "$(q "SELECT status FROM runs WHERE id = 3")" = open ] || fail "run 3 closed before the notes were in"
 if "$BIN/tank" run wait >"$T/wait3" 2>&1; then
 	fail "run 3 closed although the disk was full: $(cat "$T/wait3")"
 fi
@@ -161,4 +200,5 @@ pid=
 [ "$(q 'PRAGMA integrity_check')" = ok ] || fail "integrity_check at the end"
 echo "disk full: run 1 flagged disk_full with $stored scans stored ($acked acknowledged" \
     "before and during the failure, all present); event: $(cat "$T/event");" \
-    "run 3, closed on a full disk, disk_full with $stored3 scans once space was freed"
+    "run 3, closed on a full disk, disk_full with $stored3 scans once space was freed" \
+    "($n notes took the room its last commit left)"
