@@ -286,6 +286,39 @@ heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi)
  * be short (in a random layout, a model-scale tail closing on the water).
  * A root pair closer together than a step is not resolved.  One wing call
  * a step: only such layouts pay.
+ *
+ * So the answer is the least root only up to that resolution, and it is a
+ * function of the trim alone only where this scan runs: solve_lambda runs
+ * it when a call on its way meets the test of several roots
+ * (heave_residual), and a warm start next to a root may meet none.  Where
+ * the least root lies inside the first step up from lambda = 0 (wings
+ * carrying all but a fraction of the weight, the bottom's lift rising
+ * like sqrt(lambda) from there until suction wins: a pair, up then down,
+ * closer than a step) the scan steps over it to a deeper root, while a
+ * warm start near lambda 0 that never meets the test keeps the least one.
+ * test_bracket_ends_as_checked's layout at model Fn_vol 9.25, trim
+ * 0.1851730960749482 (10.6096 deg): heave roots at lambda 1.78e-6 (N <= 0,
+ * the clear state, M -1.846 N m), 7.07e-4 and 0.011147 (M +1.638); the
+ * first step from 0 is 9.7e-4, so the scan (there a warm solve met the
+ * test) took 0.011147 and a later solve from another start the least
+ * root.  Counted by comparing every full evaluation of the solve with
+ * equilibrium_at_trim's cold one at the same trim (lambda apart by more
+ * than 1 % of the larger plus 1e-5): none of 225,213 over REF_SEED's 600 layouts
+ * (both scales, Fn_vol 2.5..9.0); 75 of 1,516,485 at 32 of 66,000 points
+ * over 1,000 wider layouts (T17's probe: mass, g, tail chord and method
+ * drawn too, Fn_vol 2..10): 69 with the cold solve on a deeper root (the
+ * four looked at had stepped over such a pair, its least root at lambda
+ * 4e-7..2e-3), 6 with N of a few mN or less either side of clear (within
+ * the heave tolerance, 1e-5 W).  Halving a step until the bottom's lift
+ * at its end with the wings' greater end lift stays under the weight (no
+ * root inside, if the wings' lift is monotone over the step) resolves
+ * those pairs and leaves only the 6, but it made equilibrium_at_trim fail
+ * in test_equilibrium_roots (not looked into; LOWEST_MAX_STEPS may run
+ * out where the residual stays just below zero), lost the equilibrium at
+ * 18 of 16,800 REF_SEED points, and at this layout lost the stable root
+ * at 10.893 deg, which the outer scan then does not see: both grid ends
+ * are bow-down, and the bow-up stretch lies between a jump of the wetted
+ * root and that root, not at the clear/water kink the scan bisects.
  */
 #define LOWEST_DEPTH_STEP 0.05
 #define LOWEST_GAP_STEP 0.25
