@@ -138,13 +138,23 @@ slurp(const char *path, char *buf, size_t len)
 	buf[n] = '\0';
 }
 
-/* Run $BIN/tank with argv (NULL-terminated) against the peer, which is then reaped. */
+/*
+ * Run $BIN/tank with argv (NULL-terminated) against the peer, which is then
+ * killed and reaped; with peer_let_finish, left to finish first: a
+ * peer_script peer logs what tank sent up to its close (the empty line)
+ * and exits, so its log is whole.  Killed at once, it may not have read
+ * what tank sent last (its close, 1 run in 5 under load; a request tank
+ * did not wait a reply for, 1 in 30).  10 s is a guard against a hang
+ * (tank exited without connecting), no check of speed.
+ */
+static int peer_let_finish;
+
 static void
 tank_run(pid_t peer, struct run *r, const char *const *argv)
 {
 	const char *bin = getenv("BIN") ? getenv("BIN") : "bin";
 	char path[300], outp[200], errp[200];
-	int status = 0;
+	int status = 0, i = 0;
 	pid_t pid;
 
 	snprintf(path, sizeof path, "%s/tank", bin);
@@ -163,8 +173,14 @@ tank_run(pid_t peer, struct run *r, const char *const *argv)
 	r->status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 	slurp(outp, r->out, sizeof r->out);
 	slurp(errp, r->err, sizeof r->err);
-	kill(peer, SIGKILL);
-	waitpid(peer, NULL, 0);
+	for (i = 0; peer_let_finish && i < 1000 && waitpid(peer, NULL, WNOHANG) == 0; i++)
+		usleep(10000);
+	if (!peer_let_finish || i == 1000) {
+		kill(peer, SIGKILL);
+		waitpid(peer, NULL, 0);
+	}
+	if (peer_let_finish && i == 1000)
+		fail_msg("the peer did not finish within 10 s of tank's exit");
 }
 
 static void
@@ -540,18 +556,21 @@ plan_hello_busy(void **state)
 	assert_non_null(f = fopen(plan, "w"));
 	fprintf(f, "run,speed_mps,wait_s\n1,1.5,0\n");
 	fclose(f);
+	peer_let_finish = 1;
 	tank_run(peer_script(replies), &r, argv);
+	peer_let_finish = 0;
 	snprintf(plan, sizeof plan, "%s/reqs", dir);
 	slurp(plan, reqs, sizeof reqs);
 	assert_int_equal(r.status, 1);
 	assert_string_equal(r.err, "tank: plan: too many connections\n");
 	/*
-	 * Nothing after hello.  The peer logs tank's close, a read of
-	 * nothing, as an empty line, but may not have logged it yet when tank
-	 * has exited (1 run in 5 here), so that line is optional.
+	 * Nothing after hello, then tank's close, which the peer logs as an
+	 * empty line (a read of nothing).  The peer has finished (tank_run),
+	 * so a request tank sent without waiting for its reply is in the log:
+	 * with the empty line optional (ea52cdb), a peer killed before it read
+	 * one passed.
 	 */
-	if (strcmp(reqs, "hello\n\n") != 0)
-		assert_string_equal(reqs, "hello\n");
+	assert_string_equal(reqs, "hello\n\n");
 }
 
 /*
