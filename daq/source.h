@@ -44,7 +44,7 @@ struct daq_src_info {
 	int64_t scan_period_ns;		/* real period the board accepted */
 	int64_t convert_period_ns;	/* 0: unknown */
 	char timing[DB_TEXT_NOTE];	/* the accepted command, as text */
-	double time_scale;		/* stream seconds per wall second (sim); 1 otherwise */
+	double time_scale;		/* stream seconds per wall second (sim, paced replay); 1 otherwise */
 	struct daq_src_chan ch[DAQ_MAX_CHANNELS];
 };
 

@@ -708,7 +708,13 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 	src->info.nchan = (int)nch;
 	src->info.scan_period_ns = r->runs[0].scan_period_ns;
 	src->info.convert_period_ns = r->runs[0].convert_period_ns;
-	src->info.time_scale = 1.0;
+	/*
+	 * Stream seconds a wall second, as the sim's time_scale: tankd's
+	 * achieved_hz (scans per stream second) read rate x rate_hz at rate
+	 * 2..X.  At rate max (0) there is no pace; 1, achieved_hz is then the
+	 * scans of a wall second.
+	 */
+	src->info.time_scale = rate > 0.0 ? rate : 1.0;
 	snprintf(src->info.timing, sizeof src->info.timing, "%s", r->runs[0].timing);
 	snprintf(src->info.name, sizeof src->info.name, "replay");
 	for (i = 0; i < nch; i++) {

@@ -9,7 +9,8 @@
 # and the recorded times (runs' started_utc and ended_utc, events' t_utc)
 # come along too, and a run event without a scan keeps none (before: the
 # vehicle and the history were dropped, the times were the replay's, and
-# such an event got scan 0).
+# such an event got scan 0).  tankd's paced replay reports its rate as its
+# time_scale, and achieved_hz in the recording's time (part 3).
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -124,3 +125,31 @@ kill -TERM "$pid"
 wait "$pid"
 pid=
 compare "tankd replay source" "$tmp/tankd.db"
+
+# 3. tankd's replay at 4 times the recorded pace (100 Hz) says so: its
+# time_scale is 4 and achieved_hz is scans per second of the recording's
+# time, about its rate_hz (half to double: a wall second's window may take
+# in a wait between runs or the pace's catch-up), as the sim's is.  Before,
+# time_scale was 1 and achieved_hz 4 times rate_hz (399.4).
+sed 's/^rate = 50$/rate = 4/; s/^database = tankd.db$/database = paced.db/' \
+    "$tmp/replay.conf" > "$tmp/paced.conf"
+grep -qx "rate = 4" "$tmp/paced.conf"
+rig_tankd_start "$tmp/paced.conf" "$tmp/paced.log" "$tmp/tankd.sock"
+i=0
+while :; do
+	"$BIN/tank" status --socket "$tmp/tankd.sock" > "$tmp/st"
+	a=$(sed -n 's/^achieved_hz: //p' "$tmp/st")
+	# 0 in the first wall second, and once the replay has finished
+	[ "$(sed -n 's/^acquisition: //p' "$tmp/st")" = running ] && [ "$a" != 0 ] && break
+	i=$((i + 1))
+	[ $i -lt 100 ] || { echo "no achieved_hz while replaying"; cat "$tmp/st"; exit 1; }
+	sleep 0.1
+done
+kill -TERM "$pid"
+wait "$pid"
+pid=
+grep -qx "rate_hz: 100" "$tmp/st"
+grep -qx "time_scale: 4" "$tmp/st" || { echo "paced replay's time_scale:"; grep time_scale "$tmp/st"; exit 1; }
+awk -v a="$a" 'BEGIN { exit !(a >= 50 && a <= 200) }' ||
+	{ echo "paced replay's achieved_hz $a is not about its rate_hz 100"; exit 1; }
+echo "tankd replay at rate 4: time_scale 4, achieved_hz $a"
