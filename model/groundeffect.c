@@ -385,11 +385,16 @@ groundeffect_channel_eval_trig(const struct groundeffect_gap *g, double h_over_c
 	return channel_eval(g, h_over_c, alpha_rad, 1, trig, out);
 }
 
-int
-groundeffect_gap_suction_possible_trig(const struct groundeffect_gap *g, double h_over_c,
-    double alpha_rad, double sin_alpha, double cos_alpha)
+/*
+ * The gaps channel_eval reads, from the same expressions (into h, their
+ * least in *hmin), for the checks below that must agree with it: -1 where
+ * channel_eval refuses the arguments (or, with cos_pos, cos_alpha <= 0),
+ * 0 in free air (no gaps formed), 1 with h and *hmin set.
+ */
+static int
+gaps_as_channel_eval(const struct groundeffect_gap *g, double h_over_c, double alpha_rad,
+    double sin_alpha, double cos_alpha, int cos_pos, double *h, double *hmin)
 {
-	double h[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], hmin;
 	double (*gaps)(const struct groundeffect_gap *, double, double, double, int, double *) =
 	    channel_gaps_base;
 	int n;
@@ -402,14 +407,25 @@ groundeffect_gap_suction_possible_trig(const struct groundeffect_gap *g, double 
 		return 0;
 	n = g->n;
 	if (n < 2 || n > GROUNDEFFECT_MAX_PTS || g->xf[n + GROUNDEFFECT_PAD - 1] != g->xf[n - 1] ||
-	    g->e[n + GROUNDEFFECT_PAD - 1] != g->e[n - 1])
+	    g->e[n + GROUNDEFFECT_PAD - 1] != g->e[n - 1] || (cos_pos && !(cos_alpha > 0.0)))
 		return -1;
 #if GROUNDEFFECT_HAVE_AVX
 	if (__builtin_cpu_supports("avx"))
 		gaps = channel_gaps_avx;
 #endif
-	/* the same gaps, from the same expressions, as channel_eval's */
-	hmin = gaps(g, h_over_c, sin_alpha, 1.0 / cos_alpha, ((n - 2) / 4) * 4 + 8, h);
+	*hmin = gaps(g, h_over_c, sin_alpha, 1.0 / cos_alpha, ((n - 2) / 4) * 4 + 8, h);
+	return 1;
+}
+
+int
+groundeffect_gap_suction_possible_trig(const struct groundeffect_gap *g, double h_over_c,
+    double alpha_rad, double sin_alpha, double cos_alpha)
+{
+	double h[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], hmin;
+	int rc = gaps_as_channel_eval(g, h_over_c, alpha_rad, sin_alpha, cos_alpha, 0, h, &hmin);
+
+	if (rc <= 0)
+		return rc;
 	if (!(hmin < h[0]))
 		return 0;	/* not converging: dcl_dh is not formed */
 	/* the clearance channel_eval reports (raised by what lifts the gap to the floor) */
@@ -435,27 +451,12 @@ groundeffect_gap_suction_slope_bound_trig(const struct groundeffect_gap *g, doub
     double alpha_rad, double sin_alpha, double cos_alpha, double *dcl_dh_max)
 {
 	double h[GROUNDEFFECT_MAX_PTS + GROUNDEFFECT_PAD], hmin, h0, x, mag;
-	double (*gaps)(const struct groundeffect_gap *, double, double, double, int, double *) =
-	    channel_gaps_base;
-	int n;
+	int rc;
 
 	*dcl_dh_max = 0.0;
-	/* channel_eval's refusals and its free-air case, in its order */
-	if (!(fabs(sin_alpha) <= 1.0) || !(fabs(cos_alpha) <= 1.0) ||
-	    check_args(g, h_over_c, alpha_rad) != 0)
-		return -1;
-	if (h_over_c == INFINITY)
-		return 0;
-	n = g->n;
-	if (n < 2 || n > GROUNDEFFECT_MAX_PTS || g->xf[n + GROUNDEFFECT_PAD - 1] != g->xf[n - 1] ||
-	    g->e[n + GROUNDEFFECT_PAD - 1] != g->e[n - 1] || !(cos_alpha > 0.0))
-		return -1;
-#if GROUNDEFFECT_HAVE_AVX
-	if (__builtin_cpu_supports("avx"))
-		gaps = channel_gaps_avx;
-#endif
-	/* the same gaps, from the same expressions, as channel_eval's */
-	hmin = gaps(g, h_over_c, sin_alpha, 1.0 / cos_alpha, ((n - 2) / 4) * 4 + 8, h);
+	rc = gaps_as_channel_eval(g, h_over_c, alpha_rad, sin_alpha, cos_alpha, 1, h, &hmin);
+	if (rc <= 0)
+		return rc;
 	h0 = h[0];
 	if (!(hmin < h0))
 		return 0;	/* not converging: dcl_dh is not formed */
@@ -469,7 +470,7 @@ groundeffect_gap_suction_slope_bound_trig(const struct groundeffect_gap *g, doub
 	}
 	if (!(h_over_c < GROUNDEFFECT_SUCTION_HBAR))
 		return 0;	/* dcl_dh is not formed */
-	x = g->xf[n - 1] - g->xf[0];
+	x = g->xf[g->n - 1] - g->xf[0];
 	mag = x * (h0 / hmin) * (h0 / hmin) * (2.0 / hmin + 2.0 / h0);
 	*dcl_dh_max = 2.0 * x * h0 * (h0 - hmin) / (hmin * hmin * hmin) + 1e-12 * mag;
 	if (!isfinite(*dcl_dh_max))
