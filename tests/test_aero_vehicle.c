@@ -447,6 +447,32 @@ test_suction_flag(void **state)
 }
 
 /*
+ * The wings of test_suction_possible and test_suction_slope_bound: n 0 the
+ * default vehicle's two, n 1 one symmetric wing at -4 deg; m 1 the
+ * consistent method.
+ */
+static const struct kv suction_file[] = {
+	{ "main", "span_m", "12" }, { "main", "chord_m", "3" },
+	{ "main", "airfoil", "naca4412" }, { "main", "incidence_deg", "11" },
+	{ "main", "x_m", "-0.5" }, { "main", "te_height_m", "0.3" },
+	{ "tail", "span_m", "6" }, { "tail", "chord_m", "1.5" },
+	{ "tail", "airfoil", "naca4412" }, { "tail", "incidence_deg", "-2.5" },
+	{ "tail", "x_m", "6" }, { "tail", "te_height_m", "1.6" },
+};
+static const struct kv suction_one[] = {
+	{ "main", "span_m", "6" }, { "main", "chord_m", "1.5" },
+	{ "main", "airfoil", "naca0012" }, { "main", "incidence_deg", "-4" },
+	{ "main", "x_m", "0" }, { "main", "te_height_m", "0.4" },
+};
+
+static struct aero_vehicle *
+suction_vehicle(int n, int m, struct util_err *err)
+{
+	return n == 0 ? build(suction_file, UTIL_ARRAY_LEN(suction_file), m ? "consistent" : NULL,
+	    err) : build(suction_one, UTIL_ARRAY_LEN(suction_one), m ? "consistent" : NULL, err);
+}
+
+/*
  * aero_vehicle_suction_possible_at_trim lets the vehicle equilibrium skip
  * a wing call where no wing can be in suction: it must never say 0 where
  * aero_vehicle_forces_at_trim at the same state finds a wing in suction.
@@ -460,19 +486,6 @@ test_suction_flag(void **state)
 static void
 test_suction_possible(void **state)
 {
-	static const struct kv file[] = {
-		{ "main", "span_m", "12" }, { "main", "chord_m", "3" },
-		{ "main", "airfoil", "naca4412" }, { "main", "incidence_deg", "11" },
-		{ "main", "x_m", "-0.5" }, { "main", "te_height_m", "0.3" },
-		{ "tail", "span_m", "6" }, { "tail", "chord_m", "1.5" },
-		{ "tail", "airfoil", "naca4412" }, { "tail", "incidence_deg", "-2.5" },
-		{ "tail", "x_m", "6" }, { "tail", "te_height_m", "1.6" },
-	};
-	static const struct kv one[] = {
-		{ "main", "span_m", "6" }, { "main", "chord_m", "1.5" },
-		{ "main", "airfoil", "naca0012" }, { "main", "incidence_deg", "-4" },
-		{ "main", "x_m", "0" }, { "main", "te_height_m", "0.4" },
-	};
 	static const double speeds[] = { 12, 30 };
 	struct util_err err;
 	struct aero_speed sp;
@@ -482,9 +495,7 @@ test_suction_possible(void **state)
 	(void)state;
 	for (n = 0; n < 2; n++)
 		for (m = 0; m < 2; m++) {
-			struct aero_vehicle *v = n == 0 ? build(file, UTIL_ARRAY_LEN(file),
-			    m ? "consistent" : NULL, &err) : build(one, UTIL_ARRAY_LEN(one),
-			    m ? "consistent" : NULL, &err);
+			struct aero_vehicle *v = suction_vehicle(n, m, &err);
 
 			assert_non_null(v);
 			for (i = 0; i < 2; i++) {
@@ -537,9 +548,9 @@ test_suction_possible(void **state)
 		struct aero_state s = { .speed_mps = 20, .trim_rad = 1 * DEG, .keel_depth_m = 0.1 };
 
 		assert_int_equal(aero_vehicle_aero_key(t, "channel", "table", &err), 0);
-		for (i = 0; i < (int)UTIL_ARRAY_LEN(file); i++)
-			assert_int_equal(aero_vehicle_wing_key(t, file[i].sec, file[i].key, file[i].val,
-			    &err), 0);
+		for (i = 0; i < (int)UTIL_ARRAY_LEN(suction_file); i++)
+			assert_int_equal(aero_vehicle_wing_key(t, suction_file[i].sec, suction_file[i].key,
+			    suction_file[i].val, &err), 0);
 		assert_int_equal(aero_vehicle_finish(t, &hull, ".", &err), 0);
 		assert_int_equal(aero_vehicle_suction_possible_at_trim(t, &s, sin(s.trim_rad),
 		    cos(s.trim_rad)), -1);
@@ -764,19 +775,6 @@ test_forces_at_speed(void **state)
 static void
 test_suction_slope_bound(void **state)
 {
-	static const struct kv file[] = {
-		{ "main", "span_m", "12" }, { "main", "chord_m", "3" },
-		{ "main", "airfoil", "naca4412" }, { "main", "incidence_deg", "11" },
-		{ "main", "x_m", "-0.5" }, { "main", "te_height_m", "0.3" },
-		{ "tail", "span_m", "6" }, { "tail", "chord_m", "1.5" },
-		{ "tail", "airfoil", "naca4412" }, { "tail", "incidence_deg", "-2.5" },
-		{ "tail", "x_m", "6" }, { "tail", "te_height_m", "1.6" },
-	};
-	static const struct kv one[] = {
-		{ "main", "span_m", "6" }, { "main", "chord_m", "1.5" },
-		{ "main", "airfoil", "naca0012" }, { "main", "incidence_deg", "-4" },
-		{ "main", "x_m", "0" }, { "main", "te_height_m", "0.4" },
-	};
 	static const double speeds[] = { 12, 30 };
 	struct util_err err;
 	struct aero_speed sp;
@@ -787,9 +785,7 @@ test_suction_slope_bound(void **state)
 	(void)state;
 	for (n = 0; n < 2; n++)
 		for (m = 0; m < 2; m++) {
-			struct aero_vehicle *v = n == 0 ? build(file, UTIL_ARRAY_LEN(file),
-			    m ? "consistent" : NULL, &err) : build(one, UTIL_ARRAY_LEN(one),
-			    m ? "consistent" : NULL, &err);
+			struct aero_vehicle *v = suction_vehicle(n, m, &err);
 
 			assert_non_null(v);
 			for (i = 0; i < 2; i++) {
@@ -837,9 +833,9 @@ test_suction_slope_bound(void **state)
 		struct aero_state s = { .speed_mps = 20, .trim_rad = 1 * DEG, .keel_depth_m = 0.1 };
 
 		assert_int_equal(aero_vehicle_aero_key(t, "channel", "table", &err), 0);
-		for (i = 0; i < (int)UTIL_ARRAY_LEN(file); i++)
-			assert_int_equal(aero_vehicle_wing_key(t, file[i].sec, file[i].key, file[i].val,
-			    &err), 0);
+		for (i = 0; i < (int)UTIL_ARRAY_LEN(suction_file); i++)
+			assert_int_equal(aero_vehicle_wing_key(t, suction_file[i].sec, suction_file[i].key,
+			    suction_file[i].val, &err), 0);
 		assert_int_equal(aero_vehicle_finish(t, &hull, ".", &err), 0);
 		assert_int_equal(aero_vehicle_suction_slope_bound_at_trim(t, &s, sin(s.trim_rad),
 		    cos(s.trim_rad), &b), -1);
