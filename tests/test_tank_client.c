@@ -439,16 +439,15 @@ plan_waits_by_id(void **state)
 }
 
 /*
- * A tankd before proto 3 (hello says proto=2) refuses "run wait run=ID"
- * as tankd 2 did ("run wait: takes no arguments", peer_old_wait): tank
- * plan stopped at its first wait.  It waits with a bare run wait as
- * before and says once that the plan is not kept from another's runs.
+ * The two-row plan as tank runs it against a tankd it takes for one before
+ * proto 3 (hello_reply: its answer to hello): bare run waits, the rows'
+ * results on stdout; r->err is the caller's to check.
  */
 static void
-plan_older_tankd(void **state)
+plan_the_old_way(const char *hello_reply, struct run *r)
 {
-	static const char *const replies[] = {
-		"ok proto=2 tankd=0.2\n",
+	const char *const replies[] = {
+		hello_reply,
 		"ok state=idle time_scale=1000 names=speed units=m/s\n",
 		"ok run=7 seq=1 session=1 kind=zero duration_s=1\n",
 		"ok run=7 kind=zero status=ok scans=200 lost=0\n",
@@ -470,11 +469,25 @@ plan_older_tankd(void **state)
 	    "run wait\n"
 	    "run start duration=auto speed=2\n"
 	    "run wait\n";
+
+	plan_against_script("1,1.5,0\n2,2,0\n", replies, 1, want, r);
+	assert_string_equal(r->out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n"
+	    "run 2: 2 m/s: run 10 ok, 1800 scans, 0 lost\n");
+}
+
+/*
+ * A tankd before proto 3 (hello says proto=2) refuses "run wait run=ID"
+ * as tankd 2 did ("run wait: takes no arguments", peer_old_wait): tank
+ * plan stopped at its first wait.  It waits with a bare run wait as
+ * before and says once that the plan is not kept from another's runs.
+ */
+static void
+plan_older_tankd(void **state)
+{
 	static struct run r;
 
-	plan_against_script("1,1.5,0\n2,2,0\n", replies, 1, want, &r);
-	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n"
-	    "run 2: 2 m/s: run 10 ok, 1800 scans, 0 lost\n");
+	(void)state;
+	plan_the_old_way("ok proto=2 tankd=0.2\n", &r);
 	/* once, not at every wait */
 	assert_string_equal(r.err, "tank plan: tankd speaks protocol 2, older than 3: each run "
 	    "is waited for with a bare run wait, so a run another client starts meanwhile is "
@@ -491,35 +504,11 @@ plan_older_tankd(void **state)
 static void
 plan_hello_refused(void **state)
 {
-	static const char *const replies[] = {
-		"err unknown command 'hello' (status, session new, run start, run stop, run wait)\n",
-		"ok state=idle time_scale=1000 names=speed units=m/s\n",
-		"ok run=7 seq=1 session=1 kind=zero duration_s=1\n",
-		"ok run=7 kind=zero status=ok scans=200 lost=0\n",
-		"ok run=8 seq=2 session=1 kind=run duration_s=9\n",
-		"ok run=8 kind=run status=ok scans=1800 lost=0\n",
-		"ok run=9 seq=3 session=1 kind=zero duration_s=1\n",
-		"ok run=9 kind=zero status=ok scans=200 lost=0\n",
-		"ok run=10 seq=4 session=1 kind=run duration_s=9\n",
-		"ok run=10 kind=run status=ok scans=1800 lost=0\n",
-		NULL,
-	};
-	static const char want[] = "hello\n"
-	    "status\n"
-	    "run start kind=zero duration=auto\n"
-	    "run wait\n"
-	    "run start duration=auto speed=1.5\n"
-	    "run wait\n"
-	    "run start kind=zero duration=auto\n"
-	    "run wait\n"
-	    "run start duration=auto speed=2\n"
-	    "run wait\n";
 	static struct run r;
 
 	(void)state;
-	plan_against_script("1,1.5,0\n2,2,0\n", replies, 1, want, &r);
-	assert_string_equal(r.out, "run 1: 1.5 m/s: run 8 ok, 1800 scans, 0 lost\n"
-	    "run 2: 2 m/s: run 10 ok, 1800 scans, 0 lost\n");
+	plan_the_old_way("err unknown command 'hello' (status, session new, run start, run stop, "
+	    "run wait)\n", &r);
 	/* once, with tankd's words, and nothing else */
 	assert_string_equal(r.err, "tank plan: tankd refused hello (unknown command 'hello' "
 	    "(status, session new, run start, run stop, run wait)), so it is taken as older than "
