@@ -339,6 +339,62 @@ write_line_record(const char *dir, const char *id, const char *quantity, const c
 }
 
 /*
+ * The sim's steady values at 4 m/s through the records ids[0..ncal) on
+ * channels ch0.. (opened in f, records in dir): each mean from 3.1 to 7.2 s
+ * after the start (the 25 m tank at 2 m/s^2 is steady 3.0 .. 7.25 s) must
+ * be want[i] within two counts through slope[i].  Closes f and removes
+ * dir; returns the number of records off.
+ */
+static int
+steady_in_record_units(struct simfx *f, const char *dir, const char *const *ids,
+    const double *slope, const double *want, int ncal, int ch0)
+{
+	struct calib_chain chain[4];
+	struct calib_conv conv;
+	struct util_err e;
+	struct calib *cal[4];
+	uint32_t *buf;
+	double sum[4] = { 0, 0, 0, 0 };
+	char cmd[128];
+	long k, n = 0;
+	int i, bad = 0;
+
+	assert_true(ncal <= 4 && ch0 + ncal <= f->nch);
+	assert_non_null(buf = calloc(2200 * (size_t)f->nch, sizeof *buf));
+	for (i = 0; i < ncal; i++) {
+		assert_non_null(cal[i] = calib_find(dir, ids[i], &e));
+		calib_conv_linear(&conv, -10.0, 10.0, 0xffff);
+		calib_chain_init(&chain[i], &conv, cal[i], 0, 0.0);
+	}
+	sim_scans(f, buf, 400);
+	f->src->ops->run_begin(f->src, "run", 4.0, 1, 1);
+	sim_scans(f, buf, 2200);
+	for (k = 0; k < 2200; k++) {
+		double t = (double)k / RATE_HZ;
+
+		if (t < 3.1 || t > 7.2)
+			continue;
+		for (i = 0; i < ncal; i++)
+			sum[i] += calib_chain_value(&chain[i], (double)buf[k * f->nch + ch0 + i]);
+		n++;
+	}
+	assert_true(n > 700);
+	for (i = 0; i < ncal; i++)
+		if (fabs(sum[i] / n - want[i]) > 2.0 * COUNT_V * slope[i]) {
+			print_error("%s: steady mean %.6f %s, want %.6f\n", ids[i], sum[i] / n,
+			    calib_unit(cal[i]), want[i]);
+			bad++;
+		}
+	for (i = 0; i < ncal; i++)
+		calib_free(cal[i]);
+	free(buf);
+	sim_close(f);
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	assert_int_equal(system(cmd), 0);
+	return bad;
+}
+
+/*
  * Instruments recorded in other units than the table's read the table in
  * their own units: a tachometer in kn, a load cell in kgf, an inclinometer
  * in rad and a thermometer in K (the units the report converts,
@@ -367,15 +423,8 @@ sim_gives_record_units(void **state)
 	const double want[] = { 4.0 * 3600.0 / 1852.0, 3.5123 / 9.80665,
 		3.62 * 3.14159265358979323846 / 180.0, 18.0 + 273.15 };
 	struct simfx f;
-	struct calib_chain chain[4];
-	struct calib_conv conv;
-	struct util_err e;
-	struct calib *cal[4];
-	uint32_t *buf;
-	double sum[4] = { 0, 0, 0, 0 };
-	char dir[64], cmd[128];
-	long k, n = 0;
-	int i, bad = 0;
+	char dir[64];
+	int bad;
 
 	(void)state;
 	snprintf(dir, sizeof dir, "/tmp/test_daq_sim_cal.XXXXXX");
@@ -386,38 +435,7 @@ sim_gives_record_units(void **state)
 	write_line_record(dir, "tp-k", "temperature", "K", 273.15, slope[3]);
 	sim_open(&f, resp, conf, dir);
 	assert_int_equal(f.nch, 4);
-	assert_non_null(buf = calloc(2200 * (size_t)f.nch, sizeof *buf));
-	for (i = 0; i < f.nch; i++) {
-		assert_non_null(cal[i] = calib_find(dir, ids[i], &e));
-		calib_conv_linear(&conv, -10.0, 10.0, 0xffff);
-		calib_chain_init(&chain[i], &conv, cal[i], 0, 0.0);
-	}
-	sim_scans(&f, buf, 400);
-	/* at 4 m/s in the 25 m tank (2 m/s^2) steady 3.0 s .. 7.25 s after the start */
-	f.src->ops->run_begin(f.src, "run", 4.0, 1, 1);
-	sim_scans(&f, buf, 2200);
-	for (k = 0; k < 2200; k++) {
-		double t = (double)k / RATE_HZ;
-
-		if (t < 3.1 || t > 7.2)
-			continue;
-		for (i = 0; i < f.nch; i++)
-			sum[i] += calib_chain_value(&chain[i], (double)buf[k * f.nch + i]);
-		n++;
-	}
-	assert_true(n > 700);
-	for (i = 0; i < f.nch; i++)
-		if (fabs(sum[i] / n - want[i]) > 2.0 * COUNT_V * slope[i]) {
-			print_error("%s: steady mean %.6f %s, want %.6f\n", ids[i], sum[i] / n,
-			    calib_unit(cal[i]), want[i]);
-			bad = 1;
-		}
-	for (i = 0; i < f.nch; i++)
-		calib_free(cal[i]);
-	free(buf);
-	sim_close(&f);
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	assert_int_equal(system(cmd), 0);
+	bad = steady_in_record_units(&f, dir, ids, slope, want, 4, 0);
 	if (bad)
 		fail_msg("the sim does not give the table in the records' units");
 }
@@ -445,15 +463,8 @@ sim_gives_heave_in_record_length_unit(void **state)
 	const double slope[] = { 5.0, 0.5 };
 	const double want[] = { 12.0, 1.2 };
 	struct simfx f;
-	struct calib_chain chain[2];
-	struct calib_conv conv;
-	struct util_err e;
-	struct calib *cal[2];
-	uint32_t *buf;
-	double sum[2] = { 0, 0 };
-	char dir[64], cmd[128];
-	long k, n = 0;
-	int i, bad = 0;
+	char dir[64];
+	int bad;
 
 	(void)state;
 	snprintf(dir, sizeof dir, "/tmp/test_daq_sim_cal.XXXXXX");
@@ -462,38 +473,7 @@ sim_gives_heave_in_record_length_unit(void **state)
 	write_line_record(dir, "hv-cm", "heave", "cm", 0.0, slope[1]);
 	sim_open(&f, resp, conf, dir);
 	assert_int_equal(f.nch, 3);
-	assert_non_null(buf = calloc(2200 * (size_t)f.nch, sizeof *buf));
-	for (i = 0; i < 2; i++) {
-		assert_non_null(cal[i] = calib_find(dir, ids[i], &e));
-		calib_conv_linear(&conv, -10.0, 10.0, 0xffff);
-		calib_chain_init(&chain[i], &conv, cal[i], 0, 0.0);
-	}
-	sim_scans(&f, buf, 400);
-	/* at 4 m/s in the 25 m tank (2 m/s^2) steady 3.0 s .. 7.25 s after the start */
-	f.src->ops->run_begin(f.src, "run", 4.0, 1, 1);
-	sim_scans(&f, buf, 2200);
-	for (k = 0; k < 2200; k++) {
-		double t = (double)k / RATE_HZ;
-
-		if (t < 3.1 || t > 7.2)
-			continue;
-		for (i = 0; i < 2; i++)
-			sum[i] += calib_chain_value(&chain[i], (double)buf[k * f.nch + 1 + i]);
-		n++;
-	}
-	assert_true(n > 700);
-	for (i = 0; i < 2; i++)
-		if (fabs(sum[i] / n - want[i]) > 2.0 * COUNT_V * slope[i]) {
-			print_error("%s: steady mean %.6f %s, want %.6f\n", ids[i], sum[i] / n,
-			    calib_unit(cal[i]), want[i]);
-			bad = 1;
-		}
-	for (i = 0; i < 2; i++)
-		calib_free(cal[i]);
-	free(buf);
-	sim_close(&f);
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	assert_int_equal(system(cmd), 0);
+	bad = steady_in_record_units(&f, dir, ids, slope, want, 2, 1);
 	if (bad)
 		fail_msg("the sim does not give heave in the records' length unit");
 }
