@@ -148,6 +148,10 @@ struct daq_pipe {
 	int64_t acc_n;
 	int64_t w_stored;
 	int64_t w_durable;		/* w_stored as of the last commit that returned */
+	int64_t w_tx_first;		/* the first scan stored since that commit */
+	int64_t w_tx_end;		/* the end of the last block stored since it */
+	int64_t w_lost;			/* the run's scans a rolled-back operation took with it */
+	char w_lost_note[DB_TEXT_NOTE];	/* their overrun event, not yet stored ("" none) */
 	int w_speed_idx;
 	double w_nominal;
 	const struct calib *w_speed_cal;
@@ -165,6 +169,7 @@ struct daq_pipe {
 	char wp_status[16];
 	char wp_ended[DB_TEXT_UTC];
 	char wp_why[DB_TEXT_NOTE];	/* the storage error for the disk_full event */
+	char wp_lost_note[DB_TEXT_NOTE];	/* w_lost_note, kept with it */
 
 	/* shared, under done_mu */
 	pthread_mutex_t done_mu;
@@ -348,6 +353,9 @@ w_flush(struct daq_pipe *p, struct util_err *e)
 	}
 	if (w_begin(p, e) != 0)
 		goto fail;
+	if (p->w_stored == p->w_durable)
+		p->w_tx_first = p->acc_start;
+	p->w_tx_end = p->acc_start + p->acc_n;
 	/* each channel's counts straight from the interleaved buffer */
 	for (c = 0; c < p->nch; c++)
 		if (db_block_append_strided(p->db, p->w_run_id, c, p->acc_start,
@@ -514,6 +522,8 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 	p->acc_n = 0;
 	p->w_stored = 0;
 	p->w_durable = 0;
+	p->w_lost = 0;
+	p->w_lost_note[0] = '\0';
 	daq_block_plan(p->o.commit_interval_s, p->o.scan_period_ns,
 	    (size_t)p->nch * (size_t)p->elem, &p->w_commit_scans, &p->w_block);
 	if (p->o.block_scans > 0)
@@ -561,13 +571,17 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
  */
 static int
 w_close_write(struct daq_pipe *p, int64_t run_id, const char *status, const char *ended_utc,
-    int64_t stored, double speed, const char *failed_why, int64_t ev_lost, struct util_err *e)
+    int64_t stored, double speed, const char *failed_why, int64_t ev_lost, const char *lost_note,
+    struct util_err *e)
 {
 	char why[DB_TEXT_NOTE];
 
 	if (w_begin(p, e) != 0)
 		return -1;
 	if (db_run_close_at(p->db, run_id, status, stored, speed, ended_utc, e) != 0)
+		return -1;
+	/* scans a rolled-back operation took with it, whose own event could not be stored then */
+	if (lost_note && lost_note[0] && db_event_note(p->db, 0, run_id, "overrun", lost_note, e) != 0)
 		return -1;
 	if (failed_why) {
 		/* The event goes with the close: only now is there room to write it. */
@@ -603,7 +617,7 @@ w_close_retry(struct daq_pipe *p, int now)
 	p->wp_last_try = t;
 	util_err_clear(&e);
 	if (w_close_write(p, p->wp_run_id, p->wp_status, p->wp_ended, p->wp_stored, p->wp_speed,
-	    p->wp_why, p->wp_ev_lost, &e) != 0) {
+	    p->wp_why, p->wp_ev_lost, p->wp_lost_note, &e) != 0) {
 		struct db_run r;
 
 		w_rollback(p);
@@ -667,7 +681,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	 * Nor does a requested ok (a replay's recorded status) hide scans the
 	 * buffer could not take: the copy is not whole.
 	 */
-	if (op->lost > 0 && strcmp(status, DB_RUN_OK) == 0)
+	if ((op->lost > 0 || p->w_lost > 0) && strcmp(status, DB_RUN_OK) == 0)
 		status = DB_RUN_OVERRUN;
 	if (p->w_speed_idx >= 0 && p->wch[p->w_speed_idx].speed_n > 0)
 		speed = p->wch[p->w_speed_idx].speed_sum / (double)p->wch[p->w_speed_idx].speed_n;
@@ -677,7 +691,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		pthread_mutex_unlock(&p->done_mu);
 	}
 	if (w_close_write(p, p->w_run_id, status, op->ended_utc, p->w_stored, speed,
-	    p->w_failed ? data_why : NULL, op->ev_lost, e) != 0) {
+	    p->w_failed ? data_why : NULL, op->ev_lost, p->w_lost_note, e) != 0) {
 		/*
 		 * Storage failed under the close itself (the disk still full):
 		 * the scans of this transaction are not stored (w_stored is back
@@ -702,6 +716,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		p->wp_speed = speed;
 		snprintf(p->wp_ended, sizeof p->wp_ended, "%s", op->ended_utc);
 		snprintf(p->wp_why, sizeof p->wp_why, "%s", p->w_failed ? data_why : msg);
+		snprintf(p->wp_lost_note, sizeof p->wp_lost_note, "%s", p->w_lost_note);
 		p->wp_last_try = util_mono_s();
 		snprintf(p->wp_status, sizeof p->wp_status, "%s",
 		    status_says_why(status) ? status : DB_RUN_DISK_FULL);
@@ -721,13 +736,47 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	}
 	d->run_id = p->w_run_id;
 	d->scans = p->w_stored;
-	d->lost = op->lost;
+	d->lost = op->lost + p->w_lost;
 	d->measured_speed_mps = speed;
 	snprintf(d->status, sizeof d->status, "%s", status);
 	snprintf(d->run_kind, sizeof d->run_kind, "%s", p->w_kind);
 	p->w_run_id = 0;
 	p->w_token = 0;
 	return 0;
+}
+
+/*
+ * An operation stored in the writer's transaction (an event joins it, so
+ * it waits for a lock as the data do) failed, and the rollback took the
+ * n scans stored since the last commit with it.  They are lost as an
+ * overrun's are, and said the same way: an overrun event naming the
+ * range, stored at once in a transaction of its own (else with the run's
+ * close), and the run closes overrun.  Before, nothing said so: the run
+ * closed ok with a gap.  Storing goes on from the scans still held.
+ */
+static void
+w_tx_lost(struct daq_pipe *p, int64_t n, const char *why)
+{
+	struct db_event ev;
+	struct util_err e;
+
+	p->w_lost += n;
+	memset(&ev, 0, sizeof ev);
+	ev.run_id = p->w_run_id;
+	ev.scan = p->w_tx_first;
+	ev.channel_idx = -1;
+	snprintf(ev.kind, sizeof ev.kind, "overrun");
+	snprintf(ev.detail, sizeof ev.detail, "storing an operation failed in the writer's "
+	    "transaction, which was rolled back: scans %lld..%lld lost (%lld scans): %.700s",
+	    (long long)p->w_tx_first, (long long)p->w_tx_end - 1, (long long)n, why);
+	log_warnx("run %lld: %s", (long long)p->w_run_id, ev.detail);
+	util_err_clear(&e);
+	if (w_begin(p, &e) == 0 && db_event_add(p->db, &ev, NULL, &e) == 0 && w_commit(p, &e) == 0)
+		return;
+	w_rollback(p);
+	/* one kept for the close (a second such loss is counted in the run's lost scans) */
+	if (p->w_lost_note[0] == '\0')
+		snprintf(p->w_lost_note, sizeof p->w_lost_note, "%s", ev.detail);
 }
 
 /* [debug] writer_delay_ms: tests stand in a slow disk with a sleep. */
@@ -848,10 +897,16 @@ w_op(struct daq_pipe *p, struct op *op)
 		break;
 	}
 	if (rc != 0) {
+		/* the run's scans stored since the last commit go with the rollback */
+		int64_t lost = p->w_in_tx && p->w_run_id != 0 && !p->w_failed ?
+		    p->w_stored - p->w_durable : 0;
+
 		w_rollback(p);
 		util_err_str(&e, d.msg, sizeof d.msg);
 		if (op->kind != OP_RUN_OPEN || p->w_gone)
 			set_writer_error(p, &e);
+		if (lost > 0)
+			w_tx_lost(p, lost, d.msg);
 	}
 	d.ok = rc == 0;
 	/* a slow disk is slow for the close's own commit too */

@@ -1913,6 +1913,51 @@ block_plan(void **state)
 	assert_int_equal(next, 150000);
 }
 
+
+/*
+ * An event fails inside the writer's data transaction (events join it
+ * since 10f49cc): a trigger made by a second connection refuses events of
+ * kind 'boom', as a full disk or a constraint would.  Commits every
+ * 100 s, blocks of 25,000 scans (commit_interval_longer_than_block): when
+ * the event comes after 60,000 scans, blocks 0..24,999 and 25,000..49,999
+ * are stored but not committed, and the rollback takes them with it.
+ * Before, the run closed ok with 30,000 scans stored from scan 50,000 and
+ * nothing said that 0..49,999 were gone; now the run closes overrun, lost
+ * counts the 50,000 and an overrun event names the range.
+ */
+static void
+event_rollback_loses_scans(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i;
+	int said = 0;
+
+	pfx_open(&f, 100.0, 200.0, 0);
+	sql_on(f.path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
+	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+	open_run(&f, 0);
+	assert_int_equal(push(&f, 0, 60000, 500, NULL), 0);
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "boom", "refused by the trigger", NULL), 0);
+	assert_int_equal(push(&f, 60000, 20000, 500, NULL), 0);
+	close_and_check(&f, 30000, 25000, 1, &d);
+	assert_string_equal(d.status, "overrun");
+	assert_int_equal(d.lost, 50000);
+	get_run(f.path, d.run_id, &r, &ev, &nev);
+	assert_string_equal(r.status, "overrun");
+	assert_int_equal(r.scan_count, 30000);
+	for (i = 0; i < nev; i++)
+		if (strcmp(ev[i].kind, "overrun") == 0 && ev[i].scan == 0 &&
+		    strstr(ev[i].detail, "scans 0..49999 lost (50000 scans)") &&
+		    strstr(ev[i].detail, "injected event failure"))
+			said++;
+	assert_int_equal(said, 1);
+	free(ev);
+	pfx_cleanup(&f);
+}
+
 /*
  * A commit interval longer than a block: 2 channels x 4 bytes at 1 kHz
  * with 100 s commits is C = 100000 scans, B = 25000 (32768 fit: 4 equal
@@ -1998,6 +2043,7 @@ main(void)
 		cmocka_unit_test(ring_staged_slot_is_taken),
 		cmocka_unit_test(block_plan),
 		cmocka_unit_test(commit_interval_longer_than_block),
+		cmocka_unit_test(event_rollback_loses_scans),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
