@@ -1411,8 +1411,30 @@ open_socket(struct tankd *t, struct util_err *err)
 	return 0;
 }
 
+/* The word for tankd_main's waiting parent (see tankd_run), said once. */
+static void
+ready_say(int *fd, const char *msg)
+{
+	size_t n = strlen(msg);
+	ssize_t r;
+
+	if (*fd < 0)
+		return;
+	while (n > 0) {
+		r = write(*fd, msg, n);
+		if (r < 0 && errno == EINTR)
+			continue;
+		if (r <= 0)
+			break;
+		msg += r;
+		n -= (size_t)r;
+	}
+	close(*fd);
+	*fd = -1;
+}
+
 int
-tankd_run(const struct daq_config *cfg)
+tankd_run(const struct daq_config *cfg, int ready_fd)
 {
 	struct tankd *t;
 	struct pollfd pfd[4 + MAX_CLIENTS];
@@ -1502,6 +1524,7 @@ tankd_run(const struct daq_config *cfg)
 		goto fail;
 	t->src_started = 1;
 	t->last_data_mono = t->rate_t0 = util_mono_s();
+	ready_say(&ready_fd, "ok\n");
 
 	while (!got_term) {
 		if (got_hup) {
@@ -1576,6 +1599,12 @@ tankd_run(const struct daq_config *cfg)
 	goto out;
 fail:
 	log_warnx("%s", util_err_str(&e, ebuf, sizeof ebuf));
+	if (ready_fd >= 0) {
+		char msg[sizeof ebuf + 1];
+
+		snprintf(msg, sizeof msg, "%s\n", ebuf);
+		ready_say(&ready_fd, msg);
+	}
 out:
 	if (t->src && t->src_started)
 		daq_source_stop(t->src);

@@ -20,7 +20,10 @@ int tankd_check(const struct daq_config *cfg, struct util_err *err);
 /*
  * Run until SIGTERM or SIGINT.  Returns the exit status (0 after a clean
  * stop).  Signal handlers are installed here; they only set flags.
+ * ready_fd (or -1): where to say "ok\n" once the database, its lock, the
+ * socket and the source are open, or the error that stopped the start
+ * ("TEXT\n"); closed after either.
  */
-int tankd_run(const struct daq_config *cfg);
+int tankd_run(const struct daq_config *cfg, int ready_fd);
 
 #endif

@@ -11,10 +11,22 @@
  *
  * Everything else is in daemon.c; this file only turns the command line
  * and the config into a call of tankd_run.
+ *
+ * Without -d the parent waits for the daemon to say it is up (a pipe,
+ * as ntpd's parent does): the child writes "ok" once the database, its
+ * lock, the socket and the source are open, or the error that stopped
+ * it; the parent prints that error on stderr and exits 1, or exits 0.
+ * Before, daemon(3) returned at once, so a refused start-up (a foreign
+ * database, the file held by another tankd) went to syslog alone and
+ * tankd exited 0.
  */
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "common/log.h"
@@ -31,6 +43,82 @@ usage(void)
 	exit(2);
 }
 
+/*
+ * The parent's side: what the child said, up to its newline (a process
+ * the child started may hold the pipe open past its word, so EOF is not
+ * awaited), then its exit status.  Nothing said at all: the child died
+ * first (a signal, a fatal()); its status is all there is.
+ */
+static int
+daemon_wait(int fd, pid_t pid)
+{
+	char buf[UTIL_ERR_STR_LEN + 16];
+	size_t n = 0;
+	ssize_t r;
+	int st;
+
+	while (n < sizeof buf - 1 && memchr(buf, '\n', n) == NULL) {
+		r = read(fd, buf + n, sizeof buf - 1 - n);
+		if (r < 0 && errno == EINTR)
+			continue;
+		if (r <= 0)
+			break;
+		n += (size_t)r;
+	}
+	buf[n] = '\0';
+	buf[strcspn(buf, "\n")] = '\0';
+	if (strcmp(buf, "ok") == 0)
+		return 0;
+	if (buf[0]) {
+		fprintf(stderr, "tankd: %s\n", buf);
+		return 1;
+	}
+	if (waitpid(pid, &st, 0) == pid && WIFSIGNALED(st))
+		fprintf(stderr, "tankd: the daemon was killed by signal %d during start-up\n",
+		    WTERMSIG(st));
+	else
+		fprintf(stderr, "tankd: the daemon stopped during start-up (see syslog)\n");
+	return 1;
+}
+
+/*
+ * daemon(3) with a word back: fork, the parent waits in daemon_wait and
+ * exits with its answer; the child (a new session, in /, its stdio on
+ * /dev/null) gets the pipe's write end, close-on-exec so that no program
+ * the source starts keeps it.  The database's flock is taken later, by
+ * the child, so it stays with the daemon.
+ */
+static int
+daemon_start(void)
+{
+	int fds[2], nul;
+	pid_t pid;
+
+	/* one thread yet: pipe then FD_CLOEXEC leaves no window for an exec */
+	if (pipe(fds) != 0 || fcntl(fds[0], F_SETFD, FD_CLOEXEC) != 0 ||
+	    fcntl(fds[1], F_SETFD, FD_CLOEXEC) != 0)
+		fatal("pipe");
+	if ((pid = fork()) < 0)
+		fatal("fork");
+	if (pid > 0) {
+		close(fds[1]);
+		exit(daemon_wait(fds[0], pid));
+	}
+	close(fds[0]);
+	/* the parent may be gone (killed) when the child speaks: an error, not a signal */
+	signal(SIGPIPE, SIG_IGN);
+	if (setsid() < 0 || chdir("/") != 0)
+		fatal("daemon");
+	if ((nul = open("/dev/null", O_RDWR)) < 0)
+		fatal("/dev/null");
+	if (dup2(nul, STDIN_FILENO) < 0 || dup2(nul, STDOUT_FILENO) < 0 ||
+	    dup2(nul, STDERR_FILENO) < 0)
+		fatal("dup2");
+	if (nul > STDERR_FILENO)
+		close(nul);
+	return fds[1];
+}
+
 int
 main(int argc, char **argv)
 {
@@ -38,7 +126,7 @@ main(int argc, char **argv)
 	struct daq_config *cfg;
 	struct util_err e;
 	char buf[UTIL_ERR_STR_LEN];
-	int ch, fg = 0, check = 0, verbose = 0;
+	int ch, fg = 0, check = 0, verbose = 0, ready_fd = -1;
 
 	/* as every tank command: --help is an answer, not a usage error (it said "invalid option -- '-'") */
 	if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
@@ -76,11 +164,10 @@ main(int argc, char **argv)
 		return 0;
 	}
 	if (!fg) {
+		ready_fd = daemon_start();
 		log_init("tankd", LOG_TO_SYSLOG, verbose);
-		if (daemon(0, 0) != 0)
-			fatal("daemon");
 	}
-	ch = tankd_run(cfg);
+	ch = tankd_run(cfg, ready_fd);
 	free(cfg);
 	return ch;
 }

@@ -262,7 +262,7 @@ daemon_start(const char *daq_extra, const int *phases, int nphases)
 		int null = open("/dev/null", O_WRONLY);
 		if (getenv("TEST_VERBOSE") == NULL)
 			dup2(null, 2);
-		_exit(tankd_run(&cfg));
+		_exit(tankd_run(&cfg, -1));
 	}
 	child = pid;
 	for (i = 0; i < 100 && call("hello", out, sizeof out) != 0; i++)
