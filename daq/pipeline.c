@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -1044,11 +1045,27 @@ room_floor_slots(int nch)
  * but closing any descriptor of the file drops SQLite's POSIX locks of the
  * process, so this one is closed only after the connection is.  The
  * kernel drops the lock when the process dies (kill -9, a crash).
+ *
+ * Taken before db_open, which writes (the WAL switch, a migration, an
+ * empty file made a towtank database): taken after it, a second tankd
+ * had changed the first one's file before it found the lock.  A file not
+ * there yet is made here, empty (*made), with SQLite's mode (0644 less
+ * the umask): db_open makes an empty file a towtank database, as it does
+ * a new one, and the lock is on that file from the start.
  */
 static int
-pipe_lock(struct daq_pipe *p, const char *path, struct util_err *err)
+pipe_lock(struct daq_pipe *p, const char *path, int *made, struct util_err *err)
 {
-	if ((p->lock_fd = open(path, O_RDONLY | O_CLOEXEC)) < 0)
+	*made = 0;
+	p->lock_fd = open(path, O_RDONLY | O_CLOEXEC);
+	if (p->lock_fd < 0 && errno == ENOENT) {
+		p->lock_fd = open(path, O_RDONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+		if (p->lock_fd >= 0)
+			*made = 1;
+		else if (errno == EEXIST)	/* made meanwhile by another: its lock decides */
+			p->lock_fd = open(path, O_RDONLY | O_CLOEXEC);
+	}
+	if (p->lock_fd < 0)
 		return util_err_set(err, path, 0, NULL, "cannot open the database to lock it: %s",
 		    strerror(errno));
 	if (flock(p->lock_fd, LOCK_EX | LOCK_NB) == 0)
@@ -1065,7 +1082,7 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	struct daq_pipe *p;
 	sigset_t wmask, omask;
 	size_t slots;
-	int cnt = 0, i, rc;
+	int cnt = 0, i, rc, made = 0;
 
 	*out = NULL;
 	if (o->nchan < 1 || o->nchan > DAQ_MAX_CHANNELS || o->scan_period_ns <= 0)
@@ -1084,10 +1101,10 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		util_err_set(err, NULL, 0, NULL, "out of memory");
 		goto fail;
 	}
-	if (db_open(o->db_path, DB_OPEN_CREATE | DB_OPEN_APPENDER, o->busy_ms, &p->db, err) != 0)
+	/* before anything is written: the file and its open runs may be another tankd's */
+	if (pipe_lock(p, o->db_path, &made, err) != 0)
 		goto fail;
-	/* before anything is written: the runs open may be another tankd's */
-	if (pipe_lock(p, o->db_path, err) != 0)
+	if (db_open(o->db_path, DB_OPEN_CREATE | DB_OPEN_APPENDER, o->busy_ms, &p->db, err) != 0)
 		goto fail;
 	if (o->mark_interrupted) {
 		if (db_run_mark_interrupted(p->db, &cnt, err) != 0)
@@ -1150,8 +1167,15 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 fail:
 	daq_ring_free(p->ring);
 	db_close(p->db);
-	if (p->lock_fd >= 0)
+	if (p->lock_fd >= 0) {
+		struct stat a, b;
+
+		/* the empty file pipe_lock made, still empty and at the path: not left behind */
+		if (made && fstat(p->lock_fd, &a) == 0 && a.st_size == 0 &&
+		    stat(o->db_path, &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev)
+			unlink(o->db_path);
 		close(p->lock_fd);	/* after the connection: see pipe_lock */
+	}
 	if (p->done_pipe[0] >= 0)
 		close(p->done_pipe[0]);
 	if (p->done_pipe[1] >= 0)

@@ -15,6 +15,11 @@
 # `run start` and `session new` are refused saying the file was deleted or
 # replaced, `tank status` says so (writer_error), and a run being
 # recorded when the file goes does not close `ok`.
+#
+# A file whose lock another holds is not written to by the refused tankd or
+# replay: before the fix the lock was taken after db_open, which had
+# switched a rollback-mode file to WAL and made an empty file a towtank
+# database by then.
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -126,4 +131,41 @@ if $T run stop > out 2>&1; then
 fi
 grep -q 'deleted or replaced' out || fail "run stop's error: $(cat out)"
 grep -q ' ok: ' out && fail "run 2 said ok: $(cat out)"
-echo "second tankd and replay refused with run 1 open (closed ok); a replaced and a deleted file refused"
+
+# ---- the lock before the first write: a file another holds is not touched
+# The lock is held by this shell (flock(1) on fd 9, the flock tankd takes),
+# so the file's bytes are known to be the holder's.
+kill -TERM "$pid"
+wait "$pid" || true
+pid=
+conf_db() { conf tankd3.sock | sed "s|^database = .*|database = $tmp/$1|"; }
+cp "$TOP/tests/data/session.db" rollback.db
+sqlite3 rollback.db 'PRAGMA journal_mode=DELETE;' > /dev/null
+: > empty.db
+for f in rollback.db empty.db; do
+	conf_db "$f" > held.conf
+	sum0=$(cksum < "$f")
+	exec 9< "$f"
+	flock -n 9 || fail "cannot lock $f"
+	rc=0
+	"$BIN/tankd" -d -f held.conf > /dev/null 2> held.log || rc=$?
+	[ $rc -eq 1 ] || fail "tankd on the held $f exited $rc, not 1: $(cat held.log)"
+	grep -q "$f: another tankd or tank replay is recording into this database" held.log ||
+	    fail "tankd's message on the held $f: $(cat held.log)"
+	[ "$(cksum < "$f")" = "$sum0" ] || fail "tankd refused by the lock wrote to $f"
+	if $T replay --from "$TOP/tests/data/session.db" --to "$f" > out 2> err; then
+		fail "tank replay into the held $f: $(cat out)"
+	fi
+	grep -q "$f: another tankd or tank replay is recording" err || fail "tank replay's message: $(cat err)"
+	[ "$(cksum < "$f")" = "$sum0" ] || fail "tank replay refused by the lock wrote to $f"
+	[ ! -e "$f-wal" ] || fail "a -wal beside the held $f"
+	exec 9<&-
+done
+# a file not there yet: made by the lock, then a towtank database as before
+conf_db new.db > new.conf
+rig_tankd_start new.conf new.log tankd3.sock
+[ "$(sqlite3 new.db 'PRAGMA application_id')" = 1417106539 ] || fail "new.db is not a towtank database"
+kill -TERM "$pid"
+wait "$pid" || fail "tankd on new.db exited $? on SIGTERM"
+pid=
+echo "second tankd and replay refused with run 1 open (closed ok); a replaced and a deleted file refused; a held file untouched"
