@@ -120,7 +120,7 @@ struct daq_pipe {
 	 * reading 12 scans a time at 1 kHz: 0.24 s of a 5 s buffer).
 	 */
 	void *stg;
-	size_t stg_n, chunk;		/* chunk: a slot's scans (CHUNK_SCANS) */
+	size_t stg_n, chunk;		/* chunk: a slot's scans (stg_min) */
 	size_t stg_min;			/* a slot left staged after a read goes once it holds this many */
 	int64_t stg_first;
 	uint32_t stg_token;
@@ -1092,6 +1092,12 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		if (c < (double)CHUNK_SCANS)
 			p->stg_min = c >= 1.0 ? (size_t)c : 1;
 	}
+	/*
+	 * A slot is that long too: slots of CHUNK_SCANS counted for stg_min
+	 * scans each held CHUNK_SCANS / stg_min times buffer_s of storage
+	 * (16 ch at 1 kHz, 0.01 s commits, 30 s: 24.6 MB for 0.96 MB of scans).
+	 */
+	p->chunk = p->stg_min;
 	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / (double)p->stg_min);
 	if (slots < 4)
 		slots = 4;
@@ -1104,7 +1110,7 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	if (o->paced && slots < room_floor_slots(o->nchan))
 		slots = room_floor_slots(o->nchan);
 	slots += OP_RESERVE;
-	if (daq_ring_new(slots, OP_RESERVE, CHUNK_SCANS, p->nch, p->elem, &p->ring) != 0) {
+	if (daq_ring_new(slots, OP_RESERVE, p->chunk, p->nch, p->elem, &p->ring) != 0) {
 		util_err_set(err, NULL, 0, NULL, "cannot allocate a %zu-slot buffer", slots);
 		goto fail;
 	}
@@ -1608,6 +1614,7 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	st->lost = p->lost;
 	st->overrun = p->overrun;
 	daq_ring_fill(p->ring, &st->ring_used, &st->ring_slots);
+	st->ring_bytes = daq_ring_store_bytes(p->ring);
 	/*
 	 * Over the slots data may take: over all of them, a full buffer read
 	 * 0.28 (25 data slots of 89 at 1 kHz and 5 s) while scans were lost.
@@ -1628,7 +1635,8 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 }
 
 /*
- * A read's scans take ceil(n / CHUNK_SCANS) data slots, each staged only
+ * A read's scans take ceil(n / p->chunk) data slots (CHUNK_SCANS for a
+ * paced producer, the one this is for), each staged only
  * while more than OP_RESERVE slots are free, and every clip episode they
  * start takes an op slot on the way (check_clip, while more than KEEP_CLIP
  * beyond the staged chunk are free).  The room must leave space for the
@@ -1642,7 +1650,7 @@ size_t
 daq_pipe_room(struct daq_pipe *p)
 {
 	size_t used, slots, free_slots, avail, ev = 0;
-	const size_t read_chunks = DAQ_PIPE_PACED_READ / CHUNK_SCANS;
+	const size_t read_chunks = DAQ_PIPE_PACED_READ / p->chunk;
 	int c;
 
 	/* a producer that reads by the room reads whole slots: none is left part filled */
@@ -1662,9 +1670,9 @@ daq_pipe_room(struct daq_pipe *p)
 	 * chunks of a few scans, each a slot, and kept it full.
 	 */
 	if (slots - OP_RESERVE - 1 >= ev + read_chunks)
-		return avail >= ev + read_chunks ? (avail - ev) * CHUNK_SCANS : 0;
+		return avail >= ev + read_chunks ? (avail - ev) * p->chunk : 0;
 	if (avail > ev)
-		return (avail - ev) * CHUNK_SCANS;
+		return (avail - ev) * p->chunk;
 	/*
 	 * Too few for several chunks and every possible event: one chunk,
 	 * staged first, whose events take free slots down to KEEP_CLIP + 1
@@ -1673,7 +1681,7 @@ daq_pipe_room(struct daq_pipe *p)
 	 * DAQ_MAX_CHANNELS slots), so a replay waits but always moves.
 	 */
 	if (ev <= free_slots - KEEP_CLIP - 2)
-		return CHUNK_SCANS;
+		return p->chunk;
 	return (free_slots - KEEP_CLIP - 2) / (size_t)p->nch;
 }
 

@@ -105,6 +105,7 @@ struct daq_pipe_stats {
 	int64_t lost;			/* of the active run */
 	int overrun;
 	size_t ring_used, ring_slots;
+	size_t ring_bytes;		/* the ring's sample storage */
 	double fill;			/* of the slots data may take (not the operations'
 					   reserve): 1 when the next scans are lost */
 	int64_t committed_scans;	/* of the active run, durable */

@@ -229,3 +229,9 @@ daq_ring_fill(struct daq_ring *r, size_t *used, size_t *slots)
 	*slots = r->nslots;
 	pthread_mutex_unlock(&r->mu);
 }
+
+size_t
+daq_ring_store_bytes(const struct daq_ring *r)
+{
+	return r->ndata * r->stride;
+}

@@ -74,6 +74,9 @@ int daq_ring_pop(struct daq_ring *r, struct daq_item *it, double timeout_s);
 void daq_ring_release(struct daq_ring *r);
 void daq_ring_wake(struct daq_ring *r);
 
+/* Bytes of sample storage, allocated once (daq_ring_new). */
+size_t daq_ring_store_bytes(const struct daq_ring *r);
+
 /* Slots in use and the total, for the fill figure. */
 void daq_ring_fill(struct daq_ring *r, size_t *used, size_t *slots);
 

@@ -1020,6 +1020,30 @@ short_reads_fill_buffer(void **state)
 	coalesce_case(2);
 }
 
+/*
+ * The ring's storage is buffer_s of scans where a commit interval is
+ * shorter than a slot of 256 scans: 16 channels of 2 bytes at 1 kHz with
+ * 0.01 s commits (C = 10) and buffer_s 30 hold 30,000 scans, 960,000
+ * bytes (30 x 1000 x 16 x 2).  After 317a942 the 3,000 slots counted for
+ * 10 scans each had 256 scans of storage: 24,576,000 bytes.  Allowed: one
+ * 256-scan slot more than the scans (the rounding of the slot count).
+ */
+static void
+ring_memory_is_the_buffers(void **state)
+{
+	struct pfx f;
+	struct daq_pipe_stats st;
+	const size_t scan_bytes = 16 * 2, want = 30 * 1000 * scan_bytes;
+
+	(void)state;
+	pfx_open_nch(&f, 16, 0.01, 30.0, 0, 2);
+	daq_pipe_stats(f.p, &st);
+	if (st.ring_bytes < want || st.ring_bytes > want + 256 * scan_bytes)
+		fail_msg("ring storage %zu bytes for %zu bytes of scans", st.ring_bytes, want);
+	daq_pipe_close(f.p, NULL);
+	pfx_cleanup(&f);
+}
+
 /* A plain run request of nch channels (no calibration, no zero). */
 static void
 run_req_fill(struct daq_run_req *rq, int nch)
@@ -1491,7 +1515,11 @@ clip_storm(void **state)
 	int c, total_stored = 0, total_unqueued = 0;
 	long long lost_said = -1;
 
-	pfx_open_nch(&f, STORM_NCH, 0.025, 0.05, 500, 0);
+	/*
+	 * commits of 256 scans: a live source's slots are a commit interval's
+	 * scans up to 256, and the storm needs its 256 scans in one slot
+	 */
+	pfx_open_nch(&f, STORM_NCH, 0.256, 0.05, 500, 0);
 	open_run(&f, 0);
 	storm_push(&f, 0);
 	wait_drained(&f);		/* the writer has it and sleeps after its commit */
@@ -1508,8 +1536,8 @@ clip_storm(void **state)
 	assert_int_equal(d.scans, 768);
 	assert_int_equal(d.lost, 0);
 	daq_pipe_close(f.p, NULL);
-	/* 0.025 s commits at 1 kHz: blocks of 25 */
-	assert_int_equal(check_stored_nch(f.path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), 768);
+	/* 0.256 s commits at 1 kHz: blocks of 256 */
+	assert_int_equal(check_stored_nch(f.path, d.run_id, STORM_NCH, 0, 256, storm_at, NULL), 768);
 	get_run(f.path, d.run_id, &r, &ev, &nev);
 	assert_string_equal(r.status, "ok");
 	assert_int_equal(r.scan_count, 768);
@@ -2052,6 +2080,7 @@ main(void)
 		cmocka_unit_test(block_store_fails),
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(short_reads_fill_buffer),
+		cmocka_unit_test(ring_memory_is_the_buffers),
 		cmocka_unit_test(close_pending_twice),
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
