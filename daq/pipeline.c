@@ -33,7 +33,8 @@
 #define OP_RESERVE 64
 #define DONE_MAX 256
 #define CLIP_EVENTS_MAX 10	/* per channel and run; then one "suppressed" note */
-#define LOCK_WAIT_S 60.0	/* the longest the writer waits for another program's lock */
+#define LOCK_WAIT_MS 60000	/* the longest the writer waits for another program's lock */
+#define QUIT_WAIT_MS 10000	/* the longest it still waits once tankd is to stop */
 
 /*
  * Free slots an operation leaves behind (daq_ring_op_push's keep), so
@@ -171,6 +172,7 @@ struct daq_pipe {
 	double w_speed_to_mps;		/* its unit to m/s (calib_speed_unit_mps) */
 	struct wchan wch[DAQ_MAX_CHANNELS];
 	int w_in_tx;
+	double w_lock_t0;		/* the lock episode's first refusal (0: none) */
 	/*
 	 * A run close that could not be stored (the disk still full): kept
 	 * and retried while the writer has no run (w_close_retry), so the run
@@ -193,6 +195,7 @@ struct daq_pipe {
 	uint32_t s_token;
 	char s_error[DB_TEXT_NOTE];
 	int64_t s_interrupted;
+	double s_quit_t0;		/* when daq_pipe_close was called (0: not yet) */
 };
 
 /* ---- completions ---- */
@@ -284,16 +287,37 @@ w_in_place(struct daq_pipe *p, struct util_err *e)
  * storage failure: the rest of the run was dropped and it closed
  * disk_full, with the disk half empty.  The writer now waits for the lock
  * as behind a slow disk: the buffer goes on taking scans, those it cannot
- * hold are overrun events, and storing goes on once the lock is free.  It
- * gives up after LOCK_WAIT_S, so a lock never released does not hold up
- * the run's close and tankd's stop for ever.
+ * hold are overrun events, and storing goes on once the lock is free.
+ *
+ * The wait has one budget a lock episode (from the first refusal to the
+ * next BEGIN that gets in), LOCK_WAIT_MS: past it each call tries once
+ * and gives up.  Each call had a fresh 60 s, so the run's close after a
+ * data wait that gave up waited 60 s more, and a SIGTERM met a stop of
+ * ~120 s behind a lock never released, past systemd's 90 s.  Once tankd
+ * is to stop (daq_pipe_close), the wait ends QUIT_WAIT_MS after the quit
+ * at the latest, and past that nothing is tried: the stop's lock waits
+ * come to QUIT_WAIT_MS and one busy timeout (5 s) at most, 15 s, leaving
+ * most of systemd's 90 s to the buffer's flush.
  */
+static double
+w_lock_wait_end(struct daq_pipe *p, double *quit_end)
+{
+	double end = p->w_lock_t0 + (p->o.lock_wait_ms > 0 ? p->o.lock_wait_ms : LOCK_WAIT_MS) * 1e-3;
+	double q;
+
+	pthread_mutex_lock(&p->done_mu);
+	q = p->s_quit_t0;
+	pthread_mutex_unlock(&p->done_mu);
+	*quit_end = q > 0 ? q + (p->o.quit_wait_ms > 0 ? p->o.quit_wait_ms : QUIT_WAIT_MS) * 1e-3 :
+	    INFINITY;
+	return end < *quit_end ? end : *quit_end;
+}
+
 static int
 w_begin(struct daq_pipe *p, struct util_err *e)
 {
 	struct util_err le;
-	double t0;
-	int waited = 0;
+	double t0, end, quit_end;
 
 	if (p->w_in_tx)
 		return 0;
@@ -301,26 +325,40 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 	for (;;) {
 		if (w_in_place(p, e) != 0)
 			return -1;
+		/* stopping and past the quit's bound: not even one try */
+		if (p->w_lock_t0 > 0) {
+			w_lock_wait_end(p, &quit_end);
+			if (util_mono_s() >= quit_end)
+				return util_err_set(e, db_path(p->db), 0, NULL, "another program "
+				    "holds the database's lock and tankd is stopping: not stored");
+		}
 		if (db_begin(p->db, e) == 0)
 			break;
 		if (!db_locked(p->db))
 			return -1;
-		if (!waited) {
-			waited = 1;
+		if (p->o.lock_refusals)
+			__atomic_add_fetch(p->o.lock_refusals, 1, __ATOMIC_RELAXED);
+		if (p->w_lock_t0 == 0) {
+			p->w_lock_t0 = t0;
+			end = w_lock_wait_end(p, &quit_end);
 			util_err_set(&le, db_path(p->db), 0, NULL, "another program holds the "
-			    "database's lock; the writer waits for it (at most %.0f s) while the "
-			    "buffer fills", LOCK_WAIT_S);
+			    "database's lock; the writer waits for it (at most %.3g s) while the "
+			    "buffer fills", end - t0);
 			set_writer_error(p, &le);
-		} else if (util_mono_s() - t0 > LOCK_WAIT_S) {
-			return util_err_set(e, db_path(p->db), 0, NULL, "another program has held "
-			    "the database's lock for over %.0f s: storing failed", LOCK_WAIT_S);
 		}
+		end = w_lock_wait_end(p, &quit_end);
+		if (util_mono_s() >= end)
+			return util_err_set(e, db_path(p->db), 0, NULL, "another program has held "
+			    "the database's lock for %.3g s%s: storing failed",
+			    util_mono_s() - p->w_lock_t0,
+			    end == quit_end ? " and tankd is stopping" : "");
 	}
-	if (waited) {
+	if (p->w_lock_t0 > 0) {
 		util_err_set(&le, db_path(p->db), 0, NULL, "another program held the database's "
 		    "lock for %.1f s; storing went on after it (scans the buffer could not hold "
-		    "are overrun events)", util_mono_s() - t0);
+		    "are overrun events)", util_mono_s() - p->w_lock_t0);
 		set_writer_error(p, &le);
+		p->w_lock_t0 = 0;
 	}
 	p->w_in_tx = 1;
 	return 0;
@@ -905,8 +943,10 @@ w_op(struct daq_pipe *p, struct op *op)
 	case OP_QUIT:
 		w_close_retry(p, 1);
 		if (p->wp_pending)
-			log_warnx("run %lld could not be closed (%s): it stays open and is marked "
-			    "interrupted at the next start", (long long)p->wp_run_id, p->wp_status);
+			log_warnx("run %lld could not be closed (%s, %lld scans stored: %s): it "
+			    "stays open and is marked interrupted at the next start",
+			    (long long)p->wp_run_id, p->wp_status, (long long)p->wp_stored,
+			    p->wp_why);
 		break;
 	}
 	if (rc != 0) {
@@ -1789,6 +1829,10 @@ daq_pipe_close(struct daq_pipe *p, const char *status)
 
 	if (p == NULL)
 		return;
+	/* from now on the writer's lock waits are bounded (w_begin) */
+	pthread_mutex_lock(&p->done_mu);
+	p->s_quit_t0 = util_mono_s();
+	pthread_mutex_unlock(&p->done_mu);
 	if (p->active && daq_pipe_run_close(p, status, NULL, NULL) != 0)
 		log_warnx("could not queue the close of the active run");
 	stg_publish(p);	/* nothing should be left staged once no run is active */

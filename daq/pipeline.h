@@ -52,6 +52,11 @@ struct daq_pipe_opts {
 	int writer_delay_ms;		/* tests: slow the writer down */
 	int session_delay_ms;		/* tests: slow a session's storing down */
 	int busy_ms;			/* tests: the busy timeout (0: db_open's 5 s) */
+	int lock_wait_ms;		/* tests: the writer's wait for another program's
+					   lock, one budget a lock episode (0: 60 s) */
+	int quit_wait_ms;		/* tests: at most this from the quit on (0: 10 s) */
+	int64_t *lock_refusals;		/* tests: BEGINs refused by another program's
+					   lock are counted here (__atomic; NULL: not) */
 	int mark_interrupted;		/* crash recovery at open (tankd: yes) */
 	int64_t block_scans;		/* block length; 0: daq_block_plan's */
 	int sample_bytes;		/* the source's (2: every count fits 16 bits, so

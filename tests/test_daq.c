@@ -465,6 +465,9 @@ pattern(int64_t scan, int c)
 
 /* The writer's busy timeout in the pipelines pfx_open opens (0: tankd's 5 s). */
 static int g_busy_ms = 0;
+/* Their lock-wait budget and quit bound (0: tankd's 60 s and 10 s), and the refusals' count. */
+static int g_lock_wait_ms = 0, g_quit_wait_ms = 0;
+static int64_t *g_lock_refusals = NULL;
 
 struct pfx {
 	char dir[128], path[200];
@@ -497,6 +500,9 @@ pfx_open_nch(struct pfx *f, int nch, double commit_s, double buffer_s, int delay
 	o.mark_interrupted = 1;
 	o.sample_bytes = sample_bytes;
 	o.busy_ms = g_busy_ms;
+	o.lock_wait_ms = g_lock_wait_ms;
+	o.quit_wait_ms = g_quit_wait_ms;
+	o.lock_refusals = g_lock_refusals;
 	assert_int_equal(daq_pipe_open(&o, &f->p, &e), 0);
 }
 
@@ -950,6 +956,151 @@ writer_waits_for_lock(void **state)
 	assert_non_null(strstr(st.writer_error, "storing went on after it"));
 	daq_pipe_close(f.p, NULL);
 	assert_int_equal(check_stored(f.path, d.run_id, 0, 250), 3000);
+	pfx_cleanup(&f);
+}
+
+/* The status of run_id in path, into out. */
+static void
+run_status(const char *path, int64_t run_id, char *out, size_t n)
+{
+	sqlite3 *h;
+	sqlite3_stmt *st;
+
+	assert_int_equal(sqlite3_open(path, &h), SQLITE_OK);
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT status FROM runs WHERE id = ?", -1, &st,
+	    NULL), SQLITE_OK);
+	sqlite3_bind_int64(st, 1, run_id);
+	assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+	snprintf(out, n, "%s", (const char *)sqlite3_column_text(st, 0));
+	sqlite3_finalize(st);
+	sqlite3_close(h);
+}
+
+/* Hold path's write lock from a second connection; wait till the writer says it waits. */
+static sqlite3 *
+lock_until_writer_waits(struct pfx *f)
+{
+	struct daq_pipe_stats st;
+	sqlite3 *h;
+	double t0;
+
+	assert_int_equal(sqlite3_open(f->path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	push(f, 0, 1500, 100, NULL);
+	t0 = util_mono_s();
+	for (;;) {
+		daq_pipe_stats(f->p, &st);
+		if (strstr(st.writer_error, "holds the database's lock; the writer waits"))
+			return h;
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer does not wait for the lock: '%s'", st.writer_error);
+		usleep(10000);
+	}
+}
+
+/*
+ * One lock-wait budget a lock episode: once the data's wait has given up
+ * (200 ms here, busy timeout 20 ms), the run's close tries BEGIN once
+ * and is kept for a retry, where it waited a fresh budget (10 more
+ * refusals here; 12 of 5 s in tankd, 60 s).  The
+ * close is stored once the lock is free, disk_full (the data were not).
+ */
+static void
+lock_wait_one_budget(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	sqlite3 *h;
+	uint32_t req;
+	int64_t refusals = 0, before;
+	int64_t run_id;
+	char status[16];
+	double t0;
+
+	g_busy_ms = 20;
+	g_lock_wait_ms = 200;
+	g_lock_refusals = &refusals;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = g_lock_wait_ms = 0;
+	g_lock_refusals = NULL;
+	open_run(&f, 0);
+	h = lock_until_writer_waits(&f);
+	t0 = util_mono_s();
+	for (;;) {
+		daq_pipe_stats(f.p, &st);
+		if (strstr(st.writer_error, "storing failed"))
+			break;
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer's wait never gave up: '%s'", st.writer_error);
+		usleep(10000);
+	}
+	before = __atomic_load_n(&refusals, __ATOMIC_RELAXED);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	t0 = util_mono_s();
+	for (;;) {
+		struct pollfd pfd = { daq_pipe_done_fd(f.p), POLLIN, 0 };
+		if (daq_pipe_done_next(f.p, &d) == 1 && d.req == req)
+			break;
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the close never completed");
+		poll(&pfd, 1, 100);
+	}
+	/* the close's own try, no fresh wait */
+	if (__atomic_load_n(&refusals, __ATOMIC_RELAXED) - before > 1)
+		fail_msg("the close after the data's wait gave up was refused %lld times (at most 1)",
+		    (long long)(__atomic_load_n(&refusals, __ATOMIC_RELAXED) - before));
+	assert_false(d.ok);
+	assert_non_null(strstr(d.msg, "closed disk_full as soon as it can be stored"));
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	run_id = daq_pipe_last_run(f.p) + 1;	/* the first run of a new database */
+	daq_pipe_close(f.p, NULL);	/* the kept close is retried at the quit */
+	run_status(f.path, run_id, status, sizeof status);
+	assert_string_equal(status, "disk_full");
+	pfx_cleanup(&f);
+}
+
+/*
+ * tankd stopping behind a lock never released: from the quit on, the
+ * writer waits quit_wait_ms at most (100 ms here, with a 2 s budget and a
+ * 20 ms busy timeout: 100 / 20 refusals, one more begun just before the
+ * end and one in progress at the quit), then tries nothing more, so the
+ * stop does not wait for the data's budget, then the close's, then the
+ * kept close's retry (3 x 2 s, ~300 refusals before; 3 x 60 s in tankd,
+ * past systemd's 90 s).  The close could not be stored: the run is left
+ * open, to be marked interrupted at the next start (and says so in the log).
+ */
+static void
+quit_behind_lock(void **state)
+{
+	struct pfx f;
+	sqlite3 *h;
+	int64_t refusals = 0, before, n;
+	int64_t run_id;
+	char status[16];
+
+	g_busy_ms = 20;
+	g_lock_wait_ms = 2000;
+	g_quit_wait_ms = 100;
+	g_lock_refusals = &refusals;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = g_lock_wait_ms = g_quit_wait_ms = 0;
+	g_lock_refusals = NULL;
+	open_run(&f, 0);
+	run_id = daq_pipe_last_run(f.p) + 1;
+	h = lock_until_writer_waits(&f);
+	before = __atomic_load_n(&refusals, __ATOMIC_RELAXED);
+	daq_pipe_close(f.p, "aborted");
+	n = refusals - before;
+	if (n > 100 / 20 + 2)
+		fail_msg("the stop was refused the lock %lld times after the quit (at most %d)",
+		    (long long)n, 100 / 20 + 2);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	run_status(f.path, run_id, status, sizeof status);
+	assert_string_equal(status, "open");
 	pfx_cleanup(&f);
 }
 
@@ -2124,6 +2275,8 @@ main(void)
 		cmocka_unit_test(overrun_then_data),
 		cmocka_unit_test(block_store_fails),
 		cmocka_unit_test(writer_waits_for_lock),
+		cmocka_unit_test(lock_wait_one_budget),
+		cmocka_unit_test(quit_behind_lock),
 		cmocka_unit_test(short_reads_fill_buffer),
 		cmocka_unit_test(ring_memory_is_the_buffers),
 		cmocka_unit_test(close_pending_twice),
