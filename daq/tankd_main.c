@@ -82,14 +82,16 @@ daemon_wait(int fd, pid_t pid)
 }
 
 /*
- * daemon(3) with a word back: fork, the parent waits in daemon_wait and
- * exits with its answer; the child (a new session, in /, its stdio on
- * /dev/null) gets the pipe's write end, close-on-exec so that no program
- * the source starts keeps it.  The database's flock is taken later, by
- * the child, so it stays with the daemon.
+ * daemon(3) with a word back: fork; in the parent, the exit status
+ * daemon_wait makes of the daemon's answer (returned, not exit()ed, so
+ * main frees what it holds: LeakSanitizer counted the config as leaked);
+ * in the child (a new session, in /, its stdio on /dev/null) -1 and
+ * *ready_fd the pipe's write end, close-on-exec so that no program the
+ * source starts keeps it.  The database's flock is taken later, by the
+ * child, so it stays with the daemon.
  */
 static int
-daemon_start(void)
+daemon_start(int *ready_fd)
 {
 	int fds[2], nul;
 	pid_t pid;
@@ -102,7 +104,7 @@ daemon_start(void)
 		fatal("fork");
 	if (pid > 0) {
 		close(fds[1]);
-		exit(daemon_wait(fds[0], pid));
+		return daemon_wait(fds[0], pid);
 	}
 	close(fds[0]);
 	/* the parent may be gone (killed) when the child speaks: an error, not a signal */
@@ -116,7 +118,8 @@ daemon_start(void)
 		fatal("dup2");
 	if (nul > STDERR_FILENO)
 		close(nul);
-	return fds[1];
+	*ready_fd = fds[1];
+	return -1;
 }
 
 int
@@ -164,7 +167,11 @@ main(int argc, char **argv)
 		return 0;
 	}
 	if (!fg) {
-		ready_fd = daemon_start();
+		/* the parent's status once the daemon has said it is up (or why not) */
+		if ((ch = daemon_start(&ready_fd)) >= 0) {
+			free(cfg);
+			return ch;
+		}
 		log_init("tankd", LOG_TO_SYSLOG, verbose);
 	}
 	ch = tankd_run(cfg, ready_fd);

@@ -65,8 +65,14 @@ sed -e "s|^database = .*|database = $tmp/db/tank.db|" -e "s|^socket = .*|socket 
 	fail "tankd -n on the installed example (database, socket and group moved): $(cat "$tmp/n.err")"
 
 trace() { "$@"; }
+# LeakSanitizer cannot run under ptrace ("LeakSanitizer has encountered a
+# fatal error" and exit 1 in the sanitizer suite), so a traced program is
+# run without it; the same programs run untraced elsewhere in the suite
 if command -v strace > /dev/null 2>&1; then
-	trace() { strace -f -qq -e trace=open,openat,execve -o "$tmp/strace.$$.$(date +%s%N)" "$@"; }
+	trace() {
+		ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+		    strace -f -qq -e trace=open,openat,execve -o "$tmp/strace.$$.$(date +%s%N)" "$@"
+	}
 fi
 trace "$BIN/tank" predict --scale model --csv > "$tmp/etc/response.csv" 2> "$tmp/p.err" ||
 	fail "installed tank predict: $(cat "$tmp/p.err")"
