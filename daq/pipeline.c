@@ -122,8 +122,7 @@ struct daq_pipe {
 	 * reading 12 scans a time at 1 kHz: 0.24 s of a 5 s buffer).
 	 */
 	void *stg;
-	size_t stg_n, chunk;		/* chunk: a slot's scans (stg_min) */
-	size_t stg_min;			/* a slot left staged after a read goes once it holds this many */
+	size_t stg_n, chunk;		/* chunk: a slot's scans; a staged slot goes once full */
 	int64_t stg_first;
 	uint32_t stg_token;
 	int stg_hold;			/* inside daq_pipe_scans: operations do not publish it */
@@ -1192,25 +1191,22 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 		goto fail;
 	/*
 	 * A live source's slot, left staged after a read, goes to the writer
-	 * once it holds a commit interval's scans (or CHUNK_SCANS), so the
-	 * writer waits for no more than that; the slots are counted for such
-	 * slots, so buffer_s holds buffer_s of scans whatever the reads.  A
-	 * replay's reads fill whole slots (its room is counted in them).
+	 * once full, and a slot holds a commit interval's scans (at most
+	 * CHUNK_SCANS), so the writer waits for no more than that; the slots
+	 * are counted in such slots, so buffer_s holds buffer_s of scans
+	 * whatever the reads.  Slots of CHUNK_SCANS counted for fewer scans
+	 * each had held CHUNK_SCANS / C times buffer_s of storage (16 ch at
+	 * 1 kHz, 0.01 s commits, 30 s: 24.6 MB for 0.96 MB of scans).  A
+	 * replay's reads fill whole slots of CHUNK_SCANS (its room is counted
+	 * in them).
 	 */
 	p->chunk = CHUNK_SCANS;
-	p->stg_min = CHUNK_SCANS;
 	if (!o->paced) {
 		double c = ceil(o->commit_interval_s * 1e9 / (double)o->scan_period_ns);
 		if (c < (double)CHUNK_SCANS)
-			p->stg_min = c >= 1.0 ? (size_t)c : 1;
+			p->chunk = c >= 1.0 ? (size_t)c : 1;
 	}
-	/*
-	 * A slot is that long too: slots of CHUNK_SCANS counted for stg_min
-	 * scans each held CHUNK_SCANS / stg_min times buffer_s of storage
-	 * (16 ch at 1 kHz, 0.01 s commits, 30 s: 24.6 MB for 0.96 MB of scans).
-	 */
-	p->chunk = p->stg_min;
-	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / (double)p->stg_min);
+	slots = (size_t)ceil(o->buffer_s * 1e9 / (double)o->scan_period_ns / (double)p->chunk);
 	if (slots < 4)
 		slots = 4;
 	/*
@@ -1703,8 +1699,6 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 			stg_publish(p);
 	}
 	p->stg_hold = 0;
-	if (p->stg != NULL && p->stg_n >= p->stg_min)
-		stg_publish(p);
 	if (p->max_scans > 0 && p->next_scan >= p->max_scans) {
 		uint32_t req = 0;
 		daq_pipe_run_close(p, NULL, &req, NULL);
