@@ -332,22 +332,38 @@ fail:
 
 /* ---- open, migrate, close ---- */
 
+/*
+ * One number: the first column of sql's single row, ?1 bound to bind when
+ * sql has it (MAX over no rows is COALESCEd to 0 by the callers' SQL).
+ */
 static int
-read_user_version(struct db *db, int *v, struct util_err *err)
+select_one_int64(struct db *db, const char *sql, int64_t bind, const char *what, int64_t *out,
+    struct util_err *err)
 {
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "PRAGMA user_version", &st, err))
+	if (prep(db, sql, &st, err))
 		return -1;
+	if (sqlite3_bind_parameter_count(st) > 0)
+		sqlite3_bind_int64(st, 1, bind);
 	rc = sqlite3_step(st);
-	if (rc != SQLITE_ROW) {
-		db_sql_err(db, err, "reading the schema version");
-		sqlite3_finalize(st);
-		return -1;
-	}
-	*v = sqlite3_column_int(st, 0);
+	if (rc == SQLITE_ROW)
+		*out = sqlite3_column_int64(st, 0);
 	sqlite3_finalize(st);
+	if (rc != SQLITE_ROW)
+		return db_sql_err(db, err, what);
+	return 0;
+}
+
+static int
+read_user_version(struct db *db, int *v, struct util_err *err)
+{
+	int64_t x = 0;
+
+	if (select_one_int64(db, "PRAGMA user_version", 0, "reading the schema version", &x, err))
+		return -1;
+	*v = (int)x;
 	return 0;
 }
 
@@ -361,25 +377,6 @@ version_refuse_newer(struct db *db, int v, struct util_err *err)
 		    "the file was written by a later version; use that version", v,
 		    db_migration_count);
 	return 0;
-}
-
-/* The one integer a statement's first row gives, or -1 with err. */
-static int
-query_int(struct db *db, const char *sql, int *v, struct util_err *err, const char *what)
-{
-	sqlite3_stmt *st;
-	int rc = -1;
-
-	if (prep(db, sql, &st, err))
-		return -1;
-	if (sqlite3_step(st) == SQLITE_ROW) {
-		*v = sqlite3_column_int(st, 0);
-		rc = 0;
-	} else {
-		db_sql_err(db, err, what);
-	}
-	sqlite3_finalize(st);
-	return rc;
 }
 
 /*
@@ -410,11 +407,11 @@ made_by_towtank(struct db *db)
 static int
 recognise(struct db *db, int v, struct util_err *err)
 {
-	int app, objects;
+	int64_t app = 0, objects = 0;
 
-	if (query_int(db, "PRAGMA application_id", &app, err, "reading the application id") ||
-	    query_int(db, "SELECT count(*) FROM sqlite_master", &objects, err,
-	    "reading the schema"))
+	if (select_one_int64(db, "PRAGMA application_id", 0, "reading the application id", &app,
+	    err) || select_one_int64(db, "SELECT count(*) FROM sqlite_master", 0,
+	    "reading the schema", &objects, err))
 		return -1;
 	if (app == DB_APPLICATION_ID || (app == 0 && v > 0 && made_by_towtank(db)))
 		return 0;
@@ -424,8 +421,8 @@ recognise(struct db *db, int v, struct util_err *err)
 		    "into the file)") : 0;
 	return util_err_set(err, db->path, 0, NULL, "an SQLite file that is not a towtank database "
 	    "(application_id %d, user_version %d, %d schema object%s of its own, no towtank "
-	    "meta); nothing was written to it: name a new file or a towtank database", app, v,
-	    objects, objects == 1 ? "" : "s");
+	    "meta); nothing was written to it: name a new file or a towtank database", (int)app, v,
+	    (int)objects, objects == 1 ? "" : "s");
 }
 
 static int
@@ -805,30 +802,6 @@ db_session_list(struct db *db, struct db_session **out, size_t *n, struct util_e
 	if (collect_rows(db, st, sizeof **out, session_row, "listing sessions", &arr, n, err))
 		return -1;
 	*out = arr;
-	return 0;
-}
-
-/*
- * One number: the first column of sql's single row, ?1 bound to bind when
- * sql has it (MAX over no rows is COALESCEd to 0 by the callers' SQL).
- */
-static int
-select_one_int64(struct db *db, const char *sql, int64_t bind, const char *what, int64_t *out,
-    struct util_err *err)
-{
-	sqlite3_stmt *st;
-	int rc;
-
-	if (prep(db, sql, &st, err))
-		return -1;
-	if (sqlite3_bind_parameter_count(st) > 0)
-		sqlite3_bind_int64(st, 1, bind);
-	rc = sqlite3_step(st);
-	if (rc == SQLITE_ROW)
-		*out = sqlite3_column_int64(st, 0);
-	sqlite3_finalize(st);
-	if (rc != SQLITE_ROW)
-		return db_sql_err(db, err, what);
 	return 0;
 }
 
