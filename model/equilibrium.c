@@ -65,7 +65,22 @@
 #define DEG (M_PI / 180.0)
 #define TAU_LO (0.2 * DEG)
 #define TAU_HI (20.0 * DEG)
-#define LAMBDA_CAP 200.0
+#define LAMBDA_CAP 200.0	/* the secant's steps: beyond it, the bracketed solve */
+/*
+ * The bracketed solve's search for a wetted length over the weight.  Wings
+ * in the water at a negative angle can pull down more than the weight
+ * (hundreds of kN, clamped), so the root can lie past LAMBDA_CAP; a warm
+ * start reaches it in one step from the hull's inverse, and a cold solve
+ * that stopped at LAMBDA_CAP failed there (equilibrium_at_trim's
+ * HYDRO_EINVAL at a trim the solve had evaluated: 42 of 1.5 million
+ * evaluations over 1,000 wide random layouts, wetted lengths 39-318), as
+ * did a planing solve that fell back to it there (11 of their 66,000
+ * points answered no equilibrium).
+ * The hull's lift grows without bound with lambda, and the wings' pull
+ * stops growing once they are clamped in the water (-2.7e8 N from lambda
+ * 41 in one of them), so the doubling ends; 1e6 only bounds it.
+ */
+#define LAMBDA_BRACKET_CAP 1e6
 #define SCAN_STEPS 24		/* trim grid of the scan for the lowest stable root */
 #define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
 #define STAY_CLEAR 0.1		/* scan_estimate: a dry wing's least gap, in chords */
@@ -370,7 +385,7 @@ solve_lambda_bracketed(struct eq_ctx *cx, double l_hi, double g_hi)
 		    &cx->load_hint, &hi) < 0)
 			return -1;
 		hi = hi * 1.05 + 1e-3;
-		while ((ghi = heave_residual(hi, cx)) < 0 && !cx->bad && hi < LAMBDA_CAP)
+		while ((ghi = heave_residual(hi, cx)) < 0 && !cx->bad && hi < LAMBDA_BRACKET_CAP)
 			hi *= 2;
 		if (cx->bad || ghi < 0)
 			return -1;

@@ -447,6 +447,80 @@ test_close_pairs(void **state)
 }
 
 /*
+ * A cold evaluation where the heave root lies far down: wings in the water
+ * at a negative angle pull the hull down by many times the weight, and the
+ * bracketed solve's search for a wetted length over the weight stopped at
+ * lambda 200, so equilibrium_at_trim failed (HYDRO_EINVAL) where the
+ * planing solve, warm-started from its last trim, had a state, and
+ * equilibrium_roots failed for the whole speed.  Two layouts of a search
+ * wider than test_predict's (mass, g, tail chord and method drawn too;
+ * layouts 296 and 806 of 1,000):
+ * - full scale Fn_vol 9, the scan's second trim (1.025 deg): the heave
+ *   residual changes sign between lambda 39.0 and 39.5 (a scan of it in
+ *   steps of 0.5 over 38..41 and of 10 up to 400), is below zero again
+ *   from 40.5 (the wings clamped in the water, -2.7e8 N) and crosses again
+ *   between 200 and 210; the search had doubled to 203.5 and given up.  Now the least root, as the planing solve has it;
+ *   equilibrium_roots finds one stable root, the planing trim (2.1815 deg,
+ *   within 2 tol: both close a bracket narrower than tol).
+ * - full scale Fn_vol 6.75, 0.831075 deg (a trim the planing solve
+ *   evaluated): the only heave root is past 200 (258.86).
+ */
+static void
+test_cold_root_past_cap(void **state)
+{
+	static const struct vehicle_override ov296[] = {
+		{ "wing.main.incidence_deg", "-0.865019" }, { "wing.main.x_m", "1.33811" },
+		{ "wing.main.te_height_m", "0.577314" }, { "wing.tail.incidence_deg", "-13.1447" },
+		{ "wing.tail.x_m", "9.74246" }, { "wing.tail.te_height_m", "2.50898" },
+		{ "thrust.offset_m", "-1.81218" }, { "thrust.angle_deg", "-2.37147" },
+		{ "hull.vcg_m", "0.92678" }, { "hull.frontal_area_m2", "3.22759" },
+		{ "hull.mass_kg", "4198.61" }, { "wing.tail.chord_m", "2.14824" },
+		{ "environment.g_mps2", "10.8971" }, { "aero.method", "amiri2014" },
+		{ "wing.main.airfoil", "naca0012" }, { "wing.tail.airfoil", "naca2412" },
+	};
+	static const struct vehicle_override ov806[] = {
+		{ "wing.main.incidence_deg", "-3.2364" }, { "wing.main.x_m", "0.908755" },
+		{ "wing.main.te_height_m", "0.756361" }, { "wing.tail.incidence_deg", "-13.4333" },
+		{ "wing.tail.x_m", "4.12805" }, { "wing.tail.te_height_m", "1.25631" },
+		{ "thrust.offset_m", "-1.5668" }, { "thrust.angle_deg", "0.0383495" },
+		{ "hull.vcg_m", "0.809716" }, { "hull.frontal_area_m2", "6.57055" },
+		{ "hull.mass_kg", "6436.2" }, { "wing.tail.chord_m", "2.1818" },
+		{ "environment.g_mps2", "5.24898" }, { "aero.method", "amiri2014" },
+		{ "wing.main.airfoil", "naca0012" }, { "wing.tail.airfoil", "naca0012" },
+	};
+	struct vehicle *v;
+	struct equilibrium_root r[MAXR];
+	struct equilibrium_result g, p;
+	double spd;
+	int n, k, low = -1;
+
+	(void)state;
+	v = test_vehicle_load(ov296, 16);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 9.0);
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, equilibrium_scan_trim(1), &g) >= 0);
+	assert_true(g.att.lambda > 39.0 && g.att.lambda < 39.5);
+	assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 1e-5, 100, &p) >= 0);
+	assert_true(fabs(p.att.trim_rad / DEG - 2.1815) < 1e-4);
+	n = roots_at(v, &v->full, 9.0, PREDICT_FULL, 1e-5, r);
+	assert_true(n >= 1 && n <= MAXR);
+	check_roots(v, &v->full, spd, 1e-5, r, n, "wide layout 296 full Fn 9");
+	for (k = 0; k < n && low < 0; k++)
+		if (r[k].stable)
+			low = k;
+	assert_true(low >= 0 && fabs(r[low].trim_rad - p.att.trim_rad) < 2e-5);
+	vehicle_free(v);
+
+	v = test_vehicle_load(ov806, 16);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 6.75);
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 0.831075 * DEG, &g) >= 0);
+	assert_true(g.att.lambda > 200);
+	vehicle_free(v);
+}
+
+/*
  * predict_roots_at: the predict-level fields of each root (R/W as
  * predict_point_at reckons it, eq. 21 plus the air drag; the water's share
  * of the weight; airborne status), checked at the stable root against
@@ -572,6 +646,7 @@ main(void)
 		cmocka_unit_test(test_smooth_root_kept),
 		cmocka_unit_test(test_touchdown_step_no_root),
 		cmocka_unit_test(test_close_pairs),
+		cmocka_unit_test(test_cold_root_past_cap),
 		cmocka_unit_test(test_predict_roots),
 		cmocka_unit_test(test_bad_input),
 	};
