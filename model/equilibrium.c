@@ -318,22 +318,61 @@ heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi)
  * test) took 0.011147 and a later solve from another start the least
  * root.  Counted by comparing every full evaluation of the solve with
  * equilibrium_at_trim's cold one at the same trim (lambda apart by more
- * than 1 % of the larger plus 1e-5): none of 225,213 over REF_SEED's 600 layouts
- * (both scales, Fn_vol 2.5..9.0); 75 of 1,516,485 at 32 of 66,000 points
- * over 1,000 wider layouts (T17's probe: mass, g, tail chord and method
- * drawn too, Fn_vol 2..10): 69 with the cold solve on a deeper root (the
- * four looked at had stepped over such a pair, its least root at lambda
- * 4e-7..2e-3), 6 with N of a few mN or less either side of clear (within
- * the heave tolerance, 1e-5 W).  Halving a step until the bottom's lift
- * at its end with the wings' greater end lift stays under the weight (no
- * root inside, if the wings' lift is monotone over the step) resolves
- * those pairs and leaves only the 6, but it made equilibrium_at_trim fail
- * in test_equilibrium_roots (not looked into; LOWEST_MAX_STEPS may run
- * out where the residual stays just below zero), lost the equilibrium at
- * 18 of 16,800 REF_SEED points, and at this layout lost the stable root
- * at 10.893 deg, which the outer scan then does not see: both grid ends
- * are bow-down, and the bow-up stretch lies between a jump of the wetted
- * root and that root, not at the clear/water kink the scan bisects.
+ * than 1 % of the larger plus 1e-5): none of 225,213 over REF_SEED's 600
+ * layouts (both scales, Fn_vol 2.5..9.0); 75 of 1,516,485 at 32 of 66,000
+ * points over 1,000 wider layouts (T17's probe: mass, g, tail chord and
+ * method drawn too, Fn_vol 2..10): 69 with the cold solve on a deeper
+ * root (the four looked at had stepped over such a pair, its least root
+ * at lambda 4e-7..2e-3), 6 with N of a few mN or less either side of
+ * clear (within the heave tolerance, 1e-5 W).  That probe also checked
+ * the Fn_vol 2 anchors vehicle_load_with solves, against the previous,
+ * freed vehicle: those were its 8 REF_SEED and 34 of its 76 wide "cold
+ * failures"; the other 42 were the bracket's cap (LAMBDA_BRACKET_CAP).
+ * Without the anchors and with that cap (T23): none of 225,205, 75 of
+ * 1,519,252, no cold failure.
+ *
+ * Halving a step until the bottom's lift at its end with the wings'
+ * greater end lift stays under the weight (no root inside, if the wings'
+ * lift is monotone over the step) resolves those pairs, but is not
+ * applied, for three reasons (T23, 2026-12-14):
+ * - Its cost grows without bound where g has a local maximum just below
+ *   zero: the test holds only for steps shorter than |g| over the wings'
+ *   rate of loss, so the steps shrink as they near the maximum, and their
+ *   count grows like |g_max|^-1/2.  All 18 REF_SEED points T17's halving
+ *   lost ran out of LOWEST_MAX_STEPS so, at a low trial trim, |g| 3e-6 ..
+ *   5e-5 W where they stalled, and the failed solve failed the point
+ *   (HYDRO_EINVAL).  Layout 1 (test_predict's numbers) at full Fn_vol 8,
+ *   trim 1.485 deg: g peaks at -3.4 N (W 64,746 N) near lambda 1.23, the
+ *   wings then clamp in the water (-4.0e5 N at 2.0), and the least root
+ *   is 12.89, where this scan lands too.  Not a deeper root, not a
+ *   tolerance: the cap.
+ * - With a budget (64 halvings a solve, unresolved steps after it) it
+ *   loses none of those, but where a resolved pair ends (its peak falls
+ *   under the weight as the trim rises) the least root jumps, and the
+ *   bow-up stretch after the jump is one the outer scan must look for:
+ *   at test_bracket_ends_as_checked's layout the least root is bow-down
+ *   (lambda 1e-4) up to 10.612 deg, jumps to 0.011 (bow-up) there and
+ *   has the stable root at 10.893; both grid ends (10.1, 10.925 deg) and
+ *   both sides of the clear/water kink at 10.611 are bow-down.  A golden
+ *   search on the water side of such a kink finds it.  With both: no
+ *   REF_SEED point lost, 2 gained (layout 217 model Fn_vol 8.5, 521 full
+ *   8), 2 on a lower stable root (73 model 8: 1.868 deg for the airborne
+ *   15.63; 461 model 9: 1.609 for 6.059; equilibrium_roots agrees), 128
+ *   others within 2e-5 rad; wide: 75 disagreements down to 5, 29 points
+ *   gained, 6 lost, the 5 looked at with no root in equilibrium_roots
+ *   under the least-root rule either (wide layout 261, from 0, model
+ *   Fn_vol 7.25 at the old 4.718 deg: heave roots 0.304 (M -6.04 N m) and
+ *   0.323 under the old answer's 1.950).
+ * - It fails test_lowest_root_reference, test_planing_is_lowest_stable_root
+ *   and test_roots_note_is_table_note, on one point: REF_SEED layout 7 at
+ *   full Fn_vol 6, where the least root jumps from lambda 8.65 (M +2.1e6
+ *   N m) to a pair newly resolved at 1.485 (M -200 N m, falling) at
+ *   2.5699 deg; equilibrium_roots takes a change of sign there, within
+ *   1e-4 deg of the jump (below the trim tolerance, 5.7e-4 deg), for a
+ *   stable root at 2.56985, and equilibrium_planing's bracket, straddling
+ *   the jump, for a jump.  Which one it is is for the two solvers' jump
+ *   rule to settle first.
+ * T23's report holds the patch of both changes.
  */
 #define LOWEST_DEPTH_STEP 0.05
 #define LOWEST_GAP_STEP 0.25

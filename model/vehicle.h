@@ -112,8 +112,10 @@ struct equilibrium_result {
  * equilibrium.c, scan_pair_search).  For each trim the wetted length solves
  * heave with the wings' lift at the keel depth it implies (monotone in
  * lambda, one root, unless a wing in suction loses lift as the keel sinks:
- * then the least root, and a bow-up to bow-down change that is a jump of
- * the residual between two such roots is no equilibrium; equilibrium.c).
+ * then the least root its scan's steps resolve, a pair closer than a step
+ * not resolved (solve_lambda_lowest), and a bow-up to bow-down change that
+ * is a jump of the residual between two such roots is no equilibrium;
+ * equilibrium.c).
  * rho/nu are the water.  HYDRO_EINVAL: no equilibrium in the bracket
  * (out untouched).  EQUILIBRIUM_NOT_CONVERGED: a bracket holds a root but
  * max_iter Brent steps did not close it to tol_trim_rad; out is the state

@@ -454,7 +454,7 @@ test_close_pairs(void **state)
  * planing solve, warm-started from its last trim, had a state, and
  * equilibrium_roots failed for the whole speed.  Two layouts of a search
  * wider than test_predict's (mass, g, tail chord and method drawn too;
- * layouts 296 and 806 of 1,000):
+ * layouts 296 and 806 of 1,000, counted from 0):
  * - full scale Fn_vol 9, the scan's second trim (1.025 deg): the heave
  *   residual changes sign between lambda 39.0 and 39.5 (a scan of it in
  *   steps of 0.5 over 38..41 and of 10 up to 400), is below zero again
