@@ -459,11 +459,12 @@ test_close_pairs(void **state)
  *   residual changes sign between lambda 39.0 and 39.5 (a scan of it in
  *   steps of 0.5 over 38..41 and of 10 up to 400), is below zero again
  *   from 40.5 (the wings clamped in the water, -2.7e8 N) and crosses again
- *   between 200 and 210; the search had doubled to 203.5 and given up.  Now the least root, as the planing solve has it;
- *   equilibrium_roots finds one stable root, the planing trim (2.1815 deg,
- *   within 2 tol: both close a bracket narrower than tol).
+ *   between 200 and 210; the search had doubled to 203.5 and given up.
+ *   Now the least root, as the planing solve has it; equilibrium_roots
+ *   finds one stable root, the planing trim (2.1815 deg, within 2 tol:
+ *   both close a bracket narrower than tol).
  * - full scale Fn_vol 6.75, 0.831075 deg (a trim the planing solve
- *   evaluated): the only heave root is past 200 (258.86).
+ *   evaluates, to those digits): the heave root is past 200 (258.86).
  */
 static void
 test_cold_root_past_cap(void **state)
