@@ -527,6 +527,10 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 	c->socket_group_line = c->socket_group[0] ? util_ini_line(text, "control", "group") : 0;
 	c->database_line = util_ini_line(text, "storage", "database");
 	c->socket_line = util_ini_line(text, "control", "socket");
+	/* the board's refusals (tankd -n opens it) point at the key that asked */
+	c->device_line = util_ini_line(text, "daq", "device");
+	c->subdevice_line = util_ini_line(text, "daq", "subdevice");
+	c->rate_hz_line = util_ini_line(text, "daq", "rate_hz");
 	if (c->nch == 0)
 		return util_err_set(err, label, 0, NULL, "no [channel NAME] section: nothing to record");
 	for (i = 0; i < c->nch; i++) {

@@ -55,6 +55,7 @@ struct daq_config {
 	char device[DAQ_PATH_MAX];
 	int subdevice;
 	double rate_hz;			/* scans per second asked of the board */
+	int device_line, subdevice_line, rate_hz_line;	/* of their keys (0: the default) */
 	double buffer_s;		/* bounded buffer between reader and writer */
 	double commit_interval_s;
 	double silence_timeout_s;	/* comedi: at least DAQ_SILENCE_MIN_SCANS periods */

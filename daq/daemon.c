@@ -42,7 +42,6 @@
 #include "daq/carriage.h"
 #include "daq/pipeline.h"
 #include "daq/proto.h"
-#include "daq/response.h"
 #include "daq/source.h"
 
 #define MAX_CLIENTS 16
@@ -235,7 +234,7 @@ int
 tankd_check(const struct daq_config *cfg, struct util_err *err)
 {
 	struct calib *cal[DAQ_MAX_CHANNELS];
-	struct daq_response r;
+	struct daq_source *src;
 	int i;
 
 	if (load_calibs(cfg, cal, err) != 0)
@@ -246,14 +245,19 @@ tankd_check(const struct daq_config *cfg, struct util_err *err)
 	if (cfg->socket_group[0] && getgrnam(cfg->socket_group) == NULL)
 		return util_err_set(err, cfg->path, cfg->socket_group_line, "control.group",
 		    "no group '%s' on this machine", cfg->socket_group);
-	if (cfg->source == DAQ_SRC_SIM) {
-		if (daq_response_load(cfg->sim_response, &r, err) != 0)
-			return -1;
-		daq_response_free(&r);
-	}
 	if (dir_check(cfg, cfg->database, cfg->database_line, "storage.database", err) != 0 ||
 	    dir_check(cfg, cfg->socket, cfg->socket_line, "control.socket", err) != 0)
 		return -1;
+	/*
+	 * Last, opened as tankd will open it: the board (its subdevice,
+	 * every channel's input and range, the rate as a streaming command it
+	 * accepts, tested but not started), the sim's response table or the
+	 * recording to replay (every block checked).  A config that passes
+	 * here but names a board that is not there would only fail at start.
+	 */
+	if (daq_source_open(cfg, &src, err) != 0)
+		return -1;
+	daq_source_close(src);
 	return 0;
 }
 

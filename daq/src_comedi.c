@@ -243,21 +243,21 @@ daq_comedi_open(const struct daq_config *cfg, struct daq_source **out, struct ut
 	c->kbuf = cfg->kernel_buffer_bytes;
 	snprintf(c->device, sizeof c->device, "%s", cfg->device);
 	if ((c->dev = comedi_open(cfg->device)) == NULL) {
-		util_err_set(err, cfg->path, 0, "daq.device", "%s: comedi_open: %s", cfg->device,
+		util_err_set(err, cfg->path, cfg->device_line, "daq.device", "%s: comedi_open: %s", cfg->device,
 		    cerr());
 		goto fail;
 	}
 	if (comedi_get_subdevice_type(c->dev, c->subdev) != COMEDI_SUBD_AI) {
-		util_err_set(err, cfg->path, 0, "daq.subdevice",
+		util_err_set(err, cfg->path, cfg->subdevice_line, "daq.subdevice",
 		    "%s subdevice %u is not an analogue input", cfg->device, c->subdev);
 		goto fail;
 	}
 	if ((flags = comedi_get_subdevice_flags(c->dev, c->subdev)) < 0) {
-		util_err_set(err, cfg->path, 0, "daq.subdevice", "%s: %s", cfg->device, cerr());
+		util_err_set(err, cfg->path, cfg->subdevice_line, "daq.subdevice", "%s: %s", cfg->device, cerr());
 		goto fail;
 	}
 	if (!(flags & SDF_CMD_READ)) {
-		util_err_set(err, cfg->path, 0, "daq.subdevice",
+		util_err_set(err, cfg->path, cfg->subdevice_line, "daq.subdevice",
 		    "%s subdevice %u cannot stream (no SDF_CMD_READ)", cfg->device, c->subdev);
 		goto fail;
 	}
@@ -314,7 +314,7 @@ daq_comedi_open(const struct daq_config *cfg, struct daq_source **out, struct ut
 	cmd = &c->cmd;
 	period_ns = (unsigned)llround(1e9 / cfg->rate_hz);
 	if (comedi_get_cmd_generic_timed(c->dev, c->subdev, cmd, (unsigned)c->nch, period_ns) < 0) {
-		util_err_set(err, cfg->path, 0, "daq.rate_hz",
+		util_err_set(err, cfg->path, cfg->rate_hz_line, "daq.rate_hz",
 		    "%s cannot time %d channels at %g Hz: %s", cfg->device, c->nch, cfg->rate_hz,
 		    cerr());
 		goto fail;
@@ -329,7 +329,7 @@ daq_comedi_open(const struct daq_config *cfg, struct daq_source **out, struct ut
 	if (rc >= 0)
 		rc = comedi_command_test(c->dev, cmd);
 	if (rc != 0) {
-		util_err_set(err, cfg->path, 0, "daq.rate_hz",
+		util_err_set(err, cfg->path, cfg->rate_hz_line, "daq.rate_hz",
 		    "%s refuses the streaming command (comedi_command_test stage %d%s%s)",
 		    cfg->device, rc, rc < 0 ? ": " : "", rc < 0 ? cerr() : "");
 		goto fail;
@@ -339,13 +339,13 @@ daq_comedi_open(const struct daq_config *cfg, struct daq_source **out, struct ut
 	else if (cmd->scan_begin_src == TRIG_FOLLOW && cmd->convert_src == TRIG_TIMER)
 		src->info.scan_period_ns = (int64_t)cmd->convert_arg * c->nch;
 	else {
-		util_err_set(err, cfg->path, 0, "daq.rate_hz",
+		util_err_set(err, cfg->path, cfg->rate_hz_line, "daq.rate_hz",
 		    "%s: the accepted command is not timer-driven (scan_begin %s, convert %s)",
 		    cfg->device, trig_name(cmd->scan_begin_src), trig_name(cmd->convert_src));
 		goto fail;
 	}
 	if (src->info.scan_period_ns <= 0) {
-		util_err_set(err, cfg->path, 0, "daq.rate_hz", "%s accepted a zero scan period",
+		util_err_set(err, cfg->path, cfg->rate_hz_line, "daq.rate_hz", "%s accepted a zero scan period",
 		    cfg->device);
 		goto fail;
 	}

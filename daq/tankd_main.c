@@ -135,8 +135,9 @@ main(int argc, char **argv)
 	if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
 		printf("usage: tankd [-dnv] [-f file]     (default file %s)\n"
 		    "  -d  foreground, logs on stderr (else daemon, syslog)\n"
-		    "  -n  check the config and what it names (calibrations, sim table, socket "
-		    "group, the database's and socket's directories), exit\n"
+		    "  -n  check the config and what it names (calibrations, socket group, the "
+		    "source: board, sim table or recording, the database's and socket's "
+		    "directories), exit\n"
 		    "  -v  verbose\n", TANKD_CONF);
 		return 0;
 	}

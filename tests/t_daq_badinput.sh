@@ -28,6 +28,11 @@ response = response.csv
 channel = 1
 quantity = drag'
 conf() { printf '%s\n' "$1" > "$tmp/c.conf"; }
+# where tankd -n's directory checks pass, for the cases past them
+dirs="[storage]
+database = $tmp/n.db
+[control]
+socket = $tmp/n.sock"
 
 conf "$base
 range = two"
@@ -82,14 +87,16 @@ $base
 calib = lc50n-2026-12-12"
 expect_fail "calib: [channel drag]: calibration lc50n-2026-12-12 gives the unit 'N,m', and a unit holds no ','" \
     "$BIN/tankd" -n -f "$tmp/c.conf"
-conf "[sim]
+conf "$dirs
+[sim]
 response = missing.csv
 [channel drag]
 channel = 1
 quantity = drag"
 expect_fail "missing.csv: cannot open" "$BIN/tankd" -n -f "$tmp/c.conf"
 printf 'speed_mps,r_total_n,trim_deg\n1,2,3\n2,abc,4\n' > "$tmp/response.csv"
-conf "$base"
+conf "$dirs
+$base"
 expect_fail "response.csv:3: r_total_n: not a number: 'abc'" "$BIN/tankd" -n -f "$tmp/c.conf"
 expect_fail "nonexistent.conf: cannot open" "$BIN/tankd" -n -f "$tmp/nonexistent.conf"
 expect_fail "usage: tankd" "$BIN/tankd" -x
@@ -120,6 +127,26 @@ expect_fail "run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tank" export
 expect_fail "run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tank" replay \
     --from "$tmp/damaged.db" --to "$tmp/replayed.db" --rate max
 if [ -e "$tmp/replayed.db" ]; then echo "tank replay of a damaged recording created its destination"; fails=$((fails + 1)); fi
+# tankd -n opens the source as tankd would: the recording to replay is
+# checked block by block, and a board that is not there is named with
+# the line of its key (it passed with no board at all before)
+conf "[daq]
+source = replay
+[replay]
+from = damaged.db
+$dirs
+[channel drag]
+channel = 1
+quantity = drag"
+expect_fail "run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[daq]
+source = comedi
+device = $tmp/no-such-comedi
+$dirs
+[channel drag]
+channel = 1
+quantity = drag"
+expect_fail "c.conf:3: daq.device: $tmp/no-such-comedi: comedi_open:" "$BIN/tankd" -n -f "$tmp/c.conf"
 # the tankd socket: no daemon is a clear message
 expect_fail "cannot reach tankd at $tmp/none.sock" "$BIN/tank" status --socket "$tmp/none.sock"
 [ "$(sqlite3 "$tmp/session.db" "SELECT count(*), sum(crc32) FROM blocks")" = "$sum0" ]

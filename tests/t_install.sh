@@ -61,7 +61,12 @@ cd "$tmp/run"
 BIN=$P/bin
 sed -e "s|^database = .*|database = $tmp/db/tank.db|" -e "s|^socket = .*|socket = $tmp/sock/tankd.sock|" \
 	-e 's|^group = .*|group =|' "$ex" > "$tmp/etc/comedi.conf"
-"$BIN/tankd" -n -f "$tmp/etc/comedi.conf" 2> "$tmp/n.err" ||
+# tankd -n opens the board last: with no board here, the one refusal
+# left is the device's, at its line
+if "$BIN/tankd" -n -f "$tmp/etc/comedi.conf" 2> "$tmp/n.err" && [ ! -e /dev/comedi0 ]; then
+	fail "tankd -n on the installed example passed with no /dev/comedi0"
+fi
+[ -e /dev/comedi0 ] || grep -qx "tankd: $tmp/etc/comedi.conf:$(grep -n '^device = ' "$ex" | cut -d: -f1): daq.device: /dev/comedi0: comedi_open: No such file or directory" "$tmp/n.err" ||
 	fail "tankd -n on the installed example (database, socket and group moved): $(cat "$tmp/n.err")"
 
 trace() { "$@"; }

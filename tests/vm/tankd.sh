@@ -46,6 +46,21 @@ start_tankd() {
 		sleep 0.1
 	done
 }
+# 0. tankd -n against the real driver: the test's config passes, and the
+# board's refusals name the line of the key that asked (a channel's range
+# the board lacks; a subdevice that is not an analogue input)
+tankd -n -f /vm/tankd.conf 2>/tmp/n.out
+vm_result n_ok_exit "$?"
+vm_result n_ok_said "$(grep -c ': configuration OK (3 channels, source comedi)$' /tmp/n.out)"
+sed '/^\[channel flat\]$/,$ s/^range = 0$/range = 99/' /vm/tankd.conf >/tmp/n-range.conf
+tankd -n -f /tmp/n-range.conf 2>/tmp/n.out
+vm_result n_range_exit "$?"
+vm_result n_range_line "$(sed -n 's|^tankd: /tmp/n-range\.conf:\([0-9]*\): channel: \[channel flat\]: input 2 range 99 does not exist on /dev/comedi0: .*|\1|p' /tmp/n.out)"
+sed 's/^subdevice = 0$/subdevice = 1/' /vm/tankd.conf >/tmp/n-subdev.conf
+tankd -n -f /tmp/n-subdev.conf 2>/tmp/n.out
+vm_result n_subdev_exit "$?"
+vm_result n_subdev_line "$(sed -n 's|^tankd: /tmp/n-subdev\.conf:\([0-9]*\): daq\.subdevice: /dev/comedi0 subdevice 1 is not an analogue input$|\1|p' /tmp/n.out)"
+
 start_tankd /vm/tankd.conf /tmp/tankd.log
 vm_result tankd_up_s "$(vm_uptime)"
 say() { echo "tankd-scenario: $*"; }
