@@ -1354,6 +1354,9 @@ cmd_replay(int argc, char **argv)
 	while (!done || outstanding > 0) {
 		int busy = 0;
 		while (daq_pipe_done_next(p, &d) == 1) {
+			/* a kept close stored later answers no request: its failure was said */
+			if (d.retried)
+				continue;
 			outstanding--;
 			if (!d.ok) {
 				fprintf(stderr, "tank replay: %s\n", d.msg);

@@ -99,6 +99,7 @@ struct tankd {
 	int64_t top_run_id;
 	struct closed_run closed[CLOSED_KEPT];
 	int nclosed, closed_next;
+	struct closed_run *closed_newest;	/* a bare "run wait" when idle: NULL none yet */
 	/* the last run closed */
 	int64_t last_run_id;
 	char last_status[16];
@@ -851,7 +852,6 @@ static void
 cmd_run_wait(struct tankd *t, struct client *c, const struct daq_msg *m)
 {
 	static const char *const keys[] = { "run", NULL };
-	struct daq_reply r;
 	char why[200];
 
 	if (daq_proto_check_keys(m, keys, why, sizeof why) != 0) {
@@ -866,12 +866,12 @@ cmd_run_wait(struct tankd *t, struct client *c, const struct daq_msg *m)
 		c->wait_run_end = 1;
 		return;
 	}
-	if (t->last_run_id == 0) {
+	/* the last run's end, also when its close failed (it answered the run before) */
+	if (t->closed_newest == NULL) {
 		reply_err(c, "run wait: no run recorded since tankd started");
 		return;
 	}
-	run_reply(t, &r);
-	reply(c, r.line);
+	reply(c, t->closed_newest->line);
 }
 
 static void
@@ -1011,13 +1011,51 @@ set_zero_chain(struct tankd *t, int has_zero, const double *zero_volts)
 	}
 }
 
+/* The run tank status calls the last and run_reply answers for: d's, a stored close. */
+static void
+run_last_set(struct tankd *t, const struct daq_done *d)
+{
+	t->last_run_id = d->run_id;
+	snprintf(t->last_status, sizeof t->last_status, "%s", d->status);
+	snprintf(t->last_kind, sizeof t->last_kind, "%s", d->run_kind);
+	t->last_scans = d->scans;
+	t->last_lost = d->lost;
+}
+
+/*
+ * Keep run id's end as "run wait" said it: in its own entry if it has one
+ * (a failed close stored later), else in the oldest's place.
+ */
+static void
+closed_keep(struct tankd *t, int64_t id, const char *line)
+{
+	struct closed_run *k = NULL;
+	size_t n;
+	int i;
+
+	for (i = 0; i < t->nclosed && k == NULL; i++)
+		if (t->closed[i].run_id == id)
+			k = &t->closed[i];
+	if (k == NULL) {
+		k = &t->closed[t->closed_next];
+		t->closed_next = (t->closed_next + 1) % CLOSED_KEPT;
+		if (t->nclosed < CLOSED_KEPT)
+			t->nclosed++;
+		t->closed_newest = k;
+	}
+	k->run_id = id;
+	/* a run's end is a short line (an error's text is cut at 900) */
+	n = strnlen(line, sizeof k->line - 1);
+	memcpy(k->line, line, n);
+	k->line[n] = '\0';
+}
+
 static void
 handle_done(struct tankd *t, const struct daq_done *d)
 {
 	struct client *c = waiting_client(t, d->req);
 	struct daq_reply r;
 	int64_t closed_id;
-	size_t n;
 	int i;
 
 	switch (d->kind) {
@@ -1083,16 +1121,24 @@ handle_done(struct tankd *t, const struct daq_done *d)
 				}
 		break;
 	case DAQ_DONE_RUN_CLOSE:
+		if (d->retried) {
+			/*
+			 * A close that failed (kept, see pipeline.c) stored since:
+			 * no request waits and no run is touched (the one opening
+			 * now, if any, is another), but its end replaces the
+			 * failure "run wait" and "tank status" were left with.
+			 */
+			run_last_set(t, d);
+			run_reply(t, &r);
+			closed_keep(t, d->run_id, r.line);
+			break;
+		}
 		/* a close that failed names no run: it is the one being recorded */
 		closed_id = d->ok ? d->run_id : t->run_id;
 		t->close_req = 0;
 		t->run_id = 0;
 		if (d->ok) {
-			t->last_run_id = d->run_id;
-			snprintf(t->last_status, sizeof t->last_status, "%s", d->status);
-			snprintf(t->last_kind, sizeof t->last_kind, "%s", d->run_kind);
-			t->last_scans = d->scans;
-			t->last_lost = d->lost;
+			run_last_set(t, d);
 			if (d->has_zero)
 				set_zero_chain(t, 1, d->zero_volts);
 			log_info("run %lld closed: %s, %lld scans, %lld lost", (long long)d->run_id,
@@ -1101,21 +1147,16 @@ handle_done(struct tankd *t, const struct daq_done *d)
 		} else {
 			log_warnx("run could not be closed: %s", d->msg);
 			daq_reply_err(&r, "run: %.900s", d->msg);
+			/* tank status's last run is this one, not the one before it */
+			if (closed_id > 0) {
+				t->last_run_id = closed_id;
+				snprintf(t->last_status, sizeof t->last_status, "not_closed");
+			}
 		}
 		if (c)
 			reply(c, r.line);
-		if (closed_id > 0) {
-			struct closed_run *k = &t->closed[t->closed_next];
-
-			t->closed_next = (t->closed_next + 1) % CLOSED_KEPT;
-			if (t->nclosed < CLOSED_KEPT)
-				t->nclosed++;
-			k->run_id = closed_id;
-			/* a run's end is a short line (an error's text is cut at 900) */
-			n = strnlen(r.line, sizeof k->line - 1);
-			memcpy(k->line, r.line, n);
-			k->line[n] = '\0';
-		}
+		if (closed_id > 0)
+			closed_keep(t, closed_id, r.line);
 		for (i = 0; i < MAX_CLIENTS; i++)
 			if (t->cl[i].fd >= 0 && t->cl[i].wait_run_end &&
 			    (t->cl[i].wait_run_id == 0 || t->cl[i].wait_run_id == closed_id)) {

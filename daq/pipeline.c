@@ -178,7 +178,8 @@ struct daq_pipe {
 	 * ends with its status instead of staying open.
 	 */
 	int wp_pending;
-	int64_t wp_run_id, wp_stored, wp_ev_lost;
+	int64_t wp_run_id, wp_stored, wp_ev_lost, wp_lost;
+	char wp_kind[8];
 	double wp_speed, wp_last_try;
 	char wp_status[16];
 	char wp_ended[DB_TEXT_UTC];
@@ -659,6 +660,7 @@ w_close_write(struct daq_pipe *p, int64_t run_id, const char *status, const char
 static void
 w_close_retry(struct daq_pipe *p, int now)
 {
+	struct daq_done d;
 	struct util_err e;
 	double t = util_mono_s();
 
@@ -676,18 +678,35 @@ w_close_retry(struct daq_pipe *p, int now)
 		 * runs interrupted): nothing is left to close, and a close kept
 		 * for ever would refuse every later run (OP_RUN_OPEN).
 		 */
-		if (db_run_get(p->db, p->wp_run_id, &r, NULL) == 0 &&
-		    strcmp(r.status, DB_RUN_OPEN) != 0) {
-			p->wp_pending = 0;
-			log_warnx("run %lld was closed %s by another program; its kept close (%s, "
-			    "%lld scans) is dropped", (long long)p->wp_run_id, r.status, p->wp_status,
-			    (long long)p->wp_stored);
-		}
-		return;
+		if (db_run_get(p->db, p->wp_run_id, &r, NULL) != 0 ||
+		    strcmp(r.status, DB_RUN_OPEN) == 0)
+			return;
+		p->wp_pending = 0;
+		log_warnx("run %lld was closed %s by another program; its kept close (%s, "
+		    "%lld scans) is dropped", (long long)p->wp_run_id, r.status, p->wp_status,
+		    (long long)p->wp_stored);
+		snprintf(p->wp_status, sizeof p->wp_status, "%s", r.status);
+		p->wp_stored = r.scan_count;
+	} else {
+		p->wp_pending = 0;
+		log_warnx("run %lld closed on retry: %s, %lld scans stored",
+		    (long long)p->wp_run_id, p->wp_status, (long long)p->wp_stored);
 	}
-	p->wp_pending = 0;
-	log_warnx("run %lld closed on retry: %s, %lld scans stored", (long long)p->wp_run_id,
-	    p->wp_status, (long long)p->wp_stored);
+	/*
+	 * The run's end as it is now stored, for whoever asks after the
+	 * failure (tank run wait, tank status), which had only the failure.
+	 */
+	memset(&d, 0, sizeof d);
+	d.kind = DAQ_DONE_RUN_CLOSE;
+	d.ok = 1;
+	d.retried = 1;
+	d.run_id = p->wp_run_id;
+	d.scans = p->wp_stored;
+	d.lost = p->wp_lost;
+	d.measured_speed_mps = p->wp_speed;
+	snprintf(d.status, sizeof d.status, "%s", p->wp_status);
+	snprintf(d.run_kind, sizeof d.run_kind, "%s", p->wp_kind);
+	post_done(p, &d);
 }
 
 /*
@@ -763,6 +782,8 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		p->wp_run_id = p->w_run_id;
 		p->wp_stored = p->w_stored;
 		p->wp_ev_lost = op->ev_lost;
+		p->wp_lost = op->lost + p->w_lost;
+		snprintf(p->wp_kind, sizeof p->wp_kind, "%s", p->w_kind);
 		p->wp_speed = speed;
 		snprintf(p->wp_ended, sizeof p->wp_ended, "%s", op->ended_utc);
 		snprintf(p->wp_why, sizeof p->wp_why, "%s", p->w_failed ? data_why : msg);

@@ -99,6 +99,8 @@ struct daq_done {
 	int64_t lost;			/* run close: scans lost to overruns */
 	char status[16];		/* run close */
 	double measured_speed_mps;
+	int retried;			/* run close: a close kept when it failed, stored since
+					   (req 0; posted by the writer on its own) */
 	int has_zero;			/* run close of a zero record: its means */
 	double zero_volts[DAQ_MAX_CHANNELS];
 };

@@ -1302,6 +1302,55 @@ close_pending_run_closed_elsewhere(void **state)
 }
 
 /*
+ * A kept close stored on retry says so with a completion of its own
+ * (retried, req 0) carrying the run's end as stored, which tankd gives
+ * "run wait" and "tank status" in place of the failure.  Before, nothing
+ * said it: tankd answered the failure for as long as it ran.
+ */
+static void
+close_retried_is_posted(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct db_run r;
+	uint32_t req;
+	double t0;
+	int seen = 0;
+
+	pfx_open(&f, 0.25, 10.0, 0);
+	sql_on(f.path, "CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
+	    "CREATE TRIGGER tfull BEFORE UPDATE OF status ON runs WHEN NEW.status <> 'open' AND "
+	    "(SELECT full FROM ctl) = 1 BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+	open_run(&f, 0);
+	push(&f, 0, 300, 100, NULL);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_any(f.p, req, &d);
+	assert_false(d.ok);
+	assert_false(d.retried);
+	sql_on(f.path, "UPDATE ctl SET full = 0");
+	t0 = util_mono_s();
+	while (!seen && util_mono_s() - t0 < 5.0) {
+		struct pollfd pfd = { daq_pipe_done_fd(f.p), POLLIN, 0 };
+		while (!seen && daq_pipe_done_next(f.p, &d) == 1)
+			seen = d.retried;
+		if (!seen)
+			poll(&pfd, 1, 100);
+	}
+	if (!seen)
+		fail_msg("no completion for the retried close in 5 s");
+	get_run(f.path, 1, &r, NULL, NULL);
+	assert_int_equal(d.req, 0);
+	assert_true(d.ok);
+	assert_int_equal(d.kind, DAQ_DONE_RUN_CLOSE);
+	assert_int_equal(d.run_id, 1);
+	assert_string_equal(d.status, "disk_full");
+	assert_string_equal(r.status, "disk_full");
+	assert_int_equal(d.scans, r.scan_count);
+	assert_string_equal(d.run_kind, "run");
+	pfx_cleanup(&f);
+}
+
+/*
  * A replay closes each run with its recorded status ("ok"); when the copy
  * itself lost scans (the buffer full: clip events take slots the reader's
  * room left for data), the copy is not whole and must not say "ok".
@@ -2282,6 +2331,7 @@ main(void)
 		cmocka_unit_test(close_pending_twice),
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
+		cmocka_unit_test(close_retried_is_posted),
 		cmocka_unit_test(requested_ok_with_loss),
 		cmocka_unit_test(random_interleavings),
 		cmocka_unit_test(clipping),
