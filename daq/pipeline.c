@@ -380,6 +380,32 @@ w_commit(struct daq_pipe *p, struct util_err *e)
 	return 0;
 }
 
+/*
+ * Commit the run's data stored so far and say so (tank status's
+ * committed, the -v acknowledgement); a failure is the run's storage
+ * failure: the rest of it is not stored.
+ */
+static int
+w_commit_run(struct daq_pipe *p, struct util_err *e)
+{
+	if (w_commit(p, e) != 0) {
+		set_writer_error(p, e);
+		p->w_failed = 1;
+		return -1;
+	}
+	pthread_mutex_lock(&p->done_mu);
+	p->s_committed = p->w_stored;
+	pthread_mutex_unlock(&p->done_mu);
+	/*
+	 * The acknowledgement (-v): printed only once the commit has
+	 * returned, so every scan it counts is durable.  tests/t_crashloop.sh
+	 * and scripts/powerloss check the database against these lines.
+	 */
+	log_debug("ack: run %lld scans %lld committed", (long long)p->w_run_id,
+	    (long long)p->w_stored);
+	return 0;
+}
+
 static void
 w_rollback(struct daq_pipe *p)
 {
@@ -875,13 +901,21 @@ w_op(struct daq_pipe *p, struct op *op)
 	switch (op->kind) {
 	case OP_SESSION:
 		d.kind = DAQ_DONE_SESSION;
-		own = !p->w_in_tx;
-		rc = w_begin(p, &e);
+		/*
+		 * In a commit of its own, before its id is given back: joined to
+		 * a run's open data transaction it was acknowledged before it
+		 * was durable, and went with a later rollback of those data (the
+		 * id handed out then named no session).  The run's data so far
+		 * are committed first, as at a commit point.
+		 */
+		rc = p->w_in_tx ? w_commit_run(p, &e) : 0;
+		if (rc == 0)
+			rc = w_begin(p, &e);
 		if (rc == 0)
 			rc = db_session_create(p->db, &op->session, &d.session_id, &e);
 		if (rc == 0 && op->vehicle)
 			rc = db_session_set_vehicle(p->db, d.session_id, op->vehicle, &e);
-		if (rc == 0 && own)
+		if (rc == 0)
 			rc = w_commit(p, &e);
 		if (rc == 0) {
 			p->w_session = d.session_id;
@@ -1029,22 +1063,7 @@ writer_main(void *arg)
 			w_op(p, op);
 		}
 		if (commit) {
-			if (w_commit(p, &e) != 0) {
-				set_writer_error(p, &e);
-				p->w_failed = 1;
-			} else {
-				pthread_mutex_lock(&p->done_mu);
-				p->s_committed = p->w_stored;
-				pthread_mutex_unlock(&p->done_mu);
-				/*
-				 * The acknowledgement (-v): printed only once the
-				 * commit has returned, so every scan it counts is
-				 * durable.  tests/t_crashloop.sh and scripts/powerloss
-				 * check the database against these lines.
-				 */
-				log_debug("ack: run %lld scans %lld committed", (long long)p->w_run_id,
-				    (long long)p->w_stored);
-			}
+			w_commit_run(p, &e);
 			w_slow(p);
 		}
 	}

@@ -1302,6 +1302,66 @@ close_pending_run_closed_elsewhere(void **state)
 }
 
 /*
+ * A session asked for while a run's data transaction is open (blocks
+ * written, the commit point not reached: blocks are shorter than a
+ * commit interval here) is stored in a commit of its own before its id is given
+ * back.  Before, it joined that transaction, so it was acknowledged
+ * before it was durable, and a later failure of the run's data rolled it
+ * back with them: the id tankd had handed out named no session, and the
+ * next run in it would fail on its FOREIGN KEY.  A trigger refuses the run's
+ * blocks once a second session exists, as a disk that fills would.
+ */
+static void
+session_mid_run_is_its_own_commit(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct db_session s;
+	uint32_t req;
+	int64_t sid;
+	sqlite3 *h;
+	sqlite3_stmt *st;
+
+	pfx_open(&f, 200.0, 400.0, 0);
+	sql_on(f.path, "CREATE TRIGGER bfail BEFORE INSERT ON blocks WHEN (SELECT count(*) FROM "
+	    "sessions) > 1 BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+	open_run(&f, 0);
+	push(&f, 0, 100000, 800, NULL);	/* blocks in the open transaction (200 s commits) */
+	memset(&s, 0, sizeof s);
+	s.water_temperature_c = s.scale = NAN;
+	assert_int_equal(daq_pipe_session(f.p, &s, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_true(d.ok);
+	sid = d.session_id;
+	push(&f, 100000, 100000, 800, NULL);	/* its blocks are refused: the transaction rolls back */
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM sessions WHERE id = ?", -1, &st,
+	    NULL), SQLITE_OK);
+	sqlite3_bind_int64(st, 1, sid);
+	assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+	assert_int_equal(sqlite3_column_int(st, 0), 1);
+	sqlite3_finalize(st);
+	/*
+	 * and the run's blocks written before it were committed first (the
+	 * transaction was open: the old code lost the session with it), the
+	 * run's scan count what they hold
+	 */
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT coalesce(sum(n), 0), (SELECT scan_count "
+	    "FROM runs WHERE id = 1) FROM blocks WHERE run_id = 1 AND channel_idx = 0", -1, &st,
+	    NULL), SQLITE_OK);
+	assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+	assert_true(sqlite3_column_int64(st, 0) > 0);
+	assert_true(sqlite3_column_int64(st, 0) <= 100000);
+	assert_int_equal(sqlite3_column_int64(st, 1), sqlite3_column_int64(st, 0));
+	sqlite3_finalize(st);
+	sqlite3_close(h);
+	pfx_cleanup(&f);
+}
+
+/*
  * A kept close stored on retry says so with a completion of its own
  * (retried, req 0) carrying the run's end as stored, which tankd gives
  * "run wait" and "tank status" in place of the failure.  Before, nothing
@@ -2332,6 +2392,7 @@ main(void)
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
 		cmocka_unit_test(close_retried_is_posted),
+		cmocka_unit_test(session_mid_run_is_its_own_commit),
 		cmocka_unit_test(requested_ok_with_loss),
 		cmocka_unit_test(random_interleavings),
 		cmocka_unit_test(clipping),
