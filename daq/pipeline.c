@@ -194,6 +194,7 @@ struct daq_pipe {
 	int64_t s_committed;		/* scans of the writer's run durable */
 	uint32_t s_token;
 	char s_error[DB_TEXT_NOTE];
+	int s_error_open;		/* s_error is a failure no commit has followed yet */
 	int64_t s_interrupted;
 	double s_quit_t0;		/* when daq_pipe_close was called (0: not yet) */
 };
@@ -243,8 +244,15 @@ daq_pipe_done_next(struct daq_pipe *p, struct daq_done *d)
 	return rc;
 }
 
+/*
+ * What tank status shows as writer_error.  A failure stays said once
+ * storing works again (the operator should know scans were lost), but
+ * says from when it no longer holds: the first commit after it appends
+ * "storing went on at UTC" (writer_error_resolved).  A message that
+ * itself says storing went on (a lock released) opens nothing.
+ */
 static void
-set_writer_error(struct daq_pipe *p, const struct util_err *e)
+writer_error_say(struct daq_pipe *p, const struct util_err *e, int failing)
 {
 	char buf[DB_TEXT_NOTE];
 
@@ -252,6 +260,30 @@ set_writer_error(struct daq_pipe *p, const struct util_err *e)
 	log_warnx("writer: %s", buf);
 	pthread_mutex_lock(&p->done_mu);
 	snprintf(p->s_error, sizeof p->s_error, "%s", buf);
+	p->s_error_open = failing;
+	pthread_mutex_unlock(&p->done_mu);
+}
+
+static void
+set_writer_error(struct daq_pipe *p, const struct util_err *e)
+{
+	writer_error_say(p, e, 1);
+}
+
+/* A commit stored something: a failure said before no longer holds. */
+static void
+writer_error_resolved(struct daq_pipe *p)
+{
+	char utc[DB_TEXT_UTC];
+	size_t n;
+
+	if (!p->s_error_open || p->w_failed)
+		return;
+	util_utc_iso(util_now_s(), utc, sizeof utc);
+	pthread_mutex_lock(&p->done_mu);
+	n = strlen(p->s_error);
+	snprintf(p->s_error + n, sizeof p->s_error - n, "; storing went on at %s", utc);
+	p->s_error_open = 0;
 	pthread_mutex_unlock(&p->done_mu);
 }
 
@@ -357,7 +389,7 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 		util_err_set(&le, db_path(p->db), 0, NULL, "another program held the database's "
 		    "lock for %.1f s; storing went on after it (scans the buffer could not hold "
 		    "are overrun events)", util_mono_s() - p->w_lock_t0);
-		set_writer_error(p, &le);
+		writer_error_say(p, &le, 0);
 		p->w_lock_t0 = 0;
 	}
 	p->w_in_tx = 1;
@@ -377,6 +409,7 @@ w_commit(struct daq_pipe *p, struct util_err *e)
 		return -1;
 	}
 	p->w_durable = p->w_stored;
+	writer_error_resolved(p);
 	return 0;
 }
 

@@ -10,8 +10,10 @@
 #     answers run 2's failure.  Before, both answered run 1 ("ok"), so an
 #     operator asking after the failure was told the run before was fine;
 #  2. the "disk" takes the close again: the retry stores run 2 disk_full,
-#     and run wait (bare and --run 2) and tank status say disk_full.
-#     Before, run wait --run 2 answered the failure for as long as tankd ran;
+#     and run wait (bare and --run 2) and tank status say disk_full;
+#     writer_error still names the failure and says when storing went on.
+#     Before, run wait --run 2 answered the failure for as long as tankd
+#     ran, and writer_error said the failure as if it still held;
 #  3. run 3's close is refused and another program then closes run 3
 #     (interrupted): the dropped close's run answers as stored.
 set -eu
@@ -67,12 +69,17 @@ $T status > "$tmp/st"
 grep -qx 'last_run: 2' "$tmp/st" && grep -qx 'last_status: not_closed' "$tmp/st" ||
 	fail "tank status after run 2's failed close: $(grep '^last_' "$tmp/st")"
 if $T run wait > "$tmp/w2" 2>&1; then fail "bare run wait after the failure said: $(cat "$tmp/w2")"; fi
+grep -q '^writer_error: .*disk full (test)' "$tmp/st" && ! grep -q 'storing went on' "$tmp/st" ||
+	fail "writer_error after the failed close: $(grep '^writer_error' "$tmp/st")"
 cmp -s "$tmp/w" "$tmp/w2" || fail "bare run wait after the failure: '$(cat "$tmp/w2")', not run 2's '$(cat "$tmp/w")'"
 
 # 2
 q "UPDATE ctl SET full = 0"
 until_status last_status disk_full
 $T status | grep -qx 'last_run: 2' || fail "last run after the retry: $($T status | grep '^last_run')"
+# the failure is still said, and since when it no longer holds
+$T status | grep -q '^writer_error: .*disk full (test).*; storing went on at 20[0-9-]*T[0-9:.]*Z$' ||
+	fail "writer_error after the retry: $($T status | grep '^writer_error')"
 scans2=$(q "SELECT scan_count FROM runs WHERE id = 2")
 [ "$(q "SELECT status FROM runs WHERE id = 2")" = disk_full ] || fail "run 2 stored as $(q "SELECT status FROM runs WHERE id = 2")"
 want2="run 2 disk_full: $scans2 scans, 0 lost"
