@@ -178,7 +178,8 @@ struct daq_pipe {
 	 * ends with its status instead of staying open.
 	 */
 	int wp_pending;
-	int64_t wp_run_id, wp_stored, wp_ev_lost;
+	int64_t wp_run_id, wp_stored, wp_ev_lost, wp_lost;
+	char wp_kind[8];
 	double wp_speed, wp_last_try;
 	char wp_status[16];
 	char wp_ended[DB_TEXT_UTC];
@@ -193,6 +194,7 @@ struct daq_pipe {
 	int64_t s_committed;		/* scans of the writer's run durable */
 	uint32_t s_token;
 	char s_error[DB_TEXT_NOTE];
+	int s_error_open;		/* s_error is a failure no commit has followed yet */
 	int64_t s_interrupted;
 	double s_quit_t0;		/* when daq_pipe_close was called (0: not yet) */
 };
@@ -242,8 +244,15 @@ daq_pipe_done_next(struct daq_pipe *p, struct daq_done *d)
 	return rc;
 }
 
+/*
+ * What tank status shows as writer_error.  A failure stays said once
+ * storing works again (the operator should know scans were lost), but
+ * says from when it no longer holds: the first commit after it appends
+ * "storing went on at UTC" (writer_error_resolved).  A message that
+ * itself says storing went on (a lock released) opens nothing.
+ */
 static void
-set_writer_error(struct daq_pipe *p, const struct util_err *e)
+writer_error_say(struct daq_pipe *p, const struct util_err *e, int failing)
 {
 	char buf[DB_TEXT_NOTE];
 
@@ -251,6 +260,30 @@ set_writer_error(struct daq_pipe *p, const struct util_err *e)
 	log_warnx("writer: %s", buf);
 	pthread_mutex_lock(&p->done_mu);
 	snprintf(p->s_error, sizeof p->s_error, "%s", buf);
+	p->s_error_open = failing;
+	pthread_mutex_unlock(&p->done_mu);
+}
+
+static void
+set_writer_error(struct daq_pipe *p, const struct util_err *e)
+{
+	writer_error_say(p, e, 1);
+}
+
+/* A commit stored something: a failure said before no longer holds. */
+static void
+writer_error_resolved(struct daq_pipe *p)
+{
+	char utc[DB_TEXT_UTC];
+	size_t n;
+
+	if (!p->s_error_open || p->w_failed)
+		return;
+	util_utc_iso(util_now_s(), utc, sizeof utc);
+	pthread_mutex_lock(&p->done_mu);
+	n = strlen(p->s_error);
+	snprintf(p->s_error + n, sizeof p->s_error - n, "; storing went on at %s", utc);
+	p->s_error_open = 0;
 	pthread_mutex_unlock(&p->done_mu);
 }
 
@@ -356,7 +389,7 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 		util_err_set(&le, db_path(p->db), 0, NULL, "another program held the database's "
 		    "lock for %.1f s; storing went on after it (scans the buffer could not hold "
 		    "are overrun events)", util_mono_s() - p->w_lock_t0);
-		set_writer_error(p, &le);
+		writer_error_say(p, &le, 0);
 		p->w_lock_t0 = 0;
 	}
 	p->w_in_tx = 1;
@@ -376,6 +409,33 @@ w_commit(struct daq_pipe *p, struct util_err *e)
 		return -1;
 	}
 	p->w_durable = p->w_stored;
+	writer_error_resolved(p);
+	return 0;
+}
+
+/*
+ * Commit the run's data stored so far and say so (tank status's
+ * committed, the -v acknowledgement); a failure is the run's storage
+ * failure: the rest of it is not stored.
+ */
+static int
+w_commit_run(struct daq_pipe *p, struct util_err *e)
+{
+	if (w_commit(p, e) != 0) {
+		set_writer_error(p, e);
+		p->w_failed = 1;
+		return -1;
+	}
+	pthread_mutex_lock(&p->done_mu);
+	p->s_committed = p->w_stored;
+	pthread_mutex_unlock(&p->done_mu);
+	/*
+	 * The acknowledgement (-v): printed only once the commit has
+	 * returned, so every scan it counts is durable.  tests/t_crashloop.sh
+	 * and scripts/powerloss check the database against these lines.
+	 */
+	log_debug("ack: run %lld scans %lld committed", (long long)p->w_run_id,
+	    (long long)p->w_stored);
 	return 0;
 }
 
@@ -659,6 +719,7 @@ w_close_write(struct daq_pipe *p, int64_t run_id, const char *status, const char
 static void
 w_close_retry(struct daq_pipe *p, int now)
 {
+	struct daq_done d;
 	struct util_err e;
 	double t = util_mono_s();
 
@@ -676,18 +737,35 @@ w_close_retry(struct daq_pipe *p, int now)
 		 * runs interrupted): nothing is left to close, and a close kept
 		 * for ever would refuse every later run (OP_RUN_OPEN).
 		 */
-		if (db_run_get(p->db, p->wp_run_id, &r, NULL) == 0 &&
-		    strcmp(r.status, DB_RUN_OPEN) != 0) {
-			p->wp_pending = 0;
-			log_warnx("run %lld was closed %s by another program; its kept close (%s, "
-			    "%lld scans) is dropped", (long long)p->wp_run_id, r.status, p->wp_status,
-			    (long long)p->wp_stored);
-		}
-		return;
+		if (db_run_get(p->db, p->wp_run_id, &r, NULL) != 0 ||
+		    strcmp(r.status, DB_RUN_OPEN) == 0)
+			return;
+		p->wp_pending = 0;
+		log_warnx("run %lld was closed %s by another program; its kept close (%s, "
+		    "%lld scans) is dropped", (long long)p->wp_run_id, r.status, p->wp_status,
+		    (long long)p->wp_stored);
+		snprintf(p->wp_status, sizeof p->wp_status, "%s", r.status);
+		p->wp_stored = r.scan_count;
+	} else {
+		p->wp_pending = 0;
+		log_warnx("run %lld closed on retry: %s, %lld scans stored",
+		    (long long)p->wp_run_id, p->wp_status, (long long)p->wp_stored);
 	}
-	p->wp_pending = 0;
-	log_warnx("run %lld closed on retry: %s, %lld scans stored", (long long)p->wp_run_id,
-	    p->wp_status, (long long)p->wp_stored);
+	/*
+	 * The run's end as it is now stored, for whoever asks after the
+	 * failure (tank run wait, tank status), which had only the failure.
+	 */
+	memset(&d, 0, sizeof d);
+	d.kind = DAQ_DONE_RUN_CLOSE;
+	d.ok = 1;
+	d.retried = 1;
+	d.run_id = p->wp_run_id;
+	d.scans = p->wp_stored;
+	d.lost = p->wp_lost;
+	d.measured_speed_mps = p->wp_speed;
+	snprintf(d.status, sizeof d.status, "%s", p->wp_status);
+	snprintf(d.run_kind, sizeof d.run_kind, "%s", p->wp_kind);
+	post_done(p, &d);
 }
 
 /*
@@ -763,6 +841,8 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		p->wp_run_id = p->w_run_id;
 		p->wp_stored = p->w_stored;
 		p->wp_ev_lost = op->ev_lost;
+		p->wp_lost = op->lost + p->w_lost;
+		snprintf(p->wp_kind, sizeof p->wp_kind, "%s", p->w_kind);
 		p->wp_speed = speed;
 		snprintf(p->wp_ended, sizeof p->wp_ended, "%s", op->ended_utc);
 		snprintf(p->wp_why, sizeof p->wp_why, "%s", p->w_failed ? data_why : msg);
@@ -854,13 +934,21 @@ w_op(struct daq_pipe *p, struct op *op)
 	switch (op->kind) {
 	case OP_SESSION:
 		d.kind = DAQ_DONE_SESSION;
-		own = !p->w_in_tx;
-		rc = w_begin(p, &e);
+		/*
+		 * In a commit of its own, before its id is given back: joined to
+		 * a run's open data transaction it was acknowledged before it
+		 * was durable, and went with a later rollback of those data (the
+		 * id handed out then named no session).  The run's data so far
+		 * are committed first, as at a commit point.
+		 */
+		rc = p->w_in_tx ? w_commit_run(p, &e) : 0;
+		if (rc == 0)
+			rc = w_begin(p, &e);
 		if (rc == 0)
 			rc = db_session_create(p->db, &op->session, &d.session_id, &e);
 		if (rc == 0 && op->vehicle)
 			rc = db_session_set_vehicle(p->db, d.session_id, op->vehicle, &e);
-		if (rc == 0 && own)
+		if (rc == 0)
 			rc = w_commit(p, &e);
 		if (rc == 0) {
 			p->w_session = d.session_id;
@@ -1008,22 +1096,7 @@ writer_main(void *arg)
 			w_op(p, op);
 		}
 		if (commit) {
-			if (w_commit(p, &e) != 0) {
-				set_writer_error(p, &e);
-				p->w_failed = 1;
-			} else {
-				pthread_mutex_lock(&p->done_mu);
-				p->s_committed = p->w_stored;
-				pthread_mutex_unlock(&p->done_mu);
-				/*
-				 * The acknowledgement (-v): printed only once the
-				 * commit has returned, so every scan it counts is
-				 * durable.  tests/t_crashloop.sh and scripts/powerloss
-				 * check the database against these lines.
-				 */
-				log_debug("ack: run %lld scans %lld committed", (long long)p->w_run_id,
-				    (long long)p->w_stored);
-			}
+			w_commit_run(p, &e);
 			w_slow(p);
 		}
 	}
