@@ -201,6 +201,10 @@ SHARE_FILES = tankd.conf.example \
 	$(addprefix calib/,$(notdir $(wildcard calib/*.cal))) \
 	$(addprefix calib/points/,$(notdir $(wildcard calib/points/*.csv)))
 
+# The manual pages live beside the code they document (cli/tank.1,
+# daq/tankd.8, ...); each goes to MANDIR/manN by its suffix.
+MAN_PAGES = $(wildcard $(foreach d,cli $(MODULES),$(d)/*.[1-9]))
+
 # The example's calib_dir names the records as installed under this
 # PREFIX (the file says /usr/local's, the default PREFIX).  Every path is
 # quoted and the value set by awk from the environment, not by sed: a
@@ -221,10 +225,17 @@ install: all
 	install -m 644 model/vehicles/*.ini "$(DESTDIR)$(SHAREDIR)/vehicles/"
 	install -m 644 calib/*.cal "$(DESTDIR)$(SHAREDIR)/calib/"
 	install -m 644 calib/points/*.csv "$(DESTDIR)$(SHAREDIR)/calib/points/"
+	for p in $(MAN_PAGES); do \
+		d="$(DESTDIR)$(MANDIR)/man$${p##*.}"; \
+		install -d "$$d" && install -m 644 "$$p" "$$d/" || exit 1; \
+	done
 
 uninstall:
 	rm -f "$(DESTDIR)$(BINDIR)/tank" "$(DESTDIR)$(BINDIR)/tankd"
 	@for f in $(SHARE_FILES); do rm -f "$(DESTDIR)$(SHAREDIR)/$$f" || exit 1; done
+	@for p in $(MAN_PAGES); do \
+		rm -f "$(DESTDIR)$(MANDIR)/man$${p##*.}/$${p##*/}" || exit 1; \
+	done
 	@for d in calib/points calib vehicles; do \
 		dir="$(DESTDIR)$(SHAREDIR)/$$d"; \
 		[ -d "$$dir" ] || continue; \

@@ -2,7 +2,8 @@
 # t_install.sh - a lab's towtank as `make install` leaves it, run away from
 # the source tree.  make install PREFIX=$tmp/p (with the binaries already
 # built: -o all) puts exactly the programs, the example config, the
-# default vehicle and the calibration records with their points; the
+# default vehicle, the calibration records with their points and the
+# manual pages in PREFIX/share/man/manN, where man -M finds them; the
 # example's calib_dir names the records as installed under that PREFIX (it
 # said /usr/local's whatever the PREFIX, so tankd -n refused the example
 # of a PREFIX=/usr install), and it documents every key tankd.conf takes;
@@ -44,9 +45,21 @@ make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>
 	for f in "$TOP"/model/vehicles/*.ini; do echo "share/towtank/vehicles/${f##*/}"; done
 	for f in "$TOP"/calib/*.cal; do echo "share/towtank/calib/${f##*/}"; done
 	for f in "$TOP"/calib/points/*.csv; do echo "share/towtank/calib/points/${f##*/}"; done
+	for f in "$TOP"/cli/*.[1-9] "$TOP"/common/*.[1-9] "$TOP"/model/*.[1-9] "$TOP"/db/*.[1-9] \
+	    "$TOP"/calib/*.[1-9] "$TOP"/daq/*.[1-9] "$TOP"/report/*.[1-9]; do
+		[ -f "$f" ] && echo "share/man/man${f##*.}/${f##*/}"
+	done
 } | LC_ALL=C sort > "$tmp/want"
 (cd "$P" && find . -type f | sed 's|^\./||' | LC_ALL=C sort) > "$tmp/got"
 cmp -s "$tmp/want" "$tmp/got" || fail "installed files differ from the list: $(diff "$tmp/want" "$tmp/got")"
+# the manual pages, where man looks for them under this PREFIX
+for p in tank.1 tankd.8 tankd.conf.5 towtank-vehicle.5 towtank-calib.5; do
+	[ -f "$P/share/man/man${p##*.}/$p" ] || fail "make install did not install the manual page $p"
+	if command -v man > /dev/null 2>&1; then
+		man -M "$P/share/man" -w "${p##*.}" "${p%.*}" > "$tmp/man.out" 2>&1 ||
+			fail "man -M PREFIX/share/man does not find $p: $(cat "$tmp/man.out")"
+	fi
+done
 
 # the example's calib_dir is this install's, and the example names every key
 ex=$S/tankd.conf.example
@@ -117,7 +130,8 @@ grep -q '^lab-2026-12-14 ' "$tmp/list" || fail "installed tank calib list, not t
 "$BIN/tank" calib show lab-2026-12-14 > /dev/null 2> "$tmp/list.err" ||
 	fail "installed tank calib show: $(cat "$tmp/list.err")"
 
-# uninstall keeps a lab's own record
+# uninstall keeps a lab's own record (and removes the manual pages with
+# the rest: nothing but that record may be left)
 make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
 [ -f "$S/calib/lab-2026-12-14.cal" ] || fail "make uninstall removed a lab's record in $S/calib"
 grep -q "kept $S/calib" "$tmp/un.out" || fail "make uninstall did not say it kept $S/calib: $(cat "$tmp/un.out")"
