@@ -471,7 +471,7 @@ cmd_run(int argc, char **argv)
 		case 'r': run = optarg; break;
 		case OPT_SOCKET: sock = optarg; break;
 		case 'h':
-			printf("usage: tank run start [--speed V] [--note T] [--zero] "
+			printf("usage: tank run start --speed V|--zero [--note T] "
 			    "[--duration S|auto] [--socket PATH]\n"
 			    "       tank run stop [--abort] [--socket PATH]\n"
 			    "       tank run wait [--run ID] [--socket PATH]\n"
@@ -495,6 +495,17 @@ cmd_run(int argc, char **argv)
 	}
 	sub = argv[optind];
 	if (strcmp(sub, "start") == 0) {
+		/*
+		 * A run needs a speed and a zero record has none: without either
+		 * it is the command line that is short, as tank export without
+		 * --run is (exit 2), not tankd's work failing (it exited 1 on
+		 * tankd's "a run needs speed=V", or on no tankd at all).
+		 */
+		if (speed == NULL && !zero) {
+			fprintf(stderr, "usage: tank run start --speed V|--zero [--note T] "
+			    "[--duration S|auto] [--socket PATH]\n");
+			return 2;
+		}
 		snprintf(req, sizeof req, "run start");
 		if ((zero && add_arg(req, sizeof req, "kind", "zero", "run start")) ||
 		    (speed && add_arg(req, sizeof req, "speed", speed, "run start")) ||

@@ -27,6 +27,16 @@ grep -qF "cannot reach tankd at $tmp/none.sock" "$tmp/err" || fail "note --socke
 [ $rc -eq 1 ] || fail "status --socket=: exited $rc, want 1"
 grep -qF "cannot reach tankd at $tmp/none.sock" "$tmp/err" || fail "status --socket=: $(cat "$tmp/err")"
 
+# A required option left out is a usage error, as tank export without --run
+# is: tank run start with neither --speed nor --zero exited 1 (tankd's "a
+# run needs speed=V", or no tankd to ask); it asks nothing now.
+"$BIN/tank" run start --socket "$tmp/none.sock" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "run start without --speed exited $rc, want 2"
+grep -q '^usage: tank run start --speed V|--zero ' "$tmp/err" ||
+	fail "run start without --speed: no usage line: $(cat "$tmp/err")"
+"$BIN/tank" export --db "$tmp/none.db" --csv >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "export without --run exited $rc, want 2"
+
 # Every command of `tank help` answers --help on stdout with exit 0 (tank
 # status printed its usage on stderr and exited 2, as for a usage error).
 cmds=$("$BIN/tank" help | awk '/^  [a-z]+ / && $1 != "--version" { print $1 }')

@@ -271,6 +271,9 @@ run_scans_without_length(void **state)
  * usage error, exit 2, as one tank refuses itself (README: 2 a usage
  * error); tankd's message is shown once, naming the command.  A refusal
  * that names no key sent (the state, a key not given) stays exit 1.
+ * tank run start with neither --speed nor --zero is refused by tank
+ * itself, exit 2 and its usage line (it exited 1 on tankd's "a run needs
+ * speed=V").
  */
 static void
 refused_value_exits_2(void **state)
@@ -280,10 +283,12 @@ refused_value_exits_2(void **state)
 		NULL };
 	static const char *const rs_argv[] = { "tank", "run", "start", "--speed", "100", NULL };
 	static const char *const rs0_argv[] = { "tank", "run", "start", NULL };
+	static const char *const rsz_argv[] = { "tank", "run", "start", "--zero", NULL };
 	static const char temp[] = "err session new: water_temp_c: not a number: 'abc'\n";
 	static const char busy[] = "err session new: a run is being recorded; stop it first\n";
 	static const char fast[] = "err run start: speed: 100 m/s is above the carriage's 6 m/s\n";
 	static const char nospeed[] = "err run start: speed: a run needs speed=V (m/s)\n";
+	static const char nodur[] = "err run start: duration: no zero_s in [tank]\n";
 
 	(void)state;
 	tank_with(temp, sizeof temp - 1, &r, sn_argv);
@@ -293,9 +298,14 @@ refused_value_exits_2(void **state)
 	assert_int_equal(r.status, 1);
 	tank_with(fast, sizeof fast - 1, &r, rs_argv);
 	assert_int_equal(r.status, 2);
-	/* the key named was not sent (no --speed): not a value refused, exit 1 as before */
-	tank_with(nospeed, sizeof nospeed - 1, &r, rs0_argv);
+	/* the key named was not sent (no --duration): not a value refused, exit 1 as before */
+	tank_with(nodur, sizeof nodur - 1, &r, rsz_argv);
 	assert_int_equal(r.status, 1);
+	/* neither --speed nor --zero: tank's own usage error, tankd's reply never read */
+	tank_with(nospeed, sizeof nospeed - 1, &r, rs0_argv);
+	assert_int_equal(r.status, 2);
+	if (strncmp(r.err, "usage: tank run start --speed V|--zero ", 39) != 0)
+		fail_msg("run start without --speed: %s", r.err);
 }
 
 /* tankd dies in the middle of its reply, or before it: an error, exit 1. */
