@@ -208,8 +208,32 @@ SHARE_FILES = tankd.conf.example \
 # in the source tree, and a '&' or '|' in it was sed's.  The
 # example is written to a name of this make's own (its pid) so two
 # installs at once do not install each other's.
+#
+# The directories install -d makes, from PREFIX down (PREFIX too when it
+# makes it), are listed in SHAREDIR/installed-dirs (a later install adds
+# to the list, never drops from it; none with a DESTDIR, whose stage's
+# directories say nothing of the system the tree is copied to), so that make
+# uninstall removes those and no directory that was there before: it left
+# an empty PREFIX/bin and PREFIX/share behind, and an `rmdir PREFIX/bin`
+# for all would take a /usr/local/bin the system made.  The ones kept, not
+# empty, stay listed while SHAREDIR is there, so that an uninstall after
+# the lab has moved its own files away removes them.
 install: all
-	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points"
+	@mkdir -p $(BUILD)
+	@made="$(BUILD)/installed-dirs.$$$$"; : > "$$made" || exit 1; \
+	[ -n "$(DESTDIR)" ] || for d in "$(BINDIR)" "$(SHAREDIR)/vehicles" "$(SHAREDIR)/calib/points"; do \
+		while [ ! -d "$(DESTDIR)$$d" ]; do \
+			printf '%s\n' "$$d" >> "$$made"; up=$${d%/*}; \
+			[ "$$d" != "$(PREFIX)" ] && [ -n "$$up" ] && [ "$$up" != "$$d" ] || break; \
+			d=$$up; \
+		done; \
+	done; \
+	echo install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points"; \
+	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points" && \
+	{ cat "$(DESTDIR)$(SHAREDIR)/installed-dirs" 2>/dev/null; cat "$$made"; } | \
+		LC_ALL=C sort -u > "$$made.all" && \
+	install -m 644 "$$made.all" "$(DESTDIR)$(SHAREDIR)/installed-dirs"; \
+	rc=$$?; rm -f "$$made" "$$made.all"; exit $$rc
 	install -m 755 $(BIN)/tank $(BIN)/tankd "$(DESTDIR)$(BINDIR)/"
 	@mkdir -p $(BUILD)
 	ex="$(BUILD)/tankd.conf.example.$$$$"; \
@@ -225,13 +249,20 @@ install: all
 uninstall:
 	rm -f "$(DESTDIR)$(BINDIR)/tank" "$(DESTDIR)$(BINDIR)/tankd"
 	@for f in $(SHARE_FILES); do rm -f "$(DESTDIR)$(SHAREDIR)/$$f" || exit 1; done
-	@for d in calib/points calib vehicles; do \
-		dir="$(DESTDIR)$(SHAREDIR)/$$d"; \
-		[ -d "$$dir" ] || continue; \
-		rmdir "$$dir" 2>/dev/null || \
+	@list="$(DESTDIR)$(SHAREDIR)/installed-dirs"; \
+	made=$$(cat "$$list" 2>/dev/null); rm -f "$$list"; \
+	{ printf '%s\n' "$$made"; printf '%s\n' "$(SHAREDIR)/calib/points" "$(SHAREDIR)/calib" \
+		"$(SHAREDIR)/vehicles" "$(SHAREDIR)"; } | LC_ALL=C sort -ru | \
+	{ kept=; while IFS= read -r d; do \
+		dir="$(DESTDIR)$$d"; \
+		[ -n "$$d" ] && [ -d "$$dir" ] || continue; \
+		rmdir "$$dir" 2>/dev/null && continue; \
+		kept=$$(printf '%s\n%s' "$$kept" "$$d"); \
+		[ -z "$$(find "$$dir" -mindepth 1 -maxdepth 1 ! -type d -print)" ] || \
 			echo "make uninstall: kept $$dir: it holds files make install did not put there"; \
-	done
-	@rmdir "$(DESTDIR)$(SHAREDIR)" 2>/dev/null || true
+	done; \
+	[ ! -d "$(DESTDIR)$(SHAREDIR)" ] || \
+		printf '%s\n' "$$kept" | grep -v '^$$' | LC_ALL=C sort > "$$list"; }
 
 clean:
 	rm -rf build bin out

@@ -14,8 +14,10 @@
 # machine, nothing of the source tree or of SHARED is opened.  make
 # uninstall then removes what it installed and keeps a lab's own
 # calibration record in the installed calib/ (tankd's default calib_dir):
-# it removed the whole share/towtank directory.  The PREFIX has a space
-# and a '&' (both broke make install).
+# it removed the whole share/towtank directory.  It removes the
+# directories make install made once they are empty (it left PREFIX/bin
+# and PREFIX/share), and none that was there before.  The PREFIX has a
+# space and a '&' (both broke make install).
 set -eu
 : "${TOP:=.}" "${BIN:=bin}" "${SHARED:=../shared}"
 TOP=$(cd "$TOP" && pwd -P)
@@ -40,6 +42,7 @@ make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>
 {
 	echo bin/tank
 	echo bin/tankd
+	echo share/towtank/installed-dirs
 	echo share/towtank/tankd.conf.example
 	for f in "$TOP"/model/vehicles/*.ini; do echo "share/towtank/vehicles/${f##*/}"; done
 	for f in "$TOP"/calib/*.cal; do echo "share/towtank/calib/${f##*/}"; done
@@ -47,6 +50,10 @@ make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>
 } | LC_ALL=C sort > "$tmp/want"
 (cd "$P" && find . -type f | sed 's|^\./||' | LC_ALL=C sort) > "$tmp/got"
 cmp -s "$tmp/want" "$tmp/got" || fail "installed files differ from the list: $(diff "$tmp/want" "$tmp/got")"
+# the directories it made, PREFIX too ($tmp was there), for make uninstall
+printf '%s\n' "$P" "$P/bin" "$P/share" "$S" "$S/calib" "$S/calib/points" "$S/vehicles" |
+	LC_ALL=C sort > "$tmp/want"
+cmp -s "$tmp/want" "$S/installed-dirs" || fail "installed-dirs: $(diff "$tmp/want" "$S/installed-dirs")"
 
 # the example's calib_dir is this install's, and the example names every key
 ex=$S/tankd.conf.example
@@ -121,6 +128,29 @@ grep -q '^lab-2026-12-14 ' "$tmp/list" || fail "installed tank calib list, not t
 make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
 [ -f "$S/calib/lab-2026-12-14.cal" ] || fail "make uninstall removed a lab's record in $S/calib"
 grep -q "kept $S/calib" "$tmp/un.out" || fail "make uninstall did not say it kept $S/calib: $(cat "$tmp/un.out")"
-left=$(cd "$P" && find . -type f | sed 's|^\./||')
-[ "$left" = share/towtank/calib/lab-2026-12-14.cal ] || fail "after make uninstall: $left"
+left=$(cd "$P" && find . -type f | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
+[ "$left" = "share/towtank/calib/lab-2026-12-14.cal share/towtank/installed-dirs " ] ||
+	fail "after make uninstall: $left"
+# and the directories it made that are empty now (it left bin/ and share/
+# behind); those kept stay listed, and go once the lab's record has gone
+left=$(cd "$P" && find . -type d | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
+[ "$left" = ". share share/towtank share/towtank/calib " ] || fail "directories after make uninstall: $left"
+rm "$S/calib/lab-2026-12-14.cal"
+make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
+[ ! -e "$P" ] || fail "make uninstall, the lab's record gone, left: $(cd "$P" && find .)"
+
+# a PREFIX that was there keeps what was there: an empty bin/ and a share/
+# with a lab's file; make uninstall takes only what make install made
+P=$tmp/pre
+mkdir -p "$P/bin" "$P/share/doc"
+echo lab > "$P/share/doc/lab.txt"
+make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+	fail "make install (PREFIX there): $(cat "$tmp/make.out")"
+printf '%s\n' "$P/share/towtank" "$P/share/towtank/calib" "$P/share/towtank/calib/points" \
+	"$P/share/towtank/vehicles" > "$tmp/want"
+cmp -s "$tmp/want" "$P/share/towtank/installed-dirs" ||
+	fail "installed-dirs (PREFIX there): $(diff "$tmp/want" "$P/share/towtank/installed-dirs")"
+make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
+left=$(cd "$P" && find . | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
+[ "$left" = ". bin share share/doc share/doc/lab.txt " ] || fail "make uninstall (PREFIX there) left: $left"
 echo "t_install: ok"
