@@ -201,6 +201,14 @@ SHARE_FILES = tankd.conf.example \
 	$(addprefix calib/,$(notdir $(wildcard calib/*.cal))) \
 	$(addprefix calib/points/,$(notdir $(wildcard calib/points/*.csv)))
 
+# A calibration record's id is its file name and a version (README,
+# section calib), and a lab's own `tank calib fit --out
+# SHAREDIR/calib/lc50n-2026-12-12.cal --force` makes one of a shipped id:
+# make install overwrote it with the demo's, and make uninstall removed
+# it.  A record or points file there that differs from the shipped one is
+# kept, and each says so; a shipped record that changes gets a new id, so
+# no upgrade needs to replace one.
+#
 # The example's calib_dir names the records as installed under this
 # PREFIX (the file says /usr/local's, the default PREFIX).  Every path is
 # quoted and the value set by awk from the environment, not by sed: a
@@ -243,12 +251,28 @@ install: all
 	install -m 644 "$$ex" "$(DESTDIR)$(SHAREDIR)/tankd.conf.example"; \
 	rc=$$?; rm -f "$$ex"; exit $$rc
 	install -m 644 model/vehicles/*.ini "$(DESTDIR)$(SHAREDIR)/vehicles/"
-	install -m 644 calib/*.cal "$(DESTDIR)$(SHAREDIR)/calib/"
-	install -m 644 calib/points/*.csv "$(DESTDIR)$(SHAREDIR)/calib/points/"
+	@for f in calib/*.cal calib/points/*.csv; do \
+		dst="$(DESTDIR)$(SHAREDIR)/$$f"; \
+		if { [ -e "$$dst" ] || [ -L "$$dst" ]; } && ! cmp -s "$$f" "$$dst"; then \
+			echo "make install: kept $$dst: it differs from the shipped $$f (a record of that id made here)"; \
+			continue; \
+		fi; \
+		echo install -m 644 "$$f" "$$dst"; \
+		install -m 644 "$$f" "$$dst" || exit 1; \
+	done
 
 uninstall:
 	rm -f "$(DESTDIR)$(BINDIR)/tank" "$(DESTDIR)$(BINDIR)/tankd"
-	@for f in $(SHARE_FILES); do rm -f "$(DESTDIR)$(SHAREDIR)/$$f" || exit 1; done
+	@for f in $(SHARE_FILES); do \
+		dst="$(DESTDIR)$(SHAREDIR)/$$f"; \
+		case $$f in calib/*) \
+			if [ -e "$$dst" ] && ! cmp -s "$$f" "$$dst"; then \
+				echo "make uninstall: kept $$dst: it differs from the shipped $$f"; \
+				continue; \
+			fi;; \
+		esac; \
+		rm -f "$$dst" || exit 1; \
+	done
 	@list="$(DESTDIR)$(SHAREDIR)/installed-dirs"; \
 	made=$$(cat "$$list" 2>/dev/null); rm -f "$$list"; \
 	{ printf '%s\n' "$$made"; printf '%s\n' "$(SHAREDIR)/calib/points" "$(SHAREDIR)/calib" \

@@ -14,7 +14,9 @@
 # machine, nothing of the source tree or of SHARED is opened.  make
 # uninstall then removes what it installed and keeps a lab's own
 # calibration record in the installed calib/ (tankd's default calib_dir):
-# it removed the whole share/towtank directory.  It removes the
+# it removed the whole share/towtank directory.  A lab's own record of a
+# shipped id (its fit, --force) is kept by make install (which put the
+# demo's over it) and by make uninstall (which removed it).  It removes the
 # directories make install made once they are empty (it left PREFIX/bin
 # and PREFIX/share), and none that was there before.  The PREFIX has a
 # space and a '&' (both broke make install).
@@ -124,18 +126,40 @@ grep -q '^lab-2026-12-14 ' "$tmp/list" || fail "installed tank calib list, not t
 "$BIN/tank" calib show lab-2026-12-14 > /dev/null 2> "$tmp/list.err" ||
 	fail "installed tank calib show: $(cat "$tmp/list.err")"
 
-# uninstall keeps a lab's own record
+# a lab's own fit of a shipped id (its --force is the lab's to give): make
+# install again keeps it, saying so, where it put the demo's record over
+# it, and installs the others, the same, without a word
+lc=$S/calib/lc50n-2026-12-12.cal
+"$BIN/tank" calib fit "$S/calib/points/lc50n-2026-12-12.csv" --instrument lc50n --out "$lc" \
+	--operator "our lab" --force > /dev/null 2> "$tmp/fit.err" || fail "installed tank calib fit: $(cat "$tmp/fit.err")"
+cmp -s "$lc" "$TOP/calib/lc50n-2026-12-12.cal" && fail "the lab's fit is the shipped record: no test"
+cp "$lc" "$tmp/lab.cal"
+make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+	fail "make install again: $(cat "$tmp/make.out")"
+cmp -s "$lc" "$tmp/lab.cal" || fail "make install again overwrote the lab's record $lc"
+grep -qF "make install: kept $lc: it differs from the shipped calib/lc50n-2026-12-12.cal" "$tmp/make.out" ||
+	fail "make install again did not say it kept $lc: $(cat "$tmp/make.out")"
+[ "$(grep -c 'kept' "$tmp/make.out")" -eq 1 ] || fail "make install again kept more: $(cat "$tmp/make.out")"
+for f in "$TOP"/calib/*.cal "$TOP"/calib/points/*.csv; do
+	case $f in */lc50n-2026-12-12.cal) continue ;; esac
+	cmp -s "$f" "$S/${f#"$TOP"/}" || fail "make install again: $S/${f#"$TOP"/} is not the shipped one"
+done
+
+# uninstall keeps a lab's own records, its fit of a shipped id too
 make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
 [ -f "$S/calib/lab-2026-12-14.cal" ] || fail "make uninstall removed a lab's record in $S/calib"
 grep -q "kept $S/calib" "$tmp/un.out" || fail "make uninstall did not say it kept $S/calib: $(cat "$tmp/un.out")"
+cmp -s "$lc" "$tmp/lab.cal" || fail "make uninstall removed the lab's record $lc"
+grep -qF "make uninstall: kept $lc: it differs from the shipped calib/lc50n-2026-12-12.cal" "$tmp/un.out" ||
+	fail "make uninstall did not say it kept $lc: $(cat "$tmp/un.out")"
 left=$(cd "$P" && find . -type f | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
-[ "$left" = "share/towtank/calib/lab-2026-12-14.cal share/towtank/installed-dirs " ] ||
+[ "$left" = "share/towtank/calib/lab-2026-12-14.cal share/towtank/calib/lc50n-2026-12-12.cal share/towtank/installed-dirs " ] ||
 	fail "after make uninstall: $left"
 # and the directories it made that are empty now (it left bin/ and share/
 # behind); those kept stay listed, and go once the lab's record has gone
 left=$(cd "$P" && find . -type d | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
 [ "$left" = ". share share/towtank share/towtank/calib " ] || fail "directories after make uninstall: $left"
-rm "$S/calib/lab-2026-12-14.cal"
+rm "$S/calib/lab-2026-12-14.cal" "$lc"
 make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
 [ ! -e "$P" ] || fail "make uninstall, the lab's record gone, left: $(cd "$P" && find .)"
 
