@@ -27,6 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <zlib.h>
 
@@ -491,6 +492,32 @@ trace_stmt(unsigned kind, void *ctx, void *stmt, void *sql)
 	return 0;
 }
 
+/*
+ * How a read-only db_open opens the file.  SQLite's read-only connection
+ * to a WAL file makes the -wal and -shm beside it and, being read-only,
+ * cannot remove them at its close, as the last connection otherwise does:
+ * `tank runs --db tests/data/session.db` left both in the source tree
+ * (t_daq_dbfile.sh's tank replay --from too), and in a lab's copy of a
+ * recording.  Where the file and its directory are writable the
+ * connection is opened read-write and made query_only, so it stores
+ * nothing and, last to close, removes the two as a writer does.  Not
+ * immutable=1: it reads without locks, and a tankd writing the file then
+ * gives it torn pages.  Elsewhere SQLite could make neither file anyway.
+ */
+static int
+open_flags_readonly(const char *path)
+{
+	char dir[1024];	/* as struct db's path, which path fits */
+	const char *slash = strrchr(path, '/');
+
+	if (slash == NULL)
+		snprintf(dir, sizeof dir, ".");
+	else
+		snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+	return access(path, R_OK | W_OK) == 0 && access(dir, W_OK | X_OK) == 0 ?
+	    SQLITE_OPEN_READWRITE : SQLITE_OPEN_READONLY;
+}
+
 int
 db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_err *err)
 {
@@ -510,7 +537,7 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 		return util_err_set(err, path, 0, NULL, "out of memory");
 	snprintf(db->path, sizeof db->path, "%s", path);
 	db->readonly = (flags & DB_OPEN_READONLY) != 0;
-	oflags = db->readonly ? SQLITE_OPEN_READONLY :
+	oflags = db->readonly ? open_flags_readonly(path) :
 	    SQLITE_OPEN_READWRITE | ((flags & DB_OPEN_CREATE) ? SQLITE_OPEN_CREATE : 0);
 	if (sqlite3_open_v2(path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
 		if (db->h == NULL)
@@ -520,6 +547,8 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 		goto fail;
 	}
 	sqlite3_extended_result_codes(db->h, 1);
+	if (db->readonly && exec_sql(db, "PRAGMA query_only = ON", err, "opening read-only"))
+		goto fail;
 	sqlite3_busy_timeout(db->h, busy_ms > 0 ? busy_ms : DB_BUSY_MS_DEFAULT);
 	{
 		const char *trace = getenv("TANK_DB_TRACE");

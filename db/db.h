@@ -73,7 +73,7 @@ struct db;
 #define DB_WAL_LIMIT_BYTES 4194304	/* 4 MiB */
 
 #define DB_OPEN_CREATE 0x1	/* create the file when missing */
-#define DB_OPEN_READONLY 0x2	/* no writes; no migration (refused if out of date) */
+#define DB_OPEN_READONLY 0x2	/* no writes; no migration (refused if out of date); no -wal, -shm left */
 /*
  * An appending writer (tankd's): the connection's page cache is capped at
  * DB_APPENDER_CACHE_KIB (SQLite's default is 2000 KiB) before its first

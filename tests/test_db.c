@@ -416,6 +416,63 @@ reopen_keeps_data(void **state)
 	assert_int_equal(db_session_create(f->db, &s, &id, &e), -1);	/* read-only */
 }
 
+/*
+ * A read-only open of a WAL file leaves nothing beside it, the file's
+ * bytes as they were: SQLite's read-only connection made the -wal and
+ * -shm and could not remove them (tank runs --db tests/data/session.db
+ * left both in the source tree).  Beside a writer it reads the writer's
+ * commits and leaves the writer's -wal to it.
+ */
+static void
+readonly_leaves_no_wal(void **state)
+{
+	struct fx *f = *state;
+	struct db *rd;
+	struct db_session *list;
+	struct db_session s;
+	static unsigned char before[262144], after[262144];
+	size_t n, len0;
+	struct util_err e;
+	char wal[420], shm[420];
+	int64_t id;
+
+	snprintf(wal, sizeof wal, "%s-wal", f->path);
+	snprintf(shm, sizeof shm, "%s-shm", f->path);
+	new_session(f->db);
+	db_close(f->db);	/* the last connection: the two go */
+	f->db = NULL;
+	assert_int_equal(file_size(wal), -1);
+	assert_int_equal(file_size(shm), -1);
+	len0 = file_bytes(f->path, before, sizeof before);
+	assert_true(len0 > 0 && len0 < sizeof before);
+	assert_int_equal(db_open(f->path, DB_OPEN_READONLY, 0, &rd, &e), 0);
+	assert_int_equal(db_session_list(rd, &list, &n, &e), 0);
+	free(list);
+	assert_int_equal(n, 1);
+	memset(&s, 0, sizeof s);
+	s.water_temperature_c = NAN;
+	assert_int_equal(db_session_create(rd, &s, &id, &e), -1);	/* still read-only */
+	db_close(rd);
+	assert_int_equal(file_size(wal), -1);
+	assert_int_equal(file_size(shm), -1);
+	assert_int_equal(file_bytes(f->path, after, sizeof after), len0);
+	assert_memory_equal(after, before, len0);
+
+	assert_int_equal(db_open(f->path, 0, 0, &f->db, &e), 0);
+	new_session(f->db);
+	assert_int_equal(db_open(f->path, DB_OPEN_READONLY, 0, &rd, &e), 0);
+	assert_int_equal(db_session_list(rd, &list, &n, &e), 0);
+	free(list);
+	assert_int_equal(n, 2);
+	db_close(rd);
+	assert_true(file_size(wal) >= 0);	/* the writer's, still open */
+	new_session(f->db);
+	db_close(f->db);
+	f->db = NULL;
+	assert_int_equal(file_size(wal), -1);
+	assert_int_equal(file_size(shm), -1);
+}
+
 static void
 sessions(void **state)
 {
@@ -1001,6 +1058,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(open_towtank_ids, setup, teardown),
 		cmocka_unit_test_setup_teardown(wal_shrinks, setup, teardown),
 		cmocka_unit_test_setup_teardown(reopen_keeps_data, setup, teardown),
+		cmocka_unit_test_setup_teardown(readonly_leaves_no_wal, setup, teardown),
 		cmocka_unit_test_setup_teardown(sessions, setup, teardown),
 		cmocka_unit_test_setup_teardown(calibrations, setup, teardown),
 		cmocka_unit_test_setup_teardown(runs, setup, teardown),
