@@ -20,6 +20,9 @@ series_free(struct report_series *s)
 	free(s->drag_n);
 	free(s->trim_t_s);
 	free(s->trim_deg);
+	free(s->speed_gap);
+	free(s->drag_gap);
+	free(s->trim_gap);
 	memset(s, 0, sizeof *s);
 }
 

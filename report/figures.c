@@ -192,28 +192,76 @@ write_compare(const struct report_data *d, int ship, enum quantity q, const char
 	return rc;
 }
 
+/* Point k of a channel joins the line from point k - 1: both numbers, no gap between. */
+static int
+history_joins(const double *v, const unsigned char *gap, size_t k)
+{
+	return k > 0 && isfinite(v[k]) && isfinite(v[k - 1]) && !(gap && gap[k]);
+}
+
+/*
+ * One channel's plotted points as datablock $Cc: "t v iso" rows, a blank
+ * line wherever the samples have no number (gnuplot starts a new line
+ * there: a NaN point, or a gap flag where decimation left NaN samples
+ * out), no row for a point with no number.  iso is 1 for a number alone
+ * between two gaps, which `with lines` draws as nothing: the plot marks
+ * those as points.  The same point twice (a bucket whose two extremes
+ * are one sample) is one row.  Returns the count of iso points, -1 when
+ * the channel has no number at all.
+ */
+static long
+history_block(FILE *f, int c, const double *t, const double *v, const unsigned char *gap,
+    size_t n)
+{
+	size_t k, j;
+	long n_iso = 0;
+	int wrote = 0, iso;
+
+	fprintf(f, "$C%d << EOD\n", c);
+	for (k = 0; k < n; k++) {
+		if (!isfinite(v[k]))
+			continue;
+		if (history_joins(v, gap, k) && t[k] == t[k - 1] && v[k] == v[k - 1])
+			continue;
+		iso = 0;
+		if (!history_joins(v, gap, k)) {
+			iso = 1;
+			for (j = k + 1; iso && j < n && history_joins(v, gap, j); j++)
+				iso = t[j] == t[j - 1] && v[j] == v[j - 1];
+			if (wrote)
+				fputc('\n', f);
+		}
+		num(f, t[k]);
+		fputc(' ', f);
+		num(f, v[k]);
+		fprintf(f, " %d\n", iso);
+		n_iso += iso;
+		wrote = 1;
+	}
+	fprintf(f, "EOD\n");
+	return wrote ? n_iso : -1;
+}
+
 /* Time history of one run: speed, drag and trim, the steady window shaded. */
 static int
 write_history(const struct report_run *r, const char *dir, const char *base, struct util_err *err)
 {
 	const struct report_series *h = &r->hist;
+	const double *ct[3] = { h->t_s, h->drag_t_s, h->trim_t_s };
+	const double *cv[3] = { h->speed_mps, h->drag_n, h->trim_deg };
+	const unsigned char *cg[3] = { h->speed_gap, h->drag_gap, h->trim_gap };
+	long n_iso[3] = { 0, 0, 0 };
 	char *buf = NULL, title[200];
-	size_t len = 0, i;
+	size_t len = 0;
 	FILE *f;
 	int rc, panels = 1 + (h->drag_n != NULL) + (h->trim_deg != NULL), p;
 	if ((f = open_memstream(&buf, &len)) == NULL)
 		return util_err_set(err, dir, 0, NULL, "out of memory");
-	fprintf(f, "set encoding utf8\n$H << EOD\n");
-	/* Each channel its own time column: a decimated channel's extremes are at their own scans. */
-	for (i = 0; i < h->n; i++) {
-		num(f, h->t_s[i]); fputc(' ', f);
-		num(f, h->speed_mps[i]); fputc(' ', f);
-		num(f, h->drag_n ? h->drag_t_s[i] : NAN); fputc(' ', f);
-		num(f, h->drag_n ? h->drag_n[i] : NAN); fputc(' ', f);
-		num(f, h->trim_deg ? h->trim_t_s[i] : NAN); fputc(' ', f);
-		num(f, h->trim_deg ? h->trim_deg[i] : NAN); fputc('\n', f);
-	}
-	fprintf(f, "EOD\n");
+	fprintf(f, "set encoding utf8\n");
+	/* Each channel its own block: a decimated channel's extremes are at their own scans. */
+	for (p = 0; p < 3; p++)
+		if (cv[p])
+			n_iso[p] = history_block(f, p, ct[p], cv[p], cg[p], h->n);
 	fprintf(f, "set terminal pngcairo size 960,%d font 'DejaVu Sans,10'\n", 220 * panels + 60);
 	fprintf(f, "set output '%s.png'\n", base);
 	snprintf(title, sizeof title, "Run %d (id %ld)%s%s", r->seq, r->run_id,
@@ -236,7 +284,21 @@ write_history(const struct report_run *r, const char *dir, const char *base, str
 		fprintf(f, "set ylabel '%s'\n", p == 0 ? "speed (m/s)" : p == 1 ? "drag (N)" : "trim (deg)");
 		if (p == 2 || (p == 1 && !h->trim_deg) || (p == 0 && panels == 1))
 			fprintf(f, "set xlabel 't (s)'\n");
-		fprintf(f, "plot $H using %d:%d with lines lc rgb '#1a4f9c'\n", 2 * p + 1, 2 * p + 2);
+		if (n_iso[p] < 0) {
+			/* gnuplot refuses a plot with no point ("all points y value undefined") */
+			fprintf(f, "set yrange [0:1]\nset label 2 'no data: no sample of this channel "
+			    "has a number' at graph 0.5, 0.5 center\nplot [");
+			num(f, h->t_s[0]);
+			fputc(':', f);
+			num(f, h->t_s[h->n - 1] > h->t_s[0] ? h->t_s[h->n - 1] : h->t_s[0] + 1);
+			fprintf(f, "] -1\nunset label 2\nset autoscale y\n");
+			continue;
+		}
+		fprintf(f, "plot $C%d using 1:2 with lines lc rgb '#1a4f9c'", p);
+		if (n_iso[p] > 0)	/* a number alone between gaps, which a line does not show */
+			fprintf(f, ", $C%d using 1:($3 > 0 ? $2 : NaN) with points pt 7 ps 0.5 "
+			    "lc rgb '#1a4f9c'", p);
+		fputc('\n', f);
 	}
 	fprintf(f, "unset multiplot\nunset output\n");
 	if (fclose(f) != 0) {

@@ -23,7 +23,10 @@ struct util_err;
 /*
  * A time history for the plot, decimated to at most REPORT_HIST_MAX points
  * (report_series_decimate).  Each channel has its own times: a decimated
- * channel's points are its own extremes, each at its own scan.
+ * channel's points are its own extremes, each at its own scan.  A sample
+ * with no number (a missing or damaged block) is a gap in the plot: a
+ * NaN point, or, where decimation left the NaN samples out, a gap flag
+ * on the point after them.
  */
 #define REPORT_HIST_MAX 3000
 struct report_series {
@@ -31,6 +34,8 @@ struct report_series {
 	double *t_s, *speed_mps;	/* owned; the speed's times and values */
 	double *drag_t_s, *drag_n;	/* owned; NULL when no drag */
 	double *trim_t_s, *trim_deg;	/* owned; NULL when no trim */
+	/* owned, per channel: 1 where samples with no number lie between point k - 1 and point k; NULL: none */
+	unsigned char *speed_gap, *drag_gap, *trim_gap;
 };
 
 /* One channel's statistics in the window, for the per-channel table. */

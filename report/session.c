@@ -395,26 +395,42 @@ bucket_extremes(const double *v, size_t i0, size_t i1, size_t *first, size_t *se
  * a sample at its own scan's time: sample 0, each of nb buckets of the
  * samples between as its two extremes, sample n - 1.
  */
+/*
+ * gap[k] is 1 when a sample with no number lies between the plotted
+ * points k - 1 and k (their scans at[k - 1] < at[k], in order): the
+ * extremes skip NaN samples, so a bucket mixing numbers and NaN was drawn
+ * as one line across its NaN stretch, as if the data were there.
+ */
+static void
+series_channel_point(const double *v, int64_t first_scan, double dt_s, size_t k, size_t at,
+    size_t *prev_at, double *t_s, double *out, unsigned char *gap)
+{
+	size_t i;
+
+	t_s[k] = (double)(first_scan + (int64_t)at) * dt_s;
+	out[k] = v[at];
+	gap[k] = 0;
+	for (i = k > 0 ? *prev_at + 1 : at; i < at && !gap[k]; i++)
+		gap[k] = isnan(v[i]) != 0;
+	*prev_at = at;
+}
+
 static void
 series_channel_decimate(const double *v, size_t n, size_t nb, int64_t first_scan, double dt_s,
-    double *t_s, double *out)
+    double *t_s, double *out, unsigned char *gap)
 {
-	size_t b, k = 0, at[2], j;
+	size_t b, k = 0, at[2], j, prev = 0;
 
-	t_s[k] = (double)first_scan * dt_s;
-	out[k++] = v[0];
+	series_channel_point(v, first_scan, dt_s, k++, 0, &prev, t_s, out, gap);
 	for (b = 0; b < nb; b++) {
 		/* Bucket b: scans 1 + [(n - 2) b / nb, (n - 2) (b + 1) / nb), at least 2 (n - 2 > 2 nb). */
 		size_t i0 = 1 + (size_t)((unsigned long long)(n - 2) * b / nb);
 		size_t i1 = 1 + (size_t)((unsigned long long)(n - 2) * (b + 1) / nb);
 		bucket_extremes(v, i0, i1, &at[0], &at[1]);
-		for (j = 0; j < 2; j++) {
-			t_s[k] = (double)(first_scan + (int64_t)at[j]) * dt_s;
-			out[k++] = v[at[j]];
-		}
+		for (j = 0; j < 2; j++)
+			series_channel_point(v, first_scan, dt_s, k++, at[j], &prev, t_s, out, gap);
 	}
-	t_s[k] = (double)(first_scan + (int64_t)(n - 1)) * dt_s;
-	out[k] = v[n - 1];
+	series_channel_point(v, first_scan, dt_s, k, n - 1, &prev, t_s, out, gap);
 }
 
 int
@@ -446,24 +462,37 @@ report_series_decimate(struct report_series *h, const double *speed, const doubl
 	h->drag_n = drag ? malloc(m * sizeof *h->drag_n) : NULL;
 	h->trim_t_s = trim ? malloc(m * sizeof *h->trim_t_s) : NULL;
 	h->trim_deg = trim ? malloc(m * sizeof *h->trim_deg) : NULL;
+	/* every sample is a point when they fit, a NaN one a NaN point: no flags */
+	if (m < n) {
+		h->speed_gap = malloc(m);
+		h->drag_gap = drag ? malloc(m) : NULL;
+		h->trim_gap = trim ? malloc(m) : NULL;
+	}
 	if (!h->t_s || !h->speed_mps || (drag && (!h->drag_t_s || !h->drag_n)) ||
-	    (trim && (!h->trim_t_s || !h->trim_deg))) {
+	    (trim && (!h->trim_t_s || !h->trim_deg)) || (m < n && (!h->speed_gap ||
+	    (drag && !h->drag_gap) || (trim && !h->trim_gap)))) {
 		free(h->t_s);
 		free(h->speed_mps);
 		free(h->drag_t_s);
 		free(h->drag_n);
 		free(h->trim_t_s);
 		free(h->trim_deg);
+		free(h->speed_gap);
+		free(h->drag_gap);
+		free(h->trim_gap);
 		memset(h, 0, sizeof *h);
 		return -1;
 	}
 	h->n = m;
 	if (m < n) {
-		series_channel_decimate(speed, n, nb, first_scan, dt_s, h->t_s, h->speed_mps);
+		series_channel_decimate(speed, n, nb, first_scan, dt_s, h->t_s, h->speed_mps,
+		    h->speed_gap);
 		if (drag)
-			series_channel_decimate(drag, n, nb, first_scan, dt_s, h->drag_t_s, h->drag_n);
+			series_channel_decimate(drag, n, nb, first_scan, dt_s, h->drag_t_s, h->drag_n,
+			    h->drag_gap);
 		if (trim)
-			series_channel_decimate(trim, n, nb, first_scan, dt_s, h->trim_t_s, h->trim_deg);
+			series_channel_decimate(trim, n, nb, first_scan, dt_s, h->trim_t_s, h->trim_deg,
+			    h->trim_gap);
 		return 0;
 	}
 	for (k = 0; k < n; k++) {

@@ -35,7 +35,9 @@ void report_opts_default(struct report_opts *o);
  * trim may be NULL): every sample when n <= REPORT_HIST_MAX, else samples
  * 0 and n - 1 and, between them, each of (REPORT_HIST_MAX - 2) / 2 buckets
  * as its lowest and highest sample at their own scans' times, the earlier
- * first.  -1: out of memory (*h empty).
+ * first (NaN samples skipped; a point after some is flagged in its
+ * channel's gap array, which is NULL when every sample is a point).
+ * -1: out of memory (*h empty).
  */
 int report_series_decimate(struct report_series *h, const double *speed, const double *drag,
     const double *trim, size_t n, int64_t first_scan, double dt_s);

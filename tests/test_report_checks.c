@@ -2296,6 +2296,161 @@ test_zero_listed_once(void **state)
 	report_data_free(&d);
 }
 
+/*
+ * One channel's rows in a captured time-history script, from at (the
+ * block's header): $Cc's "t v iso" rows, a blank line starting a new
+ * line; or the old $H's columns 2c+1, 2c+2, a NaN row a break (as gnuplot
+ * 5.4 reads it, no iso).  seg[k] numbers row k's line, iso[k] its flag.
+ */
+static size_t
+history_rows(const char *at, int c, double *t, double *v, int *iso, int *seg, size_t cap)
+{
+	const char *q = strchr(at, '\n') + 1;
+	size_t n = 0;
+	int s = 0, brk = 0, old = strncmp(at, "$H", 2) == 0;
+
+	for (; strncmp(q, "EOD\n", 4) != 0; q = strchr(q, '\n') + 1) {
+		double col[6];
+		int fl = 0;
+
+		if (*q == '\n') {
+			brk = 1;
+			continue;
+		}
+		if (old) {
+			assert_int_equal(sscanf(q, "%lf %lf %lf %lf %lf %lf", &col[0], &col[1], &col[2],
+			    &col[3], &col[4], &col[5]), 6);
+			if (isnan(col[2 * c + 1])) {
+				brk = 1;
+				continue;
+			}
+			t[n] = col[2 * c];
+			v[n] = col[2 * c + 1];
+		} else
+			assert_int_equal(sscanf(q, "%lf %lf %d", &t[n], &v[n], &fl), 3);
+		if (brk && n > 0)
+			s++;
+		brk = 0;
+		iso[n] = fl;
+		seg[n] = s;
+		assert_true(++n < cap);
+	}
+	return n;
+}
+
+/*
+ * Gaps in a time history (report_figures_write's data, as captured): the
+ * drag of run 1 (60,000 scans at 200 Hz, decimated to 1,499 buckets of 40
+ * scans) has no number in scans 20,000-20,009 (a stretch inside bucket
+ * 499, scans 19,973-20,012) and 30,000-30,499 but for scan 30,250; run 2
+ * (1,000 scans, every sample a point) has none in 400-499 but for 450, and
+ * its trim has no number at all.  Each channel's line must break at each
+ * stretch and nowhere else: within one line no sample with no number lies
+ * between two rows' scans (the bucket's extremes, 19,973 and 20,012 of a
+ * rising sine, were joined across the stretch), and the drags have 4 and
+ * 3 lines.  The numbers alone (30,250 and 450) must be rows marked iso,
+ * which the script plots with points: `with lines` drew nothing of them
+ * (a line of one point, or of the same point twice).  The all-NaN trim
+ * gets a labelled frame, where gnuplot refused the script ("all points y
+ * value undefined").
+ */
+static void
+test_history_gaps(void **state)
+{
+	enum { N1 = 60000, N2 = 1000 };
+	static double speed[N1], drag[N1], trim[N2];
+	static double t[REPORT_HIST_MAX + 10], v[REPORT_HIST_MAX + 10];
+	static int iso[REPORT_HIST_MAX + 10], seg[REPORT_HIST_MAX + 10];
+	static const size_t want_lines[2] = { 4, 3 }, alone[2] = { 30250, 450 };
+	const double dt_s = 1.0 / RATE_HZ;
+	struct report_data d;
+	char dir[340], cmd[400], *txt, *p;
+	size_t r, k, n, i, n_runs = 2;
+
+	(void)state;
+	memset(&d, 0, sizeof d);
+	d.n_runs = n_runs;
+	d.runs = calloc(n_runs, sizeof *d.runs);
+	assert_non_null(d.runs);
+	for (i = 0; i < N1; i++) {
+		speed[i] = 1.0 + 1e-5 * (double)i;
+		drag[i] = 2.0 + sin(0.01 * (double)i);
+	}
+	for (i = 20000; i < 20010; i++)
+		drag[i] = NAN;
+	for (i = 30000; i < 30500; i++)
+		drag[i] = i == 30250 ? 2.5 : NAN;
+	assert_int_equal(report_series_decimate(&d.runs[0].hist, speed, drag, NULL, N1, 0, dt_s), 0);
+	for (i = 0; i < N2; i++) {
+		drag[i] = 2.0 + sin(0.01 * (double)i);
+		trim[i] = NAN;
+	}
+	for (i = 400; i < 500; i++)
+		drag[i] = i == 450 ? 2.5 : NAN;
+	assert_int_equal(report_series_decimate(&d.runs[1].hist, speed, drag, trim, N2, 0, dt_s), 0);
+	for (r = 0; r < n_runs; r++) {
+		d.runs[r].seq = (int)r + 1;
+		d.runs[r].run_id = (long)r + 1;
+		d.runs[r].t1_s = d.runs[r].t2_s = NAN;
+	}
+	txt = figures_capture(&d, "gaps", dir, sizeof dir);
+	p = txt;
+	for (r = 0; r < n_runs; r++) {
+		const double *x = r == 0 ? NULL : drag;	/* run 1's drag: rebuilt below */
+		size_t nx = r == 0 ? N1 : N2, lines;
+		int found = 0;
+		char *c1 = strstr(p, "$C1 << EOD\n"), *h = strstr(p, "$H << EOD\n"), *end, *pts;
+
+		assert_true(c1 != NULL || h != NULL);
+		p = c1 ? c1 : h;
+		n = history_rows(p, 1, t, v, iso, seg, sizeof t / sizeof t[0]);
+		if (r == 0) {
+			static double x1[N1];
+			for (i = 0; i < N1; i++)
+				x1[i] = (i >= 20000 && i < 20010) || (i >= 30000 && i < 30500 && i != 30250) ?
+				    NAN : i == 30250 ? 2.5 : 2.0 + sin(0.01 * (double)i);
+			x = x1;
+		}
+		for (k = 0; k < n; k++) {
+			size_t s_k = (size_t)lround(t[k] / dt_s);
+			assert_true(s_k < nx && isfinite(x[s_k]));
+			if (k > 0 && seg[k] == seg[k - 1]) {
+				size_t s0 = (size_t)lround(t[k - 1] / dt_s);
+				for (i = s0 + 1; i < s_k; i++)
+					if (isnan(x[i]))
+						fail_msg("run %zu: a line from scan %zu to %zu across scan %zu, "
+						    "which has no number", r + 1, s0, s_k, i);
+			}
+			if (s_k == alone[r]) {
+				found = 1;
+				if (!iso[k] || (k > 0 && seg[k - 1] == seg[k]) ||
+				    (k + 1 < n && seg[k + 1] == seg[k]))
+					fail_msg("run %zu: scan %zu, a number alone, is not a point by itself "
+					    "(iso %d)", r + 1, alone[r], iso[k]);
+			} else
+				assert_int_equal(iso[k], 0);
+		}
+		assert_true(found);
+		lines = n ? (size_t)seg[n - 1] + 1 : 0;
+		print_message("run %zu: %zu drag rows in %zu lines\n", r + 1, n, lines);
+		assert_int_equal(lines, want_lines[r]);
+		end = strstr(p, "unset multiplot");
+		assert_non_null(end);
+		pts = strstr(p, "$C1 using 1:($3 > 0 ? $2 : NaN) with points");
+		if (pts == NULL || pts > end)
+			fail_msg("run %zu: the drag's numbers alone are not plotted as points", r + 1);
+		if (r == 1) {	/* the all-NaN trim */
+			pts = strstr(p, "no sample of this channel has a number");
+			assert_true(pts != NULL && pts < end);
+		}
+		p = end;
+	}
+	free(txt);
+	report_data_free(&d);
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	assert_int_equal(system(cmd), 0);
+}
+
 static int
 setup(void **state)
 {
@@ -2344,6 +2499,7 @@ main(void)
 		cmocka_unit_test(test_speed_sensitivity_takeoff),
 		cmocka_unit_test(test_history_keeps_spike),
 		cmocka_unit_test(test_history_decimate_own_times),
+		cmocka_unit_test(test_history_gaps),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
