@@ -204,7 +204,16 @@ SHARE_FILES = tankd.conf.example \
 # The manual pages live beside the code they document (cli/tank.1,
 # daq/tankd.8, ...); each goes to MANDIR/manN by its suffix.
 MAN_PAGES = $(wildcard $(foreach d,cli $(MODULES),$(d)/*.[1-9]))
+MAN_DIRS = $(patsubst .%,$(MANDIR)/man%,$(sort $(suffix $(MAN_PAGES))))
 
+# A calibration record's id is its file name and a version (README,
+# section calib), and a lab's own `tank calib fit --out
+# SHAREDIR/calib/lc50n-2026-12-12.cal --force` makes one of a shipped id:
+# make install overwrote it with the demo's, and make uninstall removed
+# it.  A record or points file there that differs from the shipped one is
+# kept, and each says so; a shipped record that changes gets a new id, so
+# no upgrade needs to replace one.
+#
 # The example's calib_dir names the records as installed under this
 # PREFIX (the file says /usr/local's, the default PREFIX).  Every path is
 # quoted and the value set by awk from the environment, not by sed: a
@@ -212,8 +221,32 @@ MAN_PAGES = $(wildcard $(foreach d,cli $(MODULES),$(d)/*.[1-9]))
 # in the source tree, and a '&' or '|' in it was sed's.  The
 # example is written to a name of this make's own (its pid) so two
 # installs at once do not install each other's.
+#
+# The directories install -d makes, from PREFIX down (PREFIX too when it
+# makes it), are listed in SHAREDIR/installed-dirs (a later install adds
+# to the list, never drops from it; none with a DESTDIR, whose stage's
+# directories say nothing of the system the tree is copied to), so that make
+# uninstall removes those and no directory that was there before: it left
+# an empty PREFIX/bin and PREFIX/share behind, and an `rmdir PREFIX/bin`
+# for all would take a /usr/local/bin the system made.  The ones kept, not
+# empty, stay listed while SHAREDIR is there, so that an uninstall after
+# the lab has moved its own files away removes them.
 install: all
-	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points"
+	@mkdir -p $(BUILD)
+	@made="$(BUILD)/installed-dirs.$$$$"; : > "$$made" || exit 1; \
+	[ -n "$(DESTDIR)" ] || for d in "$(BINDIR)" "$(SHAREDIR)/vehicles" "$(SHAREDIR)/calib/points" $(foreach m,$(MAN_DIRS),"$(m)"); do \
+		while [ ! -d "$(DESTDIR)$$d" ]; do \
+			printf '%s\n' "$$d" >> "$$made"; up=$${d%/*}; \
+			[ "$$d" != "$(PREFIX)" ] && [ -n "$$up" ] && [ "$$up" != "$$d" ] || break; \
+			d=$$up; \
+		done; \
+	done; \
+	echo install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points" $(foreach m,$(MAN_DIRS),"$(DESTDIR)$(m)"); \
+	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points" $(foreach m,$(MAN_DIRS),"$(DESTDIR)$(m)") && \
+	{ cat "$(DESTDIR)$(SHAREDIR)/installed-dirs" 2>/dev/null; cat "$$made"; } | \
+		LC_ALL=C sort -u > "$$made.all" && \
+	install -m 644 "$$made.all" "$(DESTDIR)$(SHAREDIR)/installed-dirs"; \
+	rc=$$?; rm -f "$$made" "$$made.all"; exit $$rc
 	install -m 755 $(BIN)/tank $(BIN)/tankd "$(DESTDIR)$(BINDIR)/"
 	@mkdir -p $(BUILD)
 	ex="$(BUILD)/tankd.conf.example.$$$$"; \
@@ -223,26 +256,49 @@ install: all
 	install -m 644 "$$ex" "$(DESTDIR)$(SHAREDIR)/tankd.conf.example"; \
 	rc=$$?; rm -f "$$ex"; exit $$rc
 	install -m 644 model/vehicles/*.ini "$(DESTDIR)$(SHAREDIR)/vehicles/"
-	install -m 644 calib/*.cal "$(DESTDIR)$(SHAREDIR)/calib/"
-	install -m 644 calib/points/*.csv "$(DESTDIR)$(SHAREDIR)/calib/points/"
-	for p in $(MAN_PAGES); do \
-		d="$(DESTDIR)$(MANDIR)/man$${p##*.}"; \
-		install -d "$$d" && install -m 644 "$$p" "$$d/" || exit 1; \
+	@for f in calib/*.cal calib/points/*.csv; do \
+		dst="$(DESTDIR)$(SHAREDIR)/$$f"; \
+		if { [ -e "$$dst" ] || [ -L "$$dst" ]; } && ! cmp -s "$$f" "$$dst"; then \
+			echo "make install: kept $$dst: it differs from the shipped $$f (a record of that id made here)"; \
+			continue; \
+		fi; \
+		echo install -m 644 "$$f" "$$dst"; \
+		install -m 644 "$$f" "$$dst" || exit 1; \
+	done
+	@for p in $(MAN_PAGES); do \
+		echo install -m 644 "$$p" "$(DESTDIR)$(MANDIR)/man$${p##*.}/"; \
+		install -m 644 "$$p" "$(DESTDIR)$(MANDIR)/man$${p##*.}/" || exit 1; \
 	done
 
 uninstall:
 	rm -f "$(DESTDIR)$(BINDIR)/tank" "$(DESTDIR)$(BINDIR)/tankd"
-	@for f in $(SHARE_FILES); do rm -f "$(DESTDIR)$(SHAREDIR)/$$f" || exit 1; done
+	@for f in $(SHARE_FILES); do \
+		dst="$(DESTDIR)$(SHAREDIR)/$$f"; \
+		case $$f in calib/*) \
+			if [ -e "$$dst" ] && ! cmp -s "$$f" "$$dst"; then \
+				echo "make uninstall: kept $$dst: it differs from the shipped $$f"; \
+				continue; \
+			fi;; \
+		esac; \
+		rm -f "$$dst" || exit 1; \
+	done
 	@for p in $(MAN_PAGES); do \
 		rm -f "$(DESTDIR)$(MANDIR)/man$${p##*.}/$${p##*/}" || exit 1; \
 	done
-	@for d in calib/points calib vehicles; do \
-		dir="$(DESTDIR)$(SHAREDIR)/$$d"; \
-		[ -d "$$dir" ] || continue; \
-		rmdir "$$dir" 2>/dev/null || \
+	@list="$(DESTDIR)$(SHAREDIR)/installed-dirs"; \
+	made=$$(cat "$$list" 2>/dev/null); rm -f "$$list"; \
+	{ printf '%s\n' "$$made"; printf '%s\n' "$(SHAREDIR)/calib/points" "$(SHAREDIR)/calib" \
+		"$(SHAREDIR)/vehicles" "$(SHAREDIR)"; } | LC_ALL=C sort -ru | \
+	{ kept=; while IFS= read -r d; do \
+		dir="$(DESTDIR)$$d"; \
+		[ -n "$$d" ] && [ -d "$$dir" ] || continue; \
+		rmdir "$$dir" 2>/dev/null && continue; \
+		kept=$$(printf '%s\n%s' "$$kept" "$$d"); \
+		[ -z "$$(find "$$dir" -mindepth 1 -maxdepth 1 ! -type d -print)" ] || \
 			echo "make uninstall: kept $$dir: it holds files make install did not put there"; \
-	done
-	@rmdir "$(DESTDIR)$(SHAREDIR)" 2>/dev/null || true
+	done; \
+	[ ! -d "$(DESTDIR)$(SHAREDIR)" ] || \
+		printf '%s\n' "$$kept" | grep -v '^$$' | LC_ALL=C sort > "$$list"; }
 
 clean:
 	rm -rf build bin out

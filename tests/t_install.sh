@@ -15,8 +15,12 @@
 # machine, nothing of the source tree or of SHARED is opened.  make
 # uninstall then removes what it installed and keeps a lab's own
 # calibration record in the installed calib/ (tankd's default calib_dir):
-# it removed the whole share/towtank directory.  The PREFIX has a space
-# and a '&' (both broke make install).
+# it removed the whole share/towtank directory.  A lab's own record of a
+# shipped id (its fit, --force) is kept by make install (which put the
+# demo's over it) and by make uninstall (which removed it).  It removes the
+# directories make install made once they are empty (it left PREFIX/bin
+# and PREFIX/share), and none that was there before.  The PREFIX has a
+# space and a '&' (both broke make install).
 set -eu
 : "${TOP:=.}" "${BIN:=bin}" "${SHARED:=../shared}"
 TOP=$(cd "$TOP" && pwd -P)
@@ -41,6 +45,7 @@ make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>
 {
 	echo bin/tank
 	echo bin/tankd
+	echo share/towtank/installed-dirs
 	echo share/towtank/tankd.conf.example
 	for f in "$TOP"/model/vehicles/*.ini; do echo "share/towtank/vehicles/${f##*/}"; done
 	for f in "$TOP"/calib/*.cal; do echo "share/towtank/calib/${f##*/}"; done
@@ -60,6 +65,11 @@ for p in tank.1 tankd.8 tankd.conf.5 towtank-vehicle.5 towtank-calib.5; do
 			fail "man -M PREFIX/share/man does not find $p: $(cat "$tmp/man.out")"
 	fi
 done
+# the directories it made, PREFIX too ($tmp was there), for make uninstall
+printf '%s\n' "$P" "$P/bin" "$P/share" "$S" "$S/calib" "$S/calib/points" "$S/vehicles" \
+	"$P/share/man" "$P/share/man/man1" "$P/share/man/man5" "$P/share/man/man8" |
+	LC_ALL=C sort > "$tmp/want"
+cmp -s "$tmp/want" "$S/installed-dirs" || fail "installed-dirs: $(diff "$tmp/want" "$S/installed-dirs")"
 
 # the example's calib_dir is this install's, and the example names every key
 ex=$S/tankd.conf.example
@@ -135,11 +145,57 @@ grep -q '^lab-2026-12-14 ' "$tmp/list" || fail "installed tank calib list, not t
 "$BIN/tank" calib show lab-2026-12-14 > /dev/null 2> "$tmp/list.err" ||
 	fail "installed tank calib show: $(cat "$tmp/list.err")"
 
-# uninstall keeps a lab's own record (and removes the manual pages with
-# the rest: nothing but that record may be left)
+# a lab's own fit of a shipped id (its --force is the lab's to give): make
+# install again keeps it, saying so, where it put the demo's record over
+# it, and installs the others, the same, without a word
+lc=$S/calib/lc50n-2026-12-12.cal
+"$BIN/tank" calib fit "$S/calib/points/lc50n-2026-12-12.csv" --instrument lc50n --out "$lc" \
+	--operator "our lab" --force > /dev/null 2> "$tmp/fit.err" || fail "installed tank calib fit: $(cat "$tmp/fit.err")"
+cmp -s "$lc" "$TOP/calib/lc50n-2026-12-12.cal" && fail "the lab's fit is the shipped record: no test"
+cp "$lc" "$tmp/lab.cal"
+make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+	fail "make install again: $(cat "$tmp/make.out")"
+cmp -s "$lc" "$tmp/lab.cal" || fail "make install again overwrote the lab's record $lc"
+grep -qF "make install: kept $lc: it differs from the shipped calib/lc50n-2026-12-12.cal" "$tmp/make.out" ||
+	fail "make install again did not say it kept $lc: $(cat "$tmp/make.out")"
+[ "$(grep -c 'kept' "$tmp/make.out")" -eq 1 ] || fail "make install again kept more: $(cat "$tmp/make.out")"
+for f in "$TOP"/calib/*.cal "$TOP"/calib/points/*.csv; do
+	case $f in */lc50n-2026-12-12.cal) continue ;; esac
+	cmp -s "$f" "$S/${f#"$TOP"/}" || fail "make install again: $S/${f#"$TOP"/} is not the shipped one"
+done
+
+# uninstall keeps a lab's own records, its fit of a shipped id too (and
+# removes the manual pages with the rest)
 make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
 [ -f "$S/calib/lab-2026-12-14.cal" ] || fail "make uninstall removed a lab's record in $S/calib"
 grep -q "kept $S/calib" "$tmp/un.out" || fail "make uninstall did not say it kept $S/calib: $(cat "$tmp/un.out")"
-left=$(cd "$P" && find . -type f | sed 's|^\./||')
-[ "$left" = share/towtank/calib/lab-2026-12-14.cal ] || fail "after make uninstall: $left"
+cmp -s "$lc" "$tmp/lab.cal" || fail "make uninstall removed the lab's record $lc"
+grep -qF "make uninstall: kept $lc: it differs from the shipped calib/lc50n-2026-12-12.cal" "$tmp/un.out" ||
+	fail "make uninstall did not say it kept $lc: $(cat "$tmp/un.out")"
+left=$(cd "$P" && find . -type f | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
+[ "$left" = "share/towtank/calib/lab-2026-12-14.cal share/towtank/calib/lc50n-2026-12-12.cal share/towtank/installed-dirs " ] ||
+	fail "after make uninstall: $left"
+# and the directories it made that are empty now (it left bin/ and share/
+# behind); those kept stay listed, and go once the lab's record has gone
+left=$(cd "$P" && find . -type d | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
+[ "$left" = ". share share/towtank share/towtank/calib " ] || fail "directories after make uninstall: $left"
+rm "$S/calib/lab-2026-12-14.cal" "$lc"
+make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
+[ ! -e "$P" ] || fail "make uninstall, the lab's record gone, left: $(cd "$P" && find .)"
+
+# a PREFIX that was there keeps what was there: an empty bin/ and a share/
+# with a lab's file; make uninstall takes only what make install made
+P=$tmp/pre
+mkdir -p "$P/bin" "$P/share/doc"
+echo lab > "$P/share/doc/lab.txt"
+make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+	fail "make install (PREFIX there): $(cat "$tmp/make.out")"
+printf '%s\n' "$P/share/man" "$P/share/man/man1" "$P/share/man/man5" "$P/share/man/man8" \
+	"$P/share/towtank" "$P/share/towtank/calib" "$P/share/towtank/calib/points" \
+	"$P/share/towtank/vehicles" > "$tmp/want"
+cmp -s "$tmp/want" "$P/share/towtank/installed-dirs" ||
+	fail "installed-dirs (PREFIX there): $(diff "$tmp/want" "$P/share/towtank/installed-dirs")"
+make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
+left=$(cd "$P" && find . | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
+[ "$left" = ". bin share share/doc share/doc/lab.txt " ] || fail "make uninstall (PREFIX there) left: $left"
 echo "t_install: ok"
