@@ -204,7 +204,8 @@ SHARE_FILES = tankd.conf.example \
 # The manual pages live beside the code they document (cli/tank.1,
 # daq/tankd.8, ...); each goes to MANDIR/manN by its suffix.
 MAN_PAGES = $(wildcard $(foreach d,cli $(MODULES),$(d)/*.[1-9]))
-MAN_DIRS = $(patsubst .%,$(MANDIR)/man%,$(sort $(suffix $(MAN_PAGES))))
+# their sections (1 5 8): words of make, as MANDIR may hold spaces
+MAN_SECTIONS = $(patsubst .%,%,$(sort $(suffix $(MAN_PAGES))))
 
 # A calibration record's id is its file name and a version (README,
 # section calib), and a lab's own `tank calib fit --out
@@ -234,15 +235,18 @@ MAN_DIRS = $(patsubst .%,$(MANDIR)/man%,$(sort $(suffix $(MAN_PAGES))))
 install: all
 	@mkdir -p $(BUILD)
 	@made="$(BUILD)/installed-dirs.$$$$"; : > "$$made" || exit 1; \
-	[ -n "$(DESTDIR)" ] || for d in "$(BINDIR)" "$(SHAREDIR)/vehicles" "$(SHAREDIR)/calib/points" $(foreach m,$(MAN_DIRS),"$(m)"); do \
+	set -- "$(BINDIR)" "$(SHAREDIR)/vehicles" "$(SHAREDIR)/calib/points"; \
+	for n in $(MAN_SECTIONS); do set -- "$$@" "$(MANDIR)/man$$n"; done; \
+	[ -n "$(DESTDIR)" ] || for d in "$$@"; do \
 		while [ ! -d "$(DESTDIR)$$d" ]; do \
 			printf '%s\n' "$$d" >> "$$made"; up=$${d%/*}; \
 			[ "$$d" != "$(PREFIX)" ] && [ -n "$$up" ] && [ "$$up" != "$$d" ] || break; \
 			d=$$up; \
 		done; \
 	done; \
-	echo install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points" $(foreach m,$(MAN_DIRS),"$(DESTDIR)$(m)"); \
-	install -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(SHAREDIR)/vehicles" "$(DESTDIR)$(SHAREDIR)/calib/points" $(foreach m,$(MAN_DIRS),"$(DESTDIR)$(m)") && \
+	for d in "$$@"; do set -- "$$@" "$(DESTDIR)$$d"; shift; done; \
+	echo install -d "$$@"; \
+	install -d "$$@" && \
 	{ cat "$(DESTDIR)$(SHAREDIR)/installed-dirs" 2>/dev/null; cat "$$made"; } | \
 		LC_ALL=C sort -u > "$$made.all" && \
 	install -m 644 "$$made.all" "$(DESTDIR)$(SHAREDIR)/installed-dirs"; \
