@@ -49,6 +49,32 @@ rig_tankd_start() {
 	done
 }
 
+# rig_sim_tankd: in $tmp (rig_tmp's), the sim at 200 Hz and time scale 10
+# with the rig's channels into tank.db, tankd started on tankd.sock
+# (TANK_SOCKET exported, its log tankd.log); $T is tank.  The daemon of
+# the tests that drive runs and look at what tankd says of them.
+rig_sim_tankd() {
+	cp "$TOP/tests/data/response.csv" "$tmp/"
+	cat > "$tmp/tankd.conf" <<CONF
+[daq]
+source = sim
+rate_hz = 200
+buffer_s = 300
+[storage]
+database = tank.db
+calib_dir = $TOP/calib
+[control]
+socket = tankd.sock
+[sim]
+response = response.csv
+time_scale = 10
+$(rig_channels)
+CONF
+	rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
+	export TANK_SOCKET="$tmp/tankd.sock"
+	T="$BIN/tank"
+}
+
 # rig_channels_max: the most a config may hold, DAQ_MAX_CHANNELS (16)
 # channels named at the longest a name may be (31 characters), inputs 0..15;
 # the first three are the rig's speed, drag and trim with their records, the

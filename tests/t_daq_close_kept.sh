@@ -21,25 +21,7 @@ set -eu
 BIN=$(cd "$BIN" && pwd)
 . "$TOP/tests/lib_rig.sh"
 rig_tmp t_daq_close_kept
-cp "$TOP/tests/data/response.csv" "$tmp/"
-cat > "$tmp/tankd.conf" <<CONF
-[daq]
-source = sim
-rate_hz = 200
-buffer_s = 300
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = tankd.sock
-[sim]
-response = response.csv
-time_scale = 10
-$(rig_channels)
-CONF
-rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
-export TANK_SOCKET="$tmp/tankd.sock"
-T="$BIN/tank"
+rig_sim_tankd
 fail() { echo "$1"; cat "$tmp/tankd.log"; exit 1; }
 q() { sqlite3 "$tmp/tank.db" "$1"; }
 # until_status KEY VALUE: tank status says KEY: VALUE within 5 s

@@ -1258,6 +1258,18 @@ abandon_only_failed_open(void **state)
 }
 
 /*
+ * A database that refuses to close any run while ctl.full = 1 (set here),
+ * as a full disk refuses the close's transaction.
+ */
+static void
+close_refused_while_full(const char *path)
+{
+	sql_on(path, "CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
+	    "CREATE TRIGGER tfull BEFORE UPDATE OF status ON runs WHEN NEW.status <> 'open' AND "
+	    "(SELECT full FROM ctl) = 1 BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+}
+
+/*
  * A kept close whose run is no longer open (closed by another program,
  * e.g. a second tankd marking it interrupted) is dropped, not retried for
  * ever: no run opens while a close is kept, so the pipeline would refuse
@@ -1274,9 +1286,7 @@ close_pending_run_closed_elsewhere(void **state)
 
 	assert_non_null(rq);
 	pfx_open(&f, 0.25, 10.0, 0);
-	sql_on(f.path, "CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
-	    "CREATE TRIGGER tfull BEFORE UPDATE OF status ON runs WHEN NEW.status <> 'open' AND "
-	    "(SELECT full FROM ctl) = 1 BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+	close_refused_while_full(f.path);
 	open_run(&f, 0);
 	push(&f, 0, 300, 100, NULL);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
@@ -1378,9 +1388,7 @@ close_retried_is_posted(void **state)
 	int seen = 0;
 
 	pfx_open(&f, 0.25, 10.0, 0);
-	sql_on(f.path, "CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
-	    "CREATE TRIGGER tfull BEFORE UPDATE OF status ON runs WHEN NEW.status <> 'open' AND "
-	    "(SELECT full FROM ctl) = 1 BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+	close_refused_while_full(f.path);
 	open_run(&f, 0);
 	push(&f, 0, 300, 100, NULL);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
@@ -1466,9 +1474,7 @@ close_pending_twice(void **state)
 
 	assert_non_null(rq);
 	pfx_open(&f, 0.25, 10.0, 0);
-	sql_on(f.path, "CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
-	    "CREATE TRIGGER tfull BEFORE UPDATE OF status ON runs WHEN NEW.status <> 'open' AND "
-	    "(SELECT full FROM ctl) = 1 BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+	close_refused_while_full(f.path);
 	open_run(&f, 0);
 	push(&f, 0, 500, 100, NULL);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
