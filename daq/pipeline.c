@@ -784,7 +784,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	const char *status;
 	char data_why[DB_TEXT_NOTE] = "";
 	double speed = NAN;
-	int c;
+	int c, failed;
 
 	if (op->token != p->w_token || p->w_run_id == 0)
 		return util_err_set(e, NULL, 0, NULL, "the run never opened");
@@ -818,8 +818,16 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		snprintf(data_why, sizeof data_why, "%s", p->s_error);
 		pthread_mutex_unlock(&p->done_mu);
 	}
+	/*
+	 * The run's data failure ends with its close: the close's commit, or
+	 * the retry's, says storing went on (writer_error_resolved).  Left
+	 * set, the flag outlived the run until the next one opened, and
+	 * nothing stored in between said so.
+	 */
+	failed = p->w_failed;
+	p->w_failed = 0;
 	if (w_close_write(p, p->w_run_id, status, op->ended_utc, p->w_stored, speed,
-	    p->w_failed ? data_why : NULL, op->ev_lost, p->w_lost_note, e) != 0) {
+	    failed ? data_why : NULL, op->ev_lost, p->w_lost_note, e) != 0) {
 		/*
 		 * Storage failed under the close itself (the disk still full):
 		 * the scans of this transaction are not stored (w_stored is back
@@ -845,7 +853,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		snprintf(p->wp_kind, sizeof p->wp_kind, "%s", p->w_kind);
 		p->wp_speed = speed;
 		snprintf(p->wp_ended, sizeof p->wp_ended, "%s", op->ended_utc);
-		snprintf(p->wp_why, sizeof p->wp_why, "%s", p->w_failed ? data_why : msg);
+		snprintf(p->wp_why, sizeof p->wp_why, "%s", failed ? data_why : msg);
 		snprintf(p->wp_lost_note, sizeof p->wp_lost_note, "%s", p->w_lost_note);
 		p->wp_last_try = util_mono_s();
 		snprintf(p->wp_status, sizeof p->wp_status, "%s",

@@ -1410,6 +1410,89 @@ close_retried_is_posted(void **state)
 	pfx_cleanup(&f);
 }
 
+/* writer_error names failure and, within 5 s, says when storing went on */
+static void
+writer_error_until_resolved(struct daq_pipe *p, const char *failure)
+{
+	struct daq_pipe_stats st;
+	double t0 = util_mono_s();
+
+	for (;;) {
+		daq_pipe_stats(p, &st);
+		if (strstr(st.writer_error, failure) && strstr(st.writer_error, "; storing went on at "))
+			return;
+		if (util_mono_s() - t0 > 5.0)
+			fail_msg("writer_error 5 s after storing went on: '%s'", st.writer_error);
+		usleep(20000);
+	}
+}
+
+/*
+ * A run's data refused (a full disk: a trigger refuses its blocks while
+ * ctl.full = 1), then room again: once the run's close is stored,
+ * directly or (its close refused too, as on a disk still full when the
+ * run ends) by the retry, writer_error says when storing went on.  Before,
+ * the failed run's flag outlived its close (w_failed stayed set until the
+ * next run opened), so neither the close's commit nor the retry's, nor a
+ * session stored after them, said it: tank status read as if the disk
+ * were still full until the next run's first commit.  t_daq_close_kept.sh
+ * refuses only the close, which left the data's flag unset.
+ */
+static void
+data_failure_resolved_by_close(void **state)
+{
+	static const char *const refuse[] = {
+		/* the data only: the close is stored at once */
+		"CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
+		"CREATE TRIGGER bfull BEFORE INSERT ON blocks WHEN (SELECT full FROM ctl) = 1 "
+		"BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;",
+		/* and the close: kept, stored by the retry */
+		"CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
+		"CREATE TRIGGER bfull BEFORE INSERT ON blocks WHEN (SELECT full FROM ctl) = 1 "
+		"BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END; "
+		"CREATE TRIGGER tfull BEFORE UPDATE OF status ON runs WHEN NEW.status <> 'open' AND "
+		"(SELECT full FROM ctl) = 1 BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;",
+	};
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct db_run r;
+	uint32_t req;
+	double t0;
+	int k;
+
+	(void)state;
+	for (k = 0; k < 2; k++) {
+		pfx_open(&f, 0.25, 10.0, 0);
+		sql_on(f.path, refuse[k]);
+		open_run(&f, 0);
+		push(&f, 0, 600, 100, NULL);	/* past the 250-scan commit point: refused */
+		t0 = util_mono_s();
+		do {
+			daq_pipe_stats(f.p, &st);
+			if (util_mono_s() - t0 > 5.0)
+				fail_msg("case %d: the blocks were not refused: '%s'", k, st.writer_error);
+			usleep(20000);
+		} while (strstr(st.writer_error, "disk full (test)") == NULL);
+		if (k == 0)
+			sql_on(f.path, "UPDATE ctl SET full = 0");
+		assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+		wait_any(f.p, req, &d);
+		assert_int_equal(d.ok, k == 0);
+		if (k == 1) {
+			/* the failed close is said, storing not said to go on */
+			daq_pipe_stats(f.p, &st);
+			assert_null(strstr(st.writer_error, "storing went on"));
+			sql_on(f.path, "UPDATE ctl SET full = 0");	/* the idle retry stores it */
+		}
+		writer_error_until_resolved(f.p, "disk full (test)");
+		daq_pipe_close(f.p, NULL);
+		get_run(f.path, 1, &r, NULL, NULL);
+		assert_string_equal(r.status, "disk_full");
+		pfx_cleanup(&f);
+	}
+}
+
 /*
  * A replay closes each run with its recorded status ("ok"); when the copy
  * itself lost scans (the buffer full: clip events take slots the reader's
@@ -2392,6 +2475,7 @@ main(void)
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
 		cmocka_unit_test(close_retried_is_posted),
+		cmocka_unit_test(data_failure_resolved_by_close),
 		cmocka_unit_test(session_mid_run_is_its_own_commit),
 		cmocka_unit_test(requested_ok_with_loss),
 		cmocka_unit_test(random_interleavings),
