@@ -172,6 +172,7 @@ struct daq_pipe {
 	struct wchan wch[DAQ_MAX_CHANNELS];
 	int w_in_tx;
 	double w_lock_t0;		/* the lock episode's first refusal (0: none) */
+	int w_lock_failed;		/* a wait of this episode gave up (its store failed) */
 	/*
 	 * A run close that could not be stored (the disk still full): kept
 	 * and retried while the writer has no run (w_close_retry), so the run
@@ -360,9 +361,11 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 		/* stopping and past the quit's bound: not even one try */
 		if (p->w_lock_t0 > 0) {
 			w_lock_wait_end(p, &quit_end);
-			if (util_mono_s() >= quit_end)
+			if (util_mono_s() >= quit_end) {
+				p->w_lock_failed = 1;
 				return util_err_set(e, db_path(p->db), 0, NULL, "another program "
 				    "holds the database's lock and tankd is stopping: not stored");
+			}
 		}
 		if (db_begin(p->db, e) == 0)
 			break;
@@ -379,19 +382,33 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 			set_writer_error(p, &le);
 		}
 		end = w_lock_wait_end(p, &quit_end);
-		if (util_mono_s() >= end)
+		if (util_mono_s() >= end) {
+			p->w_lock_failed = 1;
 			return util_err_set(e, db_path(p->db), 0, NULL, "another program has held "
 			    "the database's lock for %.3g s%s: storing failed",
 			    util_mono_s() - p->w_lock_t0,
 			    end == quit_end ? " and tankd is stopping" : "");
+		}
 	}
-	if (p->w_lock_t0 > 0) {
+	if (p->w_lock_t0 > 0 && p->w_lock_failed) {
+		/*
+		 * The wait gave up and what it gave up on is not stored (a run's
+		 * data: the rest of the run, until its close): the failure stays
+		 * said (a run's disk_full event quotes it), and the next commit
+		 * says when storing went on.  Said as the lock's release, it
+		 * read as if nothing had been lost, for the rest of the run too,
+		 * and the event gave that as the reason.
+		 */
+		log_warnx("writer: %s: another program held the database's lock for %.1f s; what "
+		    "the wait gave up on is not stored", db_path(p->db), util_mono_s() - p->w_lock_t0);
+	} else if (p->w_lock_t0 > 0) {
 		util_err_set(&le, db_path(p->db), 0, NULL, "another program held the database's "
 		    "lock for %.1f s; storing went on after it (scans the buffer could not hold "
 		    "are overrun events)", util_mono_s() - p->w_lock_t0);
 		writer_error_say(p, &le, 0);
-		p->w_lock_t0 = 0;
 	}
+	p->w_lock_t0 = 0;
+	p->w_lock_failed = 0;
 	p->w_in_tx = 1;
 	return 0;
 }

@@ -1063,6 +1063,84 @@ lock_wait_one_budget(void **state)
 }
 
 /*
+ * A lock wait that gave up mid-run (200 ms here, busy timeout 20 ms)
+ * fails the run's data: the rest of the run is not stored.  An operator's
+ * note stored once the lock is free must not say storing went on: the
+ * run's data still are not stored.  Before, the lock's release message
+ * ("storing went on after it (scans the buffer could not hold are overrun
+ * events)", a message that opens nothing) replaced the failure, so tank
+ * status said storing went on for the rest of the run, and the run's
+ * disk_full event, which quotes writer_error, gave that as why the rest
+ * of the run was not stored.  Now the failure stays said until the close's
+ * commit says storing went on.
+ */
+static void
+lock_give_up_stays_said(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i;
+	sqlite3 *h;
+	sqlite3_stmt *q;
+	uint32_t req;
+	double t0;
+	int notes = 0, said = 0;
+
+	(void)state;
+	g_busy_ms = 20;
+	g_lock_wait_ms = 200;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = g_lock_wait_ms = 0;
+	open_run(&f, 0);
+	h = lock_until_writer_waits(&f);
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer's wait never gave up: '%s'", st.writer_error);
+		usleep(10000);
+	} while (strstr(st.writer_error, "storing failed") == NULL);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "after the lock", NULL), 0);
+	/* the note is stored (its own transaction, past the lock) */
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
+	    -1, &q, NULL), SQLITE_OK);
+	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the note was never stored");
+		sqlite3_reset(q);
+		if (sqlite3_step(q) == SQLITE_ROW)
+			notes = sqlite3_column_int(q, 0);
+	}
+	sqlite3_finalize(q);
+	sqlite3_close(h);
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "storing failed") == NULL ||
+	    strstr(st.writer_error, "storing went on") != NULL)
+		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "disk_full");
+	daq_pipe_stats(f.p, &st);
+	assert_non_null(strstr(st.writer_error, "storing failed; storing went on at "));
+	daq_pipe_close(f.p, NULL);
+	get_run(f.path, d.run_id, &r, &ev, &nev);
+	for (i = 0; i < nev; i++)
+		if (strcmp(ev[i].kind, "disk_full") == 0) {
+			said = 1;
+			if (strstr(ev[i].detail, "storing failed") == NULL ||
+			    strstr(ev[i].detail, "storing went on") != NULL)
+				fail_msg("the disk_full event: '%s'", ev[i].detail);
+		}
+	free(ev);
+	assert_true(said);
+	pfx_cleanup(&f);
+}
+
+/*
  * tankd stopping behind a lock never released: from the quit on, the
  * writer waits quit_wait_ms at most (100 ms here, with a 2 s budget and a
  * 20 ms busy timeout: 100 / 20 refusals, one more begun just before the
@@ -2468,6 +2546,7 @@ main(void)
 		cmocka_unit_test(block_store_fails),
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(lock_wait_one_budget),
+		cmocka_unit_test(lock_give_up_stays_said),
 		cmocka_unit_test(quit_behind_lock),
 		cmocka_unit_test(short_reads_fill_buffer),
 		cmocka_unit_test(ring_memory_is_the_buffers),
