@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <ctype.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "calib/calib.h"
@@ -554,6 +555,21 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 	if (c->source == DAQ_SRC_REPLAY && c->replay_from[0] == '\0')
 		return util_err_set(err, label, 0, "replay.from",
 		    "the replay source needs the database to replay");
+	/*
+	 * One file by one or two names (a link, another path): the session
+	 * would be replayed into the database it comes from, appended to it as
+	 * a new session, as tank replay refuses for --from and --to.
+	 */
+	if (c->source == DAQ_SRC_REPLAY) {
+		struct stat a, b;
+
+		if (strcmp(c->replay_from, c->database) == 0 ||
+		    (stat(c->replay_from, &a) == 0 && stat(c->database, &b) == 0 &&
+		    a.st_dev == b.st_dev && a.st_ino == b.st_ino))
+			return util_err_set(err, label, util_ini_line(text, "replay", "from"),
+			    "replay.from", "'%s' is [storage] database: a session replayed into "
+			    "the database it comes from would be appended to it", c->replay_from);
+	}
 	/* a block per commit interval must hold at least one scan */
 	if (c->commit_interval_s * c->rate_hz < 1.0)
 		return util_err_set(err, label, 0, "daq.commit_interval_s",

@@ -139,6 +139,20 @@ $dirs
 channel = 1
 quantity = drag"
 expect_fail "run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a recording replayed into itself (by another name too) would be appended
+# to itself as a new session; tank replay refuses it, tankd did not
+conf "[daq]
+source = replay
+[storage]
+database = $tmp/session.db
+[control]
+socket = $tmp/n.sock
+[replay]
+from = ./session.db
+[channel drag]
+channel = 1
+quantity = drag"
+expect_fail "c.conf:8: replay.from: '$tmp/./session.db' is [storage] database" "$BIN/tankd" -n -f "$tmp/c.conf"
 conf "[daq]
 source = comedi
 device = $tmp/no-such-comedi
