@@ -306,6 +306,25 @@ open_foreign(void **state)
 	foreign_refused(p, 0, not);
 	remove_db(p);
 
+	/*
+	 * towtank's meta but user_version 0: towtank sets the version in the
+	 * transaction that makes its tables, so this is not a file it made
+	 * (read-write it would have been switched to WAL, then failed on
+	 * 'table meta already exists')
+	 */
+	foreign_make(f->dir, "meta0.db", "PRAGMA journal_mode = DELETE; "
+	    "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL); "
+	    "INSERT INTO meta VALUES ('created_by', 'towtank 0.1.0')", p, sizeof p);
+	foreign_refused(p, 0, not);
+	remove_db(p);
+
+	/* no table, but a user_version: another program's, not an empty file */
+	foreign_make(f->dir, "version.db", "PRAGMA journal_mode = DELETE; PRAGMA user_version = 1",
+	    p, sizeof p);
+	foreign_refused(p, 0, not);
+	foreign_refused(p, DB_OPEN_READONLY, not);
+	remove_db(p);
+
 	/* an empty file read-only holds nothing: not "migrate it" */
 	foreign_make(f->dir, "empty.db", "", p, sizeof p);
 	foreign_refused(p, DB_OPEN_READONLY, "the database is empty");
@@ -390,7 +409,8 @@ wal_shrinks(void **state)
 	exec_raw(f->db, "PRAGMA wal_checkpoint(PASSIVE)");
 	new_session(f->db);
 	assert_true(file_size(wal) > 0);
-	assert_true(file_size(wal) <= DB_WAL_LIMIT_BYTES);
+	/* README, Storage: "cut back to 4 MiB" (the number itself, not db.h's name for it) */
+	assert_true(file_size(wal) <= 4194304);
 	db_close(rd);
 }
 
