@@ -944,6 +944,9 @@ writer_waits_for_lock(void **state)
 			    st.writer_error);
 		usleep(10000);
 	}
+	/* tankd's budget, README's 60 s (lock_wait_ms 0 here) */
+	if (!strstr(st.writer_error, "(at most 60 s)"))
+		fail_msg("not tankd's 60 s budget: '%s'", st.writer_error);
 	push(&f, 1500, 1500, 100, NULL);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	sqlite3_close(h);
@@ -976,9 +979,12 @@ run_status(const char *path, int64_t run_id, char *out, size_t n)
 	sqlite3_close(h);
 }
 
-/* Hold path's write lock from a second connection; wait till the writer says it waits. */
+/*
+ * Hold path's write lock from a second connection; wait till the writer
+ * says it waits, what it said into said (n bytes; NULL: not kept).
+ */
 static sqlite3 *
-lock_until_writer_waits(struct pfx *f)
+lock_until_writer_waits(struct pfx *f, char *said, size_t n)
 {
 	struct daq_pipe_stats st;
 	sqlite3 *h;
@@ -991,8 +997,11 @@ lock_until_writer_waits(struct pfx *f)
 	t0 = util_mono_s();
 	for (;;) {
 		daq_pipe_stats(f->p, &st);
-		if (strstr(st.writer_error, "holds the database's lock; the writer waits"))
+		if (strstr(st.writer_error, "holds the database's lock; the writer waits")) {
+			if (said)
+				snprintf(said, n, "%s", st.writer_error);
 			return h;
+		}
 		if (util_mono_s() - t0 > 10.0)
 			fail_msg("the writer does not wait for the lock: '%s'", st.writer_error);
 		usleep(10000);
@@ -1005,6 +1014,13 @@ lock_until_writer_waits(struct pfx *f)
  * and is kept for a retry, where it waited a fresh budget (10 more
  * refusals here; 12 of 5 s in tankd, 60 s).  The
  * close is stored once the lock is free, disk_full (the data were not).
+ * The budget runs from before the first BEGIN (its busy timeout is part
+ * of the wait): the writer says 'at most 0.2 s', and the data's wait was
+ * refused at most 200 / 20 times, each refusal taking a busy timeout at
+ * least (a slower machine refuses fewer), and one more begun at the end.
+ * A BEGIN that gets in ends the episode: the next run's lock is waited
+ * for again, with a budget of its own (a budget left spent would refuse
+ * that run's data at once, without waiting).
  */
 static void
 lock_wait_one_budget(void **state)
@@ -1016,7 +1032,7 @@ lock_wait_one_budget(void **state)
 	uint32_t req;
 	int64_t refusals = 0, before;
 	int64_t run_id;
-	char status[16];
+	char status[16], said[DB_TEXT_NOTE];
 	double t0;
 
 	g_busy_ms = 20;
@@ -1026,7 +1042,9 @@ lock_wait_one_budget(void **state)
 	g_busy_ms = g_lock_wait_ms = 0;
 	g_lock_refusals = NULL;
 	open_run(&f, 0);
-	h = lock_until_writer_waits(&f);
+	h = lock_until_writer_waits(&f, said, sizeof said);
+	if (!strstr(said, "(at most 0.2 s)"))
+		fail_msg("not the 200 ms budget from the first BEGIN: '%s'", said);
 	t0 = util_mono_s();
 	for (;;) {
 		daq_pipe_stats(f.p, &st);
@@ -1037,6 +1055,9 @@ lock_wait_one_budget(void **state)
 		usleep(10000);
 	}
 	before = __atomic_load_n(&refusals, __ATOMIC_RELAXED);
+	if (before > 200 / 20 + 1)
+		fail_msg("the data's wait was refused %lld times in a 200 ms budget (at most %d)",
+		    (long long)before, 200 / 20 + 1);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
 	t0 = util_mono_s();
 	for (;;) {
@@ -1056,9 +1077,15 @@ lock_wait_one_budget(void **state)
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	sqlite3_close(h);
 	run_id = daq_pipe_last_run(f.p) + 1;	/* the first run of a new database */
-	daq_pipe_close(f.p, NULL);	/* the kept close is retried at the quit */
+	open_run(&f, 0);	/* the kept close is stored first, its BEGIN getting in */
 	run_status(f.path, run_id, status, sizeof status);
 	assert_string_equal(status, "disk_full");
+	/* a new episode: waited for again (lock_until_writer_waits fails otherwise) */
+	h = lock_until_writer_waits(&f, said, sizeof said);
+	assert_non_null(strstr(said, "(at most 0.2 s)"));
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	daq_pipe_close(f.p, NULL);
 	pfx_cleanup(&f);
 }
 
@@ -1090,7 +1117,7 @@ quit_behind_lock(void **state)
 	g_lock_refusals = NULL;
 	open_run(&f, 0);
 	run_id = daq_pipe_last_run(f.p) + 1;
-	h = lock_until_writer_waits(&f);
+	h = lock_until_writer_waits(&f, NULL, 0);
 	before = __atomic_load_n(&refusals, __ATOMIC_RELAXED);
 	daq_pipe_close(f.p, "aborted");
 	n = refusals - before;
@@ -1101,6 +1128,42 @@ quit_behind_lock(void **state)
 	sqlite3_close(h);
 	run_status(f.path, run_id, status, sizeof status);
 	assert_string_equal(status, "open");
+	pfx_cleanup(&f);
+}
+
+/*
+ * buffer_fill is held at 1 (daq_pipe_stats): it counts the slots data may
+ * take, and operations queued once those are full take the reserve
+ * beyond them (here an event each, the writer waiting on a lock with the
+ * 1 s buffer full and scans lost): 12 of 68 slots used, 4 of 250 scans
+ * for data and 64 kept for operations, read 12 / 4 = 3 unheld.
+ */
+static void
+fill_held_at_one(void **state)
+{
+	struct pfx f;
+	struct daq_pipe_stats st;
+	sqlite3 *h;
+	int i;
+
+	(void)state;
+	g_busy_ms = 20;
+	pfx_open(&f, 0.25, 1.0, 0);
+	g_busy_ms = 0;
+	open_run(&f, 0);
+	h = lock_until_writer_waits(&f, NULL, 0);
+	push(&f, 1500, 2000, 100, NULL);
+	daq_pipe_stats(f.p, &st);
+	assert_true(st.lost > 0);
+	for (i = 0; i < 8; i++)
+		assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "queued behind the lock", NULL), 0);
+	daq_pipe_stats(f.p, &st);
+	print_message("buffer_fill %.4f, %zu of %zu slots used\n", st.fill, st.ring_used,
+	    st.ring_slots);
+	assert_true(st.fill == 1.0);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	daq_pipe_close(f.p, NULL);
 	pfx_cleanup(&f);
 }
 
@@ -2284,39 +2347,65 @@ block_plan(void **state)
  * are stored but not committed, and the rollback takes them with it.
  * Before, the run closed ok with 30,000 scans stored from scan 50,000 and
  * nothing said that 0..49,999 were gone; now the run closes overrun, lost
- * counts the 50,000 and an overrun event names the range.
+ * counts the 50,000 and an overrun event names the range.  held: a second
+ * trigger refuses overrun events while the run is open, so that event
+ * cannot be stored in its own transaction and goes with the close.  The
+ * run after it has lost nothing (ok, lost 0): the count is the run's.
  */
 static void
-event_rollback_loses_scans(void **state)
+rollback_case(int held)
 {
 	struct pfx f;
 	struct daq_done d;
 	struct db_run r;
 	struct db_event *ev;
 	size_t nev, i;
+	uint32_t req;
+	int64_t run1;
 	int said = 0;
 
 	pfx_open(&f, 100.0, 200.0, 0);
 	sql_on(f.path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
 	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+	if (held)
+		sql_on(f.path, "CREATE TRIGGER hold BEFORE INSERT ON events WHEN NEW.kind = "
+		    "'overrun' AND (SELECT status FROM runs WHERE id = NEW.run_id) = 'open' "
+		    "BEGIN SELECT RAISE(ABORT, 'not while the run is open'); END");
 	open_run(&f, 0);
 	assert_int_equal(push(&f, 0, 60000, 500, NULL), 0);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "boom", "refused by the trigger", NULL), 0);
 	assert_int_equal(push(&f, 60000, 20000, 500, NULL), 0);
-	close_and_check(&f, 30000, 25000, 1, &d);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_int_equal(d.scans, 30000);
 	assert_string_equal(d.status, "overrun");
 	assert_int_equal(d.lost, 50000);
-	get_run(f.path, d.run_id, &r, &ev, &nev);
+	run1 = d.run_id;
+	open_run(&f, 0);
+	assert_int_equal(push(&f, 0, 1000, 500, NULL), 0);
+	close_and_check(&f, 1000, 25000, 0, &d);
+	assert_string_equal(d.status, "ok");
+	assert_int_equal(d.lost, 0);
+	assert_int_equal(check_stored(f.path, run1, 1, 25000), 30000);
+	get_run(f.path, run1, &r, &ev, &nev);
 	assert_string_equal(r.status, "overrun");
 	assert_int_equal(r.scan_count, 30000);
 	for (i = 0; i < nev; i++)
-		if (strcmp(ev[i].kind, "overrun") == 0 && ev[i].scan == 0 &&
+		if (strcmp(ev[i].kind, "overrun") == 0 && (held || ev[i].scan == 0) &&
 		    strstr(ev[i].detail, "scans 0..49999 lost (50000 scans)") &&
 		    strstr(ev[i].detail, "injected event failure"))
 			said++;
 	assert_int_equal(said, 1);
 	free(ev);
 	pfx_cleanup(&f);
+}
+
+static void
+event_rollback_loses_scans(void **state)
+{
+	(void)state;
+	rollback_case(0);
+	rollback_case(1);
 }
 
 /*
@@ -2392,6 +2481,7 @@ main(void)
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(lock_wait_one_budget),
 		cmocka_unit_test(quit_behind_lock),
+		cmocka_unit_test(fill_held_at_one),
 		cmocka_unit_test(short_reads_fill_buffer),
 		cmocka_unit_test(ring_memory_is_the_buffers),
 		cmocka_unit_test(close_pending_twice),
