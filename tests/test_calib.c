@@ -998,6 +998,38 @@ test_u_value(void **state)
 	}
 }
 
+/*
+ * calib_unit_to_inside's three answers (calib.h): 0 with the exact
+ * conversion for a unit of its table (1 mm = 0.001 m, 1 cm = 0.01 m, K
+ * with origin 273.15: the definitions), -1 for a quantity it converts in
+ * a unit it does not know (heave in inches, drag in stone: the sim warns,
+ * the report names the accepted units), 1 for another quantity, kept in
+ * its own unit (factor 1, origin 0).
+ */
+static void
+test_unit_to_inside(void **state)
+{
+	double f, o;
+	const char *in;
+
+	(void)state;
+	assert_int_equal(calib_unit_to_inside("heave", "mm", &f, &o, &in), 0);
+	close_rel(f, 0.001, REL);
+	assert_true(o == 0.0);
+	assert_string_equal(in, "m");
+	assert_int_equal(calib_unit_to_inside("heave", "cm", &f, &o, &in), 0);
+	close_rel(f, 0.01, REL);
+	assert_int_equal(calib_unit_to_inside("temperature", "K", &f, &o, &in), 0);
+	assert_true(f == 1.0 && o == 273.15);
+	assert_string_equal(in, "C");
+	assert_int_equal(calib_unit_to_inside("heave", "in", &f, &o, &in), -1);
+	assert_true(f == 1.0 && o == 0.0);
+	assert_int_equal(calib_unit_to_inside("drag", "stone", &f, &o, &in), -1);
+	assert_int_equal(calib_unit_to_inside("pitch_rate", "deg/s", &f, &o, &in), 1);
+	assert_true(f == 1.0 && o == 0.0);
+	assert_string_equal(in, "deg/s");
+}
+
 int
 main(void)
 {
@@ -1023,6 +1055,7 @@ main(void)
 		cmocka_unit_test(test_conv_linear),
 		cmocka_unit_test(test_conv_empty_field),
 		cmocka_unit_test(test_chain),
+		cmocka_unit_test(test_unit_to_inside),
 		cmocka_unit_test(test_check),
 		cmocka_unit_test(test_u_value),
 	};
