@@ -770,7 +770,11 @@ test_forces_at_speed(void **state)
  * derivative taken term by term at the least gap, so it is loose (the
  * largest ratio seen is printed) but must bind somewhere: a bound without
  * its factor 2 or its dynamic pressure fails the first check, one left
- * infinite the count of finite bounds over states in suction.
+ * infinite the count of finite bounds over states in suction.  The state's
+ * own air density is the forces' (rho_air_kgpm3 > 0, else the vehicle's):
+ * at 2.4 kg/m^3 the bound is exactly twice that at 1.2 (a doubling is
+ * exact in binary, through q and each wing's term), which one reading the
+ * vehicle's density alone fails.
  */
 static void
 test_suction_slope_bound(void **state)
@@ -815,6 +819,19 @@ test_suction_slope_bound(void **state)
 							    "losing %g N/m, bound %d (%g)", n, m, s.speed_mps,
 							    j * 0.25, s.keel_depth_m, -f.suction_dlift_ddepth_npm,
 							    rc, b);
+						if (isfinite(b) && b > 0) {
+							struct aero_state s2 = s;
+							double b1, b2;
+
+							s2.rho_air_kgpm3 = 1.2;
+							assert_int_equal(aero_vehicle_suction_slope_bound_at_trim(v, &s2,
+							    st, ct, &b1), 1);
+							s2.rho_air_kgpm3 = 2.4;
+							assert_int_equal(aero_vehicle_suction_slope_bound_at_trim(v, &s2,
+							    st, ct, &b2), 1);
+							if (!(b2 == 2.0 * b1))
+								fail_msg("bound %.17g at 2.4 kg/m^3, %.17g at 1.2", b2, b1);
+						}
 						if (isfinite(b)) {
 							finite++;
 							if (-f.suction_dlift_ddepth_npm / b > worst)
