@@ -72,6 +72,21 @@ for extra in "" --roots; do
             fail "long vary value $extra: heading Fn_vol at $hpos, value $v's at $vpos: $(cat "$tmp/w.txt")"
     done
 done
+# the longest value counts wherever it stands (here last), and below 12
+# characters the column is README's 12 (hull.lcg_m, 10: Fn_vol at 14), in
+# the points table and in --roots
+for extra in "" --roots; do
+    for c in "hull.mass_kg=6600,6600.0000000001 17" "hull.lcg_m=3.6,3.8 14"; do
+        kv=${c% *} want=${c##* }
+        $tank predict $extra --fn 3:3:1 --vary "$kv" >"$tmp/w.txt" || fail "vary $kv $extra"
+        hpos=$(head -n 1 "$tmp/w.txt" | awk '{print index($0, "Fn_vol")}')
+        for v in $(echo "${kv#*=}" | tr , ' '); do
+            vpos=$(grep "^$v " "$tmp/w.txt" | head -n 1 | awk '{print index($0, "3.000") + 5 - 6}')
+            [ "$hpos" = "$want" ] && [ "$vpos" = "$hpos" ] ||
+                fail "vary $kv $extra: heading Fn_vol at $hpos (want $want), value $v's at $vpos: $(cat "$tmp/w.txt")"
+        done
+    done
+done
 # at model scale the default vehicle's branch ends in a gap before take-off
 $tank predict --scale model --fn 8:8:1 >"$tmp/m.txt" || fail "model take-off"
 grep -Eq '^  last on the water: trim [0-9.]+ deg, [0-9.]+ % of the weight on the water, R/W [0-9.]+ at Fn_vol [0-9.]+; beyond it no trim balances pitch$' "$tmp/m.txt" ||

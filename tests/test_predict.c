@@ -1978,6 +1978,57 @@ test_anchor_speed_reused(void **state)
 }
 
 /*
+ * ... and only there: with another tolerance, max_iter or water the
+ * resistance blend's equilibrium at the anchor's speed is solved again
+ * with those, not taken from the anchor (predict.c's three conditions).
+ * At Fn_vol 2 the blend is all planing (w2 = 1), so the point's r_hydro_n
+ * is that solve's drag and spray (to the bit), or not_converged with it.
+ * The default vehicle at full scale: tolerance 0.05 rad (5,000 times the
+ * default's; at 100 times Brent closes on the same bits), max_iter 1,
+ * water of 1.1 times the file's viscosity (its density would move the
+ * point off Fn_vol 2); each must give other bits than the anchor's
+ * point, else it could not tell.
+ */
+static void
+test_anchor_reuse_only_its_own(void **state)
+{
+	struct vehicle *v;
+	struct predict_opts o[3];
+	struct predict_point p, q;
+	struct equilibrium_result r;
+	double v2;
+	int k, st;
+
+	(void)state;
+	v = test_vehicle_load(NULL, 0);
+	v2 = vehicle_speed_at_fn(v, PREDICT_FULL, 2.0);
+	assert_true(predict_point_at(v, PREDICT_FULL, v2, NULL, &p) >= 0);
+	for (k = 0; k < 3; k++)
+		predict_opts_default(&o[k]);
+	o[0].tol_trim_rad = 0.05;
+	o[1].max_iter = 1;
+	o[2].viscosity_m2ps = 1.1 * v->full.viscosity_m2ps;
+	for (k = 0; k < 3; k++) {
+		double nu = isnan(o[k].viscosity_m2ps) ? v->full.viscosity_m2ps : o[k].viscosity_m2ps;
+
+		assert_true(predict_point_at(v, PREDICT_FULL, v2, &o[k], &q) >= 0);
+		st = equilibrium_planing(v, &v->full, v2, v->full.density_kgpm3, nu,
+		    o[k].tol_trim_rad, o[k].max_iter, &r);
+		print_message("options %d: status %d, r_hydro_n %.17g (anchor's %.17g)\n", k, q.status,
+		    q.r_hydro_n, p.r_hydro_n);
+		if (st == EQUILIBRIUM_NOT_CONVERGED) {
+			assert_int_equal(q.status, PREDICT_NOT_CONVERGED);
+			assert_int_not_equal(p.status, PREDICT_NOT_CONVERGED);
+		} else {
+			assert_true(st >= 0 && !r.airborne);
+			assert_true(q.r_hydro_n == r.bal.drag_n + r.spray_n);
+			assert_true(q.r_hydro_n != p.r_hydro_n);
+		}
+	}
+	vehicle_free(v);
+}
+
+/*
  * A pre-planing point's note is its own, then the planing blend's, then
  * the Fn_vol 2 anchor's (above), and each can be a whole wing note: the
  * default vehicle's main wing is under the water and past 15 deg there,
@@ -2520,6 +2571,7 @@ main(void)
 		cmocka_unit_test(test_blend_status),
 		cmocka_unit_test(test_blend_note_whole),
 		cmocka_unit_test(test_anchor_speed_reused),
+		cmocka_unit_test(test_anchor_reuse_only_its_own),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
