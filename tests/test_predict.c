@@ -2495,13 +2495,17 @@ test_heave_note_whole(void **state)
  * taken a hundredth of itself, loses layout 549's in
  * test_heave_note_deeper_roots).  The default vehicle at full-scale Fn_vol 3:
  * no gap converges at the deep keel (26bb312's measurement), so none is
- * made (fails with no gate).  Over the 600 REF_SEED layouts (both scales,
+ * made (fails with no gate); with [aero] channel = table, whose gaps
+ * give no bound (aero_vehicle_suction_slope_bound_at_trim refuses, -1),
+ * the call is made (a gate taking the refusal for 'cannot hold' fails).
+ * Over the 600 REF_SEED layouts (both scales,
  * Fn_vol 0.5:10:0.1, 115,514 points and take-offs at 17 digits with their
  * notes, 9,326 of them with the heave note) the bound changed nothing.
  */
 static void
 test_heave_note_gate_depth(void **state)
 {
+	static const struct vehicle_override tab[] = { { "aero.channel", "table" } };
 	struct vehicle_override ov[12];
 	char val[12][32];
 	uint64_t x = REF_SEED;
@@ -2534,6 +2538,12 @@ test_heave_note_gate_depth(void **state)
 	planing_full(v, 3.0, &r);
 	assert_false(r.airborne);
 	assert_int_equal(r.note_aero_calls, 0);
+	vehicle_free(v);
+	/* its wings through a channel table: no bound from the gaps, so the call is made */
+	v = test_vehicle_load(tab, 1);
+	planing_full(v, 3.0, &r);
+	assert_false(r.airborne);
+	assert_true(r.note_aero_calls > 0);
 	vehicle_free(v);
 }
 
