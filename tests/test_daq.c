@@ -1122,7 +1122,7 @@ lock_give_up_stays_said(void **state)
 	pfx_open(&f, 0.25, 10.0, 0);
 	g_busy_ms = g_lock_wait_ms = 0;
 	open_run(&f, 0);
-	h = lock_until_writer_waits(&f);
+	h = lock_until_writer_waits(&f, NULL, 0);
 	t0 = util_mono_s();
 	do {
 		daq_pipe_stats(f.p, &st);
