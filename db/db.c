@@ -503,19 +503,42 @@ trace_stmt(unsigned kind, void *ctx, void *stmt, void *sql)
  * nothing and, last to close, removes the two as a writer does.  Not
  * immutable=1: it reads without locks, and a tankd writing the file then
  * gives it torn pages.  Elsewhere SQLite could make neither file anyway.
+ *
+ * The file and directory checked are those SQLite uses: it follows a
+ * symlink and makes the -wal and -shm beside the file linked to, so a
+ * link in a read-only directory to a recording in a writable one, judged
+ * by the link's directory, left both there.  A -wal that
+ * already holds commits (a tankd killed, a recording copied with its
+ * -wal) is not the reader's: the last read-write close checkpointed it
+ * into the file, rewriting an archived recording's bytes, and removed it.
+ * Read-only, SQLite reads it and leaves it as it was.
  */
 static int
 open_flags_readonly(const char *path)
 {
-	char dir[1024];	/* as struct db's path, which path fits */
-	const char *slash = strrchr(path, '/');
+	char *real = realpath(path, NULL), *dir = NULL, *wal = NULL, *slash;
+	const char *file = real != NULL ? real : path;
+	struct stat sb;
+	int oflags = SQLITE_OPEN_READONLY;
 
-	if (slash == NULL)
-		snprintf(dir, sizeof dir, ".");
+	if ((dir = strdup(file)) == NULL || (wal = malloc(strlen(file) + 5)) == NULL)
+		goto done;
+	sprintf(wal, "%s-wal", file);
+	if ((slash = strrchr(dir, '/')) == NULL)
+		strcpy(dir, ".");	/* file is not empty: dir has room for "." */
+	else if (slash == dir)
+		dir[1] = '\0';
 	else
-		snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
-	return access(path, R_OK | W_OK) == 0 && access(dir, W_OK | X_OK) == 0 ?
-	    SQLITE_OPEN_READWRITE : SQLITE_OPEN_READONLY;
+		*slash = '\0';
+	if (stat(wal, &sb) == 0 && sb.st_size > 0)
+		goto done;
+	if (access(file, R_OK | W_OK) == 0 && access(dir, W_OK | X_OK) == 0)
+		oflags = SQLITE_OPEN_READWRITE;
+done:
+	free(wal);
+	free(dir);
+	free(real);
+	return oflags;
 }
 
 int

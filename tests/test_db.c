@@ -473,6 +473,56 @@ readonly_leaves_no_wal(void **state)
 	assert_int_equal(file_size(shm), -1);
 }
 
+/*
+ * A -wal that holds commits when a read-only open comes (a tankd killed,
+ * a recording copied with its -wal) is left as it was, and so is the
+ * file: opened read-write and query_only, the reader, last to close,
+ * checkpointed the -wal into the file, rewriting the recording's bytes,
+ * and removed it.  The copy reads with the -wal's commit in it.
+ */
+static void
+readonly_leaves_found_wal(void **state)
+{
+	struct fx *f = *state;
+	struct db *rd;
+	struct db_session *list;
+	static unsigned char db0[262144], wal0[262144], buf[262144];
+	char copy[300], copy_wal[320], copy_shm[320], wal[320];
+	size_t n, len_db, len_wal;
+	struct util_err e;
+	FILE *fp;
+
+	snprintf(wal, sizeof wal, "%s-wal", f->path);
+	snprintf(copy, sizeof copy, "%s/copy.db", f->dir);
+	snprintf(copy_wal, sizeof copy_wal, "%s-wal", copy);
+	snprintf(copy_shm, sizeof copy_shm, "%s-shm", copy);
+	new_session(f->db);	/* in the writer's -wal, not yet in the file */
+	len_db = file_bytes(f->path, db0, sizeof db0);
+	len_wal = file_bytes(wal, wal0, sizeof wal0);
+	assert_true(len_db > 0 && len_db < sizeof db0);
+	assert_true(len_wal > 0 && len_wal < sizeof wal0);
+	assert_non_null(fp = fopen(copy, "wb"));
+	assert_int_equal(fwrite(db0, 1, len_db, fp), len_db);
+	assert_int_equal(fclose(fp), 0);
+	assert_non_null(fp = fopen(copy_wal, "wb"));
+	assert_int_equal(fwrite(wal0, 1, len_wal, fp), len_wal);
+	assert_int_equal(fclose(fp), 0);
+
+	assert_int_equal(db_open(copy, DB_OPEN_READONLY, 0, &rd, &e), 0);
+	assert_int_equal(db_session_list(rd, &list, &n, &e), 0);
+	free(list);
+	assert_int_equal(n, 1);	/* the session is in the -wal only */
+	db_close(rd);
+	assert_int_equal(file_bytes(copy, buf, sizeof buf), len_db);
+	assert_memory_equal(buf, db0, len_db);
+	assert_int_equal(file_size(copy_wal), (long long)len_wal);
+	assert_int_equal(file_bytes(copy_wal, buf, sizeof buf), len_wal);
+	assert_memory_equal(buf, wal0, len_wal);
+	unlink(copy);
+	unlink(copy_wal);
+	unlink(copy_shm);
+}
+
 static void
 sessions(void **state)
 {
@@ -1059,6 +1109,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(wal_shrinks, setup, teardown),
 		cmocka_unit_test_setup_teardown(reopen_keeps_data, setup, teardown),
 		cmocka_unit_test_setup_teardown(readonly_leaves_no_wal, setup, teardown),
+		cmocka_unit_test_setup_teardown(readonly_leaves_found_wal, setup, teardown),
 		cmocka_unit_test_setup_teardown(sessions, setup, teardown),
 		cmocka_unit_test_setup_teardown(calibrations, setup, teardown),
 		cmocka_unit_test_setup_teardown(runs, setup, teardown),
