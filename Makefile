@@ -213,7 +213,11 @@ MAN_SECTIONS = $(patsubst .%,%,$(sort $(suffix $(MAN_PAGES))))
 # make install overwrote it with the demo's, and make uninstall removed
 # it.  A record or points file there that differs from the shipped one is
 # kept, and each says so; a shipped record that changes gets a new id, so
-# no upgrade needs to replace one.
+# no upgrade needs to replace one.  A symlink there is the lab's (make
+# install puts files): kept by both, whatever it names.  make install's
+# cmp followed it and replaced a link to a copy of the shipped record by
+# a file, and make uninstall's removed a link whose target was away (a
+# lab's share not mounted), which make install had kept.
 #
 # The example's calib_dir names the records as installed under this
 # PREFIX (the file says /usr/local's, the default PREFIX).  Every path is
@@ -262,7 +266,11 @@ install: all
 	install -m 644 model/vehicles/*.ini "$(DESTDIR)$(SHAREDIR)/vehicles/"
 	@for f in calib/*.cal calib/points/*.csv; do \
 		dst="$(DESTDIR)$(SHAREDIR)/$$f"; \
-		if { [ -e "$$dst" ] || [ -L "$$dst" ]; } && ! cmp -s "$$f" "$$dst"; then \
+		if [ -L "$$dst" ]; then \
+			echo "make install: kept $$dst: a symlink, the lab's, not the shipped $$f"; \
+			continue; \
+		fi; \
+		if [ -e "$$dst" ] && ! cmp -s "$$f" "$$dst"; then \
 			echo "make install: kept $$dst: it differs from the shipped $$f (a record of that id made here)"; \
 			continue; \
 		fi; \
@@ -279,6 +287,10 @@ uninstall:
 	@for f in $(SHARE_FILES); do \
 		dst="$(DESTDIR)$(SHAREDIR)/$$f"; \
 		case $$f in calib/*) \
+			if [ -L "$$dst" ]; then \
+				echo "make uninstall: kept $$dst: a symlink, the lab's, not the shipped $$f"; \
+				continue; \
+			fi; \
 			if [ -e "$$dst" ] && ! cmp -s "$$f" "$$dst"; then \
 				echo "make uninstall: kept $$dst: it differs from the shipped $$f"; \
 				continue; \

@@ -183,6 +183,34 @@ rm "$S/calib/lab-2026-12-14.cal" "$lc"
 make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
 [ ! -e "$P" ] || fail "make uninstall, the lab's record gone, left: $(cd "$P" && find .)"
 
+# a lab's records as symlinks (its own store, maybe a share) are the
+# lab's: make install replaced a link to a copy of the shipped record by
+# a file (its cmp followed the link and found them the same), and make
+# uninstall removed a link whose target was away (the share not mounted:
+# -e was false), which make install had kept
+P="$tmp/lab links"
+S=$P/share/towtank
+make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+	fail "make install (links): $(cat "$tmp/make.out")"
+mkdir "$tmp/store"
+cp "$TOP/calib/lc50n-2026-12-12.cal" "$tmp/store/same.cal"
+ln -sf "$tmp/store/same.cal" "$S/calib/lc50n-2026-12-12.cal"
+ln -sf "$tmp/store/away.cal" "$S/calib/incl15-2026-12-12.cal"
+for m in install uninstall; do
+	make -s -C "$TOP" -o all $m PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+		fail "make $m (links): $(cat "$tmp/make.out")"
+	[ "$(readlink "$S/calib/lc50n-2026-12-12.cal")" = "$tmp/store/same.cal" ] ||
+		fail "make $m replaced or removed the lab's link to a copy of the shipped record: $(ls -l "$S/calib")"
+	[ "$(readlink "$S/calib/incl15-2026-12-12.cal")" = "$tmp/store/away.cal" ] ||
+		fail "make $m removed the lab's link whose target is away: $(ls -l "$S/calib" 2>&1)"
+	[ "$(grep -c "make $m: kept $S/calib/.*: a symlink, the lab's" "$tmp/make.out")" -eq 2 ] ||
+		fail "make $m did not say it kept both links: $(cat "$tmp/make.out")"
+done
+cmp -s "$tmp/store/same.cal" "$TOP/calib/lc50n-2026-12-12.cal" || fail "make install wrote through the lab's link"
+rm "$S/calib/lc50n-2026-12-12.cal" "$S/calib/incl15-2026-12-12.cal"
+make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
+[ ! -e "$P" ] || fail "make uninstall, the lab's links gone, left: $(cd "$P" && find .)"
+
 # a PREFIX that was there keeps what was there: an empty bin/ and a share/
 # with a lab's file; make uninstall takes only what make install made
 P=$tmp/pre
