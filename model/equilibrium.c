@@ -29,7 +29,9 @@
  * least root is taken, by a scan up from lambda = 0 (solve_lambda_lowest),
  * and a change of sign of M that is a jump (the heave root switching
  * between wetted lengths from one trim to the next) is not taken for an
- * equilibrium: the scan goes on above it.  Before, such layouts got a
+ * equilibrium: the scan goes on above it.  A root beside a jump, closer
+ * than the trim tolerance, is one (equilibrium_bracket_is_root, the rule
+ * equilibrium_roots shares).  Before, such layouts got a
  * root that depended on where the solve started, and a "trim" where the
  * residual jumped by 90 kN m.  equilibrium_at_trim gives M and the state
  * at one trim, the reference the tests hold the solver to.
@@ -299,90 +301,67 @@ heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi)
  * suction there grows without bound as the gap closes, and the window
  * where the hull has balanced heave before a wing's lift collapses can
  * be short (in a random layout, a model-scale tail closing on the water).
- * A root pair closer together than a step is not resolved.  One wing call
- * a step: only such layouts pay.
+ * One wing call a step: only such layouts pay.
  *
- * So the answer is the least root only up to that resolution, and it is a
- * function of the trim alone only where this scan runs: solve_lambda runs
- * it when a call on its way meets the test of several roots
- * (heave_residual), and a warm start next to a root may meet none.  Where
- * the least root lies inside the first step up from lambda = 0 (wings
- * carrying all but a fraction of the weight, the bottom's lift rising
- * like sqrt(lambda) from there until suction wins: a pair, up then down,
- * closer than a step) the scan steps over it to a deeper root, while a
- * warm start near lambda 0 that never meets the test keeps the least one.
- * test_bracket_ends_as_checked's layout at model Fn_vol 9.25, trim
- * 0.1851730960749482 (10.6096 deg): heave roots at lambda 1.78e-6 (N <= 0,
- * the clear state, M -1.846 N m), 7.07e-4 and 0.011147 (M +1.638); the
- * first step from 0 is 9.7e-4, so the scan (there a warm solve met the
- * test) took 0.011147 and a later solve from another start the least
- * root.  Counted by comparing every full evaluation of the solve with
- * equilibrium_at_trim's cold one at the same trim (lambda apart by more
- * than 1 % of the larger plus 1e-5): none of 225,213 over REF_SEED's 600
- * layouts (both scales, Fn_vol 2.5..9.0); 75 of 1,516,485 at 32 of 66,000
- * points over 1,000 wider layouts (T17's probe: mass, g, tail chord and
- * method drawn too, Fn_vol 2..10): 69 with the cold solve on a deeper
- * root (the four looked at had stepped over such a pair, its least root
- * at lambda 4e-7..2e-3), 6 with N of a few mN or less either side of
- * clear (within the heave tolerance, 1e-5 W).  That probe also checked
- * the Fn_vol 2 anchors vehicle_load_with solves, against the previous,
- * freed vehicle: those were its 8 REF_SEED and 34 of its 76 wide "cold
- * failures"; the other 42 were the bracket's cap (LAMBDA_BRACKET_CAP).
- * Without the anchors and with that cap (T23): none of 225,205, 75 of
- * 1,519,252, no cold failure.
+ * A step can still hold a pair of roots, up then down: where the wings
+ * carry all but a fraction of the weight, the bottom's lift rises like
+ * sqrt(lambda) from lambda 0 until suction wins, and the pair can be
+ * closer than the first step (test_bracket_ends_as_checked's layout at
+ * model Fn_vol 9.25, 10.6096 deg: heave roots at lambda 1.78e-6, 7.07e-4
+ * and 0.011147, the first step from 0 9.7e-4).  So a step whose end is
+ * under the weight is halved while the bottom's lift at its end with the
+ * wings' greater end lift would reach the weight (a root could hide
+ * inside, if the wings' lift is monotone over the step), down to
+ * LOWEST_RES of the largest step, within a budget of LOWEST_HALVINGS a
+ * solve: where heave's residual has a maximum just under zero the test
+ * holds only for steps under |g| over the wings' rate of loss, and
+ * without the budget their count grew like |g_max|^-1/2 until
+ * LOWEST_MAX_STEPS failed the solve (T17's halving, 18 of REF_SEED's
+ * 16,800 points lost so: layout 1 at full Fn_vol 8, 1.485 deg, g peaks
+ * at -3.4 N of W 64,746 N near lambda 1.23).  Past the budget the steps
+ * go on unhalved: a pair there is not resolved.  Before (no halving),
+ * comparing every full evaluation of the solve with equilibrium_at_trim's
+ * cold one at the same trim (lambda apart by more than 1 % of the larger
+ * plus 1e-5) found 75 of 1,519,252 over 1,000 wider random layouts (mass,
+ * g, tail chord and method drawn too, Fn_vol 2..10), 69 with the cold
+ * solve on a deeper root; with the halving 5 (T23).
  *
- * Halving a step until the bottom's lift at its end with the wings'
- * greater end lift stays under the weight (no root inside, if the wings'
- * lift is monotone over the step) resolves those pairs, but is not
- * applied, for three reasons (T23, 2026-12-14):
- * - Its cost grows without bound where g has a local maximum just below
- *   zero: the test holds only for steps shorter than |g| over the wings'
- *   rate of loss, so the steps shrink as they near the maximum, and their
- *   count grows like |g_max|^-1/2.  All 18 REF_SEED points T17's halving
- *   lost ran out of LOWEST_MAX_STEPS so, at a low trial trim, |g| 3e-6 ..
- *   5e-5 W where they stalled, and the failed solve failed the point
- *   (HYDRO_EINVAL).  Layout 1 (test_predict's numbers) at full Fn_vol 8,
- *   trim 1.485 deg: g peaks at -3.4 N (W 64,746 N) near lambda 1.23, the
- *   wings then clamp in the water (-4.0e5 N at 2.0), and the least root
- *   is 12.89, where this scan lands too.  Not a deeper root, not a
- *   tolerance: the cap.
- * - With a budget (64 halvings a solve, unresolved steps after it) it
- *   loses none of those, but where a resolved pair ends (its peak falls
- *   under the weight as the trim rises) the least root jumps, and the
- *   bow-up stretch after the jump is one the outer scan must look for:
- *   at test_bracket_ends_as_checked's layout the least root is bow-down
- *   (lambda 1e-4) up to 10.612 deg, jumps to 0.011 (bow-up) there and
- *   has the stable root at 10.893; both grid ends (10.1, 10.925 deg) and
- *   both sides of the clear/water kink at 10.611 are bow-down.  A golden
- *   search on the water side of such a kink finds it.  With both: no
- *   REF_SEED point lost, 2 gained (layout 217 model Fn_vol 8.5, 521 full
- *   8), 2 on a lower stable root (73 model 8: 1.868 deg for the airborne
- *   15.63; 461 model 9: 1.609 for 6.059; equilibrium_roots agrees), 128
- *   others within 2e-5 rad; wide: 75 disagreements down to 5, 29 points
- *   gained, 6 lost, the 5 looked at with no root in equilibrium_roots
- *   under the least-root rule either (wide layout 261, from 0, model
- *   Fn_vol 7.25 at the old 4.718 deg: heave roots 0.304 (M -6.04 N m) and
- *   0.323 under the old answer's 1.950).
- * - It fails test_lowest_root_reference, test_planing_is_lowest_stable_root
- *   and test_roots_note_is_table_note, on one point: REF_SEED layout 7 at
- *   full Fn_vol 6, where the least root jumps from lambda 8.65 (M +2.1e6
- *   N m) to a pair newly resolved at 1.485 (M -200 N m, falling) at
- *   2.5699 deg; equilibrium_roots takes a change of sign there, within
- *   1e-4 deg of the jump (below the trim tolerance, 5.7e-4 deg), for a
- *   stable root at 2.56985, and equilibrium_planing's bracket, straddling
- *   the jump, for a jump.  Which one it is is for the two solvers' jump
- *   rule to settle first.
- * T23's report holds the patch of both changes.
+ * A resolved pair ends where its peak falls under the weight as the trim
+ * changes, and the least root jumps there: a jump of the pitch residual
+ * the outer solves must tell from a root (equilibrium_bracket_is_root),
+ * and a bow-up stretch after it that the trim scan must look for (at
+ * test_bracket_ends_as_checked's layout the least root is bow-down up to
+ * 10.612 deg and jumps to a bow-up one there, both grid ends and both
+ * sides of the clear/water kink at 10.611 bow-down: the scan's golden
+ * search on the water side of such a kink).  Against the solve without
+ * the halving, over REF_SEED's 600 layouts (both scales, Fn_vol 2.5..9):
+ * no point lost, 5 gained (layout 7 full Fn_vol 6, 217 model 8.5, 509
+ * full 7.5, 521 full 8 and model 8.5), 2 on a lower stable root (73
+ * model 8: 1.868 deg for the airborne 15.63; 461 model 9: 1.609 for
+ * 6.059), 127 moved by less than 2e-5 rad, and no disagreement in
+ * test_lowest_root_reference's 600-layout probe.  Over the 66,000 points
+ * of the wide layouts: 43 gained, 3 on a lower stable root, each of
+ * those equilibrium_roots' lowest stable root, 1,900 moved by less than
+ * 2e-5 rad, and 6 lost, where the old answer was on a deeper heave root
+ * and the least one has no stable trim (wide layout 261 from 0, model
+ * Fn_vol 7.25, the old 4.718 deg: heave roots 0.304, 0.323 and the old
+ * answer's 1.950; test_least_heave_root_taken).
+ *
+ * The answer is a function of the trim alone only where this scan runs:
+ * solve_lambda runs it when a call on its way meets the test of several
+ * roots (heave_residual), and a warm start next to a root may meet none.
  */
 #define LOWEST_DEPTH_STEP 0.05
 #define LOWEST_GAP_STEP 0.25
 #define LOWEST_MAX_STEPS 4000
+#define LOWEST_HALVINGS 64	/* a solve's: see above */
+#define LOWEST_RES 1e-9		/* the least step, of the largest */
 
 static int
 solve_lambda_lowest(struct eq_ctx *cx)
 {
 	double lo = 0, glo, gl, l, dl_max, step, per;
-	int k;
+	int k, halvings = LOWEST_HALVINGS;
 
 	per = 2.0 * cx->h.beam_m * cx->trim.sin_t;
 	dl_max = LOWEST_DEPTH_STEP * cx->least_chord_m / per;
@@ -391,12 +370,22 @@ solve_lambda_lowest(struct eq_ctx *cx)
 	if ((glo = heave_residual(0, cx)) >= 0 || cx->bad)
 		return cx->bad ? -1 : 0;	/* the wings carry it: airborne at this trim */
 	for (k = 1; k <= LOWEST_MAX_STEPS; k++) {
+		double wings_lo = cx->ev.af.lift_n;
+
 		step = LOWEST_GAP_STEP * cx->ev.af.converging_gap_m / per;
 		if (!(step < dl_max))
 			step = dl_max;
-		l = lo + step;
-		if ((gl = heave_residual(l, cx)) >= 0 || cx->bad)
-			return cx->bad ? -1 : heave_brent(cx, lo, glo, l, gl);
+		for (;;) {
+			l = lo + step;
+			if ((gl = heave_residual(l, cx)) >= 0 || cx->bad)
+				return cx->bad ? -1 : heave_brent(cx, lo, glo, l, gl);
+			/* no root inside unless the bottom's end lift with the wings' greater reaches W */
+			if (cx->ev.att.lift_n + fmax(wings_lo, cx->ev.af.lift_n) < cx->weight_n ||
+			    halvings == 0 || step <= LOWEST_RES * dl_max)
+				break;
+			halvings--;
+			step *= 0.5;
+		}
 		lo = l;
 		glo = gl;
 	}
@@ -1208,10 +1197,45 @@ scan_u(int i)
 	return log(TAU_LO + (TAU_HI - TAU_LO) * i / (double)SCAN_STEPS);
 }
 
+/*
+ * The jump rule (vehicle.h).  Only where the first test reads a jump does
+ * it cost more: 3 evaluations a halving, about 17 from a bracket of the
+ * default tolerance to EQUILIBRIUM_JUMP_RES at 2.5 deg; over REF_SEED's
+ * 600 layouts the planing solves' trims evaluated grew by 2.4 %.
+ */
 int
-equilibrium_change_is_root(double m_lo, double m_hi, double m_wide_lo, double m_wide_hi)
+equilibrium_bracket_is_root(int (*m)(void *p, double trim_rad, double *m_nm), void *p,
+    double *lo, double *hi, double *m_lo, double *m_hi)
 {
-	return fabs(m_lo - m_hi) <= 0.5 * fabs(m_wide_lo - m_wide_hi);
+	double a = *lo, b = *hi, ma = *m_lo, mb = *m_hi;
+
+	for (;;) {
+		double w = b - a, wa, wb, c, mc;
+
+		if (m(p, a - EQUILIBRIUM_JUMP_WIDEN * w, &wa) < 0 ||
+		    m(p, b + EQUILIBRIUM_JUMP_WIDEN * w, &wb) < 0)
+			return -1;
+		if (fabs(ma - mb) <= 0.5 * fabs(wa - wb)) {
+			*lo = a;
+			*hi = b;
+			*m_lo = ma;
+			*m_hi = mb;
+			return 1;
+		}
+		/* a jump at this width: is there a root beside it, inside the bracket? */
+		if (!(w > EQUILIBRIUM_JUMP_RES * a))
+			return 0;
+		c = 0.5 * (a + b);
+		if (m(p, c, &mc) < 0)
+			return -1;
+		if ((mc > 0) == (ma > 0)) {
+			a = c;
+			ma = mc;
+		} else {
+			b = c;
+			mb = mc;
+		}
+	}
 }
 
 double
@@ -1320,6 +1344,16 @@ found_d:
 	*us = d;
 	*ms = md;
 	return !cx->bad;
+}
+
+/* The residual in full, for equilibrium_bracket_is_root. */
+static int
+planing_residual(void *p, double tau, double *m)
+{
+	struct eq_ctx *cx = p;
+
+	*m = pitch_residual(tau, cx);
+	return cx->bad ? -1 : 0;
 }
 
 int
@@ -1443,6 +1477,33 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 							u0 = ub;
 							r0 = rb;
 							c0 = c1;
+						} else if (cx.branches && ra <= 0 && rb <= 0 &&
+						    (c0 ? r1 <= 0 : r0 <= 0)) {
+							/*
+							 * Both sides of the kink and the water-side grid
+							 * end bow-down, with branches about: the least
+							 * heave root may jump inside the water side to a
+							 * bow-up stretch (solve_lambda_lowest;
+							 * test_bracket_ends_as_checked's layout, 10.612
+							 * deg), which the golden search finds; its
+							 * bow-up point and the bow-down end above it are
+							 * the bracket.
+							 */
+							double us = 0, ms = 0;
+
+							if (scan_pair_search(&cx, c0 ? ub : u0, c0 ? u1 : ua, 0,
+							    &us, &ms)) {
+								if (!c0) {
+									u1 = ua;
+									r1 = ra;
+									c1 = c0;
+								}
+								u0 = us;
+								r0 = ms;
+								c0 = 0;
+							}
+							if (cx.bad)
+								goto out;
 						}
 						if (r0 > 0 && r1 <= 0) {
 							t0 = exp(u0);
@@ -1618,10 +1679,11 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				 * with a wing in suction) the residual jumps, and Brent
 				 * ends on the jump.  Across a root the residual's change
 				 * shrinks with the bracket; across a jump it does not.
-				 * So with branches about, the change across the final
-				 * bracket (width w) is set against the change across
-				 * EQUILIBRIUM_JUMP_WIDEN w on either side: about 1 / (2 WIDEN + 1)
-				 * of it at a root, nearly all of it at a jump.  A jump
+				 * So with branches about, equilibrium_bracket_is_root
+				 * decides (vehicle.h: the change across the final bracket
+				 * against the change across EQUILIBRIUM_JUMP_WIDEN widths
+				 * on either side, the bracket halved while it reads as a
+				 * jump, so that a root beside one is still found).  A jump
 				 * from bow-up to bow-down balances nothing: the scan goes
 				 * on above it.  (Where the hull leaves the water the
 				 * residual has a kink, not a step: N <= 0 is clear,
@@ -1642,16 +1704,34 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 					break;
 				}
 				{
-					double a = lo, b = hi, w = b - a, ma, mb;
+					double a = lo, b = hi;
+					int rc = equilibrium_bracket_is_root(planing_residual, &cx, &a, &b, &xl,
+					    &xu);
 
-					ma = pitch_residual(a - EQUILIBRIUM_JUMP_WIDEN * w, &cx);
-					mb = pitch_residual(b + EQUILIBRIUM_JUMP_WIDEN * w, &cx);
-					if (cx.bad)
+					if (rc < 0 || cx.bad)
 						goto out;
-					if (equilibrium_change_is_root(xl, xu, ma, mb)) {
+					if (rc) {
+						/*
+						 * A root beside a jump inside Brent's bracket: its
+						 * iterate may be across the jump, on the other
+						 * heave root; the answer is the narrowed bracket's
+						 * end nearer zero.
+						 */
+						if (b - a < hi - lo)
+							tau = fabs(xl) <= fabs(xu) ? a : b;
 						found = 1;
 						break;
 					}
+					/*
+					 * A jump: the scan goes on from the next grid point,
+					 * with no line of warm starts through the test's last
+					 * two trims, which its halvings left as little as
+					 * 1e-9 of the trim apart: the wings' lift extrapolated
+					 * along it a grid step on was nonsense (REF_SEED
+					 * layout 223 at full Fn_vol 6: lambda 7.9e16 at 1.85
+					 * deg from a jump at 0.462, and the point lost).
+					 */
+					cx.ws_n = 0;
 				}
 				u0 = u1;
 				t0 = t1;

@@ -73,6 +73,16 @@ roots_residual(struct roots_ctx *cx, double tau)
 	return cx->last.bal.moment_nm;
 }
 
+/* The same for equilibrium_bracket_is_root: 0, or -1 where it failed. */
+static int
+roots_residual_m(void *p, double tau, double *m)
+{
+	struct roots_ctx *cx = p;
+
+	*m = roots_residual(cx, tau);
+	return cx->bad ? -1 : 0;
+}
+
 /* The same in u = ln(tau), for GSL's Brent. */
 static double
 roots_residual_log(double u, void *p)
@@ -127,31 +137,25 @@ out:
  * of the residual (the heave root switching between wetted lengths, a
  * wing in suction)?  equilibrium_planing's rule: if the hull is clear at
  * the bracket's bow-down end, the step where it leaves the water is a
- * kink, a root; else equilibrium_change_is_root (vehicle.h) decides on
+ * kink, a root; else equilibrium_bracket_is_root (vehicle.h) decides on
  * the change across the bracket against the change across
- * EQUILIBRIUM_JUMP_WIDEN widths either side.  equilibrium.c runs
- * the test only when a heave solve of the speed was unsure (no jump is
- * possible otherwise); here it runs at every water-borne bracket, as the
- * reference of test_lowest_root_reference does.  1 root, 0 jump, -1.
+ * EQUILIBRIUM_JUMP_WIDEN widths either side, halving the bracket while it
+ * reads as a jump (a root beside a jump: [lo, hi] is then narrowed to
+ * it).  equilibrium.c runs the test only when a heave solve of the speed
+ * was unsure (no jump is possible otherwise); here it runs at every
+ * water-borne bracket, as the reference of test_lowest_root_reference
+ * does.  1 root, 0 jump, -1.
  */
 static int
-roots_is_root(struct roots_ctx *cx, double lo, double hi, double mlo, double mhi)
+roots_is_root(struct roots_ctx *cx, double *lo, double *hi, double *mlo, double *mhi)
 {
-	double w = hi - lo, ma, mb;
-	int clear_down;
-
 	/* the bow-down end: hi for a stable root, lo for an unstable one */
-	roots_residual(cx, mlo > 0 ? hi : lo);
+	roots_residual(cx, *mlo > 0 ? *hi : *lo);
 	if (cx->bad)
 		return -1;
-	clear_down = cx->last.airborne;
-	if (clear_down)
+	if (cx->last.airborne)
 		return 1;
-	ma = roots_residual(cx, lo - EQUILIBRIUM_JUMP_WIDEN * w);
-	mb = roots_residual(cx, hi + EQUILIBRIUM_JUMP_WIDEN * w);
-	if (cx->bad)
-		return -1;
-	return equilibrium_change_is_root(mlo, mhi, ma, mb);
+	return equilibrium_bracket_is_root(roots_residual_m, cx, lo, hi, mlo, mhi);
 }
 
 /* One grid (or kink) point of the scan. */
@@ -184,7 +188,7 @@ static int
 roots_one(struct roots_ctx *cx, gsl_root_fsolver *s, const struct roots_pt *a,
     const struct roots_pt *b, double tol, int max_iter, struct equilibrium_root *r)
 {
-	double tau = 0, lo = 0, hi = 0, mlo = 0, mhi = 0, h, mp, mm;
+	double tau = 0, lo = 0, hi = 0, mlo = 0, mhi = 0, h, mp, mm, w;
 	int rc;
 
 	rc = roots_refine(cx, s, a->u, b->u, tol, max_iter, &tau, &lo, &hi, &mlo, &mhi);
@@ -216,12 +220,29 @@ roots_one(struct roots_ctx *cx, gsl_root_fsolver *s, const struct roots_pt *a,
 			mhi = mh;
 		}
 	}
-	rc = roots_is_root(cx, lo, hi, mlo, mhi);
+	w = hi - lo;
+	rc = roots_is_root(cx, &lo, &hi, &mlo, &mhi);
 	if (rc <= 0)
 		return rc;
-	h = ROOT_STIFF_STEP * tau;
-	mp = roots_residual(cx, tau + h);
-	mm = roots_residual(cx, tau - h);
+	if (hi - lo < w) {
+		/*
+		 * A root beside a jump (equilibrium_bracket_is_root narrowed the
+		 * bracket): Brent's iterate may be across the jump, on the other
+		 * heave root, and so may a difference over ROOT_STIFF_STEP (and the
+		 * wide bracket that read as a root: its ends may straddle the
+		 * jump).  The root is inside the narrowed bracket, its end nearer
+		 * zero the trim, and the slope the bracket's secant, over which M
+		 * changes continuously (the test's reading).
+		 */
+		tau = fabs(mlo) <= fabs(mhi) ? lo : hi;
+		mp = mhi;
+		mm = mlo;
+		h = 0.5 * (hi - lo);
+	} else {
+		h = ROOT_STIFF_STEP * tau;
+		mp = roots_residual(cx, tau + h);
+		mm = roots_residual(cx, tau - h);
+	}
 	roots_residual(cx, tau);
 	if (cx->bad)
 		return -1;

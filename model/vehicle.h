@@ -112,10 +112,11 @@ struct equilibrium_result {
  * equilibrium.c, scan_pair_search).  For each trim the wetted length solves
  * heave with the wings' lift at the keel depth it implies (monotone in
  * lambda, one root, unless a wing in suction loses lift as the keel sinks:
- * then the least root its scan's steps resolve, a pair closer than a step
- * not resolved (solve_lambda_lowest), and a bow-up to bow-down change that
- * is a jump of the residual between two such roots is no equilibrium;
- * equilibrium.c).
+ * then the least root its scan's steps resolve, a step halved where a
+ * pair could hide in it, within a budget a solve (solve_lambda_lowest),
+ * and a bow-up to bow-down change that is a jump of the residual between
+ * two such roots is no equilibrium, a root beside one is:
+ * equilibrium_bracket_is_root).
  * rho/nu are the water.  HYDRO_EINVAL: no equilibrium in the bracket
  * (out untouched).  EQUILIBRIUM_NOT_CONVERGED: a bracket holds a root but
  * max_iter Brent steps did not close it to tol_trim_rad; out is the state
@@ -140,16 +141,29 @@ int equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc,
 
 /*
  * The jump test of a change of sign of the pitch residual, the one rule
- * equilibrium_planing and equilibrium_roots share.  m_lo, m_hi: M at the
- * ends of the final bracket [lo, hi], width w; m_wide_lo, m_wide_hi: M at
- * lo - EQUILIBRIUM_JUMP_WIDEN w and hi + EQUILIBRIUM_JUMP_WIDEN w.  Across
- * a root the change shrinks with the bracket (about 1 / (2 WIDEN + 1) of
- * the wide one), across a jump (the heave root switching between wetted
- * lengths, or the hull meeting the water with a wetted length at once) it
- * does not: a root when it is at most half the wide change.
+ * equilibrium_planing and equilibrium_roots share: is the change of sign
+ * inside [*lo, *hi] (M there *m_lo, *m_hi, of opposite signs) a root, M
+ * crossing zero continuously, or only a jump of M across which it changes
+ * sign (the heave root switching between wetted lengths, or the hull
+ * meeting the water with a wetted length at once)?  The change across
+ * the bracket, width w, is set against the change across
+ * EQUILIBRIUM_JUMP_WIDEN w on either side: across a root it shrinks with
+ * the bracket (about 1/21 of the wide one), across a jump it does not; a
+ * root when it is at most half the wide change.  Where it reads as a
+ * jump the bracket is halved, the half with the change of sign kept, and
+ * tested again, down to EQUILIBRIUM_JUMP_RES of its trim: a root next to
+ * a jump (closer than the trim tolerance: REF_SEED layout 7, full Fn_vol
+ * 6, where the least heave root jumps at 2.5698486 deg to a branch whose
+ * M, +243.6 N m there, crosses zero 1.3e-5 deg higher) reads as a root
+ * once the bracket no longer holds the jump; a jump reads as one at
+ * every width.  m(p, trim, &M) evaluates M in full (0, or < 0 on failure).
+ * Returns 1 a root, [*lo, *hi] and *m_lo, *m_hi then the bracket that
+ * read so (inside the one given); 0 a jump; -1 an evaluation failed.
  */
 #define EQUILIBRIUM_JUMP_WIDEN 10.0
-int equilibrium_change_is_root(double m_lo, double m_hi, double m_wide_lo, double m_wide_hi);
+#define EQUILIBRIUM_JUMP_RES 1e-9
+int equilibrium_bracket_is_root(int (*m)(void *p, double trim_rad, double *m_nm), void *p,
+    double *lo, double *hi, double *m_lo, double *m_hi);
 
 /* Trim of point i (0..24) of the scan for the lowest stable root (rad). */
 double equilibrium_scan_trim(int i);

@@ -1050,6 +1050,56 @@ test_bracket_ends_as_checked(void **state)
 }
 
 /*
+ * The least heave root, where the old first step from lambda 0 stepped
+ * over a close pair (T23's wide search, layout 261 from 0, at model
+ * Fn_vol 7.25): the planing solve answered 4.7181196163 deg on the heave
+ * root at lambda 1.950033 (M +1.2e-4 N m).  A scan of the heave residual
+ * there from lambda 0 in steps of 1e-5 (every root bisected, T24's probe)
+ * has roots at 0.303924 (M -6.038 N m), 0.323365 and 1.950033: the least
+ * is 0.303924, which the solve now takes (within 1e-4, more than its
+ * closure to 1e-5 W moves it by, far less than the 0.019 to the next
+ * root).  With the least root M stays bow-down there, and
+ * equilibrium_roots has no stable root at this speed: nor has the solve.
+ */
+static void
+test_least_heave_root_taken(void **state)
+{
+	static const struct vehicle_override ov[] = {
+		{ "wing.main.incidence_deg", "-1.97546" }, { "wing.main.x_m", "1.2921" },
+		{ "wing.main.te_height_m", "0.186319" }, { "wing.tail.incidence_deg", "5.24812" },
+		{ "wing.tail.x_m", "8.31164" }, { "wing.tail.te_height_m", "0.424121" },
+		{ "thrust.offset_m", "-2.2515" }, { "thrust.angle_deg", "-2.01811" },
+		{ "hull.vcg_m", "1.08314" }, { "hull.frontal_area_m2", "5.11972" },
+		{ "hull.mass_kg", "6355.02" }, { "wing.tail.chord_m", "1.43002" },
+		{ "environment.g_mps2", "11.8825" }, { "aero.method", "amiri2014" },
+		{ "wing.main.airfoil", "naca2412" }, { "wing.tail.airfoil", "naca2412" },
+	};
+	struct vehicle *v;
+	struct predict_opts o;
+	struct equilibrium_result r;
+	struct equilibrium_root rr[32];
+	double speed;
+	int n, i;
+
+	(void)state;
+	v = test_vehicle_load(ov, (int)(sizeof ov / sizeof ov[0]));
+	predict_opts_default(&o);
+	speed = vehicle_speed_at_fn(v, PREDICT_MODEL, 7.25);
+	assert_true(equilibrium_at_trim(v, &v->model, speed, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, 4.7181196163 * DEG, &r) >= 0);
+	assert_true(fabs(r.att.lambda - 0.303924) < 1e-4);
+	assert_true(r.bal.moment_nm < 0);
+	n = equilibrium_roots(v, &v->model, speed, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, o.tol_trim_rad, o.max_iter, rr, 32);
+	assert_true(n >= 0 && n <= 32);
+	for (i = 0; i < n; i++)
+		assert_false(rr[i].stable);
+	assert_int_equal(equilibrium_planing(v, &v->model, speed, v->model.density_kgpm3,
+	    v->model.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r), HYDRO_EINVAL);
+	vehicle_free(v);
+}
+
+/*
  * Odd layouts, the property every point must have: a search over the
  * free inputs of the default vehicle (wing incidences, places, heights,
  * sections, thrust line, VCG, frontal area) ran thousands of layouts, some
@@ -1528,6 +1578,45 @@ test_lowest_root_reference(void **state)
 	assert_true(noeq > 0);
 	assert_true(jumps > 0);
 	assert_true(pairs > 0);
+}
+
+/*
+ * A root next to a jump (the jump rule, vehicle.h's
+ * equilibrium_bracket_is_root).  REF_SEED layout 7 at full Fn_vol 6: the
+ * least heave root jumps at 2.5698486 deg from lambda 8.65 (M +2.1e6
+ * N m) to a pair born there at lambda 1.48819, with M +243.6 N m at the
+ * fold; on the pair's lower (least) branch M falls through zero at
+ * 2.569862 deg (T24's probe: each heave root bisected, the fold by a
+ * golden search of the residual's maximum).  That is a root 1.3e-5 deg
+ * from the jump, under the trim tolerance (5.7e-4 deg), so Brent's final
+ * bracket straddles both and read as a jump: the solve answered no
+ * equilibrium, where equilibrium_roots has its stable root.  The answer
+ * must be that root, within 2 tolerances (the heave closure, 1e-5 W,
+ * moves M there by up to a few hundred N m, a few 1e-5 deg of trim),
+ * on the least branch (lambda within 0.01 of the fold's; the other
+ * root, 8.6, is far).
+ */
+static void
+test_root_beside_jump(void **state)
+{
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = REF_SEED;
+	struct vehicle *v;
+	struct predict_opts o;
+	struct equilibrium_result r;
+	int n;
+
+	(void)state;
+	for (n = 1; n <= 7; n++)
+		random_layout(&x, ov, val);
+	v = test_vehicle_load(ov, 12);
+	predict_opts_default(&o);
+	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 6.0),
+	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+	assert_true(fabs(r.att.trim_rad - 2.569862 * DEG) < 2 * o.tol_trim_rad);
+	assert_true(fabs(r.att.lambda - 1.48819) < 0.01);
+	vehicle_free(v);
 }
 
 /*
@@ -2151,7 +2240,12 @@ note_words(const char *s, char *out, size_t n)
  * last printed digit (3 roots here: "lambda 0.53" / "0.54" at lambda
  * 0.534962 / 0.535014, "tau 1.23" / "1.24" at 1.23499 / 1.23500 deg):
  * the words and the status must agree, the figures within 2 tolerances
- * of trim.
+ * of trim.  2,878 since the least heave root is resolved (T24): layout 7
+ * at full Fn_vol 6 (2.56985 deg, next to the jump of the least root at
+ * 2.5698486 deg, equilibrium_bracket_is_root) and at model Fn_vol 6.25
+ * (2.2587 deg) had no equilibrium before, their least roots' pairs
+ * stepped over; a fine scan of every heave root there has M crossing
+ * zero on the least root's branch at 2.569862 and 2.258671 deg.
  */
 static void
 test_roots_note_is_table_note(void **state)
@@ -2203,7 +2297,7 @@ test_roots_note_is_table_note(void **state)
 		}
 		vehicle_free(v);
 	}
-	assert_int_equal(points, 2876);
+	assert_int_equal(points, 2878);
 	assert_true(heave > 100);	/* the sample holds the note */
 	assert_int_equal(differ, 0);
 }
@@ -2529,6 +2623,8 @@ main(void)
 		cmocka_unit_test(test_heave_note_whole),
 		cmocka_unit_test(test_heave_note_gate_depth),
 		cmocka_unit_test(test_bracket_ends_as_checked),
+		cmocka_unit_test(test_least_heave_root_taken),
+		cmocka_unit_test(test_root_beside_jump),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
