@@ -5,14 +5,15 @@
  * a report_data by hand and get the same summaries the program prints.
  */
 #include "report/report.h"
+#include "report/session.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static void
-series_free(struct report_series *s)
+void
+report_series_free(struct report_series *s)
 {
 	free(s->t_s);
 	free(s->speed_mps);
@@ -46,7 +47,7 @@ report_data_free(struct report_data *d)
 	for (i = 0; i < d->n_runs; i++) {
 		free(d->runs[i].note);
 		free(d->runs[i].chan);
-		series_free(&d->runs[i].hist);
+		report_series_free(&d->runs[i].hist);
 	}
 	free(d->runs);
 	free(d->groups);

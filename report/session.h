@@ -37,10 +37,12 @@ void report_opts_default(struct report_opts *o);
  * as its lowest and highest sample at their own scans' times, the earlier
  * first (NaN samples skipped; a point after some is flagged in its
  * channel's gap array, which is NULL when every sample is a point).
- * -1: out of memory (*h empty).
+ * -1: out of memory (*h empty).  The caller frees *h with report_series_free.
  */
 int report_series_decimate(struct report_series *h, const double *speed, const double *drag,
     const double *trim, size_t n, int64_t first_scan, double dt_s);
+/* Free what report_series_decimate allocated in *h (every array) and empty it. */
+void report_series_free(struct report_series *h);
 
 /*
  * Reduce every run of the session (zero records skipped) and, with a

@@ -1730,20 +1730,14 @@ test_history_decimate_own_times(void **state)
 	assert_int_equal(n_dip, 1);
 	for (i = 0; i < N; i++)
 		assert_true(speed[i] >= lo && speed[i] <= hi);
-	free(h.t_s);
-	free(h.speed_mps);
-	free(h.drag_t_s);
-	free(h.drag_n);
+	report_series_free(&h);
 	assert_int_equal(report_series_decimate(&h, speed, drag, NULL, REPORT_HIST_MAX, first_scan,
 	    dt_s), 0);
 	assert_int_equal(h.n, REPORT_HIST_MAX);
 	for (i = 0; i < h.n; i++)
 		assert_true(h.t_s[i] == (double)(first_scan + (int64_t)i) * dt_s &&
 		    h.drag_t_s[i] == h.t_s[i] && h.speed_mps[i] == speed[i] && h.drag_n[i] == drag[i]);
-	free(h.t_s);
-	free(h.speed_mps);
-	free(h.drag_t_s);
-	free(h.drag_n);
+	report_series_free(&h);
 }
 
 /*
