@@ -981,31 +981,56 @@ run_status(const char *path, int64_t run_id, char *out, size_t n)
 
 /*
  * Hold path's write lock from a second connection; wait till the writer
- * says it waits, what it said into said (n bytes; NULL: not kept).
+ * has met it (writer_error says it waits or, a wait shorter than the time
+ * between two looks, that it gave up), what it said as it began to wait
+ * into said (n bytes, "" if it never said it; NULL: not kept).  said is
+ * read from the writer's log (stderr, into a file meanwhile and copied
+ * back after): with a 0.2 s budget writer_error holds the wait's message
+ * for 0.18 s, and a test thread not run for that long on a loaded machine
+ * saw only the give-up, waited 10 s for a message gone, and failed.
  */
 static sqlite3 *
 lock_until_writer_waits(struct pfx *f, char *said, size_t n)
 {
 	struct daq_pipe_stats st;
 	sqlite3 *h;
+	FILE *log;
+	char before[sizeof st.writer_error], line[sizeof st.writer_error + 64], *w;
 	double t0;
+	int fd2, met = 0;
 
+	if (said)
+		said[0] = '\0';
 	assert_int_equal(sqlite3_open(f->path, &h), SQLITE_OK);
 	sqlite3_busy_timeout(h, 5000);
 	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	/* the lock held, nothing the writer stores can change writer_error but meeting it */
+	daq_pipe_stats(f->p, &st);
+	snprintf(before, sizeof before, "%s", st.writer_error);
+	assert_non_null(log = tmpfile());
+	fflush(stderr);
+	assert_true((fd2 = dup(2)) >= 0);
+	assert_int_equal(dup2(fileno(log), 2), 2);
 	push(f, 0, 1500, 100, NULL);
-	t0 = util_mono_s();
-	for (;;) {
+	for (t0 = util_mono_s(); !met && util_mono_s() - t0 <= 10.0; usleep(10000)) {
 		daq_pipe_stats(f->p, &st);
-		if (strstr(st.writer_error, "holds the database's lock; the writer waits")) {
-			if (said)
-				snprintf(said, n, "%s", st.writer_error);
-			return h;
-		}
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the writer does not wait for the lock: '%s'", st.writer_error);
-		usleep(10000);
+		met = strcmp(st.writer_error, before) != 0 &&
+		    (strstr(st.writer_error, "holds the database's lock; the writer waits") ||
+		    strstr(st.writer_error, "has held the database's lock"));
 	}
+	dup2(fd2, 2);
+	close(fd2);
+	rewind(log);
+	while (fgets(line, sizeof line, log)) {
+		fputs(line, stderr);
+		if (said && said[0] == '\0' && strstr(line, "the writer waits") &&
+		    (w = strstr(line, "writer: ")) != NULL)
+			snprintf(said, n, "%.*s", (int)strcspn(w + 8, "\n"), w + 8);
+	}
+	fclose(log);
+	if (!met)
+		fail_msg("the writer does not wait for the lock: '%s'", st.writer_error);
+	return h;
 }
 
 /*
