@@ -143,6 +143,7 @@ struct daq_pipe {
 	uint32_t w_token;
 	int64_t w_run_id;
 	int w_failed;
+	char w_failed_why[DB_TEXT_NOTE];	/* what failed the run's data, as said then */
 	int w_gone;			/* the database file is no longer at its path */
 	char w_kind[8];
 	int w_zero;			/* w_kind is "zero": the writer sums volts per channel */
@@ -271,6 +272,23 @@ set_writer_error(struct daq_pipe *p, const struct util_err *e)
 	writer_error_say(p, e, 1);
 }
 
+/*
+ * The run's data failed: the rest of the run is not stored.  What failed
+ * is kept (its first failure) for the close's disk_full event and for
+ * writer_error while the run goes on: a lock waited for and released in
+ * between (an operator's note) replaced writer_error with "storing went
+ * on after it", which tank status then said for the rest of the run and
+ * the event gave as why the data were not stored.
+ */
+static void
+w_data_failed(struct daq_pipe *p, const struct util_err *e)
+{
+	set_writer_error(p, e);
+	if (p->w_failed_why[0] == '\0')
+		util_err_str(e, p->w_failed_why, sizeof p->w_failed_why);
+	p->w_failed = 1;
+}
+
 /* A commit stored something: a failure said before no longer holds. */
 static void
 writer_error_resolved(struct daq_pipe *p)
@@ -390,17 +408,25 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 			    end == quit_end ? " and tankd is stopping" : "");
 		}
 	}
-	if (p->w_lock_t0 > 0 && p->w_lock_failed) {
+	if (p->w_lock_t0 > 0 && (p->w_lock_failed || p->w_failed)) {
 		/*
-		 * The wait gave up and what it gave up on is not stored (a run's
-		 * data: the rest of the run, until its close): the failure stays
-		 * said (a run's disk_full event quotes it), and the next commit
+		 * The wait gave up and what it gave up on is not stored, or the
+		 * run's data failed before (the rest of the run is not stored,
+		 * until its close): the failure stays said, and the next commit
 		 * says when storing went on.  Said as the lock's release, it
 		 * read as if nothing had been lost, for the rest of the run too,
-		 * and the event gave that as the reason.
+		 * and the run's disk_full event gave that as the reason.  The
+		 * wait's own message had replaced the run's failure: said again.
 		 */
-		log_warnx("writer: %s: another program held the database's lock for %.1f s; what "
-		    "the wait gave up on is not stored", db_path(p->db), util_mono_s() - p->w_lock_t0);
+		log_warnx("writer: %s: another program held the database's lock for %.1f s; %s",
+		    db_path(p->db), util_mono_s() - p->w_lock_t0, p->w_failed ?
+		    "the run's data are still not stored" : "what the wait gave up on is not stored");
+		if (p->w_failed && p->w_failed_why[0] != '\0') {
+			pthread_mutex_lock(&p->done_mu);
+			snprintf(p->s_error, sizeof p->s_error, "%s", p->w_failed_why);
+			p->s_error_open = 1;
+			pthread_mutex_unlock(&p->done_mu);
+		}
 	} else if (p->w_lock_t0 > 0) {
 		util_err_set(&le, db_path(p->db), 0, NULL, "another program held the database's "
 		    "lock for %.1f s; storing went on after it (scans the buffer could not hold "
@@ -439,8 +465,7 @@ static int
 w_commit_run(struct daq_pipe *p, struct util_err *e)
 {
 	if (w_commit(p, e) != 0) {
-		set_writer_error(p, e);
-		p->w_failed = 1;
+		w_data_failed(p, e);
 		return -1;
 	}
 	pthread_mutex_lock(&p->done_mu);
@@ -644,6 +669,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 	p->w_token = op->token;
 	p->w_run_id = id;
 	p->w_failed = 0;
+	p->w_failed_why[0] = '\0';
 	snprintf(p->w_kind, sizeof p->w_kind, "%s", r.kind[0] ? r.kind : "run");
 	p->w_zero = strcmp(p->w_kind, "zero") == 0;	/* not a strcmp per sample */
 	p->acc_n = 0;
@@ -807,10 +833,9 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		return util_err_set(e, NULL, 0, NULL, "the run never opened");
 	if (w_flush(p, e) != 0) {
 		/* the data could not be stored: close what is there */
-		set_writer_error(p, e);
+		w_data_failed(p, e);
 		w_rollback(p);
 		p->acc_n = 0;
-		p->w_failed = 1;
 	}
 	/*
 	 * A storage failure wins over a requested ok or overrun (a replay
@@ -832,7 +857,8 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		speed = p->wch[p->w_speed_idx].speed_sum / (double)p->wch[p->w_speed_idx].speed_n;
 	if (p->w_failed) {
 		pthread_mutex_lock(&p->done_mu);
-		snprintf(data_why, sizeof data_why, "%s", p->s_error);
+		snprintf(data_why, sizeof data_why, "%s", p->w_failed_why[0] ? p->w_failed_why :
+		    p->s_error);
 		pthread_mutex_unlock(&p->done_mu);
 	}
 	/*
@@ -843,6 +869,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	 */
 	failed = p->w_failed;
 	p->w_failed = 0;
+	p->w_failed_why[0] = '\0';
 	if (w_close_write(p, p->w_run_id, status, op->ended_utc, p->w_stored, speed,
 	    failed ? data_why : NULL, op->ev_lost, p->w_lost_note, e) != 0) {
 		/*
@@ -1107,10 +1134,9 @@ writer_main(void *arg)
 		util_err_clear(&e);
 		if (it.kind == DAQ_ITEM_DATA) {
 			if (w_data(p, &it, &commit, &e) != 0) {
-				set_writer_error(p, &e);
+				w_data_failed(p, &e);
 				w_rollback(p);
 				p->acc_n = 0;
-				p->w_failed = 1;
 				commit = 0;
 			}
 			daq_ring_release(p->ring);

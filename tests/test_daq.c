@@ -1668,6 +1668,95 @@ data_failure_resolved_by_close(void **state)
 }
 
 /*
+ * A run's data refused (a full disk: a trigger refuses its blocks), room
+ * again, then an operator's note waits behind another program's lock and
+ * gets in (the default 60 s budget, busy timeout 20 ms): the rest of the
+ * run is still not stored, so writer_error still says why, and so does
+ * the run's disk_full event.  Before, the lock's release ("storing went on
+ * after it") replaced the disk's failure, in tank status for the rest of
+ * the run and as the event's reason, as 99f8455 fixed for a wait that
+ * gave up.
+ */
+static void
+data_failure_outlives_lock_wait(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i;
+	sqlite3 *h;
+	sqlite3_stmt *q;
+	uint32_t req;
+	double t0;
+	int notes = 0, said = 0;
+
+	(void)state;
+	g_busy_ms = 20;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = 0;
+	sql_on(f.path, "CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
+	    "CREATE TRIGGER bfull BEFORE INSERT ON blocks WHEN (SELECT full FROM ctl) = 1 "
+	    "BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+	open_run(&f, 0);
+	push(&f, 0, 600, 100, NULL);	/* past the 250-scan commit point: refused */
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 5.0)
+			fail_msg("the blocks were not refused: '%s'", st.writer_error);
+		usleep(20000);
+	} while (strstr(st.writer_error, "disk full (test)") == NULL);
+	sql_on(f.path, "UPDATE ctl SET full = 0");
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "behind the lock", NULL), 0);
+	/* the message stands until the lock is released (60 s at most) */
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the note does not wait for the lock: '%s'", st.writer_error);
+		usleep(10000);
+	} while (strstr(st.writer_error, "the writer waits") == NULL);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
+	    -1, &q, NULL), SQLITE_OK);
+	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the note was never stored");
+		sqlite3_reset(q);
+		if (sqlite3_step(q) == SQLITE_ROW)
+			notes = sqlite3_column_int(q, 0);
+	}
+	sqlite3_finalize(q);
+	sqlite3_close(h);
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "disk full (test)") == NULL ||
+	    strstr(st.writer_error, "storing went on") != NULL)
+		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "disk_full");
+	daq_pipe_stats(f.p, &st);
+	assert_non_null(strstr(st.writer_error, "disk full (test); storing went on at "));
+	daq_pipe_close(f.p, NULL);
+	get_run(f.path, d.run_id, &r, &ev, &nev);
+	for (i = 0; i < nev; i++)
+		if (strcmp(ev[i].kind, "disk_full") == 0) {
+			said = 1;
+			if (strstr(ev[i].detail, "disk full (test)") == NULL ||
+			    strstr(ev[i].detail, "storing went on") != NULL)
+				fail_msg("the disk_full event: '%s'", ev[i].detail);
+		}
+	free(ev);
+	assert_true(said);
+	pfx_cleanup(&f);
+}
+
+/*
  * A replay closes each run with its recorded status ("ok"); when the copy
  * itself lost scans (the buffer full: clip events take slots the reader's
  * room left for data), the copy is not whole and must not say "ok".
@@ -2676,6 +2765,7 @@ main(void)
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
 		cmocka_unit_test(close_retried_is_posted),
 		cmocka_unit_test(data_failure_resolved_by_close),
+		cmocka_unit_test(data_failure_outlives_lock_wait),
 		cmocka_unit_test(session_mid_run_is_its_own_commit),
 		cmocka_unit_test(requested_ok_with_loss),
 		cmocka_unit_test(random_interleavings),
