@@ -8,7 +8,10 @@
 # to a recording in one the user can, opened read-only, and `tank runs`
 # left both beside the recording.  Now the directory judged is the
 # recording's.  As root every directory is writable (access() says so),
-# so the commands run as nobody there (setpriv); skipped without it.
+# so the commands run as nobody there (setpriv); skipped without it, and
+# where setpriv cannot make tank run as nobody (a container whose root
+# cannot take uid 65534, a tree nobody cannot reach): that failed the
+# test, as if tank had.
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
@@ -17,6 +20,9 @@ if [ "$(id -u)" -eq 0 ]; then
 	command -v setpriv >/dev/null 2>&1 && getent passwd nobody >/dev/null || {
 		echo "root without setpriv or user nobody: skipped"; exit 77; }
 	as="setpriv --reuid=65534 --regid=65534 --clear-groups"
+	# shellcheck disable=SC2086 # $as is a command and its options
+	$as "$BIN/tank" --help >/dev/null 2>&1 || {
+		echo "root, and setpriv cannot run $BIN/tank as nobody here: skipped"; exit 77; }
 fi
 S=$(mktemp -d /tmp/t_db_readonly_link.XXXXXX)
 trap 'chmod -R u+w "$S"; rm -rf "$S"' EXIT
