@@ -408,20 +408,21 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 			    end == quit_end ? " and tankd is stopping" : "");
 		}
 	}
-	if (p->w_lock_t0 > 0 && (p->w_lock_failed || p->w_failed)) {
+	if (p->w_lock_t0 > 0 && (p->w_lock_failed || p->w_failed_why[0] != '\0')) {
 		/*
 		 * The wait gave up and what it gave up on is not stored, or the
 		 * run's data failed before (the rest of the run is not stored,
-		 * until its close): the failure stays said, and the next commit
-		 * says when storing went on.  Said as the lock's release, it
-		 * read as if nothing had been lost, for the rest of the run too,
-		 * and the run's disk_full event gave that as the reason.  The
-		 * wait's own message had replaced the run's failure: said again.
+		 * until its close, whose own wait this may be): the failure stays
+		 * said, and the next commit says when storing went on.  Said as
+		 * the lock's release, it read as if nothing had been lost, for
+		 * the rest of the run too, and the run's disk_full event gave
+		 * that as the reason.  The wait's own message had replaced the
+		 * run's failure: said again.
 		 */
 		log_warnx("writer: %s: another program held the database's lock for %.1f s; %s",
-		    db_path(p->db), util_mono_s() - p->w_lock_t0, p->w_failed ?
-		    "the run's data are still not stored" : "what the wait gave up on is not stored");
-		if (p->w_failed && p->w_failed_why[0] != '\0') {
+		    db_path(p->db), util_mono_s() - p->w_lock_t0, p->w_failed_why[0] ?
+		    "the run's data failure stays said" : "what the wait gave up on is not stored");
+		if (p->w_failed_why[0] != '\0') {
 			pthread_mutex_lock(&p->done_mu);
 			snprintf(p->s_error, sizeof p->s_error, "%s", p->w_failed_why);
 			p->s_error_open = 1;
@@ -827,7 +828,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	const char *status;
 	char data_why[DB_TEXT_NOTE] = "";
 	double speed = NAN;
-	int c, failed;
+	int c, failed, rc;
 
 	if (op->token != p->w_token || p->w_run_id == 0)
 		return util_err_set(e, NULL, 0, NULL, "the run never opened");
@@ -869,9 +870,10 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	 */
 	failed = p->w_failed;
 	p->w_failed = 0;
-	p->w_failed_why[0] = '\0';
-	if (w_close_write(p, p->w_run_id, status, op->ended_utc, p->w_stored, speed,
-	    failed ? data_why : NULL, op->ev_lost, p->w_lost_note, e) != 0) {
+	rc = w_close_write(p, p->w_run_id, status, op->ended_utc, p->w_stored, speed,
+	    failed ? data_why : NULL, op->ev_lost, p->w_lost_note, e);
+	p->w_failed_why[0] = '\0';	/* kept for the close's own lock wait (w_begin) */
+	if (rc != 0) {
 		/*
 		 * Storage failed under the close itself (the disk still full):
 		 * the scans of this transaction are not stored (w_stored is back

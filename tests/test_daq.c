@@ -1675,7 +1675,8 @@ data_failure_resolved_by_close(void **state)
  * the run's disk_full event.  Before, the lock's release ("storing went on
  * after it") replaced the disk's failure, in tank status for the rest of
  * the run and as the event's reason, as 99f8455 fixed for a wait that
- * gave up.
+ * gave up.  The close waits behind the lock too: its commit says storing
+ * went on after the disk's failure, not after the lock's release.
  */
 static void
 data_failure_outlives_lock_wait(void **state)
@@ -1737,11 +1738,25 @@ data_failure_outlives_lock_wait(void **state)
 	if (strstr(st.writer_error, "disk full (test)") == NULL ||
 	    strstr(st.writer_error, "storing went on") != NULL)
 		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+	/* the close behind the lock too: its commit says storing went on, after the failure */
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the close does not wait for the lock: '%s'", st.writer_error);
+		usleep(10000);
+	} while (strstr(st.writer_error, "the writer waits") == NULL);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
 	wait_done(f.p, req, &d);
 	assert_string_equal(d.status, "disk_full");
 	daq_pipe_stats(f.p, &st);
-	assert_non_null(strstr(st.writer_error, "disk full (test); storing went on at "));
+	if (strstr(st.writer_error, "disk full (test); storing went on at ") == NULL)
+		fail_msg("writer_error once the close is stored: '%s'", st.writer_error);
 	daq_pipe_close(f.p, NULL);
 	get_run(f.path, d.run_id, &r, &ev, &nev);
 	for (i = 0; i < nev; i++)
