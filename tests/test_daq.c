@@ -981,31 +981,56 @@ run_status(const char *path, int64_t run_id, char *out, size_t n)
 
 /*
  * Hold path's write lock from a second connection; wait till the writer
- * says it waits, what it said into said (n bytes; NULL: not kept).
+ * has met it (writer_error says it waits or, a wait shorter than the time
+ * between two looks, that it gave up), what it said as it began to wait
+ * into said (n bytes, "" if it never said it; NULL: not kept).  said is
+ * read from the writer's log (stderr, into a file meanwhile and copied
+ * back after): with a 0.2 s budget writer_error holds the wait's message
+ * for 0.18 s, and a test thread not run for that long on a loaded machine
+ * saw only the give-up, waited 10 s for a message gone, and failed.
  */
 static sqlite3 *
 lock_until_writer_waits(struct pfx *f, char *said, size_t n)
 {
 	struct daq_pipe_stats st;
 	sqlite3 *h;
+	FILE *log;
+	char before[sizeof st.writer_error], line[sizeof st.writer_error + 64], *w;
 	double t0;
+	int fd2, met = 0;
 
+	if (said)
+		said[0] = '\0';
 	assert_int_equal(sqlite3_open(f->path, &h), SQLITE_OK);
 	sqlite3_busy_timeout(h, 5000);
 	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	/* the lock held, nothing the writer stores can change writer_error but meeting it */
+	daq_pipe_stats(f->p, &st);
+	snprintf(before, sizeof before, "%s", st.writer_error);
+	assert_non_null(log = tmpfile());
+	fflush(stderr);
+	assert_true((fd2 = dup(2)) >= 0);
+	assert_int_equal(dup2(fileno(log), 2), 2);
 	push(f, 0, 1500, 100, NULL);
-	t0 = util_mono_s();
-	for (;;) {
+	for (t0 = util_mono_s(); !met && util_mono_s() - t0 <= 10.0; usleep(10000)) {
 		daq_pipe_stats(f->p, &st);
-		if (strstr(st.writer_error, "holds the database's lock; the writer waits")) {
-			if (said)
-				snprintf(said, n, "%s", st.writer_error);
-			return h;
-		}
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the writer does not wait for the lock: '%s'", st.writer_error);
-		usleep(10000);
+		met = strcmp(st.writer_error, before) != 0 &&
+		    (strstr(st.writer_error, "holds the database's lock; the writer waits") ||
+		    strstr(st.writer_error, "has held the database's lock"));
 	}
+	dup2(fd2, 2);
+	close(fd2);
+	rewind(log);
+	while (fgets(line, sizeof line, log)) {
+		fputs(line, stderr);
+		if (said && said[0] == '\0' && strstr(line, "the writer waits") &&
+		    (w = strstr(line, "writer: ")) != NULL)
+			snprintf(said, n, "%.*s", (int)strcspn(w + 8, "\n"), w + 8);
+	}
+	fclose(log);
+	if (!met)
+		fail_msg("the writer does not wait for the lock: '%s'", st.writer_error);
+	return h;
 }
 
 /*
@@ -1640,6 +1665,110 @@ data_failure_resolved_by_close(void **state)
 		assert_string_equal(r.status, "disk_full");
 		pfx_cleanup(&f);
 	}
+}
+
+/*
+ * A run's data refused (a full disk: a trigger refuses its blocks), room
+ * again, then an operator's note waits behind another program's lock and
+ * gets in (the default 60 s budget, busy timeout 20 ms): the rest of the
+ * run is still not stored, so writer_error still says why, and so does
+ * the run's disk_full event.  Before, the lock's release ("storing went on
+ * after it") replaced the disk's failure, in tank status for the rest of
+ * the run and as the event's reason, as 99f8455 fixed for a wait that
+ * gave up.  The close waits behind the lock too: its commit says storing
+ * went on after the disk's failure, not after the lock's release.
+ */
+static void
+data_failure_outlives_lock_wait(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i;
+	sqlite3 *h;
+	sqlite3_stmt *q;
+	uint32_t req;
+	double t0;
+	int notes = 0, said = 0;
+
+	(void)state;
+	g_busy_ms = 20;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = 0;
+	sql_on(f.path, "CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
+	    "CREATE TRIGGER bfull BEFORE INSERT ON blocks WHEN (SELECT full FROM ctl) = 1 "
+	    "BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+	open_run(&f, 0);
+	push(&f, 0, 600, 100, NULL);	/* past the 250-scan commit point: refused */
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 5.0)
+			fail_msg("the blocks were not refused: '%s'", st.writer_error);
+		usleep(20000);
+	} while (strstr(st.writer_error, "disk full (test)") == NULL);
+	sql_on(f.path, "UPDATE ctl SET full = 0");
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "behind the lock", NULL), 0);
+	/* the message stands until the lock is released (60 s at most) */
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the note does not wait for the lock: '%s'", st.writer_error);
+		usleep(10000);
+	} while (strstr(st.writer_error, "the writer waits") == NULL);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
+	    -1, &q, NULL), SQLITE_OK);
+	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the note was never stored");
+		sqlite3_reset(q);
+		if (sqlite3_step(q) == SQLITE_ROW)
+			notes = sqlite3_column_int(q, 0);
+	}
+	sqlite3_finalize(q);
+	sqlite3_close(h);
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "disk full (test)") == NULL ||
+	    strstr(st.writer_error, "storing went on") != NULL)
+		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+	/* the close behind the lock too: its commit says storing went on, after the failure */
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the close does not wait for the lock: '%s'", st.writer_error);
+		usleep(10000);
+	} while (strstr(st.writer_error, "the writer waits") == NULL);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "disk_full");
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "disk full (test); storing went on at ") == NULL)
+		fail_msg("writer_error once the close is stored: '%s'", st.writer_error);
+	daq_pipe_close(f.p, NULL);
+	get_run(f.path, d.run_id, &r, &ev, &nev);
+	for (i = 0; i < nev; i++)
+		if (strcmp(ev[i].kind, "disk_full") == 0) {
+			said = 1;
+			if (strstr(ev[i].detail, "disk full (test)") == NULL ||
+			    strstr(ev[i].detail, "storing went on") != NULL)
+				fail_msg("the disk_full event: '%s'", ev[i].detail);
+		}
+	free(ev);
+	assert_true(said);
+	pfx_cleanup(&f);
 }
 
 /*
@@ -2651,6 +2780,7 @@ main(void)
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
 		cmocka_unit_test(close_retried_is_posted),
 		cmocka_unit_test(data_failure_resolved_by_close),
+		cmocka_unit_test(data_failure_outlives_lock_wait),
 		cmocka_unit_test(session_mid_run_is_its_own_commit),
 		cmocka_unit_test(requested_ok_with_loss),
 		cmocka_unit_test(random_interleavings),
