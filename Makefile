@@ -236,6 +236,16 @@ MAN_SECTIONS = $(patsubst .%,%,$(sort $(suffix $(MAN_PAGES))))
 # for all would take a /usr/local/bin the system made.  The ones kept, not
 # empty, stay listed while SHAREDIR is there, so that an uninstall after
 # the lab has moved its own files away removes them.
+# calib_keep_lab VERB,MORE: in a loop over the shipped calib/ files ($$f, as
+# installed at $$dst), go on to the next one, saying so, where $$dst is the
+# lab's: a symlink (install only puts files) or a file that differs.
+calib_keep_lab = if [ -L "$$dst" ]; then \
+		echo "make $(1): kept $$dst: a symlink, the lab's, not the shipped $$f"; continue; \
+	fi; \
+	if [ -e "$$dst" ] && ! cmp -s "$$f" "$$dst"; then \
+		echo "make $(1): kept $$dst: it differs from the shipped $$f$(2)"; continue; \
+	fi;
+
 install: all
 	@mkdir -p $(BUILD)
 	@made="$(BUILD)/installed-dirs.$$$$"; : > "$$made" || exit 1; \
@@ -266,14 +276,7 @@ install: all
 	install -m 644 model/vehicles/*.ini "$(DESTDIR)$(SHAREDIR)/vehicles/"
 	@for f in calib/*.cal calib/points/*.csv; do \
 		dst="$(DESTDIR)$(SHAREDIR)/$$f"; \
-		if [ -L "$$dst" ]; then \
-			echo "make install: kept $$dst: a symlink, the lab's, not the shipped $$f"; \
-			continue; \
-		fi; \
-		if [ -e "$$dst" ] && ! cmp -s "$$f" "$$dst"; then \
-			echo "make install: kept $$dst: it differs from the shipped $$f (a record of that id made here)"; \
-			continue; \
-		fi; \
+		$(call calib_keep_lab,install, (a record of that id made here)) \
 		echo install -m 644 "$$f" "$$dst"; \
 		install -m 644 "$$f" "$$dst" || exit 1; \
 	done
@@ -286,16 +289,7 @@ uninstall:
 	rm -f "$(DESTDIR)$(BINDIR)/tank" "$(DESTDIR)$(BINDIR)/tankd"
 	@for f in $(SHARE_FILES); do \
 		dst="$(DESTDIR)$(SHAREDIR)/$$f"; \
-		case $$f in calib/*) \
-			if [ -L "$$dst" ]; then \
-				echo "make uninstall: kept $$dst: a symlink, the lab's, not the shipped $$f"; \
-				continue; \
-			fi; \
-			if [ -e "$$dst" ] && ! cmp -s "$$f" "$$dst"; then \
-				echo "make uninstall: kept $$dst: it differs from the shipped $$f"; \
-				continue; \
-			fi;; \
-		esac; \
+		case $$f in calib/*) $(call calib_keep_lab,uninstall,) ;; esac; \
 		rm -f "$$dst" || exit 1; \
 	done
 	@for p in $(MAN_PAGES); do \
