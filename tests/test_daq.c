@@ -731,6 +731,30 @@ get_run(const char *path, int64_t id, struct db_run *r, struct db_event **ev, si
 	db_close(db);
 }
 
+/*
+ * Run id's disk_full event (there must be one) names why: it holds why and
+ * does not say storing went on, which is no reason the data were lost.
+ */
+static void
+disk_full_event_says(const char *path, int64_t id, const char *why)
+{
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i;
+	int said = 0;
+
+	get_run(path, id, &r, &ev, &nev);
+	for (i = 0; i < nev; i++)
+		if (strcmp(ev[i].kind, "disk_full") == 0) {
+			said = 1;
+			if (strstr(ev[i].detail, why) == NULL ||
+			    strstr(ev[i].detail, "storing went on") != NULL)
+				fail_msg("the disk_full event: '%s'", ev[i].detail);
+		}
+	free(ev);
+	assert_true(said);
+}
+
 /* T = 3 s at f = 1000 Hz: exactly 3000 scans per channel, 0..2999, each once. */
 static void
 accounting_exact(void **state)
@@ -1132,14 +1156,11 @@ lock_give_up_stays_said(void **state)
 	struct pfx f;
 	struct daq_done d;
 	struct daq_pipe_stats st;
-	struct db_run r;
-	struct db_event *ev;
-	size_t nev, i;
 	sqlite3 *h;
 	sqlite3_stmt *q;
 	uint32_t req;
 	double t0;
-	int notes = 0, said = 0;
+	int notes = 0;
 
 	(void)state;
 	g_busy_ms = 20;
@@ -1179,16 +1200,7 @@ lock_give_up_stays_said(void **state)
 	daq_pipe_stats(f.p, &st);
 	assert_non_null(strstr(st.writer_error, "storing failed; storing went on at "));
 	daq_pipe_close(f.p, NULL);
-	get_run(f.path, d.run_id, &r, &ev, &nev);
-	for (i = 0; i < nev; i++)
-		if (strcmp(ev[i].kind, "disk_full") == 0) {
-			said = 1;
-			if (strstr(ev[i].detail, "storing failed") == NULL ||
-			    strstr(ev[i].detail, "storing went on") != NULL)
-				fail_msg("the disk_full event: '%s'", ev[i].detail);
-		}
-	free(ev);
-	assert_true(said);
+	disk_full_event_says(f.path, d.run_id, "storing failed");
 	pfx_cleanup(&f);
 }
 
@@ -1684,14 +1696,11 @@ data_failure_outlives_lock_wait(void **state)
 	struct pfx f;
 	struct daq_done d;
 	struct daq_pipe_stats st;
-	struct db_run r;
-	struct db_event *ev;
-	size_t nev, i;
 	sqlite3 *h;
 	sqlite3_stmt *q;
 	uint32_t req;
 	double t0;
-	int notes = 0, said = 0;
+	int notes = 0;
 
 	(void)state;
 	g_busy_ms = 20;
@@ -1758,16 +1767,7 @@ data_failure_outlives_lock_wait(void **state)
 	if (strstr(st.writer_error, "disk full (test); storing went on at ") == NULL)
 		fail_msg("writer_error once the close is stored: '%s'", st.writer_error);
 	daq_pipe_close(f.p, NULL);
-	get_run(f.path, d.run_id, &r, &ev, &nev);
-	for (i = 0; i < nev; i++)
-		if (strcmp(ev[i].kind, "disk_full") == 0) {
-			said = 1;
-			if (strstr(ev[i].detail, "disk full (test)") == NULL ||
-			    strstr(ev[i].detail, "storing went on") != NULL)
-				fail_msg("the disk_full event: '%s'", ev[i].detail);
-		}
-	free(ev);
-	assert_true(said);
+	disk_full_event_says(f.path, d.run_id, "disk full (test)");
 	pfx_cleanup(&f);
 }
 
