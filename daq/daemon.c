@@ -99,7 +99,6 @@ struct tankd {
 	int64_t top_run_id;
 	struct closed_run closed[CLOSED_KEPT];
 	int nclosed, closed_next;
-	struct closed_run *closed_newest;	/* a bare "run wait" when idle: NULL none yet */
 	/* the last run closed */
 	int64_t last_run_id;
 	char last_status[16];
@@ -867,11 +866,12 @@ cmd_run_wait(struct tankd *t, struct client *c, const struct daq_msg *m)
 		return;
 	}
 	/* the last run's end, also when its close failed (it answered the run before) */
-	if (t->closed_newest == NULL) {
+	if (t->nclosed == 0) {
 		reply_err(c, "run wait: no run recorded since tankd started");
 		return;
 	}
-	reply(c, t->closed_newest->line);
+	/* the newest entry: closed_keep's replacing an entry never moves it */
+	reply(c, t->closed[(t->closed_next + CLOSED_KEPT - 1) % CLOSED_KEPT].line);
 }
 
 static void
@@ -1041,7 +1041,6 @@ closed_keep(struct tankd *t, int64_t id, const char *line)
 		t->closed_next = (t->closed_next + 1) % CLOSED_KEPT;
 		if (t->nclosed < CLOSED_KEPT)
 			t->nclosed++;
-		t->closed_newest = k;
 	}
 	k->run_id = id;
 	/* a run's end is a short line (an error's text is cut at 900) */
