@@ -134,4 +134,25 @@ if [ -r "$top/tests/lib_rig.sh" ]; then
 	wait "$pid" 2>/dev/null
 	pid=
 fi
+
+# TANK_VERBOSE: unset, empty and 0 are off, any other value on (README,
+# section top; tank.1).  Any value was on, 0 and empty too.  The debug
+# messages are the pipeline's commits, which tank replay of the recorded
+# session gives.
+for v in - "" 0 1 yes; do
+	rm -f "$tmp/verbose.db"
+	if [ "$v" = - ]; then
+		env -u TANK_VERBOSE "$BIN/tank" replay --from "${TOP:-.}/tests/data/session.db" \
+		    --to "$tmp/verbose.db" > /dev/null 2> "$tmp/err" || fail "tank replay: $(cat "$tmp/err")"
+		v=unset
+	else
+		TANK_VERBOSE=$v "$BIN/tank" replay --from "${TOP:-.}/tests/data/session.db" \
+		    --to "$tmp/verbose.db" > /dev/null 2> "$tmp/err" || fail "tank replay: $(cat "$tmp/err")"
+	fi
+	n=$(grep -c '^tank: ack: run ' "$tmp/err" || true)
+	case $v in
+	unset | "" | 0) [ "$n" -eq 0 ] || fail "TANK_VERBOSE '$v' is off, and tank replay said $n commits" ;;
+	*) [ "$n" -gt 0 ] || fail "TANK_VERBOSE '$v' is on, and tank replay said no commit: $(cat "$tmp/err")" ;;
+	esac
+done
 echo "t_cli: ok"
