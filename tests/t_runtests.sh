@@ -1,0 +1,49 @@
+#!/bin/sh
+# t_runtests.sh - scripts/runtests names what a test did to tests/data.
+# It is run here in a scratch tree of its own (runtests reads tests/data
+# from the directory it runs in), on three shell tests: one that leaves
+# the data alone passes; one that removes a file, one that rewrites a
+# file's bytes under the same name and size, and one that adds a file
+# each count one more failure, and the message names the file removed,
+# changed or added.  Before, only a change of names was seen, and the
+# message named added files only: "tests/data has changed; new there:"
+# and nothing, for a file removed; a file rewritten passed.
+set -eu
+: "${TOP:=.}"
+TOP=$(cd "$TOP" && pwd -P)
+. "$TOP/tests/lib_rig.sh"
+rig_tmp t_runtests
+fail() { echo "FAIL: $*"; exit 1; }
+
+mkdir -p "$tmp/top/tests/data"
+cd "$tmp/top"
+printf 'one\n' > tests/data/a.csv
+printf 'two\n' > tests/data/b.csv
+printf 'abc\n' > tests/data/c.db
+printf 'exit 0\n' > t_clean.sh
+printf 'rm tests/data/b.csv\n' > t_removes.sh
+# the same size: only the bytes tell
+printf 'printf "abd\\n" > tests/data/c.db\n' > t_changes.sh
+printf 'touch tests/data/d.db-wal\n' > t_adds.sh
+
+# run TEST: runtests on TEST alone, its output in $tmp/out, its status in $rc
+run() {
+	rc=0
+	BUILD="$tmp/top/build" BIN=bin SHARED=. sh "$TOP/scripts/runtests" "$1" > "$tmp/out" 2>&1 || rc=$?
+}
+run t_clean.sh
+[ "$rc" -eq 0 ] || fail "a test that leaves tests/data alone failed: $(cat "$tmp/out")"
+grep -q 'tests/data' "$tmp/out" && fail "a test that leaves tests/data alone: $(cat "$tmp/out")"
+
+# expect TEST MESSAGE: TEST passes itself, and fails once, on MESSAGE
+expect() {
+	run "$1"
+	[ "$rc" -ne 0 ] || fail "$1 dirtied tests/data and runtests passed: $(cat "$tmp/out")"
+	grep -qxF "FAILED  $1: tests/data has changed: $2" "$tmp/out" ||
+		fail "$1: want 'tests/data has changed: $2': $(cat "$tmp/out")"
+	grep -qx '1 passed, 1 failed' "$tmp/out" || fail "$1: not one pass and one failure: $(cat "$tmp/out")"
+}
+expect t_removes.sh "removed b.csv"
+expect t_changes.sh "changed c.db"
+expect t_adds.sh "added d.db-wal"
+echo "t_runtests: ok"
