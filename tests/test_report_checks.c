@@ -18,6 +18,7 @@
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
+#include <glob.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -2453,20 +2454,38 @@ setup(void **state)
 	return 0;
 }
 
+/*
+ * After every case, passed or failed: the database and every directory a
+ * case made beside it (DBPATH.SUFFIX).  The cases remove their own at
+ * their end, which a failed assertion jumps past, so each failure left its
+ * directory in /tmp.
+ */
 static int
 teardown(void **state)
 {
-	char p[340];
+	char p[340], cmd[400];
+	glob_t g;
+	size_t i;
+	int rc = 0;
 
 	(void)state;
+	memset(&g, 0, sizeof g);
 	unlink(dbpath);
 	snprintf(p, sizeof p, "%s-wal", dbpath);
 	unlink(p);
 	snprintf(p, sizeof p, "%s-shm", dbpath);
 	unlink(p);
-	/* Our own path (pid-named), no user text in this command. */
-	snprintf(p, sizeof p, "rm -rf '%s.dir'", dbpath);
-	return system(p) == 0 ? 0 : -1;
+	snprintf(p, sizeof p, "%s.*", dbpath);
+	if (glob(p, 0, NULL, &g) == 0) {
+		for (i = 0; i < g.gl_pathc; i++) {
+			/* Our own paths (pid-named), no user text in this command. */
+			snprintf(cmd, sizeof cmd, "rm -rf '%s'", g.gl_pathv[i]);
+			if (system(cmd) != 0)
+				rc = -1;
+		}
+	}
+	globfree(&g);
+	return rc;
 }
 
 int
