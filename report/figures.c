@@ -242,6 +242,46 @@ history_block(FILE *f, int c, const double *t, const double *v, const unsigned c
 	return wrote ? n_iso : -1;
 }
 
+/*
+ * The time histories' x margin each side, as a fraction of the run's
+ * span.  gnuplot's x autoscale ends the axis at the first or last scan
+ * when it falls on a tic (t = 0 always does), and a number alone there,
+ * drawn as a point, sat on the frame half hidden.  2 % of the 960 px
+ * figure's plot area is about 17 px, clear of a point (ps 0.5) and the
+ * frame.  All panels take the same range, so their times line up as their
+ * left margin makes the shaded windows do.
+ */
+#define HISTORY_X_MARGIN 0.02
+
+/*
+ * The x range of a time history: from the first to the last time any
+ * channel has, widened by HISTORY_X_MARGIN.  0 (autoscale) when there is
+ * no span (report_figures_write draws no history of fewer than 2 scans).
+ */
+static int
+history_xrange(const double *const ct[3], const double *const cv[3], size_t n, double *lo,
+    double *hi)
+{
+	double m;
+	size_t k;
+	int p;
+
+	*lo = INFINITY;
+	*hi = -INFINITY;
+	for (p = 0; p < 3; p++)
+		for (k = 0; cv[p] && k < n; k++)
+			if (isfinite(ct[p][k])) {
+				*lo = fmin(*lo, ct[p][k]);
+				*hi = fmax(*hi, ct[p][k]);
+			}
+	if (!(*hi > *lo))
+		return 0;
+	m = HISTORY_X_MARGIN * (*hi - *lo);
+	*lo -= m;
+	*hi += m;
+	return 1;
+}
+
 /* Time history of one run: speed, drag and trim, the steady window shaded. */
 static int
 write_history(const struct report_run *r, const char *dir, const char *base, struct util_err *err)
@@ -254,7 +294,10 @@ write_history(const struct report_run *r, const char *dir, const char *base, str
 	char *buf = NULL, title[200];
 	size_t len = 0;
 	FILE *f;
+	double x_lo, x_hi;
 	int rc, panels = 1 + (h->drag_n != NULL) + (h->trim_deg != NULL), p;
+	int has_x = history_xrange(ct, cv, h->n, &x_lo, &x_hi);
+
 	if ((f = open_memstream(&buf, &len)) == NULL)
 		return util_err_set(err, dir, 0, NULL, "out of memory");
 	fprintf(f, "set encoding utf8\n");
@@ -270,6 +313,13 @@ write_history(const struct report_run *r, const char *dir, const char *base, str
 	gnuplot_quote(f, title);
 	/* One left margin for every panel, so the shaded windows line up. */
 	fprintf(f, " noenhanced\nset grid\nset key off\nset lmargin 10\n");
+	if (has_x) {
+		fprintf(f, "set xrange [");
+		num(f, x_lo);
+		fputc(':', f);
+		num(f, x_hi);
+		fprintf(f, "]\n");
+	}
 	if (isfinite(r->t1_s) && isfinite(r->t2_s) && r->t2_s > r->t1_s) {
 		fprintf(f, "set object 1 rectangle from ");
 		num(f, r->t1_s);
@@ -287,11 +337,8 @@ write_history(const struct report_run *r, const char *dir, const char *base, str
 		if (n_iso[p] < 0) {
 			/* gnuplot refuses a plot with no point ("all points y value undefined") */
 			fprintf(f, "set yrange [0:1]\nset label 2 'no data: no sample of this channel "
-			    "has a number' at graph 0.5, 0.5 center\nplot [");
-			num(f, h->t_s[0]);
-			fputc(':', f);
-			num(f, h->t_s[h->n - 1] > h->t_s[0] ? h->t_s[h->n - 1] : h->t_s[0] + 1);
-			fprintf(f, "] -1\nunset label 2\nset autoscale y\n");
+			    "has a number' at graph 0.5, 0.5 center\nplot -1\nunset label 2\n"
+			    "set autoscale y\n");
 			continue;
 		}
 		fprintf(f, "plot $C%d using 1:2 with lines lc rgb '#1a4f9c'", p);

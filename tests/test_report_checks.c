@@ -2446,6 +2446,66 @@ test_history_gaps(void **state)
 	assert_int_equal(system(cmd), 0);
 }
 
+/*
+ * A number alone at a time history's first or last scan is drawn inside
+ * the frame: run 1's drag (1,000 scans at 200 Hz, t 0 to 4.995 s) has a
+ * number only at scans 0 and 999 and in 400-599, so gnuplot's x autoscale
+ * ended its axis at those two points (t = 0 is a tic), each sat on the
+ * frame half hidden.  The script must set one x range before the first
+ * plot that holds every row of every channel with a margin each side of
+ * at least 1 % of the span (about 9 px of the 960 px figure, more than a
+ * point's radius at ps 0.5) and at most 5 % (the figure keeps its scale);
+ * the two ends must be points by themselves (iso).
+ */
+static void
+test_history_ends_inside(void **state)
+{
+	enum { N = 1000 };
+	static double speed[N], drag[N];
+	static double t[REPORT_HIST_MAX + 10], v[REPORT_HIST_MAX + 10];
+	static int iso[REPORT_HIST_MAX + 10], seg[REPORT_HIST_MAX + 10];
+	const double dt_s = 1.0 / RATE_HZ, span = (N - 1) * dt_s;
+	struct report_data d;
+	char dir[340], *txt, *h, *xr, *pl;
+	double lo, hi;
+	size_t i, n;
+
+	(void)state;
+	memset(&d, 0, sizeof d);
+	d.n_runs = 1;
+	d.runs = calloc(d.n_runs, sizeof *d.runs);
+	assert_non_null(d.runs);
+	for (i = 0; i < N; i++) {
+		speed[i] = 1.0 + 1e-3 * (double)i;
+		drag[i] = i == 0 || i == N - 1 || (i >= 400 && i < 600) ? 2.0 + 1e-3 * (double)i : NAN;
+	}
+	assert_int_equal(report_series_decimate(&d.runs[0].hist, speed, drag, NULL, N, 0, dt_s), 0);
+	d.runs[0].seq = 1;
+	d.runs[0].run_id = 1;
+	d.runs[0].t1_s = d.runs[0].t2_s = NAN;
+	txt = figures_capture(&d, "ends", dir, sizeof dir);
+	/* the run's script: after the comparison figures', from its speed's block */
+	h = strstr(txt, "$C0 << EOD\n");
+	assert_non_null(h);
+	xr = strstr(h, "\nset xrange [");
+	pl = strstr(h, "\nplot ");
+	if (xr == NULL || pl == NULL || xr > pl)
+		fail_msg("run 1's time history sets no x range before its first plot");
+	assert_int_equal(sscanf(xr, "\nset xrange [%lf:%lf]", &lo, &hi), 2);
+	print_message("run 1: t 0 to %.4g s, x range [%.6g:%.6g], margins %.4g and %.4g of the span\n",
+	    span, lo, hi, (0 - lo) / span, (hi - span) / span);
+	assert_true(lo <= 0 - 0.01 * span && lo >= 0 - 0.05 * span);
+	assert_true(hi >= span + 0.01 * span && hi <= span + 0.05 * span);
+	n = history_rows(strstr(h, "$C1 << EOD\n"), 1, t, v, iso, seg, sizeof t / sizeof t[0]);
+	assert_true(n >= 3);
+	assert_true(t[0] == 0 && iso[0] && fabs(t[n - 1] - span) < 1e-9 && iso[n - 1]);
+	for (i = 0; i < n; i++)
+		assert_true(t[i] > lo && t[i] < hi);
+	free(txt);
+	report_data_free(&d);
+	rm_tree(dir);
+}
+
 static int
 setup(void **state)
 {
@@ -2513,6 +2573,7 @@ main(void)
 		cmocka_unit_test(test_history_keeps_spike),
 		cmocka_unit_test(test_history_decimate_own_times),
 		cmocka_unit_test(test_history_gaps),
+		cmocka_unit_test(test_history_ends_inside),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
