@@ -202,7 +202,8 @@ SHARE_FILES = tankd.conf.example \
 	$(addprefix calib/points/,$(notdir $(wildcard calib/points/*.csv)))
 
 # The manual pages live beside the code they document (cli/tank.1,
-# daq/tankd.8, ...); each goes to MANDIR/manN by its suffix.
+# daq/tankd.8, ...); each goes to MANDIR/manN by its suffix, its
+# PREFIX/share/towtank paths made this install's (scripts/manpaths.awk).
 MAN_PAGES = $(wildcard $(foreach d,cli $(MODULES),$(d)/*.[1-9]))
 # their sections (1 5 8): words of make, as MANDIR may hold spaces
 MAN_SECTIONS = $(patsubst .%,%,$(sort $(suffix $(MAN_PAGES))))
@@ -280,10 +281,14 @@ install: all
 		echo install -m 644 "$$f" "$$dst"; \
 		install -m 644 "$$f" "$$dst" || exit 1; \
 	done
-	@for p in $(MAN_PAGES); do \
-		echo install -m 644 "$$p" "$(DESTDIR)$(MANDIR)/man$${p##*.}/"; \
-		install -m 644 "$$p" "$(DESTDIR)$(MANDIR)/man$${p##*.}/" || exit 1; \
-	done
+	@pg="$(BUILD)/manpage.$$$$"; \
+	for p in $(MAN_PAGES); do \
+		dst="$(DESTDIR)$(MANDIR)/man$${p##*.}/$${p##*/}"; \
+		echo install -m 644 "$$p" "$$dst"; \
+		prefix="$(PREFIX)" sharedir="$(SHAREDIR)" awk -f scripts/manpaths.awk "$$p" > "$$pg" && \
+		install -m 644 "$$pg" "$$dst" || { rm -f "$$pg"; exit 1; }; \
+	done; \
+	rm -f "$$pg"
 
 uninstall:
 	rm -f "$(DESTDIR)$(BINDIR)/tank" "$(DESTDIR)$(BINDIR)/tankd"

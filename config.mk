@@ -2,6 +2,9 @@
 # (make CC=clang, make SANITIZE=address,undefined, make PREFIX=/usr).
 
 VERSION = 0.1.0
+# The manual pages' date, in each page's .TH line beside VERSION
+# (tests/t_man.sh checks that every page says both).
+MAN_DATE = 2026-12-14
 
 # Where `make install` puts things.  DESTDIR is prepended for staging.
 PREFIX = /usr/local

@@ -19,8 +19,9 @@
 # shipped id (its fit, --force) is kept by make install (which put the
 # demo's over it) and by make uninstall (which removed it).  It removes the
 # directories make install made once they are empty (it left PREFIX/bin
-# and PREFIX/share), and none that was there before.  The PREFIX has a
-# space and a '&' (both broke make install).
+# and PREFIX/share), and none that was there before.  The installed
+# manual pages name this install's paths (they said PREFIX/...).  The
+# PREFIX has a space and a '&' (both broke make install).
 set -eu
 : "${TOP:=.}" "${BIN:=bin}" "${SHARED:=../shared}"
 TOP=$(cd "$TOP" && pwd -P)
@@ -65,6 +66,37 @@ for p in tank.1 tankd.8 tankd.conf.5 towtank-vehicle.5 towtank-calib.5; do
 			fail "man -M PREFIX/share/man does not find $p: $(cat "$tmp/man.out")"
 	fi
 done
+# the pages name this install's paths: the source pages' PREFIX/share/towtank
+# and ".I PREFIX" placeholders (t_man.sh) made $S and $P, as roff text that
+# renders without a warning and reads as the path (the blank and the '&'
+# of this PREFIX too; .IR joins its arguments without blanks).  They said
+# PREFIX literally.
+M=$P/share/man
+if grep -n PREFIX "$M"/man*/*; then
+	fail "an installed manual page names PREFIX (above), not this install's paths"
+fi
+# page PAGE x|in TEXT: PAGE as man shows it (a paragraph one long line, an
+# item's tag a line of its own) has the line TEXT (x) or TEXT in a line (in)
+page() {
+	LC_ALL=C.UTF-8 groff -man -ww -Tutf8 -P-cbou -rLL=400n -rHY=0 "$M/$1" 2> "$tmp/groff.err" |
+		sed -e 's/^ *//' -e 's/ *$//' > "$tmp/page.txt"
+	[ ! -s "$tmp/groff.err" ] || fail "installed $1: groff -man -ww: $(cat "$tmp/groff.err")"
+	grep -q${2%in}F -- "$3" "$tmp/page.txt" ||
+		fail "installed $1 does not say '$3': $(grep -F 'towtank' "$tmp/page.txt")"
+}
+if command -v groff > /dev/null 2>&1; then
+	page man1/tank.1 in "$P is where make install put towtank"
+	page man1/tank.1 x "$S/vehicles/aamv.ini"
+	page man1/tank.1 x "--vehicle $S/vehicles/aamv.ini"
+	page man1/tank.1 x "$S/calib/ID.cal"
+	page man8/tankd.8 in "installed as $S/tankd.conf.example."
+	page man8/tankd.8 x "$S/calib/ID.cal"
+	page man5/tankd.conf.5 in "default $S/calib (the directory compiled in)"
+	page man5/tankd.conf.5 x "$S/tankd.conf.example"
+	page man5/towtank-vehicle.5 x "$S/vehicles/aamv.ini"
+	page man5/towtank-calib.5 in "default $S/calib)."
+	page man5/towtank-calib.5 x "$S/calib/points/"
+fi
 # the directories it made, PREFIX too ($tmp was there), for make uninstall
 printf '%s\n' "$P" "$P/bin" "$P/share" "$S" "$S/calib" "$S/calib/points" "$S/vehicles" \
 	"$P/share/man" "$P/share/man/man1" "$P/share/man/man5" "$P/share/man/man8" |

@@ -15,7 +15,12 @@
 # leaves no stale entry).  Then every page renders without a warning
 # (groff -man -ww, on the PostScript and the terminal devices; mandoc -T lint and
 # lexgrog too where they are installed), has a NAME line whatis can read,
-# and says this towtank's VERSION (config.mk) in its .TH line.
+# and says this towtank's VERSION and MAN_DATE (config.mk) in its .TH
+# line.  A path make install puts is written PREFIX/share/towtank/... and
+# PREFIX explained on a line ".I PREFIX", the placeholders
+# scripts/manpaths.awk replaces with the install's paths: any other
+# PREFIX, or an installed path written out (/usr/local/share/towtank),
+# would be installed as it stands.
 set -eu
 : "${TOP:=.}" "${BIN:=bin}"
 TOP=$(cd "$TOP" && pwd -P)
@@ -199,6 +204,9 @@ done
 # ---- every page renders cleanly ----
 command -v groff > /dev/null 2>&1 || { echo "FAIL: no groff (Debian package groff-base, scripts/deps)"; exit 1; }
 version=$(sed -n 's/^VERSION *= *//p' config.mk)
+man_date=$(sed -n 's/^MAN_DATE *= *//p' config.mk)
+printf '%s\n' "$man_date" | grep -qx '[0-9]\{4\}-[0-9][0-9]-[0-9][0-9]' ||
+	fail "config.mk: MAN_DATE '$man_date' is not YYYY-MM-DD"
 for p in $pages; do
 	# the typesetter's device knows its fonts (a \fQ passes on the
 	# terminal's); the terminal's is what man renders on
@@ -217,8 +225,15 @@ for p in $pages; do
 	name=$(basename "$p"); sec=${name##*.}; name=${name%.*}
 	awk -v n="$name" '/^\.SH NAME/ { getline; sub(/\\-/, "-"); gsub(/\\/, ""); if (index($0, n " - ") == 1) f = 1 } END { exit !f }' "$p" ||
 		fail "$p: the line after .SH NAME is not '$name \\- ...'"
-	grep -q "^\.TH [A-Z.-]* $sec [0-9-]* \"towtank $version\"" "$p" ||
-		fail "$p: its .TH line does not say section $sec and towtank $version (config.mk): $(grep '^\.TH' "$p")"
+	grep -q "^\.TH [A-Z.-]* $sec $man_date \"towtank $version\"" "$p" ||
+		fail "$p: its .TH line does not say section $sec, $man_date and towtank $version (config.mk): $(grep '^\.TH' "$p")"
+	# the placeholders, and nothing install would leave as it stands
+	if grep -n PREFIX "$p" | grep -v '^[0-9]*:\.I PREFIX$' | sed 's|PREFIX/share/towtank||g' | grep PREFIX; then
+		fail "$p: PREFIX above is not PREFIX/share/towtank nor a line '.I PREFIX' (scripts/manpaths.awk replaces those only)"
+	fi
+	if grep -n '/usr/local/share\|/usr/share/towtank' "$p"; then
+		fail "$p: an installed path above written out; PREFIX/share/towtank is made the install's"
+	fi
 done
 command -v mandoc > /dev/null 2>&1 || echo "t_man: mandoc not installed: groff's warnings only"
 [ "$bad" -eq 0 ] || exit 1
