@@ -230,13 +230,18 @@ MAN_SECTIONS = $(patsubst .%,%,$(sort $(suffix $(MAN_PAGES))))
 #
 # The directories install -d makes, from PREFIX down (PREFIX too when it
 # makes it), are listed in SHAREDIR/installed-dirs (a later install adds
-# to the list, never drops from it; none with a DESTDIR, whose stage's
-# directories say nothing of the system the tree is copied to), so that make
-# uninstall removes those and no directory that was there before: it left
-# an empty PREFIX/bin and PREFIX/share behind, and an `rmdir PREFIX/bin`
-# for all would take a /usr/local/bin the system made.  The ones kept, not
-# empty, stay listed while SHAREDIR is there, so that an uninstall after
-# the lab has moved its own files away removes them.
+# to the list, never drops from it), so that make uninstall removes those
+# and no directory that was there before: it left an empty PREFIX/bin and
+# PREFIX/share behind, and an `rmdir PREFIX/bin` for all would take a
+# /usr/local/bin the system made.  The ones kept, not empty, stay listed
+# while SHAREDIR is there, so that an uninstall after the lab has moved
+# its own files away removes them.  The list is a record of this
+# system's make installs only: with a DESTDIR (a package's stage) none is
+# written.  The stage's directories say nothing of the system the package
+# is installed on, whose package manager owns the directories it makes,
+# and an empty list in the package replaced, when the package was
+# installed, the list of an earlier plain make install there, so that
+# make uninstall left that install's directories.
 # calib_keep_lab VERB,MORE: in a loop over the shipped calib/ files ($$f, as
 # installed at $$dst), go on to the next one, saying so, where $$dst is the
 # lab's: a symlink (install only puts files) or a file that differs.
@@ -262,9 +267,11 @@ install: all
 	for d in "$$@"; do set -- "$$@" "$(DESTDIR)$$d"; shift; done; \
 	echo install -d "$$@"; \
 	install -d "$$@" && \
-	{ cat "$(DESTDIR)$(SHAREDIR)/installed-dirs" 2>/dev/null; cat "$$made"; } | \
-		LC_ALL=C sort -u > "$$made.all" && \
-	install -m 644 "$$made.all" "$(DESTDIR)$(SHAREDIR)/installed-dirs"; \
+	if [ -z "$(DESTDIR)" ]; then \
+		{ cat "$(SHAREDIR)/installed-dirs" 2>/dev/null; cat "$$made"; } | \
+			LC_ALL=C sort -u > "$$made.all" && \
+		install -m 644 "$$made.all" "$(SHAREDIR)/installed-dirs"; \
+	fi; \
 	rc=$$?; rm -f "$$made" "$$made.all"; exit $$rc
 	install -m 755 $(BIN)/tank $(BIN)/tankd "$(DESTDIR)$(BINDIR)/"
 	@mkdir -p $(BUILD)
@@ -312,7 +319,7 @@ uninstall:
 		[ -z "$$(find "$$dir" -mindepth 1 -maxdepth 1 ! -type d -print)" ] || \
 			echo "make uninstall: kept $$dir: it holds files make install did not put there"; \
 	done; \
-	[ ! -d "$(DESTDIR)$(SHAREDIR)" ] || \
+	[ -n "$(DESTDIR)" ] || [ ! -d "$(SHAREDIR)" ] || \
 		printf '%s\n' "$$kept" | grep -v '^$$' | LC_ALL=C sort > "$$list"; }
 
 clean:

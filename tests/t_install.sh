@@ -20,8 +20,10 @@
 # demo's over it) and by make uninstall (which removed it).  It removes the
 # directories make install made once they are empty (it left PREFIX/bin
 # and PREFIX/share), and none that was there before.  The installed
-# manual pages name this install's paths (they said PREFIX/...).  The
-# PREFIX has a space and a '&' (both broke make install).
+# manual pages name this install's paths (they said PREFIX/...).  A
+# DESTDIR stage holds no list of directories (it held an empty one, which
+# replaced a plain install's).  The PREFIX has a space and a '&' (both
+# broke make install).
 set -eu
 : "${TOP:=.}" "${BIN:=bin}" "${SHARED:=../shared}"
 TOP=$(cd "$TOP" && pwd -P)
@@ -258,4 +260,37 @@ cmp -s "$tmp/want" "$P/share/towtank/installed-dirs" ||
 make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
 left=$(cd "$P" && find . | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
 [ "$left" = ". bin share share/doc share/doc/lab.txt " ] || fail "make uninstall (PREFIX there) left: $left"
+# A package's stage (DESTDIR) lists no directories and holds no
+# installed-dirs: its directories say nothing of the system the package
+# is installed on, whose package manager owns those it makes.  The stage
+# had an empty list, which the package put over the list of an earlier
+# plain make install on that system, so make uninstall there left that
+# install's directories.  Here: a plain install makes all of $P, the
+# package staged for the same PREFIX is copied over it (as a package
+# manager does), and make uninstall still removes all of $P.  Without the
+# plain install, uninstall after the package removes its files and
+# share/towtank, and leaves the other directories to the package manager.
+P=$tmp/pkg
+S=$P/share/towtank
+make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+	fail "make install (then a package): $(cat "$tmp/make.out")"
+(cd "$P" && find . -type f | sed 's|^\./||' | grep -v '^share/towtank/installed-dirs$' | LC_ALL=C sort) > "$tmp/want"
+make -s -C "$TOP" -o all install PREFIX="$P" DESTDIR="$tmp/stage" BIN="$src_bin" > "$tmp/make.out" 2>&1 ||
+	fail "make install DESTDIR: $(cat "$tmp/make.out")"
+(cd "$tmp/stage$P" && find . -type f | sed 's|^\./||' | LC_ALL=C sort) > "$tmp/got"
+cmp -s "$tmp/want" "$tmp/got" ||
+	fail "make install DESTDIR: the stage's files are not a plain install's but installed-dirs: $(diff "$tmp/want" "$tmp/got")"
+# the staged pages name where the package runs, not the stage
+grep -nF "$tmp/stage" "$tmp/stage$P"/share/man/man*/* && fail "a staged manual page names the stage (above)"
+grep -q "^\.I $tmp/pkg$" "$tmp/stage$P/share/man/man1/tank.1" ||
+	fail "the staged tank.1 does not name PREFIX $P: $(grep -n '^\.I /' "$tmp/stage$P/share/man/man1/tank.1")"
+cp -R "$tmp/stage$P/." "$P/"
+make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
+[ ! -e "$P" ] || fail "make uninstall after a package over a plain install left: $(cd "$P" && find . | tr '\n' ' ')"
+mkdir "$P"
+cp -R "$tmp/stage$P/." "$P/"
+make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "make uninstall: $(cat "$tmp/un.out")"
+left=$(cd "$P" && find . | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
+[ "$left" = ". bin share share/man share/man/man1 share/man/man5 share/man/man8 " ] ||
+	fail "make uninstall after a package alone left: $left"
 echo "t_install: ok"
