@@ -91,25 +91,12 @@ usage(FILE *f)
 	fprintf(f, "\n  --version  print the version\n");
 }
 
-/*
- * TANK_VERBOSE: unset, empty or "0" is off, anything else on.  Any value
- * switched it on before, so TANK_VERBOSE=0, a way to say off that a lab's
- * script writes, gave the debug messages.
- */
-static int
-cli_verbose_from_env(void)
-{
-	const char *env = getenv("TANK_VERBOSE");
-
-	return env != NULL && env[0] != '\0' && strcmp(env, "0") != 0;
-}
-
 int
 main(int argc, char **argv)
 {
 	size_t i;
 
-	log_init("tank", LOG_TO_STDERR, cli_verbose_from_env());
+	log_init("tank", LOG_TO_STDERR, util_env_flag("TANK_VERBOSE"));
 	/*
 	 * GSL's default error handler aborts the process.  Every GSL call in
 	 * towtank checks its status and turns it into a message or a point

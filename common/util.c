@@ -361,6 +361,14 @@ fail:
 	return NULL;
 }
 
+int
+util_env_flag(const char *name)
+{
+	const char *v = getenv(name);
+
+	return v != NULL && v[0] != '\0' && strcmp(v, "0") != 0;
+}
+
 double
 util_now_s(void)
 {

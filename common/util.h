@@ -87,6 +87,12 @@ int util_fmt_fixed(char *buf, size_t len, double x, int decimals);
 /* Read a whole file into a NUL-terminated malloc'd buffer (caller frees). */
 char *util_read_file(const char *path, size_t *len, struct util_err *e);
 
+/*
+ * An on/off environment variable (TANK_VERBOSE, TANK_DB_TRACE): unset, empty
+ * or "0" is off, any other value on, so that a script's NAME=0 says off.
+ */
+int util_env_flag(const char *name);
+
 /* Seconds since the epoch, and an ISO-8601 UTC string of it (buf >= 32). */
 double util_now_s(void);
 const char *util_utc_iso(double t_s, char *buf, size_t len);

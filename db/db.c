@@ -475,9 +475,9 @@ fail:
 }
 
 /*
- * TANK_DB_TRACE (any non-empty value): every statement this connection
- * starts is written to stderr as "db trace: SQL" (SQLite's text with its
- * '?' parameters, not their values).  It is for finding what holds the
+ * TANK_DB_TRACE (util_env_flag: unset, empty or 0 is off): every
+ * statement this connection starts is written to stderr as "db trace:
+ * SQL" (SQLite's text with its '?' parameters, not their values).  It is for finding what holds the
  * write lock, where a slow statement runs, and for tests that check what
  * runs inside a transaction without timing it (t_calib_apply_live.sh).
  * A statement a trigger runs comes as SQLite's "-- " comment line.
@@ -573,12 +573,8 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 	if (db->readonly && exec_sql(db, "PRAGMA query_only = ON", err, "opening read-only"))
 		goto fail;
 	sqlite3_busy_timeout(db->h, busy_ms > 0 ? busy_ms : DB_BUSY_MS_DEFAULT);
-	{
-		const char *trace = getenv("TANK_DB_TRACE");
-
-		if (trace != NULL && trace[0] != '\0')
-			sqlite3_trace_v2(db->h, SQLITE_TRACE_STMT, trace_stmt, NULL);
-	}
+	if (util_env_flag("TANK_DB_TRACE"))
+		sqlite3_trace_v2(db->h, SQLITE_TRACE_STMT, trace_stmt, NULL);
 	/* before the first page is read (an existing file's first page, below) */
 	if ((flags & DB_OPEN_APPENDER) && appender_cache(db, err))
 		goto fail;

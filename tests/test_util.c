@@ -590,6 +590,30 @@ test_html_and_csv_escape(void **state)
 	free(out);
 }
 
+/*
+ * The on/off rule of TANK_VERBOSE and TANK_DB_TRACE: a script's NAME=0 or
+ * NAME= says off (any value switched TANK_DB_TRACE on before).
+ */
+static void
+test_env_flag(void **state)
+{
+	static const struct { const char *v; int on; } c[] = {
+		{ NULL, 0 }, { "", 0 }, { "0", 0 }, { "1", 1 }, { "yes", 1 },
+		{ "00", 1 }, { " 0", 1 },
+	};
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof c / sizeof c[0]; i++) {
+		if (c[i].v == NULL)
+			unsetenv("TOWTANK_TEST_FLAG");
+		else
+			setenv("TOWTANK_TEST_FLAG", c[i].v, 1);
+		assert_int_equal(util_env_flag("TOWTANK_TEST_FLAG"), c[i].on);
+	}
+	unsetenv("TOWTANK_TEST_FLAG");
+}
+
 int
 main(void)
 {
@@ -610,6 +634,7 @@ main(void)
 		cmocka_unit_test(test_str_append),
 		cmocka_unit_test(test_fmt_fixed),
 		cmocka_unit_test(test_html_and_csv_escape),
+		cmocka_unit_test(test_env_flag),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
