@@ -1119,6 +1119,44 @@ w_op(struct daq_pipe *p, struct op *op)
 	op_free(op);
 }
 
+/*
+ * At the stop, leave the file whole without its -wal: a lab copies the
+ * .db alone (a USB stick at the end of a day).  SQLite folds the WAL in
+ * at the last connection's close, but a tank reader open then (a tank
+ * runs, a report, a sqlite3 session) made tankd not the last, so its last
+ * commits stayed in the -wal, and every later read-only open kept it so
+ * (db_open leaves a -wal holding commits as found) until a writer opened
+ * the file.  In the writer thread, whose signals are blocked, so a
+ * SIGTERM does not interrupt the checkpoint's fsync.  A reader inside a
+ * read transaction is waited for (a busy timeout) and may keep the WAL
+ * from starting over, which loses nothing when the file has every commit;
+ * one whose snapshot is older than the last commit keeps those commits
+ * in the -wal, and that is said: the file must then go with its -wal.
+ */
+static void
+w_checkpoint(struct daq_pipe *p)
+{
+	struct util_err e;
+	int left;
+
+	if (p->w_gone)
+		return;	/* nobody will read the file tankd has open */
+	util_err_clear(&e);
+	if (db_checkpoint(p->db, &left, &e) != 0) {
+		char buf[DB_TEXT_NOTE];
+
+		log_warnx("writer: %s; %s-wal holds what the file lacks: copy the two together",
+		    util_err_str(&e, buf, sizeof buf), db_path(p->db));
+	} else if (left != 0) {
+		log_warnx("writer: %s: another connection (a reader inside a read transaction "
+		    "begun before the last commit, or another checkpoint) kept %s of the WAL's "
+		    "commits out of the file: %s-wal holds them, so copy the two together (the file "
+		    "alone is not a whole database); the next tankd, or any program that writes "
+		    "the file, folds them in", db_path(p->db), left > 0 ? "some" : "perhaps all",
+		    db_path(p->db));
+	}
+}
+
 static void *
 writer_main(void *arg)
 {
@@ -1154,6 +1192,7 @@ writer_main(void *arg)
 		}
 	}
 	w_rollback(p);
+	w_checkpoint(p);
 	return NULL;
 }
 

@@ -687,6 +687,24 @@ db_locked(struct db *db)
 }
 
 int
+db_checkpoint(struct db *db, int *frames_left, struct util_err *err)
+{
+	int rc, log_frames = -1, copied = -1;
+
+	*frames_left = -1;
+	rc = sqlite3_wal_checkpoint_v2(db->h, "main", SQLITE_CHECKPOINT_TRUNCATE, &log_frames,
+	    &copied);
+	/* BUSY: a reader or another checkpoint kept it from finishing; the counts say how far */
+	if (rc != SQLITE_OK && (rc & 0xff) != SQLITE_BUSY)
+		return db_sql_err(db, err, "copying the WAL into the database file");
+	if (rc == SQLITE_OK)
+		*frames_left = 0;	/* all copied and the WAL emptied (or not a WAL file) */
+	else if (log_frames >= 0 && copied >= 0)
+		*frames_left = log_frames - copied;
+	return 0;
+}
+
+int
 db_integrity_check(struct db *db, struct util_err *err)
 {
 	sqlite3_stmt *st;

@@ -119,6 +119,23 @@ int db_integrity_check(struct db *db, struct util_err *err);
  */
 int db_file_moved(struct db *db, struct util_err *err);
 /*
+ * Copy every commit the WAL holds into the file and start the WAL over
+ * (PRAGMA wal_checkpoint(TRUNCATE)), for a writer about to close: where
+ * another connection has the file open (a tank runs or report, a sqlite3
+ * session), this one is not the last to close, so SQLite's own checkpoint
+ * at the last close does not run and the last commits stayed in the -wal
+ * (a copy of the file alone lacked them).  It waits a busy timeout for
+ * another writer and for readers to leave their read transactions.  A
+ * reader whose snapshot is older than the last commit keeps the commits
+ * after it out of the file: what is copied then are only the pages no
+ * later commit changed, so the file alone is no database until the -wal
+ * is folded in.  *frames_left is the log's frames not in the file (0: the
+ * file holds every commit, whether or not the WAL could start over), -1
+ * when the checkpoint could not run at all (another one running); returns
+ * -1 with err on an error of the storage.
+ */
+int db_checkpoint(struct db *db, int *frames_left, struct util_err *err);
+/*
  * Whether the call that last failed on this connection failed because
  * another connection held the lock past the busy timeout (SQLITE_BUSY):
  * a wait that may be tried again, not a failure of the storage.

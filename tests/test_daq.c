@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "common/util.h"
@@ -1771,6 +1772,139 @@ data_failure_outlives_lock_wait(void **state)
 	pfx_cleanup(&f);
 }
 
+/* Record run n of 1000 scans (pattern) on f's pipeline and wait for its close. */
+static void
+record_1000(struct pfx *f, int n)
+{
+	struct daq_done d;
+	uint32_t creq;
+
+	open_run(f, 1000);
+	creq = push(f, 0, 1000, 100, NULL);
+	assert_true(creq != 0);
+	wait_done(f->p, creq, &d);
+	assert_int_equal(d.run_id, n);
+	assert_string_equal(d.status, "ok");
+}
+
+/* Copy file from to to (cp: the test's own copy, as a lab's). */
+static void
+copy_file(const char *from, const char *to)
+{
+	char cmd[700];
+
+	snprintf(cmd, sizeof cmd, "cp '%s' '%s'", from, to);
+	assert_int_equal(system(cmd), 0);
+}
+
+/* The size of path, -1 when there is none. */
+static long long
+file_size(const char *path)
+{
+	struct stat sb;
+
+	return stat(path, &sb) == 0 ? (long long)sb.st_size : -1;
+}
+
+/*
+ * A tank reader (a read-only db_open: tank runs, report) has the file open
+ * as the pipeline stops (tankd's SIGTERM, the end of tank replay --to),
+ * and then the .db is copied alone, without its -wal (a day's recording
+ * taken on a USB stick): the copy must hold every run and every sample.
+ * Before, the writer was not the last connection to close, so SQLite's
+ * checkpoint at the last close did not run and the runs stayed in the
+ * -wal: the copy held none of them.  Case 0: the reader has read and holds
+ * no transaction; the WAL starts over (0 bytes), so a later read-only
+ * open is the last to close and removes it (a -wal that holds commits is
+ * left as found).  Case 1: the reader is inside a read transaction begun
+ * after the last commit (a report reading); the checkpoint waits for it
+ * (the busy timeout, 20 ms here) and copies every commit, though the WAL
+ * cannot start over.  Case 2: the reader's transaction began before run
+ * 2, whose commits cannot go into the file under its snapshot: they stay
+ * in the -wal, the log says the file must go with it, and the two
+ * together hold both runs (nothing is lost).
+ */
+static void
+stop_leaves_file_whole(void **state)
+{
+	struct pfx f;
+	struct db *rd, *db;
+	struct db_run r;
+	char copy[300], wal[300], said[4096] = "";
+	FILE *log;
+	int k, fd2;
+
+	(void)state;
+	for (k = 0; k < 3; k++) {
+		g_busy_ms = 20;
+		pfx_open(&f, 0.25, 10.0, 0);
+		g_busy_ms = 0;
+		record_1000(&f, 1);
+		assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &rd, NULL), 0);
+		if (k == 2) {
+			assert_int_equal(db_begin_read(rd, NULL), 0);
+			assert_int_equal(db_run_get(rd, 1, &r, NULL), 0);
+		}
+		record_1000(&f, 2);
+		if (k == 0)
+			assert_int_equal(db_run_get(rd, 2, &r, NULL), 0);
+		if (k == 1) {
+			assert_int_equal(db_begin_read(rd, NULL), 0);
+			assert_int_equal(db_run_get(rd, 2, &r, NULL), 0);
+		}
+		/* the writer's log (stderr) into a file while it stops */
+		assert_non_null(log = tmpfile());
+		fflush(stderr);
+		assert_true((fd2 = dup(2)) >= 0);
+		assert_int_equal(dup2(fileno(log), 2), 2);
+		daq_pipe_close(f.p, NULL);
+		fflush(stderr);
+		dup2(fd2, 2);
+		close(fd2);
+		rewind(log);
+		said[fread(said, 1, sizeof said - 1, log)] = '\0';
+		fclose(log);
+		fputs(said, stderr);
+		/* the lab's copy, taken while the reader still has the file open */
+		snprintf(copy, sizeof copy, "%s/copy.db", f.dir);
+		copy_file(f.path, copy);
+		if (k < 2) {
+			assert_null(strstr(said, "copy the two together"));
+			assert_int_equal(check_stored(copy, 1, 0, 250), 1000);
+			assert_int_equal(check_stored(copy, 2, 0, 250), 1000);
+		} else {
+			if (strstr(said, "copy the two together") == NULL)
+				fail_msg("the stop behind an older snapshot said: '%s'", said);
+			snprintf(wal, sizeof wal, "%s-wal", f.path);
+			snprintf(copy, sizeof copy, "%s/copy.db-wal", f.dir);
+			copy_file(wal, copy);
+			snprintf(copy, sizeof copy, "%s/copy.db", f.dir);
+			assert_int_equal(check_stored(copy, 1, 0, 250), 1000);
+			assert_int_equal(check_stored(copy, 2, 0, 250), 1000);
+		}
+		if (k < 2) {
+			assert_int_equal(db_open(copy, DB_OPEN_READONLY, 0, &db, NULL), 0);
+			assert_int_equal(db_run_get(db, 2, &r, NULL), 0);
+			assert_string_equal(r.status, "ok");
+			assert_int_equal(r.scan_count, 1000);
+			db_close(db);
+		}
+		if (k > 0)
+			db_rollback(rd);
+		db_close(rd);
+		snprintf(wal, sizeof wal, "%s-wal", f.path);
+		if (k == 0) {
+			/* started over: the next read-only open, last to close, removes it */
+			assert_int_equal(file_size(wal), 0);
+			assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
+			assert_int_equal(db_run_get(db, 2, &r, NULL), 0);
+			db_close(db);
+			assert_int_equal(file_size(wal), -1);
+		}
+		pfx_cleanup(&f);
+	}
+}
+
 /*
  * A replay closes each run with its recorded status ("ok"); when the copy
  * itself lost scans (the buffer full: clip events take slots the reader's
@@ -2782,6 +2916,7 @@ main(void)
 		cmocka_unit_test(data_failure_resolved_by_close),
 		cmocka_unit_test(data_failure_outlives_lock_wait),
 		cmocka_unit_test(session_mid_run_is_its_own_commit),
+		cmocka_unit_test(stop_leaves_file_whole),
 		cmocka_unit_test(requested_ok_with_loss),
 		cmocka_unit_test(random_interleavings),
 		cmocka_unit_test(clipping),
