@@ -187,6 +187,7 @@ struct daq_pipe {
 	char wp_ended[DB_TEXT_UTC];
 	char wp_why[DB_TEXT_NOTE];	/* the storage error for the disk_full event */
 	char wp_lost_note[DB_TEXT_NOTE];	/* w_lost_note, kept with it */
+	char wp_said[DB_TEXT_NOTE];	/* what writer_error said when the close failed */
 
 	/* shared, under done_mu */
 	pthread_mutex_t done_mu;
@@ -368,6 +369,7 @@ static int
 w_begin(struct daq_pipe *p, struct util_err *e)
 {
 	struct util_err le;
+	const char *failure;
 	double t0, end, quit_end;
 
 	if (p->w_in_tx)
@@ -408,23 +410,27 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 			    end == quit_end ? " and tankd is stopping" : "");
 		}
 	}
-	if (p->w_lock_t0 > 0 && (p->w_lock_failed || p->w_failed_why[0] != '\0')) {
+	/* a kept close's failure holds until its retry is stored, as a run's data failure does */
+	failure = p->w_failed_why[0] ? p->w_failed_why : p->wp_pending ? p->wp_said : "";
+	if (p->w_lock_t0 > 0 && (p->w_lock_failed || failure[0] != '\0')) {
 		/*
 		 * The wait gave up and what it gave up on is not stored, or the
 		 * run's data failed before (the rest of the run is not stored,
-		 * until its close, whose own wait this may be): the failure stays
-		 * said, and the next commit says when storing went on.  Said as
-		 * the lock's release, it read as if nothing had been lost, for
-		 * the rest of the run too, and the run's disk_full event gave
-		 * that as the reason.  The wait's own message had replaced the
-		 * run's failure: said again.
+		 * until its close, whose own wait this may be), or a run's close
+		 * is kept for a retry (this may be the retry's wait): the failure
+		 * stays said, and the next commit says when storing went on.
+		 * Said as the lock's release, it read as if nothing had been
+		 * lost, for the rest of the run too, and the run's disk_full
+		 * event gave that as the reason.  The wait's own message had
+		 * replaced the failure: said again.
 		 */
 		log_warnx("writer: %s: another program held the database's lock for %.1f s; %s",
 		    db_path(p->db), util_mono_s() - p->w_lock_t0, p->w_failed_why[0] ?
-		    "the run's data failure stays said" : "what the wait gave up on is not stored");
-		if (p->w_failed_why[0] != '\0') {
+		    "the run's data failure stays said" : failure[0] ? "the kept close's failure "
+		    "stays said" : "what the wait gave up on is not stored");
+		if (failure[0] != '\0') {
 			pthread_mutex_lock(&p->done_mu);
-			snprintf(p->s_error, sizeof p->s_error, "%s", p->w_failed_why);
+			snprintf(p->s_error, sizeof p->s_error, "%s", failure);
 			p->s_error_open = 1;
 			pthread_mutex_unlock(&p->done_mu);
 		}
@@ -906,8 +912,11 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		    status_says_why(status) ? status : DB_RUN_DISK_FULL);
 		p->w_run_id = 0;
 		p->w_token = 0;
-		return util_err_set(e, NULL, 0, NULL, "%.700s; the run is closed %s as soon as it "
-		    "can be stored (retried meanwhile)", msg, p->wp_status);
+		util_err_set(e, NULL, 0, NULL, "%.700s; the run is closed %s as soon as it can be "
+		    "stored (retried meanwhile)", msg, p->wp_status);
+		/* as writer_error says it (w_op), to be said again after a lock wait (w_begin) */
+		util_err_str(e, p->wp_said, sizeof p->wp_said);
+		return -1;
 	}
 	if (p->w_zero && strcmp(status, DB_RUN_OK) == 0 && p->w_stored > 0) {
 		for (c = 0; c < p->nch; c++)

@@ -1772,6 +1772,78 @@ data_failure_outlives_lock_wait(void **state)
 	pfx_cleanup(&f);
 }
 
+/*
+ * A run's close refused (a full disk: a trigger refuses closing a run),
+ * kept, and its retry then waits behind another program's lock (the
+ * default 60 s budget, busy timeout 20 ms); the lock's holder frees the
+ * "disk" and lets go.  writer_error must still name the close's failure,
+ * and the retry's commit says storing went on after it, as for a run's
+ * data (data_failure_outlives_lock_wait).  Before, the close's failure was
+ * cleared as it was kept, so the lock's release ("storing went on after
+ * it") replaced it: tank status named no failure.  The lock is taken after
+ * writer_error says the close failed and is waited for until the writer
+ * says it waits, so no timing decides what is checked.
+ */
+static void
+kept_close_failure_outlives_lock_wait(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	sqlite3 *h;
+	uint32_t req;
+	double t0;
+	int seen = 0;
+
+	(void)state;
+	g_busy_ms = 20;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = 0;
+	close_refused_while_full(f.path);
+	open_run(&f, 0);
+	push(&f, 0, 600, 100, NULL);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_any(f.p, req, &d);
+	assert_false(d.ok);
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "disk full (test)") == NULL ||
+	    strstr(st.writer_error, "retried meanwhile") == NULL)
+		fail_msg("writer_error after the failed close: '%s'", st.writer_error);
+	/* the idle retry (every 0.2 s) meets the lock and waits for it */
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the retry does not wait for the lock: '%s'", st.writer_error);
+		usleep(10000);
+	} while (strstr(st.writer_error, "the writer waits") == NULL);
+	/* room again, and the lock let go, in one commit */
+	assert_int_equal(sqlite3_exec(h, "UPDATE ctl SET full = 0; COMMIT", NULL, NULL, NULL),
+	    SQLITE_OK);
+	sqlite3_close(h);
+	for (t0 = util_mono_s(); !seen; ) {
+		struct pollfd pfd = { daq_pipe_done_fd(f.p), POLLIN, 0 };
+		while (!seen && daq_pipe_done_next(f.p, &d) == 1)
+			seen = d.retried;
+		if (!seen && util_mono_s() - t0 > 10.0)
+			fail_msg("no completion for the retried close in 10 s");
+		if (!seen)
+			poll(&pfd, 1, 100);
+	}
+	assert_string_equal(d.status, "disk_full");
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "disk full (test)") == NULL ||
+	    strstr(st.writer_error, "; storing went on at ") == NULL ||
+	    strstr(st.writer_error, "storing went on after it") != NULL)
+		fail_msg("writer_error once the retry is stored: '%s'", st.writer_error);
+	daq_pipe_close(f.p, NULL);
+	disk_full_event_says(f.path, d.run_id, "disk full (test)");
+	pfx_cleanup(&f);
+}
+
 /* Record run n of 1000 scans (pattern) on f's pipeline and wait for its close. */
 static void
 record_1000(struct pfx *f, int n)
@@ -2915,6 +2987,7 @@ main(void)
 		cmocka_unit_test(close_retried_is_posted),
 		cmocka_unit_test(data_failure_resolved_by_close),
 		cmocka_unit_test(data_failure_outlives_lock_wait),
+		cmocka_unit_test(kept_close_failure_outlives_lock_wait),
 		cmocka_unit_test(session_mid_run_is_its_own_commit),
 		cmocka_unit_test(stop_leaves_file_whole),
 		cmocka_unit_test(requested_ok_with_loss),
