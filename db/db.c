@@ -628,6 +628,18 @@ db_close(struct db *db)
 		sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);
 	sqlite3_finalize(db->st_block);
 	sqlite3_finalize(db->st_progress);
+	/*
+	 * A connection that wrote, closing while a reader has the file open,
+	 * is not the last to close, so SQLite's checkpoint at the close does
+	 * not run: its commits (an operator's window, a report's results)
+	 * stayed in the -wal, and the file copied alone lacked them.  PASSIVE
+	 * waits for nobody (a tankd recording into the file holds its write
+	 * lock most of the time) and copies what no reader's older snapshot
+	 * holds back; the pipeline's stop also starts the WAL over
+	 * (db_checkpoint).
+	 */
+	if (!db->readonly && sqlite3_total_changes(db->h) > 0)
+		sqlite3_wal_checkpoint_v2(db->h, "main", SQLITE_CHECKPOINT_PASSIVE, NULL, NULL);
 	sqlite3_close_v2(db->h);
 	free(db->pack);
 	free(db);

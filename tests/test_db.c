@@ -543,6 +543,51 @@ readonly_leaves_found_wal(void **state)
 	unlink(copy_shm);
 }
 
+/*
+ * A writer that closes while a reader has the file open (a tank window or
+ * report while a tank runs or sqlite3 session reads, no tankd) is not the
+ * last to close, so SQLite's checkpoint at the close does not run: the
+ * file copied alone, without its -wal, lacked the writer's commits (the
+ * session; the tables are in the file first).  db_close now copies them
+ * in (PASSIVE: the reader holds no read transaction).
+ */
+static void
+writer_close_behind_reader(void **state)
+{
+	struct fx *f = *state;
+	struct db *rd, *cp;
+	struct db_session *list;
+	static unsigned char buf[262144];
+	char copy[300];
+	size_t n, len;
+	struct util_err e;
+	FILE *fp;
+
+	snprintf(copy, sizeof copy, "%s/copy.db", f->dir);
+	exec_raw(f->db, "PRAGMA wal_checkpoint(TRUNCATE)");
+	assert_int_equal(db_open(f->path, DB_OPEN_READONLY, 0, &rd, &e), 0);
+	assert_int_equal(db_session_list(rd, &list, &n, &e), 0);
+	free(list);
+	assert_int_equal(n, 0);
+	new_session(f->db);
+	db_close(f->db);
+	f->db = NULL;
+	/* the lab's copy of the file alone, the reader still open */
+	len = file_bytes(f->path, buf, sizeof buf);
+	assert_true(len > 0 && len < sizeof buf);
+	assert_non_null(fp = fopen(copy, "wb"));
+	assert_int_equal(fwrite(buf, 1, len, fp), len);
+	assert_int_equal(fclose(fp), 0);
+	db_close(rd);
+	if (db_open(copy, DB_OPEN_READONLY, 0, &cp, &e) != 0)
+		fail_msg("the copy: %s", e.msg);
+	assert_int_equal(db_session_list(cp, &list, &n, &e), 0);
+	free(list);
+	assert_int_equal(n, 1);
+	db_close(cp);
+	unlink(copy);
+}
+
 static void
 sessions(void **state)
 {
@@ -1130,6 +1175,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(reopen_keeps_data, setup, teardown),
 		cmocka_unit_test_setup_teardown(readonly_leaves_no_wal, setup, teardown),
 		cmocka_unit_test_setup_teardown(readonly_leaves_found_wal, setup, teardown),
+		cmocka_unit_test_setup_teardown(writer_close_behind_reader, setup, teardown),
 		cmocka_unit_test_setup_teardown(sessions, setup, teardown),
 		cmocka_unit_test_setup_teardown(calibrations, setup, teardown),
 		cmocka_unit_test_setup_teardown(runs, setup, teardown),
