@@ -624,6 +624,18 @@ db_close(struct db *db)
 		sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);
 	sqlite3_finalize(db->st_block);
 	sqlite3_finalize(db->st_progress);
+	/*
+	 * A connection that wrote, closing while a reader has the file open,
+	 * is not the last to close, so SQLite's checkpoint at the close does
+	 * not run: its commits (an operator's window, a report's results)
+	 * stayed in the -wal, and the file copied alone lacked them.  PASSIVE
+	 * waits for nobody (a tankd recording into the file holds its write
+	 * lock most of the time) and copies what no reader's older snapshot
+	 * holds back; the pipeline's stop also starts the WAL over
+	 * (db_checkpoint).
+	 */
+	if (!db->readonly && sqlite3_total_changes(db->h) > 0)
+		sqlite3_wal_checkpoint_v2(db->h, "main", SQLITE_CHECKPOINT_PASSIVE, NULL, NULL);
 	sqlite3_close_v2(db->h);
 	free(db->pack);
 	free(db);
@@ -680,6 +692,24 @@ int
 db_locked(struct db *db)
 {
 	return (sqlite3_errcode(db->h) & 0xff) == SQLITE_BUSY;
+}
+
+int
+db_checkpoint(struct db *db, int *frames_left, struct util_err *err)
+{
+	int rc, log_frames = -1, copied = -1;
+
+	*frames_left = -1;
+	rc = sqlite3_wal_checkpoint_v2(db->h, "main", SQLITE_CHECKPOINT_TRUNCATE, &log_frames,
+	    &copied);
+	/* BUSY: a reader or another checkpoint kept it from finishing; the counts say how far */
+	if (rc != SQLITE_OK && (rc & 0xff) != SQLITE_BUSY)
+		return db_sql_err(db, err, "copying the WAL into the database file");
+	if (rc == SQLITE_OK)
+		*frames_left = 0;	/* all copied and the WAL emptied (or not a WAL file) */
+	else if (log_frames >= 0 && copied >= 0)
+		*frames_left = log_frames - copied;
+	return 0;
 }
 
 int
