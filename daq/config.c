@@ -524,6 +524,8 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 
 		snprintf(sec, sizeof sec, "channel %s", c->ch[i].name);
 		c->ch[i].line = util_ini_line(text, sec, NULL);
+		c->ch[i].calib_line = util_ini_line(text, sec, "calib");
+		c->ch[i].unit_line = util_ini_line(text, sec, "unit");
 	}
 	c->socket_group_line = c->socket_group[0] ? util_ini_line(text, "control", "group") : 0;
 	c->database_line = util_ini_line(text, "storage", "database");
@@ -532,6 +534,8 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 	c->device_line = util_ini_line(text, "daq", "device");
 	c->subdevice_line = util_ini_line(text, "daq", "subdevice");
 	c->rate_hz_line = util_ini_line(text, "daq", "rate_hz");
+	c->sim_response_line = util_ini_line(text, "sim", "response");
+	c->replay_from_line = util_ini_line(text, "replay", "from");
 	if (c->nch == 0)
 		return util_err_set(err, label, 0, NULL, "no [channel NAME] section: nothing to record");
 	for (i = 0; i < c->nch; i++) {
@@ -566,17 +570,28 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 		if (strcmp(c->replay_from, c->database) == 0 ||
 		    (stat(c->replay_from, &a) == 0 && stat(c->database, &b) == 0 &&
 		    a.st_dev == b.st_dev && a.st_ino == b.st_ino))
-			return util_err_set(err, label, util_ini_line(text, "replay", "from"),
-			    "replay.from", "'%s' is [storage] database: a session replayed into "
+			return util_err_set(err, label, c->replay_from_line, "replay.from",
+			    "'%s' is [storage] database: a session replayed into "
 			    "the database it comes from would be appended to it", c->replay_from);
 	}
-	/* a block per commit interval must hold at least one scan */
-	if (c->commit_interval_s * c->rate_hz < 1.0)
-		return util_err_set(err, label, 0, "daq.commit_interval_s",
-		    "shorter than one scan at %g Hz", c->rate_hz);
-	if (c->buffer_s < 2.0 * c->commit_interval_s && c->writer_delay_ms == 0)
-		return util_err_set(err, label, 0, "daq.buffer_s",
-		    "must hold at least two commit intervals (%g s)", 2.0 * c->commit_interval_s);
+	/*
+	 * A block per commit interval must hold at least one scan.  These two
+	 * weigh one key against another: each names its key's line, or says
+	 * its value is the default (they named no line, and the file had to be
+	 * searched for the key at fault).
+	 */
+	if (c->commit_interval_s * c->rate_hz < 1.0) {
+		int line = util_ini_line(text, "daq", "commit_interval_s");
+		return util_err_set(err, label, line, "daq.commit_interval_s",
+		    "%g s%s is shorter than one scan at %g Hz", c->commit_interval_s,
+		    line ? "" : " (the default)", c->rate_hz);
+	}
+	if (c->buffer_s < 2.0 * c->commit_interval_s && c->writer_delay_ms == 0) {
+		int line = util_ini_line(text, "daq", "buffer_s");
+		return util_err_set(err, label, line, "daq.buffer_s",
+		    "%g s%s must hold at least two commit intervals (%g s)", c->buffer_s,
+		    line ? "" : " (the default)", 2.0 * c->commit_interval_s);
+	}
 	/*
 	 * A board's data come a whole scan at a time, so a timeout within a
 	 * few scan periods goes off between any two scans: every run would be

@@ -33,6 +33,7 @@ enum daq_overrun_policy { DAQ_OVERRUN_RESTART = 0, DAQ_OVERRUN_STOP };
 struct daq_channel_cfg {
 	char name[32];
 	int line;			/* of the [channel NAME] header, for messages */
+	int calib_line, unit_line;	/* of those keys (0: not given), for messages */
 	int comedi_channel;		/* -1: not given (refused) */
 	int range;			/* comedi range index */
 	char aref[16];			/* ground, common, diff, other */
@@ -78,6 +79,7 @@ struct daq_config {
 	double zero_s;			/* zero record length */
 	/* [sim] */
 	char sim_response[DAQ_PATH_MAX];
+	int sim_response_line;		/* of its key, for messages */
 	double sim_time_scale;
 	double sim_lag_s;
 	double sim_static_trim_deg;
@@ -85,6 +87,7 @@ struct daq_config {
 	uint64_t sim_seed;
 	/* [replay] */
 	char replay_from[DAQ_PATH_MAX];
+	int replay_from_line;		/* of its key, for messages */
 	long replay_session;		/* 0: the newest */
 	double replay_rate;		/* multiple of recorded pace; 0: as fast as possible */
 	/* [debug] */

@@ -156,25 +156,34 @@ load_calibs(const struct daq_config *cfg, struct calib **cal, struct util_err *e
 
 	for (i = 0; i < cfg->nch; i++) {
 		const struct daq_channel_cfg *c = &cfg->ch[i];
+		char key[48];
+
 		cal[i] = NULL;
 		if (c->calib_id[0] == '\0')
 			continue;
+		/*
+		 * The refusals name the calib key's own line, as the parser's do,
+		 * not the section's header: a lab's [channel] runs to a dozen
+		 * lines of keys and comments.
+		 */
+		snprintf(key, sizeof key, "channel %s.calib", c->name);
 		if ((cal[i] = calib_find(cfg->calib_dir, c->calib_id, err)) == NULL) {
 			char why[700];
 			/* Render the record's own error first: util_err_set below overwrites err. */
 			util_err_str(err, why, sizeof why);
-			util_err_set(err, cfg->path, c->line, "calib", "[channel %s]: %s", c->name, why);
+			util_err_set(err, cfg->path, c->calib_line, key, "%s", why);
 			goto fail;
 		}
 		if (strcmp(calib_quantity(cal[i]), c->quantity) != 0) {
-			util_err_set(err, cfg->path, c->line, "calib",
+			util_err_set(err, cfg->path, c->calib_line, key,
 			    "[channel %s] measures %s but calibration %s is for %s", c->name,
 			    c->quantity, c->calib_id, calib_quantity(cal[i]));
 			i++;
 			goto fail;
 		}
 		if (c->unit[0] && strcmp(calib_unit(cal[i]), c->unit) != 0) {
-			util_err_set(err, cfg->path, c->line, "unit",
+			snprintf(key, sizeof key, "channel %s.unit", c->name);
+			util_err_set(err, cfg->path, c->unit_line, key,
 			    "[channel %s] says %s but calibration %s gives %s", c->name, c->unit,
 			    c->calib_id, calib_unit(cal[i]));
 			i++;
@@ -186,9 +195,9 @@ load_calibs(const struct daq_config *cfg, struct calib **cal, struct util_err *e
 		 * (before, it showed the later channels' units one off).
 		 */
 		if (strchr(calib_unit(cal[i]), ',') != NULL) {
-			util_err_set(err, cfg->path, c->line, "calib",
-			    "[channel %s]: calibration %s gives the unit '%s', and a unit holds no ',' "
-			    "(the status reply lists the units separated by commas)", c->name,
+			util_err_set(err, cfg->path, c->calib_line, key,
+			    "calibration %s gives the unit '%s', and a unit holds no ',' "
+			    "(the status reply lists the units separated by commas)",
 			    c->calib_id, calib_unit(cal[i]));
 			i++;
 			goto fail;

@@ -4,20 +4,42 @@
 #include "daq/source.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 #include "common/util.h"
+
+/*
+ * A refusal in the file a key names (the sim's response table, the
+ * recording to replay) names that key's line of the config too, as a
+ * calibration record's does: the message gave the table's path alone,
+ * so tankd -n did not say which line of tankd.conf to change.
+ */
+static int
+source_key_named(const struct daq_config *cfg, int line, const char *key, struct util_err *err)
+{
+	char why[UTIL_ERR_STR_LEN];
+
+	if (strcmp(err->file, cfg->path) == 0)
+		return -1;	/* already the config's (a channel's range, say) */
+	util_err_str(err, why, sizeof why);
+	return util_err_set(err, cfg->path, line, key, "%s", why);
+}
 
 int
 daq_source_open(const struct daq_config *cfg, struct daq_source **out, struct util_err *err)
 {
 	switch (cfg->source) {
 	case DAQ_SRC_SIM:
-		return daq_sim_open(cfg, out, err);
+		if (daq_sim_open(cfg, out, err) != 0)
+			return source_key_named(cfg, cfg->sim_response_line, "sim.response", err);
+		return 0;
 	case DAQ_SRC_COMEDI:
 		return daq_comedi_open(cfg, out, err);
 	case DAQ_SRC_REPLAY:
-		return daq_replay_open(cfg, cfg->replay_from, cfg->replay_session, cfg->replay_rate,
-		    out, err);
+		if (daq_replay_open(cfg, cfg->replay_from, cfg->replay_session, cfg->replay_rate,
+		    out, err) != 0)
+			return source_key_named(cfg, cfg->replay_from_line, "replay.from", err);
+		return 0;
 	}
 	return util_err_set(err, cfg->path, 0, "daq.source", "unknown source");
 }

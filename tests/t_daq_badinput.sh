@@ -58,14 +58,38 @@ mode = 0660
 group = towtank-no-such-group
 $base"
 expect_fail "c.conf:3: control.group: no group 'towtank-no-such-group'" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a channel's calibration refused: the line of its calib (or unit) key,
+# not of the [channel] header (they named line 3, calib = is on 6)
 conf "$base
 calib = no-such-cal"
-expect_fail "c.conf:3: calib: [channel drag]" "$BIN/tankd" -n -f "$tmp/c.conf"
+expect_fail "c.conf:6: channel drag.calib: " "$BIN/tankd" -n -f "$tmp/c.conf"
 conf "[storage]
 calib_dir = $TOP/calib
 $base
 calib = incl15-2026-12-12"
-expect_fail "measures drag but calibration incl15-2026-12-12 is for trim" "$BIN/tankd" -n -f "$tmp/c.conf"
+expect_fail "c.conf:8: channel drag.calib: [channel drag] measures drag but calibration incl15-2026-12-12 is for trim" "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[storage]
+calib_dir = $TOP/calib
+$base
+calib = lc50n-2026-12-12
+unit = kgf"
+expect_fail "c.conf:9: channel drag.unit: [channel drag] says kgf but calibration lc50n-2026-12-12 gives N" "$BIN/tankd" -n -f "$tmp/c.conf"
+# one key weighed against another: the line of the key at fault (they
+# named none), or that its value is the default
+conf "[daq]
+commit_interval_s = 2
+buffer_s = 3
+$base"
+expect_fail "c.conf:3: daq.buffer_s: 3 s must hold at least two commit intervals (4 s)" "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[daq]
+commit_interval_s = 20
+$base"
+expect_fail "c.conf: daq.buffer_s: 30 s (the default) must hold at least two commit intervals (40 s)" "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[daq]
+rate_hz = 10
+commit_interval_s = 0.05
+$base"
+expect_fail "c.conf:3: daq.commit_interval_s: 0.05 s is shorter than one scan at 10 Hz" "$BIN/tankd" -n -f "$tmp/c.conf"
 # the directories tankd makes its files in: -n refuses what start-up would
 conf "[storage]
 database = $tmp/no-such-dir/tank.db
@@ -85,7 +109,7 @@ conf "[storage]
 calib_dir = $tmp/cal
 $base
 calib = lc50n-2026-12-12"
-expect_fail "calib: [channel drag]: calibration lc50n-2026-12-12 gives the unit 'N,m', and a unit holds no ','" \
+expect_fail "c.conf:8: channel drag.calib: calibration lc50n-2026-12-12 gives the unit 'N,m', and a unit holds no ','" \
     "$BIN/tankd" -n -f "$tmp/c.conf"
 conf "$dirs
 [sim]
@@ -93,11 +117,13 @@ response = missing.csv
 [channel drag]
 channel = 1
 quantity = drag"
-expect_fail "missing.csv: cannot open" "$BIN/tankd" -n -f "$tmp/c.conf"
+# the table the config names: the refusal names sim.response's line too
+# (it gave the table's path alone)
+expect_fail "c.conf:6: sim.response: $tmp/missing.csv: cannot open" "$BIN/tankd" -n -f "$tmp/c.conf"
 printf 'speed_mps,r_total_n,trim_deg\n1,2,3\n2,abc,4\n' > "$tmp/response.csv"
 conf "$dirs
 $base"
-expect_fail "response.csv:3: r_total_n: not a number: 'abc'" "$BIN/tankd" -n -f "$tmp/c.conf"
+expect_fail "c.conf:6: sim.response: $tmp/response.csv:3: r_total_n: not a number: 'abc'" "$BIN/tankd" -n -f "$tmp/c.conf"
 expect_fail "nonexistent.conf: cannot open" "$BIN/tankd" -n -f "$tmp/nonexistent.conf"
 expect_fail "usage: tankd" "$BIN/tankd" -x
 
@@ -138,7 +164,16 @@ $dirs
 [channel drag]
 channel = 1
 quantity = drag"
-expect_fail "run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tankd" -n -f "$tmp/c.conf"
+expect_fail "c.conf:4: replay.from: $tmp/damaged.db: run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[daq]
+source = replay
+[replay]
+from = missing.db
+$dirs
+[channel drag]
+channel = 1
+quantity = drag"
+expect_fail "c.conf:4: replay.from: $tmp/missing.db: cannot open database" "$BIN/tankd" -n -f "$tmp/c.conf"
 # a recording replayed into itself (by another name too) would be appended
 # to itself as a new session; tank replay refuses it, tankd did not
 conf "[daq]
