@@ -570,6 +570,16 @@ cmd_note(int argc, char **argv)
 		}
 		n += (size_t)w;
 	}
+	/*
+	 * Empty words ("" from a script's unset variable) are no note: the
+	 * usage, as for no words, before anything is asked.  tankd refused
+	 * the empty text=, and tank exited 1 on its "needs text=" as if tankd's
+	 * state were at fault.
+	 */
+	if (text[0] == '\0') {
+		fprintf(stderr, "tank note: the note is empty\nusage: tank note [--socket PATH] TEXT...\n");
+		return 2;
+	}
 	if ((bad = daq_proto_value_check(text)) != 0) {
 		fprintf(stderr, "tank note: control character 0x%02x in the text: tankd takes none "
 		    "but the tab (a control message is one line)\n", bad);

@@ -36,6 +36,14 @@ grep -q '^usage: tank run start --speed V|--zero ' "$tmp/err" ||
 	fail "run start without --speed: no usage line: $(cat "$tmp/err")"
 "$BIN/tank" export --db "$tmp/none.db" --csv >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] || fail "export without --run exited $rc, want 2"
+# tank note "" (an empty variable in a lab's script) is no note: a usage
+# error asked of no tankd, as tank note with no words is (it sent the empty
+# text and exited 1 on tankd's "note: needs text=")
+for words in '""' '"" ""'; do
+	eval "\"\$BIN/tank\" note --socket \"\$tmp/none.sock\" $words" >/dev/null 2>"$tmp/err"; rc=$?
+	[ $rc -eq 2 ] || fail "note $words exited $rc, want 2: $(cat "$tmp/err")"
+	grep -q '^usage: tank note ' "$tmp/err" || fail "note $words: no usage line: $(cat "$tmp/err")"
+done
 
 # Every command of `tank help` answers --help on stdout with exit 0 (tank
 # status printed its usage on stderr and exited 2, as for a usage error).
