@@ -651,7 +651,7 @@ calib_check(const struct calib *c, double t_run_s, double max_age_days,
 		bits |= CALIB_WARN_OLD;
 		if (msg != NULL && len > off) {
 			n = snprintf(msg + off, len - off,
-			    "calibration %s (%s) is %.1f days old at the run, more than %g days. ",
+			    "calibration %s (%s) is %.1f days old at the run, more than %g days.",
 			    c->id, c->date, age_days, max_age_days);
 			off += n > 0 ? (size_t)n : 0;
 		}
@@ -664,10 +664,15 @@ calib_check(const struct calib *c, double t_run_s, double max_age_days,
 	tol = 0.01 * (c->range_hi - c->range_lo) + 2.0 * c->u_b;
 	if (!isnan(lo) && !isnan(hi) && (lo < c->range_lo - tol || hi > c->range_hi + tol)) {
 		bits |= CALIB_WARN_RANGE;
+		/*
+		 * The two sentences joined by a blank and none after the last: the
+		 * text is a stored event's detail and a printed line's end (each
+		 * ended in ". ", a blank the database kept).
+		 */
 		if (msg != NULL && len > off)
 			snprintf(msg + off, len - off,
-			    "readings %.4g..%.4g %s leave the valid range %.4g..%.4g %s of %s. ",
-			    lo, hi, c->unit, c->range_lo, c->range_hi, c->unit, c->id);
+			    "%sreadings %.4g..%.4g %s leave the valid range %.4g..%.4g %s of %s.",
+			    off ? " " : "", lo, hi, c->unit, c->range_lo, c->range_hi, c->unit, c->id);
 	}
 	return bits;
 }

@@ -533,8 +533,9 @@ channel_check(struct db *db, const struct db_run *run, const struct db_channel *
 		/* A damaged start time is an age nobody can vouch for, not a young one. */
 		size_t off = strlen(k->msg);
 
-		snprintf(k->msg + off, sizeof k->msg - off, "the run's start time '%.40s' is not "
-		    "a time: the calibration's age at the run is unknown. ", run->started_utc);
+		snprintf(k->msg + off, sizeof k->msg - off, "%sthe run's start time '%.40s' is not "
+		    "a time: the calibration's age at the run is unknown.", off ? " " : "",
+		    run->started_utc);
 		k->warn |= CALIB_WARN_OLD;
 	}
 	return 0;

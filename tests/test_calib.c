@@ -884,6 +884,19 @@ test_check(void **state)
 	assert_int_equal(calib_check(c, t0, 7, -0.6, 20, msg, sizeof msg), CALIB_WARN_RANGE);
 	assert_int_equal(calib_check(c, t0 + 30 * 86400, 7, 0, 55, msg, sizeof msg),
 	    CALIB_WARN_OLD | CALIB_WARN_RANGE);
+	/*
+	 * The text is tankd's stored calibration event's detail and tank calib
+	 * check's line: sentences one blank apart, no blank at the end (each
+	 * ended in ". ", kept in events.detail).
+	 */
+	assert_non_null(strstr(msg, "more than 7 days. readings 0..55 N"));
+	assert_int_equal(msg[strlen(msg) - 1], '.');
+	assert_int_equal(calib_check(c, t0 + 8 * 86400, 7, 0, 40, msg, sizeof msg),
+	    CALIB_WARN_OLD);
+	assert_int_equal(msg[strlen(msg) - 1], '.');
+	assert_int_equal(calib_check(c, t0, 7, -0.6, 20, msg, sizeof msg), CALIB_WARN_RANGE);
+	assert_int_equal(strncmp(msg, "readings ", 9), 0);
+	assert_int_equal(msg[strlen(msg) - 1], '.');
 	calib_free(c);
 }
 
