@@ -114,8 +114,15 @@ config_bad(void **state)
 		  "'retry' is neither restart nor stop" },
 		{ "[daq]\non_overrun = Stop\n", 2, "daq.on_overrun", "neither restart nor stop" },
 		{ "[daq]\ncommit_interval_s = 0.01\nrate_hz = 10\n[sim]\nresponse = r\n"
-		  "[channel a]\nchannel = 0\nquantity = x\n", 0, "daq.commit_interval_s",
-		  "one scan" },
+		  "[channel a]\nchannel = 0\nquantity = x\n", 2, "daq.commit_interval_s",
+		  "0.01 s is shorter than one scan" },
+		/* two keys weighed: the line of the one at fault, or its default said */
+		{ "[daq]\ncommit_interval_s = 2\nbuffer_s = 3\n[sim]\nresponse = r\n"
+		  "[channel a]\nchannel = 0\nquantity = x\n", 3, "daq.buffer_s",
+		  "3 s must hold at least two commit intervals (4 s)" },
+		{ "[daq]\ncommit_interval_s = 20\n[sim]\nresponse = r\n"
+		  "[channel a]\nchannel = 0\nquantity = x\n", 0, "daq.buffer_s",
+		  "30 s (the default) must hold" },
 		/* a board's timeout under 5 scan periods: given (its line), or the default 2 s */
 		{ "[daq]\nsource = comedi\nrate_hz = 10\nsilence_timeout_s = 0.4\n"
 		  "[channel a]\nchannel = 0\nquantity = x\n", 4, "daq.silence_timeout_s",
