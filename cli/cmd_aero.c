@@ -170,9 +170,17 @@ cmd_aero(int argc, char **argv)
 		fprintf(stderr, "tank aero: out of memory\n");
 		goto out;
 	}
+	/*
+	 * A built-in name refused (naca99999, naca00: not NACA 4-digit codes)
+	 * is a malformed option value, a usage error as a bad --alpha is; a
+	 * file named by --airfoil that cannot be read or parsed is the work
+	 * failing (1).  It exited 1 for both.
+	 */
 	st = section_builtin(airfoil, sec, &err);
-	if (st < 0)
+	if (st < 0) {
+		rc = 2;
 		goto fail;
+	}
 	if (st == 1) {
 		if ((text = util_read_file(airfoil, NULL, &err)) == NULL)
 			goto fail;

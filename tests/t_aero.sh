@@ -102,8 +102,15 @@ expect_fail --aspect-ratio 0
 expect_fail --reynolds x
 expect_fail --reynolds 1e-300
 expect_fail --aspect-ratio 1e-300
-expect_fail --airfoil naca44
-expect_fail --airfoil "$tmp/missing.dat"
+# a built-in name refused is a malformed option value: usage, exit 2 (it
+# exited 1, as for a file that cannot be read, which stays 1)
+for name in naca44 naca99999; do
+	$tank aero --airfoil $name >"$tmp/o" 2>"$tmp/e"; rc=$?
+	[ $rc -eq 2 ] || fail "--airfoil $name: exit $rc, want 2: $(cat "$tmp/e")"
+	grep -q "'$name' is not a NACA 4-digit code" "$tmp/e" || fail "--airfoil $name said: $(cat "$tmp/e")"
+done
+$tank aero --airfoil "$tmp/missing.dat" >"$tmp/o" 2>"$tmp/e"; rc=$?
+[ $rc -eq 1 ] || fail "--airfoil missing.dat: exit $rc, want 1"
 grep -q "missing.dat" "$tmp/e" || fail "missing file not named"
 printf 'BAD\n1.0 0.0\n0.5 zz\n0.0 0.0\n' >"$tmp/bad.dat"
 expect_fail --airfoil "$tmp/bad.dat"
