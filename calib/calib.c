@@ -102,8 +102,8 @@ get_list(double *out, int max, int *n, const char *val, const char *key, struct 
 }
 
 /* A calibration id names a file: letters, digits, '.', '_', '-'; no leading dot. */
-static int
-id_ok(const char *s)
+int
+calib_id_ok(const char *s)
 {
 	const char *p;
 
@@ -233,7 +233,7 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 			return 0;
 		}
 		if (strcmp(key, "id") == 0) {
-			if (!id_ok(val))
+			if (!calib_id_ok(val))
 				return util_err_set(err, NULL, 0, key,
 				    "'%s' is not a usable id (letters, digits, '.', '_', '-'; at most 63)",
 				    val);
@@ -448,7 +448,7 @@ calib_find(const char *dir, const char *id, struct util_err *err)
 	char path[PATH_MAX];
 	struct calib *c;
 
-	if (!id_ok(id)) {
+	if (!calib_id_ok(id)) {
 		util_err_set(err, NULL, 0, "calib_id", "'%s' is not a usable calibration id", id);
 		return NULL;
 	}

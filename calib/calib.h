@@ -62,6 +62,8 @@ struct calib *calib_parse(const char *text, const char *label, struct util_err *
 struct calib *calib_load(const char *path, struct util_err *err);
 /* Load DIR/ID.cal. */
 struct calib *calib_find(const char *dir, const char *id, struct util_err *err);
+/* 1 when ID can name a record: letters, digits, '.', '_', '-', no leading '.', at most 63. */
+int calib_id_ok(const char *id);
 void calib_free(struct calib *c);
 
 const char *calib_id(const struct calib *c);

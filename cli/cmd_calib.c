@@ -226,6 +226,17 @@ fit_main(int argc, char **argv)
 	}
 	memcpy(id, base, blen - 4);
 	id[blen - 4] = '\0';
+	/*
+	 * The id is --out's file name: one the record cannot hold is the
+	 * option's fault, said before the fit.  It was found by reading back
+	 * the record written to a temporary file, exit 1, named as line 6 of
+	 * the record never created.
+	 */
+	if (!calib_id_ok(id)) {
+		fprintf(stderr, "tank calib fit: --out: '%s' is not a usable id (letters, digits, "
+		    "'.', '_', '-', not beginning with '.'; at most 63), got '%s'\n", id, out);
+		return 2;
+	}
 	if (!force && stat(out, &st) == 0) {
 		fprintf(stderr, "tank calib fit: %s exists; a new calibration gets a new id "
 		    "(or --force to replace it)\n", out);

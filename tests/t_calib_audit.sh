@@ -80,6 +80,18 @@ $tank calib fit "$tmp/pp.csv" --instrument x --quantity drag --out "$tmp/pp.cal"
 	>/dev/null 2>"$tmp/err" || fail "fit with '# unit = N,,': $(cat "$tmp/err")"
 grep -q '^unit = N$' "$tmp/pp.cal" || fail "fit with '# unit = N,,': $(grep unit "$tmp/pp.cal")"
 
+# an --out whose file name is no id is the option's fault, said before the
+# fit: exit 2 naming --out (it was exit 1, "bad id.cal:6: id: ...", a
+# line of the record it never wrote), and nothing written
+for name in "bad id" ".hidden"; do
+	$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit N \
+		--out "$tmp/$name.cal" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	[ $rc -eq 2 ] || fail "fit --out '$name.cal': exit status $rc, want 2: $(cat "$tmp/err")"
+	grep -qF -- "--out: '$name' is not a usable id" "$tmp/err" ||
+		fail "fit --out '$name.cal' said: $(cat "$tmp/err")"
+	[ -e "$tmp/$name.cal" ] && fail "fit --out '$name.cal' wrote a record"
+done
+
 # 4. fit into a directory that is not there names the record asked for
 expect_refused "fit --out nodir/x.cal" "$tmp/nodir/x.cal: cannot create" \
 	$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit N --out "$tmp/nodir/x.cal"
