@@ -450,6 +450,21 @@ list_main(int argc, char **argv)
 	return bad;
 }
 
+/*
+ * An id no record can have ('../x', 'a b') is a malformed option value:
+ * said with the option, exit 2, before any directory is read.  It was
+ * calib_find's "calib_id: ... is not a usable calibration id", exit 1.
+ */
+static int
+id_refused(const char *cmd, const char *opt, const char *id)
+{
+	if (calib_id_ok(id))
+		return 0;
+	fprintf(stderr, "%s: %s: '%s' is not a calibration id (letters, digits, '.', '_', '-', "
+	    "not beginning with '.'; at most 63)\n", cmd, opt, id);
+	return 1;
+}
+
 static int
 show_main(int argc, char **argv)
 {
@@ -477,6 +492,8 @@ show_main(int argc, char **argv)
 		fputs(usage_text, stderr);
 		return 2;
 	}
+	if (id_refused("tank calib show", "ID", argv[optind]))
+		return 2;
 	util_err_clear(&err);
 	if ((c = calib_find(calib_dir(dir), argv[optind], &err)) == NULL) {
 		print_err(&err);
@@ -641,6 +658,8 @@ apply_main(int argc, char **argv)
 		fputs(usage_text, stderr);
 		return 2;
 	}
+	if (id_refused("tank calib apply", "--calib", id))
+		return 2;
 	util_err_clear(&err);
 	if ((cal = calib_find(calib_dir(dir), id, &err)) == NULL)
 		goto fail;

@@ -92,6 +92,17 @@ for name in "bad id" ".hidden"; do
 	[ -e "$tmp/$name.cal" ] && fail "fit --out '$name.cal' wrote a record"
 done
 
+# an id no record can have, given to show or apply, is a malformed option
+# value: exit 2 naming the option (calib_find's "calib_id: ...", exit 1)
+$tank calib show ../x >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "calib show ../x: exit status $rc, want 2: $(cat "$tmp/err")"
+grep -qF "tank calib show: ID: '../x' is not a calibration id" "$tmp/err" ||
+	fail "calib show ../x said: $(cat "$tmp/err")"
+$tank calib apply --run 2 --calib 'a b' --db "$db" >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "calib apply --calib 'a b': exit status $rc, want 2: $(cat "$tmp/err")"
+grep -qF "tank calib apply: --calib: 'a b' is not a calibration id" "$tmp/err" ||
+	fail "calib apply --calib 'a b' said: $(cat "$tmp/err")"
+
 # 4. fit into a directory that is not there names the record asked for
 expect_refused "fit --out nodir/x.cal" "$tmp/nodir/x.cal: cannot create" \
 	$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit N --out "$tmp/nodir/x.cal"
