@@ -223,6 +223,15 @@ struct calib_point {
 	int line;		/* line in the points file, for messages */
 };
 
+/*
+ * A text field of a record (instrument, quantity, unit: word set, one
+ * word; operator, note) as the record can hold it: shorter than room, no
+ * leading '#' or '[', no ';' or control character.  0, or -1 with err
+ * naming file (may be NULL) and field.
+ */
+int calib_meta_value_check(const char *v, int word, size_t room, const char *file,
+    const char *field, struct util_err *err);
+
 /* Points file and its header comments (# key = value). */
 struct calib_points {
 	struct calib_point *p;	/* owned; calib_points_free */

@@ -405,6 +405,29 @@ hysteresis(const struct calib_points *pts, struct calib_fit *f)
  * the text on reading back, a leading '#' or '[' would change the line's
  * meaning.  Refuse them rather than store something else than was meant.
  */
+int
+calib_meta_value_check(const char *v, int word, size_t room, const char *file,
+    const char *field, struct util_err *err)
+{
+	const char *p;
+
+	if (word && v[0] == '\0')
+		return util_err_set(err, file, 0, field, "not given");
+	if (strlen(v) >= room)
+		return util_err_set(err, file, 0, field, "'%.40s%s': longer than %zu characters",
+		    v, strlen(v) > 40 ? "..." : "", room - 1);
+	if (v[0] == '#' || v[0] == '[')
+		return util_err_set(err, file, 0, field, "must not start with '%c'", v[0]);
+	for (p = v; *p; p++) {
+		if (*p == ';' || (unsigned char)*p < 0x20 || *p == 0x7f)
+			return util_err_set(err, file, 0, field,
+			    "'%s': no ';' or control characters (the record is INI)", v);
+		if (word && *p == ' ')
+			return util_err_set(err, file, 0, field, "'%s': one word, no spaces", v);
+	}
+	return 0;
+}
+
 static int
 meta_check(const struct calib_points *pts, struct util_err *err)
 {
@@ -416,23 +439,11 @@ meta_check(const struct calib_points *pts, struct util_err *err)
 		{ "note", pts->note, 0 },
 	};
 	size_t i;
-	const char *p;
 
-	for (i = 0; i < UTIL_ARRAY_LEN(m); i++) {
-		if (m[i].word && m[i].v[0] == '\0')
-			return util_err_set(err, pts->path, 0, m[i].k, "not given");
-		if (m[i].v[0] == '#' || m[i].v[0] == '[')
-			return util_err_set(err, pts->path, 0, m[i].k, "must not start with '%c'",
-			    m[i].v[0]);
-		for (p = m[i].v; *p; p++) {
-			if (*p == ';' || (unsigned char)*p < 0x20 || *p == 0x7f)
-				return util_err_set(err, pts->path, 0, m[i].k,
-				    "'%s': no ';' or control characters (the record is INI)", m[i].v);
-			if (m[i].word && *p == ' ')
-				return util_err_set(err, pts->path, 0, m[i].k,
-				    "'%s': one word, no spaces", m[i].v);
-		}
-	}
+	for (i = 0; i < UTIL_ARRAY_LEN(m); i++)
+		if (calib_meta_value_check(m[i].v, m[i].word, (size_t)-1, pts->path, m[i].k,
+		    err) != 0)
+			return -1;
 	return 0;
 }
 

@@ -164,7 +164,7 @@ fit_main(int argc, char **argv)
 	struct calib *check = NULL;
 	const char *instrument = NULL, *out = NULL, *quantity = NULL, *unit = NULL;
 	const char *input = NULL, *date = NULL, *op = NULL, *base;
-	char id[64], *text = NULL, today[32];
+	char id[64], *text = NULL, today[32], ebuf[UTIL_ERR_STR_LEN];
 	int csv = 0, force = 0, ch, rc = 1;
 	size_t blen;
 	long l;
@@ -243,6 +243,31 @@ fit_main(int argc, char **argv)
 		return 1;
 	}
 
+	/*
+	 * The options that override the points file's header comments, each
+	 * checked as the record holds it before anything is read: a value
+	 * refused is the option's (exit 2).  One too long was cut to the field
+	 * (an --operator of 80 characters stored as 63), and the others were
+	 * refused after the fit as the points file's ("POINTS.csv: instrument:
+	 * 'a b': one word", exit 1).
+	 */
+	{
+		const struct { const char *opt, *v; int word; size_t room; } o[] = {
+			{ "--instrument", instrument, 1, sizeof pts.instrument },
+			{ "--quantity", quantity, 1, sizeof pts.quantity },
+			{ "--unit", unit, 1, sizeof pts.unit },
+			{ "--operator", op, 0, sizeof pts.op },
+		};
+		size_t k;
+
+		for (k = 0; k < sizeof o / sizeof o[0]; k++)
+			if (o[k].v != NULL && calib_meta_value_check(o[k].v, o[k].word, o[k].room,
+			    NULL, o[k].opt, &err) != 0) {
+				fprintf(stderr, "tank calib fit: %s\n",
+				    util_err_str(&err, ebuf, sizeof ebuf));
+				return 2;
+			}
+	}
 	if (calib_points_load(&pts, argv[optind], &err) != 0)
 		goto fail;
 	/* Options override the points file's header comments. */

@@ -92,6 +92,28 @@ for name in "bad id" ".hidden"; do
 	[ -e "$tmp/$name.cal" ] && fail "fit --out '$name.cal' wrote a record"
 done
 
+# the record's fields given as options are checked as the record holds
+# them, before the points are read: exit 2 naming the option.  An
+# --operator of 80 characters was stored cut to 63, exit 0; --instrument
+# 'a b' was refused after the fit as the points file's ("p.csv:
+# instrument: ...", exit 1)
+long=$(printf 'x%.0s' $(seq 1 80))
+for o in "--operator|$long|longer than 63 characters" "--instrument|a b|one word, no spaces" \
+    "--quantity|a b|one word, no spaces" "--unit|N;m|no ';'"; do
+	opt=${o%%|*}; rest=${o#*|}; val=${rest%%|*}; want=${rest#*|}
+	if [ "$opt" = --instrument ]; then
+		$tank calib fit "$tmp/p.csv" --instrument "$val" --quantity drag --unit N \
+			--out "$tmp/o.cal" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	else
+		$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit N "$opt" "$val" \
+			--out "$tmp/o.cal" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	fi
+	[ $rc -eq 2 ] || fail "fit $opt '$val': exit status $rc, want 2: $(cat "$tmp/err")"
+	grep -qF -- "tank calib fit: $opt: " "$tmp/err" && grep -qF -- "$want" "$tmp/err" ||
+		fail "fit $opt '$val' said: $(cat "$tmp/err")"
+	[ -e "$tmp/o.cal" ] && fail "fit $opt '$val' wrote a record"
+done
+
 # an id no record can have, given to show or apply, is a malformed option
 # value: exit 2 naming the option (calib_find's "calib_id: ...", exit 1)
 $tank calib show ../x >"$tmp/out" 2>"$tmp/err"; rc=$?
