@@ -789,7 +789,10 @@ check_main(int argc, char **argv)
 		default: fputs(usage_text, stderr); return 2;
 		}
 	}
-	if (optind != argc || (run_id != 0 && session_id != 0)) {
+	/* said as apply and history say it (check printed the usage alone) */
+	if (run_or_session_refused("tank calib check", run_id, session_id))
+		return 2;
+	if (optind != argc) {
 		fputs(usage_text, stderr);
 		return 2;
 	}

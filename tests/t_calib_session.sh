@@ -229,4 +229,9 @@ grep -q "two.db: no session 9" "$tmp/err" || fail "history --session 9 said: $(c
 $tank calib history --run 1 --session 1 --db "$tmp/two.db" >/dev/null 2>"$tmp/err"
 [ $? -eq 2 ] || fail "history --run with --session: exit status"
 grep -q -- "--run and --session together" "$tmp/err" || fail "history --run --session said: $(cat "$tmp/err")"
+# check says so too (it printed the usage alone)
+$tank calib check --run 1 --session 1 --db "$tmp/two.db" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] || fail "check --run with --session: exit status"
+grep -q -- "tank calib check: --run and --session together" "$tmp/err" ||
+	fail "check --run --session said: $(cat "$tmp/err")"
 echo "t_calib_session: ok"
