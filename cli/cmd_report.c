@@ -176,8 +176,8 @@ cmd_reduce(int argc, char **argv)
 	struct util_err e;
 	struct db *db = NULL;
 	const char *dbopt = NULL, *veh = NULL;
-	int64_t sid = 0, *sids = NULL, *failed = NULL;
-	size_t nsid = 0, k, n_failed = 0;
+	int64_t sid = 0, *sids = NULL, *failed = NULL, *unusable = NULL;
+	size_t nsid = 0, k, n_failed = 0, n_unusable = 0;
 	int ch, quiet = 0, rc = 1;
 
 	memset(&d, 0, sizeof d);
@@ -237,7 +237,8 @@ cmd_reduce(int argc, char **argv)
 	 * sessions after it from being reduced: it is named, and the exit
 	 * status says so at the end.
 	 */
-	if ((failed = calloc(nsid, sizeof *failed)) == NULL) {
+	if ((failed = calloc(nsid, sizeof *failed)) == NULL ||
+	    (unusable = calloc(nsid, sizeof *unusable)) == NULL) {
 		fprintf(stderr, "tank reduce: out of memory\n");
 		goto out;
 	}
@@ -267,6 +268,7 @@ cmd_reduce(int argc, char **argv)
 		/* A session without a usable run is an error, after every session is done. */
 		if (report_usable_runs(&d) == 0) {
 			print_no_usable("reduce", &d, "");
+			unusable[n_unusable++] = sids[k];
 			rc = 1;
 		}
 	}
@@ -277,8 +279,20 @@ cmd_reduce(int argc, char **argv)
 			fprintf(stderr, "%s %lld", k ? "," : "", (long long)failed[k]);
 		fprintf(stderr, "\n");
 	}
+	/*
+	 * The other cause of exit 1, listed as the first is: a session with no
+	 * usable run was said only where it came among the sessions' tables.
+	 */
+	if (n_unusable > 0) {
+		fprintf(stderr, "tank reduce: %zu of %zu session%s %s no usable run:", n_unusable, nsid,
+		    nsid == 1 ? "" : "s", n_unusable == 1 ? "has" : "have");
+		for (k = 0; k < n_unusable; k++)
+			fprintf(stderr, "%s %lld", k ? "," : "", (long long)unusable[k]);
+		fprintf(stderr, "\n");
+	}
 out:
 	free(failed);
+	free(unusable);
 	free(sids);
 	report_data_free(&d);
 	db_close(db);

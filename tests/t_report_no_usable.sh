@@ -71,4 +71,11 @@ for s in 2 1; do
 	done
 done
 [ -e "$tmp/rep" ] && fail "tank report wrote $tmp/rep without a run"
+# every session: those with no usable run are listed at the end, as the
+# sessions that could not be reduced are (exit 1 was said only among the
+# sessions' tables, which a file of many sessions scrolls away)
+$tank reduce --db "$db" --quiet >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] || fail "tank reduce of every session exited $rc, want 1: $(cat "$tmp/err")"
+[ "$(tail -n 1 "$tmp/err")" = "tank reduce: 2 of 2 sessions have no usable run: 1, 2" ] ||
+	fail "tank reduce of every session ended: $(tail -n 1 "$tmp/err")"
 exit 0
