@@ -1294,8 +1294,9 @@ cmd_replay(int argc, char **argv)
 			break;
 		case 'r':
 			if (daq_parse_rate(optarg, &rate) != 0) {
+				/* its bound said: 2e6 is a positive multiple, refused as above 1e6 */
 				fprintf(stderr, "tank replay: --rate: '%s' is not realtime, max or a "
-				    "positive multiple\n", optarg);
+				    "positive multiple up to 1e6\n", optarg);
 				return 2;
 			}
 			break;

@@ -361,7 +361,7 @@ replay_key(struct parse_state *ps, const char *k, const char *v, struct util_err
 	if (strcmp(k, "rate") == 0) {
 		if (daq_parse_rate(v, &c->replay_rate) != 0)
 			return util_err_set(err, NULL, 0, "replay.rate",
-			    "'%s' is not realtime, max or a positive multiple", v);
+			    "'%s' is not realtime, max or a positive multiple up to 1e6", v);
 		return 0;
 	}
 	return util_err_set(err, NULL, 0, k, "unknown key in [replay]");

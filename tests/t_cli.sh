@@ -36,6 +36,12 @@ grep -q '^usage: tank run start --speed V|--zero ' "$tmp/err" ||
 	fail "run start without --speed: no usage line: $(cat "$tmp/err")"
 "$BIN/tank" export --db "$tmp/none.db" --csv >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] || fail "export without --run exited $rc, want 2"
+# a --rate past the bound says the bound: 2e6 is a positive multiple, and
+# the refusal said only that it was not one
+"$BIN/tank" replay --from "$tmp/none.db" --to "$tmp/none2.db" --rate 2e6 >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "replay --rate 2e6 exited $rc, want 2"
+grep -qF -- "--rate: '2e6' is not realtime, max or a positive multiple up to 1e6" "$tmp/err" ||
+	fail "replay --rate 2e6 said: $(cat "$tmp/err")"
 # tank note "" (an empty variable in a lab's script) is no note: a usage
 # error asked of no tankd, as tank note with no words is (it sent the empty
 # text and exited 1 on tankd's "note: needs text=")

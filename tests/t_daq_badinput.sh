@@ -174,6 +174,16 @@ $dirs
 channel = 1
 quantity = drag"
 expect_fail "c.conf:4: replay.from: $tmp/missing.db: cannot open database" "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[daq]
+source = replay
+[replay]
+from = damaged.db
+rate = 2e6
+$dirs
+[channel drag]
+channel = 1
+quantity = drag"
+expect_fail "c.conf:5: replay.rate: '2e6' is not realtime, max or a positive multiple up to 1e6" "$BIN/tankd" -n -f "$tmp/c.conf"
 # a recording replayed into itself (by another name too) would be appended
 # to itself as a new session; tank replay refuses it, tankd did not
 conf "[daq]
