@@ -102,8 +102,8 @@ get_list(double *out, int max, int *n, const char *val, const char *key, struct 
 }
 
 /* A calibration id names a file: letters, digits, '.', '_', '-'; no leading dot. */
-static int
-id_ok(const char *s)
+int
+calib_id_ok(const char *s)
 {
 	const char *p;
 
@@ -233,7 +233,7 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 			return 0;
 		}
 		if (strcmp(key, "id") == 0) {
-			if (!id_ok(val))
+			if (!calib_id_ok(val))
 				return util_err_set(err, NULL, 0, key,
 				    "'%s' is not a usable id (letters, digits, '.', '_', '-'; at most 63)",
 				    val);
@@ -448,7 +448,7 @@ calib_find(const char *dir, const char *id, struct util_err *err)
 	char path[PATH_MAX];
 	struct calib *c;
 
-	if (!id_ok(id)) {
+	if (!calib_id_ok(id)) {
 		util_err_set(err, NULL, 0, "calib_id", "'%s' is not a usable calibration id", id);
 		return NULL;
 	}
@@ -651,7 +651,7 @@ calib_check(const struct calib *c, double t_run_s, double max_age_days,
 		bits |= CALIB_WARN_OLD;
 		if (msg != NULL && len > off) {
 			n = snprintf(msg + off, len - off,
-			    "calibration %s (%s) is %.1f days old at the run, more than %g days. ",
+			    "calibration %s (%s) is %.1f days old at the run, more than %g days.",
 			    c->id, c->date, age_days, max_age_days);
 			off += n > 0 ? (size_t)n : 0;
 		}
@@ -664,10 +664,15 @@ calib_check(const struct calib *c, double t_run_s, double max_age_days,
 	tol = 0.01 * (c->range_hi - c->range_lo) + 2.0 * c->u_b;
 	if (!isnan(lo) && !isnan(hi) && (lo < c->range_lo - tol || hi > c->range_hi + tol)) {
 		bits |= CALIB_WARN_RANGE;
+		/*
+		 * The two sentences joined by a blank and none after the last: the
+		 * text is a stored event's detail and a printed line's end (each
+		 * ended in ". ", a blank the database kept).
+		 */
 		if (msg != NULL && len > off)
 			snprintf(msg + off, len - off,
-			    "readings %.4g..%.4g %s leave the valid range %.4g..%.4g %s of %s. ",
-			    lo, hi, c->unit, c->range_lo, c->range_hi, c->unit, c->id);
+			    "%sreadings %.4g..%.4g %s leave the valid range %.4g..%.4g %s of %s.",
+			    off ? " " : "", lo, hi, c->unit, c->range_lo, c->range_hi, c->unit, c->id);
 	}
 	return bits;
 }

@@ -62,6 +62,8 @@ struct calib *calib_parse(const char *text, const char *label, struct util_err *
 struct calib *calib_load(const char *path, struct util_err *err);
 /* Load DIR/ID.cal. */
 struct calib *calib_find(const char *dir, const char *id, struct util_err *err);
+/* 1 when ID can name a record: letters, digits, '.', '_', '-', no leading '.', at most 63. */
+int calib_id_ok(const char *id);
 void calib_free(struct calib *c);
 
 const char *calib_id(const struct calib *c);
@@ -220,6 +222,15 @@ struct calib_point {
 	enum calib_dir dir;
 	int line;		/* line in the points file, for messages */
 };
+
+/*
+ * A text field of a record (instrument, quantity, unit: word set, one
+ * word; operator, note) as the record can hold it: shorter than room, no
+ * leading '#' or '[', no ';' or control character.  0, or -1 with err
+ * naming file (may be NULL) and field.
+ */
+int calib_meta_value_check(const char *v, int word, size_t room, const char *file,
+    const char *field, struct util_err *err);
 
 /* Points file and its header comments (# key = value). */
 struct calib_points {

@@ -164,7 +164,7 @@ fit_main(int argc, char **argv)
 	struct calib *check = NULL;
 	const char *instrument = NULL, *out = NULL, *quantity = NULL, *unit = NULL;
 	const char *input = NULL, *date = NULL, *op = NULL, *base;
-	char id[64], *text = NULL, today[32];
+	char id[64], *text = NULL, today[32], ebuf[UTIL_ERR_STR_LEN];
 	int csv = 0, force = 0, ch, rc = 1;
 	size_t blen;
 	long l;
@@ -226,12 +226,48 @@ fit_main(int argc, char **argv)
 	}
 	memcpy(id, base, blen - 4);
 	id[blen - 4] = '\0';
+	/*
+	 * The id is --out's file name: one the record cannot hold is the
+	 * option's fault, said before the fit.  It was found by reading back
+	 * the record written to a temporary file, exit 1, named as line 6 of
+	 * the record never created.
+	 */
+	if (!calib_id_ok(id)) {
+		fprintf(stderr, "tank calib fit: --out: '%s' is not a usable id (letters, digits, "
+		    "'.', '_', '-', not beginning with '.'; at most 63), got '%s'\n", id, out);
+		return 2;
+	}
 	if (!force && stat(out, &st) == 0) {
 		fprintf(stderr, "tank calib fit: %s exists; a new calibration gets a new id "
 		    "(or --force to replace it)\n", out);
 		return 1;
 	}
 
+	/*
+	 * The options that override the points file's header comments, each
+	 * checked as the record holds it before anything is read: a value
+	 * refused is the option's (exit 2).  One too long was cut to the field
+	 * (an --operator of 80 characters stored as 63), and the others were
+	 * refused after the fit as the points file's ("POINTS.csv: instrument:
+	 * 'a b': one word", exit 1).
+	 */
+	{
+		const struct { const char *opt, *v; int word; size_t room; } o[] = {
+			{ "--instrument", instrument, 1, sizeof pts.instrument },
+			{ "--quantity", quantity, 1, sizeof pts.quantity },
+			{ "--unit", unit, 1, sizeof pts.unit },
+			{ "--operator", op, 0, sizeof pts.op },
+		};
+		size_t k;
+
+		for (k = 0; k < sizeof o / sizeof o[0]; k++)
+			if (o[k].v != NULL && calib_meta_value_check(o[k].v, o[k].word, o[k].room,
+			    NULL, o[k].opt, &err) != 0) {
+				fprintf(stderr, "tank calib fit: %s\n",
+				    util_err_str(&err, ebuf, sizeof ebuf));
+				return 2;
+			}
+	}
 	if (calib_points_load(&pts, argv[optind], &err) != 0)
 		goto fail;
 	/* Options override the points file's header comments. */
@@ -439,6 +475,21 @@ list_main(int argc, char **argv)
 	return bad;
 }
 
+/*
+ * An id no record can have ('../x', 'a b') is a malformed option value:
+ * said with the option, exit 2, before any directory is read.  It was
+ * calib_find's "calib_id: ... is not a usable calibration id", exit 1.
+ */
+static int
+id_refused(const char *cmd, const char *opt, const char *id)
+{
+	if (calib_id_ok(id))
+		return 0;
+	fprintf(stderr, "%s: %s: '%s' is not a calibration id (letters, digits, '.', '_', '-', "
+	    "not beginning with '.'; at most 63)\n", cmd, opt, id);
+	return 1;
+}
+
 static int
 show_main(int argc, char **argv)
 {
@@ -466,6 +517,8 @@ show_main(int argc, char **argv)
 		fputs(usage_text, stderr);
 		return 2;
 	}
+	if (id_refused("tank calib show", "ID", argv[optind]))
+		return 2;
 	util_err_clear(&err);
 	if ((c = calib_find(calib_dir(dir), argv[optind], &err)) == NULL) {
 		print_err(&err);
@@ -533,8 +586,9 @@ channel_check(struct db *db, const struct db_run *run, const struct db_channel *
 		/* A damaged start time is an age nobody can vouch for, not a young one. */
 		size_t off = strlen(k->msg);
 
-		snprintf(k->msg + off, sizeof k->msg - off, "the run's start time '%.40s' is not "
-		    "a time: the calibration's age at the run is unknown. ", run->started_utc);
+		snprintf(k->msg + off, sizeof k->msg - off, "%sthe run's start time '%.40s' is not "
+		    "a time: the calibration's age at the run is unknown.", off ? " " : "",
+		    run->started_utc);
 		k->warn |= CALIB_WARN_OLD;
 	}
 	return 0;
@@ -629,6 +683,8 @@ apply_main(int argc, char **argv)
 		fputs(usage_text, stderr);
 		return 2;
 	}
+	if (id_refused("tank calib apply", "--calib", id))
+		return 2;
 	util_err_clear(&err);
 	if ((cal = calib_find(calib_dir(dir), id, &err)) == NULL)
 		goto fail;
@@ -733,7 +789,10 @@ check_main(int argc, char **argv)
 		default: fputs(usage_text, stderr); return 2;
 		}
 	}
-	if (optind != argc || (run_id != 0 && session_id != 0)) {
+	/* said as apply and history say it (check printed the usage alone) */
+	if (run_or_session_refused("tank calib check", run_id, session_id))
+		return 2;
+	if (optind != argc) {
 		fputs(usage_text, stderr);
 		return 2;
 	}

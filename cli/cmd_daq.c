@@ -570,6 +570,16 @@ cmd_note(int argc, char **argv)
 		}
 		n += (size_t)w;
 	}
+	/*
+	 * Empty words ("" from a script's unset variable) are no note: the
+	 * usage, as for no words, before anything is asked.  tankd refused
+	 * the empty text=, and tank exited 1 on its "needs text=" as if tankd's
+	 * state were at fault.
+	 */
+	if (text[0] == '\0') {
+		fprintf(stderr, "tank note: the note is empty\nusage: tank note [--socket PATH] TEXT...\n");
+		return 2;
+	}
 	if ((bad = daq_proto_value_check(text)) != 0) {
 		fprintf(stderr, "tank note: control character 0x%02x in the text: tankd takes none "
 		    "but the tab (a control message is one line)\n", bad);
@@ -1284,8 +1294,9 @@ cmd_replay(int argc, char **argv)
 			break;
 		case 'r':
 			if (daq_parse_rate(optarg, &rate) != 0) {
+				/* its bound said: 2e6 is a positive multiple, refused as above 1e6 */
 				fprintf(stderr, "tank replay: --rate: '%s' is not realtime, max or a "
-				    "positive multiple\n", optarg);
+				    "positive multiple up to 1e6\n", optarg);
 				return 2;
 			}
 			break;

@@ -80,6 +80,51 @@ $tank calib fit "$tmp/pp.csv" --instrument x --quantity drag --out "$tmp/pp.cal"
 	>/dev/null 2>"$tmp/err" || fail "fit with '# unit = N,,': $(cat "$tmp/err")"
 grep -q '^unit = N$' "$tmp/pp.cal" || fail "fit with '# unit = N,,': $(grep unit "$tmp/pp.cal")"
 
+# an --out whose file name is no id is the option's fault, said before the
+# fit: exit 2 naming --out (it was exit 1, "bad id.cal:6: id: ...", a
+# line of the record it never wrote), and nothing written
+for name in "bad id" ".hidden"; do
+	$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit N \
+		--out "$tmp/$name.cal" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	[ $rc -eq 2 ] || fail "fit --out '$name.cal': exit status $rc, want 2: $(cat "$tmp/err")"
+	grep -qF -- "--out: '$name' is not a usable id" "$tmp/err" ||
+		fail "fit --out '$name.cal' said: $(cat "$tmp/err")"
+	[ -e "$tmp/$name.cal" ] && fail "fit --out '$name.cal' wrote a record"
+done
+
+# the record's fields given as options are checked as the record holds
+# them, before the points are read: exit 2 naming the option.  An
+# --operator of 80 characters was stored cut to 63, exit 0; --instrument
+# 'a b' was refused after the fit as the points file's ("p.csv:
+# instrument: ...", exit 1)
+long=$(printf 'x%.0s' $(seq 1 80))
+for o in "--operator|$long|longer than 63 characters" "--instrument|a b|one word, no spaces" \
+    "--quantity|a b|one word, no spaces" "--unit|N;m|no ';'"; do
+	opt=${o%%|*}; rest=${o#*|}; val=${rest%%|*}; want=${rest#*|}
+	if [ "$opt" = --instrument ]; then
+		$tank calib fit "$tmp/p.csv" --instrument "$val" --quantity drag --unit N \
+			--out "$tmp/o.cal" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	else
+		$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit N "$opt" "$val" \
+			--out "$tmp/o.cal" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	fi
+	[ $rc -eq 2 ] || fail "fit $opt '$val': exit status $rc, want 2: $(cat "$tmp/err")"
+	grep -qF -- "tank calib fit: $opt: " "$tmp/err" && grep -qF -- "$want" "$tmp/err" ||
+		fail "fit $opt '$val' said: $(cat "$tmp/err")"
+	[ -e "$tmp/o.cal" ] && fail "fit $opt '$val' wrote a record"
+done
+
+# an id no record can have, given to show or apply, is a malformed option
+# value: exit 2 naming the option (calib_find's "calib_id: ...", exit 1)
+$tank calib show ../x >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "calib show ../x: exit status $rc, want 2: $(cat "$tmp/err")"
+grep -qF "tank calib show: ID: '../x' is not a calibration id" "$tmp/err" ||
+	fail "calib show ../x said: $(cat "$tmp/err")"
+$tank calib apply --run 2 --calib 'a b' --db "$db" >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "calib apply --calib 'a b': exit status $rc, want 2: $(cat "$tmp/err")"
+grep -qF "tank calib apply: --calib: 'a b' is not a calibration id" "$tmp/err" ||
+	fail "calib apply --calib 'a b' said: $(cat "$tmp/err")"
+
 # 4. fit into a directory that is not there names the record asked for
 expect_refused "fit --out nodir/x.cal" "$tmp/nodir/x.cal: cannot create" \
 	$tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit N --out "$tmp/nodir/x.cal"
