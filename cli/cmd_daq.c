@@ -66,16 +66,25 @@ struct conn {
 
 /*
  * How long tank waits for a reply: 30 s, or $TANK_REPLY_TIMEOUT_S (tests
- * stand in a disk slower than 30 s with a shorter time; 0.1 to 3600).
+ * stand in a disk slower than 30 s with a shorter time; 0.1 to 3600).  A
+ * value outside that is said once (it fell back to 30 s silently, so a
+ * test's mistyped 0.05 waited 30 s with nothing to tell why).
  */
 static int
 reply_timeout_ms(void)
 {
+	static int said;
 	const char *env = getenv("TANK_REPLY_TIMEOUT_S");
 	double s;
 
-	if (env != NULL && util_parse_double(env, &s) == 0 && s >= 0.1 && s <= 3600.0)
+	if (env == NULL || env[0] == '\0')
+		return 30000;
+	if (util_parse_double(env, &s) == 0 && s >= 0.1 && s <= 3600.0)
 		return (int)(s * 1000.0);
+	if (!said)
+		fprintf(stderr, "tank: TANK_REPLY_TIMEOUT_S=%s is not a number of "
+		    "seconds from 0.1 to 3600; waiting 30 s\n", env);
+	said = 1;
 	return 30000;
 }
 

@@ -848,7 +848,15 @@ cmd_report(int argc, char **argv)
 		stage_remove(stage);
 		goto out;
 	}
-	printf("%s/report.html\n", dir);
+	{
+		/* --out report/ printed report//report.html */
+		size_t n = strlen(dir);
+
+		while (n > 1 && dir[n - 1] == '/')
+			n--;
+		printf("%.*s%sreport.html\n", (int)n, dir,
+		    n == 1 && dir[0] == '/' ? "" : "/");
+	}
 	rc = 0;
 out:
 	report_data_free(&d);

@@ -169,4 +169,11 @@ for v in - "" 0 1 yes; do
 	*) [ "$n" -gt 0 ] || fail "TANK_VERBOSE '$v' is on, and tank replay said no commit: $(cat "$tmp/err")" ;;
 	esac
 done
+# TANK_REPLY_TIMEOUT_S outside 0.1-3600 s is said once, and 30 s used (it
+# was used silently).  No tankd listens: the command fails at once either way.
+TANK_REPLY_TIMEOUT_S=0.05 "$BIN/tank" status --socket "$tmp/none.sock" > /dev/null 2> "$tmp/err"
+[ "$(grep -c 'TANK_REPLY_TIMEOUT_S=0.05 is not a number of seconds from 0.1 to 3600; waiting 30 s' "$tmp/err")" -eq 1 ] ||
+	fail "TANK_REPLY_TIMEOUT_S=0.05 not said once: $(cat "$tmp/err")"
+TANK_REPLY_TIMEOUT_S=2 "$BIN/tank" status --socket "$tmp/none.sock" > /dev/null 2> "$tmp/err"
+grep -q TANK_REPLY_TIMEOUT_S "$tmp/err" && fail "TANK_REPLY_TIMEOUT_S=2 refused: $(cat "$tmp/err")"
 echo "t_cli: ok"

@@ -180,9 +180,12 @@ fi
 "$gen" --make-db "$tmp/nv.db" --no-vehicle || fail "session without vehicle"
 # (a copy of tank, so no vehicle is found next to the binary either)
 mkdir -p "$tmp/bin" && cp "$BIN/tank" "$tmp/bin/tank"
-(cd "$tmp" && TOWTANK_VEHICLES= "$tmp/bin/tank" report --db "$tmp/nv.db" --out "$tmp/nv") \
-    >/dev/null 2>"$tmp/err" || { cat "$tmp/err"; fail "report without a vehicle"; }
+# --out with a trailing slash: the path printed is DIR/report.html (it was
+# DIR//report.html).
+(cd "$tmp" && TOWTANK_VEHICLES= "$tmp/bin/tank" report --db "$tmp/nv.db" --out "$tmp/nv//") \
+    >"$tmp/nv.out" 2>"$tmp/err" || { cat "$tmp/err"; fail "report without a vehicle"; }
 check_files "$tmp/nv"
+[ "$(cat "$tmp/nv.out")" = "$tmp/nv/report.html" ] || fail "--out DIR// printed '$(cat "$tmp/nv.out")'"
 [ -e /usr/local/share/towtank/vehicles/aamv.ini ] ||
 	grep -q 'no vehicle to compare with' "$tmp/err" || fail "no vehicle not said: $(cat "$tmp/err")"
 
