@@ -245,9 +245,19 @@ heave_residual_ends(double lambda, void *p)
  * four or five calls of the wings more a solve, and GSL's set() two more
  * for the ends, where an airborne speed's low trims come here (13 calls
  * a trim at Fn_vol 9.5).
+ *
+ * With by_bracket (solve_lambda_lowest's step that holds the least root)
+ * only the bracket closes it.  Near a fold of heave's roots g is flat: at
+ * REF_SEED layout 7, full Fn_vol 6, 2.56987 deg, g peaks at +0.2 N
+ * (lambda 1.488) between roots 0.003 apart, under the 0.65 N closure, so
+ * any wetted length within about 0.005 of the peak passed for the least
+ * root, and the pitch residual, 1.4e5 N m per unit lambda there, took
+ * whichever: steps of up to 250 N m from one trim to the next, which a
+ * bracket of a caller's tighter trim tolerance read as jumps (tol 1e-8
+ * rad: no equilibrium; 1e-7: a trim 2.3e-7 rad from the root).
  */
 static int
-heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi)
+heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi, int by_bracket)
 {
 	struct heave_ends e = { cx, { lo, hi }, { glo, ghi } };
 	gsl_function fn = { heave_residual_ends, &e };
@@ -268,7 +278,7 @@ heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi)
 		if (gsl_root_fsolver_iterate(cx->inner) != GSL_SUCCESS || cx->bad)
 			return -1;
 		/* the iterate is the point just evaluated: cx holds it */
-		if (fabs(cx->ev.att.lift_n + cx->ev.af.lift_n - cx->weight_n) <= tol &&
+		if (!by_bracket && fabs(cx->ev.att.lift_n + cx->ev.af.lift_n - cx->weight_n) <= tol &&
 		    cx->ev.att.lambda == gsl_root_fsolver_root(cx->inner))
 			return 0;
 		gs = gsl_root_test_interval(gsl_root_fsolver_x_lower(cx->inner),
@@ -336,7 +346,9 @@ heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi)
  * search on the water side of such a kink).  Against the solve without
  * the halving, over REF_SEED's 600 layouts (both scales, Fn_vol 2.5..9):
  * no point lost, 5 gained (layout 7 full Fn_vol 6, 217 model 8.5, 509
- * full 7.5, 521 full 8 and model 8.5), 2 on a lower stable root (73
+ * full 7.5, 521 full 8 and model 8.5; 509's lost again once heave_brent
+ * closed this solve by its bracket: its root was a step of M between the
+ * pair's two roots within the 1e-5 W closure), 2 on a lower stable root (73
  * model 8: 1.868 deg for the airborne 15.63; 461 model 9: 1.609 for
  * 6.059), 127 moved by less than 2e-5 rad, and no disagreement in
  * test_lowest_root_reference's 600-layout probe.  Over the 66,000 points
@@ -378,7 +390,7 @@ solve_lambda_lowest(struct eq_ctx *cx)
 		for (;;) {
 			l = lo + step;
 			if ((gl = heave_residual(l, cx)) >= 0 || cx->bad)
-				return cx->bad ? -1 : heave_brent(cx, lo, glo, l, gl);
+				return cx->bad ? -1 : heave_brent(cx, lo, glo, l, gl, 1);
 			/* no root inside unless the bottom's end lift with the wings' greater reaches W */
 			if (cx->ev.att.lift_n + fmax(wings_lo, cx->ev.af.lift_n) < cx->weight_n ||
 			    halvings == 0 || step <= LOWEST_RES * dl_max)
@@ -418,7 +430,7 @@ solve_lambda_bracketed(struct eq_ctx *cx, double l_hi, double g_hi)
 		if (cx->bad || ghi < 0)
 			return -1;
 	}
-	if (heave_brent(cx, 0, g0, hi, ghi) != 0)
+	if (heave_brent(cx, 0, g0, hi, ghi, 0) != 0)
 		return -1;
 	return cx->ev.heave_unsure ? solve_lambda_lowest(cx) : 0;
 }

@@ -218,17 +218,20 @@ test_two_roots_and_fold(void **state)
  * no equilibrium at all at that speed); without the jump test it reported
  * a stable root at 4.2028 deg.
  */
+/* The seventh layout of test_predict's reference drawing (REF_SEED), written out. */
+static const struct vehicle_override layout7_ov[] = {
+	{ "wing.main.incidence_deg", "12.0521" }, { "wing.main.x_m", "-1.91241" },
+	{ "wing.main.te_height_m", "0.544172" }, { "wing.tail.incidence_deg", "-3.89072" },
+	{ "wing.tail.x_m", "3.79356" }, { "wing.tail.te_height_m", "0.466045" },
+	{ "thrust.offset_m", "-1.89262" }, { "thrust.angle_deg", "3.13211" },
+	{ "hull.vcg_m", "0.745051" }, { "hull.frontal_area_m2", "4.04274" },
+	{ "wing.main.airfoil", "naca3412" }, { "wing.tail.airfoil", "naca3412" },
+};
+
 static void
 test_jump_is_no_root(void **state)
 {
-	static const struct vehicle_override ov[] = {
-		{ "wing.main.incidence_deg", "12.0521" }, { "wing.main.x_m", "-1.91241" },
-		{ "wing.main.te_height_m", "0.544172" }, { "wing.tail.incidence_deg", "-3.89072" },
-		{ "wing.tail.x_m", "3.79356" }, { "wing.tail.te_height_m", "0.466045" },
-		{ "thrust.offset_m", "-1.89262" }, { "thrust.angle_deg", "3.13211" },
-		{ "hull.vcg_m", "0.745051" }, { "hull.frontal_area_m2", "4.04274" },
-		{ "wing.main.airfoil", "naca3412" }, { "wing.tail.airfoil", "naca3412" },
-	};
+	const struct vehicle_override *ov = layout7_ov;
 	struct vehicle *v;
 	struct equilibrium_root r[MAXR];
 	struct equilibrium_result p;
@@ -259,6 +262,80 @@ test_jump_is_no_root(void **state)
 	check_roots(v, &v->full, spd, 1e-5, r, n, "layout 7 Fn 5");
 	assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
 	    v->full.viscosity_m2ps, 1e-5, 100, &p) < 0);
+	vehicle_free(v);
+}
+
+/*
+ * Layout 7 at full Fn_vol 6, the root beside a jump of the least heave
+ * root (test_predict test_root_beside_jump).  The reference is a fine
+ * scan independent of equilibrium.c, from the public bottom, wing and
+ * balance calls (savitsky_attitude_at, equilibrium_aero_at, spray_whisker,
+ * savitsky_balance_at): at each trim the least heave root by a scan up
+ * from lambda 0 in steps of 1e-4 and bisection to 1e-15, M there, and
+ * M's root by bisection to 1e-13 rad.  It gives: the least root jumps
+ * between 2.569848 and 2.569850 deg from lambda 8.6465 (M +2.1468e6 N m)
+ * to a pair born at lambda 1.4876 (M +161 N m); on the pair's lower
+ * branch M crosses zero at 2.5698609506 deg, lambda 1.486424866; there
+ * M is +5.7175 / -5.5868 N m at -/+ 1e-8 rad, a slope of -5.65e8 N m/rad;
+ * at 2.56987 deg the least root is lambda 1.4858618 with M -77.107 N m.
+ */
+#define L7_ROOT_DEG 2.5698609506
+#define L7_SLOPE_NM_PER_RAD (-5.65e8)
+
+/*
+ * Heave closed beside the fold.  There the heave residual peaks at
+ * +0.2 N (lambda 1.488 at 2.56987 deg) between the pair's roots, under
+ * the inner solve's closure |g| <= 1e-5 W (0.65 N), so any wetted length
+ * within about 0.005 of the peak passed for the least root and the pitch
+ * residual (1.4e5 N m per unit lambda there) took whichever: at 2.56987
+ * deg lambda 1.48721 and M +108 N m for the scan's 1.4858618 and
+ * -77.107.  M stepped by up to 250 N m between neighbouring trims, so a
+ * caller's tighter trim tolerance was not honoured: at tol 1e-7 rad the
+ * planing trim was 2.3e-7 rad from the root, at 1e-8 there was no
+ * equilibrium and no root at all.  The state must be the least root
+ * (lambda to 1e-6, M to 1 N m: 1.4e5 N m per unit lambda times 7e-6),
+ * and both solvers within their tolerance of the scan's root (the trim
+ * to tol, the state's residual at most |slope| tol).
+ */
+static void
+test_heave_closed_beside_fold(void **state)
+{
+	static const double tols[] = { 1e-7, 1e-8 };
+	struct vehicle *v;
+	struct equilibrium_result g;
+	double spd;
+	size_t i;
+
+	(void)state;
+	v = test_vehicle_load(layout7_ov, 12);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 6.0);
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 2.56987 * DEG, &g) >= 0);
+	if (!(fabs(g.att.lambda - 1.4858618) <= 1e-6 && fabs(g.bal.moment_nm + 77.107) <= 1.0))
+		fail_msg("2.56987 deg: lambda %.7f, M %g N m; the least root 1.4858618, M -77.107",
+		    g.att.lambda, g.bal.moment_nm);
+	for (i = 0; i < sizeof(tols) / sizeof(tols[0]); i++) {
+		struct equilibrium_root r[MAXR];
+		struct equilibrium_result p;
+		double tol = tols[i];
+		int n, st;
+
+		st = equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+		    v->full.viscosity_m2ps, tol, 100, &p);
+		if (st < 0)
+			fail_msg("tol %g: planing status %d, the root at %.10f deg", tol, st, L7_ROOT_DEG);
+		if (!(fabs(p.att.trim_rad - L7_ROOT_DEG * DEG) <= tol))
+			fail_msg("tol %g: planing %.10f deg, the root %.10f deg", tol,
+			    p.att.trim_rad / DEG, L7_ROOT_DEG);
+		assert_true(fabs(p.bal.moment_nm) <= fabs(L7_SLOPE_NM_PER_RAD) * tol * 1.05);
+		n = roots_at(v, &v->full, 6.0, PREDICT_FULL, tol, r);
+		if (n != 1)
+			fail_msg("tol %g: %d roots, the scan one at %.10f deg", tol, n, L7_ROOT_DEG);
+		if (!(fabs(r[0].trim_rad - L7_ROOT_DEG * DEG) <= tol))
+			fail_msg("tol %g: root %.10f deg, the scan's %.10f deg", tol, r[0].trim_rad / DEG,
+			    L7_ROOT_DEG);
+		check_roots(v, &v->full, spd, tol, r, n, "layout 7 Fn 6");
+	}
 	vehicle_free(v);
 }
 
@@ -644,6 +721,7 @@ main(void)
 		cmocka_unit_test(test_lowest_stable_is_planing),
 		cmocka_unit_test(test_two_roots_and_fold),
 		cmocka_unit_test(test_jump_is_no_root),
+		cmocka_unit_test(test_heave_closed_beside_fold),
 		cmocka_unit_test(test_smooth_root_kept),
 		cmocka_unit_test(test_touchdown_step_no_root),
 		cmocka_unit_test(test_close_pairs),
