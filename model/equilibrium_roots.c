@@ -51,8 +51,27 @@
  * noise is negligible), 1e-3 to 0.6 % (one root, its step over a kink),
  * 1e-2 to 2 % (truncation).  So the small step, which is also far below
  * the grid's 2.3 % and cannot reach a neighbouring root.
+ *
+ * A jump of the least heave root can lie closer to a root than the step:
+ * at REF_SEED layout 7, full Fn_vol 6, the root at 2.5698610 deg is
+ * 1.2e-5 deg (4.8e-6 of its trim) above a jump of M from +2.1e6 to
+ * +161 N m, and the difference across it said -2.4e11 N m/rad where the
+ * branch's slope is -5.65e8.  So the two one-sided differences are
+ * compared, and while they differ by more than ROOT_STIFF_AGREE of their
+ * sum (a jump or a fold on one side; on a smooth branch they agree to
+ * h M''/M'), the step is halved, down to EQUILIBRIUM_JUMP_RES of the trim;
+ * at that floor the one-sided difference of the smaller magnitude, the
+ * side without the jump, is taken.  Beside a fold, where M goes like
+ * sqrt(tau - tau_fold), the one-sided differences agree so once the step
+ * is under a third of the distance to it (0.085 of their sum), where the
+ * central one errs by at most 1.4 % (there: -5.73e8 against the scan's
+ * -5.65e8).  A tighter 0.02 also halved the step at a kink, a wing's
+ * trailing edge entering the water inside it (the default vehicle at
+ * 7,500 kg, model Fn_vol 3.75: -58.3 to -60.9 N m/rad), which 0.1 leaves
+ * to the central difference as before.
  */
 #define ROOT_STIFF_STEP 1e-4
+#define ROOT_STIFF_AGREE 0.1
 
 struct roots_ctx {
 	const struct vehicle *v;
@@ -188,7 +207,7 @@ static int
 roots_one(struct roots_ctx *cx, gsl_root_fsolver *s, const struct roots_pt *a,
     const struct roots_pt *b, double tol, int max_iter, struct equilibrium_root *r)
 {
-	double tau = 0, lo = 0, hi = 0, mlo = 0, mhi = 0, h, mp, mm, w;
+	double tau = 0, lo = 0, hi = 0, mlo = 0, mhi = 0, h, mp, mm, w, stiff;
 	int rc;
 
 	rc = roots_refine(cx, s, a->u, b->u, tol, max_iter, &tau, &lo, &hi, &mlo, &mhi);
@@ -238,17 +257,37 @@ roots_one(struct roots_ctx *cx, gsl_root_fsolver *s, const struct roots_pt *a,
 		mp = mhi;
 		mm = mlo;
 		h = 0.5 * (hi - lo);
+		stiff = (mp - mm) / (2 * h);
 	} else {
+		double m0 = roots_residual(cx, tau);
+
 		h = ROOT_STIFF_STEP * tau;
-		mp = roots_residual(cx, tau + h);
-		mm = roots_residual(cx, tau - h);
+		for (;;) {
+			double sp, sm;
+
+			mp = roots_residual(cx, tau + h);
+			mm = roots_residual(cx, tau - h);
+			if (cx->bad)
+				return -1;
+			sp = (mp - m0) / h;
+			sm = (m0 - mm) / h;
+			if (fabs(sp - sm) <= ROOT_STIFF_AGREE * fabs(sp + sm)) {
+				stiff = (mp - mm) / (2 * h);
+				break;
+			}
+			if (!(h > EQUILIBRIUM_JUMP_RES * tau)) {
+				stiff = fabs(sp) <= fabs(sm) ? sp : sm;
+				break;
+			}
+			h *= 0.5;
+		}
 	}
 	roots_residual(cx, tau);
 	if (cx->bad)
 		return -1;
 	memset(r, 0, sizeof(*r));
 	r->trim_rad = tau;
-	r->stiffness_nm_per_rad = (mp - mm) / (2 * h);
+	r->stiffness_nm_per_rad = stiff;
 	/* stable: bow-up below, bow-down above (the sign change, not the difference) */
 	r->stable = a->m > 0;
 	r->airborne = cx->last.airborne;

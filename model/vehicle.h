@@ -196,7 +196,9 @@ struct equilibrium_root {
  * stays inside 0..30 deg) in at most max_iter steps; a change of
  * sign that is a jump of the residual (the heave root switching between
  * wetted lengths, equilibrium_planing's test) is no root.  Stiffness by a
- * central difference of +-1e-4 of the trim (equilibrium_roots.c says why).
+ * central difference of +-1e-4 of the trim, its step halved where the
+ * one-sided differences disagree, so that it stays on the root's own
+ * branch beside a jump (equilibrium_roots.c says why).
  * Returns the number of roots found (0: none; more than max_roots: only the
  * first max_roots written), HYDRO_EINVAL for bad arguments (speed, water or
  * tolerance not finite and > 0, max_roots < 1) or a trim the model cannot

@@ -283,6 +283,56 @@ test_jump_is_no_root(void **state)
 #define L7_SLOPE_NM_PER_RAD (-5.65e8)
 
 /*
+ * --roots' stiffness at that root.  The central difference of +-1e-4 of
+ * the trim reached across the jump, 1.2e-5 deg (4.8e-6 of the trim)
+ * below the root, and said -2.394e11 N m/rad (M +2.1e6 across 2.6e-4
+ * deg) at every tolerance; the difference must stay on the root's own
+ * branch.  At tol 1e-8 rad the root is within 1e-8 rad of the scan's,
+ * where the branch's slope (M like sqrt of the distance to the fold,
+ * 2.15e-7 rad) differs from the reference by at most 2.3 %, and the
+ * difference errs by at most 1.4 % beside a fold (equilibrium_roots.c):
+ * 5 % of the reference.  At the default tolerance (first, as `tank
+ * predict --roots` runs) the root lies further from the scan's, nearer
+ * the fold, where the branch is steeper: there the stiffness is held to
+ * M's own central secant over +-1e-9 of that trim (both ends on the lower
+ * branch, lambda under 2), to the same 5 %.
+ */
+static void
+test_stiffness_beside_jump(void **state)
+{
+	struct vehicle *v;
+	struct equilibrium_root r[MAXR];
+	struct equilibrium_result a, b;
+	double spd, t, h, sec;
+	int n;
+
+	(void)state;
+	v = test_vehicle_load(layout7_ov, 12);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 6.0);
+	n = roots_at(v, &v->full, 6.0, PREDICT_FULL, 1e-5, r);
+	assert_int_equal(n, 1);
+	t = r[0].trim_rad;
+	h = 1e-9 * t;
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, t - h, &a) >= 0);
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, t + h, &b) >= 0);
+	assert_true(a.att.lambda < 2 && b.att.lambda < 2);
+	sec = (b.bal.moment_nm - a.bal.moment_nm) / (2 * h);
+	if (!(fabs(r[0].stiffness_nm_per_rad / sec - 1) <= 0.05))
+		fail_msg("tol 1e-5: root %.9f deg, stiffness %g N m/rad, M's secant there %g",
+		    t / DEG, r[0].stiffness_nm_per_rad, sec);
+	check_roots(v, &v->full, spd, 1e-5, r, n, "layout 7 Fn 6");
+	n = roots_at(v, &v->full, 6.0, PREDICT_FULL, 1e-8, r);
+	assert_int_equal(n, 1);
+	assert_true(r[0].stable);
+	if (!(fabs(r[0].stiffness_nm_per_rad / L7_SLOPE_NM_PER_RAD - 1) <= 0.05))
+		fail_msg("tol 1e-8: root %.9f deg, stiffness %g N m/rad, the branch's %g",
+		    r[0].trim_rad / DEG, r[0].stiffness_nm_per_rad, L7_SLOPE_NM_PER_RAD);
+	vehicle_free(v);
+}
+
+/*
  * Heave closed beside the fold.  There the heave residual peaks at
  * +0.2 N (lambda 1.488 at 2.56987 deg) between the pair's roots, under
  * the inner solve's closure |g| <= 1e-5 W (0.65 N), so any wetted length
@@ -721,6 +771,7 @@ main(void)
 		cmocka_unit_test(test_lowest_stable_is_planing),
 		cmocka_unit_test(test_two_roots_and_fold),
 		cmocka_unit_test(test_jump_is_no_root),
+		cmocka_unit_test(test_stiffness_beside_jump),
 		cmocka_unit_test(test_heave_closed_beside_fold),
 		cmocka_unit_test(test_smooth_root_kept),
 		cmocka_unit_test(test_touchdown_step_no_root),
