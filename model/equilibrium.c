@@ -1761,6 +1761,9 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 	/* the answer's note (the solve formats none) */
 	st = ctx_result(&cx, out);
 out:
+	/* every failed evaluation left cx.bad (scan_estimate clears only its own) */
+	if (st == HYDRO_EINVAL && cx.bad)
+		st = EQUILIBRIUM_EVAL_FAILED;
 	gsl_root_fsolver_free(outer);
 	gsl_root_fsolver_free(cx.inner);
 	return st;

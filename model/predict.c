@@ -288,6 +288,9 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 				p.status = PREDICT_NOT_CONVERGED;
 				p.iterations = r.iterations;
 				note_add(&p, r.note);
+			} else if (st == EQUILIBRIUM_EVAL_FAILED) {
+				p.status = PREDICT_NO_EQUILIBRIUM;
+				note_add(&p, "the model cannot be evaluated at a trim in 0.2 .. 20 deg");
 			} else {
 				p.status = PREDICT_NO_EQUILIBRIUM;
 				note_add(&p, "no trim in 0.2 .. 20 deg balances pitch");

@@ -118,11 +118,16 @@ struct equilibrium_result {
  * two such roots is no equilibrium, a root beside one is:
  * equilibrium_bracket_is_root).
  * rho/nu are the water.  HYDRO_EINVAL: no equilibrium in the bracket
- * (out untouched).  EQUILIBRIUM_NOT_CONVERGED: a bracket holds a root but
- * max_iter Brent steps did not close it to tol_trim_rad; out is the state
- * at the last iterate, its note gives the count and the bracket left.
+ * (out untouched).  EQUILIBRIUM_EVAL_FAILED: the model could not be
+ * evaluated at a trim the solve needed (a heave solve or the hull's or
+ * wings' forces failed there), so whether an equilibrium exists is not
+ * known (out untouched); it had been HYDRO_EINVAL too, and the table said
+ * "no trim balances pitch" for both.  EQUILIBRIUM_NOT_CONVERGED: a
+ * bracket holds a root but max_iter Brent steps did not close it to
+ * tol_trim_rad; out is the state at the last iterate, its note gives the
+ * count and the bracket left.
  */
-enum { EQUILIBRIUM_NOT_CONVERGED = -2 };
+enum { EQUILIBRIUM_NOT_CONVERGED = -2, EQUILIBRIUM_EVAL_FAILED = -3 };
 int equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps, double tol_trim_rad,
     int max_iter, struct equilibrium_result *out);

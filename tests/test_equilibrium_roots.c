@@ -390,6 +390,35 @@ test_heave_closed_beside_fold(void **state)
 }
 
 /*
+ * "No equilibrium" and "the model could not be evaluated" are told apart
+ * (both were HYDRO_EINVAL).  Layout 7 at full Fn_vol 6.0 has a root, at
+ * 5.0 only a jump (test_jump_is_no_root): HYDRO_EINVAL.  The default
+ * vehicle at Fn_vol 3 in a water whose viscosity is NaN, which no bottom
+ * evaluation accepts (savitsky.c's flow check; equilibrium_planing does
+ * not check its water, predict_point_at does): EQUILIBRIUM_EVAL_FAILED,
+ * out untouched, as for no equilibrium.
+ */
+static void
+test_no_root_is_not_failure(void **state)
+{
+	struct vehicle *v;
+	struct equilibrium_result p, keep;
+
+	(void)state;
+	v = test_vehicle_load(layout7_ov, 12);
+	assert_int_equal(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 5.0),
+	    v->full.density_kgpm3, v->full.viscosity_m2ps, 1e-5, 100, &p), HYDRO_EINVAL);
+	vehicle_free(v);
+	v = load_default(NULL);
+	memset(&p, 0x5a, sizeof(p));
+	keep = p;
+	assert_int_equal(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 3.0),
+	    v->full.density_kgpm3, NAN, 1e-5, 100, &p), EQUILIBRIUM_EVAL_FAILED);
+	assert_memory_equal(&p, &keep, sizeof(p));
+	vehicle_free(v);
+}
+
+/*
  * Where the hull meets the water the residual can step, with no heave
  * solve unsure.  The 215th layout of test_predict's reference drawing
  * (REF_SEED, written out here) at model scale, Fn_vol 9: clear of the
@@ -773,6 +802,7 @@ main(void)
 		cmocka_unit_test(test_jump_is_no_root),
 		cmocka_unit_test(test_stiffness_beside_jump),
 		cmocka_unit_test(test_heave_closed_beside_fold),
+		cmocka_unit_test(test_no_root_is_not_failure),
 		cmocka_unit_test(test_smooth_root_kept),
 		cmocka_unit_test(test_touchdown_step_no_root),
 		cmocka_unit_test(test_close_pairs),
