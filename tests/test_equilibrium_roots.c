@@ -218,17 +218,20 @@ test_two_roots_and_fold(void **state)
  * no equilibrium at all at that speed); without the jump test it reported
  * a stable root at 4.2028 deg.
  */
+/* The seventh layout of test_predict's reference drawing (REF_SEED), written out. */
+static const struct vehicle_override layout7_ov[] = {
+	{ "wing.main.incidence_deg", "12.0521" }, { "wing.main.x_m", "-1.91241" },
+	{ "wing.main.te_height_m", "0.544172" }, { "wing.tail.incidence_deg", "-3.89072" },
+	{ "wing.tail.x_m", "3.79356" }, { "wing.tail.te_height_m", "0.466045" },
+	{ "thrust.offset_m", "-1.89262" }, { "thrust.angle_deg", "3.13211" },
+	{ "hull.vcg_m", "0.745051" }, { "hull.frontal_area_m2", "4.04274" },
+	{ "wing.main.airfoil", "naca3412" }, { "wing.tail.airfoil", "naca3412" },
+};
+
 static void
 test_jump_is_no_root(void **state)
 {
-	static const struct vehicle_override ov[] = {
-		{ "wing.main.incidence_deg", "12.0521" }, { "wing.main.x_m", "-1.91241" },
-		{ "wing.main.te_height_m", "0.544172" }, { "wing.tail.incidence_deg", "-3.89072" },
-		{ "wing.tail.x_m", "3.79356" }, { "wing.tail.te_height_m", "0.466045" },
-		{ "thrust.offset_m", "-1.89262" }, { "thrust.angle_deg", "3.13211" },
-		{ "hull.vcg_m", "0.745051" }, { "hull.frontal_area_m2", "4.04274" },
-		{ "wing.main.airfoil", "naca3412" }, { "wing.tail.airfoil", "naca3412" },
-	};
+	const struct vehicle_override *ov = layout7_ov;
 	struct vehicle *v;
 	struct equilibrium_root r[MAXR];
 	struct equilibrium_result p;
@@ -259,6 +262,159 @@ test_jump_is_no_root(void **state)
 	check_roots(v, &v->full, spd, 1e-5, r, n, "layout 7 Fn 5");
 	assert_true(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
 	    v->full.viscosity_m2ps, 1e-5, 100, &p) < 0);
+	vehicle_free(v);
+}
+
+/*
+ * Layout 7 at full Fn_vol 6, the root beside a jump of the least heave
+ * root (test_predict test_root_beside_jump).  The reference is a fine
+ * scan independent of equilibrium.c, from the public bottom, wing and
+ * balance calls (savitsky_attitude_at, equilibrium_aero_at, spray_whisker,
+ * savitsky_balance_at): at each trim the least heave root by a scan up
+ * from lambda 0 in steps of 1e-4 and bisection to 1e-15, M there, and
+ * M's root by bisection to 1e-13 rad.  It gives: the least root jumps
+ * between 2.569848 and 2.569850 deg from lambda 8.6465 (M +2.1468e6 N m)
+ * to a pair born at lambda 1.4876 (M +161 N m); on the pair's lower
+ * branch M crosses zero at 2.5698609506 deg, lambda 1.486424866; there
+ * M is +5.7175 / -5.5868 N m at -/+ 1e-8 rad, a slope of -5.65e8 N m/rad;
+ * at 2.56987 deg the least root is lambda 1.4858618 with M -77.107 N m.
+ */
+#define L7_ROOT_DEG 2.5698609506
+#define L7_SLOPE_NM_PER_RAD (-5.65e8)
+
+/*
+ * --roots' stiffness at that root.  The central difference of +-1e-4 of
+ * the trim reached across the jump, 1.2e-5 deg (4.8e-6 of the trim)
+ * below the root, and said -2.394e11 N m/rad (M +2.1e6 across 2.6e-4
+ * deg) at every tolerance; the difference must stay on the root's own
+ * branch.  At tol 1e-8 rad the root is within 1e-8 rad of the scan's,
+ * where the branch's slope (M like sqrt of the distance to the fold,
+ * 2.15e-7 rad) differs from the reference by at most 2.3 %, and the
+ * difference errs by at most 1.4 % beside a fold (equilibrium_roots.c):
+ * 5 % of the reference.  At the default tolerance (first, as `tank
+ * predict --roots` runs) the root lies further from the scan's, nearer
+ * the fold, where the branch is steeper: there the stiffness is held to
+ * M's own central secant over +-1e-9 of that trim (both ends on the lower
+ * branch, lambda under 2), to the same 5 %.
+ */
+static void
+test_stiffness_beside_jump(void **state)
+{
+	struct vehicle *v;
+	struct equilibrium_root r[MAXR];
+	struct equilibrium_result a, b;
+	double spd, t, h, sec;
+	int n;
+
+	(void)state;
+	v = test_vehicle_load(layout7_ov, 12);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 6.0);
+	n = roots_at(v, &v->full, 6.0, PREDICT_FULL, 1e-5, r);
+	assert_int_equal(n, 1);
+	t = r[0].trim_rad;
+	h = 1e-9 * t;
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, t - h, &a) >= 0);
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, t + h, &b) >= 0);
+	assert_true(a.att.lambda < 2 && b.att.lambda < 2);
+	sec = (b.bal.moment_nm - a.bal.moment_nm) / (2 * h);
+	if (!(fabs(r[0].stiffness_nm_per_rad / sec - 1) <= 0.05))
+		fail_msg("tol 1e-5: root %.9f deg, stiffness %g N m/rad, M's secant there %g",
+		    t / DEG, r[0].stiffness_nm_per_rad, sec);
+	check_roots(v, &v->full, spd, 1e-5, r, n, "layout 7 Fn 6");
+	n = roots_at(v, &v->full, 6.0, PREDICT_FULL, 1e-8, r);
+	assert_int_equal(n, 1);
+	assert_true(r[0].stable);
+	if (!(fabs(r[0].stiffness_nm_per_rad / L7_SLOPE_NM_PER_RAD - 1) <= 0.05))
+		fail_msg("tol 1e-8: root %.9f deg, stiffness %g N m/rad, the branch's %g",
+		    r[0].trim_rad / DEG, r[0].stiffness_nm_per_rad, L7_SLOPE_NM_PER_RAD);
+	vehicle_free(v);
+}
+
+/*
+ * Heave closed beside the fold.  There the heave residual peaks at
+ * +0.2 N (lambda 1.488 at 2.56987 deg) between the pair's roots, under
+ * the inner solve's closure |g| <= 1e-5 W (0.65 N), so any wetted length
+ * within about 0.005 of the peak passed for the least root and the pitch
+ * residual (1.4e5 N m per unit lambda there) took whichever: at 2.56987
+ * deg lambda 1.48721 and M +108 N m for the scan's 1.4858618 and
+ * -77.107.  M stepped by up to 250 N m between neighbouring trims, so a
+ * caller's tighter trim tolerance was not honoured: at tol 1e-7 rad the
+ * planing trim was 2.3e-7 rad from the root, at 1e-8 there was no
+ * equilibrium and no root at all.  The state must be the least root
+ * (lambda to 1e-6, M to 1 N m: 1.4e5 N m per unit lambda times 7e-6),
+ * and both solvers within their tolerance of the scan's root (the trim
+ * to tol, the state's residual at most |slope| tol).
+ */
+static void
+test_heave_closed_beside_fold(void **state)
+{
+	static const double tols[] = { 1e-7, 1e-8 };
+	struct vehicle *v;
+	struct equilibrium_result g;
+	double spd;
+	size_t i;
+
+	(void)state;
+	v = test_vehicle_load(layout7_ov, 12);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 6.0);
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 2.56987 * DEG, &g) >= 0);
+	if (!(fabs(g.att.lambda - 1.4858618) <= 1e-6 && fabs(g.bal.moment_nm + 77.107) <= 1.0))
+		fail_msg("2.56987 deg: lambda %.7f, M %g N m; the least root 1.4858618, M -77.107",
+		    g.att.lambda, g.bal.moment_nm);
+	for (i = 0; i < sizeof(tols) / sizeof(tols[0]); i++) {
+		struct equilibrium_root r[MAXR];
+		struct equilibrium_result p;
+		double tol = tols[i];
+		int n, st;
+
+		st = equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+		    v->full.viscosity_m2ps, tol, 100, &p);
+		if (st < 0)
+			fail_msg("tol %g: planing status %d, the root at %.10f deg", tol, st, L7_ROOT_DEG);
+		if (!(fabs(p.att.trim_rad - L7_ROOT_DEG * DEG) <= tol))
+			fail_msg("tol %g: planing %.10f deg, the root %.10f deg", tol,
+			    p.att.trim_rad / DEG, L7_ROOT_DEG);
+		assert_true(fabs(p.bal.moment_nm) <= fabs(L7_SLOPE_NM_PER_RAD) * tol * 1.05);
+		n = roots_at(v, &v->full, 6.0, PREDICT_FULL, tol, r);
+		if (n != 1)
+			fail_msg("tol %g: %d roots, the scan one at %.10f deg", tol, n, L7_ROOT_DEG);
+		if (!(fabs(r[0].trim_rad - L7_ROOT_DEG * DEG) <= tol))
+			fail_msg("tol %g: root %.10f deg, the scan's %.10f deg", tol, r[0].trim_rad / DEG,
+			    L7_ROOT_DEG);
+		check_roots(v, &v->full, spd, tol, r, n, "layout 7 Fn 6");
+	}
+	vehicle_free(v);
+}
+
+/*
+ * "No equilibrium" and "the model could not be evaluated" are told apart
+ * (both were HYDRO_EINVAL).  Layout 7 at full Fn_vol 6.0 has a root, at
+ * 5.0 only a jump (test_jump_is_no_root): HYDRO_EINVAL.  The default
+ * vehicle at Fn_vol 3 in a water whose viscosity is NaN, which no bottom
+ * evaluation accepts (savitsky.c's flow check; equilibrium_planing does
+ * not check its water, predict_point_at does): EQUILIBRIUM_EVAL_FAILED,
+ * out untouched, as for no equilibrium.
+ */
+static void
+test_no_root_is_not_failure(void **state)
+{
+	struct vehicle *v;
+	struct equilibrium_result p, keep;
+
+	(void)state;
+	v = test_vehicle_load(layout7_ov, 12);
+	assert_int_equal(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 5.0),
+	    v->full.density_kgpm3, v->full.viscosity_m2ps, 1e-5, 100, &p), HYDRO_EINVAL);
+	vehicle_free(v);
+	v = load_default(NULL);
+	memset(&p, 0x5a, sizeof(p));
+	keep = p;
+	assert_int_equal(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 3.0),
+	    v->full.density_kgpm3, NAN, 1e-5, 100, &p), EQUILIBRIUM_EVAL_FAILED);
+	assert_memory_equal(&p, &keep, sizeof(p));
 	vehicle_free(v);
 }
 
@@ -644,6 +800,9 @@ main(void)
 		cmocka_unit_test(test_lowest_stable_is_planing),
 		cmocka_unit_test(test_two_roots_and_fold),
 		cmocka_unit_test(test_jump_is_no_root),
+		cmocka_unit_test(test_stiffness_beside_jump),
+		cmocka_unit_test(test_heave_closed_beside_fold),
+		cmocka_unit_test(test_no_root_is_not_failure),
 		cmocka_unit_test(test_smooth_root_kept),
 		cmocka_unit_test(test_touchdown_step_no_root),
 		cmocka_unit_test(test_close_pairs),
