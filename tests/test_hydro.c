@@ -90,6 +90,89 @@ test_water_sea_and_range(void **state)
 	assert_true(w.density_kgpm3 == 7);	/* untouched */
 }
 
+/*
+ * An independent calculation of what the fresh-water rows say they are
+ * (water.c): density by Tanaka et al. (2001, Metrologia 38, 301, eq. 1:
+ * a1 -3.983035 C, a2 301.797 C, a3 522528.9 C^2, a4 69.34881 C, a5
+ * 999.974950 kg/m^3) and dynamic viscosity by IAPWS 2008 (R12-08, eqs. 11
+ * and 12 with Tables 1 and 2: mu0 mu1, 1e-6 Pa s, T* 647.096 K, rho* 322
+ * kg/m^3) at that density, divided by it.
+ */
+static void
+water_reference(double t_c, double *rho_kgpm3, double *nu_m2ps)
+{
+	static const double h0[4] = { 1.67752, 2.20462, 0.6366564, -0.241605 };
+	static const double h[6][7] = {
+		{ 5.20094e-1, 2.22531e-1, -2.81378e-1, 1.61913e-1, -3.25372e-2, 0, 0 },
+		{ 8.50895e-2, 9.99115e-1, -9.06851e-1, 2.57399e-1, 0, 0, 0 },
+		{ -1.08374, 1.88797, -7.72479e-1, 0, 0, 0, 0 },
+		{ -2.89555e-1, 1.26613, -4.89837e-1, 0, 6.98452e-2, 0, -4.35673e-3 },
+		{ 0, 0, -2.57040e-1, 0, 0, 8.72102e-3, 0 },
+		{ 0, 1.20573e-1, 0, 0, 0, 0, -5.93264e-4 },
+	};
+	double rho = 999.974950 * (1 - (t_c - 3.983035) * (t_c - 3.983035) * (t_c + 301.797) /
+	    (522528.9 * (t_c + 69.34881)));
+	double tb = (t_c + 273.15) / 647.096, rb = rho / 322.0, d0 = 0, s = 0;
+	int i, j;
+
+	for (i = 0; i < 4; i++)
+		d0 += h0[i] / pow(tb, i);
+	for (i = 0; i < 6; i++)
+		for (j = 0; j < 7; j++)
+			s += h[i][j] * pow(1 / tb - 1, i) * pow(rb - 1, j);
+	*rho_kgpm3 = rho;
+	*nu_m2ps = 100 * sqrt(tb) / d0 * exp(rb * s) * 1e-6 / rho;
+}
+
+/*
+ * Every row of the fresh-water table against that calculation to the
+ * table's own rounding (4 decimals of kg/m^3: 1e-4; 6 digits of nu: 2e-5
+ * relative), and every 0.1 C between rows to the interpolation error
+ * water.c states (0.0025 kg/m^3, 0.025 % in viscosity), 40 C included.
+ */
+static void
+test_water_fresh_rows(void **state)
+{
+	struct water_props w;
+	double rho, nu;
+	int k;
+
+	(void)state;
+	for (k = 0; k <= 400; k++) {
+		double t = 0.1 * k;
+		int row = k % 10 == 0;
+
+		assert_int_equal(water_props_at(WATER_FRESH, t, &w), 0);
+		water_reference(t, &rho, &nu);
+		if (fabs(w.density_kgpm3 - rho) > (row ? 1e-4 : 0.0025) ||
+		    fabs(w.viscosity_m2ps / nu - 1) > (row ? 2e-5 : 2.5e-4))
+			fail_msg("%.1f C: %.4f kg/m^3 %.6g m^2/s, reference %.4f %.6g", t,
+			    w.density_kgpm3, w.viscosity_m2ps, rho, nu);
+	}
+}
+
+/*
+ * The sea-water fits as hydrodynamics.md section 6 prints them, by hand
+ * at 25 C: rho = 1028.14 - 0.0735 x 25 - 0.00469 x 625 = 1023.37125;
+ * nu = ((0.659e-3 x 24 - 0.05076) x 24 + 1.7688) 1e-6 = 0.930144e-6; and
+ * at 5 C: 1028.14 - 0.3675 - 0.11725 = 1027.65525, ((0.002636 - 0.05076) x 4
+ * + 1.7688) 1e-6 = 1.576304e-6.  To rounding (1e-12): the test of 15 C
+ * against ITTC's table checks the fit, this one the coefficients.
+ */
+static void
+test_water_sea_formula(void **state)
+{
+	struct water_props w;
+
+	(void)state;
+	assert_int_equal(water_props_at(WATER_SEA, 25, &w), 0);
+	assert_rel(w.density_kgpm3, 1023.37125, 1e-12, "sea density 25 C");
+	assert_rel(w.viscosity_m2ps, 0.930144e-6, 1e-12, "sea viscosity 25 C");
+	assert_int_equal(water_props_at(WATER_SEA, 5, &w), 0);
+	assert_rel(w.density_kgpm3, 1027.65525, 1e-12, "sea density 5 C");
+	assert_rel(w.viscosity_m2ps, 1.576304e-6, 1e-12, "sea viscosity 5 C");
+}
+
 /* Holtrop & Mennen 1982 example (hydrodynamics.md section 2, [P][C]). */
 static void
 test_holtrop_example(void **state)
@@ -125,6 +208,11 @@ test_friction_lines(void **state)
 	assert_rel(c, 0.002934, 2e-3, "Schoenherr 1e7");
 	assert_abs(0.242 / sqrt(c), log10(1e7 * c), 1e-9, "Schoenherr equation");
 	assert_int_equal(friction_cf(FRICTION_ITTC57, 5e4, &c), HYDRO_OUT_OF_RANGE);
+	/* the lines' range is Re 1e5 .. 1e10 (hydro.h): a ship at 5e9 inside, 2e10 past it */
+	assert_int_equal(friction_cf(FRICTION_ITTC57, 5e9, &c), HYDRO_OK);
+	assert_int_equal(friction_cf(FRICTION_SCHOENHERR, 5e9, &c), HYDRO_OK);
+	assert_int_equal(friction_cf(FRICTION_ITTC57, 2e10, &c), HYDRO_OUT_OF_RANGE);
+	assert_int_equal(friction_cf(FRICTION_ITTC57, 2e5, &c), HYDRO_OK);
 	assert_int_equal(friction_cf(FRICTION_ITTC57, 10, &c), HYDRO_EINVAL);
 	assert_int_equal(friction_cf(FRICTION_ITTC57, NAN, &c), HYDRO_EINVAL);
 	/* ITTC-78 roughness of a 100 m ship at Re 1e9, k_s 150 um:
@@ -142,12 +230,13 @@ test_savbrown_vectors(void **state)
 {
 	double r, u = sqrt(40.0);
 
+	/* to the four decimals the vectors are given with: half a unit of the last, 5e-5 */
 	assert_int_equal(savbrown_r_over_w_100k(1.5, 0.2, 0.2, u, 0.7, &r), HYDRO_OK);
-	assert_rel(r, 0.0900, 0.01, "R/Delta Fn 1.5");
+	assert_abs(r, 0.0900, 5e-5, "R/Delta Fn 1.5");
 	assert_int_equal(savbrown_r_over_w_100k(1.9, 0.2, 0.2, u, 0.7, &r), HYDRO_OK);
-	assert_rel(r, 0.1059, 0.01, "R/Delta Fn 1.9");
+	assert_abs(r, 0.1059, 5e-5, "R/Delta Fn 1.9");
 	assert_int_equal(savbrown_r_over_w_100k(2.0, 0.2, 0.2, u, 0.7, &r), HYDRO_OK);
-	assert_rel(r, 0.1086, 0.01, "R/Delta Fn 2.0");
+	assert_abs(r, 0.1086, 5e-5, "R/Delta Fn 2.0");
 	assert_int_equal(savbrown_r_over_w_100k(2.05, 0.2, 0.2, u, 0.7, &r), HYDRO_EINVAL);
 	assert_int_equal(savbrown_r_over_w_100k(0.95, 0.2, 0.2, u, 0.7, &r), HYDRO_EINVAL);
 }
@@ -195,6 +284,17 @@ test_savbrown_size_correction(void **state)
 	in.beam_m = cbrt(44.24 / 0.2);
 	assert_int_equal(savbrown_wetted_area_estimate(44.24, in.lwl_m, in.beam_m, 1.5,
 	    &in.wetted_area_m2), HYDRO_OK);
+	/*
+	 * The static wetted-area estimate of hydrodynamics.md section 3 for the
+	 * prototype (vol 6.439 m^3, L_WL 9.9 m, B 2.4 m, T 0.55 m), evaluated
+	 * apart (Python, double precision): 22.672175064 m^2.
+	 */
+	{
+		double sw;
+
+		assert_int_equal(savbrown_wetted_area_estimate(6.439, 9.9, 2.4, 0.55, &sw), HYDRO_OK);
+		assert_rel(sw, 22.672175064, 1e-10, "wetted area estimate");
+	}
 	assert_true(savbrown_resistance(&in, &o) >= 0);
 	assert_rel(o.x, 0.2, 1e-9, "X");
 	assert_rel(o.z, 0.2, 1e-9, "Z");
@@ -209,6 +309,28 @@ test_savbrown_size_correction(void **state)
 	assert_true(savbrown_resistance(&in, &o) >= 0);
 	assert_true(o.cf > o.cf_100k);
 	assert_true(o.r_over_w > o.r_over_w_100k);
+	/*
+	 * The correction by hand (hydrodynamics.md section 3), with a Delta C_F
+	 * of 0.0004: V = Fn_vol sqrt(g vol^(1/3)), the geosim's L_100k = L
+	 * (44.24 / vol)^(1/3) and V_100k = V sqrt(L_100k / L) in salt water
+	 * (1.19e-6 m^2/s), both C_F by ITTC-57 written out; R/Delta =
+	 * (R/Delta)_100k + (C_F + Delta C_F - C_F,100k) 0.5 S / vol^(2/3)
+	 * Fn_vol^2.  To rounding (1e-12).
+	 */
+	in.dcf = 0.0004;
+	assert_true(savbrown_resistance(&in, &o) >= 0);
+	{
+		double c = cbrt(in.volume_m3), v = 1.5 * sqrt(9.81 * c);
+		double l100 = in.lwl_m * cbrt(44.24 / in.volume_m3), v100 = v * sqrt(l100 / in.lwl_m);
+		double cf = 0.075 / pow(log10(v * in.lwl_m / 1.1386e-6) - 2, 2);
+		double cf100 = 0.075 / pow(log10(v100 * l100 / 1.19e-6) - 2, 2);
+
+		assert_rel(o.cf, cf, 1e-12, "C_F of the hull");
+		assert_rel(o.cf_100k, cf100, 1e-12, "C_F of the 100,000 lb geosim");
+		assert_rel(o.r_over_w, o.r_over_w_100k + (cf + 0.0004 - cf100) * 0.5 *
+		    in.wetted_area_m2 / (c * c) * 1.5 * 1.5, 1e-12, "size correction");
+	}
+	in.dcf = 0;
 	/*
 	 * That hull at 1:15.28 has Re_L 9.3e5 at Fn_vol 1.5: in the line's range.
 	 * At 1:60 (L_WL 0.165 m) and Fn_vol 1.2 the speed is 1.2 sqrt(g vol^(1/3))
@@ -263,6 +385,9 @@ test_savitsky_simple(void **state)
 	assert_rel(s.att.lambda, 3.426, 0.01, "lambda simple");
 	assert_rel(df / LBF, 6630, 0.01, "D_f simple");
 	assert_rel(d / LBF, 9016, 0.01, "D simple");
+	/* the answer's drag is Savitsky's D = Delta tan tau + D_f / cos tau (section 4), to rounding */
+	assert_rel(s.bal.drag_n, delta * tan(s.att.trim_rad) + s.att.friction_n / cos(s.att.trim_rad),
+	    1e-12, "D = Delta tan tau + D_f / cos tau");
 	/* centre of pressure at the CG is the simple case's condition */
 	assert_rel(s.att.lp_m, 29 * FT, 1e-4, "l_p = LCG");
 	/* ITTC-57 instead of Schoenherr [C]: tau 2.272 deg, D 9,025 lb */
@@ -349,7 +474,24 @@ test_savitsky_ranges(void **state)
 	f.speed_mps = 2.0;	/* C_V 0.41 */
 	assert_int_equal(savitsky_attitude_at(&h, &f, 5 * DEG, 2.0, &a), HYDRO_OUT_OF_RANGE);
 	assert_non_null(strstr(a.note, "C_V"));
+	/*
+	 * Savitsky's fitted ranges at their edges (0.60 <= C_V <= 13, 2 <= tau
+	 * <= 15 deg, lambda <= 4; hydrodynamics.md section 4): just past each
+	 * is out of range, just inside is not (C_V = V / sqrt(g b), sqrt(9.81 x
+	 * 2.4) = 4.8522 m/s).
+	 */
+	f.speed_mps = 0.595 * sqrt(9.81 * 2.4);
+	assert_int_equal(savitsky_attitude_at(&h, &f, 5 * DEG, 2.0, &a), HYDRO_OUT_OF_RANGE);
+	assert_non_null(strstr(a.note, "C_V 0.59"));
+	f.speed_mps = 0.605 * sqrt(9.81 * 2.4);
+	assert_int_equal(savitsky_attitude_at(&h, &f, 5 * DEG, 2.0, &a), HYDRO_OK);
 	f.speed_mps = 14;
+	assert_int_equal(savitsky_attitude_at(&h, &f, 15.1 * DEG, 2.0, &a), HYDRO_OUT_OF_RANGE);
+	assert_non_null(strstr(a.note, "tau 15.10"));
+	assert_int_equal(savitsky_attitude_at(&h, &f, 14.9 * DEG, 2.0, &a), HYDRO_OK);
+	assert_int_equal(savitsky_attitude_at(&h, &f, 5 * DEG, 4.05, &a), HYDRO_OUT_OF_RANGE);
+	assert_non_null(strstr(a.note, "lambda 4.05"));
+	assert_int_equal(savitsky_attitude_at(&h, &f, 5 * DEG, 3.95, &a), HYDRO_OK);
 	assert_int_equal(savitsky_attitude_at(&h, &f, 5 * DEG, 0.3, &a), HYDRO_OUT_OF_RANGE);
 	assert_non_null(strstr(a.note, "chines dry"));
 	assert_int_equal(savitsky_attitude_at(&h, &f, 0, 2.0, &a), HYDRO_EINVAL);
@@ -615,6 +757,52 @@ test_keel_depth(void **state)
 	assert_true(dry > 1000 && wet > 1000);
 }
 
+/*
+ * savitsky_lift_slope_floor is a floor of dL/dlambda over (0, lambda]
+ * (hydro.h): below the lift's slope at lambda itself (a central
+ * difference of savitsky_attitude_at_trim's lift, step 1e-6 lambda, whose
+ * error is near 1e-9 of it), and for a flat bottom (no deadrise factor)
+ * equal to the least slope once lambda passes the slope's minimum at
+ * 0.381 C_V (1.57 here), to 1e-5 (the grid's 1e-3 step leaves ~1e-7).
+ * With deadrise the factor 0.3 is reached only as lambda -> 0 (the
+ * extension's foot), where the floor is tight too: at lambda 1e-4 the
+ * lift's own factor is 0.308.
+ */
+static void
+test_lift_slope_floor(void **state)
+{
+	static const double deadrise_deg[] = { 18, 0 };
+	struct savitsky_flow f = { 20, 1025, 1.19e-6, 9.81, FRICTION_ITTC57, 0 };
+	struct savitsky_trim t;
+	struct savitsky_attitude a1, a2;
+	int i, k;
+
+	(void)state;
+	for (i = 0; i < 2; i++) {
+		struct savitsky_hull h = { 2.4, deadrise_deg[i] * DEG, 3.7, 0.8, 0, 0, 0 };
+		double least = INFINITY, lam, floor6;
+
+		assert_int_equal(savitsky_trim_prepare(&h, 4 * DEG, &t), HYDRO_OK);
+		for (k = 0; k < 6000; k++) {
+			double slope, fl, d;
+
+			lam = k < 100 ? 1e-6 * pow(1.1, k) : 0.001 * (k - 99);
+			d = 1e-6 * lam;
+			assert_true(savitsky_attitude_at_trim(&h, &f, &t, lam + d, &a2) >= 0);
+			assert_true(savitsky_attitude_at_trim(&h, &f, &t, lam - d, &a1) >= 0);
+			slope = (a2.lift_n - a1.lift_n) / (2 * d);
+			fl = savitsky_lift_slope_floor(&h, &f, &t, lam);
+			if (!(fl <= slope * (1 + 1e-6)))
+				fail_msg("deadrise %g deg, lambda %g: floor %.9g above the slope %.9g",
+				    deadrise_deg[i], lam, fl, slope);
+			least = fmin(least, slope);
+		}
+		floor6 = savitsky_lift_slope_floor(&h, &f, &t, lam);
+		if (deadrise_deg[i] == 0)
+			assert_rel(floor6, least, 1e-5, "flat bottom: the least slope");
+	}
+}
+
 static void
 test_spray_guards(void **state)
 {
@@ -625,6 +813,38 @@ test_spray_guards(void **state)
 	    HYDRO_OK);
 	assert_true(s.re < 1.5e6 && s.cf > 0 && s.drag_n > 0);
 	assert_rel(s.cf, 1.328 / sqrt(s.re), 1e-12, "laminar");
+	/*
+	 * Savitsky, DeLorme & Datla (2007) as hydrodynamics.md section 5 gives
+	 * it, written out for the prototype (b 2.4 m, beta 18 deg) at 14 m/s and
+	 * tau 5 deg (Re_ws 1.1e7: the turbulent line) and for the 1:15.28 model
+	 * above (laminar), to rounding (1e-12).
+	 */
+	{
+		static const double cases[][5] = {
+			/* V m/s, b m, rho, nu, tau deg */
+			{ 14, 2.4, 1025, 1.19e-6, 5 }, { 2.0, 0.157, 999.1, 1.1386e-6, 5 },
+		};
+		int i;
+
+		for (i = 0; i < 2; i++) {
+			double v = cases[i][0], b = cases[i][1], tau = cases[i][4] * DEG, beta = 18 * DEG;
+			double al = atan(M_PI * tan(tau) / (2 * tan(beta))), th = 2 * al / cos(beta);
+			double dl = cos(th) / (4 * sin(2 * al) * cos(beta));
+			double re = v * (b / 4) / (sin(2 * al) * cos(beta)) / cases[i][3];
+			double cf = re < 1.5e6 ? 1.328 / sqrt(re) : 0.074 / pow(re, 0.2) - 4800 / re;
+
+			assert_int_equal(spray_whisker(v, b, beta, tau, cases[i][2], cases[i][3], &s),
+			    HYDRO_OK);
+			assert_true((re > 1.5e6) == (i == 0));
+			assert_rel(s.alpha_rad, al, 1e-12, "spray alpha");
+			assert_rel(s.theta_rad, th, 1e-12, "spray theta");
+			assert_rel(s.re, re, 1e-12, "spray Re");
+			assert_rel(s.cf, cf, 1e-12, "spray C_f");
+			assert_rel(s.area_m2, dl * b * b, 1e-12, "spray area");
+			assert_rel(s.drag_n, 0.5 * cases[i][2] * v * v * dl * b * b * cf, 1e-12,
+			    "spray drag");
+		}
+	}
 	assert_int_equal(spray_whisker(14, 2.4, 0, 5 * DEG, 1025, 1.19e-6, &s), HYDRO_EINVAL);
 	assert_int_equal(spray_whisker(14, 2.4, 18 * DEG, 0, 1025, 1.19e-6, &s), HYDRO_EINVAL);
 }
@@ -639,6 +859,10 @@ test_scaling(void **state)
 	assert_int_equal(scaling_factors_at(15.28, 1025, 999.1026, &sf), HYDRO_OK);
 	assert_rel(sf.speed, 3.9090, 1e-4, "speed ratio");
 	assert_rel(sf.volume, 3567.55, 1e-5, "volume ratio");
+	/* the rest of Froude scaling (section 6): lengths lambda, areas lambda^2, times sqrt(lambda) */
+	assert_rel(sf.length, 15.28, 1e-15, "length ratio");
+	assert_rel(sf.area, 233.4784, 1e-12, "area ratio");
+	assert_rel(sf.time, 3.9090, 1e-4, "time ratio");
 	/* Model mass of the paper's AAMV: 6600 / 15.28^3 * rho_m/rho_s ~ 1.80 kg */
 	assert_rel(6600.0 / sf.force, 6600.0 / pow(15.28, 3) * 999.1026 / 1025, 1e-12, "mass");
 	assert_rel(6600.0 / sf.force, 1.803, 1e-3, "model mass");
@@ -667,6 +891,37 @@ test_scaling(void **state)
 	assert_rel(o.speed_ship_mps, 3.0 * sqrt(15.28), 1e-12, "ship speed");
 	assert_rel(o.cts, o.cfs + 0.004 + 0.0002, 1e-9, "C_TS");
 	assert_true(o.cfs < o.cfm);
+	/*
+	 * Each term by hand (hydrodynamics.md section 6, C_TS = C_TM - C_FM +
+	 * C_FS + Delta C_F + C_A), with a C_A of 0.0003 and every figure from
+	 * the inputs: V_S = V_M sqrt(lambda), L_S = L_M lambda, S_S = S_M
+	 * lambda^2, Re_S = V_S L_S / nu_S, C_FS by ITTC-57 written out, R_S on
+	 * the ship's water.  To rounding (1e-12).
+	 */
+	in.ca = 0.0003;
+	assert_int_equal(scaling_extrapolate_2d(&in, &o), HYDRO_OK);
+	{
+		double vs = 3.0 * sqrt(15.28), ls = 0.648 * 15.28, ss = 0.09 * 15.28 * 15.28;
+		double re_s = vs * ls / 1.19e-6, re_m = 3.0 * 0.648 / 1.1386e-6;
+		double cfs = 0.075 / pow(log10(re_s) - 2, 2), cfm = 0.075 / pow(log10(re_m) - 2, 2);
+		double ctm = in.r_model_n / (0.5 * 999.1026 * 9.0 * 0.09);
+		double cts = ctm - cfm + cfs + 0.0002 + 0.0003;
+
+		assert_rel(o.re_model, re_m, 1e-12, "Re_M");
+		assert_rel(o.re_ship, re_s, 1e-12, "Re_S");
+		assert_rel(o.ctm, ctm, 1e-12, "C_TM");
+		assert_rel(o.cfm, cfm, 1e-12, "C_FM");
+		assert_rel(o.cfs, cfs, 1e-12, "C_FS");
+		assert_rel(o.cts, cts, 1e-12, "C_TS with C_A");
+		assert_rel(o.r_ship_n, cts * 0.5 * 1025 * vs * vs * ss, 1e-12, "R_S");
+	}
+	/*
+	 * At 1:1000 the ship's Re is 94.9 m/s x 648 m / 1.19e-6 = 5.2e10, past
+	 * ITTC-57's 1e10, the model's 1.7e6 inside: the answer is out of range.
+	 */
+	in.scale = 1000;
+	assert_int_equal(scaling_extrapolate_2d(&in, &o), HYDRO_OUT_OF_RANGE);
+	assert_true(o.re_ship > 1e10 && o.re_model < 1e10);
 	in.scale = -1;
 	assert_int_equal(scaling_extrapolate_2d(&in, &o), HYDRO_EINVAL);
 }
@@ -677,6 +932,8 @@ main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_water_fresh),
 		cmocka_unit_test(test_water_sea_and_range),
+		cmocka_unit_test(test_water_fresh_rows),
+		cmocka_unit_test(test_water_sea_formula),
 		cmocka_unit_test(test_holtrop_example),
 		cmocka_unit_test(test_friction_lines),
 		cmocka_unit_test(test_savbrown_vectors),
@@ -690,6 +947,7 @@ main(void)
 		cmocka_unit_test(test_savitsky_prepared_trim),
 		cmocka_unit_test(test_savitsky_hint_prepare),
 		cmocka_unit_test(test_keel_depth),
+		cmocka_unit_test(test_lift_slope_floor),
 		cmocka_unit_test(test_spray_guards),
 		cmocka_unit_test(test_scaling),
 	};
