@@ -173,6 +173,132 @@ test_blend_windows(void **state)
 }
 
 /*
+ * The blends of predict.c by hand, where the smoothstep s(x) = 3x^2 - 2x^3
+ * is exactly 1/2 (x = 1/2), hull only (the water-borne load is W):
+ *  - Fn_vol 1.1: R_hydro = (R_F + R/Delta W) / 2, R_F the displacement
+ *    friction (holtrop_friction, form factor 1), friction = R_F;
+ *  - Fn_vol 1.9: R_hydro = (R/Delta W + D + D_spray) / 2 and friction =
+ *    (R_F + D_f / cos tau) / 2 from the planing equilibrium at that speed
+ *    (equilibrium_planing), spray = D_spray / 2;
+ *  - Fn_vol 1.5: trim, lambda (and the keel depth, which only the wings
+ *    see) halfway from the static ones (L_WL / b) to the Fn_vol 2 anchor's.
+ * To rounding (1e-12; the equilibrium is the same solve, to the bit).
+ */
+static void
+test_blend_by_hand(void **state)
+{
+	struct vehicle *v = load(proto_ini, NULL, 0);
+	const struct vehicle_scale *sc = &v->full;
+	struct vehicle_info vi;
+	struct savbrown_in in;
+	struct savbrown_out sb;
+	struct holtrop_friction_out hf;
+	struct equilibrium_result r;
+	struct predict_point p;
+	double spd;
+
+	(void)state;
+	assert_int_equal(vehicle_info_at(v, PREDICT_FULL, &vi), 0);
+	memset(&in, 0, sizeof in);
+	in.volume_m3 = vi.volume_m3;
+	in.lwl_m = vi.lwl_m;
+	in.beam_m = vi.beam_m;
+	in.entrance_half_angle_deg = 20;	/* proto_ini */
+	in.transom_area_ratio = 0.7;
+	in.wetted_area_m2 = vi.wetted_area_m2;
+	in.g_mps2 = vi.g_mps2;
+	in.viscosity_m2ps = vi.viscosity_m2ps;
+	in.line = FRICTION_ITTC57;
+	in.dcf = vi.dcf;
+
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.1);
+	in.fn_vol = 1.1;
+	assert_true(savbrown_resistance(&in, &sb) >= 0);
+	assert_true(holtrop_friction(spd, vi.lwl_m, vi.wetted_area_m2, sc->density_kgpm3,
+	    sc->viscosity_m2ps, FRICTION_ITTC57, sc->dcf, 1.0, &hf) >= 0);
+	assert_true(predict_point_at(v, PREDICT_FULL, spd, NULL, &p) >= 0);
+	assert_rel(p.r_hydro_n, 0.5 * (hf.rf_n + sb.r_over_w * vi.weight_n), 1e-12, "R at Fn_vol 1.1");
+	assert_rel(p.friction_n, hf.rf_n, 1e-12, "friction at Fn_vol 1.1");
+
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.9);
+	in.fn_vol = 1.9;
+	assert_true(savbrown_resistance(&in, &sb) >= 0);
+	assert_true(holtrop_friction(spd, vi.lwl_m, vi.wetted_area_m2, sc->density_kgpm3,
+	    sc->viscosity_m2ps, FRICTION_ITTC57, sc->dcf, 1.0, &hf) >= 0);
+	assert_true(equilibrium_planing(v, sc, spd, sc->density_kgpm3, sc->viscosity_m2ps, 1e-5,
+	    100, &r) >= 0);
+	assert_false(r.airborne);
+	assert_true(predict_point_at(v, PREDICT_FULL, spd, NULL, &p) >= 0);
+	assert_rel(p.r_hydro_n, 0.5 * (sb.r_over_w * vi.weight_n + r.bal.drag_n + r.spray_n), 1e-12,
+	    "R at Fn_vol 1.9");
+	assert_rel(p.friction_n, 0.5 * (hf.rf_n + r.att.friction_n / cos(r.att.trim_rad)), 1e-12,
+	    "friction at Fn_vol 1.9");
+	assert_rel(p.spray_n, 0.5 * r.spray_n, 1e-12, "spray at Fn_vol 1.9");
+
+	assert_true(sc->anchor.status >= 0);
+	assert_true(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 1.5), NULL,
+	    &p) >= 0);
+	assert_rel(p.trim_rad, 0.5 * (sc->hull.static_trim_rad + sc->anchor.trim_rad), 1e-12,
+	    "trim at Fn_vol 1.5");
+	assert_rel(p.lambda, 0.5 * (vi.lwl_m / vi.beam_m + sc->anchor.lambda), 1e-12,
+	    "lambda at Fn_vol 1.5");
+	vehicle_free(v);
+}
+
+/*
+ * With wings (the default vehicle at Fn_vol 1.5, pure Savitsky-Brown, s =
+ * 1/2): the resistance is R/Delta times the water-borne load W - L_aero,
+ * not W (paper eq. 16 on Delta_h), and the air forces are those at the
+ * blended attitude, the keel depth halfway from the static one (draft +
+ * L_WL/2 tan(static trim), predict.c) to the Fn_vol 2 anchor's.  To
+ * rounding; the wings carry more than 1 % of W there and the depth moves
+ * their lift, so neither term is idle.
+ */
+static void
+test_blend_with_wings(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	const struct vehicle_scale *sc = &v->full;
+	const struct vehicle_hull *h = &sc->hull;
+	struct vehicle_info vi;
+	struct savbrown_in in;
+	struct savbrown_out sb;
+	struct predict_point p;
+	struct aero_forces af, af_static;
+	double spd, depth, depth_static;
+
+	(void)state;
+	assert_int_equal(vehicle_info_at(v, PREDICT_FULL, &vi), 0);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.5);
+	assert_true(predict_point_at(v, PREDICT_FULL, spd, NULL, &p) >= 0);
+	assert_string_equal(p.phase, "pre-planing");
+	memset(&in, 0, sizeof in);
+	in.fn_vol = p.fn_vol;
+	in.volume_m3 = vi.volume_m3;
+	in.lwl_m = h->lwl_m;
+	in.beam_m = h->beam_m;
+	in.entrance_half_angle_deg = h->entrance_half_angle_deg;
+	in.transom_area_ratio = h->transom_area_ratio;
+	in.wetted_area_m2 = h->wetted_area_m2;
+	in.g_mps2 = vi.g_mps2;
+	in.viscosity_m2ps = sc->viscosity_m2ps;
+	in.line = v->line;
+	in.dcf = sc->dcf;
+	assert_true(savbrown_resistance(&in, &sb) >= 0);
+	assert_true(p.aero_lift_n > 0.01 * vi.weight_n);
+	assert_rel(p.hydro_load_n, vi.weight_n - p.aero_lift_n, 1e-12, "water-borne load");
+	assert_rel(p.r_hydro_n, sb.r_over_w * (vi.weight_n - p.aero_lift_n), 1e-12,
+	    "R/Delta on W - L_aero");
+	depth_static = h->draft_m + 0.5 * h->lwl_m * tan(h->static_trim_rad);
+	depth = 0.5 * (depth_static + sc->anchor.keel_depth_m);
+	assert_int_equal(equilibrium_aero_at(sc, spd, p.trim_rad, depth, &af) >= 0, 1);
+	assert_int_equal(equilibrium_aero_at(sc, spd, p.trim_rad, depth_static, &af_static) >= 0, 1);
+	assert_rel(p.aero_lift_n, af.lift_n, 1e-12, "air lift at the blended depth");
+	assert_true(fabs(af_static.lift_n / af.lift_n - 1) > 1e-6);
+	vehicle_free(v);
+}
+
+/*
  * Trend directions of the paper's hydrodynamic and inertial families
  * (Figs 17-22), hull only here: deadrise up gives higher trim and R/W;
  * mass up gives higher trim; LCG forward gives lower trim and R/W near
@@ -2648,6 +2774,8 @@ main(void)
 		cmocka_unit_test(test_prototype_14),
 		cmocka_unit_test(test_phase_continuity),
 		cmocka_unit_test(test_blend_windows),
+		cmocka_unit_test(test_blend_by_hand),
+		cmocka_unit_test(test_blend_with_wings),
 		cmocka_unit_test(test_trends_hull),
 		cmocka_unit_test(test_model_scale),
 		cmocka_unit_test(test_status),
