@@ -215,6 +215,81 @@ test_fit_order2(void **state)
 }
 
 /*
+ * u_b of a curved fit whose curve is least certain inside the inputs, not
+ * at an end: points bunched at both ends and one in the middle (x 0 .. 5
+ * V), where g(x)' C g(x) peaks near 1.3 and 3.7 V.  C = s^2 (X'X)^-1 by
+ * cofactors, as test_fit_order2, and its maximum over the inputs taken
+ * here on 100,000 steps; calib_fit takes it on 200, whose miss at a
+ * smooth maximum is below (2.5e-3 x 5 V)^2 of its curvature: 1e-4 of u_b
+ * at most.  The ends alone give 16 % less (0.0251 against 0.0300).
+ */
+static void
+test_fit_order2_u_b(void **state)
+{
+	static const double x[] = { 0.0, 0.1, 0.2, 2.5, 4.8, 4.9, 5.0 };
+	static const double y[] = { 0.01, 0.28, 0.62, 7.56, 14.61, 14.96, 15.235 };
+	const int n = 7;
+	struct calib_points pts;
+	struct calib_fit_opts o = { 2, 1.0, 0 };
+	struct calib_fit f;
+	struct util_err e;
+	double A[3][3] = { { 0 } }, r[3] = { 0 }, M[3][3], c[3], inv[3][3], D, ssr = 0, s2;
+	double vmax = 0, vends = 0;
+	int i, j, k;
+
+	(void)state;
+	for (i = 0; i < n; i++) {
+		double g[3] = { 1, x[i], x[i] * x[i] };
+
+		for (j = 0; j < 3; j++) {
+			r[j] += g[j] * y[i];
+			for (k = 0; k < 3; k++)
+				A[j][k] += g[j] * g[k];
+		}
+	}
+	D = det3(A);
+	for (j = 0; j < 3; j++) {
+		memcpy(M, A, sizeof M);
+		for (k = 0; k < 3; k++)
+			M[k][j] = r[k];
+		c[j] = det3(M) / D;
+	}
+	for (i = 0; i < n; i++) {
+		double res = y[i] - (c[0] + c[1] * x[i] + c[2] * x[i] * x[i]);
+
+		ssr += res * res;
+	}
+	s2 = ssr / (n - 3);
+	/* A symmetric: inv[j][k] = cofactor(k, j) / D = cofactor(j, k) / D */
+	for (j = 0; j < 3; j++)
+		for (k = 0; k < 3; k++) {
+			int j1 = (j + 1) % 3, j2 = (j + 2) % 3, k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+
+			inv[j][k] = (A[j1][k1] * A[j2][k2] - A[j1][k2] * A[j2][k1]) / D;
+		}
+	for (i = 0; i <= 100000; i++) {
+		double xx = 5.0 * i / 100000, g[3] = { 1, xx, xx * xx }, v = 0;
+
+		for (j = 0; j < 3; j++)
+			for (k = 0; k < 3; k++)
+				v += g[j] * s2 * inv[j][k] * g[k];
+		vmax = fmax(vmax, v);
+		if (i == 0)
+			vends = v;
+		if (i == 100000)
+			vends = fmax(vends, v);
+	}
+	print_message("u_b %.6g, from the ends alone %.6g\n", sqrt(s2 + vmax), sqrt(s2 + vends));
+	assert_true(sqrt(s2 + vends) < 0.99 * sqrt(s2 + vmax));
+	set_points(&pts, x, y, NULL, (size_t)n);
+	util_err_clear(&e);
+	assert_int_equal(calib_fit_points(&pts, &o, &f, &e), 0);
+	close_rel(f.residual_sd, sqrt(s2), 1e-9);
+	close_rel(f.u_b, sqrt(s2 + vmax), 1e-4);
+	calib_points_free(&pts);
+}
+
+/*
  * Loading and unloading: the unloading readings sit 2 mV higher at the
  * interior levels, equal at the ends.  Hysteresis = slope x 2 mV, the
  * slope from the closed form.
@@ -300,6 +375,20 @@ test_refusals(void **state)
 	expect_refusal(xi, yi, 6, 1, 0, "ill-conditioned", 0);
 	/* a parabola through a V: the curve turns inside the inputs */
 	expect_refusal(xv, yv, 7, 2, 10.0, "not monotonic", 0);
+	/*
+	 * 10 x - 1.5 x^2 on 0..4 V turns at x = 10 / 3 (its slope 10 - 3 x),
+	 * past the middle of the inputs: the first of the 200 steps (0.02 V)
+	 * with the slope's sign changed is 3.34 V.
+	 */
+	{
+		double xc[9], yc[9];
+
+		for (i = 0; i < 9; i++) {
+			xc[i] = 0.5 * i;
+			yc[i] = 10 * xc[i] - 1.5 * xc[i] * xc[i];
+		}
+		expect_refusal(xc, yc, 9, 2, 10.0, "slope changes sign near 3.34", 0);
+	}
 	/* 3 N off at x = 3 (line 5 of the points): default limit 1 % of 50 N */
 	expect_refusal(xr, yr, 6, 1, 0, "exceeds the limit", 5);
 }
@@ -517,6 +606,39 @@ test_invert_curved(void **state)
 	calib_free(c);
 	free(text);
 	calib_points_free(&pts);
+	/*
+	 * Beyond the fitted inputs a record inverts up to half their span on
+	 * either side (calib.h): 10 x + 1.5 x^2 fitted on 0..3 V gives 71.8838
+	 * at 4.35 V (0.45 span above), inverted and said to be outside; 81.375
+	 * at 4.65 V (0.55 span) is not.  The same for a line: good_record, -0.125
+	 * + 10 x on 0.0125..5.0125 V, at 0.45 span below (-2.2375 V: -22.5 N)
+	 * and above (7.2625 V: 72.5 N), and not at 0.55 span (-27.5 N).
+	 */
+	for (i = 0; i < 7; i++)
+		y[i] = 10 * x[i] + 1.5 * x[i] * x[i];
+	set_points(&pts, x, y, NULL, 7);
+	util_err_clear(&e);
+	assert_int_equal(calib_fit_points(&pts, &o, &f, &e), 0);
+	text = calib_record_format("convex", &pts, &f, "points.csv");
+	assert_non_null(text);
+	c = calib_parse(text, "convex.cal", &e);
+	assert_non_null(c);
+	assert_int_equal(calib_invert(c, 43.5 + 1.5 * 4.35 * 4.35, &in), 1);
+	close_rel(in, 4.35, 1e-12);
+	assert_int_equal(calib_invert(c, 46.5 + 1.5 * 4.65 * 4.65, &in), -1);
+	assert_int_equal(calib_invert(c, -13.5 + 1.5 * 1.35 * 1.35, &in), 1);
+	close_rel(in, -1.35, 1e-12);
+	calib_free(c);
+	free(text);
+	calib_points_free(&pts);
+	c = calib_parse(good_record, "t.cal", &e);
+	assert_non_null(c);
+	assert_int_equal(calib_invert(c, -22.5, &in), 1);
+	close_rel(in, -2.2375, 1e-12);
+	assert_int_equal(calib_invert(c, 72.5, &in), 1);
+	close_rel(in, 7.2625, 1e-12);
+	assert_int_equal(calib_invert(c, -27.5, &in), -1);
+	calib_free(c);
 }
 
 static void
@@ -785,6 +907,17 @@ test_conv_linear(void **state)
 	assert_int_equal((int)calib_conv_from_volts(&c, 0.0), 32768);
 	assert_int_equal((int)calib_conv_from_volts(&c, -12.0), 0);
 	assert_int_equal((int)calib_conv_from_volts(&c, 12.0), 65535);
+	/* the inverse of the range map: 0 V is 32767.5 counts, +10 V is 65535, -5 V is 16383.75 */
+	{
+		double x;
+
+		assert_int_equal(calib_conv_volts_to_counts(&c, 0.0, &x), 0);
+		close_rel(x, 32767.5, REL);
+		assert_int_equal(calib_conv_volts_to_counts(&c, 10.0, &x), 0);
+		close_rel(x, 65535, REL);
+		assert_int_equal(calib_conv_volts_to_counts(&c, -5.0, &x), 0);
+		close_rel(x, 16383.75, REL);
+	}
 	util_err_clear(&e);
 	assert_int_equal(calib_conv_parse(&c, "linear", -5, 5, 4095, &e), 0);
 	assert_int_equal(calib_conv_parse(&c, "poly:1:2,x", -5, 5, 4095, &e), -1);
@@ -882,6 +1015,10 @@ test_check(void **state)
 	/* tolerance 1 % of 50 N + 0.022 N = 0.522 N */
 	assert_int_equal(calib_check(c, t0, 7, -0.5, 50.5, msg, sizeof msg), 0);
 	assert_int_equal(calib_check(c, t0, 7, -0.6, 20, msg, sizeof msg), CALIB_WARN_RANGE);
+	/* either side of 0.522 N at both edges: the 2 u_b (U, k = 2) is in it, not u_b alone */
+	assert_int_equal(calib_check(c, t0, 7, -0.517, 50.517, msg, sizeof msg), 0);
+	assert_int_equal(calib_check(c, t0, 7, -0.527, 20, msg, sizeof msg), CALIB_WARN_RANGE);
+	assert_int_equal(calib_check(c, t0, 7, 0, 50.527, msg, sizeof msg), CALIB_WARN_RANGE);
 	assert_int_equal(calib_check(c, t0 + 30 * 86400, 7, 0, 55, msg, sizeof msg),
 	    CALIB_WARN_OLD | CALIB_WARN_RANGE);
 	calib_free(c);
@@ -1022,6 +1159,33 @@ test_unit_to_inside(void **state)
 	assert_int_equal(calib_unit_to_inside("temperature", "K", &f, &o, &in), 0);
 	assert_true(f == 1.0 && o == 273.15);
 	assert_string_equal(in, "C");
+	/*
+	 * Every unit of the table against its definition (NIST SP 811, B.8 and
+	 * 4.2.1.1): kgf = 9.80665 N (g_n, CGPM 1901), lbf = 0.45359237 kg x g_n,
+	 * kn = 1852 m / 3600 s, km/h = 1/3.6 m/s, rad = 180/pi deg, t/C = T/K -
+	 * 273.15 = (t/F - 32) 5/9: factor and the unit's reading at 0 inside.
+	 */
+	{
+		static const struct { const char *q, *u; double factor, origin; } defs[] = {
+			{ "drag", "N", 1, 0 }, { "drag", "kgf", 9.80665, 0 },
+			{ "drag", "lbf", 0.45359237 * 9.80665, 0 },
+			{ "speed", "m/s", 1, 0 }, { "speed", "km/h", 1 / 3.6, 0 },
+			{ "speed", "kn", 1852.0 / 3600, 0 }, { "speed", "cm/s", 0.01, 0 },
+			{ "speed", "mm/s", 0.001, 0 }, { "trim", "deg", 1, 0 },
+			{ "trim", "rad", 180 / M_PI, 0 }, { "temperature", "C", 1, 0 },
+			{ "temperature", "degC", 1, 0 }, { "temperature", "K", 1, 273.15 },
+			{ "temperature", "degF", 5.0 / 9, 32 }, { "temperature", "deg F", 5.0 / 9, 32 },
+			{ "temperature", "F", 5.0 / 9, 32 }, { "heave", "m", 1, 0 },
+		};
+		size_t k;
+
+		for (k = 0; k < sizeof defs / sizeof defs[0]; k++) {
+			assert_int_equal(calib_unit_to_inside(defs[k].q, defs[k].u, &f, &o, &in), 0);
+			if (fabs(f / defs[k].factor - 1) > 1e-15 || o != defs[k].origin)
+				fail_msg("%s in %s: factor %.17g origin %g, defined %.17g and %g",
+				    defs[k].q, defs[k].u, f, o, defs[k].factor, defs[k].origin);
+		}
+	}
 	assert_int_equal(calib_unit_to_inside("heave", "in", &f, &o, &in), -1);
 	assert_true(f == 1.0 && o == 0.0);
 	assert_int_equal(calib_unit_to_inside("drag", "stone", &f, &o, &in), -1);
@@ -1037,6 +1201,7 @@ main(void)
 		cmocka_unit_test(test_fit_by_hand),
 		cmocka_unit_test(test_fit_closed_form),
 		cmocka_unit_test(test_fit_order2),
+		cmocka_unit_test(test_fit_order2_u_b),
 		cmocka_unit_test(test_hysteresis),
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_fit_nonfinite),
