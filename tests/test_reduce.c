@@ -141,6 +141,87 @@ test_neff_coverage(void **state)
 	gsl_rng_free(r);
 }
 
+/*
+ * Four samples 1, 2, 3, 4 by hand: mean 2.5, sd sqrt(5/3) (n - 1); blocks
+ * of one sample each (10 asked, 4 there), the one farthest from zero 4, so
+ * steadiness (4 - 2.5) / 4 = 0.375 (reduce.h); c0 = 5, c1 = 1.25, c2 = -1.5,
+ * tau = 1 + 2 (1.25 - 1.5) / 5 = 0.9 over the lags up to n/2 = 2 (the
+ * window 5 tau is never met), so N = 4 / 0.9 = 4.44 clamps to N_eff = 4
+ * and u_a = sd / 2.
+ */
+static void
+test_stats_by_hand(void **state)
+{
+	static const double x[] = { 1, 2, 3, 4 };
+	struct reduce_stats_opts o;
+	struct reduce_stats s;
+
+	(void)state;
+	reduce_stats_opts_default(&o);
+	assert_int_equal(reduce_stats_compute(x, 4, 0.0, &o, &s), 0);
+	assert_true(fabs(s.mean - 2.5) < 1e-15);
+	assert_true(fabs(s.sd - sqrt(5.0 / 3)) < 1e-15);
+	assert_true(fabs(s.steadiness - 0.375) < 1e-15);
+	assert_true(fabs(s.tau_int - 0.9) < 1e-15);
+	assert_int_equal(s.acf_window, 2);
+	assert_true(s.n_eff == 4);
+	assert_true(fabs(s.u_a - sqrt(5.0 / 3) / 2) < 1e-15);
+}
+
+/*
+ * Past ACF_DIRECT_LAGS the lags come from one FFT: against the sums taken
+ * directly here (Sokal's window, reduce.c's definition written out), for
+ * a slow oscillation (period 700 samples) under noise, whose window
+ * closes near lag 320, and an AR(1) (phi 0.95, near lag 170), at lengths
+ * odd, even and a power of two, to 1e-10 of tau (the FFT's rounding is
+ * ~1e-13; the zero padding to 2n is what keeps the correlation linear).
+ */
+static void
+test_tau_fft_is_direct(void **state)
+{
+	static const size_t ns[] = { 3000, 4096, 1001 };
+	gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+	size_t a, kind;
+
+	(void)state;
+	gsl_rng_set(r, 2718);
+	for (kind = 0; kind < 2; kind++)
+		for (a = 0; a < sizeof ns / sizeof ns[0]; a++) {
+			size_t n = ns[a], i, k;
+			double *x = kind ? ar1(r, n, 0.95, 1.0) : malloc(n * sizeof *x);
+			double mean = 0, c0 = 0, tau = 1, got;
+			int m;
+
+			assert_non_null(x);
+			if (!kind)
+				for (i = 0; i < n; i++)
+					x[i] = sin(2 * M_PI * i / 700.0) + gsl_ran_gaussian(r, 0.3);
+			for (i = 0; i < n; i++)
+				mean += x[i] / n;
+			for (i = 0; i < n; i++)
+				c0 += (x[i] - mean) * (x[i] - mean);
+			for (k = 1; k <= n / 2; k++) {
+				double ck = 0;
+
+				for (i = 0; i + k < n; i++)
+					ck += (x[i] - mean) * (x[i + k] - mean);
+				tau += 2 * ck / c0;
+				if ((double)k >= 5.0 * tau)
+					break;
+			}
+			if (k > n / 2)
+				k = n / 2;
+			assert_int_equal(reduce_tau_int(x, n, 5.0, &got, &m), 0);
+			print_message("n %zu kind %zu: tau %.6f (direct %.6f), M %d (%zu)\n", n, kind,
+			    got, tau, m, k);
+			assert_true(m > 64);
+			assert_int_equal(m, (int)k);
+			assert_true(fabs(got - tau) <= 1e-10 * fabs(tau));
+			free(x);
+		}
+	gsl_rng_free(r);
+}
+
 static void
 test_stats_constant_and_bad(void **state)
 {
@@ -299,6 +380,21 @@ test_nondim(void **state)
 	assert_true(fabs(o.re / 1.3849e6 - 1) < 1e-4);
 	assert_true(fabs(o.r_over_w - 0.11295) < 1e-5);
 	assert_true(fabs(o.c_t - 0.008347) < 1e-6);
+	/*
+	 * Fn_vol on the volume m / rho to rounding: 2.19 / sqrt(9.81 (1.805 /
+	 * 999.1026)^(1/3)) = 2.0035418802550704 (Python); without g the
+	 * standard 9.80665 m/s^2 (CGPM 1901): 2.0038840609281428 and R/W = 2 /
+	 * (1.805 x 9.80665) = 0.11298794603633554.  C_F is the line asked for.
+	 */
+	assert_true(fabs(o.fn_vol / 2.0035418802550704 - 1) < 1e-14);
+	in.g_mps2 = 0;
+	in.line = FRICTION_SCHOENHERR;
+	assert_int_equal(reduce_nondim_compute(&in, &o), 0);
+	assert_true(fabs(o.fn_vol / 2.0038840609281428 - 1) < 1e-14);
+	assert_true(fabs(o.r_over_w / 0.11298794603633554 - 1) < 1e-14);
+	assert_true(o.c_f == reduce_cf(FRICTION_SCHOENHERR, o.re) && o.c_f < reduce_cf_ittc57(o.re));
+	in.g_mps2 = 9.81;
+	in.line = FRICTION_ITTC57;
 	/* ITTC-57 at Re 1e6 and 1e7: 0.075/16 and 0.075/25. */
 	assert_true(fabs(reduce_cf_ittc57(1e6) - 0.0046875) < 1e-12);
 	assert_true(fabs(reduce_cf_ittc57(1e7) - 0.003) < 1e-12);
@@ -347,6 +443,18 @@ test_ship(void **state)
 	ct_m = 2.0 / (0.5 * 999.1026 * 2.19 * 2.19 * 0.1);
 	assert_true(fabs(s.re / re_s - 1) < 1e-12);
 	assert_true(fabs(s.c_ts - (ct_m - reduce_cf_ittc57(2.19 * 0.72 / 1.1386e-6) + cf_s + dcf)) < 1e-12);
+	/*
+	 * The ship's R/W on its own mass and Fn_vol on its own volume, by hand:
+	 * R_S = C_TS 0.5 rho_S V_S^2 S_M lambda^2, W = 6600 x 9.81, vol_S = 6600 /
+	 * 1025.9 (the model's mass scaled would be 6439 kg, in fresh water).
+	 */
+	{
+		double vs = 2.19 * sqrt(15.28), ss = 0.1 * 15.28 * 15.28;
+
+		assert_true(fabs(s.r_over_w / (s.c_ts * 0.5 * 1025.9 * vs * vs * ss / (6600 * 9.81)) -
+		    1) < 1e-12);
+		assert_true(fabs(s.fn_vol / (vs / sqrt(9.81 * cbrt(6600 / 1025.9))) - 1) < 1e-12);
+	}
 	/* Friction scale effect: the ship's R/W is lower than the model's. */
 	assert_true(s.r_over_w < 2.0 / (1.805 * 9.81));
 	/* Each refusal says why: 1 mm/s on 0.72 m is Re 632, below the ITTC-57
@@ -415,6 +523,14 @@ test_groups_spread_errors(void **state)
 		reduce_errors_in_u(test, pred, U, 4, &e);
 		assert_true(e.n_in_u == 0 && isnan(e.rms_in_u));
 	}
+	/* a prediction of 0 has no relative error: (1, 0) and (2, 1) give 1 over the one pair */
+	{
+		double t2[] = { 1.0, 2.0 }, p2[] = { 0.0, 1.0 };
+
+		assert_int_equal(reduce_errors_compute(t2, p2, 2, &e), 0);
+		assert_int_equal(e.n, 2);
+		assert_true(fabs(e.mean_abs_rel - 1.0) < 1e-15);
+	}
 	test[0] = test[1] = test[3] = NAN;
 	assert_int_equal(reduce_errors_compute(test, pred, 4, &e), -1);
 }
@@ -427,6 +543,8 @@ main(void)
 		cmocka_unit_test(test_stats_ar1),
 		cmocka_unit_test(test_neff_coverage),
 		cmocka_unit_test(test_stats_constant_and_bad),
+		cmocka_unit_test(test_stats_by_hand),
+		cmocka_unit_test(test_tau_fft_is_direct),
 		cmocka_unit_test(test_window_synthetic),
 		cmocka_unit_test(test_nondim),
 		cmocka_unit_test(test_ship),
