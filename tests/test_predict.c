@@ -367,6 +367,41 @@ test_model_scale(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * The hull's air drag at both scales (paper eq. 17, D_ah = q_air A_h C_Dah,
+ * acting through the CG): the model's frontal area is the ship's over the
+ * scale squared, its speed at equal Fn_vol the ship's over the root of the
+ * scale, in the same air, so each scale's drag is eq. 17 with its own A_h
+ * and V (a model area over the scale alone passed every other test).  A
+ * hull-only vehicle has no other air force.  Tolerance 1e-9: the same
+ * arithmetic in another order.
+ */
+static void
+test_hull_air_drag_scaled(void **state)
+{
+	static const char air[] = "[aero]\nhull_cd = 0.7\nfrontal_area_m2 = 3.6\nrho_air_kgpm3 = 1.2\n";
+	char ini[sizeof(proto_ini) + sizeof(air)];
+	const double scale = 15.28, area_m2 = 3.6, cd = 0.7, rho_kgpm3 = 1.2;
+	struct vehicle *v;
+	struct predict_point pm, pf;
+	double vm_mps, vf_mps;
+
+	(void)state;
+	snprintf(ini, sizeof(ini), "%.*s%s", (int)(strstr(proto_ini, "[aero]") - proto_ini),
+	    proto_ini, air);
+	v = load(ini, NULL, 0);
+	vm_mps = vehicle_speed_at_fn(v, PREDICT_MODEL, 3.0);
+	vf_mps = vehicle_speed_at_fn(v, PREDICT_FULL, 3.0);
+	assert_rel(vf_mps / vm_mps, sqrt(scale), 1e-9, "Froude speed ratio");
+	assert_true(predict_point_at(v, PREDICT_MODEL, vm_mps, NULL, &pm) >= 0);
+	assert_true(predict_point_at(v, PREDICT_FULL, vf_mps, NULL, &pf) >= 0);
+	assert_rel(pf.aero_drag_n, 0.5 * rho_kgpm3 * vf_mps * vf_mps * area_m2 * cd, 1e-9,
+	    "ship's hull air drag");
+	assert_rel(pm.aero_drag_n, 0.5 * rho_kgpm3 * vm_mps * vm_mps * area_m2 / (scale * scale) * cd,
+	    1e-9, "model's hull air drag");
+	vehicle_free(v);
+}
+
 static void
 test_status(void **state)
 {
@@ -2778,6 +2813,7 @@ main(void)
 		cmocka_unit_test(test_blend_with_wings),
 		cmocka_unit_test(test_trends_hull),
 		cmocka_unit_test(test_model_scale),
+		cmocka_unit_test(test_hull_air_drag_scaled),
 		cmocka_unit_test(test_status),
 		cmocka_unit_test(test_bad_files),
 		cmocka_unit_test(test_default_vehicle_loads),
