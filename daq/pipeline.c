@@ -174,6 +174,7 @@ struct daq_pipe {
 	int w_in_tx;
 	double w_lock_t0;		/* the lock episode's first refusal (0: none) */
 	int w_lock_failed;		/* a wait of this episode gave up (its store failed) */
+	int w_gave_up;			/* a BEGIN of the current operation gave up behind a lock */
 	/*
 	 * A run close that could not be stored (the disk still full): kept
 	 * and retried while the writer has no run (w_close_retry), so the run
@@ -188,6 +189,8 @@ struct daq_pipe {
 	char wp_why[DB_TEXT_NOTE];	/* the storage error for the disk_full event */
 	char wp_lost_note[DB_TEXT_NOTE];	/* w_lost_note, kept with it */
 	char wp_said[DB_TEXT_NOTE];	/* what writer_error said when the close failed */
+	int wp_whole;			/* every scan was committed before the close was tried */
+	int wp_retrying;		/* w_close_retry is storing it now */
 
 	/* shared, under done_mu */
 	pthread_mutex_t done_mu;
@@ -299,6 +302,13 @@ writer_error_resolved(struct daq_pipe *p)
 
 	if (!p->s_error_open || p->w_failed)
 		return;
+	/*
+	 * A close kept for a retry still waits: only its own commit says
+	 * storing went on.  A session stored meanwhile said it, and tank
+	 * status read as if the run were closed.
+	 */
+	if (p->wp_pending && !p->wp_retrying)
+		return;
 	util_utc_iso(util_now_s(), utc, sizeof utc);
 	pthread_mutex_lock(&p->done_mu);
 	n = strlen(p->s_error);
@@ -382,7 +392,7 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 		if (p->w_lock_t0 > 0) {
 			w_lock_wait_end(p, &quit_end);
 			if (util_mono_s() >= quit_end) {
-				p->w_lock_failed = 1;
+				p->w_lock_failed = p->w_gave_up = 1;
 				return util_err_set(e, db_path(p->db), 0, NULL, "another program "
 				    "holds the database's lock and tankd is stopping: not stored");
 			}
@@ -403,7 +413,7 @@ w_begin(struct daq_pipe *p, struct util_err *e)
 		}
 		end = w_lock_wait_end(p, &quit_end);
 		if (util_mono_s() >= end) {
-			p->w_lock_failed = 1;
+			p->w_lock_failed = p->w_gave_up = 1;
 			return util_err_set(e, db_path(p->db), 0, NULL, "another program has held "
 			    "the database's lock for %.3g s%s: storing failed",
 			    util_mono_s() - p->w_lock_t0,
@@ -731,8 +741,8 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
  */
 static int
 w_close_write(struct daq_pipe *p, int64_t run_id, const char *status, const char *ended_utc,
-    int64_t stored, double speed, const char *failed_why, int64_t ev_lost, const char *lost_note,
-    struct util_err *e)
+    int64_t stored, double speed, const char *failed_why, int whole, int64_t ev_lost,
+    const char *lost_note, struct util_err *e)
 {
 	char why[DB_TEXT_NOTE];
 
@@ -745,8 +755,13 @@ w_close_write(struct daq_pipe *p, int64_t run_id, const char *status, const char
 		return -1;
 	if (failed_why) {
 		/* The event goes with the close: only now is there room to write it. */
-		snprintf(why, sizeof why, "storage failed after %lld scans; the rest of the run was "
-		    "not stored: %.900s", (long long)stored, failed_why);
+		if (whole)
+			snprintf(why, sizeof why, "storage failed at the run's close: its %lld scans "
+			    "were stored before it and the close on a retry: %.900s",
+			    (long long)stored, failed_why);
+		else
+			snprintf(why, sizeof why, "storage failed after %lld scans; the rest of the "
+			    "run was not stored: %.900s", (long long)stored, failed_why);
 		if (db_event_note(p->db, 0, run_id, "disk_full", why, e) != 0)
 			return -1;
 	}
@@ -772,13 +787,17 @@ w_close_retry(struct daq_pipe *p, int now)
 	struct daq_done d;
 	struct util_err e;
 	double t = util_mono_s();
+	int rc;
 
 	if (!p->wp_pending || p->w_run_id != 0 || p->w_in_tx || (!now && t - p->wp_last_try < 0.2))
 		return;
 	p->wp_last_try = t;
 	util_err_clear(&e);
-	if (w_close_write(p, p->wp_run_id, p->wp_status, p->wp_ended, p->wp_stored, p->wp_speed,
-	    p->wp_why, p->wp_ev_lost, p->wp_lost_note, &e) != 0) {
+	p->wp_retrying = 1;	/* its commit says storing went on (writer_error_resolved) */
+	rc = w_close_write(p, p->wp_run_id, p->wp_status, p->wp_ended, p->wp_stored, p->wp_speed,
+	    p->wp_why, p->wp_whole, p->wp_ev_lost, p->wp_lost_note, &e);
+	p->wp_retrying = 0;
+	if (rc != 0) {
 		struct db_run r;
 
 		w_rollback(p);
@@ -843,6 +862,16 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		w_data_failed(p, e);
 		w_rollback(p);
 		p->acc_n = 0;
+	} else if (!p->w_failed && p->w_in_tx) {
+		/*
+		 * The run's data, then its close, in two commits: a close the
+		 * database refuses (a statement or a cache spill on a full disk)
+		 * rolled back every scan since the last commit with it, so a run
+		 * shorter than the commit interval was kept disk_full with none.
+		 * A data commit the disk refuses too is the run's data failure
+		 * (w_commit_run), as any commit's.
+		 */
+		w_commit_run(p, e);
 	}
 	/*
 	 * A storage failure wins over a requested ok or overrun (a replay
@@ -877,7 +906,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 	failed = p->w_failed;
 	p->w_failed = 0;
 	rc = w_close_write(p, p->w_run_id, status, op->ended_utc, p->w_stored, speed,
-	    failed ? data_why : NULL, op->ev_lost, p->w_lost_note, e);
+	    failed ? data_why : NULL, 0, op->ev_lost, p->w_lost_note, e);
 	p->w_failed_why[0] = '\0';	/* kept for the close's own lock wait (w_begin) */
 	if (rc != 0) {
 		/*
@@ -906,6 +935,7 @@ w_run_close(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_e
 		p->wp_speed = speed;
 		snprintf(p->wp_ended, sizeof p->wp_ended, "%s", op->ended_utc);
 		snprintf(p->wp_why, sizeof p->wp_why, "%s", failed ? data_why : msg);
+		p->wp_whole = !failed;
 		snprintf(p->wp_lost_note, sizeof p->wp_lost_note, "%s", p->w_lost_note);
 		p->wp_last_try = util_mono_s();
 		snprintf(p->wp_status, sizeof p->wp_status, "%s",
@@ -988,7 +1018,7 @@ w_op(struct daq_pipe *p, struct op *op)
 {
 	struct daq_done d;
 	struct util_err e;
-	int rc = 0, i, own;
+	int rc = 0, i, own, open_gave_up = 0;
 
 	memset(&d, 0, sizeof d);
 	util_err_clear(&e);
@@ -1035,8 +1065,17 @@ w_op(struct daq_pipe *p, struct op *op)
 			rc = util_err_set(&e, NULL, 0, NULL, "run %lld could not be closed yet (the "
 			    "disk is still full?); no run opens until its close is stored",
 			    (long long)p->wp_run_id);
-		else if (rc == 0)
+		else if (rc == 0) {
+			p->w_gave_up = 0;
 			rc = w_run_open(p, op, &d, &e);
+			/*
+			 * A run open's own refusals (no session) are its answer
+			 * alone; one that gave up behind a lock is the writer's
+			 * failure, said in place of "the writer waits", which
+			 * stayed until the next commit appended "storing went on".
+			 */
+			open_gave_up = rc != 0 && p->w_gave_up;
+		}
 		if (rc != 0) {
 			w_rollback(p);
 			p->w_run_id = 0;
@@ -1106,7 +1145,7 @@ w_op(struct daq_pipe *p, struct op *op)
 
 		w_rollback(p);
 		util_err_str(&e, d.msg, sizeof d.msg);
-		if (op->kind != OP_RUN_OPEN || p->w_gone)
+		if (op->kind != OP_RUN_OPEN || p->w_gone || open_gave_up)
 			set_writer_error(p, &e);
 		if (lost > 0)
 			w_tx_lost(p, lost, d.msg);

@@ -13,7 +13,9 @@
 #     and run wait (bare and --run 2) and tank status say disk_full;
 #     writer_error still names the failure and says when storing went on.
 #     Before, run wait --run 2 answered the failure for as long as tankd
-#     ran, and writer_error said the failure as if it still held;
+#     ran, and writer_error said the failure as if it still held.  Its 100
+#     scans are stored while the close is kept, and the retry closes it
+#     with them: before, the close's rollback took them (0 scans);
 #  3. run 3's close is refused and another program then closes run 3
 #     (interrupted): the dropped close's run answers as stored.
 set -eu
@@ -47,6 +49,10 @@ $T run start --speed 1 --duration 0.5 | grep -q '^run 2 ' || fail "run 2 start"
 if $T run wait > "$tmp/w" 2>&1; then fail "run 2's close was refused, run wait said: $(cat "$tmp/w")"; fi
 grep -q 'disk full (test).*retried meanwhile' "$tmp/w" || fail "run 2 wait: $(cat "$tmp/w")"
 [ "$(q "SELECT status FROM runs WHERE id = 2")" = open ] || fail "run 2 closed through the trigger?"
+# its scans committed before the close was tried (before, the close's rollback took them: 0)
+[ "$(q "SELECT scan_count FROM runs WHERE id = 2")" = 100 ] &&
+	[ "$(q "SELECT coalesce(sum(n), 0) FROM blocks WHERE run_id = 2 AND channel_idx = 0")" = 100 ] ||
+	fail "run 2's scans while its close is kept: $(q "SELECT scan_count FROM runs WHERE id = 2")"
 $T status > "$tmp/st"
 grep -qx 'last_run: 2' "$tmp/st" && grep -qx 'last_status: not_closed' "$tmp/st" ||
 	fail "tank status after run 2's failed close: $(grep '^last_' "$tmp/st")"
@@ -64,6 +70,7 @@ $T status | grep -q '^writer_error: .*disk full (test).*; storing went on at 20[
 	fail "writer_error after the retry: $($T status | grep '^writer_error')"
 scans2=$(q "SELECT scan_count FROM runs WHERE id = 2")
 [ "$(q "SELECT status FROM runs WHERE id = 2")" = disk_full ] || fail "run 2 stored as $(q "SELECT status FROM runs WHERE id = 2")"
+[ "$scans2" = 100 ] || fail "run 2 stored with $scans2 of its 100 scans"
 want2="run 2 disk_full: $scans2 scans, 0 lost"
 [ "$($T run wait --run 2)" = "$want2" ] || fail "run wait --run 2 after the retry: '$($T run wait --run 2 2>&1)'"
 [ "$($T run wait)" = "$want2" ] || fail "bare run wait after the retry: '$($T run wait 2>&1)'"

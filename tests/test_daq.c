@@ -1615,6 +1615,155 @@ writer_error_until_resolved(struct daq_pipe *p, const char *failure)
 }
 
 /*
+ * A run shorter than the commit interval (300 scans, 10 s commits) whose
+ * close is refused (a trigger, as a full disk refuses a statement or a
+ * cache spill): its scans are committed before the close is tried, so
+ * they are stored while the close is kept, and the retry closes the run
+ * disk_full with all of them, its event saying they were stored.  Before,
+ * the close shared the data's transaction and its rollback took them:
+ * the run was kept, then closed, disk_full with 0 scans.
+ */
+static void
+close_refused_keeps_scans(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct db_run r;
+	uint32_t req;
+	double t0;
+	int seen = 0;
+
+	(void)state;
+	pfx_open(&f, 10.0, 20.0, 0);
+	close_refused_while_full(f.path);
+	open_run(&f, 0);
+	push(&f, 0, 300, 100, NULL);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_any(f.p, req, &d);
+	assert_false(d.ok);
+	/* stored while the close waits: the retry cannot be what stored them */
+	assert_int_equal(check_stored(f.path, 1, 0, 1 << 30), 300);	/* one block here */
+	get_run(f.path, 1, &r, NULL, NULL);
+	assert_string_equal(r.status, "open");
+	assert_int_equal(r.scan_count, 300);
+	sql_on(f.path, "UPDATE ctl SET full = 0");
+	for (t0 = util_mono_s(); !seen; ) {
+		struct pollfd pfd = { daq_pipe_done_fd(f.p), POLLIN, 0 };
+		while (!seen && daq_pipe_done_next(f.p, &d) == 1)
+			seen = d.retried;
+		if (!seen && util_mono_s() - t0 > 10.0)
+			fail_msg("no completion for the retried close in 10 s");
+		if (!seen)
+			poll(&pfd, 1, 100);
+	}
+	assert_string_equal(d.status, "disk_full");
+	assert_int_equal(d.scans, 300);
+	daq_pipe_close(f.p, NULL);
+	get_run(f.path, 1, &r, NULL, NULL);
+	assert_string_equal(r.status, "disk_full");
+	assert_int_equal(r.scan_count, 300);
+	assert_int_equal(check_stored(f.path, 1, 0, 1 << 30), 300);	/* one block here */
+	disk_full_event_says(f.path, 1, "its 300 scans were stored before it");
+	disk_full_event_says(f.path, 1, "disk full (test)");
+	pfx_cleanup(&f);
+}
+
+/*
+ * A session stored while a run's close is kept: writer_error still gives
+ * the close's failure and that it is retried, and only the retry's commit
+ * says storing went on.  Before, the session's commit appended "storing
+ * went on" (R9), though the run was still not closed.
+ */
+static void
+session_while_close_kept(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct db_session s;
+	uint32_t req;
+
+	(void)state;
+	pfx_open(&f, 0.25, 10.0, 0);
+	close_refused_while_full(f.path);
+	open_run(&f, 0);
+	push(&f, 0, 300, 100, NULL);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_any(f.p, req, &d);
+	assert_false(d.ok);
+	memset(&s, 0, sizeof s);
+	s.water_temperature_c = s.scale = NAN;
+	assert_int_equal(daq_pipe_session(f.p, &s, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	/* the session is committed once its completion is posted */
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "disk full (test)") == NULL ||
+	    strstr(st.writer_error, "retried meanwhile") == NULL ||
+	    strstr(st.writer_error, "storing went on") != NULL)
+		fail_msg("writer_error after a session, the close still kept: '%s'",
+		    st.writer_error);
+	sql_on(f.path, "UPDATE ctl SET full = 0");
+	writer_error_until_resolved(f.p, "disk full (test)");
+	daq_pipe_close(f.p, NULL);
+	pfx_cleanup(&f);
+}
+
+/*
+ * A run open that gives up behind another program's lock (200 ms budget,
+ * 20 ms busy timeout): writer_error says the wait failed, not that the
+ * writer waits; once the lock is free the next run's commit says storing
+ * went on.  Before, a run open's failure was never writer_error, so "the
+ * writer waits" stayed, then got "; storing went on" appended.
+ */
+static void
+run_open_gives_up_said(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct daq_run_req *rq = calloc(1, sizeof *rq);
+	struct db_session s;
+	sqlite3 *h;
+	uint32_t req;
+
+	(void)state;
+	assert_non_null(rq);
+	g_busy_ms = 20;
+	g_lock_wait_ms = 200;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = g_lock_wait_ms = 0;
+	memset(&s, 0, sizeof s);
+	s.water_temperature_c = s.scale = NAN;
+	assert_int_equal(daq_pipe_session(f.p, &s, &req, NULL), 0);
+	wait_done(f.p, req, NULL);
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	run_req_fill(rq, f.nch);
+	assert_int_equal(daq_pipe_run_open(f.p, rq, &req, NULL), 0);
+	wait_any(f.p, req, &d);
+	assert_false(d.ok);
+	/* said before the completion is posted */
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "has held the database's lock") == NULL ||
+	    strstr(st.writer_error, "storing failed") == NULL ||
+	    strstr(st.writer_error, "the writer waits") != NULL)
+		fail_msg("writer_error after the run open gave up: '%s'", st.writer_error);
+	daq_pipe_run_abandon(f.p, d.req);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	assert_int_equal(daq_pipe_run_open(f.p, rq, &req, NULL), 0);
+	free(rq);
+	wait_done(f.p, req, &d);
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "storing failed; storing went on at ") == NULL)
+		fail_msg("writer_error once a run opened: '%s'", st.writer_error);
+	push(&f, 0, 500, 100, NULL);
+	close_and_check(&f, 500, 250, 0, &d);
+	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
+/*
  * A run's data refused (a full disk: a trigger refuses its blocks while
  * ctl.full = 1), then room again: once the run's close is stored,
  * directly or (its close refused too, as on a disk still full when the
@@ -2985,6 +3134,9 @@ main(void)
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
 		cmocka_unit_test(close_retried_is_posted),
+		cmocka_unit_test(close_refused_keeps_scans),
+		cmocka_unit_test(session_while_close_kept),
+		cmocka_unit_test(run_open_gives_up_said),
 		cmocka_unit_test(data_failure_resolved_by_close),
 		cmocka_unit_test(data_failure_outlives_lock_wait),
 		cmocka_unit_test(kept_close_failure_outlives_lock_wait),
