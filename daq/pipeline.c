@@ -794,6 +794,7 @@ w_close_retry(struct daq_pipe *p, int now)
 	p->wp_last_try = t;
 	util_err_clear(&e);
 	p->wp_retrying = 1;	/* its commit says storing went on (writer_error_resolved) */
+	p->w_gave_up = 0;
 	rc = w_close_write(p, p->wp_run_id, p->wp_status, p->wp_ended, p->wp_stored, p->wp_speed,
 	    p->wp_why, p->wp_whole, p->wp_ev_lost, p->wp_lost_note, &e);
 	p->wp_retrying = 0;
@@ -801,6 +802,17 @@ w_close_retry(struct daq_pipe *p, int now)
 		struct db_run r;
 
 		w_rollback(p);
+		if (p->w_gave_up) {
+			/*
+			 * Its wait behind another program's lock gave up: the
+			 * close's failure, not "the writer waits", is what holds
+			 * (the next retries try once each until the lock is free).
+			 */
+			pthread_mutex_lock(&p->done_mu);
+			snprintf(p->s_error, sizeof p->s_error, "%s", p->wp_said);
+			p->s_error_open = 1;
+			pthread_mutex_unlock(&p->done_mu);
+		}
 		/*
 		 * Closed meanwhile by another program (a second tankd marks open
 		 * runs interrupted): nothing is left to close, and a close kept

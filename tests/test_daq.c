@@ -1709,6 +1709,65 @@ session_while_close_kept(void **state)
 }
 
 /*
+ * A kept close's retry that gives up behind another program's lock (200
+ * ms budget, 20 ms busy timeout): writer_error gives the close's failure
+ * again, not "the writer waits".  The second refusal comes after the
+ * first said the writer waits, so once it is counted, only a give-up
+ * changes writer_error.  Before, "the writer waits" stayed for as long as
+ * the lock was held (also behind a run start, which retries the close
+ * first), and the run start answered only that the close was not stored.
+ */
+static void
+kept_close_retry_gives_up_said(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	sqlite3 *h;
+	uint32_t req;
+	int64_t refusals = 0;
+	double t0;
+	int said = 0;
+
+	(void)state;
+	g_busy_ms = 20;
+	g_lock_wait_ms = 200;
+	g_lock_refusals = &refusals;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_busy_ms = g_lock_wait_ms = 0;
+	g_lock_refusals = NULL;
+	close_refused_while_full(f.path);
+	open_run(&f, 0);
+	push(&f, 0, 300, 100, NULL);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_any(f.p, req, &d);
+	assert_false(d.ok);
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	for (t0 = util_mono_s(); __atomic_load_n(&refusals, __ATOMIC_RELAXED) < 2; usleep(10000))
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the retry never met the lock twice");
+	for (t0 = util_mono_s(); !said && util_mono_s() - t0 <= 10.0; usleep(10000)) {
+		daq_pipe_stats(f.p, &st);
+		said = strstr(st.writer_error, "disk full (test)") &&
+		    strstr(st.writer_error, "retried meanwhile") &&
+		    !strstr(st.writer_error, "the writer waits");
+	}
+	/* the lock let go before any failure, so no later case meets this pipeline's lock */
+	assert_int_equal(sqlite3_exec(h, "UPDATE ctl SET full = 0; COMMIT", NULL, NULL, NULL),
+	    SQLITE_OK);
+	sqlite3_close(h);
+	if (!said) {
+		daq_pipe_close(f.p, NULL);
+		fail_msg("writer_error after the retry gave up: '%s'", st.writer_error);
+	}
+	writer_error_until_resolved(f.p, "disk full (test)");
+	daq_pipe_close(f.p, NULL);
+	disk_full_event_says(f.path, 1, "disk full (test)");
+	pfx_cleanup(&f);
+}
+
+/*
  * A run open that gives up behind another program's lock (200 ms budget,
  * 20 ms busy timeout): writer_error says the wait failed, not that the
  * writer waits; once the lock is free the next run's commit says storing
@@ -3137,6 +3196,7 @@ main(void)
 		cmocka_unit_test(close_refused_keeps_scans),
 		cmocka_unit_test(session_while_close_kept),
 		cmocka_unit_test(run_open_gives_up_said),
+		cmocka_unit_test(kept_close_retry_gives_up_said),
 		cmocka_unit_test(data_failure_resolved_by_close),
 		cmocka_unit_test(data_failure_outlives_lock_wait),
 		cmocka_unit_test(kept_close_failure_outlives_lock_wait),
