@@ -477,6 +477,7 @@ handler(void *user, const char *section, const char *key, const char *value,
 			ch = &ps->cfg->ch[ps->cfg->nch++];
 			memset(ch, 0, sizeof *ch);
 			snprintf(ch->name, sizeof ch->name, "%s", name);
+			snprintf(ch->section, sizeof ch->section, "%s", section);
 			ch->comedi_channel = -1;
 			ch->zero = -1;
 			snprintf(ch->aref, sizeof ch->aref, "ground");
@@ -518,11 +519,14 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 {
 	int i, j;
 
-	for (i = 0; i < c->nch; i++)
-		{
-		char sec[80];
+	/*
+	 * By the header as written: the parser takes [channel  drag] and
+	 * [channeldrag] as channel drag, and "channel drag" is found in
+	 * neither, so their refusals named no line.
+	 */
+	for (i = 0; i < c->nch; i++) {
+		const char *sec = c->ch[i].section;
 
-		snprintf(sec, sizeof sec, "channel %s", c->ch[i].name);
 		c->ch[i].line = util_ini_line(text, sec, NULL);
 		c->ch[i].calib_line = util_ini_line(text, sec, "calib");
 		c->ch[i].unit_line = util_ini_line(text, sec, "unit");

@@ -32,6 +32,7 @@ enum daq_overrun_policy { DAQ_OVERRUN_RESTART = 0, DAQ_OVERRUN_STOP };
 
 struct daq_channel_cfg {
 	char name[32];
+	char section[96];		/* the header as written, blanks and all, for its lines */
 	int line;			/* of the [channel NAME] header, for messages */
 	int calib_line, unit_line;	/* of those keys (0: not given), for messages */
 	int comedi_channel;		/* -1: not given (refused) */

@@ -74,6 +74,21 @@ $base
 calib = lc50n-2026-12-12
 unit = kgf"
 expect_fail "c.conf:9: channel drag.unit: [channel drag] says kgf but calibration lc50n-2026-12-12 gives N" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a header the parser takes with other blanks than one ([channel  drag],
+# [channeldrag]): its keys' lines and its own are still named (they were
+# looked up as "[channel drag]", found nowhere: no line at all)
+conf "[sim]
+response = response.csv
+[channel  drag]
+channel = 1
+quantity = drag
+calib = no-such-cal"
+expect_fail "c.conf:6: channel drag.calib: " "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[sim]
+response = response.csv
+[channeldrag]
+quantity = drag"
+expect_fail "c.conf:3: channel: [channel drag] needs channel = N" "$BIN/tankd" -n -f "$tmp/c.conf"
 # one key weighed against another: the line of the key at fault (they
 # named none), or that its value is the default
 conf "[daq]
