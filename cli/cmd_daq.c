@@ -1352,8 +1352,12 @@ cmd_replay(int argc, char **argv)
 	 * Opening the source checks every block of the session: a damaged
 	 * recording is refused whole, before the destination is touched.
 	 */
-	if (daq_replay_open(cfg, from, sess, rate, &src, &e) != 0)
+	if (daq_replay_open(cfg, from, sess, rate, &src, &e) != 0) {
+		/* tankd's key; the message names the session, as it did */
+		if (strcmp(e.field, "session") == 0)
+			e.field[0] = '\0';
 		goto err;
+	}
 	memset(&po, 0, sizeof po);
 	po.db_path = to;
 	po.nchan = src->info.nchan;

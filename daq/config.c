@@ -540,6 +540,7 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 	c->rate_hz_line = util_ini_line(text, "daq", "rate_hz");
 	c->sim_response_line = util_ini_line(text, "sim", "response");
 	c->replay_from_line = util_ini_line(text, "replay", "from");
+	c->replay_session_line = util_ini_line(text, "replay", "session");
 	if (c->nch == 0)
 		return util_err_set(err, label, 0, NULL, "no [channel NAME] section: nothing to record");
 	for (i = 0; i < c->nch; i++) {

@@ -90,6 +90,7 @@ struct daq_config {
 	char replay_from[DAQ_PATH_MAX];
 	int replay_from_line;		/* of its key, for messages */
 	long replay_session;		/* 0: the newest */
+	int replay_session_line;	/* of its key, for messages */
 	double replay_rate;		/* multiple of recorded pace; 0: as fast as possible */
 	/* [debug] */
 	int writer_delay_ms;		/* tests: the writer sleeps this long per block commit */

@@ -37,9 +37,14 @@ daq_source_open(const struct daq_config *cfg, struct daq_source **out, struct ut
 		return daq_comedi_open(cfg, out, err);
 	case DAQ_SRC_REPLAY:
 		if (daq_replay_open(cfg, cfg->replay_from, cfg->replay_session, cfg->replay_rate,
-		    out, err) != 0)
-			return source_key_named(cfg, cfg->replay_from_line, "replay.from", err);
-		return 0;
+		    out, err) == 0)
+			return 0;
+		/* the session asked for is not there (or empty): replay.session's line */
+		if (strcmp(err->field, "session") == 0) {
+			err->field[0] = '\0';
+			return source_key_named(cfg, cfg->replay_session_line, "replay.session", err);
+		}
+		return source_key_named(cfg, cfg->replay_from_line, "replay.from", err);
 	}
 	return util_err_set(err, cfg->path, 0, "daq.source", "unknown source");
 }

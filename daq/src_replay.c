@@ -669,6 +669,8 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 	struct db_channel *ch = NULL;
 	struct db_event *ev = NULL;
 	size_t nch = 0, nev, i, k;
+	/* a session the caller named: its refusals are the session's ("session" field) */
+	const char *named = session > 0 ? "session" : NULL;
 
 	*out = NULL;
 	if ((src = calloc(1, sizeof *src)) == NULL || (r = calloc(1, sizeof *r)) == NULL) {
@@ -687,6 +689,20 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 		util_err_set(err, from, 0, NULL, "no session to replay");
 		goto fail;
 	}
+	if (named) {
+		struct db_session *all;
+		size_t n, j;
+
+		if (db_session_list(r->db, &all, &n, err) != 0)
+			goto fail;
+		for (j = 0; j < n && all[j].id != session; j++)
+			;
+		free(all);
+		if (j == n) {
+			util_err_set(err, from, 0, named, "no session %lld", (long long)session);
+			goto fail;
+		}
+	}
 	if (db_session_get(r->db, session, &r->session, err) != 0)
 		goto fail;
 	if (db_session_vehicle(r->db, session, &r->vehicle, err) != 0)
@@ -694,7 +710,7 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 	if (db_run_list(r->db, session, &r->runs, &r->nruns, err) != 0)
 		goto fail;
 	if (r->nruns == 0) {
-		util_err_set(err, from, 0, NULL, "session %lld has no runs", (long long)session);
+		util_err_set(err, from, 0, named, "session %lld has no runs", (long long)session);
 		goto fail;
 	}
 	if (db_channel_list(r->db, r->runs[0].id, &ch, &nch, err) != 0)

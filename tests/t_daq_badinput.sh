@@ -189,6 +189,18 @@ $dirs
 channel = 1
 quantity = drag"
 expect_fail "c.conf:4: replay.from: $tmp/missing.db: cannot open database" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a session the recording does not hold is replay.session's fault, not
+# replay.from's (f9d6405 named from's line 4 for it)
+conf "[daq]
+source = replay
+[replay]
+from = session.db
+session = 9
+$dirs
+[channel drag]
+channel = 1
+quantity = drag"
+expect_fail "c.conf:5: replay.session: $tmp/session.db: no session 9" "$BIN/tankd" -n -f "$tmp/c.conf"
 conf "[daq]
 source = replay
 [replay]
