@@ -477,6 +477,7 @@ handler(void *user, const char *section, const char *key, const char *value,
 			ch = &ps->cfg->ch[ps->cfg->nch++];
 			memset(ch, 0, sizeof *ch);
 			snprintf(ch->name, sizeof ch->name, "%s", name);
+			snprintf(ch->section, sizeof ch->section, "%s", section);
 			ch->comedi_channel = -1;
 			ch->zero = -1;
 			snprintf(ch->aref, sizeof ch->aref, "ground");
@@ -518,11 +519,14 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 {
 	int i, j;
 
-	for (i = 0; i < c->nch; i++)
-		{
-		char sec[80];
+	/*
+	 * By the header as written: the parser takes [channel  drag] and
+	 * [channeldrag] as channel drag, and "channel drag" is found in
+	 * neither, so their refusals named no line.
+	 */
+	for (i = 0; i < c->nch; i++) {
+		const char *sec = c->ch[i].section;
 
-		snprintf(sec, sizeof sec, "channel %s", c->ch[i].name);
 		c->ch[i].line = util_ini_line(text, sec, NULL);
 		c->ch[i].calib_line = util_ini_line(text, sec, "calib");
 		c->ch[i].unit_line = util_ini_line(text, sec, "unit");
@@ -536,6 +540,7 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 	c->rate_hz_line = util_ini_line(text, "daq", "rate_hz");
 	c->sim_response_line = util_ini_line(text, "sim", "response");
 	c->replay_from_line = util_ini_line(text, "replay", "from");
+	c->replay_session_line = util_ini_line(text, "replay", "session");
 	if (c->nch == 0)
 		return util_err_set(err, label, 0, NULL, "no [channel NAME] section: nothing to record");
 	for (i = 0; i < c->nch; i++) {

@@ -32,6 +32,7 @@ enum daq_overrun_policy { DAQ_OVERRUN_RESTART = 0, DAQ_OVERRUN_STOP };
 
 struct daq_channel_cfg {
 	char name[32];
+	char section[96];		/* the header as written, blanks and all, for its lines */
 	int line;			/* of the [channel NAME] header, for messages */
 	int calib_line, unit_line;	/* of those keys (0: not given), for messages */
 	int comedi_channel;		/* -1: not given (refused) */
@@ -89,6 +90,7 @@ struct daq_config {
 	char replay_from[DAQ_PATH_MAX];
 	int replay_from_line;		/* of its key, for messages */
 	long replay_session;		/* 0: the newest */
+	int replay_session_line;	/* of its key, for messages */
 	double replay_rate;		/* multiple of recorded pace; 0: as fast as possible */
 	/* [debug] */
 	int writer_delay_ms;		/* tests: the writer sleeps this long per block commit */

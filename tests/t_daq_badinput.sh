@@ -74,6 +74,21 @@ $base
 calib = lc50n-2026-12-12
 unit = kgf"
 expect_fail "c.conf:9: channel drag.unit: [channel drag] says kgf but calibration lc50n-2026-12-12 gives N" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a header the parser takes with other blanks than one ([channel  drag],
+# [channeldrag]): its keys' lines and its own are still named (they were
+# looked up as "[channel drag]", found nowhere: no line at all)
+conf "[sim]
+response = response.csv
+[channel  drag]
+channel = 1
+quantity = drag
+calib = no-such-cal"
+expect_fail "c.conf:6: channel drag.calib: " "$BIN/tankd" -n -f "$tmp/c.conf"
+conf "[sim]
+response = response.csv
+[channeldrag]
+quantity = drag"
+expect_fail "c.conf:3: channel: [channel drag] needs channel = N" "$BIN/tankd" -n -f "$tmp/c.conf"
 # one key weighed against another: the line of the key at fault (they
 # named none), or that its value is the default
 conf "[daq]
@@ -174,6 +189,18 @@ $dirs
 channel = 1
 quantity = drag"
 expect_fail "c.conf:4: replay.from: $tmp/missing.db: cannot open database" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a session the recording does not hold is replay.session's fault, not
+# replay.from's (f9d6405 named from's line 4 for it)
+conf "[daq]
+source = replay
+[replay]
+from = session.db
+session = 9
+$dirs
+[channel drag]
+channel = 1
+quantity = drag"
+expect_fail "c.conf:5: replay.session: $tmp/session.db: no session 9" "$BIN/tankd" -n -f "$tmp/c.conf"
 conf "[daq]
 source = replay
 [replay]
