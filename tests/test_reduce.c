@@ -355,6 +355,92 @@ test_window_synthetic(void **state)
 	gsl_rng_free(r);
 }
 
+/*
+ * The window rule worked by hand on noise-free runs (README, section
+ * report, "steady window"; reduce.c's comments).  Samples every 0.25 s,
+ * the default 0.25 s smoothing, so its width is one sample and the
+ * smoothed signals are the samples themselves; the 1 s minimum is 4
+ * samples and the final pull-in by half a width is 0.  Exact indices:
+ * every value below is at least 0.01 from the edge of its band.  The
+ * levels to 1e-12: the moving average is a running sum, whose rounding
+ * (a few ulps of sums under 100) stays in the averaged values.
+ *
+ * A: an overshoot at the end of the acceleration.  The plateau's level is
+ * found by starting at the top speed and re-centring on the median of the
+ * samples within max(2 %, 0.02 m/s) of the current level:
+ *   from 2.05 (band 0.041): 2.05, 2.03, 2.03 -> median 2.03;
+ *   from 2.03 (0.0406): those and the twenty 2.00 -> 2.00;
+ *   from 2.00 (0.04): the 2.03s and the 2.00s -> 2.00, where it stays.
+ * The stretch within 0.04 of 2.00 is samples 9..30 (2.05 at 8 is 0.05
+ * off): [9, 31).  One pass would keep 2.03 and take in sample 8.
+ *
+ * B: drag at 2.00 m/s over the plateau [8, 40): 13, 12, 11, 10.5, 10.2 N
+ * settling to 10 N, a second swing of 10.3 N at 16..19, 10 N from 20 on.
+ * The reference is the plateau's second half [24, 40): 10 N, sd 0, so the
+ * band is 1 % of it, 0.1 N.  t1 goes past the last sample of the first
+ * half outside the band, 19: i1 = 20; none of the second half is outside
+ * it: i2 = 40.  A reference over more of the plateau takes in the swing
+ * (its sd widens the band to 0.46 N, t1 11); t1 at the unsettled sample
+ * itself would be 19.
+ */
+static void
+test_window_by_hand(void **state)
+{
+	static const double ramp_a[] = { 0, 0, 0, 0, 0.5, 1.0, 1.5, 1.9, 2.05, 2.03, 2.03 };
+	static const double ramp_b[] = { 0, 0, 0, 0, 0.4, 0.8, 1.2, 1.6 };
+	static const double drag_b[] = { 13, 12, 11, 10.5, 10.2, 10, 10, 10, 10.3, 10.3, 10.3, 10.3 };
+	static const double stop[] = { 1.5, 1.0, 0.5, 0 };
+	struct reduce_window_opts wo;
+	struct reduce_window w;
+	double speed[44], drag[44], dt = 0.25;
+	size_t i, n;
+	char why[128];
+
+	(void)state;
+	reduce_window_opts_default(&wo);
+	/* A: 11 samples of rest, ramp and overshoot, 20 at 2.00 m/s, 4 of the stop. */
+	n = 0;
+	for (i = 0; i < 11; i++)
+		speed[n++] = ramp_a[i];
+	for (i = 0; i < 20; i++)
+		speed[n++] = 2.00;
+	for (i = 0; i < 4; i++)
+		speed[n++] = stop[i];
+	assert_int_equal(n, 35);
+	assert_int_equal(reduce_window_detect(speed, NULL, n, dt, &wo, &w, why, sizeof why), 0);
+	print_message("A: plateau %.4f m/s, speed [%zu, %zu), window [%zu, %zu)\n", w.plateau_mps,
+	    w.speed_i1, w.speed_i2, w.i1, w.i2);
+	assert_true(fabs(w.plateau_mps - 2.00) < 1e-12);
+	assert_int_equal(w.speed_i1, 9);
+	assert_int_equal(w.speed_i2, 31);
+	assert_int_equal(w.i1, 9);
+	assert_int_equal(w.i2, 31);
+
+	/* B: 8 samples of rest and ramp, 32 at 2.00 m/s, 4 of the stop. */
+	n = 0;
+	for (i = 0; i < 8; i++) {
+		drag[n] = 2.5 * ramp_b[i] * ramp_b[i];
+		speed[n++] = ramp_b[i];
+	}
+	for (i = 0; i < 32; i++) {
+		drag[n] = i < 12 ? drag_b[i] : 10.0;
+		speed[n++] = 2.00;
+	}
+	for (i = 0; i < 4; i++) {
+		drag[n] = 2.5 * stop[i] * stop[i];
+		speed[n++] = stop[i];
+	}
+	assert_int_equal(n, 44);
+	assert_int_equal(reduce_window_detect(speed, drag, n, dt, &wo, &w, why, sizeof why), 0);
+	print_message("B: plateau %.4f m/s, speed [%zu, %zu), window [%zu, %zu)\n", w.plateau_mps,
+	    w.speed_i1, w.speed_i2, w.i1, w.i2);
+	assert_true(fabs(w.plateau_mps - 2.00) < 1e-12);
+	assert_int_equal(w.speed_i1, 8);
+	assert_int_equal(w.speed_i2, 40);
+	assert_int_equal(w.i1, 20);
+	assert_int_equal(w.i2, 40);
+}
+
 static void
 test_nondim(void **state)
 {
@@ -546,6 +632,7 @@ main(void)
 		cmocka_unit_test(test_stats_by_hand),
 		cmocka_unit_test(test_tau_fft_is_direct),
 		cmocka_unit_test(test_window_synthetic),
+		cmocka_unit_test(test_window_by_hand),
 		cmocka_unit_test(test_nondim),
 		cmocka_unit_test(test_ship),
 		cmocka_unit_test(test_groups_spread_errors),
