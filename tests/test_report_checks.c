@@ -627,6 +627,104 @@ test_units_checked(void **state)
 }
 
 /*
+ * channel_stats keeps a drag channel in kgf or lbf in that unit, its u_b
+ * too (T26's E11).  The records here (put_cal_line) have no curve
+ * covariance, so u_B at any reading is their residual sd, 1e-4 c1 in the
+ * record's unit: with c1 = 1/g_n kgf/V and 1/4.4482216152605 lbf/V (1 V
+ * per N), 1e-4 N in SI whichever unit (g_n and 0.45359237 kg g_n exact,
+ * NIST SP 811 B.8), and stored as 1e-4 / g_n kgf and 1e-4 / 4.4482216152605
+ * lbf.  The run's other stored spreads are the reduced ones over the same
+ * factor.  To 1e-12 (rounding of one product and one quotient).
+ */
+static void
+test_units_u_b_stored(void **state)
+{
+	static const struct run_spec rs[] = {
+		{ 2.1, 3, { CH_SPEED, { "drag", "kgf", 1 / G_N, 1 / G_N, 0 }, CH_TRIM }, NAN, 0 },
+		{ 2.1, 3, { CH_SPEED, { "drag", "lbf", 1 / 4.4482216152605, 1 / 4.4482216152605, 0 },
+		    CH_TRIM }, NAN, 0 },
+	};
+	static const double per_n[] = { 1 / G_N, 1 / 4.4482216152605 };	/* unit per N */
+	struct run_truth truth[2];
+	struct report_data d;
+	struct db_chan_stats *st = NULL;
+	struct util_err e;
+	struct db *db;
+	size_t n = 0, k;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(1);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	for (k = 0; k < 2; k++) {
+		const struct reduce_stats *r = &d.runs[k].chan[1].st;
+
+		assert_true(d.runs[k].usable);
+		assert_string_equal(d.runs[k].chan[1].unit, "N");
+		assert_int_equal(db_chan_stats_list(db, truth[k].run_id, &st, &n, &e), 0);
+		assert_int_equal(n, 3);
+		print_message("run %zu: u_b %.12g N (hand 1e-4), stored %.12g %s (hand %.12g)\n", k + 1,
+		    r->u_b, st[1].u_b, rs[k].ch[1].unit, 1e-4 * per_n[k]);
+		assert_true(fabs(r->u_b / 1e-4 - 1) < 1e-12);
+		assert_true(fabs(st[1].u_b / (1e-4 * per_n[k]) - 1) < 1e-12);
+		assert_true(fabs(st[1].u_a / (r->u_a * per_n[k]) - 1) < 1e-12);
+		assert_true(fabs(st[1].u / (r->u * per_n[k]) - 1) < 1e-12);
+		assert_true(fabs(st[1].u_exp / (r->u_exp * per_n[k]) - 1) < 1e-12);
+		assert_true(fabs(st[1].sd / (r->sd * per_n[k]) - 1) < 1e-12);
+		free(st);
+		st = NULL;
+	}
+	db_close(db);
+	report_data_free(&d);
+}
+
+/*
+ * u(R/W) = u_R / (m g) with the vehicle's own [environment] g_mps2 (T26's
+ * E02; the shipped file's 9.81 hid a fixed 9.81): here 9.7803253359 m/s^2,
+ * GRS 80 normal gravity at the equator (Moritz 2000), and m the model's
+ * mass by Froude scaling of the file's 6,600 kg at 1/15.28 (mass /
+ * lambda^3 times the water-density ratio, README): the model's water
+ * (fresh at 15 C, the file's [model]) over the ship's 1,025 kg/m^3,
+ * the ITTC table's density through water_props_at.  R/W itself on the same
+ * m g; the stored run_results the same.  To 1e-12 (rounding).
+ */
+static void
+test_u_r_over_w_own_g(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(2.1) };
+	const double g = 9.7803253359;
+	struct run_truth truth[1];
+	struct report_data d;
+	struct water_props wp;
+	struct db_run_result rr;
+	struct util_err e;
+	struct db *db;
+	const struct report_run *r;
+	double m, u_hand;
+
+	(void)state;
+	make_db_text("fresh", 15.0, 15.28, vehicle_text_key("g_mps2", "9.7803253359"), rs, 1, truth);
+	d = build_ok(1);
+	r = &d.runs[0];
+	assert_true(r->usable);
+	assert_int_equal(water_props_at(WATER_FRESH, 15.0, &wp), 0);
+	m = 6600.0 / (15.28 * 15.28 * 15.28) * wp.density_kgpm3 / 1025.0;
+	u_hand = r->u_drag_n / (m * g);
+	print_message("m %.9f kg (hand %.9f), u(R/W) %.12g (hand %.12g; on 9.81 %.12g)\n",
+	    d.model_mass_kg, m, r->u_r_over_w, u_hand, r->u_drag_n / (m * 9.81));
+	assert_true(fabs(d.model_mass_kg / m - 1) < 1e-12);
+	assert_true(fabs(r->u_r_over_w / u_hand - 1) < 1e-12);
+	assert_true(fabs(r->nd.r_over_w / (r->drag_n / (m * g)) - 1) < 1e-12);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(db_run_result_get(db, truth[0].run_id, &rr, &e), 0);
+	db_close(db);
+	assert_true(fabs(rr.u_r_over_w / u_hand - 1) < 1e-12);
+	report_data_free(&d);
+}
+
+/*
  * reduce.md #8: every trim channel in rad is shown in degrees and says so;
  * channel_stats keeps each channel's own unit (rad for the rad channel:
  * the stored mean times 180/pi is the shown one).
@@ -2556,6 +2654,8 @@ main(void)
 		cmocka_unit_test(test_extrapolation_friction_line),
 		cmocka_unit_test(test_clipped_drag_left_out),
 		cmocka_unit_test(test_units_checked),
+		cmocka_unit_test(test_units_u_b_stored),
+		cmocka_unit_test(test_u_r_over_w_own_g),
 		cmocka_unit_test(test_trim_rad_labels),
 		cmocka_unit_test(test_heave_mm_shown_in_m),
 		cmocka_unit_test(test_stale_comparison_removed),
