@@ -45,6 +45,13 @@
 struct db {
 	sqlite3 *h;
 	int readonly;
+	/*
+	 * This connection made or migrated the schema (migrate committed):
+	 * a write db_close must checkpoint though sqlite3_total_changes,
+	 * which counts rows only, may not see it (a migration of CREATE and
+	 * ALTER statements alone).
+	 */
+	int schema_written;
 	char path[1024];
 	/*
 	 * The appender's state (db_block_append*): a writer stores a block of
@@ -468,6 +475,7 @@ migrate(struct db *db, struct util_err *err)
 	}
 	if (exec_sql(db, "COMMIT", err, "committing the migration"))
 		goto fail;
+	db->schema_written = 1;
 	return 0;
 fail:
 	sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);
@@ -632,9 +640,10 @@ db_close(struct db *db)
 	 * waits for nobody (a tankd recording into the file holds its write
 	 * lock most of the time) and copies what no reader's older snapshot
 	 * holds back; the pipeline's stop also starts the WAL over
-	 * (db_checkpoint).
+	 * (db_checkpoint).  Making or migrating the schema is a write too,
+	 * though sqlite3_total_changes counts rows only.
 	 */
-	if (!db->readonly && sqlite3_total_changes(db->h) > 0)
+	if (!db->readonly && (db->schema_written || sqlite3_total_changes(db->h) > 0))
 		sqlite3_wal_checkpoint_v2(db->h, "main", SQLITE_CHECKPOINT_PASSIVE, NULL, NULL);
 	sqlite3_close_v2(db->h);
 	free(db->pack);

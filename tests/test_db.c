@@ -24,6 +24,7 @@
 #include "common/util.h"
 #include "db/db.h"
 #include "db/db_internal.h"
+#include "db/schema.h"
 
 struct fx {
 	char dir[256];
@@ -586,6 +587,55 @@ writer_close_behind_reader(void **state)
 	assert_int_equal(n, 1);
 	db_close(cp);
 	unlink(copy);
+}
+
+/*
+ * A file made (its schema created) and closed while a reader has it open:
+ * the close is not the last, so SQLite's own checkpoint does not run, and
+ * the schema stayed in the -wal.  db_close's rule must count making or
+ * migrating the schema as writing, not only sqlite3_total_changes, which
+ * counts rows and leaves schema statements out.  The first migration's
+ * created_by row is counted, so the rule before db->schema_written passed
+ * this; with a migration of schema statements alone (checked by leaving
+ * that row out) it left the copy empty.
+ */
+static void
+writer_created_behind_reader(void **state)
+{
+	struct fx *f = *state;
+	struct db *wr, *rd, *cp;
+	struct db_session *list;
+	static unsigned char buf[262144];
+	char path[300], copy[300], p[320];
+	size_t n, len;
+	struct util_err e;
+	FILE *fp;
+
+	snprintf(path, sizeof path, "%s/new.db", f->dir);
+	snprintf(copy, sizeof copy, "%s/copy.db", f->dir);
+	assert_int_equal(db_open(path, DB_OPEN_CREATE, 0, &wr, &e), 0);
+	if (db_open(path, DB_OPEN_READONLY, 0, &rd, &e) != 0)
+		fail_msg("the reader: %s", e.msg);
+	assert_int_equal(db_session_list(rd, &list, &n, &e), 0);
+	free(list);
+	db_close(wr);
+	/* the lab's copy of the file alone, the reader still open */
+	len = file_bytes(path, buf, sizeof buf);
+	assert_true(len > 0 && len < sizeof buf);
+	assert_non_null(fp = fopen(copy, "wb"));
+	assert_int_equal(fwrite(buf, 1, len, fp), len);
+	assert_int_equal(fclose(fp), 0);
+	db_close(rd);
+	if (db_open(copy, DB_OPEN_READONLY, 0, &cp, &e) != 0)
+		fail_msg("the copy: %s", e.msg);
+	assert_int_equal(db_file_version(cp), db_migration_count);
+	db_close(cp);
+	unlink(copy);
+	unlink(path);
+	snprintf(p, sizeof p, "%s-wal", path);
+	unlink(p);
+	snprintf(p, sizeof p, "%s-shm", path);
+	unlink(p);
 }
 
 static void
@@ -1176,6 +1226,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(readonly_leaves_no_wal, setup, teardown),
 		cmocka_unit_test_setup_teardown(readonly_leaves_found_wal, setup, teardown),
 		cmocka_unit_test_setup_teardown(writer_close_behind_reader, setup, teardown),
+		cmocka_unit_test_setup_teardown(writer_created_behind_reader, setup, teardown),
 		cmocka_unit_test_setup_teardown(sessions, setup, teardown),
 		cmocka_unit_test_setup_teardown(calibrations, setup, teardown),
 		cmocka_unit_test_setup_teardown(runs, setup, teardown),
