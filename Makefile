@@ -228,6 +228,18 @@ MAN_SECTIONS = $(patsubst .%,%,$(sort $(suffix $(MAN_PAGES))))
 # example is written to a name of this make's own (its pid) so two
 # installs at once do not install each other's.
 #
+# A PREFIX or SHAREDIR with a tab or a newline is refused before anything
+# is installed: the manual pages name both (scripts/manpaths.awk), and
+# roff has no text for either (a tab in a macro argument moves to a tab
+# stop, with groff's warning; a newline ends the request).  The test is
+# make's, as it expands the recipe: a newline in a value splits a recipe
+# line, so the shell cannot see it.
+tab := $(empty)	$(empty)
+define newline
+
+
+endef
+#
 # The directories install -d makes, from PREFIX down (PREFIX too when it
 # makes it), are listed in SHAREDIR/installed-dirs (a later install adds
 # to the list, never drops from it), so that make uninstall removes those
@@ -253,6 +265,10 @@ calib_keep_lab = if [ -L "$$dst" ]; then \
 	fi;
 
 install: all
+	$(foreach v,PREFIX SHAREDIR,$(if $(findstring $(tab),$($(v)))$(findstring $(newline),$($(v))),\
+		$(error make install: $(v) holds a tab or a newline: the manual pages cannot \
+		name it (roff reads a tab as a tab stop and a newline as a new line); nothing \
+		was installed)))
 	@mkdir -p $(BUILD)
 	@made="$(BUILD)/installed-dirs.$$$$"; : > "$$made" || exit 1; \
 	set -- "$(BINDIR)" "$(SHAREDIR)/vehicles" "$(SHAREDIR)/calib/points"; \

@@ -11,7 +11,9 @@
 # PREFIX with a '&' or a backslash was sed's (and gsub's).  In the page
 # they are roff text: a backslash is \e, a '-' \- (a path copied from
 # the terminal keeps its hyphen-minus), a blank "\ " (one argument of .I
-# or .IR: .IR joins its arguments without blanks) and a '"' \(dq.
+# or .IR: .IR joins its arguments without blanks) and a '"' \(dq.  A tab
+# or a newline has no roff text: make install refuses a PREFIX or
+# SHAREDIR with one before it runs this.
 # tests/t_man.sh checks that the source pages use no other PREFIX form,
 # tests/t_install.sh that an installed page names none.
 

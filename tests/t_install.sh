@@ -293,4 +293,14 @@ make -s -C "$TOP" -o all uninstall PREFIX="$P" > "$tmp/un.out" 2>&1 || fail "mak
 left=$(cd "$P" && find . | sed 's|^\./||' | LC_ALL=C sort | tr '\n' ' ')
 [ "$left" = ". bin share share/man share/man/man1 share/man/man5 share/man/man8 " ] ||
 	fail "make uninstall after a package alone left: $left"
+# a PREFIX with a tab: roff has no text for it (the installed pages named
+# it, with groff's "tab character in unquoted macro argument"), so make
+# install refuses it, naming PREFIX, before it installs anything
+P=$(printf '%s/tab\tp' "$tmp")
+if make -s -C "$TOP" -o all install PREFIX="$P" BIN="$src_bin" > "$tmp/make.out" 2>&1; then
+	fail "make install took a PREFIX with a tab"
+fi
+grep -q 'make install: PREFIX holds a tab or a newline' "$tmp/make.out" ||
+	fail "make install (a tab in PREFIX) did not say why: $(cat "$tmp/make.out")"
+[ ! -e "$P" ] || fail "make install (a tab in PREFIX) installed: $(cd "$P" && find . | tr '\n' ' ')"
 echo "t_install: ok"
