@@ -645,8 +645,14 @@ w_data(struct daq_pipe *p, const struct daq_item *it, int *commit, struct util_e
 	return 0;
 }
 
+/*
+ * *stored_failed: the run's storing failed (its BEGIN, its calibration,
+ * run or channel rows, its commit: a full disk's refusal), which is the
+ * writer's failure, not the run open's own refusal (no session).
+ */
 static int
-w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_err *e)
+w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, int *stored_failed,
+    struct util_err *e)
 {
 	struct daq_run_req *rq = op->run;
 	struct db_run r = rq->run;
@@ -664,6 +670,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 	}
 	if (!rq->explicit_zero || r.zero_run_id > 0)
 		r.zero_run_id = strcmp(r.kind, "zero") != 0 && p->w_have_zero ? p->w_last_zero_run : 0;
+	*stored_failed = 1;
 	if (w_begin(p, e) != 0)
 		return -1;
 	for (i = 0; i < rq->ncal; i++)
@@ -682,6 +689,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, struct util_er
 	}
 	if (w_commit(p, e) != 0)
 		return -1;
+	*stored_failed = 0;
 	/* the run is durable: set up the writer's state for its data */
 	p->w_token = op->token;
 	p->w_run_id = id;
@@ -1030,7 +1038,7 @@ w_op(struct daq_pipe *p, struct op *op)
 {
 	struct daq_done d;
 	struct util_err e;
-	int rc = 0, i, own, open_gave_up = 0;
+	int rc = 0, i, own, open_gave_up = 0, open_store_failed = 0;
 
 	memset(&d, 0, sizeof d);
 	util_err_clear(&e);
@@ -1079,14 +1087,17 @@ w_op(struct daq_pipe *p, struct op *op)
 			    (long long)p->wp_run_id);
 		else if (rc == 0) {
 			p->w_gave_up = 0;
-			rc = w_run_open(p, op, &d, &e);
+			rc = w_run_open(p, op, &d, &open_store_failed, &e);
 			/*
 			 * A run open's own refusals (no session) are its answer
 			 * alone; one that gave up behind a lock is the writer's
 			 * failure, said in place of "the writer waits", which
-			 * stayed until the next commit appended "storing went on".
+			 * stayed until the next commit appended "storing went on",
+			 * and so is one its storing met (a full disk refusing the
+			 * run's rows), as a data failure is: only the run start's
+			 * answer said it, and tank status nothing.
 			 */
-			open_gave_up = rc != 0 && p->w_gave_up;
+			open_gave_up = rc != 0 && (p->w_gave_up || open_store_failed);
 		}
 		if (rc != 0) {
 			w_rollback(p);

@@ -1830,6 +1830,55 @@ run_open_gives_up_said(void **state)
 }
 
 /*
+ * A run open refused by a full disk (a trigger refuses the run's row
+ * while ctl.full = 1, as close_refused_while_full does for the close):
+ * writer_error gives the failure, as for a data failure, and once there
+ * is room the next run's commit says storing went on.  Before, only the
+ * run start's answer said it; writer_error stayed empty.
+ */
+static void
+run_open_refused_while_full_said(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	struct daq_run_req *rq = calloc(1, sizeof *rq);
+	struct db_session s;
+	uint32_t req;
+
+	(void)state;
+	assert_non_null(rq);
+	pfx_open(&f, 0.25, 10.0, 0);
+	sql_on(f.path, "CREATE TABLE ctl(full INTEGER); INSERT INTO ctl VALUES (1); "
+	    "CREATE TRIGGER rfull BEFORE INSERT ON runs WHEN (SELECT full FROM ctl) = 1 "
+	    "BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;");
+	memset(&s, 0, sizeof s);
+	s.water_temperature_c = s.scale = NAN;
+	assert_int_equal(daq_pipe_session(f.p, &s, &req, NULL), 0);
+	wait_done(f.p, req, NULL);
+	run_req_fill(rq, f.nch);
+	assert_int_equal(daq_pipe_run_open(f.p, rq, &req, NULL), 0);
+	wait_any(f.p, req, &d);
+	assert_false(d.ok);
+	assert_non_null(strstr(d.msg, "disk full (test)"));
+	/* said before the completion is posted */
+	daq_pipe_stats(f.p, &st);
+	if (strstr(st.writer_error, "disk full (test)") == NULL ||
+	    strstr(st.writer_error, "storing went on") != NULL)
+		fail_msg("writer_error after the run open was refused: '%s'", st.writer_error);
+	daq_pipe_run_abandon(f.p, d.req);
+	sql_on(f.path, "UPDATE ctl SET full = 0");
+	assert_int_equal(daq_pipe_run_open(f.p, rq, &req, NULL), 0);
+	free(rq);
+	wait_done(f.p, req, &d);
+	writer_error_until_resolved(f.p, "disk full (test)");
+	push(&f, 0, 500, 100, NULL);
+	close_and_check(&f, 500, 250, 0, &d);
+	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
+/*
  * A run's data refused (a full disk: a trigger refuses its blocks while
  * ctl.full = 1), then room again: once the run's close is stored,
  * directly or (its close refused too, as on a disk still full when the
@@ -3203,6 +3252,7 @@ main(void)
 		cmocka_unit_test(close_refused_keeps_scans),
 		cmocka_unit_test(session_while_close_kept),
 		cmocka_unit_test(run_open_gives_up_said),
+		cmocka_unit_test(run_open_refused_while_full_said),
 		cmocka_unit_test(kept_close_retry_gives_up_said),
 		cmocka_unit_test(data_failure_resolved_by_close),
 		cmocka_unit_test(data_failure_outlives_lock_wait),
