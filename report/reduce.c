@@ -122,8 +122,9 @@ reduce_window_detect(const double *speed_mps, const double *drag_n, size_t n, do
 	}
 	/*
 	 * The plateau level: start from the top of the smoothed speed and take
-	 * the median of the samples within tolerance of it, twice, so one
-	 * overshoot at the end of the acceleration does not set the level.
+	 * the median of the samples within tolerance of it, three times (each
+	 * pass re-centred on the last median), so one overshoot at the end of
+	 * the acceleration does not set the level.
 	 */
 	plateau = vmax;
 	for (it = 0; it < 3; it++) {
