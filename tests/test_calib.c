@@ -166,6 +166,43 @@ det3(double m[3][3])
 	    m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
 }
 
+/*
+ * The quadratic least-squares fit of y on x by its normal equations A c = r
+ * (A = X'X, r = X'y, X's rows 1, x, x^2), solved by Cramer's rule: A, its
+ * determinant *D, c and the residual variance s^2 = SSR / (n - 3) for the
+ * cases' own checks.  Independent of calib_fit's GSL path.
+ */
+static double
+lsq2_cramer(const double *x, const double *y, int n, double A[3][3], double c[3], double *D)
+{
+	double r[3] = { 0 }, M[3][3], ssr = 0;
+	int i, j, k;
+
+	memset(A, 0, 9 * sizeof A[0][0]);
+	for (i = 0; i < n; i++) {
+		double g[3] = { 1, x[i], x[i] * x[i] };
+
+		for (j = 0; j < 3; j++) {
+			r[j] += g[j] * y[i];
+			for (k = 0; k < 3; k++)
+				A[j][k] += g[j] * g[k];
+		}
+	}
+	*D = det3(A);
+	for (j = 0; j < 3; j++) {
+		memcpy(M, A, sizeof M);
+		for (k = 0; k < 3; k++)
+			M[k][j] = r[k];
+		c[j] = det3(M) / *D;
+	}
+	for (i = 0; i < n; i++) {
+		double res = y[i] - (c[0] + c[1] * x[i] + c[2] * x[i] * x[i]);
+
+		ssr += res * res;
+	}
+	return ssr / (n - 3);
+}
+
 static void
 test_fit_order2(void **state)
 {
@@ -176,32 +213,11 @@ test_fit_order2(void **state)
 	struct calib_fit_opts o = { 2, 1.0, 0 };
 	struct calib_fit f;
 	struct util_err e;
-	double A[3][3] = { { 0 } }, r[3] = { 0 }, M[3][3], c[3], D, ssr = 0, s2;
-	int i, j, k;
+	double A[3][3], c[3], D, s2;
+	int j;
 
-	for (i = 0; i < n; i++) {
-		double g[3] = { 1, x[i], x[i] * x[i] };
-
-		for (j = 0; j < 3; j++) {
-			r[j] += g[j] * y[i];
-			for (k = 0; k < 3; k++)
-				A[j][k] += g[j] * g[k];
-		}
-	}
-	D = det3(A);
-	for (j = 0; j < 3; j++) {
-		memcpy(M, A, sizeof M);
-		for (k = 0; k < 3; k++)
-			M[k][j] = r[k];
-		c[j] = det3(M) / D;
-	}
-	for (i = 0; i < n; i++) {
-		double res = y[i] - (c[0] + c[1] * x[i] + c[2] * x[i] * x[i]);
-
-		ssr += res * res;
-	}
-	s2 = ssr / (n - 3);
-
+	(void)state;
+	s2 = lsq2_cramer(x, y, n, A, c, &D);
 	set_points(&pts, x, y, NULL, (size_t)n);
 	util_err_clear(&e);
 	assert_int_equal(calib_fit_points(&pts, &o, &f, &e), 0);
@@ -233,33 +249,12 @@ test_fit_order2_u_b(void **state)
 	struct calib_fit_opts o = { 2, 1.0, 0 };
 	struct calib_fit f;
 	struct util_err e;
-	double A[3][3] = { { 0 } }, r[3] = { 0 }, M[3][3], c[3], inv[3][3], D, ssr = 0, s2;
+	double A[3][3], c[3], inv[3][3], D, s2;
 	double vmax = 0, vends = 0;
 	int i, j, k;
 
 	(void)state;
-	for (i = 0; i < n; i++) {
-		double g[3] = { 1, x[i], x[i] * x[i] };
-
-		for (j = 0; j < 3; j++) {
-			r[j] += g[j] * y[i];
-			for (k = 0; k < 3; k++)
-				A[j][k] += g[j] * g[k];
-		}
-	}
-	D = det3(A);
-	for (j = 0; j < 3; j++) {
-		memcpy(M, A, sizeof M);
-		for (k = 0; k < 3; k++)
-			M[k][j] = r[k];
-		c[j] = det3(M) / D;
-	}
-	for (i = 0; i < n; i++) {
-		double res = y[i] - (c[0] + c[1] * x[i] + c[2] * x[i] * x[i]);
-
-		ssr += res * res;
-	}
-	s2 = ssr / (n - 3);
+	s2 = lsq2_cramer(x, y, n, A, c, &D);
 	/* A symmetric: inv[j][k] = cofactor(k, j) / D = cofactor(j, k) / D */
 	for (j = 0; j < 3; j++)
 		for (k = 0; k < 3; k++) {
