@@ -167,6 +167,20 @@ file_bytes(const char *path, unsigned char *buf, size_t cap)
 	return n;
 }
 
+/* The lab's copy of a database file alone (no -wal, no -shm) at copy. */
+static void
+copy_file_alone(const char *path, const char *copy)
+{
+	static unsigned char buf[262144];
+	size_t len = file_bytes(path, buf, sizeof buf);
+	FILE *fp;
+
+	assert_true(len > 0 && len < sizeof buf);
+	assert_non_null(fp = fopen(copy, "wb"));
+	assert_int_equal(fwrite(buf, 1, len, fp), len);
+	assert_int_equal(fclose(fp), 0);
+}
+
 /*
  * A newer towtank's file, opened read-write, is refused before anything
  * is written to it: before, the WAL switch came first, so the refused
@@ -558,11 +572,9 @@ writer_close_behind_reader(void **state)
 	struct fx *f = *state;
 	struct db *rd, *cp;
 	struct db_session *list;
-	static unsigned char buf[262144];
 	char copy[300];
-	size_t n, len;
+	size_t n;
 	struct util_err e;
-	FILE *fp;
 
 	snprintf(copy, sizeof copy, "%s/copy.db", f->dir);
 	exec_raw(f->db, "PRAGMA wal_checkpoint(TRUNCATE)");
@@ -574,11 +586,7 @@ writer_close_behind_reader(void **state)
 	db_close(f->db);
 	f->db = NULL;
 	/* the lab's copy of the file alone, the reader still open */
-	len = file_bytes(f->path, buf, sizeof buf);
-	assert_true(len > 0 && len < sizeof buf);
-	assert_non_null(fp = fopen(copy, "wb"));
-	assert_int_equal(fwrite(buf, 1, len, fp), len);
-	assert_int_equal(fclose(fp), 0);
+	copy_file_alone(f->path, copy);
 	db_close(rd);
 	if (db_open(copy, DB_OPEN_READONLY, 0, &cp, &e) != 0)
 		fail_msg("the copy: %s", e.msg);
@@ -605,11 +613,9 @@ writer_created_behind_reader(void **state)
 	struct fx *f = *state;
 	struct db *wr, *rd, *cp;
 	struct db_session *list;
-	static unsigned char buf[262144];
 	char path[300], copy[300], p[320];
-	size_t n, len;
+	size_t n;
 	struct util_err e;
-	FILE *fp;
 
 	snprintf(path, sizeof path, "%s/new.db", f->dir);
 	snprintf(copy, sizeof copy, "%s/copy.db", f->dir);
@@ -620,11 +626,7 @@ writer_created_behind_reader(void **state)
 	free(list);
 	db_close(wr);
 	/* the lab's copy of the file alone, the reader still open */
-	len = file_bytes(path, buf, sizeof buf);
-	assert_true(len > 0 && len < sizeof buf);
-	assert_non_null(fp = fopen(copy, "wb"));
-	assert_int_equal(fwrite(buf, 1, len, fp), len);
-	assert_int_equal(fclose(fp), 0);
+	copy_file_alone(path, copy);
 	db_close(rd);
 	if (db_open(copy, DB_OPEN_READONLY, 0, &cp, &e) != 0)
 		fail_msg("the copy: %s", e.msg);

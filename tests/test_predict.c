@@ -125,6 +125,23 @@ at_fn(struct vehicle *v, double fn, double *trim_deg)
 	return p.r_over_w;
 }
 
+/* Savitsky-Brown's input for proto_ini's hull, from its vehicle_info. */
+static void
+proto_savbrown_in(const struct vehicle_info *vi, struct savbrown_in *in)
+{
+	memset(in, 0, sizeof *in);
+	in->volume_m3 = vi->volume_m3;
+	in->lwl_m = vi->lwl_m;
+	in->beam_m = vi->beam_m;
+	in->entrance_half_angle_deg = 20;	/* proto_ini */
+	in->transom_area_ratio = 0.7;
+	in->wetted_area_m2 = vi->wetted_area_m2;
+	in->g_mps2 = vi->g_mps2;
+	in->viscosity_m2ps = vi->viscosity_m2ps;
+	in->line = FRICTION_ITTC57;
+	in->dcf = vi->dcf;
+}
+
 /*
  * The blend windows the README states (section predict): Savitsky-Brown
  * alone from Fn_vol 1.2 to 1.8, reaching the planing equilibrium only over
@@ -145,17 +162,7 @@ test_blend_windows(void **state)
 	size_t i;
 
 	assert_int_equal(vehicle_info_at(v, PREDICT_FULL, &vi), 0);
-	memset(&in, 0, sizeof in);
-	in.volume_m3 = vi.volume_m3;
-	in.lwl_m = vi.lwl_m;
-	in.beam_m = vi.beam_m;
-	in.entrance_half_angle_deg = 20;	/* proto_ini */
-	in.transom_area_ratio = 0.7;
-	in.wetted_area_m2 = vi.wetted_area_m2;
-	in.g_mps2 = vi.g_mps2;
-	in.viscosity_m2ps = vi.viscosity_m2ps;
-	in.line = FRICTION_ITTC57;
-	in.dcf = vi.dcf;
+	proto_savbrown_in(&vi, &in);
 	for (i = 0; i < 5; i++) {
 		double fn = i < 3 ? pure[i] : mixed[i - 3];
 
@@ -199,17 +206,7 @@ test_blend_by_hand(void **state)
 
 	(void)state;
 	assert_int_equal(vehicle_info_at(v, PREDICT_FULL, &vi), 0);
-	memset(&in, 0, sizeof in);
-	in.volume_m3 = vi.volume_m3;
-	in.lwl_m = vi.lwl_m;
-	in.beam_m = vi.beam_m;
-	in.entrance_half_angle_deg = 20;	/* proto_ini */
-	in.transom_area_ratio = 0.7;
-	in.wetted_area_m2 = vi.wetted_area_m2;
-	in.g_mps2 = vi.g_mps2;
-	in.viscosity_m2ps = vi.viscosity_m2ps;
-	in.line = FRICTION_ITTC57;
-	in.dcf = vi.dcf;
+	proto_savbrown_in(&vi, &in);
 
 	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.1);
 	in.fn_vol = 1.1;
