@@ -940,6 +940,26 @@ wait_any(struct daq_pipe *p, uint32_t req, struct daq_done *out)
 }
 
 /*
+ * Wait (10 s at most, then fail naming what) until writer_error says
+ * text; *st is the stats that said it.
+ */
+static void
+writer_error_until_says(struct daq_pipe *p, const char *text, const char *what,
+    struct daq_pipe_stats *st)
+{
+	double t0 = util_mono_s();
+
+	for (;;) {
+		daq_pipe_stats(p, st);
+		if (strstr(st->writer_error, text))
+			return;
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("%s: writer_error '%s'", what, st->writer_error);
+		usleep(10000);
+	}
+}
+
+/*
  * Another program holds the database's write lock past the writer's busy
  * timeout (20 ms here, tankd's is 5 s) while a run is recorded.  Before,
  * the writer's BEGIN IMMEDIATE failing was taken for a storage failure:
@@ -955,7 +975,6 @@ writer_waits_for_lock(void **state)
 	struct daq_pipe_stats st;
 	sqlite3 *h;
 	uint32_t req;
-	double t0;
 
 	g_busy_ms = 20;
 	pfx_open(&f, 0.25, 10.0, 0);
@@ -966,16 +985,7 @@ writer_waits_for_lock(void **state)
 	sqlite3_busy_timeout(h, 5000);
 	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
 	push(&f, 0, 1500, 100, NULL);
-	t0 = util_mono_s();
-	for (;;) {
-		daq_pipe_stats(f.p, &st);
-		if (strstr(st.writer_error, "holds the database's lock; the writer waits"))
-			break;
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the writer does not wait for the lock: writer_error '%s'",
-			    st.writer_error);
-		usleep(10000);
-	}
+	writer_error_until_says(f.p, "holds the database's lock; the writer waits", "the writer does not wait for the lock", &st);
 	/* tankd's budget, README's 60 s (lock_wait_ms 0 here) */
 	if (!strstr(st.writer_error, "(at most 60 s)"))
 		fail_msg("not tankd's 60 s budget: '%s'", st.writer_error);
@@ -1102,15 +1112,7 @@ lock_wait_one_budget(void **state)
 	h = lock_until_writer_waits(&f, said, sizeof said);
 	if (!strstr(said, "(at most 0.2 s)"))
 		fail_msg("not the 200 ms budget from the first BEGIN: '%s'", said);
-	t0 = util_mono_s();
-	for (;;) {
-		daq_pipe_stats(f.p, &st);
-		if (strstr(st.writer_error, "storing failed"))
-			break;
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the writer's wait never gave up: '%s'", st.writer_error);
-		usleep(10000);
-	}
+	writer_error_until_says(f.p, "storing failed", "the writer's wait never gave up", &st);
 	before = __atomic_load_n(&refusals, __ATOMIC_RELAXED);
 	if (before > 200 / 20 + 1)
 		fail_msg("the data's wait was refused %lld times in a 200 ms budget (at most %d)",
@@ -1177,13 +1179,7 @@ lock_give_up_stays_said(void **state)
 	g_busy_ms = g_lock_wait_ms = 0;
 	open_run(&f, 0);
 	h = lock_until_writer_waits(&f, NULL, 0);
-	t0 = util_mono_s();
-	do {
-		daq_pipe_stats(f.p, &st);
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the writer's wait never gave up: '%s'", st.writer_error);
-		usleep(10000);
-	} while (strstr(st.writer_error, "storing failed") == NULL);
+	writer_error_until_says(f.p, "storing failed", "the writer's wait never gave up", &st);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "after the lock", NULL), 0);
 	/* the note is stored (its own transaction, past the lock) */
@@ -1989,13 +1985,7 @@ data_failure_outlives_lock_wait(void **state)
 	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "behind the lock", NULL), 0);
 	/* the message stands until the lock is released (60 s at most) */
-	t0 = util_mono_s();
-	do {
-		daq_pipe_stats(f.p, &st);
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the note does not wait for the lock: '%s'", st.writer_error);
-		usleep(10000);
-	} while (strstr(st.writer_error, "the writer waits") == NULL);
+	writer_error_until_says(f.p, "the writer waits", "the note does not wait for the lock", &st);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
 	    -1, &q, NULL), SQLITE_OK);
@@ -2017,13 +2007,7 @@ data_failure_outlives_lock_wait(void **state)
 	sqlite3_busy_timeout(h, 5000);
 	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	t0 = util_mono_s();
-	do {
-		daq_pipe_stats(f.p, &st);
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the close does not wait for the lock: '%s'", st.writer_error);
-		usleep(10000);
-	} while (strstr(st.writer_error, "the writer waits") == NULL);
+	writer_error_until_says(f.p, "the writer waits", "the close does not wait for the lock", &st);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	sqlite3_close(h);
 	wait_done(f.p, req, &d);
@@ -2077,13 +2061,7 @@ kept_close_failure_outlives_lock_wait(void **state)
 	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
 	sqlite3_busy_timeout(h, 5000);
 	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
-	t0 = util_mono_s();
-	do {
-		daq_pipe_stats(f.p, &st);
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the retry does not wait for the lock: '%s'", st.writer_error);
-		usleep(10000);
-	} while (strstr(st.writer_error, "the writer waits") == NULL);
+	writer_error_until_says(f.p, "the writer waits", "the retry does not wait for the lock", &st);
 	/* room again, and the lock let go, in one commit */
 	assert_int_equal(sqlite3_exec(h, "UPDATE ctl SET full = 0; COMMIT", NULL, NULL, NULL),
 	    SQLITE_OK);
