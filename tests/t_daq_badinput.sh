@@ -33,6 +33,15 @@ dirs="[storage]
 database = $tmp/n.db
 [control]
 socket = $tmp/n.sock"
+# a replay source: [replay] from line 4, its next key line 5
+replay_conf() { conf "[daq]
+source = replay
+[replay]
+$1
+$dirs
+[channel drag]
+channel = 1
+quantity = drag"; }
 
 conf "$base
 range = two"
@@ -171,45 +180,17 @@ if [ -e "$tmp/replayed.db" ]; then echo "tank replay of a damaged recording crea
 # tankd -n opens the source as tankd would: the recording to replay is
 # checked block by block, and a board that is not there is named with
 # the line of its key (it passed with no board at all before)
-conf "[daq]
-source = replay
-[replay]
-from = damaged.db
-$dirs
-[channel drag]
-channel = 1
-quantity = drag"
+replay_conf "from = damaged.db"
 expect_fail "c.conf:4: replay.from: $tmp/damaged.db: run 2 channel 1 block at scan 200: CRC mismatch" "$BIN/tankd" -n -f "$tmp/c.conf"
-conf "[daq]
-source = replay
-[replay]
-from = missing.db
-$dirs
-[channel drag]
-channel = 1
-quantity = drag"
+replay_conf "from = missing.db"
 expect_fail "c.conf:4: replay.from: $tmp/missing.db: cannot open database" "$BIN/tankd" -n -f "$tmp/c.conf"
 # a session the recording does not hold is replay.session's fault, not
 # replay.from's (f9d6405 named from's line 4 for it)
-conf "[daq]
-source = replay
-[replay]
-from = session.db
-session = 9
-$dirs
-[channel drag]
-channel = 1
-quantity = drag"
+replay_conf "from = session.db
+session = 9"
 expect_fail "c.conf:5: replay.session: $tmp/session.db: no session 9" "$BIN/tankd" -n -f "$tmp/c.conf"
-conf "[daq]
-source = replay
-[replay]
-from = damaged.db
-rate = 2e6
-$dirs
-[channel drag]
-channel = 1
-quantity = drag"
+replay_conf "from = damaged.db
+rate = 2e6"
 expect_fail "c.conf:5: replay.rate: '2e6' is not realtime, max or a positive multiple up to 1e6" "$BIN/tankd" -n -f "$tmp/c.conf"
 # a recording replayed into itself (by another name too) would be appended
 # to itself as a new session; tank replay refuses it, tankd did not
