@@ -1103,16 +1103,10 @@ test_takeoff_pitch_stiffness(void **state)
 static void
 test_default_vehicle_loads(void **state)
 {
-	const char *top = getenv("TOP");
-	char path[512];
-	struct util_err e;
 	struct vehicle *v;
 	struct vehicle_info fi;
 
-	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
-	util_err_clear(&e);
-	v = vehicle_load(path, &e);
-	assert_non_null(v);
+	v = test_vehicle_load(NULL, 0);
 	assert_int_equal(vehicle_info_at(v, PREDICT_FULL, &fi), 0);
 	assert_rel(fi.mass_kg, 6600, 1e-12, "mass");
 	assert_rel(fi.scale, 15.28, 1e-12, "scale");
@@ -1185,9 +1179,6 @@ test_bracket_ends_as_checked(void **state)
 		{ "environment.g_mps2", "10.6576" }, { "aero.method", "consistent" },
 		{ "wing.main.airfoil", "naca3412" }, { "wing.tail.airfoil", "naca5412" },
 	};
-	const char *top = getenv("TOP");
-	char path[512];
-	struct util_err e;
 	struct vehicle *v;
 	struct predict_opts o;
 	struct equilibrium_result r;
@@ -1195,10 +1186,7 @@ test_bracket_ends_as_checked(void **state)
 	double speed;
 
 	(void)state;
-	snprintf(path, sizeof(path), "%s/model/vehicles/aamv.ini", top ? top : ".");
-	util_err_clear(&e);
-	v = vehicle_load_with(path, ov, (int)(sizeof ov / sizeof ov[0]), &e);
-	assert_non_null(v);
+	v = test_vehicle_load(ov, (int)(sizeof ov / sizeof ov[0]));
 	predict_opts_default(&o);
 	speed = vehicle_speed_at_fn(v, PREDICT_MODEL, 9.25);
 	assert_true(equilibrium_planing(v, &v->model, speed, v->model.density_kgpm3,
