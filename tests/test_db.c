@@ -613,7 +613,7 @@ writer_created_behind_reader(void **state)
 	struct fx *f = *state;
 	struct db *wr, *rd, *cp;
 	struct db_session *list;
-	char path[300], copy[300], p[320];
+	char path[300], copy[300];
 	size_t n;
 	struct util_err e;
 
@@ -633,11 +633,7 @@ writer_created_behind_reader(void **state)
 	assert_int_equal(db_file_version(cp), db_migration_count);
 	db_close(cp);
 	unlink(copy);
-	unlink(path);
-	snprintf(p, sizeof p, "%s-wal", path);
-	unlink(p);
-	snprintf(p, sizeof p, "%s-shm", path);
-	unlink(p);
+	remove_db(path);
 }
 
 static void
