@@ -485,9 +485,10 @@ fail:
 /*
  * TANK_DB_TRACE (util_env_flag: unset, empty or 0 is off): every
  * statement this connection starts is written to stderr as "db trace:
- * SQL" (SQLite's text with its '?' parameters, not their values).  It is for finding what holds the
- * write lock, where a slow statement runs, and for tests that check what
- * runs inside a transaction without timing it (t_calib_apply_live.sh).
+ * SQL" (SQLite's text with its '?' parameters, not their values).  It is
+ * for finding what holds the write lock, where a slow statement runs, and
+ * for tests that check what runs inside a transaction without timing it
+ * (t_calib_apply_live.sh).
  * A statement a trigger runs comes as SQLite's "-- " comment line.
  */
 static int
