@@ -62,6 +62,8 @@ struct calib *calib_parse(const char *text, const char *label, struct util_err *
 struct calib *calib_load(const char *path, struct util_err *err);
 /* Load DIR/ID.cal. */
 struct calib *calib_find(const char *dir, const char *id, struct util_err *err);
+/* calib_id_ok's rule as the commands say it when they refuse an id */
+#define CALIB_ID_RULE "letters, digits, '.', '_', '-', not beginning with '.'; at most 63"
 /* 1 when ID can name a record: letters, digits, '.', '_', '-', no leading '.', at most 63. */
 int calib_id_ok(const char *id);
 void calib_free(struct calib *c);

@@ -233,8 +233,8 @@ fit_main(int argc, char **argv)
 	 * the record never created.
 	 */
 	if (!calib_id_ok(id)) {
-		fprintf(stderr, "tank calib fit: --out: '%s' is not a usable id (letters, digits, "
-		    "'.', '_', '-', not beginning with '.'; at most 63), got '%s'\n", id, out);
+		fprintf(stderr, "tank calib fit: --out: '%s' is not a usable id (" CALIB_ID_RULE
+		    "), got '%s'\n", id, out);
 		return 2;
 	}
 	if (!force && stat(out, &st) == 0) {
@@ -485,8 +485,8 @@ id_refused(const char *cmd, const char *opt, const char *id)
 {
 	if (calib_id_ok(id))
 		return 0;
-	fprintf(stderr, "%s: %s: '%s' is not a calibration id (letters, digits, '.', '_', '-', "
-	    "not beginning with '.'; at most 63)\n", cmd, opt, id);
+	fprintf(stderr, "%s: %s: '%s' is not a calibration id (" CALIB_ID_RULE ")\n", cmd, opt,
+	    id);
 	return 1;
 }
 
