@@ -99,6 +99,13 @@ int savbrown_resistance(const struct savbrown_in *in, struct savbrown_out *out);
 int savbrown_r_over_w_100k(double fn_vol, double x, double z, double u, double w,
     double *r_over_w);
 /*
+ * One cell of the coefficient table as the code holds it: A<number> (1, 2,
+ * 4, ..., 27, the paper's numbering) at row 0..10 (Fn_vol 1.0 .. 2.0), for
+ * the test against the paper's copy.  HYDRO_EINVAL for a number the table
+ * has not, or a row outside it.
+ */
+int savbrown_table_cell(int number, int row, double *value);
+/*
  * Static wetted area estimate of a transom-stern hull (Mercier & Savitsky
  * 1973, used by Savitsky & Brown 1976): S = vol^(2/3) (2.262 sqrt(L/vol^(1/3)))
  * (1 + 0.046 B/T + 0.00287 (B/T)^2).

@@ -49,7 +49,9 @@
  *    A18 at 1.1 (-2.46494 vs -2.46696): both values fit the trend and move
  *    R/Delta by 2e-4 at most; we keep the paper's.
  * The test suite checks R/Delta against the reference vectors and that it
- * is smooth across the rows.
+ * is smooth across the rows, and every cell against the paper's copy
+ * (test_hydro's test_savbrown_table_as_printed, these four chosen cells
+ * listed there).
  */
 static const double sb_table[14][SB_ROWS] = {
 	/* A1 */ { 0.06473, 0.10776, 0.09483, 0.03475, 0.03013, 0.03163, 0.03194, 0.04343,
@@ -76,6 +78,24 @@ static const double sb_table[14][SB_ROWS] = {
 	/* A24 */ { 0.02971, 0.05877, 0.05198, 0.02209, 0.02413, 0, 0, 0, 0, 0, 0 },
 	/* A27 */ { -0.0015, -0.00356, -0.00303, -0.00105, -0.0014, 0, 0, 0, 0, 0, 0 },
 };
+
+/* The coefficients' numbers, A<n>, of sb_table's rows. */
+static const int sb_numbers[14] = { 1, 2, 4, 5, 6, 7, 8, 9, 10, 15, 18, 19, 24, 27 };
+
+int
+savbrown_table_cell(int number, int row, double *value)
+{
+	int k;
+
+	if (value == NULL || row < 0 || row >= SB_ROWS)
+		return HYDRO_EINVAL;
+	for (k = 0; k < 14; k++)
+		if (sb_numbers[k] == number) {
+			*value = sb_table[k][row];
+			return HYDRO_OK;
+		}
+	return HYDRO_EINVAL;
+}
 
 static double
 sb_row(int i, double x, double z, double u, double w)

@@ -2,8 +2,9 @@
  * test_hydro.c - the hydrodynamic building blocks against published and
  * independently recomputed reference values (hydrodynamics.md, tags [P]
  * printed, [C] recomputed): ITTC fresh/sea water, ITTC-57 and Schoenherr
- * friction, the Holtrop 1982 example, Savitsky-Brown vectors and their
- * smoothness across the table rows, Savitsky's 1964 worked example in its
+ * friction, the Holtrop 1982 example, Savitsky-Brown's table cell by cell
+ * against the seed paper's copy, its vectors and their smoothness across
+ * the table rows, Savitsky's 1964 worked example in its
  * simple and general cases, the paper's prototype hull only at 14 m/s,
  * whisker spray, Froude scaling and the 2-D extrapolation.
  */
@@ -13,8 +14,10 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "model/hydro.h"
@@ -239,6 +242,127 @@ test_savbrown_vectors(void **state)
 	assert_abs(r, 0.1086, 5e-5, "R/Delta Fn 2.0");
 	assert_int_equal(savbrown_r_over_w_100k(2.05, 0.2, 0.2, u, 0.7, &r), HYDRO_EINVAL);
 	assert_int_equal(savbrown_r_over_w_100k(0.95, 0.2, 0.2, u, 0.7, &r), HYDRO_EINVAL);
+}
+
+/*
+ * Every cell of the code's Table 1 against the paper's own copy, parsed
+ * from $SHARED/seed/000_7653c77ac8c9ca28.txt (the seed paper's text: the
+ * rows "A1 ..." to "A27 ..." after "Table 1 Ai constant coefficients",
+ * 11 cells each, Fn_vol 1.0 .. 2.0 on its "Fnr" line).  Equal as printed:
+ * each token read by strtod against the cell, exactly (two decimal
+ * literals of the same digits are the same double), so that a cell off by
+ * 0.3 % (the mutation audit's B17) or a digit fails.  The cells the code
+ * decided differently (hydrodynamics.md section 3's errata, the reasons
+ * beside the table in savbrown.c) are listed with the paper's printed
+ * value and the value chosen; the test holds the paper to the printed one
+ * (so a list entry is a real difference) and the code to the chosen one.
+ * The paper's other disputed cells (A1 1.4, A4 1.3, A18 1.1 against
+ * FREE!ship; A15 2.0 against Hullform) are kept as printed, so they are
+ * checked as such.  Skipped only where the file is absent.
+ */
+static void
+test_savbrown_table_as_printed(void **state)
+{
+	static const struct {
+		int a, row;
+		double printed, chosen;
+		const char *why;
+	} chosen[] = {
+		{ 1, 5, 0.030163, 0.03163, "a stray 0: the row runs 0.03013, ?, 0.03194 (FREE!ship)" },
+		{ 6, 10, 0.20152, -0.20152, "sign: every neighbour negative, Fn 2.0 off the 1.7-1.9 trend" },
+		{ 7, 5, 0.06997, 0.06007, "R/Delta spikes to 0.102 at Fn 1.5 (FREE!ship 0.06007)" },
+		{ 8, 1, 0.8308, 1.83080, "a dropped digit: R/Delta negative at Fn 1.1 (FREE!ship)" },
+	};
+	static const int numbers[] = { 1, 2, 4, 5, 6, 7, 8, 9, 10, 15, 18, 19, 24, 27 };
+	const char *shared = getenv("SHARED");
+	char path[512], line[1024];
+	int rows = 0, in_table = 0, lineno = 0, used[4] = { 0 };
+	size_t k;
+	FILE *fp;
+
+	(void)state;
+	snprintf(path, sizeof path, "%s/seed/000_7653c77ac8c9ca28.txt",
+	    shared != NULL && shared[0] != '\0' ? shared : "../shared");
+	if ((fp = fopen(path, "r")) == NULL) {
+		print_message("%s: %s: the paper's Table 1 is not there, skipped\n", path,
+		    strerror(errno));
+		skip();
+		return;
+	}
+	while (fgets(line, sizeof line, fp) != NULL && rows < 14) {
+		char *p = line, *end;
+		double cell[11];
+		long a;
+		int n = 0, i;
+
+		lineno++;
+		if (strncmp(line, "Table 1 Ai constant coefficients", 32) == 0) {
+			in_table = 1;
+			continue;
+		}
+		if (!in_table)
+			continue;
+		if (strncmp(line, "Fnr ", 4) == 0) {
+			/* the columns: Fn_vol 1, 1.1, ... 2 */
+			for (p = line + 4; n < 12; n++, p = end) {
+				double fn = strtod(p, &end);
+
+				if (end == p)
+					break;
+				assert_true(fabs(fn - (1.0 + 0.1 * n)) < 1e-12);
+			}
+			assert_int_equal(n, 11);
+			continue;
+		}
+		if (line[0] != 'A' || line[1] < '0' || line[1] > '9')
+			continue;
+		a = strtol(line + 1, &end, 10);
+		for (p = end; n < 12; n++, p = end) {
+			double c = strtod(p, &end);
+
+			if (end == p)
+				break;
+			if (n < 11)
+				cell[n] = c;
+		}
+		if (n != 11)
+			fail_msg("%s:%d: A%ld has %d cells, not 11", path, lineno, a, n);
+		if ((int)a != numbers[rows])
+			fail_msg("%s:%d: A%ld where A%d was expected", path, lineno, a, numbers[rows]);
+		for (i = 0; i < 11; i++) {
+			double want = cell[i], got;
+			const char *why = "as the paper prints it";
+
+			for (k = 0; k < sizeof(chosen) / sizeof(chosen[0]); k++)
+				if (chosen[k].a == a && chosen[k].row == i) {
+					if (cell[i] != chosen[k].printed)
+						fail_msg("%s:%d: A%ld at Fn %.1f printed %.10g, the list "
+						    "says %.10g", path, lineno, a, 1.0 + 0.1 * i, cell[i],
+						    chosen[k].printed);
+					want = chosen[k].chosen;
+					why = chosen[k].why;
+					used[k] = 1;
+				}
+			assert_int_equal(savbrown_table_cell((int)a, i, &got), HYDRO_OK);
+			if (got != want)
+				fail_msg("A%ld at Fn %.1f: the code has %.10g, expected %.10g (%s)", a,
+				    1.0 + 0.1 * i, got, want, why);
+		}
+		rows++;
+	}
+	fclose(fp);
+	assert_int_equal(rows, 14);
+	for (k = 0; k < sizeof(chosen) / sizeof(chosen[0]); k++)
+		assert_true(used[k]);
+	/* the accessor's refusals */
+	{
+		double v = 7;
+
+		assert_int_equal(savbrown_table_cell(3, 0, &v), HYDRO_EINVAL);
+		assert_int_equal(savbrown_table_cell(1, 11, &v), HYDRO_EINVAL);
+		assert_int_equal(savbrown_table_cell(1, -1, &v), HYDRO_EINVAL);
+		assert_true(v == 7);
+	}
 }
 
 /*
@@ -937,6 +1061,7 @@ main(void)
 		cmocka_unit_test(test_holtrop_example),
 		cmocka_unit_test(test_friction_lines),
 		cmocka_unit_test(test_savbrown_vectors),
+		cmocka_unit_test(test_savbrown_table_as_printed),
 		cmocka_unit_test(test_savbrown_smooth),
 		cmocka_unit_test(test_savbrown_size_correction),
 		cmocka_unit_test(test_savitsky_simple),
