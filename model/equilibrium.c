@@ -123,6 +123,9 @@ struct eq_ctx {
 	int quick_next;
 	double quick_est;		/* the last quick look's residual estimate */
 	gsl_root_fsolver *inner;	/* heave_brent's, allocated at its first use */
+	int heave_max_iter;		/* heave_brent's budget (sc->heave_max_iter, or 100) */
+	int heave_exhausted;		/* a heave solve ran out of it (cx->bad then too) ... */
+	double heave_exhausted_tau;	/* ... at this trim */
 	double least_chord_m;		/* of the vehicle's wings: the lowest-root scan's step */
 	int branches;			/* some heave solve of this speed was unsure */
 	int bad;
@@ -255,6 +258,13 @@ heave_residual_ends(double lambda, void *p)
  * whichever: steps of up to 250 N m from one trim to the next, which a
  * bracket of a caller's tighter trim tolerance read as jumps (tol 1e-8
  * rad: no equilibrium; 1e-7: a trim 2.3e-7 rad from the root).
+ *
+ * A solve that uses up cx->heave_max_iter steps with neither test met has
+ * no root to give: it fails (-1, cx->bad) with cx->heave_exhausted, which
+ * equilibrium_planing and equilibrium_at_trim answer as
+ * EQUILIBRIUM_NOT_CONVERGED.  Before, its last iterate was returned as the
+ * root.  From a bracket 1e6 wide, 100 bisections alone reach 1e-24; the
+ * budget is a field so that a test can reach this.
  */
 static int
 heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi, int by_bracket)
@@ -274,7 +284,7 @@ heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi, int
 		return -1;
 	if (gsl_root_fsolver_set(cx->inner, &fn, lo, hi) != GSL_SUCCESS || cx->bad)
 		return -1;
-	for (it = 0; it < 100 && gs == GSL_CONTINUE; it++) {
+	for (it = 0; it < cx->heave_max_iter && gs == GSL_CONTINUE; it++) {
 		if (gsl_root_fsolver_iterate(cx->inner) != GSL_SUCCESS || cx->bad)
 			return -1;
 		/* the iterate is the point just evaluated: cx holds it */
@@ -283,6 +293,11 @@ heave_brent(struct eq_ctx *cx, double lo, double glo, double hi, double ghi, int
 			return 0;
 		gs = gsl_root_test_interval(gsl_root_fsolver_x_lower(cx->inner),
 		    gsl_root_fsolver_x_upper(cx->inner), 1e-10, 1e-10);
+	}
+	if (gs == GSL_CONTINUE) {
+		cx->heave_exhausted = cx->bad = 1;
+		cx->heave_exhausted_tau = cx->tau;
+		return -1;
 	}
 	lambda = gsl_root_fsolver_root(cx->inner);
 	heave_residual(lambda, cx);
@@ -1028,6 +1043,7 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 	cx->weight_n = sc->hull.mass_kg * v->g_mps2;
 	cx->nwings = v->nwings;
 	cx->least_chord_m = aero_vehicle_least_chord(sc->aero);
+	cx->heave_max_iter = sc->heave_max_iter > 0 ? sc->heave_max_iter : 100;
 	if (sc->aero != NULL) {
 		struct aero_state s = { speed_mps, 0, 0, 0, 0 };
 
@@ -1270,6 +1286,8 @@ equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc, dou
 		pitch_eval(trim_rad, &cx);
 		if (!cx.bad)
 			st = ctx_result(&cx, out);
+		else if (cx.heave_exhausted)
+			st = EQUILIBRIUM_NOT_CONVERGED;
 	}
 	gsl_root_fsolver_free(cx.inner);
 	return st;
@@ -1761,9 +1779,21 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 	/* the answer's note (the solve formats none) */
 	st = ctx_result(&cx, out);
 out:
-	/* every failed evaluation left cx.bad (scan_estimate clears only its own) */
-	if (st == HYDRO_EINVAL && cx.bad)
+	/*
+	 * every failed evaluation left cx.bad (scan_estimate clears only its
+	 * own); a heave solve out of its budget is not converged, not a model
+	 * that cannot be evaluated: its trim, for the caller's note
+	 */
+	if (st == HYDRO_EINVAL && cx.heave_exhausted) {
+		memset(out, 0, sizeof(*out));
+		out->iterations = cx.iterations;
+		out->aero_calls = cx.aero_calls;
+		snprintf(out->note, sizeof(out->note), "heave not converged: Brent budget %d used "
+		    "at trim %.4f deg", cx.heave_max_iter, cx.heave_exhausted_tau / DEG);
+		out->status = st = EQUILIBRIUM_NOT_CONVERGED;
+	} else if (st == HYDRO_EINVAL && cx.bad) {
 		st = EQUILIBRIUM_EVAL_FAILED;
+	}
 	gsl_root_fsolver_free(outer);
 	gsl_root_fsolver_free(cx.inner);
 	return st;

@@ -34,6 +34,12 @@ struct vehicle_scale {
 	double dcf;				/* roughness allowance at this scale */
 	struct aero_vehicle *aero;		/* wings and hull air drag; NULL if none */
 	/*
+	 * The heave solve's Brent budget at each trial trim (0, as loaded:
+	 * 100).  Lowered only by tests, to reach its exhaustion, which is
+	 * EQUILIBRIUM_NOT_CONVERGED (equilibrium_planing, equilibrium_at_trim).
+	 */
+	int heave_max_iter;
+	/*
 	 * The planing equilibrium at Fn_vol 2 in this scale's own water, which
 	 * every pre-planing point blends towards; solved once at load time.
 	 * status < 0: none there (the points then say no_equilibrium).
@@ -125,7 +131,11 @@ struct equilibrium_result {
  * "no trim balances pitch" for both.  EQUILIBRIUM_NOT_CONVERGED: a
  * bracket holds a root but max_iter Brent steps did not close it to
  * tol_trim_rad; out is the state at the last iterate, its note gives the
- * count and the bracket left.
+ * count and the bracket left.  Also EQUILIBRIUM_NOT_CONVERGED where the
+ * heave solve at a trim the solve needed used up its budget
+ * (sc->heave_max_iter) unclosed: out then holds no state (zeros), only
+ * iterations, status and the note ("heave not converged: Brent budget N
+ * used at trim T deg").
  */
 enum { EQUILIBRIUM_NOT_CONVERGED = -2, EQUILIBRIUM_EVAL_FAILED = -3 };
 int equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
@@ -138,7 +148,9 @@ int equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
  * equilibrium_planing drives to zero; out->airborne when the wings alone
  * carry the weight at that trim.  For plots of the residual over trim and
  * for checking the solver against its definition.  0 < trim < 30 deg.
- * Returns the status of the state, or HYDRO_EINVAL (out untouched).
+ * Returns the status of the state, or HYDRO_EINVAL (out untouched), or
+ * EQUILIBRIUM_NOT_CONVERGED where the heave solve used up its budget
+ * (out untouched).
  */
 int equilibrium_at_trim(const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps, double trim_rad,

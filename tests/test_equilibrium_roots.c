@@ -793,6 +793,49 @@ test_bad_input(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * A heave solve that uses up its Brent budget is not converged, never a
+ * root.  The default vehicle at full Fn_vol 9.5 is airborne, and its low
+ * trims' heave goes to the bracketed solve (heave_brent), which closes in
+ * a few steps with the budget of 100; with sc->heave_max_iter 1 no bracket
+ * [0, lambda_max] closes to 1e-10 in one step.  Before, heave_brent
+ * returned its last iterate as the root: the point came out as a
+ * converged one.  Now equilibrium_at_trim there is EQUILIBRIUM_NOT_CONVERGED
+ * (out untouched), equilibrium_planing too with the note naming the trim,
+ * and predict_point_at's point not_converged with that note.
+ */
+static void
+test_heave_budget_not_converged(void **state)
+{
+	struct vehicle *v = load_default(NULL);
+	struct equilibrium_result g, keep;
+	struct predict_point p;
+	double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 9.5);
+
+	(void)state;
+	/* the budget as loaded: a converged point, heave solved at 0.5 deg */
+	assert_int_equal(v->full.heave_max_iter, 0);
+	assert_true(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 0.5 * DEG, &g) >= 0);
+	assert_true(predict_point_at(v, PREDICT_FULL, spd, NULL, &p) >= 0);
+	assert_true(p.status != PREDICT_NOT_CONVERGED && p.status != PREDICT_NO_EQUILIBRIUM);
+	v->full.heave_max_iter = 1;
+	memset(&g, 0x5a, sizeof(g));
+	keep = g;
+	assert_int_equal(equilibrium_at_trim(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 0.5 * DEG, &g), EQUILIBRIUM_NOT_CONVERGED);
+	assert_memory_equal(&g, &keep, sizeof(g));
+	assert_int_equal(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 1e-5, 100, &g), EQUILIBRIUM_NOT_CONVERGED);
+	if (strncmp(g.note, "heave not converged: Brent budget 1 used at trim ", 49) != 0)
+		fail_msg("note '%s'", g.note);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, NULL, &p), PREDICT_NOT_CONVERGED);
+	assert_int_equal(p.status, PREDICT_NOT_CONVERGED);
+	if (strstr(p.range_note, "heave not converged") == NULL)
+		fail_msg("note '%s'", p.range_note);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -803,6 +846,7 @@ main(void)
 		cmocka_unit_test(test_stiffness_beside_jump),
 		cmocka_unit_test(test_heave_closed_beside_fold),
 		cmocka_unit_test(test_no_root_is_not_failure),
+		cmocka_unit_test(test_heave_budget_not_converged),
 		cmocka_unit_test(test_smooth_root_kept),
 		cmocka_unit_test(test_touchdown_step_no_root),
 		cmocka_unit_test(test_close_pairs),
