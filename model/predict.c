@@ -129,6 +129,14 @@ smoothstep(double x)
 	return x * x * (3.0 - 2.0 * x);
 }
 
+/*
+ * EQUILIBRIUM_EVAL_FAILED's note, told apart from no root ("no trim ...
+ * balances pitch", "no planing trim ... to blend towards"): the planing
+ * point's, and after "Fn_vol 2 anchor: " or "planing blend: " a
+ * pre-planing point's.
+ */
+static const char eval_failed_note[] = "the model cannot be evaluated at a trim in 0.2 .. 20 deg";
+
 static void
 note_add(struct predict_point *p, const char *what)
 {
@@ -290,7 +298,7 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 				note_add(&p, r.note);
 			} else if (st == EQUILIBRIUM_EVAL_FAILED) {
 				p.status = PREDICT_NO_EQUILIBRIUM;
-				note_add(&p, "the model cannot be evaluated at a trim in 0.2 .. 20 deg");
+				note_add(&p, eval_failed_note);
 			} else {
 				p.status = PREDICT_NO_EQUILIBRIUM;
 				note_add(&p, "no trim in 0.2 .. 20 deg balances pitch");
@@ -383,6 +391,12 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 			util_str_append(p.range_note, sizeof(p.range_note), ": ", an2);
 			p.trim_rad = p.lambda = NAN;
 			depth = static_keel_depth(h);
+		} else if (st == EQUILIBRIUM_EVAL_FAILED) {
+			p.status = PREDICT_NO_EQUILIBRIUM;
+			note_add(&p, "Fn_vol 2 anchor");
+			util_str_append(p.range_note, sizeof(p.range_note), ": ", eval_failed_note);
+			p.trim_rad = p.lambda = NAN;
+			depth = static_keel_depth(h);
 		} else if (st < 0) {
 			p.status = PREDICT_NO_EQUILIBRIUM;
 			note_add(&p, "no planing trim at Fn_vol 2 to blend towards");
@@ -452,6 +466,10 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 				p.status = PREDICT_NOT_CONVERGED;
 				note_add(&p, "planing blend");
 				util_str_append(p.range_note, sizeof(p.range_note), ": ", r.note);
+			} else if (st == EQUILIBRIUM_EVAL_FAILED && p.status != PREDICT_NO_EQUILIBRIUM) {
+				p.status = PREDICT_NO_EQUILIBRIUM;
+				note_add(&p, "planing blend");
+				util_str_append(p.range_note, sizeof(p.range_note), ": ", eval_failed_note);
 			} else if (p.status != PREDICT_NO_EQUILIBRIUM) {
 				p.status = PREDICT_NO_EQUILIBRIUM;
 				note_add(&p, "no planing trim to blend towards");

@@ -2362,6 +2362,52 @@ test_max_iter_reason(void **state)
 }
 
 /*
+ * A pre-planing point whose planing solves cannot evaluate the model (no
+ * bottom evaluation accepts the hull) says so, as a planing point does,
+ * and not that no trim balances pitch: "Fn_vol 2 anchor: " or "planing
+ * blend: " and "the model cannot be evaluated at a trim in 0.2 .. 20
+ * deg" (EQUILIBRIUM_EVAL_FAILED), where both said "no planing trim ... to
+ * blend towards", kept for no root (HYDRO_EINVAL).  The failure: the
+ * default vehicle's thrust line at 50 deg in memory, past the 45 deg
+ * savitsky.c's flow check accepts (the file refuses past 30, so no file
+ * reaches it), after the load solved the anchor with the file's 0.  With
+ * the scale's own water the anchor is that solve, and Fn_vol 1.9's blend
+ * (w2 > 0) fails; in another water (the caller's density) the anchor is
+ * solved at the call and fails (Fn_vol 1.5: no blend).  Fn_vol 3's
+ * planing point is the note's model (test_no_root_is_not_failure).
+ */
+static void
+test_preplaning_eval_failed_note(void **state)
+{
+	static const char ev[] = "the model cannot be evaluated at a trim in 0.2 .. 20 deg";
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct predict_opts o;
+	struct predict_point p;
+	char want[128];
+
+	(void)state;
+	assert_int_equal(v->full.anchor.status >= 0, 1);
+	v->full.hull.thrust_angle_rad = 50 * DEG;
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 3.0),
+	    NULL, &p), PREDICT_NO_EQUILIBRIUM);
+	assert_string_equal(p.range_note, ev);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 1.9),
+	    NULL, &p), PREDICT_NO_EQUILIBRIUM);
+	snprintf(want, sizeof(want), "planing blend: %s", ev);
+	if (strstr(p.range_note, want) == NULL || strstr(p.range_note, "to blend towards") != NULL)
+		fail_msg("Fn_vol 1.9: note '%s', expected '%s'", p.range_note, want);
+	predict_opts_default(&o);
+	o.density_kgpm3 = 1000;
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 1.5),
+	    &o, &p), PREDICT_NO_EQUILIBRIUM);
+	snprintf(want, sizeof(want), "Fn_vol 2 anchor: %s", ev);
+	if (strstr(p.range_note, want) == NULL || strstr(p.range_note, "to blend towards") != NULL)
+		fail_msg("Fn_vol 1.5: note '%s', expected '%s'", p.range_note, want);
+	assert_true(isnan(p.trim_rad));
+	vehicle_free(v);
+}
+
+/*
  * A take-off search that meets a point whose solve ran out of max_iter
  * cannot say where the craft lifts off: that point may be airborne.  It
  * read such a point as on the water, so with max_iter 2 the default
@@ -2826,6 +2872,7 @@ main(void)
 		cmocka_unit_test(test_anchor_speed_reused),
 		cmocka_unit_test(test_anchor_reuse_only_its_own),
 		cmocka_unit_test(test_max_iter_reason),
+		cmocka_unit_test(test_preplaning_eval_failed_note),
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
 		cmocka_unit_test(test_takeoff_refused_point),
