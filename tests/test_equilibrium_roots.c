@@ -836,6 +836,65 @@ test_heave_budget_not_converged(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * A root's stiffness beside a jump of the heave root closer than the
+ * difference's step.  REF_SEED's layout 445 (written out) at model scale,
+ * Fn_vol 8.5, has three roots; the unstable one at 13.93954 deg, the hull
+ * just touching (lambda 4.4e-4), lies on a heave branch that ends 6.2e-4
+ * deg above it: at 13.9401570 deg the least heave root leaps from lambda
+ * 6.7e-4 to 1.53e-3 and M from +0.132 to +0.546 N m.  The plain central
+ * difference over 1e-4 of the trim (1.39e-3 deg) reached across that
+ * jump and said 13,567 N m/rad; the halved step says 6,409.  Which is
+ * right was found by a scan of equilibrium_at_trim in steps of 1e-4 to
+ * 4e-6 deg on the root's own branch (T34): M crosses zero at 13.9396263
+ * deg, and the branch's slope at the root's trim, by central differences
+ * of 1e-7 .. 1e-6 deg, is 6,338.27 N m/rad (6,872 at the zero itself,
+ * 8.6e-5 deg higher: the branch steepens towards its end).  So the halved
+ * one is right, 1.1 % over the branch's slope, inside the 1.4 % that
+ * equilibrium_roots.c gives a fold's one-sided agreement.  Held here:
+ * the root within 2 tolerances of the scan's zero, its stiffness within
+ * 1.4 % of the slope by a 1e-6 deg central difference at its own trim
+ * (worked out here), which must itself be the scan's 6,338 to 0.1 %
+ * (the differences of 1e-7 .. 1e-5 deg agree to 5e-5).
+ */
+static const struct vehicle_override layout445_ov[] = {
+	{ "wing.main.incidence_deg", "8.74711" }, { "wing.main.x_m", "1.27815" },
+	{ "wing.main.te_height_m", "0.873126" }, { "wing.tail.incidence_deg", "-8.1767" },
+	{ "wing.tail.x_m", "7.91107" }, { "wing.tail.te_height_m", "1.33663" },
+	{ "thrust.offset_m", "0.0906501" }, { "thrust.angle_deg", "2.69689" },
+	{ "hull.vcg_m", "0.814067" }, { "hull.frontal_area_m2", "4.75233" },
+	{ "wing.main.airfoil", "naca6412" }, { "wing.tail.airfoil", "naca0012" },
+};
+
+static void
+test_stiffness_beside_heave_jump(void **state)
+{
+	struct vehicle *v = test_vehicle_load(layout445_ov, 12);
+	struct equilibrium_root r[MAXR];
+	double spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 8.5), d = 1e-6 * DEG, slope, tau;
+	int n;
+
+	(void)state;
+	n = roots_at(v, &v->model, 8.5, PREDICT_MODEL, 1e-5, r);
+	assert_int_equal(n, 3);
+	assert_true(r[0].stable && !r[1].stable && r[2].stable);
+	tau = r[1].trim_rad;
+	if (!(fabs(tau - 13.9396263 * DEG) <= 2e-5))
+		fail_msg("unstable root at %.7f deg, the scan's zero 13.9396263", tau / DEG);
+	/* the jump above it, closer than the old step */
+	assert_true(residual(v, &v->model, spd, 13.9401570 * DEG - 1e-9) < 0.2);
+	assert_true(residual(v, &v->model, spd, 13.9401570 * DEG + 1e-9) > 0.5);
+	slope = (residual(v, &v->model, spd, tau + d) - residual(v, &v->model, spd, tau - d)) /
+	    (2 * d);
+	if (!(fabs(slope - 6338.27) <= 1e-3 * 6338.27))
+		fail_msg("branch slope %.6g N m/rad at %.9f deg, the scan's 6338.27", slope, tau / DEG);
+	if (!(fabs(r[1].stiffness_nm_per_rad - slope) <= 0.014 * slope))
+		fail_msg("stiffness %.6g N m/rad, the branch's slope %.6g (the difference across the "
+		    "jump: 13,567)", r[1].stiffness_nm_per_rad, slope);
+	check_roots(v, &v->model, spd, 1e-5, r, n, "layout 445 model Fn 8.5");
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -848,6 +907,7 @@ main(void)
 		cmocka_unit_test(test_no_root_is_not_failure),
 		cmocka_unit_test(test_heave_budget_not_converged),
 		cmocka_unit_test(test_smooth_root_kept),
+		cmocka_unit_test(test_stiffness_beside_heave_jump),
 		cmocka_unit_test(test_touchdown_step_no_root),
 		cmocka_unit_test(test_close_pairs),
 		cmocka_unit_test(test_cold_root_past_cap),
