@@ -466,10 +466,12 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 				p.status = PREDICT_NOT_CONVERGED;
 				note_add(&p, "planing blend");
 				util_str_append(p.range_note, sizeof(p.range_note), ": ", r.note);
-			} else if (st == EQUILIBRIUM_EVAL_FAILED && p.status != PREDICT_NO_EQUILIBRIUM) {
+			} else if (st == EQUILIBRIUM_EVAL_FAILED &&
+			    p.status != PREDICT_NO_EQUILIBRIUM) {
 				p.status = PREDICT_NO_EQUILIBRIUM;
 				note_add(&p, "planing blend");
-				util_str_append(p.range_note, sizeof(p.range_note), ": ", eval_failed_note);
+				util_str_append(p.range_note, sizeof(p.range_note), ": ",
+				    eval_failed_note);
 			} else if (p.status != PREDICT_NO_EQUILIBRIUM) {
 				p.status = PREDICT_NO_EQUILIBRIUM;
 				note_add(&p, "no planing trim to blend towards");

@@ -887,10 +887,11 @@ test_stiffness_beside_heave_jump(void **state)
 	slope = (residual(v, &v->model, spd, tau + d) - residual(v, &v->model, spd, tau - d)) /
 	    (2 * d);
 	if (!(fabs(slope - 6338.27) <= 1e-3 * 6338.27))
-		fail_msg("branch slope %.6g N m/rad at %.9f deg, the scan's 6338.27", slope, tau / DEG);
+		fail_msg("branch slope %.6g N m/rad at %.9f deg, the scan's 6338.27", slope,
+		    tau / DEG);
 	if (!(fabs(r[1].stiffness_nm_per_rad - slope) <= 0.014 * slope))
-		fail_msg("stiffness %.6g N m/rad, the branch's slope %.6g (the difference across the "
-		    "jump: 13,567)", r[1].stiffness_nm_per_rad, slope);
+		fail_msg("stiffness %.6g N m/rad, the branch's slope %.6g (the difference "
+		    "across the jump: 13,567)", r[1].stiffness_nm_per_rad, slope);
 	check_roots(v, &v->model, spd, 1e-5, r, n, "layout 445 model Fn 8.5");
 	vehicle_free(v);
 }

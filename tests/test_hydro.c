@@ -268,10 +268,14 @@ test_savbrown_table_as_printed(void **state)
 		double printed, chosen;
 		const char *why;
 	} chosen[] = {
-		{ 1, 5, 0.030163, 0.03163, "a stray 0: the row runs 0.03013, ?, 0.03194 (FREE!ship)" },
-		{ 6, 10, 0.20152, -0.20152, "sign: every neighbour negative, Fn 2.0 off the 1.7-1.9 trend" },
-		{ 7, 5, 0.06997, 0.06007, "R/Delta spikes to 0.102 at Fn 1.5 (FREE!ship 0.06007)" },
-		{ 8, 1, 0.8308, 1.83080, "a dropped digit: R/Delta negative at Fn 1.1 (FREE!ship)" },
+		{ 1, 5, 0.030163, 0.03163,
+		    "a stray 0: the row runs 0.03013, ?, 0.03194 (FREE!ship)" },
+		{ 6, 10, 0.20152, -0.20152,
+		    "sign: every neighbour negative, Fn 2.0 off the 1.7-1.9 trend" },
+		{ 7, 5, 0.06997, 0.06007,
+		    "R/Delta spikes to 0.102 at Fn 1.5 (FREE!ship 0.06007)" },
+		{ 8, 1, 0.8308, 1.83080,
+		    "a dropped digit: R/Delta negative at Fn 1.1 (FREE!ship)" },
 	};
 	static const int numbers[] = { 1, 2, 4, 5, 6, 7, 8, 9, 10, 15, 18, 19, 24, 27 };
 	const char *shared = getenv("SHARED");
@@ -328,7 +332,8 @@ test_savbrown_table_as_printed(void **state)
 		if (n != 11)
 			fail_msg("%s:%d: A%ld has %d cells, not 11", path, lineno, a, n);
 		if ((int)a != numbers[rows])
-			fail_msg("%s:%d: A%ld where A%d was expected", path, lineno, a, numbers[rows]);
+			fail_msg("%s:%d: A%ld where A%d was expected", path, lineno, a,
+			    numbers[rows]);
 		for (i = 0; i < 11; i++) {
 			double want = cell[i], got;
 			const char *why = "as the paper prints it";
@@ -336,17 +341,17 @@ test_savbrown_table_as_printed(void **state)
 			for (k = 0; k < sizeof(chosen) / sizeof(chosen[0]); k++)
 				if (chosen[k].a == a && chosen[k].row == i) {
 					if (cell[i] != chosen[k].printed)
-						fail_msg("%s:%d: A%ld at Fn %.1f printed %.10g, the list "
-						    "says %.10g", path, lineno, a, 1.0 + 0.1 * i, cell[i],
-						    chosen[k].printed);
+						fail_msg("%s:%d: A%ld at Fn %.1f printed %.10g, "
+						    "the list says %.10g", path, lineno, a,
+						    1.0 + 0.1 * i, cell[i], chosen[k].printed);
 					want = chosen[k].chosen;
 					why = chosen[k].why;
 					used[k] = 1;
 				}
 			assert_int_equal(savbrown_table_cell((int)a, i, &got), HYDRO_OK);
 			if (got != want)
-				fail_msg("A%ld at Fn %.1f: the code has %.10g, expected %.10g (%s)", a,
-				    1.0 + 0.1 * i, got, want, why);
+				fail_msg("A%ld at Fn %.1f: the code has %.10g, expected %.10g "
+				    "(%s)", a, 1.0 + 0.1 * i, got, want, why);
 		}
 		rows++;
 	}

@@ -2384,22 +2384,23 @@ test_preplaning_eval_failed_note(void **state)
 	struct predict_opts o;
 	struct predict_point p;
 	char want[128];
+	double spd;
 
 	(void)state;
-	assert_int_equal(v->full.anchor.status >= 0, 1);
+	assert_true(v->full.anchor.status >= 0);
 	v->full.hull.thrust_angle_rad = 50 * DEG;
-	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 3.0),
-	    NULL, &p), PREDICT_NO_EQUILIBRIUM);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 3.0);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, NULL, &p), PREDICT_NO_EQUILIBRIUM);
 	assert_string_equal(p.range_note, ev);
-	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 1.9),
-	    NULL, &p), PREDICT_NO_EQUILIBRIUM);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.9);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, NULL, &p), PREDICT_NO_EQUILIBRIUM);
 	snprintf(want, sizeof(want), "planing blend: %s", ev);
 	if (strstr(p.range_note, want) == NULL || strstr(p.range_note, "to blend towards") != NULL)
 		fail_msg("Fn_vol 1.9: note '%s', expected '%s'", p.range_note, want);
 	predict_opts_default(&o);
 	o.density_kgpm3 = 1000;
-	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 1.5),
-	    &o, &p), PREDICT_NO_EQUILIBRIUM);
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.5);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, &o, &p), PREDICT_NO_EQUILIBRIUM);
 	snprintf(want, sizeof(want), "Fn_vol 2 anchor: %s", ev);
 	if (strstr(p.range_note, want) == NULL || strstr(p.range_note, "to blend towards") != NULL)
 		fail_msg("Fn_vol 1.5: note '%s', expected '%s'", p.range_note, want);
