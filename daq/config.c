@@ -530,6 +530,16 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 		c->ch[i].line = util_ini_line(text, sec, NULL);
 		c->ch[i].calib_line = util_ini_line(text, sec, "calib");
 		c->ch[i].unit_line = util_ini_line(text, sec, "unit");
+		/*
+		 * The sources refuse an input or range the board has not: their
+		 * key's line (a range left out is the default 0: the header's).
+		 */
+		c->ch[i].channel_line = util_ini_line(text, sec, "channel");
+		if (c->ch[i].channel_line == 0)
+			c->ch[i].channel_line = c->ch[i].line;
+		c->ch[i].range_line = util_ini_line(text, sec, "range");
+		if (c->ch[i].range_line == 0)
+			c->ch[i].range_line = c->ch[i].line;
 	}
 	c->socket_group_line = c->socket_group[0] ? util_ini_line(text, "control", "group") : 0;
 	c->database_line = util_ini_line(text, "storage", "database");
@@ -554,7 +564,7 @@ check_config(struct daq_config *c, const char *text, const char *label, struct u
 			    ch->name);
 		for (j = 0; j < i; j++)
 			if (c->ch[j].comedi_channel == ch->comedi_channel)
-				return util_err_set(err, label, ch->line, "channel",
+				return util_err_set(err, label, ch->channel_line, "channel",
 				    "[channel %s] uses input %d, already used by [channel %s]",
 				    ch->name, ch->comedi_channel, c->ch[j].name);
 	}

@@ -35,6 +35,7 @@ struct daq_channel_cfg {
 	char section[96];		/* the header as written, blanks and all, for its lines */
 	int line;			/* of the [channel NAME] header, for messages */
 	int calib_line, unit_line;	/* of those keys (0: not given), for messages */
+	int channel_line, range_line;	/* of those keys (the header's when not given) */
 	int comedi_channel;		/* -1: not given (refused) */
 	int range;			/* comedi range index */
 	char aref[16];			/* ground, common, diff, other */

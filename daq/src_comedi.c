@@ -275,14 +275,20 @@ daq_comedi_open(const struct daq_config *cfg, struct daq_source **out, struct ut
 		maxdata = comedi_get_maxdata(c->dev, c->subdev, (unsigned)cc->comedi_channel);
 		rg = comedi_get_range(c->dev, c->subdev, (unsigned)cc->comedi_channel,
 		    (unsigned)cc->range);
+		/*
+		 * Each names its key's line (tankd.conf(5)), not the header's: no
+		 * maxdata is the input the board has not, a range refused with
+		 * the input there is the range.
+		 */
 		if (maxdata == 0 || rg == NULL) {
-			util_err_set(err, cfg->path, cc->line, "channel",
+			util_err_set(err, cfg->path, maxdata == 0 ? cc->channel_line : cc->range_line,
+			    maxdata == 0 ? "channel" : "range",
 			    "[channel %s]: input %d range %d does not exist on %s: %s", cc->name,
 			    cc->comedi_channel, cc->range, cfg->device, cerr());
 			goto fail;
 		}
 		if (c->bytes == 2 && maxdata > 0xffff) {
-			util_err_set(err, cfg->path, cc->line, "channel",
+			util_err_set(err, cfg->path, cc->channel_line, "channel",
 			    "[channel %s]: maxdata %lu in 2-byte samples", cc->name,
 			    (unsigned long)maxdata);
 			goto fail;

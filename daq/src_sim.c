@@ -361,7 +361,7 @@ daq_sim_open(const struct daq_config *cfg, struct daq_source **out, struct util_
 		double r;
 
 		if (cc->range > 1) {
-			util_err_set(err, cfg->path, cc->line, "range",
+			util_err_set(err, cfg->path, cc->range_line, "range",
 			    "[channel %s]: the sim board has ranges 0 (+-10 V) and 1 (+-5 V)",
 			    cc->name);
 			goto fail;

@@ -419,6 +419,48 @@ open_failure_named(void **state)
 	assert_string_equal(e.field, "daq.device");
 }
 
+/*
+ * The board's refusals of a channel name the key's own line, as
+ * tankd.conf(5) says, not the [channel] header's (they did until T35):
+ * no maxdata is the channel key's, a range the board has not (the fake
+ * has range 0 alone) the range key's, 32-bit maxdata on 2-byte samples
+ * the channel key's.  The keys sit below another key so that the
+ * header's line differs from theirs.
+ */
+static void
+refusal_at(const char *text, int line, const char *field)
+{
+	struct daq_config cfg;
+	struct daq_source *s;
+	struct util_err e;
+	char buf[UTIL_ERR_STR_LEN];
+
+	assert_int_equal(daq_config_parse(text, "fake.conf", &cfg, &e), 0);
+	assert_int_equal(daq_comedi_open(&cfg, &s, &e), -1);
+	util_err_str(&e, buf, sizeof buf);
+	if (e.line != line || strcmp(e.field, field) != 0)
+		fail_msg("wanted line %d field %s: %s", line, field, buf);
+	assert_string_equal(e.file, "fake.conf");
+}
+
+static void
+board_refusals_name_key_lines(void **state)
+{
+	static const char two[] =
+	    "[daq]\nsource = comedi\ndevice = /dev/comedi-fake\n"
+	    "[channel speed]\nquantity = speed\nchannel = 0\n"	/* lines 4-6 */
+	    "[channel drag]\nquantity = drag\nchannel = 1\nrange = 3\n";	/* lines 7-10 */
+	static const char one[] =
+	    "[daq]\nsource = comedi\ndevice = /dev/comedi-fake\n"
+	    "[channel speed]\nquantity = speed\nchannel = 0\n";
+
+	refusal_at(two, 10, "range");
+	fk.maxdata = 0;
+	refusal_at(one, 6, "channel");
+	fk.maxdata = 0x1ffff;	/* no SDF_LSAMPL: 2-byte samples */
+	refusal_at(one, 6, "channel");
+}
+
 /* Raw 0 and maxdata from the board become clip events through the pipeline. */
 static void
 clipping_recorded(void **state)
@@ -527,6 +569,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(epipe_is_overrun, setup, teardown),
 		cmocka_unit_test_setup_teardown(zero_read_is_end, setup, teardown),
 		cmocka_unit_test_setup_teardown(open_failure_named, setup, teardown),
+		cmocka_unit_test_setup_teardown(board_refusals_name_key_lines, setup, teardown),
 		cmocka_unit_test_setup_teardown(clipping_recorded, setup, teardown),
 	};
 

@@ -101,7 +101,7 @@ config_bad(void **state)
 		{ "[sim]\nresponse = r.csv\n[channel a]\nquantity = drag\n", 3, "channel",
 		  "needs channel" },
 		{ "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\n"
-		  "[channel b]\nchannel = 0\nquantity = trim\n", 6, "channel", "already used" },
+		  "[channel b]\nchannel = 0\nquantity = trim\n", 7, "channel", "already used" },
 		{ "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nchannel = 1\n", 5, "channel",
 		  "twice" },
 		{ "[channel a]\nchannel = 0\nquantity = drag\n", 0, "sim.response", "response table" },

@@ -55,7 +55,7 @@ vm_result n_ok_said "$(grep -c ': configuration OK (3 channels, source comedi)$'
 sed '/^\[channel flat\]$/,$ s/^range = 0$/range = 99/' /vm/tankd.conf >/tmp/n-range.conf
 tankd -n -f /tmp/n-range.conf 2>/tmp/n.out
 vm_result n_range_exit "$?"
-vm_result n_range_line "$(sed -n 's|^tankd: /tmp/n-range\.conf:\([0-9]*\): channel: \[channel flat\]: input 2 range 99 does not exist on /dev/comedi0: .*|\1|p' /tmp/n.out)"
+vm_result n_range_line "$(sed -n 's|^tankd: /tmp/n-range\.conf:\([0-9]*\): range: \[channel flat\]: input 2 range 99 does not exist on /dev/comedi0: .*|\1|p' /tmp/n.out)"
 sed 's/^subdevice = 0$/subdevice = 1/' /vm/tankd.conf >/tmp/n-subdev.conf
 tankd -n -f /tmp/n-subdev.conf 2>/tmp/n.out
 vm_result n_subdev_exit "$?"
