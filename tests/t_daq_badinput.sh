@@ -6,20 +6,28 @@ set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
 tmp=$(mktemp -d /tmp/t_daq_badinput.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
+pid=
+trap '[ -z "$pid" ] || kill -TERM "$pid" 2>/dev/null || :; rm -rf "$tmp"' EXIT
 cp "$TOP/tests/data/response.csv" "$TOP/tests/data/session.db" "$tmp/"
 fails=0
 
 # expect_fail WANT CMD...: CMD must exit non-zero and print WANT on stderr
+# (its exit status left in $st)
 expect_fail() {
 	want=$1; shift
-	if "$@" > "$tmp/out" 2> "$tmp/err"; then
+	st=0
+	"$@" > "$tmp/out" 2> "$tmp/err" || st=$?
+	if [ $st -eq 0 ]; then
 		echo "accepted: $*"; fails=$((fails + 1)); return
 	fi
 	if ! grep -qF -- "$want" "$tmp/err"; then
 		echo "for: $*"; echo "  wanted: $want"; echo "  got:    $(cat "$tmp/err")"
 		fails=$((fails + 1))
 	fi
+}
+# exit_is N WHAT: expect_fail's command exited N (1: the work failed, 2 usage)
+exit_is() {
+	[ "$st" -eq "$1" ] || { echo "$2 exited $st, not $1"; fails=$((fails + 1)); }
 }
 
 base='[sim]
@@ -189,6 +197,50 @@ expect_fail "c.conf:4: replay.from: $tmp/missing.db: cannot open database" "$BIN
 replay_conf "from = session.db
 session = 9"
 expect_fail "c.conf:5: replay.session: $tmp/session.db: no session 9" "$BIN/tankd" -n -f "$tmp/c.conf"
+# a session with no runs (made as a lab makes one: tank session new, then
+# tankd stopped before a run) is replay.session's fault when named, and
+# tank replay refuses it with nothing stored (no message had a test)
+cp "$TOP/tests/data/response.csv" "$tmp/e-response.csv"	# response.csv is broken above
+conf "[daq]
+source = sim
+[storage]
+database = $tmp/empty.db
+[control]
+socket = $tmp/e.sock
+[sim]
+response = e-response.csv
+[channel drag]
+channel = 1
+quantity = drag"
+"$BIN/tankd" -d -f "$tmp/c.conf" > /dev/null 2> "$tmp/e.log" &
+pid=$!
+i=0
+until "$BIN/tank" status --socket "$tmp/e.sock" > /dev/null 2>&1; do
+	i=$((i + 1))
+	[ $i -lt 100 ] && kill -0 "$pid" 2>/dev/null || { cat "$tmp/e.log"; exit 1; }
+	sleep 0.1
+done
+"$BIN/tank" session new --socket "$tmp/e.sock" --tank t --model m > /dev/null
+kill -TERM "$pid"
+wait "$pid" || { echo "tankd exited $? at SIGTERM"; cat "$tmp/e.log"; exit 1; }
+pid=
+[ "$(sqlite3 "$tmp/empty.db" "SELECT count(*) FROM sessions; SELECT count(*) FROM runs")" = "1
+0" ] || { echo "tank session new did not leave one session without runs"; exit 1; }
+sum_empty=$(cksum < "$tmp/empty.db")
+replay_conf "from = empty.db
+session = 1"
+expect_fail "c.conf:5: replay.session: $tmp/empty.db: session 1 has no runs" \
+    "$BIN/tankd" -n -f "$tmp/c.conf"
+exit_is 1 "tankd -n of a session without runs"
+rm -f "$tmp/replayed.db"
+expect_fail "$tmp/empty.db: session 1 has no runs" "$BIN/tank" replay --from "$tmp/empty.db" \
+    --session 1 --to "$tmp/replayed.db" --rate max
+exit_is 1 "tank replay of a session without runs"
+if [ -e "$tmp/replayed.db" ] && [ "$(sqlite3 "$tmp/replayed.db" "SELECT count(*) FROM sessions")" != 0 ]; then
+	echo "tank replay of a session without runs stored a session"; fails=$((fails + 1))
+fi
+[ "$(cksum < "$tmp/empty.db")" = "$sum_empty" ] ||
+	{ echo "the recording without runs changed"; fails=$((fails + 1)); }
 replay_conf "from = damaged.db
 rate = 2e6"
 expect_fail "c.conf:5: replay.rate: '2e6' is not realtime, max or a positive multiple up to 1e6" "$BIN/tankd" -n -f "$tmp/c.conf"
