@@ -77,6 +77,24 @@ expect_refused lf.csv "lf.csv:2: note: control character 0x0a"
 printf 'run,speed_mps,wait_s\n1,2.0,0\n2,2.0,0\n1,0.3,0\n3,2.0,0\n' > "$tmp/dup.csv"
 expect_refused dup.csv "dup.csv:4: run: run 1 is on line 2 too"
 
+# --from a run no row has: the work failed (exit 1), as tank export --run 99
+# of a database without run 99 is, said before the socket is tried; a
+# --from that is no run number is a usage error (exit 2)
+printf 'run,speed_mps,wait_s\n1,2.0,0\n2,2.5,0\n' > "$tmp/two.csv"
+plan_status() {
+	st=0
+	# shellcheck disable=SC2086
+	"$T" plan $nosock "$@" > /dev/null 2> "$tmp/err" || st=$?
+}
+plan_status --from 9 "$tmp/two.csv"
+[ $st -eq 1 ] || { echo "--from 9: exit $st, not 1"; fails=$((fails + 1)); }
+grep -qxF "tank plan: $tmp/two.csv: --from 9: no row has run 9" "$tmp/err" ||
+	{ echo "--from 9: $(cat "$tmp/err")"; fails=$((fails + 1)); }
+plan_status --from x "$tmp/two.csv"
+[ $st -eq 2 ] || { echo "--from x: exit $st, not 2"; fails=$((fails + 1)); }
+grep -qF "tank plan: --from: expected a run number >= 0 of the plan, got 'x'" "$tmp/err" ||
+	{ echo "--from x: $(cat "$tmp/err")"; fails=$((fails + 1)); }
+
 # A real daemon: the plan above as a spreadsheet writes it, with a 500-byte
 # note (fits one control line of 1023 bytes; refused mid-plan before).
 cp "$TOP/tests/data/response.csv" "$tmp/"
@@ -129,6 +147,13 @@ printf 'run,speed_mps,wait_s\n5,2.0,0\n0,2.0,0\n' > "$tmp/zero.csv"
     2> "$tmp/plan.err" || { echo "plan --from 0: $(cat "$tmp/plan.err")"; fails=$((fails + 1)); }
 [ "$(cut -d: -f1 "$tmp/zero.out" | paste -sd' ' -)" = "run 0" ] ||
 	{ echo "plan --from 0 ran: $(cat "$tmp/zero.out")"; fails=$((fails + 1)); }
+# and with a daemon, a --from no row has records nothing
+nruns=$(sqlite3 tank.db "SELECT count(*) FROM runs")
+st=0
+"$T" plan --no-zero --from 9 --socket "$tmp/tankd.sock" "$tmp/zero.csv" > /dev/null 2>&1 || st=$?
+[ $st -eq 1 ] || { echo "plan --from 9 with tankd: exit $st, not 1"; fails=$((fails + 1)); }
+[ "$(sqlite3 tank.db "SELECT count(*) FROM runs")" = "$nruns" ] ||
+	{ echo "plan --from 9 recorded a run"; fails=$((fails + 1)); }
 if "$T" note --socket "$tmp/tankd.sock" "$(printf 'two\nlines')" 2> "$tmp/note.err"; then
 	echo "note with a line break accepted"; fails=$((fails + 1))
 fi
