@@ -298,8 +298,8 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 		if (get_list(c->cov[row], NCOEF, &n, val, key, err) != 0)
 			return -1;
 		if (c->order > 0 && n != c->order + 1)
-			return util_err_set(err, NULL, 0, key, "%d numbers, order %d needs %d", n,
-			    c->order, c->order + 1);
+			return util_err_set(err, NULL, 0, key, "%d number%s, order %d needs %d", n,
+			    util_plural_s(n), c->order, c->order + 1);
 		c->cov_rows |= 1u << row;
 		return 0;
 	}
@@ -358,8 +358,8 @@ rec_check(struct calib *c, const char *text, const char *label, struct util_err 
 			    need_model[i], "missing in [model]");
 	if (c->ncoef != c->order + 1) {
 		key = "coef";
-		util_err_set(err, label, 0, key, "%d coefficients, order %d needs %d", c->ncoef,
-		    c->order, c->order + 1);
+		util_err_set(err, label, 0, key, "%d coefficient%s, order %d needs %d", c->ncoef,
+		    util_plural_s(c->ncoef), c->order, c->order + 1);
 		goto bad;
 	}
 	for (r = 0; r <= c->order; r++)
@@ -396,7 +396,8 @@ rec_check(struct calib *c, const char *text, const char *label, struct util_err 
 	}
 	if (c->npoints != 0 && c->npoints < (size_t)c->order + 2)
 		return util_err_set(err, label, util_ini_line(text, "points", NULL), "points",
-		    "%zu points cannot give an order %d fit", c->npoints, c->order);
+		    "%zu point%s cannot give an order %d fit", c->npoints,
+		    util_plural_s((long long)c->npoints), c->order);
 	return 0;
 bad:
 	/* the line of the [model] key the contradiction is about */

@@ -230,8 +230,8 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 			continue;
 		}
 		if (nf != ncols) {
-			util_err_set(err, label, lineno, NULL, "%d fields, the header has %d",
-			    nf, ncols);
+			util_err_set(err, label, lineno, NULL, "%d field%s, the header has %d",
+			    nf, util_plural_s(nf), ncols);
 			goto out;
 		}
 		if (pts.n == cap) {
@@ -523,7 +523,8 @@ calib_fit_points(const struct calib_points *pts, const struct calib_fit_opts *op
 	/* Two degrees of freedom at least, or the residual sd means nothing. */
 	if (n < (size_t)p + 2) {
 		util_err_set(err, pts->path, 0, NULL,
-		    "%zu points are too few for an order %d fit (need %d)", n, f.order, p + 2);
+		    "%zu point%s %s too few for an order %d fit (need %d)", n,
+		    util_plural_s((long long)n), n == 1 ? "is" : "are", f.order, p + 2);
 		goto out;
 	}
 	if ((xs = malloc(n * sizeof *xs)) == NULL || (ys = malloc(n * sizeof *ys)) == NULL) {

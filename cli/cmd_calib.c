@@ -48,12 +48,13 @@ static const char usage_text[] =
     "       tank calib check [--run N | --session S] [--db FILE] [--max-age-days D]\n"
     "       tank calib history [--run N | --session S] [--db FILE]\n";
 
+/* CMD the sub-command ("tank calib fit"), as every other message of it begins */
 static void
-print_err(const struct util_err *e)
+print_err(const char *cmd, const struct util_err *e)
 {
 	char buf[UTIL_ERR_STR_LEN];
 
-	fprintf(stderr, "tank calib: %s\n", util_err_str(e, buf, sizeof buf));
+	fprintf(stderr, "%s: %s\n", cmd, util_err_str(e, buf, sizeof buf));
 }
 
 /* --run and --session both given: said (with the usage), and 1. */
@@ -382,7 +383,7 @@ fit_main(int argc, char **argv)
 	rc = 0;
 	goto out;
 fail:
-	print_err(&err);
+	print_err("tank calib fit", &err);
 	rc = 1;
 out:
 	calib_free(check);
@@ -459,7 +460,7 @@ list_main(int argc, char **argv)
 		util_err_clear(&err);
 		snprintf(idbuf, sizeof idbuf, "%.*s", (int)(strlen(names[i]) - 4), names[i]);
 		if ((c = calib_find(dir, idbuf, &err)) == NULL) {
-			print_err(&err);
+			print_err("tank calib list", &err);
 			bad = 1;
 			free(names[i]);
 			continue;
@@ -521,7 +522,7 @@ show_main(int argc, char **argv)
 		return 2;
 	util_err_clear(&err);
 	if ((c = calib_find(calib_dir(dir), argv[optind], &err)) == NULL) {
-		print_err(&err);
+		print_err("tank calib show", &err);
 		return 1;
 	}
 	calib_range(c, &lo_v, &hi_v);
@@ -721,7 +722,7 @@ apply_main(int argc, char **argv)
 	}
 	if (session_id != 0)
 		printf("session %ld: %zu channel%s of %zu run%s on calibration %s\n", session_id,
-		    nchg, nchg == 1 ? "" : "s", nruns, nruns == 1 ? "" : "s", id);
+		    nchg, util_plural_s((long long)nchg), nruns, util_plural_s((long long)nruns), id);
 	printf("raw counts unchanged; results derived with the old calibration were removed "
 	    "(run tank reduce again)\n");
 
@@ -735,7 +736,7 @@ apply_main(int argc, char **argv)
 	rc = 0;
 	goto out;
 fail:
-	print_err(&err);
+	print_err("tank calib apply", &err);
 	rc = 1;
 out:
 	free(skipped);
@@ -865,12 +866,13 @@ check_main(int argc, char **argv)
 		}
 		free(chs);
 	}
-	printf("%zu runs, %zu calibrated channels checked, %zu warnings\n", nruns, nchecked,
-	    nwarn);
+	printf("%zu run%s, %zu calibrated channel%s checked, %zu warning%s\n", nruns,
+	    util_plural_s((long long)nruns), nchecked, util_plural_s((long long)nchecked), nwarn,
+	    util_plural_s((long long)nwarn));
 	rc = 0;
 	goto out;
 fail:
-	print_err(&err);
+	print_err("tank calib check", &err);
 	rc = 1;
 out:
 	free(runs);
@@ -992,7 +994,7 @@ history_main(int argc, char **argv)
 	rc = 0;
 	goto out;
 fail:
-	print_err(&err);
+	print_err("tank calib history", &err);
 	rc = 1;
 out:
 	free(h);

@@ -1406,10 +1406,10 @@ cmd_replay(int argc, char **argv)
 				 * copy, whatever the run's status says.
 				 */
 				if (d.lost > 0) {
-					fprintf(stderr, "tank replay: %s: run %lld lost %lld scans to a full "
-					    "buffer; the copy differs from the recording\n", to,
-					    (long long)d.run_id,
-					    (long long)d.lost);
+					fprintf(stderr, "tank replay: %s: run %lld lost %lld scan%s to a "
+					    "full buffer; the copy differs from the recording\n", to,
+					    (long long)d.run_id, (long long)d.lost,
+					    util_plural_s((long long)d.lost));
 					failed = 1;
 				}
 			}
@@ -1474,7 +1474,8 @@ cmd_replay(int argc, char **argv)
 	p = NULL;
 	if (failed)
 		goto out;
-	fprintf(stderr, "tank replay: %d runs of %s replayed into %s\n", runs, from, to);
+	fprintf(stderr, "tank replay: %d run%s of %s replayed into %s\n", runs, util_plural_s(runs),
+	    from, to);
 	rc = 0;
 	goto out;
 err:

@@ -120,11 +120,13 @@ print_no_usable(const char *cmd, const struct report_data *d, const char *tail)
 	}
 	if (d->n_runs == 0) {
 		fprintf(stderr, "tank %s: session %ld has no usable runs (it holds only %zu zero "
-		    "record%s)%s\n", cmd, d->session_id, d->n_zero, d->n_zero == 1 ? "" : "s", tail);
+		    "record%s)%s\n", cmd, d->session_id, d->n_zero,
+		    util_plural_s((long long)d->n_zero), tail);
 		return;
 	}
 	fprintf(stderr, "tank %s: session %ld has no usable runs (%zu run%s, each left out for the "
-	    "reason below)%s\n", cmd, d->session_id, d->n_runs, d->n_runs == 1 ? "" : "s", tail);
+	    "reason below)%s\n", cmd, d->session_id, d->n_runs,
+	    util_plural_s((long long)d->n_runs), tail);
 	for (i = 0; i < d->n_runs; i++)
 		fprintf(stderr, "tank %s:   run %d (id %ld): %s\n", cmd, d->runs[i].seq,
 		    d->runs[i].run_id, d->runs[i].why[0] ? d->runs[i].why : "no reason recorded");
@@ -135,8 +137,8 @@ print_runs(FILE *f, const struct report_data *d)
 {
 	size_t i;
 
-	fprintf(f, "session %ld: %zu runs, %zu usable\n", d->session_id, d->n_runs,
-	    report_usable_runs(d));
+	fprintf(f, "session %ld: %zu run%s, %zu usable\n", d->session_id, d->n_runs,
+	    util_plural_s((long long)d->n_runs), report_usable_runs(d));
 	fprintf(f, "%4s %6s %-8s %15s %9s %8s %8s %8s %8s %8s %8s\n", "run", "id", "window",
 	    "t1-t2 (s)", "V (m/s)", "U", "drag (N)", "U", "trim", "R/W", "U");
 	for (i = 0; i < d->n_runs; i++) {
@@ -274,7 +276,7 @@ cmd_reduce(int argc, char **argv)
 	}
 	if (n_failed > 0) {
 		fprintf(stderr, "tank reduce: %zu of %zu session%s could not be reduced:", n_failed, nsid,
-		    nsid == 1 ? "" : "s");
+		    util_plural_s((long long)nsid));
 		for (k = 0; k < n_failed; k++)
 			fprintf(stderr, "%s %lld", k ? "," : "", (long long)failed[k]);
 		fprintf(stderr, "\n");
@@ -285,7 +287,7 @@ cmd_reduce(int argc, char **argv)
 	 */
 	if (n_unusable > 0) {
 		fprintf(stderr, "tank reduce: %zu of %zu session%s %s no usable run:", n_unusable, nsid,
-		    nsid == 1 ? "" : "s", n_unusable == 1 ? "has" : "have");
+		    util_plural_s((long long)nsid), n_unusable == 1 ? "has" : "have");
 		for (k = 0; k < n_unusable; k++)
 			fprintf(stderr, "%s %lld", k ? "," : "", (long long)unusable[k]);
 		fprintf(stderr, "\n");

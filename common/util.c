@@ -241,6 +241,12 @@ util_str_append(char *buf, size_t len, const char *sep, const char *text)
 	util_str_put(buf, len, &n, text);
 }
 
+const char *
+util_plural_s(long long n)
+{
+	return n == 1 ? "" : "s";
+}
+
 /*
  * printf rounds the exact binary value of x to decimals digits, ties to
  * even.  With c = 10^decimals (exact), y = fl(|x| c) and the error

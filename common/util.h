@@ -84,6 +84,13 @@ void util_str_put(char *buf, size_t len, size_t *n, const char *s);
  */
 int util_fmt_fixed(char *buf, size_t len, double x, int decimals);
 
+/*
+ * The plural ending of a count's noun: "" for 1, "s" for any other count
+ * (0 runs, 1 run, 2 runs), as printf("%d run%s", n, util_plural_s(n)).
+ * The messages said "1 runs" (T35); every noun they count takes an s.
+ */
+const char *util_plural_s(long long n);
+
 /* Read a whole file into a NUL-terminated malloc'd buffer (caller frees). */
 char *util_read_file(const char *path, size_t *len, struct util_err *e);
 

@@ -1149,8 +1149,9 @@ handle_done(struct tankd *t, const struct daq_done *d)
 			run_last_set(t, d);
 			if (d->has_zero)
 				set_zero_chain(t, 1, d->zero_volts);
-			log_info("run %lld closed: %s, %lld scans, %lld lost", (long long)d->run_id,
-			    d->status, (long long)d->scans, (long long)d->lost);
+			log_info("run %lld closed: %s, %lld scan%s, %lld lost", (long long)d->run_id,
+			    d->status, (long long)d->scans, util_plural_s((long long)d->scans),
+			    (long long)d->lost);
 			run_reply(t, &r);
 		} else {
 			log_warnx("run could not be closed: %s", d->msg);
@@ -1566,8 +1567,9 @@ tankd_run(const struct daq_config *cfg, int ready_fd)
 		struct daq_pipe_stats st;
 		char msg[300];
 		daq_pipe_stats(t->pipe, &st);
-		snprintf(msg, sizeof msg, "tankd %s started: source %s, %.6g Hz, %d channels%s",
+		snprintf(msg, sizeof msg, "tankd %s started: source %s, %.6g Hz, %d channel%s%s",
 		    TOWTANK_VERSION, t->src->info.name, 1.0 / period_s(t), t->src->info.nchan,
+		    util_plural_s(t->src->info.nchan),
 		    st.interrupted_at_open ? "; runs open at the last stop marked interrupted" : "");
 		if (t->session_id > 0)
 			daq_pipe_event(t->pipe, 0, -1, "restart", msg, NULL);

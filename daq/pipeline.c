@@ -621,9 +621,10 @@ w_data(struct daq_pipe *p, const struct daq_item *it, int *commit, struct util_e
 			p->acc_start = scan;
 		if (p->acc_n + m > p->w_block || scan != p->acc_start + p->acc_n) {
 			/* never past the buffer's end, whatever the state */
-			util_err_set(e, NULL, 0, NULL, "writer: run %lld scan %lld: %lld scans do not "
-			    "fit the block buffer (%lld of %lld held from scan %lld)",
-			    (long long)p->w_run_id, (long long)scan, (long long)m, (long long)p->acc_n,
+			util_err_set(e, NULL, 0, NULL, "writer: run %lld scan %lld: %lld scan%s do%s "
+			    "not fit the block buffer (%lld of %lld held from scan %lld)",
+			    (long long)p->w_run_id, (long long)scan, (long long)m,
+			    util_plural_s((long long)m), m == 1 ? "es" : "", (long long)p->acc_n,
 			    (long long)p->w_block, (long long)p->acc_start);
 			p->acc_n = 0;
 			p->w_failed = 1;
@@ -764,20 +765,23 @@ w_close_write(struct daq_pipe *p, int64_t run_id, const char *status, const char
 	if (failed_why) {
 		/* The event goes with the close: only now is there room to write it. */
 		if (whole)
-			snprintf(why, sizeof why, "storage failed at the run's close: its %lld scans "
-			    "were stored before it and the close on a retry: %.900s",
-			    (long long)stored, failed_why);
+			snprintf(why, sizeof why, "storage failed at the run's close: its %lld scan%s "
+			    "%s stored before it and the close on a retry: %.900s",
+			    (long long)stored, util_plural_s((long long)stored),
+			    stored == 1 ? "was" : "were", failed_why);
 		else
-			snprintf(why, sizeof why, "storage failed after %lld scans; the rest of the "
-			    "run was not stored: %.900s", (long long)stored, failed_why);
+			snprintf(why, sizeof why, "storage failed after %lld scan%s; the rest of the "
+			    "run was not stored: %.900s", (long long)stored,
+			    util_plural_s((long long)stored), failed_why);
 		if (db_event_note(p->db, 0, run_id, "disk_full", why, e) != 0)
 			return -1;
 	}
 	if (ev_lost > 0) {
 		/* the close always gets in (KEEP_CLOSE), so this count is never lost */
-		snprintf(why, sizeof why, "%lld events of this run could not be queued (the buffer "
-		    "was full of operations) and are not recorded; the clip summaries count the "
-		    "clip episodes", (long long)ev_lost);
+		snprintf(why, sizeof why, "%lld event%s of this run could not be queued (the buffer "
+		    "was full of operations) and %s not recorded; the clip summaries count the "
+		    "clip episodes", (long long)ev_lost, util_plural_s((long long)ev_lost),
+		    ev_lost == 1 ? "is" : "are");
 		if (db_event_note(p->db, 0, run_id, "events_lost", why, e) != 0)
 			return -1;
 	}
@@ -831,14 +835,15 @@ w_close_retry(struct daq_pipe *p, int now)
 			return;
 		p->wp_pending = 0;
 		log_warnx("run %lld was closed %s by another program; its kept close (%s, "
-		    "%lld scans) is dropped", (long long)p->wp_run_id, r.status, p->wp_status,
-		    (long long)p->wp_stored);
+		    "%lld scan%s) is dropped", (long long)p->wp_run_id, r.status, p->wp_status,
+		    (long long)p->wp_stored, util_plural_s((long long)p->wp_stored));
 		snprintf(p->wp_status, sizeof p->wp_status, "%s", r.status);
 		p->wp_stored = r.scan_count;
 	} else {
 		p->wp_pending = 0;
-		log_warnx("run %lld closed on retry: %s, %lld scans stored",
-		    (long long)p->wp_run_id, p->wp_status, (long long)p->wp_stored);
+		log_warnx("run %lld closed on retry: %s, %lld scan%s stored",
+		    (long long)p->wp_run_id, p->wp_status, (long long)p->wp_stored,
+		    util_plural_s((long long)p->wp_stored));
 	}
 	/*
 	 * The run's end as it is now stored, for whoever asks after the
@@ -1010,8 +1015,9 @@ w_tx_lost(struct daq_pipe *p, int64_t n, const char *why)
 	ev.channel_idx = -1;
 	snprintf(ev.kind, sizeof ev.kind, "overrun");
 	snprintf(ev.detail, sizeof ev.detail, "storing an operation failed in the writer's "
-	    "transaction, which was rolled back: scans %lld..%lld lost (%lld scans): %.700s",
-	    (long long)p->w_tx_first, (long long)p->w_tx_end - 1, (long long)n, why);
+	    "transaction, which was rolled back: scans %lld..%lld lost (%lld scan%s): %.700s",
+	    (long long)p->w_tx_first, (long long)p->w_tx_end - 1, (long long)n,
+	    util_plural_s((long long)n), why);
 	log_warnx("run %lld: %s", (long long)p->w_run_id, ev.detail);
 	util_err_clear(&e);
 	if (w_begin(p, &e) == 0 && db_event_add(p->db, &ev, NULL, &e) == 0 && w_commit(p, &e) == 0)
@@ -1155,10 +1161,10 @@ w_op(struct daq_pipe *p, struct op *op)
 	case OP_QUIT:
 		w_close_retry(p, 1);
 		if (p->wp_pending)
-			log_warnx("run %lld could not be closed (%s, %lld scans stored: %s): it "
+			log_warnx("run %lld could not be closed (%s, %lld scan%s stored: %s): it "
 			    "stays open and is marked interrupted at the next start",
 			    (long long)p->wp_run_id, p->wp_status, (long long)p->wp_stored,
-			    p->wp_why);
+			    util_plural_s((long long)p->wp_stored), p->wp_why);
 		break;
 	}
 	if (rc != 0) {
@@ -1679,8 +1685,8 @@ daq_pipe_run_open(struct daq_pipe *p, const struct daq_run_req *rq, uint32_t *re
 	if (p->active)
 		return util_err_set(err, NULL, 0, NULL, "a run is already being recorded");
 	if (rq->nch != p->nch)
-		return util_err_set(err, NULL, 0, NULL, "run has %d channels, the source %d",
-		    rq->nch, p->nch);
+		return util_err_set(err, NULL, 0, NULL, "run has %d channel%s, the source %d",
+		    rq->nch, util_plural_s(rq->nch), p->nch);
 	/* the close is allocated now, so closing the run cannot fail for memory */
 	free(p->close_op);
 	p->close_op = NULL;

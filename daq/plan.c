@@ -78,8 +78,9 @@ daq_plan_parse(const char *text, const char *label, struct daq_plan_row **out, s
 				char fld[32];
 
 				snprintf(fld, sizeof fld, "field %d", i + 1);
-				util_err_set(err, label, lineno, fld, "'%s' past the header's %d columns "
-				    "(a note with a ',' must be quoted)", f[i], header_nf);
+				util_err_set(err, label, lineno, fld, "'%s' past the header's %d column%s "
+				    "(a note with a ',' must be quoted)", f[i], header_nf,
+				    util_plural_s(header_nf));
 				goto out;
 			}
 		if (cnt == cap) {

@@ -81,7 +81,8 @@ daq_response_parse(const char *text, const char *label, struct daq_response *r,
 			if (col[i] < 0)
 				continue;
 			if (col[i] >= nf) {
-				util_err_set(err, label, lineno, want[i], "row has only %d columns", nf);
+				util_err_set(err, label, lineno, want[i], "row has only %d column%s", nf,
+				    util_plural_s(nf));
 				goto fail;
 			}
 			if (is_missing(f[col[i]])) {

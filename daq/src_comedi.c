@@ -321,8 +321,8 @@ daq_comedi_open(const struct daq_config *cfg, struct daq_source **out, struct ut
 	period_ns = (unsigned)llround(1e9 / cfg->rate_hz);
 	if (comedi_get_cmd_generic_timed(c->dev, c->subdev, cmd, (unsigned)c->nch, period_ns) < 0) {
 		util_err_set(err, cfg->path, cfg->rate_hz_line, "daq.rate_hz",
-		    "%s cannot time %d channels at %g Hz: %s", cfg->device, c->nch, cfg->rate_hz,
-		    cerr());
+		    "%s cannot time %d channel%s at %g Hz: %s", cfg->device, c->nch,
+		    util_plural_s(c->nch), cfg->rate_hz, cerr());
 		goto fail;
 	}
 	cmd->chanlist = c->chanlist;

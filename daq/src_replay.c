@@ -196,8 +196,8 @@ run_blocks(struct db *db, const char *from, const struct db_run *run, int nch,
 		if (j < 0)
 			goto fail;
 		if (c > 0 && k != nb) {
-			util_err_set(err, from, 0, NULL, "run %lld: channel %d has %zu blocks, channel 0 %zu",
-			    (long long)run->id, c, k, nb);
+			util_err_set(err, from, 0, NULL, "run %lld: channel %d has %zu block%s, channel 0 "
+			    "%zu", (long long)run->id, c, k, util_plural_s((long long)k), nb);
 			goto fail;
 		}
 	}
@@ -313,8 +313,8 @@ run_load(struct replay *r, struct util_err *err)
 	if ((int)nch != r->nch) {
 		free(ch);
 		return util_err_set(err, r->from, 0, NULL,
-		    "run %lld has %zu channels, the session's first run %d; replay runs with one "
-		    "channel layout", (long long)run->id, nch, r->nch);
+		    "run %lld has %zu channel%s, the session's first run %d; replay runs with one "
+		    "channel layout", (long long)run->id, nch, util_plural_s((long long)nch), r->nch);
 	}
 	memcpy(r->ch, ch, nch * sizeof *ch);
 	free(ch);
@@ -716,8 +716,8 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 	if (db_channel_list(r->db, r->runs[0].id, &ch, &nch, err) != 0)
 		goto fail;
 	if (nch == 0 || nch > DAQ_MAX_CHANNELS) {
-		util_err_set(err, from, 0, NULL, "run %lld has %zu channels", (long long)r->runs[0].id,
-		    nch);
+		util_err_set(err, from, 0, NULL, "run %lld has %zu channel%s",
+		    (long long)r->runs[0].id, nch, util_plural_s((long long)nch));
 		goto fail;
 	}
 	r->nch = (int)nch;
@@ -773,9 +773,10 @@ daq_replay_open(const struct daq_config *cfg, const char *from, int64_t session,
 		 * the session in the destination.
 		 */
 		if ((int)nch != r->nch) {
-			util_err_set(err, from, 0, NULL, "run %lld has %zu channels, the session's "
+			util_err_set(err, from, 0, NULL, "run %lld has %zu channel%s, the session's "
 			    "first run (%lld) %d; replay runs with one channel layout",
-			    (long long)r->runs[i].id, nch, (long long)r->runs[0].id, r->nch);
+			    (long long)r->runs[i].id, nch, util_plural_s((long long)nch),
+			    (long long)r->runs[0].id, r->nch);
 			goto fail;
 		}
 		for (j = 0; j < nch; j++) {

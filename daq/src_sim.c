@@ -340,8 +340,8 @@ daq_sim_open(const struct daq_config *cfg, struct daq_source **out, struct util_
 	if (daq_response_load(cfg->sim_response, &s->resp, err) != 0)
 		goto fail;
 	if (s->resp.skipped)
-		log_warnx("sim: %s: %zu rows without a value skipped", cfg->sim_response,
-		    s->resp.skipped);
+		log_warnx("sim: %s: %zu row%s without a value skipped", cfg->sim_response,
+		    s->resp.skipped, util_plural_s((long long)s->resp.skipped));
 	s->period_s = 1.0 / cfg->rate_hz;
 	src->info.nchan = cfg->nch;
 	src->info.sample_bytes = 2;

@@ -81,11 +81,13 @@ daq_status_channels(const struct daq_msg *m, struct daq_status_chan *ch, char *m
 		return -1;
 	/* absent is allowed (values: no scan read yet), a list of another length is not */
 	if (units != NULL && nu != n) {
-		snprintf(msg, len, "units= has %d items for %d channels", nu, n);
+		snprintf(msg, len, "units= has %d item%s for %d channel%s", nu, util_plural_s(nu), n,
+		    util_plural_s(n));
 		return -1;
 	}
 	if (vals != NULL && nv != n) {
-		snprintf(msg, len, "values= has %d items for %d channels", nv, n);
+		snprintf(msg, len, "values= has %d item%s for %d channel%s", nv, util_plural_s(nv), n,
+		    util_plural_s(n));
 		return -1;
 	}
 	return n;

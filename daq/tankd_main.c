@@ -162,8 +162,8 @@ main(int argc, char **argv)
 		return 1;
 	}
 	if (check) {
-		fprintf(stderr, "tankd: %s: configuration OK (%d channels, source %s)\n", conf,
-		    cfg->nch, daq_source_name(cfg->source));
+		fprintf(stderr, "tankd: %s: configuration OK (%d channel%s, source %s)\n", conf,
+		    cfg->nch, util_plural_s(cfg->nch), daq_source_name(cfg->source));
 		free(cfg);
 		return 0;
 	}

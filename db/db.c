@@ -1353,8 +1353,8 @@ db_run_mark_interrupted(struct db *db, int *count, struct util_err *err)
 		ev.channel_idx = -1;
 		snprintf(ev.kind, sizeof ev.kind, "interrupted");
 		snprintf(ev.detail, sizeof ev.detail,
-		    "run was open when tankd restarted (crash or power loss); %lld scans stored",
-		    (long long)scans);
+		    "run was open when tankd restarted (crash or power loss); %lld scan%s stored",
+		    (long long)scans, util_plural_s((long long)scans));
 		if (db_event_add(db, &ev, NULL, err))
 			goto out;
 		cnt++;

@@ -767,7 +767,7 @@ speed_para(struct doc *o, const struct report_data *d)
 		snprintf(buf, sizeof buf, "Not computed for %zu run%s (run %ld%s): V - u(V) and "
 		    "V + u(V) lie on different sides of take-off, or one has no equilibrium, so "
 		    "the prediction jumps there and has no slope to take.", n_gap,
-		    n_gap == 1 ? "" : "s", seq_gap, n_gap > 1 ? " first" : "");
+		    util_plural_s((long long)n_gap), seq_gap, n_gap > 1 ? " first" : "");
 		para(o, buf);
 	}
 }
@@ -1054,7 +1054,8 @@ body(struct doc *o, const struct report_data *d, const char *dir)
 		    "lambda b^2 / cos(beta) and wetted length lambda b (ITTC 7.5-02-05-01, 3.8.3); "
 		    "the %zu other%s the static wetted area and waterline length. Air and spray drag "
 		    "in the measured resistance are scaled with C_T, not as the full-scale prediction "
-		    "computes them.", n_run, n_run == 1 ? "" : "s", n_static, n_static == 1 ? "" : "s");
+		    "computes them.", n_run, util_plural_s((long long)n_run), n_static,
+		    util_plural_s((long long)n_static));
 		para(o, buf);
 	}
 	scale_warning(o, d, "full scale");

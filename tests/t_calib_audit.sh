@@ -32,16 +32,24 @@ expect_refused() {
 	return 0
 }
 
-# 1. ids that are not there
-expect_refused "calib check --session 9" "$db: no session 9" \
+# 1. ids that are not there, said under the sub-command's name as every
+# other message of it is (they began "tank calib:", T35)
+expect_refused "calib check --session 9" "tank calib check: $db: no session 9" \
 	$tank calib check --session 9 --db "$db"
-expect_refused "calib history --run 99" "$db: no run 99" \
+expect_refused "calib history --run 99" "tank calib history: $db: no run 99" \
 	$tank calib history --run 99 --db "$db"
+expect_refused "calib apply --run 99" "tank calib apply: $db: no run 99" \
+	$tank calib apply --run 99 --calib lc50n-2026-12-12 --db "$db" --dir calib
 # the ones that are there still answer, empty history included
 $tank calib check --session 1 --db "$db" >"$tmp/out" 2>"$tmp/err" ||
 	fail "calib check --session 1: $(cat "$tmp/err")"
 grep -q '^4 runs, 12 calibrated channels checked' "$tmp/out" ||
 	fail "calib check --session 1: $(tail -1 "$tmp/out")"
+# one run is "1 run" (it said "1 runs", T35); 3 channels, 0 warnings
+$tank calib check --run 2 --db "$db" >"$tmp/out" 2>"$tmp/err" ||
+	fail "calib check --run 2: $(cat "$tmp/err")"
+[ "$(tail -1 "$tmp/out")" = "1 run, 3 calibrated channels checked, 0 warnings" ] ||
+	fail "calib check --run 2: $(tail -1 "$tmp/out")"
 $tank calib history --run 2 --db "$db" >"$tmp/out" 2>"$tmp/err" ||
 	fail "calib history --run 2 (none yet): $(cat "$tmp/err")"
 [ "$(wc -l < "$tmp/out")" -eq 1 ] || fail "calib history --run 2 (none yet): $(cat "$tmp/out")"

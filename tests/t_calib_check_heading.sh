@@ -26,7 +26,7 @@ columns() {
 			{ print "heading: " NF " names, want 11 ending unit status: " $0; bad = 1 }
 		u = index($0, " unit ") + 1; s = index($0, " status") + 1; next
 	}
-	/ runs, .* calibrated channels checked/ { next }
+	/ runs?, .* calibrated channels? checked/ { next }
 	{
 		rows++
 		if (substr($0, u - 1, 1) != " " || substr($0, u, 1) !~ /[^ ]/)

@@ -73,6 +73,8 @@ INSERT INTO blocks(run_id, channel_idx, first_scan, n, raw, crc32)
     fail "the recording is not 1000 blocks of 200 scans a channel"
 # the recording itself is sound: it replays whole where there is room
 "$BIN/tank" replay --from "$src" --to "$T/whole.db" 2>"$T/err" || fail "replay with room"
+grep -qxF "tank replay: 1 run of $src replayed into $T/whole.db" "$T/err" ||
+    fail "replay with room said: $(cat "$T/err")"
 [ "$(sqlite3 "$T/whole.db" "SELECT status, scan_count FROM runs")" = "ok|200000" ] ||
     fail "replay with room: $(sqlite3 "$T/whole.db" "SELECT status, scan_count FROM runs")"
 
@@ -87,7 +89,7 @@ rc=$?
 grep -q 'disk is full' "$T/err" || fail "no word of the full disk"
 grep -q 'storing the copy failed: .*the copy is incomplete' "$T/err" ||
     fail "tank replay does not say the copy is incomplete"
-if grep -q 'runs of .* replayed into' "$T/err"; then fail "tank replay says it replayed"; fi
+if grep -Eq 'runs? of .* replayed into' "$T/err"; then fail "tank replay says it replayed"; fi
 
 [ "$(q 'PRAGMA integrity_check')" = ok ] || fail "integrity_check of the copy"
 st=$(q "SELECT status FROM runs")

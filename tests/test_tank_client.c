@@ -338,7 +338,7 @@ malformed(void **state)
 		{ "ok state=idle\0 names=a\n", 23, "NUL byte in the reply" },
 		{ "hello there\n", 12, "unexpected reply 'hello'" },
 		{ "ok state=idle\r\n", 15, "control character" },
-		{ "ok names=a,b units=V\n", 21, "units= has 1 items for 2 channels" },
+		{ "ok names=a,b units=V\n", 21, "units= has 1 item for 2 channels" },
 		{ "ok names=a,b values=1,2,3\n", 26, "values= has 3 items for 2 channels" },
 		{ "ok names=a,,b\n", 14, "item 2 of names= is empty" },
 		{ "ok state=idle\n", 14, "lists no channels" },
