@@ -235,8 +235,7 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 		if (strcmp(key, "id") == 0) {
 			if (!calib_id_ok(val))
 				return util_err_set(err, NULL, 0, key,
-				    "'%s' is not a usable id (letters, digits, '.', '_', '-'; at most 63)",
-				    val);
+				    "'%s' is not a usable id (" CALIB_ID_RULE ")", val);
 			return copy_str(c->id, sizeof c->id, val, key, err);
 		}
 		if (strcmp(key, "instrument") == 0)
