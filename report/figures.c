@@ -243,19 +243,22 @@ history_block(FILE *f, int c, const double *t, const double *v, const unsigned c
 }
 
 /*
- * The time histories' x margin each side, as a fraction of the run's
- * span.  gnuplot's x autoscale ends the axis at the first or last scan
- * when it falls on a tic (t = 0 always does), and a number alone there,
- * drawn as a point, sat on the frame half hidden.  2 % of the 960 px
- * figure's plot area is about 17 px, clear of a point (ps 0.5) and the
- * frame.  All panels take the same range, so their times line up as their
- * left margin makes the shaded windows do.
+ * The time histories' margin each side, as a fraction of the run's span
+ * (t) and of each panel's spread (y).  gnuplot's autoscale ends an axis
+ * at the first or last scan, or at the least or greatest number, when it
+ * falls on a tic (t = 0 always does), and a number alone there, drawn as
+ * a point, sat on the frame half hidden.  2 % of the 960 px figure's plot
+ * area is about 17 px, clear of a point (ps 0.5) and the frame; of a
+ * panel's 190-200 px plot height (gnuplot's GPVAL_TERM_YMIN/YMAX), about
+ * 4 px, still clear of the point (checked by eye on a rendered PNG).  All
+ * panels take the same t range, so their times line up as their left
+ * margin makes the shaded windows do.
  */
-#define HISTORY_X_MARGIN 0.02
+#define HISTORY_MARGIN 0.02
 
 /*
  * The x range of a time history: from the first to the last time any
- * channel has, widened by HISTORY_X_MARGIN.  0 (autoscale) when there is
+ * channel has, widened by HISTORY_MARGIN.  0 (autoscale) when there is
  * no span (report_figures_write draws no history of fewer than 2 scans).
  */
 static int
@@ -276,7 +279,36 @@ history_xrange(const double *const ct[3], const double *const cv[3], size_t n, d
 			}
 	if (!(*hi > *lo))
 		return 0;
-	m = HISTORY_X_MARGIN * (*hi - *lo);
+	m = HISTORY_MARGIN * (*hi - *lo);
+	*lo -= m;
+	*hi += m;
+	return 1;
+}
+
+/*
+ * The y range of one panel: its channel's least and greatest number,
+ * widened by HISTORY_MARGIN of their spread each side, as the t axis
+ * is.  gnuplot's y autoscale ends the axis at an extreme that falls on a
+ * tic, and a number alone there (a point) sat on the top or bottom frame.
+ * 0 (autoscale) for a channel of one value: gnuplot widens an empty range
+ * itself, and the value is then in the middle.
+ */
+static int
+history_yrange(const double *v, size_t n, double *lo, double *hi)
+{
+	double m;
+	size_t k;
+
+	*lo = INFINITY;
+	*hi = -INFINITY;
+	for (k = 0; k < n; k++)
+		if (isfinite(v[k])) {
+			*lo = fmin(*lo, v[k]);
+			*hi = fmax(*hi, v[k]);
+		}
+	if (!(*hi > *lo))
+		return 0;
+	m = HISTORY_MARGIN * (*hi - *lo);
 	*lo -= m;
 	*hi += m;
 	return 1;
@@ -294,7 +326,7 @@ write_history(const struct report_run *r, const char *dir, const char *base, str
 	char *buf = NULL, title[200];
 	size_t len = 0;
 	FILE *f;
-	double x_lo, x_hi;
+	double x_lo, x_hi, y_lo, y_hi;
 	int rc, panels = 1 + (h->drag_n != NULL) + (h->trim_deg != NULL), p;
 	int has_x = history_xrange(ct, cv, h->n, &x_lo, &x_hi);
 
@@ -341,6 +373,14 @@ write_history(const struct report_run *r, const char *dir, const char *base, str
 			    "set autoscale y\n");
 			continue;
 		}
+		if (history_yrange(cv[p], h->n, &y_lo, &y_hi)) {
+			fprintf(f, "set yrange [");
+			num(f, y_lo);
+			fputc(':', f);
+			num(f, y_hi);
+			fprintf(f, "]\n");
+		} else
+			fprintf(f, "set autoscale y\n");
 		fprintf(f, "plot $C%d using 1:2 with lines lc rgb '#1a4f9c'", p);
 		if (n_iso[p] > 0)	/* a number alone between gaps, which a line does not show */
 			fprintf(f, ", $C%d using 1:($3 > 0 ? $2 : NaN) with points pt 7 ps 0.5 "

@@ -2604,6 +2604,87 @@ test_history_ends_inside(void **state)
 	rm_tree(dir);
 }
 
+/*
+ * A number alone that is also a panel's least or greatest is drawn inside
+ * the frame, as test_history_ends_inside has it for t: run 1's drag (1,000
+ * scans at 200 Hz) has numbers at scan 100 alone (5 N, its greatest), at
+ * 800 alone (-1 N, its least) and in 400-599 (2.4 to 2.6 N), so gnuplot's
+ * y autoscale ended the axis at 5 and -1 (tics both), and each point sat
+ * on the top or bottom frame.  Each panel must set its own y range before
+ * its plot, holding every row of its channel with a margin each side of 1
+ * to 5 % of the channel's spread (the t axis's 2 % are 1 to 5 % there);
+ * the two extremes must be points by themselves (iso).  The speed (1 to
+ * 1.999 m/s, a line) gets its range the same way.
+ */
+static void
+test_history_y_inside(void **state)
+{
+	enum { N = 1000 };
+	static double speed[N], drag[N];
+	static double t[REPORT_HIST_MAX + 10], v[REPORT_HIST_MAX + 10];
+	static int iso[REPORT_HIST_MAX + 10], seg[REPORT_HIST_MAX + 10];
+	const double dt_s = 1.0 / RATE_HZ;
+	struct report_data d;
+	char dir[340], *txt, *h, *pl[2], *yr;
+	double lo, hi, vmin, vmax;
+	size_t i, n;
+	int c;
+
+	(void)state;
+	memset(&d, 0, sizeof d);
+	d.n_runs = 1;
+	d.runs = calloc(d.n_runs, sizeof *d.runs);
+	assert_non_null(d.runs);
+	for (i = 0; i < N; i++) {
+		speed[i] = 1.0 + 1e-3 * (double)i;
+		drag[i] = i == 100 ? 5.0 : i == 800 ? -1.0 :
+		    i >= 400 && i < 600 ? 2.0 + 1e-3 * (double)i : NAN;
+	}
+	assert_int_equal(report_series_decimate(&d.runs[0].hist, speed, drag, NULL, N, 0, dt_s), 0);
+	d.runs[0].seq = 1;
+	d.runs[0].run_id = 1;
+	d.runs[0].t1_s = d.runs[0].t2_s = NAN;
+	txt = figures_capture(&d, "yends", dir, sizeof dir);
+	h = strstr(txt, "$C0 << EOD\n");
+	assert_non_null(h);
+	pl[0] = strstr(h, "\nplot $C0 ");
+	assert_non_null(pl[0]);
+	pl[1] = strstr(pl[0] + 1, "\nplot $C1 ");
+	assert_non_null(pl[1]);
+	for (c = 0; c < 2; c++) {
+		/* panel c's own range: after the panel before it, before its plot */
+		yr = strstr(c == 0 ? h : pl[0] + 1, "\nset yrange [");
+		if (yr == NULL || yr > pl[c])
+			fail_msg("run 1's panel %d sets no y range before its plot", c);
+		assert_int_equal(sscanf(yr, "\nset yrange [%lf:%lf]", &lo, &hi), 2);
+		n = history_rows(strstr(h, c == 0 ? "$C0 << EOD\n" : "$C1 << EOD\n"), c, t, v, iso,
+		    seg, sizeof t / sizeof t[0]);
+		vmin = INFINITY;
+		vmax = -INFINITY;
+		for (i = 0; i < n; i++) {
+			vmin = fmin(vmin, v[i]);
+			vmax = fmax(vmax, v[i]);
+		}
+		print_message("run 1 panel %d: values %.6g to %.6g, y range [%.6g:%.6g], margins "
+		    "%.4g and %.4g of the spread\n", c, vmin, vmax, lo, hi,
+		    (vmin - lo) / (vmax - vmin), (hi - vmax) / (vmax - vmin));
+		assert_true(vmax > vmin);
+		assert_true(lo <= vmin - 0.01 * (vmax - vmin) && lo >= vmin - 0.05 * (vmax - vmin));
+		assert_true(hi >= vmax + 0.01 * (vmax - vmin) && hi <= vmax + 0.05 * (vmax - vmin));
+		for (i = 0; i < n; i++)
+			assert_true(v[i] > lo && v[i] < hi);
+		if (c == 1) {
+			assert_true(vmin == -1.0 && vmax == 5.0);
+			for (i = 0; i < n; i++)
+				if (v[i] == vmin || v[i] == vmax)
+					assert_true(iso[i]);
+		}
+	}
+	free(txt);
+	report_data_free(&d);
+	rm_tree(dir);
+}
+
 static int
 setup(void **state)
 {
@@ -2674,6 +2755,7 @@ main(void)
 		cmocka_unit_test(test_history_decimate_own_times),
 		cmocka_unit_test(test_history_gaps),
 		cmocka_unit_test(test_history_ends_inside),
+		cmocka_unit_test(test_history_y_inside),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
