@@ -130,4 +130,21 @@ grep -q "run 1 (seq 1) channel drag: the run's start time '2026-13-45T99:99:99Z'
     fail "damaged start time row: $(cat "$tmp/out")"
 grep -qi 'nan' "$tmp/out" && fail "a nan in calib check's table: $(cat "$tmp/out")"
 grep -q 'days old' "$tmp/err" && fail "an age made up from a damaged start time: $(cat "$tmp/err")"
+# inih takes "key: value" as "key = value" (README calib, towtank-calib(5)):
+# each example record written so reads as the same calibration (show's
+# summary, every number the parser took), the ", g = 9.80665" in a note
+# value included; so that a change of INI reader keeps it deliberately
+mkdir "$tmp/colon"
+for rec in calib/*.cal; do
+	id=$(basename "$rec" .cal)
+	sed 's/^\([A-Za-z_0-9]*\) = /\1: /' "$rec" >"$tmp/colon/$id.cal"
+	grep -q '^[A-Za-z_0-9]* = ' "$tmp/colon/$id.cal" && fail "$id: a key line left with '='"
+	grep -q '^[A-Za-z_0-9]*: ' "$tmp/colon/$id.cal" || fail "$id: no key line with ':'"
+	$tank calib show "$id" --dir calib | sed '/^$/q' >"$tmp/a" || fail "show $id"
+	$tank calib show "$id" --dir "$tmp/colon" >"$tmp/out" 2>"$tmp/err" ||
+		fail "$id with 'key: value' lines refused: $(cat "$tmp/err")"
+	sed '/^$/q' "$tmp/out" >"$tmp/b"
+	[ "$(wc -l <"$tmp/a")" -ge 8 ] || fail "show $id: no summary: $(cat "$tmp/a")"
+	cmp -s "$tmp/a" "$tmp/b" || { diff "$tmp/a" "$tmp/b"; fail "$id read otherwise with ':'"; }
+done
 echo "t_calib: ok"

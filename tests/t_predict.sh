@@ -178,4 +178,17 @@ $tank predict --csv --speed 340 >/dev/null || fail "--speed 340 (Mach 1) refused
 $tank predict --speed 340.0000001 2>"$tmp/fast.err" >/dev/null
 grep -q "^tank predict: --speed 340.0000001: 340.0000001 m/s is above 340 m/s" "$tmp/fast.err" ||
 	fail "just above 340: $(cat "$tmp/fast.err")"
+
+# inih takes "key: value" as "key = value" (towtank-vehicle(5)): the default
+# vehicle written so predicts the same, byte for byte, at both scales
+mkdir "$tmp/colon"
+sed 's/^\([A-Za-z_0-9]*\) = /\1: /' "$TOP/model/vehicles/aamv.ini" >"$tmp/colon/aamv.ini"
+grep -q '^[A-Za-z_0-9]* = ' "$tmp/colon/aamv.ini" && fail "aamv.ini: a key line left with '='"
+for scale in full model; do
+	$tank predict --csv --scale $scale --fn 0.5:4:0.25 --vehicle "$TOP/model/vehicles/aamv.ini" \
+	    >"$tmp/eq.csv" || fail "predict --scale $scale"
+	$tank predict --csv --scale $scale --fn 0.5:4:0.25 --vehicle "$tmp/colon/aamv.ini" \
+	    >"$tmp/colon.csv" 2>"$tmp/err" || fail "aamv.ini with 'key: value' lines: $(cat "$tmp/err")"
+	cmp -s "$tmp/eq.csv" "$tmp/colon.csv" || fail "aamv.ini read otherwise with ':' ($scale scale)"
+done
 echo "t_predict: ok"

@@ -84,6 +84,47 @@ config_good(void **state)
 	assert_string_equal(u, "deg");
 }
 
+/*
+ * inih takes "key: value" as "key = value" (tankd.conf(5) says so): good_conf
+ * with every " = " written ": " (and one "key:value" without blanks) is the
+ * same configuration, byte for byte of struct daq_config, key lines
+ * included; so that a change of INI reader keeps it deliberately.  Both
+ * start from daq_config_defaults' memset, so padding compares too.
+ */
+static void
+config_colon(void **state)
+{
+	static struct daq_config a, b;
+	char t[sizeof good_conf + 16], *q;
+	struct util_err e;
+	size_t i, j;
+
+	for (i = j = 0; good_conf[i]; i++)
+		if (strncmp(good_conf + i, " = ", 3) == 0) {
+			t[j++] = ':';
+			t[j++] = ' ';
+			i += 2;
+		} else
+			t[j++] = good_conf[i];
+	t[j] = '\0';
+	assert_null(strstr(t, " = "));
+	/* "rate_hz: 500" as "rate_hz:500" */
+	q = strstr(t, "rate_hz: ");
+	assert_non_null(q);
+	memmove(q + 8, q + 9, strlen(q + 9) + 1);
+	memset(&a, 0, sizeof a);
+	memset(&b, 0, sizeof b);
+	assert_int_equal(daq_config_parse(good_conf, "/etc/t/tankd.conf", &a, &e), 0);
+	if (daq_config_parse(t, "/etc/t/tankd.conf", &b, &e) != 0) {
+		char buf[UTIL_ERR_STR_LEN];
+		fail_msg("'key: value' refused: %s", util_err_str(&e, buf, sizeof buf));
+	}
+	assert_int_equal(b.nch, 3);
+	assert_true(fabs(b.rate_hz - 500) < 1e-12);
+	assert_int_equal(b.ch[1].range_line, a.ch[1].range_line);
+	assert_true(memcmp(&a, &b, sizeof a) == 0);
+}
+
 struct bad { const char *text; int line; const char *field; const char *msg; };
 
 static void
@@ -3202,6 +3243,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(config_good),
+		cmocka_unit_test(config_colon),
 		cmocka_unit_test(config_bad),
 		cmocka_unit_test(proto_parse_ok),
 		cmocka_unit_test(proto_tab_carried),
