@@ -83,13 +83,15 @@
  * 41 in one of them), so the doubling ends; 1e6 only bounds it.
  */
 #define LAMBDA_BRACKET_CAP 1e6
-#define SCAN_STEPS 24		/* trim grid of the scan for the lowest stable root */
+#define SCAN_STEPS EQUILIBRIUM_SCAN_STEPS	/* trim grid of the scan for the lowest stable root */
 #define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
 #define STAY_CLEAR 0.1		/* scan_estimate: a dry wing's least gap, in chords */
 
 struct eq_ctx {
 	const struct vehicle_scale *sc;
 	struct savitsky_hull h;
+	const struct equilibrium_grid *grid;	/* the vehicle's, where formed; else NULL */
+	int grid_spray;			/* its spray's angles are of h's deadrise */
 	struct savitsky_flow f;
 	double weight_n;
 	int nwings;
@@ -436,15 +438,36 @@ solve_lambda_bracketed(struct eq_ctx *cx, double l_hi, double g_hi)
 }
 
 /*
- * cx->trim for tau: in full the first time (ctx_init leaves its trim 0),
- * then only its trim terms (the hull's are the same for the whole
- * context).  0, or -1.
+ * The grid's point at trim tau (a scan point, or Brent asking for one
+ * again), or -1: tau's nearest grid index, then its trim compared.
+ */
+static int
+grid_index(const struct eq_ctx *cx, double tau)
+{
+	double x = (tau - TAU_LO) * (SCAN_STEPS / (TAU_HI - TAU_LO)) + 0.5;
+	int i;
+
+	if (cx->grid == NULL || !(x >= 0 && x < SCAN_STEPS + 1))
+		return -1;
+	i = (int)x;
+	return cx->grid->pt[i].calls.trim_rad == tau ? i : -1;
+}
+
+/*
+ * cx->trim for tau: the grid's terms at a grid point, else in full the
+ * first time (ctx_init leaves its trim 0), then only its trim terms (the
+ * hull's are the same for the whole context).  0, or -1.
  */
 static int
 trim_at(struct eq_ctx *cx, double tau)
 {
+	int i;
+
 	if (cx->trim.trim_rad == tau)
 		return 0;
+	if ((i = grid_index(cx, tau)) >= 0)
+		return savitsky_trim_given(&cx->h, cx->trim.trim_rad > 0 ? &cx->trim : NULL,
+		    &cx->grid->pt[i].calls, &cx->trim) < 0 ? -1 : 0;
 	return (cx->trim.trim_rad > 0 ? savitsky_trim_retrim(&cx->trim, tau, &cx->trim) :
 	    savitsky_trim_prepare(&cx->h, tau, &cx->trim)) < 0 ? -1 : 0;
 }
@@ -463,11 +486,17 @@ pitch_moment(struct eq_ctx *cx, double tau)
 			return 0;
 		}
 		if (cx->spray_tau != tau) {
+			int i = cx->grid_spray ? grid_index(cx, tau) : -1;
 			struct spray_out so;
 
 			cx->spray_tau = tau;
-			cx->spray_ok = spray_whisker_at_trim(cx->f.speed_mps, cx->h.beam_m, &cx->trim,
-			    cx->f.density_kgpm3, cx->f.viscosity_m2ps, &so) == 0;
+			if (i >= 0)
+				cx->spray_ok = (cx->grid->spray_ok >> i & 1) &&
+				    spray_whisker_on(&cx->grid->pt[i].spray, cx->f.speed_mps, cx->h.beam_m,
+				    &cx->trim, cx->f.density_kgpm3, cx->f.viscosity_m2ps, &so) == 0;
+			else
+				cx->spray_ok = spray_whisker_at_trim(cx->f.speed_mps, cx->h.beam_m,
+				    &cx->trim, cx->f.density_kgpm3, cx->f.viscosity_m2ps, &so) == 0;
 			cx->spray_full_n = cx->spray_ok ? so.drag_n : 0;
 			cx->spray_lcw = cx->trim.tan_beta / (2.0 * M_PI * cx->trim.tan_t);
 		}
@@ -993,6 +1022,19 @@ pitch_scan(struct eq_ctx *cx, double tau)
  * the context bad and returns 0, and the caller checks.
  */
 
+/* The planing hull of sc, as every context forms it. */
+static void
+hull_of(const struct vehicle_scale *sc, struct savitsky_hull *h)
+{
+	memset(h, 0, sizeof(*h));
+	h->beam_m = sc->hull.beam_m;
+	h->deadrise_rad = sc->hull.deadrise_rad;
+	h->lcg_m = sc->hull.lcg_m;
+	h->vcg_m = sc->hull.vcg_m;
+	h->thrust_angle_rad = sc->hull.thrust_angle_rad;
+	h->thrust_offset_m = sc->hull.thrust_offset_m;
+}
+
 /* Set up cx for one speed (free cx->inner after, which heave_brent may allocate).  0. */
 static int
 ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale *sc,
@@ -1013,12 +1055,12 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 	cx->memo_next = 0;
 	cx->npin = 0;
 	cx->sc = sc;
-	cx->h.beam_m = sc->hull.beam_m;
-	cx->h.deadrise_rad = sc->hull.deadrise_rad;
-	cx->h.lcg_m = sc->hull.lcg_m;
-	cx->h.vcg_m = sc->hull.vcg_m;
-	cx->h.thrust_angle_rad = sc->hull.thrust_angle_rad;
-	cx->h.thrust_offset_m = sc->hull.thrust_offset_m;
+	hull_of(sc, &cx->h);
+	if (v->grid.ok) {
+		/* the spray's angles only for the deadrise they are of (a hull changed after loading) */
+		cx->grid = &v->grid;
+		cx->grid_spray = v->grid.deadrise_rad == cx->h.deadrise_rad;
+	}
 	cx->f.speed_mps = speed_mps;
 	cx->f.density_kgpm3 = density_kgpm3;
 	cx->f.viscosity_m2ps = viscosity_m2ps;
@@ -1250,10 +1292,59 @@ equilibrium_bracket_is_root(int (*m)(void *p, double trim_rad, double *m_nm), vo
 	}
 }
 
+/* scan_u(i), and its trim in *tau: the grid's where cx has it (the same bits). */
+static double
+scan_at(const struct eq_ctx *cx, int i, double *tau)
+{
+	double u;
+
+	if (cx->grid != NULL && i >= 0 && i <= SCAN_STEPS) {
+		*tau = cx->grid->pt[i].calls.trim_rad;
+		return cx->grid->pt[i].u;
+	}
+	u = scan_u(i);
+	*tau = exp(u);
+	return u;
+}
+
 double
 equilibrium_scan_trim(int i)
 {
 	return exp(scan_u(i));
+}
+
+/*
+ * Small, as the grid is part of every vehicle: a first one of 4.8 kB a
+ * scale (each point's whole savitsky_trim and spray terms, 700
+ * instructions fewer a point than these calls alone) made bench_model's
+ * parametric sweep, a vehicle loaded and freed per value, 3 times slower
+ * (13,500 points a second against 42,600): 100 loads took 18,000 page
+ * faults against 900, in memset and memmove (perf), malloc's heap no
+ * longer reused across loads.  4 kB more a vehicle did that to the code
+ * before it too; 2 kB did not.
+ */
+void
+equilibrium_grid_prepare(struct vehicle *v)
+{
+	struct equilibrium_grid *g = &v->grid;
+	struct savitsky_hull h;
+	int i;
+
+	memset(g, 0, sizeof(*g));
+	hull_of(&v->full, &h);
+	g->deadrise_rad = h.deadrise_rad;
+	for (i = 0; i <= SCAN_STEPS; i++) {
+		struct equilibrium_grid_point *p = &g->pt[i];
+		struct savitsky_trim t;
+
+		p->u = scan_u(i);
+		if (savitsky_trim_calls_of(exp(p->u), &p->calls) != HYDRO_OK ||
+		    savitsky_trim_prepare(&h, p->calls.trim_rad, &t) != HYDRO_OK)
+			return;		/* not ok: every context forms its own */
+		if (spray_whisker_angles(&t, &p->spray) == HYDRO_OK)
+			g->spray_ok |= 1u << i;
+	}
+	g->ok = 1;
 }
 
 int
@@ -1411,7 +1502,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		 * the one the plain scan finds.
 		 */
 		for (pass = 0; pass < 2 && !found; pass++) {
-			double u0 = scan_u(0), u1 = u0, t0 = exp(u0), t1 = t0, r0, r1 = 0;
+			double t0, u0 = scan_at(&cx, 0, &t0), u1 = u0, t1 = t0, r0, r1 = 0;
 			double xl, xu, lo = 0, hi = 0, ur, uprev = 0, fprev = 0, f2;
 			int nprev, c0, c1;	/* clear of the water at t0, t1 */
 			int clear_lo;		/* ... and at the final bracket's bow-up end */
@@ -1438,8 +1529,7 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 			for (;;) {
 				/* the next change from bow-up to bow-down */
 				for (i = i + 1; i <= SCAN_STEPS; i++) {
-					u1 = scan_u(i);
-					t1 = exp(u1);
+					u1 = scan_at(&cx, i, &t1);
 					r1 = pass == 0 ? pitch_scan(&cx, t1) : pitch_residual(t1, &cx);
 					if (cx.bad)
 						goto out;

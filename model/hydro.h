@@ -151,6 +151,20 @@ int savitsky_trim_prepare(const struct savitsky_hull *h, double trim_rad, struct
  */
 int savitsky_trim_retrim(const struct savitsky_trim *like, double trim_rad,
     struct savitsky_trim *t);
+/*
+ * The library calls of a trim's terms (tau_deg^1.1, its cosine and sine),
+ * which depend on the trim alone: a solver that comes back to the same
+ * trims at every speed (the equilibrium's scan grid) keeps them, and
+ * savitsky_trim_given forms the rest from them, the same bits as
+ * savitsky_trim_prepare (like NULL: the hull's terms from h) or
+ * savitsky_trim_retrim (like: from *like; t may be like).
+ */
+struct savitsky_trim_calls {
+	double trim_rad, td11, cos_t, sin_t;
+};
+int savitsky_trim_calls_of(double trim_rad, struct savitsky_trim_calls *c);
+int savitsky_trim_given(const struct savitsky_hull *h, const struct savitsky_trim *like,
+    const struct savitsky_trim_calls *c, struct savitsky_trim *t);
 
 /* Everything about the planing bottom at one trim and wetted length. */
 struct savitsky_attitude {
@@ -317,6 +331,22 @@ int spray_whisker(double speed_mps, double beam_m, double deadrise_rad, double t
 /* The same at a prepared trim (its tan tau, tan beta, cos beta): same bits. */
 int spray_whisker_at_trim(double speed_mps, double beam_m, const struct savitsky_trim *t,
     double density_kgpm3, double viscosity_m2ps, struct spray_out *out);
+/*
+ * The spray's angles, of the trim and the deadrise alone (the stagnation
+ * line's alpha, sin 2 alpha, cos theta): spray_whisker_on then gives
+ * spray_whisker_at_trim's bits at any speed, beam and water, for a solver
+ * that keeps them for trims it comes back to (the equilibrium's scan grid,
+ * equilibrium.c).  t's tan beta and trim as spray_whisker_at_trim asks,
+ * else HYDRO_EINVAL; spray_whisker_on reads t's cos beta, a deadrise's
+ * whose angles a holds.
+ */
+struct spray_angles {
+	double alpha_rad, s2a, cos_theta;
+};
+int spray_whisker_angles(const struct savitsky_trim *t, struct spray_angles *a);
+int spray_whisker_on(const struct spray_angles *a, double speed_mps, double beam_m,
+    const struct savitsky_trim *t, double density_kgpm3, double viscosity_m2ps,
+    struct spray_out *out);
 
 /* ---- scaling.c: Froude scaling and 2-D extrapolation ---- */
 

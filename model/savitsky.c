@@ -178,15 +178,10 @@ flow_ok(const struct savitsky_hull *h, const struct savitsky_flow *f)
 	    f->density_kgpm3 > 0 && f->viscosity_m2ps > 0 && f->g_mps2 > 0 && isfinite(f->dcf);
 }
 
-/* The terms of a trim alone, the hull's own ones already in t. */
+/* The terms of a trim alone after its calls (td11, cos_t, sin_t), the hull's own ones already in t. */
 static void
-trim_only_terms(double trim_rad, struct savitsky_trim *t)
+trim_rest_terms(struct savitsky_trim *t)
 {
-	t->trim_rad = trim_rad;
-	t->tau_deg = trim_rad / DEG;
-	t->td11 = pow(t->tau_deg, 1.1);
-	t->cos_t = cos(trim_rad);
-	t->sin_t = sin(trim_rad);
 	t->tan_t = t->sin_t / t->cos_t;	/* within 2 ulp of tan(): one call fewer a trial trim */
 	t->tb = t->tan_beta / t->tan_t;
 	/*
@@ -200,9 +195,21 @@ trim_only_terms(double trim_rad, struct savitsky_trim *t)
 	t->sin_te = t->sin_t * t->cos_eps + t->cos_t * t->sin_eps;
 }
 
-/* The terms of savitsky_trim_prepare, for any trim. */
+/* The terms of a trim alone, the hull's own ones already in t. */
 static void
-trim_terms(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim *t)
+trim_only_terms(double trim_rad, struct savitsky_trim *t)
+{
+	t->trim_rad = trim_rad;
+	t->tau_deg = trim_rad / DEG;
+	t->td11 = pow(t->tau_deg, 1.1);
+	t->cos_t = cos(trim_rad);
+	t->sin_t = sin(trim_rad);
+	trim_rest_terms(t);
+}
+
+/* The hull's own terms of savitsky_trim_prepare. */
+static void
+hull_terms(const struct savitsky_hull *h, struct savitsky_trim *t)
 {
 	t->eps_rad = h->simple ? 0 : h->thrust_angle_rad;
 	t->tan_beta = tan(h->deadrise_rad);
@@ -210,6 +217,13 @@ trim_terms(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim 
 	t->cos_eps = cos(t->eps_rad);
 	t->sin_eps = sin(t->eps_rad);
 	t->arm_a_m = h->simple ? 0 : h->vcg_m - 0.25 * h->beam_m * t->tan_beta;
+}
+
+/* The terms of savitsky_trim_prepare, for any trim. */
+static void
+trim_terms(const struct savitsky_hull *h, double trim_rad, struct savitsky_trim *t)
+{
+	hull_terms(h, t);
 	trim_only_terms(trim_rad, t);
 }
 
@@ -231,6 +245,44 @@ savitsky_trim_retrim(const struct savitsky_trim *like, double trim_rad,
 	if (t != like)
 		*t = *like;
 	trim_only_terms(trim_rad, t);
+	return HYDRO_OK;
+}
+
+int
+savitsky_trim_given(const struct savitsky_hull *h, const struct savitsky_trim *like,
+    const struct savitsky_trim_calls *c, struct savitsky_trim *t)
+{
+	if ((h == NULL && like == NULL) || c == NULL || t == NULL ||
+	    !(c->trim_rad > 0 && c->trim_rad < 30 * DEG))
+		return HYDRO_EINVAL;
+	if (like == NULL)
+		hull_terms(h, t);
+	else if (t != like)
+		*t = *like;
+	t->trim_rad = c->trim_rad;
+	t->tau_deg = c->trim_rad / DEG;
+	t->td11 = c->td11;
+	t->cos_t = c->cos_t;
+	t->sin_t = c->sin_t;
+	trim_rest_terms(t);
+	return HYDRO_OK;
+}
+
+int
+savitsky_trim_calls_of(double trim_rad, struct savitsky_trim_calls *c)
+{
+	struct savitsky_trim t;
+
+	if (c == NULL || !(trim_rad > 0 && trim_rad < 30 * DEG))
+		return HYDRO_EINVAL;
+	t.tan_beta = 0;
+	t.cos_eps = 1;
+	t.sin_eps = 0;
+	trim_only_terms(trim_rad, &t);
+	c->trim_rad = t.trim_rad;
+	c->td11 = t.td11;
+	c->cos_t = t.cos_t;
+	c->sin_t = t.sin_t;
 	return HYDRO_OK;
 }
 

@@ -490,6 +490,7 @@ vehicle_build(struct vehicle *v, struct load_ctx *c, const char *basedir, struct
 	if (v->model.aero == NULL)
 		return util_err_set(err, c->label, 0, NULL, "out of memory scaling the wings");
 	v->nwings = c->nwings;
+	equilibrium_grid_prepare(v);
 	anchor_at(v, &v->full);
 	anchor_at(v, &v->model);
 	return 0;

@@ -28,6 +28,29 @@ struct vehicle_hull {
 	double thrust_angle_rad, thrust_offset_m;
 };
 
+/*
+ * The trim scan's grid points (equilibrium_planing's, equilibrium_scan_trim)
+ * with the library calls of each trim's terms and of its spray's angles,
+ * formed once a vehicle by the loader (equilibrium_grid_prepare) instead
+ * of at every speed: a planing point visits about 8 of them, and each was
+ * a pow(), a sincos, an atan, a sin and a cos.  The trims' calls depend on
+ * the trim alone, the spray's on the deadrise too (deadrise_rad: a context
+ * whose hull has another forms its own, as without the grid), and both
+ * scales share them (the model's deadrise is the ship's); the same bits as
+ * forming them again.  Kept small (1.6 kB): see equilibrium_grid_prepare.
+ */
+#define EQUILIBRIUM_SCAN_STEPS 24
+struct equilibrium_grid {
+	int ok;				/* 0: not formed (every context forms its own) */
+	double deadrise_rad;		/* of the spray's angles */
+	unsigned spray_ok;		/* bit i: spray_whisker_angles took point i */
+	struct equilibrium_grid_point {
+		double u;			/* ln of the trim (calls.trim_rad = exp(u)) */
+		struct savitsky_trim_calls calls;
+		struct spray_angles spray;
+	} pt[EQUILIBRIUM_SCAN_STEPS + 1];
+};
+
 struct vehicle_scale {
 	struct vehicle_hull hull;
 	double density_kgpm3, viscosity_m2ps;	/* the water at this scale */
@@ -63,6 +86,7 @@ struct vehicle {
 	double g_mps2;
 	enum friction_line line;
 	int nwings;
+	struct equilibrium_grid grid;		/* formed before the anchors, which use it */
 };
 
 /* vehicle_override, vehicle_load_text and vehicle_load_with: predict.h. */
@@ -172,6 +196,13 @@ int equilibrium_bracket_is_root(int (*m)(void *p, double trim_rad, double *m_nm)
 
 /* Trim of point i (0..24) of the scan for the lowest stable root (rad). */
 double equilibrium_scan_trim(int i);
+
+/*
+ * v's grid formed for its full-scale hull's deadrise (equilibrium_grid
+ * above); v's other fields are read only.  The loader calls it once the
+ * hull is final.
+ */
+void equilibrium_grid_prepare(struct vehicle *v);
 
 /* The wings' and hull's air forces at an attitude (zero without wings). */
 int equilibrium_aero_at(const struct vehicle_scale *sc, double speed_mps, double trim_rad,

@@ -758,6 +758,68 @@ test_keel_depth(void **state)
 }
 
 /*
+ * A trim's terms from its kept calls (savitsky_trim_calls_of, then
+ * savitsky_trim_given) are savitsky_trim_prepare's (no like) and
+ * savitsky_trim_retrim's (like) to the bit, and the spray on its kept
+ * angles (spray_whisker_angles, spray_whisker_on) spray_whisker_at_trim's:
+ * trims 0.2-25 deg, two deadrises (18 deg, and 0, where the spray is
+ * refused by both) and beams, a thrust angle of 0 and of 3 deg, laminar
+ * and turbulent spray (speeds 2 and 20 m/s).
+ */
+static void
+test_trim_from_calls(void **state)
+{
+	static const double beams_m[] = { 2.4, 0.157 }, deadrise_deg[] = { 18, 0 };
+	static const double eps_deg[] = { 0, 3 }, speeds_mps[] = { 2, 20 };
+	struct savitsky_trim t, u, like;
+	struct savitsky_trim_calls c;
+	struct spray_angles a;
+	struct spray_out so, sp;
+	int i, j, e, k, sprays = 0;
+
+	(void)state;
+	for (i = 0; i < 2; i++)
+		for (e = 0; e < 2; e++) {
+			struct savitsky_hull h = { beams_m[i], deadrise_deg[i] * DEG, 3.7, 0.8,
+			    eps_deg[e] * DEG, 0.1, 0 };
+
+			assert_int_equal(savitsky_trim_prepare(&h, 7 * DEG, &like), HYDRO_OK);
+			for (j = 0; j <= 124; j++) {
+				double tau = (0.2 + 0.2 * j) * DEG;
+
+				memset(&t, 0, sizeof t);
+				memset(&u, 0, sizeof u);
+				assert_int_equal(savitsky_trim_prepare(&h, tau, &t), HYDRO_OK);
+				assert_int_equal(savitsky_trim_calls_of(tau, &c), HYDRO_OK);
+				assert_int_equal(savitsky_trim_given(&h, NULL, &c, &u), HYDRO_OK);
+				assert_memory_equal(&t, &u, sizeof t);
+				memset(&u, 0, sizeof u);
+				assert_int_equal(savitsky_trim_given(NULL, &like, &c, &u), HYDRO_OK);
+				assert_memory_equal(&t, &u, sizeof t);
+				assert_int_equal(savitsky_trim_retrim(&like, tau, &u), HYDRO_OK);
+				assert_memory_equal(&t, &u, sizeof t);
+				for (k = 0; k < 2; k++) {
+					int st = spray_whisker_at_trim(speeds_mps[k], h.beam_m, &t, 1025, 1.19e-6,
+					    &so);
+
+					if (spray_whisker_angles(&t, &a) != HYDRO_OK) {
+						assert_int_equal(st, HYDRO_EINVAL);
+						continue;
+					}
+					assert_int_equal(st, HYDRO_OK);
+					assert_int_equal(spray_whisker_on(&a, speeds_mps[k], h.beam_m, &t, 1025,
+					    1.19e-6, &sp), HYDRO_OK);
+					assert_memory_equal(&so, &sp, sizeof so);
+					sprays++;
+				}
+			}
+		}
+	assert_true(sprays > 400);
+	assert_int_equal(savitsky_trim_calls_of(0, &c), HYDRO_EINVAL);
+	assert_int_equal(savitsky_trim_given(NULL, NULL, &c, &u), HYDRO_EINVAL);
+}
+
+/*
  * savitsky_lift_slope_floor is a floor of dL/dlambda over (0, lambda]
  * (hydro.h): below the lift's slope at lambda itself (a central
  * difference of savitsky_attitude_at_trim's lift, step 1e-6 lambda, whose
@@ -947,6 +1009,7 @@ main(void)
 		cmocka_unit_test(test_savitsky_prepared_trim),
 		cmocka_unit_test(test_savitsky_hint_prepare),
 		cmocka_unit_test(test_keel_depth),
+		cmocka_unit_test(test_trim_from_calls),
 		cmocka_unit_test(test_lift_slope_floor),
 		cmocka_unit_test(test_spray_guards),
 		cmocka_unit_test(test_scaling),

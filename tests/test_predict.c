@@ -2170,6 +2170,81 @@ test_blend_status(void **state)
 	vehicle_free(v);
 }
 
+
+/*
+ * The scan grid's calls of the trims' and the spray's terms, formed by
+ * the loader (equilibrium_grid_prepare), give the bits a context forms
+ * for itself: the default vehicle's equilibrium at both scales over
+ * Fn_vol 2..9.5 (pre-take-off, the hump, near and past take-off) with the
+ * grid and with it marked not formed, whole results compared.  And the
+ * spray's angles of another deadrise are not read: the vehicle's hull
+ * replaced by one of 24 deg deadrise (the file's is 18) after loading,
+ * its grid still the 18 deg one's, must give the bits of a vehicle loaded
+ * with deadrise_deg = 24; with the grid's angles taken whatever the
+ * deadrise (equilibrium.c's grid_spray set to 1) they are 18 deg's, and
+ * this fails.  The deadrise is one the wings do not see (the loader's
+ * aero geometry has no deadrise), so the two vehicles differ in it alone.
+ */
+static void
+test_scan_grid_same_bits(void **state)
+{
+	static const struct vehicle_override ov[] = { { "hull.deadrise_deg", "24" } };
+	static const double fn[] = { 2.0, 3.0, 4.5, 6.0, 7.5, 8.5, 9.5 };
+	struct vehicle *v, *d24, *c;
+	struct equilibrium_result a, b;
+	int i, k, sc, moved = 0;
+
+	(void)state;
+	v = test_vehicle_load(NULL, 0);
+	d24 = test_vehicle_load(ov, 1);
+	c = malloc(sizeof(*c));
+	assert_non_null(c);
+	assert_true(v->grid.ok);
+	for (k = 0; k < 2; k++) {
+		/* k 0: the grid marked not formed; k 1: d24's hull under v's grid */
+		*c = *v;	/* shares v's wings: freed with v alone */
+		if (k == 0) {
+			c->grid.ok = 0;
+		} else {
+			c->full.hull = d24->full.hull;
+			c->model.hull = d24->model.hull;
+		}
+		for (sc = 0; sc < 2; sc++)
+			for (i = 0; i < (int)(sizeof(fn) / sizeof(fn[0])); i++) {
+				const struct vehicle *ref = k == 0 ? v : d24;
+				const struct vehicle_scale *rs = sc ? &ref->model : &ref->full;
+				const struct vehicle_scale *cs = sc ? &c->model : &c->full;
+				double sp = vehicle_speed_at_fn(ref, sc ? PREDICT_MODEL : PREDICT_FULL,
+				    fn[i]);
+				int sa, sb;
+
+				memset(&a, 0, sizeof(a));
+				memset(&b, 0, sizeof(b));
+				sa = equilibrium_planing(ref, rs, sp, rs->density_kgpm3, rs->viscosity_m2ps,
+				    1e-5, 100, &a);
+				sb = equilibrium_planing(c, cs, sp, cs->density_kgpm3, cs->viscosity_m2ps,
+				    1e-5, 100, &b);
+				assert_int_equal(sa, sb);
+				assert_memory_equal(&a, &b, sizeof(a));
+				if (k == 1 && sa >= 0) {
+					/* the hull change must show, else this could not tell */
+					struct equilibrium_result o;
+					const struct vehicle_scale *vs = sc ? &v->model : &v->full;
+
+					memset(&o, 0, sizeof(o));
+					if (equilibrium_planing(v, vs, sp, vs->density_kgpm3,
+					    vs->viscosity_m2ps, 1e-5, 100, &o) >= 0 &&
+					    o.att.trim_rad != a.att.trim_rad)
+						moved++;
+				}
+			}
+	}
+	assert_true(moved > 0);
+	free(c);
+	vehicle_free(d24);
+	vehicle_free(v);
+}
+
 /*
  * A pre-planing point at exactly the Fn_vol 2 anchor's speed, in the
  * scale's own water and with the default options (a sweep's Fn_vol 2.0
@@ -2824,6 +2899,7 @@ main(void)
 		cmocka_unit_test(test_blend_status),
 		cmocka_unit_test(test_blend_note_whole),
 		cmocka_unit_test(test_anchor_speed_reused),
+		cmocka_unit_test(test_scan_grid_same_bits),
 		cmocka_unit_test(test_anchor_reuse_only_its_own),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_takeoff_not_converged),
