@@ -1201,8 +1201,13 @@ heave_unsure_at_answer(struct eq_ctx *cx, int *note_calls)
 static int
 ctx_result(struct eq_ctx *cx, struct equilibrium_result *out)
 {
-	if (cx->ev.att.status == HYDRO_OUT_OF_RANGE &&
-	    savitsky_attitude_at(&cx->h, &cx->f, cx->ev.att.trim_rad, cx->ev.att.lambda, &cx->ev.att) < 0)
+	/*
+	 * The note, at the trim prepared (savitsky_attitude_at's bits without
+	 * forming the trim's terms again; heave_unsure_at_answer finds them)
+	 */
+	if (cx->ev.att.status == HYDRO_OUT_OF_RANGE && (trim_at(cx, cx->ev.att.trim_rad) != 0 ||
+	    savitsky_attitude_noted_at_trim(&cx->h, &cx->f, &cx->trim, cx->ev.att.lambda,
+	    &cx->ev.att) < 0))
 		return HYDRO_EINVAL;
 	memset(out, 0, sizeof(*out));
 	out->att = cx->ev.att;

@@ -198,6 +198,9 @@ int savitsky_attitude_at(const struct savitsky_hull *h, const struct savitsky_fl
  */
 int savitsky_attitude_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double lambda, struct savitsky_attitude *out);
+/* savitsky_attitude_at, note and all, at a prepared trim (the answer's): the same bits. */
+int savitsky_attitude_noted_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda, struct savitsky_attitude *out);
 
 /* lambda carrying load_n at trim (C_L,beta -> C_L0 -> lambda, both monotone). */
 int savitsky_lambda_for_load(const struct savitsky_hull *h, const struct savitsky_flow *f,

@@ -445,6 +445,13 @@ savitsky_attitude_at_trim(const struct savitsky_hull *h, const struct savitsky_f
 }
 
 int
+savitsky_attitude_noted_at_trim(const struct savitsky_hull *h, const struct savitsky_flow *f,
+    const struct savitsky_trim *t, double lambda, struct savitsky_attitude *out)
+{
+	return attitude(h, f, t, lambda, 1, 0, NULL, out);
+}
+
+int
 savitsky_attitude_at_hint(const struct savitsky_hull *h, const struct savitsky_flow *f,
     const struct savitsky_trim *t, double lambda, const struct savitsky_load_hint *hint,
     struct savitsky_attitude *out)

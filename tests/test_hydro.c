@@ -758,6 +758,49 @@ test_keel_depth(void **state)
 }
 
 /*
+ * savitsky_attitude_noted_at_trim, the equilibrium's answer with its note
+ * at the trim it has prepared, is savitsky_attitude_at to the bit, note
+ * and status too: trims 0.2-25 deg (the retrim's terms), wetted lengths
+ * 0-6, for two deadrises and beams, many of them outside the fitted range
+ * (a note) and many inside.
+ */
+static void
+test_attitude_noted_at_trim(void **state)
+{
+	static const double beams_m[] = { 2.4, 0.157 }, deadrise_deg[] = { 18, 0 };
+	struct savitsky_flow f = { 20, 1025, 1.19e-6, 9.81, FRICTION_ITTC57, 0 };
+	struct savitsky_attitude a, b;
+	struct savitsky_trim t;
+	int i, j, k, noted = 0, plain = 0;
+
+	(void)state;
+	for (i = 0; i < 2; i++) {
+		struct savitsky_hull h = { beams_m[i], deadrise_deg[i] * DEG, 3.7, 0.8, 0, 0, 0 };
+
+		for (j = 0; j <= 124; j++) {
+			double tau = (0.2 + 0.2 * j) * DEG;
+
+			assert_int_equal(j == 0 ? savitsky_trim_prepare(&h, tau, &t) :
+			    savitsky_trim_retrim(&t, tau, &t), HYDRO_OK);
+			for (k = 0; k <= 120; k++) {
+				double lambda = 0.05 * k;
+				int sa, sb;
+
+				memset(&a, 0, sizeof a);
+				memset(&b, 0, sizeof b);
+				sa = savitsky_attitude_at(&h, &f, tau, lambda, &a);
+				sb = savitsky_attitude_noted_at_trim(&h, &f, &t, lambda, &b);
+				assert_int_equal(sa, sb);
+				assert_memory_equal(&a, &b, sizeof a);
+				noted += a.note[0] != '\0';
+				plain += sa == HYDRO_OK;
+			}
+		}
+	}
+	assert_true(noted > 1000 && plain > 1000);
+}
+
+/*
  * A trim's terms from its kept calls (savitsky_trim_calls_of, then
  * savitsky_trim_given) are savitsky_trim_prepare's (no like) and
  * savitsky_trim_retrim's (like) to the bit, and the spray on its kept
@@ -1010,6 +1053,7 @@ main(void)
 		cmocka_unit_test(test_savitsky_hint_prepare),
 		cmocka_unit_test(test_keel_depth),
 		cmocka_unit_test(test_trim_from_calls),
+		cmocka_unit_test(test_attitude_noted_at_trim),
 		cmocka_unit_test(test_lift_slope_floor),
 		cmocka_unit_test(test_spray_guards),
 		cmocka_unit_test(test_scaling),
