@@ -128,6 +128,8 @@ struct daq_pipe {
 	int stg_hold;			/* inside daq_pipe_scans: operations do not publish it */
 	int overrun;
 	uint32_t maxdata[DAQ_MAX_CHANNELS];
+	int maxdata_same;		/* every channel's maxdata is maxdata_one */
+	uint32_t maxdata_one;
 	int64_t clip_start[DAQ_MAX_CHANNELS];	/* -1: not clipping */
 	int64_t clip_total[DAQ_MAX_CHANNELS];
 	int clip_events[DAQ_MAX_CHANNELS];
@@ -1625,23 +1627,89 @@ check_clip(struct daq_pipe *p, const uint32_t *s, int64_t scan)
 	}
 }
 
-/*
- * Whether m scans need the clip check scan by scan: a channel's episode
- * is open, or a count is at its channel's limit (0 or maxdata).
- */
+/* Whether a channel's clip episode is open (the check then goes scan by scan). */
 static int
-chunk_needs_clip_check(const struct daq_pipe *p, const uint32_t *s, size_t m)
+clip_episode_open(const struct daq_pipe *p)
 {
-	size_t k;
-	int c, hit = 0;
+	int c;
 
 	for (c = 0; c < p->nch; c++)
 		if (p->clip_start[c] >= 0)
 			return 1;
-	for (k = 0; k < m; k++, s += p->nch)
-		for (c = 0; c < p->nch; c++)
-			hit |= (s[c] == 0) | (s[c] == p->maxdata[c]);
-	return hit;
+	return 0;
+}
+
+/*
+ * n counts (m scans) from the source into the staging slot at d, and
+ * whether one of them may be at its channel's limit (0 or maxdata), in
+ * one pass: this ran as a copy and then a second loop over every count
+ * with a lookup of its channel's maxdata, a quarter of tank replay's
+ * instructions at 16 ch x 50 kHz.  Where every channel has one maxdata
+ * (p->maxdata_same: one board, the sim, a recording of one converter)
+ * the counts are one flat run and the test is one maximum, of count - 1
+ * (unsigned, so a 0 wraps to the top) against maxdata - 1: it is true
+ * for a count of 0 or maxdata, and for one above maxdata, for which the
+ * scan-by-scan check (check_clip, exact) then finds nothing.  The flat
+ * loops run to a multiple of 16 and then the rest, so that gcc's -O2
+ * vectorises them (it does not where a loop would need a scalar tail).
+ */
+static int
+stage_counts(const struct daq_pipe *p, void *restrict d, const uint32_t *restrict src, size_t m)
+{
+	size_t n = m * (size_t)p->nch, n16 = n & ~(size_t)15, i;
+	uint32_t lim1 = p->maxdata_one - 1u, top = 0;
+	unsigned hit = 0;
+	int c, nch = p->nch;
+
+	if (p->elem == 2) {
+		/*
+		 * A source of 2-byte samples gives counts of 16 bits (a board's
+		 * sampl_t, a 2-byte recording, the sim's 16-bit converter):
+		 * narrowing keeps every one.  Were one wider, it is kept at
+		 * 0xffff, above every such channel's maxdata or at it, so the
+		 * writer refuses it or it shows as a clip as the wider count
+		 * would have.
+		 */
+		uint16_t *restrict d16 = d;
+
+		if (p->maxdata_same) {
+			for (i = 0; i < n16; i++) {
+				uint32_t v = src[i], w = v - 1u;
+				top = w > top ? w : top;
+				d16[i] = v > 0xffffu ? 0xffffu : (uint16_t)v;
+			}
+			for (; i < n; i++) {
+				uint32_t v = src[i], w = v - 1u;
+				top = w > top ? w : top;
+				d16[i] = v > 0xffffu ? 0xffffu : (uint16_t)v;
+			}
+			return top >= lim1;
+		}
+		for (i = 0; i < n; i += (size_t)nch)
+			for (c = 0; c < nch; c++) {
+				uint32_t v = src[i + (size_t)c];
+				hit |= (unsigned)(v == 0) | (unsigned)(v == p->maxdata[c]);
+				d16[i + (size_t)c] = v > 0xffffu ? 0xffffu : (uint16_t)v;
+			}
+		return hit != 0;
+	}
+	memcpy(d, src, n * sizeof *src);
+	if (p->maxdata_same) {
+		for (i = 0; i < n16; i++) {
+			uint32_t w = src[i] - 1u;
+			top = w > top ? w : top;
+		}
+		for (; i < n; i++) {
+			uint32_t w = src[i] - 1u;
+			top = w > top ? w : top;
+		}
+		return top >= lim1;
+	}
+	for (i = 0; i < n; i += (size_t)nch)
+		for (c = 0; c < nch; c++)
+			hit |= (unsigned)(src[i + (size_t)c] == 0) |
+			    (unsigned)(src[i + (size_t)c] == p->maxdata[c]);
+	return hit != 0;
 }
 
 int
@@ -1728,6 +1796,11 @@ daq_pipe_run_open(struct daq_pipe *p, const struct daq_run_req *rq, uint32_t *re
 		p->clip_events[i] = 0;
 		p->clip_unrec[i] = 0;
 	}
+	p->maxdata_one = p->maxdata[0];
+	p->maxdata_same = 1;
+	for (i = 1; i < p->nch; i++)
+		if (p->maxdata[i] != p->maxdata_one)
+			p->maxdata_same = 0;
 	return 0;
 }
 
@@ -1872,8 +1945,9 @@ size_t
 daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t first_scan,
     uint32_t *closed_req)
 {
-	size_t take = n, done = 0, chunk = p->chunk, k, m;
+	size_t take = n, done = 0, chunk = p->chunk, k, m, elem_off;
 	const uint32_t *src;
+	int at_limit;
 	void *slot;
 
 	if (n > 0) {
@@ -1907,24 +1981,10 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 		}
 		m = take - done < chunk - p->stg_n ? take - done : chunk - p->stg_n;
 		src = scans + done * (size_t)p->nch;
-		if (p->elem == 2) {
-			/*
-			 * A source of 2-byte samples gives counts of 16 bits (a
-			 * board's sampl_t, a 2-byte recording, the sim's 16-bit
-			 * converter): narrowing keeps every one.  Were one wider,
-			 * it is kept at 0xffff, above every such channel's maxdata
-			 * or at it, so the writer refuses it or it shows as a clip
-			 * as the wider count would have.
-			 */
-			uint16_t *d = (uint16_t *)p->stg + p->stg_n * (size_t)p->nch;
-
-			for (k = 0; k < m * (size_t)p->nch; k++)
-				d[k] = src[k] > 0xffffu ? 0xffffu : (uint16_t)src[k];
-		} else
-			memcpy((uint32_t *)p->stg + p->stg_n * (size_t)p->nch, src,
-			    m * (size_t)p->nch * sizeof *scans);
 		/* scan by scan only where a count is at a limit or an episode is open */
-		if (chunk_needs_clip_check(p, src, m))
+		elem_off = p->stg_n * (size_t)p->nch * (size_t)p->elem;
+		at_limit = stage_counts(p, (unsigned char *)p->stg + elem_off, src, m);
+		if (at_limit || clip_episode_open(p))
 			for (k = 0; k < m; k++)
 				check_clip(p, src + k * (size_t)p->nch, p->next_scan + (int64_t)k);
 		p->stg_n += m;

@@ -2501,6 +2501,95 @@ clipping(void **state)
 	pfx_cleanup(&f);
 }
 
+/* ctx: the scans pushed from scan 0, 3 counts each (clip_at_every_place) */
+static uint32_t
+buf3_at(const void *ctx, int64_t scan, int c)
+{
+	return ((const uint32_t *)ctx)[scan * 3 + c];
+}
+
+/*
+ * The staging pass (stage_counts in pipeline.c) finds a count at its
+ * channel's limit wherever it is in a read: 37 scans of 3 channels are
+ * 111 counts, the first 96 in the loop that runs by sixteens and the
+ * last 15 (scans 32-36) in the one after it; a limit count sits in each
+ * (0 at scan 5 and 36 on channel 1, maxdata at scan 20 on channel 2 and
+ * scan 35 on channel 0).  Each way the pipeline stages counts: 4-byte
+ * and 2-byte buffers, channels of one maxdata and channel 0 at 4095
+ * (each channel then its own limit: 4095 on channel 1, whose maxdata is
+ * 0xffff, at scan 10 is no clip).  The events and their scans, one
+ * summary a channel, and the counts stored as pushed.
+ */
+static void
+clip_at_every_place(void **state)
+{
+	static const struct { int64_t scan; int c; const char *where; } want[] = {
+		{ 5, 1, "bottom" }, { 20, 2, "top" }, { 35, 0, "top" }, { 36, 1, "bottom" },
+	};
+	uint32_t buf[37 * 3], req;
+	int bytes, lay;
+
+	for (bytes = 0; bytes <= 2; bytes += 2)
+		for (lay = 0; lay < 2; lay++) {
+			struct pfx f;
+			struct daq_done d;
+			struct db_event *ev;
+			struct db_run r;
+			size_t nev, i;
+			int k, c, seen[4] = { 0 }, summaries = 0;
+
+			g_maxdata0 = lay ? 4095 : 0xffff;
+			for (k = 0; k < 37; k++)
+				for (c = 0; c < 3; c++)
+					buf[k * 3 + c] = 1u + (uint32_t)((k * 7 + c * 1000) % 4000);
+			buf[5 * 3 + 1] = 0;
+			buf[10 * 3 + 1] = 4095;
+			buf[20 * 3 + 2] = 0xffff;
+			buf[35 * 3 + 0] = g_maxdata0;
+			buf[36 * 3 + 1] = 0;
+			pfx_open_nch(&f, 3, 0.05, 10.0, 0, bytes);
+			open_run(&f, 0);
+			daq_pipe_scans(f.p, buf, 37, -1, NULL);
+			assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+			wait_done(f.p, req, &d);
+			assert_string_equal(d.status, "ok");
+			daq_pipe_close(f.p, NULL);
+			g_maxdata0 = 0xffff;
+			get_run(f.path, d.run_id, &r, &ev, &nev);
+			for (i = 0; i < nev; i++) {
+				size_t j;
+
+				if (strcmp(ev[i].kind, "clip") != 0)
+					continue;
+				if (strstr(ev[i].detail, "clipped (raw 0 or maxdata) in ")) {
+					summaries++;
+					assert_non_null(strstr(ev[i].detail, ev[i].channel_idx == 1 ?
+					    "in 2 scans" : "in 1 scans"));
+					continue;
+				}
+				for (j = 0; j < 4; j++)
+					if (want[j].scan == ev[i].scan && want[j].c == ev[i].channel_idx)
+						break;
+				if (j == 4)
+					fail_msg("%d-byte buffer, layout %d: a clip event at scan %lld "
+					    "channel %d", bytes ? bytes : 4, lay, (long long)ev[i].scan,
+					    ev[i].channel_idx);
+				assert_non_null(strstr(ev[i].detail, want[j].where));
+				seen[j]++;
+			}
+			for (k = 0; k < 4; k++)
+				if (seen[k] != 1)
+					fail_msg("%d-byte buffer, layout %d: %d clip events at scan %lld "
+					    "channel %d, not 1", bytes ? bytes : 4, lay, seen[k],
+					    (long long)want[k].scan, want[k].c);
+			assert_int_equal(summaries, 3);
+			free(ev);
+			/* 0.05 s commits at 1 kHz: blocks of 50 */
+			assert_int_equal(check_stored_nch(f.path, d.run_id, 3, 0, 50, buf3_at, buf), 37);
+			pfx_cleanup(&f);
+		}
+}
+
 /*
  * A clip storm: 16 channels at the smallest buffer tankd accepts (0.05 s
  * at 1 kHz: 4 data slots and the 64 kept for operations), each starting
@@ -3240,6 +3329,7 @@ main(void)
 		cmocka_unit_test(requested_ok_with_loss),
 		cmocka_unit_test(random_interleavings),
 		cmocka_unit_test(clipping),
+		cmocka_unit_test(clip_at_every_place),
 		cmocka_unit_test(clip_storm),
 		cmocka_unit_test(room_holds_clip_storm),
 		cmocka_unit_test(paced_room_offers_whole_reads),
