@@ -67,7 +67,9 @@ struct replay {
 	size_t nblk, bi;		/* blocks; the one being handed out */
 	size_t off;			/* scans of block bi handed out */
 	struct db_blockit *it[DAQ_MAX_CHANNELS];	/* at block bi, one a channel */
-	const uint32_t *cnt[DAQ_MAX_CHANNELS];		/* block bi's counts */
+	/* block bi's counts as stored (little-endian, cnt_bytes each), read in place */
+	const unsigned char *cnt[DAQ_MAX_CHANNELS];
+	int cnt_bytes[DAQ_MAX_CHANNELS];
 	struct db_event *ev;
 	size_t nev, ev_i;
 	struct db_calib_hist_copy *hist;	/* the run's calibration history, rec_text owned */
@@ -222,7 +224,7 @@ block_fetch(struct replay *r, struct util_err *err)
 	int c, rc;
 
 	for (c = 0; c < r->nch; c++) {
-		rc = db_blockit_next(r->it[c], &fs, &r->cnt[c], &bn, err);
+		rc = db_blockit_next_raw(r->it[c], &fs, &r->cnt[c], &r->cnt_bytes[c], &bn, err);
 		if (rc < 0)
 			return -1;
 		if (rc == 0 || fs != r->blk[r->bi].first || bn != r->blk[r->bi].n)
@@ -410,6 +412,7 @@ rp_read(struct daq_source *src, uint32_t *buf, size_t max, int64_t *first_scan, 
 {
 	struct replay *r = src->priv;
 	int64_t lim, cur, m, k;
+	int c;
 
 	*flags = 0;
 	*first_scan = -1;
@@ -460,12 +463,23 @@ rp_read(struct daq_source *src, uint32_t *buf, size_t max, int64_t *first_scan, 
 		m = lim - cur;
 	if (r->ev_i < r->nev && r->ev[r->ev_i].scan - cur < m)
 		m = r->ev[r->ev_i].scan - cur;
-	for (k = 0; k < m; k++) {
-		uint32_t *o = buf + (size_t)k * (size_t)r->nch;
-		int c;
+	/*
+	 * Each channel's stored bytes straight into the scans, one channel at
+	 * a time (decoding a block into an array first, then interleaving,
+	 * went over every count twice).
+	 */
+	for (c = 0; c < r->nch; c++) {
+		size_t b = (size_t)r->cnt_bytes[c], nch = (size_t)r->nch;
+		const unsigned char *q = r->cnt[c] + r->off * b;
+		uint32_t *o = buf + c;
 
-		for (c = 0; c < r->nch; c++)
-			o[c] = r->cnt[c][r->off + (size_t)k];
+		if (b == 2)
+			for (k = 0; k < m; k++, q += 2)
+				o[(size_t)k * nch] = (uint32_t)q[0] | (uint32_t)q[1] << 8;
+		else
+			for (k = 0; k < m; k++, q += 4)
+				o[(size_t)k * nch] = (uint32_t)q[0] | (uint32_t)q[1] << 8 |
+				    (uint32_t)q[2] << 16 | (uint32_t)q[3] << 24;
 	}
 	*first_scan = cur;
 	r->off += (size_t)m;

@@ -1741,6 +1741,14 @@ db_blockit_check_next(struct db_blockit *it, int64_t *first_scan, size_t *n, str
 }
 
 int
+db_blockit_next_raw(struct db_blockit *it, int64_t *first_scan, const unsigned char **raw,
+    int *sample_bytes, size_t *n, struct util_err *err)
+{
+	*sample_bytes = it->sample_bytes;
+	return blockit_row(it, first_scan, raw, n, err);
+}
+
+int
 db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t **counts,
     size_t *n, struct util_err *err)
 {

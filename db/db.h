@@ -345,6 +345,15 @@ int db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t *
  */
 int db_blockit_check_next(struct db_blockit *it, int64_t *first_scan, size_t *n,
     struct util_err *err);
+/*
+ * The same checks, and the block as stored: *raw holds *n little-endian
+ * counts of *sample_bytes (2 or 4) each, valid until the next call or
+ * close.  For a reader that lays the counts out its own way (tank
+ * replay's scans), which decoding into the iterator's array first made a
+ * second pass over every count.
+ */
+int db_blockit_next_raw(struct db_blockit *it, int64_t *first_scan, const unsigned char **raw,
+    int *sample_bytes, size_t *n, struct util_err *err);
 void db_blockit_close(struct db_blockit *it);
 
 /*

@@ -978,6 +978,38 @@ blocks_strided(void **state)
 	}
 	sqlite3_finalize(st);
 
+	/*
+	 * The raw read gives the stored bytes: little-endian counts of the
+	 * channel's size (channel 0 2 bytes, channel 1 4), scan by scan the
+	 * counts pushed strided.
+	 */
+	for (c = 0; c < 2; c++) {
+		struct db_blockit *it;
+		const unsigned char *raw;
+		int64_t fs;
+		size_t n, j;
+		int bytes, blk;
+
+		assert_int_equal(db_blockit_open(f->db, rid, c, &it, &e), 0);
+		for (blk = 0; blk < 2; blk++) {
+			assert_int_equal(db_blockit_next_raw(it, &fs, &raw, &bytes, &n, &e), 1);
+			assert_int_equal(fs, 50 * blk);
+			assert_int_equal(n, 50);
+			assert_int_equal(bytes, c == 0 ? 2 : 4);
+			for (j = 0; j < n; j++) {
+				uint32_t v = blk ? i32[j * 3 + (size_t)c] : i16[j * 3 + (size_t)c];
+				uint32_t got = (uint32_t)raw[j * (size_t)bytes] |
+				    (uint32_t)raw[j * (size_t)bytes + 1] << 8;
+
+				if (bytes == 4)
+					got |= (uint32_t)raw[j * 4 + 2] << 16 | (uint32_t)raw[j * 4 + 3] << 24;
+				assert_int_equal(got, v);
+			}
+		}
+		assert_int_equal(db_blockit_next_raw(it, &fs, &raw, &bytes, &n, &e), 0);
+		db_blockit_close(it);
+	}
+
 	/* above maxdata: the 8th scan of a strided block is named */
 	i32[7 * 3 + 1] = 0x1000000;
 	assert_int_equal(db_block_append_strided(f->db, rid, 1, 100, i32 + 1, 4, 3, 20, &e), -1);
@@ -1005,26 +1037,33 @@ blocks_strided(void **state)
 }
 
 /*
- * The check-only pass (db_blockit_check_next) over channel 0 of run rid:
- * the first block (scan 10, 20 counts) passes with its length, the
- * damaged one at scan 40 is refused with the same words as a read.
+ * The check-only pass (db_blockit_check_next) and the raw read
+ * (db_blockit_next_raw, tank replay's hand-out pass) over channel 0 of
+ * run rid: the first block (scan 10, 20 counts) passes with its length,
+ * the damaged one at scan 40 is refused with the same words as a read.
  */
 static void
 check_pass_refuses(struct db *db, int64_t rid, const char *words)
 {
 	struct db_blockit *it;
 	struct util_err e;
+	const unsigned char *raw;
 	int64_t fs;
 	size_t n;
+	int pass, bytes;
 
-	assert_int_equal(db_blockit_open(db, rid, 0, &it, &e), 0);
-	assert_int_equal(db_blockit_check_next(it, &fs, &n, &e), 1);
-	assert_int_equal(fs, 10);
-	assert_int_equal(n, 20);
-	assert_int_equal(db_blockit_check_next(it, &fs, &n, &e), -1);
-	assert_non_null(strstr(e.msg, words));
-	assert_non_null(strstr(e.msg, "scan 40"));
-	db_blockit_close(it);
+	for (pass = 0; pass < 2; pass++) {
+		assert_int_equal(db_blockit_open(db, rid, 0, &it, &e), 0);
+		assert_int_equal(pass ? db_blockit_next_raw(it, &fs, &raw, &bytes, &n, &e) :
+		    db_blockit_check_next(it, &fs, &n, &e), 1);
+		assert_int_equal(fs, 10);
+		assert_int_equal(n, 20);
+		assert_int_equal(pass ? db_blockit_next_raw(it, &fs, &raw, &bytes, &n, &e) :
+		    db_blockit_check_next(it, &fs, &n, &e), -1);
+		assert_non_null(strstr(e.msg, words));
+		assert_non_null(strstr(e.msg, "scan 40"));
+		db_blockit_close(it);
+	}
 }
 
 static void
