@@ -1587,18 +1587,19 @@ db_block_append(struct db *db, int64_t run_id, int channel_idx, int64_t first_sc
 
 /*
  * n counts of type T, stride apart, into little-endian bytes of OUT each;
- * stops at the first count above maxdata (i < n, the count in bad).  One
- * loop a layout, so each is a plain strided copy.
+ * i < n at the first count above maxdata (that count in bad), else i = n.
+ * The loop keeps the largest count instead of testing each against
+ * maxdata and leaving at the first above it: a branch out of the loop at
+ * every count cost the writer about as much as the copy itself; the
+ * rare block with a count above maxdata is gone over again to find it.
  */
 #define PACK(T, OUT)								\
 	do {									\
 		const T *in_ = counts;						\
+		uint32_t top_ = 0;						\
 		for (i = 0; i < n; i++) {					\
 			uint32_t v_ = in_[i * stride];				\
-			if (v_ > maxdata) {					\
-				bad = v_;					\
-				break;						\
-			}							\
+			top_ = v_ > top_ ? v_ : top_;				\
 			raw[i * (OUT)] = (unsigned char)(v_ & 0xff);		\
 			raw[i * (OUT) + 1] = (unsigned char)((v_ >> 8) & 0xff);	\
 			if ((OUT) == 4) {					\
@@ -1606,6 +1607,10 @@ db_block_append(struct db *db, int64_t run_id, int channel_idx, int64_t first_sc
 				raw[i * (OUT) + 3] = (unsigned char)((v_ >> 24) & 0xff); \
 			}							\
 		}								\
+		if (top_ > maxdata)						\
+			for (i = 0; i < n; i++)					\
+				if ((bad = in_[i * stride]) > maxdata)		\
+					break;					\
 	} while (0)
 
 int

@@ -1010,8 +1010,12 @@ blocks_strided(void **state)
 		db_blockit_close(it);
 	}
 
-	/* above maxdata: the 8th scan of a strided block is named */
+	/*
+	 * above maxdata: the 8th scan of a strided block is named, the first
+	 * such count and not the largest (a larger one at the 13th)
+	 */
 	i32[7 * 3 + 1] = 0x1000000;
+	i32[12 * 3 + 1] = 0x2000000;
 	assert_int_equal(db_block_append_strided(f->db, rid, 1, 100, i32 + 1, 4, 3, 20, &e), -1);
 	assert_non_null(strstr(e.msg, "scan 107: count 16777216 above maxdata 16777215"));
 	assert_int_equal(db_block_append_strided(f->db, rid, 1, 100, i32 + 1, 3, 3, 20, &e), -1);
