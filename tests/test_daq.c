@@ -2510,23 +2510,27 @@ buf3_at(const void *ctx, int64_t scan, int c)
 
 /*
  * The staging pass (stage_counts in pipeline.c) finds a count at its
- * channel's limit wherever it is in a read: 37 scans of 3 channels are
- * 111 counts, the first 96 in the loop that runs by sixteens and the
- * last 15 (scans 32-36) in the one after it; a limit count sits in each
- * (0 at scan 5 and 36 on channel 1, maxdata at scan 20 on channel 2 and
- * scan 35 on channel 0).  Each way the pipeline stages counts: 4-byte
- * and 2-byte buffers, channels of one maxdata and channel 0 at 4095
- * (each channel then its own limit: 4095 on channel 1, whose maxdata is
- * 0xffff, at scan 10 is no clip).  The events and their scans, one
- * summary a channel, and the counts stored as pushed.
+ * channel's limit wherever it is in a read.  Five reads of 37 scans of 3
+ * channels, 111 counts each: the first 96 go through the loop that runs
+ * by sixteens, the last 15 (a read's scans 32-36) through the one after
+ * it.  Each read holds one count at a limit or none, since one found
+ * sends the whole read through the exact scan-by-scan check, which would
+ * find any other: 0 on channel 1 at the read's scan 5 (scan 5), 0xffff
+ * on channel 2 at 20 (57), maxdata on channel 0 at 35 (109), 0 on
+ * channel 1 at 36, the read's last count (147); the fifth has 4095 on
+ * channel 1 at 10 (158), a clip only where channel 1's maxdata were
+ * 4095.  Each way the pipeline stages counts: 4-byte and 2-byte buffers,
+ * channels of one maxdata (0xffff) and channel 0's at 4095 (each channel
+ * then its own limit).  The events, one summary a channel, and the
+ * counts stored as pushed.
  */
 static void
 clip_at_every_place(void **state)
 {
 	static const struct { int64_t scan; int c; const char *where; } want[] = {
-		{ 5, 1, "bottom" }, { 20, 2, "top" }, { 35, 0, "top" }, { 36, 1, "bottom" },
+		{ 5, 1, "bottom" }, { 57, 2, "top" }, { 109, 0, "top" }, { 147, 1, "bottom" },
 	};
-	uint32_t buf[37 * 3], req;
+	uint32_t buf[185 * 3], req;
 	int bytes, lay;
 
 	for (bytes = 0; bytes <= 2; bytes += 2)
@@ -2539,17 +2543,17 @@ clip_at_every_place(void **state)
 			int k, c, seen[4] = { 0 }, summaries = 0;
 
 			g_maxdata0 = lay ? 4095 : 0xffff;
-			for (k = 0; k < 37; k++)
+			for (k = 0; k < 185; k++)
 				for (c = 0; c < 3; c++)
 					buf[k * 3 + c] = 1u + (uint32_t)((k * 7 + c * 1000) % 4000);
-			buf[5 * 3 + 1] = 0;
-			buf[10 * 3 + 1] = 4095;
-			buf[20 * 3 + 2] = 0xffff;
-			buf[35 * 3 + 0] = g_maxdata0;
-			buf[36 * 3 + 1] = 0;
+			for (k = 0; k < 4; k++)
+				buf[want[k].scan * 3 + want[k].c] = want[k].where[0] == 'b' ? 0 :
+				    want[k].c == 0 ? g_maxdata0 : 0xffff;
+			buf[158 * 3 + 1] = 4095;
 			pfx_open_nch(&f, 3, 0.05, 10.0, 0, bytes);
 			open_run(&f, 0);
-			daq_pipe_scans(f.p, buf, 37, -1, NULL);
+			for (k = 0; k < 5; k++)
+				assert_int_equal(daq_pipe_scans(f.p, buf + k * 37 * 3, 37, -1, NULL), 37);
 			assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
 			wait_done(f.p, req, &d);
 			assert_string_equal(d.status, "ok");
@@ -2585,7 +2589,7 @@ clip_at_every_place(void **state)
 			assert_int_equal(summaries, 3);
 			free(ev);
 			/* 0.05 s commits at 1 kHz: blocks of 50 */
-			assert_int_equal(check_stored_nch(f.path, d.run_id, 3, 0, 50, buf3_at, buf), 37);
+			assert_int_equal(check_stored_nch(f.path, d.run_id, 3, 0, 50, buf3_at, buf), 185);
 			pfx_cleanup(&f);
 		}
 }
