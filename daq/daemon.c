@@ -45,7 +45,20 @@
 #include "daq/source.h"
 
 #define MAX_CLIENTS 16
+/*
+ * The most scans a read asks the source for: a replay's 4096 (its room
+ * rule counts on whole reads of that many, section daq of README.md); a
+ * board's or the sim's READ_LIVE_SCANS.  A live read takes what has come
+ * since the last one, up to that, and the loop reads again at once
+ * (READS_PER_LOOP), so the cap bounds memory, not throughput: the read
+ * buffer (4 bytes a count) and the comedi source's byte buffer are
+ * touched as far as the largest read, which at 16 ch x 50 kHz after a
+ * late wake-up of a loaded machine was all of 4096 scans (256 KiB and
+ * 128 KiB, the most variable part of tankd's resident memory); 1024
+ * scans are 20 ms at 50 kHz.
+ */
 #define READ_SCANS 4096
+#define READ_LIVE_SCANS 1024
 #define READS_PER_LOOP 64
 /* runs whose end "run wait run=ID" still answers after they closed */
 #define CLOSED_KEPT 16
@@ -121,7 +134,8 @@ struct tankd {
 	double rate_t0;
 	int64_t rate_n0;
 	double achieved_hz;
-	uint32_t *buf;
+	uint32_t *buf;			/* read_scans scans */
+	size_t read_scans;		/* READ_SCANS (a replay) or READ_LIVE_SCANS */
 	int replay_done;
 };
 
@@ -1295,7 +1309,7 @@ source_work(struct tankd *t)
 	uint32_t creq;
 
 	for (k = 0; k < READS_PER_LOOP && t->src_started; k++) {
-		size_t want = READ_SCANS;
+		size_t want = t->read_scans;
 		flags = 0;
 		/* a replay waits for the writer instead of overrunning it */
 		if (t->cfg->source == DAQ_SRC_REPLAY && (want = daq_pipe_room(t->pipe)) > READ_SCANS)
@@ -1516,8 +1530,8 @@ tankd_run(const struct daq_config *cfg, int ready_fd)
 		    t->src->info.ch[i].maxdata, &e) != 0)
 			goto fail;
 	set_zero_chain(t, 0, NULL);
-	if ((t->buf = malloc((size_t)READ_SCANS * (size_t)t->src->info.nchan * sizeof *t->buf)) ==
-	    NULL) {
+	t->read_scans = cfg->source == DAQ_SRC_REPLAY ? READ_SCANS : READ_LIVE_SCANS;
+	if ((t->buf = malloc(t->read_scans * (size_t)t->src->info.nchan * sizeof *t->buf)) == NULL) {
 		util_err_set(&e, NULL, 0, NULL, "out of memory");
 		goto fail;
 	}

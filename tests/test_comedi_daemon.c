@@ -53,6 +53,16 @@ static double t0;
 static int64_t produced;
 static char fake_dev;
 static comedi_range fake_range = { -10.0, 10.0, UNIT_volt };
+/*
+ * The most bytes a read asked the board for: tankd reads a live source
+ * at most 1024 scans at a time (READ_LIVE_SCANS in daemon.c; 4 bytes a
+ * scan here), which bounds the memory its read buffers take; before, it
+ * asked for 4096 (16384 bytes).  The child exits READ_TOO_LARGE when a
+ * read asked for more (daemon_stop says so).
+ */
+#define READ_MAX_BYTES (1024 * 4)
+#define READ_TOO_LARGE 77
+static size_t read_asked_max;
 
 static void
 readable(int yes)
@@ -76,6 +86,8 @@ __wrap_read(int fd, void *buf, size_t n)
 
 	if (fd != pfd[0])
 		return __real_read(fd, buf, n);
+	if (n > read_asked_max)
+		read_asked_max = n;
 	if (phase == 0 && el > 0.6) {
 		errno = EPIPE;
 		return -1;
@@ -262,7 +274,9 @@ daemon_start(const char *daq_extra, const int *phases, int nphases)
 		int null = open("/dev/null", O_WRONLY);
 		if (getenv("TEST_VERBOSE") == NULL)
 			dup2(null, 2);
-		_exit(tankd_run(&cfg, -1));
+		int rc = tankd_run(&cfg, -1);
+
+		_exit(rc == 0 && read_asked_max > READ_MAX_BYTES ? READ_TOO_LARGE : rc);
 	}
 	child = pid;
 	for (i = 0; i < 100 && call("hello", out, sizeof out) != 0; i++)
@@ -280,6 +294,9 @@ daemon_stop(pid_t pid)
 	waitpid(pid, &status, 0);
 	child = -1;
 	assert_true(WIFEXITED(status));
+	if (WEXITSTATUS(status) == READ_TOO_LARGE)
+		fail_msg("tankd asked the board for more than %d bytes (1024 scans) in a read",
+		    READ_MAX_BYTES);
 	assert_int_equal(WEXITSTATUS(status), 0);
 	close(pfd[0]);
 	close(pfd[1]);
