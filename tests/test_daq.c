@@ -2542,6 +2542,99 @@ clipping(void **state)
 	pfx_cleanup(&f);
 }
 
+/* ctx: the scans pushed from scan 0, 3 counts each (clip_at_every_place) */
+static uint32_t
+buf3_at(const void *ctx, int64_t scan, int c)
+{
+	return ((const uint32_t *)ctx)[scan * 3 + c];
+}
+
+/*
+ * The staging pass (stage_counts in pipeline.c) finds a count at its
+ * channel's limit wherever it is in a read.  Five reads of 37 scans of 3
+ * channels, 111 counts each: the first 96 go through the loop that runs
+ * by sixteens, the last 15 (a read's scans 32-36) through the one after
+ * it.  Each read holds one count at a limit or none, since one found
+ * sends the whole read through the exact scan-by-scan check, which would
+ * find any other: 0 on channel 1 at the read's scan 5 (scan 5), 0xffff
+ * on channel 2 at 20 (57), maxdata on channel 0 at 35 (109), 0 on
+ * channel 1 at 36, the read's last count (147); the fifth has 4095 on
+ * channel 1 at 10 (158), a clip only where channel 1's maxdata were
+ * 4095.  Each way the pipeline stages counts: 4-byte and 2-byte buffers,
+ * channels of one maxdata (0xffff) and channel 0's at 4095 (each channel
+ * then its own limit).  The events, one summary a channel, and the
+ * counts stored as pushed.
+ */
+static void
+clip_at_every_place(void **state)
+{
+	static const struct { int64_t scan; int c; const char *where; } want[] = {
+		{ 5, 1, "bottom" }, { 57, 2, "top" }, { 109, 0, "top" }, { 147, 1, "bottom" },
+	};
+	uint32_t buf[185 * 3], req;
+	int bytes, lay;
+
+	for (bytes = 0; bytes <= 2; bytes += 2)
+		for (lay = 0; lay < 2; lay++) {
+			struct pfx f;
+			struct daq_done d;
+			struct db_event *ev;
+			struct db_run r;
+			size_t nev, i;
+			int k, c, seen[4] = { 0 }, summaries = 0;
+
+			g_maxdata0 = lay ? 4095 : 0xffff;
+			for (k = 0; k < 185; k++)
+				for (c = 0; c < 3; c++)
+					buf[k * 3 + c] = 1u + (uint32_t)((k * 7 + c * 1000) % 4000);
+			for (k = 0; k < 4; k++)
+				buf[want[k].scan * 3 + want[k].c] = want[k].where[0] == 'b' ? 0 :
+				    want[k].c == 0 ? g_maxdata0 : 0xffff;
+			buf[158 * 3 + 1] = 4095;
+			pfx_open_nch(&f, 3, 0.05, 10.0, 0, bytes);
+			open_run(&f, 0);
+			for (k = 0; k < 5; k++)
+				assert_int_equal(daq_pipe_scans(f.p, buf + k * 37 * 3, 37, -1, NULL), 37);
+			assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+			wait_done(f.p, req, &d);
+			assert_string_equal(d.status, "ok");
+			daq_pipe_close(f.p, NULL);
+			g_maxdata0 = 0xffff;
+			get_run(f.path, d.run_id, &r, &ev, &nev);
+			for (i = 0; i < nev; i++) {
+				size_t j;
+
+				if (strcmp(ev[i].kind, "clip") != 0)
+					continue;
+				if (strstr(ev[i].detail, "clipped (raw 0 or maxdata) in ")) {
+					summaries++;
+					assert_non_null(strstr(ev[i].detail, ev[i].channel_idx == 1 ?
+					    "in 2 scans" : "in 1 scans"));
+					continue;
+				}
+				for (j = 0; j < 4; j++)
+					if (want[j].scan == ev[i].scan && want[j].c == ev[i].channel_idx)
+						break;
+				if (j == 4)
+					fail_msg("%d-byte buffer, layout %d: a clip event at scan %lld "
+					    "channel %d", bytes ? bytes : 4, lay, (long long)ev[i].scan,
+					    ev[i].channel_idx);
+				assert_non_null(strstr(ev[i].detail, want[j].where));
+				seen[j]++;
+			}
+			for (k = 0; k < 4; k++)
+				if (seen[k] != 1)
+					fail_msg("%d-byte buffer, layout %d: %d clip events at scan %lld "
+					    "channel %d, not 1", bytes ? bytes : 4, lay, seen[k],
+					    (long long)want[k].scan, want[k].c);
+			assert_int_equal(summaries, 3);
+			free(ev);
+			/* 0.05 s commits at 1 kHz: blocks of 50 */
+			assert_int_equal(check_stored_nch(f.path, d.run_id, 3, 0, 50, buf3_at, buf), 185);
+			pfx_cleanup(&f);
+		}
+}
+
 /*
  * A clip storm: 16 channels at the smallest buffer tankd accepts (0.05 s
  * at 1 kHz: 4 data slots and the 64 kept for operations), each starting
@@ -3282,6 +3375,7 @@ main(void)
 		cmocka_unit_test(requested_ok_with_loss),
 		cmocka_unit_test(random_interleavings),
 		cmocka_unit_test(clipping),
+		cmocka_unit_test(clip_at_every_place),
 		cmocka_unit_test(clip_storm),
 		cmocka_unit_test(room_holds_clip_storm),
 		cmocka_unit_test(paced_room_offers_whole_reads),
