@@ -28,10 +28,12 @@ static const char *const terms[][2] = {
 	{ "pdfcairo size 16cm,10.5cm font 'DejaVu Sans,9'", "pdf" },
 };
 
+#define NUM_FMT "%.9g"
+
 static void
 num(FILE *f, double v)
 {
-	fprintf(f, "%.9g", v);
+	fprintf(f, NUM_FMT, v);
 }
 
 /*
@@ -257,6 +259,33 @@ history_block(FILE *f, int c, const double *t, const double *v, const unsigned c
 #define HISTORY_MARGIN 0.02
 
 /*
+ * [*lo, *hi] widened by HISTORY_MARGIN of its span each side, for a "set
+ * range": 1, or 0 (autoscale) where it has no span as the script prints
+ * it.  The ends go out with NUM_FMT's 9 digits, so numbers that differ
+ * only past them (2 and the next double) gave [2:2], which gnuplot refuses
+ * ("Can't plot with an empty y range!"), failing the report where its
+ * autoscale widens a single value; an end past DBL_MAX printed "inf", an
+ * undefined variable to gnuplot.
+ */
+static int
+history_widen(double *lo, double *hi)
+{
+	char a[40], b[40];
+	double m;
+
+	if (!(*hi > *lo))
+		return 0;
+	m = HISTORY_MARGIN * (*hi - *lo);
+	snprintf(a, sizeof a, NUM_FMT, *lo - m);
+	snprintf(b, sizeof b, NUM_FMT, *hi + m);
+	if (!isfinite(*lo - m) || !isfinite(*hi + m) || !(strtod(a, NULL) < strtod(b, NULL)))
+		return 0;
+	*lo -= m;
+	*hi += m;
+	return 1;
+}
+
+/*
  * The x range of a time history: from the first to the last time any
  * channel has, widened by HISTORY_MARGIN.  0 (autoscale) when there is
  * no span (report_figures_write draws no history of fewer than 2 scans).
@@ -265,7 +294,6 @@ static int
 history_xrange(const double *const ct[3], const double *const cv[3], size_t n, double *lo,
     double *hi)
 {
-	double m;
 	size_t k;
 	int p;
 
@@ -277,12 +305,7 @@ history_xrange(const double *const ct[3], const double *const cv[3], size_t n, d
 				*lo = fmin(*lo, ct[p][k]);
 				*hi = fmax(*hi, ct[p][k]);
 			}
-	if (!(*hi > *lo))
-		return 0;
-	m = HISTORY_MARGIN * (*hi - *lo);
-	*lo -= m;
-	*hi += m;
-	return 1;
+	return history_widen(lo, hi);
 }
 
 /*
@@ -296,7 +319,6 @@ history_xrange(const double *const ct[3], const double *const cv[3], size_t n, d
 static int
 history_yrange(const double *v, size_t n, double *lo, double *hi)
 {
-	double m;
 	size_t k;
 
 	*lo = INFINITY;
@@ -306,12 +328,7 @@ history_yrange(const double *v, size_t n, double *lo, double *hi)
 			*lo = fmin(*lo, v[k]);
 			*hi = fmax(*hi, v[k]);
 		}
-	if (!(*hi > *lo))
-		return 0;
-	m = HISTORY_MARGIN * (*hi - *lo);
-	*lo -= m;
-	*hi += m;
-	return 1;
+	return history_widen(lo, hi);
 }
 
 /* Time history of one run: speed, drag and trim, the steady window shaded. */

@@ -2685,6 +2685,60 @@ test_history_y_inside(void **state)
 	rm_tree(dir);
 }
 
+/*
+ * A panel whose numbers differ only past the 9 digits the script prints
+ * them with (a speed of 2 m/s and the next double above it, as a value
+ * computed from others can come out) has a spread in doubles but none in
+ * the script: the y range set from it read [2:2], and gnuplot refused the
+ * figure ("Can't plot with an empty y range!", exit 1), so the whole
+ * report failed where autoscale (a channel of one value, as the script
+ * shows it) draws it.  figures_capture runs the real gnuplot: it must
+ * succeed, and every range the script sets must have finite ends, the
+ * lower below the upper as printed.
+ */
+static void
+test_history_y_printed_apart(void **state)
+{
+	enum { N = 400 };
+	static double speed[N], drag[N];
+	const double dt_s = 1.0 / RATE_HZ;
+	struct report_data d;
+	char dir[340], *txt, *at;
+	double lo, hi;
+	size_t i;
+	int nr = 0;
+
+	(void)state;
+	memset(&d, 0, sizeof d);
+	d.n_runs = 1;
+	d.runs = calloc(d.n_runs, sizeof *d.runs);
+	assert_non_null(d.runs);
+	for (i = 0; i < N; i++) {
+		speed[i] = i % 2 ? nextafter(2.0, 3.0) : 2.0;
+		drag[i] = 1.0 + 1e-3 * (double)i;
+	}
+	assert_int_equal(report_series_decimate(&d.runs[0].hist, speed, drag, NULL, N, 0, dt_s), 0);
+	d.runs[0].seq = 1;
+	d.runs[0].run_id = 1;
+	d.runs[0].t1_s = d.runs[0].t2_s = NAN;
+	txt = figures_capture(&d, "yprinted", dir, sizeof dir);
+	for (at = txt; (at = strstr(at, "set yrange [")) != NULL; at++) {
+		if (sscanf(at, "set yrange [%lf:%lf]", &lo, &hi) != 2) {
+			/* the comparison figures' floor, [lo:*]: an open end */
+			assert_non_null(strstr(at, ":*]"));
+			continue;
+		}
+		if (!(isfinite(lo) && isfinite(hi) && lo < hi))
+			fail_msg("y range [%.17g:%.17g] as printed", lo, hi);
+		nr++;
+	}
+	/* the drag's own range is still set: the check above saw one at least */
+	assert_true(nr >= 1);
+	free(txt);
+	report_data_free(&d);
+	rm_tree(dir);
+}
+
 static int
 setup(void **state)
 {
@@ -2756,6 +2810,7 @@ main(void)
 		cmocka_unit_test(test_history_gaps),
 		cmocka_unit_test(test_history_ends_inside),
 		cmocka_unit_test(test_history_y_inside),
+		cmocka_unit_test(test_history_y_printed_apart),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
