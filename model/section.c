@@ -262,7 +262,8 @@ section_parse_text(const char *text, const char *label, struct section *out,
 	} else {
 		if (r->n < 5) {
 			util_err_set(err, label, r->line[r->n - 1], "",
-			    "only %d points: a section needs at least 3 per surface", r->n);
+			    "only %d point%s: a section needs at least 3 per surface", r->n,
+			    util_plural_s(r->n));
 			goto out;
 		}
 		ile = 0;

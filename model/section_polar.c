@@ -111,7 +111,8 @@ section_polar_parse_text(const char *text, const char *label, struct section_pol
 		p->cm[k] = nt == 4 ? v[3] : 0.0;
 	}
 	if (p->n < 3) {
-		util_err_set(err, label, 0, NULL, "%d rows: a polar needs at least 3", p->n);
+		util_err_set(err, label, 0, NULL, "%d row%s: a polar needs at least 3", p->n,
+		    util_plural_s(p->n));
 		goto out;
 	}
 	p->has_cm = ncol == 4;

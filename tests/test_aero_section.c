@@ -322,6 +322,39 @@ test_bad_section_text(void **state)
 	assert_int_equal(section_parse_text(NULL, "x", &s, &err), -1);
 }
 
+/*
+ * A count of 1 takes its noun in the singular, as util_plural_s has every
+ * message that prints one (64d3267 left the model's out): they said
+ * "only 1 points" and "1 rows".
+ */
+static void
+test_bad_text_one_counted(void **state)
+{
+	static struct section s;
+	static struct section_polar p;
+	struct util_err err;
+	char buf[700];
+
+	(void)state;
+	util_err_clear(&err);
+	assert_int_equal(section_parse_text("X\n1 0\n", "b.dat", &s, &err), -1);
+	assert_string_equal(util_err_str(&err, buf, sizeof buf),
+	    "b.dat:2: only 1 point: a section needs at least 3 per surface");
+	util_err_clear(&err);
+	assert_int_equal(section_parse_text("X\n1 0\n0 0\n", "b.dat", &s, &err), -1);
+	assert_string_equal(util_err_str(&err, buf, sizeof buf),
+	    "b.dat:3: only 2 points: a section needs at least 3 per surface");
+	util_err_clear(&err);
+	assert_int_equal(section_polar_parse_text("0 0.4 0.01\n", "p.txt", &p, &err), -1);
+	assert_string_equal(util_err_str(&err, buf, sizeof buf),
+	    "p.txt: 1 row: a polar needs at least 3");
+	util_err_clear(&err);
+	assert_int_equal(section_polar_parse_text("0 0.4 0.01\n1 0.5 0.02\n", "p.txt", &p, &err),
+	    -1);
+	assert_string_equal(util_err_str(&err, buf, sizeof buf),
+	    "p.txt: 2 rows: a polar needs at least 3");
+}
+
 static void
 test_naca_codes(void **state)
 {
@@ -429,6 +462,7 @@ main(void)
 		cmocka_unit_test(test_naca_codes),
 		cmocka_unit_test(test_polar),
 		cmocka_unit_test(test_bad_polar),
+		cmocka_unit_test(test_bad_text_one_counted),
 	};
 
 	gsl_set_error_handler_off();
