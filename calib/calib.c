@@ -449,7 +449,8 @@ calib_find(const char *dir, const char *id, struct util_err *err)
 	struct calib *c;
 
 	if (!calib_id_ok(id)) {
-		util_err_set(err, NULL, 0, "calib_id", "'%s' is not a usable calibration id", id);
+		util_err_set(err, NULL, 0, "calib_id", "'%s' is not a usable calibration id ("
+		    CALIB_ID_RULE ")", id);
 		return NULL;
 	}
 	if ((size_t)snprintf(path, sizeof path, "%s/%s.cal", dir, id) >= sizeof path) {

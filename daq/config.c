@@ -429,8 +429,10 @@ channel_key(struct parse_state *ps, const char *k, const char *v, struct util_er
 	if (strcmp(k, "calib") == 0) {
 		if (copy_text(ch->calib_id, sizeof ch->calib_id, v, key, err))
 			return -1;
-		if (strchr(v, '/') || v[0] == '.')
-			return util_err_set(err, NULL, 0, key, "'%s' is not a calibration id", v);
+		/* calib_find's rule, said here with the key's line as the calib commands say it */
+		if (!calib_id_ok(v))
+			return util_err_set(err, NULL, 0, key, "'%s' is not a calibration id ("
+			    CALIB_ID_RULE ")", v);
 		return 0;
 	}
 	if (strcmp(k, "zero") == 0) {
