@@ -264,8 +264,9 @@ history_block(FILE *f, int c, const double *t, const double *v, const unsigned c
  * it.  The ends go out with NUM_FMT's 9 digits, so numbers that differ
  * only past them (2 and the next double) gave [2:2], which gnuplot refuses
  * ("Can't plot with an empty y range!"), failing the report where its
- * autoscale widens a single value; an end past DBL_MAX printed "inf", an
- * undefined variable to gnuplot.
+ * autoscale widens a single value.  An end past DBL_MAX would print
+ * "inf", an undefined variable to gnuplot (which plots no number that
+ * large either way: autoscale then says "all points y value undefined").
  */
 static int
 history_widen(double *lo, double *hi)
