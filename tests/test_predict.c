@@ -2246,6 +2246,83 @@ test_scan_grid_same_bits(void **state)
 }
 
 /*
+ * Whole equilibrium results of a and b (the same vehicle, one with its
+ * grid, one without) at both scales over test_scan_grid_same_bits's
+ * speeds: the same status and bits.  The answers with a wetted hull, the
+ * ones whose solve took the spray's terms.
+ */
+static int
+grid_same_answers(const struct vehicle *a, const struct vehicle *b)
+{
+	static const double fn[] = { 2.0, 3.0, 4.5, 6.0, 7.5, 8.5, 9.5 };
+	struct equilibrium_result ra, rb;
+	int i, sc, wet = 0;
+
+	for (sc = 0; sc < 2; sc++)
+		for (i = 0; i < (int)(sizeof(fn) / sizeof(fn[0])); i++) {
+			const struct vehicle_scale *as = sc ? &a->model : &a->full;
+			const struct vehicle_scale *bs = sc ? &b->model : &b->full;
+			double sp = vehicle_speed_at_fn(a, sc ? PREDICT_MODEL : PREDICT_FULL,
+			    fn[i]);
+			int sa, sb;
+
+			memset(&ra, 0, sizeof(ra));
+			memset(&rb, 0, sizeof(rb));
+			sa = equilibrium_planing(a, as, sp, as->density_kgpm3, as->viscosity_m2ps,
+			    1e-5, 100, &ra);
+			sb = equilibrium_planing(b, bs, sp, bs->density_kgpm3, bs->viscosity_m2ps,
+			    1e-5, 100, &rb);
+			assert_int_equal(sa, sb);
+			assert_memory_equal(&ra, &rb, sizeof(ra));
+			wet += sa >= 0 && ra.att.lambda > 0;
+		}
+	return wet;
+}
+
+/*
+ * What the grid holds is read only where it says so.  A grid marked not
+ * formed (grid.ok 0, as in a vehicle the loader did not finish) is not
+ * read at all: the default vehicle's copy with every other byte of its
+ * grid 0xff (NaN trims and terms, every spray bit set, its deadrise the
+ * hull's) gives the loaded vehicle's bits; with ctx_init taking the grid
+ * whatever grid.ok, this fails (the k 0 half of test_scan_grid_same_bits,
+ * whose grid is still right, cannot tell).  And a grid point whose spray
+ * spray_whisker_angles refused (deadrise 0: at every trim, grid.spray_ok
+ * 0) is not taken: the loaded vehicle of deadrise_deg = 0, its grid's
+ * deadrise the hull's, gives the bits of its copy without a grid; with
+ * spray_ok's bit not checked, the refused point's zero angles give a NaN
+ * spray drag and this fails.
+ */
+static void
+test_scan_grid_unformed_not_read(void **state)
+{
+	static const struct vehicle_override ov[] = { { "hull.deadrise_deg", "0" } };
+	struct vehicle *v, *d0, *c;
+	int k;
+
+	(void)state;
+	v = test_vehicle_load(NULL, 0);
+	d0 = test_vehicle_load(ov, 1);
+	c = malloc(sizeof(*c));
+	assert_non_null(c);
+	assert_true(v->grid.ok && d0->grid.ok);
+	assert_true(d0->grid.spray_ok == 0 && d0->grid.deadrise_rad == d0->full.hull.deadrise_rad);
+	for (k = 0; k < 2; k++) {
+		const struct vehicle *ref = k == 0 ? v : d0;
+
+		*c = *ref;	/* shares ref's wings: freed with ref alone */
+		memset(&c->grid, 0xff, sizeof(c->grid));
+		c->grid.ok = 0;
+		c->grid.deadrise_rad = ref->full.hull.deadrise_rad;
+		/* wetted answers: the spray's terms were asked for */
+		assert_true(grid_same_answers(ref, c) > 0);
+	}
+	free(c);
+	vehicle_free(d0);
+	vehicle_free(v);
+}
+
+/*
  * A pre-planing point at exactly the Fn_vol 2 anchor's speed, in the
  * scale's own water and with the default options (a sweep's Fn_vol 2.0
  * point), takes the anchor's equilibrium for its resistance blend
@@ -2947,6 +3024,7 @@ main(void)
 		cmocka_unit_test(test_blend_note_whole),
 		cmocka_unit_test(test_anchor_speed_reused),
 		cmocka_unit_test(test_scan_grid_same_bits),
+		cmocka_unit_test(test_scan_grid_unformed_not_read),
 		cmocka_unit_test(test_anchor_reuse_only_its_own),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_preplaning_eval_failed_note),
