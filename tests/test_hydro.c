@@ -845,23 +845,26 @@ test_savitsky_hint_prepare(void **state)
 }
 
 /*
- * savitsky_keel_depth_at_trim stands in for the attitude's keel depth
- * where the vehicle equilibrium only needs to know where the wings sit:
- * the same bits as savitsky_attitude_at_trim's keel_depth_m, at trims
- * 0.2-25 deg and wetted lengths 0-30 (dry chines below the wet-chine
- * threshold 2 lambda b = b tan(beta) / (pi tan(tau)), wet above), for two
- * deadrises and beams (the prepared trim's retrim too), to the bit.
+ * The states two tests sweep: the prototype's beam at 18 deg deadrise and
+ * the model's at 0, trims 0.2-25 deg in steps of 0.2 (the first through
+ * savitsky_trim_prepare, the rest its retrim's terms, as the equilibrium
+ * forms them), wetted lengths 0 to 0.05 n_lambda; fn sees each.
  */
+struct state_sweep {
+	const struct savitsky_hull *h;
+	const struct savitsky_flow *f;
+	const struct savitsky_trim *t;
+	double tau_rad, lambda;
+};
+
 static void
-test_keel_depth(void **state)
+states_sweep(int n_lambda, void (*fn)(const struct state_sweep *, void *), void *arg)
 {
 	static const double beams_m[] = { 2.4, 0.157 }, deadrise_deg[] = { 18, 0 };
 	struct savitsky_flow f = { 20, 1025, 1.19e-6, 9.81, FRICTION_ITTC57, 0 };
-	struct savitsky_attitude a;
 	struct savitsky_trim t;
-	int i, j, k, dry = 0, wet = 0;
+	int i, j, k;
 
-	(void)state;
 	for (i = 0; i < 2; i++) {
 		struct savitsky_hull h = { beams_m[i], deadrise_deg[i] * DEG, 3.7, 0.8, 0, 0, 0 };
 
@@ -870,20 +873,49 @@ test_keel_depth(void **state)
 
 			assert_int_equal(j == 0 ? savitsky_trim_prepare(&h, tau, &t) :
 			    savitsky_trim_retrim(&t, tau, &t), HYDRO_OK);
-			for (k = 0; k <= 600; k++) {
-				double lambda = 0.05 * k;
+			for (k = 0; k <= n_lambda; k++) {
+				struct state_sweep s = { &h, &f, &t, tau, 0.05 * k };
 
-				assert_true(savitsky_attitude_at_trim(&h, &f, &t, lambda, &a) >= 0);
-				if (savitsky_keel_depth_at_trim(&h, &t, lambda) != a.keel_depth_m)
-					fail_msg("beam %g m, trim %.1f deg, lambda %g: %.17g, the attitude's "
-					    "%.17g", beams_m[i], tau / DEG, lambda,
-					    savitsky_keel_depth_at_trim(&h, &t, lambda), a.keel_depth_m);
-				dry += a.chine_wet_m == 0;
-				wet += a.chine_wet_m > 0;
+				fn(&s, arg);
 			}
 		}
 	}
-	assert_true(dry > 1000 && wet > 1000);
+}
+
+/*
+ * savitsky_keel_depth_at_trim stands in for the attitude's keel depth
+ * where the vehicle equilibrium only needs to know where the wings sit:
+ * the same bits as savitsky_attitude_at_trim's keel_depth_m, at trims
+ * 0.2-25 deg and wetted lengths 0-30 (dry chines below the wet-chine
+ * threshold 2 lambda b = b tan(beta) / (pi tan(tau)), wet above), for two
+ * deadrises and beams (the prepared trim's retrim too), to the bit.
+ */
+struct keel_count { int dry, wet; };
+
+static void
+keel_depth_at(const struct state_sweep *s, void *arg)
+{
+	struct keel_count *c = arg;
+	struct savitsky_attitude a;
+	double d;
+
+	assert_true(savitsky_attitude_at_trim(s->h, s->f, s->t, s->lambda, &a) >= 0);
+	d = savitsky_keel_depth_at_trim(s->h, s->t, s->lambda);
+	if (d != a.keel_depth_m)
+		fail_msg("beam %g m, trim %.1f deg, lambda %g: %.17g, the attitude's %.17g",
+		    s->h->beam_m, s->tau_rad / DEG, s->lambda, d, a.keel_depth_m);
+	c->dry += a.chine_wet_m == 0;
+	c->wet += a.chine_wet_m > 0;
+}
+
+static void
+test_keel_depth(void **state)
+{
+	struct keel_count c = { 0, 0 };
+
+	(void)state;
+	states_sweep(600, keel_depth_at, &c);
+	assert_true(c.dry > 1000 && c.wet > 1000);
 }
 
 /*
@@ -893,40 +925,33 @@ test_keel_depth(void **state)
  * 0-6, for two deadrises and beams, many of them outside the fitted range
  * (a note) and many inside.
  */
+struct noted_count { int noted, plain; };
+
+static void
+attitude_noted_at(const struct state_sweep *s, void *arg)
+{
+	struct noted_count *c = arg;
+	struct savitsky_attitude a, b;
+	int sa, sb;
+
+	memset(&a, 0, sizeof a);
+	memset(&b, 0, sizeof b);
+	sa = savitsky_attitude_at(s->h, s->f, s->tau_rad, s->lambda, &a);
+	sb = savitsky_attitude_noted_at_trim(s->h, s->f, s->t, s->lambda, &b);
+	assert_int_equal(sa, sb);
+	assert_memory_equal(&a, &b, sizeof a);
+	c->noted += a.note[0] != '\0';
+	c->plain += sa == HYDRO_OK;
+}
+
 static void
 test_attitude_noted_at_trim(void **state)
 {
-	static const double beams_m[] = { 2.4, 0.157 }, deadrise_deg[] = { 18, 0 };
-	struct savitsky_flow f = { 20, 1025, 1.19e-6, 9.81, FRICTION_ITTC57, 0 };
-	struct savitsky_attitude a, b;
-	struct savitsky_trim t;
-	int i, j, k, noted = 0, plain = 0;
+	struct noted_count c = { 0, 0 };
 
 	(void)state;
-	for (i = 0; i < 2; i++) {
-		struct savitsky_hull h = { beams_m[i], deadrise_deg[i] * DEG, 3.7, 0.8, 0, 0, 0 };
-
-		for (j = 0; j <= 124; j++) {
-			double tau = (0.2 + 0.2 * j) * DEG;
-
-			assert_int_equal(j == 0 ? savitsky_trim_prepare(&h, tau, &t) :
-			    savitsky_trim_retrim(&t, tau, &t), HYDRO_OK);
-			for (k = 0; k <= 120; k++) {
-				double lambda = 0.05 * k;
-				int sa, sb;
-
-				memset(&a, 0, sizeof a);
-				memset(&b, 0, sizeof b);
-				sa = savitsky_attitude_at(&h, &f, tau, lambda, &a);
-				sb = savitsky_attitude_noted_at_trim(&h, &f, &t, lambda, &b);
-				assert_int_equal(sa, sb);
-				assert_memory_equal(&a, &b, sizeof a);
-				noted += a.note[0] != '\0';
-				plain += sa == HYDRO_OK;
-			}
-		}
-	}
-	assert_true(noted > 1000 && plain > 1000);
+	states_sweep(120, attitude_noted_at, &c);
+	assert_true(c.noted > 1000 && c.plain > 1000);
 }
 
 /*

@@ -2545,6 +2545,25 @@ test_history_gaps(void **state)
 }
 
 /*
+ * d as the time-history tests want it: one run (seq 1, id 1, no steady
+ * window) whose history is speed and drag, n scans dt_s apart.  The
+ * caller frees it (report_data_free).
+ */
+static void
+one_run_history(struct report_data *d, const double *speed, const double *drag, size_t n,
+    double dt_s)
+{
+	memset(d, 0, sizeof(*d));
+	d->n_runs = 1;
+	d->runs = calloc(d->n_runs, sizeof *d->runs);
+	assert_non_null(d->runs);
+	assert_int_equal(report_series_decimate(&d->runs[0].hist, speed, drag, NULL, n, 0, dt_s), 0);
+	d->runs[0].seq = 1;
+	d->runs[0].run_id = 1;
+	d->runs[0].t1_s = d->runs[0].t2_s = NAN;
+}
+
+/*
  * A number alone at a time history's first or last scan is drawn inside
  * the frame: run 1's drag (1,000 scans at 200 Hz, t 0 to 4.995 s) has a
  * number only at scans 0 and 999 and in 400-599, so gnuplot's x autoscale
@@ -2569,18 +2588,11 @@ test_history_ends_inside(void **state)
 	size_t i, n;
 
 	(void)state;
-	memset(&d, 0, sizeof d);
-	d.n_runs = 1;
-	d.runs = calloc(d.n_runs, sizeof *d.runs);
-	assert_non_null(d.runs);
 	for (i = 0; i < N; i++) {
 		speed[i] = 1.0 + 1e-3 * (double)i;
 		drag[i] = i == 0 || i == N - 1 || (i >= 400 && i < 600) ? 2.0 + 1e-3 * (double)i : NAN;
 	}
-	assert_int_equal(report_series_decimate(&d.runs[0].hist, speed, drag, NULL, N, 0, dt_s), 0);
-	d.runs[0].seq = 1;
-	d.runs[0].run_id = 1;
-	d.runs[0].t1_s = d.runs[0].t2_s = NAN;
+	one_run_history(&d, speed, drag, N, dt_s);
 	txt = figures_capture(&d, "ends", dir, sizeof dir);
 	/* the run's script: after the comparison figures', from its speed's block */
 	h = strstr(txt, "$C0 << EOD\n");
@@ -2631,19 +2643,12 @@ test_history_y_inside(void **state)
 	int c;
 
 	(void)state;
-	memset(&d, 0, sizeof d);
-	d.n_runs = 1;
-	d.runs = calloc(d.n_runs, sizeof *d.runs);
-	assert_non_null(d.runs);
 	for (i = 0; i < N; i++) {
 		speed[i] = 1.0 + 1e-3 * (double)i;
 		drag[i] = i == 100 ? 5.0 : i == 800 ? -1.0 :
 		    i >= 400 && i < 600 ? 2.0 + 1e-3 * (double)i : NAN;
 	}
-	assert_int_equal(report_series_decimate(&d.runs[0].hist, speed, drag, NULL, N, 0, dt_s), 0);
-	d.runs[0].seq = 1;
-	d.runs[0].run_id = 1;
-	d.runs[0].t1_s = d.runs[0].t2_s = NAN;
+	one_run_history(&d, speed, drag, N, dt_s);
 	txt = figures_capture(&d, "yends", dir, sizeof dir);
 	h = strstr(txt, "$C0 << EOD\n");
 	assert_non_null(h);
@@ -2709,18 +2714,11 @@ test_history_y_printed_apart(void **state)
 	int nr = 0;
 
 	(void)state;
-	memset(&d, 0, sizeof d);
-	d.n_runs = 1;
-	d.runs = calloc(d.n_runs, sizeof *d.runs);
-	assert_non_null(d.runs);
 	for (i = 0; i < N; i++) {
 		speed[i] = i % 2 ? nextafter(2.0, 3.0) : 2.0;
 		drag[i] = 1.0 + 1e-3 * (double)i;
 	}
-	assert_int_equal(report_series_decimate(&d.runs[0].hist, speed, drag, NULL, N, 0, dt_s), 0);
-	d.runs[0].seq = 1;
-	d.runs[0].run_id = 1;
-	d.runs[0].t1_s = d.runs[0].t2_s = NAN;
+	one_run_history(&d, speed, drag, N, dt_s);
 	txt = figures_capture(&d, "yprinted", dir, sizeof dir);
 	for (at = txt; (at = strstr(at, "set yrange [")) != NULL; at++) {
 		if (sscanf(at, "set yrange [%lf:%lf]", &lo, &hi) != 2) {
