@@ -2172,84 +2172,10 @@ test_blend_status(void **state)
 
 
 /*
- * The scan grid's calls of the trims' and the spray's terms, formed by
- * the loader (equilibrium_grid_prepare), give the bits a context forms
- * for itself: the default vehicle's equilibrium at both scales over
- * Fn_vol 2..9.5 (pre-take-off, the hump, near and past take-off) with the
- * grid and with it marked not formed, whole results compared.  And the
- * spray's angles of another deadrise are not read: the vehicle's hull
- * replaced by one of 24 deg deadrise (the file's is 18) after loading,
- * its grid still the 18 deg one's, must give the bits of a vehicle loaded
- * with deadrise_deg = 24; with the grid's angles taken whatever the
- * deadrise (equilibrium.c's grid_spray set to 1) they are 18 deg's, and
- * this fails.  The deadrise is one the wings do not see (the loader's
- * aero geometry has no deadrise), so the two vehicles differ in it alone.
- */
-static void
-test_scan_grid_same_bits(void **state)
-{
-	static const struct vehicle_override ov[] = { { "hull.deadrise_deg", "24" } };
-	static const double fn[] = { 2.0, 3.0, 4.5, 6.0, 7.5, 8.5, 9.5 };
-	struct vehicle *v, *d24, *c;
-	struct equilibrium_result a, b;
-	int i, k, sc, moved = 0;
-
-	(void)state;
-	v = test_vehicle_load(NULL, 0);
-	d24 = test_vehicle_load(ov, 1);
-	c = malloc(sizeof(*c));
-	assert_non_null(c);
-	assert_true(v->grid.ok);
-	for (k = 0; k < 2; k++) {
-		/* k 0: the grid marked not formed; k 1: d24's hull under v's grid */
-		*c = *v;	/* shares v's wings: freed with v alone */
-		if (k == 0) {
-			c->grid.ok = 0;
-		} else {
-			c->full.hull = d24->full.hull;
-			c->model.hull = d24->model.hull;
-		}
-		for (sc = 0; sc < 2; sc++)
-			for (i = 0; i < (int)(sizeof(fn) / sizeof(fn[0])); i++) {
-				const struct vehicle *ref = k == 0 ? v : d24;
-				const struct vehicle_scale *rs = sc ? &ref->model : &ref->full;
-				const struct vehicle_scale *cs = sc ? &c->model : &c->full;
-				double sp = vehicle_speed_at_fn(ref, sc ? PREDICT_MODEL : PREDICT_FULL,
-				    fn[i]);
-				int sa, sb;
-
-				memset(&a, 0, sizeof(a));
-				memset(&b, 0, sizeof(b));
-				sa = equilibrium_planing(ref, rs, sp, rs->density_kgpm3, rs->viscosity_m2ps,
-				    1e-5, 100, &a);
-				sb = equilibrium_planing(c, cs, sp, cs->density_kgpm3, cs->viscosity_m2ps,
-				    1e-5, 100, &b);
-				assert_int_equal(sa, sb);
-				assert_memory_equal(&a, &b, sizeof(a));
-				if (k == 1 && sa >= 0) {
-					/* the hull change must show, else this could not tell */
-					struct equilibrium_result o;
-					const struct vehicle_scale *vs = sc ? &v->model : &v->full;
-
-					memset(&o, 0, sizeof(o));
-					if (equilibrium_planing(v, vs, sp, vs->density_kgpm3,
-					    vs->viscosity_m2ps, 1e-5, 100, &o) >= 0 &&
-					    o.att.trim_rad != a.att.trim_rad)
-						moved++;
-				}
-			}
-	}
-	assert_true(moved > 0);
-	free(c);
-	vehicle_free(d24);
-	vehicle_free(v);
-}
-
-/*
  * Whole equilibrium results of a and b (the same vehicle, one with its
- * grid, one without) at both scales over test_scan_grid_same_bits's
- * speeds: the same status and bits.  The answers with a wetted hull, the
- * ones whose solve took the spray's terms.
+ * grid, one without) at both scales over Fn_vol 2..9.5 (pre-take-off, the
+ * hump, near and past take-off): the same status and bits.  The answers
+ * with a wetted hull, the ones whose solve took the spray's terms.
  */
 static int
 grid_same_answers(const struct vehicle *a, const struct vehicle *b)
@@ -2277,6 +2203,65 @@ grid_same_answers(const struct vehicle *a, const struct vehicle *b)
 			wet += sa >= 0 && ra.att.lambda > 0;
 		}
 	return wet;
+}
+
+/*
+ * The scan grid's calls of the trims' and the spray's terms, formed by
+ * the loader (equilibrium_grid_prepare), give the bits a context forms
+ * for itself: the default vehicle's equilibrium at both scales over
+ * Fn_vol 2..9.5 (pre-take-off, the hump, near and past take-off) with the
+ * grid and with it marked not formed, whole results compared.  And the
+ * spray's angles of another deadrise are not read: the vehicle's hull
+ * replaced by one of 24 deg deadrise (the file's is 18) after loading,
+ * its grid still the 18 deg one's, must give the bits of a vehicle loaded
+ * with deadrise_deg = 24; with the grid's angles taken whatever the
+ * deadrise (equilibrium.c's grid_spray set to 1) they are 18 deg's, and
+ * this fails.  The deadrise is one the wings do not see (the loader's
+ * aero geometry has no deadrise), so the two vehicles differ in it alone.
+ */
+static void
+test_scan_grid_same_bits(void **state)
+{
+	static const struct vehicle_override ov[] = { { "hull.deadrise_deg", "24" } };
+	struct vehicle *v, *d24, *c;
+	struct equilibrium_result a, b;
+	int k, sc, moved = 0;
+
+	(void)state;
+	v = test_vehicle_load(NULL, 0);
+	d24 = test_vehicle_load(ov, 1);
+	c = malloc(sizeof(*c));
+	assert_non_null(c);
+	assert_true(v->grid.ok);
+	for (k = 0; k < 2; k++) {
+		/* k 0: the grid marked not formed; k 1: d24's hull under v's grid */
+		*c = *v;	/* shares v's wings: freed with v alone */
+		if (k == 0) {
+			c->grid.ok = 0;
+		} else {
+			c->full.hull = d24->full.hull;
+			c->model.hull = d24->model.hull;
+		}
+		assert_true(grid_same_answers(k == 0 ? v : d24, c) > 0);
+	}
+	/* the hull change must show at the hump, else this could not tell */
+	for (sc = 0; sc < 2; sc++) {
+		const struct vehicle_scale *vs = sc ? &v->model : &v->full;
+		const struct vehicle_scale *ds = sc ? &d24->model : &d24->full;
+		double sp = vehicle_speed_at_fn(v, sc ? PREDICT_MODEL : PREDICT_FULL, 3.0);
+
+		memset(&a, 0, sizeof(a));
+		memset(&b, 0, sizeof(b));
+		assert_true(equilibrium_planing(v, vs, sp, vs->density_kgpm3, vs->viscosity_m2ps,
+		    1e-5, 100, &a) >= 0);
+		assert_true(equilibrium_planing(d24, ds, sp, ds->density_kgpm3, ds->viscosity_m2ps,
+		    1e-5, 100, &b) >= 0);
+		moved += a.att.trim_rad != b.att.trim_rad;
+	}
+	assert_int_equal(moved, 2);
+	free(c);
+	vehicle_free(d24);
+	vehicle_free(v);
 }
 
 /*
