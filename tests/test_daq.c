@@ -32,6 +32,7 @@
 #include "daq/proto.h"
 #include "daq/ring.h"
 #include "daq/response.h"
+#include "daq/source.h"
 #include "db/db.h"
 #include "db/db_internal.h"
 
@@ -2636,6 +2637,120 @@ clip_at_every_place(void **state)
 }
 
 /*
+ * The count channel 1 of the replayed recording holds at scan k: all four
+ * bytes in use (below 2^32 - 1, its maxdata, and not 0), each byte a
+ * different function of k, so a byte lost or moved changes it.
+ */
+static uint32_t
+wide_at(int64_t k)
+{
+	return 0x01000000u + (uint32_t)k * 0x02030405u % 0xfd000000u;
+}
+
+/*
+ * tank replay's read (rp_read in src_replay.c) lays each channel's
+ * stored little-endian bytes into the scans itself since 878229b: a
+ * recording of a 2-byte channel (the pipeline's, 990 scans in blocks of
+ * 50, the last of them 40) beside a 4-byte
+ * one of maxdata 2^32 - 1 whose counts use every byte (wide_at, put in
+ * with sqlite3 and their CRCs made again) reads back count for count, at
+ * the recorded scans, whatever the read sizes (7, then 4096).  No other
+ * test replays a 4-byte channel: the read with the top byte dropped, or
+ * the bytes taken big-endian, passed every test.
+ */
+static void
+replay_reads_stored_bytes(void **state)
+{
+	static const struct daq_config cfg;
+	struct pfx f;
+	struct daq_done d;
+	struct daq_source *src;
+	struct daq_action a;
+	struct util_err e;
+	sqlite3 *h;
+	sqlite3_stmt *st, *up;
+	uint32_t req, buf[4096 * 2], *pushed;
+	int64_t got = 0, first;
+	size_t max = 7;
+	long n, k;
+	int flags, stopped = 0, loops = 0;
+
+	(void)state;
+	assert_non_null(pushed = malloc(990 * 2 * sizeof *pushed));
+	for (k = 0; k < 990 * 2; k++)
+		pushed[k] = pattern(k / 2, (int)(k % 2));
+	pfx_open_nch(&f, 2, 0.05, 10.0, 0, 0);
+	open_run(&f, 0);
+	daq_pipe_scans(f.p, pushed, 990, -1, NULL);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_int_equal(d.scans, 990);
+	daq_pipe_close(f.p, NULL);
+
+	/* channel 1 made 4 bytes wide, its blocks rewritten with wide_at's counts */
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	assert_int_equal(sqlite3_exec(h, "BEGIN; UPDATE channels SET sample_bytes = 4, "
+	    "maxdata = 4294967295 WHERE idx = 1", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT id, first_scan, n FROM blocks WHERE "
+	    "channel_idx = 1", -1, &st, NULL), SQLITE_OK);
+	assert_int_equal(sqlite3_prepare_v2(h, "UPDATE blocks SET raw = ?2, crc32 = ?3 WHERE "
+	    "id = ?1", -1, &up, NULL), SQLITE_OK);
+	while (sqlite3_step(st) == SQLITE_ROW) {
+		unsigned char raw[4 * 50];
+		int64_t fs = sqlite3_column_int64(st, 1), bn = sqlite3_column_int64(st, 2), j;
+
+		assert_true(bn <= 50);
+		for (j = 0; j < bn; j++) {
+			uint32_t v = wide_at(fs + j);
+
+			raw[4 * j] = (unsigned char)(v & 0xff);
+			raw[4 * j + 1] = (unsigned char)(v >> 8 & 0xff);
+			raw[4 * j + 2] = (unsigned char)(v >> 16 & 0xff);
+			raw[4 * j + 3] = (unsigned char)(v >> 24);
+		}
+		sqlite3_bind_int64(up, 1, sqlite3_column_int64(st, 0));
+		sqlite3_bind_blob(up, 2, raw, (int)(4 * bn), SQLITE_TRANSIENT);
+		sqlite3_bind_int64(up, 3, db_crc32(0, raw, (size_t)(4 * bn)));
+		assert_int_equal(sqlite3_step(up), SQLITE_DONE);
+		sqlite3_reset(up);
+	}
+	sqlite3_finalize(st);
+	sqlite3_finalize(up);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+
+	/* rate 0: as fast as read */
+	if (daq_replay_open(&cfg, f.path, 0, 0.0, &src, &e) != 0)
+		fail_msg("replay open: %s", e.msg);
+	assert_int_equal(src->info.nchan, 2);
+	assert_int_equal(src->info.sample_bytes, 4);
+	assert_int_equal(src->ops->start(src, &e), 0);
+	while (!stopped && loops++ < 100000) {
+		n = src->ops->read(src, buf, max, &first, &flags, &e);
+		if (n < 0)
+			fail_msg("replay read: %s", e.msg);
+		if (n > 0)
+			assert_int_equal(first, got);
+		for (k = 0; k < n; k++, got++) {
+			if (buf[2 * k] != pattern(got, 0) || buf[2 * k + 1] != wide_at(got))
+				fail_msg("scan %lld read %lu %lu, stored %lu %lu", (long long)got,
+				    (unsigned long)buf[2 * k], (unsigned long)buf[2 * k + 1],
+				    (unsigned long)pattern(got, 0), (unsigned long)wide_at(got));
+		}
+		max = got < 300 ? 7 : 4096;
+		if (flags & DAQ_READ_ACTION)
+			while (src->ops->action(src, &a) == 1)
+				;
+		stopped = (flags & DAQ_READ_STOPPED) != 0;
+	}
+	assert_true(stopped);
+	assert_int_equal(got, 990);
+	daq_source_close(src);
+	free(pushed);
+	pfx_cleanup(&f);
+}
+
+/*
  * A clip storm: 16 channels at the smallest buffer tankd accepts (0.05 s
  * at 1 kHz: 4 data slots and the 64 kept for operations), each starting
  * 12 clip episodes (two past the 10 events a channel gets) inside one
@@ -3376,6 +3491,7 @@ main(void)
 		cmocka_unit_test(random_interleavings),
 		cmocka_unit_test(clipping),
 		cmocka_unit_test(clip_at_every_place),
+		cmocka_unit_test(replay_reads_stored_bytes),
 		cmocka_unit_test(clip_storm),
 		cmocka_unit_test(room_holds_clip_storm),
 		cmocka_unit_test(paced_room_offers_whole_reads),
