@@ -247,6 +247,16 @@ util_plural_s(long long n)
 	return n == 1 ? "" : "s";
 }
 
+const char *
+util_range_fmt(char *buf, size_t len, const char *noun, long long first, long long last)
+{
+	if (first == last)
+		snprintf(buf, len, "%s %lld", noun, first);
+	else
+		snprintf(buf, len, "%s%s %lld..%lld", noun, util_plural_s(2), first, last);
+	return buf;
+}
+
 /*
  * printf rounds the exact binary value of x to decimals digits, ties to
  * even.  With c = 10^decimals (exact), y = fl(|x| c) and the error

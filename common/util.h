@@ -91,6 +91,14 @@ int util_fmt_fixed(char *buf, size_t len, double x, int decimals);
  */
 const char *util_plural_s(long long n);
 
+/*
+ * A range of counted things for a message: "scan 5" for one (first ==
+ * last), "scans 5..9" for more, noun singular ("scan"); returns buf.  The
+ * messages said "scans 5..5 lost (1 scan)" (T36).
+ */
+const char *util_range_fmt(char *buf, size_t len, const char *noun, long long first,
+    long long last);
+
 /* Read a whole file into a NUL-terminated malloc'd buffer (caller frees). */
 char *util_read_file(const char *path, size_t *len, struct util_err *e);
 

@@ -1009,6 +1009,7 @@ w_tx_lost(struct daq_pipe *p, int64_t n, const char *why)
 {
 	struct db_event ev;
 	struct util_err e;
+	char range[64], count[40] = "";
 
 	p->w_lost += n;
 	memset(&ev, 0, sizeof ev);
@@ -1016,10 +1017,14 @@ w_tx_lost(struct daq_pipe *p, int64_t n, const char *why)
 	ev.scan = p->w_tx_first;
 	ev.channel_idx = -1;
 	snprintf(ev.kind, sizeof ev.kind, "overrun");
+	util_range_fmt(range, sizeof range, "scan", (long long)p->w_tx_first,
+	    (long long)p->w_tx_end - 1);
+	/* the count only where the range is more than one scan (it may hold gaps) */
+	if (p->w_tx_end - 1 > p->w_tx_first)
+		snprintf(count, sizeof count, " (%lld scan%s)", (long long)n,
+		    util_plural_s((long long)n));
 	snprintf(ev.detail, sizeof ev.detail, "storing an operation failed in the writer's "
-	    "transaction, which was rolled back: scans %lld..%lld lost (%lld scan%s): %.700s",
-	    (long long)p->w_tx_first, (long long)p->w_tx_end - 1, (long long)n,
-	    util_plural_s((long long)n), why);
+	    "transaction, which was rolled back: %s lost%s: %.700s", range, count, why);
 	log_warnx("run %lld: %s", (long long)p->w_run_id, ev.detail);
 	util_err_clear(&e);
 	if (w_begin(p, &e) == 0 && db_event_add(p->db, &ev, NULL, &e) == 0 && w_commit(p, &e) == 0)
@@ -1562,6 +1567,7 @@ static void
 end_drop(struct daq_pipe *p)
 {
 	struct db_event e;
+	char range[64];
 
 	if (!p->in_drop)
 		return;
@@ -1570,8 +1576,9 @@ end_drop(struct daq_pipe *p)
 	e.scan = p->drop_start;
 	e.channel_idx = -1;
 	snprintf(e.kind, sizeof e.kind, "overrun");
-	snprintf(e.detail, sizeof e.detail, "buffer full (writer behind storage): scans "
-	    "%lld..%lld lost", (long long)p->drop_start, (long long)p->next_scan - 1);
+	snprintf(e.detail, sizeof e.detail, "buffer full (writer behind storage): %s lost",
+	    util_range_fmt(range, sizeof range, "scan", (long long)p->drop_start,
+	    (long long)p->next_scan - 1));
 	if (queue_event(p, 1, &e, KEEP_OP, 0, NULL) != 0)
 		log_warnx("overrun event lost too: %s", e.detail);
 }

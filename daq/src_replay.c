@@ -162,12 +162,17 @@ run_blocks(struct db *db, const char *from, const struct db_run *run, int nch,
 				 * scan of the copy instead of being refused.
 				 */
 				if (fs < 0 || (k > 0 && fs < b[k - 1].first + (int64_t)b[k - 1].n)) {
+					char before[80] = "none: it starts before scan 0";
+
+					if (k > 0)
+						util_range_fmt(before, sizeof before, "scan",
+						    (long long)b[k - 1].first,
+						    (long long)(b[k - 1].first + (int64_t)b[k - 1].n - 1));
 					db_blockit_close(it);
 					util_err_set(err, from, 0, NULL, "run %lld channel 0 scan %lld: the "
-					    "block overlaps the one before (scans %lld..%lld) or goes back; "
+					    "block overlaps the one before (%s) or goes back; "
 					    "a damaged recording is not replayed", (long long)run->id,
-					    (long long)fs, k > 0 ? (long long)b[k - 1].first : 0LL,
-					    k > 0 ? (long long)(b[k - 1].first + (int64_t)b[k - 1].n - 1) : -1LL);
+					    (long long)fs, before);
 					goto fail;
 				}
 				if (k == cap) {

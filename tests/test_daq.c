@@ -514,6 +514,7 @@ pattern(int64_t scan, int c)
 
 /* The writer's busy timeout in the pipelines pfx_open opens (0: tankd's 5 s). */
 static int g_busy_ms = 0;
+static int64_t g_block_scans = 0;	/* the pipelines' block length (0: planned) */
 /* Their lock-wait budget and quit bound (0: tankd's 60 s and 10 s), and the refusals' count. */
 static int g_lock_wait_ms = 0, g_quit_wait_ms = 0;
 static int64_t *g_lock_refusals = NULL;
@@ -549,6 +550,7 @@ pfx_open_nch(struct pfx *f, int nch, double commit_s, double buffer_s, int delay
 	o.mark_interrupted = 1;
 	o.sample_bytes = sample_bytes;
 	o.busy_ms = g_busy_ms;
+	o.block_scans = g_block_scans;
 	o.lock_wait_ms = g_lock_wait_ms;
 	o.quit_wait_ms = g_quit_wait_ms;
 	o.lock_refusals = g_lock_refusals;
@@ -3280,6 +3282,97 @@ event_rollback_loses_scans(void **state)
 	rollback_case(1);
 }
 
+/* How many of run_id's overrun events hold text (asserting it has one). */
+static int
+overrun_said(const char *path, int64_t run_id, const char *text)
+{
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i;
+	int said = 0;
+
+	get_run(path, run_id, &r, &ev, &nev);
+	assert_string_equal(r.status, "overrun");
+	for (i = 0; i < nev; i++)
+		if (strcmp(ev[i].kind, "overrun") == 0) {
+			print_message("overrun: %s\n", ev[i].detail);
+			said += strstr(ev[i].detail, text) != NULL;
+		}
+	free(ev);
+	return said;
+}
+
+/*
+ * One scan lost is said as one: "scan 1000 lost", where the events said
+ * "scans 1000..1000 lost (1 scan)" (T36).  Rollback: blocks of one scan
+ * (block_scans 1) and 100 s commits, so scan 0 is stored, not committed,
+ * when the refused event rolls it back (as event_rollback_loses_scans).
+ * Buffer full: as short_reads_fill_buffer, the writer waits on a lock
+ * holding scans 0..249 and the 1 s buffer takes 250..999; scan 1000 finds
+ * no slot and is dropped, and the close says so.
+ */
+static void
+one_scan_lost_said(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	sqlite3 *h;
+	uint32_t req;
+	int64_t k;
+	double t0;
+
+	(void)state;
+	g_block_scans = 1;
+	pfx_open(&f, 100.0, 200.0, 0);
+	g_block_scans = 0;
+	sql_on(f.path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
+	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+	open_run(&f, 0);
+	assert_int_equal(push(&f, 0, 1, 1, NULL), 0);
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "boom", "refused by the trigger", NULL), 0);
+	assert_int_equal(push(&f, 1, 9, 1, NULL), 0);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_int_equal(d.lost, 1);
+	assert_int_equal(d.scans, 9);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(overrun_said(f.path, d.run_id,
+	    "rolled back: scan 0 lost: "), 1);
+	pfx_cleanup(&f);
+
+	g_busy_ms = 20;
+	pfx_open(&f, 0.25, 1.0, 0);
+	g_busy_ms = 0;
+	open_run(&f, 0);
+	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	push(&f, 0, 250, 10, NULL);
+	for (t0 = util_mono_s();; usleep(10000)) {
+		daq_pipe_stats(f.p, &st);
+		if (strstr(st.writer_error, "the writer waits"))
+			break;
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer never waited for the lock: '%s'", st.writer_error);
+	}
+	for (k = 250; k < 1000; k += 10)
+		push(&f, k, 10, 10, NULL);
+	push(&f, 1000, 1, 1, NULL);
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.lost, 1);
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(h);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_int_equal(d.lost, 1);
+	assert_int_equal(d.scans, 1000);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(overrun_said(f.path, d.run_id,
+	    "buffer full (writer behind storage): scan 1000 lost"), 1);
+	pfx_cleanup(&f);
+}
+
 /*
  * A commit interval longer than a block: 2 channels x 4 bytes at 1 kHz
  * with 100 s commits is C = 100000 scans, B = 25000 (32768 fit: 4 equal
@@ -3385,6 +3478,7 @@ main(void)
 		cmocka_unit_test(block_plan),
 		cmocka_unit_test(commit_interval_longer_than_block),
 		cmocka_unit_test(event_rollback_loses_scans),
+		cmocka_unit_test(one_scan_lost_said),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -614,6 +614,22 @@ test_env_flag(void **state)
 	unsetenv("TOWTANK_TEST_FLAG");
 }
 
+/*
+ * A range in messages (the writer's and the buffer's lost scans, a
+ * replay's overlapping block): one thing is named as one, where they read
+ * "scans 5..5" (T36).
+ */
+static void
+test_range_fmt(void **state)
+{
+	char b[40];
+
+	(void)state;
+	assert_string_equal(util_range_fmt(b, sizeof b, "scan", 5, 5), "scan 5");
+	assert_string_equal(util_range_fmt(b, sizeof b, "scan", 5, 9), "scans 5..9");
+	assert_string_equal(util_range_fmt(b, sizeof b, "scan", 0, 1), "scans 0..1");
+}
+
 int
 main(void)
 {
@@ -635,6 +651,7 @@ main(void)
 		cmocka_unit_test(test_fmt_fixed),
 		cmocka_unit_test(test_html_and_csv_escape),
 		cmocka_unit_test(test_env_flag),
+		cmocka_unit_test(test_range_fmt),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
