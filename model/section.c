@@ -260,6 +260,13 @@ section_parse_text(const char *text, const char *label, struct section *out,
 		xte = 0.5 * (r->x[nup - 1] + r->x[r->n - 1]);
 		yte = 0.5 * (r->y[nup - 1] + r->y[r->n - 1]);
 	} else {
+		/*
+		 * r->n >= 1 here, so r->line[r->n - 1] is a point's line: a file
+		 * with no coordinate line (empty, blank, a name only, a Lednicer
+		 * counts line only) is refused above as "no coordinates", and
+		 * every other line either adds a point or is refused where it is
+		 * (test_bad_section_text holds each such file).
+		 */
 		if (r->n < 5) {
 			util_err_set(err, label, r->line[r->n - 1], "",
 			    "only %d point%s: a section needs at least 3 per surface", r->n,

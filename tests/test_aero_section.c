@@ -289,6 +289,10 @@ test_bad_section_text(void **state)
 	} bad[] = {
 		{ "", 0, "", "no coordinates" },
 		{ "JUST A NAME\n", 0, "", "no coordinates" },
+		/* no point at all reaches the point count's line (model/section.c) */
+		{ " \n\t\n\n", 0, "", "no coordinates" },
+		{ "X\n61 61\n", 0, "", "no coordinates" },
+		{ "X\n0.5 0.05\n", 2, "", "only 1 point:" },
 		{ "X\n1 0\n0.5 zz\n0 0\n0.5 -0.01\n1 0\n", 3, "y", "not a finite number" },
 		{ "X\n1 0\n0.5 0.05 7\n0 0\n0.5 -0.01\n1 0\n", 3, "", "two numbers" },
 		{ "X\n1 0\nnan 0.05\n0 0\n0.5 -0.01\n1 0\n", 3, "x", "not a finite number" },
