@@ -289,7 +289,7 @@ print_roots_header(int csv, const char *vary_key, int vary_w)
  * fields nan), with the status and note a point of the table would have:
  * no_equilibrium where no trim balances pitch (table line "no root") or
  * the model cannot be evaluated at a trim, not_converged where max_iter
- * ran out.
+ * or a heave solve's budget ran out (predict_roots_why's note).
  */
 static void
 print_roots_none(int csv, int vary_w, const char *vary_val, double fn, double speed, int status,
@@ -376,13 +376,9 @@ roots_family(const struct vehicle *v, enum predict_scale scale, const struct pre
 		if (nr < 0) {
 			char note[160];
 
-			if (nr == PREDICT_ROOTS_NOT_CONVERGED)
-				snprintf(note, sizeof(note), "trim not converged: max_iter %d used "
-				    "(a root's bracket still open)", opts->max_iter);
-			else
-				snprintf(note, sizeof(note), "the model cannot be evaluated at a trim "
-				    "in 0.2 .. 20 deg");
-			print_roots_none(csv, vary_w, vary_val, fn, speed, nr == PREDICT_ROOTS_NOT_CONVERGED ?
+			predict_roots_why(nr, v, scale, opts, note, sizeof(note));
+			print_roots_none(csv, vary_w, vary_val, fn, speed,
+			    nr == PREDICT_ROOTS_NOT_CONVERGED || nr == PREDICT_ROOTS_HEAVE_NOT_CONVERGED ?
 			    PREDICT_NOT_CONVERGED : PREDICT_NO_EQUILIBRIUM, note);
 			have_last = 0;
 			continue;

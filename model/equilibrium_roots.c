@@ -78,6 +78,7 @@ struct roots_ctx {
 	const struct vehicle_scale *sc;
 	double speed_mps, rho, nu;
 	int bad;		/* an evaluation failed */
+	int heave_nc;		/* ... and it was a heave solve out of its budget */
 	struct equilibrium_result last;
 };
 
@@ -85,7 +86,12 @@ struct roots_ctx {
 static double
 roots_residual(struct roots_ctx *cx, double tau)
 {
-	if (equilibrium_at_trim(cx->v, cx->sc, cx->speed_mps, cx->rho, cx->nu, tau, &cx->last) < 0) {
+	int st = equilibrium_at_trim(cx->v, cx->sc, cx->speed_mps, cx->rho, cx->nu, tau, &cx->last);
+
+	if (st < 0) {
+		/* not converged there is not a model that cannot be evaluated (8673917) */
+		if (st == EQUILIBRIUM_NOT_CONVERGED && !cx->bad)
+			cx->heave_nc = 1;
 		cx->bad = 1;
 		return 0;
 	}
@@ -373,6 +379,8 @@ equilibrium_roots(const struct vehicle *v, const struct vehicle_scale *sc, doubl
 	memcpy(out, found, sizeof(*out) * (size_t)(n < max_roots ? n : max_roots));
 	rc = n;
 out:
+	if (rc == HYDRO_EINVAL && cx.heave_nc)
+		rc = EQUILIBRIUM_HEAVE_NOT_CONVERGED;
 	gsl_root_fsolver_free(s);
 	free(found);
 	return rc;
@@ -449,7 +457,9 @@ predict_roots_at(const struct vehicle *v, enum predict_scale scale, double speed
 		goto out;
 	n = equilibrium_roots(v, sc, speed_mps, rho, nu, o->tol_trim_rad, o->max_iter, r, max_roots);
 	if (n < 0) {
-		rc = n == EQUILIBRIUM_NOT_CONVERGED ? PREDICT_ROOTS_NOT_CONVERGED : PREDICT_EINVAL;
+		rc = n == EQUILIBRIUM_NOT_CONVERGED ? PREDICT_ROOTS_NOT_CONVERGED :
+		    n == EQUILIBRIUM_HEAVE_NOT_CONVERGED ? PREDICT_ROOTS_HEAVE_NOT_CONVERGED :
+		    PREDICT_EINVAL;
 		goto out;
 	}
 	/* Fn_vol and the weight as predict_point_at has them (vol in this water) */
@@ -461,4 +471,25 @@ predict_roots_at(const struct vehicle *v, enum predict_scale scale, double speed
 out:
 	free(r);
 	return rc;
+}
+
+void
+predict_roots_why(int rc, const struct vehicle *v, enum predict_scale scale,
+    const struct predict_opts *o, char *buf, size_t len)
+{
+	const struct vehicle_scale *sc = scale == PREDICT_MODEL ? &v->model : &v->full;
+	struct predict_opts dflt;
+
+	if (o == NULL) {
+		predict_opts_default(&dflt);
+		o = &dflt;
+	}
+	if (rc == PREDICT_ROOTS_NOT_CONVERGED)
+		snprintf(buf, len, "trim not converged: max_iter %d used (a root's bracket still "
+		    "open)", o->max_iter);
+	else if (rc == PREDICT_ROOTS_HEAVE_NOT_CONVERGED)
+		snprintf(buf, len, "heave not converged: Brent budget %d used at a trim in "
+		    "0.2 .. 20 deg", sc->heave_max_iter > 0 ? sc->heave_max_iter : 100);
+	else
+		snprintf(buf, len, "%s", predict_eval_failed_note);
 }

@@ -135,7 +135,7 @@ smoothstep(double x)
  * point's, and after "Fn_vol 2 anchor: " or "planing blend: " a
  * pre-planing point's.
  */
-static const char eval_failed_note[] = "the model cannot be evaluated at a trim in 0.2 .. 20 deg";
+const char predict_eval_failed_note[] = "the model cannot be evaluated at a trim in 0.2 .. 20 deg";
 
 static void
 note_add(struct predict_point *p, const char *what)
@@ -298,7 +298,7 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 				note_add(&p, r.note);
 			} else if (st == EQUILIBRIUM_EVAL_FAILED) {
 				p.status = PREDICT_NO_EQUILIBRIUM;
-				note_add(&p, eval_failed_note);
+				note_add(&p, predict_eval_failed_note);
 			} else {
 				p.status = PREDICT_NO_EQUILIBRIUM;
 				note_add(&p, "no trim in 0.2 .. 20 deg balances pitch");
@@ -356,12 +356,15 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 		double s = smoothstep(fn - 1.0), w1 = smoothstep((fn - 1.0) / 0.2);
 		double w2 = smoothstep((fn - 1.8) / 0.2), depth, r_pre;
 		const char *an2 = NULL;
-		int own_water = rho == sc->density_kgpm3 && nu == sc->viscosity_m2ps;
+		/* the anchor's solve is this one: the same water and heave budget */
+		int own_water = rho == sc->density_kgpm3 && nu == sc->viscosity_m2ps &&
+		    sc->heave_max_iter == sc->anchor.heave_max_iter;
 
 		p.phase = "pre-planing";
 		/*
 		 * Attitude: static at Fn 1 to the planing equilibrium at Fn 2,
-		 * solved at load time for the scale's own water (else here).
+		 * solved at load time for the scale's own water (else here, as
+		 * where a test lowered sc->heave_max_iter after the load).
 		 */
 		if (own_water) {
 			st = sc->anchor.status;
@@ -394,7 +397,8 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 		} else if (st == EQUILIBRIUM_EVAL_FAILED) {
 			p.status = PREDICT_NO_EQUILIBRIUM;
 			note_add(&p, "Fn_vol 2 anchor");
-			util_str_append(p.range_note, sizeof(p.range_note), ": ", eval_failed_note);
+			util_str_append(p.range_note, sizeof(p.range_note), ": ",
+			    predict_eval_failed_note);
 			p.trim_rad = p.lambda = NAN;
 			depth = static_keel_depth(h);
 		} else if (st < 0) {
@@ -471,7 +475,7 @@ predict_point_at(const struct vehicle *v, enum predict_scale scale, double speed
 				p.status = PREDICT_NO_EQUILIBRIUM;
 				note_add(&p, "planing blend");
 				util_str_append(p.range_note, sizeof(p.range_note), ": ",
-				    eval_failed_note);
+				    predict_eval_failed_note);
 			} else if (p.status != PREDICT_NO_EQUILIBRIUM) {
 				p.status = PREDICT_NO_EQUILIBRIUM;
 				note_add(&p, "no planing trim to blend towards");

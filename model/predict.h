@@ -191,10 +191,24 @@ struct predict_root {
  * first max_roots written), PREDICT_EINVAL for bad arguments or a trim the
  * model cannot evaluate, PREDICT_ROOTS_NOT_CONVERGED when max_iter ran out
  * (negative: PREDICT_NOT_CONVERGED, a point's status, is 4, which a caller
- * would read as four roots); out[] untouched on error.
+ * would read as four roots), PREDICT_ROOTS_HEAVE_NOT_CONVERGED when a heave
+ * solve used up its budget; out[] untouched on error.
  */
-enum { PREDICT_ROOTS_NOT_CONVERGED = -PREDICT_NOT_CONVERGED };
+enum { PREDICT_ROOTS_NOT_CONVERGED = -PREDICT_NOT_CONVERGED,
+	PREDICT_ROOTS_HEAVE_NOT_CONVERGED = -PREDICT_NOT_CONVERGED - 1 };
 int predict_roots_at(const struct vehicle *v, enum predict_scale scale, double speed_mps,
     const struct predict_opts *o, struct predict_root *out, int max_roots);
+
+/*
+ * Why predict_roots_at(v, scale, ..., o, ...) answered rc < 0, for a
+ * caller's note (len bytes into buf): "trim not converged: max_iter N used
+ * ...", "heave not converged: Brent budget N used ..." or
+ * predict_eval_failed_note, the text a point of the table has.
+ */
+void predict_roots_why(int rc, const struct vehicle *v, enum predict_scale scale,
+    const struct predict_opts *o, char *buf, size_t len);
+
+/* EQUILIBRIUM_EVAL_FAILED's note, a point's and a roots row's. */
+extern const char predict_eval_failed_note[];
 
 #endif

@@ -349,6 +349,7 @@ anchor_at(const struct vehicle *v, struct vehicle_scale *sc)
 	sc->anchor.speed_mps = v2;
 	sc->anchor.tol_trim_rad = o.tol_trim_rad;
 	sc->anchor.max_iter = o.max_iter;
+	sc->anchor.heave_max_iter = sc->heave_max_iter;
 	if (sc->anchor.status >= 0) {
 		sc->anchor.trim_rad = r.att.trim_rad;
 		sc->anchor.lambda = r.att.lambda;

@@ -82,6 +82,7 @@ struct vehicle_scale {
 		double speed_mps, tol_trim_rad;
 		int max_iter, airborne;
 		double drag_n, spray_n, friction_n;
+		int heave_max_iter;	/* sc->heave_max_iter it was solved with */
 	} anchor;
 };
 
@@ -161,7 +162,8 @@ struct equilibrium_result {
  * iterations, status and the note ("heave not converged: Brent budget N
  * used at trim T deg").
  */
-enum { EQUILIBRIUM_NOT_CONVERGED = -2, EQUILIBRIUM_EVAL_FAILED = -3 };
+enum { EQUILIBRIUM_NOT_CONVERGED = -2, EQUILIBRIUM_EVAL_FAILED = -3,
+	EQUILIBRIUM_HEAVE_NOT_CONVERGED = -4 };	/* the last: equilibrium_roots only */
 int equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
     double speed_mps, double density_kgpm3, double viscosity_m2ps, double tol_trim_rad,
     int max_iter, struct equilibrium_result *out);
@@ -250,8 +252,11 @@ struct equilibrium_root {
  * Returns the number of roots found (0: none; more than max_roots: only the
  * first max_roots written), HYDRO_EINVAL for bad arguments (speed, water or
  * tolerance not finite and > 0, max_roots < 1) or a trim the model cannot
- * evaluate, EQUILIBRIUM_NOT_CONVERGED when max_iter ran out; out[] is
- * untouched on any error.  Pure: no globals, no I/O.
+ * evaluate, EQUILIBRIUM_NOT_CONVERGED when max_iter ran out,
+ * EQUILIBRIUM_HEAVE_NOT_CONVERGED when the heave solve at a trim of the
+ * scan or of a root's refinement used up its budget (sc->heave_max_iter;
+ * before, that was a trim the model cannot evaluate); out[] is untouched
+ * on any error.  Pure: no globals, no I/O.
  */
 int equilibrium_roots(const struct vehicle *v, const struct vehicle_scale *sc, double speed_mps,
     double density_kgpm3, double viscosity_m2ps, double tol_trim_rad, int max_iter,

@@ -837,6 +837,55 @@ test_heave_budget_not_converged(void **state)
 }
 
 /*
+ * The same exhaustion seen by --roots (T36): predict_roots_at said
+ * PREDICT_EINVAL, which the CLI noted "the model cannot be evaluated at a
+ * trim"; now PREDICT_ROOTS_HEAVE_NOT_CONVERGED, noted by
+ * predict_roots_why as the point's note is ("heave not converged: Brent
+ * budget 1 used").  And the Fn_vol 2 anchor, solved at load with the
+ * budget of 100, is not reused once the budget is 1: a pre-planing point
+ * (Fn_vol 1.9, its attitude blended towards the anchor's) solves it afresh
+ * with the budget it is given; before, it took the stored one.
+ */
+static void
+test_heave_budget_roots_and_anchor(void **state)
+{
+	struct vehicle *v = load_default(NULL);
+	struct predict_root pr[4];
+	struct predict_point p, fresh;
+	char note[200];
+	double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 9.5);
+	double spd19 = vehicle_speed_at_fn(v, PREDICT_FULL, 1.9);
+	int rc;
+
+	(void)state;
+	assert_int_equal(predict_roots_at(v, PREDICT_FULL, spd, NULL, pr, 4) >= 0, 1);
+	assert_true(predict_point_at(v, PREDICT_FULL, spd19, NULL, &fresh) >= 0);
+	v->full.heave_max_iter = 1;
+	rc = predict_roots_at(v, PREDICT_FULL, spd, NULL, pr, 4);
+	assert_int_equal(rc, PREDICT_ROOTS_HEAVE_NOT_CONVERGED);
+	predict_roots_why(rc, v, PREDICT_FULL, NULL, note, sizeof(note));
+	if (strncmp(note, "heave not converged: Brent budget 1 used", 40) != 0)
+		fail_msg("note '%s'", note);
+	predict_roots_why(PREDICT_EINVAL, v, PREDICT_FULL, NULL, note, sizeof(note));
+	assert_string_equal(note, predict_eval_failed_note);
+	/*
+	 * The default vehicle's Fn_vol 2 solve needs no bracketed heave
+	 * solve, so budget 1 answers as 100 there (5.368082 deg, checked):
+	 * which anchor a point took is told by a stored trim moved 1 deg.
+	 */
+	v->full.anchor.trim_rad += 1.0 * DEG;
+	assert_true(predict_point_at(v, PREDICT_FULL, spd19, NULL, &p) >= 0);
+	if (!(p.trim_rad == fresh.trim_rad))
+		fail_msg("budget 1: the point at Fn_vol 1.9 took the anchor solved with 100 "
+		    "(trim %.9f deg, a fresh solve %.9f)", p.trim_rad / DEG, fresh.trim_rad / DEG);
+	/* the budget it was solved with: reused (the moved trim shows) */
+	v->full.heave_max_iter = 0;
+	assert_true(predict_point_at(v, PREDICT_FULL, spd19, NULL, &p) >= 0);
+	assert_true(p.trim_rad > fresh.trim_rad);
+	vehicle_free(v);
+}
+
+/*
  * A root's stiffness beside a jump of the heave root closer than the
  * difference's step.  REF_SEED's layout 445 (written out) at model scale,
  * Fn_vol 8.5, has three roots; the unstable one at 13.93954 deg, the hull
@@ -907,6 +956,7 @@ main(void)
 		cmocka_unit_test(test_heave_closed_beside_fold),
 		cmocka_unit_test(test_no_root_is_not_failure),
 		cmocka_unit_test(test_heave_budget_not_converged),
+		cmocka_unit_test(test_heave_budget_roots_and_anchor),
 		cmocka_unit_test(test_smooth_root_kept),
 		cmocka_unit_test(test_stiffness_beside_heave_jump),
 		cmocka_unit_test(test_touchdown_step_no_root),
