@@ -2546,6 +2546,52 @@ test_preplaning_eval_failed_note(void **state)
 }
 
 /*
+ * The pre-planing notes for no root (HYDRO_EINVAL, as against
+ * test_preplaning_eval_failed_note's failures), which no test reached
+ * (T36): the default vehicle's LCG moved 3 m aft in memory (3.7 to 0.7 m
+ * from the transom, after the load solved the anchor with 3.7; a probe of
+ * -3 .. +3 m found only this one with no planing root at Fn_vol 1.5-2)
+ * has no trim in 0.2 .. 20 deg that balances pitch at the blend's Fn_vol
+ * 1.9 (equilibrium_planing HYDRO_EINVAL, equilibrium_roots none): its
+ * point says "no planing trim to blend towards".  In another water (the
+ * caller's density) the anchor is solved at the call and has no root
+ * either: Fn_vol 1.5 says "no planing trim at Fn_vol 2 to blend towards",
+ * its trim unknown.  Both no_equilibrium.
+ */
+static void
+test_preplaning_no_root_note(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct equilibrium_result g;
+	struct equilibrium_root r[4];
+	struct predict_opts o;
+	struct predict_point p;
+	double spd;
+
+	(void)state;
+	assert_true(v->full.anchor.status >= 0);
+	assert_true(v->full.hull.lcg_m == 3.7);
+	v->full.hull.lcg_m -= 3.0;
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.9);
+	assert_int_equal(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 1e-5, 100, &g), HYDRO_EINVAL);
+	assert_int_equal(equilibrium_roots(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 1e-5, 100, r, 4), 0);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, NULL, &p), PREDICT_NO_EQUILIBRIUM);
+	assert_int_equal(p.status, PREDICT_NO_EQUILIBRIUM);
+	if (strstr(p.range_note, "no planing trim to blend towards") == NULL)
+		fail_msg("Fn_vol 1.9: note '%s'", p.range_note);
+	predict_opts_default(&o);
+	o.density_kgpm3 = 1000;
+	spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.5);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, &o, &p), PREDICT_NO_EQUILIBRIUM);
+	if (strstr(p.range_note, "no planing trim at Fn_vol 2 to blend towards") == NULL)
+		fail_msg("Fn_vol 1.5: note '%s'", p.range_note);
+	assert_true(isnan(p.trim_rad));
+	vehicle_free(v);
+}
+
+/*
  * A take-off search that meets a point whose solve ran out of max_iter
  * cannot say where the craft lifts off: that point may be airborne.  It
  * read such a point as on the water, so with max_iter 2 the default
@@ -3013,6 +3059,7 @@ main(void)
 		cmocka_unit_test(test_anchor_reuse_only_its_own),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_preplaning_eval_failed_note),
+		cmocka_unit_test(test_preplaning_no_root_note),
 		cmocka_unit_test(test_takeoff_not_converged),
 		cmocka_unit_test(test_roots_note_is_table_note),
 		cmocka_unit_test(test_takeoff_refused_point),
