@@ -31,6 +31,17 @@
 
 #define CHUNK_SCANS 256
 #define OP_RESERVE 64
+/*
+ * The completion queue holds what the writer posted and the poll loop has
+ * not read yet: tankd reads it at every wake-up, so a lab day keeps one or
+ * two waiting (a run's open and a note's event).  It starts at DONE_FIRST
+ * entries and doubles when one more is posted to a full queue, up to
+ * DONE_MAX (then the oldest goes, as when nobody reads): a fixed ring of
+ * DONE_MAX entries of 1.2 kB had each page touched only as the ring
+ * cycled, so tankd's RSS grew by 0.3 MB over its first few hundred
+ * operations, long after the figure bench measures in 20 s.
+ */
+#define DONE_FIRST 4
 #define DONE_MAX 256
 #define CLIP_EVENTS_MAX 10	/* per channel and run; then one "suppressed" note */
 #define LOCK_WAIT_MS 60000	/* the longest the writer waits for another program's lock */
@@ -196,8 +207,8 @@ struct daq_pipe {
 
 	/* shared, under done_mu */
 	pthread_mutex_t done_mu;
-	struct daq_done done[DONE_MAX];
-	size_t done_head, done_n;
+	struct daq_done *done;		/* done_cap entries, a ring (DONE_FIRST above) */
+	size_t done_cap, done_head, done_n;
 	int done_pipe[2];
 	int64_t s_committed;		/* scans of the writer's run durable */
 	uint32_t s_token;
@@ -209,18 +220,37 @@ struct daq_pipe {
 
 /* ---- completions ---- */
 
+/* Twice the entries (at most DONE_MAX), the waiting ones first; under done_mu. */
+static void
+done_grow(struct daq_pipe *p)
+{
+	size_t cap = p->done_cap * 2 > DONE_MAX ? DONE_MAX : p->done_cap * 2, i;
+	struct daq_done *n = malloc(cap * sizeof *n);
+
+	if (n == NULL)
+		return;	/* the caller drops the oldest, as at DONE_MAX */
+	for (i = 0; i < p->done_n; i++)
+		n[i] = p->done[(p->done_head + i) % p->done_cap];
+	free(p->done);
+	p->done = n;
+	p->done_cap = cap;
+	p->done_head = 0;
+}
+
 static void
 post_done(struct daq_pipe *p, const struct daq_done *d)
 {
 	char b = 1;
 
 	pthread_mutex_lock(&p->done_mu);
-	if (p->done_n == DONE_MAX) {
-		/* nobody is reading completions: keep the newest */
-		p->done_head = (p->done_head + 1) % DONE_MAX;
+	if (p->done_n == p->done_cap && p->done_cap < DONE_MAX)
+		done_grow(p);
+	if (p->done_n == p->done_cap) {
+		/* nobody is reading completions (or no memory to hold more): keep the newest */
+		p->done_head = (p->done_head + 1) % p->done_cap;
 		p->done_n--;
 	}
-	p->done[(p->done_head + p->done_n) % DONE_MAX] = *d;
+	p->done[(p->done_head + p->done_n) % p->done_cap] = *d;
 	p->done_n++;
 	pthread_mutex_unlock(&p->done_mu);
 	if (write(p->done_pipe[1], &b, 1) < 0 && errno != EAGAIN)
@@ -244,7 +274,7 @@ daq_pipe_done_next(struct daq_pipe *p, struct daq_done *d)
 	pthread_mutex_lock(&p->done_mu);
 	if (p->done_n > 0) {
 		*d = p->done[p->done_head];
-		p->done_head = (p->done_head + 1) % DONE_MAX;
+		p->done_head = (p->done_head + 1) % p->done_cap;
 		p->done_n--;
 		rc = 1;
 	}
@@ -1411,7 +1441,9 @@ daq_pipe_open(const struct daq_pipe_opts *o, struct daq_pipe **out, struct util_
 	pthread_mutex_init(&p->done_mu, NULL);
 	for (i = 0; i < DAQ_MAX_CHANNELS; i++)
 		p->clip_start[i] = -1;
-	if ((p->latest = calloc((size_t)p->nch, sizeof *p->latest)) == NULL) {
+	p->done_cap = DONE_FIRST;
+	if ((p->latest = calloc((size_t)p->nch, sizeof *p->latest)) == NULL ||
+	    (p->done = malloc(p->done_cap * sizeof *p->done)) == NULL) {
 		util_err_set(err, NULL, 0, NULL, "out of memory");
 		goto fail;
 	}
@@ -1512,6 +1544,7 @@ fail:
 	if (p->done_pipe[1] >= 0)
 		close(p->done_pipe[1]);
 	free(p->latest);
+	free(p->done);
 	pthread_mutex_destroy(&p->done_mu);
 	free(p);
 	return -1;
@@ -2043,6 +2076,7 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	st->committed_scans = p->s_token == p->token ? p->s_committed : 0;
 	snprintf(st->writer_error, sizeof st->writer_error, "%s", p->s_error);
 	st->interrupted_at_open = p->s_interrupted;
+	st->done_slots = p->done_cap;
 	pthread_mutex_unlock(&p->done_mu);
 	if (p->active)
 		st->commit_lag_s = (double)(p->next_scan - p->lost - st->committed_scans) *
@@ -2153,6 +2187,7 @@ daq_pipe_close(struct daq_pipe *p, const char *status)
 	free(p->acc);
 	free(p->latest);
 	free(p->close_op);
+	free(p->done);
 	pthread_mutex_destroy(&p->done_mu);
 	free(p);
 }

@@ -119,6 +119,8 @@ struct daq_pipe_stats {
 	double commit_lag_s;		/* stream time not yet durable */
 	char writer_error[DB_TEXT_NOTE];
 	int64_t interrupted_at_open;
+	size_t done_slots;		/* completion queue entries allocated: it grows to the
+					   most completions ever waiting at once */
 };
 
 /* Bytes of one block of every channel at most, when B is chosen (above). */

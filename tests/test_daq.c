@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include "common/util.h"
@@ -1414,6 +1415,109 @@ ring_memory_is_the_buffers(void **state)
 	daq_pipe_stats(f.p, &st);
 	if (st.ring_bytes < want || st.ring_bytes > want + 256 * scan_bytes)
 		fail_msg("ring storage %zu bytes for %zu bytes of scans", st.ring_bytes, want);
+	daq_pipe_close(f.p, NULL);
+	pfx_cleanup(&f);
+}
+
+/*
+ * A lab day through the pipeline, its completions read as tankd reads
+ * them: 150 runs (a session every 25, a note in each), so 306 completions,
+ * more than the old fixed queue's 256 entries, whose pages a day touched
+ * one by one as it cycled (320 kB of 1.2 kB entries, pipeline.c
+ * DONE_FIRST).  At most two are ever waiting here (none: each is waited
+ * for before the next is queued), so the queue must not have grown past
+ * its first 4 entries; allowed: 8, one doubling.
+ */
+static void
+done_queue_stays_small(void **state)
+{
+	struct pfx f;
+	struct daq_pipe_stats st;
+	struct daq_done d;
+	uint32_t req;
+	int k;
+
+	(void)state;
+	pfx_open(&f, 1.0, 5.0, 0);
+	for (k = 0; k < 150; k++) {
+		open_run_as(&f, 0, "", 0, k % 25 == 0);
+		assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "a note", NULL), 0);
+		push(&f, 0, 10, 10, NULL);
+		assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+		wait_done(f.p, req, &d);
+		assert_int_equal(d.scans, 10);
+	}
+	daq_pipe_stats(f.p, &st);
+	if (st.done_slots > 8)
+		fail_msg("completion queue of %zu entries after a day of at most 1 waiting",
+		    st.done_slots);
+	daq_pipe_close(f.p, NULL);
+	pfx_cleanup(&f);
+}
+
+/*
+ * Wait (10 s at most) until n completions were posted since the last read:
+ * each post writes a byte to the done fd, which daq_pipe_done_next drains.
+ */
+static void
+done_posted_wait(struct pfx *f, int n)
+{
+	double t0 = util_mono_s();
+	int avail = 0;
+
+	while (ioctl(daq_pipe_done_fd(f->p), FIONREAD, &avail) == 0 && avail < n) {
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("%d of %d completions posted", avail, n);
+		usleep(10000);
+	}
+	assert_true(avail >= n);
+}
+
+/*
+ * Completions nobody reads for a while are all kept, in order, as the
+ * queue grows (from a head past the start, so the copy unwinds a wrapped
+ * ring); past 256 waiting the oldest go, as before the queue grew.
+ */
+static void
+done_queue_grows_in_order(void **state)
+{
+	struct pfx f;
+	struct daq_pipe_stats st;
+	struct db_session s;
+	struct daq_done d;
+	uint32_t req[300];
+	int k;
+
+	(void)state;
+	pfx_open(&f, 1.0, 5.0, 0);
+	memset(&s, 0, sizeof s);
+	s.water_temperature_c = s.scale = NAN;
+	for (k = 0; k < 3; k++)
+		assert_int_equal(daq_pipe_session(f.p, &s, &req[k], NULL), 0);
+	wait_done(f.p, req[2], NULL);	/* reads all three: the head is now 3 */
+	for (k = 0; k < 40; k++)
+		assert_int_equal(daq_pipe_session(f.p, &s, &req[k], NULL), 0);
+	done_posted_wait(&f, 40);
+	for (k = 0; k < 40; k++) {
+		assert_int_equal(daq_pipe_done_next(f.p, &d), 1);
+		assert_int_equal(d.req, req[k]);
+		assert_int_equal(d.kind, DAQ_DONE_SESSION);
+		assert_true(d.ok);
+	}
+	assert_int_equal(daq_pipe_done_next(f.p, &d), 0);
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.done_slots, 64);	/* 4 doubled four times */
+	/* 300 unread (queued 30 at a time: the buffer holds 64 operations): the newest 256 kept */
+	for (k = 0; k < 300; k++) {
+		assert_int_equal(daq_pipe_session(f.p, &s, &req[k], NULL), 0);
+		if (k % 30 == 29)
+			done_posted_wait(&f, k + 1);
+	}
+	for (k = 300 - 256; k < 300; k++) {
+		assert_int_equal(daq_pipe_done_next(f.p, &d), 1);
+		assert_int_equal(d.req, req[k]);
+	}
+	assert_int_equal(daq_pipe_done_next(f.p, &d), 0);
 	daq_pipe_close(f.p, NULL);
 	pfx_cleanup(&f);
 }
@@ -3358,6 +3462,8 @@ main(void)
 		cmocka_unit_test(fill_held_at_one),
 		cmocka_unit_test(short_reads_fill_buffer),
 		cmocka_unit_test(ring_memory_is_the_buffers),
+		cmocka_unit_test(done_queue_stays_small),
+		cmocka_unit_test(done_queue_grows_in_order),
 		cmocka_unit_test(close_pending_twice),
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
