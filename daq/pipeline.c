@@ -171,6 +171,8 @@ struct daq_pipe {
 	int64_t w_commit_scans;		/* C */
 	int64_t w_commit_next;		/* the next multiple of C a block must reach to commit */
 	void *acc;			/* B scans interleaved, elem bytes a count */
+	size_t acc_bytes;		/* its size, kept while B is the same */
+	int64_t s_acc_allocs;		/* times it was allocated (__atomic: stats) */
 	int64_t acc_start;
 	int64_t acc_n;
 	int64_t w_stored;
@@ -690,6 +692,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, int *stored_fa
 	struct daq_run_req *rq = op->run;
 	struct db_run r = rq->run;
 	int64_t id;
+	size_t acc_bytes;
 	int i, seq;
 
 	if (r.session_id <= 0)
@@ -740,11 +743,23 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, int *stored_fa
 	if (p->o.block_scans > 0)
 		p->w_block = p->o.block_scans;
 	p->w_commit_next = p->w_commit_scans;
-	free(p->acc);
-	p->acc = malloc((size_t)p->w_block * (size_t)p->nch * (size_t)p->elem);
-	if (p->acc == NULL) {
-		p->w_run_id = 0;
-		return util_err_set(e, NULL, 0, NULL, "out of memory");
+	/*
+	 * The block buffer is kept from run to run (B is the same for every
+	 * run of a pipeline): freed and taken again at each open, the first
+	 * one's mmap raised glibc's mmap threshold past its size, so the next
+	 * came from the writer's arena between SQLite's pages and the arena
+	 * grew by 220 kB over a day's first hundred runs (16 x 50 kHz).
+	 */
+	acc_bytes = (size_t)p->w_block * (size_t)p->nch * (size_t)p->elem;
+	if (p->acc == NULL || p->acc_bytes != acc_bytes) {
+		free(p->acc);
+		p->acc_bytes = 0;
+		if ((p->acc = malloc(acc_bytes)) == NULL) {
+			p->w_run_id = 0;
+			return util_err_set(e, NULL, 0, NULL, "out of memory");
+		}
+		p->acc_bytes = acc_bytes;
+		__atomic_add_fetch(&p->s_acc_allocs, 1, __ATOMIC_RELAXED);
 	}
 	memset(p->wch, 0, sizeof p->wch);
 	p->w_speed_idx = -1;
@@ -2077,6 +2092,7 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	snprintf(st->writer_error, sizeof st->writer_error, "%s", p->s_error);
 	st->interrupted_at_open = p->s_interrupted;
 	st->done_slots = p->done_cap;
+	st->block_buf_allocs = __atomic_load_n(&p->s_acc_allocs, __ATOMIC_RELAXED);
 	pthread_mutex_unlock(&p->done_mu);
 	if (p->active)
 		st->commit_lag_s = (double)(p->next_scan - p->lost - st->committed_scans) *

@@ -1456,6 +1456,38 @@ done_queue_stays_small(void **state)
 }
 
 /*
+ * The writer's block buffer (B scans of every channel: 224 kB at 16 x
+ * 50 kHz) is taken once and kept from run to run: freed and taken again at
+ * each run's open, it moved into the writer's arena after the first and
+ * the arena grew by 220 kB over a day's first hundred runs (measured with
+ * the bench's configuration; README section daq).  20 runs, one allocation.
+ */
+static void
+block_buffer_kept_across_runs(void **state)
+{
+	struct pfx f;
+	struct daq_pipe_stats st;
+	struct daq_done d;
+	uint32_t req;
+	int k;
+
+	(void)state;
+	pfx_open(&f, 1.0, 5.0, 0);
+	for (k = 0; k < 20; k++) {
+		open_run_as(&f, 0, "", 0, k == 0);
+		push(&f, 0, 10, 10, NULL);
+		assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+		wait_done(f.p, req, &d);
+		assert_int_equal(d.scans, 10);
+	}
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.block_buf_allocs, 1);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(check_stored(f.path, d.run_id, 0, 1000), 10);
+	pfx_cleanup(&f);
+}
+
+/*
  * Wait (10 s at most) until n completions were posted since the last read:
  * each post writes a byte to the done fd, which daq_pipe_done_next drains.
  */
@@ -3464,6 +3496,7 @@ main(void)
 		cmocka_unit_test(ring_memory_is_the_buffers),
 		cmocka_unit_test(done_queue_stays_small),
 		cmocka_unit_test(done_queue_grows_in_order),
+		cmocka_unit_test(block_buffer_kept_across_runs),
 		cmocka_unit_test(close_pending_twice),
 		cmocka_unit_test(abandon_only_failed_open),
 		cmocka_unit_test(close_pending_run_closed_elsewhere),
