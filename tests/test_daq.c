@@ -1423,6 +1423,28 @@ ring_memory_is_the_buffers(void **state)
 }
 
 /*
+ * n short runs through f's pipeline, each waited for as tankd waits (a
+ * session every session_every runs, a note in each if note): 10 scans a
+ * run, each completion read and checked.  *last is the last run's.
+ */
+static void
+run_cycle(struct pfx *f, int n, int session_every, int note, struct daq_done *last)
+{
+	uint32_t req;
+	int k;
+
+	for (k = 0; k < n; k++) {
+		open_run_as(f, 0, "", 0, k % session_every == 0);
+		if (note)
+			assert_int_equal(daq_pipe_event(f->p, 1, -1, "note", "a note", NULL), 0);
+		push(f, 0, 10, 10, NULL);
+		assert_int_equal(daq_pipe_run_close(f->p, NULL, &req, NULL), 0);
+		wait_done(f->p, req, last);
+		assert_int_equal(last->scans, 10);
+	}
+}
+
+/*
  * A lab day through the pipeline, its completions read as tankd reads
  * them: 150 runs (a session every 25, a note in each), so 306 completions,
  * more than the old fixed queue's 256 entries, whose pages a day touched
@@ -1437,19 +1459,10 @@ done_queue_stays_small(void **state)
 	struct pfx f;
 	struct daq_pipe_stats st;
 	struct daq_done d;
-	uint32_t req;
-	int k;
 
 	(void)state;
 	pfx_open(&f, 1.0, 5.0, 0);
-	for (k = 0; k < 150; k++) {
-		open_run_as(&f, 0, "", 0, k % 25 == 0);
-		assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "a note", NULL), 0);
-		push(&f, 0, 10, 10, NULL);
-		assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-		wait_done(f.p, req, &d);
-		assert_int_equal(d.scans, 10);
-	}
+	run_cycle(&f, 150, 25, 1, &d);
 	daq_pipe_stats(f.p, &st);
 	if (st.done_slots > 8)
 		fail_msg("completion queue of %zu entries after a day of at most 1 waiting",
@@ -1471,18 +1484,10 @@ block_buffer_kept_across_runs(void **state)
 	struct pfx f;
 	struct daq_pipe_stats st;
 	struct daq_done d;
-	uint32_t req;
-	int k;
 
 	(void)state;
 	pfx_open(&f, 1.0, 5.0, 0);
-	for (k = 0; k < 20; k++) {
-		open_run_as(&f, 0, "", 0, k == 0);
-		push(&f, 0, 10, 10, NULL);
-		assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-		wait_done(f.p, req, &d);
-		assert_int_equal(d.scans, 10);
-	}
+	run_cycle(&f, 20, 20, 0, &d);
 	daq_pipe_stats(f.p, &st);
 	assert_int_equal(st.block_buf_allocs, 1);
 	daq_pipe_close(f.p, NULL);
