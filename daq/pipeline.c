@@ -211,6 +211,7 @@ struct daq_pipe {
 	pthread_mutex_t done_mu;
 	struct daq_done *done;		/* done_cap entries, a ring (DONE_FIRST above) */
 	size_t done_cap, done_head, done_n;
+	int64_t s_done_lost;		/* completions dropped for want of memory to grow */
 	int done_pipe[2];
 	int64_t s_committed;		/* scans of the writer's run durable */
 	uint32_t s_token;
@@ -222,39 +223,56 @@ struct daq_pipe {
 
 /* ---- completions ---- */
 
-/* Twice the entries (at most DONE_MAX), the waiting ones first; under done_mu. */
-static void
+/*
+ * Twice the entries (at most DONE_MAX), the waiting ones first; under
+ * done_mu.  -1 when there is no memory for them: the caller drops the
+ * oldest, as at DONE_MAX, but says so (tankd reads the queue, so the one
+ * dropped was going to be read: a client may be waiting for it).
+ */
+static int
 done_grow(struct daq_pipe *p)
 {
 	size_t cap = p->done_cap * 2 > DONE_MAX ? DONE_MAX : p->done_cap * 2, i;
 	struct daq_done *n = malloc(cap * sizeof *n);
 
 	if (n == NULL)
-		return;	/* the caller drops the oldest, as at DONE_MAX */
+		return -1;
 	for (i = 0; i < p->done_n; i++)
 		n[i] = p->done[(p->done_head + i) % p->done_cap];
 	free(p->done);
 	p->done = n;
 	p->done_cap = cap;
 	p->done_head = 0;
+	return 0;
 }
 
 static void
 post_done(struct daq_pipe *p, const struct daq_done *d)
 {
+	struct daq_done lost;
+	size_t kept = 0;
 	char b = 1;
+	int oom = 0;
 
 	pthread_mutex_lock(&p->done_mu);
 	if (p->done_n == p->done_cap && p->done_cap < DONE_MAX)
-		done_grow(p);
+		oom = done_grow(p) != 0;
 	if (p->done_n == p->done_cap) {
 		/* nobody is reading completions (or no memory to hold more): keep the newest */
+		if (oom) {
+			lost = p->done[p->done_head];
+			p->s_done_lost++;
+		}
 		p->done_head = (p->done_head + 1) % p->done_cap;
 		p->done_n--;
 	}
 	p->done[(p->done_head + p->done_n) % p->done_cap] = *d;
 	p->done_n++;
+	kept = p->done_n;
 	pthread_mutex_unlock(&p->done_mu);
+	if (oom)
+		log_warnx("out of memory: the completion of request %u (kind %d) is lost, "
+		    "%zu newer ones kept", lost.req, (int)lost.kind, kept);
 	if (write(p->done_pipe[1], &b, 1) < 0 && errno != EAGAIN)
 		log_warn("completion pipe");
 }
@@ -2099,6 +2117,7 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	snprintf(st->writer_error, sizeof st->writer_error, "%s", p->s_error);
 	st->interrupted_at_open = p->s_interrupted;
 	st->done_slots = p->done_cap;
+	st->done_lost_oom = p->s_done_lost;
 	st->block_buf_allocs = __atomic_load_n(&p->s_acc_allocs, __ATOMIC_RELAXED);
 	pthread_mutex_unlock(&p->done_mu);
 	if (p->active)

@@ -121,6 +121,8 @@ struct daq_pipe_stats {
 	int64_t interrupted_at_open;
 	size_t done_slots;		/* completion queue entries allocated: it grows to the
 					   most completions ever waiting at once */
+	int64_t done_lost_oom;		/* completions dropped (the oldest waiting, said in
+					   the log) when the queue could not grow */
 	int64_t block_buf_allocs;	/* the writer's block buffer was allocated this
 					   often (once while B stays the same) */
 };

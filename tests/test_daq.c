@@ -37,6 +37,28 @@
 #include "db/db.h"
 #include "db/db_internal.h"
 
+/*
+ * malloc as linked into the modules (test_daq.ldflags: -Wl,--wrap=malloc):
+ * it fails once for a request of malloc_fail_bytes when that is armed, so a
+ * test can refuse the one allocation it means (the completion queue's
+ * growth) and nothing else.
+ */
+void *__real_malloc(size_t n);
+void *__wrap_malloc(size_t n);
+static size_t malloc_fail_bytes;
+
+void *
+__wrap_malloc(size_t n)
+{
+	size_t want = __atomic_load_n(&malloc_fail_bytes, __ATOMIC_SEQ_CST);
+
+	if (want != 0 && n == want &&
+	    __atomic_compare_exchange_n(&malloc_fail_bytes, &want, 0, 0,
+	    __ATOMIC_SEQ_CST, __ATOMIC_SEQ_CST))
+		return NULL;
+	return __real_malloc(n);
+}
+
 /* ---- config ---- */
 
 static const char good_conf[] =
@@ -1553,6 +1575,46 @@ done_queue_grows_in_order(void **state)
 		assert_int_equal(d.req, req[k]);
 	}
 	assert_int_equal(daq_pipe_done_next(f.p, &d), 0);
+	daq_pipe_close(f.p, NULL);
+	pfx_cleanup(&f);
+}
+
+/*
+ * The completion queue cannot grow (its doubling to 8 entries is refused)
+ * while 4 wait unread and a fifth is posted: the oldest goes, as at
+ * DONE_MAX, but counted (and said in the log), not silently; the 4 newest
+ * are kept in order and the queue still works at 4 entries.
+ */
+static void
+done_queue_grow_fails_said(void **state)
+{
+	struct pfx f;
+	struct daq_pipe_stats st;
+	struct db_session s;
+	struct daq_done d;
+	uint32_t req[6];
+	int k;
+
+	(void)state;
+	pfx_open(&f, 1.0, 5.0, 0);
+	memset(&s, 0, sizeof s);
+	s.water_temperature_c = s.scale = NAN;
+	__atomic_store_n(&malloc_fail_bytes, 8 * sizeof(struct daq_done), __ATOMIC_SEQ_CST);
+	for (k = 0; k < 5; k++)
+		assert_int_equal(daq_pipe_session(f.p, &s, &req[k], NULL), 0);
+	done_posted_wait(&f, 5);
+	assert_int_equal(__atomic_load_n(&malloc_fail_bytes, __ATOMIC_SEQ_CST), 0);
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.done_slots, 4);
+	assert_int_equal(st.done_lost_oom, 1);
+	for (k = 1; k < 5; k++) {
+		assert_int_equal(daq_pipe_done_next(f.p, &d), 1);
+		assert_int_equal(d.req, req[k]);
+	}
+	assert_int_equal(daq_pipe_done_next(f.p, &d), 0);
+	assert_int_equal(daq_pipe_session(f.p, &s, &req[5], NULL), 0);
+	wait_done(f.p, req[5], &d);
+	assert_true(d.ok);
 	daq_pipe_close(f.p, NULL);
 	pfx_cleanup(&f);
 }
@@ -3704,6 +3766,7 @@ main(void)
 		cmocka_unit_test(ring_memory_is_the_buffers),
 		cmocka_unit_test(done_queue_stays_small),
 		cmocka_unit_test(done_queue_grows_in_order),
+		cmocka_unit_test(done_queue_grow_fails_said),
 		cmocka_unit_test(block_buffer_kept_across_runs),
 		cmocka_unit_test(close_pending_twice),
 		cmocka_unit_test(abandon_only_failed_open),
