@@ -50,6 +50,8 @@ struct equilibrium_grid {
 		struct spray_angles spray;
 	} pt[EQUILIBRIUM_SCAN_STEPS + 1];
 };
+/* spray_ok holds a bit a grid point: a finer grid needs a wider mask */
+_Static_assert(EQUILIBRIUM_SCAN_STEPS + 1 <= 32, "equilibrium_grid.spray_ok: one bit a point");
 
 struct vehicle_scale {
 	struct vehicle_hull hull;
