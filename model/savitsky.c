@@ -195,16 +195,36 @@ trim_rest_terms(struct savitsky_trim *t)
 	t->sin_te = t->sin_t * t->cos_eps + t->cos_t * t->sin_eps;
 }
 
+/* A trim's library calls (what the scan grid keeps, savitsky_trim_calls_of). */
+static void
+trim_calls(double trim_rad, struct savitsky_trim_calls *c)
+{
+	c->trim_rad = trim_rad;
+	c->td11 = pow(trim_rad / DEG, 1.1);
+	c->cos_t = cos(trim_rad);
+	c->sin_t = sin(trim_rad);
+}
+
+/* The terms of a trim from its calls, the hull's own ones already in t. */
+static void
+trim_calls_terms(const struct savitsky_trim_calls *c, struct savitsky_trim *t)
+{
+	t->trim_rad = c->trim_rad;
+	t->tau_deg = c->trim_rad / DEG;
+	t->td11 = c->td11;
+	t->cos_t = c->cos_t;
+	t->sin_t = c->sin_t;
+	trim_rest_terms(t);
+}
+
 /* The terms of a trim alone, the hull's own ones already in t. */
 static void
 trim_only_terms(double trim_rad, struct savitsky_trim *t)
 {
-	t->trim_rad = trim_rad;
-	t->tau_deg = trim_rad / DEG;
-	t->td11 = pow(t->tau_deg, 1.1);
-	t->cos_t = cos(trim_rad);
-	t->sin_t = sin(trim_rad);
-	trim_rest_terms(t);
+	struct savitsky_trim_calls c;
+
+	trim_calls(trim_rad, &c);
+	trim_calls_terms(&c, t);
 }
 
 /* The hull's own terms of savitsky_trim_prepare. */
@@ -259,30 +279,16 @@ savitsky_trim_given(const struct savitsky_hull *h, const struct savitsky_trim *l
 		hull_terms(h, t);
 	else if (t != like)
 		*t = *like;
-	t->trim_rad = c->trim_rad;
-	t->tau_deg = c->trim_rad / DEG;
-	t->td11 = c->td11;
-	t->cos_t = c->cos_t;
-	t->sin_t = c->sin_t;
-	trim_rest_terms(t);
+	trim_calls_terms(c, t);
 	return HYDRO_OK;
 }
 
 int
 savitsky_trim_calls_of(double trim_rad, struct savitsky_trim_calls *c)
 {
-	struct savitsky_trim t;
-
 	if (c == NULL || !(trim_rad > 0 && trim_rad < 30 * DEG))
 		return HYDRO_EINVAL;
-	t.tan_beta = 0;
-	t.cos_eps = 1;
-	t.sin_eps = 0;
-	trim_only_terms(trim_rad, &t);
-	c->trim_rad = t.trim_rad;
-	c->td11 = t.td11;
-	c->cos_t = t.cos_t;
-	c->sin_t = t.sin_t;
+	trim_calls(trim_rad, c);
 	return HYDRO_OK;
 }
 
