@@ -253,7 +253,7 @@ util_range_fmt(char *buf, size_t len, const char *noun, long long first, long lo
 	if (first == last)
 		snprintf(buf, len, "%s %lld", noun, first);
 	else
-		snprintf(buf, len, "%s%s %lld..%lld", noun, util_plural_s(2), first, last);
+		snprintf(buf, len, "%ss %lld..%lld", noun, first, last);
 	return buf;
 }
 
