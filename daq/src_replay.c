@@ -480,11 +480,10 @@ rp_read(struct daq_source *src, uint32_t *buf, size_t max, int64_t *first_scan, 
 
 		if (b == 2)
 			for (k = 0; k < m; k++, q += 2)
-				o[(size_t)k * nch] = (uint32_t)q[0] | (uint32_t)q[1] << 8;
+				o[(size_t)k * nch] = db_count_le(q, 2);
 		else
 			for (k = 0; k < m; k++, q += 4)
-				o[(size_t)k * nch] = (uint32_t)q[0] | (uint32_t)q[1] << 8 |
-				    (uint32_t)q[2] << 16 | (uint32_t)q[3] << 24;
+				o[(size_t)k * nch] = db_count_le(q, 4);
 	}
 	*first_scan = cur;
 	r->off += (size_t)m;

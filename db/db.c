@@ -1770,13 +1770,8 @@ db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t **cou
 		it->buf = nb;
 		it->cap = cnt;
 	}
-	for (i = 0; i < cnt; i++) {
-		const unsigned char *p = raw + i * bytes;
-		uint32_t v = (uint32_t)p[0] | (uint32_t)p[1] << 8;
-		if (bytes == 4)
-			v |= (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-		it->buf[i] = v;
-	}
+	for (i = 0; i < cnt; i++)
+		it->buf[i] = db_count_le(raw + i * bytes, (int)bytes);
 	*n = cnt;
 	*counts = it->buf;
 	return 1;

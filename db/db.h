@@ -352,6 +352,20 @@ int db_blockit_check_next(struct db_blockit *it, int64_t *first_scan, size_t *n,
  * replay's scans), which decoding into the iterator's array first made a
  * second pass over every count.
  */
+/*
+ * One stored count of a block: little-endian, bytes 2 or 4 (the blocks'
+ * on-disk layout, whatever the host's byte order).  Inline so that a loop
+ * over one width, called with the width as a constant, has no branch.
+ */
+static inline uint32_t
+db_count_le(const unsigned char *p, int bytes)
+{
+	uint32_t v = (uint32_t)p[0] | (uint32_t)p[1] << 8;
+
+	if (bytes == 4)
+		v |= (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+	return v;
+}
 int db_blockit_next_raw(struct db_blockit *it, int64_t *first_scan, const unsigned char **raw,
     int *sample_bytes, size_t *n, struct util_err *err);
 void db_blockit_close(struct db_blockit *it);
