@@ -40,6 +40,7 @@
 #include "common/log.h"
 #include "common/util.h"
 #include "daq/carriage.h"
+#include "daq/pages.h"
 #include "daq/pipeline.h"
 #include "daq/proto.h"
 #include "daq/source.h"
@@ -1594,6 +1595,13 @@ tankd_run(const struct daq_config *cfg, int ready_fd)
 	t->src_started = 1;
 	t->last_data_mono = t->rate_t0 = util_mono_s();
 	ready_say(&ready_fd, "ok\n");
+	/*
+	 * Start-up is over: the pages only it used (relocations, IFUNC
+	 * resolvers, the parsers, SQLite's schema checks) leave the resident
+	 * set before the ring fills, so VmHWM is the acquisition's own (about
+	 * 0.6 MB less at 16 x 50 kHz: section daq of README.md).
+	 */
+	log_debug("start-up pages released: %ld kB", daq_pages_release());
 
 	while (!got_term) {
 		if (got_hup) {
