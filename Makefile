@@ -133,15 +133,15 @@ $(BIN)/tank: $(CLI_OBJS) $(MODLIBS)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_LDFLAGS) -o $@ $(CLI_OBJS) $(LINKLIBS) $(LDLIBS_ALL)
 
-# relinked when TANKD_GSL changes (make TANKD_GSL=)
+# relinked when TANKD_GSL or TANKD_LDFLAGS changes (make TANKD_GSL=)
 TANKD_STAMP = $(BUILD)/.tankd-libs
 $(TANKD_STAMP): FORCE
 	@mkdir -p $(dir $@)
-	@echo '$(TANKD_LIBS)' | cmp -s - $@ || echo '$(TANKD_LIBS)' > $@
+	@echo '$(TANKD_LDFLAGS) $(TANKD_LIBS)' | cmp -s - $@ || echo '$(TANKD_LDFLAGS) $(TANKD_LIBS)' > $@
 
 $(BIN)/tankd: $(TANKD_OBJS) $(MODLIBS) $(TANKD_STAMP)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_LDFLAGS) -o $@ $(TANKD_OBJS) $(LINKLIBS) $(TANKD_LIBS)
+	$(CC) $(ALL_LDFLAGS) $(TANKD_LDFLAGS) -o $@ $(TANKD_OBJS) $(LINKLIBS) $(TANKD_LIBS)
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_HELPERS) $(MODLIBS)
 	$(CC) $(ALL_LDFLAGS) -o $@ $< $(TEST_HELPERS) \

@@ -36,6 +36,13 @@ TEST_PKGS = cmocka
 # programs.
 TANKD_GSL = -Wl,-Bstatic -lgsl -lgslcblas -Wl,-Bdynamic
 
+# tankd's symbols are all bound at start-up (-z now), so that once its
+# start-up pages are released (daq/pages.h) no first call of a library
+# function during a run goes through the dynamic linker's lookup, which
+# touched every library's symbol hash tables and the linker's own code
+# again (0.35 MB of tankd_rss_mb at 16 x 50 kHz: README section daq).
+TANKD_LDFLAGS = -Wl,-z,now
+
 # Where the read-only shared references live (tests only; programs never
 # need them).
 SHARED = ../shared
