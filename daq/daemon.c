@@ -1514,6 +1514,7 @@ tankd_run(const struct daq_config *cfg, int ready_fd)
 	struct daq_done d;
 	int sp[2] = { -1, -1 }, rc = 1, i, np, timeout;
 	char buf[64], ebuf[UTIL_ERR_STR_LEN];
+	long released_kb;
 
 	if ((t = calloc(1, sizeof *t)) == NULL)
 		fatalx("out of memory");
@@ -1601,7 +1602,10 @@ tankd_run(const struct daq_config *cfg, int ready_fd)
 	 * set before the ring fills, so VmHWM is the acquisition's own (about
 	 * 0.6 MB less at 16 x 50 kHz: section daq of README.md).
 	 */
-	log_debug("start-up pages released: %ld kB", daq_pages_release());
+	if ((released_kb = daq_pages_release()) < 0)
+		log_debug("start-up pages kept: /proc/self/smaps cannot be read");
+	else
+		log_debug("start-up pages released: %ld kB", released_kb);
 
 	while (!got_term) {
 		if (got_hup) {
