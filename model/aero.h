@@ -231,6 +231,33 @@ int aero_vehicle_forces_at_trim(const struct aero_vehicle *v, const struct aero_
 int aero_vehicle_forces_at_trim_in(const struct aero_vehicle *v, const struct aero_speed *sp,
     const struct aero_state *s, double sin_trim, double cos_trim, struct aero_forces *out);
 /*
+ * The hull-clear trims: with the keel at depth 0 (the heave solve's first
+ * wetted length, lambda 0, where the wings carry the weight at an
+ * airborne speed) each wing's channel flow and induced-drag factor depend
+ * on the trim alone, the same at every speed, and the trim scan meets
+ * the same grid trims at speed after speed (at the default vehicle's 12
+ * airborne speeds of the 100-speed sweep, 86 calls of the wings at 10
+ * trims).  aero_vehicle_clear_prepare forms them for n trims (at most
+ * AERO_CLEAR_TRIMS; their sines and cosines as the caller will give
+ * them; n 0 forgets them), once a vehicle, by the loader
+ * (equilibrium_grid_prepare: the scan grid's trims), 0 or -1 (bad
+ * arguments; v unchanged).  aero_vehicle_forces_at_clear_trim_in is
+ * aero_vehicle_forces_at_trim_in, taking a wing's prepared channel i
+ * where it was formed for the wing's input at s (wing_coeffs_eval_pre:
+ * bit for bit the same input, so any state, trim or i gives that call's
+ * bits); i -1 or past those prepared: none.  A copy keeps them, a scaled
+ * copy (its wings moved) has none.
+ * aero_vehicle_clear_entry: wing's entry i, or NULL (for the tests, which
+ * check that a wrong one is read and a foreign one is not).
+ */
+#define AERO_CLEAR_TRIMS 25
+struct wing_channel_pre;
+int aero_vehicle_clear_prepare(struct aero_vehicle *v, int n, const double *trim_rad,
+    const double *sin_trim, const double *cos_trim);
+int aero_vehicle_forces_at_clear_trim_in(const struct aero_vehicle *v, const struct aero_speed *sp,
+    const struct aero_state *s, double sin_trim, double cos_trim, int i, struct aero_forces *out);
+struct wing_channel_pre *aero_vehicle_clear_entry(struct aero_vehicle *v, int wing, int i);
+/*
  * Whether aero_vehicle_forces_at_trim at the same state and trim sine and
  * cosine could find a wing in suction (.suction): 0 where no wing's gap
  * converges with a reported clearance below GROUNDEFFECT_SUCTION_HBAR,

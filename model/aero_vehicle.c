@@ -52,6 +52,8 @@ struct av_wing {
 	double te_fwd_transom_m;	/* trailing edge forward of the transom */
 	double sin_inc, cos_inc;	/* of incidence_rad */
 	int downwash_from;		/* index of the main wing, or -1 */
+	/* the channel at the hull-clear trims (aero_vehicle_clear_prepare), nclear of them */
+	struct wing_channel_pre clear[AERO_CLEAR_TRIMS];
 };
 
 struct aero_vehicle {
@@ -64,6 +66,7 @@ struct aero_vehicle {
 	int channel_table;		/* [aero] channel = table */
 	struct aero_hull_geom hull;
 	struct av_wing wing[AERO_MAX_WINGS];
+	int nclear;			/* trims prepared (aero_vehicle_clear_prepare); 0: none */
 };
 
 const char *
@@ -506,6 +509,7 @@ aero_vehicle_scaled(const struct aero_vehicle *v, double scale)
 		return NULL;
 	if ((c = aero_vehicle_copy(v)) == NULL)
 		return NULL;
+	c->nclear = 0;		/* its wings move: the clear trims are the other scale's */
 	c->hull.lcg_m /= scale;
 	c->hull.vcg_m /= scale;
 	c->hull.length_m /= scale;
@@ -562,12 +566,13 @@ wing_geometry(const struct av_wing *w, const struct aero_state *s, double st, do
 /*
  * One wing: coefficients, then forces in free-stream axes and the moment.
  * st, ct: sin and cos of the trim, formed once for all wings; pd the
- * wing's profile drag at this speed, or NULL.
+ * wing's profile drag at this speed, or NULL; pre its channel prepared
+ * for a trim (read only where it is of this input), or NULL.
  */
 static int
 wing_forces(const struct av_wing *w, const struct aero_state *s, double st, double ct,
     double q, double nu, double eps_rad, const struct wing_profile *pd,
-    struct aero_wing_result *r)
+    const struct wing_channel_pre *pre, struct aero_wing_result *r)
 {
 	struct wing_input in;
 	struct wing_coeffs c;
@@ -577,7 +582,8 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
 	wing_geometry(w, s, st, ct, &r->height_te_m, &in, &sg, &cg);
 	in.alpha_eff_rad = in.alpha_geom_rad - eps_rad;
 	in.reynolds = s->speed_mps * w->chord_m / nu;
-	rc = wing_coeffs_eval_trig(&w->aero, &in, pd, sg, cg, &c);
+	rc = pre != NULL ? wing_coeffs_eval_pre(&w->aero, &in, pd, sg, cg, pre, &c) :
+	    wing_coeffs_eval_trig(&w->aero, &in, pd, sg, cg, &c);
 	if (rc == AERO_EINVAL)
 		return rc;
 	/* local lift and drag, tilted back by the downwash */
@@ -624,11 +630,11 @@ wing_forces(const struct av_wing *w, const struct aero_state *s, double st, doub
  * clear of a whole struct were 140 instructions a call): every field but
  * the wings past nwings is set, and on AERO_EINVAL *f may be part
  * written.  sc: the trim's sine and cosine from the caller, or NULL to
- * form them.
+ * form them; ci: the prepared clear trim the state may be at, or -1.
  */
 static int
 forces_in(const struct aero_vehicle *v, const struct aero_speed *sp, const struct aero_state *s,
-    const double *sc, struct aero_forces *f)
+    const double *sc, int ci, struct aero_forces *f)
 {
 	struct wing_profile pd;
 	double rho, nu, q, eps, st, ct;
@@ -698,7 +704,8 @@ forces_in(const struct aero_vehicle *v, const struct aero_speed *sp, const struc
 			pd.cd0 = sp->cd0[order[k]];
 			pd.status = sp->cd0_status[order[k]];
 		}
-		if (wing_forces(w, s, st, ct, q, nu, eps, sp != NULL ? &pd : NULL, r) == AERO_EINVAL)
+		if (wing_forces(w, s, st, ct, q, nu, eps, sp != NULL ? &pd : NULL,
+		    ci >= 0 && ci < v->nclear ? &w->clear[ci] : NULL, r) == AERO_EINVAL)
 			return AERO_EINVAL;
 		f->lift_n += r->lift_n;
 		f->drag_n += r->drag_n;
@@ -732,7 +739,7 @@ forces(const struct aero_vehicle *v, const struct aero_speed *sp, const struct a
 	if (out == NULL)
 		return AERO_EINVAL;
 	memset(&f, 0, sizeof f);
-	rc = forces_in(v, sp, s, sc, &f);
+	rc = forces_in(v, sp, s, sc, -1, &f);
 	if (rc != AERO_EINVAL)
 		*out = f;
 	return rc;
@@ -767,7 +774,50 @@ aero_vehicle_forces_at_trim_in(const struct aero_vehicle *v, const struct aero_s
 {
 	const double sc[2] = { sin_trim, cos_trim };
 
-	return forces_in(v, sp, s, sc, out);
+	return forces_in(v, sp, s, sc, -1, out);
+}
+
+int
+aero_vehicle_forces_at_clear_trim_in(const struct aero_vehicle *v, const struct aero_speed *sp,
+    const struct aero_state *s, double sin_trim, double cos_trim, int i, struct aero_forces *out)
+{
+	const double sc[2] = { sin_trim, cos_trim };
+
+	return forces_in(v, sp, s, sc, i, out);
+}
+
+int
+aero_vehicle_clear_prepare(struct aero_vehicle *v, int n, const double *trim_rad,
+    const double *sin_trim, const double *cos_trim)
+{
+	int i, k;
+
+	if (v == NULL || !v->finished || n < 0 || n > AERO_CLEAR_TRIMS ||
+	    (n > 0 && (trim_rad == NULL || sin_trim == NULL || cos_trim == NULL)))
+		return -1;
+	v->nclear = 0;
+	for (i = 0; i < n; i++)
+		for (k = 0; k < v->nwings; k++) {
+			/* the heave solve's hull-clear state: keel depth 0, any speed */
+			struct aero_state s = { 1.0, trim_rad[i], 0.0, 0, 0 };
+			struct wing_input in;
+			double height_m, sg, cg;
+
+			wing_geometry(&v->wing[k], &s, sin_trim[i], cos_trim[i], &height_m, &in, &sg,
+			    &cg);
+			/* a refused input stays not formed (ok 0): the call forms it and refuses it */
+			wing_channel_prepare(&v->wing[k].aero, &in, sg, cg, &v->wing[k].clear[i]);
+		}
+	v->nclear = n;
+	return 0;
+}
+
+struct wing_channel_pre *
+aero_vehicle_clear_entry(struct aero_vehicle *v, int wing, int i)
+{
+	if (v == NULL || wing < 0 || wing >= v->nwings || i < 0 || i >= v->nclear)
+		return NULL;
+	return &v->wing[wing].clear[i];
 }
 
 int

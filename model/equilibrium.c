@@ -86,6 +86,7 @@
 #define SCAN_STEPS EQUILIBRIUM_SCAN_STEPS	/* trim grid of the scan for the lowest stable root */
 #define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
 #define STAY_CLEAR 0.1		/* scan_estimate: a dry wing's least gap, in chords */
+_Static_assert(SCAN_STEPS + 1 <= AERO_CLEAR_TRIMS, "aero_vehicle_clear_prepare: a trim a grid point");
 
 struct eq_ctx {
 	const struct vehicle_scale *sc;
@@ -177,7 +178,13 @@ equilibrium_aero_at(const struct vehicle_scale *sc, double speed_mps, double tri
 	}
 }
 
-/* equilibrium_aero_at with the speed's own terms prepared once (cx->asp) */
+static int grid_index(const struct eq_ctx *cx, double tau);
+
+/*
+ * equilibrium_aero_at with the speed's own terms prepared once (cx->asp),
+ * and at a grid trim with the hull clear (keel depth 0) the wings'
+ * channels the loader formed there (aero_vehicle_clear_prepare)
+ */
 static int
 ctx_aero(struct eq_ctx *cx, double trim_rad, double keel_depth_m, struct aero_forces *out)
 {
@@ -192,8 +199,8 @@ ctx_aero(struct eq_ctx *cx, double trim_rad, double keel_depth_m, struct aero_fo
 	 * heave_unsure_at_answer)
 	 */
 	if (cx->trim.trim_rad == trim_rad)
-		return aero_vehicle_forces_at_trim_in(cx->sc->aero, &cx->asp, &s, cx->trim.sin_t,
-		    cx->trim.cos_t, out);
+		return aero_vehicle_forces_at_clear_trim_in(cx->sc->aero, &cx->asp, &s, cx->trim.sin_t,
+		    cx->trim.cos_t, keel_depth_m == 0.0 ? grid_index(cx, trim_rad) : -1, out);
 	return aero_vehicle_forces_at_speed(cx->sc->aero, &cx->asp, &s, out);
 }
 
@@ -1349,6 +1356,7 @@ equilibrium_grid_prepare(struct vehicle *v)
 {
 	struct equilibrium_grid *g = &v->grid;
 	struct savitsky_hull h;
+	double trim[SCAN_STEPS + 1], sin_t[SCAN_STEPS + 1], cos_t[SCAN_STEPS + 1];
 	int i;
 
 	memset(g, 0, sizeof(*g));
@@ -1364,8 +1372,21 @@ equilibrium_grid_prepare(struct vehicle *v)
 			return;		/* not ok: every context forms its own */
 		if (spray_whisker_angles(&t, &p->spray) == HYDRO_OK)
 			g->spray_ok |= 1u << i;
+		trim[i] = p->calls.trim_rad;
+		sin_t[i] = p->calls.sin_t;
+		cos_t[i] = p->calls.cos_t;
 	}
 	g->ok = 1;
+	/*
+	 * The wings with the hull clear at these trims, in each scale's own
+	 * lengths (ctx_aero takes them at the grid's trims, keel depth 0):
+	 * about 4,500 instructions a trim and scale, where an airborne speed
+	 * of the 100-speed sweep calls the wings at 7 of them.
+	 */
+	if (v->full.aero != NULL)
+		aero_vehicle_clear_prepare(v->full.aero, SCAN_STEPS + 1, trim, sin_t, cos_t);
+	if (v->model.aero != NULL)
+		aero_vehicle_clear_prepare(v->model.aero, SCAN_STEPS + 1, trim, sin_t, cos_t);
 }
 
 int

@@ -12,6 +12,7 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "model/wing.h"
 
@@ -104,20 +105,20 @@ wing_profile_at(const struct wing_aero *w, double reynolds, struct wing_profile 
 
 static int coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
     struct groundeffect_workspace *ws, const struct wing_profile *pd, const double *trig,
-    struct wing_coeffs *out);
+    const struct wing_channel_pre *pre, struct wing_coeffs *out);
 
 int
 wing_coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
     struct groundeffect_workspace *ws, struct wing_coeffs *out)
 {
-	return coeffs_eval(w, in, ws, NULL, NULL, out);
+	return coeffs_eval(w, in, ws, NULL, NULL, NULL, out);
 }
 
 int
 wing_coeffs_eval_profile(const struct wing_aero *w, const struct wing_input *in,
     const struct wing_profile *pd, struct wing_coeffs *out)
 {
-	return coeffs_eval(w, in, NULL, pd, NULL, out);
+	return coeffs_eval(w, in, NULL, pd, NULL, NULL, out);
 }
 
 int
@@ -126,7 +127,62 @@ wing_coeffs_eval_trig(const struct wing_aero *w, const struct wing_input *in,
 {
 	const double trig[2] = { sin_geom, cos_geom };
 
-	return coeffs_eval(w, in, NULL, pd, trig, out);
+	return coeffs_eval(w, in, NULL, pd, trig, NULL, out);
+}
+
+/* The key a prepared channel is read for: its inputs' bits (-0 is not +0, a NaN never matches). */
+static void
+pre_key(const struct wing_input *in, double sin_geom, double cos_geom, double key[4])
+{
+	key[0] = in->h_over_c;
+	key[1] = in->alpha_geom_rad;
+	key[2] = sin_geom;
+	key[3] = cos_geom;
+}
+
+static inline int channel_at(const struct wing_aero *w, const struct wing_input *in,
+    struct groundeffect_workspace *ws, const double *trig, struct groundeffect_channel *ch)
+    __attribute__((always_inline));
+static double sigma_at(const struct wing_aero *w, const struct groundeffect_channel *ch, double sn);
+
+int
+wing_channel_prepare(const struct wing_aero *w, const struct wing_input *in, double sin_geom,
+    double cos_geom, struct wing_channel_pre *out)
+{
+	const double trig[2] = { sin_geom, cos_geom };
+	struct wing_channel_pre p;
+
+	if (w == NULL || in == NULL || out == NULL)
+		return AERO_EINVAL;
+	memset(&p, 0, sizeof p);
+	if (!isfinite(in->alpha_geom_rad) || isnan(in->h_over_c) ||
+	    (p.status = channel_at(w, in, NULL, trig, &p.ch)) == AERO_EINVAL) {
+		out->ok = 0;
+		return AERO_EINVAL;
+	}
+	pre_key(in, sin_geom, cos_geom, p.key);
+	p.sigma = sigma_at(w, &p.ch, sin_geom);
+	p.ok = 1;
+	*out = p;
+	return AERO_OK;
+}
+
+int
+wing_coeffs_eval_pre(const struct wing_aero *w, const struct wing_input *in,
+    const struct wing_profile *pd, double sin_geom, double cos_geom,
+    const struct wing_channel_pre *pre, struct wing_coeffs *out)
+{
+	const double trig[2] = { sin_geom, cos_geom };
+	double key[4];
+
+	if (pre != NULL && pre->ok && in != NULL) {
+		pre_key(in, sin_geom, cos_geom, key);
+		if (memcmp(key, pre->key, sizeof key) != 0)
+			pre = NULL;
+	} else {
+		pre = NULL;
+	}
+	return coeffs_eval(w, in, NULL, pd, trig, pre, out);
 }
 
 int
@@ -160,13 +216,57 @@ wing_suction_slope_bound_trig(const struct wing_aero *w, const struct wing_input
 	return rc;
 }
 
+/*
+ * The channel's sum for coeffs_eval: the workspace's quadrature, the
+ * table, or the exact sum.  Inlined: a call of its own was 15
+ * instructions a wing call.
+ */
+static inline int
+channel_at(const struct wing_aero *w, const struct wing_input *in,
+    struct groundeffect_workspace *ws, const double *trig, struct groundeffect_channel *ch)
+{
+	if (ws != NULL)
+		return groundeffect_channel_quad(&w->gap, in->h_over_c, in->alpha_geom_rad, 1e-11,
+		    1e-11, ws, ch);
+	if (w->has_table)
+		return groundeffect_table_eval(&w->table, &w->gap, in->h_over_c, in->alpha_geom_rad, ch);
+	if (trig != NULL)
+		return groundeffect_channel_eval_trig(&w->gap, in->h_over_c, in->alpha_geom_rad,
+		    trig[0], trig[1], ch);
+	return groundeffect_channel_eval(&w->gap, in->h_over_c, in->alpha_geom_rad, ch);
+}
+
+/*
+ * The induced-drag factor at the channel's clearance.  The height of
+ * sigma.  amiri2014: the trailing edge's, as the seed's eq. 13 takes the
+ * h-bar of its gap.  consistent: McCormick's factor (Aerodynamics,
+ * Aeronautics and Flight Mechanics, 1979) is a lifting-line result, a
+ * horseshoe vortex and its image, with h the height of the bound vortex,
+ * which lies on the quarter chord (Phillips & Hunsaker 2013 define h so,
+ * coordinates "relative to the quarter chord midspan"): on the chord line
+ * 3/4 c ahead of the trailing edge, h_qc = h_TE + 0.75 c sin(alpha_geom).
+ * At 14 deg and h_TE/c 0.068 that is 0.249 c: sigma 0.499, not 0.069.
+ */
+static double
+sigma_at(const struct wing_aero *w, const struct groundeffect_channel *ch, double sn)
+{
+	double hb = (w->method == AERO_METHOD_CONSISTENT ? ch->h_over_c + 0.75 * sn : ch->h_over_c) /
+	    w->aspect_ratio;
+
+	if (w->aspect_ratio == INFINITY)
+		return 1.0;	/* the 2-D section: no induced drag to reduce (cdi 0) */
+	return w->method == AERO_METHOD_CONSISTENT ? groundeffect_sigma_mccormick(hb, NULL) :
+	    groundeffect_sigma_seed(hb, NULL);
+}
+
+/* pre: the channel and sigma formed for this input (wing_coeffs_eval_pre has checked), or NULL */
 static int
 coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
     struct groundeffect_workspace *ws, const struct wing_profile *pd, const double *trig,
-    struct wing_coeffs *out)
+    const struct wing_channel_pre *pre, struct wing_coeffs *out)
 {
 	struct groundeffect_channel ch;
-	double k, hb, sigma, cl, sn, cs, cd0 = 0.0;
+	double k, sigma, cl, sn, cs, cd0 = 0.0;
 	int st, rc, status = AERO_OK;
 	unsigned range = 0;
 
@@ -174,16 +274,12 @@ coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 	    !isfinite(in->alpha_geom_rad) || isnan(in->h_over_c) || !(in->reynolds > 0.0) ||
 	    !isfinite(in->reynolds))
 		return AERO_EINVAL;
-	if (ws != NULL)
-		st = groundeffect_channel_quad(&w->gap, in->h_over_c, in->alpha_geom_rad, 1e-11, 1e-11,
-		    ws, &ch);
-	else if (w->has_table)
-		st = groundeffect_table_eval(&w->table, &w->gap, in->h_over_c, in->alpha_geom_rad, &ch);
-	else if (trig != NULL)
-		st = groundeffect_channel_eval_trig(&w->gap, in->h_over_c, in->alpha_geom_rad,
-		    trig[0], trig[1], &ch);
-	else
-		st = groundeffect_channel_eval(&w->gap, in->h_over_c, in->alpha_geom_rad, &ch);
+	if (pre != NULL) {
+		ch = pre->ch;
+		st = pre->status;
+	} else {
+		st = channel_at(w, in, ws, trig, &ch);
+	}
 	if (st == AERO_EINVAL)
 		return AERO_EINVAL;
 	if (st == AERO_OUT_OF_RANGE) {
@@ -234,24 +330,7 @@ coeffs_eval(const struct wing_aero *w, const struct wing_input *in,
 	}
 
 	k = w->method == AERO_METHOD_CONSISTENT ? w->side_factor : 1.0;
-	/*
-	 * The height of sigma.  amiri2014: the trailing edge's, as the seed's
-	 * eq. 13 takes the h-bar of its gap.  consistent: McCormick's factor
-	 * (Aerodynamics, Aeronautics and Flight Mechanics, 1979) is a
-	 * lifting-line result, a horseshoe vortex and its image, with h the
-	 * height of the bound vortex, which lies on the quarter chord
-	 * (Phillips & Hunsaker 2013 define h so, coordinates "relative to the
-	 * quarter chord midspan"): on the chord line 3/4 c ahead of the
-	 * trailing edge, h_qc = h_TE + 0.75 c sin(alpha_geom).  At 14 deg and
-	 * h_TE/c 0.068 that is 0.249 c: sigma 0.499, not 0.069.
-	 */
-	hb = (w->method == AERO_METHOD_CONSISTENT ? ch.h_over_c + 0.75 * sn : ch.h_over_c) /
-	    w->aspect_ratio;
-	if (w->aspect_ratio == INFINITY)
-		sigma = 1.0;	/* the 2-D section: no induced drag to reduce (cdi 0) */
-	else
-		sigma = w->method == AERO_METHOD_CONSISTENT ? groundeffect_sigma_mccormick(hb, NULL)
-		    : groundeffect_sigma_seed(hb, NULL);
+	sigma = pre != NULL ? pre->sigma : sigma_at(w, &ch, sn);
 	out->cl_inf = w->slope_per_rad * (in->alpha_eff_rad - w->props.alpha_l0_rad);
 	out->cl_channel = k * ch.cl;
 	out->cm_channel = k * ch.cm_qc;

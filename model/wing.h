@@ -143,6 +143,31 @@ int wing_coeffs_eval_profile(const struct wing_aero *w, const struct wing_input 
 int wing_coeffs_eval_trig(const struct wing_aero *w, const struct wing_input *in,
     const struct wing_profile *pd, double sin_geom, double cos_geom, struct wing_coeffs *out);
 /*
+ * A wing's channel flow and induced-drag factor at one input, formed once
+ * for an input a caller meets again and again (the vehicle's wings with
+ * the hull clear of the water at a scan grid trim: the same geometry at
+ * every speed, aero_vehicle_clear_prepare), with the input it was formed
+ * at.  wing_coeffs_eval_pre is wing_coeffs_eval_trig, but takes the
+ * channel's result and sigma from *pre where its key is the input's
+ * clearance, geometric angle and their sine and cosine bit for bit (so a
+ * pre formed elsewhere is not read, only not used), else forms them: the
+ * same bits either way, the channel sum and sigma being functions of
+ * those four alone.  wing_channel_prepare: AERO_OK, or AERO_EINVAL (the
+ * channel refused the input; out->ok 0).
+ */
+struct wing_channel_pre {
+	int ok;			/* formed (else never read) */
+	int status;		/* the channel's: AERO_OK or AERO_OUT_OF_RANGE */
+	double key[4];		/* h_over_c, alpha_geom_rad, sin_geom, cos_geom */
+	struct groundeffect_channel ch;
+	double sigma;
+};
+int wing_channel_prepare(const struct wing_aero *w, const struct wing_input *in, double sin_geom,
+    double cos_geom, struct wing_channel_pre *out);
+int wing_coeffs_eval_pre(const struct wing_aero *w, const struct wing_input *in,
+    const struct wing_profile *pd, double sin_geom, double cos_geom,
+    const struct wing_channel_pre *pre, struct wing_coeffs *out);
+/*
  * Whether wing_coeffs_eval_trig for the same input could give a wing in
  * suction (its channel's gap converging with the clearance it reports
  * below GROUNDEFFECT_SUCTION_HBAR, which aero.h's .suction needs:

@@ -22,6 +22,7 @@
 #include "model/hydro.h"
 #include "model/predict.h"
 #include "model/vehicle.h"
+#include "model/wing.h"
 #include "tests/lib_vehicle.h"
 
 #define DEG (M_PI / 180.0)
@@ -2308,6 +2309,128 @@ test_scan_grid_unformed_not_read(void **state)
 }
 
 /*
+ * Whole equilibrium results of a and b at both scales over Fn_vol
+ * 8.5..10, where the default vehicle takes off (full scale from about
+ * 9.1): the number of answers that differ in status or any bit, and in
+ * *airborne the number of a's airborne answers.
+ */
+static int
+clear_answers_differ(const struct vehicle *a, const struct vehicle *b, int *airborne)
+{
+	static const double fn[] = { 8.5, 8.9, 9.0, 9.2, 9.5, 9.8, 10.0 };
+	struct equilibrium_result ra, rb;
+	int i, sc, differ = 0;
+
+	*airborne = 0;
+	for (sc = 0; sc < 2; sc++)
+		for (i = 0; i < (int)(sizeof(fn) / sizeof(fn[0])); i++) {
+			const struct vehicle_scale *as = sc ? &a->model : &a->full;
+			const struct vehicle_scale *bs = sc ? &b->model : &b->full;
+			double sp = vehicle_speed_at_fn(a, sc ? PREDICT_MODEL : PREDICT_FULL,
+			    fn[i]);
+			int sa, sb;
+
+			memset(&ra, 0, sizeof(ra));
+			memset(&rb, 0, sizeof(rb));
+			sa = equilibrium_planing(a, as, sp, as->density_kgpm3, as->viscosity_m2ps,
+			    1e-5, 100, &ra);
+			sb = equilibrium_planing(b, bs, sp, bs->density_kgpm3, bs->viscosity_m2ps,
+			    1e-5, 100, &rb);
+			differ += sa != sb || memcmp(&ra, &rb, sizeof(ra)) != 0;
+			*airborne += sa >= 0 && ra.airborne;
+		}
+	return differ;
+}
+
+/* Apply spoil to every hull-clear entry of both of v's scales; the entries spoiled. */
+static int
+clear_spoil(struct vehicle *v, void (*spoil)(struct wing_channel_pre *e, int i))
+{
+	struct wing_channel_pre *e;
+	int sc, k, i, n = 0;
+
+	for (sc = 0; sc < 2; sc++)
+		for (k = 0; k < v->nwings; k++)
+			for (i = 0; (e = aero_vehicle_clear_entry(sc ? v->model.aero : v->full.aero, k,
+			    i)) != NULL; i++, n++)
+				spoil(e, i);
+	return n;
+}
+
+static void
+spoil_values(struct wing_channel_pre *e, int i)
+{
+	(void)i;
+	memset(&e->ch, 0xff, sizeof(e->ch));
+	memset(&e->sigma, 0xff, sizeof(e->sigma));
+}
+
+static void
+spoil_keys(struct wing_channel_pre *e, int i)
+{
+	(void)i;
+	memset(e->key, 0xff, sizeof(e->key));
+}
+
+/* each entry keyed as the trim before it (entry 0 as none): a table out of step */
+static void
+spoil_shift(struct wing_channel_pre *e, int i)
+{
+	static double prev[4];
+	double k[4];
+
+	memcpy(k, e->key, sizeof(k));
+	if (i == 0)
+		memset(e->key, 0xff, sizeof(e->key));
+	else
+		memcpy(e->key, prev, sizeof(prev));
+	memcpy(prev, k, sizeof(k));
+}
+
+/*
+ * The wings' channels at the hull-clear grid trims, formed by the loader
+ * (aero_vehicle_clear_prepare from equilibrium_grid_prepare), give the
+ * bits the calls form: the default vehicle's equilibria at both scales
+ * around and past take-off, with the table and with it forgotten (n 0),
+ * whole results compared (answers airborne among them: where the table
+ * is read).  The table is read there: with every entry's channel and
+ * sigma NaN (0xff) but their keys kept, some answers change (with ctx_aero
+ * passing no grid index, none would, and the first half could not
+ * tell).  And an entry is read only for its own input: with the keys
+ * 0xff (a NaN key matches nothing), or each entry keyed as the trim
+ * before it (a table out of step with the grid), over the NaN values, the
+ * bits are the loaded vehicle's; with the key compare left out of
+ * wing_coeffs_eval_pre, both fail.
+ */
+static void
+test_clear_trims_same_bits(void **state)
+{
+	struct vehicle *v, *w;
+	int airborne, n;
+
+	(void)state;
+	v = test_vehicle_load(NULL, 0);
+	w = test_vehicle_load(NULL, 0);
+	assert_non_null(aero_vehicle_clear_entry(v->full.aero, 1, EQUILIBRIUM_SCAN_STEPS));
+	assert_int_equal(aero_vehicle_clear_prepare(w->full.aero, 0, NULL, NULL, NULL), 0);
+	assert_int_equal(aero_vehicle_clear_prepare(w->model.aero, 0, NULL, NULL, NULL), 0);
+	assert_null(aero_vehicle_clear_entry(w->full.aero, 0, 0));
+	assert_int_equal(clear_answers_differ(v, w, &airborne), 0);
+	assert_true(airborne >= 4);
+	/* the table formed again, then spoiled */
+	equilibrium_grid_prepare(w);
+	n = clear_spoil(w, spoil_values);
+	assert_int_equal(n, 2 * 2 * (EQUILIBRIUM_SCAN_STEPS + 1));
+	assert_true(clear_answers_differ(v, w, &airborne) > 0);
+	clear_spoil(w, spoil_shift);
+	assert_int_equal(clear_answers_differ(v, w, &airborne), 0);
+	clear_spoil(w, spoil_keys);
+	assert_int_equal(clear_answers_differ(v, w, &airborne), 0);
+	vehicle_free(w);
+	vehicle_free(v);
+}
+
+/*
  * A pre-planing point at exactly the Fn_vol 2 anchor's speed, in the
  * scale's own water and with the default options (a sweep's Fn_vol 2.0
  * point), takes the anchor's equilibrium for its resistance blend
@@ -3056,6 +3179,7 @@ main(void)
 		cmocka_unit_test(test_anchor_speed_reused),
 		cmocka_unit_test(test_scan_grid_same_bits),
 		cmocka_unit_test(test_scan_grid_unformed_not_read),
+		cmocka_unit_test(test_clear_trims_same_bits),
 		cmocka_unit_test(test_anchor_reuse_only_its_own),
 		cmocka_unit_test(test_max_iter_reason),
 		cmocka_unit_test(test_preplaning_eval_failed_note),
