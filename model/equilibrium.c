@@ -161,6 +161,8 @@ struct eq_ctx {
 	 */
 	int npin;
 	double pin_u[2], pin_r[2];
+	/* the last u = ln(trim) pitch_residual_log took and its exp (Brent's iterate: its root) */
+	double log_u, log_tau;
 };
 
 int
@@ -1003,7 +1005,26 @@ pitch_residual_log(double u, void *p)
 	for (i = 0; i < cx->npin; i++)
 		if (u == cx->pin_u[i])
 			return cx->pin_r[i];
-	return pitch_residual_at(p, exp(u), 1);
+	cx->log_u = u;
+	cx->log_tau = exp(u);
+	return pitch_residual_at(p, cx->log_tau, 1);
+}
+
+/*
+ * exp(u), where u is one of the n arguments ku whose exp kt already holds
+ * (the same argument, the same bits): Brent's loop asks for its root and
+ * bracket's ends as trims, and of those three only one end can be new,
+ * and it is the root, which pitch_residual_log has just formed.
+ */
+static double
+exp_known(double u, const double *ku, const double *kt, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++)
+		if (u == ku[i])
+			return kt[i];
+	return exp(u);
 }
 
 /*
@@ -1076,6 +1097,7 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 	}
 	cx->memo_next = 0;
 	cx->npin = 0;
+	cx->log_u = NAN;	/* no u yet: none equals it */
 	cx->sc = sc;
 	hull_of(sc, &cx->h);
 	if (v->grid.ok) {
@@ -1548,6 +1570,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		for (pass = 0; pass < 2 && !found; pass++) {
 			double t0, u0 = scan_at(&cx, 0, &t0), u1 = u0, t1 = t0, r0, r1 = 0;
 			double xl, xu, lo = 0, hi = 0, ur, uprev = 0, fprev = 0, f2;
+			/* Brent's root and last bracket's ends in u, and their trims */
+			double ul, uh, known_u[3], known_t[3];
 			int nprev, c0, c1;	/* clear of the water at t0, t1 */
 			int clear_lo;		/* ... and at the final bracket's bow-up end */
 			double up = 0, rp = 0;	/* the grid point before t0 and its residual */
@@ -1733,6 +1757,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				gs = GSL_CONTINUE;
 				it = 0;
 				nprev = 0;
+				known_u[1] = known_u[2] = NAN;
+				known_t[1] = known_t[2] = 0;
 				while (gs == GSL_CONTINUE && it < max_iter) {
 					const struct eq_memo *m;
 
@@ -1740,9 +1766,19 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 					if (gsl_root_fsolver_iterate(outer) != GSL_SUCCESS || cx.bad)
 						goto out;
 					ur = gsl_root_fsolver_root(outer);
-					tau = exp(ur);
-					lo = exp(gsl_root_fsolver_x_lower(outer));
-					hi = exp(gsl_root_fsolver_x_upper(outer));
+					known_u[0] = cx.log_u;
+					known_t[0] = cx.log_tau;
+					tau = exp_known(ur, known_u, known_t, 1);
+					known_u[0] = ur;
+					known_t[0] = tau;
+					ul = gsl_root_fsolver_x_lower(outer);
+					uh = gsl_root_fsolver_x_upper(outer);
+					lo = exp_known(ul, known_u, known_t, 3);
+					hi = exp_known(uh, known_u, known_t, 3);
+					known_u[1] = ul;
+					known_t[1] = lo;
+					known_u[2] = uh;
+					known_t[2] = hi;
 					gs = hi - lo < tol_trim_rad ? GSL_SUCCESS : GSL_CONTINUE;
 					m = memo_find(&cx, tau, 0);
 					if (gs == GSL_SUCCESS || m == NULL) {
