@@ -60,6 +60,7 @@ struct aero_vehicle {
 	int nwings;
 	int finished;
 	int main_wing;			/* -1 without wings */
+	int order[AERO_MAX_WINGS];	/* the wings in the order forces_in takes them (finish) */
 	enum aero_method method;
 	double rho_air_kgpm3, nu_air_m2ps, hull_cd;
 	double frontal_area_m2;		/* [aero] override, 0 if none */
@@ -405,7 +406,7 @@ aero_vehicle_finish(struct aero_vehicle *v, const struct aero_hull_geom *hull,
     const char *basedir, struct util_err *err)
 {
 	struct util_err dummy;
-	int i, main_i = -1;
+	int i, n, main_i = -1;
 	char field[96];
 
 	if (err == NULL)
@@ -495,6 +496,13 @@ aero_vehicle_finish(struct aero_vehicle *v, const struct aero_hull_geom *hull,
 		    (w->role == ROLE_TAIL || w->x_m > v->wing[main_i].x_m))
 			w->downwash_from = main_i;
 	}
+	/* the main wing first: the others may sit in its downwash */
+	n = 0;
+	if (main_i >= 0)
+		v->order[n++] = main_i;
+	for (i = 0; i < v->nwings; i++)
+		if (i != main_i)
+			v->order[n++] = i;
 	v->finished = 1;
 	return 0;
 }
@@ -638,7 +646,7 @@ forces_in(const struct aero_vehicle *v, const struct aero_speed *sp, const struc
 {
 	struct wing_profile pd;
 	double rho, nu, q, eps, st, ct;
-	int i, k, order[AERO_MAX_WINGS], n = 0;
+	int i, k;
 
 	if (v == NULL || s == NULL || f == NULL || !v->finished)
 		return AERO_EINVAL;
@@ -681,15 +689,11 @@ forces_in(const struct aero_vehicle *v, const struct aero_speed *sp, const struc
 		st = sin(s->trim_rad);
 		ct = cos(s->trim_rad);
 	}
-	/* the main wing first: the others may sit in its downwash */
-	if (v->main_wing >= 0)
-		order[n++] = v->main_wing;
-	for (i = 0; i < v->nwings; i++)
-		if (i != v->main_wing)
-			order[n++] = i;
-	for (k = 0; k < n; k++) {
-		const struct av_wing *w = &v->wing[order[k]];
-		struct aero_wing_result *r = &f->wing[order[k]];
+	/* the main wing first (v->order: formed once, by finish) */
+	for (k = 0; k < v->nwings; k++) {
+		const int wi = v->order[k];
+		const struct av_wing *w = &v->wing[wi];
+		struct aero_wing_result *r = &f->wing[wi];
 
 		eps = 0.0;
 		if (w->downwash_from >= 0) {
@@ -700,9 +704,9 @@ forces_in(const struct aero_vehicle *v, const struct aero_speed *sp, const struc
 		}
 		if (sp != NULL) {
 			/* used only at its own Reynolds number (wing_coeffs_eval_profile) */
-			pd.reynolds = sp->reynolds[order[k]];
-			pd.cd0 = sp->cd0[order[k]];
-			pd.status = sp->cd0_status[order[k]];
+			pd.reynolds = sp->reynolds[wi];
+			pd.cd0 = sp->cd0[wi];
+			pd.status = sp->cd0_status[wi];
 		}
 		if (wing_forces(w, s, st, ct, q, nu, eps, sp != NULL ? &pd : NULL,
 		    ci >= 0 && ci < v->nclear ? &w->clear[ci] : NULL, r) == AERO_EINVAL)

@@ -69,6 +69,53 @@ static const struct kv aamv[] = {
 	{ "tail", "incidence_deg", "0" }, { "tail", "x_m", "6.0" }, { "tail", "te_height_m", "2.5" },
 };
 
+/* aamv's wings, the tail's keys first: its wing 0 */
+static const struct kv aamv_tail_first[] = {
+	{ "tail", "span_m", "6" }, { "tail", "chord_m", "1.5" }, { "tail", "airfoil", "naca0012" },
+	{ "tail", "incidence_deg", "0" }, { "tail", "x_m", "6.0" }, { "tail", "te_height_m", "2.5" },
+	{ "main", "span_m", "12" }, { "main", "chord_m", "3" }, { "main", "airfoil", "naca4412" },
+	{ "main", "incidence_deg", "2" }, { "main", "x_m", "-1.0" }, { "main", "te_height_m", "0.9" },
+};
+
+/*
+ * The main wing is evaluated first whatever the file's order, since the
+ * tail sits in its downwash (forces_in's order, formed by finish): the
+ * same wings given tail first give every wing's result and the sums to
+ * the bit, over trims -2..10 deg and keel depths -0.5..1 m.  With the
+ * wings taken in the file's order the tail reads the main wing's result
+ * before it is formed and this fails (checked); the default vehicle's
+ * file lists its main wing first, so no other test could tell.
+ */
+static void
+test_main_wing_first(void **state)
+{
+	struct util_err err;
+	struct aero_vehicle *a = build(aamv, UTIL_ARRAY_LEN(aamv), NULL, &err);
+	struct aero_vehicle *b = build(aamv_tail_first, UTIL_ARRAY_LEN(aamv_tail_first), NULL, &err);
+	struct aero_forces fa, fb;
+	int j, k, eps = 0;
+
+	(void)state;
+	assert_non_null(a);
+	assert_non_null(b);
+	for (j = -8; j <= 40; j++)
+		for (k = -25; k <= 50; k++) {
+			struct aero_state s = { 30.0, j * 0.25 * DEG, k * 0.02, 0, 0 };
+
+			memset(&fb, 0, sizeof(fb));
+			assert_int_not_equal(aero_vehicle_forces(a, &s, &fa), AERO_EINVAL);
+			assert_int_not_equal(aero_vehicle_forces(b, &s, &fb), AERO_EINVAL);
+			assert_memory_equal(&fa.wing[0], &fb.wing[1], sizeof(fa.wing[0]));
+			assert_memory_equal(&fa.wing[1], &fb.wing[0], sizeof(fa.wing[1]));
+			assert_true(fa.lift_n == fb.lift_n && fa.drag_n == fb.drag_n &&
+			    fa.moment_nm == fb.moment_nm);
+			eps += fa.wing[1].alpha_rad != s.trim_rad;
+		}
+	assert_true(eps > 0);	/* the tail's angle took a downwash */
+	aero_vehicle_free(b);
+	aero_vehicle_free(a);
+}
+
 static void
 test_heights_follow_heave_and_trim(void **state)
 {
@@ -952,6 +999,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_heights_follow_heave_and_trim),
+		cmocka_unit_test(test_main_wing_first),
 		cmocka_unit_test(test_forces_at_speed),
 		cmocka_unit_test(test_suction_possible),
 		cmocka_unit_test(test_suction_slope_bound),
