@@ -86,6 +86,7 @@
 #define SCAN_STEPS EQUILIBRIUM_SCAN_STEPS	/* trim grid of the scan for the lowest stable root */
 #define EQ_MEMO 4		/* evaluations kept: Brent's bracket ends and root are among them */
 #define STAY_CLEAR 0.1		/* scan_estimate: a dry wing's least gap, in chords */
+_Static_assert(SCAN_STEPS + 1 <= AERO_CLEAR_TRIMS, "aero_vehicle_clear_prepare: a trim a grid point");
 
 struct eq_ctx {
 	const struct vehicle_scale *sc;
@@ -160,6 +161,8 @@ struct eq_ctx {
 	 */
 	int npin;
 	double pin_u[2], pin_r[2];
+	/* the last u = ln(trim) pitch_residual_log took and its exp (Brent's iterate: its root) */
+	double log_u, log_tau;
 };
 
 int
@@ -177,7 +180,13 @@ equilibrium_aero_at(const struct vehicle_scale *sc, double speed_mps, double tri
 	}
 }
 
-/* equilibrium_aero_at with the speed's own terms prepared once (cx->asp) */
+static int grid_index(const struct eq_ctx *cx, double tau);
+
+/*
+ * equilibrium_aero_at with the speed's own terms prepared once (cx->asp),
+ * and at a grid trim with the hull clear (keel depth 0) the wings'
+ * channels the loader formed there (aero_vehicle_clear_prepare)
+ */
 static int
 ctx_aero(struct eq_ctx *cx, double trim_rad, double keel_depth_m, struct aero_forces *out)
 {
@@ -192,8 +201,8 @@ ctx_aero(struct eq_ctx *cx, double trim_rad, double keel_depth_m, struct aero_fo
 	 * heave_unsure_at_answer)
 	 */
 	if (cx->trim.trim_rad == trim_rad)
-		return aero_vehicle_forces_at_trim_in(cx->sc->aero, &cx->asp, &s, cx->trim.sin_t,
-		    cx->trim.cos_t, out);
+		return aero_vehicle_forces_at_clear_trim_in(cx->sc->aero, &cx->asp, &s, cx->trim.sin_t,
+		    cx->trim.cos_t, keel_depth_m == 0.0 ? grid_index(cx, trim_rad) : -1, out);
 	return aero_vehicle_forces_at_speed(cx->sc->aero, &cx->asp, &s, out);
 }
 
@@ -996,7 +1005,26 @@ pitch_residual_log(double u, void *p)
 	for (i = 0; i < cx->npin; i++)
 		if (u == cx->pin_u[i])
 			return cx->pin_r[i];
-	return pitch_residual_at(p, exp(u), 1);
+	cx->log_u = u;
+	cx->log_tau = exp(u);
+	return pitch_residual_at(p, cx->log_tau, 1);
+}
+
+/*
+ * exp(u), where u is one of the n arguments ku whose exp kt already holds
+ * (the same argument, the same bits): Brent's loop asks for its root and
+ * bracket's ends as trims, and of those three only one end can be new,
+ * and it is the root, which pitch_residual_log has just formed.
+ */
+static double
+exp_known(double u, const double *ku, const double *kt, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++)
+		if (u == ku[i])
+			return kt[i];
+	return exp(u);
 }
 
 /*
@@ -1069,6 +1097,7 @@ ctx_init(struct eq_ctx *cx, const struct vehicle *v, const struct vehicle_scale 
 	}
 	cx->memo_next = 0;
 	cx->npin = 0;
+	cx->log_u = NAN;	/* no u yet: none equals it */
 	cx->sc = sc;
 	hull_of(sc, &cx->h);
 	if (v->grid.ok) {
@@ -1349,6 +1378,7 @@ equilibrium_grid_prepare(struct vehicle *v)
 {
 	struct equilibrium_grid *g = &v->grid;
 	struct savitsky_hull h;
+	double trim[SCAN_STEPS + 1], sin_t[SCAN_STEPS + 1], cos_t[SCAN_STEPS + 1];
 	int i;
 
 	memset(g, 0, sizeof(*g));
@@ -1364,8 +1394,21 @@ equilibrium_grid_prepare(struct vehicle *v)
 			return;		/* not ok: every context forms its own */
 		if (spray_whisker_angles(&t, &p->spray) == HYDRO_OK)
 			g->spray_ok |= 1u << i;
+		trim[i] = p->calls.trim_rad;
+		sin_t[i] = p->calls.sin_t;
+		cos_t[i] = p->calls.cos_t;
 	}
 	g->ok = 1;
+	/*
+	 * The wings with the hull clear at these trims, in each scale's own
+	 * lengths (ctx_aero takes them at the grid's trims, keel depth 0):
+	 * about 4,500 instructions a trim and scale, where an airborne speed
+	 * of the 100-speed sweep calls the wings at 7 of them.
+	 */
+	if (v->full.aero != NULL)
+		aero_vehicle_clear_prepare(v->full.aero, SCAN_STEPS + 1, trim, sin_t, cos_t);
+	if (v->model.aero != NULL)
+		aero_vehicle_clear_prepare(v->model.aero, SCAN_STEPS + 1, trim, sin_t, cos_t);
 }
 
 int
@@ -1527,6 +1570,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 		for (pass = 0; pass < 2 && !found; pass++) {
 			double t0, u0 = scan_at(&cx, 0, &t0), u1 = u0, t1 = t0, r0, r1 = 0;
 			double xl, xu, lo = 0, hi = 0, ur, uprev = 0, fprev = 0, f2;
+			/* Brent's root and last bracket's ends in u, and their trims */
+			double ul, uh, known_u[3], known_t[3];
 			int nprev, c0, c1;	/* clear of the water at t0, t1 */
 			int clear_lo;		/* ... and at the final bracket's bow-up end */
 			double up = 0, rp = 0;	/* the grid point before t0 and its residual */
@@ -1712,6 +1757,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 				gs = GSL_CONTINUE;
 				it = 0;
 				nprev = 0;
+				known_u[1] = known_u[2] = NAN;
+				known_t[1] = known_t[2] = 0;
 				while (gs == GSL_CONTINUE && it < max_iter) {
 					const struct eq_memo *m;
 
@@ -1719,9 +1766,19 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 					if (gsl_root_fsolver_iterate(outer) != GSL_SUCCESS || cx.bad)
 						goto out;
 					ur = gsl_root_fsolver_root(outer);
-					tau = exp(ur);
-					lo = exp(gsl_root_fsolver_x_lower(outer));
-					hi = exp(gsl_root_fsolver_x_upper(outer));
+					known_u[0] = cx.log_u;
+					known_t[0] = cx.log_tau;
+					tau = exp_known(ur, known_u, known_t, 1);
+					known_u[0] = ur;
+					known_t[0] = tau;
+					ul = gsl_root_fsolver_x_lower(outer);
+					uh = gsl_root_fsolver_x_upper(outer);
+					lo = exp_known(ul, known_u, known_t, 3);
+					hi = exp_known(uh, known_u, known_t, 3);
+					known_u[1] = ul;
+					known_t[1] = lo;
+					known_u[2] = uh;
+					known_t[2] = hi;
 					gs = hi - lo < tol_trim_rad ? GSL_SUCCESS : GSL_CONTINUE;
 					m = memo_find(&cx, tau, 0);
 					if (gs == GSL_SUCCESS || m == NULL) {
