@@ -81,6 +81,13 @@ const char *calib_date(const struct calib *c);
  */
 int calib_date_parse(const char *s, double *t_s);
 
+/*
+ * coef[0] + coef[1] x + ... + coef[order] x^order, by Horner from the top
+ * coefficient: the one evaluation a record (calib_apply), a board's soft
+ * calibration (calib_conv_to_volts) and a fit's residuals share, so that
+ * the three round alike.
+ */
+double calib_poly_eval(const double *coef, int order, double x);
 /* Engineering value of an input (volts or counts, as the record says). */
 double calib_apply(const struct calib *c, double input);
 /*

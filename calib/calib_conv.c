@@ -36,22 +36,11 @@ calib_conv_linear(struct calib_conv *c, double range_min, double range_max, uint
 	c->order = 1;
 }
 
-static double
-poly_eval(const double *coef, int order, double x)
-{
-	double v = 0.0;
-	int i;
-
-	for (i = order; i >= 0; i--)
-		v = v * x + coef[i];
-	return v;
-}
-
 double
 calib_conv_to_volts(const struct calib_conv *c, double raw)
 {
 	if (c->kind == CALIB_CONV_POLY)
-		return poly_eval(c->coef, c->order, raw - c->origin);
+		return calib_poly_eval(c->coef, c->order, raw - c->origin);
 	if (c->maxdata == 0)
 		return NAN;
 	return c->range_min + raw * (c->range_max - c->range_min) / (double)c->maxdata;

@@ -311,17 +311,6 @@ calib_points_free(struct calib_points *pts)
 /* ---- fit ---- */
 
 static double
-poly(const double *c, int order, double x)
-{
-	double v = 0.0;
-	int i;
-
-	for (i = order; i >= 0; i--)
-		v = v * x + c[i];
-	return v;
-}
-
-static double
 dpoly(const double *c, int order, double x)
 {
 	double v = 0.0;
@@ -382,10 +371,10 @@ hysteresis(const struct calib_points *pts, struct calib_fit *f)
 			if (pts->p[j].applied != pts->p[i].applied)
 				continue;
 			if (pts->p[j].dir == CALIB_DIR_UP) {
-				su += poly(f->coef, f->order, pts->p[j].input);
+				su += calib_poly_eval(f->coef, f->order, pts->p[j].input);
 				nu++;
 			} else if (pts->p[j].dir == CALIB_DIR_DOWN) {
-				sd += poly(f->coef, f->order, pts->p[j].input);
+				sd += calib_poly_eval(f->coef, f->order, pts->p[j].input);
 				nd++;
 			}
 		}
@@ -639,7 +628,7 @@ calib_fit_points(const struct calib_points *pts, const struct calib_fit_opts *op
 			goto out;
 		}
 	for (i = 0; i < n; i++) {
-		double r = ys[i] - poly(f.coef, f.order, xs[i]);
+		double r = ys[i] - calib_poly_eval(f.coef, f.order, xs[i]);
 
 		ssr += r * r;
 		if (fabs(r) > f.max_error || worst < 0) {
