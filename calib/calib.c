@@ -576,11 +576,7 @@ static int
 invert_in(const struct calib *c, double value, double lo, double hi, double *x)
 {
 	struct inv v = { c, value };
-	gsl_function F = { inv_fn, &v };
-	gsl_root_fsolver *s = NULL;
-	gsl_error_handler_t *old;
 	double f0 = inv_fn(lo, &v), f1 = inv_fn(hi, &v), span = hi - lo;
-	int it, rc = -1;
 
 	if (f0 == 0.0 || f1 == 0.0) {
 		*x = f0 == 0.0 ? lo : hi;
@@ -588,6 +584,18 @@ invert_in(const struct calib *c, double value, double lo, double hi, double *x)
 	}
 	if (!(span > 0) || (f0 < 0) == (f1 < 0))
 		return -1;
+	return calib_root_brent(inv_fn, &v, lo, hi, 1e-15 * span, x);
+}
+
+int
+calib_root_brent(double (*fn)(double, void *), void *arg, double lo, double hi, double epsabs,
+    double *x)
+{
+	gsl_function F = { fn, arg };
+	gsl_root_fsolver *s = NULL;
+	gsl_error_handler_t *old;
+	int it, rc = -1;
+
 	old = gsl_set_error_handler_off();
 	if ((s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent)) == NULL ||
 	    gsl_root_fsolver_set(s, &F, lo, hi) != GSL_SUCCESS)
@@ -596,7 +604,7 @@ invert_in(const struct calib *c, double value, double lo, double hi, double *x)
 		if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS)
 			goto out;
 		if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s),
-		    1e-15 * span, 1e-14) == GSL_SUCCESS) {
+		    epsabs, 1e-14) == GSL_SUCCESS) {
 			*x = gsl_root_fsolver_root(s);
 			rc = 0;
 			goto out;

@@ -19,8 +19,6 @@
 #include <string.h>
 
 #include <comedilib.h>
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_roots.h>
 
 #include "calib/calib.h"
 #include "common/util.h"
@@ -61,16 +59,14 @@ conv_root_fn(double x, void *p)
 
 /*
  * Brent's method on [lo, hi]; -1 when f does not change sign there (the
- * converter is not invertible on that interval for this value).
+ * converter is not invertible on that interval for this value).  The
+ * interval converges on relative width alone (no absolute floor: counts
+ * span 0 to maxdata).
  */
 static int
 brent(double (*fn)(double, void *), void *arg, double lo, double hi, double *x)
 {
-	gsl_function F = { fn, arg };
-	gsl_root_fsolver *s = NULL;
-	gsl_error_handler_t *old;
-	double flo = fn(lo, arg), fhi = fn(hi, arg), r = NAN;
-	int it, status, rc = -1;
+	double flo = fn(lo, arg), fhi = fn(hi, arg);
 
 	if (!isfinite(flo) || !isfinite(fhi))
 		return -1;
@@ -84,28 +80,7 @@ brent(double (*fn)(double, void *), void *arg, double lo, double hi, double *x)
 	}
 	if ((flo < 0) == (fhi < 0))
 		return -1;
-	old = gsl_set_error_handler_off();
-	if ((s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent)) == NULL)
-		goto out;
-	if (gsl_root_fsolver_set(s, &F, lo, hi) != GSL_SUCCESS)
-		goto out;
-	for (it = 0; it < 200; it++) {
-		if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS)
-			goto out;
-		r = gsl_root_fsolver_root(s);
-		status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s),
-		    gsl_root_fsolver_x_upper(s), 0.0, 1e-14);
-		if (status == GSL_SUCCESS) {
-			*x = r;
-			rc = 0;
-			goto out;
-		}
-	}
-out:
-	if (s != NULL)
-		gsl_root_fsolver_free(s);
-	gsl_set_error_handler(old);
-	return rc;
+	return calib_root_brent(fn, arg, lo, hi, 0.0, x);
 }
 
 int
