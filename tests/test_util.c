@@ -42,6 +42,38 @@ test_parse_double(void **state)
 	assert_int_equal(util_parse_long("0x10", &(long){ 0 }), -1);
 }
 
+/*
+ * util_parse_long as util_parse_double reads: blanks either side, nothing
+ * else, decimal only; and both refuse NULL and a field of blanks alone,
+ * leaving *out untouched.
+ */
+static void
+test_parse_long(void **state)
+{
+	long l = 42;
+	double v = 42.0;
+
+	assert_int_equal(util_parse_long(" 1500 ", &l), 0);
+	assert_true(l == 1500);
+	assert_int_equal(util_parse_long("\t-7\n", &l), 0);
+	assert_true(l == -7);
+	assert_int_equal(util_parse_long("+3", &l), 0);
+	assert_true(l == 3);
+	l = 42;
+	assert_int_equal(util_parse_long(NULL, &l), -1);
+	assert_int_equal(util_parse_long("", &l), -1);
+	assert_int_equal(util_parse_long(" \t ", &l), -1);
+	assert_int_equal(util_parse_long("4x", &l), -1);
+	assert_int_equal(util_parse_long("1.5", &l), -1);
+	assert_int_equal(util_parse_long("- 4", &l), -1);
+	/* 2^64: past any long (ERANGE) */
+	assert_int_equal(util_parse_long("18446744073709551616", &l), -1);
+	assert_true(l == 42); /* untouched on error */
+	assert_int_equal(util_parse_double(NULL, &v), -1);
+	assert_int_equal(util_parse_double(" \t ", &v), -1);
+	assert_true(v == 42.0);
+}
+
 static void
 test_parse_range(void **state)
 {
@@ -635,6 +667,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_parse_double),
+		cmocka_unit_test(test_parse_long),
 		cmocka_unit_test(test_parse_range),
 		cmocka_unit_test(test_utc_parse),
 		cmocka_unit_test(test_ini_error_names_line_and_key),
