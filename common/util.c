@@ -75,16 +75,23 @@ only_blank(const char *s)
 	return *skip_blank(s) == '\0';
 }
 
+/* Where a number field's text begins past its blanks; NULL for no field or blanks alone. */
+static const char *
+number_start(const char *s)
+{
+	if (s == NULL)
+		return NULL;
+	s = skip_blank(s);
+	return *s == '\0' ? NULL : s;
+}
+
 int
 util_parse_double(const char *s, double *out)
 {
 	char *end;
 	double v;
 
-	if (s == NULL)
-		return -1;
-	s = skip_blank(s);
-	if (*s == '\0')
+	if ((s = number_start(s)) == NULL)
 		return -1;
 	errno = 0;
 	v = strtod(s, &end);
@@ -107,10 +114,7 @@ util_parse_long(const char *s, long *out)
 	char *end;
 	long v;
 
-	if (s == NULL)
-		return -1;
-	s = skip_blank(s);
-	if (*s == '\0')
+	if ((s = number_start(s)) == NULL)
 		return -1;
 	errno = 0;
 	v = strtol(s, &end, 10);
