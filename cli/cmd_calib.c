@@ -69,6 +69,56 @@ run_or_session_refused(const char *cmd, long run_id, long session_id)
 	return 1;
 }
 
+/*
+ * What apply, check and history are told: --run or --session, --db, and
+ * (apply, check) --max-age-days, (apply) --calib, --channel and --dir.
+ */
+struct runs_opts {
+	const char *id, *channel, *dbopt, *dir;
+	double max_age;
+	long run_id, session_id;
+};
+
+/*
+ * Read the options of sub-command cmd ("tank calib apply") into o, whose
+ * defaults the caller set.  lo is the sub-command's own table: getopt_long
+ * returns only the letters it holds, so an option another sub-command
+ * takes is refused here as getopt refuses any unknown one.  -1 when the
+ * sub-command goes on, else its exit status (0 after --help; 2 for a
+ * refused value, an unknown option, or --run with --session).
+ */
+static int
+runs_opts_read(const char *cmd, const struct option *lo, int argc, char **argv,
+    struct runs_opts *o)
+{
+	int ch;
+
+	optind = 1;
+	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
+		switch (ch) {
+		case 'r':
+		case 's':
+			if (cli_opt_id(cmd, ch == 'r' ? "run" : "session", optarg,
+			    ch == 'r' ? &o->run_id : &o->session_id) != 0)
+				return 2;
+			break;
+		case 'c': o->id = optarg; break;
+		case 'C': o->channel = optarg; break;
+		case 'd': o->dbopt = optarg; break;
+		case 'D': o->dir = optarg; break;
+		case 'a':
+			if (cli_opt_days(cmd, "max-age-days", optarg, &o->max_age) != 0)
+				return 2;
+			break;
+		case 'h': fputs(usage_text, stdout); return 0;
+		default: fputs(usage_text, stderr); return 2;
+		}
+	}
+	if (run_or_session_refused(cmd, o->run_id, o->session_id))
+		return 2;
+	return -1;
+}
+
 static const char *
 calib_dir(const char *opt)
 {
@@ -645,73 +695,50 @@ apply_main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
-	const char *id = NULL, *channel = NULL, *dbopt = NULL, *dir = NULL;
-	double max_age = CALIB_MAX_AGE_DAYS_DEFAULT;
+	struct runs_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
 	struct db_calib_change *chg = NULL;
 	int64_t *skipped = NULL;
 	struct calib *cal = NULL;
 	struct db *db = NULL;
 	struct util_err err;
 	size_t nchg = 0, nskipped = 0, nruns = 0, i, j;
-	long run_id = 0, session_id = 0;
-	int ch, rc = 1;
+	int rc = 1, ended;
 
-	optind = 1;
-	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
-		switch (ch) {
-		case 'r':
-		case 's':
-			if (cli_opt_id("tank calib apply", ch == 'r' ? "run" : "session", optarg,
-			    ch == 'r' ? &run_id : &session_id) != 0)
-				return 2;
-			break;
-		case 'c': id = optarg; break;
-		case 'C': channel = optarg; break;
-		case 'd': dbopt = optarg; break;
-		case 'D': dir = optarg; break;
-		case 'a':
-			if (cli_opt_days("tank calib apply", "max-age-days", optarg, &max_age) != 0)
-				return 2;
-			break;
-		case 'h': fputs(usage_text, stdout); return 0;
-		default: fputs(usage_text, stderr); return 2;
-		}
-	}
-	if (run_or_session_refused("tank calib apply", run_id, session_id))
-		return 2;
-	if (optind != argc || (run_id == 0 && session_id == 0) || id == NULL) {
+	if ((ended = runs_opts_read("tank calib apply", lo, argc, argv, &o)) >= 0)
+		return ended;
+	if (optind != argc || (o.run_id == 0 && o.session_id == 0) || o.id == NULL) {
 		fprintf(stderr, "tank calib apply: needs --run or --session, and --calib\n");
 		fputs(usage_text, stderr);
 		return 2;
 	}
-	if (id_refused("tank calib apply", "--calib", id))
+	if (id_refused("tank calib apply", "--calib", o.id))
 		return 2;
 	util_err_clear(&err);
-	if ((cal = calib_find(calib_dir(dir), id, &err)) == NULL)
+	if ((cal = calib_find(calib_dir(o.dir), o.id, &err)) == NULL)
 		goto fail;
-	if (db_open(cli_db_path(dbopt), 0, 0, &db, &err) != 0)
+	if (db_open(cli_db_path(o.dbopt), 0, 0, &db, &err) != 0)
 		goto fail;
-	if (run_id != 0) {
-		if (db_calib_apply(db, run_id, channel, cal, &chg, &nchg, &err) != 0)
+	if (o.run_id != 0) {
+		if (db_calib_apply(db, o.run_id, o.channel, cal, &chg, &nchg, &err) != 0)
 			goto fail;
-	} else if (db_calib_apply_session(db, session_id, channel, cal, &chg, &nchg, &skipped,
+	} else if (db_calib_apply_session(db, o.session_id, o.channel, cal, &chg, &nchg, &skipped,
 	    &nskipped, &err) != 0) {
 		goto fail;
 	}
 	for (i = 0; i < nskipped; i++) {
-		if (channel != NULL)
+		if (o.channel != NULL)
 			printf("run %lld: no channel '%s', left alone\n", (long long)skipped[i],
-			    channel);
+			    o.channel);
 		else
 			printf("run %lld: no %s channel, left alone\n", (long long)skipped[i],
 			    calib_quantity(cal));
 	}
 	if (nchg == 0) {
-		if (run_id != 0)
-			printf("run %ld: already on calibration %s, nothing changed\n", run_id, id);
+		if (o.run_id != 0)
+			printf("run %ld: already on calibration %s, nothing changed\n", o.run_id, o.id);
 		else
 			printf("session %ld: already on calibration %s, nothing changed\n",
-			    session_id, id);
+			    o.session_id, o.id);
 		rc = 0;
 		goto out;
 	}
@@ -720,9 +747,9 @@ apply_main(int argc, char **argv)
 		    chg[i].name, chg[i].old_id[0] ? chg[i].old_id : "(none)", chg[i].new_id);
 		nruns += i == 0 || chg[i].run_id != chg[i - 1].run_id;
 	}
-	if (session_id != 0)
-		printf("session %ld: %zu channel%s of %zu run%s on calibration %s\n", session_id,
-		    nchg, util_plural_s((long long)nchg), nruns, util_plural_s((long long)nruns), id);
+	if (o.session_id != 0)
+		printf("session %ld: %zu channel%s of %zu run%s on calibration %s\n", o.session_id,
+		    nchg, util_plural_s((long long)nchg), nruns, util_plural_s((long long)nruns), o.id);
 	printf("raw counts unchanged; results derived with the old calibration were removed "
 	    "(run tank reduce again)\n");
 
@@ -730,7 +757,7 @@ apply_main(int argc, char **argv)
 	for (i = 0; i < nchg; i = j) {
 		for (j = i + 1; j < nchg && chg[j].run_id == chg[i].run_id; j++)
 			;
-		if (apply_warn(db, chg[i].run_id, chg + i, j - i, max_age, &err) != 0)
+		if (apply_warn(db, chg[i].run_id, chg + i, j - i, o.max_age, &err) != 0)
 			goto fail;
 	}
 	rc = 0;
@@ -763,49 +790,29 @@ check_main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
-	const char *dbopt = NULL;
-	double max_age = CALIB_MAX_AGE_DAYS_DEFAULT;
+	struct runs_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
 	struct db_run *runs = NULL;
 	struct db *db = NULL;
 	struct util_err err;
 	size_t nruns = 0, i, j, nchecked = 0, nwarn = 0;
-	long run_id = 0, session_id = 0;
-	int ch, rc = 1, w;
+	int rc = 1, w, ended;
 
-	optind = 1;
-	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
-		switch (ch) {
-		case 'r':
-		case 's':
-			if (cli_opt_id("tank calib check", ch == 'r' ? "run" : "session", optarg,
-			    ch == 'r' ? &run_id : &session_id) != 0)
-				return 2;
-			break;
-		case 'd': dbopt = optarg; break;
-		case 'a':
-			if (cli_opt_days("tank calib check", "max-age-days", optarg, &max_age) != 0)
-				return 2;
-			break;
-		case 'h': fputs(usage_text, stdout); return 0;
-		default: fputs(usage_text, stderr); return 2;
-		}
-	}
-	/* said as apply and history say it (check printed the usage alone) */
-	if (run_or_session_refused("tank calib check", run_id, session_id))
-		return 2;
+	/* --run with --session said as apply and history say it (check printed the usage alone) */
+	if ((ended = runs_opts_read("tank calib check", lo, argc, argv, &o)) >= 0)
+		return ended;
 	if (optind != argc) {
 		fputs(usage_text, stderr);
 		return 2;
 	}
 	util_err_clear(&err);
-	if (db_open(cli_db_path(dbopt), DB_OPEN_READONLY, 0, &db, &err) != 0)
+	if (db_open(cli_db_path(o.dbopt), DB_OPEN_READONLY, 0, &db, &err) != 0)
 		goto fail;
-	if (run_id != 0) {
-		if ((runs = calloc(1, sizeof *runs)) == NULL || db_run_get(db, run_id, runs, &err) != 0)
+	if (o.run_id != 0) {
+		if ((runs = calloc(1, sizeof *runs)) == NULL || db_run_get(db, o.run_id, runs, &err) != 0)
 			goto fail;
 		nruns = 1;
 	} else {
-		int64_t sid = session_id;
+		int64_t sid = o.session_id;
 
 		struct db_session ses = { 0 };
 
@@ -839,7 +846,7 @@ check_main(int argc, char **argv)
 
 			if (chs[j].calib_id[0] == '\0')
 				continue;
-			if (channel_check(db, &runs[i], &chs[j], max_age, &k, &err) < 0) {
+			if (channel_check(db, &runs[i], &chs[j], o.max_age, &k, &err) < 0) {
 				free(chs);
 				goto fail;
 			}
@@ -930,45 +937,30 @@ history_main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
-	const char *dbopt = NULL;
+	struct runs_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
 	struct db_calib_history *h = NULL;
 	struct db_session ses = { 0 };
 	struct db_run *runs = NULL;
 	struct db *db = NULL;
 	struct util_err err;
 	size_t n = 0, i, j, nruns = 0;
-	long run_id = 0, session_id = 0;
-	int ch, rc = 1;
+	int rc = 1, ended;
 
-	optind = 1;
-	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
-		switch (ch) {
-		case 'r':
-		case 's':
-			if (cli_opt_id("tank calib history", ch == 'r' ? "run" : "session", optarg,
-			    ch == 'r' ? &run_id : &session_id) != 0)
-				return 2;
-			break;
-		case 'd': dbopt = optarg; break;
-		case 'h': fputs(usage_text, stdout); return 0;
-		default: fputs(usage_text, stderr); return 2;
-		}
-	}
-	if (run_or_session_refused("tank calib history", run_id, session_id))
-		return 2;
+	if ((ended = runs_opts_read("tank calib history", lo, argc, argv, &o)) >= 0)
+		return ended;
 	if (optind != argc) {
 		fputs(usage_text, stderr);
 		return 2;
 	}
 	util_err_clear(&err);
-	if (db_open(cli_db_path(dbopt), DB_OPEN_READONLY, 0, &db, &err) != 0)
+	if (db_open(cli_db_path(o.dbopt), DB_OPEN_READONLY, 0, &db, &err) != 0)
 		goto fail;
-	if (session_id == 0) {
+	if (o.session_id == 0) {
 		struct db_run run;
 
 		/* as for a session: a run that is not there is not an empty history */
-		if ((run_id != 0 && db_run_get(db, run_id, &run, &err) != 0) ||
-		    db_calib_history_list(db, run_id, &h, &n, &err) != 0)
+		if ((o.run_id != 0 && db_run_get(db, o.run_id, &run, &err) != 0) ||
+		    db_calib_history_list(db, o.run_id, &h, &n, &err) != 0)
 			goto fail;
 		history_row(db, NULL, 0, 0, &err);
 		for (i = 0; i < n; i++)
@@ -978,8 +970,8 @@ history_main(int argc, char **argv)
 		goto out;
 	}
 	/* a session that is not there is an error, not an empty history */
-	if (db_session_get(db, session_id, &ses, &err) != 0 ||
-	    db_run_list(db, session_id, &runs, &nruns, &err) != 0)
+	if (db_session_get(db, o.session_id, &ses, &err) != 0 ||
+	    db_run_list(db, o.session_id, &runs, &nruns, &err) != 0)
 		goto fail;
 	history_row(db, NULL, 1, 0, &err);
 	for (j = 0; j < nruns; j++) {
