@@ -511,13 +511,31 @@ free_names(char **v)
 	free(v);
 }
 
+/*
+ * A copy of s after the *n names of the NULL-terminated list *v; -1 when
+ * out of memory, *v then still a list free_names frees.
+ */
+static int
+names_add(char ***v, size_t *n, const char *s)
+{
+	char **nv;
+
+	if ((nv = realloc(*v, (*n + 2) * sizeof *nv)) == NULL)
+		return -1;
+	*v = nv;
+	if ((nv[*n] = strdup(s)) == NULL)
+		return -1;
+	nv[++*n] = NULL;
+	return 0;
+}
+
 /* Every entry of directory path but . and .., as a NULL-terminated list (free with free_names). */
 static char **
 list_names(const char *path, struct util_err *e)
 {
 	DIR *dp = opendir(path);
 	struct dirent *de;
-	char **v = NULL, **nv;
+	char **v = NULL;
 	size_t n = 0;
 
 	if (dp == NULL) {
@@ -529,12 +547,8 @@ list_names(const char *path, struct util_err *e)
 	while ((de = readdir(dp)) != NULL) {
 		if (strcmp(de->d_name, ".") == 0 || strcmp(de->d_name, "..") == 0)
 			continue;
-		if ((nv = realloc(v, (n + 2) * sizeof *v)) == NULL)
+		if (names_add(&v, &n, de->d_name) != 0)
 			goto oom;
-		v = nv;
-		if ((v[n] = strdup(de->d_name)) == NULL)
-			goto oom;
-		v[++n] = NULL;
 	}
 	closedir(dp);
 	return v;
@@ -593,7 +607,7 @@ is_history_name(const char *s)
 static char **
 old_history_names(const char *dir, struct util_err *e)
 {
-	char path[PATH_MAX], **v = NULL, **nv, *text = NULL;
+	char path[PATH_MAX], **v = NULL, *text = NULL;
 	const char *p;
 	size_t n = 0, k;
 	struct util_err e2;
@@ -618,12 +632,8 @@ old_history_names(const char *dir, struct util_err *e)
 			;
 		if (k < n)
 			continue;
-		if ((nv = realloc(v, (n + 2) * sizeof *v)) == NULL)
+		if (names_add(&v, &n, name) != 0)
 			goto oom;
-		v = nv;
-		if ((v[n] = strdup(name)) == NULL)
-			goto oom;
-		v[++n] = NULL;
 	}
 	free(text);
 	return v;
