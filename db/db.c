@@ -220,16 +220,16 @@ bind_id_or_null(sqlite3_stmt *st, int i, int64_t id)
 		sqlite3_bind_int64(st, i, id);
 }
 
-static void
-col_text(sqlite3_stmt *st, int i, char *buf, size_t len)
+void
+db_col_text_get(sqlite3_stmt *st, int i, char *buf, size_t len)
 {
 	const unsigned char *t = sqlite3_column_text(st, i);
 
 	snprintf(buf, len, "%s", t ? (const char *)t : "");
 }
 
-static double
-col_real(sqlite3_stmt *st, int i)
+double
+db_col_real_get(sqlite3_stmt *st, int i)
 {
 	if (sqlite3_column_type(st, i) == SQLITE_NULL)
 		return NAN;
@@ -783,7 +783,7 @@ db_meta_get(struct db *db, const char *key, char *value, size_t len, struct util
 	sqlite3_bind_text(st, 1, key, -1, SQLITE_TRANSIENT);
 	rc = sqlite3_step(st);
 	if (rc == SQLITE_ROW) {
-		col_text(st, 0, value, len);
+		db_col_text_get(st, 0, value, len);
 		ret = 0;
 	} else if (rc == SQLITE_DONE)
 		ret = 1;
@@ -804,15 +804,15 @@ session_row(sqlite3_stmt *st, void *dst)
 	struct db_session *s = dst;
 	memset(s, 0, sizeof *s);
 	s->id = sqlite3_column_int64(st, 0);
-	col_text(st, 1, s->created_utc, sizeof s->created_utc);
-	col_text(st, 2, s->tank, sizeof s->tank);
-	col_text(st, 3, s->model, sizeof s->model);
-	col_text(st, 4, s->operator_name, sizeof s->operator_name);
-	col_text(st, 5, s->water_kind, sizeof s->water_kind);
-	s->water_temperature_c = col_real(st, 6);
-	s->scale = col_real(st, 7);
-	col_text(st, 8, s->software_version, sizeof s->software_version);
-	col_text(st, 9, s->note, sizeof s->note);
+	db_col_text_get(st, 1, s->created_utc, sizeof s->created_utc);
+	db_col_text_get(st, 2, s->tank, sizeof s->tank);
+	db_col_text_get(st, 3, s->model, sizeof s->model);
+	db_col_text_get(st, 4, s->operator_name, sizeof s->operator_name);
+	db_col_text_get(st, 5, s->water_kind, sizeof s->water_kind);
+	s->water_temperature_c = db_col_real_get(st, 6);
+	s->scale = db_col_real_get(st, 7);
+	db_col_text_get(st, 8, s->software_version, sizeof s->software_version);
+	db_col_text_get(st, 9, s->note, sizeof s->note);
 }
 
 int
@@ -995,11 +995,11 @@ calibration_row(sqlite3_stmt *st, void *dst)
 {
 	struct db_calibration *c = dst;
 	memset(c, 0, sizeof *c);
-	col_text(st, 0, c->id, sizeof c->id);
-	col_text(st, 1, c->instrument, sizeof c->instrument);
-	col_text(st, 2, c->quantity, sizeof c->quantity);
-	col_text(st, 3, c->unit, sizeof c->unit);
-	col_text(st, 4, c->created_utc, sizeof c->created_utc);
+	db_col_text_get(st, 0, c->id, sizeof c->id);
+	db_col_text_get(st, 1, c->instrument, sizeof c->instrument);
+	db_col_text_get(st, 2, c->quantity, sizeof c->quantity);
+	db_col_text_get(st, 3, c->unit, sizeof c->unit);
+	db_col_text_get(st, 4, c->created_utc, sizeof c->created_utc);
 }
 
 int
@@ -1134,20 +1134,20 @@ run_row(sqlite3_stmt *st, void *dst)
 	r->id = sqlite3_column_int64(st, 0);
 	r->session_id = sqlite3_column_int64(st, 1);
 	r->seq = sqlite3_column_int(st, 2);
-	col_text(st, 3, r->kind, sizeof r->kind);
+	db_col_text_get(st, 3, r->kind, sizeof r->kind);
 	r->zero_run_id = sqlite3_column_int64(st, 4);
-	r->nominal_speed_mps = col_real(st, 5);
-	r->measured_speed_mps = col_real(st, 6);
-	col_text(st, 7, r->started_utc, sizeof r->started_utc);
-	col_text(st, 8, r->ended_utc, sizeof r->ended_utc);
-	col_text(st, 9, r->status, sizeof r->status);
-	col_text(st, 10, r->source, sizeof r->source);
+	r->nominal_speed_mps = db_col_real_get(st, 5);
+	r->measured_speed_mps = db_col_real_get(st, 6);
+	db_col_text_get(st, 7, r->started_utc, sizeof r->started_utc);
+	db_col_text_get(st, 8, r->ended_utc, sizeof r->ended_utc);
+	db_col_text_get(st, 9, r->status, sizeof r->status);
+	db_col_text_get(st, 10, r->source, sizeof r->source);
 	r->scan_period_ns = sqlite3_column_int64(st, 11);
 	r->convert_period_ns = sqlite3_column_int64(st, 12);
-	col_text(st, 13, r->timing, sizeof r->timing);
+	db_col_text_get(st, 13, r->timing, sizeof r->timing);
 	r->scan_count = sqlite3_column_int64(st, 14);
-	r->wait_s = col_real(st, 15);
-	col_text(st, 16, r->note, sizeof r->note);
+	r->wait_s = db_col_real_get(st, 15);
+	db_col_text_get(st, 16, r->note, sizeof r->note);
 }
 
 static int
@@ -1386,20 +1386,20 @@ channel_row(sqlite3_stmt *st, void *dst)
 	memset(c, 0, sizeof *c);
 	c->run_id = sqlite3_column_int64(st, 0);
 	c->idx = sqlite3_column_int(st, 1);
-	col_text(st, 2, c->name, sizeof c->name);
-	col_text(st, 3, c->quantity, sizeof c->quantity);
-	col_text(st, 4, c->unit, sizeof c->unit);
+	db_col_text_get(st, 2, c->name, sizeof c->name);
+	db_col_text_get(st, 3, c->quantity, sizeof c->quantity);
+	db_col_text_get(st, 4, c->unit, sizeof c->unit);
 	c->comedi_channel = sqlite3_column_int(st, 5);
 	c->comedi_range = sqlite3_column_int(st, 6);
-	col_text(st, 7, c->aref, sizeof c->aref);
+	db_col_text_get(st, 7, c->aref, sizeof c->aref);
 	c->range_min = sqlite3_column_double(st, 8);
 	c->range_max = sqlite3_column_double(st, 9);
-	col_text(st, 10, c->range_unit, sizeof c->range_unit);
+	db_col_text_get(st, 10, c->range_unit, sizeof c->range_unit);
 	c->maxdata = (uint32_t)sqlite3_column_int64(st, 11);
 	c->sample_bytes = sqlite3_column_int(st, 12);
-	col_text(st, 13, c->converter, sizeof c->converter);
-	col_text(st, 14, c->calib_id, sizeof c->calib_id);
-	c->zero_volts = col_real(st, 15);
+	db_col_text_get(st, 13, c->converter, sizeof c->converter);
+	db_col_text_get(st, 14, c->calib_id, sizeof c->calib_id);
+	c->zero_volts = db_col_real_get(st, 15);
 }
 
 int
@@ -1878,12 +1878,12 @@ event_row(sqlite3_stmt *st, void *dst)
 	e->id = sqlite3_column_int64(st, 0);
 	e->session_id = sqlite3_column_int64(st, 1);
 	e->run_id = sqlite3_column_int64(st, 2);
-	col_text(st, 3, e->t_utc, sizeof e->t_utc);
+	db_col_text_get(st, 3, e->t_utc, sizeof e->t_utc);
 	e->scan = sqlite3_column_type(st, 4) == SQLITE_NULL ? -1 : sqlite3_column_int64(st, 4);
 	e->channel_idx = sqlite3_column_type(st, 5) == SQLITE_NULL ? -1 :
 	    sqlite3_column_int(st, 5);
-	col_text(st, 6, e->kind, sizeof e->kind);
-	col_text(st, 7, e->detail, sizeof e->detail);
+	db_col_text_get(st, 6, e->kind, sizeof e->kind);
+	db_col_text_get(st, 7, e->detail, sizeof e->detail);
 }
 
 int

@@ -37,14 +37,6 @@ prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err)
 	return 0;
 }
 
-static void
-col_text(sqlite3_stmt *st, int i, char *dst, size_t len)
-{
-	const unsigned char *t = sqlite3_column_text(st, i);
-
-	snprintf(dst, len, "%s", t ? (const char *)t : "");
-}
-
 /*
  * *same = 1 when channel ch is now on a record of cal's instrument (the
  * instrument the calibrations table keeps for its record); 0 when it is on
@@ -583,9 +575,9 @@ db_calib_history_list(struct db *db, int64_t run_id, struct db_calib_history **o
 		h->id = sqlite3_column_int64(st, 0);
 		h->run_id = sqlite3_column_int64(st, 1);
 		h->channel_idx = sqlite3_column_int(st, 2);
-		col_text(st, 3, h->old_id, sizeof h->old_id);
-		col_text(st, 4, h->new_id, sizeof h->new_id);
-		col_text(st, 5, h->applied_utc, sizeof h->applied_utc);
+		db_col_text_get(st, 3, h->old_id, sizeof h->old_id);
+		db_col_text_get(st, 4, h->new_id, sizeof h->new_id);
+		db_col_text_get(st, 5, h->applied_utc, sizeof h->applied_utc);
 	}
 	if (rc != SQLITE_DONE) {
 		db_sql_err(db, err, "reading calib_history");

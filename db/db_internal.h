@@ -23,6 +23,14 @@ sqlite3 *db_sqlite(struct db *db);
 int db_sql_err(struct db *db, struct util_err *err, const char *what);
 
 /*
+ * A column of the row st is on: text copied into buf (cut to len, "" for
+ * NULL); a real, NaN for NULL.  The one reading of a stored field for the
+ * core, db_calib.c and db_reduce.c.
+ */
+void db_col_text_get(sqlite3_stmt *st, int i, char *buf, size_t len);
+double db_col_real_get(sqlite3_stmt *st, int i);
+
+/*
  * Grow the malloc'd array *arr of *n rows of size bytes (room for *cap) by
  * one: returns the new row, zeroed, with *n counted up, or NULL (out of
  * memory; the array and counts as they were).  The caller frees *arr.

@@ -36,20 +36,6 @@ bind_real(sqlite3_stmt *st, int i, double v)
 		sqlite3_bind_null(st, i);
 }
 
-static double
-col_real(sqlite3_stmt *st, int i)
-{
-	return sqlite3_column_type(st, i) == SQLITE_NULL ? NAN : sqlite3_column_double(st, i);
-}
-
-static void
-col_text(sqlite3_stmt *st, int i, char *dst, size_t len)
-{
-	const unsigned char *t = sqlite3_column_text(st, i);
-
-	snprintf(dst, len, "%s", t ? (const char *)t : "");
-}
-
 static void
 now_utc(char *buf, size_t len)
 {
@@ -106,12 +92,12 @@ fill_window(sqlite3_stmt *st, int64_t run_id, void *p)
 	struct db_window *out = p;
 
 	out->run_id = run_id;
-	out->auto_t1_s = col_real(st, 0);
-	out->auto_t2_s = col_real(st, 1);
-	out->t1_s = col_real(st, 2);
-	out->t2_s = col_real(st, 3);
-	col_text(st, 4, out->source, sizeof out->source);
-	col_text(st, 5, out->set_utc, sizeof out->set_utc);
+	out->auto_t1_s = db_col_real_get(st, 0);
+	out->auto_t2_s = db_col_real_get(st, 1);
+	out->t1_s = db_col_real_get(st, 2);
+	out->t2_s = db_col_real_get(st, 3);
+	db_col_text_get(st, 4, out->source, sizeof out->source);
+	db_col_text_get(st, 5, out->set_utc, sizeof out->set_utc);
 }
 
 int
@@ -268,14 +254,14 @@ db_chan_stats_list(struct db *db, int64_t run_id, struct db_chan_stats **out, si
 		v[cnt].run_id = run_id;
 		v[cnt].channel_idx = sqlite3_column_int(st, 0);
 		v[cnt].n = sqlite3_column_int64(st, 1);
-		v[cnt].mean = col_real(st, 2);
-		v[cnt].sd = col_real(st, 3);
-		v[cnt].steadiness = col_real(st, 4);
-		v[cnt].n_eff = col_real(st, 5);
-		v[cnt].u_a = col_real(st, 6);
-		v[cnt].u_b = col_real(st, 7);
-		v[cnt].u = col_real(st, 8);
-		v[cnt].u_exp = col_real(st, 9);
+		v[cnt].mean = db_col_real_get(st, 2);
+		v[cnt].sd = db_col_real_get(st, 3);
+		v[cnt].steadiness = db_col_real_get(st, 4);
+		v[cnt].n_eff = db_col_real_get(st, 5);
+		v[cnt].u_a = db_col_real_get(st, 6);
+		v[cnt].u_b = db_col_real_get(st, 7);
+		v[cnt].u = db_col_real_get(st, 8);
+		v[cnt].u_exp = db_col_real_get(st, 9);
 		cnt++;
 	}
 	if (rc != SQLITE_DONE) {
@@ -338,24 +324,24 @@ fill_result(sqlite3_stmt *st, int64_t run_id, void *p)
 	struct db_run_result *out = p;
 
 	out->run_id = run_id;
-	out->speed_mps = col_real(st, 0);
-	out->u_speed_mps = col_real(st, 1);
-	out->drag_n = col_real(st, 2);
-	out->u_drag_n = col_real(st, 3);
-	out->trim_deg = col_real(st, 4);
-	out->u_trim_deg = col_real(st, 5);
-	out->water_temperature_c = col_real(st, 6);
-	out->density_kgpm3 = col_real(st, 7);
-	out->viscosity_m2ps = col_real(st, 8);
-	out->fn_vol = col_real(st, 9);
-	out->fn_l = col_real(st, 10);
-	out->re = col_real(st, 11);
-	out->c_t = col_real(st, 12);
-	out->c_f = col_real(st, 13);
-	out->r_over_w = col_real(st, 14);
-	out->u_r_over_w = col_real(st, 15);
+	out->speed_mps = db_col_real_get(st, 0);
+	out->u_speed_mps = db_col_real_get(st, 1);
+	out->drag_n = db_col_real_get(st, 2);
+	out->u_drag_n = db_col_real_get(st, 3);
+	out->trim_deg = db_col_real_get(st, 4);
+	out->u_trim_deg = db_col_real_get(st, 5);
+	out->water_temperature_c = db_col_real_get(st, 6);
+	out->density_kgpm3 = db_col_real_get(st, 7);
+	out->viscosity_m2ps = db_col_real_get(st, 8);
+	out->fn_vol = db_col_real_get(st, 9);
+	out->fn_l = db_col_real_get(st, 10);
+	out->re = db_col_real_get(st, 11);
+	out->c_t = db_col_real_get(st, 12);
+	out->c_f = db_col_real_get(st, 13);
+	out->r_over_w = db_col_real_get(st, 14);
+	out->u_r_over_w = db_col_real_get(st, 15);
 	out->repeat_group = sqlite3_column_int(st, 16);
-	col_text(st, 17, out->reduced_utc, sizeof out->reduced_utc);
+	db_col_text_get(st, 17, out->reduced_utc, sizeof out->reduced_utc);
 }
 
 int
@@ -431,13 +417,13 @@ fill_comparison(sqlite3_stmt *st, int64_t run_id, void *p)
 	struct db_comparison *out = p;
 
 	out->run_id = run_id;
-	out->r_over_w_pred = col_real(st, 0);
-	out->trim_deg_pred = col_real(st, 1);
-	out->d_r_over_w = col_real(st, 2);
-	out->d_trim_deg = col_real(st, 3);
-	col_text(st, 4, out->status, sizeof out->status);
-	col_text(st, 5, out->method, sizeof out->method);
-	col_text(st, 6, out->compared_utc, sizeof out->compared_utc);
+	out->r_over_w_pred = db_col_real_get(st, 0);
+	out->trim_deg_pred = db_col_real_get(st, 1);
+	out->d_r_over_w = db_col_real_get(st, 2);
+	out->d_trim_deg = db_col_real_get(st, 3);
+	db_col_text_get(st, 4, out->status, sizeof out->status);
+	db_col_text_get(st, 5, out->method, sizeof out->method);
+	db_col_text_get(st, 6, out->compared_utc, sizeof out->compared_utc);
 }
 
 int
