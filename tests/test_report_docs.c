@@ -423,6 +423,86 @@ test_db_windows_results(void **state)
 	db_close(db);
 }
 
+/* t a time util_utc_iso wrote within an hour of now (the stamp put when none is given) */
+static int
+stamped_now(const char *t)
+{
+	double at = util_utc_parse(t);
+
+	return strlen(t) == 24 && t[10] == 'T' && t[23] == 'Z' && fabs(at - util_now_s()) < 3600;
+}
+
+/*
+ * The time a stored window, run result and comparison carry: the one
+ * given (a restore, a pipeline's own clock) kept to the letter, else now
+ * (db_reduce.h: "" on put, or a NULL or empty set_utc).
+ */
+static void
+test_db_stamps(void **state)
+{
+	static const char given[] = "2026-01-02T03:04:05.678Z";
+	char path[256];
+	struct db *db;
+	struct util_err err;
+	struct db_session s;
+	struct db_run r;
+	struct db_window w;
+	struct db_run_result rr, back;
+	struct db_comparison c, cback;
+	int64_t sid, rid;
+
+	snprintf(path, sizeof path, "%s/stamps.db", tmpdir);
+	assert_int_equal(db_open(path, DB_OPEN_CREATE, 0, &db, &err), 0);
+	memset(&s, 0, sizeof s);
+	s.water_temperature_c = NAN;
+	s.scale = NAN;
+	assert_int_equal(db_session_create(db, &s, &sid, &err), 0);
+	memset(&r, 0, sizeof r);
+	r.session_id = sid;
+	r.nominal_speed_mps = 1.0;
+	r.measured_speed_mps = NAN;
+	r.wait_s = NAN;
+	r.scan_period_ns = 2000000;
+	snprintf(r.source, sizeof r.source, "sim");
+	assert_int_equal(db_run_open(db, &r, &rid, NULL, &err), 0);
+
+	assert_int_equal(db_window_set_operator_at(db, rid, 1.0, 2.0, given, &err), 0);
+	assert_int_equal(db_window_get(db, rid, &w, &err), 0);
+	assert_string_equal(w.set_utc, given);
+	assert_int_equal(db_window_set_operator_at(db, rid, 1.0, 2.0, NULL, &err), 0);
+	assert_int_equal(db_window_get(db, rid, &w, &err), 0);
+	assert_true(stamped_now(w.set_utc));
+	assert_int_equal(db_window_set_operator_at(db, rid, 1.0, 2.0, given, &err), 0);
+	assert_int_equal(db_window_set_operator_at(db, rid, 1.0, 2.0, "", &err), 0);
+	assert_int_equal(db_window_get(db, rid, &w, &err), 0);
+	assert_true(stamped_now(w.set_utc));
+
+	memset(&rr, 0, sizeof rr);
+	rr.run_id = rid;
+	rr.speed_mps = 1.0;
+	snprintf(rr.reduced_utc, sizeof rr.reduced_utc, "%s", given);
+	assert_int_equal(db_run_result_put(db, &rr, &err), 0);
+	assert_int_equal(db_run_result_get(db, rid, &back, &err), 0);
+	assert_string_equal(back.reduced_utc, given);
+	rr.reduced_utc[0] = '\0';
+	assert_int_equal(db_run_result_put(db, &rr, &err), 0);
+	assert_int_equal(db_run_result_get(db, rid, &back, &err), 0);
+	assert_true(stamped_now(back.reduced_utc));
+
+	memset(&c, 0, sizeof c);
+	c.run_id = rid;
+	c.r_over_w_pred = 0.1;
+	snprintf(c.compared_utc, sizeof c.compared_utc, "%s", given);
+	assert_int_equal(db_comparison_put(db, &c, &err), 0);
+	assert_int_equal(db_comparison_get(db, rid, &cback, &err), 0);
+	assert_string_equal(cback.compared_utc, given);
+	c.compared_utc[0] = '\0';
+	assert_int_equal(db_comparison_put(db, &c, &err), 0);
+	assert_int_equal(db_comparison_get(db, rid, &cback, &err), 0);
+	assert_true(stamped_now(cback.compared_utc));
+	db_close(db);
+}
+
 static int
 setup(void **state)
 {
@@ -450,6 +530,7 @@ main(void)
 		cmocka_unit_test(test_writers_and_hostile_text),
 		cmocka_unit_test(test_gnuplot_failures),
 		cmocka_unit_test(test_db_windows_results),
+		cmocka_unit_test(test_db_stamps),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
