@@ -42,6 +42,16 @@ now_utc(char *buf, size_t len)
 	util_utc_iso(util_now_s(), buf, len);
 }
 
+/* A row's time: given when it is (a restore, the writer's own clock), else now. */
+static void
+stamp_given_or_now(char *buf, size_t len, const char *given)
+{
+	if (given != NULL && given[0] != '\0')
+		snprintf(buf, len, "%s", given);
+	else
+		now_utc(buf, len);
+}
+
 /* Run one prepared statement to completion, finalize it. */
 static int
 step_done(struct db *db, sqlite3_stmt *st, const char *what, struct util_err *err)
@@ -149,10 +159,7 @@ db_window_set_operator_at(struct db *db, int64_t run_id, double t1_s, double t2_
 
 	if (!(t2_s > t1_s) || !(t1_s >= 0))
 		return util_err_set(err, db_path(db), 0, "window", "t2 must exceed t1 >= 0");
-	if (set_utc != NULL && set_utc[0] != '\0')
-		snprintf(now, sizeof now, "%s", set_utc);
-	else
-		now_utc(now, sizeof now);
+	stamp_given_or_now(now, sizeof now, set_utc);
 	if (prep(db, "INSERT INTO windows (run_id, auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc) "
 	    "VALUES (?1, NULL, NULL, ?2, ?3, 'operator', ?4) ON CONFLICT (run_id) DO UPDATE SET "
 	    "t1_s = excluded.t1_s, t2_s = excluded.t2_s, source = 'operator', "
@@ -284,10 +291,7 @@ db_run_result_put(struct db *db, const struct db_run_result *r, struct util_err 
 	sqlite3_stmt *st;
 	char now[DB_TEXT_UTC];
 
-	if (r->reduced_utc[0])
-		snprintf(now, sizeof now, "%s", r->reduced_utc);
-	else
-		now_utc(now, sizeof now);
+	stamp_given_or_now(now, sizeof now, r->reduced_utc);
 	if (prep(db, "INSERT OR REPLACE INTO run_results (run_id, speed_mps, u_speed_mps, drag_n, "
 	    "u_drag_n, trim_deg, u_trim_deg, water_temperature_c, density_kgpm3, viscosity_m2ps, "
 	    "fn_vol, fn_l, re, c_t, c_f, r_over_w, u_r_over_w, repeat_group, reduced_utc) "
@@ -392,10 +396,7 @@ db_comparison_put(struct db *db, const struct db_comparison *c, struct util_err 
 	sqlite3_stmt *st;
 	char now[DB_TEXT_UTC];
 
-	if (c->compared_utc[0])
-		snprintf(now, sizeof now, "%s", c->compared_utc);
-	else
-		now_utc(now, sizeof now);
+	stamp_given_or_now(now, sizeof now, c->compared_utc);
 	if (prep(db, "INSERT OR REPLACE INTO comparisons (run_id, r_over_w_pred, trim_deg_pred, "
 	    "d_r_over_w, d_trim_deg, status, method, compared_utc) VALUES (?,?,?,?,?,?,?,?)",
 	    &st, err) != 0)
