@@ -249,8 +249,8 @@ col_strdup(sqlite3_stmt *st, int i)
 	return s;
 }
 
-static const char *
-now_utc(char *buf, size_t len)
+const char *
+db_now_utc(char *buf, size_t len)
 {
 	return util_utc_iso(util_now_s(), buf, len);
 }
@@ -836,7 +836,7 @@ db_session_create(struct db *db, const struct db_session *s, int64_t *id, struct
 	    "water_temperature_c, scale, software_version, note) "
 	    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)", &st, err))
 		return -1;
-	sqlite3_bind_text(st, 1, s->created_utc[0] ? s->created_utc : now_utc(now, sizeof now),
+	sqlite3_bind_text(st, 1, s->created_utc[0] ? s->created_utc : db_now_utc(now, sizeof now),
 	    -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 2, s->tank, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 3, s->model, -1, SQLITE_TRANSIENT);
@@ -1042,7 +1042,7 @@ db_calibration_put(struct db *db, const struct db_calibration *c, const char *re
 	sqlite3_bind_text(st, 2, c->instrument, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 3, c->quantity, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 4, c->unit, -1, SQLITE_TRANSIENT);
-	sqlite3_bind_text(st, 5, c->created_utc[0] ? c->created_utc : now_utc(now, sizeof now),
+	sqlite3_bind_text(st, 5, c->created_utc[0] ? c->created_utc : db_now_utc(now, sizeof now),
 	    -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 6, record, -1, SQLITE_TRANSIENT);
 	if (sqlite3_step(st) != SQLITE_DONE) {
@@ -1192,7 +1192,7 @@ db_run_open(struct db *db, const struct db_run *r, int64_t *id, int *seq, struct
 	sqlite3_bind_text(st, 3, kind, -1, SQLITE_TRANSIENT);
 	bind_id_or_null(st, 4, r->zero_run_id);
 	bind_real_or_null(st, 5, r->nominal_speed_mps);
-	sqlite3_bind_text(st, 6, r->started_utc[0] ? r->started_utc : now_utc(now, sizeof now),
+	sqlite3_bind_text(st, 6, r->started_utc[0] ? r->started_utc : db_now_utc(now, sizeof now),
 	    -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 7, r->source, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_int64(st, 8, r->scan_period_ns);
@@ -1244,7 +1244,7 @@ db_run_close_at(struct db *db, int64_t id, const char *status, int64_t scan_coun
 	    "measured_speed_mps = ?4 WHERE id = ?5 AND status = 'open'", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, status, -1, SQLITE_TRANSIENT);
-	sqlite3_bind_text(st, 2, ended_utc && ended_utc[0] ? ended_utc : now_utc(now, sizeof now),
+	sqlite3_bind_text(st, 2, ended_utc && ended_utc[0] ? ended_utc : db_now_utc(now, sizeof now),
 	    -1, SQLITE_TRANSIENT);
 	sqlite3_bind_int64(st, 3, scan_count);
 	bind_real_or_null(st, 4, measured_speed_mps);
@@ -1333,7 +1333,7 @@ db_run_mark_interrupted(struct db *db, int *count, struct util_err *err)
 	if (prep(db, "UPDATE runs SET status = 'interrupted', ended_utc = ?1, scan_count = ?2 "
 	    "WHERE id = ?3", &up, err))
 		goto out;
-	now_utc(now, sizeof now);
+	db_now_utc(now, sizeof now);
 	while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
 		int64_t rid = sqlite3_column_int64(st, 0);
 		int64_t scans = sqlite3_column_int64(st, 2);
@@ -1904,7 +1904,7 @@ db_event_add(struct db *db, const struct db_event *e, int64_t *id, struct util_e
 		return -1;
 	bind_id_or_null(st, 1, e->session_id);
 	bind_id_or_null(st, 2, e->run_id);
-	sqlite3_bind_text(st, 3, e->t_utc[0] ? e->t_utc : now_utc(now, sizeof now), -1,
+	sqlite3_bind_text(st, 3, e->t_utc[0] ? e->t_utc : db_now_utc(now, sizeof now), -1,
 	    SQLITE_TRANSIENT);
 	if (e->scan >= 0)
 		sqlite3_bind_int64(st, 4, e->scan);

@@ -22,6 +22,9 @@ sqlite3 *db_sqlite(struct db *db);
  */
 int db_sql_err(struct db *db, struct util_err *err, const char *what);
 
+/* Now as the database stores a time (util_utc_iso) into buf; returns buf. */
+const char *db_now_utc(char *buf, size_t len);
+
 /*
  * A column of the row st is on: text copied into buf (cut to len, "" for
  * NULL); a real, NaN for NULL.  The one reading of a stored field for the

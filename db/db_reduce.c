@@ -36,12 +36,6 @@ bind_real(sqlite3_stmt *st, int i, double v)
 		sqlite3_bind_null(st, i);
 }
 
-static void
-now_utc(char *buf, size_t len)
-{
-	util_utc_iso(util_now_s(), buf, len);
-}
-
 /* A row's time: given when it is (a restore, the writer's own clock), else now. */
 static void
 stamp_given_or_now(char *buf, size_t len, const char *given)
@@ -49,7 +43,7 @@ stamp_given_or_now(char *buf, size_t len, const char *given)
 	if (given != NULL && given[0] != '\0')
 		snprintf(buf, len, "%s", given);
 	else
-		now_utc(buf, len);
+		db_now_utc(buf, len);
 }
 
 /* Run one prepared statement to completion, finalize it. */
@@ -126,7 +120,7 @@ db_window_set_auto(struct db *db, int64_t run_id, double t1_s, double t2_s, stru
 
 	if (!(t2_s > t1_s) || !(t1_s >= 0))
 		return util_err_set(err, db_path(db), 0, "window", "t2 must exceed t1 >= 0");
-	now_utc(now, sizeof now);
+	db_now_utc(now, sizeof now);
 	/* An operator's window stays in force: only the detected pair moves. */
 	if (prep(db, "INSERT INTO windows (run_id, auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc) "
 	    "VALUES (?1, ?2, ?3, ?2, ?3, 'auto', ?4) ON CONFLICT (run_id) DO UPDATE SET "
@@ -178,7 +172,7 @@ db_window_clear_operator(struct db *db, int64_t run_id, struct util_err *err)
 	sqlite3_stmt *st;
 	char now[DB_TEXT_UTC];
 
-	now_utc(now, sizeof now);
+	db_now_utc(now, sizeof now);
 	if (prep(db, "DELETE FROM windows WHERE run_id = ?1 AND auto_t1_s IS NULL", &st, err) != 0)
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
