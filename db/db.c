@@ -107,8 +107,8 @@ db_sql_err(struct db *db, struct util_err *err, const char *what)
 
 /* ---- small helpers ---- */
 
-static int
-prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err)
+int
+db_stmt_prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err)
 {
 	if (sqlite3_prepare_v2(db->h, sql, -1, st, NULL) != SQLITE_OK) {
 		*st = NULL;
@@ -351,7 +351,7 @@ select_one_int64(struct db *db, const char *sql, int64_t bind, const char *what,
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, sql, &st, err))
+	if (db_stmt_prep(db, sql, &st, err))
 		return -1;
 	if (sqlite3_bind_parameter_count(st) > 0)
 		sqlite3_bind_int64(st, 1, bind);
@@ -728,7 +728,7 @@ db_integrity_check(struct db *db, struct util_err *err)
 	sqlite3_stmt *st;
 	int rc, ret = -1;
 
-	if (prep(db, "PRAGMA integrity_check", &st, err))
+	if (db_stmt_prep(db, "PRAGMA integrity_check", &st, err))
 		return -1;
 	rc = sqlite3_step(st);
 	if (rc != SQLITE_ROW)
@@ -764,7 +764,7 @@ db_meta_set(struct db *db, const char *key, const char *value, struct util_err *
 {
 	sqlite3_stmt *st;
 
-	if (prep(db, "INSERT INTO meta(key, value) VALUES (?1, ?2) "
+	if (db_stmt_prep(db, "INSERT INTO meta(key, value) VALUES (?1, ?2) "
 	    "ON CONFLICT(key) DO UPDATE SET value = excluded.value", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, key, -1, SQLITE_TRANSIENT);
@@ -778,7 +778,7 @@ db_meta_get(struct db *db, const char *key, char *value, size_t len, struct util
 	sqlite3_stmt *st;
 	int rc, ret;
 
-	if (prep(db, "SELECT value FROM meta WHERE key = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT value FROM meta WHERE key = ?1", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, key, -1, SQLITE_TRANSIENT);
 	rc = sqlite3_step(st);
@@ -832,7 +832,7 @@ db_session_create(struct db *db, const struct db_session *s, int64_t *id, struct
 		    "%g degC is outside -2..40 degC", s->water_temperature_c);
 	if (!isnan(s->scale) && !(s->scale > 0.0))
 		return util_err_set(err, db->path, 0, "scale", "must be positive");
-	if (prep(db, "INSERT INTO sessions(created_utc, tank, model, operator, water_kind, "
+	if (db_stmt_prep(db, "INSERT INTO sessions(created_utc, tank, model, operator, water_kind, "
 	    "water_temperature_c, scale, software_version, note) "
 	    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)", &st, err))
 		return -1;
@@ -862,7 +862,7 @@ db_session_get(struct db *db, int64_t id, struct db_session *out, struct util_er
 	sqlite3_stmt *st;
 	int rc, ret = -1;
 
-	if (prep(db, "SELECT " SESSION_COLS " FROM sessions WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT " SESSION_COLS " FROM sessions WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	rc = sqlite3_step(st);
@@ -885,7 +885,7 @@ db_session_list(struct db *db, struct db_session **out, size_t *n, struct util_e
 
 	*out = NULL;
 	*n = 0;
-	if (prep(db, "SELECT " SESSION_COLS " FROM sessions ORDER BY id", &st, err))
+	if (db_stmt_prep(db, "SELECT " SESSION_COLS " FROM sessions ORDER BY id", &st, err))
 		return -1;
 	if (collect_rows(db, st, sizeof **out, session_row, "listing sessions", &arr, n, err))
 		return -1;
@@ -925,7 +925,7 @@ db_session_set_vehicle(struct db *db, int64_t id, const char *ini_text, struct u
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "UPDATE sessions SET vehicle_ini = ?1 WHERE id = ?2", &st, err))
+	if (db_stmt_prep(db, "UPDATE sessions SET vehicle_ini = ?1 WHERE id = ?2", &st, err))
 		return -1;
 	bind_text_or_null(st, 1, ini_text);
 	sqlite3_bind_int64(st, 2, id);
@@ -948,7 +948,7 @@ db_calib_history_add(struct db *db, int64_t run_id, int channel_idx, const char 
 	if (applied_utc == NULL || applied_utc[0] == '\0')
 		return util_err_set(err, db->path, 0, "applied_utc", "a calibration history row "
 		    "needs its time");
-	if (prep(db, "INSERT INTO calib_history(run_id, channel_idx, old_calib_id, new_calib_id, "
+	if (db_stmt_prep(db, "INSERT INTO calib_history(run_id, channel_idx, old_calib_id, new_calib_id, "
 	    "applied_utc) VALUES (?1, ?2, ?3, ?4, ?5)", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -970,7 +970,7 @@ db_session_vehicle(struct db *db, int64_t id, char **text, struct util_err *err)
 	int rc, ret = -1;
 
 	*text = NULL;
-	if (prep(db, "SELECT vehicle_ini FROM sessions WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT vehicle_ini FROM sessions WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	rc = sqlite3_step(st);
@@ -1016,7 +1016,7 @@ db_calibration_put(struct db *db, const struct db_calibration *c, const char *re
 		return util_err_set(err, db->path, 0, "record", "calibration %s has no text", c->id);
 	if (unit_begin(db, &outer, err))
 		return -1;
-	if (prep(db, "SELECT record FROM calibrations WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT record FROM calibrations WHERE id = ?1", &st, err))
 		goto out;
 	sqlite3_bind_text(st, 1, c->id, -1, SQLITE_TRANSIENT);
 	rc = sqlite3_step(st);
@@ -1035,8 +1035,8 @@ db_calibration_put(struct db *db, const struct db_calibration *c, const char *re
 		goto out;
 	}
 	sqlite3_finalize(st);
-	if (prep(db, "INSERT INTO calibrations(id, instrument, quantity, unit, created_utc, record) "
-	    "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", &st, err))
+	if (db_stmt_prep(db, "INSERT INTO calibrations(id, instrument, quantity, unit, created_utc, "
+	    "record) VALUES (?1, ?2, ?3, ?4, ?5, ?6)", &st, err))
 		goto out;
 	sqlite3_bind_text(st, 1, c->id, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 2, c->instrument, -1, SQLITE_TRANSIENT);
@@ -1062,7 +1062,7 @@ db_calibration_get(struct db *db, const char *id, struct db_calibration *out,
 	sqlite3_stmt *st;
 	int rc, ret;
 
-	if (prep(db, "SELECT id, instrument, quantity, unit, created_utc FROM calibrations "
+	if (db_stmt_prep(db, "SELECT id, instrument, quantity, unit, created_utc FROM calibrations "
 	    "WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, id, -1, SQLITE_TRANSIENT);
@@ -1085,7 +1085,7 @@ db_calibration_record(struct db *db, const char *id, char **record, struct util_
 	int rc, ret = -1;
 
 	*record = NULL;
-	if (prep(db, "SELECT record FROM calibrations WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT record FROM calibrations WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, id, -1, SQLITE_TRANSIENT);
 	rc = sqlite3_step(st);
@@ -1111,7 +1111,7 @@ db_calibration_list(struct db *db, struct db_calibration **out, size_t *n,
 
 	*out = NULL;
 	*n = 0;
-	if (prep(db, "SELECT id, instrument, quantity, unit, created_utc FROM calibrations "
+	if (db_stmt_prep(db, "SELECT id, instrument, quantity, unit, created_utc FROM calibrations "
 	    "ORDER BY id", &st, err))
 		return -1;
 	if (collect_rows(db, st, sizeof **out, calibration_row, "listing calibrations", &arr, n, err))
@@ -1179,7 +1179,7 @@ db_run_open(struct db *db, const struct db_run *r, int64_t *id, int *seq, struct
 		return util_err_set(err, db->path, 0, "nominal_speed_mps", "must not be negative");
 	if (r->seq < 0)
 		return util_err_set(err, db->path, 0, "seq", "must not be negative");
-	if (prep(db, "INSERT INTO runs(session_id, seq, kind, zero_run_id, nominal_speed_mps, "
+	if (db_stmt_prep(db, "INSERT INTO runs(session_id, seq, kind, zero_run_id, nominal_speed_mps, "
 	    "measured_speed_mps, started_utc, status, source, scan_period_ns, convert_period_ns, "
 	    "timing, scan_count, wait_s, note) VALUES (?1, "
 	    "CASE WHEN ?2 > 0 THEN ?2 ELSE "
@@ -1240,7 +1240,7 @@ db_run_close_at(struct db *db, int64_t id, const char *status, int64_t scan_coun
 		    status ? status : "");
 	if (scan_count < 0)
 		return util_err_set(err, db->path, 0, "scan_count", "must not be negative");
-	if (prep(db, "UPDATE runs SET status = ?1, ended_utc = ?2, scan_count = ?3, "
+	if (db_stmt_prep(db, "UPDATE runs SET status = ?1, ended_utc = ?2, scan_count = ?3, "
 	    "measured_speed_mps = ?4 WHERE id = ?5 AND status = 'open'", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, status, -1, SQLITE_TRANSIENT);
@@ -1277,7 +1277,7 @@ db_run_get(struct db *db, int64_t id, struct db_run *out, struct util_err *err)
 	sqlite3_stmt *st;
 	int rc, ret = -1;
 
-	if (prep(db, "SELECT " RUN_COLS " FROM runs WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT " RUN_COLS " FROM runs WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	rc = sqlite3_step(st);
@@ -1301,7 +1301,7 @@ db_run_list(struct db *db, int64_t session_id, struct db_run **out, size_t *n,
 
 	*out = NULL;
 	*n = 0;
-	if (prep(db, session_id > 0 ?
+	if (db_stmt_prep(db, session_id > 0 ?
 	    "SELECT " RUN_COLS " FROM runs WHERE session_id = ?1 ORDER BY seq" :
 	    "SELECT " RUN_COLS " FROM runs ORDER BY id", &st, err))
 		return -1;
@@ -1326,11 +1326,11 @@ db_run_mark_interrupted(struct db *db, int *count, struct util_err *err)
 	if (unit_begin(db, &outer, err))
 		return -1;
 	/* Scans stored: the shortest channel's total, so every channel has them. */
-	if (prep(db, "SELECT r.id, r.session_id, (SELECT COALESCE(MIN(s), 0) FROM "
+	if (db_stmt_prep(db, "SELECT r.id, r.session_id, (SELECT COALESCE(MIN(s), 0) FROM "
 	    "(SELECT SUM(n) AS s FROM blocks b WHERE b.run_id = r.id GROUP BY channel_idx)) "
 	    "FROM runs r WHERE r.status = 'open' ORDER BY r.id", &st, err))
 		goto out;
-	if (prep(db, "UPDATE runs SET status = 'interrupted', ended_utc = ?1, scan_count = ?2 "
+	if (db_stmt_prep(db, "UPDATE runs SET status = 'interrupted', ended_utc = ?1, scan_count = ?2 "
 	    "WHERE id = ?3", &up, err))
 		goto out;
 	db_now_utc(now, sizeof now);
@@ -1422,7 +1422,7 @@ db_channel_add(struct db *db, const struct db_channel *c, struct util_err *err)
 		return util_err_set(err, db->path, 0, "range", "range_max must exceed range_min");
 	if (c->idx < 0)
 		return util_err_set(err, db->path, 0, "idx", "must not be negative");
-	if (prep(db, "INSERT INTO channels(" CHANNEL_COLS ") VALUES "
+	if (db_stmt_prep(db, "INSERT INTO channels(" CHANNEL_COLS ") VALUES "
 	    "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, c->run_id);
@@ -1453,7 +1453,7 @@ db_channel_list(struct db *db, int64_t run_id, struct db_channel **out, size_t *
 
 	*out = NULL;
 	*n = 0;
-	if (prep(db, "SELECT " CHANNEL_COLS " FROM channels WHERE run_id = ?1 ORDER BY idx",
+	if (db_stmt_prep(db, "SELECT " CHANNEL_COLS " FROM channels WHERE run_id = ?1 ORDER BY idx",
 	    &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -1470,7 +1470,7 @@ db_channel_set_zero(struct db *db, int64_t run_id, int idx, double zero_volts,
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "UPDATE channels SET zero_volts = ?1 WHERE run_id = ?2 AND idx = ?3",
+	if (db_stmt_prep(db, "UPDATE channels SET zero_volts = ?1 WHERE run_id = ?2 AND idx = ?3",
 	    &st, err))
 		return -1;
 	bind_real_or_null(st, 1, zero_volts);
@@ -1518,7 +1518,7 @@ channel_format(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t *max
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "SELECT sample_bytes, maxdata FROM channels WHERE run_id = ?1 AND idx = ?2",
+	if (db_stmt_prep(db, "SELECT sample_bytes, maxdata FROM channels WHERE run_id = ?1 AND idx = ?2",
 	    &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -1555,7 +1555,7 @@ channel_format_kept(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t
 
 	if (db->fmt_run != run_id) {
 		db->fmt_run = 0;
-		if (prep(db, "SELECT idx, sample_bytes, maxdata FROM channels WHERE run_id = ?1",
+		if (db_stmt_prep(db, "SELECT idx, sample_bytes, maxdata FROM channels WHERE run_id = ?1",
 		    &st, err))
 			return -1;
 		sqlite3_bind_int64(st, 1, run_id);
@@ -1683,7 +1683,7 @@ db_blockit_open(struct db *db, int64_t run_id, int channel_idx, struct db_blocki
 	b->channel_idx = channel_idx;
 	if (channel_format(db, run_id, channel_idx, &b->sample_bytes, &b->maxdata, err))
 		goto fail;
-	if (prep(db, "SELECT first_scan, n, raw, crc32 FROM blocks WHERE run_id = ?1 AND "
+	if (db_stmt_prep(db, "SELECT first_scan, n, raw, crc32 FROM blocks WHERE run_id = ?1 AND "
 	    "channel_idx = ?2 ORDER BY first_scan", &b->st, err))
 		goto fail;
 	sqlite3_bind_int64(b->st, 1, run_id);
@@ -1854,7 +1854,7 @@ db_channel_scan_count(struct db *db, int64_t run_id, int channel_idx, int64_t *n
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "SELECT COALESCE(SUM(n), 0) FROM blocks WHERE run_id = ?1 AND "
+	if (db_stmt_prep(db, "SELECT COALESCE(SUM(n), 0) FROM blocks WHERE run_id = ?1 AND "
 	    "channel_idx = ?2", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -1898,7 +1898,7 @@ db_event_add(struct db *db, const struct db_event *e, int64_t *id, struct util_e
 	if (check_len(db, err, "detail", e->detail, sizeof e->detail))
 		return -1;
 	/* An event of a run belongs to the run's session too. */
-	if (prep(db, "INSERT INTO events(session_id, run_id, t_utc, scan, channel_idx, kind, "
+	if (db_stmt_prep(db, "INSERT INTO events(session_id, run_id, t_utc, scan, channel_idx, kind, "
 	    "detail) VALUES (COALESCE(?1, (SELECT session_id FROM runs WHERE id = ?2)), ?2, ?3, "
 	    "?4, ?5, ?6, ?7)", &st, err))
 		return -1;
@@ -1963,7 +1963,7 @@ db_event_list(struct db *db, int64_t session_id, int64_t run_id, struct db_event
 		    "(SELECT id FROM runs WHERE session_id = ?1) ORDER BY id", cols);
 	else
 		snprintf(sql, sizeof sql, "%sORDER BY id", cols);
-	if (prep(db, sql, &st, err))
+	if (db_stmt_prep(db, sql, &st, err))
 		return -1;
 	if (run_id > 0)
 		sqlite3_bind_int64(st, 1, run_id);

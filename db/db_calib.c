@@ -27,16 +27,6 @@
 #include "db/db_internal.h"
 #include "common/util.h"
 
-static int
-prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err)
-{
-	if (sqlite3_prepare_v2(db_sqlite(db), sql, -1, st, NULL) != SQLITE_OK) {
-		*st = NULL;
-		return db_sql_err(db, err, "preparing a statement");
-	}
-	return 0;
-}
-
 /*
  * *same = 1 when channel ch is now on a record of cal's instrument (the
  * instrument the calibrations table keeps for its record); 0 when it is on
@@ -342,7 +332,7 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 		struct db_event ev;
 
 		c = &l->v[i];
-		if (prep(db, "UPDATE channels SET calib_id = ?1, unit = ?2 "
+		if (db_stmt_prep(db, "UPDATE channels SET calib_id = ?1, unit = ?2 "
 		    "WHERE run_id = ?3 AND idx = ?4", &st, err))
 			goto out;
 		sqlite3_bind_text(st, 1, c->new_id, -1, SQLITE_TRANSIENT);
@@ -379,7 +369,7 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 			mps = spd->mps;
 		else if (run_measured_speed(db, &run, chs, n, NULL, &mps, err) != 0)
 			goto out;
-		if (prep(db, "UPDATE runs SET measured_speed_mps = ?1 WHERE id = ?2", &st, err))
+		if (db_stmt_prep(db, "UPDATE runs SET measured_speed_mps = ?1 WHERE id = ?2", &st, err))
 			goto out;
 		if (isnan(mps))
 			sqlite3_bind_null(st, 1);
@@ -394,7 +384,7 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 		st = NULL;
 	}
 	for (i = 0; i < UTIL_ARRAY_LEN(derived); i++) {
-		if (prep(db, derived[i], &st, err))
+		if (db_stmt_prep(db, derived[i], &st, err))
 			goto out;
 		sqlite3_bind_int64(st, 1, run_id);
 		if (sqlite3_step(st) != SQLITE_DONE) {
@@ -559,7 +549,7 @@ db_calib_history_list(struct db *db, int64_t run_id, struct db_calib_history **o
 
 	*out = NULL;
 	*nout = 0;
-	if (prep(db, run_id > 0 ?
+	if (db_stmt_prep(db, run_id > 0 ?
 	    "SELECT id, run_id, channel_idx, old_calib_id, new_calib_id, applied_utc "
 	    "FROM calib_history WHERE run_id = ?1 ORDER BY id" :
 	    "SELECT id, run_id, channel_idx, old_calib_id, new_calib_id, applied_utc "

@@ -22,6 +22,12 @@ sqlite3 *db_sqlite(struct db *db);
  */
 int db_sql_err(struct db *db, struct util_err *err, const char *what);
 
+/*
+ * Prepare sql into *st: 0, or -1 with *st NULL and err "DBFILE: preparing
+ * a statement: sqlite's message".
+ */
+int db_stmt_prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err);
+
 /* Now as the database stores a time (util_utc_iso) into buf; returns buf. */
 const char *db_now_utc(char *buf, size_t len);
 
