@@ -1,16 +1,16 @@
 #!/bin/sh
-# t_calib_opts.sh - the options of `tank calib apply`, `check` and
-# `history`, each as it is read: which sub-command takes which option,
-# the message and exit status of a value refused, of --run with
+# t_calib_opts.sh - the options of `tank calib apply`, `check`, `history`,
+# `list` and `show`, each as it is read: which sub-command takes which
+# option, the message and exit status of a value refused, of --run with
 # --session, of an argument too many, and that an option taken reaches
 # what it sets (apply's --dir, --channel, --max-age-days and --db).
 #
-# The expected texts are what the three printed at 6757b16, before their
-# option reading became one (cmd_calib.c): a malformed value is exit 2 with
-# one line naming the sub-command and the option; --run with --session and
-# a missing option or argument add the usage; an option the sub-command
-# does not take is getopt's line ("check: unrecognized option '--calib'")
-# with the usage; --help is the usage on stdout, exit 0.
+# The expected texts are what they printed at 512de47, before their option
+# reading became one (cmd_calib.c): a malformed value is exit 2 with one
+# line naming the sub-command and the option; --run with --session and a
+# missing option or argument add the usage; an option the sub-command does
+# not take is getopt's line ("check: unrecognized option '--calib'") with
+# the usage; --help is the usage on stdout, exit 0.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
 tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
@@ -74,6 +74,25 @@ want 1 "tank calib check: $tmp/none.db: cannot open database: No such file or di
     check --db "$tmp/none.db" --run 3 --max-age-days 2
 want 1 "tank calib history: $tmp/none.db: cannot open database: No such file or directory" 0 \
     history --db "$tmp/none.db" --session 2
+
+# list and show: --dir alone
+for c in list show; do
+	$tank calib $c --help >"$tmp/out" 2>"$tmp/err" || fail "calib $c --help: exit $?"
+	cmp -s "$tmp/out" "$tmp/usage" || fail "calib $c --help: not the usage"
+	[ -s "$tmp/err" ] && fail "calib $c --help: stderr: $(cat "$tmp/err")"
+	want 2 "$c: unrecognized option '--bogus'" 1 $c --bogus
+	for o in run session db calib channel max-age-days; do
+		want 2 "$c: unrecognized option '--$o'" 1 $c x --$o 1
+	done
+done
+want 2 "" 1 list extra
+want 2 "" 1 show
+want 2 "" 1 show a b
+want 2 "tank calib show: ID: 'a b' is not a calibration id (letters, digits, '.', '_', '-', not beginning with '.'; at most 63)" 0 \
+    show 'a b'
+want 1 "tank calib list: $tmp/none: No such file or directory" 0 list --dir "$tmp/none"
+want 1 "tank calib show: $tmp/none/x.cal: cannot open: No such file or directory" 0 \
+    show x --dir "$tmp/none"
 
 # What apply's options set reaches the apply: --dir finds the record,
 # --channel names the channel, --max-age-days the warnings (tests/data/
