@@ -70,10 +70,11 @@ run_or_session_refused(const char *cmd, long run_id, long session_id)
 }
 
 /*
- * What apply, check and history are told: --run or --session, --db, and
- * (apply, check) --max-age-days, (apply) --calib, --channel and --dir.
+ * What the sub-commands but fit are told: (apply, check, history) --run or
+ * --session and --db, (apply, check) --max-age-days, (apply) --calib and
+ * --channel, (apply, list, show) --dir.
  */
-struct runs_opts {
+struct sub_opts {
 	const char *id, *channel, *dbopt, *dir;
 	double max_age;
 	long run_id, session_id;
@@ -88,8 +89,8 @@ struct runs_opts {
  * refused value, an unknown option, or --run with --session).
  */
 static int
-runs_opts_read(const char *cmd, const struct option *lo, int argc, char **argv,
-    struct runs_opts *o)
+sub_opts_read(const char *cmd, const struct option *lo, int argc, char **argv,
+    struct sub_opts *o)
 {
 	int ch;
 
@@ -452,30 +453,25 @@ static int
 list_main(int argc, char **argv)
 {
 	static const struct option lo[] = {
-		{ "dir", required_argument, NULL, 'd' },
+		{ "dir", required_argument, NULL, 'D' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
-	const char *dir = NULL;
+	struct sub_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
+	const char *dir;
 	DIR *d;
 	struct dirent *de;
 	char **names = NULL;
 	size_t n = 0, cap = 0, i;
-	int ch, bad = 0;
+	int bad = 0, ended;
 
-	optind = 1;
-	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
-		switch (ch) {
-		case 'd': dir = optarg; break;
-		case 'h': fputs(usage_text, stdout); return 0;
-		default: fputs(usage_text, stderr); return 2;
-		}
-	}
+	if ((ended = sub_opts_read("tank calib list", lo, argc, argv, &o)) >= 0)
+		return ended;
 	if (optind != argc) {
 		fputs(usage_text, stderr);
 		return 2;
 	}
-	dir = calib_dir(dir);
+	dir = calib_dir(o.dir);
 	if ((d = opendir(dir)) == NULL) {
 		fprintf(stderr, "tank calib list: %s: %s\n", dir, strerror(errno));
 		return 1;
@@ -545,25 +541,19 @@ static int
 show_main(int argc, char **argv)
 {
 	static const struct option lo[] = {
-		{ "dir", required_argument, NULL, 'd' },
+		{ "dir", required_argument, NULL, 'D' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
-	const char *dir = NULL;
+	struct sub_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
 	struct util_err err;
 	struct calib *c;
 	double lo_v, hi_v, ilo, ihi, h;
 	const double *coef;
-	int ch, j;
+	int j, ended;
 
-	optind = 1;
-	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
-		switch (ch) {
-		case 'd': dir = optarg; break;
-		case 'h': fputs(usage_text, stdout); return 0;
-		default: fputs(usage_text, stderr); return 2;
-		}
-	}
+	if ((ended = sub_opts_read("tank calib show", lo, argc, argv, &o)) >= 0)
+		return ended;
 	if (optind != argc - 1) {
 		fputs(usage_text, stderr);
 		return 2;
@@ -571,7 +561,7 @@ show_main(int argc, char **argv)
 	if (id_refused("tank calib show", "ID", argv[optind]))
 		return 2;
 	util_err_clear(&err);
-	if ((c = calib_find(calib_dir(dir), argv[optind], &err)) == NULL) {
+	if ((c = calib_find(calib_dir(o.dir), argv[optind], &err)) == NULL) {
 		print_err("tank calib show", &err);
 		return 1;
 	}
@@ -695,7 +685,7 @@ apply_main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
-	struct runs_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
+	struct sub_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
 	struct db_calib_change *chg = NULL;
 	int64_t *skipped = NULL;
 	struct calib *cal = NULL;
@@ -704,7 +694,7 @@ apply_main(int argc, char **argv)
 	size_t nchg = 0, nskipped = 0, nruns = 0, i, j;
 	int rc = 1, ended;
 
-	if ((ended = runs_opts_read("tank calib apply", lo, argc, argv, &o)) >= 0)
+	if ((ended = sub_opts_read("tank calib apply", lo, argc, argv, &o)) >= 0)
 		return ended;
 	if (optind != argc || (o.run_id == 0 && o.session_id == 0) || o.id == NULL) {
 		fprintf(stderr, "tank calib apply: needs --run or --session, and --calib\n");
@@ -790,7 +780,7 @@ check_main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
-	struct runs_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
+	struct sub_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
 	struct db_run *runs = NULL;
 	struct db *db = NULL;
 	struct util_err err;
@@ -798,7 +788,7 @@ check_main(int argc, char **argv)
 	int rc = 1, w, ended;
 
 	/* --run with --session said as apply and history say it (check printed the usage alone) */
-	if ((ended = runs_opts_read("tank calib check", lo, argc, argv, &o)) >= 0)
+	if ((ended = sub_opts_read("tank calib check", lo, argc, argv, &o)) >= 0)
 		return ended;
 	if (optind != argc) {
 		fputs(usage_text, stderr);
@@ -937,7 +927,7 @@ history_main(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 },
 	};
-	struct runs_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
+	struct sub_opts o = { .max_age = CALIB_MAX_AGE_DAYS_DEFAULT };
 	struct db_calib_history *h = NULL;
 	struct db_session ses = { 0 };
 	struct db_run *runs = NULL;
@@ -946,7 +936,7 @@ history_main(int argc, char **argv)
 	size_t n = 0, i, j, nruns = 0;
 	int rc = 1, ended;
 
-	if ((ended = runs_opts_read("tank calib history", lo, argc, argv, &o)) >= 0)
+	if ((ended = sub_opts_read("tank calib history", lo, argc, argv, &o)) >= 0)
 		return ended;
 	if (optind != argc) {
 		fputs(usage_text, stderr);
