@@ -107,8 +107,8 @@ db_sql_err(struct db *db, struct util_err *err, const char *what)
 
 /* ---- small helpers ---- */
 
-static int
-prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err)
+int
+db_stmt_prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err)
 {
 	if (sqlite3_prepare_v2(db->h, sql, -1, st, NULL) != SQLITE_OK) {
 		*st = NULL;
@@ -220,16 +220,16 @@ bind_id_or_null(sqlite3_stmt *st, int i, int64_t id)
 		sqlite3_bind_int64(st, i, id);
 }
 
-static void
-col_text(sqlite3_stmt *st, int i, char *buf, size_t len)
+void
+db_col_text_get(sqlite3_stmt *st, int i, char *buf, size_t len)
 {
 	const unsigned char *t = sqlite3_column_text(st, i);
 
 	snprintf(buf, len, "%s", t ? (const char *)t : "");
 }
 
-static double
-col_real(sqlite3_stmt *st, int i)
+double
+db_col_real_get(sqlite3_stmt *st, int i)
 {
 	if (sqlite3_column_type(st, i) == SQLITE_NULL)
 		return NAN;
@@ -249,8 +249,8 @@ col_strdup(sqlite3_stmt *st, int i)
 	return s;
 }
 
-static const char *
-now_utc(char *buf, size_t len)
+const char *
+db_now_utc(char *buf, size_t len)
 {
 	return util_utc_iso(util_now_s(), buf, len);
 }
@@ -351,7 +351,7 @@ select_one_int64(struct db *db, const char *sql, int64_t bind, const char *what,
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, sql, &st, err))
+	if (db_stmt_prep(db, sql, &st, err))
 		return -1;
 	if (sqlite3_bind_parameter_count(st) > 0)
 		sqlite3_bind_int64(st, 1, bind);
@@ -728,7 +728,7 @@ db_integrity_check(struct db *db, struct util_err *err)
 	sqlite3_stmt *st;
 	int rc, ret = -1;
 
-	if (prep(db, "PRAGMA integrity_check", &st, err))
+	if (db_stmt_prep(db, "PRAGMA integrity_check", &st, err))
 		return -1;
 	rc = sqlite3_step(st);
 	if (rc != SQLITE_ROW)
@@ -764,7 +764,7 @@ db_meta_set(struct db *db, const char *key, const char *value, struct util_err *
 {
 	sqlite3_stmt *st;
 
-	if (prep(db, "INSERT INTO meta(key, value) VALUES (?1, ?2) "
+	if (db_stmt_prep(db, "INSERT INTO meta(key, value) VALUES (?1, ?2) "
 	    "ON CONFLICT(key) DO UPDATE SET value = excluded.value", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, key, -1, SQLITE_TRANSIENT);
@@ -778,12 +778,12 @@ db_meta_get(struct db *db, const char *key, char *value, size_t len, struct util
 	sqlite3_stmt *st;
 	int rc, ret;
 
-	if (prep(db, "SELECT value FROM meta WHERE key = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT value FROM meta WHERE key = ?1", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, key, -1, SQLITE_TRANSIENT);
 	rc = sqlite3_step(st);
 	if (rc == SQLITE_ROW) {
-		col_text(st, 0, value, len);
+		db_col_text_get(st, 0, value, len);
 		ret = 0;
 	} else if (rc == SQLITE_DONE)
 		ret = 1;
@@ -804,15 +804,15 @@ session_row(sqlite3_stmt *st, void *dst)
 	struct db_session *s = dst;
 	memset(s, 0, sizeof *s);
 	s->id = sqlite3_column_int64(st, 0);
-	col_text(st, 1, s->created_utc, sizeof s->created_utc);
-	col_text(st, 2, s->tank, sizeof s->tank);
-	col_text(st, 3, s->model, sizeof s->model);
-	col_text(st, 4, s->operator_name, sizeof s->operator_name);
-	col_text(st, 5, s->water_kind, sizeof s->water_kind);
-	s->water_temperature_c = col_real(st, 6);
-	s->scale = col_real(st, 7);
-	col_text(st, 8, s->software_version, sizeof s->software_version);
-	col_text(st, 9, s->note, sizeof s->note);
+	db_col_text_get(st, 1, s->created_utc, sizeof s->created_utc);
+	db_col_text_get(st, 2, s->tank, sizeof s->tank);
+	db_col_text_get(st, 3, s->model, sizeof s->model);
+	db_col_text_get(st, 4, s->operator_name, sizeof s->operator_name);
+	db_col_text_get(st, 5, s->water_kind, sizeof s->water_kind);
+	s->water_temperature_c = db_col_real_get(st, 6);
+	s->scale = db_col_real_get(st, 7);
+	db_col_text_get(st, 8, s->software_version, sizeof s->software_version);
+	db_col_text_get(st, 9, s->note, sizeof s->note);
 }
 
 int
@@ -832,11 +832,11 @@ db_session_create(struct db *db, const struct db_session *s, int64_t *id, struct
 		    "%g degC is outside -2..40 degC", s->water_temperature_c);
 	if (!isnan(s->scale) && !(s->scale > 0.0))
 		return util_err_set(err, db->path, 0, "scale", "must be positive");
-	if (prep(db, "INSERT INTO sessions(created_utc, tank, model, operator, water_kind, "
+	if (db_stmt_prep(db, "INSERT INTO sessions(created_utc, tank, model, operator, water_kind, "
 	    "water_temperature_c, scale, software_version, note) "
 	    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)", &st, err))
 		return -1;
-	sqlite3_bind_text(st, 1, s->created_utc[0] ? s->created_utc : now_utc(now, sizeof now),
+	sqlite3_bind_text(st, 1, s->created_utc[0] ? s->created_utc : db_now_utc(now, sizeof now),
 	    -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 2, s->tank, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 3, s->model, -1, SQLITE_TRANSIENT);
@@ -862,7 +862,7 @@ db_session_get(struct db *db, int64_t id, struct db_session *out, struct util_er
 	sqlite3_stmt *st;
 	int rc, ret = -1;
 
-	if (prep(db, "SELECT " SESSION_COLS " FROM sessions WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT " SESSION_COLS " FROM sessions WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	rc = sqlite3_step(st);
@@ -885,7 +885,7 @@ db_session_list(struct db *db, struct db_session **out, size_t *n, struct util_e
 
 	*out = NULL;
 	*n = 0;
-	if (prep(db, "SELECT " SESSION_COLS " FROM sessions ORDER BY id", &st, err))
+	if (db_stmt_prep(db, "SELECT " SESSION_COLS " FROM sessions ORDER BY id", &st, err))
 		return -1;
 	if (collect_rows(db, st, sizeof **out, session_row, "listing sessions", &arr, n, err))
 		return -1;
@@ -925,7 +925,7 @@ db_session_set_vehicle(struct db *db, int64_t id, const char *ini_text, struct u
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "UPDATE sessions SET vehicle_ini = ?1 WHERE id = ?2", &st, err))
+	if (db_stmt_prep(db, "UPDATE sessions SET vehicle_ini = ?1 WHERE id = ?2", &st, err))
 		return -1;
 	bind_text_or_null(st, 1, ini_text);
 	sqlite3_bind_int64(st, 2, id);
@@ -948,7 +948,7 @@ db_calib_history_add(struct db *db, int64_t run_id, int channel_idx, const char 
 	if (applied_utc == NULL || applied_utc[0] == '\0')
 		return util_err_set(err, db->path, 0, "applied_utc", "a calibration history row "
 		    "needs its time");
-	if (prep(db, "INSERT INTO calib_history(run_id, channel_idx, old_calib_id, new_calib_id, "
+	if (db_stmt_prep(db, "INSERT INTO calib_history(run_id, channel_idx, old_calib_id, new_calib_id, "
 	    "applied_utc) VALUES (?1, ?2, ?3, ?4, ?5)", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -970,7 +970,7 @@ db_session_vehicle(struct db *db, int64_t id, char **text, struct util_err *err)
 	int rc, ret = -1;
 
 	*text = NULL;
-	if (prep(db, "SELECT vehicle_ini FROM sessions WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT vehicle_ini FROM sessions WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	rc = sqlite3_step(st);
@@ -995,11 +995,11 @@ calibration_row(sqlite3_stmt *st, void *dst)
 {
 	struct db_calibration *c = dst;
 	memset(c, 0, sizeof *c);
-	col_text(st, 0, c->id, sizeof c->id);
-	col_text(st, 1, c->instrument, sizeof c->instrument);
-	col_text(st, 2, c->quantity, sizeof c->quantity);
-	col_text(st, 3, c->unit, sizeof c->unit);
-	col_text(st, 4, c->created_utc, sizeof c->created_utc);
+	db_col_text_get(st, 0, c->id, sizeof c->id);
+	db_col_text_get(st, 1, c->instrument, sizeof c->instrument);
+	db_col_text_get(st, 2, c->quantity, sizeof c->quantity);
+	db_col_text_get(st, 3, c->unit, sizeof c->unit);
+	db_col_text_get(st, 4, c->created_utc, sizeof c->created_utc);
 }
 
 int
@@ -1016,7 +1016,7 @@ db_calibration_put(struct db *db, const struct db_calibration *c, const char *re
 		return util_err_set(err, db->path, 0, "record", "calibration %s has no text", c->id);
 	if (unit_begin(db, &outer, err))
 		return -1;
-	if (prep(db, "SELECT record FROM calibrations WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT record FROM calibrations WHERE id = ?1", &st, err))
 		goto out;
 	sqlite3_bind_text(st, 1, c->id, -1, SQLITE_TRANSIENT);
 	rc = sqlite3_step(st);
@@ -1035,14 +1035,14 @@ db_calibration_put(struct db *db, const struct db_calibration *c, const char *re
 		goto out;
 	}
 	sqlite3_finalize(st);
-	if (prep(db, "INSERT INTO calibrations(id, instrument, quantity, unit, created_utc, record) "
-	    "VALUES (?1, ?2, ?3, ?4, ?5, ?6)", &st, err))
+	if (db_stmt_prep(db, "INSERT INTO calibrations(id, instrument, quantity, unit, created_utc, "
+	    "record) VALUES (?1, ?2, ?3, ?4, ?5, ?6)", &st, err))
 		goto out;
 	sqlite3_bind_text(st, 1, c->id, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 2, c->instrument, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 3, c->quantity, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 4, c->unit, -1, SQLITE_TRANSIENT);
-	sqlite3_bind_text(st, 5, c->created_utc[0] ? c->created_utc : now_utc(now, sizeof now),
+	sqlite3_bind_text(st, 5, c->created_utc[0] ? c->created_utc : db_now_utc(now, sizeof now),
 	    -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 6, record, -1, SQLITE_TRANSIENT);
 	if (sqlite3_step(st) != SQLITE_DONE) {
@@ -1062,7 +1062,7 @@ db_calibration_get(struct db *db, const char *id, struct db_calibration *out,
 	sqlite3_stmt *st;
 	int rc, ret;
 
-	if (prep(db, "SELECT id, instrument, quantity, unit, created_utc FROM calibrations "
+	if (db_stmt_prep(db, "SELECT id, instrument, quantity, unit, created_utc FROM calibrations "
 	    "WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, id, -1, SQLITE_TRANSIENT);
@@ -1085,7 +1085,7 @@ db_calibration_record(struct db *db, const char *id, char **record, struct util_
 	int rc, ret = -1;
 
 	*record = NULL;
-	if (prep(db, "SELECT record FROM calibrations WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT record FROM calibrations WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, id, -1, SQLITE_TRANSIENT);
 	rc = sqlite3_step(st);
@@ -1111,7 +1111,7 @@ db_calibration_list(struct db *db, struct db_calibration **out, size_t *n,
 
 	*out = NULL;
 	*n = 0;
-	if (prep(db, "SELECT id, instrument, quantity, unit, created_utc FROM calibrations "
+	if (db_stmt_prep(db, "SELECT id, instrument, quantity, unit, created_utc FROM calibrations "
 	    "ORDER BY id", &st, err))
 		return -1;
 	if (collect_rows(db, st, sizeof **out, calibration_row, "listing calibrations", &arr, n, err))
@@ -1134,20 +1134,20 @@ run_row(sqlite3_stmt *st, void *dst)
 	r->id = sqlite3_column_int64(st, 0);
 	r->session_id = sqlite3_column_int64(st, 1);
 	r->seq = sqlite3_column_int(st, 2);
-	col_text(st, 3, r->kind, sizeof r->kind);
+	db_col_text_get(st, 3, r->kind, sizeof r->kind);
 	r->zero_run_id = sqlite3_column_int64(st, 4);
-	r->nominal_speed_mps = col_real(st, 5);
-	r->measured_speed_mps = col_real(st, 6);
-	col_text(st, 7, r->started_utc, sizeof r->started_utc);
-	col_text(st, 8, r->ended_utc, sizeof r->ended_utc);
-	col_text(st, 9, r->status, sizeof r->status);
-	col_text(st, 10, r->source, sizeof r->source);
+	r->nominal_speed_mps = db_col_real_get(st, 5);
+	r->measured_speed_mps = db_col_real_get(st, 6);
+	db_col_text_get(st, 7, r->started_utc, sizeof r->started_utc);
+	db_col_text_get(st, 8, r->ended_utc, sizeof r->ended_utc);
+	db_col_text_get(st, 9, r->status, sizeof r->status);
+	db_col_text_get(st, 10, r->source, sizeof r->source);
 	r->scan_period_ns = sqlite3_column_int64(st, 11);
 	r->convert_period_ns = sqlite3_column_int64(st, 12);
-	col_text(st, 13, r->timing, sizeof r->timing);
+	db_col_text_get(st, 13, r->timing, sizeof r->timing);
 	r->scan_count = sqlite3_column_int64(st, 14);
-	r->wait_s = col_real(st, 15);
-	col_text(st, 16, r->note, sizeof r->note);
+	r->wait_s = db_col_real_get(st, 15);
+	db_col_text_get(st, 16, r->note, sizeof r->note);
 }
 
 static int
@@ -1179,7 +1179,7 @@ db_run_open(struct db *db, const struct db_run *r, int64_t *id, int *seq, struct
 		return util_err_set(err, db->path, 0, "nominal_speed_mps", "must not be negative");
 	if (r->seq < 0)
 		return util_err_set(err, db->path, 0, "seq", "must not be negative");
-	if (prep(db, "INSERT INTO runs(session_id, seq, kind, zero_run_id, nominal_speed_mps, "
+	if (db_stmt_prep(db, "INSERT INTO runs(session_id, seq, kind, zero_run_id, nominal_speed_mps, "
 	    "measured_speed_mps, started_utc, status, source, scan_period_ns, convert_period_ns, "
 	    "timing, scan_count, wait_s, note) VALUES (?1, "
 	    "CASE WHEN ?2 > 0 THEN ?2 ELSE "
@@ -1192,7 +1192,7 @@ db_run_open(struct db *db, const struct db_run *r, int64_t *id, int *seq, struct
 	sqlite3_bind_text(st, 3, kind, -1, SQLITE_TRANSIENT);
 	bind_id_or_null(st, 4, r->zero_run_id);
 	bind_real_or_null(st, 5, r->nominal_speed_mps);
-	sqlite3_bind_text(st, 6, r->started_utc[0] ? r->started_utc : now_utc(now, sizeof now),
+	sqlite3_bind_text(st, 6, r->started_utc[0] ? r->started_utc : db_now_utc(now, sizeof now),
 	    -1, SQLITE_TRANSIENT);
 	sqlite3_bind_text(st, 7, r->source, -1, SQLITE_TRANSIENT);
 	sqlite3_bind_int64(st, 8, r->scan_period_ns);
@@ -1240,11 +1240,11 @@ db_run_close_at(struct db *db, int64_t id, const char *status, int64_t scan_coun
 		    status ? status : "");
 	if (scan_count < 0)
 		return util_err_set(err, db->path, 0, "scan_count", "must not be negative");
-	if (prep(db, "UPDATE runs SET status = ?1, ended_utc = ?2, scan_count = ?3, "
+	if (db_stmt_prep(db, "UPDATE runs SET status = ?1, ended_utc = ?2, scan_count = ?3, "
 	    "measured_speed_mps = ?4 WHERE id = ?5 AND status = 'open'", &st, err))
 		return -1;
 	sqlite3_bind_text(st, 1, status, -1, SQLITE_TRANSIENT);
-	sqlite3_bind_text(st, 2, ended_utc && ended_utc[0] ? ended_utc : now_utc(now, sizeof now),
+	sqlite3_bind_text(st, 2, ended_utc && ended_utc[0] ? ended_utc : db_now_utc(now, sizeof now),
 	    -1, SQLITE_TRANSIENT);
 	sqlite3_bind_int64(st, 3, scan_count);
 	bind_real_or_null(st, 4, measured_speed_mps);
@@ -1277,7 +1277,7 @@ db_run_get(struct db *db, int64_t id, struct db_run *out, struct util_err *err)
 	sqlite3_stmt *st;
 	int rc, ret = -1;
 
-	if (prep(db, "SELECT " RUN_COLS " FROM runs WHERE id = ?1", &st, err))
+	if (db_stmt_prep(db, "SELECT " RUN_COLS " FROM runs WHERE id = ?1", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	rc = sqlite3_step(st);
@@ -1301,7 +1301,7 @@ db_run_list(struct db *db, int64_t session_id, struct db_run **out, size_t *n,
 
 	*out = NULL;
 	*n = 0;
-	if (prep(db, session_id > 0 ?
+	if (db_stmt_prep(db, session_id > 0 ?
 	    "SELECT " RUN_COLS " FROM runs WHERE session_id = ?1 ORDER BY seq" :
 	    "SELECT " RUN_COLS " FROM runs ORDER BY id", &st, err))
 		return -1;
@@ -1326,14 +1326,14 @@ db_run_mark_interrupted(struct db *db, int *count, struct util_err *err)
 	if (unit_begin(db, &outer, err))
 		return -1;
 	/* Scans stored: the shortest channel's total, so every channel has them. */
-	if (prep(db, "SELECT r.id, r.session_id, (SELECT COALESCE(MIN(s), 0) FROM "
+	if (db_stmt_prep(db, "SELECT r.id, r.session_id, (SELECT COALESCE(MIN(s), 0) FROM "
 	    "(SELECT SUM(n) AS s FROM blocks b WHERE b.run_id = r.id GROUP BY channel_idx)) "
 	    "FROM runs r WHERE r.status = 'open' ORDER BY r.id", &st, err))
 		goto out;
-	if (prep(db, "UPDATE runs SET status = 'interrupted', ended_utc = ?1, scan_count = ?2 "
+	if (db_stmt_prep(db, "UPDATE runs SET status = 'interrupted', ended_utc = ?1, scan_count = ?2 "
 	    "WHERE id = ?3", &up, err))
 		goto out;
-	now_utc(now, sizeof now);
+	db_now_utc(now, sizeof now);
 	while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
 		int64_t rid = sqlite3_column_int64(st, 0);
 		int64_t scans = sqlite3_column_int64(st, 2);
@@ -1386,20 +1386,20 @@ channel_row(sqlite3_stmt *st, void *dst)
 	memset(c, 0, sizeof *c);
 	c->run_id = sqlite3_column_int64(st, 0);
 	c->idx = sqlite3_column_int(st, 1);
-	col_text(st, 2, c->name, sizeof c->name);
-	col_text(st, 3, c->quantity, sizeof c->quantity);
-	col_text(st, 4, c->unit, sizeof c->unit);
+	db_col_text_get(st, 2, c->name, sizeof c->name);
+	db_col_text_get(st, 3, c->quantity, sizeof c->quantity);
+	db_col_text_get(st, 4, c->unit, sizeof c->unit);
 	c->comedi_channel = sqlite3_column_int(st, 5);
 	c->comedi_range = sqlite3_column_int(st, 6);
-	col_text(st, 7, c->aref, sizeof c->aref);
+	db_col_text_get(st, 7, c->aref, sizeof c->aref);
 	c->range_min = sqlite3_column_double(st, 8);
 	c->range_max = sqlite3_column_double(st, 9);
-	col_text(st, 10, c->range_unit, sizeof c->range_unit);
+	db_col_text_get(st, 10, c->range_unit, sizeof c->range_unit);
 	c->maxdata = (uint32_t)sqlite3_column_int64(st, 11);
 	c->sample_bytes = sqlite3_column_int(st, 12);
-	col_text(st, 13, c->converter, sizeof c->converter);
-	col_text(st, 14, c->calib_id, sizeof c->calib_id);
-	c->zero_volts = col_real(st, 15);
+	db_col_text_get(st, 13, c->converter, sizeof c->converter);
+	db_col_text_get(st, 14, c->calib_id, sizeof c->calib_id);
+	c->zero_volts = db_col_real_get(st, 15);
 }
 
 int
@@ -1422,7 +1422,7 @@ db_channel_add(struct db *db, const struct db_channel *c, struct util_err *err)
 		return util_err_set(err, db->path, 0, "range", "range_max must exceed range_min");
 	if (c->idx < 0)
 		return util_err_set(err, db->path, 0, "idx", "must not be negative");
-	if (prep(db, "INSERT INTO channels(" CHANNEL_COLS ") VALUES "
+	if (db_stmt_prep(db, "INSERT INTO channels(" CHANNEL_COLS ") VALUES "
 	    "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, c->run_id);
@@ -1453,7 +1453,7 @@ db_channel_list(struct db *db, int64_t run_id, struct db_channel **out, size_t *
 
 	*out = NULL;
 	*n = 0;
-	if (prep(db, "SELECT " CHANNEL_COLS " FROM channels WHERE run_id = ?1 ORDER BY idx",
+	if (db_stmt_prep(db, "SELECT " CHANNEL_COLS " FROM channels WHERE run_id = ?1 ORDER BY idx",
 	    &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -1470,7 +1470,7 @@ db_channel_set_zero(struct db *db, int64_t run_id, int idx, double zero_volts,
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "UPDATE channels SET zero_volts = ?1 WHERE run_id = ?2 AND idx = ?3",
+	if (db_stmt_prep(db, "UPDATE channels SET zero_volts = ?1 WHERE run_id = ?2 AND idx = ?3",
 	    &st, err))
 		return -1;
 	bind_real_or_null(st, 1, zero_volts);
@@ -1518,7 +1518,7 @@ channel_format(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t *max
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "SELECT sample_bytes, maxdata FROM channels WHERE run_id = ?1 AND idx = ?2",
+	if (db_stmt_prep(db, "SELECT sample_bytes, maxdata FROM channels WHERE run_id = ?1 AND idx = ?2",
 	    &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -1555,7 +1555,7 @@ channel_format_kept(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t
 
 	if (db->fmt_run != run_id) {
 		db->fmt_run = 0;
-		if (prep(db, "SELECT idx, sample_bytes, maxdata FROM channels WHERE run_id = ?1",
+		if (db_stmt_prep(db, "SELECT idx, sample_bytes, maxdata FROM channels WHERE run_id = ?1",
 		    &st, err))
 			return -1;
 		sqlite3_bind_int64(st, 1, run_id);
@@ -1683,7 +1683,7 @@ db_blockit_open(struct db *db, int64_t run_id, int channel_idx, struct db_blocki
 	b->channel_idx = channel_idx;
 	if (channel_format(db, run_id, channel_idx, &b->sample_bytes, &b->maxdata, err))
 		goto fail;
-	if (prep(db, "SELECT first_scan, n, raw, crc32 FROM blocks WHERE run_id = ?1 AND "
+	if (db_stmt_prep(db, "SELECT first_scan, n, raw, crc32 FROM blocks WHERE run_id = ?1 AND "
 	    "channel_idx = ?2 ORDER BY first_scan", &b->st, err))
 		goto fail;
 	sqlite3_bind_int64(b->st, 1, run_id);
@@ -1854,7 +1854,7 @@ db_channel_scan_count(struct db *db, int64_t run_id, int channel_idx, int64_t *n
 	sqlite3_stmt *st;
 	int rc;
 
-	if (prep(db, "SELECT COALESCE(SUM(n), 0) FROM blocks WHERE run_id = ?1 AND "
+	if (db_stmt_prep(db, "SELECT COALESCE(SUM(n), 0) FROM blocks WHERE run_id = ?1 AND "
 	    "channel_idx = ?2", &st, err))
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -1878,12 +1878,12 @@ event_row(sqlite3_stmt *st, void *dst)
 	e->id = sqlite3_column_int64(st, 0);
 	e->session_id = sqlite3_column_int64(st, 1);
 	e->run_id = sqlite3_column_int64(st, 2);
-	col_text(st, 3, e->t_utc, sizeof e->t_utc);
+	db_col_text_get(st, 3, e->t_utc, sizeof e->t_utc);
 	e->scan = sqlite3_column_type(st, 4) == SQLITE_NULL ? -1 : sqlite3_column_int64(st, 4);
 	e->channel_idx = sqlite3_column_type(st, 5) == SQLITE_NULL ? -1 :
 	    sqlite3_column_int(st, 5);
-	col_text(st, 6, e->kind, sizeof e->kind);
-	col_text(st, 7, e->detail, sizeof e->detail);
+	db_col_text_get(st, 6, e->kind, sizeof e->kind);
+	db_col_text_get(st, 7, e->detail, sizeof e->detail);
 }
 
 int
@@ -1898,13 +1898,13 @@ db_event_add(struct db *db, const struct db_event *e, int64_t *id, struct util_e
 	if (check_len(db, err, "detail", e->detail, sizeof e->detail))
 		return -1;
 	/* An event of a run belongs to the run's session too. */
-	if (prep(db, "INSERT INTO events(session_id, run_id, t_utc, scan, channel_idx, kind, "
+	if (db_stmt_prep(db, "INSERT INTO events(session_id, run_id, t_utc, scan, channel_idx, kind, "
 	    "detail) VALUES (COALESCE(?1, (SELECT session_id FROM runs WHERE id = ?2)), ?2, ?3, "
 	    "?4, ?5, ?6, ?7)", &st, err))
 		return -1;
 	bind_id_or_null(st, 1, e->session_id);
 	bind_id_or_null(st, 2, e->run_id);
-	sqlite3_bind_text(st, 3, e->t_utc[0] ? e->t_utc : now_utc(now, sizeof now), -1,
+	sqlite3_bind_text(st, 3, e->t_utc[0] ? e->t_utc : db_now_utc(now, sizeof now), -1,
 	    SQLITE_TRANSIENT);
 	if (e->scan >= 0)
 		sqlite3_bind_int64(st, 4, e->scan);
@@ -1963,7 +1963,7 @@ db_event_list(struct db *db, int64_t session_id, int64_t run_id, struct db_event
 		    "(SELECT id FROM runs WHERE session_id = ?1) ORDER BY id", cols);
 	else
 		snprintf(sql, sizeof sql, "%sORDER BY id", cols);
-	if (prep(db, sql, &st, err))
+	if (db_stmt_prep(db, sql, &st, err))
 		return -1;
 	if (run_id > 0)
 		sqlite3_bind_int64(st, 1, run_id);

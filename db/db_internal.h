@@ -23,6 +23,23 @@ sqlite3 *db_sqlite(struct db *db);
 int db_sql_err(struct db *db, struct util_err *err, const char *what);
 
 /*
+ * Prepare sql into *st: 0, or -1 with *st NULL and err "DBFILE: preparing
+ * a statement: sqlite's message".
+ */
+int db_stmt_prep(struct db *db, const char *sql, sqlite3_stmt **st, struct util_err *err);
+
+/* Now as the database stores a time (util_utc_iso) into buf; returns buf. */
+const char *db_now_utc(char *buf, size_t len);
+
+/*
+ * A column of the row st is on: text copied into buf (cut to len, "" for
+ * NULL); a real, NaN for NULL.  The one reading of a stored field for the
+ * core, db_calib.c and db_reduce.c.
+ */
+void db_col_text_get(sqlite3_stmt *st, int i, char *buf, size_t len);
+double db_col_real_get(sqlite3_stmt *st, int i);
+
+/*
  * Grow the malloc'd array *arr of *n rows of size bytes (room for *cap) by
  * one: returns the new row, zeroed, with *n counted up, or NULL (out of
  * memory; the array and counts as they were).  The caller frees *arr.

@@ -36,24 +36,14 @@ bind_real(sqlite3_stmt *st, int i, double v)
 		sqlite3_bind_null(st, i);
 }
 
-static double
-col_real(sqlite3_stmt *st, int i)
-{
-	return sqlite3_column_type(st, i) == SQLITE_NULL ? NAN : sqlite3_column_double(st, i);
-}
-
+/* A row's time: given when it is (a restore, the writer's own clock), else now. */
 static void
-col_text(sqlite3_stmt *st, int i, char *dst, size_t len)
+stamp_given_or_now(char *buf, size_t len, const char *given)
 {
-	const unsigned char *t = sqlite3_column_text(st, i);
-
-	snprintf(dst, len, "%s", t ? (const char *)t : "");
-}
-
-static void
-now_utc(char *buf, size_t len)
-{
-	util_utc_iso(util_now_s(), buf, len);
+	if (given != NULL && given[0] != '\0')
+		snprintf(buf, len, "%s", given);
+	else
+		db_now_utc(buf, len);
 }
 
 /* Run one prepared statement to completion, finalize it. */
@@ -106,12 +96,12 @@ fill_window(sqlite3_stmt *st, int64_t run_id, void *p)
 	struct db_window *out = p;
 
 	out->run_id = run_id;
-	out->auto_t1_s = col_real(st, 0);
-	out->auto_t2_s = col_real(st, 1);
-	out->t1_s = col_real(st, 2);
-	out->t2_s = col_real(st, 3);
-	col_text(st, 4, out->source, sizeof out->source);
-	col_text(st, 5, out->set_utc, sizeof out->set_utc);
+	out->auto_t1_s = db_col_real_get(st, 0);
+	out->auto_t2_s = db_col_real_get(st, 1);
+	out->t1_s = db_col_real_get(st, 2);
+	out->t2_s = db_col_real_get(st, 3);
+	db_col_text_get(st, 4, out->source, sizeof out->source);
+	db_col_text_get(st, 5, out->set_utc, sizeof out->set_utc);
 }
 
 int
@@ -130,7 +120,7 @@ db_window_set_auto(struct db *db, int64_t run_id, double t1_s, double t2_s, stru
 
 	if (!(t2_s > t1_s) || !(t1_s >= 0))
 		return util_err_set(err, db_path(db), 0, "window", "t2 must exceed t1 >= 0");
-	now_utc(now, sizeof now);
+	db_now_utc(now, sizeof now);
 	/* An operator's window stays in force: only the detected pair moves. */
 	if (prep(db, "INSERT INTO windows (run_id, auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc) "
 	    "VALUES (?1, ?2, ?3, ?2, ?3, 'auto', ?4) ON CONFLICT (run_id) DO UPDATE SET "
@@ -163,10 +153,7 @@ db_window_set_operator_at(struct db *db, int64_t run_id, double t1_s, double t2_
 
 	if (!(t2_s > t1_s) || !(t1_s >= 0))
 		return util_err_set(err, db_path(db), 0, "window", "t2 must exceed t1 >= 0");
-	if (set_utc != NULL && set_utc[0] != '\0')
-		snprintf(now, sizeof now, "%s", set_utc);
-	else
-		now_utc(now, sizeof now);
+	stamp_given_or_now(now, sizeof now, set_utc);
 	if (prep(db, "INSERT INTO windows (run_id, auto_t1_s, auto_t2_s, t1_s, t2_s, source, set_utc) "
 	    "VALUES (?1, NULL, NULL, ?2, ?3, 'operator', ?4) ON CONFLICT (run_id) DO UPDATE SET "
 	    "t1_s = excluded.t1_s, t2_s = excluded.t2_s, source = 'operator', "
@@ -185,7 +172,7 @@ db_window_clear_operator(struct db *db, int64_t run_id, struct util_err *err)
 	sqlite3_stmt *st;
 	char now[DB_TEXT_UTC];
 
-	now_utc(now, sizeof now);
+	db_now_utc(now, sizeof now);
 	if (prep(db, "DELETE FROM windows WHERE run_id = ?1 AND auto_t1_s IS NULL", &st, err) != 0)
 		return -1;
 	sqlite3_bind_int64(st, 1, run_id);
@@ -268,14 +255,14 @@ db_chan_stats_list(struct db *db, int64_t run_id, struct db_chan_stats **out, si
 		v[cnt].run_id = run_id;
 		v[cnt].channel_idx = sqlite3_column_int(st, 0);
 		v[cnt].n = sqlite3_column_int64(st, 1);
-		v[cnt].mean = col_real(st, 2);
-		v[cnt].sd = col_real(st, 3);
-		v[cnt].steadiness = col_real(st, 4);
-		v[cnt].n_eff = col_real(st, 5);
-		v[cnt].u_a = col_real(st, 6);
-		v[cnt].u_b = col_real(st, 7);
-		v[cnt].u = col_real(st, 8);
-		v[cnt].u_exp = col_real(st, 9);
+		v[cnt].mean = db_col_real_get(st, 2);
+		v[cnt].sd = db_col_real_get(st, 3);
+		v[cnt].steadiness = db_col_real_get(st, 4);
+		v[cnt].n_eff = db_col_real_get(st, 5);
+		v[cnt].u_a = db_col_real_get(st, 6);
+		v[cnt].u_b = db_col_real_get(st, 7);
+		v[cnt].u = db_col_real_get(st, 8);
+		v[cnt].u_exp = db_col_real_get(st, 9);
 		cnt++;
 	}
 	if (rc != SQLITE_DONE) {
@@ -298,10 +285,7 @@ db_run_result_put(struct db *db, const struct db_run_result *r, struct util_err 
 	sqlite3_stmt *st;
 	char now[DB_TEXT_UTC];
 
-	if (r->reduced_utc[0])
-		snprintf(now, sizeof now, "%s", r->reduced_utc);
-	else
-		now_utc(now, sizeof now);
+	stamp_given_or_now(now, sizeof now, r->reduced_utc);
 	if (prep(db, "INSERT OR REPLACE INTO run_results (run_id, speed_mps, u_speed_mps, drag_n, "
 	    "u_drag_n, trim_deg, u_trim_deg, water_temperature_c, density_kgpm3, viscosity_m2ps, "
 	    "fn_vol, fn_l, re, c_t, c_f, r_over_w, u_r_over_w, repeat_group, reduced_utc) "
@@ -338,24 +322,24 @@ fill_result(sqlite3_stmt *st, int64_t run_id, void *p)
 	struct db_run_result *out = p;
 
 	out->run_id = run_id;
-	out->speed_mps = col_real(st, 0);
-	out->u_speed_mps = col_real(st, 1);
-	out->drag_n = col_real(st, 2);
-	out->u_drag_n = col_real(st, 3);
-	out->trim_deg = col_real(st, 4);
-	out->u_trim_deg = col_real(st, 5);
-	out->water_temperature_c = col_real(st, 6);
-	out->density_kgpm3 = col_real(st, 7);
-	out->viscosity_m2ps = col_real(st, 8);
-	out->fn_vol = col_real(st, 9);
-	out->fn_l = col_real(st, 10);
-	out->re = col_real(st, 11);
-	out->c_t = col_real(st, 12);
-	out->c_f = col_real(st, 13);
-	out->r_over_w = col_real(st, 14);
-	out->u_r_over_w = col_real(st, 15);
+	out->speed_mps = db_col_real_get(st, 0);
+	out->u_speed_mps = db_col_real_get(st, 1);
+	out->drag_n = db_col_real_get(st, 2);
+	out->u_drag_n = db_col_real_get(st, 3);
+	out->trim_deg = db_col_real_get(st, 4);
+	out->u_trim_deg = db_col_real_get(st, 5);
+	out->water_temperature_c = db_col_real_get(st, 6);
+	out->density_kgpm3 = db_col_real_get(st, 7);
+	out->viscosity_m2ps = db_col_real_get(st, 8);
+	out->fn_vol = db_col_real_get(st, 9);
+	out->fn_l = db_col_real_get(st, 10);
+	out->re = db_col_real_get(st, 11);
+	out->c_t = db_col_real_get(st, 12);
+	out->c_f = db_col_real_get(st, 13);
+	out->r_over_w = db_col_real_get(st, 14);
+	out->u_r_over_w = db_col_real_get(st, 15);
 	out->repeat_group = sqlite3_column_int(st, 16);
-	col_text(st, 17, out->reduced_utc, sizeof out->reduced_utc);
+	db_col_text_get(st, 17, out->reduced_utc, sizeof out->reduced_utc);
 }
 
 int
@@ -406,10 +390,7 @@ db_comparison_put(struct db *db, const struct db_comparison *c, struct util_err 
 	sqlite3_stmt *st;
 	char now[DB_TEXT_UTC];
 
-	if (c->compared_utc[0])
-		snprintf(now, sizeof now, "%s", c->compared_utc);
-	else
-		now_utc(now, sizeof now);
+	stamp_given_or_now(now, sizeof now, c->compared_utc);
 	if (prep(db, "INSERT OR REPLACE INTO comparisons (run_id, r_over_w_pred, trim_deg_pred, "
 	    "d_r_over_w, d_trim_deg, status, method, compared_utc) VALUES (?,?,?,?,?,?,?,?)",
 	    &st, err) != 0)
@@ -431,13 +412,13 @@ fill_comparison(sqlite3_stmt *st, int64_t run_id, void *p)
 	struct db_comparison *out = p;
 
 	out->run_id = run_id;
-	out->r_over_w_pred = col_real(st, 0);
-	out->trim_deg_pred = col_real(st, 1);
-	out->d_r_over_w = col_real(st, 2);
-	out->d_trim_deg = col_real(st, 3);
-	col_text(st, 4, out->status, sizeof out->status);
-	col_text(st, 5, out->method, sizeof out->method);
-	col_text(st, 6, out->compared_utc, sizeof out->compared_utc);
+	out->r_over_w_pred = db_col_real_get(st, 0);
+	out->trim_deg_pred = db_col_real_get(st, 1);
+	out->d_r_over_w = db_col_real_get(st, 2);
+	out->d_trim_deg = db_col_real_get(st, 3);
+	db_col_text_get(st, 4, out->status, sizeof out->status);
+	db_col_text_get(st, 5, out->method, sizeof out->method);
+	db_col_text_get(st, 6, out->compared_utc, sizeof out->compared_utc);
 }
 
 int
