@@ -1603,7 +1603,7 @@ tankd_run(const struct daq_config *cfg, int ready_fd)
 	 * 0.6 MB less at 16 x 50 kHz: section daq of README.md).
 	 */
 	if ((released_kb = daq_pages_release()) < 0)
-		log_debug("start-up pages kept: /proc/self/smaps cannot be read");
+		log_debug("start-up pages kept: /proc/self/smaps: %s", strerror(errno));
 	else
 		log_debug("start-up pages released: %ld kB", released_kb);
 

@@ -25,8 +25,9 @@
 /*
  * Drop the resident pages of every clean read-only private file mapping
  * of this process.  Returns the kB that were resident in them (what the
- * release took from VmRSS, before any touch maps some back), or -1 when
- * /proc/self/smaps cannot be read (nothing is released then).
+ * release took from VmRSS, before any touch maps some back), or -1 with
+ * fopen's errno when /proc/self/smaps cannot be read (nothing is
+ * released then).
  */
 long daq_pages_release(void);
 
