@@ -1,24 +1,66 @@
 # tests/lib_rig.sh - sourced by the tankd shell tests: their scratch directory, starting tankd and
-# waiting for its socket, and the demo rig's three standard inputs, so
-# every test does both, and names the calibration records, the same way.
+# waiting for its socket, stopping it, the sim configuration and the demo
+# rig's three standard inputs, and polling tankd for a state, so every test
+# does these, and names the calibration records, the same way.
 #
-# rig_channels: speed on input 0, drag on 1, trim on 2, each with the
-# committed calibration record of calib/ (tests set calib_dir to it).
+# rig_channels [NAME...]: speed on input 0, drag on 1, trim on 2, each with
+# the committed calibration record of calib/ (tests set calib_dir to it);
+# with NAMEs, only those (in the order given), so a test that records
+# speed and drag alone still writes them as every other test does.
 rig_channels() {
-	cat <<RIG
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-[channel drag]
-channel = 1
-quantity = drag
-calib = lc50n-2026-12-12
-[channel trim]
-channel = 2
-quantity = trim
-calib = incl15-2026-12-12
-RIG
+	[ $# -gt 0 ] || set -- speed drag trim
+	for _rig_ch; do
+		case $_rig_ch in
+		speed) printf '[channel speed]\nchannel = 0\nquantity = speed\ncalib = speed6-2026-12-12\n' ;;
+		drag) printf '[channel drag]\nchannel = 1\nquantity = drag\ncalib = lc50n-2026-12-12\n' ;;
+		trim) printf '[channel trim]\nchannel = 2\nquantity = trim\ncalib = incl15-2026-12-12\n' ;;
+		*) echo "rig_channels: no rig channel '$_rig_ch'" >&2; return 1 ;;
+		esac
+	done
+}
+
+# rig_sim_conf [KEY=VALUE...]: the [daq] to [sim] sections of a sim
+# source's configuration on stdout (the channels and any [debug] are the
+# caller's to append).  rate_hz 200, database tank.db, socket tankd.sock and
+# time_scale 10 unless a KEY=VALUE says otherwise; buffer_s,
+# commit_interval_s, calib_max_age_days and zero_s (section [tank]) only
+# where given, so a test that leaves tankd's default leaves it still
+# (time_scale= with no value leaves the sim's).  The sim reads
+# response.csv from the directory tankd starts in.
+rig_sim_conf() {
+	_rig_daq="rate_hz = 200" _rig_db=tank.db _rig_age='' _rig_sock=tankd.sock
+	_rig_tank='' _rig_scale="
+time_scale = 10"
+	for _rig_kv; do
+		_rig_v=${_rig_kv#*=}
+		case $_rig_kv in
+		rate_hz=*) _rig_daq="rate_hz = $_rig_v" ;;
+		commit_interval_s=* | buffer_s=*) _rig_daq="$_rig_daq
+${_rig_kv%%=*} = $_rig_v" ;;
+		database=*) _rig_db=$_rig_v ;;
+		calib_max_age_days=*) _rig_age="
+calib_max_age_days = $_rig_v" ;;
+		socket=*) _rig_sock=$_rig_v ;;
+		zero_s=*) _rig_tank="
+[tank]
+zero_s = $_rig_v" ;;
+		time_scale=*) _rig_scale=${_rig_v:+"
+time_scale = $_rig_v"} ;;
+		*) echo "rig_sim_conf: '$_rig_kv' is no key it writes" >&2; return 1 ;;
+		esac
+	done
+	cat <<CONF
+[daq]
+source = sim
+$_rig_daq
+[storage]
+database = $_rig_db
+calib_dir = $TOP/calib$_rig_age
+[control]
+socket = $_rig_sock$_rig_tank
+[sim]
+response = response.csv$_rig_scale
+CONF
 }
 
 # rig_tmp NAME: a scratch directory /tmp/NAME.XXXXXX in $tmp, and $pid
@@ -49,30 +91,67 @@ rig_tankd_start() {
 	done
 }
 
+# rig_tankd_stop: SIGTERM to the tankd rig_tankd_start started, waited
+# for, $pid cleared; returns tankd's exit status (0 from a clean stop).
+rig_tankd_stop() {
+	kill -TERM "$pid"
+	_rig_st=0
+	wait "$pid" || _rig_st=$?
+	pid=
+	return $_rig_st
+}
+
+# rig_until TRIES PAUSE_S COMMAND...: COMMAND run until it succeeds, at
+# most TRIES times with PAUSE_S between; returns 1 if it never did, the
+# caller saying what did not come (and what it saw).
+rig_until() {
+	_rig_tries=$1 _rig_pause=$2
+	shift 2
+	_rig_n=0
+	until "$@"; do
+		_rig_n=$((_rig_n + 1))
+		[ $_rig_n -lt "$_rig_tries" ] || return 1
+		sleep "$_rig_pause"
+	done
+}
+
+# rig_state: tankd's state as `tank status` says it (idle, opening,
+# recording, closing), on $TANK_SOCKET or on the --socket given after it.
+rig_state() {
+	"$BIN/tank" status "$@" | sed -n "s/^state: //p"
+}
+
+# rig_state_is STATE [--socket S]: whether tankd is in STATE now, for
+# rig_until.
+rig_state_is() {
+	_rig_want=$1
+	shift
+	[ "$(rig_state "$@")" = "$_rig_want" ]
+}
+
 # rig_sim_tankd: in $tmp (rig_tmp's), the sim at 200 Hz and time scale 10
 # with the rig's channels into tank.db, tankd started on tankd.sock
 # (TANK_SOCKET exported, its log tankd.log); $T is tank.  The daemon of
 # the tests that drive runs and look at what tankd says of them.
 rig_sim_tankd() {
 	cp "$TOP/tests/data/response.csv" "$tmp/"
-	cat > "$tmp/tankd.conf" <<CONF
-[daq]
-source = sim
-rate_hz = 200
-buffer_s = 300
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = tankd.sock
-[sim]
-response = response.csv
-time_scale = 10
-$(rig_channels)
-CONF
+	{ rig_sim_conf buffer_s=300 && rig_channels; } > "$tmp/tankd.conf"
 	rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
 	export TANK_SOCKET="$tmp/tankd.sock"
 	T="$BIN/tank"
+}
+
+# rig_calib_speed6_new: in the current directory, cal/ holding calib/'s
+# records and speed6-new, the tachometer speed6 fitted again from its
+# points with 1 % more volts, and TANK_CALIB_DIR exported to it: a record
+# that gives every run another measured speed, for the calib apply tests.
+rig_calib_speed6_new() {
+	mkdir cal
+	cp "$TOP"/calib/*.cal cal/
+	awk -F, 'BEGIN { OFS = "," } /^#/ || $1 == "applied" { print; next }
+	    { $2 = sprintf("%.5f", $2 * 1.01); print }' "$TOP/calib/points/speed6-2026-12-12.csv" > sp.csv
+	"$BIN/tank" calib fit sp.csv --instrument speed6 --date 2026-12-12 --out cal/speed6-new.cal > /dev/null
+	export TANK_CALIB_DIR="$PWD/cal"
 }
 
 # rig_channels_max: the most a config may hold, DAQ_MAX_CHANNELS (16)
