@@ -24,44 +24,19 @@ BIN=$(cd "$BIN" && pwd)
 rig_tmp t_daq_sim_seq
 cp "$TOP/tests/data/response.csv" "$tmp/"
 cd "$tmp"
-cat > A.conf <<CONF
-[daq]
-source = sim
-rate_hz = 200
-buffer_s = 600
-[storage]
-database = A.db
-calib_dir = $TOP/calib
-[control]
-socket = A.sock
-[sim]
-response = response.csv
-time_scale = 10
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-[channel drag]
-channel = 1
-quantity = drag
-calib = lc50n-2026-12-12
-sim_noise = 0.05
-[debug]
-writer_delay_ms = 2500
-CONF
+{
+	rig_sim_conf buffer_s=600 database=A.db socket=A.sock && rig_channels speed drag &&
+		printf 'sim_noise = 0.05\n[debug]\nwriter_delay_ms = 2500\n'
+} > A.conf
 T="$BIN/tank"
 start() { $T run start --zero --duration 1 --socket A.sock; }
-state() { $T status --socket A.sock | sed -n "s/^state: //p"; }
 rig_tankd_start A.conf A.log A.sock
 $T session new --tank t --model m --socket A.sock > /dev/null
 # until_state STATE WHAT: opening (started, not yet stored) or closing
 # (ended, the writer not yet done with it)
 until_state() {
-	i=0
-	until [ "$(state)" = "$1" ]; do
-		i=$((i + 1)); [ $i -lt 500 ] || { echo "$2 never $1 before the writer stored it"; exit 1; }
-		sleep 0.02
-	done
+	rig_until 500 0.02 rig_state_is "$1" --socket A.sock ||
+		{ echo "$2 never $1 before the writer stored it"; exit 1; }
 }
 start > /dev/null			# A: its close holds the writer 2.5 s
 until_state closing A
@@ -73,7 +48,7 @@ wait $b
 start > /dev/null			# D, C's opening (old code) not stored yet
 if wait $cp; then c=accepted; else c=refused; fi
 $T run wait --socket A.sock > /dev/null
-kill -TERM "$pid"; wait "$pid"; pid=
+rig_tankd_stop
 if [ $c = refused ]; then
 	grep -q "still being opened by the writer; try again" c.out || { cat c.out; exit 1; }
 fi
