@@ -18,31 +18,9 @@ BIN=$(cd "$BIN" && pwd)
 . "$TOP/tests/lib_rig.sh"
 rig_tmp t_daq_wait
 cp "$TOP/tests/data/response.csv" "$tmp/"
-cat > "$tmp/tankd.conf" <<CONF
-[daq]
-source = sim
-rate_hz = 200
-commit_interval_s = 1
-buffer_s = 300
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = tankd.sock
-[tank]
-zero_s = 0.5
-[sim]
-response = response.csv
-time_scale = 10
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-[channel drag]
-channel = 1
-quantity = drag
-calib = lc50n-2026-12-12
-CONF
+{
+	rig_sim_conf commit_interval_s=1 buffer_s=300 zero_s=0.5 && rig_channels speed drag
+} > "$tmp/tankd.conf"
 rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
 export TANK_SOCKET="$tmp/tankd.sock" TANK_DB="$tmp/tank.db"
 T="$BIN/tank"
