@@ -12,40 +12,14 @@ BIN=$(cd "$BIN" && pwd)
 . "$TOP/tests/lib_rig.sh"
 rig_tmp t_daq_session
 cp "$TOP/tests/data/response.csv" "$tmp/"
-cat > "$tmp/tankd.conf" <<CONF
-[daq]
-source = sim
-rate_hz = 200
-commit_interval_s = 1
-# 6 s of wall time at time scale 50: a loaded machine must not overrun
-buffer_s = 300
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-# every record is older than 15 min: each run start warns (an event a channel)
-calib_max_age_days = 0.01
-[control]
-socket = tankd.sock
-[tank]
-zero_s = 0.5
-[sim]
-response = response.csv
-time_scale = 50
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-[channel drag]
-channel = 1
-quantity = drag
-calib = lc50n-2026-12-12
-sim_noise = 0.05
-[channel trim]
-channel = 4
-range = 1
-quantity = trim
-calib = incl15-2026-12-12
-CONF
+# buffer_s: 6 s of wall time at time scale 50, a loaded machine must not
+# overrun; calib_max_age_days: every record is older than 15 min, so each
+# run start warns (an event a channel); the trim on input 4, range 1
+{
+	rig_sim_conf commit_interval_s=1 buffer_s=300 calib_max_age_days=0.01 zero_s=0.5 \
+	    time_scale=50 && rig_channels speed drag &&
+		printf 'sim_noise = 0.05\n[channel trim]\nchannel = 4\nrange = 1\nquantity = trim\ncalib = incl15-2026-12-12\n'
+} > "$tmp/tankd.conf"
 "$BIN/tankd" -n -f "$tmp/tankd.conf" 2> "$tmp/n.out"
 grep -q "configuration OK" "$tmp/n.out"
 rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
@@ -153,9 +127,7 @@ grep -q "SIGHUP" "$tmp/tankd.log"
 # SIGTERM during an open-ended run: flushed, closed aborted, clean exit
 $T run start --speed 1 > /dev/null
 sleep 0.5
-kill -TERM "$pid"
-wait "$pid"
-pid=
+rig_tankd_stop
 sqlite3 "$tmp/tank.db" "PRAGMA integrity_check" | grep -qx ok
 row=$(sqlite3 "$tmp/tank.db" "SELECT status, scan_count, (SELECT sum(n) FROM blocks b WHERE b.run_id = r.id AND channel_idx = 0) FROM runs r ORDER BY id DESC LIMIT 1")
 case "$row" in
