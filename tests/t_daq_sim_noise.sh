@@ -25,28 +25,8 @@ BIN=$(cd "$BIN" && pwd)
 rig_tmp t_daq_sim_noise
 cp "$TOP/tests/data/response.csv" "$tmp/"
 conf() {
-	cat <<CONF
-[daq]
-source = sim
-rate_hz = 200
-[storage]
-database = $1.db
-calib_dir = $TOP/calib
-[control]
-socket = $1.sock
-[sim]
-response = response.csv
-time_scale = 10
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-[channel drag]
-channel = 1
-quantity = drag
-calib = lc50n-2026-12-12
-sim_noise = 0.05
-CONF
+	rig_sim_conf database="$1.db" socket="$1.sock" && rig_channels speed drag &&
+		echo "sim_noise = 0.05"
 }
 cd "$tmp"
 conf A > A.conf
@@ -56,23 +36,18 @@ zero() {
 	$T run start --zero --duration 4 --socket "$1.sock" > /dev/null
 	$T run wait --socket "$1.sock" | grep -q "ok: 800 scans, 0 lost"
 }
-stop() {
-	kill -TERM "$pid"
-	wait "$pid"
-	pid=
-}
 rig_tankd_start A.conf A1.log A.sock
 $T session new --tank t --model m --socket A.sock | grep -q "^session 1$"
 zero A
-stop
+rig_tankd_stop
 rig_tankd_start A.conf A2.log A.sock
 zero A
-stop
+rig_tankd_stop
 rig_tankd_start B.conf B.log B.sock
 $T session new --tank t --model m --socket B.sock | grep -q "^session 1$"
 zero B
 zero B
-stop
+rig_tankd_stop
 # the drag channel's counts of a run, one a line, in scan order
 counts() {
 	sqlite3 "$1.db" "SELECT hex(raw) FROM blocks WHERE run_id = $2 AND channel_idx = 1
