@@ -22,34 +22,15 @@ BIN=$(cd "$BIN" && pwd)
 rig_tmp t_daq_open_slow
 cp "$TOP/tests/data/response.csv" "$tmp/"
 cd "$tmp"
-cat > tankd.conf <<CONF
-[daq]
-source = sim
-rate_hz = 200
-buffer_s = 600
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = tankd.sock
-[sim]
-response = response.csv
-time_scale = 10
-$(rig_channels)
-[debug]
-writer_delay_ms = 3000
-CONF
+{
+	rig_sim_conf buffer_s=600 && rig_channels && printf '[debug]\nwriter_delay_ms = 3000\n'
+} > tankd.conf
 export TANK_SOCKET="$tmp/tankd.sock"
 T="$BIN/tank"
-state() { $T status | sed -n "s/^state: //p"; }
 rig_tankd_start tankd.conf tankd.log tankd.sock
 $T session new --tank t --model m > /dev/null
 $T run start --zero --duration 1 > /dev/null	# run 1: its close holds the writer 3 s
-i=0
-until [ "$(state)" = closing ]; do
-	i=$((i + 1)); [ $i -lt 500 ] || { echo "run 1 never closing"; exit 1; }
-	sleep 0.02
-done
+rig_until 500 0.02 rig_state_is closing || { echo "run 1 never closing"; exit 1; }
 if ! TANK_REPLY_TIMEOUT_S=1 $T run start --zero --duration 1 > out 2> err; then
 	echo "run start failed:"; cat err; exit 1
 fi
@@ -68,11 +49,7 @@ grep -q '^run 3 ok: ' out || { cat out err; exit 1; }
 grep -qF "run stop: $note" err && [ "$(wc -l < err)" = 1 ] || { echo "run stop:"; cat err; exit 1; }
 
 $T run start --zero --duration 0.2 > /dev/null	# run 4: closes itself, its close holds the writer 3 s
-i=0
-until [ "$(state)" = closing ]; do
-	i=$((i + 1)); [ $i -lt 500 ] || { echo "run 4 never closing"; exit 1; }
-	sleep 0.02
-done
+rig_until 500 0.02 rig_state_is closing || { echo "run 4 never closing"; exit 1; }
 if ! TANK_REPLY_TIMEOUT_S=1 $T session new --tank t2 > out 2> err; then
 	echo "session new failed:"; cat err; exit 1
 fi
