@@ -15,34 +15,17 @@ BIN=$(cd "$BIN" && pwd)
 rig_tmp t_daq_session_slow
 cp "$TOP/tests/data/response.csv" "$tmp/"
 cd "$tmp"
-cat > tankd.conf <<CONF
-[daq]
-source = sim
-rate_hz = 200
-buffer_s = 600
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = tankd.sock
-[sim]
-response = response.csv
-time_scale = 10
-$(rig_channels)
-[debug]
-session_delay_ms = 3000
-CONF
+{
+	rig_sim_conf buffer_s=600 && rig_channels && printf '[debug]\nsession_delay_ms = 3000\n'
+} > tankd.conf
 export TANK_SOCKET="$tmp/tankd.sock"
 T="$BIN/tank"
 rig_tankd_start tankd.conf tankd.log tankd.sock
 TANK_REPLY_TIMEOUT_S=1 $T session new --tank t --vehicle "$TOP/model/vehicles/aamv.ini" \
     > out 2> err &
 bg=$!
-i=0
-until $T status > st && grep -q '^sessions_pending: 1$' st; do
-	i=$((i + 1)); [ $i -lt 100 ] || { echo "no sessions_pending in status"; cat st; exit 1; }
-	sleep 0.02
-done
+pending() { $T status > st && grep -q '^sessions_pending: 1$' st; }
+rig_until 100 0.02 pending || { echo "no sessions_pending in status"; cat st; exit 1; }
 grep -q '^state: idle$' st || { echo "tankd not idle:"; cat st; exit 1; }
 if ! wait $bg; then
 	echo "session new failed:"; cat err; exit 1
