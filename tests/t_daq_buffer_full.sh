@@ -19,35 +19,18 @@ rig_tmp t_daq_buffer_full
 trap '[ -n "$pid" ] && kill -KILL "$pid" 2>/dev/null; rm -rf "$tmp"' EXIT
 cp "$TOP/tests/data/response.csv" "$tmp/"
 cd "$tmp"
-cat > tankd.conf <<CONF
-[daq]
-source = sim
-rate_hz = 1000
-commit_interval_s = 0.2
-buffer_s = 5
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = tankd.sock
-[sim]
-response = response.csv
-time_scale = 1
-$(rig_channels)
-[debug]
-writer_delay_ms = 60000
-CONF
+{
+	rig_sim_conf rate_hz=1000 commit_interval_s=0.2 buffer_s=5 time_scale=1 && rig_channels &&
+		printf '[debug]\nwriter_delay_ms = 60000\n'
+} > tankd.conf
 export TANK_SOCKET="$tmp/tankd.sock"
 T="$BIN/tank"
 rig_tankd_start tankd.conf tankd.log tankd.sock
 $T session new --tank t > /dev/null
 $T run start --speed 1 > /dev/null
 field() { sed -n "s/^$1: //p" st; }
-i=0
-until $T status > st && [ "$(field lost)" -gt 0 ] 2>/dev/null; do
-	i=$((i + 1)); [ $i -lt 400 ] || { echo "FAIL: no scan lost in 20 s"; cat st; exit 1; }
-	sleep 0.05
-done
+losing() { $T status > st && [ "$(field lost)" -gt 0 ] 2>/dev/null; }
+rig_until 400 0.05 losing || { echo "FAIL: no scan lost in 20 s"; cat st; exit 1; }
 $T status > st
 held=$(($(field scans) - $(field lost) - $(field committed)))
 echo "buffer full: $held scans held beyond the $(field committed) committed; buffer_fill $(field buffer_fill)"
