@@ -99,24 +99,8 @@ grep -qF "tank plan: --from: expected a run number >= 0 of the plan, got 'x'" "$
 # note (fits one control line of 1023 bytes; refused mid-plan before).
 cp "$TOP/tests/data/response.csv" "$tmp/"
 {
-	cat <<CONF
-[daq]
-source = sim
-rate_hz = 100
-commit_interval_s = 1
-buffer_s = 300
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = tankd.sock
-[tank]
-zero_s = 0.5
-[sim]
-response = response.csv
-time_scale = 200
-CONF
-	rig_channels
+	rig_sim_conf rate_hz=100 commit_interval_s=1 buffer_s=300 zero_s=0.5 time_scale=200 &&
+		rig_channels
 } > "$tmp/tankd.conf"
 cd "$tmp"
 rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
@@ -165,19 +149,15 @@ grep -q "control character 0x0a" "$tmp/note.err" ||
 	{ echo "water with a tab accepted"; fails=$((fails + 1)); }
 grep -qF "water: 'se a' is neither fresh nor sea" "$tmp/water.err" ||
 	{ echo "water with a tab: $(cat "$tmp/water.err")"; fails=$((fails + 1)); }
-i=0
-until [ "$(sqlite3 tank.db "SELECT count(*) FROM events WHERE kind = 'note'")" -gt 0 ]; do
-	i=$((i + 1)); [ $i -lt 100 ] || break; sleep 0.1
-done
+noted() { [ "$(sqlite3 tank.db "SELECT count(*) FROM events WHERE kind = 'note'")" -gt 0 ]; }
+rig_until 100 0.1 noted || :
 [ "$(sqlite3 tank.db "SELECT count(*) FROM events WHERE kind = 'note' AND detail = '$tab'")" = 1 ] ||
 	{ echo "tab note: $(sqlite3 tank.db "SELECT detail FROM events WHERE kind = 'note'" | od -c)"
 	  fails=$((fails + 1)); }
 [ "$(sqlite3 tank.db "SELECT count(*) FROM runs WHERE kind = 'run' AND note = '$tab'")" = 1 ] ||
 	{ echo "tab plan note: $(sqlite3 tank.db "SELECT seq, note FROM runs" | od -c | head)"
 	  fails=$((fails + 1)); }
-kill -TERM "$pid"
-wait "$pid" || { echo "tankd exit $?"; fails=$((fails + 1)); }
-pid=
+rig_tankd_stop || { echo "tankd exit $?"; fails=$((fails + 1)); }
 
 [ $fails -eq 0 ] || { echo "t_cli_plan: $fails failures"; exit 1; }
 echo "t_cli_plan: ok"
