@@ -30,41 +30,17 @@ BIN=$(cd "$BIN" && pwd)
 rig_tmp t_calib_apply_live
 cd "$tmp"
 T="$BIN/tank"
-# the tachometer fitted again from its points with 1 % more volts
-mkdir cal
-cp "$TOP"/calib/*.cal cal/
-awk -F, 'BEGIN { OFS = "," } /^#/ || $1 == "applied" { print; next }
-    { $2 = sprintf("%.5f", $2 * 1.01); print }' "$TOP/calib/points/speed6-2026-12-12.csv" > sp.csv
-$T calib fit sp.csv --instrument speed6 --date 2026-12-12 --out cal/speed6-new.cal > /dev/null
-export TANK_CALIB_DIR="$tmp/cal"
+rig_calib_speed6_new
 cp "$TOP/tests/data/response.csv" .
 
 # --- 1. the live run ---------------------------------------------------
-cat > rec.conf <<CONF
-[daq]
-source = sim
-rate_hz = 50000
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = rec.sock
-[sim]
-response = response.csv
-time_scale = 2
-[channel speed]
-channel = 0
-quantity = speed
-calib = speed6-2026-12-12
-CONF
+{ rig_sim_conf rate_hz=50000 socket=rec.sock time_scale=2 && rig_channels speed; } > rec.conf
 rig_tankd_start rec.conf rec.log rec.sock
 export TANK_SOCKET="$tmp/rec.sock"
 $T session new --tank t --model m | grep -q "^session 1$"
 $T run start --speed 2 --duration 2 > /dev/null
 $T run wait | grep -q "ok: 100000 scans, 0 lost"
-kill -TERM "$pid"
-wait "$pid"
-pid=
+rig_tankd_stop
 N=200
 sqlite3 tank.db "INSERT INTO blocks(run_id, channel_idx, first_scan, n, raw, crc32)
     SELECT run_id, channel_idx, first_scan + j * 100000, n, raw, crc32 FROM blocks,
@@ -87,21 +63,10 @@ sqlite3 tank.db "INSERT INTO blocks(run_id, channel_idx, first_scan, n, raw, crc
     PRAGMA wal_checkpoint(TRUNCATE);" > /dev/null
 [ "$(sqlite3 tank.db "SELECT count(*), sum(scan_count) FROM runs")" = "$N|$((N * 400000))" ]
 
-cat > live.conf <<CONF
-[daq]
-source = sim
-rate_hz = 10000
-commit_interval_s = 0.2
-buffer_s = 2
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = live.sock
-[sim]
-response = response.csv
-CONF
-rig_channels >> live.conf
+{
+	rig_sim_conf rate_hz=10000 commit_interval_s=0.2 buffer_s=2 socket=live.sock time_scale= &&
+		rig_channels
+} > live.conf
 rig_tankd_start live.conf live.log live.sock
 export TANK_SOCKET="$tmp/live.sock"
 $T session new --tank t --model m | grep -q "^session 2$"
@@ -110,9 +75,7 @@ sleep 0.5
 TANK_DB_TRACE=1 $T calib apply --session 1 --calib speed6-new --db tank.db > apply.out \
     2> apply.trace
 $T run wait > wait.out || :
-kill -TERM "$pid"
-wait "$pid"
-pid=
+rig_tankd_stop
 grep -qx "session 1: $N channels of $N runs on calibration speed6-new" apply.out ||
 	{ tail -3 apply.out; exit 1; }
 # What holds the lock, without timing it: between BEGIN IMMEDIATE and its
