@@ -20,25 +20,9 @@ BIN=$(cd "$BIN" && pwd)
 rig_tmp t_calib_apply_race
 cd "$tmp"
 T="$BIN/tank"
-mkdir cal
-cp "$TOP"/calib/*.cal cal/
-awk -F, 'BEGIN { OFS = "," } /^#/ || $1 == "applied" { print; next }
-    { $2 = sprintf("%.5f", $2 * 1.01); print }' "$TOP/calib/points/speed6-2026-12-12.csv" > sp.csv
-$T calib fit sp.csv --instrument speed6 --date 2026-12-12 --out cal/speed6-new.cal > /dev/null
-export TANK_CALIB_DIR="$tmp/cal"
+rig_calib_speed6_new
 cp "$TOP/tests/data/response.csv" .
-cat > rec.conf <<CONF
-[daq]
-source = sim
-rate_hz = 1000
-[storage]
-database = tank.db
-calib_dir = $TOP/calib
-[control]
-socket = rec.sock
-[sim]
-response = response.csv
-time_scale = 10
+{ rig_sim_conf rate_hz=1000 socket=rec.sock && cat; } > rec.conf <<CONF
 [channel speedA]
 channel = 0
 quantity = speed
@@ -52,7 +36,7 @@ rig_tankd_start rec.conf rec.log rec.sock
 $T session new --tank t --model m --socket rec.sock > /dev/null
 $T run start --speed 2 --duration auto --socket rec.sock > /dev/null
 $T run wait --socket rec.sock | grep -q "ok: 15500 scans, 0 lost"
-kill -TERM "$pid"; wait "$pid"; pid=
+rig_tankd_stop
 GIVE="UPDATE channels SET calib_id = 'speed6-2026-12-12', unit = 'm/s' WHERE name = 'speedA';"
 cp tank.db serial.db
 sqlite3 serial.db "$GIVE"
@@ -61,11 +45,7 @@ $T calib apply --session 1 --channel speedB --calib speed6-new --db serial.db > 
 printf 'BEGIN IMMEDIATE;\n.shell touch locked\n.shell sleep 2\n%s\nCOMMIT;\n' "$GIVE" |
     sqlite3 tank.db > other.out 2>&1 &
 other=$!
-i=0
-until [ -e locked ]; do
-	i=$((i + 1)); [ $i -lt 200 ] || { cat other.out; exit 1; }
-	sleep 0.01
-done
+rig_until 200 0.01 test -e locked || { cat other.out; exit 1; }
 $T calib apply --session 1 --channel speedB --calib speed6-new --db tank.db > apply.out
 wait $other
 [ "$(sqlite3 tank.db "SELECT calib_id FROM channels WHERE name = 'speedA'")" = speed6-2026-12-12 ] ||
