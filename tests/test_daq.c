@@ -3101,40 +3101,31 @@ clip_storm(void **state)
 }
 
 /*
- * daq_pipe_room's contract for paced producers (a replay): pushing no
- * more than it says loses nothing, even when the scans bring a clip storm
- * (16 channels x 10 episode events from one chunk).  Before, the room
- * counted data slots only: the storm's events took the slots its later
- * chunks were promised, so those chunks were dropped as an overrun and
- * most events not queued (a replay of such a recording came out changed,
- * exit 0).  The buffer here is the smallest (4 data slots), the writer
- * slowed, so the storm meets a nearly full ring.
+ * Scans 0..total-1 of storm_value into f's open run as tankd's sources
+ * push them: never more than daq_pipe_room offers (nor read_max at once),
+ * waiting while it is 0 (20 s at most), failing at the first scan lost;
+ * with paced, a room of a few scans (neither 0 nor a whole
+ * DAQ_PIPE_PACED_READ) fails too.  Returns the number of reads.
  */
-static void
-room_holds_clip_storm(void **state)
+static size_t
+storm_feed(struct pfx *f, int64_t total, size_t read_max, int paced)
 {
-	static uint32_t buf[4096 * STORM_NCH];
-	const int64_t total = 2048;
-	struct pfx f;
-	struct daq_done d;
+	static uint32_t buf[DAQ_PIPE_PACED_READ * STORM_NCH];
 	struct daq_pipe_stats st;
-	struct db_run r;
-	struct db_event *ev;
-	size_t nev, i, m, k;
-	uint32_t req;
+	size_t m, k, reads = 0;
 	int64_t next = 0;
-	int episodes[STORM_NCH] = { 0 }, summaries = 0, c;
+	int c;
 	double t0 = util_mono_s();
 
-	(void)state;
-	pfx_open_nch(&f, STORM_NCH, 0.025, 0.05, 2, 0);
-	open_run(&f, 0);
+	assert_true(read_max <= DAQ_PIPE_PACED_READ);
 	while (next < total) {
-		m = daq_pipe_room(f.p);
+		m = daq_pipe_room(f->p);
+		if (paced && m != 0 && m < DAQ_PIPE_PACED_READ)
+			fail_msg("room %zu scans at scan %lld (read %zu)", m, (long long)next, reads);
 		if (m > (size_t)(total - next))
 			m = (size_t)(total - next);
-		if (m > 4096)
-			m = 4096;
+		if (m > read_max)
+			m = read_max;
 		if (m == 0) {
 			if (util_mono_s() - t0 > 20.0)
 				fail_msg("the room never opened at scan %lld", (long long)next);
@@ -3144,20 +3135,40 @@ room_holds_clip_storm(void **state)
 		for (k = 0; k < m; k++)
 			for (c = 0; c < STORM_NCH; c++)
 				buf[k * STORM_NCH + (size_t)c] = storm_value(next + (int64_t)k, c);
-		assert_int_equal(daq_pipe_scans(f.p, buf, m, next, NULL), m);
+		assert_int_equal(daq_pipe_scans(f->p, buf, m, next, NULL), m);
 		next += (int64_t)m;
-		daq_pipe_stats(f.p, &st);
+		reads++;
+		daq_pipe_stats(f->p, &st);
 		if (st.lost != 0)
 			fail_msg("%lld scans lost by scan %lld", (long long)st.lost, (long long)next);
 	}
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_done(f.p, req, &d);
+	return reads;
+}
+
+/*
+ * Close f's run of total storm scans and check that the room's promise
+ * held: the run ok with every scan stored as pushed, and its events only
+ * clips, each channel's 10 episodes (CLIP_EVENTS_MAX of the 12) and its
+ * summary, none saying an event could not be queued.  Closes the pipe.
+ */
+static void
+storm_check_kept(struct pfx *f, int64_t total)
+{
+	struct daq_done d;
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i;
+	uint32_t req;
+	int episodes[STORM_NCH] = { 0 }, summaries = 0, c;
+
+	assert_int_equal(daq_pipe_run_close(f->p, NULL, &req, NULL), 0);
+	wait_done(f->p, req, &d);
 	assert_string_equal(d.status, "ok");
 	assert_int_equal(d.scans, total);
 	assert_int_equal(d.lost, 0);
-	daq_pipe_close(f.p, NULL);
-	assert_int_equal(check_stored_nch(f.path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), total);
-	get_run(f.path, d.run_id, &r, &ev, &nev);
+	daq_pipe_close(f->p, NULL);
+	assert_int_equal(check_stored_nch(f->path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), total);
+	get_run(f->path, d.run_id, &r, &ev, &nev);
 	assert_string_equal(r.status, "ok");
 	for (i = 0; i < nev; i++) {
 		if (strcmp(ev[i].kind, "clip") != 0)
@@ -3174,6 +3185,29 @@ room_holds_clip_storm(void **state)
 	for (c = 0; c < STORM_NCH; c++)
 		assert_int_equal(episodes[c], 10);	/* CLIP_EVENTS_MAX of the 12 */
 	free(ev);
+}
+
+/*
+ * daq_pipe_room's contract for paced producers (a replay): pushing no
+ * more than it says loses nothing, even when the scans bring a clip storm
+ * (16 channels x 10 episode events from one chunk).  Before, the room
+ * counted data slots only: the storm's events took the slots its later
+ * chunks were promised, so those chunks were dropped as an overrun and
+ * most events not queued (a replay of such a recording came out changed,
+ * exit 0).  The buffer here is the smallest (4 data slots), the writer
+ * slowed, so the storm meets a nearly full ring.
+ */
+static void
+room_holds_clip_storm(void **state)
+{
+	const int64_t total = 2048;
+	struct pfx f;
+
+	(void)state;
+	pfx_open_nch(&f, STORM_NCH, 0.025, 0.05, 2, 0);
+	open_run(&f, 0);
+	storm_feed(&f, total, 4096, 0);
+	storm_check_kept(&f, total);
 	pfx_cleanup(&f);
 }
 
@@ -3190,20 +3224,10 @@ room_holds_clip_storm(void **state)
 static void
 paced_room_offers_whole_reads(void **state)
 {
-	static uint32_t buf[DAQ_PIPE_PACED_READ * STORM_NCH];
 	const int64_t total = 3 * DAQ_PIPE_PACED_READ + 100;
 	struct daq_pipe_opts o;
 	struct util_err e;
 	struct pfx f;
-	struct daq_done d;
-	struct daq_pipe_stats st;
-	struct db_run r;
-	struct db_event *ev;
-	size_t nev, i, m, k, reads = 0;
-	uint32_t req;
-	int64_t next = 0;
-	int episodes[STORM_NCH] = { 0 }, summaries = 0, c;
-	double t0 = util_mono_s();
 
 	(void)state;
 	snprintf(f.dir, sizeof f.dir, "/tmp/test_daq.XXXXXX");
@@ -3222,55 +3246,8 @@ paced_room_offers_whole_reads(void **state)
 	o.paced = 1;
 	assert_int_equal(daq_pipe_open(&o, &f.p, &e), 0);
 	open_run(&f, 0);
-	while (next < total) {
-		m = daq_pipe_room(f.p);
-		if (m != 0 && m < DAQ_PIPE_PACED_READ)
-			fail_msg("room %zu scans at scan %lld (read %zu)", m, (long long)next, reads);
-		if (m > (size_t)(total - next))
-			m = (size_t)(total - next);
-		if (m > DAQ_PIPE_PACED_READ)
-			m = DAQ_PIPE_PACED_READ;
-		if (m == 0) {
-			if (util_mono_s() - t0 > 20.0)
-				fail_msg("the room never opened at scan %lld", (long long)next);
-			usleep(500);
-			continue;
-		}
-		for (k = 0; k < m; k++)
-			for (c = 0; c < STORM_NCH; c++)
-				buf[k * STORM_NCH + (size_t)c] = storm_value(next + (int64_t)k, c);
-		assert_int_equal(daq_pipe_scans(f.p, buf, m, next, NULL), m);
-		next += (int64_t)m;
-		reads++;
-		daq_pipe_stats(f.p, &st);
-		if (st.lost != 0)
-			fail_msg("%lld scans lost by scan %lld", (long long)st.lost, (long long)next);
-	}
-	assert_int_equal(reads, 4);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_done(f.p, req, &d);
-	assert_string_equal(d.status, "ok");
-	assert_int_equal(d.scans, total);
-	assert_int_equal(d.lost, 0);
-	daq_pipe_close(f.p, NULL);
-	assert_int_equal(check_stored_nch(f.path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), total);
-	get_run(f.path, d.run_id, &r, &ev, &nev);
-	assert_string_equal(r.status, "ok");
-	for (i = 0; i < nev; i++) {
-		if (strcmp(ev[i].kind, "clip") != 0)
-			fail_msg("unexpected %s event: %s", ev[i].kind, ev[i].detail);
-		c = ev[i].channel_idx;
-		assert_true(c >= 0 && c < STORM_NCH);
-		if (strstr(ev[i].detail, "clipped (raw 0 or maxdata) in 12 scans of the run")) {
-			assert_null(strstr(ev[i].detail, "could not be queued"));
-			summaries++;
-		} else
-			episodes[c]++;
-	}
-	assert_int_equal(summaries, STORM_NCH);
-	for (c = 0; c < STORM_NCH; c++)
-		assert_int_equal(episodes[c], 10);	/* CLIP_EVENTS_MAX of the 12 */
-	free(ev);
+	assert_int_equal(storm_feed(&f, total, DAQ_PIPE_PACED_READ, 1), 4);
+	storm_check_kept(&f, total);
 	pfx_cleanup(&f);
 }
 
