@@ -1367,6 +1367,34 @@ test_random_layouts(void **state)
 #define REF_SEED 0x2545f4914f6cdd1du
 
 /*
+ * Member n of the REF_SEED sample the layout tests walk, loaded: the
+ * default vehicle for n = 0, else the next layout of the caller's stream
+ * *x (started at REF_SEED), its overrides left in ov and val for a test
+ * that names them when it fails.
+ */
+static struct vehicle *
+ref_layout_next(uint64_t *x, int n, struct vehicle_override ov[12], char val[12][32])
+{
+	if (n > 0)
+		random_layout(x, ov, val);
+	return test_vehicle_load(ov, n > 0 ? 12 : 0);
+}
+
+/* REF_SEED's layout n (n >= 1, the n-th drawn) loaded alone. */
+static struct vehicle *
+ref_layout(int n)
+{
+	struct vehicle_override ov[12];
+	char val[12][32];
+	uint64_t x = REF_SEED;
+	int k;
+
+	for (k = 1; k < n; k++)
+		random_layout(&x, ov, val);
+	return ref_layout_next(&x, n, ov, val);
+}
+
+/*
  * 1 when the pitch residual in full changes from bow-up to bow-down across
  * trim_rad, one tolerance either side: trim_rad is a root to within it.
  */
@@ -1490,16 +1518,12 @@ test_warm_starts(void **state)
 static void
 test_heave_note(void **state)
 {
-	struct vehicle_override ov[12];
-	char val[12][32];
-	uint64_t x = REF_SEED;
 	struct vehicle *v;
 	struct predict_point p;
 	int k;
 
 	(void)state;
-	random_layout(&x, ov, val);
-	v = test_vehicle_load(ov, 12);
+	v = ref_layout(1);
 	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 3.0),
 	    NULL, &p), PREDICT_OUT_OF_RANGE);
 	assert_non_null(strstr(p.range_note, "heave: least of its roots (wing suction)"));
@@ -1561,9 +1585,7 @@ test_lowest_root_reference(void **state)
 	for (n = 0; n <= nlayouts; n++) {
 		struct vehicle *v;
 
-		if (n > 0)
-			random_layout(&x, ov, val);
-		v = test_vehicle_load(ov, n > 0 ? 12 : 0);
+		v = ref_layout_next(&x, n, ov, val);
 		for (sc = 0; sc < 2; sc++) {
 			const struct vehicle_scale *vs = sc ? &v->model : &v->full;
 			enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
@@ -1745,21 +1767,14 @@ test_lowest_root_reference(void **state)
 static void
 test_root_beside_jump(void **state)
 {
-	struct vehicle_override ov[12];
-	char val[12][32];
-	uint64_t x = REF_SEED;
 	struct vehicle *v;
 	struct predict_opts o;
 	struct equilibrium_result r;
-	int n;
 
 	(void)state;
-	for (n = 1; n <= 7; n++)
-		random_layout(&x, ov, val);
-	v = test_vehicle_load(ov, 12);
+	v = ref_layout(7);
 	predict_opts_default(&o);
-	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 6.0),
-	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+	planing_full(v, 6.0, &r);
 	assert_true(fabs(r.att.trim_rad - 2.569862 * DEG) < 2 * o.tol_trim_rad);
 	assert_true(fabs(r.att.lambda - 1.48819) < 0.01);
 	vehicle_free(v);
@@ -1792,9 +1807,7 @@ test_planing_is_lowest_stable_root(void **state)
 	for (n = 0; n <= 60; n++) {
 		struct vehicle *v;
 
-		if (n > 0)
-			random_layout(&x, ov, val);
-		v = test_vehicle_load(ov, n > 0 ? 12 : 0);
+		v = ref_layout_next(&x, n, ov, val);
 		for (sc = 0; sc < 2; sc++) {
 			const struct vehicle_scale *vs = sc ? &v->model : &v->full;
 			enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
@@ -2686,9 +2699,7 @@ test_roots_note_is_table_note(void **state)
 	for (n = 0; n <= 60; n++) {
 		struct vehicle *v;
 
-		if (n > 0)
-			random_layout(&x, ov, val);
-		v = test_vehicle_load(ov, n > 0 ? 12 : 0);
+		v = ref_layout_next(&x, n, ov, val);
 		for (sc = 0; sc < 2; sc++) {
 			enum predict_scale ps = sc ? PREDICT_MODEL : PREDICT_FULL;
 
@@ -2976,30 +2987,18 @@ static void
 test_heave_note_gate_depth(void **state)
 {
 	static const struct vehicle_override tab[] = { { "aero.channel", "table" } };
-	struct vehicle_override ov[12];
-	char val[12][32];
-	uint64_t x = REF_SEED;
 	struct vehicle *v;
-	struct predict_opts o;
 	struct equilibrium_result r;
-	int k;
 
 	(void)state;
-	predict_opts_default(&o);
-	for (k = 0; k < 3; k++)
-		random_layout(&x, ov, val);
-	v = test_vehicle_load(ov, 12);
-	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 3.5),
-	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+	v = ref_layout(3);
+	planing_full(v, 3.5, &r);
 	assert_false(r.airborne);
 	assert_false(r.aero.suction);
 	assert_int_equal(r.note_aero_calls, 0);
 	vehicle_free(v);
-	for (; k < 7; k++)
-		random_layout(&x, ov, val);
-	v = test_vehicle_load(ov, 12);
-	assert_true(equilibrium_planing(v, &v->full, vehicle_speed_at_fn(v, PREDICT_FULL, 7.0),
-	    v->full.density_kgpm3, v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r) >= 0);
+	v = ref_layout(7);
+	planing_full(v, 7.0, &r);
 	assert_false(r.airborne);
 	assert_non_null(strstr(r.note, "heave: least of its roots (wing suction)"));
 	assert_true(r.note_aero_calls > 0);
