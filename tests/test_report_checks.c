@@ -2564,6 +2564,24 @@ one_run_history(struct report_data *d, const double *speed, const double *drag, 
 }
 
 /*
+ * The gnuplot scripts of one_run_history's run of speed and drag, n scans
+ * at RATE_HZ, captured into dir (figures_capture, SUFFIX): what the time
+ * history tests read.  The caller frees the text and removes dir.
+ */
+static char *
+history_script(const double *speed, const double *drag, size_t n, const char *suffix, char *dir,
+    size_t dir_len)
+{
+	struct report_data d;
+	char *txt;
+
+	one_run_history(&d, speed, drag, n, 1.0 / RATE_HZ);
+	txt = figures_capture(&d, suffix, dir, dir_len);
+	report_data_free(&d);
+	return txt;
+}
+
+/*
  * A number alone at a time history's first or last scan is drawn inside
  * the frame: run 1's drag (1,000 scans at 200 Hz, t 0 to 4.995 s) has a
  * number only at scans 0 and 999 and in 400-599, so gnuplot's x autoscale
@@ -2582,7 +2600,6 @@ test_history_ends_inside(void **state)
 	static double t[REPORT_HIST_MAX + 10], v[REPORT_HIST_MAX + 10];
 	static int iso[REPORT_HIST_MAX + 10], seg[REPORT_HIST_MAX + 10];
 	const double dt_s = 1.0 / RATE_HZ, span = (N - 1) * dt_s;
-	struct report_data d;
 	char dir[340], *txt, *h, *xr, *pl;
 	double lo, hi;
 	size_t i, n;
@@ -2592,8 +2609,7 @@ test_history_ends_inside(void **state)
 		speed[i] = 1.0 + 1e-3 * (double)i;
 		drag[i] = i == 0 || i == N - 1 || (i >= 400 && i < 600) ? 2.0 + 1e-3 * (double)i : NAN;
 	}
-	one_run_history(&d, speed, drag, N, dt_s);
-	txt = figures_capture(&d, "ends", dir, sizeof dir);
+	txt = history_script(speed, drag, N, "ends", dir, sizeof dir);
 	/* the run's script: after the comparison figures', from its speed's block */
 	h = strstr(txt, "$C0 << EOD\n");
 	assert_non_null(h);
@@ -2612,7 +2628,6 @@ test_history_ends_inside(void **state)
 	for (i = 0; i < n; i++)
 		assert_true(t[i] > lo && t[i] < hi);
 	free(txt);
-	report_data_free(&d);
 	rm_tree(dir);
 }
 
@@ -2635,8 +2650,6 @@ test_history_y_inside(void **state)
 	static double speed[N], drag[N];
 	static double t[REPORT_HIST_MAX + 10], v[REPORT_HIST_MAX + 10];
 	static int iso[REPORT_HIST_MAX + 10], seg[REPORT_HIST_MAX + 10];
-	const double dt_s = 1.0 / RATE_HZ;
-	struct report_data d;
 	char dir[340], *txt, *h, *pl[2], *yr;
 	double lo, hi, vmin, vmax;
 	size_t i, n;
@@ -2648,8 +2661,7 @@ test_history_y_inside(void **state)
 		drag[i] = i == 100 ? 5.0 : i == 800 ? -1.0 :
 		    i >= 400 && i < 600 ? 2.0 + 1e-3 * (double)i : NAN;
 	}
-	one_run_history(&d, speed, drag, N, dt_s);
-	txt = figures_capture(&d, "yends", dir, sizeof dir);
+	txt = history_script(speed, drag, N, "yends", dir, sizeof dir);
 	h = strstr(txt, "$C0 << EOD\n");
 	assert_non_null(h);
 	pl[0] = strstr(h, "\nplot $C0 ");
@@ -2686,7 +2698,6 @@ test_history_y_inside(void **state)
 		}
 	}
 	free(txt);
-	report_data_free(&d);
 	rm_tree(dir);
 }
 
@@ -2706,8 +2717,6 @@ test_history_y_printed_apart(void **state)
 {
 	enum { N = 400 };
 	static double speed[N], drag[N];
-	const double dt_s = 1.0 / RATE_HZ;
-	struct report_data d;
 	char dir[340], *txt, *at;
 	double lo, hi;
 	size_t i;
@@ -2718,8 +2727,7 @@ test_history_y_printed_apart(void **state)
 		speed[i] = i % 2 ? nextafter(2.0, 3.0) : 2.0;
 		drag[i] = 1.0 + 1e-3 * (double)i;
 	}
-	one_run_history(&d, speed, drag, N, dt_s);
-	txt = figures_capture(&d, "yprinted", dir, sizeof dir);
+	txt = history_script(speed, drag, N, "yprinted", dir, sizeof dir);
 	for (at = txt; (at = strstr(at, "set yrange [")) != NULL; at++) {
 		if (sscanf(at, "set yrange [%lf:%lf]", &lo, &hi) != 2) {
 			/* the comparison figures' floor, [lo:*]: an open end */
@@ -2733,7 +2741,6 @@ test_history_y_printed_apart(void **state)
 	/* the drag's own range is still set: the check above saw one at least */
 	assert_true(nr >= 1);
 	free(txt);
-	report_data_free(&d);
 	rm_tree(dir);
 }
 
