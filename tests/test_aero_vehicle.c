@@ -473,6 +473,38 @@ suction_vehicle(int n, int m, struct util_err *err)
 }
 
 /*
+ * suction_file's wings through a channel table, finished: a vehicle that
+ * cannot say whether a wing may be in suction (the suction tests' -1).
+ */
+static struct aero_vehicle *
+suction_table_vehicle(void)
+{
+	struct aero_vehicle *t = aero_vehicle_new();
+	struct util_err err;
+	size_t i;
+
+	assert_int_equal(aero_vehicle_aero_key(t, "channel", "table", &err), 0);
+	for (i = 0; i < UTIL_ARRAY_LEN(suction_file); i++)
+		assert_int_equal(aero_vehicle_wing_key(t, suction_file[i].sec, suction_file[i].key,
+		    suction_file[i].val, &err), 0);
+	assert_int_equal(aero_vehicle_finish(t, &hull, ".", &err), 0);
+	return t;
+}
+
+/*
+ * The state of the suction tests' grid at (j, k) into s: trim j / 4 deg,
+ * keel depth k / 50 m; st and ct the trim's sine and cosine.
+ */
+static void
+suction_grid_state(struct aero_state *s, int j, int k, double *st, double *ct)
+{
+	s->trim_rad = j * 0.25 * DEG;
+	s->keel_depth_m = k * 0.02;
+	*st = sin(s->trim_rad);
+	*ct = cos(s->trim_rad);
+}
+
+/*
  * aero_vehicle_suction_possible_at_trim lets the vehicle equilibrium skip
  * a wing call where no wing can be in suction: it must never say 0 where
  * aero_vehicle_forces_at_trim at the same state finds a wing in suction.
@@ -506,10 +538,7 @@ test_suction_possible(void **state)
 					for (k = -50; k <= 75; k++) {
 						double st, ct;
 
-						s.trim_rad = j * 0.25 * DEG;
-						s.keel_depth_m = k * 0.02;
-						st = sin(s.trim_rad);
-						ct = cos(s.trim_rad);
+						suction_grid_state(&s, j, k, &st, &ct);
 						rc = aero_vehicle_forces_at_trim(v, &sp, &s, st, ct, &f);
 						p = aero_vehicle_suction_possible_at_trim(v, &s, st, ct);
 						/*
@@ -544,14 +573,9 @@ test_suction_possible(void **state)
 	print_message("possible %d (in suction %d), impossible %d\n", yes, suction, no);
 	assert_true(no > 1000 && suction > 1000 && yes > suction);
 	{
-		struct aero_vehicle *t = aero_vehicle_new();
+		struct aero_vehicle *t = suction_table_vehicle();
 		struct aero_state s = { .speed_mps = 20, .trim_rad = 1 * DEG, .keel_depth_m = 0.1 };
 
-		assert_int_equal(aero_vehicle_aero_key(t, "channel", "table", &err), 0);
-		for (i = 0; i < (int)UTIL_ARRAY_LEN(suction_file); i++)
-			assert_int_equal(aero_vehicle_wing_key(t, suction_file[i].sec, suction_file[i].key,
-			    suction_file[i].val, &err), 0);
-		assert_int_equal(aero_vehicle_finish(t, &hull, ".", &err), 0);
 		assert_int_equal(aero_vehicle_suction_possible_at_trim(t, &s, sin(s.trim_rad),
 		    cos(s.trim_rad)), -1);
 		aero_vehicle_free(t);
@@ -800,10 +824,7 @@ test_suction_slope_bound(void **state)
 					for (k = -50; k <= 75; k++) {
 						double st, ct;
 
-						s.trim_rad = j * 0.25 * DEG;
-						s.keel_depth_m = k * 0.02;
-						st = sin(s.trim_rad);
-						ct = cos(s.trim_rad);
+						suction_grid_state(&s, j, k, &st, &ct);
 						assert_int_not_equal(aero_vehicle_forces_at_trim(v, &sp, &s, st, ct,
 						    &f), AERO_EINVAL);
 						rc = aero_vehicle_suction_slope_bound_at_trim(v, &s, st, ct, &b);
@@ -846,14 +867,9 @@ test_suction_slope_bound(void **state)
 	print_message("finite bounds in suction %d, largest loss / bound %.3f\n", finite, worst);
 	assert_true(finite > 1000);
 	{
-		struct aero_vehicle *t = aero_vehicle_new();
+		struct aero_vehicle *t = suction_table_vehicle();
 		struct aero_state s = { .speed_mps = 20, .trim_rad = 1 * DEG, .keel_depth_m = 0.1 };
 
-		assert_int_equal(aero_vehicle_aero_key(t, "channel", "table", &err), 0);
-		for (i = 0; i < (int)UTIL_ARRAY_LEN(suction_file); i++)
-			assert_int_equal(aero_vehicle_wing_key(t, suction_file[i].sec, suction_file[i].key,
-			    suction_file[i].val, &err), 0);
-		assert_int_equal(aero_vehicle_finish(t, &hull, ".", &err), 0);
 		assert_int_equal(aero_vehicle_suction_slope_bound_at_trim(t, &s, sin(s.trim_rad),
 		    cos(s.trim_rad), &b), -1);
 		aero_vehicle_free(t);
@@ -887,14 +903,6 @@ wing_same(const struct aero_wing_result *a, const struct aero_wing_result *b)
 static void
 test_forces_at_trim_in(void **state)
 {
-	static const struct kv file[] = {
-		{ "main", "span_m", "12" }, { "main", "chord_m", "3" },
-		{ "main", "airfoil", "naca4412" }, { "main", "incidence_deg", "11" },
-		{ "main", "x_m", "-0.5" }, { "main", "te_height_m", "0.3" },
-		{ "tail", "span_m", "6" }, { "tail", "chord_m", "1.5" },
-		{ "tail", "airfoil", "naca4412" }, { "tail", "incidence_deg", "-2.5" },
-		{ "tail", "x_m", "6" }, { "tail", "te_height_m", "1.6" },
-	};
 	static const double speeds[] = { 12, 30, 0 };
 	struct util_err err;
 	struct aero_speed sp;
@@ -905,8 +913,7 @@ test_forces_at_trim_in(void **state)
 	(void)state;
 	memset(junk, 0xa5, sizeof(junk));
 	for (m = 0; m < 2; m++) {
-		struct aero_vehicle *v = build(file, UTIL_ARRAY_LEN(file), m ? "consistent" : NULL,
-		    &err);
+		struct aero_vehicle *v = suction_vehicle(0, m, &err);
 
 		assert_non_null(v);
 		for (i = 0; i < 3; i++) {
@@ -918,10 +925,7 @@ test_forces_at_trim_in(void **state)
 				for (k = -50; k <= 75; k += 5) {
 					double st, ct;
 
-					s.trim_rad = j * 0.25 * DEG;
-					s.keel_depth_m = k * 0.02;
-					st = sin(s.trim_rad);
-					ct = cos(s.trim_rad);
+					suction_grid_state(&s, j, k, &st, &ct);
 					ra = aero_vehicle_forces_at_trim(v, &sp, &s, st, ct, &a);
 					memset(&b, 0xa5, sizeof(b));
 					rb = aero_vehicle_forces_at_trim_in(v, &sp, &s, st, ct, &b);
