@@ -437,14 +437,33 @@ test_reading_range(void **state)
 }
 
 /* The command: re-point, warnings for age, exit status, and a refusal. */
+/*
+ * system(cmd), cmd sending its output to the file out; that output read
+ * back into buf (at most buf_len - 1 bytes, NUL-terminated).  Returns
+ * system's status.
+ */
+static int
+cli_run(const char *cmd, const char *out, char *buf, size_t buf_len)
+{
+	FILE *fp;
+	size_t len;
+	int rc;
+
+	rc = system(cmd);
+	fp = fopen(out, "r");
+	assert_non_null(fp);
+	len = fread(buf, 1, buf_len - 1, fp);
+	buf[len] = '\0';
+	fclose(fp);
+	return rc;
+}
+
 static void
 test_cli(void **state)
 {
 	struct fx *f = *state;
 	const char *bin = getenv("BIN"), *vg;
 	char cmd[4096], top[1024], out[400], buf[2048];
-	FILE *fp;
-	size_t len;
 	int rc;
 
 	if (bin == NULL) {
@@ -466,12 +485,7 @@ test_cli(void **state)
 	snprintf(cmd, sizeof cmd, "%s/tank calib apply --run %lld --calib lc50n-B --db '%s' "
 	    "--dir '%s' --max-age-days 0.5 >'%s' 2>&1", top, (long long)f->run, f->path,
 	    f->caldir, out);
-	rc = system(cmd);
-	fp = fopen(out, "r");
-	assert_non_null(fp);
-	len = fread(buf, 1, sizeof buf - 1, fp);
-	buf[len] = '\0';
-	fclose(fp);
+	rc = cli_run(cmd, out, buf, sizeof buf);
 	if (rc != 0 || strstr(buf, "channel drag: calibration lc50n-A -> lc50n-B") == NULL ||
 	    strstr(buf, "warning") == NULL || strstr(buf, "days old") == NULL) {
 		print_error("rc %d, output:\n%s\n", rc, buf);
@@ -485,12 +499,7 @@ test_cli(void **state)
 	/* check: both calibrated channels are older than 0.5 days; 0 turns the age check off */
 	snprintf(cmd, sizeof cmd, "%s/tank calib check --run %lld --db '%s' --max-age-days 0.5 "
 	    ">'%s' 2>&1", top, (long long)f->run, f->path, out);
-	rc = system(cmd);
-	fp = fopen(out, "r");
-	assert_non_null(fp);
-	len = fread(buf, 1, sizeof buf - 1, fp);
-	buf[len] = '\0';
-	fclose(fp);
+	rc = cli_run(cmd, out, buf, sizeof buf);
 	if (rc != 0 || strstr(buf, "channel drag: calibration lc50n-B (2026-12-10) is") == NULL ||
 	    strstr(buf, "channel trim: calibration incl-X") == NULL ||
 	    strstr(buf, "2 calibrated channels checked, 2 warnings") == NULL) {
@@ -499,12 +508,7 @@ test_cli(void **state)
 	}
 	snprintf(cmd, sizeof cmd, "%s/tank calib check --run %lld --db '%s' --max-age-days 0 "
 	    ">'%s' 2>&1", top, (long long)f->run, f->path, out);
-	rc = system(cmd);
-	fp = fopen(out, "r");
-	assert_non_null(fp);
-	len = fread(buf, 1, sizeof buf - 1, fp);
-	buf[len] = '\0';
-	fclose(fp);
+	rc = cli_run(cmd, out, buf, sizeof buf);
 	if (rc != 0 || strstr(buf, "2 calibrated channels checked, 0 warnings") == NULL ||
 	    strstr(buf, " drag       lc50n-B                  2026-12-10 ") == NULL) {
 		print_error("rc %d, output:\n%s\n", rc, buf);
@@ -512,12 +516,7 @@ test_cli(void **state)
 	}
 	/* history: the one re-calibration, old and new */
 	snprintf(cmd, sizeof cmd, "%s/tank calib history --db '%s' >'%s' 2>&1", top, f->path, out);
-	rc = system(cmd);
-	fp = fopen(out, "r");
-	assert_non_null(fp);
-	len = fread(buf, 1, sizeof buf - 1, fp);
-	buf[len] = '\0';
-	fclose(fp);
+	rc = cli_run(cmd, out, buf, sizeof buf);
 	if (rc != 0 || strstr(buf, " drag       lc50n-A                  lc50n-B") == NULL) {
 		print_error("rc %d, output:\n%s\n", rc, buf);
 		fail();
