@@ -83,14 +83,32 @@ sim_open(struct simfx *f, const char *response, const char *conf, const char *ca
 	assert_int_equal(f->src->ops->start(f->src, &e), 0);
 }
 
+/* dir and all it holds removed (the tests' scratch directories). */
 static void
-sim_close(struct simfx *f)
+dir_remove(const char *dir)
 {
 	char cmd[128];
 
-	daq_source_close(f->src);
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", f->dir);
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
 	assert_int_equal(system(cmd), 0);
+}
+
+/*
+ * A new directory for a test's calibration records, its name in dir
+ * (64 bytes); the test's dir_remove takes it away.
+ */
+static void
+cal_dir_make(char dir[64])
+{
+	snprintf(dir, 64, "/tmp/test_daq_sim_cal.XXXXXX");
+	assert_non_null(mkdtemp(dir));
+}
+
+static void
+sim_close(struct simfx *f)
+{
+	daq_source_close(f->src);
+	dir_remove(f->dir);
 }
 
 /* The next n scans, waiting for the sim's clock (time_scale 10000: fast). */
@@ -224,8 +242,7 @@ sim_clip_follows_slope(void **state)
 
 	(void)state;
 	/* the record must be in place before the source opens */
-	snprintf(dir, sizeof dir, "/tmp/test_daq_sim_cal.XXXXXX");
-	assert_non_null(mkdtemp(dir));
+	cal_dir_make(dir);
 	write_text(dir, "neg-2026-12-12.cal", cal);
 	sim_open(&f, resp, conf, dir);
 	sim_scans(&f, buf, 200);
@@ -238,11 +255,7 @@ sim_clip_follows_slope(void **state)
 		fail_msg("an over-range pull of a falling-output cell: count %u (%.3f V), want 0 "
 		    "(-10 V, the side the output went)", (unsigned)buf[800], volts_of(&f, 0, buf[800]));
 	sim_close(&f);
-	{
-		char cmd[128];
-		snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-		assert_int_equal(system(cmd), 0);
-	}
+	dir_remove(dir);
 }
 
 /*
@@ -355,7 +368,6 @@ steady_in_record_units(struct simfx *f, const char *dir, const char *const *ids,
 	struct calib *cal[4];
 	uint32_t *buf;
 	double sum[4] = { 0, 0, 0, 0 };
-	char cmd[128];
 	long k, n = 0;
 	int i, bad = 0;
 
@@ -389,8 +401,7 @@ steady_in_record_units(struct simfx *f, const char *dir, const char *const *ids,
 		calib_free(cal[i]);
 	free(buf);
 	sim_close(f);
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	assert_int_equal(system(cmd), 0);
+	dir_remove(dir);
 	return bad;
 }
 
@@ -427,8 +438,7 @@ sim_gives_record_units(void **state)
 	int bad;
 
 	(void)state;
-	snprintf(dir, sizeof dir, "/tmp/test_daq_sim_cal.XXXXXX");
-	assert_non_null(mkdtemp(dir));
+	cal_dir_make(dir);
 	write_line_record(dir, "sp-kn", "speed", "kn", 0.0, slope[0]);
 	write_line_record(dir, "dr-kgf", "drag", "kgf", 0.0, slope[1]);
 	write_line_record(dir, "tr-rad", "trim", "rad", -0.25, slope[2]);
@@ -467,8 +477,7 @@ sim_gives_heave_in_record_length_unit(void **state)
 	int bad;
 
 	(void)state;
-	snprintf(dir, sizeof dir, "/tmp/test_daq_sim_cal.XXXXXX");
-	assert_non_null(mkdtemp(dir));
+	cal_dir_make(dir);
 	write_line_record(dir, "hv-mm", "heave", "mm", 0.0, slope[0]);
 	write_line_record(dir, "hv-cm", "heave", "cm", 0.0, slope[1]);
 	sim_open(&f, resp, conf, dir);
