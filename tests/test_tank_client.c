@@ -191,6 +191,38 @@ tank_with(const char *reply, size_t len, struct run *r, const char *const *argv)
 		fail_msg("tank %s printed (null):\n%s%s", argv[1], r->out, r->err);
 }
 
+/*
+ * tank_with, then its verdict: tank must exit with status and, where want
+ * is not NULL, have written want within its stderr (on_err) or stdout.
+ * tank_out and tank_err name the stream.
+ */
+static void
+tank_expect(const char *reply, size_t len, struct run *r, const char *const *argv, int status,
+    int on_err, const char *want)
+{
+	const char *text;
+
+	tank_with(reply, len, r, argv);
+	text = on_err ? r->err : r->out;
+	if (r->status != status || (want != NULL && strstr(text, want) == NULL))
+		fail_msg("tank %s: exit %d (want %d), %s:\n%s", argv[1], r->status, status,
+		    on_err ? "stderr" : "stdout", text);
+}
+
+static void
+tank_out(const char *reply, size_t len, struct run *r, const char *const *argv, int status,
+    const char *want)
+{
+	tank_expect(reply, len, r, argv, status, 0, want);
+}
+
+static void
+tank_err(const char *reply, size_t len, struct run *r, const char *const *argv, int status,
+    const char *want)
+{
+	tank_expect(reply, len, r, argv, status, 1, want);
+}
+
 static const char *const st_argv[] = { "tank", "status", NULL };
 static const char *const mon_argv[] = { "tank", "monitor", "--once", NULL };
 
@@ -222,22 +254,17 @@ missing_fields(void **state)
 	static const char *const start_argv[] = { "tank", "run", "start", "--speed", "1", NULL };
 	static const char *const stop_argv[] = { "tank", "run", "stop", NULL };
 
-	tank_with(reply, sizeof reply - 1, &r, mon_argv);
-	assert_int_equal(r.status, 0);
+	tank_out(reply, sizeof reply - 1, &r, mon_argv, 0, NULL);
 	if (strstr(r.out, "tankd -  state idle  session -\n") == NULL ||
 	    strstr(r.out, "rate - Hz (achieved - in stream time), time scale -, buffer - %, "
 	    "commit lag - s\n") == NULL || strstr(r.out, "  speed") == NULL || strstr(r.out, "  drag") == NULL)
 		fail_msg("monitor:\n%s", r.out);
 	/* a run open but its fields missing */
-	tank_with("ok state=recording run=4 names=speed\n", 37, &r, mon_argv);
-	assert_int_equal(r.status, 0);
-	if (strstr(r.out, "run 4 (seq -, -) -/- scans, - lost") == NULL)
-		fail_msg("monitor:\n%s", r.out);
-	tank_with("ok\n", 3, &r, start_argv);
-	assert_int_equal(r.status, 0);
+	tank_out("ok state=recording run=4 names=speed\n", 37, &r, mon_argv, 0,
+	    "run 4 (seq -, -) -/- scans, - lost");
+	tank_out("ok\n", 3, &r, start_argv, 0, NULL);
 	assert_string_equal(r.out, "run - (seq -, -) started\n");
-	tank_with("ok run=3\n", 9, &r, stop_argv);
-	assert_int_equal(r.status, 0);
+	tank_out("ok run=3\n", 9, &r, stop_argv, 0, NULL);
 	assert_string_equal(r.out, "run 3 -: - scans, - lost\n");
 }
 
@@ -256,14 +283,10 @@ run_scans_without_length(void **state)
 	    "max_scans=5000 lost=0 names=speed\n";
 
 	(void)state;
-	tank_with(open_ended, sizeof open_ended - 1, &r, mon_argv);
-	assert_int_equal(r.status, 0);
-	if (strstr(r.out, "  run 1 (seq 1, zero) 2730 scans, 0 lost\n") == NULL)
-		fail_msg("monitor:\n%s", r.out);
-	tank_with(bounded, sizeof bounded - 1, &r, mon_argv);
-	assert_int_equal(r.status, 0);
-	if (strstr(r.out, "  run 2 (seq 2, run) 2730/5000 scans, 0 lost\n") == NULL)
-		fail_msg("monitor:\n%s", r.out);
+	tank_out(open_ended, sizeof open_ended - 1, &r, mon_argv, 0,
+	    "  run 1 (seq 1, zero) 2730 scans, 0 lost\n");
+	tank_out(bounded, sizeof bounded - 1, &r, mon_argv, 0,
+	    "  run 2 (seq 2, run) 2730/5000 scans, 0 lost\n");
 }
 
 /*
@@ -291,19 +314,14 @@ refused_value_exits_2(void **state)
 	static const char nodur[] = "err run start: duration: no zero_s in [tank]\n";
 
 	(void)state;
-	tank_with(temp, sizeof temp - 1, &r, sn_argv);
-	assert_int_equal(r.status, 2);
+	tank_err(temp, sizeof temp - 1, &r, sn_argv, 2, NULL);
 	assert_string_equal(r.err, "tank: session new: water_temp_c: not a number: 'abc'\n");
-	tank_with(busy, sizeof busy - 1, &r, sn_argv);
-	assert_int_equal(r.status, 1);
-	tank_with(fast, sizeof fast - 1, &r, rs_argv);
-	assert_int_equal(r.status, 2);
+	tank_err(busy, sizeof busy - 1, &r, sn_argv, 1, NULL);
+	tank_err(fast, sizeof fast - 1, &r, rs_argv, 2, NULL);
 	/* the key named was not sent (no --duration): not a value refused, exit 1 as before */
-	tank_with(nodur, sizeof nodur - 1, &r, rsz_argv);
-	assert_int_equal(r.status, 1);
+	tank_err(nodur, sizeof nodur - 1, &r, rsz_argv, 1, NULL);
 	/* neither --speed nor --zero: tank's own usage error, tankd's reply never read */
-	tank_with(nospeed, sizeof nospeed - 1, &r, rs0_argv);
-	assert_int_equal(r.status, 2);
+	tank_err(nospeed, sizeof nospeed - 1, &r, rs0_argv, 2, NULL);
 	if (strncmp(r.err, "usage: tank run start --speed V|--zero ", 39) != 0)
 		fail_msg("run start without --speed: %s", r.err);
 }
@@ -315,18 +333,12 @@ dies_mid_reply(void **state)
 	static struct run r;
 	static const char half[] = "ok state=idle session=1 source=sim names=spe";
 
-	tank_with(half, sizeof half - 1, &r, st_argv);
-	assert_int_equal(r.status, 1);
+	tank_err(half, sizeof half - 1, &r, st_argv, 1,
+	    "tankd closed the connection in the middle of its reply");
 	assert_string_equal(r.out, "");
-	if (strstr(r.err, "tankd closed the connection in the middle of its reply") == NULL)
-		fail_msg("status: %s", r.err);
-	tank_with(half, sizeof half - 1, &r, mon_argv);
-	assert_int_equal(r.status, 1);
+	tank_err(half, sizeof half - 1, &r, mon_argv, 1, NULL);
 	assert_string_equal(r.out, "");
-	tank_with("", 0, &r, st_argv);
-	assert_int_equal(r.status, 1);
-	if (strstr(r.err, "closed the connection without a reply") == NULL)
-		fail_msg("status: %s", r.err);
+	tank_err("", 0, &r, st_argv, 1, "closed the connection without a reply");
 }
 
 /* Malformed replies: each refused with why, exit 1, nothing on stdout. */
@@ -352,25 +364,17 @@ malformed(void **state)
 		/* the channel lists are monitor's to check; the rest both commands' */
 		int mon = strstr(cases[i].why, "names") || strstr(cases[i].why, "items") ||
 		    strstr(cases[i].why, "channels");
-		tank_with(cases[i].reply, cases[i].len, &r, mon ? mon_argv : st_argv);
-		if (r.status != 1 || strstr(r.err, cases[i].why) == NULL)
-			fail_msg("reply '%s': exit %d, stderr '%s'", cases[i].reply, r.status, r.err);
+		tank_err(cases[i].reply, cases[i].len, &r, mon ? mon_argv : st_argv, 1, cases[i].why);
 		if (r.out[0] != '\0' && strcmp(r.out, "\033[H\033[2J") != 0)
 			fail_msg("reply '%s': printed '%s'", cases[i].reply, r.out);
 		if (!mon) {
-			tank_with(cases[i].reply, cases[i].len, &r, mon_argv);
-			if (r.status != 1 || strstr(r.err, cases[i].why) == NULL)
-				fail_msg("monitor, reply '%s': exit %d, '%s'", cases[i].reply, r.status,
-				    r.err);
+			tank_err(cases[i].reply, cases[i].len, &r, mon_argv, 1, cases[i].why);
 		}
 	}
 	/* longer than any reply, no line break: refused, not read for ever */
 	memcpy(big, "ok names=", 9);
 	memset(big + 9, 'x', sizeof big - 9);
-	tank_with(big, sizeof big, &r, st_argv);
-	assert_int_equal(r.status, 1);
-	if (strstr(r.err, "longer than 16383 bytes") == NULL)
-		fail_msg("status: %s", r.err);
+	tank_err(big, sizeof big, &r, st_argv, 1, "longer than 16383 bytes");
 }
 
 /* A long reply (a 4 KiB database path) is read whole: the old 1023-byte limit is gone. */
@@ -384,9 +388,7 @@ long_reply(void **state)
 	path[0] = '/';
 	path[4096] = '\0';
 	snprintf(reply, sizeof reply, "ok state=idle database=%s names=a units=V\n", path);
-	tank_with(reply, strlen(reply), &r, st_argv);
-	assert_int_equal(r.status, 0);
-	assert_non_null(strstr(r.out, "database: /ddd"));
+	tank_out(reply, strlen(reply), &r, st_argv, 0, "database: /ddd");
 	assert_int_equal(strstr(r.out, "\nnames: a\n") - strstr(r.out, "database: ") - 10, 4096);
 }
 
