@@ -1,0 +1,26 @@
+# tests/lib_cli.sh - sourced by the shell tests that run tank alone (no
+# tankd) on a copy of the committed session: the prologue they share, so
+# each finds tank, makes and removes its scratch directory and says a
+# failure the same way.
+#
+# cli_tmp NAME: $tank, tank from $BIN (under $TOP unless absolute) behind
+# $TANK_VALGRIND; a scratch directory /tmp/NAME.XXXXXX in $tmp, removed at
+# exit; the working directory $TOP (the tests name tests/data/ from there).
+cli_tmp() {
+	tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
+	case "$BIN" in /*) tank="${TANK_VALGRIND:-} $BIN/tank" ;; esac
+	tmp=$(mktemp -d "/tmp/$1.XXXXXX")
+	trap 'rm -rf "$tmp"' EXIT
+	cd "$TOP" || exit 1
+}
+
+# fail WHAT...: says FAIL: WHAT and ends the test with exit 1.
+fail() { echo "FAIL: $*"; exit 1; }
+
+# cli_session_copy: $db, a copy of tests/data/session.db in $tmp that the
+# test may write (the file in the tree stays as it is).
+cli_session_copy() {
+	db=$tmp/s.db
+	cp tests/data/session.db "$db" || fail "copy of tests/data/session.db"
+	chmod u+w "$db"
+}
