@@ -16,17 +16,11 @@
 #    (differs between runs)", not their mean, 75 Hz, which no run had.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
-tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
-case "$BIN" in /*) tank="${TANK_VALGRIND:-} $BIN/tank" ;; esac
-tmp=$(mktemp -d /tmp/t_report_acquisition.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-cd "$TOP" || exit 1
+. "$TOP/tests/lib_cli.sh"
+cli_tmp t_report_acquisition
 command -v sqlite3 >/dev/null 2>&1 || fail "sqlite3 (the command) is needed to read the session"
 
-db=$tmp/s.db
-cp tests/data/session.db "$db" || fail "copy of tests/data/session.db"
-chmod u+w "$db"
+cli_session_copy
 [ "$(sqlite3 "$db" "SELECT COUNT(DISTINCT source || '|' || timing) FROM runs")" = 1 ] ||
 	fail "tests/data/session.db: expected one source and timing"
 [ "$(sqlite3 "$db" "SELECT source FROM runs LIMIT 1")" = sim ] || fail "expected the sim source"
