@@ -29,17 +29,11 @@
 #    and the report's sentence on it.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
-tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
-case "$BIN" in /*) tank="${TANK_VALGRIND:-} $BIN/tank" ;; esac
-tmp=$(mktemp -d /tmp/t_report_budget.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-cd "$TOP" || exit 1
+. "$TOP/tests/lib_cli.sh"
+cli_tmp t_report_budget
 command -v sqlite3 >/dev/null 2>&1 || fail "sqlite3 (the command) is needed to read the session"
 # tank report stores its comparison: on a copy.
-db=$tmp/s.db
-cp tests/data/session.db "$db" || fail "copy of tests/data/session.db"
-chmod u+w "$db"
+cli_session_copy
 
 $tank report --db "$db" --session 1 --out "$tmp/r" --quiet >/dev/null 2>"$tmp/err" ||
 	fail "tank report: $(cat "$tmp/err")"
