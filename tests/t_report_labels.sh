@@ -18,17 +18,11 @@
 #    thing.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
-tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
-case "$BIN" in /*) tank="${TANK_VALGRIND:-} $BIN/tank" ;; esac
-tmp=$(mktemp -d /tmp/t_report_labels.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-cd "$TOP" || exit 1
+. "$TOP/tests/lib_cli.sh"
+cli_tmp t_report_labels
 command -v sqlite3 >/dev/null 2>&1 || fail "sqlite3 (the command) is needed to read the session"
 
-db=$tmp/s.db
-cp tests/data/session.db "$db" || fail "copy of tests/data/session.db"
-chmod u+w "$db"
+cli_session_copy
 rec=$(sqlite3 "$db" "SELECT software_version FROM sessions WHERE id = 1")
 case "$rec" in towtank*|'') fail "expected a bare recorded version, got '$rec'" ;; esac
 
