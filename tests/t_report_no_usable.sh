@@ -18,17 +18,11 @@
 # session 1 holds only its 4 zero records.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
-tank="${TANK_VALGRIND:-} $TOP/$BIN/tank"
-case "$BIN" in /*) tank="${TANK_VALGRIND:-} $BIN/tank" ;; esac
-tmp=$(mktemp -d /tmp/t_report_no_usable.XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-cd "$TOP" || exit 1
+. "$TOP/tests/lib_cli.sh"
+cli_tmp t_report_no_usable
 command -v sqlite3 >/dev/null 2>&1 || fail "sqlite3 (the command) is needed to edit the session"
 
-db=$tmp/s.db
-cp tests/data/session.db "$db" || fail "copy of tests/data/session.db"
-chmod u+w "$db"
+cli_session_copy
 sqlite3 "$db" "UPDATE channels SET calib_id = NULL WHERE (run_id = 2 AND name = 'drag')
     OR (run_id = 4 AND name = 'trim'); SELECT changes();" >"$tmp/n" || fail "sqlite3"
 [ "$(cat "$tmp/n")" = 2 ] || fail "expected 2 channel rows changed, got $(cat "$tmp/n")"
