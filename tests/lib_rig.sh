@@ -154,6 +154,24 @@ rig_calib_speed6_new() {
 	export TANK_CALIB_DIR="$PWD/cal"
 }
 
+# rig_private_mounts FLAG: the test ($0) run again in a private mount
+# namespace (unshare -m as root, unshare -rm where user namespaces are
+# allowed), FLAG=1 in its environment telling that run it is inside, so it
+# may mount a small file system of its own; back at once where FLAG is 1
+# already, and exit 77 (skipped) where no such namespace is to be had.
+rig_private_mounts() {
+	eval "_rig_inner=\${$1:-}"
+	[ "$_rig_inner" != 1 ] || return 0
+	export "$1=1" BIN TOP
+	if [ "$(id -u)" -eq 0 ] && unshare -m true 2>/dev/null; then
+		exec unshare -m sh "$0"
+	elif unshare -rm true 2>/dev/null; then
+		exec unshare -rm sh "$0"
+	fi
+	echo "no private mount namespace here (unshare -m / -rm refused): cannot make a small file system"
+	exit 77
+}
+
 # rig_channels_max: the most a config may hold, DAQ_MAX_CHANNELS (16)
 # channels named at the longest a name may be (31 characters), inputs 0..15;
 # the first three are the rig's speed, drag and trim with their records, the
