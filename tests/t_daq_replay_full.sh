@@ -19,18 +19,10 @@
 #   - the destination passes integrity_check.
 set -u
 : "${BIN:=bin}" "${TOP:=$(pwd)}"
+. "$TOP/tests/lib_rig.sh"
 case $BIN in /*) ;; *) BIN=$TOP/$BIN ;; esac
 
-if [ "${REPLAYFULL_INNER:-}" != 1 ]; then
-	export REPLAYFULL_INNER=1 BIN TOP
-	if [ "$(id -u)" -eq 0 ] && unshare -m true 2>/dev/null; then
-		exec unshare -m sh "$0"
-	elif unshare -rm true 2>/dev/null; then
-		exec unshare -rm sh "$0"
-	fi
-	echo "no private mount namespace here (unshare -m / -rm refused): cannot make a small file system"
-	exit 77
-fi
+rig_private_mounts REPLAYFULL_INNER
 
 T=$(mktemp -d "${TMPDIR:-/tmp}/replayfull.XXXXXX")
 cleanup() {
