@@ -1215,6 +1215,26 @@ lock_wait_one_budget(void **state)
 	pfx_cleanup(&f);
 }
 
+/* Wait until h sees a note in events, stored past the lock (10 s at most). */
+static void
+note_until_stored(sqlite3 *h)
+{
+	sqlite3_stmt *q;
+	double t0;
+	int notes = 0;
+
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
+	    -1, &q, NULL), SQLITE_OK);
+	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the note was never stored");
+		sqlite3_reset(q);
+		if (sqlite3_step(q) == SQLITE_ROW)
+			notes = sqlite3_column_int(q, 0);
+	}
+	sqlite3_finalize(q);
+}
+
 /*
  * A lock wait that gave up mid-run (200 ms here, busy timeout 20 ms)
  * fails the run's data: the rest of the run is not stored.  An operator's
@@ -1234,10 +1254,7 @@ lock_give_up_stays_said(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
-	sqlite3_stmt *q;
 	uint32_t req;
-	double t0;
-	int notes = 0;
 
 	(void)state;
 	g_busy_ms = 20;
@@ -1250,16 +1267,7 @@ lock_give_up_stays_said(void **state)
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "after the lock", NULL), 0);
 	/* the note is stored (its own transaction, past the lock) */
-	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
-	    -1, &q, NULL), SQLITE_OK);
-	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the note was never stored");
-		sqlite3_reset(q);
-		if (sqlite3_step(q) == SQLITE_ROW)
-			notes = sqlite3_column_int(q, 0);
-	}
-	sqlite3_finalize(q);
+	note_until_stored(h);
 	sqlite3_close(h);
 	daq_pipe_stats(f.p, &st);
 	if (strstr(st.writer_error, "storing failed") == NULL ||
@@ -1699,6 +1707,42 @@ close_refused_while_full(const char *path)
 }
 
 /*
+ * f's database set to refuse closes (close_refused_while_full), run 0
+ * opened with scans scans of the pattern, and its close asked for: *d is
+ * that close's completion, failed (the close kept for a retry).
+ */
+static void
+close_refused_run(struct pfx *f, int64_t scans, struct daq_done *d)
+{
+	uint32_t req;
+
+	close_refused_while_full(f->path);
+	open_run(f, 0);
+	push(f, 0, scans, 100, NULL);
+	assert_int_equal(daq_pipe_run_close(f->p, NULL, &req, NULL), 0);
+	wait_any(f->p, req, d);
+	assert_false(d->ok);
+}
+
+/* The completion of a kept close's retry into *d (10 s at most). */
+static void
+wait_retried(struct pfx *f, struct daq_done *d)
+{
+	double t0;
+	int seen = 0;
+
+	for (t0 = util_mono_s(); !seen; ) {
+		struct pollfd pfd = { daq_pipe_done_fd(f->p), POLLIN, 0 };
+		while (!seen && daq_pipe_done_next(f->p, d) == 1)
+			seen = d->retried;
+		if (!seen && util_mono_s() - t0 > 10.0)
+			fail_msg("no completion for the retried close in 10 s");
+		if (!seen)
+			poll(&pfd, 1, 100);
+	}
+}
+
+/*
  * A kept close whose run is no longer open (closed by another program,
  * e.g. a second tankd marking it interrupted) is dropped, not retried for
  * ever: no run opens while a close is kept, so the pipeline would refuse
@@ -1715,12 +1759,7 @@ close_pending_run_closed_elsewhere(void **state)
 
 	assert_non_null(rq);
 	pfx_open(&f, 0.25, 10.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	/* another program closes run 1; the "disk" stays full for the writer */
 	sql_on(f.path, "BEGIN; UPDATE ctl SET full = 0; UPDATE runs SET status = 'interrupted' "
 	    "WHERE id = 1; UPDATE ctl SET full = 1; COMMIT;");
@@ -1812,17 +1851,11 @@ close_retried_is_posted(void **state)
 	struct pfx f;
 	struct daq_done d;
 	struct db_run r;
-	uint32_t req;
 	double t0;
 	int seen = 0;
 
 	pfx_open(&f, 0.25, 10.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	assert_false(d.retried);
 	sql_on(f.path, "UPDATE ctl SET full = 0");
 	t0 = util_mono_s();
@@ -1879,33 +1912,17 @@ close_refused_keeps_scans(void **state)
 	struct pfx f;
 	struct daq_done d;
 	struct db_run r;
-	uint32_t req;
-	double t0;
-	int seen = 0;
 
 	(void)state;
 	pfx_open(&f, 10.0, 20.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	/* stored while the close waits: the retry cannot be what stored them */
 	assert_int_equal(check_stored(f.path, 1, 0, 1 << 30), 300);	/* one block here */
 	get_run(f.path, 1, &r, NULL, NULL);
 	assert_string_equal(r.status, "open");
 	assert_int_equal(r.scan_count, 300);
 	sql_on(f.path, "UPDATE ctl SET full = 0");
-	for (t0 = util_mono_s(); !seen; ) {
-		struct pollfd pfd = { daq_pipe_done_fd(f.p), POLLIN, 0 };
-		while (!seen && daq_pipe_done_next(f.p, &d) == 1)
-			seen = d.retried;
-		if (!seen && util_mono_s() - t0 > 10.0)
-			fail_msg("no completion for the retried close in 10 s");
-		if (!seen)
-			poll(&pfd, 1, 100);
-	}
+	wait_retried(&f, &d);
 	assert_string_equal(d.status, "disk_full");
 	assert_int_equal(d.scans, 300);
 	daq_pipe_close(f.p, NULL);
@@ -1935,12 +1952,7 @@ session_while_close_kept(void **state)
 
 	(void)state;
 	pfx_open(&f, 0.25, 10.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	memset(&s, 0, sizeof s);
 	s.water_temperature_c = s.scale = NAN;
 	assert_int_equal(daq_pipe_session(f.p, &s, &req, NULL), 0);
@@ -1974,7 +1986,6 @@ kept_close_retry_gives_up_said(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
-	uint32_t req;
 	int64_t refusals = 0;
 	double t0;
 	int said = 0;
@@ -1986,12 +1997,7 @@ kept_close_retry_gives_up_said(void **state)
 	pfx_open(&f, 0.25, 10.0, 0);
 	g_busy_ms = g_lock_wait_ms = 0;
 	g_lock_refusals = NULL;
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
 	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
 	for (t0 = util_mono_s(); __atomic_load_n(&refusals, __ATOMIC_RELAXED) < 2; usleep(10000))
@@ -2205,10 +2211,8 @@ data_failure_outlives_lock_wait(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
-	sqlite3_stmt *q;
 	uint32_t req;
 	double t0;
-	int notes = 0;
 
 	(void)state;
 	g_busy_ms = 20;
@@ -2234,16 +2238,7 @@ data_failure_outlives_lock_wait(void **state)
 	/* the message stands until the lock is released (60 s at most) */
 	writer_error_until_says(f.p, "the writer waits", "the note does not wait for the lock", &st);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
-	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
-	    -1, &q, NULL), SQLITE_OK);
-	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the note was never stored");
-		sqlite3_reset(q);
-		if (sqlite3_step(q) == SQLITE_ROW)
-			notes = sqlite3_column_int(q, 0);
-	}
-	sqlite3_finalize(q);
+	note_until_stored(h);
 	sqlite3_close(h);
 	daq_pipe_stats(f.p, &st);
 	if (strstr(st.writer_error, "disk full (test)") == NULL ||
@@ -2286,20 +2281,12 @@ kept_close_failure_outlives_lock_wait(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
-	uint32_t req;
-	double t0;
-	int seen = 0;
 
 	(void)state;
 	g_busy_ms = 20;
 	pfx_open(&f, 0.25, 10.0, 0);
 	g_busy_ms = 0;
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 600, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 600, &d);
 	daq_pipe_stats(f.p, &st);
 	if (strstr(st.writer_error, "disk full (test)") == NULL ||
 	    strstr(st.writer_error, "retried meanwhile") == NULL)
@@ -2313,15 +2300,7 @@ kept_close_failure_outlives_lock_wait(void **state)
 	assert_int_equal(sqlite3_exec(h, "UPDATE ctl SET full = 0; COMMIT", NULL, NULL, NULL),
 	    SQLITE_OK);
 	sqlite3_close(h);
-	for (t0 = util_mono_s(); !seen; ) {
-		struct pollfd pfd = { daq_pipe_done_fd(f.p), POLLIN, 0 };
-		while (!seen && daq_pipe_done_next(f.p, &d) == 1)
-			seen = d.retried;
-		if (!seen && util_mono_s() - t0 > 10.0)
-			fail_msg("no completion for the retried close in 10 s");
-		if (!seen)
-			poll(&pfd, 1, 100);
-	}
+	wait_retried(&f, &d);
 	assert_string_equal(d.status, "disk_full");
 	daq_pipe_stats(f.p, &st);
 	if (strstr(st.writer_error, "disk full (test)") == NULL ||
@@ -2522,12 +2501,7 @@ close_pending_twice(void **state)
 
 	assert_non_null(rq);
 	pfx_open(&f, 0.25, 10.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 500, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 500, &d);
 	run1 = 1;	/* the new database's first run */
 	/* a new session, then a second run while run 1's close is still refused */
 	memset(&s, 0, sizeof s);
