@@ -1007,6 +1007,22 @@ wait_any(struct daq_pipe *p, uint32_t req, struct daq_done *out)
 }
 
 /*
+ * A second connection to path holding its write lock (BEGIN IMMEDIATE,
+ * waiting up to 5 s to get it), as another program would; the caller
+ * commits and closes it.
+ */
+static sqlite3 *
+lock_hold(const char *path)
+{
+	sqlite3 *h;
+
+	assert_int_equal(sqlite3_open(path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	return h;
+}
+
+/*
  * Wait (10 s at most, then fail naming what) until writer_error says
  * text; *st is the stats that said it.
  */
@@ -1048,9 +1064,7 @@ writer_waits_for_lock(void **state)
 	g_busy_ms = 0;
 	open_run(&f, 0);
 	/* the writer is idle once the run's opening is stored: the lock is free */
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	push(&f, 0, 1500, 100, NULL);
 	writer_error_until_says(f.p, "holds the database's lock; the writer waits", "the writer does not wait for the lock", &st);
 	/* tankd's budget, README's 60 s (lock_wait_ms 0 here) */
@@ -1110,9 +1124,7 @@ lock_until_writer_waits(struct pfx *f, char *said, size_t n)
 
 	if (said)
 		said[0] = '\0';
-	assert_int_equal(sqlite3_open(f->path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f->path);
 	/* the lock held, nothing the writer stores can change writer_error but meeting it */
 	daq_pipe_stats(f->p, &st);
 	snprintf(before, sizeof before, "%s", st.writer_error);
@@ -1387,9 +1399,7 @@ coalesce_case(int sample_bytes)
 	pfx_open_bytes(&f, 0.25, 1.0, 0, sample_bytes);
 	g_busy_ms = 0;
 	open_run(&f, 0);
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	/* a block's worth: the writer takes it and waits for the lock to store it */
 	push(&f, 0, 250, 10, NULL);
 	t0 = util_mono_s();
@@ -2231,9 +2241,7 @@ data_failure_outlives_lock_wait(void **state)
 		usleep(20000);
 	} while (strstr(st.writer_error, "disk full (test)") == NULL);
 	sql_on(f.path, "UPDATE ctl SET full = 0");
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "behind the lock", NULL), 0);
 	/* the message stands until the lock is released (60 s at most) */
 	writer_error_until_says(f.p, "the writer waits", "the note does not wait for the lock", &st);
@@ -2245,9 +2253,7 @@ data_failure_outlives_lock_wait(void **state)
 	    strstr(st.writer_error, "storing went on") != NULL)
 		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
 	/* the close behind the lock too: its commit says storing went on, after the failure */
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
 	writer_error_until_says(f.p, "the writer waits", "the close does not wait for the lock", &st);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
@@ -2292,9 +2298,7 @@ kept_close_failure_outlives_lock_wait(void **state)
 	    strstr(st.writer_error, "retried meanwhile") == NULL)
 		fail_msg("writer_error after the failed close: '%s'", st.writer_error);
 	/* the idle retry (every 0.2 s) meets the lock and waits for it */
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	writer_error_until_says(f.p, "the writer waits", "the retry does not wait for the lock", &st);
 	/* room again, and the lock let go, in one commit */
 	assert_int_equal(sqlite3_exec(h, "UPDATE ctl SET full = 0; COMMIT", NULL, NULL, NULL),
@@ -3589,7 +3593,6 @@ one_scan_lost_said(void **state)
 	sqlite3 *h;
 	uint32_t req;
 	int64_t k;
-	double t0;
 
 	(void)state;
 	g_block_scans = 1;
@@ -3614,17 +3617,9 @@ one_scan_lost_said(void **state)
 	pfx_open(&f, 0.25, 1.0, 0);
 	g_busy_ms = 0;
 	open_run(&f, 0);
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	push(&f, 0, 250, 10, NULL);
-	for (t0 = util_mono_s();; usleep(10000)) {
-		daq_pipe_stats(f.p, &st);
-		if (strstr(st.writer_error, "the writer waits"))
-			break;
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the writer never waited for the lock: '%s'", st.writer_error);
-	}
+	writer_error_until_says(f.p, "the writer waits", "the writer never waited for the lock", &st);
 	for (k = 250; k < 1000; k += 10)
 		push(&f, k, 10, 10, NULL);
 	push(&f, 1000, 1, 1, NULL);
