@@ -1227,6 +1227,45 @@ lock_wait_one_budget(void **state)
 	pfx_cleanup(&f);
 }
 
+/*
+ * While a run's data are not stored, writer_error must name why (their
+ * failure) and not yet say storing went on: a note or a lock's release
+ * since is no commit of the run's data.
+ */
+static void
+data_failure_still_said(struct daq_pipe *p, const char *why)
+{
+	struct daq_pipe_stats st;
+
+	daq_pipe_stats(p, &st);
+	if (strstr(st.writer_error, why) == NULL ||
+	    strstr(st.writer_error, "storing went on") != NULL)
+		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+}
+
+/*
+ * The close req of a run whose data failed to be stored for why: it
+ * completes disk_full, its commit appends "; storing went on at" to why
+ * in writer_error, and the run's disk_full event names why.  Closes the
+ * pipe.
+ */
+static void
+disk_full_close_said(struct pfx *f, uint32_t req, const char *why)
+{
+	struct daq_pipe_stats st;
+	struct daq_done d;
+	char want[160];
+
+	wait_done(f->p, req, &d);
+	assert_string_equal(d.status, "disk_full");
+	daq_pipe_stats(f->p, &st);
+	snprintf(want, sizeof want, "%s; storing went on at ", why);
+	if (strstr(st.writer_error, want) == NULL)
+		fail_msg("writer_error once the close is stored: '%s'", st.writer_error);
+	daq_pipe_close(f->p, NULL);
+	disk_full_event_says(f->path, d.run_id, why);
+}
+
 /* Wait until h sees a note in events, stored past the lock (10 s at most). */
 static void
 note_until_stored(sqlite3 *h)
@@ -1263,7 +1302,6 @@ static void
 lock_give_up_stays_said(void **state)
 {
 	struct pfx f;
-	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
 	uint32_t req;
@@ -1281,17 +1319,9 @@ lock_give_up_stays_said(void **state)
 	/* the note is stored (its own transaction, past the lock) */
 	note_until_stored(h);
 	sqlite3_close(h);
-	daq_pipe_stats(f.p, &st);
-	if (strstr(st.writer_error, "storing failed") == NULL ||
-	    strstr(st.writer_error, "storing went on") != NULL)
-		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+	data_failure_still_said(f.p, "storing failed");
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_done(f.p, req, &d);
-	assert_string_equal(d.status, "disk_full");
-	daq_pipe_stats(f.p, &st);
-	assert_non_null(strstr(st.writer_error, "storing failed; storing went on at "));
-	daq_pipe_close(f.p, NULL);
-	disk_full_event_says(f.path, d.run_id, "storing failed");
+	disk_full_close_said(&f, req, "storing failed");
 	pfx_cleanup(&f);
 }
 
@@ -2218,7 +2248,6 @@ static void
 data_failure_outlives_lock_wait(void **state)
 {
 	struct pfx f;
-	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
 	uint32_t req;
@@ -2248,23 +2277,14 @@ data_failure_outlives_lock_wait(void **state)
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	note_until_stored(h);
 	sqlite3_close(h);
-	daq_pipe_stats(f.p, &st);
-	if (strstr(st.writer_error, "disk full (test)") == NULL ||
-	    strstr(st.writer_error, "storing went on") != NULL)
-		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+	data_failure_still_said(f.p, "disk full (test)");
 	/* the close behind the lock too: its commit says storing went on, after the failure */
 	h = lock_hold(f.path);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
 	writer_error_until_says(f.p, "the writer waits", "the close does not wait for the lock", &st);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	sqlite3_close(h);
-	wait_done(f.p, req, &d);
-	assert_string_equal(d.status, "disk_full");
-	daq_pipe_stats(f.p, &st);
-	if (strstr(st.writer_error, "disk full (test); storing went on at ") == NULL)
-		fail_msg("writer_error once the close is stored: '%s'", st.writer_error);
-	daq_pipe_close(f.p, NULL);
-	disk_full_event_says(f.path, d.run_id, "disk full (test)");
+	disk_full_close_said(&f, req, "disk full (test)");
 	pfx_cleanup(&f);
 }
 
