@@ -37,21 +37,31 @@ struct run {
 	char out[32768], err[4096];
 };
 
-/* Start the peer: it takes one connection, reads the request, sends reply (len bytes), closes. */
-static pid_t
-peer_start(const char *reply, size_t len)
+/* The peer's socket at sock (a stale one removed first), listening with backlog. */
+static int
+peer_listen(int backlog)
 {
 	struct sockaddr_un sa;
-	pid_t pid;
-	int fd, c;
+	int fd;
 
 	unlink(sock);
 	memset(&sa, 0, sizeof sa);
 	sa.sun_family = AF_UNIX;
 	snprintf(sa.sun_path, sizeof sa.sun_path, "%.107s", sock);
 	if ((fd = socket(AF_UNIX, SOCK_STREAM, 0)) < 0 ||
-	    bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0 || listen(fd, 1) != 0)
+	    bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0 || listen(fd, backlog) != 0)
 		fail_msg("peer socket: %s", strerror(errno));
+	return fd;
+}
+
+/* Start the peer: it takes one connection, reads the request, sends reply (len bytes), closes. */
+static pid_t
+peer_start(const char *reply, size_t len)
+{
+	pid_t pid;
+	int fd, c;
+
+	fd = peer_listen(1);
 	if ((pid = fork()) == 0) {
 		char req[2048];
 		size_t off = 0;
@@ -588,17 +598,10 @@ peer_late_reply(void)
 	static const char start_ok[] = "ok run=5 seq=1 session=1 kind=run duration_s=0\n";
 	static const char status_ok[] = "ok state=recording run=5 seq=1 kind=run names=speed "
 	    "units=m/s\n";
-	struct sockaddr_un sa;
 	pid_t pid;
 	int fd, c1, c2;
 
-	unlink(sock);
-	memset(&sa, 0, sizeof sa);
-	sa.sun_family = AF_UNIX;
-	snprintf(sa.sun_path, sizeof sa.sun_path, "%.107s", sock);
-	if ((fd = socket(AF_UNIX, SOCK_STREAM, 0)) < 0 ||
-	    bind(fd, (struct sockaddr *)&sa, sizeof sa) != 0 || listen(fd, 2) != 0)
-		fail_msg("peer socket: %s", strerror(errno));
+	fd = peer_listen(2);
 	if ((pid = fork()) == 0) {
 		char ch;
 
