@@ -7,6 +7,7 @@
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
+. "$TOP/tests/lib_rig.sh"
 tmp=$(mktemp -d /tmp/t_daq_kill.XXXXXX)
 pid=
 cleanup() {
@@ -35,20 +36,13 @@ quantity = speed
 channel = 1
 quantity = drag
 CONF
-start() {
-	"$BIN/tankd" -d -f "$tmp/tankd.conf" 2>> "$tmp/tankd.log" &
-	pid=$!
-	i=0
-	while ! "$BIN/tank" status > /dev/null 2>&1; do
-		i=$((i + 1)); [ $i -lt 100 ] || { cat "$tmp/tankd.log"; exit 1; }
-		sleep 0.1
-	done
-}
+# start N: tankd's Nth start (its log tankd.N.log)
+start() { rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.$1.log" "$tmp/tankd.sock"; }
 blocks() {
 	sqlite3 "$tmp/tank.db" "SELECT run_id, channel_idx, first_scan, n, crc32, hex(raw) FROM blocks ORDER BY 1, 2, 3"
 }
 export TANK_SOCKET="$tmp/tankd.sock"
-start
+start 1
 "$BIN/tank" session new > /dev/null
 "$BIN/tank" run start --zero --duration 0.2 > /dev/null
 "$BIN/tank" run wait > /dev/null
@@ -67,7 +61,7 @@ if [ -n "$(comm -23 "$tmp/before" "$tmp/after")" ]; then
 fi
 sqlite3 "$tmp/tank.db" "SELECT status FROM runs WHERE id = 2" | grep -qx open
 
-start
+start 2
 sqlite3 "$tmp/tank.db" "SELECT status FROM runs WHERE id = 2" | grep -qx interrupted
 sqlite3 "$tmp/tank.db" "SELECT status FROM runs WHERE id = 1" | grep -qx ok
 sqlite3 "$tmp/tank.db" "SELECT scan_count = (SELECT sum(n) FROM blocks WHERE run_id = 2 AND channel_idx = 0) FROM runs WHERE id = 2" | grep -qx 1
