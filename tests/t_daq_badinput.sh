@@ -5,9 +5,8 @@
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
-tmp=$(mktemp -d /tmp/t_daq_badinput.XXXXXX)
-pid=
-trap '[ -z "$pid" ] || kill -TERM "$pid" 2>/dev/null || :; rm -rf "$tmp"' EXIT
+. "$TOP/tests/lib_rig.sh"
+rig_tmp t_daq_badinput
 cp "$TOP/tests/data/response.csv" "$TOP/tests/data/session.db" "$tmp/"
 fails=0
 
@@ -212,18 +211,9 @@ response = e-response.csv
 [channel drag]
 channel = 1
 quantity = drag"
-"$BIN/tankd" -d -f "$tmp/c.conf" > /dev/null 2> "$tmp/e.log" &
-pid=$!
-i=0
-until "$BIN/tank" status --socket "$tmp/e.sock" > /dev/null 2>&1; do
-	i=$((i + 1))
-	[ $i -lt 100 ] && kill -0 "$pid" 2>/dev/null || { cat "$tmp/e.log"; exit 1; }
-	sleep 0.1
-done
+rig_tankd_start "$tmp/c.conf" "$tmp/e.log" "$tmp/e.sock"
 "$BIN/tank" session new --socket "$tmp/e.sock" --tank t --model m > /dev/null
-kill -TERM "$pid"
-wait "$pid" || { echo "tankd exited $? at SIGTERM"; cat "$tmp/e.log"; exit 1; }
-pid=
+rig_tankd_stop || { echo "tankd exited $? at SIGTERM"; cat "$tmp/e.log"; exit 1; }
 [ "$(sqlite3 "$tmp/empty.db" "SELECT count(*) FROM sessions; SELECT count(*) FROM runs")" = "1
 0" ] || { echo "tank session new did not leave one session without runs"; exit 1; }
 sum_empty=$(cksum < "$tmp/empty.db")
