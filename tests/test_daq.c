@@ -1007,6 +1007,22 @@ wait_any(struct daq_pipe *p, uint32_t req, struct daq_done *out)
 }
 
 /*
+ * A second connection to path holding its write lock (BEGIN IMMEDIATE,
+ * waiting up to 5 s to get it), as another program would; the caller
+ * commits and closes it.
+ */
+static sqlite3 *
+lock_hold(const char *path)
+{
+	sqlite3 *h;
+
+	assert_int_equal(sqlite3_open(path, &h), SQLITE_OK);
+	sqlite3_busy_timeout(h, 5000);
+	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	return h;
+}
+
+/*
  * Wait (10 s at most, then fail naming what) until writer_error says
  * text; *st is the stats that said it.
  */
@@ -1048,9 +1064,7 @@ writer_waits_for_lock(void **state)
 	g_busy_ms = 0;
 	open_run(&f, 0);
 	/* the writer is idle once the run's opening is stored: the lock is free */
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	push(&f, 0, 1500, 100, NULL);
 	writer_error_until_says(f.p, "holds the database's lock; the writer waits", "the writer does not wait for the lock", &st);
 	/* tankd's budget, README's 60 s (lock_wait_ms 0 here) */
@@ -1110,9 +1124,7 @@ lock_until_writer_waits(struct pfx *f, char *said, size_t n)
 
 	if (said)
 		said[0] = '\0';
-	assert_int_equal(sqlite3_open(f->path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f->path);
 	/* the lock held, nothing the writer stores can change writer_error but meeting it */
 	daq_pipe_stats(f->p, &st);
 	snprintf(before, sizeof before, "%s", st.writer_error);
@@ -1216,6 +1228,65 @@ lock_wait_one_budget(void **state)
 }
 
 /*
+ * While a run's data are not stored, writer_error must name why (their
+ * failure) and not yet say storing went on: a note or a lock's release
+ * since is no commit of the run's data.
+ */
+static void
+data_failure_still_said(struct daq_pipe *p, const char *why)
+{
+	struct daq_pipe_stats st;
+
+	daq_pipe_stats(p, &st);
+	if (strstr(st.writer_error, why) == NULL ||
+	    strstr(st.writer_error, "storing went on") != NULL)
+		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+}
+
+/*
+ * The close req of a run whose data failed to be stored for why: it
+ * completes disk_full, its commit appends "; storing went on at" to why
+ * in writer_error, and the run's disk_full event names why.  Closes the
+ * pipe.
+ */
+static void
+disk_full_close_said(struct pfx *f, uint32_t req, const char *why)
+{
+	struct daq_pipe_stats st;
+	struct daq_done d;
+	char want[160];
+
+	wait_done(f->p, req, &d);
+	assert_string_equal(d.status, "disk_full");
+	daq_pipe_stats(f->p, &st);
+	snprintf(want, sizeof want, "%s; storing went on at ", why);
+	if (strstr(st.writer_error, want) == NULL)
+		fail_msg("writer_error once the close is stored: '%s'", st.writer_error);
+	daq_pipe_close(f->p, NULL);
+	disk_full_event_says(f->path, d.run_id, why);
+}
+
+/* Wait until h sees a note in events, stored past the lock (10 s at most). */
+static void
+note_until_stored(sqlite3 *h)
+{
+	sqlite3_stmt *q;
+	double t0;
+	int notes = 0;
+
+	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
+	    -1, &q, NULL), SQLITE_OK);
+	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the note was never stored");
+		sqlite3_reset(q);
+		if (sqlite3_step(q) == SQLITE_ROW)
+			notes = sqlite3_column_int(q, 0);
+	}
+	sqlite3_finalize(q);
+}
+
+/*
  * A lock wait that gave up mid-run (200 ms here, busy timeout 20 ms)
  * fails the run's data: the rest of the run is not stored.  An operator's
  * note stored once the lock is free must not say storing went on: the
@@ -1231,13 +1302,9 @@ static void
 lock_give_up_stays_said(void **state)
 {
 	struct pfx f;
-	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
-	sqlite3_stmt *q;
 	uint32_t req;
-	double t0;
-	int notes = 0;
 
 	(void)state;
 	g_busy_ms = 20;
@@ -1250,28 +1317,11 @@ lock_give_up_stays_said(void **state)
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "after the lock", NULL), 0);
 	/* the note is stored (its own transaction, past the lock) */
-	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
-	    -1, &q, NULL), SQLITE_OK);
-	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the note was never stored");
-		sqlite3_reset(q);
-		if (sqlite3_step(q) == SQLITE_ROW)
-			notes = sqlite3_column_int(q, 0);
-	}
-	sqlite3_finalize(q);
+	note_until_stored(h);
 	sqlite3_close(h);
-	daq_pipe_stats(f.p, &st);
-	if (strstr(st.writer_error, "storing failed") == NULL ||
-	    strstr(st.writer_error, "storing went on") != NULL)
-		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+	data_failure_still_said(f.p, "storing failed");
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_done(f.p, req, &d);
-	assert_string_equal(d.status, "disk_full");
-	daq_pipe_stats(f.p, &st);
-	assert_non_null(strstr(st.writer_error, "storing failed; storing went on at "));
-	daq_pipe_close(f.p, NULL);
-	disk_full_event_says(f.path, d.run_id, "storing failed");
+	disk_full_close_said(&f, req, "storing failed");
 	pfx_cleanup(&f);
 }
 
@@ -1379,9 +1429,7 @@ coalesce_case(int sample_bytes)
 	pfx_open_bytes(&f, 0.25, 1.0, 0, sample_bytes);
 	g_busy_ms = 0;
 	open_run(&f, 0);
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	/* a block's worth: the writer takes it and waits for the lock to store it */
 	push(&f, 0, 250, 10, NULL);
 	t0 = util_mono_s();
@@ -1699,6 +1747,42 @@ close_refused_while_full(const char *path)
 }
 
 /*
+ * f's database set to refuse closes (close_refused_while_full), run 0
+ * opened with scans scans of the pattern, and its close asked for: *d is
+ * that close's completion, failed (the close kept for a retry).
+ */
+static void
+close_refused_run(struct pfx *f, int64_t scans, struct daq_done *d)
+{
+	uint32_t req;
+
+	close_refused_while_full(f->path);
+	open_run(f, 0);
+	push(f, 0, scans, 100, NULL);
+	assert_int_equal(daq_pipe_run_close(f->p, NULL, &req, NULL), 0);
+	wait_any(f->p, req, d);
+	assert_false(d->ok);
+}
+
+/* The completion of a kept close's retry into *d (10 s at most). */
+static void
+wait_retried(struct pfx *f, struct daq_done *d)
+{
+	double t0;
+	int seen = 0;
+
+	for (t0 = util_mono_s(); !seen; ) {
+		struct pollfd pfd = { daq_pipe_done_fd(f->p), POLLIN, 0 };
+		while (!seen && daq_pipe_done_next(f->p, d) == 1)
+			seen = d->retried;
+		if (!seen && util_mono_s() - t0 > 10.0)
+			fail_msg("no completion for the retried close in 10 s");
+		if (!seen)
+			poll(&pfd, 1, 100);
+	}
+}
+
+/*
  * A kept close whose run is no longer open (closed by another program,
  * e.g. a second tankd marking it interrupted) is dropped, not retried for
  * ever: no run opens while a close is kept, so the pipeline would refuse
@@ -1715,12 +1799,7 @@ close_pending_run_closed_elsewhere(void **state)
 
 	assert_non_null(rq);
 	pfx_open(&f, 0.25, 10.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	/* another program closes run 1; the "disk" stays full for the writer */
 	sql_on(f.path, "BEGIN; UPDATE ctl SET full = 0; UPDATE runs SET status = 'interrupted' "
 	    "WHERE id = 1; UPDATE ctl SET full = 1; COMMIT;");
@@ -1812,17 +1891,11 @@ close_retried_is_posted(void **state)
 	struct pfx f;
 	struct daq_done d;
 	struct db_run r;
-	uint32_t req;
 	double t0;
 	int seen = 0;
 
 	pfx_open(&f, 0.25, 10.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	assert_false(d.retried);
 	sql_on(f.path, "UPDATE ctl SET full = 0");
 	t0 = util_mono_s();
@@ -1879,33 +1952,17 @@ close_refused_keeps_scans(void **state)
 	struct pfx f;
 	struct daq_done d;
 	struct db_run r;
-	uint32_t req;
-	double t0;
-	int seen = 0;
 
 	(void)state;
 	pfx_open(&f, 10.0, 20.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	/* stored while the close waits: the retry cannot be what stored them */
 	assert_int_equal(check_stored(f.path, 1, 0, 1 << 30), 300);	/* one block here */
 	get_run(f.path, 1, &r, NULL, NULL);
 	assert_string_equal(r.status, "open");
 	assert_int_equal(r.scan_count, 300);
 	sql_on(f.path, "UPDATE ctl SET full = 0");
-	for (t0 = util_mono_s(); !seen; ) {
-		struct pollfd pfd = { daq_pipe_done_fd(f.p), POLLIN, 0 };
-		while (!seen && daq_pipe_done_next(f.p, &d) == 1)
-			seen = d.retried;
-		if (!seen && util_mono_s() - t0 > 10.0)
-			fail_msg("no completion for the retried close in 10 s");
-		if (!seen)
-			poll(&pfd, 1, 100);
-	}
+	wait_retried(&f, &d);
 	assert_string_equal(d.status, "disk_full");
 	assert_int_equal(d.scans, 300);
 	daq_pipe_close(f.p, NULL);
@@ -1935,12 +1992,7 @@ session_while_close_kept(void **state)
 
 	(void)state;
 	pfx_open(&f, 0.25, 10.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	memset(&s, 0, sizeof s);
 	s.water_temperature_c = s.scale = NAN;
 	assert_int_equal(daq_pipe_session(f.p, &s, &req, NULL), 0);
@@ -1974,7 +2026,6 @@ kept_close_retry_gives_up_said(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
-	uint32_t req;
 	int64_t refusals = 0;
 	double t0;
 	int said = 0;
@@ -1986,12 +2037,7 @@ kept_close_retry_gives_up_said(void **state)
 	pfx_open(&f, 0.25, 10.0, 0);
 	g_busy_ms = g_lock_wait_ms = 0;
 	g_lock_refusals = NULL;
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 300, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 300, &d);
 	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
 	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
 	for (t0 = util_mono_s(); __atomic_load_n(&refusals, __ATOMIC_RELAXED) < 2; usleep(10000))
@@ -2202,13 +2248,10 @@ static void
 data_failure_outlives_lock_wait(void **state)
 {
 	struct pfx f;
-	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
-	sqlite3_stmt *q;
 	uint32_t req;
 	double t0;
-	int notes = 0;
 
 	(void)state;
 	g_busy_ms = 20;
@@ -2227,43 +2270,21 @@ data_failure_outlives_lock_wait(void **state)
 		usleep(20000);
 	} while (strstr(st.writer_error, "disk full (test)") == NULL);
 	sql_on(f.path, "UPDATE ctl SET full = 0");
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "behind the lock", NULL), 0);
 	/* the message stands until the lock is released (60 s at most) */
 	writer_error_until_says(f.p, "the writer waits", "the note does not wait for the lock", &st);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
-	assert_int_equal(sqlite3_prepare_v2(h, "SELECT count(*) FROM events WHERE kind = 'note'",
-	    -1, &q, NULL), SQLITE_OK);
-	for (t0 = util_mono_s(); notes == 0; usleep(10000)) {
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the note was never stored");
-		sqlite3_reset(q);
-		if (sqlite3_step(q) == SQLITE_ROW)
-			notes = sqlite3_column_int(q, 0);
-	}
-	sqlite3_finalize(q);
+	note_until_stored(h);
 	sqlite3_close(h);
-	daq_pipe_stats(f.p, &st);
-	if (strstr(st.writer_error, "disk full (test)") == NULL ||
-	    strstr(st.writer_error, "storing went on") != NULL)
-		fail_msg("writer_error while the run's data are not stored: '%s'", st.writer_error);
+	data_failure_still_said(f.p, "disk full (test)");
 	/* the close behind the lock too: its commit says storing went on, after the failure */
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
 	writer_error_until_says(f.p, "the writer waits", "the close does not wait for the lock", &st);
 	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
 	sqlite3_close(h);
-	wait_done(f.p, req, &d);
-	assert_string_equal(d.status, "disk_full");
-	daq_pipe_stats(f.p, &st);
-	if (strstr(st.writer_error, "disk full (test); storing went on at ") == NULL)
-		fail_msg("writer_error once the close is stored: '%s'", st.writer_error);
-	daq_pipe_close(f.p, NULL);
-	disk_full_event_says(f.path, d.run_id, "disk full (test)");
+	disk_full_close_said(&f, req, "disk full (test)");
 	pfx_cleanup(&f);
 }
 
@@ -2286,42 +2307,24 @@ kept_close_failure_outlives_lock_wait(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	sqlite3 *h;
-	uint32_t req;
-	double t0;
-	int seen = 0;
 
 	(void)state;
 	g_busy_ms = 20;
 	pfx_open(&f, 0.25, 10.0, 0);
 	g_busy_ms = 0;
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 600, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 600, &d);
 	daq_pipe_stats(f.p, &st);
 	if (strstr(st.writer_error, "disk full (test)") == NULL ||
 	    strstr(st.writer_error, "retried meanwhile") == NULL)
 		fail_msg("writer_error after the failed close: '%s'", st.writer_error);
 	/* the idle retry (every 0.2 s) meets the lock and waits for it */
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	writer_error_until_says(f.p, "the writer waits", "the retry does not wait for the lock", &st);
 	/* room again, and the lock let go, in one commit */
 	assert_int_equal(sqlite3_exec(h, "UPDATE ctl SET full = 0; COMMIT", NULL, NULL, NULL),
 	    SQLITE_OK);
 	sqlite3_close(h);
-	for (t0 = util_mono_s(); !seen; ) {
-		struct pollfd pfd = { daq_pipe_done_fd(f.p), POLLIN, 0 };
-		while (!seen && daq_pipe_done_next(f.p, &d) == 1)
-			seen = d.retried;
-		if (!seen && util_mono_s() - t0 > 10.0)
-			fail_msg("no completion for the retried close in 10 s");
-		if (!seen)
-			poll(&pfd, 1, 100);
-	}
+	wait_retried(&f, &d);
 	assert_string_equal(d.status, "disk_full");
 	daq_pipe_stats(f.p, &st);
 	if (strstr(st.writer_error, "disk full (test)") == NULL ||
@@ -2522,12 +2525,7 @@ close_pending_twice(void **state)
 
 	assert_non_null(rq);
 	pfx_open(&f, 0.25, 10.0, 0);
-	close_refused_while_full(f.path);
-	open_run(&f, 0);
-	push(&f, 0, 500, 100, NULL);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_any(f.p, req, &d);
-	assert_false(d.ok);
+	close_refused_run(&f, 500, &d);
 	run1 = 1;	/* the new database's first run */
 	/* a new session, then a second run while run 1's close is still refused */
 	memset(&s, 0, sizeof s);
@@ -3101,40 +3099,31 @@ clip_storm(void **state)
 }
 
 /*
- * daq_pipe_room's contract for paced producers (a replay): pushing no
- * more than it says loses nothing, even when the scans bring a clip storm
- * (16 channels x 10 episode events from one chunk).  Before, the room
- * counted data slots only: the storm's events took the slots its later
- * chunks were promised, so those chunks were dropped as an overrun and
- * most events not queued (a replay of such a recording came out changed,
- * exit 0).  The buffer here is the smallest (4 data slots), the writer
- * slowed, so the storm meets a nearly full ring.
+ * Scans 0..total-1 of storm_value into f's open run as tankd's sources
+ * push them: never more than daq_pipe_room offers (nor read_max at once),
+ * waiting while it is 0 (20 s at most), failing at the first scan lost;
+ * with paced, a room of a few scans (neither 0 nor a whole
+ * DAQ_PIPE_PACED_READ) fails too.  Returns the number of reads.
  */
-static void
-room_holds_clip_storm(void **state)
+static size_t
+storm_feed(struct pfx *f, int64_t total, size_t read_max, int paced)
 {
-	static uint32_t buf[4096 * STORM_NCH];
-	const int64_t total = 2048;
-	struct pfx f;
-	struct daq_done d;
+	static uint32_t buf[DAQ_PIPE_PACED_READ * STORM_NCH];
 	struct daq_pipe_stats st;
-	struct db_run r;
-	struct db_event *ev;
-	size_t nev, i, m, k;
-	uint32_t req;
+	size_t m, k, reads = 0;
 	int64_t next = 0;
-	int episodes[STORM_NCH] = { 0 }, summaries = 0, c;
+	int c;
 	double t0 = util_mono_s();
 
-	(void)state;
-	pfx_open_nch(&f, STORM_NCH, 0.025, 0.05, 2, 0);
-	open_run(&f, 0);
+	assert_true(read_max <= DAQ_PIPE_PACED_READ);
 	while (next < total) {
-		m = daq_pipe_room(f.p);
+		m = daq_pipe_room(f->p);
+		if (paced && m != 0 && m < DAQ_PIPE_PACED_READ)
+			fail_msg("room %zu scans at scan %lld (read %zu)", m, (long long)next, reads);
 		if (m > (size_t)(total - next))
 			m = (size_t)(total - next);
-		if (m > 4096)
-			m = 4096;
+		if (m > read_max)
+			m = read_max;
 		if (m == 0) {
 			if (util_mono_s() - t0 > 20.0)
 				fail_msg("the room never opened at scan %lld", (long long)next);
@@ -3144,20 +3133,40 @@ room_holds_clip_storm(void **state)
 		for (k = 0; k < m; k++)
 			for (c = 0; c < STORM_NCH; c++)
 				buf[k * STORM_NCH + (size_t)c] = storm_value(next + (int64_t)k, c);
-		assert_int_equal(daq_pipe_scans(f.p, buf, m, next, NULL), m);
+		assert_int_equal(daq_pipe_scans(f->p, buf, m, next, NULL), m);
 		next += (int64_t)m;
-		daq_pipe_stats(f.p, &st);
+		reads++;
+		daq_pipe_stats(f->p, &st);
 		if (st.lost != 0)
 			fail_msg("%lld scans lost by scan %lld", (long long)st.lost, (long long)next);
 	}
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_done(f.p, req, &d);
+	return reads;
+}
+
+/*
+ * Close f's run of total storm scans and check that the room's promise
+ * held: the run ok with every scan stored as pushed, and its events only
+ * clips, each channel's 10 episodes (CLIP_EVENTS_MAX of the 12) and its
+ * summary, none saying an event could not be queued.  Closes the pipe.
+ */
+static void
+storm_check_kept(struct pfx *f, int64_t total)
+{
+	struct daq_done d;
+	struct db_run r;
+	struct db_event *ev;
+	size_t nev, i;
+	uint32_t req;
+	int episodes[STORM_NCH] = { 0 }, summaries = 0, c;
+
+	assert_int_equal(daq_pipe_run_close(f->p, NULL, &req, NULL), 0);
+	wait_done(f->p, req, &d);
 	assert_string_equal(d.status, "ok");
 	assert_int_equal(d.scans, total);
 	assert_int_equal(d.lost, 0);
-	daq_pipe_close(f.p, NULL);
-	assert_int_equal(check_stored_nch(f.path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), total);
-	get_run(f.path, d.run_id, &r, &ev, &nev);
+	daq_pipe_close(f->p, NULL);
+	assert_int_equal(check_stored_nch(f->path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), total);
+	get_run(f->path, d.run_id, &r, &ev, &nev);
 	assert_string_equal(r.status, "ok");
 	for (i = 0; i < nev; i++) {
 		if (strcmp(ev[i].kind, "clip") != 0)
@@ -3174,6 +3183,29 @@ room_holds_clip_storm(void **state)
 	for (c = 0; c < STORM_NCH; c++)
 		assert_int_equal(episodes[c], 10);	/* CLIP_EVENTS_MAX of the 12 */
 	free(ev);
+}
+
+/*
+ * daq_pipe_room's contract for paced producers (a replay): pushing no
+ * more than it says loses nothing, even when the scans bring a clip storm
+ * (16 channels x 10 episode events from one chunk).  Before, the room
+ * counted data slots only: the storm's events took the slots its later
+ * chunks were promised, so those chunks were dropped as an overrun and
+ * most events not queued (a replay of such a recording came out changed,
+ * exit 0).  The buffer here is the smallest (4 data slots), the writer
+ * slowed, so the storm meets a nearly full ring.
+ */
+static void
+room_holds_clip_storm(void **state)
+{
+	const int64_t total = 2048;
+	struct pfx f;
+
+	(void)state;
+	pfx_open_nch(&f, STORM_NCH, 0.025, 0.05, 2, 0);
+	open_run(&f, 0);
+	storm_feed(&f, total, 4096, 0);
+	storm_check_kept(&f, total);
 	pfx_cleanup(&f);
 }
 
@@ -3190,20 +3222,10 @@ room_holds_clip_storm(void **state)
 static void
 paced_room_offers_whole_reads(void **state)
 {
-	static uint32_t buf[DAQ_PIPE_PACED_READ * STORM_NCH];
 	const int64_t total = 3 * DAQ_PIPE_PACED_READ + 100;
 	struct daq_pipe_opts o;
 	struct util_err e;
 	struct pfx f;
-	struct daq_done d;
-	struct daq_pipe_stats st;
-	struct db_run r;
-	struct db_event *ev;
-	size_t nev, i, m, k, reads = 0;
-	uint32_t req;
-	int64_t next = 0;
-	int episodes[STORM_NCH] = { 0 }, summaries = 0, c;
-	double t0 = util_mono_s();
 
 	(void)state;
 	snprintf(f.dir, sizeof f.dir, "/tmp/test_daq.XXXXXX");
@@ -3222,55 +3244,8 @@ paced_room_offers_whole_reads(void **state)
 	o.paced = 1;
 	assert_int_equal(daq_pipe_open(&o, &f.p, &e), 0);
 	open_run(&f, 0);
-	while (next < total) {
-		m = daq_pipe_room(f.p);
-		if (m != 0 && m < DAQ_PIPE_PACED_READ)
-			fail_msg("room %zu scans at scan %lld (read %zu)", m, (long long)next, reads);
-		if (m > (size_t)(total - next))
-			m = (size_t)(total - next);
-		if (m > DAQ_PIPE_PACED_READ)
-			m = DAQ_PIPE_PACED_READ;
-		if (m == 0) {
-			if (util_mono_s() - t0 > 20.0)
-				fail_msg("the room never opened at scan %lld", (long long)next);
-			usleep(500);
-			continue;
-		}
-		for (k = 0; k < m; k++)
-			for (c = 0; c < STORM_NCH; c++)
-				buf[k * STORM_NCH + (size_t)c] = storm_value(next + (int64_t)k, c);
-		assert_int_equal(daq_pipe_scans(f.p, buf, m, next, NULL), m);
-		next += (int64_t)m;
-		reads++;
-		daq_pipe_stats(f.p, &st);
-		if (st.lost != 0)
-			fail_msg("%lld scans lost by scan %lld", (long long)st.lost, (long long)next);
-	}
-	assert_int_equal(reads, 4);
-	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
-	wait_done(f.p, req, &d);
-	assert_string_equal(d.status, "ok");
-	assert_int_equal(d.scans, total);
-	assert_int_equal(d.lost, 0);
-	daq_pipe_close(f.p, NULL);
-	assert_int_equal(check_stored_nch(f.path, d.run_id, STORM_NCH, 0, 25, storm_at, NULL), total);
-	get_run(f.path, d.run_id, &r, &ev, &nev);
-	assert_string_equal(r.status, "ok");
-	for (i = 0; i < nev; i++) {
-		if (strcmp(ev[i].kind, "clip") != 0)
-			fail_msg("unexpected %s event: %s", ev[i].kind, ev[i].detail);
-		c = ev[i].channel_idx;
-		assert_true(c >= 0 && c < STORM_NCH);
-		if (strstr(ev[i].detail, "clipped (raw 0 or maxdata) in 12 scans of the run")) {
-			assert_null(strstr(ev[i].detail, "could not be queued"));
-			summaries++;
-		} else
-			episodes[c]++;
-	}
-	assert_int_equal(summaries, STORM_NCH);
-	for (c = 0; c < STORM_NCH; c++)
-		assert_int_equal(episodes[c], 10);	/* CLIP_EVENTS_MAX of the 12 */
-	free(ev);
+	assert_int_equal(storm_feed(&f, total, DAQ_PIPE_PACED_READ, 1), 4);
+	storm_check_kept(&f, total);
 	pfx_cleanup(&f);
 }
 
@@ -3638,7 +3613,6 @@ one_scan_lost_said(void **state)
 	sqlite3 *h;
 	uint32_t req;
 	int64_t k;
-	double t0;
 
 	(void)state;
 	g_block_scans = 1;
@@ -3663,17 +3637,9 @@ one_scan_lost_said(void **state)
 	pfx_open(&f, 0.25, 1.0, 0);
 	g_busy_ms = 0;
 	open_run(&f, 0);
-	assert_int_equal(sqlite3_open(f.path, &h), SQLITE_OK);
-	sqlite3_busy_timeout(h, 5000);
-	assert_int_equal(sqlite3_exec(h, "BEGIN IMMEDIATE", NULL, NULL, NULL), SQLITE_OK);
+	h = lock_hold(f.path);
 	push(&f, 0, 250, 10, NULL);
-	for (t0 = util_mono_s();; usleep(10000)) {
-		daq_pipe_stats(f.p, &st);
-		if (strstr(st.writer_error, "the writer waits"))
-			break;
-		if (util_mono_s() - t0 > 10.0)
-			fail_msg("the writer never waited for the lock: '%s'", st.writer_error);
-	}
+	writer_error_until_says(f.p, "the writer waits", "the writer never waited for the lock", &st);
 	for (k = 250; k < 1000; k += 10)
 		push(&f, k, 10, 10, NULL);
 	push(&f, 1000, 1, 1, NULL);
