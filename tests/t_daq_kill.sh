@@ -56,7 +56,12 @@ pid=
 sqlite3 "$tmp/tank.db" "PRAGMA integrity_check" | grep -qx ok
 blocks > "$tmp/after"
 # every block seen committed before the kill is there, byte for byte
-if [ -n "$(comm -23 "$tmp/before" "$tmp/after")" ]; then
+# (comm wants both lists in its own collation's order; the query's is
+# numeric, first_scan 1000 before 200, and an unsorted input can hide a
+# missing line)
+LC_ALL=C sort "$tmp/before" > "$tmp/before.sorted"
+LC_ALL=C sort "$tmp/after" > "$tmp/after.sorted"
+if [ -n "$(LC_ALL=C comm -23 "$tmp/before.sorted" "$tmp/after.sorted")" ]; then
 	echo "committed blocks lost"; exit 1
 fi
 sqlite3 "$tmp/tank.db" "SELECT status FROM runs WHERE id = 2" | grep -qx open
