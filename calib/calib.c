@@ -539,17 +539,6 @@ calib_input_range(const struct calib *c, double *lo, double *hi)
 /* ---- apply and invert ---- */
 
 double
-calib_poly_eval(const double *coef, int order, double x)
-{
-	double v = 0.0;
-	int i;
-
-	for (i = order; i >= 0; i--)
-		v = v * x + coef[i];
-	return v;
-}
-
-double
 calib_apply(const struct calib *c, double input)
 {
 	return calib_poly_eval(c->coef, c->order, input);

@@ -85,9 +85,22 @@ int calib_date_parse(const char *s, double *t_s);
  * coef[0] + coef[1] x + ... + coef[order] x^order, by Horner from the top
  * coefficient: the one evaluation a record (calib_apply), a board's soft
  * calibration (calib_conv_to_volts) and a fit's residuals share, so that
- * the three round alike.
+ * the three round alike.  Inline here: calib_conv_to_volts calls it for
+ * every sample of a softcal channel tankd sums (zero runs, the speed
+ * channel), where the static copy it replaced was inlined; an out-of-line
+ * call in another file cost 5 more instructions a sample (37 against 32,
+ * an order-3 converter, callgrind).
  */
-double calib_poly_eval(const double *coef, int order, double x);
+static inline double
+calib_poly_eval(const double *coef, int order, double x)
+{
+	double v = 0.0;
+	int i;
+
+	for (i = order; i >= 0; i--)
+		v = v * x + coef[i];
+	return v;
+}
 /*
  * A root of fn on [lo, hi], whose ends the caller has found of opposite
  * signs: GSL's Brent solver, at most 200 iterations, until the bracket
