@@ -854,6 +854,52 @@ write_tmp(char *path, const char *text)
 	assert_int_equal(fclose(f), 0);
 }
 
+/*
+ * calib_poly_eval is Horner from the top coefficient, v = v x + c[i],
+ * for every order a converter holds (0..5, CALIB_CONV_MAX_ORDER): equal
+ * to the bit to the nesting written out by hand here, and a softcal
+ * converter's volts are that same evaluation at raw - origin.  The sum of
+ * c[i] x^i rounds differently for these numbers (checked below at order
+ * 5), so an evaluation in another order fails this.  Exact equality, no
+ * tolerance: the same operations in the same order give the same bits.
+ */
+static void
+test_poly_eval_horner(void **state)
+{
+	static const double c[6] = { 1.0 / 3, -2.0 / 7, 5.0 / 11, -3.0 / 13, 7.0 / 17, -1.0 / 19 };
+	static const double xs[] = { 0.1, -1.7, 3.3e-3 };
+	struct calib_conv cv;
+	struct util_err e;
+	size_t k;
+
+	(void)state;
+	for (k = 0; k < sizeof xs / sizeof xs[0]; k++) {
+		double x = xs[k], want[6], sum = 0.0, p = 1.0;
+		int n;
+
+		want[0] = c[0];
+		want[1] = c[1] * x + c[0];
+		want[2] = (c[2] * x + c[1]) * x + c[0];
+		want[3] = ((c[3] * x + c[2]) * x + c[1]) * x + c[0];
+		want[4] = (((c[4] * x + c[3]) * x + c[2]) * x + c[1]) * x + c[0];
+		want[5] = ((((c[5] * x + c[4]) * x + c[3]) * x + c[2]) * x + c[1]) * x + c[0];
+		for (n = 0; n <= 5; n++)
+			assert_true(calib_poly_eval(c, n, x) == want[n]);
+		for (n = 0; n <= 5; n++, p *= x)
+			sum += c[n] * p;
+		assert_true(sum != want[5]);	/* the numbers tell the two orders apart */
+	}
+	/* a converter: volts = poly(raw - origin), the origin taken off first */
+	util_err_clear(&e);
+	assert_int_equal(calib_conv_parse(&cv, "poly:32767.5:0.3333333333333333,"
+	    "-0.2857142857142857,0.45454545454545453,-0.23076923076923078,"
+	    "0.41176470588235292,-0.052631578947368418", -10, 10, 65535, &e), 0);
+	assert_int_equal(cv.order, 5);
+	assert_true(calib_conv_to_volts(&cv, 32767.6) ==
+	    calib_poly_eval(cv.coef, 5, 32767.6 - 32767.5));
+	assert_true(calib_conv_to_volts(&cv, 40000) == calib_poly_eval(cv.coef, 5, 40000 - 32767.5));
+}
+
 static void
 test_comedi_softcal(void **state)
 {
@@ -1224,6 +1270,7 @@ main(void)
 		cmocka_unit_test(test_points_long_comment),
 		cmocka_unit_test(test_points_decimal_comma),
 		cmocka_unit_test(test_points_indented_comment),
+		cmocka_unit_test(test_poly_eval_horner),
 		cmocka_unit_test(test_comedi_softcal),
 		cmocka_unit_test(test_conv_linear),
 		cmocka_unit_test(test_conv_empty_field),
