@@ -351,26 +351,25 @@ test_gnuplot_failures(void **state)
 	unlink(fake);
 }
 
-static void
-test_db_windows_results(void **state)
+/*
+ * A new database NAME in tmpdir holding one session with one open run
+ * (1 m/s nominal, 500 Hz, the sim source): its id.  The caller closes *db.
+ */
+static int64_t
+db_one_run(struct db **db, const char *name)
 {
 	char path[256];
-	struct db *db;
 	struct util_err err;
 	struct db_session s;
 	struct db_run r;
-	struct db_window w;
-	struct db_run_result rr, back;
-	struct db_chan_stats cs[2], *list;
-	size_t n;
 	int64_t sid, rid;
 
-	snprintf(path, sizeof path, "%s/t.db", tmpdir);
-	assert_int_equal(db_open(path, DB_OPEN_CREATE, 0, &db, &err), 0);
+	snprintf(path, sizeof path, "%s/%s", tmpdir, name);
+	assert_int_equal(db_open(path, DB_OPEN_CREATE, 0, db, &err), 0);
 	memset(&s, 0, sizeof s);
 	s.water_temperature_c = NAN;
 	s.scale = NAN;
-	assert_int_equal(db_session_create(db, &s, &sid, &err), 0);
+	assert_int_equal(db_session_create(*db, &s, &sid, &err), 0);
 	memset(&r, 0, sizeof r);
 	r.session_id = sid;
 	r.nominal_speed_mps = 1.0;
@@ -378,7 +377,22 @@ test_db_windows_results(void **state)
 	r.wait_s = NAN;
 	r.scan_period_ns = 2000000;
 	snprintf(r.source, sizeof r.source, "sim");
-	assert_int_equal(db_run_open(db, &r, &rid, NULL, &err), 0);
+	assert_int_equal(db_run_open(*db, &r, &rid, NULL, &err), 0);
+	return rid;
+}
+
+static void
+test_db_windows_results(void **state)
+{
+	struct db *db;
+	struct util_err err;
+	struct db_window w;
+	struct db_run_result rr, back;
+	struct db_chan_stats cs[2], *list;
+	size_t n;
+	int64_t rid;
+
+	rid = db_one_run(&db, "t.db");
 
 	assert_int_equal(db_window_get(db, rid, &w, &err), 1);
 	assert_int_equal(db_window_set_auto(db, rid, 2.0, 6.0, &err), 0);
@@ -441,30 +455,14 @@ static void
 test_db_stamps(void **state)
 {
 	static const char given[] = "2026-01-02T03:04:05.678Z";
-	char path[256];
 	struct db *db;
 	struct util_err err;
-	struct db_session s;
-	struct db_run r;
 	struct db_window w;
 	struct db_run_result rr, back;
 	struct db_comparison c, cback;
-	int64_t sid, rid;
+	int64_t rid;
 
-	snprintf(path, sizeof path, "%s/stamps.db", tmpdir);
-	assert_int_equal(db_open(path, DB_OPEN_CREATE, 0, &db, &err), 0);
-	memset(&s, 0, sizeof s);
-	s.water_temperature_c = NAN;
-	s.scale = NAN;
-	assert_int_equal(db_session_create(db, &s, &sid, &err), 0);
-	memset(&r, 0, sizeof r);
-	r.session_id = sid;
-	r.nominal_speed_mps = 1.0;
-	r.measured_speed_mps = NAN;
-	r.wait_s = NAN;
-	r.scan_period_ns = 2000000;
-	snprintf(r.source, sizeof r.source, "sim");
-	assert_int_equal(db_run_open(db, &r, &rid, NULL, &err), 0);
+	rid = db_one_run(&db, "stamps.db");
 
 	assert_int_equal(db_window_set_operator_at(db, rid, 1.0, 2.0, given, &err), 0);
 	assert_int_equal(db_window_get(db, rid, &w, &err), 0);
