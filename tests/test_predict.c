@@ -2186,6 +2186,28 @@ test_blend_status(void **state)
 
 
 /*
+ * a's and b's water-borne equilibrium at Fn_vol fn, full scale (sc 0) or
+ * the model's (1), each in its own scale's water, at a tolerance of 1e-5
+ * and a budget of 100 iterations: the statuses in *sa, *sb, the results zeroed
+ * before the solve (so a memcmp sees only what the solver wrote).
+ */
+static void
+pair_planing(const struct vehicle *a, const struct vehicle *b, int sc, double fn,
+    struct equilibrium_result *ra, struct equilibrium_result *rb, int *sa, int *sb)
+{
+	const struct vehicle_scale *as = sc ? &a->model : &a->full;
+	const struct vehicle_scale *bs = sc ? &b->model : &b->full;
+	double sp = vehicle_speed_at_fn(a, sc ? PREDICT_MODEL : PREDICT_FULL, fn);
+
+	memset(ra, 0, sizeof(*ra));
+	memset(rb, 0, sizeof(*rb));
+	*sa = equilibrium_planing(a, as, sp, as->density_kgpm3, as->viscosity_m2ps, 1e-5,
+	    100, ra);
+	*sb = equilibrium_planing(b, bs, sp, bs->density_kgpm3, bs->viscosity_m2ps, 1e-5,
+	    100, rb);
+}
+
+/*
  * Whole equilibrium results of a and b (the same vehicle, one with its
  * grid, one without) at both scales over Fn_vol 2..9.5 (pre-take-off, the
  * hump, near and past take-off): the same status and bits.  The answers
@@ -2200,18 +2222,9 @@ grid_same_answers(const struct vehicle *a, const struct vehicle *b)
 
 	for (sc = 0; sc < 2; sc++)
 		for (i = 0; i < (int)(sizeof(fn) / sizeof(fn[0])); i++) {
-			const struct vehicle_scale *as = sc ? &a->model : &a->full;
-			const struct vehicle_scale *bs = sc ? &b->model : &b->full;
-			double sp = vehicle_speed_at_fn(a, sc ? PREDICT_MODEL : PREDICT_FULL,
-			    fn[i]);
 			int sa, sb;
 
-			memset(&ra, 0, sizeof(ra));
-			memset(&rb, 0, sizeof(rb));
-			sa = equilibrium_planing(a, as, sp, as->density_kgpm3, as->viscosity_m2ps,
-			    1e-5, 100, &ra);
-			sb = equilibrium_planing(b, bs, sp, bs->density_kgpm3, bs->viscosity_m2ps,
-			    1e-5, 100, &rb);
+			pair_planing(a, b, sc, fn[i], &ra, &rb, &sa, &sb);
 			assert_int_equal(sa, sb);
 			assert_memory_equal(&ra, &rb, sizeof(ra));
 			wet += sa >= 0 && ra.att.lambda > 0;
@@ -2337,18 +2350,9 @@ clear_answers_differ(const struct vehicle *a, const struct vehicle *b, int *airb
 	*airborne = 0;
 	for (sc = 0; sc < 2; sc++)
 		for (i = 0; i < (int)(sizeof(fn) / sizeof(fn[0])); i++) {
-			const struct vehicle_scale *as = sc ? &a->model : &a->full;
-			const struct vehicle_scale *bs = sc ? &b->model : &b->full;
-			double sp = vehicle_speed_at_fn(a, sc ? PREDICT_MODEL : PREDICT_FULL,
-			    fn[i]);
 			int sa, sb;
 
-			memset(&ra, 0, sizeof(ra));
-			memset(&rb, 0, sizeof(rb));
-			sa = equilibrium_planing(a, as, sp, as->density_kgpm3, as->viscosity_m2ps,
-			    1e-5, 100, &ra);
-			sb = equilibrium_planing(b, bs, sp, bs->density_kgpm3, bs->viscosity_m2ps,
-			    1e-5, 100, &rb);
+			pair_planing(a, b, sc, fn[i], &ra, &rb, &sa, &sb);
 			differ += sa != sb || memcmp(&ra, &rb, sizeof(ra)) != 0;
 			*airborne += sa >= 0 && ra.airborne;
 		}
