@@ -80,9 +80,7 @@ export TANK_SOCKET="$tmp/tankd.sock"
 $T session new --tank t --model m --water-temp 17 > /dev/null
 $T run start --zero --duration 0.5 > /dev/null
 $T run wait | grep -q "ok: 100 scans, 0 lost" || fail "zero record"
-kill -TERM "$pid"
-wait "$pid" || fail "tankd exit"
-pid=
+rig_tankd_stop || fail "tankd exit"
 [ "$(sqlite3 "$D/tank.db" "SELECT count(*) FROM runs WHERE status = 'ok'")" = 1 ] ||
 	fail "run not stored in the deep database"
 sed 's/^rate_hz = 200/rate_hz = fast/' "$D/tankd.conf" > "$D/bad.conf"
