@@ -109,9 +109,7 @@ grep -q 'deleted or replaced' err || fail "session new's refusal: $(cat err)"
 [ "$(q 'SELECT count(*) FROM runs')" = 1 ] || fail "runs in the copy: $(q 'SELECT count(*) FROM runs')"
 
 # ---- a tankd of its own for the copy; the file deleted during a run
-kill -TERM "$pid"
-wait "$pid" || fail "tankd exited $? on SIGTERM"
-pid=
+rig_tankd_stop || fail "tankd exited $? on SIGTERM"
 rig_tankd_start tankd.conf tankd.log tankd.sock
 $T run start --speed 2 > /dev/null || fail "run 2 start"
 i=0
@@ -135,9 +133,7 @@ grep -q ' ok: ' out && fail "run 2 said ok: $(cat out)"
 # ---- the lock before the first write: a file another holds is not touched
 # The lock is held by this shell (flock(1) on fd 9, the flock tankd takes),
 # so the file's bytes are known to be the holder's.
-kill -TERM "$pid"
-wait "$pid" || true
-pid=
+rig_tankd_stop || true
 conf_db() { conf tankd3.sock | sed "s|^database = .*|database = $tmp/$1|"; }
 cp "$TOP/tests/data/session.db" rollback.db
 sqlite3 rollback.db 'PRAGMA journal_mode=DELETE;' > /dev/null
@@ -165,7 +161,5 @@ done
 conf_db new.db > new.conf
 rig_tankd_start new.conf new.log tankd3.sock
 [ "$(sqlite3 new.db 'PRAGMA application_id')" = 1417106539 ] || fail "new.db is not a towtank database"
-kill -TERM "$pid"
-wait "$pid" || fail "tankd on new.db exited $? on SIGTERM"
-pid=
+rig_tankd_stop || fail "tankd on new.db exited $? on SIGTERM"
 echo "second tankd and replay refused with run 1 open (closed ok); a replaced and a deleted file refused; a held file untouched"
