@@ -121,9 +121,7 @@ while :; do
 	sleep 0.1
 done
 grep -q "replay finished" "$tmp/tankd.log" || sleep 0.5
-kill -TERM "$pid"
-wait "$pid"
-pid=
+rig_tankd_stop
 compare "tankd replay source" "$tmp/tankd.db"
 
 # 3. tankd's replay at 4 times the recorded pace (100 Hz) says so: its
@@ -145,9 +143,7 @@ while :; do
 	[ $i -lt 100 ] || { echo "no achieved_hz while replaying"; cat "$tmp/st"; exit 1; }
 	sleep 0.1
 done
-kill -TERM "$pid"
-wait "$pid"
-pid=
+rig_tankd_stop
 grep -qx "rate_hz: 100" "$tmp/st"
 grep -qx "time_scale: 4" "$tmp/st" || { echo "paced replay's time_scale:"; grep time_scale "$tmp/st"; exit 1; }
 awk -v a="$a" 'BEGIN { exit !(a >= 50 && a <= 200) }' ||
