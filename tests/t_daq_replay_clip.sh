@@ -56,9 +56,7 @@ while [ $i -lt $NRUNS ]; do
 	"$BIN/tank" run stop > /dev/null
 	i=$((i + 1))
 done
-kill -TERM "$pid"
-wait "$pid"
-pid=
+rig_tankd_stop
 unset TANK_SOCKET
 
 # the recording: every run ok, nothing lost, 160 episode events and 16 summaries a run
@@ -128,8 +126,6 @@ CONF
 		if [ $i -gt 300 ]; then echo "tankd replay did not finish"; cat rep.log; exit 1; fi
 		sleep 0.1
 	done
-	kill -TERM "$pid"
-	wait "$pid"
-	pid=
+	rig_tankd_stop
 	compare "tankd replay source, rate $rate" tankd.db
 done
