@@ -42,9 +42,7 @@ reader_start() {
 reader_start 1 "SELECT count(*) FROM runs;"
 reader_start 2 "BEGIN; SELECT count(*) FROM runs;"
 
-kill -TERM "$pid"
-wait "$pid" || fail "tankd exited $?"
-pid=
+rig_tankd_stop || fail "tankd exited $?"
 mkdir "$tmp/stick"
 cp "$tmp/tank.db" "$tmp/stick/tank.db"
 [ ! -e "$tmp/stick/tank.db-wal" ] || fail "the copy has a -wal"
