@@ -63,8 +63,7 @@ for a in 19 0 x1 2; do
 done
 
 # 4: restarted, tankd knows the ids the one before handed out (the database's)
-kill -TERM "$pid"
-wait "$pid" || fail "tankd exit"
+rig_tankd_stop || fail "tankd exit"
 rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock"
 for a in 18 19; do
 	if $T run wait --run $a > /dev/null 2> "$tmp/err"; then fail "restarted: run wait --run $a: exit 0"; fi
