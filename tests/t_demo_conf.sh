@@ -34,9 +34,7 @@ session() {
 	"$BIN/tank" session new --tank t --model m --water-temp 18 > /dev/null
 	"$BIN/tank" run start --zero --duration 1 > /dev/null
 	"$BIN/tank" run wait | grep -q "ok: 200 scans, 0 lost" || { cat "$dir/tankd.log" >&2; exit 1; }
-	kill -TERM "$pid"
-	wait "$pid"
-	pid=
+	rig_tankd_stop
 	sqlite3 "$dir/tank.db" "SELECT count(*) FROM events WHERE kind = 'calibration'" > "$dir/n"
 }
 
