@@ -119,8 +119,7 @@ rc=0; "$BIN/tank" plan day.csv > plan_1.out 2> plan_1.err & planpid=$!
 wait "$watcher" || fail "the abort of row 2 did not happen"
 watcher=
 wait_status 'run: 11'
-kill -TERM "$pid"; wait "$pid" || fail "tankd exited $? on SIGTERM"
-pid=
+rig_tankd_stop || fail "tankd exited $? on SIGTERM"
 wait "$planpid" || rc=$?
 [ $rc = 1 ] || fail "tank plan whose tankd stopped exited $rc, not 1"
 grep -q '^run 2: .* aborted' plan_1.out || fail "tank plan did not say row 2 was aborted"
@@ -155,8 +154,7 @@ q "SELECT count(*) FROM events WHERE run_id = 19 AND kind = 'interrupted'" 1
 
 # --- last go, from row 8 ---
 "$BIN/tank" plan day.csv --from 8 > plan_3.out || fail "the last plan failed"
-kill -TERM "$pid"; wait "$pid" || fail "tankd exited $? on SIGTERM"
-pid=
+rig_tankd_stop || fail "tankd exited $? on SIGTERM"
 
 # --- what the day stored: 13 zero records and 12 runs, ids in order ---
 q "SELECT count(*) FROM sessions" 1
