@@ -183,11 +183,7 @@ grep -q 'run 3 closed on retry: disk_full' "$T/log" || fail "the retried close i
 "$BIN/tank" run start --speed 1 --duration 0.5 >/dev/null || fail "run 4 after the disk was freed"
 "$BIN/tank" run wait >"$T/wait" 2>&1 || fail "run 4 wait: $(cat "$T/wait")"
 grep -q 'ok: 500 scans' "$T/wait" || fail "run 4: $(cat "$T/wait")"
-kill -TERM "$pid"
-wait "$pid"
-rc=$?
-pid=
-[ $rc -eq 0 ] || fail "tankd exited $rc on SIGTERM"
+rig_tankd_stop || fail "tankd exited $? on SIGTERM"
 [ "$(q 'PRAGMA integrity_check')" = ok ] || fail "integrity_check at the end"
 echo "disk full: run 1 flagged disk_full with $stored scans stored ($acked acknowledged" \
     "before and during the failure, all present); event: $(cat "$T/event");" \
