@@ -83,11 +83,7 @@ wait_log() {	# PATTERN SECONDS
 	return 1
 }
 stop_clean() {
-	kill -TERM "$pid"
-	wait "$pid"
-	rc=$?
-	pid=
-	[ $rc -eq 0 ] || fail "tankd exited $rc on SIGTERM"
+	rig_tankd_stop || fail "tankd exited $? on SIGTERM"
 }
 
 # Runs the kill left open, by id: checked after the next restart.
