@@ -153,9 +153,7 @@ rig_tankd_start "$tmp/etc/tankd.conf" "$tmp/tankd.log" "$sock"
 "$BIN/tank" run start --socket "$sock" --speed 3 --duration auto > /dev/null
 "$BIN/tank" run wait --socket "$sock" > "$tmp/wait.out"
 grep -q '^run 2 ok' "$tmp/wait.out" || fail "the installed tankd's run: $(cat "$tmp/wait.out")"
-kill -TERM "$pid"
-wait "$pid" || true
-pid=
+rig_tankd_stop || true
 trace "$BIN/tank" report --db "$tmp/db/tank.db" --out "$tmp/rep" --quiet > /dev/null 2> "$tmp/r.err" ||
 	fail "installed tank report: $(cat "$tmp/r.err")"
 [ -s "$tmp/rep/report.html" ] && [ "$(wc -l < "$tmp/rep/comparison.csv")" -eq 2 ] ||
