@@ -44,6 +44,7 @@ daemon_pid() {
 	done
 	return 1
 }
+daemon_gone() { ! kill -0 "$pid" 2>/dev/null; }
 
 # ---- a foreign SQLite file: refused, said on stderr, exit 1
 sqlite3 foreign.db 'CREATE TABLE notes(x); INSERT INTO notes VALUES (1);'
@@ -75,11 +76,8 @@ grep -q "tank.db: another tankd or tank replay is recording into this database" 
     fail "the second tankd's stderr: $(cat err)"
 "$BIN/tank" status --socket "$tmp/tankd.sock" > st 2>&1 || fail "the first tankd after the second: $(cat st)"
 
+# not this shell's child (daemon(3) forked it): gone is kill -0 failing
 kill -TERM "$pid"
-i=0
-while kill -0 "$pid" 2>/dev/null; do
-	i=$((i + 1)); [ $i -lt 100 ] || fail "the daemon does not stop on SIGTERM"
-	sleep 0.1
-done
+rig_until 100 0.1 daemon_gone || fail "the daemon does not stop on SIGTERM"
 pid=
 echo "ok: t_daq_daemon"
