@@ -144,9 +144,7 @@ if [ -r "$top/tests/lib_rig.sh" ]; then
 	[ $rc -eq 1 ] || fail "runs --session 2 (no such session) exited $rc, want 1"
 	grep -qF "tank runs: $tmp/tank.db: no session 2" "$tmp/err" ||
 		fail "runs --session 2: $(cat "$tmp/err")"
-	kill -TERM "$pid"
-	wait "$pid" 2>/dev/null
-	pid=
+	rig_tankd_stop 2>/dev/null
 fi
 
 # TANK_VERBOSE: unset, empty and 0 are off, any other value on (README,
