@@ -101,13 +101,14 @@ calib_poly_eval(const double *coef, int order, double x)
 		v = v * x + coef[i];
 	return v;
 }
+
 /*
  * A root of fn on [lo, hi], whose ends the caller has found of opposite
  * signs: GSL's Brent solver, at most 200 iterations, until the bracket
  * passes gsl_root_test_interval at epsabs and a relative 1e-14.  0 with
- * *x set, or -1 (*x untouched).  The
- * one solver a record's inverse (calib_invert) and a converter's
- * (calib_conv_volts_to_counts) share; each checks its own ends.
+ * *x set, or -1 (*x untouched).  The one solver a record's inverse
+ * (calib_invert) and a converter's (calib_conv_volts_to_counts) share;
+ * each checks its own ends.
  */
 int calib_root_brent(double (*fn)(double, void *), void *arg, double lo, double hi,
     double epsabs, double *x);

@@ -149,8 +149,8 @@ int wing_coeffs_eval_trig(const struct wing_aero *w, const struct wing_input *in
  * every speed, aero_vehicle_clear_prepare), with the input it was formed
  * at.  wing_coeffs_eval_pre is wing_coeffs_eval_trig, but takes the
  * channel's result and sigma from *pre where its key is the input's
- * clearance, geometric angle and their sine and cosine bit for bit (so a
- * pre formed elsewhere is not read, only not used), else forms them: the
+ * clearance, geometric angle and their sine and cosine bit for bit (a
+ * pre formed for another input is compared, never used), else forms them: the
  * same bits either way, the channel sum and sigma being functions of
  * those four alone.  wing_channel_prepare: AERO_OK, or AERO_EINVAL (the
  * channel refused the input; out->ok 0).
