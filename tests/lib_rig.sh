@@ -92,9 +92,18 @@ rig_tankd_start() {
 }
 
 # rig_tankd_stop: SIGTERM to the tankd rig_tankd_start started, waited
-# for, $pid cleared; returns tankd's exit status (0 from a clean stop).
+# for, $pid cleared; returns tankd's exit status (0 from a clean stop).  A
+# tankd already gone (it exited on its own, whatever its status) ends the
+# test, exit 1: called as `rig_tankd_stop || fail ...`, set -e is off in
+# here, and wait alone would take a tankd that left with 0 before it was
+# told to for a clean stop (the shell has reaped it: kill fails, wait
+# still gives its status), where the bare kill under set -e that the
+# tests wrote out failed.
 rig_tankd_stop() {
-	kill -TERM "$pid"
+	kill -TERM "$pid" || {
+		echo "rig_tankd_stop: tankd (pid $pid) was gone before its SIGTERM" >&2
+		exit 1
+	}
 	_rig_st=0
 	wait "$pid" || _rig_st=$?
 	pid=
