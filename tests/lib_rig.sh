@@ -72,7 +72,9 @@ rig_tmp() {
 	trap rig_cleanup EXIT
 }
 rig_cleanup() {
-	[ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null
+	# a tankd already gone (the failure the test is ending on, often): the
+	# kill's failure must not end the trap under set -e before the rm
+	[ -z "$pid" ] || kill -TERM "$pid" 2>/dev/null || :
 	rm -rf "$tmp"
 }
 

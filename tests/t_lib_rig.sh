@@ -11,7 +11,10 @@
 #  2. a child that answers SIGTERM with exit 3: rig_tankd_stop returns 3,
 #     $pid cleared (no non-zero exit swallowed);
 #  3. rig_until runs its command TRIES times at most, returns 1 when it
-#     never succeeded and 0 at the first success.
+#     never succeeded and 0 at the first success;
+#  4. rig_tmp's exit trap removes $tmp when the tankd in $pid is already
+#     gone under set -e (its kill's failure ended the trap before the rm,
+#     leaving /tmp/NAME.* after each such failure; checked).
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 TOP=$(cd "$TOP" && pwd)
@@ -52,4 +55,11 @@ n=0
 third() { n=$((n + 1)); [ $n -ge 3 ]; }
 rig_until 4 0 third || fail "rig_until 4 of a command true at its third try returned $?"
 [ $n -eq 3 ] || fail "rig_until ran a command true at its third try $n times"
+
+# 4. rig_tmp's cleanup at exit removes the scratch directory when its
+# tankd is already gone, a test under set -e ending on that failure.
+left=$(TOP=$TOP sh -c 'set -e; . "$TOP/tests/lib_rig.sh"; rig_tmp t_lib_rig_inner
+	true & pid=$!; wait "$pid"; echo "$tmp"; exit 1') || :
+[ -n "$left" ] || fail "the inner test gave no scratch directory"
+[ ! -e "$left" ] || { rm -rf "$left"; fail "rig_cleanup left $left (its tankd gone, set -e)"; }
 echo "ok: t_lib_rig"
