@@ -6,7 +6,11 @@
 # rig_channels [NAME...]: speed on input 0, drag on 1, trim on 2, each with
 # the committed calibration record of calib/ (tests set calib_dir to it);
 # with NAMEs, only those (in the order given), so a test that records
-# speed and drag alone still writes them as every other test does.
+# speed and drag alone still writes them as every other test does.  A
+# name it does not know ends the test (exit 1), not the function: the
+# tests call it in '{ rig_sim_conf ... && rig_channels; } > FILE', where
+# set -e does not act on a failure, so a typo left a short configuration
+# and the test went on; so does rig_sim_conf's unknown KEY.
 rig_channels() {
 	[ $# -gt 0 ] || set -- speed drag trim
 	for _rig_ch; do
@@ -14,7 +18,7 @@ rig_channels() {
 		speed) printf '[channel speed]\nchannel = 0\nquantity = speed\ncalib = speed6-2026-12-12\n' ;;
 		drag) printf '[channel drag]\nchannel = 1\nquantity = drag\ncalib = lc50n-2026-12-12\n' ;;
 		trim) printf '[channel trim]\nchannel = 2\nquantity = trim\ncalib = incl15-2026-12-12\n' ;;
-		*) echo "rig_channels: no rig channel '$_rig_ch'" >&2; return 1 ;;
+		*) echo "rig_channels: no rig channel '$_rig_ch'" >&2; exit 1 ;;
 		esac
 	done
 }
@@ -46,7 +50,7 @@ calib_max_age_days = $_rig_v" ;;
 zero_s = $_rig_v" ;;
 		time_scale=*) _rig_scale=${_rig_v:+"
 time_scale = $_rig_v"} ;;
-		*) echo "rig_sim_conf: '$_rig_kv' is no key it writes" >&2; return 1 ;;
+		*) echo "rig_sim_conf: '$_rig_kv' is no key it writes" >&2; exit 1 ;;
 		esac
 	done
 	cat <<CONF

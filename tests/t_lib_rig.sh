@@ -14,7 +14,10 @@
 #     never succeeded and 0 at the first success;
 #  4. rig_tmp's exit trap removes $tmp when the tankd in $pid is already
 #     gone under set -e (its kill's failure ended the trap before the rm,
-#     leaving /tmp/NAME.* after each such failure; checked).
+#     leaving /tmp/NAME.* after each such failure; checked);
+#  5. rig_sim_conf's unknown key and rig_channels' unknown name end a set -e
+#     test inside '{ ... && ...; } > FILE' (they returned 1 there, which
+#     set -e does not act on: the test went on with a short file; checked).
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 TOP=$(cd "$TOP" && pwd)
@@ -62,4 +65,15 @@ left=$(TOP=$TOP sh -c 'set -e; . "$TOP/tests/lib_rig.sh"; rig_tmp t_lib_rig_inne
 	true & pid=$!; wait "$pid"; echo "$tmp"; exit 1') || :
 [ -n "$left" ] || fail "the inner test gave no scratch directory"
 [ ! -e "$left" ] || { rm -rf "$left"; fail "rig_cleanup left $left (its tankd gone, set -e)"; }
+
+# 5. A key or channel the helpers do not know ends a set -e test where
+# the tests write their configuration, in a brace group's && list (set -e
+# acts on its last command's failure alone).
+for bad in 'rig_sim_conf buffer=5 && rig_channels' 'rig_sim_conf && rig_channels speed drga && echo sim_noise = 0.05'; do
+	rc=0
+	TOP=$TOP sh -c 'set -e; . "$TOP/tests/lib_rig.sh"; { '"$bad"'; } > /dev/null; echo went on' \
+	    > "$tmp/out" 2> "$tmp/err" || rc=$?
+	[ $rc -eq 1 ] && [ ! -s "$tmp/out" ] && grep -q "no" "$tmp/err" ||
+		fail "'$bad': exit $rc, said '$(cat "$tmp/out" "$tmp/err")'"
+done
 echo "ok: t_lib_rig"
