@@ -436,7 +436,6 @@ test_reading_range(void **state)
 	free(chs);
 }
 
-/* The command: re-point, warnings for age, exit status, and a refusal. */
 /*
  * system(cmd), cmd sending its output to the file out; that output read
  * back into buf (at most buf_len - 1 bytes, NUL-terminated).  Returns
@@ -458,6 +457,7 @@ cli_run(const char *cmd, const char *out, char *buf, size_t buf_len)
 	return rc;
 }
 
+/* The command: re-point, warnings for age, exit status, and a refusal. */
 static void
 test_cli(void **state)
 {

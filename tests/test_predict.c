@@ -1443,7 +1443,7 @@ test_exact_root_kept(void **state)
 	vehicle_free(v);
 }
 
-/* The default vehicle's planing solve at full scale, Fn_vol fn, default tolerances. */
+/* v's planing solve at full scale, Fn_vol fn, default tolerances. */
 static void
 planing_full(const struct vehicle *v, double fn, struct equilibrium_result *r)
 {
