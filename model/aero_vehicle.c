@@ -803,7 +803,8 @@ aero_vehicle_clear_prepare(struct aero_vehicle *v, int n, const double *trim_rad
 	for (i = 0; i < n; i++)
 		for (k = 0; k < v->nwings; k++) {
 			/* the heave solve's hull-clear state: keel depth 0, any speed */
-			struct aero_state s = { 1.0, trim_rad[i], 0.0, 0, 0 };
+			struct aero_state s = { .speed_mps = 1.0, .trim_rad = trim_rad[i],
+				.keel_depth_m = 0.0 };
 			struct wing_input in;
 			double height_m, sg, cg;
 
