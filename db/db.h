@@ -346,13 +346,6 @@ int db_blockit_next(struct db_blockit *it, int64_t *first_scan, const uint32_t *
 int db_blockit_check_next(struct db_blockit *it, int64_t *first_scan, size_t *n,
     struct util_err *err);
 /*
- * The same checks, and the block as stored: *raw holds *n little-endian
- * counts of *sample_bytes (2 or 4) each, valid until the next call or
- * close.  For a reader that lays the counts out its own way (tank
- * replay's scans), which decoding into the iterator's array first made a
- * second pass over every count.
- */
-/*
  * One stored count of a block: little-endian, bytes 2 or 4 (the blocks'
  * on-disk layout, whatever the host's byte order).  Inline so that a loop
  * over one width, called with the width as a constant, has no branch.
@@ -366,6 +359,13 @@ db_count_le(const unsigned char *p, int bytes)
 		v |= (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 	return v;
 }
+/*
+ * The same checks, and the block as stored: *raw holds *n little-endian
+ * counts of *sample_bytes (2 or 4) each, valid until the next call or
+ * close.  For a reader that lays the counts out its own way (tank
+ * replay's scans), which decoding into the iterator's array first made a
+ * second pass over every count.
+ */
 int db_blockit_next_raw(struct db_blockit *it, int64_t *first_scan, const unsigned char **raw,
     int *sample_bytes, size_t *n, struct util_err *err);
 void db_blockit_close(struct db_blockit *it);
