@@ -237,8 +237,8 @@ channel_at(const struct wing_aero *w, const struct wing_input *in,
 }
 
 /*
- * The induced-drag factor at the channel's clearance.  The height of
- * sigma.  amiri2014: the trailing edge's, as the seed's eq. 13 takes the
+ * The induced-drag factor at the channel's clearance.  The height it is
+ * taken at, amiri2014: the trailing edge's, as the seed's eq. 13 takes the
  * h-bar of its gap.  consistent: McCormick's factor (Aerodynamics,
  * Aeronautics and Flight Mechanics, 1979) is a lifting-line result, a
  * horseshoe vortex and its image, with h the height of the bound vortex,
