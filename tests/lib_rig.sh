@@ -82,17 +82,20 @@ rig_cleanup() {
 	rm -rf "$tmp"
 }
 
-# rig_tankd_start CONF LOG SOCKET: tankd -d -f CONF in the background (its
-# pid in $pid, stderr in LOG), back once it answers `tank status` on SOCKET
-# (not once SOCKET exists: a killed tankd leaves its socket behind); if
-# tankd exits or 10 s pass first, LOG goes to stderr and the test fails.
+# rig_tankd_start CONF LOG SOCKET [OPTION...]: tankd -d [OPTION...] -f
+# CONF in the background (its pid in $pid, stderr in LOG), back once it
+# answers `tank status` on SOCKET (not once SOCKET exists: a killed tankd
+# leaves its socket behind); if tankd exits or 10 s pass first, LOG goes
+# to stderr and the test fails.
 rig_tankd_start() {
-	"$BIN/tankd" -d -f "$1" > /dev/null 2> "$2" &
+	_rig_conf=$1 _rig_log=$2 _rig_sock=$3
+	shift 3
+	"$BIN/tankd" -d "$@" -f "$_rig_conf" > /dev/null 2> "$_rig_log" &
 	pid=$!
 	i=0
-	while ! "$BIN/tank" status --socket "$3" > /dev/null 2>&1; do
+	while ! "$BIN/tank" status --socket "$_rig_sock" > /dev/null 2>&1; do
 		i=$((i + 1))
-		[ $i -lt 100 ] && kill -0 "$pid" 2>/dev/null || { cat "$2" >&2; exit 1; }
+		[ $i -lt 100 ] && kill -0 "$pid" 2>/dev/null || { cat "$_rig_log" >&2; exit 1; }
 		sleep 0.1
 	done
 }

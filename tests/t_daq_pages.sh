@@ -37,14 +37,7 @@ response = $tmp/response.csv
 time_scale = 10
 $(rig_channels)
 CONF
-"$BIN/tankd" -d -v -f "$tmp/tankd.conf" > /dev/null 2> "$tmp/tankd.log" &
-pid=$!
-i=0
-while ! "$BIN/tank" status --socket "$tmp/tankd.sock" > /dev/null 2>&1; do
-	i=$((i + 1))
-	[ $i -lt 100 ] && kill -0 "$pid" 2>/dev/null || { cat "$tmp/tankd.log" >&2; exit 1; }
-	sleep 0.1
-done
+rig_tankd_start "$tmp/tankd.conf" "$tmp/tankd.log" "$tmp/tankd.sock" -v
 grep -Eq 'start-up pages released: [1-9][0-9]* kB' "$tmp/tankd.log" ||
     fail "tankd did not say it released its start-up pages: $(cat "$tmp/tankd.log")"
 export TANK_SOCKET="$tmp/tankd.sock"
