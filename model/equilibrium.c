@@ -1766,9 +1766,8 @@ equilibrium_planing(const struct vehicle *v, const struct vehicle_scale *sc,
 					if (gsl_root_fsolver_iterate(outer) != GSL_SUCCESS || cx.bad)
 						goto out;
 					ur = gsl_root_fsolver_root(outer);
-					known_u[0] = cx.log_u;
-					known_t[0] = cx.log_tau;
-					tau = exp_known(ur, known_u, known_t, 1);
+					/* the root is the u pitch_residual_log took last, as a rule */
+					tau = ur == cx.log_u ? cx.log_tau : exp(ur);
 					known_u[0] = ur;
 					known_t[0] = tau;
 					ul = gsl_root_fsolver_x_lower(outer);
