@@ -503,6 +503,35 @@ cmd_run(int argc, char **argv)
 		return 2;
 	}
 	sub = argv[optind];
+	if (strcmp(sub, "start") != 0 && strcmp(sub, "stop") != 0 && strcmp(sub, "wait") != 0) {
+		fprintf(stderr, "tank run: '%s' is not start, stop or wait\n", sub);
+		return 2;
+	}
+	/*
+	 * Each option is one sub-command's, as tank.1 and the usage list them.
+	 * Given to another it was dropped without a word ('run stop --speed 3',
+	 * 'run start --abort') or sent on for tankd to refuse ('run wait
+	 * --abort': "unknown key 'status'", exit 1); only --run was refused
+	 * outside run wait.  A usage error, before the socket is tried.
+	 */
+	{
+		const struct { int given; const char *opt, *own; } only[] = {
+			{ speed != NULL, "--speed", "start" },
+			{ zero, "--zero", "start" },
+			{ dur != NULL, "--duration", "start" },
+			{ note != NULL, "--note", "start" },
+			{ abort_run, "--abort", "stop" },
+			{ run != NULL, "--run", "wait" },
+		};
+		size_t i;
+
+		for (i = 0; i < sizeof only / sizeof only[0]; i++)
+			if (only[i].given && strcmp(sub, only[i].own) != 0) {
+				fprintf(stderr, "tank run %s: %s is run %s's\n", sub, only[i].opt,
+				    only[i].own);
+				return 2;
+			}
+	}
 	if (strcmp(sub, "start") == 0) {
 		/*
 		 * A run needs a speed and a zero record has none: without either
@@ -527,26 +556,19 @@ cmd_run(int argc, char **argv)
 		    daq_proto_show(&m, "seq"), daq_proto_show(&m, "kind"));
 		return 0;
 	}
-	if (strcmp(sub, "stop") == 0 || strcmp(sub, "wait") == 0) {
-		snprintf(req, sizeof req, "run %s", sub);
-		if (abort_run && add_arg(req, sizeof req, "status", "aborted", "run stop"))
-			return 2;
-		if (run && strcmp(sub, "wait") != 0) {
-			fprintf(stderr, "tank run %s: --run is run wait's\n", sub);
-			return 2;
-		}
-		if (run && add_arg(req, sizeof req, "run", run, "run wait"))
-			return 2;
-		if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? WAIT_FOREVER : WAIT_WRITER,
-		    strcmp(sub, "wait") == 0 ? "run wait" : "run stop")) != 0)
-			return rc;
-		printf("run %s %s: %s scans, %s lost\n", daq_proto_show(&m, "run"),
-		    daq_proto_show(&m, "status"), daq_proto_show(&m, "scans"),
-		    daq_proto_show(&m, "lost"));
-		return 0;
-	}
-	fprintf(stderr, "tank run: '%s' is not start, stop or wait\n", sub);
-	return 2;
+	/* stop or wait */
+	snprintf(req, sizeof req, "run %s", sub);
+	if (abort_run && add_arg(req, sizeof req, "status", "aborted", "run stop"))
+		return 2;
+	if (run && add_arg(req, sizeof req, "run", run, "run wait"))
+		return 2;
+	if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? WAIT_FOREVER : WAIT_WRITER,
+	    strcmp(sub, "wait") == 0 ? "run wait" : "run stop")) != 0)
+		return rc;
+	printf("run %s %s: %s scans, %s lost\n", daq_proto_show(&m, "run"),
+	    daq_proto_show(&m, "status"), daq_proto_show(&m, "scans"),
+	    daq_proto_show(&m, "lost"));
+	return 0;
 }
 
 int

@@ -34,6 +34,19 @@ grep -qF "cannot reach tankd at $tmp/none.sock" "$tmp/err" || fail "status --soc
 [ $rc -eq 2 ] || fail "run start without --speed exited $rc, want 2"
 grep -q '^usage: tank run start --speed V|--zero ' "$tmp/err" ||
 	fail "run start without --speed: no usage line: $(cat "$tmp/err")"
+# Each of tank run's options is one sub-command's (tank.1 lists it under
+# it): given to another it is a usage error, before the socket is tried.
+# 'run wait --abort' exited 1 on tankd's "unknown key 'status'" (here: on
+# no tankd), 'run stop --speed 3' and 'run start --abort' dropped theirs.
+for c in "wait --abort|--abort is run stop's" "start --zero --abort|--abort is run stop's" \
+    "stop --speed 3|--speed is run start's" "wait --zero|--zero is run start's" \
+    "stop --duration 5|--duration is run start's" "wait --note x|--note is run start's" \
+    "start --zero --run 1|--run is run wait's" "stop --run 1|--run is run wait's"; do
+	# shellcheck disable=SC2086
+	"$BIN/tank" run ${c%%|*} --socket "$tmp/none.sock" >/dev/null 2>"$tmp/err"; rc=$?
+	[ $rc -eq 2 ] || fail "run ${c%%|*} exited $rc, want 2: $(cat "$tmp/err")"
+	grep -qF "tank run ${c%% *}: ${c#*|}" "$tmp/err" || fail "run ${c%%|*}: $(cat "$tmp/err")"
+done
 "$BIN/tank" export --db "$tmp/none.db" --csv >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] || fail "export without --run exited $rc, want 2"
 # a --rate past the bound says the bound: 2e6 is a positive multiple, and
