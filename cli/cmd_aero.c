@@ -35,7 +35,8 @@ usage(FILE *f)
 	    "  --aspect-ratio  span / chord of the rectangular wing, 0.05..1e4 (default 4;\n"
 	    "                  inf: the section)\n"
 	    "  --h-over-c      trailing-edge clearance / chord (default 0.167; inf: free air)\n"
-	    "  --alpha         angles of the chord to the water, deg (default 0:10:1)\n"
+	    "  --alpha         angles of the chord to the water, deg, between -45 and 45\n"
+	    "                  (not either; default 0:10:1)\n"
 	    "  --method        consistent (default) or amiri2014 (the seed as published)\n"
 	    "  --reynolds      chord Reynolds number for the profile drag, 1e2..1e10 (default 1e6)\n"
 	    "  --polar         measured 2-D polar 'alpha_deg cl cd [cm]': lift slope, zero-lift\n"
@@ -122,7 +123,8 @@ cmd_aero(int argc, char **argv)
 				return 2;
 			}
 			if (fabs(a0) >= 45.0 || fabs(a1) >= 45.0) {
-				fprintf(stderr, "tank aero: --alpha: angles must lie within +-45 deg\n");
+				fprintf(stderr, "tank aero: --alpha: angles must lie between -45 and 45 "
+				    "deg (not either)\n");
 				return 2;
 			}
 			break;
@@ -207,7 +209,9 @@ cmd_aero(int argc, char **argv)
 		}
 	}
 	if ((a1 - a0) / da > 100000.0) {
-		fprintf(stderr, "tank aero: --alpha: more than 100000 angles\n");
+		/* (B - A) / STEP up to 100000 is 100001 angles: it said "more than 100000" of those */
+		fprintf(stderr, "tank aero: --alpha: (B - A) / STEP is above 100000 (at most "
+		    "100001 angles)\n");
 		rc = 2;
 		goto out;
 	}

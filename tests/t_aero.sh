@@ -96,6 +96,11 @@ expect_fail() {
 expect_fail --method best
 expect_fail --alpha 4:0:1
 expect_fail --alpha 0:80:1
+# (B - A) / STEP up to 100000 is taken, 100001 angles (tank.1): the refusal
+# past it said "more than 100000 angles"
+expect_fail --alpha 0:1:0.000009
+grep -qF -- "--alpha: (B - A) / STEP is above 100000 (at most 100001 angles)" "$tmp/e" ||
+	fail "--alpha past 100000 steps: $(cat "$tmp/e")"
 expect_fail --alpha 0:40:0.0000001
 expect_fail --h-over-c -1
 expect_fail --aspect-ratio 0
