@@ -41,7 +41,7 @@ usage(FILE *f)
 	    "  --vary e.g. hull.mass_kg=4500,6600,7500 or wing.main.chord_m=1.5,3,4.5\n"
 	    "  --roots: every trim in 0.2..20 deg that balances pitch at each speed (> 0),\n"
 	    "           stable or unstable, with its pitch stiffness dM/dtau\n"
-	    "  --max-iter: Brent steps to close a trim's bracket (default 100)\n");
+	    "  --max-iter: Brent steps to close a trim's bracket, 1..1000000 (default 100)\n");
 }
 
 static int
