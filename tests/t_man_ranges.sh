@@ -6,11 +6,11 @@
 #  - tank's options (and the values tankd checks for session new and run
 #    start): an out-of-range value is refused with exit 2 (tank.1, EXIT
 #    STATUS), the range the refusal names ("A..B", "between A and B",
-#    "above A m/s") is in the option's item of tank.1 as "A to B" (or as
-#    the refusal says it), and A and B themselves are not refused as
-#    usage errors.  tank.1 said no range for --max-iter, --alpha,
-#    --water-temp, --scale or --duration, and "1 (a line, the default) to
-#    5" for --order.
+#    "above A m/s", "at most N values") is in the option's item of tank.1
+#    as "A to B" (the others as the refusal says them), and A and B
+#    themselves are not refused as usage errors.  tank.1 said no range for
+#    --max-iter, --alpha, --vary, --water-temp, --scale or --duration, nor
+#    the speed of sound, and "1 (a line, the default) to 5" for --order.
 #  - every numeric key of daq/config.c (get_real, get_int), of
 #    model/vehicle.c's key table and of model/aero_vehicle.c (num) has
 #    "LO to HI" in its item of tankd.conf.5 or towtank-vehicle.5, the
@@ -79,6 +79,8 @@ while IFS='|' read -r ss opt args badval; do
 		lo= hi= said=$r
 	elif r=$(grep -o -- "above $num m/s" err | head -1) && [ -n "$r" ]; then
 		lo= hi= said=$r
+	elif r=$(grep -o -- "at most $num values" err | head -1) && [ -n "$r" ]; then
+		lo= hi= said=$r
 	else
 		fail "tank $cmd: the refusal names no range: $(cat err)"; continue
 	fi
@@ -106,12 +108,13 @@ tank aero|--reynolds|aero --reynolds @|99
 tank aero|--alpha|aero --alpha @|0:45:1
 tank predict|--max-iter|predict --speed 3 --max-iter @|0
 tank predict|--fn|predict --speed @|341
+tank predict|--vary|predict --speed 3 --vary @|hull.mass_kg=1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,31,32,33
 tank calib fit|--order|calib fit pts.csv --instrument lc50n --out x.cal --force --order @|0
 tank session new|--water-temp|session new --water-temp @|41
 tank session new|--scale|session new --scale @|0
 tank run start|--duration|run start --zero --duration @|0
 EOF
-[ "$n" -eq 10 ] || fail "read $n probes, not 10"
+[ "$n" -eq 11 ] || fail "read $n probes, not 11"
 rig_tankd_stop
 
 # ---- section 5: a key's range in the code is its item's ----
