@@ -292,6 +292,35 @@ test_suction_possible(void **state)
 	assert_int_equal(groundeffect_gap_suction_possible_trig(&g, 0.1, 0.1, 1.5, 0.5), -1);
 	assert_int_equal(groundeffect_gap_suction_possible_trig(&g, NAN, 0.1, sin(0.1), cos(0.1)), -1);
 	assert_int_equal(groundeffect_gap_suction_possible_trig(&g, 0.1, 1.1, sin(1.1), cos(1.1)), -1);
+
+	/*
+	 * A gap raised to the floor past GROUNDEFFECT_SUCTION_HBAR, asked
+	 * below it: NACA 0030 (signed depth) at -59.9 deg, h/c 0.5.  The
+	 * clearance the channel reports is h + floor - least gap (by hand from
+	 * the gap's points here, 1.0141: the leading edge's 0.865 and the
+	 * thick nose's depth / cos a), above 1, so no suction by either, and
+	 * the bound is 0.  The grid above reaches only +-25 deg, where no
+	 * raise crosses 1.
+	 */
+	{
+		struct util_err err;
+		const double al = -59.9 * DEG, sa = sin(al), ca = cos(al);
+		double hmin = INFINITY, b = -1.0;
+
+		assert_int_equal(section_builtin("naca0030", &s, &err), 0);
+		assert_int_equal(groundeffect_gap_prepare(&s, 1, &g), 0);
+		for (i = 0; i < g.n; i++)
+			hmin = fmin(hmin, 0.5 + g.xf[i] * sa - g.e[i] / ca);
+		assert_true(hmin < GROUNDEFFECT_GAP_FLOOR);
+		assert_int_equal(groundeffect_channel_eval_trig(&g, 0.5, al, sa, ca, &c),
+		    AERO_OUT_OF_RANGE);
+		assert_true(c.clamped && c.converging);
+		assert_double_equal(c.h_over_c, 0.5 + GROUNDEFFECT_GAP_FLOOR - hmin, 1e-12);
+		assert_true(c.h_over_c > GROUNDEFFECT_SUCTION_HBAR && c.dcl_dh == 0.0);
+		assert_int_equal(groundeffect_gap_suction_possible_trig(&g, 0.5, al, sa, ca), 0);
+		assert_int_equal(groundeffect_gap_suction_slope_bound_trig(&g, 0.5, al, sa, ca, &b), 0);
+		assert_true(b == 0.0);
+	}
 }
 
 /*
@@ -343,6 +372,30 @@ test_sigma_factors(void **state)
 	assert_double_equal(groundeffect_sigma_seed(1e300, NULL), 1.0, 0.0);
 	assert_true(isfinite(groundeffect_sigma_wieselsberger(1e300, NULL)));
 	assert_true(isfinite(groundeffect_sigma_wieselsberger(INFINITY, NULL)));
+	/*
+	 * Wieselsberger's stated range is 0.033 < h/b < 0.25 (README aero):
+	 * valid just inside both ends, not just outside; far above it the
+	 * formula's limit 1 + 1.32/7.4 (hb -> infinity in 1 - (1 - 1.32 hb) /
+	 * (1.05 + 7.4 hb)), which 1e15 reaches to 1e-15 before the cut-off
+	 * at 1e100 takes over.
+	 */
+	/* the seed's and McCormick's: valid above the water only */
+	assert_double_equal(groundeffect_sigma_seed(0.0, &valid), 0.0, 0.0);
+	assert_int_equal(valid, 0);
+	assert_double_equal(groundeffect_sigma_mccormick(-0.1, &valid), 0.0, 0.0);
+	assert_int_equal(valid, 0);
+	groundeffect_sigma_seed(1e-9, &valid);
+	assert_int_equal(valid, 1);
+	groundeffect_sigma_wieselsberger(0.0335, &valid);
+	assert_int_equal(valid, 1);
+	groundeffect_sigma_wieselsberger(0.0325, &valid);
+	assert_int_equal(valid, 0);
+	groundeffect_sigma_wieselsberger(0.2495, &valid);
+	assert_int_equal(valid, 1);
+	groundeffect_sigma_wieselsberger(0.2505, &valid);
+	assert_int_equal(valid, 0);
+	assert_double_equal(groundeffect_sigma_wieselsberger(1e300, NULL), 1.0 + 1.32 / 7.4, 1e-15);
+	assert_double_equal(groundeffect_sigma_wieselsberger(1e15, NULL), 1.0 + 1.32 / 7.4, 1e-14);
 }
 
 /*
@@ -365,6 +418,29 @@ test_side_edge_factor(void **state)
 	assert_true(isnan(groundeffect_side_edge_factor(1e-300)));
 	/* small AR: F -> 0 (all pressure leaks out at the sides) */
 	assert_true(groundeffect_side_edge_factor(0.05) < 0.01);
+	/*
+	 * Against aerodynamics.md sec. 2's own series (the code sums another
+	 * arrangement of it, beta(4) less a fast remainder), summed here
+	 * directly in long double to n = 10^6, where the alternating tail is
+	 * below 1/(2n)^3 = 1.3e-19; at AR 0.05 (the least a [wing] may have)
+	 * up to AR 2.5.  Tolerance 1e-12, rounding left to both.
+	 */
+	{
+		static const double ars[] = { 0.05, 0.3, 1.0, 2.5 };
+		int i, n;
+
+		for (i = 0; i < 4; i++) {
+			long double sum = 0.0L, k, ar = ars[i];
+
+			for (n = 1000000; n >= 0; n--) {	/* smallest terms first */
+				k = 2.0L * n + 1.0L;
+				sum += (n % 2 ? -1.0L : 1.0L) / (k * k * k) *
+				    (1.0L - 4.0L / (k * M_PI * ar) * tanhl(k * M_PI * ar / 4.0L));
+			}
+			assert_double_equal(groundeffect_side_edge_factor(ars[i]),
+			    (double)(32.0L / (M_PI * M_PI * M_PI) * sum), 1e-12);
+		}
+	}
 }
 
 /* Bad inputs: a status, never NaN, outputs untouched. */
@@ -511,6 +587,16 @@ test_quad_roundoff(void **state)
 	assert_int_equal(q.quad_rounded, 1);
 	assert_double_equal(q.cl, e.cl, GROUNDEFFECT_QUAD_ROUNDOFF_TOL);
 	assert_double_equal(q.cm_qc, e.cm_qc, GROUNDEFFECT_QUAD_ROUNDOFF_TOL);
+	/*
+	 * Round-off with an error estimate beyond the tolerance is a failure,
+	 * *out untouched: 18 deg at the floor, where GSL stops the moment's
+	 * integral on round-off with an estimate of 2.7e-8 (this machine,
+	 * gcc and clang, -O2 and -O3), against the 1e-8 kept.
+	 */
+	q.cl = 12345.0;
+	assert_int_equal(groundeffect_channel_quad(&g, GROUNDEFFECT_GAP_FLOOR, 18.0 * DEG, 1e-11,
+	    1e-11, w, &q), AERO_EINVAL);
+	assert_true(q.cl == 12345.0);
 	assert_int_equal(groundeffect_channel_quad(&g, 0.1, 4.0 * DEG, 1e-11, 1e-11, w, &q), AERO_OK);
 	assert_int_equal(q.quad_rounded, 0);
 	assert_int_equal(groundeffect_channel_eval(&g, 0.1, 4.0 * DEG, &e), AERO_OK);
