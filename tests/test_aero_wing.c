@@ -110,6 +110,34 @@ test_flat_plate_sums(void **state)
 		assert_double_equal(a.cd, a.cd0 + a.cdi, 1e-15);
 		assert_double_equal(a.cl, a.cl_inf + a.cl_channel, 1e-15);
 	}
+	/*
+	 * A span efficiency other than the seed's elliptic 1 (oswald_e, eq.
+	 * 13's e): C_Di = sigma C_L^2 / (e pi AR), lift and sigma as at e = 1,
+	 * by both methods; e = 0.8.
+	 */
+	{
+		static const enum aero_method m[2] = { AERO_METHOD_AMIRI2014, AERO_METHOD_CONSISTENT };
+		struct wing_aero we;
+		int k;
+
+		for (k = 0; k < 2; k++) {
+			struct wing_coeffs a, e;
+
+			assert_int_equal(wing_aero_prepare(&sec, 4.0, 1.0, m[k], &wa), 0);
+			assert_int_equal(wing_aero_prepare(&sec, 4.0, 0.8, m[k], &we), 0);
+			a = coeffs_at(&wa, 0.167, 4.0);
+			e = coeffs_at(&we, 0.167, 4.0);
+			assert_true(e.cl == a.cl && e.sigma == a.sigma && e.cd0 == a.cd0);
+			assert_double_equal(e.cdi, e.sigma * e.cl * e.cl / (0.8 * M_PI * 4.0), 1e-15);
+			assert_double_equal(e.cdi / a.cdi, 1.0 / 0.8, 1e-14);
+			assert_double_equal(e.cd, e.cd0 + e.cdi, 1e-15);
+		}
+		/* the aspect ratios a [wing] may have (README aero): 0.05 .. 1e4 */
+		assert_int_equal(wing_aero_prepare(&sec, 0.05, 1.0, m[1], &we), 0);
+		assert_int_equal(wing_aero_prepare(&sec, 1e4, 1.0, m[1], &we), 0);
+		assert_int_equal(wing_aero_prepare(&sec, 0.0499, 1.0, m[1], &we), -1);
+		assert_int_equal(wing_aero_prepare(&sec, 1.001e4, 1.0, m[1], &we), -1);
+	}
 }
 
 /*
@@ -127,6 +155,41 @@ test_flat_plate_sums(void **state)
  *    h_qc/c 0.2476826, sigma 0.495344.
  * Tolerance 1e-6 (the digits above); cdi follows sigma.
  */
+/*
+ * wing.h: the wing's slope bound is the channel's times the side-edge
+ * factor as the call applies it: F(AR) for consistent (F(4) = 0.67635,
+ * so a bound left without it is half as loose again), 1 for amiri2014.
+ * NACA 4412, AR 4, -4 deg at h/c 0.1 (a gap narrowing forward, in
+ * suction); the bound holds over the call's dcl_dh.
+ */
+static void
+test_suction_bound_side_factor(void **state)
+{
+	static const enum aero_method m[2] = { AERO_METHOD_AMIRI2014, AERO_METHOD_CONSISTENT };
+	const double al = -4.0 * DEG;
+	struct wing_input in = { al, al, 0.1, 1e6 };
+	struct wing_coeffs c;
+	double bw, bg;
+	int k;
+
+	(void)state;
+	assert_int_equal(section_naca4("4412", SECTION_NACA_PTS, &sec, NULL), 0);
+	for (k = 0; k < 2; k++) {
+		assert_int_equal(wing_aero_prepare(&sec, 4.0, 1.0, m[k], &wa), 0);
+		assert_int_equal(wing_suction_slope_bound_trig(&wa, &in, sin(al), cos(al), &bw), 1);
+		assert_int_equal(groundeffect_gap_suction_slope_bound_trig(&wa.gap, 0.1, al, sin(al),
+		    cos(al), &bg), 1);
+		assert_true(isfinite(bg) && bg > 0.0);
+		if (k == 0)
+			assert_true(bw == bg);
+		else
+			assert_double_equal(bw, 0.67635 * bg, 5e-6 * bg);
+		assert_int_not_equal(wing_coeffs_eval_trig(&wa, &in, NULL, sin(al), cos(al), &c),
+		    AERO_EINVAL);
+		assert_true(c.dcl_dh > 0.0 && c.dcl_dh <= bw);
+	}
+}
+
 static void
 test_sigma_height(void **state)
 {
@@ -414,6 +477,7 @@ main(void)
 		cmocka_unit_test(test_statuses),
 		cmocka_unit_test(test_wing_with_polar),
 		cmocka_unit_test(test_sigma_height),
+		cmocka_unit_test(test_suction_bound_side_factor),
 		cmocka_unit_test(test_diffuser_flag),
 		cmocka_unit_test(test_sigma_2d),
 	};
