@@ -219,6 +219,26 @@ test_tail_in_downwash(void **state)
 	assert_double_equal(f.wing[1].alpha_rad, 2.0 * DEG - eps, 1e-12);
 	/* the tail is 2.5 m up: outside extreme ground effect, sigma near 1 */
 	assert_true(f.wing[1].sigma > 0.9);
+	/*
+	 * in_ground_effect: the trailing edge less than a span above the water
+	 * (README aero).  The tail's, 2.2790 m up (by hand: -0.1 - 3.425 sin 2
+	 * deg + 2.5 cos 2 deg), is above its chord (1.5 m) and below its span
+	 * (6 m): 1.  With the keel 3.9 m above the water it is at 6.2790 m,
+	 * above its span, and the main wing's at 4.8850 m still below its 12 m.
+	 */
+	assert_double_equal(f.wing[1].height_te_m, 2.2790, 1e-4);
+	assert_int_equal(f.wing[1].in_ground_effect, 1);
+	{
+		struct aero_state up = s;
+		struct aero_forces fu;
+
+		up.keel_depth_m = -3.9;
+		assert_int_equal(aero_vehicle_forces(v, &up, &fu), AERO_OK);
+		assert_double_equal(fu.wing[1].height_te_m, 6.2790, 1e-4);
+		assert_double_equal(fu.wing[0].height_te_m, 4.8850, 1e-4);
+		assert_int_equal(fu.wing[1].in_ground_effect, 0);
+		assert_int_equal(fu.wing[0].in_ground_effect, 1);
+	}
 	assert_double_equal(f.lift_n, f.wing[0].lift_n + f.wing[1].lift_n, 1e-9 * f.lift_n);
 	/* default method when [aero] method is absent */
 	assert_int_equal(aero_vehicle_method(v), AERO_METHOD_CONSISTENT);
@@ -278,6 +298,30 @@ test_no_wings_and_zero_speed(void **state)
 	assert_int_equal(f.nwings, 0);
 	assert_double_equal(f.drag_n, 0.5 * 1.225 * 100.0 * 2.0 * 0.7, 1e-9);
 	assert_true(f.lift_n == 0.0 && f.moment_nm == 0.0);
+	/*
+	 * aero.h: above Mach AERO_MACH_MAX (0.3 of 340 m/s, 102 m/s) the
+	 * status is AERO_OUT_OF_RANGE, wings or none: 100 m/s (Mach 0.294) is
+	 * in range, 105 m/s (0.309) is not, here and for aamv's wings 20 m
+	 * above the water (nothing else out of range there).
+	 */
+	s.speed_mps = 100.0;
+	assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OK);
+	assert_double_equal(f.mach, 100.0 / 340.0, 1e-15);
+	s.speed_mps = 105.0;
+	assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OUT_OF_RANGE);
+	assert_true(f.status == AERO_OUT_OF_RANGE);
+	assert_double_equal(f.mach, 105.0 / 340.0, 1e-15);
+	{
+		struct aero_vehicle *w = build(aamv, UTIL_ARRAY_LEN(aamv), NULL, &err);
+		struct aero_state h = { .speed_mps = 100.0, .trim_rad = 2.0 * DEG, .keel_depth_m = -20 };
+
+		assert_non_null(w);
+		assert_int_equal(aero_vehicle_forces(w, &h, &f), AERO_OK);
+		h.speed_mps = 105.0;
+		assert_int_equal(aero_vehicle_forces(w, &h, &f), AERO_OUT_OF_RANGE);
+		assert_true(f.wing[0].status == AERO_OK && f.wing[1].status == AERO_OK);
+		aero_vehicle_free(w);
+	}
 	s.speed_mps = 0.0;
 	assert_int_equal(aero_vehicle_forces(v, &s, &f), AERO_OK);
 	assert_true(f.drag_n == 0.0);
