@@ -3143,6 +3143,57 @@ test_heave_note_gate_depth(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * The heave balance at the state the solver gives: heave_brent stops
+ * where the residual L_hydro + L_aero - W is within 1e-5 W at an iterate
+ * (or its bracket is 1e-10 wide, far tighter), and that state is the one
+ * returned.  So every water-borne state of equilibrium_at_trim, and the
+ * answer of equilibrium_planing, balances heave to 1e-5 W, formed here as
+ * the solver forms it (W = m g).  The default vehicle at both scales,
+ * Fn_vol 1.5..9 every 0.25, trims 0.25..16 deg every 0.25 (3,590 states
+ * on the water); the largest seen is 9.97e-6 W.  Each of those states
+ * is one trim evaluated: iterations 1.
+ */
+static void
+test_heave_closure(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct predict_opts o;
+	int sc, i, j, n = 0;
+
+	(void)state;
+	predict_opts_default(&o);
+	for (sc = 0; sc < 2; sc++) {
+		const struct vehicle_scale *vs = sc ? &v->model : &v->full;
+		const double w = vs->hull.mass_kg * v->g_mps2;
+
+		for (i = 0; i <= 30; i++) {
+			double spd = vehicle_speed_at_fn(v, sc ? PREDICT_MODEL : PREDICT_FULL, 1.5 + 0.25 * i);
+			struct equilibrium_result r;
+
+			for (j = 1; j <= 64; j++) {
+				assert_true(equilibrium_at_trim(v, vs, spd, vs->density_kgpm3,
+				    vs->viscosity_m2ps, j * 0.25 * DEG, &r) >= 0);
+				/* one trim evaluated (vehicle.h: iterations counts trims) */
+				assert_int_equal(r.iterations, 1);
+				if (r.airborne)
+					continue;
+				n++;
+				if (!(fabs(r.att.lift_n + r.aero.lift_n - w) <= 1e-5 * w))
+					fail_msg("scale %d Fn_vol %.2f trim %.2f deg: heave residual %g of W %g",
+					    sc, 1.5 + 0.25 * i, j * 0.25, r.att.lift_n + r.aero.lift_n - w, w);
+			}
+			if (equilibrium_planing(v, vs, spd, vs->density_kgpm3, vs->viscosity_m2ps,
+			    o.tol_trim_rad, o.max_iter, &r) >= 0 && !r.airborne &&
+			    !(fabs(r.att.lift_n + r.aero.lift_n - w) <= 1e-5 * w))
+				fail_msg("scale %d Fn_vol %.2f: answer's heave residual %g of W %g", sc,
+				    1.5 + 0.25 * i, r.att.lift_n + r.aero.lift_n - w, w);
+		}
+	}
+	assert_true(n > 3000);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -3197,6 +3248,7 @@ main(void)
 		cmocka_unit_test(test_bracket_ends_as_checked),
 		cmocka_unit_test(test_least_heave_root_taken),
 		cmocka_unit_test(test_root_beside_jump),
+		cmocka_unit_test(test_heave_closure),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
