@@ -945,6 +945,148 @@ test_stiffness_beside_heave_jump(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * Each root's stiffness dM/dtau against a central difference taken here
+ * with a tenth of the solver's step (1e-5 of the trim; equilibrium_roots.c
+ * measured steps of 1e-5 and 1e-4 to agree to 6e-8 at the default
+ * vehicle's roots, 1e-2 to differ by up to 2 % by truncation, which goes
+ * as the step squared): within 1e-5 of it, 160 times the agreement
+ * measured (1e-2 is 5e-5 off at Fn_vol 2 already).  A root where the two one-sided differences of this step
+ * differ by more than a tenth of their sum (a kink or a jump beside it,
+ * which the solver treats apart) is left out; the default vehicle's full
+ * scale, Fn_vol 2..9.5 every 0.5.
+ */
+static void
+test_stiffness_by_difference(void **state)
+{
+	struct vehicle *v = load_default(NULL);
+	struct equilibrium_root r[MAXR];
+	int i, k, n, checked = 0;
+
+	(void)state;
+	for (i = 0; i <= 15; i++) {
+		double fn = 2.0 + 0.5 * i, spd = vehicle_speed_at_fn(v, PREDICT_FULL, fn);
+
+		n = roots_at(v, &v->full, fn, PREDICT_FULL, 1e-7, r);
+		assert_true(n >= 0 && n <= MAXR);
+		for (k = 0; k < n; k++) {
+			double t = r[k].trim_rad, h = 1e-5 * t, m0 = residual(v, &v->full, spd, t);
+			double mp = residual(v, &v->full, spd, t + h), mm = residual(v, &v->full, spd, t - h);
+			double sp = (mp - m0) / h, sm = (m0 - mm) / h, d = (mp - mm) / (2 * h);
+
+			if (fabs(sp - sm) > 0.1 * fabs(sp + sm))
+				continue;
+			checked++;
+			if (!(fabs(r[k].stiffness_nm_per_rad - d) <= 1e-5 * fabs(d)))
+				fail_msg("Fn_vol %.1f root %d at %.5f deg: stiffness %.8g, by difference %.8g",
+				    fn, k, t / DEG, r[k].stiffness_nm_per_rad, d);
+		}
+	}
+	assert_true(checked >= 16);
+	vehicle_free(v);
+}
+
+/*
+ * Where a kink lies inside the step (the default vehicle at 7,500 kg,
+ * model Fn_vol 3.75: a wing's trailing edge enters the water within 1e-4
+ * of the root's trim) the one-sided differences agree within
+ * ROOT_STIFF_AGREE (0.1 of their sum) and the central difference over
+ * the solver's step, 1e-4 of the trim, is the stiffness
+ * (equilibrium_roots.c: -58.3 N m/rad; a tighter rule halves the step
+ * to -60.9), formed here from the same evaluations: to 1e-9 of it.
+ */
+static void
+test_stiffness_kink_central(void **state)
+{
+	struct vehicle_override ov = { "hull.mass_kg", "7500" };
+	struct vehicle *v = test_vehicle_load(&ov, 1);
+	struct equilibrium_root r[MAXR];
+	double spd = vehicle_speed_at_fn(v, PREDICT_MODEL, 3.75), t, h, mp, mm, m0, sp, sm;
+	int n;
+
+	(void)state;
+	n = roots_at(v, &v->model, 3.75, PREDICT_MODEL, 1e-5, r);
+	assert_int_equal(n, 1);
+	t = r[0].trim_rad;
+	h = 1e-4 * t;
+	m0 = residual(v, &v->model, spd, t);
+	mp = residual(v, &v->model, spd, t + h);
+	mm = residual(v, &v->model, spd, t - h);
+	sp = (mp - m0) / h;
+	sm = (m0 - mm) / h;
+	/* a kink: they differ, but by less than the rule's tenth */
+	assert_true(fabs(sp - sm) > 0.01 * fabs(sp + sm) && fabs(sp - sm) <= 0.1 * fabs(sp + sm));
+	if (!(fabs(r[0].stiffness_nm_per_rad - (mp - mm) / (2 * h)) <= 1e-9 * fabs(mp - mm) / h))
+		fail_msg("stiffness %.9g, the central difference %.9g", r[0].stiffness_nm_per_rad,
+		    (mp - mm) / (2 * h));
+	vehicle_free(v);
+}
+
+/*
+ * equilibrium_bracket_is_root on residuals made for it (vehicle.h's rule:
+ * a root when the change across the bracket, width w, is at most half the
+ * change across EQUILIBRIUM_JUMP_WIDEN w either side; else halved, the
+ * half with the change of sign kept, down to EQUILIBRIUM_JUMP_RES of the
+ * trim).  syn: a step from +h down to -h at t_j, on a line of slope -s.
+ */
+struct syn {
+	double tj, h, s;
+	int calls;
+};
+
+static int
+syn_m(void *p, double t, double *m)
+{
+	struct syn *y = p;
+
+	y->calls++;
+	*m = (t < y->tj ? y->h : -y->h) - y->s * (t - y->tj);
+	return 0;
+}
+
+static void
+test_jump_rule_synthetic(void **state)
+{
+	/* bracket [a, b] = [0.02, 0.0201] rad, w 1e-4; the step in it */
+	const double a0 = 0.02, b0 = 0.0201, w = b0 - a0;
+	struct syn y;
+	double lo, hi, mlo, mhi;
+
+	(void)state;
+	/*
+	 * A line alone (h 0, slope 1): the change across the bracket is 1/21
+	 * of the wide one, a root, the bracket as given.
+	 */
+	y = (struct syn){ 0.02005, 0.0, 1.0, 0 };
+	lo = a0, hi = b0;
+	syn_m(&y, lo, &mlo);
+	syn_m(&y, hi, &mhi);
+	assert_int_equal(equilibrium_bracket_is_root(syn_m, &y, &lo, &hi, &mlo, &mhi), 1);
+	assert_true(lo == a0 && hi == b0);
+	/*
+	 * A step of 1 on a line that falls 0.3 over the 21 widths: across the
+	 * bracket 1 + 0.3/21 = 1.014, across the wide one 1.3; 1.014 > 0.65, a
+	 * jump, and at every halving after (1 + 0.3/21/2^k against 1 +
+	 * 0.3/2^k): no root.
+	 */
+	y = (struct syn){ 0.02005, 0.5, 0.3 / (21.0 * w), 0 };
+	lo = a0, hi = b0;
+	syn_m(&y, lo, &mlo);
+	syn_m(&y, hi, &mhi);
+	assert_int_equal(equilibrium_bracket_is_root(syn_m, &y, &lo, &hi, &mlo, &mhi), 0);
+	/*
+	 * The same line falling 1.5 over 21 widths: 1.071 against 2.5, under
+	 * half: a root, at once (one pair of wide evaluations)
+	 */
+	y = (struct syn){ 0.02005, 0.5, 1.5 / (21.0 * w), 0 };
+	lo = a0, hi = b0;
+	syn_m(&y, lo, &mlo);
+	syn_m(&y, hi, &mhi);
+	y.calls = 0;
+	assert_int_equal(equilibrium_bracket_is_root(syn_m, &y, &lo, &hi, &mlo, &mhi), 1);
+	assert_true(lo == a0 && hi == b0 && y.calls == 2);
+}
+
 int
 main(void)
 {
@@ -964,6 +1106,9 @@ main(void)
 		cmocka_unit_test(test_cold_root_past_cap),
 		cmocka_unit_test(test_predict_roots),
 		cmocka_unit_test(test_bad_input),
+		cmocka_unit_test(test_jump_rule_synthetic),
+		cmocka_unit_test(test_stiffness_by_difference),
+		cmocka_unit_test(test_stiffness_kink_central),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
