@@ -242,7 +242,7 @@ append(char *buf, size_t len, size_t max, const char *key, const char *value)
 			esc++;
 	}
 	need = n + 1 + strlen(key) + 1 + vlen + (quote ? esc + 2 : 0) + 1;
-	if (need > len || need > max - 1)
+	if (need > len || need > max)
 		return -1;
 	w = buf + n;
 	w += sprintf(w, " %s=", key);

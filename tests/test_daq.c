@@ -431,6 +431,150 @@ proto_rx_take(void **state)
 	assert_non_null(strstr(why, "unterminated"));
 }
 
+/*
+ * The protocol's bounds at their ends (proto.h, the README's "Control
+ * protocol"): a request of 1023 bytes is read, 1024 refused; a reply of
+ * 16383 read, 16384 refused; 32 pairs taken (33 are refused above); a
+ * line daq_proto_add or daq_reply_add makes may reach 1023 (16383) bytes
+ * and no more (both stopped a byte short: the longest note the protocol
+ * carries was refused by tank, the longest reply turned into an "err");
+ * a value with '=' is quoted (a bare word has none), and a bare one
+ * refused; one subverb; a verb or subverb of 31 letters is read, 32
+ * refused (the message's "at most 31": both are 32-byte fields); DEL is
+ * a control character; an error reply is an error whatever was built
+ * before it; the receive side waits on 16383 bytes with no newline yet,
+ * gives up at 16384, and refuses a NUL wherever it is in the line.
+ */
+static void
+proto_bounds(void **state)
+{
+	static char line[DAQ_PROTO_MAX_REPLY + 2];
+	static struct daq_msg m;
+	static struct daq_rx rx;
+	static struct daq_reply r;
+	char why[200], req[DAQ_PROTO_MAX_LINE * 2], val[DAQ_PROTO_MAX_LINE];
+	size_t n;
+	int k;
+
+	/* "note text=" and the value: 10 + v bytes */
+	snprintf(line, sizeof line, "note text=");
+	memset(line + 10, 'v', 1013);
+	line[1023] = '\0';
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), 0);
+	assert_int_equal(strlen(daq_proto_get(&m, "text")), 1013);
+	line[1023] = 'v';
+	line[1024] = '\0';
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "longer than 1023 bytes"));
+	snprintf(line, sizeof line, "ok text=");
+	memset(line + 8, 'v', 16375);
+	line[16383] = '\0';
+	assert_int_equal(daq_proto_parse_reply(line, &m, why, sizeof why), 0);
+	line[16383] = 'v';
+	line[16384] = '\0';
+	assert_int_equal(daq_proto_parse_reply(line, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "longer than 16383 bytes"));
+	/* 32 pairs */
+	snprintf(line, sizeof line, "status");
+	for (k = 0; k < DAQ_PROTO_MAX_ARGS; k++)
+		snprintf(line + strlen(line), sizeof line - strlen(line), " k%d=%d", k, k);
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), 0);
+	assert_int_equal(m.nargs, 32);
+	assert_string_equal(daq_proto_get(&m, "k31"), "31");
+	/* daq_proto_add: "note" + " text=" + v = 10 + v bytes, 1023 at most */
+	memset(val, 'v', 1013);
+	val[1013] = '\0';
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, sizeof req, "text", val), 0);
+	assert_int_equal(strlen(req), 1023);
+	val[1012] = '\0';
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, 1023, "text", val), 0);	/* 1022 and its NUL in 1023 */
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, 1022, "text", val), -1);
+	assert_string_equal(req, "note");
+	memset(val, 'v', 1014);
+	val[1014] = '\0';
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, sizeof req, "text", val), -1);
+	assert_string_equal(req, "note");
+	/* quoted: 1011 + 2 quotes */
+	memset(val, 'v', 1011);
+	val[0] = '=';
+	val[1011] = '\0';
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, sizeof req, "text", val), 0);
+	assert_int_equal(strlen(req), 1023);
+	assert_int_equal(daq_proto_parse(req, &m, why, sizeof why), 0);
+	assert_string_equal(daq_proto_get(&m, "text"), val);
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, sizeof req, "text", "a=b"), 0);
+	assert_string_equal(req, "note text=\"a=b\"");
+	/* a reply: "ok text=" + v = 8 + v bytes, 16383 at most */
+	memset(line, 'v', 16375);
+	line[16375] = '\0';
+	daq_reply_init(&r);
+	daq_reply_add(&r, "text", line);
+	assert_int_equal(daq_reply_end(&r, "x"), 0);
+	assert_int_equal(strlen(r.line), 16383);
+	assert_int_equal(daq_proto_parse_reply(r.line, &m, why, sizeof why), 0);
+	line[16375] = 'v';
+	line[16376] = '\0';
+	daq_reply_init(&r);
+	daq_reply_add(&r, "text", line);
+	assert_int_equal(daq_reply_end(&r, "x"), -1);
+	/* words */
+	static const struct { const char *line; const char *why; } bad[] = {
+		{ "run start stop", "unexpected word 'stop'" },
+		{ "note text=a=b", "'=' in the bare value of 'text'" },
+		{ "note text=a\x7f", "control character (0x7f)" },
+	};
+	for (k = 0; k < (int)UTIL_ARRAY_LEN(bad); k++) {
+		why[0] = '\0';
+		if (daq_proto_parse(bad[k].line, &m, why, sizeof why) == 0 || !strstr(why, bad[k].why))
+			fail_msg("'%s': '%s', want '%s'", bad[k].line, why, bad[k].why);
+	}
+	memset(line, 'v', 31);
+	line[31] = '\0';
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), 0);
+	assert_int_equal(strlen(m.verb), 31);
+	snprintf(req, sizeof req, "run %s", line);
+	assert_int_equal(daq_proto_parse(req, &m, why, sizeof why), 0);
+	assert_int_equal(strlen(m.sub), 31);
+	snprintf(req, sizeof req, "run %sv", line);
+	assert_int_equal(daq_proto_parse(req, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "unexpected word"));
+	line[31] = 'v';
+	line[32] = '\0';
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "bad command word"));
+	/* an error after a field that did not fit */
+	memset(line, 'x', 16376);
+	line[16376] = '\0';
+	daq_reply_init(&r);
+	daq_reply_add(&r, "text", line);
+	daq_reply_err(&r, "run: %s", "no session");
+	assert_int_equal(daq_reply_end(&r, "run"), 0);
+	assert_string_equal(r.line, "err run: no session");
+	/* the receive side */
+	memset(&rx, 0, sizeof rx);
+	n = sizeof rx.buf - 2;			/* 16383 bytes, no newline */
+	memset(rx.buf, 'o', n);
+	rx.n = n;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), 0);
+	rx.buf[n] = 'o';
+	rx.n = n + 1;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "longer than 16383"));
+	memset(&rx, 0, sizeof rx);
+	memcpy(rx.buf, "ok a=1\0\nok b=2\n", 15);
+	rx.n = 15;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "NUL byte"));
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), 1);	/* the next line is read */
+	assert_string_equal(daq_proto_get(&m, "b"), "2");
+}
+
 /* ---- carriage and response table ---- */
 
 /*
@@ -3720,6 +3864,7 @@ main(void)
 		cmocka_unit_test(proto_parse_bad),
 		cmocka_unit_test(proto_reply_whole),
 		cmocka_unit_test(proto_rx_take),
+		cmocka_unit_test(proto_bounds),
 		cmocka_unit_test(carriage),
 		cmocka_unit_test(response_table),
 		cmocka_unit_test(accounting_exact),
