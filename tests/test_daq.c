@@ -212,6 +212,269 @@ config_bad(void **state)
 	}
 }
 
+/*
+ * Every numeric key's range as tankd.conf(5) states it (the reference:
+ * the page's "LO to HI" of each key, not the code's table): both ends
+ * are taken, and a value just outside either end (a relative step of
+ * 1e-9, or 1 for a whole number) is refused, naming the file, the key's
+ * line and the key, with the range the page gives.  config_bad had one
+ * end of one key (rate_hz = 0.5): an end moved in the code, or one check
+ * dropped, went through every test.
+ */
+struct key_range {
+	const char *section, *key;
+	double lo, hi;
+	int whole;		/* a whole number: steps of 1 */
+	const char *extra;	/* lines that let the ends through the cross-key checks */
+};
+
+/* text of a file with KEY = VAL on line 2 of its section, the rest valid */
+static void
+range_text(char *buf, size_t len, const struct key_range *k, const char *val)
+{
+	int chan = strcmp(k->section, "channel a") == 0;
+
+	if (chan)
+		snprintf(buf, len, "[channel a]\n%s = %s\nquantity = drag\n%s[sim]\nresponse = r.csv\n",
+		    k->key, val, strcmp(k->key, "channel") ? "channel = 0\n" : "");
+	else
+		snprintf(buf, len, "[%s]\n%s = %s\n%s[sim]\nresponse = r.csv\n"
+		    "[channel a]\nchannel = 0\nquantity = drag\n", k->section, k->key, val,
+		    k->extra ? k->extra : "");
+}
+
+static void
+range_ok(const struct key_range *k, double v)
+{
+	struct daq_config c;
+	struct util_err e;
+	char text[600], val[40], buf[UTIL_ERR_STR_LEN];
+
+	snprintf(val, sizeof val, k->whole ? "%.0f" : "%.17g", v);
+	range_text(text, sizeof text, k, val);
+	util_err_clear(&e);
+	if (daq_config_parse(text, "r.conf", &c, &e) != 0)
+		fail_msg("%s.%s = %s (inside the page's %g to %g) refused: %s", k->section, k->key,
+		    val, k->lo, k->hi, util_err_str(&e, buf, sizeof buf));
+}
+
+static void
+range_bad(const struct key_range *k, double v)
+{
+	struct daq_config c;
+	struct util_err e;
+	char text[600], val[40], buf[UTIL_ERR_STR_LEN], field[64], want[64];
+
+	snprintf(val, sizeof val, k->whole ? "%.0f" : "%.17g", v);
+	range_text(text, sizeof text, k, val);
+	snprintf(field, sizeof field, "%s.%s", k->section, k->key);
+	if (k->whole)
+		snprintf(want, sizeof want, "is outside %.0f..%.0f", k->lo, k->hi);
+	else
+		snprintf(want, sizeof want, "is outside %g..%g", k->lo, k->hi);
+	util_err_clear(&e);
+	if (daq_config_parse(text, "r.conf", &c, &e) == 0)
+		fail_msg("%s = %s (outside the page's %g to %g) accepted", field, val, k->lo, k->hi);
+	util_err_str(&e, buf, sizeof buf);
+	if (strcmp(e.file, "r.conf") != 0 || e.line != 2 || strcmp(e.field, field) != 0 ||
+	    strstr(e.msg, want) == NULL)
+		fail_msg("%s = %s: got '%s' (line %d, field '%s'), want line 2 and '%s'", field, val,
+		    buf, e.line, e.field, want);
+}
+
+static void
+config_key_ranges(void **state)
+{
+	static const struct key_range keys[] = {
+		{ "daq", "subdevice", 0, 255, 1, NULL },
+		{ "daq", "rate_hz", 1, 1e6, 0, NULL },
+		/* two commit intervals in the buffer, one scan in an interval */
+		{ "daq", "buffer_s", 0.05, 3600, 0, "[daq]\ncommit_interval_s = 0.02\n" },
+		{ "daq", "commit_interval_s", 0.01, 60, 0, "[daq]\nbuffer_s = 120\n" },
+		{ "daq", "silence_timeout_s", 0.1, 600, 0, NULL },
+		{ "daq", "kernel_buffer_bytes", 0, 1073741824, 1, NULL },
+		{ "storage", "calib_max_age_days", 0, 36500, 0, NULL },
+		{ "tank", "length_m", 1, 10000, 0, NULL },
+		{ "tank", "max_speed_mps", 0.1, 100, 0, NULL },
+		{ "tank", "max_accel_mps2", 0.01, 100, 0, NULL },
+		{ "tank", "pre_s", 0, 600, 0, NULL },
+		{ "tank", "post_s", 0, 600, 0, NULL },
+		{ "tank", "zero_s", 0.01, 600, 0, NULL },
+		{ "sim", "time_scale", 0.01, 10000, 0, NULL },
+		{ "sim", "lag_s", 0, 60, 0, NULL },
+		{ "sim", "static_trim_deg", -30, 30, 0, NULL },
+		{ "sim", "water_temperature_c", -2, 40, 0, NULL },
+		{ "debug", "writer_delay_ms", 0, 60000, 1, NULL },
+		{ "debug", "session_delay_ms", 0, 60000, 1, NULL },
+		{ "channel a", "channel", 0, 4095, 1, NULL },
+		{ "channel a", "range", 0, 255, 1, NULL },
+		{ "channel a", "sim_noise", 0, 1e6, 0, NULL },
+		{ "channel a", "sim_offset_v", -100, 100, 0, NULL },
+	};
+	size_t i;
+
+	for (i = 0; i < UTIL_ARRAY_LEN(keys); i++) {
+		const struct key_range *k = &keys[i];
+		double below = k->whole ? k->lo - 1 : k->lo == 0 ? -1e-9 :
+		    k->lo * (k->lo > 0 ? 1 - 1e-9 : 1 + 1e-9);
+		double above = k->whole ? k->hi + 1 : k->hi * (1 + 1e-9);
+
+		range_ok(k, k->lo);
+		range_ok(k, k->hi);
+		range_bad(k, below);
+		range_bad(k, above);
+	}
+}
+
+struct page_case {
+	const char *text;
+	int line;		/* 0: accepted */
+	const char *field, *msg;
+};
+
+/*
+ * The other limits tankd.conf(5) states, at their ends: the two keys
+ * weighed against each other (commit_interval_s at least one scan period,
+ * buffer_s two commit intervals unless writer_delay_ms, a comedi
+ * silence_timeout_s 5 scan periods: each end exact in binary, 0.1 x 10 =
+ * 1, 2 x 2 = 4, 0.5 x 10 = 5), the lengths (socket 107 bytes, group 63,
+ * unit 15, quantity and NAME 31), 16 channels, the mode's 0777, seed and
+ * session "from 0", replay rate "above 0 and at most 1e6".
+ */
+static void
+config_page_limits(void **state)
+{
+	static char text[40][1200];
+	char name[64], g64[80], u16[20], q32[40], s108[120], f33[64];
+	struct page_case cases[40];
+	struct daq_config c;
+	struct util_err e;
+	char buf[UTIL_ERR_STR_LEN];
+	size_t n = 0, i;
+	int k;
+
+#define SIMTAIL "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\n"
+#define CASE(L, F, M, ...) do { snprintf(text[n], sizeof text[n], __VA_ARGS__); \
+	cases[n].text = text[n]; cases[n].line = (L); cases[n].field = (F); cases[n].msg = (M); \
+	n++; } while (0)
+	CASE(0, "", "", "[daq]\nrate_hz = 10\ncommit_interval_s = 0.1\n" SIMTAIL);
+	CASE(3, "daq.commit_interval_s", "shorter than one scan at 10 Hz",
+	    "[daq]\nrate_hz = 10\ncommit_interval_s = 0.0999999999\n" SIMTAIL);
+	CASE(0, "", "", "[daq]\ncommit_interval_s = 2\nbuffer_s = 4\n" SIMTAIL);
+	CASE(3, "daq.buffer_s", "must hold at least two commit intervals (4 s)",
+	    "[daq]\ncommit_interval_s = 2\nbuffer_s = 3.999999999\n" SIMTAIL);
+	CASE(0, "", "", "[daq]\ncommit_interval_s = 2\nbuffer_s = 3\n[debug]\nwriter_delay_ms = 1\n"
+	    SIMTAIL);
+	CASE(0, "", "", "[daq]\nsource = comedi\nrate_hz = 10\nsilence_timeout_s = 0.5\n"
+	    "[channel a]\nchannel = 0\nquantity = x\n");
+	CASE(4, "daq.silence_timeout_s", "under 5 scan periods at 10 Hz",
+	    "[daq]\nsource = comedi\nrate_hz = 10\nsilence_timeout_s = 0.4999999999\n"
+	    "[channel a]\nchannel = 0\nquantity = x\n");
+	/* socket: the name and its directory, 107 and 108 bytes */
+	memset(s108, 's', 107);
+	s108[0] = '/';
+	s108[107] = '\0';
+	CASE(0, "", "", "[control]\nsocket = %s\n" SIMTAIL, s108);
+	CASE(2, "control.socket", "(107 bytes)", "[control]\nsocket = %ss\n" SIMTAIL, s108);
+	memset(g64, 'g', 63);
+	g64[63] = '\0';
+	CASE(0, "", "", "[control]\ngroup = %s\n" SIMTAIL, g64);
+	CASE(2, "control.group", "longer than 63 characters", "[control]\ngroup = %sg\n" SIMTAIL, g64);
+	memset(u16, 'u', 15);
+	u16[15] = '\0';
+	CASE(0, "", "", "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\nunit = %s\n",
+	    u16);
+	CASE(6, "channel a.unit", "longer than 15 characters",
+	    "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\nunit = %su\n", u16);
+	memset(q32, 'q', 31);
+	q32[31] = '\0';
+	CASE(0, "", "", "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = %s\n", q32);
+	CASE(5, "channel a.quantity", "at most 31",
+	    "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = %sq\n", q32);
+	CASE(0, "", "", "[sim]\nresponse = r.csv\n[channel %s]\nchannel = 0\nquantity = x\n", q32);
+	snprintf(f33, sizeof f33, "channel %sq", q32);
+	/* a refused header is said at its first key, as config_bad has it */
+	CASE(4, f33, "at most 31",
+	    "[sim]\nresponse = r.csv\n[channel %sq]\nchannel = 0\nquantity = x\n", q32);
+	/* the mode: no bit for others, nothing above 0777 */
+	CASE(0, "", "", "[control]\nmode = 0770\n" SIMTAIL);
+	CASE(2, "control.mode", "other users", "[control]\nmode = 0771\n" SIMTAIL);
+	CASE(2, "control.mode", "not an octal file mode", "[control]\nmode = 01770\n" SIMTAIL);
+	CASE(0, "", "", "[sim]\nseed = 0\n" SIMTAIL);
+	CASE(2, "sim.seed", "-1 is outside 0..", "[sim]\nseed = -1\n" SIMTAIL);
+	CASE(0, "", "", "[replay]\nsession = 0\n" SIMTAIL);
+	CASE(2, "replay.session", "-1 is outside 0..", "[replay]\nsession = -1\n" SIMTAIL);
+	CASE(0, "", "", "[replay]\nrate = 1e6\n" SIMTAIL);
+	CASE(0, "", "", "[replay]\nrate = 1e-300\n" SIMTAIL);
+	CASE(2, "replay.rate", "up to 1e6", "[replay]\nrate = 1000000.001\n" SIMTAIL);
+	CASE(2, "replay.rate", "up to 1e6", "[replay]\nrate = 0\n" SIMTAIL);
+#undef CASE
+#undef SIMTAIL
+	for (i = 0; i < n; i++) {
+		util_err_clear(&e);
+		k = daq_config_parse(cases[i].text, "p.conf", &c, &e);
+		util_err_str(&e, buf, sizeof buf);
+		if (cases[i].line == 0) {
+			if (k != 0)
+				fail_msg("case %zu refused: %s", i, buf);
+			continue;
+		}
+		if (k == 0)
+			fail_msg("case %zu accepted", i);
+		if (strcmp(e.file, "p.conf") != 0 || e.line != cases[i].line ||
+		    strcmp(e.field, cases[i].field) != 0 || strstr(e.msg, cases[i].msg) == NULL)
+			fail_msg("case %zu: got '%s' (line %d, field '%s')", i, buf, e.line, e.field);
+	}
+	/* at most 16 channels: the 17th header is refused (at its first key, line 52) */
+	n = 0;
+	n += (size_t)snprintf(text[0], sizeof text[0], "[sim]\nresponse = r.csv\n");
+	for (k = 0; k < 17; k++) {
+		snprintf(name, sizeof name, "[channel c%d]\nchannel = %d\nquantity = x\n", k, k);
+		memcpy(text[0] + n, name, strlen(name) + 1);
+		n += strlen(name);
+		if (k == 15) {
+			util_err_clear(&e);
+			if (daq_config_parse(text[0], "p.conf", &c, &e) != 0)
+				fail_msg("16 channels refused: %s", util_err_str(&e, buf, sizeof buf));
+			assert_int_equal(c.nch, 16);
+		}
+	}
+	util_err_clear(&e);
+	assert_int_equal(daq_config_parse(text[0], "p.conf", &c, &e), -1);
+	if (e.line != 52 || strcmp(e.field, "channel c16") != 0 || strstr(e.msg, "more than 16") == NULL)
+		fail_msg("17 channels: got '%s' (line %d, field '%s')", util_err_str(&e, buf, sizeof buf),
+		    e.line, e.field);
+}
+
+/*
+ * zero's default as tankd.conf(5) gives it: yes except for trim and
+ * temperature (a thermometer at rest reads the water, not an offset);
+ * given, it is taken for any quantity.
+ */
+static void
+config_zero_defaults(void **state)
+{
+	static const char text[] =
+	    "[sim]\nresponse = r.csv\n"
+	    "[channel a]\nchannel = 0\nquantity = drag\n"
+	    "[channel b]\nchannel = 1\nquantity = trim\n"
+	    "[channel c]\nchannel = 2\nquantity = temperature\n"
+	    "[channel d]\nchannel = 3\nquantity = heave\n"
+	    "[channel e]\nchannel = 4\nquantity = temperature\nzero = yes\n"
+	    "[channel f]\nchannel = 5\nquantity = drag\nzero = no\n";
+	static const int want[6] = { 1, 0, 0, 1, 1, 0 };
+	struct daq_config c;
+	struct util_err e;
+	int i;
+
+	assert_int_equal(daq_config_parse(text, "z.conf", &c, &e), 0);
+	assert_int_equal(c.nch, 6);
+	for (i = 0; i < 6; i++)
+		if (daq_channel_zeroed(&c.ch[i]) != want[i])
+			fail_msg("[channel %s] (%s): zeroed %d, want %d", c.ch[i].name, c.ch[i].quantity,
+			    daq_channel_zeroed(&c.ch[i]), want[i]);
+}
+
 /* ---- control protocol ---- */
 
 static void
@@ -3859,6 +4122,9 @@ main(void)
 		cmocka_unit_test(config_good),
 		cmocka_unit_test(config_colon),
 		cmocka_unit_test(config_bad),
+		cmocka_unit_test(config_key_ranges),
+		cmocka_unit_test(config_page_limits),
+		cmocka_unit_test(config_zero_defaults),
 		cmocka_unit_test(proto_parse_ok),
 		cmocka_unit_test(proto_tab_carried),
 		cmocka_unit_test(proto_parse_bad),
