@@ -3877,6 +3877,30 @@ ring_staged_slot_is_taken(void **state)
 }
 
 /*
+ * A popped item's slot stays busy until it is released (ring.h): the
+ * writer still reads its samples there, so the fill figure (and with it
+ * daq_pipe_room and the status's buffer_fill) counts it.
+ */
+static void
+ring_popped_slot_is_busy(void **state)
+{
+	struct daq_ring *r;
+	struct daq_item it;
+	size_t used, slots;
+
+	assert_int_equal(daq_ring_new(6, 2, 4, 2, 2, &r), 0);
+	assert_non_null(daq_ring_data_slot(r));
+	assert_int_equal(daq_ring_data_push(r, 1, 0, 4), 0);
+	assert_int_equal(daq_ring_pop(r, &it, 0), 1);
+	daq_ring_fill(r, &used, &slots);
+	assert_int_equal(used, 1);	/* popped, not released */
+	daq_ring_release(r);
+	daq_ring_fill(r, &used, &slots);
+	assert_int_equal(used, 0);
+	daq_ring_free(r);
+}
+
+/*
  * The writer's plan (pipeline.h): a block of every channel fits
  * DAQ_BLOCK_ROW_MAX; the commit interval is cut into equal parts, not a
  * long run of full blocks and a sliver.  Hand-computed: 16 channels x 2
@@ -4175,6 +4199,7 @@ main(void)
 		cmocka_unit_test(blocks_independent_of_chunking),
 		cmocka_unit_test(ring_reserve_has_no_storage),
 		cmocka_unit_test(ring_staged_slot_is_taken),
+		cmocka_unit_test(ring_popped_slot_is_busy),
 		cmocka_unit_test(block_plan),
 		cmocka_unit_test(commit_interval_longer_than_block),
 		cmocka_unit_test(event_rollback_loses_scans),
