@@ -3925,6 +3925,14 @@ block_plan(void **state)
 	daq_block_plan(1.0, 20000, 64, &c, &b);	/* 16 x 4 bytes: 4096 at most, 13 parts */
 	assert_int_equal(b, 3847);
 	assert_true((size_t)b * 64 <= DAQ_BLOCK_ROW_MAX);
+	/*
+	 * 0.01 s of 4 ms scans is 2.5 scans: C = 3, the half rounded away
+	 * from zero whatever the FPU's rounding mode (llround, not llrint), so
+	 * the same configuration always gives the same blocks.
+	 */
+	daq_block_plan(0.01, 4000000, 8, &c, &b);
+	assert_int_equal(c, 3);
+	assert_int_equal(b, 3);
 	/* commits after the first block reaching each multiple of C */
 	next = 50000;
 	assert_int_equal(daq_block_commit_due(42858, 50000, &next), 0);
@@ -4139,6 +4147,43 @@ commit_interval_longer_than_block(void **state)
 	pfx_cleanup(&f);
 }
 
+/*
+ * The same with blocks that end where a ring slot ends: C = 102400 scans
+ * (102.4 s at 1 kHz), B = 102400 / 4 = 25600 (32768 rows of 8 bytes fit,
+ * daq_block_plan's equal parts), a multiple of the 256 scans of a slot,
+ * so after each block is written the next slot starts the next block
+ * with the block buffer empty.  That is no gap: 102400 scans are durable
+ * once 160000 are written, as above.  Taken for one (the block buffer
+ * empty and the slot not at the buffer's old start), every block was
+ * committed: 153600.
+ */
+static void
+commit_interval_on_slot_edges(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	double t0;
+
+	pfx_open(&f, 102.4, 200.0, 0);
+	open_run(&f, 0);
+	assert_int_equal(push(&f, 0, 160000, 512, NULL), 0);
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer never caught up");
+		usleep(10000);
+	} while (st.ring_used > 0);
+	usleep(100000);
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.lost, 0);
+	assert_int_equal(st.committed_scans, 102400);
+	close_and_check(&f, 160000, 25600, 0, &d);
+	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
 int
 main(void)
 {
@@ -4202,6 +4247,7 @@ main(void)
 		cmocka_unit_test(ring_popped_slot_is_busy),
 		cmocka_unit_test(block_plan),
 		cmocka_unit_test(commit_interval_longer_than_block),
+		cmocka_unit_test(commit_interval_on_slot_edges),
 		cmocka_unit_test(event_rollback_loses_scans),
 		cmocka_unit_test(one_scan_lost_said),
 	};
