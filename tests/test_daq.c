@@ -1382,6 +1382,134 @@ block_store_fails(void **state)
 	pfx_cleanup(&f);
 }
 
+/*
+ * A count wider than the source's 2 bytes (a source's bug: a board's
+ * sampl_t, a 2-byte recording and the sim's converter cannot give one) is
+ * kept at 0xffff in the 2-byte buffer, never wrapped (stage_counts): at
+ * maxdata 0xffff it is stored as a clip would be, where its low 16 bits
+ * (0x10005: 5) would be a plausible reading.  Every place it is narrowed:
+ * one maxdata for every channel, in the vectorised part (count 5 of a
+ * 40-count read, below its multiple of 16) and in the rest (count 35); and
+ * maxdatas that differ (channel 0 at 4095), the scan-by-scan copy.
+ */
+static void
+wide_count_kept_at_top(void **state)
+{
+	static const int at[2][2] = { { 2, 17 }, { 3, 3 } };	/* scans whose channel 1 is wide */
+	struct pfx f;
+	struct daq_done d;
+	struct db *db;
+	struct db_blockit *it;
+	const uint32_t *cnt;
+	uint32_t buf[20 * NCH], creq, req;
+	size_t bn;
+	int64_t fs;
+	int lay, k, seen;
+
+	pfx_open_bytes(&f, 1.0, 10.0, 0, 2);
+	for (lay = 0; lay < 2; lay++) {
+		g_maxdata0 = lay ? 4095 : 0xffff;
+		open_run(&f, 0);
+		g_maxdata0 = 0xffff;
+		for (k = 0; k < 20; k++) {
+			buf[k * NCH] = 100u + (uint32_t)k;
+			buf[k * NCH + 1] = k == at[lay][0] || k == at[lay][1] ? 0x10005u : 100u + (uint32_t)k;
+		}
+		creq = 0;
+		daq_pipe_scans(f.p, buf, 20, -1, &creq);
+		assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+		wait_done(f.p, req, &d);
+		assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
+		assert_int_equal(db_blockit_open(db, d.run_id, 1, &it, NULL), 0);
+		seen = 0;
+		while (db_blockit_next(it, &fs, &cnt, &bn, NULL) == 1)
+			for (k = 0; k < (int)bn; k++) {
+				int wide = fs + k == at[lay][0] || fs + k == at[lay][1];
+				if (wide && cnt[k] != 0xffff)
+					fail_msg("layout %d scan %lld: stored %u for 0x10005, want 65535",
+					    lay, (long long)(fs + k), (unsigned)cnt[k]);
+				seen++;
+			}
+		assert_int_equal(seen, 20);
+		db_blockit_close(it);
+		db_close(db);
+	}
+	pfx_cleanup(&f);
+}
+
+/*
+ * A source that skips scans (a replay of a recording with a gap: its
+ * first_scan jumps ahead) leaves them out: the scans after the jump are
+ * stored at their own indices, with nothing lost or said overrun (the
+ * recording's own overrun event says it).  Scans 0..499, then 700..999:
+ * 800 stored, each the count pushed at its index.
+ */
+static void
+replayed_gap_left_out(void **state)
+{
+	static const int64_t piece[4][2] = { { 0, 250 }, { 250, 250 }, { 700, 150 }, { 850, 150 } };
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t buf[250 * NCH];
+	int64_t k;
+	int i, c;
+
+	pfx_open(&f, 0.25, 10.0, 0);
+	open_run(&f, 0);
+	for (i = 0; i < 4; i++) {
+		for (k = 0; k < piece[i][1]; k++)
+			for (c = 0; c < NCH; c++)
+				buf[k * NCH + c] = pattern(piece[i][0] + k, c);
+		assert_int_equal(daq_pipe_scans(f.p, buf, (size_t)piece[i][1], piece[i][0], NULL),
+		    (size_t)piece[i][1]);
+	}
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.lost, 0);
+	assert_int_equal(st.overrun, 0);
+	assert_int_equal(st.run_scans, 1000);
+	close_and_check(&f, 800, 250, 1, &d);
+	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
+/*
+ * The commit lag is the stream not yet durable: scans lost to an overrun
+ * will never be, so once every stored scan is committed the lag is 0,
+ * not the lost scans' time (pipeline.h: "stream time not yet durable").
+ * A 0.3 s buffer behind a writer 100 ms slow a commit loses scans; 100
+ * more after it has drained end on a commit (a multiple of C = 100).
+ */
+static void
+commit_lag_leaves_out_lost(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t req;
+	double t0;
+
+	pfx_open(&f, 0.1, 0.3, 100);
+	open_run(&f, 0);
+	push(&f, 0, 3000, 100, NULL);
+	for (t0 = util_mono_s(); daq_pipe_stats(f.p, &st), st.ring_used > 0; usleep(10000))
+		if (util_mono_s() - t0 > 20.0)
+			fail_msg("the writer never caught up");
+	assert_true(st.lost > 0);
+	push(&f, 3000, 100, 100, NULL);
+	for (t0 = util_mono_s(); daq_pipe_stats(f.p, &st),
+	    st.committed_scans + st.lost < st.run_scans; usleep(10000))
+		if (util_mono_s() - t0 > 20.0)
+			fail_msg("%lld of %lld scans (%lld lost) committed", (long long)st.committed_scans,
+			    (long long)st.run_scans, (long long)st.lost);
+	assert_int_equal(st.run_scans, 3100);
+	assert_true(st.commit_lag_s == 0.0);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "overrun");
+	pfx_cleanup(&f);
+}
+
 /* Run sql on path from a second connection (the writer holds the file open). */
 static void
 sql_on(const char *path, const char *sql)
@@ -4208,6 +4336,9 @@ main(void)
 		cmocka_unit_test(accounting_overrun),
 		cmocka_unit_test(overrun_then_data),
 		cmocka_unit_test(block_store_fails),
+		cmocka_unit_test(wide_count_kept_at_top),
+		cmocka_unit_test(replayed_gap_left_out),
+		cmocka_unit_test(commit_lag_leaves_out_lost),
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(lock_wait_one_budget),
 		cmocka_unit_test(lock_give_up_stays_said),
