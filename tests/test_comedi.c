@@ -43,6 +43,10 @@ static struct {
 	int flags;
 	lsampl_t maxdata;
 	int follow;		/* generic timed picks TRIG_FOLLOW */
+	int zero_timer;		/* command_test leaves the scan timer at 0 (a broken driver) */
+	unsigned asked_ns;	/* the period comedi_get_cmd_generic_timed was asked */
+	int bufsize_calls;
+	unsigned bufsize;
 	int test_calls;
 	int command_calls;
 	int cancel_calls;
@@ -117,6 +121,7 @@ __wrap_comedi_get_cmd_generic_timed(comedi_t *it, unsigned int s, comedi_cmd *cm
     unsigned int nch, unsigned int ns)
 {
 	memset(cmd, 0, sizeof *cmd);
+	fk.asked_ns = ns;
 	cmd->subdev = s;
 	cmd->start_src = TRIG_NOW;
 	if (fk.follow) {
@@ -143,6 +148,10 @@ __wrap_comedi_command_test(comedi_t *it, comedi_cmd *cmd)
 	fk.test_calls++;
 	if (cmd->stop_src != TRIG_NONE)
 		return 3;	/* would refuse: the source must set TRIG_NONE first */
+	if (fk.zero_timer) {
+		cmd->scan_begin_arg = 0;
+		return 0;
+	}
 	/* the board's timer has 300 ns steps: a pass rounds every timer, returns stage 4 */
 	{
 		int adj = 0;
@@ -168,7 +177,13 @@ __wrap_comedi_command(comedi_t *it, comedi_cmd *cmd)
 
 int __wrap_comedi_cancel(comedi_t *it, unsigned int s) { fk.cancel_calls++; return 0; }
 int __wrap_comedi_fileno(comedi_t *it) { return fk.pipefd[0]; }
-int __wrap_comedi_set_buffer_size(comedi_t *it, unsigned int s, unsigned int size) { return (int)size; }
+int
+__wrap_comedi_set_buffer_size(comedi_t *it, unsigned int s, unsigned int size)
+{
+	fk.bufsize_calls++;
+	fk.bufsize = size;
+	return (int)size;
+}
 char *__wrap_comedi_get_default_calibration_path(comedi_t *it) { return NULL; }
 int __wrap_comedi_errno(void) { return fk.err; }
 const char *__wrap_comedi_strerror(int e) { return e == 2 ? "No such file or directory" : "fake error"; }
@@ -281,7 +296,9 @@ timing_accepted(void **state)
 {
 	struct daq_source *s = open_src();
 
-	/* 1e6 ns asked, the board's 300 ns steps give 1000200 ns; tested twice */
+	/* 1e6 ns asked (1 / 1000 Hz), the board's 300 ns steps give 1000200 ns; tested twice */
+	assert_int_equal(fk.asked_ns, 1000000);
+	assert_non_null(strstr(s->info.timing, "asked 1000000 ns a scan"));
 	assert_int_equal(fk.test_calls, 2);	/* adjusted, then accepted */
 	assert_int_equal(s->info.scan_period_ns, 1000200);
 	assert_int_equal(s->info.sample_bytes, 2);
@@ -461,6 +478,52 @@ board_refusals_name_key_lines(void **state)
 	refusal_at(one, 6, "channel");
 }
 
+/*
+ * kernel_buffer_bytes (tankd.conf(5)): given, comedi_set_buffer_size is
+ * asked for it at each start; 0, the default, leaves the driver's size
+ * alone (no call).
+ */
+static void
+kernel_buffer_asked(void **state)
+{
+	static const char big[] =
+	    "[daq]\nsource = comedi\ndevice = /dev/comedi-fake\nkernel_buffer_bytes = 1048576\n"
+	    "[channel speed]\nchannel = 0\nquantity = speed\n";
+	struct daq_config cfg;
+	struct daq_source *s;
+	struct util_err e;
+
+	s = open_src();
+	assert_int_equal(daq_source_start(s, NULL), 0);
+	assert_int_equal(fk.bufsize_calls, 0);
+	daq_source_close(s);
+	assert_int_equal(daq_config_parse(big, "fake.conf", &cfg, &e), 0);
+	assert_int_equal(daq_comedi_open(&cfg, &s, &e), 0);
+	assert_int_equal(daq_source_start(s, NULL), 0);
+	assert_int_equal(fk.bufsize_calls, 1);
+	assert_int_equal(fk.bufsize, 1048576);
+	daq_source_close(s);
+}
+
+/* A board that accepts a command with no scan period is refused, at rate_hz's line. */
+static void
+zero_period_refused(void **state)
+{
+	static const char text[] =
+	    "[daq]\nsource = comedi\ndevice = /dev/comedi-fake\nrate_hz = 1000\n"
+	    "[channel speed]\nchannel = 0\nquantity = speed\n";
+	struct daq_config cfg;
+	struct daq_source *s;
+	struct util_err e;
+
+	fk.zero_timer = 1;
+	assert_int_equal(daq_config_parse(text, "fake.conf", &cfg, &e), 0);
+	assert_int_equal(daq_comedi_open(&cfg, &s, &e), -1);
+	assert_int_equal(e.line, 4);
+	assert_string_equal(e.field, "daq.rate_hz");
+	assert_non_null(strstr(e.msg, "zero scan period"));
+}
+
 /* Raw 0 and maxdata from the board become clip events through the pipeline. */
 static void
 clipping_recorded(void **state)
@@ -570,6 +633,8 @@ main(void)
 		cmocka_unit_test_setup_teardown(zero_read_is_end, setup, teardown),
 		cmocka_unit_test_setup_teardown(open_failure_named, setup, teardown),
 		cmocka_unit_test_setup_teardown(board_refusals_name_key_lines, setup, teardown),
+		cmocka_unit_test_setup_teardown(kernel_buffer_asked, setup, teardown),
+		cmocka_unit_test_setup_teardown(zero_period_refused, setup, teardown),
 		cmocka_unit_test_setup_teardown(clipping_recorded, setup, teardown),
 	};
 
