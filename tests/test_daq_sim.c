@@ -3,11 +3,12 @@
  * source (no daemon): what a real run's chain (counts -> volts ->
  * calibration -> zero) makes of them against the response table the sim
  * was given, where a value leaves an instrument's scale, the sensors'
- * state when the stream starts, and instruments recorded in other units
- * than the table's.
+ * state when the stream starts, instruments recorded in other units than
+ * the table's, the sensors' lag, the board's ranges and the noise.
  *
- * Every case runs without noise, so the only differences from the table
- * are the 16-bit converter's: one count is 20 V / 65535 = 0.305 mV.
+ * Every case but sim_noise_is_white runs without noise, so the only
+ * differences from the table are the 16-bit converter's: one count is
+ * 20 V / 65535 = 0.305 mV.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -487,6 +488,136 @@ sim_gives_heave_in_record_length_unit(void **state)
 		fail_msg("the sim does not give heave in the records' length unit");
 }
 
+/*
+ * The sensors' first-order lag (tankd.conf(5) lag_s: drag, trim and heave
+ * lag; speed and temperature are read directly): a step in the truth is
+ * followed as y = A (1 - exp(-t / tau)), the step response of a
+ * first-order lag, which the sim's discrete update reproduces exactly at
+ * the scans.  The step: a table whose drag, trim and heave are 5 N, 2 deg
+ * and 4 m from 0.001 m/s, each channel read as volts (no record); the
+ * carriage starts at scan 400 (200 scans read, then pre_s = 1 s at
+ * 200 Hz) and moves at 0.01 m/s at scan 401, so the truths are 0 up to
+ * scan 400 and the table's from 401.  With tau = 1 s (200 scans), j scans
+ * after the step: 1 - e^(-j/200) = 0.0049875 (j 1), 0.6321206 (200),
+ * 0.9502129 (600), 0.9932621 (1000), 0.9996645 (1600).  The speed is the
+ * carriage's (4 m/s in the 25 m tank at 2 m/s^2): 0.01 j m/s up to 4 m/s
+ * at j 400, held to 6.25 s (j 1250), then down to 0 at 8.25 s (0.5 m/s at
+ * j 1600); the temperature 7.5 C throughout.
+ * Tolerance: one count (0.305 mV; 0.153 mV on the +-5 V range of trim),
+ * the converter's rounding.
+ */
+static void
+sim_lag_step_response(void **state)
+{
+	static const char resp[] = "speed_mps,r_total_n,trim_deg,heave_m\n0.001,5,2,4\n6,5,2,4\n";
+	static const char conf[] =
+	    "[sim]\nresponse = resp.csv\ntime_scale = 10000\nlag_s = 1\nseed = 7\n"
+	    "water_temperature_c = 7.5\n"
+	    "[channel drag]\nchannel = 0\nquantity = drag\n"
+	    "[channel trim]\nchannel = 1\nquantity = trim\nrange = 1\n"
+	    "[channel heave]\nchannel = 2\nquantity = heave\n"
+	    "[channel speed]\nchannel = 3\nquantity = speed\n"
+	    "[channel temp]\nchannel = 4\nquantity = temperature\n";
+	static const struct { int j; double lag, speed; } want[] = {
+		{ 0, 0.0, 0.0 }, { 1, 0.0049875, 0.01 }, { 200, 0.6321206, 2.0 },
+		{ 600, 0.9502129, 4.0 }, { 1000, 0.9932621, 4.0 }, { 1600, 0.9996645, 0.5 },
+	};
+	static uint32_t buf[2000 * 5];
+	static const double amp[3] = { 5.0, 2.0, 4.0 };
+	struct simfx f;
+	size_t i;
+	int c;
+
+	(void)state;
+	sim_open(&f, resp, conf, NULL);
+	assert_true(f.src->info.ch[1].range_min == -5.0 && f.src->info.ch[1].range_max == 5.0);
+	assert_true(f.src->info.ch[0].range_min == -10.0 && f.src->info.ch[0].range_max == 10.0);
+	sim_scans(&f, buf, 200);
+	f.src->ops->run_begin(f.src, "run", 4.0, 1, 1);
+	sim_scans(&f, buf, 2000);	/* scans 200 .. 2199: scan 400 + j at 200 + j */
+	for (i = 0; i < UTIL_ARRAY_LEN(want); i++) {
+		const uint32_t *s = buf + (size_t)(200 + want[i].j) * 5;
+		for (c = 0; c < 3; c++)
+			if (fabs(volts_of(&f, c, s[c]) - amp[c] * want[i].lag) > COUNT_V)
+				fail_msg("%s %d scans after the step: %.6f V, want %.6f", f.cfg.ch[c].name,
+				    want[i].j, volts_of(&f, c, s[c]), amp[c] * want[i].lag);
+		if (fabs(volts_of(&f, 3, s[3]) - want[i].speed) > COUNT_V ||
+		    fabs(volts_of(&f, 4, s[4]) - 7.5) > COUNT_V)
+			fail_msg("%d scans after the step: speed %.6f V (want %g), temperature %.6f V "
+			    "(want 7.5)", want[i].j, volts_of(&f, 3, s[3]), want[i].speed,
+			    volts_of(&f, 4, s[4]));
+	}
+	sim_close(&f);
+}
+
+/*
+ * The sim board's ranges (src_sim.c, tankd.conf(5)): 0 is +-10 V, 1 is
+ * +-5 V, both 16 bits; any other is refused, naming the range key's line.
+ */
+static void
+sim_ranges(void **state)
+{
+	char dir[64], text[600], path[128];
+	struct daq_config cfg;
+	struct daq_source *src;
+	struct util_err e;
+
+	(void)state;
+	snprintf(dir, sizeof dir, "/tmp/test_daq_sim.XXXXXX");
+	assert_non_null(mkdtemp(dir));
+	write_text(dir, "resp.csv", "speed_mps,r_total_n,trim_deg\n1,2,3\n2,4,5\n");
+	snprintf(path, sizeof path, "%s/t.conf", dir);
+	snprintf(text, sizeof text, "[sim]\nresponse = resp.csv\n"
+	    "[channel a]\nchannel = 0\nquantity = drag\nrange = 2\n");
+	assert_int_equal(daq_config_parse(text, path, &cfg, &e), 0);
+	assert_int_equal(daq_source_open(&cfg, &src, &e), -1);
+	assert_int_equal(e.line, 6);
+	assert_string_equal(e.field, "range");
+	assert_non_null(strstr(e.msg, "ranges 0 (+-10 V) and 1 (+-5 V)"));
+	dir_remove(dir);
+}
+
+/*
+ * The noise (sim_noise, in the channel's unit: volts here) is Gaussian
+ * and white: Box and Muller's pairs (1958) are independent N(0, 1) draws.
+ * 20000 scans at rest with sim_noise = 0.5: the mean within 4 standard
+ * errors (0.5 / sqrt(20000) = 0.0035), the standard deviation within 3 %
+ * of 0.5 (its standard error is 0.5 %), the correlation of neighbouring
+ * scans under 0.05 (7 standard errors of 1 / sqrt(20000)); the count's
+ * 0.305 mV is far under all of them.
+ */
+static void
+sim_noise_is_white(void **state)
+{
+	static const char resp[] = "speed_mps,r_total_n,trim_deg\n1,0,0\n5,0,0\n";
+	static const char conf[] =
+	    "[sim]\nresponse = resp.csv\ntime_scale = 10000\nlag_s = 0\nseed = 11\n"
+	    "[channel drag]\nchannel = 0\nquantity = drag\nsim_noise = 0.5\n";
+	static uint32_t buf[20000];
+	struct simfx f;
+	double sum = 0, sq = 0, cross = 0, mean, sd, r1, v, prev = 0;
+	int k;
+
+	(void)state;
+	sim_open(&f, resp, conf, NULL);
+	f.src->ops->run_begin(f.src, "zero", NAN, 1, 1);
+	sim_scans(&f, buf, 20000);
+	for (k = 0; k < 20000; k++) {
+		v = volts_of(&f, 0, buf[k]);
+		sum += v;
+		sq += v * v;
+		if (k > 0)
+			cross += v * prev;
+		prev = v;
+	}
+	mean = sum / 20000;
+	sd = sqrt(sq / 20000 - mean * mean);
+	r1 = (cross / 19999 - mean * mean) / (sd * sd);
+	if (fabs(mean) > 4 * 0.0035 || fabs(sd - 0.5) > 0.03 * 0.5 || fabs(r1) > 0.05)
+		fail_msg("mean %.5f V, sd %.5f V, lag-1 correlation %.4f; want 0, 0.5, 0", mean, sd, r1);
+	sim_close(&f);
+}
+
 int
 main(void)
 {
@@ -497,6 +628,9 @@ main(void)
 		cmocka_unit_test(sim_run_above_table_warns),
 		cmocka_unit_test(sim_gives_record_units),
 		cmocka_unit_test(sim_gives_heave_in_record_length_unit),
+		cmocka_unit_test(sim_lag_step_response),
+		cmocka_unit_test(sim_ranges),
+		cmocka_unit_test(sim_noise_is_white),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
