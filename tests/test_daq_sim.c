@@ -618,6 +618,48 @@ sim_noise_is_white(void **state)
 	sim_close(&f);
 }
 
+/*
+ * A record whose input is the board's counts (input = counts, as tank
+ * calib fit writes for a board read raw): the sim inverts it to counts,
+ * and the sensor's zero offset (sim_offset_v) is added in volts on the
+ * board's range as for a volts record (src_sim.c).  At rest the drag is
+ * 0 N, count 32768 by the record (drag = 0.01 (count - 32768) N), which is
+ * 20 x 32768 / 65535 - 10 = 0.000153 V; with sim_offset_v = 0.5 the board
+ * reads 0.500153 V.  Tolerance: one count.
+ */
+static void
+sim_counts_record_offset(void **state)
+{
+	static const char resp[] = "speed_mps,r_total_n,trim_deg\n1,2,0\n5,6,0\n";
+	static const char conf[] =
+	    "[sim]\nresponse = resp.csv\ntime_scale = 10000\nlag_s = 0\nseed = 7\n"
+	    "[channel drag]\nchannel = 0\nquantity = drag\ncalib = cnt-2026-12-12\n"
+	    "sim_offset_v = 0.5\n";
+	static const char cal[] =
+	    "[calibration]\nformat = 1\nid = cnt-2026-12-12\ninstrument = cnt\nquantity = drag\n"
+	    "unit = N\ninput = counts\ndate = 2026-12-12\n"
+	    "[model]\nkind = polynomial\norder = 1\ncoef = -327.68, 0.01\n"
+	    "cov0 = 1e-6, 0\ncov1 = 0, 1e-6\ndof = 3\nresidual_sd = 0.01\nmax_error = 0.01\n"
+	    "hysteresis = 0\nu_b = 0.01\nu_k2 = 0.02\n"
+	    "range_lo = 0\nrange_hi = 327.67\ninput_lo = 32768\ninput_hi = 65535\n"
+	    "[points]\np001 = 0, 32768, up\np002 = 100, 42768, up\np003 = 300, 62768, up\n"
+	    "p004 = 100, 42768, down\np005 = 0, 32768, down\n";
+	struct simfx f;
+	uint32_t buf[10];
+	char dir[64];
+
+	(void)state;
+	cal_dir_make(dir);
+	write_text(dir, "cnt-2026-12-12.cal", cal);
+	sim_open(&f, resp, conf, dir);
+	sim_scans(&f, buf, 10);
+	if (fabs(volts_of(&f, 0, buf[9]) - (20.0 * 32768 / 65535 - 10 + 0.5)) > COUNT_V)
+		fail_msg("at rest: count %u (%.6f V), want 0.500153 V", (unsigned)buf[9],
+		    volts_of(&f, 0, buf[9]));
+	sim_close(&f);
+	dir_remove(dir);
+}
+
 int
 main(void)
 {
@@ -631,6 +673,7 @@ main(void)
 		cmocka_unit_test(sim_lag_step_response),
 		cmocka_unit_test(sim_ranges),
 		cmocka_unit_test(sim_noise_is_white),
+		cmocka_unit_test(sim_counts_record_offset),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
