@@ -124,6 +124,7 @@ struct daq_pipe {
 	int64_t next_scan;		/* run-relative */
 	int64_t max_scans;
 	int64_t lost;
+	int64_t skipped;		/* scans the source skipped (a replayed gap): none to store */
 	int in_drop;
 	int64_t drop_start;
 	/*
@@ -1866,6 +1867,7 @@ daq_pipe_run_open(struct daq_pipe *p, const struct daq_run_req *rq, uint32_t *re
 	p->next_scan = 0;
 	p->max_scans = rq->max_scans;
 	p->lost = 0;
+	p->skipped = 0;
 	p->in_drop = 0;
 	p->overrun = 0;
 	for (i = 0; i < p->nch; i++) {
@@ -2038,6 +2040,7 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 	if (first_scan >= 0 && first_scan > p->next_scan) {
 		/* the source skipped scans (a replayed gap): no data there */
 		end_drop(p);
+		p->skipped += first_scan - p->next_scan;
 		p->next_scan = first_scan;
 	}
 	if (p->max_scans > 0 && (int64_t)take > p->max_scans - p->next_scan)
@@ -2121,7 +2124,8 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	st->block_buf_allocs = __atomic_load_n(&p->s_acc_allocs, __ATOMIC_RELAXED);
 	pthread_mutex_unlock(&p->done_mu);
 	if (p->active)
-		st->commit_lag_s = (double)(p->next_scan - p->lost - st->committed_scans) *
+		st->commit_lag_s = (double)(p->next_scan - p->lost - p->skipped -
+		    st->committed_scans) *
 		    (double)p->o.scan_period_ns * 1e-9;
 }
 

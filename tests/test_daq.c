@@ -1441,23 +1441,27 @@ wide_count_kept_at_top(void **state)
  * A source that skips scans (a replay of a recording with a gap: its
  * first_scan jumps ahead) leaves them out: the scans after the jump are
  * stored at their own indices, with nothing lost or said overrun (the
- * recording's own overrun event says it).  Scans 0..499, then 700..999:
- * 800 stored, each the count pushed at its index.
+ * recording's own overrun event says it).  Scans 0..499, then 750..999
+ * (whole slots of 250, so none is left staged): 750 stored, each the
+ * count pushed at its index.  Once the 750 are committed nothing is left
+ * to be durable: the commit lag is 0 (it kept the 250 skipped scans,
+ * 0.25 s, to the run's end).
  */
 static void
 replayed_gap_left_out(void **state)
 {
-	static const int64_t piece[4][2] = { { 0, 250 }, { 250, 250 }, { 700, 150 }, { 850, 150 } };
+	static const int64_t piece[3][2] = { { 0, 250 }, { 250, 250 }, { 750, 250 } };
 	struct pfx f;
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	uint32_t buf[250 * NCH];
 	int64_t k;
+	double t0;
 	int i, c;
 
 	pfx_open(&f, 0.25, 10.0, 0);
 	open_run(&f, 0);
-	for (i = 0; i < 4; i++) {
+	for (i = 0; i < 3; i++) {
 		for (k = 0; k < piece[i][1]; k++)
 			for (c = 0; c < NCH; c++)
 				buf[k * NCH + c] = pattern(piece[i][0] + k, c);
@@ -1468,7 +1472,12 @@ replayed_gap_left_out(void **state)
 	assert_int_equal(st.lost, 0);
 	assert_int_equal(st.overrun, 0);
 	assert_int_equal(st.run_scans, 1000);
-	close_and_check(&f, 800, 250, 1, &d);
+	for (t0 = util_mono_s(); daq_pipe_stats(f.p, &st), st.committed_scans < 750; usleep(10000))
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("%lld of 750 scans committed", (long long)st.committed_scans);
+	if (st.commit_lag_s != 0.0)
+		fail_msg("commit lag %.3f s with every stored scan committed", st.commit_lag_s);
+	close_and_check(&f, 750, 250, 1, &d);
 	assert_string_equal(d.status, "ok");
 	pfx_cleanup(&f);
 }
