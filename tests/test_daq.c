@@ -868,6 +868,15 @@ carriage(void **state)
 	assert_non_null(strstr(e.msg, "cannot be reached"));
 	assert_int_equal(daq_carriage_profile(6.5, 25.0, 6.0, 2.0, &p, &e), -1);
 	assert_int_equal(daq_carriage_profile(0.0, 25.0, 6.0, 2.0, &p, &e), -1);
+	/*
+	 * Exactly fitting (carriage.c: a run fits when v^2/a <= L): 5 m/s at
+	 * 1 m/s^2 takes 12.5 m up and 12.5 m down, all of a 25 m tank, with no
+	 * steady part (5 s, 0 s, 5 s); 1 cm less of tank is refused.
+	 */
+	assert_int_equal(daq_carriage_profile(5.0, 25.0, 6.0, 1.0, &p, &e), 0);
+	assert_true(p.steady_m == 0.0 && p.t_steady_s == 0.0 && p.t_total_s == 10.0);
+	assert_int_equal(daq_carriage_profile(5.0, 24.99, 6.0, 1.0, &p, &e), -1);
+	assert_non_null(strstr(e.msg, "cannot be reached"));
 }
 
 static void
@@ -929,6 +938,37 @@ response_table(void **state)
 	    "1,2,3,\"two\r\nlines\"\n2,3,4,b\n2,5,6,c\n", "p.csv", &r, &e), -1);
 	assert_int_equal(e.line, 5);
 	assert_non_null(strstr(e.msg, "increase"));
+	/*
+	 * The optional heave_m column (tankd.conf(5)) follows the same lines as
+	 * drag and trim: by hand, at 2 m/s halfway between the rows (4 N,
+	 * 4 deg, -0.02 m), and from rest to the first row at 0.5 m/s half its
+	 * values (1 N, 0.5 + (3 - 0.5) / 2 = 1.75 deg from the static trim,
+	 * -0.005 m).  A "-nan" (printf's negative NaN) is a point not solved, as
+	 * "nan" is.
+	 */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg,heave_m\n1,2,3,-0.01\n"
+	    "2,-nan,-nan,-nan\n3,6,5,-0.03\n", "p.csv", &r, &e), 0);
+	assert_int_equal(r.n, 2);
+	assert_int_equal(r.skipped, 1);
+	daq_response_at(&r, 2.0, 0.5, &d, &t, &h);
+	assert_true(fabs(d - 4.0) < 1e-12 && fabs(t - 4.0) < 1e-12 && fabs(h + 0.02) < 1e-12);
+	daq_response_at(&r, 0.5, 0.5, &d, &t, &h);
+	assert_true(fabs(d - 1.0) < 1e-12 && fabs(t - 1.75) < 1e-12 && fabs(h + 0.005) < 1e-12);
+	daq_response_free(&r);
+	/* a first row at rest is a table's (only a negative speed is refused) */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg\n0,0,0.5\n2,4,1.5\n", "p.csv",
+	    &r, &e), 0);
+	daq_response_at(&r, 1.0, 0.5, &d, &t, &h);
+	assert_true(fabs(d - 2.0) < 1e-12 && fabs(t - 1.0) < 1e-12);
+	daq_response_free(&r);
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg\n-1,0,0.5\n2,4,1.5\n", "p.csv",
+	    &r, &e), -1);
+	assert_int_equal(e.line, 2);
+	assert_non_null(strstr(e.msg, "negative speed"));
+	/* trim_deg is required as speed_mps and r_total_n are */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n\n1,2\n2,3\n", "p.csv", &r, &e), -1);
+	assert_string_equal(e.field, "trim_deg");
+	assert_int_equal(e.line, 1);
 }
 
 /* ---- the pipeline ---- */
