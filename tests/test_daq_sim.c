@@ -660,6 +660,41 @@ sim_counts_record_offset(void **state)
 	dir_remove(dir);
 }
 
+/*
+ * A run's noise is its own stream's (src_sim.c: the same seed, session and
+ * run number meet the same noise): what a run before it left drawn but
+ * unused (Box-Muller's second value of a pair, after an odd number of
+ * draws) is not the next run's first.  Run 2 after 101 scans of run 1
+ * gives the counts run 2 gives first thing in a new source.
+ */
+static void
+sim_noise_stream_per_run(void **state)
+{
+	static const char resp[] = "speed_mps,r_total_n,trim_deg\n1,0,0\n5,0,0\n";
+	static const char conf[] =
+	    "[sim]\nresponse = resp.csv\ntime_scale = 10000\nlag_s = 0\nseed = 11\n"
+	    "[channel drag]\nchannel = 0\nquantity = drag\nsim_noise = 0.5\n";
+	uint32_t after[50], alone[50], buf[101];
+	struct simfx f;
+	int k;
+
+	(void)state;
+	sim_open(&f, resp, conf, NULL);
+	f.src->ops->run_begin(f.src, "zero", NAN, 1, 1);
+	sim_scans(&f, buf, 101);
+	f.src->ops->run_begin(f.src, "zero", NAN, 1, 2);
+	sim_scans(&f, after, 50);
+	sim_close(&f);
+	sim_open(&f, resp, conf, NULL);
+	f.src->ops->run_begin(f.src, "zero", NAN, 1, 2);
+	sim_scans(&f, alone, 50);
+	sim_close(&f);
+	for (k = 0; k < 50; k++)
+		if (after[k] != alone[k])
+			fail_msg("run 2's scan %d: count %u after run 1, %u alone", k, (unsigned)after[k],
+			    (unsigned)alone[k]);
+}
+
 int
 main(void)
 {
@@ -674,6 +709,7 @@ main(void)
 		cmocka_unit_test(sim_ranges),
 		cmocka_unit_test(sim_noise_is_white),
 		cmocka_unit_test(sim_counts_record_offset),
+		cmocka_unit_test(sim_noise_stream_per_run),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
