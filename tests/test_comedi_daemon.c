@@ -343,6 +343,9 @@ failing_board(void **state)
 	assert_int_equal(sqlite3_open(db, &h), SQLITE_OK);
 	assert_int_equal(q(h, "SELECT count(*) FROM events WHERE run_id = 1 AND kind = 'overrun'"), 1);
 	assert_int_equal(q(h, "SELECT count(*) FROM events WHERE run_id = 2 AND kind = 'silence'"), 1);
+	/* the data's return is said once, not at every read after it */
+	assert_int_equal(q(h, "SELECT count(*) FROM events WHERE kind = 'silence' AND "
+	    "detail = 'data flow again'"), 1);
 	assert_int_equal(q(h, "SELECT count(*) FROM events WHERE kind = 'restart' AND detail LIKE "
 	    "'%after an overrun%'"), 1);
 	assert_int_equal(q(h, "SELECT count(*) FROM events WHERE kind = 'restart' AND detail LIKE "
