@@ -212,6 +212,269 @@ config_bad(void **state)
 	}
 }
 
+/*
+ * Every numeric key's range as tankd.conf(5) states it (the reference:
+ * the page's "LO to HI" of each key, not the code's table): both ends
+ * are taken, and a value just outside either end (a relative step of
+ * 1e-9, or 1 for a whole number) is refused, naming the file, the key's
+ * line and the key, with the range the page gives.  config_bad had one
+ * end of one key (rate_hz = 0.5): an end moved in the code, or one check
+ * dropped, went through every test.
+ */
+struct key_range {
+	const char *section, *key;
+	double lo, hi;
+	int whole;		/* a whole number: steps of 1 */
+	const char *extra;	/* lines that let the ends through the cross-key checks */
+};
+
+/* text of a file with KEY = VAL on line 2 of its section, the rest valid */
+static void
+range_text(char *buf, size_t len, const struct key_range *k, const char *val)
+{
+	int chan = strcmp(k->section, "channel a") == 0;
+
+	if (chan)
+		snprintf(buf, len, "[channel a]\n%s = %s\nquantity = drag\n%s[sim]\nresponse = r.csv\n",
+		    k->key, val, strcmp(k->key, "channel") ? "channel = 0\n" : "");
+	else
+		snprintf(buf, len, "[%s]\n%s = %s\n%s[sim]\nresponse = r.csv\n"
+		    "[channel a]\nchannel = 0\nquantity = drag\n", k->section, k->key, val,
+		    k->extra ? k->extra : "");
+}
+
+static void
+range_ok(const struct key_range *k, double v)
+{
+	struct daq_config c;
+	struct util_err e;
+	char text[600], val[40], buf[UTIL_ERR_STR_LEN];
+
+	snprintf(val, sizeof val, k->whole ? "%.0f" : "%.17g", v);
+	range_text(text, sizeof text, k, val);
+	util_err_clear(&e);
+	if (daq_config_parse(text, "r.conf", &c, &e) != 0)
+		fail_msg("%s.%s = %s (inside the page's %g to %g) refused: %s", k->section, k->key,
+		    val, k->lo, k->hi, util_err_str(&e, buf, sizeof buf));
+}
+
+static void
+range_bad(const struct key_range *k, double v)
+{
+	struct daq_config c;
+	struct util_err e;
+	char text[600], val[40], buf[UTIL_ERR_STR_LEN], field[64], want[64];
+
+	snprintf(val, sizeof val, k->whole ? "%.0f" : "%.17g", v);
+	range_text(text, sizeof text, k, val);
+	snprintf(field, sizeof field, "%s.%s", k->section, k->key);
+	if (k->whole)
+		snprintf(want, sizeof want, "is outside %.0f..%.0f", k->lo, k->hi);
+	else
+		snprintf(want, sizeof want, "is outside %g..%g", k->lo, k->hi);
+	util_err_clear(&e);
+	if (daq_config_parse(text, "r.conf", &c, &e) == 0)
+		fail_msg("%s = %s (outside the page's %g to %g) accepted", field, val, k->lo, k->hi);
+	util_err_str(&e, buf, sizeof buf);
+	if (strcmp(e.file, "r.conf") != 0 || e.line != 2 || strcmp(e.field, field) != 0 ||
+	    strstr(e.msg, want) == NULL)
+		fail_msg("%s = %s: got '%s' (line %d, field '%s'), want line 2 and '%s'", field, val,
+		    buf, e.line, e.field, want);
+}
+
+static void
+config_key_ranges(void **state)
+{
+	static const struct key_range keys[] = {
+		{ "daq", "subdevice", 0, 255, 1, NULL },
+		{ "daq", "rate_hz", 1, 1e6, 0, NULL },
+		/* two commit intervals in the buffer, one scan in an interval */
+		{ "daq", "buffer_s", 0.05, 3600, 0, "[daq]\ncommit_interval_s = 0.02\n" },
+		{ "daq", "commit_interval_s", 0.01, 60, 0, "[daq]\nbuffer_s = 120\n" },
+		{ "daq", "silence_timeout_s", 0.1, 600, 0, NULL },
+		{ "daq", "kernel_buffer_bytes", 0, 1073741824, 1, NULL },
+		{ "storage", "calib_max_age_days", 0, 36500, 0, NULL },
+		{ "tank", "length_m", 1, 10000, 0, NULL },
+		{ "tank", "max_speed_mps", 0.1, 100, 0, NULL },
+		{ "tank", "max_accel_mps2", 0.01, 100, 0, NULL },
+		{ "tank", "pre_s", 0, 600, 0, NULL },
+		{ "tank", "post_s", 0, 600, 0, NULL },
+		{ "tank", "zero_s", 0.01, 600, 0, NULL },
+		{ "sim", "time_scale", 0.01, 10000, 0, NULL },
+		{ "sim", "lag_s", 0, 60, 0, NULL },
+		{ "sim", "static_trim_deg", -30, 30, 0, NULL },
+		{ "sim", "water_temperature_c", -2, 40, 0, NULL },
+		{ "debug", "writer_delay_ms", 0, 60000, 1, NULL },
+		{ "debug", "session_delay_ms", 0, 60000, 1, NULL },
+		{ "channel a", "channel", 0, 4095, 1, NULL },
+		{ "channel a", "range", 0, 255, 1, NULL },
+		{ "channel a", "sim_noise", 0, 1e6, 0, NULL },
+		{ "channel a", "sim_offset_v", -100, 100, 0, NULL },
+	};
+	size_t i;
+
+	for (i = 0; i < UTIL_ARRAY_LEN(keys); i++) {
+		const struct key_range *k = &keys[i];
+		double below = k->whole ? k->lo - 1 : k->lo == 0 ? -1e-9 :
+		    k->lo * (k->lo > 0 ? 1 - 1e-9 : 1 + 1e-9);
+		double above = k->whole ? k->hi + 1 : k->hi * (1 + 1e-9);
+
+		range_ok(k, k->lo);
+		range_ok(k, k->hi);
+		range_bad(k, below);
+		range_bad(k, above);
+	}
+}
+
+struct page_case {
+	const char *text;
+	int line;		/* 0: accepted */
+	const char *field, *msg;
+};
+
+/*
+ * The other limits tankd.conf(5) states, at their ends: the two keys
+ * weighed against each other (commit_interval_s at least one scan period,
+ * buffer_s two commit intervals unless writer_delay_ms, a comedi
+ * silence_timeout_s 5 scan periods: each end exact in binary, 0.1 x 10 =
+ * 1, 2 x 2 = 4, 0.5 x 10 = 5), the lengths (socket 107 bytes, group 63,
+ * unit 15, quantity and NAME 31), 16 channels, the mode's 0777, seed and
+ * session "from 0", replay rate "above 0 and at most 1e6".
+ */
+static void
+config_page_limits(void **state)
+{
+	static char text[40][1200];
+	char name[64], g64[80], u16[20], q32[40], s108[120], f33[64];
+	struct page_case cases[40];
+	struct daq_config c;
+	struct util_err e;
+	char buf[UTIL_ERR_STR_LEN];
+	size_t n = 0, i;
+	int k;
+
+#define SIMTAIL "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\n"
+#define CASE(L, F, M, ...) do { snprintf(text[n], sizeof text[n], __VA_ARGS__); \
+	cases[n].text = text[n]; cases[n].line = (L); cases[n].field = (F); cases[n].msg = (M); \
+	n++; } while (0)
+	CASE(0, "", "", "[daq]\nrate_hz = 10\ncommit_interval_s = 0.1\n" SIMTAIL);
+	CASE(3, "daq.commit_interval_s", "shorter than one scan at 10 Hz",
+	    "[daq]\nrate_hz = 10\ncommit_interval_s = 0.0999999999\n" SIMTAIL);
+	CASE(0, "", "", "[daq]\ncommit_interval_s = 2\nbuffer_s = 4\n" SIMTAIL);
+	CASE(3, "daq.buffer_s", "must hold at least two commit intervals (4 s)",
+	    "[daq]\ncommit_interval_s = 2\nbuffer_s = 3.999999999\n" SIMTAIL);
+	CASE(0, "", "", "[daq]\ncommit_interval_s = 2\nbuffer_s = 3\n[debug]\nwriter_delay_ms = 1\n"
+	    SIMTAIL);
+	CASE(0, "", "", "[daq]\nsource = comedi\nrate_hz = 10\nsilence_timeout_s = 0.5\n"
+	    "[channel a]\nchannel = 0\nquantity = x\n");
+	CASE(4, "daq.silence_timeout_s", "under 5 scan periods at 10 Hz",
+	    "[daq]\nsource = comedi\nrate_hz = 10\nsilence_timeout_s = 0.4999999999\n"
+	    "[channel a]\nchannel = 0\nquantity = x\n");
+	/* socket: the name and its directory, 107 and 108 bytes */
+	memset(s108, 's', 107);
+	s108[0] = '/';
+	s108[107] = '\0';
+	CASE(0, "", "", "[control]\nsocket = %s\n" SIMTAIL, s108);
+	CASE(2, "control.socket", "(107 bytes)", "[control]\nsocket = %ss\n" SIMTAIL, s108);
+	memset(g64, 'g', 63);
+	g64[63] = '\0';
+	CASE(0, "", "", "[control]\ngroup = %s\n" SIMTAIL, g64);
+	CASE(2, "control.group", "longer than 63 characters", "[control]\ngroup = %sg\n" SIMTAIL, g64);
+	memset(u16, 'u', 15);
+	u16[15] = '\0';
+	CASE(0, "", "", "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\nunit = %s\n",
+	    u16);
+	CASE(6, "channel a.unit", "longer than 15 characters",
+	    "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = drag\nunit = %su\n", u16);
+	memset(q32, 'q', 31);
+	q32[31] = '\0';
+	CASE(0, "", "", "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = %s\n", q32);
+	CASE(5, "channel a.quantity", "at most 31",
+	    "[sim]\nresponse = r.csv\n[channel a]\nchannel = 0\nquantity = %sq\n", q32);
+	CASE(0, "", "", "[sim]\nresponse = r.csv\n[channel %s]\nchannel = 0\nquantity = x\n", q32);
+	snprintf(f33, sizeof f33, "channel %sq", q32);
+	/* a refused header is said at its first key, as config_bad has it */
+	CASE(4, f33, "at most 31",
+	    "[sim]\nresponse = r.csv\n[channel %sq]\nchannel = 0\nquantity = x\n", q32);
+	/* the mode: no bit for others, nothing above 0777 */
+	CASE(0, "", "", "[control]\nmode = 0770\n" SIMTAIL);
+	CASE(2, "control.mode", "other users", "[control]\nmode = 0771\n" SIMTAIL);
+	CASE(2, "control.mode", "not an octal file mode", "[control]\nmode = 01770\n" SIMTAIL);
+	CASE(0, "", "", "[sim]\nseed = 0\n" SIMTAIL);
+	CASE(2, "sim.seed", "-1 is outside 0..", "[sim]\nseed = -1\n" SIMTAIL);
+	CASE(0, "", "", "[replay]\nsession = 0\n" SIMTAIL);
+	CASE(2, "replay.session", "-1 is outside 0..", "[replay]\nsession = -1\n" SIMTAIL);
+	CASE(0, "", "", "[replay]\nrate = 1e6\n" SIMTAIL);
+	CASE(0, "", "", "[replay]\nrate = 1e-300\n" SIMTAIL);
+	CASE(2, "replay.rate", "up to 1e6", "[replay]\nrate = 1000000.001\n" SIMTAIL);
+	CASE(2, "replay.rate", "up to 1e6", "[replay]\nrate = 0\n" SIMTAIL);
+#undef CASE
+#undef SIMTAIL
+	for (i = 0; i < n; i++) {
+		util_err_clear(&e);
+		k = daq_config_parse(cases[i].text, "p.conf", &c, &e);
+		util_err_str(&e, buf, sizeof buf);
+		if (cases[i].line == 0) {
+			if (k != 0)
+				fail_msg("case %zu refused: %s", i, buf);
+			continue;
+		}
+		if (k == 0)
+			fail_msg("case %zu accepted", i);
+		if (strcmp(e.file, "p.conf") != 0 || e.line != cases[i].line ||
+		    strcmp(e.field, cases[i].field) != 0 || strstr(e.msg, cases[i].msg) == NULL)
+			fail_msg("case %zu: got '%s' (line %d, field '%s')", i, buf, e.line, e.field);
+	}
+	/* at most 16 channels: the 17th header is refused (at its first key, line 52) */
+	n = 0;
+	n += (size_t)snprintf(text[0], sizeof text[0], "[sim]\nresponse = r.csv\n");
+	for (k = 0; k < 17; k++) {
+		snprintf(name, sizeof name, "[channel c%d]\nchannel = %d\nquantity = x\n", k, k);
+		memcpy(text[0] + n, name, strlen(name) + 1);
+		n += strlen(name);
+		if (k == 15) {
+			util_err_clear(&e);
+			if (daq_config_parse(text[0], "p.conf", &c, &e) != 0)
+				fail_msg("16 channels refused: %s", util_err_str(&e, buf, sizeof buf));
+			assert_int_equal(c.nch, 16);
+		}
+	}
+	util_err_clear(&e);
+	assert_int_equal(daq_config_parse(text[0], "p.conf", &c, &e), -1);
+	if (e.line != 52 || strcmp(e.field, "channel c16") != 0 || strstr(e.msg, "more than 16") == NULL)
+		fail_msg("17 channels: got '%s' (line %d, field '%s')", util_err_str(&e, buf, sizeof buf),
+		    e.line, e.field);
+}
+
+/*
+ * zero's default as tankd.conf(5) gives it: yes except for trim and
+ * temperature (a thermometer at rest reads the water, not an offset);
+ * given, it is taken for any quantity.
+ */
+static void
+config_zero_defaults(void **state)
+{
+	static const char text[] =
+	    "[sim]\nresponse = r.csv\n"
+	    "[channel a]\nchannel = 0\nquantity = drag\n"
+	    "[channel b]\nchannel = 1\nquantity = trim\n"
+	    "[channel c]\nchannel = 2\nquantity = temperature\n"
+	    "[channel d]\nchannel = 3\nquantity = heave\n"
+	    "[channel e]\nchannel = 4\nquantity = temperature\nzero = yes\n"
+	    "[channel f]\nchannel = 5\nquantity = drag\nzero = no\n";
+	static const int want[6] = { 1, 0, 0, 1, 1, 0 };
+	struct daq_config c;
+	struct util_err e;
+	int i;
+
+	assert_int_equal(daq_config_parse(text, "z.conf", &c, &e), 0);
+	assert_int_equal(c.nch, 6);
+	for (i = 0; i < 6; i++)
+		if (daq_channel_zeroed(&c.ch[i]) != want[i])
+			fail_msg("[channel %s] (%s): zeroed %d, want %d", c.ch[i].name, c.ch[i].quantity,
+			    daq_channel_zeroed(&c.ch[i]), want[i]);
+}
+
 /* ---- control protocol ---- */
 
 static void
@@ -431,6 +694,150 @@ proto_rx_take(void **state)
 	assert_non_null(strstr(why, "unterminated"));
 }
 
+/*
+ * The protocol's bounds at their ends (proto.h, the README's "Control
+ * protocol"): a request of 1023 bytes is read, 1024 refused; a reply of
+ * 16383 read, 16384 refused; 32 pairs taken (33 are refused above); a
+ * line daq_proto_add or daq_reply_add makes may reach 1023 (16383) bytes
+ * and no more (both stopped a byte short: the longest note the protocol
+ * carries was refused by tank, the longest reply turned into an "err");
+ * a value with '=' is quoted (a bare word has none), and a bare one
+ * refused; one subverb; a verb or subverb of 31 letters is read, 32
+ * refused (the message's "at most 31": both are 32-byte fields); DEL is
+ * a control character; an error reply is an error whatever was built
+ * before it; the receive side waits on 16383 bytes with no newline yet,
+ * gives up at 16384, and refuses a NUL wherever it is in the line.
+ */
+static void
+proto_bounds(void **state)
+{
+	static char line[DAQ_PROTO_MAX_REPLY + 2];
+	static struct daq_msg m;
+	static struct daq_rx rx;
+	static struct daq_reply r;
+	char why[200], req[DAQ_PROTO_MAX_LINE * 2], val[DAQ_PROTO_MAX_LINE];
+	size_t n;
+	int k;
+
+	/* "note text=" and the value: 10 + v bytes */
+	snprintf(line, sizeof line, "note text=");
+	memset(line + 10, 'v', 1013);
+	line[1023] = '\0';
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), 0);
+	assert_int_equal(strlen(daq_proto_get(&m, "text")), 1013);
+	line[1023] = 'v';
+	line[1024] = '\0';
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "longer than 1023 bytes"));
+	snprintf(line, sizeof line, "ok text=");
+	memset(line + 8, 'v', 16375);
+	line[16383] = '\0';
+	assert_int_equal(daq_proto_parse_reply(line, &m, why, sizeof why), 0);
+	line[16383] = 'v';
+	line[16384] = '\0';
+	assert_int_equal(daq_proto_parse_reply(line, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "longer than 16383 bytes"));
+	/* 32 pairs */
+	snprintf(line, sizeof line, "status");
+	for (k = 0; k < DAQ_PROTO_MAX_ARGS; k++)
+		snprintf(line + strlen(line), sizeof line - strlen(line), " k%d=%d", k, k);
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), 0);
+	assert_int_equal(m.nargs, 32);
+	assert_string_equal(daq_proto_get(&m, "k31"), "31");
+	/* daq_proto_add: "note" + " text=" + v = 10 + v bytes, 1023 at most */
+	memset(val, 'v', 1013);
+	val[1013] = '\0';
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, sizeof req, "text", val), 0);
+	assert_int_equal(strlen(req), 1023);
+	val[1012] = '\0';
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, 1023, "text", val), 0);	/* 1022 and its NUL in 1023 */
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, 1022, "text", val), -1);
+	assert_string_equal(req, "note");
+	memset(val, 'v', 1014);
+	val[1014] = '\0';
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, sizeof req, "text", val), -1);
+	assert_string_equal(req, "note");
+	/* quoted: 1011 + 2 quotes */
+	memset(val, 'v', 1011);
+	val[0] = '=';
+	val[1011] = '\0';
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, sizeof req, "text", val), 0);
+	assert_int_equal(strlen(req), 1023);
+	assert_int_equal(daq_proto_parse(req, &m, why, sizeof why), 0);
+	assert_string_equal(daq_proto_get(&m, "text"), val);
+	snprintf(req, sizeof req, "note");
+	assert_int_equal(daq_proto_add(req, sizeof req, "text", "a=b"), 0);
+	assert_string_equal(req, "note text=\"a=b\"");
+	/* a reply: "ok text=" + v = 8 + v bytes, 16383 at most */
+	memset(line, 'v', 16375);
+	line[16375] = '\0';
+	daq_reply_init(&r);
+	daq_reply_add(&r, "text", line);
+	assert_int_equal(daq_reply_end(&r, "x"), 0);
+	assert_int_equal(strlen(r.line), 16383);
+	assert_int_equal(daq_proto_parse_reply(r.line, &m, why, sizeof why), 0);
+	line[16375] = 'v';
+	line[16376] = '\0';
+	daq_reply_init(&r);
+	daq_reply_add(&r, "text", line);
+	assert_int_equal(daq_reply_end(&r, "x"), -1);
+	/* words */
+	static const struct { const char *line; const char *why; } bad[] = {
+		{ "run start stop", "unexpected word 'stop'" },
+		{ "note text=a=b", "'=' in the bare value of 'text'" },
+		{ "note text=a\x7f", "control character (0x7f)" },
+	};
+	for (k = 0; k < (int)UTIL_ARRAY_LEN(bad); k++) {
+		why[0] = '\0';
+		if (daq_proto_parse(bad[k].line, &m, why, sizeof why) == 0 || !strstr(why, bad[k].why))
+			fail_msg("'%s': '%s', want '%s'", bad[k].line, why, bad[k].why);
+	}
+	memset(line, 'v', 31);
+	line[31] = '\0';
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), 0);
+	assert_int_equal(strlen(m.verb), 31);
+	snprintf(req, sizeof req, "run %s", line);
+	assert_int_equal(daq_proto_parse(req, &m, why, sizeof why), 0);
+	assert_int_equal(strlen(m.sub), 31);
+	snprintf(req, sizeof req, "run %sv", line);
+	assert_int_equal(daq_proto_parse(req, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "unexpected word"));
+	line[31] = 'v';
+	line[32] = '\0';
+	assert_int_equal(daq_proto_parse(line, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "bad command word"));
+	/* an error after a field that did not fit */
+	memset(line, 'x', 16376);
+	line[16376] = '\0';
+	daq_reply_init(&r);
+	daq_reply_add(&r, "text", line);
+	daq_reply_err(&r, "run: %s", "no session");
+	assert_int_equal(daq_reply_end(&r, "run"), 0);
+	assert_string_equal(r.line, "err run: no session");
+	/* the receive side */
+	memset(&rx, 0, sizeof rx);
+	n = sizeof rx.buf - 2;			/* 16383 bytes, no newline */
+	memset(rx.buf, 'o', n);
+	rx.n = n;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), 0);
+	rx.buf[n] = 'o';
+	rx.n = n + 1;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "longer than 16383"));
+	memset(&rx, 0, sizeof rx);
+	memcpy(rx.buf, "ok a=1\0\nok b=2\n", 15);
+	rx.n = 15;
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), -1);
+	assert_non_null(strstr(why, "NUL byte"));
+	assert_int_equal(daq_rx_take(&rx, &m, why, sizeof why), 1);	/* the next line is read */
+	assert_string_equal(daq_proto_get(&m, "b"), "2");
+}
+
 /* ---- carriage and response table ---- */
 
 /*
@@ -461,6 +868,15 @@ carriage(void **state)
 	assert_non_null(strstr(e.msg, "cannot be reached"));
 	assert_int_equal(daq_carriage_profile(6.5, 25.0, 6.0, 2.0, &p, &e), -1);
 	assert_int_equal(daq_carriage_profile(0.0, 25.0, 6.0, 2.0, &p, &e), -1);
+	/*
+	 * Exactly fitting (carriage.c: a run fits when v^2/a <= L): 5 m/s at
+	 * 1 m/s^2 takes 12.5 m up and 12.5 m down, all of a 25 m tank, with no
+	 * steady part (5 s, 0 s, 5 s); 1 cm less of tank is refused.
+	 */
+	assert_int_equal(daq_carriage_profile(5.0, 25.0, 6.0, 1.0, &p, &e), 0);
+	assert_true(p.steady_m == 0.0 && p.t_steady_s == 0.0 && p.t_total_s == 10.0);
+	assert_int_equal(daq_carriage_profile(5.0, 24.99, 6.0, 1.0, &p, &e), -1);
+	assert_non_null(strstr(e.msg, "cannot be reached"));
 }
 
 static void
@@ -522,6 +938,37 @@ response_table(void **state)
 	    "1,2,3,\"two\r\nlines\"\n2,3,4,b\n2,5,6,c\n", "p.csv", &r, &e), -1);
 	assert_int_equal(e.line, 5);
 	assert_non_null(strstr(e.msg, "increase"));
+	/*
+	 * The optional heave_m column (tankd.conf(5)) follows the same lines as
+	 * drag and trim: by hand, at 2 m/s halfway between the rows (4 N,
+	 * 4 deg, -0.02 m), and from rest to the first row at 0.5 m/s half its
+	 * values (1 N, 0.5 + (3 - 0.5) / 2 = 1.75 deg from the static trim,
+	 * -0.005 m).  A "-nan" (printf's negative NaN) is a point not solved, as
+	 * "nan" is.
+	 */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg,heave_m\n1,2,3,-0.01\n"
+	    "2,-nan,-nan,-nan\n3,6,5,-0.03\n", "p.csv", &r, &e), 0);
+	assert_int_equal(r.n, 2);
+	assert_int_equal(r.skipped, 1);
+	daq_response_at(&r, 2.0, 0.5, &d, &t, &h);
+	assert_true(fabs(d - 4.0) < 1e-12 && fabs(t - 4.0) < 1e-12 && fabs(h + 0.02) < 1e-12);
+	daq_response_at(&r, 0.5, 0.5, &d, &t, &h);
+	assert_true(fabs(d - 1.0) < 1e-12 && fabs(t - 1.75) < 1e-12 && fabs(h + 0.005) < 1e-12);
+	daq_response_free(&r);
+	/* a first row at rest is a table's (only a negative speed is refused) */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg\n0,0,0.5\n2,4,1.5\n", "p.csv",
+	    &r, &e), 0);
+	daq_response_at(&r, 1.0, 0.5, &d, &t, &h);
+	assert_true(fabs(d - 2.0) < 1e-12 && fabs(t - 1.0) < 1e-12);
+	daq_response_free(&r);
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n,trim_deg\n-1,0,0.5\n2,4,1.5\n", "p.csv",
+	    &r, &e), -1);
+	assert_int_equal(e.line, 2);
+	assert_non_null(strstr(e.msg, "negative speed"));
+	/* trim_deg is required as speed_mps and r_total_n are */
+	assert_int_equal(daq_response_parse("speed_mps,r_total_n\n1,2\n2,3\n", "p.csv", &r, &e), -1);
+	assert_string_equal(e.field, "trim_deg");
+	assert_int_equal(e.line, 1);
 }
 
 /* ---- the pipeline ---- */
@@ -972,6 +1419,143 @@ block_store_fails(void **state)
 	push(&f, 0, 1000, 100, NULL);
 	close_and_check(&f, 1000, 250, 0, &d);
 	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
+/*
+ * A count wider than the source's 2 bytes (a source's bug: a board's
+ * sampl_t, a 2-byte recording and the sim's converter cannot give one) is
+ * kept at 0xffff in the 2-byte buffer, never wrapped (stage_counts): at
+ * maxdata 0xffff it is stored as a clip would be, where its low 16 bits
+ * (0x10005: 5) would be a plausible reading.  Every place it is narrowed:
+ * one maxdata for every channel, in the vectorised part (count 5 of a
+ * 40-count read, below its multiple of 16) and in the rest (count 35); and
+ * maxdatas that differ (channel 0 at 4095), the scan-by-scan copy.
+ */
+static void
+wide_count_kept_at_top(void **state)
+{
+	static const int at[2][2] = { { 2, 17 }, { 3, 3 } };	/* scans whose channel 1 is wide */
+	struct pfx f;
+	struct daq_done d;
+	struct db *db;
+	struct db_blockit *it;
+	const uint32_t *cnt;
+	uint32_t buf[20 * NCH], creq, req;
+	size_t bn;
+	int64_t fs;
+	int lay, k, seen;
+
+	pfx_open_bytes(&f, 1.0, 10.0, 0, 2);
+	for (lay = 0; lay < 2; lay++) {
+		g_maxdata0 = lay ? 4095 : 0xffff;
+		open_run(&f, 0);
+		g_maxdata0 = 0xffff;
+		for (k = 0; k < 20; k++) {
+			buf[k * NCH] = 100u + (uint32_t)k;
+			buf[k * NCH + 1] = k == at[lay][0] || k == at[lay][1] ? 0x10005u : 100u + (uint32_t)k;
+		}
+		creq = 0;
+		daq_pipe_scans(f.p, buf, 20, -1, &creq);
+		assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+		wait_done(f.p, req, &d);
+		assert_int_equal(db_open(f.path, DB_OPEN_READONLY, 0, &db, NULL), 0);
+		assert_int_equal(db_blockit_open(db, d.run_id, 1, &it, NULL), 0);
+		seen = 0;
+		while (db_blockit_next(it, &fs, &cnt, &bn, NULL) == 1)
+			for (k = 0; k < (int)bn; k++) {
+				int wide = fs + k == at[lay][0] || fs + k == at[lay][1];
+				if (wide && cnt[k] != 0xffff)
+					fail_msg("layout %d scan %lld: stored %u for 0x10005, want 65535",
+					    lay, (long long)(fs + k), (unsigned)cnt[k]);
+				seen++;
+			}
+		assert_int_equal(seen, 20);
+		db_blockit_close(it);
+		db_close(db);
+	}
+	pfx_cleanup(&f);
+}
+
+/*
+ * A source that skips scans (a replay of a recording with a gap: its
+ * first_scan jumps ahead) leaves them out: the scans after the jump are
+ * stored at their own indices, with nothing lost or said overrun (the
+ * recording's own overrun event says it).  Scans 0..499, then 750..999
+ * (whole slots of 250, so none is left staged): 750 stored, each the
+ * count pushed at its index.  Once the 750 are committed nothing is left
+ * to be durable: the commit lag is 0 (it kept the 250 skipped scans,
+ * 0.25 s, to the run's end).
+ */
+static void
+replayed_gap_left_out(void **state)
+{
+	static const int64_t piece[3][2] = { { 0, 250 }, { 250, 250 }, { 750, 250 } };
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t buf[250 * NCH];
+	int64_t k;
+	double t0;
+	int i, c;
+
+	pfx_open(&f, 0.25, 10.0, 0);
+	open_run(&f, 0);
+	for (i = 0; i < 3; i++) {
+		for (k = 0; k < piece[i][1]; k++)
+			for (c = 0; c < NCH; c++)
+				buf[k * NCH + c] = pattern(piece[i][0] + k, c);
+		assert_int_equal(daq_pipe_scans(f.p, buf, (size_t)piece[i][1], piece[i][0], NULL),
+		    (size_t)piece[i][1]);
+	}
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.lost, 0);
+	assert_int_equal(st.overrun, 0);
+	assert_int_equal(st.run_scans, 1000);
+	for (t0 = util_mono_s(); daq_pipe_stats(f.p, &st), st.committed_scans < 750; usleep(10000))
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("%lld of 750 scans committed", (long long)st.committed_scans);
+	if (st.commit_lag_s != 0.0)
+		fail_msg("commit lag %.3f s with every stored scan committed", st.commit_lag_s);
+	close_and_check(&f, 750, 250, 1, &d);
+	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
+/*
+ * The commit lag is the stream not yet durable: scans lost to an overrun
+ * will never be, so once every stored scan is committed the lag is 0,
+ * not the lost scans' time (pipeline.h: "stream time not yet durable").
+ * A 0.3 s buffer behind a writer 100 ms slow a commit loses scans; 100
+ * more after it has drained end on a commit (a multiple of C = 100).
+ */
+static void
+commit_lag_leaves_out_lost(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t req;
+	double t0;
+
+	pfx_open(&f, 0.1, 0.3, 100);
+	open_run(&f, 0);
+	push(&f, 0, 3000, 100, NULL);
+	for (t0 = util_mono_s(); daq_pipe_stats(f.p, &st), st.ring_used > 0; usleep(10000))
+		if (util_mono_s() - t0 > 20.0)
+			fail_msg("the writer never caught up");
+	assert_true(st.lost > 0);
+	push(&f, 3000, 100, 100, NULL);
+	for (t0 = util_mono_s(); daq_pipe_stats(f.p, &st),
+	    st.committed_scans + st.lost < st.run_scans; usleep(10000))
+		if (util_mono_s() - t0 > 20.0)
+			fail_msg("%lld of %lld scans (%lld lost) committed", (long long)st.committed_scans,
+			    (long long)st.run_scans, (long long)st.lost);
+	assert_int_equal(st.run_scans, 3100);
+	assert_true(st.commit_lag_s == 0.0);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_string_equal(d.status, "overrun");
 	pfx_cleanup(&f);
 }
 
@@ -3470,6 +4054,30 @@ ring_staged_slot_is_taken(void **state)
 }
 
 /*
+ * A popped item's slot stays busy until it is released (ring.h): the
+ * writer still reads its samples there, so the fill figure (and with it
+ * daq_pipe_room and the status's buffer_fill) counts it.
+ */
+static void
+ring_popped_slot_is_busy(void **state)
+{
+	struct daq_ring *r;
+	struct daq_item it;
+	size_t used, slots;
+
+	assert_int_equal(daq_ring_new(6, 2, 4, 2, 2, &r), 0);
+	assert_non_null(daq_ring_data_slot(r));
+	assert_int_equal(daq_ring_data_push(r, 1, 0, 4), 0);
+	assert_int_equal(daq_ring_pop(r, &it, 0), 1);
+	daq_ring_fill(r, &used, &slots);
+	assert_int_equal(used, 1);	/* popped, not released */
+	daq_ring_release(r);
+	daq_ring_fill(r, &used, &slots);
+	assert_int_equal(used, 0);
+	daq_ring_free(r);
+}
+
+/*
  * The writer's plan (pipeline.h): a block of every channel fits
  * DAQ_BLOCK_ROW_MAX; the commit interval is cut into equal parts, not a
  * long run of full blocks and a sliver.  Hand-computed: 16 channels x 2
@@ -3494,6 +4102,14 @@ block_plan(void **state)
 	daq_block_plan(1.0, 20000, 64, &c, &b);	/* 16 x 4 bytes: 4096 at most, 13 parts */
 	assert_int_equal(b, 3847);
 	assert_true((size_t)b * 64 <= DAQ_BLOCK_ROW_MAX);
+	/*
+	 * 0.01 s of 4 ms scans is 2.5 scans: C = 3, the half rounded away
+	 * from zero whatever the FPU's rounding mode (llround, not llrint), so
+	 * the same configuration always gives the same blocks.
+	 */
+	daq_block_plan(0.01, 4000000, 8, &c, &b);
+	assert_int_equal(c, 3);
+	assert_int_equal(b, 3);
 	/* commits after the first block reaching each multiple of C */
 	next = 50000;
 	assert_int_equal(daq_block_commit_due(42858, 50000, &next), 0);
@@ -3708,6 +4324,43 @@ commit_interval_longer_than_block(void **state)
 	pfx_cleanup(&f);
 }
 
+/*
+ * The same with blocks that end where a ring slot ends: C = 102400 scans
+ * (102.4 s at 1 kHz), B = 102400 / 4 = 25600 (32768 rows of 8 bytes fit,
+ * daq_block_plan's equal parts), a multiple of the 256 scans of a slot,
+ * so after each block is written the next slot starts the next block
+ * with the block buffer empty.  That is no gap: 102400 scans are durable
+ * once 160000 are written, as above.  Taken for one (the block buffer
+ * empty and the slot not at the buffer's old start), every block was
+ * committed: 153600.
+ */
+static void
+commit_interval_on_slot_edges(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	double t0;
+
+	pfx_open(&f, 102.4, 200.0, 0);
+	open_run(&f, 0);
+	assert_int_equal(push(&f, 0, 160000, 512, NULL), 0);
+	t0 = util_mono_s();
+	do {
+		daq_pipe_stats(f.p, &st);
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("the writer never caught up");
+		usleep(10000);
+	} while (st.ring_used > 0);
+	usleep(100000);
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.lost, 0);
+	assert_int_equal(st.committed_scans, 102400);
+	close_and_check(&f, 160000, 25600, 0, &d);
+	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
 int
 main(void)
 {
@@ -3715,11 +4368,15 @@ main(void)
 		cmocka_unit_test(config_good),
 		cmocka_unit_test(config_colon),
 		cmocka_unit_test(config_bad),
+		cmocka_unit_test(config_key_ranges),
+		cmocka_unit_test(config_page_limits),
+		cmocka_unit_test(config_zero_defaults),
 		cmocka_unit_test(proto_parse_ok),
 		cmocka_unit_test(proto_tab_carried),
 		cmocka_unit_test(proto_parse_bad),
 		cmocka_unit_test(proto_reply_whole),
 		cmocka_unit_test(proto_rx_take),
+		cmocka_unit_test(proto_bounds),
 		cmocka_unit_test(carriage),
 		cmocka_unit_test(response_table),
 		cmocka_unit_test(accounting_exact),
@@ -3728,6 +4385,9 @@ main(void)
 		cmocka_unit_test(accounting_overrun),
 		cmocka_unit_test(overrun_then_data),
 		cmocka_unit_test(block_store_fails),
+		cmocka_unit_test(wide_count_kept_at_top),
+		cmocka_unit_test(replayed_gap_left_out),
+		cmocka_unit_test(commit_lag_leaves_out_lost),
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(lock_wait_one_budget),
 		cmocka_unit_test(lock_give_up_stays_said),
@@ -3764,8 +4424,10 @@ main(void)
 		cmocka_unit_test(blocks_independent_of_chunking),
 		cmocka_unit_test(ring_reserve_has_no_storage),
 		cmocka_unit_test(ring_staged_slot_is_taken),
+		cmocka_unit_test(ring_popped_slot_is_busy),
 		cmocka_unit_test(block_plan),
 		cmocka_unit_test(commit_interval_longer_than_block),
+		cmocka_unit_test(commit_interval_on_slot_edges),
 		cmocka_unit_test(event_rollback_loses_scans),
 		cmocka_unit_test(one_scan_lost_said),
 	};
