@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <pthread.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1252,6 +1253,403 @@ nested_units(void **state)
 	free(list);
 }
 
+/*
+ * The refusals at their edges, each one past what is accepted, the
+ * accepted value beside it where there is one: a kind of 64 bytes does
+ * not fit struct db_event's kind[DB_TEXT_SHORT] (63 bytes and its NUL
+ * do); seq, scan_count and first_scan of -1, a seq the session has; every
+ * final status of db.h's DB_RUN_* (and the schema's CHECK list) closes a
+ * run; a range of no width, maxdata 0x10000 in 2 bytes, a record not
+ * stored, an index taken; a history row with no time; a gap or an
+ * overlap of one scan; an event at scan 0.  Each of these was let through
+ * by a mutant of db.c or schema.c one step off (T44).
+ */
+static void
+edges(void **state)
+{
+	struct fx *f = *state;
+	static const char *const final[] = { DB_RUN_OK, DB_RUN_ABORTED, DB_RUN_INTERRUPTED,
+		DB_RUN_OVERRUN, DB_RUN_DISK_FULL };
+	int64_t sid = new_session(f->db), rid, fs;
+	char kind[DB_TEXT_SHORT + 1];
+	uint32_t a[20] = { 0 }, *all;
+	struct db_channel c;
+	struct db_event *ev;
+	struct db_run r;
+	size_t i, n;
+	struct util_err e;
+
+	memset(kind, 'k', sizeof kind);
+	kind[DB_TEXT_SHORT - 1] = '\0';
+	assert_int_equal(db_event_note(f->db, sid, 0, kind, "fits", &e), 0);
+	kind[DB_TEXT_SHORT - 1] = 'k';
+	kind[DB_TEXT_SHORT] = '\0';
+	assert_int_equal(db_event_note(f->db, sid, 0, kind, "one byte too long", &e), -1);
+	assert_string_equal(e.field, "kind");
+	assert_int_equal(db_event_list(f->db, sid, 0, &ev, &n, &e), 0);
+	assert_int_equal(n, 1);
+	assert_int_equal(strlen(ev[0].kind), DB_TEXT_SHORT - 1);
+	free(ev);
+
+	memset(&r, 0, sizeof r);
+	r.session_id = sid;
+	r.scan_period_ns = 1000;
+	r.nominal_speed_mps = r.measured_speed_mps = r.wait_s = NAN;
+	r.seq = -1;
+	assert_int_equal(db_run_open(f->db, &r, &rid, NULL, &e), -1);
+	assert_string_equal(e.field, "seq");
+	/* a number a run of the session has already (the schema's UNIQUE) */
+	r.seq = 7;
+	assert_int_equal(db_run_open(f->db, &r, &rid, NULL, &e), 0);
+	assert_int_equal(db_run_open(f->db, &r, &rid, NULL, &e), -1);
+	assert_non_null(strstr(e.msg, "UNIQUE"));
+
+	for (i = 0; i < UTIL_ARRAY_LEN(final); i++) {
+		rid = new_run(f->db, sid, "run", NULL);
+		if (i == 0) {
+			assert_int_equal(db_run_close(f->db, rid, final[i], -1, NAN, &e), -1);
+			assert_string_equal(e.field, "scan_count");
+		}
+		if (db_run_close(f->db, rid, final[i], 0, NAN, &e) != 0)
+			fail_msg("closing a run %s: %s", final[i], e.msg);
+		assert_int_equal(db_run_get(f->db, rid, &r, &e), 0);
+		assert_string_equal(r.status, final[i]);
+	}
+
+	rid = new_run(f->db, sid, "run", NULL);
+	memset(&c, 0, sizeof c);
+	c.run_id = rid;
+	snprintf(c.name, sizeof c.name, "x");
+	c.range_min = c.range_max = 2.5;
+	c.maxdata = 0xffff;
+	c.sample_bytes = 2;
+	assert_int_equal(db_channel_add(f->db, &c, &e), -1);
+	assert_string_equal(e.field, "range");
+	c.range_min = -2.5;
+	c.maxdata = 0x10000;	/* one above what 16 bits hold */
+	assert_int_equal(db_channel_add(f->db, &c, &e), -1);
+	assert_string_equal(e.field, "maxdata");
+	c.maxdata = 0xffff;
+	c.zero_volts = NAN;
+	snprintf(c.calib_id, sizeof c.calib_id, "not-stored");	/* the schema's foreign key */
+	assert_int_equal(db_channel_add(f->db, &c, &e), -1);
+	assert_non_null(strstr(e.msg, "FOREIGN KEY"));
+	c.calib_id[0] = '\0';
+	assert_int_equal(db_channel_add(f->db, &c, &e), 0);
+	assert_int_equal(db_channel_add(f->db, &c, &e), -1);	/* its index taken */
+	assert_non_null(strstr(e.msg, "UNIQUE"));
+
+	assert_int_equal(db_calib_history_add(f->db, rid, 0, "", "", "", &e), -1);
+	assert_string_equal(e.field, "applied_utc");
+
+	assert_int_equal(db_block_append(f->db, rid, 0, -1, a, 5, &e), -1);
+	assert_string_equal(e.field, "first_scan");
+	assert_int_equal(db_block_append(f->db, rid, 0, 0, a, 5, &e), 0);
+	assert_int_equal(db_block_append(f->db, rid, 0, 6, a, 5, &e), 0);	/* scan 5 lost */
+	assert_int_equal(db_channel_read(f->db, rid, 0, 0, &all, &n, &fs, &e), -1);
+	assert_non_null(strstr(e.msg, "scans 5..5 are missing"));
+	assert_int_equal(db_block_append(f->db, rid, 0, 10, a, 5, &e), 0);	/* over scan 10 */
+	assert_int_equal(db_channel_read(f->db, rid, 0, 1, &all, &n, &fs, &e), -1);
+	assert_non_null(strstr(e.msg, "blocks overlap at scan 10"));
+
+	/* an event at the first scan of its run and channel 0 keeps both */
+	{
+		struct db_event one;
+
+		memset(&one, 0, sizeof one);
+		one.run_id = rid;
+		one.scan = 0;
+		one.channel_idx = 0;
+		snprintf(one.kind, sizeof one.kind, "clip");
+		assert_int_equal(db_event_add(f->db, &one, NULL, &e), 0);
+	}
+	assert_int_equal(db_event_list(f->db, 0, rid, &ev, &n, &e), 0);
+	assert_int_equal(n, 1);
+	assert_int_equal(ev[0].scan, 0);
+	assert_int_equal(ev[0].channel_idx, 0);
+	free(ev);
+}
+
+/*
+ * Blocks a file can hold that no appender writes, each refused by the
+ * read and named: a count of n one short of the blob (the CRC still
+ * matches: it is over the blob), an n whose n * 4 wraps round 2^64 to the
+ * blob's 40 bytes (2^62 + 10), a channel whose sample size is 3 (set with
+ * the schema's CHECK off, as a damaged or crafted file may hold it).  A
+ * 4-byte channel keeps a count's top bit, and a run with a channel at
+ * index 64 (past the appender's table of 64 formats) stores both it and
+ * channel 0 at their own formats.
+ */
+static void
+blocks_crafted(void **state)
+{
+	struct fx *f = *state;
+	int64_t sid = new_session(f->db), rid = new_run(f->db, sid, "run", NULL), fs;
+	uint32_t a[11], big[3] = { 0xfedcba98u, 0x80000000u, 0xffffffffu }, *all;
+	size_t n, i;
+	struct util_err e;
+	char sql[200];
+
+	add_channel(f->db, rid, 0, 2, 0xffff);
+	add_channel(f->db, rid, 1, 4, 0xffffffffu);
+	add_channel(f->db, rid, 64, 2, 0xffff);
+	for (i = 0; i < 11; i++)
+		a[i] = 1000 + (uint32_t)i;
+	/* channel 64 first: its format is the one the appender cannot keep */
+	assert_int_equal(db_block_append(f->db, rid, 64, 0, a, 10, &e), 0);
+	if (db_block_append(f->db, rid, 0, 0, a, 10, &e) != 0)
+		fail_msg("channel 0 beside channel 64: %s", e.msg);
+	/* one count more than the reader's buffer holds from the block before */
+	assert_int_equal(db_block_append(f->db, rid, 0, 10, a, 11, &e), 0);
+	assert_int_equal(db_channel_read(f->db, rid, 0, 0, &all, &n, &fs, &e), 0);
+	assert_int_equal(n, 21);
+	assert_memory_equal(all, a, 10 * sizeof *a);
+	assert_memory_equal(all + 10, a, 11 * sizeof *a);
+	free(all);
+	/* past the largest block SQLite takes: refused before the counts are read */
+	assert_int_equal(db_block_append(f->db, rid, 1, 100, big, (size_t)INT32_MAX / 4 + 1, &e),
+	    -1);
+	assert_non_null(strstr(e.msg, "block too large"));
+	assert_int_equal(db_block_append(f->db, rid, 1, 0, big, 3, &e), 0);
+	assert_int_equal(db_channel_read(f->db, rid, 1, 0, &all, &n, &fs, &e), 0);
+	assert_int_equal(n, 3);
+	assert_memory_equal(all, big, sizeof big);
+	free(all);
+	assert_int_equal(db_channel_read(f->db, rid, 64, 0, &all, &n, &fs, &e), 0);
+	assert_int_equal(n, 10);
+	assert_memory_equal(all, a, 10 * sizeof *a);
+	free(all);
+
+	snprintf(sql, sizeof sql, "UPDATE blocks SET n = 9 WHERE run_id = %lld AND "
+	    "channel_idx = 0 AND first_scan = 0", (long long)rid);
+	exec_raw(f->db, sql);
+	assert_int_equal(db_channel_read(f->db, rid, 0, 0, &all, &n, &fs, &e), -1);
+	assert_non_null(strstr(e.msg, "20 bytes for 9 samples of 2 bytes"));
+
+	/* 4-byte channel 1, a 12-byte blob: n = 2^62 + 3 makes n * 4 = 12 modulo 2^64 */
+	snprintf(sql, sizeof sql, "UPDATE blocks SET n = 4611686018427387907 WHERE run_id = %lld "
+	    "AND channel_idx = 1", (long long)rid);
+	exec_raw(f->db, sql);
+	assert_int_equal(db_channel_read(f->db, rid, 1, 0, &all, &n, &fs, &e), -1);
+	assert_non_null(strstr(e.msg, "12 bytes for 4611686018427387907 samples of 4 bytes"));
+
+	snprintf(sql, sizeof sql, "PRAGMA ignore_check_constraints = ON; UPDATE channels SET "
+	    "sample_bytes = 3 WHERE run_id = %lld AND idx = 64; "
+	    "PRAGMA ignore_check_constraints = OFF", (long long)rid);
+	exec_raw(f->db, sql);
+	assert_int_equal(db_channel_read(f->db, rid, 64, 0, &all, &n, &fs, &e), -1);
+	assert_string_equal(e.field, "sample_bytes");
+	assert_non_null(strstr(e.msg, "3-byte samples"));
+	/* and SQLite's own check says so (PRAGMA integrity_check checks CHECK constraints) */
+	assert_int_equal(db_integrity_check(f->db, &e), -1);
+	assert_non_null(strstr(e.msg, "integrity check"));
+}
+
+/*
+ * db_run_mark_interrupted inside a caller's transaction is a savepoint:
+ * when its event cannot be stored (here a trigger refuses every event),
+ * the run it had marked is open again, so no run is ever shown
+ * interrupted without the event saying why.  Released without its
+ * rollback, the savepoint kept the mark.
+ */
+static void
+interrupted_undone(void **state)
+{
+	struct fx *f = *state;
+	int64_t sid = new_session(f->db), rid = new_run(f->db, sid, "run", NULL);
+	struct db_run r;
+	struct util_err e;
+	int cnt = -1;
+
+	exec_raw(f->db, "CREATE TRIGGER no_events BEFORE INSERT ON events "
+	    "BEGIN SELECT RAISE(ABORT, 'events refused'); END");
+	assert_int_equal(db_begin(f->db, &e), 0);
+	assert_int_equal(db_run_mark_interrupted(f->db, &cnt, &e), -1);
+	assert_non_null(strstr(e.msg, "events refused"));
+	assert_int_equal(db_run_get(f->db, rid, &r, &e), 0);
+	assert_string_equal(r.status, DB_RUN_OPEN);
+	assert_int_equal(db_commit(f->db, &e), 0);
+	assert_int_equal(db_run_get(f->db, rid, &r, &e), 0);
+	assert_string_equal(r.status, DB_RUN_OPEN);
+	exec_raw(f->db, "DROP TRIGGER no_events");
+	assert_int_equal(db_run_mark_interrupted(f->db, &cnt, &e), 0);
+	assert_int_equal(cnt, 1);
+}
+
+/*
+ * The stop's checkpoint (db_checkpoint, README "At a clean stop tankd
+ * ... start the WAL over (PRAGMA wal_checkpoint(TRUNCATE))"): with no
+ * reader every frame is copied and the -wal is cut to 0 bytes.  Behind a
+ * reader's snapshot it says how many frames it could not copy: those
+ * committed after the snapshot, m - a, where a is the log's length when
+ * the reader took it (all of which a checkpoint then copied) and m its
+ * length at the end, both as SQLite's own wal_checkpoint reports them.
+ * The writer's busy handler is off so the checkpoint does not wait 5 s
+ * for the reader.
+ */
+static void
+checkpoint_frames(void **state)
+{
+	struct fx *f = *state;
+	struct db *rd;
+	struct db_session *list;
+	struct util_err e;
+	sqlite3_stmt *st;
+	char wal[420];
+	size_t n;
+	int left = -2, a, m;
+
+	snprintf(wal, sizeof wal, "%s-wal", f->path);
+	new_session(f->db);
+	assert_true(file_size(wal) > 0);
+	assert_int_equal(db_checkpoint(f->db, &left, &e), 0);
+	assert_int_equal(left, 0);
+	assert_int_equal(file_size(wal), 0);
+
+	new_session(f->db);
+	assert_int_equal(db_open(f->path, DB_OPEN_READONLY, 200, &rd, &e), 0);
+	assert_int_equal(db_begin_read(rd, &e), 0);
+	assert_int_equal(db_session_list(rd, &list, &n, &e), 0);	/* takes the snapshot */
+	free(list);
+	assert_int_equal(sqlite3_prepare_v2(db_sqlite(f->db), "PRAGMA wal_checkpoint(PASSIVE)", -1,
+	    &st, NULL), SQLITE_OK);
+	assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+	assert_int_equal(sqlite3_column_int(st, 0), 0);
+	a = sqlite3_column_int(st, 1);
+	assert_int_equal(sqlite3_column_int(st, 2), a);
+	sqlite3_finalize(st);
+	assert_true(a > 0);
+	new_session(f->db);
+	new_session(f->db);
+	sqlite3_busy_timeout(db_sqlite(f->db), 0);
+	assert_int_equal(db_checkpoint(f->db, &left, &e), 0);
+	db_rollback(rd);
+	assert_int_equal(sqlite3_prepare_v2(db_sqlite(f->db), "PRAGMA wal_checkpoint(PASSIVE)", -1,
+	    &st, NULL), SQLITE_OK);
+	assert_int_equal(sqlite3_step(st), SQLITE_ROW);
+	m = sqlite3_column_int(st, 1);
+	sqlite3_finalize(st);
+	assert_true(m > a);
+	assert_int_equal(left, m - a);
+	db_close(rd);
+}
+
+/*
+ * db_open's busy_ms is the connection's busy timeout, 0 the default 5 s
+ * (README: "up to the writer's busy timeout (5 s"); a schema version one
+ * past this towtank's is already newer and refused (open_refusals tries
+ * 99 only, which a check one off passed).
+ */
+static void
+open_edges(void **state)
+{
+	struct fx *f = *state;
+	struct db *db2 = NULL;
+	struct util_err e;
+	char sql[64], want[64], buf[600];
+
+	assert_int_equal(pragma_int(f->db, "PRAGMA busy_timeout"), 5000);
+	assert_int_equal(db_open(f->path, 0, 1234, &db2, &e), 0);
+	assert_int_equal(pragma_int(db2, "PRAGMA busy_timeout"), 1234);
+	db_close(db2);
+	db2 = NULL;
+
+	snprintf(sql, sizeof sql, "PRAGMA user_version = %d", db_migration_count + 1);
+	exec_raw(f->db, sql);
+	assert_int_equal(db_open(f->path, 0, 0, &db2, &e), -1);
+	assert_null(db2);
+	util_err_str(&e, buf, sizeof buf);
+	snprintf(want, sizeof want, "schema version %d is newer", db_migration_count + 1);
+	assert_non_null(strstr(buf, want));
+	snprintf(sql, sizeof sql, "PRAGMA user_version = %d", db_migration_count);
+	exec_raw(f->db, sql);
+}
+
+struct open_job {
+	const char *path;
+	struct db *db;
+	struct util_err e;
+	int rc;
+};
+
+static void *
+open_job_run(void *arg)
+{
+	struct open_job *j = arg;
+
+	j->rc = db_open(j->path, DB_OPEN_CREATE, 10000, &j->db, &j->e);
+	fprintf(stderr, "open done\n");	/* ends the reader's loop whatever came before */
+	fflush(stderr);
+	return NULL;
+}
+
+/*
+ * Two programs making one new file at once (two tankd, a tankd and tank
+ * replay --to): the one that read user_version 0 and then waited for the
+ * write lock must read it again under the lock, or it applies the
+ * migration the other committed meanwhile a second time ("table meta
+ * already exists").  The other program is a raw connection that holds
+ * the write lock with the migration done but not committed; the open
+ * runs in a thread with TANK_DB_TRACE on, its stderr a pipe, and the raw
+ * connection commits once the trace shows the migration's BEGIN
+ * IMMEDIATE, which comes after its first read of user_version 0, so the
+ * order is fixed whatever the threads' timing.
+ */
+static void
+open_migrated_meanwhile(void **state)
+{
+	struct fx *f = *state;
+	struct open_job j;
+	pthread_t th;
+	sqlite3 *h;
+	char p[400], sql[160], got[8192];
+	size_t len = 0;
+	ssize_t k;
+	int fds[2], saved;
+
+	snprintf(p, sizeof p, "%s/race.db", f->dir);
+	assert_int_equal(sqlite3_open(p, &h), SQLITE_OK);
+	assert_int_equal(sqlite3_exec(h, "PRAGMA journal_mode = WAL; BEGIN IMMEDIATE", NULL, NULL,
+	    NULL), SQLITE_OK);
+	assert_int_equal(sqlite3_exec(h, db_migrations[0], NULL, NULL, NULL), SQLITE_OK);
+	snprintf(sql, sizeof sql, "PRAGMA user_version = %d; PRAGMA application_id = %d; "
+	    "INSERT INTO meta VALUES ('created_by', 'towtank test')", db_migration_count,
+	    (int)DB_APPLICATION_ID);
+	assert_int_equal(sqlite3_exec(h, sql, NULL, NULL, NULL), SQLITE_OK);
+
+	memset(&j, 0, sizeof j);
+	j.path = p;
+	assert_int_equal(pipe(fds), 0);
+	fflush(stderr);
+	assert_true((saved = dup(2)) >= 0);
+	assert_int_equal(dup2(fds[1], 2), 2);
+	setenv("TANK_DB_TRACE", "1", 1);
+	assert_int_equal(pthread_create(&th, NULL, open_job_run, &j), 0);
+	got[0] = '\0';
+	while (strstr(got, "db trace: BEGIN IMMEDIATE") == NULL && strstr(got, "open done") == NULL &&
+	    len < sizeof got - 1 &&
+	    (k = read(fds[0], got + len, sizeof got - 1 - len)) > 0) {
+		len += (size_t)k;
+		got[len] = '\0';
+	}
+	assert_int_equal(sqlite3_exec(h, "COMMIT", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(pthread_join(th, NULL), 0);
+	unsetenv("TANK_DB_TRACE");
+	fflush(stderr);
+	dup2(saved, 2);
+	close(saved);
+	close(fds[1]);
+	close(fds[0]);
+	sqlite3_close(h);
+	assert_non_null(strstr(got, "db trace: BEGIN IMMEDIATE"));
+	if (j.rc != 0)
+		fail_msg("the second open: %s", j.e.msg);
+	sqlite3_trace_v2(db_sqlite(j.db), 0, NULL, NULL);	/* the trace was for the open */
+	assert_int_equal(db_file_version(j.db), db_migration_count);
+	db_close(j.db);
+	remove_db(p);
+}
+
 int
 main(void)
 {
@@ -1278,6 +1676,12 @@ main(void)
 		cmocka_unit_test_setup_teardown(events, setup, teardown),
 		cmocka_unit_test_setup_teardown(two_connections, setup, teardown),
 		cmocka_unit_test_setup_teardown(nested_units, setup, teardown),
+		cmocka_unit_test_setup_teardown(edges, setup, teardown),
+		cmocka_unit_test_setup_teardown(blocks_crafted, setup, teardown),
+		cmocka_unit_test_setup_teardown(interrupted_undone, setup, teardown),
+		cmocka_unit_test_setup_teardown(checkpoint_frames, setup, teardown),
+		cmocka_unit_test_setup_teardown(open_edges, setup, teardown),
+		cmocka_unit_test_setup_teardown(open_migrated_meanwhile, setup, teardown),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
