@@ -433,6 +433,26 @@ test_reading_range(void **state)
 	assert_int_equal((int)n, NCOUNT);
 	assert_true(fabs(lo - want_lo) < 1e-12 * 50 && fabs(hi - want_hi) < 1e-12 * 50);
 	calib_free(cal);
+	/*
+	 * a falling chain (a converter of -2^-15 V a count, no record: the
+	 * reading is the volts): lo is the largest count's, hi the smallest's
+	 */
+	{
+		struct calib_conv conv;
+		uint32_t mn = UINT32_MAX, mx = 0;
+
+		assert_int_equal(calib_conv_parse(&conv, "poly:32767.5:0,-0.000030517578125", -10, 10,
+		    65535, &e), 0);
+		calib_chain_init(&chain, &conv, NULL, 0, 0.0);
+		for (i = 0; i < NCOUNT; i++) {
+			mn = count_at(i) < mn ? count_at(i) : mn;
+			mx = count_at(i) > mx ? count_at(i) : mx;
+		}
+		assert_int_equal(db_calib_reading_range(f->db, f->run, 0, &chain, &lo, &hi, &n, &e), 0);
+		assert_true(lo == calib_conv_to_volts(&conv, mx));
+		assert_true(hi == calib_conv_to_volts(&conv, mn));
+		assert_true(lo < hi);
+	}
 	free(chs);
 }
 
@@ -780,6 +800,135 @@ test_open_run_refused(void **state)
 	free(skipped);
 }
 
+/*
+ * tankd's measured speed (daq/pipeline.c w_account, the rules
+ * run_measured_speed copies): the mean reading with no zero subtracted,
+ * brought to m/s from the record's unit, of the first speed channel that
+ * has a record, for a "run" with a nominal speed > 0 only.  Each step is
+ * one a mutant of db_calib.c got wrong unseen (T44).  A second speed
+ * channel "speed2" (input 3, the speed channel's counts, an at-rest zero
+ * of 0.05 V) takes a km/h record of 3.6 km/h per volt, which is
+ * speed_by_hand's 1 m/s per volt; input 2 before it has no record.
+ */
+static void
+test_speed_rules(void **state)
+{
+	struct fx *f = *state;
+	struct db_calib_change *chg = NULL;
+	struct db_channel ch;
+	struct util_err e;
+	struct calib *kmh, *s1;
+	char *tk, *t1;
+	uint32_t counts[NCOUNT], c0 = 0;
+	size_t n = 0;
+	int i;
+	double want = speed_by_hand(0.0, 1.0, 2.1);
+
+	tk = record("speed-K", "speed", "km/h", 0.0, 3.6, 0, 21.6, "2026-12-10");
+	t1 = record("speed-X", "speed", "m/s", 0.0, 1.0, 0, 6, "2026-12-10");
+	kmh = calib_parse(tk, "K", &e);
+	s1 = calib_parse(t1, "S1", &e);
+	assert_non_null(kmh);
+	assert_non_null(s1);
+	test_board_channel(&ch, f->run, 3, "speed2", "speed", "V");
+	ch.zero_volts = 0.05;
+	assert_int_equal(db_channel_add(f->db, &ch, &e), 0);
+	for (i = 0; i < NCOUNT; i++)
+		counts[i] = count_at(i + 2000);
+	assert_int_equal(db_block_append(f->db, f->run, 3, 0, counts, NCOUNT, &e), 0);
+
+	/* a comparison made with the old records goes with the other results */
+	assert_int_equal(sqlite3_exec(db_sqlite(f->db), "INSERT INTO comparisons(run_id, status, "
+	    "method, compared_utc) VALUES (1, 'ok', 'm', 'x')", NULL, NULL, NULL), SQLITE_OK);
+	if (db_calib_apply(f->db, f->run, "speed2", kmh, &chg, &n, &e) != 0)
+		fail_msg("%s", e.msg);
+	free(chg);
+	assert_true(fabs(measured_speed(f->db, f->run) - want) < 1e-12);
+	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM comparisons"), 0);
+	/* the channel's unit is the record's now; the record is stored dated by its date */
+	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM channels WHERE idx = 3 AND "
+	    "unit = 'km/h'"), 1);
+	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calibrations WHERE id = 'speed-K' "
+	    "AND created_utc = '2026-12-10T00:00:00.000Z'"), 1);
+
+	/* a zero run (the at-rest record) gets no speed */
+	assert_int_equal(sqlite3_exec(db_sqlite(f->db), "UPDATE runs SET kind = 'zero'", NULL, NULL,
+	    NULL), SQLITE_OK);
+	assert_int_equal(db_calib_apply(f->db, f->run, "speed2", s1, &chg, &n, &e), 0);
+	free(chg);
+	assert_true(isnan(measured_speed(f->db, f->run)));
+
+	/*
+	 * nor does a run of nominal speed 0, though a scan reads exactly 0
+	 * m/s: input 3 on a 0..10 V range, one more scan of count 0, which is
+	 * 0 V and 0 m/s (within 5 % of 0 only as 0 <= 0 <= 0)
+	 */
+	assert_int_equal(sqlite3_exec(db_sqlite(f->db), "UPDATE runs SET kind = 'run', "
+	    "nominal_speed_mps = 0, measured_speed_mps = 1.5; UPDATE channels SET range_min = 0 "
+	    "WHERE idx = 3", NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(db_block_append(f->db, f->run, 3, NCOUNT, &c0, 1, &e), 0);
+	assert_int_equal(db_calib_apply(f->db, f->run, "speed2", kmh, &chg, &n, &e), 0);
+	free(chg);
+	assert_true(isnan(measured_speed(f->db, f->run)));
+
+	calib_free(kmh);
+	calib_free(s1);
+	free(tk);
+	free(t1);
+}
+
+/*
+ * A channel on a record the file does not hold (a file damaged, or
+ * written with foreign keys off) is named as that, not taken for another
+ * instrument's channel.
+ */
+static void
+test_record_missing(void **state)
+{
+	struct fx *f = *state;
+	struct db_calib_change *chg = NULL;
+	struct util_err e;
+	size_t n = 0;
+
+	assert_int_equal(sqlite3_exec(db_sqlite(f->db), "PRAGMA foreign_keys = OFF; "
+	    "UPDATE channels SET calib_id = 'ghost' WHERE idx = 0; PRAGMA foreign_keys = ON",
+	    NULL, NULL, NULL), SQLITE_OK);
+	assert_int_equal(db_calib_apply(f->db, f->run, NULL, f->b, &chg, &n, &e), -1);
+	assert_non_null(strstr(e.msg, "channel drag: its calibration ghost is not stored"));
+	assert_null(chg);
+}
+
+/*
+ * A COMMIT that fails (here a foreign key deferred to it, through a
+ * trigger on calib_history: the disk full or the I/O error of a lab's
+ * day would do the same) leaves the run as it was and says so: no
+ * channel re-pointed, no history, no event.  A failed commit's return
+ * dropped, the apply said done with its transaction left open.
+ */
+static void
+test_commit_failure(void **state)
+{
+	struct fx *f = *state;
+	struct db_calib_change *chg = NULL;
+	struct db_channel *chs = NULL;
+	struct util_err e;
+	size_t n = 0;
+
+	assert_int_equal(sqlite3_exec(db_sqlite(f->db), "CREATE TRIGGER dangling AFTER INSERT ON "
+	    "calib_history BEGIN INSERT INTO events(run_id, t_utc, kind, detail) "
+	    "VALUES (424242, 'x', 'x', 'x'); END; PRAGMA defer_foreign_keys = ON", NULL, NULL,
+	    NULL), SQLITE_OK);
+	assert_int_equal(db_calib_apply(f->db, f->run, NULL, f->b, &chg, &n, &e), -1);
+	assert_non_null(strstr(e.msg, "FOREIGN KEY"));
+	assert_null(chg);
+	assert_int_equal(sqlite3_get_autocommit(db_sqlite(f->db)), 1);
+	assert_int_equal(db_channel_list(f->db, f->run, &chs, &n, &e), 0);
+	assert_string_equal(chs[0].calib_id, "lc50n-A");
+	free(chs);
+	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 0);
+	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM events"), 0);
+}
+
 int
 main(void)
 {
@@ -792,6 +941,9 @@ main(void)
 		cmocka_unit_test_setup_teardown(test_uncalibrated_pair_refused, setup, teardown),
 		cmocka_unit_test_setup_teardown(test_measured_speed_follows, setup, teardown),
 		cmocka_unit_test_setup_teardown(test_open_run_refused, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_speed_rules, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_record_missing, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_commit_failure, setup, teardown),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
