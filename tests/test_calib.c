@@ -1248,6 +1248,166 @@ test_unit_to_inside(void **state)
 	assert_string_equal(in, "deg/s");
 }
 
+/*
+ * The converter's inverse and its edges (T44: each case a mutant of
+ * calib_conv.c passed).  volts = raw here ("poly:0:0,1"), so each answer
+ * is known exactly.  Volts a hair beyond a range edge still invert (on a
+ * converter of 2^-15 V a count, as a 16-bit board's +-1 V range): a
+ * zero taken as the mean of readings all at count 0 can round one unit
+ * in the last place past the edge's volts, and refused it made the
+ * channel's every value NAN.  The edges' own volts invert to the edges
+ * exactly (f is 0 there: Brent's bracket ends are the answer).  Volts the
+ * polynomial never reaches go to the nearer end; a count's volts give
+ * that count back, count 1 included; a range of no width or no counts
+ * inverts to nothing, and converts to NAN.  The text stored with every
+ * channel gives back the origin and coefficients bit for bit (%.17g;
+ * DBL_DECIMAL_DIG is 17 in C11 5.2.4.2.2).
+ */
+static void
+test_conv_inverse_edges(void **state)
+{
+	struct calib_conv c, c2, lin;
+	struct util_err e;
+	char text[512];
+	double x, lo = -0.01 * 65535, hi = 1.01 * 65535, below;
+	int i;
+
+	(void)state;
+	util_err_clear(&e);
+	/* 2^-15 V a count about the middle: count 0 is -0.999984741210937 V exactly */
+	assert_int_equal(calib_conv_parse(&c, "poly:32767.5:0,0.000030517578125", -10, 10, 65535,
+	    &e), 0);
+	below = nextafter(calib_conv_to_volts(&c, 0.0), -INFINITY);
+	assert_int_equal(calib_conv_volts_to_counts(&c, below, &x), 0);
+	assert_true(x < 0.0 && x > -1e-6);
+	assert_int_equal(calib_conv_from_volts(&c, below), 0);
+	assert_int_equal(calib_conv_parse(&c, "poly:0:0,1", -10, 10, 65535, &e), 0);
+	assert_int_equal(calib_conv_volts_to_counts(&c, -100.0, &x), 0);
+	close_rel(x, -100.0, 1e-12);
+	assert_int_equal(calib_conv_volts_to_counts(&c, calib_conv_to_volts(&c, lo), &x), 0);
+	assert_true(x == lo);
+	assert_int_equal(calib_conv_volts_to_counts(&c, calib_conv_to_volts(&c, hi), &x), 0);
+	assert_true(x == hi);
+	assert_int_equal(calib_conv_from_volts(&c, -1000.0), 0);
+	assert_int_equal(calib_conv_from_volts(&c, 1e6), 65535);
+
+	calib_conv_linear(&lin, -10, 10, 65535);
+	for (i = 0; i <= 3; i++)
+		assert_int_equal(calib_conv_from_volts(&lin, calib_conv_to_volts(&lin, i)), i);
+	calib_conv_linear(&lin, 5, 5, 4095);
+	assert_int_equal(calib_conv_volts_to_counts(&lin, 5.0, &x), -1);
+	calib_conv_linear(&lin, -10, 10, 0);
+	assert_true(isnan(calib_conv_to_volts(&lin, 5.0)));
+	assert_int_equal(calib_conv_parse(&lin, "linear", 5, 5, 4095, &e), -1);
+	assert_string_equal(e.field, "converter");
+
+	assert_int_equal(calib_conv_parse(&c, "poly:32767.833333333336:0.0012345678901234567,"
+	    "0.00030517578125000005,-1.2345678901234567e-12", -10, 10, 65535, &e), 0);
+	assert_int_equal(calib_conv_format(&c, text, sizeof text), 0);
+	assert_int_equal(calib_conv_parse(&c2, text, -10, 10, 65535, &e), 0);
+	assert_int_equal(c2.order, 2);
+	assert_true(c2.origin == c.origin);
+	for (i = 0; i <= 2; i++)
+		assert_true(c2.coef[i] == c.coef[i]);
+}
+
+/*
+ * The converter's text: a buffer one byte short of it is refused, not
+ * filled with a cut coefficient; nine coefficients are one more than a
+ * converter holds (CALIB_CONV_MAX_ORDER 7), refused, not written past
+ * coef[].
+ */
+static void
+test_conv_text_limits(void **state)
+{
+	struct calib_conv c;
+	struct util_err e;
+	char text[512], small[512];
+	size_t len;
+
+	(void)state;
+	util_err_clear(&e);
+	assert_int_equal(calib_conv_parse(&c, "poly:32768:0.0025,0.0003125,1e-10", -10, 10, 65535,
+	    &e), 0);
+	assert_int_equal(calib_conv_format(&c, text, sizeof text), 0);
+	len = strlen(text);
+	assert_int_equal(calib_conv_format(&c, small, len), -1);
+	assert_int_equal(calib_conv_format(&c, small, len + 1), 0);
+	assert_string_equal(small, text);
+	assert_int_equal(calib_conv_parse(&c, "poly:0:1,2,3,4,5,6,7,8", -10, 10, 65535, &e), 0);
+	assert_int_equal(c.order, 7);
+	assert_int_equal(calib_conv_parse(&c, "poly:0:1,2,3,4,5,6,7,8,9", -10, 10, 65535, &e), -1);
+	assert_non_null(strstr(e.msg, "more than 8 coefficients"));
+}
+
+/*
+ * tankd's band for the measured speed, within 5 % of the nominal, both
+ * ends in (README, and daq/pipeline.c); 2 m/s nominal: 1.9 and 2.1 are
+ * in, the doubles beyond them out.
+ */
+static void
+test_speed_band(void **state)
+{
+	double lo = 0.95 * 2.0, hi = 1.05 * 2.0;
+
+	(void)state;
+	assert_true(calib_speed_near_nominal(lo, 2.0));
+	assert_true(calib_speed_near_nominal(hi, 2.0));
+	assert_false(calib_speed_near_nominal(nextafter(lo, 0.0), 2.0));
+	assert_false(calib_speed_near_nominal(nextafter(hi, 10.0), 2.0));
+}
+
+/*
+ * A record whose input is counts (calib.h CALIB_INPUT_COUNTS) reads the
+ * raw count itself, and its at-rest zero, stored in volts, is taken back
+ * to counts first.  F = -0.125 + 0.001 count; raw 40000 reads 39.875 N;
+ * the zero 0.0625 V is (0.0625 + 10) 65535 / 20 = 32972.296875 counts,
+ * 32.847296875 N; the value 39.875 - 32.847296875 = 7.027703125 N.  The
+ * tolerances are relative, a few units of the last place of these sums.
+ */
+static void
+test_chain_counts(void **state)
+{
+	struct util_err e;
+	struct calib *cal;
+	struct calib_conv conv;
+	struct calib_chain ch;
+	char text[2048];
+	size_t i;
+	static const char *const sub[][2] = {
+		{ "input = volts\n", "input = counts\n" },
+		{ "coef = -0.125, 10\n", "coef = -0.125, 0.001\n" },
+		{ "input_lo = 0.0125\n", "input_lo = 125\n" },
+		{ "input_hi = 5.0125\n", "input_hi = 50125\n" },
+		{ "p001 = 0, 0.0125, up\n", "p001 = 0, 125, up\n" },
+		{ "p002 = 25, 2.5125, up\n", "p002 = 25, 25125, up\n" },
+		{ "p003 = 50, 5.0125, up\n", "p003 = 50, 50125, up\n" },
+	};
+
+	(void)state;
+	snprintf(text, sizeof text, "%s", good_record);
+	for (i = 0; i < sizeof sub / sizeof sub[0]; i++) {
+		char *at = strstr(text, sub[i][0]), rest[2048];
+
+		assert_non_null(at);
+		snprintf(rest, sizeof rest, "%s", at + strlen(sub[i][0]));
+		snprintf(at, sizeof text - (size_t)(at - text), "%s%s", sub[i][1], rest);
+	}
+	util_err_clear(&e);
+	cal = calib_parse(text, "counts.cal", &e);
+	if (cal == NULL)
+		fail_msg("%s", e.msg);
+	assert_int_equal(calib_input_kind(cal), CALIB_INPUT_COUNTS);
+	calib_conv_linear(&conv, -10, 10, 65535);
+	calib_chain_init(&ch, &conv, cal, 1, 0.0625);
+	close_rel(calib_chain_reading(&ch, 40000), 39.875, 1e-12);
+	close_rel(calib_chain_value(&ch, 40000), 7.027703125, 1e-9);
+	/* a zero asked for but not known (NAN) is no zero: nothing subtracted */
+	calib_chain_init(&ch, &conv, cal, 1, NAN);
+	close_rel(calib_chain_value(&ch, 40000), 39.875, 1e-12);
+	calib_free(cal);
+}
+
 int
 main(void)
 {
@@ -1275,6 +1435,10 @@ main(void)
 		cmocka_unit_test(test_conv_linear),
 		cmocka_unit_test(test_conv_empty_field),
 		cmocka_unit_test(test_chain),
+		cmocka_unit_test(test_conv_inverse_edges),
+		cmocka_unit_test(test_conv_text_limits),
+		cmocka_unit_test(test_speed_band),
+		cmocka_unit_test(test_chain_counts),
 		cmocka_unit_test(test_unit_to_inside),
 		cmocka_unit_test(test_check),
 		cmocka_unit_test(test_u_value),
