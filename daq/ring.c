@@ -40,7 +40,6 @@ struct daq_ring {
 	size_t count;		/* busy slots, including one popped and not yet released */
 	int staged;		/* a data slot handed out, not yet published: taken too */
 	int popped;
-	int woken;
 };
 
 int
@@ -175,11 +174,10 @@ daq_ring_pop(struct daq_ring *r, struct daq_item *it, double timeout_s)
 	ts.tv_sec = (time_t)floor(dl);
 	ts.tv_nsec = (long)((dl - floor(dl)) * 1e9);
 	pthread_mutex_lock(&r->mu);
-	while (r->count == 0 && !r->woken) {
+	while (r->count == 0) {
 		if (pthread_cond_timedwait(&r->cv, &r->mu, &ts) == ETIMEDOUT)
 			break;
 	}
-	r->woken = 0;
 	if (r->count > 0) {
 		s = &r->slots[r->head];
 		it->kind = s->kind;
@@ -209,15 +207,6 @@ daq_ring_release(struct daq_ring *r)
 		r->count--;
 		r->popped = 0;
 	}
-	pthread_mutex_unlock(&r->mu);
-}
-
-void
-daq_ring_wake(struct daq_ring *r)
-{
-	pthread_mutex_lock(&r->mu);
-	r->woken = 1;
-	pthread_cond_signal(&r->cv);
 	pthread_mutex_unlock(&r->mu);
 }
 

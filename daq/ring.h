@@ -68,11 +68,10 @@ int daq_ring_op_push(struct daq_ring *r, void *op, size_t keep);
 
 /*
  * Consumer: wait up to timeout_s for the oldest item; 1 and *it filled (the
- * slot stays busy until daq_ring_release), 0 on timeout or wake.
+ * slot stays busy until daq_ring_release), 0 on timeout.
  */
 int daq_ring_pop(struct daq_ring *r, struct daq_item *it, double timeout_s);
 void daq_ring_release(struct daq_ring *r);
-void daq_ring_wake(struct daq_ring *r);
 
 /* Bytes of sample storage, allocated once (daq_ring_new). */
 size_t daq_ring_store_bytes(const struct daq_ring *r);
