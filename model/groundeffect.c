@@ -188,12 +188,6 @@ lesser4(v4d a, v4d b)
 	1.0 / 13) * (z2) + 1.0 / 11) * (z2) + 1.0 / 9) * (z2) + 1.0 / 7) * (z2) + 1.0 / 5) * \
 	(z2) + 1.0 / 3)
 
-static double
-kernel_series(double z2)
-{
-	return z2 < 1e-4 ? KERNEL_SERIES5(z2) : KERNEL_SERIES9(z2);
-}
-
 static int
 check_args(const struct groundeffect_gap *g, double h_over_c, double alpha_rad)
 {
@@ -226,17 +220,16 @@ raise_to_floor(const struct groundeffect_gap *g, double hbar, double sn, double 
 	return hbar;
 }
 
-/* The moment kernel K of one panel (see kernel_series), scalar. */
+/*
+ * The moment kernel K of one steep panel (|r| >= 0.5, where the closed
+ * form above does not cancel), scalar; the sums take every other panel by
+ * the series.
+ */
 static double
-panel_k(double ha, double hb, double iha_raw, double ihb_raw)
+panel_k_steep(double ha, double hb, double iha_raw, double ihb_raw)
 {
-	double r = hb * iha_raw - 1.0, q, z;
+	double r = hb * iha_raw - 1.0;
 
-	if (fabs(r) < 0.5) {
-		q = ha / (ha + hb);
-		z = r * q;
-		return ha * ihb_raw * q + 2.0 * r * q * q * q * kernel_series(z * z);
-	}
 	return (log1p(r) - r * (ha * ihb_raw)) / (r * r);
 }
 
@@ -258,7 +251,7 @@ panels_steep(const struct groundeffect_gap *g, const double *h, const double *ih
 
 		if (!(fabs(h[b] * ih[a] - 1.0) < 0.5))
 			t[l] = dx * ((g->xf[a] - 0.75) * rat[a] * rat[b] + dx *
-			    panel_k(h[a], h[b], ih[a], ih[b]) * rat[a] * rat[a]);
+			    panel_k_steep(h[a], h[b], ih[a], ih[b]) * rat[a] * rat[a]);
 	}
 }
 
