@@ -258,31 +258,53 @@ history_block(FILE *f, int c, const double *t, const double *v, const unsigned c
  */
 #define HISTORY_MARGIN 0.02
 
+/* 1 when [lo, hi] has finite ends that NUM_FMT prints apart, lo first. */
+static int
+printed_apart(double lo, double hi)
+{
+	char a[40], b[40];
+
+	if (!isfinite(lo) || !isfinite(hi))
+		return 0;
+	snprintf(a, sizeof a, NUM_FMT, lo);
+	snprintf(b, sizeof b, NUM_FMT, hi);
+	return strtod(a, NULL) < strtod(b, NULL);
+}
+
 /*
  * [*lo, *hi] widened by HISTORY_MARGIN of its span each side, for a "set
- * range": 1, or 0 (autoscale) where it has no span as the script prints
- * it.  The ends go out with NUM_FMT's 9 digits, so numbers that differ
- * only past them (2 and the next double) gave [2:2], which gnuplot refuses
- * ("Can't plot with an empty y range!"), failing the report where its
- * autoscale widens a single value.  An end past DBL_MAX would print
- * "inf", an undefined variable to gnuplot (which plots no number that
- * large either way: autoscale then says "all points y value undefined").
+ * range": 1, or 0 (autoscale) where there is no finite number in it.
+ * The ends go out with NUM_FMT's 9 digits, so numbers that differ only
+ * past them (2 and the next double) gave [2:2], which gnuplot refuses
+ * ("Can't plot with an empty y range!").  Such a range, and one value
+ * alone (a run the carriage never left rest in), is widened as gnuplot
+ * widens an empty range: 1 each side of 0, 1 % of the value otherwise
+ * (axis.c's FIXUP_RANGE__WIDEN_ZERO_ABS and _NONZERO_REL).  Left to
+ * autoscale, gnuplot drew the same axis but said "Warning: empty y range
+ * [0:0], adjusting to [-1:1]", which tank report passed on to the user
+ * for each such run.  An end past DBL_MAX would print "inf", an
+ * undefined variable to gnuplot (which plots no number that large either
+ * way: autoscale then says "all points y value undefined").
  */
 static int
 history_widen(double *lo, double *hi)
 {
-	char a[40], b[40];
-	double m;
+	double m, c, w;
 
-	if (!(*hi > *lo))
+	if (!(*hi >= *lo) || !isfinite(*lo) || !isfinite(*hi))
 		return 0;
 	m = HISTORY_MARGIN * (*hi - *lo);
-	snprintf(a, sizeof a, NUM_FMT, *lo - m);
-	snprintf(b, sizeof b, NUM_FMT, *hi + m);
-	if (!isfinite(*lo - m) || !isfinite(*hi + m) || !(strtod(a, NULL) < strtod(b, NULL)))
+	if (printed_apart(*lo - m, *hi + m)) {
+		*lo -= m;
+		*hi += m;
+		return 1;
+	}
+	c = *lo;
+	w = c == 0.0 ? 1.0 : 0.01 * fabs(c);
+	if (!printed_apart(c - w, c + w))
 		return 0;
-	*lo -= m;
-	*hi += m;
+	*lo = c - w;
+	*hi = c + w;
 	return 1;
 }
 
@@ -314,8 +336,8 @@ history_xrange(const double *const ct[3], const double *const cv[3], size_t n, d
  * widened by HISTORY_MARGIN of their spread each side, as the t axis
  * is.  gnuplot's y autoscale ends the axis at an extreme that falls on a
  * tic, and a number alone there (a point) sat on the top or bottom frame.
- * 0 (autoscale) for a channel of one value: gnuplot widens an empty range
- * itself, and the value is then in the middle.
+ * A channel of one value is in the middle of the range history_widen
+ * gives it.
  */
 static int
 history_yrange(const double *v, size_t n, double *lo, double *hi)

@@ -1257,7 +1257,13 @@ figures_capture(const struct report_data *d, const char *suffix, char *dir, size
 	snprintf(cap, sizeof cap, "%s/captured.gp", dir);
 	snprintf(wrap, sizeof wrap, "%s/gpwrap.sh", dir);
 	assert_non_null(f = fopen(wrap, "w"));
-	fprintf(f, "#!/bin/sh\nset -e\ntee -a '%s' | gnuplot\n", cap);
+	/*
+	 * gnuplot's stderr kept in DIR/gnuplot.err as well as passed on (the
+	 * report reads its warnings there), so a case can see what gnuplot said
+	 */
+	fprintf(f, "#!/bin/sh\ntee -a '%s' | gnuplot 2> '%s/gnuplot.last'\nrc=$?\n"
+	    "cat '%s/gnuplot.last' >> '%s/gnuplot.err'\ncat '%s/gnuplot.last' >&2\nexit $rc\n",
+	    cap, dir, dir, dir, dir);
 	fclose(f);
 	assert_int_equal(chmod(wrap, 0700), 0);
 	old = getenv("TANK_GNUPLOT");
@@ -2744,6 +2750,43 @@ test_history_y_printed_apart(void **state)
 	rm_tree(dir);
 }
 
+/*
+ * A channel of one value (the speed of a run the carriage never left
+ * rest in, a drag that reads one count throughout) had no y range set:
+ * gnuplot widened the empty range itself and said so, "Warning: empty y
+ * range [0:0], adjusting to [-1:1]", which tank report passed on to the
+ * user for every such run.  The script must set a range about the value,
+ * widened as gnuplot widens an empty one (1 absolute about 0, 1 % of the
+ * value otherwise: gnuplot's FIXUP_RANGE__WIDEN_ZERO_ABS and _NONZERO_REL,
+ * axis.c), and gnuplot must say nothing.
+ */
+static void
+test_history_one_value_quiet(void **state)
+{
+	enum { N = 400 };
+	static double speed[N], drag[N];
+	char dir[340], path[400], *txt, *err;
+	struct util_err e;
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < N; i++) {
+		speed[i] = 0.0;
+		drag[i] = 1.5;
+	}
+	txt = history_script(speed, drag, N, "onevalue", dir, sizeof dir);
+	assert_non_null(strstr(txt, "set yrange [-1:1]"));
+	assert_non_null(strstr(txt, "set yrange [1.485:1.515]"));
+	snprintf(path, sizeof path, "%s/gnuplot.err", dir);
+	err = util_read_file(path, NULL, &e);
+	assert_non_null(err);
+	if (err[0])
+		fail_msg("gnuplot said: %s", err);
+	free(err);
+	free(txt);
+	rm_tree(dir);
+}
+
 static int
 setup(void **state)
 {
@@ -2816,6 +2859,7 @@ main(void)
 		cmocka_unit_test(test_history_ends_inside),
 		cmocka_unit_test(test_history_y_inside),
 		cmocka_unit_test(test_history_y_printed_apart),
+		cmocka_unit_test(test_history_one_value_quiet),
 		cmocka_unit_test(test_provenance),
 		cmocka_unit_test(test_single_group_and_water_label),
 		cmocka_unit_test(test_zero_listed_once),
