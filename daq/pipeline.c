@@ -2038,10 +2038,17 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 	if (!p->active)
 		return n;
 	if (first_scan >= 0 && first_scan > p->next_scan) {
-		/* the source skipped scans (a replayed gap): no data there */
+		/*
+		 * The source skipped scans (a replayed gap): no data there.  A
+		 * run with a planned length ends at it, so a gap past the end
+		 * skips to the end only: max_scans - next_scan went negative
+		 * and, made a size_t, took scans far past the read's n.
+		 */
+		int64_t to = p->max_scans > 0 && first_scan > p->max_scans ? p->max_scans : first_scan;
+
 		end_drop(p);
-		p->skipped += first_scan - p->next_scan;
-		p->next_scan = first_scan;
+		p->skipped += to - p->next_scan;
+		p->next_scan = to;
 	}
 	if (p->max_scans > 0 && (int64_t)take > p->max_scans - p->next_scan)
 		take = (size_t)(p->max_scans - p->next_scan);

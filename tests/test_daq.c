@@ -1523,6 +1523,49 @@ replayed_gap_left_out(void **state)
 }
 
 /*
+ * A gap past a planned run's end (daq_pipe_scans, max_scans): the run
+ * ends at max_scans, so the read after the gap gives it nothing and closes
+ * it, with the scans before the gap stored.  max_scans 1000, scans 0..499
+ * pushed, then 250 from scan 1200: none taken (the run's end, 1000, is
+ * before them), the close's request set, 500 stored.  max_scans -
+ * next_scan was -200 there, and as a size_t the count to take: the read
+ * went on far past the 250 it was given (a crash, or garbage stored).
+ */
+static void
+gap_past_max_scans(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t buf[250 * NCH], creq = 0;
+	int64_t k;
+	int i, c;
+
+	pfx_open(&f, 0.25, 10.0, 0);
+	open_run(&f, 1000);
+	for (i = 0; i < 2; i++) {
+		for (k = 0; k < 250; k++)
+			for (c = 0; c < NCH; c++)
+				buf[k * NCH + c] = pattern(i * 250 + k, c);
+		assert_int_equal(daq_pipe_scans(f.p, buf, 250, i * 250, &creq), 250);
+	}
+	assert_int_equal(creq, 0);
+	for (k = 0; k < 250; k++)
+		for (c = 0; c < NCH; c++)
+			buf[k * NCH + c] = pattern(1200 + k, c);
+	assert_int_equal(daq_pipe_scans(f.p, buf, 250, 1200, &creq), 0);
+	assert_int_not_equal(creq, 0);
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.active, 0);
+	wait_done(f.p, creq, &d);
+	assert_string_equal(d.status, "ok");
+	assert_int_equal(d.scans, 500);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(check_stored(f.path, d.run_id, 1, 250), 500);
+	pfx_cleanup(&f);
+}
+
+/*
  * The commit lag is the stream not yet durable: scans lost to an overrun
  * will never be, so once every stored scan is committed the lag is 0,
  * not the lost scans' time (pipeline.h: "stream time not yet durable").
@@ -4387,6 +4430,7 @@ main(void)
 		cmocka_unit_test(block_store_fails),
 		cmocka_unit_test(wide_count_kept_at_top),
 		cmocka_unit_test(replayed_gap_left_out),
+		cmocka_unit_test(gap_past_max_scans),
 		cmocka_unit_test(commit_lag_leaves_out_lost),
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(lock_wait_one_budget),
