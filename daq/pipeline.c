@@ -2047,6 +2047,13 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 		int64_t to = p->max_scans > 0 && first_scan > p->max_scans ? p->max_scans : first_scan;
 
 		end_drop(p);
+		/*
+		 * A slot partly filled holds scans up to the gap: published as
+		 * it is, else the scans after it went on in the same slot, stored
+		 * from its first index on, not at their own (a producer that is
+		 * not paced; a paced one's slot is published after each read).
+		 */
+		stg_publish(p);
 		p->skipped += to - p->next_scan;
 		p->next_scan = to;
 	}

@@ -1523,6 +1523,40 @@ replayed_gap_left_out(void **state)
 }
 
 /*
+ * A gap after a slot partly filled (a producer that is not paced: its
+ * slot is published when full, not after each read): the scans after the
+ * jump are stored at their own indices, not appended to the slot's.
+ * Scans 0..99, then 500..599 in slots of 250: 200 stored, each the count
+ * pushed at its index (the second 100 were stored at 100..199).
+ */
+static void
+gap_after_partial_slot(void **state)
+{
+	static const int64_t piece[2] = { 0, 500 };
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t buf[100 * NCH];
+	int64_t k;
+	int i, c;
+
+	pfx_open(&f, 0.25, 10.0, 0);
+	open_run(&f, 0);
+	for (i = 0; i < 2; i++) {
+		for (k = 0; k < 100; k++)
+			for (c = 0; c < NCH; c++)
+				buf[k * NCH + c] = pattern(piece[i] + k, c);
+		assert_int_equal(daq_pipe_scans(f.p, buf, 100, piece[i], NULL), 100);
+	}
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.run_scans, 600);
+	assert_int_equal(st.lost, 0);
+	close_and_check(&f, 200, 250, 1, &d);
+	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
+/*
  * A gap past a planned run's end (daq_pipe_scans, max_scans): the run
  * ends at max_scans, so the read after the gap gives it nothing and closes
  * it, with the scans before the gap stored.  max_scans 1000, scans 0..499
@@ -4431,6 +4465,7 @@ main(void)
 		cmocka_unit_test(wide_count_kept_at_top),
 		cmocka_unit_test(replayed_gap_left_out),
 		cmocka_unit_test(gap_past_max_scans),
+		cmocka_unit_test(gap_after_partial_slot),
 		cmocka_unit_test(commit_lag_leaves_out_lost),
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(lock_wait_one_budget),
