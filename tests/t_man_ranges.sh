@@ -16,6 +16,13 @@
 #    "LO to HI" in its item of tankd.conf.5 or towtank-vehicle.5, the
 #    bounds as written in the C source (1.0 as 1, 1L << 30 as 1073741824;
 #    a LONG_MAX bound is "from LO").
+# A range is found in its item as a whole: "0 to 1" is not said by "0 to
+# 10", nor "0 to 255" by "10 to 255" (a bound changed by a digit passed).
+# The parse of the C source cannot go blind unseen: it must read one range
+# for each range check the file has (calls of get_real/get_int, KK_NUM rows,
+# calls of num, counted apart from the parse), each bound a number and each
+# key once (a call split over lines left a bound empty, "0 to " found in
+# any item; a format change dropped keys while 15 were still read).
 set -eu
 : "${TOP:=.}" "${BIN:=bin}"
 TOP=$(cd "$TOP" && pwd -P)
@@ -55,6 +62,28 @@ item() {
 		END { gsub(/  +/, " ", text); print text }'
 }
 
+# says TEXT SAID: SAID is in TEXT, not as part of a longer number (no digit,
+# point, sign or exponent right before it; no digit, exponent or decimals
+# right after it)
+says() {
+	printf '%s\n' "$1" | awk -v s="$2" '
+		{
+			t = $0
+			off = 0
+			while ((i = index(substr(t, off + 1), s)) > 0) {
+				p = off + i
+				b = p > 1 ? substr(t, p - 1, 1) : " "
+				a = substr(t, p + length(s), 2)
+				if (b !~ /[0-9.e+-]/ && a !~ /^([0-9e]|\.[0-9])/) {
+					found = 1
+					exit
+				}
+				off = p
+			}
+		}
+		END { exit !found }'
+}
+
 # ---- tank.1: each option's refusal, its range said in its item ----
 cp "$TOP/tests/data/response.csv" .
 cp "$TOP/calib/points/lc50n-2026-12-12.csv" pts.csv
@@ -86,10 +115,8 @@ while IFS='|' read -r ss opt args badval; do
 	fi
 	text=$(item "$TOP/cli/tank.1" "$ss" "$opt")
 	[ -n "$text" ] || { fail "tank.1: no item $opt under '$ss'"; continue; }
-	case $text in
-	*"$said"*) ;;
-	*) fail "tank.1: $ss $opt does not say '$said' (tank $cmd: $(cat err)); it says:$text" ;;
-	esac
+	says "$text" "$said" ||
+		fail "tank.1: $ss $opt does not say '$said' (tank $cmd: $(cat err)); it says:$text"
 	# the bounds themselves are taken (not a usage error)
 	for v in $lo $hi; do
 		# shellcheck disable=SC2086
@@ -126,21 +153,27 @@ norm() {
 	*) echo "$1" ;;
 	esac
 }
-# check PAGE: lines "SECTION<TAB>KEY<TAB>LO<TAB>HI" on stdin
+# check PAGE SITES: lines "SECTION<TAB>KEY<TAB>LO<TAB>HI" on stdin, one for
+# each of the SITES range checks the source has
 check() {
-	k=0
+	k=0 seen='|'
 	while IFS='	' read -r s key lo hi; do
 		k=$((k + 1))
 		lo=$(norm "$lo") hi=$(norm "$hi")
+		case $lo in '' | *[!0-9.e+-]*) fail "$1: [$s] $key: low bound '$lo' read from the code is no number"; continue ;; esac
+		case $hi in LONG_MAX) ;; '' | *[!0-9.e+-]*) fail "$1: [$s] $key: high bound '$hi' read from the code is no number"; continue ;; esac
+		case $s$key in '' | *[!a-zA-Z0-9_\ ]*) fail "$1: section '$s' key '$key' read from the code"; continue ;; esac
+		case $seen in *"|[$s] $key|"*) fail "$1: [$s] $key read twice from the code (a key's test not seen)"; continue ;; esac
+		seen="${seen}[$s] $key|"
 		text=$(item "$TOP/$1" "[$s]" "$key")
 		[ -n "$text" ] || { fail "$1: no item $key in [$s]"; continue; }
 		if [ "$hi" = LONG_MAX ]; then said="from $lo"; else said="$lo to $hi"; fi
-		case $text in
-		*"$said"*) ;;
-		*) fail "$1: [$s] $key does not say '$said' (the parser's range); it says:$text" ;;
-		esac
+		says "$text" "$said" ||
+			fail "$1: [$s] $key does not say '$said' (the parser's range); it says:$text"
 	done
-	[ "$k" -ge 15 ] || fail "$1: read only $k ranges from the code"
+	if [ "$2" -eq 0 ] || [ "$k" -ne "$2" ]; then
+		fail "$1: read $k ranges from the code, which has $2 range checks: the parse no longer sees them all"
+	fi
 }
 # daq/config.c: in SECTION_key(), strcmp(k, "KEY") then get_real/get_int(v, NAME, LO, HI, ...)
 awk '
@@ -150,8 +183,14 @@ awk '
 		l = $0; sub(/.*get_(real|int)\(v, [^,]*, /, "", l)
 		split(l, a, /, */)
 		print s "\t" k "\t" a[1] "\t" a[2]
-	}' "$TOP/daq/config.c" > conf.ranges
-check daq/tankd.conf.5 < conf.ranges
+		# its name is "SECTION.KEY" where it is a literal: a key read stale says so
+		n = $0; sub(/.*get_(real|int)\(v, /, "", n); sub(/,.*/, "", n)
+		if (n ~ /^"/ && n != "\"" s "." k "\"") print "name " n " under " s "." k > "/dev/stderr"
+	}' "$TOP/daq/config.c" > conf.ranges 2> conf.stale
+[ ! -s conf.stale ] || fail "daq/config.c: the key read is not the call's: $(cat conf.stale)"
+# a call of get_real/get_int (not the definitions at the line's start, nor "get_int()")
+check daq/tankd.conf.5 "$(grep -cE '[^[:alnum:]_]get_(real|int)\([^)]' "$TOP/daq/config.c" || :)" \
+    < conf.ranges
 # model/vehicle.c's table and model/aero_vehicle.c's num(key, value, LO, HI, ...)
 {
 	sed -n 's/.*= { "\([a-z]*\)", "\([a-z0-9_]*\)", KK_NUM, \([^,]*\), \([^ ]*\) }.*/\1	\2	\3	\4/p' \
@@ -167,6 +206,9 @@ check daq/tankd.conf.5 < conf.ranges
 			print s "\t" k "\t" a[1] "\t" a[2]
 		}' "$TOP/model/aero_vehicle.c"
 } > vehicle.ranges
-check model/towtank-vehicle.5 < vehicle.ranges
+# vehicle.c: KK_NUM but in its enum's definition; aero_vehicle.c: a call of num (not "num()")
+sites=$(($(grep -E '[^[:alnum:]_]KK_NUM([^[:alnum:]_]|$)' "$TOP/model/vehicle.c" |
+    grep -vc '^enum key_kind' || :) + $(grep -cE '[^[:alnum:]_]num\([^)]' "$TOP/model/aero_vehicle.c" || :)))
+check model/towtank-vehicle.5 "$sites" < vehicle.ranges
 [ "$bad" -eq 0 ] || exit 1
 echo "t_man_ranges: ok ($n tank options, $(cat conf.ranges vehicle.ranges | wc -l) file keys)"
