@@ -215,6 +215,7 @@ struct daq_pipe {
 	int64_t s_done_lost;		/* completions dropped for want of memory to grow */
 	int done_pipe[2];
 	int64_t s_committed;		/* scans of the writer's run durable */
+	int64_t s_wlost;		/* w_lost: scans of its run no commit will hold */
 	uint32_t s_token;
 	char s_error[DB_TEXT_NOTE];
 	int s_error_open;		/* s_error is a failure no commit has followed yet */
@@ -799,6 +800,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, int *stored_fa
 	pthread_mutex_lock(&p->done_mu);
 	p->s_token = op->token;
 	p->s_committed = 0;
+	p->s_wlost = 0;
 	pthread_mutex_unlock(&p->done_mu);
 	d->run_id = id;
 	d->seq = seq;
@@ -1076,6 +1078,10 @@ w_tx_lost(struct daq_pipe *p, int64_t n, const char *why)
 	char range[64], count[40] = "";
 
 	p->w_lost += n;
+	/* never durable, as an overrun's: the commit lag leaves them out */
+	pthread_mutex_lock(&p->done_mu);
+	p->s_wlost = p->w_lost;
+	pthread_mutex_unlock(&p->done_mu);
 	memset(&ev, 0, sizeof ev);
 	ev.run_id = p->w_run_id;
 	ev.scan = p->w_tx_first;
@@ -2112,6 +2118,8 @@ daq_pipe_latest(struct daq_pipe *p, uint32_t *scan)
 void
 daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 {
+	int64_t wlost;
+
 	memset(st, 0, sizeof *st);
 	st->active = p->active;
 	st->run_scans = p->next_scan;
@@ -2131,6 +2139,7 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 		st->fill = 1.0;
 	pthread_mutex_lock(&p->done_mu);
 	st->committed_scans = p->s_token == p->token ? p->s_committed : 0;
+	wlost = p->s_token == p->token ? p->s_wlost : 0;
 	snprintf(st->writer_error, sizeof st->writer_error, "%s", p->s_error);
 	st->interrupted_at_open = p->s_interrupted;
 	st->done_slots = p->done_cap;
@@ -2138,7 +2147,7 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	st->block_buf_allocs = __atomic_load_n(&p->s_acc_allocs, __ATOMIC_RELAXED);
 	pthread_mutex_unlock(&p->done_mu);
 	if (p->active)
-		st->commit_lag_s = (double)(p->next_scan - p->lost - p->skipped -
+		st->commit_lag_s = (double)(p->next_scan - p->lost - p->skipped - wlost -
 		    st->committed_scans) *
 		    (double)p->o.scan_period_ns * 1e-9;
 }

@@ -1650,6 +1650,51 @@ sql_on(const char *path, const char *sql)
 	sqlite3_close(h);
 }
 
+/*
+ * The scans a rolled-back operation took with it (w_tx_lost: an event
+ * refused inside the writer's transaction) will never be durable either:
+ * once every stored scan is committed the lag is 0, as for an overrun's
+ * (commit_lag_leaves_out_lost).  Blocks of one scan and commits of 250:
+ * scans 0..9 stored, not committed, when the refused event rolls them
+ * back; 10..499 then end on a commit (500 a multiple of C), 490 durable.
+ * The lag stayed 0.010 s, the 10 scans, to the run's end.
+ */
+static void
+commit_lag_leaves_out_rolled_back(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t req;
+	double t0;
+
+	(void)state;
+	g_block_scans = 1;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_block_scans = 0;
+	sql_on(f.path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
+	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+	open_run(&f, 0);
+	push(&f, 0, 10, 10, NULL);
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "boom", "refused by the trigger", NULL), 0);
+	push(&f, 10, 490, 10, NULL);
+	/* an event goes after the scans staged before it: 260..499 reach the writer */
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "after scan 499", NULL), 0);
+	for (t0 = util_mono_s(); daq_pipe_stats(f.p, &st), st.committed_scans < 490; usleep(10000))
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("%lld of 490 scans committed", (long long)st.committed_scans);
+	assert_int_equal(st.committed_scans, 490);
+	assert_int_equal(st.run_scans, 500);
+	if (st.commit_lag_s != 0.0)
+		fail_msg("commit lag %.3f s with every stored scan committed", st.commit_lag_s);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_int_equal(d.lost, 10);
+	assert_int_equal(d.scans, 490);
+	daq_pipe_close(f.p, NULL);
+	pfx_cleanup(&f);
+}
+
 /* The next completion (10 s at most), ok or not. */
 static void
 wait_any(struct daq_pipe *p, uint32_t req, struct daq_done *out)
@@ -4467,6 +4512,7 @@ main(void)
 		cmocka_unit_test(gap_past_max_scans),
 		cmocka_unit_test(gap_after_partial_slot),
 		cmocka_unit_test(commit_lag_leaves_out_lost),
+		cmocka_unit_test(commit_lag_leaves_out_rolled_back),
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(lock_wait_one_budget),
 		cmocka_unit_test(lock_give_up_stays_said),
