@@ -215,6 +215,7 @@ struct daq_pipe {
 	int64_t s_done_lost;		/* completions dropped for want of memory to grow */
 	int done_pipe[2];
 	int64_t s_committed;		/* scans of the writer's run durable */
+	int64_t s_wlost;		/* w_lost: scans of its run no commit will hold */
 	uint32_t s_token;
 	char s_error[DB_TEXT_NOTE];
 	int s_error_open;		/* s_error is a failure no commit has followed yet */
@@ -799,6 +800,7 @@ w_run_open(struct daq_pipe *p, struct op *op, struct daq_done *d, int *stored_fa
 	pthread_mutex_lock(&p->done_mu);
 	p->s_token = op->token;
 	p->s_committed = 0;
+	p->s_wlost = 0;
 	pthread_mutex_unlock(&p->done_mu);
 	d->run_id = id;
 	d->seq = seq;
@@ -1076,6 +1078,10 @@ w_tx_lost(struct daq_pipe *p, int64_t n, const char *why)
 	char range[64], count[40] = "";
 
 	p->w_lost += n;
+	/* never durable, as an overrun's: the commit lag leaves them out */
+	pthread_mutex_lock(&p->done_mu);
+	p->s_wlost = p->w_lost;
+	pthread_mutex_unlock(&p->done_mu);
 	memset(&ev, 0, sizeof ev);
 	ev.run_id = p->w_run_id;
 	ev.scan = p->w_tx_first;
@@ -2038,10 +2044,24 @@ daq_pipe_scans(struct daq_pipe *p, const uint32_t *scans, size_t n, int64_t firs
 	if (!p->active)
 		return n;
 	if (first_scan >= 0 && first_scan > p->next_scan) {
-		/* the source skipped scans (a replayed gap): no data there */
+		/*
+		 * The source skipped scans (a replayed gap): no data there.  A
+		 * run with a planned length ends at it, so a gap past the end
+		 * skips to the end only: max_scans - next_scan went negative
+		 * and, made a size_t, took scans far past the read's n.
+		 */
+		int64_t to = p->max_scans > 0 && first_scan > p->max_scans ? p->max_scans : first_scan;
+
 		end_drop(p);
-		p->skipped += first_scan - p->next_scan;
-		p->next_scan = first_scan;
+		/*
+		 * A slot partly filled holds scans up to the gap: published as
+		 * it is, else the scans after it went on in the same slot, stored
+		 * from its first index on, not at their own (a producer that is
+		 * not paced; a paced one's slot is published after each read).
+		 */
+		stg_publish(p);
+		p->skipped += to - p->next_scan;
+		p->next_scan = to;
 	}
 	if (p->max_scans > 0 && (int64_t)take > p->max_scans - p->next_scan)
 		take = (size_t)(p->max_scans - p->next_scan);
@@ -2098,6 +2118,8 @@ daq_pipe_latest(struct daq_pipe *p, uint32_t *scan)
 void
 daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 {
+	int64_t wlost;
+
 	memset(st, 0, sizeof *st);
 	st->active = p->active;
 	st->run_scans = p->next_scan;
@@ -2117,6 +2139,7 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 		st->fill = 1.0;
 	pthread_mutex_lock(&p->done_mu);
 	st->committed_scans = p->s_token == p->token ? p->s_committed : 0;
+	wlost = p->s_token == p->token ? p->s_wlost : 0;
 	snprintf(st->writer_error, sizeof st->writer_error, "%s", p->s_error);
 	st->interrupted_at_open = p->s_interrupted;
 	st->done_slots = p->done_cap;
@@ -2124,7 +2147,7 @@ daq_pipe_stats(struct daq_pipe *p, struct daq_pipe_stats *st)
 	st->block_buf_allocs = __atomic_load_n(&p->s_acc_allocs, __ATOMIC_RELAXED);
 	pthread_mutex_unlock(&p->done_mu);
 	if (p->active)
-		st->commit_lag_s = (double)(p->next_scan - p->lost - p->skipped -
+		st->commit_lag_s = (double)(p->next_scan - p->lost - p->skipped - wlost -
 		    st->committed_scans) *
 		    (double)p->o.scan_period_ns * 1e-9;
 }

@@ -1523,6 +1523,83 @@ replayed_gap_left_out(void **state)
 }
 
 /*
+ * A gap after a slot partly filled (a producer that is not paced: its
+ * slot is published when full, not after each read): the scans after the
+ * jump are stored at their own indices, not appended to the slot's.
+ * Scans 0..99, then 500..599 in slots of 250: 200 stored, each the count
+ * pushed at its index (the second 100 were stored at 100..199).
+ */
+static void
+gap_after_partial_slot(void **state)
+{
+	static const int64_t piece[2] = { 0, 500 };
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t buf[100 * NCH];
+	int64_t k;
+	int i, c;
+
+	pfx_open(&f, 0.25, 10.0, 0);
+	open_run(&f, 0);
+	for (i = 0; i < 2; i++) {
+		for (k = 0; k < 100; k++)
+			for (c = 0; c < NCH; c++)
+				buf[k * NCH + c] = pattern(piece[i] + k, c);
+		assert_int_equal(daq_pipe_scans(f.p, buf, 100, piece[i], NULL), 100);
+	}
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.run_scans, 600);
+	assert_int_equal(st.lost, 0);
+	close_and_check(&f, 200, 250, 1, &d);
+	assert_string_equal(d.status, "ok");
+	pfx_cleanup(&f);
+}
+
+/*
+ * A gap past a planned run's end (daq_pipe_scans, max_scans): the run
+ * ends at max_scans, so the read after the gap gives it nothing and closes
+ * it, with the scans before the gap stored.  max_scans 1000, scans 0..499
+ * pushed, then 250 from scan 1200: none taken (the run's end, 1000, is
+ * before them), the close's request set, 500 stored.  max_scans -
+ * next_scan was -200 there, and as a size_t the count to take: the read
+ * went on far past the 250 it was given (a crash, or garbage stored).
+ */
+static void
+gap_past_max_scans(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t buf[250 * NCH], creq = 0;
+	int64_t k;
+	int i, c;
+
+	pfx_open(&f, 0.25, 10.0, 0);
+	open_run(&f, 1000);
+	for (i = 0; i < 2; i++) {
+		for (k = 0; k < 250; k++)
+			for (c = 0; c < NCH; c++)
+				buf[k * NCH + c] = pattern(i * 250 + k, c);
+		assert_int_equal(daq_pipe_scans(f.p, buf, 250, i * 250, &creq), 250);
+	}
+	assert_int_equal(creq, 0);
+	for (k = 0; k < 250; k++)
+		for (c = 0; c < NCH; c++)
+			buf[k * NCH + c] = pattern(1200 + k, c);
+	assert_int_equal(daq_pipe_scans(f.p, buf, 250, 1200, &creq), 0);
+	assert_int_not_equal(creq, 0);
+	daq_pipe_stats(f.p, &st);
+	assert_int_equal(st.active, 0);
+	wait_done(f.p, creq, &d);
+	assert_string_equal(d.status, "ok");
+	assert_int_equal(d.scans, 500);
+	daq_pipe_close(f.p, NULL);
+	assert_int_equal(check_stored(f.path, d.run_id, 1, 250), 500);
+	pfx_cleanup(&f);
+}
+
+/*
  * The commit lag is the stream not yet durable: scans lost to an overrun
  * will never be, so once every stored scan is committed the lag is 0,
  * not the lost scans' time (pipeline.h: "stream time not yet durable").
@@ -1571,6 +1648,51 @@ sql_on(const char *path, const char *sql)
 	if (sqlite3_exec(h, sql, NULL, NULL, &msg) != SQLITE_OK)
 		fail_msg("%s: %s", sql, msg ? msg : "?");
 	sqlite3_close(h);
+}
+
+/*
+ * The scans a rolled-back operation took with it (w_tx_lost: an event
+ * refused inside the writer's transaction) will never be durable either:
+ * once every stored scan is committed the lag is 0, as for an overrun's
+ * (commit_lag_leaves_out_lost).  Blocks of one scan and commits of 250:
+ * scans 0..9 stored, not committed, when the refused event rolls them
+ * back; 10..499 then end on a commit (500 a multiple of C), 490 durable.
+ * The lag stayed 0.010 s, the 10 scans, to the run's end.
+ */
+static void
+commit_lag_leaves_out_rolled_back(void **state)
+{
+	struct pfx f;
+	struct daq_done d;
+	struct daq_pipe_stats st;
+	uint32_t req;
+	double t0;
+
+	(void)state;
+	g_block_scans = 1;
+	pfx_open(&f, 0.25, 10.0, 0);
+	g_block_scans = 0;
+	sql_on(f.path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
+	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+	open_run(&f, 0);
+	push(&f, 0, 10, 10, NULL);
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "boom", "refused by the trigger", NULL), 0);
+	push(&f, 10, 490, 10, NULL);
+	/* an event goes after the scans staged before it: 260..499 reach the writer */
+	assert_int_equal(daq_pipe_event(f.p, 1, -1, "note", "after scan 499", NULL), 0);
+	for (t0 = util_mono_s(); daq_pipe_stats(f.p, &st), st.committed_scans < 490; usleep(10000))
+		if (util_mono_s() - t0 > 10.0)
+			fail_msg("%lld of 490 scans committed", (long long)st.committed_scans);
+	assert_int_equal(st.committed_scans, 490);
+	assert_int_equal(st.run_scans, 500);
+	if (st.commit_lag_s != 0.0)
+		fail_msg("commit lag %.3f s with every stored scan committed", st.commit_lag_s);
+	assert_int_equal(daq_pipe_run_close(f.p, NULL, &req, NULL), 0);
+	wait_done(f.p, req, &d);
+	assert_int_equal(d.lost, 10);
+	assert_int_equal(d.scans, 490);
+	daq_pipe_close(f.p, NULL);
+	pfx_cleanup(&f);
 }
 
 /* The next completion (10 s at most), ok or not. */
@@ -4387,7 +4509,10 @@ main(void)
 		cmocka_unit_test(block_store_fails),
 		cmocka_unit_test(wide_count_kept_at_top),
 		cmocka_unit_test(replayed_gap_left_out),
+		cmocka_unit_test(gap_past_max_scans),
+		cmocka_unit_test(gap_after_partial_slot),
 		cmocka_unit_test(commit_lag_leaves_out_lost),
+		cmocka_unit_test(commit_lag_leaves_out_rolled_back),
 		cmocka_unit_test(writer_waits_for_lock),
 		cmocka_unit_test(lock_wait_one_budget),
 		cmocka_unit_test(lock_give_up_stays_said),
