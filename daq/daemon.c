@@ -72,6 +72,13 @@ struct client {
 	uint32_t wait_req;		/* reply when this completion arrives */
 	int wait_run_end;		/* "run wait" */
 	int64_t wait_run_id;		/* "run wait run=ID": that run's end only; 0 any */
+	/*
+	 * The peer shut its side (read gave 0): no more input, but the lines
+	 * it sent before are still answered, in order; closed once none is
+	 * left and no reply is awaited.  Not polled meanwhile (a peer gone
+	 * altogether would report POLLHUP at every poll).
+	 */
+	int eof;
 };
 
 /* A run's end as "run wait" said it: the reply line (ok, or err for a close that failed). */
@@ -972,21 +979,20 @@ out:
 	free(m);
 }
 
+/*
+ * Answer the whole lines a client has sent, in order, until one waits for
+ * the writer (session new, run start/stop/wait): the lines after it are
+ * answered when its reply has gone (tankd_main's loop calls this again
+ * after the completions).  Before, they were read only with the next
+ * input, so a client that sent 'session new' and 'status' in one write
+ * (a script through socat) never got the second reply, and one that then
+ * shut its side lost both.
+ */
 static void
-client_input(struct tankd *t, struct client *c)
+client_lines(struct tankd *t, struct client *c)
 {
-	ssize_t r;
 	char *nl;
 
-	r = read(c->fd, c->in + c->n, sizeof c->in - 1 - c->n);
-	if (r == 0 || (r < 0 && errno != EAGAIN && errno != EINTR)) {
-		client_close(c);
-		return;
-	}
-	if (r < 0)
-		return;
-	c->n += (size_t)r;
-	c->in[c->n] = '\0';
 	while (c->fd >= 0 && !c->wait_req && !c->wait_run_end &&
 	    (nl = memchr(c->in, '\n', c->n)) != NULL) {
 		size_t used = (size_t)(nl - c->in) + 1;
@@ -1003,12 +1009,51 @@ client_input(struct tankd *t, struct client *c)
 		c->n -= used;
 		c->in[c->n] = '\0';
 	}
-	if (c->n >= sizeof c->in - 1) {
+	if (c->fd < 0)
+		return;
+	/* full with no line end: a longer line (whole lines waiting behind a request are not) */
+	if (c->n >= sizeof c->in - 1 && memchr(c->in, '\n', c->n) == NULL) {
 		log_warnx("control: message longer than %d bytes from uid %lu; connection closed",
 		    DAQ_PROTO_MAX_LINE - 1, (unsigned long)c->uid);
 		reply_err(c, "bad message: longer than %d bytes", DAQ_PROTO_MAX_LINE - 1);
 		client_close(c);
+		return;
 	}
+	/* a line cut short by the end of input is no request */
+	if (c->eof && !c->wait_req && !c->wait_run_end && memchr(c->in, '\n', c->n) == NULL)
+		client_close(c);
+}
+
+static void
+client_input(struct tankd *t, struct client *c, short revents)
+{
+	size_t room = sizeof c->in - 1 - c->n;
+	ssize_t r;
+
+	/*
+	 * Gone altogether while a request waits (POLLHUP comes though the fd
+	 * is not polled for input then): nobody can read the replies; what it
+	 * asked stands.  Closed, as before, rather than kept to the run's end.
+	 */
+	if ((revents & (POLLHUP | POLLERR)) && (c->wait_req || c->wait_run_end)) {
+		client_close(c);
+		return;
+	}
+	/* full of whole lines behind a request: read on once they are answered */
+	if (c->eof || room == 0)
+		return;
+	r = read(c->fd, c->in + c->n, room);
+	if (r < 0 && errno != EAGAIN && errno != EINTR) {
+		client_close(c);
+		return;
+	}
+	if (r < 0)
+		return;
+	if (r == 0)
+		c->eof = 1;
+	c->n += (size_t)r;
+	c->in[c->n] = '\0';
+	client_lines(t, c);
 }
 
 /* ---- completions ---- */
@@ -1631,6 +1676,8 @@ tankd_run(const struct daq_config *cfg, int ready_fd)
 		for (i = 0; i < MAX_CLIENTS; i++) {
 			if (t->cl[i].fd < 0)
 				continue;
+			if (t->cl[i].eof)
+				continue;
 			pfd[np].fd = t->cl[i].fd;
 			pfd[np].events = (t->cl[i].wait_req || t->cl[i].wait_run_end) ? 0 : POLLIN;
 			cidx[np++] = i;
@@ -1647,13 +1694,17 @@ tankd_run(const struct daq_config *cfg, int ready_fd)
 		source_work(t);
 		while (daq_pipe_done_next(t->pipe, &d) == 1)
 			handle_done(t, &d);
+		/* the lines clients sent behind a request just answered */
+		for (i = 0; i < MAX_CLIENTS; i++)
+			if (t->cl[i].fd >= 0 && !t->cl[i].wait_req && !t->cl[i].wait_run_end)
+				client_lines(t, &t->cl[i]);
 		if (pfd[1].revents & POLLIN)
 			accept_client(t);
 		for (i = 0; i < np; i++) {
 			if (cidx[i] < 0 || t->cl[cidx[i]].fd != pfd[i].fd)
 				continue;
 			if (pfd[i].revents & (POLLIN | POLLHUP | POLLERR))
-				client_input(t, &t->cl[cidx[i]]);
+				client_input(t, &t->cl[cidx[i]], pfd[i].revents);
 		}
 		check_silence(t);
 		{

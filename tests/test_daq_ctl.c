@@ -397,6 +397,74 @@ run_start_during_session_new(void **state)
 	expect("status", "session=2 ");
 }
 
+/*
+ * Read reply lines on fd until want of them have come (10 s for each read
+ * at most) into out; the number of lines read.
+ */
+static int
+read_lines(int fd, char *out, size_t len, int want)
+{
+	struct pollfd pfd;
+	size_t n = 0;
+	ssize_t r;
+	int lines = 0;
+
+	out[0] = '\0';
+	while (n < len - 1 && lines < want) {
+		pfd.fd = fd;
+		pfd.events = POLLIN;
+		if (poll(&pfd, 1, 10000) <= 0 || (r = read(fd, out + n, len - 1 - n)) <= 0)
+			break;
+		out[n + (size_t)r] = '\0';
+		for (; r > 0; r--)
+			lines += out[n++] == '\n';
+	}
+	return lines;
+}
+
+/*
+ * A client that sends several requests in one write, the first one that
+ * waits for the writer (session new), gets every reply, in order: the
+ * protocol is a line and its reply, and a script through socat or nc
+ * writes its lines at once.  tankd read the lines behind a waiting
+ * request only with the client's next input, so 'hello' and 'status'
+ * were never answered; and a client that then shut its side (socat at
+ * the end of its input) lost them: tankd closed it at the end of input.
+ * Both ways here; after the replies tankd closes the half-shut one.
+ */
+static void
+lines_behind_a_wait(void **state)
+{
+	static const char req[] = "session new tank=p\nhello\nstatus\n";
+	char out[8192], *l2, *l3;
+	int fd, half;
+
+	(void)state;
+	for (half = 0; half < 2; half++) {
+		assert_true((fd = connect_sock()) >= 0);
+		assert_true(send(fd, req, sizeof req - 1, MSG_NOSIGNAL) == (ssize_t)(sizeof req - 1));
+		if (half)
+			assert_int_equal(shutdown(fd, SHUT_WR), 0);
+		if (read_lines(fd, out, sizeof out, 3) != 3)
+			fail_msg("%s: got '%s', wanted three replies", half ? "shut" : "open", out);
+		assert_true(strncmp(out, "ok session=", 11) == 0);
+		assert_non_null(l2 = strchr(out, '\n'));
+		assert_true(strncmp(l2 + 1, "ok proto=", 9) == 0);
+		assert_non_null(l3 = strchr(l2 + 1, '\n'));
+		assert_true(strncmp(l3 + 1, "ok state=idle", 13) == 0);
+		if (half) {
+			/* the end of input answered: tankd closes the connection */
+			struct pollfd pfd = { .fd = fd, .events = POLLIN };
+			char c;
+
+			assert_true(poll(&pfd, 1, 10000) == 1);
+			assert_int_equal(read(fd, &c, 1), 0);
+		}
+		close(fd);
+	}
+	expect("status", "session=2 ");
+}
+
 /* 16 channels (DAQ_MAX_CHANNELS) of 31 characters (the longest name): the first three calibrated. */
 static char max_channels[4096];
 
@@ -472,6 +540,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(status_while_closing, setup_slow, teardown),
 		cmocka_unit_test_setup_teardown(run_start_during_session_new, setup_slow, teardown),
 		cmocka_unit_test_setup_teardown(status_max_channels, setup_max, teardown),
+		cmocka_unit_test_setup_teardown(lines_behind_a_wait, setup, teardown),
 	};
 
 	signal(SIGPIPE, SIG_IGN);
