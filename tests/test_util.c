@@ -1,7 +1,8 @@
 /*
  * test_util.c - the shared helpers: strict number parsing, error records,
- * the INI front end's file:line:key reporting, and the escapers that keep
- * user text from running anything in gnuplot, HTML or a spreadsheet.
+ * the INI front end's file:line:key reporting, the escapers that keep
+ * user text from running anything in gnuplot, HTML or a spreadsheet, and
+ * common/opt.c's command-line values (A:B:STEP, inf, KEY=V1,V2,...).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -14,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/opt.h"
 #include "common/util.h"
 
 static void
@@ -662,6 +664,188 @@ test_range_fmt(void **state)
 	assert_string_equal(util_range_fmt(b, sizeof b, "scan", 0, 1), "scans 0..1");
 }
 
+/*
+ * util_parse_range at its ends (util.h: STEP > 0, B >= A, at most 1e7
+ * steps, the text shorter than its 128-byte copy): A = B is one point's
+ * range; 1e7 steps taken, 1e7 + 1 refused; 127 characters taken, 128
+ * refused (leading zeros pad "0:4:0.3" without changing it).  A number
+ * too small for a double (1e-400, strtod's ERANGE underflow) is no number
+ * anywhere, as one too large is.
+ */
+static void
+test_parse_range_ends(void **state)
+{
+	char s[160];
+	double a = -1, b = -1, st = -1;
+
+	(void)state;
+	assert_int_equal(util_parse_range("3:3:1", &a, &b, &st), 0);
+	assert_true(a == 3 && b == 3 && st == 1);
+	assert_int_equal(util_parse_range("0:1e7:1", &a, &b, &st), 0);
+	assert_int_equal(util_parse_range("0:10000001:1", &a, &b, &st), -1);
+	assert_int_equal(util_parse_range("0:4:-1", &a, &b, &st), -1);
+	memset(s, '0', 121);
+	strcpy(s + 121, ":4:0.3");
+	assert_int_equal((int)strlen(s), 127);
+	assert_int_equal(util_parse_range(s, &a, &b, &st), 0);
+	assert_true(a == 0 && b == 4 && st == 0.3);
+	memset(s, '0', 122);
+	strcpy(s + 122, ":4:0.3");
+	assert_int_equal(util_parse_range(s, &a, &b, &st), -1);
+	assert_int_equal(util_parse_double("1e-400", &a), -1);
+	assert_int_equal(util_parse_range("0:1e-400:1", &a, &b, &st), -1);
+}
+
+/* util_parse_bool: the four words of each answer, any case; nothing else. */
+static void
+test_parse_bool_words(void **state)
+{
+	static const char *const yes[] = { "1", "yes", "TRUE", "On" };
+	static const char *const no[] = { "0", "No", "false", "OFF" };
+	static const char *const bad[] = { "", "y", "2", "onn", " yes", "of" };
+	size_t i;
+	int v;
+
+	(void)state;
+	for (i = 0; i < 4; i++) {
+		v = -1;
+		assert_int_equal(util_parse_bool(yes[i], &v), 0);
+		assert_int_equal(v, 1);
+		assert_int_equal(util_parse_bool(no[i], &v), 0);
+		assert_int_equal(v, 0);
+	}
+	for (i = 0; i < sizeof bad / sizeof bad[0]; i++)
+		if (util_parse_bool(bad[i], &v) != -1)
+			fail_msg("'%s' read as a yes or no", bad[i]);
+}
+
+/*
+ * What the first mutation audit of util.c left unchecked: a step of 0 is
+ * refused even when A = B (0/0 is no count of steps); 1970 is the first
+ * year a run start may have (util.h), 1969's last second is NAN; a count
+ * of 0 takes the plural ("0 rows"); a field a spreadsheet would read as a
+ * formula (- + @ as well as =) is quoted with an apostrophe.
+ */
+static void
+test_util_edges(void **state)
+{
+	double a, b, st;
+	char *out = NULL;
+	size_t len = 0;
+	FILE *f;
+
+	(void)state;
+	assert_int_equal(util_parse_range("3:3:0", &a, &b, &st), -1);
+	assert_true(util_utc_parse("1970-01-01T00:00:00Z") == 0.0);
+	assert_true(isnan(util_utc_parse("1969-12-31T23:59:59Z")));
+	assert_string_equal(util_plural_s(0), "s");
+	assert_string_equal(util_plural_s(1), "");
+	assert_string_equal(util_plural_s(2), "s");
+	f = open_memstream(&out, &len);
+	assert_non_null(f);
+	util_csv_field(f, "-2+3");
+	fputc('|', f);
+	util_csv_field(f, "+1");
+	fputc('|', f);
+	util_csv_field(f, "@SUM(A1)");
+	fputc('|', f);
+	util_csv_field(f, "a-b");
+	fclose(f);
+	assert_string_equal(out, "\"'-2+3\"|\"'+1\"|\"'@SUM(A1)\"|a-b");
+	free(out);
+}
+
+/*
+ * opt_range_expand as opt.h and README's tank predict say: A, A + STEP,
+ * ... up to B, B itself kept within 1e-9 STEP (0:0.3:0.1's third step is
+ * 0.30000000000000004 in binary, one ulp above 0.3, and is kept), the
+ * README's 2:10:3 is 2, 5, 8; A below 0 refused; the points appended after
+ * those already in out, up to max and not one more.
+ */
+static void
+test_opt_range_expand(void **state)
+{
+	double out[8] = { -7.0 };
+	int n;
+
+	(void)state;
+	n = 1;
+	assert_int_equal(opt_range_expand("0:0.3:0.1", out, 8, &n), 0);
+	assert_int_equal(n, 5);
+	assert_true(out[0] == -7.0 && out[1] == 0.0 && out[2] == 0.1 && out[4] == 3 * 0.1);
+	n = 0;
+	assert_int_equal(opt_range_expand("2:10:3", out, 8, &n), 0);
+	assert_int_equal(n, 3);
+	assert_true(out[0] == 2 && out[1] == 5 && out[2] == 8);
+	n = 0;
+	assert_int_equal(opt_range_expand("-1:2:1", out, 8, &n), -1);
+	n = 0;
+	assert_int_equal(opt_range_expand("0:3:1", out, 4, &n), 0);
+	assert_int_equal(n, 4);
+	n = 0;
+	assert_int_equal(opt_range_expand("0:3:1", out, 3, &n), -1);
+	assert_int_equal(n, 3);
+}
+
+/* opt_pos_or_inf_parse: > 0, or "inf" / "infinity"; 0 is not. */
+static void
+test_opt_pos_or_inf(void **state)
+{
+	double v = 0;
+
+	(void)state;
+	assert_int_equal(opt_pos_or_inf_parse("infinity", &v), 0);
+	assert_true(isinf(v) && v > 0);
+	v = 0;
+	assert_int_equal(opt_pos_or_inf_parse("inf", &v), 0);
+	assert_true(isinf(v) && v > 0);
+	assert_int_equal(opt_pos_or_inf_parse("4.5", &v), 0);
+	assert_true(v == 4.5);
+	assert_int_equal(opt_pos_or_inf_parse("0", &v), -1);
+	assert_int_equal(opt_pos_or_inf_parse("-1", &v), -1);
+	assert_true(v == 4.5);
+}
+
+/*
+ * opt_vary_split's refusals, each with opt.h's words: no key, no value
+ * after '=', a blank value (spaces are no value), the first empty one
+ * named with the count of all, more values than max; at max, taken.
+ */
+static void
+test_opt_vary_split(void **state)
+{
+	static const struct {
+		const char *spec;
+		int max;
+		const char *msg;
+	} bad[] = {
+		{ "=1,2", 4, "'=1,2' is not KEY=V1,V2,..." },
+		{ "mass_kg=", 4, "'mass_kg=' is not KEY=V1,V2,..." },
+		{ "mass_kg=1, ,2", 4, "value 2 of 3 is empty" },
+		{ "mass_kg=1,,2,,", 8, "value 2 of 5 is empty" },
+		{ "mass_kg=1,2,3,4", 3, "at most 3 values" },
+		{ "mass_kg=,", 4, "no values" },
+	};
+	char spec[64], *key, *vals[4], msg[128];
+	size_t i;
+	int n;
+
+	(void)state;
+	for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+		snprintf(spec, sizeof spec, "%s", bad[i].spec);
+		msg[0] = '\0';
+		if (opt_vary_split(spec, &key, vals, bad[i].max, &n, msg, sizeof msg) != -1)
+			fail_msg("'%s' accepted", bad[i].spec);
+		assert_string_equal(msg, bad[i].msg);
+	}
+	snprintf(spec, sizeof spec, "mass_kg=4500,6000,7500");
+	assert_int_equal(opt_vary_split(spec, &key, vals, 3, &n, msg, sizeof msg), 0);
+	assert_int_equal(n, 3);
+	assert_string_equal(key, "mass_kg");
+	assert_string_equal(vals[0], "4500");
+	assert_string_equal(vals[2], "7500");
+}
+
 int
 main(void)
 {
@@ -685,6 +869,12 @@ main(void)
 		cmocka_unit_test(test_html_and_csv_escape),
 		cmocka_unit_test(test_env_flag),
 		cmocka_unit_test(test_range_fmt),
+		cmocka_unit_test(test_parse_range_ends),
+		cmocka_unit_test(test_parse_bool_words),
+		cmocka_unit_test(test_util_edges),
+		cmocka_unit_test(test_opt_range_expand),
+		cmocka_unit_test(test_opt_pos_or_inf),
+		cmocka_unit_test(test_opt_vary_split),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
