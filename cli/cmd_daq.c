@@ -340,17 +340,19 @@ call_once(const char *sock, const char *req, struct daq_msg *m, int timeout_ms, 
 }
 
 static int
-add_arg(char *req, size_t len, const char *key, const char *val, const char *what)
+add_arg(char *req, size_t len, const char *key, const char *val, const char *what,
+    const char *given)
 {
 	int bad = daq_proto_value_check(val);
 
+	/* named as the user gave it (--water-temp, TEXT), not by the protocol's key */
 	if (bad != 0) {
-		fprintf(stderr, "tank: %s: --%s: control character 0x%02x: tankd takes none "
-		    "but the tab (a control message is one line)\n", what, key, bad);
+		fprintf(stderr, "tank: %s: %s: control character 0x%02x: tankd takes none "
+		    "but the tab (a control message is one line)\n", what, given, bad);
 		return -1;
 	}
 	if (daq_proto_add(req, len, key, val) != 0) {
-		fprintf(stderr, "tank: %s: --%s is too long for a control message\n", what, key);
+		fprintf(stderr, "tank: %s: %s is too long for a control message\n", what, given);
 		return -1;
 	}
 	return 0;
@@ -377,7 +379,7 @@ cmd_session(int argc, char **argv)
 		{ NULL, 0, NULL, 0 },
 	};
 	char req[DAQ_PROTO_MAX_LINE] = "session new";
-	const char *sock = NULL, *key, *vpath = NULL;
+	const char *sock = NULL, *key, *given, *vpath = NULL;
 	char *vtext = NULL, ebuf[UTIL_ERR_STR_LEN];
 	struct daq_msg m;
 	struct util_err e;
@@ -386,13 +388,13 @@ cmd_session(int argc, char **argv)
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
 		switch (ch) {
-		case 't': key = "tank"; break;
-		case 'm': key = "model"; break;
-		case 'o': key = "operator"; break;
-		case 'w': key = "water"; break;
-		case 'T': key = "water_temp_c"; break;
-		case 's': key = "scale"; break;
-		case 'n': key = "note"; break;
+		case 't': key = "tank"; given = "--tank"; break;
+		case 'm': key = "model"; given = "--model"; break;
+		case 'o': key = "operator"; given = "--operator"; break;
+		case 'w': key = "water"; given = "--water"; break;
+		case 'T': key = "water_temp_c"; given = "--water-temp"; break;
+		case 's': key = "scale"; given = "--scale"; break;
+		case 'n': key = "note"; given = "--note"; break;
 		case OPT_SOCKET: sock = optarg; continue;
 		case 'V': vpath = optarg; continue;
 		case 'h':
@@ -405,7 +407,7 @@ cmd_session(int argc, char **argv)
 		default:
 			return 2;
 		}
-		if (add_arg(req, sizeof req, key, optarg, "session new") != 0)
+		if (add_arg(req, sizeof req, key, optarg, "session new", given) != 0)
 			return 2;
 	}
 	if (optind != argc - 1 || strcmp(argv[optind], "new") != 0) {
@@ -545,10 +547,10 @@ cmd_run(int argc, char **argv)
 			return 2;
 		}
 		snprintf(req, sizeof req, "run start");
-		if ((zero && add_arg(req, sizeof req, "kind", "zero", "run start")) ||
-		    (speed && add_arg(req, sizeof req, "speed", speed, "run start")) ||
-		    (dur && add_arg(req, sizeof req, "duration", dur, "run start")) ||
-		    (note && add_arg(req, sizeof req, "note", note, "run start")))
+		if ((zero && add_arg(req, sizeof req, "kind", "zero", "run start", "--zero")) ||
+		    (speed && add_arg(req, sizeof req, "speed", speed, "run start", "--speed")) ||
+		    (dur && add_arg(req, sizeof req, "duration", dur, "run start", "--duration")) ||
+		    (note && add_arg(req, sizeof req, "note", note, "run start", "--note")))
 			return 2;
 		if ((rc = call_once(sock, req, &m, WAIT_WRITER, "run start")) != 0)
 			return rc;
@@ -558,9 +560,9 @@ cmd_run(int argc, char **argv)
 	}
 	/* stop or wait */
 	snprintf(req, sizeof req, "run %s", sub);
-	if (abort_run && add_arg(req, sizeof req, "status", "aborted", "run stop"))
+	if (abort_run && add_arg(req, sizeof req, "status", "aborted", "run stop", "--abort"))
 		return 2;
-	if (run && add_arg(req, sizeof req, "run", run, "run wait"))
+	if (run && add_arg(req, sizeof req, "run", run, "run wait", "--run"))
 		return 2;
 	if ((rc = call_once(sock, req, &m, strcmp(sub, "wait") == 0 ? WAIT_FOREVER : WAIT_WRITER,
 	    strcmp(sub, "wait") == 0 ? "run wait" : "run stop")) != 0)
@@ -616,7 +618,7 @@ cmd_note(int argc, char **argv)
 		    "but the tab (a control message is one line)\n", bad);
 		return 2;
 	}
-	if (add_arg(req, sizeof req, "text", text, "note"))
+	if (add_arg(req, sizeof req, "text", text, "note", "the text"))
 		return 2;
 	return call_once(sock, req, &m, reply_timeout_ms(), "note");
 }

@@ -47,6 +47,21 @@ for c in "wait --abort|--abort is run stop's" "start --zero --abort|--abort is r
 	[ $rc -eq 2 ] || fail "run ${c%%|*} exited $rc, want 2: $(cat "$tmp/err")"
 	grep -qF "tank run ${c%% *}: ${c#*|}" "$tmp/err" || fail "run ${c%%|*}: $(cat "$tmp/err")"
 done
+# A value tank cannot send is named as it was given, not by the control
+# message's key: 'tank note' said "--text is too long", an option it has
+# not, and --water-temp, --zero and --abort were named --water_temp_c,
+# --kind and --status.  A note of 1000 quotes fits DB_TEXT_NOTE but, each
+# quote escaped, not a 1023-byte line.
+long=$(awk 'BEGIN { while (n++ < 1000) printf "\"" }')
+"$BIN/tank" note --socket "$tmp/none.sock" "$long" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "note of 1000 quotes exited $rc, want 2: $(cat "$tmp/err")"
+grep -qF "tank: note: the text is too long for a control message" "$tmp/err" ||
+	fail "note of 1000 quotes: $(cat "$tmp/err")"
+ctl=$(printf '1\001')
+"$BIN/tank" session new --socket "$tmp/none.sock" --water-temp "$ctl" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] || fail "session new --water-temp with 0x01 exited $rc, want 2: $(cat "$tmp/err")"
+grep -qF "tank: session new: --water-temp: control character 0x01" "$tmp/err" ||
+	fail "session new --water-temp with 0x01: $(cat "$tmp/err")"
 "$BIN/tank" export --db "$tmp/none.db" --csv >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] || fail "export without --run exited $rc, want 2"
 # a --rate past the bound says the bound: 2e6 is a positive multiple, and
