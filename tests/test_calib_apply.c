@@ -31,6 +31,7 @@
 #include "tests/lib_channel.h"
 #include "db/db_calib.h"
 #include "db/db_internal.h"
+#include "tests/lib_db.h"
 
 /* A record by hand: value = C0 + C1 x, x in volts, of instrument inst. */
 static char *
@@ -230,19 +231,6 @@ blocks_snapshot(struct db *db, size_t *len)
 	return buf;
 }
 
-static long long
-count_rows(struct db *db, const char *sql)
-{
-	sqlite3_stmt *st;
-	long long v = -1;
-
-	assert_int_equal(sqlite3_prepare_v2(db_sqlite(db), sql, -1, &st, NULL), SQLITE_OK);
-	if (sqlite3_step(st) == SQLITE_ROW)
-		v = sqlite3_column_int64(st, 0);
-	sqlite3_finalize(st);
-	return v;
-}
-
 /* Engineering values of run-channel idx through what the database says now. */
 static double *
 values_now(struct db *db, int64_t run, int idx, char *calid, size_t calid_len)
@@ -350,14 +338,14 @@ test_reapply_changes_values_not_raw(void **state)
 	assert_string_equal(stored, f->text_b);
 	free(stored);
 	/* results made with A are gone */
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM channel_stats"), 0);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM run_results"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM channel_stats"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM run_results"), 0);
 
 	/* applying it again changes nothing and records nothing */
 	assert_int_equal(db_calib_apply(f->db, f->run, "drag", f->b, &chg, &n, &e), 0);
 	assert_int_equal((int)n, 0);
 	assert_null(chg);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 1);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 1);
 
 	free(snap0);
 	free(snap1);
@@ -398,9 +386,9 @@ test_refused_changes_nothing(void **state)
 	calib_free(b2);
 	free(t2);
 
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 0);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM events WHERE kind = 'calib_apply'"), 0);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM channel_stats"), 1);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM events WHERE kind = 'calib_apply'"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM channel_stats"), 1);
 	after = values_now(f->db, f->run, 0, id, sizeof id);
 	assert_string_equal(id, "lc50n-A");
 	assert_memory_equal(before, after, NCOUNT * sizeof(double));
@@ -546,8 +534,8 @@ test_cli(void **state)
 
 		assert_int_equal(db_open(f->path, 0, 0, &f->db, &e), 0);
 	}
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 1);
-	assert_int_equal(count_rows(f->db,
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 1);
+	assert_int_equal(test_db_int(f->db,
 	    "SELECT count(*) FROM channels WHERE calib_id = 'lc50n-B' AND idx = 0"), 1);
 }
 
@@ -608,16 +596,16 @@ test_other_instrument_refused(void **state)
 		print_error("message: %s\n", e.msg);
 		fail();
 	}
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 0);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM channel_stats"), 1);
-	assert_int_equal(count_rows(f->db,
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM channel_stats"), 1);
+	assert_int_equal(test_db_int(f->db,
 	    "SELECT count(*) FROM channels WHERE idx = 0 AND calib_id = 'lc50n-A'"), 1);
-	assert_int_equal(count_rows(f->db,
+	assert_int_equal(test_db_int(f->db,
 	    "SELECT count(*) FROM channels WHERE idx = 3 AND calib_id = 'lcaft-A'"), 1);
 	/* the aft cell's own record, without --channel: the fwd channel is in the way */
 	assert_int_equal(db_calib_apply(f->db, f->run, NULL, aft_b, &chg, &n, &e), -1);
 	assert_non_null(strstr(e.msg, "drag (lc50n-A)"));
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 0);
 
 	/* naming the channel: only that one moves, the aft values are A's to the bit */
 	assert_int_equal(db_calib_apply(f->db, f->run, "drag", f->b, &chg, &n, &e), 0);
@@ -637,7 +625,7 @@ test_other_instrument_refused(void **state)
 	for (i = 0; i < NCOUNT; i++)
 		assert_true(fabs(after[i] - 2 * B_C1 * (volts_of(count_at(i + 3000)) - ZERO_V)) <
 		    1e-12 * 100);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 2);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 2);
 
 	free(before);
 	free(after);
@@ -667,7 +655,7 @@ test_uncalibrated_pair_refused(void **state)
 	util_err_clear(&e);
 	assert_int_equal(db_calib_apply(f->db, f->run, NULL, sp, &chg, &n, &e), -1);
 	assert_non_null(strstr(e.msg, "speed (no calibration), speed2 (no calibration)"));
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 0);
 	calib_free(sp);
 	free(t);
 }
@@ -742,7 +730,7 @@ test_measured_speed_follows(void **state)
 	assert_int_equal(db_calib_apply(f->db, f->run, NULL, s3, &chg, &n, &e), 0);
 	free(chg);
 	assert_true(isnan(measured_speed(f->db, f->run)));
-	assert_int_equal(count_rows(f->db,
+	assert_int_equal(test_db_int(f->db,
 	    "SELECT count(*) FROM runs WHERE measured_speed_mps IS NULL"), 1);
 
 	calib_free(s1);
@@ -790,7 +778,7 @@ test_open_run_refused(void **state)
 	    &skipped, &nskip, &e), -1);
 	assert_non_null(strstr(e.msg, "is open"));
 	assert_non_null(strstr(e.msg, "no run of session"));
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 0);
 	assert_int_equal(db_channel_list(f->db, open_id, &chs, &n, &e), 0);
 	assert_string_equal(chs[0].calib_id, "lc50n-A");
 	free(chs);
@@ -844,11 +832,11 @@ test_speed_rules(void **state)
 		fail_msg("%s", e.msg);
 	free(chg);
 	assert_true(fabs(measured_speed(f->db, f->run) - want) < 1e-12);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM comparisons"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM comparisons"), 0);
 	/* the channel's unit is the record's now; the record is stored dated by its date */
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM channels WHERE idx = 3 AND "
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM channels WHERE idx = 3 AND "
 	    "unit = 'km/h'"), 1);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calibrations WHERE id = 'speed-K' "
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calibrations WHERE id = 'speed-K' "
 	    "AND created_utc = '2026-12-10T00:00:00.000Z'"), 1);
 
 	/* a zero run (the at-rest record) gets no speed */
@@ -925,8 +913,8 @@ test_commit_failure(void **state)
 	assert_int_equal(db_channel_list(f->db, f->run, &chs, &n, &e), 0);
 	assert_string_equal(chs[0].calib_id, "lc50n-A");
 	free(chs);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM calib_history"), 0);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM events"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM calib_history"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM events"), 0);
 }
 
 int

@@ -26,6 +26,7 @@
 #include "db/db.h"
 #include "db/db_internal.h"
 #include "db/schema.h"
+#include "tests/lib_db.h"
 
 struct fx {
 	char dir[256];
@@ -56,30 +57,11 @@ teardown(void **state)
 	char p[400];
 
 	db_close(f->db);
-	snprintf(p, sizeof p, "%s/t.db", f->dir);
-	unlink(p);
-	snprintf(p, sizeof p, "%s/t.db-wal", f->dir);
-	unlink(p);
-	snprintf(p, sizeof p, "%s/t.db-shm", f->dir);
-	unlink(p);
 	snprintf(p, sizeof p, "%s/other", f->dir);
 	unlink(p);
-	rmdir(f->dir);
+	test_db_dir_remove(f->dir);
 	free(f);
 	return 0;
-}
-
-static long long
-pragma_int(struct db *db, const char *sql)
-{
-	sqlite3_stmt *st;
-	long long v = -1;
-
-	assert_int_equal(sqlite3_prepare_v2(db_sqlite(db), sql, -1, &st, NULL), SQLITE_OK);
-	if (sqlite3_step(st) == SQLITE_ROW)
-		v = sqlite3_column_int64(st, 0);
-	sqlite3_finalize(st);
-	return v;
 }
 
 static void
@@ -107,9 +89,9 @@ open_settings(void **state)
 
 	assert_int_equal(db_file_version(f->db), db_schema_version());
 	assert_true(db_schema_version() >= 1);
-	assert_int_equal(pragma_int(f->db, "PRAGMA synchronous"), 2);	/* FULL */
-	assert_int_equal(pragma_int(f->db, "PRAGMA foreign_keys"), 1);
-	assert_true(pragma_int(f->db, "PRAGMA busy_timeout") > 0);
+	assert_int_equal(test_db_int(f->db, "PRAGMA synchronous"), 2);	/* FULL */
+	assert_int_equal(test_db_int(f->db, "PRAGMA foreign_keys"), 1);
+	assert_true(test_db_int(f->db, "PRAGMA busy_timeout") > 0);
 	assert_int_equal(sqlite3_prepare_v2(db_sqlite(f->db), "PRAGMA journal_mode", -1, &st,
 	    NULL), SQLITE_OK);
 	assert_int_equal(sqlite3_step(st), SQLITE_ROW);
@@ -361,11 +343,11 @@ open_towtank_ids(void **state)
 	struct util_err e;
 	char p[400];
 
-	assert_int_equal(pragma_int(f->db, "PRAGMA application_id"), DB_APPLICATION_ID);
+	assert_int_equal(test_db_int(f->db, "PRAGMA application_id"), DB_APPLICATION_ID);
 	exec_raw(f->db, "PRAGMA application_id = 0");	/* as tests/data/session.db */
 	new_session(f->db);
 	assert_int_equal(db_open(f->path, 0, 0, &db2, &e), 0);
-	assert_int_equal(pragma_int(db2, "PRAGMA application_id"), 0);
+	assert_int_equal(test_db_int(db2, "PRAGMA application_id"), 0);
 	db_close(db2);
 	assert_int_equal(db_open(f->path, DB_OPEN_READONLY, 0, &db2, &e), 0);
 	db_close(db2);
@@ -374,7 +356,7 @@ open_towtank_ids(void **state)
 	foreign_make(f->dir, "blank.db", "PRAGMA journal_mode = DELETE; PRAGMA page_size = 4096; "
 	    "VACUUM", p, sizeof p);
 	assert_int_equal(db_open(p, 0, 0, &db2, &e), 0);
-	assert_int_equal(pragma_int(db2, "PRAGMA application_id"), DB_APPLICATION_ID);
+	assert_int_equal(test_db_int(db2, "PRAGMA application_id"), DB_APPLICATION_ID);
 	assert_int_equal(db_file_version(db2), db_schema_version());
 	db_close(db2);
 	remove_db(p);
@@ -1548,9 +1530,9 @@ open_edges(void **state)
 	struct util_err e;
 	char sql[64], want[64], buf[600];
 
-	assert_int_equal(pragma_int(f->db, "PRAGMA busy_timeout"), 5000);
+	assert_int_equal(test_db_int(f->db, "PRAGMA busy_timeout"), 5000);
 	assert_int_equal(db_open(f->path, 0, 1234, &db2, &e), 0);
-	assert_int_equal(pragma_int(db2, "PRAGMA busy_timeout"), 1234);
+	assert_int_equal(test_db_int(db2, "PRAGMA busy_timeout"), 1234);
 	db_close(db2);
 	db2 = NULL;
 

@@ -26,6 +26,7 @@
 #include "db/db.h"
 #include "db/db_internal.h"
 #include "db/db_reduce.h"
+#include "tests/lib_db.h"
 
 struct fx {
 	char dir[256];
@@ -72,31 +73,11 @@ static int
 teardown(void **state)
 {
 	struct fx *f = *state;
-	char p[400];
 
 	db_close(f->db);
-	snprintf(p, sizeof p, "%s/t.db", f->dir);
-	unlink(p);
-	snprintf(p, sizeof p, "%s/t.db-wal", f->dir);
-	unlink(p);
-	snprintf(p, sizeof p, "%s/t.db-shm", f->dir);
-	unlink(p);
-	rmdir(f->dir);
+	test_db_dir_remove(f->dir);
 	free(f);
 	return 0;
-}
-
-static long long
-count_rows(struct db *db, const char *sql)
-{
-	sqlite3_stmt *st;
-	long long v = -1;
-
-	assert_int_equal(sqlite3_prepare_v2(db_sqlite(db), sql, -1, &st, NULL), SQLITE_OK);
-	if (sqlite3_step(st) == SQLITE_ROW)
-		v = sqlite3_column_int64(st, 0);
-	sqlite3_finalize(st);
-	return v;
 }
 
 #define OLD_UTC "2026-01-02T03:04:05.000Z"
@@ -247,7 +228,7 @@ result_and_comparison(void **state)
 			fail_msg("result field %zu: %.17g stored as %.17g", i, *in[i], *out[i]);
 	assert_int_equal(g.repeat_group, 0);
 	assert_string_equal(g.reduced_utc, OLD_UTC);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM run_results WHERE "
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM run_results WHERE "
 	    "repeat_group IS NULL"), 1);
 	r.repeat_group = 7;
 	assert_int_equal(db_run_result_put(f->db, &r, &e), 0);
@@ -280,7 +261,7 @@ result_and_comparison(void **state)
 	assert_int_equal(db_run_result_delete(f->db, f->run, &e), 0);
 	assert_int_equal(db_run_result_get(f->db, f->run, &g, &e), 1);
 	assert_int_equal(db_comparison_get(f->db, f->run, &h, &e), 1);
-	assert_int_equal(count_rows(f->db, "SELECT count(*) FROM channel_stats"), 0);
+	assert_int_equal(test_db_int(f->db, "SELECT count(*) FROM channel_stats"), 0);
 }
 
 int
