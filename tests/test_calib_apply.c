@@ -110,13 +110,10 @@ static int
 setup(void **state)
 {
 	struct fx *f = calloc(1, sizeof *f);
-	struct db_session s;
-	struct db_run r;
 	struct db_channel ch;
 	struct util_err e;
 	uint32_t counts[NCOUNT];
 	char p[400];
-	int64_t sid;
 	int i, k;
 	static const char *const names[] = { "drag", "trim", "speed" };
 	static const char *const units[] = { "N", "deg", "V" };
@@ -141,22 +138,7 @@ setup(void **state)
 	snprintf(p, sizeof p, "%s/incl-X.cal", f->caldir);
 	write_file(p, f->text_t);
 
-	if (db_open(f->path, DB_OPEN_CREATE, 0, &f->db, &e) != 0)
-		return -1;
-	memset(&s, 0, sizeof s);
-	s.water_temperature_c = NAN;
-	s.scale = NAN;
-	if (db_session_create(f->db, &s, &sid, &e) != 0)
-		return -1;
-	memset(&r, 0, sizeof r);
-	r.session_id = sid;
-	r.nominal_speed_mps = 2.1;
-	r.measured_speed_mps = NAN;
-	r.wait_s = NAN;
-	snprintf(r.source, sizeof r.source, "test");
-	snprintf(r.started_utc, sizeof r.started_utc, "2026-12-11T10:00:00.000Z");
-	r.scan_period_ns = 1000000;
-	if (db_run_open(f->db, &r, &f->run, NULL, &e) != 0)
+	if (test_db_run_new(f->path, "2026-12-11T10:00:00.000Z", &f->db, &f->run) != 0)
 		return -1;
 	put_cal(f->db, f->a);
 	put_cal(f->db, f->t);

@@ -39,10 +39,6 @@ static int
 setup(void **state)
 {
 	struct fx *f = calloc(1, sizeof *f);
-	struct db_session s;
-	struct db_run r;
-	struct util_err e;
-	int64_t sid;
 
 	if (f == NULL)
 		return -1;
@@ -50,20 +46,7 @@ setup(void **state)
 	if (mkdtemp(f->dir) == NULL)
 		return -1;
 	snprintf(f->path, sizeof f->path, "%s/t.db", f->dir);
-	if (db_open(f->path, DB_OPEN_CREATE, 0, &f->db, &e) != 0)
-		return -1;
-	memset(&s, 0, sizeof s);
-	s.water_temperature_c = NAN;
-	s.scale = NAN;
-	if (db_session_create(f->db, &s, &sid, &e) != 0)
-		return -1;
-	memset(&r, 0, sizeof r);
-	r.session_id = sid;
-	r.nominal_speed_mps = 2.1;
-	r.measured_speed_mps = r.wait_s = NAN;
-	r.scan_period_ns = 1000000;
-	snprintf(r.source, sizeof r.source, "test");
-	if (db_run_open(f->db, &r, &f->run, NULL, &e) != 0)
+	if (test_db_run_new(f->path, NULL, &f->db, &f->run) != 0)
 		return -1;
 	*state = f;
 	return 0;
