@@ -305,6 +305,21 @@ test_bad_section_text(void **state)
 		{ "X\n100 0\n50 5\n0 0\n50 -5\n100 0\n", 2, "x", "chord-normalised" },
 		{ "X\n3. 3.\n0 0\n0.5 0.05\n1 0\n0 0\n0.5 -0.05\n", 2, "counts", "Lednicer counts" },
 		{ "X\n0 0\n0 0\n0 0\n0 0\n0 0\n", 0, "", "degenerate chord" },
+		/* test_section_text_limits' refusals, of take_surface and the limits: */
+		/* the lower surface steps down at x 0.5 (lines 5, 6) */
+		{ "X\n1 0\n0.5 0.05\n0 0\n0.5 -0.04\n0.5 -0.03\n1 0\n", 6, "lower", "single-valued" },
+		/* upper surface: (0,0), (1,0) and (1,0) again: 2 points */
+		{ "X\n1 0\n1 0\n0 0\n0.5 -0.05\n1 0\n", 4, "upper", "fewer than 3 points" },
+		/* Lednicer counts at both ends of 3..400 */
+		{ "X\n2 3\n0 0\n1 0\n0 0\n0.5 -0.05\n1 0\n", 2, "counts", "out of range 3..400" },
+		{ "X\n3 401\n0 0\n0.5 0.05\n1 0\n", 2, "counts", "out of range 3..400" },
+		/* a coordinate past 10 chords */
+		{ "X\n1 0\n0.5 0.05\n0 0\n0.5 -0.05\n10.5 0\n", 6, "x", "chord-normalised" },
+		/* the upper surface ends at 0.3 of a 0.65 chord: 0.46 < 0.5 */
+		{ "X\n0.3 0.02\n0.15 0.04\n0 0\n0.5 -0.03\n1 0\n", 0, "", "mid-chord" },
+		/* the lower surface 2e-4 above the upper at x 0.5: crossed, past
+		 * the 1e-4 of a file's last printed digit */
+		{ "X\n1 0\n0.5 0.01\n0 0\n0.5 0.0102\n1 0\n", 5, "y", "above" },
 	};
 	static struct section s, ref;
 	struct util_err err;
@@ -423,16 +438,27 @@ test_bad_polar(void **state)
 		const char *text;
 		int line;
 		const char *field;
+		const char *msg_part;	/* "": any message */
 	} bad[] = {
-		{ "0 0.4\n", 1, "" },				/* two columns */
-		{ "0 0.4 0.01\n2 x 0.01\n", 2, "cl" },
-		{ "0 0.4 0.01\n-2 0.2 0.01\n", 2, "alpha_deg" },	/* not increasing */
-		{ "0 0.4 -0.01\n", 1, "cd" },
-		{ "0 0.4 0.01 -0.1\n2 0.6 0.01\n", 2, "" },	/* column count changes */
-		{ "0 0.4 0.01\n2 0.6 0.01\n", 0, "" },		/* 2 rows */
-		{ "10 1 0.01\n12 1.1 0.01\n14 1.2 0.01\n", 0, "cl" },	/* none in the fit range */
-		{ "0 0.4 0.01\n2 0.2 0.01\n4 0.0 0.01\n", 0, "cl" },	/* negative slope */
-		{ "", 0, "" },
+		{ "0 0.4\n", 1, "", "" },				/* two columns */
+		{ "0 0.4 0.01\n2 x 0.01\n", 2, "cl", "" },
+		{ "0 0.4 0.01\n-2 0.2 0.01\n", 2, "alpha_deg", "" },	/* not increasing */
+		{ "0 0.4 -0.01\n", 1, "cd", "" },
+		{ "0 0.4 0.01 -0.1\n2 0.6 0.01\n", 2, "", "" },	/* column count changes */
+		{ "0 0.4 0.01\n2 0.6 0.01\n", 0, "", "" },		/* 2 rows */
+		{ "10 1 0.01\n12 1.1 0.01\n14 1.2 0.01\n", 0, "cl", "" },	/* none in the fit range */
+		{ "0 0.4 0.01\n2 0.2 0.01\n4 0.0 0.01\n", 0, "cl", "" },	/* negative slope */
+		{ "", 0, "", "" },
+		/* test_polar_limits' refusals, at the limits' ends: */
+		{ "0 0.4 0.01 -0.1 7\n", 1, "", "more than 4 columns" },
+		{ "-90.5 0 1\n-6 -0.2 0.01\n0 0.4 0.01\n8 1.2 0.01\n", 1, "alpha_deg", "-90..90" },
+		{ "-6 -0.2 0.01\n0 0.4 0.01\n8 1.2 0.01\n90.5 0 1\n", 4, "alpha_deg", "-90..90" },
+		{ "-6 -0.2 0.01\n0 0.4 0.01\n0 0.4 0.01\n8 1.2 0.01\n", 3, "alpha_deg", "increase" },
+		{ "-6 -0.2 0.01\n0 0.4 2.01\n8 1.2 0.01\n", 2, "cd", "0..2" },
+		{ "-6 -0.2 0.01\n0 5.01 0.01\n8 1.2 0.01\n", 2, "cl", "-5..5" },
+		{ "-6 -0.2 0.01\nalpha cl cd\n8 1.2 0.01\n", 2, "alpha_deg", "not a finite number" },
+		/* only -6 and 8 deg in the fit range */
+		{ "-10 -0.6 0.02\n-6 -0.2 0.01\n8 1.2 0.01\n12 1.4 0.03\n", 0, "cl", "fewer than 3" },
 	};
 	static struct section_polar p, ref;
 	struct util_err err;
@@ -444,7 +470,8 @@ test_bad_polar(void **state)
 		util_err_clear(&err);
 		if (section_polar_parse_text(bad[i].text, "p.txt", &p, &err) != -1)
 			fail_msg("polar case %zu accepted", i);
-		if (err.line != bad[i].line || strcmp(err.field, bad[i].field) != 0 || err.msg[0] == '\0')
+		if (err.line != bad[i].line || strcmp(err.field, bad[i].field) != 0 || err.msg[0] == '\0' ||
+		    strstr(err.msg, bad[i].msg_part) == NULL)
 			fail_msg("polar case %zu: line %d field '%s' msg '%s'", i, err.line, err.field,
 			    err.msg);
 		assert_memory_equal(&p, &ref, sizeof p);
@@ -512,51 +539,18 @@ selig_text(int nu, int nl)
  * cases of take_surface: a point repeated is dropped (not an x that
  * doubles back), the same x with another y is one (a vertical step is not
  * single-valued), and a surface left with 2 points after its repeats is
- * refused.  Each refusal names its line and field; a text accepted has the
- * counts given.
+ * refused.  The refusals are in test_bad_section_text's table (each names
+ * its file, line and field, the output untouched); a text accepted here has
+ * the counts given.
  */
 static void
 test_section_text_limits(void **state)
 {
-	static const struct {
-		const char *text;
-		int line;
-		const char *field;
-		const char *msg_part;
-	} bad[] = {
-		/* the lower surface steps down at x 0.5 (lines 5, 6) */
-		{ "X\n1 0\n0.5 0.05\n0 0\n0.5 -0.04\n0.5 -0.03\n1 0\n", 6, "lower", "single-valued" },
-		/* upper surface: (0,0), (1,0) and (1,0) again: 2 points */
-		{ "X\n1 0\n1 0\n0 0\n0.5 -0.05\n1 0\n", 4, "upper", "fewer than 3 points" },
-		/* Lednicer counts at both ends of 3..400 */
-		{ "X\n2 3\n0 0\n1 0\n0 0\n0.5 -0.05\n1 0\n", 2, "counts", "out of range 3..400" },
-		{ "X\n3 401\n0 0\n0.5 0.05\n1 0\n", 2, "counts", "out of range 3..400" },
-		/* a coordinate past 10 chords */
-		{ "X\n1 0\n0.5 0.05\n0 0\n0.5 -0.05\n10.5 0\n", 6, "x", "chord-normalised" },
-		/* the upper surface ends at 0.3 of a 0.65 chord: 0.46 < 0.5 */
-		{ "X\n0.3 0.02\n0.15 0.04\n0 0\n0.5 -0.03\n1 0\n", 0, "", "mid-chord" },
-		/* the lower surface 2e-4 above the upper at x 0.5: crossed, past
-		 * the 1e-4 of a file's last printed digit */
-		{ "X\n1 0\n0.5 0.01\n0 0\n0.5 0.0102\n1 0\n", 5, "y", "above" },
-	};
-	static struct section s, ref;
+	static struct section s;
 	struct util_err err;
 	char buf[700], *text;
-	size_t i;
 
 	(void)state;
-	memset(&s, 0x5a, sizeof s);
-	memcpy(&ref, &s, sizeof s);
-	for (i = 0; i < UTIL_ARRAY_LEN(bad); i++) {
-		util_err_clear(&err);
-		if (section_parse_text(bad[i].text, "lim.dat", &s, &err) != -1)
-			fail_msg("case %zu accepted", i);
-		util_err_str(&err, buf, sizeof buf);
-		if (err.line != bad[i].line || strcmp(err.field, bad[i].field) != 0 ||
-		    strstr(err.msg, bad[i].msg_part) == NULL)
-			fail_msg("case %zu: got '%s' (line %d field '%s')", i, buf, err.line, err.field);
-		assert_memory_equal(&s, &ref, sizeof s);
-	}
 	/* a repeated point is dropped; the lower surface 5e-5 above the upper
 	 * (a last digit's rounding) is not crossed */
 	assert_int_equal(section_parse_text("X\n1 0\n0.5 0.05\n0.5 0.05\n0 0\n0.5 -0.05\n1 0\n",
@@ -694,27 +688,12 @@ test_thin_airfoil_polyline(void **state)
  * and refused just past them, at their line and column; 5 columns; an
  * angle given twice (not increasing); a header line after a row is a row
  * whose alpha is no number (one before the first row is a header); 200 rows taken, 201 refused; a fit over 2 rows
- * in -6..8 deg refused, so the rows at -6 and 8 deg count.
+ * in -6..8 deg refused, so the rows at -6 and 8 deg count.  The refusals
+ * are in test_bad_polar's table; here what is taken at the ends.
  */
 static void
 test_polar_limits(void **state)
 {
-	static const struct {
-		const char *text;
-		int line;
-		const char *field;
-		const char *msg_part;
-	} bad[] = {
-		{ "0 0.4 0.01 -0.1 7\n", 1, "", "more than 4 columns" },
-		{ "-90.5 0 1\n-6 -0.2 0.01\n0 0.4 0.01\n8 1.2 0.01\n", 1, "alpha_deg", "-90..90" },
-		{ "-6 -0.2 0.01\n0 0.4 0.01\n8 1.2 0.01\n90.5 0 1\n", 4, "alpha_deg", "-90..90" },
-		{ "-6 -0.2 0.01\n0 0.4 0.01\n0 0.4 0.01\n8 1.2 0.01\n", 3, "alpha_deg", "increase" },
-		{ "-6 -0.2 0.01\n0 0.4 2.01\n8 1.2 0.01\n", 2, "cd", "0..2" },
-		{ "-6 -0.2 0.01\n0 5.01 0.01\n8 1.2 0.01\n", 2, "cl", "-5..5" },
-		{ "-6 -0.2 0.01\nalpha cl cd\n8 1.2 0.01\n", 2, "alpha_deg", "not a finite number" },
-		/* only -6 and 8 deg in the fit range */
-		{ "-10 -0.6 0.02\n-6 -0.2 0.01\n8 1.2 0.01\n12 1.4 0.03\n", 0, "cl", "fewer than 3" },
-	};
 	static struct section_polar p, ref;
 	struct section_props pr = { .cm_ac = -0.1 };
 	struct util_err err;
@@ -723,18 +702,6 @@ test_polar_limits(void **state)
 	double cd;
 
 	(void)state;
-	memset(&p, 0x5a, sizeof p);
-	memcpy(&ref, &p, sizeof p);
-	for (i = 0; i < UTIL_ARRAY_LEN(bad); i++) {
-		util_err_clear(&err);
-		if (section_polar_parse_text(bad[i].text, "p.txt", &p, &err) != -1)
-			fail_msg("polar case %zu accepted", i);
-		if (err.line != bad[i].line || strcmp(err.field, bad[i].field) != 0 ||
-		    strstr(err.msg, bad[i].msg_part) == NULL)
-			fail_msg("polar case %zu: line %d field '%s' msg '%s'", i, err.line, err.field,
-			    err.msg);
-		assert_memory_equal(&p, &ref, sizeof p);
-	}
 	/* each end taken: alpha -90 and 90, cl -5 and 5, cd 0 and 2, and a
 	 * fit over the three rows at -6, 0 and 8 deg, cl 0.1 (alpha + 4) */
 	assert_int_equal(section_polar_parse_text("-90 -5 2\n-6 -0.2 0\n0 0.4 0.01\n8 1.2 0.02\n"
