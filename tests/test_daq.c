@@ -1123,13 +1123,24 @@ open_run(struct pfx *f, int64_t max_scans)
 	open_run_as(f, max_scans, "", 0, 1);
 }
 
+/* buf: the pattern of scans first..first+n-1, NCH counts a scan. */
+static void
+pattern_fill(uint32_t *buf, int64_t first, int64_t n)
+{
+	int64_t j;
+	int c;
+
+	for (j = 0; j < n; j++)
+		for (c = 0; c < NCH; c++)
+			buf[j * NCH + c] = pattern(first + j, c);
+}
+
 /* Push scans first..first+n-1 in chunks of chunk; returns the close request when it closed. */
 static uint32_t
 push(struct pfx *f, int64_t first, int64_t n, int64_t chunk, uint64_t *rng)
 {
 	uint32_t buf[800 * NCH], creq = 0;
-	int64_t k = 0, m, j;
-	int c;
+	int64_t k = 0, m;
 
 	while (k < n) {
 		m = chunk;
@@ -1139,9 +1150,7 @@ push(struct pfx *f, int64_t first, int64_t n, int64_t chunk, uint64_t *rng)
 		}
 		if (m > n - k)
 			m = n - k;
-		for (j = 0; j < m; j++)
-			for (c = 0; c < NCH; c++)
-				buf[j * NCH + c] = pattern(first + k + j, c);
+		pattern_fill(buf, first + k, m);
 		daq_pipe_scans(f->p, buf, (size_t)m, -1, &creq);
 		k += m;
 	}
@@ -1495,16 +1504,13 @@ replayed_gap_left_out(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	uint32_t buf[250 * NCH];
-	int64_t k;
 	double t0;
-	int i, c;
+	int i;
 
 	pfx_open(&f, 0.25, 10.0, 0);
 	open_run(&f, 0);
 	for (i = 0; i < 3; i++) {
-		for (k = 0; k < piece[i][1]; k++)
-			for (c = 0; c < NCH; c++)
-				buf[k * NCH + c] = pattern(piece[i][0] + k, c);
+		pattern_fill(buf, piece[i][0], piece[i][1]);
 		assert_int_equal(daq_pipe_scans(f.p, buf, (size_t)piece[i][1], piece[i][0], NULL),
 		    (size_t)piece[i][1]);
 	}
@@ -1537,15 +1543,12 @@ gap_after_partial_slot(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	uint32_t buf[100 * NCH];
-	int64_t k;
-	int i, c;
+	int i;
 
 	pfx_open(&f, 0.25, 10.0, 0);
 	open_run(&f, 0);
 	for (i = 0; i < 2; i++) {
-		for (k = 0; k < 100; k++)
-			for (c = 0; c < NCH; c++)
-				buf[k * NCH + c] = pattern(piece[i] + k, c);
+		pattern_fill(buf, piece[i], 100);
 		assert_int_equal(daq_pipe_scans(f.p, buf, 100, piece[i], NULL), 100);
 	}
 	daq_pipe_stats(f.p, &st);
@@ -1572,21 +1575,16 @@ gap_past_max_scans(void **state)
 	struct daq_done d;
 	struct daq_pipe_stats st;
 	uint32_t buf[250 * NCH], creq = 0;
-	int64_t k;
-	int i, c;
+	int i;
 
 	pfx_open(&f, 0.25, 10.0, 0);
 	open_run(&f, 1000);
 	for (i = 0; i < 2; i++) {
-		for (k = 0; k < 250; k++)
-			for (c = 0; c < NCH; c++)
-				buf[k * NCH + c] = pattern(i * 250 + k, c);
+		pattern_fill(buf, i * 250, 250);
 		assert_int_equal(daq_pipe_scans(f.p, buf, 250, i * 250, &creq), 250);
 	}
 	assert_int_equal(creq, 0);
-	for (k = 0; k < 250; k++)
-		for (c = 0; c < NCH; c++)
-			buf[k * NCH + c] = pattern(1200 + k, c);
+	pattern_fill(buf, 1200, 250);
 	assert_int_equal(daq_pipe_scans(f.p, buf, 250, 1200, &creq), 0);
 	assert_int_not_equal(creq, 0);
 	daq_pipe_stats(f.p, &st);
