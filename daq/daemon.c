@@ -1009,10 +1009,11 @@ client_lines(struct tankd *t, struct client *c)
 		c->n -= used;
 		c->in[c->n] = '\0';
 	}
-	if (c->fd < 0)
+	/* a whole line left here waits behind a request */
+	if (c->fd < 0 || memchr(c->in, '\n', c->n) != NULL)
 		return;
-	/* full with no line end: a longer line (whole lines waiting behind a request are not) */
-	if (c->n >= sizeof c->in - 1 && memchr(c->in, '\n', c->n) == NULL) {
+	/* full with no line end: a longer line */
+	if (c->n >= sizeof c->in - 1) {
 		log_warnx("control: message longer than %d bytes from uid %lu; connection closed",
 		    DAQ_PROTO_MAX_LINE - 1, (unsigned long)c->uid);
 		reply_err(c, "bad message: longer than %d bytes", DAQ_PROTO_MAX_LINE - 1);
@@ -1020,7 +1021,7 @@ client_lines(struct tankd *t, struct client *c)
 		return;
 	}
 	/* a line cut short by the end of input is no request */
-	if (c->eof && !c->wait_req && !c->wait_run_end && memchr(c->in, '\n', c->n) == NULL)
+	if (c->eof && !c->wait_req && !c->wait_run_end)
 		client_close(c);
 }
 
