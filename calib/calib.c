@@ -42,6 +42,7 @@ struct calib {
 	int ncoef;
 	double cov[NCOEF][NCOEF];
 	unsigned cov_rows;	/* bit i: row i seen */
+	int cov_n[NCOEF];	/* the numbers row i holds, checked against the order once it is known */
 	long dof;
 	double residual_sd, max_error, hysteresis, u_b, u_k2, rcond, max_residual_limit;
 	long hysteresis_pairs;
@@ -206,7 +207,6 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 {
 	struct calib *c = user;
 	long l;
-	int n;
 
 	if (strcmp(section, "points") == 0) {
 		double a, x;
@@ -294,11 +294,8 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 
 		if (row >= NCOEF)
 			return util_err_set(err, NULL, 0, key, "row beyond order %d", CALIB_FIT_MAX_ORDER);
-		if (get_list(c->cov[row], NCOEF, &n, val, key, err) != 0)
+		if (get_list(c->cov[row], NCOEF, &c->cov_n[row], val, key, err) != 0)
 			return -1;
-		if (c->order > 0 && n != c->order + 1)
-			return util_err_set(err, NULL, 0, key, "%d number%s, order %d needs %d", n,
-			    util_plural_s(n), c->order, c->order + 1);
 		c->cov_rows |= 1u << row;
 		return 0;
 	}
@@ -344,6 +341,7 @@ static int
 rec_check(struct calib *c, const char *text, const char *label, struct util_err *err)
 {
 	const char *key = NULL;
+	char cov_key[8];
 	size_t i;
 	int r;
 
@@ -372,6 +370,19 @@ rec_check(struct calib *c, const char *text, const char *label, struct util_err 
 		util_err_set(err, label, 0, "cov", "more rows than order %d has", c->order);
 		goto bad;
 	}
+	/*
+	 * Each row's length against the order here, not as the row is read:
+	 * a row read before the order line went unchecked, and one number
+	 * short left its last covariance 0 (towtank-calib(5): order + 1 numbers).
+	 */
+	for (r = 0; r <= c->order; r++)
+		if (c->cov_n[r] != c->order + 1) {
+			snprintf(cov_key, sizeof cov_key, "cov%d", r);
+			key = cov_key;
+			util_err_set(err, label, 0, key, "%d number%s, order %d needs %d",
+			    c->cov_n[r], util_plural_s(c->cov_n[r]), c->order, c->order + 1);
+			goto bad;
+		}
 	if (!(c->range_hi > c->range_lo)) {
 		key = "range_hi";
 		util_err_set(err, label, 0, key, "must be above range_lo");

@@ -485,12 +485,12 @@ test_record_parse(void **state)
 	calib_free(c);
 }
 
-/* Replace line `line` (1-based) of good_record by `repl` (NULL: delete it). */
+/* text with line `line` (1-based) of src replaced by repl (NULL: deleted); malloc'd */
 static char *
-mutate(int line, const char *repl)
+record_line_set(const char *src, int line, const char *repl)
 {
-	char *out = malloc(sizeof good_record + 256), *o = out;
-	const char *p = good_record;
+	char *out = malloc(strlen(src) + (repl ? strlen(repl) : 0) + 2), *o = out;
+	const char *p = src;
 	int l = 1;
 
 	assert_non_null(out);
@@ -510,6 +510,13 @@ mutate(int line, const char *repl)
 	}
 	*o = '\0';
 	return out;
+}
+
+/* Replace line `line` (1-based) of good_record by `repl` (NULL: delete it). */
+static char *
+mutate(int line, const char *repl)
+{
+	return record_line_set(good_record, line, repl);
 }
 
 static void
@@ -556,6 +563,79 @@ test_record_malformed(void **state)
 	expect_bad_record(24, "range_hi = -1", 24, "range_hi");
 	expect_bad_record(4, NULL, 2, "id");
 	expect_bad_record(11, NULL, 11, "kind");	/* no [model]: kind is unknown in [calibration] */
+}
+
+/* text refused naming bad.cal, want_line, field, and a message holding needle; text freed */
+static void
+expect_bad_text(char *text, int want_line, const char *field, const char *needle)
+{
+	struct util_err e;
+	struct calib *c;
+
+	util_err_clear(&e);
+	c = calib_parse(text, "bad.cal", &e);
+	if (c != NULL) {
+		print_error("accepted:\n%s\n", text);
+		fail();
+	}
+	assert_string_equal(e.file, "bad.cal");
+	assert_int_equal(e.line, want_line);
+	assert_string_equal(e.field, field);
+	if (strstr(e.msg, needle) == NULL) {
+		print_error("message '%s' lacks '%s'\n", e.msg, needle);
+		fail();
+	}
+	free(text);
+}
+
+static void
+expect_good_text(char *text)
+{
+	struct util_err e;
+	struct calib *c;
+
+	util_err_clear(&e);
+	c = calib_parse(text, "good.cal", &e);
+	if (c == NULL) {
+		char b[600];
+
+		print_error("refused: %s\n", util_err_str(&e, b, sizeof b));
+		fail();
+	}
+	calib_free(c);
+	free(text);
+}
+
+/*
+ * A covariance row's length is checked against the order wherever the
+ * order line is: towtank-calib(5) says order + 1 numbers each, and a row
+ * read before 'order' went unchecked, a short one leaving its missing
+ * covariances 0 (u of a reading from cov0 = 1e-5 alone, not -4e-6 too).
+ */
+static void
+test_record_cov_rows(void **state)
+{
+	char *t, *u;
+
+	(void)state;
+	/* order moved after the cov rows: line 13 deleted, so cov0 is line 14, cov1 15 */
+	t = record_line_set(good_record, 13, NULL);
+	u = record_line_set(t, 15, "cov1 = -4e-6, 2e-6\norder = 1");
+	free(t);
+	expect_good_text(u);
+	t = record_line_set(good_record, 13, NULL);
+	u = record_line_set(t, 15, "cov1 = -4e-6, 2e-6\norder = 1");
+	free(t);
+	t = record_line_set(u, 14, "cov0 = 1e-5");
+	free(u);
+	expect_bad_text(t, 14, "cov0", "1 number, order 1 needs 2");
+	t = record_line_set(good_record, 13, NULL);
+	u = record_line_set(t, 15, "cov1 = -4e-6, 2e-6, 0\norder = 1");
+	free(t);
+	expect_bad_text(u, 15, "cov1", "3 numbers, order 1 needs 2");
+	/* with the order first, as tank calib fit writes it */
+	expect_bad_text(record_line_set(good_record, 16, "cov1 = -4e-6"), 16, "cov1",
+	    "1 number, order 1 needs 2");
 }
 
 /*
@@ -1422,6 +1502,7 @@ main(void)
 		cmocka_unit_test(test_meta_refused),
 		cmocka_unit_test(test_record_parse),
 		cmocka_unit_test(test_record_malformed),
+		cmocka_unit_test(test_record_cov_rows),
 		cmocka_unit_test(test_record_roundtrip),
 		cmocka_unit_test(test_invert_curved),
 		cmocka_unit_test(test_points_parse),
