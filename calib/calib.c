@@ -393,8 +393,9 @@ rec_check(struct calib *c, const char *text, const char *label, struct util_err 
 		util_err_set(err, label, 0, key, "must be above input_lo");
 		goto bad;
 	}
+	/* the key that is negative, each at its own line (all three were named u_b) */
 	if (!(c->u_b >= 0) || !(c->residual_sd >= 0) || !(c->max_error >= 0)) {
-		key = "u_b";
+		key = !(c->u_b >= 0) ? "u_b" : !(c->residual_sd >= 0) ? "residual_sd" : "max_error";
 		util_err_set(err, label, 0, key, "uncertainties must not be negative");
 		goto bad;
 	}

@@ -561,6 +561,9 @@ test_record_malformed(void **state)
 	expect_bad_record(21, NULL, 11, "u_b");
 	expect_bad_record(16, NULL, 13, "cov");
 	expect_bad_record(24, "range_hi = -1", 24, "range_hi");
+	/* a negative figure is named as itself (each was named u_b, line 21) */
+	expect_bad_record(18, "residual_sd = -0.01", 18, "residual_sd");
+	expect_bad_record(19, "max_error = -0.02", 19, "max_error");
 	expect_bad_record(4, NULL, 2, "id");
 	expect_bad_record(11, NULL, 11, "kind");	/* no [model]: kind is unknown in [calibration] */
 }
