@@ -386,6 +386,57 @@ test_refusals(void **state)
 	}
 	/* 3 N off at x = 3 (line 5 of the points): default limit 1 % of 50 N */
 	expect_refusal(xr, yr, 6, 1, 0, "exceeds the limit", 5);
+	/*
+	 * 10 x - 1.5 x^2 turns at 10/3 V: on 0..3.34 V only the last of the 201
+	 * slopes (at 3.34 V itself, -0.02) has the other sign.
+	 */
+	{
+		double xc[8], yc[8];
+
+		for (i = 0; i < 8; i++) {
+			xc[i] = i < 7 ? 0.5 * i : 3.34;
+			yc[i] = 10 * xc[i] - 1.5 * xc[i] * xc[i];
+		}
+		expect_refusal(xc, yc, 8, 2, 10.0, "slope changes sign near 3.34", 0);
+	}
+	/* one applied value for every point: nothing calibrated, said as such */
+	{
+		static const double xa[] = { 0, 1, 2, 3, 4 }, ya[] = { 5, 5, 5, 5, 5 };
+
+		expect_refusal(xa, ya, 5, 1, 0, "every point has the same applied value", 0);
+	}
+}
+
+/*
+ * --min-rcond: a fit is refused below the limit asked, not only below the
+ * default 1e-10.  Inputs 0..4 for a line: the design's columns (1, x) have
+ * norms sqrt(5) and sqrt(30); GSL's column balancing
+ * (gsl_linalg_balance_columns) divides each by the power of two that brings
+ * it into [0.5, 1), 4 and 8, so the scaled Gram matrix is [[5/16, 10/32],
+ * [10/32, 30/64]] and rcond = sqrt(lambda_min / lambda_max) of it = 0.31003
+ * (by hand from the 2 x 2 eigenvalues; to 1e-9, rounding only).  Taken at
+ * 0.3, refused at 0.32 naming the limit.
+ */
+static void
+test_fit_min_rcond(void **state)
+{
+	static const double x[] = { 0, 1, 2, 3, 4 }, y[] = { 0, 10, 20, 30, 40 };
+	struct calib_points pts;
+	struct calib_fit_opts o = { 1, 0, 0.3 };
+	struct calib_fit f;
+	struct util_err e;
+	double a = 5.0 / 16, b = 10.0 / 32, c = 30.0 / 64, tr = a + c, det = a * c - b * b;
+	double r = sqrt(tr * tr / 4 - det);
+
+	(void)state;
+	set_points(&pts, x, y, NULL, 5);
+	util_err_clear(&e);
+	assert_int_equal(calib_fit_points(&pts, &o, &f, &e), 0);
+	close_rel(f.rcond, sqrt((tr / 2 - r) / (tr / 2 + r)), 1e-9);
+	o.min_rcond = 0.32;
+	assert_int_equal(calib_fit_points(&pts, &o, &f, &e), -1);
+	assert_non_null(strstr(e.msg, "below 0.32"));
+	calib_points_free(&pts);
 }
 
 /* Text the INI record could not keep verbatim is refused, naming the field. */
@@ -546,10 +597,15 @@ test_record_malformed(void **state)
 	expect_bad_record(9, "date = 2026-02-30", 9, "date");
 	expect_bad_record(8, "input = amps", 8, "input");
 	expect_bad_record(3, "format = 2", 3, "format");
+	expect_bad_record(3, "format = 0", 3, "format");
 	expect_bad_record(7, "colour = blue", 7, "colour");
 	expect_bad_record(18, "unit = N", 18, "unit");	/* [model] has no unit */
 	expect_bad_record(6, "unit = kN", 7, "unit");	/* given twice: at the second */
 	expect_bad_record(29, "p002 = 25, two", 29, "p002");
+	/* a point is 'applied, input[, up|down]': not one number, not a fourth field, no other word */
+	expect_bad_record(29, "p002 = 25", 29, "p002");
+	expect_bad_record(29, "p002 = 25, 2.5125, up, 1", 29, "p002");
+	expect_bad_record(29, "p002 = 25, 2.5125, sideways", 29, "p002");
 	expect_bad_record(4, "id = ../evil", 4, "id");
 	/*
 	 * Whole-record problems: a contradiction names its key's line, a
@@ -561,9 +617,14 @@ test_record_malformed(void **state)
 	expect_bad_record(21, NULL, 11, "u_b");
 	expect_bad_record(16, NULL, 13, "cov");
 	expect_bad_record(24, "range_hi = -1", 24, "range_hi");
+	expect_bad_record(24, "range_hi = 0", 24, "range_hi");	/* = range_lo: no range */
+	expect_bad_record(26, "input_hi = 0.0125", 26, "input_hi");	/* = input_lo */
 	/* a negative figure is named as itself (each was named u_b, line 21) */
 	expect_bad_record(18, "residual_sd = -0.01", 18, "residual_sd");
 	expect_bad_record(19, "max_error = -0.02", 19, "max_error");
+	/* a covariance row beyond order 5, and one beyond the record's order */
+	expect_bad_record(16, "cov1 = -4e-6, 2e-6\ncov6 = 0, 0", 17, "cov6");
+	expect_bad_record(16, "cov1 = -4e-6, 2e-6\ncov2 = 0, 0", 13, "cov");
 	expect_bad_record(4, NULL, 2, "id");
 	expect_bad_record(11, NULL, 11, "kind");	/* no [model]: kind is unknown in [calibration] */
 }
@@ -607,6 +668,99 @@ expect_good_text(char *text)
 	}
 	calib_free(c);
 	free(text);
+}
+
+/*
+ * The record's limits at both ends (towtank-calib(5), calib.c's fields):
+ * an id of at most 63 characters of letters, digits, '.', '_', '-'; a date
+ * from 1970-01-01 (the epoch, 0 s); a text field as long as its field holds
+ * and refused one character longer (instrument and operator 63, quantity 31,
+ * unit 15, note 159: the sizes in struct calib); a list of at most 6 numbers
+ * (order 5) and never empty.
+ */
+static void
+test_record_limits(void **state)
+{
+	static const struct { int line; const char *key; int max; } f[] = {
+		{ 5, "instrument", 63 }, { 6, "quantity", 31 }, { 7, "unit", 15 },
+		{ 10, "operator", 63 },
+	};
+	char id[80], line[200];
+	double t = -1;
+	size_t i;
+
+	(void)state;
+	memset(id, 'a', 63);
+	id[63] = '\0';
+	assert_int_equal(calib_id_ok(id), 1);
+	strcat(id, "a");
+	assert_int_equal(calib_id_ok(id), 0);
+	assert_int_equal(calib_id_ok("lc_50n.v2-1"), 1);
+	assert_int_equal(calib_date_parse("1970-01-01", &t), 0);
+	assert_true(t == 0.0);
+	assert_int_equal(calib_date_parse("1969-12-31", &t), -1);
+	for (i = 0; i < UTIL_ARRAY_LEN(f); i++) {
+		int n = snprintf(line, sizeof line, "%s = ", f[i].key);
+
+		memset(line + n, 'x', (size_t)f[i].max);
+		line[n + f[i].max] = '\0';
+		expect_good_text(record_line_set(good_record, f[i].line, line));
+		strcat(line, "x");
+		snprintf(id, sizeof id, "longer than %d characters", f[i].max);
+		expect_bad_text(record_line_set(good_record, f[i].line, line), f[i].line, f[i].key,
+		    id);
+	}
+	/* note, an optional key: put in place of operator's line */
+	memset(line, 'n', 159);
+	line[159] = '\0';
+	{
+		char buf[220];
+
+		snprintf(buf, sizeof buf, "note = %s", line);
+		expect_good_text(record_line_set(good_record, 10, buf));
+		snprintf(buf, sizeof buf, "note = %sn", line);
+		expect_bad_text(record_line_set(good_record, 10, buf), 10, "note",
+		    "longer than 159 characters");
+	}
+	expect_bad_text(record_line_set(good_record, 14, "coef = 1, 2, 3, 4, 5, 6, 7"), 14, "coef",
+	    "more than 6 numbers");
+	expect_bad_text(record_line_set(good_record, 14, "coef = "), 14, "coef", "empty list");
+	expect_bad_text(record_line_set(good_record, 15, "cov0 = "), 15, "cov0", "empty list");
+	/*
+	 * u_k2 must be 2 u_b to 1e-6 u_b (calib.c; the writer's %.10g keeps it
+	 * to 1e-10): u_b 0.011, so 0.022 + 5e-9 is taken and 0.022 + 2e-8 is not.
+	 */
+	expect_good_text(record_line_set(good_record, 22, "u_k2 = 0.022000005"));
+	expect_bad_text(record_line_set(good_record, 22, "u_k2 = 0.02200002"), 22, "u_k2",
+	    "is not 2 u_b");
+	/* hysteresis n/a (no level loaded both ways) is not a number, not 0 */
+	{
+		struct util_err e;
+		struct calib *c = calib_parse(good_record, "t.cal", &e);
+		char *na = record_line_set(good_record, 20, "hysteresis = n/a");
+
+		assert_non_null(c);
+		assert_true(calib_hysteresis(c) == 0.03);
+		calib_free(c);
+		c = calib_parse(na, "t.cal", &e);
+		assert_non_null(c);
+		assert_true(isnan(calib_hysteresis(c)));
+		calib_free(c);
+		free(na);
+	}
+	/*
+	 * [points], when given, holds order + 2 points at least (the fewest a
+	 * fit takes): 3 of good_record's 4 are enough for its line, 2 are not,
+	 * named at the section's line (27).
+	 */
+	expect_good_text(record_line_set(good_record, 31, NULL));
+	{
+		char *three = record_line_set(good_record, 31, NULL);
+
+		expect_bad_text(record_line_set(three, 30, NULL), 27, "points",
+		    "2 points cannot give an order 1 fit");
+		free(three);
+	}
 }
 
 /*
@@ -706,6 +860,20 @@ test_invert_curved(void **state)
 	assert_int_equal(calib_invert(c, 46.5 + 1.5 * 4.65 * 4.65, &in), -1);
 	assert_int_equal(calib_invert(c, -13.5 + 1.5 * 1.35 * 1.35, &in), 1);
 	close_rel(in, -1.35, 1e-12);
+	/*
+	 * A value the record gives exactly at an end of its inputs is that end
+	 * (a bracket with a root at its end, which Brent is not asked for): 0,
+	 * inside, the input itself.
+	 */
+	assert_int_equal(calib_invert(c, calib_apply(c, 3.0), &in), 0);
+	assert_true(in == 3.0);
+	assert_int_equal(calib_invert(c, calib_apply(c, 0.0), &in), 0);
+	assert_true(in == 0.0);
+	/* no number has no inverse, said, *input untouched (NaN went through as 'outside') */
+	in = 42;
+	assert_int_equal(calib_invert(c, NAN, &in), -1);
+	assert_int_equal(calib_invert(c, INFINITY, &in), -1);
+	assert_true(in == 42);
 	calib_free(c);
 	free(text);
 	calib_points_free(&pts);
@@ -716,6 +884,10 @@ test_invert_curved(void **state)
 	assert_int_equal(calib_invert(c, 72.5, &in), 1);
 	close_rel(in, 7.2625, 1e-12);
 	assert_int_equal(calib_invert(c, -27.5, &in), -1);
+	in = 42;
+	assert_int_equal(calib_invert(c, NAN, &in), -1);
+	assert_int_equal(calib_invert(c, -INFINITY, &in), -1);
+	assert_true(in == 42);
 	calib_free(c);
 }
 
@@ -800,6 +972,9 @@ test_points_parse(void **state)
 	expect_bad_points("load,volts\n0,0.1\n", 1, "applied", "must be 'applied'");
 	expect_bad_points("applied,input\n0,0.1\n1,0.2,up\n", 3, "", "3 fields");
 	expect_bad_points("applied,input,direction\n0,0.1,up\n1,0.2,up,,,,,\n", 3, "", "8 fields");
+	/* fewer fields than the header too (README: more or fewer is refused) */
+	expect_bad_points("applied,input,direction\n0,0.1,up\n1,0.2\n", 3, "",
+	    "2 fields, the header has 3");
 	expect_bad_points("# unit = N\n# input = amps\napplied,input\n", 2, "input", "amps");
 	expect_bad_points("applied,input\n", 1, "", "no points");
 }
@@ -1135,6 +1310,15 @@ test_check(void **state)
 	assert_int_equal(calib_check(c, t0 + 8 * 86400, 7, 0, 40, msg, sizeof msg),
 	    CALIB_WARN_OLD);
 	assert_non_null(strstr(msg, "8.0 days"));
+	/* older than the limit warns (README calib, Warnings): 7 days exactly does not, 1 s more does */
+	assert_int_equal(calib_check(c, t0 + 7 * 86400, 7, 0, 40, msg, sizeof msg), 0);
+	assert_int_equal(calib_check(c, t0 + 7 * 86400 + 1, 7, 0, 40, msg, sizeof msg),
+	    CALIB_WARN_OLD);
+	assert_non_null(strstr(msg, "7.0 days old"));
+	/* the age in days of 86400 s: 12 h is 0.5 of them */
+	assert_int_equal(calib_check(c, t0 + 7.5 * 86400, 7, 0, 40, msg, sizeof msg),
+	    CALIB_WARN_OLD);
+	assert_non_null(strstr(msg, "7.5 days old"));
 	assert_int_equal(calib_check(c, t0 + 8 * 86400, 0, NAN, NAN, msg, sizeof msg), 0);
 	/* tolerance 1 % of 50 N + 0.022 N = 0.522 N */
 	assert_int_equal(calib_check(c, t0, 7, -0.5, 50.5, msg, sizeof msg), 0);
@@ -1501,10 +1685,12 @@ main(void)
 		cmocka_unit_test(test_fit_order2_u_b),
 		cmocka_unit_test(test_hysteresis),
 		cmocka_unit_test(test_refusals),
+		cmocka_unit_test(test_fit_min_rcond),
 		cmocka_unit_test(test_fit_nonfinite),
 		cmocka_unit_test(test_meta_refused),
 		cmocka_unit_test(test_record_parse),
 		cmocka_unit_test(test_record_malformed),
+		cmocka_unit_test(test_record_limits),
 		cmocka_unit_test(test_record_cov_rows),
 		cmocka_unit_test(test_record_roundtrip),
 		cmocka_unit_test(test_invert_curved),
