@@ -964,6 +964,20 @@ test_points_parse(void **state)
 	assert_int_equal(pts.p[2].line, 10);
 	assert_true(pts.p[0].input == 0.0125);
 	calib_points_free(&pts);
+	/*
+	 * The header comments are those before the header row (README calib):
+	 * a '# unit = kN' among the points is the operator's note, neither the
+	 * unit nor a unit given twice.
+	 */
+	assert_int_equal(calib_points_parse(&pts, "# unit = N\napplied,input\n0,0\n"
+	    "# unit = kN\n1,1\n", "p.csv", &e), 0);
+	assert_string_equal(pts.unit, "N");
+	assert_int_equal((int)pts.n, 2);
+	calib_points_free(&pts);
+	assert_int_equal(calib_points_parse(&pts, "applied,input\n0,0\n# quantity = drag\n1,1\n",
+	    "p.csv", &e), 0);
+	assert_string_equal(pts.quantity, "");
+	calib_points_free(&pts);
 
 	expect_bad_points("applied,input\n0,0.1\n1,0.2x\n", 3, "input", "not a number");
 	expect_bad_points("applied,input\n0,0.1\nten,0.2\n", 3, "applied", "not a number");
