@@ -58,6 +58,16 @@ head -n 1 "$tmp/csv" | grep -qx 'slope,offset,slope_sd,offset_sd,cov,residual_sd
 # slope of a 0.1 V/N cell is 10 N/V within 0.1 %
 sed -n 2p "$tmp/csv" | awk -F, '{ exit !($1 > 9.99 && $1 < 10.01) }' || fail "slope $(sed -n 2p "$tmp/csv")"
 
+# ... for order > 1 the slope is the mean slope over the fitted inputs
+# (README calib): 10 x - 1.5 x^2 on 1..3 V, exactly, is (16.5 - 8.5) / 2 = 4
+# N/V (by hand), its sd and cov fields empty; no level both ways, no hysteresis
+printf '# quantity = drag\n# unit = N\napplied,input\n8.5,1\n11.625,1.5\n14,2\n15.625,2.5\n16.5,3\n' \
+    >"$tmp/curve.csv"
+$tank calib fit "$tmp/curve.csv" --instrument c2 --order 2 --out "$tmp/c2.cal" --csv >"$tmp/csv" ||
+    fail "order 2 csv fit"
+sed -n 2p "$tmp/csv" | awk -F, '{ exit !($1 > 4 - 1e-9 && $1 < 4 + 1e-9 && $3 == "" && $5 == "" &&
+    $8 == "") }' || fail "order 2 csv row: $(sed -n 2p "$tmp/csv")"
+
 # 3. an existing record is never overwritten without --force
 $tank calib fit calib/points/lc50n-2026-12-12.csv --instrument lc50n --out "$tmp/x.cal" \
     >/dev/null 2>"$tmp/err" && fail "overwrote an existing record"
@@ -94,6 +104,13 @@ cp calib/*.cal "$tmp/dir/"
 $tank calib list --dir "$tmp/dir" >"$tmp/list" || fail "list"
 grep -q '^lc50n-2026-12-12 .* drag .* N ' "$tmp/list" || fail "list: $(cat "$tmp/list")"
 grep -q '^incl15-2026-12-12 ' "$tmp/list" || fail "list lacks incl15"
+# the U(k=2) column is each record's u_k2 (2 u_b), as %.3g prints it
+for rec in calib/*.cal; do
+	id=$(basename "$rec" .cal)
+	want=$(awk -F' = ' '$1 == "u_k2" { printf "%.3g", $2 }' "$rec")
+	got=$(awk -v id="$id" '$1 == id { print $NF }' "$tmp/list")
+	[ -n "$want" ] && [ "$got" = "$want" ] || fail "list: $id U(k=2) '$got', want u_k2 '$want'"
+done
 $tank calib show speed6-2026-12-12 --dir "$tmp/dir" >"$tmp/show" || fail "show"
 grep -q '^quantity    speed \[m/s\]' "$tmp/show" || fail "show: $(head -5 "$tmp/show")"
 sed 's/^order = 1/order = 9/' calib/lc50n-2026-12-12.cal >"$tmp/dir/broken.cal"
@@ -130,6 +147,34 @@ grep -q "run 1 (seq 1) channel drag: the run's start time '2026-13-45T99:99:99Z'
     fail "damaged start time row: $(cat "$tmp/out")"
 grep -qi 'nan' "$tmp/out" && fail "a nan in calib check's table: $(cat "$tmp/out")"
 grep -q 'days old' "$tmp/err" && fail "an age made up from a damaged start time: $(cat "$tmp/err")"
+# ... and with the age check off (--max-age-days 0) nothing is said of it
+$tank calib check --db "$tmp/s.db" --max-age-days 0 >"$tmp/out" 2>"$tmp/err" ||
+    fail "calib check --max-age-days 0: $(cat "$tmp/err")"
+[ -s "$tmp/err" ] && fail "damaged start time, no age check: $(cat "$tmp/err")"
+[ "$(awk '$2 == 1 && $6 == "drag" { print $9 ":" $NF }' "$tmp/out")" = "-:ok" ] ||
+    fail "damaged start time row, no age check: $(cat "$tmp/out")"
+# readings outside the stored record's range: lc50n's range_hi 50.01391 N
+# made 1.01391 in a copy, so the drag of runs 2 and 4 (up to 4.946 and
+# 10.15 N) leave it; the zero runs (0.33 N at most) do not.  Warnings are
+# counted and exit 0; with the age too (--max-age-days 0.5, the records
+# are 1.1 days old at the runs) both are said, OLD,RANGE
+cp tests/data/session.db "$tmp/r.db"
+sqlite3 "$tmp/r.db" "UPDATE calibrations SET record = replace(record, 'range_hi = 50.01391', \
+    'range_hi = 1.01391') WHERE id = 'lc50n-2026-12-12'" || fail "sqlite3 could not edit the copy"
+$tank calib check --db "$tmp/r.db" --session 1 >"$tmp/out" 2>"$tmp/err" ||
+    fail "calib check, range: $(cat "$tmp/err")"
+[ "$(awk '$6 == "drag" { printf "%s:%s ", $2, $NF }' "$tmp/out")" = "1:ok 2:RANGE 3:ok 4:RANGE " ] ||
+    fail "calib check, range: $(cat "$tmp/out")"
+[ "$(tail -n 1 "$tmp/out")" = "4 runs, 12 calibrated channels checked, 2 warnings" ] ||
+    fail "calib check, range: $(tail -n 1 "$tmp/out")"
+[ "$(grep -c 'leave the valid range 0..1.014 N of lc50n-2026-12-12' "$tmp/err")" -eq 2 ] ||
+    fail "calib check, range: $(cat "$tmp/err")"
+$tank calib check --db "$tmp/r.db" --session 1 --max-age-days 0.5 >"$tmp/out" 2>"$tmp/err" ||
+    fail "calib check, range and age: $(cat "$tmp/err")"
+[ "$(awk '$6 == "drag" { printf "%s:%s ", $2, $NF }' "$tmp/out")" = "1:OLD 2:OLD,RANGE 3:OLD 4:OLD,RANGE " ] ||
+    fail "calib check, range and age: $(cat "$tmp/out")"
+[ "$(tail -n 1 "$tmp/out")" = "4 runs, 12 calibrated channels checked, 12 warnings" ] ||
+    fail "calib check, range and age: $(tail -n 1 "$tmp/out")"
 # inih takes "key: value" as "key = value" (README calib, towtank-calib(5)):
 # each example record written so reads as the same calibration (show's
 # summary, every number the parser took), the ", g = 9.80665" in a note
