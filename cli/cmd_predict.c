@@ -470,8 +470,14 @@ cmd_predict(int argc, char **argv)
 		case 'V': {
 			double x;
 
-			if (util_parse_double(optarg, &x) != 0 || x < 0 || n >= MAX_POINTS) {
+			if (util_parse_double(optarg, &x) != 0 || x < 0) {
 				fprintf(stderr, "tank predict: --speed: bad speed '%s'\n", optarg);
+				return 2;
+			}
+			/* the 10001st point is no bad speed: it said "bad speed '0'" */
+			if (n >= MAX_POINTS) {
+				fprintf(stderr, "tank predict: --speed %s: more than %d points in all "
+				    "(--speed, --speeds and --fn together)\n", optarg, MAX_POINTS);
 				return 2;
 			}
 			is_fn[n] = 0;

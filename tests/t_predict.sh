@@ -191,4 +191,15 @@ for scale in full model; do
 	    >"$tmp/colon.csv" 2>"$tmp/err" || fail "aamv.ini with 'key: value' lines: $(cat "$tmp/err")"
 	cmp -s "$tmp/eq.csv" "$tmp/colon.csv" || fail "aamv.ini read otherwise with ':' ($scale scale)"
 done
+
+# at most 10000 points in all (tank.1): the 10001st is refused as one too
+# many, exit 2, before anything is printed (it was "bad speed '0'")
+many=$(awk 'BEGIN { while (n++ < 10000) printf "--speed 0 " }')
+# shellcheck disable=SC2086
+[ "$($tank predict --csv $many | wc -l)" -eq 10001 ] || fail "10000 points not taken"
+# shellcheck disable=SC2086
+$tank predict --csv $many --speed 0.5 >"$tmp/o" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && [ ! -s "$tmp/o" ] &&
+	grep -qx 'tank predict: --speed 0.5: more than 10000 points in all (--speed, --speeds and --fn together)' "$tmp/err" ||
+	fail "10001 points: exit $rc: $(cat "$tmp/err")"
 echo "t_predict: ok"
