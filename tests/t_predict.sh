@@ -115,7 +115,10 @@ fi
 mkdir "$tmp/veh" && cp "$TOP/model/vehicles/aamv.ini" "$tmp/veh/" &&
 	sed -i 's/^mass_kg = 6600.*/mass_kg = 5000/' "$tmp/veh/aamv.ini"
 TOWTANK_VEHICLES="$tmp/veh" $tank predict --csv --speed 14 >"$tmp/e.csv" || fail "TOWTANK_VEHICLES"
-cmp -s "$tmp/e.csv" "$tmp/b.csv" && fail "TOWTANK_VEHICLES ignored"
+# against the default vehicle at the same one speed (b.csv, two speeds,
+# differed from it whatever vehicle was read: the check could not fail)
+$tank predict --csv --speed 14 >"$tmp/b14.csv" || fail "--speed 14"
+cmp -s "$tmp/e.csv" "$tmp/b14.csv" && fail "TOWTANK_VEHICLES ignored"
 
 # at rest: --speed -0 is the speed 0 (x < 0 does not refuse it), printed
 # as 0, not as -0.0000 in the speed and Fn_vol columns of CSV and table
@@ -192,6 +195,111 @@ for scale in full model; do
 	cmp -s "$tmp/eq.csv" "$tmp/colon.csv" || fail "aamv.ini read otherwise with ':' ($scale scale)"
 done
 
+# The columns a lab's script reads, checked by relations that do not go
+# through the printer (T51's mutants of cmd_predict.c: a column swapped,
+# the degrees of trim_deg, a CSV header cut short went unseen).  The
+# weight is aamv.ini's 6600 kg times its g 9.81 m/s^2, 64746 N; the
+# volume 6600 / 1025 m^3 (its sea water), so Fn_vol = V / sqrt(g vol^(1/3)).
+# The header in full: iterations and range_note too (README, section predict)
+$tank predict --csv --speed 0 >"$tmp/h.csv" || fail "--speed 0"
+[ "$(head -n 1 "$tmp/h.csv")" = "$cols,iterations,range_note" ] || fail "header: $(head -n 1 "$tmp/h.csv")"
+# at rest: the file's static trim 0.45 deg, the whole weight on the water, no resistance
+sed -n 2p "$tmp/h.csv" | grep -qx '0\.0000,0\.0000,displacement,0\.45,[0-9.]*,64746,0,0,0,0,0,0,0,ok,0,' ||
+	fail "at rest: $(sed -n 2p "$tmp/h.csv")"
+# under way, every row the model balances (not airborne, which says its
+# heave is not): hydro_load_n + aero_lift_n = W, r_total_n = r_hydro_n +
+# aero_drag_n, r_over_w = r_total_n / W, to the %.6g roundings (5e-6 of
+# each term, so 1e-5 and 1.5e-5 of the sum); fn_vol from speed_mps to the
+# two %.4f roundings (5e-5 each, 1e-4)
+$tank predict --csv --fn 0.5:8.5:0.5 >"$tmp/id.csv" || fail "identities csv"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+	function v(k) { return $c[k] + 0 }
+	function abs(x) { return x < 0 ? -x : x }
+	{ w = 6600 * 9.81; fn = v("speed_mps") / sqrt(9.81 * (6600 / 1025) ^ (1 / 3))
+	  if (abs(fn - v("fn_vol")) > 1e-4) { print "fn_vol " NR; exit 1 }
+	  if (abs(v("r_over_w") - v("r_total_n") / w) > 1e-5 * v("r_over_w") + 1e-9) { print "r_over_w " NR; exit 1 }
+	  if (abs(v("r_total_n") - v("r_hydro_n") - v("aero_drag_n")) > 1.5e-5 * v("r_total_n")) { print "r_total " NR; exit 1 }
+	  if ($c["phase"] == "airborne") next
+	  if (abs(v("hydro_load_n") + v("aero_lift_n") - w) > 1e-5 * w) { print "heave " NR; exit 1 }
+	  n++ }
+	END { exit n < 15 }' "$tmp/id.csv" || fail "CSV identities: $(cat "$tmp/id.csv")"
+# the table has the CSV's numbers, each to its own rounding (and the
+# CSV's, 5e-6 of the value): trim 0.005 deg, lambda 0.0005, forces 0.05 N
+# (one decimal at 64.7 kN), R/W 0.00005
+$tank predict --fn 0.5:8.5:0.5 >"$tmp/id.txt" || fail "identities table"
+awk -F, 'NR == FNR { if (FNR > 1) for (i = 1; i <= 13; i++) x[FNR, i] = $i; next }
+	function abs(a) { return a < 0 ? -a : a }
+	function near(a, b, r) { return abs(a - b) <= r + 5e-6 * abs(b) }
+	FNR > 1 && FNR <= 18 { ok += near($1, x[FNR, 1], 5e-4) && near($2, x[FNR, 2], 5e-4) &&
+	    $3 == x[FNR, 3] && near($4, x[FNR, 4], 5e-3) && near($5, x[FNR, 5], 5e-4) &&
+	    near($6, x[FNR, 6], 0.05) && near($7, x[FNR, 7], 0.05) && near($8, x[FNR, 8], 0.05) &&
+	    near($9, x[FNR, 9], 0.05) && near($10, x[FNR, 10], 0.05) && near($11, x[FNR, 11], 0.05) &&
+	    near($12, x[FNR, 12], 0.05) && near($13, x[FNR, 13], 5e-5) }
+	END { exit ok != 17 }' "$tmp/id.csv" FS=' ' "$tmp/id.txt" ||
+	fail "table against CSV: $(cat "$tmp/id.txt" "$tmp/id.csv")"
+# and each table line ends in the CSV's status and range note ("status: note")
+sed 1d "$tmp/id.csv" | awk -F, '{ n = $0; for (i = 0; i < 15; i++) n = substr(n, index(n, ",") + 1); gsub(/"/, "", n)
+	print $14 (n != "" ? ": " n : "") }' >"$tmp/st.csv"
+sed -n '2,18p' "$tmp/id.txt" | sed 's/^ *\([^ ]* *\)\{13\} //' >"$tmp/st.txt"
+cmp -s "$tmp/st.csv" "$tmp/st.txt" && grep -q ': aero: main in the water' "$tmp/st.txt" ||
+	fail "table status and notes: $(paste -d '|' "$tmp/st.csv" "$tmp/st.txt")"
+# no speed option: README's default, --fn 0.5:10:0.5 (20 points)
+$tank predict --csv >"$tmp/def.csv" || fail "no speed option"
+$tank predict --csv --fn 0.5:10:0.5 >"$tmp/fn.csv" || fail "--fn 0.5:10:0.5"
+cmp -s "$tmp/def.csv" "$tmp/fn.csv" && [ "$(wc -l <"$tmp/def.csv")" -eq 21 ] ||
+	fail "default speeds: $(cut -d, -f1 "$tmp/def.csv" | tr '\n' ' ')"
+# a family's value is written as given when it is a number, a negative one
+# too (util_csv_field would quote "-0.75" as text); -0.75 is aamv.ini's own
+# thrust.offset_m, so the rest of the row is the default vehicle's
+$tank predict --csv --speed 0 --speed 20 --vary thrust.offset_m=-0.75 >"$tmp/neg.csv" || fail "--vary -0.75"
+$tank predict --csv --speed 0 --speed 20 >"$tmp/pos.csv" || fail "--speed 0 20"
+[ "$(sed 1d "$tmp/neg.csv" | cut -d, -f1 | sort -u)" = "-0.75" ] || fail "negative vary value: $(cat "$tmp/neg.csv")"
+[ "$(sed 1d "$tmp/neg.csv" | cut -d, -f2-)" = "$(sed 1d "$tmp/pos.csv")" ] || fail "vary -0.75 rows: $(cat "$tmp/neg.csv")"
+# the table's decimals at the rule's ends: none from a weight of 1e5 N
+# (11000 kg: 107910 N), at most 9 (model scale 1000: 6.6e-6 kg, 6.3e-5 N,
+# which would take 10)
+$tank predict --speed 0 --vary hull.mass_kg=11000 | sed -n 2p >"$tmp/d0.txt" || fail "11000 kg"
+awk '{ for (i = 7; i <= 13; i++) if ($i !~ /^[0-9]+$/) exit 1; exit $7 != 107910 }' "$tmp/d0.txt" ||
+	fail "whole newtons: $(cat "$tmp/d0.txt")"
+$tank predict --speed 0 --scale model --vary model.scale=1000 | sed -n 2p >"$tmp/d9.txt" || fail "scale 1000"
+awk '{ for (i = 7; i <= 13; i++) if (split($i, p, ".") != 2 || p[1] != "0" || length(p[2]) != 9) exit 1 }' "$tmp/d9.txt" ||
+	fail "9 decimals: $(cat "$tmp/d9.txt")"
+# the line under the take-off line has the water-borne point's values, not
+# the take-off's: at full scale the branch ends within 1e-3 m/s below
+# 37.748 m/s; the CSV at 37.747 m/s has trim 0.200 deg, 16.8 %, R/W 1.1685,
+# and along the branch there R/W changes by 1.1e-3 per 1e-3 m/s (0.0005 m/s
+# steps), so within 0.01 (trim 0.01 deg, 0.5 %) of that point
+$tank predict --fn 9:9:1 | grep 'just below, on the water' >"$tmp/below.txt" || fail "no just-below line"
+$tank predict --csv --speed 37.747 | sed -n 2p >"$tmp/below.csv"
+awk -F, 'NR == FNR { t = $4; h = 100 * $6 / (6600 * 9.81); r = $13; next }
+	{ sub(/.*trim /, ""); split($0, a, /[ ,%]+/)
+	  d1 = a[1] - t; d2 = a[3] - h; sub(/.*R\/W /, ""); d3 = $0 - r
+	  exit !(d1 * d1 < 1e-4 && d2 * d2 < 0.25 && d3 * d3 < 1e-4) }' "$tmp/below.csv" "$tmp/below.txt" ||
+	fail "just below: $(cat "$tmp/below.txt") against $(cat "$tmp/below.csv")"
+# and the take-off line the airborne point's: at 37.748 m/s (as printed,
+# to 5e-4 m/s, where airborne R/W changes by 3e-6) trim 6.993 deg, R/W 0.12495
+$tank predict --fn 9:9:1 | grep '^take-off at 37\.748 m/s' >"$tmp/to.txt" || fail "no take-off line"
+$tank predict --csv --speed 37.748 | sed -n 2p >"$tmp/to.csv"
+awk -F, 'NR == FNR { t = $4; r = $13; next }
+	{ sub(/.*trim /, ""); split($0, a, " "); sub(/.*R\/W /, ""); split($0, b, " ")
+	  d1 = a[1] - t; d2 = b[1] - r; exit !(d1 * d1 <= 0.0051 * 0.0051 && d2 * d2 <= 1e-8) }' \
+	"$tmp/to.csv" "$tmp/to.txt" || fail "take-off line: $(cat "$tmp/to.txt") against $(cat "$tmp/to.csv")"
+# --max-iter's ends, 1..1000000 (tank.1)
+$tank predict --csv --speed 0 --max-iter 1000000 >/dev/null || fail "--max-iter 1000000 refused"
+$tank predict --csv --speed 0 --max-iter 1000001 >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--max-iter: '1000001'" "$tmp/err" || fail "--max-iter 1000001: exit $rc: $(cat "$tmp/err")"
+# families in the table are set apart by one blank line, none after the last
+$tank predict --fn 3:3:1 --vary hull.mass_kg=6600,7000 >"$tmp/fam.txt" || fail "family table"
+[ "$(grep -c '^$' "$tmp/fam.txt")" -eq 1 ] && [ -n "$(tail -n 1 "$tmp/fam.txt")" ] ||
+	fail "family blank lines: $(cat -A "$tmp/fam.txt")"
+# no default vehicle anywhere (a tank binary alone in a directory, run from
+# there, no $TOWTANK_VEHICLES, none installed): said, exit 1 (tank.1), as
+# for a vehicle file that cannot be read, not 2
+mkdir "$tmp/alone" && cp "$BIN/tank" "$tmp/alone/tank"
+if [ ! -e /usr/local/share/towtank/vehicles/aamv.ini ] && [ ! -e /usr/share/towtank/vehicles/aamv.ini ]; then
+	(cd "$tmp/alone" && env -u TOWTANK_VEHICLES $TANK_VALGRIND_PREFIX ./tank predict --speed 10 >/dev/null 2>"$tmp/err"); rc=$?
+	[ $rc -eq 1 ] && grep -q 'no default vehicle file found' "$tmp/err" || fail "no default vehicle: exit $rc: $(cat "$tmp/err")"
+fi
 # at most 10000 points in all (tank.1): the 10001st is refused as one too
 # many, exit 2, before anything is printed (it was "bad speed '0'")
 many=$(awk 'BEGIN { while (n++ < 10000) printf "--speed 0 " }')

@@ -143,4 +143,30 @@ grep -q "bad.ini:3: hull.beam_m" "$tmp/err" || fail "bad vehicle message: $(cat 
 $tank predict --roots 8 >/dev/null 2>&1; [ $? -eq 2 ] || fail "stray argument"
 $tank predict --roots --vary wing.main.x_m= --speed 30 >/dev/null 2>&1
 [ $? -ne 0 ] || fail "--roots --vary with an empty value"
+
+# the roots table's water % is the share of aamv.ini's weight (6600 kg x
+# 9.81 m/s^2) that the CSV's hydro_load_n is: 56040.8 N of 64746 N at
+# Fn_vol 3, 86.6 %, to the table's 0.05 and the CSV's 5e-6
+$tank predict --roots --csv --fn 3:6:3 | awk -F, 'NR > 1 { print 100 * $7 / (6600 * 9.81) }' >"$tmp/w.csv"
+$tank predict --roots --fn 3:6:3 | awk 'NR > 1 { print $7 }' >"$tmp/w.txt"
+paste "$tmp/w.csv" "$tmp/w.txt" | awk '{ d = $1 - $2; n++; if (d * d > 0.0501 * 0.0501) exit 1 } END { exit n != 2 }' ||
+	fail "water %: $(paste "$tmp/w.csv" "$tmp/w.txt")"
+# families in the table are set apart by one blank line, none after the last
+$tank predict --roots --fn 3:3:1 --vary hull.mass_kg=6600,7000 >"$tmp/fam.txt" || fail "family table"
+[ "$(grep -c '^$' "$tmp/fam.txt")" -eq 1 ] && [ -n "$(tail -n 1 "$tmp/fam.txt")" ] ||
+	fail "family blank lines: $(cat -A "$tmp/fam.txt")"
+# the default vehicle at full scale: at Fn_vol 8.85 the stable root left is
+# airborne (root 2), so the water-borne one of 8.8 is gone, said once; an
+# unstable root stays on the water, so no fold.  The line has 8.8's
+# water-borne stable root's trim, water share and R/W, as its row gives them
+$tank predict --roots --fn 8.8:8.9:0.05 >"$tmp/gone.txt" || fail "--roots 8.8:8.9"
+[ "$(grep -c 'no water-borne stable root any more' "$tmp/gone.txt")" -eq 1 ] ||
+	fail "water-borne root gone: $(cat "$tmp/gone.txt")"
+grep 'no water-borne stable root any more' "$tmp/gone.txt" | grep -q '^  Fn_vol 8\.800 -> 8\.850: ' ||
+	fail "water-borne root gone at: $(cat "$tmp/gone.txt")"
+grep -q 'a fold' "$tmp/gone.txt" && fail "a fold with an unstable root on the water: $(cat "$tmp/gone.txt")"
+row=$(awk '$1 == "8.800" && $3 == 1 && $5 == "stable" { print $4, $7, $15 }' "$tmp/gone.txt")
+grep 'no water-borne stable root any more' "$tmp/gone.txt" |
+	sed 's/.*(last: trim \([0-9.]*\) deg, \([0-9.]*\) % of the weight on the water, R\/W \([0-9.]*\)).*/\1 \2 \3/' |
+	grep -qx "$row" || fail "last water-borne root $row: $(cat "$tmp/gone.txt")"
 echo "t_predict_roots: ok"
