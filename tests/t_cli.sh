@@ -202,4 +202,56 @@ TANK_REPLY_TIMEOUT_S=0.05 "$BIN/tank" status --socket "$tmp/none.sock" > /dev/nu
 	fail "TANK_REPLY_TIMEOUT_S=0.05 not said once: $(cat "$tmp/err")"
 TANK_REPLY_TIMEOUT_S=2 "$BIN/tank" status --socket "$tmp/none.sock" > /dev/null 2> "$tmp/err"
 grep -q TANK_REPLY_TIMEOUT_S "$tmp/err" && fail "TANK_REPLY_TIMEOUT_S=2 refused: $(cat "$tmp/err")"
+# T51's mutants of tank_main.c that went through: 'tank version' is
+# --version (tank.1: help | --help | version | --version); an empty
+# TANK_DB or --db "" is no database name, the default is used (tank.1,
+# FILES), as for an unset one
+[ "$("$BIN/tank" version)" = "$("$BIN/tank" --version)" ] || fail "tank version: $("$BIN/tank" version 2>&1)"
+for how in env opt; do
+	if [ $how = env ]; then
+		TANK_DB= "$BIN/tank" runs >/dev/null 2>"$tmp/err"; rc=$?
+	else
+		env -u TANK_DB "$BIN/tank" runs --db "" >/dev/null 2>"$tmp/err"; rc=$?
+	fi
+	if [ ! -e /var/lib/towtank/tank.db ]; then
+		[ $rc -eq 1 ] && grep -q '^tank runs: /var/lib/towtank/tank.db: ' "$tmp/err" ||
+			fail "empty database name ($how): exit $rc: $(cat "$tmp/err")"
+	fi
+done
+# TANK_REPLY_TIMEOUT_S's ends, 0.1 and 3600 s, are taken (not said)
+for s in 0.1 3600; do
+	TANK_REPLY_TIMEOUT_S=$s "$BIN/tank" status --socket "$tmp/none.sock" > /dev/null 2> "$tmp/err"
+	grep -q TANK_REPLY_TIMEOUT_S "$tmp/err" && fail "TANK_REPLY_TIMEOUT_S=$s refused: $(cat "$tmp/err")"
+done
+# a socket path of 108 bytes has no room for its NUL in sun_path (108):
+# said, exit 1; one of 107 is tried
+p108=$(printf '/tmp/%0103d' 0) p107=$(printf '/tmp/%0102d' 0)
+"$BIN/tank" status --socket "$p108" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -qxF "tank: socket path too long: $p108" "$tmp/err" || fail "108-byte socket path: exit $rc: $(cat "$tmp/err")"
+"$BIN/tank" status --socket "$p107" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -qF "tank: cannot reach tankd at $p107" "$tmp/err" || fail "107-byte socket path: exit $rc: $(cat "$tmp/err")"
+# tank session takes new alone: another word is usage, exit 2, no tankd asked
+"$BIN/tank" session old --socket "$tmp/none.sock" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q '^usage: tank session new ' "$tmp/err" || fail "session old: exit $rc: $(cat "$tmp/err")"
+# ids are >= 1: --session 0 is no 'newest session' (exit 2, before any database)
+for c in "report --session 0 --out $tmp/r" "reduce --session 0" "window --run 0 --clear"; do
+	# shellcheck disable=SC2086
+	"$BIN/tank" $c --db "$tmp/none.db" >/dev/null 2>"$tmp/err"; rc=$?
+	[ $rc -eq 2 ] && grep -q "expected a positive integer, got '0'" "$tmp/err" || fail "tank $c: exit $rc: $(cat "$tmp/err")"
+done
+[ ! -e "$tmp/none.db" ] || fail "a database made for a refused id"
+# --out "" is no directory: usage, exit 2 (tank report needs --out DIR)
+"$BIN/tank" report --out "" --db "$tmp/none.db" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q '^tank report: needs --out DIR' "$tmp/err" || fail "report --out '': exit $rc: $(cat "$tmp/err")"
+# tank export's t_s is scan x the run's period to the nanosecond: run 2 of
+# the committed session has 975 scans in 9.750 s (tank runs), 10 ms each
+"$BIN/tank" export --db "${TOP:-.}/tests/data/session.db" --run 2 --csv >"$tmp/x.csv" || fail "export run 2"
+[ "$(sed -n 3p "$tmp/x.csv" | cut -d, -f1,2)" = "0.010000000,1" ] &&
+	[ "$(tail -n 1 "$tmp/x.csv" | cut -d, -f1,2)" = "9.740000000,974" ] && [ "$(wc -l <"$tmp/x.csv")" -eq 976 ] ||
+	fail "export t_s: $(sed -n 3p "$tmp/x.csv"), $(tail -n 1 "$tmp/x.csv")"
+# tank replay refuses one name for --from and --to (usage, exit 2), whether
+# or not the file is there yet
+"$BIN/tank" replay --from "$tmp/same.db" --to "$tmp/same.db" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -qx 'tank replay: --from and --to name the same file' "$tmp/err" ||
+	fail "replay --from X --to X: exit $rc: $(cat "$tmp/err")"
 echo "t_cli: ok"
