@@ -254,4 +254,14 @@ done
 "$BIN/tank" replay --from "$tmp/same.db" --to "$tmp/same.db" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -qx 'tank replay: --from and --to name the same file' "$tmp/err" ||
 	fail "replay --from X --to X: exit $rc: $(cat "$tmp/err")"
+# tank window: an empty window (T1 = T2) is usage (exit 2); one past the
+# run's end refused (exit 1), the window left as it was: run 2 of the
+# committed session lasts 975 x 10 ms = 9.750 s, so --to 10 is past it
+cp "${TOP:-.}/tests/data/session.db" "$tmp/w.db" && chmod u+w "$tmp/w.db"
+"$BIN/tank" window --db "$tmp/w.db" --run 2 --from 1 --to 1 >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -qx 'tank window: --from 1 --to 1: need 0 <= T1 < T2' "$tmp/err" || fail "window 1..1: exit $rc: $(cat "$tmp/err")"
+"$BIN/tank" window --db "$tmp/w.db" --run 2 --from 1 --to 10 >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -qx 'tank window: run 2 lasts 9.750 s; --to 10 is beyond its end' "$tmp/err" ||
+	fail "window past the end: exit $rc: $(cat "$tmp/err")"
+cmp -s "$tmp/w.db" "${TOP:-.}/tests/data/session.db" || fail "a refused window changed the database"
 echo "t_cli: ok"
