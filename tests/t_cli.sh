@@ -264,4 +264,8 @@ cp "${TOP:-.}/tests/data/session.db" "$tmp/w.db" && chmod u+w "$tmp/w.db"
 [ $rc -eq 1 ] && grep -qx 'tank window: run 2 lasts 9.750 s; --to 10 is beyond its end' "$tmp/err" ||
 	fail "window past the end: exit $rc: $(cat "$tmp/err")"
 cmp -s "$tmp/w.db" "${TOP:-.}/tests/data/session.db" || fail "a refused window changed the database"
+# run 1 of the committed session is a zero record: no window of its own (exit 1)
+"$BIN/tank" window --db "$tmp/w.db" --run 1 --from 0 --to 0.5 >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -qx 'tank window: run 1 is a zero record, not a run' "$tmp/err" || fail "window of a zero record: exit $rc: $(cat "$tmp/err")"
+cmp -s "$tmp/w.db" "${TOP:-.}/tests/data/session.db" || fail "a refused window changed the database"
 echo "t_cli: ok"
