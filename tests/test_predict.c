@@ -600,6 +600,13 @@ test_roughness_allowance_bound(void **state)
 		{ "[friction]\nline = schoenherr\nroughness_allowance = -0.001173\n", 0 },
 		{ "[friction]\nline = ittc57\nroughness_allowance = -0.00117\n", 1 },
 		{ "[friction]\nline = schoenherr\nroughness_allowance = -0.00117\n", 1 },
+		/*
+		 * the bound itself is taken ("at least", README section predict),
+		 * 1e-11 below it is not: -0.075 / 64 is the double nearest
+		 * -0.001171875, as the loader's C_F(1e10) is (log10 1e10 = 10)
+		 */
+		{ "[friction]\nline = ittc57\nroughness_allowance = -0.001171875\n", 1 },
+		{ "[friction]\nline = ittc57\nroughness_allowance = -0.00117187501\n", 0 },
 	};
 	size_t i;
 
@@ -3194,6 +3201,136 @@ test_heave_closure(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * The prototype at 14 m/s (thrust through the CG, no aerodynamics) by
+ * hand from the point's own trim and wetted length (hydrodynamics.md
+ * section 4): V_1 = V sqrt(1 - 0.0120 tau^1.1 / (lambda^0.5 cos tau)),
+ * Re = V_1 lambda b / nu, D_f = rho V_1^2 lambda b^2 C_F / (2 cos beta)
+ * with ITTC-57, and the point's friction is D_f / cos tau (eq. 21's
+ * term), its R_hydro Delta tan tau + D_f / cos tau + D_ws, Delta = W (no
+ * wings).  The friction to 1e-9 (the same formulas, another rounding);
+ * the sum to 1e-9 of R_hydro.
+ */
+static void
+test_planing_terms_by_hand(void **state)
+{
+	struct vehicle *v = load(proto_ini, NULL, 0);
+	struct predict_point p;
+	double tau, lam, v1, re, cf, df;
+
+	(void)state;
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, 14.0, NULL, &p), PREDICT_OK);
+	tau = p.trim_rad;
+	lam = p.lambda;
+	v1 = 14.0 * sqrt(1 - 0.0120 * pow(tau / DEG, 1.1) / (sqrt(lam) * cos(tau)));
+	re = v1 * lam * 2.4 / 1.19e-6;
+	cf = 0.075 / ((log10(re) - 2) * (log10(re) - 2));
+	df = 1025 * v1 * v1 * lam * 2.4 * 2.4 * cf / (2 * cos(18 * DEG));
+	assert_rel(p.friction_n, df / cos(tau), 1e-9, "planing friction D_f / cos tau");
+	assert_rel(p.hydro_load_n, 6600 * 9.81, 1e-12, "water-borne load");
+	assert_rel(p.r_hydro_n, 6600 * 9.81 * tan(tau) + df / cos(tau) + p.spray_n, 1e-9,
+	    "R_hydro = Delta tan tau + D_f / cos tau + D_ws");
+	assert_rel(p.r_total_n, p.r_hydro_n, 1e-15, "no air drag");
+	vehicle_free(v);
+}
+
+/*
+ * The phase at the boundaries themselves (README section predict: below
+ * Fn_vol 1 displacement, 1 to 2 pre-planing, above 2 planing): Fn_vol 1
+ * and 2 exactly are pre-planing, the doubles next to them outside the
+ * band are not.  vehicle_speed_at_fn and the point's Fn_vol are one
+ * expression, so Fn_vol 1 and 2 come back exactly.
+ */
+static void
+test_phase_at_boundaries(void **state)
+{
+	struct vehicle *v = load(proto_ini, NULL, 0);
+	static const struct {
+		double fn;
+		const char *phase;
+	} c[] = { { 1.0, "pre-planing" }, { 2.0, "pre-planing" } };
+	struct predict_point p;
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof(c) / sizeof(c[0]); i++) {
+		double s = vehicle_speed_at_fn(v, PREDICT_FULL, c[i].fn);
+
+		assert_true(predict_point_at(v, PREDICT_FULL, s, NULL, &p) >= 0);
+		assert_true(p.fn_vol == c[i].fn);
+		assert_string_equal(p.phase, c[i].phase);
+	}
+	assert_true(predict_point_at(v, PREDICT_FULL, nextafter(vehicle_speed_at_fn(v,
+	    PREDICT_FULL, 1.0), 0), NULL, &p) >= 0);
+	assert_true(p.fn_vol < 1.0);
+	assert_string_equal(p.phase, "displacement");
+	assert_true(predict_point_at(v, PREDICT_FULL, nextafter(vehicle_speed_at_fn(v,
+	    PREDICT_FULL, 2.0), 100), NULL, &p) >= 0);
+	assert_true(p.fn_vol > 2.0);
+	assert_string_equal(p.phase, "planing");
+	vehicle_free(v);
+}
+
+/*
+ * The laminar plate below Re 1e3 keeps the full scale's roughness
+ * allowance, as the turbulent lines do (C_F + Delta C_F, eq. 15): the
+ * prototype with Savitsky's 0.0004 at Re 500 (0.06 mm/s), Blasius
+ * 1.328 / sqrt(Re) (Schlichting ch. 7).  To rounding (1e-12).
+ */
+static void
+test_laminar_keeps_allowance(void **state)
+{
+	char text[700];
+	struct vehicle *v;
+	struct vehicle_info fi;
+	struct predict_point p;
+	double vel;
+
+	(void)state;
+	snprintf(text, sizeof(text), "%.*s[friction]\nline = ittc57\nroughness_allowance = 0.0004\n"
+	    "[aero]\nhull_cd = 0\nfrontal_area_m2 = 3.6\n", (int)(strstr(proto_ini, "[friction]") -
+	    proto_ini), proto_ini);
+	v = load(text, NULL, 0);
+	assert_int_equal(vehicle_info_at(v, PREDICT_FULL, &fi), 0);
+	assert_true(fi.dcf == 0.0004);
+	vel = 500.0 * 1.19e-6 / 9.9;
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vel, NULL, &p), PREDICT_OUT_OF_RANGE);
+	assert_non_null(strstr(p.range_note, "laminar"));
+	assert_rel(p.friction_n, 0.5 * 1025 * fi.wetted_area_m2 * vel * vel *
+	    (1.328 / sqrt(500.0) + 0.0004), 1e-12, "laminar friction with Delta C_F");
+	vehicle_free(v);
+}
+
+/*
+ * Savitsky-Brown outside its envelope makes a pre-planing point
+ * out_of_range with the regression's note (README section predict: the
+ * Savitsky-Brown note is kept): the prototype with i_e 45 deg, past the
+ * envelope's 40 (savbrown.c), at Fn_vol 1.5; the displacement point at
+ * Fn_vol 0.5 does not use the regression and says nothing of it.
+ */
+static void
+test_preplaning_savbrown_note(void **state)
+{
+	char text[700];
+	const char *ie = strstr(proto_ini, "entrance_half_angle_deg = 20");
+	struct vehicle *v;
+	struct predict_point p;
+
+	(void)state;
+	assert_non_null(ie);
+	snprintf(text, sizeof(text), "%.*sentrance_half_angle_deg = 45%s", (int)(ie - proto_ini),
+	    proto_ini, ie + strlen("entrance_half_angle_deg = 20"));
+	v = load(text, NULL, 0);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 1.5),
+	    NULL, &p), PREDICT_OUT_OF_RANGE);
+	assert_string_equal(p.phase, "pre-planing");
+	assert_non_null(strstr(p.range_note, "Savitsky-Brown U (i_e 45.0 deg)"));
+	assert_true(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 0.5),
+	    NULL, &p) >= 0);
+	assert_null(strstr(p.range_note, "Savitsky-Brown"));
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -3249,6 +3386,10 @@ main(void)
 		cmocka_unit_test(test_least_heave_root_taken),
 		cmocka_unit_test(test_root_beside_jump),
 		cmocka_unit_test(test_heave_closure),
+		cmocka_unit_test(test_planing_terms_by_hand),
+		cmocka_unit_test(test_phase_at_boundaries),
+		cmocka_unit_test(test_laminar_keeps_allowance),
+		cmocka_unit_test(test_preplaning_savbrown_note),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
