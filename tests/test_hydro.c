@@ -1185,6 +1185,53 @@ test_scaling(void **state)
 	assert_int_equal(scaling_extrapolate_2d(&in, &o), HYDRO_EINVAL);
 }
 
+/*
+ * The refusals and statuses of scaling.c that test_scaling leaves out
+ * (T48's mutants): a scale that is not finite and a model water of no
+ * density refused by scaling_factors_at; a model resistance or C_A that is
+ * not a number, and a ship whose Re is below friction_cf's 1e3 (a
+ * viscosity of 1 m^2/s), refused by scaling_extrapolate_2d, where they
+ * gave NaN or a C_FS never computed; a model at Re 5.7e4, under the
+ * lines' fitted 1e5, is out of range though the ship (Re 3.2e6) is not.
+ */
+static void
+test_scaling_refusals(void **state)
+{
+	struct scaling_factors sf;
+	struct scaling_extrap_in in, bad;
+	struct scaling_extrap_out o;
+
+	(void)state;
+	assert_int_equal(scaling_factors_at(INFINITY, 1025, 999.1026, &sf), HYDRO_EINVAL);
+	assert_int_equal(scaling_factors_at(15.28, 1025, 0, &sf), HYDRO_EINVAL);
+	assert_int_equal(scaling_factors_at(15.28, 0, 999.1026, &sf), HYDRO_EINVAL);
+	memset(&in, 0, sizeof(in));
+	in.scale = 15.28;
+	in.speed_model_mps = 3.0;
+	in.length_model_m = 0.648;
+	in.wetted_model_m2 = 0.09;
+	in.density_model_kgpm3 = 999.1026;
+	in.viscosity_model_m2ps = 1.1386e-6;
+	in.density_ship_kgpm3 = 1025;
+	in.viscosity_ship_m2ps = 1.19e-6;
+	in.line = FRICTION_ITTC57;
+	in.r_model_n = 10;
+	assert_int_equal(scaling_extrapolate_2d(&in, &o), HYDRO_OK);
+	bad = in;
+	bad.r_model_n = NAN;
+	assert_int_equal(scaling_extrapolate_2d(&bad, &o), HYDRO_EINVAL);
+	bad = in;
+	bad.ca = NAN;
+	assert_int_equal(scaling_extrapolate_2d(&bad, &o), HYDRO_EINVAL);
+	bad = in;
+	bad.viscosity_ship_m2ps = 1.0;	/* Re_S 11.7 m/s x 9.9 m / 1 = 116 */
+	assert_int_equal(scaling_extrapolate_2d(&bad, &o), HYDRO_EINVAL);
+	bad = in;
+	bad.speed_model_mps = 0.1;	/* Re_M 0.1 x 0.648 / 1.1386e-6 = 5.7e4 */
+	assert_int_equal(scaling_extrapolate_2d(&bad, &o), HYDRO_OUT_OF_RANGE);
+	assert_true(o.re_model < 1e5 && o.re_ship > 1e5 && o.re_ship < 1e10);
+}
+
 int
 main(void)
 {
@@ -1212,6 +1259,7 @@ main(void)
 		cmocka_unit_test(test_lift_slope_floor),
 		cmocka_unit_test(test_spray_guards),
 		cmocka_unit_test(test_scaling),
+		cmocka_unit_test(test_scaling_refusals),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
