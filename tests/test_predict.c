@@ -3331,6 +3331,35 @@ test_preplaning_savbrown_note(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * predict_takeoff's scan ends at fn_max itself (predict.h: "scan in
+ * Fn_vol steps of 0.05 from 2 to fn_max"): the default vehicle's take-off
+ * found with fn_max the first airborne point of the scan, 2 + 0.05 k, is
+ * the one found with fn_max 20 (the same scan and bisection), and with
+ * fn_max 0.01 below it none is; fn_max not above 2 is a bad argument.
+ */
+static void
+test_takeoff_scan_ends_at_fn_max(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct predict_point to, t2;
+	double fn_a;
+
+	(void)state;
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, 1e-3, NULL, &to, NULL), PREDICT_OK);
+	fn_a = 2.0 + 0.05 * ceil((to.fn_vol - 2.0) / 0.05);
+	print_message("take-off Fn_vol %.4f, first airborne scan point %.2f\n", to.fn_vol, fn_a);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, fn_a, 1e-3, NULL, &t2, NULL), PREDICT_OK);
+	assert_true(t2.speed_mps == to.speed_mps);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, fn_a - 0.01, 1e-3, NULL, &t2, NULL),
+	    PREDICT_NO_EQUILIBRIUM);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 1.5, 1e-3, NULL, &t2, NULL),
+	    PREDICT_EINVAL);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 2.0, 1e-3, NULL, &t2, NULL),
+	    PREDICT_EINVAL);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -3390,6 +3419,7 @@ main(void)
 		cmocka_unit_test(test_phase_at_boundaries),
 		cmocka_unit_test(test_laminar_keeps_allowance),
 		cmocka_unit_test(test_preplaning_savbrown_note),
+		cmocka_unit_test(test_takeoff_scan_ends_at_fn_max),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
