@@ -71,6 +71,12 @@ struct run_spec {
 static double hold_s = 5.0, spike_n;
 static size_t spike_i;
 
+/*
+ * Scans the last channel of every run lacks at its end (a channel whose
+ * blocks stop early; test_channels_common_part), 0: none.
+ */
+static size_t last_chan_short;
+
 /* White noise on the zero record's drag (N); the runs after it are zeroed by it. */
 #define ZERO_SD_N 0.05
 static double zero_sd_n = ZERO_SD_N;
@@ -352,8 +358,9 @@ make_db_text(const char *kind, double temp_c, double lambda, char *vtext,
 			}
 		}
 		for (c = 0; c < nch; c++) {
-			for (i = 0; i < n; i += (size_t)RATE_HZ) {
-				size_t m = n - i < (size_t)RATE_HZ ? n - i : (size_t)RATE_HZ;
+			size_t n_c = c + 1 == nch && !r->zero ? n - last_chan_short : n;
+			for (i = 0; i < n_c; i += (size_t)RATE_HZ) {
+				size_t m = n_c - i < (size_t)RATE_HZ ? n_c - i : (size_t)RATE_HZ;
 				if (db_block_append(db, truth[k].run_id, (int)c, (int64_t)i, cnt[c] + i, m,
 				    &e) != 0)
 					die_err("block", &e);
@@ -576,6 +583,418 @@ test_clipped_drag_left_out(void **state)
 	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
 	assert_int_equal(db_run_result_get(db, truth[1].run_id, &rr, &e), 1);
 	db_close(db);
+}
+
+/*
+ * The other end of the converter and the fourth channel: a drag offset by
+ * -30 V (its signal is below 20 N) reads raw 0 in every scan (counts stop
+ * at 0, calib_conv_from_volts)
+ * and a thermometer at 60 C (12 V at 5 C per V) raw maxdata; each run is
+ * left out naming its channel as clipped (the thermometer's run not for
+ * its water outside the table, which it would also be: the clip is what
+ * the readings are).
+ */
+static void
+test_clipped_low_and_thermometer(void **state)
+{
+	static const struct run_spec rs[] = {
+		PLAIN(1.5),
+		{ 2.1, 3, { CH_SPEED, { "drag", "N", 1.0, 1.0, -30.0 }, CH_TRIM }, NAN, 0 },
+		{ 2.1, 3, { CH_SPEED, CH_DRAG, CH_TRIM }, 60.0, 0 },
+	};
+	struct run_truth truth[3];
+	struct report_data d;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 3, truth);
+	d = build_ok(0);
+	print_message("low clip: '%s'; thermometer: '%s'\n", d.runs[1].why, d.runs[2].why);
+	assert_true(d.runs[0].usable);
+	assert_false(d.runs[1].usable);
+	assert_non_null(strstr(d.runs[1].why, "channel drag1 clipped (raw 0 or maxdata 65535)"));
+	assert_false(d.runs[2].usable);
+	assert_non_null(strstr(d.runs[2].why, "channel water3 clipped (raw 0 or maxdata 65535)"));
+	report_data_free(&d);
+}
+
+/*
+ * Which channel is the run's speed, and over which scans: the first
+ * channel of quantity speed (a second one, offset by 0.5 V = 0.5 m/s,
+ * is shown in the channel table but is not the run's speed), and the
+ * scans all channels have.  Run 2's trim channel stops 400 scans (2 s)
+ * early, at 1,100 of 1,500 (5.5 s), before the carriage's plateau ends
+ * (6.25 s): the window lies within the common 5.5 s and the trim's mean
+ * is its own.  Speeds within 4 U plus two converter steps of the truth.
+ */
+static void
+test_channels_first_and_common_part(void **state)
+{
+	static const struct run_spec rs[] = {
+		{ 2.1, 4, { CH_SPEED, CH_DRAG, CH_TRIM, { "speed", "m/s", 1.0, 1.0, 0.5 } }, NAN, 0 },
+		PLAIN(1.5),
+	};
+	struct run_truth truth[2];
+	struct report_data d;
+	const double q = 20.0 / 65535;	/* one count, in m/s at 1 m/s per V */
+	const struct report_run *r;
+
+	(void)state;
+	last_chan_short = 400;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	last_chan_short = 0;
+	d = build_ok(0);
+	r = &d.runs[0];
+	print_message("run 1: V %.4f (second channel %.4f), run 2: window %.3f-%.3f s, trim %.4f "
+	    "(truth %.4f)\n", r->speed_mps, r->chan[3].st.mean, d.runs[1].t1_s, d.runs[1].t2_s,
+	    d.runs[1].trim_deg, truth[1].trim_deg);
+	assert_true(r->usable);
+	assert_true(fabs(r->speed_mps - 2.1) <= 4 * r->u_speed_mps + 2 * q);
+	assert_true(fabs(r->chan[3].st.mean - 2.6) <= 4 * r->chan[3].st.u + 2 * q);
+	r = &d.runs[1];
+	assert_true(r->usable);
+	assert_true(r->t2_s <= 1100 / RATE_HZ + 1e-9);
+	assert_true(fabs(r->trim_deg - truth[1].trim_deg) <= 4 * r->u_trim_deg + 2 * q);
+	report_data_free(&d);
+}
+
+/*
+ * The operator's window as sample indices (README report: used as given,
+ * clipped to the run; fewer than 3 samples, or outside the run, leave the
+ * run out).  Runs of 1,500 scans at 200 Hz, 0 to 7.5 s: [2.0037, 5.0] s
+ * is scans [401, 1000) (400.74 rounded to the nearest scan), 599 samples;
+ * [5.0, 7.5025] ends half a scan past the last, clipped to [1000, 1500),
+ * 500; [3.0, 3.01] holds 2 samples and [3.0, 3.015] 3; t1 = -0.5 s, which
+ * db_window_set_operator refuses and a hand-edited file can hold, is
+ * outside the run.
+ */
+static void
+test_operator_window_edges(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(1.5), PLAIN(1.5), PLAIN(1.5),
+		PLAIN(1.5) };
+	static const double w[][2] = { { 2.0037, 5.0 }, { 5.0, 7.5025 }, { 3.0, 3.01 },
+		{ 3.0, 3.015 } };
+	struct run_truth truth[5];
+	struct report_data d;
+	struct util_err e;
+	struct db *db;
+	sqlite3 *sq;
+	char sql[200];
+	size_t k;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 5, truth);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	for (k = 0; k < 4; k++)
+		assert_int_equal(db_window_set_operator(db, truth[k].run_id, w[k][0], w[k][1], &e), 0);
+	db_close(db);
+	assert_int_equal(sqlite3_open(dbpath, &sq), SQLITE_OK);
+	snprintf(sql, sizeof sql, "INSERT INTO windows (run_id, t1_s, t2_s, source, set_utc) "
+	    "VALUES (%lld, -0.5, 3.0, 'operator', '2026-12-12T00:00:00Z')",
+	    (long long)truth[4].run_id);
+	assert_int_equal(sqlite3_exec(sq, sql, NULL, NULL, NULL), SQLITE_OK);
+	sqlite3_close(sq);
+	d = build_ok(0);
+	for (k = 0; k < 5; k++)
+		print_message("run %zu: usable %d n %zu why '%s'\n", k + 1, d.runs[k].usable,
+		    d.runs[k].usable ? d.runs[k].chan[0].st.n : 0, d.runs[k].why);
+	assert_true(d.runs[0].usable && d.runs[0].window_operator);
+	assert_int_equal(d.runs[0].chan[0].st.n, 599);
+	assert_true(d.runs[1].usable);
+	assert_int_equal(d.runs[1].chan[0].st.n, 500);
+	assert_false(d.runs[2].usable);
+	assert_non_null(strstr(d.runs[2].why, "fewer than 3 samples"));
+	assert_true(d.runs[3].usable);
+	assert_int_equal(d.runs[3].chan[0].st.n, 3);
+	assert_false(d.runs[4].usable);
+	assert_non_null(strstr(d.runs[4].why, "outside the run"));
+	report_data_free(&d);
+}
+
+/*
+ * The model-scale comparison is the prediction in the session's measured
+ * water (25 C here, where the vehicle file's model water is
+ * fresh at 15 C): each run's at its measured speed, and the curve of
+ * Figs 13-14, whose point i at Fn_vol 1.1 max(Fn_vol) (i + 1) / 120
+ * (README report: the tested range and a little beyond) is
+ * predict_point_at at vehicle_speed_at_fn's speed with the ITTC water at
+ * 25 C, to 1e-12 relative (the same computation); that 15 C water gives
+ * another curve is checked too, so the comparison can fail.
+ */
+static void
+test_prediction_session_water(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(2.7) };
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	struct vehicle *veh;
+	struct water_props w25, w15;
+	struct predict_opts po, po15;
+	double fn_max = 0;
+	size_t i, n_cmp = 0, n_differ = 0;
+
+	(void)state;
+	make_db("fresh", 25.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(0);
+	util_err_clear(&e);
+	assert_non_null(veh = vehicle_load_file(VEHICLE, NULL, 0, NULL, &e));
+	assert_int_equal(water_props_at(WATER_FRESH, 25.0, &w25), 0);
+	assert_int_equal(water_props_at(WATER_FRESH, 15.0, &w15), 0);
+	predict_opts_default(&po);
+	po.density_kgpm3 = w25.density_kgpm3;
+	po.viscosity_m2ps = w25.viscosity_m2ps;
+	po15 = po;
+	po15.density_kgpm3 = w15.density_kgpm3;
+	po15.viscosity_m2ps = w15.viscosity_m2ps;
+	for (i = 0; i < 2; i++) {
+		struct predict_point pp, p15;
+		const struct report_run *r = &d.runs[i];
+		assert_true(r->usable && r->pred_ok);
+		fn_max = fmax(fn_max, r->nd.fn_vol);
+		/* each run's prediction too: at its measured speed, in that water */
+		assert_true(predict_point_at(veh, PREDICT_MODEL, r->speed_mps, &po, &pp) >= 0);
+		assert_true(predict_point_at(veh, PREDICT_MODEL, r->speed_mps, &po15, &p15) >= 0);
+		print_message("run %d: R/W_pred %.8f (25 C %.8f, 15 C %.8f)\n", r->seq,
+		    r->r_over_w_pred, pp.r_over_w, p15.r_over_w);
+		assert_true(fabs(r->r_over_w_pred / pp.r_over_w - 1) < 1e-12);
+		assert_true(fabs(p15.r_over_w / pp.r_over_w - 1) > 1e-6);
+	}
+	assert_int_equal(d.pred_model.n, 120);
+	for (i = 0; i < d.pred_model.n; i++) {
+		struct predict_point pp, p15;
+		double v = vehicle_speed_at_fn(veh, PREDICT_MODEL, 1.1 * fn_max * (double)(i + 1) / 120);
+		if (!isfinite(d.pred_model.r_over_w[i]))
+			continue;
+		assert_true(predict_point_at(veh, PREDICT_MODEL, v, &po, &pp) >= 0 && pp.status >= 0);
+		assert_true(fabs(d.pred_model.r_over_w[i] / pp.r_over_w - 1) < 1e-12);
+		assert_true(fabs(d.pred_model.trim_deg[i] - pp.trim_rad * DEG) <=
+		    1e-12 * fabs(pp.trim_rad * DEG));
+		n_cmp++;
+		if (predict_point_at(veh, PREDICT_MODEL, v, &po15, &p15) >= 0 && p15.status >= 0 &&
+		    fabs(p15.r_over_w / pp.r_over_w - 1) > 1e-6)
+			n_differ++;
+	}
+	print_message("%zu curve points compared, %zu of them other in 15 C water\n", n_cmp, n_differ);
+	assert_true(n_cmp > 100 && n_differ > 100);
+	vehicle_free(veh);
+	report_data_free(&d);
+}
+
+/*
+ * The events table: in time order, ties by id (README report), and at
+ * most REPORT_EVENTS_MAX (500) shown with the whole count kept for the
+ * sentence that says how many are left out.  501 notes are added, the
+ * k-th (detail "k") at 2026-12-13 00:00:00 plus (500 - k) / 2 s (integer
+ * division): pairs share a time and later ids have earlier times, so the
+ * order shown is 499, 500, 497, 498, ... (the session's own events, from
+ * the runs' opening and closing, come later, stamped now).
+ */
+static void
+test_events_order_and_cap(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5) };
+	struct run_truth truth[1];
+	struct report_data d;
+	struct util_err e;
+	struct db *db;
+	struct db_event *ev = NULL;
+	size_t n0 = 0, k;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 1, truth);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(db_event_list(db, 1, 0, &ev, &n0, &e), 0);
+	free(ev);
+	for (k = 0; k <= 500; k++) {
+		struct db_event x;
+		int sec = (int)(500 - k) / 2;
+		memset(&x, 0, sizeof x);
+		x.session_id = 1;
+		x.scan = -1;
+		x.channel_idx = -1;
+		snprintf(x.t_utc, sizeof x.t_utc, "2026-12-13T00:%02d:%02dZ", sec / 60, sec % 60);
+		snprintf(x.kind, sizeof x.kind, "note");
+		snprintf(x.detail, sizeof x.detail, "%zu", k);
+		assert_int_equal(db_event_add(db, &x, NULL, &e), 0);
+	}
+	db_close(db);
+	d = build_ok(0);
+	print_message("%zu events shown of %zu (%zu before the notes); first %s %s, %s %s\n",
+	    d.n_events, d.n_events_total, n0, d.events[0].t_utc, d.events[0].detail,
+	    d.events[1].t_utc, d.events[1].detail);
+	assert_int_equal(d.n_events, 500);
+	assert_int_equal(d.n_events_total, 501 + n0);
+	for (k = 0; k < 500; k++) {
+		char want[16];
+		/* shown k: pair k / 2 from the earliest, the lower id first */
+		snprintf(want, sizeof want, "%zu", 499 - 2 * (k / 2) + k % 2);
+		assert_string_equal(d.events[k].detail, want);
+	}
+	report_data_free(&d);
+}
+
+/*
+ * What tank reduce stores is what the report shows (README report: one
+ * result): every field of run_results and comparisons read back equals
+ * the run's own reduced value (exactly: SQLite REAL holds a double), the
+ * differences as test - prediction, and the model-scale repeat group.
+ */
+static void
+test_stored_is_shown(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(2.7) };
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	struct db *db;
+	struct vehicle *veh;
+	struct vehicle_info mi;
+	size_t k, n_static = 0;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	d = build_ok(1);
+	util_err_clear(&e);
+	assert_non_null(veh = vehicle_load_file(VEHICLE, NULL, 0, NULL, &e));
+	assert_int_equal(vehicle_info_at(veh, PREDICT_MODEL, &mi), 0);
+	assert_true(mi.lwl_m > 0 && fabs(mi.lwl_m - mi.length_m) > 1e-3 * mi.lwl_m);
+	vehicle_free(veh);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	for (k = 0; k < 2; k++) {
+		const struct report_run *r = &d.runs[k];
+		struct db_run_result rr;
+		struct db_comparison cmp;
+		size_t c;
+		assert_true(r->usable && r->pred_ok);
+		/*
+		 * The run's u of speed, drag and trim is its channel's whole u,
+		 * here sqrt(u_A^2 + u_B^2) (no zero record, hysteresis 0), to
+		 * 1e-12 relative; u_B = 1e-4 (put_cal_line) is not left out.
+		 */
+		for (c = 0; c < 3; c++) {
+			const struct reduce_stats *st = &r->chan[c].st;
+			double want = c == 0 ? r->u_speed_mps : c == 1 ? r->u_drag_n : r->u_trim_deg;
+			assert_true(fabs(st->u_b / 1e-4 - 1) < 1e-12);
+			assert_true(fabs(want / hypot(st->u_a, st->u_b) - 1) < 1e-12);
+		}
+		/*
+		 * Below planing Re is on the static waterline length L_WL (the
+		 * vehicle file's 9.9 m at full scale over lambda), not the hull's
+		 * overall length: V L_WL / nu to 1e-12.
+		 */
+		if (strcmp(r->wetted_ref, "static") == 0) {
+			n_static++;
+			assert_true(fabs(r->nd.re / (r->speed_mps * mi.lwl_m / r->viscosity_m2ps) - 1) <
+			    1e-12);
+		}
+		assert_int_equal(db_run_result_get(db, truth[k].run_id, &rr, &e), 0);
+		assert_true(rr.speed_mps == r->speed_mps && rr.u_speed_mps == r->u_speed_mps);
+		assert_true(rr.drag_n == r->drag_n && rr.u_drag_n == r->u_drag_n);
+		assert_true(rr.trim_deg == r->trim_deg && rr.u_trim_deg == r->u_trim_deg);
+		assert_true(rr.water_temperature_c == r->water_temperature_c);
+		assert_true(rr.density_kgpm3 == r->density_kgpm3);
+		assert_true(rr.viscosity_m2ps == r->viscosity_m2ps);
+		assert_true(rr.fn_vol == r->nd.fn_vol && rr.fn_l == r->nd.fn_l && rr.re == r->nd.re);
+		assert_true(rr.c_t == r->nd.c_t && rr.c_f == r->nd.c_f);
+		assert_true(rr.r_over_w == r->nd.r_over_w && rr.u_r_over_w == r->u_r_over_w);
+		assert_int_equal(rr.repeat_group, r->repeat_group);
+		assert_int_equal(db_comparison_get(db, truth[k].run_id, &cmp, &e), 0);
+		assert_true(cmp.r_over_w_pred == r->r_over_w_pred);
+		assert_true(cmp.trim_deg_pred == r->trim_deg_pred);
+		assert_true(cmp.d_r_over_w == r->nd.r_over_w - r->r_over_w_pred);
+		assert_true(cmp.d_trim_deg == r->trim_deg - r->trim_deg_pred);
+	}
+	db_close(db);
+	assert_int_equal(n_static, 1);
+	report_data_free(&d);
+}
+
+/*
+ * A run reduced once and left out the next time (here: an operator's
+ * window of 2 samples set in between) has its earlier result removed
+ * (db_run_result_delete: result, channel statistics and comparison), so
+ * no stored number stands for a run the report now leaves out.
+ */
+static void
+test_left_out_result_removed(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5) };
+	struct run_truth truth[1];
+	struct report_data d;
+	struct db_run_result rr;
+	struct db_comparison cmp;
+	struct util_err e;
+	struct db *db;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 1, truth);
+	d = build_ok(1);
+	assert_true(d.runs[0].usable);
+	report_data_free(&d);
+	util_err_clear(&e);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(db_run_result_get(db, truth[0].run_id, &rr, &e), 0);
+	assert_int_equal(db_window_set_operator(db, truth[0].run_id, 3.0, 3.01, &e), 0);
+	db_close(db);
+	d = build_ok(1);
+	assert_false(d.runs[0].usable);
+	report_data_free(&d);
+	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+	assert_int_equal(db_run_result_get(db, truth[0].run_id, &rr, &e), 1);
+	assert_int_equal(db_comparison_get(db, truth[0].run_id, &cmp, &e), 1);
+	db_close(db);
+}
+
+/* What report_session_build says on its progress channel, all of it. */
+static char said[4096];
+
+static void
+say(const char *msg)
+{
+	size_t n = strlen(said);
+	snprintf(said + n, sizeof said - n, "%s\n", msg);
+}
+
+/*
+ * The session's lambda against the vehicle file's 15.28: 15.36 (0.52 %
+ * off) is warned about, 15.29 (0.065 %) is not: the tolerance is 0.1 %
+ * (README report: a session that records another lambda is warned of).
+ */
+static void
+test_scale_warning_threshold(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5) };
+	static const double lam[] = { 15.36, 15.29 };
+	struct run_truth truth[1];
+	struct report_data d;
+	struct report_opts o;
+	struct util_err e;
+	struct db *db;
+	size_t k;
+
+	(void)state;
+	for (k = 0; k < 2; k++) {
+		make_db("fresh", 15.0, lam[k], NULL, rs, 1, truth);
+		util_err_clear(&e);
+		assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
+		report_opts_default(&o);
+		o.progress = say;
+		said[0] = '\0';
+		memset(&d, 0, sizeof d);
+		assert_int_equal(report_session_build(db, 1, &o, &d, &e), 0);
+		db_close(db);
+		print_message("lambda %g: %s", lam[k], strstr(said, "warning") ? strstr(said, "warning") :
+		    "no warning\n");
+		if (k == 0)
+			assert_non_null(strstr(said, "warning: session 1 records scale 15.36 but the "
+			    "vehicle file's is 15.28"));
+		else
+			assert_null(strstr(said, "records scale"));
+		report_data_free(&d);
+	}
 }
 
 /*
@@ -950,10 +1369,12 @@ test_water_out_of_table(void **state)
  * per cent; the old u left the term out, 0).
  */
 static void
-test_zero_record_u_a(void **state)
+zero_record_u_a_check(const struct chan_spec *drag)
 {
-	static const struct run_spec rs[] = {
-		{ 0.0, 3, { CH_SPEED, CH_DRAG, CH_TRIM }, NAN, 1 }, PLAIN(1.5), PLAIN(2.7),
+	const struct run_spec rs[] = {
+		{ 0.0, 3, { CH_SPEED, *drag, CH_TRIM }, NAN, 1 },
+		{ 1.5, 3, { CH_SPEED, *drag, CH_TRIM }, NAN, 0 },
+		{ 2.7, 3, { CH_SPEED, *drag, CH_TRIM }, NAN, 0 },
 	};
 	struct run_truth truth[3];
 	struct report_data d;
@@ -965,7 +1386,6 @@ test_zero_record_u_a(void **state)
 	int64_t first;
 	double m = 0, ss = 0, u0;
 
-	(void)state;
 	make_db("fresh", 15.0, 15.28, NULL, rs, 3, truth);
 	util_err_clear(&e);
 	assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
@@ -996,6 +1416,31 @@ test_zero_record_u_a(void **state)
 		assert_true(fabs(r->drag_n - truth[k + 1].drag_n) <= 4 * r->u_drag_n);
 	}
 	report_data_free(&d);
+}
+
+static void
+test_zero_record_u_a(void **state)
+{
+	static const struct chan_spec drag = CH_DRAG;
+
+	(void)state;
+	zero_record_u_a_check(&drag);
+}
+
+/*
+ * The same with the drag recorded in kgf (1/g_n kgf per V, 1 V per N, so
+ * the same volts as above): u_zero, computed through the record's own
+ * slope in kgf, is brought to N with the channel's values, so the zero
+ * term is again s_zero / sqrt(n) in N (1.4 mN), not that over g_n
+ * (0.14 mN, 30 % tolerance as above).
+ */
+static void
+test_zero_record_u_a_kgf(void **state)
+{
+	static const struct chan_spec drag = { "drag", "kgf", 1 / G_N, 1 / G_N, 0 };
+
+	(void)state;
+	zero_record_u_a_check(&drag);
 }
 
 /*
@@ -1348,7 +1793,23 @@ test_negative_r_over_w(void **state)
 		char *yr;
 		p += strlen("$TEST << EOD\n");
 		while (strncmp(p, "EOD\n", 4) != 0) {
+			const struct report_run *rn;
+			double want_y, want_dy;
 			assert_int_equal(sscanf(p, "%lf %lf %lf", &x, &y, &dy), 3);
+			assert_true(n < 3);
+			/*
+			 * Each point is its run's value and its error bar U = 2u
+			 * (the test value's own, at full scale the extrapolated
+			 * one's), printed to 9 digits: to 1e-8 relative.
+			 */
+			rn = &d.runs[n];
+			want_y = fig % 2 ? rn->trim_deg : fig ? rn->ship.r_over_w : rn->nd.r_over_w;
+			want_dy = 2 * (fig % 2 ? rn->u_trim_deg : fig ? rn->ship_u_r_over_w :
+			    rn->u_r_over_w);
+			assert_true(fabs(x - (fig > 1 ? rn->ship.fn_vol : rn->nd.fn_vol)) <=
+			    1e-8 * fabs(x));
+			assert_true(fabs(y - want_y) <= 1e-8 * fabs(want_y));
+			assert_true(fabs(dy - want_dy) <= 1e-8 * want_dy);
 			lo_pt = fmin(lo_pt, y - dy);
 			n++;
 			p = strchr(p, '\n') + 1;
@@ -1361,7 +1822,8 @@ test_negative_r_over_w(void **state)
 		assert_int_equal(sscanf(yr, "set yrange [%lf:", &lo_range), 1);
 		print_message("%s R/W: lowest y - U %.6g, y range from %.6g\n", fig ? "ship" : "model",
 		    lo_pt, lo_range);
-		assert_true(lo_pt < 0 && lo_range <= lo_pt);
+		/* below it, not on the frame, where the lowest bar's end would be hidden */
+		assert_true(lo_pt < 0 && lo_range < lo_pt);
 	}
 	assert_int_equal(fig, 4);
 	free(txt);
@@ -2836,6 +3298,14 @@ main(void)
 		cmocka_unit_test(test_roughness_same_both_sides),
 		cmocka_unit_test(test_extrapolation_friction_line),
 		cmocka_unit_test(test_clipped_drag_left_out),
+		cmocka_unit_test(test_clipped_low_and_thermometer),
+		cmocka_unit_test(test_channels_first_and_common_part),
+		cmocka_unit_test(test_operator_window_edges),
+		cmocka_unit_test(test_prediction_session_water),
+		cmocka_unit_test(test_events_order_and_cap),
+		cmocka_unit_test(test_stored_is_shown),
+		cmocka_unit_test(test_left_out_result_removed),
+		cmocka_unit_test(test_scale_warning_threshold),
 		cmocka_unit_test(test_units_checked),
 		cmocka_unit_test(test_units_u_b_stored),
 		cmocka_unit_test(test_u_r_over_w_own_g),
@@ -2846,6 +3316,7 @@ main(void)
 		cmocka_unit_test(test_scale_printed_as_used),
 		cmocka_unit_test(test_water_out_of_table),
 		cmocka_unit_test(test_zero_record_u_a),
+		cmocka_unit_test(test_zero_record_u_a_kgf),
 		cmocka_unit_test(test_u_at_reading),
 		cmocka_unit_test(test_planing_running_surface),
 		cmocka_unit_test(test_negative_r_over_w),
