@@ -310,6 +310,167 @@ test_writers_and_hostile_text(void **state)
 	report_data_free(&d);
 }
 
+/*
+ * The numbers of the error summary and of the speed sentence as printed,
+ * worked out here from fill()'s definitions rather than by reduce.c: the
+ * usable runs 1-6 have R/W_test r = 1.5 V / (1.805 9.81) and R/W_pred
+ * 1.1 r, except run 3 (id 102), given r - 0.03, the largest error; u(R/W)
+ * = 0.05 / (1.805 9.81) each.  The R/W row is n 6, the mean of e = test -
+ * pred, of |e|, sqrt(mean e^2), max |e| and its run, 100 mean |e| / |pred|
+ * (%) and sqrt(mean (e / 2u)^2), at the cell's 4, 1 and 2 decimals.
+ * u(R/W_pred) from u(V) is 0.001 on runs 1-6 and 0.003 on run 4 (id 103),
+ * the largest: the sentence gives it, that run's u(R/W) 0.0028 and
+ * hypot(0.0028, 0.003) = 0.0041 (%.2g); runs 2 and 5 straddle take-off,
+ * told as '2 runs (run 2 first)'.  Trim and full scale below.
+ */
+static void
+test_tables_by_hand(void **state)
+{
+	struct report_data d;
+	struct util_err err;
+	char row[300], *md;
+	double se = 0, sa = 0, s2 = 0, srel = 0, su = 0, u, sus = 0, srel_t = 0;
+	char *p;
+	size_t i, len;
+
+	(void)state;
+	fill(&d);
+	d.runs[2].r_over_w_pred = d.runs[2].nd.r_over_w - 0.03;
+	for (i = 0; i < 6; i++) {
+		d.runs[i].u_r_over_w_pred_speed = i == 3 ? 0.003 : 0.001;
+		d.runs[i].u_pred_speed_straddles = i == 1 || i == 4;
+		d.runs[i].ship_u_r_over_w = 0.5 * d.runs[i].u_r_over_w;
+	}
+	d.pred_ship.n = 0;	/* no full-scale curve: the span is the test points' own */
+	d.runs[0].nd.c_t = 0.0123;
+	d.runs[0].nd.c_f = 0.00456;
+	assert_int_equal(report_data_summarise(&d, 0.01), 0);
+	for (i = 0; i < 6; i++) {
+		double v = 1.0 + 0.6 * (double)(i / 2), r = 1.5 * v / (1.805 * 9.81);
+		double pr = i == 2 ? r - 0.03 : 1.1 * r, e = r - pr;
+		u = 0.05 / (1.805 * 9.81);
+		se += e;
+		sa += fabs(e);
+		s2 += e * e;
+		srel += fabs(e) / fabs(pr);
+		su += (e / (2 * u)) * (e / (2 * u));
+		/* full scale: test 0.8 r, pred 0.85 r, U = 2 (u / 2); trim: test - pred 0.2 */
+		sus += (0.05 * r / u) * (0.05 * r / u);
+		srel_t += 0.2 / (2 + v - 0.2);
+	}
+	util_err_clear(&err);
+	if (report_figures_write(&d, tmpdir, NULL, &err) != 0)
+		fail_msg("figures: %s", err.msg);
+	assert_int_equal(report_docs_write(&d, tmpdir, &err), 0);
+	md = slurp("report.md", &len);
+	snprintf(row, sizeof row, "| R/W, model scale | 6 | %.4f | %.4f | %.4f | %.4f | run 3 (id 102) "
+	    "| %.1f %% | %.2f |", se / 6, sa / 6, sqrt(s2 / 6), 0.03, 100 * srel / 6, sqrt(su / 6));
+	print_message("expected %s\n", row);
+	assert_non_null(strstr(md, row));
+	snprintf(row, sizeof row, "largest at run 4, %.2g against that run's test u(R/W) %.2g, so "
+	    "the difference's u there is %.2g", 0.003, u, sqrt(u * u + 0.003 * 0.003));
+	print_message("expected %s\n", row);
+	assert_non_null(strstr(md, row));
+	assert_non_null(strstr(md, "Not computed for 2 runs (run 2 first)"));
+	/*
+	 * Trim: every error 0.2 deg (the largest a tie, its run not checked)
+	 * with U = 2 x 0.05 deg, so 2.00 in units of U; full scale: the RMS of
+	 * 0.05 r / U with the runs' own full-scale U = u(R/W).
+	 */
+	assert_non_null(p = strstr(md, "| trim (deg), model scale | 6 | 0.200 | 0.200 | 0.200 | "
+	    "0.200 | run "));
+	snprintf(row, sizeof row, ") | %.1f %% | 2.00 |\n", 100 * srel_t / 6);
+	print_message("expected %s", row);
+	assert_non_null(strstr(p, row));
+	assert_true(strstr(p, row) < strchr(p, '\n'));
+	snprintf(row, sizeof row, " %% | %.2f |\n", sqrt(sus / 6));
+	print_message("expected %s", row);
+	assert_non_null(p = strstr(p, "| R/W, full scale (2-D extrapolated) | 6 |"));
+	assert_non_null(strstr(p, row));
+	assert_true(strstr(p, row) < strchr(p, '\n') + 1);
+	/*
+	 * The full-scale trim figure's error-bar sentence, with no curve: the
+	 * span is from the lowest point's trim - U to the highest's + U, 2.9 to
+	 * 4.3 deg (trims 3.0 to 4.2, U 0.1), so U is 7.1 % of it (%.2g).
+	 */
+	assert_non_null(strstr(md, "at most 0.1 deg (run 1), 7.1 % of the trim span of the data."));
+	free(md);
+	/*
+	 * The CSV files' columns in README's order, each number to 9
+	 * significant digits (%.9g): run 1 (id 100), Fn_vol 1 / 1.093 =
+	 * 0.914913083 (fill() leaves Fn_L and Re 0; C_T and C_F set here), its
+ * relative error (test - pred) / pred = -0.1 / 1.1;
+	 * run 2's window is the operator's, run 1's the detection's.
+	 */
+	{
+		const struct report_run *r = &d.runs[0];
+		char *csv = slurp("comparison.csv", &len);
+		snprintf(row, sizeof row, "\n100,1,1,0.914913083,%.9g,%.9g,3,2.8,%.9g,0.05,%.9g,%.9g,",
+		    r->nd.r_over_w, r->r_over_w_pred, r->u_r_over_w, r->nd.r_over_w - r->r_over_w_pred,
+		    -0.1 / 1.1);
+		print_message("expected %s\n", row + 1);
+		assert_non_null(strstr(csv, row));
+		free(csv);
+		csv = slurp("runs.csv", &len);
+		snprintf(row, sizeof row, "\n100,1,ok,1,,1,2,6,auto,2.1,6.1,1,0.002,1.5,0.05,3,0.05,15,"
+		    "999.1026,1.1386e-06,0.914913083,0,0,0.0123,0.00456,%.9g,%.9g,1,", r->nd.r_over_w,
+		    r->u_r_over_w);
+		print_message("expected %s\n", row + 1);
+		assert_non_null(strstr(csv, row));
+		assert_non_null(strstr(csv, "\n101,2,ok,1,,1,2,6,operator,2.1,6.1,"));
+		free(csv);
+	}
+	report_data_free(&d);
+}
+
+/*
+ * The R/W axis of a comparison figure reaches below the lowest error bar,
+ * not only the lowest point: run 1 at R/W -0.001 with U = 2 x 0.05 = 0.1
+ * (a bar longer than 3 % of the span, which the margin below the lowest
+ * point alone would cut) needs the axis from below -0.101.  The script is
+ * captured through a TANK_GNUPLOT that copies its input to gnuplot.
+ */
+static void
+test_figure_bar_inside(void **state)
+{
+	struct report_data d;
+	struct util_err err;
+	char wrap[300], cap[300], *txt, *old, *p;
+	double lo;
+	FILE *f;
+
+	(void)state;
+	fill(&d);
+	d.runs[0].nd.r_over_w = -0.001;
+	d.runs[0].u_r_over_w = 0.05;
+	snprintf(wrap, sizeof wrap, "%s/gpcap.sh", tmpdir);
+	snprintf(cap, sizeof cap, "%s/captured.gp", tmpdir);
+	assert_non_null(f = fopen(wrap, "w"));
+	fprintf(f, "#!/bin/sh\ntee -a '%s' | gnuplot\n", cap);
+	fclose(f);
+	assert_int_equal(chmod(wrap, 0755), 0);
+	old = getenv("TANK_GNUPLOT");
+	old = old ? strdup(old) : NULL;
+	setenv("TANK_GNUPLOT", wrap, 1);
+	util_err_clear(&err);
+	assert_int_equal(report_figures_write(&d, tmpdir, NULL, &err), 0);
+	if (old) {
+		setenv("TANK_GNUPLOT", old, 1);
+		free(old);
+	} else
+		unsetenv("TANK_GNUPLOT");
+	assert_non_null(txt = util_read_file(cap, NULL, &err));
+	/* the first script is resistance.*, model scale */
+	assert_non_null(p = strstr(txt, "set yrange ["));
+	assert_int_equal(sscanf(p, "set yrange [%lf:", &lo), 1);
+	print_message("R/W axis from %.6g, lowest bar end %.6g\n", lo, -0.001 - 0.1);
+	assert_true(lo < -0.001 - 0.1);
+	free(txt);
+	unlink(cap);
+	unlink(wrap);
+	report_data_free(&d);
+}
+
 static void
 test_gnuplot_failures(void **state)
 {
@@ -322,6 +483,17 @@ test_gnuplot_failures(void **state)
 	assert_int_equal(gnuplot_run(tmpdir, bad, strlen(bad), warn, sizeof warn, &err), -1);
 	assert_non_null(strstr(err.msg, "exit 1"));
 	assert_non_null(strstr(err.msg, "undefined function"));
+	/*
+	 * An error gnuplot reports with the command echoed above a caret line
+	 * (here its second line): the message is the one below the caret, not
+	 * the echo (gnuplot 5.4: "gnuplot> plot ...", "^", "line 0: ...").
+	 */
+	{
+		const char bad2[] = "set xrange [0:1]\nplot sin(x) with nosuchstyle\n";
+		util_err_clear(&err);
+		assert_int_equal(gnuplot_run(tmpdir, bad2, strlen(bad2), warn, sizeof warn, &err), -1);
+		assert_non_null(strstr(err.msg, "unrecognized plot type"));
+	}
 	/* A gnuplot that is not there. */
 	old = getenv("TANK_GNUPLOT");
 	setenv("TANK_GNUPLOT", "/nonexistent/gnuplot", 1);
@@ -342,7 +514,43 @@ test_gnuplot_failures(void **state)
 		memset(s, '#', big);
 		assert_int_equal(gnuplot_run(tmpdir, s, big, warn, sizeof warn, &err), -1);
 		assert_non_null(strstr(err.msg, "exit 3"));
+		/*
+		 * One that exits 0 without reading its script drew nothing of
+		 * it; one killed by a signal has no exit status to trust (its
+		 * WEXITSTATUS reads 0).  Both fail, saying which.
+		 */
+		f = fopen(fake, "w");
+		assert_non_null(f);
+		fputs("#!/bin/sh\nexit 0\n", f);
+		fclose(f);
+		util_err_clear(&err);
+		assert_int_equal(gnuplot_run(tmpdir, s, big, warn, sizeof warn, &err), -1);
+		assert_non_null(strstr(err.msg, "exited before reading its whole script"));
+		f = fopen(fake, "w");
+		assert_non_null(f);
+		fputs("#!/bin/sh\ncat > /dev/null\nkill -KILL $$\n", f);
+		fclose(f);
+		util_err_clear(&err);
+		assert_int_equal(gnuplot_run(tmpdir, bad, strlen(bad), warn, sizeof warn, &err), -1);
+		assert_non_null(strstr(err.msg, "killed by signal 9"));
 		free(s);
+	}
+	/* What a gnuplot that succeeds says on stderr is passed back, its first line. */
+	f = fopen(fake, "w");
+	assert_non_null(f);
+	fputs("#!/bin/sh\ncat > /dev/null\necho 'Warning: a warning' >&2\necho more >&2\n", f);
+	fclose(f);
+	util_err_clear(&err);
+	assert_int_equal(gnuplot_run(tmpdir, bad, strlen(bad), warn, sizeof warn, &err), 0);
+	assert_string_equal(warn, "Warning: a warning");
+	/* A directory it cannot enter: the child exits 126 before exec, said as such. */
+	{
+		char gone[200];
+		snprintf(gone, sizeof gone, "%s/no-such-dir", tmpdir);
+		util_err_clear(&err);
+		assert_int_equal(gnuplot_run(gone, bad, strlen(bad), warn, sizeof warn, &err), -1);
+		assert_non_null(strstr(err.msg, "cannot run"));
+		assert_non_null(strstr(err.msg, "(exit 126)"));
 	}
 	if (old)
 		setenv("TANK_GNUPLOT", old, 1);
@@ -527,6 +735,8 @@ main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_writers_and_hostile_text),
 		cmocka_unit_test(test_gnuplot_failures),
+		cmocka_unit_test(test_tables_by_hand),
+		cmocka_unit_test(test_figure_bar_inside),
 		cmocka_unit_test(test_db_windows_results),
 		cmocka_unit_test(test_db_stamps),
 	};
