@@ -715,7 +715,8 @@ test_operator_window_edges(void **state)
 /*
  * The model-scale comparison is the prediction in the session's measured
  * water (25 C here, where the vehicle file's model water is
- * fresh at 15 C): each run's at its measured speed, and the curve of
+ * fresh at 15 C): each run's at its measured speed (and the full-scale
+ * prediction at its ship speed, trim in degrees), and the curve of
  * Figs 13-14, whose point i at Fn_vol 1.1 max(Fn_vol) (i + 1) / 120
  * (README report: the tested range and a little beyond) is
  * predict_point_at at vehicle_speed_at_fn's speed with the ITTC water at
@@ -731,7 +732,7 @@ test_prediction_session_water(void **state)
 	struct util_err e;
 	struct vehicle *veh;
 	struct water_props w25, w15;
-	struct predict_opts po, po15;
+	struct predict_opts po, po15, pf;
 	double fn_max = 0;
 	size_t i, n_cmp = 0, n_differ = 0;
 
@@ -760,6 +761,13 @@ test_prediction_session_water(void **state)
 		    r->r_over_w_pred, pp.r_over_w, p15.r_over_w);
 		assert_true(fabs(r->r_over_w_pred / pp.r_over_w - 1) < 1e-12);
 		assert_true(fabs(p15.r_over_w / pp.r_over_w - 1) > 1e-6);
+		/* the full-scale prediction at the ship speed, its trim in degrees */
+		predict_opts_default(&pf);
+		assert_true(r->ship_ok);
+		assert_true(predict_point_at(veh, PREDICT_FULL, r->ship.speed_mps, &pf, &pp) >= 0 &&
+		    pp.status >= 0);
+		assert_true(fabs(r->ship_r_over_w_pred / pp.r_over_w - 1) < 1e-12);
+		assert_true(fabs(r->ship_trim_deg_pred / (pp.trim_rad * DEG) - 1) < 1e-12);
 	}
 	assert_int_equal(d.pred_model.n, 120);
 	for (i = 0; i < d.pred_model.n; i++) {

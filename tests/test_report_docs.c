@@ -340,6 +340,13 @@ test_tables_by_hand(void **state)
 		d.runs[i].u_r_over_w_pred_speed = i == 3 ? 0.003 : 0.001;
 		d.runs[i].u_pred_speed_straddles = i == 1 || i == 4;
 		d.runs[i].ship_u_r_over_w = 0.5 * d.runs[i].u_r_over_w;
+		/* a drag channel: u_A 0.03 on N_eff 5, u_B 0.04 on a fit's 10 dof, u 0.05 */
+		snprintf(d.runs[i].chan[0].quantity, sizeof d.runs[i].chan[0].quantity, "drag");
+		d.runs[i].chan[0].st.u_a = 0.03;
+		d.runs[i].chan[0].st.n_eff = 5;
+		d.runs[i].chan[0].st.u_b = 0.04;
+		d.runs[i].chan[0].calib_dof = 10;
+		d.runs[i].chan[0].st.u = 0.05;
 	}
 	d.pred_ship.n = 0;	/* no full-scale curve: the span is the test points' own */
 	d.runs[0].nd.c_t = 0.0123;
@@ -372,6 +379,11 @@ test_tables_by_hand(void **state)
 	print_message("expected %s\n", row);
 	assert_non_null(strstr(md, row));
 	assert_non_null(strstr(md, "Not computed for 2 runs (run 2 first)"));
+	/* Welch-Satterthwaite (GUM G.4.1): 0.05^4 / (0.03^4 / 4 + 0.04^4 / 10) = 13.6 */
+	snprintf(row, sizeof row, " drag %.0f (run 1), k = 2 covering",
+	    pow(0.05, 4) / (pow(0.03, 4) / 4 + pow(0.04, 4) / 10));
+	print_message("expected%s\n", row);
+	assert_non_null(strstr(md, row));
 	/*
 	 * Trim: every error 0.2 deg (the largest a tie, its run not checked)
 	 * with U = 2 x 0.05 deg, so 2.00 in units of U; full scale: the RMS of
