@@ -340,11 +340,16 @@ test_tables_by_hand(void **state)
 		d.runs[i].u_r_over_w_pred_speed = i == 3 ? 0.003 : 0.001;
 		d.runs[i].u_pred_speed_straddles = i == 1 || i == 4;
 		d.runs[i].ship_u_r_over_w = 0.5 * d.runs[i].u_r_over_w;
-		/* a drag channel: u_A 0.03 on N_eff 5, u_B 0.04 on a fit's 10 dof, u 0.05 */
-		snprintf(d.runs[i].chan[0].quantity, sizeof d.runs[i].chan[0].quantity, "drag");
-		d.runs[i].chan[0].st.u_a = 0.03;
-		d.runs[i].chan[0].st.n_eff = 5;
-		d.runs[i].chan[0].st.u_b = 0.04;
+		/*
+		 * Runs 1-3: a speed channel of u_B alone, 0.05 on a fit's 10 dof
+		 * (N_eff 1: no u_A term); runs 4-6: a drag channel, u_A 0.03 on
+		 * N_eff 5, u_B 0.04 on 10 dof, u 0.05.
+		 */
+		snprintf(d.runs[i].chan[0].quantity, sizeof d.runs[i].chan[0].quantity, "%s",
+		    i < 3 ? "speed" : "drag");
+		d.runs[i].chan[0].st.u_a = i < 3 ? 0 : 0.03;
+		d.runs[i].chan[0].st.n_eff = i < 3 ? 1 : 5;
+		d.runs[i].chan[0].st.u_b = i < 3 ? 0.05 : 0.04;
 		d.runs[i].chan[0].calib_dof = 10;
 		d.runs[i].chan[0].st.u = 0.05;
 	}
@@ -379,8 +384,14 @@ test_tables_by_hand(void **state)
 	print_message("expected %s\n", row);
 	assert_non_null(strstr(md, row));
 	assert_non_null(strstr(md, "Not computed for 2 runs (run 2 first)"));
-	/* Welch-Satterthwaite (GUM G.4.1): 0.05^4 / (0.03^4 / 4 + 0.04^4 / 10) = 13.6 */
-	snprintf(row, sizeof row, " drag %.0f (run 1), k = 2 covering",
+	/*
+	 * Welch-Satterthwaite (GUM G.4.1): speed 10 dof, where Student's t
+	 * gives P(|t| < 2) = 0.9266 and t(0.975) = 2.228 (any t table; GUM
+	 * Table G.2); drag 0.05^4 / (0.03^4 / 4 + 0.04^4 / 10) = 13.6.
+	 */
+	assert_non_null(strstr(md, " speed 10 (run 1), k = 2 covering 92.7 % (95 % needs "
+	    "k = 2.23);"));
+	snprintf(row, sizeof row, " drag %.0f (run 4), k = 2 covering",
 	    pow(0.05, 4) / (pow(0.03, 4) / 4 + pow(0.04, 4) / 10));
 	print_message("expected%s\n", row);
 	assert_non_null(strstr(md, row));
