@@ -385,6 +385,12 @@ test_tables_by_hand(void **state)
 	assert_non_null(strstr(md, row));
 	assert_non_null(strstr(md, "Not computed for 2 runs (run 2 first)"));
 	/*
+	 * The Runs table shows U = 2u after each value (run 1: u(V) 0.002 m/s,
+	 * u(R) 0.05 N, u(trim) 0.05 deg, u(R/W) 0.05 / (1.805 9.81) = 0.00282).
+	 */
+	assert_non_null(strstr(md, "| 1.0000 ± 0.0040 | 1.5000 ± 0.1000 | 3.000 ± 0.100 | 0.9149 |"));
+	assert_non_null(strstr(md, "| 0.0847 ± 0.0056 | 1 |"));
+	/*
 	 * Welch-Satterthwaite (GUM G.4.1): speed 10 dof, where Student's t
 	 * gives P(|t| < 2) = 0.9266 and t(0.975) = 2.228 (any t table; GUM
 	 * Table G.2); drag 0.05^4 / (0.03^4 / 4 + 0.04^4 / 10) = 13.6.
