@@ -1108,6 +1108,28 @@ test_spray_guards(void **state)
 	assert_int_equal(spray_whisker(14, 2.4, 18 * DEG, 0, 1025, 1.19e-6, &s), HYDRO_EINVAL);
 }
 
+/*
+ * The 2-D extrapolation's input both scaling tests start from: a model
+ * of 0.648 m and 0.09 m^2 at 3 m/s, 1:15.28, in fresh water at 15 C
+ * (ITTC 7.5-02-01-03: 999.1026 kg/m^3, 1.1386e-6 m^2/s), the ship in
+ * 1025 kg/m^3 and 1.19e-6 m^2/s; ITTC-57, no Delta C_F or C_A, no
+ * resistance yet.
+ */
+static void
+extrap_in_model(struct scaling_extrap_in *in)
+{
+	memset(in, 0, sizeof(*in));
+	in->scale = 15.28;
+	in->speed_model_mps = 3.0;
+	in->length_model_m = 0.648;
+	in->wetted_model_m2 = 0.09;
+	in->density_model_kgpm3 = 999.1026;
+	in->viscosity_model_m2ps = 1.1386e-6;
+	in->density_ship_kgpm3 = 1025;
+	in->viscosity_ship_m2ps = 1.19e-6;
+	in->line = FRICTION_ITTC57;
+}
+
 static void
 test_scaling(void **state)
 {
@@ -1129,17 +1151,8 @@ test_scaling(void **state)
 	 * 2-D extrapolation round trip: a model whose C_T is C_F + 0.004 gives a
 	 * ship with C_T = C_FS + 0.004 + dcf (k = 0).
 	 */
-	in.scale = 15.28;
-	in.speed_model_mps = 3.0;
-	in.length_model_m = 0.648;
-	in.wetted_model_m2 = 0.09;
-	in.density_model_kgpm3 = 999.1026;
-	in.viscosity_model_m2ps = 1.1386e-6;
-	in.density_ship_kgpm3 = 1025;
-	in.viscosity_ship_m2ps = 1.19e-6;
-	in.line = FRICTION_ITTC57;
+	extrap_in_model(&in);
 	in.dcf = 0.0002;
-	in.ca = 0;
 	{
 		double re = 3.0 * 0.648 / 1.1386e-6, cfm;
 
@@ -1205,16 +1218,7 @@ test_scaling_refusals(void **state)
 	assert_int_equal(scaling_factors_at(INFINITY, 1025, 999.1026, &sf), HYDRO_EINVAL);
 	assert_int_equal(scaling_factors_at(15.28, 1025, 0, &sf), HYDRO_EINVAL);
 	assert_int_equal(scaling_factors_at(15.28, 0, 999.1026, &sf), HYDRO_EINVAL);
-	memset(&in, 0, sizeof(in));
-	in.scale = 15.28;
-	in.speed_model_mps = 3.0;
-	in.length_model_m = 0.648;
-	in.wetted_model_m2 = 0.09;
-	in.density_model_kgpm3 = 999.1026;
-	in.viscosity_model_m2ps = 1.1386e-6;
-	in.density_ship_kgpm3 = 1025;
-	in.viscosity_ship_m2ps = 1.19e-6;
-	in.line = FRICTION_ITTC57;
+	extrap_in_model(&in);
 	in.r_model_n = 10;
 	assert_int_equal(scaling_extrapolate_2d(&in, &o), HYDRO_OK);
 	bad = in;
