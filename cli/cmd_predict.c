@@ -490,6 +490,19 @@ cmd_predict(int argc, char **argv)
 		case 'F':
 			if (add_range(sp, &n, optarg, c == 'F', is_fn, c == 'F' ? "--fn" : "--speeds",
 			    opt_of, arg_of) != 0) {
+				double a, b, step;
+
+				/*
+				 * A good range that passes the limit with the points
+				 * before it is one too many, not a bad range: it said
+				 * "'0:1:1' is not A:B:STEP" after 9999 --speed.
+				 */
+				if (util_parse_range(optarg, &a, &b, &step) == 0 && a >= 0) {
+					fprintf(stderr, "tank predict: --%s %s: more than %d points in "
+					    "all (--speed, --speeds and --fn together)\n", c == 'F' ?
+					    "fn" : "speeds", optarg, MAX_POINTS);
+					return 2;
+				}
 				fprintf(stderr, "tank predict: --%s: '%s' is not A:B:STEP (A >= 0, "
 				    "B >= A, STEP > 0, at most %d points)\n", c == 'F' ? "fn" :
 				    "speeds", optarg, MAX_POINTS);

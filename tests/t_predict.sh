@@ -310,4 +310,21 @@ $tank predict --csv $many --speed 0.5 >"$tmp/o" 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] && [ ! -s "$tmp/o" ] &&
 	grep -qx 'tank predict: --speed 0.5: more than 10000 points in all (--speed, --speeds and --fn together)' "$tmp/err" ||
 	fail "10001 points: exit $rc: $(cat "$tmp/err")"
+# ... and a good range that passes the limit with the points before it is
+# one too many, not "'0:1:1' is not A:B:STEP": after 9999 --speed, --speeds
+# 0:0:1 (one point) is taken and 0:1:1 (two) refused, as is --fn 0:1:1;
+# a range of 10001 points alone too (0:100:0.01)
+many=$(awk 'BEGIN { while (n++ < 9999) printf "--speed 0 " }')
+# shellcheck disable=SC2086
+[ "$($tank predict --csv $many --speeds 0:0:1 | wc -l)" -eq 10001 ] || fail "9999 + 1 points not taken"
+for r in "speeds 0:1:1" "fn 0:1:1"; do
+	# shellcheck disable=SC2086
+	$tank predict --csv $many --$r >"$tmp/o" 2>"$tmp/err"; rc=$?
+	[ $rc -eq 2 ] && [ ! -s "$tmp/o" ] &&
+		grep -qx "tank predict: --$r: more than 10000 points in all (--speed, --speeds and --fn together)" "$tmp/err" ||
+		fail "9999 + --$r: exit $rc: $(cat "$tmp/err")"
+done
+$tank predict --csv --speeds 0:100:0.01 >"$tmp/o" 2>"$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -qx 'tank predict: --speeds 0:100:0.01: more than 10000 points in all (--speed, --speeds and --fn together)' "$tmp/err" ||
+	fail "--speeds of 10001 points: exit $rc: $(cat "$tmp/err")"
 echo "t_predict: ok"
