@@ -186,7 +186,9 @@ for bad in "--aspect-ratio 1.0001e4" "--reynolds 1.0001e10" "--reynolds 99.99"; 
 	$tank aero --csv --alpha 0:0:1 $bad >"$tmp/o" 2>"$tmp/e"; rc=$?
 	[ $rc -eq 2 ] && [ -s "$tmp/e" ] || fail "$bad: exit $rc"
 done
-[ "$($tank aero --csv --alpha 0:6.103515625:0.00006103515625 | wc -l)" -eq 100002 ] ||
+# (the flat plate in free air: the limit is the range's, whatever the
+# wing, and the default wing's 100001 angles took 10 s of make test)
+[ "$($tank aero --csv --airfoil flat --h-over-c inf --alpha 0:6.103515625:0.00006103515625 | wc -l)" -eq 100002 ] ||
 	fail "--alpha 0:6.103515625:0.00006103515625: not 100001 angles"
 # the gap closes where the wing meets the water: the flat plate with its
 # trailing edge 0.05 c up has its leading edge 0.05 - sin 5 deg = -0.037 c,
