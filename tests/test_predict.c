@@ -3360,6 +3360,153 @@ test_takeoff_scan_ends_at_fn_max(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * A water-borne point found after points without pitch equilibrium that
+ * come before any on the water is the branch the craft accelerates on,
+ * not one past a gap (predict.c: "the last point with a load on the
+ * water before the first point without pitch equilibrium"; a gap needs a
+ * water-borne point below it).  The default vehicle with LCG 0.7 m (3 m
+ * aft, test_preplaning_no_root_note's case, here from the file so the
+ * scan and its anchor agree; the wings, placed from the CG, move with
+ * it) has no trim balancing pitch at Fn_vol 2.05-2.20 (a probe of every
+ * scan point: no_equilibrium there, on the water from 2.25 to take-off
+ * at 8.848): the point below
+ * take-off must be on the water within the bisection's 1e-3 m/s below
+ * it, not the Fn_vol 2 point the search falls back on with no
+ * water-borne point at all (no_equilibrium at LCG 0.7).
+ */
+static void
+test_takeoff_gap_before_water(void **state)
+{
+	static const struct vehicle_override ov = { "hull.lcg_m", "0.7" };
+	struct vehicle *v = test_vehicle_load(&ov, 1);
+	struct predict_point p, to, below;
+
+	(void)state;
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL,
+	    2.05), NULL, &p), PREDICT_NO_EQUILIBRIUM);
+	assert_true(predict_point_at(v, PREDICT_FULL, vehicle_speed_at_fn(v, PREDICT_FULL, 2.25),
+	    NULL, &p) >= 0);
+	assert_true(p.hydro_load_n > 0 && p.status != PREDICT_NO_EQUILIBRIUM);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 12.0, 1e-3, NULL, &to, &below),
+	    PREDICT_OK);
+	assert_int_equal(to.status, PREDICT_AIRBORNE);
+	assert_true(to.fn_vol > 2.25);
+	assert_true(below.status == PREDICT_OK || below.status == PREDICT_OUT_OF_RANGE);
+	assert_true(below.hydro_load_n > 0);
+	assert_true(below.speed_mps < to.speed_mps && to.speed_mps - below.speed_mps <= 1e-3);
+	vehicle_free(v);
+}
+
+/*
+ * The take-off search bisects between the first airborne point of the
+ * scan and the scan point below it (predict.c: "scan upwards in Fn_vol
+ * steps of 0.05 for the first airborne point, then bisect between it
+ * and the water-borne point below"), not from Fn_vol 2: with a tolerance
+ * of 0.3 of the scan step (0.05 V(Fn_vol 2) / 2) that is two halvings of
+ * the last step, so take-off is one of three speeds worked out here with
+ * predict_point_at alone, and the point below it the last lower end.
+ * Any bisection keeps take-off within the tolerance; only this one gives
+ * these speeds (from Fn_vol 2, 137 steps away, the halvings fall
+ * elsewhere).
+ */
+static void
+test_takeoff_bisects_last_step(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct predict_point p, to, below;
+	double lo, hi, step, tol;
+	int k;
+
+	(void)state;
+	lo = vehicle_speed_at_fn(v, PREDICT_FULL, 2.0);
+	step = 0.05 * lo / 2.0;
+	tol = 0.3 * step;
+	/* the scan, as predict_takeoff steps it (hi += step: the same doubles) */
+	for (hi = lo + step; ; hi += step) {
+		assert_true(predict_point_at(v, PREDICT_FULL, hi, NULL, &p) >= 0);
+		if (p.status == PREDICT_AIRBORNE)
+			break;
+		lo = hi;
+		assert_true(hi < vehicle_speed_at_fn(v, PREDICT_FULL, 20.0));
+	}
+	for (k = 0; hi - lo > tol; k++) {
+		double mid = 0.5 * (lo + hi);
+
+		assert_true(predict_point_at(v, PREDICT_FULL, mid, NULL, &p) >= 0);
+		if (p.status == PREDICT_AIRBORNE) {
+			hi = mid;
+		} else {
+			assert_true(p.hydro_load_n > 0);	/* the default's branch reaches take-off */
+			lo = mid;
+		}
+	}
+	assert_int_equal(k, 2);
+	assert_int_equal(predict_takeoff(v, PREDICT_FULL, 20.0, tol, NULL, &to, &below),
+	    PREDICT_OK);
+	assert_true(to.speed_mps == hi);
+	assert_true(below.speed_mps == lo);
+	vehicle_free(v);
+}
+
+/*
+ * The resistance blend of Fn_vol 1.8 .. 2 takes a water-borne planing
+ * equilibrium only: an airborne one has no hull resistance to blend
+ * towards, and the point is no_equilibrium with "no planing trim to blend
+ * towards" (predict.c, the w2 branch).  No vehicle file tried lifts off
+ * below Fn_vol 2 (1000 kg and 600 kg hulls take off at 4.6 and 3.9), so
+ * the default vehicle's stored anchor, which the Fn_vol 2 point itself
+ * reuses, is marked airborne in memory.
+ */
+static void
+test_blend_airborne_not_taken(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct predict_point p;
+
+	(void)state;
+	assert_true(v->full.anchor.status >= 0 && !v->full.anchor.airborne);
+	assert_true(predict_point_at(v, PREDICT_FULL, v->full.anchor.speed_mps, NULL, &p) >= 0);
+	assert_true(p.status == PREDICT_OK || p.status == PREDICT_OUT_OF_RANGE);
+	assert_true(p.spray_n > 0);
+	v->full.anchor.airborne = 1;
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, v->full.anchor.speed_mps, NULL, &p),
+	    PREDICT_NO_EQUILIBRIUM);
+	assert_string_equal(p.phase, "pre-planing");
+	assert_non_null(strstr(p.range_note, "no planing trim to blend towards"));
+	vehicle_free(v);
+}
+
+/*
+ * A pre-planing point whose Fn_vol 2 anchor has no equilibrium stays
+ * no_equilibrium when its resistance blend's solve runs out of max_iter
+ * (predict.c, range_left: "no_equilibrium stays the worse"): the anchor
+ * with no root (its stored status set so in memory, since a hull with no
+ * root at Fn_vol 2 had none at 1.9 either, test_preplaning_no_root_note),
+ * max_iter 1 at Fn_vol 1.9, where the default vehicle's blend is
+ * EQUILIBRIUM_NOT_CONVERGED (checked here), must say no_equilibrium with
+ * the anchor's note, not not_converged.
+ */
+static void
+test_blend_no_equilibrium_kept(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	struct equilibrium_result r;
+	struct predict_opts o;
+	struct predict_point p;
+	double spd = vehicle_speed_at_fn(v, PREDICT_FULL, 1.9);
+
+	(void)state;
+	predict_opts_default(&o);
+	o.max_iter = 1;
+	assert_int_equal(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, o.tol_trim_rad, o.max_iter, &r), EQUILIBRIUM_NOT_CONVERGED);
+	v->full.anchor.status = HYDRO_EINVAL;
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, &o, &p), PREDICT_NO_EQUILIBRIUM);
+	assert_non_null(strstr(p.range_note, "no planing trim at Fn_vol 2 to blend towards"));
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -3420,6 +3567,10 @@ main(void)
 		cmocka_unit_test(test_laminar_keeps_allowance),
 		cmocka_unit_test(test_preplaning_savbrown_note),
 		cmocka_unit_test(test_takeoff_scan_ends_at_fn_max),
+		cmocka_unit_test(test_takeoff_gap_before_water),
+		cmocka_unit_test(test_takeoff_bisects_last_step),
+		cmocka_unit_test(test_blend_airborne_not_taken),
+		cmocka_unit_test(test_blend_no_equilibrium_kept),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
