@@ -3507,6 +3507,52 @@ test_blend_no_equilibrium_kept(void **state)
 	vehicle_free(v);
 }
 
+/*
+ * predict_sweep (predict.h: one predict_point_at each; the number of
+ * points with status < 0, or -1 on bad arguments): each good point is
+ * predict_point_at's own, the last one included; a speed
+ * predict_point_at refuses (NaN, -1 m/s) is a zeroed point with its
+ * speed, status PREDICT_EINVAL and phase "invalid", counted; no points
+ * is no bad input (0, nothing written), a negative count or no speeds
+ * a bad argument.
+ */
+static void
+test_sweep_points(void **state)
+{
+	struct vehicle *v = test_vehicle_load(NULL, 0);
+	static const double spd[4] = { 5.0, NAN, -1.0, 20.0 };
+	struct predict_point pts[4], p, untouched;
+	int i;
+
+	(void)state;
+	assert_int_equal(predict_sweep(v, PREDICT_FULL, spd, 4, NULL, pts), 2);
+	for (i = 0; i < 4; i += 3) {
+		assert_true(predict_point_at(v, PREDICT_FULL, spd[i], NULL, &p) >= 0);
+		/* field by field: a struct copy need not copy its padding */
+		assert_int_equal(pts[i].status, p.status);
+		assert_string_equal(pts[i].phase, p.phase);
+		assert_string_equal(pts[i].range_note, p.range_note);
+		assert_true(pts[i].speed_mps == spd[i] && pts[i].fn_vol == p.fn_vol);
+		assert_true(pts[i].trim_rad == p.trim_rad && pts[i].lambda == p.lambda);
+		assert_true(pts[i].r_total_n == p.r_total_n && pts[i].r_over_w == p.r_over_w);
+		assert_true(pts[i].aero_lift_n == p.aero_lift_n && pts[i].hydro_load_n == p.hydro_load_n);
+	}
+	for (i = 1; i < 3; i++) {
+		assert_int_equal(pts[i].status, PREDICT_EINVAL);
+		assert_string_equal(pts[i].phase, "invalid");
+		assert_true(pts[i].r_total_n == 0 && pts[i].trim_rad == 0);
+	}
+	assert_true(isnan(pts[1].speed_mps));
+	assert_true(pts[2].speed_mps == -1.0);
+	memset(&untouched, 0x5a, sizeof(untouched));
+	memcpy(&pts[0], &untouched, sizeof(untouched));
+	assert_int_equal(predict_sweep(v, PREDICT_FULL, spd, 0, NULL, pts), 0);
+	assert_memory_equal(&pts[0], &untouched, sizeof(untouched));
+	assert_int_equal(predict_sweep(v, PREDICT_FULL, spd, -1, NULL, pts), -1);
+	assert_int_equal(predict_sweep(v, PREDICT_FULL, NULL, 1, NULL, pts), -1);
+	vehicle_free(v);
+}
+
 int
 main(void)
 {
@@ -3571,6 +3617,7 @@ main(void)
 		cmocka_unit_test(test_takeoff_bisects_last_step),
 		cmocka_unit_test(test_blend_airborne_not_taken),
 		cmocka_unit_test(test_blend_no_equilibrium_kept),
+		cmocka_unit_test(test_sweep_points),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
