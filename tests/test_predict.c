@@ -3485,7 +3485,8 @@ test_blend_airborne_not_taken(void **state)
  * root at Fn_vol 2 had none at 1.9 either, test_preplaning_no_root_note),
  * max_iter 1 at Fn_vol 1.9, where the default vehicle's blend is
  * EQUILIBRIUM_NOT_CONVERGED (checked here), must say no_equilibrium with
- * the anchor's note, not not_converged.
+ * the anchor's note, not not_converged; nor does a blend that cannot be
+ * evaluated add its note.
  */
 static void
 test_blend_no_equilibrium_kept(void **state)
@@ -3504,6 +3505,17 @@ test_blend_no_equilibrium_kept(void **state)
 	v->full.anchor.status = HYDRO_EINVAL;
 	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, &o, &p), PREDICT_NO_EQUILIBRIUM);
 	assert_non_null(strstr(p.range_note, "no planing trim at Fn_vol 2 to blend towards"));
+	/*
+	 * A blend that cannot be evaluated (the thrust line at 50 deg in
+	 * memory, test_preplaning_eval_failed_note's case) adds nothing to
+	 * the anchor's no_equilibrium: its note is the anchor's alone.
+	 */
+	v->full.hull.thrust_angle_rad = 50 * DEG;
+	assert_int_equal(equilibrium_planing(v, &v->full, spd, v->full.density_kgpm3,
+	    v->full.viscosity_m2ps, 1e-5, 100, &r), EQUILIBRIUM_EVAL_FAILED);
+	assert_int_equal(predict_point_at(v, PREDICT_FULL, spd, NULL, &p), PREDICT_NO_EQUILIBRIUM);
+	assert_non_null(strstr(p.range_note, "no planing trim at Fn_vol 2 to blend towards"));
+	assert_null(strstr(p.range_note, "planing blend"));
 	vehicle_free(v);
 }
 
