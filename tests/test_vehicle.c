@@ -384,6 +384,60 @@ test_water_one_of_pair(void **state)
 	vehicle_free(d);
 }
 
+/*
+ * The checks across keys at their ends (towtank-vehicle(5): lcg_m
+ * "inside the length", the waterline no longer than the hull): LCG 11 m
+ * of an 11 m hull is refused at the key's line 5 with the length in the
+ * message, 10.999 m taken; a waterline of 11 x 1.0001 m taken (the
+ * check's rounding margin), 11 x 1.0002 m refused at its line 10.
+ */
+static void
+test_cross_key_ends(void **state)
+{
+	static const struct {
+		const char *key, *value;
+		int ok, line;
+	} c[] = {
+		{ "lcg_m", "11", 0, 5 },
+		{ "lcg_m", "10.999", 1, 0 },
+		{ "waterline_length_m", "11.0011", 1, 0 },
+		{ "waterline_length_m", "11.0022", 0, 10 },
+	};
+	char text[sizeof(required_ini) + 64], *at;
+	struct util_err e;
+	struct vehicle *v;
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof(c) / sizeof(c[0]); i++) {
+		char field[64];
+
+		snprintf(text, sizeof(text), "%s", required_ini);
+		if (strcmp(c[i].key, "lcg_m") == 0) {
+			at = strstr(text, "lcg_m = 3.7\n");
+			snprintf(text, sizeof(text), "%.*slcg_m = %s\n%s", (int)(at - text),
+			    required_ini, c[i].value, required_ini + (at - text) + strlen("lcg_m = 3.7\n"));
+		} else {
+			snprintf(text + strlen(text), sizeof(text) - strlen(text), "%s = %s\n",
+			    c[i].key, c[i].value);
+		}
+		util_err_clear(&e);
+		v = vehicle_load_text(text, "x.ini", ".", NULL, 0, &e);
+		if (c[i].ok) {
+			if (v == NULL)
+				fail_msg("%s = %s refused: %s", c[i].key, c[i].value, e.msg);
+			vehicle_free(v);
+			continue;
+		}
+		assert_null(v);
+		snprintf(field, sizeof(field), "hull.%s", c[i].key);
+		assert_string_equal(e.file, "x.ini");
+		assert_int_equal(e.line, c[i].line);
+		assert_string_equal(e.field, field);
+		assert_non_null(strstr(e.msg, "11 m"));
+	}
+}
+
 int
 main(void)
 {
@@ -394,6 +448,7 @@ main(void)
 		cmocka_unit_test(test_opts_default),
 		cmocka_unit_test(test_ranges_inclusive),
 		cmocka_unit_test(test_water_one_of_pair),
+		cmocka_unit_test(test_cross_key_ends),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
