@@ -438,6 +438,33 @@ test_cross_key_ends(void **state)
 	}
 }
 
+/*
+ * At most AERO_MAX_WINGS (4) [wing] sections (towtank-vehicle(5)): the
+ * fifth is refused by the loader's own count at its first key's line,
+ * field "wing", before its name is kept anywhere (the loader's list of
+ * names holds 4; one more had been written past it and then refused by
+ * the aerodynamics module under "[wing e] span_m").
+ */
+static void
+test_fifth_wing_refused(void **state)
+{
+	char text[sizeof(required_ini) + 128];
+	struct util_err e;
+	static const char names[] = "abcde";
+	int i, n;
+
+	(void)state;
+	n = snprintf(text, sizeof(text), "%s", required_ini);
+	for (i = 0; i < 5; i++)
+		n += snprintf(text + n, sizeof(text) - (size_t)n, "[wing %c]\nspan_m = 1\n", names[i]);
+	util_err_clear(&e);
+	assert_null(vehicle_load_text(text, "w.ini", ".", NULL, 0, &e));
+	assert_string_equal(e.file, "w.ini");
+	assert_int_equal(e.line, 19);	/* [wing e]'s span_m: 9 lines of [hull], 4 x 2, then 2 */
+	assert_string_equal(e.field, "wing");
+	assert_string_equal(e.msg, "more than 4 [wing] sections");
+}
+
 int
 main(void)
 {
@@ -449,6 +476,7 @@ main(void)
 		cmocka_unit_test(test_ranges_inclusive),
 		cmocka_unit_test(test_water_one_of_pair),
 		cmocka_unit_test(test_cross_key_ends),
+		cmocka_unit_test(test_fifth_wing_refused),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
