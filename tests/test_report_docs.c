@@ -453,6 +453,82 @@ test_tables_by_hand(void **state)
 }
 
 /*
+ * What report_data_summarise and the test conditions take from which
+ * runs (README report), on fill()'s runs (nominal 1.0, 1.0, 1.6, 1.6,
+ * 2.2, 2.2 m/s, run 7 left out):
+ *  - repeat groups are keyed on the nominal speed, within 0.02 m/s (README's
+ *    tolerance): run 2 measured at 1.05 m/s, 0.05 off its nominal 1.0,
+ *    stays with run 1, three groups, the first's speed the mean of the
+ *    two measured ones, (1.000 + 1.05) / 2 = 1.025 (1e-12: rounding);
+ *    run 6 without a nominal speed is grouped on its measured 2.205 m/s,
+ *    with run 5 (nominal 2.2);
+ *  - a usable run without a prediction (run 4, pred_ok 0; the loader's
+ *    calloc leaves its predictions 0, session.c sets them only with one)
+ *    is not in the error summary: 5 of the 6 usable runs;
+ *  - the sampling rate line is the usable runs': run 7 (left out) at
+ *    100 Hz leaves 500 alone; run 3 at 250 Hz makes it a range;
+ *  - the scale warning in the document at 0.1 % (README: warns "when the
+ *    session records another" lambda; session.c's warning on stderr uses
+ *    the same 1e-3 of the vehicle file's): 15.28 (1 + 1.005e-3) warned,
+ *    15.28 (1 + 0.995e-3) not.
+ */
+static void
+test_summary_keys_and_conditions(void **state)
+{
+	struct report_data d;
+	struct util_err err;
+	char *md;
+	size_t len, i;
+	int k;
+
+	(void)state;
+	fill(&d);
+	d.runs[1].speed_mps = 1.05;
+	d.runs[5].nominal_speed_mps = NAN;
+	d.runs[5].speed_mps = 2.205;
+	d.runs[3].pred_ok = 0;
+	d.runs[3].r_over_w_pred = d.runs[3].trim_deg_pred = 0;
+	assert_int_equal(report_data_summarise(&d, 0.02), 0);
+	assert_int_equal(d.n_groups, 3);
+	assert_int_equal(d.runs[0].repeat_group, 1);
+	assert_int_equal(d.runs[1].repeat_group, 1);
+	assert_int_equal(d.runs[4].repeat_group, 3);
+	assert_int_equal(d.runs[5].repeat_group, 3);
+	assert_int_equal(d.groups[0].r_over_w.n, 2);
+	assert_true(fabs(d.groups[0].speed_mps - 1.025) < 1e-12);
+	assert_true(fabs(d.groups[2].speed_mps - (2.204 + 2.205) / 2) < 1e-12);
+	assert_int_equal(d.err_r_over_w.n, 5);
+	assert_int_equal(d.err_trim_deg.n, 5);
+
+	for (k = 0; k < 4; k++) {
+		d.runs[6].sample_rate_hz = 100;
+		d.runs[2].sample_rate_hz = k == 1 ? 250 : 500;
+		for (i = 0; i < 6; i++)
+			if (i != 2)
+				d.runs[i].sample_rate_hz = 500;
+		d.scale_used = 15.28;
+		d.scale = k == 2 ? 15.28 * (1 + 1.005e-3) : k == 3 ? 15.28 * (1 + 0.995e-3) : 15.28;
+		util_err_clear(&err);
+		if (k == 0 && report_figures_write(&d, tmpdir, NULL, &err) != 0)
+			fail_msg("figures: %s", err.msg);
+		assert_int_equal(report_docs_write(&d, tmpdir, &err), 0);
+		md = slurp("report.md", &len);
+		if (k == 1)
+			assert_non_null(strstr(md, "| sampling rate (Hz) | 250 - 500 (differs between "
+			    "runs) |"));
+		else
+			assert_non_null(strstr(md, "| sampling rate (Hz) | 500 |"));
+		if (k == 2)
+			assert_non_null(strstr(md, "Warning: the session records lambda = 15.2954, which "
+			    "differs from the vehicle file's 15.28"));
+		else
+			assert_null(strstr(md, "Warning: the session records lambda"));
+		free(md);
+	}
+	report_data_free(&d);
+}
+
+/*
  * The R/W axis of a comparison figure reaches below the lowest error bar,
  * not only the lowest point: run 1 at R/W -0.001 with U = 2 x 0.05 = 0.1
  * (a bar longer than 3 % of the span, which the margin below the lowest
@@ -765,6 +841,7 @@ main(void)
 		cmocka_unit_test(test_writers_and_hostile_text),
 		cmocka_unit_test(test_gnuplot_failures),
 		cmocka_unit_test(test_tables_by_hand),
+		cmocka_unit_test(test_summary_keys_and_conditions),
 		cmocka_unit_test(test_figure_bar_inside),
 		cmocka_unit_test(test_db_windows_results),
 		cmocka_unit_test(test_db_stamps),
