@@ -2726,6 +2726,28 @@ test_ship_why(void **state)
 	assert_true(p[strlen(want)] == ',' || p[strlen(want)] == '"');
 	free(csv);
 	rm_tree(dir);
+	/*
+	 * The full-scale figures draw run 1 alone: run 2 has no ship values
+	 * (reduce_ship_extrapolate leaves them as the loader's calloc made
+	 * them, Fn_vol 0 and R/W 0, not NaN), so without the ship_ok skip it
+	 * was a point at Fn_vol 0 (R/W 0, and trim its measured trim).  The
+	 * model-scale figures have both runs.  Scripts in order as in
+	 * test_negative_r_over_w: resistance, trim, resistance_ship, trim_ship.
+	 */
+	{
+		char *txt = figures_capture(&d, "shipfig", dir, sizeof dir);
+		size_t fig, n;
+		for (p = txt, fig = 0; (p = strstr(p, "$TEST << EOD\n")) != NULL; fig++) {
+			p += strlen("$TEST << EOD\n");
+			for (n = 0; strncmp(p, "EOD\n", 4) != 0; n++)
+				p = strchr(p, '\n') + 1;
+			print_message("figure %zu: %zu test points\n", fig, n);
+			assert_int_equal(n, fig < 2 ? 2 : 1);
+		}
+		assert_int_equal(fig, 4);
+		free(txt);
+		rm_tree(dir);
+	}
 	report_data_free(&d);
 }
 
