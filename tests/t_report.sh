@@ -49,6 +49,20 @@ out=$tmp/rep
 tank report --db "$db" --session 1 --out "$out" >"$tmp/rep.out" 2>"$tmp/rep.err" || {
 	cat "$tmp/rep.err"; fail "tank report exited"; }
 [ "$(cat "$tmp/rep.out")" = "$out/report.html" ] || fail "report printed '$(cat "$tmp/rep.out")'"
+# tank reduce's table shows U = 2u after V, drag and R/W (its header, README
+# report: "the tables and error bars show U = 2u"): each usable run's row
+# against runs.csv's u_speed_mps, u_drag_n, u_r_over_w (columns 13, 15, 27;
+# no field before 29, the note, holds a comma) doubled, to the table's 4
+# decimals; run 5, whose window tank window changed since, is skipped.
+awk -F, 'NR == FNR { if (FNR > 1 && $4 == 1) { v[$1] = $12; u[$1] = 2 * $13; r[$1] = $14;
+		ur[$1] = 2 * $15; w[$1] = $26; uw[$1] = 2 * $27 }; next }
+	$2 in v && $2 != 5 { split($0, f, " ")
+		got = f[5] " " f[6] " " f[7] " " f[8] " " f[10] " " f[11]
+		want = sprintf("%.4f %.4f %.4f %.4f %.4f %.4f", v[$2], u[$2], r[$2], ur[$2], w[$2], uw[$2])
+		if (got != want) { print "run " $2 ": " got ", runs.csv " want; bad = 1 }
+		n++ }
+	END { if (n != 5) { print n " rows compared, want 5"; bad = 1 }; exit bad }' \
+	"$out/runs.csv" FS=' ' "$tmp/reduce.out" >"$tmp/u2" || fail "reduce's U columns: $(cat "$tmp/u2")"
 
 check_files() {	# dir
 	d=$1
@@ -156,7 +170,29 @@ fi
 # gnuplot failing: reported, non-zero.
 TANK_GNUPLOT=false tank report --db "$db" --session 1 --out "$tmp/gp" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] || fail "failing gnuplot: exit $rc"
-grep -q 'false failed (exit 1)' "$tmp/err" || fail "gnuplot failure message: $(cat "$tmp/err")"
+grep -qxF "tank report: $tmp/gp: resistance: false failed (exit 1)" "$tmp/err" ||
+	fail "gnuplot failure message: $(cat "$tmp/err")"
+# The message names DIR as given, not the staging directory the figure was
+# drawn in (README report, Writing DIR), a new DIR and an existing one alike.
+TANK_GNUPLOT=false tank report --db "$db" --session 1 --out "$out" >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] || fail "failing gnuplot into an existing DIR: exit $rc"
+grep -qxF "tank report: $out: resistance: false failed (exit 1)" "$tmp/err" ||
+	fail "gnuplot failure message, existing DIR: $(cat "$tmp/err")"
+# --out an existing file, or under a link to nothing: refused as not a
+# directory, exit 1, the file as it was and nothing made beside it.
+echo "mine" >"$tmp/afile"
+tank report --db "$db" --session 1 --out "$tmp/afile" --quiet >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] || fail "--out a file: exit $rc"
+[ "$(cat "$tmp/err")" = "tank report: $tmp/afile: --out: not a directory" ] ||
+	fail "--out a file: $(cat "$tmp/err")"
+[ "$(cat "$tmp/afile")" = mine ] || fail "--out a file changed it"
+ln -s "$tmp/nowhere" "$tmp/dangling"
+tank report --db "$db" --session 1 --out "$tmp/dangling/r" --quiet >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] || fail "--out under a dangling link: exit $rc"
+[ "$(cat "$tmp/err")" = "tank report: $tmp/dangling: --out: not a directory" ] ||
+	fail "--out under a dangling link: $(cat "$tmp/err")"
+ls -a "$tmp" | grep -q '\.tmp-' && fail "staging directory left behind"
+[ ! -e "$tmp/nowhere" ] || fail "--out under a dangling link made its target"
 tank report --db "$db" >/dev/null 2>&1; [ $? -eq 2 ] || fail "report without --out: want exit 2"
 tank report --db "$db" --out "$tmp/bv" --vehicle "$tmp/nonexistent.ini" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] || fail "missing vehicle file: exit $rc"
