@@ -41,6 +41,12 @@ for cmd in report reduce; do
 		fail "tank $cmd --quiet does not say why run 4 is out: $(cat "$tmp/err")"
 done
 [ -e "$tmp/rep" ] && fail "tank report wrote $tmp/rep without a usable run"
+# every session, here the one: its summary line in the singular ("has"),
+# as the two sessions' below is in the plural
+$tank reduce --db "$db" --quiet >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] || fail "tank reduce of the one session exited $rc, want 1: $(cat "$tmp/err")"
+[ "$(tail -n 1 "$tmp/err")" = "tank reduce: 1 of 1 session has no usable run: 1" ] ||
+	fail "tank reduce of the one session ended: $(tail -n 1 "$tmp/err")"
 
 cols="created_utc, tank, model, operator, water_kind, water_temperature_c, scale, vehicle_ini, software_version"
 sqlite3 "$db" "INSERT INTO sessions ($cols) SELECT $cols FROM sessions WHERE id = 1;
