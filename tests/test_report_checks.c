@@ -969,13 +969,15 @@ say(const char *msg)
 /*
  * The session's lambda against the vehicle file's 15.28: 15.36 (0.52 %
  * off) is warned about, 15.29 (0.065 %) is not: the tolerance is 0.1 %
- * (README report: a session that records another lambda is warned of).
+ * (README report: a session that records another lambda is warned of),
+ * and either side of it, 15.28 (1 + 1.005e-3) = 15.2954 warned and
+ * 15.28 (1 + 0.995e-3) not (a tolerance moved in its 3rd digit went unseen).
  */
 static void
 test_scale_warning_threshold(void **state)
 {
 	static const struct run_spec rs[] = { PLAIN(1.5) };
-	static const double lam[] = { 15.36, 15.29 };
+	static const double lam[] = { 15.36, 15.29, 15.28 * (1 + 1.005e-3), 15.28 * (1 + 0.995e-3) };
 	struct run_truth truth[1];
 	struct report_data d;
 	struct report_opts o;
@@ -984,7 +986,7 @@ test_scale_warning_threshold(void **state)
 	size_t k;
 
 	(void)state;
-	for (k = 0; k < 2; k++) {
+	for (k = 0; k < 4; k++) {
 		make_db("fresh", 15.0, lam[k], NULL, rs, 1, truth);
 		util_err_clear(&e);
 		assert_int_equal(db_open(dbpath, 0, 0, &db, &e), 0);
@@ -998,6 +1000,9 @@ test_scale_warning_threshold(void **state)
 		    "no warning\n");
 		if (k == 0)
 			assert_non_null(strstr(said, "warning: session 1 records scale 15.36 but the "
+			    "vehicle file's is 15.28"));
+		else if (k == 2)
+			assert_non_null(strstr(said, "warning: session 1 records scale 15.2954 but the "
 			    "vehicle file's is 15.28"));
 		else
 			assert_null(strstr(said, "records scale"));
@@ -3120,6 +3125,9 @@ test_history_ends_inside(void **state)
 	    span, lo, hi, (0 - lo) / span, (hi - span) / span);
 	assert_true(lo <= 0 - 0.01 * span && lo >= 0 - 0.05 * span);
 	assert_true(hi >= span + 0.01 * span && hi <= span + 0.05 * span);
+	/* README report: "2 % of that span beside each end", to NUM_FMT's 9 digits */
+	assert_true(fabs(lo - (0 - 0.02 * span)) <= 1e-8 * span);
+	assert_true(fabs(hi - (span + 0.02 * span)) <= 1e-8 * span);
 	n = history_rows(strstr(h, "$C1 << EOD\n"), 1, t, v, iso, seg, sizeof t / sizeof t[0]);
 	assert_true(n >= 3);
 	assert_true(t[0] == 0 && iso[0] && fabs(t[n - 1] - span) < 1e-9 && iso[n - 1]);
@@ -3186,6 +3194,9 @@ test_history_y_inside(void **state)
 		assert_true(vmax > vmin);
 		assert_true(lo <= vmin - 0.01 * (vmax - vmin) && lo >= vmin - 0.05 * (vmax - vmin));
 		assert_true(hi >= vmax + 0.01 * (vmax - vmin) && hi <= vmax + 0.05 * (vmax - vmin));
+		/* README report: "2 % of that spread beside each", to 9 digits */
+		assert_true(fabs(lo - (vmin - 0.02 * (vmax - vmin))) <= 1e-8 * fabs(vmax - vmin));
+		assert_true(fabs(hi - (vmax + 0.02 * (vmax - vmin))) <= 1e-8 * fabs(vmax - vmin));
 		for (i = 0; i < n; i++)
 			assert_true(v[i] > lo && v[i] < hi);
 		if (c == 1) {
