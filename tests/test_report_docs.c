@@ -533,7 +533,10 @@ test_summary_keys_and_conditions(void **state)
  * not only the lowest point: run 1 at R/W -0.001 with U = 2 x 0.05 = 0.1
  * (a bar longer than 3 % of the span, which the margin below the lowest
  * point alone would cut) needs the axis from below -0.101.  The script is
- * captured through a TANK_GNUPLOT that copies its input to gnuplot.
+ * captured through a TANK_GNUPLOT that copies its input to gnuplot.  First
+ * fill()'s runs as they are, every R/W and R/W - U above 0: the axis starts
+ * at 0 exactly (README report: "the axis starts at 0, or below the lowest
+ * point's R/W - U when one is negative").
  */
 static void
 test_figure_bar_inside(void **state)
@@ -543,35 +546,44 @@ test_figure_bar_inside(void **state)
 	char wrap[300], cap[300], *txt, *old, *p;
 	double lo;
 	FILE *f;
+	int pass;
 
 	(void)state;
 	fill(&d);
-	d.runs[0].nd.r_over_w = -0.001;
-	d.runs[0].u_r_over_w = 0.05;
 	snprintf(wrap, sizeof wrap, "%s/gpcap.sh", tmpdir);
 	snprintf(cap, sizeof cap, "%s/captured.gp", tmpdir);
 	assert_non_null(f = fopen(wrap, "w"));
 	fprintf(f, "#!/bin/sh\ntee -a '%s' | gnuplot\n", cap);
 	fclose(f);
 	assert_int_equal(chmod(wrap, 0755), 0);
-	old = getenv("TANK_GNUPLOT");
-	old = old ? strdup(old) : NULL;
-	setenv("TANK_GNUPLOT", wrap, 1);
-	util_err_clear(&err);
-	assert_int_equal(report_figures_write(&d, tmpdir, NULL, &err), 0);
-	if (old) {
-		setenv("TANK_GNUPLOT", old, 1);
-		free(old);
-	} else
-		unsetenv("TANK_GNUPLOT");
-	assert_non_null(txt = util_read_file(cap, NULL, &err));
-	/* the first script is resistance.*, model scale */
-	assert_non_null(p = strstr(txt, "set yrange ["));
-	assert_int_equal(sscanf(p, "set yrange [%lf:", &lo), 1);
-	print_message("R/W axis from %.6g, lowest bar end %.6g\n", lo, -0.001 - 0.1);
-	assert_true(lo < -0.001 - 0.1);
-	free(txt);
-	unlink(cap);
+	for (pass = 0; pass < 2; pass++) {
+		if (pass == 1) {
+			d.runs[0].nd.r_over_w = -0.001;
+			d.runs[0].u_r_over_w = 0.05;
+		}
+		old = getenv("TANK_GNUPLOT");
+		old = old ? strdup(old) : NULL;
+		setenv("TANK_GNUPLOT", wrap, 1);
+		util_err_clear(&err);
+		assert_int_equal(report_figures_write(&d, tmpdir, NULL, &err), 0);
+		if (old) {
+			setenv("TANK_GNUPLOT", old, 1);
+			free(old);
+		} else
+			unsetenv("TANK_GNUPLOT");
+		assert_non_null(txt = util_read_file(cap, NULL, &err));
+		/* the first script is resistance.*, model scale */
+		assert_non_null(p = strstr(txt, "set yrange ["));
+		if (pass == 0) {
+			assert_memory_equal(p, "set yrange [0:*]\n", strlen("set yrange [0:*]\n"));
+		} else {
+			assert_int_equal(sscanf(p, "set yrange [%lf:", &lo), 1);
+			print_message("R/W axis from %.6g, lowest bar end %.6g\n", lo, -0.001 - 0.1);
+			assert_true(lo < -0.001 - 0.1);
+		}
+		free(txt);
+		unlink(cap);
+	}
 	unlink(wrap);
 	report_data_free(&d);
 }
