@@ -172,6 +172,11 @@ TANK_GNUPLOT=false tank report --db "$db" --session 1 --out "$tmp/gp" >/dev/null
 [ $rc -eq 1 ] || fail "failing gnuplot: exit $rc"
 grep -qxF "tank report: $tmp/gp: resistance: false failed (exit 1)" "$tmp/err" ||
 	fail "gnuplot failure message: $(cat "$tmp/err")"
+# TANK_GNUPLOT set but empty is gnuplot itself (tank.1: the default), as an
+# empty TANK_DB is the default database: the report is written.
+TANK_GNUPLOT= tank report --db "$db" --session 1 --out "$tmp/gpempty" --quiet >/dev/null 2>"$tmp/err" ||
+	fail "an empty TANK_GNUPLOT: $(cat "$tmp/err")"
+[ -s "$tmp/gpempty/resistance.png" ] || fail "an empty TANK_GNUPLOT drew no figure"
 # The message names DIR as given, not the staging directory the figure was
 # drawn in (README report, Writing DIR), a new DIR and an existing one alike.
 TANK_GNUPLOT=false tank report --db "$db" --session 1 --out "$out" >/dev/null 2>"$tmp/err"; rc=$?
