@@ -1649,6 +1649,18 @@ sql_on(const char *path, const char *sql)
 }
 
 /*
+ * An event of kind 'boom' refused by the database ("injected event
+ * failure"), so the writer's transaction it falls in is rolled back: the
+ * failure the rollback tests inject.
+ */
+static void
+boom_trigger_add(const char *path)
+{
+	sql_on(path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
+	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+}
+
+/*
  * The scans a rolled-back operation took with it (w_tx_lost: an event
  * refused inside the writer's transaction) will never be durable either:
  * once every stored scan is committed the lag is 0, as for an overrun's
@@ -1670,8 +1682,7 @@ commit_lag_leaves_out_rolled_back(void **state)
 	g_block_scans = 1;
 	pfx_open(&f, 0.25, 10.0, 0);
 	g_block_scans = 0;
-	sql_on(f.path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
-	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+	boom_trigger_add(f.path);
 	open_run(&f, 0);
 	push(&f, 0, 10, 10, NULL);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "boom", "refused by the trigger", NULL), 0);
@@ -4268,8 +4279,7 @@ rollback_case(int held)
 	int said = 0;
 
 	pfx_open(&f, 100.0, 200.0, 0);
-	sql_on(f.path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
-	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+	boom_trigger_add(f.path);
 	if (held)
 		sql_on(f.path, "CREATE TRIGGER hold BEFORE INSERT ON events WHEN NEW.kind = "
 		    "'overrun' AND (SELECT status FROM runs WHERE id = NEW.run_id) = 'open' "
@@ -4354,8 +4364,7 @@ one_scan_lost_said(void **state)
 	g_block_scans = 1;
 	pfx_open(&f, 100.0, 200.0, 0);
 	g_block_scans = 0;
-	sql_on(f.path, "CREATE TRIGGER boom BEFORE INSERT ON events WHEN NEW.kind = 'boom' "
-	    "BEGIN SELECT RAISE(ABORT, 'injected event failure'); END");
+	boom_trigger_add(f.path);
 	open_run(&f, 0);
 	assert_int_equal(push(&f, 0, 1, 1, NULL), 0);
 	assert_int_equal(daq_pipe_event(f.p, 1, -1, "boom", "refused by the trigger", NULL), 0);
