@@ -47,6 +47,19 @@ airfoil_text(const char *name)
 	return text;
 }
 
+/* Two sections' lower surfaces the same, point for point, to tol. */
+static void
+lower_surface_equal(const struct section *a, const struct section *b, double tol)
+{
+	int i;
+
+	assert_int_equal(a->n_lo, b->n_lo);
+	for (i = 0; i < b->n_lo; i++) {
+		assert_double_equal(a->xl[i], b->xl[i], tol);
+		assert_double_equal(a->yl[i], b->yl[i], tol);
+	}
+}
+
 /* Clark Y (UIUC, Selig format): 61 points per surface, 11.7 % thick. */
 static void
 test_selig_clark_y(void **state)
@@ -135,12 +148,8 @@ test_lednicer_equals_selig(void **state)
 		len += (size_t)snprintf(led + len, cap - len, "%.7f %.7f\n", x[i], y[i]);
 	assert_int_equal(section_parse_text(led, "naca4412-led.dat", &b, &err), 0);
 	free(led);
-	assert_int_equal(a.n_lo, b.n_lo);
 	assert_int_equal(a.n_up, b.n_up);
-	for (i = 0; i < a.n_lo; i++) {
-		assert_double_equal(a.xl[i], b.xl[i], 1e-12);
-		assert_double_equal(a.yl[i], b.yl[i], 1e-12);
-	}
+	lower_surface_equal(&a, &b, 1e-12);
 }
 
 /* NACA 0012: symmetric, 12 % thick, no camber: alpha_L0 = Cm = 0. */
@@ -758,7 +767,6 @@ test_leading_edge_least_x(void **state)
 {
 	static struct section s, t;
 	struct util_err err;
-	int i;
 
 	(void)state;
 	assert_int_equal(section_parse_text("L\n3 3\n0.001 0.003\n0.5 0.05\n1 0\n0 0\n0.5 -0.05\n1 0\n",
@@ -771,11 +779,7 @@ test_leading_edge_least_x(void **state)
 	    &err), 0);
 	assert_int_equal(section_parse_text("X\n2e-6 0\n1e-6 1e-7\n0 0\n1e-6 -8e-8\n2e-6 0\n",
 	    "tiny.dat", &t, &err), 0);
-	assert_int_equal(t.n_lo, s.n_lo);
-	for (i = 0; i < s.n_lo; i++) {
-		assert_double_equal(t.xl[i], s.xl[i], 1e-9);
-		assert_double_equal(t.yl[i], s.yl[i], 1e-9);
-	}
+	lower_surface_equal(&t, &s, 1e-9);
 }
 
 /*
