@@ -341,7 +341,7 @@ static int
 rec_check(struct calib *c, const char *text, const char *label, struct util_err *err)
 {
 	const char *key = NULL;
-	char cov_key[8];
+	char cov_key[16];	/* "cov" and an int */
 	size_t i;
 	int r;
 
@@ -365,9 +365,18 @@ rec_check(struct calib *c, const char *text, const char *label, struct util_err 
 			util_err_set(err, label, 0, "cov", "row cov%d missing", r);
 			goto bad;
 		}
+	/*
+	 * A row the order has no coefficient for, named at its own line (it
+	 * was "cov" at the order's line, which left the reader to find the
+	 * row); the lowest such row when there are several.
+	 */
 	if (c->cov_rows >> (c->order + 1)) {
-		key = "order";
-		util_err_set(err, label, 0, "cov", "more rows than order %d has", c->order);
+		for (r = c->order + 1; r < NCOEF - 1 && !(c->cov_rows & (1u << r)); r++)
+			;
+		snprintf(cov_key, sizeof cov_key, "cov%d", r);
+		key = cov_key;
+		util_err_set(err, label, 0, key, "order %d has rows cov0..cov%d", c->order,
+		    c->order);
 		goto bad;
 	}
 	/*

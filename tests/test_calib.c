@@ -624,7 +624,7 @@ test_record_malformed(void **state)
 	expect_bad_record(19, "max_error = -0.02", 19, "max_error");
 	/* a covariance row beyond order 5, and one beyond the record's order */
 	expect_bad_record(16, "cov1 = -4e-6, 2e-6\ncov6 = 0, 0", 17, "cov6");
-	expect_bad_record(16, "cov1 = -4e-6, 2e-6\ncov2 = 0, 0", 13, "cov");
+	expect_bad_record(16, "cov1 = -4e-6, 2e-6\ncov2 = 0, 0", 17, "cov2");
 	expect_bad_record(4, NULL, 2, "id");
 	expect_bad_record(11, NULL, 11, "kind");	/* no [model]: kind is unknown in [calibration] */
 }
@@ -793,6 +793,21 @@ test_record_cov_rows(void **state)
 	/* with the order first, as tank calib fit writes it */
 	expect_bad_text(record_line_set(good_record, 16, "cov1 = -4e-6"), 16, "cov1",
 	    "1 number, order 1 needs 2");
+	/*
+	 * A row beyond the order is named itself, at its own line, with the
+	 * order before the rows or after them (T57; it was "cov" at the order's
+	 * line): cov2 of an order 1 record at line 17, then order moved after
+	 * it (line 13 deleted: cov2 line 16, order 17).  Of two extra rows the
+	 * lowest, whichever comes first in the file.
+	 */
+	expect_bad_text(record_line_set(good_record, 16, "cov1 = -4e-6, 2e-6\ncov2 = 0, 0"), 17,
+	    "cov2", "order 1 has rows cov0..cov1");
+	t = record_line_set(good_record, 13, NULL);
+	u = record_line_set(t, 15, "cov1 = -4e-6, 2e-6\ncov2 = 0, 0\norder = 1");
+	free(t);
+	expect_bad_text(u, 16, "cov2", "order 1 has rows cov0..cov1");
+	expect_bad_text(record_line_set(good_record, 16, "cov1 = -4e-6, 2e-6\ncov4 = 0, 0\n"
+	    "cov3 = 0, 0"), 18, "cov3", "order 1 has rows cov0..cov1");
 }
 
 /*
