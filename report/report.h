@@ -88,7 +88,10 @@ struct report_run {
 	double u_r_over_w_pred_speed;
 	/* 1: V - u_V and V + u_V fall on different sides of take-off, or one has no equilibrium */
 	int u_pred_speed_straddles;
-	/* Full scale: the run extrapolated (2-D) and the full-scale prediction. */
+	/*
+	 * Full scale: the run extrapolated (2-D) and the full-scale prediction.
+	 * ship_ok 0 (refused, or not tried): ship and the ship_* doubles NaN.
+	 */
 	int ship_ok;
 	char ship_why[256];		/* ship_ok 0 after a try: why it was not extrapolated */
 	struct reduce_ship ship;

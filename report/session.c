@@ -612,6 +612,21 @@ chan_u_cal(const struct chan_data *cd, size_t i1, size_t i2, double *u, char *wh
 }
 
 /* Reduce one run into r (r->usable 0 and r->why on any problem). */
+/*
+ * A run's full-scale values before any extrapolation: NaN, the loader's
+ * "not computed" (as nd and the model-scale u are), so that a run the
+ * 2-D method refused, or never tried, holds no value a reader could take
+ * for a ship of 0 m/s and 0 N; ship_ok says which runs have them.
+ */
+static void
+ship_none(struct report_run *r)
+{
+	r->ship.speed_mps = r->ship.length_m = r->ship.wetted_area_m2 = r->ship.re = NAN;
+	r->ship.c_tm = r->ship.c_fm = r->ship.c_fs = r->ship.delta_cf = r->ship.c_ts = NAN;
+	r->ship.r_n = r->ship.r_over_w = r->ship.fn_vol = NAN;
+	r->ship_u_r_over_w = r->ship_r_over_w_pred = r->ship_trim_deg_pred = NAN;
+}
+
 static void
 reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 {
@@ -634,6 +649,7 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 	snprintf(r->status, sizeof r->status, "%s", run->status);
 	r->nominal_speed_mps = run->nominal_speed_mps;
 	r->t1_s = r->t2_s = r->auto_t1_s = r->auto_t2_s = NAN;
+	ship_none(r);
 	r->water_temperature_c = c->d->water_temperature_c;
 	r->density_kgpm3 = c->d->density_kgpm3;
 	r->viscosity_m2ps = c->d->viscosity_m2ps;
@@ -1032,7 +1048,6 @@ compare_run(struct ctx *c, struct report_run *r)
 		u_ctm = qs_m > 0 ? fabs(r->u_drag_n) / qs_m : NAN;
 		r->ship_u_r_over_w = u_ctm * qs_s / (si.ship_mass_kg * g);
 	}
-	r->ship_r_over_w_pred = r->ship_trim_deg_pred = NAN;
 	predict_opts_default(&po);
 	if (predict_point_at(c->veh, PREDICT_FULL, r->ship.speed_mps, &po, &pp) >= 0 &&
 	    pp.status >= 0) {

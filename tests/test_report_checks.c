@@ -2671,6 +2671,27 @@ test_thermometer_units(void **state)
 }
 
 /*
+ * How many of a run's full-scale values are not NaN (report.h: ship_ok 0
+ * leaves every one NaN, the loader's "not computed").
+ */
+static int
+ship_values_set(const struct report_run *r)
+{
+	const double v[] = {
+		r->ship.speed_mps, r->ship.length_m, r->ship.wetted_area_m2, r->ship.re,
+		r->ship.c_tm, r->ship.c_fm, r->ship.c_fs, r->ship.delta_cf, r->ship.c_ts,
+		r->ship.r_n, r->ship.r_over_w, r->ship.fn_vol, r->ship_u_r_over_w,
+		r->ship_r_over_w_pred, r->ship_trim_deg_pred,
+	};
+	size_t i;
+	int n = 0;
+
+	for (i = 0; i < sizeof v / sizeof v[0]; i++)
+		n += !isnan(v[i]);
+	return n;
+}
+
+/*
  * A run reduced at model scale whose 2-D extrapolation is refused says
  * why, in report.md beside the runs left out and in comparison.csv's
  * ship_why: the speed channel is wired backwards (the carriage runs at
@@ -2705,6 +2726,15 @@ test_ship_why(void **state)
 	assert_true(d.runs[0].usable && d.runs[0].ship_ok);
 	assert_true(d.runs[1].usable && !d.runs[1].ship_ok);
 	assert_true(fabs(d.runs[1].speed_mps + 2.1) < 0.01);
+	/*
+	 * Its ship values are NaN, not the calloc's zeros a reader that
+	 * forgot ship_ok would take for a ship at 0 m/s and 0 N (T57); run 1's
+	 * are all set.
+	 */
+	print_message("ship values set: run 1 %d, run 2 %d of 15\n", ship_values_set(&d.runs[0]),
+	    ship_values_set(&d.runs[1]));
+	assert_int_equal(ship_values_set(&d.runs[1]), 0);
+	assert_int_equal(ship_values_set(&d.runs[0]), 15);
 	snprintf(dir, sizeof dir, "%s.ship", dbpath);
 	assert_int_equal(mkdir(dir, 0700), 0);
 	md = docs_file(&d, dir, "report.md");
@@ -2729,14 +2759,31 @@ test_ship_why(void **state)
 	}
 	assert_non_null(p = strstr(p + 1, want));
 	assert_true(p[strlen(want)] == ',' || p[strlen(want)] == '"');
+	{
+		/*
+		 * On run 2's row the 11 full-scale columns (ship_speed_mps to
+		 * c_ts, fields 18-28 of the header) are empty, README's "not
+		 * computed", as they were when the values were zeros; the 17
+		 * fields before them hold no comma.
+		 */
+		char *q = p;
+		int n = 0;
+		while (q > csv && q[-1] != '\0' && q[-1] != '\n')
+			q--;
+		assert_int_equal(strtol(q, NULL, 10), truth[1].run_id);
+		for (; n < 17 && (q = strchr(q, ',')) != NULL; n++)
+			q++;
+		assert_int_equal(n, 17);
+		assert_true(strncmp(q, ",,,,,,,,,,,", 11) == 0 && q[11] != ',');
+	}
 	free(csv);
 	rm_tree(dir);
 	/*
-	 * The full-scale figures draw run 1 alone: run 2 has no ship values
-	 * (reduce_ship_extrapolate leaves them as the loader's calloc made
-	 * them, Fn_vol 0 and R/W 0, not NaN), so without the ship_ok skip it
-	 * was a point at Fn_vol 0 (R/W 0, and trim its measured trim).  The
-	 * model-scale figures have both runs.  Scripts in order as in
+	 * The full-scale figures draw run 1 alone: run 2 has no ship values.
+	 * Until T57 they were the loader's calloc zeros, not NaN, and without
+	 * the ship_ok skip run 2 was a point at Fn_vol 0 (R/W 0, and trim its
+	 * measured trim); now NaN, either the skip or the finite check drops
+	 * it.  The model-scale figures have both runs.  Scripts in order as in
 	 * test_negative_r_over_w: resistance, trim, resistance_ship, trim_ship.
 	 */
 	{
@@ -2804,6 +2851,9 @@ test_speed_overflow_left_out(void **state)
 	assert_false(d.runs[1].usable);
 	assert_non_null(strstr(d.runs[1].why, "no statistics"));
 	assert_non_null(strstr(d.runs[1].why, want));
+	/* never extrapolated: its ship values NaN, as test_ship_why's refused run (T57) */
+	assert_false(d.runs[1].ship_ok);
+	assert_int_equal(ship_values_set(&d.runs[1]), 0);
 	snprintf(dir, sizeof dir, "%s.ship", dbpath);
 	assert_int_equal(mkdir(dir, 0700), 0);
 	md = docs_file(&d, dir, "report.md");
