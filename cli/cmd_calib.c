@@ -145,6 +145,35 @@ calib_dir(const char *opt)
 	return TOWTANK_SHAREDIR "/calib";
 }
 
+/*
+ * Why path could not be created, when it is that its directory does not
+ * exist: "No such file or directory" of calib/ID.cal left the operator to
+ * guess which one, and a first fit in a fresh directory (tank.1's example)
+ * met it.  No directory is made: a mistyped --out must not grow a tree.
+ * Returns 0 (and sets err) when the directory is missing, -1 otherwise.
+ */
+static int
+write_dir_missing(const char *path, struct util_err *err)
+{
+	const char *slash = strrchr(path, '/');
+	char dir[600];
+	struct stat st;
+	int n;
+
+	if (slash == NULL)
+		return -1;	/* the current directory, which exists */
+	n = slash == path ? 1 : (int)(slash - path);	/* "/ID.cal": the root */
+	if ((size_t)n >= sizeof dir)
+		return -1;
+	memcpy(dir, path, (size_t)n);
+	dir[n] = '\0';
+	if (stat(dir, &st) == 0 || errno != ENOENT)
+		return -1;
+	util_err_set(err, path, 0, NULL, "cannot create: directory '%s' does not exist "
+	    "(none is made: create it first)", dir);
+	return 0;
+}
+
 /* Write text to path through a temporary file and rename: never half a record. */
 static int
 write_atomic(const char *path, const char *text, struct util_err *err)
@@ -152,12 +181,17 @@ write_atomic(const char *path, const char *text, struct util_err *err)
 	char tmp[600];
 	FILE *f;
 	size_t len = strlen(text);
+	int e;
 
 	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid()) >= sizeof tmp)
 		return util_err_set(err, path, 0, NULL, "path too long");
 	/* errors name the record asked for: the temporary name is ours, not the operator's */
-	if ((f = fopen(tmp, "w")) == NULL)
-		return util_err_set(err, path, 0, NULL, "cannot create: %s", strerror(errno));
+	if ((f = fopen(tmp, "w")) == NULL) {
+		e = errno;
+		if (e == ENOENT && write_dir_missing(path, err) == 0)
+			return -1;
+		return util_err_set(err, path, 0, NULL, "cannot create: %s", strerror(e));
+	}
 	if (fwrite(text, 1, len, f) != len || fflush(f) != 0 || fsync(fileno(f)) != 0) {
 		util_err_set(err, path, 0, NULL, "cannot write: %s", strerror(errno));
 		fclose(f);

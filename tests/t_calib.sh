@@ -73,6 +73,40 @@ $tank calib fit calib/points/lc50n-2026-12-12.csv --instrument lc50n --out "$tmp
     >/dev/null 2>"$tmp/err" && fail "overwrote an existing record"
 grep -q 'exists' "$tmp/err" || fail "overwrite message: $(cat "$tmp/err")"
 
+# 3b. tank.1's example (EXAMPLES) in a fresh directory: --out calib/ID.cal
+# with no ./calib is refused naming the directory as missing (it said
+# "calib/ID.cal: cannot create: No such file or directory"), exit 1, no
+# directory made (a mistyped --out must not grow a tree), nothing on
+# stdout; with the example's mkdir first it writes the record, which
+# tank calib show then finds in ./calib (as the example's apply does).  A file where the directory
+# should be keeps its message.
+mkdir "$tmp/fresh"
+cp calib/points/lc50n-2026-12-12.csv "$tmp/fresh/lc50n.csv"
+(
+	cd "$tmp/fresh" || exit 1
+	for d in calib calbi/sub; do
+		$tank calib fit lc50n.csv --instrument lc50n --out "$d/lc50n-2026-12-12.cal" \
+		    >out 2>err; rc=$?
+		[ $rc -eq 1 ] || fail "fit into a missing $d: exit status $rc"
+		[ "$(cat err)" = "tank calib fit: $d/lc50n-2026-12-12.cal: cannot create: directory '$d' does not exist (none is made: create it first)" ] ||
+			fail "fit into a missing $d said: $(cat err)"
+		[ -s out ] && fail "fit into a missing $d printed: $(cat out)"
+		[ -e "${d%%/*}" ] && fail "fit into a missing $d made ${d%%/*}"
+	done
+	: >afile
+	$tank calib fit lc50n.csv --instrument lc50n --out afile/lc50n-2026-12-12.cal >out 2>err &&
+		fail "fit into a file as directory"
+	[ "$(cat err)" = "tank calib fit: afile/lc50n-2026-12-12.cal: cannot create: Not a directory" ] ||
+		fail "fit into a file as directory said: $(cat err)"
+	mkdir -p calib
+	$tank calib fit lc50n.csv --instrument lc50n --out calib/lc50n-2026-12-12.cal >out 2>err ||
+		fail "tank.1's example after mkdir -p calib: $(cat err)"
+	# ./calib's record, not the installed example of the same id (its points_file differs)
+	unset TANK_CALIB_DIR
+	$tank calib show lc50n-2026-12-12 >out 2>err || fail "show of the example's record: $(cat err)"
+	grep -qx 'points_file = lc50n.csv' out || fail "show found another record: $(grep points_file out)"
+) || exit 1
+
 # 4. a residual above the stated limit is refused with the reason and the line
 $tank calib fit calib/points/lc50n-2026-12-12.csv --instrument lc50n --out "$tmp/y.cal" \
     --max-residual 0.001 >/dev/null 2>"$tmp/err" && fail "accepted a residual above the limit"
