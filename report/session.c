@@ -611,7 +611,6 @@ chan_u_cal(const struct chan_data *cd, size_t i1, size_t i2, double *u, char *wh
 	return 0;
 }
 
-/* Reduce one run into r (r->usable 0 and r->why on any problem). */
 /*
  * A run's full-scale values before any extrapolation: NaN, the loader's
  * "not computed" (as nd and the model-scale u are), so that a run the
@@ -627,6 +626,7 @@ ship_none(struct report_run *r)
 	r->ship_u_r_over_w = r->ship_r_over_w_pred = r->ship_trim_deg_pred = NAN;
 }
 
+/* Reduce one run into r (r->usable 0 and r->why on any problem). */
 static void
 reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 {
