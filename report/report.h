@@ -79,7 +79,7 @@ struct report_run {
 	int pred_ok;			/* a prediction exists (any status but EINVAL) */
 	int pred_status;
 	char pred_phase[24], pred_note[512];
-	double r_over_w_pred, trim_deg_pred;
+	double r_over_w_pred, trim_deg_pred;	/* NaN when pred_ok is 0 */
 	/*
 	 * The prediction's standard uncertainty from the measured speed's:
 	 * |R/W_pred(V + u_V) - R/W_pred(V - u_V)| / 2, the slope over the

@@ -649,6 +649,7 @@ reduce_run(struct ctx *c, size_t ri, const struct db_run *run)
 	snprintf(r->status, sizeof r->status, "%s", run->status);
 	r->nominal_speed_mps = run->nominal_speed_mps;
 	r->t1_s = r->t2_s = r->auto_t1_s = r->auto_t2_s = NAN;
+	r->r_over_w_pred = r->trim_deg_pred = NAN;	/* pred_ok 0: not computed */
 	ship_none(r);
 	r->water_temperature_c = c->d->water_temperature_c;
 	r->density_kgpm3 = c->d->density_kgpm3;

@@ -1272,6 +1272,8 @@ test_stale_comparison_removed(void **state)
 	o.want_prediction = 0;
 	assert_int_equal(report_session_build(db, 1, &o, &d, &e), 0);
 	assert_false(d.runs[0].pred_ok);
+	/* no prediction: its values NaN (report.h), never a 0 a reader could draw */
+	assert_true(isnan(d.runs[0].r_over_w_pred) && isnan(d.runs[0].trim_deg_pred));
 	assert_int_equal(db_comparison_get(db, truth[0].run_id, &cmp, &e), 1);
 	report_data_free(&d);
 	db_close(db);
