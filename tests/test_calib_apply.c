@@ -106,6 +106,8 @@ write_file(const char *path, const char *text)
 	assert_int_equal(fclose(f), 0);
 }
 
+static int teardown(void **state);
+
 static int
 setup(void **state)
 {
@@ -118,10 +120,15 @@ setup(void **state)
 	static const char *const names[] = { "drag", "trim", "speed" };
 	static const char *const units[] = { "N", "deg", "V" };
 
+	if (f == NULL)
+		return -1;
 	util_err_clear(&e);
 	snprintf(f->dir, sizeof f->dir, "/tmp/test_calib_apply.XXXXXX");
-	if (mkdtemp(f->dir) == NULL)
+	if (mkdtemp(f->dir) == NULL) {
+		free(f);
 		return -1;
+	}
+	*state = f;
 	snprintf(f->path, sizeof f->path, "%s/t.db", f->dir);
 	snprintf(f->caldir, sizeof f->caldir, "%s/cal", f->dir);
 	mkdir(f->caldir, 0755);
@@ -132,14 +139,14 @@ setup(void **state)
 	f->b = calib_parse(f->text_b, "B", &e);
 	f->t = calib_parse(f->text_t, "T", &e);
 	if (f->a == NULL || f->b == NULL || f->t == NULL)
-		return -1;
+		goto fail;
 	snprintf(p, sizeof p, "%s/lc50n-B.cal", f->caldir);
 	write_file(p, f->text_b);
 	snprintf(p, sizeof p, "%s/incl-X.cal", f->caldir);
 	write_file(p, f->text_t);
 
 	if (test_db_run_new(f->path, "2026-12-11T10:00:00.000Z", &f->db, &f->run) != 0)
-		return -1;
+		goto fail;
 	put_cal(f->db, f->a);
 	put_cal(f->db, f->t);
 	for (k = 0; k < 3; k++) {
@@ -147,25 +154,28 @@ setup(void **state)
 		snprintf(ch.calib_id, sizeof ch.calib_id, "%s", k == 0 ? "lc50n-A" : k == 1 ? "incl-X" : "");
 		ch.zero_volts = k == 0 ? ZERO_V : NAN;
 		if (db_channel_add(f->db, &ch, &e) != 0)
-			return -1;
+			goto fail;
 		for (i = 0; i < NCOUNT; i++)
 			counts[i] = count_at(i + 1000 * k);
 		if (db_block_append(f->db, f->run, k, 0, counts, NCOUNT / 2, &e) != 0 ||
 		    db_block_append(f->db, f->run, k, NCOUNT / 2, counts + NCOUNT / 2, NCOUNT / 2,
 		    &e) != 0)
-			return -1;
+			goto fail;
 	}
 	/* closed, as tankd leaves a run: an open run is not re-calibrated */
 	if (db_run_close(f->db, f->run, DB_RUN_OK, NCOUNT, NAN, &e) != 0)
-		return -1;
+		goto fail;
 	/* results "made with A", which a re-application must not leave behind */
 	if (sqlite3_exec(db_sqlite(f->db),
 	    "INSERT INTO channel_stats VALUES (1, 0, 10, 20.0, 1.0, 0.03, 10, 0.3, 0.01, 0.3, 0.6);"
 	    "INSERT INTO run_results(run_id, drag_n, reduced_utc) VALUES (1, 20.0, 'x');",
 	    NULL, NULL, NULL) != SQLITE_OK)
-		return -1;
-	*state = f;
+		goto fail;
 	return 0;
+fail:
+	/* cmocka runs no teardown after a failed setup: the directory and all in it go here */
+	teardown(state);
+	return -1;
 }
 
 static int

@@ -543,6 +543,7 @@ clipping_recorded(void **state)
 	int flags, k, c, clips = 0, summaries = 0;
 	long n;
 
+	assert_non_null(rq);
 	fk.data_len = 0;
 	for (k = 0; k < 6; k++)
 		for (c = 0; c < 3; c++) {

@@ -1088,6 +1088,7 @@ open_run_as(struct pfx *f, int64_t max_scans, const char *kind, int zeroed, int 
 	uint32_t req;
 	int i;
 
+	assert_non_null(rq);
 	if (new_session) {
 		memset(&s, 0, sizeof s);
 		s.water_temperature_c = s.scale = NAN;

@@ -40,14 +40,21 @@ setup(void **state)
 	struct fx *f = calloc(1, sizeof *f);
 	struct util_err e;
 
+	/* cmocka runs no teardown after a failed setup: what it made goes here */
+	if (f == NULL)
+		return -1;
 	snprintf(f->dir, sizeof f->dir, "/tmp/test_db.XXXXXX");
 	if (mkdtemp(f->dir) == NULL)
-		return -1;
+		goto out;
 	snprintf(f->path, sizeof f->path, "%s/t.db", f->dir);
-	if (db_open(f->path, DB_OPEN_CREATE, 0, &f->db, &e) != 0)
-		return -1;
-	*state = f;
-	return 0;
+	if (db_open(f->path, DB_OPEN_CREATE, 0, &f->db, &e) == 0) {
+		*state = f;
+		return 0;
+	}
+	test_db_dir_remove(f->dir);
+out:
+	free(f);
+	return -1;
 }
 
 static int

@@ -40,16 +40,21 @@ setup(void **state)
 {
 	struct fx *f = calloc(1, sizeof *f);
 
+	/* cmocka runs no teardown after a failed setup: what it made goes here */
 	if (f == NULL)
 		return -1;
 	snprintf(f->dir, sizeof f->dir, "/tmp/test_db_reduce.XXXXXX");
 	if (mkdtemp(f->dir) == NULL)
-		return -1;
+		goto out;
 	snprintf(f->path, sizeof f->path, "%s/t.db", f->dir);
-	if (test_db_run_new(f->path, NULL, &f->db, &f->run) != 0)
-		return -1;
-	*state = f;
-	return 0;
+	if (test_db_run_new(f->path, NULL, &f->db, &f->run) == 0) {
+		*state = f;
+		return 0;
+	}
+	test_db_dir_remove(f->dir);
+out:
+	free(f);
+	return -1;
 }
 
 static int

@@ -562,6 +562,7 @@ test_bad_files(void **state)
 
 		assert_true(fd >= 0);
 		f = fdopen(fd, "w");
+		assert_non_null(f);
 		fputs("[hull]\nlength_m = 11\nbeam_m = 2.4x\n", f);
 		fclose(f);
 		util_err_clear(&e);
