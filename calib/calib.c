@@ -327,6 +327,7 @@ rec_handler(void *user, const char *section, const char *key, const char *val,
 
 		for (i = 0; i < UTIL_ARRAY_LEN(d); i++)
 			if (strcmp(key, d[i].k) == 0)
+				/* cppcheck-suppress invalidPointerCast ; each off is a double's */
 				return get_double((double *)((char *)c + d[i].off), val, key, err);
 	}
 	return util_err_set(err, NULL, 0, key, "unknown key in [model]");

@@ -57,6 +57,7 @@ daemon_wait(int fd, pid_t pid)
 	ssize_t r;
 	int st;
 
+	/* cppcheck-suppress uninitvar ; memchr reads the n bytes read, none at first */
 	while (n < sizeof buf - 1 && memchr(buf, '\n', n) == NULL) {
 		r = read(fd, buf + n, sizeof buf - 1 - n);
 		if (r < 0 && errno == EINTR)

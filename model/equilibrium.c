@@ -567,6 +567,7 @@ wings_wet(const struct aero_forces *af)
 	int i;
 
 	for (i = 0; i < af->nwings && i < 32; i++)
+		/* cppcheck-suppress arrayIndexOutOfBounds ; nwings <= AERO_MAX_WINGS, wing[]'s */
 		if (af->wing[i].clamped)
 			m |= 1u << i;
 	return m;

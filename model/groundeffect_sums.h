@@ -47,6 +47,7 @@ GAPS_NAME(const struct groundeffect_gap *g, double hbar, double sn, double ic, i
 	int i, l;
 
 	for (l = 0; l < SUMS_W; l++)
+		/* cppcheck-suppress uninitvar ; a lane store sets it, cppcheck takes a use */
 		mn0[l] = mn1[l] = INFINITY;
 	for (i = 0; i < np4; i += SUMS_W) {
 		memcpy(&xf, g->xf + i, sizeof xf);
@@ -106,6 +107,7 @@ SUMS_NAME(const struct groundeffect_gap *g, double shift, double *h, double *ih,
 	 * every step.
 	 */
 	for (l = 0; l < SUMS_W; l++)
+		/* cppcheck-suppress uninitvar ; a lane store sets it, cppcheck takes a use */
 		zero[l] = 0.0;
 	for (k = 0; k < 4 / SUMS_W; k++)
 		acc_l[k] = acc_m[k] = acc_d[k] = zero;

@@ -142,6 +142,7 @@ test_lednicer_equals_selig(void **state)
 	assert_non_null(led);
 	len += (size_t)snprintf(led + len, cap - len, "NACA 4412 (Lednicer)\n%d. %d.\n\n", ile + 1, n - ile);
 	for (i = ile; i >= 0; i--)
+		/* cppcheck-suppress uninitvar ; x[0..n) hold naca4412.dat's points, n > 0 */
 		len += (size_t)snprintf(led + len, cap - len, "%.7f %.7f\n", x[i], y[i]);
 	len += (size_t)snprintf(led + len, cap - len, "\n");
 	for (i = ile; i < n; i++)

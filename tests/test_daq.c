@@ -1007,6 +1007,7 @@ pfx_open_nch(struct pfx *f, int nch, double commit_s, double buffer_s, int delay
 	struct daq_pipe_opts o;
 	struct util_err e;
 
+	/* cppcheck-suppress ctuuninitvar ; sizeof reads nothing: *f is set here */
 	snprintf(f->dir, sizeof f->dir, "/tmp/test_daq.XXXXXX");
 	assert_non_null(mkdtemp(f->dir));
 	snprintf(f->path, sizeof f->path, "%s/t.db", f->dir);
@@ -1258,7 +1259,7 @@ get_run(const char *path, int64_t id, struct db_run *r, struct db_event **ev, si
 
 	assert_int_equal(db_open(path, DB_OPEN_READONLY, 0, &db, NULL), 0);
 	assert_int_equal(db_run_get(db, id, r, NULL), 0);
-	if (ev)
+	if (ev != NULL && nev != NULL)
 		assert_int_equal(db_event_list(db, 0, id, ev, nev, NULL), 0);
 	db_close(db);
 }
@@ -3539,7 +3540,9 @@ clip_at_every_place(void **state)
 					fail_msg("%d-byte buffer, layout %d: a clip event at scan %lld "
 					    "channel %d", bytes ? bytes : 4, lay, (long long)ev[i].scan,
 					    ev[i].channel_idx);
+				/* cppcheck-suppress arrayIndexOutOfBounds ; j < 4 (fail_msg above) */
 				assert_non_null(strstr(ev[i].detail, want[j].where));
+				/* cppcheck-suppress arrayIndexOutOfBounds ; as want[j] above */
 				seen[j]++;
 			}
 			for (k = 0; k < 4; k++)

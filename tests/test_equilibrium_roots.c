@@ -146,6 +146,7 @@ test_lowest_stable_is_planing(void **state)
 			if (low < 0)
 				fail_msg("%s: planing %.5f deg, no stable root", what,
 				    p.att.trim_rad / DEG);
+			/* cppcheck-suppress negativeIndex ; low >= 0 (fail_msg above) */
 			if (!(fabs(r[low].trim_rad - p.att.trim_rad) < 2 * tol))
 				fail_msg("%s: lowest stable root %.6f deg, planing %.6f deg", what,
 				    r[low].trim_rad / DEG, p.att.trim_rad / DEG);

@@ -371,6 +371,7 @@ make_db_text(const char *kind, double temp_c, double lambda, char *vtext,
 					sum += calib_conv_to_volts(&conv, (double)cnt[c][i]);
 				zero_v[c] = sum / (double)n;
 			}
+			/* cppcheck-suppress arrayIndexOutOfBoundsCond ; nch <= 6 (ch[5], water) */
 			free(cnt[c]);
 		}
 		if (db_run_close(db, truth[k].run_id, DB_RUN_OK, (int64_t)n, V, &e) != 0)
