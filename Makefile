@@ -85,7 +85,7 @@ BENCH_BINS = $(patsubst tests/%.c,$(BUILD)/tests/%,$(BENCH_SRCS))
 STAMP = build/pkg.mk
 
 .PHONY: all tests test demo bench bench-progs clean install uninstall deps fuzz test-kernel \
-	test-valgrind test-sanitize check-warnings
+	test-valgrind test-sanitize check-warnings analyze
 .SUFFIXES:
 .SECONDARY:
 
@@ -171,6 +171,17 @@ test-valgrind: all $(TEST_BINS) $(FUZZ_REPLAYS) $(BENCH_BINS)
 check-warnings:
 	$(MAKE) BUILD=build/gcc BIN=build/gcc/bin CC=gcc all $(TEST_BINS:$(BUILD)/%=build/gcc/%) $(BENCH_BINS:$(BUILD)/%=build/gcc/%)
 	$(MAKE) BUILD=build/clang BIN=build/clang/bin CC=clang all $(TEST_BINS:$(BUILD)/%=build/clang/%) $(BENCH_BINS:$(BUILD)/%=build/clang/%)
+
+# cppcheck (2.10, Debian 12's) over the programs and the tests: silent, or
+# it fails.  Each false positive is suppressed on its line with its reason;
+# no system header is read, so the machine's do not change the answer.
+# gcc's -fanalyzer and clang's scan-build are not here: some twenty false
+# positives each (a vector set lane by lane, util_err_set's -1 unseen from
+# another file), which neither can be told of line by line (README build).
+analyze:
+	@scripts/deps analyze
+	cppcheck -q --error-exitcode=1 --enable=warning,performance,portability --inline-suppr \
+		--std=c11 -I. $(MODULES) cli tests
 
 demo: all
 	@BIN=$(BIN) scripts/demo
