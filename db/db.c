@@ -236,6 +236,101 @@ db_col_real_get(sqlite3_stmt *st, int i)
 	return sqlite3_column_double(st, i);
 }
 
+/*
+ * A stored number read with its SQL type checked.  sqlite3_column_double
+ * and _int64 read text ('abc', '') as 0 and a real as its truncation, so a
+ * value typed into the sqlite3 shell, or a damaged row, came out as a
+ * plausible number: channels.range_min 'abc' read as 0 V and gave run 2
+ * of tests/data/session.db 5.74 m/s where it ran at 1.5, and a session's
+ * water temperature 'abc' reduced it in water at 0 C.  The refusal names
+ * the file, TABLE.COLUMN and the row (what, e.g. "run id 2"):
+ * "FILE: runs.scan_count of run id 2: 975.5 is not an integer (...)".
+ */
+static int
+col_refuse(struct db *db, sqlite3_stmt *st, int i, const char *table, const char *what,
+    const char *why, struct util_err *err)
+{
+	/* all in the message: the reduction's reason for leaving a run out is the message alone */
+	return util_err_set(err, db->path, 0, NULL, "%s.%s of %s: %s (the database was edited or "
+	    "is damaged)", table, sqlite3_column_name(st, i), what, why);
+}
+
+/* Text or a blob where a number belongs: its refusal, the text quoted (cut). */
+static int
+col_refuse_type(struct db *db, sqlite3_stmt *st, int i, const char *table, const char *what,
+    const char *want, struct util_err *err)
+{
+	char why[128];
+
+	if (sqlite3_column_type(st, i) == SQLITE_BLOB)
+		snprintf(why, sizeof why, "a blob of %d bytes, not %s", sqlite3_column_bytes(st, i),
+		    want);
+	else if (sqlite3_column_type(st, i) == SQLITE_NULL)
+		snprintf(why, sizeof why, "NULL, not %s", want);
+	else
+		snprintf(why, sizeof why, "'%.40s' is not %s", (const char *)sqlite3_column_text(st, i),
+		    want);
+	return col_refuse(db, st, i, table, what, why, err);
+}
+
+/*
+ * A real column: *out its finite value, NAN for NULL where null_ok (the
+ * schema's "not measured"); text, a blob, NULL where a value is required
+ * and an infinity (no towtank program stores one) are refused.
+ */
+static int
+col_real(struct db *db, sqlite3_stmt *st, int i, const char *table, const char *what,
+    int null_ok, double *out, struct util_err *err)
+{
+	char why[64];
+	int t = sqlite3_column_type(st, i);
+
+	if (t == SQLITE_NULL && null_ok) {
+		*out = NAN;
+		return 0;
+	}
+	if (t != SQLITE_INTEGER && t != SQLITE_FLOAT)
+		return col_refuse_type(db, st, i, table, what, "a number", err);
+	*out = sqlite3_column_double(st, i);
+	if (!isfinite(*out)) {
+		snprintf(why, sizeof why, "%g is not a finite number", *out);
+		return col_refuse(db, st, i, table, what, why, err);
+	}
+	return 0;
+}
+
+/*
+ * An integer column: *out its value in lo..hi, 0 for NULL where null_ok
+ * (an id that is not set); text, a blob, a real (the column's integer
+ * affinity stores a whole real as an integer, so a real left is not whole
+ * or past 64 bits) and a value outside lo..hi are refused.
+ */
+static int
+col_int(struct db *db, sqlite3_stmt *st, int i, const char *table, const char *what,
+    int null_ok, int64_t lo, int64_t hi, int64_t *out, struct util_err *err)
+{
+	char why[128];
+	int t = sqlite3_column_type(st, i);
+
+	if (t == SQLITE_NULL && null_ok) {
+		*out = 0;
+		return 0;
+	}
+	if (t == SQLITE_FLOAT) {
+		snprintf(why, sizeof why, "%.17g is not an integer", sqlite3_column_double(st, i));
+		return col_refuse(db, st, i, table, what, why, err);
+	}
+	if (t != SQLITE_INTEGER)
+		return col_refuse_type(db, st, i, table, what, "an integer", err);
+	*out = sqlite3_column_int64(st, i);
+	if (*out < lo || *out > hi) {
+		snprintf(why, sizeof why, "%lld is outside %lld..%lld", (long long)*out,
+		    (long long)lo, (long long)hi);
+		return col_refuse(db, st, i, table, what, why, err);
+	}
+	return 0;
+}
+
 static char *
 col_strdup(sqlite3_stmt *st, int i)
 {
@@ -304,14 +399,14 @@ db_row_grow(void **arr, size_t *n, size_t *cap, size_t size)
 }
 
 /*
- * Step st to its end, one row of size bytes a result filled in by fill;
- * finalizes st.  On success *out is the malloc'd array (the caller frees)
+ * Step st to its end, one row of size bytes a result filled in by fill
+ * (which refuses a damaged row: -1 with err); finalizes st.  On success *out is the malloc'd array (the caller frees)
  * and *n its length; on failure neither is touched.
  */
 static int
 collect_rows(struct db *db, sqlite3_stmt *st, size_t size,
-    void (*fill)(sqlite3_stmt *, void *), const char *what, void **out, size_t *n,
-    struct util_err *err)
+    int (*fill)(struct db *, sqlite3_stmt *, void *, struct util_err *), const char *what,
+    void **out, size_t *n, struct util_err *err)
 {
 	void *arr = NULL, *row;
 	size_t cnt = 0, cap = 0;
@@ -322,7 +417,8 @@ collect_rows(struct db *db, sqlite3_stmt *st, size_t size,
 			util_err_set(err, db->path, 0, NULL, "out of memory");
 			goto fail;
 		}
-		fill(st, row);
+		if (fill(db, st, row, err))
+			goto fail;
 	}
 	if (rc != SQLITE_DONE) {
 		db_sql_err(db, err, what);
@@ -798,21 +894,26 @@ db_meta_get(struct db *db, const char *key, char *value, size_t len, struct util
 #define SESSION_COLS "id, created_utc, tank, model, operator, water_kind, " \
 	"water_temperature_c, scale, software_version, note"
 
-static void
-session_row(sqlite3_stmt *st, void *dst)
+static int
+session_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 {
 	struct db_session *s = dst;
+	char what[48];
+
 	memset(s, 0, sizeof *s);
-	s->id = sqlite3_column_int64(st, 0);
+	s->id = sqlite3_column_int64(st, 0);	/* the rowid: always an integer */
+	snprintf(what, sizeof what, "session %lld", (long long)s->id);
 	db_col_text_get(st, 1, s->created_utc, sizeof s->created_utc);
 	db_col_text_get(st, 2, s->tank, sizeof s->tank);
 	db_col_text_get(st, 3, s->model, sizeof s->model);
 	db_col_text_get(st, 4, s->operator_name, sizeof s->operator_name);
 	db_col_text_get(st, 5, s->water_kind, sizeof s->water_kind);
-	s->water_temperature_c = db_col_real_get(st, 6);
-	s->scale = db_col_real_get(st, 7);
 	db_col_text_get(st, 8, s->software_version, sizeof s->software_version);
 	db_col_text_get(st, 9, s->note, sizeof s->note);
+	if (col_real(db, st, 6, "sessions", what, 1, &s->water_temperature_c, err) ||
+	    col_real(db, st, 7, "sessions", what, 1, &s->scale, err))
+		return -1;
+	return 0;
 }
 
 int
@@ -866,10 +967,9 @@ db_session_get(struct db *db, int64_t id, struct db_session *out, struct util_er
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	rc = sqlite3_step(st);
-	if (rc == SQLITE_ROW) {
-		session_row(st, out);
-		ret = 0;
-	} else if (rc == SQLITE_DONE)
+	if (rc == SQLITE_ROW)
+		ret = session_row(db, st, out, err);
+	else if (rc == SQLITE_DONE)
 		util_err_set(err, db->path, 0, NULL, "no session %lld", (long long)id);
 	else
 		db_sql_err(db, err, "reading a session");
@@ -990,8 +1090,8 @@ db_session_vehicle(struct db *db, int64_t id, char **text, struct util_err *err)
 
 /* ---- calibrations ---- */
 
-static void
-calibration_row(sqlite3_stmt *st, void *dst)
+static int
+calibration_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 {
 	struct db_calibration *c = dst;
 	memset(c, 0, sizeof *c);
@@ -1000,6 +1100,9 @@ calibration_row(sqlite3_stmt *st, void *dst)
 	db_col_text_get(st, 2, c->quantity, sizeof c->quantity);
 	db_col_text_get(st, 3, c->unit, sizeof c->unit);
 	db_col_text_get(st, 4, c->created_utc, sizeof c->created_utc);
+	(void)db;
+	(void)err;
+	return 0;
 }
 
 int
@@ -1067,10 +1170,9 @@ db_calibration_get(struct db *db, const char *id, struct db_calibration *out,
 		return -1;
 	sqlite3_bind_text(st, 1, id, -1, SQLITE_TRANSIENT);
 	rc = sqlite3_step(st);
-	if (rc == SQLITE_ROW) {
-		calibration_row(st, out);
-		ret = 0;
-	} else if (rc == SQLITE_DONE)
+	if (rc == SQLITE_ROW)
+		ret = calibration_row(db, st, out, err);
+	else if (rc == SQLITE_DONE)
 		ret = 1;
 	else
 		ret = db_sql_err(db, err, "reading a calibration");
@@ -1126,28 +1228,40 @@ db_calibration_list(struct db *db, struct db_calibration **out, size_t *n,
 	"measured_speed_mps, started_utc, ended_utc, status, source, scan_period_ns, " \
 	"convert_period_ns, timing, scan_count, wait_s, note"
 
-static void
-run_row(sqlite3_stmt *st, void *dst)
+/*
+ * A run's row, its numbers checked (col_real, col_int).  The period is at
+ * most 1 s and the count capped where scan_count x scan_period_ns, the
+ * run's end in ns, still fits 64 bits: anything past them is no recording.
+ */
+static int
+run_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 {
 	struct db_run *r = dst;
+	char what[48];
+	int64_t seq = 0;
+
 	memset(r, 0, sizeof *r);
-	r->id = sqlite3_column_int64(st, 0);
-	r->session_id = sqlite3_column_int64(st, 1);
-	r->seq = sqlite3_column_int(st, 2);
+	r->id = sqlite3_column_int64(st, 0);	/* the rowid: always an integer */
+	snprintf(what, sizeof what, "run id %lld", (long long)r->id);
 	db_col_text_get(st, 3, r->kind, sizeof r->kind);
-	r->zero_run_id = sqlite3_column_int64(st, 4);
-	r->nominal_speed_mps = db_col_real_get(st, 5);
-	r->measured_speed_mps = db_col_real_get(st, 6);
 	db_col_text_get(st, 7, r->started_utc, sizeof r->started_utc);
 	db_col_text_get(st, 8, r->ended_utc, sizeof r->ended_utc);
 	db_col_text_get(st, 9, r->status, sizeof r->status);
 	db_col_text_get(st, 10, r->source, sizeof r->source);
-	r->scan_period_ns = sqlite3_column_int64(st, 11);
-	r->convert_period_ns = sqlite3_column_int64(st, 12);
 	db_col_text_get(st, 13, r->timing, sizeof r->timing);
-	r->scan_count = sqlite3_column_int64(st, 14);
-	r->wait_s = db_col_real_get(st, 15);
 	db_col_text_get(st, 16, r->note, sizeof r->note);
+	if (col_int(db, st, 1, "runs", what, 0, 1, INT64_MAX, &r->session_id, err) ||
+	    col_int(db, st, 2, "runs", what, 0, 1, INT32_MAX, &seq, err) ||
+	    col_int(db, st, 4, "runs", what, 1, 1, INT64_MAX, &r->zero_run_id, err) ||
+	    col_real(db, st, 5, "runs", what, 1, &r->nominal_speed_mps, err) ||
+	    col_real(db, st, 6, "runs", what, 1, &r->measured_speed_mps, err) ||
+	    col_int(db, st, 11, "runs", what, 0, 1, 1000000000, &r->scan_period_ns, err) ||
+	    col_int(db, st, 12, "runs", what, 1, 0, INT64_MAX, &r->convert_period_ns, err) ||
+	    col_int(db, st, 14, "runs", what, 0, 0, INT64_MAX / 1000000000, &r->scan_count, err) ||
+	    col_real(db, st, 15, "runs", what, 1, &r->wait_s, err))
+		return -1;
+	r->seq = (int)seq;
+	return 0;
 }
 
 static int
@@ -1281,10 +1395,9 @@ db_run_get(struct db *db, int64_t id, struct db_run *out, struct util_err *err)
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	rc = sqlite3_step(st);
-	if (rc == SQLITE_ROW) {
-		run_row(st, out);
-		ret = 0;
-	} else if (rc == SQLITE_DONE)
+	if (rc == SQLITE_ROW)
+		ret = run_row(db, st, out, err);
+	else if (rc == SQLITE_DONE)
 		util_err_set(err, db->path, 0, NULL, "no run %lld", (long long)id);
 	else
 		db_sql_err(db, err, "reading a run");
@@ -1379,27 +1492,47 @@ out:
 #define CHANNEL_COLS "run_id, idx, name, quantity, unit, comedi_channel, comedi_range, aref, " \
 	"range_min, range_max, range_unit, maxdata, sample_bytes, converter, calib_id, zero_volts"
 
-static void
-channel_row(sqlite3_stmt *st, void *dst)
+/*
+ * A channel's row, its numbers checked (col_real, col_int): a maxdata
+ * outside 1..2^32-1 was cast to 32 bits (1e308 and -1 both read as
+ * 4294967295, and the run's speed as about 0: "the carriage did not
+ * move").
+ */
+static int
+channel_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 {
 	struct db_channel *c = dst;
+	char what[64];
+	int64_t v[6] = { 0 };
+
 	memset(c, 0, sizeof *c);
-	c->run_id = sqlite3_column_int64(st, 0);
-	c->idx = sqlite3_column_int(st, 1);
+	if (col_int(db, st, 0, "channels", "a channel row", 0, 1, INT64_MAX, &c->run_id, err))
+		return -1;
+	snprintf(what, sizeof what, "run id %lld channel", (long long)c->run_id);
+	if (col_int(db, st, 1, "channels", what, 0, 0, INT32_MAX, &v[0], err))
+		return -1;
+	snprintf(what, sizeof what, "run id %lld channel %d", (long long)c->run_id, (int)v[0]);
 	db_col_text_get(st, 2, c->name, sizeof c->name);
 	db_col_text_get(st, 3, c->quantity, sizeof c->quantity);
 	db_col_text_get(st, 4, c->unit, sizeof c->unit);
-	c->comedi_channel = sqlite3_column_int(st, 5);
-	c->comedi_range = sqlite3_column_int(st, 6);
 	db_col_text_get(st, 7, c->aref, sizeof c->aref);
-	c->range_min = sqlite3_column_double(st, 8);
-	c->range_max = sqlite3_column_double(st, 9);
 	db_col_text_get(st, 10, c->range_unit, sizeof c->range_unit);
-	c->maxdata = (uint32_t)sqlite3_column_int64(st, 11);
-	c->sample_bytes = sqlite3_column_int(st, 12);
 	db_col_text_get(st, 13, c->converter, sizeof c->converter);
 	db_col_text_get(st, 14, c->calib_id, sizeof c->calib_id);
-	c->zero_volts = db_col_real_get(st, 15);
+	if (col_int(db, st, 5, "channels", what, 0, 0, INT32_MAX, &v[1], err) ||
+	    col_int(db, st, 6, "channels", what, 0, 0, INT32_MAX, &v[2], err) ||
+	    col_real(db, st, 8, "channels", what, 0, &c->range_min, err) ||
+	    col_real(db, st, 9, "channels", what, 0, &c->range_max, err) ||
+	    col_int(db, st, 11, "channels", what, 0, 1, UINT32_MAX, &v[3], err) ||
+	    col_int(db, st, 12, "channels", what, 0, 2, 4, &v[4], err) ||
+	    col_real(db, st, 15, "channels", what, 1, &c->zero_volts, err))
+		return -1;
+	c->idx = (int)v[0];
+	c->comedi_channel = (int)v[1];
+	c->comedi_range = (int)v[2];
+	c->maxdata = (uint32_t)v[3];
+	c->sample_bytes = (int)v[4];
+	return 0;
 }
 
 int
@@ -1516,7 +1649,7 @@ channel_format(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t *max
     struct util_err *err)
 {
 	sqlite3_stmt *st;
-	int rc;
+	int rc, bad = 0;
 
 	if (db_stmt_prep(db, "SELECT sample_bytes, maxdata FROM channels WHERE run_id = ?1 AND idx = ?2",
 	    &st, err))
@@ -1525,10 +1658,19 @@ channel_format(struct db *db, int64_t run_id, int idx, int *bytes, uint32_t *max
 	sqlite3_bind_int(st, 2, idx);
 	rc = sqlite3_step(st);
 	if (rc == SQLITE_ROW) {
-		*bytes = sqlite3_column_int(st, 0);
-		*maxdata = (uint32_t)sqlite3_column_int64(st, 1);
+		char what[64];
+		int64_t b = 0, m = 0;
+
+		/* the size is checked below, in its own words */
+		snprintf(what, sizeof what, "run id %lld channel %d", (long long)run_id, idx);
+		bad = col_int(db, st, 0, "channels", what, 0, INT32_MIN, INT32_MAX, &b, err) ||
+		    col_int(db, st, 1, "channels", what, 0, 1, UINT32_MAX, &m, err);
+		*bytes = (int)b;
+		*maxdata = (uint32_t)m;
 	}
 	sqlite3_finalize(st);
+	if (bad)
+		return -1;
 	if (rc == SQLITE_DONE)
 		return util_err_set(err, db->path, 0, NULL, "run %lld has no channel %d",
 		    (long long)run_id, idx);
@@ -1870,8 +2012,8 @@ db_channel_scan_count(struct db *db, int64_t run_id, int channel_idx, int64_t *n
 
 /* ---- events ---- */
 
-static void
-event_row(sqlite3_stmt *st, void *dst)
+static int
+event_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 {
 	struct db_event *e = dst;
 	memset(e, 0, sizeof *e);
@@ -1884,6 +2026,9 @@ event_row(sqlite3_stmt *st, void *dst)
 	    sqlite3_column_int(st, 5);
 	db_col_text_get(st, 6, e->kind, sizeof e->kind);
 	db_col_text_get(st, 7, e->detail, sizeof e->detail);
+	(void)db;
+	(void)err;
+	return 0;
 }
 
 int

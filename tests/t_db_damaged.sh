@@ -1,0 +1,89 @@
+#!/bin/sh
+# t_db_damaged.sh - a number stored as text, as a real where an integer
+# belongs, out of its range or infinite (a database edited with the
+# sqlite3 shell, or damaged) is refused where it is read, naming the file,
+# TABLE.COLUMN and the row; it is never read as a plausible number.
+#
+# SQLite's column readers turn text ('abc', '') into 0 and a real into its
+# truncation, and the rows were read with them: on a copy of
+# tests/data/session.db (zero 1, run 2 at 1.5 m/s, zero 3, run 4), run 2's
+# speed channel with range_min 'abc' was reduced at 5.7447 m/s, a session
+# water temperature 'abc' reduced both runs in water at 0 C (density
+# 999.8428 where 18.5 C gives 998.50315), an infinite one as if none were
+# measured (the vehicle file's water), `tank runs` printed a measured
+# speed '' as 0.000 and a scan count 975.5 as 975, `tank window` called a
+# run of scan period 'abc' 0 s long, and a maxdata of 1e308 read as
+# 4294967295 (its speed about 0: "the carriage did not move").  Each
+# damage is made here on a fresh copy; the undamaged copy passes every
+# command first, so the refusals are the damage's.
+set -u
+: "${BIN:=bin}" "${TOP:=$(pwd)}"
+. "$TOP/tests/lib_cli.sh"
+cli_tmp t_db_damaged
+command -v sqlite3 >/dev/null 2>&1 || fail "sqlite3 (the command) is needed to damage the copy"
+
+# damage SQL: $db, a fresh copy of the session with SQL applied to it (one row changed)
+damage() {
+	cli_session_copy
+	sqlite3 "$db" "$1; SELECT changes();" >"$tmp/n" || fail "sqlite3: $1"
+	[ "$(cat "$tmp/n")" = 1 ] || fail "$1: expected 1 row changed, got $(cat "$tmp/n")"
+}
+
+# refused WANT tank ARGS...: tank exits 1 and its stderr's first line is WANT
+refused() {
+	want=$1
+	shift
+	$tank "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+	[ $rc -eq 1 ] || fail "tank $* exited $rc, want 1: $(cat "$tmp/err")"
+	[ "$(head -n 1 "$tmp/err")" = "$want" ] ||
+		fail "tank $*: said '$(head -n 1 "$tmp/err")', want '$want'"
+}
+
+said="(the database was edited or is damaged)"
+
+cli_session_copy
+for args in "runs" "runs --csv" "export --run 2 --csv" "reduce --quiet" \
+    "window --run 2 --from 2 --to 5" "calib check"; do
+	# shellcheck disable=SC2086 # $args is the command's words
+	$tank $args --db "$db" >"$tmp/out" 2>"$tmp/err" || fail "tank $args of the undamaged copy: $(cat "$tmp/err")"
+done
+
+damage "UPDATE channels SET range_min = 'abc' WHERE run_id = 2 AND idx = 0"
+refused "tank export: $db: channels.range_min of run id 2 channel 0: 'abc' is not a number $said" \
+    export --run 2 --csv --db "$db"
+# the reduction leaves run 2 out (README section report: a run that cannot be
+# reduced is said with its reason) and stores nothing for it
+$tank reduce --db "$db" --quiet >"$tmp/out" 2>"$tmp/err" || fail "tank reduce: $(cat "$tmp/err")"
+grep -q "^   2      2 left out: channels.range_min of run id 2 channel 0: 'abc' is not a number" \
+    "$tmp/out" || fail "tank reduce did not leave run 2 out: $(cat "$tmp/out")"
+[ "$(sqlite3 "$db" "SELECT count(*) FROM run_results WHERE run_id = 2")" = 0 ] ||
+	fail "tank reduce stored results for run 2: $(sqlite3 "$db" "SELECT speed_mps FROM run_results WHERE run_id = 2")"
+
+damage "UPDATE sessions SET water_temperature_c = 'abc' WHERE id = 1"
+refused "tank reduce: $db: sessions.water_temperature_c of session 1: 'abc' is not a number $said" \
+    reduce --db "$db" --quiet
+[ "$(sqlite3 "$db" "SELECT count(*) FROM run_results")" = 0 ] || fail "tank reduce stored results"
+
+damage "UPDATE sessions SET water_temperature_c = 1e999 WHERE id = 1"
+refused "tank report: $db: sessions.water_temperature_c of session 1: inf is not a finite number $said" \
+    report --db "$db" --out "$tmp/rep" --quiet
+[ -e "$tmp/rep" ] && fail "tank report wrote $tmp/rep from an infinite water temperature"
+
+damage "UPDATE runs SET measured_speed_mps = '' WHERE id = 2"
+refused "tank runs: $db: runs.measured_speed_mps of run id 2: '' is not a number $said" runs --db "$db"
+
+damage "UPDATE runs SET scan_count = 975.5 WHERE id = 2"
+refused "tank runs: $db: runs.scan_count of run id 2: 975.5 is not an integer $said" runs --csv --db "$db"
+
+damage "UPDATE runs SET scan_period_ns = 'abc' WHERE id = 2"
+refused "tank window: $db: runs.scan_period_ns of run id 2: 'abc' is not an integer $said" \
+    window --run 2 --from 2 --to 5 --db "$db"
+[ "$(sqlite3 "$db" "SELECT count(*) FROM windows")" = 0 ] || fail "tank window stored a window"
+
+damage "UPDATE channels SET maxdata = 1e308 WHERE run_id = 2 AND idx = 0"
+refused "tank calib check: $db: channels.maxdata of run id 2 channel 0: 1e+308 is not an integer $said" \
+    calib check --db "$db"
+damage "UPDATE channels SET maxdata = -1 WHERE run_id = 2 AND idx = 0"
+refused "tank export: $db: channels.maxdata of run id 2 channel 0: -1 is outside 1..4294967295 $said" \
+    export --run 2 --csv --db "$db"
+exit 0
