@@ -214,6 +214,24 @@ zero_u_a(struct db *db, const struct db_channel *meta, struct zero_chans *z,
 	if (!chain->has_zero || zero_run_id <= 0)
 		return 0;
 	if (!z->listed) {
+		struct db_run zr;
+
+		/*
+		 * The record named must be one: a missing one gave no zero
+		 * uncertainty at all, and a run named as its own zero record
+		 * (or another run) its whole speed profile's scatter as the
+		 * zero's (U of run 2's speed 0.28 m/s where 0.004).
+		 */
+		if (db_run_get(db, zero_run_id, &zr, &e) != 0) {
+			snprintf(why, why_len, "runs.zero_run_id %lld: %s", (long long)zero_run_id,
+			    e.msg);
+			goto out;
+		}
+		if (strcmp(zr.kind, "zero") != 0) {
+			snprintf(why, why_len, "runs.zero_run_id %lld: a '%s', not a zero record (the "
+			    "database was edited or is damaged)", (long long)zero_run_id, zr.kind);
+			goto out;
+		}
 		if (db_channel_list(db, zero_run_id, &z->ch, &z->n, &e) != 0) {
 			snprintf(why, why_len, "channel %s: zero record %lld: %s", meta->name,
 			    (long long)zero_run_id, e.msg);

@@ -13,7 +13,10 @@
 # measured (the vehicle file's water), `tank runs` printed a measured
 # speed '' as 0.000 and a scan count 975.5 as 975, `tank window` called a
 # run of scan period 'abc' 0 s long, and a maxdata of 1e308 read as
-# 4294967295 (its speed about 0: "the carriage did not move").  Each
+# 4294967295 (its speed about 0: "the carriage did not move").  A run
+# named as its own zero record was reduced with its whole run's scatter
+# as the zero's uncertainty (U of its speed 0.2818 m/s where 0.0042),
+# and one naming a zero record not stored with none.  Each
 # damage is made here on a fresh copy; the undamaged copy passes every
 # command first, so the refusals are the damage's.
 set -u
@@ -86,4 +89,17 @@ refused "tank calib check: $db: channels.maxdata of run id 2 channel 0: 1e+308 i
 damage "UPDATE channels SET maxdata = -1 WHERE run_id = 2 AND idx = 0"
 refused "tank export: $db: channels.maxdata of run id 2 channel 0: -1 is outside 1..4294967295 $said" \
     export --run 2 --csv --db "$db"
+# the zero record a run names must be one (README section report)
+for z in 2 99; do
+	damage "UPDATE runs SET zero_run_id = $z WHERE id = 2"
+	case $z in
+	2) why="runs.zero_run_id 2: a 'run', not a zero record $said" ;;
+	99) why="runs.zero_run_id 99: no run 99" ;;
+	esac
+	$tank reduce --db "$db" --quiet >"$tmp/out" 2>"$tmp/err" || fail "tank reduce: $(cat "$tmp/err")"
+	grep -qF "   2      2 left out: $why" "$tmp/out" ||
+		fail "zero record $z: tank reduce did not leave run 2 out: $(cat "$tmp/out")"
+	[ "$(sqlite3 "$db" "SELECT count(*) FROM run_results WHERE run_id = 2")" = 0 ] ||
+		fail "zero record $z: tank reduce stored results for run 2"
+done
 exit 0
