@@ -579,6 +579,76 @@ fail:
 }
 
 /*
+ * Every table and column the migrations make is in the file.  A table
+ * dropped, or a column dropped or renamed, with the sqlite3 shell was
+ * found only by the statement that used it: tankd started on a file
+ * without its events table or runs.note and failed at the first commit
+ * or run.  The file's columns are compared with those of the schema made
+ * afresh in memory; an index, or a table or column the file has beyond
+ * them, is left alone (nothing reads it).  The trace is off meanwhile:
+ * this is no statement of the caller's (t_calib_apply_live.sh reads what
+ * runs).
+ */
+static int
+schema_check(struct db *db, struct util_err *err)
+{
+	sqlite3 *ref = NULL;
+	sqlite3_stmt *tabs = NULL, *cols = NULL, *has = NULL;
+	const char *t, *c;
+	int i, rc = SQLITE_OK, ret = -1;
+
+	if (sqlite3_open_v2(":memory:", &ref, SQLITE_OPEN_READWRITE, NULL) != SQLITE_OK) {
+		util_err_set(err, db->path, 0, NULL, "checking the schema: out of memory");
+		goto out;
+	}
+	for (i = 0; i < db_migration_count && rc == SQLITE_OK; i++)
+		rc = sqlite3_exec(ref, db_migrations[i], NULL, NULL, NULL);
+	if (rc != SQLITE_OK || sqlite3_prepare_v2(ref, "SELECT name FROM sqlite_master WHERE "
+	    "type = 'table' ORDER BY rowid", -1, &tabs, NULL) != SQLITE_OK ||
+	    sqlite3_prepare_v2(ref, "SELECT name FROM pragma_table_info(?1)", -1, &cols,
+	    NULL) != SQLITE_OK) {
+		util_err_set(err, db->path, 0, NULL, "checking the schema: %s", sqlite3_errmsg(ref));
+		goto out;
+	}
+	if (db_stmt_prep(db, "SELECT (SELECT count(*) FROM pragma_table_info(?1)), "
+	    "(SELECT count(*) FROM pragma_table_info(?1) WHERE name = ?2)", &has, err))
+		goto out;
+	while (sqlite3_step(tabs) == SQLITE_ROW) {
+		t = (const char *)sqlite3_column_text(tabs, 0);
+		sqlite3_bind_text(cols, 1, t, -1, SQLITE_TRANSIENT);
+		while (sqlite3_step(cols) == SQLITE_ROW) {
+			c = (const char *)sqlite3_column_text(cols, 0);
+			sqlite3_bind_text(has, 1, t, -1, SQLITE_TRANSIENT);
+			sqlite3_bind_text(has, 2, c, -1, SQLITE_TRANSIENT);
+			if (sqlite3_step(has) != SQLITE_ROW) {
+				db_sql_err(db, err, "checking the schema");
+				goto out;
+			}
+			if (sqlite3_column_int(has, 0) == 0) {
+				util_err_set(err, db->path, 0, NULL, "table %s is missing (schema version %d "
+				    "has it): the database was edited or is damaged", t, db_migration_count);
+				goto out;
+			}
+			if (sqlite3_column_int(has, 1) == 0) {
+				util_err_set(err, db->path, 0, NULL, "column %s.%s is missing (schema "
+				    "version %d has it; dropped or renamed?): the database was edited or "
+				    "is damaged", t, c, db_migration_count);
+				goto out;
+			}
+			sqlite3_reset(has);
+		}
+		sqlite3_reset(cols);
+	}
+	ret = 0;
+out:
+	sqlite3_finalize(has);
+	sqlite3_finalize(cols);
+	sqlite3_finalize(tabs);
+	sqlite3_close(ref);
+	return ret;
+}
+
+/*
  * TANK_DB_TRACE (util_env_flag: unset, empty or 0 is off): every
  * statement this connection starts is written to stderr as "db trace:
  * SQL" (SQLite's text with its '?' parameters, not their values).  It is
@@ -712,6 +782,12 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 		goto fail;
 	if (migrate(db, err))
 		goto fail;
+	if (util_env_flag("TANK_DB_TRACE"))
+		sqlite3_trace_v2(db->h, 0, NULL, NULL);
+	if (schema_check(db, err))
+		goto fail;
+	if (util_env_flag("TANK_DB_TRACE"))
+		sqlite3_trace_v2(db->h, SQLITE_TRACE_STMT, trace_stmt, NULL);
 	*out = db;
 	return 0;
 fail:

@@ -16,7 +16,8 @@
 # 4294967295 (its speed about 0: "the carriage did not move").  A run
 # named as its own zero record was reduced with its whole run's scatter
 # as the zero's uncertainty (U of its speed 0.2818 m/s where 0.0042),
-# and one naming a zero record not stored with none.  Each
+# and one naming a zero record not stored with none.  A table dropped or
+# a column renamed is said as the file is opened.  Each
 # damage is made here on a fresh copy; the undamaged copy passes every
 # command first, so the refusals are the damage's.
 set -u
@@ -89,6 +90,18 @@ refused "tank calib check: $db: channels.maxdata of run id 2 channel 0: 1e+308 i
 damage "UPDATE channels SET maxdata = -1 WHERE run_id = 2 AND idx = 0"
 refused "tank export: $db: channels.maxdata of run id 2 channel 0: -1 is outside 1..4294967295 $said" \
     export --run 2 --csv --db "$db"
+# a table dropped or a column renamed: refused as the file is opened,
+# by every command (here one that reads neither: tank runs listed the runs
+# and tankd started on such a file, to fail at its first commit or run)
+cli_session_copy
+sqlite3 "$db" "DROP TABLE events" || fail "sqlite3: DROP TABLE events"
+refused "tank runs: $db: table events is missing (schema version 1 has it): the database was edited or is damaged" \
+    runs --db "$db"
+cli_session_copy
+sqlite3 "$db" "ALTER TABLE runs RENAME COLUMN note TO remark" || fail "sqlite3: RENAME COLUMN"
+refused "tank calib history: $db: column runs.note is missing (schema version 1 has it; dropped or renamed?): the database was edited or is damaged" \
+    calib history --db "$db"
+
 # the zero record a run names must be one (README section report)
 for z in 2 99; do
 	damage "UPDATE runs SET zero_run_id = $z WHERE id = 2"
