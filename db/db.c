@@ -761,8 +761,24 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 	 */
 	{
 		int v;
-		if (read_user_version(db, &v, err) || version_refuse_newer(db, v, err) ||
-		    recognise(db, v, err))
+		/*
+		 * A WAL file (every towtank database) whose directory this user
+		 * cannot write, with no -shm beside it (a read-only medium, a
+		 * copy in another user's directory, tankd's directory once it
+		 * stopped): SQLite has nowhere to make the -shm it reads through
+		 * and said "attempt to write a readonly database" to a command
+		 * that only reads.  Not immutable=1 (see open_flags_readonly).
+		 */
+		if (read_user_version(db, &v, err)) {
+			if (sqlite3_extended_errcode(db->h) == SQLITE_READONLY_DIRECTORY)
+				util_err_set(err, path, 0, NULL, "cannot be read here: SQLite reads a WAL "
+				    "database through a -shm file beside it, and this user cannot make "
+				    "one in its directory (read-only, or another user's); copy the file "
+				    "into a directory you can write, or read it as a user who can write "
+				    "that directory");
+			goto fail;
+		}
+		if (version_refuse_newer(db, v, err) || recognise(db, v, err))
 			goto fail;
 	}
 	/*
