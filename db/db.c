@@ -1322,8 +1322,11 @@ db_calibration_list(struct db *db, struct db_calibration **out, size_t *n,
 
 /*
  * A run's row, its numbers checked (col_real, col_int).  The period is at
- * most 1 s and the count capped where scan_count x scan_period_ns, the
- * run's end in ns, still fits 64 bits: anything past them is no recording.
+ * most 1 s (tankd's rate_hz is at least 1) and the count capped where
+ * scan_count x scan_period_ns, the run's end in ns, still fits 64 bits:
+ * anything past them is no recording.  The cap is the run's own period's
+ * (at 1 MHz, 2.5 hours of scans are 9e9, which a cap at 1 s periods,
+ * INT64_MAX / 1e9, refused).
  */
 static int
 run_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
@@ -1349,8 +1352,10 @@ run_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 	    col_real(db, st, 6, "runs", what, 1, &r->measured_speed_mps, err) ||
 	    col_int(db, st, 11, "runs", what, 0, 1, 1000000000, &r->scan_period_ns, err) ||
 	    col_int(db, st, 12, "runs", what, 1, 0, INT64_MAX, &r->convert_period_ns, err) ||
-	    col_int(db, st, 14, "runs", what, 0, 0, INT64_MAX / 1000000000, &r->scan_count, err) ||
 	    col_real(db, st, 15, "runs", what, 1, &r->wait_s, err))
+		return -1;
+	if (col_int(db, st, 14, "runs", what, 0, 0, INT64_MAX / r->scan_period_ns, &r->scan_count,
+	    err))
 		return -1;
 	r->seq = (int)seq;
 	return 0;

@@ -79,6 +79,16 @@ refused "tank runs: $db: runs.measured_speed_mps of run id 2: '' is not a number
 damage "UPDATE runs SET scan_count = 975.5 WHERE id = 2"
 refused "tank runs: $db: runs.scan_count of run id 2: 975.5 is not an integer $said" runs --csv --db "$db"
 
+# the count's cap is where count x period, the run's end in ns, leaves 64
+# bits, at the run's own period: at 1 MHz (1000 ns) 1e10 scans (2.8 hours)
+# are a recording, INT64_MAX / 1000 + 1 scans are not
+damage "UPDATE runs SET scan_period_ns = 1000, scan_count = 10000000000 WHERE id = 2"
+$tank runs --csv --db "$db" >"$tmp/out" 2>"$tmp/err" || fail "tank runs of 1e10 scans at 1 MHz: $(cat "$tmp/err")"
+grep -q ',10000000000,' "$tmp/out" || fail "tank runs did not list 1e10 scans: $(cat "$tmp/out")"
+damage "UPDATE runs SET scan_period_ns = 1000, scan_count = 9223372036854776 WHERE id = 2"
+refused "tank runs: $db: runs.scan_count of run id 2: 9223372036854776 is outside 0..9223372036854775 $said" \
+    runs --csv --db "$db"
+
 damage "UPDATE runs SET scan_period_ns = 'abc' WHERE id = 2"
 refused "tank window: $db: runs.scan_period_ns of run id 2: 'abc' is not an integer $said" \
     window --run 2 --from 2 --to 5 --db "$db"
