@@ -1398,6 +1398,16 @@ report_session_build(struct db *db, int64_t session_id, const struct report_opts
 		c.have_info = 1;
 	d.method = strdup(c.have_info && c.mi.aero_method ? c.mi.aero_method :
 	    "hull only (no wings)");
+	/*
+	 * Every text copied above is printed (the report's header, the stored
+	 * comparison's method line, where a NULL would be UB in a %s): out of
+	 * memory in any is the build's failure, not a blank.
+	 */
+	if (!d.tank || !d.model || !d.operator_name || !d.session_note || !d.created_utc ||
+	    !d.software_version || !d.db_path || !d.vehicle_label || !d.method) {
+		util_err_set(err, db_path(db), 0, NULL, "out of memory");
+		goto out;
+	}
 	/* Session water: measured temperature, else the vehicle file's tank water. */
 	d.water_temperature_c = s.water_temperature_c;
 	if (isfinite(s.water_temperature_c) && water_props_at(c.kind, s.water_temperature_c, &wp) != 0) {
@@ -1469,6 +1479,11 @@ report_session_build(struct db *db, int64_t session_id, const struct report_opts
 		    r->usable ? "reduced" : "left out: ", r->usable ? "" : r->why);
 		k++;
 	}
+	for (i = 0; i < d.n_runs; i++)
+		if (d.runs[i].note == NULL) {	/* reduce_run's copy of the run's note */
+			util_err_set(err, db_path(db), 0, NULL, "out of memory");
+			goto out;
+		}
 	d.sample_rate_hz = nrate ? rate_sum / (double)nrate : NAN;
 	if (load_events(db, session_id, &d, err) != 0)
 		goto out;

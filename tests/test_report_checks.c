@@ -384,6 +384,23 @@ make_db_text(const char *kind, double temp_c, double lambda, char *vtext,
 	db_close(db);
 }
 
+/*
+ * strdup, linked through --wrap=strdup (test_report_checks.ldflags): when
+ * strdup_fail_at is N > 0, the Nth call from then on returns NULL, as
+ * out of memory does; strdup_calls counts the calls.
+ */
+char *__real_strdup(const char *s);
+char *__wrap_strdup(const char *s);
+static int strdup_fail_at, strdup_calls;
+
+char *
+__wrap_strdup(const char *s)
+{
+	if (strdup_fail_at > 0 && ++strdup_calls == strdup_fail_at)
+		return NULL;
+	return __real_strdup(s);
+}
+
 /* Channels as tankd records the seed rig: m/s, N, deg. */
 #define CH_SPEED { "speed", "m/s", 1.0, 1.0, 0 }
 #define CH_DRAG { "drag", "N", 1.0, 1.0, 0 }
@@ -3385,6 +3402,58 @@ teardown(void **state)
 	return rc;
 }
 
+/*
+ * Out of memory in any copy the build makes of a stored text (the
+ * session's tank, model, operator, note, times, the database path, the
+ * vehicle label, the method, each run's note) fails the build with "out
+ * of memory", never a report with a NULL printed through %s (the method
+ * line stored with each comparison was one).  A copy a run's loading
+ * makes (its calibration record) leaves that run out with the reason
+ * "out of memory", as any failure to load a run does (section report).
+ * Each strdup of a build is failed in turn, from the first until one
+ * build makes no more calls than the failure's place: that build must
+ * succeed.  At least the 9 header texts and the 2 runs' notes fail the
+ * build.
+ */
+static void
+test_strdup_failure_refused(void **state)
+{
+	static const struct run_spec rs[] = { PLAIN(1.5), PLAIN(2.1) };
+	struct run_truth truth[2];
+	struct report_data d;
+	struct util_err e;
+	int n, rc, failed = 0;
+
+	(void)state;
+	make_db("fresh", 15.0, 15.28, NULL, rs, 2, truth);
+	for (n = 1;; n++) {
+		strdup_calls = 0;
+		strdup_fail_at = n;
+		d = build(0, &e, &rc);
+		strdup_fail_at = 0;
+		if (strdup_calls < n) {	/* the build made fewer copies: none failed */
+			assert_int_equal(rc, 0);
+			report_data_free(&d);
+			break;
+		}
+		if (rc == 0) {
+			/* a copy a run's loading makes (its calibration record): that run left out, saying so */
+			size_t i, n_said = 0;
+
+			for (i = 0; i < d.n_runs; i++)
+				n_said += !d.runs[i].usable && strstr(d.runs[i].why, "out of memory") != NULL;
+			if (n_said != 1)
+				fail_msg("strdup %d of the build failed; the build went on with %zu runs "
+				    "left out for it", n, n_said);
+			report_data_free(&d);
+		} else if (strstr(e.msg, "out of memory") == NULL)
+			fail_msg("strdup %d of the build failed: %s", n, e.msg);
+		else
+			failed++;
+	}
+	assert_true(failed >= 11);
+}
+
 int
 main(void)
 {
@@ -3431,6 +3500,7 @@ main(void)
 		cmocka_unit_test(test_thermometer_units),
 		cmocka_unit_test(test_ship_why),
 		cmocka_unit_test(test_speed_overflow_left_out),
+		cmocka_unit_test(test_strdup_failure_refused),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
