@@ -28,6 +28,7 @@ struct raw {
 	int n;
 	double x[MAX_RAW], y[MAX_RAW];
 	int line[MAX_RAW];
+	int lo_line[SECTION_MAX_PTS];	/* each lower-surface point's line, repeats dropped */
 };
 
 static double
@@ -115,12 +116,15 @@ camber_from_surfaces(struct section *s)
 
 /*
  * Copy one surface (indices i0..i1 of raw, step +1 or -1) into x, y in the
- * chord frame; checks it is single-valued in x.
+ * chord frame; checks it is single-valued in x.  lines (or NULL) gets each
+ * kept point's line: a repeated point is dropped, so the k-th point kept
+ * is not the k-th of the file, and a later refusal of a point must name
+ * its own line.
  */
 static int
 take_surface(const struct raw *r, int i0, int i1, int step, double xle, double yle,
-    double ux, double uy, double chord, double *x, double *y, int *n, const char *which,
-    const char *label, struct util_err *err)
+    double ux, double uy, double chord, double *x, double *y, int *lines, int *n,
+    const char *which, const char *label, struct util_err *err)
 {
 	int i, k = 0;
 	double dx, dy, xn, yn;
@@ -142,6 +146,8 @@ take_surface(const struct raw *r, int i0, int i1, int step, double xle, double y
 			    "more than %d points on the %s surface", SECTION_MAX_PTS, which);
 		x[k] = xn;
 		y[k] = yn;
+		if (lines != NULL)
+			lines[k] = r->line[i];
 		k++;
 	next:
 		if (i == i1)
@@ -292,10 +298,10 @@ section_parse_text(const char *text, const char *label, struct section *out,
 	ux = (xte - xle) / chord;
 	uy = (yte - yle) / chord;
 	if (lednicer) {
-		if (take_surface(r, 0, nup - 1, 1, xle, yle, ux, uy, chord, s->xu, s->yu, &s->n_up,
-		    "upper", label, err) != 0 ||
-		    take_surface(r, nup, r->n - 1, 1, xle, yle, ux, uy, chord, s->xl, s->yl, &s->n_lo,
-		    "lower", label, err) != 0)
+		if (take_surface(r, 0, nup - 1, 1, xle, yle, ux, uy, chord, s->xu, s->yu, NULL,
+		    &s->n_up, "upper", label, err) != 0 ||
+		    take_surface(r, nup, r->n - 1, 1, xle, yle, ux, uy, chord, s->xl, s->yl, r->lo_line,
+		    &s->n_lo, "lower", label, err) != 0)
 			goto out;
 	} else {
 		if (nup < 3 || nlo < 3) {
@@ -304,10 +310,10 @@ section_parse_text(const char *text, const char *label, struct section *out,
 			    "edge, round the leading edge, lower trailing edge)", nup < 3 ? "upper" : "lower");
 			goto out;
 		}
-		if (take_surface(r, nup - 1, 0, -1, xle, yle, ux, uy, chord, s->xu, s->yu, &s->n_up,
-		    "upper", label, err) != 0 ||
-		    take_surface(r, nup - 1, r->n - 1, 1, xle, yle, ux, uy, chord, s->xl, s->yl, &s->n_lo,
-		    "lower", label, err) != 0)
+		if (take_surface(r, nup - 1, 0, -1, xle, yle, ux, uy, chord, s->xu, s->yu, NULL,
+		    &s->n_up, "upper", label, err) != 0 ||
+		    take_surface(r, nup - 1, r->n - 1, 1, xle, yle, ux, uy, chord, s->xl, s->yl,
+		    r->lo_line, &s->n_lo, "lower", label, err) != 0)
 			goto out;
 	}
 	if (s->xu[s->n_up - 1] < 0.5 || s->xl[s->n_lo - 1] < 0.5) {
@@ -320,11 +326,7 @@ section_parse_text(const char *text, const char *label, struct section *out,
 		double yu = section_upper_at(s, s->xl[i]);
 
 		if (s->yl[i] > yu + 1e-4) {
-			int idx = lednicer ? nup + i : nup - 1 + i;
-
-			if (idx >= r->n)
-				idx = r->n - 1;
-			util_err_set(err, label, r->line[idx], "y",
+			util_err_set(err, label, r->lo_line[i], "y",
 			    "lower surface above the upper one at x = %.4f (%.5f > %.5f)",
 			    s->xl[i], s->yl[i], yu);
 			goto out;

@@ -329,6 +329,12 @@ test_bad_section_text(void **state)
 		/* the lower surface 2e-4 above the upper at x 0.5: crossed, past
 		 * the 1e-4 of a file's last printed digit */
 		{ "X\n1 0\n0.5 0.01\n0 0\n0.5 0.0102\n1 0\n", 5, "y", "above" },
+		/* the same after a repeated leading edge (Selig, line 5) or a
+		 * repeated first lower point (Lednicer, line 7), each dropped:
+		 * the crossing point's own line, not the one counted without
+		 * the repeat (the fuzz seeds' lower_above_after_repeat) */
+		{ "X\n1 0\n0.5 0.01\n0 0\n0 0\n0.5 0.0102\n1 0\n", 6, "y", "above" },
+		{ "X\n3. 4.\n0 0\n0.5 0.05\n1 0\n0 0\n0 0\n0.5 0.06\n1 0\n", 8, "y", "above" },
 	};
 	static struct section s, ref;
 	struct util_err err;
