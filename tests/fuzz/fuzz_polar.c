@@ -2,7 +2,8 @@
  * fuzz_polar.c - libFuzzer harness for measured-polar text
  * (section_polar_parse_text, model/section_polar.c) and what a wing does
  * with an accepted polar: the least-squares properties and the drag
- * lookup must be finite for any text the parser accepts.
+ * lookup must be finite for any text the parser accepts, and a refusal
+ * names the file and says why.
  */
 #include <math.h>
 #include <stdint.h>
@@ -29,7 +30,11 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		goto out;
 	memcpy(text, data, size);
 	text[size] = '\0';
-	if (section_polar_parse_text(text, "fuzz.txt", p, &e) == 0) {
+	util_err_clear(&e);
+	if (section_polar_parse_text(text, "fuzz.txt", p, &e) != 0) {
+		if (strcmp(e.file, "fuzz.txt") != 0 || e.msg[0] == '\0')
+			abort();
+	} else {
 		if (section_polar_props(p, &pr) != 0 || !isfinite(pr.a0_per_rad) ||
 		    !isfinite(pr.alpha_l0_rad) || !(pr.a0_per_rad > 0.0))
 			abort();
