@@ -13,6 +13,16 @@
  * fields counted), and the reader ends with 0, never an error.  A
  * record of one empty field is an empty line, which the reader reports
  * as a record of no fields.
+ *
+ * The same bytes are then read as CSV text themselves (0x00 as ',', 0x01
+ * as a line feed), under each of the 16 combinations of the reader's
+ * flags, which reaches what the writer never writes: blanks trimmed, a
+ * BOM, comments, and each refusal (an unterminated quote, text after a
+ * closing quote, a lone CR, more than MAXF fields).  Properties: every
+ * record has 0..MAXF fields, starts on a line of the text, never before
+ * the one before it, and the reader moves on (at most one record a
+ * byte, and one at the end); a refusal names the text, a line of it and
+ * says why.
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -85,6 +95,38 @@ table_split(char *in, size_t size, struct want *w, int *nrec)
 	}
 }
 
+static void
+read_raw(const uint8_t *data, size_t size, unsigned flags)
+{
+	char *text, *f[MAXF];
+	struct csv_reader r;
+	struct util_err e;
+	size_t i, nrec = 0;
+	int nlines = 1, prev = 1, nf, got;
+
+	if ((text = malloc(size + 1)) == NULL)
+		return;
+	for (i = 0; i < size; i++) {
+		text[i] = data[i] == '\0' ? ',' : data[i] == '\x01' ? '\n' : (char)data[i];
+		nlines += text[i] == '\n';
+	}
+	text[size] = '\0';
+	util_err_clear(&e);
+	csv_reader_init(&r, text, "fuzz.csv", flags);
+	while ((got = csv_reader_next(&r, f, MAXF, &nf, &e)) == 1) {
+		if (++nrec > size + 1 || nf < 0 || nf > MAXF || r.record_line < prev ||
+		    r.record_line > nlines)
+			abort();
+		for (i = 0; i < (size_t)nf; i++)
+			(void)strlen(f[i]);	/* inside the text (ASan) */
+		prev = r.record_line;
+	}
+	if (got < 0 && (strcmp(e.file, "fuzz.csv") != 0 || e.msg[0] == '\0' || e.line < 1 ||
+	    e.line > nlines))
+		abort();
+	free(text);
+}
+
 int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -95,7 +137,10 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct util_err e;
 	FILE *out;
 	int nrec, i, k, nf;
+	unsigned flags;
 
+	for (flags = 0; flags < 16; flags++)
+		read_raw(data, size, flags);
 	if ((in = malloc(size + 1)) == NULL)
 		return 0;
 	memcpy(in, data, size);
