@@ -473,6 +473,69 @@ refuse_nonfinite(const struct calib_points *pts, int order, const char *what,
 	    in_w ? pts->p[worst].input : pts->p[worst].applied);
 }
 
+/*
+ * Whether v, printed as calib_record_format prints it (%.*g), reads back as
+ * a number.  A fit can give a value below DBL_MIN (a covariance of inputs
+ * near 1e70, 5e-310): the writer prints it, the reader refuses it, as it
+ * refuses any number too small for a double (strtod's ERANGE), so the
+ * record written could not be read back.
+ */
+static int
+record_number_ok(double v, int digits)
+{
+	char buf[64];
+	double back;
+
+	snprintf(buf, sizeof buf, "%.*g", digits, v);
+	return util_parse_double(buf, &back) == 0;
+}
+
+/*
+ * The fit's numbers the record holds, each readable once written (0), or
+ * -1 with err naming the first that is not.  The points are the parser's
+ * own numbers, so only their extremes printed to 10 digits (1.7976931349e308
+ * is past the greatest double) and the figures made of them can fail: too
+ * small a value means inputs or applied values many decades apart.
+ */
+static int
+refuse_unwritable(const struct calib_points *pts, const struct calib_fit *f, struct util_err *err)
+{
+	const struct { const char *what; double v; } fig[] = {
+		{ "residual sd", f->residual_sd }, { "max error", f->max_error },
+		{ "residual limit", f->max_residual_limit }, { "hysteresis", f->hysteresis },
+		{ "u_b", f->u_b }, { "u_k2", f->u_k2 }, { "least applied value", f->range_lo },
+		{ "greatest applied value", f->range_hi }, { "least input", f->input_lo },
+		{ "greatest input", f->input_hi },
+	};
+	const char *what = NULL;
+	double v = 0.0;
+	size_t i;
+	int j, k;
+
+	for (j = 0; j <= f->order && what == NULL; j++) {
+		if (!record_number_ok(f->coef[j], 15)) {
+			what = "coefficients";
+			v = f->coef[j];
+		}
+		for (k = 0; k <= f->order && what == NULL; k++)
+			if (!record_number_ok(f->cov[j][k], 15)) {
+				what = "covariance";
+				v = f->cov[j][k];
+			}
+	}
+	for (i = 0; i < UTIL_ARRAY_LEN(fig) && what == NULL; i++)
+		if (!isnan(fig[i].v) && !record_number_ok(fig[i].v, 10)) {
+			what = fig[i].what;
+			v = fig[i].v;
+		}
+	if (what == NULL)
+		return 0;
+	return util_err_set(err, pts->path, 0, NULL,
+	    "the fit's %s: %.6g is a number the record cannot keep (printed, it reads back as "
+	    "none: below the least double, 2.2e-308, or past the greatest): the inputs or "
+	    "applied values span too many decades", what, v);
+}
+
 /* Whether the first count values of v are all finite. */
 static int
 all_finite(const double *v, int count)
@@ -684,6 +747,8 @@ calib_fit_points(const struct calib_points *pts, const struct calib_fit_opts *op
 		refuse_nonfinite(pts, f.order, isfinite(f.u_k2) ? "hysteresis" : "u_b", err);
 		goto out;
 	}
+	if (refuse_unwritable(pts, &f, err) != 0)
+		goto out;
 	*out = f;
 	rc = 0;
 out:

@@ -1420,6 +1420,60 @@ test_fit_nonfinite(void **state)
 }
 
 /*
+ * A fit whose numbers are finite but one is below the least double (the
+ * fuzzer's case: inputs 1e70 .. 8e70, order 4, a covariance of 5.1e-310):
+ * the record printed it and calib_parse refused it as no number (strtod's
+ * underflow), so tank calib fit wrote a record it could not read back.
+ * The fit is refused, naming the points file and the figure, the output
+ * untouched; the same points at order 1 (covariances near 1e-170) are
+ * fitted and their record reads back.
+ */
+static void
+test_fit_unwritable(void **state)
+{
+	static const char big[] =
+	    "applied,input,direction\n"
+	    "0,1e70,up\n1,2e70,up\n2,3e70,up\n3,4e70,up\n"
+	    "4,5e70,up\n5,6e70,up\n6,7e70,up\n7,8e70,up\n";
+	struct calib_points pts;
+	struct calib_fit_opts o = { 4, 0, 0 };
+	struct calib_fit f;
+	struct util_err e;
+	struct calib *c;
+	char *rec;
+
+	(void)state;
+	util_err_clear(&e);
+	assert_int_equal(calib_points_parse(&pts, big, "big.csv", &e), 0);
+	snprintf(pts.instrument, sizeof pts.instrument, "big");
+	snprintf(pts.quantity, sizeof pts.quantity, "drag");
+	snprintf(pts.unit, sizeof pts.unit, "N");
+	snprintf(pts.date, sizeof pts.date, "2026-12-15");
+	memset(&f, 0x55, sizeof f);
+	util_err_clear(&e);
+	assert_int_equal(calib_fit_points(&pts, &o, &f, &e), -1);
+	if (strcmp(e.file, "big.csv") != 0 || e.line != 0 ||
+	    strstr(e.msg, "covariance") == NULL || strstr(e.msg, "cannot keep") == NULL) {
+		print_error("%s:%d: %s: %s\n", e.file, e.line, e.field, e.msg);
+		fail();
+	}
+	assert_int_equal(((unsigned char *)&f)[0], 0x55);
+	o.order = 1;
+	util_err_clear(&e);
+	assert_int_equal(calib_fit_points(&pts, &o, &f, &e), 0);
+	assert_non_null(rec = calib_record_format("big-1", &pts, &f, "big.csv"));
+	util_err_clear(&e);
+	c = calib_parse(rec, "big-1.cal", &e);
+	if (c == NULL) {
+		print_error("%s:%d: %s: %s\n", e.file, e.line, e.field, e.msg);
+		fail();
+	}
+	calib_free(c);
+	free(rec);
+	calib_points_free(&pts);
+}
+
+/*
  * calib_u_value on the example records (calib.md #3): a zero-subtracted
  * value at the top input, zero at the demo's at-rest input.  References:
  * the same formula in numpy from the points files (lstsq line, C = s^2
@@ -1701,6 +1755,7 @@ main(void)
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_fit_min_rcond),
 		cmocka_unit_test(test_fit_nonfinite),
+		cmocka_unit_test(test_fit_unwritable),
 		cmocka_unit_test(test_meta_refused),
 		cmocka_unit_test(test_record_parse),
 		cmocka_unit_test(test_record_malformed),
