@@ -16,8 +16,10 @@
  *
  * Properties: every read either fails with a message naming the database
  * or returns exactly the counts stored, each within the channel's sample
- * size; nothing is read or written outside its buffer (ASan), whatever
- * the n and the blob length claim.
+ * size; a read that refuses gaps (db_channel_read without gaps_ok, as
+ * the reduction reads) gives the same counts or is refused naming the
+ * database; nothing is read or written outside its buffer (ASan),
+ * whatever the n and the blob length claim.
  */
 #include <math.h>
 #include <stdint.h>
@@ -169,9 +171,9 @@ check_read(int ch)
 	struct db_blockit *it = NULL;
 	struct util_err e;
 	const uint32_t *counts;
-	uint32_t *all = NULL, max = ch == 0 ? 0xffffu : 0xffffffffu;
-	int64_t fs, total = 0, sc;
-	size_t n, i, an = 0;
+	uint32_t *all = NULL, *strict = NULL, max = ch == 0 ? 0xffffu : 0xffffffffu;
+	int64_t fs, sfs, total = 0, sc;
+	size_t n, i, an = 0, sn = 0;
 	int rc;
 
 	util_err_clear(&e);
@@ -192,9 +194,19 @@ check_read(int ch)
 	if (db_channel_read(db, run_id, ch, 1, &all, &an, &fs, &e) == 0) {
 		if (rc == 0 && (int64_t)an != total)
 			abort();
-		free(all);
 	} else if (e.msg[0] == '\0')
 		abort();
+	/* Without gaps_ok: the same counts, or refused naming the database. */
+	util_err_clear(&e);
+	if (db_channel_read(db, run_id, ch, 0, &strict, &sn, &sfs, &e) == 0) {
+		if (all == NULL && an != 0)
+			abort();
+		if (sn != an || sfs != fs || (sn > 0 && memcmp(strict, all, sn * sizeof *all) != 0))
+			abort();
+		free(strict);
+	} else if (strcmp(e.file, path) != 0 || e.msg[0] == '\0')
+		abort();
+	free(all);
 }
 
 int
