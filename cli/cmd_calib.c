@@ -150,14 +150,18 @@ calib_dir(const char *opt)
  * exist: "No such file or directory" of calib/ID.cal left the operator to
  * guess which one, and a first fit in a fresh directory (tank.1's example)
  * met it.  No directory is made: a mistyped --out must not grow a tree.
+ * A symbolic link that leads nowhere is said to be one: "does not exist
+ * (create it first)" of a name ls shows sent the operator to a mkdir
+ * that meets EEXIST.
  * Returns 0 (and sets err) when the directory is missing, -1 otherwise.
  */
 static int
 write_dir_missing(const char *path, struct util_err *err)
 {
 	const char *slash = strrchr(path, '/');
-	char dir[600];
+	char dir[600], to[PATH_MAX];
 	struct stat st;
+	ssize_t k;
 	int n;
 
 	if (slash == NULL)
@@ -169,6 +173,13 @@ write_dir_missing(const char *path, struct util_err *err)
 	dir[n] = '\0';
 	if (stat(dir, &st) == 0 || errno != ENOENT)
 		return -1;
+	if (lstat(dir, &st) == 0 && S_ISLNK(st.st_mode)) {
+		k = readlink(dir, to, sizeof to - 1);
+		to[k > 0 ? k : 0] = '\0';
+		util_err_set(err, path, 0, NULL, "cannot create: directory '%s' is a symbolic "
+		    "link to '%s', which leads to no directory (none is made)", dir, to);
+		return 0;
+	}
 	util_err_set(err, path, 0, NULL, "cannot create: directory '%s' does not exist "
 	    "(none is made: create it first)", dir);
 	return 0;

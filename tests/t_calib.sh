@@ -98,6 +98,17 @@ cp calib/points/lc50n-2026-12-12.csv "$tmp/fresh/lc50n.csv"
 		fail "fit into a file as directory"
 	[ "$(cat err)" = "tank calib fit: afile/lc50n-2026-12-12.cal: cannot create: Not a directory" ] ||
 		fail "fit into a file as directory said: $(cat err)"
+	# A dangling symbolic link as DIR exists (ls shows it): "does not exist
+	# (create it first)" sent the operator to a mkdir that fails; it is
+	# named as a link, its target not made.
+	ln -s calib-moved calib-link
+	$tank calib fit lc50n.csv --instrument lc50n --out calib-link/lc50n-2026-12-12.cal \
+	    >out 2>err; rc=$?
+	[ $rc -eq 1 ] || fail "fit into a dangling link: exit status $rc"
+	[ "$(cat err)" = "tank calib fit: calib-link/lc50n-2026-12-12.cal: cannot create: directory 'calib-link' is a symbolic link to 'calib-moved', which leads to no directory (none is made)" ] ||
+		fail "fit into a dangling link said: $(cat err)"
+	[ -e calib-moved ] && fail "fit into a dangling link made its target"
+	rm calib-link
 	mkdir -p calib
 	$tank calib fit lc50n.csv --instrument lc50n --out calib/lc50n-2026-12-12.cal >out 2>err ||
 		fail "tank.1's example after mkdir -p calib: $(cat err)"
