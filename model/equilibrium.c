@@ -559,15 +559,19 @@ pitch_moment(struct eq_ctx *cx, double tau)
 	return cx->ev.bal.moment_nm;
 }
 
-/* The wings in the water, as bits. */
+/*
+ * The wings in the water, as bits.  Bounded by wing[]'s length, as the
+ * loops below are: the bound of 32 kept the shift defined but not the
+ * index, which only vehicle.c's limit on nwings held (cppcheck saw it).
+ */
+_Static_assert(AERO_MAX_WINGS <= 32, "wings_wet has a bit for each wing");
 static unsigned
 wings_wet(const struct aero_forces *af)
 {
 	unsigned m = 0;
 	int i;
 
-	for (i = 0; i < af->nwings && i < 32; i++)
-		/* cppcheck-suppress arrayIndexOutOfBounds ; nwings <= AERO_MAX_WINGS, wing[]'s */
+	for (i = 0; i < af->nwings && i < AERO_MAX_WINGS; i++)
 		if (af->wing[i].clamped)
 			m |= 1u << i;
 	return m;
