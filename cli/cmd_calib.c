@@ -159,7 +159,7 @@ static int
 write_dir_missing(const char *path, struct util_err *err)
 {
 	const char *slash = strrchr(path, '/');
-	char dir[600], to[PATH_MAX];
+	char dir[PATH_MAX + 32], to[PATH_MAX];	/* as long as write_atomic's path */
 	struct stat st;
 	ssize_t k;
 	int n;
@@ -185,11 +185,16 @@ write_dir_missing(const char *path, struct util_err *err)
 	return 0;
 }
 
-/* Write text to path through a temporary file and rename: never half a record. */
+/*
+ * Write text to path through a temporary file and rename: never half a
+ * record.  tmp holds any path the system takes and the suffix: at 600
+ * bytes a path of 590 to 595 characters was "too long" or not by the
+ * number of digits in the pid; the system's ENAMETOOLONG is the limit.
+ */
 static int
 write_atomic(const char *path, const char *text, struct util_err *err)
 {
-	char tmp[600];
+	char tmp[PATH_MAX + 32];
 	FILE *f;
 	size_t len = strlen(text);
 	int e;

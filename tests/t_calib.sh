@@ -116,6 +116,17 @@ cp calib/points/lc50n-2026-12-12.csv "$tmp/fresh/lc50n.csv"
 	unset TANK_CALIB_DIR
 	$tank calib show lc50n-2026-12-12 >out 2>err || fail "show of the example's record: $(cat err)"
 	grep -qx 'points_file = lc50n.csv' out || fail "show found another record: $(grep points_file out)"
+	# A --out of 600 characters in a directory that exists is written: the
+	# temporary name (--out, ".tmp" and the pid) had 600 bytes, so one of
+	# 590-595 was "path too long" or not by the pid's digits, this one always.
+	long=d$(printf '%0199d' 0)/$(printf '%0200d' 0)/$(printf '%0177d' 0)
+	mkdir -p "$long"
+	out600=$long/lc50n-2026-12-12.cal
+	[ ${#out600} -eq 600 ] || fail "the long --out has ${#out600} characters, not 600"
+	$tank calib fit lc50n.csv --instrument lc50n --out "$out600" >out 2>err ||
+		fail "fit to a --out of 600 characters: $(cat err)"
+	$tank calib show lc50n-2026-12-12 --dir "$long" >/dev/null 2>err ||
+		fail "show of the record at 600 characters: $(cat err)"
 ) || exit 1
 
 # 4. a residual above the stated limit is refused with the reason and the line
