@@ -98,6 +98,17 @@ cp calib/points/lc50n-2026-12-12.csv "$tmp/fresh/lc50n.csv"
 		fail "fit into a file as directory"
 	[ "$(cat err)" = "tank calib fit: afile/lc50n-2026-12-12.cal: cannot create: Not a directory" ] ||
 		fail "fit into a file as directory said: $(cat err)"
+	# A dangling symbolic link as DIR exists (ls shows it): "does not exist
+	# (create it first)" sent the operator to a mkdir that fails; it is
+	# named as a link, its target not made.
+	ln -s calib-moved calib-link
+	$tank calib fit lc50n.csv --instrument lc50n --out calib-link/lc50n-2026-12-12.cal \
+	    >out 2>err; rc=$?
+	[ $rc -eq 1 ] || fail "fit into a dangling link: exit status $rc"
+	[ "$(cat err)" = "tank calib fit: calib-link/lc50n-2026-12-12.cal: cannot create: directory 'calib-link' is a symbolic link to 'calib-moved', which leads to no directory (none is made)" ] ||
+		fail "fit into a dangling link said: $(cat err)"
+	[ -e calib-moved ] && fail "fit into a dangling link made its target"
+	rm calib-link
 	mkdir -p calib
 	$tank calib fit lc50n.csv --instrument lc50n --out calib/lc50n-2026-12-12.cal >out 2>err ||
 		fail "tank.1's example after mkdir -p calib: $(cat err)"
@@ -105,6 +116,17 @@ cp calib/points/lc50n-2026-12-12.csv "$tmp/fresh/lc50n.csv"
 	unset TANK_CALIB_DIR
 	$tank calib show lc50n-2026-12-12 >out 2>err || fail "show of the example's record: $(cat err)"
 	grep -qx 'points_file = lc50n.csv' out || fail "show found another record: $(grep points_file out)"
+	# A --out of 600 characters in a directory that exists is written: the
+	# temporary name (--out, ".tmp" and the pid) had 600 bytes, so one of
+	# 590-595 was "path too long" or not by the pid's digits, this one always.
+	long=d$(printf '%0199d' 0)/$(printf '%0200d' 0)/$(printf '%0177d' 0)
+	mkdir -p "$long"
+	out600=$long/lc50n-2026-12-12.cal
+	[ ${#out600} -eq 600 ] || fail "the long --out has ${#out600} characters, not 600"
+	$tank calib fit lc50n.csv --instrument lc50n --out "$out600" >out 2>err ||
+		fail "fit to a --out of 600 characters: $(cat err)"
+	$tank calib show lc50n-2026-12-12 --dir "$long" >/dev/null 2>err ||
+		fail "show of the record at 600 characters: $(cat err)"
 ) || exit 1
 
 # 4. a residual above the stated limit is refused with the reason and the line
