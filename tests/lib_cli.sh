@@ -24,3 +24,21 @@ cli_session_copy() {
 	cp tests/data/session.db "$db" || fail "copy of tests/data/session.db"
 	chmod u+w "$db"
 }
+
+# cli_as_nobody PROGRAM: $as, the words that run a command as nobody
+# (setpriv) when the test runs as root, where access() says every file is
+# writable and a read-only path cannot be tried; empty for any other
+# user.  Ends the test as skipped (77) where root has no setpriv or no
+# user nobody, or where nobody cannot run PROGRAM (a container whose root
+# cannot take uid 65534, a tree nobody cannot reach): that is not tank's
+# failure.
+cli_as_nobody() {
+	as=
+	[ "$(id -u)" -eq 0 ] || return 0
+	command -v setpriv >/dev/null 2>&1 && getent passwd nobody >/dev/null || {
+		echo "root without setpriv or user nobody: skipped"; exit 77; }
+	as="setpriv --reuid=65534 --regid=65534 --clear-groups"
+	# shellcheck disable=SC2086 # $as is a command and its options
+	$as "$1" --help >/dev/null 2>&1 || {
+		echo "root, and setpriv cannot run $1 as nobody here: skipped"; exit 77; }
+}

@@ -12,15 +12,8 @@
 set -eu
 : "${BIN:=bin}" "${TOP:=.}"
 BIN=$(cd "$BIN" && pwd)
-as=
-if [ "$(id -u)" -eq 0 ]; then
-	command -v setpriv >/dev/null 2>&1 && getent passwd nobody >/dev/null || {
-		echo "root without setpriv or user nobody: skipped"; exit 77; }
-	as="setpriv --reuid=65534 --regid=65534 --clear-groups"
-	# shellcheck disable=SC2086 # $as is a command and its options
-	$as "$BIN/tank" --help >/dev/null 2>&1 || {
-		echo "root, and setpriv cannot run $BIN/tank as nobody here: skipped"; exit 77; }
-fi
+. "$TOP/tests/lib_cli.sh"
+cli_as_nobody "$BIN/tank"
 S=$(mktemp -d /tmp/t_db_readonly_dir.XXXXXX)
 trap 'chmod -R u+w "$S"; rm -rf "$S"' EXIT
 chmod 755 "$S"
