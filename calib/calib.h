@@ -265,6 +265,12 @@ struct calib_point {
 int calib_meta_value_check(const char *v, int word, size_t room, const char *file,
     const char *field, struct util_err *err);
 
+/* The header comments of a points file, as indexes of calib_points.meta_line. */
+enum calib_points_meta {
+	CALIB_META_INSTRUMENT, CALIB_META_QUANTITY, CALIB_META_UNIT, CALIB_META_DATE,
+	CALIB_META_OPERATOR, CALIB_META_NOTE, CALIB_META_INPUT, CALIB_META_N
+};
+
 /* Points file and its header comments (# key = value). */
 struct calib_points {
 	struct calib_point *p;	/* owned; calib_points_free */
@@ -272,6 +278,12 @@ struct calib_points {
 	char instrument[64], quantity[32], unit[16], date[16], op[64], note[160];
 	enum calib_input input;
 	char path[PATH_MAX];
+	/*
+	 * The line each header comment was given at (0: not in the file, or
+	 * replaced by an option, which the caller then sets to 0), so that a
+	 * value the fit refuses is named at its line.
+	 */
+	int meta_line[CALIB_META_N];
 };
 /*
  * Parse a points CSV (RFC 4180 by common/csv.c, as a spreadsheet exports

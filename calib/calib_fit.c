@@ -59,16 +59,15 @@ trim(char *s)
 }
 
 /*
- * The header comments a points file may give (points_meta's m[], then
- * input); seen[] holds the line each was given at (0 not yet).
+ * "# key = value" before the header row; pts->meta_line holds the line
+ * each key was given at (0 not yet), in the order of m[] and then input
+ * (enum calib_points_meta).
  */
-#define POINTS_META_KEYS 7
-
-/* "# key = value" before the header row. */
 static int
 points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
-    int seen[POINTS_META_KEYS], struct util_err *err)
+    struct util_err *err)
 {
+	int *seen = pts->meta_line;
 	char *eq, *key, *val;
 	struct { const char *k; char *dst; size_t len; } m[] = {
 		{ "instrument", pts->instrument, sizeof pts->instrument },
@@ -80,7 +79,8 @@ points_meta(struct calib_points *pts, char *line, const char *label, int lineno,
 	};
 	size_t i;
 
-	_Static_assert(sizeof m / sizeof m[0] + 1 == POINTS_META_KEYS, "seen[] is m[] and input");
+	_Static_assert(sizeof m / sizeof m[0] + 1 == CALIB_META_N && CALIB_META_INPUT == 6,
+	    "meta_line is m[] and input");
 	if ((eq = strchr(line, '=')) == NULL)
 		return 0;	/* a plain comment */
 	*eq = '\0';
@@ -174,7 +174,6 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 	char *buf = NULL, *f[POINTS_MAX_FIELDS];
 	size_t cap = 0;
 	int lineno = 0, header = 0, ncols = 0, nf, got, i, blank, rc = -1;
-	int meta_seen[POINTS_META_KEYS] = { 0, 0, 0, 0, 0, 0, 0 };
 
 	memset(&pts, 0, sizeof pts);
 	snprintf(pts.path, sizeof pts.path, "%s", label);
@@ -191,7 +190,7 @@ calib_points_parse(struct calib_points *out, const char *text, const char *label
 			break;
 		lineno = rd.record_line;
 		if (rd.comment) {
-			if (!header && points_meta(&pts, f[0], label, lineno, meta_seen, err) != 0)
+			if (!header && points_meta(&pts, f[0], label, lineno, err) != 0)
 				goto out;
 			continue;
 		}
@@ -420,19 +419,23 @@ calib_meta_value_check(const char *v, int word, size_t room, const char *file,
 static int
 meta_check(const struct calib_points *pts, struct util_err *err)
 {
-	struct { const char *k; const char *v; int word; } m[] = {
-		{ "instrument", pts->instrument, 1 },
-		{ "quantity", pts->quantity, 1 },
-		{ "unit", pts->unit, 1 },
-		{ "operator", pts->op, 0 },
-		{ "note", pts->note, 0 },
+	struct { const char *k; const char *v; int word; int line; } m[] = {
+		{ "instrument", pts->instrument, 1, pts->meta_line[CALIB_META_INSTRUMENT] },
+		{ "quantity", pts->quantity, 1, pts->meta_line[CALIB_META_QUANTITY] },
+		{ "unit", pts->unit, 1, pts->meta_line[CALIB_META_UNIT] },
+		{ "operator", pts->op, 0, pts->meta_line[CALIB_META_OPERATOR] },
+		{ "note", pts->note, 0, pts->meta_line[CALIB_META_NOTE] },
 	};
 	size_t i;
 
 	for (i = 0; i < UTIL_ARRAY_LEN(m); i++)
 		if (calib_meta_value_check(m[i].v, m[i].word, (size_t)-1, pts->path, m[i].k,
-		    err) != 0)
+		    err) != 0) {
+			/* the header line the value was given at ("operator = a;b" had none) */
+			if (err != NULL)
+				err->line = m[i].line;
 			return -1;
+		}
 	return 0;
 }
 

@@ -372,10 +372,13 @@ fit_main(int argc, char **argv)
 	}
 	if (calib_points_load(&pts, argv[optind], &err) != 0)
 		goto fail;
-	/* Options override the points file's header comments. */
+	/* Options override the points file's header comments (and their lines). */
 	snprintf(pts.instrument, sizeof pts.instrument, "%s", instrument);
-	if (quantity)
+	pts.meta_line[CALIB_META_INSTRUMENT] = 0;
+	if (quantity) {
 		snprintf(pts.quantity, sizeof pts.quantity, "%s", quantity);
+		pts.meta_line[CALIB_META_QUANTITY] = 0;
+	}
 	if (unit) {
 		/* tankd lists units comma-separated and refuses such a record: none is written */
 		if (strchr(unit, ',') != NULL) {
@@ -385,9 +388,12 @@ fit_main(int argc, char **argv)
 			goto out;
 		}
 		snprintf(pts.unit, sizeof pts.unit, "%s", unit);
+		pts.meta_line[CALIB_META_UNIT] = 0;
 	}
-	if (op)
+	if (op) {
 		snprintf(pts.op, sizeof pts.op, "%s", op);
+		pts.meta_line[CALIB_META_OPERATOR] = 0;
+	}
 	if (date) {
 		double t;
 
@@ -398,6 +404,7 @@ fit_main(int argc, char **argv)
 			goto out;
 		}
 		snprintf(pts.date, sizeof pts.date, "%s", date);
+		pts.meta_line[CALIB_META_DATE] = 0;
 	}
 	if (input) {
 		if (strcmp(input, "volts") == 0)
@@ -410,6 +417,7 @@ fit_main(int argc, char **argv)
 			rc = 2;
 			goto out;
 		}
+		pts.meta_line[CALIB_META_INPUT] = 0;
 	}
 	if (pts.date[0] == '\0') {
 		util_utc_iso(util_now_s(), today, sizeof today);

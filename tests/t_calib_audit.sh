@@ -122,6 +122,16 @@ for o in "--operator|$long|longer than 63 characters" "--instrument|a b|one word
 	[ -e "$tmp/o.cal" ] && fail "fit $opt '$val' wrote a record"
 done
 
+# a header value the record cannot hold, replaced by its option, is not
+# the record's: taken (the option's value is written, the line forgotten)
+sed 's/^# quantity = .*/# quantity = drag force/; s/^# operator = .*/# operator = a;b/' \
+    calib/points/lc50n-2026-12-12.csv >"$tmp/q.csv"
+$tank calib fit "$tmp/q.csv" --instrument x --quantity drag --operator me --out "$tmp/x.cal" \
+    >"$tmp/out" 2>"$tmp/err" || fail "fit with --quantity and --operator over the header's: $(cat "$tmp/err")"
+grep -qx 'quantity = drag' "$tmp/x.cal" && grep -qx 'operator = me' "$tmp/x.cal" ||
+	fail "fit over the header's: $(grep -E '^(quantity|operator) =' "$tmp/x.cal")"
+rm -f "$tmp/x.cal"
+
 # an id no record can have, given to show or apply, is a malformed option
 # value: exit 2 naming the option (calib_find's "calib_id: ...", exit 1)
 $tank calib show ../x >"$tmp/out" 2>"$tmp/err"; rc=$?
