@@ -1316,6 +1316,20 @@ db_calibration_list(struct db *db, struct db_calibration **out, size_t *n,
 
 /* ---- runs ---- */
 
+/* A final status a run may be closed with (open is no close). */
+static int
+valid_status(const char *s)
+{
+	static const char *const ok[] = { DB_RUN_OK, DB_RUN_ABORTED, DB_RUN_INTERRUPTED,
+		DB_RUN_OVERRUN, DB_RUN_DISK_FULL };
+	size_t i;
+
+	for (i = 0; i < UTIL_ARRAY_LEN(ok); i++)
+		if (strcmp(s, ok[i]) == 0)
+			return 1;
+	return 0;
+}
+
 #define RUN_COLS "id, session_id, seq, kind, zero_run_id, nominal_speed_mps, " \
 	"measured_speed_mps, started_utc, ended_utc, status, source, scan_period_ns, " \
 	"convert_period_ns, timing, scan_count, wait_s, note"
@@ -1357,20 +1371,17 @@ run_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 	if (col_int(db, st, 14, "runs", what, 0, 0, INT64_MAX / r->scan_period_ns, &r->scan_count,
 	    err))
 		return -1;
+	/*
+	 * The schema's CHECKs hold kind and status to their sets, but a file
+	 * edited with them off (PRAGMA ignore_check_constraints) held a
+	 * status 'weird' that the reduction took for a closed run.
+	 */
+	if (strcmp(r->kind, "run") != 0 && strcmp(r->kind, "zero") != 0)
+		return col_refuse_type(db, st, 3, "runs", what, "'run' or 'zero'", err);
+	if (strcmp(r->status, DB_RUN_OPEN) != 0 && !valid_status(r->status))
+		return col_refuse_type(db, st, 9, "runs", what, "a run's status (open, ok, aborted, "
+		    "interrupted, overrun, disk_full)", err);
 	r->seq = (int)seq;
-	return 0;
-}
-
-static int
-valid_status(const char *s)
-{
-	static const char *const ok[] = { DB_RUN_OK, DB_RUN_ABORTED, DB_RUN_INTERRUPTED,
-		DB_RUN_OVERRUN, DB_RUN_DISK_FULL };
-	size_t i;
-
-	for (i = 0; i < UTIL_ARRAY_LEN(ok); i++)
-		if (strcmp(s, ok[i]) == 0)
-			return 1;
 	return 0;
 }
 

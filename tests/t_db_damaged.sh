@@ -89,6 +89,15 @@ damage "UPDATE runs SET scan_period_ns = 1000, scan_count = 9223372036854776 WHE
 refused "tank runs: $db: runs.scan_count of run id 2: 9223372036854776 is outside 0..9223372036854775 $said" \
     runs --csv --db "$db"
 
+# a kind or status past the schema's CHECKs (a file edited with them off):
+# 'weird' was taken for a closed run and reduced
+damage "PRAGMA ignore_check_constraints = ON; UPDATE runs SET status = 'weird' WHERE id = 2"
+refused "tank reduce: session 1 not reduced: $db: runs.status of run id 2: 'weird' is not a run's status (open, ok, aborted, interrupted, overrun, disk_full) $said" \
+    reduce --db "$db" --quiet
+[ "$(sqlite3 "$db" "SELECT count(*) FROM run_results")" = 0 ] || fail "tank reduce stored results"
+damage "PRAGMA ignore_check_constraints = ON; UPDATE runs SET kind = 'zro' WHERE id = 1"
+refused "tank runs: $db: runs.kind of run id 1: 'zro' is not 'run' or 'zero' $said" runs --db "$db"
+
 damage "UPDATE runs SET scan_period_ns = 'abc' WHERE id = 2"
 refused "tank window: $db: runs.scan_period_ns of run id 2: 'abc' is not an integer $said" \
     window --run 2 --from 2 --to 5 --db "$db"
