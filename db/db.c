@@ -1335,12 +1335,15 @@ valid_status(const char *s)
 	"convert_period_ns, timing, scan_count, wait_s, note"
 
 /*
- * A run's row, its numbers checked (col_real, col_int).  The period is at
- * most 1 s (tankd's rate_hz is at least 1) and the count capped where
- * scan_count x scan_period_ns, the run's end in ns, still fits 64 bits:
- * anything past them is no recording.  The cap is the run's own period's
- * (at 1 MHz, 2.5 hours of scans are 9e9, which a cap at 1 s periods,
- * INT64_MAX / 1e9, refused).
+ * A run's row, its numbers checked (col_real, col_int).  The period is
+ * any positive one: it is what the board accepted, which tankd stores as
+ * given (it logs only that it differs from the asked one), and a board's
+ * timer rounds up too: at rate_hz 1, tankd's slowest, a 300 ns step makes
+ * the asked 1e9 ns 1000000200, a recording a cap at 1 s refused as
+ * damaged.  The count is capped where scan_count x scan_period_ns, the
+ * run's end in ns, still fits 64 bits: anything past it is no recording.
+ * The cap is the run's own period's (at 1 MHz, 2.5 hours of scans are
+ * 9e9, which a cap at 1 s periods, INT64_MAX / 1e9, refused).
  */
 static int
 run_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
@@ -1364,7 +1367,7 @@ run_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 	    col_int(db, st, 4, "runs", what, 1, 1, INT64_MAX, &r->zero_run_id, err) ||
 	    col_real(db, st, 5, "runs", what, 1, &r->nominal_speed_mps, err) ||
 	    col_real(db, st, 6, "runs", what, 1, &r->measured_speed_mps, err) ||
-	    col_int(db, st, 11, "runs", what, 0, 1, 1000000000, &r->scan_period_ns, err) ||
+	    col_int(db, st, 11, "runs", what, 0, 1, INT64_MAX, &r->scan_period_ns, err) ||
 	    col_int(db, st, 12, "runs", what, 1, 0, INT64_MAX, &r->convert_period_ns, err) ||
 	    col_real(db, st, 15, "runs", what, 1, &r->wait_s, err))
 		return -1;

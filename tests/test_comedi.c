@@ -524,6 +524,58 @@ zero_period_refused(void **state)
 	assert_non_null(strstr(e.msg, "zero scan period"));
 }
 
+/*
+ * The period a board accepts is what tankd stores (it only logs that it
+ * differs from the asked one), so the readers must take it: at 1 Hz,
+ * tankd's slowest rate_hz, the fake's 300 ns timer steps round the asked
+ * 1e9 ns up to 1000000200 ns (1e9 = 3333333 x 300 + 100), which run_row
+ * refused as no recording while its cap was 1 s.
+ */
+static void
+slow_rate_period_read_back(void **state)
+{
+	static const char slow[] =
+	    "[daq]\nsource = comedi\ndevice = /dev/comedi-fake\nrate_hz = 1\n"
+	    "silence_timeout_s = 10\n"
+	    "[channel speed]\nchannel = 0\nquantity = speed\n";
+	struct daq_config cfg;
+	struct daq_source *s;
+	struct db_session ses;
+	struct db_run r, got;
+	struct db *db;
+	struct util_err e;
+	char dir[] = "/tmp/test_comedi.XXXXXX", path[64], cmd[100], buf[600];
+	int64_t sid, rid;
+
+	assert_int_equal(daq_config_parse(slow, "fake.conf", &cfg, &e), 0);
+	if (daq_comedi_open(&cfg, &s, &e) != 0)
+		fail_msg("%s", util_err_str(&e, buf, sizeof buf));
+	assert_int_equal(fk.asked_ns, 1000000000);
+	assert_int_equal(s->info.scan_period_ns, 1000000200);
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof path, "%s/t.db", dir);
+	assert_int_equal(db_open(path, DB_OPEN_CREATE, 0, &db, NULL), 0);
+	memset(&ses, 0, sizeof ses);
+	ses.water_temperature_c = ses.scale = NAN;
+	assert_int_equal(db_session_create(db, &ses, &sid, NULL), 0);
+	memset(&r, 0, sizeof r);
+	r.session_id = sid;
+	r.scan_period_ns = s->info.scan_period_ns;
+	r.convert_period_ns = s->info.convert_period_ns;
+	r.nominal_speed_mps = r.measured_speed_mps = r.wait_s = NAN;
+	snprintf(r.source, sizeof r.source, "%s", s->info.name);
+	assert_int_equal(db_run_open(db, &r, &rid, NULL, NULL), 0);
+	assert_int_equal(db_run_close(db, rid, DB_RUN_OK, 10, NAN, NULL), 0);
+	if (db_run_get(db, rid, &got, &e) != 0)
+		fail_msg("the run tankd stored is refused: %s", util_err_str(&e, buf, sizeof buf));
+	assert_int_equal(got.scan_period_ns, 1000000200);
+	assert_int_equal(got.scan_count, 10);
+	db_close(db);
+	daq_source_close(s);
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	assert_int_equal(system(cmd), 0);
+}
+
 /* Raw 0 and maxdata from the board become clip events through the pipeline. */
 static void
 clipping_recorded(void **state)
@@ -637,6 +689,7 @@ main(void)
 		cmocka_unit_test_setup_teardown(kernel_buffer_asked, setup, teardown),
 		cmocka_unit_test_setup_teardown(zero_period_refused, setup, teardown),
 		cmocka_unit_test_setup_teardown(clipping_recorded, setup, teardown),
+		cmocka_unit_test_setup_teardown(slow_rate_period_read_back, setup, teardown),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
