@@ -613,6 +613,13 @@ schema_check(struct db *db, struct util_err *err)
 	if (db_stmt_prep(db, "SELECT (SELECT count(*) FROM pragma_table_info(?1)), "
 	    "(SELECT count(*) FROM pragma_table_info(?1) WHERE name = ?2)", &has, err))
 		goto out;
+	/*
+	 * One read transaction for the hundred-odd queries, each of which
+	 * took its own (a lock, the WAL index read, 272 fcntl calls for tank
+	 * runs of tests/data/session.db where the other work makes 36).
+	 */
+	if (exec_sql(db, "BEGIN DEFERRED", err, "checking the schema"))
+		goto out;
 	while (sqlite3_step(tabs) == SQLITE_ROW) {
 		t = (const char *)sqlite3_column_text(tabs, 0);
 		sqlite3_bind_text(cols, 1, t, -1, SQLITE_TRANSIENT);
@@ -644,6 +651,8 @@ out:
 	sqlite3_finalize(has);
 	sqlite3_finalize(cols);
 	sqlite3_finalize(tabs);
+	if (!sqlite3_get_autocommit(db->h))	/* read only: nothing to keep or lose */
+		sqlite3_exec(db->h, "COMMIT", NULL, NULL, NULL);
 	sqlite3_close(ref);
 	return ret;
 }
