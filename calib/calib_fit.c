@@ -657,6 +657,14 @@ calib_fit_points(const struct calib_points *pts, const struct calib_fit_opts *op
 	}
 	f.rcond = gsl_multifit_linear_rcond(w);
 	min_rcond = opts->min_rcond > 0 ? opts->min_rcond : 1e-10;
+	/*
+	 * A NaN rcond is the solver's overflow (inputs of +-1.8e308 at order
+	 * 1), not inputs "too close together": said as the overflow it is.
+	 */
+	if (isnan(f.rcond)) {
+		refuse_nonfinite(pts, f.order, "reciprocal condition number", err);
+		goto out;
+	}
 	if (!(f.rcond >= min_rcond)) {
 		util_err_set(err, pts->path, 0, "input",
 		    "ill-conditioned fit: reciprocal condition number %.3g below %.3g "

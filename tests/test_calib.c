@@ -1432,6 +1432,16 @@ test_fit_nonfinite(void **state)
 	calib_points_free(&pts);
 	/* an input whose square overflows, in an order 2 design (line 6 of the points) */
 	expect_refusal(x, y, 6, 2, 10.0, "overflows", 6);
+	/*
+	 * inputs of +-1.7e308 at order 1: the solver's rcond is NaN, which was
+	 * refused as "inputs too close together"; the overflow is said, at the
+	 * largest input's line (R26)
+	 */
+	{
+		static const double xb[] = { -1.7e308, 0, 1.7e308, 1.75e308 }, yb[] = { 0, 1, 2, 3 };
+
+		expect_refusal(xb, yb, 4, 1, 10.0, "reciprocal condition number came out non-finite", 5);
+	}
 }
 
 /*
