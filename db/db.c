@@ -993,7 +993,13 @@ session_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 	char what[48];
 
 	memset(s, 0, sizeof *s);
-	s->id = sqlite3_column_int64(st, 0);	/* the rowid: always an integer */
+	/*
+	 * The rowid: always an integer, but one the file's writer chose: ids
+	 * start at 1, and db_run_list took a session id of 0 or below for
+	 * "every run", so a session -5 was reduced with every session's runs.
+	 */
+	if (col_int(db, st, 0, "sessions", "a session row", 0, 1, INT64_MAX, &s->id, err))
+		return -1;
 	snprintf(what, sizeof what, "session %lld", (long long)s->id);
 	db_col_text_get(st, 1, s->created_utc, sizeof s->created_utc);
 	db_col_text_get(st, 2, s->tank, sizeof s->tank);
@@ -1350,7 +1356,9 @@ run_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 	int64_t seq = 0;
 
 	memset(r, 0, sizeof *r);
-	r->id = sqlite3_column_int64(st, 0);	/* the rowid: always an integer */
+	/* the rowid, held to 1.. as the session's (session_row) */
+	if (col_int(db, st, 0, "runs", "a run row", 0, 1, INT64_MAX, &r->id, err))
+		return -1;
 	snprintf(what, sizeof what, "run id %lld", (long long)r->id);
 	db_col_text_get(st, 3, r->kind, sizeof r->kind);
 	db_col_text_get(st, 7, r->started_utc, sizeof r->started_utc);
@@ -1610,7 +1618,7 @@ static int
 channel_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 {
 	struct db_channel *c = dst;
-	char what[64];
+	char what[64], why[96];
 	int64_t v[6] = { 0 };
 
 	memset(c, 0, sizeof *c);
@@ -1635,6 +1643,23 @@ channel_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 	    col_int(db, st, 12, "channels", what, 0, 2, 4, &v[4], err) ||
 	    col_real(db, st, 15, "channels", what, 1, &c->zero_volts, err))
 		return -1;
+	/*
+	 * What db_channel_add refuses is refused here too: the range 2..4 let
+	 * 3-byte samples through (the CHECK, edited past, is the only other
+	 * guard), and a 2-byte channel of maxdata 65536 or more, or a range
+	 * whose max is not above its min, was listed as a channel.
+	 */
+	if (v[4] == 3)
+		return col_refuse(db, st, 12, "channels", what, "3 is neither 2 nor 4", err);
+	if (v[4] == 2 && v[3] > 0xffff) {
+		snprintf(why, sizeof why, "%lld does not fit 2-byte samples", (long long)v[3]);
+		return col_refuse(db, st, 11, "channels", what, why, err);
+	}
+	if (!(c->range_max > c->range_min)) {
+		snprintf(why, sizeof why, "%.17g is not above range_min %.17g", c->range_max,
+		    c->range_min);
+		return col_refuse(db, st, 9, "channels", what, why, err);
+	}
 	c->idx = (int)v[0];
 	c->comedi_channel = (int)v[1];
 	c->comedi_range = (int)v[2];

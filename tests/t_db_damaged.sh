@@ -109,6 +109,30 @@ refused "tank calib check: $db: channels.maxdata of run id 2 channel 0: 1e+308 i
 damage "UPDATE channels SET maxdata = -1 WHERE run_id = 2 AND idx = 0"
 refused "tank export: $db: channels.maxdata of run id 2 channel 0: -1 is outside 1..4294967295 $said" \
     export --run 2 --csv --db "$db"
+# what db_channel_add refuses is refused as a channel row is read (found by
+# tests/fuzz/fuzz_rows.c): 3-byte samples got past the range 2..4 (refused
+# later by the block reader, "sample_bytes: run 2 channel 1: 3-byte
+# samples"), a 2-byte speed channel of maxdata 131071 was exported at
+# -5.006 m/s where the run was at 1.5, and a range_max not above range_min
+# was refused by the converter naming neither file nor row
+damage "PRAGMA ignore_check_constraints = ON; UPDATE channels SET sample_bytes = 3 WHERE run_id = 2 AND idx = 1"
+refused "tank export: $db: channels.sample_bytes of run id 2 channel 1: 3 is neither 2 nor 4 $said" \
+    export --run 2 --csv --db "$db"
+damage "UPDATE channels SET maxdata = 131071 WHERE run_id = 2 AND idx = 0"
+refused "tank export: $db: channels.maxdata of run id 2 channel 0: 131071 does not fit 2-byte samples $said" \
+    export --run 2 --csv --db "$db"
+damage "UPDATE channels SET range_max = -10 WHERE run_id = 2 AND idx = 0"
+refused "tank export: $db: channels.range_max of run id 2 channel 0: -10 is not above range_min -10 $said" \
+    export --run 2 --csv --db "$db"
+# ids start at 1: a session id -5 (a rowid is any integer) was taken by
+# db_run_list for "every run", so its reduction took every session's runs
+# ("session -5: 2 runs, 2 usable"), and a run id 0 was listed
+damage "UPDATE sessions SET id = -5 WHERE id = 1"
+refused "tank reduce: $db: sessions.id of a session row: -5 is outside 1..9223372036854775807 $said" \
+    reduce --db "$db" --quiet
+damage "UPDATE runs SET id = 0 WHERE id = 4"
+refused "tank runs: $db: runs.id of a run row: 0 is outside 1..9223372036854775807 $said" runs --db "$db"
+
 # a table dropped or a column renamed: refused as the file is opened,
 # by every command (here one that reads neither: tank runs listed the runs
 # and tankd started on such a file, to fail at its first commit or run)
