@@ -32,6 +32,7 @@
 
 #include "common/util.h"
 #include "db/db.h"
+#include "tests/fuzz/fuzz_lib.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -114,17 +115,6 @@ setup(void)
 	return 0;
 }
 
-static uint64_t
-le(const uint8_t *p, int n)
-{
-	uint64_t v = 0;
-	int i;
-
-	for (i = n - 1; i >= 0; i--)
-		v = v << 8 | p[i];
-	return v;
-}
-
 static void
 store(const uint8_t *data, size_t size)
 {
@@ -137,10 +127,10 @@ store(const uint8_t *data, size_t size)
 		goto out;
 	while (off + 20 <= size) {
 		int ch = data[off] & 1;
-		int64_t fs = (int64_t)le(data + off + 1, 8);
-		int64_t n = (int64_t)le(data + off + 9, 8);
+		int64_t fs = (int64_t)fuzz_le(data + off + 1, 8);
+		int64_t n = (int64_t)fuzz_le(data + off + 9, 8);
 		int crcmode = data[off + 17];
-		size_t len = (size_t)le(data + off + 18, 2);
+		size_t len = (size_t)fuzz_le(data + off + 18, 2);
 		uint32_t crc;
 
 		off += 20;
@@ -148,7 +138,7 @@ store(const uint8_t *data, size_t size)
 			len = size - off;
 		crc = db_crc32(0, data + off, len);
 		if (!(crcmode & 1) && off + len + 4 <= size) {
-			crc = (uint32_t)le(data + off + len, 4);
+			crc = (uint32_t)fuzz_le(data + off + len, 4);
 		}
 		sqlite3_reset(st);
 		sqlite3_bind_int64(st, 1, run_id);

@@ -41,6 +41,7 @@
 
 #include "common/util.h"
 #include "db/db.h"
+#include "tests/fuzz/fuzz_lib.h"
 #include "report/session.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -168,17 +169,6 @@ out:
 	return rc;
 }
 
-static uint64_t
-le(const uint8_t *p, int n)
-{
-	uint64_t v = 0;
-	int i;
-
-	for (i = n - 1; i >= 0; i--)
-		v = v << 8 | p[i];
-	return v;
-}
-
 /* The input's mutations, written to the fresh copy at path. */
 static void
 mutate(const uint8_t *data, size_t size)
@@ -211,7 +201,7 @@ mutate(const uint8_t *data, size_t size)
 		case 1:
 			if (off + 8 > size)
 				goto done;
-			bits = le(data + off, 8);
+			bits = fuzz_le(data + off, 8);
 			off += 8;
 			if (type == 0) {
 				sqlite3_bind_int64(st, 1, (int64_t)bits);
