@@ -1621,6 +1621,28 @@ out:
 	"range_min, range_max, range_unit, maxdata, sample_bytes, converter, calib_id, zero_volts"
 
 /*
+ * What a channel's sample format must be: db_channel_add stores no other,
+ * and channel_row refuses any other as read (a file edited past the
+ * schema's CHECK: 3-byte samples; a 2-byte channel of maxdata 131071
+ * exported a 1.5 m/s run at -5.006 m/s).  NULL, or the column at fault
+ * with why filled.
+ */
+static const char *
+channel_format_why(int64_t sample_bytes, int64_t maxdata, char *why, size_t len)
+{
+	if (sample_bytes != 2 && sample_bytes != 4) {
+		snprintf(why, len, "%lld is neither 2 nor 4", (long long)sample_bytes);
+		return "sample_bytes";
+	}
+	if (maxdata == 0 || (sample_bytes == 2 && maxdata > 0xffff)) {
+		snprintf(why, len, "%lld does not fit %lld-byte samples", (long long)maxdata,
+		    (long long)sample_bytes);
+		return "maxdata";
+	}
+	return NULL;
+}
+
+/*
  * A channel's row, its numbers checked (col_real, col_int): a maxdata
  * outside 1..2^32-1 was cast to 32 bits (1e308 and -1 both read as
  * 4294967295, and the run's speed as about 0: "the carriage did not
@@ -1631,6 +1653,7 @@ channel_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 {
 	struct db_channel *c = dst;
 	char what[64], why[96];
+	const char *bad;
 	int64_t v[6] = { 0 };
 
 	memset(c, 0, sizeof *c);
@@ -1652,21 +1675,13 @@ channel_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 	    col_real(db, st, 8, "channels", what, 0, &c->range_min, err) ||
 	    col_real(db, st, 9, "channels", what, 0, &c->range_max, err) ||
 	    col_int(db, st, 11, "channels", what, 0, 1, UINT32_MAX, &v[3], err) ||
-	    col_int(db, st, 12, "channels", what, 0, 2, 4, &v[4], err) ||
+	    col_int(db, st, 12, "channels", what, 0, INT32_MIN, INT32_MAX, &v[4], err) ||
 	    col_real(db, st, 15, "channels", what, 1, &c->zero_volts, err))
 		return -1;
-	/*
-	 * What db_channel_add refuses is refused here too: the range 2..4 let
-	 * 3-byte samples through (the CHECK, edited past, is the only other
-	 * guard), and a 2-byte channel of maxdata 65536 or more, or a range
-	 * whose max is not above its min, was listed as a channel.
-	 */
-	if (v[4] == 3)
-		return col_refuse(db, st, 12, "channels", what, "3 is neither 2 nor 4", err);
-	if (v[4] == 2 && v[3] > 0xffff) {
-		snprintf(why, sizeof why, "%lld does not fit 2-byte samples", (long long)v[3]);
-		return col_refuse(db, st, 11, "channels", what, why, err);
-	}
+	/* what db_channel_add refuses (the CHECK, edited past, is the only other guard) */
+	if ((bad = channel_format_why(v[4], v[3], why, sizeof why)) != NULL)
+		return col_refuse(db, st, strcmp(bad, "sample_bytes") == 0 ? 12 : 11, "channels",
+		    what, why, err);
 	if (!(c->range_max > c->range_min)) {
 		snprintf(why, sizeof why, "%.17g is not above range_min %.17g", c->range_max,
 		    c->range_min);
@@ -1684,18 +1699,16 @@ int
 db_channel_add(struct db *db, const struct db_channel *c, struct util_err *err)
 {
 	sqlite3_stmt *st;
+	const char *bad;
+	char why[96];
 
 	if (c->run_id == db->fmt_run)
 		db->fmt_run = 0;
 
 	if (c->name[0] == '\0')
 		return util_err_set(err, db->path, 0, "name", "a channel needs a name");
-	if (c->sample_bytes != 2 && c->sample_bytes != 4)
-		return util_err_set(err, db->path, 0, "sample_bytes", "%d is neither 2 nor 4",
-		    c->sample_bytes);
-	if (c->maxdata == 0 || (c->sample_bytes == 2 && c->maxdata > 0xffff))
-		return util_err_set(err, db->path, 0, "maxdata", "%lu does not fit %d-byte samples",
-		    (unsigned long)c->maxdata, c->sample_bytes);
+	if ((bad = channel_format_why(c->sample_bytes, c->maxdata, why, sizeof why)) != NULL)
+		return util_err_set(err, db->path, 0, bad, "%s", why);
 	if (!(c->range_max > c->range_min))
 		return util_err_set(err, db->path, 0, "range", "range_max must exceed range_min");
 	if (c->idx < 0)
