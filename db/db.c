@@ -730,7 +730,7 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 {
 	struct db *db;
 	struct stat sb;
-	int oflags;
+	int oflags, trace = util_env_flag("TANK_DB_TRACE");
 
 	*out = NULL;
 	if (path == NULL || path[0] == '\0')
@@ -757,7 +757,7 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 	if (db->readonly && exec_sql(db, "PRAGMA query_only = ON", err, "opening read-only"))
 		goto fail;
 	sqlite3_busy_timeout(db->h, busy_ms > 0 ? busy_ms : DB_BUSY_MS_DEFAULT);
-	if (util_env_flag("TANK_DB_TRACE"))
+	if (trace)
 		sqlite3_trace_v2(db->h, SQLITE_TRACE_STMT, trace_stmt, NULL);
 	/* before the first page is read (an existing file's first page, below) */
 	if ((flags & DB_OPEN_APPENDER) && appender_cache(db, err))
@@ -807,11 +807,11 @@ db_open(const char *path, int flags, int busy_ms, struct db **out, struct util_e
 		goto fail;
 	if (migrate(db, err))
 		goto fail;
-	if (util_env_flag("TANK_DB_TRACE"))
+	if (trace)
 		sqlite3_trace_v2(db->h, 0, NULL, NULL);
 	if (schema_check(db, err))
 		goto fail;
-	if (util_env_flag("TANK_DB_TRACE"))
+	if (trace)
 		sqlite3_trace_v2(db->h, SQLITE_TRACE_STMT, trace_stmt, NULL);
 	*out = db;
 	return 0;
