@@ -1331,6 +1331,13 @@ db_calibration_list(struct db *db, struct db_calibration **out, size_t *n,
 
 /* ---- runs ---- */
 
+/* A run's kind: a run, or the at-rest zero record a run names. */
+static int
+valid_kind(const char *k)
+{
+	return strcmp(k, "run") == 0 || strcmp(k, "zero") == 0;
+}
+
 /* A final status a run may be closed with (open is no close). */
 static int
 valid_status(const char *s)
@@ -1396,7 +1403,7 @@ run_row(struct db *db, sqlite3_stmt *st, void *dst, struct util_err *err)
 	 * edited with them off (PRAGMA ignore_check_constraints) held a
 	 * status 'weird' that the reduction took for a closed run.
 	 */
-	if (strcmp(r->kind, "run") != 0 && strcmp(r->kind, "zero") != 0)
+	if (!valid_kind(r->kind))
 		return col_refuse_type(db, st, 3, "runs", what, "'run' or 'zero'", err);
 	if (strcmp(r->status, DB_RUN_OPEN) != 0 && !valid_status(r->status))
 		return col_refuse_type(db, st, 9, "runs", what, "a run's status (open, ok, aborted, "
@@ -1413,7 +1420,7 @@ db_run_open(struct db *db, const struct db_run *r, int64_t *id, int *seq, struct
 	const char *kind = r->kind[0] ? r->kind : "run";
 	int rc;
 
-	if (strcmp(kind, "run") != 0 && strcmp(kind, "zero") != 0)
+	if (!valid_kind(kind))
 		return util_err_set(err, db->path, 0, "kind", "'%s' is neither run nor zero", kind);
 	if (r->scan_period_ns <= 0)
 		return util_err_set(err, db->path, 0, "scan_period_ns", "must be positive");
