@@ -477,6 +477,14 @@ refuse_nonfinite(const struct calib_points *pts, int order, const char *what,
 }
 
 /*
+ * The significant digits calib_record_format writes: coefficients and
+ * covariances, and the other figures; refuse_unwritable checks each
+ * number read back at the same count.
+ */
+#define REC_COEF_DIGITS 15
+#define REC_FIG_DIGITS 10
+
+/*
  * Whether v, printed as calib_record_format prints it (%.*g), reads back as
  * a number.  A fit can give a value below DBL_MIN (a covariance of inputs
  * near 1e70, 5e-310): the writer prints it, the reader refuses it, as it
@@ -516,18 +524,18 @@ refuse_unwritable(const struct calib_points *pts, const struct calib_fit *f, str
 	int j, k;
 
 	for (j = 0; j <= f->order && what == NULL; j++) {
-		if (!record_number_ok(f->coef[j], 15)) {
+		if (!record_number_ok(f->coef[j], REC_COEF_DIGITS)) {
 			what = "coefficients";
 			v = f->coef[j];
 		}
 		for (k = 0; k <= f->order && what == NULL; k++)
-			if (!record_number_ok(f->cov[j][k], 15)) {
+			if (!record_number_ok(f->cov[j][k], REC_COEF_DIGITS)) {
 				what = "covariance";
 				v = f->cov[j][k];
 			}
 	}
 	for (i = 0; i < UTIL_ARRAY_LEN(fig) && what == NULL; i++)
-		if (!isnan(fig[i].v) && !record_number_ok(fig[i].v, 10)) {
+		if (!isnan(fig[i].v) && !record_number_ok(fig[i].v, REC_FIG_DIGITS)) {
 			what = fig[i].what;
 			v = fig[i].v;
 		}
@@ -811,36 +819,37 @@ calib_record_format(const char *id, const struct calib_points *pts,
 	fprintf(f, "order = %d\n", fit->order);
 	fprintf(f, "coef = ");
 	for (j = 0; j <= fit->order; j++)
-		fprintf(f, "%s%.15g", j ? ", " : "", fit->coef[j]);
+		fprintf(f, "%s%.*g", j ? ", " : "", REC_COEF_DIGITS, fit->coef[j]);
 	fprintf(f, "\n");
 	for (j = 0; j <= fit->order; j++) {
 		fprintf(f, "cov%d = ", j);
 		for (k = 0; k <= fit->order; k++)
-			fprintf(f, "%s%.15g", k ? ", " : "", fit->cov[j][k]);
+			fprintf(f, "%s%.*g", k ? ", " : "", REC_COEF_DIGITS, fit->cov[j][k]);
 		fprintf(f, "\n");
 	}
 	fprintf(f, "dof = %d\n", fit->dof);
-	fprintf(f, "residual_sd = %.10g\n", fit->residual_sd);
-	fprintf(f, "max_error = %.10g\n", fit->max_error);
-	fprintf(f, "max_residual_limit = %.10g\n", fit->max_residual_limit);
+	fprintf(f, "residual_sd = %.*g\n", REC_FIG_DIGITS, fit->residual_sd);
+	fprintf(f, "max_error = %.*g\n", REC_FIG_DIGITS, fit->max_error);
+	fprintf(f, "max_residual_limit = %.*g\n", REC_FIG_DIGITS, fit->max_residual_limit);
 	if (isnan(fit->hysteresis))
 		fprintf(f, "hysteresis = n/a\n");
 	else
-		fprintf(f, "hysteresis = %.10g\n", fit->hysteresis);
+		fprintf(f, "hysteresis = %.*g\n", REC_FIG_DIGITS, fit->hysteresis);
 	fprintf(f, "hysteresis_pairs = %d\n", fit->hysteresis_pairs);
-	fprintf(f, "u_b = %.10g\n", fit->u_b);
-	fprintf(f, "u_k2 = %.10g\n", fit->u_k2);
+	fprintf(f, "u_b = %.*g\n", REC_FIG_DIGITS, fit->u_b);
+	fprintf(f, "u_k2 = %.*g\n", REC_FIG_DIGITS, fit->u_k2);
 	fprintf(f, "rcond = %.6g\n", fit->rcond);
-	fprintf(f, "range_lo = %.10g\n", fit->range_lo);
-	fprintf(f, "range_hi = %.10g\n", fit->range_hi);
-	fprintf(f, "input_lo = %.10g\n", fit->input_lo);
-	fprintf(f, "input_hi = %.10g\n", fit->input_hi);
+	fprintf(f, "range_lo = %.*g\n", REC_FIG_DIGITS, fit->range_lo);
+	fprintf(f, "range_hi = %.*g\n", REC_FIG_DIGITS, fit->range_hi);
+	fprintf(f, "input_lo = %.*g\n", REC_FIG_DIGITS, fit->input_lo);
+	fprintf(f, "input_hi = %.*g\n", REC_FIG_DIGITS, fit->input_hi);
 	fprintf(f, "\n[points]\n");
 	fprintf(f, "; applied, input, direction\n");
 	for (i = 0; i < pts->n; i++) {
 		const struct calib_point *pt = &pts->p[i];
 
-		fprintf(f, "p%03zu = %.10g, %.10g%s\n", i + 1, pt->applied, pt->input,
+		fprintf(f, "p%03zu = %.*g, %.*g%s\n", i + 1, REC_FIG_DIGITS, pt->applied,
+		    REC_FIG_DIGITS, pt->input,
 		    pt->dir == CALIB_DIR_UP ? ", up" : pt->dir == CALIB_DIR_DOWN ? ", down" : "");
 	}
 	if (fclose(f) != 0) {
