@@ -158,19 +158,13 @@ calib_dir(const char *opt)
 static int
 write_dir_missing(const char *path, struct util_err *err)
 {
-	const char *slash = strrchr(path, '/');
 	char dir[PATH_MAX + 32], to[PATH_MAX];	/* as long as write_atomic's path */
 	struct stat st;
 	ssize_t k;
-	int n;
 
-	if (slash == NULL)
-		return -1;	/* the current directory, which exists */
-	n = slash == path ? 1 : (int)(slash - path);	/* "/ID.cal": the root */
-	if ((size_t)n >= sizeof dir)
+	/* a bare name is in ".", which exists; "/ID.cal" in the root */
+	if (util_path_dir(path, dir, sizeof dir) != 0)
 		return -1;
-	memcpy(dir, path, (size_t)n);
-	dir[n] = '\0';
 	if (stat(dir, &st) == 0 || errno != ENOENT)
 		return -1;
 	if (lstat(dir, &st) == 0 && S_ISLNK(st.st_mode)) {

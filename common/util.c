@@ -337,6 +337,19 @@ util_gnuplot_text(char *buf, size_t len, const char *s)
 	buf[n] = '\0';
 }
 
+int
+util_path_dir(const char *path, char *buf, size_t len)
+{
+	const char *slash = strrchr(path, '/');
+	size_t n = slash == NULL ? 1 : slash == path ? 1 : (size_t)(slash - path);
+
+	if (n >= len)
+		return -1;
+	memcpy(buf, slash == NULL ? "." : path, n);
+	buf[n] = '\0';
+	return 0;
+}
+
 char *
 util_read_file(const char *path, size_t *len, struct util_err *e)
 {

@@ -99,6 +99,13 @@ const char *util_plural_s(long long n);
 const char *util_range_fmt(char *buf, size_t len, const char *noun, long long first,
     long long last);
 
+/*
+ * The directory path lies in, into buf: "." for a bare name, "/" for a
+ * name in the root, else path up to its last '/'.  0, or -1 when buf
+ * (len bytes) cannot hold it.
+ */
+int util_path_dir(const char *path, char *buf, size_t len);
+
 /* Read a whole file into a NUL-terminated malloc'd buffer (caller frees). */
 char *util_read_file(const char *path, size_t *len, struct util_err *e);
 

@@ -700,20 +700,17 @@ trace_stmt(unsigned kind, void *ctx, void *stmt, void *sql)
 static int
 open_flags_readonly(const char *path)
 {
-	char *real = realpath(path, NULL), *dir = NULL, *wal = NULL, *slash;
+	char *real = realpath(path, NULL), *dir = NULL, *wal = NULL;
 	const char *file = real != NULL ? real : path;
 	struct stat sb;
 	int oflags = SQLITE_OPEN_READONLY;
 
-	if ((dir = strdup(file)) == NULL || (wal = malloc(strlen(file) + 5)) == NULL)
+	/* file is not empty: its length + 2 holds "." */
+	if ((dir = malloc(strlen(file) + 2)) == NULL || (wal = malloc(strlen(file) + 5)) == NULL)
 		goto done;
 	sprintf(wal, "%s-wal", file);
-	if ((slash = strrchr(dir, '/')) == NULL)
-		strcpy(dir, ".");	/* file is not empty: dir has room for "." */
-	else if (slash == dir)
-		dir[1] = '\0';
-	else
-		*slash = '\0';
+	if (util_path_dir(file, dir, strlen(file) + 2) != 0)
+		goto done;
 	if (stat(wal, &sb) == 0 && sb.st_size > 0)
 		goto done;
 	if (access(file, R_OK | W_OK) == 0 && access(dir, W_OK | X_OK) == 0)

@@ -846,6 +846,33 @@ test_opt_vary_split(void **state)
 	assert_string_equal(vals[2], "7500");
 }
 
+/*
+ * util_path_dir, the directory a path lies in (POSIX dirname's answers
+ * for these forms, IEEE Std 1003.1 dirname: "." for a bare name, "/" for
+ * a name in the root), and -1 when the buffer cannot hold it.
+ */
+static void
+test_path_dir(void **state)
+{
+	static const struct { const char *path, *dir; } c[] = {
+		{ "x.cal", "." }, { "/x.cal", "/" }, { "calib/x.cal", "calib" },
+		{ "a/b/c.cal", "a/b" }, { "/var/lib/towtank/tank.db", "/var/lib/towtank" },
+		{ "./x", "." },
+	};
+	char buf[32];
+	size_t i;
+
+	(void)state;
+	for (i = 0; i < sizeof c / sizeof c[0]; i++) {
+		assert_int_equal(util_path_dir(c[i].path, buf, sizeof buf), 0);
+		assert_string_equal(buf, c[i].dir);
+	}
+	assert_int_equal(util_path_dir("calib/x.cal", buf, 6), 0);	/* "calib" and its NUL */
+	assert_string_equal(buf, "calib");
+	assert_int_equal(util_path_dir("calib/x.cal", buf, 5), -1);
+	assert_int_equal(util_path_dir("x", buf, 1), -1);
+}
+
 int
 main(void)
 {
@@ -875,6 +902,7 @@ main(void)
 		cmocka_unit_test(test_opt_range_expand),
 		cmocka_unit_test(test_opt_pos_or_inf),
 		cmocka_unit_test(test_opt_vary_split),
+		cmocka_unit_test(test_path_dir),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
