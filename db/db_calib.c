@@ -185,6 +185,30 @@ apply_speed_current(const struct apply_speed *sp, const struct db_channel *chs, 
 }
 
 /*
+ * 0 when the record stored under cal's id is cal's text; -1 (err naming
+ * the run and channel on it) when another text is stored under that id,
+ * or on an error reading it.
+ */
+static int
+same_text_stored(struct db *db, int64_t run_id, const struct db_channel *ch,
+    const struct calib *cal, struct util_err *err)
+{
+	char *stored = NULL;
+	int ret = -1;
+
+	if (db_calibration_record(db, calib_id(cal), &stored, err) != 0)
+		return -1;
+	if (strcmp(stored, calib_text(cal)) == 0)
+		ret = 0;
+	else
+		util_err_set(err, db_path(db), 0, "calib", "run %lld channel %s is on calibration "
+		    "%s as stored, whose text differs from this record's: a changed calibration "
+		    "needs a new id (nothing changed)", (long long)run_id, ch->name, calib_id(cal));
+	free(stored);
+	return ret;
+}
+
+/*
  * The rules of db_calib_apply for one run, inside the caller's transaction
  * (which the caller rolls back on -1: a refusal may come after other
  * statements of the unit).  The run's changes are appended to *l, all
@@ -208,7 +232,7 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 	sqlite3_stmt *st = NULL;
 	char foreign[200] = "", one[2 * DB_TEXT_SHORT + 4];
 	size_t n = 0, i, first = l->n, matched = 0, nforeign = 0, nquantity = 0;
-	int ret = -1, speed_changed = 0;
+	int ret = -1, speed_changed = 0, text_same = 0;
 	static const char *const derived[] = {
 		"DELETE FROM channel_stats WHERE run_id = ?1",
 		"DELETE FROM run_results WHERE run_id = ?1",
@@ -269,8 +293,20 @@ apply_run(struct db *db, int64_t run_id, const char *channel, const struct calib
 				continue;
 			}
 		}
-		if (strcmp(chs[i].calib_id, calib_id(cal)) == 0)
-			continue;	/* already on it */
+		if (strcmp(chs[i].calib_id, calib_id(cal)) == 0) {
+			/*
+			 * Already on that id, so nothing to change, but only if it
+			 * is this record: one fitted again under the id the run
+			 * uses (tank calib fit --force) was answered "already on
+			 * calibration ID, nothing changed", exit 0, the run left on
+			 * the stored text; a change would have been refused, as
+			 * db_calibration_put refuses another text under a stored id.
+			 */
+			if (!text_same && same_text_stored(db, run_id, &chs[i], cal, err) != 0)
+				goto out;
+			text_same = 1;
+			continue;
+		}
 		if ((c = change_list_add(db, l, err)) == NULL)
 			goto out;
 		c->run_id = run_id;

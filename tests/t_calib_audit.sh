@@ -71,6 +71,28 @@ for how in "" "--run 2" "--session 1"; do
 	[ "$col" = "drag" ] || fail "calib history $how: channel column '$col', want drag: $(cat "$tmp/out")"
 done
 
+# 2b. a record fitted again under the id a run is on (another date: other
+# text) is refused, exit 1, naming the run and channel, as a change to it
+# would be (db_calibration_put: a changed calibration needs a new id); it
+# was "already on calibration lc50n-2026-12-12, nothing changed", exit 0,
+# the run left on the stored text (T62, tank.1's example re-fitting a
+# shipped id).  The shipped record itself is still "already on", exit 0.
+mkdir "$tmp/same"
+$tank calib fit calib/points/lc50n-2026-12-12.csv --instrument lc50n --date 2026-12-20 \
+	--out "$tmp/same/lc50n-2026-12-12.cal" >/dev/null 2>"$tmp/err" || fail "fit again: $(cat "$tmp/err")"
+sqlite3 "$db" .dump > "$tmp/before.sql" || fail "sqlite3 .dump"
+for how in "--run 4" "--session 1"; do
+	# shellcheck disable=SC2086
+	expect_refused "calib apply $how of another text under the stored id" \
+		"channel drag is on calibration lc50n-2026-12-12 as stored, whose text differs" \
+		$tank calib apply $how --calib lc50n-2026-12-12 --db "$db" --dir "$tmp/same"
+done
+sqlite3 "$db" .dump | cmp -s - "$tmp/before.sql" || fail "the refused apply changed the database"
+$tank calib apply --run 4 --calib lc50n-2026-12-12 --db "$db" --dir calib >"$tmp/out" 2>"$tmp/err" ||
+	fail "apply --run 4 of the shipped record: $(cat "$tmp/err")"
+grep -qx 'run 4: already on calibration lc50n-2026-12-12, nothing changed' "$tmp/out" ||
+	fail "apply --run 4 of the shipped record said: $(cat "$tmp/out")"
+
 # 3. fit: a unit tankd refuses is refused here, before a record exists
 printf 'applied,input\n0,0.01\n1,1.02\n2,2.01\n3,3\n' > "$tmp/p.csv"
 $tank calib fit "$tmp/p.csv" --instrument x --quantity drag --unit 'N,kg' \
