@@ -148,7 +148,10 @@ cd "$tmp/ex"
 cp "$TOP/tests/data/response.csv" .
 { rig_sim_conf time_scale=100 && rig_channels; } > tankd.conf
 rig_tankd_start tankd.conf tankd.log tankd.sock
-export TANK_SOCKET="$tmp/ex/tankd.sock"
+# a tank outside the tree's bin/ (make SANITIZE=...: build/sanitize/bin)
+# finds no default vehicle next to it from $tmp/ex: the variable tank.1
+# gives for that
+export TANK_SOCKET="$tmp/ex/tankd.sock" TOWTANK_VEHICLES="$TOP/model/vehicles"
 printf 'run,speed_mps,wait_s\n6,1.5,1\n7,2,1\n8,2.5,1\n' > plan.csv
 examples "$TOP/cli/tank.1" | sed "s|PREFIX/share/towtank/vehicles|$TOP/model/vehicles|g" |
     awk '/\\$/ { sub(/\\$/, ""); l = l $0; next } { print l $0; l = "" }' > ex1
