@@ -12,6 +12,8 @@
 #    speed and R/W, the maximum trim with its Fn_vol and the maximum R/W
 #    up to Fn_vol 4 of the headline table are what tank predict prints, at
 #    the table's decimals;
+#  - the CSV headers README quotes of tank predict --csv, --roots --csv,
+#    tank aero --csv and tank calib fit --csv are their first lines;
 #  - the EXAMPLES of every manual page: tank.1's commands, each exit 0,
 #    against a sim tankd (PREFIX/share/towtank made the tree's, a plan with
 #    a run 7, the points of towtank-calib.5's example as lc50n.csv), and
@@ -105,6 +107,14 @@ got=$(awk -F , 'NR > 1 && $4 > t { t = $4; f = $1 } NR > 1 && $13 > r { r = $13 
 at=$(awk -F '|' 'index($2, " maximum trim") == 1 { s = $2; sub(/.*Fn_vol /, "", s); sub(/\).*/, "", s); print s; exit }' README.md)
 want="$(echo $r_trim) at Fn_vol $at; R/W $(echo "$r_max" | awk '{ print $1 }')"
 [ "$got" = "$want" ] || fail "README headline table: '$want', tank predict: '$got'"
+
+# ---- the CSV headers the README quotes are the programs' ----
+for c in "predict --speed 3 --csv" "predict --roots --speed 30 --csv" "aero --alpha 2:2:1 --csv" \
+    "calib fit calib/points/lc50n-2026-12-12.csv --instrument lc50n --out $tmp/h.cal --csv"; do
+	# shellcheck disable=SC2086
+	h=$(tank $c 2> "$tmp/err" | head -1) || fail "tank $c: $(cat "$tmp/err")"
+	grep -qF "\`$h\`" README.md || fail "README quotes no header '$h' (tank $c prints it)"
+done
 
 # ---- the manual pages' EXAMPLES ----
 # examples PAGE: the lines of its EXAMPLES' .nf blocks, roff undone,
