@@ -812,6 +812,21 @@ plan_carriage_refused(const struct daq_msg *m, const char *path, const struct da
 	return 0;
 }
 
+/*
+ * A run that ended other than ok (aborted by another client, cut by a
+ * full disk, overrun) was said only in its stdout line, and a plan that
+ * went on to its end exited 1 with nothing on stderr: the exit status is
+ * the news, so say it where errors go.  ndone: the runs recorded; list:
+ * the first nlisted of the nbad, "RUN (STATUS), ...".
+ */
+static void
+plan_say_bad(size_t nbad, size_t ndone, const char *list, size_t nlisted)
+{
+	if (nbad > 0)
+		fprintf(stderr, "tank plan: %zu of %zu runs did not end ok (plan run and status): "
+		    "%s%s\n", nbad, ndone, list, nlisted < nbad ? ", ..." : "");
+}
+
 int
 cmd_plan(int argc, char **argv)
 {
@@ -831,7 +846,8 @@ cmd_plan(int argc, char **argv)
 	double scale = 1.0;
 	long proto = 0;
 	int ch, zero = 1, bad = 0, by_id, hello;
-	char req[DAQ_PROTO_MAX_LINE], what[64];
+	size_t nbad = 0, blen = 0, nlisted = 0;
+	char req[DAQ_PROTO_MAX_LINE], what[64], badrun[160] = "";
 
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
@@ -935,8 +951,21 @@ cmd_plan(int argc, char **argv)
 		    daq_proto_show(&m, "run"), daq_proto_show(&m, "status"),
 		    daq_proto_show(&m, "scans"), daq_proto_show(&m, "lost"));
 		fflush(stdout);
-		if (strcmp(daq_proto_get(&m, "status") ? daq_proto_get(&m, "status") : "", "ok") != 0)
+		if (strcmp(daq_proto_get(&m, "status") ? daq_proto_get(&m, "status") : "", "ok") != 0) {
+			/* the list says what fits; the count and the lines above say the rest */
+			if (nlisted == nbad) {
+				int k = snprintf(badrun + blen, sizeof badrun - blen, "%s%ld (%.20s)",
+				    nbad ? ", " : "", r->run, daq_proto_show(&m, "status"));
+
+				if (k > 0 && (size_t)k < sizeof badrun - blen) {
+					blen += (size_t)k;
+					nlisted++;
+				} else
+					badrun[blen] = '\0';
+			}
+			nbad++;
 			bad = 1;
+		}
 		/* calm water: the wait is stream time, so a simulated tank waits less */
 		w = r->wait_s / scale;
 		ts.tv_sec = (time_t)w;
@@ -945,6 +974,7 @@ cmd_plan(int argc, char **argv)
 			while (nanosleep(&ts, &ts) != 0 && errno == EINTR)
 				;
 	}
+	plan_say_bad(nbad, n - i0, badrun, nlisted);
 	conn_close(&c);
 	free(rows);
 	return bad;
@@ -954,6 +984,7 @@ cut:
 	 * only what failed: the operator was left to make a plan file of
 	 * the rows not yet recorded.
 	 */
+	plan_say_bad(nbad, i - i0, badrun, nlisted);
 	fprintf(stderr, "tank plan: stopped at run %ld; to go on from it: tank plan %s --from %ld\n",
 	    rows[i].run, argv[optind], rows[i].run);
 fail:

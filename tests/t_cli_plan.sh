@@ -157,6 +157,22 @@ rig_until 100 0.1 noted || :
 [ "$(sqlite3 tank.db "SELECT count(*) FROM runs WHERE kind = 'run' AND note = '$tab'")" = 1 ] ||
 	{ echo "tab plan note: $(sqlite3 tank.db "SELECT seq, note FROM runs" | od -c | head)"
 	  fails=$((fails + 1)); }
+# A run aborted by another client while the plan goes on to its end: the
+# plan exits 1 and says so on stderr (it said it only in the run's stdout
+# line, and exited 1 with nothing on stderr).  Row 7 at 0.3 m/s is long
+# enough for the watcher to see it recording; row 8 then runs to its end.
+printf 'run,speed_mps,wait_s\n7,0.3,0\n8,2.0,0\n' > "$tmp/ab.csv"
+recording() { "$T" status --socket "$tmp/tankd.sock" 2>/dev/null | grep -qx 'state: recording'; }
+( rig_until 1000 0.01 recording && "$T" run stop --abort --socket "$tmp/tankd.sock" > /dev/null ) &
+watcher=$!
+st=0
+"$T" plan --no-zero --socket "$tmp/tankd.sock" "$tmp/ab.csv" > "$tmp/ab.out" 2> "$tmp/ab.err" || st=$?
+wait "$watcher" || { echo "the abort of row 7 did not happen"; fails=$((fails + 1)); }
+[ $st -eq 1 ] || { echo "plan with row 7 aborted: exit $st, not 1"; fails=$((fails + 1)); }
+[ "$(cut -d' ' -f1-2,7 "$tmp/ab.out" | paste -sd';' -)" = "run 7: aborted,;run 8: ok," ] ||
+	{ echo "plan with row 7 aborted: $(cat "$tmp/ab.out")"; fails=$((fails + 1)); }
+[ "$(cat "$tmp/ab.err")" = "tank plan: 1 of 2 runs did not end ok (plan run and status): 7 (aborted)" ] ||
+	{ echo "plan with row 7 aborted said: $(cat "$tmp/ab.err")"; fails=$((fails + 1)); }
 rig_tankd_stop || { echo "tankd exit $?"; fails=$((fails + 1)); }
 
 [ $fails -eq 0 ] || { echo "t_cli_plan: $fails failures"; exit 1; }

@@ -125,6 +125,10 @@ wait "$planpid" || rc=$?
 grep -q '^run 2: .* aborted' plan_1.out || fail "tank plan did not say row 2 was aborted"
 grep -qx 'tank plan: stopped at run 5; to go on from it: tank plan day.csv --from 5' plan_1.err ||
     fail "the cut plan did not say how to go on: $(cat plan_1.err)"
+# row 2's abort is said where errors go, not only in its stdout line (a
+# plan with a run aborted exited 1 with nothing on stderr for it)
+grep -qx 'tank plan: 1 of 4 runs did not end ok (plan run and status): 2 (aborted)' plan_1.err ||
+    fail "the cut plan did not say row 2 was aborted: $(cat plan_1.err)"
 q "SELECT status FROM runs WHERE id = 11" aborted
 q "SELECT count(*) FROM runs WHERE id > 11" 0
 start
