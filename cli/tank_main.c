@@ -95,7 +95,12 @@ int
 main(int argc, char **argv)
 {
 	size_t i;
+	char prog[64];
 
+	if (util_stdio_guard() != 0) {
+		fprintf(stderr, "tank: cannot open /dev/null for a closed standard stream\n");
+		return 1;
+	}
 	log_init("tank", LOG_TO_STDERR, util_env_flag("TANK_VERBOSE"));
 	/*
 	 * GSL's default error handler aborts the process.  Every GSL call in
@@ -109,15 +114,17 @@ main(int argc, char **argv)
 	}
 	if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "version") == 0) {
 		printf("towtank %s\n", util_version());
-		return 0;
+		return util_stdout_close("tank", 0);
 	}
 	if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "help") == 0) {
 		usage(stdout);
-		return 0;
+		return util_stdout_close("tank", 0);
 	}
 	for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
-		if (strcmp(argv[1], commands[i].name) == 0)
-			return commands[i].fn(argc - 1, argv + 1);
+		if (strcmp(argv[1], commands[i].name) == 0) {
+			snprintf(prog, sizeof prog, "tank %s", commands[i].name);
+			return util_stdout_close(prog, commands[i].fn(argc - 1, argv + 1));
+		}
 	fprintf(stderr, "tank: unknown command '%s'\n", argv[1]);
 	usage(stderr);
 	return 2;

@@ -12,12 +12,14 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <ini.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 void
 util_err_clear(struct util_err *e)
@@ -400,6 +402,46 @@ util_env_flag(const char *name)
 	const char *v = getenv(name);
 
 	return v != NULL && v[0] != '\0' && strcmp(v, "0") != 0;
+}
+
+int
+util_stdio_guard(void)
+{
+	int fd, nul;
+
+	for (fd = 0; fd <= 2; fd++) {
+		if (fcntl(fd, F_GETFD) >= 0 || errno != EBADF)
+			continue;
+		/* the lowest free descriptor: fd itself, the ones below being open */
+		if ((nul = open("/dev/null", O_RDONLY)) < 0)
+			return -1;
+		if (nul != fd) {
+			close(nul);
+			return -1;
+		}
+	}
+	return 0;
+}
+
+int
+util_stdout_close(const char *prog, int rc)
+{
+	int bad = ferror(stdout), why = 0;
+
+	if (fflush(stdout) != 0) {
+		bad = 1;
+		why = errno;
+	}
+	if (fclose(stdout) != 0 && !bad) {
+		bad = 1;
+		why = errno;
+	}
+	if (!bad || rc != 0)
+		return rc;	/* a command that failed has said why; its output is not the news */
+	/* an error met by an earlier flush leaves only the stream's error flag */
+	fprintf(stderr, "%s: writing standard output: %s\n", prog,
+	    why ? strerror(why) : "write error");
+	return 1;
 }
 
 double

@@ -115,6 +115,28 @@ char *util_read_file(const char *path, size_t *len, struct util_err *e);
  */
 int util_env_flag(const char *name);
 
+/*
+ * Standard input, output and error each held by something: one the
+ * caller's shell closed (tank >&-, tankd <&-) gets /dev/null, read-only, so
+ * that the next file the program opens does not become its fd 0, 1 or 2,
+ * where a printf meant for the terminal would land in a report or a
+ * calibration record, or tankd's start-up pipe would be taken for its
+ * output; writing to an output given this way fails (EBADF), so
+ * util_stdout_close still says the output was closed.  -1 if /dev/null
+ * cannot be opened.  First thing in main.
+ */
+int util_stdio_guard(void);
+
+/*
+ * Flush and close stdout, the last thing a command does: the errors a full
+ * disk (ENOSPC from >/dev/full), a closed output (EBADF) or a failing
+ * device give only here, where buffered output is written, are said on
+ * stderr as "PROG: writing standard output: why" and make the status 1,
+ * so a command whose output was lost never exits 0.  A command that failed
+ * already (rc not 0) has said why: rc stays, and nothing more is said.
+ */
+int util_stdout_close(const char *prog, int rc);
+
 /* Seconds since the epoch, and an ISO-8601 UTC string of it (buf >= 32). */
 double util_now_s(void);
 const char *util_utc_iso(double t_s, char *buf, size_t len);

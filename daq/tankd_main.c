@@ -132,6 +132,17 @@ main(int argc, char **argv)
 	char buf[UTIL_ERR_STR_LEN];
 	int ch, fg = 0, check = 0, verbose = 0, ready_fd = -1;
 
+	/*
+	 * Started with stdin or stdout closed (a service manager, a cron job),
+	 * the start-up pipe's ends were fds 0 and 1, and daemon_start's dup2
+	 * of /dev/null over them closed the write end: the starter waited for
+	 * a daemon that was up, forever; in the foreground the database's lock
+	 * took fd 0.
+	 */
+	if (util_stdio_guard() != 0) {
+		fprintf(stderr, "tankd: cannot open /dev/null for a closed standard stream\n");
+		return 1;
+	}
 	/* as every tank command: --help is an answer, not a usage error (it said "invalid option -- '-'") */
 	if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
 		printf("usage: tankd [-dnv] [-f file]     (default file %s)\n"
@@ -140,7 +151,7 @@ main(int argc, char **argv)
 		    "source: board, sim table or recording, the database's and socket's "
 		    "directories), exit\n"
 		    "  -v  verbose\n", TANKD_CONF);
-		return 0;
+		return util_stdout_close("tankd", 0);
 	}
 	while ((ch = getopt(argc, argv, "df:nv")) != -1) {
 		switch (ch) {
