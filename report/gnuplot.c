@@ -7,6 +7,15 @@
  * signal dispositions.  Standard error goes to an anonymous temporary
  * file, not a second pipe, so a chatty gnuplot can never dead-lock against
  * us while we are still writing its script.
+ *
+ * Why -d and LC_ALL=C.UTF-8: the figures must not depend on who runs the
+ * report.  gnuplot reads ~/.gnuplot and the system gnuplotrc first, and one
+ * line there ("set decimalsign locale", under de_DE) made it read the
+ * data blocks' 0.0023 as 0 and draw every R/W at zero on comma ticks; -d
+ * (--default-settings) reads neither.  The scripts are UTF-8 (degree signs,
+ * Fn_vol): under LC_ALL=C gnuplot warned, figure by figure, that iconv
+ * failed to convert the degree sign; LC_ALL=C.UTF-8 gives it the script's
+ * own charset and a point for a decimal sign whatever the caller's locale.
  */
 #include "report/gnuplot.h"
 
@@ -21,6 +30,61 @@
 #include <unistd.h>
 
 #include "common/util.h"
+
+extern char **environ;
+
+/*
+ * The caller's environment with LC_ALL=C.UTF-8 in place of any LC_ALL, in
+ * a malloc'd array whose strings are the caller's (NULL if out of memory):
+ * built before fork, so the child only calls exec.
+ */
+static char **
+child_env(void)
+{
+	static char lc_all[] = "LC_ALL=C.UTF-8";
+	size_t n = 0, k = 0, i;
+	char **env;
+
+	while (environ[n] != NULL)
+		n++;
+	if ((env = malloc((n + 2) * sizeof *env)) == NULL)
+		return NULL;
+	for (i = 0; i < n; i++)
+		if (strncmp(environ[i], "LC_ALL=", 7) != 0)
+			env[k++] = environ[i];
+	env[k++] = lc_all;
+	env[k] = NULL;
+	return env;
+}
+
+/*
+ * Why execvp could not find prog, once it has failed: 0 if it is there to
+ * run (it failed for another reason), else the errno of access() for a
+ * name with a '/', ENOENT for a bare name in no directory of PATH
+ * (execvp's default path when PATH is unset).
+ */
+static int
+prog_missing(const char *prog)
+{
+	const char *path = getenv("PATH"), *p, *end;
+	char file[4096];
+	size_t n;
+
+	if (strchr(prog, '/') != NULL)
+		return access(prog, X_OK) == 0 ? 0 : errno;
+	if (path == NULL)
+		path = "/bin:/usr/bin";
+	for (p = path;; p = end + 1) {
+		end = strchr(p, ':');
+		n = end ? (size_t)(end - p) : strlen(p);
+		/* an empty entry is the working directory */
+		if (snprintf(file, sizeof file, "%.*s%s%s", (int)n, p, n ? "/" : "", prog) <
+		    (int)sizeof file && access(file, X_OK) == 0)
+			return 0;
+		if (end == NULL)
+			return ENOENT;
+	}
+}
 
 void
 gnuplot_quote(FILE *f, const char *s)
@@ -65,11 +129,19 @@ gnuplot_run(const char *dir, const char *script, size_t len, char *warn, size_t 
 	ssize_t w;
 	size_t nerr;
 	const char *msg;
+	char **env = NULL, *args[3];
 
 	if (warn != NULL && warn_len > 0)
 		warn[0] = '\0';
 	if (prog == NULL || prog[0] == '\0')
 		prog = "gnuplot";
+	args[0] = (char *)prog;
+	args[1] = (char *)"-d";
+	args[2] = NULL;
+	if ((env = child_env()) == NULL) {
+		util_err_set(err, dir, 0, NULL, "gnuplot: out of memory");
+		goto out;
+	}
 	if ((errf = tmpfile()) == NULL) {
 		util_err_set(err, dir, 0, NULL, "gnuplot: no temporary file: %s", strerror(errno));
 		goto out;
@@ -89,7 +161,8 @@ gnuplot_run(const char *dir, const char *script, size_t len, char *warn, size_t 
 		if (dup2(sv[1], 0) < 0 || dup2(fileno(errf), 2) < 0 ||
 		    (devnull >= 0 && dup2(devnull, 1) < 0) || chdir(dir) != 0)
 			_exit(126);
-		execlp(prog, prog, (char *)NULL);
+		environ = env;	/* a store, not a call: execvp takes it */
+		execvp(prog, args);
 		_exit(127);
 	}
 	close(sv[1]);
@@ -122,8 +195,18 @@ gnuplot_run(const char *dir, const char *script, size_t len, char *warn, size_t 
 		goto out;
 	}
 	if (WEXITSTATUS(status) == 127 || WEXITSTATUS(status) == 126) {
-		util_err_set(err, dir, 0, NULL, "cannot run %s (exit %d): is gnuplot installed?",
-		    prog, WEXITSTATUS(status));
+		int why = prog_missing(prog);
+
+		if (why != 0 && strchr(prog, '/') != NULL)
+			util_err_set(err, dir, 0, NULL, "cannot run %s (TANK_GNUPLOT): %s", prog,
+			    strerror(why));
+		else if (why != 0)
+			util_err_set(err, dir, 0, NULL, "cannot run %s: gnuplot is missing, no "
+			    "'%s' in PATH (%s); install it (Debian: gnuplot-nox) or name it in "
+			    "TANK_GNUPLOT", prog, prog, getenv("PATH") ? getenv("PATH") : "unset");
+		else
+			util_err_set(err, dir, 0, NULL, "cannot run %s (exit %d): is gnuplot "
+			    "installed?", prog, WEXITSTATUS(status));
 		goto out;
 	}
 	if (WEXITSTATUS(status) != 0) {
@@ -145,5 +228,6 @@ out:
 		close(sv[1]);
 	if (errf != NULL)
 		fclose(errf);
+	free(env);
 	return rc;
 }
