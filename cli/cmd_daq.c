@@ -719,7 +719,13 @@ cmd_monitor(int argc, char **argv)
 			conn_close(&c);
 			return 1;
 		}
-		fflush(stdout);
+		/* a view nobody can see (>/dev/full, >&-) ends the monitor, which ran for ever */
+		if (fflush(stdout) != 0 || ferror(stdout)) {
+			fprintf(stderr, "tank monitor: writing standard output: %s\n",
+			    strerror(errno));
+			conn_close(&c);
+			return 1;
+		}
 	}
 	conn_close(&c);
 	return 0;

@@ -106,6 +106,18 @@ pid=$!
 trap 'kill -TERM $pid 2>/dev/null; rm -rf "$tmp"' EXIT
 rig_until 100 0.1 "$BIN/tank" status --socket "$tmp/tankd.sock" > /dev/null 2>&1 ||
 	fail "tankd -d <&- does not answer: $(cat "$tmp/fg.err")"
+# a monitor whose view cannot be written stops, saying so (it ran for ever)
+for out in /dev/full -; do
+	rc=0
+	if [ "$out" = - ]; then
+		timeout 10 $tank monitor --interval 0.05 --socket "$tmp/tankd.sock" >&- 2> "$tmp/err" || rc=$?
+	else
+		timeout 10 $tank monitor --interval 0.05 --socket "$tmp/tankd.sock" > "$out" 2> "$tmp/err" || rc=$?
+	fi
+	[ "$rc" -eq 1 ] || fail "monitor >${out#-}&: exit $rc (124: it ran on): $(cat "$tmp/err")"
+	grep -q '^tank monitor: writing standard output: ' "$tmp/err" ||
+		fail "monitor >$out said: $(cat "$tmp/err")"
+done
 # fd 0 is /dev/null, not the database's lock (a stray close of stdin dropped it)
 [ "$(readlink "/proc/$pid/fd/0")" = /dev/null ] ||
 	fail "tankd -d <&-: fd 0 is $(readlink "/proc/$pid/fd/0")"
