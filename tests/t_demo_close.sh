@@ -56,4 +56,20 @@ grep -q "bad.csv: no speed_mps or r_total_n column" "$tmp/err" || fail "error: $
 
 # scripts/demo prints both figures through this script
 grep -q 'daq/demo/closeness.awk' "$TOP/scripts/demo" || fail "scripts/demo does not use closeness.awk"
+
+# ... in the C locale, whatever the caller's: under de_DE.UTF-8 awk read
+# 0.21 as 0 and printed commas (mawk: "largest ... 0,0000; 3 of 3 within",
+# the second line missing), a perfect agreement that was none.  Where a
+# comma locale is generated, the figures above come back under it as
+# scripts/demo sets it; scripts/demo exports LC_ALL=C before its first awk.
+first_awk=$(grep -n 'awk ' "$TOP/scripts/demo" | grep -v '^[0-9]*:#' | head -n 1 | cut -d: -f1)
+lc=$(grep -n '^export LC_ALL=C$' "$TOP/scripts/demo" | head -n 1 | cut -d: -f1)
+[ -n "$lc" ] && [ "$lc" -lt "$first_awk" ] ||
+	fail "scripts/demo runs awk (line $first_awk) before export LC_ALL=C"
+for L in de_DE.UTF-8 fr_FR.UTF-8; do
+	locale -a 2>/dev/null | grep -qix "$(echo "$L" | sed 's/UTF-8/utf-\{0,1\}8/')" || continue
+	out=$(LANG=$L LC_ALL=$L sh -c 'export LC_ALL=C; exec awk -f "$1" "$2" "$3" "$4"' sh \
+	    "$TOP/daq/demo/closeness.awk" "$tmp/response.csv" "$tmp/runs.csv" "$tmp/comparison.csv")
+	echo "$out" | grep -q "prediction| 0.0050; 2 of 3 within" || fail "under $L: $out"
+done
 echo "t_demo_close: ok"
