@@ -7,7 +7,8 @@
 # each count one more failure, and the message names the file removed,
 # changed or added.  Before, only a change of names was seen, and the
 # message named added files only: "tests/data has changed; new there:"
-# and nothing, for a file removed; a file rewritten passed.
+# and nothing, for a file removed; a file rewritten passed.  And the
+# tests run in C.UTF-8, whatever locale the caller's shell has.
 set -eu
 : "${TOP:=.}"
 TOP=$(cd "$TOP" && pwd -P)
@@ -46,4 +47,11 @@ expect() {
 expect t_removes.sh "removed b.csv"
 expect t_changes.sh "changed c.db"
 expect t_adds.sh "added d.db-wal"
+
+# The tests run in C.UTF-8 whatever the caller's locale (under de_DE.UTF-8
+# their awk read 0.0015 as 0): a test that needs a point passes under
+# LC_ALL and LANG of a comma locale.
+printf '[ "$LC_ALL" = C.UTF-8 ] || { echo "LC_ALL is $LC_ALL"; exit 1; }\n' > t_locale.sh
+LC_ALL=de_DE.UTF-8 LANG=de_DE.UTF-8 run t_locale.sh
+[ "$rc" -eq 0 ] || fail "runtests under LC_ALL=de_DE.UTF-8 gave its test another locale: $(cat "$tmp/out")"
 echo "t_runtests: ok"
