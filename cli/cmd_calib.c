@@ -21,6 +21,7 @@
  */
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
 #include <limits.h>
 #include <math.h>
@@ -184,19 +185,30 @@ write_dir_missing(const char *path, struct util_err *err)
  * record.  tmp holds any path the system takes and the suffix: at 600
  * bytes a path of 590 to 595 characters was "too long" or not by the
  * number of digits in the pid; the system's ENAMETOOLONG is the limit.
+ * Mode 0644 less the umask, as SQLite makes the database: under umask
+ * 000 fopen's 0666 left a record tankd trusts writable by anyone; a
+ * record is only ever replaced (the rename), so no one needs to write
+ * to it in place.
  */
 static int
 write_atomic(const char *path, const char *text, struct util_err *err)
 {
 	char tmp[PATH_MAX + 32];
-	FILE *f;
+	FILE *f = NULL;
 	size_t len = strlen(text);
-	int e;
+	int e, fd;
 
 	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid()) >= sizeof tmp)
 		return util_err_set(err, path, 0, NULL, "path too long");
 	/* errors name the record asked for: the temporary name is ours, not the operator's */
-	if ((f = fopen(tmp, "w")) == NULL) {
+	fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+	if (fd >= 0 && (f = fdopen(fd, "w")) == NULL) {
+		e = errno;
+		close(fd);
+		unlink(tmp);
+		errno = e;
+	}
+	if (fd < 0 || f == NULL) {
 		e = errno;
 		if (e == ENOENT && write_dir_missing(path, err) == 0)
 			return -1;
