@@ -46,4 +46,48 @@ expect() {
 expect t_removes.sh "removed b.csv"
 expect t_changes.sh "changed c.db"
 expect t_adds.sh "added d.db-wal"
+
+# TSAN=1 (make test-tsan): a ThreadSanitizer report fails the test whose
+# program made it, though the test ignores that program's exit (as one
+# that kills tankd, or expects it to fail, does), and only that test; a
+# threaded program without a race passes.  racer's two threads add to n,
+# with the mutex when given an argument, else without (a data race).
+cat > racer.c <<'C'
+#include <pthread.h>
+static pthread_mutex_t mu = PTHREAD_MUTEX_INITIALIZER;
+static int n, locked;
+static void *bump(void *arg)
+{
+	if (locked)
+		pthread_mutex_lock(&mu);
+	n++;
+	if (locked)
+		pthread_mutex_unlock(&mu);
+	return arg;
+}
+int main(int argc, char **argv)
+{
+	pthread_t t;
+	locked = argc > 1 && argv[1][0] != '\0';
+	if (pthread_create(&t, NULL, bump, NULL) != 0)
+		return 2;
+	bump(NULL);
+	pthread_join(t, NULL);
+	return n == 2 ? 0 : 1;
+}
+C
+cc -fsanitize=thread -g -o racer racer.c -lpthread || fail "cc -fsanitize=thread (gcc's libtsan2) did not build racer.c"
+printf './racer || :\n' > t_races.sh
+printf './racer locked\n' > t_locks.sh
+rc=0
+TSAN=1 BUILD="$tmp/top/build" BIN=bin SHARED=. sh "$TOP/scripts/runtests" t_races.sh t_locks.sh \
+    > "$tmp/out" 2>&1 || rc=$?
+[ "$rc" -ne 0 ] || fail "a data race under TSAN=1 passed: $(cat "$tmp/out")"
+grep -q '^FAILED  t_races.sh: ThreadSanitizer: 1 report(s) in ' "$tmp/out" ||
+	fail "the race's failure does not say its report: $(cat "$tmp/out")"
+grep -q '^    WARNING: ThreadSanitizer: data race' "$tmp/out" ||
+	fail "the report is not shown: $(cat "$tmp/out")"
+grep -q 'FAILED  t_locks.sh' "$tmp/out" && fail "the locked program failed too: $(cat "$tmp/out")"
+grep -qx '2 passed, 1 failed' "$tmp/out" || fail "not two passes and one failure: $(cat "$tmp/out")"
+grep -q 'data race' build/test-logs/t_races.sh.tsan || fail "t_races.sh.tsan does not keep the report"
 echo "t_runtests: ok"
