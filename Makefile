@@ -15,7 +15,9 @@ include config.mk
 .DEFAULT_GOAL := all
 
 ifneq ($(SANITIZE),)
-BUILD = build/sanitize
+# ThreadSanitizer's tree is its own: it cannot be combined with
+# AddressSanitizer, and one shared tree was rebuilt whole at each switch.
+BUILD = build/sanitize$(if $(findstring thread,$(SANITIZE)),-thread)
 BIN = $(BUILD)/bin
 SANFLAGS = -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
 else
@@ -85,7 +87,7 @@ BENCH_BINS = $(patsubst tests/%.c,$(BUILD)/tests/%,$(BENCH_SRCS))
 STAMP = build/pkg.mk
 
 .PHONY: all tests test demo bench bench-progs clean install uninstall deps fuzz test-kernel \
-	test-valgrind test-sanitize check-warnings analyze
+	test-valgrind test-sanitize test-tsan tsan-run check-warnings analyze
 .SUFFIXES:
 .SECONDARY:
 
@@ -162,6 +164,24 @@ test: all $(TEST_BINS) $(FUZZ_REPLAYS) $(BENCH_BINS)
 
 test-sanitize:
 	$(MAKE) SANITIZE=address,undefined test
+
+# The tests that start the pipeline's writer thread beside its reader
+# (tankd, tank replay, the daq tests) and test_db's own thread, built with
+# -fsanitize=thread: any ThreadSanitizer report fails the test it came from
+# (scripts/runtests TSAN=1).  The shell tests are those that start tankd
+# (rig_sim_tankd, rig_tankd_start, $BIN/tankd) or run tank replay, except
+# t_install.sh, which tests a plain build of its own.  Not in .ci/run: 11
+# to 12 minutes on two cores (README section build).
+TSAN_TESTS = test_daq test_daq_sim test_comedi test_comedi_daemon test_daq_ctl test_db
+TSAN_SCRIPTS = $(filter-out tests/t_install.sh,$(shell grep -l -E \
+	'rig_sim_tankd|rig_tankd_start|BIN"?/tankd|tank"? replay' tests/t_*.sh))
+
+test-tsan:
+	@scripts/deps tsan
+	$(MAKE) SANITIZE=thread tsan-run
+
+tsan-run: all $(TSAN_TESTS:%=$(BUILD)/tests/%) $(BENCH_BINS)
+	@TSAN=1 BUILD=$(BUILD) BIN=$(BIN) SHARED=$(SHARED) scripts/runtests $(TSAN_TESTS:%=$(BUILD)/tests/%) $(TSAN_SCRIPTS)
 
 test-valgrind: all $(TEST_BINS) $(FUZZ_REPLAYS) $(BENCH_BINS)
 	@scripts/deps valgrind
