@@ -151,7 +151,12 @@ static int source_resume(struct tankd *t, struct util_err *err);
 static void stream_closed(struct tankd *t, int64_t at);
 
 static volatile sig_atomic_t got_term, got_hup;
-static int sig_w = -1;
+/*
+ * The self-pipe's write end, which the handler reads: C allows a handler
+ * to touch only volatile sig_atomic_t (or lock-free atomic) objects, and
+ * a descriptor fits sig_atomic_t (an int here).
+ */
+static volatile sig_atomic_t sig_w = -1;
 
 static void
 on_signal(int sig)
