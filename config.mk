@@ -20,6 +20,15 @@ OPT = -O2 -g
 CWARN = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
 	-Wformat=2 -Wvla -Wno-unused-parameter
 CSTD = -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
+# 32-bit x86 (Debian's i386, i686 without SSE2 by default) computes in
+# the x87's 80-bit registers: the model's panel sums (model/groundeffect_
+# sums.h, vectors of doubles) did not build ("conversion of scalar 'long
+# double' to vector"), and every double rounded twice would make the
+# model's and the reduction's digits that machine's own.  With SSE2 doubles
+# are IEEE doubles as on x86_64, the same bits (scripts/foreign-arch
+# i386).  Empty on any other target; a processor without SSE2 (before
+# the Pentium 4) cannot run the result.
+ARCH_CFLAGS := $(if $(filter i386 i486 i586 i686,$(firstword $(subst -, ,$(shell $(CC) -dumpmachine)))),-msse2 -mfpmath=sse)
 
 # Comma-separated sanitizer list (address,undefined).  Objects and binaries
 # go to a separate tree so sanitized and plain builds never mix.
