@@ -19,7 +19,14 @@ CC = cc
 OPT = -O2 -g
 CWARN = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
 	-Wformat=2 -Wvla -Wno-unused-parameter
-CSTD = -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
+# _FILE_OFFSET_BITS and _TIME_BITS: a 64-bit off_t and time_t on a 32-bit
+# target too (glibc 2.34 on; no-ops on a 64-bit one).  With 32 bits stat()
+# of a database past 2 GiB (22 minutes of 16 channels at 50 kHz) failed
+# with EOVERFLOW and tank refused it, and no time past 2038-01-19 could be
+# read, written or even taken from the clock (tests/t_db_large.sh,
+# test_util's test_utc_past_2038; scripts/foreign-arch i386).  No library
+# towtank links passes an off_t or a time_t in its interface.
+CSTD = -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -D_FILE_OFFSET_BITS=64 -D_TIME_BITS=64
 # 32-bit x86 (Debian's i386, i686 without SSE2 by default) computes in
 # the x87's 80-bit registers: the model's panel sums (model/groundeffect_
 # sums.h, vectors of doubles) did not build ("conversion of scalar 'long

@@ -699,6 +699,14 @@ test_record_limits(void **state)
 	assert_int_equal(calib_date_parse("1970-01-01", &t), 0);
 	assert_true(t == 0.0);
 	assert_int_equal(calib_date_parse("1969-12-31", &t), -1);
+	/*
+	 * A calibration dated past 2038 on a 32-bit board (test_util's
+	 * test_utc_past_2038 says why): 2040-01-01 is 25567 days on from
+	 * 1970 (70 years of 365 days and the 17 leap days 1972..2036), times
+	 * 86400 s.
+	 */
+	assert_int_equal(calib_date_parse("2040-01-01", &t), 0);
+	assert_true(t == 2208988800.0);
 	for (i = 0; i < UTIL_ARRAY_LEN(f); i++) {
 		int n = snprintf(line, sizeof line, "%s = ", f[i].key);
 

@@ -136,6 +136,32 @@ test_utc_parse(void **state)
 	}
 }
 
+/*
+ * Times past 2038-01-19T03:14:07Z, the last second a 32-bit time_t holds:
+ * a board with Debian's i386 (or armhf) ABI reads and writes them only
+ * when the build asks glibc for a 64-bit time_t (config.mk's CSTD); with
+ * a 32-bit one timegm gave -1 (1969-12-31T23:59:59, taken as a real
+ * time) and util_utc_iso's conversion of 2^31 s was out of range.
+ * 2147483648 s is 2^31; 4107542400 s is 2100-03-01T00:00:00Z, 47541 days
+ * on from 1970 (130 years of 365 days, the 32 leap days 1972..2096, 2100
+ * none by the century rule, then 31 + 28), times 86400 s.
+ */
+static void
+test_utc_past_2038(void **state)
+{
+	char iso[64];
+
+	(void)state;
+	assert_true(util_utc_parse("2038-01-19T03:14:07Z") == 2147483647.0);
+	assert_true(util_utc_parse("2038-01-19T03:14:08Z") == 2147483648.0);
+	assert_true(util_utc_parse("2100-03-01T00:00:00Z") == 4107542400.0);
+	assert_true(isnan(util_utc_parse("2100-02-29T00:00:00Z")));
+	util_utc_iso(2147483648.5, iso, sizeof iso);
+	assert_string_equal(iso, "2038-01-19T03:14:08.500Z");
+	util_utc_iso(4107542400.0 - 1.0, iso, sizeof iso);
+	assert_string_equal(iso, "2100-02-28T23:59:59.000Z");
+}
+
 static void
 test_ini_error_names_line_and_key(void **state)
 {
@@ -881,6 +907,7 @@ main(void)
 		cmocka_unit_test(test_parse_long),
 		cmocka_unit_test(test_parse_range),
 		cmocka_unit_test(test_utc_parse),
+		cmocka_unit_test(test_utc_past_2038),
 		cmocka_unit_test(test_ini_error_names_line_and_key),
 		cmocka_unit_test(test_ini_syntax_error_before_bad_key),
 		cmocka_unit_test(test_ini_lines_as_inih_reads),
