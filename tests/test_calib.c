@@ -830,7 +830,7 @@ static void
 test_invert_curved(void **state)
 {
 	static const double x[] = { 0, 0.5, 1, 1.5, 2, 2.5, 3 };
-	double y[7], in = -1;
+	double y[7], in = -1, lo, hi, v;
 	struct calib_points pts;
 	struct calib_fit_opts o = { 2, 0, 0 };
 	struct calib_fit f;
@@ -885,12 +885,20 @@ test_invert_curved(void **state)
 	close_rel(in, -1.35, 1e-12);
 	/*
 	 * A value the record gives exactly at an end of its inputs is that end
-	 * (a bracket with a root at its end, which Brent is not asked for): 0,
-	 * inside, the input itself.
+	 * (a bracket with a root at its end, which Brent is not asked for), the
+	 * input itself.  Inside or outside is the record's valid range, the
+	 * applied values 0..43.5 N, against which the fitted curve's value at
+	 * 3 V falls an ulp or two either way: the fit's last bits are the
+	 * machine's (GSL's own build, FMA on s390x, x87 on i386).  On x86_64
+	 * it fell at or below 43.5, and a test that said 0 there failed on
+	 * s390x and i386 (scripts/foreign-arch).
 	 */
-	assert_int_equal(calib_invert(c, calib_apply(c, 3.0), &in), 0);
+	calib_range(c, &lo, &hi);
+	v = calib_apply(c, 3.0);
+	assert_int_equal(calib_invert(c, v, &in), v <= hi ? 0 : 1);
 	assert_true(in == 3.0);
-	assert_int_equal(calib_invert(c, calib_apply(c, 0.0), &in), 0);
+	v = calib_apply(c, 0.0);
+	assert_int_equal(calib_invert(c, v, &in), v >= lo ? 0 : 1);
 	assert_true(in == 0.0);
 	/* no number has no inverse, said, *input untouched (NaN went through as 'outside') */
 	in = 42;
