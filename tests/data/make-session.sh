@@ -13,8 +13,14 @@ bin=${1:-../../bin}
 rm -f session.db session.db-wal session.db-shm make-session.sock
 "$bin/tankd" -d -f sim.conf 2> make-session.log &
 pid=$!
-while [ ! -S make-session.sock ]; do sleep 0.1; done
 export TANK_SOCKET=make-session.sock
+# Until tankd answers: the socket file is there from its bind, before it
+# listens, and a client in between was refused (under qemu, where that
+# takes long enough: scripts/foreign-arch).
+until "$bin/tank" status >/dev/null 2>&1; do
+	kill -0 $pid 2>/dev/null || { cat make-session.log >&2; exit 1; }
+	sleep 0.1
+done
 "$bin/tank" session new --tank "test tank 12 m" --model "synthetic" --operator tests \
 	--water-temp 18.5 --scale 15.28
 "$bin/tank" plan plan.csv
