@@ -699,6 +699,14 @@ test_record_limits(void **state)
 	assert_int_equal(calib_date_parse("1970-01-01", &t), 0);
 	assert_true(t == 0.0);
 	assert_int_equal(calib_date_parse("1969-12-31", &t), -1);
+	/*
+	 * A calibration dated past 2038 on a 32-bit board (test_util's
+	 * test_utc_past_2038 says why): 2040-01-01 is 25567 days on from
+	 * 1970 (70 years of 365 days and the 17 leap days 1972..2036), times
+	 * 86400 s.
+	 */
+	assert_int_equal(calib_date_parse("2040-01-01", &t), 0);
+	assert_true(t == 2208988800.0);
 	for (i = 0; i < UTIL_ARRAY_LEN(f); i++) {
 		int n = snprintf(line, sizeof line, "%s = ", f[i].key);
 
@@ -822,7 +830,7 @@ static void
 test_invert_curved(void **state)
 {
 	static const double x[] = { 0, 0.5, 1, 1.5, 2, 2.5, 3 };
-	double y[7], in = -1;
+	double y[7], in = -1, lo, hi, v;
 	struct calib_points pts;
 	struct calib_fit_opts o = { 2, 0, 0 };
 	struct calib_fit f;
@@ -877,12 +885,20 @@ test_invert_curved(void **state)
 	close_rel(in, -1.35, 1e-12);
 	/*
 	 * A value the record gives exactly at an end of its inputs is that end
-	 * (a bracket with a root at its end, which Brent is not asked for): 0,
-	 * inside, the input itself.
+	 * (a bracket with a root at its end, which Brent is not asked for), the
+	 * input itself.  Inside or outside is the record's valid range, the
+	 * applied values 0..43.5 N, against which the fitted curve's value at
+	 * 3 V falls an ulp or two either way: the fit's last bits are the
+	 * machine's (GSL's own build, FMA on s390x, x87 on i386).  On x86_64
+	 * it fell at or below 43.5, and a test that said 0 there failed on
+	 * s390x and i386 (scripts/foreign-arch).
 	 */
-	assert_int_equal(calib_invert(c, calib_apply(c, 3.0), &in), 0);
+	calib_range(c, &lo, &hi);
+	v = calib_apply(c, 3.0);
+	assert_int_equal(calib_invert(c, v, &in), v <= hi ? 0 : 1);
 	assert_true(in == 3.0);
-	assert_int_equal(calib_invert(c, calib_apply(c, 0.0), &in), 0);
+	v = calib_apply(c, 0.0);
+	assert_int_equal(calib_invert(c, v, &in), v >= lo ? 0 : 1);
 	assert_true(in == 0.0);
 	/* no number has no inverse, said, *input untouched (NaN went through as 'outside') */
 	in = 42;
