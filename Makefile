@@ -170,8 +170,8 @@ test-sanitize:
 # -fsanitize=thread: any ThreadSanitizer report fails the test it came from
 # (scripts/runtests TSAN=1).  The shell tests are those that start tankd
 # (rig_sim_tankd, rig_tankd_start, $BIN/tankd) or run tank replay, except
-# t_install.sh, which tests a plain build of its own.  Not in .ci/run: 11
-# to 12 minutes on two cores (README section build).
+# t_install.sh, which tests a plain build of its own.  .ci/run runs it
+# after the ASan suite: 11 to 12 minutes on two cores (README section build).
 TSAN_TESTS = test_daq test_daq_sim test_comedi test_comedi_daemon test_daq_ctl test_db
 TSAN_SCRIPTS = $(filter-out tests/t_install.sh,$(shell grep -l -E \
 	'rig_sim_tankd|rig_tankd_start|BIN"?/tankd|tank"? replay' tests/t_*.sh))
