@@ -25,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -58,28 +59,50 @@ child_env(void)
 }
 
 /*
- * Why execvp could not find prog, once it has failed: 0 if it is there to
- * run (it failed for another reason), else the errno of access() for a
- * name with a '/', ENOENT for a bare name in no directory of PATH
- * (execvp's default path when PATH is unset).
+ * prog as an absolute file name in file, looked up here, before the fork:
+ * the child runs gnuplot inside the report's directory, and a name
+ * relative to ours (TANK_GNUPLOT=tools/gp, a PATH entry "tools" or an
+ * empty one) was looked up from there by execvp, so an existing
+ * TANK_GNUPLOT "could not be run" and a relative PATH entry's gnuplot was
+ * passed over for another.  0, or why it is not there: the errno of
+ * access() for a name with a '/', ENOENT for a bare name in no directory
+ * of PATH (execvp's default path when PATH is unset).
  */
 static int
-prog_missing(const char *prog)
+prog_path(const char *prog, char *file, size_t size)
 {
 	const char *path = getenv("PATH"), *p, *end;
-	char file[4096];
+	char cwd[4096];
+	struct stat st;
 	size_t n;
+	int k, rel, cwd_errno = 0;
 
-	if (strchr(prog, '/') != NULL)
-		return access(prog, X_OK) == 0 ? 0 : errno;
+	/* only a relative name needs it: run from a removed directory, /usr/bin's is still found */
+	if (getcwd(cwd, sizeof cwd) == NULL) {
+		cwd_errno = errno;
+		cwd[0] = '\0';
+	}
+	if (strchr(prog, '/') != NULL) {
+		if (prog[0] != '/' && cwd_errno != 0)
+			return cwd_errno;
+		k = snprintf(file, size, "%s%s%s", prog[0] == '/' ? "" : cwd,
+		    prog[0] == '/' ? "" : "/", prog);
+		if (k < 0 || (size_t)k >= size)
+			return ENAMETOOLONG;
+		return access(file, X_OK) == 0 ? 0 : errno;
+	}
 	if (path == NULL)
 		path = "/bin:/usr/bin";
 	for (p = path;; p = end + 1) {
 		end = strchr(p, ':');
 		n = end ? (size_t)(end - p) : strlen(p);
-		/* an empty entry is the working directory */
-		if (snprintf(file, sizeof file, "%.*s%s%s", (int)n, p, n ? "/" : "", prog) <
-		    (int)sizeof file && access(file, X_OK) == 0)
+		/* an empty entry is the working directory, a relative one under it */
+		rel = n == 0 || p[0] != '/';
+		k = snprintf(file, size, "%s%s%.*s%s%s", rel ? cwd : "", rel ? "/" : "", (int)n, p,
+		    n ? "/" : "", prog);
+		/* as execvp: a directory or a file without x is passed over */
+		if ((!rel || cwd_errno == 0) && k > 0 && (size_t)k < size &&
+		    stat(file, &st) == 0 && S_ISREG(st.st_mode) && access(file, X_OK) == 0)
 			return 0;
 		if (end == NULL)
 			return ENOENT;
@@ -129,7 +152,8 @@ gnuplot_run(const char *dir, const char *script, size_t len, char *warn, size_t 
 	ssize_t w;
 	size_t nerr;
 	const char *msg;
-	char **env = NULL, *args[3];
+	char **env = NULL, *args[3], file[4096 + 256];
+	int why;
 
 	if (warn != NULL && warn_len > 0)
 		warn[0] = '\0';
@@ -138,6 +162,16 @@ gnuplot_run(const char *dir, const char *script, size_t len, char *warn, size_t 
 	args[0] = (char *)prog;
 	args[1] = (char *)"-d";
 	args[2] = NULL;
+	if ((why = prog_path(prog, file, sizeof file)) != 0) {
+		if (strchr(prog, '/') != NULL)
+			util_err_set(err, dir, 0, NULL, "cannot run %s (TANK_GNUPLOT): %s", prog,
+			    strerror(why));
+		else
+			util_err_set(err, dir, 0, NULL, "cannot run %s: gnuplot is missing, no "
+			    "'%s' in PATH (%s); install it (Debian: gnuplot-nox) or name it in "
+			    "TANK_GNUPLOT", prog, prog, getenv("PATH") ? getenv("PATH") : "unset");
+		goto out;
+	}
 	if ((env = child_env()) == NULL) {
 		util_err_set(err, dir, 0, NULL, "gnuplot: out of memory");
 		goto out;
@@ -162,7 +196,7 @@ gnuplot_run(const char *dir, const char *script, size_t len, char *warn, size_t 
 		    (devnull >= 0 && dup2(devnull, 1) < 0) || chdir(dir) != 0)
 			_exit(126);
 		environ = env;	/* a store, not a call: execvp takes it */
-		execvp(prog, args);
+		execvp(file, args);	/* a path: no search, but a script without #! still runs */
 		_exit(127);
 	}
 	close(sv[1]);
@@ -195,18 +229,9 @@ gnuplot_run(const char *dir, const char *script, size_t len, char *warn, size_t 
 		goto out;
 	}
 	if (WEXITSTATUS(status) == 127 || WEXITSTATUS(status) == 126) {
-		int why = prog_missing(prog);
-
-		if (why != 0 && strchr(prog, '/') != NULL)
-			util_err_set(err, dir, 0, NULL, "cannot run %s (TANK_GNUPLOT): %s", prog,
-			    strerror(why));
-		else if (why != 0)
-			util_err_set(err, dir, 0, NULL, "cannot run %s: gnuplot is missing, no "
-			    "'%s' in PATH (%s); install it (Debian: gnuplot-nox) or name it in "
-			    "TANK_GNUPLOT", prog, prog, getenv("PATH") ? getenv("PATH") : "unset");
-		else
-			util_err_set(err, dir, 0, NULL, "cannot run %s (exit %d): is gnuplot "
-			    "installed?", prog, WEXITSTATUS(status));
+		/* it is there (prog_path): the directory, or exec of what is there, failed */
+		util_err_set(err, dir, 0, NULL, "cannot run %s (exit %d)", file,
+		    WEXITSTATUS(status));
 		goto out;
 	}
 	if (WEXITSTATUS(status) != 0) {

@@ -1,7 +1,8 @@
 #!/bin/sh
 # t_report_env.sh - tank report's figures do not depend on who runs it:
 # the caller's ~/.gnuplot, the C locale, HOME unset, TMPDIR missing; and
-# a PATH without gnuplot is said as gnuplot missing.
+# a PATH without gnuplot is said as gnuplot missing; a gnuplot named
+# relative to the working directory is found there.
 #
 # gnuplot reads ~/.gnuplot (and the system gnuplotrc) before the script: a
 # lab user's "set decimalsign ','" or "set grid" changed every figure
@@ -57,4 +58,25 @@ env PATH=/nonexistent $tank report --db "$db" --session 1 --out "$tmp/nogp" --qu
 grep -q "gnuplot is missing, no 'gnuplot' in PATH (/nonexistent)" "$tmp/nogp.err" ||
 	fail "no gnuplot in PATH said: $(cat "$tmp/nogp.err")"
 [ ! -e "$tmp/nogp" ] || fail "no gnuplot in PATH left $tmp/nogp"
+# A gnuplot named relative to where tank is run, by TANK_GNUPLOT or by a
+# relative PATH entry, is that one: gnuplot runs inside the report's
+# directory, and the name was looked up from there, so TANK_GNUPLOT=
+# tools/gp failed ('cannot run tools/gp (exit 127): is gnuplot
+# installed?', though it was there) and PATH=tools:... silently ran
+# another gnuplot.  The wrapper notes that it ran, then is gnuplot.
+mkdir "$tmp/rel" "$tmp/rel/tools"
+gp=$(command -v gnuplot) || fail "no gnuplot"
+printf '#!/bin/sh\necho ran >> "%s/rel/ran"\nexec "%s" "$@"\n' "$tmp" "$gp" > "$tmp/rel/tools/gnuplot"
+chmod +x "$tmp/rel/tools/gnuplot"
+(cd "$tmp/rel" && env TANK_GNUPLOT=tools/gnuplot HOME="$tmp/home" $tank report --db "$db" \
+    --session 1 --out "$tmp/relgp" --quiet > /dev/null 2> "$tmp/relgp.err") ||
+	fail "TANK_GNUPLOT=tools/gnuplot: $(cat "$tmp/relgp.err")"
+[ -s "$tmp/rel/ran" ] || fail "TANK_GNUPLOT=tools/gnuplot: the wrapper did not run"
+same_figures relgp
+rm -f "$tmp/rel/ran"
+(cd "$tmp/rel" && env PATH="tools:$PATH" HOME="$tmp/home" $tank report --db "$db" \
+    --session 1 --out "$tmp/relpath" --quiet > /dev/null 2> "$tmp/relpath.err") ||
+	fail "PATH=tools:...: $(cat "$tmp/relpath.err")"
+[ -s "$tmp/rel/ran" ] || fail "PATH=tools:...: another gnuplot than tools/gnuplot ran"
+same_figures relpath
 echo "t_report_env: ok"
