@@ -68,13 +68,16 @@ mkdir "$tmp/rel" "$tmp/rel/tools"
 gp=$(command -v gnuplot) || fail "no gnuplot"
 printf '#!/bin/sh\necho ran >> "%s/rel/ran"\nexec "%s" "$@"\n' "$tmp" "$gp" > "$tmp/rel/tools/gnuplot"
 chmod +x "$tmp/rel/tools/gnuplot"
-(cd "$tmp/rel" && env TANK_GNUPLOT=tools/gnuplot HOME="$tmp/home" $tank report --db "$db" \
+# the default vehicle as from the tree (a tank outside bin/, ASan's, finds
+# none from $tmp/rel, and its figures lack the model's curves)
+veh=TOWTANK_VEHICLES=$(cd "$TOP" && pwd)/model/vehicles
+(cd "$tmp/rel" && env TANK_GNUPLOT=tools/gnuplot HOME="$tmp/home" "$veh" $tank report --db "$db" \
     --session 1 --out "$tmp/relgp" --quiet > /dev/null 2> "$tmp/relgp.err") ||
 	fail "TANK_GNUPLOT=tools/gnuplot: $(cat "$tmp/relgp.err")"
 [ -s "$tmp/rel/ran" ] || fail "TANK_GNUPLOT=tools/gnuplot: the wrapper did not run"
 same_figures relgp
 rm -f "$tmp/rel/ran"
-(cd "$tmp/rel" && env PATH="tools:$PATH" HOME="$tmp/home" $tank report --db "$db" \
+(cd "$tmp/rel" && env PATH="tools:$PATH" HOME="$tmp/home" "$veh" $tank report --db "$db" \
     --session 1 --out "$tmp/relpath" --quiet > /dev/null 2> "$tmp/relpath.err") ||
 	fail "PATH=tools:...: $(cat "$tmp/relpath.err")"
 [ -s "$tmp/rel/ran" ] || fail "PATH=tools:...: another gnuplot than tools/gnuplot ran"
