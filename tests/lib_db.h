@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "db/db.h"
+#include "tests/lib_dbfile.h"
 
 /* The first column of sql's first row as an integer; -1 when it gives no row. */
 static inline long long

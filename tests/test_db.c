@@ -256,18 +256,6 @@ foreign_refused(const char *p, int flags, const char *why)
 	assert_int_not_equal(access(wal, F_OK), 0);
 }
 
-static void
-remove_db(const char *p)
-{
-	char q[420];
-
-	unlink(p);
-	snprintf(q, sizeof q, "%s-wal", p);
-	unlink(q);
-	snprintf(q, sizeof q, "%s-shm", p);
-	unlink(q);
-}
-
 /*
  * Another program's SQLite file is refused, read-write and read-only,
  * before anything is written to it.  Before: one with a table "meta"
@@ -286,14 +274,14 @@ open_foreign(void **state)
 	    "CREATE TABLE meta (k, v); INSERT INTO meta VALUES (1, 2)", p, sizeof p);
 	foreign_refused(p, DB_OPEN_CREATE | DB_OPEN_APPENDER, not);
 	foreign_refused(p, DB_OPEN_READONLY, not);
-	remove_db(p);
+	test_db_files_remove(p);
 
 	foreign_make(f->dir, "other.db", "PRAGMA journal_mode = DELETE; "
 	    "CREATE TABLE samples (t REAL, x REAL); INSERT INTO samples VALUES (0, 1)", p, sizeof p);
 	foreign_refused(p, DB_OPEN_CREATE, not);
 	foreign_refused(p, 0, not);
 	foreign_refused(p, DB_OPEN_READONLY, not);
-	remove_db(p);
+	test_db_files_remove(p);
 
 	/* towtank's table names and version, another program's id */
 	foreign_make(f->dir, "id.db", "PRAGMA journal_mode = DELETE; PRAGMA application_id = 7; "
@@ -301,7 +289,7 @@ open_foreign(void **state)
 	    "INSERT INTO meta VALUES ('created_by', 'towtank 0.1.0'); PRAGMA user_version = 1",
 	    p, sizeof p);
 	foreign_refused(p, 0, not);
-	remove_db(p);
+	test_db_files_remove(p);
 
 	/* no id, towtank's version and a meta table, but not made by towtank */
 	foreign_make(f->dir, "meta.db", "PRAGMA journal_mode = DELETE; "
@@ -309,7 +297,7 @@ open_foreign(void **state)
 	    "INSERT INTO meta VALUES ('created_by', 'labview'); PRAGMA user_version = 1",
 	    p, sizeof p);
 	foreign_refused(p, 0, not);
-	remove_db(p);
+	test_db_files_remove(p);
 
 	/*
 	 * towtank's meta but user_version 0: towtank sets the version in the
@@ -321,19 +309,19 @@ open_foreign(void **state)
 	    "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL); "
 	    "INSERT INTO meta VALUES ('created_by', 'towtank 0.1.0')", p, sizeof p);
 	foreign_refused(p, 0, not);
-	remove_db(p);
+	test_db_files_remove(p);
 
 	/* no table, but a user_version: another program's, not an empty file */
 	foreign_make(f->dir, "version.db", "PRAGMA journal_mode = DELETE; PRAGMA user_version = 1",
 	    p, sizeof p);
 	foreign_refused(p, 0, not);
 	foreign_refused(p, DB_OPEN_READONLY, not);
-	remove_db(p);
+	test_db_files_remove(p);
 
 	/* an empty file read-only holds nothing: not "migrate it" */
 	foreign_make(f->dir, "empty.db", "", p, sizeof p);
 	foreign_refused(p, DB_OPEN_READONLY, "the database is empty");
-	remove_db(p);
+	test_db_files_remove(p);
 }
 
 /*
@@ -366,7 +354,7 @@ open_towtank_ids(void **state)
 	assert_int_equal(test_db_int(db2, "PRAGMA application_id"), DB_APPLICATION_ID);
 	assert_int_equal(db_file_version(db2), db_schema_version());
 	db_close(db2);
-	remove_db(p);
+	test_db_files_remove(p);
 }
 
 /* Size of path in bytes (-1 when missing). */
@@ -623,7 +611,7 @@ writer_created_behind_reader(void **state)
 	assert_int_equal(db_file_version(cp), db_migration_count);
 	db_close(cp);
 	unlink(copy);
-	remove_db(path);
+	test_db_files_remove(path);
 }
 
 static void
@@ -1636,7 +1624,7 @@ open_migrated_meanwhile(void **state)
 	sqlite3_trace_v2(db_sqlite(j.db), 0, NULL, NULL);	/* the trace was for the open */
 	assert_int_equal(db_file_version(j.db), db_migration_count);
 	db_close(j.db);
-	remove_db(p);
+	test_db_files_remove(p);
 }
 
 int

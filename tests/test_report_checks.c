@@ -34,6 +34,7 @@
 #include "db/db.h"
 #include "db/db_internal.h"
 #include "tests/lib_channel.h"
+#include "tests/lib_dbfile.h"
 #include "db/db_reduce.h"
 #include "model/hydro.h"
 #include "model/predict.h"
@@ -3384,11 +3385,7 @@ teardown(void **state)
 
 	(void)state;
 	memset(&g, 0, sizeof g);
-	unlink(dbpath);
-	snprintf(p, sizeof p, "%s-wal", dbpath);
-	unlink(p);
-	snprintf(p, sizeof p, "%s-shm", dbpath);
-	unlink(p);
+	test_db_files_remove(dbpath);
 	snprintf(p, sizeof p, "%s.*", dbpath);
 	if (glob(p, 0, NULL, &g) == 0) {
 		for (i = 0; i < g.gl_pathc; i++) {

@@ -44,6 +44,7 @@
 #include "common/util.h"
 #include "db/db.h"
 #include "tests/lib_channel.h"
+#include "tests/lib_dbfile.h"
 #include "db/db_reduce.h"
 #include "model/predict.h"
 #include "model/water.h"
@@ -589,13 +590,7 @@ setup(void **state)
 static int
 teardown(void **state)
 {
-	char p[300];
-
-	unlink(dbpath);
-	snprintf(p, sizeof p, "%s-wal", dbpath);
-	unlink(p);
-	snprintf(p, sizeof p, "%s-shm", dbpath);
-	unlink(p);
+	test_db_files_remove(dbpath);
 	return 0;
 }
 

@@ -33,6 +33,7 @@
 #include "common/util.h"
 #include "db/db.h"
 #include "tests/fuzz/fuzz_lib.h"
+#include "tests/lib_dbfile.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -44,17 +45,11 @@ static char path[64];
 static void
 cleanup(void)
 {
-	char p[80];
-
 	if (raw)
 		sqlite3_close(raw);
 	if (db)
 		db_close(db);
-	unlink(path);
-	snprintf(p, sizeof p, "%s-wal", path);
-	unlink(p);
-	snprintf(p, sizeof p, "%s-shm", path);
-	unlink(p);
+	test_db_files_remove(path);
 }
 
 static int

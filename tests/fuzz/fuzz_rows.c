@@ -42,6 +42,7 @@
 #include "common/util.h"
 #include "db/db.h"
 #include "tests/fuzz/fuzz_lib.h"
+#include "tests/lib_dbfile.h"
 #include "report/session.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -58,21 +59,9 @@ static size_t pristine_len;
 static char path[64];
 
 static void
-unlink_all(void)
-{
-	char p[80];
-
-	unlink(path);
-	snprintf(p, sizeof p, "%s-wal", path);
-	unlink(p);
-	snprintf(p, sizeof p, "%s-shm", path);
-	unlink(p);
-}
-
-static void
 cleanup(void)
 {
-	unlink_all();
+	test_db_files_remove(path);
 	free(pristine);
 }
 
@@ -405,7 +394,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		    SEED_DB);
 	if (!ready)
 		abort();	/* a harness that reads nothing would pass every input */
-	unlink_all();
+	test_db_files_remove(path);
 	if (file_write(path, pristine, pristine_len) != 0)
 		abort();
 	mutate(data, size);
